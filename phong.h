@@ -1,0 +1,2536 @@
+/* phong.h - v0.1 - Phong lighting, flat/Gouraud/Phong shading and a scanline
+ * triangle rasterizer, in one C99 header. libc and libm only.
+ * Dual licensed: MIT or public domain (Unlicense); see the end of the file.
+ *
+ * USAGE
+ *   In exactly one C or C++ file, define PHONG_IMPLEMENTATION before the include:
+ *
+ *       #define PHONG_IMPLEMENTATION
+ *       #include "phong.h"
+ *
+ *   Every other file includes "phong.h" plainly and sees the declarations only.
+ *   Define PHONG_STATIC as well to make every function static (a private copy
+ *   for one translation unit; no unused-function warnings).
+ *
+ *   Lighting alone (a ray tracer, a game's CPU path):
+ *
+ *       phong_light sun = phong_light_directional(phong_v3(0, 1, 1), phong_v3(1, 1, 1), 1.0f);
+ *       phong_lighting env = {0};
+ *       env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
+ *       env.lights = &sun;
+ *       env.light_count = 1;
+ *       env.eye = phong_v3(0, 0, 5);                       // local viewer
+ *       phong_material mat = phong_material_plastic();
+ *       phong_vec3 rgb = phong_shade(&env, &mat, point, normal);
+ *
+ *   Triangles (see the RASTERIZER section of the declarations):
+ *
+ *       phong_target t;
+ *       phong_target_create(&t, 640, 480, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
+ *       phong_mesh sphere;
+ *       phong_mesh_sphere(&sphere, 64, 32);
+ *       phong_render r = {0};                              // zero = defaults
+ *       r.view = phong_mat4_look_at(eye, center, up);
+ *       r.projection = phong_mat4_perspective(0.8f, 640.0f / 480.0f, 0.1f, 100.0f);
+ *       r.shading = PHONG_SHADING_PHONG;
+ *       phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+ *       phong_draw(&t, &sphere, &mat, &env, &r, NULL);
+ *       phong_write_ppm("out.ppm", &t);
+ *       phong_mesh_free(&sphere);
+ *       phong_target_destroy(&t);
+ *
+ * OPTIONS (define before including the implementation)
+ *   PHONG_STATIC          all functions static.
+ *   PHONG_MALLOC(n), PHONG_FREE(p)
+ *                         allocator used by the few functions that allocate
+ *                         (target_create, mesh generators, mesh normals,
+ *                         read_ppm). Define both or neither.
+ *   PHONG_NO_RASTER       lighting only: no targets, meshes or phong_draw.
+ *   PHONG_NO_STDIO        no file I/O (PPM/PFM read and write).
+ *   PHONG_NO_SPOT, PHONG_NO_CONE, PHONG_NO_ATTENUATION
+ *                         drop that light feature: the field stays in
+ *                         phong_light but is ignored, and its code is gone.
+ *
+ * CONVENTIONS
+ *   - Right-handed world and eye space; the camera looks down -Z in eye space.
+ *   - Matrices are column-major 4x4 (OpenGL layout): element (row r, column c)
+ *     is m[c * 4 + r]; vectors are columns, p' = M p.
+ *   - Image row 0 is the top row; pixel (x, y) has its centre at
+ *     (x + 0.5, y + 0.5). Depth is NDC z mapped to [0, 1]; less-than test.
+ *   - Triangles are counter-clockwise when seen from their front side.
+ *   - All direction vectors of the lighting equation are unit length: l points
+ *     from the surface point to the light, v from the point to the eye, n is
+ *     the unit normal. Inputs need not be unit: phong_shade normalises them.
+ *   - Colours are linear non-negative floats; nothing is clamped until a
+ *     colour is written to an 8-bit buffer (saturated, optionally sRGB).
+ *
+ * THE LIGHTING EQUATION (numbered as in the course)
+ *   I = ka Cd Ia + sum_j [ kd Cd Ij max(0, n.l_j) + ks Cs Ij max(0, r_j.v)^m ]  (EQ 1-5)
+ *   r_j = 2 n (n.l_j) - l_j                                                    (EQ 6)
+ *   A light with n.l_j <= 0 contributes nothing, specular included.
+ *   Ij = I * c for a light of colour c and intensity I; then, for a positional
+ *   light, any of (they compose, multiplied):
+ *     spot        Ij *= (cos a)^spot, a = angle between the spot axis and the
+ *                 ray from the light to the point; 0 behind the light    (EQ 7)
+ *     cone        Ij *= 1 inside the half-angle (boundary included), else 0
+ *                                                                    (EQ 8-9)
+ *     attenuation Ij *= f(D), D = distance light-point, and either
+ *                 f = min(1, atten / D)                                  (EQ 10)
+ *                 f = min(1, 1 / (C1 + C2 D + C3 D^2))                   (EQ 11)
+ *   Options: PHONG_SPECULAR_BLINN replaces max(0, r.v)^m by max(0, n.h)^m with
+ *   h = normalize(l + v) (Blinn's half vector, what fixed-function OpenGL
+ *   does; same m gives a broader highlight). two_sided lights a point seen
+ *   from behind its surface with the normal reversed, as OpenGL does.
+ *   0^0 is taken as 1 (m = 0 makes the specular term ks Cs Ij wherever n.l > 0).
+ *
+ * ERRORS
+ *   Functions that can fail return a phong_error (PHONG_OK is 0);
+ *   phong_error_string() names it. The library never prints, exits or aborts.
+ *   phong_shade() cannot fail: for finite input it returns finite,
+ *   non-negative colours; phong_lighting_validate() tells whether an
+ *   environment and material are well formed (phong_draw calls it).
+ *   Non-finite geometry is not an error of the draw: the triangle is skipped
+ *   and counted in phong_stats.non_finite.
+ *
+ * EXTREME INPUT (what the library does)
+ *   - Zero-length normal: no diffuse or specular, ambient only.
+ *   - Light at the shaded point (D = 0): l is undefined, so the light adds
+ *     nothing; attenuation at D = 0 is 1 (its limit).
+ *   - EQ 11 with C1 = C2 = C3 = 0: f = 1 (the clamp of 1/0). Negative or
+ *     non-finite coefficients are rejected by validation (PHONG_ERROR_BAD_LIGHT).
+ *   - Exponents m and spot: any finite value >= 0; 0^0 = 1, x^m for x in
+ *     [0, 1] with results below FLT_MIN flushed to 0.
+ *
+ * VERSION HISTORY
+ *   0.1  first release: lighting, light types, materials, rasterizer.
+ */
+#ifndef PHONG_H
+#define PHONG_H
+
+#define PHONG_VERSION_MAJOR 0
+#define PHONG_VERSION_MINOR 1
+
+#include <stddef.h>
+
+#ifdef PHONG_STATIC
+#if defined(__GNUC__) || defined(__clang__)
+#define PHONGDEF static __attribute__((unused))
+#else
+#define PHONGDEF static
+#endif
+#else
+#ifdef __cplusplus
+#define PHONGDEF extern "C"
+#else
+#define PHONGDEF extern
+#endif
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* =========================================================================
+ * ERRORS
+ * ========================================================================= */
+
+/* One list makes both the enum and the strings. */
+#define PHONG__ERROR_LIST(X)                                                                 \
+    X(PHONG_OK, "no error")                                                                  \
+    X(PHONG_ERROR_INVALID_ARGUMENT, "invalid argument (NULL pointer or value out of range)") \
+    X(PHONG_ERROR_NON_FINITE, "NaN or infinity in the input")                                \
+    X(PHONG_ERROR_BAD_LIGHT, "light parameter out of range")                                 \
+    X(PHONG_ERROR_BAD_MATERIAL, "material parameter out of range")                           \
+    X(PHONG_ERROR_BAD_SIZE, "size is zero, negative or too large")                           \
+    X(PHONG_ERROR_BAD_INDEX, "mesh index out of range")                                      \
+    X(PHONG_ERROR_OUT_OF_MEMORY, "out of memory")                                            \
+    X(PHONG_ERROR_IO, "file could not be opened, read or written")                           \
+    X(PHONG_ERROR_FORMAT, "file is not in the expected format")
+
+#define PHONG__ERROR_ENUM(name, text) name,
+typedef enum phong_error { PHONG__ERROR_LIST(PHONG__ERROR_ENUM) PHONG_ERROR_COUNT } phong_error;
+#undef PHONG__ERROR_ENUM
+
+/* A static string describing err; "unknown error" for values outside the enum. */
+PHONGDEF const char *phong_error_string(phong_error err);
+
+/* =========================================================================
+ * VECTORS AND MATRICES
+ * ========================================================================= */
+
+typedef struct phong_vec3 {
+    float x, y, z;
+} phong_vec3;
+
+/* Column-major 4x4: element (row r, column c) is m[c * 4 + r]. */
+typedef struct phong_mat4 {
+    float m[16];
+} phong_mat4;
+
+static inline phong_vec3 phong_v3(float x, float y, float z) {
+    phong_vec3 v;
+    v.x = x;
+    v.y = y;
+    v.z = z;
+    return v;
+}
+static inline phong_vec3 phong_add(phong_vec3 a, phong_vec3 b) {
+    return phong_v3(a.x + b.x, a.y + b.y, a.z + b.z);
+}
+static inline phong_vec3 phong_sub(phong_vec3 a, phong_vec3 b) {
+    return phong_v3(a.x - b.x, a.y - b.y, a.z - b.z);
+}
+static inline phong_vec3 phong_mul(phong_vec3 a, phong_vec3 b) {
+    return phong_v3(a.x * b.x, a.y * b.y, a.z * b.z);
+}
+static inline phong_vec3 phong_scale(phong_vec3 a, float s) {
+    return phong_v3(a.x * s, a.y * s, a.z * s);
+}
+static inline float phong_dot(phong_vec3 a, phong_vec3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+static inline phong_vec3 phong_cross(phong_vec3 a, phong_vec3 b) {
+    return phong_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+
+/* Length, computed without overflow or underflow for any finite vector. */
+PHONGDEF float phong_length(phong_vec3 v);
+/* v / |v|; the zero vector when v is zero or not finite (never NaN). */
+PHONGDEF phong_vec3 phong_normalize(phong_vec3 v);
+
+PHONGDEF phong_mat4 phong_mat4_identity(void);
+PHONGDEF phong_mat4 phong_mat4_mul(phong_mat4 a, phong_mat4 b); /* a * b */
+PHONGDEF phong_mat4 phong_mat4_translate(phong_vec3 t);
+PHONGDEF phong_mat4 phong_mat4_scale(phong_vec3 s);
+/* Rotation by angle (radians, counter-clockwise looking down the axis toward the origin). */
+PHONGDEF phong_mat4 phong_mat4_rotate(float angle, phong_vec3 axis);
+/* View matrix of a camera at eye looking at center (gluLookAt). */
+PHONGDEF phong_mat4 phong_mat4_look_at(phong_vec3 eye, phong_vec3 center, phong_vec3 up);
+/* OpenGL-style projections: eye space to clip space, NDC z in [-1, 1]. fovy in radians. */
+PHONGDEF phong_mat4 phong_mat4_perspective(float fovy, float aspect, float znear, float zfar);
+PHONGDEF phong_mat4 phong_mat4_ortho(float left, float right, float bottom, float top, float znear,
+                                     float zfar);
+PHONGDEF phong_mat4 phong_mat4_transpose(phong_mat4 a);
+/* Inverse of a; returns 0 (and leaves *out unchanged) when a is singular or not finite. */
+PHONGDEF int phong_mat4_inverse(phong_mat4 a, phong_mat4 *out);
+PHONGDEF phong_vec3 phong_mat4_point(phong_mat4 a, phong_vec3 p);     /* w = 1, divided back */
+PHONGDEF phong_vec3 phong_mat4_direction(phong_mat4 a, phong_vec3 d); /* w = 0 */
+
+/* =========================================================================
+ * LIGHTS, MATERIALS, THE LIGHTING EQUATION
+ * ========================================================================= */
+
+typedef enum phong_light_type {
+    PHONG_LIGHT_DIRECTIONAL = 0, /* at infinity, parallel rays */
+    PHONG_LIGHT_POSITIONAL = 1   /* at a point; spot, cone, attenuation apply */
+} phong_light_type;
+
+/* Beam shaping of a positional light (phong_light.beam, bits that compose). */
+#define PHONG_BEAM_SPOT 1u /* (cos a)^spot_exponent, EQ 7 */
+#define PHONG_BEAM_CONE 2u /* hard cut-off at cone_angle, EQ 8-9 */
+
+typedef enum phong_attenuation {
+    PHONG_ATTEN_NONE = 0,
+    PHONG_ATTEN_INVERSE = 1,  /* f = min(1, atten / D), EQ 10 */
+    PHONG_ATTEN_QUADRATIC = 2 /* f = min(1, 1 / (c1 + c2 D + c3 D^2)), EQ 11 */
+} phong_attenuation;
+
+/* A light. Zero-initialised it is a directional light of intensity 0 (it
+ * adds nothing); the constructors below fill it in the course's terms. */
+typedef struct phong_light {
+    phong_light_type type;
+    phong_vec3 color; /* c, RGB, usually in [0, 1] */
+    float intensity;  /* I; Ij = I * c */
+    /* directional: the direction TOWARD the light (the l of EQ 4); need not be unit */
+    phong_vec3 direction;
+    phong_vec3 position; /* positional */
+    unsigned beam;       /* 0 or PHONG_BEAM_SPOT | PHONG_BEAM_CONE */
+    phong_vec3 axis;     /* spot/cone axis, pointing from the light outward */
+    float spot_exponent; /* EQ 7, >= 0 */
+    float cone_angle;    /* EQ 8-9 half-angle in radians, in [0, pi] */
+    phong_attenuation attenuation;
+    float atten;      /* EQ 10 numerator, >= 0 */
+    float c1, c2, c3; /* EQ 11 coefficients, >= 0 */
+} phong_light;
+
+/* Constructors, named after the course's light types. They compose: build a
+ * positional light, then set beam/attenuation fields of the result. */
+PHONGDEF phong_light phong_light_directional(phong_vec3 toward_light, phong_vec3 color,
+                                             float intensity);
+PHONGDEF phong_light phong_light_positional(phong_vec3 position, phong_vec3 color, float intensity);
+PHONGDEF phong_light phong_light_spot(phong_vec3 position, phong_vec3 axis, float spot_exponent,
+                                      phong_vec3 color, float intensity);
+PHONGDEF phong_light phong_light_cone(phong_vec3 position, phong_vec3 axis, float half_angle,
+                                      phong_vec3 color, float intensity);
+/* EQ 10: f(D) = min(1, atten / D). */
+PHONGDEF phong_light phong_light_attenuated(phong_vec3 position, float atten, phong_vec3 color,
+                                            float intensity);
+/* EQ 11: f(D) = min(1, 1 / (c1 + c2 D + c3 D^2)). */
+PHONGDEF phong_light phong_light_attenuated_quadratic(phong_vec3 position, float c1, float c2,
+                                                      float c3, phong_vec3 color, float intensity);
+
+/* Surface model. Zero-initialised it is black (renders 0). */
+typedef struct phong_material {
+    phong_vec3 cd; /* diffuse colour (also used by the ambient term) */
+    phong_vec3 cs; /* specular colour, the colour of the highlights */
+    float m;       /* specular exponent, >= 0 */
+    float ka, kd, ks;
+} phong_material;
+
+#define PHONG_KA_DEFAULT 0.4f
+#define PHONG_KD_DEFAULT 0.6f
+#define PHONG_KS_DEFAULT 0.4f
+
+/* A material with the course's common coefficients ka 0.4, kd 0.6, ks 0.4. */
+PHONGDEF phong_material phong_material_make(phong_vec3 cd, phong_vec3 cs, float m);
+/* The course's Table 1, with the common coefficients. */
+PHONGDEF phong_material phong_material_copper(void);  /* Cd .2 .05 .03, m 8,  Cs .6 .5 .1 */
+PHONGDEF phong_material phong_material_plastic(void); /* Cd .6 .05 .05, m 40, Cs 1 1 1 */
+PHONGDEF phong_material phong_material_pottery(void); /* Cd .5 .15 .05, m 1,  Cs .3 .1 .1 */
+
+typedef enum phong_viewer {
+    PHONG_VIEWER_LOCAL = 0,   /* v = normalize(eye - p) at every point */
+    PHONG_VIEWER_INFINITE = 1 /* v = normalize(view_direction), one for all points */
+} phong_viewer;
+
+typedef enum phong_specular {
+    PHONG_SPECULAR_REFLECT = 0, /* (r.v)^m with r of EQ 6 */
+    PHONG_SPECULAR_BLINN = 1    /* (n.h)^m, h = normalize(l + v) */
+} phong_specular;
+
+/* Everything around the surface: ambient light, lights, viewer. */
+typedef struct phong_lighting {
+    phong_vec3 ambient; /* Ia, RGB */
+    const phong_light *lights;
+    int light_count;
+    phong_viewer viewer;
+    phong_vec3 eye;            /* local viewer position (phong_shade only, see phong_draw) */
+    phong_vec3 view_direction; /* infinite viewer: toward the viewer (phong_shade only) */
+    phong_specular specular;
+    int two_sided; /* nonzero: light a back-facing point with -n */
+} phong_lighting;
+
+/* PHONG_OK, or what is wrong: NULL pointers, light_count < 0, non-finite
+ * values, negative exponents/coefficients/intensities, cone_angle outside
+ * [0, pi], unknown enum values. */
+PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const phong_material *mat);
+
+/* The lighting equation at point p with normal n (EQ 1-6). Inputs are
+ * assumed valid (see phong_lighting_validate); n need not be unit. */
+PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
+                                phong_vec3 n);
+
+/* What one light delivers at p: returns Ij (RGB, after spot, cone and
+ * attenuation) and stores the unit direction toward the light in *l
+ * (may be NULL). Zero when the light cannot reach p. */
+PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p, phong_vec3 *l);
+
+#ifndef PHONG_NO_RASTER
+/* =========================================================================
+ * RASTERIZER: targets, meshes, drawing
+ * ========================================================================= */
+
+/* The largest target width or height. Screen coordinates are snapped to
+ * 1/256 pixel and kept inside a guard band of twice the target (clipping
+ * removes the rest), so every edge computation fits in 64-bit integers with
+ * room to spare: |x|, |y| < 2^16 pixels * 2^8 = 2^24 units, products < 2^50. */
+#define PHONG_MAX_TARGET_SIZE 16384
+
+#define PHONG_BUFFER_RGB   1u /* float linear RGB, 3 floats a pixel */
+#define PHONG_BUFFER_RGBA8 2u /* 8-bit RGBA, saturated (sRGB when srgb is set) */
+#define PHONG_BUFFER_DEPTH 4u /* float depth in [0, 1] */
+
+/* A render target. Rows are contiguous, top row first, width pixels each.
+ * Any of the buffers may be NULL: the draw writes those that exist (and
+ * needs depth for the depth test). The caller may own the memory. */
+typedef struct phong_target {
+    int width, height;
+    float *rgb;
+    unsigned char *rgba8;
+    float *depth;
+    int srgb; /* nonzero: rgba8 stores sRGB-encoded colour */
+} phong_target;
+
+/* Allocates the buffers named in `buffers` (PHONG_BUFFER_* bits); the
+ * target is zeroed first, so on failure phong_target_destroy is harmless. */
+PHONGDEF phong_error phong_target_create(phong_target *t, int width, int height, unsigned buffers);
+/* Frees buffers allocated by phong_target_create and zeroes *t. */
+PHONGDEF void phong_target_destroy(phong_target *t);
+/* Fills every buffer that exists: colour (rgba8 alpha 255) and depth. */
+PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth);
+
+/* An indexed triangle mesh. normals and colors are optional (NULL);
+ * colors, when present, are a per-vertex Cd replacing the material's. */
+typedef struct phong_mesh {
+    phong_vec3 *positions;
+    phong_vec3 *normals;
+    phong_vec3 *colors;
+    int vertex_count;
+    unsigned *indices; /* 3 per triangle */
+    int triangle_count;
+} phong_mesh;
+
+/* Generators (allocate; free with phong_mesh_free). Normals are the exact
+ * analytic ones. All are counter-clockwise seen from outside. */
+/* Unit UV sphere: `segments` around the y axis, `rings` from pole to pole,
+ * (rings+1)*(segments+1) vertices, poles as single triangles,
+ * 2*segments*(rings-1) triangles. segments >= 3, rings >= 2. */
+PHONGDEF phong_error phong_mesh_sphere(phong_mesh *m, int segments, int rings);
+/* The square [-1,1]^2 in the plane z = 0, facing +z, nx by ny cells. */
+PHONGDEF phong_error phong_mesh_plane(phong_mesh *m, int nx, int ny);
+/* The cube [-1,1]^3, 24 vertices (each face its own normal), 12 triangles. */
+PHONGDEF phong_error phong_mesh_cube(phong_mesh *m);
+/* Torus around the y axis: major radius R, minor radius r. */
+PHONGDEF phong_error phong_mesh_torus(phong_mesh *m, float major_radius, float minor_radius,
+                                      int segments, int rings);
+/* Frees what the generators and phong_mesh_normals allocated; zeroes *m. */
+PHONGDEF void phong_mesh_free(phong_mesh *m);
+
+typedef enum phong_normal_weight {
+    PHONG_NORMALS_MEAN = 0, /* the course's rule: plain mean of facet normals */
+    PHONG_NORMALS_AREA = 1, /* facet normals weighted by area */
+    PHONG_NORMALS_ANGLE = 2 /* weighted by the facet's angle at the vertex */
+} phong_normal_weight;
+
+/* Face normal of triangle t (unit, from its winding; zero if degenerate). */
+PHONGDEF phong_vec3 phong_mesh_face_normal(const phong_mesh *m, int t);
+/* Builds *out from m with vertex normals averaged over the facets that share
+ * each vertex. crease_angle (radians) > 0 splits vertices where facets meet
+ * at a sharper angle than that, so sharp edges stay sharp (the course's
+ * Figure 10); 0 averages over all facets. Keeps colors. Allocates *out. */
+PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
+                                        phong_normal_weight weight, float crease_angle);
+
+typedef enum phong_shading {
+    PHONG_SHADING_DEFAULT = 0, /* = PHONG_SHADING_PHONG */
+    PHONG_SHADING_FLAT = 1,    /* one colour per facet: the equation at its centroid, face normal */
+    PHONG_SHADING_GOURAUD = 2, /* equation at the vertices, colours interpolated */
+    PHONG_SHADING_PHONG = 3    /* normal and position interpolated, equation per pixel */
+} phong_shading;
+
+typedef enum phong_cull {
+    PHONG_CULL_NONE = 0,
+    PHONG_CULL_BACK = 1, /* drop triangles clockwise on screen */
+    PHONG_CULL_FRONT = 2
+} phong_cull;
+
+/* Interpolation and depth flags (phong_render.flags). */
+#define PHONG_AFFINE         1u /* screen-affine interpolation (the course's), not perspective-correct */
+#define PHONG_NO_DEPTH_TEST  2u /* draw every fragment */
+#define PHONG_NO_DEPTH_WRITE 4u /* test but do not update depth */
+#define PHONG_GENERIC        8u /* use the general kernel (tests compare it with the specialised ones) */
+
+/* A draw's state. Zero-initialised means: identity matrices, Phong
+ * shading, no culling, perspective-correct, depth test on, whole target. */
+typedef struct phong_render {
+    phong_mat4 model;      /* all zeros = identity */
+    phong_mat4 view;       /* all zeros = identity; lights are given in world space */
+    phong_mat4 projection; /* all zeros = identity (orthographic, NDC = eye space) */
+    phong_shading shading;
+    phong_cull cull;
+    unsigned flags;
+    /* Pixels outside [x0, x1) x [y0, y1) are left untouched; all zero means the
+     * whole target. Tiles of one frame drawn separately give the same bits as
+     * the whole frame drawn at once. */
+    int x0, y0, x1, y1;
+} phong_render;
+
+/* Counters a draw adds to (the caller zeroes them). */
+typedef struct phong_stats {
+    long triangles;  /* submitted */
+    long culled;     /* back/front-face culled */
+    long clipped;    /* entirely outside the view volume */
+    long degenerate; /* zero area on screen */
+    long non_finite; /* NaN/Inf in positions, normals, colours or transformed vertices */
+    long pixels;     /* fragments that passed the depth test and were written */
+} phong_stats;
+
+/* Draws mesh into t. Lighting happens in eye space: lights are transformed
+ * by r->view, the eye is the camera (env->eye and env->view_direction are
+ * not used; an infinite viewer looks along -Z, so v = +Z in eye space).
+ * Missing vertex normals are computed (mean rule) for Gouraud and Phong
+ * shading into a temporary buffer: the only allocation of a draw. */
+PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
+                                const phong_lighting *env, const phong_render *r,
+                                phong_stats *stats);
+
+#ifndef PHONG_NO_STDIO
+/* Writes P6 (8-bit RGB) from rgba8, or from rgb saturated if there is no
+ * rgba8. Writes to a temporary name and renames, so no partial file is
+ * ever left under `path`. */
+PHONGDEF phong_error phong_write_ppm(const char *path, const phong_target *t);
+/* Writes PFM (float RGB, little-endian, bottom row first as PFM wants) from rgb. */
+PHONGDEF phong_error phong_write_pfm(const char *path, const phong_target *t);
+/* Writes an 8-bit RGB array (w*h*3 bytes, top row first) as P6. */
+PHONGDEF phong_error phong_write_ppm_rgb8(const char *path, const unsigned char *rgb, int width,
+                                          int height);
+/* Reads a P6 file with maxval 255 (comments allowed); *rgb is allocated
+ * (w*h*3 bytes), free it with phong_free. */
+PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *width, int *height);
+#endif
+#endif /* PHONG_NO_RASTER */
+
+/* Frees memory the library allocated for the caller (phong_read_ppm). */
+PHONGDEF void phong_free(void *p);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* PHONG_H */
+
+/* ========================================================================= */
+/*                              IMPLEMENTATION                               */
+/* ========================================================================= */
+#ifdef PHONG_IMPLEMENTATION
+#ifndef PHONG__IMPLEMENTED
+#define PHONG__IMPLEMENTED
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+#ifndef PHONG_NO_RASTER
+#include <stdint.h>
+#ifndef PHONG_NO_STDIO
+#include <stdio.h>
+#endif
+#endif
+
+#if defined(PHONG_MALLOC) != defined(PHONG_FREE)
+#error "phong.h: define both PHONG_MALLOC and PHONG_FREE, or neither"
+#endif
+#ifndef PHONG_MALLOC
+#include <stdlib.h>
+#define PHONG_MALLOC(n) malloc(n)
+#define PHONG_FREE(p)   free(p)
+#endif
+
+/* Private helpers: static, and quiet when a PHONG_STATIC user calls only part of the API. */
+#if defined(__GNUC__) || defined(__clang__)
+#define PHONG__FN static __attribute__((unused))
+#else
+#define PHONG__FN static
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- errors -------------------------------------------------------------- */
+
+PHONGDEF const char *phong_error_string(phong_error err) {
+#define PHONG__ERROR_CASE(name, text) \
+    case name:                        \
+        return text;
+    switch (err) {
+        PHONG__ERROR_LIST(PHONG__ERROR_CASE)
+    default:
+        break;
+    }
+#undef PHONG__ERROR_CASE
+    return "unknown error";
+}
+
+PHONGDEF void phong_free(void *p) {
+    PHONG_FREE(p);
+}
+
+/* ---- vectors and matrices -------------------------------------------------- */
+
+static inline int phong__finite(float x) {
+    return x - x == 0.0f;
+}
+static inline int phong__finite3(phong_vec3 v) {
+    return phong__finite(v.x) && phong__finite(v.y) && phong__finite(v.z);
+}
+static inline float phong__maxf(float a, float b) {
+    return a > b ? a : b;
+}
+static inline float phong__minf(float a, float b) {
+    return a < b ? a : b;
+}
+
+PHONGDEF float phong_length(phong_vec3 v) {
+    float d = phong_dot(v, v), s, x, y, z;
+    if (d >= FLT_MIN && d <= FLT_MAX)
+        return sqrtf(d);
+    /* Squares under- or overflowed: rescale by the largest component. */
+    s = phong__maxf(fabsf(v.x), phong__maxf(fabsf(v.y), fabsf(v.z)));
+    if (!(s > 0.0f) || s > FLT_MAX)
+        return s > FLT_MAX ? s : 0.0f;
+    x = v.x / s;
+    y = v.y / s;
+    z = v.z / s;
+    return s * sqrtf(x * x + y * y + z * z);
+}
+
+PHONGDEF phong_vec3 phong_normalize(phong_vec3 v) {
+    float d = phong_dot(v, v), s, l;
+    if (d >= FLT_MIN && d <= FLT_MAX)
+        return phong_scale(v, 1.0f / sqrtf(d));
+    s = phong__maxf(fabsf(v.x), phong__maxf(fabsf(v.y), fabsf(v.z)));
+    if (!(s > 0.0f) || s > FLT_MAX)
+        return phong_v3(0.0f, 0.0f, 0.0f);
+    v = phong_scale(v, 1.0f / s); /* exact enough: the largest component becomes +-1 */
+    l = sqrtf(phong_dot(v, v));
+    return phong_scale(v, 1.0f / l);
+}
+
+PHONGDEF phong_mat4 phong_mat4_identity(void) {
+    phong_mat4 r;
+    int i;
+    for (i = 0; i < 16; i++)
+        r.m[i] = (i % 5 == 0) ? 1.0f : 0.0f;
+    return r;
+}
+
+PHONGDEF phong_mat4 phong_mat4_mul(phong_mat4 a, phong_mat4 b) {
+    phong_mat4 r;
+    int i, j, k;
+    for (j = 0; j < 4; j++)
+        for (i = 0; i < 4; i++) {
+            float s = 0.0f;
+            for (k = 0; k < 4; k++)
+                s += a.m[k * 4 + i] * b.m[j * 4 + k];
+            r.m[j * 4 + i] = s;
+        }
+    return r;
+}
+
+PHONGDEF phong_mat4 phong_mat4_translate(phong_vec3 t) {
+    phong_mat4 r = phong_mat4_identity();
+    r.m[12] = t.x;
+    r.m[13] = t.y;
+    r.m[14] = t.z;
+    return r;
+}
+
+PHONGDEF phong_mat4 phong_mat4_scale(phong_vec3 s) {
+    phong_mat4 r = phong_mat4_identity();
+    r.m[0] = s.x;
+    r.m[5] = s.y;
+    r.m[10] = s.z;
+    return r;
+}
+
+PHONGDEF phong_mat4 phong_mat4_rotate(float angle, phong_vec3 axis) {
+    phong_vec3 a = phong_normalize(axis);
+    float c = cosf(angle), s = sinf(angle), t = 1.0f - c;
+    phong_mat4 r = phong_mat4_identity();
+    r.m[0] = t * a.x * a.x + c;
+    r.m[1] = t * a.x * a.y + s * a.z;
+    r.m[2] = t * a.x * a.z - s * a.y;
+    r.m[4] = t * a.x * a.y - s * a.z;
+    r.m[5] = t * a.y * a.y + c;
+    r.m[6] = t * a.y * a.z + s * a.x;
+    r.m[8] = t * a.x * a.z + s * a.y;
+    r.m[9] = t * a.y * a.z - s * a.x;
+    r.m[10] = t * a.z * a.z + c;
+    return r;
+}
+
+PHONGDEF phong_mat4 phong_mat4_look_at(phong_vec3 eye, phong_vec3 center, phong_vec3 up) {
+    phong_vec3 f = phong_normalize(phong_sub(center, eye));
+    phong_vec3 s = phong_normalize(phong_cross(f, up));
+    phong_vec3 u = phong_cross(s, f);
+    phong_mat4 r = phong_mat4_identity();
+    r.m[0] = s.x;
+    r.m[4] = s.y;
+    r.m[8] = s.z;
+    r.m[1] = u.x;
+    r.m[5] = u.y;
+    r.m[9] = u.z;
+    r.m[2] = -f.x;
+    r.m[6] = -f.y;
+    r.m[10] = -f.z;
+    r.m[12] = -phong_dot(s, eye);
+    r.m[13] = -phong_dot(u, eye);
+    r.m[14] = phong_dot(f, eye);
+    return r;
+}
+
+PHONGDEF phong_mat4 phong_mat4_perspective(float fovy, float aspect, float znear, float zfar) {
+    phong_mat4 r;
+    float f = 1.0f / tanf(0.5f * fovy);
+    memset(&r, 0, sizeof r);
+    r.m[0] = f / aspect;
+    r.m[5] = f;
+    r.m[10] = (zfar + znear) / (znear - zfar);
+    r.m[11] = -1.0f;
+    r.m[14] = 2.0f * zfar * znear / (znear - zfar);
+    return r;
+}
+
+PHONGDEF phong_mat4 phong_mat4_ortho(float left, float right, float bottom, float top, float znear,
+                                     float zfar) {
+    phong_mat4 r = phong_mat4_identity();
+    r.m[0] = 2.0f / (right - left);
+    r.m[5] = 2.0f / (top - bottom);
+    r.m[10] = -2.0f / (zfar - znear);
+    r.m[12] = -(right + left) / (right - left);
+    r.m[13] = -(top + bottom) / (top - bottom);
+    r.m[14] = -(zfar + znear) / (zfar - znear);
+    return r;
+}
+
+PHONGDEF phong_mat4 phong_mat4_transpose(phong_mat4 a) {
+    phong_mat4 r;
+    int i, j;
+    for (j = 0; j < 4; j++)
+        for (i = 0; i < 4; i++)
+            r.m[j * 4 + i] = a.m[i * 4 + j];
+    return r;
+}
+
+PHONGDEF int phong_mat4_inverse(phong_mat4 a, phong_mat4 *out) {
+    /* Cofactor expansion in double, so near-singular float matrices keep their digits. */
+    double m[16], inv[16], det;
+    int i;
+    for (i = 0; i < 16; i++) {
+        if (!phong__finite(a.m[i]))
+            return 0;
+        m[i] = a.m[i];
+    }
+    inv[0] = m[5] * m[10] * m[15] - m[5] * m[11] * m[14] - m[9] * m[6] * m[15] +
+             m[9] * m[7] * m[14] + m[13] * m[6] * m[11] - m[13] * m[7] * m[10];
+    inv[4] = -m[4] * m[10] * m[15] + m[4] * m[11] * m[14] + m[8] * m[6] * m[15] -
+             m[8] * m[7] * m[14] - m[12] * m[6] * m[11] + m[12] * m[7] * m[10];
+    inv[8] = m[4] * m[9] * m[15] - m[4] * m[11] * m[13] - m[8] * m[5] * m[15] +
+             m[8] * m[7] * m[13] + m[12] * m[5] * m[11] - m[12] * m[7] * m[9];
+    inv[12] = -m[4] * m[9] * m[14] + m[4] * m[10] * m[13] + m[8] * m[5] * m[14] -
+              m[8] * m[6] * m[13] - m[12] * m[5] * m[10] + m[12] * m[6] * m[9];
+    inv[1] = -m[1] * m[10] * m[15] + m[1] * m[11] * m[14] + m[9] * m[2] * m[15] -
+             m[9] * m[3] * m[14] - m[13] * m[2] * m[11] + m[13] * m[3] * m[10];
+    inv[5] = m[0] * m[10] * m[15] - m[0] * m[11] * m[14] - m[8] * m[2] * m[15] +
+             m[8] * m[3] * m[14] + m[12] * m[2] * m[11] - m[12] * m[3] * m[10];
+    inv[9] = -m[0] * m[9] * m[15] + m[0] * m[11] * m[13] + m[8] * m[1] * m[15] -
+             m[8] * m[3] * m[13] - m[12] * m[1] * m[11] + m[12] * m[3] * m[9];
+    inv[13] = m[0] * m[9] * m[14] - m[0] * m[10] * m[13] - m[8] * m[1] * m[14] +
+              m[8] * m[2] * m[13] + m[12] * m[1] * m[10] - m[12] * m[2] * m[9];
+    inv[2] = m[1] * m[6] * m[15] - m[1] * m[7] * m[14] - m[5] * m[2] * m[15] + m[5] * m[3] * m[14] +
+             m[13] * m[2] * m[7] - m[13] * m[3] * m[6];
+    inv[6] = -m[0] * m[6] * m[15] + m[0] * m[7] * m[14] + m[4] * m[2] * m[15] -
+             m[4] * m[3] * m[14] - m[12] * m[2] * m[7] + m[12] * m[3] * m[6];
+    inv[10] = m[0] * m[5] * m[15] - m[0] * m[7] * m[13] - m[4] * m[1] * m[15] +
+              m[4] * m[3] * m[13] + m[12] * m[1] * m[7] - m[12] * m[3] * m[5];
+    inv[14] = -m[0] * m[5] * m[14] + m[0] * m[6] * m[13] + m[4] * m[1] * m[14] -
+              m[4] * m[2] * m[13] - m[12] * m[1] * m[6] + m[12] * m[2] * m[5];
+    inv[3] = -m[1] * m[6] * m[11] + m[1] * m[7] * m[10] + m[5] * m[2] * m[11] -
+             m[5] * m[3] * m[10] - m[9] * m[2] * m[7] + m[9] * m[3] * m[6];
+    inv[7] = m[0] * m[6] * m[11] - m[0] * m[7] * m[10] - m[4] * m[2] * m[11] + m[4] * m[3] * m[10] +
+             m[8] * m[2] * m[7] - m[8] * m[3] * m[6];
+    inv[11] = -m[0] * m[5] * m[11] + m[0] * m[7] * m[9] + m[4] * m[1] * m[11] - m[4] * m[3] * m[9] -
+              m[8] * m[1] * m[7] + m[8] * m[3] * m[5];
+    inv[15] = m[0] * m[5] * m[10] - m[0] * m[6] * m[9] - m[4] * m[1] * m[10] + m[4] * m[2] * m[9] +
+              m[8] * m[1] * m[6] - m[8] * m[2] * m[5];
+    det = m[0] * inv[0] + m[1] * inv[4] + m[2] * inv[8] + m[3] * inv[12];
+    if (det == 0.0 || det - det != 0.0)
+        return 0;
+    det = 1.0 / det;
+    for (i = 0; i < 16; i++) {
+        double v = inv[i] * det;
+        if (!(fabs(v) <= FLT_MAX))
+            return 0;
+        out->m[i] = (float)v;
+    }
+    return 1;
+}
+
+PHONGDEF phong_vec3 phong_mat4_point(phong_mat4 a, phong_vec3 p) {
+    const float *m = a.m;
+    float x = m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12];
+    float y = m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13];
+    float z = m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14];
+    float w = m[3] * p.x + m[7] * p.y + m[11] * p.z + m[15];
+    if (w != 1.0f && w != 0.0f) {
+        x /= w;
+        y /= w;
+        z /= w;
+    }
+    return phong_v3(x, y, z);
+}
+
+PHONGDEF phong_vec3 phong_mat4_direction(phong_mat4 a, phong_vec3 d) {
+    const float *m = a.m;
+    return phong_v3(m[0] * d.x + m[4] * d.y + m[8] * d.z, m[1] * d.x + m[5] * d.y + m[9] * d.z,
+                    m[2] * d.x + m[6] * d.y + m[10] * d.z);
+}
+
+/* ---- lights and materials -------------------------------------------------- */
+
+PHONGDEF phong_light phong_light_directional(phong_vec3 toward_light, phong_vec3 color,
+                                             float intensity) {
+    phong_light l;
+    memset(&l, 0, sizeof l);
+    l.type = PHONG_LIGHT_DIRECTIONAL;
+    l.direction = toward_light;
+    l.color = color;
+    l.intensity = intensity;
+    return l;
+}
+
+PHONGDEF phong_light phong_light_positional(phong_vec3 position, phong_vec3 color,
+                                            float intensity) {
+    phong_light l;
+    memset(&l, 0, sizeof l);
+    l.type = PHONG_LIGHT_POSITIONAL;
+    l.position = position;
+    l.color = color;
+    l.intensity = intensity;
+    return l;
+}
+
+PHONGDEF phong_light phong_light_spot(phong_vec3 position, phong_vec3 axis, float spot_exponent,
+                                      phong_vec3 color, float intensity) {
+    phong_light l = phong_light_positional(position, color, intensity);
+    l.beam = PHONG_BEAM_SPOT;
+    l.axis = axis;
+    l.spot_exponent = spot_exponent;
+    return l;
+}
+
+PHONGDEF phong_light phong_light_cone(phong_vec3 position, phong_vec3 axis, float half_angle,
+                                      phong_vec3 color, float intensity) {
+    phong_light l = phong_light_positional(position, color, intensity);
+    l.beam = PHONG_BEAM_CONE;
+    l.axis = axis;
+    l.cone_angle = half_angle;
+    return l;
+}
+
+PHONGDEF phong_light phong_light_attenuated(phong_vec3 position, float atten, phong_vec3 color,
+                                            float intensity) {
+    phong_light l = phong_light_positional(position, color, intensity);
+    l.attenuation = PHONG_ATTEN_INVERSE;
+    l.atten = atten;
+    return l;
+}
+
+PHONGDEF phong_light phong_light_attenuated_quadratic(phong_vec3 position, float c1, float c2,
+                                                      float c3, phong_vec3 color, float intensity) {
+    phong_light l = phong_light_positional(position, color, intensity);
+    l.attenuation = PHONG_ATTEN_QUADRATIC;
+    l.c1 = c1;
+    l.c2 = c2;
+    l.c3 = c3;
+    return l;
+}
+
+PHONGDEF phong_material phong_material_make(phong_vec3 cd, phong_vec3 cs, float m) {
+    phong_material r;
+    r.cd = cd;
+    r.cs = cs;
+    r.m = m;
+    r.ka = PHONG_KA_DEFAULT;
+    r.kd = PHONG_KD_DEFAULT;
+    r.ks = PHONG_KS_DEFAULT;
+    return r;
+}
+
+PHONGDEF phong_material phong_material_copper(void) {
+    return phong_material_make(phong_v3(0.2f, 0.05f, 0.03f), phong_v3(0.6f, 0.5f, 0.1f), 8.0f);
+}
+PHONGDEF phong_material phong_material_plastic(void) {
+    return phong_material_make(phong_v3(0.6f, 0.05f, 0.05f), phong_v3(1.0f, 1.0f, 1.0f), 40.0f);
+}
+PHONGDEF phong_material phong_material_pottery(void) {
+    return phong_material_make(phong_v3(0.5f, 0.15f, 0.05f), phong_v3(0.3f, 0.1f, 0.1f), 1.0f);
+}
+
+/* Colour-like inputs are bounded so that every product in the equation stays
+ * finite in float: 1e6^4 * lights is far below FLT_MAX. */
+#define PHONG__MAX_COEF 1e6f
+
+static inline int phong__coef_ok(float x) {
+    return x >= 0.0f && x <= PHONG__MAX_COEF;
+}
+static inline int phong__coef3_ok(phong_vec3 v) {
+    return phong__coef_ok(v.x) && phong__coef_ok(v.y) && phong__coef_ok(v.z);
+}
+
+PHONG__FN phong_error phong__light_validate(const phong_light *l) {
+    if (l->type != PHONG_LIGHT_DIRECTIONAL && l->type != PHONG_LIGHT_POSITIONAL)
+        return PHONG_ERROR_BAD_LIGHT;
+    if (!phong__finite3(l->color) || !phong__finite(l->intensity) ||
+        !phong__finite3(l->direction) || !phong__finite3(l->position) || !phong__finite3(l->axis) ||
+        !phong__finite(l->spot_exponent) || !phong__finite(l->cone_angle) ||
+        !phong__finite(l->atten) || !phong__finite(l->c1) || !phong__finite(l->c2) ||
+        !phong__finite(l->c3))
+        return PHONG_ERROR_NON_FINITE;
+    if (!phong__coef3_ok(l->color) || !phong__coef_ok(l->intensity))
+        return PHONG_ERROR_BAD_LIGHT;
+    if (l->beam & ~(PHONG_BEAM_SPOT | PHONG_BEAM_CONE))
+        return PHONG_ERROR_BAD_LIGHT;
+    if (l->spot_exponent < 0.0f || l->cone_angle < 0.0f || l->cone_angle > 3.14159274f)
+        return PHONG_ERROR_BAD_LIGHT;
+    if ((unsigned)l->attenuation > (unsigned)PHONG_ATTEN_QUADRATIC)
+        return PHONG_ERROR_BAD_LIGHT;
+    if (l->atten < 0.0f || l->c1 < 0.0f || l->c2 < 0.0f || l->c3 < 0.0f)
+        return PHONG_ERROR_BAD_LIGHT;
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const phong_material *mat) {
+    int j;
+    if (!env || !mat || env->light_count < 0 || (env->light_count > 0 && !env->lights))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (!phong__finite3(env->ambient) || !phong__finite3(env->eye) ||
+        !phong__finite3(env->view_direction))
+        return PHONG_ERROR_NON_FINITE;
+    if (!phong__coef3_ok(env->ambient))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if ((unsigned)env->viewer > (unsigned)PHONG_VIEWER_INFINITE ||
+        (unsigned)env->specular > (unsigned)PHONG_SPECULAR_BLINN)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (!phong__finite3(mat->cd) || !phong__finite3(mat->cs) || !phong__finite(mat->m) ||
+        !phong__finite(mat->ka) || !phong__finite(mat->kd) || !phong__finite(mat->ks))
+        return PHONG_ERROR_NON_FINITE;
+    if (!phong__coef3_ok(mat->cd) || !phong__coef3_ok(mat->cs) || !phong__coef_ok(mat->ka) ||
+        !phong__coef_ok(mat->kd) || !phong__coef_ok(mat->ks) || mat->m < 0.0f)
+        return PHONG_ERROR_BAD_MATERIAL;
+    for (j = 0; j < env->light_count; j++) {
+        phong_error e = phong__light_validate(&env->lights[j]);
+        if (e != PHONG_OK)
+            return e;
+    }
+    return PHONG_OK;
+}
+
+/* ---- the lighting equation --------------------------------------------------
+ * Lights are first "prepared": directions normalised, Ij = I c multiplied out,
+ * the cone's cosine taken once. phong_shade prepares per call; phong_draw
+ * prepares once per draw, in eye space. The same evaluation code serves both,
+ * so a ray tracer and the rasterizer see the same numbers. */
+
+typedef struct phong__plight {
+    int positional;
+    unsigned beam;       /* PHONG_BEAM_*, minus what PHONG_NO_SPOT/CONE remove */
+    int attenuation;     /* phong_attenuation, NONE under PHONG_NO_ATTENUATION */
+    phong_vec3 dir;      /* directional: unit toward the light */
+    phong_vec3 pos;      /* positional */
+    phong_vec3 axis;     /* unit spot/cone axis */
+    phong_vec3 ij;       /* I * c */
+    float spot_exponent; /* EQ 7 */
+    float cone_cos;      /* cos of the half-angle, EQ 8-9 */
+    float atten, c1, c2, c3;
+} phong__plight;
+
+PHONG__FN phong__plight phong__prepare_light(const phong_light *l) {
+    phong__plight p;
+    memset(&p, 0, sizeof p);
+    p.positional = l->type == PHONG_LIGHT_POSITIONAL;
+    p.dir = phong_normalize(l->direction);
+    p.pos = l->position;
+    p.ij = phong_scale(l->color, l->intensity);
+    if (p.positional) {
+        p.beam = l->beam;
+#ifdef PHONG_NO_SPOT
+        p.beam &= ~PHONG_BEAM_SPOT;
+#endif
+#ifdef PHONG_NO_CONE
+        p.beam &= ~PHONG_BEAM_CONE;
+#endif
+        p.axis = phong_normalize(l->axis);
+        p.spot_exponent = l->spot_exponent;
+        /* cosf(pi as float) is a hair above -1: force the 180 degree cone to cover all. */
+        p.cone_cos = l->cone_angle >= 3.14159265f ? -2.0f : cosf(l->cone_angle);
+#ifndef PHONG_NO_ATTENUATION
+        p.attenuation = (int)l->attenuation;
+#endif
+        p.atten = l->atten;
+        p.c1 = l->c1;
+        p.c2 = l->c2;
+        p.c3 = l->c3;
+    }
+    return p;
+}
+
+/* x^e for x in [0, 1] (inputs a rounding error above 1 are taken as 1),
+ * e >= 0, with 0^0 = 1 and results below FLT_MIN flushed to 0 so no
+ * denormal leaks into the sums. */
+static inline float phong__pow01(float x, float e) {
+    float r;
+    if (e == 0.0f)
+        return 1.0f;
+    if (!(x > 0.0f))
+        return 0.0f;
+    if (x >= 1.0f)
+        return 1.0f;
+    r = powf(x, e);
+    return r >= FLT_MIN ? r : 0.0f;
+}
+
+/* Beam and attenuation factor of a positional light for a point at distance
+ * d in unit direction l (point to light). */
+static inline float phong__beam_factor(const phong__plight *L, phong_vec3 l, float d) {
+    float f = 1.0f;
+    if (L->beam) {
+        float ca = -phong_dot(l, L->axis); /* cos a: axis against the ray light -> point */
+        if ((L->beam & PHONG_BEAM_CONE) && !(ca >= L->cone_cos))
+            return 0.0f;
+        if (L->beam & PHONG_BEAM_SPOT) {
+            if (!(ca > 0.0f))
+                return 0.0f;
+            f = phong__pow01(ca, L->spot_exponent);
+        }
+    }
+    if (L->attenuation == PHONG_ATTEN_INVERSE) {
+        float g = L->atten >= d ? 1.0f : L->atten / d; /* min(1, atten/D); also D = 0 */
+        f *= g;
+    } else if (L->attenuation == PHONG_ATTEN_QUADRATIC) {
+        /* Horner form: no 0 * inf when c3 = 0 and D is huge. */
+        float q = L->c1 + d * (L->c2 + L->c3 * d);
+        f *= q > 1.0f ? 1.0f / q : 1.0f;
+    }
+    return f;
+}
+
+/* Direction to the light and Ij at p; returns 0 when the light cannot reach p. */
+static inline int phong__incident(const phong__plight *L, phong_vec3 p, phong_vec3 *l,
+                                  phong_vec3 *ij) {
+    if (!L->positional) {
+        *l = L->dir;
+        *ij = L->ij;
+        return 1;
+    } else {
+        phong_vec3 dv = phong_sub(L->pos, p);
+        float d2 = phong_dot(dv, dv), d, f;
+        if (d2 >= FLT_MIN && d2 <= FLT_MAX) {
+            d = sqrtf(d2);
+            *l = phong_scale(dv, 1.0f / d);
+        } else {
+            d = phong_length(dv);
+            if (!(d > 0.0f))
+                return 0; /* light at the point: no direction */
+            *l = phong_normalize(dv);
+        }
+        f = phong__beam_factor(L, *l, d);
+        if (f == 0.0f)
+            return 0;
+        *ij = phong_scale(L->ij, f);
+        return 1;
+    }
+}
+
+/* The equation's light sum for unit n and unit v (v unused for an all-diffuse
+ * material). cd is the diffuse colour at this point. */
+typedef struct phong__surface {
+    phong_vec3 kd_cd; /* kd * Cd */
+    phong_vec3 ks_cs; /* ks * Cs */
+    float m;
+    int blinn;
+} phong__surface;
+
+static inline phong_vec3 phong__light_sum(const phong__plight *lights, int count,
+                                          const phong__surface *s, phong_vec3 p, phong_vec3 n,
+                                          phong_vec3 v) {
+    phong_vec3 c = phong_v3(0.0f, 0.0f, 0.0f);
+    int j;
+    for (j = 0; j < count; j++) {
+        phong_vec3 l, ij;
+        float nl, sp;
+        if (!phong__incident(&lights[j], p, &l, &ij))
+            continue;
+        nl = phong_dot(n, l);
+        if (!(nl > 0.0f))
+            continue; /* unlit side: no diffuse, no highlight */
+        if (s->blinn) {
+            phong_vec3 h = phong_normalize(phong_add(l, v));
+            sp = phong__pow01(phong_dot(n, h), s->m);
+        } else {
+            phong_vec3 r = phong_sub(phong_scale(n, 2.0f * nl), l); /* EQ 6 */
+            sp = phong__pow01(phong_dot(r, v), s->m);
+        }
+        c.x += ij.x * (s->kd_cd.x * nl + s->ks_cs.x * sp);
+        c.y += ij.y * (s->kd_cd.y * nl + s->ks_cs.y * sp);
+        c.z += ij.z * (s->kd_cd.z * nl + s->ks_cs.z * sp);
+    }
+    return c;
+}
+
+PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p, phong_vec3 *l) {
+    phong__plight L = phong__prepare_light(light);
+    phong_vec3 dir = phong_v3(0.0f, 0.0f, 0.0f), ij = phong_v3(0.0f, 0.0f, 0.0f);
+    if (!phong__incident(&L, p, &dir, &ij)) {
+        dir = phong_v3(0.0f, 0.0f, 0.0f);
+        ij = dir;
+    }
+    if (l)
+        *l = dir;
+    return ij;
+}
+
+PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
+                                phong_vec3 n) {
+    phong__surface s;
+    phong_vec3 v, c;
+    int j;
+    n = phong_normalize(n);
+    v = env->viewer == PHONG_VIEWER_INFINITE ? phong_normalize(env->view_direction)
+                                             : phong_normalize(phong_sub(env->eye, p));
+    if (env->two_sided && phong_dot(n, v) < 0.0f)
+        n = phong_scale(n, -1.0f);
+    s.kd_cd = phong_scale(mat->cd, mat->kd);
+    s.ks_cs = phong_scale(mat->cs, mat->ks);
+    s.m = mat->m;
+    s.blinn = env->specular == PHONG_SPECULAR_BLINN;
+    c = phong_mul(phong_scale(mat->cd, mat->ka), env->ambient);
+    for (j = 0; j < env->light_count; j++) {
+        phong__plight L = phong__prepare_light(&env->lights[j]);
+        c = phong_add(c, phong__light_sum(&L, 1, &s, p, n, v));
+    }
+    return c;
+}
+#ifndef PHONG_NO_RASTER
+/* ---- render targets -------------------------------------------------------- */
+
+PHONG__FN int phong__size_ok(int w, int h) {
+    return w > 0 && h > 0 && w <= PHONG_MAX_TARGET_SIZE && h <= PHONG_MAX_TARGET_SIZE;
+}
+
+PHONGDEF phong_error phong_target_create(phong_target *t, int width, int height, unsigned buffers) {
+    size_t n;
+    if (!t)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    memset(t, 0, sizeof *t);
+    if (!phong__size_ok(width, height))
+        return PHONG_ERROR_BAD_SIZE;
+    if (buffers & ~(PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    n = (size_t)width * (size_t)height; /* <= 2^28: every byte count below fits size_t */
+    if (buffers & PHONG_BUFFER_RGB)
+        t->rgb = (float *)PHONG_MALLOC(n * 3 * sizeof(float));
+    if (buffers & PHONG_BUFFER_RGBA8)
+        t->rgba8 = (unsigned char *)PHONG_MALLOC(n * 4);
+    if (buffers & PHONG_BUFFER_DEPTH)
+        t->depth = (float *)PHONG_MALLOC(n * sizeof(float));
+    if (((buffers & PHONG_BUFFER_RGB) && !t->rgb) ||
+        ((buffers & PHONG_BUFFER_RGBA8) && !t->rgba8) ||
+        ((buffers & PHONG_BUFFER_DEPTH) && !t->depth)) {
+        phong_target_destroy(t);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    t->width = width;
+    t->height = height;
+    return PHONG_OK;
+}
+
+PHONGDEF void phong_target_destroy(phong_target *t) {
+    if (!t)
+        return;
+    PHONG_FREE(t->rgb);
+    PHONG_FREE(t->rgba8);
+    PHONG_FREE(t->depth);
+    memset(t, 0, sizeof *t);
+}
+
+/* Linear [0, 1] to the sRGB transfer curve. */
+static inline float phong__srgb_encode(float c) {
+    return c <= 0.0031308f ? 12.92f * c : 1.055f * powf(c, 1.0f / 2.4f) - 0.055f;
+}
+
+/* Saturate to [0, 1] (NaN to 0) and round to 8 bits. */
+static inline unsigned char phong__to8(float c, int srgb) {
+    c = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
+    if (srgb)
+        c = phong__srgb_encode(c);
+    return (unsigned char)(c * 255.0f + 0.5f);
+}
+
+PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth) {
+    size_t n, i;
+    if (!t || !phong__size_ok(t->width, t->height))
+        return;
+    n = (size_t)t->width * (size_t)t->height;
+    if (t->rgb)
+        for (i = 0; i < n; i++) {
+            t->rgb[3 * i] = color.x;
+            t->rgb[3 * i + 1] = color.y;
+            t->rgb[3 * i + 2] = color.z;
+        }
+    if (t->rgba8) {
+        unsigned char px[4];
+        px[0] = phong__to8(color.x, t->srgb);
+        px[1] = phong__to8(color.y, t->srgb);
+        px[2] = phong__to8(color.z, t->srgb);
+        px[3] = 255;
+        for (i = 0; i < n; i++)
+            memcpy(t->rgba8 + 4 * i, px, 4);
+    }
+    if (t->depth)
+        for (i = 0; i < n; i++)
+            t->depth[i] = depth;
+}
+
+/* ---- meshes ---------------------------------------------------------------- */
+
+PHONG__FN phong_error phong__mesh_alloc(phong_mesh *m, int nv, int nt, int normals, int colors) {
+    memset(m, 0, sizeof *m);
+    if (nv <= 0 || nt <= 0 || nv > (1 << 26) || nt > (1 << 26))
+        return PHONG_ERROR_BAD_SIZE;
+    m->positions = (phong_vec3 *)PHONG_MALLOC((size_t)nv * sizeof(phong_vec3));
+    m->normals = normals ? (phong_vec3 *)PHONG_MALLOC((size_t)nv * sizeof(phong_vec3)) : NULL;
+    m->colors = colors ? (phong_vec3 *)PHONG_MALLOC((size_t)nv * sizeof(phong_vec3)) : NULL;
+    m->indices = (unsigned *)PHONG_MALLOC((size_t)nt * 3 * sizeof(unsigned));
+    if (!m->positions || !m->indices || (normals && !m->normals) || (colors && !m->colors)) {
+        phong_mesh_free(m);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    m->vertex_count = nv;
+    m->triangle_count = nt;
+    return PHONG_OK;
+}
+
+PHONGDEF void phong_mesh_free(phong_mesh *m) {
+    if (!m)
+        return;
+    PHONG_FREE(m->positions);
+    PHONG_FREE(m->normals);
+    PHONG_FREE(m->colors);
+    PHONG_FREE(m->indices);
+    memset(m, 0, sizeof *m);
+}
+
+PHONGDEF phong_vec3 phong_mesh_face_normal(const phong_mesh *m, int t) {
+    const unsigned *q = m->indices + 3 * (size_t)t;
+    phong_vec3 a = m->positions[q[0]], b = m->positions[q[1]], c = m->positions[q[2]];
+    return phong_normalize(phong_cross(phong_sub(b, a), phong_sub(c, a)));
+}
+
+/* Turns every triangle so its winding agrees with its analytic vertex normals. */
+PHONG__FN void phong__orient_outward(phong_mesh *m) {
+    int t;
+    for (t = 0; t < m->triangle_count; t++) {
+        unsigned *q = m->indices + 3 * t;
+        phong_vec3 a = m->positions[q[0]], b = m->positions[q[1]], c = m->positions[q[2]];
+        phong_vec3 f = phong_cross(phong_sub(b, a), phong_sub(c, a));
+        phong_vec3 n = phong_add(m->normals[q[0]], phong_add(m->normals[q[1]], m->normals[q[2]]));
+        if (phong_dot(f, n) < 0.0f) {
+            unsigned s = q[0]; /* keep q[2], the provoking vertex of GL's flat shading */
+            q[0] = q[1];
+            q[1] = s;
+        }
+    }
+}
+
+PHONGDEF phong_error phong_mesh_sphere(phong_mesh *m, int segments, int rings) {
+    const double pi = 3.14159265358979323846;
+    int i, j, t = 0;
+    phong_error e;
+    if (!m)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (segments < 3 || rings < 2 || segments > 8192 || rings > 8192) {
+        memset(m, 0, sizeof *m);
+        return PHONG_ERROR_BAD_SIZE;
+    }
+    e = phong__mesh_alloc(m, (rings + 1) * (segments + 1), 2 * segments * (rings - 1), 1, 0);
+    if (e != PHONG_OK)
+        return e;
+    for (i = 0; i <= rings; i++) {
+        double th = pi * i / rings;
+        for (j = 0; j <= segments; j++) {
+            double ph = 2.0 * pi * j / segments;
+            phong_vec3 p =
+                phong_v3((float)(sin(th) * cos(ph)), (float)cos(th), (float)(-sin(th) * sin(ph)));
+            if (i == 0 || i == rings)
+                p.x = p.z = 0.0f;
+            m->positions[i * (segments + 1) + j] = p;
+            m->normals[i * (segments + 1) + j] = p;
+        }
+    }
+    for (i = 0; i < rings; i++)
+        for (j = 0; j < segments; j++) {
+            unsigned a = (unsigned)(i * (segments + 1) + j), b = a + (unsigned)segments + 1,
+                     c = b + 1, d = a + 1;
+            if (i != 0) { /* (a, b, d) collapses at the north pole */
+                m->indices[t++] = a;
+                m->indices[t++] = b;
+                m->indices[t++] = d;
+            }
+            if (i != rings - 1) { /* (d, b, c) collapses at the south pole */
+                m->indices[t++] = d;
+                m->indices[t++] = b;
+                m->indices[t++] = c;
+            }
+        }
+    phong__orient_outward(m);
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_mesh_plane(phong_mesh *m, int nx, int ny) {
+    int i, j, t = 0;
+    phong_error e;
+    if (!m)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (nx < 1 || ny < 1 || nx > 4096 || ny > 4096) {
+        memset(m, 0, sizeof *m);
+        return PHONG_ERROR_BAD_SIZE;
+    }
+    e = phong__mesh_alloc(m, (nx + 1) * (ny + 1), 2 * nx * ny, 1, 0);
+    if (e != PHONG_OK)
+        return e;
+    for (j = 0; j <= ny; j++)
+        for (i = 0; i <= nx; i++) {
+            m->positions[j * (nx + 1) + i] = phong_v3(-1.0f + 2.0f * (float)i / (float)nx,
+                                                      -1.0f + 2.0f * (float)j / (float)ny, 0.0f);
+            m->normals[j * (nx + 1) + i] = phong_v3(0.0f, 0.0f, 1.0f);
+        }
+    for (j = 0; j < ny; j++)
+        for (i = 0; i < nx; i++) {
+            unsigned a = (unsigned)(j * (nx + 1) + i), b = a + 1, c = a + (unsigned)nx + 2,
+                     d = a + (unsigned)nx + 1;
+            m->indices[t++] = a;
+            m->indices[t++] = b;
+            m->indices[t++] = c;
+            m->indices[t++] = a;
+            m->indices[t++] = c;
+            m->indices[t++] = d;
+        }
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_mesh_cube(phong_mesh *m) {
+    /* Each face: its normal and two in-plane axes u, v with u x v = n. */
+    static const float faces[6][9] = {{1, 0, 0, 0, 0, -1, 0, 1, 0}, {-1, 0, 0, 0, 0, 1, 0, 1, 0},
+                                      {0, 1, 0, 1, 0, 0, 0, 0, -1}, {0, -1, 0, 1, 0, 0, 0, 0, 1},
+                                      {0, 0, 1, 1, 0, 0, 0, 1, 0},  {0, 0, -1, -1, 0, 0, 0, 1, 0}};
+    static const float corner[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    int f, k;
+    phong_error e;
+    if (!m)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    e = phong__mesh_alloc(m, 24, 12, 1, 0);
+    if (e != PHONG_OK)
+        return e;
+    for (f = 0; f < 6; f++) {
+        phong_vec3 n = phong_v3(faces[f][0], faces[f][1], faces[f][2]);
+        phong_vec3 u = phong_v3(faces[f][3], faces[f][4], faces[f][5]);
+        phong_vec3 v = phong_v3(faces[f][6], faces[f][7], faces[f][8]);
+        unsigned base = (unsigned)(4 * f);
+        for (k = 0; k < 4; k++) {
+            m->positions[4 * f + k] =
+                phong_add(n, phong_add(phong_scale(u, corner[k][0]), phong_scale(v, corner[k][1])));
+            m->normals[4 * f + k] = n;
+        }
+        m->indices[6 * f + 0] = base;
+        m->indices[6 * f + 1] = base + 1;
+        m->indices[6 * f + 2] = base + 2;
+        m->indices[6 * f + 3] = base;
+        m->indices[6 * f + 4] = base + 2;
+        m->indices[6 * f + 5] = base + 3;
+    }
+    phong__orient_outward(m);
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_mesh_torus(phong_mesh *m, float major_radius, float minor_radius,
+                                      int segments, int rings) {
+    const double pi = 3.14159265358979323846;
+    int i, j, t = 0;
+    phong_error e;
+    if (!m)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    memset(m, 0, sizeof *m);
+    if (segments < 3 || rings < 3 || segments > 8192 || rings > 8192)
+        return PHONG_ERROR_BAD_SIZE;
+    if (!(major_radius > 0.0f && minor_radius > 0.0f && major_radius <= 1e18f &&
+          minor_radius <= 1e18f))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    e = phong__mesh_alloc(m, (rings + 1) * (segments + 1), 2 * segments * rings, 1, 0);
+    if (e != PHONG_OK)
+        return e;
+    for (i = 0; i <= rings; i++) {
+        double v = 2.0 * pi * i / rings;
+        for (j = 0; j <= segments; j++) {
+            double u = 2.0 * pi * j / segments, rr = major_radius + minor_radius * cos(v);
+            int k = i * (segments + 1) + j;
+            m->positions[k] = phong_v3((float)(rr * cos(u)), (float)(minor_radius * sin(v)),
+                                       (float)(-rr * sin(u)));
+            m->normals[k] =
+                phong_v3((float)(cos(v) * cos(u)), (float)sin(v), (float)(-cos(v) * sin(u)));
+        }
+    }
+    for (i = 0; i < rings; i++)
+        for (j = 0; j < segments; j++) {
+            unsigned a = (unsigned)(i * (segments + 1) + j), b = a + (unsigned)segments + 1,
+                     c = b + 1, d = a + 1;
+            m->indices[t++] = a;
+            m->indices[t++] = b;
+            m->indices[t++] = d;
+            m->indices[t++] = d;
+            m->indices[t++] = b;
+            m->indices[t++] = c;
+        }
+    phong__orient_outward(m);
+    return PHONG_OK;
+}
+
+/* Heap sort of int ids with a comparator that gets a context (qsort has none). */
+typedef int (*phong__cmp_fn)(int a, int b, const void *ctx);
+
+PHONG__FN void phong__sift(int *ids, int root, int n, phong__cmp_fn cmp, const void *ctx) {
+    int child;
+    while ((child = 2 * root + 1) < n) {
+        int s;
+        if (child + 1 < n && cmp(ids[child], ids[child + 1], ctx) < 0)
+            child++;
+        if (cmp(ids[root], ids[child], ctx) >= 0)
+            return;
+        s = ids[root];
+        ids[root] = ids[child];
+        ids[child] = s;
+        root = child;
+    }
+}
+
+PHONG__FN void phong__heapsort(int *ids, int n, phong__cmp_fn cmp, const void *ctx) {
+    int i;
+    for (i = n / 2 - 1; i >= 0; i--)
+        phong__sift(ids, i, n, cmp, ctx);
+    for (i = n - 1; i > 0; i--) {
+        int s = ids[0];
+        ids[0] = ids[i];
+        ids[i] = s;
+        phong__sift(ids, 0, i, cmp, ctx);
+    }
+}
+
+static inline int phong__cmp3(phong_vec3 a, phong_vec3 b) {
+    if (a.x != b.x)
+        return a.x < b.x ? -1 : 1;
+    if (a.y != b.y)
+        return a.y < b.y ? -1 : 1;
+    if (a.z != b.z)
+        return a.z < b.z ? -1 : 1;
+    return 0;
+}
+
+PHONG__FN int phong__cmp_vertex_pos(int a, int b, const void *ctx) {
+    const phong_vec3 *pos = (const phong_vec3 *)ctx;
+    int c = phong__cmp3(pos[a], pos[b]);
+    return c ? c : (a > b) - (a < b);
+}
+
+typedef struct phong__corner_ctx {
+    const unsigned *indices;
+    const phong_vec3 *normals;
+} phong__corner_ctx;
+
+/* Corners ordered by (input vertex, corner normal, corner index). */
+PHONG__FN int phong__cmp_corner(int a, int b, const void *ctx) {
+    const phong__corner_ctx *k = (const phong__corner_ctx *)ctx;
+    int c;
+    if (k->indices[a] != k->indices[b])
+        return k->indices[a] < k->indices[b] ? -1 : 1;
+    c = phong__cmp3(k->normals[a], k->normals[b]);
+    return c ? c : (a > b) - (a < b);
+}
+
+static inline float phong__corner_angle(phong_vec3 p, phong_vec3 a, phong_vec3 b) {
+    phong_vec3 u = phong_normalize(phong_sub(a, p)), w = phong_normalize(phong_sub(b, p));
+    float c = phong_dot(u, w);
+    return acosf(c > 1.0f ? 1.0f : c < -1.0f ? -1.0f : c);
+}
+
+/* Vertex normals. Vertices at the same position are welded first (a UV
+ * sphere repeats positions along its seam and at its poles), so "the facets
+ * sharing a vertex" means sharing a point in space, as the course intends. */
+PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
+                                        phong_normal_weight weight, float crease_angle) {
+    int nv, nt, nc, i, k, t, nout = 0;
+    int *weld = NULL, *ids = NULL, *start = NULL, *faces = NULL, *order = NULL, *cornerv = NULL;
+    phong_vec3 *fn = NULL, *cn = NULL;
+    float *fw = NULL, cos_crease;
+    phong__corner_ctx cctx;
+    phong_error e = PHONG_OK;
+    if (!m || !out || m == out || !m->positions || !m->indices || m->vertex_count <= 0 ||
+        m->triangle_count <= 0 || (unsigned)weight > (unsigned)PHONG_NORMALS_ANGLE ||
+        !(crease_angle >= 0.0f && crease_angle <= 3.14159274f))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    nv = m->vertex_count;
+    nt = m->triangle_count;
+    if (nv > (1 << 26) || nt > (1 << 24))
+        return PHONG_ERROR_BAD_SIZE;
+    nc = 3 * nt;
+    for (i = 0; i < nc; i++)
+        if (m->indices[i] >= (unsigned)nv)
+            return PHONG_ERROR_BAD_INDEX;
+    for (i = 0; i < nv; i++)
+        if (!phong__finite3(m->positions[i]))
+            return PHONG_ERROR_NON_FINITE;
+    cos_crease = crease_angle > 0.0f ? cosf(crease_angle) : -2.0f;
+    weld = (int *)PHONG_MALLOC((size_t)nv * sizeof(int));
+    ids = (int *)PHONG_MALLOC((size_t)nv * sizeof(int));
+    start = (int *)PHONG_MALLOC(((size_t)nv + 1) * sizeof(int));
+    faces = (int *)PHONG_MALLOC((size_t)nc * sizeof(int));
+    order = (int *)PHONG_MALLOC((size_t)nc * sizeof(int));
+    cornerv = (int *)PHONG_MALLOC((size_t)nc * sizeof(int));
+    fn = (phong_vec3 *)PHONG_MALLOC((size_t)nt * sizeof(phong_vec3));
+    fw = (float *)PHONG_MALLOC((size_t)nc * sizeof(float));
+    cn = (phong_vec3 *)PHONG_MALLOC((size_t)nc * sizeof(phong_vec3));
+    if (!weld || !ids || !start || !faces || !order || !cornerv || !fn || !fw || !cn) {
+        e = PHONG_ERROR_OUT_OF_MEMORY;
+        goto done;
+    }
+    /* weld[v]: the lowest vertex id at v's position */
+    for (i = 0; i < nv; i++)
+        ids[i] = i;
+    phong__heapsort(ids, nv, phong__cmp_vertex_pos, m->positions);
+    for (i = 0; i < nv; i++)
+        weld[ids[i]] = (i > 0 && !phong__cmp3(m->positions[ids[i - 1]], m->positions[ids[i]]))
+                           ? weld[ids[i - 1]]
+                           : ids[i];
+    /* facet normals and the weight of each corner */
+    for (t = 0; t < nt; t++) {
+        const unsigned *q = m->indices + 3 * t;
+        phong_vec3 a = m->positions[q[0]], b = m->positions[q[1]], c = m->positions[q[2]];
+        phong_vec3 cr = phong_cross(phong_sub(b, a), phong_sub(c, a));
+        fn[t] = phong_normalize(cr);
+        for (k = 0; k < 3; k++) {
+            float w = 1.0f;
+            if (weight == PHONG_NORMALS_AREA)
+                w = 0.5f * phong_length(cr);
+            else if (weight == PHONG_NORMALS_ANGLE)
+                w = phong__corner_angle(m->positions[q[k]], m->positions[q[(k + 1) % 3]],
+                                        m->positions[q[(k + 2) % 3]]);
+            fw[3 * t + k] = w;
+        }
+    }
+    /* corners around each welded vertex, as compressed rows */
+    for (i = 0; i <= nv; i++)
+        start[i] = 0;
+    for (i = 0; i < nc; i++)
+        start[weld[m->indices[i]] + 1]++;
+    for (i = 0; i < nv; i++)
+        start[i + 1] += start[i];
+    for (i = 0; i < nv; i++)
+        ids[i] = start[i];
+    for (i = 0; i < nc; i++)
+        faces[ids[weld[m->indices[i]]]++] = i;
+    /* each corner's normal: the weighted facets around it within the crease angle */
+    for (i = 0; i < nc; i++) {
+        int v = weld[m->indices[i]], s;
+        phong_vec3 sum = phong_v3(0.0f, 0.0f, 0.0f), self = fn[i / 3];
+        for (s = start[v]; s < start[v + 1]; s++) {
+            int c = faces[s];
+            if (phong_dot(fn[c / 3], self) >= cos_crease)
+                sum = phong_add(sum, phong_scale(fn[c / 3], fw[c]));
+        }
+        cn[i] = phong_normalize(sum);
+    }
+    /* one output vertex per distinct (input vertex, corner normal) */
+    for (i = 0; i < nc; i++)
+        order[i] = i;
+    cctx.indices = m->indices;
+    cctx.normals = cn;
+    phong__heapsort(order, nc, phong__cmp_corner, &cctx);
+    for (i = 0; i < nc; i++) {
+        int c = order[i];
+        if (i > 0 && phong__cmp_corner(order[i - 1], c, &cctx) < 0 &&
+            m->indices[order[i - 1]] == m->indices[c] && !phong__cmp3(cn[order[i - 1]], cn[c]))
+            cornerv[c] = cornerv[order[i - 1]];
+        else
+            cornerv[c] = nout++;
+    }
+    e = phong__mesh_alloc(out, nout, nt, 1, m->colors != NULL);
+    if (e != PHONG_OK)
+        goto done;
+    for (i = 0; i < nc; i++) {
+        int v = cornerv[i];
+        unsigned src = m->indices[i];
+        out->indices[i] = (unsigned)v;
+        out->positions[v] = m->positions[src];
+        out->normals[v] = cn[i];
+        if (m->colors)
+            out->colors[v] = m->colors[src];
+    }
+done:
+    PHONG_FREE(weld);
+    PHONG_FREE(ids);
+    PHONG_FREE(start);
+    PHONG_FREE(faces);
+    PHONG_FREE(order);
+    PHONG_FREE(cornerv);
+    PHONG_FREE(fn);
+    PHONG_FREE(fw);
+    PHONG_FREE(cn);
+    return e;
+}
+
+/* ---- draw: shared state ------------------------------------------------------
+ * A draw runs: vertex stage (transform, normals, Gouraud lighting) -> clip
+ * (near/far planes and a guard band of twice the viewport) -> setup (divide,
+ * viewport, snap to 1/256 pixel, cull, plane equations) -> scanline raster
+ * (exact integer edge walking, top-left rule) -> span shading -> target. */
+
+/* What the per-pixel lighting of one draw needs (chosen once per draw). */
+#define PHONG__F_SPEC      1u   /* some ks * Cs is non-zero */
+#define PHONG__F_LOCAL     2u   /* local viewer: v from the position */
+#define PHONG__F_POS       4u   /* some light is positional */
+#define PHONG__F_BEAM      8u   /* some light has a spot or cone */
+#define PHONG__F_ATTEN     16u  /* some light is attenuated */
+#define PHONG__F_BLINN     32u  /* half-vector specular */
+#define PHONG__F_TWO_SIDED 64u  /* flip back-facing normals */
+#define PHONG__F_VCOLOR    128u /* per-vertex diffuse colour */
+#define PHONG__F_ALL       255u
+
+#define PHONG__GUARD    2.0f /* clip x and y at +-2 w: screen within [-W/2, 3W/2) */
+#define PHONG__SUB      256  /* sub-pixel steps: coordinates snap to 1/256 pixel */
+#define PHONG__MAX_VARY 9    /* eye position, normal, colour */
+
+typedef struct phong__shader {
+    const phong__plight *lights;
+    int light_count;
+    phong__surface surf; /* with the material's Cd */
+    phong_vec3 ambient;  /* ka * Cd * Ia with the material's Cd */
+    phong_vec3 ka_ia;    /* ka * Ia, for per-vertex Cd */
+    float kd;
+    unsigned feat; /* what this scene needs (PHONG__F_*) */
+    int blinn, two_sided;
+} phong__shader;
+
+/* The equation in eye space, doing only what `feat` allows. With feat =
+ * PHONG__F_ALL every choice is made at run time; a narrower constant feat
+ * compiles the unneeded work away. Both give the same bits: what is left out
+ * is exactly a multiplication by 1 or an addition of 0. */
+static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p, phong_vec3 n,
+                                          phong_vec3 cd, unsigned feat) {
+    phong_vec3 c, v = phong_v3(0.0f, 0.0f, 1.0f), kd_cd = sh->surf.kd_cd;
+    int j;
+    if ((feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL))
+        v = phong_normalize(phong_scale(p, -1.0f));
+    if ((feat & PHONG__F_TWO_SIDED) && sh->two_sided && phong_dot(n, v) < 0.0f)
+        n = phong_scale(n, -1.0f);
+    if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
+        kd_cd = phong_scale(cd, sh->kd);
+        c = phong_mul(cd, sh->ka_ia);
+    } else {
+        c = sh->ambient;
+    }
+    for (j = 0; j < sh->light_count; j++) {
+        const phong__plight *L = &sh->lights[j];
+        phong_vec3 l = L->dir, ij = L->ij;
+        float nl;
+        if ((feat & PHONG__F_POS) && L->positional) {
+            phong_vec3 dv = phong_sub(L->pos, p);
+            float d2 = phong_dot(dv, dv), d;
+            if (d2 >= FLT_MIN && d2 <= FLT_MAX) {
+                d = sqrtf(d2);
+                l = phong_scale(dv, 1.0f / d);
+            } else {
+                d = phong_length(dv);
+                if (!(d > 0.0f))
+                    continue;
+                l = phong_normalize(dv);
+            }
+            if (feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) {
+                float f = phong__beam_factor(L, l, d);
+                if (f == 0.0f)
+                    continue;
+                ij = phong_scale(ij, f);
+            }
+        }
+        nl = phong_dot(n, l);
+        if (!(nl > 0.0f))
+            continue;
+        if (feat & PHONG__F_SPEC) {
+            float sp;
+            if ((feat & PHONG__F_BLINN) && sh->blinn) {
+                sp = phong__pow01(phong_dot(n, phong_normalize(phong_add(l, v))), sh->surf.m);
+            } else {
+                phong_vec3 r = phong_sub(phong_scale(n, 2.0f * nl), l);
+                sp = phong__pow01(phong_dot(r, v), sh->surf.m);
+            }
+            c.x += ij.x * (kd_cd.x * nl + sh->surf.ks_cs.x * sp);
+            c.y += ij.y * (kd_cd.y * nl + sh->surf.ks_cs.y * sp);
+            c.z += ij.z * (kd_cd.z * nl + sh->surf.ks_cs.z * sp);
+        } else {
+            c.x += ij.x * (kd_cd.x * nl);
+            c.y += ij.y * (kd_cd.y * nl);
+            c.z += ij.z * (kd_cd.z * nl);
+        }
+    }
+    return c;
+}
+
+/* A triangle after setup: plane equations a(x, y) = a0 + dadx (x - ix) +
+ * dady (y - iy), evaluated at each pixel centre directly (no running sums),
+ * so a pixel's value does not depend on where its span or tile starts. */
+typedef struct phong__tri {
+    int ix, iy;           /* reference pixel (its centre is the planes' origin) */
+    float z0, dzdx, dzdy; /* depth */
+    float w0, dwdx, dwdy; /* 1/w (perspective) */
+    float wmin, wmax;     /* range of 1/w over the vertices: interpolants stay inside */
+    float a0[PHONG__MAX_VARY], dadx[PHONG__MAX_VARY], dady[PHONG__MAX_VARY];
+    phong_vec3 flat; /* flat shading colour */
+} phong__tri;
+
+typedef struct phong__ctx {
+    phong_target *t;
+    const phong__shader *sh;
+    int x0, y0, x1, y1; /* scissor */
+    int affine, depth_test, depth_write;
+    long pixels;
+} phong__ctx;
+
+/* Writes one shaded pixel to every colour buffer the target has. */
+static inline void phong__store(phong_target *t, size_t i, phong_vec3 c) {
+    if (t->rgb) {
+        t->rgb[3 * i] = c.x;
+        t->rgb[3 * i + 1] = c.y;
+        t->rgb[3 * i + 2] = c.z;
+    }
+    if (t->rgba8) {
+        unsigned char *o = t->rgba8 + 4 * i;
+        o[0] = phong__to8(c.x, t->srgb);
+        o[1] = phong__to8(c.y, t->srgb);
+        o[2] = phong__to8(c.z, t->srgb);
+        o[3] = 255;
+    }
+}
+
+#define PHONG__MODE_FLAT    0
+#define PHONG__MODE_GOURAUD 1
+#define PHONG__MODE_PHONG   2
+
+/* One span [xa, xb) of row y: depth test, then colour by mode. */
+static inline void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb, int mode,
+                               unsigned feat) {
+    phong_target *t = c->t;
+    size_t row = (size_t)y * (size_t)t->width;
+    float fy = (float)(y - tr->iy);
+    float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
+    float ar[PHONG__MAX_VARY];
+    int x, k, na = mode == PHONG__MODE_FLAT ? 0 : mode == PHONG__MODE_GOURAUD ? 3 : 9;
+    long written = 0;
+    for (k = 0; k < na; k++)
+        ar[k] = tr->a0[k] + tr->dady[k] * fy;
+    for (x = xa; x < xb; x++) {
+        float fx = (float)(x - tr->ix);
+        float z = zr + tr->dzdx * fx;
+        phong_vec3 col;
+        z = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
+        if (t->depth) {
+            if (c->depth_test && !(z < t->depth[row + (size_t)x]))
+                continue;
+            if (c->depth_write)
+                t->depth[row + (size_t)x] = z;
+        }
+        if (mode == PHONG__MODE_FLAT) {
+            col = tr->flat;
+        } else {
+            float a[PHONG__MAX_VARY], w = 1.0f;
+            if (!c->affine) {
+                float iw = wr + tr->dwdx * fx;
+                iw = iw > tr->wmin ? (iw < tr->wmax ? iw : tr->wmax) : tr->wmin;
+                w = 1.0f / iw;
+            }
+            for (k = 0; k < na; k++)
+                a[k] = (ar[k] + tr->dadx[k] * fx) * w;
+            if (mode == PHONG__MODE_GOURAUD) {
+                col = phong_v3(phong__maxf(a[0], 0.0f), phong__maxf(a[1], 0.0f),
+                               phong__maxf(a[2], 0.0f));
+            } else {
+                phong_vec3 n = phong_normalize(phong_v3(a[3], a[4], a[5]));
+                phong_vec3 cd = phong_v3(phong__maxf(a[6], 0.0f), phong__maxf(a[7], 0.0f),
+                                         phong__maxf(a[8], 0.0f));
+                col = phong__shade_eye(c->sh, phong_v3(a[0], a[1], a[2]), n, cd, feat);
+            }
+        }
+        phong__store(t, row + (size_t)x, col);
+        written++;
+    }
+    c->pixels += written;
+}
+
+typedef void (*phong__span_fn)(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb);
+
+static void phong__span_flat(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
+    phong__span(c, tr, y, xa, xb, PHONG__MODE_FLAT, 0u);
+}
+static void phong__span_gouraud(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
+    phong__span(c, tr, y, xa, xb, PHONG__MODE_GOURAUD, 0u);
+}
+
+/* Phong span kernels, one per constant feature mask (Mesa's s_tritemp idea:
+ * one template, instantiated with the features fixed). The last is general. */
+#define PHONG__KERNELS(X)                                                                \
+    X(0, 0u)                                                                             \
+    X(1, PHONG__F_SPEC)                                                                  \
+    X(2, PHONG__F_SPEC | PHONG__F_LOCAL)                                                 \
+    X(3, PHONG__F_POS | PHONG__F_LOCAL)                                                  \
+    X(4, PHONG__F_POS | PHONG__F_SPEC | PHONG__F_LOCAL)                                  \
+    X(5, PHONG__F_POS | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL)                 \
+    X(6, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
+    X(7, PHONG__F_ALL)
+
+#define PHONG__KERNEL_FN(id, mask)                                                         \
+    static void phong__span_phong_##id(phong__ctx *c, const phong__tri *tr, int y, int xa, \
+                                       int xb) {                                           \
+        phong__span(c, tr, y, xa, xb, PHONG__MODE_PHONG, (mask));                          \
+    }
+PHONG__KERNELS(PHONG__KERNEL_FN)
+#undef PHONG__KERNEL_FN
+
+/* The narrowest kernel whose mask covers what the scene needs. */
+PHONG__FN phong__span_fn phong__pick_phong_kernel(unsigned need, unsigned *chosen) {
+#define PHONG__KERNEL_PICK(id, mask)        \
+    if ((need & ~(unsigned)(mask)) == 0u) { \
+        *chosen = (mask);                   \
+        return phong__span_phong_##id;      \
+    }
+    PHONG__KERNELS(PHONG__KERNEL_PICK)
+#undef PHONG__KERNEL_PICK
+    *chosen = PHONG__F_ALL;
+    return phong__span_phong_7;
+}
+
+/* ---- draw: scanline rasterization --------------------------------------------
+ * Vertices are in 1/256-pixel fixed point. A pixel (x, y) is covered when its
+ * centre is inside; a centre on an edge belongs to the triangle whose interior
+ * lies to its right or below (top-left rule). Each edge gives, for row y, the
+ * first pixel whose centre is not left of it: ceil((x_edge - 1/2)), computed
+ * exactly with 64-bit integers and stepped with quotient and remainder, so the
+ * two triangles of a shared edge agree on every row: watertight, no overlap. */
+
+typedef struct phong__edge {
+    int64_t q, r;   /* current pixel and remainder: A = q B + r, r in (-B, 0] */
+    int64_t sq, sr; /* per-row step of A, as sq B + sr, sr in [0, B) */
+    int64_t b;
+} phong__edge;
+
+static inline void phong__floordiv(int64_t a, int64_t b, int64_t *q, int64_t *r) {
+    *q = a / b;
+    *r = a % b;
+    if (*r < 0) {
+        *q -= 1;
+        *r += b;
+    }
+}
+
+/* Edge from (xa, ya) to (xb, yb), ya < yb, positioned at row y. */
+PHONG__FN void phong__edge_init(phong__edge *e, int64_t xa, int64_t ya, int64_t xb, int64_t yb,
+                                int y) {
+    int64_t dx = xb - xa, dy = yb - ya, yc = (int64_t)y * PHONG__SUB + PHONG__SUB / 2;
+    int64_t a = (xa - PHONG__SUB / 2) * dy + (yc - ya) * dx;
+    e->b = (int64_t)PHONG__SUB * dy;
+    phong__floordiv(a, e->b, &e->q, &e->r);
+    if (e->r != 0) { /* ceil */
+        e->q += 1;
+        e->r -= e->b;
+    }
+    phong__floordiv((int64_t)PHONG__SUB * dx, e->b, &e->sq, &e->sr);
+}
+
+static inline void phong__edge_step(phong__edge *e) {
+    e->q += e->sq;
+    e->r += e->sr;
+    if (e->r > 0) {
+        e->q += 1;
+        e->r -= e->b;
+    }
+}
+
+/* First row whose centre is at or below fixed-point y: ceil((y - 1/2) / 1). */
+static inline int phong__first_row(int64_t y) {
+    int64_t q, r;
+    phong__floordiv(y - PHONG__SUB / 2, PHONG__SUB, &q, &r);
+    return (int)(q + (r != 0));
+}
+
+static inline int phong__clampi(int64_t v, int lo, int hi) {
+    return v < lo ? lo : v > hi ? hi : (int)v;
+}
+
+/* Walks rows [ya, yb) between a left and a right edge. */
+PHONG__FN void phong__walk(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
+                           phong__edge *left, phong__edge *right, int ya, int yb) {
+    int y;
+    for (y = ya; y < yb; y++) {
+        int xa = phong__clampi(left->q, c->x0, c->x1), xb = phong__clampi(right->q, c->x0, c->x1);
+        if (xa < xb)
+            span(c, tr, y, xa, xb);
+        phong__edge_step(left);
+        phong__edge_step(right);
+    }
+}
+
+/* A vertex after clipping: clip position and varyings. */
+typedef struct phong__cv {
+    float p[4];
+    float a[PHONG__MAX_VARY];
+} phong__cv;
+
+/* Sets up and rasterizes one clipped triangle. Returns 0 drawn, 1 culled, 2 degenerate. */
+PHONG__FN int phong__raster(phong__ctx *c, const phong__cv *v[3], int na, phong_cull cull,
+                            phong__span_fn span, phong_vec3 flat) {
+    phong_target *t = c->t;
+    double sx[3], sy[3], sz[3], iw[3];
+    int64_t X[3], Y[3], area;
+    int i, k, o[3], top, mid, bot, ys, ym, ye;
+    phong__tri tr;
+    double det, e1x, e1y, e2x, e2y, rx, ry;
+    for (i = 0; i < 3; i++) {
+        double w = v[i]->p[3];
+        iw[i] = 1.0 / w;
+        sx[i] = ((double)v[i]->p[0] * iw[i] * 0.5 + 0.5) * t->width;
+        sy[i] = (0.5 - (double)v[i]->p[1] * iw[i] * 0.5) * t->height;
+        sz[i] = (double)v[i]->p[2] * iw[i] * 0.5 + 0.5;
+        X[i] = (int64_t)floor(sx[i] * PHONG__SUB + 0.5);
+        Y[i] = (int64_t)floor(sy[i] * PHONG__SUB + 0.5);
+    }
+    /* Screen y points down, so counter-clockwise (front) has negative area here. */
+    area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+    if (area == 0)
+        return 2;
+    if ((cull == PHONG_CULL_BACK && area > 0) || (cull == PHONG_CULL_FRONT && area < 0))
+        return 1;
+    /* plane equations from the snapped vertices, so covered centres never extrapolate */
+    for (i = 0; i < 3; i++) {
+        sx[i] = (double)X[i] / PHONG__SUB;
+        sy[i] = (double)Y[i] / PHONG__SUB;
+    }
+    e1x = sx[1] - sx[0];
+    e1y = sy[1] - sy[0];
+    e2x = sx[2] - sx[0];
+    e2y = sy[2] - sy[0];
+    det = e1x * e2y - e2x * e1y;
+    tr.ix = (int)floor(sx[0]);
+    tr.iy = (int)floor(sy[0]);
+    rx = tr.ix + 0.5 - sx[0];
+    ry = tr.iy + 0.5 - sy[0];
+#define PHONG__PLANE(v0, v1, v2, out0, outx, outy)                                       \
+    do {                                                                                 \
+        double d1_ = (double)(v1) - (double)(v0), d2_ = (double)(v2) - (double)(v0);     \
+        double gx_ = (d1_ * e2y - d2_ * e1y) / det, gy_ = (d2_ * e1x - d1_ * e2x) / det; \
+        out0 = (float)((double)(v0) + gx_ * rx + gy_ * ry);                              \
+        outx = (float)gx_;                                                               \
+        outy = (float)gy_;                                                               \
+    } while (0)
+    PHONG__PLANE(sz[0], sz[1], sz[2], tr.z0, tr.dzdx, tr.dzdy);
+    if (c->affine) {
+        tr.w0 = 1.0f;
+        tr.dwdx = tr.dwdy = 0.0f;
+        tr.wmin = tr.wmax = 1.0f;
+        for (k = 0; k < na; k++)
+            PHONG__PLANE(v[0]->a[k], v[1]->a[k], v[2]->a[k], tr.a0[k], tr.dadx[k], tr.dady[k]);
+    } else {
+        PHONG__PLANE(iw[0], iw[1], iw[2], tr.w0, tr.dwdx, tr.dwdy);
+        tr.wmin = (float)(iw[0] < iw[1] ? (iw[0] < iw[2] ? iw[0] : iw[2])
+                                        : (iw[1] < iw[2] ? iw[1] : iw[2]));
+        tr.wmax = (float)(iw[0] > iw[1] ? (iw[0] > iw[2] ? iw[0] : iw[2])
+                                        : (iw[1] > iw[2] ? iw[1] : iw[2]));
+        for (k = 0; k < na; k++)
+            PHONG__PLANE(v[0]->a[k] * iw[0], v[1]->a[k] * iw[1], v[2]->a[k] * iw[2], tr.a0[k],
+                         tr.dadx[k], tr.dady[k]);
+    }
+#undef PHONG__PLANE
+    for (k = na; k < PHONG__MAX_VARY; k++)
+        tr.a0[k] = tr.dadx[k] = tr.dady[k] = 0.0f;
+    tr.flat = flat;
+    /* sort by y (then x) and walk: the long edge top -> bottom on one side */
+    o[0] = 0;
+    o[1] = 1;
+    o[2] = 2;
+    for (i = 0; i < 2; i++)
+        for (k = 0; k < 2 - i; k++)
+            if (Y[o[k]] > Y[o[k + 1]] || (Y[o[k]] == Y[o[k + 1]] && X[o[k]] > X[o[k + 1]])) {
+                int s = o[k];
+                o[k] = o[k + 1];
+                o[k + 1] = s;
+            }
+    top = o[0];
+    mid = o[1];
+    bot = o[2];
+    ys = phong__first_row(Y[top]);
+    ym = phong__first_row(Y[mid]);
+    ye = phong__first_row(Y[bot]);
+    ys = ys > c->y0 ? ys : c->y0;
+    ye = ye < c->y1 ? ye : c->y1;
+    if (ys >= ye)
+        return 0;
+    {
+        /* is the middle vertex left of the long edge? */
+        int64_t side =
+            (X[bot] - X[top]) * (Y[mid] - Y[top]) - (X[mid] - X[top]) * (Y[bot] - Y[top]);
+        phong__edge lng, sh;
+        phong__edge_init(&lng, X[top], Y[top], X[bot], Y[bot], ys);
+        if (ys < ym) {
+            int yend = ym < ye ? ym : ye;
+            phong__edge_init(&sh, X[top], Y[top], X[mid], Y[mid], ys);
+            if (side > 0)
+                phong__walk(c, &tr, span, &sh, &lng, ys, yend);
+            else
+                phong__walk(c, &tr, span, &lng, &sh, ys, yend);
+        }
+        if (ym < ye) {
+            int ystart = ym > ys ? ym : ys; /* the long edge is at ystart already */
+            phong__edge_init(&sh, X[mid], Y[mid], X[bot], Y[bot], ystart);
+            if (side > 0)
+                phong__walk(c, &tr, span, &sh, &lng, ystart, ye);
+            else
+                phong__walk(c, &tr, span, &lng, &sh, ystart, ye);
+        }
+    }
+    return 0;
+}
+
+/* ---- draw: clipping ------------------------------------------------------------
+ * Sutherland-Hodgman in clip space against near, far and the guard band. The
+ * new vertex on an edge is always computed from its inside end toward its
+ * outside end, so the two triangles sharing that edge produce the same point. */
+
+#define PHONG__PLANES 6
+
+static inline float phong__plane_dist(const float p[4], int plane) {
+    switch (plane) {
+    case 0:
+        return p[3] + p[2]; /* near: z >= -w */
+    case 1:
+        return p[3] - p[2]; /* far: z <= w */
+    case 2:
+        return PHONG__GUARD * p[3] + p[0];
+    case 3:
+        return PHONG__GUARD * p[3] - p[0];
+    case 4:
+        return PHONG__GUARD * p[3] + p[1];
+    default:
+        return PHONG__GUARD * p[3] - p[1];
+    }
+}
+
+static inline unsigned phong__outcode(const float p[4]) {
+    unsigned code = 0;
+    int k;
+    for (k = 0; k < PHONG__PLANES; k++)
+        if (!(phong__plane_dist(p, k) >= 0.0f))
+            code |= 1u << k;
+    return code;
+}
+
+PHONG__FN void phong__lerp_cv(phong__cv *out, const phong__cv *in, const phong__cv *outside,
+                              float t, int na) {
+    int k;
+    for (k = 0; k < 4; k++)
+        out->p[k] = in->p[k] + t * (outside->p[k] - in->p[k]);
+    for (k = 0; k < na; k++)
+        out->a[k] = in->a[k] + t * (outside->a[k] - in->a[k]);
+}
+
+/* Clips polygon `in` (n vertices) in place against the planes in `mask`;
+ * returns the new vertex count. buf holds up to 9 vertices. */
+PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
+    phong__cv tmp[9];
+    int plane, i;
+    for (plane = 0; plane < PHONG__PLANES && n > 0; plane++) {
+        int m = 0;
+        if (!(mask & (1u << plane)))
+            continue;
+        for (i = 0; i < n; i++) {
+            const phong__cv *a = &poly[i], *b = &poly[(i + 1) % n];
+            float da = phong__plane_dist(a->p, plane), db = phong__plane_dist(b->p, plane);
+            int ain = da >= 0.0f, bin = db >= 0.0f;
+            if (ain)
+                tmp[m++] = *a;
+            if (ain != bin && m < 9) {
+                if (ain)
+                    phong__lerp_cv(&tmp[m++], a, b, da / (da - db), na);
+                else
+                    phong__lerp_cv(&tmp[m++], b, a, db / (db - da), na);
+            }
+        }
+        n = m;
+        memcpy(poly, tmp, (size_t)n * sizeof(phong__cv));
+    }
+    return n;
+}
+
+/* ---- draw: vertex stage and the triangle loop ---------------------------------- */
+
+typedef struct phong__vx {
+    float clip[4];
+    phong_vec3 eye, n, col; /* eye position, unit eye normal, colour (lit for Gouraud, else Cd) */
+    int ok;                 /* finite */
+} phong__vx;
+
+static inline int phong__mat_is_zero(const phong_mat4 *m) {
+    int i;
+    for (i = 0; i < 16; i++)
+        if (m->m[i] != 0.0f)
+            return 0;
+    return 1;
+}
+
+static inline int phong__mat_finite(const phong_mat4 *m) {
+    int i;
+    for (i = 0; i < 16; i++)
+        if (!phong__finite(m->m[i]))
+            return 0;
+    return 1;
+}
+
+static inline phong_vec3 phong__nonneg3(phong_vec3 v) {
+    return phong_v3(phong__maxf(v.x, 0.0f), phong__maxf(v.y, 0.0f), phong__maxf(v.z, 0.0f));
+}
+
+PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
+                                const phong_lighting *env, const phong_render *r,
+                                phong_stats *stats) {
+    phong_render rs;
+    phong_mat4 model, view, proj, mv, mvp, nm;
+    phong_mesh tmp;
+    const phong_mesh *me = mesh;
+    phong__shader sh;
+    phong__ctx ctx;
+    phong__vx *vx = NULL;
+    phong__plight *pl = NULL;
+    phong__span_fn span;
+    phong_stats st;
+    phong_error e;
+    int mode, i, na;
+    unsigned need = 0, chosen = 0;
+    size_t bytes;
+
+    memset(&st, 0, sizeof st);
+    memset(&tmp, 0, sizeof tmp);
+    if (!t || !mesh || !mat || !env)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (r)
+        rs = *r;
+    else
+        memset(&rs, 0, sizeof rs);
+    if (!phong__size_ok(t->width, t->height))
+        return PHONG_ERROR_BAD_SIZE;
+    if (mesh->vertex_count < 0 || mesh->triangle_count < 0 ||
+        (mesh->vertex_count > 0 && !mesh->positions) ||
+        (mesh->triangle_count > 0 && !mesh->indices) || mesh->vertex_count > (1 << 26))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if ((unsigned)rs.shading > (unsigned)PHONG_SHADING_PHONG ||
+        (unsigned)rs.cull > (unsigned)PHONG_CULL_FRONT ||
+        (rs.flags & ~(PHONG_AFFINE | PHONG_NO_DEPTH_TEST | PHONG_NO_DEPTH_WRITE | PHONG_GENERIC)))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    e = phong_lighting_validate(env, mat);
+    if (e != PHONG_OK)
+        return e;
+    model = phong__mat_is_zero(&rs.model) ? phong_mat4_identity() : rs.model;
+    view = phong__mat_is_zero(&rs.view) ? phong_mat4_identity() : rs.view;
+    proj = phong__mat_is_zero(&rs.projection) ? phong_mat4_identity() : rs.projection;
+    if (!phong__mat_finite(&model) || !phong__mat_finite(&view) || !phong__mat_finite(&proj))
+        return PHONG_ERROR_NON_FINITE;
+    if (rs.x0 == 0 && rs.y0 == 0 && rs.x1 == 0 && rs.y1 == 0) {
+        rs.x1 = t->width;
+        rs.y1 = t->height;
+    }
+    if (rs.x0 < 0 || rs.y0 < 0 || rs.x1 > t->width || rs.y1 > t->height || rs.x0 > rs.x1 ||
+        rs.y0 > rs.y1)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    for (i = 0; i < 3 * mesh->triangle_count; i++)
+        if (mesh->indices[i] >= (unsigned)mesh->vertex_count)
+            return PHONG_ERROR_BAD_INDEX;
+    if (mesh->triangle_count == 0 || rs.x0 == rs.x1 || rs.y0 == rs.y1) {
+        if (stats)
+            stats->triangles += mesh->triangle_count;
+        return PHONG_OK;
+    }
+    mode = rs.shading == PHONG_SHADING_FLAT      ? PHONG__MODE_FLAT
+           : rs.shading == PHONG_SHADING_GOURAUD ? PHONG__MODE_GOURAUD
+                                                 : PHONG__MODE_PHONG;
+    mv = phong_mat4_mul(view, model);
+    mvp = phong_mat4_mul(proj, mv);
+    if (!phong_mat4_inverse(mv, &nm)) {
+        if (mode != PHONG__MODE_FLAT)
+            return PHONG_ERROR_INVALID_ARGUMENT; /* normals need an invertible model-view */
+        nm = phong_mat4_identity();
+    }
+    nm = phong_mat4_transpose(nm);
+    if (mode != PHONG__MODE_FLAT && !mesh->normals) {
+        e = phong_mesh_normals(mesh, &tmp, PHONG_NORMALS_MEAN, 0.0f);
+        if (e != PHONG_OK)
+            return e;
+        me = &tmp;
+    }
+
+    /* one allocation: transformed vertices, then the eye-space lights */
+    bytes = (size_t)me->vertex_count * sizeof(phong__vx) +
+            (size_t)env->light_count * sizeof(phong__plight) + 1;
+    vx = (phong__vx *)PHONG_MALLOC(bytes);
+    if (!vx) {
+        phong_mesh_free(&tmp);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    pl = (phong__plight *)(void *)(vx + me->vertex_count);
+
+    /* lights to eye space, and what the scene needs */
+    for (i = 0; i < env->light_count; i++) {
+        phong_light L = env->lights[i];
+        L.direction = phong_mat4_direction(view, L.direction);
+        L.position = phong_mat4_point(view, L.position);
+        L.axis = phong_mat4_direction(view, L.axis);
+        pl[i] = phong__prepare_light(&L);
+        if (pl[i].positional) {
+            need |= PHONG__F_POS;
+            if (pl[i].beam)
+                need |= PHONG__F_BEAM;
+            if (pl[i].attenuation != PHONG_ATTEN_NONE)
+                need |= PHONG__F_ATTEN;
+        }
+    }
+    memset(&sh, 0, sizeof sh);
+    sh.lights = pl;
+    sh.light_count = env->light_count;
+    sh.surf.kd_cd = phong_scale(mat->cd, mat->kd);
+    sh.surf.ks_cs = phong_scale(mat->cs, mat->ks);
+    sh.surf.m = mat->m;
+    sh.ka_ia = phong_scale(env->ambient, mat->ka);
+    sh.ambient = phong_mul(mat->cd, sh.ka_ia);
+    sh.kd = mat->kd;
+    sh.blinn = env->specular == PHONG_SPECULAR_BLINN;
+    sh.two_sided = env->two_sided != 0;
+    if (sh.surf.ks_cs.x != 0.0f || sh.surf.ks_cs.y != 0.0f || sh.surf.ks_cs.z != 0.0f)
+        need |= PHONG__F_SPEC;
+    if (env->viewer == PHONG_VIEWER_LOCAL)
+        need |= PHONG__F_LOCAL;
+    if (sh.blinn && (need & PHONG__F_SPEC))
+        need |= PHONG__F_BLINN;
+    if (sh.two_sided)
+        need |= PHONG__F_TWO_SIDED;
+    if (me->colors)
+        need |= PHONG__F_VCOLOR;
+    sh.feat = need;
+
+    /* vertex stage */
+    for (i = 0; i < me->vertex_count; i++) {
+        phong__vx *o = &vx[i];
+        phong_vec3 p = me->positions[i];
+        const float *m = mvp.m;
+        int k;
+        o->clip[0] = m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12];
+        o->clip[1] = m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13];
+        o->clip[2] = m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14];
+        o->clip[3] = m[3] * p.x + m[7] * p.y + m[11] * p.z + m[15];
+        o->eye = phong_mat4_point(mv, p);
+        o->n = me->normals ? phong_normalize(phong_mat4_direction(nm, me->normals[i]))
+                           : phong_v3(0.0f, 0.0f, 0.0f);
+        o->col = me->colors ? me->colors[i] : mat->cd;
+        o->ok = phong__finite3(p) && phong__finite3(o->eye) && phong__finite3(o->col) &&
+                (!me->normals || phong__finite3(me->normals[i]));
+        for (k = 0; k < 4; k++)
+            o->ok = o->ok && phong__finite(o->clip[k]);
+        if (o->ok && me->colors && !phong__coef3_ok(o->col))
+            o->ok = 0;
+        if (o->ok && mode == PHONG__MODE_GOURAUD)
+            o->col = phong__shade_eye(&sh, o->eye, o->n, o->col, PHONG__F_ALL);
+    }
+
+    memset(&ctx, 0, sizeof ctx);
+    ctx.t = t;
+    ctx.sh = &sh;
+    ctx.x0 = rs.x0;
+    ctx.y0 = rs.y0;
+    ctx.x1 = rs.x1;
+    ctx.y1 = rs.y1;
+    ctx.affine = (rs.flags & PHONG_AFFINE) != 0;
+    ctx.depth_test = !(rs.flags & PHONG_NO_DEPTH_TEST);
+    ctx.depth_write = !(rs.flags & PHONG_NO_DEPTH_WRITE);
+    if (mode == PHONG__MODE_FLAT) {
+        span = phong__span_flat;
+        na = 0;
+    } else if (mode == PHONG__MODE_GOURAUD) {
+        span = phong__span_gouraud;
+        na = 3;
+    } else {
+        span = (rs.flags & PHONG_GENERIC) ? phong__span_phong_7
+                                          : phong__pick_phong_kernel(need, &chosen);
+        na = 9;
+    }
+    (void)chosen;
+
+    /* triangles */
+    for (i = 0; i < me->triangle_count; i++) {
+        const unsigned *q = me->indices + 3 * (size_t)i;
+        const phong__vx *a = &vx[q[0]], *b = &vx[q[1]], *c = &vx[q[2]];
+        const phong__vx *tv[3];
+        phong__cv poly[9];
+        const phong__cv *tri[3];
+        phong_vec3 flat = phong_v3(0.0f, 0.0f, 0.0f);
+        unsigned oc[3];
+        int k, n = 3, res, drawn = 0, culled = 0;
+        st.triangles++;
+        if (!a->ok || !b->ok || !c->ok) {
+            st.non_finite++;
+            continue;
+        }
+        tv[0] = a;
+        tv[1] = b;
+        tv[2] = c;
+        for (k = 0; k < 3; k++)
+            oc[k] = phong__outcode(tv[k]->clip);
+        if (oc[0] & oc[1] & oc[2]) {
+            st.clipped++;
+            continue;
+        }
+        for (k = 0; k < 3; k++) {
+            phong__cv *pv = &poly[k];
+            memcpy(pv->p, tv[k]->clip, sizeof pv->p);
+            if (mode == PHONG__MODE_GOURAUD) {
+                pv->a[0] = tv[k]->col.x;
+                pv->a[1] = tv[k]->col.y;
+                pv->a[2] = tv[k]->col.z;
+            } else if (mode == PHONG__MODE_PHONG) {
+                pv->a[0] = tv[k]->eye.x;
+                pv->a[1] = tv[k]->eye.y;
+                pv->a[2] = tv[k]->eye.z;
+                pv->a[3] = tv[k]->n.x;
+                pv->a[4] = tv[k]->n.y;
+                pv->a[5] = tv[k]->n.z;
+                pv->a[6] = tv[k]->col.x;
+                pv->a[7] = tv[k]->col.y;
+                pv->a[8] = tv[k]->col.z;
+            }
+        }
+        if (mode == PHONG__MODE_FLAT) {
+            /* the facet's colour: the equation at its centroid with its own normal */
+            phong_vec3 ctr = phong_scale(phong_add(a->eye, phong_add(b->eye, c->eye)), 1.0f / 3.0f);
+            phong_vec3 fnrm =
+                phong_normalize(phong_cross(phong_sub(b->eye, a->eye), phong_sub(c->eye, a->eye)));
+            phong_vec3 cd = phong_scale(phong_add(a->col, phong_add(b->col, c->col)), 1.0f / 3.0f);
+            flat = phong__shade_eye(&sh, ctr, fnrm, cd, PHONG__F_ALL);
+        }
+        if (oc[0] | oc[1] | oc[2])
+            n = phong__clip(poly, 3, oc[0] | oc[1] | oc[2], na);
+        for (k = 1; k + 1 < n; k++) {
+            tri[0] = &poly[0];
+            tri[1] = &poly[k];
+            tri[2] = &poly[k + 1];
+            if (!(tri[0]->p[3] > 0.0f && tri[1]->p[3] > 0.0f && tri[2]->p[3] > 0.0f))
+                continue; /* a degenerate projection: nothing with w <= 0 is divided */
+            res = phong__raster(&ctx, tri, na, rs.cull, span, flat);
+            drawn |= res == 0;
+            culled |= res == 1;
+        }
+        if (n < 3)
+            st.clipped++;
+        else if (!drawn && culled)
+            st.culled++;
+        else if (!drawn)
+            st.degenerate++;
+    }
+    st.pixels = ctx.pixels;
+    if (stats) {
+        stats->triangles += st.triangles;
+        stats->culled += st.culled;
+        stats->clipped += st.clipped;
+        stats->degenerate += st.degenerate;
+        stats->non_finite += st.non_finite;
+        stats->pixels += st.pixels;
+    }
+    PHONG_FREE(vx);
+    phong_mesh_free(&tmp);
+    return PHONG_OK;
+}
+
+#ifndef PHONG_NO_STDIO
+/* ---- image files ------------------------------------------------------------------ */
+
+/* Writes through a temporary file renamed into place: never a partial `path`. */
+PHONG__FN phong_error phong__write_file(const char *path, const char *header, size_t hlen,
+                                        const unsigned char *data, size_t n) {
+    char tmpname[4096];
+    size_t plen;
+    FILE *f;
+    int ok;
+    if (!path || !*path)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    plen = strlen(path);
+    if (plen + 8 > sizeof tmpname)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    memcpy(tmpname, path, plen);
+    memcpy(tmpname + plen, ".part", 6);
+    f = fopen(tmpname, "wb");
+    if (!f)
+        return PHONG_ERROR_IO;
+    ok = fwrite(header, 1, hlen, f) == hlen && fwrite(data, 1, n, f) == n;
+    ok = (fclose(f) == 0) && ok;
+    if (!ok || rename(tmpname, path) != 0) {
+        remove(tmpname);
+        return PHONG_ERROR_IO;
+    }
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_write_ppm_rgb8(const char *path, const unsigned char *rgb, int width,
+                                          int height) {
+    char hdr[64];
+    int hl;
+    if (!rgb || !phong__size_ok(width, height))
+        return rgb ? PHONG_ERROR_BAD_SIZE : PHONG_ERROR_INVALID_ARGUMENT;
+    hl = snprintf(hdr, sizeof hdr, "P6\n%d %d\n255\n", width, height);
+    return phong__write_file(path, hdr, (size_t)hl, rgb, (size_t)width * (size_t)height * 3);
+}
+
+PHONGDEF phong_error phong_write_ppm(const char *path, const phong_target *t) {
+    size_t n, i;
+    unsigned char *buf;
+    phong_error e;
+    if (!t || (!t->rgb && !t->rgba8))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (!phong__size_ok(t->width, t->height))
+        return PHONG_ERROR_BAD_SIZE;
+    n = (size_t)t->width * (size_t)t->height;
+    buf = (unsigned char *)PHONG_MALLOC(n * 3);
+    if (!buf)
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < n; i++) {
+        int k;
+        for (k = 0; k < 3; k++)
+            buf[3 * i + (size_t)k] = t->rgba8 ? t->rgba8[4 * i + (size_t)k]
+                                              : phong__to8(t->rgb[3 * i + (size_t)k], t->srgb);
+    }
+    e = phong_write_ppm_rgb8(path, buf, t->width, t->height);
+    PHONG_FREE(buf);
+    return e;
+}
+
+PHONGDEF phong_error phong_write_pfm(const char *path, const phong_target *t) {
+    char hdr[64];
+    int hl, x, y, k;
+    size_t n;
+    unsigned char *buf;
+    phong_error e;
+    if (!t || !t->rgb)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (!phong__size_ok(t->width, t->height))
+        return PHONG_ERROR_BAD_SIZE;
+    n = (size_t)t->width * (size_t)t->height;
+    buf = (unsigned char *)PHONG_MALLOC(n * 12);
+    if (!buf)
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    /* little-endian (negative scale), rows bottom to top */
+    for (y = 0; y < t->height; y++)
+        for (x = 0; x < t->width * 3; x++) {
+            float v = t->rgb[(size_t)(t->height - 1 - y) * (size_t)t->width * 3 + (size_t)x];
+            uint32_t u;
+            unsigned char *o = buf + ((size_t)y * (size_t)t->width * 3 + (size_t)x) * 4;
+            memcpy(&u, &v, 4);
+            for (k = 0; k < 4; k++)
+                o[k] = (unsigned char)(u >> (8 * k));
+        }
+    hl = snprintf(hdr, sizeof hdr, "PF\n%d %d\n-1.0\n", t->width, t->height);
+    e = phong__write_file(path, hdr, (size_t)hl, buf, n * 12);
+    PHONG_FREE(buf);
+    return e;
+}
+
+/* Next header integer of a PPM, skipping white space and # comments. */
+PHONG__FN int phong__ppm_int(FILE *f, long *out) {
+    int ch;
+    long v = 0, digits = 0;
+    for (;;) {
+        ch = fgetc(f);
+        if (ch == '#') {
+            while (ch != '\n' && ch != EOF)
+                ch = fgetc(f);
+        } else if (ch != ' ' && ch != '\t' && ch != '\n' && ch != '\r') {
+            break;
+        }
+    }
+    while (ch >= '0' && ch <= '9') {
+        if (v > 100000000L)
+            return 0;
+        v = v * 10 + (ch - '0');
+        digits++;
+        ch = fgetc(f);
+    }
+    if (!digits || (ch != ' ' && ch != '\t' && ch != '\n' && ch != '\r'))
+        return 0;
+    *out = v;
+    return 1;
+}
+
+PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *width,
+                                    int *height) {
+    FILE *f;
+    long w, h, maxv;
+    size_t n;
+    unsigned char *buf;
+    if (!path || !rgb || !width || !height)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    *rgb = NULL;
+    f = fopen(path, "rb");
+    if (!f)
+        return PHONG_ERROR_IO;
+    if (fgetc(f) != 'P' || fgetc(f) != '6' || !phong__ppm_int(f, &w) || !phong__ppm_int(f, &h) ||
+        !phong__ppm_int(f, &maxv) || maxv != 255) {
+        fclose(f);
+        return PHONG_ERROR_FORMAT;
+    }
+    if (w <= 0 || h <= 0 || w > PHONG_MAX_TARGET_SIZE || h > PHONG_MAX_TARGET_SIZE) {
+        fclose(f);
+        return PHONG_ERROR_BAD_SIZE;
+    }
+    n = (size_t)w * (size_t)h * 3;
+    buf = (unsigned char *)PHONG_MALLOC(n);
+    if (!buf) {
+        fclose(f);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    if (fread(buf, 1, n, f) != n) {
+        PHONG_FREE(buf);
+        fclose(f);
+        return PHONG_ERROR_FORMAT;
+    }
+    fclose(f);
+    *rgb = buf;
+    *width = (int)w;
+    *height = (int)h;
+    return PHONG_OK;
+}
+#endif /* PHONG_NO_STDIO */
+#endif /* PHONG_NO_RASTER */
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* PHONG__IMPLEMENTED */
+#endif /* PHONG_IMPLEMENTATION */
+
+/*
+------------------------------------------------------------------------------
+This software is available under 2 licenses -- choose whichever you prefer.
+------------------------------------------------------------------------------
+ALTERNATIVE A - MIT License
+Copyright (c) 2026 the phong.h authors
+Permission is hereby granted, free of charge, to any person obtaining a copy of
+this software and associated documentation files (the "Software"), to deal in
+the Software without restriction, including without limitation the rights to
+use, copy, modify, merge, publish, distribute, sublicense, and/or sell copies
+of the Software, and to permit persons to whom the Software is furnished to do
+so, subject to the following conditions:
+The above copyright notice and this permission notice shall be included in all
+copies or substantial portions of the Software.
+THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL THE
+AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN THE
+SOFTWARE.
+------------------------------------------------------------------------------
+ALTERNATIVE B - Public Domain (www.unlicense.org)
+This is free and unencumbered software released into the public domain.
+Anyone is free to copy, modify, publish, use, compile, sell, or distribute this
+software, either in source code form or as a compiled binary, for any purpose,
+commercial or non-commercial, and by any means.
+In jurisdictions that recognize copyright laws, the author or authors of this
+software dedicate any and all copyright interest in the software to the public
+domain. We make this dedication for the benefit of the public at large and to
+the detriment of our heirs and successors. We intend this dedication to be an
+overt act of relinquishment in perpetuity of all present and future rights to
+this software under copyright law.
+THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL THE
+AUTHORS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER LIABILITY, WHETHER IN AN
+ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM, OUT OF OR IN CONNECTION
+WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN THE SOFTWARE.
+------------------------------------------------------------------------------
+*/

@@ -1,0 +1,42 @@
+/* test_util.h - helpers shared by the cmocka suites. Each suite is one .c
+ * file that defines PHONG_IMPLEMENTATION before including this header. */
+#ifndef PHONG_TEST_UTIL_H
+#define PHONG_TEST_UTIL_H
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "phong.h"
+
+/* Fails the test, naming both values, when |got - want| > tol. */
+#define assert_close(got, want, tol)                                                               \
+    phong_test_assert_close((double)(got), (double)(want), (double)(tol), #got, __FILE__, __LINE__)
+
+static inline void phong_test_assert_close(double got, double want, double tol, const char *what,
+                                           const char *file, int line) {
+    if (!(fabs(got - want) <= tol)) {
+        char msg[256];
+        snprintf(msg, sizeof msg, "%s = %.9g, expected %.9g (tolerance %.3g)", what, got, want,
+                 tol);
+        print_error("%s\n", msg);
+        _fail(file, line);
+    }
+}
+
+#define assert_vec3_close(got, wx, wy, wz, tol)                                                    \
+    do {                                                                                           \
+        phong_vec3 g_ = (got);                                                                     \
+        assert_close(g_.x, (wx), (tol));                                                           \
+        assert_close(g_.y, (wy), (tol));                                                           \
+        assert_close(g_.z, (wz), (tol));                                                           \
+    } while (0)
+
+#endif
