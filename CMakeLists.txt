@@ -172,6 +172,7 @@ if(PHONG_BUILD_TESTS)
         if(UNIX)
             target_link_libraries(${name} PRIVATE m)
         endif()
+        target_compile_definitions(${name} PRIVATE PHONG_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
         phong_set_warnings(${name})
         add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
     endfunction()
@@ -190,10 +191,17 @@ if(PHONG_BUILD_TESTS)
         phong_add_test(two_tu ${PHONG_TWO_TU_A} ${PHONG_TWO_TU_B})
     endif()
 
-    # The README usage snippet must compile and run.
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_example.c)
-        phong_add_test(readme_example ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_example.c)
+    # The README usage snippet must compile and run: it is cut out of README.md
+    # at configure time, so the test and the README cannot drift apart.
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/README.md PHONG_README)
+    string(REGEX MATCH "<!-- readme-example-begin -->[^`]*```c\n(.*)```\n<!-- readme-example-end -->"
+           PHONG_README_MATCH "${PHONG_README}")
+    if(NOT CMAKE_MATCH_1)
+        message(FATAL_ERROR "README.md: the usage example between the readme-example markers is missing")
     endif()
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c "${CMAKE_MATCH_1}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/README.md)
+    phong_add_test(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c)
 
     # The header must also compile as C++.
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)
