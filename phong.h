@@ -568,9 +568,11 @@ PHONGDEF phong_vec3 phong_normalize(phong_vec3 v) {
     if (d >= FLT_MIN && d <= FLT_MAX)
         return phong_scale(v, 1.0f / sqrtf(d));
     s = phong__maxf(fabsf(v.x), phong__maxf(fabsf(v.y), fabsf(v.z)));
-    if (!(s > 0.0f) || s > FLT_MAX)
+    if (!(s > 0.0f) || s > FLT_MAX || !phong__finite3(v))
         return phong_v3(0.0f, 0.0f, 0.0f);
-    v = phong_scale(v, 1.0f / s); /* exact enough: the largest component becomes +-1 */
+    /* divide (not multiply by 1/s, which overflows for subnormal s): the
+     * largest component becomes +-1 */
+    v = phong_v3(v.x / s, v.y / s, v.z / s);
     l = sqrtf(phong_dot(v, v));
     return phong_scale(v, 1.0f / l);
 }

@@ -1,0 +1,880 @@
+/* test_lighting.c - the lighting equation (EQ 1-11), light types, viewer and
+ * specular models, two-sided lighting, validation, vector helpers.
+ *
+ * Every expected value is worked out by hand from the course's equations (the
+ * arithmetic is in the comment next to it); none is obtained from phong.h.
+ *
+ * Tolerances: results are float-sized values of order 0.001..1 computed from
+ * a handful of float operations (each rounding by <= 6e-8 relative), so 1e-6
+ * relative is used unless a comment says otherwise. x^m multiplies the
+ * relative error of x by m, so specular/spot powers get m * 2.5e-7 relative. */
+#define PHONG_IMPLEMENTATION
+#include "test_util.h"
+
+#include <float.h>
+
+/* |got - want| <= rel * |want| (want == 0 means exactly 0). */
+#define assert_rel(got, want, rel) assert_close((got), (want), (rel)*fabs((double)(want)))
+#define assert_vec3_rel(got, wx, wy, wz, rel) \
+    do {                                      \
+        phong_vec3 gr_ = (got);               \
+        assert_rel(gr_.x, (wx), (rel));       \
+        assert_rel(gr_.y, (wy), (rel));       \
+        assert_rel(gr_.z, (wz), (rel));       \
+    } while (0)
+#define assert_vec3_exact(got, wx, wy, wz) assert_vec3_close((got), (wx), (wy), (wz), 0.0)
+
+#define REL 1e-6
+
+static phong_lighting env_empty(void) {
+    phong_lighting e;
+    memset(&e, 0, sizeof e);
+    return e;
+}
+
+static phong_material mat_make(phong_vec3 cd, phong_vec3 cs, float m, float ka, float kd,
+                               float ks) {
+    phong_material r;
+    r.cd = cd;
+    r.cs = cs;
+    r.m = m;
+    r.ka = ka;
+    r.kd = kd;
+    r.ks = ks;
+    return r;
+}
+
+static phong_vec3 white(void) {
+    return phong_v3(1.0f, 1.0f, 1.0f);
+}
+
+static int vec3_finite(phong_vec3 v) {
+    return isfinite(v.x) && isfinite(v.y) && isfinite(v.z);
+}
+
+/* ---- each term alone --------------------------------------------------------------------------
+ */
+
+static void test_ambient_only(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.25f, 1.0f), white(), 8.0f, 0.4f, 0.6f, 0.4f);
+    phong_vec3 c;
+    (void)state;
+    env.ambient = phong_v3(0.2f, 0.4f, 0.8f);
+    env.eye = phong_v3(0.0f, 0.0f, 5.0f);
+    c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    /* ka*Cd*Ia: 0.4*0.5*0.2 = 0.04, 0.4*0.25*0.4 = 0.04, 0.4*1*0.8 = 0.32 */
+    assert_vec3_rel(c, 0.04, 0.04, 0.32, REL);
+}
+
+/* Diffuse only: directional light at angle t from n = +z, l = (sin t, 0, cos t). */
+static void test_diffuse_angles(void **state) {
+    struct {
+        phong_vec3 dir; /* toward the light, deliberately not unit for 30 and 60 degrees */
+        double want;
+    } cases[4];
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.25f, 1.0f), white(), 1.0f, 0.0f, 0.6f, 0.0f);
+    phong_light light;
+    int i;
+    (void)state;
+    /* 0 deg: kd*Cd*I*cos0 = 0.6*0.5*1*1 = 0.3 */
+    cases[0].dir = phong_v3(0.0f, 0.0f, 1.0f);
+    cases[0].want = 0.3;
+    /* 30 deg: (1, 0, sqrt3) has length 2, cos = sqrt3/2; 0.3*0.8660254038 = 0.2598076211 */
+    cases[1].dir = phong_v3(1.0f, 0.0f, sqrtf(3.0f));
+    cases[1].want = 0.2598076211;
+    /* 60 deg: (sqrt3, 0, 1), cos = 1/2; 0.3*0.5 = 0.15 */
+    cases[2].dir = phong_v3(sqrtf(3.0f), 0.0f, 1.0f);
+    cases[2].want = 0.15;
+    /* 89 deg: cos89 = 0.0174524064; 0.3*0.0174524064 = 0.00523572192 */
+    cases[3].dir = phong_v3(0.999847695f, 0.0f, 0.0174524064f);
+    cases[3].want = 0.00523572192;
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(3.0f, -2.0f, 7.0f); /* diffuse does not depend on the viewer */
+    for (i = 0; i < 4; i++) {
+        phong_vec3 c;
+        light = phong_light_directional(cases[i].dir, white(), 1.0f);
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+        /* channels scale with Cd: (0.5, 0.25, 1) -> want * (1, 0.5, 2) */
+        assert_vec3_rel(c, cases[i].want, cases[i].want * 0.5, cases[i].want * 2.0, REL);
+        /* a non-unit normal gives the same result (phong_shade normalises n) */
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 7.5f));
+        assert_vec3_rel(c, cases[i].want, cases[i].want * 0.5, cases[i].want * 2.0, REL);
+    }
+}
+
+/* n.l = 0 exactly: the light contributes nothing, not even the specular term,
+ * although the eye sits exactly on r = 2n(n.l) - l = -l, where r.v = 1. */
+static void test_light_perpendicular(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 1.0f, 0.4f, 0.6f, 0.4f);
+    phong_light light = phong_light_directional(phong_v3(1.0f, 0.0f, 0.0f), white(), 1.0f);
+    phong_vec3 c;
+    (void)state;
+    env.ambient = phong_v3(0.25f, 0.5f, 1.0f);
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(-4.0f, 0.0f, 0.0f); /* v = (-1,0,0) = r */
+    c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    /* ambient only: 0.4*0.5*(0.25, 0.5, 1) = (0.05, 0.1, 0.2) */
+    assert_vec3_rel(c, 0.05, 0.1, 0.2, REL);
+}
+
+/* n.l < 0: nothing, including no specular although r.v > 0. */
+static void test_light_behind_no_specular(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 1.0f, 0.4f, 0.6f, 0.4f);
+    /* l = (0.6, 0, -0.8): n.l = -0.8. r = 2n(n.l) - l = (0,0,-1.6) - (0.6,0,-0.8) = (-0.6,0,-0.8).
+     * v = (-0.96, 0, 0.28) (unit, above the surface): r.v = 0.576 - 0.224 = 0.352 > 0, so an
+     * unguarded specular would add 0.4*0.352 = 0.1408. */
+    phong_light light = phong_light_directional(phong_v3(0.6f, 0.0f, -0.8f), white(), 1.0f);
+    phong_vec3 c;
+    int m;
+    (void)state;
+    env.ambient = phong_v3(0.25f, 0.5f, 1.0f);
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(-9.6f, 0.0f, 2.8f);
+    for (m = 1; m <= 2; m++) { /* m = 2: an unclamped even power would be positive too */
+        mat.m = (float)m;
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+        /* ambient only: 0.4*0.5*(0.25, 0.5, 1) = (0.05, 0.1, 0.2) */
+        assert_vec3_rel(c, 0.05, 0.1, 0.2, REL);
+    }
+}
+
+/* Specular only (kd = ka = 0): l = n = +z, so r = +z, and v at angle b from r. */
+static void test_specular_angles(void **state) {
+    struct {
+        float m;
+        phong_vec3 eye; /* 10 * (sin b, 0, cos b) */
+        double want;    /* ks * Cs.x * cos(b)^m, Cs.x = 1 */
+        double rel;
+    } cases[] = {
+        /* b = 0: cos = 1, any m: 0.4*1 = 0.4 */
+        {1.0f, {0.0f, 0.0f, 10.0f}, 0.4, REL},
+        {8.0f, {0.0f, 0.0f, 10.0f}, 0.4, REL},
+        {40.0f, {0.0f, 0.0f, 10.0f}, 0.4, REL},
+        /* b = 30: cos = sqrt3/2; m=1: 0.4*0.8660254038 = 0.3464101615 */
+        {1.0f, {5.0f, 0.0f, 8.66025404f}, 0.3464101615, REL},
+        /* m=8: (3/4)^4 = 0.31640625; *0.4 = 0.1265625 */
+        {8.0f, {5.0f, 0.0f, 8.66025404f}, 0.1265625, 8 * 2.5e-7},
+        /* m=40: (3/4)^20 = 0.0031712119389; *0.4 = 0.00126848477557 */
+        {40.0f, {5.0f, 0.0f, 8.66025404f}, 0.00126848477557, 40 * 2.5e-7},
+        /* b = 60: cos = 1/2; m=1: 0.2; m=8: 0.4/256 = 0.0015625; m=40: 0.4*2^-40 = 3.637978807e-13
+         */
+        {1.0f, {8.66025404f, 0.0f, 5.0f}, 0.2, REL},
+        {8.0f, {8.66025404f, 0.0f, 5.0f}, 0.0015625, 8 * 2.5e-7},
+        {40.0f, {8.66025404f, 0.0f, 5.0f}, 3.637978807e-13, 40 * 2.5e-7},
+    };
+    phong_lighting env = env_empty();
+    phong_material mat =
+        mat_make(phong_v3(0.5f, 0.5f, 0.5f), phong_v3(1.0f, 0.5f, 0.25f), 1.0f, 0.0f, 0.0f, 0.4f);
+    phong_light light = phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), white(), 1.0f);
+    size_t i;
+    (void)state;
+    env.lights = &light;
+    env.light_count = 1;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        phong_vec3 c;
+        mat.m = cases[i].m;
+        env.eye = cases[i].eye;
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+        /* Cs = (1, 0.5, 0.25) scales the channels */
+        assert_vec3_rel(c, cases[i].want, cases[i].want * 0.5, cases[i].want * 0.25, cases[i].rel);
+    }
+}
+
+/* r.v < 0 gives no specular, for odd and even m (an unclamped (-0.5)^8 would be positive). */
+static void test_specular_negative_rv(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 1.0f, 0.0f, 0.0f, 0.4f);
+    /* l = (sqrt3, 0, 1)/2 (60 deg), r = 2n(n.l) - l = (0,0,1) - l = (-sqrt3/2, 0, 1/2) */
+    phong_light light = phong_light_directional(phong_v3(sqrtf(3.0f), 0.0f, 1.0f), white(), 1.0f);
+    float ms[3] = {1.0f, 8.0f, 40.0f};
+    phong_vec3 c;
+    int i;
+    (void)state;
+    env.lights = &light;
+    env.light_count = 1;
+    for (i = 0; i < 3; i++) {
+        mat.m = ms[i];
+        /* v = l: r.v = -3/4 + 1/4 = -0.5 -> 0 */
+        env.eye = phong_v3(8.66025404f, 0.0f, 5.0f);
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+        assert_vec3_exact(c, 0.0, 0.0, 0.0);
+        /* v = r: r.v = 1 -> ks*Cs*1 = 0.4 (the light does reach this point) */
+        env.eye = phong_v3(-8.66025404f, 0.0f, 5.0f);
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+        assert_vec3_rel(c, 0.4, 0.4, 0.4, 40 * 2.5e-7);
+    }
+}
+
+/* m = 0: documented 0^0 = 1, the specular term is ks*Cs*Ij wherever n.l > 0, even with r.v < 0. */
+static void test_specular_m_zero(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 0.0f, 0.0f, 0.0f, 0.4f);
+    phong_light light = phong_light_directional(phong_v3(sqrtf(3.0f), 0.0f, 1.0f), white(), 1.0f);
+    phong_vec3 c;
+    (void)state;
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(8.66025404f, 0.0f, 5.0f); /* r.v = -0.5 as above */
+    c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    assert_vec3_rel(c, 0.4, 0.4, 0.4, REL); /* ks*Cs*Ij = 0.4*1*1 */
+}
+
+/* ---- light types -------------------------------------------------------------------------------
+ */
+
+/* direction is TOWARD the light and need not be unit. n = +z, v = +z (eye on the axis).
+ * l = (0, 0.6, 0.8): n.l = 0.8, r = (0,0,1.6) - l = (0,-0.6,0.8), r.v = 0.8.
+ * I = kd*Cd*0.8 + ks*Cs*0.8^1 = 0.6*0.5*0.8 + 0.4*1*0.8 = 0.24 + 0.32 = 0.56. */
+static void test_directional_non_unit(void **state) {
+    phong_vec3 dirs[5];
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 1.0f, 0.4f, 0.6f, 0.4f);
+    phong_light light;
+    int i;
+    (void)state;
+    dirs[0] = phong_v3(0.0f, 0.6f, 0.8f);
+    dirs[1] = phong_v3(0.0f, 3.0f, 4.0f);
+    dirs[2] = phong_v3(0.0f, 30000.0f, 40000.0f);
+    dirs[3] = phong_v3(0.0f, 3e-25f, 4e-25f); /* squares underflow float */
+    dirs[4] = phong_v3(0.0f, 3e25f, 4e25f);   /* squares overflow float */
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(0.0f, 0.0f, 10.0f);
+    for (i = 0; i < 5; i++) {
+        phong_vec3 c;
+        light = phong_light_directional(dirs[i], white(), 1.0f);
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+        assert_vec3_rel(c, 0.56, 0.56, 0.56, REL);
+    }
+}
+
+/* Ij = I * c per channel. c = (1, 0.5, 0.25), I = 2 -> Ij = (2, 1, 0.5). */
+static void test_light_color_intensity(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.0f, 0.6f, 0.0f);
+    phong_light light =
+        phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
+    phong_vec3 c, l;
+    (void)state;
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(0.0f, 0.0f, 3.0f);
+    assert_vec3_rel(phong_light_incident(&light, phong_v3(1.0f, 2.0f, 3.0f), &l), 2.0, 1.0, 0.5,
+                    REL);
+    /* diffuse: kd*Cd*Ij*1 = 0.3*(2, 1, 0.5) = (0.6, 0.3, 0.15) */
+    c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    assert_vec3_rel(c, 0.6, 0.3, 0.15, REL);
+    /* + specular with v = r = +z: ks*Cs*Ij = 0.4*(2, 1, 0.5) = (0.8, 0.4, 0.2) -> (1.4, 0.7, 0.35)
+     */
+    mat.ks = 0.4f;
+    c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    assert_vec3_rel(c, 1.4, 0.7, 0.35, REL);
+}
+
+/* Spot at the origin, axis (0,0,-1), colour (1, 0.5, 0.25), I = 2. A point p has
+ * cos a = p.axis / |p|; Ij = (cos a)^spot * 2 * (1, 0.5, 0.25). */
+static void test_spot_factor(void **state) {
+    struct {
+        phong_vec3 p;
+        double cos_a;
+        double f[3]; /* (cos a)^1, ^2, ^10 */
+    } cases[] = {
+        {{0.0f, 0.0f, -5.0f}, 1.0, {1.0, 1.0, 1.0}},
+        /* 30 deg: (1,0,-sqrt3), |p| = 2; cos^2 = 0.75, cos^10 = 0.75^5 = 0.2373046875 */
+        {{1.0f, 0.0f, -1.7320508f}, 0.8660254038, {0.8660254038, 0.75, 0.2373046875}},
+        /* 36.87 deg: (3,0,-4), cos = 0.8; 0.64; 0.8^10 = 0.1073741824 */
+        {{3.0f, 0.0f, -4.0f}, 0.8, {0.8, 0.64, 0.1073741824}},
+        /* 60 deg: (sqrt3,0,-1), cos = 0.5; 0.25; 2^-10 = 0.0009765625 */
+        {{1.7320508f, 0.0f, -1.0f}, 0.5, {0.5, 0.25, 0.0009765625}},
+        /* 90 deg and behind the light (cos a <= 0): 0 */
+        {{5.0f, 0.0f, 0.0f}, 0.0, {0.0, 0.0, 0.0}},
+        {{3.0f, 0.0f, 4.0f}, -0.8, {0.0, 0.0, 0.0}},
+        {{0.0f, 0.0f, 5.0f}, -1.0, {0.0, 0.0, 0.0}}, /* (-1)^2 = 1 if unclamped */
+    };
+    float exps[3] = {1.0f, 2.0f, 10.0f};
+    size_t i;
+    int e;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        for (e = 0; e < 3; e++) {
+            /* axis given non-unit: (0,0,-3) */
+            phong_light light =
+                phong_light_spot(phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, -3.0f), exps[e],
+                                 phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
+            phong_vec3 ij = phong_light_incident(&light, cases[i].p, NULL);
+            double f = cases[i].f[e];
+            double rel = (double)exps[e] * 2.5e-7 + 2.5e-7; /* x^spot amplifies the error of x */
+            assert_vec3_rel(ij, 2.0 * f, 1.0 * f, 0.5 * f, rel);
+        }
+        {
+            /* spot exponent 0: 1 in front of the light (0^0 aside), 0 behind */
+            phong_light light =
+                phong_light_spot(phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, -1.0f), 0.0f,
+                                 phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
+            phong_vec3 ij = phong_light_incident(&light, cases[i].p, NULL);
+            double f = cases[i].cos_a > 0.0 ? 1.0 : 0.0;
+            assert_vec3_rel(ij, 2.0 * f, 1.0 * f, 0.5 * f, REL);
+        }
+    }
+}
+
+/* The spot factor multiplies diffuse and specular in phong_shade. p = 0, n = v = +z,
+ * light at (0,0,5) whose axis (3,0,-4)/5 makes cos a = (0,0,-1).(0.6,0,-0.8) = 0.8 with
+ * the ray light -> p; spot 2: 0.64. l = +z, n.l = 1, r = +z, r.v = 1.
+ * I = 0.64 * (kd*Cd + ks*Cs) = 0.64 * (0.6*0.5 + 0.4*1) = 0.64 * 0.7 = 0.448. */
+static void test_spot_shade(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.4f, 0.6f, 0.4f);
+    phong_light light = phong_light_spot(phong_v3(0.0f, 0.0f, 5.0f), phong_v3(3.0f, 0.0f, -4.0f),
+                                         2.0f, white(), 1.0f);
+    phong_vec3 c;
+    (void)state;
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(0.0f, 0.0f, 2.0f);
+    c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    assert_vec3_rel(c, 0.448, 0.448, 0.448, REL);
+}
+
+/* Cone at the origin, axis (0,0,-2) (non-unit), half-angle acos(0.8) = 36.87 deg. */
+static void test_cone(void **state) {
+    const double half = acos(0.8);
+    struct {
+        double a; /* angle between the axis and the ray light -> point */
+        double f;
+    } cases[] = {
+        {0.0, 1.0},         {30.0 * 3.14159265358979 / 180.0, 1.0},
+        {half - 1e-4, 1.0}, /* 1e-4 rad moves cos a by 6e-5, far beyond float rounding */
+        {half + 1e-4, 0.0}, {45.0 * 3.14159265358979 / 180.0, 0.0},
+        {3.0, 0.0}, /* nearly behind */
+    };
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        phong_light light =
+            phong_light_cone(phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, -2.0f), acosf(0.8f),
+                             phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
+        phong_vec3 p =
+            phong_v3((float)(5.0 * sin(cases[i].a)), 0.0f, (float)(-5.0 * cos(cases[i].a)));
+        phong_vec3 ij = phong_light_incident(&light, p, NULL);
+        /* inside: Ij = I*c = (2, 1, 0.5) unchanged; outside: 0 */
+        assert_vec3_rel(ij, 2.0 * cases[i].f, 1.0 * cases[i].f, 0.5 * cases[i].f, REL);
+    }
+}
+
+/* Cone boundaries that are exact in float. */
+static void test_cone_boundary(void **state) {
+    phong_light light;
+    phong_vec3 ij;
+    (void)state;
+    /* half-angle 0, point exactly on the axis: a = 0 = half-angle, cos a = 1 = cos 0 exactly.
+     * The boundary is included: Ij = I*c = (2, 1, 0.5). */
+    light = phong_light_cone(phong_v3(1.0f, 2.0f, 3.0f), phong_v3(0.0f, 0.0f, -1.0f), 0.0f,
+                             phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
+    ij = phong_light_incident(&light, phong_v3(1.0f, 2.0f, -7.0f), NULL);
+    assert_vec3_exact(ij, 2.0, 1.0, 0.5);
+    /* same cone, point 1e-3 rad off the axis: cos a = 1 - 5e-7 < 1 -> 0 */
+    ij = phong_light_incident(&light, phong_v3(1.01f, 2.0f, -7.0f), NULL);
+    assert_vec3_exact(ij, 0.0, 0.0, 0.0);
+    /* half-angle pi (the float nearest, 3.14159274 >= pi): every direction, even straight
+     * behind (a = pi), is inside. */
+    light = phong_light_cone(phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, -1.0f),
+                             (float)3.14159265358979, phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
+    ij = phong_light_incident(&light, phong_v3(0.0f, 0.0f, 4.0f), NULL);
+    assert_vec3_exact(ij, 2.0, 1.0, 0.5);
+    /* half-angle 90 deg: a point at exactly 90 deg (cos a = 0) is lit, one just behind is not */
+    light = phong_light_cone(phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, -1.0f), acosf(0.0f),
+                             phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
+    ij = phong_light_incident(&light, phong_v3(4.0f, 0.0f, 0.0f), NULL);
+    assert_vec3_exact(ij, 2.0, 1.0, 0.5);
+    ij = phong_light_incident(&light, phong_v3(4.0f, 0.0f, 0.01f), NULL);
+    assert_vec3_exact(ij, 0.0, 0.0, 0.0);
+}
+
+/* EQ 10: f = min(1, atten / D). Light at (0,0,D) above p = 0, colour (1,0.5,0.25), I = 2. */
+static void test_attenuation_inverse(void **state) {
+    struct {
+        float d;
+        double f;
+    } cases[] = {
+        {4.0f, 0.5},  /* 2/4 = 0.5 (below the clamp) */
+        {8.0f, 0.25}, /* 2/8 */
+        {2.0f, 1.0},  /* 2/2 = 1 exactly */
+        {1.0f, 1.0},  /* min(1, 2) = 1 */
+        {0.5f, 1.0},  /* min(1, 4) = 1 */
+    };
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 1.0f, 0.0f, 0.6f, 0.0f);
+    size_t i;
+    (void)state;
+    env.light_count = 1;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        phong_light light = phong_light_attenuated(phong_v3(0.0f, 0.0f, cases[i].d), 2.0f,
+                                                   phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
+        double f = cases[i].f;
+        phong_vec3 c;
+        assert_vec3_rel(phong_light_incident(&light, phong_v3(0.0f, 0.0f, 0.0f), NULL), 2.0 * f,
+                        1.0 * f, 0.5 * f, REL);
+        env.lights = &light;
+        /* kd*Cd*Ij*n.l = 0.3 * f * (2, 1, 0.5) */
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+        assert_vec3_rel(c, 0.6 * f, 0.3 * f, 0.15 * f, REL);
+    }
+}
+
+/* EQ 11: f = min(1, 1 / (c1 + c2 D + c3 D^2)), light at distance D along +z from p = 0. */
+static void test_attenuation_quadratic(void **state) {
+    struct {
+        float c1, c2, c3, d;
+        double f;
+    } cases[] = {
+        {1.0f, 0.5f, 0.25f, 2.0f, 1.0 / 3.0}, /* 1 + 1 + 1 = 3 */
+        {1.0f, 0.5f, 0.25f, 4.0f, 1.0 / 7.0}, /* 1 + 2 + 4 = 7 */
+        {0.5f, 0.0f, 0.125f, 4.0f, 0.4},      /* 0.5 + 2 = 2.5 -> 0.4 */
+        {0.5f, 0.0f, 0.125f, 2.0f, 1.0},      /* 0.5 + 0.5 = 1 exactly */
+        {0.1f, 0.1f, 0.1f, 1.0f, 1.0},        /* 0.3 -> 1/0.3 = 3.33 -> clamped to 1 */
+        {0.0f, 0.0f, 0.0f, 3.0f, 1.0},        /* all zero: documented f = 1 */
+        {0.0f, 0.0f, 0.0f, 1e6f, 1.0},
+        {0.0f, 0.25f, 0.0f, 8.0f, 0.5}, /* linear only: 0.25*8 = 2 */
+    };
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 1.0f, 0.0f, 0.6f, 0.0f);
+    size_t i;
+    (void)state;
+    env.light_count = 1;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        phong_light light = phong_light_attenuated_quadratic(phong_v3(0.0f, 0.0f, cases[i].d),
+                                                             cases[i].c1, cases[i].c2, cases[i].c3,
+                                                             phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
+        double f = cases[i].f;
+        phong_vec3 c;
+        assert_vec3_rel(phong_light_incident(&light, phong_v3(0.0f, 0.0f, 0.0f), NULL), 2.0 * f,
+                        1.0 * f, 0.5 * f, REL);
+        env.lights = &light;
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+        assert_vec3_rel(c, 0.6 * f, 0.3 * f, 0.15 * f, REL);
+    }
+}
+
+/* Spot + cone + EQ 11 on one light at the origin, axis (0,0,-1), spot 2, cone 45 deg,
+ * c1 = 1, c2 = 0, c3 = 0.04. */
+static void test_composed_spot_cone_attenuation(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 1.0f, 0.0f, 0.6f, 0.0f);
+    phong_light light = phong_light_attenuated_quadratic(phong_v3(0.0f, 0.0f, 0.0f), 1.0f, 0.0f,
+                                                         0.04f, white(), 1.0f);
+    phong_vec3 c;
+    (void)state;
+    light.beam = PHONG_BEAM_SPOT | PHONG_BEAM_CONE;
+    light.axis = phong_v3(0.0f, 0.0f, -1.0f);
+    light.spot_exponent = 2.0f;
+    light.cone_angle = 0.785398163f;
+    env.lights = &light;
+    env.light_count = 1;
+    /* inside: p = (3,0,-4), D = 5, cos a = 0.8 > cos45 = 0.7071. spot 0.8^2 = 0.64,
+     * f = 1/(1 + 0.04*25) = 0.5: Ij = 0.32. n toward the light (-3,0,4): n.l = 1.
+     * kd*Cd*Ij = 0.3*0.32 = 0.096 */
+    assert_vec3_rel(phong_light_incident(&light, phong_v3(3.0f, 0.0f, -4.0f), NULL), 0.32, 0.32,
+                    0.32, REL);
+    c = phong_shade(&env, &mat, phong_v3(3.0f, 0.0f, -4.0f), phong_v3(-3.0f, 0.0f, 4.0f));
+    assert_vec3_rel(c, 0.096, 0.096, 0.096, REL);
+    /* outside: p = (4,0,-3), cos a = 0.6 < 0.7071: 0 (spot alone would give 0.36, f 0.5) */
+    assert_vec3_exact(phong_light_incident(&light, phong_v3(4.0f, 0.0f, -3.0f), NULL), 0.0, 0.0,
+                      0.0);
+    c = phong_shade(&env, &mat, phong_v3(4.0f, 0.0f, -3.0f), phong_v3(-4.0f, 0.0f, 3.0f));
+    assert_vec3_exact(c, 0.0, 0.0, 0.0);
+}
+
+/* Lights sum. Material Cd 0.5, ka 0.4, kd 0.6, ks 0; Ia 0.2; n = +z, p = 0.
+ * ambient 0.4*0.5*0.2 = 0.04 per channel
+ * A directional +z, white, I 1: 0.3*1*(1,1,1) = (0.3, 0.3, 0.3)
+ * B directional at 60 deg, green, I 2: 0.3*0.5*2*(0,1,0) = (0, 0.3, 0)
+ * C directional -z (behind), red, I 5: nothing
+ * D positional at (0,0,4), EQ 10 atten 2 -> f 0.5, blue, I 1: 0.3*0.5*(0,0,1) = (0, 0, 0.15)
+ * total (0.34, 0.64, 0.49) */
+static void test_multiple_lights(void **state) {
+    phong_light lights[4];
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 1.0f, 0.4f, 0.6f, 0.0f);
+    phong_vec3 c;
+    (void)state;
+    lights[0] = phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), white(), 1.0f);
+    lights[1] = phong_light_directional(phong_v3(sqrtf(3.0f), 0.0f, 1.0f),
+                                        phong_v3(0.0f, 1.0f, 0.0f), 2.0f);
+    lights[2] =
+        phong_light_directional(phong_v3(0.0f, 0.0f, -1.0f), phong_v3(1.0f, 0.0f, 0.0f), 5.0f);
+    lights[3] =
+        phong_light_attenuated(phong_v3(0.0f, 0.0f, 4.0f), 2.0f, phong_v3(0.0f, 0.0f, 1.0f), 1.0f);
+    env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
+    env.lights = lights;
+    env.light_count = 4;
+    env.eye = phong_v3(0.0f, 0.0f, 1.0f);
+    c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    assert_vec3_rel(c, 0.34, 0.64, 0.49, REL);
+    /* light_count limits the sum: the first two only -> (0.34, 0.64, 0.34) */
+    env.light_count = 2;
+    c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    assert_vec3_rel(c, 0.34, 0.64, 0.34, REL);
+}
+
+/* ---- viewer and specular models ----------------------------------------------------------------
+ */
+
+/* Specular only, m = 8, light +z so r = +z; p = (1,0,0), n = +z. */
+static void test_viewer_local_vs_infinite(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.0f, 0.0f, 0.4f);
+    phong_light light = phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), white(), 1.0f);
+    phong_vec3 p = phong_v3(1.0f, 0.0f, 0.0f), n = phong_v3(0.0f, 0.0f, 1.0f), local, inf;
+    (void)state;
+    env.lights = &light;
+    env.light_count = 1;
+    env.view_direction = phong_v3(0.0f, 0.0f, 1.0f);
+    /* agree: eye = (1,0,7), eye - p = (0,0,7) -> v = +z = view_direction; r.v = 1 -> 0.4 */
+    env.eye = phong_v3(1.0f, 0.0f, 7.0f);
+    env.viewer = PHONG_VIEWER_LOCAL;
+    local = phong_shade(&env, &mat, p, n);
+    env.viewer = PHONG_VIEWER_INFINITE;
+    inf = phong_shade(&env, &mat, p, n);
+    assert_vec3_rel(local, 0.4, 0.4, 0.4, REL);
+    assert_vec3_rel(inf, 0.4, 0.4, 0.4, REL);
+    /* differ: eye = (0,0,1), eye - p = (-1,0,1), v = (-1,0,1)/sqrt2, r.v = 1/sqrt2,
+     * (1/sqrt2)^8 = 1/16: local 0.4/16 = 0.025; infinite still 0.4 (eye is ignored) */
+    env.eye = phong_v3(0.0f, 0.0f, 1.0f);
+    env.viewer = PHONG_VIEWER_LOCAL;
+    local = phong_shade(&env, &mat, p, n);
+    env.viewer = PHONG_VIEWER_INFINITE;
+    inf = phong_shade(&env, &mat, p, n);
+    assert_vec3_rel(local, 0.025, 0.025, 0.025, 8 * 2.5e-7);
+    assert_vec3_rel(inf, 0.4, 0.4, 0.4, REL);
+    /* infinite: view_direction need not be unit, and is the same at every point:
+     * view (-1,0,1)*3 -> r.v = 1/sqrt2 -> 0.025 at p and at another point */
+    env.view_direction = phong_v3(-3.0f, 0.0f, 3.0f);
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.025, 0.025, 0.025, 8 * 2.5e-7);
+    assert_vec3_rel(phong_shade(&env, &mat, phong_v3(-50.0f, 20.0f, 0.0f), n), 0.025, 0.025, 0.025,
+                    8 * 2.5e-7);
+}
+
+/* Blinn (n.h)^m versus reflection (r.v)^m. Specular only, n = +z, l = (0.6, 0, 0.8). */
+static void test_blinn_vs_reflect(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.0f, 0.0f, 0.4f);
+    phong_light light = phong_light_directional(phong_v3(0.6f, 0.0f, 0.8f), white(), 1.0f);
+    phong_vec3 p = phong_v3(0.0f, 0.0f, 0.0f), n = phong_v3(0.0f, 0.0f, 1.0f);
+    (void)state;
+    env.lights = &light;
+    env.light_count = 1;
+    /* agree: v = r = (0,0,1.6) - l = (-0.6, 0, 0.8): r.v = 1; h = normalize(l + v) =
+     * normalize(0, 0, 1.6) = n, n.h = 1. Both: ks*Cs*Ij = 0.4, for m = 8 and m = 40. */
+    env.eye = phong_v3(-6.0f, 0.0f, 8.0f);
+    env.specular = PHONG_SPECULAR_REFLECT;
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.4, 0.4, 0.4, 8 * 2.5e-7);
+    env.specular = PHONG_SPECULAR_BLINN;
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.4, 0.4, 0.4, 8 * 2.5e-7);
+    mat.m = 40.0f;
+    env.specular = PHONG_SPECULAR_REFLECT;
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.4, 0.4, 0.4, 40 * 2.5e-7);
+    env.specular = PHONG_SPECULAR_BLINN;
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.4, 0.4, 0.4, 40 * 2.5e-7);
+    /* differ: v = n = +z, m = 8.
+     * reflect: r.v = 0.8, 0.8^8 = 0.16777216, *0.4 = 0.067108864
+     * blinn: l + v = (0.6, 0, 1.8), |.| = sqrt(3.6), n.h = 1.8/sqrt(3.6) = 3/sqrt10,
+     *        (n.h)^8 = (9/10)^4 = 0.6561, *0.4 = 0.26244 */
+    mat.m = 8.0f;
+    env.eye = phong_v3(0.0f, 0.0f, 5.0f);
+    env.specular = PHONG_SPECULAR_REFLECT;
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.067108864, 0.067108864, 0.067108864,
+                    8 * 2.5e-7);
+    env.specular = PHONG_SPECULAR_BLINN;
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.26244, 0.26244, 0.26244, 8 * 2.5e-7);
+}
+
+/* Two-sided: p = 0, n = +z; the eye and the light are both behind the surface (-z).
+ * Full material Cd 0.5, Cs 1, m 8, ka 0.4, kd 0.6, ks 0.4, Ia 0.25: ambient 0.05. */
+static void test_two_sided(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.4f, 0.6f, 0.4f);
+    phong_light light = phong_light_directional(phong_v3(0.0f, 0.0f, -1.0f), white(), 1.0f);
+    phong_vec3 p = phong_v3(0.0f, 0.0f, 0.0f), n = phong_v3(0.0f, 0.0f, 1.0f);
+    (void)state;
+    env.ambient = phong_v3(0.25f, 0.25f, 0.25f);
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(0.0f, 0.0f, -5.0f);
+    /* one-sided: n.l = -1 -> ambient only, 0.4*0.5*0.25 = 0.05 */
+    env.two_sided = 0;
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.05, 0.05, 0.05, REL);
+    /* two-sided: n -> -z, n.l = 1, r = -z = v, r.v = 1:
+     * 0.05 + kd*Cd + ks*Cs = 0.05 + 0.3 + 0.4 = 0.75 */
+    env.two_sided = 1;
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.75, 0.75, 0.75, REL);
+    /* same as one-sided with the normal reversed by hand */
+    env.two_sided = 0;
+    assert_vec3_rel(phong_shade(&env, &mat, p, phong_v3(0.0f, 0.0f, -1.0f)), 0.75, 0.75, 0.75, REL);
+    /* two-sided, eye behind, light in front (+z): with n reversed n.l = -1 -> ambient only */
+    env.two_sided = 1;
+    light = phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), white(), 1.0f);
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.05, 0.05, 0.05, REL);
+    /* two-sided, eye in front: nothing reversed, front light fully lit: 0.75 */
+    env.eye = phong_v3(0.0f, 0.0f, 5.0f);
+    assert_vec3_rel(phong_shade(&env, &mat, p, n), 0.75, 0.75, 0.75, REL);
+}
+
+/* ---- phong_light_incident, validation, degenerate input ----------------------------------------
+ */
+
+static void test_light_incident(void **state) {
+    phong_light light;
+    phong_vec3 ij, l;
+    (void)state;
+    /* directional toward (0,3,4): l = (0, 0.6, 0.8), Ij = I c = 3*(1, 0.5, 0.25) */
+    light = phong_light_directional(phong_v3(0.0f, 3.0f, 4.0f), phong_v3(1.0f, 0.5f, 0.25f), 3.0f);
+    ij = phong_light_incident(&light, phong_v3(10.0f, -20.0f, 30.0f), &l);
+    assert_vec3_rel(ij, 3.0, 1.5, 0.75, REL);
+    assert_vec3_close(l, 0.0, 0.6, 0.8, 1e-7);
+    /* positional at p + (1, 2, 2)*2: D = 6, l = (1, 2, 2)/3, no attenuation: Ij = I c */
+    light = phong_light_positional(phong_v3(3.0f, 3.0f, 7.0f), phong_v3(1.0f, 0.5f, 0.25f), 3.0f);
+    ij = phong_light_incident(&light, phong_v3(1.0f, -1.0f, 3.0f), &l);
+    assert_vec3_rel(ij, 3.0, 1.5, 0.75, REL);
+    assert_vec3_close(l, 1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0, 1e-7);
+    /* l may be NULL */
+    ij = phong_light_incident(&light, phong_v3(1.0f, -1.0f, 3.0f), NULL);
+    assert_vec3_rel(ij, 3.0, 1.5, 0.75, REL);
+    /* light at the point (D = 0): documented to add nothing; no NaN */
+    ij = phong_light_incident(&light, phong_v3(3.0f, 3.0f, 7.0f), &l);
+    assert_vec3_exact(ij, 0.0, 0.0, 0.0);
+    assert_true(vec3_finite(l));
+}
+
+/* A light exactly at the shaded point adds nothing to phong_shade either. */
+static void test_light_at_point(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.4f, 0.6f, 0.4f);
+    phong_light light = phong_light_attenuated(phong_v3(1.0f, 2.0f, 3.0f), 1.0f, white(), 1.0f);
+    phong_vec3 c;
+    (void)state;
+    env.ambient = phong_v3(0.25f, 0.25f, 0.25f);
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(1.0f, 2.0f, 8.0f);
+    c = phong_shade(&env, &mat, phong_v3(1.0f, 2.0f, 3.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    assert_vec3_rel(c, 0.05, 0.05, 0.05, REL); /* ambient 0.4*0.5*0.25 */
+}
+
+static void test_validate(void **state) {
+    phong_light lights[3];
+    phong_lighting env = env_empty();
+    phong_material mat = phong_material_plastic();
+    phong_light bad;
+    float *fields[16];
+    int nf = 0, i;
+    (void)state;
+    lights[0] = phong_light_directional(phong_v3(0.0f, 1.0f, 1.0f), white(), 1.0f);
+    lights[1] = phong_light_spot(phong_v3(0.0f, 0.0f, 5.0f), phong_v3(0.0f, 0.0f, -1.0f), 4.0f,
+                                 white(), 2.0f);
+    lights[1].beam |= PHONG_BEAM_CONE;
+    lights[1].cone_angle = 0.5f;
+    lights[2] = phong_light_attenuated_quadratic(phong_v3(1.0f, 1.0f, 1.0f), 1.0f, 0.1f, 0.01f,
+                                                 white(), 1.0f);
+    env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
+    env.lights = lights;
+    env.light_count = 3;
+    env.eye = phong_v3(0.0f, 0.0f, 5.0f);
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    env.viewer = PHONG_VIEWER_INFINITE;
+    env.view_direction = phong_v3(0.0f, 0.0f, 1.0f);
+    env.specular = PHONG_SPECULAR_BLINN;
+    env.two_sided = 1;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+
+    /* NaN or infinity in any float field of a light */
+    bad = lights[1];
+    fields[nf++] = &bad.color.x;
+    fields[nf++] = &bad.color.z;
+    fields[nf++] = &bad.intensity;
+    fields[nf++] = &bad.direction.y;
+    fields[nf++] = &bad.position.x;
+    fields[nf++] = &bad.axis.z;
+    fields[nf++] = &bad.spot_exponent;
+    fields[nf++] = &bad.cone_angle;
+    fields[nf++] = &bad.atten;
+    fields[nf++] = &bad.c1;
+    fields[nf++] = &bad.c2;
+    fields[nf++] = &bad.c3;
+    env.lights = &bad;
+    env.light_count = 1;
+    for (i = 0; i < nf; i++) {
+        float saved = *fields[i];
+        *fields[i] = NAN;
+        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_NON_FINITE);
+        *fields[i] = INFINITY;
+        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_NON_FINITE);
+        *fields[i] = saved;
+        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    }
+    /* negative c1 (EQ 11 coefficient) */
+    bad = lights[2];
+    bad.c1 = -0.5f;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_LIGHT);
+    /* negative specular exponent */
+    env.lights = lights;
+    env.light_count = 3;
+    mat.m = -1.0f;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_MATERIAL);
+    mat = phong_material_plastic();
+    /* NaN in the material */
+    mat.kd = NAN;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_NON_FINITE);
+    mat = phong_material_plastic();
+    /* light_count > 0 with lights NULL */
+    env.lights = NULL;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_INVALID_ARGUMENT);
+    /* light_count 0 with lights NULL is fine */
+    env.light_count = 0;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    /* negative light_count */
+    env.light_count = -1;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_INVALID_ARGUMENT);
+    env.light_count = 0;
+    /* NULL env, NULL material */
+    assert_int_equal(phong_lighting_validate(NULL, &mat), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_lighting_validate(&env, NULL), PHONG_ERROR_INVALID_ARGUMENT);
+}
+
+/* Zero-length normal: no diffuse or specular, ambient only, no NaN. */
+static void test_zero_normal(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.4f, 0.6f, 0.4f);
+    phong_light lights[2];
+    phong_vec3 c;
+    int blinn;
+    (void)state;
+    lights[0] = phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), white(), 1.0f);
+    lights[1] = phong_light_positional(phong_v3(0.0f, 0.0f, 3.0f), white(), 1.0f);
+    env.ambient = phong_v3(0.25f, 0.5f, 1.0f);
+    env.lights = lights;
+    env.light_count = 2;
+    env.eye = phong_v3(0.0f, 0.0f, 5.0f);
+    for (blinn = 0; blinn <= 1; blinn++) {
+        env.specular = blinn ? PHONG_SPECULAR_BLINN : PHONG_SPECULAR_REFLECT;
+        env.two_sided = blinn;
+        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 0.0f));
+        assert_true(vec3_finite(c));
+        /* 0.4*0.5*(0.25, 0.5, 1) = (0.05, 0.1, 0.2) */
+        assert_vec3_rel(c, 0.05, 0.1, 0.2, REL);
+    }
+}
+
+/* ---- vector helpers ----------------------------------------------------------------------------
+ */
+
+static void test_normalize_length(void **state) {
+    (void)state;
+    /* zero -> zero (not NaN) */
+    assert_vec3_exact(phong_normalize(phong_v3(0.0f, 0.0f, 0.0f)), 0.0, 0.0, 0.0);
+    /* non-finite -> zero (documented) */
+    assert_vec3_exact(phong_normalize(phong_v3(INFINITY, 0.0f, 0.0f)), 0.0, 0.0, 0.0);
+    /* (1, 2, 2) * s has length 3 s: unit (1/3, 2/3, 2/3), whatever s */
+    assert_vec3_close(phong_normalize(phong_v3(1.0f, 2.0f, 2.0f)), 1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0,
+                      1e-7);
+    assert_vec3_close(phong_normalize(phong_v3(1e-30f, 2e-30f, 2e-30f)), 1.0 / 3.0, 2.0 / 3.0,
+                      2.0 / 3.0, 1e-7); /* squares 1e-60 underflow float */
+    assert_vec3_close(phong_normalize(phong_v3(1e30f, -2e30f, 2e30f)), 1.0 / 3.0, -2.0 / 3.0,
+                      2.0 / 3.0, 1e-7); /* squares 1e60 overflow float */
+    assert_vec3_close(phong_normalize(phong_v3(0.0f, 0.0f, -1e-30f)), 0.0, 0.0, -1.0, 1e-7);
+    assert_vec3_close(phong_normalize(phong_v3(0.0f, 1e30f, 0.0f)), 0.0, 1.0, 0.0, 1e-7);
+    /* FLT_MAX components: |v| = sqrt2 FLT_MAX is not a float, v/|v| is */
+    assert_vec3_close(phong_normalize(phong_v3(FLT_MAX, FLT_MAX, 0.0f)), 0.70710678118,
+                      0.70710678118, 0.0, 1e-7);
+    /* lengths: 3-4-5 triangles at both ends of the range, relative 1e-6 */
+    assert_rel(phong_length(phong_v3(3e30f, 4e30f, 0.0f)), 5e30, REL);
+    assert_rel(phong_length(phong_v3(3e-30f, 4e-30f, 0.0f)), 5e-30, REL);
+    assert_rel(phong_length(phong_v3(0.0f, -3.0f, 4.0f)), 5.0, REL);
+    assert_rel(phong_length(phong_v3(2e-30f, -1e-30f, 2e-30f)), 3e-30, REL);
+    assert_rel(phong_length(phong_v3(0.0f, 0.0f, -FLT_MAX)), (double)FLT_MAX, REL);
+    assert_true(phong_length(phong_v3(0.0f, 0.0f, 0.0f)) == 0.0f);
+}
+
+/* Denormal (subnormal) components are finite, non-zero vectors: a unit result, no NaN.
+ * 3*2^-140 and 4*2^-140 are exact subnormal floats; their length is 5*2^-140 exactly. */
+static void test_normalize_denormal(void **state) {
+    phong_lighting env = env_empty();
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.4f, 0.6f, 0.4f);
+    phong_light light = phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), white(), 1.0f);
+    (void)state;
+    assert_rel(phong_length(phong_v3(ldexpf(3.0f, -140), ldexpf(4.0f, -140), 0.0f)),
+               ldexp(5.0, -140), REL);
+    assert_vec3_close(phong_normalize(phong_v3(ldexpf(3.0f, -140), ldexpf(4.0f, -140), 0.0f)), 0.6,
+                      0.8, 0.0, 1e-7);
+    assert_vec3_close(phong_normalize(phong_v3(0.0f, 1e-40f, 0.0f)), 0.0, 1.0, 0.0, 1e-7);
+    /* phong_light_incident: a positional light a subnormal distance 1e-40 from p along +x is not
+     * at p (D = 1e-40 > 0), so l is the unit (1, 0, 0) and Ij = I c = (1, 1, 1) */
+    {
+        phong_light pl = phong_light_positional(phong_v3(1e-40f, 0.0f, 0.0f), white(), 1.0f);
+        phong_vec3 l = phong_v3(0.0f, 0.0f, 0.0f);
+        assert_vec3_rel(phong_light_incident(&pl, phong_v3(0.0f, 0.0f, 0.0f), &l), 1.0, 1.0, 1.0,
+                        REL);
+        assert_vec3_close(l, 1.0, 0.0, 0.0, 1e-7);
+    }
+    /* phong_shade with a subnormal normal: finite and non-negative (ambient only, as for a zero
+     * normal, or lit as by +z: 0.3 + 0.4 = 0.7 -- both defensible; NaN is not) */
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(0.0f, 0.0f, 5.0f);
+    {
+        phong_vec3 c =
+            phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1e-40f));
+        assert_true(vec3_finite(c));
+        assert_true(c.x >= 0.0f && c.y >= 0.0f && c.z >= 0.0f);
+    }
+}
+
+/* Documented: "the zero vector when v is zero or not finite (never NaN)", NaN in any one
+ * component included (not only all three). */
+static void test_normalize_nan(void **state) {
+    (void)state;
+    assert_vec3_exact(phong_normalize(phong_v3(NAN, NAN, NAN)), 0.0, 0.0, 0.0);
+    assert_vec3_exact(phong_normalize(phong_v3(NAN, 1.0f, 0.0f)), 0.0, 0.0, 0.0);
+    assert_vec3_exact(phong_normalize(phong_v3(0.0f, 2.0f, NAN)), 0.0, 0.0, 0.0);
+    assert_vec3_exact(phong_normalize(phong_v3(1.0f, NAN, 1e30f)), 0.0, 0.0, 0.0);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ambient_only),
+        cmocka_unit_test(test_diffuse_angles),
+        cmocka_unit_test(test_light_perpendicular),
+        cmocka_unit_test(test_light_behind_no_specular),
+        cmocka_unit_test(test_specular_angles),
+        cmocka_unit_test(test_specular_negative_rv),
+        cmocka_unit_test(test_specular_m_zero),
+        cmocka_unit_test(test_directional_non_unit),
+        cmocka_unit_test(test_light_color_intensity),
+        cmocka_unit_test(test_spot_factor),
+        cmocka_unit_test(test_spot_shade),
+        cmocka_unit_test(test_cone),
+        cmocka_unit_test(test_cone_boundary),
+        cmocka_unit_test(test_attenuation_inverse),
+        cmocka_unit_test(test_attenuation_quadratic),
+        cmocka_unit_test(test_composed_spot_cone_attenuation),
+        cmocka_unit_test(test_multiple_lights),
+        cmocka_unit_test(test_viewer_local_vs_infinite),
+        cmocka_unit_test(test_blinn_vs_reflect),
+        cmocka_unit_test(test_two_sided),
+        cmocka_unit_test(test_light_incident),
+        cmocka_unit_test(test_light_at_point),
+        cmocka_unit_test(test_validate),
+        cmocka_unit_test(test_zero_normal),
+        cmocka_unit_test(test_normalize_length),
+        cmocka_unit_test(test_normalize_denormal),
+        cmocka_unit_test(test_normalize_nan),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
