@@ -433,6 +433,11 @@ typedef struct phong_render {
      * whole target. Tiles of one frame drawn separately give the same bits as
      * the whole frame drawn at once. */
     int x0, y0, x1, y1;
+    /* Optional caller-owned working memory of scratch_bytes bytes, aligned
+     * as malloc aligns (see phong_draw_scratch_bytes). When it is large
+     * enough, the draw allocates nothing; otherwise it allocates its own. */
+    void *scratch;
+    size_t scratch_bytes;
 } phong_render;
 
 /* Counters a draw adds to (the caller zeroes them). */
@@ -445,11 +450,17 @@ typedef struct phong_stats {
     long pixels;     /* fragments that passed the depth test and were written */
 } phong_stats;
 
+/* Bytes of working memory a draw of this mesh with light_count lights
+ * needs (transformed vertices and eye-space lights; about 80 bytes a vertex). */
+PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count);
+
 /* Draws mesh into t. Lighting happens in eye space: lights are transformed
  * by r->view, the eye is the camera (env->eye and env->view_direction are
  * not used; an infinite viewer looks along -Z, so v = +Z in eye space).
- * Missing vertex normals are computed (mean rule) for Gouraud and Phong
- * shading into a temporary buffer: the only allocation of a draw. */
+ * A draw allocates its working memory unless r->scratch provides it, and,
+ * when Gouraud or Phong shading needs vertex normals the mesh lacks, a
+ * temporary copy of the mesh with mean-rule normals (phong_mesh_normals).
+ * The per-pixel path never allocates. */
 PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
                                 const phong_lighting *env, const phong_render *r,
                                 phong_stats *stats);
@@ -946,6 +957,28 @@ PHONG__FN phong__plight phong__prepare_light(const phong_light *l) {
     return p;
 }
 
+/* Integer exponents up to this use repeated squaring (exact control flow,
+ * vectorisable, relative error below about e * 2^-24, the same order as the
+ * error x^e inherits from the last bit of x); others use powf. */
+#define PHONG__POWI_MAX 65536.0f
+
+static inline int phong__powi_ok(float e) {
+    return e >= 1.0f && e <= PHONG__POWI_MAX && e == (float)(int)e;
+}
+
+/* x^e by squaring, x in [0, 1]; squares below FLT_MIN are flushed to 0. */
+static inline float phong__powi01(float x, unsigned e) {
+    float r = 1.0f;
+    while (e) {
+        if (e & 1u)
+            r *= x;
+        e >>= 1;
+        x *= x;
+        x = x >= FLT_MIN ? x : 0.0f;
+    }
+    return r;
+}
+
 /* x^e for x in [0, 1] (inputs a rounding error above 1 are taken as 1),
  * e >= 0, with 0^0 = 1 and results below FLT_MIN flushed to 0 so no
  * denormal leaks into the sums. */
@@ -957,7 +990,7 @@ static inline float phong__pow01(float x, float e) {
         return 0.0f;
     if (x >= 1.0f)
         return 1.0f;
-    r = powf(x, e);
+    r = phong__powi_ok(e) ? phong__powi01(x, (unsigned)e) : powf(x, e);
     return r >= FLT_MIN ? r : 0.0f;
 }
 
@@ -1559,9 +1592,9 @@ done:
 }
 
 /* ---- draw: shared state ------------------------------------------------------
- * A draw runs: vertex stage (transform, normals, Gouraud lighting) -> clip
- * (near/far planes and a guard band of twice the viewport) -> setup (divide,
- * viewport, snap to 1/256 pixel, cull, plane equations) -> scanline raster
+ * A draw runs: vertex stage (transform, normals, Gouraud lighting, screen
+ * position) -> clip (near/far planes and a guard band of twice the viewport)
+ * -> setup (snap to 1/256 pixel, cull, plane equations) -> scanline raster
  * (exact integer edge walking, top-left rule) -> span shading -> target. */
 
 /* What the per-pixel lighting of one draw needs (chosen once per draw). */
@@ -1575,9 +1608,10 @@ done:
 #define PHONG__F_VCOLOR    128u /* per-vertex diffuse colour */
 #define PHONG__F_ALL       255u
 
-#define PHONG__GUARD    2.0f /* clip x and y at +-2 w: screen within [-W/2, 3W/2) */
+#define PHONG__GUARD    2.0f /* clip x and y at +-2 w: screen within [-W/2, 3W/2] */
 #define PHONG__SUB      256  /* sub-pixel steps: coordinates snap to 1/256 pixel */
 #define PHONG__MAX_VARY 9    /* eye position, normal, colour */
+#define PHONG__CHUNK    16   /* pixels shaded together (structure of arrays) */
 
 typedef struct phong__shader {
     const phong__plight *lights;
@@ -1588,71 +1622,244 @@ typedef struct phong__shader {
     float kd;
     unsigned feat; /* what this scene needs (PHONG__F_*) */
     int blinn, two_sided;
+    int powi; /* m is a small integer: pow by squaring */
+    unsigned powi_e;
 } phong__shader;
 
-/* The equation in eye space, doing only what `feat` allows. With feat =
- * PHONG__F_ALL every choice is made at run time; a narrower constant feat
- * compiles the unneeded work away. Both give the same bits: what is left out
- * is exactly a multiplication by 1 or an addition of 0. */
+/* The equation in eye space for one point (flat facets, Gouraud vertices). */
 static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p, phong_vec3 n,
-                                          phong_vec3 cd, unsigned feat) {
-    phong_vec3 c, v = phong_v3(0.0f, 0.0f, 1.0f), kd_cd = sh->surf.kd_cd;
-    int j;
-    if ((feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL))
+                                          phong_vec3 cd) {
+    phong__surface s = sh->surf;
+    phong_vec3 v = phong_v3(0.0f, 0.0f, 1.0f), c;
+    if (sh->feat & PHONG__F_LOCAL)
         v = phong_normalize(phong_scale(p, -1.0f));
-    if ((feat & PHONG__F_TWO_SIDED) && sh->two_sided && phong_dot(n, v) < 0.0f)
+    if (sh->two_sided && phong_dot(n, v) < 0.0f)
         n = phong_scale(n, -1.0f);
-    if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
-        kd_cd = phong_scale(cd, sh->kd);
+    if (sh->feat & PHONG__F_VCOLOR) {
+        s.kd_cd = phong_scale(cd, sh->kd);
         c = phong_mul(cd, sh->ka_ia);
     } else {
         c = sh->ambient;
     }
-    for (j = 0; j < sh->light_count; j++) {
-        const phong__plight *L = &sh->lights[j];
-        phong_vec3 l = L->dir, ij = L->ij;
-        float nl;
-        if ((feat & PHONG__F_POS) && L->positional) {
-            phong_vec3 dv = phong_sub(L->pos, p);
-            float d2 = phong_dot(dv, dv), d;
-            if (d2 >= FLT_MIN && d2 <= FLT_MAX) {
-                d = sqrtf(d2);
-                l = phong_scale(dv, 1.0f / d);
-            } else {
-                d = phong_length(dv);
-                if (!(d > 0.0f))
-                    continue;
-                l = phong_normalize(dv);
+    return phong_add(c, phong__light_sum(sh->lights, sh->light_count, &s, p, n, v));
+}
+
+/* ---- draw: per-pixel lighting, a chunk of pixels at a time ------------------
+ * Structure of arrays, so the compiler can vectorise the loops. `feat` is a
+ * compile-time constant in each kernel: with PHONG__F_ALL every choice is made
+ * at run time; a narrower mask compiles the unneeded work away. Both give the
+ * same bits, because what is left out is exactly a multiplication by 1 or an
+ * addition of 0. */
+
+typedef struct phong__batch {
+    float px[PHONG__CHUNK], py[PHONG__CHUNK], pz[PHONG__CHUNK];
+    float nx[PHONG__CHUNK], ny[PHONG__CHUNK], nz[PHONG__CHUNK];
+    float dr[PHONG__CHUNK], dg[PHONG__CHUNK], db[PHONG__CHUNK]; /* per-pixel Cd */
+    float r[PHONG__CHUNK], g[PHONG__CHUNK], b[PHONG__CHUNK];    /* result */
+} phong__batch;
+
+#if defined(__SSE__) || defined(_M_X64)
+#include <xmmintrin.h>
+#define PHONG__SSE 1
+#endif
+
+/* out[j] = sqrt(in[j]): correctly rounded either way, so SSE and plain C agree
+ * bit for bit (the library call sqrtf cannot be vectorised because of errno). */
+static inline void phong__sqrt_n(float *out, const float *in) {
+    const int n = PHONG__CHUNK;
+    int j = 0;
+#ifdef PHONG__SSE
+    for (; j + 4 <= n; j += 4)
+        _mm_storeu_ps(out + j, _mm_sqrt_ps(_mm_loadu_ps(in + j)));
+#endif
+    for (; j < n; j++)
+        out[j] = sqrtf(in[j]);
+}
+
+/* Normalises (x, y, z)[0..n) in place with phong_normalize's exact result:
+ * v * (1 / sqrt(v.v)) when v.v is a normal float, the careful path otherwise. */
+static inline void phong__normalize_n(float *x, float *y, float *z) {
+    const int n = PHONG__CHUNK;
+    float d[PHONG__CHUNK], s[PHONG__CHUNK];
+    int j, bad = 0;
+    for (j = 0; j < n; j++)
+        d[j] = x[j] * x[j] + y[j] * y[j] + z[j] * z[j];
+    phong__sqrt_n(s, d);
+    for (j = 0; j < n; j++) {
+        int ok = d[j] >= FLT_MIN && d[j] <= FLT_MAX;
+        s[j] = ok ? 1.0f / s[j] : 1.0f;
+        bad |= !ok;
+    }
+    if (bad)
+        for (j = 0; j < n; j++)
+            if (!(d[j] >= FLT_MIN && d[j] <= FLT_MAX)) {
+                phong_vec3 v = phong_normalize(phong_v3(x[j], y[j], z[j]));
+                x[j] = v.x;
+                y[j] = v.y;
+                z[j] = v.z;
             }
-            if (feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) {
-                float f = phong__beam_factor(L, l, d);
-                if (f == 0.0f)
-                    continue;
-                ij = phong_scale(ij, f);
+    for (j = 0; j < n; j++) {
+        x[j] *= s[j];
+        y[j] *= s[j];
+        z[j] *= s[j];
+    }
+}
+
+/* out[j] = phong__pow01(x[j], e) */
+static inline void phong__pow01_n(float *out, const float *x, const phong__shader *sh, float e) {
+    const int n = PHONG__CHUNK;
+    int j;
+    if (sh->powi) {
+        float b[PHONG__CHUNK];
+        unsigned k = sh->powi_e;
+        for (j = 0; j < n; j++) {
+            b[j] = x[j] > 0.0f ? (x[j] < 1.0f ? x[j] : 1.0f) : 0.0f;
+            out[j] = 1.0f;
+        }
+        while (k) {
+            if (k & 1u)
+                for (j = 0; j < n; j++)
+                    out[j] *= b[j];
+            k >>= 1;
+            for (j = 0; j < n; j++) {
+                b[j] *= b[j];
+                b[j] = b[j] >= FLT_MIN ? b[j] : 0.0f;
             }
         }
-        nl = phong_dot(n, l);
-        if (!(nl > 0.0f))
-            continue;
-        if (feat & PHONG__F_SPEC) {
-            float sp;
-            if ((feat & PHONG__F_BLINN) && sh->blinn) {
-                sp = phong__pow01(phong_dot(n, phong_normalize(phong_add(l, v))), sh->surf.m);
-            } else {
-                phong_vec3 r = phong_sub(phong_scale(n, 2.0f * nl), l);
-                sp = phong__pow01(phong_dot(r, v), sh->surf.m);
-            }
-            c.x += ij.x * (kd_cd.x * nl + sh->surf.ks_cs.x * sp);
-            c.y += ij.y * (kd_cd.y * nl + sh->surf.ks_cs.y * sp);
-            c.z += ij.z * (kd_cd.z * nl + sh->surf.ks_cs.z * sp);
+        for (j = 0; j < n; j++)
+            out[j] = out[j] >= FLT_MIN ? out[j] : 0.0f;
+    } else {
+        for (j = 0; j < n; j++)
+            out[j] = phong__pow01(x[j], e);
+    }
+}
+
+static inline void phong__shade_batch(const phong__shader *sh, phong__batch *B, unsigned feat) {
+    const int n = PHONG__CHUNK;
+    float vx[PHONG__CHUNK], vy[PHONG__CHUNK], vz[PHONG__CHUNK];
+    float kr[PHONG__CHUNK], kg[PHONG__CHUNK], kb[PHONG__CHUNK];
+    float lx[PHONG__CHUNK], ly[PHONG__CHUNK], lz[PHONG__CHUNK];
+    float nl[PHONG__CHUNK], f[PHONG__CHUNK], t[PHONG__CHUNK], sp[PHONG__CHUNK];
+    const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
+    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
+    int j, li;
+    phong__normalize_n(B->nx, B->ny, B->nz);
+    for (j = 0; j < n; j++) {
+        vx[j] = local ? -B->px[j] : 0.0f;
+        vy[j] = local ? -B->py[j] : 0.0f;
+        vz[j] = local ? -B->pz[j] : 1.0f;
+    }
+    if (local)
+        phong__normalize_n(vx, vy, vz);
+    if ((feat & PHONG__F_TWO_SIDED) && sh->two_sided)
+        for (j = 0; j < n; j++) {
+            float s = B->nx[j] * vx[j] + B->ny[j] * vy[j] + B->nz[j] * vz[j] < 0.0f ? -1.0f : 1.0f;
+            B->nx[j] *= s;
+            B->ny[j] *= s;
+            B->nz[j] *= s;
+        }
+    for (j = 0; j < n; j++) {
+        if (vcolor) {
+            kr[j] = B->dr[j] * sh->kd;
+            kg[j] = B->dg[j] * sh->kd;
+            kb[j] = B->db[j] * sh->kd;
+            B->r[j] = B->dr[j] * sh->ka_ia.x;
+            B->g[j] = B->dg[j] * sh->ka_ia.y;
+            B->b[j] = B->db[j] * sh->ka_ia.z;
         } else {
-            c.x += ij.x * (kd_cd.x * nl);
-            c.y += ij.y * (kd_cd.y * nl);
-            c.z += ij.z * (kd_cd.z * nl);
+            kr[j] = sh->surf.kd_cd.x;
+            kg[j] = sh->surf.kd_cd.y;
+            kb[j] = sh->surf.kd_cd.z;
+            B->r[j] = sh->ambient.x;
+            B->g[j] = sh->ambient.y;
+            B->b[j] = sh->ambient.z;
         }
     }
-    return c;
+    for (li = 0; li < sh->light_count; li++) {
+        const phong__plight *L = &sh->lights[li];
+        if ((feat & PHONG__F_POS) && L->positional) {
+            float d2[PHONG__CHUNK], d[PHONG__CHUNK];
+            int bad = 0;
+            for (j = 0; j < n; j++) {
+                lx[j] = L->pos.x - B->px[j];
+                ly[j] = L->pos.y - B->py[j];
+                lz[j] = L->pos.z - B->pz[j];
+                d2[j] = lx[j] * lx[j] + ly[j] * ly[j] + lz[j] * lz[j];
+            }
+            phong__sqrt_n(d, d2);
+            for (j = 0; j < n; j++) {
+                int ok = d2[j] >= FLT_MIN && d2[j] <= FLT_MAX;
+                float inv = ok ? 1.0f / d[j] : 1.0f;
+                lx[j] *= inv;
+                ly[j] *= inv;
+                lz[j] *= inv;
+                f[j] = 1.0f;
+                bad |= !ok;
+            }
+            if (bad)
+                for (j = 0; j < n; j++)
+                    if (!(d2[j] >= FLT_MIN && d2[j] <= FLT_MAX)) {
+                        phong_vec3 dv = phong_v3(lx[j], ly[j], lz[j]), l = phong_normalize(dv);
+                        d[j] = phong_length(dv);
+                        lx[j] = l.x;
+                        ly[j] = l.y;
+                        lz[j] = l.z;
+                        f[j] = d[j] > 0.0f ? 1.0f : 0.0f; /* light at the point: no direction */
+                    }
+            if (feat & (PHONG__F_BEAM | PHONG__F_ATTEN))
+                for (j = 0; j < n; j++)
+                    if (f[j] != 0.0f)
+                        f[j] = phong__beam_factor(L, phong_v3(lx[j], ly[j], lz[j]), d[j]);
+        } else {
+            for (j = 0; j < n; j++) {
+                lx[j] = L->dir.x;
+                ly[j] = L->dir.y;
+                lz[j] = L->dir.z;
+                f[j] = 1.0f;
+            }
+        }
+        for (j = 0; j < n; j++)
+            nl[j] = B->nx[j] * lx[j] + B->ny[j] * ly[j] + B->nz[j] * lz[j];
+        if (feat & PHONG__F_SPEC) {
+            if ((feat & PHONG__F_BLINN) && sh->blinn) {
+                float hx[PHONG__CHUNK], hy[PHONG__CHUNK], hz[PHONG__CHUNK];
+                for (j = 0; j < n; j++) {
+                    hx[j] = lx[j] + vx[j];
+                    hy[j] = ly[j] + vy[j];
+                    hz[j] = lz[j] + vz[j];
+                }
+                phong__normalize_n(hx, hy, hz);
+                for (j = 0; j < n; j++)
+                    t[j] = B->nx[j] * hx[j] + B->ny[j] * hy[j] + B->nz[j] * hz[j];
+            } else {
+                for (j = 0; j < n; j++) {
+                    float k2 = 2.0f * nl[j]; /* r = 2 n (n.l) - l, EQ 6 */
+                    float rx = B->nx[j] * k2 - lx[j], ry = B->ny[j] * k2 - ly[j],
+                          rz = B->nz[j] * k2 - lz[j];
+                    t[j] = rx * vx[j] + ry * vy[j] + rz * vz[j];
+                }
+            }
+            phong__pow01_n(sp, t, sh, sh->surf.m);
+            for (j = 0; j < n; j++) {
+                int lit = nl[j] > 0.0f && f[j] != 0.0f;
+                float ir = L->ij.x * f[j], ig = L->ij.y * f[j], ib = L->ij.z * f[j];
+                B->r[j] += lit ? ir * (kr[j] * nl[j] + sh->surf.ks_cs.x * sp[j]) : 0.0f;
+                B->g[j] += lit ? ig * (kg[j] * nl[j] + sh->surf.ks_cs.y * sp[j]) : 0.0f;
+                B->b[j] += lit ? ib * (kb[j] * nl[j] + sh->surf.ks_cs.z * sp[j]) : 0.0f;
+            }
+        } else {
+            for (j = 0; j < n; j++) {
+                int lit = nl[j] > 0.0f && f[j] != 0.0f;
+                float ir = L->ij.x * f[j], ig = L->ij.y * f[j], ib = L->ij.z * f[j];
+                B->r[j] += lit ? ir * (kr[j] * nl[j]) : 0.0f;
+                B->g[j] += lit ? ig * (kg[j] * nl[j]) : 0.0f;
+                B->b[j] += lit ? ib * (kb[j] * nl[j]) : 0.0f;
+            }
+        }
+    }
 }
+
+/* ---- draw: spans ------------------------------------------------------------- */
 
 /* A triangle after setup: plane equations a(x, y) = a0 + dadx (x - ix) +
  * dady (y - iy), evaluated at each pixel centre directly (no running sums),
@@ -1660,10 +1867,11 @@ static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p,
 typedef struct phong__tri {
     int ix, iy;           /* reference pixel (its centre is the planes' origin) */
     float z0, dzdx, dzdy; /* depth */
-    float w0, dwdx, dwdy; /* 1/w (perspective) */
+    float w0, dwdx, dwdy; /* 1/w (perspective); 1 and 0 for affine */
     float wmin, wmax;     /* range of 1/w over the vertices: interpolants stay inside */
     float a0[PHONG__MAX_VARY], dadx[PHONG__MAX_VARY], dady[PHONG__MAX_VARY];
-    phong_vec3 flat; /* flat shading colour */
+    phong_vec3 flat;        /* flat shading colour */
+    unsigned char flat8[4]; /* and as stored in rgba8 */
 } phong__tri;
 
 typedef struct phong__ctx {
@@ -1674,27 +1882,48 @@ typedef struct phong__ctx {
     long pixels;
 } phong__ctx;
 
-/* Writes one shaded pixel to every colour buffer the target has. */
-static inline void phong__store(phong_target *t, size_t i, phong_vec3 c) {
-    if (t->rgb) {
-        t->rgb[3 * i] = c.x;
-        t->rgb[3 * i + 1] = c.y;
-        t->rgb[3 * i + 2] = c.z;
-    }
-    if (t->rgba8) {
-        unsigned char *o = t->rgba8 + 4 * i;
-        o[0] = phong__to8(c.x, t->srgb);
-        o[1] = phong__to8(c.y, t->srgb);
-        o[2] = phong__to8(c.z, t->srgb);
-        o[3] = 255;
-    }
-}
-
 #define PHONG__MODE_FLAT    0
 #define PHONG__MODE_GOURAUD 1
 #define PHONG__MODE_PHONG   2
 
-/* One span [xa, xb) of row y: depth test, then colour by mode. */
+/* Stores colours r, g, b of the k pixels at x0 + idx[j] of row `row`. */
+static inline void phong__store_n(phong_target *t, size_t row, int x0, const int *idx, int k,
+                                  const float *r, const float *g, const float *b) {
+    int j;
+    if (t->rgb)
+        for (j = 0; j < k; j++) {
+            float *o = t->rgb + 3 * (row + (size_t)(x0 + idx[j]));
+            o[0] = r[j];
+            o[1] = g[j];
+            o[2] = b[j];
+        }
+    if (t->rgba8) {
+        unsigned char *base = t->rgba8 + 4 * (row + (size_t)x0);
+        if (t->srgb) {
+            for (j = 0; j < k; j++) {
+                unsigned char *o = base + 4 * idx[j];
+                o[0] = phong__to8(r[j], 1);
+                o[1] = phong__to8(g[j], 1);
+                o[2] = phong__to8(b[j], 1);
+                o[3] = 255;
+            }
+        } else {
+            for (j = 0; j < k; j++) {
+                unsigned char *o = base + 4 * idx[j];
+                float cr = r[j] > 0.0f ? (r[j] < 1.0f ? r[j] : 1.0f) : 0.0f;
+                float cg = g[j] > 0.0f ? (g[j] < 1.0f ? g[j] : 1.0f) : 0.0f;
+                float cb = b[j] > 0.0f ? (b[j] < 1.0f ? b[j] : 1.0f) : 0.0f;
+                o[0] = (unsigned char)(cr * 255.0f + 0.5f);
+                o[1] = (unsigned char)(cg * 255.0f + 0.5f);
+                o[2] = (unsigned char)(cb * 255.0f + 0.5f);
+                o[3] = 255;
+            }
+        }
+    }
+}
+
+/* One span [xa, xb) of row y, PHONG__CHUNK pixels at a time: depth test
+ * first (hidden pixels are never shaded), then colour by mode. */
 static inline void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb, int mode,
                                unsigned feat) {
     phong_target *t = c->t;
@@ -1702,44 +1931,85 @@ static inline void phong__span(phong__ctx *c, const phong__tri *tr, int y, int x
     float fy = (float)(y - tr->iy);
     float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
     float ar[PHONG__MAX_VARY];
-    int x, k, na = mode == PHONG__MODE_FLAT ? 0 : mode == PHONG__MODE_GOURAUD ? 3 : 9;
+    int x0, k, na = mode == PHONG__MODE_FLAT ? 0 : mode == PHONG__MODE_GOURAUD ? 3 : 9;
     long written = 0;
     for (k = 0; k < na; k++)
         ar[k] = tr->a0[k] + tr->dady[k] * fy;
-    for (x = xa; x < xb; x++) {
-        float fx = (float)(x - tr->ix);
-        float z = zr + tr->dzdx * fx;
-        phong_vec3 col;
-        z = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
-        if (t->depth) {
-            if (c->depth_test && !(z < t->depth[row + (size_t)x]))
-                continue;
-            if (c->depth_write)
-                t->depth[row + (size_t)x] = z;
+    for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
+        int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, j, cnt = 0;
+        int idx[PHONG__CHUNK];
+        float z[PHONG__CHUNK], fx[PHONG__CHUNK], w[PHONG__CHUNK];
+        float *db = t->depth ? t->depth + row + (size_t)x0 : NULL;
+        for (j = 0; j < n; j++) {
+            float zz = zr + tr->dzdx * (float)(x0 + j - tr->ix);
+            z[j] = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
         }
-        if (mode == PHONG__MODE_FLAT) {
-            col = tr->flat;
+        if (db && c->depth_test) {
+            for (j = 0; j < n; j++)
+                if (z[j] < db[j])
+                    idx[cnt++] = j;
         } else {
-            float a[PHONG__MAX_VARY], w = 1.0f;
-            if (!c->affine) {
-                float iw = wr + tr->dwdx * fx;
-                iw = iw > tr->wmin ? (iw < tr->wmax ? iw : tr->wmax) : tr->wmin;
-                w = 1.0f / iw;
-            }
-            for (k = 0; k < na; k++)
-                a[k] = (ar[k] + tr->dadx[k] * fx) * w;
-            if (mode == PHONG__MODE_GOURAUD) {
-                col = phong_v3(phong__maxf(a[0], 0.0f), phong__maxf(a[1], 0.0f),
-                               phong__maxf(a[2], 0.0f));
-            } else {
-                phong_vec3 n = phong_normalize(phong_v3(a[3], a[4], a[5]));
-                phong_vec3 cd = phong_v3(phong__maxf(a[6], 0.0f), phong__maxf(a[7], 0.0f),
-                                         phong__maxf(a[8], 0.0f));
-                col = phong__shade_eye(c->sh, phong_v3(a[0], a[1], a[2]), n, cd, feat);
-            }
+            for (j = 0; j < n; j++)
+                idx[j] = j;
+            cnt = n;
         }
-        phong__store(t, row + (size_t)x, col);
-        written++;
+        if (cnt == 0)
+            continue;
+        if (db && c->depth_write)
+            for (j = 0; j < cnt; j++)
+                db[idx[j]] = z[idx[j]];
+        written += cnt;
+        /* unused lanes repeat a real pixel: the loops below always run the
+         * full chunk (no remainder loops), and the lanes are never stored */
+        for (j = cnt; j < PHONG__CHUNK; j++)
+            idx[j] = idx[0];
+        if (mode == PHONG__MODE_FLAT) {
+            if (t->rgb)
+                for (j = 0; j < cnt; j++) {
+                    float *o = t->rgb + 3 * (row + (size_t)(x0 + idx[j]));
+                    o[0] = tr->flat.x;
+                    o[1] = tr->flat.y;
+                    o[2] = tr->flat.z;
+                }
+            if (t->rgba8)
+                for (j = 0; j < cnt; j++)
+                    memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + idx[j])), tr->flat8, 4);
+            continue;
+        }
+        for (j = 0; j < PHONG__CHUNK; j++) {
+            float iw;
+            fx[j] = (float)(x0 + idx[j] - tr->ix);
+            iw = wr + tr->dwdx * fx[j];
+            iw = iw > tr->wmin ? (iw < tr->wmax ? iw : tr->wmax) : tr->wmin;
+            w[j] = 1.0f / iw;
+        }
+        if (mode == PHONG__MODE_GOURAUD) {
+            float r[PHONG__CHUNK], g[PHONG__CHUNK], b[PHONG__CHUNK];
+            for (j = 0; j < PHONG__CHUNK; j++) {
+                r[j] = phong__maxf((ar[0] + tr->dadx[0] * fx[j]) * w[j], 0.0f);
+                g[j] = phong__maxf((ar[1] + tr->dadx[1] * fx[j]) * w[j], 0.0f);
+                b[j] = phong__maxf((ar[2] + tr->dadx[2] * fx[j]) * w[j], 0.0f);
+            }
+            phong__store_n(t, row, x0, idx, cnt, r, g, b);
+        } else {
+            phong__batch B;
+            for (j = 0; j < PHONG__CHUNK; j++) {
+                B.px[j] = (ar[0] + tr->dadx[0] * fx[j]) * w[j];
+                B.py[j] = (ar[1] + tr->dadx[1] * fx[j]) * w[j];
+                B.pz[j] = (ar[2] + tr->dadx[2] * fx[j]) * w[j];
+                B.nx[j] = (ar[3] + tr->dadx[3] * fx[j]) * w[j];
+                B.ny[j] = (ar[4] + tr->dadx[4] * fx[j]) * w[j];
+                B.nz[j] = (ar[5] + tr->dadx[5] * fx[j]) * w[j];
+            }
+            if ((feat & PHONG__F_VCOLOR) && (c->sh->feat & PHONG__F_VCOLOR))
+                for (j = 0; j < PHONG__CHUNK; j++) {
+                    B.dr[j] = phong__maxf((ar[6] + tr->dadx[6] * fx[j]) * w[j], 0.0f);
+                    B.dg[j] = phong__maxf((ar[7] + tr->dadx[7] * fx[j]) * w[j], 0.0f);
+                    B.db[j] = phong__maxf((ar[8] + tr->dadx[8] * fx[j]) * w[j], 0.0f);
+                }
+            phong__shade_batch(c->sh, &B, feat);
+            phong__store_n(t, row, x0, idx, cnt, B.r, B.g, B.b);
+        }
     }
     c->pixels += written;
 }
@@ -1774,15 +2044,12 @@ PHONG__KERNELS(PHONG__KERNEL_FN)
 #undef PHONG__KERNEL_FN
 
 /* The narrowest kernel whose mask covers what the scene needs. */
-PHONG__FN phong__span_fn phong__pick_phong_kernel(unsigned need, unsigned *chosen) {
-#define PHONG__KERNEL_PICK(id, mask)        \
-    if ((need & ~(unsigned)(mask)) == 0u) { \
-        *chosen = (mask);                   \
-        return phong__span_phong_##id;      \
-    }
+PHONG__FN phong__span_fn phong__pick_phong_kernel(unsigned need) {
+#define PHONG__KERNEL_PICK(id, mask)      \
+    if ((need & ~(unsigned)(mask)) == 0u) \
+        return phong__span_phong_##id;
     PHONG__KERNELS(PHONG__KERNEL_PICK)
 #undef PHONG__KERNEL_PICK
-    *chosen = PHONG__F_ALL;
     return phong__span_phong_7;
 }
 
@@ -1790,7 +2057,7 @@ PHONG__FN phong__span_fn phong__pick_phong_kernel(unsigned need, unsigned *chose
  * Vertices are in 1/256-pixel fixed point. A pixel (x, y) is covered when its
  * centre is inside; a centre on an edge belongs to the triangle whose interior
  * lies to its right or below (top-left rule). Each edge gives, for row y, the
- * first pixel whose centre is not left of it: ceil((x_edge - 1/2)), computed
+ * first pixel whose centre is not left of it: ceil(x_edge - 1/2), computed
  * exactly with 64-bit integers and stepped with quotient and remainder, so the
  * two triangles of a shared edge agree on every row: watertight, no overlap. */
 
@@ -1800,18 +2067,25 @@ typedef struct phong__edge {
     int64_t b;
 } phong__edge;
 
+/* floor(a / b) and the remainder, b > 0. A double division guesses the
+ * quotient (exact to within one: |a| < 2^53) and integers correct it; this is
+ * several times cheaper than a 64-bit integer division. */
 static inline void phong__floordiv(int64_t a, int64_t b, int64_t *q, int64_t *r) {
-    *q = a / b;
-    *r = a % b;
-    if (*r < 0) {
-        *q -= 1;
-        *r += b;
+    int64_t qq = (int64_t)floor((double)a / (double)b), rr = a - qq * b;
+    if (rr < 0) {
+        qq -= 1;
+        rr += b;
+    } else if (rr >= b) {
+        qq += 1;
+        rr -= b;
     }
+    *q = qq;
+    *r = rr;
 }
 
 /* Edge from (xa, ya) to (xb, yb), ya < yb, positioned at row y. */
-PHONG__FN void phong__edge_init(phong__edge *e, int64_t xa, int64_t ya, int64_t xb, int64_t yb,
-                                int y) {
+static inline void phong__edge_init(phong__edge *e, int64_t xa, int64_t ya, int64_t xb, int64_t yb,
+                                    int y) {
     int64_t dx = xb - xa, dy = yb - ya, yc = (int64_t)y * PHONG__SUB + PHONG__SUB / 2;
     int64_t a = (xa - PHONG__SUB / 2) * dy + (yc - ya) * dx;
     e->b = (int64_t)PHONG__SUB * dy;
@@ -1832,11 +2106,10 @@ static inline void phong__edge_step(phong__edge *e) {
     }
 }
 
-/* First row whose centre is at or below fixed-point y: ceil((y - 1/2) / 1). */
+/* First row whose centre is at or below fixed-point y. */
 static inline int phong__first_row(int64_t y) {
-    int64_t q, r;
-    phong__floordiv(y - PHONG__SUB / 2, PHONG__SUB, &q, &r);
-    return (int)(q + (r != 0));
+    int64_t q = y - PHONG__SUB / 2; /* ceil(q / SUB) */
+    return (int)(q >= 0 ? (q + PHONG__SUB - 1) / PHONG__SUB : -((-q) / PHONG__SUB));
 }
 
 static inline int phong__clampi(int64_t v, int lo, int hi) {
@@ -1844,8 +2117,8 @@ static inline int phong__clampi(int64_t v, int lo, int hi) {
 }
 
 /* Walks rows [ya, yb) between a left and a right edge. */
-PHONG__FN void phong__walk(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
-                           phong__edge *left, phong__edge *right, int ya, int yb) {
+static inline void phong__walk(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
+                               phong__edge *left, phong__edge *right, int ya, int yb) {
     int y;
     for (y = ya; y < yb; y++) {
         int xa = phong__clampi(left->q, c->x0, c->x1), xb = phong__clampi(right->q, c->x0, c->x1);
@@ -1856,46 +2129,66 @@ PHONG__FN void phong__walk(phong__ctx *c, const phong__tri *tr, phong__span_fn s
     }
 }
 
-/* A vertex after clipping: clip position and varyings. */
-typedef struct phong__cv {
-    float p[4];
-    float a[PHONG__MAX_VARY];
-} phong__cv;
+/* A vertex ready for setup: snapped position, depth, 1/w and varyings. */
+typedef struct phong__sv {
+    int32_t x, y; /* 1/256 pixel; |x|, |y| < 2^24 inside the guard band */
+    float z, iw;  /* depth in [0, 1] (before clamping), 1/w */
+    const float *a;
+} phong__sv;
 
-/* Sets up and rasterizes one clipped triangle. Returns 0 drawn, 1 culled, 2 degenerate. */
-PHONG__FN int phong__raster(phong__ctx *c, const phong__cv *v[3], int na, phong_cull cull,
-                            phong__span_fn span, phong_vec3 flat) {
-    phong_target *t = c->t;
-    double sx[3], sy[3], sz[3], iw[3];
-    int64_t X[3], Y[3], area;
-    int i, k, o[3], top, mid, bot, ys, ym, ye;
+/* Screen position of a clip-space point inside the guard band (w > 0). */
+static inline void phong__to_screen(const phong_target *t, const float p[4], const float *a,
+                                    phong__sv *o) {
+    double iw = 1.0 / (double)p[3];
+    double sx = ((double)p[0] * iw * 0.5 + 0.5) * t->width;
+    double sy = (0.5 - (double)p[1] * iw * 0.5) * t->height;
+    o->x = (int32_t)floor(sx * PHONG__SUB + 0.5);
+    o->y = (int32_t)floor(sy * PHONG__SUB + 0.5);
+    o->z = (float)((double)p[2] * iw * 0.5 + 0.5);
+    o->iw = (float)iw;
+    o->a = a;
+}
+
+/* Twice the signed area in 1/256 units; y points down, so counter-clockwise
+ * (front facing) triangles have negative area here. */
+static inline int64_t phong__area(const phong__sv *v0, const phong__sv *v1, const phong__sv *v2) {
+    return (int64_t)(v1->x - v0->x) * (v2->y - v0->y) - (int64_t)(v2->x - v0->x) * (v1->y - v0->y);
+}
+
+/* Sets up and rasterizes one triangle of non-zero area. */
+static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
+                                 phong__span_fn span, const phong__tri *flat) {
+    double sx[3], sy[3], inv, e1x, e1y, e2x, e2y, rx, ry;
+    int i, k, top, mid, bot, ys, ym, ye;
     phong__tri tr;
-    double det, e1x, e1y, e2x, e2y, rx, ry;
     for (i = 0; i < 3; i++) {
-        double w = v[i]->p[3];
-        iw[i] = 1.0 / w;
-        sx[i] = ((double)v[i]->p[0] * iw[i] * 0.5 + 0.5) * t->width;
-        sy[i] = (0.5 - (double)v[i]->p[1] * iw[i] * 0.5) * t->height;
-        sz[i] = (double)v[i]->p[2] * iw[i] * 0.5 + 0.5;
-        X[i] = (int64_t)floor(sx[i] * PHONG__SUB + 0.5);
-        Y[i] = (int64_t)floor(sy[i] * PHONG__SUB + 0.5);
+        sx[i] = (double)v[i]->x / PHONG__SUB;
+        sy[i] = (double)v[i]->y / PHONG__SUB;
     }
-    /* Screen y points down, so counter-clockwise (front) has negative area here. */
-    area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-    if (area == 0)
-        return 2;
-    if ((cull == PHONG_CULL_BACK && area > 0) || (cull == PHONG_CULL_FRONT && area < 0))
-        return 1;
+    /* rows first: a triangle between two pixel centres costs nothing more */
+    top = 0;
+    if (v[1]->y < v[top]->y || (v[1]->y == v[top]->y && v[1]->x < v[top]->x))
+        top = 1;
+    if (v[2]->y < v[top]->y || (v[2]->y == v[top]->y && v[2]->x < v[top]->x))
+        top = 2;
+    bot = top == 0 ? 1 : 0;
+    for (i = 0; i < 3; i++)
+        if (i != top && (v[i]->y > v[bot]->y || (v[i]->y == v[bot]->y && v[i]->x > v[bot]->x)))
+            bot = i;
+    mid = 3 - top - bot;
+    ys = phong__first_row(v[top]->y);
+    ym = phong__first_row(v[mid]->y);
+    ye = phong__first_row(v[bot]->y);
+    ys = ys > c->y0 ? ys : c->y0;
+    ye = ye < c->y1 ? ye : c->y1;
+    if (ys >= ye)
+        return;
     /* plane equations from the snapped vertices, so covered centres never extrapolate */
-    for (i = 0; i < 3; i++) {
-        sx[i] = (double)X[i] / PHONG__SUB;
-        sy[i] = (double)Y[i] / PHONG__SUB;
-    }
     e1x = sx[1] - sx[0];
     e1y = sy[1] - sy[0];
     e2x = sx[2] - sx[0];
     e2y = sy[2] - sy[0];
-    det = e1x * e2y - e2x * e1y;
+    inv = 1.0 / ((double)area / ((double)PHONG__SUB * PHONG__SUB));
     tr.ix = (int)floor(sx[0]);
     tr.iy = (int)floor(sy[0]);
     rx = tr.ix + 0.5 - sx[0];
@@ -1903,62 +2196,40 @@ PHONG__FN int phong__raster(phong__ctx *c, const phong__cv *v[3], int na, phong_
 #define PHONG__PLANE(v0, v1, v2, out0, outx, outy)                                       \
     do {                                                                                 \
         double d1_ = (double)(v1) - (double)(v0), d2_ = (double)(v2) - (double)(v0);     \
-        double gx_ = (d1_ * e2y - d2_ * e1y) / det, gy_ = (d2_ * e1x - d1_ * e2x) / det; \
+        double gx_ = (d1_ * e2y - d2_ * e1y) * inv, gy_ = (d2_ * e1x - d1_ * e2x) * inv; \
         out0 = (float)((double)(v0) + gx_ * rx + gy_ * ry);                              \
         outx = (float)gx_;                                                               \
         outy = (float)gy_;                                                               \
     } while (0)
-    PHONG__PLANE(sz[0], sz[1], sz[2], tr.z0, tr.dzdx, tr.dzdy);
+    PHONG__PLANE(v[0]->z, v[1]->z, v[2]->z, tr.z0, tr.dzdx, tr.dzdy);
     if (c->affine) {
-        tr.w0 = 1.0f;
+        tr.w0 = tr.wmin = tr.wmax = 1.0f;
         tr.dwdx = tr.dwdy = 0.0f;
-        tr.wmin = tr.wmax = 1.0f;
         for (k = 0; k < na; k++)
             PHONG__PLANE(v[0]->a[k], v[1]->a[k], v[2]->a[k], tr.a0[k], tr.dadx[k], tr.dady[k]);
     } else {
-        PHONG__PLANE(iw[0], iw[1], iw[2], tr.w0, tr.dwdx, tr.dwdy);
-        tr.wmin = (float)(iw[0] < iw[1] ? (iw[0] < iw[2] ? iw[0] : iw[2])
-                                        : (iw[1] < iw[2] ? iw[1] : iw[2]));
-        tr.wmax = (float)(iw[0] > iw[1] ? (iw[0] > iw[2] ? iw[0] : iw[2])
-                                        : (iw[1] > iw[2] ? iw[1] : iw[2]));
+        float w0 = v[0]->iw, w1 = v[1]->iw, w2 = v[2]->iw;
+        PHONG__PLANE(w0, w1, w2, tr.w0, tr.dwdx, tr.dwdy);
+        tr.wmin = phong__minf(w0, phong__minf(w1, w2));
+        tr.wmax = phong__maxf(w0, phong__maxf(w1, w2));
         for (k = 0; k < na; k++)
-            PHONG__PLANE(v[0]->a[k] * iw[0], v[1]->a[k] * iw[1], v[2]->a[k] * iw[2], tr.a0[k],
-                         tr.dadx[k], tr.dady[k]);
+            PHONG__PLANE((double)v[0]->a[k] * w0, (double)v[1]->a[k] * w1, (double)v[2]->a[k] * w2,
+                         tr.a0[k], tr.dadx[k], tr.dady[k]);
     }
 #undef PHONG__PLANE
-    for (k = na; k < PHONG__MAX_VARY; k++)
-        tr.a0[k] = tr.dadx[k] = tr.dady[k] = 0.0f;
-    tr.flat = flat;
-    /* sort by y (then x) and walk: the long edge top -> bottom on one side */
-    o[0] = 0;
-    o[1] = 1;
-    o[2] = 2;
-    for (i = 0; i < 2; i++)
-        for (k = 0; k < 2 - i; k++)
-            if (Y[o[k]] > Y[o[k + 1]] || (Y[o[k]] == Y[o[k + 1]] && X[o[k]] > X[o[k + 1]])) {
-                int s = o[k];
-                o[k] = o[k + 1];
-                o[k + 1] = s;
-            }
-    top = o[0];
-    mid = o[1];
-    bot = o[2];
-    ys = phong__first_row(Y[top]);
-    ym = phong__first_row(Y[mid]);
-    ye = phong__first_row(Y[bot]);
-    ys = ys > c->y0 ? ys : c->y0;
-    ye = ye < c->y1 ? ye : c->y1;
-    if (ys >= ye)
-        return 0;
+    if (flat) {
+        tr.flat = flat->flat;
+        memcpy(tr.flat8, flat->flat8, 4);
+    }
     {
-        /* is the middle vertex left of the long edge? */
-        int64_t side =
-            (X[bot] - X[top]) * (Y[mid] - Y[top]) - (X[mid] - X[top]) * (Y[bot] - Y[top]);
+        /* is the middle vertex left of the long edge (top -> bottom)? */
+        int64_t side = (int64_t)(v[bot]->x - v[top]->x) * (v[mid]->y - v[top]->y) -
+                       (int64_t)(v[mid]->x - v[top]->x) * (v[bot]->y - v[top]->y);
         phong__edge lng, sh;
-        phong__edge_init(&lng, X[top], Y[top], X[bot], Y[bot], ys);
+        phong__edge_init(&lng, v[top]->x, v[top]->y, v[bot]->x, v[bot]->y, ys);
         if (ys < ym) {
             int yend = ym < ye ? ym : ye;
-            phong__edge_init(&sh, X[top], Y[top], X[mid], Y[mid], ys);
+            phong__edge_init(&sh, v[top]->x, v[top]->y, v[mid]->x, v[mid]->y, ys);
             if (side > 0)
                 phong__walk(c, &tr, span, &sh, &lng, ys, yend);
             else
@@ -1966,14 +2237,13 @@ PHONG__FN int phong__raster(phong__ctx *c, const phong__cv *v[3], int na, phong_
         }
         if (ym < ye) {
             int ystart = ym > ys ? ym : ys; /* the long edge is at ystart already */
-            phong__edge_init(&sh, X[mid], Y[mid], X[bot], Y[bot], ystart);
+            phong__edge_init(&sh, v[mid]->x, v[mid]->y, v[bot]->x, v[bot]->y, ystart);
             if (side > 0)
                 phong__walk(c, &tr, span, &sh, &lng, ystart, ye);
             else
                 phong__walk(c, &tr, span, &lng, &sh, ystart, ye);
         }
     }
-    return 0;
 }
 
 /* ---- draw: clipping ------------------------------------------------------------
@@ -2006,8 +2276,17 @@ static inline unsigned phong__outcode(const float p[4]) {
     for (k = 0; k < PHONG__PLANES; k++)
         if (!(phong__plane_dist(p, k) >= 0.0f))
             code |= 1u << k;
+    /* w must be positive to divide; near and far together imply w >= 0 */
+    if (!(p[3] > 0.0f))
+        code |= 1u << PHONG__PLANES;
     return code;
 }
+
+/* A vertex while clipping: clip position and varyings. */
+typedef struct phong__cv {
+    float p[4];
+    float a[PHONG__MAX_VARY];
+} phong__cv;
 
 PHONG__FN void phong__lerp_cv(phong__cv *out, const phong__cv *in, const phong__cv *outside,
                               float t, int na) {
@@ -2018,8 +2297,8 @@ PHONG__FN void phong__lerp_cv(phong__cv *out, const phong__cv *in, const phong__
         out->a[k] = in->a[k] + t * (outside->a[k] - in->a[k]);
 }
 
-/* Clips polygon `in` (n vertices) in place against the planes in `mask`;
- * returns the new vertex count. buf holds up to 9 vertices. */
+/* Clips polygon `poly` (n vertices, room for 9) in place against the planes
+ * in `mask`; returns the new vertex count. */
 PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
     phong__cv tmp[9];
     int plane, i;
@@ -2031,7 +2310,7 @@ PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
             const phong__cv *a = &poly[i], *b = &poly[(i + 1) % n];
             float da = phong__plane_dist(a->p, plane), db = phong__plane_dist(b->p, plane);
             int ain = da >= 0.0f, bin = db >= 0.0f;
-            if (ain)
+            if (ain && m < 9)
                 tmp[m++] = *a;
             if (ain != bin && m < 9) {
                 if (ain)
@@ -2050,9 +2329,12 @@ PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
 
 typedef struct phong__vx {
     float clip[4];
-    phong_vec3 eye, n, col; /* eye position, unit eye normal, colour (lit for Gouraud, else Cd) */
-    int ok;                 /* finite */
+    float a[PHONG__MAX_VARY]; /* varyings: eye position, unit eye normal, colour */
+    phong__sv s;              /* screen position when the vertex is inside (code 0) */
+    unsigned code;            /* clip planes outside; PHONG__NONFINITE if not finite */
 } phong__vx;
+
+#define PHONG__NONFINITE 0x80000000u
 
 static inline int phong__mat_is_zero(const phong_mat4 *m) {
     int i;
@@ -2070,8 +2352,29 @@ static inline int phong__mat_finite(const phong_mat4 *m) {
     return 1;
 }
 
-static inline phong_vec3 phong__nonneg3(phong_vec3 v) {
-    return phong_v3(phong__maxf(v.x, 0.0f), phong__maxf(v.y, 0.0f), phong__maxf(v.z, 0.0f));
+/* The flat colour of a facet: the equation at its eye-space centroid with
+ * its face normal, and the mean of its vertex colours as Cd. */
+PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, const phong__vx *b,
+                                 const phong__vx *c, const phong_target *t, phong__tri *out) {
+    phong_vec3 pa = phong_v3(a->a[0], a->a[1], a->a[2]), pb = phong_v3(b->a[0], b->a[1], b->a[2]),
+               pc = phong_v3(c->a[0], c->a[1], c->a[2]);
+    phong_vec3 ctr = phong_scale(phong_add(pa, phong_add(pb, pc)), 1.0f / 3.0f);
+    phong_vec3 fn = phong_normalize(phong_cross(phong_sub(pb, pa), phong_sub(pc, pa)));
+    phong_vec3 cd = phong_scale(phong_add(phong_v3(a->a[6], a->a[7], a->a[8]),
+                                          phong_add(phong_v3(b->a[6], b->a[7], b->a[8]),
+                                                    phong_v3(c->a[6], c->a[7], c->a[8]))),
+                                1.0f / 3.0f);
+    out->flat = phong__shade_eye(sh, ctr, fn, cd);
+    out->flat8[0] = phong__to8(out->flat.x, t->srgb);
+    out->flat8[1] = phong__to8(out->flat.y, t->srgb);
+    out->flat8[2] = phong__to8(out->flat.z, t->srgb);
+    out->flat8[3] = 255;
+}
+
+PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count) {
+    size_t nv = mesh && mesh->vertex_count > 0 ? (size_t)mesh->vertex_count : 0;
+    size_t nl = light_count > 0 ? (size_t)light_count : 0;
+    return nv * sizeof(phong__vx) + nl * sizeof(phong__plight) + 1;
 }
 
 PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
@@ -2088,8 +2391,8 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     phong__span_fn span;
     phong_stats st;
     phong_error e;
-    int mode, i, na;
-    unsigned need = 0, chosen = 0;
+    int mode, i, na, owned = 0;
+    unsigned need = 0;
     size_t bytes;
 
     memset(&st, 0, sizeof st);
@@ -2104,7 +2407,8 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         return PHONG_ERROR_BAD_SIZE;
     if (mesh->vertex_count < 0 || mesh->triangle_count < 0 ||
         (mesh->vertex_count > 0 && !mesh->positions) ||
-        (mesh->triangle_count > 0 && !mesh->indices) || mesh->vertex_count > (1 << 26))
+        (mesh->triangle_count > 0 && !mesh->indices) || mesh->vertex_count > (1 << 26) ||
+        mesh->triangle_count > (1 << 26))
         return PHONG_ERROR_INVALID_ARGUMENT;
     if ((unsigned)rs.shading > (unsigned)PHONG_SHADING_PHONG ||
         (unsigned)rs.cull > (unsigned)PHONG_CULL_FRONT ||
@@ -2146,15 +2450,23 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     nm = phong_mat4_transpose(nm);
     if (mode != PHONG__MODE_FLAT && !mesh->normals) {
         e = phong_mesh_normals(mesh, &tmp, PHONG_NORMALS_MEAN, 0.0f);
-        if (e != PHONG_OK)
+        if (e == PHONG_ERROR_NON_FINITE) { /* skip the bad triangles instead: normals from facets */
+            tmp.vertex_count = 0;
+        } else if (e != PHONG_OK) {
             return e;
-        me = &tmp;
+        } else {
+            me = &tmp;
+        }
     }
 
-    /* one allocation: transformed vertices, then the eye-space lights */
-    bytes = (size_t)me->vertex_count * sizeof(phong__vx) +
-            (size_t)env->light_count * sizeof(phong__plight) + 1;
-    vx = (phong__vx *)PHONG_MALLOC(bytes);
+    /* working memory: transformed vertices, then the eye-space lights */
+    bytes = phong_draw_scratch_bytes(me, env->light_count);
+    if (rs.scratch && rs.scratch_bytes >= bytes && (uintptr_t)rs.scratch % sizeof(double) == 0) {
+        vx = (phong__vx *)rs.scratch;
+    } else {
+        vx = (phong__vx *)PHONG_MALLOC(bytes);
+        owned = 1;
+    }
     if (!vx) {
         phong_mesh_free(&tmp);
         return PHONG_ERROR_OUT_OF_MEMORY;
@@ -2182,11 +2494,14 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     sh.surf.kd_cd = phong_scale(mat->cd, mat->kd);
     sh.surf.ks_cs = phong_scale(mat->cs, mat->ks);
     sh.surf.m = mat->m;
+    sh.surf.blinn = env->specular == PHONG_SPECULAR_BLINN;
     sh.ka_ia = phong_scale(env->ambient, mat->ka);
     sh.ambient = phong_mul(mat->cd, sh.ka_ia);
     sh.kd = mat->kd;
-    sh.blinn = env->specular == PHONG_SPECULAR_BLINN;
+    sh.blinn = sh.surf.blinn;
     sh.two_sided = env->two_sided != 0;
+    sh.powi = phong__powi_ok(mat->m);
+    sh.powi_e = sh.powi ? (unsigned)mat->m : 0u;
     if (sh.surf.ks_cs.x != 0.0f || sh.surf.ks_cs.y != 0.0f || sh.surf.ks_cs.z != 0.0f)
         need |= PHONG__F_SPEC;
     if (env->viewer == PHONG_VIEWER_LOCAL)
@@ -2202,25 +2517,37 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     /* vertex stage */
     for (i = 0; i < me->vertex_count; i++) {
         phong__vx *o = &vx[i];
-        phong_vec3 p = me->positions[i];
+        phong_vec3 p = me->positions[i], pe, n, col;
         const float *m = mvp.m;
-        int k;
+        int k, ok;
         o->clip[0] = m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12];
         o->clip[1] = m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13];
         o->clip[2] = m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14];
         o->clip[3] = m[3] * p.x + m[7] * p.y + m[11] * p.z + m[15];
-        o->eye = phong_mat4_point(mv, p);
-        o->n = me->normals ? phong_normalize(phong_mat4_direction(nm, me->normals[i]))
-                           : phong_v3(0.0f, 0.0f, 0.0f);
-        o->col = me->colors ? me->colors[i] : mat->cd;
-        o->ok = phong__finite3(p) && phong__finite3(o->eye) && phong__finite3(o->col) &&
-                (!me->normals || phong__finite3(me->normals[i]));
+        pe = phong_mat4_point(mv, p);
+        n = me->normals && mode != PHONG__MODE_FLAT
+                ? phong_normalize(phong_mat4_direction(nm, me->normals[i]))
+                : phong_v3(0.0f, 0.0f, 0.0f);
+        col = me->colors ? me->colors[i] : mat->cd;
+        ok = phong__finite3(p) && phong__finite3(pe) && phong__finite3(col) &&
+             (!me->normals || mode == PHONG__MODE_FLAT || phong__finite3(me->normals[i])) &&
+             (!me->colors || phong__coef3_ok(col));
         for (k = 0; k < 4; k++)
-            o->ok = o->ok && phong__finite(o->clip[k]);
-        if (o->ok && me->colors && !phong__coef3_ok(o->col))
-            o->ok = 0;
-        if (o->ok && mode == PHONG__MODE_GOURAUD)
-            o->col = phong__shade_eye(&sh, o->eye, o->n, o->col, PHONG__F_ALL);
+            ok = ok && phong__finite(o->clip[k]);
+        if (ok && mode == PHONG__MODE_GOURAUD)
+            col = phong__shade_eye(&sh, pe, n, col);
+        o->a[0] = pe.x;
+        o->a[1] = pe.y;
+        o->a[2] = pe.z;
+        o->a[3] = n.x;
+        o->a[4] = n.y;
+        o->a[5] = n.z;
+        o->a[6] = col.x;
+        o->a[7] = col.y;
+        o->a[8] = col.z;
+        o->code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
+        if (o->code == 0)
+            phong__to_screen(t, o->clip, o->a, &o->s);
     }
 
     memset(&ctx, 0, sizeof ctx);
@@ -2240,82 +2567,92 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         span = phong__span_gouraud;
         na = 3;
     } else {
-        span = (rs.flags & PHONG_GENERIC) ? phong__span_phong_7
-                                          : phong__pick_phong_kernel(need, &chosen);
+        span = (rs.flags & PHONG_GENERIC) ? phong__span_phong_7 : phong__pick_phong_kernel(need);
         na = 9;
     }
-    (void)chosen;
 
     /* triangles */
     for (i = 0; i < me->triangle_count; i++) {
         const unsigned *q = me->indices + 3 * (size_t)i;
-        const phong__vx *a = &vx[q[0]], *b = &vx[q[1]], *c = &vx[q[2]];
         const phong__vx *tv[3];
-        phong__cv poly[9];
-        const phong__cv *tri[3];
-        phong_vec3 flat = phong_v3(0.0f, 0.0f, 0.0f);
-        unsigned oc[3];
-        int k, n = 3, res, drawn = 0, culled = 0;
-        st.triangles++;
-        if (!a->ok || !b->ok || !c->ok) {
+        const phong__sv *sv[3];
+        phong__tri flat;
+        unsigned all, any;
+        int k, drawn = 0, culled = 0, pieces;
+        tv[0] = &vx[q[0]];
+        tv[1] = &vx[q[1]];
+        tv[2] = &vx[q[2]];
+        all = tv[0]->code & tv[1]->code & tv[2]->code;
+        any = tv[0]->code | tv[1]->code | tv[2]->code;
+        if (any & PHONG__NONFINITE) {
             st.non_finite++;
             continue;
         }
-        tv[0] = a;
-        tv[1] = b;
-        tv[2] = c;
-        for (k = 0; k < 3; k++)
-            oc[k] = phong__outcode(tv[k]->clip);
-        if (oc[0] & oc[1] & oc[2]) {
+        if (all) {
             st.clipped++;
             continue;
         }
-        for (k = 0; k < 3; k++) {
-            phong__cv *pv = &poly[k];
-            memcpy(pv->p, tv[k]->clip, sizeof pv->p);
-            if (mode == PHONG__MODE_GOURAUD) {
-                pv->a[0] = tv[k]->col.x;
-                pv->a[1] = tv[k]->col.y;
-                pv->a[2] = tv[k]->col.z;
-            } else if (mode == PHONG__MODE_PHONG) {
-                pv->a[0] = tv[k]->eye.x;
-                pv->a[1] = tv[k]->eye.y;
-                pv->a[2] = tv[k]->eye.z;
-                pv->a[3] = tv[k]->n.x;
-                pv->a[4] = tv[k]->n.y;
-                pv->a[5] = tv[k]->n.z;
-                pv->a[6] = tv[k]->col.x;
-                pv->a[7] = tv[k]->col.y;
-                pv->a[8] = tv[k]->col.z;
+        if (!any) { /* the common case: every vertex inside, screen positions cached */
+            int64_t area;
+            sv[0] = &tv[0]->s;
+            sv[1] = &tv[1]->s;
+            sv[2] = &tv[2]->s;
+            area = phong__area(sv[0], sv[1], sv[2]);
+            if (area == 0) {
+                st.degenerate++;
+            } else if ((rs.cull == PHONG_CULL_BACK && area > 0) ||
+                       (rs.cull == PHONG_CULL_FRONT && area < 0)) {
+                st.culled++;
+            } else {
+                if (mode == PHONG__MODE_FLAT)
+                    phong__flat_color(&sh, tv[0], tv[1], tv[2], t, &flat);
+                phong__raster(&ctx, sv, area, na, span, mode == PHONG__MODE_FLAT ? &flat : NULL);
             }
+            continue;
         }
-        if (mode == PHONG__MODE_FLAT) {
-            /* the facet's colour: the equation at its centroid with its own normal */
-            phong_vec3 ctr = phong_scale(phong_add(a->eye, phong_add(b->eye, c->eye)), 1.0f / 3.0f);
-            phong_vec3 fnrm =
-                phong_normalize(phong_cross(phong_sub(b->eye, a->eye), phong_sub(c->eye, a->eye)));
-            phong_vec3 cd = phong_scale(phong_add(a->col, phong_add(b->col, c->col)), 1.0f / 3.0f);
-            flat = phong__shade_eye(&sh, ctr, fnrm, cd, PHONG__F_ALL);
+        {
+            phong__cv poly[9];
+            phong__sv cs[9];
+            int nv;
+            for (k = 0; k < 3; k++) {
+                memcpy(poly[k].p, tv[k]->clip, sizeof poly[k].p);
+                memcpy(poly[k].a, tv[k]->a, sizeof poly[k].a);
+            }
+            nv = phong__clip(poly, 3, any & ((1u << PHONG__PLANES) - 1u), PHONG__MAX_VARY);
+            for (k = 0; k < nv; k++) {
+                if (!(poly[k].p[3] > 0.0f))
+                    break; /* a degenerate projection: nothing with w <= 0 is divided */
+                phong__to_screen(t, poly[k].p, poly[k].a, &cs[k]);
+            }
+            if (k < nv || nv < 3) {
+                st.clipped++;
+                continue;
+            }
+            if (mode == PHONG__MODE_FLAT)
+                phong__flat_color(&sh, tv[0], tv[1], tv[2], t, &flat);
+            for (pieces = 1; pieces + 1 < nv; pieces++) {
+                int64_t area;
+                sv[0] = &cs[0];
+                sv[1] = &cs[pieces];
+                sv[2] = &cs[pieces + 1];
+                area = phong__area(sv[0], sv[1], sv[2]);
+                if (area == 0)
+                    continue;
+                if ((rs.cull == PHONG_CULL_BACK && area > 0) ||
+                    (rs.cull == PHONG_CULL_FRONT && area < 0)) {
+                    culled = 1;
+                    continue;
+                }
+                drawn = 1;
+                phong__raster(&ctx, sv, area, na, span, mode == PHONG__MODE_FLAT ? &flat : NULL);
+            }
+            if (!drawn && culled)
+                st.culled++;
+            else if (!drawn)
+                st.degenerate++;
         }
-        if (oc[0] | oc[1] | oc[2])
-            n = phong__clip(poly, 3, oc[0] | oc[1] | oc[2], na);
-        for (k = 1; k + 1 < n; k++) {
-            tri[0] = &poly[0];
-            tri[1] = &poly[k];
-            tri[2] = &poly[k + 1];
-            if (!(tri[0]->p[3] > 0.0f && tri[1]->p[3] > 0.0f && tri[2]->p[3] > 0.0f))
-                continue; /* a degenerate projection: nothing with w <= 0 is divided */
-            res = phong__raster(&ctx, tri, na, rs.cull, span, flat);
-            drawn |= res == 0;
-            culled |= res == 1;
-        }
-        if (n < 3)
-            st.clipped++;
-        else if (!drawn && culled)
-            st.culled++;
-        else if (!drawn)
-            st.degenerate++;
     }
+    st.triangles = me->triangle_count;
     st.pixels = ctx.pixels;
     if (stats) {
         stats->triangles += st.triangles;
@@ -2325,7 +2662,8 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         stats->non_finite += st.non_finite;
         stats->pixels += st.pixels;
     }
-    PHONG_FREE(vx);
+    if (owned)
+        PHONG_FREE(vx);
     phong_mesh_free(&tmp);
     return PHONG_OK;
 }

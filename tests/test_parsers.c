@@ -1,0 +1,816 @@
+/* test_parsers.c - the example parsers: obj.h (Wavefront OBJ) and
+ * scene_file.h (the text scene format). */
+#define PHONG_IMPLEMENTATION
+#include "test_util.h"
+#define PHONG_OBJ_IMPLEMENTATION
+#include "obj.h"
+#define PHONG_SCENE_IMPLEMENTATION
+#include "scene_file.h"
+
+#ifndef PHONG_SOURCE_DIR
+#define PHONG_SOURCE_DIR "."
+#endif
+
+#define SCENES_DIR PHONG_SOURCE_DIR "/examples/scenes/"
+
+/* Fails unless needle occurs in hay, showing both. */
+#define assert_contains(hay, needle)                            \
+    do {                                                        \
+        const char *h_ = (hay), *n_ = (needle);                 \
+        if (!strstr(h_, n_))                                    \
+            fail_msg("\"%s\" does not contain \"%s\"", h_, n_); \
+    } while (0)
+
+/* ---- helpers --------------------------------------------------------------- */
+
+/* Parses text from an exact-size heap copy (no NUL after it), so that ASan
+ * catches any read past the end. */
+static phong_error parse_obj(const char *text, phong_mesh *m, phong_obj_error *e) {
+    size_t n = strlen(text);
+    char *copy = (char *)malloc(n ? n : 1);
+    phong_error r;
+    assert_non_null(copy);
+    memcpy(copy, text, n);
+    r = phong_obj_parse(copy, n, m, e);
+    free(copy);
+    return r;
+}
+
+static phong_error parse_scene_opt(const char *text, const phong_scene_options *opt, phong_scene *s,
+                                   phong_scene_error *e) {
+    size_t n = strlen(text);
+    char *copy = (char *)malloc(n ? n : 1);
+    phong_error r;
+    assert_non_null(copy);
+    memcpy(copy, text, n);
+    r = phong_scene_parse(copy, n, "t.scene", opt, s, e);
+    free(copy);
+    return r;
+}
+
+static phong_error parse_scene(const char *text, phong_scene *s, phong_scene_error *e) {
+    return parse_scene_opt(text, NULL, s, e);
+}
+
+/* Triangle t of m has the positions a, b, c (by their x coordinates, which
+ * the tests make distinct). */
+static void assert_triangle_x(const phong_mesh *m, int t, float a, float b, float c) {
+    assert_true(t < m->triangle_count);
+    assert_close(m->positions[m->indices[3 * t + 0]].x, a, 0);
+    assert_close(m->positions[m->indices[3 * t + 1]].x, b, 0);
+    assert_close(m->positions[m->indices[3 * t + 2]].x, c, 0);
+}
+
+static void assert_indices_in_range(const phong_mesh *m) {
+    int i;
+    for (i = 0; i < 3 * m->triangle_count; i++)
+        assert_true(m->indices[i] < (unsigned)m->vertex_count);
+}
+
+static void expect_obj_error(const char *text, phong_error code, int line, const char *msg) {
+    phong_mesh m;
+    phong_obj_error e;
+    phong_error r = parse_obj(text, &m, &e);
+    if (r != code)
+        fail_msg("got error %d (%s), expected %d; message: %s", (int)r, phong_error_string(r),
+                 (int)code, e.message);
+    assert_int_equal(e.line, line);
+    assert_contains(e.message, msg);
+    assert_null(m.positions);
+    assert_null(m.indices);
+    assert_int_equal(m.triangle_count, 0);
+}
+
+static void expect_scene_error(const char *text, int line, const char *msg) {
+    phong_scene s;
+    phong_scene_error e;
+    phong_error r = parse_scene(text, &s, &e);
+    if (r == PHONG_OK)
+        fail_msg("parsed, expected an error at line %d containing \"%s\"", line, msg);
+    assert_string_equal(e.file, "t.scene");
+    if (e.line != line)
+        fail_msg("error at line %d (%s), expected line %d", e.line, e.message, line);
+    assert_contains(e.message, msg);
+    assert_null(s.objects);
+    assert_null(s.lights);
+}
+
+#define QUAD_V "v 0 0 0\nv 1 0 0\nv 2 1 0\nv 3 1 0\n"
+
+/* ---- OBJ: face index forms ------------------------------------------------ */
+
+static void test_obj_form_v(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    (void)state;
+    assert_int_equal(parse_obj(QUAD_V "f 1 2 3\nf 1 3 4\n", &m, &e), PHONG_OK);
+    assert_int_equal(m.vertex_count, 4);
+    assert_int_equal(m.triangle_count, 2);
+    assert_null(m.normals);
+    assert_null(m.colors);
+    assert_triangle_x(&m, 0, 0, 1, 2);
+    assert_triangle_x(&m, 1, 0, 2, 3);
+    phong_mesh_free(&m);
+}
+
+static void test_obj_form_v_vt(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    (void)state;
+    assert_int_equal(
+        parse_obj(QUAD_V "vt 0 0\nvt 1 0\nvt 1 1\nf 1/1 2/2 3/3\nf 4/3 1/1 3/2\n", &m, &e),
+        PHONG_OK);
+    assert_int_equal(m.vertex_count, 4);
+    assert_int_equal(m.triangle_count, 2);
+    assert_null(m.normals);
+    assert_triangle_x(&m, 0, 0, 1, 2);
+    assert_triangle_x(&m, 1, 3, 0, 2);
+    phong_mesh_free(&m);
+}
+
+static void test_obj_form_v_vn(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    (void)state;
+    /* Two triangles sharing an edge with the same normal: 4 output vertices. */
+    assert_int_equal(parse_obj(QUAD_V "vn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n", &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.vertex_count, 4);
+    assert_int_equal(m.triangle_count, 2);
+    assert_non_null(m.normals);
+    assert_triangle_x(&m, 0, 0, 1, 2);
+    assert_triangle_x(&m, 1, 0, 2, 3);
+    assert_int_equal(m.indices[0], m.indices[3]); /* shared corners stay shared */
+    assert_int_equal(m.indices[2], m.indices[4]);
+    assert_vec3_close(m.normals[m.indices[0]], 0, 0, 1, 0);
+    phong_mesh_free(&m);
+
+    /* Different normals per face: the shared positions are split, 6 vertices. */
+    assert_int_equal(
+        parse_obj(QUAD_V "vn 0 0 1\nvn 0 1 0\nf 1//1 2//1 3//1\nf 1//2 3//2 4//2\n", &m, &e),
+        PHONG_OK);
+    assert_int_equal(m.vertex_count, 6);
+    assert_int_equal(m.triangle_count, 2);
+    assert_triangle_x(&m, 0, 0, 1, 2);
+    assert_triangle_x(&m, 1, 0, 2, 3);
+    assert_vec3_close(m.normals[m.indices[1]], 0, 0, 1, 0);
+    assert_vec3_close(m.normals[m.indices[3]], 0, 1, 0, 0);
+    assert_vec3_close(m.normals[m.indices[5]], 0, 1, 0, 0);
+    assert_true(m.indices[0] != m.indices[3]);
+    assert_indices_in_range(&m);
+    phong_mesh_free(&m);
+}
+
+static void test_obj_form_v_vt_vn(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    (void)state;
+    assert_int_equal(parse_obj(QUAD_V "vt 0 0\nvt 1 1\nvn 1 0 0\nvn 0 0 1\n"
+                                      "f 1/1/1 2/2/1 3/1/2\nf 3/2/2 4/1/2 1/2/1\n",
+                               &m, &e),
+                     PHONG_OK);
+    /* distinct (v, vn): (1,1) (2,1) (3,2) (4,2) -> 4 vertices */
+    assert_int_equal(m.vertex_count, 4);
+    assert_int_equal(m.triangle_count, 2);
+    assert_non_null(m.normals);
+    assert_triangle_x(&m, 0, 0, 1, 2);
+    assert_triangle_x(&m, 1, 2, 3, 0);
+    assert_vec3_close(m.normals[m.indices[0]], 1, 0, 0, 0);
+    assert_vec3_close(m.normals[m.indices[2]], 0, 0, 1, 0);
+    phong_mesh_free(&m);
+}
+
+static void test_obj_mixed_normals_dropped(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    (void)state;
+    /* One corner without a normal: normals are dropped, vertices = v lines. */
+    assert_int_equal(
+        parse_obj(QUAD_V "v 9 9 9\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3 4//1\n", &m, &e), PHONG_OK);
+    assert_null(m.normals);
+    assert_int_equal(m.vertex_count, 5);
+    assert_int_equal(m.triangle_count, 2);
+    assert_triangle_x(&m, 1, 0, 2, 3);
+    phong_mesh_free(&m);
+}
+
+static void test_obj_negative_indices(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    (void)state;
+    /* -1 is the latest vertex defined above the face. */
+    assert_int_equal(parse_obj("v 0 0 0\nv 1 0 0\nv 2 0 0\nf -3 -2 -1\n"
+                               "v 3 0 0\nvn 0 0 1\nvn 0 1 0\nf -4//-1 -2//-2 -1//-1\n",
+                               &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.triangle_count, 2);
+    assert_null(m.normals); /* the first face has none */
+    assert_triangle_x(&m, 0, 0, 1, 2);
+    assert_triangle_x(&m, 1, 0, 2, 3);
+    phong_mesh_free(&m);
+
+    assert_int_equal(parse_obj(QUAD_V "vn 1 0 0\nvn 0 1 0\nf -4//-2 -3//-1 -2//-1\n", &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.vertex_count, 3);
+    assert_triangle_x(&m, 0, 0, 1, 2);
+    assert_vec3_close(m.normals[m.indices[0]], 1, 0, 0, 0);
+    assert_vec3_close(m.normals[m.indices[1]], 0, 1, 0, 0);
+    phong_mesh_free(&m);
+}
+
+static void test_obj_polygons_fanned(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    (void)state;
+    assert_int_equal(parse_obj(QUAD_V "f 1 2 3 4\n", &m, &e), PHONG_OK);
+    assert_int_equal(m.triangle_count, 2);
+    assert_triangle_x(&m, 0, 0, 1, 2);
+    assert_triangle_x(&m, 1, 0, 2, 3);
+    phong_mesh_free(&m);
+
+    assert_int_equal(parse_obj(QUAD_V "v 4 0 0\nf 1/1 2/1 3/1 4/1 5/1\n" /* vt after v: */
+                                      "vt 0 0\n",
+                               &m, &e),
+                     PHONG_ERROR_BAD_INDEX); /* vt must be defined above the face */
+    assert_int_equal(parse_obj(QUAD_V "v 4 0 0\nvt 0 0\nf 1/1 2/1 3/1 4/1 5/1\n", &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.vertex_count, 5);
+    assert_int_equal(m.triangle_count, 3);
+    assert_triangle_x(&m, 0, 0, 1, 2);
+    assert_triangle_x(&m, 1, 0, 2, 3);
+    assert_triangle_x(&m, 2, 0, 3, 4);
+    phong_mesh_free(&m);
+}
+
+static void test_obj_lexical(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    (void)state;
+    /* comments, blank lines, CRLF, tabs, w, ignored statements, no final newline */
+    assert_int_equal(parse_obj("# a comment\r\n"
+                               "\r\n"
+                               "mtllib x.mtl\r\n"
+                               "o thing\r\ng group\r\ns 1\r\nusemtl red\r\n"
+                               "v\t0 0 0 1 # w given\r\n"
+                               "v 1.5e0 0 0\r\n"
+                               "   v -2 +1 .5\r\n"
+                               "vt 0.5 0.5\r\n"
+                               "l 1 2\r\n"
+                               "f 1 2 3",
+                               &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.vertex_count, 3);
+    assert_int_equal(m.triangle_count, 1);
+    assert_triangle_x(&m, 0, 0, 1.5f, -2);
+    assert_vec3_close(m.positions[2], -2, 1, 0.5f, 0);
+    phong_mesh_free(&m);
+}
+
+/* ---- OBJ: errors -------------------------------------------------------------- */
+
+static void test_obj_errors(void **state) {
+    (void)state;
+    expect_obj_error("v 0 0 0\nv 1 2\nf 1 2 3\n", PHONG_ERROR_FORMAT, 2,
+                     "expected 3 numbers after 'v'");
+    expect_obj_error("v 0 0 0\nv 1 2 3 4 5\n", PHONG_ERROR_FORMAT, 2,
+                     "expected 3 or 4 numbers after 'v'");
+    expect_obj_error("v 0 0 0\n\nvn 1 x 3\n", PHONG_ERROR_FORMAT, 3,
+                     "expected a number after 'vn', got 'x'");
+    expect_obj_error("vn 1 2\n", PHONG_ERROR_FORMAT, 1, "expected 3 numbers after 'vn'");
+    expect_obj_error("v 0 0 0\nv 0 0 0\nv 0 0 0\nv 0 0 0\nv 0 0 0\n# x\nf 1 2 7\n",
+                     PHONG_ERROR_BAD_INDEX, 7, "index 7 out of range (5 vertices)");
+    expect_obj_error("v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 -4 2\n", PHONG_ERROR_BAD_INDEX, 4,
+                     "index -4 out of range (3 vertices)");
+    expect_obj_error(QUAD_V "f 1 2\n", PHONG_ERROR_FORMAT, 5, "face needs at least 3 vertices");
+    expect_obj_error(QUAD_V "f\n", PHONG_ERROR_FORMAT, 5, "face needs at least 3 vertices");
+    expect_obj_error(QUAD_V "f 0 1 2\n", PHONG_ERROR_BAD_INDEX, 5, "index 0");
+    expect_obj_error(QUAD_V "vn 0 0 1\nf 1//1 2//2 3//1\n", PHONG_ERROR_BAD_INDEX, 6,
+                     "normal index 2 out of range (1 normals)");
+    expect_obj_error(QUAD_V "f 1/1 2/1 3/1\n", PHONG_ERROR_BAD_INDEX, 5,
+                     "texture index 1 out of range (0 texture coordinates)");
+    expect_obj_error(QUAD_V "vn 0 0 1\nf 1/1/1/1 2 3\n", PHONG_ERROR_FORMAT, 6,
+                     "expected v, v/vt, v//vn or v/vt/vn");
+    expect_obj_error(QUAD_V "f 1 2 x\n", PHONG_ERROR_FORMAT, 5, "expected a vertex index");
+    expect_obj_error(QUAD_V "vn 0 0 1\nf 1// 2 3\n", PHONG_ERROR_FORMAT, 6,
+                     "expected a normal index");
+    expect_obj_error(QUAD_V "f 1 2 99999999999999999999\n", PHONG_ERROR_BAD_INDEX, 5,
+                     "out of range");
+    expect_obj_error("v 0 0 0\n", PHONG_ERROR_FORMAT, 1, "no faces");
+    expect_obj_error("", PHONG_ERROR_FORMAT, 0, "no faces");
+}
+
+static void test_obj_non_finite(void **state) {
+    (void)state;
+    expect_obj_error("v 0 0 0\nv 1e39 0 0\n", PHONG_ERROR_NON_FINITE, 2, "not a finite float");
+    expect_obj_error("v 0 0 -1e400\n", PHONG_ERROR_NON_FINITE, 1, "not a finite float");
+    expect_obj_error("v 0 0 0\nvn 0 0 1e99\n", PHONG_ERROR_NON_FINITE, 2, "not a finite float");
+    expect_obj_error("v nan 0 0\n", PHONG_ERROR_FORMAT, 1, "expected a number after 'v'");
+    expect_obj_error("v 0 inf 0\n", PHONG_ERROR_FORMAT, 1, "expected a number after 'v'");
+    expect_obj_error("v 0 0 0x1p3\n", PHONG_ERROR_FORMAT, 1, "expected a number after 'v'");
+}
+
+static void test_obj_shipped_files(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    phong_error r;
+    (void)state;
+    r = phong_obj_load(SCENES_DIR "octahedron.obj", &m, &e);
+    if (r != PHONG_OK)
+        fail_msg("octahedron.obj:%d: %s", e.line, e.message);
+    assert_int_equal(m.triangle_count, 8);
+    assert_int_equal(m.vertex_count, 24); /* one normal per face */
+    assert_non_null(m.normals);
+    assert_indices_in_range(&m);
+    phong_mesh_free(&m);
+
+    r = phong_obj_load(SCENES_DIR "icosahedron.obj", &m, &e);
+    if (r != PHONG_OK)
+        fail_msg("icosahedron.obj:%d: %s", e.line, e.message);
+    assert_int_equal(m.triangle_count, 20);
+    assert_int_equal(m.vertex_count, 12);
+    assert_null(m.normals);
+    assert_indices_in_range(&m);
+    phong_mesh_free(&m);
+
+    r = phong_obj_load(SCENES_DIR "prism.obj", &m, &e);
+    if (r != PHONG_OK)
+        fail_msg("prism.obj:%d: %s", e.line, e.message);
+    assert_int_equal(m.triangle_count, 3 + 3 + 5 * 2); /* two pentagons, five quads */
+    assert_int_equal(m.vertex_count, 10);
+    assert_null(m.normals);
+    phong_mesh_free(&m);
+
+    assert_int_equal(phong_obj_load("no-such-file.obj", &m, &e), PHONG_ERROR_IO);
+    assert_int_equal(e.line, 0);
+}
+
+/* Every prefix of a valid file, and byte-level mutations of it, parse or fail
+ * cleanly (ASan checks the bounds; exact-size buffers). */
+static void test_obj_robust(void **state) {
+    static const char text[] = "# cube corner\nv 0 0 0\nv 1 0 0 1\nv 1 1 0\nv 0 1 0\nvt 0 0\n"
+                               "vn 0 0 1\nf 1/1/1 2/1/1 3/1/1 4/1/1\nf -4//-1 -3//-1 -2//-1\n";
+    static const char junk[] = "0123456789 /-+.eE#\nvnf\r\t\0xa";
+    size_t n = sizeof text - 1, i;
+    unsigned seed = 12345u;
+    int k;
+    (void)state;
+    for (i = 0; i <= n; i++) {
+        char *copy = (char *)malloc(i ? i : 1);
+        phong_mesh m;
+        phong_obj_error e;
+        assert_non_null(copy);
+        memcpy(copy, text, i);
+        if (phong_obj_parse(copy, i, &m, &e) == PHONG_OK) {
+            assert_indices_in_range(&m);
+            phong_mesh_free(&m);
+        } else {
+            assert_true(e.line >= 0 && e.message[0] != '\0');
+        }
+        free(copy);
+    }
+    for (k = 0; k < 3000; k++) {
+        char *copy = (char *)malloc(n);
+        phong_mesh m;
+        phong_obj_error e;
+        int j, edits;
+        assert_non_null(copy);
+        memcpy(copy, text, n);
+        seed = seed * 1103515245u + 12345u;
+        edits = 1 + (int)((seed >> 16) % 4);
+        for (j = 0; j < edits; j++) {
+            seed = seed * 1103515245u + 12345u;
+            copy[(seed >> 8) % n] = junk[(seed >> 20) % (sizeof junk - 1)];
+        }
+        if (phong_obj_parse(copy, n, &m, &e) == PHONG_OK) {
+            assert_indices_in_range(&m);
+            phong_mesh_free(&m);
+        }
+        free(copy);
+    }
+}
+
+/* ---- scenes ---------------------------------------------------------------- */
+
+static const char complete_scene[] =
+    "# every feature\n"
+    "size 320 200\n"
+    "background 0.1 0.2 0.3\n"
+    "srgb on\n"
+    "camera eye 1 2 5 center 0 0.5 0 up 0 1 0\n"
+    "camera fovy 40 near 0.5 far 50\n"
+    "shading gouraud\n"
+    "cull back\n"
+    "interpolation affine\n"
+    "ambient 0.2 0.25 0.3\n"
+    "viewer infinite\n"
+    "specular blinn\n"
+    "two_sided on\n"
+    "light directional dir 1 2 3 color 1 0.9 0.8 intensity 0.7\n"
+    "light point pos 0 2 2 color 0.5 0.5 0.5\n"
+    "light point pos 1 3 1 axis 0 -1 0 spot 20\n"
+    "light point pos -1 3 1 axis 0 -1 0 cone 30 intensity 2\n"
+    "light point pos 0 0 4 atten 1.5\n"
+    "light point pos 0 2 2 color 1 1 1 intensity 1 axis 0 -1 0 spot 20 cone 30 "
+    "atten_quadratic 1 0.2 0.1\n"
+    "material jade cd 0.1 0.5 0.3 cs 0.8 1 0.9 m 100 ka 0.3 kd 0.7 ks 0.6\n"
+    "material red from plastic cd 0.9 0.1 0.1\n"
+    "sphere segments 8 rings 4 material copper pos 1 2 3 scale 2\n"
+    "sphere material plastic segments 6 rings 3 shading flat\n"
+    "cube material pottery scale 1 2 3 rotate 90 0 0 1\n"
+    "plane cells 2 3 material jade shading phong\n"
+    "torus major 1.5 minor 0.5 segments 12 rings 6 material red m 7\n"
+    "mesh sub/thing.obj material jade kd 0.5\n";
+
+static void assert_material_equal(const phong_material *a, phong_material b) {
+    assert_vec3_close(a->cd, b.cd.x, b.cd.y, b.cd.z, 0);
+    assert_vec3_close(a->cs, b.cs.x, b.cs.y, b.cs.z, 0);
+    assert_close(a->m, b.m, 0);
+    assert_close(a->ka, b.ka, 0);
+    assert_close(a->kd, b.kd, 0);
+    assert_close(a->ks, b.ks, 0);
+}
+
+static void assert_mat4_equal(phong_mat4 a, phong_mat4 b, float tol) {
+    int i;
+    for (i = 0; i < 16; i++)
+        assert_close(a.m[i], b.m[i], tol);
+}
+
+static void test_scene_complete(void **state) {
+    phong_scene s;
+    phong_scene_error e;
+    phong_scene_options opt;
+    const phong_light *L;
+    phong_error r;
+    (void)state;
+    memset(&opt, 0, sizeof opt);
+    opt.base_dir = "scenes"; /* no loader: the mesh keeps its path */
+    r = parse_scene_opt(complete_scene, &opt, &s, &e);
+    if (r != PHONG_OK)
+        fail_msg("%s:%d: %s", e.file, e.line, e.message);
+
+    assert_int_equal(s.width, 320);
+    assert_int_equal(s.height, 200);
+    assert_vec3_close(s.background, 0.1f, 0.2f, 0.3f, 0);
+    assert_int_equal(s.srgb, 1);
+    assert_vec3_close(s.eye, 1, 2, 5, 0);
+    assert_vec3_close(s.center, 0, 0.5f, 0, 0);
+    assert_int_equal(s.orthographic, 0);
+    assert_close(s.fovy_degrees, 40, 0);
+    assert_mat4_equal(
+        s.render.view,
+        phong_mat4_look_at(phong_v3(1, 2, 5), phong_v3(0, 0.5f, 0), phong_v3(0, 1, 0)), 0);
+    assert_mat4_equal(
+        s.render.projection,
+        phong_mat4_perspective(40.0f * 3.14159265f / 180.0f, 320.0f / 200.0f, 0.5f, 50.0f), 1e-5f);
+    assert_int_equal(s.render.shading, PHONG_SHADING_GOURAUD);
+    assert_int_equal(s.render.cull, PHONG_CULL_BACK);
+    assert_int_equal(s.render.flags, PHONG_AFFINE);
+
+    assert_vec3_close(s.lighting.ambient, 0.2f, 0.25f, 0.3f, 0);
+    assert_int_equal(s.lighting.viewer, PHONG_VIEWER_INFINITE);
+    assert_int_equal(s.lighting.specular, PHONG_SPECULAR_BLINN);
+    assert_int_equal(s.lighting.two_sided, 1);
+    assert_int_equal(s.light_count, 6);
+    assert_int_equal(s.lighting.light_count, 6);
+    assert_ptr_equal(s.lighting.lights, s.lights);
+
+    L = &s.lights[0]; /* directional */
+    assert_int_equal(L->type, PHONG_LIGHT_DIRECTIONAL);
+    assert_vec3_close(L->direction, 1, 2, 3, 0);
+    assert_vec3_close(L->color, 1, 0.9f, 0.8f, 0);
+    assert_close(L->intensity, 0.7f, 0);
+    L = &s.lights[1]; /* point */
+    assert_int_equal(L->type, PHONG_LIGHT_POSITIONAL);
+    assert_vec3_close(L->position, 0, 2, 2, 0);
+    assert_close(L->intensity, 1, 0);
+    assert_int_equal(L->beam, 0);
+    assert_int_equal(L->attenuation, PHONG_ATTEN_NONE);
+    L = &s.lights[2]; /* spot */
+    assert_int_equal(L->beam, PHONG_BEAM_SPOT);
+    assert_vec3_close(L->axis, 0, -1, 0, 0);
+    assert_close(L->spot_exponent, 20, 0);
+    assert_vec3_close(L->color, 1, 1, 1, 0);
+    L = &s.lights[3]; /* cone */
+    assert_int_equal(L->beam, PHONG_BEAM_CONE);
+    assert_close(L->cone_angle, 30.0 * 3.14159265358979 / 180.0, 1e-6);
+    assert_close(L->intensity, 2, 0);
+    L = &s.lights[4]; /* EQ 10 */
+    assert_int_equal(L->attenuation, PHONG_ATTEN_INVERSE);
+    assert_close(L->atten, 1.5f, 0);
+    L = &s.lights[5]; /* composed, EQ 11 */
+    assert_int_equal(L->beam, PHONG_BEAM_SPOT | PHONG_BEAM_CONE);
+    assert_int_equal(L->attenuation, PHONG_ATTEN_QUADRATIC);
+    assert_close(L->c1, 1, 0);
+    assert_close(L->c2, 0.2f, 0);
+    assert_close(L->c3, 0.1f, 0);
+    assert_close(L->spot_exponent, 20, 0);
+    assert_int_equal(phong_lighting_validate(&s.lighting, &s.objects[0].material), PHONG_OK);
+
+    assert_int_equal(s.object_count, 6);
+    /* sphere: copper preset, T(1,2,3) S(2), default shading resolved */
+    assert_int_equal(s.objects[0].shape, PHONG_SCENE_SPHERE);
+    assert_material_equal(&s.objects[0].material, phong_material_copper());
+    assert_int_equal(s.objects[0].mesh.triangle_count, 2 * 8 * 3);
+    assert_int_equal(s.objects[0].shading, PHONG_SHADING_GOURAUD);
+    assert_int_equal(s.objects[0].line, 22);
+    assert_vec3_close(phong_mat4_point(s.objects[0].model, phong_v3(1, 0, 0)), 3, 2, 3, 1e-6f);
+    assert_null(s.objects[0].path);
+    /* plastic, own shading */
+    assert_material_equal(&s.objects[1].material, phong_material_plastic());
+    assert_int_equal(s.objects[1].shading, PHONG_SHADING_FLAT);
+    assert_int_equal(s.objects[1].mesh.triangle_count, 2 * 6 * 2);
+    /* cube: pottery, model = R(90 about z) * S(1,2,3) */
+    assert_int_equal(s.objects[2].shape, PHONG_SCENE_CUBE);
+    assert_material_equal(&s.objects[2].material, phong_material_pottery());
+    assert_int_equal(s.objects[2].mesh.triangle_count, 12);
+    assert_vec3_close(phong_mat4_point(s.objects[2].model, phong_v3(1, 1, 1)), -2, 1, 3, 1e-5f);
+    /* plane with the custom material */
+    assert_int_equal(s.objects[3].shape, PHONG_SCENE_PLANE);
+    assert_int_equal(s.objects[3].mesh.triangle_count, 2 * 2 * 3);
+    assert_vec3_close(s.objects[3].material.cd, 0.1f, 0.5f, 0.3f, 0);
+    assert_vec3_close(s.objects[3].material.cs, 0.8f, 1, 0.9f, 0);
+    assert_close(s.objects[3].material.m, 100, 0);
+    assert_close(s.objects[3].material.ka, 0.3f, 0);
+    assert_close(s.objects[3].material.kd, 0.7f, 0);
+    assert_close(s.objects[3].material.ks, 0.6f, 0);
+    assert_int_equal(s.objects[3].shading, PHONG_SHADING_PHONG);
+    /* torus: red = plastic with cd changed, then m overridden on the object */
+    assert_int_equal(s.objects[4].shape, PHONG_SCENE_TORUS);
+    assert_true(s.objects[4].mesh.triangle_count > 0);
+    assert_vec3_close(s.objects[4].material.cd, 0.9f, 0.1f, 0.1f, 0);
+    assert_vec3_close(s.objects[4].material.cs, 1, 1, 1, 0);
+    assert_close(s.objects[4].material.m, 7, 0);
+    /* mesh: not loaded (no loader), path joined */
+    assert_int_equal(s.objects[5].shape, PHONG_SCENE_MESH);
+    assert_string_equal(s.objects[5].path, "scenes/sub/thing.obj");
+    assert_int_equal(s.objects[5].mesh.triangle_count, 0);
+    assert_close(s.objects[5].material.kd, 0.5f, 0);
+    assert_close(s.objects[5].material.m, 100, 0);
+    phong_scene_free(&s);
+    assert_null(s.objects);
+}
+
+static void test_scene_defaults_and_ortho(void **state) {
+    phong_scene s;
+    phong_scene_error e;
+    (void)state;
+    assert_int_equal(parse_scene("", &s, &e), PHONG_OK);
+    assert_int_equal(s.width, 640);
+    assert_int_equal(s.height, 480);
+    assert_int_equal(s.render.shading, PHONG_SHADING_PHONG);
+    assert_int_equal(s.render.cull, PHONG_CULL_NONE);
+    assert_int_equal(s.light_count, 0);
+    assert_int_equal(s.object_count, 0);
+    assert_vec3_close(s.eye, 0, 0, 5, 0);
+    phong_scene_free(&s);
+
+    assert_int_equal(parse_scene("size 200 100\ncamera ortho 4 near 1 far 9\ncube\n", &s, &e),
+                     PHONG_OK);
+    assert_int_equal(s.orthographic, 1);
+    assert_mat4_equal(s.render.projection, phong_mat4_ortho(-4, 4, -2, 2, 1, 9), 0);
+    assert_material_equal(&s.objects[0].material,
+                          phong_material_make(phong_v3(0.8f, 0.8f, 0.8f), phong_v3(1, 1, 1), 20));
+    phong_scene_free(&s);
+}
+
+static void test_scene_errors(void **state) {
+    (void)state;
+    expect_scene_error("size 10 10\n\n# c\nfrobnicate 1 2\n", 4, "unknown keyword 'frobnicate'");
+    expect_scene_error("size 10 10\nlight point pos 0 2 2 intensity\n", 2,
+                       "expected a number after 'intensity'");
+    expect_scene_error("light point pos 0 2 2 intensity bright\n", 1,
+                       "expected a number after 'intensity', got 'bright'");
+    expect_scene_error("\n\nlight point pos 0 2\n", 3, "expected 3 numbers after 'pos'");
+    expect_scene_error("light point pos 0 2 2 glow 3\n", 1, "unknown option 'glow' for 'light'");
+    expect_scene_error("light lamp pos 0 0 0\n", 1, "expected directional or point after 'light'");
+    expect_scene_error("light point color 1 1 1\n", 1, "needs 'pos X Y Z'");
+    expect_scene_error("light directional\n", 1, "needs 'dir X Y Z'");
+    expect_scene_error("light directional dir 0 0 0\n", 1, "nonzero");
+    expect_scene_error("light directional dir 0 1 0 spot 2\n", 1, "'spot' needs a point light");
+    expect_scene_error("light point pos 0 1 0 spot 2\n", 1, "needs 'axis X Y Z'");
+    expect_scene_error("light point pos 0 1 0 axis 0 -1 0 cone 200\n", 1, "'cone' must be in");
+    expect_scene_error("light point pos 0 1 0 atten 1 atten_quadratic 1 0 0\n", 1,
+                       "exclude each other");
+    expect_scene_error("light point pos 0 1 0 intensity -1\n", 1, "'intensity' must be >= 0");
+    expect_scene_error("light point pos 0 1 0 color 1 -1 1\n", 1, "'color' needs 3 numbers >= 0");
+    expect_scene_error("light point pos 0 1 1e7\n", 1, "out of range");
+    expect_scene_error("ambient 0 nan 0\n", 1, "expected a number after 'ambient'");
+    expect_scene_error("size 0 10\n", 1, "'size' must be in 1..16384");
+    expect_scene_error("size 10 10 10\n", 1, "unexpected '10' after 'size'");
+    expect_scene_error("shading smooth\n", 1, "expected flat, gouraud or phong after 'shading'");
+    expect_scene_error("srgb yes\n", 1, "expected on or off after 'srgb'");
+    expect_scene_error("cube\nsphere material gold\n", 2, "unknown material 'gold'");
+    expect_scene_error("sphere segments 2\n", 1, "'segments' must be in 3..4096");
+    expect_scene_error("cube segments 8\n", 1, "unknown option 'segments' for 'cube'");
+    expect_scene_error("cube scale 0\n", 1, "'scale' factors must be nonzero");
+    expect_scene_error("cube scale 1 2\n", 1, "expected a number after 'scale'");
+    expect_scene_error("cube rotate 30 0 0 0\n", 1, "nonzero axis");
+    expect_scene_error("mesh\n", 1, "expected a file name after 'mesh'");
+    expect_scene_error("material\n", 1, "expected a name after 'material'");
+    expect_scene_error("material x from nothing\n", 1, "unknown material 'nothing'");
+    expect_scene_error("material x cd 1 1\n", 1, "expected 3 numbers after 'cd'");
+    expect_scene_error("camera fovy 180\n", 1, "'fovy' must be between 0 and 180");
+    expect_scene_error("cube\ncamera eye 0 0 0\n\n", 2, "camera eye and center coincide");
+    expect_scene_error("camera eye 0 5 0\ncube\n", 1, "camera up is parallel");
+    expect_scene_error("camera near 2 far 1\n", 1, "must exceed near");
+}
+
+static int g_loader_calls;
+
+static phong_error fake_loader(void *user, const char *path, phong_mesh *mesh,
+                               phong_scene_error *err) {
+    g_loader_calls++;
+    assert_ptr_equal(user, &g_loader_calls);
+    if (strstr(path, "bad-inside")) {
+        snprintf(err->file, sizeof err->file, "%s", path);
+        err->line = 3;
+        snprintf(err->message, sizeof err->message, "expected 3 numbers after 'v'");
+        return PHONG_ERROR_FORMAT;
+    }
+    if (strstr(path, "missing")) {
+        snprintf(err->message, sizeof err->message, "cannot open the file");
+        return PHONG_ERROR_IO;
+    }
+    assert_string_equal(path, "base/dir/m.obj");
+    {
+        static const char tri[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        return phong_obj_parse(tri, sizeof tri - 1, mesh, NULL);
+    }
+}
+
+static void test_scene_mesh_loader(void **state) {
+    phong_scene s;
+    phong_scene_error e;
+    phong_scene_options opt;
+    (void)state;
+    memset(&opt, 0, sizeof opt);
+    opt.base_dir = "base/dir";
+    opt.load_mesh = fake_loader;
+    opt.user = &g_loader_calls;
+    g_loader_calls = 0;
+    assert_int_equal(parse_scene_opt("mesh m.obj pos 1 0 0\n", &opt, &s, &e), PHONG_OK);
+    assert_int_equal(g_loader_calls, 1);
+    assert_int_equal(s.object_count, 1);
+    assert_int_equal(s.objects[0].mesh.triangle_count, 1);
+    phong_scene_free(&s);
+
+    /* an error inside the mesh file names that file and line */
+    assert_int_equal(parse_scene_opt("cube\nmesh bad-inside.obj\n", &opt, &s, &e),
+                     PHONG_ERROR_FORMAT);
+    assert_string_equal(e.file, "base/dir/bad-inside.obj");
+    assert_int_equal(e.line, 3);
+    assert_contains(e.message, "expected 3 numbers after 'v'");
+    assert_null(s.objects);
+
+    /* an error about the file as a whole is reported at the scene line */
+    assert_int_equal(parse_scene_opt("cube\n\nmesh missing.obj\n", &opt, &s, &e), PHONG_ERROR_IO);
+    assert_string_equal(e.file, "t.scene");
+    assert_int_equal(e.line, 3);
+    assert_contains(e.message, "mesh 'missing.obj': cannot open the file");
+}
+
+static void test_scene_vertex_budget(void **state) {
+    phong_scene s;
+    phong_scene_error e;
+    phong_scene_options opt;
+    (void)state;
+    memset(&opt, 0, sizeof opt);
+    opt.max_vertices = 100;
+    assert_int_equal(parse_scene_opt("cube\ncube\ncube\ncube\n", &opt, &s, &e), PHONG_OK);
+    phong_scene_free(&s);
+    assert_int_equal(parse_scene_opt("cube\ncube\ncube\ncube\ncube\n", &opt, &s, &e),
+                     PHONG_ERROR_BAD_SIZE);
+    assert_int_equal(e.line, 5);
+    assert_int_equal(parse_scene_opt("sphere segments 4096 rings 4096\n", NULL, &s, &e),
+                     PHONG_ERROR_BAD_SIZE);
+    assert_contains(e.message, "more than");
+}
+
+static void load_shipped(const char *name, int min_lights, int min_objects) {
+    char path[1024];
+    phong_scene s;
+    phong_scene_error e;
+    phong_error r;
+    int i;
+    snprintf(path, sizeof path, "%s%s", SCENES_DIR, name);
+    r = phong_scene_load(path, &s, &e);
+    if (r != PHONG_OK)
+        fail_msg("%s:%d: %s", e.file, e.line, e.message);
+    assert_true(s.light_count >= min_lights);
+    assert_true(s.object_count >= min_objects);
+    for (i = 0; i < s.object_count; i++) {
+        assert_true(s.objects[i].mesh.triangle_count > 0);
+        assert_int_equal(phong_lighting_validate(&s.lighting, &s.objects[i].material), PHONG_OK);
+    }
+    phong_scene_free(&s);
+}
+
+static void test_scene_shipped(void **state) {
+    (void)state;
+    load_shipped("lights.scene", 6, 4);
+    load_shipped("materials.scene", 2, 8);
+    load_shipped("meshes.scene", 2, 6);
+}
+
+static void write_file(const char *path, const char *text) {
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
+    assert_int_equal(fclose(f), 0);
+}
+
+static void test_scene_load_files(void **state) {
+    phong_scene s;
+    phong_scene_error e;
+    (void)state;
+    /* the test runs in the build directory: scratch files go there */
+    write_file("test_parsers_tmp.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 9\n");
+    write_file("test_parsers_tmp.scene", "size 8 8\nmesh test_parsers_tmp.obj\n");
+    assert_int_equal(phong_scene_load("test_parsers_tmp.scene", &s, &e), PHONG_ERROR_BAD_INDEX);
+    assert_string_equal(e.file, "test_parsers_tmp.obj");
+    assert_int_equal(e.line, 5);
+    assert_contains(e.message, "index 9 out of range (3 vertices)");
+
+    write_file("test_parsers_tmp.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    assert_int_equal(phong_scene_load("test_parsers_tmp.scene", &s, &e), PHONG_OK);
+    assert_int_equal(s.objects[0].mesh.triangle_count, 1);
+    assert_string_equal(s.objects[0].path, "test_parsers_tmp.obj");
+    phong_scene_free(&s);
+
+    write_file("test_parsers_tmp.scene", "size 8 8\ncube\nlight point pos 1 1\n");
+    assert_int_equal(phong_scene_load("test_parsers_tmp.scene", &s, &e), PHONG_ERROR_FORMAT);
+    assert_string_equal(e.file, "test_parsers_tmp.scene");
+    assert_int_equal(e.line, 3);
+    assert_contains(e.message, "expected 3 numbers after 'pos'");
+    remove("test_parsers_tmp.scene");
+    remove("test_parsers_tmp.obj");
+
+    assert_int_equal(phong_scene_load("no-such-file.scene", &s, &e), PHONG_ERROR_IO);
+    assert_string_equal(e.file, "no-such-file.scene");
+}
+
+static void test_scene_robust(void **state) {
+    static const char junk[] = "0123456789 -.e#\nabcdefghijklmnopqrstuvwxyz_\t\r\0";
+    size_t n = sizeof complete_scene - 1, i;
+    unsigned seed = 777u;
+    int k;
+    (void)state;
+    for (i = 0; i <= n; i += 3) {
+        char *copy = (char *)malloc(i ? i : 1);
+        phong_scene s;
+        phong_scene_error e;
+        assert_non_null(copy);
+        memcpy(copy, complete_scene, i);
+        if (phong_scene_parse(copy, i, NULL, NULL, &s, &e) == PHONG_OK)
+            phong_scene_free(&s);
+        else
+            assert_true(e.message[0] != '\0');
+        free(copy);
+    }
+    for (k = 0; k < 1500; k++) {
+        char *copy = (char *)malloc(n);
+        phong_scene s;
+        phong_scene_error e;
+        int j, edits;
+        assert_non_null(copy);
+        memcpy(copy, complete_scene, n);
+        seed = seed * 1103515245u + 12345u;
+        edits = 1 + (int)((seed >> 16) % 4);
+        for (j = 0; j < edits; j++) {
+            seed = seed * 1103515245u + 12345u;
+            copy[(seed >> 8) % n] = junk[(seed >> 20) % (sizeof junk - 1)];
+        }
+        if (phong_scene_parse(copy, n, "m.scene", NULL, &s, &e) == PHONG_OK)
+            phong_scene_free(&s);
+        else
+            assert_string_equal(e.file, "m.scene");
+        free(copy);
+    }
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_obj_form_v),
+        cmocka_unit_test(test_obj_form_v_vt),
+        cmocka_unit_test(test_obj_form_v_vn),
+        cmocka_unit_test(test_obj_form_v_vt_vn),
+        cmocka_unit_test(test_obj_mixed_normals_dropped),
+        cmocka_unit_test(test_obj_negative_indices),
+        cmocka_unit_test(test_obj_polygons_fanned),
+        cmocka_unit_test(test_obj_lexical),
+        cmocka_unit_test(test_obj_errors),
+        cmocka_unit_test(test_obj_non_finite),
+        cmocka_unit_test(test_obj_shipped_files),
+        cmocka_unit_test(test_obj_robust),
+        cmocka_unit_test(test_scene_complete),
+        cmocka_unit_test(test_scene_defaults_and_ortho),
+        cmocka_unit_test(test_scene_errors),
+        cmocka_unit_test(test_scene_mesh_loader),
+        cmocka_unit_test(test_scene_vertex_budget),
+        cmocka_unit_test(test_scene_shipped),
+        cmocka_unit_test(test_scene_load_files),
+        cmocka_unit_test(test_scene_robust),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
