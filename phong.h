@@ -522,6 +522,14 @@ PHONGDEF void phong_free(void *p);
 #define PHONG__FN static
 #endif
 
+/* The span template must be inlined into each kernel, or the kernels would
+ * not be specialised at all. */
+#if defined(__GNUC__) || defined(__clang__)
+#define PHONG__ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define PHONG__ALWAYS_INLINE static inline
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -1183,13 +1191,23 @@ PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth)
             t->rgb[3 * i + 2] = color.z;
         }
     if (t->rgba8) {
-        unsigned char px[4];
-        px[0] = phong__to8(color.x, t->srgb);
-        px[1] = phong__to8(color.y, t->srgb);
-        px[2] = phong__to8(color.z, t->srgb);
-        px[3] = 255;
-        for (i = 0; i < n; i++)
-            memcpy(t->rgba8 + 4 * i, px, 4);
+        unsigned char px[16];
+        uint32_t word;
+        for (i = 0; i < 16; i += 4) {
+            px[i] = phong__to8(color.x, t->srgb);
+            px[i + 1] = phong__to8(color.y, t->srgb);
+            px[i + 2] = phong__to8(color.z, t->srgb);
+            px[i + 3] = 255;
+        }
+        memcpy(&word, px, 4); /* the pixel's bytes as they lie in memory, any byte order */
+        if ((uintptr_t)t->rgba8 % 4 == 0) {
+            uint32_t *o = (uint32_t *)(void *)t->rgba8;
+            for (i = 0; i < n; i++)
+                o[i] = word;
+        } else {
+            for (i = 0; i < n; i++)
+                memcpy(t->rgba8 + 4 * i, px, 4);
+        }
     }
     if (t->depth)
         for (i = 0; i < n; i++)
@@ -1644,220 +1662,199 @@ static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p,
     return phong_add(c, phong__light_sum(sh->lights, sh->light_count, &s, p, n, v));
 }
 
-/* ---- draw: per-pixel lighting, a chunk of pixels at a time ------------------
- * Structure of arrays, so the compiler can vectorise the loops. `feat` is a
- * compile-time constant in each kernel: with PHONG__F_ALL every choice is made
- * at run time; a narrower mask compiles the unneeded work away. Both give the
- * same bits, because what is left out is exactly a multiplication by 1 or an
- * addition of 0. */
+/* ---- draw: per-pixel lighting, four pixels at a time ---------------------------
+ * With GCC or Clang the per-pixel work runs on 4-lane vectors (compiler vector
+ * extensions; PHONG_NO_SIMD turns them off). `feat` is a compile-time constant
+ * in each kernel: with PHONG__F_ALL every choice is made at run time, a
+ * narrower mask compiles the unneeded work away, and both give the same bits,
+ * because what is left out is exactly a multiplication by 1 or an addition of
+ * 0. The plain-C path evaluates phong__shade_eye per pixel: the same equation,
+ * equal to the vector path within a few float ulps (operation order differs). */
 
-typedef struct phong__batch {
-    float px[PHONG__CHUNK], py[PHONG__CHUNK], pz[PHONG__CHUNK];
-    float nx[PHONG__CHUNK], ny[PHONG__CHUNK], nz[PHONG__CHUNK];
-    float dr[PHONG__CHUNK], dg[PHONG__CHUNK], db[PHONG__CHUNK]; /* per-pixel Cd */
-    float r[PHONG__CHUNK], g[PHONG__CHUNK], b[PHONG__CHUNK];    /* result */
-} phong__batch;
-
-#if defined(__SSE__) || defined(_M_X64)
+#if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
+#define PHONG__SIMD 1
+#if defined(__SSE__)
 #include <xmmintrin.h>
-#define PHONG__SSE 1
 #endif
+typedef float phong__f4 __attribute__((vector_size(16)));
+typedef int32_t phong__m4 __attribute__((vector_size(16)));
 
-/* out[j] = sqrt(in[j]): correctly rounded either way, so SSE and plain C agree
- * bit for bit (the library call sqrtf cannot be vectorised because of errno). */
-static inline void phong__sqrt_n(float *out, const float *in) {
-    const int n = PHONG__CHUNK;
-    int j = 0;
-#ifdef PHONG__SSE
-    for (; j + 4 <= n; j += 4)
-        _mm_storeu_ps(out + j, _mm_sqrt_ps(_mm_loadu_ps(in + j)));
+static inline phong__f4 phong__f4_set(float s) {
+    phong__f4 v = {s, s, s, s};
+    return v;
+}
+static inline phong__f4 phong__sel4(phong__m4 m, phong__f4 a, phong__f4 b) {
+    return (phong__f4)((m & (phong__m4)a) | (~m & (phong__m4)b));
+}
+static inline int phong__all4(phong__m4 m) {
+    return (m[0] & m[1] & m[2] & m[3]) != 0;
+}
+static inline phong__f4 phong__max04(phong__f4 v) {
+    return phong__sel4(v > phong__f4_set(0.0f), v, phong__f4_set(0.0f));
+}
+/* Correctly rounded either way: SSE's sqrtps and the scalar sqrtf agree. */
+static inline phong__f4 phong__sqrt4(phong__f4 v) {
+#if defined(__SSE__)
+    return (phong__f4)_mm_sqrt_ps((__m128)v);
+#else
+    phong__f4 r;
+    int i;
+    for (i = 0; i < 4; i++)
+        r[i] = sqrtf(v[i]);
+    return r;
 #endif
-    for (; j < n; j++)
-        out[j] = sqrtf(in[j]);
 }
 
-/* Normalises (x, y, z)[0..n) in place with phong_normalize's exact result:
- * v * (1 / sqrt(v.v)) when v.v is a normal float, the careful path otherwise. */
-static inline void phong__normalize_n(float *x, float *y, float *z) {
-    const int n = PHONG__CHUNK;
-    float d[PHONG__CHUNK], s[PHONG__CHUNK];
-    int j, bad = 0;
-    for (j = 0; j < n; j++)
-        d[j] = x[j] * x[j] + y[j] * y[j] + z[j] * z[j];
-    phong__sqrt_n(s, d);
-    for (j = 0; j < n; j++) {
-        int ok = d[j] >= FLT_MIN && d[j] <= FLT_MAX;
-        s[j] = ok ? 1.0f / s[j] : 1.0f;
-        bad |= !ok;
-    }
-    if (bad)
-        for (j = 0; j < n; j++)
-            if (!(d[j] >= FLT_MIN && d[j] <= FLT_MAX)) {
-                phong_vec3 v = phong_normalize(phong_v3(x[j], y[j], z[j]));
-                x[j] = v.x;
-                y[j] = v.y;
-                z[j] = v.z;
+/* In place, with phong_normalize's exact result: v * (1 / sqrt(v.v)) when
+ * v.v is a normal float, the careful scalar path for the rare other lanes. */
+PHONG__ALWAYS_INLINE void phong__normalize4(phong__f4 *x, phong__f4 *y, phong__f4 *z) {
+    phong__f4 d = *x * *x + *y * *y + *z * *z, one = phong__f4_set(1.0f);
+    phong__m4 ok = (d >= phong__f4_set(FLT_MIN)) & (d <= phong__f4_set(FLT_MAX));
+    phong__f4 inv = phong__sel4(ok, one / phong__sqrt4(phong__sel4(ok, d, one)), one);
+    if (!phong__all4(ok)) {
+        int i;
+        for (i = 0; i < 4; i++)
+            if (!ok[i]) {
+                phong_vec3 v = phong_normalize(phong_v3((*x)[i], (*y)[i], (*z)[i]));
+                (*x)[i] = v.x;
+                (*y)[i] = v.y;
+                (*z)[i] = v.z;
             }
-    for (j = 0; j < n; j++) {
-        x[j] *= s[j];
-        y[j] *= s[j];
-        z[j] *= s[j];
     }
+    *x *= inv;
+    *y *= inv;
+    *z *= inv;
 }
 
-/* out[j] = phong__pow01(x[j], e) */
-static inline void phong__pow01_n(float *out, const float *x, const phong__shader *sh, float e) {
-    const int n = PHONG__CHUNK;
-    int j;
-    if (sh->powi) {
-        float b[PHONG__CHUNK];
+/* phong__pow01 on four lanes. */
+PHONG__ALWAYS_INLINE phong__f4 phong__pow4(const phong__shader *sh, phong__f4 x, float e) {
+    phong__f4 r;
+    if (sh->powi && e == sh->surf.m) {
+        phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f),
+                  tiny = phong__f4_set(FLT_MIN);
+        phong__f4 b = phong__sel4(x > zero, phong__sel4(x < one, x, one), zero);
         unsigned k = sh->powi_e;
-        for (j = 0; j < n; j++) {
-            b[j] = x[j] > 0.0f ? (x[j] < 1.0f ? x[j] : 1.0f) : 0.0f;
-            out[j] = 1.0f;
-        }
+        r = one;
         while (k) {
             if (k & 1u)
-                for (j = 0; j < n; j++)
-                    out[j] *= b[j];
+                r *= b;
             k >>= 1;
-            for (j = 0; j < n; j++) {
-                b[j] *= b[j];
-                b[j] = b[j] >= FLT_MIN ? b[j] : 0.0f;
-            }
+            b *= b;
+            b = phong__sel4(b >= tiny, b, zero);
         }
-        for (j = 0; j < n; j++)
-            out[j] = out[j] >= FLT_MIN ? out[j] : 0.0f;
+        return phong__sel4(r >= tiny, r, zero);
     } else {
-        for (j = 0; j < n; j++)
-            out[j] = phong__pow01(x[j], e);
+        int i;
+        for (i = 0; i < 4; i++)
+            r[i] = phong__pow01(x[i], e);
+        return r;
     }
 }
 
-static inline void phong__shade_batch(const phong__shader *sh, phong__batch *B, unsigned feat) {
-    const int n = PHONG__CHUNK;
-    float vx[PHONG__CHUNK], vy[PHONG__CHUNK], vz[PHONG__CHUNK];
-    float kr[PHONG__CHUNK], kg[PHONG__CHUNK], kb[PHONG__CHUNK];
-    float lx[PHONG__CHUNK], ly[PHONG__CHUNK], lz[PHONG__CHUNK];
-    float nl[PHONG__CHUNK], f[PHONG__CHUNK], t[PHONG__CHUNK], sp[PHONG__CHUNK];
+typedef struct phong__px4 {
+    phong__f4 px, py, pz, nx, ny, nz, dr, dg, db;
+} phong__px4;
+
+/* The equation for four eye-space points; returns the colours in r, g, b. */
+PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__px4 *P, phong__f4 *r,
+                                        phong__f4 *g, phong__f4 *b, unsigned feat) {
     const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
     const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
-    int j, li;
-    phong__normalize_n(B->nx, B->ny, B->nz);
-    for (j = 0; j < n; j++) {
-        vx[j] = local ? -B->px[j] : 0.0f;
-        vy[j] = local ? -B->py[j] : 0.0f;
-        vz[j] = local ? -B->pz[j] : 1.0f;
+    phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
+    phong__f4 vx = zero, vy = zero, vz = one, kr, kg, kb;
+    int li;
+    phong__normalize4(&P->nx, &P->ny, &P->nz);
+    if (local) {
+        vx = -P->px;
+        vy = -P->py;
+        vz = -P->pz;
+        phong__normalize4(&vx, &vy, &vz);
     }
-    if (local)
-        phong__normalize_n(vx, vy, vz);
-    if ((feat & PHONG__F_TWO_SIDED) && sh->two_sided)
-        for (j = 0; j < n; j++) {
-            float s = B->nx[j] * vx[j] + B->ny[j] * vy[j] + B->nz[j] * vz[j] < 0.0f ? -1.0f : 1.0f;
-            B->nx[j] *= s;
-            B->ny[j] *= s;
-            B->nz[j] *= s;
-        }
-    for (j = 0; j < n; j++) {
-        if (vcolor) {
-            kr[j] = B->dr[j] * sh->kd;
-            kg[j] = B->dg[j] * sh->kd;
-            kb[j] = B->db[j] * sh->kd;
-            B->r[j] = B->dr[j] * sh->ka_ia.x;
-            B->g[j] = B->dg[j] * sh->ka_ia.y;
-            B->b[j] = B->db[j] * sh->ka_ia.z;
-        } else {
-            kr[j] = sh->surf.kd_cd.x;
-            kg[j] = sh->surf.kd_cd.y;
-            kb[j] = sh->surf.kd_cd.z;
-            B->r[j] = sh->ambient.x;
-            B->g[j] = sh->ambient.y;
-            B->b[j] = sh->ambient.z;
-        }
+    if ((feat & PHONG__F_TWO_SIDED) && sh->two_sided) {
+        phong__f4 s = phong__sel4(P->nx * vx + P->ny * vy + P->nz * vz < zero, -one, one);
+        P->nx *= s;
+        P->ny *= s;
+        P->nz *= s;
+    }
+    if (vcolor) {
+        kr = P->dr * sh->kd;
+        kg = P->dg * sh->kd;
+        kb = P->db * sh->kd;
+        *r = P->dr * sh->ka_ia.x;
+        *g = P->dg * sh->ka_ia.y;
+        *b = P->db * sh->ka_ia.z;
+    } else {
+        kr = phong__f4_set(sh->surf.kd_cd.x);
+        kg = phong__f4_set(sh->surf.kd_cd.y);
+        kb = phong__f4_set(sh->surf.kd_cd.z);
+        *r = phong__f4_set(sh->ambient.x);
+        *g = phong__f4_set(sh->ambient.y);
+        *b = phong__f4_set(sh->ambient.z);
     }
     for (li = 0; li < sh->light_count; li++) {
         const phong__plight *L = &sh->lights[li];
+        phong__f4 lx, ly, lz, f = one, nl, t, sp;
+        phong__m4 lit;
         if ((feat & PHONG__F_POS) && L->positional) {
-            float d2[PHONG__CHUNK], d[PHONG__CHUNK];
-            int bad = 0;
-            for (j = 0; j < n; j++) {
-                lx[j] = L->pos.x - B->px[j];
-                ly[j] = L->pos.y - B->py[j];
-                lz[j] = L->pos.z - B->pz[j];
-                d2[j] = lx[j] * lx[j] + ly[j] * ly[j] + lz[j] * lz[j];
-            }
-            phong__sqrt_n(d, d2);
-            for (j = 0; j < n; j++) {
-                int ok = d2[j] >= FLT_MIN && d2[j] <= FLT_MAX;
-                float inv = ok ? 1.0f / d[j] : 1.0f;
-                lx[j] *= inv;
-                ly[j] *= inv;
-                lz[j] *= inv;
-                f[j] = 1.0f;
-                bad |= !ok;
-            }
-            if (bad)
-                for (j = 0; j < n; j++)
-                    if (!(d2[j] >= FLT_MIN && d2[j] <= FLT_MAX)) {
-                        phong_vec3 dv = phong_v3(lx[j], ly[j], lz[j]), l = phong_normalize(dv);
-                        d[j] = phong_length(dv);
-                        lx[j] = l.x;
-                        ly[j] = l.y;
-                        lz[j] = l.z;
-                        f[j] = d[j] > 0.0f ? 1.0f : 0.0f; /* light at the point: no direction */
+            phong__f4 d2, d, inv;
+            phong__m4 ok;
+            lx = L->pos.x - P->px;
+            ly = L->pos.y - P->py;
+            lz = L->pos.z - P->pz;
+            d2 = lx * lx + ly * ly + lz * lz;
+            ok = (d2 >= phong__f4_set(FLT_MIN)) & (d2 <= phong__f4_set(FLT_MAX));
+            d = phong__sqrt4(phong__sel4(ok, d2, one));
+            inv = phong__sel4(ok, one / d, one);
+            lx *= inv;
+            ly *= inv;
+            lz *= inv;
+            if (!phong__all4(ok)) {
+                int i;
+                for (i = 0; i < 4; i++)
+                    if (!ok[i]) { /* under- or overflowing distance: the careful path */
+                        phong_vec3 dv = phong_v3(lx[i], ly[i], lz[i]), l = phong_normalize(dv);
+                        d[i] = phong_length(dv);
+                        lx[i] = l.x;
+                        ly[i] = l.y;
+                        lz[i] = l.z;
+                        f[i] = d[i] > 0.0f ? 1.0f : 0.0f; /* light at the point: no direction */
                     }
-            if (feat & (PHONG__F_BEAM | PHONG__F_ATTEN))
-                for (j = 0; j < n; j++)
-                    if (f[j] != 0.0f)
-                        f[j] = phong__beam_factor(L, phong_v3(lx[j], ly[j], lz[j]), d[j]);
-        } else {
-            for (j = 0; j < n; j++) {
-                lx[j] = L->dir.x;
-                ly[j] = L->dir.y;
-                lz[j] = L->dir.z;
-                f[j] = 1.0f;
             }
+            if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
+                (L->beam || L->attenuation != PHONG_ATTEN_NONE)) {
+                int i;
+                for (i = 0; i < 4; i++)
+                    if (f[i] != 0.0f)
+                        f[i] = phong__beam_factor(L, phong_v3(lx[i], ly[i], lz[i]), d[i]);
+            }
+        } else {
+            lx = phong__f4_set(L->dir.x);
+            ly = phong__f4_set(L->dir.y);
+            lz = phong__f4_set(L->dir.z);
         }
-        for (j = 0; j < n; j++)
-            nl[j] = B->nx[j] * lx[j] + B->ny[j] * ly[j] + B->nz[j] * lz[j];
+        nl = P->nx * lx + P->ny * ly + P->nz * lz;
+        lit = (nl > zero) & (f != zero);
         if (feat & PHONG__F_SPEC) {
             if ((feat & PHONG__F_BLINN) && sh->blinn) {
-                float hx[PHONG__CHUNK], hy[PHONG__CHUNK], hz[PHONG__CHUNK];
-                for (j = 0; j < n; j++) {
-                    hx[j] = lx[j] + vx[j];
-                    hy[j] = ly[j] + vy[j];
-                    hz[j] = lz[j] + vz[j];
-                }
-                phong__normalize_n(hx, hy, hz);
-                for (j = 0; j < n; j++)
-                    t[j] = B->nx[j] * hx[j] + B->ny[j] * hy[j] + B->nz[j] * hz[j];
+                phong__f4 hx = lx + vx, hy = ly + vy, hz = lz + vz;
+                phong__normalize4(&hx, &hy, &hz);
+                t = P->nx * hx + P->ny * hy + P->nz * hz;
             } else {
-                for (j = 0; j < n; j++) {
-                    float k2 = 2.0f * nl[j]; /* r = 2 n (n.l) - l, EQ 6 */
-                    float rx = B->nx[j] * k2 - lx[j], ry = B->ny[j] * k2 - ly[j],
-                          rz = B->nz[j] * k2 - lz[j];
-                    t[j] = rx * vx[j] + ry * vy[j] + rz * vz[j];
-                }
+                phong__f4 k2 = 2.0f * nl; /* r = 2 n (n.l) - l, EQ 6 */
+                t = (P->nx * k2 - lx) * vx + (P->ny * k2 - ly) * vy + (P->nz * k2 - lz) * vz;
             }
-            phong__pow01_n(sp, t, sh, sh->surf.m);
-            for (j = 0; j < n; j++) {
-                int lit = nl[j] > 0.0f && f[j] != 0.0f;
-                float ir = L->ij.x * f[j], ig = L->ij.y * f[j], ib = L->ij.z * f[j];
-                B->r[j] += lit ? ir * (kr[j] * nl[j] + sh->surf.ks_cs.x * sp[j]) : 0.0f;
-                B->g[j] += lit ? ig * (kg[j] * nl[j] + sh->surf.ks_cs.y * sp[j]) : 0.0f;
-                B->b[j] += lit ? ib * (kb[j] * nl[j] + sh->surf.ks_cs.z * sp[j]) : 0.0f;
-            }
+            sp = phong__pow4(sh, t, sh->surf.m);
+            *r += phong__sel4(lit, (L->ij.x * f) * (kr * nl + sh->surf.ks_cs.x * sp), zero);
+            *g += phong__sel4(lit, (L->ij.y * f) * (kg * nl + sh->surf.ks_cs.y * sp), zero);
+            *b += phong__sel4(lit, (L->ij.z * f) * (kb * nl + sh->surf.ks_cs.z * sp), zero);
         } else {
-            for (j = 0; j < n; j++) {
-                int lit = nl[j] > 0.0f && f[j] != 0.0f;
-                float ir = L->ij.x * f[j], ig = L->ij.y * f[j], ib = L->ij.z * f[j];
-                B->r[j] += lit ? ir * (kr[j] * nl[j]) : 0.0f;
-                B->g[j] += lit ? ig * (kg[j] * nl[j]) : 0.0f;
-                B->b[j] += lit ? ib * (kb[j] * nl[j]) : 0.0f;
-            }
+            *r += phong__sel4(lit, (L->ij.x * f) * (kr * nl), zero);
+            *g += phong__sel4(lit, (L->ij.y * f) * (kg * nl), zero);
+            *b += phong__sel4(lit, (L->ij.z * f) * (kb * nl), zero);
         }
     }
 }
+#endif /* PHONG__SIMD */
 
 /* ---- draw: spans ------------------------------------------------------------- */
 
@@ -1886,59 +1883,42 @@ typedef struct phong__ctx {
 #define PHONG__MODE_GOURAUD 1
 #define PHONG__MODE_PHONG   2
 
-/* Stores colours r, g, b of the k pixels at x0 + idx[j] of row `row`. */
-static inline void phong__store_n(phong_target *t, size_t row, int x0, const int *idx, int k,
-                                  const float *r, const float *g, const float *b) {
-    int j;
-    if (t->rgb)
-        for (j = 0; j < k; j++) {
-            float *o = t->rgb + 3 * (row + (size_t)(x0 + idx[j]));
-            o[0] = r[j];
-            o[1] = g[j];
-            o[2] = b[j];
-        }
+/* Stores one pixel's colour in every colour buffer the target has. */
+static inline void phong__store(phong_target *t, size_t i, float r, float g, float b) {
+    if (t->rgb) {
+        t->rgb[3 * i] = r;
+        t->rgb[3 * i + 1] = g;
+        t->rgb[3 * i + 2] = b;
+    }
     if (t->rgba8) {
-        unsigned char *base = t->rgba8 + 4 * (row + (size_t)x0);
-        if (t->srgb) {
-            for (j = 0; j < k; j++) {
-                unsigned char *o = base + 4 * idx[j];
-                o[0] = phong__to8(r[j], 1);
-                o[1] = phong__to8(g[j], 1);
-                o[2] = phong__to8(b[j], 1);
-                o[3] = 255;
-            }
-        } else {
-            for (j = 0; j < k; j++) {
-                unsigned char *o = base + 4 * idx[j];
-                float cr = r[j] > 0.0f ? (r[j] < 1.0f ? r[j] : 1.0f) : 0.0f;
-                float cg = g[j] > 0.0f ? (g[j] < 1.0f ? g[j] : 1.0f) : 0.0f;
-                float cb = b[j] > 0.0f ? (b[j] < 1.0f ? b[j] : 1.0f) : 0.0f;
-                o[0] = (unsigned char)(cr * 255.0f + 0.5f);
-                o[1] = (unsigned char)(cg * 255.0f + 0.5f);
-                o[2] = (unsigned char)(cb * 255.0f + 0.5f);
-                o[3] = 255;
-            }
-        }
+        unsigned char *o = t->rgba8 + 4 * i;
+        o[0] = phong__to8(r, t->srgb);
+        o[1] = phong__to8(g, t->srgb);
+        o[2] = phong__to8(b, t->srgb);
+        o[3] = 255;
     }
 }
 
-/* One span [xa, xb) of row y, PHONG__CHUNK pixels at a time: depth test
+/* One span [xa, xb) of row y, PHONG__CHUNK pixels at a time: the depth test
  * first (hidden pixels are never shaded), then colour by mode. */
-static inline void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb, int mode,
-                               unsigned feat) {
+PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
+                                      int mode, unsigned feat) {
     phong_target *t = c->t;
+    const phong__shader *sh = c->sh;
     size_t row = (size_t)y * (size_t)t->width;
     float fy = (float)(y - tr->iy);
     float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
     float ar[PHONG__MAX_VARY];
     int x0, k, na = mode == PHONG__MODE_FLAT ? 0 : mode == PHONG__MODE_GOURAUD ? 3 : 9;
     long written = 0;
+    (void)sh;
+    (void)feat;
     for (k = 0; k < na; k++)
         ar[k] = tr->a0[k] + tr->dady[k] * fy;
     for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
         int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, j, cnt = 0;
         int idx[PHONG__CHUNK];
-        float z[PHONG__CHUNK], fx[PHONG__CHUNK], w[PHONG__CHUNK];
+        float z[PHONG__CHUNK];
         float *db = t->depth ? t->depth + row + (size_t)x0 : NULL;
         for (j = 0; j < n; j++) {
             float zz = zr + tr->dzdx * (float)(x0 + j - tr->ix);
@@ -1959,57 +1939,111 @@ static inline void phong__span(phong__ctx *c, const phong__tri *tr, int y, int x
             for (j = 0; j < cnt; j++)
                 db[idx[j]] = z[idx[j]];
         written += cnt;
-        /* unused lanes repeat a real pixel: the loops below always run the
-         * full chunk (no remainder loops), and the lanes are never stored */
-        for (j = cnt; j < PHONG__CHUNK; j++)
-            idx[j] = idx[0];
         if (mode == PHONG__MODE_FLAT) {
-            if (t->rgb)
-                for (j = 0; j < cnt; j++) {
-                    float *o = t->rgb + 3 * (row + (size_t)(x0 + idx[j]));
-                    o[0] = tr->flat.x;
-                    o[1] = tr->flat.y;
-                    o[2] = tr->flat.z;
+            for (j = 0; j < cnt; j++) {
+                size_t i = row + (size_t)(x0 + idx[j]);
+                if (t->rgb) {
+                    t->rgb[3 * i] = tr->flat.x;
+                    t->rgb[3 * i + 1] = tr->flat.y;
+                    t->rgb[3 * i + 2] = tr->flat.z;
                 }
-            if (t->rgba8)
-                for (j = 0; j < cnt; j++)
-                    memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + idx[j])), tr->flat8, 4);
+                if (t->rgba8)
+                    memcpy(t->rgba8 + 4 * i, tr->flat8, 4);
+            }
             continue;
         }
-        for (j = 0; j < PHONG__CHUNK; j++) {
-            float iw;
-            fx[j] = (float)(x0 + idx[j] - tr->ix);
-            iw = wr + tr->dwdx * fx[j];
-            iw = iw > tr->wmin ? (iw < tr->wmax ? iw : tr->wmax) : tr->wmin;
-            w[j] = 1.0f / iw;
-        }
-        if (mode == PHONG__MODE_GOURAUD) {
-            float r[PHONG__CHUNK], g[PHONG__CHUNK], b[PHONG__CHUNK];
-            for (j = 0; j < PHONG__CHUNK; j++) {
-                r[j] = phong__maxf((ar[0] + tr->dadx[0] * fx[j]) * w[j], 0.0f);
-                g[j] = phong__maxf((ar[1] + tr->dadx[1] * fx[j]) * w[j], 0.0f);
-                b[j] = phong__maxf((ar[2] + tr->dadx[2] * fx[j]) * w[j], 0.0f);
-            }
-            phong__store_n(t, row, x0, idx, cnt, r, g, b);
-        } else {
-            phong__batch B;
-            for (j = 0; j < PHONG__CHUNK; j++) {
-                B.px[j] = (ar[0] + tr->dadx[0] * fx[j]) * w[j];
-                B.py[j] = (ar[1] + tr->dadx[1] * fx[j]) * w[j];
-                B.pz[j] = (ar[2] + tr->dadx[2] * fx[j]) * w[j];
-                B.nx[j] = (ar[3] + tr->dadx[3] * fx[j]) * w[j];
-                B.ny[j] = (ar[4] + tr->dadx[4] * fx[j]) * w[j];
-                B.nz[j] = (ar[5] + tr->dadx[5] * fx[j]) * w[j];
-            }
-            if ((feat & PHONG__F_VCOLOR) && (c->sh->feat & PHONG__F_VCOLOR))
-                for (j = 0; j < PHONG__CHUNK; j++) {
-                    B.dr[j] = phong__maxf((ar[6] + tr->dadx[6] * fx[j]) * w[j], 0.0f);
-                    B.dg[j] = phong__maxf((ar[7] + tr->dadx[7] * fx[j]) * w[j], 0.0f);
-                    B.db[j] = phong__maxf((ar[8] + tr->dadx[8] * fx[j]) * w[j], 0.0f);
+#ifdef PHONG__SIMD
+        for (j = cnt; j < PHONG__CHUNK; j++) /* spare lanes repeat a real pixel, never stored */
+            idx[j] = idx[0];
+        for (j = 0; j < cnt; j += 4) {
+            phong__f4 fx, w, r, g, b;
+            int i, lanes = cnt - j < 4 ? cnt - j : 4;
+            for (i = 0; i < 4; i++)
+                fx[i] = (float)(x0 + idx[j + i] - tr->ix);
+            w = wr + tr->dwdx * fx;
+            w = phong__sel4(w > phong__f4_set(tr->wmin),
+                            phong__sel4(w < phong__f4_set(tr->wmax), w, phong__f4_set(tr->wmax)),
+                            phong__f4_set(tr->wmin));
+            w = 1.0f / w;
+            if (mode == PHONG__MODE_GOURAUD) {
+                r = phong__max04((ar[0] + tr->dadx[0] * fx) * w);
+                g = phong__max04((ar[1] + tr->dadx[1] * fx) * w);
+                b = phong__max04((ar[2] + tr->dadx[2] * fx) * w);
+            } else {
+                phong__px4 P;
+                P.px = (ar[0] + tr->dadx[0] * fx) * w;
+                P.py = (ar[1] + tr->dadx[1] * fx) * w;
+                P.pz = (ar[2] + tr->dadx[2] * fx) * w;
+                P.nx = (ar[3] + tr->dadx[3] * fx) * w;
+                P.ny = (ar[4] + tr->dadx[4] * fx) * w;
+                P.nz = (ar[5] + tr->dadx[5] * fx) * w;
+                if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
+                    P.dr = phong__max04((ar[6] + tr->dadx[6] * fx) * w);
+                    P.dg = phong__max04((ar[7] + tr->dadx[7] * fx) * w);
+                    P.db = phong__max04((ar[8] + tr->dadx[8] * fx) * w);
+                } else {
+                    P.dr = P.dg = P.db = phong__f4_set(0.0f);
                 }
-            phong__shade_batch(c->sh, &B, feat);
-            phong__store_n(t, row, x0, idx, cnt, B.r, B.g, B.b);
+                phong__shade4(sh, &P, &r, &g, &b, feat);
+            }
+            if (t->rgba8 && !t->srgb) {
+                /* saturate (NaN to 0) and round, four lanes at once */
+                phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
+                phong__f4 half = phong__f4_set(0.5f), s = phong__f4_set(255.0f);
+                phong__f4 r8 = phong__sel4(r > zero, phong__sel4(r < one, r, one), zero) * s + half;
+                phong__f4 g8 = phong__sel4(g > zero, phong__sel4(g < one, g, one), zero) * s + half;
+                phong__f4 b8 = phong__sel4(b > zero, phong__sel4(b < one, b, one), zero) * s + half;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+                phong__m4 px = __builtin_convertvector(r8, phong__m4) |
+                               (__builtin_convertvector(g8, phong__m4) << 8) |
+                               (__builtin_convertvector(b8, phong__m4) << 16) |
+                               (int32_t)0xff000000u;
+                if (lanes == 4 && idx[j + 3] == idx[j] + 3) /* four neighbours: one store */
+                    memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + idx[j])), &px, 16);
+                else
+                    for (i = 0; i < lanes; i++)
+                        memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + idx[j + i])), (int32_t *)&px + i,
+                               4);
+#else
+                for (i = 0; i < lanes; i++) {
+                    unsigned char *o = t->rgba8 + 4 * (row + (size_t)(x0 + idx[j + i]));
+                    o[0] = (unsigned char)r8[i];
+                    o[1] = (unsigned char)g8[i];
+                    o[2] = (unsigned char)b8[i];
+                    o[3] = 255;
+                }
+#endif
+                if (t->rgb)
+                    for (i = 0; i < lanes; i++) {
+                        float *o = t->rgb + 3 * (row + (size_t)(x0 + idx[j + i]));
+                        o[0] = r[i];
+                        o[1] = g[i];
+                        o[2] = b[i];
+                    }
+            } else {
+                for (i = 0; i < lanes; i++)
+                    phong__store(t, row + (size_t)(x0 + idx[j + i]), r[i], g[i], b[i]);
+            }
         }
+#else
+        for (j = 0; j < cnt; j++) {
+            float fx = (float)(x0 + idx[j] - tr->ix), w = wr + tr->dwdx * fx, a[PHONG__MAX_VARY];
+            phong_vec3 col;
+            w = 1.0f / (w > tr->wmin ? (w < tr->wmax ? w : tr->wmax) : tr->wmin);
+            for (k = 0; k < na; k++)
+                a[k] = (ar[k] + tr->dadx[k] * fx) * w;
+            if (mode == PHONG__MODE_GOURAUD) {
+                col = phong_v3(phong__maxf(a[0], 0.0f), phong__maxf(a[1], 0.0f),
+                               phong__maxf(a[2], 0.0f));
+            } else {
+                phong_vec3 cd = phong_v3(phong__maxf(a[6], 0.0f), phong__maxf(a[7], 0.0f),
+                                         phong__maxf(a[8], 0.0f));
+                col = phong__shade_eye(sh, phong_v3(a[0], a[1], a[2]),
+                                       phong_normalize(phong_v3(a[3], a[4], a[5])), cd);
+            }
+            phong__store(t, row + (size_t)(x0 + idx[j]), col.x, col.y, col.z);
+        }
+#endif
     }
     c->pixels += written;
 }
@@ -2329,7 +2363,7 @@ PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
 
 typedef struct phong__vx {
     float clip[4];
-    float a[PHONG__MAX_VARY]; /* varyings: eye position, unit eye normal, colour */
+    float a[PHONG__MAX_VARY]; /* eye position (Gouraud: lit colour), unit eye normal, Cd */
     phong__sv s;              /* screen position when the vertex is inside (code 0) */
     unsigned code;            /* clip planes outside; PHONG__NONFINITE if not finite */
 } phong__vx;
@@ -2536,6 +2570,8 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
             ok = ok && phong__finite(o->clip[k]);
         if (ok && mode == PHONG__MODE_GOURAUD)
             col = phong__shade_eye(&sh, pe, n, col);
+        if (mode == PHONG__MODE_GOURAUD) /* the lit colour is all a Gouraud span needs */
+            pe = col;
         o->a[0] = pe.x;
         o->a[1] = pe.y;
         o->a[2] = pe.z;
