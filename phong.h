@@ -2189,9 +2189,15 @@ static inline int64_t phong__area(const phong__sv *v0, const phong__sv *v1, cons
     return (int64_t)(v1->x - v0->x) * (v2->y - v0->y) - (int64_t)(v2->x - v0->x) * (v1->y - v0->y);
 }
 
-/* Sets up and rasterizes one triangle of non-zero area. */
+typedef struct phong__vx phong__vx;
+PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, const phong__vx *b,
+                                 const phong__vx *c, const phong_target *t, phong__tri *out);
+
+/* Sets up and rasterizes one triangle of non-zero area. `facet` (flat
+ * shading) names the original triangle's vertices: its colour is computed
+ * only once the triangle is known to reach a pixel row. */
 static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
-                                 phong__span_fn span, const phong__tri *flat) {
+                                 phong__span_fn span, const phong__vx *const *facet) {
     double sx[3], sy[3], inv, e1x, e1y, e2x, e2y, rx, ry;
     int i, k, top, mid, bot, ys, ym, ye;
     phong__tri tr;
@@ -2236,7 +2242,10 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
         outy = (float)gy_;                                                               \
     } while (0)
     PHONG__PLANE(v[0]->z, v[1]->z, v[2]->z, tr.z0, tr.dzdx, tr.dzdy);
-    if (c->affine) {
+    if (na == 0) {
+        tr.w0 = tr.wmin = tr.wmax = 1.0f;
+        tr.dwdx = tr.dwdy = 0.0f;
+    } else if (c->affine) {
         tr.w0 = tr.wmin = tr.wmax = 1.0f;
         tr.dwdx = tr.dwdy = 0.0f;
         for (k = 0; k < na; k++)
@@ -2251,10 +2260,8 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
                          tr.a0[k], tr.dadx[k], tr.dady[k]);
     }
 #undef PHONG__PLANE
-    if (flat) {
-        tr.flat = flat->flat;
-        memcpy(tr.flat8, flat->flat8, 4);
-    }
+    if (facet)
+        phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
     {
         /* is the middle vertex left of the long edge (top -> bottom)? */
         int64_t side = (int64_t)(v[bot]->x - v[top]->x) * (v[mid]->y - v[top]->y) -
@@ -2361,12 +2368,12 @@ PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
 
 /* ---- draw: vertex stage and the triangle loop ---------------------------------- */
 
-typedef struct phong__vx {
+struct phong__vx {
     float clip[4];
     float a[PHONG__MAX_VARY]; /* eye position (Gouraud: lit colour), unit eye normal, Cd */
     phong__sv s;              /* screen position when the vertex is inside (code 0) */
     unsigned code;            /* clip planes outside; PHONG__NONFINITE if not finite */
-} phong__vx;
+};
 
 #define PHONG__NONFINITE 0x80000000u
 
@@ -2425,7 +2432,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     phong__span_fn span;
     phong_stats st;
     phong_error e;
-    int mode, i, na, owned = 0;
+    int mode, i, na, owned = 0, mv_affine;
     unsigned need = 0;
     size_t bytes;
 
@@ -2476,6 +2483,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                                                  : PHONG__MODE_PHONG;
     mv = phong_mat4_mul(view, model);
     mvp = phong_mat4_mul(proj, mv);
+    mv_affine = mv.m[3] == 0.0f && mv.m[7] == 0.0f && mv.m[11] == 0.0f && mv.m[15] == 1.0f;
     if (!phong_mat4_inverse(mv, &nm)) {
         if (mode != PHONG__MODE_FLAT)
             return PHONG_ERROR_INVALID_ARGUMENT; /* normals need an invertible model-view */
@@ -2558,7 +2566,11 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         o->clip[1] = m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13];
         o->clip[2] = m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14];
         o->clip[3] = m[3] * p.x + m[7] * p.y + m[11] * p.z + m[15];
-        pe = phong_mat4_point(mv, p);
+        pe = phong_v3(mv.m[0] * p.x + mv.m[4] * p.y + mv.m[8] * p.z + mv.m[12],
+                      mv.m[1] * p.x + mv.m[5] * p.y + mv.m[9] * p.z + mv.m[13],
+                      mv.m[2] * p.x + mv.m[6] * p.y + mv.m[10] * p.z + mv.m[14]);
+        if (!mv_affine)
+            pe = phong_mat4_point(mv, p);
         n = me->normals && mode != PHONG__MODE_FLAT
                 ? phong_normalize(phong_mat4_direction(nm, me->normals[i]))
                 : phong_v3(0.0f, 0.0f, 0.0f);
@@ -2612,7 +2624,6 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         const unsigned *q = me->indices + 3 * (size_t)i;
         const phong__vx *tv[3];
         const phong__sv *sv[3];
-        phong__tri flat;
         unsigned all, any;
         int k, drawn = 0, culled = 0, pieces;
         tv[0] = &vx[q[0]];
@@ -2640,9 +2651,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                        (rs.cull == PHONG_CULL_FRONT && area < 0)) {
                 st.culled++;
             } else {
-                if (mode == PHONG__MODE_FLAT)
-                    phong__flat_color(&sh, tv[0], tv[1], tv[2], t, &flat);
-                phong__raster(&ctx, sv, area, na, span, mode == PHONG__MODE_FLAT ? &flat : NULL);
+                phong__raster(&ctx, sv, area, na, span, mode == PHONG__MODE_FLAT ? tv : NULL);
             }
             continue;
         }
@@ -2664,8 +2673,6 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                 st.clipped++;
                 continue;
             }
-            if (mode == PHONG__MODE_FLAT)
-                phong__flat_color(&sh, tv[0], tv[1], tv[2], t, &flat);
             for (pieces = 1; pieces + 1 < nv; pieces++) {
                 int64_t area;
                 sv[0] = &cs[0];
@@ -2680,7 +2687,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                     continue;
                 }
                 drawn = 1;
-                phong__raster(&ctx, sv, area, na, span, mode == PHONG__MODE_FLAT ? &flat : NULL);
+                phong__raster(&ctx, sv, area, na, span, mode == PHONG__MODE_FLAT ? tv : NULL);
             }
             if (!drawn && culled)
                 st.culled++;

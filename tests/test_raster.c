@@ -1,0 +1,1306 @@
+/* test_raster.c - coverage (pixel centres, top-left rule, watertightness),
+ * depth test, near-plane clipping, culling, degenerate and non-finite input,
+ * scissor tiles, argument errors, PPM/PFM files.
+ *
+ * Coverage is read from a float rgb target cleared to 0 and drawn with flat
+ * shading and a material whose colour is exactly known (ka = 1, kd = ks = 0,
+ * Ia = 1: the colour is Cd, bit for bit), so "covered" is rgb != 0.
+ *
+ * With all matrices identity (zero phong_render) positions are NDC; a pixel-
+ * space point (px, py) of a W x H target is NDC (2 px / W - 1, 1 - 2 py / H).
+ * Every pixel-space coordinate used for an exact count is a multiple of 1/256
+ * (often of 1/2) and the targets are 16..64 pixels wide, so that NDC value is
+ * exact in float, the library's screen position (ndc * 0.5 + 0.5) * W is
+ * exact in double and its 1/256 snapping changes nothing: the expected
+ * coverage is then exact, and is asserted exactly (no tolerance).
+ *
+ * Expected coverage comes either from hand counts (in the comments) or from
+ * ref_covers(), an edge-function rasterizer written from the rule in
+ * DESIGN.md (centre inside, or on an edge that is a left edge or a
+ * horizontal top edge) in exact integer arithmetic, independent of the
+ * library's scanline edge walking. */
+#define PHONG_IMPLEMENTATION
+#include "test_util.h"
+
+#include <float.h>
+
+#define SUB 256 /* the documented 1/256-pixel vertex snapping */
+
+/* ---- helpers --------------------------------------------------------------------------------- */
+
+static phong_lighting env_ambient(void) {
+    phong_lighting e;
+    memset(&e, 0, sizeof e);
+    e.ambient = phong_v3(1.0f, 1.0f, 1.0f);
+    return e;
+}
+
+/* I = ka Cd Ia = Cd exactly (1 * Cd * 1 in float), whatever the geometry. */
+static phong_material mat_solid(float r, float g, float b) {
+    phong_material m;
+    memset(&m, 0, sizeof m);
+    m.cd = phong_v3(r, g, b);
+    m.ka = 1.0f;
+    return m;
+}
+
+static phong_render render_flat(void) {
+    phong_render r;
+    memset(&r, 0, sizeof r);
+    r.shading = PHONG_SHADING_FLAT;
+    return r;
+}
+
+static float ndc_x(double px, int w) {
+    return (float)(2.0 * px / w - 1.0);
+}
+static float ndc_y(double py, int h) {
+    return (float)(1.0 - 2.0 * py / h);
+}
+
+static phong_mesh mesh_of(phong_vec3 *pos, int nv, unsigned *idx, int nt) {
+    phong_mesh m;
+    memset(&m, 0, sizeof m);
+    m.positions = pos;
+    m.vertex_count = nv;
+    m.indices = idx;
+    m.triangle_count = nt;
+    return m;
+}
+
+static void target_make(phong_target *t, int w, int h) {
+    assert_int_equal(phong_target_create(t, w, h, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH), PHONG_OK);
+    phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+}
+
+/* Draws one triangle given in pixel space (v = x0 y0 x1 y1 x2 y2) at NDC depth z. */
+static phong_error draw_px_tri(phong_target *t, const double v[6], float z, const phong_render *r,
+                               phong_stats *st) {
+    phong_vec3 pos[3];
+    unsigned idx[3] = {0, 1, 2};
+    phong_mesh m;
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    int k;
+    for (k = 0; k < 3; k++)
+        pos[k] = phong_v3(ndc_x(v[2 * k], t->width), ndc_y(v[2 * k + 1], t->height), z);
+    m = mesh_of(pos, 3, idx, 1);
+    return phong_draw(t, &m, &mat, &env, r, st);
+}
+
+/* Coverage of one triangle: mask[i] = 1 where it was drawn (target cleared first). */
+static long cover_px_tri(phong_target *t, const double v[6], unsigned char *mask) {
+    phong_render r = render_flat();
+    phong_stats st;
+    long n = 0;
+    int i, np = t->width * t->height;
+    memset(&st, 0, sizeof st);
+    phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+    assert_int_equal(draw_px_tri(t, v, 0.0f, &r, &st), PHONG_OK);
+    for (i = 0; i < np; i++) {
+        mask[i] = t->rgb[3 * i] != 0.0f;
+        n += mask[i];
+    }
+    assert_int_equal(st.pixels, n); /* the counter agrees with the image */
+    return n;
+}
+
+/* The reference rule, in 1/256-pixel integers: is the centre of pixel (px, py) covered by the
+ * triangle X, Y? Inside when every edge function is positive (for the triangle's orientation);
+ * a centre exactly on an edge counts when the interior lies to the right of that edge (a left
+ * edge) or, for a horizontal edge, below it (a top edge; row 0 is at the top). */
+static int ref_covers(const int64_t X[3], const int64_t Y[3], int px, int py) {
+    int64_t cx = (int64_t)px * SUB + SUB / 2, cy = (int64_t)py * SUB + SUB / 2;
+    int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+    int64_t s = area > 0 ? 1 : -1;
+    int i;
+    if (area == 0)
+        return 0;
+    for (i = 0; i < 3; i++) {
+        int64_t ax = X[i], ay = Y[i], bx = X[(i + 1) % 3], by = Y[(i + 1) % 3];
+        int64_t dx = bx - ax, dy = by - ay;
+        int64_t e = s * (dx * (cy - ay) - dy * (cx - ax)); /* > 0 on the interior side */
+        if (e < 0)
+            return 0;
+        if (e == 0) {
+            int left = s * dy < 0;           /* interior at larger x */
+            int top = dy == 0 && s * dx > 0; /* horizontal, interior at larger y (below) */
+            if (!left && !top)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+static void ref_fixed(const double v[6], int64_t X[3], int64_t Y[3]) {
+    int k;
+    for (k = 0; k < 3; k++) {
+        /* every coordinate given to the exact-coverage tests is on the 1/256 grid */
+        X[k] = (int64_t)floor(v[2 * k] * SUB + 0.5);
+        Y[k] = (int64_t)floor(v[2 * k + 1] * SUB + 0.5);
+        assert_true((double)X[k] == v[2 * k] * SUB && (double)Y[k] == v[2 * k + 1] * SUB);
+    }
+}
+
+/* Deterministic pseudo-random numbers (no dependence on the C library's rand). */
+static uint32_t lcg_next(uint32_t *s) {
+    *s = *s * 1664525u + 1013904223u;
+    return *s >> 8;
+}
+static double lcg_unit(uint32_t *s) { /* [0, 1) */
+    return (double)lcg_next(s) / 16777216.0;
+}
+
+/* ---- coverage: the top-left rule ------------------------------------------------------------ */
+
+/* Vertices on pixel corners: the diagonal x = y of the 5x5 square passes exactly through the
+ * centres (i + 0.5, i + 0.5). In y-down screen space, A = (0,0),(5,0),(5,5) is the part with
+ * x >= y: the diagonal is A's LEFT edge (A's interior is to its right), so A takes the 5
+ * diagonal centres: A covers x >= y, 5 + 4 + 3 + 2 + 1 = 15 pixels. B = (0,0),(5,5),(0,5) is
+ * x <= y, the diagonal is B's RIGHT edge (excluded): x < y, 0 + 1 + 2 + 3 + 4 = 10 pixels.
+ * No centre lies on the other edges (x = 5, y = 0, x = 0, y = 5 are pixel boundaries). */
+static void test_fill_rule_corner_vertices(void **state) {
+    const double a[6] = {0, 0, 5, 0, 5, 5}, b[6] = {0, 0, 5, 5, 0, 5};
+    phong_target t;
+    unsigned char ma[256], mb[256];
+    int x, y;
+    (void)state;
+    target_make(&t, 16, 16);
+    assert_int_equal(cover_px_tri(&t, a, ma), 15);
+    assert_int_equal(cover_px_tri(&t, b, mb), 10);
+    for (y = 0; y < 16; y++)
+        for (x = 0; x < 16; x++) {
+            int i = y * 16 + x, in = x < 5 && y < 5;
+            assert_int_equal(ma[i], in && x >= y);
+            assert_int_equal(mb[i], in && x < y);
+            assert_int_equal(ma[i] + mb[i], in); /* the square exactly once */
+        }
+    phong_target_destroy(&t);
+}
+
+/* Vertices ON pixel centres: A = (.5,.5),(5.5,.5),(5.5,5.5), B = (.5,.5),(5.5,5.5),(.5,5.5).
+ * Now every edge passes through centres. A: top edge y = .5 is horizontal with the interior
+ * below -> included (row 0); right edge x = 5.5 excluded (column 5); diagonal x = y is A's left
+ * edge -> included; bottom vertex (5.5, 5.5) is on the excluded right edge. So A = {x in [y, 5),
+ * y in [0, 5)}: 5 + 4 + 3 + 2 + 1 = 15. B: left edge x = .5 included (column 0), bottom y = 5.5
+ * excluded (row 5), diagonal is B's right edge -> excluded: {x in [0, y), y < 5} = 10, its top
+ * vertex (.5,.5) lies on its left edge and on its right edge (the diagonal) -> not covered.
+ * Together: the 5x5 square [0,5)^2 exactly once. */
+static void test_fill_rule_centre_vertices(void **state) {
+    const double a[6] = {0.5, 0.5, 5.5, 0.5, 5.5, 5.5}, b[6] = {0.5, 0.5, 5.5, 5.5, 0.5, 5.5};
+    phong_target t;
+    unsigned char ma[256], mb[256];
+    int x, y;
+    (void)state;
+    target_make(&t, 16, 16);
+    assert_int_equal(cover_px_tri(&t, a, ma), 15);
+    assert_int_equal(cover_px_tri(&t, b, mb), 10);
+    for (y = 0; y < 16; y++)
+        for (x = 0; x < 16; x++) {
+            int i = y * 16 + x, in = x < 5 && y < 5;
+            assert_int_equal(ma[i], in && x >= y);
+            assert_int_equal(mb[i], in && x < y);
+            assert_int_equal(ma[i] + mb[i], in);
+        }
+    phong_target_destroy(&t);
+}
+
+/* A single vertex exactly on the centre of pixel (4, 4): the tip of a triangle pointing in
+ * each of four directions. The centre lies on both edges meeting at the tip.
+ *   left tip (4.5,4.5),(9,1),(9,8): both edges are left edges -> covered.
+ *   right tip (4.5,4.5),(0,8),(0,1): both are right edges -> not covered.
+ *   top tip (4.5,4.5),(1,9),(8,9): one left, one right edge -> not covered.
+ *   bottom tip (4.5,4.5),(8,0),(1,0): one left, one right edge -> not covered.
+ * The pixels around the centre are covered by whichever tip points at them (checked against
+ * the reference). */
+static void test_fill_rule_vertex_on_centre(void **state) {
+    const double tips[4][6] = {{4.5, 4.5, 9, 1, 9, 8},
+                               {4.5, 4.5, 0, 8, 0, 1},
+                               {4.5, 4.5, 1, 9, 8, 9},
+                               {4.5, 4.5, 8, 0, 1, 0}};
+    const int want_centre[4] = {1, 0, 0, 0};
+    phong_target t;
+    unsigned char m[256];
+    int k, x, y;
+    (void)state;
+    target_make(&t, 16, 16);
+    for (k = 0; k < 4; k++) {
+        int64_t X[3], Y[3];
+        cover_px_tri(&t, tips[k], m);
+        assert_int_equal(m[4 * 16 + 4], want_centre[k]);
+        ref_fixed(tips[k], X, Y);
+        for (y = 0; y < 16; y++)
+            for (x = 0; x < 16; x++)
+                assert_int_equal(m[y * 16 + x], ref_covers(X, Y, x, y));
+    }
+    phong_target_destroy(&t);
+}
+
+/* Axis-aligned rectangles of two triangles: pixel x is covered when x0 <= x + .5 < x1, i.e.
+ * x in [ceil(x0 - .5), ceil(x1 - .5)), and the same for y. Hand counts:
+ *   (2,3)-(9,7) corners: 7 x 4 = 28.
+ *   (2.5,3.5)-(9.5,7.5) edges on centres: left/top in, right/bottom out: x 2..8, y 3..6: 28.
+ *   (2.3,1.1)-(7.8,6.6): x 2..7 (centres 2.5..7.5), y 1..6: 6 x 6 = 36 (2.3 etc. are not on the
+ *   1/256 grid: they snap by < 1/512 px, far from any centre).
+ *   (3.6,3.6)-(4.4,4.4): contains no centre: 0.
+ *   (1,4.4)-(9,4.6): one row of centres (y = 4.5): 8.
+ *   (0,0)-(16,16): the whole target, 256. (-3,-5)-(20,30): clipped by the target, 256.
+ * Then 40 pseudo-random rectangles on the 1/4-pixel grid (many edges on centres) against the
+ * formula. */
+static void test_rectangles(void **state) {
+    struct {
+        double x0, y0, x1, y1;
+        long want;
+    } cases[] = {
+        {2, 3, 9, 7, 28},        {2.5, 3.5, 9.5, 7.5, 28}, {2.3, 1.1, 7.8, 6.6, 36},
+        {3.6, 3.6, 4.4, 4.4, 0}, {1, 4.4, 9, 4.6, 8},      {0, 0, 16, 16, 256},
+        {-3, -5, 20, 30, 256},
+    };
+    phong_target t;
+    unsigned char m0[256], m1[256];
+    uint32_t seed = 12345u;
+    size_t c;
+    int i;
+    (void)state;
+    target_make(&t, 16, 16);
+    for (c = 0; c < sizeof cases / sizeof cases[0] + 40; c++) {
+        double x0, y0, x1, y1;
+        long want, got;
+        int x, y;
+        if (c < sizeof cases / sizeof cases[0]) {
+            x0 = cases[c].x0;
+            y0 = cases[c].y0;
+            x1 = cases[c].x1;
+            y1 = cases[c].y1;
+            want = cases[c].want;
+        } else {
+            x0 = floor(lcg_unit(&seed) * 48.0) / 4.0 - 1.0;
+            y0 = floor(lcg_unit(&seed) * 48.0) / 4.0 - 1.0;
+            x1 = x0 + 0.25 + floor(lcg_unit(&seed) * 24.0) / 4.0;
+            y1 = y0 + 0.25 + floor(lcg_unit(&seed) * 24.0) / 4.0;
+            want = -1;
+        }
+        {
+            const double ta[6] = {x0, y0, x1, y0, x1, y1}, tb[6] = {x0, y0, x1, y1, x0, y1};
+            got = cover_px_tri(&t, ta, m0) + cover_px_tri(&t, tb, m1);
+        }
+        {
+            long n = 0;
+            for (y = 0; y < 16; y++)
+                for (x = 0; x < 16; x++) {
+                    int in = x + 0.5 >= x0 && x + 0.5 < x1 && y + 0.5 >= y0 && y + 0.5 < y1;
+                    i = y * 16 + x;
+                    assert_int_equal(m0[i] + m1[i], in); /* exactly once inside, 0 outside */
+                    n += in;
+                }
+            if (want >= 0)
+                assert_int_equal(n, want); /* the formula agrees with the hand count */
+            assert_int_equal(got, n);
+        }
+    }
+    phong_target_destroy(&t);
+}
+
+/* Vertices snap to the NEAREST 1/256 pixel (a vertex moves by <= 1/512 px), and coverage is
+ * decided on the snapped triangle. Rectangle [0, x1) x [0, 8) in a 16x16 target, column 2
+ * has its centre at 2.5 = 640/256:
+ *   x1 = 2.5 + 1/1024 (640.25 units) snaps to 640: the right edge is on the centre -> out.
+ *   x1 = 2.5 + 3/1024 (640.75 units) snaps to 641: the centre is left of the edge -> in.
+ *   x1 = 2.5 - 1/1024 (639.75 units) snaps to 640: on the centre, right edge -> out.
+ * Left edge x0 = 2.5 - 3/1024 (639.25 units) snaps to 639: column 2 in; x0 = 2.5 + 3/1024
+ * snaps to 641: out. (Truncating instead of rounding would get the second and fourth wrong.) */
+static void test_snapping_nearest(void **state) {
+    const struct {
+        double x0, x1;
+        int col2;
+    } cases[] = {{0.0, 2.5 + 1.0 / 1024, 0},
+                 {0.0, 2.5 + 3.0 / 1024, 1},
+                 {0.0, 2.5 - 1.0 / 1024, 0},
+                 {2.5 - 3.0 / 1024, 8.0, 1},
+                 {2.5 + 3.0 / 1024, 8.0, 0}};
+    phong_target t;
+    unsigned char m0[256], m1[256];
+    size_t c;
+    int y;
+    (void)state;
+    target_make(&t, 16, 16);
+    for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        const double ta[6] = {cases[c].x0, 0, cases[c].x1, 0, cases[c].x1, 8};
+        const double tb[6] = {cases[c].x0, 0, cases[c].x1, 8, cases[c].x0, 8};
+        cover_px_tri(&t, ta, m0);
+        cover_px_tri(&t, tb, m1);
+        for (y = 0; y < 16; y++)
+            assert_int_equal(m0[y * 16 + 2] + m1[y * 16 + 2], y < 8 ? cases[c].col2 : 0);
+    }
+    phong_target_destroy(&t);
+}
+
+/* Random triangles against the reference rule, pixel for pixel. Half have vertices on the
+ * half-pixel grid (vertices on centres and corners; edges through many centres: every tie-break
+ * case), half on the 1/256 grid; some reach off the 32x32 target. Exact equality. */
+static void test_reference_random(void **state) {
+    phong_target t;
+    unsigned char m[1024];
+    uint32_t seed = 777u;
+    int k, x, y;
+    (void)state;
+    target_make(&t, 32, 32);
+    for (k = 0; k < 300; k++) {
+        double v[6];
+        int64_t X[3], Y[3];
+        int j;
+        double step = k % 2 ? 0.5 : 1.0 / SUB;
+        for (j = 0; j < 6; j++)
+            v[j] = floor((lcg_unit(&seed) * 40.0 - 4.0) / step) * step;
+        ref_fixed(v, X, Y);
+        cover_px_tri(&t, v, m);
+        for (y = 0; y < 32; y++)
+            for (x = 0; x < 32; x++) {
+                int want = ref_covers(X, Y, x, y);
+                assert_int_equal(m[y * 32 + x], want);
+            }
+    }
+    phong_target_destroy(&t);
+}
+
+/* Counts, per pixel, how many of the triangles (pixel space, 6 doubles each) cover it; each
+ * triangle drawn alone into a cleared target. */
+static void hit_counts(phong_target *t, const double *tris, int nt, int *count) {
+    int np = t->width * t->height, k, i;
+    unsigned char *m = (unsigned char *)malloc((size_t)np);
+    assert_non_null(m);
+    for (i = 0; i < np; i++)
+        count[i] = 0;
+    for (k = 0; k < nt; k++) {
+        cover_px_tri(t, tris + 6 * k, m);
+        for (i = 0; i < np; i++)
+            count[i] += m[i];
+    }
+    free(m);
+}
+
+/* A fan of 12 triangles around a hub on the centre of pixel (32, 32); the rim vertices are on
+ * the 1/256 grid and four of them on pixel centres, so the horizontal and vertical spokes run
+ * through a row / column of centres and the hub pixel is a vertex of all 12. Watertight: every
+ * pixel strictly inside the rim is covered exactly once, every pixel strictly outside never,
+ * and every pixel (rim included) as often as the reference rule says (<= 1). */
+static void test_fan_watertight(void **state) {
+    const double pi = 3.14159265358979323846, cx = 32.5, cy = 32.5;
+    double tris[12 * 6], rim[12][2];
+    int64_t RX[12], RY[12];
+    int count[64 * 64], k, x, y, inside = 0;
+    phong_target t;
+    (void)state;
+    for (k = 0; k < 12; k++) {
+        rim[k][0] = floor((cx + 24.0 * cos(2.0 * pi * k / 12.0)) * SUB + 0.5) / SUB;
+        rim[k][1] = floor((cy - 24.0 * sin(2.0 * pi * k / 12.0)) * SUB + 0.5) / SUB;
+        RX[k] = (int64_t)(rim[k][0] * SUB);
+        RY[k] = (int64_t)(rim[k][1] * SUB);
+    }
+    for (k = 0; k < 12; k++) {
+        double *v = tris + 6 * k;
+        v[0] = cx;
+        v[1] = cy;
+        v[2] = rim[k][0];
+        v[3] = rim[k][1];
+        v[4] = rim[(k + 1) % 12][0];
+        v[5] = rim[(k + 1) % 12][1];
+    }
+    assert_true(rim[0][0] == 56.5 && rim[3][1] == 8.5 && rim[6][0] == 8.5 && rim[9][1] == 56.5);
+    target_make(&t, 64, 64);
+    hit_counts(&t, tris, 12, count);
+    for (y = 0; y < 64; y++)
+        for (x = 0; x < 64; x++) {
+            int64_t px = (int64_t)x * SUB + SUB / 2, py = (int64_t)y * SUB + SUB / 2;
+            int strictly_in = 1, strictly_out = 0, want = 0;
+            for (k = 0; k < 12; k++) {
+                /* rim is counter-clockwise on screen with y down -> clockwise: interior e < 0 */
+                int64_t ax = RX[k], ay = RY[k], bx = RX[(k + 1) % 12], by = RY[(k + 1) % 12];
+                int64_t e = (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+                if (e >= 0)
+                    strictly_in = 0;
+                if (e > 0)
+                    strictly_out = 1;
+            }
+            for (k = 0; k < 12; k++) {
+                int64_t X[3], Y[3];
+                ref_fixed(tris + 6 * k, X, Y);
+                want += ref_covers(X, Y, x, y);
+            }
+            assert_true(count[y * 64 + x] <= 1);
+            assert_int_equal(count[y * 64 + x], want);
+            if (strictly_in) {
+                assert_int_equal(count[y * 64 + x], 1);
+                inside++;
+            }
+            if (strictly_out)
+                assert_int_equal(count[y * 64 + x], 0);
+        }
+    assert_int_equal(count[32 * 64 + 32], 1); /* the hub pixel, a vertex of all 12 */
+    assert_true(inside > 1500);               /* ~ 3 * 24^2 = 1728 for the 12-gon */
+    phong_target_destroy(&t);
+}
+
+/* An 8x8 grid of quads over [4, 60)^2 of a 64x64 target, each split in two (diagonals
+ * alternating), interior vertices jittered by up to 2.5 px (cell 7 px, so no triangle flips):
+ * (a) jitter on the half-pixel grid (vertices on centres, edges through centres), (b) jitter
+ * off every grid (the library snaps; a shared vertex snaps the same for both triangles).
+ * The border lies on pixel boundaries, so: count 1 for every pixel of [4, 60)^2, 0 elsewhere. */
+static void test_grid_watertight(void **state) {
+    double gx[9][9], gy[9][9], tris[128 * 6];
+    int count[64 * 64], variant, i, j, x, y;
+    uint32_t seed = 4242u;
+    phong_target t;
+    (void)state;
+    target_make(&t, 64, 64);
+    for (variant = 0; variant < 2; variant++) {
+        int nt = 0;
+        for (j = 0; j <= 8; j++)
+            for (i = 0; i <= 8; i++) {
+                double jx = 0.0, jy = 0.0;
+                if (i > 0 && i < 8 && j > 0 && j < 8) {
+                    jx = (lcg_unit(&seed) * 2.0 - 1.0) * 2.5;
+                    jy = (lcg_unit(&seed) * 2.0 - 1.0) * 2.5;
+                    if (variant == 0) {
+                        jx = floor(jx * 2.0) / 2.0;
+                        jy = floor(jy * 2.0) / 2.0;
+                    }
+                }
+                gx[j][i] = 4.0 + 7.0 * i + jx;
+                gy[j][i] = 4.0 + 7.0 * j + jy;
+            }
+        for (j = 0; j < 8; j++)
+            for (i = 0; i < 8; i++) {
+                double ax = gx[j][i], ay = gy[j][i], bx = gx[j][i + 1], by = gy[j][i + 1];
+                double cx = gx[j + 1][i + 1], cy = gy[j + 1][i + 1], dx = gx[j + 1][i],
+                       dy = gy[j + 1][i];
+                double *v = tris + 6 * nt;
+                if ((i + j) % 2 == 0) { /* diagonal a-c */
+                    double t1[12] = {ax, ay, bx, by, cx, cy, ax, ay, cx, cy, dx, dy};
+                    memcpy(v, t1, sizeof t1);
+                } else { /* diagonal b-d */
+                    double t2[12] = {ax, ay, bx, by, dx, dy, bx, by, cx, cy, dx, dy};
+                    memcpy(v, t2, sizeof t2);
+                }
+                nt += 2;
+            }
+        hit_counts(&t, tris, nt, count);
+        for (y = 0; y < 64; y++)
+            for (x = 0; x < 64; x++) {
+                int in = x >= 4 && x < 60 && y >= 4 && y < 60;
+                assert_int_equal(count[y * 64 + x], in);
+            }
+    }
+    phong_target_destroy(&t);
+}
+
+/* ---- depth ----------------------------------------------------------------------------------- */
+
+static void draw_rect(phong_target *t, double x0, double y0, double x1, double y1, float z,
+                      phong_material *mat, unsigned flags) {
+    phong_vec3 pos[4];
+    unsigned idx[6] = {0, 1, 2, 0, 2, 3};
+    phong_mesh m;
+    phong_lighting env = env_ambient();
+    phong_render r = render_flat();
+    r.flags = flags;
+    pos[0] = phong_v3(ndc_x(x0, t->width), ndc_y(y0, t->height), z);
+    pos[1] = phong_v3(ndc_x(x1, t->width), ndc_y(y0, t->height), z);
+    pos[2] = phong_v3(ndc_x(x1, t->width), ndc_y(y1, t->height), z);
+    pos[3] = phong_v3(ndc_x(x0, t->width), ndc_y(y1, t->height), z);
+    m = mesh_of(pos, 4, idx, 2);
+    assert_int_equal(phong_draw(t, &m, mat, &env, &r, NULL), PHONG_OK);
+}
+
+/* Red quad [4,20)^2 at NDC z = 0.2 (depth 0.6), green quad [12,28)^2 at z = -0.3 (depth 0.35,
+ * nearer). Either order gives the same image: green over the overlap [12,20)^2. Depth is NDC
+ * z * 0.5 + 0.5 (constant planes: exactly (float)0.6 and (float)0.35). Without the depth test
+ * the last one drawn wins; without depth writes the depth buffer stays cleared. */
+static void test_depth_order(void **state) {
+    phong_material red = mat_solid(1.0f, 0.0f, 0.0f), green = mat_solid(0.0f, 1.0f, 0.0f);
+    phong_target a, b;
+    int x, y;
+    (void)state;
+    target_make(&a, 32, 32);
+    target_make(&b, 32, 32);
+    draw_rect(&a, 4, 4, 20, 20, 0.2f, &red, 0);
+    draw_rect(&a, 12, 12, 28, 28, -0.3f, &green, 0);
+    draw_rect(&b, 12, 12, 28, 28, -0.3f, &green, 0);
+    draw_rect(&b, 4, 4, 20, 20, 0.2f, &red, 0);
+    assert_memory_equal(a.rgb, b.rgb, 32 * 32 * 3 * sizeof(float));
+    assert_memory_equal(a.depth, b.depth, 32 * 32 * sizeof(float));
+    for (y = 0; y < 32; y++)
+        for (x = 0; x < 32; x++) {
+            int i = y * 32 + x, inr = x >= 4 && x < 20 && y >= 4 && y < 20,
+                ing = x >= 12 && x < 28 && y >= 12 && y < 28;
+            assert_true(a.rgb[3 * i] == (inr && !ing ? 1.0f : 0.0f));
+            assert_true(a.rgb[3 * i + 1] == (ing ? 1.0f : 0.0f));
+            assert_true(a.depth[i] == (ing ? 0.35f : inr ? 0.6f : 1.0f));
+        }
+
+    /* no depth test: the later one covers the overlap, in both orders */
+    phong_target_clear(&a, phong_v3(0, 0, 0), 1.0f);
+    phong_target_clear(&b, phong_v3(0, 0, 0), 1.0f);
+    draw_rect(&a, 4, 4, 20, 20, 0.2f, &red, PHONG_NO_DEPTH_TEST);
+    draw_rect(&a, 12, 12, 28, 28, -0.3f, &green, PHONG_NO_DEPTH_TEST);
+    draw_rect(&b, 12, 12, 28, 28, -0.3f, &green, PHONG_NO_DEPTH_TEST);
+    draw_rect(&b, 4, 4, 20, 20, 0.2f, &red, PHONG_NO_DEPTH_TEST);
+    assert_true(a.rgb[3 * (16 * 32 + 16) + 1] == 1.0f && a.rgb[3 * (16 * 32 + 16)] == 0.0f);
+    assert_true(b.rgb[3 * (16 * 32 + 16)] == 1.0f && b.rgb[3 * (16 * 32 + 16) + 1] == 0.0f);
+    /* drawn far over near without the test: the far one's depth is written last */
+    assert_true(b.depth[16 * 32 + 16] == 0.6f);
+
+    /* no depth write: the test still runs against the cleared buffer, which stays 1 */
+    phong_target_clear(&a, phong_v3(0, 0, 0), 1.0f);
+    draw_rect(&a, 4, 4, 20, 20, 0.2f, &red, PHONG_NO_DEPTH_WRITE);
+    draw_rect(&a, 12, 12, 28, 28, 0.5f, &green, PHONG_NO_DEPTH_WRITE); /* farther, but passes */
+    for (x = 0; x < 32 * 32; x++)
+        assert_true(a.depth[x] == 1.0f);
+    assert_true(a.rgb[3 * (16 * 32 + 16) + 1] == 1.0f);
+    phong_target_destroy(&a);
+    phong_target_destroy(&b);
+}
+
+/* Less-than: an equal depth does not pass, so the first of two coplanar quads stays. */
+static void test_depth_equal_keeps_first(void **state) {
+    phong_material red = mat_solid(1.0f, 0.0f, 0.0f), green = mat_solid(0.0f, 1.0f, 0.0f);
+    phong_target a;
+    int i;
+    (void)state;
+    target_make(&a, 16, 16);
+    draw_rect(&a, 2, 2, 14, 14, 0.25f, &red, 0);
+    draw_rect(&a, 2, 2, 14, 14, 0.25f, &green, 0);
+    for (i = 0; i < 256; i++) {
+        int x = i % 16, y = i / 16, in = x >= 2 && x < 14 && y >= 2 && y < 14;
+        assert_true(a.rgb[3 * i] == (in ? 1.0f : 0.0f) && a.rgb[3 * i + 1] == 0.0f);
+    }
+    phong_target_destroy(&a);
+}
+
+/* Two interpenetrating quads in one mesh, in both index orders: each pixel shows the surface
+ * with the smaller depth at its centre. Quad P: z = 0.8 (2x/W - 1) - 0.1 (NDC z linear in x),
+ * quad Q: z = -0.6 (2y/H - 1) + 0.05. Depth is affine in screen space, interpolated in float
+ * from snapped vertices (exact here): pixels whose two analytic depths differ by < 1e-4
+ * (float rounding of depth is ~1e-7) are not judged. Both orders: identical images. */
+static void test_depth_interpenetrating(void **state) {
+    const int W = 32, H = 32;
+    phong_vec3 pos[8], col[8];
+    unsigned idx_a[12] = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
+    unsigned idx_b[12] = {4, 5, 6, 4, 6, 7, 0, 1, 2, 0, 2, 3};
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r = render_flat();
+    phong_target a, b;
+    phong_mesh m;
+    int k, x, y, judged = 0;
+    (void)state;
+    for (k = 0; k < 4; k++) {
+        double px = (k == 1 || k == 2) ? 30.0 : 2.0, py = k >= 2 ? 30.0 : 2.0;
+        float nx = ndc_x(px, W), ny = ndc_y(py, H);
+        pos[k] = phong_v3(nx, ny, 0.8f * nx - 0.1f);
+        pos[4 + k] = phong_v3(nx, ny, -0.6f * ny + 0.05f);
+        col[k] = phong_v3(1.0f, 0.0f, 0.0f);
+        col[4 + k] = phong_v3(0.0f, 1.0f, 0.0f);
+    }
+    m = mesh_of(pos, 8, idx_a, 4);
+    m.colors = col; /* per-vertex Cd: flat colour = their mean = the quad's colour */
+    target_make(&a, W, H);
+    target_make(&b, W, H);
+    assert_int_equal(phong_draw(&a, &m, &mat, &env, &r, NULL), PHONG_OK);
+    m.indices = idx_b;
+    assert_int_equal(phong_draw(&b, &m, &mat, &env, &r, NULL), PHONG_OK);
+    assert_memory_equal(a.rgb, b.rgb, (size_t)(W * H * 3) * sizeof(float));
+    assert_memory_equal(a.depth, b.depth, (size_t)(W * H) * sizeof(float));
+    for (y = 2; y < 30; y++)
+        for (x = 2; x < 30; x++) {
+            double nx = 2.0 * (x + 0.5) / W - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / H;
+            double zp = 0.8 * nx - 0.1, zq = -0.6 * ny + 0.05;
+            int i = y * W + x;
+            if (fabs(zp - zq) < 1e-4)
+                continue;
+            judged++;
+            if (zp < zq)
+                assert_true(a.rgb[3 * i] > 0.5f && a.rgb[3 * i + 1] < 0.5f);
+            else
+                assert_true(a.rgb[3 * i] < 0.5f && a.rgb[3 * i + 1] > 0.5f);
+            assert_close(a.depth[i], 0.5 * (zp < zq ? zp : zq) + 0.5, 1e-6);
+        }
+    assert_true(judged > 700);
+    phong_target_destroy(&a);
+    phong_target_destroy(&b);
+}
+
+/* ---- near-plane clipping --------------------------------------------------------------------- */
+
+/* A perspective projection with exact float entries: fovy = 90 deg (cot = 1), aspect 1,
+ * near n = 1, far f = 9: m10 = (f+n)/(n-f) = -1.25, m14 = 2fn/(n-f) = -2.25, m11 = -1.
+ * A point (x, y, z) of eye space lands at NDC (x/-z, y/-z, (-1.25 z - 2.25)/-z); the near
+ * plane is z = -1. */
+static phong_mat4 proj_exact(void) {
+    phong_mat4 p;
+    memset(&p, 0, sizeof p);
+    p.m[0] = 1.0f;
+    p.m[5] = 1.0f;
+    p.m[10] = -1.25f;
+    p.m[11] = -1.0f;
+    p.m[14] = -2.25f;
+    return p;
+}
+
+/* The analytic image of an eye-space triangle clipped at z = -1: Sutherland-Hodgman in double,
+ * then the pixel centres inside the projected convex polygon. Pixels whose centre is within
+ * BAND px of the polygon's boundary are not judged: the library snaps vertices to 1/256 px
+ * (each moves <= 1/512 px per axis, so an edge by <= sqrt(2)/512 = 0.0028 px) and computes the
+ * clipped vertex in float (~1e-5 px here). Everything else must agree exactly, and the depth
+ * of every judged pixel must be the NDC depth of the plane point on its ray. */
+#define BAND 0.004
+static double ray_depth(const double *p0, const double *nrm, double px, double py, int w, int h) {
+    /* the ray through (px, py) has eye-space direction (ndc_x, ndc_y, -1) (cot = aspect = 1) */
+    double dx = 2.0 * px / w - 1.0, dy = 1.0 - 2.0 * py / h;
+    double s =
+        (nrm[0] * p0[0] + nrm[1] * p0[1] + nrm[2] * p0[2]) / (nrm[0] * dx + nrm[1] * dy - nrm[2]);
+    double ze = -s;
+    return 0.5 * (-1.25 * ze - 2.25) / -ze + 0.5;
+}
+
+static void check_near_clip(const double tri[3][3], long *judged_out, long *band_out,
+                            double *worst_out) {
+    const int W = 64, H = 64;
+    double poly[4][3], sp[4][2];
+    int n = 0, i, x, y;
+    long judged = 0, band = 0, covered = 0;
+    phong_vec3 pos[3];
+    unsigned idx[3] = {0, 1, 2};
+    phong_mesh m;
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r = render_flat();
+    phong_stats st;
+    phong_target t;
+    double nrm[3], e1[3], e2[3];
+    for (i = 0; i < 3; i++) {
+        const double *a = tri[i], *b = tri[(i + 1) % 3];
+        int ain = a[2] <= -1.0, bin = b[2] <= -1.0;
+        if (ain) {
+            memcpy(poly[n], a, sizeof poly[n]);
+            n++;
+        }
+        if (ain != bin) {
+            double s = (-1.0 - a[2]) / (b[2] - a[2]);
+            poly[n][0] = a[0] + s * (b[0] - a[0]);
+            poly[n][1] = a[1] + s * (b[1] - a[1]);
+            poly[n][2] = -1.0;
+            n++;
+        }
+    }
+    assert_true(n == 3 || n == 4);
+    for (i = 0; i < n; i++) {
+        sp[i][0] = (poly[i][0] / -poly[i][2] * 0.5 + 0.5) * W;
+        sp[i][1] = (0.5 - poly[i][1] / -poly[i][2] * 0.5) * H;
+    }
+    /* the triangle's plane, for the depth along each pixel's ray */
+    for (i = 0; i < 3; i++) {
+        e1[i] = tri[1][i] - tri[0][i];
+        e2[i] = tri[2][i] - tri[0][i];
+    }
+    nrm[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    nrm[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    nrm[2] = e1[0] * e2[1] - e1[1] * e2[0];
+
+    for (i = 0; i < 3; i++)
+        pos[i] = phong_v3((float)tri[i][0], (float)tri[i][1], (float)tri[i][2]);
+    m = mesh_of(pos, 3, idx, 1);
+    r.projection = proj_exact();
+    target_make(&t, W, H);
+    memset(&st, 0, sizeof st);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    assert_int_equal(st.clipped, 0);
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++) {
+            double px = x + 0.5, py = y + 0.5, mind = 1e30;
+            int pos_side = 0, neg_side = 0, in, got = t.rgb[3 * (y * W + x)] != 0.0f;
+            for (i = 0; i < n; i++) {
+                const double *a = sp[i], *b = sp[(i + 1) % n];
+                double ex = b[0] - a[0], ey = b[1] - a[1], len = sqrt(ex * ex + ey * ey);
+                double d = (ex * (py - a[1]) - ey * (px - a[0])) / len;
+                /* distance to the segment, not the line: the band is around the boundary */
+                double s = ((px - a[0]) * ex + (py - a[1]) * ey) / (len * len), dseg;
+                if (s < 0.0)
+                    dseg = hypot(px - a[0], py - a[1]);
+                else if (s > 1.0)
+                    dseg = hypot(px - b[0], py - b[1]);
+                else
+                    dseg = fabs(d);
+                if (dseg < mind)
+                    mind = dseg;
+                pos_side |= d > 0.0;
+                neg_side |= d < 0.0;
+            }
+            in = !(pos_side && neg_side);
+            covered += got;
+            if (mind < BAND) {
+                band++;
+                continue;
+            }
+            judged++;
+            assert_int_equal(got, in);
+            if (got) {
+                /* depth is affine on screen, interpolated from snapped vertices: a covered
+                 * centre is evaluated as if moved by <= 1/512 px per axis (a convex blend of
+                 * the vertex moves), so |error| <= (|dd/dx| + |dd/dy|) / 512, plus float
+                 * rounding of the depth plane (~1e-7; 1e-6 allowed). */
+                double want = ray_depth(tri[0], nrm, px, py, W, H);
+                double gx = ray_depth(tri[0], nrm, px + 0.5, py, W, H) -
+                            ray_depth(tri[0], nrm, px - 0.5, py, W, H);
+                double gy = ray_depth(tri[0], nrm, px, py + 0.5, W, H) -
+                            ray_depth(tri[0], nrm, px, py - 0.5, W, H);
+                double tol = 1e-6 + (fabs(gx) + fabs(gy)) / 512.0;
+                double err = fabs(t.depth[y * W + x] - want);
+                assert_close(t.depth[y * W + x], want, tol);
+                if (err / tol > *worst_out)
+                    *worst_out = err / tol;
+            }
+        }
+    assert_int_equal(st.pixels, covered);
+    assert_true(covered > 300);
+    *judged_out = judged;
+    *band_out = band;
+    phong_target_destroy(&t);
+}
+
+/* One vertex behind the eye (z > 0, so w < 0): the visible part is a quadrilateral. */
+static void test_near_clip_one_behind(void **state) {
+    const double tri[3][3] = {{-1.0, -0.8, -3.0}, {1.2, -0.5, -2.0}, {0.3, 0.9, 0.5}};
+    long judged, band;
+    double worst = 0.0;
+    (void)state;
+    check_near_clip(tri, &judged, &band, &worst);
+    assert_true(band < 20);
+    print_message("near clip, 1 behind: %ld pixels judged, %ld in the %.3f px band, "
+                  "depth error <= %.3f of its tolerance\n",
+                  judged, band, BAND, worst);
+}
+
+/* Two vertices behind the near plane (one behind the eye): a smaller triangle remains. */
+static void test_near_clip_two_behind(void **state) {
+    const double tri[3][3] = {{0.1, -0.3, -2.5}, {1.5, 0.6, 0.8}, {-1.4, 0.9, -0.5}};
+    long judged, band;
+    double worst = 0.0;
+    (void)state;
+    check_near_clip(tri, &judged, &band, &worst);
+    assert_true(band < 20);
+    print_message("near clip, 2 behind: %ld pixels judged, %ld in the %.3f px band, "
+                  "depth error <= %.3f of its tolerance\n",
+                  judged, band, BAND, worst);
+}
+
+/* Entirely behind the eye: nothing drawn, counted as clipped; the target is untouched. */
+static void test_behind_eye_clipped(void **state) {
+    phong_vec3 pos[3] = {{-1.0f, -1.0f, 2.0f}, {1.0f, -1.0f, 2.0f}, {0.0f, 1.0f, 0.5f}};
+    unsigned idx[3] = {0, 1, 2};
+    phong_mesh m = mesh_of(pos, 3, idx, 1);
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r = render_flat();
+    phong_stats st;
+    phong_target t;
+    int i;
+    (void)state;
+    r.projection = proj_exact();
+    target_make(&t, 16, 16);
+    memset(&st, 0, sizeof st);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    assert_int_equal(st.triangles, 1);
+    assert_int_equal(st.clipped, 1);
+    assert_int_equal(st.pixels, 0);
+    assert_int_equal(st.culled + st.degenerate + st.non_finite, 0);
+    for (i = 0; i < 256; i++)
+        assert_true(t.rgb[3 * i] == 0.0f && t.depth[i] == 1.0f);
+    /* and between the eye and the near plane (-1 < z < 0): also clipped */
+    pos[0].z = pos[1].z = pos[2].z = -0.5f;
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    assert_int_equal(st.clipped, 2);
+    assert_int_equal(st.pixels, 0);
+    phong_target_destroy(&t);
+}
+
+/* ---- culling and degenerate triangles ----------------------------------------------------- */
+
+/* (-.5,-.5), (.5,-.5), (0,.5) is counter-clockwise in NDC with y up: front facing. */
+static void test_cull(void **state) {
+    phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
+    unsigned front[3] = {0, 1, 2}, back[3] = {0, 2, 1};
+    phong_mesh m = mesh_of(pos, 3, front, 1);
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r = render_flat();
+    phong_stats st;
+    phong_target t;
+    long full;
+    (void)state;
+    target_make(&t, 16, 16);
+    /* a 8 x 8 px triangle: reference pixel count with no culling */
+    memset(&st, 0, sizeof st);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    full = st.pixels;
+    assert_true(full > 20);
+
+    r.cull = PHONG_CULL_BACK;
+    phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+    memset(&st, 0, sizeof st);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    assert_int_equal(st.pixels, full);
+    assert_int_equal(st.culled, 0);
+    m.indices = back; /* clockwise on screen: dropped */
+    memset(&st, 0, sizeof st);
+    phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    assert_int_equal(st.pixels, 0);
+    assert_int_equal(st.culled, 1);
+    assert_int_equal(st.triangles, 1);
+    assert_true(t.rgb[3 * (8 * 16 + 8)] == 0.0f);
+
+    r.cull = PHONG_CULL_FRONT; /* the same, mirrored */
+    memset(&st, 0, sizeof st);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    assert_int_equal(st.pixels, full);
+    assert_int_equal(st.culled, 0);
+    m.indices = front;
+    memset(&st, 0, sizeof st);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    assert_int_equal(st.pixels, 0);
+    assert_int_equal(st.culled, 1);
+    phong_target_destroy(&t);
+}
+
+/* A closed sphere (counter-clockwise from outside) under a perspective camera: back-face
+ * culling drops exactly the triangles facing away from the eye (about 2/3 of them: from
+ * distance 3 only a cap of (1 - 1/3) / 2 = 1/3 of the sphere's area faces the camera) and
+ * changes no pixel; front-face culling shows the inside, a different image. */
+static void test_cull_sphere(void **state) {
+    phong_mesh s;
+    phong_material mat = phong_material_plastic();
+    phong_light sun = phong_light_directional(phong_v3(1, 1, 1), phong_v3(1, 1, 1), 1.0f);
+    phong_lighting env;
+    phong_render r;
+    phong_stats st;
+    phong_target a, b;
+    long back = 0;
+    int k;
+    (void)state;
+    memset(&env, 0, sizeof env);
+    env.ambient = phong_v3(0.3f, 0.3f, 0.3f);
+    env.lights = &sun;
+    env.light_count = 1;
+    memset(&r, 0, sizeof r);
+    r.view = phong_mat4_look_at(phong_v3(0, 0, 3), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+    r.projection = phong_mat4_perspective(0.9f, 1.0f, 0.5f, 10.0f);
+    assert_int_equal(phong_mesh_sphere(&s, 16, 8), PHONG_OK);
+    target_make(&a, 32, 32);
+    target_make(&b, 32, 32);
+    assert_int_equal(phong_draw(&a, &s, &mat, &env, &r, NULL), PHONG_OK);
+    r.cull = PHONG_CULL_BACK;
+    memset(&st, 0, sizeof st);
+    assert_int_equal(phong_draw(&b, &s, &mat, &env, &r, &st), PHONG_OK);
+    assert_memory_equal(a.rgb, b.rgb, 32 * 32 * 3 * sizeof(float));
+    /* the triangles facing away from the eye (0,0,3), counted independently in double */
+    for (k = 0; k < s.triangle_count; k++) {
+        const phong_vec3 *p0 = &s.positions[s.indices[3 * k]],
+                         *p1 = &s.positions[s.indices[3 * k + 1]],
+                         *p2 = &s.positions[s.indices[3 * k + 2]];
+        double ux = p1->x - p0->x, uy = p1->y - p0->y, uz = p1->z - p0->z;
+        double vx = p2->x - p0->x, vy = p2->y - p0->y, vz = p2->z - p0->z;
+        double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+        double d = nx * (0.0 - p0->x) + ny * (0.0 - p0->y) + nz * (3.0 - p0->z);
+        assert_true(fabs(d) > 1e-4); /* none is seen edge-on */
+        back += d < 0.0;
+    }
+    print_message("sphere 16x8: %ld of %d triangles culled as back faces\n", st.culled,
+                  s.triangle_count);
+    assert_int_equal(st.culled, back);
+    assert_int_equal(st.degenerate, 0);
+    r.cull = PHONG_CULL_FRONT;
+    phong_target_clear(&b, phong_v3(0, 0, 0), 1.0f);
+    assert_int_equal(phong_draw(&b, &s, &mat, &env, &r, NULL), PHONG_OK);
+    assert_true(memcmp(a.rgb, b.rgb, 32 * 32 * 3 * sizeof(float)) != 0);
+    phong_mesh_free(&s);
+    phong_target_destroy(&a);
+    phong_target_destroy(&b);
+}
+
+/* Zero area on screen: collinear vertices, a repeated vertex, and three distinct vertices that
+ * snap to the same 1/256-pixel point. No pixel, counted in stats.degenerate. */
+static void test_degenerate(void **state) {
+    const double cases[3][6] = {{1, 1, 5, 5, 9, 9},
+                                {2, 2, 10, 3, 2, 2},
+                                {5.5, 5.5, 5.5 + 1.0 / 1024, 5.5, 5.5, 5.5 + 1.0 / 1024}};
+    phong_render r = render_flat();
+    phong_stats st;
+    phong_target t;
+    int k, i;
+    (void)state;
+    target_make(&t, 16, 16);
+    for (k = 0; k < 3; k++) {
+        memset(&st, 0, sizeof st);
+        assert_int_equal(draw_px_tri(&t, cases[k], 0.0f, &r, &st), PHONG_OK);
+        assert_int_equal(st.triangles, 1);
+        assert_int_equal(st.degenerate, 1);
+        assert_int_equal(st.pixels, 0);
+        assert_int_equal(st.culled + st.clipped + st.non_finite, 0);
+    }
+    for (i = 0; i < 256; i++)
+        assert_true(t.rgb[3 * i] == 0.0f && t.depth[i] == 1.0f);
+    phong_target_destroy(&t);
+}
+
+/* ---- tiles ----------------------------------------------------------------------------------- */
+
+static void sphere_scene(phong_lighting *env, phong_light *lights, phong_render *r) {
+    memset(env, 0, sizeof *env);
+    lights[0] = phong_light_directional(phong_v3(1, 2, 2), phong_v3(1, 0.9f, 0.8f), 1.0f);
+    lights[1] = phong_light_spot(phong_v3(-2, 1, 3), phong_v3(2, -1, -3), 4.0f,
+                                 phong_v3(0.3f, 0.5f, 1), 0.8f);
+    env->ambient = phong_v3(0.2f, 0.2f, 0.25f);
+    env->lights = lights;
+    env->light_count = 2;
+    memset(r, 0, sizeof *r);
+    r->view = phong_mat4_look_at(phong_v3(0.5f, 0.7f, 3), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+    r->projection = phong_mat4_perspective(0.8f, 61.0f / 47.0f, 0.5f, 10.0f);
+    r->shading = PHONG_SHADING_PHONG;
+}
+
+/* A lit sphere drawn as tiles (r.x0..y1) reproduces the full frame bit for bit, rgb and
+ * depth: 4x4 equal tiles and a grid of odd-sized ones on a 61x47 target. A single tile
+ * leaves every pixel outside it untouched. */
+static void test_tiles(void **state) {
+    const int W = 61, H = 47;
+    const int xs_odd[6] = {0, 7, 20, 21, 40, 61}, ys_odd[5] = {0, 5, 17, 30, 47};
+    phong_mesh s;
+    phong_material mat = phong_material_copper();
+    phong_light lights[2];
+    phong_lighting env;
+    phong_render r;
+    phong_target full, tiled;
+    size_t nrgb = (size_t)(W * H * 3) * sizeof(float), nd = (size_t)(W * H) * sizeof(float);
+    int i, j, pass, x, y;
+    (void)state;
+    sphere_scene(&env, lights, &r);
+    assert_int_equal(phong_mesh_sphere(&s, 24, 12), PHONG_OK);
+    target_make(&full, W, H);
+    target_make(&tiled, W, H);
+    assert_int_equal(phong_draw(&full, &s, &mat, &env, &r, NULL), PHONG_OK);
+    for (pass = 0; pass < 2; pass++) {
+        int nx = pass ? 5 : 4, ny = 4;
+        phong_target_clear(&tiled, phong_v3(0, 0, 0), 1.0f);
+        for (j = 0; j < ny; j++)
+            for (i = 0; i < nx; i++) {
+                phong_render rt = r;
+                rt.x0 = pass ? xs_odd[i] : W * i / 4;
+                rt.x1 = pass ? xs_odd[i + 1] : W * (i + 1) / 4;
+                rt.y0 = pass ? ys_odd[j] : H * j / 4;
+                rt.y1 = pass ? ys_odd[j + 1] : H * (j + 1) / 4;
+                assert_int_equal(phong_draw(&tiled, &s, &mat, &env, &rt, NULL), PHONG_OK);
+            }
+        assert_memory_equal(full.rgb, tiled.rgb, nrgb);
+        assert_memory_equal(full.depth, tiled.depth, nd);
+    }
+    /* one tile into a target filled with a sentinel: only the tile changes */
+    phong_target_clear(&tiled, phong_v3(-7.0f, -7.0f, -7.0f), 1.0f);
+    {
+        phong_render rt = r;
+        long changed = 0;
+        rt.x0 = 20;
+        rt.x1 = 40;
+        rt.y0 = 17;
+        rt.y1 = 30;
+        assert_int_equal(phong_draw(&tiled, &s, &mat, &env, &rt, NULL), PHONG_OK);
+        for (y = 0; y < H; y++)
+            for (x = 0; x < W; x++) {
+                int i2 = y * W + x, in = x >= 20 && x < 40 && y >= 17 && y < 30;
+                if (!in)
+                    assert_true(tiled.rgb[3 * i2] == -7.0f && tiled.depth[i2] == 1.0f);
+                else if (tiled.rgb[3 * i2] != -7.0f) {
+                    assert_memory_equal(tiled.rgb + 3 * i2, full.rgb + 3 * i2, 3 * sizeof(float));
+                    changed++;
+                }
+            }
+        assert_true(changed > 100); /* the tile is on the sphere */
+    }
+    phong_mesh_free(&s);
+    phong_target_destroy(&full);
+    phong_target_destroy(&tiled);
+}
+
+/* ---- errors ---------------------------------------------------------------------------------- */
+
+static void test_null_arguments(void **state) {
+    phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
+    unsigned idx[3] = {0, 1, 2};
+    phong_mesh m = mesh_of(pos, 3, idx, 1), bad;
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r = render_flat();
+    phong_target t;
+    (void)state;
+    target_make(&t, 8, 8);
+    assert_int_equal(phong_draw(NULL, &m, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_draw(&t, NULL, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_draw(&t, &m, NULL, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_draw(&t, &m, &mat, NULL, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
+    bad = m;
+    bad.positions = NULL;
+    assert_int_equal(phong_draw(&t, &bad, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
+    bad = m;
+    bad.indices = NULL;
+    assert_int_equal(phong_draw(&t, &bad, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_target_create(NULL, 8, 8, PHONG_BUFFER_RGB),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    /* r and stats may be NULL: defaults (Phong shading computes normals itself) */
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, NULL, NULL), PHONG_OK);
+    assert_true(t.rgb[3 * (4 * 8 + 4)] == 1.0f);
+    phong_target_destroy(&t);
+}
+
+/* An index past the vertex array is reported before anything is drawn: the valid first
+ * triangle does not reach the target either. */
+static void test_bad_index(void **state) {
+    phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
+    unsigned idx[6] = {0, 1, 2, 0, 1, 3};
+    phong_mesh m = mesh_of(pos, 3, idx, 2);
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r = render_flat();
+    phong_target t;
+    float rgb[8 * 8 * 3], depth[8 * 8];
+    (void)state;
+    target_make(&t, 8, 8);
+    phong_target_clear(&t, phong_v3(0.25f, 0.5f, 0.75f), 0.5f);
+    memcpy(rgb, t.rgb, sizeof rgb);
+    memcpy(depth, t.depth, sizeof depth);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_ERROR_BAD_INDEX);
+    idx[5] = 0xFFFFFFFFu;
+    r.shading = PHONG_SHADING_PHONG;
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_ERROR_BAD_INDEX);
+    assert_memory_equal(rgb, t.rgb, sizeof rgb);
+    assert_memory_equal(depth, t.depth, sizeof depth);
+    phong_target_destroy(&t);
+}
+
+static void test_bad_size(void **state) {
+    phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
+    unsigned idx[3] = {0, 1, 2};
+    phong_mesh m = mesh_of(pos, 3, idx, 1);
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_target t, z;
+    float rgb[3];
+    (void)state;
+    assert_int_equal(phong_target_create(&t, 0, 0, PHONG_BUFFER_RGB), PHONG_ERROR_BAD_SIZE);
+    assert_null(t.rgb);
+    assert_int_equal(t.width, 0);
+    phong_target_destroy(&t); /* harmless after a failure */
+    assert_int_equal(phong_target_create(&t, 0, 8, PHONG_BUFFER_RGB), PHONG_ERROR_BAD_SIZE);
+    assert_int_equal(phong_target_create(&t, 8, -1, PHONG_BUFFER_RGB), PHONG_ERROR_BAD_SIZE);
+    assert_int_equal(phong_target_create(&t, PHONG_MAX_TARGET_SIZE + 1, 1, PHONG_BUFFER_RGB),
+                     PHONG_ERROR_BAD_SIZE);
+    memset(&z, 0, sizeof z); /* 0 x 0 */
+    z.rgb = rgb;
+    assert_int_equal(phong_draw(&z, &m, &mat, &env, NULL, NULL), PHONG_ERROR_BAD_SIZE);
+    z.width = 1; /* 1 x 0 */
+    assert_int_equal(phong_draw(&z, &m, &mat, &env, NULL, NULL), PHONG_ERROR_BAD_SIZE);
+}
+
+/* NaN or Inf in a position, normal or colour: that triangle is skipped and counted in
+ * stats.non_finite; the others are drawn exactly as without it. */
+static void test_non_finite_vertex(void **state) {
+    /* three separate triangles; the middle one has its own vertices 3..5 */
+    phong_vec3 pos[9], nrm[9], col[9];
+    unsigned idx[9] = {0, 1, 2, 3, 4, 5, 6, 7, 8}, idx2[6] = {0, 1, 2, 6, 7, 8};
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r;
+    phong_stats st;
+    phong_target t, ref;
+    phong_mesh m;
+    int k, c;
+    (void)state;
+    for (k = 0; k < 9; k++) {
+        float ox = -0.9f + 0.6f * (float)(k / 3);
+        pos[k] = phong_v3(ox + (k % 3 == 1 ? 0.5f : 0.0f), k % 3 == 2 ? 0.5f : -0.5f, 0.0f);
+        nrm[k] = phong_v3(0.0f, 0.0f, 1.0f);
+        col[k] = phong_v3(0.5f, 0.5f, 0.5f);
+    }
+    target_make(&t, 32, 32);
+    target_make(&ref, 32, 32);
+    memset(&r, 0, sizeof r);
+    for (c = 0; c < 5; c++) {
+        phong_vec3 *bad = NULL;
+        float val = c % 2 ? INFINITY : NAN;
+        r.shading = c < 2 ? PHONG_SHADING_FLAT : PHONG_SHADING_PHONG;
+        phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+        phong_target_clear(&ref, phong_v3(0, 0, 0), 1.0f);
+        m = mesh_of(pos, 9, idx2, 2);
+        m.normals = nrm;
+        m.colors = col;
+        assert_int_equal(phong_draw(&ref, &m, &mat, &env, &r, NULL), PHONG_OK);
+        m.indices = idx;
+        m.triangle_count = 3;
+        bad = c < 2 ? &pos[4] : c < 4 ? &nrm[4] : &col[4];
+        bad->y = val;
+        memset(&st, 0, sizeof st);
+        assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+        bad->y = c < 2 ? -0.5f : c < 4 ? 0.0f : 0.5f;
+        assert_int_equal(st.triangles, 3);
+        assert_int_equal(st.non_finite, 1);
+        assert_true(st.pixels > 40);
+        assert_memory_equal(t.rgb, ref.rgb, 32 * 32 * 3 * sizeof(float));
+        assert_memory_equal(t.depth, ref.depth, 32 * 32 * sizeof(float));
+    }
+    phong_target_destroy(&t);
+    phong_target_destroy(&ref);
+}
+
+/* ---- image files ----------------------------------------------------------------------------- */
+
+/* Files are written in the working directory under names of this suite only. */
+#define PPM_NAME "test_raster_roundtrip.ppm"
+#define PFM_NAME "test_raster_header.pfm"
+
+static int file_exists(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (f)
+        fclose(f);
+    return f != NULL;
+}
+
+/* From rgb floats: each value k/255 must come back as the byte k; values outside [0, 1]
+ * saturate (-1 -> 0, 2 -> 255). From rgba8: the RGB bytes as stored. */
+static void test_ppm_roundtrip(void **state) {
+    const int W = 7, H = 5;
+    phong_target t;
+    unsigned char want[7 * 5 * 3], *got = NULL;
+    int i, w = 0, h = 0;
+    (void)state;
+    assert_int_equal(phong_target_create(&t, W, H, PHONG_BUFFER_RGB), PHONG_OK);
+    for (i = 0; i < W * H * 3; i++) {
+        int k = (i * 37 + 11) % 256;
+        t.rgb[i] = (float)k / 255.0f;
+        want[i] = (unsigned char)k;
+    }
+    t.rgb[0] = -1.0f;
+    want[0] = 0;
+    t.rgb[1] = 2.0f;
+    want[1] = 255;
+    remove(PPM_NAME);
+    assert_int_equal(phong_write_ppm(PPM_NAME, &t), PHONG_OK);
+    assert_false(file_exists(PPM_NAME ".part"));
+    assert_int_equal(phong_read_ppm(PPM_NAME, &got, &w, &h), PHONG_OK);
+    assert_int_equal(w, W);
+    assert_int_equal(h, H);
+    assert_memory_equal(got, want, sizeof want);
+    phong_free(got);
+    phong_target_destroy(&t);
+
+    assert_int_equal(phong_target_create(&t, W, H, PHONG_BUFFER_RGBA8), PHONG_OK);
+    for (i = 0; i < W * H; i++) {
+        int k;
+        for (k = 0; k < 4; k++)
+            t.rgba8[4 * i + k] = (unsigned char)((i * 13 + k * 71 + 5) % 256);
+        for (k = 0; k < 3; k++)
+            want[3 * i + k] = t.rgba8[4 * i + k];
+    }
+    assert_int_equal(phong_write_ppm(PPM_NAME, &t), PHONG_OK);
+    got = NULL;
+    assert_int_equal(phong_read_ppm(PPM_NAME, &got, &w, &h), PHONG_OK);
+    assert_int_equal(w, W);
+    assert_int_equal(h, H);
+    assert_memory_equal(got, want, sizeof want);
+    phong_free(got);
+    phong_target_destroy(&t);
+    remove(PPM_NAME);
+}
+
+static void test_ppm_bad_directory(void **state) {
+    const char *path = "test_raster_no_such_dir/sub/out.ppm";
+    phong_target t;
+    unsigned char *got = (unsigned char *)&t;
+    int w, h;
+    (void)state;
+    assert_int_equal(phong_target_create(&t, 4, 4, PHONG_BUFFER_RGB), PHONG_OK);
+    phong_target_clear(&t, phong_v3(0.5f, 0.5f, 0.5f), 1.0f);
+    assert_int_equal(phong_write_ppm(path, &t), PHONG_ERROR_IO);
+    assert_int_equal(phong_write_pfm(path, &t), PHONG_ERROR_IO);
+    assert_false(file_exists(path));
+    assert_false(file_exists("test_raster_no_such_dir/sub/out.ppm.part"));
+    assert_int_equal(phong_read_ppm(path, &got, &w, &h), PHONG_ERROR_IO);
+    assert_null(got);
+    phong_target_destroy(&t);
+}
+
+/* PFM: "PF\n<w> <h>\n-1.0\n" (negative scale: little-endian), then float RGB rows from the
+ * BOTTOM row up. */
+static void test_pfm_header(void **state) {
+    const int W = 3, H = 2;
+    const char *hdr = "PF\n3 2\n-1.0\n";
+    phong_target t;
+    unsigned char buf[256];
+    size_t n, hl = strlen(hdr);
+    FILE *f;
+    int i, x, y, c;
+    (void)state;
+    assert_int_equal(phong_target_create(&t, W, H, PHONG_BUFFER_RGB), PHONG_OK);
+    for (i = 0; i < W * H * 3; i++)
+        t.rgb[i] = 0.125f * (float)i - 0.5f;
+    remove(PFM_NAME);
+    assert_int_equal(phong_write_pfm(PFM_NAME, &t), PHONG_OK);
+    f = fopen(PFM_NAME, "rb");
+    assert_non_null(f);
+    n = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    assert_int_equal(n, hl + (size_t)(W * H * 12));
+    assert_memory_equal(buf, hdr, hl);
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++)
+            for (c = 0; c < 3; c++) {
+                const unsigned char *p = buf + hl + ((size_t)((y * W + x) * 3 + c)) * 4;
+                uint32_t u = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
+                             (uint32_t)p[3] << 24;
+                float v;
+                memcpy(&v, &u, 4);
+                /* file row y is image row H - 1 - y */
+                assert_true(v == t.rgb[((H - 1 - y) * W + x) * 3 + c]);
+            }
+    remove(PFM_NAME);
+    phong_target_destroy(&t);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fill_rule_corner_vertices),
+        cmocka_unit_test(test_fill_rule_centre_vertices),
+        cmocka_unit_test(test_fill_rule_vertex_on_centre),
+        cmocka_unit_test(test_rectangles),
+        cmocka_unit_test(test_snapping_nearest),
+        cmocka_unit_test(test_reference_random),
+        cmocka_unit_test(test_fan_watertight),
+        cmocka_unit_test(test_grid_watertight),
+        cmocka_unit_test(test_depth_order),
+        cmocka_unit_test(test_depth_equal_keeps_first),
+        cmocka_unit_test(test_depth_interpenetrating),
+        cmocka_unit_test(test_near_clip_one_behind),
+        cmocka_unit_test(test_near_clip_two_behind),
+        cmocka_unit_test(test_behind_eye_clipped),
+        cmocka_unit_test(test_cull),
+        cmocka_unit_test(test_cull_sphere),
+        cmocka_unit_test(test_degenerate),
+        cmocka_unit_test(test_tiles),
+        cmocka_unit_test(test_null_arguments),
+        cmocka_unit_test(test_bad_index),
+        cmocka_unit_test(test_bad_size),
+        cmocka_unit_test(test_non_finite_vertex),
+        cmocka_unit_test(test_ppm_roundtrip),
+        cmocka_unit_test(test_ppm_bad_directory),
+        cmocka_unit_test(test_pfm_header),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
