@@ -184,6 +184,12 @@ if(PHONG_BUILD_TESTS)
         phong_add_test(${name} ${src})
     endforeach()
 
+    # Each PHONG_NO_... option in a translation unit of its own, linked beside the full library.
+    file(GLOB PHONG_OPTOUT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/optout/*.c)
+    if(TARGET test_optouts)
+        target_sources(test_optouts PRIVATE ${PHONG_OPTOUT_SOURCES})
+    endif()
+
     # The two-translation-unit link test: one PHONG_IMPLEMENTATION, two includes.
     set(PHONG_TWO_TU_A ${CMAKE_CURRENT_SOURCE_DIR}/tests/two_tu_a.c)
     set(PHONG_TWO_TU_B ${CMAKE_CURRENT_SOURCE_DIR}/tests/two_tu_b.c)

@@ -1,0 +1,9 @@
+/* phong.h built with PHONG_NO_ATTENUATION (a private, static copy). */
+#define PHONG_STATIC
+#define PHONG_NO_ATTENUATION
+#define PHONG_IMPLEMENTATION
+#include "optout.h"
+
+int optout_no_attenuation_render(const phong_light *light, float *rgb) {
+    return optout_render(light, rgb);
+}
