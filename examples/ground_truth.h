@@ -1,0 +1,508 @@
+/* ground_truth.h - the exact image of a scene of spheres and rectangles under
+ * the course's lighting equation, in double precision, and the statistics
+ * that compare a rendered image with it (used by error_vs_time.c and
+ * tests/test_error.c).
+ *
+ * Nothing here calls phong.h's lighting or raster code: the equation below is
+ * written again from DESIGN.md (EQ 1-11), and the image is ray cast, one ray
+ * per pixel centre, to the exact surfaces with their exact normals.
+ *
+ * Camera model (the one phong_draw uses): pixel (x, y) has its centre at
+ * screen (x + 0.5, y + 0.5); screen x = (ndc_x * 0.5 + 0.5) * W and
+ * y = (0.5 - ndc_y * 0.5) * H, so row 0 is the top. The ray of a pixel runs
+ * from the point at NDC z = -1 (near plane) to the point at NDC z = +1 (far
+ * plane), both mapped back to world space by the inverse of projection * view.
+ * Lighting is evaluated in world space with a local viewer at env.eye (the
+ * equation only sees dot products, so this equals phong_draw's eye space up
+ * to the rounding of the view transform).
+ *
+ * Everything is static (and marked unused), so a file may use any part.
+ * When phong.h was included first, converters from its types are defined too.
+ */
+#ifndef GROUND_TRUTH_H
+#define GROUND_TRUTH_H
+
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#if defined(__GNUC__) || defined(__clang__)
+#define GT_FN static __attribute__((unused))
+#else
+#define GT_FN static
+#endif
+
+#define GT_MAX_SPHERES 8
+#define GT_MAX_RECTS   4
+
+#define GT_LIGHT_DIRECTIONAL 0
+#define GT_LIGHT_POSITIONAL  1
+#define GT_BEAM_SPOT         1u /* (cos a)^spot, EQ 7 */
+#define GT_BEAM_CONE         2u /* hard cut-off at the half-angle, EQ 8-9 */
+#define GT_ATTEN_NONE        0
+#define GT_ATTEN_INVERSE     1 /* f = min(1, atten / D), EQ 10 */
+#define GT_ATTEN_QUADRATIC   2 /* f = min(1, 1 / (c1 + c2 D + c3 D^2)), EQ 11 */
+
+/* Background id in id images. */
+#define GT_NONE (-1)
+
+/* Pixel classes (gt_classify). */
+#define GT_CLASS_EMPTY      0 /* background in both images: not counted */
+#define GT_CLASS_INTERIOR   1
+#define GT_CLASS_SILHOUETTE 2
+
+typedef struct gt_light {
+    int type;            /* GT_LIGHT_* */
+    double color[3];     /* c */
+    double intensity;    /* I; Ij = I c */
+    double direction[3]; /* directional: toward the light, any length */
+    double position[3];  /* positional */
+    unsigned beam;       /* GT_BEAM_* bits */
+    double axis[3];      /* spot/cone axis, from the light outward, any length */
+    double spot_exponent;
+    double cone_angle; /* half-angle, radians */
+    int attenuation;   /* GT_ATTEN_* */
+    double atten, c1, c2, c3;
+} gt_light;
+
+typedef struct gt_material {
+    double cd[3], cs[3], m, ka, kd, ks;
+} gt_material;
+
+typedef struct gt_lighting {
+    double ambient[3]; /* Ia */
+    const gt_light *lights;
+    int light_count;
+    double eye[3]; /* local viewer: v = normalize(eye - p) */
+} gt_lighting;
+
+typedef struct gt_sphere {
+    double center[3], radius;
+    gt_material mat;
+} gt_sphere;
+
+/* The points origin + a u + b v with |a| <= 1 and |b| <= 1 (u, v orthogonal,
+ * any length); the normal is normalize(u x v). */
+typedef struct gt_rect {
+    double origin[3], u[3], v[3];
+    gt_material mat;
+} gt_rect;
+
+typedef struct gt_scene {
+    gt_sphere spheres[GT_MAX_SPHERES];
+    int sphere_count;
+    gt_rect rects[GT_MAX_RECTS];
+    int rect_count;
+    gt_lighting env;
+    int width, height;
+    double inv_pv[16]; /* inverse of projection * view, column-major (gt_set_camera) */
+    double background[3];
+} gt_scene;
+
+/* ---- small vector helpers ---------------------------------------------------- */
+
+static inline double gt_dot(const double a[3], const double b[3]) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline void gt_normalize(const double a[3], double out[3]) {
+    double l = sqrt(gt_dot(a, a));
+    int k;
+    for (k = 0; k < 3; k++)
+        out[k] = l > 0.0 ? a[k] / l : 0.0;
+}
+
+static inline void gt_cross(const double a[3], const double b[3], double out[3]) {
+    double r[3];
+    r[0] = a[1] * b[2] - a[2] * b[1];
+    r[1] = a[2] * b[0] - a[0] * b[2];
+    r[2] = a[0] * b[1] - a[1] * b[0];
+    memcpy(out, r, sizeof r);
+}
+
+/* ---- matrices (column-major, element (r, c) at m[c * 4 + r]) ------------------ */
+
+/* out = a * b */
+GT_FN void gt_mat4_mul(const double a[16], const double b[16], double out[16]) {
+    double r[16];
+    int i, j, k;
+    for (j = 0; j < 4; j++)
+        for (i = 0; i < 4; i++) {
+            double s = 0.0;
+            for (k = 0; k < 4; k++)
+                s += a[k * 4 + i] * b[j * 4 + k];
+            r[j * 4 + i] = s;
+        }
+    memcpy(out, r, sizeof r);
+}
+
+/* Gauss-Jordan with partial pivoting; returns 0 when a is singular. */
+GT_FN int gt_mat4_inverse(const double a[16], double out[16]) {
+    double m[4][8];
+    int i, j, k;
+    for (i = 0; i < 4; i++)
+        for (j = 0; j < 4; j++) {
+            m[i][j] = a[j * 4 + i];
+            m[i][j + 4] = i == j ? 1.0 : 0.0;
+        }
+    for (k = 0; k < 4; k++) {
+        int p = k;
+        double piv;
+        for (i = k + 1; i < 4; i++)
+            if (fabs(m[i][k]) > fabs(m[p][k]))
+                p = i;
+        if (!(fabs(m[p][k]) > 0.0))
+            return 0;
+        if (p != k)
+            for (j = 0; j < 8; j++) {
+                double s = m[k][j];
+                m[k][j] = m[p][j];
+                m[p][j] = s;
+            }
+        piv = m[k][k];
+        for (j = 0; j < 8; j++)
+            m[k][j] /= piv;
+        for (i = 0; i < 4; i++)
+            if (i != k) {
+                double f = m[i][k];
+                for (j = 0; j < 8; j++)
+                    m[i][j] -= f * m[k][j];
+            }
+    }
+    for (i = 0; i < 4; i++)
+        for (j = 0; j < 4; j++)
+            out[j * 4 + i] = m[i][j + 4];
+    return 1;
+}
+
+/* Sets the camera from projection and view (column-major); returns 0 if singular. */
+GT_FN int gt_set_camera(gt_scene *s, const double projection[16], const double view[16]) {
+    double pv[16];
+    gt_mat4_mul(projection, view, pv);
+    return gt_mat4_inverse(pv, s->inv_pv);
+}
+
+/* ---- the lighting equation (DESIGN.md section 2, EQ 1-11) ---------------------- */
+
+/* x^e for x >= 0 with 0^0 = 1. */
+static inline double gt_pow(double x, double e) {
+    if (e == 0.0)
+        return 1.0;
+    if (!(x > 0.0))
+        return 0.0;
+    return pow(x < 1.0 ? x : 1.0, e);
+}
+
+/* What light L delivers at p: stores Ij (RGB) and the unit direction l
+ * toward the light; returns 0 when the light cannot reach p. */
+GT_FN int gt_incident(const gt_light *L, const double p[3], double l[3], double ij[3]) {
+    double f = 1.0;
+    int k;
+    if (L->type == GT_LIGHT_DIRECTIONAL) {
+        gt_normalize(L->direction, l);
+        if (gt_dot(l, l) == 0.0)
+            return 0;
+    } else {
+        double dv[3], d;
+        for (k = 0; k < 3; k++)
+            dv[k] = L->position[k] - p[k];
+        d = sqrt(gt_dot(dv, dv));
+        if (!(d > 0.0))
+            return 0; /* light at the point: no direction */
+        for (k = 0; k < 3; k++)
+            l[k] = dv[k] / d;
+        if (L->beam & (GT_BEAM_SPOT | GT_BEAM_CONE)) {
+            double ax[3], cos_a;
+            gt_normalize(L->axis, ax);
+            cos_a = -gt_dot(l, ax); /* axis against the ray light -> point */
+            if ((L->beam & GT_BEAM_CONE) && L->cone_angle < 3.14159265358979 &&
+                !(cos_a >= cos(L->cone_angle)))
+                return 0; /* EQ 8-9: outside the cone */
+            if (L->beam & GT_BEAM_SPOT) {
+                if (!(cos_a > 0.0))
+                    return 0;                         /* behind the spot */
+                f *= gt_pow(cos_a, L->spot_exponent); /* EQ 7 */
+            }
+        }
+        if (L->attenuation == GT_ATTEN_INVERSE) {
+            f *= L->atten >= d ? 1.0 : L->atten / d; /* EQ 10 */
+        } else if (L->attenuation == GT_ATTEN_QUADRATIC) {
+            double q = L->c1 + L->c2 * d + L->c3 * d * d; /* EQ 11 */
+            f *= q > 1.0 ? 1.0 / q : 1.0;
+        }
+        if (f == 0.0)
+            return 0;
+    }
+    for (k = 0; k < 3; k++)
+        ij[k] = L->intensity * L->color[k] * f;
+    return 1;
+}
+
+/* I = ka Cd Ia + sum_j [kd Cd Ij max(0, n.l) + ks Cs Ij max(0, r.v)^m], with
+ * r = 2 n (n.l) - l (EQ 6) and no contribution at all where n.l <= 0. */
+GT_FN void gt_shade(const gt_lighting *env, const gt_material *mat, const double p[3],
+                    const double normal[3], double out[3]) {
+    double n[3], v[3], ev[3];
+    int j, k;
+    gt_normalize(normal, n);
+    for (k = 0; k < 3; k++)
+        ev[k] = env->eye[k] - p[k];
+    gt_normalize(ev, v);
+    for (k = 0; k < 3; k++)
+        out[k] = mat->ka * mat->cd[k] * env->ambient[k];
+    if (gt_dot(n, n) == 0.0)
+        return; /* no normal: ambient only */
+    for (j = 0; j < env->light_count; j++) {
+        double l[3], ij[3], r[3], nl, sp;
+        if (!gt_incident(&env->lights[j], p, l, ij))
+            continue;
+        nl = gt_dot(n, l);
+        if (!(nl > 0.0))
+            continue;
+        for (k = 0; k < 3; k++)
+            r[k] = 2.0 * nl * n[k] - l[k];
+        sp = gt_pow(gt_dot(r, v), mat->m);
+        for (k = 0; k < 3; k++)
+            out[k] += ij[k] * (mat->kd * mat->cd[k] * nl + mat->ks * mat->cs[k] * sp);
+    }
+}
+
+/* ---- ray casting ----------------------------------------------------------------- */
+
+/* The ray through screen point (sx, sy) (pixel centre: x + 0.5, y + 0.5):
+ * origin on the near plane, unit direction. */
+GT_FN void gt_pixel_ray(const gt_scene *s, double sx, double sy, double o[3], double d[3]) {
+    double ndc[2], pt[2][3], dd[3];
+    int e, k;
+    ndc[0] = sx / s->width * 2.0 - 1.0;
+    ndc[1] = 1.0 - sy / s->height * 2.0;
+    for (e = 0; e < 2; e++) {
+        double in[4], w;
+        const double *m = s->inv_pv;
+        in[0] = ndc[0];
+        in[1] = ndc[1];
+        in[2] = e == 0 ? -1.0 : 1.0;
+        in[3] = 1.0;
+        w = m[3] * in[0] + m[7] * in[1] + m[11] * in[2] + m[15];
+        for (k = 0; k < 3; k++)
+            pt[e][k] = (m[k] * in[0] + m[4 + k] * in[1] + m[8 + k] * in[2] + m[12 + k]) / w;
+    }
+    for (k = 0; k < 3; k++) {
+        o[k] = pt[0][k];
+        dd[k] = pt[1][k] - pt[0][k];
+    }
+    gt_normalize(dd, d);
+}
+
+/* Nearest hit at t > 0 of the ray o + t d (d unit). Returns the object id
+ * (spheres 0 .. sphere_count-1, then rects) or GT_NONE; on a hit stores the
+ * point, the unit outward normal and the material. */
+GT_FN int gt_trace(const gt_scene *s, const double o[3], const double d[3], double p[3],
+                   double n[3], const gt_material **mat) {
+    double best = HUGE_VAL;
+    int id = GT_NONE, i, k;
+    for (i = 0; i < s->sphere_count; i++) {
+        const gt_sphere *sp = &s->spheres[i];
+        double oc[3], b, c, disc, q, t0, t1, t;
+        for (k = 0; k < 3; k++)
+            oc[k] = o[k] - sp->center[k];
+        b = gt_dot(oc, d);
+        c = gt_dot(oc, oc) - sp->radius * sp->radius;
+        disc = b * b - c;
+        if (!(disc >= 0.0))
+            continue;
+        /* stable roots of t^2 + 2 b t + c = 0 */
+        q = -(b + (b >= 0.0 ? sqrt(disc) : -sqrt(disc)));
+        t0 = q;
+        t1 = q != 0.0 ? c / q : 0.0;
+        if (t0 > t1) {
+            t = t0;
+            t0 = t1;
+            t1 = t;
+        }
+        t = t0 > 0.0 ? t0 : t1;
+        if (t > 0.0 && t < best) {
+            best = t;
+            id = i;
+        }
+    }
+    for (i = 0; i < s->rect_count; i++) {
+        const gt_rect *r = &s->rects[i];
+        double nr[3], dn, t, q[3], a, bb;
+        gt_cross(r->u, r->v, nr);
+        gt_normalize(nr, nr);
+        dn = gt_dot(d, nr);
+        if (dn == 0.0)
+            continue;
+        for (k = 0; k < 3; k++)
+            q[k] = r->origin[k] - o[k];
+        t = gt_dot(q, nr) / dn;
+        if (!(t > 0.0) || !(t < best))
+            continue;
+        for (k = 0; k < 3; k++)
+            q[k] = o[k] + t * d[k] - r->origin[k];
+        a = gt_dot(q, r->u) / gt_dot(r->u, r->u);
+        bb = gt_dot(q, r->v) / gt_dot(r->v, r->v);
+        if (fabs(a) <= 1.0 && fabs(bb) <= 1.0) {
+            best = t;
+            id = s->sphere_count + i;
+        }
+    }
+    if (id == GT_NONE)
+        return GT_NONE;
+    for (k = 0; k < 3; k++)
+        p[k] = o[k] + best * d[k];
+    if (id < s->sphere_count) {
+        const gt_sphere *sp = &s->spheres[id];
+        for (k = 0; k < 3; k++)
+            n[k] = (p[k] - sp->center[k]) / sp->radius;
+        *mat = &sp->mat;
+    } else {
+        const gt_rect *r = &s->rects[id - s->sphere_count];
+        gt_cross(r->u, r->v, n);
+        gt_normalize(n, n);
+        *mat = &r->mat;
+    }
+    return id;
+}
+
+/* The exact image: rgb (width*height*3, linear, unclamped) and the id of the
+ * object seen at each pixel centre (GT_NONE for the background). */
+GT_FN void gt_render(const gt_scene *s, double *rgb, int *ids) {
+    int x, y, k;
+    for (y = 0; y < s->height; y++)
+        for (x = 0; x < s->width; x++) {
+            size_t i = (size_t)y * (size_t)s->width + (size_t)x;
+            double o[3], d[3], p[3], n[3], c[3];
+            const gt_material *mat = NULL;
+            int id;
+            gt_pixel_ray(s, x + 0.5, y + 0.5, o, d);
+            id = gt_trace(s, o, d, p, n, &mat);
+            if (id == GT_NONE)
+                memcpy(c, s->background, sizeof c);
+            else
+                gt_shade(&s->env, mat, p, n, c);
+            for (k = 0; k < 3; k++)
+                rgb[3 * i + (size_t)k] = c[k];
+            ids[i] = id;
+        }
+}
+
+/* ---- comparing an image with the truth ---------------------------------------- */
+
+/* 8-bit level of a linear value: saturate to [0, 1], round (as phong.h writes rgba8). */
+static inline int gt_to8(double c) {
+    c = c > 0.0 ? (c < 1.0 ? c : 1.0) : 0.0;
+    return (int)(c * 255.0 + 0.5);
+}
+
+/* Silhouette pixels: coverage differs (render id != truth id), or the truth's
+ * 3x3 neighbourhood (inside the image) holds another object or background.
+ * Interior: both see the same object and the neighbourhood is that object
+ * only. Empty: background in both (not counted). */
+GT_FN void gt_classify(const int *truth_id, const int *render_id, int w, int h,
+                       unsigned char *cls) {
+    int x, y, dx, dy;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            size_t i = (size_t)y * (size_t)w + (size_t)x;
+            int t = truth_id[i], uniform = 1;
+            if (t == GT_NONE && render_id[i] == GT_NONE) {
+                cls[i] = GT_CLASS_EMPTY;
+                continue;
+            }
+            for (dy = -1; dy <= 1 && uniform; dy++)
+                for (dx = -1; dx <= 1; dx++) {
+                    int xx = x + dx, yy = y + dy;
+                    if (xx < 0 || yy < 0 || xx >= w || yy >= h)
+                        continue;
+                    if (truth_id[(size_t)yy * (size_t)w + (size_t)xx] != t) {
+                        uniform = 0;
+                        break;
+                    }
+                }
+            cls[i] = (render_id[i] == t && uniform) ? GT_CLASS_INTERIOR : GT_CLASS_SILHOUETTE;
+        }
+}
+
+typedef struct gt_stats {
+    size_t count;
+    double rms, p99, max;
+} gt_stats;
+
+GT_FN int gt__cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y ? 1 : 0;
+}
+
+/* RMS, 99th percentile (nearest rank) and maximum of e[0..n); sorts e. */
+GT_FN gt_stats gt_error_stats(double *e, size_t n) {
+    gt_stats st;
+    double s = 0.0;
+    size_t i;
+    memset(&st, 0, sizeof st);
+    st.count = n;
+    if (n == 0)
+        return st;
+    qsort(e, n, sizeof *e, gt__cmp_double);
+    for (i = 0; i < n; i++)
+        s += e[i] * e[i];
+    st.rms = sqrt(s / (double)n);
+    st.p99 = e[(size_t)ceil(0.99 * (double)n) - 1];
+    st.max = e[n - 1];
+    return st;
+}
+
+/* ---- converters from phong.h's types --------------------------------------------- */
+#ifdef PHONG_H
+
+static inline void gt_from_v3(phong_vec3 v, double out[3]) {
+    out[0] = (double)v.x;
+    out[1] = (double)v.y;
+    out[2] = (double)v.z;
+}
+
+GT_FN gt_light gt_light_from_phong(const phong_light *l) {
+    gt_light g;
+    memset(&g, 0, sizeof g);
+    g.type = l->type == PHONG_LIGHT_POSITIONAL ? GT_LIGHT_POSITIONAL : GT_LIGHT_DIRECTIONAL;
+    gt_from_v3(l->color, g.color);
+    g.intensity = (double)l->intensity;
+    gt_from_v3(l->direction, g.direction);
+    gt_from_v3(l->position, g.position);
+    g.beam = (l->beam & PHONG_BEAM_SPOT ? GT_BEAM_SPOT : 0u) |
+             (l->beam & PHONG_BEAM_CONE ? GT_BEAM_CONE : 0u);
+    gt_from_v3(l->axis, g.axis);
+    g.spot_exponent = (double)l->spot_exponent;
+    g.cone_angle = (double)l->cone_angle;
+    g.attenuation = l->attenuation == PHONG_ATTEN_INVERSE     ? GT_ATTEN_INVERSE
+                    : l->attenuation == PHONG_ATTEN_QUADRATIC ? GT_ATTEN_QUADRATIC
+                                                              : GT_ATTEN_NONE;
+    g.atten = (double)l->atten;
+    g.c1 = (double)l->c1;
+    g.c2 = (double)l->c2;
+    g.c3 = (double)l->c3;
+    return g;
+}
+
+GT_FN gt_material gt_material_from_phong(const phong_material *m) {
+    gt_material g;
+    gt_from_v3(m->cd, g.cd);
+    gt_from_v3(m->cs, g.cs);
+    g.m = (double)m->m;
+    g.ka = (double)m->ka;
+    g.kd = (double)m->kd;
+    g.ks = (double)m->ks;
+    return g;
+}
+
+GT_FN void gt_mat4_from_phong(phong_mat4 a, double out[16]) {
+    int i;
+    for (i = 0; i < 16; i++)
+        out[i] = (double)a.m[i];
+}
+
+#endif /* PHONG_H */
+
+#endif /* GROUND_TRUTH_H */
