@@ -1913,6 +1913,30 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
     long written = 0;
     (void)sh;
     (void)feat;
+    if (mode == PHONG__MODE_FLAT) { /* one colour: test and store, nothing to batch */
+        int x;
+        for (x = xa; x < xb; x++) {
+            size_t i = row + (size_t)x;
+            float zz = zr + tr->dzdx * (float)(x - tr->ix);
+            zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
+            if (t->depth) {
+                if (c->depth_test && !(zz < t->depth[i]))
+                    continue;
+                if (c->depth_write)
+                    t->depth[i] = zz;
+            }
+            if (t->rgb) {
+                t->rgb[3 * i] = tr->flat.x;
+                t->rgb[3 * i + 1] = tr->flat.y;
+                t->rgb[3 * i + 2] = tr->flat.z;
+            }
+            if (t->rgba8)
+                memcpy(t->rgba8 + 4 * i, tr->flat8, 4);
+            written++;
+        }
+        c->pixels += written;
+        return;
+    }
     for (k = 0; k < na; k++)
         ar[k] = tr->a0[k] + tr->dady[k] * fy;
     for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
@@ -1939,19 +1963,6 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
             for (j = 0; j < cnt; j++)
                 db[idx[j]] = z[idx[j]];
         written += cnt;
-        if (mode == PHONG__MODE_FLAT) {
-            for (j = 0; j < cnt; j++) {
-                size_t i = row + (size_t)(x0 + idx[j]);
-                if (t->rgb) {
-                    t->rgb[3 * i] = tr->flat.x;
-                    t->rgb[3 * i + 1] = tr->flat.y;
-                    t->rgb[3 * i + 2] = tr->flat.z;
-                }
-                if (t->rgba8)
-                    memcpy(t->rgba8 + 4 * i, tr->flat8, 4);
-            }
-            continue;
-        }
 #ifdef PHONG__SIMD
         for (j = cnt; j < PHONG__CHUNK; j++) /* spare lanes repeat a real pixel, never stored */
             idx[j] = idx[0];
@@ -2117,9 +2128,10 @@ static inline void phong__floordiv(int64_t a, int64_t b, int64_t *q, int64_t *r)
     *r = rr;
 }
 
-/* Edge from (xa, ya) to (xb, yb), ya < yb, positioned at row y. */
+/* Edge from (xa, ya) to (xb, yb), ya < yb, positioned at row y, to be
+ * walked for `rows` rows (the step is only worked out when there are two). */
 static inline void phong__edge_init(phong__edge *e, int64_t xa, int64_t ya, int64_t xb, int64_t yb,
-                                    int y) {
+                                    int y, int rows) {
     int64_t dx = xb - xa, dy = yb - ya, yc = (int64_t)y * PHONG__SUB + PHONG__SUB / 2;
     int64_t a = (xa - PHONG__SUB / 2) * dy + (yc - ya) * dx;
     e->b = (int64_t)PHONG__SUB * dy;
@@ -2128,7 +2140,10 @@ static inline void phong__edge_init(phong__edge *e, int64_t xa, int64_t ya, int6
         e->q += 1;
         e->r -= e->b;
     }
-    phong__floordiv((int64_t)PHONG__SUB * dx, e->b, &e->sq, &e->sr);
+    if (rows > 1)
+        phong__floordiv((int64_t)PHONG__SUB * dx, e->b, &e->sq, &e->sr);
+    else
+        e->sq = e->sr = 0;
 }
 
 static inline void phong__edge_step(phong__edge *e) {
@@ -2150,19 +2165,6 @@ static inline int phong__clampi(int64_t v, int lo, int hi) {
     return v < lo ? lo : v > hi ? hi : (int)v;
 }
 
-/* Walks rows [ya, yb) between a left and a right edge. */
-static inline void phong__walk(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
-                               phong__edge *left, phong__edge *right, int ya, int yb) {
-    int y;
-    for (y = ya; y < yb; y++) {
-        int xa = phong__clampi(left->q, c->x0, c->x1), xb = phong__clampi(right->q, c->x0, c->x1);
-        if (xa < xb)
-            span(c, tr, y, xa, xb);
-        phong__edge_step(left);
-        phong__edge_step(right);
-    }
-}
-
 /* A vertex ready for setup: snapped position, depth, 1/w and varyings. */
 typedef struct phong__sv {
     int32_t x, y; /* 1/256 pixel; |x|, |y| < 2^24 inside the guard band */
@@ -2170,14 +2172,21 @@ typedef struct phong__sv {
     const float *a;
 } phong__sv;
 
+/* Nearest 1/256 pixel (ties up), without a libm call: |v| < 2^16 here. */
+static inline int32_t phong__round_fixed(double v) {
+    double f = v * PHONG__SUB + 0.5;
+    int32_t i = (int32_t)f; /* truncates toward zero */
+    return i - (f < (double)i);
+}
+
 /* Screen position of a clip-space point inside the guard band (w > 0). */
 static inline void phong__to_screen(const phong_target *t, const float p[4], const float *a,
                                     phong__sv *o) {
     double iw = 1.0 / (double)p[3];
     double sx = ((double)p[0] * iw * 0.5 + 0.5) * t->width;
     double sy = (0.5 - (double)p[1] * iw * 0.5) * t->height;
-    o->x = (int32_t)floor(sx * PHONG__SUB + 0.5);
-    o->y = (int32_t)floor(sy * PHONG__SUB + 0.5);
+    o->x = phong__round_fixed(sx);
+    o->y = phong__round_fixed(sy);
     o->z = (float)((double)p[2] * iw * 0.5 + 0.5);
     o->iw = (float)iw;
     o->a = a;
@@ -2189,6 +2198,54 @@ static inline int64_t phong__area(const phong__sv *v0, const phong__sv *v1, cons
     return (int64_t)(v1->x - v0->x) * (v2->y - v0->y) - (int64_t)(v2->x - v0->x) * (v1->y - v0->y);
 }
 
+/* Plane equations from the snapped vertices, so covered centres never extrapolate. */
+static inline void phong__setup_planes(const phong__ctx *c, const phong__sv *v[3], int64_t area,
+                                       int na, phong__tri *tr) {
+    double sx[3], sy[3], inv, e1x, e1y, e2x, e2y, rx, ry;
+    int i, k;
+    for (i = 0; i < 3; i++) {
+        sx[i] = (double)v[i]->x / PHONG__SUB;
+        sy[i] = (double)v[i]->y / PHONG__SUB;
+    }
+    e1x = sx[1] - sx[0];
+    e1y = sy[1] - sy[0];
+    e2x = sx[2] - sx[0];
+    e2y = sy[2] - sy[0];
+    inv = 1.0 / ((double)area / ((double)PHONG__SUB * PHONG__SUB));
+    /* reference pixel: the one holding vertex 0 (floor of a fixed-point value) */
+    tr->ix = (int)((v[0]->x - (v[0]->x < 0 ? PHONG__SUB - 1 : 0)) / PHONG__SUB);
+    tr->iy = (int)((v[0]->y - (v[0]->y < 0 ? PHONG__SUB - 1 : 0)) / PHONG__SUB);
+    rx = ((double)tr->ix * PHONG__SUB + PHONG__SUB / 2 - v[0]->x) / PHONG__SUB;
+    ry = ((double)tr->iy * PHONG__SUB + PHONG__SUB / 2 - v[0]->y) / PHONG__SUB;
+#define PHONG__PLANE(v0, v1, v2, out0, outx, outy)                                       \
+    do {                                                                                 \
+        double d1_ = (double)(v1) - (double)(v0), d2_ = (double)(v2) - (double)(v0);     \
+        double gx_ = (d1_ * e2y - d2_ * e1y) * inv, gy_ = (d2_ * e1x - d1_ * e2x) * inv; \
+        out0 = (float)((double)(v0) + gx_ * rx + gy_ * ry);                              \
+        outx = (float)gx_;                                                               \
+        outy = (float)gy_;                                                               \
+    } while (0)
+    PHONG__PLANE(v[0]->z, v[1]->z, v[2]->z, tr->z0, tr->dzdx, tr->dzdy);
+    if (na == 0) {
+        tr->w0 = tr->wmin = tr->wmax = 1.0f;
+        tr->dwdx = tr->dwdy = 0.0f;
+    } else if (c->affine) {
+        tr->w0 = tr->wmin = tr->wmax = 1.0f;
+        tr->dwdx = tr->dwdy = 0.0f;
+        for (k = 0; k < na; k++)
+            PHONG__PLANE(v[0]->a[k], v[1]->a[k], v[2]->a[k], tr->a0[k], tr->dadx[k], tr->dady[k]);
+    } else {
+        float w0 = v[0]->iw, w1 = v[1]->iw, w2 = v[2]->iw;
+        PHONG__PLANE(w0, w1, w2, tr->w0, tr->dwdx, tr->dwdy);
+        tr->wmin = phong__minf(w0, phong__minf(w1, w2));
+        tr->wmax = phong__maxf(w0, phong__maxf(w1, w2));
+        for (k = 0; k < na; k++)
+            PHONG__PLANE((double)v[0]->a[k] * w0, (double)v[1]->a[k] * w1, (double)v[2]->a[k] * w2,
+                         tr->a0[k], tr->dadx[k], tr->dady[k]);
+    }
+#undef PHONG__PLANE
+}
+
 typedef struct phong__vx phong__vx;
 PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, const phong__vx *b,
                                  const phong__vx *c, const phong_target *t, phong__tri *out);
@@ -2198,13 +2255,8 @@ PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, co
  * only once the triangle is known to reach a pixel row. */
 static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
                                  phong__span_fn span, const phong__vx *const *facet) {
-    double sx[3], sy[3], inv, e1x, e1y, e2x, e2y, rx, ry;
-    int i, k, top, mid, bot, ys, ym, ye;
+    int i, top, mid, bot, ys, ym, ye;
     phong__tri tr;
-    for (i = 0; i < 3; i++) {
-        sx[i] = (double)v[i]->x / PHONG__SUB;
-        sy[i] = (double)v[i]->y / PHONG__SUB;
-    }
     /* rows first: a triangle between two pixel centres costs nothing more */
     top = 0;
     if (v[1]->y < v[top]->y || (v[1]->y == v[top]->y && v[1]->x < v[top]->x))
@@ -2223,66 +2275,40 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
     ye = ye < c->y1 ? ye : c->y1;
     if (ys >= ye)
         return;
-    /* plane equations from the snapped vertices, so covered centres never extrapolate */
-    e1x = sx[1] - sx[0];
-    e1y = sy[1] - sy[0];
-    e2x = sx[2] - sx[0];
-    e2y = sy[2] - sy[0];
-    inv = 1.0 / ((double)area / ((double)PHONG__SUB * PHONG__SUB));
-    tr.ix = (int)floor(sx[0]);
-    tr.iy = (int)floor(sy[0]);
-    rx = tr.ix + 0.5 - sx[0];
-    ry = tr.iy + 0.5 - sy[0];
-#define PHONG__PLANE(v0, v1, v2, out0, outx, outy)                                       \
-    do {                                                                                 \
-        double d1_ = (double)(v1) - (double)(v0), d2_ = (double)(v2) - (double)(v0);     \
-        double gx_ = (d1_ * e2y - d2_ * e1y) * inv, gy_ = (d2_ * e1x - d1_ * e2x) * inv; \
-        out0 = (float)((double)(v0) + gx_ * rx + gy_ * ry);                              \
-        outx = (float)gx_;                                                               \
-        outy = (float)gy_;                                                               \
-    } while (0)
-    PHONG__PLANE(v[0]->z, v[1]->z, v[2]->z, tr.z0, tr.dzdx, tr.dzdy);
-    if (na == 0) {
-        tr.w0 = tr.wmin = tr.wmax = 1.0f;
-        tr.dwdx = tr.dwdy = 0.0f;
-    } else if (c->affine) {
-        tr.w0 = tr.wmin = tr.wmax = 1.0f;
-        tr.dwdx = tr.dwdy = 0.0f;
-        for (k = 0; k < na; k++)
-            PHONG__PLANE(v[0]->a[k], v[1]->a[k], v[2]->a[k], tr.a0[k], tr.dadx[k], tr.dady[k]);
-    } else {
-        float w0 = v[0]->iw, w1 = v[1]->iw, w2 = v[2]->iw;
-        PHONG__PLANE(w0, w1, w2, tr.w0, tr.dwdx, tr.dwdy);
-        tr.wmin = phong__minf(w0, phong__minf(w1, w2));
-        tr.wmax = phong__maxf(w0, phong__maxf(w1, w2));
-        for (k = 0; k < na; k++)
-            PHONG__PLANE((double)v[0]->a[k] * w0, (double)v[1]->a[k] * w1, (double)v[2]->a[k] * w2,
-                         tr.a0[k], tr.dadx[k], tr.dady[k]);
-    }
-#undef PHONG__PLANE
-    if (facet)
-        phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
     {
         /* is the middle vertex left of the long edge (top -> bottom)? */
         int64_t side = (int64_t)(v[bot]->x - v[top]->x) * (v[mid]->y - v[top]->y) -
                        (int64_t)(v[mid]->x - v[top]->x) * (v[bot]->y - v[top]->y);
-        phong__edge lng, sh;
-        phong__edge_init(&lng, v[top]->x, v[top]->y, v[bot]->x, v[bot]->y, ys);
-        if (ys < ym) {
-            int yend = ym < ye ? ym : ye;
-            phong__edge_init(&sh, v[top]->x, v[top]->y, v[mid]->x, v[mid]->y, ys);
-            if (side > 0)
-                phong__walk(c, &tr, span, &sh, &lng, ys, yend);
-            else
-                phong__walk(c, &tr, span, &lng, &sh, ys, yend);
-        }
-        if (ym < ye) {
-            int ystart = ym > ys ? ym : ys; /* the long edge is at ystart already */
-            phong__edge_init(&sh, v[mid]->x, v[mid]->y, v[bot]->x, v[bot]->y, ystart);
-            if (side > 0)
-                phong__walk(c, &tr, span, &sh, &lng, ystart, ye);
-            else
-                phong__walk(c, &tr, span, &lng, &sh, ystart, ye);
+        phong__edge lng, sh, *left, *right;
+        int part, y, ready = 0;
+        phong__edge_init(&lng, v[top]->x, v[top]->y, v[bot]->x, v[bot]->y, ys, ye - ys);
+        for (part = 0; part < 2; part++) {
+            /* part 0: rows above the middle vertex; part 1: rows below it */
+            int ya = part == 0 ? ys : (ym > ys ? ym : ys),
+                yb = part == 0 ? (ym < ye ? ym : ye) : ye;
+            if (ya >= yb)
+                continue;
+            if (part == 0)
+                phong__edge_init(&sh, v[top]->x, v[top]->y, v[mid]->x, v[mid]->y, ya, yb - ya);
+            else /* the long edge is at ya already */
+                phong__edge_init(&sh, v[mid]->x, v[mid]->y, v[bot]->x, v[bot]->y, ya, yb - ya);
+            left = side > 0 ? &sh : &lng;
+            right = side > 0 ? &lng : &sh;
+            for (y = ya; y < yb; y++) {
+                int xa = phong__clampi(left->q, c->x0, c->x1);
+                int xb = phong__clampi(right->q, c->x0, c->x1);
+                if (xa < xb) {
+                    if (!ready) { /* the first covered pixel: only now set up the planes */
+                        phong__setup_planes(c, v, area, na, &tr);
+                        if (facet)
+                            phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
+                        ready = 1;
+                    }
+                    span(c, &tr, y, xa, xb);
+                }
+                phong__edge_step(left);
+                phong__edge_step(right);
+            }
         }
     }
 }
@@ -2561,7 +2587,8 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         phong__vx *o = &vx[i];
         phong_vec3 p = me->positions[i], pe, n, col;
         const float *m = mvp.m;
-        int k, ok;
+        float fin;
+        int ok;
         o->clip[0] = m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12];
         o->clip[1] = m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13];
         o->clip[2] = m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14];
@@ -2571,15 +2598,17 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                       mv.m[2] * p.x + mv.m[6] * p.y + mv.m[10] * p.z + mv.m[14]);
         if (!mv_affine)
             pe = phong_mat4_point(mv, p);
-        n = me->normals && mode != PHONG__MODE_FLAT
-                ? phong_normalize(phong_mat4_direction(nm, me->normals[i]))
-                : phong_v3(0.0f, 0.0f, 0.0f);
+        n = me->normals && mode != PHONG__MODE_FLAT ? phong_mat4_direction(nm, me->normals[i])
+                                                    : phong_v3(0.0f, 0.0f, 0.0f);
         col = me->colors ? me->colors[i] : mat->cd;
-        ok = phong__finite3(p) && phong__finite3(pe) && phong__finite3(col) &&
-             (!me->normals || mode == PHONG__MODE_FLAT || phong__finite3(me->normals[i])) &&
-             (!me->colors || phong__coef3_ok(col));
-        for (k = 0; k < 4; k++)
-            ok = ok && phong__finite(o->clip[k]);
+        /* x - x is 0 for finite x and NaN otherwise, and a NaN survives the sum.
+         * A non-finite position shows in clip (Inf * 0 is NaN too). */
+        fin = (o->clip[0] - o->clip[0]) + (o->clip[1] - o->clip[1]) + (o->clip[2] - o->clip[2]) +
+              (o->clip[3] - o->clip[3]) + (pe.x - pe.x) + (pe.y - pe.y) + (pe.z - pe.z) +
+              (n.x - n.x) + (n.y - n.y) + (n.z - n.z);
+        ok = fin == 0.0f && (!me->colors || phong__coef3_ok(col));
+        if (mode != PHONG__MODE_FLAT)
+            n = phong_normalize(n);
         if (ok && mode == PHONG__MODE_GOURAUD)
             col = phong__shade_eye(&sh, pe, n, col);
         if (mode == PHONG__MODE_GOURAUD) /* the lit colour is all a Gouraud span needs */
