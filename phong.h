@@ -1640,8 +1640,9 @@ typedef struct phong__shader {
     float kd;
     unsigned feat; /* what this scene needs (PHONG__F_*) */
     int blinn, two_sided;
-    int powi; /* m is a small integer: pow by squaring */
-    unsigned powi_e;
+    int powi;        /* m is a small integer: pow by squaring */
+    unsigned powi_e; /* that integer */
+    float pow_floor; /* x^m < FLT_MIN below this */
 } phong__shader;
 
 /* The equation in eye space for one point (flat facets, Gouraud vertices). */
@@ -1686,11 +1687,36 @@ static inline phong__f4 phong__f4_set(float s) {
 static inline phong__f4 phong__sel4(phong__m4 m, phong__f4 a, phong__f4 b) {
     return (phong__f4)((m & (phong__m4)a) | (~m & (phong__m4)b));
 }
-static inline int phong__all4(phong__m4 m) {
-    return (m[0] & m[1] & m[2] & m[3]) != 0;
+/* Bit i set when lane i of the mask is set. */
+static inline int phong__bits4(phong__m4 m) {
+#if defined(__SSE__)
+    return _mm_movemask_ps((__m128)m);
+#else
+    return (m[0] != 0) | (m[1] != 0) << 1 | (m[2] != 0) << 2 | (m[3] != 0) << 3;
+#endif
 }
+static inline int phong__all4(phong__m4 m) {
+    return phong__bits4(m) == 15;
+}
+/* v clamped to [lo, hi], NaN to lo: the scalar "v > lo ? (v < hi ? v : hi) : lo". */
+static inline phong__f4 phong__clamp4(phong__f4 v, phong__f4 lo, phong__f4 hi) {
+#if defined(__SSE__)
+    return _mm_min_ps(_mm_max_ps((__m128)v, (__m128)lo), (__m128)hi); /* maxps gives lo for NaN */
+#else
+    return phong__sel4(v > lo, phong__sel4(v < hi, v, hi), lo);
+#endif
+}
+/* max(v, 0), NaN to 0 */
 static inline phong__f4 phong__max04(phong__f4 v) {
+#if defined(__SSE__)
+    return _mm_max_ps((__m128)v, _mm_setzero_ps());
+#else
     return phong__sel4(v > phong__f4_set(0.0f), v, phong__f4_set(0.0f));
+#endif
+}
+/* m ? a : 0 */
+static inline phong__f4 phong__and4(phong__m4 m, phong__f4 a) {
+    return (phong__f4)(m & (phong__m4)a);
 }
 /* Correctly rounded either way: SSE's sqrtps and the scalar sqrtf agree. */
 static inline phong__f4 phong__sqrt4(phong__f4 v) {
@@ -1705,152 +1731,207 @@ static inline phong__f4 phong__sqrt4(phong__f4 v) {
 #endif
 }
 
+/* The per-pixel work runs on PHONG__G vectors of 4 pixels side by side, so
+ * the long dependency chains (square roots, divisions, the power by
+ * squaring) of different pixels overlap. */
+#define PHONG__G (PHONG__CHUNK / 4)
+
 /* In place, with phong_normalize's exact result: v * (1 / sqrt(v.v)) when
  * v.v is a normal float, the careful scalar path for the rare other lanes. */
-PHONG__ALWAYS_INLINE void phong__normalize4(phong__f4 *x, phong__f4 *y, phong__f4 *z) {
-    phong__f4 d = *x * *x + *y * *y + *z * *z, one = phong__f4_set(1.0f);
-    phong__m4 ok = (d >= phong__f4_set(FLT_MIN)) & (d <= phong__f4_set(FLT_MAX));
-    phong__f4 inv = phong__sel4(ok, one / phong__sqrt4(phong__sel4(ok, d, one)), one);
-    if (!phong__all4(ok)) {
-        int i;
-        for (i = 0; i < 4; i++)
-            if (!ok[i]) {
-                phong_vec3 v = phong_normalize(phong_v3((*x)[i], (*y)[i], (*z)[i]));
-                (*x)[i] = v.x;
-                (*y)[i] = v.y;
-                (*z)[i] = v.z;
-            }
-    }
-    *x *= inv;
-    *y *= inv;
-    *z *= inv;
-}
-
-/* phong__pow01 on four lanes. */
-PHONG__ALWAYS_INLINE phong__f4 phong__pow4(const phong__shader *sh, phong__f4 x, float e) {
-    phong__f4 r;
-    if (sh->powi && e == sh->surf.m) {
-        phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f),
-                  tiny = phong__f4_set(FLT_MIN);
-        phong__f4 b = phong__sel4(x > zero, phong__sel4(x < one, x, one), zero);
-        unsigned k = sh->powi_e;
-        r = one;
-        while (k) {
-            if (k & 1u)
-                r *= b;
-            k >>= 1;
-            b *= b;
-            b = phong__sel4(b >= tiny, b, zero);
+PHONG__ALWAYS_INLINE void phong__normalize4(phong__f4 *x, phong__f4 *y, phong__f4 *z, int ng) {
+    phong__f4 one = phong__f4_set(1.0f), lo = phong__f4_set(FLT_MIN), hi = phong__f4_set(FLT_MAX);
+    int g;
+    for (g = 0; g < ng; g++) {
+        phong__f4 d = x[g] * x[g] + y[g] * y[g] + z[g] * z[g];
+        phong__m4 ok = (d >= lo) & (d <= hi);
+        phong__f4 inv = phong__sel4(ok, one / phong__sqrt4(phong__sel4(ok, d, one)), one);
+        if (!phong__all4(ok)) {
+            int i;
+            for (i = 0; i < 4; i++)
+                if (!ok[i]) {
+                    phong_vec3 v = phong_normalize(phong_v3(x[g][i], y[g][i], z[g][i]));
+                    x[g][i] = v.x;
+                    y[g][i] = v.y;
+                    z[g][i] = v.z;
+                }
         }
-        return phong__sel4(r >= tiny, r, zero);
-    } else {
-        int i;
-        for (i = 0; i < 4; i++)
-            r[i] = phong__pow01(x[i], e);
-        return r;
+        x[g] *= inv;
+        y[g] *= inv;
+        z[g] *= inv;
     }
 }
 
-typedef struct phong__px4 {
-    phong__f4 px, py, pz, nx, ny, nz, dr, dg, db;
-} phong__px4;
+/* phong__pow01 of the material's exponent on ng vectors. For an integer m,
+ * lanes whose m-th power would fall below FLT_MIN are zeroed up front (at
+ * pow_floor), which keeps every square on the way a normal float. */
+PHONG__ALWAYS_INLINE void phong__pow4(const phong__shader *sh, phong__f4 *out, const phong__f4 *x,
+                                      int ng) {
+    int g, i;
+    if (sh->powi) {
+        phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
+        phong__f4 floor_ = phong__f4_set(sh->pow_floor), tiny = phong__f4_set(FLT_MIN);
+        phong__f4 b[PHONG__G];
+        unsigned k = sh->powi_e;
+        for (g = 0; g < ng; g++) {
+            /* clamped to [0, 1] (NaN to 0), then zero below the floor */
+            b[g] = phong__clamp4(x[g], zero, one);
+            b[g] = phong__and4(b[g] > floor_, b[g]);
+            out[g] = one;
+        }
+        for (;;) {
+            if (k & 1u)
+                for (g = 0; g < ng; g++)
+                    out[g] *= b[g];
+            k >>= 1;
+            if (!k)
+                break;
+            for (g = 0; g < ng; g++)
+                b[g] *= b[g];
+        }
+        for (g = 0; g < ng; g++)
+            out[g] = phong__and4(out[g] >= tiny, out[g]);
+    } else {
+        for (g = 0; g < ng; g++)
+            for (i = 0; i < 4; i++)
+                out[g][i] = phong__pow01(x[g][i], sh->surf.m);
+    }
+}
 
-/* The equation for four eye-space points; returns the colours in r, g, b. */
-PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__px4 *P, phong__f4 *r,
-                                        phong__f4 *g, phong__f4 *b, unsigned feat) {
+typedef struct phong__pxg {
+    phong__f4 px[PHONG__G], py[PHONG__G], pz[PHONG__G];
+    phong__f4 nx[PHONG__G], ny[PHONG__G], nz[PHONG__G];
+    phong__f4 dr[PHONG__G], dg[PHONG__G], db[PHONG__G];
+    phong__f4 r[PHONG__G], g[PHONG__G], b[PHONG__G]; /* the result */
+} phong__pxg;
+
+/* The equation for ng vectors of eye-space points. */
+PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, int ng,
+                                        unsigned feat) {
     const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
     const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
     phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
-    phong__f4 vx = zero, vy = zero, vz = one, kr, kg, kb;
-    int li;
-    phong__normalize4(&P->nx, &P->ny, &P->nz);
-    if (local) {
-        vx = -P->px;
-        vy = -P->py;
-        vz = -P->pz;
-        phong__normalize4(&vx, &vy, &vz);
+    phong__f4 vx[PHONG__G], vy[PHONG__G], vz[PHONG__G], kr[PHONG__G], kg[PHONG__G], kb[PHONG__G];
+    int li, g;
+    phong__normalize4(P->nx, P->ny, P->nz, ng);
+    for (g = 0; g < ng; g++) {
+        vx[g] = local ? -P->px[g] : zero;
+        vy[g] = local ? -P->py[g] : zero;
+        vz[g] = local ? -P->pz[g] : one;
     }
-    if ((feat & PHONG__F_TWO_SIDED) && sh->two_sided) {
-        phong__f4 s = phong__sel4(P->nx * vx + P->ny * vy + P->nz * vz < zero, -one, one);
-        P->nx *= s;
-        P->ny *= s;
-        P->nz *= s;
-    }
-    if (vcolor) {
-        kr = P->dr * sh->kd;
-        kg = P->dg * sh->kd;
-        kb = P->db * sh->kd;
-        *r = P->dr * sh->ka_ia.x;
-        *g = P->dg * sh->ka_ia.y;
-        *b = P->db * sh->ka_ia.z;
-    } else {
-        kr = phong__f4_set(sh->surf.kd_cd.x);
-        kg = phong__f4_set(sh->surf.kd_cd.y);
-        kb = phong__f4_set(sh->surf.kd_cd.z);
-        *r = phong__f4_set(sh->ambient.x);
-        *g = phong__f4_set(sh->ambient.y);
-        *b = phong__f4_set(sh->ambient.z);
+    if (local)
+        phong__normalize4(vx, vy, vz, ng);
+    if ((feat & PHONG__F_TWO_SIDED) && sh->two_sided)
+        for (g = 0; g < ng; g++) {
+            phong__f4 s = phong__sel4(P->nx[g] * vx[g] + P->ny[g] * vy[g] + P->nz[g] * vz[g] < zero,
+                                      -one, one);
+            P->nx[g] *= s;
+            P->ny[g] *= s;
+            P->nz[g] *= s;
+        }
+    for (g = 0; g < ng; g++) {
+        if (vcolor) {
+            kr[g] = P->dr[g] * sh->kd;
+            kg[g] = P->dg[g] * sh->kd;
+            kb[g] = P->db[g] * sh->kd;
+            P->r[g] = P->dr[g] * sh->ka_ia.x;
+            P->g[g] = P->dg[g] * sh->ka_ia.y;
+            P->b[g] = P->db[g] * sh->ka_ia.z;
+        } else {
+            kr[g] = phong__f4_set(sh->surf.kd_cd.x);
+            kg[g] = phong__f4_set(sh->surf.kd_cd.y);
+            kb[g] = phong__f4_set(sh->surf.kd_cd.z);
+            P->r[g] = phong__f4_set(sh->ambient.x);
+            P->g[g] = phong__f4_set(sh->ambient.y);
+            P->b[g] = phong__f4_set(sh->ambient.z);
+        }
     }
     for (li = 0; li < sh->light_count; li++) {
         const phong__plight *L = &sh->lights[li];
-        phong__f4 lx, ly, lz, f = one, nl, t, sp;
-        phong__m4 lit;
+        phong__f4 lx[PHONG__G], ly[PHONG__G], lz[PHONG__G], f[PHONG__G], nl[PHONG__G];
+        phong__f4 t[PHONG__G], sp[PHONG__G];
         if ((feat & PHONG__F_POS) && L->positional) {
-            phong__f4 d2, d, inv;
-            phong__m4 ok;
-            lx = L->pos.x - P->px;
-            ly = L->pos.y - P->py;
-            lz = L->pos.z - P->pz;
-            d2 = lx * lx + ly * ly + lz * lz;
-            ok = (d2 >= phong__f4_set(FLT_MIN)) & (d2 <= phong__f4_set(FLT_MAX));
-            d = phong__sqrt4(phong__sel4(ok, d2, one));
-            inv = phong__sel4(ok, one / d, one);
-            lx *= inv;
-            ly *= inv;
-            lz *= inv;
-            if (!phong__all4(ok)) {
-                int i;
-                for (i = 0; i < 4; i++)
-                    if (!ok[i]) { /* under- or overflowing distance: the careful path */
-                        phong_vec3 dv = phong_v3(lx[i], ly[i], lz[i]), l = phong_normalize(dv);
-                        d[i] = phong_length(dv);
-                        lx[i] = l.x;
-                        ly[i] = l.y;
-                        lz[i] = l.z;
-                        f[i] = d[i] > 0.0f ? 1.0f : 0.0f; /* light at the point: no direction */
-                    }
-            }
-            if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
-                (L->beam || L->attenuation != PHONG_ATTEN_NONE)) {
-                int i;
-                for (i = 0; i < 4; i++)
-                    if (f[i] != 0.0f)
-                        f[i] = phong__beam_factor(L, phong_v3(lx[i], ly[i], lz[i]), d[i]);
+            phong__f4 lo = phong__f4_set(FLT_MIN), hi = phong__f4_set(FLT_MAX);
+            for (g = 0; g < ng; g++) {
+                phong__f4 d2, d, inv;
+                phong__m4 ok;
+                lx[g] = L->pos.x - P->px[g];
+                ly[g] = L->pos.y - P->py[g];
+                lz[g] = L->pos.z - P->pz[g];
+                d2 = lx[g] * lx[g] + ly[g] * ly[g] + lz[g] * lz[g];
+                ok = (d2 >= lo) & (d2 <= hi);
+                d = phong__sqrt4(phong__sel4(ok, d2, one));
+                inv = phong__sel4(ok, one / d, one);
+                lx[g] *= inv;
+                ly[g] *= inv;
+                lz[g] *= inv;
+                f[g] = one;
+                if (!phong__all4(ok)) {
+                    int i;
+                    for (i = 0; i < 4; i++)
+                        if (!ok[i]) { /* under- or overflowing distance: the careful path */
+                            phong_vec3 dv = phong_v3(lx[g][i], ly[g][i], lz[g][i]);
+                            phong_vec3 l = phong_normalize(dv);
+                            d[i] = phong_length(dv);
+                            lx[g][i] = l.x;
+                            ly[g][i] = l.y;
+                            lz[g][i] = l.z;
+                            f[g][i] = d[i] > 0.0f ? 1.0f : 0.0f; /* light at the point */
+                        }
+                }
+                if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
+                    (L->beam || L->attenuation != PHONG_ATTEN_NONE)) {
+                    int i;
+                    for (i = 0; i < 4; i++)
+                        if (f[g][i] != 0.0f)
+                            f[g][i] =
+                                phong__beam_factor(L, phong_v3(lx[g][i], ly[g][i], lz[g][i]), d[i]);
+                }
             }
         } else {
-            lx = phong__f4_set(L->dir.x);
-            ly = phong__f4_set(L->dir.y);
-            lz = phong__f4_set(L->dir.z);
+            for (g = 0; g < ng; g++) {
+                lx[g] = phong__f4_set(L->dir.x);
+                ly[g] = phong__f4_set(L->dir.y);
+                lz[g] = phong__f4_set(L->dir.z);
+                f[g] = one;
+            }
         }
-        nl = P->nx * lx + P->ny * ly + P->nz * lz;
-        lit = (nl > zero) & (f != zero);
+        for (g = 0; g < ng; g++)
+            nl[g] = P->nx[g] * lx[g] + P->ny[g] * ly[g] + P->nz[g] * lz[g];
         if (feat & PHONG__F_SPEC) {
             if ((feat & PHONG__F_BLINN) && sh->blinn) {
-                phong__f4 hx = lx + vx, hy = ly + vy, hz = lz + vz;
-                phong__normalize4(&hx, &hy, &hz);
-                t = P->nx * hx + P->ny * hy + P->nz * hz;
+                phong__f4 hx[PHONG__G], hy[PHONG__G], hz[PHONG__G];
+                for (g = 0; g < ng; g++) {
+                    hx[g] = lx[g] + vx[g];
+                    hy[g] = ly[g] + vy[g];
+                    hz[g] = lz[g] + vz[g];
+                }
+                phong__normalize4(hx, hy, hz, ng);
+                for (g = 0; g < ng; g++)
+                    t[g] = P->nx[g] * hx[g] + P->ny[g] * hy[g] + P->nz[g] * hz[g];
             } else {
-                phong__f4 k2 = 2.0f * nl; /* r = 2 n (n.l) - l, EQ 6 */
-                t = (P->nx * k2 - lx) * vx + (P->ny * k2 - ly) * vy + (P->nz * k2 - lz) * vz;
+                for (g = 0; g < ng; g++) {
+                    phong__f4 k2 = 2.0f * nl[g]; /* r = 2 n (n.l) - l, EQ 6 */
+                    t[g] = (P->nx[g] * k2 - lx[g]) * vx[g] + (P->ny[g] * k2 - ly[g]) * vy[g] +
+                           (P->nz[g] * k2 - lz[g]) * vz[g];
+                }
             }
-            sp = phong__pow4(sh, t, sh->surf.m);
-            *r += phong__sel4(lit, (L->ij.x * f) * (kr * nl + sh->surf.ks_cs.x * sp), zero);
-            *g += phong__sel4(lit, (L->ij.y * f) * (kg * nl + sh->surf.ks_cs.y * sp), zero);
-            *b += phong__sel4(lit, (L->ij.z * f) * (kb * nl + sh->surf.ks_cs.z * sp), zero);
+            phong__pow4(sh, sp, t, ng);
+            for (g = 0; g < ng; g++) {
+                phong__m4 lit = (nl[g] > zero) & (f[g] != zero);
+                P->r[g] +=
+                    phong__and4(lit, (L->ij.x * f[g]) * (kr[g] * nl[g] + sh->surf.ks_cs.x * sp[g]));
+                P->g[g] +=
+                    phong__and4(lit, (L->ij.y * f[g]) * (kg[g] * nl[g] + sh->surf.ks_cs.y * sp[g]));
+                P->b[g] +=
+                    phong__and4(lit, (L->ij.z * f[g]) * (kb[g] * nl[g] + sh->surf.ks_cs.z * sp[g]));
+            }
         } else {
-            *r += phong__sel4(lit, (L->ij.x * f) * (kr * nl), zero);
-            *g += phong__sel4(lit, (L->ij.y * f) * (kg * nl), zero);
-            *b += phong__sel4(lit, (L->ij.z * f) * (kb * nl), zero);
+            for (g = 0; g < ng; g++) {
+                phong__m4 lit = (nl[g] > zero) & (f[g] != zero);
+                P->r[g] += phong__and4(lit, (L->ij.x * f[g]) * (kr[g] * nl[g]));
+                P->g[g] += phong__and4(lit, (L->ij.y * f[g]) * (kg[g] * nl[g]));
+                P->b[g] += phong__and4(lit, (L->ij.z * f[g]) * (kb[g] * nl[g]));
+            }
         }
     }
 }
@@ -1949,7 +2030,29 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
             z[j] = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
         }
         if (db && c->depth_test) {
-            for (j = 0; j < n; j++)
+            j = 0;
+#ifdef PHONG__SIMD
+            for (; j + 4 <= n;
+                 j += 4) { /* four tests at once; the common all-pass case is one store */
+                phong__f4 zv, dv;
+                int bits, i;
+                memcpy(&zv, z + j, 16);
+                memcpy(&dv, db + j, 16);
+                bits = phong__bits4(zv < dv);
+                if (bits == 15) {
+                    idx[cnt] = j;
+                    idx[cnt + 1] = j + 1;
+                    idx[cnt + 2] = j + 2;
+                    idx[cnt + 3] = j + 3;
+                    cnt += 4;
+                } else {
+                    for (i = 0; i < 4; i++)
+                        if (bits >> i & 1)
+                            idx[cnt++] = j + i;
+                }
+            }
+#endif
+            for (; j < n; j++)
                 if (z[j] < db[j])
                     idx[cnt++] = j;
         } else {
@@ -1964,76 +2067,99 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
                 db[idx[j]] = z[idx[j]];
         written += cnt;
 #ifdef PHONG__SIMD
-        for (j = cnt; j < PHONG__CHUNK; j++) /* spare lanes repeat a real pixel, never stored */
-            idx[j] = idx[0];
-        for (j = 0; j < cnt; j += 4) {
-            phong__f4 fx, w, r, g, b;
-            int i, lanes = cnt - j < 4 ? cnt - j : 4;
-            for (i = 0; i < 4; i++)
-                fx[i] = (float)(x0 + idx[j + i] - tr->ix);
-            w = wr + tr->dwdx * fx;
-            w = phong__sel4(w > phong__f4_set(tr->wmin),
-                            phong__sel4(w < phong__f4_set(tr->wmax), w, phong__f4_set(tr->wmax)),
-                            phong__f4_set(tr->wmin));
-            w = 1.0f / w;
-            if (mode == PHONG__MODE_GOURAUD) {
-                r = phong__max04((ar[0] + tr->dadx[0] * fx) * w);
-                g = phong__max04((ar[1] + tr->dadx[1] * fx) * w);
-                b = phong__max04((ar[2] + tr->dadx[2] * fx) * w);
-            } else {
-                phong__px4 P;
-                P.px = (ar[0] + tr->dadx[0] * fx) * w;
-                P.py = (ar[1] + tr->dadx[1] * fx) * w;
-                P.pz = (ar[2] + tr->dadx[2] * fx) * w;
-                P.nx = (ar[3] + tr->dadx[3] * fx) * w;
-                P.ny = (ar[4] + tr->dadx[4] * fx) * w;
-                P.nz = (ar[5] + tr->dadx[5] * fx) * w;
-                if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
-                    P.dr = phong__max04((ar[6] + tr->dadx[6] * fx) * w);
-                    P.dg = phong__max04((ar[7] + tr->dadx[7] * fx) * w);
-                    P.db = phong__max04((ar[8] + tr->dadx[8] * fx) * w);
+        {
+            phong__f4 fx[PHONG__G], w[PHONG__G], lohi = phong__f4_set(tr->wmin);
+            phong__f4 hi = phong__f4_set(tr->wmax), zero = phong__f4_set(0.0f);
+            phong__f4 one = phong__f4_set(1.0f), half = phong__f4_set(0.5f),
+                      s255 = phong__f4_set(255.0f);
+            phong__pxg P;
+            const int ng = (cnt + 3) / 4, contiguous = cnt == n;
+            int g, i;
+            for (j = cnt; j < PHONG__CHUNK; j++) /* spare lanes repeat a real pixel, never stored */
+                idx[j] = idx[0];
+            for (g = 0; g < ng; g++) {
+                phong__f4 ww;
+                if (contiguous) {
+                    phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f};
+                    fx[g] = (float)(x0 + 4 * g - tr->ix) + ramp;
                 } else {
-                    P.dr = P.dg = P.db = phong__f4_set(0.0f);
+                    for (i = 0; i < 4; i++)
+                        fx[g][i] = (float)(x0 + idx[4 * g + i] - tr->ix);
                 }
-                phong__shade4(sh, &P, &r, &g, &b, feat);
+                ww = wr + tr->dwdx * fx[g];
+                ww = phong__clamp4(ww, lohi, hi);
+                w[g] = one / ww;
             }
-            if (t->rgba8 && !t->srgb) {
-                /* saturate (NaN to 0) and round, four lanes at once */
-                phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
-                phong__f4 half = phong__f4_set(0.5f), s = phong__f4_set(255.0f);
-                phong__f4 r8 = phong__sel4(r > zero, phong__sel4(r < one, r, one), zero) * s + half;
-                phong__f4 g8 = phong__sel4(g > zero, phong__sel4(g < one, g, one), zero) * s + half;
-                phong__f4 b8 = phong__sel4(b > zero, phong__sel4(b < one, b, one), zero) * s + half;
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-                phong__m4 px = __builtin_convertvector(r8, phong__m4) |
-                               (__builtin_convertvector(g8, phong__m4) << 8) |
-                               (__builtin_convertvector(b8, phong__m4) << 16) |
-                               (int32_t)0xff000000u;
-                if (lanes == 4 && idx[j + 3] == idx[j] + 3) /* four neighbours: one store */
-                    memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + idx[j])), &px, 16);
-                else
-                    for (i = 0; i < lanes; i++)
-                        memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + idx[j + i])), (int32_t *)&px + i,
-                               4);
-#else
-                for (i = 0; i < lanes; i++) {
-                    unsigned char *o = t->rgba8 + 4 * (row + (size_t)(x0 + idx[j + i]));
-                    o[0] = (unsigned char)r8[i];
-                    o[1] = (unsigned char)g8[i];
-                    o[2] = (unsigned char)b8[i];
-                    o[3] = 255;
-                }
-#endif
-                if (t->rgb)
-                    for (i = 0; i < lanes; i++) {
-                        float *o = t->rgb + 3 * (row + (size_t)(x0 + idx[j + i]));
-                        o[0] = r[i];
-                        o[1] = g[i];
-                        o[2] = b[i];
+            for (g = 0; g < ng; g++) {
+                if (mode == PHONG__MODE_GOURAUD) {
+                    P.r[g] = phong__max04((ar[0] + tr->dadx[0] * fx[g]) * w[g]);
+                    P.g[g] = phong__max04((ar[1] + tr->dadx[1] * fx[g]) * w[g]);
+                    P.b[g] = phong__max04((ar[2] + tr->dadx[2] * fx[g]) * w[g]);
+                } else {
+                    P.px[g] = (ar[0] + tr->dadx[0] * fx[g]) * w[g];
+                    P.py[g] = (ar[1] + tr->dadx[1] * fx[g]) * w[g];
+                    P.pz[g] = (ar[2] + tr->dadx[2] * fx[g]) * w[g];
+                    P.nx[g] = (ar[3] + tr->dadx[3] * fx[g]) * w[g];
+                    P.ny[g] = (ar[4] + tr->dadx[4] * fx[g]) * w[g];
+                    P.nz[g] = (ar[5] + tr->dadx[5] * fx[g]) * w[g];
+                    if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
+                        P.dr[g] = phong__max04((ar[6] + tr->dadx[6] * fx[g]) * w[g]);
+                        P.dg[g] = phong__max04((ar[7] + tr->dadx[7] * fx[g]) * w[g]);
+                        P.db[g] = phong__max04((ar[8] + tr->dadx[8] * fx[g]) * w[g]);
                     }
-            } else {
-                for (i = 0; i < lanes; i++)
-                    phong__store(t, row + (size_t)(x0 + idx[j + i]), r[i], g[i], b[i]);
+                }
+            }
+            if (mode == PHONG__MODE_PHONG)
+                phong__shade4(sh, &P, ng, feat);
+            for (g = 0; g < ng; g++) {
+                int lanes = cnt - 4 * g < 4 ? cnt - 4 * g : 4;
+                const int *ix4 = idx + 4 * g;
+                if (t->rgba8 && !t->srgb) {
+                    /* saturate (NaN to 0) and round, four lanes at once */
+                    phong__f4 r8 =
+                        phong__sel4(P.r[g] > zero, phong__sel4(P.r[g] < one, P.r[g], one), zero) *
+                            s255 +
+                        half;
+                    phong__f4 g8 =
+                        phong__sel4(P.g[g] > zero, phong__sel4(P.g[g] < one, P.g[g], one), zero) *
+                            s255 +
+                        half;
+                    phong__f4 b8 =
+                        phong__sel4(P.b[g] > zero, phong__sel4(P.b[g] < one, P.b[g], one), zero) *
+                            s255 +
+                        half;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+                    phong__m4 px = __builtin_convertvector(r8, phong__m4) |
+                                   (__builtin_convertvector(g8, phong__m4) << 8) |
+                                   (__builtin_convertvector(b8, phong__m4) << 16) |
+                                   (int32_t)0xff000000u;
+                    if (lanes == 4 && ix4[3] == ix4[0] + 3) /* four neighbours: one store */
+                        memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + ix4[0])), &px, 16);
+                    else
+                        for (i = 0; i < lanes; i++)
+                            memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + ix4[i])), (int32_t *)&px + i,
+                                   4);
+#else
+                    for (i = 0; i < lanes; i++) {
+                        unsigned char *o = t->rgba8 + 4 * (row + (size_t)(x0 + ix4[i]));
+                        o[0] = (unsigned char)r8[i];
+                        o[1] = (unsigned char)g8[i];
+                        o[2] = (unsigned char)b8[i];
+                        o[3] = 255;
+                    }
+#endif
+                    if (t->rgb)
+                        for (i = 0; i < lanes; i++) {
+                            float *o = t->rgb + 3 * (row + (size_t)(x0 + ix4[i]));
+                            o[0] = P.r[g][i];
+                            o[1] = P.g[g][i];
+                            o[2] = P.b[g][i];
+                        }
+                } else {
+                    for (i = 0; i < lanes; i++)
+                        phong__store(t, row + (size_t)(x0 + ix4[i]), P.r[g][i], P.g[g][i],
+                                     P.b[g][i]);
+                }
             }
         }
 #else
@@ -2570,6 +2696,8 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     sh.two_sided = env->two_sided != 0;
     sh.powi = phong__powi_ok(mat->m);
     sh.powi_e = sh.powi ? (unsigned)mat->m : 0u;
+    /* a hair above FLT_MIN^(1/m), so that every kept power is a normal float */
+    sh.pow_floor = sh.powi ? powf(FLT_MIN, 1.0f / mat->m) * 1.0001f : 0.0f;
     if (sh.surf.ks_cs.x != 0.0f || sh.surf.ks_cs.y != 0.0f || sh.surf.ks_cs.z != 0.0f)
         need |= PHONG__F_SPEC;
     if (env->viewer == PHONG_VIEWER_LOCAL)
