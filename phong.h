@@ -2020,6 +2020,115 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
     }
     for (k = 0; k < na; k++)
         ar[k] = tr->a0[k] + tr->dady[k] * fy;
+#ifdef PHONG__SIMD
+    /* PHONG__CHUNK pixels at a time as PHONG__G vectors; lanes that fail the
+     * depth test or lie past the span are shaded but never stored */
+    for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
+        const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, ng = (n + 3) / 4;
+        phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f}, zero = phong__f4_set(0.0f);
+        phong__f4 one = phong__f4_set(1.0f), half = phong__f4_set(0.5f);
+        phong__f4 s255 = phong__f4_set(255.0f), wlo = phong__f4_set(tr->wmin);
+        phong__f4 whi = phong__f4_set(tr->wmax);
+        phong__f4 fx[PHONG__G], z[PHONG__G], w[PHONG__G];
+        int bits[PHONG__G], g, i, any = 0;
+        phong__pxg P;
+        for (g = 0; g < ng; g++) {
+            int lanes = n - 4 * g < 4 ? n - 4 * g : 4;
+            float *db = t->depth ? t->depth + row + (size_t)(x0 + 4 * g) : NULL;
+            fx[g] = (float)(x0 + 4 * g - tr->ix) + ramp;
+            z[g] = phong__clamp4(zr + tr->dzdx * fx[g], zero, one);
+            bits[g] = (1 << lanes) - 1;
+            if (db && c->depth_test) {
+                phong__f4 d = one;
+                if (lanes == 4)
+                    memcpy(&d, db, 16);
+                else
+                    for (i = 0; i < lanes; i++)
+                        d[i] = db[i];
+                bits[g] &= phong__bits4(z[g] < d);
+            }
+            any |= bits[g];
+        }
+        if (!any)
+            continue;
+        for (g = 0; g < ng; g++) {
+            phong__f4 ww = phong__clamp4(wr + tr->dwdx * fx[g], wlo, whi);
+            w[g] = one / ww;
+            if (mode == PHONG__MODE_GOURAUD) {
+                P.r[g] = phong__max04((ar[0] + tr->dadx[0] * fx[g]) * w[g]);
+                P.g[g] = phong__max04((ar[1] + tr->dadx[1] * fx[g]) * w[g]);
+                P.b[g] = phong__max04((ar[2] + tr->dadx[2] * fx[g]) * w[g]);
+            } else {
+                P.px[g] = (ar[0] + tr->dadx[0] * fx[g]) * w[g];
+                P.py[g] = (ar[1] + tr->dadx[1] * fx[g]) * w[g];
+                P.pz[g] = (ar[2] + tr->dadx[2] * fx[g]) * w[g];
+                P.nx[g] = (ar[3] + tr->dadx[3] * fx[g]) * w[g];
+                P.ny[g] = (ar[4] + tr->dadx[4] * fx[g]) * w[g];
+                P.nz[g] = (ar[5] + tr->dadx[5] * fx[g]) * w[g];
+                if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
+                    P.dr[g] = phong__max04((ar[6] + tr->dadx[6] * fx[g]) * w[g]);
+                    P.dg[g] = phong__max04((ar[7] + tr->dadx[7] * fx[g]) * w[g]);
+                    P.db[g] = phong__max04((ar[8] + tr->dadx[8] * fx[g]) * w[g]);
+                }
+            }
+        }
+        if (mode == PHONG__MODE_PHONG)
+            phong__shade4(sh, &P, ng, feat);
+        for (g = 0; g < ng; g++) {
+            size_t p0 = row + (size_t)(x0 + 4 * g);
+            if (!bits[g])
+                continue;
+            written += (bits[g] & 1) + (bits[g] >> 1 & 1) + (bits[g] >> 2 & 1) + (bits[g] >> 3);
+            if (t->depth && c->depth_write) {
+                if (bits[g] == 15)
+                    memcpy(t->depth + p0, &z[g], 16);
+                else
+                    for (i = 0; i < 4; i++)
+                        if (bits[g] >> i & 1)
+                            t->depth[p0 + (size_t)i] = z[g][i];
+            }
+            if (t->rgba8 && !t->srgb) {
+                /* saturate (NaN to 0) and round, four lanes at once */
+                phong__f4 r8 = phong__clamp4(P.r[g], zero, one) * s255 + half;
+                phong__f4 g8 = phong__clamp4(P.g[g], zero, one) * s255 + half;
+                phong__f4 b8 = phong__clamp4(P.b[g], zero, one) * s255 + half;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+                phong__m4 px = __builtin_convertvector(r8, phong__m4) |
+                               (__builtin_convertvector(g8, phong__m4) << 8) |
+                               (__builtin_convertvector(b8, phong__m4) << 16) |
+                               (int32_t)0xff000000u;
+                if (bits[g] == 15)
+                    memcpy(t->rgba8 + 4 * p0, &px, 16);
+                else
+                    for (i = 0; i < 4; i++)
+                        if (bits[g] >> i & 1)
+                            memcpy(t->rgba8 + 4 * (p0 + (size_t)i), (int32_t *)&px + i, 4);
+#else
+                for (i = 0; i < 4; i++)
+                    if (bits[g] >> i & 1) {
+                        unsigned char *o = t->rgba8 + 4 * (p0 + (size_t)i);
+                        o[0] = (unsigned char)r8[i];
+                        o[1] = (unsigned char)g8[i];
+                        o[2] = (unsigned char)b8[i];
+                        o[3] = 255;
+                    }
+#endif
+                if (t->rgb)
+                    for (i = 0; i < 4; i++)
+                        if (bits[g] >> i & 1) {
+                            float *o = t->rgb + 3 * (p0 + (size_t)i);
+                            o[0] = P.r[g][i];
+                            o[1] = P.g[g][i];
+                            o[2] = P.b[g][i];
+                        }
+            } else {
+                for (i = 0; i < 4; i++)
+                    if (bits[g] >> i & 1)
+                        phong__store(t, p0 + (size_t)i, P.r[g][i], P.g[g][i], P.b[g][i]);
+            }
+        }
+    }
+#else
     for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
         int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, j, cnt = 0;
         int idx[PHONG__CHUNK];
@@ -2030,29 +2139,7 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
             z[j] = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
         }
         if (db && c->depth_test) {
-            j = 0;
-#ifdef PHONG__SIMD
-            for (; j + 4 <= n;
-                 j += 4) { /* four tests at once; the common all-pass case is one store */
-                phong__f4 zv, dv;
-                int bits, i;
-                memcpy(&zv, z + j, 16);
-                memcpy(&dv, db + j, 16);
-                bits = phong__bits4(zv < dv);
-                if (bits == 15) {
-                    idx[cnt] = j;
-                    idx[cnt + 1] = j + 1;
-                    idx[cnt + 2] = j + 2;
-                    idx[cnt + 3] = j + 3;
-                    cnt += 4;
-                } else {
-                    for (i = 0; i < 4; i++)
-                        if (bits >> i & 1)
-                            idx[cnt++] = j + i;
-                }
-            }
-#endif
-            for (; j < n; j++)
+            for (j = 0; j < n; j++)
                 if (z[j] < db[j])
                     idx[cnt++] = j;
         } else {
@@ -2060,109 +2147,10 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
                 idx[j] = j;
             cnt = n;
         }
-        if (cnt == 0)
-            continue;
         if (db && c->depth_write)
             for (j = 0; j < cnt; j++)
                 db[idx[j]] = z[idx[j]];
         written += cnt;
-#ifdef PHONG__SIMD
-        {
-            phong__f4 fx[PHONG__G], w[PHONG__G], lohi = phong__f4_set(tr->wmin);
-            phong__f4 hi = phong__f4_set(tr->wmax), zero = phong__f4_set(0.0f);
-            phong__f4 one = phong__f4_set(1.0f), half = phong__f4_set(0.5f),
-                      s255 = phong__f4_set(255.0f);
-            phong__pxg P;
-            const int ng = (cnt + 3) / 4, contiguous = cnt == n;
-            int g, i;
-            for (j = cnt; j < PHONG__CHUNK; j++) /* spare lanes repeat a real pixel, never stored */
-                idx[j] = idx[0];
-            for (g = 0; g < ng; g++) {
-                phong__f4 ww;
-                if (contiguous) {
-                    phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f};
-                    fx[g] = (float)(x0 + 4 * g - tr->ix) + ramp;
-                } else {
-                    for (i = 0; i < 4; i++)
-                        fx[g][i] = (float)(x0 + idx[4 * g + i] - tr->ix);
-                }
-                ww = wr + tr->dwdx * fx[g];
-                ww = phong__clamp4(ww, lohi, hi);
-                w[g] = one / ww;
-            }
-            for (g = 0; g < ng; g++) {
-                if (mode == PHONG__MODE_GOURAUD) {
-                    P.r[g] = phong__max04((ar[0] + tr->dadx[0] * fx[g]) * w[g]);
-                    P.g[g] = phong__max04((ar[1] + tr->dadx[1] * fx[g]) * w[g]);
-                    P.b[g] = phong__max04((ar[2] + tr->dadx[2] * fx[g]) * w[g]);
-                } else {
-                    P.px[g] = (ar[0] + tr->dadx[0] * fx[g]) * w[g];
-                    P.py[g] = (ar[1] + tr->dadx[1] * fx[g]) * w[g];
-                    P.pz[g] = (ar[2] + tr->dadx[2] * fx[g]) * w[g];
-                    P.nx[g] = (ar[3] + tr->dadx[3] * fx[g]) * w[g];
-                    P.ny[g] = (ar[4] + tr->dadx[4] * fx[g]) * w[g];
-                    P.nz[g] = (ar[5] + tr->dadx[5] * fx[g]) * w[g];
-                    if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
-                        P.dr[g] = phong__max04((ar[6] + tr->dadx[6] * fx[g]) * w[g]);
-                        P.dg[g] = phong__max04((ar[7] + tr->dadx[7] * fx[g]) * w[g]);
-                        P.db[g] = phong__max04((ar[8] + tr->dadx[8] * fx[g]) * w[g]);
-                    }
-                }
-            }
-            if (mode == PHONG__MODE_PHONG)
-                phong__shade4(sh, &P, ng, feat);
-            for (g = 0; g < ng; g++) {
-                int lanes = cnt - 4 * g < 4 ? cnt - 4 * g : 4;
-                const int *ix4 = idx + 4 * g;
-                if (t->rgba8 && !t->srgb) {
-                    /* saturate (NaN to 0) and round, four lanes at once */
-                    phong__f4 r8 =
-                        phong__sel4(P.r[g] > zero, phong__sel4(P.r[g] < one, P.r[g], one), zero) *
-                            s255 +
-                        half;
-                    phong__f4 g8 =
-                        phong__sel4(P.g[g] > zero, phong__sel4(P.g[g] < one, P.g[g], one), zero) *
-                            s255 +
-                        half;
-                    phong__f4 b8 =
-                        phong__sel4(P.b[g] > zero, phong__sel4(P.b[g] < one, P.b[g], one), zero) *
-                            s255 +
-                        half;
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-                    phong__m4 px = __builtin_convertvector(r8, phong__m4) |
-                                   (__builtin_convertvector(g8, phong__m4) << 8) |
-                                   (__builtin_convertvector(b8, phong__m4) << 16) |
-                                   (int32_t)0xff000000u;
-                    if (lanes == 4 && ix4[3] == ix4[0] + 3) /* four neighbours: one store */
-                        memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + ix4[0])), &px, 16);
-                    else
-                        for (i = 0; i < lanes; i++)
-                            memcpy(t->rgba8 + 4 * (row + (size_t)(x0 + ix4[i])), (int32_t *)&px + i,
-                                   4);
-#else
-                    for (i = 0; i < lanes; i++) {
-                        unsigned char *o = t->rgba8 + 4 * (row + (size_t)(x0 + ix4[i]));
-                        o[0] = (unsigned char)r8[i];
-                        o[1] = (unsigned char)g8[i];
-                        o[2] = (unsigned char)b8[i];
-                        o[3] = 255;
-                    }
-#endif
-                    if (t->rgb)
-                        for (i = 0; i < lanes; i++) {
-                            float *o = t->rgb + 3 * (row + (size_t)(x0 + ix4[i]));
-                            o[0] = P.r[g][i];
-                            o[1] = P.g[g][i];
-                            o[2] = P.b[g][i];
-                        }
-                } else {
-                    for (i = 0; i < lanes; i++)
-                        phong__store(t, row + (size_t)(x0 + ix4[i]), P.r[g][i], P.g[g][i],
-                                     P.b[g][i]);
-                }
-            }
-        }
-#else
         for (j = 0; j < cnt; j++) {
             float fx = (float)(x0 + idx[j] - tr->ix), w = wr + tr->dwdx * fx, a[PHONG__MAX_VARY];
             phong_vec3 col;
@@ -2180,8 +2168,8 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
             }
             phong__store(t, row + (size_t)(x0 + idx[j]), col.x, col.y, col.z);
         }
-#endif
     }
+#endif
     c->pixels += written;
 }
 
