@@ -1684,6 +1684,10 @@ static inline phong__f4 phong__f4_set(float s) {
     phong__f4 v = {s, s, s, s};
     return v;
 }
+static inline phong__m4 phong__m4_set(int32_t s) {
+    phong__m4 v = {s, s, s, s};
+    return v;
+}
 static inline phong__f4 phong__sel4(phong__m4 m, phong__f4 a, phong__f4 b) {
     return (phong__f4)((m & (phong__m4)a) | (~m & (phong__m4)b));
 }
@@ -1994,6 +1998,7 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
     long written = 0;
     (void)sh;
     (void)feat;
+#ifndef PHONG__SIMD
     if (mode == PHONG__MODE_FLAT) { /* one colour: test and store, nothing to batch */
         int x;
         for (x = xa; x < xb; x++) {
@@ -2018,6 +2023,7 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
         c->pixels += written;
         return;
     }
+#endif
     for (k = 0; k < na; k++)
         ar[k] = tr->a0[k] + tr->dady[k] * fy;
 #ifdef PHONG__SIMD
@@ -2051,6 +2057,38 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
         }
         if (!any)
             continue;
+        if (mode == PHONG__MODE_FLAT) { /* one colour: the depth test was the work */
+            phong__m4 px8;
+            int32_t word;
+            memcpy(&word, tr->flat8, 4);
+            px8 = phong__m4_set(word);
+            for (g = 0; g < ng; g++) {
+                size_t p0 = row + (size_t)(x0 + 4 * g);
+                if (!bits[g])
+                    continue;
+                written += (bits[g] & 1) + (bits[g] >> 1 & 1) + (bits[g] >> 2 & 1) + (bits[g] >> 3);
+                if (bits[g] == 15) {
+                    if (t->depth && c->depth_write)
+                        memcpy(t->depth + p0, &z[g], 16);
+                    if (t->rgba8)
+                        memcpy(t->rgba8 + 4 * p0, &px8, 16);
+                    if (t->rgb)
+                        for (i = 0; i < 4; i++)
+                            memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
+                    continue;
+                }
+                for (i = 0; i < 4; i++)
+                    if (bits[g] >> i & 1) {
+                        if (t->depth && c->depth_write)
+                            t->depth[p0 + (size_t)i] = z[g][i];
+                        if (t->rgba8)
+                            memcpy(t->rgba8 + 4 * (p0 + (size_t)i), tr->flat8, 4);
+                        if (t->rgb)
+                            memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
+                    }
+            }
+            continue;
+        }
         for (g = 0; g < ng; g++) {
             phong__f4 ww = phong__clamp4(wr + tr->dwdx * fx[g], wlo, whi);
             w[g] = one / ww;
