@@ -84,6 +84,11 @@ PHONG_OBJDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mes
                                          phong_obj_error *err);
 /* Reads the file at path and parses it. */
 PHONG_OBJDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err);
+/* Reads a whole file of at most max_bytes into *text (malloc'd, free with
+ * free; not NUL-terminated) and its size into *len. On failure says why in
+ * msg (msg_size bytes). scene_file.h reads scenes with it too. */
+PHONG_OBJDEF phong_error phong_obj_read_file(const char *path, size_t max_bytes, char **text,
+                                             size_t *len, char *msg, size_t msg_size);
 
 #ifdef __cplusplus
 }
@@ -577,10 +582,59 @@ PHONG_OBJDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mes
     return r;
 }
 
-PHONG_OBJDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err) {
+PHONG_OBJDEF phong_error phong_obj_read_file(const char *path, size_t max_bytes, char **text,
+                                             size_t *len, char *msg, size_t msg_size) {
     FILE *f;
     char *buf = NULL;
-    size_t len = 0, cap = 0;
+    size_t n = 0, cap = 0;
+    *text = NULL;
+    *len = 0;
+    f = fopen(path, "rb");
+    if (!f) {
+        snprintf(msg, msg_size, "cannot open the file");
+        return PHONG_ERROR_IO;
+    }
+    for (;;) {
+        size_t got;
+        if (n == cap) {
+            char *nb;
+            size_t ncap = cap ? cap * 2 : 65536;
+            if (cap >= max_bytes) {
+                free(buf);
+                fclose(f);
+                snprintf(msg, msg_size, "file larger than %lu bytes", (unsigned long)max_bytes);
+                return PHONG_ERROR_BAD_SIZE;
+            }
+            nb = (char *)realloc(buf, ncap);
+            if (!nb) {
+                free(buf);
+                fclose(f);
+                snprintf(msg, msg_size, "out of memory");
+                return PHONG_ERROR_OUT_OF_MEMORY;
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    if (ferror(f)) {
+        free(buf);
+        fclose(f);
+        snprintf(msg, msg_size, "read error");
+        return PHONG_ERROR_IO;
+    }
+    fclose(f);
+    *text = buf;
+    *len = n;
+    return PHONG_OK;
+}
+
+PHONG_OBJDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err) {
+    char *buf = NULL, scratch[128];
+    size_t len = 0;
     phong_error r;
     if (mesh)
         memset(mesh, 0, sizeof *mesh);
@@ -593,49 +647,10 @@ PHONG_OBJDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phon
             snprintf(err->message, sizeof err->message, "invalid argument");
         return PHONG_ERROR_INVALID_ARGUMENT;
     }
-    f = fopen(path, "rb");
-    if (!f) {
-        if (err)
-            snprintf(err->message, sizeof err->message, "cannot open the file");
-        return PHONG_ERROR_IO;
-    }
-    for (;;) {
-        size_t got;
-        if (len == cap) {
-            char *nb;
-            size_t ncap = cap ? cap * 2 : 65536;
-            if (cap >= PHONG_OBJ_MAX_FILE) {
-                free(buf);
-                fclose(f);
-                if (err)
-                    snprintf(err->message, sizeof err->message, "file larger than %lu bytes",
-                             (unsigned long)PHONG_OBJ_MAX_FILE);
-                return PHONG_ERROR_BAD_SIZE;
-            }
-            nb = (char *)realloc(buf, ncap);
-            if (!nb) {
-                free(buf);
-                fclose(f);
-                if (err)
-                    snprintf(err->message, sizeof err->message, "out of memory");
-                return PHONG_ERROR_OUT_OF_MEMORY;
-            }
-            buf = nb;
-            cap = ncap;
-        }
-        got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0)
-            break;
-    }
-    if (ferror(f)) {
-        free(buf);
-        fclose(f);
-        if (err)
-            snprintf(err->message, sizeof err->message, "read error");
-        return PHONG_ERROR_IO;
-    }
-    fclose(f);
+    r = phong_obj_read_file(path, PHONG_OBJ_MAX_FILE, &buf, &len, err ? err->message : scratch,
+                            err ? sizeof err->message : sizeof scratch);
+    if (r != PHONG_OK)
+        return r;
     r = phong_obj_parse(buf, len, mesh, err);
     free(buf);
     return r;

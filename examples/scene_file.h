@@ -1222,9 +1222,8 @@ PHONG_SCENEDEF phong_error phong_scene_obj_loader(void *user, const char *path, 
 
 PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene,
                                             phong_scene_error *err) {
-    FILE *f;
     char *buf = NULL, *dir = NULL;
-    size_t len = 0, cap = 0, dlen = 0, i;
+    size_t len = 0, dlen = 0, i;
     phong_scene_options opt;
     phong_error r;
     if (err)
@@ -1238,49 +1237,14 @@ PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene
     }
     if (err)
         snprintf(err->file, sizeof err->file, "%s", path);
-    f = fopen(path, "rb");
-    if (!f) {
-        if (err)
-            snprintf(err->message, sizeof err->message, "cannot open the file");
-        return PHONG_ERROR_IO;
+    {
+        char scratch[256];
+        r = phong_obj_read_file(path, PHONG_SCENE_MAX_FILE, &buf, &len,
+                                err ? err->message : scratch,
+                                err ? sizeof err->message : sizeof scratch);
+        if (r != PHONG_OK)
+            return r;
     }
-    for (;;) {
-        size_t got;
-        if (len == cap) {
-            char *nb;
-            size_t ncap = cap ? cap * 2 : 16384;
-            if (cap >= PHONG_SCENE_MAX_FILE) {
-                free(buf);
-                fclose(f);
-                if (err)
-                    snprintf(err->message, sizeof err->message, "file larger than %lu bytes",
-                             (unsigned long)PHONG_SCENE_MAX_FILE);
-                return PHONG_ERROR_BAD_SIZE;
-            }
-            nb = (char *)realloc(buf, ncap);
-            if (!nb) {
-                free(buf);
-                fclose(f);
-                if (err)
-                    snprintf(err->message, sizeof err->message, "out of memory");
-                return PHONG_ERROR_OUT_OF_MEMORY;
-            }
-            buf = nb;
-            cap = ncap;
-        }
-        got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0)
-            break;
-    }
-    if (ferror(f)) {
-        free(buf);
-        fclose(f);
-        if (err)
-            snprintf(err->message, sizeof err->message, "read error");
-        return PHONG_ERROR_IO;
-    }
-    fclose(f);
     /* the directory of path, with its trailing separator */
     for (i = 0; path[i]; i++) {
         if (path[i] == '/'

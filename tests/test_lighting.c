@@ -32,17 +32,6 @@ static phong_lighting env_empty(void) {
     return e;
 }
 
-static phong_material mat_make(phong_vec3 cd, phong_vec3 cs, float m, float ka, float kd,
-                               float ks) {
-    phong_material r;
-    r.cd = cd;
-    r.cs = cs;
-    r.m = m;
-    r.ka = ka;
-    r.kd = kd;
-    r.ks = ks;
-    return r;
-}
 
 static phong_vec3 white(void) {
     return phong_v3(1.0f, 1.0f, 1.0f);

@@ -127,17 +127,6 @@ static d3 ref_shade(const ref_env *e, const phong_material *m, d3 cd, d3 p, d3 n
 
 /* ---- helpers --------------------------------------------------------------------------------- */
 
-static phong_material mat_make(phong_vec3 cd, phong_vec3 cs, float m, float ka, float kd,
-                               float ks) {
-    phong_material r;
-    r.cd = cd;
-    r.cs = cs;
-    r.m = m;
-    r.ka = ka;
-    r.kd = kd;
-    r.ks = ks;
-    return r;
-}
 
 static phong_mesh mesh_of(phong_vec3 *pos, phong_vec3 *nrm, int nv, unsigned *idx, int nt) {
     phong_mesh m;

@@ -17,7 +17,7 @@
 #include "phong.h"
 
 /* Fails the test, naming both values, when |got - want| > tol. */
-#define assert_close(got, want, tol)                                                               \
+#define assert_close(got, want, tol) \
     phong_test_assert_close((double)(got), (double)(want), (double)(tol), #got, __FILE__, __LINE__)
 
 static inline void phong_test_assert_close(double got, double want, double tol, const char *what,
@@ -31,12 +31,25 @@ static inline void phong_test_assert_close(double got, double want, double tol, 
     }
 }
 
-#define assert_vec3_close(got, wx, wy, wz, tol)                                                    \
-    do {                                                                                           \
-        phong_vec3 g_ = (got);                                                                     \
-        assert_close(g_.x, (wx), (tol));                                                           \
-        assert_close(g_.y, (wy), (tol));                                                           \
-        assert_close(g_.z, (wz), (tol));                                                           \
+#define assert_vec3_close(got, wx, wy, wz, tol) \
+    do {                                        \
+        phong_vec3 g_ = (got);                  \
+        assert_close(g_.x, (wx), (tol));        \
+        assert_close(g_.y, (wy), (tol));        \
+        assert_close(g_.z, (wz), (tol));        \
     } while (0)
+
+/* A material with every coefficient given (tests state all six). */
+static inline phong_material mat_make(phong_vec3 cd, phong_vec3 cs, float m, float ka, float kd,
+                                      float ks) {
+    phong_material r;
+    r.cd = cd;
+    r.cs = cs;
+    r.m = m;
+    r.ka = ka;
+    r.kd = kd;
+    r.ks = ks;
+    return r;
+}
 
 #endif
