@@ -71,7 +71,8 @@
  *   Ij = I * c for a light of colour c and intensity I; then, for a positional
  *   light, any of (they compose, multiplied):
  *     spot        Ij *= (cos a)^spot, a = angle between the spot axis and the
- *                 ray from the light to the point; 0 behind the light    (EQ 7)
+ *                 ray from the light to the point; 0 behind the light
+ *                 (cos a < 0)                                            (EQ 7)
  *     cone        Ij *= 1 inside the half-angle (boundary included), else 0
  *                                                                    (EQ 8-9)
  *     attenuation Ij *= f(D), D = distance light-point, and either
@@ -1002,17 +1003,34 @@ static inline float phong__pow01(float x, float e) {
     return r >= FLT_MIN ? r : 0.0f;
 }
 
+/* Exponents above this take the base of the power as 1 - |a - b|^2 / 2
+ * instead of a.b (unit a, b). Near a = b (the peak of a highlight or of a
+ * spot) that form is exact where the dot product is off by the vectors' own
+ * rounding, which an exponent of 10^6 magnifies into a dimmed peak; near
+ * a.b = 0 the dot product is the accurate one, and there a large exponent
+ * gives 0 anyway. */
+#define PHONG__PEAK_EXP 64.0f
+
+static inline float phong__cos_between(phong_vec3 a, phong_vec3 b, float e) {
+    phong_vec3 d;
+    if (!(e > PHONG__PEAK_EXP))
+        return phong_dot(a, b);
+    d = phong_sub(a, b);
+    return 1.0f - 0.5f * phong_dot(d, d);
+}
+
 /* Beam and attenuation factor of a positional light for a point at distance
  * d in unit direction l (point to light). */
 static inline float phong__beam_factor(const phong__plight *L, phong_vec3 l, float d) {
     float f = 1.0f;
     if (L->beam) {
-        float ca = -phong_dot(l, L->axis); /* cos a: axis against the ray light -> point */
+        /* cos a between the axis and the ray light -> point (-l), as 1 - |a - b|^2 / 2 */
+        float ca = phong__cos_between(phong_scale(l, -1.0f), L->axis, L->spot_exponent);
         if ((L->beam & PHONG_BEAM_CONE) && !(ca >= L->cone_cos))
             return 0.0f;
         if (L->beam & PHONG_BEAM_SPOT) {
-            if (!(ca > 0.0f))
-                return 0.0f;
+            if (!(ca >= 0.0f))
+                return 0.0f; /* behind the light; at 90 degrees (cos a = 0) 0^0 stays 1 */
             f = phong__pow01(ca, L->spot_exponent);
         }
     }
@@ -1078,10 +1096,10 @@ static inline phong_vec3 phong__light_sum(const phong__plight *lights, int count
             continue; /* unlit side: no diffuse, no highlight */
         if (s->blinn) {
             phong_vec3 h = phong_normalize(phong_add(l, v));
-            sp = phong__pow01(phong_dot(n, h), s->m);
+            sp = phong__pow01(phong__cos_between(n, h, s->m), s->m);
         } else {
             phong_vec3 r = phong_sub(phong_scale(n, 2.0f * nl), l); /* EQ 6 */
-            sp = phong__pow01(phong_dot(r, v), s->m);
+            sp = phong__pow01(phong__cos_between(r, v, s->m), s->m);
         }
         c.x += ij.x * (s->kd_cd.x * nl + s->ks_cs.x * sp);
         c.y += ij.y * (s->kd_cd.y * nl + s->ks_cs.y * sp);
@@ -1457,9 +1475,11 @@ static inline int phong__cmp3(phong_vec3 a, phong_vec3 b) {
     return 0;
 }
 
+/* Finite positions in order, then the non-finite ones by index (NaN has no order). */
 PHONG__FN int phong__cmp_vertex_pos(int a, int b, const void *ctx) {
     const phong_vec3 *pos = (const phong_vec3 *)ctx;
-    int c = phong__cmp3(pos[a], pos[b]);
+    int fa = phong__finite3(pos[a]), fb = phong__finite3(pos[b]);
+    int c = fa != fb ? (fa ? -1 : 1) : fa ? phong__cmp3(pos[a], pos[b]) : 0;
     return c ? c : (a > b) - (a < b);
 }
 
@@ -1487,8 +1507,11 @@ static inline float phong__corner_angle(phong_vec3 p, phong_vec3 a, phong_vec3 b
 /* Vertex normals. Vertices at the same position are welded first (a UV
  * sphere repeats positions along its seam and at its poles), so "the facets
  * sharing a vertex" means sharing a point in space, as the course intends. */
-PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
-                                        phong_normal_weight weight, float crease_angle) {
+/* skip_bad: facets with a non-finite vertex count for nothing (the draw skips
+ * them) instead of failing the whole mesh. */
+PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
+                                          phong_normal_weight weight, float crease_angle,
+                                          int skip_bad) {
     int nv, nt, nc, i, k, t, nout = 0;
     int *weld = NULL, *ids = NULL, *start = NULL, *faces = NULL, *order = NULL, *cornerv = NULL;
     phong_vec3 *fn = NULL, *cn = NULL;
@@ -1507,7 +1530,7 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
     for (i = 0; i < nc; i++)
         if (m->indices[i] >= (unsigned)nv)
             return PHONG_ERROR_BAD_INDEX;
-    for (i = 0; i < nv; i++)
+    for (i = 0; i < nv && !skip_bad; i++)
         if (!phong__finite3(m->positions[i]))
             return PHONG_ERROR_NON_FINITE;
     cos_crease = crease_angle > 0.0f ? cosf(crease_angle) : -2.0f;
@@ -1529,7 +1552,9 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
         ids[i] = i;
     phong__heapsort(ids, nv, phong__cmp_vertex_pos, m->positions);
     for (i = 0; i < nv; i++)
-        weld[ids[i]] = (i > 0 && !phong__cmp3(m->positions[ids[i - 1]], m->positions[ids[i]]))
+        weld[ids[i]] = (i > 0 && phong__finite3(m->positions[ids[i]]) &&
+                        phong__finite3(m->positions[ids[i - 1]]) &&
+                        !phong__cmp3(m->positions[ids[i - 1]], m->positions[ids[i]]))
                            ? weld[ids[i - 1]]
                            : ids[i];
     /* facet normals and the weight of each corner */
@@ -1537,7 +1562,8 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
         const unsigned *q = m->indices + 3 * t;
         phong_vec3 a = m->positions[q[0]], b = m->positions[q[1]], c = m->positions[q[2]];
         phong_vec3 cr = phong_cross(phong_sub(b, a), phong_sub(c, a));
-        fn[t] = phong_normalize(cr);
+        int bad = !phong__finite3(a) || !phong__finite3(b) || !phong__finite3(c);
+        fn[t] = bad ? phong_v3(0.0f, 0.0f, 0.0f) : phong_normalize(cr);
         for (k = 0; k < 3; k++) {
             float w = 1.0f;
             if (weight == PHONG_NORMALS_AREA)
@@ -1545,7 +1571,7 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
             else if (weight == PHONG_NORMALS_ANGLE)
                 w = phong__corner_angle(m->positions[q[k]], m->positions[q[(k + 1) % 3]],
                                         m->positions[q[(k + 2) % 3]]);
-            fw[3 * t + k] = w;
+            fw[3 * t + k] = bad ? 0.0f : w;
         }
     }
     /* corners around each welded vertex, as compressed rows */
@@ -1607,6 +1633,11 @@ done:
     PHONG_FREE(fw);
     PHONG_FREE(cn);
     return e;
+}
+
+PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
+                                        phong_normal_weight weight, float crease_angle) {
+    return phong__mesh_normals(m, out, weight, crease_angle, 0);
 }
 
 /* ---- draw: shared state ------------------------------------------------------
@@ -1813,6 +1844,7 @@ PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, 
                                         unsigned feat) {
     const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
     const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
+    const int peak = sh->surf.m > PHONG__PEAK_EXP;
     phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
     phong__f4 vx[PHONG__G], vy[PHONG__G], vz[PHONG__G], kr[PHONG__G], kg[PHONG__G], kb[PHONG__G];
     int li, g;
@@ -1910,13 +1942,23 @@ PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, 
                     hz[g] = lz[g] + vz[g];
                 }
                 phong__normalize4(hx, hy, hz, ng);
-                for (g = 0; g < ng; g++)
-                    t[g] = P->nx[g] * hx[g] + P->ny[g] * hy[g] + P->nz[g] * hz[g];
+                for (g = 0; g < ng; g++) { /* n.h as phong__cos_between */
+                    phong__f4 qx = P->nx[g] - hx[g], qy = P->ny[g] - hy[g], qz = P->nz[g] - hz[g];
+                    t[g] = peak ? 1.0f - 0.5f * (qx * qx + qy * qy + qz * qz)
+                                : P->nx[g] * hx[g] + P->ny[g] * hy[g] + P->nz[g] * hz[g];
+                }
             } else {
                 for (g = 0; g < ng; g++) {
-                    phong__f4 k2 = 2.0f * nl[g]; /* r = 2 n (n.l) - l, EQ 6 */
-                    t[g] = (P->nx[g] * k2 - lx[g]) * vx[g] + (P->ny[g] * k2 - ly[g]) * vy[g] +
-                           (P->nz[g] * k2 - lz[g]) * vz[g];
+                    /* r = 2 n (n.l) - l (EQ 6), and r.v as phong__cos_between */
+                    phong__f4 k2 = 2.0f * nl[g];
+                    phong__f4 rx = P->nx[g] * k2 - lx[g], ry = P->ny[g] * k2 - ly[g];
+                    phong__f4 rz = P->nz[g] * k2 - lz[g];
+                    if (peak) {
+                        phong__f4 qx = rx - vx[g], qy = ry - vy[g], qz = rz - vz[g];
+                        t[g] = 1.0f - 0.5f * (qx * qx + qy * qy + qz * qz);
+                    } else {
+                        t[g] = rx * vx[g] + ry * vy[g] + rz * vz[g];
+                    }
                 }
             }
             phong__pow4(sh, sp, t, ng);
@@ -2332,14 +2374,20 @@ static inline int32_t phong__round_fixed(double v) {
 }
 
 /* Screen position of a clip-space point inside the guard band (w > 0). */
-static inline void phong__to_screen(const phong_target *t, const float p[4], const float *a,
+static inline void phong__to_screen(const phong_target *t, const double p[4], const float *a,
                                     phong__sv *o) {
-    double iw = 1.0 / (double)p[3];
-    double sx = ((double)p[0] * iw * 0.5 + 0.5) * t->width;
-    double sy = (0.5 - (double)p[1] * iw * 0.5) * t->height;
+    double iw = 1.0 / p[3];
+    double sx = (p[0] * iw * 0.5 + 0.5) * t->width;
+    double sy = (0.5 - p[1] * iw * 0.5) * t->height;
+    /* inside the guard band but for rounding; the clamp (NaN to the low end)
+     * keeps the fixed-point budget whatever w was */
+    double xlo = -0.5 * t->width - 2.0, xhi = 1.5 * t->width + 2.0;
+    double ylo = -0.5 * t->height - 2.0, yhi = 1.5 * t->height + 2.0;
+    sx = sx > xlo ? (sx < xhi ? sx : xhi) : xlo;
+    sy = sy > ylo ? (sy < yhi ? sy : yhi) : ylo;
     o->x = phong__round_fixed(sx);
     o->y = phong__round_fixed(sy);
-    o->z = (float)((double)p[2] * iw * 0.5 + 0.5);
+    o->z = (float)(p[2] * iw * 0.5 + 0.5);
     o->iw = (float)iw;
     o->a = a;
 }
@@ -2472,7 +2520,9 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
 
 #define PHONG__PLANES 6
 
-static inline float phong__plane_dist(const float p[4], int plane) {
+/* Signed distance to a clip plane, in double: with float, 2w + y for
+ * w = 1, y = -1e9 rounds the 2 away and the cut lands far off the plane. */
+static inline double phong__plane_dist(const double p[4], int plane) {
     switch (plane) {
     case 0:
         return p[3] + p[2]; /* near: z >= -w */
@@ -2489,31 +2539,31 @@ static inline float phong__plane_dist(const float p[4], int plane) {
     }
 }
 
-static inline unsigned phong__outcode(const float p[4]) {
+static inline unsigned phong__outcode(const double p[4]) {
     unsigned code = 0;
     int k;
     for (k = 0; k < PHONG__PLANES; k++)
-        if (!(phong__plane_dist(p, k) >= 0.0f))
+        if (!(phong__plane_dist(p, k) >= 0.0))
             code |= 1u << k;
     /* w must be positive to divide; near and far together imply w >= 0 */
-    if (!(p[3] > 0.0f))
+    if (!(p[3] > 0.0))
         code |= 1u << PHONG__PLANES;
     return code;
 }
 
-/* A vertex while clipping: clip position and varyings. */
+/* A vertex while clipping: clip position (double) and varyings. */
 typedef struct phong__cv {
-    float p[4];
+    double p[4];
     float a[PHONG__MAX_VARY];
 } phong__cv;
 
 PHONG__FN void phong__lerp_cv(phong__cv *out, const phong__cv *in, const phong__cv *outside,
-                              float t, int na) {
+                              double t, int na) {
     int k;
     for (k = 0; k < 4; k++)
         out->p[k] = in->p[k] + t * (outside->p[k] - in->p[k]);
     for (k = 0; k < na; k++)
-        out->a[k] = in->a[k] + t * (outside->a[k] - in->a[k]);
+        out->a[k] = (float)(in->a[k] + t * (outside->a[k] - in->a[k]));
 }
 
 /* Clips polygon `poly` (n vertices, room for 9) in place against the planes
@@ -2527,8 +2577,8 @@ PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
             continue;
         for (i = 0; i < n; i++) {
             const phong__cv *a = &poly[i], *b = &poly[(i + 1) % n];
-            float da = phong__plane_dist(a->p, plane), db = phong__plane_dist(b->p, plane);
-            int ain = da >= 0.0f, bin = db >= 0.0f;
+            double da = phong__plane_dist(a->p, plane), db = phong__plane_dist(b->p, plane);
+            int ain = da >= 0.0, bin = db >= 0.0;
             if (ain && m < 9)
                 tmp[m++] = *a;
             if (ain != bin && m < 9) {
@@ -2669,14 +2719,10 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     }
     nm = phong_mat4_transpose(nm);
     if (mode != PHONG__MODE_FLAT && !mesh->normals) {
-        e = phong_mesh_normals(mesh, &tmp, PHONG_NORMALS_MEAN, 0.0f);
-        if (e == PHONG_ERROR_NON_FINITE) { /* skip the bad triangles instead: normals from facets */
-            tmp.vertex_count = 0;
-        } else if (e != PHONG_OK) {
+        e = phong__mesh_normals(mesh, &tmp, PHONG_NORMALS_MEAN, 0.0f, 1);
+        if (e != PHONG_OK)
             return e;
-        } else {
-            me = &tmp;
-        }
+        me = &tmp;
     }
 
     /* working memory: transformed vertices, then the eye-space lights */
@@ -2711,12 +2757,13 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     memset(&sh, 0, sizeof sh);
     sh.lights = pl;
     sh.light_count = env->light_count;
-    sh.surf.kd_cd = phong_scale(mat->cd, mat->kd);
-    sh.surf.ks_cs = phong_scale(mat->cs, mat->ks);
+    /* adding +0 turns a -0 input into +0, so every kernel stores the same zero */
+    sh.surf.kd_cd = phong_add(phong_scale(mat->cd, mat->kd), phong_v3(0.0f, 0.0f, 0.0f));
+    sh.surf.ks_cs = phong_add(phong_scale(mat->cs, mat->ks), phong_v3(0.0f, 0.0f, 0.0f));
     sh.surf.m = mat->m;
     sh.surf.blinn = env->specular == PHONG_SPECULAR_BLINN;
     sh.ka_ia = phong_scale(env->ambient, mat->ka);
-    sh.ambient = phong_mul(mat->cd, sh.ka_ia);
+    sh.ambient = phong_add(phong_mul(mat->cd, sh.ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
     sh.kd = mat->kd;
     sh.blinn = sh.surf.blinn;
     sh.two_sided = env->two_sided != 0;
@@ -2776,9 +2823,16 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         o->a[6] = col.x;
         o->a[7] = col.y;
         o->a[8] = col.z;
-        o->code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
-        if (o->code == 0)
-            phong__to_screen(t, o->clip, o->a, &o->s);
+        {
+            double pd[4];
+            pd[0] = o->clip[0];
+            pd[1] = o->clip[1];
+            pd[2] = o->clip[2];
+            pd[3] = o->clip[3];
+            o->code = ok ? phong__outcode(pd) : PHONG__NONFINITE;
+            if (o->code == 0)
+                phong__to_screen(t, pd, o->a, &o->s);
+        }
     }
 
     memset(&ctx, 0, sizeof ctx);
@@ -2843,12 +2897,14 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
             phong__sv cs[9];
             int nv;
             for (k = 0; k < 3; k++) {
-                memcpy(poly[k].p, tv[k]->clip, sizeof poly[k].p);
+                int c4;
+                for (c4 = 0; c4 < 4; c4++)
+                    poly[k].p[c4] = tv[k]->clip[c4];
                 memcpy(poly[k].a, tv[k]->a, sizeof poly[k].a);
             }
             nv = phong__clip(poly, 3, any & ((1u << PHONG__PLANES) - 1u), PHONG__MAX_VARY);
             for (k = 0; k < nv; k++) {
-                if (!(poly[k].p[3] > 0.0f))
+                if (!(poly[k].p[3] > 0.0))
                     break; /* a degenerate projection: nothing with w <= 0 is divided */
                 phong__to_screen(t, poly[k].p, poly[k].a, &cs[k]);
             }

@@ -303,12 +303,12 @@ static void test_spot_factor(void **state) {
             assert_vec3_rel(ij, 2.0 * f, 1.0 * f, 0.5 * f, rel);
         }
         {
-            /* spot exponent 0: 1 in front of the light (0^0 aside), 0 behind */
+            /* spot exponent 0: 1 in front of the light and in its plane (0^0 = 1), 0 behind */
             phong_light light =
                 phong_light_spot(phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, -1.0f), 0.0f,
                                  phong_v3(1.0f, 0.5f, 0.25f), 2.0f);
             phong_vec3 ij = phong_light_incident(&light, cases[i].p, NULL);
-            double f = cases[i].cos_a > 0.0 ? 1.0 : 0.0;
+            double f = cases[i].cos_a >= 0.0 ? 1.0 : 0.0; /* 0^0 = 1 at 90 degrees */
             assert_vec3_rel(ij, 2.0 * f, 1.0 * f, 0.5 * f, REL);
         }
     }
