@@ -82,7 +82,6 @@
  *   h = normalize(l + v) (Blinn's half vector, what fixed-function OpenGL
  *   does; same m gives a broader highlight). two_sided lights a point seen
  *   from behind its surface with the normal reversed, as OpenGL does.
- *   0^0 is taken as 1 (m = 0 makes the specular term ks Cs Ij wherever n.l > 0).
  *
  * ERRORS
  *   Functions that can fail return a phong_error (PHONG_OK is 0);
@@ -93,14 +92,49 @@
  *   Non-finite geometry is not an error of the draw: the triangle is skipped
  *   and counted in phong_stats.non_finite.
  *
- * EXTREME INPUT (what the library does)
- *   - Zero-length normal: no diffuse or specular, ambient only.
+ * EXTREME INPUT (what the library does; tests/test_stability.c holds it to this)
+ *   Lighting
+ *   - Exponents m and spot: any finite value >= 0. 0^0 = 1 (m = 0 gives the
+ *     full specular term wherever n.l > 0; a spot of exponent 0 lights its
+ *     own plane, cos a = 0). Bases a rounding error above 1 count as 1;
+ *     powers below FLT_MIN are 0, never a denormal. Integer exponents up to
+ *     65536 use repeated squaring (relative error about m * 2^-24, the same
+ *     order as the error x^m inherits from x), others powf. Above m = 64 the
+ *     base is taken as 1 - |r - v|^2 / 2, exact at the peak, so even
+ *     m = 10^6 reaches full brightness where r = v.
+ *   - Grazing light or view: n.l <= 0 adds nothing; r.v < 0 adds no
+ *     highlight; values a few ulps either side of 0 follow the same rule.
  *   - Light at the shaded point (D = 0): l is undefined, so the light adds
- *     nothing; attenuation at D = 0 is 1 (its limit).
- *   - EQ 11 with C1 = C2 = C3 = 0: f = 1 (the clamp of 1/0). Negative or
- *     non-finite coefficients are rejected by validation (PHONG_ERROR_BAD_LIGHT).
- *   - Exponents m and spot: any finite value >= 0; 0^0 = 1, x^m for x in
- *     [0, 1] with results below FLT_MIN flushed to 0.
+ *     nothing. Distances from denormal to FLT_MAX give the exact direction.
+ *   - Attenuation is always in [0, 1]: EQ 10 is 1 for D <= atten (and at
+ *     D = 0), 0 for atten = 0; EQ 11 with C1 = C2 = C3 = 0 is 1 (the clamp of
+ *     1/0), and C3 D^2 overflowing is 0. Negative coefficients are rejected
+ *     (PHONG_ERROR_BAD_LIGHT).
+ *   - Cone half-angles 0 (only the axis itself), pi/2 (the half-space in
+ *     front, its plane included) and pi (everything); outside [0, pi] is
+ *     rejected. A spot axis parallel to the ray gives cos a = 1.
+ *   - Normals of any length are normalised first; a zero normal (including
+ *     a Phong-interpolated one passing through zero) gives ambient only.
+ *   - Colours, intensities and coefficients in [0, 1e6] (values above 1
+ *     are fine and stay unclamped in float targets); outside is rejected,
+ *     so no product in the equation can overflow. Denormal inputs are fine.
+ *   - NaN or Inf in lights, materials, ambient or matrices: phong_draw
+ *     returns PHONG_ERROR_NON_FINITE and writes nothing.
+ *   Geometry and targets
+ *   - NaN or Inf in a position, normal or colour, or a vertex whose
+ *     transform overflows: that triangle is skipped and counted in
+ *     phong_stats.non_finite; the others are drawn as if it were absent.
+ *   - Degenerate triangles (zero area after snapping to 1/256 pixel) are
+ *     counted in phong_stats.degenerate and draw nothing; slivers are drawn
+ *     with the same exact edge rule, so their neighbours never crack.
+ *   - Coordinates far off screen (1e9 and beyond) and triangles crossing the
+ *     near plane or behind the eye are clipped in double precision against
+ *     near, far and a guard band of twice the viewport; no vertex with
+ *     w <= 0 is divided, and screen positions stay inside the fixed-point
+ *     budget of PHONG_MAX_TARGET_SIZE.
+ *   - Targets from 1x1 to PHONG_MAX_TARGET_SIZE square; 0, negative or larger
+ *     sizes are PHONG_ERROR_BAD_SIZE; byte counts are computed in size_t.
+ *   - Nothing is written outside the target or outside the scissor rectangle.
  *
  * VERSION HISTORY
  *   0.1  first release: lighting, light types, materials, rasterizer.
