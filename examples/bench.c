@@ -1,0 +1,578 @@
+/* bench.c - time phong.h on the standard peer-benchmark scene ("spheres").
+ * Part of the phong.h examples; same licence as phong.h (MIT or public domain).
+ *
+ * The scene is the one the peer benchmarks render (Mesa through OSMesa): a
+ * unit UV sphere, phong_mesh_sphere(seg, seg / 2), at the world origin; the
+ * camera on +z at the distance that makes the silhouette 80% of the image
+ * height (fovy 45 degrees, near 1, far 6, aspect w/h), view =
+ * translate(0, 0, -CAM_D), back faces culled; a white directional light
+ * toward (-1, 1, 1); with --spot a spot at (1.5, 1.5, 2.5) aimed at the origin
+ * (exponent 20, cone 15 degrees); with --point a light at (-1.5, -1, 1.5)
+ * attenuated by 1 / (1 + 0.2 D + 0.1 D^2); material plastic, ambient 1,
+ * local viewer, reflection-vector specular, black background. The target is
+ * RGBA8 + float depth; a frame is phong_target_clear + phong_draw.
+ *
+ *   bench --seg 64 --w 1024 --h 1024 --mode phong --frames 50 [--warmup 3]
+ *         [--spot] [--point] [--threads T] [--tiles N] [--maxms T] [--check]
+ *         [--noextra] [--out f.ppm]
+ *
+ * Output, one line each:
+ *   RESULT   as the peer's: median/min/max ms per frame, covered pixels (any
+ *            channel non-zero), cracks (uncovered pixels between covered ones
+ *            of a row), Mpix/s, Mtri/s.
+ *   CONFIG   threads, tiles, compiler.
+ *   GENERIC  the same frames with PHONG_GENERIC (the general kernel): median
+ *            ms, generic/specialised ratio, whether the pixels are identical.
+ *   SPLIT    one thread, draw only (no clear): the whole draw against a draw
+ *            scissored to the pixel (0,0), which runs the vertex stage,
+ *            clipping and triangle setup but (almost) no spans.
+ *   FLOOR    phong_target_clear alone: the memory-bandwidth floor.
+ *   CHECK    (--check) one thread against T threads: images identical?
+ * --noextra skips GENERIC, SPLIT and FLOOR (the comparison script uses it).
+ *
+ * --threads T renders each frame as N horizontal bands (--tiles, default T)
+ * handed round-robin to T threads (the calling thread is one of them); each
+ * thread clears its own bands and draws them with the phong_render scissor,
+ * into its own scratch memory (allocated once, so frames allocate nothing).
+ * With one thread and one tile a frame is phong_target_clear + phong_draw. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define PHONG_IMPLEMENTATION
+#include "phong.h"
+
+/* Working memory for phong_draw, one block per thread, allocated once: a
+ * frame loop then allocates nothing (phong_render.scratch). */
+#define BENCH_MAX_THREADS 64
+static void *bench_scratch[BENCH_MAX_THREADS];
+static size_t bench_scratch_bytes;
+
+#define BENCH_PI 3.14159265358979323846
+
+/* ---- the scene -------------------------------------------------------------------- */
+
+typedef struct scene {
+    phong_mesh mesh;
+    phong_material mat;
+    phong_light lights[3];
+    phong_lighting env;
+    phong_render r; /* whole-target draw state; tiles copy it and set the scissor */
+    double cam_d;
+} scene;
+
+static double cam_distance(void) {
+    double t = tan(0.5 * 45.0 * BENCH_PI / 180.0);
+    return 1.0 / sin(atan(0.8 * t));
+}
+
+static phong_error scene_make(scene *s, int seg, int w, int h, phong_shading shading, int spot,
+                              int point) {
+    phong_vec3 white = phong_v3(1.0f, 1.0f, 1.0f);
+    phong_vec3 spot_pos = phong_v3(1.5f, 1.5f, 2.5f);
+    phong_error e;
+    int n = 0;
+    memset(s, 0, sizeof *s);
+    e = phong_mesh_sphere(&s->mesh, seg, seg / 2);
+    if (e != PHONG_OK)
+        return e;
+    s->cam_d = cam_distance();
+    s->mat = phong_material_make(phong_v3(0.6f, 0.05f, 0.05f), white, 40.0f);
+    s->mat.ka = 0.4f;
+    s->mat.kd = 0.6f;
+    s->mat.ks = 0.4f;
+    s->lights[n++] =
+        phong_light_directional(phong_normalize(phong_v3(-1.0f, 1.0f, 1.0f)), white, 1.0f);
+    if (spot) {
+        phong_light l = phong_light_spot(spot_pos, phong_normalize(phong_scale(spot_pos, -1.0f)),
+                                         20.0f, white, 1.0f);
+        l.beam = PHONG_BEAM_SPOT | PHONG_BEAM_CONE;
+        l.cone_angle = (float)(15.0 * BENCH_PI / 180.0);
+        s->lights[n++] = l;
+    }
+    if (point)
+        s->lights[n++] = phong_light_attenuated_quadratic(phong_v3(-1.5f, -1.0f, 1.5f), 1.0f, 0.2f,
+                                                          0.1f, white, 1.0f);
+    s->env.ambient = white;
+    s->env.lights = s->lights;
+    s->env.light_count = n;
+    s->env.viewer = PHONG_VIEWER_LOCAL;
+    s->env.eye = phong_v3(0.0f, 0.0f, (float)s->cam_d); /* phong_draw uses the camera */
+    s->env.specular = PHONG_SPECULAR_REFLECT;
+    s->env.two_sided = 0;
+    s->r.view = phong_mat4_translate(phong_v3(0.0f, 0.0f, (float)-s->cam_d));
+    s->r.projection =
+        phong_mat4_perspective((float)(45.0 * BENCH_PI / 180.0), (float)w / (float)h, 1.0f, 6.0f);
+    s->r.shading = shading;
+    s->r.cull = PHONG_CULL_BACK;
+    s->r.flags = 0;
+    return phong_lighting_validate(&s->env, &s->mat);
+}
+
+/* ---- timing and statistics -------------------------------------------------------- */
+
+static void die(const char *what, phong_error e) {
+    fprintf(stderr, "bench: %s: %s\n", what, phong_error_string(e));
+    exit(1);
+}
+
+static double now_ms(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Sorts t. */
+static double median(double *t, int n) {
+    qsort(t, (size_t)n, sizeof *t, cmp_double);
+    return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+}
+
+static int lit(const unsigned char *p) {
+    return (p[0] | p[1] | p[2]) != 0;
+}
+
+static long count_covered(const phong_target *t) {
+    size_t i, n = (size_t)t->width * (size_t)t->height;
+    long c = 0;
+    for (i = 0; i < n; i++)
+        c += lit(t->rgba8 + 4 * i);
+    return c;
+}
+
+/* Uncovered pixels between the first and the last covered pixel of a row:
+ * the image of a convex sphere is convex, so each row must be one span. */
+static long count_cracks(const phong_target *t) {
+    long c = 0;
+    int x, y;
+    for (y = 0; y < t->height; y++) {
+        const unsigned char *row = t->rgba8 + (size_t)y * (size_t)t->width * 4;
+        int first = -1, last = -1;
+        for (x = 0; x < t->width; x++)
+            if (lit(row + 4 * (size_t)x)) {
+                if (first < 0)
+                    first = x;
+                last = x;
+            }
+        for (x = first + 1; first >= 0 && x < last; x++)
+            c += !lit(row + 4 * (size_t)x);
+    }
+    return c;
+}
+
+/* ---- tiled, threaded frames ------------------------------------------------------- */
+
+typedef struct pool {
+    int threads, tiles;
+    pthread_t *th;
+    pthread_barrier_t go, done;
+    int quit;
+    /* the job of the current frame */
+    phong_target *t;
+    const scene *s;
+    unsigned flags;
+    phong_error *err; /* one per thread */
+} pool;
+
+typedef struct worker_arg {
+    pool *p;
+    int id;
+} worker_arg;
+
+/* Clears rows [y0, y1) as phong_target_clear(t, black, 1) does. */
+static void clear_rows(phong_target *t, int y0, int y1) {
+    size_t i, a = (size_t)y0 * (size_t)t->width, b = (size_t)y1 * (size_t)t->width;
+    static const unsigned char black[4] = {0, 0, 0, 255};
+    for (i = a; i < b; i++)
+        memcpy(t->rgba8 + 4 * i, black, 4);
+    for (i = a; i < b; i++)
+        t->depth[i] = 1.0f;
+}
+
+static void run_tiles(pool *p, int id) {
+    phong_render r = p->s->r;
+    phong_error e = PHONG_OK;
+    int k, h = p->t->height;
+    r.flags |= p->flags;
+    for (k = id; k < p->tiles && e == PHONG_OK; k += p->threads) {
+        int y0 = (int)((long)k * h / p->tiles), y1 = (int)((long)(k + 1) * h / p->tiles);
+        if (y0 == y1)
+            continue;
+        clear_rows(p->t, y0, y1);
+        r.x0 = 0;
+        r.x1 = p->t->width;
+        r.y0 = y0;
+        r.y1 = y1;
+        r.scratch = bench_scratch[id];
+        r.scratch_bytes = bench_scratch_bytes;
+        e = phong_draw(p->t, &p->s->mesh, &p->s->mat, &p->s->env, &r, NULL);
+    }
+    p->err[id] = e;
+}
+
+static void *worker(void *arg) {
+    worker_arg *wa = (worker_arg *)arg;
+    pool *p = wa->p;
+    for (;;) {
+        pthread_barrier_wait(&p->go);
+        if (p->quit)
+            break;
+        run_tiles(p, wa->id);
+        pthread_barrier_wait(&p->done);
+    }
+    return NULL;
+}
+
+static worker_arg *pool_args;
+
+static int pool_start(pool *p, int threads, int tiles) {
+    int i;
+    memset(p, 0, sizeof *p);
+    p->threads = threads;
+    p->tiles = tiles;
+    p->th = (pthread_t *)calloc((size_t)threads, sizeof *p->th);
+    p->err = (phong_error *)calloc((size_t)threads, sizeof *p->err);
+    pool_args = (worker_arg *)calloc((size_t)threads, sizeof *pool_args);
+    if (!p->th || !p->err || !pool_args)
+        return -1;
+    if (pthread_barrier_init(&p->go, NULL, (unsigned)threads) ||
+        pthread_barrier_init(&p->done, NULL, (unsigned)threads))
+        return -1;
+    for (i = 1; i < threads; i++) {
+        pool_args[i].p = p;
+        pool_args[i].id = i;
+        if (pthread_create(&p->th[i], NULL, worker, &pool_args[i]))
+            return -1;
+    }
+    return 0;
+}
+
+static void pool_stop(pool *p) {
+    int i;
+    p->quit = 1;
+    pthread_barrier_wait(&p->go);
+    for (i = 1; i < p->threads; i++)
+        pthread_join(p->th[i], NULL);
+    pthread_barrier_destroy(&p->go);
+    pthread_barrier_destroy(&p->done);
+    free(p->th);
+    free(p->err);
+    free(pool_args);
+    pool_args = NULL;
+}
+
+/* One frame: clear + draw, on one thread (phong_target_clear, phong_draw) or
+ * on the pool (each thread clears and draws its bands). */
+static phong_error frame(pool *p, phong_target *t, const scene *s, unsigned flags) {
+    phong_error e = PHONG_OK;
+    int i;
+    if (!p) {
+        phong_render r = s->r;
+        r.flags |= flags;
+        r.scratch = bench_scratch[0];
+        r.scratch_bytes = bench_scratch_bytes;
+        phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+        return phong_draw(t, &s->mesh, &s->mat, &s->env, &r, NULL);
+    }
+    p->t = t;
+    p->s = s;
+    p->flags = flags;
+    pthread_barrier_wait(&p->go);
+    run_tiles(p, 0);
+    pthread_barrier_wait(&p->done);
+    for (i = 0; i < p->threads; i++)
+        if (p->err[i] != PHONG_OK)
+            e = p->err[i];
+    return e;
+}
+
+/* Times `frames` frames after `warm` untimed ones; stops early after maxms
+ * (at least 5 frames). Returns the number timed; dies on a draw error. */
+static int time_frames(pool *p, phong_target *t, const scene *s, unsigned flags, int warm,
+                       int frames, double maxms, double *ft) {
+    int i, done = 0;
+    double start = now_ms();
+    for (i = -warm; i < frames; i++) {
+        double t0 = now_ms();
+        phong_error e = frame(p, t, s, flags);
+        if (e != PHONG_OK)
+            die("phong_draw", e);
+        if (i < 0) {
+            start = now_ms();
+            continue;
+        }
+        ft[i] = now_ms() - t0;
+        done = i + 1;
+        if (done >= 5 && now_ms() - start > maxms)
+            break;
+    }
+    return done;
+}
+
+static const char *compiler(void) {
+#define BENCH_STR2(x) #x
+#define BENCH_STR(x)  BENCH_STR2(x)
+#if defined(__clang__)
+    return "clang-" BENCH_STR(__clang_major__) "." BENCH_STR(__clang_minor__) "." BENCH_STR(
+        __clang_patchlevel__);
+#elif defined(__GNUC__)
+    return "gcc-" __VERSION__;
+#else
+    return "unknown";
+#endif
+}
+
+static void usage(const char *argv0) {
+    fprintf(stderr,
+            "usage: %s [--seg N] [--w W] [--h H] [--mode flat|gouraud|phong] [--frames K]\n"
+            "          [--warmup N] [--spot] [--point] [--threads T] [--tiles N] [--maxms T]\n"
+            "          [--check] [--noextra] [--out FILE.ppm]\n",
+            argv0);
+}
+
+int main(int argc, char **argv) {
+    int seg = 64, w = 1024, h = 1024, frames = 50, warm = 3, spot = 0, point = 0, threads = 1;
+    int tiles = 0, check = 0, extra = 1, i, n;
+    double maxms = 1e30, *ft;
+    const char *mode = "gouraud", *out = NULL;
+    phong_shading shading;
+    phong_target t;
+    phong_error e;
+    scene s;
+    pool pl, *pp = NULL;
+    char who[64];
+    long covered, cracks;
+    unsigned char *ref8 = NULL;
+    float *refz = NULL;
+    size_t npix;
+
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int takes = !strcmp(a, "--seg") || !strcmp(a, "--w") || !strcmp(a, "--h") ||
+                    !strcmp(a, "--frames") || !strcmp(a, "--warmup") || !strcmp(a, "--mode") ||
+                    !strcmp(a, "--threads") || !strcmp(a, "--tiles") || !strcmp(a, "--maxms") ||
+                    !strcmp(a, "--out");
+        if (takes && !v) {
+            usage(argv[0]);
+            return 2;
+        }
+        if (!strcmp(a, "--seg"))
+            seg = atoi(v);
+        else if (!strcmp(a, "--w"))
+            w = atoi(v);
+        else if (!strcmp(a, "--h"))
+            h = atoi(v);
+        else if (!strcmp(a, "--frames"))
+            frames = atoi(v);
+        else if (!strcmp(a, "--warmup"))
+            warm = atoi(v);
+        else if (!strcmp(a, "--mode"))
+            mode = v;
+        else if (!strcmp(a, "--threads"))
+            threads = atoi(v);
+        else if (!strcmp(a, "--tiles"))
+            tiles = atoi(v);
+        else if (!strcmp(a, "--maxms"))
+            maxms = atof(v);
+        else if (!strcmp(a, "--out"))
+            out = v;
+        else if (!strcmp(a, "--spot"))
+            spot = 1;
+        else if (!strcmp(a, "--point"))
+            point = 1;
+        else if (!strcmp(a, "--check"))
+            check = 1;
+        else if (!strcmp(a, "--noextra"))
+            extra = 0;
+        else {
+            usage(argv[0]);
+            return 2;
+        }
+        i += takes;
+    }
+    if (!strcmp(mode, "flat"))
+        shading = PHONG_SHADING_FLAT;
+    else if (!strcmp(mode, "gouraud"))
+        shading = PHONG_SHADING_GOURAUD;
+    else if (!strcmp(mode, "phong"))
+        shading = PHONG_SHADING_PHONG;
+    else {
+        fprintf(stderr, "bench: unknown mode '%s' (flat, gouraud, phong)\n", mode);
+        return 2;
+    }
+    if (frames < 1 || warm < 0 || threads < 1 || threads > BENCH_MAX_THREADS || tiles < 0 ||
+        tiles > 4096) {
+        usage(argv[0]);
+        return 2;
+    }
+    if (tiles == 0)
+        tiles = threads;
+    if (tiles < threads)
+        tiles = threads;
+
+    e = scene_make(&s, seg, w, h, shading, spot, point);
+    if (e != PHONG_OK)
+        die("scene", e);
+    e = phong_target_create(&t, w, h, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
+    if (e != PHONG_OK)
+        die("target", e);
+    bench_scratch_bytes = phong_draw_scratch_bytes(&s.mesh, s.env.light_count);
+    for (i = 0; i < threads; i++)
+        if (!(bench_scratch[i] = malloc(bench_scratch_bytes)))
+            die("scratch", PHONG_ERROR_OUT_OF_MEMORY);
+    npix = (size_t)w * (size_t)h;
+    ft = (double *)malloc(sizeof *ft * (size_t)frames);
+    if (!ft)
+        die("frame times", PHONG_ERROR_OUT_OF_MEMORY);
+    if (threads > 1 || tiles > 1) {
+        if (pool_start(&pl, threads, tiles) != 0) {
+            fprintf(stderr, "bench: cannot start %d threads\n", threads);
+            return 1;
+        }
+        pp = &pl;
+    }
+
+    /* the measured frames */
+    n = time_frames(pp, &t, &s, 0u, warm, frames, maxms, ft);
+    covered = count_covered(&t);
+    cracks = count_cracks(&t);
+    snprintf(who, sizeof who, "phong%s%s%s%s%s", spot || point ? "[" : "", spot ? "spot" : "",
+             spot && point ? "," : "", point ? "point" : "", spot || point ? "]" : "");
+    {
+        double mn = 1e30, mx = 0.0, med;
+        for (i = 0; i < n; i++) {
+            mn = ft[i] < mn ? ft[i] : mn;
+            mx = ft[i] > mx ? ft[i] : mx;
+        }
+        med = median(ft, n);
+        printf("RESULT %s mode=%s seg=%d res=%dx%d tris=%d covered=%ld cracks=%ld frames=%d "
+               "ms_med=%.3f ms_min=%.3f ms_max=%.3f Mpix_s=%.2f Mtri_s=%.3f\n",
+               who, mode, seg, w, h, s.mesh.triangle_count, covered, cracks, n, med, mn, mx,
+               (double)covered / (med * 1e3), (double)s.mesh.triangle_count / (med * 1e3));
+        printf("CONFIG threads=%d tiles=%d compiler=\"%s\"\n", threads, tiles, compiler());
+        fflush(stdout);
+
+        if (out && (e = phong_write_ppm(out, &t)) != PHONG_OK)
+            die(out, e);
+
+        /* keep this image to compare the other paths with */
+        ref8 = (unsigned char *)malloc(npix * 4);
+        refz = (float *)malloc(npix * sizeof *refz);
+        if (!ref8 || !refz)
+            die("reference image", PHONG_ERROR_OUT_OF_MEMORY);
+        memcpy(ref8, t.rgba8, npix * 4);
+        memcpy(refz, t.depth, npix * sizeof *refz);
+
+        if (extra) {
+            double gmed, setup, full, clr;
+            int gn, k;
+            /* the general kernel, same frames */
+            gn = time_frames(pp, &t, &s, PHONG_GENERIC, warm, frames, maxms, ft);
+            gmed = median(ft, gn);
+            printf("GENERIC ms_med=%.3f special_ms_med=%.3f ratio=%.3f identical=%s\n", gmed, med,
+                   gmed / med,
+                   !memcmp(ref8, t.rgba8, npix * 4) && !memcmp(refz, t.depth, npix * sizeof *refz)
+                       ? "yes"
+                       : "NO");
+
+            /* setup versus spans: one thread, draw only; the clear is untimed */
+            {
+                phong_render full_r = s.r, tiny_r = s.r;
+                full_r.scratch = tiny_r.scratch = bench_scratch[0];
+                full_r.scratch_bytes = tiny_r.scratch_bytes = bench_scratch_bytes;
+                double *fs = (double *)malloc(sizeof *fs * (size_t)frames);
+                if (!fs)
+                    die("split", PHONG_ERROR_OUT_OF_MEMORY);
+                tiny_r.x0 = 0;
+                tiny_r.y0 = 0;
+                tiny_r.x1 = 1;
+                tiny_r.y1 = 1;
+                for (k = -warm; k < frames; k++) {
+                    double t0, t1, t2;
+                    phong_target_clear(&t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+                    t0 = now_ms();
+                    e = phong_draw(&t, &s.mesh, &s.mat, &s.env, &full_r, NULL);
+                    t1 = now_ms();
+                    if (e == PHONG_OK)
+                        e = phong_draw(&t, &s.mesh, &s.mat, &s.env, &tiny_r, NULL);
+                    t2 = now_ms();
+                    if (e != PHONG_OK)
+                        die("split draw", e);
+                    if (k >= 0) {
+                        ft[k] = t1 - t0;
+                        fs[k] = t2 - t1;
+                    }
+                }
+                full = median(ft, frames);
+                setup = median(fs, frames);
+                free(fs);
+                printf("SPLIT threads=1 draw_ms=%.3f setup_ms=%.3f spans_ms=%.3f setup_pct=%.1f\n",
+                       full, setup, full - setup, 100.0 * setup / full);
+            }
+
+            /* the floor: clearing colour and depth */
+            for (k = -warm; k < frames; k++) {
+                double t0 = now_ms();
+                phong_target_clear(&t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+                if (k >= 0)
+                    ft[k] = now_ms() - t0;
+            }
+            clr = median(ft, frames);
+            printf("FLOOR clear_ms=%.3f Gpix_s=%.3f GB_s=%.2f frame_over_clear=%.1f\n", clr,
+                   (double)npix / (clr * 1e6), (double)npix * 8.0 / (clr * 1e6), med / clr);
+        }
+    }
+
+    /* one thread against T threads, bit for bit */
+    if (check) {
+        pool cp;
+        int ct = threads > 1 ? threads : 2, ctiles = tiles > ct ? tiles : ct;
+        long d8 = 0, dz = 0;
+        size_t k;
+        if ((e = frame(NULL, &t, &s, 0u)) != PHONG_OK)
+            die("check draw", e);
+        memcpy(ref8, t.rgba8, npix * 4);
+        memcpy(refz, t.depth, npix * sizeof *refz);
+        memset(t.rgba8, 0x5a, npix * 4); /* the tiles must clear everything themselves */
+        memset(t.depth, 0x5a, npix * sizeof *t.depth);
+        if (pp) {
+            e = frame(pp, &t, &s, 0u);
+        } else {
+            if (pool_start(&cp, ct, ctiles) != 0) {
+                fprintf(stderr, "bench: cannot start %d threads\n", ct);
+                return 1;
+            }
+            e = frame(&cp, &t, &s, 0u);
+            pool_stop(&cp);
+        }
+        if (e != PHONG_OK)
+            die("check draw", e);
+        for (k = 0; k < npix; k++) {
+            d8 += memcmp(ref8 + 4 * k, t.rgba8 + 4 * k, 4) != 0;
+            dz += memcmp(refz + k, t.depth + k, sizeof *refz) != 0;
+        }
+        printf("CHECK threads=1 vs threads=%d tiles=%d rgba8_diff=%ld depth_diff=%ld %s\n",
+               pp ? threads : ct, pp ? tiles : ctiles, d8, dz, d8 || dz ? "FAIL" : "identical");
+        check = d8 || dz ? 2 : 1;
+    }
+
+    if (pp)
+        pool_stop(pp);
+    free(ref8);
+    free(refz);
+    free(ft);
+    for (i = 0; i < threads; i++)
+        free(bench_scratch[i]);
+    phong_mesh_free(&s.mesh);
+    phong_target_destroy(&t);
+    return check == 2;
+}
