@@ -237,6 +237,9 @@ PHONG_SCENEDEF void phong_scene_free(phong_scene *scene);
 #endif /* PHONG_SCENE_FILE_H */
 
 #ifdef PHONG_SCENE_IMPLEMENTATION
+#ifndef PHONG_OBJ_IMPLEMENTATION
+#error "scene_file.h: define PHONG_OBJ_IMPLEMENTATION in the same file (it loads meshes with obj.h)"
+#endif
 #ifndef PHONG_SCENE__IMPLEMENTED
 #define PHONG_SCENE__IMPLEMENTED
 
@@ -328,61 +331,28 @@ PHONG_SCENE__FN int phong_scene__token(phong_scene__parser *p, const char **ts, 
     return 1;
 }
 
-PHONG_SCENE__FN int phong_scene__is(const char *s, const char *e, const char *word) {
-    size_t n = strlen(word);
-    return (size_t)(e - s) == n && memcmp(s, word, n) == 0;
-}
-
-PHONG_SCENE__FN int phong_scene__number_syntax(const char *s, const char *e) {
-    int digits = 0;
-    if (s < e && (*s == '+' || *s == '-'))
-        s++;
-    while (s < e && *s >= '0' && *s <= '9')
-        s++, digits++;
-    if (s < e && *s == '.') {
-        s++;
-        while (s < e && *s >= '0' && *s <= '9')
-            s++, digits++;
-    }
-    if (!digits)
-        return 0;
-    if (s < e && (*s == 'e' || *s == 'E')) {
-        int edigits = 0;
-        s++;
-        if (s < e && (*s == '+' || *s == '-'))
-            s++;
-        while (s < e && *s >= '0' && *s <= '9')
-            s++, edigits++;
-        if (!edigits)
-            return 0;
-    }
-    return s == e;
-}
+/* Words and numbers are read with obj.h's own helpers (its implementation is
+ * in this translation unit, see USAGE). */
+#define phong_scene__is phong_obj__is
 
 /* Reads one number after option/keyword `after`. */
 PHONG_SCENE__FN phong_error phong_scene__number(phong_scene__parser *p, const char *after,
                                                 float *out) {
     const char *ts, *te;
-    char buf[80], show[48];
-    size_t n;
-    double d;
+    char show[48];
+    float f = 0.0f;
+    int r;
     if (!phong_scene__token(p, &ts, &te))
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s'", after);
-    if (!phong_scene__number_syntax(ts, te))
+    r = phong_obj__float(ts, te, &f);
+    if (r == 0)
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
                                  after, phong_scene__show(ts, te, show, sizeof show));
-    n = (size_t)(te - ts);
-    d = 1e300;
-    if (n < sizeof buf) {
-        memcpy(buf, ts, n);
-        buf[n] = '\0';
-        d = strtod(buf, NULL);
-    }
-    if (!(d >= -(double)PHONG_SCENE_MAX_NUMBER && d <= (double)PHONG_SCENE_MAX_NUMBER))
+    if (r < 0 || !(f >= -PHONG_SCENE_MAX_NUMBER && f <= PHONG_SCENE_MAX_NUMBER))
         return phong_scene__fail(p, PHONG_ERROR_FORMAT,
                                  "number '%s' after '%s' is out of range [-1e6, 1e6]",
                                  phong_scene__show(ts, te, show, sizeof show), after);
-    *out = (float)d;
+    *out = f;
     return PHONG_OK;
 }
 
@@ -866,7 +836,7 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
             scale.y = scale.z = scale.x;
             save = p->s;
             if (r == PHONG_OK && phong_scene__token(p, &ts, &te) &&
-                phong_scene__number_syntax(ts, te)) {
+                phong_obj__number_syntax(ts, te)) {
                 p->s = save;
                 r = phong_scene__number(p, "scale", &scale.y);
                 if (r == PHONG_OK)
