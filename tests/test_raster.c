@@ -632,20 +632,6 @@ static void test_depth_interpenetrating(void **state) {
 
 /* ---- near-plane clipping --------------------------------------------------------------------- */
 
-/* A perspective projection with exact float entries: fovy = 90 deg (cot = 1), aspect 1,
- * near n = 1, far f = 9: m10 = (f+n)/(n-f) = -1.25, m14 = 2fn/(n-f) = -2.25, m11 = -1.
- * A point (x, y, z) of eye space lands at NDC (x/-z, y/-z, (-1.25 z - 2.25)/-z); the near
- * plane is z = -1. */
-static phong_mat4 proj_exact(void) {
-    phong_mat4 p;
-    memset(&p, 0, sizeof p);
-    p.m[0] = 1.0f;
-    p.m[5] = 1.0f;
-    p.m[10] = -1.25f;
-    p.m[11] = -1.0f;
-    p.m[14] = -2.25f;
-    return p;
-}
 
 /* The analytic image of an eye-space triangle clipped at z = -1: Sutherland-Hodgman in double,
  * then the pixel centres inside the projected convex polygon. Pixels whose centre is within

@@ -160,19 +160,6 @@ static double check_px(const phong_target *t, int i, d3 want, double tol) {
     return e;
 }
 
-/* A perspective projection with exact float entries: cot(fovy/2) = 1, aspect 1, near 1, far 9
- * (m10 = (f+n)/(n-f) = -1.25, m14 = 2fn/(n-f) = -2.25). Eye-space (x, y, z) -> NDC (x/-z, y/-z),
- * w = -z. */
-static phong_mat4 proj_exact(void) {
-    phong_mat4 p;
-    memset(&p, 0, sizeof p);
-    p.m[0] = 1.0f;
-    p.m[5] = 1.0f;
-    p.m[10] = -1.25f;
-    p.m[11] = -1.0f;
-    p.m[14] = -2.25f;
-    return p;
-}
 
 /* The eye-space point of depth z (< 0) seen at pixel-space (sx, sy) under proj_exact. */
 static phong_vec3 unproject_exact(double sx, double sy, double z, int w, int h) {

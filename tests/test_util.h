@@ -39,6 +39,21 @@ static inline void phong_test_assert_close(double got, double want, double tol, 
         assert_close(g_.z, (wz), (tol));        \
     } while (0)
 
+/* A perspective projection with exact float entries: fovy = 90 degrees
+ * (cot = 1), aspect 1, near n = 1, far f = 9: m10 = (f+n)/(n-f) = -1.25,
+ * m14 = 2fn/(n-f) = -2.25, m11 = -1. Eye-space (x, y, z) lands at NDC
+ * (x/-z, y/-z, (-1.25 z - 2.25)/-z) with w = -z; the near plane is z = -1. */
+static inline phong_mat4 proj_exact(void) {
+    phong_mat4 p;
+    memset(&p, 0, sizeof p);
+    p.m[0] = 1.0f;
+    p.m[5] = 1.0f;
+    p.m[10] = -1.25f;
+    p.m[11] = -1.0f;
+    p.m[14] = -2.25f;
+    return p;
+}
+
 /* A material with every coefficient given (tests state all six). */
 static inline phong_material mat_make(phong_vec3 cd, phong_vec3 cs, float m, float ka, float kd,
                                       float ks) {
