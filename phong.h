@@ -1694,7 +1694,7 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
 #define PHONG__GUARD    2.0f /* clip x and y at +-2 w: screen within [-W/2, 3W/2] */
 #define PHONG__SUB      256  /* sub-pixel steps: coordinates snap to 1/256 pixel */
 #define PHONG__MAX_VARY 9    /* eye position, normal, colour */
-#define PHONG__CHUNK    16   /* pixels shaded together (structure of arrays) */
+#define PHONG__CHUNK    16   /* pixels shaded together: PHONG__G vectors of 4 */
 
 typedef struct phong__shader {
     const phong__plight *lights;
@@ -1704,7 +1704,7 @@ typedef struct phong__shader {
     phong_vec3 ka_ia;    /* ka * Ia, for per-vertex Cd */
     float kd;
     unsigned feat; /* what this scene needs (PHONG__F_*) */
-    int blinn, two_sided;
+    int two_sided;
     int powi;        /* m is a small integer: pow by squaring */
     unsigned powi_e; /* that integer */
     float pow_floor; /* x^m < FLT_MIN below this */
@@ -1968,7 +1968,7 @@ PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, 
         for (g = 0; g < ng; g++)
             nl[g] = P->nx[g] * lx[g] + P->ny[g] * ly[g] + P->nz[g] * lz[g];
         if (feat & PHONG__F_SPEC) {
-            if ((feat & PHONG__F_BLINN) && sh->blinn) {
+            if ((feat & PHONG__F_BLINN) && sh->surf.blinn) {
                 phong__f4 hx[PHONG__G], hy[PHONG__G], hz[PHONG__G];
                 for (g = 0; g < ng; g++) {
                     hx[g] = lx[g] + vx[g];
@@ -2799,7 +2799,6 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     sh.ka_ia = phong_scale(env->ambient, mat->ka);
     sh.ambient = phong_add(phong_mul(mat->cd, sh.ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
     sh.kd = mat->kd;
-    sh.blinn = sh.surf.blinn;
     sh.two_sided = env->two_sided != 0;
     sh.powi = phong__powi_ok(mat->m);
     sh.powi_e = sh.powi ? (unsigned)mat->m : 0u;
@@ -2809,7 +2808,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         need |= PHONG__F_SPEC;
     if (env->viewer == PHONG_VIEWER_LOCAL)
         need |= PHONG__F_LOCAL;
-    if (sh.blinn && (need & PHONG__F_SPEC))
+    if (sh.surf.blinn && (need & PHONG__F_SPEC))
         need |= PHONG__F_BLINN;
     if (sh.two_sided)
         need |= PHONG__F_TWO_SIDED;
