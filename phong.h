@@ -50,6 +50,13 @@
  *   PHONG_NO_SPOT, PHONG_NO_CONE, PHONG_NO_ATTENUATION
  *                         drop that light feature: the field stays in
  *                         phong_light but is ignored, and its code is gone.
+ *   PHONG_NO_SIMD         per-pixel lighting in plain C instead of GCC/Clang
+ *                         vector extensions (the same equation; results
+ *                         agree within a few float ulps).
+ *   Each draw picks a kernel specialised for what its scene needs; all give
+ *   the same bits as the general one (PHONG_GENERIC forces it), as long as
+ *   the compiler does not contract a*b+c into FMA differently per kernel
+ *   (GCC in ISO C mode and default flags never does).
  *
  * CONVENTIONS
  *   - Right-handed world and eye space; the camera looks down -Z in eye space.
