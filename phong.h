@@ -43,8 +43,9 @@
  *   PHONG_STATIC          all functions static.
  *   PHONG_MALLOC(n), PHONG_FREE(p)
  *                         allocator used by the few functions that allocate
- *                         (target_create, mesh generators, mesh normals,
- *                         read_ppm). Define both or neither.
+ *                         (target_create, mesh generators and normals,
+ *                         phong_draw without scratch memory, the PPM/PFM
+ *                         writers and reader). Define both or neither.
  *   PHONG_NO_RASTER       lighting only: no targets, meshes or phong_draw.
  *   PHONG_NO_STDIO        no file I/O (PPM/PFM read and write).
  *   PHONG_NO_SPOT, PHONG_NO_CONE, PHONG_NO_ATTENUATION
