@@ -153,18 +153,12 @@ static double lcg_unit(uint32_t *s) { /* [0, 1) */
 
 /* ---- coverage: the top-left rule ------------------------------------------------------------ */
 
-/* Vertices on pixel corners: the diagonal x = y of the 5x5 square passes exactly through the
- * centres (i + 0.5, i + 0.5). In y-down screen space, A = (0,0),(5,0),(5,5) is the part with
- * x >= y: the diagonal is A's LEFT edge (A's interior is to its right), so A takes the 5
- * diagonal centres: A covers x >= y, 5 + 4 + 3 + 2 + 1 = 15 pixels. B = (0,0),(5,5),(0,5) is
- * x <= y, the diagonal is B's RIGHT edge (excluded): x < y, 0 + 1 + 2 + 3 + 4 = 10 pixels.
- * No centre lies on the other edges (x = 5, y = 0, x = 0, y = 5 are pixel boundaries). */
-static void test_fill_rule_corner_vertices(void **state) {
-    const double a[6] = {0, 0, 5, 0, 5, 5}, b[6] = {0, 0, 5, 5, 0, 5};
+/* Triangles a and b split the 5x5 square along x = y: a must cover x >= y
+ * (15 pixels), b x < y (10), together the square exactly once, nothing else. */
+static void check_diagonal_split(const double a[6], const double b[6]) {
     phong_target t;
     unsigned char ma[256], mb[256];
     int x, y;
-    (void)state;
     target_make(&t, 16, 16);
     assert_int_equal(cover_px_tri(&t, a, ma), 15);
     assert_int_equal(cover_px_tri(&t, b, mb), 10);
@@ -178,6 +172,18 @@ static void test_fill_rule_corner_vertices(void **state) {
     phong_target_destroy(&t);
 }
 
+/* Vertices on pixel corners: the diagonal x = y of the 5x5 square passes exactly through the
+ * centres (i + 0.5, i + 0.5). In y-down screen space, A = (0,0),(5,0),(5,5) is the part with
+ * x >= y: the diagonal is A's LEFT edge (A's interior is to its right), so A takes the 5
+ * diagonal centres: A covers x >= y, 5 + 4 + 3 + 2 + 1 = 15 pixels. B = (0,0),(5,5),(0,5) is
+ * x <= y, the diagonal is B's RIGHT edge (excluded): x < y, 0 + 1 + 2 + 3 + 4 = 10 pixels.
+ * No centre lies on the other edges (x = 5, y = 0, x = 0, y = 5 are pixel boundaries). */
+static void test_fill_rule_corner_vertices(void **state) {
+    const double a[6] = {0, 0, 5, 0, 5, 5}, b[6] = {0, 0, 5, 5, 0, 5};
+    (void)state;
+    check_diagonal_split(a, b);
+}
+
 /* Vertices ON pixel centres: A = (.5,.5),(5.5,.5),(5.5,5.5), B = (.5,.5),(5.5,5.5),(.5,5.5).
  * Now every edge passes through centres. A: top edge y = .5 is horizontal with the interior
  * below -> included (row 0); right edge x = 5.5 excluded (column 5); diagonal x = y is A's left
@@ -188,21 +194,8 @@ static void test_fill_rule_corner_vertices(void **state) {
  * Together: the 5x5 square [0,5)^2 exactly once. */
 static void test_fill_rule_centre_vertices(void **state) {
     const double a[6] = {0.5, 0.5, 5.5, 0.5, 5.5, 5.5}, b[6] = {0.5, 0.5, 5.5, 5.5, 0.5, 5.5};
-    phong_target t;
-    unsigned char ma[256], mb[256];
-    int x, y;
     (void)state;
-    target_make(&t, 16, 16);
-    assert_int_equal(cover_px_tri(&t, a, ma), 15);
-    assert_int_equal(cover_px_tri(&t, b, mb), 10);
-    for (y = 0; y < 16; y++)
-        for (x = 0; x < 16; x++) {
-            int i = y * 16 + x, in = x < 5 && y < 5;
-            assert_int_equal(ma[i], in && x >= y);
-            assert_int_equal(mb[i], in && x < y);
-            assert_int_equal(ma[i] + mb[i], in);
-        }
-    phong_target_destroy(&t);
+    check_diagonal_split(a, b);
 }
 
 /* A single vertex exactly on the centre of pixel (4, 4): the tip of a triangle pointing in
