@@ -508,6 +508,63 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                                 const phong_lighting *env, const phong_render *r,
                                 phong_stats *stats);
 
+/* Staged draws, for the caller's threads. phong_draw runs validate -> prepare
+ * -> vertex stage -> triangle setup -> tile raster on the calling thread; a
+ * job runs the same stages as separate calls that threads can share:
+ *
+ *   phong_job_begin      validate and prepare (one thread)
+ *   phong_job_vertices   part k of the vertex stage, k < parts
+ *   phong_job_triangles  part k of triangle setup and binning to tiles
+ *   phong_job_tile       rasterize tile i, i < phong_job_tile_count()
+ *   phong_job_end        add the counters to *stats, free what begin allocated
+ *
+ * Every phong_job_vertices call must finish before any phong_job_triangles
+ * call starts, and all of those before any phong_job_tile (a barrier between
+ * the phases). Within a phase the calls take different parts or tiles and
+ * may run on any thread in any order. The pixels are bit-identical to
+ * phong_draw's for every tile size, part count, tile order and thread count.
+ * Several jobs into one target compose: run tile i of each job in
+ * submission order (tiles of different index are independent), and the
+ * result is that of the draws one after another. Tiles cover the whole
+ * target in rows of tiles_x = ceil(width / tile_width); tile i is column
+ * i % tiles_x, row i / tiles_x. The library starts no thread; the README and
+ * examples/bench.c show a pthreads frame loop. */
+#define PHONG_MAX_PARTS 1024
+
+/* How a job is split. Zero-initialised: one tile (the whole target), one
+ * part, working memory allocated by phong_job_begin. */
+typedef struct phong_job_desc {
+    int tile_width, tile_height; /* pixels; 0 or more than the target: the target's size */
+    int parts; /* ranges of vertices and of triangles, 1..PHONG_MAX_PARTS; 0 = 1 */
+    /* Optional caller-owned memory of phong_job_bytes() bytes, aligned as
+     * malloc aligns; the job lives in it until phong_job_end. When it is
+     * NULL or too small, phong_job_begin allocates its own. */
+    void *memory;
+    size_t memory_bytes;
+} phong_job_desc;
+
+typedef struct phong_job phong_job; /* opaque */
+
+/* Working memory of a job drawing mesh into t with light_count lights, split
+ * as d says (vertices, lights, bins: about 80 bytes a vertex and 14 a
+ * triangle). A mesh without normals under Gouraud or Phong shading needs
+ * its normals made, which allocates in phong_job_begin. 0 for invalid input. */
+PHONGDEF size_t phong_job_bytes(const phong_target *t, const phong_mesh *mesh, int light_count,
+                                const phong_job_desc *d);
+/* Validates every argument as phong_draw does (nothing is written on error)
+ * and prepares the draw; *job is NULL on error. */
+PHONGDEF phong_error phong_job_begin(phong_job **job, phong_target *t, const phong_mesh *mesh,
+                                     const phong_material *mat, const phong_lighting *env,
+                                     const phong_render *r, const phong_job_desc *d);
+PHONGDEF int phong_job_tile_count(const phong_job *job);
+PHONGDEF int phong_job_part_count(const phong_job *job);
+/* PHONG_ERROR_INVALID_ARGUMENT for a NULL job or a part or tile out of range. */
+PHONGDEF phong_error phong_job_vertices(phong_job *job, int part);
+PHONGDEF phong_error phong_job_triangles(phong_job *job, int part);
+PHONGDEF phong_error phong_job_tile(phong_job *job, int tile);
+/* Adds the job's counters to *stats (may be NULL); the job is gone afterwards. */
+PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats);
+
 #ifndef PHONG_NO_STDIO
 /* Writes P6 (8-bit RGB) from rgba8, or from rgb saturated if there is no
  * rgba8. Writes to a temporary name and renames, so no partial file is
@@ -2688,32 +2745,21 @@ PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count
     return nv * sizeof(phong__vx) + nl * sizeof(phong__plight) + 1;
 }
 
-PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
-                                const phong_lighting *env, const phong_render *r,
-                                phong_stats *stats) {
-    phong_render rs;
-    phong_mat4 model, view, proj, mv, mvp, nm;
-    phong_mesh tmp;
-    const phong_mesh *me = mesh;
-    phong__shader sh;
-    phong__ctx ctx;
-    phong__vx *vx = NULL;
-    phong__plight *pl = NULL;
-    phong__span_fn span;
-    phong_stats st;
-    phong_error e;
-    int mode, i, na, owned = 0, mv_affine;
-    unsigned need = 0;
-    size_t bytes;
+/* ---- draw: validate ------------------------------------------------------------
+ * Every argument is checked once, before anything is written. *rs receives the
+ * render state with the whole-target scissor resolved. */
 
-    memset(&st, 0, sizeof st);
-    memset(&tmp, 0, sizeof tmp);
+PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *mesh,
+                                      const phong_material *mat, const phong_lighting *env,
+                                      const phong_render *r, phong_render *rs) {
+    phong_error e;
+    int i;
     if (!t || !mesh || !mat || !env)
         return PHONG_ERROR_INVALID_ARGUMENT;
     if (r)
-        rs = *r;
+        *rs = *r;
     else
-        memset(&rs, 0, sizeof rs);
+        memset(rs, 0, sizeof *rs);
     if (!phong__size_ok(t->width, t->height))
         return PHONG_ERROR_BAD_SIZE;
     if (mesh->vertex_count < 0 || mesh->triangle_count < 0 ||
@@ -2721,72 +2767,98 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         (mesh->triangle_count > 0 && !mesh->indices) || mesh->vertex_count > (1 << 26) ||
         mesh->triangle_count > (1 << 26))
         return PHONG_ERROR_INVALID_ARGUMENT;
-    if ((unsigned)rs.shading > (unsigned)PHONG_SHADING_PHONG ||
-        (unsigned)rs.cull > (unsigned)PHONG_CULL_FRONT ||
-        (rs.flags & ~(PHONG_AFFINE | PHONG_NO_DEPTH_TEST | PHONG_NO_DEPTH_WRITE | PHONG_GENERIC)))
+    if ((unsigned)rs->shading > (unsigned)PHONG_SHADING_PHONG ||
+        (unsigned)rs->cull > (unsigned)PHONG_CULL_FRONT ||
+        (rs->flags & ~(PHONG_AFFINE | PHONG_NO_DEPTH_TEST | PHONG_NO_DEPTH_WRITE | PHONG_GENERIC)))
         return PHONG_ERROR_INVALID_ARGUMENT;
     e = phong_lighting_validate(env, mat);
     if (e != PHONG_OK)
         return e;
-    model = phong__mat_is_zero(&rs.model) ? phong_mat4_identity() : rs.model;
-    view = phong__mat_is_zero(&rs.view) ? phong_mat4_identity() : rs.view;
-    proj = phong__mat_is_zero(&rs.projection) ? phong_mat4_identity() : rs.projection;
-    if (!phong__mat_finite(&model) || !phong__mat_finite(&view) || !phong__mat_finite(&proj))
+    if (!phong__mat_finite(&rs->model) || !phong__mat_finite(&rs->view) ||
+        !phong__mat_finite(&rs->projection))
         return PHONG_ERROR_NON_FINITE;
-    if (rs.x0 == 0 && rs.y0 == 0 && rs.x1 == 0 && rs.y1 == 0) {
-        rs.x1 = t->width;
-        rs.y1 = t->height;
+    if (rs->x0 == 0 && rs->y0 == 0 && rs->x1 == 0 && rs->y1 == 0) {
+        rs->x1 = t->width;
+        rs->y1 = t->height;
     }
-    if (rs.x0 < 0 || rs.y0 < 0 || rs.x1 > t->width || rs.y1 > t->height || rs.x0 > rs.x1 ||
-        rs.y0 > rs.y1)
+    if (rs->x0 < 0 || rs->y0 < 0 || rs->x1 > t->width || rs->y1 > t->height || rs->x0 > rs->x1 ||
+        rs->y0 > rs->y1)
         return PHONG_ERROR_INVALID_ARGUMENT;
     for (i = 0; i < 3 * mesh->triangle_count; i++)
         if (mesh->indices[i] >= (unsigned)mesh->vertex_count)
             return PHONG_ERROR_BAD_INDEX;
-    if (mesh->triangle_count == 0 || rs.x0 == rs.x1 || rs.y0 == rs.y1) {
-        if (stats)
-            stats->triangles += mesh->triangle_count;
-        return PHONG_OK;
-    }
-    mode = rs.shading == PHONG_SHADING_FLAT      ? PHONG__MODE_FLAT
-           : rs.shading == PHONG_SHADING_GOURAUD ? PHONG__MODE_GOURAUD
-                                                 : PHONG__MODE_PHONG;
-    mv = phong_mat4_mul(view, model);
-    mvp = phong_mat4_mul(proj, mv);
-    mv_affine = mv.m[3] == 0.0f && mv.m[7] == 0.0f && mv.m[11] == 0.0f && mv.m[15] == 1.0f;
-    if (!phong_mat4_inverse(mv, &nm)) {
-        if (mode != PHONG__MODE_FLAT)
+    return PHONG_OK;
+}
+
+/* A draw with no triangle or an empty scissor writes nothing. */
+static inline int phong__draw_is_empty(const phong_mesh *mesh, const phong_render *rs) {
+    return mesh->triangle_count == 0 || rs->x0 == rs->x1 || rs->y0 == rs->y1;
+}
+
+/* ---- draw: prepare ---------------------------------------------------------------
+ * Matrices, the mesh's normals, the lights in eye space, what the scene needs
+ * (the feature mask), the span kernel for it and the shader constants: worked
+ * out once per draw and only read afterwards, so later stages can share it. */
+
+typedef struct phong__prep {
+    phong_target *t;
+    const phong_mesh *mesh; /* the mesh drawn: with vertex normals when the mode needs them */
+    phong_mesh tmp;         /* mean-rule normals made for a mesh without them */
+    phong_render rs;        /* the render state, defaults resolved */
+    phong_mat4 view, mv, mvp, nm;
+    phong_vec3 cd; /* the material's Cd */
+    int mv_affine, mode, na;
+    phong__shader sh;
+    phong__span_fn span;
+    phong__vx *vx; /* the vertex stage's output, one per vertex of mesh */
+} phong__prep;
+
+/* Matrices, shading mode, and the mesh to draw. On error nothing is left allocated. */
+PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
+                                              const phong_mesh *mesh, const phong_render *rs) {
+    phong_mat4 model, proj, inv;
+    phong_error e;
+    memset(p, 0, sizeof *p);
+    p->t = t;
+    p->mesh = mesh;
+    p->rs = *rs;
+    p->mode = rs->shading == PHONG_SHADING_FLAT      ? PHONG__MODE_FLAT
+              : rs->shading == PHONG_SHADING_GOURAUD ? PHONG__MODE_GOURAUD
+                                                     : PHONG__MODE_PHONG;
+    p->na = p->mode == PHONG__MODE_FLAT ? 0 : p->mode == PHONG__MODE_GOURAUD ? 3 : 9;
+    model = phong__mat_is_zero(&rs->model) ? phong_mat4_identity() : rs->model;
+    p->view = phong__mat_is_zero(&rs->view) ? phong_mat4_identity() : rs->view;
+    proj = phong__mat_is_zero(&rs->projection) ? phong_mat4_identity() : rs->projection;
+    p->mv = phong_mat4_mul(p->view, model);
+    p->mvp = phong_mat4_mul(proj, p->mv);
+    p->mv_affine =
+        p->mv.m[3] == 0.0f && p->mv.m[7] == 0.0f && p->mv.m[11] == 0.0f && p->mv.m[15] == 1.0f;
+    if (!phong_mat4_inverse(p->mv, &inv)) {
+        if (p->mode != PHONG__MODE_FLAT)
             return PHONG_ERROR_INVALID_ARGUMENT; /* normals need an invertible model-view */
-        nm = phong_mat4_identity();
+        inv = phong_mat4_identity();
     }
-    nm = phong_mat4_transpose(nm);
-    if (mode != PHONG__MODE_FLAT && !mesh->normals) {
-        e = phong__mesh_normals(mesh, &tmp, PHONG_NORMALS_MEAN, 0.0f, 1);
+    p->nm = phong_mat4_transpose(inv);
+    if (p->mode != PHONG__MODE_FLAT && !mesh->normals) {
+        e = phong__mesh_normals(mesh, &p->tmp, PHONG_NORMALS_MEAN, 0.0f, 1);
         if (e != PHONG_OK)
             return e;
-        me = &tmp;
+        p->mesh = &p->tmp;
     }
+    return PHONG_OK;
+}
 
-    /* working memory: transformed vertices, then the eye-space lights */
-    bytes = phong_draw_scratch_bytes(me, env->light_count);
-    if (rs.scratch && rs.scratch_bytes >= bytes && (uintptr_t)rs.scratch % sizeof(double) == 0) {
-        vx = (phong__vx *)rs.scratch;
-    } else {
-        vx = (phong__vx *)PHONG_MALLOC(bytes);
-        owned = 1;
-    }
-    if (!vx) {
-        phong_mesh_free(&tmp);
-        return PHONG_ERROR_OUT_OF_MEMORY;
-    }
-    pl = (phong__plight *)(void *)(vx + me->vertex_count);
-
-    /* lights to eye space, and what the scene needs */
+/* Lights to eye space (into pl), the feature mask, shader constants, kernel. */
+PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
+                                      const phong_lighting *env, phong__plight *pl) {
+    phong__shader *sh = &p->sh;
+    unsigned need = 0;
+    int i;
     for (i = 0; i < env->light_count; i++) {
         phong_light L = env->lights[i];
-        L.direction = phong_mat4_direction(view, L.direction);
-        L.position = phong_mat4_point(view, L.position);
-        L.axis = phong_mat4_direction(view, L.axis);
+        L.direction = phong_mat4_direction(p->view, L.direction);
+        L.position = phong_mat4_point(p->view, L.position);
+        L.axis = phong_mat4_direction(p->view, L.axis);
         pl[i] = phong__prepare_light(&L);
         if (pl[i].positional) {
             need |= PHONG__F_POS;
@@ -2796,53 +2868,72 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                 need |= PHONG__F_ATTEN;
         }
     }
-    memset(&sh, 0, sizeof sh);
-    sh.lights = pl;
-    sh.light_count = env->light_count;
+    memset(sh, 0, sizeof *sh);
+    p->cd = mat->cd;
+    sh->lights = pl;
+    sh->light_count = env->light_count;
     /* adding +0 turns a -0 input into +0, so every kernel stores the same zero */
-    sh.surf.kd_cd = phong_add(phong_scale(mat->cd, mat->kd), phong_v3(0.0f, 0.0f, 0.0f));
-    sh.surf.ks_cs = phong_add(phong_scale(mat->cs, mat->ks), phong_v3(0.0f, 0.0f, 0.0f));
-    sh.surf.m = mat->m;
-    sh.surf.blinn = env->specular == PHONG_SPECULAR_BLINN;
-    sh.ka_ia = phong_scale(env->ambient, mat->ka);
-    sh.ambient = phong_add(phong_mul(mat->cd, sh.ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
-    sh.kd = mat->kd;
-    sh.two_sided = env->two_sided != 0;
-    sh.powi = phong__powi_ok(mat->m);
-    sh.powi_e = sh.powi ? (unsigned)mat->m : 0u;
+    sh->surf.kd_cd = phong_add(phong_scale(mat->cd, mat->kd), phong_v3(0.0f, 0.0f, 0.0f));
+    sh->surf.ks_cs = phong_add(phong_scale(mat->cs, mat->ks), phong_v3(0.0f, 0.0f, 0.0f));
+    sh->surf.m = mat->m;
+    sh->surf.blinn = env->specular == PHONG_SPECULAR_BLINN;
+    sh->ka_ia = phong_scale(env->ambient, mat->ka);
+    sh->ambient = phong_add(phong_mul(mat->cd, sh->ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
+    sh->kd = mat->kd;
+    sh->two_sided = env->two_sided != 0;
+    sh->powi = phong__powi_ok(mat->m);
+    sh->powi_e = sh->powi ? (unsigned)mat->m : 0u;
     /* a hair above FLT_MIN^(1/m), so that every kept power is a normal float */
-    sh.pow_floor = sh.powi ? powf(FLT_MIN, 1.0f / mat->m) * 1.0001f : 0.0f;
-    if (sh.surf.ks_cs.x != 0.0f || sh.surf.ks_cs.y != 0.0f || sh.surf.ks_cs.z != 0.0f)
+    sh->pow_floor = sh->powi ? powf(FLT_MIN, 1.0f / mat->m) * 1.0001f : 0.0f;
+    if (sh->surf.ks_cs.x != 0.0f || sh->surf.ks_cs.y != 0.0f || sh->surf.ks_cs.z != 0.0f)
         need |= PHONG__F_SPEC;
     if (env->viewer == PHONG_VIEWER_LOCAL)
         need |= PHONG__F_LOCAL;
-    if (sh.surf.blinn && (need & PHONG__F_SPEC))
+    if (sh->surf.blinn && (need & PHONG__F_SPEC))
         need |= PHONG__F_BLINN;
-    if (sh.two_sided)
+    if (sh->two_sided)
         need |= PHONG__F_TWO_SIDED;
-    if (me->colors)
+    if (p->mesh->colors)
         need |= PHONG__F_VCOLOR;
-    sh.feat = need;
+    sh->feat = need;
+    if (p->mode == PHONG__MODE_FLAT)
+        p->span = phong__span_flat;
+    else if (p->mode == PHONG__MODE_GOURAUD)
+        p->span = phong__span_gouraud;
+    else
+        p->span =
+            (p->rs.flags & PHONG_GENERIC) ? phong__span_phong_7 : phong__pick_phong_kernel(need);
+}
 
-    /* vertex stage */
-    for (i = 0; i < me->vertex_count; i++) {
-        phong__vx *o = &vx[i];
+/* ---- draw: vertex stage ----------------------------------------------------------
+ * Per vertex: clip and eye position, the eye-space normal (inverse transpose),
+ * Gouraud lighting, the outcode and, inside the view volume, the snapped
+ * screen position. Vertices are independent, so any split into ranges gives
+ * the same records. */
+
+PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
+    const phong_mesh *me = pp->mesh;
+    const float *m = pp->mvp.m, *mv = pp->mv.m;
+    const int mode = pp->mode;
+    int i;
+    for (i = first; i < last; i++) {
+        phong__vx *o = &pp->vx[i];
         phong_vec3 p = me->positions[i], pe, n, col;
-        const float *m = mvp.m;
+        double pd[4];
         float fin;
         int ok;
         o->clip[0] = m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12];
         o->clip[1] = m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13];
         o->clip[2] = m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14];
         o->clip[3] = m[3] * p.x + m[7] * p.y + m[11] * p.z + m[15];
-        pe = phong_v3(mv.m[0] * p.x + mv.m[4] * p.y + mv.m[8] * p.z + mv.m[12],
-                      mv.m[1] * p.x + mv.m[5] * p.y + mv.m[9] * p.z + mv.m[13],
-                      mv.m[2] * p.x + mv.m[6] * p.y + mv.m[10] * p.z + mv.m[14]);
-        if (!mv_affine)
-            pe = phong_mat4_point(mv, p);
-        n = me->normals && mode != PHONG__MODE_FLAT ? phong_mat4_direction(nm, me->normals[i])
+        pe = phong_v3(mv[0] * p.x + mv[4] * p.y + mv[8] * p.z + mv[12],
+                      mv[1] * p.x + mv[5] * p.y + mv[9] * p.z + mv[13],
+                      mv[2] * p.x + mv[6] * p.y + mv[10] * p.z + mv[14]);
+        if (!pp->mv_affine)
+            pe = phong_mat4_point(pp->mv, p);
+        n = me->normals && mode != PHONG__MODE_FLAT ? phong_mat4_direction(pp->nm, me->normals[i])
                                                     : phong_v3(0.0f, 0.0f, 0.0f);
-        col = me->colors ? me->colors[i] : mat->cd;
+        col = me->colors ? me->colors[i] : pp->cd;
         /* x - x is 0 for finite x and NaN otherwise, and a NaN survives the sum.
          * A non-finite position shows in clip (Inf * 0 is NaN too). */
         fin = (o->clip[0] - o->clip[0]) + (o->clip[1] - o->clip[1]) + (o->clip[2] - o->clip[2]) +
@@ -2852,7 +2943,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         if (mode != PHONG__MODE_FLAT)
             n = phong_normalize(n);
         if (ok && mode == PHONG__MODE_GOURAUD)
-            col = phong__shade_eye(&sh, pe, n, col);
+            col = phong__shade_eye(&pp->sh, pe, n, col);
         if (mode == PHONG__MODE_GOURAUD) /* the lit colour is all a Gouraud span needs */
             pe = col;
         o->a[0] = pe.x;
@@ -2864,131 +2955,544 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         o->a[6] = col.x;
         o->a[7] = col.y;
         o->a[8] = col.z;
-        {
-            double pd[4];
-            pd[0] = o->clip[0];
-            pd[1] = o->clip[1];
-            pd[2] = o->clip[2];
-            pd[3] = o->clip[3];
-            o->code = ok ? phong__outcode(pd) : PHONG__NONFINITE;
-            if (o->code == 0)
-                phong__to_screen(t, pd, o->a, &o->s);
-        }
+        pd[0] = o->clip[0];
+        pd[1] = o->clip[1];
+        pd[2] = o->clip[2];
+        pd[3] = o->clip[3];
+        o->code = ok ? phong__outcode(pd) : PHONG__NONFINITE;
+        if (o->code == 0)
+            phong__to_screen(pp->t, pd, o->a, &o->s);
     }
+}
 
-    memset(&ctx, 0, sizeof ctx);
-    ctx.t = t;
-    ctx.sh = &sh;
-    ctx.x0 = rs.x0;
-    ctx.y0 = rs.y0;
-    ctx.x1 = rs.x1;
-    ctx.y1 = rs.y1;
-    ctx.affine = (rs.flags & PHONG_AFFINE) != 0;
-    ctx.depth_test = !(rs.flags & PHONG_NO_DEPTH_TEST);
-    ctx.depth_write = !(rs.flags & PHONG_NO_DEPTH_WRITE);
-    if (mode == PHONG__MODE_FLAT) {
-        span = phong__span_flat;
-        na = 0;
-    } else if (mode == PHONG__MODE_GOURAUD) {
-        span = phong__span_gouraud;
-        na = 3;
-    } else {
-        span = (rs.flags & PHONG_GENERIC) ? phong__span_phong_7 : phong__pick_phong_kernel(need);
-        na = 9;
-    }
+/* ---- draw: triangle setup ---------------------------------------------------------
+ * Per triangle: the outcodes choose between the cached screen vertices and
+ * clipping; then culling and degenerate rejection for each piece of the
+ * (clipped) polygon, a fan from its first vertex. What comes out depends on
+ * that triangle alone, so setup can run on any range, any number of times. */
 
-    /* triangles */
-    for (i = 0; i < me->triangle_count; i++) {
-        const unsigned *q = me->indices + 3 * (size_t)i;
-        const phong__vx *tv[3];
-        const phong__sv *sv[3];
-        unsigned all, any;
-        int k, drawn = 0, culled = 0, pieces;
-        tv[0] = &vx[q[0]];
-        tv[1] = &vx[q[1]];
-        tv[2] = &vx[q[2]];
-        all = tv[0]->code & tv[1]->code & tv[2]->code;
-        any = tv[0]->code | tv[1]->code | tv[2]->code;
-        if (any & PHONG__NONFINITE) {
-            st.non_finite++;
-            continue;
-        }
-        if (all) {
-            st.clipped++;
-            continue;
-        }
-        if (!any) { /* the common case: every vertex inside, screen positions cached */
-            int64_t area;
-            sv[0] = &tv[0]->s;
-            sv[1] = &tv[1]->s;
-            sv[2] = &tv[2]->s;
-            area = phong__area(sv[0], sv[1], sv[2]);
-            if (area == 0) {
-                st.degenerate++;
-            } else if ((rs.cull == PHONG_CULL_BACK && area > 0) ||
-                       (rs.cull == PHONG_CULL_FRONT && area < 0)) {
-                st.culled++;
-            } else {
-                phong__raster(&ctx, sv, area, na, span, mode == PHONG__MODE_FLAT ? tv : NULL);
-            }
-            continue;
-        }
-        {
-            phong__cv poly[9];
-            phong__sv cs[9];
-            int nv;
-            for (k = 0; k < 3; k++) {
-                int c4;
-                for (c4 = 0; c4 < 4; c4++)
-                    poly[k].p[c4] = tv[k]->clip[c4];
-                memcpy(poly[k].a, tv[k]->a, sizeof poly[k].a);
-            }
-            nv = phong__clip(poly, 3, any & ((1u << PHONG__PLANES) - 1u), PHONG__MAX_VARY);
-            for (k = 0; k < nv; k++) {
-                if (!(poly[k].p[3] > 0.0))
-                    break; /* a degenerate projection: nothing with w <= 0 is divided */
-                phong__to_screen(t, poly[k].p, poly[k].a, &cs[k]);
-            }
-            if (k < nv || nv < 3) {
-                st.clipped++;
-                continue;
-            }
-            for (pieces = 1; pieces + 1 < nv; pieces++) {
-                int64_t area;
-                sv[0] = &cs[0];
-                sv[1] = &cs[pieces];
-                sv[2] = &cs[pieces + 1];
-                area = phong__area(sv[0], sv[1], sv[2]);
-                if (area == 0)
-                    continue;
-                if ((rs.cull == PHONG_CULL_BACK && area > 0) ||
-                    (rs.cull == PHONG_CULL_FRONT && area < 0)) {
-                    culled = 1;
-                    continue;
-                }
-                drawn = 1;
-                phong__raster(&ctx, sv, area, na, span, mode == PHONG__MODE_FLAT ? tv : NULL);
-            }
-            if (!drawn && culled)
-                st.culled++;
-            else if (!drawn)
-                st.degenerate++;
-        }
+#define PHONG__T_DRAWN      0
+#define PHONG__T_NONFINITE  1
+#define PHONG__T_CLIPPED    2
+#define PHONG__T_CULLED     3
+#define PHONG__T_DEGENERATE 4
+
+typedef struct phong__poly {
+    const phong__vx *facet[3]; /* the mesh triangle's vertices (flat colour) */
+    const phong__sv *v[9];     /* the screen polygon */
+    int64_t area[7];           /* doubled area of piece (v0, v[k+1], v[k+2]); 0: not drawn */
+    int n;
+    phong__cv cv[9]; /* clipping's vertices and the screen positions made from them */
+    phong__sv cs[9];
+} phong__poly;
+
+static inline int phong__culled(const phong_render *rs, int64_t area) {
+    return (rs->cull == PHONG_CULL_BACK && area > 0) || (rs->cull == PHONG_CULL_FRONT && area < 0);
+}
+
+/* A triangle with some vertex outside the view volume: clip, then snap. */
+PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__poly *o) {
+    int k, nv, drawn = 0, culled = 0;
+    for (k = 0; k < 3; k++) {
+        int c4;
+        for (c4 = 0; c4 < 4; c4++)
+            o->cv[k].p[c4] = o->facet[k]->clip[c4];
+        memcpy(o->cv[k].a, o->facet[k]->a, sizeof o->cv[k].a);
     }
-    st.triangles = me->triangle_count;
+    nv = phong__clip(o->cv, 3, any & ((1u << PHONG__PLANES) - 1u), PHONG__MAX_VARY);
+    for (k = 0; k < nv; k++) {
+        if (!(o->cv[k].p[3] > 0.0))
+            break; /* a degenerate projection: nothing with w <= 0 is divided */
+        phong__to_screen(p->t, o->cv[k].p, o->cv[k].a, &o->cs[k]);
+        o->v[k] = &o->cs[k];
+    }
+    if (k < nv || nv < 3)
+        return PHONG__T_CLIPPED;
+    o->n = nv;
+    for (k = 0; k + 2 < nv; k++) {
+        int64_t area = phong__area(o->v[0], o->v[k + 1], o->v[k + 2]);
+        if (area != 0 && phong__culled(&p->rs, area)) {
+            culled = 1;
+            area = 0;
+        }
+        drawn |= area != 0;
+        o->area[k] = area;
+    }
+    return drawn ? PHONG__T_DRAWN : culled ? PHONG__T_CULLED : PHONG__T_DEGENERATE;
+}
+
+/* Triangle i: its fate (PHONG__T_*), and when drawn, the polygon in *o. */
+static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly *o) {
+    const unsigned *q = p->mesh->indices + 3 * (size_t)i;
+    unsigned all, any;
+    o->facet[0] = &p->vx[q[0]];
+    o->facet[1] = &p->vx[q[1]];
+    o->facet[2] = &p->vx[q[2]];
+    all = o->facet[0]->code & o->facet[1]->code & o->facet[2]->code;
+    any = o->facet[0]->code | o->facet[1]->code | o->facet[2]->code;
+    if (any & PHONG__NONFINITE)
+        return PHONG__T_NONFINITE;
+    if (all)
+        return PHONG__T_CLIPPED;
+    if (any)
+        return phong__setup_clipped(p, any, o);
+    /* the common case: every vertex inside, screen positions cached */
+    o->v[0] = &o->facet[0]->s;
+    o->v[1] = &o->facet[1]->s;
+    o->v[2] = &o->facet[2]->s;
+    o->n = 3;
+    o->area[0] = phong__area(o->v[0], o->v[1], o->v[2]);
+    if (o->area[0] == 0)
+        return PHONG__T_DEGENERATE;
+    if (phong__culled(&p->rs, o->area[0]))
+        return PHONG__T_CULLED;
+    return PHONG__T_DRAWN;
+}
+
+static inline void phong__count_fate(phong_stats *st, int fate) {
+    st->non_finite += fate == PHONG__T_NONFINITE;
+    st->clipped += fate == PHONG__T_CLIPPED;
+    st->culled += fate == PHONG__T_CULLED;
+    st->degenerate += fate == PHONG__T_DEGENERATE;
+}
+
+/* The pixels whose centres the polygon's bounding box holds, within the
+ * scissor: [b[0], b[2]) x [b[1], b[3]); 0 when there are none. The span
+ * ends of phong__raster never leave this box. */
+static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, int b[4]) {
+    int32_t x0 = o->v[0]->x, x1 = x0, y0 = o->v[0]->y, y1 = y0;
+    int k;
+    for (k = 1; k < o->n; k++) {
+        x0 = o->v[k]->x < x0 ? o->v[k]->x : x0;
+        x1 = o->v[k]->x > x1 ? o->v[k]->x : x1;
+        y0 = o->v[k]->y < y0 ? o->v[k]->y : y0;
+        y1 = o->v[k]->y > y1 ? o->v[k]->y : y1;
+    }
+    b[0] = phong__clampi(phong__first_row(x0), rs->x0, rs->x1);
+    b[1] = phong__clampi(phong__first_row(y0), rs->y0, rs->y1);
+    b[2] = phong__clampi(phong__first_row(x1), rs->x0, rs->x1);
+    b[3] = phong__clampi(phong__first_row(y1), rs->y0, rs->y1);
+    return b[0] < b[2] && b[1] < b[3];
+}
+
+/* ---- draw: tile raster -----------------------------------------------------------
+ * Rasterizes set-up polygons inside one scissor rectangle (a tile, or the
+ * whole draw). Planes are evaluated at each pixel centre, so a pixel's bits
+ * do not depend on the rectangle it was drawn in. */
+
+static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, int x0, int y0, int x1,
+                                   int y1) {
+    memset(c, 0, sizeof *c);
+    c->t = p->t;
+    c->sh = &p->sh;
+    c->x0 = x0;
+    c->y0 = y0;
+    c->x1 = x1;
+    c->y1 = y1;
+    c->affine = (p->rs.flags & PHONG_AFFINE) != 0;
+    c->depth_test = !(p->rs.flags & PHONG_NO_DEPTH_TEST);
+    c->depth_write = !(p->rs.flags & PHONG_NO_DEPTH_WRITE);
+}
+
+static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o) {
+    const phong__vx *const *facet = p->mode == PHONG__MODE_FLAT ? o->facet : NULL;
+    int k;
+    for (k = 0; k + 2 < o->n; k++)
+        if (o->area[k] != 0) {
+            const phong__sv *sv[3];
+            sv[0] = o->v[0];
+            sv[1] = o->v[k + 1];
+            sv[2] = o->v[k + 2];
+            phong__raster(c, sv, o->area[k], p->na, p->span, facet);
+        }
+}
+
+static inline void phong__add_stats(phong_stats *to, const phong_stats *st) {
+    if (!to)
+        return;
+    to->triangles += st->triangles;
+    to->culled += st->culled;
+    to->clipped += st->clipped;
+    to->degenerate += st->degenerate;
+    to->non_finite += st->non_finite;
+    to->pixels += st->pixels;
+}
+
+/* ---- draw: the whole draw on one thread --------------------------------------------- */
+
+PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
+                                const phong_lighting *env, const phong_render *r,
+                                phong_stats *stats) {
+    phong_render rs;
+    phong__prep p;
+    phong__ctx ctx;
+    phong__poly poly;
+    phong_stats st;
+    phong_error e;
+    size_t bytes;
+    void *mem;
+    int i, owned = 0;
+    e = phong__validate(t, mesh, mat, env, r, &rs);
+    if (e != PHONG_OK)
+        return e;
+    memset(&st, 0, sizeof st);
+    st.triangles = mesh->triangle_count;
+    if (phong__draw_is_empty(mesh, &rs)) {
+        phong__add_stats(stats, &st);
+        return PHONG_OK;
+    }
+    e = phong__prepare_geometry(&p, t, mesh, &rs);
+    if (e != PHONG_OK)
+        return e;
+    /* working memory: transformed vertices, then the eye-space lights */
+    bytes = phong_draw_scratch_bytes(p.mesh, env->light_count);
+    mem = rs.scratch;
+    if (!mem || rs.scratch_bytes < bytes || (uintptr_t)mem % sizeof(double) != 0) {
+        mem = PHONG_MALLOC(bytes);
+        owned = 1;
+    }
+    if (!mem) {
+        phong_mesh_free(&p.tmp);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    p.vx = (phong__vx *)mem;
+    phong__prepare_shading(&p, mat, env, (phong__plight *)(void *)(p.vx + p.mesh->vertex_count));
+    phong__vertex_stage(&p, 0, p.mesh->vertex_count);
+    phong__ctx_init(&ctx, &p, rs.x0, rs.y0, rs.x1, rs.y1);
+    for (i = 0; i < p.mesh->triangle_count; i++) {
+        int fate = phong__triangle_setup(&p, i, &poly);
+        phong__count_fate(&st, fate);
+        if (fate == PHONG__T_DRAWN)
+            phong__raster_poly(&ctx, &p, &poly);
+    }
     st.pixels = ctx.pixels;
-    if (stats) {
-        stats->triangles += st.triangles;
-        stats->culled += st.culled;
-        stats->clipped += st.clipped;
-        stats->degenerate += st.degenerate;
-        stats->non_finite += st.non_finite;
-        stats->pixels += st.pixels;
-    }
+    phong__add_stats(stats, &st);
     if (owned)
-        PHONG_FREE(vx);
-    phong_mesh_free(&tmp);
+        PHONG_FREE(mem);
+    phong_mesh_free(&p.tmp);
     return PHONG_OK;
+}
+
+/* ---- draw: jobs for the caller's threads --------------------------------------------
+ * phong_job_* runs the same stages apart. Triangle setup appends each triangle
+ * that reaches a pixel to the bin of every tile its bounding box touches, one
+ * set of bins per part (triangle range), so a tile walks its triangles in
+ * submission order: part 0's bin, then part 1's, and so on. A bin is a chain of
+ * 64-byte blocks from its part's arena, sized when the job begins; a part
+ * whose arena runs out is marked, and its tiles then set up every triangle of
+ * the part again and keep those that touch them: slower, the same pixels. */
+
+#define PHONG__BIN_N 14
+
+typedef struct phong__bin_block {
+    int32_t next, count;
+    int32_t tri[PHONG__BIN_N];
+} phong__bin_block;
+
+typedef struct phong__part {
+    phong_stats st;       /* setup's counters for this range */
+    int first, last;      /* triangles [first, last) */
+    int32_t *head, *tail; /* per tile: first and last block, -1 for none */
+    phong__bin_block *blocks;
+    int32_t used, capacity;
+    int overflow;
+} phong__part;
+
+struct phong_job {
+    phong__prep p;
+    int empty; /* nothing to draw: no triangle or an empty scissor */
+    int parts, tile_w, tile_h, tiles_x, tiles_y;
+    phong__part *part;
+    long *pixels; /* per tile */
+    void *owned;  /* the memory phong_job_begin allocated, or NULL */
+};
+
+/* Where each piece of a job's memory lies, for nv vertices, nt triangles. */
+typedef struct phong__job_layout {
+    size_t part, heads, blocks, pixels, lights, vx, total;
+    int parts, tile_w, tile_h, tiles;
+} phong__job_layout;
+
+static inline size_t phong__align16(size_t n) {
+    return (n + 15u) & ~(size_t)15u;
+}
+
+/* Blocks of a part of nt triangles: one a tile, and room for three tiles a triangle. */
+static inline size_t phong__part_blocks(int64_t nt, int tiles) {
+    return (size_t)tiles + (size_t)((3 * nt + PHONG__BIN_N - 1) / PHONG__BIN_N);
+}
+
+static inline int64_t phong__range(int64_t n, int k, int parts) {
+    return n * k / parts;
+}
+
+/* 0 when the tiling is invalid or the sizes overflow. */
+PHONG__FN size_t phong__job_layout_of(const phong_target *t, int nv, int nt, int nl,
+                                      const phong_job_desc *d, phong__job_layout *L) {
+    size_t n, blocks = 0;
+    int k;
+    memset(L, 0, sizeof *L);
+    if (!t || !phong__size_ok(t->width, t->height) || nv < 0 || nt < 0 || nl < 0 ||
+        nv > (1 << 26) || nt > (1 << 26))
+        return 0;
+    if (d &&
+        (d->tile_width < 0 || d->tile_height < 0 || d->parts < 0 || d->parts > PHONG_MAX_PARTS))
+        return 0;
+    L->parts = d && d->parts > 0 ? d->parts : 1;
+    L->tile_w = d && d->tile_width > 0 && d->tile_width < t->width ? d->tile_width : t->width;
+    L->tile_h = d && d->tile_height > 0 && d->tile_height < t->height ? d->tile_height : t->height;
+    L->tiles = ((t->width + L->tile_w - 1) / L->tile_w) * ((t->height + L->tile_h - 1) / L->tile_h);
+    for (k = 0; k < L->parts; k++)
+        blocks += phong__part_blocks(
+            phong__range(nt, k + 1, L->parts) - phong__range(nt, k, L->parts), L->tiles);
+    if (blocks > (size_t)INT32_MAX)
+        return 0;
+    n = phong__align16(sizeof(struct phong_job));
+    L->part = n;
+    n += phong__align16((size_t)L->parts * sizeof(phong__part));
+    L->heads = n;
+    n += phong__align16((size_t)L->parts * (size_t)L->tiles * 2 * sizeof(int32_t));
+    L->blocks = n;
+    n += blocks * sizeof(phong__bin_block);
+    L->pixels = n;
+    n += phong__align16((size_t)L->tiles * sizeof(long));
+    L->lights = n;
+    n += phong__align16((size_t)nl * sizeof(phong__plight));
+    L->vx = n;
+    n += (size_t)nv * sizeof(phong__vx);
+    L->total = n;
+    return n;
+}
+
+PHONGDEF size_t phong_job_bytes(const phong_target *t, const phong_mesh *mesh, int light_count,
+                                const phong_job_desc *d) {
+    phong__job_layout L;
+    if (!mesh)
+        return 0;
+    return phong__job_layout_of(t, mesh->vertex_count, mesh->triangle_count, light_count, d, &L);
+}
+
+/* Lays the job out in mem (L->total bytes) and points its parts at their bins. */
+PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layout *L,
+                                      const phong_target *t, int nt) {
+    phong_job *job = (phong_job *)(void *)mem;
+    phong__bin_block *blocks = (phong__bin_block *)(void *)(mem + L->blocks);
+    int32_t *heads = (int32_t *)(void *)(mem + L->heads);
+    int k;
+    memset(job, 0, sizeof *job);
+    job->parts = L->parts;
+    job->tile_w = L->tile_w;
+    job->tile_h = L->tile_h;
+    job->tiles_x = (t->width + L->tile_w - 1) / L->tile_w;
+    job->tiles_y = (t->height + L->tile_h - 1) / L->tile_h;
+    job->part = (phong__part *)(void *)(mem + L->part);
+    job->pixels = (long *)(void *)(mem + L->pixels);
+    for (k = 0; k < L->parts; k++) {
+        phong__part *P = &job->part[k];
+        memset(P, 0, sizeof *P);
+        P->first = (int)phong__range(nt, k, L->parts);
+        P->last = (int)phong__range(nt, k + 1, L->parts);
+        P->head = heads + (size_t)2 * (size_t)k * (size_t)L->tiles;
+        P->tail = P->head + L->tiles;
+        P->blocks = blocks;
+        P->capacity = (int32_t)phong__part_blocks(P->last - P->first, L->tiles);
+        blocks += P->capacity;
+    }
+    memset(job->pixels, 0, (size_t)L->tiles * sizeof(long));
+    return job;
+}
+
+PHONGDEF phong_error phong_job_begin(phong_job **out, phong_target *t, const phong_mesh *mesh,
+                                     const phong_material *mat, const phong_lighting *env,
+                                     const phong_render *r, const phong_job_desc *d) {
+    phong__job_layout L;
+    phong_render rs;
+    phong__prep p;
+    phong_job *job;
+    phong_error e;
+    unsigned char *mem;
+    int empty;
+    if (!out)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    *out = NULL;
+    e = phong__validate(t, mesh, mat, env, r, &rs);
+    if (e != PHONG_OK)
+        return e;
+    empty = phong__draw_is_empty(mesh, &rs);
+    memset(&p, 0, sizeof p);
+    e = empty ? PHONG_OK : phong__prepare_geometry(&p, t, mesh, &rs);
+    if (e != PHONG_OK)
+        return e;
+    if (!phong__job_layout_of(t, empty ? 0 : p.mesh->vertex_count, mesh->triangle_count,
+                              env->light_count, d, &L)) {
+        phong_mesh_free(&p.tmp);
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    }
+    mem = d ? (unsigned char *)d->memory : NULL;
+    if (!mem || d->memory_bytes < L.total || (uintptr_t)mem % sizeof(double) != 0)
+        mem = (unsigned char *)PHONG_MALLOC(L.total);
+    if (!mem) {
+        phong_mesh_free(&p.tmp);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    job = phong__job_place(mem, &L, t, mesh->triangle_count);
+    job->owned = !d || mem != (unsigned char *)d->memory ? mem : NULL;
+    job->empty = empty;
+    job->p = p;
+    if (p.mesh == &p.tmp)
+        job->p.mesh = &job->p.tmp;
+    job->p.mesh = empty ? mesh : job->p.mesh;
+    job->p.rs = rs;
+    if (!empty) {
+        job->p.vx = (phong__vx *)(void *)(mem + L.vx);
+        phong__prepare_shading(&job->p, mat, env, (phong__plight *)(void *)(mem + L.lights));
+    }
+    *out = job;
+    return PHONG_OK;
+}
+
+PHONGDEF int phong_job_tile_count(const phong_job *job) {
+    return job ? job->tiles_x * job->tiles_y : 0;
+}
+
+PHONGDEF int phong_job_part_count(const phong_job *job) {
+    return job ? job->parts : 0;
+}
+
+PHONGDEF phong_error phong_job_vertices(phong_job *job, int part) {
+    int nv;
+    if (!job || part < 0 || part >= job->parts)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (job->empty)
+        return PHONG_OK;
+    nv = job->p.mesh->vertex_count;
+    phong__vertex_stage(&job->p, (int)phong__range(nv, part, job->parts),
+                        (int)phong__range(nv, part + 1, job->parts));
+    return PHONG_OK;
+}
+
+/* Appends triangle i to the bins of the tiles that box b touches. */
+PHONG__FN void phong__bin(phong_job *job, phong__part *P, const int b[4], int i) {
+    int tx, ty, tx0 = b[0] / job->tile_w, tx1 = (b[2] - 1) / job->tile_w;
+    int ty0 = b[1] / job->tile_h, ty1 = (b[3] - 1) / job->tile_h;
+    for (ty = ty0; ty <= ty1; ty++)
+        for (tx = tx0; tx <= tx1; tx++) {
+            int tile = ty * job->tiles_x + tx;
+            int32_t blk = P->tail[tile];
+            if (blk < 0 || P->blocks[blk].count == PHONG__BIN_N) {
+                int32_t nb = P->used++;
+                if (nb >= P->capacity) {
+                    P->overflow = 1;
+                    return;
+                }
+                P->blocks[nb].next = -1;
+                P->blocks[nb].count = 0;
+                if (blk < 0)
+                    P->head[tile] = nb;
+                else
+                    P->blocks[blk].next = nb;
+                P->tail[tile] = blk = nb;
+            }
+            P->blocks[blk].tri[P->blocks[blk].count++] = i;
+        }
+}
+
+PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
+    phong__poly poly;
+    phong__part *P;
+    int i, b[4], tiles;
+    if (!job || part < 0 || part >= job->parts)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    P = &job->part[part];
+    tiles = job->tiles_x * job->tiles_y;
+    memset(&P->st, 0, sizeof P->st);
+    for (i = 0; i < 2 * tiles; i++)
+        P->head[i] = -1; /* heads and tails */
+    P->used = 0;
+    P->overflow = 0;
+    if (job->empty)
+        return PHONG_OK;
+    for (i = P->first; i < P->last; i++) {
+        int fate = phong__triangle_setup(&job->p, i, &poly);
+        phong__count_fate(&P->st, fate);
+        if (fate == PHONG__T_DRAWN && !P->overflow && phong__poly_box(&poly, &job->p.rs, b))
+            phong__bin(job, P, b, i);
+    }
+    return PHONG_OK;
+}
+
+/* Triangles [first, last) of a part whose arena ran out: set up again, kept
+ * when they reach the tile. */
+PHONG__FN void phong__tile_scan(phong_job *job, phong__ctx *c, const phong__part *P) {
+    phong__poly poly;
+    int i, b[4];
+    for (i = P->first; i < P->last; i++)
+        if (phong__triangle_setup(&job->p, i, &poly) == PHONG__T_DRAWN &&
+            phong__poly_box(&poly, &job->p.rs, b) && b[0] < c->x1 && b[2] > c->x0 && b[1] < c->y1 &&
+            b[3] > c->y0)
+            phong__raster_poly(c, &job->p, &poly);
+}
+
+PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
+    phong__ctx ctx;
+    phong__poly poly;
+    const phong_render *rs;
+    int k, tx, ty;
+    if (!job || tile < 0 || tile >= job->tiles_x * job->tiles_y)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    job->pixels[tile] = 0;
+    if (job->empty)
+        return PHONG_OK;
+    rs = &job->p.rs;
+    tx = tile % job->tiles_x * job->tile_w;
+    ty = tile / job->tiles_x * job->tile_h;
+    phong__ctx_init(&ctx, &job->p, tx > rs->x0 ? tx : rs->x0, ty > rs->y0 ? ty : rs->y0,
+                    tx + job->tile_w < rs->x1 ? tx + job->tile_w : rs->x1,
+                    ty + job->tile_h < rs->y1 ? ty + job->tile_h : rs->y1);
+    if (ctx.x0 >= ctx.x1 || ctx.y0 >= ctx.y1)
+        return PHONG_OK;
+    for (k = 0; k < job->parts; k++) {
+        const phong__part *P = &job->part[k];
+        int32_t blk;
+        if (P->overflow) {
+            phong__tile_scan(job, &ctx, P);
+            continue;
+        }
+        for (blk = P->head[tile]; blk >= 0; blk = P->blocks[blk].next) {
+            int j;
+            for (j = 0; j < P->blocks[blk].count; j++) {
+                phong__triangle_setup(&job->p, P->blocks[blk].tri[j], &poly);
+                phong__raster_poly(&ctx, &job->p, &poly);
+            }
+        }
+    }
+    job->pixels[tile] = ctx.pixels;
+    return PHONG_OK;
+}
+
+PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats) {
+    phong_stats st;
+    void *owned;
+    int k, tiles;
+    if (!job)
+        return;
+    memset(&st, 0, sizeof st);
+    st.triangles = job->p.mesh->triangle_count;
+    for (k = 0; k < job->parts; k++) {
+        const phong__part *P = &job->part[k];
+        st.culled += P->st.culled;
+        st.clipped += P->st.clipped;
+        st.degenerate += P->st.degenerate;
+        st.non_finite += P->st.non_finite;
+    }
+    tiles = job->tiles_x * job->tiles_y;
+    for (k = 0; k < tiles; k++)
+        st.pixels += job->pixels[k];
+    phong__add_stats(stats, &st);
+    phong_mesh_free(&job->p.tmp);
+    owned = job->owned;
+    if (owned)
+        PHONG_FREE(owned);
 }
 
 #ifndef PHONG_NO_STDIO
