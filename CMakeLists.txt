@@ -184,6 +184,13 @@ if(PHONG_BUILD_TESTS)
         phong_add_test(${name} ${src})
     endforeach()
 
+    # The staged-draw suite runs its jobs on real threads.
+    if(TARGET test_jobs)
+        set(THREADS_PREFER_PTHREAD_FLAG ON)
+        find_package(Threads REQUIRED)
+        target_link_libraries(test_jobs PRIVATE Threads::Threads)
+    endif()
+
     # Each PHONG_NO_... option in a translation unit of its own, linked beside the full library.
     file(GLOB PHONG_OPTOUT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/optout/*.c)
     if(TARGET test_optouts)
