@@ -30,11 +30,13 @@
  *   CHECK    (--check) one thread against T threads: images identical?
  * --noextra skips GENERIC, SPLIT and FLOOR (the comparison script uses it).
  *
- * --threads T renders each frame as N horizontal bands (--tiles, default T)
- * handed round-robin to T threads (the calling thread is one of them); each
- * thread clears its own bands and draws them with the phong_render scissor,
- * into its own scratch memory (allocated once, so frames allocate nothing).
- * With one thread and one tile a frame is phong_target_clear + phong_draw. */
+ * --threads T renders each frame as a staged draw (phong_job_*) on T threads
+ * (the calling thread is one of them): the vertex stage and triangle setup
+ * split into T parts, then N horizontal bands (--tiles, default T) as the
+ * tiles, handed round-robin; each thread clears its own bands and
+ * rasterizes them. The job's memory is allocated once, so frames allocate
+ * nothing. With one thread and one tile a frame is phong_target_clear +
+ * phong_draw. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
@@ -174,13 +176,14 @@ static long count_cracks(const phong_target *t) {
 typedef struct pool {
     int threads, tiles;
     pthread_t *th;
-    pthread_barrier_t go, done;
+    pthread_barrier_t go, mid, done;
     int quit;
     /* the job of the current frame */
     phong_target *t;
-    const scene *s;
-    unsigned flags;
+    phong_job *job;
     phong_error *err; /* one per thread */
+    void *mem;        /* the job's memory, allocated once */
+    size_t mem_bytes;
 } pool;
 
 typedef struct worker_arg {
@@ -198,23 +201,31 @@ static void clear_rows(phong_target *t, int y0, int y1) {
         t->depth[i] = 1.0f;
 }
 
-static void run_tiles(pool *p, int id) {
-    phong_render r = p->s->r;
-    phong_error e = PHONG_OK;
-    int k, h = p->t->height;
-    r.flags |= p->flags;
-    for (k = id; k < p->tiles && e == PHONG_OK; k += p->threads) {
-        int y0 = (int)((long)k * h / p->tiles), y1 = (int)((long)(k + 1) * h / p->tiles);
-        if (y0 == y1)
-            continue;
+/* The tiles are bands of rows, the full width each. */
+static phong_job_desc band_desc(const pool *p, const phong_target *t) {
+    phong_job_desc d;
+    memset(&d, 0, sizeof d);
+    d.parts = p->threads;
+    d.tile_width = t->width;
+    d.tile_height = (t->height + p->tiles - 1) / p->tiles;
+    d.memory = p->mem;
+    d.memory_bytes = p->mem_bytes;
+    return d;
+}
+
+/* Thread id's share of a frame: its part of the vertex stage and of setup,
+ * then the bands id, id + threads, ...: each cleared, then rasterized. */
+static void run_share(pool *p, int id) {
+    phong_error e = phong_job_vertices(p->job, id);
+    int k, n = phong_job_tile_count(p->job), bh = (p->t->height + p->tiles - 1) / p->tiles;
+    pthread_barrier_wait(&p->mid);
+    if (e == PHONG_OK)
+        e = phong_job_triangles(p->job, id);
+    pthread_barrier_wait(&p->mid);
+    for (k = id; k < n && e == PHONG_OK; k += p->threads) {
+        int y0 = k * bh, y1 = y0 + bh < p->t->height ? y0 + bh : p->t->height;
         clear_rows(p->t, y0, y1);
-        r.x0 = 0;
-        r.x1 = p->t->width;
-        r.y0 = y0;
-        r.y1 = y1;
-        r.scratch = bench_scratch[id];
-        r.scratch_bytes = bench_scratch_bytes;
-        e = phong_draw(p->t, &p->s->mesh, &p->s->mat, &p->s->env, &r, NULL);
+        e = phong_job_tile(p->job, k);
     }
     p->err[id] = e;
 }
@@ -226,7 +237,7 @@ static void *worker(void *arg) {
         pthread_barrier_wait(&p->go);
         if (p->quit)
             break;
-        run_tiles(p, wa->id);
+        run_share(p, wa->id);
         pthread_barrier_wait(&p->done);
     }
     return NULL;
@@ -234,17 +245,22 @@ static void *worker(void *arg) {
 
 static worker_arg *pool_args;
 
-static int pool_start(pool *p, int threads, int tiles) {
+static int pool_start(pool *p, int threads, int tiles, const phong_target *t, const scene *s) {
+    phong_job_desc d;
     int i;
     memset(p, 0, sizeof *p);
     p->threads = threads;
     p->tiles = tiles;
+    d = band_desc(p, t);
+    p->mem_bytes = phong_job_bytes(t, &s->mesh, s->env.light_count, &d);
+    p->mem = malloc(p->mem_bytes);
     p->th = (pthread_t *)calloc((size_t)threads, sizeof *p->th);
     p->err = (phong_error *)calloc((size_t)threads, sizeof *p->err);
     pool_args = (worker_arg *)calloc((size_t)threads, sizeof *pool_args);
-    if (!p->th || !p->err || !pool_args)
+    if (!p->mem || !p->th || !p->err || !pool_args)
         return -1;
     if (pthread_barrier_init(&p->go, NULL, (unsigned)threads) ||
+        pthread_barrier_init(&p->mid, NULL, (unsigned)threads) ||
         pthread_barrier_init(&p->done, NULL, (unsigned)threads))
         return -1;
     for (i = 1; i < threads; i++) {
@@ -263,7 +279,9 @@ static void pool_stop(pool *p) {
     for (i = 1; i < p->threads; i++)
         pthread_join(p->th[i], NULL);
     pthread_barrier_destroy(&p->go);
+    pthread_barrier_destroy(&p->mid);
     pthread_barrier_destroy(&p->done);
+    free(p->mem);
     free(p->th);
     free(p->err);
     free(pool_args);
@@ -271,24 +289,28 @@ static void pool_stop(pool *p) {
 }
 
 /* One frame: clear + draw, on one thread (phong_target_clear, phong_draw) or
- * on the pool (each thread clears and draws its bands). */
+ * as a job on the pool (each thread clears and rasterizes its bands). */
 static phong_error frame(pool *p, phong_target *t, const scene *s, unsigned flags) {
-    phong_error e = PHONG_OK;
+    phong_render r = s->r;
+    phong_job_desc d;
+    phong_error e;
     int i;
+    r.flags |= flags;
     if (!p) {
-        phong_render r = s->r;
-        r.flags |= flags;
         r.scratch = bench_scratch[0];
         r.scratch_bytes = bench_scratch_bytes;
         phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
         return phong_draw(t, &s->mesh, &s->mat, &s->env, &r, NULL);
     }
+    d = band_desc(p, t);
+    e = phong_job_begin(&p->job, t, &s->mesh, &s->mat, &s->env, &r, &d);
+    if (e != PHONG_OK)
+        return e;
     p->t = t;
-    p->s = s;
-    p->flags = flags;
     pthread_barrier_wait(&p->go);
-    run_tiles(p, 0);
+    run_share(p, 0);
     pthread_barrier_wait(&p->done);
+    phong_job_end(p->job, NULL);
     for (i = 0; i < p->threads; i++)
         if (p->err[i] != PHONG_OK)
             e = p->err[i];
@@ -434,7 +456,7 @@ int main(int argc, char **argv) {
     if (!ft)
         die("frame times", PHONG_ERROR_OUT_OF_MEMORY);
     if (threads > 1 || tiles > 1) {
-        if (pool_start(&pl, threads, tiles) != 0) {
+        if (pool_start(&pl, threads, tiles, &t, &s) != 0) {
             fprintf(stderr, "bench: cannot start %d threads\n", threads);
             return 1;
         }
@@ -547,7 +569,7 @@ int main(int argc, char **argv) {
         if (pp) {
             e = frame(pp, &t, &s, 0u);
         } else {
-            if (pool_start(&cp, ct, ctiles) != 0) {
+            if (pool_start(&cp, ct, ctiles, &t, &s) != 0) {
                 fprintf(stderr, "bench: cannot start %d threads\n", ct);
                 return 1;
             }
