@@ -25,9 +25,11 @@
  *     in [0, 1], counts every submitted triangle, and changes at most
  *     stats.pixels pixels;
  *   - the same draw, split into tiles (the scissor cut in pieces), gives the
- *     same bits; so does the draw repeated; and (Phong shading) the draw with
- *     the general kernel (PHONG_GENERIC) gives the same pixels (RGB compared
- *     as values, so -0 and +0 are equal; RGBA8 and depth bit for bit);
+ *     same bits; so does the draw repeated, and the draw as a staged job
+ *     (phong_job_*) with a random part count, tile size and tile order,
+ *     counters included; a job on invalid input fails as phong_draw does; and (Phong shading) the
+ * draw with the general kernel (PHONG_GENERIC) gives the same pixels (RGB compared as values, so -0
+ * and +0 are equal; RGBA8 and depth bit for bit);
  *   - phong_lighting_validate's verdict agrees with phong_draw (an invalid
  *     environment or material is never drawn);
  *   - for a valid environment and material, phong_shade and
@@ -548,6 +550,56 @@ static void draw_tiled(const fuzz_case *c, const phong_target *base, phong_targe
     }
 }
 
+/* order[0..n) = a permutation of 0..n-1 drawn from *seed. */
+static void shuffle(int *order, int n, unsigned *seed) {
+    int k;
+    for (k = 0; k < n; k++)
+        order[k] = k;
+    for (k = n - 1; k > 0; k--) {
+        int j, t;
+        *seed = *seed * 1103515245u + 12345u;
+        j = (int)((*seed >> 8) % (unsigned)(k + 1));
+        t = order[k];
+        order[k] = order[j];
+        order[j] = t;
+    }
+}
+
+/* Draws c as a job into a copy of base: parts 1..8, tiles 1..64 pixels a
+ * side, parts and tiles in orders drawn from seed. Returns its error. */
+static phong_error draw_job(const fuzz_case *c, const phong_target *base, phong_target *out,
+                            unsigned seed, phong_stats *st) {
+    phong_job_desc d;
+    phong_job *job;
+    phong_error e;
+    int order[MAX_DIM * MAX_DIM], n, k;
+    target_copy(out, base);
+    memset(&d, 0, sizeof d);
+    d.parts = 1 + (int)(seed % 8u);
+    d.tile_width = 1 + (int)((seed >> 3) % 64u);
+    d.tile_height = 1 + (int)((seed >> 9) % 64u);
+    e = phong_job_begin(&job, out, &c->mesh, &c->mat, &c->env, &c->rs, &d);
+    if (e != PHONG_OK) {
+        CHECK(job == NULL);
+        return e;
+    }
+    n = phong_job_part_count(job);
+    CHECK(n == d.parts);
+    shuffle(order, n, &seed);
+    for (k = 0; k < n; k++)
+        CHECK(phong_job_vertices(job, order[k]) == PHONG_OK);
+    shuffle(order, n, &seed);
+    for (k = 0; k < n; k++)
+        CHECK(phong_job_triangles(job, order[k]) == PHONG_OK);
+    n = phong_job_tile_count(job);
+    CHECK(n >= 1 && n <= MAX_DIM * MAX_DIM);
+    shuffle(order, n, &seed);
+    for (k = 0; k < n; k++)
+        CHECK(phong_job_tile(job, order[k]) == PHONG_OK);
+    phong_job_end(job, st);
+    return PHONG_OK;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
@@ -589,6 +641,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         CHECK(e != PHONG_OK);
     if (e != PHONG_OK) {
         CHECK(target_equal(&c.t, &before));
+        CHECK(draw_job(&c, &before, &again, cuts * 2654435761u, NULL) == e);
+        CHECK(target_equal(&again, &before));
+        target_free(&again);
         target_free(&c.t);
         target_free(&before);
         return 0;
@@ -642,6 +697,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     draw_tiled(&c, &before, &again, cuts);
     CHECK(target_equal(&again, &c.t));
     target_free(&again);
+
+    /* as a staged job, split at random: same bits, same counters */
+    {
+        phong_stats sj;
+        memset(&sj, 0, sizeof sj);
+        CHECK(draw_job(&c, &before, &again, cuts * 2654435761u + (unsigned)size, &sj) == PHONG_OK);
+        CHECK(target_equal(&again, &c.t));
+        CHECK(sj.triangles == st.triangles && sj.culled == st.culled && sj.clipped == st.clipped &&
+              sj.degenerate == st.degenerate && sj.non_finite == st.non_finite &&
+              sj.pixels == st.pixels);
+        target_free(&again);
+    }
 
     /* the general kernel: same bits */
     if (c.rs.shading == PHONG_SHADING_PHONG || c.rs.shading == PHONG_SHADING_DEFAULT) {
