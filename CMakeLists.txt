@@ -216,6 +216,24 @@ if(PHONG_BUILD_TESTS)
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/README.md)
     phong_add_test(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c)
 
+    # The manual's threads example (phong.h, THREADS) is a complete program:
+    # cut out of the header comment at configure time, built and run.
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/phong.h PHONG_HEADER)
+    string(REGEX MATCH "// threads-example-begin\n(.*)\n \\*       // threads-example-end"
+           PHONG_THREADS_MATCH "${PHONG_HEADER}")
+    if(NOT CMAKE_MATCH_1)
+        message(FATAL_ERROR "phong.h: the threads example between its markers is missing")
+    endif()
+    # strip the comment's " *       " from each line
+    string(REPLACE "\n *       " "\n" PHONG_THREADS_SRC "\n${CMAKE_MATCH_1}")
+    string(REPLACE "\n *\n" "\n\n" PHONG_THREADS_SRC "${PHONG_THREADS_SRC}")
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/threads_example.c "${PHONG_THREADS_SRC}\n")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/phong.h)
+    phong_add_test(threads_example ${CMAKE_CURRENT_BINARY_DIR}/threads_example.c)
+    set(THREADS_PREFER_PTHREAD_FLAG ON)
+    find_package(Threads REQUIRED)
+    target_link_libraries(threads_example PRIVATE Threads::Threads)
+
     # The header must also compile as C++.
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)
         enable_language(CXX)

@@ -59,6 +59,125 @@
  *   the compiler does not contract a*b+c into FMA differently per kernel
  *   (GCC in ISO C mode and default flags never does).
  *
+ * THREADS (phong_job_*; the library starts no thread of its own)
+ *   A draw is validate -> prepare -> vertex stage -> triangle setup -> tile
+ *   raster. phong_draw runs it all on the calling thread; a job runs the
+ *   stages as calls that the caller's threads share: the vertex stage and
+ *   setup by parts (ranges of vertices and triangles), the raster by tiles,
+ *   with a barrier between the phases. A frame of several objects is one job
+ *   each, run tile by tile in submission order. The pixels are those of
+ *   phong_draw, bit for bit, whatever the split. A complete program:
+ *
+ *       // threads-example-begin
+ *       #define _POSIX_C_SOURCE 200809L // pthread barriers
+ *       #define PHONG_IMPLEMENTATION
+ *       #include "phong.h"
+ *       #include <pthread.h>
+ *       #include <stdlib.h>
+ *       #include <string.h>
+ *       #define THREADS 4
+ *
+ *       typedef struct share {     // one thread's part of a frame
+ *           phong_job **jobs;      // the frame's draws, in submission order
+ *           int njobs, id;
+ *           pthread_barrier_t *bar;
+ *       } share;
+ *
+ *       static void *work(void *arg) {
+ *           share *s = (share *)arg;
+ *           int i, j;
+ *           for (j = 0; j < s->njobs; j++)
+ *               phong_job_vertices(s->jobs[j], s->id); // part id of THREADS
+ *           pthread_barrier_wait(s->bar);
+ *           for (j = 0; j < s->njobs; j++)
+ *               phong_job_triangles(s->jobs[j], s->id);
+ *           pthread_barrier_wait(s->bar);
+ *           for (i = s->id; i < phong_job_tile_count(s->jobs[0]); i += THREADS)
+ *               for (j = 0; j < s->njobs; j++) // tile i of each draw, in order
+ *                   phong_job_tile(s->jobs[j], i);
+ *           return NULL;
+ *       }
+ *
+ *       int main(void) {
+ *           phong_target t, ref;
+ *           phong_mesh mesh[2];
+ *           phong_material mat[2];
+ *           phong_light sun = phong_light_directional(phong_v3(1, 2, 2), phong_v3(1, 1, 1), 1);
+ *           phong_lighting env;
+ *           phong_render r[2];
+ *           phong_job_desc d[2];
+ *           phong_job *jobs[2];
+ *           share sh[THREADS];
+ *           pthread_t th[THREADS];
+ *           pthread_barrier_t bar;
+ *           int j, k, frame, same = 1;
+ *           phong_target_create(&t, 640, 480, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
+ *           phong_target_create(&ref, 640, 480, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
+ *           phong_mesh_sphere(&mesh[0], 64, 32);
+ *           phong_mesh_plane(&mesh[1], 8, 8);
+ *           mat[0] = phong_material_plastic();
+ *           mat[1] = phong_material_pottery();
+ *           memset(&env, 0, sizeof env);
+ *           env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
+ *           env.lights = &sun;
+ *           env.light_count = 1;
+ *           memset(r, 0, sizeof r);
+ *           memset(d, 0, sizeof d);
+ *           for (j = 0; j < 2; j++) {
+ *               r[j].view =
+ *                   phong_mat4_look_at(phong_v3(0, 1, 4), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+ *               r[j].projection = phong_mat4_perspective(0.8f, 640.0f / 480.0f, 0.5f, 20.0f);
+ *               d[j].parts = THREADS; // tiles of 64 x 64, memory allocated once:
+ *               d[j].tile_width = d[j].tile_height = 64;
+ *               d[j].memory_bytes = phong_job_bytes(&t, &mesh[j], env.light_count, &d[j]);
+ *               d[j].memory = malloc(d[j].memory_bytes);
+ *           }
+ *           r[1].model = phong_mat4_mul(phong_mat4_translate(phong_v3(0, -1, 0)),
+ *                                       phong_mat4_rotate(-1.5708f, phong_v3(1, 0, 0)));
+ *           pthread_barrier_init(&bar, NULL, THREADS);
+ *           for (frame = 0; frame < 3; frame++) {
+ *               r[0].model = phong_mat4_rotate(0.3f * (float)frame, phong_v3(0, 1, 0));
+ *               phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+ *               for (j = 0; j < 2; j++)
+ *                   phong_job_begin(&jobs[j], &t, &mesh[j], &mat[j], &env, &r[j], &d[j]);
+ *               for (k = 0; k < THREADS; k++) {
+ *                   sh[k].jobs = jobs;
+ *                   sh[k].njobs = 2;
+ *                   sh[k].id = k;
+ *                   sh[k].bar = &bar;
+ *                   if (k > 0)
+ *                       pthread_create(&th[k], NULL, work, &sh[k]);
+ *               }
+ *               work(&sh[0]); // the calling thread is one of the crew
+ *               for (k = 1; k < THREADS; k++)
+ *                   pthread_join(th[k], NULL);
+ *               for (j = 0; j < 2; j++)
+ *                   phong_job_end(jobs[j], NULL);
+ *               // the same frame drawn one object after another: the same bits
+ *               phong_target_clear(&ref, phong_v3(0, 0, 0), 1.0f);
+ *               for (j = 0; j < 2; j++)
+ *                   phong_draw(&ref, &mesh[j], &mat[j], &env, &r[j], NULL);
+ *               same &= !memcmp(t.rgba8, ref.rgba8, 640 * 480 * 4);
+ *           }
+ *           pthread_barrier_destroy(&bar);
+ *           for (j = 0; j < 2; j++) {
+ *               free(d[j].memory);
+ *               phong_mesh_free(&mesh[j]);
+ *           }
+ *           phong_target_destroy(&t);
+ *           phong_target_destroy(&ref);
+ *           return same ? 0 : 1;
+ *       }
+ *       // threads-example-end
+ *
+ *   Rules: every phong_job_vertices call of a frame finishes before any
+ *   phong_job_triangles starts, and those before any phong_job_tile; within a
+ *   phase, different parts or tiles run on any thread in any order. Memory of
+ *   phong_job_bytes() per job makes a frame allocate nothing (but for a mesh
+ *   without normals under Gouraud or Phong shading). Several processes or
+ *   machines can share a frame the same way: each draws a band of rows with
+ *   phong_render's scissor (render --band I/N in examples/).
+ *
  * CONVENTIONS
  *   - Right-handed world and eye space; the camera looks down -Z in eye space.
  *   - Matrices are column-major 4x4 (OpenGL layout): element (row r, column c)
