@@ -19,11 +19,12 @@
 #   FRAMES       timed frames per run (default 50 for seg <= 64, 30 up to 256, 15 above)
 #   WARMUP       untimed frames per run (default 3)
 #   SCENE_FLAGS  extra scene flags for both programs, e.g. "--spot --point"
-#   THREADS      thread count of the extra row set (default 2; 0 skips it)
+#   THREADS      thread count of the extra row set (default 2; 0 skips it):
+#                ours with --threads THREADS and Mesa with LP_NUM_THREADS=THREADS
 #
 # Runs are interleaved: for each run, every configuration is measured as
-# ours, Mesa, ours with THREADS threads, so slow drifts of a shared machine
-# hit all three alike. Mesa runs with LP_NUM_THREADS=0 (llvmpipe renders in
+# ours, Mesa, ours with THREADS threads, Mesa with THREADS threads, so slow
+# drifts of a shared machine hit all four alike. Mesa runs with LP_NUM_THREADS=0 (llvmpipe renders in
 # the calling thread). Progress goes to stderr, the markdown report to stdout.
 set -euo pipefail
 
@@ -156,6 +157,9 @@ for ((run_i = 1; run_i <= RUNS; run_i++)); do
                 # shellcheck disable=SC2086
                 run "$seg/$mode/ours$THREADS" "$BENCH" "${common[@]}" --mode "$mode" $SCENE_FLAGS \
                     --threads "$THREADS" --noextra
+                # shellcheck disable=SC2086
+                run "$seg/$mode/mesa$THREADS" env LP_NUM_THREADS="$THREADS" "$MESA" "${common[@]}" \
+                    --mode "$mode" $SCENE_FLAGS
             fi
         done
     done
@@ -202,17 +206,22 @@ for seg in $SEGS; do
 done
 if [ "$THREADS" -gt 0 ]; then
     echo
-    echo "Ours with --threads $THREADS ($THREADS horizontal bands, one phong_draw each) against ours single-threaded:"
+    echo "$THREADS threads: ours with --threads $THREADS (a staged job: vertex and setup parts," \
+        "$THREADS bands as tiles) against ours single-threaded, and Mesa with LP_NUM_THREADS=$THREADS:"
     echo
-    echo "| seg | mode | ours 1 thread ms (min-max) | ours $THREADS threads ms (min-max) | speedup |"
-    echo "|----:|------|---------------------------:|----------------------------:|--------:|"
+    echo "| seg | mode | ours 1 thread ms | ours $THREADS threads ms (min-max) | speedup |" \
+        "mesa $THREADS threads ms (min-max) | mesa/ours at $THREADS threads |"
+    echo "|----:|------|-----------------:|----------------------------:|--------:|" \
+        "----------------------------:|------:|"
     for seg in $SEGS; do
         for mode in $MODES; do
             read -r om omin omax <<<"$(stats "${MS[$seg/$mode/ours]}")"
             read -r tm tmin tmax <<<"$(stats "${MS[$seg/$mode/ours$THREADS]}")"
+            read -r mm mmin mmax <<<"$(stats "${MS[$seg/$mode/mesa$THREADS]}")"
             ratio="$(awk -v a="$om" -v b="$tm" 'BEGIN { printf "%.2f", a / b }')"
-            printf '| %s | %s | %s (%s-%s) | %s (%s-%s) | %s |\n' "$seg" "$mode" \
-                "$om" "$omin" "$omax" "$tm" "$tmin" "$tmax" "$ratio"
+            mratio="$(awk -v a="$mm" -v b="$tm" 'BEGIN { printf "%.2f", a / b }')"
+            printf '| %s | %s | %s | %s (%s-%s) | %s | %s (%s-%s) | %s |\n' "$seg" "$mode" \
+                "$om" "$tm" "$tmin" "$tmax" "$ratio" "$mm" "$mmin" "$mmax" "$mratio"
         done
     done
 fi
