@@ -1859,10 +1859,14 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
 }
 
 /* ---- draw: shared state ------------------------------------------------------
- * A draw runs: vertex stage (transform, normals, Gouraud lighting, screen
- * position) -> clip (near/far planes and a guard band of twice the viewport)
- * -> setup (snap to 1/256 pixel, cull, plane equations) -> scanline raster
- * (exact integer edge walking, top-left rule) -> span shading -> target. */
+ * A draw runs: validate (every argument, once) -> prepare (matrices, lights to
+ * eye space, the feature mask, the span kernel) -> vertex stage (transform,
+ * normals, Gouraud lighting, outcodes, snapped screen positions) -> triangle
+ * setup (clip against near, far and a guard band, cull, reject degenerates;
+ * binning to tiles in a job) -> tile raster (exact integer edge walking, top-left
+ * rule, depth test, plane equations) -> span shading -> target. The sections
+ * below hold the per-pixel pieces first (shared state, lighting, spans, the
+ * scanline raster, clipping), then the stages in pipeline order. */
 
 /* What the per-pixel lighting of one draw needs (chosen once per draw). */
 #define PHONG__F_SPEC      1u   /* some ks * Cs is non-zero */
