@@ -1546,6 +1546,250 @@ static inline float phong__corner_angle(phong_vec3 p, phong_vec3 a, phong_vec3 b
     return acosf(c > 1.0f ? 1.0f : c < -1.0f ? -1.0f : c);
 }
 
+/* ---- corner normals: one crease query per distinct facet normal -------------
+ * The reference rule: corner i at welded vertex v gets the normalised sum,
+ * in corner order, of fw[c] * fn[c/3] over the corners c around v whose
+ * facet normal passes dot(fn[c/3], fn[i/3]) >= cos_crease. That sum depends
+ * only on the bits of fn[i/3], so it is computed once per distinct facet
+ * normal around v (corners are sorted by vertex and normal bits), and once
+ * per vertex when every facet passes. Only a vertex with more than
+ * PHONG__CREASE_QUERIES distinct normals that need the test falls back to
+ * representative normals (see phong__crease_cells). */
+#define PHONG__CREASE_QUERIES 256
+
+static inline uint32_t phong__fbits(float f) {
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+typedef struct phong__normals_ctx {
+    const unsigned *indices;
+    const int *weld;      /* welded vertex of each input vertex */
+    const phong_vec3 *fn; /* facet normals */
+    const float *fw;      /* corner weights */
+    const int *faces;     /* corners around each welded vertex, in corner order */
+    const int *start;
+    float cos_crease;
+} phong__normals_ctx;
+
+/* Corners ordered by (welded vertex, facet normal bits, corner index). */
+PHONG__FN int phong__cmp_corner_fn(int a, int b, const void *ctx) {
+    const phong__normals_ctx *k = (const phong__normals_ctx *)ctx;
+    const phong_vec3 *p = &k->fn[a / 3], *q = &k->fn[b / 3];
+    uint32_t x[3], y[3];
+    int i, va = k->weld[k->indices[a]], vb = k->weld[k->indices[b]];
+    if (va != vb)
+        return va < vb ? -1 : 1;
+    x[0] = phong__fbits(p->x), x[1] = phong__fbits(p->y), x[2] = phong__fbits(p->z);
+    y[0] = phong__fbits(q->x), y[1] = phong__fbits(q->y), y[2] = phong__fbits(q->z);
+    for (i = 0; i < 3; i++)
+        if (x[i] != y[i])
+            return x[i] < y[i] ? -1 : 1;
+    return (a > b) - (a < b);
+}
+
+/* The reference sum for facet normal self at vertex v (all = 1: no test). */
+PHONG__FN phong_vec3 phong__crease_sum(const phong__normals_ctx *k, int v, phong_vec3 self,
+                                       int all) {
+    phong_vec3 sum = phong_v3(0.0f, 0.0f, 0.0f);
+    int s;
+    for (s = k->start[v]; s < k->start[v + 1]; s++) {
+        int c = k->faces[s];
+        if (all || phong_dot(k->fn[c / 3], self) >= k->cos_crease)
+            sum = phong_add(sum, phong_scale(k->fn[c / 3], k->fw[c]));
+    }
+    return sum;
+}
+
+static inline double phong__dot3d(phong_vec3 a, const double *b) {
+    return (double)a.x * b[0] + (double)a.y * b[1] + (double)a.z * b[2];
+}
+
+/* The facet normals of corners a and b have the same bits. */
+PHONG__FN int phong__same_fn(const phong__normals_ctx *k, int a, int b) {
+    phong_vec3 p = k->fn[a / 3], q = k->fn[b / 3];
+    return phong__fbits(p.x) == phong__fbits(q.x) && phong__fbits(p.y) == phong__fbits(q.y) &&
+           phong__fbits(p.z) == phong__fbits(q.z);
+}
+
+/* Cube-map cell of a nonzero direction: face (3 bits), then the 10-bit cell
+ * coordinates interleaved, so key >> 2L is the cell 2^L times coarser. */
+PHONG__FN uint32_t phong__dir_cell(phong_vec3 n) {
+    float ax = fabsf(n.x), ay = fabsf(n.y), az = fabsf(n.z), u, w, a;
+    uint32_t face, i, j, key = 0, b;
+    if (ax >= ay && ax >= az)
+        face = n.x < 0.0f ? 1u : 0u, a = ax, u = n.y, w = n.z;
+    else if (ay >= az)
+        face = n.y < 0.0f ? 3u : 2u, a = ay, u = n.z, w = n.x;
+    else
+        face = n.z < 0.0f ? 5u : 4u, a = az, u = n.x, w = n.y;
+    u = phong__minf(phong__maxf((u / a + 1.0f) * 512.0f, 0.0f), 1023.0f);
+    w = phong__minf(phong__maxf((w / a + 1.0f) * 512.0f, 0.0f), 1023.0f);
+    i = (uint32_t)u;
+    j = (uint32_t)w;
+    for (b = 0; b < 10; b++)
+        key |= ((i >> b) & 1u) << (2 * b + 1) | ((j >> b) & 1u) << (2 * b);
+    return face << 20 | key;
+}
+
+typedef struct phong__cell_ctx {
+    const uint32_t *key;
+    int shift;
+} phong__cell_ctx;
+
+PHONG__FN int phong__cmp_cell(int a, int b, const void *ctx) {
+    const phong__cell_ctx *k = (const phong__cell_ctx *)ctx;
+    uint32_t x = k->key[a] >> k->shift, y = k->key[b] >> k->shift;
+    return x != y ? (x < y ? -1 : 1) : (a > b) - (a < b);
+}
+
+/* Writes normalize(sum) to every corner of group g (order[grp[g]] on). */
+PHONG__FN void phong__group_set(const int *order, const int *grp, int g, int ng, int hi,
+                                phong_vec3 sum, phong_vec3 *cn) {
+    int i, end = g + 1 < ng ? grp[g + 1] : hi;
+    phong_vec3 n = phong_normalize(sum);
+    for (i = grp[g]; i < end; i++)
+        cn[order[i]] = n;
+}
+
+/* More than PHONG__CREASE_QUERIES distinct normals need the crease test:
+ * they are binned into cube-map cells, as fine as leaves at most that many
+ * cells, and each cell takes the reference sum of its first normal (a
+ * facet normal at most 2.8e-3 * 2^(L/2) rad away at level L). Cost: at most
+ * PHONG__CREASE_QUERIES scans of the vertex's corners. */
+PHONG__FN void phong__crease_cells(const phong__normals_ctx *k, int v, const int *order,
+                                   const int *grp, int ng, int *pend, int q, uint32_t *key,
+                                   phong_vec3 *cn) {
+    phong__cell_ctx cc;
+    int i, j, cells = q, hi = k->start[v + 1];
+    for (i = 0; i < q; i++)
+        key[pend[i]] = phong__dir_cell(k->fn[order[grp[pend[i]]] / 3]);
+    cc.key = key;
+    cc.shift = 0;
+    phong__heapsort(pend, q, phong__cmp_cell, &cc);
+    for (; cells > PHONG__CREASE_QUERIES; cc.shift += 2)
+        for (cells = 1, i = 1; i < q; i++)
+            cells += (key[pend[i]] >> cc.shift) != (key[pend[i - 1]] >> cc.shift);
+    cc.shift = cc.shift > 0 ? cc.shift - 2 : 0;
+    for (i = 0; i < q; i = j) {
+        phong_vec3 sum = phong__crease_sum(k, v, k->fn[order[grp[pend[i]]] / 3], 0);
+        for (j = i; j < q && (key[pend[j]] >> cc.shift) == (key[pend[i]] >> cc.shift); j++)
+            phong__group_set(order, grp, pend[j], ng, hi, sum, cn);
+    }
+}
+
+/* The smallest cap (centre c, unit, and the returned radius in rad) found
+ * around the nonzero facet normals of the ng groups; *zero: one is zero. */
+PHONG__FN double phong__normal_cap(const phong__normals_ctx *k, const int *order, const int *grp,
+                                   int ng, double *c, int *zero) {
+    double r = 0.0, l;
+    int g;
+    c[0] = c[1] = c[2] = 0.0;
+    *zero = 0;
+    for (g = 0; g < ng; g++) {
+        phong_vec3 u = k->fn[order[grp[g]] / 3];
+        l = sqrt((double)u.x * u.x + (double)u.y * u.y + (double)u.z * u.z);
+        *zero |= l == 0.0;
+        if (l > 0.0)
+            c[0] += u.x / l, c[1] += u.y / l, c[2] += u.z / l;
+    }
+    l = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    if (!(l > 1e-3)) /* normals that nearly cancel: no useful cap */
+        return 4.0;
+    c[0] /= l, c[1] /= l, c[2] /= l;
+    for (g = 0; g < ng; g++) {
+        phong_vec3 u = k->fn[order[grp[g]] / 3];
+        double d;
+        l = sqrt((double)u.x * u.x + (double)u.y * u.y + (double)u.z * u.z);
+        d = l > 0.0 ? phong__dot3d(u, c) / l : 1.0;
+        d = acos(d > 1.0 ? 1.0 : d < -1.0 ? -1.0 : d);
+        r = d > r ? d : r;
+    }
+    return r;
+}
+
+/* Every facet at the vertex passes the test against nonzero s when s lies
+ * within `safe` rad of the cap holding all of them (triangle inequality):
+ * safe = acos(cos_crease + 1e-5) leaves a margin far above the float
+ * test's error (a few 2^-24 for normals of length 1 +- 2^-22). */
+PHONG__FN int phong__crease_all(phong_vec3 s, const double *c, double r, double safe) {
+    double l = sqrt((double)s.x * s.x + (double)s.y * s.y + (double)s.z * s.z);
+    double d = phong__dot3d(s, c) / l;
+    return safe > 0.0 && acos(d > 1.0 ? 1.0 : d < -1.0 ? -1.0 : d) + r <= safe;
+}
+
+/* Corner normals at welded vertex v. order[lo, hi) are its corners sorted
+ * by normal bits; grp, pend and key are workspace of hi - lo entries. */
+PHONG__FN void phong__vertex_normals(const phong__normals_ctx *k, int v, const int *order, int *grp,
+                                     int *pend, uint32_t *key, phong_vec3 *cn) {
+    int i, g, ng = 0, q = 0, zero, lo = k->start[v], hi = k->start[v + 1];
+    double c[3], r, safe = 0.0;
+    phong_vec3 total, none = phong_v3(0.0f, 0.0f, 0.0f);
+    if (lo == hi)
+        return;
+    for (i = lo; i < hi; i++)
+        if (i == lo || !phong__same_fn(k, order[i - 1], order[i]))
+            grp[ng++] = i;
+    /* no crease: |dot| <= 1 + 2^-20 always passes >= -2, one sum for all */
+    total = phong__crease_sum(k, v, none, 1);
+    if (k->cos_crease < -1.5f) {
+        for (g = 0; g < ng; g++)
+            phong__group_set(order, grp, g, ng, hi, total, cn);
+        return;
+    }
+    r = phong__normal_cap(k, order, grp, ng, c, &zero);
+    if ((double)k->cos_crease + 1e-5 < 1.0 && (!zero || 0.0f >= k->cos_crease))
+        safe = acos((double)k->cos_crease + 1e-5);
+    for (g = 0; g < ng; g++) {
+        phong_vec3 s = k->fn[order[grp[g]] / 3];
+        if (s.x == 0.0f && s.y == 0.0f && s.z == 0.0f) /* dot = +-0 for every facet */
+            phong__group_set(order, grp, g, ng, hi, 0.0f >= k->cos_crease ? total : none, cn);
+        else if (phong__crease_all(s, c, r, safe))
+            phong__group_set(order, grp, g, ng, hi, total, cn);
+        else
+            pend[q++] = g;
+    }
+    if (q > PHONG__CREASE_QUERIES) {
+        phong__crease_cells(k, v, order, grp, ng, pend, q, key, cn);
+        return;
+    }
+    for (i = 0; i < q; i++)
+        phong__group_set(order, grp, pend[i], ng, hi,
+                         phong__crease_sum(k, v, k->fn[order[grp[pend[i]]] / 3], 0), cn);
+}
+
+/* Every corner's normal (cn); order and grp are workspace of 3 nt ints. */
+PHONG__FN phong_error phong__corner_normals(const phong_mesh *m, const int *weld,
+                                            const phong_vec3 *fn, const float *fw, float cos_crease,
+                                            const int *faces, const int *start, int *order,
+                                            int *grp, phong_vec3 *cn) {
+    int i, nc = 3 * m->triangle_count;
+    int *pend = (int *)PHONG_MALLOC((size_t)nc * sizeof(int));
+    uint32_t *key = (uint32_t *)PHONG_MALLOC((size_t)nc * sizeof(uint32_t));
+    phong__normals_ctx k;
+    if (!pend || !key) {
+        PHONG_FREE(pend);
+        PHONG_FREE(key);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    k.indices = m->indices;
+    k.weld = weld;
+    k.fn = fn;
+    k.fw = fw;
+    k.faces = faces;
+    k.start = start;
+    k.cos_crease = cos_crease;
+    for (i = 0; i < nc; i++)
+        order[i] = i;
+    phong__heapsort(order, nc, phong__cmp_corner_fn, &k);
+    for (i = 0; i < m->vertex_count; i++)
+        phong__vertex_normals(&k, i, order, grp + start[i], pend + start[i], key + start[i], cn);
+    PHONG_FREE(pend);
+    PHONG_FREE(key);
+    return PHONG_OK;
+}
+
 /* Vertex normals. Vertices at the same position are welded first (a UV
  * sphere repeats positions along its seam and at its poles), so "the facets
  * sharing a vertex" means sharing a point in space, as the course intends. */
@@ -1566,9 +1810,9 @@ PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
         return PHONG_ERROR_INVALID_ARGUMENT;
     nv = m->vertex_count;
     nt = m->triangle_count;
-    if (nv > (1 << 26) || nt > (1 << 24))
+    if (nv > (1 << 26) || nt > (1 << 26)) /* the limits of phong__mesh_alloc and phong_draw */
         return PHONG_ERROR_BAD_SIZE;
-    nc = 3 * nt;
+    nc = 3 * nt; /* <= 3 * 2^26 < INT_MAX */
     for (i = 0; i < nc; i++)
         if (m->indices[i] >= (unsigned)nv)
             return PHONG_ERROR_BAD_INDEX;
@@ -1628,16 +1872,9 @@ PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
     for (i = 0; i < nc; i++)
         faces[ids[weld[m->indices[i]]]++] = i;
     /* each corner's normal: the weighted facets around it within the crease angle */
-    for (i = 0; i < nc; i++) {
-        int v = weld[m->indices[i]], s;
-        phong_vec3 sum = phong_v3(0.0f, 0.0f, 0.0f), self = fn[i / 3];
-        for (s = start[v]; s < start[v + 1]; s++) {
-            int c = faces[s];
-            if (phong_dot(fn[c / 3], self) >= cos_crease)
-                sum = phong_add(sum, phong_scale(fn[c / 3], fw[c]));
-        }
-        cn[i] = phong_normalize(sum);
-    }
+    e = phong__corner_normals(m, weld, fn, fw, cos_crease, faces, start, order, cornerv, cn);
+    if (e != PHONG_OK)
+        goto done;
     /* one output vertex per distinct (input vertex, corner normal) */
     for (i = 0; i < nc; i++)
         order[i] = i;

@@ -2317,6 +2317,263 @@ static void test_highlight_narrower_than_pixel(void **state) {
     phong_mesh_free(&plane);
 }
 
+/* ======================================================================================
+ * Vertex normals: the crease rule at large welded vertices
+ * ====================================================================================== */
+
+/* The rule as first written, quadratic in the corners of a welded vertex, kept
+ * here as the reference: weld equal positions, facet normal fn = normalize(
+ * (b - a) x (c - a)), corner weight 1, the facet's area 0.5 |(b - a) x (c - a)|
+ * or the corner angle acos(u.w); corner i gets normalize(sum, in corner order,
+ * of w_c fn_c over the corners c at its welded position with fn_c . fn_i >=
+ * cos(crease), crease 0 taking every facet). Writes 3 nt corner normals. */
+static void ref_corner_normals(const phong_mesh *m, phong_normal_weight weight, float crease,
+                               phong_vec3 *cn) {
+    int nc = 3 * m->triangle_count, i, c;
+    float cosc = crease > 0.0f ? cosf(crease) : -2.0f;
+    phong_vec3 *fn = (phong_vec3 *)malloc((size_t)m->triangle_count * sizeof *fn);
+    float *fw = (float *)malloc((size_t)nc * sizeof *fw);
+    assert_non_null(fn);
+    assert_non_null(fw);
+    for (i = 0; i < m->triangle_count; i++) {
+        const unsigned *q = m->indices + 3 * i;
+        phong_vec3 a = m->positions[q[0]], b = m->positions[q[1]], d = m->positions[q[2]];
+        phong_vec3 cr = phong_cross(phong_sub(b, a), phong_sub(d, a));
+        int k;
+        fn[i] = phong_normalize(cr);
+        for (k = 0; k < 3; k++) {
+            phong_vec3 p = m->positions[q[k]];
+            phong_vec3 u = phong_normalize(phong_sub(m->positions[q[(k + 1) % 3]], p));
+            phong_vec3 w = phong_normalize(phong_sub(m->positions[q[(k + 2) % 3]], p));
+            float cw = phong_dot(u, w);
+            fw[3 * i + k] = weight == PHONG_NORMALS_AREA    ? 0.5f * phong_length(cr)
+                            : weight == PHONG_NORMALS_ANGLE ? acosf(cw > 1.0f    ? 1.0f
+                                                                    : cw < -1.0f ? -1.0f
+                                                                                 : cw)
+                                                            : 1.0f;
+        }
+    }
+    for (i = 0; i < nc; i++) {
+        phong_vec3 sum = phong_v3(0.0f, 0.0f, 0.0f), pi = m->positions[m->indices[i]];
+        for (c = 0; c < nc; c++) {
+            phong_vec3 pc = m->positions[m->indices[c]];
+            if (pc.x == pi.x && pc.y == pi.y && pc.z == pi.z &&
+                phong_dot(fn[c / 3], fn[i / 3]) >= cosc)
+                sum = phong_add(sum, phong_scale(fn[c / 3], fw[c]));
+        }
+        cn[i] = phong_normalize(sum);
+    }
+    free(fn);
+    free(fw);
+}
+
+static int same_bits3(phong_vec3 a, phong_vec3 b) {
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* phong_mesh_normals(m) against the reference, every corner bit for bit. */
+static void check_normals_exact(const phong_mesh *m, phong_normal_weight weight, float crease) {
+    int nc = 3 * m->triangle_count, i, bad = 0;
+    phong_vec3 *cn = (phong_vec3 *)malloc((size_t)nc * sizeof *cn);
+    phong_mesh out;
+    assert_non_null(cn);
+    ref_corner_normals(m, weight, crease, cn);
+    assert_int_equal(phong_mesh_normals(m, &out, weight, crease), PHONG_OK);
+    assert_int_equal(out.triangle_count, m->triangle_count);
+    for (i = 0; i < nc; i++) {
+        phong_vec3 got = out.normals[out.indices[i]];
+        if (!same_bits3(got, cn[i]) && bad++ < 3)
+            print_error("corner %d (weight %d, crease %g): (%.9g %.9g %.9g), expected (%.9g %.9g "
+                        "%.9g)\n",
+                        i, (int)weight, (double)crease, (double)got.x, (double)got.y, (double)got.z,
+                        (double)cn[i].x, (double)cn[i].y, (double)cn[i].z);
+        assert_true(same_bits3(out.positions[out.indices[i]], m->positions[m->indices[i]]));
+    }
+    assert_int_equal(bad, 0);
+    phong_mesh_free(&out);
+    free(cn);
+}
+
+static void check_normals_all_rules(const phong_mesh *m) {
+    static const float creases[] = {0.0f, 0.3f, 0.9f, 1.6f, 3.14159274f};
+    int w;
+    size_t c;
+    for (w = PHONG_NORMALS_MEAN; w <= PHONG_NORMALS_ANGLE; w++)
+        for (c = 0; c < sizeof creases / sizeof creases[0]; c++)
+            check_normals_exact(m, (phong_normal_weight)w, creases[c]);
+}
+
+/* Sphere (seam and poles welded), cube (three faces at 90 degrees at each
+ * corner: a crease below 90 keeps them apart), and a random welded mesh of
+ * positions on a 3x3x3 grid (many facets per point, some degenerate). */
+static void test_mesh_normals_match_reference(void **state) {
+    phong_mesh m;
+    phong_vec3 pos[64];
+    unsigned idx[3 * 120];
+    uint32_t seed = 7u;
+    int i;
+    (void)state;
+    assert_int_equal(phong_mesh_sphere(&m, 12, 7), PHONG_OK);
+    check_normals_all_rules(&m);
+    phong_mesh_free(&m);
+    assert_int_equal(phong_mesh_cube(&m), PHONG_OK);
+    check_normals_all_rules(&m);
+    phong_mesh_free(&m);
+    assert_int_equal(phong_mesh_torus(&m, 1.0f, 0.3f, 9, 5), PHONG_OK);
+    check_normals_all_rules(&m);
+    phong_mesh_free(&m);
+    for (i = 0; i < 64; i++)
+        pos[i] = phong_v3((float)(rng_next(&seed) % 3u), (float)(rng_next(&seed) % 3u) * 0.5f,
+                          (float)(rng_next(&seed) % 3u) - 1.0f);
+    for (i = 0; i < 3 * 120; i++)
+        idx[i] = rng_next(&seed) % 64u;
+    mesh_set(&m, pos, NULL, 64, idx, 120);
+    check_normals_all_rules(&m);
+}
+
+/* A cone fan: n triangles around an apex at height h over the unit circle. */
+static void make_fan(phong_mesh *m, int n, float h) {
+    int i;
+    memset(m, 0, sizeof *m);
+    m->positions = (phong_vec3 *)malloc((size_t)(n + 1) * sizeof(phong_vec3));
+    m->indices = (unsigned *)malloc((size_t)n * 3 * sizeof(unsigned));
+    assert_non_null(m->positions);
+    assert_non_null(m->indices);
+    m->vertex_count = n + 1;
+    m->triangle_count = n;
+    m->positions[0] = phong_v3(0.0f, 0.0f, h);
+    for (i = 0; i < n; i++) {
+        double a = 6.283185307179586 * i / n;
+        m->positions[i + 1] = phong_v3((float)cos(a), (float)sin(a), 0.0f);
+        m->indices[3 * i] = 0;
+        m->indices[3 * i + 1] = (unsigned)(i + 1);
+        m->indices[3 * i + 2] = (unsigned)((i + 1) % n + 1);
+    }
+}
+
+static void free_fan(phong_mesh *m) {
+    free(m->positions);
+    free(m->indices);
+}
+
+/* Fans of 400 triangles: exact for every rule where the apex's facets all
+ * lie within the crease of each other (h = 0.1: normals 5.7 degrees off z)
+ * or there is no crease, and on a steep cone (h = 3, the normals go round a
+ * circle 18.4 degrees above the horizon, 400 distinct ones, more than a
+ * vertex resolves one by one) each apex corner gets the reference normal of
+ * a facet normal at the apex at most 2.8e-3 * 2^5 = 0.09 rad from its own
+ * (the coarsest cube-map level that can hold 400 normals on a circle in at
+ * most 256 cells is far finer; the bound is the manual's). */
+static void test_mesh_normals_fan_reference(void **state) {
+    phong_mesh m, out;
+    phong_vec3 *cn;
+    int i, j, n = 400;
+    (void)state;
+    make_fan(&m, n, 0.1f);
+    check_normals_all_rules(&m);
+    free_fan(&m);
+    make_fan(&m, n, 3.0f);
+    check_normals_exact(&m, PHONG_NORMALS_MEAN, 0.0f);
+    check_normals_exact(&m, PHONG_NORMALS_ANGLE, 0.0f);
+    cn = (phong_vec3 *)malloc((size_t)n * 3 * sizeof *cn);
+    assert_non_null(cn);
+    ref_corner_normals(&m, PHONG_NORMALS_MEAN, 0.5f, cn);
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.5f), PHONG_OK);
+    for (i = 0; i < 3 * n; i++) {
+        phong_vec3 got = out.normals[out.indices[i]];
+        int found = same_bits3(got, cn[i]);
+        for (j = 0; j < n && !found && m.indices[i] == 0; j++) {
+            phong_vec3 fi = phong_mesh_face_normal(&m, i / 3), fj = phong_mesh_face_normal(&m, j);
+            found = phong_dot(fi, fj) >= cosf(0.09f) && same_bits3(got, cn[3 * j]);
+        }
+        assert_true(found);
+    }
+    phong_mesh_free(&out);
+    free(cn);
+    free_fan(&m);
+}
+
+/* 100,000 corners at one apex (a flat fan and a steep cone with a crease) and
+ * 300,000 coincident vertices (an OBJ of one repeated `v` line): the corners
+ * of a welded vertex are grouped by facet normal, so these finish in a
+ * fraction of a second instead of many seconds. Flat fan: every facet normal
+ * is (0, 0, z) / |z| = (0, 0, 1) up to the rounding of 1 / sqrtf(z^2), so
+ * the apex normal is (0, 0, 1) within 1e-6. Coincident vertices: every
+ * facet is degenerate (normal 0), so every corner normal is 0. */
+static void test_mesh_normals_large_vertex(void **state) {
+    phong_mesh m, out;
+    phong_target t;
+    phong_stats st;
+    phong_render r;
+    phong_material mat = mat_diffuse();
+    phong_lighting env = env1(NULL, v3s(1.0f));
+    int i, n = 100000;
+    (void)state;
+    make_fan(&m, n, 0.0f);
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_OK);
+    assert_vec3_close(out.normals[out.indices[0]], 0.0, 0.0, 1.0, 1e-6);
+    phong_mesh_free(&out);
+    free_fan(&m);
+    make_fan(&m, n, 3.0f);
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_ANGLE, 0.5f), PHONG_OK);
+    for (i = 0; i < 3 * n; i++)
+        assert_close(phong_length(out.normals[out.indices[i]]), 1.0, 1e-6);
+    phong_mesh_free(&out);
+    free_fan(&m);
+    m.vertex_count = 3 * n;
+    m.triangle_count = n;
+    m.positions = (phong_vec3 *)malloc((size_t)(3 * n) * sizeof(phong_vec3));
+    m.indices = (unsigned *)malloc((size_t)(3 * n) * sizeof(unsigned));
+    m.normals = m.colors = NULL;
+    assert_non_null(m.positions);
+    assert_non_null(m.indices);
+    for (i = 0; i < 3 * n; i++) {
+        m.positions[i] = phong_v3(0.25f, 0.5f, 0.0f);
+        m.indices[i] = (unsigned)i;
+    }
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_AREA, 0.7f), PHONG_OK);
+    for (i = 0; i < 3 * n; i++)
+        assert_vec3_exact(out.normals[out.indices[i]], 0.0f, 0.0f, 0.0f);
+    phong_mesh_free(&out);
+    /* the draw's own mean-rule normals for a mesh without them: all degenerate */
+    assert_int_equal(phong_target_create(&t, 16, 16, ALL_BUFS), PHONG_OK);
+    memset(&r, 0, sizeof r);
+    memset(&st, 0, sizeof st);
+    r.shading = PHONG_SHADING_GOURAUD;
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    assert_int_equal(st.triangles, n);
+    assert_int_equal(st.degenerate, n);
+    phong_target_destroy(&t);
+    free(m.positions);
+    free(m.indices);
+}
+
+/* phong_mesh_normals takes meshes of up to 2^26 triangles, as phong_draw and
+ * the generators do. A real mesh of 2^24 + 1 triangles needs about 2 GiB in
+ * phong_mesh_normals (indices 12 bytes, working arrays ~130 bytes a
+ * triangle), too much for CI under sanitizers, so the limit is checked where
+ * it is decided, before anything is read past the first bad index: with
+ * triangle_count 2^24 + 1 and a first index out of range the answer is
+ * BAD_INDEX (the size passed; only indices[0] is read), with 2^26 + 1 it is
+ * BAD_SIZE (nothing is read). */
+static void test_mesh_normals_size_limit(void **state) {
+    phong_vec3 pos[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    unsigned idx[3] = {3, 1, 2};
+    phong_mesh m, out;
+    (void)state;
+    mesh_set(&m, pos, NULL, 3, idx, (1 << 24) + 1);
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_ERROR_BAD_INDEX);
+    m.triangle_count = 1 << 26;
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_ERROR_BAD_INDEX);
+    m.triangle_count = (1 << 26) + 1;
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_ERROR_BAD_SIZE);
+    idx[0] = 0;
+    m.triangle_count = 1;
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_OK);
+    assert_vec3_close(out.normals[out.indices[0]], 0.0, 0.0, 1.0, 0.0);
+    phong_mesh_free(&out);
+}
+
 /* An argument runs only the tests whose names match it, a glob: test_stability 'test_spot*' */
 int main(int argc, char **argv) {
     const struct CMUnitTest tests[] = {
@@ -2358,6 +2615,10 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_non_finite_state_rejected),
         cmocka_unit_test(test_no_nan_from_finite_input),
         cmocka_unit_test(test_same_bits_runs_and_tiles),
+        cmocka_unit_test(test_mesh_normals_match_reference),
+        cmocka_unit_test(test_mesh_normals_fan_reference),
+        cmocka_unit_test(test_mesh_normals_large_vertex),
+        cmocka_unit_test(test_mesh_normals_size_limit),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);
