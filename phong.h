@@ -440,7 +440,11 @@ PHONGDEF phong_vec3 phong_mesh_face_normal(const phong_mesh *m, int t);
 /* Builds *out from m with vertex normals averaged over the facets that share
  * each vertex. crease_angle (radians) > 0 splits vertices where facets meet
  * at a sharper angle than that, so sharp edges stay sharp (the course's
- * Figure 10); 0 averages over all facets. Keeps colors. Allocates *out. */
+ * Figure 10); 0 averages over all facets. Keeps colors. Allocates *out.
+ * O(n log n) in the corners. Where more than 256 distinct facet normals at
+ * one point need the crease test, corners in one cube-map cell (at most 256
+ * cells) share the crease sum of one facet normal of that cell; otherwise
+ * each corner's own. Up to 2^26 triangles. */
 PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
                                         phong_normal_weight weight, float crease_angle);
 
