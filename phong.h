@@ -135,11 +135,26 @@
  *   - Degenerate triangles (zero area after snapping to 1/256 pixel) are
  *     counted in phong_stats.degenerate and draw nothing; slivers are drawn
  *     with the same exact edge rule, so their neighbours never crack.
- *   - Coordinates far off screen (1e9 and beyond) and triangles crossing the
- *     near plane or behind the eye are clipped in double precision against
- *     near, far and a guard band of twice the viewport; no vertex with
- *     w <= 0 is divided, and screen positions stay inside the fixed-point
- *     budget of PHONG_MAX_TARGET_SIZE.
+ *   - Coordinates far off screen and triangles crossing the near plane or
+ *     behind the eye: clip coordinates are computed in double (the
+ *     model-view-projection product too), and a triangle that is not wholly
+ *     inside is clipped in the screen plane as the guard square (twice the
+ *     viewport) cut by its three edge lines and the near and far lines, all
+ *     evaluated at points of size <= 2. Its edges therefore stay exact to
+ *     double precision for any clip coordinate up to FLT_MAX: a triangle
+ *     that covers a pixel centre covers it (the top-left rule at ties), and
+ *     neighbours stay watertight, clipped or not. No vertex with w <= 0 is
+ *     divided; screen positions stay inside the fixed-point budget of
+ *     PHONG_MAX_TARGET_SIZE. A clip coordinate beyond FLT_MAX counts as an
+ *     overflow (phong_stats.non_finite); a triangle whose plane passes
+ *     through the eye draws nothing (phong_stats.degenerate).
+ *     Where precision runs out: the near and far cuts, and the depth and
+ *     varyings of clipped vertices, are interpolated from the vertices, so
+ *     they are placed to about |clip coordinates| * 2^-52 in eye depth (with
+ *     vertices at 1e12 and near = 1, to about 1e-4); with vertices beyond
+ *     about 1e15 times the near distance the near and far cuts of a
+ *     triangle that crosses them are unreliable (a ground plane of +-1e20
+ *     under a perspective camera can draw nothing). This is not counted.
  *   - Targets from 1x1 to PHONG_MAX_TARGET_SIZE square; 0, negative or larger
  *     sizes are PHONG_ERROR_BAD_SIZE; byte counts are computed in size_t.
  *   - Nothing is written outside the target or outside the scissor rectangle.
@@ -494,7 +509,7 @@ typedef struct phong_stats {
 } phong_stats;
 
 /* Bytes of working memory a draw of this mesh with light_count lights
- * needs (transformed vertices and eye-space lights; about 80 bytes a vertex). */
+ * needs (transformed vertices and eye-space lights; about 100 bytes a vertex). */
 PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count);
 
 /* Draws mesh into t. Lighting happens in eye space: lights are transformed
@@ -2556,9 +2571,18 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
 }
 
 /* ---- draw: clipping ------------------------------------------------------------
- * Sutherland-Hodgman in clip space against near, far and the guard band. The
- * new vertex on an edge is always computed from its inside end toward its
- * outside end, so the two triangles sharing that edge produce the same point. */
+ * A triangle that is not wholly inside is clipped in the screen plane, in 2D
+ * homogeneous coordinates (x, y, w) of its clip-space vertices V0, V1, V2. Its
+ * edge lines are L_i = V_j x V_k; an NDC point s = (X, Y, 1) is inside iff
+ * sigma L_i.s >= 0 for all i (sigma = sign det[V0 V1 V2]), and its clip-space
+ * barycentrics are L_i.s / sum_k L_k.s, so near and far are half-planes too:
+ * sigma sum_i (w_i +- z_i) L_i.s >= 0. The visible part is the guard square
+ * [-2, 2]^2 (exact corners) cut by these five lines, evaluated at points of
+ * size <= 2: full precision whatever the magnitude of the input, and nothing
+ * is divided by a w <= 0. Each new vertex is the meet of its two lines; on a
+ * triangle edge it depends on that edge alone (the 2x2 minors below are
+ * exactly antisymmetric), and a meet of two edges is the original vertex as
+ * the fast path projects it, so neighbours stay watertight. */
 
 #define PHONG__PLANES 6
 
@@ -2593,45 +2617,234 @@ static inline unsigned phong__outcode(const double p[4]) {
     return code;
 }
 
-/* A vertex while clipping: clip position (double) and varyings. */
-typedef struct phong__cv {
-    double p[4];
-    float a[PHONG__MAX_VARY];
-} phong__cv;
-
-PHONG__FN void phong__lerp_cv(phong__cv *out, const phong__cv *in, const phong__cv *outside,
-                              double t, int na) {
-    int k;
-    for (k = 0; k < 4; k++)
-        out->p[k] = in->p[k] + t * (outside->p[k] - in->p[k]);
-    for (k = 0; k < na; k++)
-        out->a[k] = (float)(in->a[k] + t * (outside->a[k] - in->a[k]));
+/* a d - b c to a few ulps (the products' errors recovered with fma), and
+ * exactly antisymmetric: swapping the two products, or negating a and b,
+ * negates the result bit for bit. The products are fma(., ., 0) so that no
+ * compiler contracts them into the subtraction. */
+static inline double phong__minor(double a, double d, double b, double c) {
+    double p = fma(a, d, 0.0), q = fma(b, c, 0.0);
+    return (p - q) + (fma(a, d, -p) - fma(b, c, -q));
 }
 
-/* Clips polygon `poly` (n vertices, room for 9) in place against the planes
- * in `mask`; returns the new vertex count. */
-PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
-    phong__cv tmp[9];
-    int plane, i;
-    for (plane = 0; plane < PHONG__PLANES && n > 0; plane++) {
+static inline void phong__cross3(const double a[3], const double b[3], double out[3]) {
+    out[0] = phong__minor(a[1], b[2], a[2], b[1]);
+    out[1] = phong__minor(a[2], b[0], a[0], b[2]);
+    out[2] = phong__minor(a[0], b[1], a[1], b[0]);
+}
+
+static inline double phong__dot_s(const double l[3], double x, double y) {
+    return l[0] * x + l[1] * y + l[2];
+}
+
+/* Lines of the clipper: 0-2 the edges (L_i opposite vertex i), 3 near, 4 far,
+ * 5-8 the guard square X >= -2, X <= 2, Y >= -2, Y <= 2. */
+#define PHONG__LINES 9
+
+typedef struct phong__clipper {
+    const double *v[3];        /* clip positions (x, y, z, w) of the triangle */
+    double e[3][3];            /* edge lines L_i, unscaled (barycentrics) */
+    double nr[3];              /* near line, unscaled: depth is nr.s / (2 det) */
+    double h[PHONG__LINES][3]; /* all lines, inside >= 0, scaled by a power of 2 */
+    double det;
+} phong__clipper;
+
+/* A polygon vertex: NDC position and the lines of its incoming and outgoing edges. */
+typedef struct phong__pv {
+    double x, y;
+    int in, out;
+} phong__pv;
+
+/* Scales a line by a power of two so its largest coefficient is about 1
+ * (exact, and the same for l and -l). */
+PHONG__FN void phong__line_scale(double l[3]) {
+    double m = fabs(l[0]) > fabs(l[1]) ? fabs(l[0]) : fabs(l[1]);
+    int ex, k;
+    m = m > fabs(l[2]) ? m : fabs(l[2]);
+    if (m == 0.0)
+        return;
+    (void)frexp(m, &ex);
+    for (k = 0; k < 3; k++)
+        l[k] = ldexp(l[k], -ex);
+}
+
+/* The lines of one triangle; returns 0 when its plane passes through the eye
+ * (det = 0: nothing to draw). Clip coordinates are at most FLT_MAX, so no
+ * product here overflows or underflows a double. */
+PHONG__FN int phong__clipper_init(phong__clipper *c, const double *v0, const double *v1,
+                                  const double *v2) {
+    static const double guard[4][3] = {{1, 0, 2}, {-1, 0, 2}, {0, 1, 2}, {0, -1, 2}};
+    double p[3][3], sigma;
+    int i, k;
+    c->v[0] = v0;
+    c->v[1] = v1;
+    c->v[2] = v2;
+    for (i = 0; i < 3; i++) {
+        p[i][0] = c->v[i][0];
+        p[i][1] = c->v[i][1];
+        p[i][2] = c->v[i][3];
+    }
+    for (i = 0; i < 3; i++)
+        phong__cross3(p[(i + 1) % 3], p[(i + 2) % 3], c->e[i]);
+    c->det = p[0][0] * c->e[0][0] + p[0][1] * c->e[0][1] + p[0][2] * c->e[0][2];
+    if (!(c->det != 0.0))
+        return 0;
+    sigma = c->det > 0.0 ? 1.0 : -1.0;
+    for (k = 0; k < 3; k++) {
+        c->nr[k] = 0.0;
+        c->h[4][k] = 0.0;
+        for (i = 0; i < 3; i++) {
+            c->nr[k] += (c->v[i][3] + c->v[i][2]) * c->e[i][k];
+            c->h[4][k] += (c->v[i][3] - c->v[i][2]) * c->e[i][k];
+        }
+        for (i = 0; i < 3; i++)
+            c->h[i][k] = sigma * c->e[i][k];
+        c->h[3][k] = sigma * c->nr[k];
+        c->h[4][k] *= sigma;
+    }
+    for (i = 0; i < 5; i++)
+        phong__line_scale(c->h[i]);
+    memcpy(c->h[5], guard, sizeof guard);
+    return 1;
+}
+
+/* Where lines a and b meet. Two edges meet at their common vertex, an edge
+ * meets near or far where that edge's clip-space segment does (a function of
+ * the edge's endpoints alone); other pairs by the cross product. *vert is set
+ * to the original vertex index, or -1. */
+PHONG__FN void phong__meet(const phong__clipper *c, int a, int b, phong__pv *o, int *vert) {
+    double p[3];
+    *vert = -1;
+    if (a > b) {
+        int s = a;
+        a = b;
+        b = s;
+    }
+    if (b < 3 && c->v[3 - a - b][3] > 0.0) {
+        const double *v = c->v[3 - a - b];
+        *vert = 3 - a - b;
+        o->x = v[0] / v[3];
+        o->y = v[1] / v[3];
+        return;
+    }
+    if (a < 3 && (b == 3 || b == 4)) { /* P = u_k V_j - u_j V_k, u = w + z (near) or w - z */
+        const double *vj = c->v[(a + 1) % 3], *vk = c->v[(a + 2) % 3];
+        double uj = b == 3 ? vj[3] + vj[2] : vj[3] - vj[2];
+        double uk = b == 3 ? vk[3] + vk[2] : vk[3] - vk[2];
+        p[0] = phong__minor(uk, vj[0], uj, vk[0]);
+        p[1] = phong__minor(uk, vj[1], uj, vk[1]);
+        p[2] = phong__minor(uk, vj[3], uj, vk[3]);
+    } else {
+        phong__cross3(c->h[a], c->h[b], p);
+    }
+    if (p[2] != 0.0) {
+        o->x = p[0] / p[2];
+        o->y = p[1] / p[2];
+    } /* else parallel but for rounding: keep the position the caller set */
+}
+
+/* Clips the guard square by lines 0-4 (near and far only when `planes` has
+ * them). Returns the vertex count; vert[i] is the original vertex or -1. */
+PHONG__FN int phong__clip_poly(const phong__clipper *c, unsigned planes, phong__pv *poly,
+                               int *vert) {
+    static const double sq[4][2] = {{-2, -2}, {2, -2}, {2, 2}, {-2, 2}};
+    static const int sq_in[4] = {5, 7, 6, 8}, sq_out[4] = {7, 6, 8, 5};
+    phong__pv tmp[12];
+    int tv[12], n = 4, i, line;
+    for (i = 0; i < 4; i++) {
+        poly[i].x = sq[i][0];
+        poly[i].y = sq[i][1];
+        poly[i].in = sq_in[i];
+        poly[i].out = sq_out[i];
+        vert[i] = -1;
+    }
+    for (line = 0; line < 5 && n > 0; line++) {
         int m = 0;
-        if (!(mask & (1u << plane)))
+        if (line >= 3 && !(planes & (1u << (line - 3))))
             continue;
         for (i = 0; i < n; i++) {
-            const phong__cv *a = &poly[i], *b = &poly[(i + 1) % n];
-            double da = phong__plane_dist(a->p, plane), db = phong__plane_dist(b->p, plane);
+            const phong__pv *a = &poly[i], *b = &poly[(i + 1) % n];
+            double da =
+                a->in == line || a->out == line ? 0.0 : phong__dot_s(c->h[line], a->x, a->y);
+            double db =
+                b->in == line || b->out == line ? 0.0 : phong__dot_s(c->h[line], b->x, b->y);
             int ain = da >= 0.0, bin = db >= 0.0;
-            if (ain && m < 9)
+            if (ain && m < 12) {
+                tv[m] = vert[i];
                 tmp[m++] = *a;
-            if (ain != bin && m < 9) {
-                if (ain)
-                    phong__lerp_cv(&tmp[m++], a, b, da / (da - db), na);
-                else
-                    phong__lerp_cv(&tmp[m++], b, a, db / (db - da), na);
+            }
+            if (ain != bin && m < 12) {
+                tmp[m] = *a; /* the fallback position if the lines are parallel */
+                tmp[m].in = ain ? a->out : line;
+                tmp[m].out = ain ? line : a->out;
+                phong__meet(c, a->out, line, &tmp[m], &tv[m]);
+                m++;
             }
         }
-        n = m;
-        memcpy(poly, tmp, (size_t)n * sizeof(phong__cv));
+        n = m > 9 ? 9 : m; /* a convex polygon gains one vertex a line: 4 + 5 */
+        memcpy(poly, tmp, (size_t)n * sizeof *poly);
+        memcpy(vert, tv, (size_t)n * sizeof *vert);
+    }
+    return n;
+}
+
+/* Screen position and attributes of a new polygon vertex at NDC (x, y):
+ * barycentrics beta_i = L_i.s / sum L_k.s, 1/w = sum L_k.s / det and depth
+ * (z / w + 1) / 2 = nr.s / (2 det). `va` are the triangle's varyings; the
+ * new ones go to `a`. Rounding can leave the point a hair outside, where
+ * sum L_k.s has the wrong sign: the barycentrics are then clamped to >= 0
+ * and renormalised, so everything stays finite. */
+PHONG__FN void phong__clip_vertex(const phong_target *t, const phong__clipper *c, double x,
+                                  double y, const float *const va[3], int na, float *a,
+                                  phong__sv *o) {
+    double l[3], sum = 0.0, beta[3], iw, sx, sy;
+    double xlo = -0.5 * t->width - 2.0, xhi = 1.5 * t->width + 2.0;
+    double ylo = -0.5 * t->height - 2.0, yhi = 1.5 * t->height + 2.0;
+    int i, k;
+    for (i = 0; i < 3; i++) {
+        l[i] = phong__dot_s(c->e[i], x, y);
+        sum += l[i];
+    }
+    iw = sum / c->det;
+    if (!(iw > 0.0)) { /* precision ran out at the triangle's horizon */
+        sum = 0.0;
+        for (i = 0; i < 3; i++) {
+            l[i] = c->det > 0.0 ? (l[i] > 0.0 ? l[i] : 0.0) : (l[i] < 0.0 ? l[i] : 0.0);
+            sum += l[i];
+        }
+        iw = 0.0;
+    }
+    for (i = 0; i < 3; i++)
+        beta[i] = sum != 0.0 ? l[i] / sum : 1.0 / 3.0;
+    for (k = 0; k < na; k++)
+        a[k] = (float)(beta[0] * va[0][k] + beta[1] * va[1][k] + beta[2] * va[2][k]);
+    sx = (x * 0.5 + 0.5) * t->width;
+    sy = (0.5 - y * 0.5) * t->height;
+    sx = sx > xlo ? (sx < xhi ? sx : xhi) : xlo;
+    sy = sy > ylo ? (sy < yhi ? sy : yhi) : ylo;
+    o->x = phong__round_fixed(sx);
+    o->y = phong__round_fixed(sy);
+    o->z = (float)(phong__dot_s(c->nr, x, y) / (2.0 * c->det));
+    o->iw = (float)iw;
+    o->a = a;
+}
+
+/* Clips one triangle (clip positions and varyings of its vertices, `planes`
+ * the near/far bits needed) to at most 9 screen vertices in cs, new varyings in av. Returns the
+ * count, or -1 when the triangle's plane passes through the eye. */
+PHONG__FN int phong__clip_tri(const phong_target *t, const double *const clip[3],
+                              const float *const va[3], unsigned planes, int na, phong__sv *cs,
+                              float (*av)[PHONG__MAX_VARY]) {
+    phong__clipper c;
+    phong__pv poly[12];
+    int vert[12], n, i;
+    if (!phong__clipper_init(&c, clip[0], clip[1], clip[2]))
+        return -1;
+    n = phong__clip_poly(&c, planes, poly, vert);
+    for (i = 0; i < n; i++) {
+        if (vert[i] >= 0)
+            phong__to_screen(t, clip[vert[i]], va[vert[i]], &cs[i]);
+        else
+            phong__clip_vertex(t, &c, poly[i].x, poly[i].y, va, na, av[i], &cs[i]);
     }
     return n;
 }
@@ -2639,7 +2852,7 @@ PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
 /* ---- draw: vertex stage and the triangle loop ---------------------------------- */
 
 struct phong__vx {
-    float clip[4];
+    double clip[4];           /* mvp * position in double: exact products of floats */
     float a[PHONG__MAX_VARY]; /* eye position (Gouraud: lit colour), unit eye normal, Cd */
     phong__sv s;              /* screen position when the vertex is inside (code 0) */
     unsigned code;            /* clip planes outside; PHONG__NONFINITE if not finite */
@@ -2661,6 +2874,28 @@ static inline int phong__mat_finite(const phong_mat4 *m) {
         if (!phong__finite(m->m[i]))
             return 0;
     return 1;
+}
+
+/* proj * view * model in double: the float matrices' products keep their
+ * precision, so clip coordinates of huge positions are not garbage. */
+PHONG__FN void phong__mvp_double(const phong_mat4 *p, const phong_mat4 *v, const phong_mat4 *m,
+                                 double out[16]) {
+    double vm[16];
+    int r, c, k;
+    for (c = 0; c < 4; c++)
+        for (r = 0; r < 4; r++) {
+            double s = 0.0;
+            for (k = 0; k < 4; k++)
+                s += (double)v->m[k * 4 + r] * m->m[c * 4 + k];
+            vm[c * 4 + r] = s;
+        }
+    for (c = 0; c < 4; c++)
+        for (r = 0; r < 4; r++) {
+            double s = 0.0;
+            for (k = 0; k < 4; k++)
+                s += (double)p->m[k * 4 + r] * vm[c * 4 + k];
+            out[c * 4 + r] = s;
+        }
 }
 
 /* The flat colour of a facet: the equation at its eye-space centroid with
@@ -2692,7 +2927,8 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                                 const phong_lighting *env, const phong_render *r,
                                 phong_stats *stats) {
     phong_render rs;
-    phong_mat4 model, view, proj, mv, mvp, nm;
+    phong_mat4 model, view, proj, mv, nm;
+    double mvp[16];
     phong_mesh tmp;
     const phong_mesh *me = mesh;
     phong__shader sh;
@@ -2752,7 +2988,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
            : rs.shading == PHONG_SHADING_GOURAUD ? PHONG__MODE_GOURAUD
                                                  : PHONG__MODE_PHONG;
     mv = phong_mat4_mul(view, model);
-    mvp = phong_mat4_mul(proj, mv);
+    phong__mvp_double(&proj, &view, &model, mvp);
     mv_affine = mv.m[3] == 0.0f && mv.m[7] == 0.0f && mv.m[11] == 0.0f && mv.m[15] == 1.0f;
     if (!phong_mat4_inverse(mv, &nm)) {
         if (mode != PHONG__MODE_FLAT)
@@ -2828,13 +3064,14 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     for (i = 0; i < me->vertex_count; i++) {
         phong__vx *o = &vx[i];
         phong_vec3 p = me->positions[i], pe, n, col;
-        const float *m = mvp.m;
+        const double *m = mvp;
+        double px = p.x, py = p.y, pz = p.z;
         float fin;
         int ok;
-        o->clip[0] = m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12];
-        o->clip[1] = m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13];
-        o->clip[2] = m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14];
-        o->clip[3] = m[3] * p.x + m[7] * p.y + m[11] * p.z + m[15];
+        o->clip[0] = m[0] * px + m[4] * py + m[8] * pz + m[12];
+        o->clip[1] = m[1] * px + m[5] * py + m[9] * pz + m[13];
+        o->clip[2] = m[2] * px + m[6] * py + m[10] * pz + m[14];
+        o->clip[3] = m[3] * px + m[7] * py + m[11] * pz + m[15];
         pe = phong_v3(mv.m[0] * p.x + mv.m[4] * p.y + mv.m[8] * p.z + mv.m[12],
                       mv.m[1] * p.x + mv.m[5] * p.y + mv.m[9] * p.z + mv.m[13],
                       mv.m[2] * p.x + mv.m[6] * p.y + mv.m[10] * p.z + mv.m[14]);
@@ -2844,11 +3081,13 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                                                     : phong_v3(0.0f, 0.0f, 0.0f);
         col = me->colors ? me->colors[i] : mat->cd;
         /* x - x is 0 for finite x and NaN otherwise, and a NaN survives the sum.
-         * A non-finite position shows in clip (Inf * 0 is NaN too). */
-        fin = (o->clip[0] - o->clip[0]) + (o->clip[1] - o->clip[1]) + (o->clip[2] - o->clip[2]) +
-              (o->clip[3] - o->clip[3]) + (pe.x - pe.x) + (pe.y - pe.y) + (pe.z - pe.z) +
-              (n.x - n.x) + (n.y - n.y) + (n.z - n.z);
-        ok = fin == 0.0f && (!me->colors || phong__coef3_ok(col));
+         * A non-finite position shows in clip (Inf * 0 is NaN too); clip beyond
+         * FLT_MAX counts as an overflow (the clipper's products rely on it). */
+        fin =
+            (pe.x - pe.x) + (pe.y - pe.y) + (pe.z - pe.z) + (n.x - n.x) + (n.y - n.y) + (n.z - n.z);
+        ok = fin == 0.0f && fabs(o->clip[0]) <= FLT_MAX && fabs(o->clip[1]) <= FLT_MAX &&
+             fabs(o->clip[2]) <= FLT_MAX && fabs(o->clip[3]) <= FLT_MAX &&
+             (!me->colors || phong__coef3_ok(col));
         if (mode != PHONG__MODE_FLAT)
             n = phong_normalize(n);
         if (ok && mode == PHONG__MODE_GOURAUD)
@@ -2864,16 +3103,9 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         o->a[6] = col.x;
         o->a[7] = col.y;
         o->a[8] = col.z;
-        {
-            double pd[4];
-            pd[0] = o->clip[0];
-            pd[1] = o->clip[1];
-            pd[2] = o->clip[2];
-            pd[3] = o->clip[3];
-            o->code = ok ? phong__outcode(pd) : PHONG__NONFINITE;
-            if (o->code == 0)
-                phong__to_screen(t, pd, o->a, &o->s);
-        }
+        o->code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
+        if (o->code == 0)
+            phong__to_screen(t, o->clip, o->a, &o->s);
     }
 
     memset(&ctx, 0, sizeof ctx);
@@ -2934,22 +3166,21 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
             continue;
         }
         {
-            phong__cv poly[9];
             phong__sv cs[9];
+            float av[9][PHONG__MAX_VARY];
+            const double *cp[3];
+            const float *va[3];
             int nv;
             for (k = 0; k < 3; k++) {
-                int c4;
-                for (c4 = 0; c4 < 4; c4++)
-                    poly[k].p[c4] = tv[k]->clip[c4];
-                memcpy(poly[k].a, tv[k]->a, sizeof poly[k].a);
+                cp[k] = tv[k]->clip;
+                va[k] = tv[k]->a;
             }
-            nv = phong__clip(poly, 3, any & ((1u << PHONG__PLANES) - 1u), PHONG__MAX_VARY);
-            for (k = 0; k < nv; k++) {
-                if (!(poly[k].p[3] > 0.0))
-                    break; /* a degenerate projection: nothing with w <= 0 is divided */
-                phong__to_screen(t, poly[k].p, poly[k].a, &cs[k]);
+            nv = phong__clip_tri(t, cp, va, any & 3u, PHONG__MAX_VARY, cs, av);
+            if (nv < 0) { /* the triangle's plane passes through the eye */
+                st.degenerate++;
+                continue;
             }
-            if (k < nv || nv < 3) {
+            if (nv < 3) {
                 st.clipped++;
                 continue;
             }

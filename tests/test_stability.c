@@ -2317,6 +2317,353 @@ static void test_highlight_narrower_than_pixel(void **state) {
     phong_mesh_free(&plane);
 }
 
+/* ---- clip coordinates of any finite magnitude (issue 11, item 4) ---------------- */
+
+/* Draws mesh with the given render state (depth test off) into a sentinel
+ * target; returns the fragments and fills *st. */
+static long draw_r(phong_target *t, const phong_mesh *mesh, const scene *sc, phong_render r,
+                   phong_stats *st) {
+    r.flags |= PHONG_NO_DEPTH_TEST;
+    tgt_sentinel(t);
+    memset(st, 0, sizeof *st);
+    assert_int_equal(phong_draw(t, mesh, &sc->mat, &sc->env, &r, st), PHONG_OK);
+    return st->pixels;
+}
+
+/* The triangle (-S, -S), (S, -S), (0, S) with identity matrices contains the
+ * whole NDC square for every S >= 1 (its slanted edges pass x = +-1 at
+ * y = 1 - 4/S... >= -1), so all 64 x 64 pixels are drawn once, and nothing
+ * is counted clipped or degenerate, for S up to FLT_MAX / 4 (beyond, 2 S
+ * overflows nothing, but the vertex is still finite: FLT_MAX itself too). */
+static void test_huge_clip_coordinates_cover(void **state) {
+    static const float mags[] = {1e9f, 1e16f, 1e17f, 1e20f, 1e30f, 1e38f, FLT_MAX / 4, FLT_MAX};
+    enum { W = 64 };
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 pos[3];
+    unsigned idx[3] = {0, 1, 2};
+    scene sc;
+    size_t i;
+    int s, failures = 0;
+    (void)state;
+    scene_init(&sc);
+    assert_int_equal(phong_target_create(&t, W, W, ALL_BUFS), PHONG_OK);
+    for (i = 0; i < sizeof mags / sizeof mags[0]; i++)
+        for (s = PHONG_SHADING_FLAT; s <= PHONG_SHADING_PHONG; s++) {
+            phong_render r = render_default();
+            phong_stats st;
+            float g = mags[i];
+            long px;
+            pos[0] = phong_v3(-g, -g, 0);
+            pos[1] = phong_v3(g, -g, 0);
+            pos[2] = phong_v3(0, g, 0);
+            mesh_set(&mesh, pos, NULL, 3, idx, 1);
+            r.shading = (phong_shading)s;
+            px = draw_r(&t, &mesh, &sc, r, &st);
+            if (px != W * W || count_written(&t) != W * W || st.clipped || st.degenerate ||
+                st.non_finite) {
+                print_error("S = %g shading %d: %ld fragments, %ld written, clipped %ld, "
+                            "degenerate %ld\n",
+                            (double)g, s, px, count_written(&t), st.clipped, st.degenerate);
+                failures++;
+            }
+            assert_true(rgb_all_finite(&t));
+            assert_true(depth_all_valid(&t));
+        }
+    phong_target_destroy(&t);
+    assert_int_equal(failures, 0);
+}
+
+/* An orthographic camera of extent +-e at (0, 0, 5) looking at the quad
+ * +-10 in the z = 0 plane (the scene file's `camera ortho 2e`): the quad
+ * covers the view, so all 64 x 64 pixels are drawn, whatever e (clip x =
+ * 10 / e reaches 1e31 for e = 1e-30). */
+static void test_tiny_ortho_covers(void **state) {
+    static const float exts[] = {1.0f, 1e-9f, 1e-10f, 1e-15f, 1e-20f, 1e-30f};
+    enum { W = 64 };
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 pos[4], nrm[4];
+    unsigned idx[6] = {0, 1, 2, 0, 2, 3};
+    scene sc;
+    size_t i;
+    int k, failures = 0;
+    (void)state;
+    scene_init(&sc);
+    pos[0] = phong_v3(-10, -10, 0);
+    pos[1] = phong_v3(10, -10, 0);
+    pos[2] = phong_v3(10, 10, 0);
+    pos[3] = phong_v3(-10, 10, 0);
+    for (k = 0; k < 4; k++)
+        nrm[k] = phong_v3(0, 0, 1);
+    mesh_set(&mesh, pos, nrm, 4, idx, 2);
+    assert_int_equal(phong_target_create(&t, W, W, ALL_BUFS), PHONG_OK);
+    for (i = 0; i < sizeof exts / sizeof exts[0]; i++) {
+        phong_render r = render_default();
+        phong_stats st;
+        float e = exts[i];
+        long px;
+        r.view = phong_mat4_look_at(phong_v3(0, 0, 5), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+        r.projection = phong_mat4_ortho(-e, e, -e, e, 0.1f, 100.0f);
+        r.shading = PHONG_SHADING_PHONG;
+        px = draw_r(&t, &mesh, &sc, r, &st);
+        if (px != W * W || count_written(&t) != W * W) {
+            print_error("ortho %g: %ld fragments, %ld written of %d\n", (double)e, px,
+                        count_written(&t), W * W);
+            failures++;
+        }
+        assert_true(rgb_all_finite(&t));
+    }
+    phong_target_destroy(&t);
+    assert_int_equal(failures, 0);
+}
+
+/* A ground quad y = -1 of +-S under a perspective camera at the origin,
+ * looking 30 degrees down (fovy 1 rad, near 1.5, far 20). Pixel (x, y) is
+ * covered iff its centre's view ray r (eye space (X T, Y T, -1), T =
+ * tan(fovy / 2), X and Y its NDC) hits the plane at eye depth d in [near,
+ * far]: in world space r_w = V^T r (V the rotation of the view matrix),
+ * d = -1 / r_w.y for r_w.y < 0, and the hit point, d r_w, lies inside the
+ * quad for every S here. Centres whose d is within 1e-4 (relative) of near
+ * or far may go either way (the float projection's planes are that close).
+ * The near plane cuts the bottom rows, the far plane the top ones. Up to
+ * S = 1e12 (the EXTREME INPUT limit: near and far are placed to about
+ * |clip| 2^-52 in eye depth, 1e-4 here). */
+static void test_huge_ground_plane(void **state) {
+    static const float mags[] = {1e3f, 1e7f, 1e8f, 1e10f, 1e12f};
+    enum { W = 64 };
+    const float fovy = 1.0f, zn = 1.5f, zf = 20.0f;
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 pos[4], nrm[4];
+    unsigned idx[6] = {0, 1, 2, 0, 2, 3};
+    scene sc;
+    phong_render r = render_default();
+    double T = tan(0.5 * (double)fovy);
+    size_t i;
+    int k, x, y, failures = 0;
+    long cut_near = 0, cut_far = 0;
+    (void)state;
+    scene_init(&sc);
+    r.view =
+        phong_mat4_look_at(phong_v3(0, 0, 0), phong_v3(0, -0.57735027f, -1.0f), phong_v3(0, 1, 0));
+    r.projection = phong_mat4_perspective(fovy, 1.0f, zn, zf);
+    r.shading = PHONG_SHADING_PHONG;
+    for (k = 0; k < 4; k++)
+        nrm[k] = phong_v3(0, 1, 0);
+    assert_int_equal(phong_target_create(&t, W, W, ALL_BUFS), PHONG_OK);
+    for (i = 0; i < sizeof mags / sizeof mags[0]; i++) {
+        phong_stats st;
+        float g = mags[i];
+        long expect = 0;
+        pos[0] = phong_v3(-g, -1, g);
+        pos[1] = phong_v3(g, -1, g);
+        pos[2] = phong_v3(g, -1, -g);
+        pos[3] = phong_v3(-g, -1, -g);
+        mesh_set(&mesh, pos, nrm, 4, idx, 2);
+        draw_r(&t, &mesh, &sc, r, &st);
+        for (y = 0; y < W; y++)
+            for (x = 0; x < W; x++) {
+                double X = (x + 0.5) * 2.0 / W - 1.0, Y = 1.0 - (y + 0.5) * 2.0 / W;
+                double re[3] = {X * T, Y * T, -1.0}, ry = 0.0, d;
+                int in, wr = px_written(&t, (size_t)y * W + (size_t)x);
+                for (k = 0; k < 3; k++) /* y of V^T r: row 1 of V^T is column 1 of V */
+                    ry += (double)r.view.m[1 * 4 + k] * re[k];
+                d = ry < 0.0 ? -1.0 / ry : INFINITY;
+                if (fabs(d - zn) < 1e-4 * zn || fabs(d - zf) < 1e-4 * zf)
+                    continue;
+                in = d >= zn && d <= zf;
+                cut_near += i == 0 && d < zn;
+                cut_far += i == 0 && d > zf && d < INFINITY;
+                expect += in;
+                if (wr != in) {
+                    if (failures < 10)
+                        print_error("S = %g: pixel (%d, %d) written %d, expected %d (d = %g)\n",
+                                    (double)g, x, y, wr, in, d);
+                    failures++;
+                }
+            }
+        if (st.pixels < expect) {
+            print_error("S = %g: %ld fragments, %ld expected\n", (double)g, st.pixels, expect);
+            failures++;
+        }
+        assert_true(rgb_all_finite(&t));
+        assert_true(depth_all_valid(&t));
+    }
+    assert_true(cut_near > 64 && cut_far > 64); /* both planes cut the view */
+    phong_target_destroy(&t);
+    assert_int_equal(failures, 0);
+}
+
+/* The triangle (-S, -kS), (S, kS), (-S, S) (k = 0.37, identity matrices):
+ * its edge through the first two vertices passes exactly through the
+ * origin (the vertices are exact negatives), and the covered pixels are
+ * exactly those whose centre (X, Y) in NDC lies above it: x0 Y > y0 X with
+ * (x0, y0) the first vertex, both products exact in double (a 24-bit
+ * float times a multiple of 1/32 below 2), so the comparison is exact. No
+ * centre lies on the line (k is no ratio of small odd numbers). */
+static void test_far_edge_exact_line(void **state) {
+    static const float mags[] = {1e3f, 1e9f, 1e17f, 1e20f, 1e30f};
+    enum { W = 64 };
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 pos[3];
+    unsigned idx[3] = {0, 1, 2};
+    scene sc;
+    size_t i;
+    int x, y, failures = 0;
+    (void)state;
+    scene_init(&sc);
+    assert_int_equal(phong_target_create(&t, W, W, ALL_BUFS), PHONG_OK);
+    for (i = 0; i < sizeof mags / sizeof mags[0]; i++) {
+        phong_render r = render_default();
+        phong_stats st;
+        float g = mags[i], ky = 0.37f * g;
+        long expect = 0;
+        pos[0] = phong_v3(-g, -ky, 0);
+        pos[1] = phong_v3(g, ky, 0);
+        pos[2] = phong_v3(-g, g, 0);
+        mesh_set(&mesh, pos, NULL, 3, idx, 1);
+        draw_r(&t, &mesh, &sc, r, &st);
+        for (y = 0; y < W; y++)
+            for (x = 0; x < W; x++) {
+                double X = (x + 0.5) * 2.0 / W - 1.0, Y = 1.0 - (y + 0.5) * 2.0 / W;
+                int in = (double)pos[0].x * Y < (double)pos[0].y * X; /* x0 < 0: sign flips */
+                int wr = px_written(&t, (size_t)y * W + (size_t)x);
+                expect += in;
+                if (wr != in) {
+                    if (failures < 10)
+                        print_error("S = %g: pixel (%d, %d) written %d, expected %d\n", (double)g,
+                                    x, y, wr, in);
+                    failures++;
+                }
+            }
+        if (st.pixels != expect) {
+            print_error("S = %g: %ld fragments, %ld expected\n", (double)g, st.pixels, expect);
+            failures++;
+        }
+    }
+    phong_target_destroy(&t);
+    assert_int_equal(failures, 0);
+}
+
+/* Two triangles sharing the edge (-0.9, -0.7) -> (0.8, 0.6): one wholly on
+ * screen (third vertex (-0.9, 0.9)), the other clipped (third vertex
+ * (S, -S)). Drawn together, no pixel is written twice (the fragments equal
+ * the pixels written) and every centre more than 1/1000 pixel inside
+ * either triangle is written. */
+static void test_clipped_neighbour_watertight(void **state) {
+    static const float mags[] = {1e3f, 1e9f, 1e20f, 1e30f};
+    enum { W = 64 };
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 pos[4], nrm[4];
+    unsigned idx[6] = {0, 1, 2, 1, 0, 3};
+    scene sc;
+    size_t i;
+    int k, x, y, s, failures = 0;
+    (void)state;
+    scene_init(&sc);
+    for (k = 0; k < 4; k++)
+        nrm[k] = phong_v3(0, 0, 1);
+    assert_int_equal(phong_target_create(&t, W, W, ALL_BUFS), PHONG_OK);
+    for (i = 0; i < sizeof mags / sizeof mags[0]; i++)
+        for (s = PHONG_SHADING_FLAT; s <= PHONG_SHADING_PHONG; s += 2) {
+            phong_render r = render_default();
+            phong_stats st;
+            float g = mags[i];
+            double sx[4], sy[4];
+            pos[0] = phong_v3(-0.9f, -0.7f, 0);
+            pos[1] = phong_v3(0.8f, 0.6f, 0);
+            pos[2] = phong_v3(-0.9f, 0.9f, 0);
+            pos[3] = phong_v3(g, -g, 0);
+            for (k = 0; k < 4; k++) {
+                sx[k] = ((double)pos[k].x * 0.5 + 0.5) * W;
+                sy[k] = (0.5 - (double)pos[k].y * 0.5) * W;
+            }
+            mesh_set(&mesh, pos, nrm, 4, idx, 2);
+            r.shading = (phong_shading)s;
+            draw_r(&t, &mesh, &sc, r, &st);
+            if (st.pixels != count_written(&t)) {
+                print_error("S = %g: %ld fragments but %ld pixels written\n", (double)g, st.pixels,
+                            count_written(&t));
+                failures++;
+            }
+            for (y = 0; y < W; y++)
+                for (x = 0; x < W; x++) {
+                    double cx = x + 0.5, cy = y + 0.5;
+                    int tri, in = 0;
+                    for (tri = 0; tri < 2; tri++) {
+                        double cr[3];
+                        int j, pos_ = 0, neg = 0;
+                        for (j = 0; j < 3; j++) {
+                            unsigned a = idx[3 * tri + j], b = idx[3 * tri + (j + 1) % 3];
+                            double ex = sx[b] - sx[a], ey = sy[b] - sy[a];
+                            cr[j] =
+                                (ex * (cy - sy[a]) - ey * (cx - sx[a])) / sqrt(ex * ex + ey * ey);
+                            pos_ += cr[j] > 1e-3;
+                            neg += cr[j] < -1e-3;
+                        }
+                        in |= pos_ == 3 || neg == 3;
+                    }
+                    if (in && !px_written(&t, (size_t)y * W + (size_t)x)) {
+                        if (failures < 10)
+                            print_error("S = %g: hole at pixel (%d, %d)\n", (double)g, x, y);
+                        failures++;
+                    }
+                }
+        }
+    phong_target_destroy(&t);
+    assert_int_equal(failures, 0);
+}
+
+/* Two clipped triangles sharing an edge with huge endpoints: the square
+ * +-S cut along either diagonal, and along the skewed line through (-S,
+ * -0.37 S) and (S, 0.37 S) (third vertices (-S, S) and (S, -S)). Each
+ * covers the screen together with its partner: the fragments of both sum
+ * to 64 x 64 and every pixel is written (so none twice). */
+static void test_clipped_pair_watertight(void **state) {
+    static const float mags[] = {1e9f, 1e17f, 1e20f, 1e30f, 1e38f};
+    enum { W = 64 };
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 pos[4];
+    unsigned quad_a[6] = {0, 1, 2, 0, 2, 3}, quad_b[6] = {0, 1, 3, 1, 2, 3};
+    unsigned skew[6] = {0, 1, 2, 1, 0, 3};
+    scene sc;
+    size_t i;
+    int shape, failures = 0;
+    (void)state;
+    scene_init(&sc);
+    assert_int_equal(phong_target_create(&t, W, W, ALL_BUFS), PHONG_OK);
+    for (i = 0; i < sizeof mags / sizeof mags[0]; i++)
+        for (shape = 0; shape < 3; shape++) {
+            phong_render r = render_default();
+            phong_stats st;
+            float g = mags[i];
+            if (shape < 2) {
+                pos[0] = phong_v3(-g, -g, 0);
+                pos[1] = phong_v3(g, -g, 0);
+                pos[2] = phong_v3(g, g, 0);
+                pos[3] = phong_v3(-g, g, 0);
+            } else {
+                pos[0] = phong_v3(-g, -0.37f * g, 0);
+                pos[1] = phong_v3(g, 0.37f * g, 0);
+                pos[2] = phong_v3(-g, g, 0);
+                pos[3] = phong_v3(g, -g, 0);
+            }
+            mesh_set(&mesh, pos, NULL, 4, shape == 0 ? quad_a : shape == 1 ? quad_b : skew, 2);
+            draw_r(&t, &mesh, &sc, r, &st);
+            if (st.pixels != W * W || count_written(&t) != W * W) {
+                print_error("S = %g shape %d: %ld fragments, %ld written of %d\n", (double)g, shape,
+                            st.pixels, count_written(&t), W * W);
+                failures++;
+            }
+        }
+    phong_target_destroy(&t);
+    assert_int_equal(failures, 0);
+}
+
 /* An argument runs only the tests whose names match it, a glob: test_stability 'test_spot*' */
 int main(int argc, char **argv) {
     const struct CMUnitTest tests[] = {
@@ -2358,6 +2705,12 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_non_finite_state_rejected),
         cmocka_unit_test(test_no_nan_from_finite_input),
         cmocka_unit_test(test_same_bits_runs_and_tiles),
+        cmocka_unit_test(test_huge_clip_coordinates_cover),
+        cmocka_unit_test(test_tiny_ortho_covers),
+        cmocka_unit_test(test_huge_ground_plane),
+        cmocka_unit_test(test_far_edge_exact_line),
+        cmocka_unit_test(test_clipped_neighbour_watertight),
+        cmocka_unit_test(test_clipped_pair_watertight),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);
