@@ -254,11 +254,26 @@
  *   - Degenerate triangles (zero area after snapping to 1/256 pixel) are
  *     counted in phong_stats.degenerate and draw nothing; slivers are drawn
  *     with the same exact edge rule, so their neighbours never crack.
- *   - Coordinates far off screen (1e9 and beyond) and triangles crossing the
- *     near plane or behind the eye are clipped in double precision against
- *     near, far and a guard band of twice the viewport; no vertex with
- *     w <= 0 is divided, and screen positions stay inside the fixed-point
- *     budget of PHONG_MAX_TARGET_SIZE.
+ *   - Coordinates far off screen and triangles crossing the near plane or
+ *     behind the eye: clip coordinates are computed in double (the
+ *     model-view-projection product too), and a triangle that is not wholly
+ *     inside is clipped in the screen plane as the guard square (twice the
+ *     viewport) cut by its three edge lines and the near and far lines, all
+ *     evaluated at points of size <= 2. Its edges therefore stay exact to
+ *     double precision for any clip coordinate up to FLT_MAX: a triangle
+ *     that covers a pixel centre covers it (the top-left rule at ties), and
+ *     neighbours stay watertight, clipped or not. No vertex with w <= 0 is
+ *     divided; screen positions stay inside the fixed-point budget of
+ *     PHONG_MAX_TARGET_SIZE. A clip coordinate beyond FLT_MAX counts as an
+ *     overflow (phong_stats.non_finite); a triangle whose plane passes
+ *     through the eye draws nothing (phong_stats.degenerate).
+ *     Where precision runs out: the near and far cuts, and the depth and
+ *     varyings of clipped vertices, are interpolated from the vertices, so
+ *     they are placed to about |clip coordinates| * 2^-52 in eye depth (with
+ *     vertices at 1e12 and near = 1, to about 1e-4); with vertices beyond
+ *     about 1e15 times the near distance the near and far cuts of a
+ *     triangle that crosses them are unreliable (a ground plane of +-1e20
+ *     under a perspective camera can draw nothing). This is not counted.
  *   - Targets from 1x1 to PHONG_MAX_TARGET_SIZE square; 0, negative or larger
  *     sizes are PHONG_ERROR_BAD_SIZE; byte counts are computed in size_t.
  *   - Nothing is written outside the target or outside the scissor rectangle.
@@ -559,7 +574,11 @@ PHONGDEF phong_vec3 phong_mesh_face_normal(const phong_mesh *m, int t);
 /* Builds *out from m with vertex normals averaged over the facets that share
  * each vertex. crease_angle (radians) > 0 splits vertices where facets meet
  * at a sharper angle than that, so sharp edges stay sharp (the course's
- * Figure 10); 0 averages over all facets. Keeps colors. Allocates *out. */
+ * Figure 10); 0 averages over all facets. Keeps colors. Allocates *out.
+ * O(n log n) in the corners. Where more than 256 distinct facet normals at
+ * one point need the crease test, corners in one cube-map cell (at most 256
+ * cells) share the crease sum of one facet normal of that cell; otherwise
+ * each corner's own. Up to 2^26 triangles. */
 PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
                                         phong_normal_weight weight, float crease_angle);
 
@@ -613,7 +632,7 @@ typedef struct phong_stats {
 } phong_stats;
 
 /* Bytes of working memory a draw of this mesh with light_count lights
- * needs (transformed vertices and eye-space lights; about 80 bytes a vertex). */
+ * needs (transformed vertices and eye-space lights; about 100 bytes a vertex). */
 PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count);
 
 /* Draws mesh into t. Lighting happens in eye space: lights are transformed
@@ -665,7 +684,7 @@ typedef struct phong_job_desc {
 typedef struct phong_job phong_job; /* opaque */
 
 /* Working memory of a job drawing mesh into t with light_count lights, split
- * as d says (vertices, lights, bins: about 80 bytes a vertex and 14 a
+ * as d says (vertices, lights, bins: about 100 bytes a vertex and 14 a
  * triangle). A mesh without normals under Gouraud or Phong shading needs
  * its normals made, which allocates in phong_job_begin. 0 for invalid input. */
 PHONGDEF size_t phong_job_bytes(const phong_target *t, const phong_mesh *mesh, int light_count,
@@ -1722,6 +1741,250 @@ static inline float phong__corner_angle(phong_vec3 p, phong_vec3 a, phong_vec3 b
     return acosf(c > 1.0f ? 1.0f : c < -1.0f ? -1.0f : c);
 }
 
+/* ---- corner normals: one crease query per distinct facet normal -------------
+ * The reference rule: corner i at welded vertex v gets the normalised sum,
+ * in corner order, of fw[c] * fn[c/3] over the corners c around v whose
+ * facet normal passes dot(fn[c/3], fn[i/3]) >= cos_crease. That sum depends
+ * only on the bits of fn[i/3], so it is computed once per distinct facet
+ * normal around v (corners are sorted by vertex and normal bits), and once
+ * per vertex when every facet passes. Only a vertex with more than
+ * PHONG__CREASE_QUERIES distinct normals that need the test falls back to
+ * representative normals (see phong__crease_cells). */
+#define PHONG__CREASE_QUERIES 256
+
+static inline uint32_t phong__fbits(float f) {
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+typedef struct phong__normals_ctx {
+    const unsigned *indices;
+    const int *weld;      /* welded vertex of each input vertex */
+    const phong_vec3 *fn; /* facet normals */
+    const float *fw;      /* corner weights */
+    const int *faces;     /* corners around each welded vertex, in corner order */
+    const int *start;
+    float cos_crease;
+} phong__normals_ctx;
+
+/* Corners ordered by (welded vertex, facet normal bits, corner index). */
+PHONG__FN int phong__cmp_corner_fn(int a, int b, const void *ctx) {
+    const phong__normals_ctx *k = (const phong__normals_ctx *)ctx;
+    const phong_vec3 *p = &k->fn[a / 3], *q = &k->fn[b / 3];
+    uint32_t x[3], y[3];
+    int i, va = k->weld[k->indices[a]], vb = k->weld[k->indices[b]];
+    if (va != vb)
+        return va < vb ? -1 : 1;
+    x[0] = phong__fbits(p->x), x[1] = phong__fbits(p->y), x[2] = phong__fbits(p->z);
+    y[0] = phong__fbits(q->x), y[1] = phong__fbits(q->y), y[2] = phong__fbits(q->z);
+    for (i = 0; i < 3; i++)
+        if (x[i] != y[i])
+            return x[i] < y[i] ? -1 : 1;
+    return (a > b) - (a < b);
+}
+
+/* The reference sum for facet normal self at vertex v (all = 1: no test). */
+PHONG__FN phong_vec3 phong__crease_sum(const phong__normals_ctx *k, int v, phong_vec3 self,
+                                       int all) {
+    phong_vec3 sum = phong_v3(0.0f, 0.0f, 0.0f);
+    int s;
+    for (s = k->start[v]; s < k->start[v + 1]; s++) {
+        int c = k->faces[s];
+        if (all || phong_dot(k->fn[c / 3], self) >= k->cos_crease)
+            sum = phong_add(sum, phong_scale(k->fn[c / 3], k->fw[c]));
+    }
+    return sum;
+}
+
+static inline double phong__dot3d(phong_vec3 a, const double *b) {
+    return (double)a.x * b[0] + (double)a.y * b[1] + (double)a.z * b[2];
+}
+
+/* The facet normals of corners a and b have the same bits. */
+PHONG__FN int phong__same_fn(const phong__normals_ctx *k, int a, int b) {
+    phong_vec3 p = k->fn[a / 3], q = k->fn[b / 3];
+    return phong__fbits(p.x) == phong__fbits(q.x) && phong__fbits(p.y) == phong__fbits(q.y) &&
+           phong__fbits(p.z) == phong__fbits(q.z);
+}
+
+/* Cube-map cell of a nonzero direction: face (3 bits), then the 10-bit cell
+ * coordinates interleaved, so key >> 2L is the cell 2^L times coarser. */
+PHONG__FN uint32_t phong__dir_cell(phong_vec3 n) {
+    float ax = fabsf(n.x), ay = fabsf(n.y), az = fabsf(n.z), u, w, a;
+    uint32_t face, i, j, key = 0, b;
+    if (ax >= ay && ax >= az)
+        face = n.x < 0.0f ? 1u : 0u, a = ax, u = n.y, w = n.z;
+    else if (ay >= az)
+        face = n.y < 0.0f ? 3u : 2u, a = ay, u = n.z, w = n.x;
+    else
+        face = n.z < 0.0f ? 5u : 4u, a = az, u = n.x, w = n.y;
+    u = phong__minf(phong__maxf((u / a + 1.0f) * 512.0f, 0.0f), 1023.0f);
+    w = phong__minf(phong__maxf((w / a + 1.0f) * 512.0f, 0.0f), 1023.0f);
+    i = (uint32_t)u;
+    j = (uint32_t)w;
+    for (b = 0; b < 10; b++)
+        key |= ((i >> b) & 1u) << (2 * b + 1) | ((j >> b) & 1u) << (2 * b);
+    return face << 20 | key;
+}
+
+typedef struct phong__cell_ctx {
+    const uint32_t *key;
+    int shift;
+} phong__cell_ctx;
+
+PHONG__FN int phong__cmp_cell(int a, int b, const void *ctx) {
+    const phong__cell_ctx *k = (const phong__cell_ctx *)ctx;
+    uint32_t x = k->key[a] >> k->shift, y = k->key[b] >> k->shift;
+    return x != y ? (x < y ? -1 : 1) : (a > b) - (a < b);
+}
+
+/* Writes normalize(sum) to every corner of group g (order[grp[g]] on). */
+PHONG__FN void phong__group_set(const int *order, const int *grp, int g, int ng, int hi,
+                                phong_vec3 sum, phong_vec3 *cn) {
+    int i, end = g + 1 < ng ? grp[g + 1] : hi;
+    phong_vec3 n = phong_normalize(sum);
+    for (i = grp[g]; i < end; i++)
+        cn[order[i]] = n;
+}
+
+/* More than PHONG__CREASE_QUERIES distinct normals need the crease test:
+ * they are binned into cube-map cells, as fine as leaves at most that many
+ * cells, and each cell takes the reference sum of its first normal (a
+ * facet normal at most 2.8e-3 * 2^(L/2) rad away at level L). Cost: at most
+ * PHONG__CREASE_QUERIES scans of the vertex's corners. */
+PHONG__FN void phong__crease_cells(const phong__normals_ctx *k, int v, const int *order,
+                                   const int *grp, int ng, int *pend, int q, uint32_t *key,
+                                   phong_vec3 *cn) {
+    phong__cell_ctx cc;
+    int i, j, cells = q, hi = k->start[v + 1];
+    for (i = 0; i < q; i++)
+        key[pend[i]] = phong__dir_cell(k->fn[order[grp[pend[i]]] / 3]);
+    cc.key = key;
+    cc.shift = 0;
+    phong__heapsort(pend, q, phong__cmp_cell, &cc);
+    for (; cells > PHONG__CREASE_QUERIES; cc.shift += 2)
+        for (cells = 1, i = 1; i < q; i++)
+            cells += (key[pend[i]] >> cc.shift) != (key[pend[i - 1]] >> cc.shift);
+    cc.shift = cc.shift > 0 ? cc.shift - 2 : 0;
+    for (i = 0; i < q; i = j) {
+        phong_vec3 sum = phong__crease_sum(k, v, k->fn[order[grp[pend[i]]] / 3], 0);
+        for (j = i; j < q && (key[pend[j]] >> cc.shift) == (key[pend[i]] >> cc.shift); j++)
+            phong__group_set(order, grp, pend[j], ng, hi, sum, cn);
+    }
+}
+
+/* The smallest cap (centre c, unit, and the returned radius in rad) found
+ * around the nonzero facet normals of the ng groups; *zero: one is zero. */
+PHONG__FN double phong__normal_cap(const phong__normals_ctx *k, const int *order, const int *grp,
+                                   int ng, double *c, int *zero) {
+    double r = 0.0, l;
+    int g;
+    c[0] = c[1] = c[2] = 0.0;
+    *zero = 0;
+    for (g = 0; g < ng; g++) {
+        phong_vec3 u = k->fn[order[grp[g]] / 3];
+        l = sqrt((double)u.x * u.x + (double)u.y * u.y + (double)u.z * u.z);
+        *zero |= l == 0.0;
+        if (l > 0.0)
+            c[0] += u.x / l, c[1] += u.y / l, c[2] += u.z / l;
+    }
+    l = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    if (!(l > 1e-3)) /* normals that nearly cancel: no useful cap */
+        return 4.0;
+    c[0] /= l, c[1] /= l, c[2] /= l;
+    for (g = 0; g < ng; g++) {
+        phong_vec3 u = k->fn[order[grp[g]] / 3];
+        double d;
+        l = sqrt((double)u.x * u.x + (double)u.y * u.y + (double)u.z * u.z);
+        d = l > 0.0 ? phong__dot3d(u, c) / l : 1.0;
+        d = acos(d > 1.0 ? 1.0 : d < -1.0 ? -1.0 : d);
+        r = d > r ? d : r;
+    }
+    return r;
+}
+
+/* Every facet at the vertex passes the test against nonzero s when s lies
+ * within `safe` rad of the cap holding all of them (triangle inequality):
+ * safe = acos(cos_crease + 1e-5) leaves a margin far above the float
+ * test's error (a few 2^-24 for normals of length 1 +- 2^-22). */
+PHONG__FN int phong__crease_all(phong_vec3 s, const double *c, double r, double safe) {
+    double l = sqrt((double)s.x * s.x + (double)s.y * s.y + (double)s.z * s.z);
+    double d = phong__dot3d(s, c) / l;
+    return safe > 0.0 && acos(d > 1.0 ? 1.0 : d < -1.0 ? -1.0 : d) + r <= safe;
+}
+
+/* Corner normals at welded vertex v. order[lo, hi) are its corners sorted
+ * by normal bits; grp, pend and key are workspace of hi - lo entries. */
+PHONG__FN void phong__vertex_normals(const phong__normals_ctx *k, int v, const int *order, int *grp,
+                                     int *pend, uint32_t *key, phong_vec3 *cn) {
+    int i, g, ng = 0, q = 0, zero, lo = k->start[v], hi = k->start[v + 1];
+    double c[3], r, safe = 0.0;
+    phong_vec3 total, none = phong_v3(0.0f, 0.0f, 0.0f);
+    if (lo == hi)
+        return;
+    for (i = lo; i < hi; i++)
+        if (i == lo || !phong__same_fn(k, order[i - 1], order[i]))
+            grp[ng++] = i;
+    /* no crease: |dot| <= 1 + 2^-20 always passes >= -2, one sum for all */
+    total = phong__crease_sum(k, v, none, 1);
+    if (k->cos_crease < -1.5f) {
+        for (g = 0; g < ng; g++)
+            phong__group_set(order, grp, g, ng, hi, total, cn);
+        return;
+    }
+    r = phong__normal_cap(k, order, grp, ng, c, &zero);
+    if ((double)k->cos_crease + 1e-5 < 1.0 && (!zero || 0.0f >= k->cos_crease))
+        safe = acos((double)k->cos_crease + 1e-5);
+    for (g = 0; g < ng; g++) {
+        phong_vec3 s = k->fn[order[grp[g]] / 3];
+        if (s.x == 0.0f && s.y == 0.0f && s.z == 0.0f) /* dot = +-0 for every facet */
+            phong__group_set(order, grp, g, ng, hi, 0.0f >= k->cos_crease ? total : none, cn);
+        else if (phong__crease_all(s, c, r, safe))
+            phong__group_set(order, grp, g, ng, hi, total, cn);
+        else
+            pend[q++] = g;
+    }
+    if (q > PHONG__CREASE_QUERIES) {
+        phong__crease_cells(k, v, order, grp, ng, pend, q, key, cn);
+        return;
+    }
+    for (i = 0; i < q; i++)
+        phong__group_set(order, grp, pend[i], ng, hi,
+                         phong__crease_sum(k, v, k->fn[order[grp[pend[i]]] / 3], 0), cn);
+}
+
+/* Every corner's normal (cn); order and grp are workspace of 3 nt ints. */
+PHONG__FN phong_error phong__corner_normals(const phong_mesh *m, const int *weld,
+                                            const phong_vec3 *fn, const float *fw, float cos_crease,
+                                            const int *faces, const int *start, int *order,
+                                            int *grp, phong_vec3 *cn) {
+    int i, nc = 3 * m->triangle_count;
+    int *pend = (int *)PHONG_MALLOC((size_t)nc * sizeof(int));
+    uint32_t *key = (uint32_t *)PHONG_MALLOC((size_t)nc * sizeof(uint32_t));
+    phong__normals_ctx k;
+    if (!pend || !key) {
+        PHONG_FREE(pend);
+        PHONG_FREE(key);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    k.indices = m->indices;
+    k.weld = weld;
+    k.fn = fn;
+    k.fw = fw;
+    k.faces = faces;
+    k.start = start;
+    k.cos_crease = cos_crease;
+    for (i = 0; i < nc; i++)
+        order[i] = i;
+    phong__heapsort(order, nc, phong__cmp_corner_fn, &k);
+    for (i = 0; i < m->vertex_count; i++)
+        phong__vertex_normals(&k, i, order, grp + start[i], pend + start[i], key + start[i], cn);
+    PHONG_FREE(pend);
+    PHONG_FREE(key);
+    return PHONG_OK;
+}
+
 /* Vertex normals. Vertices at the same position are welded first (a UV
  * sphere repeats positions along its seam and at its poles), so "the facets
  * sharing a vertex" means sharing a point in space, as the course intends. */
@@ -1742,9 +2005,9 @@ PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
         return PHONG_ERROR_INVALID_ARGUMENT;
     nv = m->vertex_count;
     nt = m->triangle_count;
-    if (nv > (1 << 26) || nt > (1 << 24))
+    if (nv > (1 << 26) || nt > (1 << 26)) /* the limits of phong__mesh_alloc and phong_draw */
         return PHONG_ERROR_BAD_SIZE;
-    nc = 3 * nt;
+    nc = 3 * nt; /* <= 3 * 2^26 < INT_MAX */
     for (i = 0; i < nc; i++)
         if (m->indices[i] >= (unsigned)nv)
             return PHONG_ERROR_BAD_INDEX;
@@ -1804,16 +2067,9 @@ PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
     for (i = 0; i < nc; i++)
         faces[ids[weld[m->indices[i]]]++] = i;
     /* each corner's normal: the weighted facets around it within the crease angle */
-    for (i = 0; i < nc; i++) {
-        int v = weld[m->indices[i]], s;
-        phong_vec3 sum = phong_v3(0.0f, 0.0f, 0.0f), self = fn[i / 3];
-        for (s = start[v]; s < start[v + 1]; s++) {
-            int c = faces[s];
-            if (phong_dot(fn[c / 3], self) >= cos_crease)
-                sum = phong_add(sum, phong_scale(fn[c / 3], fw[c]));
-        }
-        cn[i] = phong_normalize(sum);
-    }
+    e = phong__corner_normals(m, weld, fn, fw, cos_crease, faces, start, order, cornerv, cn);
+    if (e != PHONG_OK)
+        goto done;
     /* one output vertex per distinct (input vertex, corner normal) */
     for (i = 0; i < nc; i++)
         order[i] = i;
@@ -2736,9 +2992,18 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
 }
 
 /* ---- draw: clipping ------------------------------------------------------------
- * Sutherland-Hodgman in clip space against near, far and the guard band. The
- * new vertex on an edge is always computed from its inside end toward its
- * outside end, so the two triangles sharing that edge produce the same point. */
+ * A triangle that is not wholly inside is clipped in the screen plane, in 2D
+ * homogeneous coordinates (x, y, w) of its clip-space vertices V0, V1, V2. Its
+ * edge lines are L_i = V_j x V_k; an NDC point s = (X, Y, 1) is inside iff
+ * sigma L_i.s >= 0 for all i (sigma = sign det[V0 V1 V2]), and its clip-space
+ * barycentrics are L_i.s / sum_k L_k.s, so near and far are half-planes too:
+ * sigma sum_i (w_i +- z_i) L_i.s >= 0. The visible part is the guard square
+ * [-2, 2]^2 (exact corners) cut by these five lines, evaluated at points of
+ * size <= 2: full precision whatever the magnitude of the input, and nothing
+ * is divided by a w <= 0. Each new vertex is the meet of its two lines; on a
+ * triangle edge it depends on that edge alone (the 2x2 minors below are
+ * exactly antisymmetric), and a meet of two edges is the original vertex as
+ * the fast path projects it, so neighbours stay watertight. */
 
 #define PHONG__PLANES 6
 
@@ -2773,45 +3038,234 @@ static inline unsigned phong__outcode(const double p[4]) {
     return code;
 }
 
-/* A vertex while clipping: clip position (double) and varyings. */
-typedef struct phong__cv {
-    double p[4];
-    float a[PHONG__MAX_VARY];
-} phong__cv;
-
-PHONG__FN void phong__lerp_cv(phong__cv *out, const phong__cv *in, const phong__cv *outside,
-                              double t, int na) {
-    int k;
-    for (k = 0; k < 4; k++)
-        out->p[k] = in->p[k] + t * (outside->p[k] - in->p[k]);
-    for (k = 0; k < na; k++)
-        out->a[k] = (float)(in->a[k] + t * (outside->a[k] - in->a[k]));
+/* a d - b c to a few ulps (the products' errors recovered with fma), and
+ * exactly antisymmetric: swapping the two products, or negating a and b,
+ * negates the result bit for bit. The products are fma(., ., 0) so that no
+ * compiler contracts them into the subtraction. */
+static inline double phong__minor(double a, double d, double b, double c) {
+    double p = fma(a, d, 0.0), q = fma(b, c, 0.0);
+    return (p - q) + (fma(a, d, -p) - fma(b, c, -q));
 }
 
-/* Clips polygon `poly` (n vertices, room for 9) in place against the planes
- * in `mask`; returns the new vertex count. */
-PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
-    phong__cv tmp[9];
-    int plane, i;
-    for (plane = 0; plane < PHONG__PLANES && n > 0; plane++) {
+static inline void phong__cross3(const double a[3], const double b[3], double out[3]) {
+    out[0] = phong__minor(a[1], b[2], a[2], b[1]);
+    out[1] = phong__minor(a[2], b[0], a[0], b[2]);
+    out[2] = phong__minor(a[0], b[1], a[1], b[0]);
+}
+
+static inline double phong__dot_s(const double l[3], double x, double y) {
+    return l[0] * x + l[1] * y + l[2];
+}
+
+/* Lines of the clipper: 0-2 the edges (L_i opposite vertex i), 3 near, 4 far,
+ * 5-8 the guard square X >= -2, X <= 2, Y >= -2, Y <= 2. */
+#define PHONG__LINES 9
+
+typedef struct phong__clipper {
+    const double *v[3];        /* clip positions (x, y, z, w) of the triangle */
+    double e[3][3];            /* edge lines L_i, unscaled (barycentrics) */
+    double nr[3];              /* near line, unscaled: depth is nr.s / (2 det) */
+    double h[PHONG__LINES][3]; /* all lines, inside >= 0, scaled by a power of 2 */
+    double det;
+} phong__clipper;
+
+/* A polygon vertex: NDC position and the lines of its incoming and outgoing edges. */
+typedef struct phong__pv {
+    double x, y;
+    int in, out;
+} phong__pv;
+
+/* Scales a line by a power of two so its largest coefficient is about 1
+ * (exact, and the same for l and -l). */
+PHONG__FN void phong__line_scale(double l[3]) {
+    double m = fabs(l[0]) > fabs(l[1]) ? fabs(l[0]) : fabs(l[1]);
+    int ex, k;
+    m = m > fabs(l[2]) ? m : fabs(l[2]);
+    if (m == 0.0)
+        return;
+    (void)frexp(m, &ex);
+    for (k = 0; k < 3; k++)
+        l[k] = ldexp(l[k], -ex);
+}
+
+/* The lines of one triangle; returns 0 when its plane passes through the eye
+ * (det = 0: nothing to draw). Clip coordinates are at most FLT_MAX, so no
+ * product here overflows or underflows a double. */
+PHONG__FN int phong__clipper_init(phong__clipper *c, const double *v0, const double *v1,
+                                  const double *v2) {
+    static const double guard[4][3] = {{1, 0, 2}, {-1, 0, 2}, {0, 1, 2}, {0, -1, 2}};
+    double p[3][3], sigma;
+    int i, k;
+    c->v[0] = v0;
+    c->v[1] = v1;
+    c->v[2] = v2;
+    for (i = 0; i < 3; i++) {
+        p[i][0] = c->v[i][0];
+        p[i][1] = c->v[i][1];
+        p[i][2] = c->v[i][3];
+    }
+    for (i = 0; i < 3; i++)
+        phong__cross3(p[(i + 1) % 3], p[(i + 2) % 3], c->e[i]);
+    c->det = p[0][0] * c->e[0][0] + p[0][1] * c->e[0][1] + p[0][2] * c->e[0][2];
+    if (!(c->det != 0.0))
+        return 0;
+    sigma = c->det > 0.0 ? 1.0 : -1.0;
+    for (k = 0; k < 3; k++) {
+        c->nr[k] = 0.0;
+        c->h[4][k] = 0.0;
+        for (i = 0; i < 3; i++) {
+            c->nr[k] += (c->v[i][3] + c->v[i][2]) * c->e[i][k];
+            c->h[4][k] += (c->v[i][3] - c->v[i][2]) * c->e[i][k];
+        }
+        for (i = 0; i < 3; i++)
+            c->h[i][k] = sigma * c->e[i][k];
+        c->h[3][k] = sigma * c->nr[k];
+        c->h[4][k] *= sigma;
+    }
+    for (i = 0; i < 5; i++)
+        phong__line_scale(c->h[i]);
+    memcpy(c->h[5], guard, sizeof guard);
+    return 1;
+}
+
+/* Where lines a and b meet. Two edges meet at their common vertex, an edge
+ * meets near or far where that edge's clip-space segment does (a function of
+ * the edge's endpoints alone); other pairs by the cross product. *vert is set
+ * to the original vertex index, or -1. */
+PHONG__FN void phong__meet(const phong__clipper *c, int a, int b, phong__pv *o, int *vert) {
+    double p[3];
+    *vert = -1;
+    if (a > b) {
+        int s = a;
+        a = b;
+        b = s;
+    }
+    if (b < 3 && c->v[3 - a - b][3] > 0.0) {
+        const double *v = c->v[3 - a - b];
+        *vert = 3 - a - b;
+        o->x = v[0] / v[3];
+        o->y = v[1] / v[3];
+        return;
+    }
+    if (a < 3 && (b == 3 || b == 4)) { /* P = u_k V_j - u_j V_k, u = w + z (near) or w - z */
+        const double *vj = c->v[(a + 1) % 3], *vk = c->v[(a + 2) % 3];
+        double uj = b == 3 ? vj[3] + vj[2] : vj[3] - vj[2];
+        double uk = b == 3 ? vk[3] + vk[2] : vk[3] - vk[2];
+        p[0] = phong__minor(uk, vj[0], uj, vk[0]);
+        p[1] = phong__minor(uk, vj[1], uj, vk[1]);
+        p[2] = phong__minor(uk, vj[3], uj, vk[3]);
+    } else {
+        phong__cross3(c->h[a], c->h[b], p);
+    }
+    if (p[2] != 0.0) {
+        o->x = p[0] / p[2];
+        o->y = p[1] / p[2];
+    } /* else parallel but for rounding: keep the position the caller set */
+}
+
+/* Clips the guard square by lines 0-4 (near and far only when `planes` has
+ * them). Returns the vertex count; vert[i] is the original vertex or -1. */
+PHONG__FN int phong__clip_poly(const phong__clipper *c, unsigned planes, phong__pv *poly,
+                               int *vert) {
+    static const double sq[4][2] = {{-2, -2}, {2, -2}, {2, 2}, {-2, 2}};
+    static const int sq_in[4] = {5, 7, 6, 8}, sq_out[4] = {7, 6, 8, 5};
+    phong__pv tmp[12];
+    int tv[12], n = 4, i, line;
+    for (i = 0; i < 4; i++) {
+        poly[i].x = sq[i][0];
+        poly[i].y = sq[i][1];
+        poly[i].in = sq_in[i];
+        poly[i].out = sq_out[i];
+        vert[i] = -1;
+    }
+    for (line = 0; line < 5 && n > 0; line++) {
         int m = 0;
-        if (!(mask & (1u << plane)))
+        if (line >= 3 && !(planes & (1u << (line - 3))))
             continue;
         for (i = 0; i < n; i++) {
-            const phong__cv *a = &poly[i], *b = &poly[(i + 1) % n];
-            double da = phong__plane_dist(a->p, plane), db = phong__plane_dist(b->p, plane);
+            const phong__pv *a = &poly[i], *b = &poly[(i + 1) % n];
+            double da =
+                a->in == line || a->out == line ? 0.0 : phong__dot_s(c->h[line], a->x, a->y);
+            double db =
+                b->in == line || b->out == line ? 0.0 : phong__dot_s(c->h[line], b->x, b->y);
             int ain = da >= 0.0, bin = db >= 0.0;
-            if (ain && m < 9)
+            if (ain && m < 12) {
+                tv[m] = vert[i];
                 tmp[m++] = *a;
-            if (ain != bin && m < 9) {
-                if (ain)
-                    phong__lerp_cv(&tmp[m++], a, b, da / (da - db), na);
-                else
-                    phong__lerp_cv(&tmp[m++], b, a, db / (db - da), na);
+            }
+            if (ain != bin && m < 12) {
+                tmp[m] = *a; /* the fallback position if the lines are parallel */
+                tmp[m].in = ain ? a->out : line;
+                tmp[m].out = ain ? line : a->out;
+                phong__meet(c, a->out, line, &tmp[m], &tv[m]);
+                m++;
             }
         }
-        n = m;
-        memcpy(poly, tmp, (size_t)n * sizeof(phong__cv));
+        n = m > 9 ? 9 : m; /* a convex polygon gains one vertex a line: 4 + 5 */
+        memcpy(poly, tmp, (size_t)n * sizeof *poly);
+        memcpy(vert, tv, (size_t)n * sizeof *vert);
+    }
+    return n;
+}
+
+/* Screen position and attributes of a new polygon vertex at NDC (x, y):
+ * barycentrics beta_i = L_i.s / sum L_k.s, 1/w = sum L_k.s / det and depth
+ * (z / w + 1) / 2 = nr.s / (2 det). `va` are the triangle's varyings; the
+ * new ones go to `a`. Rounding can leave the point a hair outside, where
+ * sum L_k.s has the wrong sign: the barycentrics are then clamped to >= 0
+ * and renormalised, so everything stays finite. */
+PHONG__FN void phong__clip_vertex(const phong_target *t, const phong__clipper *c, double x,
+                                  double y, const float *const va[3], int na, float *a,
+                                  phong__sv *o) {
+    double l[3], sum = 0.0, beta[3], iw, sx, sy;
+    double xlo = -0.5 * t->width - 2.0, xhi = 1.5 * t->width + 2.0;
+    double ylo = -0.5 * t->height - 2.0, yhi = 1.5 * t->height + 2.0;
+    int i, k;
+    for (i = 0; i < 3; i++) {
+        l[i] = phong__dot_s(c->e[i], x, y);
+        sum += l[i];
+    }
+    iw = sum / c->det;
+    if (!(iw > 0.0)) { /* precision ran out at the triangle's horizon */
+        sum = 0.0;
+        for (i = 0; i < 3; i++) {
+            l[i] = c->det > 0.0 ? (l[i] > 0.0 ? l[i] : 0.0) : (l[i] < 0.0 ? l[i] : 0.0);
+            sum += l[i];
+        }
+        iw = 0.0;
+    }
+    for (i = 0; i < 3; i++)
+        beta[i] = sum != 0.0 ? l[i] / sum : 1.0 / 3.0;
+    for (k = 0; k < na; k++)
+        a[k] = (float)(beta[0] * va[0][k] + beta[1] * va[1][k] + beta[2] * va[2][k]);
+    sx = (x * 0.5 + 0.5) * t->width;
+    sy = (0.5 - y * 0.5) * t->height;
+    sx = sx > xlo ? (sx < xhi ? sx : xhi) : xlo;
+    sy = sy > ylo ? (sy < yhi ? sy : yhi) : ylo;
+    o->x = phong__round_fixed(sx);
+    o->y = phong__round_fixed(sy);
+    o->z = (float)(phong__dot_s(c->nr, x, y) / (2.0 * c->det));
+    o->iw = (float)iw;
+    o->a = a;
+}
+
+/* Clips one triangle (clip positions and varyings of its vertices, `planes`
+ * the near/far bits needed) to at most 9 screen vertices in cs, new varyings in av. Returns the
+ * count, or -1 when the triangle's plane passes through the eye. */
+PHONG__FN int phong__clip_tri(const phong_target *t, const double *const clip[3],
+                              const float *const va[3], unsigned planes, int na, phong__sv *cs,
+                              float (*av)[PHONG__MAX_VARY]) {
+    phong__clipper c;
+    phong__pv poly[12];
+    int vert[12], n, i;
+    if (!phong__clipper_init(&c, clip[0], clip[1], clip[2]))
+        return -1;
+    n = phong__clip_poly(&c, planes, poly, vert);
+    for (i = 0; i < n; i++) {
+        if (vert[i] >= 0)
+            phong__to_screen(t, clip[vert[i]], va[vert[i]], &cs[i]);
+        else
+            phong__clip_vertex(t, &c, poly[i].x, poly[i].y, va, na, av[i], &cs[i]);
     }
     return n;
 }
@@ -2819,7 +3273,7 @@ PHONG__FN int phong__clip(phong__cv *poly, int n, unsigned mask, int na) {
 /* ---- draw: vertex stage and the triangle loop ---------------------------------- */
 
 struct phong__vx {
-    float clip[4];
+    double clip[4];           /* mvp * position in double: exact products of floats */
     float a[PHONG__MAX_VARY]; /* eye position (Gouraud: lit colour), unit eye normal, Cd */
     phong__sv s;              /* screen position when the vertex is inside (code 0) */
     unsigned code;            /* clip planes outside; PHONG__NONFINITE if not finite */
@@ -2841,6 +3295,28 @@ static inline int phong__mat_finite(const phong_mat4 *m) {
         if (!phong__finite(m->m[i]))
             return 0;
     return 1;
+}
+
+/* proj * view * model in double: the float matrices' products keep their
+ * precision, so clip coordinates of huge positions are not garbage. */
+PHONG__FN void phong__mvp_double(const phong_mat4 *p, const phong_mat4 *v, const phong_mat4 *m,
+                                 double out[16]) {
+    double vm[16];
+    int r, c, k;
+    for (c = 0; c < 4; c++)
+        for (r = 0; r < 4; r++) {
+            double s = 0.0;
+            for (k = 0; k < 4; k++)
+                s += (double)v->m[k * 4 + r] * m->m[c * 4 + k];
+            vm[c * 4 + r] = s;
+        }
+    for (c = 0; c < 4; c++)
+        for (r = 0; r < 4; r++) {
+            double s = 0.0;
+            for (k = 0; k < 4; k++)
+                s += (double)p->m[k * 4 + r] * vm[c * 4 + k];
+            out[c * 4 + r] = s;
+        }
 }
 
 /* The flat colour of a facet: the equation at its eye-space centroid with
@@ -2928,8 +3404,9 @@ typedef struct phong__prep {
     const phong_mesh *mesh; /* the mesh drawn: with vertex normals when the mode needs them */
     phong_mesh tmp;         /* mean-rule normals made for a mesh without them */
     phong_render rs;        /* the render state, defaults resolved */
-    phong_mat4 view, mv, mvp, nm;
-    phong_vec3 cd; /* the material's Cd */
+    phong_mat4 view, mv, nm;
+    double mvp[16]; /* proj * view * model in double (phong__mvp_double) */
+    phong_vec3 cd;  /* the material's Cd */
     int mv_affine, mode, na;
     phong__shader sh;
     phong__span_fn span;
@@ -2953,7 +3430,7 @@ PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
     p->view = phong__mat_is_zero(&rs->view) ? phong_mat4_identity() : rs->view;
     proj = phong__mat_is_zero(&rs->projection) ? phong_mat4_identity() : rs->projection;
     p->mv = phong_mat4_mul(p->view, model);
-    p->mvp = phong_mat4_mul(proj, p->mv);
+    phong__mvp_double(&proj, &p->view, &model, p->mvp);
     p->mv_affine =
         p->mv.m[3] == 0.0f && p->mv.m[7] == 0.0f && p->mv.m[11] == 0.0f && p->mv.m[15] == 1.0f;
     if (!phong_mat4_inverse(p->mv, &inv)) {
@@ -3036,19 +3513,20 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
 
 PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
     const phong_mesh *me = pp->mesh;
-    const float *m = pp->mvp.m, *mv = pp->mv.m;
+    const double *m = pp->mvp;
+    const float *mv = pp->mv.m;
     const int mode = pp->mode;
     int i;
     for (i = first; i < last; i++) {
         phong__vx *o = &pp->vx[i];
         phong_vec3 p = me->positions[i], pe, n, col;
-        double pd[4];
+        double px = p.x, py = p.y, pz = p.z;
         float fin;
         int ok;
-        o->clip[0] = m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12];
-        o->clip[1] = m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13];
-        o->clip[2] = m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14];
-        o->clip[3] = m[3] * p.x + m[7] * p.y + m[11] * p.z + m[15];
+        o->clip[0] = m[0] * px + m[4] * py + m[8] * pz + m[12];
+        o->clip[1] = m[1] * px + m[5] * py + m[9] * pz + m[13];
+        o->clip[2] = m[2] * px + m[6] * py + m[10] * pz + m[14];
+        o->clip[3] = m[3] * px + m[7] * py + m[11] * pz + m[15];
         pe = phong_v3(mv[0] * p.x + mv[4] * p.y + mv[8] * p.z + mv[12],
                       mv[1] * p.x + mv[5] * p.y + mv[9] * p.z + mv[13],
                       mv[2] * p.x + mv[6] * p.y + mv[10] * p.z + mv[14]);
@@ -3058,11 +3536,13 @@ PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
                                                     : phong_v3(0.0f, 0.0f, 0.0f);
         col = me->colors ? me->colors[i] : pp->cd;
         /* x - x is 0 for finite x and NaN otherwise, and a NaN survives the sum.
-         * A non-finite position shows in clip (Inf * 0 is NaN too). */
-        fin = (o->clip[0] - o->clip[0]) + (o->clip[1] - o->clip[1]) + (o->clip[2] - o->clip[2]) +
-              (o->clip[3] - o->clip[3]) + (pe.x - pe.x) + (pe.y - pe.y) + (pe.z - pe.z) +
-              (n.x - n.x) + (n.y - n.y) + (n.z - n.z);
-        ok = fin == 0.0f && (!me->colors || phong__coef3_ok(col));
+         * A non-finite position shows in clip (Inf * 0 is NaN too); clip beyond
+         * FLT_MAX counts as an overflow (the clipper's products rely on it). */
+        fin =
+            (pe.x - pe.x) + (pe.y - pe.y) + (pe.z - pe.z) + (n.x - n.x) + (n.y - n.y) + (n.z - n.z);
+        ok = fin == 0.0f && fabs(o->clip[0]) <= FLT_MAX && fabs(o->clip[1]) <= FLT_MAX &&
+             fabs(o->clip[2]) <= FLT_MAX && fabs(o->clip[3]) <= FLT_MAX &&
+             (!me->colors || phong__coef3_ok(col));
         if (mode != PHONG__MODE_FLAT)
             n = phong_normalize(n);
         if (ok && mode == PHONG__MODE_GOURAUD)
@@ -3078,13 +3558,9 @@ PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
         o->a[6] = col.x;
         o->a[7] = col.y;
         o->a[8] = col.z;
-        pd[0] = o->clip[0];
-        pd[1] = o->clip[1];
-        pd[2] = o->clip[2];
-        pd[3] = o->clip[3];
-        o->code = ok ? phong__outcode(pd) : PHONG__NONFINITE;
+        o->code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
         if (o->code == 0)
-            phong__to_screen(pp->t, pd, o->a, &o->s);
+            phong__to_screen(pp->t, o->clip, o->a, &o->s);
     }
 }
 
@@ -3105,8 +3581,8 @@ typedef struct phong__poly {
     const phong__sv *v[9];     /* the screen polygon */
     int64_t area[7];           /* doubled area of piece (v0, v[k+1], v[k+2]); 0: not drawn */
     int n;
-    phong__cv cv[9]; /* clipping's vertices and the screen positions made from them */
-    phong__sv cs[9];
+    phong__sv cs[9]; /* clipping's screen vertices and the varyings of the new ones */
+    float av[9][PHONG__MAX_VARY];
 } phong__poly;
 
 static inline int phong__culled(const phong_render *rs, int64_t area) {
@@ -3115,23 +3591,21 @@ static inline int phong__culled(const phong_render *rs, int64_t area) {
 
 /* A triangle with some vertex outside the view volume: clip, then snap. */
 PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__poly *o) {
+    const double *cp[3];
+    const float *va[3];
     int k, nv, drawn = 0, culled = 0;
     for (k = 0; k < 3; k++) {
-        int c4;
-        for (c4 = 0; c4 < 4; c4++)
-            o->cv[k].p[c4] = o->facet[k]->clip[c4];
-        memcpy(o->cv[k].a, o->facet[k]->a, sizeof o->cv[k].a);
+        cp[k] = o->facet[k]->clip;
+        va[k] = o->facet[k]->a;
     }
-    nv = phong__clip(o->cv, 3, any & ((1u << PHONG__PLANES) - 1u), PHONG__MAX_VARY);
-    for (k = 0; k < nv; k++) {
-        if (!(o->cv[k].p[3] > 0.0))
-            break; /* a degenerate projection: nothing with w <= 0 is divided */
-        phong__to_screen(p->t, o->cv[k].p, o->cv[k].a, &o->cs[k]);
-        o->v[k] = &o->cs[k];
-    }
-    if (k < nv || nv < 3)
+    nv = phong__clip_tri(p->t, cp, va, any & 3u, PHONG__MAX_VARY, o->cs, o->av);
+    if (nv < 0) /* the triangle's plane passes through the eye */
+        return PHONG__T_DEGENERATE;
+    if (nv < 3)
         return PHONG__T_CLIPPED;
     o->n = nv;
+    for (k = 0; k < nv; k++)
+        o->v[k] = &o->cs[k];
     for (k = 0; k + 2 < nv; k++) {
         int64_t area = phong__area(o->v[0], o->v[k + 1], o->v[k + 2]);
         if (area != 0 && phong__culled(&p->rs, area)) {
