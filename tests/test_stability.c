@@ -2572,6 +2572,8 @@ static void test_mesh_normals_size_limit(void **state) {
     assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_OK);
     assert_vec3_close(out.normals[out.indices[0]], 0.0, 0.0, 1.0, 0.0);
     phong_mesh_free(&out);
+}
+
 /* ---- clip coordinates of any finite magnitude (issue 11, item 4) ---------------- */
 
 /* Draws mesh with the given render state (depth test off) into a sentinel
