@@ -105,11 +105,15 @@
  *   - Exponents m and spot: any finite value >= 0. 0^0 = 1 (m = 0 gives the
  *     full specular term wherever n.l > 0; a spot of exponent 0 lights its
  *     own plane, cos a = 0). Bases a rounding error above 1 count as 1;
- *     powers below FLT_MIN are 0, never a denormal. Integer exponents up to
- *     65536 use repeated squaring (relative error about m * 2^-24, the same
- *     order as the error x^m inherits from x), others powf. Above m = 64 the
- *     base is taken as 1 - |r - v|^2 / 2, exact at the peak, so even
- *     m = 10^6 reaches full brightness where r = v.
+ *     powers below FLT_MIN are 0, never a denormal. Up to m = 64, integer
+ *     exponents use repeated squaring, others powf (relative error below
+ *     1e-4). Above 64 the power is exp(m log1p(-q)) with q = 1 - cos taken
+ *     directly from |r - v|^2 / 2 (|n - h|^2 / 2, |(-l) - axis|^2 / 2), and
+ *     r - v (n - h) in double: for every m up to 10^6 (and beyond) the
+ *     specular term (r.v)^m or (n.h)^m and the spot factor (cos a)^spot
+ *     are within 1e-3 relative of the exact power of the float inputs
+ *     wherever they exceed 1e-6 of their peak (measured: below 4e-4), and
+ *     exactly 1 where r = v.
  *   - Grazing light or view: n.l <= 0 adds nothing; r.v < 0 adds no
  *     highlight; values a few ulps either side of 0 follow the same rule.
  *   - Light at the shaded point (D = 0): l is undefined, so the light adds
@@ -120,7 +124,11 @@
  *     (PHONG_ERROR_BAD_LIGHT).
  *   - Cone half-angles 0 (only the axis itself), pi/2 (the half-space in
  *     front, its plane included) and pi (everything); outside [0, pi] is
- *     rejected. A spot axis parallel to the ray gives cos a = 1.
+ *     rejected. The test compares chords, |(-l) - axis|^2 <= 4 sin^2(half/2),
+ *     so narrow cones keep their size down to 1e-6 rad; directions are
+ *     resolved to 1.5e-7 rad (the rounding of float unit vectors), so a cone
+ *     of 0 lights rays within that of its axis. A spot axis parallel to the
+ *     ray gives cos a = 1.
  *   - Normals of any length are normalised first; a zero normal (including
  *     a Phong-interpolated one passing through zero) gives ambient only.
  *   - Colours, intensities and coefficients in [0, 1e6] (values above 1
@@ -974,9 +982,21 @@ typedef struct phong__plight {
     phong_vec3 axis;     /* unit spot/cone axis */
     phong_vec3 ij;       /* I * c */
     float spot_exponent; /* EQ 7 */
-    float cone_cos;      /* cos of the half-angle, EQ 8-9 */
+    float cone_chord2;   /* 4 sin^2(half-angle / 2) plus rounding slack, EQ 8-9 */
     float atten, c1, c2, c3;
 } phong__plight;
+
+/* The cone test compares the squared chord between the unit ray and the unit
+ * axis, |(-l) - axis|^2 = 4 sin^2(a / 2), with the same for the half-angle:
+ * unlike a cosine it keeps its precision at small angles (cos rounds to 1.0f
+ * below 2.4e-4 rad). The slack, (1.5e-7)^2, covers the rounding of the two
+ * float directions, so a ray along the axis is inside a cone of 0 for any
+ * axis; half-angles from 1e-6 rad up keep their size to 1 %. The float pi
+ * (above pi) covers everything, chord^2 <= 4 included. */
+static inline float phong__cone_chord2(float half) {
+    double s = sin(0.5 * (double)half);
+    return half >= 3.14159265f ? 5.0f : (float)(4.0 * s * s + 2.25e-14);
+}
 
 PHONG__FN phong__plight phong__prepare_light(const phong_light *l) {
     phong__plight p;
@@ -995,8 +1015,7 @@ PHONG__FN phong__plight phong__prepare_light(const phong_light *l) {
 #endif
         p.axis = phong_normalize(l->axis);
         p.spot_exponent = l->spot_exponent;
-        /* cosf(pi as float) is a hair above -1: force the 180 degree cone to cover all. */
-        p.cone_cos = l->cone_angle >= 3.14159265f ? -2.0f : cosf(l->cone_angle);
+        p.cone_chord2 = phong__cone_chord2(l->cone_angle);
 #ifndef PHONG_NO_ATTENUATION
         p.attenuation = (int)l->attenuation;
 #endif
@@ -1010,8 +1029,9 @@ PHONG__FN phong__plight phong__prepare_light(const phong_light *l) {
 
 /* Integer exponents up to this use repeated squaring (exact control flow,
  * vectorisable, relative error below about e * 2^-24, the same order as the
- * error x^e inherits from the last bit of x); others use powf. */
-#define PHONG__POWI_MAX 65536.0f
+ * error x^e inherits from the last bit of x); others use powf. Larger
+ * exponents take phong__pow1m, whose error does not grow with e. */
+#define PHONG__POWI_MAX 64.0f
 
 static inline int phong__powi_ok(float e) {
     return e >= 1.0f && e <= PHONG__POWI_MAX && e == (float)(int)e;
@@ -1045,20 +1065,53 @@ static inline float phong__pow01(float x, float e) {
     return r >= FLT_MIN ? r : 0.0f;
 }
 
-/* Exponents above this take the base of the power as 1 - |a - b|^2 / 2
- * instead of a.b (unit a, b). Near a = b (the peak of a highlight or of a
- * spot) that form is exact where the dot product is off by the vectors' own
- * rounding, which an exponent of 10^6 magnifies into a dimmed peak; near
- * a.b = 0 the dot product is the accurate one, and there a large exponent
- * gives 0 anyway. */
+/* Exponents above this raise a.b (unit a, b) to the power through
+ * q = 1 - a.b = |a - b|^2 / 2, taken from the difference vector, as
+ * exp(e log1p(-q)). Near a = b (the peak of a highlight or of a spot) q keeps
+ * its relative precision where 1 - q rounded to float would carry 2^-25 of
+ * absolute error, which x^e magnifies e times (3 % at e = 10^6); the power
+ * of q adds a few ulps whatever e. Near a.b = 0 a large exponent gives 0. */
 #define PHONG__PEAK_EXP 64.0f
 
-static inline float phong__cos_between(phong_vec3 a, phong_vec3 b, float e) {
-    phong_vec3 d;
-    if (!(e > PHONG__PEAK_EXP))
-        return phong_dot(a, b);
-    d = phong_sub(a, b);
-    return 1.0f - 0.5f * phong_dot(d, d);
+/* (1 - q)^e for q in [0, 1], e > PHONG__PEAK_EXP; 0 for q >= 1 (the base
+ * at or below 0) and below FLT_MIN, exactly 1 at q = 0. */
+static inline float phong__pow1m(float q, float e) {
+    float r;
+    if (!(q < 1.0f))
+        return 0.0f;
+    if (!(q > 0.0f))
+        return 1.0f;
+    r = expf(e * log1pf(-q));
+    return r >= FLT_MIN ? r : 0.0f;
+}
+
+/* q = 1 - r.v = |r - v|^2 / 2 (or 1 - n.h = |n - h|^2 / 2) for unit n, l, v,
+ * in double: in float, r = 2 n (n.l) - l alone is off by 1e-7 in each
+ * component, which x^(10^6) turns into 1e-3 at the edge of the highlight.
+ * The chord is insensitive to the vectors' lengths (to first order). */
+static inline float phong__spec_q(phong_vec3 n, phong_vec3 l, phong_vec3 v, int blinn) {
+    double dx, dy, dz;
+    if (blinn) {
+        /* l and v made unit first: their float lengths would tilt l + v */
+        double il = 1.0 / sqrt((double)l.x * l.x + (double)l.y * l.y + (double)l.z * l.z);
+        double iv = 1.0 / sqrt((double)v.x * v.x + (double)v.y * v.y + (double)v.z * v.z);
+        double hx = l.x * il + v.x * iv, hy = l.y * il + v.y * iv, hz = l.z * il + v.z * iv;
+        double hh = hx * hx + hy * hy + hz * hz, k;
+        if (!(hh > 0.0))
+            return 1.0f; /* v = -l: no half vector, n.h = 0 as phong_normalize gives */
+        k = 1.0 / sqrt(hh);
+        dx = n.x - hx * k;
+        dy = n.y - hy * k;
+        dz = n.z - hz * k;
+    } else {
+        /* divided by n.n: a float n off unit length by 1e-7 would turn r by as much */
+        double nn = (double)n.x * n.x + (double)n.y * n.y + (double)n.z * n.z;
+        double k2 = 2.0 * ((double)n.x * l.x + (double)n.y * l.y + (double)n.z * l.z) / nn;
+        dx = n.x * k2 - l.x - v.x;
+        dy = n.y * k2 - l.y - v.y;
+        dz = n.z * k2 - l.z - v.z;
+    }
+    return (float)(0.5 * (dx * dx + dy * dy + dz * dz));
 }
 
 /* Beam and attenuation factor of a positional light for a point at distance
@@ -1066,14 +1119,21 @@ static inline float phong__cos_between(phong_vec3 a, phong_vec3 b, float e) {
 static inline float phong__beam_factor(const phong__plight *L, phong_vec3 l, float d) {
     float f = 1.0f;
     if (L->beam) {
-        /* cos a between the axis and the ray light -> point (-l), as 1 - |a - b|^2 / 2 */
-        float ca = phong__cos_between(phong_scale(l, -1.0f), L->axis, L->spot_exponent);
-        if ((L->beam & PHONG_BEAM_CONE) && !(ca >= L->cone_cos))
+        /* a is the angle between the axis and the ray light -> point (-l) */
+        phong_vec3 ray = phong_scale(l, -1.0f), ch = phong_sub(ray, L->axis);
+        float c2 = phong_dot(ch, ch); /* |(-l) - axis|^2 = 2 - 2 cos a */
+        if ((L->beam & PHONG_BEAM_CONE) && !(c2 <= L->cone_chord2))
             return 0.0f;
         if (L->beam & PHONG_BEAM_SPOT) {
-            if (!(ca >= 0.0f))
-                return 0.0f; /* behind the light; at 90 degrees (cos a = 0) 0^0 stays 1 */
-            f = phong__pow01(ca, L->spot_exponent);
+            float e = L->spot_exponent, ca;
+            if (e > PHONG__PEAK_EXP) {
+                f = phong__pow1m(0.5f * c2, e); /* 0 from 90 degrees on */
+            } else {
+                ca = phong_dot(ray, L->axis);
+                if (!(ca >= 0.0f))
+                    return 0.0f; /* behind the light; at 90 degrees (cos a = 0) 0^0 stays 1 */
+                f = phong__pow01(ca, e);
+            }
         }
     }
     if (L->attenuation == PHONG_ATTEN_INVERSE) {
@@ -1136,12 +1196,14 @@ static inline phong_vec3 phong__light_sum(const phong__plight *lights, int count
         nl = phong_dot(n, l);
         if (!(nl > 0.0f))
             continue; /* unlit side: no diffuse, no highlight */
-        if (s->blinn) {
+        if (s->m > PHONG__PEAK_EXP) {
+            sp = phong__pow1m(phong__spec_q(n, l, v, s->blinn), s->m);
+        } else if (s->blinn) {
             phong_vec3 h = phong_normalize(phong_add(l, v));
-            sp = phong__pow01(phong__cos_between(n, h, s->m), s->m);
+            sp = phong__pow01(phong_dot(n, h), s->m);
         } else {
             phong_vec3 r = phong_sub(phong_scale(n, 2.0f * nl), l); /* EQ 6 */
-            sp = phong__pow01(phong__cos_between(r, v, s->m), s->m);
+            sp = phong__pow01(phong_dot(r, v), s->m);
         }
         c.x += ij.x * (s->kd_cd.x * nl + s->ks_cs.x * sp);
         c.y += ij.y * (s->kd_cd.y * nl + s->ks_cs.y * sp);
@@ -1838,9 +1900,10 @@ PHONG__ALWAYS_INLINE void phong__normalize4(phong__f4 *x, phong__f4 *y, phong__f
     }
 }
 
-/* phong__pow01 of the material's exponent on ng vectors. For an integer m,
- * lanes whose m-th power would fall below FLT_MIN are zeroed up front (at
- * pow_floor), which keeps every square on the way a normal float. */
+/* phong__pow01 of the material's exponent on ng vectors (phong__pow1m when
+ * m > PHONG__PEAK_EXP: x is q = 1 - cos then). For an integer m, lanes whose
+ * m-th power would fall below FLT_MIN are zeroed up front (at pow_floor),
+ * which keeps every square on the way a normal float. */
 PHONG__ALWAYS_INLINE void phong__pow4(const phong__shader *sh, phong__f4 *out, const phong__f4 *x,
                                       int ng) {
     int g, i;
@@ -1867,6 +1930,10 @@ PHONG__ALWAYS_INLINE void phong__pow4(const phong__shader *sh, phong__f4 *out, c
         }
         for (g = 0; g < ng; g++)
             out[g] = phong__and4(out[g] >= tiny, out[g]);
+    } else if (sh->surf.m > PHONG__PEAK_EXP) {
+        for (g = 0; g < ng; g++)
+            for (i = 0; i < 4; i++)
+                out[g][i] = phong__pow1m(x[g][i], sh->surf.m);
     } else {
         for (g = 0; g < ng; g++)
             for (i = 0; i < 4; i++)
@@ -1976,7 +2043,15 @@ PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, 
         for (g = 0; g < ng; g++)
             nl[g] = P->nx[g] * lx[g] + P->ny[g] * ly[g] + P->nz[g] * lz[g];
         if (feat & PHONG__F_SPEC) {
-            if ((feat & PHONG__F_BLINN) && sh->surf.blinn) {
+            if (peak) { /* q = 1 - cos per lane, as phong__light_sum */
+                const int blinn = (feat & PHONG__F_BLINN) && sh->surf.blinn;
+                int i;
+                for (g = 0; g < ng; g++)
+                    for (i = 0; i < 4; i++)
+                        t[g][i] = phong__spec_q(phong_v3(P->nx[g][i], P->ny[g][i], P->nz[g][i]),
+                                                phong_v3(lx[g][i], ly[g][i], lz[g][i]),
+                                                phong_v3(vx[g][i], vy[g][i], vz[g][i]), blinn);
+            } else if ((feat & PHONG__F_BLINN) && sh->surf.blinn) {
                 phong__f4 hx[PHONG__G], hy[PHONG__G], hz[PHONG__G];
                 for (g = 0; g < ng; g++) {
                     hx[g] = lx[g] + vx[g];
@@ -1984,23 +2059,15 @@ PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, 
                     hz[g] = lz[g] + vz[g];
                 }
                 phong__normalize4(hx, hy, hz, ng);
-                for (g = 0; g < ng; g++) { /* n.h as phong__cos_between */
-                    phong__f4 qx = P->nx[g] - hx[g], qy = P->ny[g] - hy[g], qz = P->nz[g] - hz[g];
-                    t[g] = peak ? 1.0f - 0.5f * (qx * qx + qy * qy + qz * qz)
-                                : P->nx[g] * hx[g] + P->ny[g] * hy[g] + P->nz[g] * hz[g];
-                }
+                for (g = 0; g < ng; g++)
+                    t[g] = P->nx[g] * hx[g] + P->ny[g] * hy[g] + P->nz[g] * hz[g];
             } else {
                 for (g = 0; g < ng; g++) {
-                    /* r = 2 n (n.l) - l (EQ 6), and r.v as phong__cos_between */
+                    /* r = 2 n (n.l) - l (EQ 6), and r.v */
                     phong__f4 k2 = 2.0f * nl[g];
                     phong__f4 rx = P->nx[g] * k2 - lx[g], ry = P->ny[g] * k2 - ly[g];
                     phong__f4 rz = P->nz[g] * k2 - lz[g];
-                    if (peak) {
-                        phong__f4 qx = rx - vx[g], qy = ry - vy[g], qz = rz - vz[g];
-                        t[g] = 1.0f - 0.5f * (qx * qx + qy * qy + qz * qz);
-                    } else {
-                        t[g] = rx * vx[g] + ry * vy[g] + rz * vz[g];
-                    }
+                    t[g] = rx * vx[g] + ry * vy[g] + rz * vz[g];
                 }
             }
             phong__pow4(sh, sp, t, ng);

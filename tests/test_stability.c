@@ -2317,6 +2317,267 @@ static void test_highlight_narrower_than_pixel(void **state) {
     phong_mesh_free(&plane);
 }
 
+/* ---- narrow cones and large exponents (issue: stiff cases, round two) ---------------------- */
+
+/* Angle in double between the ray light -> pt and the axis (both as given, in float). */
+static double ray_axis_angle(phong_vec3 light, phong_vec3 axis, phong_vec3 pt) {
+    double d[3] = {(double)pt.x - light.x, (double)pt.y - light.y, (double)pt.z - light.z};
+    double a[3] = {axis.x, axis.y, axis.z};
+    double c[3] = {d[1] * a[2] - d[2] * a[1], d[2] * a[0] - d[0] * a[2], d[0] * a[1] - d[1] * a[0]};
+    return atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
+                 d[0] * a[0] + d[1] * a[1] + d[2] * a[2]);
+}
+
+/* Is pt lit by a cone of half-angle `half` at `light` along `axis`? Through phong_shade
+ * (mat_diffuse, normal facing the light: Ij n.l > 0 inside) and phong_light_incident, which must
+ * agree. */
+static int cone_lit(phong_vec3 light, phong_vec3 axis, float half, phong_vec3 pt) {
+    phong_light L = phong_light_cone(light, axis, half, v3s(1.0f), 2.0f);
+    phong_lighting env = env1(&L, v3s(0.0f));
+    phong_material mat = mat_diffuse();
+    phong_vec3 dir, c = phong_shade(&env, &mat, pt, phong_sub(light, pt));
+    phong_vec3 ij = phong_light_incident(&L, pt, &dir);
+    int lit = c.x > 0.0f;
+    assert_int_equal(lit, ij.x > 0.0f);
+    if (lit)
+        assert_true(ij.x == 2.0f && c.x > 1.99f); /* a cone is all or nothing */
+    return lit;
+}
+
+/* Cones down to 1e-6 rad and 0 (EQ 8-9, the header: "0 (only the axis itself)"). cos(half)
+ * rounds to 1.0f below 2.4e-4 rad, so a cosine test lit a disc of that radius whatever the
+ * half-angle. Points at distance 5 off the axis by an angle t (worked out in double from the
+ * float point): with the axis (0, 0, -1) and along an oblique axis (0.6, 0, -0.8), offset
+ * along (0.8, 0, 0.6). Lit when t <= half / 2, dark when t >= 2 half: a factor 2 either way,
+ * and the header's resolution of 1.5e-7 rad (the rounding of the float directions; the
+ * oblique axis as floats is itself 1.2e-8 rad off the point 5 axis): lit for t <= 2e-8,
+ * dark only from 3e-7 on. */
+static void test_cone_narrow(void **state) {
+    const double deg = 3.14159265358979323846 / 180.0;
+    const float halves[] = {0.0f, (float)(0.001 * deg), 1e-6f, (float)(0.01 * deg)};
+    const double offs[] = {0.0, 0.25e-6, 0.5e-6, 2e-6, 4e-6, 0.002 * deg, 0.01 * deg, 0.03 * deg};
+    const phong_vec3 light = phong_v3(0.0f, 0.0f, 0.0f);
+    size_t i, j;
+    int ax, checked = 0;
+    (void)state;
+    for (ax = 0; ax < 2; ax++) {
+        phong_vec3 axis = ax ? phong_v3(0.6f, 0.0f, -0.8f) : phong_v3(0.0f, 0.0f, -1.0f);
+        phong_vec3 perp = ax ? phong_v3(0.8f, 0.0f, 0.6f) : phong_v3(1.0f, 0.0f, 0.0f);
+        for (i = 0; i < sizeof halves / sizeof halves[0]; i++)
+            for (j = 0; j < sizeof offs / sizeof offs[0]; j++) {
+                double h = halves[i], s = 5.0 * tan(offs[j]);
+                phong_vec3 pt = phong_add(phong_scale(axis, 5.0f), phong_scale(perp, (float)s));
+                double t = ray_axis_angle(light, axis, pt);
+                int lit = cone_lit(light, axis, halves[i], pt);
+                if (t <= 0.5 * h || t <= 2e-8) {
+                    assert_true(lit);
+                    checked++;
+                } else if (t >= 2.0 * h && t >= 3e-7) {
+                    if (lit)
+                        print_error("half %.3g rad: lit at %.3g rad off the axis\n", h, t);
+                    assert_false(lit);
+                    checked++;
+                }
+            }
+    }
+    assert_true(checked >= 50);
+    /* the named cases: 0.001 degrees and 0 dark at 0.002 and 0.01 degrees, on the axis lit */
+    for (i = 0; i < 2; i++) {
+        float h = i ? (float)(0.001 * deg) : 0.0f;
+        assert_true(cone_lit(light, phong_v3(0, 0, -1), h, phong_v3(0, 0, -5)));
+        assert_false(
+            cone_lit(light, phong_v3(0, 0, -1), h, phong_v3((float)(5 * tan(0.002 * deg)), 0, -5)));
+        assert_false(
+            cone_lit(light, phong_v3(0, 0, -1), h, phong_v3((float)(5 * tan(0.01 * deg)), 0, -5)));
+    }
+    {
+        /* phong_draw, flat: the facet colour is lit at its eye-space centroid. Identity view, the
+         * exact projection; the centroid of (-0.5, -0.5, -2), (0.5, -0.5, -2), (0, 1, -2) is
+         * (0, 0, -2) exactly: on the axis of a cone of 0 (lit), and 2e-6 rad off the axis
+         * (4e-6, 0, -2) of a 1e-6 rad cone (dark). n = l = +z, so lit is Ij = 2; ka = 0. */
+        phong_vec3 pos[3] = {{-0.5f, -0.5f, -2.0f}, {0.5f, -0.5f, -2.0f}, {0.0f, 1.0f, -2.0f}};
+        unsigned idx[3] = {0, 1, 2};
+        phong_mesh mesh;
+        phong_target t;
+        phong_render r = render_default();
+        phong_light L = phong_light_cone(light, phong_v3(0, 0, -1), 0.0f, v3s(1.0f), 2.0f);
+        phong_lighting env = env1(&L, v3s(0.0f));
+        phong_material mat = mat_diffuse();
+        mesh_set(&mesh, pos, NULL, 3, idx, 1);
+        r.projection = proj_exact();
+        r.shading = PHONG_SHADING_FLAT;
+        tgt_make(&t, 16, 16, ALL_BUFS);
+        assert_int_equal(phong_draw(&t, &mesh, &mat, &env, &r, NULL), PHONG_OK);
+        assert_true(px_rgb(&t, 8, 8).x == 2.0f); /* n = +z, l = +z: n.l = 1 */
+        L = phong_light_cone(light, phong_v3(4e-6f, 0, -2), 1e-6f, v3s(1.0f), 2.0f);
+        assert_true(ray_axis_angle(light, L.axis, phong_v3(0, 0, -2)) > 1.9e-6);
+        tgt_sentinel(&t);
+        assert_int_equal(phong_draw(&t, &mesh, &mat, &env, &r, NULL), PHONG_OK);
+        assert_true(px_rgb(&t, 8, 8).x == 0.0f);
+        phong_target_destroy(&t);
+    }
+}
+
+/* The exact (a.b)^m, in double, of the float vectors the library was given (normalised in
+ * double). */
+typedef struct dv3 {
+    double x, y, z;
+} dv3;
+static dv3 dv3_of(phong_vec3 v) {
+    double l = sqrt((double)v.x * v.x + (double)v.y * v.y + (double)v.z * v.z);
+    dv3 r = {v.x / l, v.y / l, v.z / l};
+    return r;
+}
+static double dv3_dot(dv3 a, dv3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+static double pow_exact(double c, double m) {
+    return c > 0.0 ? pow(c, m) : 0.0;
+}
+/* r.v with r = 2 n (n.l) - l, or n.h with h = normalize(l + v) */
+static double spec_cos_exact(phong_vec3 n, phong_vec3 l, phong_vec3 v, int blinn) {
+    dv3 N = dv3_of(n), L = dv3_of(l), V = dv3_of(v), r;
+    double nl = dv3_dot(N, L), hl;
+    if (blinn) {
+        r.x = L.x + V.x;
+        r.y = L.y + V.y;
+        r.z = L.z + V.z;
+        hl = sqrt(dv3_dot(r, r));
+        return dv3_dot(N, r) / hl;
+    }
+    r.x = 2.0 * N.x * nl - L.x;
+    r.y = 2.0 * N.y * nl - L.y;
+    r.z = 2.0 * N.z * nl - L.z;
+    return dv3_dot(r, V);
+}
+
+/* A rotation of (x, y, z) by a rotation number k (0: none), as floats. */
+static phong_vec3 turned(int k, double x, double y, double z) {
+    double a = 0.7 * k, b = 1.3 * k, ca = cos(a), sa = sin(a), cb = cos(b), sb = sin(b);
+    double x1 = ca * x - sa * y, y1 = sa * x + ca * y;   /* about z */
+    double y2 = cb * y1 - sb * z, z2 = sb * y1 + cb * z; /* about x */
+    return phong_v3((float)x1, (float)y2, (float)z2);
+}
+
+/* Large exponents: the relative error of (r.v)^m, (n.h)^m and (cos a)^spot is at most 1e-3
+ * for m up to 1e6 wherever the term is above 1e-6 of its peak (the header's EXTREME INPUT),
+ * against pow() in double of the exact cosine of the same float vectors. The angle off the
+ * mirror direction (off h, off the axis) runs from 0 to where exp(-m t^2 / 2) = 1e-6,
+ * t = sqrt(27.6 / m), in several orientations. With the base 1 - |r - v|^2 / 2 rounded to
+ * float, the error was up to m 2^-25: 3e-2 at m = 1e6. */
+static void test_large_exponent_accuracy(void **state) {
+    static const double ms[] = {65, 100, 1000, 1e4, 1e5, 1e6, 12345.5};
+    const phong_vec3 p0 = phong_v3(0, 0, 0);
+    size_t i;
+    double worst[3] = {0, 0, 0};
+    (void)state;
+    for (i = 0; i < sizeof ms / sizeof ms[0]; i++) {
+        double m = ms[i], tmax = sqrt(27.7 / m);
+        int k, it, mode;
+        for (k = 0; k < 6; k++)
+            for (it = 0; it <= 100; it++) {
+                double t = tmax * it / 100.0, ph = 0.3 + 0.05 * it;
+                for (mode = 0; mode < 3; mode++) {
+                    phong_material mat;
+                    phong_light L;
+                    phong_lighting env;
+                    double want, got, e;
+                    if (mode < 2) {
+                        /* n = z, l 0.6 rad off it; v: the mirror direction (reflect) or the
+                         * direction that puts h at t off n (Blinn), turned by t about ph */
+                        phong_vec3 n = turned(k, 0, 0, 1), l = turned(k, sin(0.6), 0, cos(0.6));
+                        double a = mode == 0 ? -0.6 : -0.6 + 2.0 * t, tt = mode == 0 ? t : 0.0;
+                        phong_vec3 v = turned(k, sin(a) * cos(tt) + cos(0.6) * sin(tt) * cos(ph),
+                                              sin(tt) * sin(ph),
+                                              cos(a) * cos(tt) + sin(0.6) * sin(tt) * cos(ph));
+                        mat = mat_specular((float)m);
+                        L = phong_light_directional(l, v3s(1.0f), 1.0f);
+                        env = env1(&L, v3s(0.0f));
+                        env.view_direction = v;
+                        env.specular = mode ? PHONG_SPECULAR_BLINN : PHONG_SPECULAR_REFLECT;
+                        got = phong_shade(&env, &mat, p0, n).x;
+                        want = pow_exact(spec_cos_exact(n, l, v, mode), (double)(float)m);
+                    } else {
+                        /* spot at the origin, axis turned -z, the point 3 away at t off it, its
+                         * normal toward the light: Ij (cos a)^spot n.l */
+                        phong_vec3 ax = turned(k, 0, 0, -1);
+                        phong_vec3 pt =
+                            turned(k, 3 * sin(t) * cos(ph), 3 * sin(t) * sin(ph), -3 * cos(t));
+                        phong_vec3 n = phong_scale(pt, -1.0f);
+                        dv3 lw = dv3_of(n), A = dv3_of(ax);
+                        mat = mat_diffuse();
+                        L = phong_light_spot(p0, ax, (float)m, v3s(1.0f), 1.0f);
+                        env = env1(&L, v3s(0.0f));
+                        got = phong_shade(&env, &mat, pt, n).x;
+                        want = pow_exact(-dv3_dot(lw, A), (double)(float)m); /* n.l = 1 */
+                    }
+                    if (want < 1e-6)
+                        continue;
+                    e = fabs(got - want) / want;
+                    if (e > worst[mode])
+                        worst[mode] = e;
+                    if (e > 1e-3) {
+                        print_error("m %g, %s, %g rad off: %.9g, exact %.9g (rel %.2g)\n", m,
+                                    mode == 0   ? "reflect"
+                                    : mode == 1 ? "blinn"
+                                                : "spot",
+                                    t, got, want, e);
+                        fail();
+                    }
+                }
+            }
+    }
+    print_message("large exponents: worst relative error reflect %.2g, blinn %.2g, spot %.2g\n",
+                  worst[0], worst[1], worst[2]);
+}
+
+/* The same bound through phong_draw, Phong shading: identity matrices (w = 1, so the three
+ * equal vertex normals interpolate to exactly that float normal), an infinite viewer
+ * (v = +z) and a directional light: every pixel is the equation at that normal. The normal
+ * is turned so that the mirror direction (h) is t off v, t up to where the term is 1e-6 of
+ * its peak; the pixel must be within 1e-3 of the exact value. */
+static void test_large_exponent_accuracy_draw(void **state) {
+    static const double ms[] = {65, 1000, 1e5, 1e6, 12345.5};
+    phong_vec3 pos[3] = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}}, nrm[3];
+    unsigned idx[3] = {0, 1, 2};
+    const double b = 0.5; /* l = (sin b, 0, cos b) */
+    phong_vec3 l = phong_v3((float)sin(b), 0.0f, (float)cos(b)), v = phong_v3(0, 0, 1);
+    phong_mesh mesh;
+    phong_target t;
+    phong_render r = render_default();
+    size_t i;
+    int blinn, it;
+    (void)state;
+    mesh_set(&mesh, pos, nrm, 3, idx, 1);
+    r.shading = PHONG_SHADING_PHONG;
+    tgt_make(&t, 8, 8, ALL_BUFS);
+    for (i = 0; i < sizeof ms / sizeof ms[0]; i++)
+        for (blinn = 0; blinn < 2; blinn++)
+            for (it = 0; it <= 40; it++) {
+                double m = ms[i], tt = sqrt(27.7 / m) * it / 40.0, a, want, got;
+                phong_material mat = mat_specular((float)m);
+                phong_light L = phong_light_directional(l, v3s(1.0f), 1.0f);
+                phong_lighting env = env1(&L, v3s(0.0f));
+                /* reflect: r = v turned by tt when n is at (b - tt) / 2 (r at 2 angle(n) - b);
+                 * Blinn: h at b / 2, n at b / 2 + tt */
+                a = blinn ? 0.5 * b + tt : 0.5 * (b - tt);
+                nrm[0] = nrm[1] = nrm[2] = phong_v3((float)sin(a), 0.0f, (float)cos(a));
+                env.specular = blinn ? PHONG_SPECULAR_BLINN : PHONG_SPECULAR_REFLECT;
+                tgt_sentinel(&t);
+                assert_int_equal(phong_draw(&t, &mesh, &mat, &env, &r, NULL), PHONG_OK);
+                got = px_rgb(&t, 4, 4).x;
+                want = pow_exact(spec_cos_exact(nrm[0], l, v, blinn), (double)(float)m);
+                if (want < 1e-6)
+                    continue;
+                if (fabs(got - want) > 1e-3 * want) {
+                    print_error("draw, m %g, %s, %g rad off: %.9g, exact %.9g\n", m,
+                                blinn ? "blinn" : "reflect", tt, got, want);
+                    fail();
+                }
+            }
+    phong_target_destroy(&t);
+}
+
 /* An argument runs only the tests whose names match it, a glob: test_stability 'test_spot*' */
 int main(int argc, char **argv) {
     const struct CMUnitTest tests[] = {
@@ -2358,6 +2619,9 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_non_finite_state_rejected),
         cmocka_unit_test(test_no_nan_from_finite_input),
         cmocka_unit_test(test_same_bits_runs_and_tiles),
+        cmocka_unit_test(test_cone_narrow),
+        cmocka_unit_test(test_large_exponent_accuracy),
+        cmocka_unit_test(test_large_exponent_accuracy_draw),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);
