@@ -88,8 +88,12 @@
  *                 f = min(1, 1 / (C1 + C2 D + C3 D^2))                   (EQ 11)
  *   Options: PHONG_SPECULAR_BLINN replaces max(0, r.v)^m by max(0, n.h)^m with
  *   h = normalize(l + v) (Blinn's half vector, what fixed-function OpenGL
- *   does; same m gives a broader highlight). two_sided lights a point seen
- *   from behind its surface with the normal reversed, as OpenGL does.
+ *   does; same m gives a broader highlight). two_sided lights the back of a
+ *   surface with the normal reversed, as OpenGL does: phong_draw decides per
+ *   triangle from its winding on screen (seen clockwise: every pixel, vertex
+ *   and the facet lit with -n; seen counter-clockwise: never flipped, whatever
+ *   the normals), while phong_shade, which has no triangle, flips n at a
+ *   point where n.v < 0.
  *
  * ERRORS
  *   Functions that can fail return a phong_error (PHONG_OK is 0);
@@ -358,7 +362,8 @@ typedef struct phong_lighting {
     phong_vec3 eye;            /* local viewer position (phong_shade only, see phong_draw) */
     phong_vec3 view_direction; /* infinite viewer: toward the viewer (phong_shade only) */
     phong_specular specular;
-    int two_sided; /* nonzero: light a back-facing point with -n */
+    int two_sided; /* nonzero: light back faces with -n (draw: triangles seen clockwise;
+                      phong_shade: points with n.v < 0) */
 } phong_lighting;
 
 /* PHONG_OK, or what is wrong: NULL pointers, light_count < 0, non-finite
@@ -1780,15 +1785,15 @@ typedef struct phong__shader {
     float pow_floor; /* x^m < FLT_MIN below this */
 } phong__shader;
 
-/* The equation in eye space for one point (flat facets, Gouraud vertices). */
+/* The equation in eye space for one point (flat facets, Gouraud vertices),
+ * with n as given: two-sided lighting is decided per triangle (its winding),
+ * by the caller. */
 static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p, phong_vec3 n,
                                           phong_vec3 cd) {
     phong__surface s = sh->surf;
     phong_vec3 v = phong_v3(0.0f, 0.0f, 1.0f), c;
     if (sh->feat & PHONG__F_LOCAL)
         v = phong_normalize(phong_scale(p, -1.0f));
-    if (sh->two_sided && phong_dot(n, v) < 0.0f)
-        n = phong_scale(n, -1.0f);
     if (sh->feat & PHONG__F_VCOLOR) {
         s.kd_cd = phong_scale(cd, sh->kd);
         c = phong_mul(cd, sh->ka_ia);
@@ -1965,14 +1970,6 @@ PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, 
     }
     if (local)
         phong__normalize4(vx, vy, vz, ng);
-    if ((feat & PHONG__F_TWO_SIDED) && sh->two_sided)
-        for (g = 0; g < ng; g++) {
-            phong__f4 s = phong__sel4(P->nx[g] * vx[g] + P->ny[g] * vy[g] + P->nz[g] * vz[g] < zero,
-                                      -one, one);
-            P->nx[g] *= s;
-            P->ny[g] *= s;
-            P->nz[g] *= s;
-        }
     for (g = 0; g < ng; g++) {
         if (vcolor) {
             kr[g] = P->dr[g] * sh->kd;
@@ -2103,6 +2100,7 @@ typedef struct phong__tri {
     float w0, dwdx, dwdy; /* 1/w (perspective); 1 and 0 for affine */
     float wmin, wmax;     /* range of 1/w over the vertices: interpolants stay inside */
     float a0[PHONG__MAX_VARY], dadx[PHONG__MAX_VARY], dady[PHONG__MAX_VARY];
+    float nsign;            /* -1: two-sided and back-facing, lit with -n; else 1 */
     phong_vec3 flat;        /* flat shading colour */
     unsigned char flat8[4]; /* and as stored in rgba8 */
 } phong__tri;
@@ -2251,9 +2249,9 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
                 P.px[g] = (ar[0] + tr->dadx[0] * fx[g]) * w[g];
                 P.py[g] = (ar[1] + tr->dadx[1] * fx[g]) * w[g];
                 P.pz[g] = (ar[2] + tr->dadx[2] * fx[g]) * w[g];
-                P.nx[g] = (ar[3] + tr->dadx[3] * fx[g]) * w[g];
-                P.ny[g] = (ar[4] + tr->dadx[4] * fx[g]) * w[g];
-                P.nz[g] = (ar[5] + tr->dadx[5] * fx[g]) * w[g];
+                P.nx[g] = (ar[3] + tr->dadx[3] * fx[g]) * w[g] * tr->nsign;
+                P.ny[g] = (ar[4] + tr->dadx[4] * fx[g]) * w[g] * tr->nsign;
+                P.nz[g] = (ar[5] + tr->dadx[5] * fx[g]) * w[g] * tr->nsign;
                 if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
                     P.dr[g] = phong__max04((ar[6] + tr->dadx[6] * fx[g]) * w[g]);
                     P.dg[g] = phong__max04((ar[7] + tr->dadx[7] * fx[g]) * w[g]);
@@ -2352,8 +2350,10 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
             } else {
                 phong_vec3 cd = phong_v3(phong__maxf(a[6], 0.0f), phong__maxf(a[7], 0.0f),
                                          phong__maxf(a[8], 0.0f));
-                col = phong__shade_eye(sh, phong_v3(a[0], a[1], a[2]),
-                                       phong_normalize(phong_v3(a[3], a[4], a[5])), cd);
+                col = phong__shade_eye(
+                    sh, phong_v3(a[0], a[1], a[2]),
+                    phong_normalize(phong_v3(a[3] * tr->nsign, a[4] * tr->nsign, a[5] * tr->nsign)),
+                    cd);
             }
             phong__store(t, row + (size_t)(x0 + idx[j]), col.x, col.y, col.z);
         }
@@ -2566,6 +2566,8 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
                                  phong__span_fn span, const phong__vx *const *facet) {
     int i, top, mid, bot, ys, ym, ye;
     phong__tri tr;
+    phong__sv vb[3];
+    const phong__sv *vbp[3];
     /* rows first: a triangle between two pixel centres costs nothing more */
     top = 0;
     if (v[1]->y < v[top]->y || (v[1]->y == v[top]->y && v[1]->x < v[top]->x))
@@ -2584,6 +2586,18 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
     ye = ye < c->y1 ? ye : c->y1;
     if (ys >= ye)
         return;
+    /* two-sided lighting is per facet, as OpenGL: clockwise on screen (area > 0)
+     * is seen from behind, so lit with -n; a Gouraud vertex keeps that colour
+     * in its normal slots (a[3..5]) */
+    tr.nsign = c->sh->two_sided && area > 0 ? -1.0f : 1.0f;
+    if (tr.nsign < 0.0f && na == 3) {
+        for (i = 0; i < 3; i++) {
+            vb[i] = *v[i];
+            vb[i].a = v[i]->a + 3;
+            vbp[i] = &vb[i];
+        }
+        v = vbp;
+    }
     {
         /* is the middle vertex left of the long edge (top -> bottom)? */
         int64_t side = (int64_t)(v[bot]->x - v[top]->x) * (v[mid]->y - v[top]->y) -
@@ -2731,7 +2745,7 @@ static inline int phong__mat_finite(const phong_mat4 *m) {
 }
 
 /* The flat colour of a facet: the equation at its eye-space centroid with
- * its face normal, and the mean of its vertex colours as Cd. */
+ * its face normal (times out->nsign), and the mean of its vertex colours as Cd. */
 PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, const phong__vx *b,
                                  const phong__vx *c, const phong_target *t, phong__tri *out) {
     phong_vec3 pa = phong_v3(a->a[0], a->a[1], a->a[2]), pb = phong_v3(b->a[0], b->a[1], b->a[2]),
@@ -2742,7 +2756,7 @@ PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, co
                                           phong_add(phong_v3(b->a[6], b->a[7], b->a[8]),
                                                     phong_v3(c->a[6], c->a[7], c->a[8]))),
                                 1.0f / 3.0f);
-    out->flat = phong__shade_eye(sh, ctr, fn, cd);
+    out->flat = phong__shade_eye(sh, ctr, phong_scale(fn, out->nsign), cd);
     out->flat8[0] = phong__to8(out->flat.x, t->srgb);
     out->flat8[1] = phong__to8(out->flat.y, t->srgb);
     out->flat8[2] = phong__to8(out->flat.z, t->srgb);
@@ -2918,9 +2932,13 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         ok = fin == 0.0f && (!me->colors || phong__coef3_ok(col));
         if (mode != PHONG__MODE_FLAT)
             n = phong_normalize(n);
-        if (ok && mode == PHONG__MODE_GOURAUD)
+        if (ok && mode == PHONG__MODE_GOURAUD) {
+            phong_vec3 back = sh.two_sided ? phong__shade_eye(&sh, pe, phong_scale(n, -1.0f), col)
+                                           : phong_v3(0.0f, 0.0f, 0.0f);
             col = phong__shade_eye(&sh, pe, n, col);
-        if (mode == PHONG__MODE_GOURAUD) /* the lit colour is all a Gouraud span needs */
+            n = back; /* the colour of back-facing triangles, in the unused normal slots */
+        }
+        if (mode == PHONG__MODE_GOURAUD) /* the lit colours are all a Gouraud span needs */
             pe = col;
         o->a[0] = pe.x;
         o->a[1] = pe.y;

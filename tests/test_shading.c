@@ -879,6 +879,85 @@ static void test_kernels_match_generic(void **state) {
     phong_mesh_free(&plane);
 }
 
+/* ---- two-sided lighting per facet ------------------------------------------------------------ */
+
+/* Two-sided lighting decides per triangle from its winding on screen, as OpenGL: a triangle seen
+ * clockwise (from behind) is lit with -n at every pixel, one seen counter-clockwise is never
+ * flipped, whatever its normals. Identity view, proj_exact, a triangle at z = -2, an infinite
+ * viewer (v = +z in eye space) and two directional lights, one from the viewer's side
+ * l1 = (0.3, 0.2, 1) and one from behind l2 = (-0.2, 0.4, -1), so both sides of a surface are
+ * lit differently and ambient-only is told apart. All three vertex normals are the same n, so
+ * every pixel has the value of the equation at n_eff (ref_shade, double), independent of the
+ * position: 1e-5 (the float equation, m = 12).
+ *   back facing, a (-0.5,-0.5) -> b (0,1) -> c (0.5,-0.5): clockwise seen from +z; its face
+ *     normal (b-a) x (c-a) = (0,0,-1.5) points away. n = (0.2,-0.1,1) toward the eye.
+ *     Flat: n_eff = -face normal = +z. Gouraud, Phong: n_eff = -n (lit by l2 only).
+ *   front facing, a -> c -> b: counter-clockwise, face normal +z; n = (0.2,-0.1,-1) away from
+ *     the eye. Flat: +z. Gouraud, Phong: n_eff = n (lit by l2 only; a per-pixel rule, n.v < 0,
+ *     would flip it toward l1). */
+static void test_two_sided_per_facet(void **state) {
+    phong_vec3 pos[3] = {{-0.5f, -0.5f, -2.0f}, {0.0f, 1.0f, -2.0f}, {0.5f, -0.5f, -2.0f}};
+    phong_vec3 nrm[3];
+    unsigned back_idx[3] = {0, 1, 2}, front_idx[3] = {0, 2, 1};
+    phong_light L[2] = {
+        phong_light_directional(phong_v3(0.3f, 0.2f, 1.0f), phong_v3(1, 0.9f, 0.8f), 1.0f),
+        phong_light_directional(phong_v3(-0.2f, 0.4f, -1.0f), phong_v3(0.7f, 0.8f, 1), 0.9f)};
+    phong_material mat =
+        mat_make(phong_v3(0.8f, 0.5f, 0.3f), phong_v3(1, 1, 1), 12.0f, 0.3f, 0.6f, 0.5f);
+    phong_lighting env;
+    ref_env re;
+    int front, mode;
+    (void)state;
+    memset(&env, 0, sizeof env);
+    env.ambient = phong_v3(0.2f, 0.25f, 0.3f);
+    env.lights = L;
+    env.light_count = 2;
+    env.viewer = PHONG_VIEWER_INFINITE;
+    env.two_sided = 1;
+    re.ambient = d3f(env.ambient);
+    re.lights = L;
+    re.count = 2;
+    re.blinn = re.two_sided = 0; /* the normal is flipped (or not) here */
+    for (front = 0; front < 2; front++)
+        for (mode = 0; mode < 3; mode++) {
+            phong_vec3 n = phong_v3(0.2f, -0.1f, front ? -1.0f : 1.0f);
+            phong_mesh m = mesh_of(pos, nrm, 3, front ? front_idx : back_idx, 1);
+            phong_render r;
+            phong_target t;
+            d3 neff, want;
+            int i, count = 0;
+            nrm[0] = nrm[1] = nrm[2] = n;
+            memset(&r, 0, sizeof r);
+            r.projection = proj_exact();
+            r.shading = mode == 0   ? PHONG_SHADING_FLAT
+                        : mode == 1 ? PHONG_SHADING_GOURAUD
+                                    : PHONG_SHADING_PHONG;
+            if (mode == 0)
+                neff = d3v(0, 0, 1);
+            else
+                neff = front ? d3f(n) : d3scale(d3f(n), -1.0);
+            want = ref_shade(&re, &mat, d3f(mat.cd), d3v(0, 0, -2), neff, d3v(0, 0, 1));
+            target_make(&t, 32, 32);
+            assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
+            for (i = 0; i < 32 * 32; i++)
+                if (drawn(&t, i)) {
+                    check_px(&t, i, want, 1e-5);
+                    count++;
+                }
+            assert_true(count > 30);
+            if (front) { /* never flipped: the same pixels as with two_sided off */
+                phong_target t0;
+                env.two_sided = 0;
+                target_make(&t0, 32, 32);
+                assert_int_equal(phong_draw(&t0, &m, &mat, &env, &r, NULL), PHONG_OK);
+                assert_memory_equal(t.rgb, t0.rgb, 32 * 32 * 3 * sizeof(float));
+                env.two_sided = 1;
+                phong_target_destroy(&t0);
+            }
+            phong_target_destroy(&t);
+        }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_flat_directional),      cmocka_unit_test(test_flat_point_local),
@@ -886,7 +965,7 @@ int main(void) {
         cmocka_unit_test(test_vertex_colors_flat),    cmocka_unit_test(test_vertex_colors_gouraud),
         cmocka_unit_test(test_vertex_colors_phong),   cmocka_unit_test(test_phong_plane_point),
         cmocka_unit_test(test_phong_plane_spot),      cmocka_unit_test(test_sphere_convergence),
-        cmocka_unit_test(test_kernels_match_generic),
+        cmocka_unit_test(test_kernels_match_generic), cmocka_unit_test(test_two_sided_per_facet),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -784,9 +784,11 @@ static void test_normals_zero_and_non_unit(void **state) {
 
 /* A Phong-shaded quad whose vertex normals are opposite (+Z on the left
  * edge, -Z on the right edge): the interpolated normal passes through zero
- * in the middle. Lit two-sided from +Z, every pixel is the fully lit colour
- * (n = +-Z), except the pixels whose interpolated normal is exactly zero,
- * which get ambient only; every pixel is finite.
+ * in the middle. Lit from +Z and from -Z, every pixel is lit by one of the
+ * two lights (n = +Z: 0.625, n = -Z: the diffuse 0.25 of the -Z light only,
+ * r.v = -1: 0.375), except the pixels whose interpolated normal is exactly
+ * zero, which get ambient only; every pixel is finite. (Two-sided lighting
+ * is per facet and the quad faces the viewer: it changes nothing here.)
  *
  * The quad spans sx = 0.5 .. 8.5 on a 16 x 8 target: the normal's z is
  * 1 - (sx - 0.5) / 4, exact in float, and 0 at column 4's centre. */
@@ -795,14 +797,16 @@ static void test_phong_normal_through_zero(void **state) {
     phong_mesh mesh;
     phong_vec3 pos[4], nrm[4];
     unsigned idx[6] = {0, 1, 2, 0, 2, 3};
-    phong_light L = phong_light_directional(phong_v3(0, 0, 1), v3s(1.0f), 1.0f);
-    phong_lighting env = env1(&L, v3s(0.5f));
+    phong_light L[2] = {phong_light_directional(phong_v3(0, 0, 1), v3s(1.0f), 1.0f),
+                        phong_light_directional(phong_v3(0, 0, -1), v3s(1.0f), 1.0f)};
+    phong_lighting env = env1(L, v3s(0.5f));
     /* ambient ka Cd Ia = 0.5 * 0.5 * 0.5 = 0.125; lit: + kd Cd + ks Cs = 0.25 + 0.25 */
     phong_material mat = mat_make(v3s(0.5f), v3s(1.0f), 8.0f, 0.5f, 0.5f, 0.25f);
     phong_render r = render_default();
     phong_stats st;
     int x, y, proj;
     (void)state;
+    env.light_count = 2;
     env.two_sided = 1;
     for (proj = 0; proj < 2; proj++) {
         tgt_make(&t, 16, 8, ALL_BUFS);
@@ -832,6 +836,8 @@ static void test_phong_normal_through_zero(void **state) {
                     continue;
                 if (c.x == 0.125f) /* ambient only */
                     assert_true(c.y == 0.125f && c.z == 0.125f);
+                else if (c.x < 0.5f)
+                    assert_vec3_close(c, 0.375, 0.375, 0.375, 1e-6);
                 else
                     assert_vec3_close(c, 0.625, 0.625, 0.625, 1e-6);
                 if (!proj) {
@@ -839,6 +845,8 @@ static void test_phong_normal_through_zero(void **state) {
                     assert_true(x < 8);
                     if (x == 4)
                         assert_vec3_exact(c, 0.125, 0.125, 0.125);
+                    else if (x > 4)
+                        assert_vec3_exact(c, 0.375, 0.375, 0.375);
                     else
                         assert_vec3_exact(c, 0.625, 0.625, 0.625);
                 }
