@@ -99,6 +99,14 @@
  *   environment and material are well formed (phong_draw calls it).
  *   Non-finite geometry is not an error of the draw: the triangle is skipped
  *   and counted in phong_stats.non_finite.
+ *   Files: the writers return PHONG_ERROR_IO when the file cannot be
+ *   created, written or renamed into place, and then leave every file as it
+ *   was (see phong_write_ppm); they touch no file but `path` (or the file a
+ *   link at `path` points to) and their own exclusive temporary. Without
+ *   POSIX (not __unix__ or __APPLE__) the temporary is created with C11's
+ *   "wbx" where the C library has it, else after checking that the name is
+ *   free, which a concurrent writer could race; devices and links are then
+ *   not told apart.
  *
  * EXTREME INPUT (what the library does; tests/test_stability.c holds it to this)
  *   Lighting
@@ -510,8 +518,15 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
 
 #ifndef PHONG_NO_STDIO
 /* Writes P6 (8-bit RGB) from rgba8, or from rgb saturated if there is no
- * rgba8. Writes to a temporary name and renames, so no partial file is
- * ever left under `path`. */
+ * rgba8. A regular file (or a new one) is replaced atomically: the image
+ * goes to a temporary "PATH.XXXXXXXX.part", created exclusively (it never
+ * is an existing file) in the same directory, then renamed over `path`, so
+ * `path` holds the old file or the whole new image, never a part, even with
+ * other writers at once. A symbolic link is followed: its target is
+ * replaced and the link stays. A device or FIFO is written in place. On
+ * failure nothing is left but what was there (the temporary is removed);
+ * only a device or FIFO may have taken part of the image. The same holds
+ * for the other writers. */
 PHONGDEF phong_error phong_write_ppm(const char *path, const phong_target *t);
 /* Writes PFM (float RGB, little-endian, bottom row first as PFM wants) from rgb. */
 PHONGDEF phong_error phong_write_pfm(const char *path, const phong_target *t);
@@ -546,6 +561,26 @@ PHONGDEF void phong_free(void *p);
 #include <stdint.h>
 #ifndef PHONG_NO_STDIO
 #include <stdio.h>
+#include <time.h>
+/* POSIX files: exclusive creation, and telling devices, FIFOs and links
+ * apart; each call used is visible even in strict ISO modes (-std=c99). */
+#if defined(__unix__) || defined(__APPLE__)
+#define PHONG__POSIX_IO 1
+#include <errno.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#if defined(_POSIX_VERSION) && _POSIX_VERSION >= 200112L
+#define PHONG__HAVE_LSTAT 1
+#elif defined(__GLIBC__) && defined(__LP64__) && !defined(__cplusplus)
+/* glibc declares these only from POSIX.1-2001 on (so not under -std=c99
+ * without _POSIX_C_SOURCE), yet they are in libc; on LP64 struct stat has
+ * one layout, so the plain declarations are exact. */
+#define PHONG__HAVE_LSTAT 1
+extern int lstat(const char *path, struct stat *buf);
+extern ssize_t readlink(const char *path, char *buf, size_t size);
+#endif
+#endif
 #endif
 #endif
 
@@ -2994,31 +3029,204 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
 #ifndef PHONG_NO_STDIO
 /* ---- image files ------------------------------------------------------------------ */
 
+/* "PATH.XXXXXXXX.part" for the writer's temporary file. The exclusive
+ * create makes it unique; the hex digits, mixed (FNV-1a) from salt, the
+ * attempt, the clock and the address of a local (it differs between
+ * threads), only make a collision and so a retry unlikely. NULL: no memory. */
+PHONG__FN char *phong__tmp_name(const char *path, unsigned attempt, unsigned salt) {
+    size_t plen = strlen(path), i;
+    char *name = (char *)PHONG_MALLOC(plen + 15);
+    uint32_t h = 2166136261u;
+    const void *where = &h;
+    time_t now = time(NULL);
+    clock_t ticks = clock();
+    unsigned char b[sizeof where + sizeof now + sizeof ticks + 2 * sizeof(unsigned)];
+    if (!name)
+        return NULL;
+    memcpy(b, &where, sizeof where);
+    memcpy(b + sizeof where, &now, sizeof now);
+    memcpy(b + sizeof where + sizeof now, &ticks, sizeof ticks);
+    memcpy(b + sizeof where + sizeof now + sizeof ticks, &attempt, sizeof attempt);
+    memcpy(b + sizeof b - sizeof salt, &salt, sizeof salt);
+    for (i = 0; i < sizeof b; i++)
+        h = (h ^ b[i]) * 16777619u;
+    memcpy(name, path, plen);
+    name[plen] = '.';
+    for (i = 0; i < 8; i++)
+        name[plen + 1 + i] = "0123456789abcdef"[(h >> (28 - 4 * i)) & 15u];
+    memcpy(name + plen + 9, ".part", 6);
+    return name;
+}
+
+#ifdef PHONG__POSIX_IO
+/* Where a write to path lands: the last file of a chain of symbolic links
+ * (a relative target is relative to its link's directory), so the links
+ * stay links; path itself when it is no link. */
+PHONG__FN phong_error phong__resolve_links(const char *path, char **out) {
+    size_t n = strlen(path);
+    char *cur = (char *)PHONG_MALLOC(n + 1);
+    *out = NULL;
+    if (!cur)
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    memcpy(cur, path, n + 1);
+#ifdef PHONG__HAVE_LSTAT
+    {
+        int hops;
+        for (hops = 0; hops < 40; hops++) { /* 40, as Linux: past it the chain is a loop */
+            struct stat st;
+            char link[4096];
+            ssize_t got;
+            size_t dir = 0, i, len;
+            char *next;
+            if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode))
+                break;
+            got = readlink(cur, link, sizeof link);
+            if (got <= 0 || (size_t)got >= sizeof link) {
+                PHONG_FREE(cur);
+                return PHONG_ERROR_IO;
+            }
+            len = (size_t)got;
+            for (i = 0; link[0] != '/' && cur[i]; i++)
+                dir = cur[i] == '/' ? i + 1 : dir;
+            next = (char *)PHONG_MALLOC(dir + len + 1);
+            if (!next) {
+                PHONG_FREE(cur);
+                return PHONG_ERROR_OUT_OF_MEMORY;
+            }
+            memcpy(next, cur, dir);
+            memcpy(next + dir, link, len);
+            next[dir + len] = '\0';
+            PHONG_FREE(cur);
+            cur = next;
+        }
+        if (hops == 40) {
+            PHONG_FREE(cur);
+            return PHONG_ERROR_IO;
+        }
+    }
+#endif
+    *out = cur;
+    return PHONG_OK;
+}
+
+/* write(2) until all n bytes are out, through signals and short writes. */
+PHONG__FN int phong__write_all(int fd, const unsigned char *p, size_t n) {
+    while (n > 0) {
+        ssize_t w = write(fd, p, n < ((size_t)1 << 30) ? n : ((size_t)1 << 30));
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0)
+            return 0;
+        p += w;
+        n -= (size_t)w;
+    }
+    return 1;
+}
+
+/* Writes header and data to the open fd and closes it; 1 when all went out. */
+PHONG__FN int phong__write_fd(int fd, const char *header, size_t hlen, const unsigned char *data,
+                              size_t n) {
+    int ok = phong__write_all(fd, (const unsigned char *)header, hlen) &&
+             phong__write_all(fd, data, n);
+    return close(fd) == 0 && ok;
+}
+
+/* A regular file (or none yet) is replaced atomically: a temporary created
+ * exclusively next to it, then renamed over it. A device or FIFO cannot be
+ * replaced, so it is written in place. Links are followed first. */
+PHONG__FN phong_error phong__write_file(const char *path, const char *header, size_t hlen,
+                                        const unsigned char *data, size_t n) {
+    char *target, *tmp = NULL;
+    struct stat st;
+    int fd = -1, ok;
+    unsigned attempt;
+    phong_error e;
+    if (!path || !*path)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if ((e = phong__resolve_links(path, &target)) != PHONG_OK)
+        return e;
+    if (stat(target, &st) == 0 && !S_ISREG(st.st_mode)) {
+        do
+            fd = open(target, O_WRONLY | O_NOCTTY);
+        while (fd < 0 && errno == EINTR);
+        PHONG_FREE(target);
+        if (fd < 0)
+            return PHONG_ERROR_IO;
+        return phong__write_fd(fd, header, hlen, data, n) ? PHONG_OK : PHONG_ERROR_IO;
+    }
+    for (attempt = 0; attempt < 100 && fd < 0; attempt++) {
+        if (tmp)
+            PHONG_FREE(tmp);
+        tmp = phong__tmp_name(target, attempt, (unsigned)getpid());
+        if (!tmp)
+            break;
+        fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOCTTY, 0666);
+        if (fd < 0 && errno != EEXIST && errno != EINTR)
+            break; /* the directory is missing or not writable: no point retrying */
+    }
+    e = tmp ? PHONG_ERROR_IO : PHONG_ERROR_OUT_OF_MEMORY;
+    ok = fd >= 0 && phong__write_fd(fd, header, hlen, data, n);
+    if (ok && rename(tmp, target) != 0)
+        ok = 0;
+    if (!ok && fd >= 0)
+        unlink(tmp); /* ours: created exclusively above */
+    if (tmp)
+        PHONG_FREE(tmp);
+    PHONG_FREE(target);
+    return ok ? PHONG_OK : e;
+}
+#else
+/* ISO C has no exclusive create before C11's "x" mode (and Windows' CRT has
+ * it only in the UCRT); without it a name seen not to exist is taken. */
+PHONG__FN FILE *phong__fopen_new(const char *name) {
+#if defined(_WIN32) && ((defined(_MSC_VER) && _MSC_VER >= 1900) || defined(_UCRT))
+#define PHONG__FOPEN_X 1
+#elif !defined(_WIN32) && ((defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L) || \
+                           (defined(__cplusplus) && __cplusplus >= 201703L))
+#define PHONG__FOPEN_X 1
+#endif
+#ifdef PHONG__FOPEN_X
+    return fopen(name, "wbx");
+#else
+    FILE *f = fopen(name, "rb");
+    if (f) {
+        fclose(f);
+        return NULL;
+    }
+    return fopen(name, "wb");
+#endif
+}
+
 /* Writes through a temporary file renamed into place: never a partial `path`. */
 PHONG__FN phong_error phong__write_file(const char *path, const char *header, size_t hlen,
                                         const unsigned char *data, size_t n) {
-    char tmpname[4096];
-    size_t plen;
-    FILE *f;
+    char *tmp = NULL;
+    FILE *f = NULL;
+    unsigned attempt;
     int ok;
     if (!path || !*path)
         return PHONG_ERROR_INVALID_ARGUMENT;
-    plen = strlen(path);
-    if (plen + 8 > sizeof tmpname)
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    memcpy(tmpname, path, plen);
-    memcpy(tmpname + plen, ".part", 6);
-    f = fopen(tmpname, "wb");
-    if (!f)
-        return PHONG_ERROR_IO;
-    ok = fwrite(header, 1, hlen, f) == hlen && fwrite(data, 1, n, f) == n;
-    ok = (fclose(f) == 0) && ok;
-    if (!ok || rename(tmpname, path) != 0) {
-        remove(tmpname);
-        return PHONG_ERROR_IO;
+    for (attempt = 0; attempt < 16 && !f; attempt++) {
+        if (tmp)
+            PHONG_FREE(tmp);
+        if (!(tmp = phong__tmp_name(path, attempt, 0u)))
+            return PHONG_ERROR_OUT_OF_MEMORY;
+        f = phong__fopen_new(tmp);
     }
-    return PHONG_OK;
+    ok = f && fwrite(header, 1, hlen, f) == hlen && fwrite(data, 1, n, f) == n;
+    ok = f && fclose(f) == 0 && ok;
+#ifdef _WIN32
+    if (ok && rename(tmp, path) != 0) /* Windows' rename does not replace a file */
+        ok = remove(path) == 0 && rename(tmp, path) == 0;
+#else
+    ok = ok && rename(tmp, path) == 0;
+#endif
+    if (!ok && f)
+        remove(tmp);
+    PHONG_FREE(tmp);
+    return ok ? PHONG_OK : PHONG_ERROR_IO;
 }
+#endif
 
 PHONGDEF phong_error phong_write_ppm_rgb8(const char *path, const unsigned char *rgb, int width,
                                           int height) {

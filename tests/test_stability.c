@@ -2317,6 +2317,310 @@ static void test_highlight_narrower_than_pixel(void **state) {
     phong_mesh_free(&plane);
 }
 
+/* ======================================================================================
+ * Image files: what the writer touches
+ * ====================================================================================== */
+
+#ifdef HAVE_FORK
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+/* The 2 x 2 image every writer test writes, and its exact PPM bytes. */
+static const unsigned char wr_px[12] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+static const char wr_hdr[] = "P6\n2 2\n255\n";
+
+/* A fresh directory in the working directory (the build directory). */
+static void wr_mkdir(char *dir) {
+    strcpy(dir, "phong_wr_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+}
+
+/* dir/name in buf. */
+static const char *wr_path(char *buf, const char *dir, const char *name) {
+    snprintf(buf, 512, "%s/%s", dir, name);
+    return buf;
+}
+
+static size_t wr_read(const char *path, unsigned char *buf, size_t cap) {
+    FILE *f = fopen(path, "rb");
+    size_t n;
+    if (!f)
+        return (size_t)-1;
+    n = fread(buf, 1, cap, f);
+    fclose(f);
+    return n;
+}
+
+/* 1 when the file at path holds exactly the PPM of px. */
+static int wr_is_image(const char *path, const unsigned char *px) {
+    unsigned char buf[64];
+    size_t h = sizeof wr_hdr - 1;
+    return wr_read(path, buf, sizeof buf) == h + 12 && memcmp(buf, wr_hdr, h) == 0 &&
+           memcmp(buf + h, px, 12) == 0;
+}
+
+static void wr_put(const char *path, const char *text) {
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
+    assert_int_equal(fclose(f), 0);
+}
+
+static int wr_has_text(const char *path, const char *text) {
+    unsigned char buf[64];
+    size_t n = strlen(text);
+    return wr_read(path, buf, sizeof buf) == n && memcmp(buf, text, n) == 0;
+}
+
+/* Entries of dir other than . and .. */
+static int wr_count(const char *dir) {
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    if (!d)
+        return -1;
+    while ((e = readdir(d)) != NULL)
+        n += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+    closedir(d);
+    return n;
+}
+
+/* Removes dir and the plain entries in it. */
+static void wr_rmdir(const char *dir) {
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    char p[512];
+    if (!d)
+        return;
+    while ((e = readdir(d)) != NULL)
+        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
+            unlink(wr_path(p, dir, e->d_name));
+    closedir(d);
+    rmdir(dir);
+}
+#endif
+
+/* An existing OUT.part (the old fixed temporary name) is neither truncated
+ * nor removed: the writer's temporary is a fresh name created exclusively. */
+static void test_write_leaves_other_files(void **state) {
+#ifdef HAVE_FORK
+    char dir[32], out[512], part[512];
+    (void)state;
+    wr_mkdir(dir);
+    wr_put(wr_path(part, dir, "out.ppm.part"), "keep");
+    assert_int_equal(phong_write_ppm_rgb8(wr_path(out, dir, "out.ppm"), wr_px, 2, 2), PHONG_OK);
+    assert_true(wr_is_image(out, wr_px));
+    assert_true(wr_has_text(part, "keep"));
+    assert_int_equal(wr_count(dir), 2);
+    wr_rmdir(dir);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
+/* A character device as OUT is written in place and stays a device:
+ * /dev/null takes the image (PHONG_OK), /dev/full refuses it (ENOSPC:
+ * PHONG_ERROR_IO). Neither is replaced by a regular file. */
+static void test_write_device_in_place(void **state) {
+#ifdef HAVE_FORK
+    struct stat st;
+    (void)state;
+    assert_int_equal(phong_write_ppm_rgb8("/dev/null", wr_px, 2, 2), PHONG_OK);
+    assert_int_equal(stat("/dev/null", &st), 0);
+    assert_true(S_ISCHR(st.st_mode));
+    if (stat("/dev/full", &st) == 0 && S_ISCHR(st.st_mode)) {
+        assert_int_equal(phong_write_ppm_rgb8("/dev/full", wr_px, 2, 2), PHONG_ERROR_IO);
+        assert_int_equal(stat("/dev/full", &st), 0);
+        assert_true(S_ISCHR(st.st_mode));
+    }
+#else
+    (void)state;
+    skip();
+#endif
+}
+
+#ifdef HAVE_FORK
+static char wr_fifo[512];
+
+/* The reader: the whole stream from the FIFO must be the image. alarm()
+ * ends it if no writer ever opens the FIFO. */
+static int fifo_reader(void) {
+    unsigned char buf[64];
+    size_t n = 0;
+    int fd;
+    alarm(10);
+    fd = open(wr_fifo, O_RDONLY);
+    if (fd < 0)
+        return 0;
+    for (;;) {
+        ssize_t got = read(fd, buf + n, sizeof buf - n);
+        if (got <= 0)
+            break;
+        n += (size_t)got;
+    }
+    close(fd);
+    return n == sizeof wr_hdr - 1 + 12 && memcmp(buf, wr_hdr, sizeof wr_hdr - 1) == 0 &&
+           memcmp(buf + sizeof wr_hdr - 1, wr_px, 12) == 0;
+}
+
+static int fifo_case(void) {
+    struct stat st;
+    pid_t pid;
+    int status = 0, ok;
+    alarm(20); /* a writer that blocks forever fails the case instead of hanging */
+    pid = fork();
+    if (pid < 0)
+        return 0;
+    if (pid == 0)
+        _exit(fifo_reader() ? 0 : 1);
+    ok = phong_write_ppm_rgb8(wr_fifo, wr_px, 2, 2) == PHONG_OK;
+    ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
+    return ok && stat(wr_fifo, &st) == 0 && S_ISFIFO(st.st_mode);
+}
+#endif
+
+/* A FIFO as OUT: the image goes through it to a reader (another process)
+ * and the FIFO stays a FIFO. */
+static void test_write_fifo_in_place(void **state) {
+#ifdef HAVE_FORK
+    char dir[32];
+    (void)state;
+    wr_mkdir(dir);
+    assert_int_equal(mkfifo(wr_path(wr_fifo, dir, "pipe.ppm"), 0600), 0);
+    assert_int_equal(run_isolated(fifo_case), 1);
+    assert_int_equal(wr_count(dir), 1);
+    wr_rmdir(dir);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
+/* A symbolic link as OUT stays the same link and its target gets the image:
+ * a relative link, a link to a link, a link into a subdirectory (relative
+ * to the link's own directory) and a dangling link (its target is created). */
+static void test_write_symlink_target(void **state) {
+#ifdef HAVE_FORK
+    char dir[32], sub[64], p[512], q[512], t[512], lk[64];
+    struct stat st;
+    (void)state;
+    wr_mkdir(dir);
+    wr_put(wr_path(t, dir, "real.ppm"), "old");
+    assert_int_equal(symlink("real.ppm", wr_path(p, dir, "link.ppm")), 0);
+    assert_int_equal(symlink("link.ppm", wr_path(q, dir, "link2.ppm")), 0);
+    assert_int_equal(phong_write_ppm_rgb8(q, wr_px, 2, 2), PHONG_OK);
+    assert_true(wr_is_image(t, wr_px));
+    assert_true(lstat(p, &st) == 0 && S_ISLNK(st.st_mode));
+    assert_true(lstat(q, &st) == 0 && S_ISLNK(st.st_mode));
+    memset(lk, 0, sizeof lk);
+    assert_int_equal(readlink(q, lk, sizeof lk - 1), 8);
+    assert_string_equal(lk, "link.ppm");
+
+    snprintf(sub, sizeof sub, "%s/sub", dir);
+    assert_int_equal(mkdir(sub, 0700), 0);
+    assert_int_equal(symlink("sub/in.ppm", wr_path(p, dir, "dangling.ppm")), 0);
+    assert_int_equal(phong_write_ppm_rgb8(p, wr_px, 2, 2), PHONG_OK);
+    assert_true(lstat(p, &st) == 0 && S_ISLNK(st.st_mode));
+    assert_true(wr_is_image(wr_path(q, sub, "in.ppm"), wr_px));
+    assert_int_equal(wr_count(sub), 1);
+    assert_int_equal(wr_count(dir), 5); /* real, link, link2, dangling, sub */
+    unlink(q);
+    rmdir(sub);
+    wr_rmdir(dir);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
+#ifdef HAVE_FORK
+static char wr_out[512];
+
+/* Files may not grow past 8 bytes (root too is held to it): the write
+ * fails part way, after the temporary was created. */
+static int fsize_case(void) {
+    struct rlimit rl;
+    signal(SIGXFSZ, SIG_IGN);
+    rl.rlim_cur = rl.rlim_max = 8;
+    if (setrlimit(RLIMIT_FSIZE, &rl) != 0)
+        return 0;
+    return phong_write_ppm_rgb8(wr_out, wr_px, 2, 2) == PHONG_ERROR_IO;
+}
+#endif
+
+/* A failed write leaves OUT as it was and no other file behind: a missing
+ * directory, a write that fails after the temporary exists (file size
+ * limit), and, when not root, a directory without write permission. */
+static void test_write_failure_leaves_nothing(void **state) {
+#ifdef HAVE_FORK
+    char dir[32], p[512];
+    (void)state;
+    wr_mkdir(dir);
+    assert_int_equal(phong_write_ppm_rgb8(wr_path(p, dir, "no/such/dir.ppm"), wr_px, 2, 2),
+                     PHONG_ERROR_IO);
+    assert_int_equal(wr_count(dir), 0);
+    wr_put(wr_path(wr_out, dir, "out.ppm"), "old");
+    assert_int_equal(run_isolated(fsize_case), 1);
+    assert_true(wr_has_text(wr_out, "old"));
+    assert_int_equal(wr_count(dir), 1);
+    if (geteuid() != 0) {
+        assert_int_equal(chmod(dir, 0500), 0);
+        assert_int_equal(phong_write_ppm_rgb8(wr_out, wr_px, 2, 2), PHONG_ERROR_IO);
+        assert_int_equal(chmod(dir, 0700), 0);
+        assert_true(wr_has_text(wr_out, "old"));
+        assert_int_equal(wr_count(dir), 1);
+    }
+    wr_rmdir(dir);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
+/* Four processes write 25 images each to one path at the same time: every
+ * write reports success, and the file ends up as one whole image of them. */
+static void test_write_concurrent_writers(void **state) {
+#ifdef HAVE_FORK
+    char dir[32], out[512];
+    unsigned char px[4][12];
+    pid_t pids[4];
+    int k, i, found = 0;
+    (void)state;
+    wr_mkdir(dir);
+    wr_path(out, dir, "out.ppm");
+    for (k = 0; k < 4; k++)
+        memset(px[k], 40 * (k + 1), 12);
+    fflush(NULL);
+    for (k = 0; k < 4; k++) {
+        pids[k] = fork();
+        assert_true(pids[k] >= 0);
+        if (pids[k] == 0) {
+            int ok = 1;
+            for (i = 0; i < 25; i++)
+                ok &= phong_write_ppm_rgb8(out, px[k], 2, 2) == PHONG_OK;
+            _exit(ok ? 0 : 1);
+        }
+    }
+    for (k = 0; k < 4; k++) {
+        int status = 0;
+        assert_int_equal(waitpid(pids[k], &status, 0), pids[k]);
+        assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    }
+    for (k = 0; k < 4; k++)
+        found += wr_is_image(out, px[k]);
+    assert_int_equal(found, 1);
+    assert_int_equal(wr_count(dir), 1);
+    wr_rmdir(dir);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
 /* An argument runs only the tests whose names match it, a glob: test_stability 'test_spot*' */
 int main(int argc, char **argv) {
     const struct CMUnitTest tests[] = {
@@ -2358,6 +2662,12 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_non_finite_state_rejected),
         cmocka_unit_test(test_no_nan_from_finite_input),
         cmocka_unit_test(test_same_bits_runs_and_tiles),
+        cmocka_unit_test(test_write_leaves_other_files),
+        cmocka_unit_test(test_write_device_in_place),
+        cmocka_unit_test(test_write_fifo_in_place),
+        cmocka_unit_test(test_write_symlink_target),
+        cmocka_unit_test(test_write_failure_leaves_nothing),
+        cmocka_unit_test(test_write_concurrent_writers),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);
