@@ -99,6 +99,13 @@
  *   environment and material are well formed (phong_draw calls it).
  *   Non-finite geometry is not an error of the draw: the triangle is skipped
  *   and counted in phong_stats.non_finite.
+ *   Every public function checks its pointers and ranges: one returning a
+ *   phong_error returns PHONG_ERROR_INVALID_ARGUMENT (or BAD_SIZE,
+ *   BAD_INDEX) and changes nothing; one that cannot fail returns a defined
+ *   value: phong_shade and phong_light_incident black (0, 0, 0),
+ *   phong_mesh_face_normal the zero vector, phong_mat4_inverse 0,
+ *   phong_draw_scratch_bytes 0; the void ones (destroy, free, clear) do
+ *   nothing with a NULL. Each says which in its comment below.
  *   Files: the writers return PHONG_ERROR_IO when the file cannot be
  *   created, written or renamed into place, and then leave every file as it
  *   was (see phong_write_ppm); they touch no file but `path` (or the file a
@@ -262,7 +269,8 @@ PHONGDEF phong_mat4 phong_mat4_perspective(float fovy, float aspect, float znear
 PHONGDEF phong_mat4 phong_mat4_ortho(float left, float right, float bottom, float top, float znear,
                                      float zfar);
 PHONGDEF phong_mat4 phong_mat4_transpose(phong_mat4 a);
-/* Inverse of a; returns 0 (and leaves *out unchanged) when a is singular or not finite. */
+/* Inverse of a; returns 0 (and leaves *out unchanged) when a is singular or
+ * not finite, or out is NULL. */
 PHONGDEF int phong_mat4_inverse(phong_mat4 a, phong_mat4 *out);
 PHONGDEF phong_vec3 phong_mat4_point(phong_mat4 a, phong_vec3 p);     /* w = 1, divided back */
 PHONGDEF phong_vec3 phong_mat4_direction(phong_mat4 a, phong_vec3 d); /* w = 0 */
@@ -367,13 +375,15 @@ typedef struct phong_lighting {
 PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const phong_material *mat);
 
 /* The lighting equation at point p with normal n (EQ 1-6). Inputs are
- * assumed valid (see phong_lighting_validate); n need not be unit. */
+ * assumed valid (see phong_lighting_validate); n need not be unit. A NULL
+ * env or mat, or lights NULL with light_count > 0, gives black (0, 0, 0). */
 PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
                                 phong_vec3 n);
 
 /* What one light delivers at p: returns Ij (RGB, after spot, cone and
  * attenuation) and stores the unit direction toward the light in *l
- * (may be NULL). Zero when the light cannot reach p. */
+ * (may be NULL). Zero (and a zero *l) when the light cannot reach p or
+ * light is NULL. */
 PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p, phong_vec3 *l);
 
 #ifndef PHONG_NO_RASTER
@@ -443,7 +453,9 @@ typedef enum phong_normal_weight {
     PHONG_NORMALS_ANGLE = 2 /* weighted by the facet's angle at the vertex */
 } phong_normal_weight;
 
-/* Face normal of triangle t (unit, from its winding; zero if degenerate). */
+/* Face normal of triangle t (unit, from its winding; zero if degenerate,
+ * and zero when m or its arrays are NULL, t is outside [0, triangle_count)
+ * or an index of t is outside [0, vertex_count)). */
 PHONGDEF phong_vec3 phong_mesh_face_normal(const phong_mesh *m, int t);
 /* Builds *out from m with vertex normals averaged over the facets that share
  * each vertex. crease_angle (radians) > 0 splits vertices where facets meet
@@ -502,7 +514,10 @@ typedef struct phong_stats {
 } phong_stats;
 
 /* Bytes of working memory a draw of this mesh with light_count lights
- * needs (transformed vertices and eye-space lights; about 80 bytes a vertex). */
+ * needs (transformed vertices and eye-space lights; about 80 bytes a vertex).
+ * 0 means invalid input: mesh NULL, light_count < 0, or a mesh phong_draw
+ * rejects as PHONG_ERROR_INVALID_ARGUMENT (negative or too large counts,
+ * arrays missing). Valid input always needs at least 1 byte. */
 PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count);
 
 /* Draws mesh into t. Lighting happens in eye space: lights are transformed
@@ -784,6 +799,8 @@ PHONGDEF int phong_mat4_inverse(phong_mat4 a, phong_mat4 *out) {
     /* Cofactor expansion in double, so near-singular float matrices keep their digits. */
     double m[16], inv[16], det;
     int i;
+    if (!out)
+        return 0;
     for (i = 0; i < 16; i++) {
         if (!phong__finite(a.m[i]))
             return 0;
@@ -1186,8 +1203,14 @@ static inline phong_vec3 phong__light_sum(const phong__plight *lights, int count
 }
 
 PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p, phong_vec3 *l) {
-    phong__plight L = phong__prepare_light(light);
+    phong__plight L;
     phong_vec3 dir = phong_v3(0.0f, 0.0f, 0.0f), ij = phong_v3(0.0f, 0.0f, 0.0f);
+    if (!light) { /* no light: nothing arrives, from no direction */
+        if (l)
+            *l = dir;
+        return ij;
+    }
+    L = phong__prepare_light(light);
     if (!phong__incident(&L, p, &dir, &ij)) {
         dir = phong_v3(0.0f, 0.0f, 0.0f);
         ij = dir;
@@ -1202,6 +1225,8 @@ PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material 
     phong__surface s;
     phong_vec3 v, c;
     int j;
+    if (!env || !mat || (env->light_count > 0 && !env->lights))
+        return phong_v3(0.0f, 0.0f, 0.0f); /* invalid input: black, as documented */
     n = phong_normalize(n);
     v = env->viewer == PHONG_VIEWER_INFINITE ? phong_normalize(env->view_direction)
                                              : phong_normalize(phong_sub(env->eye, p));
@@ -1339,8 +1364,17 @@ PHONGDEF void phong_mesh_free(phong_mesh *m) {
 }
 
 PHONGDEF phong_vec3 phong_mesh_face_normal(const phong_mesh *m, int t) {
-    const unsigned *q = m->indices + 3 * (size_t)t;
-    phong_vec3 a = m->positions[q[0]], b = m->positions[q[1]], c = m->positions[q[2]];
+    const unsigned *q;
+    phong_vec3 a, b, c;
+    if (!m || !m->positions || !m->indices || t < 0 || t >= m->triangle_count)
+        return phong_v3(0.0f, 0.0f, 0.0f);
+    q = m->indices + 3 * (size_t)t;
+    if (m->vertex_count <= 0 || q[0] >= (unsigned)m->vertex_count ||
+        q[1] >= (unsigned)m->vertex_count || q[2] >= (unsigned)m->vertex_count)
+        return phong_v3(0.0f, 0.0f, 0.0f);
+    a = m->positions[q[0]];
+    b = m->positions[q[1]];
+    c = m->positions[q[2]];
     return phong_normalize(phong_cross(phong_sub(b, a), phong_sub(c, a)));
 }
 
@@ -2718,8 +2752,14 @@ PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, co
 }
 
 PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count) {
-    size_t nv = mesh && mesh->vertex_count > 0 ? (size_t)mesh->vertex_count : 0;
-    size_t nl = light_count > 0 ? (size_t)light_count : 0;
+    size_t nv, nl;
+    if (!mesh || light_count < 0 || mesh->vertex_count < 0 || mesh->triangle_count < 0 ||
+        (mesh->vertex_count > 0 && !mesh->positions) ||
+        (mesh->triangle_count > 0 && !mesh->indices) || mesh->vertex_count > (1 << 26) ||
+        mesh->triangle_count > (1 << 26))
+        return 0; /* what phong_draw rejects as PHONG_ERROR_INVALID_ARGUMENT */
+    nv = (size_t)mesh->vertex_count;
+    nl = (size_t)light_count;
     return nv * sizeof(phong__vx) + nl * sizeof(phong__plight) + 1;
 }
 
@@ -3126,8 +3166,8 @@ PHONG__FN int phong__write_all(int fd, const unsigned char *p, size_t n) {
 /* Writes header and data to the open fd and closes it; 1 when all went out. */
 PHONG__FN int phong__write_fd(int fd, const char *header, size_t hlen, const unsigned char *data,
                               size_t n) {
-    int ok = phong__write_all(fd, (const unsigned char *)header, hlen) &&
-             phong__write_all(fd, data, n);
+    int ok =
+        phong__write_all(fd, (const unsigned char *)header, hlen) && phong__write_all(fd, data, n);
     return close(fd) == 0 && ok;
 }
 
