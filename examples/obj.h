@@ -30,8 +30,10 @@
  *                    more than 3 corners are fanned: (c1 c2 c3), (c1 c3 c4), ...
  *   # ...            a comment, also after a statement
  *   anything else    (o, g, s, usemtl, mtllib, l, p, ...) is ignored
- *   Lines end with \n or \r\n. Numbers are decimal ([+-] digits [. digits]
- *   [e [+-] digits]); NaN, infinities and values that overflow a float are errors.
+ *   Lines end with \n or \r\n; a UTF-8 byte order mark at the start is skipped.
+ *   Numbers are decimal ([+-] digits [. digits]
+ *   [e [+-] digits], any length); NaN, infinities and values that overflow a
+ *   float are errors.
  *
  * OUTPUT
  *   If every face corner names a normal, each distinct (v, vn) pair becomes one
@@ -85,8 +87,11 @@ PHONG_OBJDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mes
 /* Reads the file at path and parses it. */
 PHONG_OBJDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err);
 /* Reads a whole file of at most max_bytes into *text (malloc'd, free with
- * free; not NUL-terminated) and its size into *len. On failure says why in
- * msg (msg_size bytes). scene_file.h reads scenes with it too. */
+ * free; not NUL-terminated) and its size into *len. A file of exactly
+ * max_bytes is read; a longer one (or an endless device) is
+ * PHONG_ERROR_BAD_SIZE after reading max_bytes + 1 bytes, never more. On
+ * failure says why in msg (msg_size bytes). scene_file.h reads scenes with
+ * it too. */
 PHONG_OBJDEF phong_error phong_obj_read_file(const char *path, size_t max_bytes, char **text,
                                              size_t *len, char *msg, size_t msg_size);
 
@@ -225,19 +230,23 @@ PHONG_OBJ__FN int phong_obj__number_syntax(const char *s, const char *e) {
     return s == e;
 }
 
-/* 1: *out is the number; 0: not a number; -1: a number but not a finite float. */
+/* 1: *out is the number; 0: not a number; -1: a number but not a finite float
+ * (or no memory for a copy of a long one). Any length is read exactly:
+ * strtod takes every digit, so 100 digits of 0.111... or 000...01 are fine. */
 PHONG_OBJ__FN int phong_obj__float(const char *s, const char *e, float *out) {
-    char buf[80];
+    char small[80], *buf = small;
     size_t n = (size_t)(e - s);
     double d;
     float f;
     if (!phong_obj__number_syntax(s, e))
         return 0;
-    if (n >= sizeof buf)
-        return -1; /* absurdly long: refuse rather than guess */
+    if (n >= sizeof small && !(buf = (char *)malloc(n + 1)))
+        return -1;
     memcpy(buf, s, n);
     buf[n] = '\0';
     d = strtod(buf, NULL);
+    if (buf != small)
+        free(buf);
     if (!(d - d == 0.0) || d > 3.4028234663852886e38 || d < -3.4028234663852886e38)
         return -1;
     f = (float)d;
@@ -245,6 +254,12 @@ PHONG_OBJ__FN int phong_obj__float(const char *s, const char *e, float *out) {
         return -1;
     *out = f;
     return 1;
+}
+
+/* 3 when text starts with a UTF-8 byte order mark (which editors may put
+ * first and which is not part of the first statement), else 0. */
+PHONG_OBJ__FN size_t phong_obj__bom(const char *text, size_t len) {
+    return text && len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
 }
 
 PHONG_OBJ__FN int phong_obj__grow(void **ptr, size_t *cap, size_t need, size_t elem) {
@@ -561,6 +576,8 @@ PHONG_OBJDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mes
     if (!mesh || (!text && len))
         return phong_obj__fail(&p, PHONG_ERROR_INVALID_ARGUMENT, "invalid argument");
     end = text + len;
+    if (text)
+        s += phong_obj__bom(text, len);
     while (s && s < end) {
         const char *nl = (const char *)memchr(s, '\n', (size_t)(end - s));
         const char *le = nl ? nl : end;
@@ -584,9 +601,13 @@ PHONG_OBJDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mes
 
 PHONG_OBJDEF phong_error phong_obj_read_file(const char *path, size_t max_bytes, char **text,
                                              size_t *len, char *msg, size_t msg_size) {
+    /* At most max_bytes + 1 bytes are ever read: one past the limit tells a
+     * file of exactly max_bytes (accepted) from a longer one or an endless
+     * device such as /dev/zero (refused without reading on). */
+    size_t limit = max_bytes < SIZE_MAX ? max_bytes + 1 : SIZE_MAX;
     FILE *f;
     char *buf = NULL;
-    size_t n = 0, cap = 0;
+    size_t n = 0, cap = 0, got;
     *text = NULL;
     *len = 0;
     f = fopen(path, "rb");
@@ -594,17 +615,11 @@ PHONG_OBJDEF phong_error phong_obj_read_file(const char *path, size_t max_bytes,
         snprintf(msg, msg_size, "cannot open the file");
         return PHONG_ERROR_IO;
     }
-    for (;;) {
-        size_t got;
+    do {
         if (n == cap) {
             char *nb;
-            size_t ncap = cap ? cap * 2 : 65536;
-            if (cap >= max_bytes) {
-                free(buf);
-                fclose(f);
-                snprintf(msg, msg_size, "file larger than %lu bytes", (unsigned long)max_bytes);
-                return PHONG_ERROR_BAD_SIZE;
-            }
+            size_t ncap =
+                cap ? (cap <= limit / 2 ? cap * 2 : limit) : (limit < 65536 ? limit : 65536);
             nb = (char *)realloc(buf, ncap);
             if (!nb) {
                 free(buf);
@@ -617,14 +632,16 @@ PHONG_OBJDEF phong_error phong_obj_read_file(const char *path, size_t max_bytes,
         }
         got = fread(buf + n, 1, cap - n, f);
         n += got;
-        if (got == 0)
-            break;
-    }
-    if (ferror(f)) {
+    } while (got > 0 && n < limit);
+    if (n > max_bytes || ferror(f)) {
+        int too_big = n > max_bytes;
         free(buf);
         fclose(f);
-        snprintf(msg, msg_size, "read error");
-        return PHONG_ERROR_IO;
+        if (too_big)
+            snprintf(msg, msg_size, "file larger than %lu bytes", (unsigned long)max_bytes);
+        else
+            snprintf(msg, msg_size, "read error");
+        return too_big ? PHONG_ERROR_BAD_SIZE : PHONG_ERROR_IO;
     }
     fclose(f);
     *text = buf;

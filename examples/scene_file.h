@@ -25,7 +25,8 @@
  * THE SCENE FORMAT
  *   A scene is a text file of lines. '#' starts a comment that runs to the end
  *   of the line; blank lines are ignored; tokens are separated by spaces or
- *   tabs; \r\n line ends are fine. Every line starts with a keyword. Most
+ *   tabs; \r\n line ends are fine, and so is a UTF-8 byte order mark at the
+ *   start. Every line starts with a keyword. Most
  *   keywords take options: an option is a word followed by a fixed number of
  *   values; options may come in any order and are applied left to right.
  *   Numbers are decimal (2, -0.5, 1e-3) and lie in [-1e6, 1e6]; angles are in
@@ -86,7 +87,8 @@
  *       ka K | kd K | ks K       the coefficients, >= 0
  *     Predefined: copper, plastic, pottery (the course's Table 1) and default
  *     (cd .8 .8 .8, cs 1 1 1, m 20), all with ka .4, kd .6, ks .4.
- *     Names are 1..63 characters without spaces; at most 1024 materials.
+ *     Names are 1..63 characters without spaces; at most 1024 materials
+ *     besides the 4 predefined ones.
  *
  *   Objects (at most 4096; their vertices together at most 8M)
  *     sphere [segments N] [rings N]  unit sphere at the origin      [32 16]
@@ -160,10 +162,15 @@
 extern "C" {
 #endif
 
+/* Room for any file name the parser makes: a mesh path joins a base directory
+ * and a FILE of at most 4096 bytes each. Longer names (only a caller's own
+ * scene name can be) are cut, ending in "...". */
+#define PHONG_SCENE_MAX_PATH (4096 + 1 + 4096)
+
 typedef struct phong_scene_error {
-    char file[256];    /* the scene file, or the OBJ file the error is in */
-    int line;          /* 1-based; 0 when the error is not about one line */
-    char message[256]; /* what was expected */
+    char file[PHONG_SCENE_MAX_PATH + 1]; /* the scene file, or the OBJ file the error is in */
+    int line;                            /* 1-based; 0 when the error is not about one line */
+    char message[256];                   /* what was expected */
 } phong_scene_error;
 
 typedef enum phong_scene_shape {
@@ -182,6 +189,9 @@ typedef struct phong_scene_object {
     phong_shading shading; /* resolved: the object's own, else the scene's */
     int line;              /* the line that defined the object */
     char *path;            /* PHONG_SCENE_MESH: FILE joined to the base directory */
+    /* Nonzero: mesh holds the arrays of an earlier object of the same path
+     * (each file is loaded once per scene); phong_scene_free frees them once. */
+    int shares_mesh;
 } phong_scene_object;
 
 typedef struct phong_scene {
@@ -210,10 +220,12 @@ typedef phong_error (*phong_scene_mesh_loader)(void *user, const char *path, pho
                                                phong_scene_error *err);
 
 typedef struct phong_scene_options {
-    const char *base_dir;              /* mesh FILEs are relative to it; NULL or "": as written */
-    phong_scene_mesh_loader load_mesh; /* NULL: mesh objects keep their path and an empty mesh */
-    void *user;                        /* passed to load_mesh */
-    long max_vertices;                 /* budget for all objects; 0: PHONG_SCENE_MAX_VERTICES */
+    const char *base_dir; /* mesh FILEs are relative to it; NULL or "": as written */
+    /* NULL: mesh objects keep their path and an empty mesh. Called once per
+     * distinct path: later objects of the same path share that mesh. */
+    phong_scene_mesh_loader load_mesh;
+    void *user;        /* passed to load_mesh */
+    long max_vertices; /* budget for all objects; 0: PHONG_SCENE_MAX_VERTICES */
 } phong_scene_options;
 
 /* Parses len bytes of scene text (no NUL needed). name is the file name used in
@@ -263,6 +275,9 @@ PHONG_SCENEDEF void phong_scene_free(phong_scene *scene);
 extern "C" {
 #endif
 
+/* default, copper, plastic, pottery: not counted in PHONG_SCENE_MAX_MATERIALS */
+#define PHONG_SCENE__PREDEFINED 4
+
 typedef struct phong_scene__material {
     char name[64];
     phong_material m;
@@ -274,7 +289,9 @@ typedef struct phong_scene__parser {
     phong_scene_error *err;
     const phong_scene_options *opt;
     phong_scene *sc;
-    const char *s, *e; /* the rest of the current line */
+    const char *s, *e;         /* the rest of the current line */
+    const char *num_s, *num_e; /* the last number read, as written (for messages) */
+    char num_show[48];
     phong_scene__material *mats;
     int nmat, cap_mat;
     int cap_lights, cap_objects;
@@ -286,11 +303,22 @@ typedef struct phong_scene__parser {
 PHONG_SCENE__FN phong_error phong_scene__fail(phong_scene__parser *p, phong_error code,
                                               const char *fmt, ...) PHONG_SCENE__PRINTF(3, 4);
 
+/* err->file = name, whole when it fits (every name the parser makes does). */
+PHONG_SCENE__FN void phong_scene__set_file(phong_scene_error *err, const char *name) {
+    size_t n = strlen(name), room = sizeof err->file - 1;
+    if (n <= room) {
+        memcpy(err->file, name, n + 1);
+        return;
+    }
+    memcpy(err->file, name, room - 3);
+    memcpy(err->file + room - 3, "...", 4);
+}
+
 PHONG_SCENE__FN phong_error phong_scene__fail(phong_scene__parser *p, phong_error code,
                                               const char *fmt, ...) {
     if (p->err) {
         va_list ap;
-        snprintf(p->err->file, sizeof p->err->file, "%s", p->file);
+        phong_scene__set_file(p->err, p->file);
         p->err->line = p->line;
         va_start(ap, fmt);
         vsnprintf(p->err->message, sizeof p->err->message, fmt, ap);
@@ -344,6 +372,8 @@ PHONG_SCENE__FN phong_error phong_scene__number(phong_scene__parser *p, const ch
     int r;
     if (!phong_scene__token(p, &ts, &te))
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s'", after);
+    p->num_s = ts;
+    p->num_e = te;
     r = phong_obj__float(ts, te, &f);
     if (r == 0)
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
@@ -354,6 +384,11 @@ PHONG_SCENE__FN phong_error phong_scene__number(phong_scene__parser *p, const ch
                                  phong_scene__show(ts, te, show, sizeof show), after);
     *out = f;
     return PHONG_OK;
+}
+
+/* The last number read as it was written: "180.0001", not the float's "180". */
+PHONG_SCENE__FN const char *phong_scene__as_written(phong_scene__parser *p) {
+    return phong_scene__show(p->num_s, p->num_e, p->num_show, sizeof p->num_show);
 }
 
 PHONG_SCENE__FN phong_error phong_scene__numbers(phong_scene__parser *p, const char *after, int n,
@@ -386,8 +421,8 @@ PHONG_SCENE__FN phong_error phong_scene__nonneg(phong_scene__parser *p, const ch
                                                 float *out) {
     phong_error r = phong_scene__number(p, after, out);
     if (r == PHONG_OK && !(*out >= 0.0f))
-        return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'%s' must be >= 0, got %g", after,
-                                 (double)*out);
+        return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'%s' must be >= 0, got %s", after,
+                                 phong_scene__as_written(p));
     return r;
 }
 
@@ -512,7 +547,7 @@ PHONG_SCENE__FN phong_error phong_scene__add_material(phong_scene__parser *p, co
                                                       size_t n, phong_material m) {
     phong_scene__material *slot = phong_scene__find_material(p, name, name + n);
     if (!slot) {
-        if (p->nmat >= PHONG_SCENE_MAX_MATERIALS)
+        if (p->nmat >= PHONG_SCENE_MAX_MATERIALS + PHONG_SCENE__PREDEFINED)
             return phong_scene__fail(p, PHONG_ERROR_BAD_SIZE, "more than %d materials",
                                      PHONG_SCENE_MAX_MATERIALS);
         if (p->nmat == p->cap_mat) {
@@ -636,8 +671,8 @@ PHONG_SCENE__FN phong_error phong_scene__light_line(phong_scene__parser *p) {
             r = phong_scene__nonneg(p, "cone", &cone_deg);
             if (r == PHONG_OK && cone_deg > 180.0f)
                 return phong_scene__fail(p, PHONG_ERROR_FORMAT,
-                                         "'cone' must be in [0, 180] degrees, got %g",
-                                         (double)cone_deg);
+                                         "'cone' must be in [0, 180] degrees, got %s",
+                                         phong_scene__as_written(p));
             cone = 1;
         } else if (phong_scene__is(ts, te, "atten")) {
             point_only = 1;
@@ -733,25 +768,25 @@ PHONG_SCENE__FN phong_error phong_scene__camera_line(phong_scene__parser *p) {
             r = phong_scene__number(p, "fovy", &sc->fovy_degrees);
             if (r == PHONG_OK && !(sc->fovy_degrees > 0.0f && sc->fovy_degrees < 180.0f))
                 return phong_scene__fail(p, PHONG_ERROR_FORMAT,
-                                         "'fovy' must be between 0 and 180 degrees, got %g",
-                                         (double)sc->fovy_degrees);
+                                         "'fovy' must be between 0 and 180 degrees, got %s",
+                                         phong_scene__as_written(p));
             sc->orthographic = 0;
         } else if (phong_scene__is(ts, te, "ortho")) {
             r = phong_scene__number(p, "ortho", &sc->ortho_height);
             if (r == PHONG_OK && !(sc->ortho_height > 0.0f))
-                return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'ortho' must be > 0, got %g",
-                                         (double)sc->ortho_height);
+                return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'ortho' must be > 0, got %s",
+                                         phong_scene__as_written(p));
             sc->orthographic = 1;
         } else if (phong_scene__is(ts, te, "near")) {
             r = phong_scene__number(p, "near", &sc->znear);
             if (r == PHONG_OK && !(sc->znear > 0.0f))
-                return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'near' must be > 0, got %g",
-                                         (double)sc->znear);
+                return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'near' must be > 0, got %s",
+                                         phong_scene__as_written(p));
         } else if (phong_scene__is(ts, te, "far")) {
             r = phong_scene__number(p, "far", &sc->zfar);
             if (r == PHONG_OK && !(sc->zfar > 0.0f))
-                return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'far' must be > 0, got %g",
-                                         (double)sc->zfar);
+                return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'far' must be > 0, got %s",
+                                         phong_scene__as_written(p));
         } else {
             return phong_scene__unknown_option(p, ts, te, "camera");
         }
@@ -800,6 +835,29 @@ PHONG_SCENE__FN phong_error phong_scene__join(phong_scene__parser *p, const char
     return PHONG_OK;
 }
 
+/* Gives o the mesh of an earlier object loaded from the same path; 0 if none. */
+PHONG_SCENE__FN int phong_scene__share(const phong_scene *sc, phong_scene_object *o) {
+    int i;
+    for (i = 0; i < sc->object_count; i++) {
+        const phong_scene_object *q = &sc->objects[i];
+        if (q->shape == PHONG_SCENE_MESH && !q->shares_mesh && q->path &&
+            strcmp(q->path, o->path) == 0) {
+            o->mesh = q->mesh;
+            o->shares_mesh = 1;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Frees what an object that is not kept owns. */
+PHONG_SCENE__FN void phong_scene__drop(phong_scene_object *o) {
+    free(o->path);
+    if (!o->shares_mesh)
+        phong_mesh_free(&o->mesh);
+    memset(&o->mesh, 0, sizeof o->mesh);
+}
+
 PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
                                                      phong_scene_shape shape, const char *kw) {
     phong_scene *sc = p->sc;
@@ -821,6 +879,10 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
     if (shape == PHONG_SCENE_MESH) {
         if (!phong_scene__token(p, &fs, &fe))
             return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a file name after 'mesh'");
+        if (memchr(fs, '\0', (size_t)(fe - fs))) /* it would cut the name short */
+            return phong_scene__fail(p, PHONG_ERROR_FORMAT,
+                                     "mesh file name '%s' contains a NUL byte",
+                                     phong_scene__show(fs, fe, show, sizeof show));
     }
     while (phong_scene__token(p, &ts, &te)) {
         if (phong_scene__is(ts, te, "material")) {
@@ -935,7 +997,9 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
         r = phong_scene__join(p, fs, fe, &o.path);
         if (r != PHONG_OK)
             return r;
-        if (p->opt && p->opt->load_mesh) {
+        if (p->opt && p->opt->load_mesh && phong_scene__share(sc, &o)) {
+            /* the file was loaded for an earlier object: reuse its mesh */
+        } else if (p->opt && p->opt->load_mesh) {
             phong_scene_error merr;
             memset(&merr, 0, sizeof merr);
             r = p->opt->load_mesh(p->opt->user, o.path, &o.mesh, &merr);
@@ -959,8 +1023,7 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
         return phong_scene__fail(p, r, "cannot make the %s: %s", kw, phong_error_string(r));
     }
     if (o.mesh.vertex_count < 0 || o.mesh.vertex_count > p->max_vertices - p->vertices) {
-        free(o.path);
-        phong_mesh_free(&o.mesh);
+        phong_scene__drop(&o);
         return phong_scene__fail(p, PHONG_ERROR_BAD_SIZE,
                                  "the objects would have more than %ld vertices", p->max_vertices);
     }
@@ -971,8 +1034,7 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
         phong_scene_object *no =
             (phong_scene_object *)realloc(sc->objects, (size_t)ncap * sizeof(phong_scene_object));
         if (!no) {
-            free(o.path);
-            phong_mesh_free(&o.mesh);
+            phong_scene__drop(&o);
             return phong_scene__fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
         }
         sc->objects = no;
@@ -1101,7 +1163,8 @@ PHONG_SCENEDEF void phong_scene_free(phong_scene *scene) {
     if (!scene)
         return;
     for (i = 0; i < scene->object_count; i++) {
-        phong_mesh_free(&scene->objects[i].mesh);
+        if (!scene->objects[i].shares_mesh)
+            phong_mesh_free(&scene->objects[i].mesh);
         free(scene->objects[i].path);
     }
     free(scene->objects);
@@ -1150,6 +1213,8 @@ PHONG_SCENEDEF phong_error phong_scene_parse(const char *text, size_t len, const
     }
 
     end = text + len;
+    if (text)
+        s += phong_obj__bom(text, len); /* a UTF-8 byte order mark is not a keyword */
     while (s && s < end) {
         const char *nl = (const char *)memchr(s, '\n', (size_t)(end - s));
         const char *le = nl ? nl : end;
@@ -1182,7 +1247,7 @@ PHONG_SCENEDEF phong_error phong_scene_obj_loader(void *user, const char *path, 
     if (r != PHONG_OK && err) {
         memset(err, 0, sizeof *err);
         if (oerr.line > 0) {
-            snprintf(err->file, sizeof err->file, "%s", path);
+            phong_scene__set_file(err, path);
             err->line = oerr.line;
         }
         snprintf(err->message, sizeof err->message, "%s", oerr.message);
@@ -1206,7 +1271,7 @@ PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene
         return PHONG_ERROR_INVALID_ARGUMENT;
     }
     if (err)
-        snprintf(err->file, sizeof err->file, "%s", path);
+        phong_scene__set_file(err, path);
     {
         char scratch[256];
         r = phong_obj_read_file(path, PHONG_SCENE_MAX_FILE, &buf, &len,

@@ -789,6 +789,293 @@ static void test_scene_robust(void **state) {
     }
 }
 
+/* ---- limits and odd input of the file readers --------------------------------- */
+
+/* A file of n bytes of 'x' (n may be large; written in blocks). */
+static void write_sized(const char *path, size_t n) {
+    static char block[65536];
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    memset(block, 'x', sizeof block);
+    while (n > 0) {
+        size_t k = n < sizeof block ? n : sizeof block;
+        assert_int_equal(fwrite(block, 1, k, f), k);
+        n -= k;
+    }
+    assert_int_equal(fclose(f), 0);
+}
+
+static phong_error read_limited(const char *path, size_t max, size_t *len) {
+    char *text = NULL, msg[128];
+    phong_error r = phong_obj_read_file(path, max, &text, len, msg, sizeof msg);
+    if (r == PHONG_OK)
+        assert_non_null(text);
+    else
+        assert_null(text);
+    free(text);
+    return r;
+}
+
+/* max_bytes is exact: a file of exactly max_bytes is read, one byte more is
+ * PHONG_ERROR_BAD_SIZE, at every size around the reader's 64 KiB blocks;
+ * the cases of the report (max 1 and a 60,000-byte file, max 100,000 and
+ * 131,000 bytes) are refused; /dev/zero stops at the limit. */
+static void test_read_file_limit_exact(void **state) {
+    static const size_t sizes[] = {0, 1, 2, 999, 65535, 65536, 65537, 131072, 131073};
+    const char *path = "test_parsers_sized.bin";
+    size_t i, len = 0;
+    FILE *z;
+    (void)state;
+    for (i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
+        size_t n = sizes[i];
+        write_sized(path, n);
+        assert_int_equal(read_limited(path, n, &len), PHONG_OK);
+        assert_int_equal(len, n);
+        assert_int_equal(read_limited(path, n + 1, &len), PHONG_OK);
+        assert_int_equal(len, n);
+        if (n > 0)
+            assert_int_equal(read_limited(path, n - 1, &len), PHONG_ERROR_BAD_SIZE);
+    }
+    write_sized(path, 60000);
+    assert_int_equal(read_limited(path, 1, &len), PHONG_ERROR_BAD_SIZE);
+    write_sized(path, 131000);
+    assert_int_equal(read_limited(path, 100000, &len), PHONG_ERROR_BAD_SIZE);
+    remove(path);
+    z = fopen("/dev/zero", "rb");
+    if (z) { /* endless: refused after max_bytes + 1 bytes */
+        fclose(z);
+        assert_int_equal(read_limited("/dev/zero", 100000, &len), PHONG_ERROR_BAD_SIZE);
+        assert_int_equal(read_limited("/dev/zero", 0, &len), PHONG_ERROR_BAD_SIZE);
+    }
+}
+
+/* A scene of exactly PHONG_SCENE_MAX_FILE bytes loads; one byte more does not. */
+static void test_scene_file_of_max_size(void **state) {
+    static const char head[] = "size 8 8\ncube\n#";
+    const char *path = "test_parsers_max.scene";
+    size_t n = PHONG_SCENE_MAX_FILE;
+    phong_scene s;
+    phong_scene_error e;
+    FILE *f;
+    (void)state;
+    write_sized(path, n); /* exactly n bytes: the head, then a comment of 'x' */
+    f = fopen(path, "r+b");
+    assert_non_null(f);
+    assert_int_equal(fwrite(head, 1, sizeof head - 1, f), sizeof head - 1);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(phong_scene_load(path, &s, &e), PHONG_OK);
+    assert_int_equal(s.object_count, 1);
+    phong_scene_free(&s);
+    f = fopen(path, "ab");
+    assert_non_null(f);
+    assert_int_equal(fputc('x', f), 'x');
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(phong_scene_load(path, &s, &e), PHONG_ERROR_BAD_SIZE);
+    assert_contains(e.message, "larger than");
+    remove(path);
+}
+
+/* Numbers of 80 and more characters are read exactly: 100 digits of
+ * 0.111... are the float nearest 1/9 (1.0f / 9.0f, a correctly rounded
+ * division; the digits differ from 1/9 by 1e-101), 100 zeros then 1 is 1,
+ * and 1 followed by 99 zeros, e-99, is 1. */
+static void test_long_numbers(void **state) {
+    char ones[128], zeros[128], big[128], obj[512], sc[512];
+    phong_mesh m;
+    phong_obj_error e;
+    phong_scene s;
+    phong_scene_error se;
+    (void)state;
+    strcpy(ones, "0.");
+    memset(ones + 2, '1', 100);
+    ones[102] = '\0';
+    memset(zeros, '0', 100);
+    strcpy(zeros + 100, "1");
+    big[0] = '1';
+    memset(big + 1, '0', 99);
+    strcpy(big + 100, "e-99");
+    snprintf(obj, sizeof obj, "v %s %s %s\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", ones, zeros, big);
+    assert_int_equal(parse_obj(obj, &m, &e), PHONG_OK);
+    assert_true(m.positions[0].x == 1.0f / 9.0f);
+    assert_true(m.positions[0].y == 1.0f);
+    assert_true(m.positions[0].z == 1.0f);
+    phong_mesh_free(&m);
+    snprintf(sc, sizeof sc, "ambient %s %s %s\nlight directional dir 0 0 1 intensity %s\n", ones,
+             zeros, big, zeros);
+    assert_int_equal(parse_scene(sc, &s, &se), PHONG_OK);
+    assert_true(s.lighting.ambient.x == 1.0f / 9.0f);
+    assert_true(s.lighting.ambient.y == 1.0f && s.lighting.ambient.z == 1.0f);
+    assert_true(s.lights[0].intensity == 1.0f);
+    phong_scene_free(&s);
+}
+
+/* Out-of-range values are reported as written, not as the float they round to. */
+static void test_errors_show_value_as_written(void **state) {
+    (void)state;
+    expect_scene_error("light point pos 0 0 0 axis 0 0 -1 cone 180.0001\n", 1,
+                       "'cone' must be in [0, 180] degrees, got 180.0001");
+    expect_scene_error("camera fovy 180.00001\n", 1, "got 180.00001");
+    expect_scene_error("camera near 1e-50\n", 1, "'near' must be > 0, got 1e-50");
+    expect_scene_error("light directional dir 0 0 1 intensity -0.0000001234567\n", 1,
+                       "'intensity' must be >= 0, got -0.0000001234567");
+}
+
+/* A NUL byte in a mesh file name would cut the name short: it is refused at
+ * its line, before any file is opened. */
+static void test_scene_nul_in_mesh_name(void **state) {
+    static const char text[] = "cube\nmesh a\0b.obj\n";
+    phong_scene s;
+    phong_scene_error e;
+    phong_scene_options opt;
+    (void)state;
+    memset(&opt, 0, sizeof opt);
+    opt.load_mesh = fake_loader;
+    opt.user = &g_loader_calls;
+    g_loader_calls = 0;
+    assert_int_equal(phong_scene_parse(text, sizeof text - 1, "t.scene", &opt, &s, &e),
+                     PHONG_ERROR_FORMAT);
+    assert_int_equal(g_loader_calls, 0);
+    assert_string_equal(e.file, "t.scene");
+    assert_int_equal(e.line, 2);
+    assert_contains(e.message, "mesh file name 'a?b.obj' contains a NUL byte");
+}
+
+/* A UTF-8 byte order mark at the start is skipped: the OBJ keeps its first
+ * vertex (it was dropped, so the face's index 3 was out of range) and the
+ * scene's first keyword is read. Elsewhere the bytes are still an error. */
+static void test_utf8_bom_skipped(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    phong_scene s;
+    phong_scene_error se;
+    (void)state;
+    assert_int_equal(parse_obj("\xEF\xBB\xBFv 5 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.vertex_count, 3);
+    assert_true(m.positions[0].x == 5.0f);
+    phong_mesh_free(&m);
+    assert_int_equal(parse_scene("\xEF\xBB\xBFsize 8 4\ncube\n", &s, &se), PHONG_OK);
+    assert_int_equal(s.width, 8);
+    assert_int_equal(s.height, 4);
+    phong_scene_free(&s);
+    assert_int_equal(parse_scene("size 8 4\n\xEF\xBB\xBF cube\n", &s, &se), PHONG_ERROR_FORMAT);
+    assert_int_equal(se.line, 2);
+}
+
+/* 1024 materials of the scene's own are accepted besides the 4 predefined
+ * ones (redefining a predefined one adds none); the 1025th is refused. */
+static void test_scene_material_limit(void **state) {
+    size_t cap = (PHONG_SCENE_MAX_MATERIALS + 2) * 32, n = 0;
+    char *text = (char *)malloc(cap);
+    phong_scene s;
+    phong_scene_error e;
+    int i;
+    (void)state;
+    assert_non_null(text);
+    n += (size_t)snprintf(text + n, cap - n, "material copper m 3\n");
+    for (i = 0; i < PHONG_SCENE_MAX_MATERIALS; i++)
+        n += (size_t)snprintf(text + n, cap - n, "material m%d m %d\n", i, i);
+    assert_int_equal(phong_scene_parse(text, n, "t.scene", NULL, &s, &e), PHONG_OK);
+    phong_scene_free(&s);
+    n += (size_t)snprintf(text + n, cap - n, "material one_more\n");
+    assert_int_equal(phong_scene_parse(text, n, "t.scene", NULL, &s, &e), PHONG_ERROR_BAD_SIZE);
+    assert_int_equal(e.line, PHONG_SCENE_MAX_MATERIALS + 2);
+    assert_contains(e.message, "more than 1024 materials");
+    free(text);
+}
+
+static char g_long_name[5001];
+
+static phong_error long_name_loader(void *user, const char *path, phong_mesh *mesh,
+                                    phong_scene_error *err) {
+    (void)user;
+    (void)path;
+    (void)mesh;
+    memcpy(err->file, g_long_name, sizeof g_long_name);
+    err->line = 2;
+    snprintf(err->message, sizeof err->message, "bad");
+    return PHONG_ERROR_FORMAT;
+}
+
+/* Error file names are kept whole well past 255 characters: a 1000-character
+ * scene name, a 5000-character name from a loader, and a real OBJ file at a
+ * 620-character path ("./" 300 times, then its name). */
+static void test_error_file_names_not_cut(void **state) {
+    static const char tri_bad[] = "v 0 0 0\nv 1 0\n";
+    char name[1001], obj[700], scene[800];
+    phong_scene s;
+    phong_scene_error e;
+    phong_scene_options opt;
+    int i;
+    (void)state;
+    memset(name, 'n', 1000);
+    name[1000] = '\0';
+    assert_int_equal(phong_scene_parse("bogus\n", 6, name, NULL, &s, &e), PHONG_ERROR_FORMAT);
+    assert_string_equal(e.file, name);
+
+    memset(g_long_name, 'f', 5000);
+    g_long_name[5000] = '\0';
+    memset(&opt, 0, sizeof opt);
+    opt.load_mesh = long_name_loader;
+    assert_int_equal(parse_scene_opt("mesh x.obj\n", &opt, &s, &e), PHONG_ERROR_FORMAT);
+    assert_string_equal(e.file, g_long_name);
+
+    obj[0] = '\0';
+    for (i = 0; i < 300; i++)
+        strcat(obj, "./");
+    strcat(obj, "test_parsers_long.obj");
+    write_file("test_parsers_long.obj", tri_bad);
+    snprintf(scene, sizeof scene, "size 8 8\nmesh %s\n", obj);
+    write_file("test_parsers_long.scene", scene);
+    assert_int_equal(phong_scene_load("test_parsers_long.scene", &s, &e), PHONG_ERROR_FORMAT);
+    assert_string_equal(e.file, obj);
+    assert_int_equal(e.line, 2);
+    remove("test_parsers_long.obj");
+    remove("test_parsers_long.scene");
+}
+
+static int g_count_calls;
+
+static phong_error counting_loader(void *user, const char *path, phong_mesh *mesh,
+                                   phong_scene_error *err) {
+    static const char tri[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    (void)user;
+    (void)path;
+    (void)err;
+    g_count_calls++;
+    return phong_obj_parse(tri, sizeof tri - 1, mesh, NULL);
+}
+
+/* Each mesh file is loaded once per scene: objects naming the same path
+ * share its mesh (and phong_scene_free frees it once: the sanitizers would
+ * see a double free), other paths are loaded on their own. */
+static void test_scene_mesh_loaded_once(void **state) {
+    phong_scene s;
+    phong_scene_error e;
+    phong_scene_options opt;
+    (void)state;
+    memset(&opt, 0, sizeof opt);
+    opt.load_mesh = counting_loader;
+    g_count_calls = 0;
+    assert_int_equal(parse_scene_opt("mesh a.obj\nmesh b.obj pos 1 0 0\nmesh a.obj pos 2 0 0\n"
+                                     "cube\nmesh a.obj material copper\n",
+                                     &opt, &s, &e),
+                     PHONG_OK);
+    assert_int_equal(g_count_calls, 2);
+    assert_int_equal(s.object_count, 5);
+    assert_ptr_equal(s.objects[2].mesh.positions, s.objects[0].mesh.positions);
+    assert_ptr_equal(s.objects[4].mesh.indices, s.objects[0].mesh.indices);
+    assert_ptr_not_equal(s.objects[1].mesh.positions, s.objects[0].mesh.positions);
+    assert_int_equal(s.objects[0].shares_mesh, 0);
+    assert_int_equal(s.objects[2].shares_mesh, 1);
+    assert_int_equal(s.objects[4].mesh.triangle_count, 1);
+    assert_material_equal(&s.objects[4].material, phong_material_copper());
+    phong_scene_free(&s);
+    /* a failing later line frees the shared mesh once too */
+    assert_int_equal(parse_scene_opt("mesh a.obj\nmesh a.obj\nbogus\n", &opt, &s, &e),
+                     PHONG_ERROR_FORMAT);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_obj_form_v),
@@ -811,6 +1098,15 @@ int main(void) {
         cmocka_unit_test(test_scene_shipped),
         cmocka_unit_test(test_scene_load_files),
         cmocka_unit_test(test_scene_robust),
+        cmocka_unit_test(test_read_file_limit_exact),
+        cmocka_unit_test(test_scene_file_of_max_size),
+        cmocka_unit_test(test_long_numbers),
+        cmocka_unit_test(test_errors_show_value_as_written),
+        cmocka_unit_test(test_scene_nul_in_mesh_name),
+        cmocka_unit_test(test_utf8_bom_skipped),
+        cmocka_unit_test(test_scene_material_limit),
+        cmocka_unit_test(test_error_file_names_not_cut),
+        cmocka_unit_test(test_scene_mesh_loaded_once),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
