@@ -24,7 +24,11 @@
  *   - a parsed scene is valid: size 1..16384, every object's material and
  *     the lights pass phong_lighting_validate, every object's mesh is valid,
  *     the model matrix is finite, and every object draws (PHONG_OK, finite
- *     colours) into a small target with the scene's camera and state. */
+ *     colours) into a small target with the scene's camera and state;
+ *   - the loader runs once per distinct mesh path, and an object that
+ *     shares a mesh shares it with an earlier object of the same path;
+ *   - a UTF-8 byte order mark in front of either text changes nothing: the
+ *     same result, the same mesh, the same error line. */
 #define PHONG_IMPLEMENTATION
 #include "phong.h"
 #define PHONG_OBJ_IMPLEMENTATION
@@ -122,6 +126,39 @@ static void draw_check(const phong_mesh *mesh, const phong_material *mat, const 
     phong_target_destroy(&t);
 }
 
+/* text with a UTF-8 byte order mark in front, in an exact-size buffer */
+static int has_bom(const char *text, size_t len) {
+    return len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0; /* a second one would not be skipped */
+}
+
+static char *with_bom(const char *text, size_t len) {
+    char *b = (char *)malloc(len + 3);
+    CHECK(b != NULL);
+    memcpy(b, "\xEF\xBB\xBF", 3);
+    if (len)
+        memcpy(b + 3, text, len);
+    return b;
+}
+
+/* The OBJ text with a BOM in front parses the same way. */
+static void check_obj_bom(const char *text, size_t len, phong_error e, const phong_mesh *m,
+                          const phong_obj_error *err) {
+    char *b = with_bom(text, len);
+    phong_mesh mb;
+    phong_obj_error eb;
+    if (has_bom(text, len)) {
+        free(b);
+        return;
+    }
+    CHECK(phong_obj_parse(b, len + 3, &mb, &eb) == e);
+    if (e == PHONG_OK)
+        CHECK(same_mesh(m, &mb));
+    else
+        CHECK(eb.line == err->line);
+    phong_mesh_free(&mb);
+    free(b);
+}
+
 static void fuzz_obj(const char *text, size_t len) {
     phong_mesh m, m2;
     phong_obj_error err;
@@ -129,6 +166,7 @@ static void fuzz_obj(const char *text, size_t len) {
     memset(&err, 0x55, sizeof err);
     memset(&m, 0x55, sizeof m);
     e = phong_obj_parse(text, len, &m, &err);
+    check_obj_bom(text, len, e, &m, &err);
     if (e != PHONG_OK) {
         CHECK(all_zero(&m, sizeof m));
         CHECK(memchr(err.message, '\0', sizeof err.message) != NULL);
@@ -191,6 +229,43 @@ static int mat_finite(const phong_mat4 *m) {
     return 1;
 }
 
+/* One load per distinct mesh path; a shared mesh is an earlier object's. */
+static void check_shared_meshes(const phong_scene *sc, int calls) {
+    int i, j, distinct = 0;
+    for (i = 0; i < sc->object_count; i++) {
+        const phong_scene_object *o = &sc->objects[i];
+        int first = -1;
+        if (o->shape != PHONG_SCENE_MESH)
+            continue;
+        for (j = 0; j < i && first < 0; j++)
+            if (sc->objects[j].shape == PHONG_SCENE_MESH &&
+                strcmp(sc->objects[j].path, o->path) == 0)
+                first = j;
+        distinct += first < 0;
+        CHECK(o->shares_mesh == (first >= 0));
+        if (first >= 0)
+            CHECK(memcmp(&o->mesh, &sc->objects[first].mesh, sizeof o->mesh) == 0);
+    }
+    CHECK(calls == distinct);
+}
+
+/* The scene text with a BOM in front gives the same result and error line. */
+static void check_scene_bom(const char *text, size_t len, const phong_scene_options *opt,
+                            phong_error e, const phong_scene_error *err) {
+    char *b = with_bom(text, len);
+    phong_scene sb;
+    phong_scene_error eb;
+    if (has_bom(text, len)) {
+        free(b);
+        return;
+    }
+    CHECK(phong_scene_parse(b, len + 3, "fuzz.scene", opt, &sb, &eb) == e);
+    if (e != PHONG_OK)
+        CHECK(eb.line == err->line);
+    phong_scene_free(&sb);
+    free(b);
+}
+
 static void fuzz_scene(const char *text, size_t len, const char *obj, size_t obj_len) {
     phong_scene sc;
     phong_scene_error err;
@@ -209,6 +284,11 @@ static void fuzz_scene(const char *text, size_t len, const char *obj, size_t obj
     memset(&sc, 0x55, sizeof sc);
     memset(&err, 0x55, sizeof err);
     e = phong_scene_parse(text, len, "fuzz.scene", &opt, &sc, &err);
+    {
+        int calls = mo.calls;
+        check_scene_bom(text, len, &opt, e, &err);
+        mo.calls = calls;
+    }
     if (e != PHONG_OK) {
         CHECK(all_zero(&sc, sizeof sc));
         CHECK(memchr(err.message, '\0', sizeof err.message) != NULL);
@@ -224,6 +304,7 @@ static void fuzz_scene(const char *text, size_t len, const char *obj, size_t obj
     CHECK(sc.object_count >= 0 && sc.object_count <= PHONG_SCENE_MAX_OBJECTS);
     CHECK(sc.object_count == 0 || sc.objects != NULL);
     CHECK(mat_finite(&sc.render.view) && mat_finite(&sc.render.projection));
+    check_shared_meshes(&sc, mo.calls);
     for (i = 0; i < sc.object_count; i++) {
         const phong_scene_object *o = &sc.objects[i];
         phong_render r = sc.render;
