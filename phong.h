@@ -113,7 +113,9 @@
  *   POSIX (not __unix__ or __APPLE__) the temporary is created with C11's
  *   "wbx" where the C library has it, else after checking that the name is
  *   free, which a concurrent writer could race; devices and links are then
- *   not told apart.
+ *   not told apart. Links are told apart with lstat, which the implementation
+ *   declares itself where glibc hides it (-std=c99 without _POSIX_C_SOURCE,
+ *   64-bit); on another system that hides it, a link is replaced by a file.
  *
  * EXTREME INPUT (what the library does; tests/test_stability.c holds it to this)
  *   Lighting
@@ -535,13 +537,13 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
 /* Writes P6 (8-bit RGB) from rgba8, or from rgb saturated if there is no
  * rgba8. A regular file (or a new one) is replaced atomically: the image
  * goes to a temporary "PATH.XXXXXXXX.part", created exclusively (it never
- * is an existing file) in the same directory, then renamed over `path`, so
- * `path` holds the old file or the whole new image, never a part, even with
- * other writers at once. A symbolic link is followed: its target is
- * replaced and the link stays. A device or FIFO is written in place. On
- * failure nothing is left but what was there (the temporary is removed);
- * only a device or FIFO may have taken part of the image. The same holds
- * for the other writers. */
+ * is an existing file) in the directory of the file it replaces, then
+ * renamed over it, so `path` holds the old file or the whole new image,
+ * never a part, even with other writers at once. A symbolic link is
+ * followed: its target is replaced and the link stays. A device or FIFO is
+ * written in place. On failure nothing is left but what was there (the
+ * temporary is removed); only a device or FIFO may have taken part of the
+ * image. The same holds for the other writers. */
 PHONGDEF phong_error phong_write_ppm(const char *path, const phong_target *t);
 /* Writes PFM (float RGB, little-endian, bottom row first as PFM wants) from rgb. */
 PHONGDEF phong_error phong_write_pfm(const char *path, const phong_target *t);
