@@ -594,8 +594,8 @@ PHONGDEF void phong_free(void *p);
  * without _POSIX_C_SOURCE), yet they are in libc; on LP64 struct stat has
  * one layout, so the plain declarations are exact. */
 #define PHONG__HAVE_LSTAT 1
-extern int lstat(const char *path, struct stat *buf);
-extern ssize_t readlink(const char *path, char *buf, size_t size);
+extern int lstat(const char *, struct stat *);
+extern ssize_t readlink(const char *, char *, size_t);
 #endif
 #endif
 #endif
