@@ -92,6 +92,19 @@ install(FILES
 export(EXPORT phongTargets NAMESPACE phong:: FILE ${CMAKE_CURRENT_BINARY_DIR}/phongTargets.cmake)
 
 # ---------------------------------------------------------------------------
+# The implementation in its default configuration, compiled once
+# (examples/phong_impl.c) and linked by the examples and by every test suite
+# that needs no configuration of its own. A static library: a program that
+# compiles its own implementation defines every symbol itself and pulls
+# nothing from it.
+# ---------------------------------------------------------------------------
+if(PHONG_BUILD_EXAMPLES OR PHONG_BUILD_TESTS)
+    add_library(phong_impl STATIC ${CMAKE_CURRENT_SOURCE_DIR}/examples/phong_impl.c)
+    target_link_libraries(phong_impl PUBLIC phong::phong)
+    phong_set_warnings(phong_impl)
+endif()
+
+# ---------------------------------------------------------------------------
 # Examples (each is built only if its source exists yet).
 # ---------------------------------------------------------------------------
 if(PHONG_BUILD_EXAMPLES)
@@ -103,7 +116,7 @@ if(PHONG_BUILD_EXAMPLES)
             add_executable(${name} ${src})
             target_include_directories(${name} PRIVATE
                 ${CMAKE_CURRENT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR})
-            target_link_libraries(${name} PRIVATE phong::phong)
+            target_link_libraries(${name} PRIVATE phong_impl)
             phong_set_warnings(${name})
             if(name STREQUAL "bench" OR name STREQUAL "error_vs_time")
                 if(NOT Threads_FOUND)
@@ -177,17 +190,30 @@ if(PHONG_BUILD_TESTS)
         add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
     endfunction()
 
+    # The suites below that each compile the implementation in a configuration
+    # of their own check that it compiles, links and gives the same pixels;
+    # the optimised build of the implementation is phong_impl's. At -O1 they
+    # build in a third of the -O3 time and keep the flow-based warnings.
+    function(phong_quick_build target)
+        foreach(lang C CXX)
+            target_compile_options(${target} PRIVATE
+                "$<$<AND:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>,$<COMPILE_LANG_AND_ID:${lang},GNU,Clang,AppleClang>>:-O1>")
+        endforeach()
+    endfunction()
+
     file(GLOB PHONG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.c)
     list(SORT PHONG_TEST_SOURCES)
     foreach(src IN LISTS PHONG_TEST_SOURCES)
         get_filename_component(name ${src} NAME_WE)
         phong_add_test(${name} ${src})
+        target_link_libraries(${name} PRIVATE phong_impl)
     endforeach()
 
     # Each PHONG_NO_... option in a translation unit of its own, linked beside the full library.
     file(GLOB PHONG_OPTOUT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/optout/*.c)
     if(TARGET test_optouts)
         target_sources(test_optouts PRIVATE ${PHONG_OPTOUT_SOURCES})
+        phong_quick_build(test_optouts)
     endif()
 
     # The two-translation-unit link test: one PHONG_IMPLEMENTATION, two includes.
@@ -195,25 +221,42 @@ if(PHONG_BUILD_TESTS)
     set(PHONG_TWO_TU_B ${CMAKE_CURRENT_SOURCE_DIR}/tests/two_tu_b.c)
     if(EXISTS ${PHONG_TWO_TU_A} AND EXISTS ${PHONG_TWO_TU_B})
         phong_add_test(two_tu ${PHONG_TWO_TU_A} ${PHONG_TWO_TU_B})
+        phong_quick_build(two_tu)
     endif()
 
-    # The README usage snippet must compile and run: it is cut out of README.md
-    # at configure time, so the test and the README cannot drift apart.
+    # The README usage snippet must compile and run, as C99 and as C++, with no
+    # warning under the flags the README names: it is cut out of README.md at
+    # configure time, so the test and the README cannot drift apart.
     file(READ ${CMAKE_CURRENT_SOURCE_DIR}/README.md PHONG_README)
     string(REGEX MATCH "<!-- readme-example-begin -->[^`]*```c\n(.*)```\n<!-- readme-example-end -->"
            PHONG_README_MATCH "${PHONG_README}")
     if(NOT CMAKE_MATCH_1)
         message(FATAL_ERROR "README.md: the usage example between the readme-example markers is missing")
     endif()
-    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c "${CMAKE_MATCH_1}")
+    set(PHONG_README_EXAMPLE "${CMAKE_MATCH_1}")
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c "${PHONG_README_EXAMPLE}")
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/README.md)
     phong_add_test(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c)
+    target_compile_options(readme_example PRIVATE
+        $<$<C_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Werror>)
+    phong_quick_build(readme_example)
+
+    enable_language(CXX)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp "${PHONG_README_EXAMPLE}")
+    phong_add_test(readme_example_cxx ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
+    target_compile_options(readme_example_cxx PRIVATE
+        $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Werror>)
+    phong_quick_build(readme_example_cxx)
+    # Its own directory: both programs write sphere.ppm.
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
+    set_tests_properties(readme_example_cxx PROPERTIES
+        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
 
     # The header must also compile as C++.
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)
-        enable_language(CXX)
         phong_add_test(cxx_compile ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)
         set_target_properties(cxx_compile PROPERTIES
             CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+        phong_quick_build(cxx_compile)
     endif()
 endif()

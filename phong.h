@@ -15,7 +15,7 @@
  *   Lighting alone (a ray tracer, a game's CPU path):
  *
  *       phong_light sun = phong_light_directional(phong_v3(0, 1, 1), phong_v3(1, 1, 1), 1.0f);
- *       phong_lighting env = {0};
+ *       phong_lighting env = phong_lighting_defaults();
  *       env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
  *       env.lights = &sun;
  *       env.light_count = 1;
@@ -29,7 +29,7 @@
  *       phong_target_create(&t, 640, 480, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
  *       phong_mesh sphere;
  *       phong_mesh_sphere(&sphere, 64, 32);
- *       phong_render r = {0};                              // zero = defaults
+ *       phong_render r = phong_render_defaults();
  *       r.view = phong_mat4_look_at(eye, center, up);
  *       r.projection = phong_mat4_perspective(0.8f, 640.0f / 480.0f, 0.1f, 100.0f);
  *       r.shading = PHONG_SHADING_PHONG;
@@ -353,6 +353,12 @@ typedef struct phong_lighting {
     int two_sided; /* nonzero: light a back-facing point with -n */
 } phong_lighting;
 
+/* A zeroed environment (no ambient, no lights, local viewer at the origin,
+ * reflection-vector specular, one-sided): start from it and set what you
+ * need. Warning-free in C and C++, where `= {0}` draws a
+ * -Wmissing-field-initializers warning for every other field. */
+PHONGDEF phong_lighting phong_lighting_defaults(void);
+
 /* PHONG_OK, or what is wrong: NULL pointers, light_count < 0, non-finite
  * values, negative exponents/coefficients/intensities, cone_angle outside
  * [0, pi], unknown enum values. */
@@ -483,6 +489,12 @@ typedef struct phong_render {
     size_t scratch_bytes;
 } phong_render;
 
+/* The default draw state: identity model, view and projection (spelled
+ * out, so they can be multiplied onto), and the zero defaults above. The
+ * warning-free way to start one in C and C++ (in C++ `phong_render r{};`
+ * works too; `= {0}` warns under -Wextra there). */
+PHONGDEF phong_render phong_render_defaults(void);
+
 /* Counters a draw adds to (the caller zeroes them). */
 typedef struct phong_stats {
     long triangles;  /* submitted */
@@ -595,6 +607,25 @@ PHONGDEF const char *phong_error_string(phong_error err) {
 PHONGDEF void phong_free(void *p) {
     PHONG_FREE(p);
 }
+
+/* ---- initialisers (zeroed structs, warning-free in C and C++) ------------ */
+
+PHONGDEF phong_lighting phong_lighting_defaults(void) {
+    phong_lighting env;
+    memset(&env, 0, sizeof env);
+    return env;
+}
+
+#ifndef PHONG_NO_RASTER
+PHONGDEF phong_render phong_render_defaults(void) {
+    phong_render r;
+    memset(&r, 0, sizeof r);
+    r.model = phong_mat4_identity();
+    r.view = r.model;
+    r.projection = r.model;
+    return r;
+}
+#endif
 
 /* ---- vectors and matrices -------------------------------------------------- */
 

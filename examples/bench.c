@@ -43,8 +43,7 @@
 #include <string.h>
 #include <time.h>
 
-#define PHONG_IMPLEMENTATION
-#include "phong.h"
+#include "phong.h" /* the implementation is compiled once, in phong_impl.c */
 
 /* Working memory for phong_draw, one block per thread, allocated once: a
  * frame loop then allocates nothing (phong_render.scratch). */

@@ -16,8 +16,7 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
-#define PHONG_IMPLEMENTATION
-#include "phong.h"
+#include "phong.h" /* the implementation is compiled once, in phong_impl.c */
 
 #define PI_F 3.14159265358979f
 

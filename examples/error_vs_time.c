@@ -74,8 +74,7 @@
 #include <sys/types.h>
 #include <time.h>
 
-#define PHONG_IMPLEMENTATION
-#include "phong.h"
+#include "phong.h" /* the implementation is compiled once, in phong_impl.c */
 #include "ground_truth.h"
 
 /* ---- the scene ------------------------------------------------------------------ */

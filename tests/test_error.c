@@ -17,7 +17,6 @@
  *     about 1 and Phong's about 2, and the ratio flat / Phong grows like 1/h;
  *   - the double ground-truth equation agrees with phong_shade to 1e-5.
  * The thresholds are explained where they are asserted. */
-#define PHONG_IMPLEMENTATION
 #include "test_util.h"
 
 #include "ground_truth.h"

@@ -8,7 +8,6 @@
  * a handful of float operations (each rounding by <= 6e-8 relative), so 1e-6
  * relative is used unless a comment says otherwise. x^m multiplies the
  * relative error of x by m, so specular/spot powers get m * 2.5e-7 relative. */
-#define PHONG_IMPLEMENTATION
 #include "test_util.h"
 
 #include <float.h>

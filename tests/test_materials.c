@@ -3,7 +3,6 @@
  *
  * Preset and constructor fields are compared exactly (==) with the float
  * literals of the course's tables: they are stored, not computed. */
-#define PHONG_IMPLEMENTATION
 #include "test_util.h"
 
 #define assert_float_eq(got, want) assert_true((got) == (want))

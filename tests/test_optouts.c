@@ -1,6 +1,5 @@
 /* test_optouts.c - each PHONG_NO_... option builds, links beside the full
  * library, and gives the same pixels for what it keeps. */
-#define PHONG_IMPLEMENTATION
 #include "test_util.h"
 
 #include "optout/optout.h"

@@ -1,6 +1,5 @@
 /* test_parsers.c - the example parsers: obj.h (Wavefront OBJ) and
  * scene_file.h (the text scene format). */
-#define PHONG_IMPLEMENTATION
 #include "test_util.h"
 #define PHONG_OBJ_IMPLEMENTATION
 #include "obj.h"

@@ -19,7 +19,6 @@
  * DESIGN.md (centre inside, or on an edge that is a left edge or a
  * horizontal top edge) in exact integer arithmetic, independent of the
  * library's scanline edge walking. */
-#define PHONG_IMPLEMENTATION
 #include "test_util.h"
 
 #include <float.h>

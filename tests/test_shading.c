@@ -20,7 +20,6 @@
  *     moves), so a value with screen gradient g (per px) may be off by
  *     (|gx| + |gy|) / 512. Tests with vertices exactly on the 1/256 grid have
  *     no such term. */
-#define PHONG_IMPLEMENTATION
 #include "test_util.h"
 
 #include <float.h>

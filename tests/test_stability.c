@@ -27,7 +27,6 @@
 #if defined(__unix__) || defined(__APPLE__)
 #define _POSIX_C_SOURCE 200809L /* fork and waitpid, to run a case that may crash in isolation */
 #endif
-#define PHONG_IMPLEMENTATION
 #include "test_util.h"
 
 #include <float.h>

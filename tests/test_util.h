@@ -1,5 +1,7 @@
 /* test_util.h - helpers shared by the cmocka suites. Each suite is one .c
- * file that defines PHONG_IMPLEMENTATION before including this header. */
+ * file that includes this header and links the implementation compiled once
+ * (tests/phong_impl.c); suites that need a configuration of their own
+ * (opt-outs, C++, two translation units) build it themselves. */
 #ifndef PHONG_TEST_UTIL_H
 #define PHONG_TEST_UTIL_H
 

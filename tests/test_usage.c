@@ -1,0 +1,73 @@
+/* test_usage.c - what a new user starts from: the initialiser functions and
+ * the version macros. */
+#include "test_util.h"
+
+/* phong_lighting_defaults is the zeroed struct, byte for byte. */
+static void test_lighting_defaults_zeroed(void **state) {
+    phong_lighting zero, env = phong_lighting_defaults();
+    (void)state;
+    memset(&zero, 0, sizeof zero);
+    assert_memory_equal(&env, &zero, sizeof env);
+}
+
+/* phong_render_defaults: identity matrices spelled out, every other field 0. */
+static void test_render_defaults_fields(void **state) {
+    phong_render r = phong_render_defaults();
+    phong_mat4 id;
+    int i;
+    (void)state;
+    memset(&id, 0, sizeof id);
+    for (i = 0; i < 4; i++)
+        id.m[i * 4 + i] = 1.0f;
+    assert_memory_equal(&r.model, &id, sizeof id);
+    assert_memory_equal(&r.view, &id, sizeof id);
+    assert_memory_equal(&r.projection, &id, sizeof id);
+    assert_int_equal(r.shading, PHONG_SHADING_DEFAULT);
+    assert_int_equal(r.cull, PHONG_CULL_NONE);
+    assert_int_equal(r.flags, 0);
+    assert_int_equal(r.x0 | r.y0 | r.x1 | r.y1, 0);
+    assert_null(r.scratch);
+    assert_int_equal(r.scratch_bytes, 0);
+}
+
+/* The defaults draw the same bits as a zeroed phong_render (zero matrices
+ * mean identity): a sphere of radius 0.8 in the orthographic NDC box. */
+static void test_render_defaults_draw_like_zero(void **state) {
+    phong_target a, b;
+    phong_mesh sphere;
+    phong_material mat = phong_material_plastic();
+    phong_light sun = phong_light_directional(phong_v3(0, 1, 1), phong_v3(1, 1, 1), 1.0f);
+    phong_lighting env = phong_lighting_defaults();
+    phong_render zero, r = phong_render_defaults();
+    phong_stats st;
+    (void)state;
+    env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
+    env.lights = &sun;
+    env.light_count = 1;
+    memset(&zero, 0, sizeof zero);
+    zero.model = phong_mat4_scale(phong_v3(0.8f, 0.8f, 0.8f));
+    r.model = phong_mat4_mul(r.model, zero.model);
+    assert_int_equal(phong_target_create(&a, 32, 32, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH), 0);
+    assert_int_equal(phong_target_create(&b, 32, 32, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH), 0);
+    assert_int_equal(phong_mesh_sphere(&sphere, 16, 8), 0);
+    phong_target_clear(&a, phong_v3(0, 0, 0), 1.0f);
+    phong_target_clear(&b, phong_v3(0, 0, 0), 1.0f);
+    memset(&st, 0, sizeof st);
+    assert_int_equal(phong_draw(&a, &sphere, &mat, &env, &zero, &st), PHONG_OK);
+    assert_true(st.pixels > 0);
+    assert_int_equal(phong_draw(&b, &sphere, &mat, &env, &r, NULL), PHONG_OK);
+    assert_memory_equal(a.rgb, b.rgb, sizeof(float) * 3 * 32 * 32);
+    assert_memory_equal(a.depth, b.depth, sizeof(float) * 32 * 32);
+    phong_mesh_free(&sphere);
+    phong_target_destroy(&a);
+    phong_target_destroy(&b);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lighting_defaults_zeroed),
+        cmocka_unit_test(test_render_defaults_fields),
+        cmocka_unit_test(test_render_defaults_draw_like_zero),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
