@@ -14,6 +14,16 @@ option(PHONG_BUILD_EXAMPLES "Build the example programs (demo, render, error_vs_
        ${PHONG_IS_TOP_LEVEL})
 option(PHONG_BUILD_TESTS "Build the cmocka test suites (needs libcmocka-dev)" OFF)
 option(PHONG_WERROR "Treat compiler warnings as errors" OFF)
+option(PHONG_INSTALL "Install phong.h, the CMake package files and phong.pc" ${PHONG_IS_TOP_LEVEL})
+
+# The header's version macros must say what project() says.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/phong.h PHONG_VERSION_LINES
+     REGEX "^#define PHONG_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$")
+string(REGEX REPLACE "[^\n;]*_MAJOR ([0-9]+);[^\n;]*_MINOR ([0-9]+);[^\n;]*_PATCH ([0-9]+)" "\\1.\\2.\\3"
+       PHONG_HEADER_VERSION "${PHONG_VERSION_LINES}")
+if(NOT PHONG_HEADER_VERSION STREQUAL PROJECT_VERSION)
+    message(FATAL_ERROR "phong.h says version ${PHONG_HEADER_VERSION}, project() says ${PROJECT_VERSION}")
+endif()
 
 # Default to Release for single-config generators when no build type is given.
 get_property(PHONG_MULTI_CONFIG GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
@@ -59,16 +69,13 @@ function(phong_set_warnings target)
 endfunction()
 
 # ---------------------------------------------------------------------------
-# Install + package config: find_package(phong CONFIG) -> phong::phong
+# Install + package config: find_package(phong CONFIG) -> phong::phong, and
+# pkg-config: cc prog.c $(pkg-config --cflags --libs phong). PHONG_INSTALL
+# (on by default only at top level) guards every install rule, so a project
+# that add_subdirectory()s phong installs nothing of it unless it asks.
 # ---------------------------------------------------------------------------
 set(PHONG_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/cmake/phong)
-
-install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/phong.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS phong EXPORT phongTargets)
-install(EXPORT phongTargets
-    NAMESPACE phong::
-    FILE phongTargets.cmake
-    DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
+set(PHONG_PKGCONFIG_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/pkgconfig)
 
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/phongConfig.cmake.in
 "@PACKAGE_INIT@\n\
@@ -83,13 +90,45 @@ write_basic_package_version_file(
     VERSION ${PROJECT_VERSION}
     COMPATIBILITY SameMajorVersion
     ARCH_INDEPENDENT)
-install(FILES
-    ${CMAKE_CURRENT_BINARY_DIR}/phongConfig.cmake
-    ${CMAKE_CURRENT_BINARY_DIR}/phongConfigVersion.cmake
-    DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
+
+# phong.pc finds its prefix from where it lies (${pcfiledir}), so it stays
+# right under `cmake --install --prefix DIR`; absolute install dirs are used as given.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}" OR IS_ABSOLUTE "${PHONG_PKGCONFIG_INSTALL_DIR}")
+    set(PHONG_PC_INCLUDEDIR "${CMAKE_INSTALL_FULL_INCLUDEDIR}")
+else()
+    file(RELATIVE_PATH PHONG_PC_UP "/p/${PHONG_PKGCONFIG_INSTALL_DIR}" "/p")
+    string(REGEX REPLACE "/$" "" PHONG_PC_UP "${PHONG_PC_UP}")
+    set(PHONG_PC_INCLUDEDIR "\${pcfiledir}/${PHONG_PC_UP}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+set(PHONG_PC_LIBS "")
+if(UNIX)
+    set(PHONG_PC_LIBS "-lm")
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/phong.pc
+"includedir=${PHONG_PC_INCLUDEDIR}\n\
+\n\
+Name: phong\n\
+Description: ${PROJECT_DESCRIPTION}\n\
+Version: ${PROJECT_VERSION}\n\
+Cflags: -I\${includedir}\n\
+Libs: ${PHONG_PC_LIBS}\n")
+
+if(PHONG_INSTALL)
+    install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/phong.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(TARGETS phong EXPORT phongTargets)
+    install(EXPORT phongTargets
+        NAMESPACE phong::
+        FILE phongTargets.cmake
+        DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
+    install(FILES
+        ${CMAKE_CURRENT_BINARY_DIR}/phongConfig.cmake
+        ${CMAKE_CURRENT_BINARY_DIR}/phongConfigVersion.cmake
+        DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/phong.pc DESTINATION ${PHONG_PKGCONFIG_INSTALL_DIR})
+endif()
 
 # Also usable straight from a build tree (phong_DIR=<build dir>).
-export(EXPORT phongTargets NAMESPACE phong:: FILE ${CMAKE_CURRENT_BINARY_DIR}/phongTargets.cmake)
+export(TARGETS phong NAMESPACE phong:: FILE ${CMAKE_CURRENT_BINARY_DIR}/phongTargets.cmake)
 
 # ---------------------------------------------------------------------------
 # The implementation in its default configuration, compiled once
@@ -251,6 +290,15 @@ if(PHONG_BUILD_TESTS)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
     set_tests_properties(readme_example_cxx PROPERTIES
         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
+
+    # Install into a fresh prefix and build the README example with pkg-config's flags.
+    if(PHONG_INSTALL AND PKG_CONFIG_FOUND)
+        add_test(NAME install_pkgconfig
+            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DCONFIG=$<CONFIG>
+                    -DCC=${CMAKE_C_COMPILER} -DPKG_CONFIG=${PKG_CONFIG_EXECUTABLE}
+                    -DSOURCE=${CMAKE_CURRENT_BINARY_DIR}/readme_example.c
+                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_pkgconfig.cmake)
+    endif()
 
     # The header must also compile as C++.
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)

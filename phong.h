@@ -150,11 +150,16 @@
 #ifndef PHONG_H
 #define PHONG_H
 
+/* Kept equal to the VERSION of CMakeLists.txt's project() (CMake checks). */
 #define PHONG_VERSION_MAJOR 0
 #define PHONG_VERSION_MINOR 1
+#define PHONG_VERSION_PATCH 0
 
 #include <stddef.h>
 
+/* What precedes every public function; define it yourself (before every
+ * include) for a visibility or dllexport attribute, say. */
+#ifndef PHONGDEF
 #ifdef PHONG_STATIC
 #if defined(__GNUC__) || defined(__clang__)
 #define PHONGDEF static __attribute__((unused))
@@ -166,6 +171,7 @@
 #define PHONGDEF extern "C"
 #else
 #define PHONGDEF extern
+#endif
 #endif
 #endif
 
