@@ -291,6 +291,15 @@ if(PHONG_BUILD_TESTS)
     set_tests_properties(readme_example_cxx PROPERTIES
         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
 
+    # The example programs' command lines and the PNG files they write.
+    if(PHONG_BUILD_EXAMPLES AND TARGET render AND TARGET demo AND TARGET bench
+       AND TARGET error_vs_time)
+        phong_add_test(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.c)
+        target_link_libraries(cli_test PRIVATE phong_impl)
+        target_compile_definitions(cli_test PRIVATE PHONG_BIN_DIR="${CMAKE_BINARY_DIR}")
+        add_dependencies(cli_test render demo bench error_vs_time)
+    endif()
+
     # Install into a fresh prefix and build the README example with pkg-config's flags.
     if(PHONG_INSTALL AND PKG_CONFIG_FOUND)
         add_test(NAME install_pkgconfig

@@ -45,6 +45,8 @@
 
 #include "phong.h" /* the implementation is compiled once, in phong_impl.c */
 
+#include "cli.h"
+
 /* Working memory for phong_draw, one block per thread, allocated once: a
  * frame loop then allocates nothing (phong_render.scratch). */
 #define BENCH_MAX_THREADS 64
@@ -330,13 +332,33 @@ static const char *compiler(void) {
 #endif
 }
 
-static void usage(const char *argv0) {
-    fprintf(stderr,
-            "usage: %s [--seg N] [--w W] [--h H] [--mode flat|gouraud|phong] [--frames K]\n"
-            "          [--warmup N] [--spot] [--point] [--threads T] [--tiles N] [--maxms T]\n"
-            "          [--check] [--noextra] [--out FILE.ppm]\n",
-            argv0);
-}
+static const cli bench_cli = {
+    "bench",
+    "usage: bench [--seg N] [--w W] [--h H] [--mode flat|gouraud|phong] [--frames K]\n"
+    "             [--warmup N] [--spot] [--point] [--threads T] [--tiles N] [--maxms T]\n"
+    "             [--check] [--noextra] [--out FILE.ppm]\n",
+    "Times phong.h on the peer benchmarks' scene: a plastic UV sphere of N segments\n"
+    "filling 80% of the image height, a directional light, local viewer, back faces\n"
+    "culled, RGBA8 + depth; a frame is a clear and one draw. Prints the peer's RESULT\n"
+    "line (median/min/max ms per frame, covered pixels, cracks, Mpix/s, Mtri/s), then\n"
+    "CONFIG and, unless --noextra, GENERIC (the general kernel), SPLIT (vertex stage\n"
+    "and setup against spans) and FLOOR (the clear alone).\n"
+    "\n"
+    "Options:\n"
+    "  --seg N       sphere segments (rings N/2), 4 to 16384 (default 64)\n"
+    "  --w W, --h H  image size, 1 to 16384 (default 1024 x 1024)\n"
+    "  --mode M      flat, gouraud or phong shading (default gouraud)\n"
+    "  --frames K    timed frames, 1 to 1000000 (default 50)\n"
+    "  --warmup N    untimed frames first, 0 to 1000000 (default 3)\n"
+    "  --spot        add a spot light with a 15 degree cone\n"
+    "  --point       add a point light with EQ 11 attenuation\n"
+    "  --threads T   draw each frame in bands on T threads, 1 to 64 (default 1)\n"
+    "  --tiles N     number of bands, 1 to 4096, at least T (default T)\n"
+    "  --maxms T     stop timing after T ms in all (default: no limit)\n"
+    "  --check       check that T threads give the pixels of one\n"
+    "  --noextra     skip the GENERIC, SPLIT and FLOOR lines\n"
+    "  --out FILE    write the last frame as a PPM\n"
+    "  -h, --help    print this help and exit\n"};
 
 int main(int argc, char **argv) {
     int seg = 64, w = 1024, h = 1024, frames = 50, warm = 3, spot = 0, point = 0, threads = 1;
@@ -355,35 +377,30 @@ int main(int argc, char **argv) {
     size_t npix;
 
     for (i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int takes = !strcmp(a, "--seg") || !strcmp(a, "--w") || !strcmp(a, "--h") ||
-                    !strcmp(a, "--frames") || !strcmp(a, "--warmup") || !strcmp(a, "--mode") ||
-                    !strcmp(a, "--threads") || !strcmp(a, "--tiles") || !strcmp(a, "--maxms") ||
-                    !strcmp(a, "--out");
-        if (takes && !v) {
-            usage(argv[0]);
-            return 2;
-        }
-        if (!strcmp(a, "--seg"))
-            seg = atoi(v);
+        const char *a = argv[i];
+        if (cli_is_help(a))
+            cli_help(&bench_cli);
+        else if (!strcmp(a, "--seg"))
+            seg = cli_int(&bench_cli, a, cli_value(&bench_cli, argc, argv, &i), 4, 16384);
         else if (!strcmp(a, "--w"))
-            w = atoi(v);
+            w = cli_int(&bench_cli, a, cli_value(&bench_cli, argc, argv, &i), 1, 16384);
         else if (!strcmp(a, "--h"))
-            h = atoi(v);
+            h = cli_int(&bench_cli, a, cli_value(&bench_cli, argc, argv, &i), 1, 16384);
         else if (!strcmp(a, "--frames"))
-            frames = atoi(v);
+            frames = cli_int(&bench_cli, a, cli_value(&bench_cli, argc, argv, &i), 1, 1000000);
         else if (!strcmp(a, "--warmup"))
-            warm = atoi(v);
+            warm = cli_int(&bench_cli, a, cli_value(&bench_cli, argc, argv, &i), 0, 1000000);
         else if (!strcmp(a, "--mode"))
-            mode = v;
+            mode = cli_value(&bench_cli, argc, argv, &i);
         else if (!strcmp(a, "--threads"))
-            threads = atoi(v);
+            threads =
+                cli_int(&bench_cli, a, cli_value(&bench_cli, argc, argv, &i), 1, BENCH_MAX_THREADS);
         else if (!strcmp(a, "--tiles"))
-            tiles = atoi(v);
+            tiles = cli_int(&bench_cli, a, cli_value(&bench_cli, argc, argv, &i), 1, 4096);
         else if (!strcmp(a, "--maxms"))
-            maxms = atof(v);
+            maxms = cli_double(&bench_cli, a, cli_value(&bench_cli, argc, argv, &i), 0.0, 1e30);
         else if (!strcmp(a, "--out"))
-            out = v;
+            out = cli_value(&bench_cli, argc, argv, &i);
         else if (!strcmp(a, "--spot"))
             spot = 1;
         else if (!strcmp(a, "--point"))
@@ -392,11 +409,8 @@ int main(int argc, char **argv) {
             check = 1;
         else if (!strcmp(a, "--noextra"))
             extra = 0;
-        else {
-            usage(argv[0]);
-            return 2;
-        }
-        i += takes;
+        else
+            cli_unknown(&bench_cli, a);
     }
     if (!strcmp(mode, "flat"))
         shading = PHONG_SHADING_FLAT;
@@ -404,15 +418,8 @@ int main(int argc, char **argv) {
         shading = PHONG_SHADING_GOURAUD;
     else if (!strcmp(mode, "phong"))
         shading = PHONG_SHADING_PHONG;
-    else {
-        fprintf(stderr, "bench: unknown mode '%s' (flat, gouraud, phong)\n", mode);
-        return 2;
-    }
-    if (frames < 1 || warm < 0 || threads < 1 || threads > BENCH_MAX_THREADS || tiles < 0 ||
-        tiles > 4096) {
-        usage(argv[0]);
-        return 2;
-    }
+    else
+        cli_bad_value(&bench_cli, "--mode", mode, "flat, gouraud or phong");
     if (tiles == 0)
         tiles = threads;
     if (tiles < threads)

@@ -2,7 +2,7 @@
  * materials under flat, Gouraud and Phong shading, and a gallery of the light
  * types (directional, point, spot, cone, attenuated). No input files.
  *
- *     demo [--out DIR]        (default DIR: out; created if missing)
+ *     demo [--out DIR] [--format ppm|png]   (default DIR: out, created if missing)
  *
  * Every file written is reported on stdout, one line each. Any library error
  * ends the program with a message and a non-zero exit status.
@@ -17,6 +17,25 @@
 #include <sys/types.h>
 
 #include "phong.h" /* the implementation is compiled once, in phong_impl.c */
+
+#include "cli.h"
+#include "png_write.h"
+
+static const cli demo_cli = {
+    "demo", "usage: demo [--out DIR] [--format ppm|png]\n",
+    "Renders the README's pictures with phong.h, from no input files: a contact\n"
+    "sheet of the course's three materials (copper, plastic, pottery) under flat,\n"
+    "Gouraud and Phong shading, and a gallery of the light types (directional,\n"
+    "point, spot, cone, EQ 10 and EQ 11 attenuation), each panel labelled, plus\n"
+    "each light's panel alone. Every file written is named on stdout.\n"
+    "\n"
+    "Options:\n"
+    "  --out DIR         write into DIR, created if missing (default: out)\n"
+    "  --format FORMAT   ppm (8-bit binary PPM, the default) or png\n"
+    "  -h, --help        print this help and exit\n"};
+
+/* The image format of every file written (--format): 0 PPM, 1 PNG. */
+static int out_png;
 
 #define PI_F 3.14159265358979f
 
@@ -56,8 +75,9 @@ static void make_dirs(const char *dir) {
     }
 }
 
+/* DIR/NAME.ppm or DIR/NAME.png. */
 static void join(char *buf, size_t size, const char *dir, const char *name) {
-    int n = snprintf(buf, size, "%s/%s", dir, name);
+    int n = snprintf(buf, size, "%s/%s.%s", dir, name, out_png ? "png" : "ppm");
     if (n < 0 || (size_t)n >= size)
         die(dir, "path too long");
 }
@@ -106,7 +126,9 @@ static void write_target(const char *dir, const char *name, const phong_target *
                          const char *description) {
     char path[4096];
     join(path, sizeof path, dir, name);
-    check(phong_write_ppm(path, t), path);
+    if (out_png ? png_write_rgb(path, t->rgba8, t->width, t->height, 4) != 0
+                : phong_write_ppm(path, t) != PHONG_OK)
+        die(path, "cannot write the file");
     printf("wrote %s (%dx%d): %s\n", path, t->width, t->height, description);
 }
 
@@ -114,7 +136,9 @@ static void write_image(const char *dir, const char *name, const unsigned char *
                         const char *description) {
     char path[4096];
     join(path, sizeof path, dir, name);
-    check(phong_write_ppm_rgb8(path, rgb, w, h), path);
+    if (out_png ? png_write_rgb(path, rgb, w, h, 3) != 0
+                : phong_write_ppm_rgb8(path, rgb, w, h) != PHONG_OK)
+        die(path, "cannot write the file");
     printf("wrote %s (%dx%d): %s\n", path, w, h, description);
 }
 
@@ -168,7 +192,7 @@ static void contact_sheet(const char *dir) {
             blit(sheet, sheet_w, GAP + col * (CELL + GAP), GAP + row * (CELL + GAP), &cell);
         }
     }
-    write_image(dir, "contact_sheet.ppm", sheet, sheet_w, sheet_h,
+    write_image(dir, "contact_sheet", sheet, sheet_w, sheet_h,
                 "rows copper, plastic, pottery (the course's Table 1); columns flat, Gouraud, "
                 "Phong shading; 24x12 UV sphere, one directional light plus ambient");
 
@@ -248,8 +272,8 @@ static void light_gallery(const char *dir) {
     const phong_vec3 low = phong_v3(0.1f, 0.7f, 1.6f);
     phong_light lights[LIGHT_COUNT];
     static const char *const names[LIGHT_COUNT] = {
-        "light_directional.ppm", "light_point.ppm",      "light_spot.ppm",
-        "light_cone.ppm",        "light_attenuated.ppm", "light_attenuated_quadratic.ppm"};
+        "light_directional", "light_point",      "light_spot",
+        "light_cone",        "light_attenuated", "light_attenuated_quadratic"};
     static const char *const what[LIGHT_COUNT] = {
         "directional light (parallel rays from the upper left)",
         "point (positional) light 2 units above the plane between the spheres, no attenuation",
@@ -281,7 +305,7 @@ static void light_gallery(const char *dir) {
         write_target(dir, names[i], &panel, what[i]);
         blit(grid, grid_w, GAP + gx * (PANEL_W + GAP), GAP + gy * (PANEL_H + GAP), &panel);
     }
-    write_image(dir, "lights.ppm", grid, grid_w, grid_h,
+    write_image(dir, "lights", grid, grid_w, grid_h,
                 "the light types, left to right, top to bottom: directional, point, spot, cone, "
                 "attenuated EQ 10, attenuated EQ 11; Phong shading, low ambient");
 
@@ -290,19 +314,22 @@ static void light_gallery(const char *dir) {
     free(grid);
 }
 
-static void usage(void) {
-    fprintf(stderr, "usage: demo [--out DIR]\n");
-    exit(2);
-}
-
 int main(int argc, char **argv) {
     const char *dir = "out";
     int i;
     for (i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc)
-            dir = argv[++i];
-        else
-            usage();
+        if (cli_is_help(argv[i])) {
+            cli_help(&demo_cli);
+        } else if (strcmp(argv[i], "--out") == 0) {
+            dir = cli_value(&demo_cli, argc, argv, &i);
+        } else if (strcmp(argv[i], "--format") == 0) {
+            const char *f = cli_value(&demo_cli, argc, argv, &i);
+            if (strcmp(f, "ppm") != 0 && strcmp(f, "png") != 0)
+                cli_bad_value(&demo_cli, "--format", f, "ppm or png");
+            out_png = strcmp(f, "png") == 0;
+        } else {
+            cli_unknown(&demo_cli, argv[i]);
+        }
     }
     make_dirs(dir);
     contact_sheet(dir);

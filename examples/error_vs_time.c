@@ -75,6 +75,7 @@
 #include <time.h>
 
 #include "phong.h" /* the implementation is compiled once, in phong_impl.c */
+#include "cli.h"
 #include "ground_truth.h"
 
 /* ---- the scene ------------------------------------------------------------------ */
@@ -651,9 +652,20 @@ static int make_dir(const char *dir) {
     return mkdir(dir, 0777) == 0 || errno == EEXIST;
 }
 
-static void usage(FILE *f) {
-    fprintf(f, "usage: error_vs_time [--quick] [--out DIR]   (DIR defaults to \"out\")\n");
-}
+static const cli evt_cli = {
+    "error_vs_time", "usage: error_vs_time [--quick] [--out DIR]\n",
+    "Scores every shading mode (flat, Gouraud, Phong; perspective-correct and\n"
+    "screen-affine) and tessellation of a reference scene against its exact image\n"
+    "(a double-precision ray cast of the true spheres and plane), and times each.\n"
+    "Prints the table of interior error against time on stdout, progress on stderr,\n"
+    "and writes into DIR: error_vs_time.csv and .svg, float_vs_double.csv, the exact\n"
+    "image, the image of each mode and its false-colour error image with a scale.\n"
+    "\n"
+    "Options:\n"
+    "  --quick     192x144, 4 tessellations, 5 repeats (under a second) instead of\n"
+    "              640x480, 12 tessellations, 15 repeats (about a minute)\n"
+    "  --out DIR   write the files into DIR, created if missing (default: out)\n"
+    "  -h, --help  print this help and exit\n"};
 
 /* Least-squares slope of log(err) against log(h), h = 1/sqrt(triangles), over
  * the points of variant v with segments >= min_seg. which: 0 RMS, 1 max. */
@@ -692,17 +704,14 @@ int main(int argc, char **argv) {
     static double times[N_VARIANTS][MAX_REPS], cpu[N_VARIANTS][MAX_REPS];
 
     for (i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--quick") == 0) {
+        if (strcmp(argv[i], "--quick") == 0)
             quick = 1;
-        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
-            dir = argv[++i];
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return 0;
-        } else {
-            usage(stderr);
-            return 2;
-        }
+        else if (strcmp(argv[i], "--out") == 0)
+            dir = cli_value(&evt_cli, argc, argv, &i);
+        else if (cli_is_help(argv[i]))
+            cli_help(&evt_cli);
+        else
+            cli_unknown(&evt_cli, argv[i]);
     }
     levels = quick ? quick_levels : full_levels;
     nlev = quick ? (int)(sizeof quick_levels / sizeof *quick_levels)

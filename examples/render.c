@@ -1,10 +1,12 @@
-/* render - draws a scene file (see scene_file.h for the format) into a PPM.
+/* render - draws a scene file (see scene_file.h for the format) into an image.
  *
- *   render SCENE_FILE OUT.ppm
+ *   render SCENE_FILE OUT.ppm|OUT.pfm|OUT.png
  *
+ * The extension of OUT chooses the format: .ppm 8-bit binary PPM, .pfm float
+ * PFM (linear RGB, unclamped), .png 8-bit PNG; any other is a usage error.
  * Exit status: 0 on success; 1 when the scene cannot be read or drawn (the
  * message is "file:line: what was expected" on stderr, and no output file is
- * written); 2 for a usage error. */
+ * written); 2 for a usage error (no file is written either). */
 #define PHONG_IMPLEMENTATION
 #include "phong.h"
 #define PHONG_OBJ_IMPLEMENTATION
@@ -12,14 +14,53 @@
 #define PHONG_SCENE_IMPLEMENTATION
 #include "scene_file.h"
 
+#include "cli.h"
+#include "png_write.h"
+
 #include <stdio.h>
 #include <string.h>
 
-static int usage(FILE *out) {
-    fprintf(out, "usage: render SCENE_FILE OUT.ppm\n"
-                 "Renders a scene (the format is described in examples/scene_file.h)\n"
-                 "into an 8-bit binary PPM.\n");
-    return out == stdout ? 0 : 2;
+static const cli render_cli = {
+    "render", "usage: render SCENE_FILE OUT.ppm|OUT.pfm|OUT.png\n",
+    "Renders a scene described in a text file (the format is in examples/scene_file.h;\n"
+    "examples/scenes/ has three) and writes the image to OUT. The extension of OUT\n"
+    "chooses the format: .ppm 8-bit binary PPM, .pfm float PFM (linear RGB, not\n"
+    "clamped), .png 8-bit PNG. A scene error names the file and line; then, as for\n"
+    "any other error, no output file is written.\n"
+    "\n"
+    "Options:\n"
+    "  -h, --help   print this help and exit\n"};
+
+enum { OUT_PPM, OUT_PFM, OUT_PNG };
+
+/* The format named by path's extension (any case), or -1. */
+static int out_format(const char *path) {
+    static const char *const ext[3] = {".ppm", ".pfm", ".png"};
+    size_t n = strlen(path);
+    int f, i;
+    for (f = 0; f < 3; f++) {
+        if (n <= 4)
+            continue;
+        for (i = 0; i < 4; i++) {
+            char c = path[n - 4 + (size_t)i];
+            if (c >= 'A' && c <= 'Z')
+                c = (char)(c - 'A' + 'a');
+            if (c != ext[f][i])
+                break;
+        }
+        if (i == 4)
+            return f;
+    }
+    return -1;
+}
+
+static phong_error write_out(const char *path, int format, const phong_target *t) {
+    if (format == OUT_PFM)
+        return phong_write_pfm(path, t);
+    if (format == OUT_PNG)
+        return png_write_rgb(path, t->rgba8, t->width, t->height, 4) == 0 ? PHONG_OK
+                                                                          : PHONG_ERROR_IO;
+    return phong_write_ppm(path, t);
 }
 
 int main(int argc, char **argv) {
@@ -28,12 +69,25 @@ int main(int argc, char **argv) {
     phong_target target;
     phong_stats stats;
     phong_error r;
-    int i;
+    int i, nfiles = 0, format;
+    const char *files[2] = {NULL, NULL};
 
-    if (argc == 2 && (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0))
-        return usage(stdout);
-    if (argc != 3 || argv[1][0] == '\0' || argv[2][0] == '\0')
-        return usage(stderr);
+    for (i = 1; i < argc; i++) {
+        if (cli_is_help(argv[i]))
+            cli_help(&render_cli);
+        else if (argv[i][0] == '-' && argv[i][1] != '\0')
+            cli_unknown(&render_cli, argv[i]);
+        else if (nfiles == 2 || argv[i][0] == '\0')
+            cli_fail(&render_cli, nfiles == 2 ? "too many arguments" : "empty file name");
+        else
+            files[nfiles++] = argv[i];
+    }
+    if (nfiles != 2)
+        cli_fail(&render_cli, "expected a scene file and an output file");
+    format = out_format(files[1]);
+    if (format < 0)
+        cli_bad_value(&render_cli, "OUT", files[1], "a file name ending in .ppm, .pfm or .png");
+    /* Every option exits, so the two names are argv[1] and argv[2]. */
 
     r = phong_scene_load(argv[1], &scene, &err);
     if (r != PHONG_OK) {
@@ -46,7 +100,8 @@ int main(int argc, char **argv) {
     }
 
     r = phong_target_create(&target, scene.width, scene.height,
-                            PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
+                            (format == OUT_PFM ? PHONG_BUFFER_RGB : PHONG_BUFFER_RGBA8) |
+                                PHONG_BUFFER_DEPTH);
     if (r != PHONG_OK) {
         fprintf(stderr, "render: cannot create a %dx%d target: %s\n", scene.width, scene.height,
                 phong_error_string(r));
@@ -72,7 +127,7 @@ int main(int argc, char **argv) {
         }
     }
 
-    r = phong_write_ppm(argv[2], &target);
+    r = write_out(argv[2], format, &target);
     if (r != PHONG_OK) {
         fprintf(stderr, "render: cannot write %s: %s\n", argv[2], phong_error_string(r));
         phong_target_destroy(&target);

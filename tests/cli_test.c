@@ -1,0 +1,372 @@
+/* cli_test.c - the example programs' command lines (render, demo, bench,
+ * error_vs_time) and the PNG files they write. Each program runs as a child
+ * process with stdout and stderr captured in files.
+ *
+ * PNG files are read back by the small independent reader below: it checks
+ * every chunk's CRC-32 (bit by bit, no table) and the zlib stream's Adler-32
+ * (summed byte by byte), takes only stored deflate blocks (what the writer
+ * makes; anything else fails the test), and undoes filter 0. */
+#define _POSIX_C_SOURCE 200809L
+#include "test_util.h"
+
+#include "png_write.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#ifndef PHONG_BIN_DIR
+#define PHONG_BIN_DIR "."
+#endif
+
+static char out_path[64], err_path[64];
+static char out_text[65536], err_text[65536];
+
+static void slurp(const char *path, char *buf, size_t size) {
+    FILE *f = fopen(path, "rb");
+    size_t n = 0;
+    if (f) {
+        n = fread(buf, 1, size - 1, f);
+        fclose(f);
+    }
+    buf[n] = '\0';
+}
+
+/* Runs PHONG_BIN_DIR/prog with args (NULL-terminated); returns its exit
+ * status (-1 if it did not exit normally); output in out_text, err_text. */
+static int run(const char *prog, const char *const *args) {
+    char path[4096];
+    char *argv[32];
+    int n = 0, status = 0;
+    pid_t pid;
+    snprintf(path, sizeof path, "%s/%s", PHONG_BIN_DIR, prog);
+    argv[n++] = path;
+    while (*args && n < 31)
+        argv[n++] = (char *)*args++;
+    argv[n] = NULL;
+    fflush(NULL);
+    pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int o = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int e = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (o < 0 || e < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0)
+            _exit(127);
+        execv(path, argv);
+        _exit(127);
+    }
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    slurp(out_path, out_text, sizeof out_text);
+    slurp(err_path, err_text, sizeof err_text);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static int starts_with(const char *s, const char *prefix) {
+    return strncmp(s, prefix, strlen(prefix)) == 0;
+}
+
+static int file_exists(const char *path) {
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* ---- --help, unknown options, bad values --------------------------------------- */
+
+typedef struct program {
+    const char *name;
+    const char *options[20]; /* every option the help must name, NULL-terminated */
+} program;
+
+static const program programs[4] = {
+    {"render", {"--help", NULL}},
+    {"demo", {"--out", "--format", "--help", NULL}},
+    {"bench",
+     {"--seg", "--w", "--h", "--mode", "--frames", "--warmup", "--spot", "--point", "--threads",
+      "--tiles", "--maxms", "--check", "--noextra", "--out", "--help", NULL}},
+    {"error_vs_time", {"--quick", "--out", "--help", NULL}},
+};
+
+static void test_help(void **state) {
+    int p, k;
+    (void)state;
+    for (p = 0; p < 4; p++) {
+        const char *args[] = {"--help", NULL};
+        char usage[64];
+        print_message("%s --help\n", programs[p].name);
+        assert_int_equal(run(programs[p].name, args), 0);
+        snprintf(usage, sizeof usage, "usage: %s", programs[p].name);
+        assert_true(starts_with(out_text, usage));
+        assert_non_null(strstr(out_text, "\nOptions:\n"));
+        /* a paragraph between the usage and the options */
+        assert_true(strstr(out_text, "\n\n") < strstr(out_text, "\nOptions:\n"));
+        assert_true(strstr(out_text, "\n\n") + 40 < strstr(out_text, "\nOptions:\n"));
+        for (k = 0; programs[p].options[k]; k++)
+            assert_non_null(strstr(out_text, programs[p].options[k]));
+        assert_string_equal(err_text, "");
+    }
+}
+
+static void test_unknown_option(void **state) {
+    int p;
+    (void)state;
+    for (p = 0; p < 4; p++) {
+        const char *args[] = {"--x", NULL};
+        char want[128];
+        print_message("%s --x\n", programs[p].name);
+        assert_int_equal(run(programs[p].name, args), 2);
+        snprintf(want, sizeof want, "%s: unknown option '--x'\nusage: %s", programs[p].name,
+                 programs[p].name);
+        assert_true(starts_with(err_text, want));
+        assert_string_equal(out_text, "");
+    }
+}
+
+/* A bad value names the option and the value, exit 2, nothing on stdout. */
+static void expect_bad_value(const char *prog, const char *const *args, const char *opt,
+                             const char *value) {
+    char want[256];
+    print_message("%s %s %s\n", prog, opt, value);
+    assert_int_equal(run(prog, args), 2);
+    snprintf(want, sizeof want, "%s: bad value for %s: '%s'", prog, opt, value);
+    assert_true(starts_with(err_text, want));
+    assert_string_equal(out_text, "");
+}
+
+static void test_bad_values(void **state) {
+    static const char *const seg[] = {"--seg", "abc", NULL};
+    static const char *const seg_part[] = {"--seg", "12x", NULL};
+    static const char *const seg_small[] = {"--seg", "2", NULL};
+    static const char *const frames[] = {"--frames", "0", NULL};
+    static const char *const mode[] = {"--mode", "toon", NULL};
+    static const char *const maxms[] = {"--maxms", "soon", NULL};
+    static const char *const threads[] = {"--threads", "1000", NULL};
+    static const char *const format[] = {"--format", "gif", NULL};
+    (void)state;
+    expect_bad_value("bench", seg, "--seg", "abc");
+    expect_bad_value("bench", seg_part, "--seg", "12x");
+    expect_bad_value("bench", seg_small, "--seg", "2");
+    expect_bad_value("bench", frames, "--frames", "0");
+    expect_bad_value("bench", mode, "--mode", "toon");
+    expect_bad_value("bench", maxms, "--maxms", "soon");
+    expect_bad_value("bench", threads, "--threads", "1000");
+    expect_bad_value("demo", format, "--format", "gif");
+}
+
+static void test_missing_value(void **state) {
+    static const char *const out[] = {"--out", NULL};
+    (void)state;
+    assert_int_equal(run("error_vs_time", out), 2);
+    assert_true(starts_with(err_text, "error_vs_time: option '--out' needs a value\n"));
+    assert_int_equal(run("demo", out), 2);
+    assert_true(starts_with(err_text, "demo: option '--out' needs a value\n"));
+}
+
+#define SCENE PHONG_SOURCE_DIR "/examples/scenes/lights.scene"
+
+static void test_render_refuses_other_extensions(void **state) {
+    static const char *const names[] = {"cli_out.jpg", "cli_out", "cli_out.ppm.txt", ".png"};
+    int i;
+    (void)state;
+    for (i = 0; i < 4; i++) {
+        const char *args[] = {SCENE, names[i], NULL};
+        remove(names[i]);
+        print_message("render scene %s\n", names[i]);
+        assert_int_equal(run("render", args), 2);
+        assert_true(starts_with(err_text, "render: bad value for OUT: '"));
+        assert_false(file_exists(names[i]));
+    }
+}
+
+static void test_render_usage_errors(void **state) {
+    static const char *const none[] = {NULL};
+    static const char *const three[] = {SCENE, "a.ppm", "b.ppm", NULL};
+    (void)state;
+    assert_int_equal(run("render", none), 2);
+    assert_true(starts_with(err_text, "render: "));
+    assert_int_equal(run("render", three), 2);
+    assert_true(starts_with(err_text, "render: too many arguments\n"));
+    assert_false(file_exists("a.ppm"));
+}
+
+/* ---- PNG read back ------------------------------------------------------------- */
+
+static unsigned long be32(const unsigned char *p) {
+    return ((unsigned long)p[0] << 24) | ((unsigned long)p[1] << 16) | ((unsigned long)p[2] << 8) |
+           (unsigned long)p[3];
+}
+
+/* CRC-32 of PNG, bit by bit: reflected polynomial 0xEDB88320, init and final xor ~0. */
+static unsigned long crc_bitwise(const unsigned char *p, size_t n) {
+    unsigned long c = 0xFFFFFFFFul;
+    size_t i;
+    int k;
+    for (i = 0; i < n; i++) {
+        c ^= p[i];
+        for (k = 0; k < 8; k++)
+            c = (c >> 1) ^ (0xEDB88320ul & (0ul - (c & 1ul)));
+    }
+    return c ^ 0xFFFFFFFFul;
+}
+
+/* Reads a PNG of 8-bit RGB, filter 0 rows, stored deflate blocks, into a
+ * malloc'd w*h*3 array; fails the test on anything else. */
+static unsigned char *png_read_stored(const char *path, int *w, int *h) {
+    FILE *f = fopen(path, "rb");
+    unsigned char *file, *z = NULL, *raw, *rgb;
+    long size;
+    size_t pos = 8, zn = 0, zpos, rn = 0, rcap;
+    unsigned long a = 1, b = 0, len;
+    int y, last = 0;
+    assert_non_null(f);
+    assert_int_equal(fseek(f, 0, SEEK_END), 0);
+    size = ftell(f);
+    rewind(f);
+    file = (unsigned char *)malloc((size_t)size);
+    assert_non_null(file);
+    assert_int_equal(fread(file, 1, (size_t)size, f), (size_t)size);
+    fclose(f);
+    assert_memory_equal(file, "\x89PNG\r\n\x1a\n", 8);
+    *w = *h = 0;
+    while (pos + 12 <= (size_t)size) {
+        len = be32(file + pos);
+        assert_true(pos + 12 + len <= (size_t)size);
+        assert_int_equal(crc_bitwise(file + pos + 4, 4 + len), be32(file + pos + 8 + len));
+        if (memcmp(file + pos + 4, "IHDR", 4) == 0) {
+            const unsigned char *d = file + pos + 8;
+            assert_int_equal(len, 13);
+            *w = (int)be32(d);
+            *h = (int)be32(d + 4);
+            assert_memory_equal(d + 8, "\x08\x02\x00\x00\x00", 5); /* 8-bit RGB, plain */
+        } else if (memcmp(file + pos + 4, "IDAT", 4) == 0) {
+            z = (unsigned char *)realloc(z, zn + len);
+            assert_non_null(z);
+            memcpy(z + zn, file + pos + 8, len);
+            zn += len;
+        } else if (memcmp(file + pos + 4, "IEND", 4) == 0) {
+            last = 1;
+        }
+        pos += 12 + len;
+    }
+    assert_true(last && *w > 0 && *h > 0 && z != NULL);
+    free(file);
+    /* zlib: CMF 0x78 (deflate, 32K window), FCHECK makes CMF*256+FLG a multiple of 31 */
+    assert_true(zn >= 6 && z[0] == 0x78 && (z[0] * 256 + z[1]) % 31 == 0 && !(z[1] & 0x20));
+    rcap = (size_t)*h * (1u + 3u * (size_t)*w);
+    raw = (unsigned char *)malloc(rcap);
+    assert_non_null(raw);
+    zpos = 2;
+    for (last = 0; !last;) {
+        unsigned long n, nn;
+        assert_true(zpos + 5 <= zn);
+        assert_int_equal(z[zpos] & 0x06, 0); /* BTYPE 00: stored */
+        last = z[zpos] & 1;
+        n = z[zpos + 1] | ((unsigned long)z[zpos + 2] << 8);
+        nn = z[zpos + 3] | ((unsigned long)z[zpos + 4] << 8);
+        assert_int_equal(n ^ 0xFFFFul, nn);
+        zpos += 5;
+        assert_true(zpos + n <= zn && rn + n <= rcap);
+        memcpy(raw + rn, z + zpos, n);
+        rn += n;
+        zpos += n;
+    }
+    assert_int_equal(rn, rcap);
+    for (pos = 0; pos < rn; pos++) {
+        a = (a + raw[pos]) % 65521ul;
+        b = (b + a) % 65521ul;
+    }
+    assert_true(zpos + 4 == zn);
+    assert_int_equal(be32(z + zpos), (b << 16) | a);
+    free(z);
+    rgb = (unsigned char *)malloc((size_t)*w * (size_t)*h * 3u);
+    assert_non_null(rgb);
+    for (y = 0; y < *h; y++) {
+        const unsigned char *row = raw + (size_t)y * (1u + 3u * (size_t)*w);
+        assert_int_equal(row[0], 0);
+        memcpy(rgb + (size_t)y * (size_t)*w * 3u, row + 1, (size_t)*w * 3u);
+    }
+    free(raw);
+    return rgb;
+}
+
+/* An image of several stored blocks (raw size 250 * (1 + 3 * 300) = 225250
+ * bytes = 3 full blocks of 65535 + 28645), RGBA in, RGB back, alpha dropped. */
+static void test_png_writer_round_trip(void **state) {
+    const int w = 300, h = 250;
+    unsigned char *rgba = (unsigned char *)malloc((size_t)w * (size_t)h * 4u), *back;
+    int x, y, rw, rh;
+    (void)state;
+    assert_non_null(rgba);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            unsigned char *p = rgba + ((size_t)y * (size_t)w + (size_t)x) * 4u;
+            p[0] = (unsigned char)x;
+            p[1] = (unsigned char)y;
+            p[2] = (unsigned char)(x * 7 + y * 13);
+            p[3] = (unsigned char)(x ^ y);
+        }
+    assert_int_equal(png_write_rgb("cli_round_trip.png", rgba, w, h, 4), 0);
+    assert_false(file_exists("cli_round_trip.png.tmp"));
+    back = png_read_stored("cli_round_trip.png", &rw, &rh);
+    assert_int_equal(rw, w);
+    assert_int_equal(rh, h);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            const unsigned char *p = rgba + ((size_t)y * (size_t)w + (size_t)x) * 4u;
+            const unsigned char *q = back + ((size_t)y * (size_t)w + (size_t)x) * 3u;
+            assert_memory_equal(p, q, 3);
+        }
+    free(back);
+    /* 1x1: one block of 4 bytes */
+    assert_int_equal(png_write_rgb("cli_tiny.png", rgba, 1, 1, 3), 0);
+    back = png_read_stored("cli_tiny.png", &rw, &rh);
+    assert_true(rw == 1 && rh == 1);
+    assert_memory_equal(back, rgba, 3);
+    free(back);
+    free(rgba);
+    assert_int_equal(png_write_rgb("cli_bad.png", NULL, 1, 1, 3), -1);
+    assert_false(file_exists("cli_bad.png"));
+}
+
+/* render SCENE out.png holds the same pixels as render SCENE out.ppm. */
+static void test_render_png_equals_ppm(void **state) {
+    static const char *const png_args[] = {SCENE, "cli_render.png", NULL};
+    static const char *const ppm_args[] = {SCENE, "cli_render.ppm", NULL};
+    static const char *const pfm_args[] = {SCENE, "cli_render.pfm", NULL};
+    unsigned char *png, *ppm;
+    int pw, ph, qw, qh;
+    FILE *f;
+    char magic[3] = {0, 0, 0};
+    (void)state;
+    assert_int_equal(run("render", png_args), 0);
+    assert_int_equal(run("render", ppm_args), 0);
+    png = png_read_stored("cli_render.png", &pw, &ph);
+    assert_int_equal(phong_read_ppm("cli_render.ppm", &ppm, &qw, &qh), PHONG_OK);
+    assert_true(pw == qw && ph == qh);
+    assert_memory_equal(png, ppm, (size_t)pw * (size_t)ph * 3u);
+    free(png);
+    phong_free(ppm);
+    assert_int_equal(run("render", pfm_args), 0);
+    f = fopen("cli_render.pfm", "rb");
+    assert_non_null(f);
+    assert_int_equal(fread(magic, 1, 2, f), 2);
+    fclose(f);
+    assert_string_equal(magic, "PF");
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_help),
+        cmocka_unit_test(test_unknown_option),
+        cmocka_unit_test(test_bad_values),
+        cmocka_unit_test(test_missing_value),
+        cmocka_unit_test(test_render_refuses_other_extensions),
+        cmocka_unit_test(test_render_usage_errors),
+        cmocka_unit_test(test_png_writer_round_trip),
+        cmocka_unit_test(test_render_png_equals_ppm),
+    };
+    snprintf(out_path, sizeof out_path, "cli_test_%ld.out", (long)getpid());
+    snprintf(err_path, sizeof err_path, "cli_test_%ld.err", (long)getpid());
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
