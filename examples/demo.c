@@ -19,6 +19,7 @@
 #include "phong.h" /* the implementation is compiled once, in phong_impl.c */
 
 #include "cli.h"
+#include "font.h"
 #include "png_write.h"
 
 static const cli demo_cli = {
@@ -146,14 +147,28 @@ static void write_image(const char *dir, const char *name, const unsigned char *
  * 1. Contact sheet: materials (rows) x shading (columns).
  * ------------------------------------------------------------------------ */
 
-#define CELL 256
-#define GAP  4
+#define CELL    256
+#define GAP     4
+#define LABEL_W 100 /* the row labels' column, left of the cells */
+#define HEAD_H  28  /* the column labels' band, above the cells */
+
+static const unsigned char label_colour[3] = {230, 230, 230};
+static const unsigned char note_colour[3] = {170, 170, 170};
+
+/* Text centred on x, top at y, at the given scale. */
+static void label_centred(unsigned char *img, int w, int h, int x, int y, int scale,
+                          const unsigned char colour[3], const char *text) {
+    font_draw(img, w, h, x - font_text_width(text, scale) / 2, y, scale, colour, text);
+}
 
 static void contact_sheet(const char *dir) {
     static const phong_shading shadings[3] = {PHONG_SHADING_FLAT, PHONG_SHADING_GOURAUD,
                                               PHONG_SHADING_PHONG};
     phong_material mats[3];
-    const int sheet_w = 3 * CELL + 4 * GAP, sheet_h = 3 * CELL + 4 * GAP;
+    static const char *const shading_names[3] = {"flat", "Gouraud", "Phong"};
+    static const char *const mat_names[3] = {"copper", "plastic", "pottery"};
+    static const char *const mat_notes[3] = {"m = 8", "m = 40", "m = 1"};
+    const int sheet_w = LABEL_W + 3 * CELL + 4 * GAP, sheet_h = HEAD_H + 3 * CELL + 4 * GAP;
     unsigned char *sheet = image_alloc(sheet_w, sheet_h, 24);
     phong_mesh sphere;
     phong_target cell;
@@ -189,12 +204,21 @@ static void contact_sheet(const char *dir) {
             r.shading = shadings[col];
             phong_target_clear(&cell, phong_v3(0.04f, 0.045f, 0.055f), 1.0f);
             draw(&cell, &sphere, &mats[row], &env, &r, "phong_draw (contact sheet)");
-            blit(sheet, sheet_w, GAP + col * (CELL + GAP), GAP + row * (CELL + GAP), &cell);
+            blit(sheet, sheet_w, LABEL_W + GAP + col * (CELL + GAP),
+                 HEAD_H + GAP + row * (CELL + GAP), &cell);
         }
+    }
+    for (col = 0; col < 3; ++col)
+        label_centred(sheet, sheet_w, sheet_h, LABEL_W + GAP + col * (CELL + GAP) + CELL / 2,
+                      (HEAD_H + GAP - 2 * FONT_H) / 2 + 2, 2, label_colour, shading_names[col]);
+    for (row = 0; row < 3; ++row) {
+        int y = HEAD_H + GAP + row * (CELL + GAP) + CELL / 2 - 2 * FONT_H;
+        font_draw(sheet, sheet_w, sheet_h, 10, y, 2, label_colour, mat_names[row]);
+        font_draw(sheet, sheet_w, sheet_h, 10, y + 2 * FONT_H + 6, 2, note_colour, mat_notes[row]);
     }
     write_image(dir, "contact_sheet", sheet, sheet_w, sheet_h,
                 "rows copper, plastic, pottery (the course's Table 1); columns flat, Gouraud, "
-                "Phong shading; 24x12 UV sphere, one directional light plus ambient");
+                "Phong shading; 24x12 UV sphere, one directional light plus ambient; labelled");
 
     phong_target_destroy(&cell);
     phong_mesh_free(&sphere);
@@ -281,6 +305,12 @@ static void light_gallery(const char *dir) {
         "cone light, 25 degree half-angle (EQ 8-9), hard-edged footprint",
         "attenuated point light, f = min(1, 1.0 / D) (EQ 10), low over the plane",
         "attenuated point light, f = min(1, 1 / (0.3 + 0.2 D + 0.8 D^2)) (EQ 11), low"};
+    static const char *const titles[LIGHT_COUNT] = {
+        "directional", "point", "spot", "cone", "EQ 10 attenuation", "EQ 11 attenuation"};
+    static const char *const notes[LIGHT_COUNT] = {
+        "parallel rays",     "positional, no attenuation",
+        "(cos a)^20, EQ 7",  "25 deg half-angle, EQ 8-9",
+        "f = min(1, 1 / D)", "f = min(1, 1 / (0.3 + 0.2 D + 0.8 D^2))"};
     const int grid_w = GRID_COLS * PANEL_W + (GRID_COLS + 1) * GAP;
     const int grid_h = GRID_ROWS * PANEL_H + (GRID_ROWS + 1) * GAP;
     unsigned char *grid = image_alloc(grid_w, grid_h, 24);
@@ -304,10 +334,15 @@ static void light_gallery(const char *dir) {
         scene_render(&s, &panel, &lights[i]);
         write_target(dir, names[i], &panel, what[i]);
         blit(grid, grid_w, GAP + gx * (PANEL_W + GAP), GAP + gy * (PANEL_H + GAP), &panel);
+        /* in the dark above the floor */
+        font_draw(grid, grid_w, grid_h, GAP + gx * (PANEL_W + GAP) + 8,
+                  GAP + gy * (PANEL_H + GAP) + 6, 2, label_colour, titles[i]);
+        font_draw(grid, grid_w, grid_h, GAP + gx * (PANEL_W + GAP) + 8,
+                  GAP + gy * (PANEL_H + GAP) + 6 + 2 * FONT_H + 4, 1, note_colour, notes[i]);
     }
     write_image(dir, "lights", grid, grid_w, grid_h,
                 "the light types, left to right, top to bottom: directional, point, spot, cone, "
-                "attenuated EQ 10, attenuated EQ 11; Phong shading, low ambient");
+                "attenuated EQ 10, attenuated EQ 11; Phong shading, low ambient; labelled");
 
     phong_target_destroy(&panel);
     scene_free(&s);

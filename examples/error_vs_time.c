@@ -61,7 +61,8 @@
  *   evt_<mode>_error.ppm   false-colour error: black = background, grey =
  *                          silhouette, else log10 of the error from 1e-4
  *                          (dark blue) through cyan, green, yellow to 1e-1 and
- *                          above (red, white at 1)
+ *                          above (red, white at 1); a band under the image
+ *                          shows the scale with its values
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -76,6 +77,7 @@
 
 #include "phong.h" /* the implementation is compiled once, in phong_impl.c */
 #include "cli.h"
+#include "font.h"
 #include "ground_truth.h"
 
 /* ---- the scene ------------------------------------------------------------------ */
@@ -369,9 +371,42 @@ static int join_path(char *buf, size_t size, const char *dir, const char *name) 
     return n > 0 && (size_t)n < size;
 }
 
+#define LEGEND_H 40 /* the scale band under each error image */
+
+/* The scale band at rows [y0, y0 + LEGEND_H) of an image w wide: the colour
+ * bar from 1e-4 to 1e-1 (false_colour's range) with its decades marked and
+ * written under it, and what grey and white mean. */
+static void draw_legend(unsigned char *img, int w, int h, int y0) {
+    static const unsigned char band[3] = {24, 24, 24}, text[3] = {220, 220, 220};
+    static const unsigned char grey[3] = {128, 128, 128}, white[3] = {255, 255, 255};
+    static const char *const ticks[4] = {"1e-4", "1e-3", "1e-2", "1e-1"};
+    const int x0 = 14, bar_w = (w - 2 * x0 < 330 ? w - 2 * x0 : 330) / 3 * 3, y_bar = y0 + 4;
+    int x, k;
+    font_fill(img, w, h, 0, y0, w, y0 + LEGEND_H, band);
+    for (x = 0; x <= bar_w; x++) { /* column x shows the error 10^(-4 + 3 x / bar_w) */
+        unsigned char c[3];
+        false_colour(pow(10.0, -4.0 + 3.0 * x / bar_w), c);
+        font_fill(img, w, h, x0 + x, y_bar, x0 + x + 1, y_bar + 8, c);
+    }
+    for (k = 0; k < 4; k++) {
+        int xt = x0 + k * bar_w / 3;
+        font_fill(img, w, h, xt, y_bar + 8, xt + 1, y_bar + 11, text);
+        font_draw(img, w, h, xt - font_text_width(ticks[k], 1) / 2, y_bar + 13, 1, text, ticks[k]);
+    }
+    x = x0;
+    font_fill(img, w, h, x, y0 + 30, x + 6, y0 + 36, grey);
+    font_draw(img, w, h, x + 9, y0 + 29, 1, text, "silhouette");
+    x += 9 + font_text_width("silhouette", 1) + 12;
+    font_fill(img, w, h, x, y0 + 30, x + 6, y0 + 36, white);
+    font_draw(img, w, h, x + 9, y0 + 29, 1, text, ">= 1");
+    x += 9 + font_text_width(">= 1", 1) + 12;
+    if (x + font_text_width("bar: max channel error, linear", 1) <= w)
+        font_draw(img, w, h, x, y0 + 29, 1, text, "bar: max channel error, linear");
+}
+
 static int write_error_image(const char *dir, const char *mode, const scene *s, const buffers *b) {
     size_t n = (size_t)s->width * (size_t)s->height, i;
-    unsigned char *img = (unsigned char *)malloc(n * 3);
+    unsigned char *img = (unsigned char *)malloc((n + (size_t)s->width * LEGEND_H) * 3);
     char path[1024], name[64];
     phong_error e;
     if (!img)
@@ -385,9 +420,10 @@ static int write_error_image(const char *dir, const char *mode, const scene *s, 
         else
             false_colour(b->err[i], o);
     }
+    draw_legend(img, s->width, s->height + LEGEND_H, s->height);
     snprintf(name, sizeof name, "evt_%s_error.ppm", mode);
     e = join_path(path, sizeof path, dir, name)
-            ? phong_write_ppm_rgb8(path, img, s->width, s->height)
+            ? phong_write_ppm_rgb8(path, img, s->width, s->height + LEGEND_H)
             : PHONG_ERROR_IO;
     free(img);
     return e == PHONG_OK;

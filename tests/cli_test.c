@@ -355,6 +355,69 @@ static void test_render_png_equals_ppm(void **state) {
     assert_string_equal(magic, "PF");
 }
 
+/* Pixels of colour c in [x0, x1) x [y0, y1) of an RGB image w wide. */
+static int count_colour(const unsigned char *rgb, int w, int x0, int y0, int x1, int y1,
+                        unsigned char r, unsigned char g, unsigned char b) {
+    int x, y, n = 0;
+    for (y = y0; y < y1; y++)
+        for (x = x0; x < x1; x++) {
+            const unsigned char *p = rgb + ((size_t)y * (size_t)w + (size_t)x) * 3u;
+            n += p[0] == r && p[1] == g && p[2] == b;
+        }
+    return n;
+}
+
+/* demo's pictures carry their labels, in the label colour (230, 230, 230):
+ * the contact sheet's shading modes in the band above each column (28 rows
+ * and a gap of 4, columns of 256 at x = 104, 364, 624) and its materials left
+ * of each row (100 columns), the gallery's light type at the top left of
+ * each 320x240 panel. Nothing the renderer draws there has that exact grey. */
+static void test_demo_labels(void **state) {
+    static const char *const args[] = {"--out", "cli_demo", "--format", "png", NULL};
+    unsigned char *img;
+    int w, h, k;
+    (void)state;
+    assert_int_equal(run("demo", args), 0);
+    img = png_read_stored("cli_demo/contact_sheet.png", &w, &h);
+    assert_int_equal(w, 100 + 3 * 256 + 4 * 4);
+    assert_int_equal(h, 28 + 3 * 256 + 4 * 4);
+    for (k = 0; k < 3; k++) {
+        assert_true(count_colour(img, w, 104 + k * 260, 0, 104 + k * 260 + 256, 28, 230, 230, 230) >
+                    20);
+        assert_true(count_colour(img, w, 0, 32 + k * 260, 100, 32 + k * 260 + 256, 230, 230, 230) >
+                    20);
+    }
+    free(img);
+    img = png_read_stored("cli_demo/lights.png", &w, &h);
+    assert_int_equal(w, 3 * 320 + 4 * 4);
+    assert_int_equal(h, 2 * 240 + 3 * 4);
+    for (k = 0; k < 6; k++) {
+        int x = 4 + (k % 3) * 324, y = 4 + (k / 3) * 244;
+        assert_true(count_colour(img, w, x, y, x + 200, y + 26, 230, 230, 230) > 20);
+    }
+    free(img);
+}
+
+/* error_vs_time's error images grow a 40-row scale band: the bar runs from
+ * x = 14 over 162 columns at --quick's width 192 ((192 - 28) / 3 * 3), from
+ * false_colour(1e-4) = (0.05, 0.05, 0.25) * 255 rounded = (13, 13, 64) to
+ * false_colour(1e-1) = (0.9, 0.05, 0) * 255 = (230, 13, 0); the decade labels
+ * are written under it in (220, 220, 220). */
+static void test_error_image_scale(void **state) {
+    static const char *const args[] = {"--quick", "--out", "cli_evt", NULL};
+    unsigned char *img;
+    int w, h, y0 = 144;
+    (void)state;
+    assert_int_equal(run("error_vs_time", args), 0);
+    assert_int_equal(phong_read_ppm("cli_evt/evt_phong_error.ppm", &img, &w, &h), PHONG_OK);
+    assert_int_equal(w, 192);
+    assert_int_equal(h, 144 + 40);
+    assert_int_equal(count_colour(img, w, 14, y0 + 4, 15, y0 + 12, 13, 13, 64), 8);
+    assert_int_equal(count_colour(img, w, 14 + 162, y0 + 4, 14 + 163, y0 + 12, 230, 13, 0), 8);
+    assert_true(count_colour(img, w, 0, y0 + 16, w, y0 + 26, 220, 220, 220) > 40);
+    phong_free(img);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help),
@@ -365,6 +428,8 @@ int main(void) {
         cmocka_unit_test(test_render_usage_errors),
         cmocka_unit_test(test_png_writer_round_trip),
         cmocka_unit_test(test_render_png_equals_ppm),
+        cmocka_unit_test(test_demo_labels),
+        cmocka_unit_test(test_error_image_scale),
     };
     snprintf(out_path, sizeof out_path, "cli_test_%ld.out", (long)getpid());
     snprintf(err_path, sizeof err_path, "cli_test_%ld.err", (long)getpid());
