@@ -291,6 +291,23 @@ if(PHONG_BUILD_TESTS)
     set_tests_properties(readme_example_cxx PROPERTIES
         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
 
+    # The manual's whole-scene example (phong.h's USAGE) must compile and run
+    # too: cut out of the header comment, the "*       " margin taken off.
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/phong.h PHONG_HEADER)
+    string(REGEX MATCH "A whole scene[^\n]*\n[^\n]*\n[^\n]*\n \\*\n(( \\*       [^\n]*\n| \\*\n)+)"
+           PHONG_MANUAL_MATCH "${PHONG_HEADER}")
+    if(NOT CMAKE_MATCH_1)
+        message(FATAL_ERROR "phong.h: the USAGE section's whole-scene example is missing")
+    endif()
+    string(REGEX REPLACE "(^|\n) \\*       " "\\1" PHONG_MANUAL_EXAMPLE "${CMAKE_MATCH_1}")
+    string(REGEX REPLACE "(^|\n) \\*\n" "\\1\n" PHONG_MANUAL_EXAMPLE "${PHONG_MANUAL_EXAMPLE}")
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/manual_example.c "${PHONG_MANUAL_EXAMPLE}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/phong.h)
+    phong_add_test(manual_example ${CMAKE_CURRENT_BINARY_DIR}/manual_example.c)
+    target_link_libraries(manual_example PRIVATE phong_impl)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/manual)
+    set_tests_properties(manual_example PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/manual)
+
     # The example programs' command lines and the PNG files they write.
     if(PHONG_BUILD_EXAMPLES AND TARGET render AND TARGET demo AND TARGET bench
        AND TARGET error_vs_time)

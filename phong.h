@@ -12,32 +12,83 @@
  *   Define PHONG_STATIC as well to make every function static (a private copy
  *   for one translation unit; no unused-function warnings).
  *
- *   Lighting alone (a ray tracer, a game's CPU path):
+ *   Start structs from phong_render_defaults() and phong_lighting_defaults():
+ *   unlike `= {0}` they are warning-free in C++ under -Wextra too.
  *
- *       phong_light sun = phong_light_directional(phong_v3(0, 1, 1), phong_v3(1, 1, 1), 1.0f);
- *       phong_lighting env = phong_lighting_defaults();
- *       env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
- *       env.lights = &sun;
- *       env.light_count = 1;
- *       env.eye = phong_v3(0, 0, 5);                       // local viewer
- *       phong_material mat = phong_material_plastic();
- *       phong_vec3 rgb = phong_shade(&env, &mat, point, normal);
+ *   THE EYE. phong_draw takes the eye (the viewer of EQ 1-6) from the camera,
+ *   r.view: it ignores env.eye and env.view_direction. Those two fields are
+ *   read only by phong_shade, which has no camera. Lights are given in world
+ *   space; the draw moves them into eye space with r.view.
  *
- *   Triangles (see the RASTERIZER section of the declarations):
+ *   A whole scene: every light type, two objects placed by model matrices,
+ *   the camera, then the equation alone at one point (the test suite compiles
+ *   and runs this code as it stands here):
  *
- *       phong_target t;
- *       phong_target_create(&t, 640, 480, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
- *       phong_mesh sphere;
- *       phong_mesh_sphere(&sphere, 64, 32);
- *       phong_render r = phong_render_defaults();
- *       r.view = phong_mat4_look_at(eye, center, up);
- *       r.projection = phong_mat4_perspective(0.8f, 640.0f / 480.0f, 0.1f, 100.0f);
- *       r.shading = PHONG_SHADING_PHONG;
- *       phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
- *       phong_draw(&t, &sphere, &mat, &env, &r, NULL);
- *       phong_write_ppm("out.ppm", &t);
- *       phong_mesh_free(&sphere);
- *       phong_target_destroy(&t);
+ *       #include "phong.h"
+ *
+ *       int main(void) {
+ *           const phong_vec3 white = phong_v3(1, 1, 1), above = phong_v3(0, 4, 0);
+ *           const phong_vec3 down = phong_v3(0, -1, 0);
+ *           phong_light lights[6];
+ *           phong_lighting env = phong_lighting_defaults();
+ *           phong_render r = phong_render_defaults();
+ *           phong_material copper = phong_material_copper(), pottery = phong_material_pottery();
+ *           phong_vec3 eye = phong_v3(0, 2.5f, 7), rgb;
+ *           phong_target t;
+ *           phong_mesh ball, ground;
+ *           phong_error e;
+ *
+ *           // Lights, in world space. Directional: the direction TOWARD the light.
+ *           lights[0] = phong_light_directional(phong_v3(-1, 1, 1), white, 0.5f);
+ *           lights[1] = phong_light_positional(phong_v3(3, 3, 3), white, 0.4f);
+ *           // spot: (cos a)^20 around the axis (EQ 7); cone: 0.35 rad half-angle (EQ 8-9)
+ *           lights[2] = phong_light_spot(above, down, 20.0f, phong_v3(1, 0.9f, 0.7f), 1.0f);
+ *           lights[3] = phong_light_cone(above, down, 0.35f, phong_v3(0.7f, 0.8f, 1), 0.5f);
+ *           // attenuated: min(1, 2 / D) (EQ 10); min(1, 1 / (1 + 0.2 D + 0.1 D^2)) (EQ 11)
+ *           lights[4] = phong_light_attenuated(phong_v3(-2, 1, 2), 2.0f, white, 1.0f);
+ *           lights[5] = phong_light_attenuated_quadratic(phong_v3(2, 1, -2), 1, 0.2f, 0.1f,
+ *                                                        white, 1.0f);
+ *           // They compose on one positional light: the spot also falls off by EQ 10.
+ *           lights[2].attenuation = PHONG_ATTEN_INVERSE;
+ *           lights[2].atten = 3.0f;
+ *           env.ambient = phong_v3(0.1f, 0.1f, 0.1f);
+ *           env.lights = lights;
+ *           env.light_count = 6;
+ *
+ *           // The camera: the view matrix is the eye phong_draw uses.
+ *           r.view = phong_mat4_look_at(eye, phong_v3(0, 0.5f, 0), phong_v3(0, 1, 0));
+ *           r.projection = phong_mat4_perspective(0.8f, 640.0f / 480.0f, 0.1f, 100.0f);
+ *           r.shading = PHONG_SHADING_PHONG;
+ *           r.cull = PHONG_CULL_BACK;
+ *
+ *           e = phong_target_create(&t, 640, 480, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
+ *           if (e != PHONG_OK || phong_mesh_sphere(&ball, 64, 32) != PHONG_OK ||
+ *               phong_mesh_plane(&ground, 8, 8) != PHONG_OK)
+ *               return 1; // (a real program frees what it made)
+ *           phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+ *
+ *           // Two objects, each placed by its model matrix (object to world space):
+ *           // the unit sphere lifted onto the floor; the plane z = 0 of [-1,1]^2
+ *           // turned to face +y and spread to [-4,4]^2.
+ *           r.model = phong_mat4_translate(phong_v3(0, 1, 0));
+ *           e = phong_draw(&t, &ball, &copper, &env, &r, NULL);
+ *           r.model = phong_mat4_mul(phong_mat4_rotate(-1.5707963f, phong_v3(1, 0, 0)),
+ *                                    phong_mat4_scale(phong_v3(4, 4, 1)));
+ *           if (e == PHONG_OK)
+ *               e = phong_draw(&t, &ground, &pottery, &env, &r, NULL);
+ *           if (e == PHONG_OK)
+ *               e = phong_write_ppm("scene.ppm", &t);
+ *
+ *           // Lighting alone (a ray tracer, a game's CPU path): phong_shade reads
+ *           // the eye from env.eye (local viewer) or env.view_direction (infinite).
+ *           env.eye = eye;
+ *           rgb = phong_shade(&env, &copper, phong_v3(0, 2, 0), phong_v3(0, 1, 0));
+ *
+ *           phong_mesh_free(&ground);
+ *           phong_mesh_free(&ball);
+ *           phong_target_destroy(&t);
+ *           return e == PHONG_OK && rgb.x > 0.0f ? 0 : 1;
+ *       }
  *
  * OPTIONS (define before including the implementation)
  *   PHONG_STATIC          all functions static.
@@ -353,8 +404,10 @@ typedef struct phong_lighting {
     const phong_light *lights;
     int light_count;
     phong_viewer viewer;
-    phong_vec3 eye;            /* local viewer position (phong_shade only, see phong_draw) */
-    phong_vec3 view_direction; /* infinite viewer: toward the viewer (phong_shade only) */
+    /* phong_shade only: phong_draw ignores these two and takes the eye from
+     * the camera, r->view (see THE EYE in the manual at the top). */
+    phong_vec3 eye;            /* local viewer: the eye position */
+    phong_vec3 view_direction; /* infinite viewer: the direction toward the viewer */
     phong_specular specular;
     int two_sided; /* nonzero: light a back-facing point with -n */
 } phong_lighting;
