@@ -92,6 +92,9 @@
  *
  * OPTIONS (define before including the implementation)
  *   PHONG_STATIC          all functions static.
+ *   PHONGDEF              what precedes every public function (extern, or
+ *                         static with PHONG_STATIC); define it before every
+ *                         include to add a visibility or dllexport attribute.
  *   PHONG_MALLOC(n), PHONG_FREE(p)
  *                         allocator used by the few functions that allocate
  *                         (target_create, mesh generators and normals,
@@ -106,9 +109,10 @@
  *                         vector extensions (the same equation; results
  *                         agree within a few float ulps).
  *   Each draw picks a kernel specialised for what its scene needs; all give
- *   the same bits as the general one (PHONG_GENERIC forces it), as long as
- *   the compiler does not contract a*b+c into FMA differently per kernel
- *   (GCC in ISO C mode and default flags never does).
+ *   the same bits as the general one (the flag PHONG_GENERIC in
+ *   phong_render.flags forces it), as long as the compiler does not contract
+ *   a*b+c into FMA differently per kernel (GCC in ISO C mode and default
+ *   flags never does).
  *
  * CONVENTIONS
  *   - Right-handed world and eye space; the camera looks down -Z in eye space.
