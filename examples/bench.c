@@ -412,13 +412,12 @@ int main(int argc, char **argv) {
         else
             cli_unknown(&bench_cli, a);
     }
+    shading = PHONG_SHADING_PHONG;
     if (!strcmp(mode, "flat"))
         shading = PHONG_SHADING_FLAT;
     else if (!strcmp(mode, "gouraud"))
         shading = PHONG_SHADING_GOURAUD;
-    else if (!strcmp(mode, "phong"))
-        shading = PHONG_SHADING_PHONG;
-    else
+    else if (strcmp(mode, "phong") != 0)
         cli_bad_value(&bench_cli, "--mode", mode, "flat, gouraud or phong");
     if (tiles == 0)
         tiles = threads;
