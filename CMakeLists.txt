@@ -255,6 +255,11 @@ if(PHONG_BUILD_TESTS)
         phong_quick_build(test_optouts)
     endif()
 
+    # A copy of the library made static by a user's own PHONGDEF, beside the full one.
+    if(TARGET test_usage)
+        target_sources(test_usage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/phongdef_static.c)
+    endif()
+
     # The two-translation-unit link test: one PHONG_IMPLEMENTATION, two includes.
     set(PHONG_TWO_TU_A ${CMAKE_CURRENT_SOURCE_DIR}/tests/two_tu_a.c)
     set(PHONG_TWO_TU_B ${CMAKE_CURRENT_SOURCE_DIR}/tests/two_tu_b.c)

@@ -63,11 +63,39 @@ static void test_render_defaults_draw_like_zero(void **state) {
     phong_target_destroy(&b);
 }
 
+/* tests/phongdef_static.c, a copy made static by its own PHONGDEF. */
+phong_vec3 phongdef_static_shade(phong_vec3 p, phong_vec3 n);
+
+/* That copy links beside this one and gives the same bits. */
+static void test_phongdef_override(void **state) {
+    phong_light sun = phong_light_directional(phong_v3(0, 1, 1), phong_v3(1, 1, 1), 1.0f);
+    phong_lighting env = phong_lighting_defaults();
+    phong_material mat = phong_material_plastic();
+    phong_vec3 p = phong_v3(0.1f, 0.2f, 1.0f), n = phong_v3(0.1f, 0.3f, 1.0f), a, b;
+    (void)state;
+    env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
+    env.lights = &sun;
+    env.light_count = 1;
+    env.eye = phong_v3(0, 0, 3);
+    a = phong_shade(&env, &mat, p, n);
+    b = phongdef_static_shade(p, n);
+    assert_true(a.x > 0.0f);
+    assert_memory_equal(&a, &b, sizeof a);
+}
+
+/* The version macros exist and are numbers (CMake holds them to project()). */
+static void test_version_macros(void **state) {
+    (void)state;
+    assert_true(PHONG_VERSION_MAJOR >= 0 && PHONG_VERSION_MINOR >= 0 && PHONG_VERSION_PATCH >= 0);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lighting_defaults_zeroed),
         cmocka_unit_test(test_render_defaults_fields),
         cmocka_unit_test(test_render_defaults_draw_like_zero),
+        cmocka_unit_test(test_phongdef_override),
+        cmocka_unit_test(test_version_macros),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
