@@ -4,7 +4,7 @@
  *                    stdout; exit 0
  *   unknown option   "PROG: unknown option '--x'" and the usage, on stderr; exit 2
  *   bad value        "PROG: bad value for --opt: 'abc' (what is expected)"; exit 2
- * A header of static functions (an example helper, not part of phong.h). */
+ * A header of static functions (for the examples, not part of phong.h). */
 #ifndef PHONG_EXAMPLE_CLI_H
 #define PHONG_EXAMPLE_CLI_H
 
@@ -14,11 +14,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Quiet when a program uses only some of the helpers. */
+/* Quiet when a program uses only some of these; CLI_EXIT marks the
+ * functions that never return (they exit), so compilers see it. */
 #if defined(__GNUC__) || defined(__clang__)
-#define CLI_FN static __attribute__((unused))
+#define CLI_FN   static __attribute__((unused))
+#define CLI_EXIT static __attribute__((unused, noreturn))
 #else
-#define CLI_FN static
+#define CLI_FN   static
+#define CLI_EXIT static
 #endif
 
 typedef struct cli {
@@ -31,7 +34,7 @@ CLI_FN int cli_is_help(const char *arg) {
     return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0;
 }
 
-CLI_FN void cli_help(const cli *c) {
+CLI_EXIT void cli_help(const cli *c) {
     fputs(c->usage, stdout);
     fputs("\n", stdout);
     fputs(c->help, stdout);
@@ -39,7 +42,7 @@ CLI_FN void cli_help(const cli *c) {
 }
 
 /* A usage error: the message (if any), then the usage, on stderr; exit 2. */
-CLI_FN void cli_fail(const cli *c, const char *message) {
+CLI_EXIT void cli_fail(const cli *c, const char *message) {
     if (message)
         fprintf(stderr, "%s: %s\n", c->prog, message);
     fputs(c->usage, stderr);
@@ -47,7 +50,7 @@ CLI_FN void cli_fail(const cli *c, const char *message) {
     exit(2);
 }
 
-CLI_FN void cli_unknown(const cli *c, const char *arg) {
+CLI_EXIT void cli_unknown(const cli *c, const char *arg) {
     char msg[256];
     snprintf(msg, sizeof msg, "unknown option '%.200s'", arg);
     cli_fail(c, msg);
@@ -63,7 +66,8 @@ CLI_FN const char *cli_value(const cli *c, int argc, char **argv, int *i) {
     return NULL;
 }
 
-CLI_FN void cli_bad_value(const cli *c, const char *opt, const char *value, const char *expected) {
+CLI_EXIT void cli_bad_value(const cli *c, const char *opt, const char *value,
+                            const char *expected) {
     char msg[512];
     snprintf(msg, sizeof msg, "bad value for %.100s: '%.200s' (%.150s)", opt, value, expected);
     cli_fail(c, msg);
