@@ -14,6 +14,16 @@ option(PHONG_BUILD_EXAMPLES "Build the example programs (demo, render, error_vs_
        ${PHONG_IS_TOP_LEVEL})
 option(PHONG_BUILD_TESTS "Build the cmocka test suites (needs libcmocka-dev)" OFF)
 option(PHONG_WERROR "Treat compiler warnings as errors" OFF)
+option(PHONG_INSTALL "Install phong.h, the CMake package files and phong.pc" ${PHONG_IS_TOP_LEVEL})
+
+# The header's version macros must say what project() says.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/phong.h PHONG_VERSION_LINES
+     REGEX "^#define PHONG_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$")
+string(REGEX REPLACE "[^\n;]*_MAJOR ([0-9]+);[^\n;]*_MINOR ([0-9]+);[^\n;]*_PATCH ([0-9]+)" "\\1.\\2.\\3"
+       PHONG_HEADER_VERSION "${PHONG_VERSION_LINES}")
+if(NOT PHONG_HEADER_VERSION STREQUAL PROJECT_VERSION)
+    message(FATAL_ERROR "phong.h says version ${PHONG_HEADER_VERSION}, project() says ${PROJECT_VERSION}")
+endif()
 
 # Default to Release for single-config generators when no build type is given.
 get_property(PHONG_MULTI_CONFIG GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
@@ -59,16 +69,13 @@ function(phong_set_warnings target)
 endfunction()
 
 # ---------------------------------------------------------------------------
-# Install + package config: find_package(phong CONFIG) -> phong::phong
+# Install + package config: find_package(phong CONFIG) -> phong::phong, and
+# pkg-config: cc prog.c $(pkg-config --cflags --libs phong). PHONG_INSTALL
+# (on by default only at top level) guards every install rule, so a project
+# that add_subdirectory()s phong installs nothing of it unless it asks.
 # ---------------------------------------------------------------------------
 set(PHONG_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/cmake/phong)
-
-install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/phong.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS phong EXPORT phongTargets)
-install(EXPORT phongTargets
-    NAMESPACE phong::
-    FILE phongTargets.cmake
-    DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
+set(PHONG_PKGCONFIG_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/pkgconfig)
 
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/phongConfig.cmake.in
 "@PACKAGE_INIT@\n\
@@ -83,13 +90,58 @@ write_basic_package_version_file(
     VERSION ${PROJECT_VERSION}
     COMPATIBILITY SameMajorVersion
     ARCH_INDEPENDENT)
-install(FILES
-    ${CMAKE_CURRENT_BINARY_DIR}/phongConfig.cmake
-    ${CMAKE_CURRENT_BINARY_DIR}/phongConfigVersion.cmake
-    DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
+
+# phong.pc finds its prefix from where it lies (${pcfiledir}), so it stays
+# right under `cmake --install --prefix DIR`; absolute install dirs are used as given.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}" OR IS_ABSOLUTE "${PHONG_PKGCONFIG_INSTALL_DIR}")
+    set(PHONG_PC_INCLUDEDIR "${CMAKE_INSTALL_FULL_INCLUDEDIR}")
+else()
+    file(RELATIVE_PATH PHONG_PC_UP "/p/${PHONG_PKGCONFIG_INSTALL_DIR}" "/p")
+    string(REGEX REPLACE "/$" "" PHONG_PC_UP "${PHONG_PC_UP}")
+    set(PHONG_PC_INCLUDEDIR "\${pcfiledir}/${PHONG_PC_UP}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+set(PHONG_PC_LIBS "")
+if(UNIX)
+    set(PHONG_PC_LIBS "-lm")
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/phong.pc
+"includedir=${PHONG_PC_INCLUDEDIR}\n\
+\n\
+Name: phong\n\
+Description: ${PROJECT_DESCRIPTION}\n\
+Version: ${PROJECT_VERSION}\n\
+Cflags: -I\${includedir}\n\
+Libs: ${PHONG_PC_LIBS}\n")
+
+if(PHONG_INSTALL)
+    install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/phong.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(TARGETS phong EXPORT phongTargets)
+    install(EXPORT phongTargets
+        NAMESPACE phong::
+        FILE phongTargets.cmake
+        DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
+    install(FILES
+        ${CMAKE_CURRENT_BINARY_DIR}/phongConfig.cmake
+        ${CMAKE_CURRENT_BINARY_DIR}/phongConfigVersion.cmake
+        DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/phong.pc DESTINATION ${PHONG_PKGCONFIG_INSTALL_DIR})
+endif()
 
 # Also usable straight from a build tree (phong_DIR=<build dir>).
-export(EXPORT phongTargets NAMESPACE phong:: FILE ${CMAKE_CURRENT_BINARY_DIR}/phongTargets.cmake)
+export(TARGETS phong NAMESPACE phong:: FILE ${CMAKE_CURRENT_BINARY_DIR}/phongTargets.cmake)
+
+# ---------------------------------------------------------------------------
+# The implementation in its default configuration, compiled once
+# (examples/phong_impl.c) and linked by the examples and by every test suite
+# that needs no configuration of its own. A static library: a program that
+# compiles its own implementation defines every symbol itself and pulls
+# nothing from it.
+# ---------------------------------------------------------------------------
+if(PHONG_BUILD_EXAMPLES OR PHONG_BUILD_TESTS)
+    add_library(phong_impl STATIC ${CMAKE_CURRENT_SOURCE_DIR}/examples/phong_impl.c)
+    target_link_libraries(phong_impl PUBLIC phong::phong)
+    phong_set_warnings(phong_impl)
+endif()
 
 # ---------------------------------------------------------------------------
 # Examples (each is built only if its source exists yet).
@@ -103,7 +155,7 @@ if(PHONG_BUILD_EXAMPLES)
             add_executable(${name} ${src})
             target_include_directories(${name} PRIVATE
                 ${CMAKE_CURRENT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR})
-            target_link_libraries(${name} PRIVATE phong::phong)
+            target_link_libraries(${name} PRIVATE phong_impl)
             phong_set_warnings(${name})
             if(name STREQUAL "bench" OR name STREQUAL "error_vs_time")
                 if(NOT Threads_FOUND)
@@ -177,11 +229,23 @@ if(PHONG_BUILD_TESTS)
         add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
     endfunction()
 
+    # The suites below that each compile the implementation in a configuration
+    # of their own check that it compiles, links and gives the same pixels;
+    # the optimised build of the implementation is phong_impl's. At -O1 they
+    # build in a third of the -O3 time and keep the flow-based warnings.
+    function(phong_quick_build target)
+        foreach(lang C CXX)
+            target_compile_options(${target} PRIVATE
+                "$<$<AND:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>,$<COMPILE_LANG_AND_ID:${lang},GNU,Clang,AppleClang>>:-O1>")
+        endforeach()
+    endfunction()
+
     file(GLOB PHONG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.c)
     list(SORT PHONG_TEST_SOURCES)
     foreach(src IN LISTS PHONG_TEST_SOURCES)
         get_filename_component(name ${src} NAME_WE)
         phong_add_test(${name} ${src})
+        target_link_libraries(${name} PRIVATE phong_impl)
     endforeach()
 
     # The staged-draw suite runs its jobs on real threads.
@@ -195,6 +259,12 @@ if(PHONG_BUILD_TESTS)
     file(GLOB PHONG_OPTOUT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/optout/*.c)
     if(TARGET test_optouts)
         target_sources(test_optouts PRIVATE ${PHONG_OPTOUT_SOURCES})
+        phong_quick_build(test_optouts)
+    endif()
+
+    # A copy of the library made static by a user's own PHONGDEF, beside the full one.
+    if(TARGET test_usage)
+        target_sources(test_usage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/phongdef_static.c)
     endif()
 
     # The two-translation-unit link test: one PHONG_IMPLEMENTATION, two includes.
@@ -202,19 +272,71 @@ if(PHONG_BUILD_TESTS)
     set(PHONG_TWO_TU_B ${CMAKE_CURRENT_SOURCE_DIR}/tests/two_tu_b.c)
     if(EXISTS ${PHONG_TWO_TU_A} AND EXISTS ${PHONG_TWO_TU_B})
         phong_add_test(two_tu ${PHONG_TWO_TU_A} ${PHONG_TWO_TU_B})
+        phong_quick_build(two_tu)
     endif()
 
-    # The README usage snippet must compile and run: it is cut out of README.md
-    # at configure time, so the test and the README cannot drift apart.
+    # The README usage snippet must compile and run, as C99 and as C++, with no
+    # warning under the flags the README names: it is cut out of README.md at
+    # configure time, so the test and the README cannot drift apart.
     file(READ ${CMAKE_CURRENT_SOURCE_DIR}/README.md PHONG_README)
     string(REGEX MATCH "<!-- readme-example-begin -->[^`]*```c\n(.*)```\n<!-- readme-example-end -->"
            PHONG_README_MATCH "${PHONG_README}")
     if(NOT CMAKE_MATCH_1)
         message(FATAL_ERROR "README.md: the usage example between the readme-example markers is missing")
     endif()
-    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c "${CMAKE_MATCH_1}")
+    set(PHONG_README_EXAMPLE "${CMAKE_MATCH_1}")
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c "${PHONG_README_EXAMPLE}")
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/README.md)
     phong_add_test(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c)
+    target_compile_options(readme_example PRIVATE
+        $<$<C_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Werror>)
+    phong_quick_build(readme_example)
+
+    enable_language(CXX)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp "${PHONG_README_EXAMPLE}")
+    phong_add_test(readme_example_cxx ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
+    target_compile_options(readme_example_cxx PRIVATE
+        $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Werror>)
+    phong_quick_build(readme_example_cxx)
+    # Its own directory: both programs write sphere.ppm.
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
+    set_tests_properties(readme_example_cxx PROPERTIES
+        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
+
+    # The manual's whole-scene example (phong.h's USAGE) must compile and run
+    # too: cut out of the header comment, the "*       " margin taken off.
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/phong.h PHONG_HEADER)
+    string(REGEX MATCH "A whole scene[^\n]*\n[^\n]*\n[^\n]*\n \\*\n(( \\*       [^\n]*\n| \\*\n)+)"
+           PHONG_MANUAL_MATCH "${PHONG_HEADER}")
+    if(NOT CMAKE_MATCH_1)
+        message(FATAL_ERROR "phong.h: the USAGE section's whole-scene example is missing")
+    endif()
+    string(REGEX REPLACE "(^|\n) \\*       " "\\1" PHONG_MANUAL_EXAMPLE "${CMAKE_MATCH_1}")
+    string(REGEX REPLACE "(^|\n) \\*\n" "\\1\n" PHONG_MANUAL_EXAMPLE "${PHONG_MANUAL_EXAMPLE}")
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/manual_example.c "${PHONG_MANUAL_EXAMPLE}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/phong.h)
+    phong_add_test(manual_example ${CMAKE_CURRENT_BINARY_DIR}/manual_example.c)
+    target_link_libraries(manual_example PRIVATE phong_impl)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/manual)
+    set_tests_properties(manual_example PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/manual)
+
+    # The example programs' command lines and the PNG files they write.
+    if(PHONG_BUILD_EXAMPLES AND TARGET render AND TARGET demo AND TARGET bench
+       AND TARGET error_vs_time)
+        phong_add_test(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.c)
+        target_link_libraries(cli_test PRIVATE phong_impl)
+        target_compile_definitions(cli_test PRIVATE PHONG_BIN_DIR="${CMAKE_BINARY_DIR}")
+        add_dependencies(cli_test render demo bench error_vs_time)
+    endif()
+
+    # Install into a fresh prefix and build the README example with pkg-config's flags.
+    if(PHONG_INSTALL AND PKG_CONFIG_FOUND)
+        add_test(NAME install_pkgconfig
+            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DCONFIG=$<CONFIG>
+                    -DCC=${CMAKE_C_COMPILER} -DPKG_CONFIG=${PKG_CONFIG_EXECUTABLE}
+                    -DSOURCE=${CMAKE_CURRENT_BINARY_DIR}/readme_example.c
+                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_pkgconfig.cmake)
+    endif()
 
     # The manual's threads example (phong.h, THREADS) is a complete program:
     # cut out of the header comment at configure time, built and run.
@@ -236,9 +358,9 @@ if(PHONG_BUILD_TESTS)
 
     # The header must also compile as C++.
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)
-        enable_language(CXX)
         phong_add_test(cxx_compile ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)
         set_target_properties(cxx_compile PROPERTIES
             CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+        phong_quick_build(cxx_compile)
     endif()
 endif()
