@@ -302,7 +302,17 @@
  *     vertices at 1e12 and near = 1, to about 1e-4); with vertices beyond
  *     about 1e15 times the near distance the near and far cuts of a
  *     triangle that crosses them are unreliable (a ground plane of +-1e20
- *     under a perspective camera can draw nothing). This is not counted.
+ *     under a perspective camera can draw nothing). Such triangles are
+ *     counted in phong_stats.imprecise and drawn as computed: a clipped
+ *     triangle whose near or far cut (or the meet of an edge with it) has a
+ *     rounding error bound, from the double clip coordinates, wider than
+ *     half a pixel of the target's larger side where it crosses the guard
+ *     square, or whose side of the eye (the sign of the plane's determinant,
+ *     0 included) is within its rounding bound. The bound grows with
+ *     |clip| / near distance: the ground plane above, 64 pixels wide, is
+ *     counted from +-1e13 (exact to +-1e15, nothing drawn from +-1e17); a
+ *     4096-pixel target reaches the half pixel about 64 times sooner. The
+ *     vertex stage's own rounding is not in the bound.
  *   - Targets from 1x1 to PHONG_MAX_TARGET_SIZE square; 0, negative or larger
  *     sizes are PHONG_ERROR_BAD_SIZE; byte counts are computed in size_t.
  *   - Nothing is written outside the target or outside the scissor rectangle.
@@ -664,6 +674,7 @@ typedef struct phong_stats {
     long degenerate; /* zero area on screen */
     long non_finite; /* NaN/Inf in positions, normals, colours or transformed vertices */
     long pixels;     /* fragments that passed the depth test and were written */
+    long imprecise;  /* clipped where double precision ran out: drawn as computed */
 } phong_stats;
 
 /* Bytes of working memory a draw of this mesh with light_count lights
@@ -3159,6 +3170,9 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
 
 #define PHONG__PLANES 6
 
+/* A cut uncertain by more than this many pixels is counted (phong_stats.imprecise). */
+#define PHONG__ROUGH_PX 0.5
+
 /* Signed distance to a clip plane, in double: with float, 2w + y for
  * w = 1, y = -1e9 rounds the 2 away and the cut lands far off the plane. */
 static inline double phong__plane_dist(const double p[4], int plane) {
@@ -3219,13 +3233,51 @@ typedef struct phong__clipper {
     double nr[3];              /* near line, unscaled: depth is nr.s / (2 det) */
     double h[PHONG__LINES][3]; /* all lines, inside >= 0, scaled by a power of 2 */
     double det;
+    double tol; /* NDC distance beyond which an uncertain cut is counted */
+    int rough;  /* a decision or cut of this triangle is uncertain beyond tol */
 } phong__clipper;
 
 /* A polygon vertex: NDC position and the lines of its incoming and outgoing edges. */
 typedef struct phong__pv {
     double x, y;
     int in, out;
+    int rough; /* a near or far meet placed less precisely than the clipper's tol */
 } phong__pv;
+
+/* Error bound of the clipper's sums, as a fraction of the sum of their
+ * terms' sizes, from the double clip coordinates as given: the edge lines
+ * are within 2 ulps (phong__minor), w +- z within 1, the three-term sums of
+ * products and their evaluation at s add at most 8 more; 2^-49 = 16 ulps
+ * covers it. The vertex stage's own rounding is not included. */
+#define PHONG__GAMMA 1.7763568394002505e-15 /* 2^-49 */
+
+/* Is the cut by line l, whose value has an error of at most b anywhere in
+ * the guard square, uncertain there by more than tol? Not when the line's
+ * uncertain band misses the square (every point is decided the same way);
+ * otherwise when the band is wider than tol (b / max |l0|, |l1| > tol). */
+static inline int phong__cut_rough(const double l[3], double b, double tol) {
+    double g = fabs(l[0]) > fabs(l[1]) ? fabs(l[0]) : fabs(l[1]);
+    if (l[2] - 2.0 * (fabs(l[0]) + fabs(l[1])) > b || l[2] + 2.0 * (fabs(l[0]) + fabs(l[1])) < -b)
+        return 0;
+    return !(b <= tol * g);
+}
+
+/* Whether the sign of det (which side is inside) or the near and far cuts
+ * that `planes` asks for are uncertain beyond c->tol: the bounds of their
+ * sums, from the sizes of the terms that produced them. */
+PHONG__FN int phong__clipper_rough(const phong__clipper *c, const double far[3], unsigned planes) {
+    double bd = 0.0, bn = 0.0;
+    int i;
+    for (i = 0; i < 3; i++) {
+        double u = fabs(c->v[i][3]) + fabs(c->v[i][2]);
+        bn += u * (2.0 * fabs(c->e[i][0]) + 2.0 * fabs(c->e[i][1]) + fabs(c->e[i][2]));
+        bd += fabs(c->v[0][i < 2 ? i : 3]) * fabs(c->e[0][i]);
+    }
+    if (!(fabs(c->det) > PHONG__GAMMA * bd)) /* 0 too, unless every term was 0 */
+        return bd > 0.0;
+    return ((planes & 1u) && phong__cut_rough(c->nr, PHONG__GAMMA * bn, c->tol)) ||
+           ((planes & 2u) && phong__cut_rough(far, PHONG__GAMMA * bn, c->tol));
+}
 
 /* Scales a line by a power of two so its largest coefficient is about 1
  * (exact, and the same for l and -l). */
@@ -3242,15 +3294,17 @@ PHONG__FN void phong__line_scale(double l[3]) {
 
 /* The lines of one triangle; returns 0 when its plane passes through the eye
  * (det = 0: nothing to draw). Clip coordinates are at most FLT_MAX, so no
- * product here overflows or underflows a double. */
+ * product here overflows or underflows a double. c->rough tells whether the
+ * near and far cuts in `planes`, or det's sign, are uncertain beyond tol. */
 PHONG__FN int phong__clipper_init(phong__clipper *c, const double *v0, const double *v1,
-                                  const double *v2) {
+                                  const double *v2, unsigned planes, double tol) {
     static const double guard[4][3] = {{1, 0, 2}, {-1, 0, 2}, {0, 1, 2}, {0, -1, 2}};
     double p[3][3], sigma;
     int i, k;
     c->v[0] = v0;
     c->v[1] = v1;
     c->v[2] = v2;
+    c->tol = tol;
     for (i = 0; i < 3; i++) {
         p[i][0] = c->v[i][0];
         p[i][1] = c->v[i][1];
@@ -3259,8 +3313,11 @@ PHONG__FN int phong__clipper_init(phong__clipper *c, const double *v0, const dou
     for (i = 0; i < 3; i++)
         phong__cross3(p[(i + 1) % 3], p[(i + 2) % 3], c->e[i]);
     c->det = p[0][0] * c->e[0][0] + p[0][1] * c->e[0][1] + p[0][2] * c->e[0][2];
-    if (!(c->det != 0.0))
+    c->rough = 0;
+    if (!(c->det != 0.0)) {
+        c->rough = phong__clipper_rough(c, c->e[0], 0u); /* a zero that is only rounding? */
         return 0;
+    }
     sigma = c->det > 0.0 ? 1.0 : -1.0;
     for (k = 0; k < 3; k++) {
         c->nr[k] = 0.0;
@@ -3274,10 +3331,30 @@ PHONG__FN int phong__clipper_init(phong__clipper *c, const double *v0, const dou
         c->h[3][k] = sigma * c->nr[k];
         c->h[4][k] *= sigma;
     }
+    c->rough = phong__clipper_rough(c, c->h[4], planes);
     for (i = 0; i < 5; i++)
         phong__line_scale(c->h[i]);
     memcpy(c->h[5], guard, sizeof guard);
     return 1;
+}
+
+/* Is the meet of edge a with near (b = 3) or far (4) at NDC o, w = pw,
+ * placed less precisely than c->tol? Its x, y, w are u_k V_j - u_j V_k,
+ * with errors of at most GAMMA (U_k |V_j| + U_j |V_k|), U = |w| + |z|. */
+PHONG__FN int phong__meet_rough(const phong__clipper *c, int a, int b, const phong__pv *o,
+                                double pw) {
+    const double *vj = c->v[(a + 1) % 3], *vk = c->v[(a + 2) % 3];
+    double uj = fabs(vj[3]) + fabs(vj[2]), uk = fabs(vk[3]) + fabs(vk[2]), e[3];
+    int i;
+    (void)b;
+    for (i = 0; i < 3; i++) {
+        int k = i < 2 ? i : 3;
+        e[i] = PHONG__GAMMA * (uk * fabs(vj[k]) + uj * fabs(vk[k]));
+    }
+    if (!(fabs(pw) > e[2]))
+        return 1;
+    return !((e[0] + fabs(o->x) * e[2]) <= c->tol * (fabs(pw) - e[2]) &&
+             (e[1] + fabs(o->y) * e[2]) <= c->tol * (fabs(pw) - e[2]));
 }
 
 /* Where lines a and b meet. Two edges meet at their common vertex, an edge
@@ -3292,6 +3369,7 @@ PHONG__FN void phong__meet(const phong__clipper *c, int a, int b, phong__pv *o, 
         a = b;
         b = s;
     }
+    o->rough = 0;
     if (b < 3 && c->v[3 - a - b][3] > 0.0) {
         const double *v = c->v[3 - a - b];
         *vert = 3 - a - b;
@@ -3313,6 +3391,7 @@ PHONG__FN void phong__meet(const phong__clipper *c, int a, int b, phong__pv *o, 
         o->x = p[0] / p[2];
         o->y = p[1] / p[2];
     } /* else parallel but for rounding: keep the position the caller set */
+    o->rough = a < 3 && (b == 3 || b == 4) && phong__meet_rough(c, a, b, o, p[2]);
 }
 
 /* Clips the guard square by lines 0-4 (near and far only when `planes` has
@@ -3328,6 +3407,7 @@ PHONG__FN int phong__clip_poly(const phong__clipper *c, unsigned planes, phong__
         poly[i].y = sq[i][1];
         poly[i].in = sq_in[i];
         poly[i].out = sq_out[i];
+        poly[i].rough = 0;
         vert[i] = -1;
     }
     for (line = 0; line < 5 && n > 0; line++) {
@@ -3403,17 +3483,22 @@ PHONG__FN void phong__clip_vertex(const phong_target *t, const phong__clipper *c
 
 /* Clips one triangle (clip positions and varyings of its vertices, `planes`
  * the near/far bits needed) to at most 9 screen vertices in cs, new varyings in av. Returns the
- * count, or -1 when the triangle's plane passes through the eye. */
+ * count, or -1 when the triangle's plane passes through the eye. *rough is
+ * set when a cut of it is uncertain by more than PHONG__ROUGH_PX pixels. */
 PHONG__FN int phong__clip_tri(const phong_target *t, const double *const clip[3],
                               const float *const va[3], unsigned planes, int na, phong__sv *cs,
-                              float (*av)[PHONG__MAX_VARY]) {
+                              float (*av)[PHONG__MAX_VARY], int *rough) {
     phong__clipper c;
     phong__pv poly[12];
-    int vert[12], n, i;
-    if (!phong__clipper_init(&c, clip[0], clip[1], clip[2]))
+    int vert[12], n, i, size = t->width > t->height ? t->width : t->height;
+    if (!phong__clipper_init(&c, clip[0], clip[1], clip[2], planes, 2.0 * PHONG__ROUGH_PX / size)) {
+        *rough = c.rough;
         return -1;
+    }
     n = phong__clip_poly(&c, planes, poly, vert);
+    *rough = c.rough;
     for (i = 0; i < n; i++) {
+        *rough |= poly[i].rough;
         if (vert[i] >= 0)
             phong__to_screen(t, clip[vert[i]], va[vert[i]], &cs[i]);
         else
@@ -3744,6 +3829,7 @@ typedef struct phong__poly {
     const phong__sv *v[9];     /* the screen polygon */
     int64_t area[7];           /* doubled area of piece (v0, v[k+1], v[k+2]); 0: not drawn */
     int n;
+    int imprecise;   /* clipped where double precision ran out (see phong__clip_tri) */
     phong__sv cs[9]; /* clipping's screen vertices and the varyings of the new ones */
     float av[9][PHONG__MAX_VARY];
 } phong__poly;
@@ -3761,7 +3847,7 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
         cp[k] = o->facet[k]->clip;
         va[k] = o->facet[k]->a;
     }
-    nv = phong__clip_tri(p->t, cp, va, any & 3u, PHONG__MAX_VARY, o->cs, o->av);
+    nv = phong__clip_tri(p->t, cp, va, any & 3u, PHONG__MAX_VARY, o->cs, o->av, &o->imprecise);
     if (nv < 0) /* the triangle's plane passes through the eye */
         return PHONG__T_DEGENERATE;
     if (nv < 3)
@@ -3785,6 +3871,7 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
 static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly *o) {
     const unsigned *q = p->mesh->indices + 3 * (size_t)i;
     unsigned all, any;
+    o->imprecise = 0;
     o->facet[0] = &p->vx[q[0]];
     o->facet[1] = &p->vx[q[1]];
     o->facet[2] = &p->vx[q[2]];
@@ -3809,7 +3896,8 @@ static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly
     return PHONG__T_DRAWN;
 }
 
-static inline void phong__count_fate(phong_stats *st, int fate) {
+static inline void phong__count_fate(phong_stats *st, int fate, int imprecise) {
+    st->imprecise += imprecise != 0;
     st->non_finite += fate == PHONG__T_NONFINITE;
     st->clipped += fate == PHONG__T_CLIPPED;
     st->culled += fate == PHONG__T_CULLED;
@@ -3876,6 +3964,7 @@ static inline void phong__add_stats(phong_stats *to, const phong_stats *st) {
     to->degenerate += st->degenerate;
     to->non_finite += st->non_finite;
     to->pixels += st->pixels;
+    to->imprecise += st->imprecise;
 }
 
 /* ---- draw: the whole draw on one thread --------------------------------------------- */
@@ -3921,7 +4010,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     phong__ctx_init(&ctx, &p, rs.x0, rs.y0, rs.x1, rs.y1);
     for (i = 0; i < p.mesh->triangle_count; i++) {
         int fate = phong__triangle_setup(&p, i, &poly);
-        phong__count_fate(&st, fate);
+        phong__count_fate(&st, fate, poly.imprecise);
         if (fate == PHONG__T_DRAWN)
             phong__raster_poly(&ctx, &p, &poly);
     }
@@ -4174,7 +4263,7 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
         return PHONG_OK;
     for (i = P->first; i < P->last; i++) {
         int fate = phong__triangle_setup(&job->p, i, &poly);
-        phong__count_fate(&P->st, fate);
+        phong__count_fate(&P->st, fate, poly.imprecise);
         if (fate == PHONG__T_DRAWN && !P->overflow && phong__poly_box(&poly, &job->p.rs, b))
             phong__bin(job, P, b, i);
     }
@@ -4244,6 +4333,7 @@ PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats) {
         st.clipped += P->st.clipped;
         st.degenerate += P->st.degenerate;
         st.non_finite += P->st.non_finite;
+        st.imprecise += P->st.imprecise;
     }
     tiles = job->tiles_x * job->tiles_y;
     for (k = 0; k < tiles; k++)

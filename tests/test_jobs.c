@@ -287,6 +287,7 @@ static void assert_same_stats(const phong_stats *a, const phong_stats *b) {
     assert_int_equal(a->degenerate, b->degenerate);
     assert_int_equal(a->non_finite, b->non_finite);
     assert_int_equal(a->pixels, b->pixels);
+    assert_int_equal(a->imprecise, b->imprecise);
 }
 
 static const split k_splits[] = {

@@ -2626,7 +2626,7 @@ static void test_huge_clip_coordinates_cover(void **state) {
             r.shading = (phong_shading)s;
             px = draw_r(&t, &mesh, &sc, r, &st);
             if (px != W * W || count_written(&t) != W * W || st.clipped || st.degenerate ||
-                st.non_finite) {
+                st.non_finite || st.imprecise) {
                 print_error("S = %g shading %d: %ld fragments, %ld written, clipped %ld, "
                             "degenerate %ld\n",
                             (double)g, s, px, count_written(&t), st.clipped, st.degenerate);
@@ -2748,8 +2748,9 @@ static void test_huge_ground_plane(void **state) {
                     failures++;
                 }
             }
-        if (st.pixels < expect) {
-            print_error("S = %g: %ld fragments, %ld expected\n", (double)g, st.pixels, expect);
+        if (st.pixels < expect || st.imprecise) {
+            print_error("S = %g: %ld fragments, %ld expected, %ld imprecise\n", (double)g,
+                        st.pixels, expect, st.imprecise);
             failures++;
         }
         assert_true(rgb_all_finite(&t));
@@ -2803,7 +2804,7 @@ static void test_far_edge_exact_line(void **state) {
                     failures++;
                 }
             }
-        if (st.pixels != expect) {
+        if (st.pixels != expect || st.imprecise) {
             print_error("S = %g: %ld fragments, %ld expected\n", (double)g, st.pixels, expect);
             failures++;
         }
@@ -3616,6 +3617,75 @@ static void test_invalid_arguments_defined(void **state) {
 }
 
 /* An argument runs only the tests whose names match it, a glob: test_stability 'test_spot*' */
+/* The ground quad y = -1 of test_huge_ground_plane beyond S = 1e12: the
+ * covered pixels are those whose view ray meets y = -1 at an eye distance
+ * d in [zn, zf] (d = -1 / ry, ry the world y of the ray through the pixel
+ * centre; rays within 1e-4 of either plane are skipped). Where the clipper's
+ * double arithmetic cannot place the near and far cuts that precisely, the
+ * draw must say so: every S either draws exactly that set or counts the
+ * triangles it drew as computed in phong_stats.imprecise. Returns the
+ * mismatching pixels; *imprecise gets the count. */
+static int ground_quad_mismatches(phong_target *t, float g, long *imprecise) {
+    const float fovy = 1.0f, zn = 1.5f, zf = 20.0f;
+    const int W = t->width;
+    phong_mesh mesh;
+    phong_vec3 pos[4], nrm[4];
+    unsigned idx[6] = {0, 1, 2, 0, 2, 3};
+    scene sc;
+    phong_stats st;
+    phong_render r = render_default();
+    double T = tan(0.5 * (double)fovy);
+    int k, x, y, bad = 0;
+    scene_init(&sc);
+    r.view =
+        phong_mat4_look_at(phong_v3(0, 0, 0), phong_v3(0, -0.57735027f, -1.0f), phong_v3(0, 1, 0));
+    r.projection = phong_mat4_perspective(fovy, 1.0f, zn, zf);
+    r.shading = PHONG_SHADING_PHONG;
+    for (k = 0; k < 4; k++)
+        nrm[k] = phong_v3(0, 1, 0);
+    pos[0] = phong_v3(-g, -1, g);
+    pos[1] = phong_v3(g, -1, g);
+    pos[2] = phong_v3(g, -1, -g);
+    pos[3] = phong_v3(-g, -1, -g);
+    mesh_set(&mesh, pos, nrm, 4, idx, 2);
+    draw_r(t, &mesh, &sc, r, &st);
+    for (y = 0; y < W; y++)
+        for (x = 0; x < W; x++) {
+            double X = (x + 0.5) * 2.0 / W - 1.0, Y = 1.0 - (y + 0.5) * 2.0 / W;
+            double re[3] = {X * T, Y * T, -1.0}, ry = 0.0, d;
+            for (k = 0; k < 3; k++) /* y of V^T r: row 1 of V^T is column 1 of V */
+                ry += (double)r.view.m[1 * 4 + k] * re[k];
+            d = ry < 0.0 ? -1.0 / ry : INFINITY;
+            if (fabs(d - zn) < 1e-4 * zn || fabs(d - zf) < 1e-4 * zf)
+                continue;
+            bad += px_written(t, (size_t)y * (size_t)W + (size_t)x) != (d >= zn && d <= zf);
+        }
+    assert_true(rgb_all_finite(t));
+    assert_true(depth_all_valid(t));
+    *imprecise = st.imprecise;
+    return bad;
+}
+
+static void test_huge_ground_plane_counted(void **state) {
+    static const float mags[] = {1e13f, 1e14f, 1e15f, 1e16f, 1e17f, 1e18f, 1e20f, 1e30f};
+    phong_target t;
+    size_t i;
+    int failures = 0;
+    (void)state;
+    assert_int_equal(phong_target_create(&t, 64, 64, ALL_BUFS), PHONG_OK);
+    for (i = 0; i < sizeof mags / sizeof mags[0]; i++) {
+        long imprecise;
+        int bad = ground_quad_mismatches(&t, mags[i], &imprecise);
+        print_message("S = %g: %d pixels differ, %ld imprecise\n", (double)mags[i], bad, imprecise);
+        if (bad && !imprecise) {
+            print_error("S = %g: %d pixels differ and nothing is counted\n", (double)mags[i], bad);
+            failures++;
+        }
+    }
+    phong_target_destroy(&t);
+    assert_int_equal(failures, 0);
+}
+
 int main(int argc, char **argv) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_spec_exponent_zero),
@@ -3676,6 +3746,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_write_failure_leaves_nothing),
         cmocka_unit_test(test_write_concurrent_writers),
         cmocka_unit_test(test_invalid_arguments_defined),
+        cmocka_unit_test(test_huge_ground_plane_counted),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);

@@ -706,7 +706,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         CHECK(target_equal(&again, &c.t));
         CHECK(sj.triangles == st.triangles && sj.culled == st.culled && sj.clipped == st.clipped &&
               sj.degenerate == st.degenerate && sj.non_finite == st.non_finite &&
-              sj.pixels == st.pixels);
+              sj.pixels == st.pixels && sj.imprecise == st.imprecise);
         target_free(&again);
     }
 
