@@ -4080,6 +4080,12 @@ static inline int64_t phong__range(int64_t n, int k, int parts) {
     return n * k / parts;
 }
 
+/* int32s of one part's heads and tails, padded to a 64-byte line: threads
+ * binning different parts never write the same cache line. */
+static inline size_t phong__heads_stride(int tiles) {
+    return ((size_t)tiles * 2 + 15u) & ~(size_t)15u;
+}
+
 /* 0 when the tiling is invalid or the sizes overflow. */
 PHONG__FN size_t phong__job_layout_of(const phong_target *t, int nv, int nt, int nl,
                                       const phong_job_desc *d, phong__job_layout *L) {
@@ -4105,7 +4111,7 @@ PHONG__FN size_t phong__job_layout_of(const phong_target *t, int nv, int nt, int
     L->part = n;
     n += phong__align16((size_t)L->parts * sizeof(phong__part));
     L->heads = n;
-    n += phong__align16((size_t)L->parts * (size_t)L->tiles * 2 * sizeof(int32_t));
+    n += (size_t)L->parts * phong__heads_stride(L->tiles) * sizeof(int32_t) + 64u;
     L->blocks = n;
     n += blocks * sizeof(phong__bin_block);
     L->pixels = n;
@@ -4131,7 +4137,9 @@ PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layou
                                       const phong_target *t, int nt) {
     phong_job *job = (phong_job *)(void *)mem;
     phong__bin_block *blocks = (phong__bin_block *)(void *)(mem + L->blocks);
-    int32_t *heads = (int32_t *)(void *)(mem + L->heads);
+    /* on a 64-byte boundary (the layout keeps 64 bytes spare for it) */
+    int32_t *heads = (int32_t *)(void *)(mem + L->heads +
+                                         (64u - (uintptr_t)(mem + L->heads) % 64u) % 64u);
     int k;
     memset(job, 0, sizeof *job);
     job->parts = L->parts;
@@ -4146,7 +4154,7 @@ PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layou
         memset(P, 0, sizeof *P);
         P->first = (int)phong__range(nt, k, L->parts);
         P->last = (int)phong__range(nt, k + 1, L->parts);
-        P->head = heads + (size_t)2 * (size_t)k * (size_t)L->tiles;
+        P->head = heads + (size_t)k * phong__heads_stride(L->tiles);
         P->tail = P->head + L->tiles;
         P->blocks = blocks;
         P->capacity = (int32_t)phong__part_blocks(P->last - P->first, L->tiles);
@@ -4253,25 +4261,24 @@ PHONG__FN void phong__bin(phong_job *job, phong__part *P, const int b[4], int i)
 
 PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
     phong__poly poly;
-    phong__part *P;
+    phong__part P; /* a local copy, written back once: parts share cache lines */
     int i, b[4], tiles;
     if (!job || part < 0 || part >= job->parts)
         return PHONG_ERROR_INVALID_ARGUMENT;
-    P = &job->part[part];
+    P = job->part[part];
     tiles = job->tiles_x * job->tiles_y;
-    memset(&P->st, 0, sizeof P->st);
+    memset(&P.st, 0, sizeof P.st);
     for (i = 0; i < 2 * tiles; i++)
-        P->head[i] = -1; /* heads and tails */
-    P->used = 0;
-    P->overflow = 0;
-    if (job->empty)
-        return PHONG_OK;
-    for (i = P->first; i < P->last; i++) {
+        P.head[i] = -1; /* heads and tails */
+    P.used = 0;
+    P.overflow = 0;
+    for (i = P.first; i < P.last && !job->empty; i++) {
         int fate = phong__triangle_setup(&job->p, i, &poly);
-        phong__count_fate(&P->st, fate);
-        if (fate == PHONG__T_DRAWN && !P->overflow && phong__poly_box(&poly, &job->p.rs, b))
-            phong__bin(job, P, b, i);
+        phong__count_fate(&P.st, fate);
+        if (fate == PHONG__T_DRAWN && !P.overflow && phong__poly_box(&poly, &job->p.rs, b))
+            phong__bin(job, &P, b, i);
     }
+    job->part[part] = P;
     return PHONG_OK;
 }
 
