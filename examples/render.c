@@ -1,6 +1,11 @@
 /* render - draws a scene file (see scene_file.h for the format) into an image.
  *
- *   render SCENE_FILE OUT.ppm|OUT.pfm|OUT.png
+ *   render [--band I/N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png
+ *
+ * --band I/N draws only rows floor(I*H/N) to floor((I+1)*H/N) - 1 of the H
+ * rows and writes them as a W x (band height) image: the N bands, stacked
+ * top to bottom, are the whole image bit for bit, so separate processes or
+ * machines can share one frame (the README shows it with a job runner).
  *
  * The extension of OUT chooses the format: .ppm 8-bit binary PPM, .pfm float
  * PFM (linear RGB, unclamped), .png 8-bit PNG; any other is a usage error.
@@ -21,7 +26,7 @@
 #include <string.h>
 
 static const cli render_cli = {
-    "render", "usage: render SCENE_FILE OUT.ppm|OUT.pfm|OUT.png\n",
+    "render", "usage: render [--band I/N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png\n",
     "Renders a scene described in a text file (the format is in examples/scene_file.h;\n"
     "examples/scenes/ has three) and writes the image to OUT. The extension of OUT\n"
     "chooses the format: .ppm 8-bit binary PPM, .pfm float PFM (linear RGB, not\n"
@@ -29,7 +34,30 @@ static const cli render_cli = {
     "any other error, no output file is written.\n"
     "\n"
     "Options:\n"
+    "  --band I/N   render band I of N (0 <= I < N <= image height): rows\n"
+    "               floor(I*H/N) to floor((I+1)*H/N) - 1, written as an image of\n"
+    "               that many rows; the N bands stacked top to bottom are the\n"
+    "               whole image bit for bit\n"
     "  -h, --help   print this help and exit\n"};
+
+/* --band I/N: two whole decimal numbers, 0 <= I < N (N against the height
+ * once the scene is read). */
+static void parse_band(const char *arg, int *bi, int *bn) {
+    const char *v = arg;
+    char *end = NULL;
+    long i = -1, n = 0;
+    errno = 0;
+    if (*v >= '0' && *v <= '9')
+        i = strtol(v, &end, 10);
+    if (i >= 0 && *end == '/' && end[1] >= '0' && end[1] <= '9') {
+        v = end + 1;
+        n = strtol(v, &end, 10);
+    }
+    if (i < 0 || n < 1 || *end != '\0' || errno || n > 1000000 || i >= n)
+        cli_bad_value(&render_cli, "--band", arg, "I/N, whole numbers with 0 <= I < N");
+    *bi = (int)i;
+    *bn = (int)n;
+}
 
 enum { OUT_PPM, OUT_PFM, OUT_PNG };
 
@@ -54,6 +82,17 @@ static int out_format(const char *path) {
     return -1;
 }
 
+/* Rows [y0, y1) of t as a target of their own, in t's memory. */
+static phong_target band_rows(const phong_target *t, int y0, int y1) {
+    phong_target b = *t;
+    size_t skip = (size_t)y0 * (size_t)t->width;
+    b.rgb = t->rgb ? t->rgb + 3 * skip : NULL;
+    b.rgba8 = t->rgba8 ? t->rgba8 + 4 * skip : NULL;
+    b.depth = t->depth ? t->depth + skip : NULL;
+    b.height = y1 - y0;
+    return b;
+}
+
 static phong_error write_out(const char *path, int format, const phong_target *t) {
     if (format == OUT_PFM)
         return phong_write_pfm(path, t);
@@ -66,15 +105,17 @@ static phong_error write_out(const char *path, int format, const phong_target *t
 int main(int argc, char **argv) {
     phong_scene scene;
     phong_scene_error err;
-    phong_target target;
+    phong_target target, band_target;
     phong_stats stats;
     phong_error r;
-    int i, nfiles = 0, format;
-    const char *files[2] = {NULL, NULL};
+    int i, nfiles = 0, format, band_i = 0, band_n = 1, y0, y1;
+    const char *files[2] = {NULL, NULL}, *band = NULL;
 
     for (i = 1; i < argc; i++) {
         if (cli_is_help(argv[i]))
             cli_help(&render_cli);
+        else if (strcmp(argv[i], "--band") == 0)
+            parse_band(band = cli_value(&render_cli, argc, argv, &i), &band_i, &band_n);
         else if (argv[i][0] == '-' && argv[i][1] != '\0')
             cli_unknown(&render_cli, argv[i]);
         else if (nfiles == 2 || argv[i][0] == '\0')
@@ -87,17 +128,22 @@ int main(int argc, char **argv) {
     format = out_format(files[1]);
     if (format < 0)
         cli_bad_value(&render_cli, "OUT", files[1], "a file name ending in .ppm, .pfm or .png");
-    /* Every option exits, so the two names are argv[1] and argv[2]. */
 
-    r = phong_scene_load(argv[1], &scene, &err);
+    r = phong_scene_load(files[0], &scene, &err);
     if (r != PHONG_OK) {
         if (err.line > 0)
             fprintf(stderr, "%s:%d: %s\n", err.file, err.line, err.message);
         else
-            fprintf(stderr, "%s: %s\n", err.file[0] ? err.file : argv[1],
+            fprintf(stderr, "%s: %s\n", err.file[0] ? err.file : files[0],
                     err.message[0] ? err.message : phong_error_string(r));
         return 1;
     }
+    if (band_n > scene.height) {
+        phong_scene_free(&scene);
+        cli_bad_value(&render_cli, "--band", band, "N can be at most the image height");
+    }
+    y0 = (int)((long)band_i * scene.height / band_n);
+    y1 = (int)((long)(band_i + 1) * scene.height / band_n);
 
     r = phong_target_create(&target, scene.width, scene.height,
                             (format == OUT_PFM ? PHONG_BUFFER_RGB : PHONG_BUFFER_RGBA8) |
@@ -117,9 +163,13 @@ int main(int argc, char **argv) {
         phong_render rs = scene.render;
         rs.model = o->model;
         rs.shading = o->shading;
+        rs.x0 = 0; /* the band's rows (all of them without --band) */
+        rs.y0 = y0;
+        rs.x1 = scene.width;
+        rs.y1 = y1;
         r = phong_draw(&target, &o->mesh, &o->material, &scene.lighting, &rs, &stats);
         if (r != PHONG_OK) {
-            fprintf(stderr, "%s:%d: cannot draw this object: %s\n", argv[1], o->line,
+            fprintf(stderr, "%s:%d: cannot draw this object: %s\n", files[0], o->line,
                     phong_error_string(r));
             phong_target_destroy(&target);
             phong_scene_free(&scene);
@@ -127,15 +177,16 @@ int main(int argc, char **argv) {
         }
     }
 
-    r = write_out(argv[2], format, &target);
+    band_target = band_rows(&target, y0, y1);
+    r = write_out(files[1], format, &band_target);
     if (r != PHONG_OK) {
-        fprintf(stderr, "render: cannot write %s: %s\n", argv[2], phong_error_string(r));
+        fprintf(stderr, "render: cannot write %s: %s\n", files[1], phong_error_string(r));
         phong_target_destroy(&target);
         phong_scene_free(&scene);
         return 1;
     }
-    printf("%s: %dx%d, %d objects, %d lights, %ld triangles, %ld pixels written\n", argv[2],
-           scene.width, scene.height, scene.object_count, scene.light_count, stats.triangles,
+    printf("%s: %dx%d, %d objects, %d lights, %ld triangles, %ld pixels written\n", files[1],
+           scene.width, y1 - y0, scene.object_count, scene.light_count, stats.triangles,
            stats.pixels);
     phong_target_destroy(&target);
     phong_scene_free(&scene);

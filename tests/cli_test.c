@@ -80,7 +80,7 @@ typedef struct program {
 } program;
 
 static const program programs[4] = {
-    {"render", {"--help", NULL}},
+    {"render", {"--band", "--help", NULL}},
     {"demo", {"--out", "--format", "--help", NULL}},
     {"bench",
      {"--seg", "--w", "--h", "--mode", "--frames", "--warmup", "--spot", "--point", "--threads",
@@ -418,6 +418,65 @@ static void test_error_image_scale(void **state) {
     phong_free(img);
 }
 
+/* ---- render --band ------------------------------------------------------------- */
+
+/* The bands of 1, 2, 3 and 7 stacked top to bottom are the whole image, byte
+ * for byte; each band has rows floor(I*H/N) to floor((I+1)*H/N) - 1. */
+static void test_render_bands_stack(void **state) {
+    static const char *const full_args[] = {SCENE, "cli_full.ppm", NULL};
+    static const int counts[] = {1, 2, 3, 7};
+    unsigned char *full;
+    int w, h, k;
+    (void)state;
+    assert_int_equal(run("render", full_args), 0);
+    assert_int_equal(phong_read_ppm("cli_full.ppm", &full, &w, &h), PHONG_OK);
+    for (k = 0; k < 4; k++) {
+        int n = counts[k], i, rows = 0;
+        for (i = 0; i < n; i++) {
+            char band[32];
+            const char *args[] = {"--band", band, SCENE, "cli_band.ppm", NULL};
+            unsigned char *px;
+            int bw, bh, y0 = (int)((long)i * h / n), y1 = (int)((long)(i + 1) * h / n);
+            snprintf(band, sizeof band, "%d/%d", i, n);
+            remove("cli_band.ppm");
+            assert_int_equal(run("render", args), 0);
+            assert_int_equal(phong_read_ppm("cli_band.ppm", &px, &bw, &bh), PHONG_OK);
+            assert_int_equal(bw, w);
+            assert_int_equal(bh, y1 - y0);
+            assert_memory_equal(px, full + (size_t)y0 * (size_t)w * 3u,
+                                (size_t)bh * (size_t)w * 3u);
+            rows += bh;
+            phong_free(px);
+        }
+        assert_int_equal(rows, h);
+    }
+    phong_free(full);
+}
+
+/* A bad I/N is a usage error naming the value: exit 2, no file. */
+static void test_render_band_errors(void **state) {
+    static const char *const bad[] = {"3/3", "0/0", "-1/2", "a/b",  "1/2x",          "1/",
+                                      "/2",  "",    " 1/2", "1/+2", "1/99999999999", "1/401"};
+    int i;
+    (void)state;
+    for (i = 0; i < (int)(sizeof bad / sizeof bad[0]); i++) {
+        const char *args[] = {"--band", bad[i], SCENE, "cli_band_bad.ppm", NULL};
+        char want[128];
+        remove("cli_band_bad.ppm");
+        print_message("render --band '%s'\n", bad[i]);
+        assert_int_equal(run("render", args), 2);
+        snprintf(want, sizeof want, "render: bad value for --band: '%s'", bad[i]);
+        assert_true(starts_with(err_text, want));
+        assert_false(file_exists("cli_band_bad.ppm"));
+    }
+    {
+        /* the scene is 400 rows high: 400 bands of one row each are fine */
+        const char *args[] = {"--band", "399/400", SCENE, "cli_band_bad.ppm", NULL};
+        assert_int_equal(run("render", args), 0);
+        assert_true(file_exists("cli_band_bad.ppm"));
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help),
@@ -430,6 +489,8 @@ int main(void) {
         cmocka_unit_test(test_render_png_equals_ppm),
         cmocka_unit_test(test_demo_labels),
         cmocka_unit_test(test_error_image_scale),
+        cmocka_unit_test(test_render_bands_stack),
+        cmocka_unit_test(test_render_band_errors),
     };
     snprintf(out_path, sizeof out_path, "cli_test_%ld.out", (long)getpid());
     snprintf(err_path, sizeof err_path, "cli_test_%ld.err", (long)getpid());
