@@ -303,22 +303,37 @@ if(PHONG_BUILD_TESTS)
     set_tests_properties(readme_example_cxx PROPERTIES
         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
 
-    # The manual's whole-scene example (phong.h's USAGE) must compile and run
-    # too: cut out of the header comment, the "*       " margin taken off.
+    # The manual's examples are complete programs: each is cut out of the
+    # header comment at configure time (REGEX's first group, the comment's
+    # " *       " margin taken off), built and run as test NAME.
     file(READ ${CMAKE_CURRENT_SOURCE_DIR}/phong.h PHONG_HEADER)
-    string(REGEX MATCH "A whole scene[^\n]*\n[^\n]*\n[^\n]*\n \\*\n(( \\*       [^\n]*\n| \\*\n)+)"
-           PHONG_MANUAL_MATCH "${PHONG_HEADER}")
-    if(NOT CMAKE_MATCH_1)
-        message(FATAL_ERROR "phong.h: the USAGE section's whole-scene example is missing")
-    endif()
-    string(REGEX REPLACE "(^|\n) \\*       " "\\1" PHONG_MANUAL_EXAMPLE "${CMAKE_MATCH_1}")
-    string(REGEX REPLACE "(^|\n) \\*\n" "\\1\n" PHONG_MANUAL_EXAMPLE "${PHONG_MANUAL_EXAMPLE}")
-    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/manual_example.c "${PHONG_MANUAL_EXAMPLE}")
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/phong.h)
-    phong_add_test(manual_example ${CMAKE_CURRENT_BINARY_DIR}/manual_example.c)
+    function(phong_header_example name regex what)
+        string(REGEX MATCH "${regex}" match "${PHONG_HEADER}")
+        if(NOT CMAKE_MATCH_1)
+            message(FATAL_ERROR "phong.h: ${what} is missing")
+        endif()
+        string(REPLACE "\n *       " "\n" src "\n${CMAKE_MATCH_1}")
+        string(REPLACE "\n *\n" "\n\n" src "${src}")
+        file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${name}.c "${src}\n")
+        phong_add_test(${name} ${CMAKE_CURRENT_BINARY_DIR}/${name}.c)
+        file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${name}_run)
+        set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${name}_run)
+    endfunction()
+
+    # USAGE's whole scene
+    phong_header_example(manual_example
+        "A whole scene[^\n]*\n[^\n]*\n[^\n]*\n \\*\n(( \\*       [^\n]*\n| \\*\n)+)"
+        "the USAGE section's whole-scene example")
     target_link_libraries(manual_example PRIVATE phong_impl)
-    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/manual)
-    set_tests_properties(manual_example PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/manual)
+    # THREADS' frame of two objects on four threads
+    phong_header_example(threads_example
+        "// threads-example-begin\n(.*)\n \\*       // threads-example-end"
+        "the threads example between its markers")
+    phong_quick_build(threads_example)
+    set(THREADS_PREFER_PTHREAD_FLAG ON)
+    find_package(Threads REQUIRED)
+    target_link_libraries(threads_example PRIVATE Threads::Threads)
 
     # The example programs' command lines and the PNG files they write.
     if(PHONG_BUILD_EXAMPLES AND TARGET render AND TARGET demo AND TARGET bench
@@ -337,25 +352,6 @@ if(PHONG_BUILD_TESTS)
                     -DSOURCE=${CMAKE_CURRENT_BINARY_DIR}/readme_example.c
                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_pkgconfig.cmake)
     endif()
-
-    # The manual's threads example (phong.h, THREADS) is a complete program:
-    # cut out of the header comment at configure time, built and run.
-    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/phong.h PHONG_HEADER)
-    string(REGEX MATCH "// threads-example-begin\n(.*)\n \\*       // threads-example-end"
-           PHONG_THREADS_MATCH "${PHONG_HEADER}")
-    if(NOT CMAKE_MATCH_1)
-        message(FATAL_ERROR "phong.h: the threads example between its markers is missing")
-    endif()
-    # strip the comment's " *       " from each line
-    string(REPLACE "\n *       " "\n" PHONG_THREADS_SRC "\n${CMAKE_MATCH_1}")
-    string(REPLACE "\n *\n" "\n\n" PHONG_THREADS_SRC "${PHONG_THREADS_SRC}")
-    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/threads_example.c "${PHONG_THREADS_SRC}\n")
-    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/phong.h)
-    phong_add_test(threads_example ${CMAKE_CURRENT_BINARY_DIR}/threads_example.c)
-    phong_quick_build(threads_example)
-    set(THREADS_PREFER_PTHREAD_FLAG ON)
-    find_package(Threads REQUIRED)
-    target_link_libraries(threads_example PRIVATE Threads::Threads)
 
     # The header must also compile as C++.
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)
