@@ -2460,138 +2460,191 @@ typedef struct phong__pxg {
     phong__f4 r[PHONG__G], g[PHONG__G], b[PHONG__G]; /* the result */
 } phong__pxg;
 
-/* The equation for ng vectors of eye-space points. */
-PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, int ng,
-                                        unsigned feat) {
+/* Three components for ng vectors of 4 pixels: a direction or a colour each. */
+typedef struct phong__v3g {
+    phong__f4 x[PHONG__G], y[PHONG__G], z[PHONG__G];
+} phong__v3g;
+
+/* The unit vector v to the viewer: from the position for a local viewer,
+ * else +z (the viewer at infinity). */
+PHONG__ALWAYS_INLINE void phong__view4(const phong__shader *sh, const phong__pxg *P, int ng,
+                                       unsigned feat, phong__v3g *v) {
     const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
-    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
-    const int peak = sh->surf.m > PHONG__PEAK_EXP;
     phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
-    phong__f4 vx[PHONG__G], vy[PHONG__G], vz[PHONG__G], kr[PHONG__G], kg[PHONG__G], kb[PHONG__G];
-    int li, g;
-    phong__normalize4(P->nx, P->ny, P->nz, ng);
+    int g;
     for (g = 0; g < ng; g++) {
-        vx[g] = local ? -P->px[g] : zero;
-        vy[g] = local ? -P->py[g] : zero;
-        vz[g] = local ? -P->pz[g] : one;
+        v->x[g] = local ? -P->px[g] : zero;
+        v->y[g] = local ? -P->py[g] : zero;
+        v->z[g] = local ? -P->pz[g] : one;
     }
     if (local)
-        phong__normalize4(vx, vy, vz, ng);
+        phong__normalize4(v->x, v->y, v->z, ng);
+}
+
+/* kd * Cd into k and the ambient term into the result, per pixel when the
+ * vertices carry a colour, else the material's. */
+PHONG__ALWAYS_INLINE void phong__ambient4(const phong__shader *sh, phong__pxg *P, int ng,
+                                          unsigned feat, phong__v3g *k) {
+    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
+    int g;
     for (g = 0; g < ng; g++) {
         if (vcolor) {
-            kr[g] = P->dr[g] * sh->kd;
-            kg[g] = P->dg[g] * sh->kd;
-            kb[g] = P->db[g] * sh->kd;
+            k->x[g] = P->dr[g] * sh->kd;
+            k->y[g] = P->dg[g] * sh->kd;
+            k->z[g] = P->db[g] * sh->kd;
             P->r[g] = P->dr[g] * sh->ka_ia.x;
             P->g[g] = P->dg[g] * sh->ka_ia.y;
             P->b[g] = P->db[g] * sh->ka_ia.z;
         } else {
-            kr[g] = phong__f4_set(sh->surf.kd_cd.x);
-            kg[g] = phong__f4_set(sh->surf.kd_cd.y);
-            kb[g] = phong__f4_set(sh->surf.kd_cd.z);
+            k->x[g] = phong__f4_set(sh->surf.kd_cd.x);
+            k->y[g] = phong__f4_set(sh->surf.kd_cd.y);
+            k->z[g] = phong__f4_set(sh->surf.kd_cd.z);
             P->r[g] = phong__f4_set(sh->ambient.x);
             P->g[g] = phong__f4_set(sh->ambient.y);
             P->b[g] = phong__f4_set(sh->ambient.z);
         }
     }
+}
+
+/* A positional light: the unit vector l to it and its factor f (spot or cone
+ * times attenuation, 0 when the light sits at the point); distances whose
+ * square under- or overflows take the careful scalar path. */
+PHONG__ALWAYS_INLINE void phong__incident_pos4(const phong__plight *L, const phong__pxg *P, int ng,
+                                               unsigned feat, phong__v3g *l, phong__f4 *f) {
+    phong__f4 one = phong__f4_set(1.0f);
+    phong__f4 lo = phong__f4_set(FLT_MIN), hi = phong__f4_set(FLT_MAX);
+    int g, i;
+    for (g = 0; g < ng; g++) {
+        phong__f4 d2, d, inv;
+        phong__m4 ok;
+        l->x[g] = L->pos.x - P->px[g];
+        l->y[g] = L->pos.y - P->py[g];
+        l->z[g] = L->pos.z - P->pz[g];
+        d2 = l->x[g] * l->x[g] + l->y[g] * l->y[g] + l->z[g] * l->z[g];
+        ok = (d2 >= lo) & (d2 <= hi);
+        d = phong__sqrt4(phong__sel4(ok, d2, one));
+        inv = phong__sel4(ok, one / d, one);
+        l->x[g] *= inv;
+        l->y[g] *= inv;
+        l->z[g] *= inv;
+        f[g] = one;
+        if (!phong__all4(ok)) {
+            for (i = 0; i < 4; i++)
+                if (!ok[i]) {
+                    phong_vec3 dv = phong_v3(l->x[g][i], l->y[g][i], l->z[g][i]);
+                    phong_vec3 u = phong_normalize(dv);
+                    d[i] = phong_length(dv);
+                    l->x[g][i] = u.x;
+                    l->y[g][i] = u.y;
+                    l->z[g][i] = u.z;
+                    f[g][i] = d[i] > 0.0f ? 1.0f : 0.0f; /* light at the point */
+                }
+        }
+        if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
+            (L->beam || L->attenuation != PHONG_ATTEN_NONE)) {
+            for (i = 0; i < 4; i++)
+                if (f[g][i] != 0.0f)
+                    f[g][i] =
+                        phong__beam_factor(L, phong_v3(l->x[g][i], l->y[g][i], l->z[g][i]), d[i]);
+        }
+    }
+}
+
+/* The incident light of one light: unit vector l to it and factor f. */
+PHONG__ALWAYS_INLINE void phong__incident4(const phong__plight *L, const phong__pxg *P, int ng,
+                                           unsigned feat, phong__v3g *l, phong__f4 *f) {
+    int g;
+    if ((feat & PHONG__F_POS) && L->positional) {
+        phong__incident_pos4(L, P, ng, feat, l, f);
+        return;
+    }
+    for (g = 0; g < ng; g++) { /* directional: the same for every pixel */
+        l->x[g] = phong__f4_set(L->dir.x);
+        l->y[g] = phong__f4_set(L->dir.y);
+        l->z[g] = phong__f4_set(L->dir.z);
+        f[g] = phong__f4_set(1.0f);
+    }
+}
+
+/* The specular power sp of one light: (r.v)^m (EQ 6), (n.h)^m for Blinn, or
+ * from q = 1 - cos per lane for a peak exponent, as phong__light_sum. */
+PHONG__ALWAYS_INLINE void phong__spec4(const phong__shader *sh, const phong__pxg *P, int ng,
+                                       unsigned feat, const phong__v3g *l, const phong__v3g *v,
+                                       const phong__f4 *nl, phong__f4 *sp) {
+    const int blinn = (feat & PHONG__F_BLINN) && sh->surf.blinn;
+    phong__f4 t[PHONG__G];
+    int g, i;
+    if (sh->surf.m > PHONG__PEAK_EXP) {
+        for (g = 0; g < ng; g++)
+            for (i = 0; i < 4; i++)
+                t[g][i] = phong__spec_q(phong_v3(P->nx[g][i], P->ny[g][i], P->nz[g][i]),
+                                        phong_v3(l->x[g][i], l->y[g][i], l->z[g][i]),
+                                        phong_v3(v->x[g][i], v->y[g][i], v->z[g][i]), blinn);
+    } else if (blinn) {
+        phong__v3g h;
+        for (g = 0; g < ng; g++) {
+            h.x[g] = l->x[g] + v->x[g];
+            h.y[g] = l->y[g] + v->y[g];
+            h.z[g] = l->z[g] + v->z[g];
+        }
+        phong__normalize4(h.x, h.y, h.z, ng);
+        for (g = 0; g < ng; g++)
+            t[g] = P->nx[g] * h.x[g] + P->ny[g] * h.y[g] + P->nz[g] * h.z[g];
+    } else {
+        for (g = 0; g < ng; g++) {
+            /* r = 2 n (n.l) - l (EQ 6), and r.v */
+            phong__f4 k2 = 2.0f * nl[g];
+            phong__f4 rx = P->nx[g] * k2 - l->x[g], ry = P->ny[g] * k2 - l->y[g];
+            phong__f4 rz = P->nz[g] * k2 - l->z[g];
+            t[g] = rx * v->x[g] + ry * v->y[g] + rz * v->z[g];
+        }
+    }
+    phong__pow4(sh, sp, t, ng);
+}
+
+/* Adds one light's Ij f (kd Cd n.l + ks Cs sp) to the lanes it lights
+ * (n.l > 0, f != 0); without specular (spec 0) the sum has no sp term. */
+PHONG__ALWAYS_INLINE void phong__accum4(const phong__shader *sh, const phong__plight *L,
+                                        phong__pxg *P, int ng, const phong__v3g *k,
+                                        const phong__f4 *nl, const phong__f4 *f,
+                                        const phong__f4 *sp, int spec) {
+    phong__f4 zero = phong__f4_set(0.0f);
+    int g;
+    for (g = 0; g < ng; g++) {
+        phong__m4 lit = (nl[g] > zero) & (f[g] != zero);
+        if (spec) {
+            P->r[g] +=
+                phong__and4(lit, (L->ij.x * f[g]) * (k->x[g] * nl[g] + sh->surf.ks_cs.x * sp[g]));
+            P->g[g] +=
+                phong__and4(lit, (L->ij.y * f[g]) * (k->y[g] * nl[g] + sh->surf.ks_cs.y * sp[g]));
+            P->b[g] +=
+                phong__and4(lit, (L->ij.z * f[g]) * (k->z[g] * nl[g] + sh->surf.ks_cs.z * sp[g]));
+        } else {
+            P->r[g] += phong__and4(lit, (L->ij.x * f[g]) * (k->x[g] * nl[g]));
+            P->g[g] += phong__and4(lit, (L->ij.y * f[g]) * (k->y[g] * nl[g]));
+            P->b[g] += phong__and4(lit, (L->ij.z * f[g]) * (k->z[g] * nl[g]));
+        }
+    }
+}
+
+/* The equation for ng vectors of eye-space points. */
+PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, int ng,
+                                        unsigned feat) {
+    phong__v3g v, k;
+    int li, g;
+    phong__normalize4(P->nx, P->ny, P->nz, ng);
+    phong__view4(sh, P, ng, feat, &v);
+    phong__ambient4(sh, P, ng, feat, &k);
     for (li = 0; li < sh->light_count; li++) {
         const phong__plight *L = &sh->lights[li];
-        phong__f4 lx[PHONG__G], ly[PHONG__G], lz[PHONG__G], f[PHONG__G], nl[PHONG__G];
-        phong__f4 t[PHONG__G], sp[PHONG__G];
-        if ((feat & PHONG__F_POS) && L->positional) {
-            phong__f4 lo = phong__f4_set(FLT_MIN), hi = phong__f4_set(FLT_MAX);
-            for (g = 0; g < ng; g++) {
-                phong__f4 d2, d, inv;
-                phong__m4 ok;
-                lx[g] = L->pos.x - P->px[g];
-                ly[g] = L->pos.y - P->py[g];
-                lz[g] = L->pos.z - P->pz[g];
-                d2 = lx[g] * lx[g] + ly[g] * ly[g] + lz[g] * lz[g];
-                ok = (d2 >= lo) & (d2 <= hi);
-                d = phong__sqrt4(phong__sel4(ok, d2, one));
-                inv = phong__sel4(ok, one / d, one);
-                lx[g] *= inv;
-                ly[g] *= inv;
-                lz[g] *= inv;
-                f[g] = one;
-                if (!phong__all4(ok)) {
-                    int i;
-                    for (i = 0; i < 4; i++)
-                        if (!ok[i]) { /* under- or overflowing distance: the careful path */
-                            phong_vec3 dv = phong_v3(lx[g][i], ly[g][i], lz[g][i]);
-                            phong_vec3 l = phong_normalize(dv);
-                            d[i] = phong_length(dv);
-                            lx[g][i] = l.x;
-                            ly[g][i] = l.y;
-                            lz[g][i] = l.z;
-                            f[g][i] = d[i] > 0.0f ? 1.0f : 0.0f; /* light at the point */
-                        }
-                }
-                if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
-                    (L->beam || L->attenuation != PHONG_ATTEN_NONE)) {
-                    int i;
-                    for (i = 0; i < 4; i++)
-                        if (f[g][i] != 0.0f)
-                            f[g][i] =
-                                phong__beam_factor(L, phong_v3(lx[g][i], ly[g][i], lz[g][i]), d[i]);
-                }
-            }
-        } else {
-            for (g = 0; g < ng; g++) {
-                lx[g] = phong__f4_set(L->dir.x);
-                ly[g] = phong__f4_set(L->dir.y);
-                lz[g] = phong__f4_set(L->dir.z);
-                f[g] = one;
-            }
-        }
+        phong__v3g l;
+        phong__f4 f[PHONG__G], nl[PHONG__G], sp[PHONG__G];
+        phong__incident4(L, P, ng, feat, &l, f);
         for (g = 0; g < ng; g++)
-            nl[g] = P->nx[g] * lx[g] + P->ny[g] * ly[g] + P->nz[g] * lz[g];
-        if (feat & PHONG__F_SPEC) {
-            if (peak) { /* q = 1 - cos per lane, as phong__light_sum */
-                const int blinn = (feat & PHONG__F_BLINN) && sh->surf.blinn;
-                int i;
-                for (g = 0; g < ng; g++)
-                    for (i = 0; i < 4; i++)
-                        t[g][i] = phong__spec_q(phong_v3(P->nx[g][i], P->ny[g][i], P->nz[g][i]),
-                                                phong_v3(lx[g][i], ly[g][i], lz[g][i]),
-                                                phong_v3(vx[g][i], vy[g][i], vz[g][i]), blinn);
-            } else if ((feat & PHONG__F_BLINN) && sh->surf.blinn) {
-                phong__f4 hx[PHONG__G], hy[PHONG__G], hz[PHONG__G];
-                for (g = 0; g < ng; g++) {
-                    hx[g] = lx[g] + vx[g];
-                    hy[g] = ly[g] + vy[g];
-                    hz[g] = lz[g] + vz[g];
-                }
-                phong__normalize4(hx, hy, hz, ng);
-                for (g = 0; g < ng; g++)
-                    t[g] = P->nx[g] * hx[g] + P->ny[g] * hy[g] + P->nz[g] * hz[g];
-            } else {
-                for (g = 0; g < ng; g++) {
-                    /* r = 2 n (n.l) - l (EQ 6), and r.v */
-                    phong__f4 k2 = 2.0f * nl[g];
-                    phong__f4 rx = P->nx[g] * k2 - lx[g], ry = P->ny[g] * k2 - ly[g];
-                    phong__f4 rz = P->nz[g] * k2 - lz[g];
-                    t[g] = rx * vx[g] + ry * vy[g] + rz * vz[g];
-                }
-            }
-            phong__pow4(sh, sp, t, ng);
-            for (g = 0; g < ng; g++) {
-                phong__m4 lit = (nl[g] > zero) & (f[g] != zero);
-                P->r[g] +=
-                    phong__and4(lit, (L->ij.x * f[g]) * (kr[g] * nl[g] + sh->surf.ks_cs.x * sp[g]));
-                P->g[g] +=
-                    phong__and4(lit, (L->ij.y * f[g]) * (kg[g] * nl[g] + sh->surf.ks_cs.y * sp[g]));
-                P->b[g] +=
-                    phong__and4(lit, (L->ij.z * f[g]) * (kb[g] * nl[g] + sh->surf.ks_cs.z * sp[g]));
-            }
-        } else {
-            for (g = 0; g < ng; g++) {
-                phong__m4 lit = (nl[g] > zero) & (f[g] != zero);
-                P->r[g] += phong__and4(lit, (L->ij.x * f[g]) * (kr[g] * nl[g]));
-                P->g[g] += phong__and4(lit, (L->ij.y * f[g]) * (kg[g] * nl[g]));
-                P->b[g] += phong__and4(lit, (L->ij.z * f[g]) * (kb[g] * nl[g]));
-            }
-        }
+            nl[g] = P->nx[g] * l.x[g] + P->ny[g] * l.y[g] + P->nz[g] * l.z[g];
+        if (feat & PHONG__F_SPEC)
+            phong__spec4(sh, P, ng, feat, &l, &v, nl, sp);
+        phong__accum4(sh, L, P, ng, &k, nl, f, sp, (feat & PHONG__F_SPEC) != 0u);
     }
 }
 #endif /* PHONG__SIMD */
@@ -2640,189 +2693,223 @@ static inline void phong__store(phong_target *t, size_t i, float r, float g, flo
     }
 }
 
-/* One span [xa, xb) of row y, PHONG__CHUNK pixels at a time: the depth test
- * first (hidden pixels are never shaded), then colour by mode. */
-PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
-                                      int mode, unsigned feat) {
-    phong_target *t = c->t;
-    const phong__shader *sh = c->sh;
-    size_t row = (size_t)y * (size_t)t->width;
-    float fy = (float)(y - tr->iy);
-    float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
-    float ar[PHONG__MAX_VARY];
-    int x0, k, na = mode == PHONG__MODE_FLAT ? 0 : mode == PHONG__MODE_GOURAUD ? 3 : 9;
-    long written = 0;
-    (void)sh;
-    (void)feat;
-#ifndef PHONG__SIMD
-    if (mode == PHONG__MODE_FLAT) { /* one colour: test and store, nothing to batch */
-        int x;
-        for (x = xa; x < xb; x++) {
-            size_t i = row + (size_t)x;
-            float zz = zr + tr->dzdx * (float)(x - tr->ix);
-            zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
-            if (t->depth) {
-                if (c->depth_test && !(zz < t->depth[i]))
-                    continue;
-                if (c->depth_write)
-                    t->depth[i] = zz;
-            }
-            if (t->rgb) {
-                t->rgb[3 * i] = tr->flat.x;
-                t->rgb[3 * i + 1] = tr->flat.y;
-                t->rgb[3 * i + 2] = tr->flat.z;
-            }
-            if (t->rgba8)
-                memcpy(t->rgba8 + 4 * i, tr->flat8, 4);
-            written++;
-        }
-        c->pixels += written;
-        return;
-    }
-#endif
-    for (k = 0; k < na; k++)
-        ar[k] = tr->a0[k] + tr->dady[k] * fy;
 #ifdef PHONG__SIMD
-    /* PHONG__CHUNK pixels at a time as PHONG__G vectors; lanes that fail the
-     * depth test or lie past the span are shaded but never stored */
-    for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
-        const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, ng = (n + 3) / 4;
-        phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f}, zero = phong__f4_set(0.0f);
-        phong__f4 one = phong__f4_set(1.0f), half = phong__f4_set(0.5f);
-        phong__f4 s255 = phong__f4_set(255.0f), wlo = phong__f4_set(tr->wmin);
-        phong__f4 whi = phong__f4_set(tr->wmax);
-        phong__f4 fx[PHONG__G], z[PHONG__G], w[PHONG__G];
-        int bits[PHONG__G], g, i, any = 0;
-        phong__pxg P;
-        for (g = 0; g < ng; g++) {
-            int lanes = n - 4 * g < 4 ? n - 4 * g : 4;
-            float *db = t->depth ? t->depth + row + (size_t)(x0 + 4 * g) : NULL;
-            fx[g] = (float)(x0 + 4 * g - tr->ix) + ramp;
-            z[g] = phong__clamp4(zr + tr->dzdx * fx[g], zero, one);
-            bits[g] = (1 << lanes) - 1;
-            if (db && c->depth_test) {
-                phong__f4 d = one;
-                if (lanes == 4)
-                    memcpy(&d, db, 16);
-                else
-                    for (i = 0; i < lanes; i++)
-                        d[i] = db[i];
-                bits[g] &= phong__bits4(z[g] < d);
-            }
-            any |= bits[g];
+/* How many lanes the mask bits select. */
+static inline int phong__count4(int bits) {
+    return (bits & 1) + (bits >> 1 & 1) + (bits >> 2 & 1) + (bits >> 3);
+}
+
+/* The depth test of the chunk of n pixels at x0 (ng vectors) against dtest
+ * (the depth buffer, NULL for no test): the pixels' offsets fx from the
+ * reference pixel, their clamped depth z and, per vector, the lanes that pass
+ * as bits (lanes past the span never do). Returns whether any lane passed. */
+PHONG__ALWAYS_INLINE int phong__depth4(const float *dtest, const phong__tri *tr, size_t row,
+                                       float zr, int x0, int n, int ng, phong__f4 *fx, phong__f4 *z,
+                                       int *bits) {
+    phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f}, zero = phong__f4_set(0.0f);
+    phong__f4 one = phong__f4_set(1.0f);
+    int g, i, any = 0;
+    for (g = 0; g < ng; g++) {
+        int lanes = n - 4 * g < 4 ? n - 4 * g : 4;
+        const float *db = dtest ? dtest + row + (size_t)(x0 + 4 * g) : NULL;
+        fx[g] = (float)(x0 + 4 * g - tr->ix) + ramp;
+        z[g] = phong__clamp4(zr + tr->dzdx * fx[g], zero, one);
+        bits[g] = (1 << lanes) - 1;
+        if (db) {
+            phong__f4 d = one;
+            if (lanes == 4)
+                memcpy(&d, db, 16);
+            else
+                for (i = 0; i < lanes; i++)
+                    d[i] = db[i];
+            bits[g] &= phong__bits4(z[g] < d);
         }
-        if (!any)
+        any |= bits[g];
+    }
+    return any;
+}
+
+/* Flat shading: the one colour (and the depth) into the lanes that passed,
+ * whole vectors at once where all four did. Returns the pixels written. */
+PHONG__ALWAYS_INLINE long phong__store_flat4(phong_target *t, float *dwrite, const phong__tri *tr,
+                                             size_t row, int x0, int ng, const phong__f4 *z,
+                                             const int *bits) {
+    phong__m4 px8;
+    int32_t word;
+    long written = 0;
+    int g, i;
+    memcpy(&word, tr->flat8, 4);
+    px8 = phong__m4_set(word);
+    for (g = 0; g < ng; g++) {
+        size_t p0 = row + (size_t)(x0 + 4 * g);
+        if (!bits[g])
             continue;
-        if (mode == PHONG__MODE_FLAT) { /* one colour: the depth test was the work */
-            phong__m4 px8;
-            int32_t word;
-            memcpy(&word, tr->flat8, 4);
-            px8 = phong__m4_set(word);
-            for (g = 0; g < ng; g++) {
-                size_t p0 = row + (size_t)(x0 + 4 * g);
-                if (!bits[g])
-                    continue;
-                written += (bits[g] & 1) + (bits[g] >> 1 & 1) + (bits[g] >> 2 & 1) + (bits[g] >> 3);
-                if (bits[g] == 15) {
-                    if (t->depth && c->depth_write)
-                        memcpy(t->depth + p0, &z[g], 16);
-                    if (t->rgba8)
-                        memcpy(t->rgba8 + 4 * p0, &px8, 16);
-                    if (t->rgb)
-                        for (i = 0; i < 4; i++)
-                            memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
-                    continue;
-                }
+        written += phong__count4(bits[g]);
+        if (bits[g] == 15) {
+            if (dwrite)
+                memcpy(dwrite + p0, &z[g], 16);
+            if (t->rgba8)
+                memcpy(t->rgba8 + 4 * p0, &px8, 16);
+            if (t->rgb)
                 for (i = 0; i < 4; i++)
-                    if (bits[g] >> i & 1) {
-                        if (t->depth && c->depth_write)
-                            t->depth[p0 + (size_t)i] = z[g][i];
-                        if (t->rgba8)
-                            memcpy(t->rgba8 + 4 * (p0 + (size_t)i), tr->flat8, 4);
-                        if (t->rgb)
-                            memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
-                    }
-            }
+                    memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
             continue;
         }
-        for (g = 0; g < ng; g++) {
-            phong__f4 ww = phong__clamp4(wr + tr->dwdx * fx[g], wlo, whi);
-            w[g] = one / ww;
-            if (mode == PHONG__MODE_GOURAUD) {
-                P.r[g] = phong__max04((ar[0] + tr->dadx[0] * fx[g]) * w[g]);
-                P.g[g] = phong__max04((ar[1] + tr->dadx[1] * fx[g]) * w[g]);
-                P.b[g] = phong__max04((ar[2] + tr->dadx[2] * fx[g]) * w[g]);
-            } else {
-                P.px[g] = (ar[0] + tr->dadx[0] * fx[g]) * w[g];
-                P.py[g] = (ar[1] + tr->dadx[1] * fx[g]) * w[g];
-                P.pz[g] = (ar[2] + tr->dadx[2] * fx[g]) * w[g];
-                P.nx[g] = (ar[3] + tr->dadx[3] * fx[g]) * w[g] * tr->nsign;
-                P.ny[g] = (ar[4] + tr->dadx[4] * fx[g]) * w[g] * tr->nsign;
-                P.nz[g] = (ar[5] + tr->dadx[5] * fx[g]) * w[g] * tr->nsign;
-                if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
-                    P.dr[g] = phong__max04((ar[6] + tr->dadx[6] * fx[g]) * w[g]);
-                    P.dg[g] = phong__max04((ar[7] + tr->dadx[7] * fx[g]) * w[g]);
-                    P.db[g] = phong__max04((ar[8] + tr->dadx[8] * fx[g]) * w[g]);
-                }
-            }
-        }
-        if (mode == PHONG__MODE_PHONG)
-            phong__shade4(sh, &P, ng, feat);
-        for (g = 0; g < ng; g++) {
-            size_t p0 = row + (size_t)(x0 + 4 * g);
-            if (!bits[g])
-                continue;
-            written += (bits[g] & 1) + (bits[g] >> 1 & 1) + (bits[g] >> 2 & 1) + (bits[g] >> 3);
-            if (t->depth && c->depth_write) {
-                if (bits[g] == 15)
-                    memcpy(t->depth + p0, &z[g], 16);
-                else
-                    for (i = 0; i < 4; i++)
-                        if (bits[g] >> i & 1)
-                            t->depth[p0 + (size_t)i] = z[g][i];
-            }
-            if (t->rgba8 && !t->srgb) {
-                /* saturate (NaN to 0) and round, four lanes at once */
-                phong__f4 r8 = phong__clamp4(P.r[g], zero, one) * s255 + half;
-                phong__f4 g8 = phong__clamp4(P.g[g], zero, one) * s255 + half;
-                phong__f4 b8 = phong__clamp4(P.b[g], zero, one) * s255 + half;
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-                phong__m4 px = __builtin_convertvector(r8, phong__m4) |
-                               (__builtin_convertvector(g8, phong__m4) << 8) |
-                               (__builtin_convertvector(b8, phong__m4) << 16) |
-                               (int32_t)0xff000000u;
-                if (bits[g] == 15)
-                    memcpy(t->rgba8 + 4 * p0, &px, 16);
-                else
-                    for (i = 0; i < 4; i++)
-                        if (bits[g] >> i & 1)
-                            memcpy(t->rgba8 + 4 * (p0 + (size_t)i), (int32_t *)&px + i, 4);
-#else
-                for (i = 0; i < 4; i++)
-                    if (bits[g] >> i & 1) {
-                        unsigned char *o = t->rgba8 + 4 * (p0 + (size_t)i);
-                        o[0] = (unsigned char)r8[i];
-                        o[1] = (unsigned char)g8[i];
-                        o[2] = (unsigned char)b8[i];
-                        o[3] = 255;
-                    }
-#endif
+        for (i = 0; i < 4; i++)
+            if (bits[g] >> i & 1) {
+                if (dwrite)
+                    dwrite[p0 + (size_t)i] = z[g][i];
+                if (t->rgba8)
+                    memcpy(t->rgba8 + 4 * (p0 + (size_t)i), tr->flat8, 4);
                 if (t->rgb)
-                    for (i = 0; i < 4; i++)
-                        if (bits[g] >> i & 1) {
-                            float *o = t->rgb + 3 * (p0 + (size_t)i);
-                            o[0] = P.r[g][i];
-                            o[1] = P.g[g][i];
-                            o[2] = P.b[g][i];
-                        }
-            } else {
+                    memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
+            }
+    }
+    return written;
+}
+
+/* The varyings at the chunk's pixel centres, perspective-correct (divided by
+ * the clamped 1/w): Gouraud's colour straight into the result, Phong's eye
+ * position, normal (sign flipped for a back face lit two-sided) and, when the
+ * vertices carry one, colour. */
+PHONG__ALWAYS_INLINE void phong__vary4(const phong__shader *sh, const phong__tri *tr,
+                                       const float *ar, float wr, const phong__f4 *fx, int ng,
+                                       int mode, unsigned feat, phong__pxg *P) {
+    phong__f4 one = phong__f4_set(1.0f), wlo = phong__f4_set(tr->wmin);
+    phong__f4 whi = phong__f4_set(tr->wmax);
+    int g;
+    for (g = 0; g < ng; g++) {
+        phong__f4 ww = phong__clamp4(wr + tr->dwdx * fx[g], wlo, whi), w = one / ww;
+        if (mode == PHONG__MODE_GOURAUD) {
+            P->r[g] = phong__max04((ar[0] + tr->dadx[0] * fx[g]) * w);
+            P->g[g] = phong__max04((ar[1] + tr->dadx[1] * fx[g]) * w);
+            P->b[g] = phong__max04((ar[2] + tr->dadx[2] * fx[g]) * w);
+        } else {
+            P->px[g] = (ar[0] + tr->dadx[0] * fx[g]) * w;
+            P->py[g] = (ar[1] + tr->dadx[1] * fx[g]) * w;
+            P->pz[g] = (ar[2] + tr->dadx[2] * fx[g]) * w;
+            P->nx[g] = (ar[3] + tr->dadx[3] * fx[g]) * w * tr->nsign;
+            P->ny[g] = (ar[4] + tr->dadx[4] * fx[g]) * w * tr->nsign;
+            P->nz[g] = (ar[5] + tr->dadx[5] * fx[g]) * w * tr->nsign;
+            if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
+                P->dr[g] = phong__max04((ar[6] + tr->dadx[6] * fx[g]) * w);
+                P->dg[g] = phong__max04((ar[7] + tr->dadx[7] * fx[g]) * w);
+                P->db[g] = phong__max04((ar[8] + tr->dadx[8] * fx[g]) * w);
+            }
+        }
+    }
+}
+
+/* One vector of colours into linear rgba8 at pixel p0, the lanes in bits:
+ * saturated (NaN to 0) and rounded four lanes at once, as phong__to8. */
+PHONG__ALWAYS_INLINE void phong__store_rgba8_4(phong_target *t, size_t p0, int bits, phong__f4 r,
+                                               phong__f4 g, phong__f4 b) {
+    phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
+    phong__f4 half = phong__f4_set(0.5f), s255 = phong__f4_set(255.0f);
+    phong__f4 r8 = phong__clamp4(r, zero, one) * s255 + half;
+    phong__f4 g8 = phong__clamp4(g, zero, one) * s255 + half;
+    phong__f4 b8 = phong__clamp4(b, zero, one) * s255 + half;
+    int i;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    phong__m4 px = __builtin_convertvector(r8, phong__m4) |
+                   (__builtin_convertvector(g8, phong__m4) << 8) |
+                   (__builtin_convertvector(b8, phong__m4) << 16) | (int32_t)0xff000000u;
+    if (bits == 15)
+        memcpy(t->rgba8 + 4 * p0, &px, 16);
+    else
+        for (i = 0; i < 4; i++)
+            if (bits >> i & 1)
+                memcpy(t->rgba8 + 4 * (p0 + (size_t)i), (int32_t *)&px + i, 4);
+#else
+    for (i = 0; i < 4; i++)
+        if (bits >> i & 1) {
+            unsigned char *o = t->rgba8 + 4 * (p0 + (size_t)i);
+            o[0] = (unsigned char)r8[i];
+            o[1] = (unsigned char)g8[i];
+            o[2] = (unsigned char)b8[i];
+            o[3] = 255;
+        }
+#endif
+}
+
+/* The shaded colours (and the depth) of the chunk into the lanes that
+ * passed: linear rgba8 packed in vectors, sRGB through phong__store.
+ * Returns the pixels written. */
+PHONG__ALWAYS_INLINE long phong__store4(phong_target *t, float *dwrite, size_t row, int x0, int ng,
+                                        const phong__f4 *z, const int *bits, const phong__pxg *P) {
+    long written = 0;
+    int g, i;
+    for (g = 0; g < ng; g++) {
+        size_t p0 = row + (size_t)(x0 + 4 * g);
+        if (!bits[g])
+            continue;
+        written += phong__count4(bits[g]);
+        if (dwrite) {
+            if (bits[g] == 15)
+                memcpy(dwrite + p0, &z[g], 16);
+            else
                 for (i = 0; i < 4; i++)
                     if (bits[g] >> i & 1)
-                        phong__store(t, p0 + (size_t)i, P.r[g][i], P.g[g][i], P.b[g][i]);
-            }
+                        dwrite[p0 + (size_t)i] = z[g][i];
+        }
+        if (t->rgba8 && !t->srgb) {
+            phong__store_rgba8_4(t, p0, bits[g], P->r[g], P->g[g], P->b[g]);
+            if (t->rgb)
+                for (i = 0; i < 4; i++)
+                    if (bits[g] >> i & 1) {
+                        float *o = t->rgb + 3 * (p0 + (size_t)i);
+                        o[0] = P->r[g][i];
+                        o[1] = P->g[g][i];
+                        o[2] = P->b[g][i];
+                    }
+        } else {
+            for (i = 0; i < 4; i++)
+                if (bits[g] >> i & 1)
+                    phong__store(t, p0 + (size_t)i, P->r[g][i], P->g[g][i], P->b[g][i]);
         }
     }
+    return written;
+}
 #else
+/* Plain C, flat shading: one colour, so test and store pixel by pixel.
+ * Returns the pixels written. */
+PHONG__ALWAYS_INLINE long phong__span_plain_flat(const phong__ctx *c, const phong__tri *tr,
+                                                 size_t row, float zr, int xa, int xb) {
+    phong_target *t = c->t;
+    long written = 0;
+    int x;
+    for (x = xa; x < xb; x++) {
+        size_t i = row + (size_t)x;
+        float zz = zr + tr->dzdx * (float)(x - tr->ix);
+        zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
+        if (t->depth) {
+            if (c->depth_test && !(zz < t->depth[i]))
+                continue;
+            if (c->depth_write)
+                t->depth[i] = zz;
+        }
+        if (t->rgb) {
+            t->rgb[3 * i] = tr->flat.x;
+            t->rgb[3 * i + 1] = tr->flat.y;
+            t->rgb[3 * i + 2] = tr->flat.z;
+        }
+        if (t->rgba8)
+            memcpy(t->rgba8 + 4 * i, tr->flat8, 4);
+        written++;
+    }
+    return written;
+}
+
+/* Plain C, Gouraud and Phong: per chunk the depth test first (the visible
+ * pixels' indices), then each visible pixel interpolated and shaded by
+ * phong__shade_eye. Returns the pixels written. */
+PHONG__ALWAYS_INLINE long phong__span_plain(const phong__ctx *c, const phong__tri *tr, size_t row,
+                                            float zr, float wr, const float *ar, int xa, int xb,
+                                            int mode) {
+    phong_target *t = c->t;
+    const phong__shader *sh = c->sh;
+    int x0, k, na = mode == PHONG__MODE_GOURAUD ? 3 : 9;
+    long written = 0;
     for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
         int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, j, cnt = 0;
         int idx[PHONG__CHUNK];
@@ -2865,6 +2952,53 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
             phong__store(t, row + (size_t)(x0 + idx[j]), col.x, col.y, col.z);
         }
     }
+    return written;
+}
+#endif /* PHONG__SIMD */
+
+/* One span [xa, xb) of row y, PHONG__CHUNK pixels at a time: the depth test
+ * first (hidden pixels are never shaded), then colour by mode. */
+PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
+                                      int mode, unsigned feat) {
+    phong_target *t = c->t;
+    size_t row = (size_t)y * (size_t)t->width;
+    float fy = (float)(y - tr->iy);
+    float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
+    float ar[PHONG__MAX_VARY];
+    int k, na = mode == PHONG__MODE_FLAT ? 0 : mode == PHONG__MODE_GOURAUD ? 3 : 9;
+    long written = 0;
+    for (k = 0; k < na; k++)
+        ar[k] = tr->a0[k] + tr->dady[k] * fy;
+#ifdef PHONG__SIMD
+    {
+        /* PHONG__CHUNK pixels at a time as PHONG__G vectors; lanes that fail
+         * the depth test or lie past the span are shaded but never stored */
+        const float *dtest = c->depth_test ? t->depth : NULL; /* NULL: no test */
+        float *dwrite = c->depth_write ? t->depth : NULL;     /* NULL: no write */
+        int x0;
+        for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
+            const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, ng = (n + 3) / 4;
+            phong__f4 fx[PHONG__G], z[PHONG__G];
+            int bits[PHONG__G];
+            phong__pxg P;
+            if (!phong__depth4(dtest, tr, row, zr, x0, n, ng, fx, z, bits))
+                continue;
+            if (mode == PHONG__MODE_FLAT) { /* one colour: the depth test was the work */
+                written += phong__store_flat4(t, dwrite, tr, row, x0, ng, z, bits);
+                continue;
+            }
+            phong__vary4(c->sh, tr, ar, wr, fx, ng, mode, feat, &P);
+            if (mode == PHONG__MODE_PHONG)
+                phong__shade4(c->sh, &P, ng, feat);
+            written += phong__store4(t, dwrite, row, x0, ng, z, bits, &P);
+        }
+    }
+#else
+    (void)feat;
+    if (mode == PHONG__MODE_FLAT)
+        written = phong__span_plain_flat(c, tr, row, zr, xa, xb);
+    else
+        written = phong__span_plain(c, tr, row, zr, wr, ar, xa, xb, mode);
 #endif
     c->pixels += written;
 }
