@@ -647,6 +647,10 @@ PHONGDEF phong_error phong_target_create(phong_target *t, int width, int height,
 PHONGDEF void phong_target_destroy(phong_target *t);
 /* Fills every buffer that exists: colour (rgba8 alpha 255) and depth. */
 PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth);
+/* The same for the pixels [x0, x1) x [y0, y1) only (clamped to the target),
+ * e.g. the tile a thread is about to rasterize (phong_job_tile). */
+PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
+                                      phong_vec3 color, float depth);
 
 /* An indexed triangle mesh. normals and colors are optional (NULL);
  * colors, when present, are a per-vertex Cd replacing the material's. */
@@ -1668,39 +1672,65 @@ static inline unsigned char phong__to8(float c, int srgb) {
     return (unsigned char)(c * 255.0f + 0.5f);
 }
 
-PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth) {
-    size_t n, i;
-    if (!t || !phong__size_ok(t->width, t->height))
-        return;
-    n = (size_t)t->width * (size_t)t->height;
-    if (t->rgb)
+/* Fills n pixels from pixel i0 of every buffer t has. */
+PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3 color,
+                                float depth) {
+    size_t i;
+    if (t->rgb) {
+        float *o = t->rgb + 3 * i0;
         for (i = 0; i < n; i++) {
-            t->rgb[3 * i] = color.x;
-            t->rgb[3 * i + 1] = color.y;
-            t->rgb[3 * i + 2] = color.z;
+            o[3 * i] = color.x;
+            o[3 * i + 1] = color.y;
+            o[3 * i + 2] = color.z;
         }
+    }
     if (t->rgba8) {
-        unsigned char px[16];
+        unsigned char px[4];
         uint32_t word;
-        for (i = 0; i < 16; i += 4) {
-            px[i] = phong__to8(color.x, t->srgb);
-            px[i + 1] = phong__to8(color.y, t->srgb);
-            px[i + 2] = phong__to8(color.z, t->srgb);
-            px[i + 3] = 255;
-        }
+        px[0] = phong__to8(color.x, t->srgb);
+        px[1] = phong__to8(color.y, t->srgb);
+        px[2] = phong__to8(color.z, t->srgb);
+        px[3] = 255;
         memcpy(&word, px, 4); /* the pixel's bytes as they lie in memory, any byte order */
         if ((uintptr_t)t->rgba8 % 4 == 0) {
-            uint32_t *o = (uint32_t *)(void *)t->rgba8;
+            uint32_t *o = (uint32_t *)(void *)t->rgba8 + i0;
             for (i = 0; i < n; i++)
                 o[i] = word;
         } else {
             for (i = 0; i < n; i++)
-                memcpy(t->rgba8 + 4 * i, px, 4);
+                memcpy(t->rgba8 + 4 * (i0 + i), px, 4);
         }
     }
-    if (t->depth)
+    if (t->depth) {
+        float *o = t->depth + i0;
         for (i = 0; i < n; i++)
-            t->depth[i] = depth;
+            o[i] = depth;
+    }
+}
+
+PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
+                                      phong_vec3 color, float depth) {
+    size_t w;
+    int y;
+    if (!t || !phong__size_ok(t->width, t->height))
+        return;
+    x0 = x0 > 0 ? x0 : 0;
+    y0 = y0 > 0 ? y0 : 0;
+    x1 = x1 < t->width ? x1 : t->width;
+    y1 = y1 < t->height ? y1 : t->height;
+    if (x0 >= x1 || y0 >= y1)
+        return;
+    w = (size_t)t->width;
+    if (x0 == 0 && x1 == t->width) /* whole rows are one run */
+        phong__clear_run(t, (size_t)y0 * w, (size_t)(y1 - y0) * w, color, depth);
+    else
+        for (y = y0; y < y1; y++)
+            phong__clear_run(t, (size_t)y * w + (size_t)x0, (size_t)(x1 - x0), color, depth);
+}
+
+PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth) {
+    if (t)
+        phong_target_clear_rect(t, 0, 0, t->width, t->height, color, depth);
 }
 
 /* ---- meshes ---------------------------------------------------------------- */

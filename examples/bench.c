@@ -40,6 +40,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -174,10 +175,34 @@ static long count_cracks(const phong_target *t) {
 
 /* ---- tiled, threaded frames ------------------------------------------------------- */
 
+/* The barrier between a frame's phases: the threads are all busy on the
+ * frame, so a short spin (then yielding the CPU) wakes them sooner than a
+ * futex-based pthread barrier, whose wake-up latency is a visible part of a
+ * 1-2 ms frame. The frame's start and end keep pthread barriers, so idle
+ * workers sleep. */
+typedef struct spin_barrier {
+    int n, count, phase;
+} spin_barrier;
+
+static void spin_wait(spin_barrier *b) {
+    int phase = __atomic_load_n(&b->phase, __ATOMIC_ACQUIRE), spins = 0;
+    if (__atomic_add_fetch(&b->count, 1, __ATOMIC_ACQ_REL) == b->n) {
+        __atomic_store_n(&b->count, 0, __ATOMIC_RELAXED);
+        __atomic_store_n(&b->phase, phase + 1, __ATOMIC_RELEASE);
+        return;
+    }
+    while (__atomic_load_n(&b->phase, __ATOMIC_ACQUIRE) == phase)
+        if (++spins >= 4000) {
+            sched_yield();
+            spins = 0;
+        }
+}
+
 typedef struct pool {
     int threads, tiles;
     pthread_t *th;
-    pthread_barrier_t go, mid, done;
+    pthread_barrier_t go, done;
+    spin_barrier mid;
     int quit;
     /* the job of the current frame */
     phong_target *t;
@@ -192,15 +217,6 @@ typedef struct worker_arg {
     int id;
 } worker_arg;
 
-/* Clears rows [y0, y1) as phong_target_clear(t, black, 1) does. */
-static void clear_rows(phong_target *t, int y0, int y1) {
-    size_t i, a = (size_t)y0 * (size_t)t->width, b = (size_t)y1 * (size_t)t->width;
-    static const unsigned char black[4] = {0, 0, 0, 255};
-    for (i = a; i < b; i++)
-        memcpy(t->rgba8 + 4 * i, black, 4);
-    for (i = a; i < b; i++)
-        t->depth[i] = 1.0f;
-}
 
 /* The tiles are bands of rows, the full width each. */
 static phong_job_desc band_desc(const pool *p, const phong_target *t) {
@@ -219,13 +235,13 @@ static phong_job_desc band_desc(const pool *p, const phong_target *t) {
 static void run_share(pool *p, int id) {
     phong_error e = phong_job_vertices(p->job, id);
     int k, n = phong_job_tile_count(p->job), bh = (p->t->height + p->tiles - 1) / p->tiles;
-    pthread_barrier_wait(&p->mid);
+    spin_wait(&p->mid);
     if (e == PHONG_OK)
         e = phong_job_triangles(p->job, id);
-    pthread_barrier_wait(&p->mid);
+    spin_wait(&p->mid);
     for (k = id; k < n && e == PHONG_OK; k += p->threads) {
         int y0 = k * bh, y1 = y0 + bh < p->t->height ? y0 + bh : p->t->height;
-        clear_rows(p->t, y0, y1);
+        phong_target_clear_rect(p->t, 0, y0, p->t->width, y1, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
         e = phong_job_tile(p->job, k);
     }
     p->err[id] = e;
@@ -260,8 +276,8 @@ static int pool_start(pool *p, int threads, int tiles, const phong_target *t, co
     pool_args = (worker_arg *)calloc((size_t)threads, sizeof *pool_args);
     if (!p->mem || !p->th || !p->err || !pool_args)
         return -1;
+    p->mid.n = threads;
     if (pthread_barrier_init(&p->go, NULL, (unsigned)threads) ||
-        pthread_barrier_init(&p->mid, NULL, (unsigned)threads) ||
         pthread_barrier_init(&p->done, NULL, (unsigned)threads))
         return -1;
     for (i = 1; i < threads; i++) {
@@ -280,7 +296,6 @@ static void pool_stop(pool *p) {
     for (i = 1; i < p->threads; i++)
         pthread_join(p->th[i], NULL);
     pthread_barrier_destroy(&p->go);
-    pthread_barrier_destroy(&p->mid);
     pthread_barrier_destroy(&p->done);
     free(p->mem);
     free(p->th);

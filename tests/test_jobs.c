@@ -509,11 +509,44 @@ static void test_jobs_tile_grid(void **state) {
     world_free(&w);
 }
 
+/* phong_target_clear_rect fills exactly the rectangle (clamped to the
+ * target), and the whole rectangle is phong_target_clear. */
+static void test_clear_rect(void **state) {
+    phong_target t, u;
+    int x, y;
+    (void)state;
+    target_fill(&t);
+    target_fill(&u);
+    phong_target_clear_rect(&t, 10, 5, 37, 61, phong_v3(1.0f, 0.5f, 0.25f), 0.75f);
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++) {
+            size_t i = (size_t)y * W + (size_t)x;
+            int in = x >= 10 && x < 37 && y >= 5 && y < 61;
+            assert_true(t.rgb[3 * i] == (in ? 1.0f : 0.05f));
+            assert_true(t.rgb[3 * i + 2] == (in ? 0.25f : 0.2f));
+            assert_true(t.depth[i] == (in ? 0.75f : 1.0f));
+            assert_int_equal(t.rgba8[4 * i + 1], in ? 128 : 26); /* 0.5 * 255 + 0.5; 0.1 */
+            assert_int_equal(t.rgba8[4 * i + 3], 255);
+        }
+    /* clamped: past every side, and empty or inverted rectangles change nothing */
+    phong_target_clear_rect(&t, -5, -9, W + 3, H + 8, phong_v3(0, 0, 0), 0.5f);
+    phong_target_clear(&u, phong_v3(0, 0, 0), 0.5f);
+    assert_memory_equal(t.rgb, u.rgb, (size_t)W * H * 3 * sizeof(float));
+    assert_memory_equal(t.rgba8, u.rgba8, (size_t)W * H * 4);
+    assert_memory_equal(t.depth, u.depth, (size_t)W * H * sizeof(float));
+    phong_target_clear_rect(&t, 20, 20, 20, 30, phong_v3(1, 1, 1), 0.1f);
+    phong_target_clear_rect(&t, 30, 20, 20, 30, phong_v3(1, 1, 1), 0.1f);
+    phong_target_clear_rect(NULL, 0, 0, 1, 1, phong_v3(1, 1, 1), 0.1f);
+    assert_memory_equal(t.depth, u.depth, (size_t)W * H * sizeof(float));
+    phong_target_destroy(&t);
+    phong_target_destroy(&u);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_jobs_match_draw),    cmocka_unit_test(test_jobs_compose),
         cmocka_unit_test(test_jobs_caller_memory), cmocka_unit_test(test_jobs_errors),
-        cmocka_unit_test(test_jobs_tile_grid),
+        cmocka_unit_test(test_jobs_tile_grid),     cmocka_unit_test(test_clear_rect),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
