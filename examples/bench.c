@@ -32,10 +32,10 @@
  *
  * --threads T renders each frame as a staged draw (phong_job_*) on T threads
  * (the calling thread is one of them): the vertex stage and triangle setup
- * split into T parts, then N horizontal bands (--tiles, default T) as the
- * tiles, handed round-robin; each thread clears its own bands and
- * rasterizes them. The job's memory is allocated once, so frames allocate
- * nothing. With one thread and one tile a frame is phong_target_clear +
+ * split into 4T parts, then N horizontal bands (--tiles, default T) as the
+ * tiles; each thread takes the next part or band from a shared counter (so
+ * a slower core takes less), and clears each band before rasterizing it.
+ * The job's memory is allocated once, so frames allocate nothing. With one thread and one tile a frame is phong_target_clear +
  * phong_draw. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -207,6 +207,7 @@ typedef struct pool {
     /* the job of the current frame */
     phong_target *t;
     phong_job *job;
+    int next[3];      /* the next part of the vertex stage, of setup, the next tile */
     phong_error *err; /* one per thread */
     void *mem;        /* the job's memory, allocated once */
     size_t mem_bytes;
@@ -222,7 +223,7 @@ typedef struct worker_arg {
 static phong_job_desc band_desc(const pool *p, const phong_target *t) {
     phong_job_desc d;
     memset(&d, 0, sizeof d);
-    d.parts = p->threads;
+    d.parts = 4 * p->threads; /* taken as they come: a slower core takes fewer */
     d.tile_width = t->width;
     d.tile_height = (t->height + p->tiles - 1) / p->tiles;
     d.memory = p->mem;
@@ -230,16 +231,22 @@ static phong_job_desc band_desc(const pool *p, const phong_target *t) {
     return d;
 }
 
-/* Thread id's share of a frame: its part of the vertex stage and of setup,
- * then the bands id, id + threads, ...: each cleared, then rasterized. */
+/* Thread id's share of a frame: parts of the vertex stage, then of setup,
+ * then bands (each cleared, then rasterized), each taken from a shared
+ * counter as the thread gets to it, so the work balances itself when one
+ * core is slower (a shared machine); the pixels do not depend on who drew
+ * what. */
 static void run_share(pool *p, int id) {
-    phong_error e = phong_job_vertices(p->job, id);
-    int k, n = phong_job_tile_count(p->job), bh = (p->t->height + p->tiles - 1) / p->tiles;
+    int parts = phong_job_part_count(p->job), n = phong_job_tile_count(p->job);
+    int k, bh = (p->t->height + p->tiles - 1) / p->tiles;
+    phong_error e = PHONG_OK;
+    while ((k = __atomic_fetch_add(&p->next[0], 1, __ATOMIC_RELAXED)) < parts)
+        e = e != PHONG_OK ? e : phong_job_vertices(p->job, k);
     spin_wait(&p->mid);
-    if (e == PHONG_OK)
-        e = phong_job_triangles(p->job, id);
+    while ((k = __atomic_fetch_add(&p->next[1], 1, __ATOMIC_RELAXED)) < parts)
+        e = e != PHONG_OK ? e : phong_job_triangles(p->job, k);
     spin_wait(&p->mid);
-    for (k = id; k < n && e == PHONG_OK; k += p->threads) {
+    while ((k = __atomic_fetch_add(&p->next[2], 1, __ATOMIC_RELAXED)) < n && e == PHONG_OK) {
         int y0 = k * bh, y1 = y0 + bh < p->t->height ? y0 + bh : p->t->height;
         phong_target_clear_rect(p->t, 0, y0, p->t->width, y1, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
         e = phong_job_tile(p->job, k);
@@ -323,6 +330,7 @@ static phong_error frame(pool *p, phong_target *t, const scene *s, unsigned flag
     if (e != PHONG_OK)
         return e;
     p->t = t;
+    p->next[0] = p->next[1] = p->next[2] = 0;
     pthread_barrier_wait(&p->go);
     run_share(p, 0);
     pthread_barrier_wait(&p->done);
