@@ -2258,6 +2258,60 @@ PHONG__FN phong_error phong__corner_normals(const phong_mesh *m, const int *weld
     return PHONG_OK;
 }
 
+/* weld[v]: the lowest vertex id at v's position (ids: scratch of vertex_count). */
+PHONG__FN void phong__weld(const phong_mesh *m, int *ids, int *weld) {
+    int i, nv = m->vertex_count;
+    for (i = 0; i < nv; i++)
+        ids[i] = i;
+    phong__heapsort(ids, nv, phong__cmp_vertex_pos, m->positions);
+    for (i = 0; i < nv; i++)
+        weld[ids[i]] = (i > 0 && phong__finite3(m->positions[ids[i]]) &&
+                        phong__finite3(m->positions[ids[i - 1]]) &&
+                        !phong__cmp3(m->positions[ids[i - 1]], m->positions[ids[i]]))
+                           ? weld[ids[i - 1]]
+                           : ids[i];
+}
+
+/* Facet normals fn and the weight fw of each corner (0 for a facet with a
+ * non-finite vertex, which so counts for nothing). */
+PHONG__FN void phong__facet_weights(const phong_mesh *m, phong_normal_weight weight, phong_vec3 *fn,
+                                    float *fw) {
+    int t, k;
+    for (t = 0; t < m->triangle_count; t++) {
+        const unsigned *q = m->indices + 3 * t;
+        phong_vec3 a = m->positions[q[0]], b = m->positions[q[1]], c = m->positions[q[2]];
+        phong_vec3 cr = phong_cross(phong_sub(b, a), phong_sub(c, a));
+        int bad = !phong__finite3(a) || !phong__finite3(b) || !phong__finite3(c);
+        fn[t] = bad ? phong_v3(0.0f, 0.0f, 0.0f) : phong_normalize(cr);
+        for (k = 0; k < 3; k++) {
+            float w = 1.0f;
+            if (weight == PHONG_NORMALS_AREA)
+                w = 0.5f * phong_length(cr);
+            else if (weight == PHONG_NORMALS_ANGLE)
+                w = phong__corner_angle(m->positions[q[k]], m->positions[q[(k + 1) % 3]],
+                                        m->positions[q[(k + 2) % 3]]);
+            fw[3 * t + k] = bad ? 0.0f : w;
+        }
+    }
+}
+
+/* The corners around each welded vertex as compressed rows: faces[start[v]
+ * .. start[v + 1]) (ids: scratch of vertex_count). */
+PHONG__FN void phong__corner_rows(const phong_mesh *m, const int *weld, int *ids, int *start,
+                                  int *faces) {
+    int i, nv = m->vertex_count, nc = 3 * m->triangle_count;
+    for (i = 0; i <= nv; i++)
+        start[i] = 0;
+    for (i = 0; i < nc; i++)
+        start[weld[m->indices[i]] + 1]++;
+    for (i = 0; i < nv; i++)
+        start[i + 1] += start[i];
+    for (i = 0; i < nv; i++)
+        ids[i] = start[i];
+    for (i = 0; i < nc; i++)
+        faces[ids[weld[m->indices[i]]]++] = i;
+}
+
 /* Vertex normals. Vertices at the same position are welded first (a UV
  * sphere repeats positions along its seam and at its poles), so "the facets
  * sharing a vertex" means sharing a point in space, as the course intends. */
@@ -2266,7 +2320,7 @@ PHONG__FN phong_error phong__corner_normals(const phong_mesh *m, const int *weld
 PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
                                           phong_normal_weight weight, float crease_angle,
                                           int skip_bad) {
-    int nv, nt, nc, i, k, t, nout = 0;
+    int nv, nt, nc, i, nout = 0;
     int *weld = NULL, *ids = NULL, *start = NULL, *faces = NULL, *order = NULL, *cornerv = NULL;
     phong_vec3 *fn = NULL, *cn = NULL;
     float *fw = NULL, cos_crease;
@@ -2301,44 +2355,9 @@ PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
         e = PHONG_ERROR_OUT_OF_MEMORY;
         goto done;
     }
-    /* weld[v]: the lowest vertex id at v's position */
-    for (i = 0; i < nv; i++)
-        ids[i] = i;
-    phong__heapsort(ids, nv, phong__cmp_vertex_pos, m->positions);
-    for (i = 0; i < nv; i++)
-        weld[ids[i]] = (i > 0 && phong__finite3(m->positions[ids[i]]) &&
-                        phong__finite3(m->positions[ids[i - 1]]) &&
-                        !phong__cmp3(m->positions[ids[i - 1]], m->positions[ids[i]]))
-                           ? weld[ids[i - 1]]
-                           : ids[i];
-    /* facet normals and the weight of each corner */
-    for (t = 0; t < nt; t++) {
-        const unsigned *q = m->indices + 3 * t;
-        phong_vec3 a = m->positions[q[0]], b = m->positions[q[1]], c = m->positions[q[2]];
-        phong_vec3 cr = phong_cross(phong_sub(b, a), phong_sub(c, a));
-        int bad = !phong__finite3(a) || !phong__finite3(b) || !phong__finite3(c);
-        fn[t] = bad ? phong_v3(0.0f, 0.0f, 0.0f) : phong_normalize(cr);
-        for (k = 0; k < 3; k++) {
-            float w = 1.0f;
-            if (weight == PHONG_NORMALS_AREA)
-                w = 0.5f * phong_length(cr);
-            else if (weight == PHONG_NORMALS_ANGLE)
-                w = phong__corner_angle(m->positions[q[k]], m->positions[q[(k + 1) % 3]],
-                                        m->positions[q[(k + 2) % 3]]);
-            fw[3 * t + k] = bad ? 0.0f : w;
-        }
-    }
-    /* corners around each welded vertex, as compressed rows */
-    for (i = 0; i <= nv; i++)
-        start[i] = 0;
-    for (i = 0; i < nc; i++)
-        start[weld[m->indices[i]] + 1]++;
-    for (i = 0; i < nv; i++)
-        start[i + 1] += start[i];
-    for (i = 0; i < nv; i++)
-        ids[i] = start[i];
-    for (i = 0; i < nc; i++)
-        faces[ids[weld[m->indices[i]]]++] = i;
+    phong__weld(m, ids, weld);
+    phong__facet_weights(m, weight, fn, fw);
+    phong__corner_rows(m, weld, ids, start, faces);
     /* each corner's normal: the weighted facets around it within the crease angle */
     e = phong__corner_normals(m, weld, fn, fw, cos_crease, faces, start, order, cornerv, cn);
     if (e != PHONG_OK)
