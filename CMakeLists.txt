@@ -248,8 +248,10 @@ if(PHONG_BUILD_TESTS)
         target_link_libraries(${name} PRIVATE phong_impl)
     endforeach()
 
-    # The staged-draw suite runs its jobs on real threads.
+    # The staged-draw suite runs its jobs on real threads, and compiles the
+    # implementation itself (with an allocation counter), so quickly.
     if(TARGET test_jobs)
+        phong_quick_build(test_jobs)
         set(THREADS_PREFER_PTHREAD_FLAG ON)
         find_package(Threads REQUIRED)
         target_link_libraries(test_jobs PRIVATE Threads::Threads)

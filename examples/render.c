@@ -12,8 +12,7 @@
  * Exit status: 0 on success; 1 when the scene cannot be read or drawn (the
  * message is "file:line: what was expected" on stderr, and no output file is
  * written); 2 for a usage error (no file is written either). */
-#define PHONG_IMPLEMENTATION
-#include "phong.h"
+#include "phong.h" /* the implementation is compiled once, in phong_impl.c */
 #define PHONG_OBJ_IMPLEMENTATION
 #include "obj.h"
 #define PHONG_SCENE_IMPLEMENTATION
