@@ -4033,12 +4033,15 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
 
 PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
     const phong_mesh *me = pp->mesh;
-    const double *m = pp->mvp;
-    const float *mv = pp->mv.m;
     const int mode = pp->mode;
+    phong__vx *vx = pp->vx;
+    double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
+    float mv[16];
     int i;
+    memcpy(m, pp->mvp, sizeof m);
+    memcpy(mv, pp->mv.m, sizeof mv);
     for (i = first; i < last; i++) {
-        phong__vx *o = &pp->vx[i];
+        phong__vx *o = &vx[i];
         phong_vec3 p = me->positions[i], pe, n, col;
         double px = p.x, py = p.y, pz = p.z;
         float fin;
