@@ -2417,15 +2417,15 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
  * scanline raster, clipping), then the stages in pipeline order. */
 
 /* What the per-pixel lighting of one draw needs (chosen once per draw). */
-#define PHONG__F_SPEC      1u   /* some ks * Cs is non-zero */
-#define PHONG__F_LOCAL     2u   /* local viewer: v from the position */
-#define PHONG__F_POS       4u   /* some light is positional */
-#define PHONG__F_BEAM      8u   /* some light has a spot or cone */
-#define PHONG__F_ATTEN     16u  /* some light is attenuated */
-#define PHONG__F_BLINN     32u  /* half-vector specular */
-#define PHONG__F_TWO_SIDED 64u  /* flip back-facing normals */
-#define PHONG__F_VCOLOR    128u /* per-vertex diffuse colour */
-#define PHONG__F_ALL       255u
+#define PHONG__F_SPEC  1u  /* some ks * Cs is non-zero */
+#define PHONG__F_LOCAL 2u  /* local viewer: v from the position */
+#define PHONG__F_POS   4u  /* some light is positional */
+#define PHONG__F_BEAM  8u  /* some light has a spot or cone */
+#define PHONG__F_ATTEN 16u /* some light is attenuated */
+#define PHONG__F_BLINN 32u /* half-vector specular */
+/* 64u was two-sided lighting: it is per facet now (phong__tri.nsign), in every kernel */
+#define PHONG__F_VCOLOR 128u /* per-vertex diffuse colour */
+#define PHONG__F_ALL    255u
 
 #define PHONG__GUARD    2.0f /* clip x and y at +-2 w: screen within [-W/2, 3W/2] */
 #define PHONG__SUB      256  /* sub-pixel steps: coordinates snap to 1/256 pixel */
@@ -4011,8 +4011,6 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
         need |= PHONG__F_LOCAL;
     if (sh->surf.blinn && (need & PHONG__F_SPEC))
         need |= PHONG__F_BLINN;
-    if (sh->two_sided)
-        need |= PHONG__F_TWO_SIDED;
     if (p->mesh->colors)
         need |= PHONG__F_VCOLOR;
     sh->feat = need;
