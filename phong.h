@@ -2312,6 +2312,28 @@ PHONG__FN void phong__corner_rows(const phong_mesh *m, const int *weld, int *ids
         faces[ids[weld[m->indices[i]]]++] = i;
 }
 
+/* One output vertex per distinct (input vertex, corner normal): cornerv[c]
+ * for each corner c; returns their count (order: scratch of 3 triangles). */
+PHONG__FN int phong__corner_vertices(const phong_mesh *m, const phong_vec3 *cn, int *order,
+                                     int *cornerv) {
+    phong__corner_ctx cctx;
+    int i, nout = 0, nc = 3 * m->triangle_count;
+    for (i = 0; i < nc; i++)
+        order[i] = i;
+    cctx.indices = m->indices;
+    cctx.normals = cn;
+    phong__heapsort(order, nc, phong__cmp_corner, &cctx);
+    for (i = 0; i < nc; i++) {
+        int c = order[i];
+        if (i > 0 && phong__cmp_corner(order[i - 1], c, &cctx) < 0 &&
+            m->indices[order[i - 1]] == m->indices[c] && !phong__cmp3(cn[order[i - 1]], cn[c]))
+            cornerv[c] = cornerv[order[i - 1]];
+        else
+            cornerv[c] = nout++;
+    }
+    return nout;
+}
+
 /* Vertex normals. Vertices at the same position are welded first (a UV
  * sphere repeats positions along its seam and at its poles), so "the facets
  * sharing a vertex" means sharing a point in space, as the course intends. */
@@ -2320,11 +2342,10 @@ PHONG__FN void phong__corner_rows(const phong_mesh *m, const int *weld, int *ids
 PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
                                           phong_normal_weight weight, float crease_angle,
                                           int skip_bad) {
-    int nv, nt, nc, i, nout = 0;
+    int nv, nt, nc, i, nout;
     int *weld = NULL, *ids = NULL, *start = NULL, *faces = NULL, *order = NULL, *cornerv = NULL;
     phong_vec3 *fn = NULL, *cn = NULL;
     float *fw = NULL, cos_crease;
-    phong__corner_ctx cctx;
     phong_error e = PHONG_OK;
     if (!m || !out || m == out || !m->positions || !m->indices || m->vertex_count <= 0 ||
         m->triangle_count <= 0 || (unsigned)weight > (unsigned)PHONG_NORMALS_ANGLE ||
@@ -2362,20 +2383,7 @@ PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
     e = phong__corner_normals(m, weld, fn, fw, cos_crease, faces, start, order, cornerv, cn);
     if (e != PHONG_OK)
         goto done;
-    /* one output vertex per distinct (input vertex, corner normal) */
-    for (i = 0; i < nc; i++)
-        order[i] = i;
-    cctx.indices = m->indices;
-    cctx.normals = cn;
-    phong__heapsort(order, nc, phong__cmp_corner, &cctx);
-    for (i = 0; i < nc; i++) {
-        int c = order[i];
-        if (i > 0 && phong__cmp_corner(order[i - 1], c, &cctx) < 0 &&
-            m->indices[order[i - 1]] == m->indices[c] && !phong__cmp3(cn[order[i - 1]], cn[c]))
-            cornerv[c] = cornerv[order[i - 1]];
-        else
-            cornerv[c] = nout++;
-    }
+    nout = phong__corner_vertices(m, cn, order, cornerv);
     e = phong__mesh_alloc(out, nout, nt, 1, m->colors != NULL);
     if (e != PHONG_OK)
         goto done;
