@@ -2832,6 +2832,7 @@ typedef struct phong__ctx {
     const phong__shader *sh;
     int x0, y0, x1, y1; /* scissor */
     int affine, depth_test, depth_write;
+    int row0; /* pixel row y is buffer row y - row0 (0 but for a one-row scratch target) */
     long pixels;
 } phong__ctx;
 
@@ -3123,7 +3124,7 @@ PHONG__ALWAYS_INLINE long phong__span_plain(const phong__ctx *c, const phong__tr
 PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
                                       int mode, unsigned feat) {
     phong_target *t = c->t;
-    size_t row = (size_t)y * (size_t)t->width;
+    size_t row = (size_t)(y - c->row0) * (size_t)t->width;
     float fy = (float)(y - tr->iy);
     float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
     float ar[PHONG__MAX_VARY];
