@@ -3219,17 +3219,17 @@ typedef struct phong__edge {
     int64_t b;
 } phong__edge;
 
-/* floor(a / b) and the remainder, b > 0. A double division guesses the
- * quotient (exact to within one: |a| < 2^53) and integers correct it; this is
- * several times cheaper than a 64-bit integer division. */
+/* floor(a / b) and the remainder, b > 0, |a| < 2^53. a and b are exact in
+ * double and every integer up to 2^53 too, so the rounded quotient f, a
+ * monotone function of a / b, lies between F = floor(a / b) and F + 1; its
+ * truncation then is F or F + 1 (for f < 0 it rounds up, but never past
+ * F + 1), and one integer step corrects it. This is several times cheaper
+ * than a 64-bit integer division, and truncation needs no libm call. */
 static inline void phong__floordiv(int64_t a, int64_t b, int64_t *q, int64_t *r) {
-    int64_t qq = (int64_t)floor((double)a / (double)b), rr = a - qq * b;
-    if (rr < 0) {
+    int64_t qq = (int64_t)((double)a / (double)b), rr = a - qq * b;
+    if (rr < 0) { /* qq was F + 1 */
         qq -= 1;
         rr += b;
-    } else if (rr >= b) {
-        qq += 1;
-        rr -= b;
     }
     *q = qq;
     *r = rr;
@@ -3363,33 +3363,91 @@ typedef struct phong__vx phong__vx;
 PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, const phong__vx *b,
                                  const phong__vx *c, const phong_target *t, phong__tri *out);
 
+#define PHONG__ROWS 32 /* rows whose span ends are worked out together */
+
+/* The first pixel right of one edge on n rows from its current one, into
+ * x[0], x[2], ... (every other int: left and right ends interleave); the
+ * edge is left at the row after. No call in the loop: it stays in registers. */
+static inline void phong__edge_run(phong__edge *e, int n, int *x) {
+    int64_t q = e->q, r = e->r, sq = e->sq, sr = e->sr, b = e->b;
+    int i;
+    for (i = 0; i < n; i++) {
+        x[2 * i] = (int)q; /* inside the guard band: |q| < 2^16 */
+        q += sq;
+        r += sr;
+        if (r > 0) {
+            q += 1;
+            r -= b;
+        }
+    }
+    e->q = q;
+    e->r = r;
+}
+
+/* The edges of a triangle sorted by y (top, mid, bot), positioned at the
+ * first row of the part they bound: the long edge top -> bot from row ys, the
+ * short ones top -> mid and mid -> bot from the first row of theirs. */
+typedef struct phong__walk {
+    phong__edge lng, sh[2];
+    int ys, ym, ye; /* rows [ys, ym) take sh[0], rows [ym, ye) sh[1] */
+    int lft;        /* 1: the short edges are on the left (ints 0 of x[]) */
+} phong__walk;
+
+static inline void phong__walk_init(phong__walk *w, const phong__sv *top, const phong__sv *mid,
+                                    const phong__sv *bot) {
+    /* is the middle vertex left of the long edge (top -> bottom)? */
+    int64_t side = (int64_t)(bot->x - top->x) * (mid->y - top->y) -
+                   (int64_t)(mid->x - top->x) * (bot->y - top->y);
+    int ya = w->ym > w->ys ? w->ym : w->ys, yb = w->ym < w->ye ? w->ym : w->ye;
+    w->lft = side > 0;
+    phong__edge_init(&w->lng, top->x, top->y, bot->x, bot->y, w->ys, w->ye - w->ys);
+    memset(w->sh, 0, sizeof w->sh); /* an empty part's edge is never walked */
+    if (w->ys < yb)
+        phong__edge_init(&w->sh[0], top->x, top->y, mid->x, mid->y, w->ys, yb - w->ys);
+    if (ya < w->ye)
+        phong__edge_init(&w->sh[1], mid->x, mid->y, bot->x, bot->y, ya, w->ye - ya);
+}
+
+/* The span ends of rows [y, y + n), n <= PHONG__ROWS: row y + i covers
+ * [x[2 i], x[2 i + 1]) before the scissor. */
+static inline void phong__walk_rows(phong__walk *w, int y, int n, int *x) {
+    int k = w->ym - y; /* rows above the middle vertex */
+    k = k < 0 ? 0 : k > n ? n : k;
+    phong__edge_run(&w->lng, n, x + w->lft);
+    if (k > 0)
+        phong__edge_run(&w->sh[0], k, x + 1 - w->lft);
+    if (k < n)
+        phong__edge_run(&w->sh[1], n - k, x + 2 * k + 1 - w->lft);
+}
+
 /* Sets up and rasterizes one triangle of non-zero area. `facet` (flat
  * shading) names the original triangle's vertices: its colour is computed
  * only once the triangle is known to reach a pixel row. */
 static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
                                  phong__span_fn span, const phong__vx *const *facet) {
-    int i, top, mid, bot, ys, ym, ye;
+    const phong__sv *top = v[0], *mid = v[1], *bot = v[2], *sw;
+    int i, n, y, ready = 0, x[2 * PHONG__ROWS];
+    phong__walk w;
     phong__tri tr;
     phong__sv vb[3];
     const phong__sv *vbp[3];
-    /* rows first: a triangle between two pixel centres costs nothing more */
-    top = 0;
-    if (v[1]->y < v[top]->y || (v[1]->y == v[top]->y && v[1]->x < v[top]->x))
-        top = 1;
-    if (v[2]->y < v[top]->y || (v[2]->y == v[top]->y && v[2]->x < v[top]->x))
-        top = 2;
-    bot = top == 0 ? 1 : 0;
-    for (i = 0; i < 3; i++)
-        if (i != top && (v[i]->y > v[bot]->y || (v[i]->y == v[bot]->y && v[i]->x > v[bot]->x)))
-            bot = i;
-    mid = 3 - top - bot;
-    ys = phong__first_row(v[top]->y);
-    ym = phong__first_row(v[mid]->y);
-    ye = phong__first_row(v[bot]->y);
-    ys = ys > c->y0 ? ys : c->y0;
-    ye = ye < c->y1 ? ye : c->y1;
-    if (ys >= ye)
+    /* rows first: a triangle between two pixel centres costs nothing more.
+     * Sorted by y alone: of two vertices on one row, either may come first
+     * (their edge walks no row, and the other two edges are the same) */
+    if (mid->y < top->y)
+        sw = top, top = mid, mid = sw;
+    if (bot->y < mid->y) {
+        sw = mid, mid = bot, bot = sw;
+        if (mid->y < top->y)
+            sw = top, top = mid, mid = sw;
+    }
+    w.ys = phong__first_row(top->y);
+    w.ye = phong__first_row(bot->y);
+    w.ys = w.ys > c->y0 ? w.ys : c->y0;
+    w.ye = w.ye < c->y1 ? w.ye : c->y1;
+    if (w.ys >= w.ye)
         return;
+    w.ym = phong__first_row(mid->y);
     /* two-sided lighting is per facet, as OpenGL: clockwise on screen (area > 0)
      * is seen from behind, so lit with -n; a Gouraud vertex keeps that colour
      * in its normal slots (a[3..5]) */
@@ -3402,40 +3460,24 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
         }
         v = vbp;
     }
-    {
-        /* is the middle vertex left of the long edge (top -> bottom)? */
-        int64_t side = (int64_t)(v[bot]->x - v[top]->x) * (v[mid]->y - v[top]->y) -
-                       (int64_t)(v[mid]->x - v[top]->x) * (v[bot]->y - v[top]->y);
-        phong__edge lng, sh, *left, *right;
-        int part, y, ready = 0;
-        phong__edge_init(&lng, v[top]->x, v[top]->y, v[bot]->x, v[bot]->y, ys, ye - ys);
-        for (part = 0; part < 2; part++) {
-            /* part 0: rows above the middle vertex; part 1: rows below it */
-            int ya = part == 0 ? ys : (ym > ys ? ym : ys),
-                yb = part == 0 ? (ym < ye ? ym : ye) : ye;
-            if (ya >= yb)
+    phong__walk_init(&w, top, mid, bot);
+    for (y = w.ys; y < w.ye; y += n) {
+        n = w.ye - y < PHONG__ROWS ? w.ye - y : PHONG__ROWS;
+        phong__walk_rows(&w, y, n, x);
+        for (i = 0; i < n; i++) {
+            /* a left end right of the scissor, or a right end left of it,
+             * makes the span empty: one clamp each suffices */
+            int xa = x[2 * i] > c->x0 ? x[2 * i] : c->x0;
+            int xb = x[2 * i + 1] < c->x1 ? x[2 * i + 1] : c->x1;
+            if (xa >= xb)
                 continue;
-            if (part == 0)
-                phong__edge_init(&sh, v[top]->x, v[top]->y, v[mid]->x, v[mid]->y, ya, yb - ya);
-            else /* the long edge is at ya already */
-                phong__edge_init(&sh, v[mid]->x, v[mid]->y, v[bot]->x, v[bot]->y, ya, yb - ya);
-            left = side > 0 ? &sh : &lng;
-            right = side > 0 ? &lng : &sh;
-            for (y = ya; y < yb; y++) {
-                int xa = phong__clampi(left->q, c->x0, c->x1);
-                int xb = phong__clampi(right->q, c->x0, c->x1);
-                if (xa < xb) {
-                    if (!ready) { /* the first covered pixel: only now set up the planes */
-                        phong__setup_planes(c, v, area, na, &tr);
-                        if (facet)
-                            phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
-                        ready = 1;
-                    }
-                    span(c, &tr, y, xa, xb);
-                }
-                phong__edge_step(left);
-                phong__edge_step(right);
+            if (!ready) { /* the first covered pixel: only now set up the planes */
+                phong__setup_planes(c, v, area, na, &tr);
+                if (facet)
+                    phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
+                ready = 1;
             }
+            span(c, &tr, y + i, xa, xb);
         }
     }
 }
@@ -4154,33 +4196,36 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
     return drawn ? PHONG__T_DRAWN : culled ? PHONG__T_CULLED : PHONG__T_DEGENERATE;
 }
 
-/* Triangle i: its fate (PHONG__T_*), and when drawn, the polygon in *o. */
+/* Triangle i: its fate (PHONG__T_*), and when drawn, the polygon in *o.
+ * The common case first (every vertex inside, screen positions cached):
+ * culled and degenerate triangles store nothing but o->imprecise. */
 static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly *o) {
     const unsigned *q = p->mesh->indices + 3 * (size_t)i;
-    unsigned all, any;
+    const phong__vx *f0 = &p->vx[q[0]], *f1 = &p->vx[q[1]], *f2 = &p->vx[q[2]];
+    unsigned any = f0->code | f1->code | f2->code;
     o->imprecise = 0;
-    o->facet[0] = &p->vx[q[0]];
-    o->facet[1] = &p->vx[q[1]];
-    o->facet[2] = &p->vx[q[2]];
-    all = o->facet[0]->code & o->facet[1]->code & o->facet[2]->code;
-    any = o->facet[0]->code | o->facet[1]->code | o->facet[2]->code;
+    if (any == 0) {
+        int64_t area = phong__area(&f0->s, &f1->s, &f2->s);
+        if (area == 0)
+            return PHONG__T_DEGENERATE;
+        if (phong__culled(&p->rs, area))
+            return PHONG__T_CULLED;
+        o->v[0] = &f0->s;
+        o->v[1] = &f1->s;
+        o->v[2] = &f2->s;
+        o->area[0] = area;
+        o->n = 3;
+    }
+    o->facet[0] = f0;
+    o->facet[1] = f1;
+    o->facet[2] = f2;
+    if (any == 0)
+        return PHONG__T_DRAWN;
     if (any & PHONG__NONFINITE)
         return PHONG__T_NONFINITE;
-    if (all)
+    if (f0->code & f1->code & f2->code)
         return PHONG__T_CLIPPED;
-    if (any)
-        return phong__setup_clipped(p, any, o);
-    /* the common case: every vertex inside, screen positions cached */
-    o->v[0] = &o->facet[0]->s;
-    o->v[1] = &o->facet[1]->s;
-    o->v[2] = &o->facet[2]->s;
-    o->n = 3;
-    o->area[0] = phong__area(o->v[0], o->v[1], o->v[2]);
-    if (o->area[0] == 0)
-        return PHONG__T_DEGENERATE;
-    if (phong__culled(&p->rs, o->area[0]))
-        return PHONG__T_CULLED;
-    return PHONG__T_DRAWN;
+    return phong__setup_clipped(p, any, o);
 }
 
 static inline void phong__count_fate(phong_stats *st, int fate, int imprecise) {
