@@ -355,6 +355,58 @@ static void test_reference_random(void **state) {
     phong_target_destroy(&t);
 }
 
+/* Tall triangles against the reference rule, pixel for pixel, each through a random scissor
+ * half of the time: a 24 x 150 target, vertices anywhere in the guard band (x in [-11, 35],
+ * y in [-74, 224]: more than the target, less than half of it beyond each side, so nothing is
+ * clipped and the reference applies unchanged), on the half-pixel or the 1/256 grid. Spans are
+ * walked in batches of rows, and the middle vertex falls anywhere in or outside a batch; edges
+ * run from steep to flat, and the scissor cuts rows and columns. Exact equality. */
+static void test_reference_tall(void **state) {
+    enum { W = 24, H = 150 };
+    phong_target t;
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    uint32_t seed = 4242u;
+    int k, x, y;
+    (void)state;
+    target_make(&t, W, H);
+    for (k = 0; k < 200; k++) {
+        double v[6];
+        int64_t X[3], Y[3];
+        int j, sx0 = 0, sy0 = 0, sx1 = W, sy1 = H;
+        double step = k % 2 ? 0.5 : 1.0 / SUB;
+        phong_render r = render_flat();
+        phong_stats st;
+        phong_vec3 pos[3];
+        unsigned idx[3] = {0, 1, 2};
+        phong_mesh m;
+        for (j = 0; j < 3; j++) {
+            v[2 * j] = floor((lcg_unit(&seed) * 46.0 - 11.0) / step) * step;
+            v[2 * j + 1] = floor((lcg_unit(&seed) * 298.0 - 74.0) / step) * step;
+            pos[j] = phong_v3(ndc_x(v[2 * j], W), ndc_y(v[2 * j + 1], H), 0.0f);
+        }
+        if (k % 4 >= 2) { /* a scissor of at least one pixel */
+            sx0 = (int)(lcg_next(&seed) % W);
+            sx1 = sx0 + 1 + (int)(lcg_next(&seed) % (unsigned)(W - sx0));
+            sy0 = (int)(lcg_next(&seed) % H);
+            sy1 = sy0 + 1 + (int)(lcg_next(&seed) % (unsigned)(H - sy0));
+            r.x0 = sx0, r.y0 = sy0, r.x1 = sx1, r.y1 = sy1;
+        }
+        ref_fixed(v, X, Y);
+        phong_target_clear(&t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+        m = mesh_of(pos, 3, idx, 1);
+        memset(&st, 0, sizeof st);
+        assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+        assert_int_equal(st.clipped + st.imprecise, 0);
+        for (y = 0; y < H; y++)
+            for (x = 0; x < W; x++) {
+                int want = x >= sx0 && x < sx1 && y >= sy0 && y < sy1 && ref_covers(X, Y, x, y);
+                assert_int_equal(t.rgb[3 * (y * W + x)] != 0.0f, want);
+            }
+    }
+    phong_target_destroy(&t);
+}
+
 /* Counts, per pixel, how many of the triangles (pixel space, 6 doubles each) cover it; each
  * triangle drawn alone into a cleared target. */
 static void hit_counts(phong_target *t, const double *tris, int nt, int *count) {
@@ -1260,6 +1312,7 @@ int main(void) {
         cmocka_unit_test(test_rectangles),
         cmocka_unit_test(test_snapping_nearest),
         cmocka_unit_test(test_reference_random),
+        cmocka_unit_test(test_reference_tall),
         cmocka_unit_test(test_fan_watertight),
         cmocka_unit_test(test_grid_watertight),
         cmocka_unit_test(test_depth_order),
