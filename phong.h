@@ -4080,9 +4080,11 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
  * screen position. Vertices are independent, so any split into ranges gives
  * the same records. */
 
-PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
+/* The stage for one shading mode; called with a constant mode, so each copy
+ * keeps only that mode's work (no normals for flat, no lighting but Gouraud's). */
+PHONG__ALWAYS_INLINE void phong__vertex_range(const phong__prep *pp, int first, int last,
+                                              const int mode) {
     const phong_mesh *me = pp->mesh;
-    const int mode = pp->mode;
     phong__vx *vx = pp->vx;
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
     float mv[16];
@@ -4139,6 +4141,15 @@ PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
         if (o->code == 0)
             phong__to_screen(pp->t, o->clip, o->a, &o->s);
     }
+}
+
+PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
+    if (pp->mode == PHONG__MODE_FLAT)
+        phong__vertex_range(pp, first, last, PHONG__MODE_FLAT);
+    else if (pp->mode == PHONG__MODE_GOURAUD)
+        phong__vertex_range(pp, first, last, PHONG__MODE_GOURAUD);
+    else
+        phong__vertex_range(pp, first, last, PHONG__MODE_PHONG);
 }
 
 /* ---- draw: triangle setup ---------------------------------------------------------
