@@ -3286,23 +3286,43 @@ static inline int32_t phong__round_fixed(double v) {
     return i - (f < (double)i);
 }
 
-/* Screen position of a clip-space point inside the guard band (w > 0). */
-static inline void phong__to_screen(const phong_target *t, const double p[4], const float *a,
-                                    phong__sv *o) {
-    double iw = 1.0 / p[3];
-    double sx = (p[0] * iw * 0.5 + 0.5) * t->width;
-    double sy = (0.5 - p[1] * iw * 0.5) * t->height;
+/* The target's size and guard band in double, worked out once per draw. */
+typedef struct phong__screen {
+    double w, h, xlo, xhi, ylo, yhi;
+} phong__screen;
+
+static inline phong__screen phong__screen_of(const phong_target *t) {
+    phong__screen k;
+    k.w = t->width;
+    k.h = t->height;
     /* inside the guard band but for rounding; the clamp (NaN to the low end)
      * keeps the fixed-point budget whatever w was */
-    double xlo = -0.5 * t->width - 2.0, xhi = 1.5 * t->width + 2.0;
-    double ylo = -0.5 * t->height - 2.0, yhi = 1.5 * t->height + 2.0;
-    sx = sx > xlo ? (sx < xhi ? sx : xhi) : xlo;
-    sy = sy > ylo ? (sy < yhi ? sy : yhi) : ylo;
+    k.xlo = -0.5 * t->width - 2.0;
+    k.xhi = 1.5 * t->width + 2.0;
+    k.ylo = -0.5 * t->height - 2.0;
+    k.yhi = 1.5 * t->height + 2.0;
+    return k;
+}
+
+/* Screen position of a clip-space point inside the guard band (w > 0). */
+static inline void phong__to_screen_k(const phong__screen *k, const double p[4], const float *a,
+                                      phong__sv *o) {
+    double iw = 1.0 / p[3];
+    double sx = (p[0] * iw * 0.5 + 0.5) * k->w;
+    double sy = (0.5 - p[1] * iw * 0.5) * k->h;
+    sx = sx > k->xlo ? (sx < k->xhi ? sx : k->xhi) : k->xlo;
+    sy = sy > k->ylo ? (sy < k->yhi ? sy : k->yhi) : k->ylo;
     o->x = phong__round_fixed(sx);
     o->y = phong__round_fixed(sy);
     o->z = (float)(p[2] * iw * 0.5 + 0.5);
     o->iw = (float)iw;
     o->a = a;
+}
+
+static inline void phong__to_screen(const phong_target *t, const double p[4], const float *a,
+                                    phong__sv *o) {
+    phong__screen k = phong__screen_of(t);
+    phong__to_screen_k(&k, p, a, o);
 }
 
 /* Twice the signed area in 1/256 units; y points down, so counter-clockwise
@@ -4088,6 +4108,7 @@ PHONG__ALWAYS_INLINE void phong__vertex_range(const phong__prep *pp, int first, 
     phong__vx *vx = pp->vx;
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
     float mv[16];
+    const phong__screen k = phong__screen_of(pp->t);
     int i;
     memcpy(m, pp->mvp, sizeof m);
     memcpy(mv, pp->mv.m, sizeof mv);
@@ -4139,7 +4160,7 @@ PHONG__ALWAYS_INLINE void phong__vertex_range(const phong__prep *pp, int first, 
         o->a[8] = col.z;
         o->code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
         if (o->code == 0)
-            phong__to_screen(pp->t, o->clip, o->a, &o->s);
+            phong__to_screen_k(&k, o->clip, o->a, &o->s);
     }
 }
 
