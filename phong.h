@@ -3446,7 +3446,7 @@ static inline void phong__walk_rows(phong__walk *w, int y, int n, int *x) {
 static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
                                  phong__span_fn span, const phong__vx *const *facet) {
     const phong__sv *top = v[0], *mid = v[1], *bot = v[2], *sw;
-    int i, n, y, ready = 0, x[2 * PHONG__ROWS];
+    int i, n, y, clip, ready = 0, x[2 * PHONG__ROWS];
     phong__walk w;
     phong__tri tr;
     phong__sv vb[3];
@@ -3481,15 +3481,24 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
         v = vbp;
     }
     phong__walk_init(&w, top, mid, bot);
+    /* every span end is a column between those of the leftmost and the
+     * rightmost vertex: inside the scissor, no clamp is needed */
+    {
+        int32_t xl = top->x < mid->x ? top->x : mid->x, xr = top->x < mid->x ? mid->x : top->x;
+        xl = bot->x < xl ? bot->x : xl;
+        xr = bot->x > xr ? bot->x : xr;
+        clip = phong__first_row(xl) < c->x0 || phong__first_row(xr) > c->x1;
+    }
     for (y = w.ys; y < w.ye; y += n) {
         n = w.ye - y < PHONG__ROWS ? w.ye - y : PHONG__ROWS;
         phong__walk_rows(&w, y, n, x);
+        if (clip) /* a left end right of the scissor, or a right end left of it, */
+            for (i = 0; i < n; i++) { /* makes the span empty: one clamp each */
+                x[2 * i] = x[2 * i] > c->x0 ? x[2 * i] : c->x0;
+                x[2 * i + 1] = x[2 * i + 1] < c->x1 ? x[2 * i + 1] : c->x1;
+            }
         for (i = 0; i < n; i++) {
-            /* a left end right of the scissor, or a right end left of it,
-             * makes the span empty: one clamp each suffices */
-            int xa = x[2 * i] > c->x0 ? x[2 * i] : c->x0;
-            int xb = x[2 * i + 1] < c->x1 ? x[2 * i + 1] : c->x1;
-            if (xa >= xb)
+            if (x[2 * i] >= x[2 * i + 1])
                 continue;
             if (!ready) { /* the first covered pixel: only now set up the planes */
                 phong__setup_planes(c, v, area, na, &tr);
@@ -3497,7 +3506,7 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
                     phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
                 ready = 1;
             }
-            span(c, &tr, y + i, xa, xb);
+            span(c, &tr, y + i, x[2 * i], x[2 * i + 1]);
         }
     }
 }
