@@ -4271,10 +4271,16 @@ static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly
 
 static inline void phong__count_fate(phong_stats *st, int fate, int imprecise) {
     st->imprecise += imprecise != 0;
-    st->non_finite += fate == PHONG__T_NONFINITE;
-    st->clipped += fate == PHONG__T_CLIPPED;
-    st->culled += fate == PHONG__T_CULLED;
-    st->degenerate += fate == PHONG__T_DEGENERATE;
+    if (fate == PHONG__T_DRAWN) /* the others are one counter each */
+        return;
+    if (fate == PHONG__T_CULLED)
+        st->culled++;
+    else if (fate == PHONG__T_DEGENERATE)
+        st->degenerate++;
+    else if (fate == PHONG__T_CLIPPED)
+        st->clipped++;
+    else
+        st->non_finite++;
 }
 
 /* The pixels whose centres the polygon's bounding box holds, within the
