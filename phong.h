@@ -3385,23 +3385,33 @@ PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, co
 
 #define PHONG__ROWS 32 /* rows whose span ends are worked out together */
 
-/* The first pixel right of one edge on n rows from its current one, into
- * x[0], x[2], ... (every other int: left and right ends interleave); the
- * edge is left at the row after. No call in the loop: it stays in registers. */
-static inline void phong__edge_run(phong__edge *e, int n, int *x) {
-    int64_t q = e->q, r = e->r, sq = e->sq, sr = e->sr, b = e->b;
+/* The first pixel right of the left and of the right edge on n rows from
+ * their current one, into x[2 i] and x[2 i + 1]; the edges are left at the
+ * row after. No call in the loop: both edges stay in registers. */
+static inline void phong__edge_run(phong__edge *left, phong__edge *right, int n, int *x) {
+    int64_t lq = left->q, lr = left->r, lsq = left->sq, lsr = left->sr, lb = left->b;
+    int64_t rq = right->q, rr = right->r, rsq = right->sq, rsr = right->sr, rb = right->b;
     int i;
     for (i = 0; i < n; i++) {
-        x[2 * i] = (int)q; /* inside the guard band: |q| < 2^16 */
-        q += sq;
-        r += sr;
-        if (r > 0) {
-            q += 1;
-            r -= b;
+        x[2 * i] = (int)lq; /* inside the guard band: |q| < 2^16 */
+        x[2 * i + 1] = (int)rq;
+        lq += lsq;
+        lr += lsr;
+        if (lr > 0) {
+            lq += 1;
+            lr -= lb;
+        }
+        rq += rsq;
+        rr += rsr;
+        if (rr > 0) {
+            rq += 1;
+            rr -= rb;
         }
     }
-    e->q = q;
-    e->r = r;
+    left->q = lq;
+    left->r = lr;
+    right->q = rq;
+    right->r = rr;
 }
 
 /* The edges of a triangle sorted by y (top, mid, bot), positioned at the
@@ -3410,7 +3420,7 @@ static inline void phong__edge_run(phong__edge *e, int n, int *x) {
 typedef struct phong__walk {
     phong__edge lng, sh[2];
     int ys, ym, ye; /* rows [ys, ym) take sh[0], rows [ym, ye) sh[1] */
-    int lft;        /* 1: the short edges are on the left (ints 0 of x[]) */
+    int lft;        /* 1: the short edges are the left ones */
 } phong__walk;
 
 static inline void phong__walk_init(phong__walk *w, const phong__sv *top, const phong__sv *mid,
@@ -3433,11 +3443,11 @@ static inline void phong__walk_init(phong__walk *w, const phong__sv *top, const 
 static inline void phong__walk_rows(phong__walk *w, int y, int n, int *x) {
     int k = w->ym - y; /* rows above the middle vertex */
     k = k < 0 ? 0 : k > n ? n : k;
-    phong__edge_run(&w->lng, n, x + w->lft);
     if (k > 0)
-        phong__edge_run(&w->sh[0], k, x + 1 - w->lft);
+        phong__edge_run(w->lft ? &w->sh[0] : &w->lng, w->lft ? &w->lng : &w->sh[0], k, x);
     if (k < n)
-        phong__edge_run(&w->sh[1], n - k, x + 2 * k + 1 - w->lft);
+        phong__edge_run(w->lft ? &w->sh[1] : &w->lng, w->lft ? &w->lng : &w->sh[1], n - k,
+                        x + 2 * k);
 }
 
 /* Sets up and rasterizes one triangle of non-zero area. `facet` (flat
