@@ -3507,17 +3507,20 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
                 x[2 * i] = x[2 * i] > c->x0 ? x[2 * i] : c->x0;
                 x[2 * i + 1] = x[2 * i + 1] < c->x1 ? x[2 * i + 1] : c->x1;
             }
-        for (i = 0; i < n; i++) {
-            if (x[2 * i] >= x[2 * i + 1])
+        i = 0;
+        if (!ready) { /* only at the first covered pixel are the planes set up */
+            while (i < n && x[2 * i] >= x[2 * i + 1])
+                i++;
+            if (i == n)
                 continue;
-            if (!ready) { /* the first covered pixel: only now set up the planes */
-                phong__setup_planes(c, v, area, na, &tr);
-                if (facet)
-                    phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
-                ready = 1;
-            }
-            span(c, &tr, y + i, x[2 * i], x[2 * i + 1]);
+            phong__setup_planes(c, v, area, na, &tr);
+            if (facet)
+                phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
+            ready = 1;
         }
+        for (; i < n; i++)
+            if (x[2 * i] < x[2 * i + 1])
+                span(c, &tr, y + i, x[2 * i], x[2 * i + 1]);
     }
 }
 
