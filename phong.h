@@ -4130,7 +4130,7 @@ PHONG__ALWAYS_INLINE void phong__vertex_range(const phong__prep *pp, int first, 
     phong__vx *vx = pp->vx;
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
     float mv[16];
-    const phong__screen k = phong__screen_of(pp->t);
+    const phong__screen scr = phong__screen_of(pp->t); /* once, not per vertex */
     int i;
     memcpy(m, pp->mvp, sizeof m);
     memcpy(mv, pp->mv.m, sizeof mv);
@@ -4182,7 +4182,7 @@ PHONG__ALWAYS_INLINE void phong__vertex_range(const phong__prep *pp, int first, 
         o->a[8] = col.z;
         o->code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
         if (o->code == 0)
-            phong__to_screen_k(&k, o->clip, o->a, &o->s);
+            phong__to_screen_k(&scr, o->clip, o->a, &o->s);
     }
 }
 
