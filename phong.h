@@ -638,6 +638,15 @@ typedef struct phong_target {
     unsigned char *rgba8;
     float *depth;
     int srgb; /* nonzero: rgba8 stores sRGB-encoded colour */
+    /* Multisampling (see MULTISAMPLING in the manual). samples 0 or 1: the
+     * plain target above, the two pointers unused. 4, 8 or 16: draws write
+     * only the samples, and phong_target_resolve turns them into rgb, rgba8
+     * and depth. Sample k of pixel (x, y) is element (y * width + x) *
+     * samples + k: 3 floats (linear RGB) in sample_rgb, 1 in sample_depth
+     * (NULL: no depth test). Any other count is PHONG_ERROR_INVALID_ARGUMENT. */
+    int samples;
+    float *sample_rgb;
+    float *sample_depth;
 } phong_target;
 
 /* Allocates the buffers named in `buffers` (PHONG_BUFFER_* bits); the
@@ -651,6 +660,28 @@ PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth)
  * e.g. the tile a thread is about to rasterize (phong_job_tile). */
 PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
                                       phong_vec3 color, float depth);
+
+/* The multisample counts: 1 (none), 4, 8, 16. */
+#define PHONG_MAX_SAMPLES 16
+/* phong_target_create with `samples` samples a pixel: also allocates
+ * sample_rgb, and sample_depth when buffers has PHONG_BUFFER_DEPTH. samples
+ * 0 or 1 is phong_target_create; a count other than 0, 1, 4, 8, 16 is
+ * PHONG_ERROR_INVALID_ARGUMENT (and *t zeroed). */
+PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int height,
+                                                 unsigned buffers, int samples);
+/* Resolves the samples of pixels [x0, x1) x [y0, y1) (clamped to the target)
+ * into rgb, rgba8 and depth, those that exist: colour is the mean of the
+ * samples in linear light (a box filter; then saturated and, with srgb set,
+ * sRGB-encoded for rgba8), depth the nearest sample's. Nothing to do (PHONG_OK)
+ * for a target of one sample. PHONG_ERROR_INVALID_ARGUMENT for a NULL t, a
+ * bad sample count or sample_rgb NULL. The rect form is for tiles: resolve
+ * a tile after its phong_job_tile calls, on the same thread. */
+PHONGDEF phong_error phong_target_resolve(phong_target *t);
+PHONGDEF phong_error phong_target_resolve_rect(phong_target *t, int x0, int y0, int x1, int y1);
+/* Offset of sample k of a `samples`-sample pixel from the pixel centre, in
+ * 1/16 pixel, y down (the table in MULTISAMPLING). PHONG_ERROR_INVALID_ARGUMENT
+ * (and nothing stored) for a bad count, k outside [0, samples) or a NULL. */
+PHONGDEF phong_error phong_sample_offset(int samples, int k, int *dx16, int *dy16);
 
 /* An indexed triangle mesh. normals and colors are optional (NULL);
  * colors, when present, are a per-vertex Cd replacing the material's. */
@@ -1656,7 +1687,63 @@ PHONGDEF void phong_target_destroy(phong_target *t) {
     PHONG_FREE(t->rgb);
     PHONG_FREE(t->rgba8);
     PHONG_FREE(t->depth);
+    PHONG_FREE(t->sample_rgb);
+    PHONG_FREE(t->sample_depth);
     memset(t, 0, sizeof *t);
+}
+
+/* The sample pattern of a count: offsets from the pixel centre in 1/16
+ * pixel, (x, y) pairs, y down (Direct3D's standard patterns); NULL for a
+ * count that is not multisampled or not supported. */
+PHONG__FN const signed char *phong__ms_pattern(int samples) {
+    static const signed char p4[8] = {-2, -6, 6, -2, -6, 2, 2, 6};
+    static const signed char p8[16] = {1, -3, -1, 3, 5, 1, -3, -5, -5, 5, -7, -1, 3, 7, 7, -7};
+    static const signed char p16[32] = {1,  1, -1, -3, -3, 2,  4,  -1, -5, -2, 2, 5,  5, 3, 3,  -5,
+                                        -2, 6, 0,  -7, -4, -6, -6, 4,  -8, 0,  7, -4, 6, 7, -7, -8};
+    return samples == 4 ? p4 : samples == 8 ? p8 : samples == 16 ? p16 : NULL;
+}
+
+/* The target's sample set-up is usable: 0 or 1 sample, or a pattern's count
+ * with its colour samples present. */
+PHONG__FN int phong__samples_ok(const phong_target *t) {
+    return t->samples == 0 || t->samples == 1 ||
+           (phong__ms_pattern(t->samples) != NULL && t->sample_rgb != NULL);
+}
+
+PHONGDEF phong_error phong_sample_offset(int samples, int k, int *dx16, int *dy16) {
+    const signed char *pat = phong__ms_pattern(samples);
+    if (!dx16 || !dy16 || k < 0 || (samples != 1 && !pat) || k >= samples)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    *dx16 = pat ? pat[2 * k] : 0;
+    *dy16 = pat ? pat[2 * k + 1] : 0;
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int height,
+                                                 unsigned buffers, int samples) {
+    phong_error e;
+    size_t n;
+    if (t && samples != 0 && samples != 1 && !phong__ms_pattern(samples)) {
+        memset(t, 0, sizeof *t);
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    }
+    e = phong_target_create(t, width, height, buffers);
+    if (e != PHONG_OK || samples <= 1)
+        return e;
+    n = (size_t)width * (size_t)height * (size_t)samples; /* <= 2^32 */
+    if (n > (size_t)-1 / (3 * sizeof(float))) {
+        phong_target_destroy(t);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    t->samples = samples;
+    t->sample_rgb = (float *)PHONG_MALLOC(n * 3 * sizeof(float));
+    if (buffers & PHONG_BUFFER_DEPTH)
+        t->sample_depth = (float *)PHONG_MALLOC(n * sizeof(float));
+    if (!t->sample_rgb || ((buffers & PHONG_BUFFER_DEPTH) && !t->sample_depth)) {
+        phong_target_destroy(t);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    return PHONG_OK;
 }
 
 /* Linear [0, 1] to the sRGB transfer curve. */
@@ -1706,6 +1793,22 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
         for (i = 0; i < n; i++)
             o[i] = depth;
     }
+    if (t->samples > 1) { /* the samples of those pixels: t->samples times as many */
+        size_t s = (size_t)t->samples;
+        if (t->sample_rgb) {
+            float *o = t->sample_rgb + 3 * i0 * s;
+            for (i = 0; i < n * s; i++) {
+                o[3 * i] = color.x;
+                o[3 * i + 1] = color.y;
+                o[3 * i + 2] = color.z;
+            }
+        }
+        if (t->sample_depth) {
+            float *o = t->sample_depth + i0 * s;
+            for (i = 0; i < n * s; i++)
+                o[i] = depth;
+        }
+    }
 }
 
 PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
@@ -1731,6 +1834,67 @@ PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, i
 PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth) {
     if (t)
         phong_target_clear_rect(t, 0, 0, t->width, t->height, color, depth);
+}
+
+/* Pixel i's samples (s of them, a power of two) into its colour and depth:
+ * the mean in linear light, the nearest depth. The sum is pairwise, in
+ * sample order: the mean of equal samples is that value exactly, and a
+ * pixel's bits do not depend on the rectangle resolved. */
+PHONG__FN void phong__resolve_pixel(phong_target *t, size_t i, size_t s, float inv) {
+    float c[3 * PHONG_MAX_SAMPLES];
+    size_t k, h;
+    memcpy(c, t->sample_rgb + 3 * i * s, 3 * s * sizeof(float));
+    for (h = s / 2; h > 0; h /= 2)
+        for (k = 0; k < h; k++) {
+            c[3 * k] = c[6 * k] + c[6 * k + 3];
+            c[3 * k + 1] = c[6 * k + 1] + c[6 * k + 4];
+            c[3 * k + 2] = c[6 * k + 2] + c[6 * k + 5];
+        }
+    c[0] *= inv; /* 1 / s, a power of two: exact */
+    c[1] *= inv;
+    c[2] *= inv;
+    if (t->rgb)
+        memcpy(t->rgb + 3 * i, c, 3 * sizeof(float));
+    if (t->rgba8) {
+        unsigned char *o = t->rgba8 + 4 * i;
+        o[0] = phong__to8(c[0], t->srgb);
+        o[1] = phong__to8(c[1], t->srgb);
+        o[2] = phong__to8(c[2], t->srgb);
+        o[3] = 255;
+    }
+    if (t->depth && t->sample_depth) {
+        const float *d = t->sample_depth + i * s;
+        float z = d[0];
+        for (k = 1; k < s; k++)
+            z = d[k] < z ? d[k] : z;
+        t->depth[i] = z;
+    }
+}
+
+PHONGDEF phong_error phong_target_resolve_rect(phong_target *t, int x0, int y0, int x1, int y1) {
+    size_t s;
+    float inv;
+    int x, y;
+    if (!t || !phong__size_ok(t->width, t->height) || !phong__samples_ok(t))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (t->samples <= 1)
+        return PHONG_OK;
+    x0 = x0 > 0 ? x0 : 0;
+    y0 = y0 > 0 ? y0 : 0;
+    x1 = x1 < t->width ? x1 : t->width;
+    y1 = y1 < t->height ? y1 : t->height;
+    s = (size_t)t->samples;
+    inv = 1.0f / (float)t->samples;
+    for (y = y0; y < y1; y++)
+        for (x = x0; x < x1; x++)
+            phong__resolve_pixel(t, (size_t)y * (size_t)t->width + (size_t)x, s, inv);
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_target_resolve(phong_target *t) {
+    if (!t)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    return phong_target_resolve_rect(t, 0, 0, t->width, t->height);
 }
 
 /* ---- meshes ---------------------------------------------------------------- */
@@ -3890,6 +4054,8 @@ PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *m
         memset(rs, 0, sizeof *rs);
     if (!phong__size_ok(t->width, t->height))
         return PHONG_ERROR_BAD_SIZE;
+    if (!phong__samples_ok(t))
+        return PHONG_ERROR_INVALID_ARGUMENT;
     if (mesh->vertex_count < 0 || mesh->triangle_count < 0 ||
         (mesh->vertex_count > 0 && !mesh->positions) ||
         (mesh->triangle_count > 0 && !mesh->indices) || mesh->vertex_count > (1 << 26) ||
@@ -4210,6 +4376,222 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
     return b[0] < b[2] && b[1] < b[3];
 }
 
+/* ---- draw: multisampling ------------------------------------------------------------
+ * A sample at offset (dx, dy) from its pixel centre is covered exactly when
+ * the triangle moved by (-dx, -dy) covers the centre. Offsets are multiples
+ * of 1/16 pixel, so that move is an exact shift of the snapped vertices by
+ * 16 units a step, and each sample's spans come from the same exact edge
+ * walk as the pixels' (phong__edge_*): the top-left rule and watertightness
+ * hold per sample. Per row, every sample's span is depth tested at the
+ * sample; the span kernel shades the pixels some sample passed, at their
+ * centres, into a one-row scratch target; each passing sample takes its
+ * pixel's colour. A target of one sample never comes here. */
+
+#define PHONG__MS_RUN   64  /* pixels shaded together into the scratch row */
+#define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
+
+/* One sample's walk over a triangle: rows [ys, ye), from ym below the middle vertex. */
+typedef struct phong__ms_walk {
+    phong__edge lng, sh;
+    int ys, ym, ye;
+    int32_t dx, dy; /* the vertices' shift, 1/256 pixel */
+} phong__ms_walk;
+
+/* A triangle being multisampled: its vertices top to bottom, the side of
+ * the middle one, each sample's walk and its span on the current row. */
+typedef struct phong__ms_tri {
+    const phong__sv *top, *mid, *bot;
+    int64_t side; /* > 0: the middle vertex is left of the long edge */
+    int n;        /* samples */
+    const signed char *pat;
+    phong__ms_walk w[PHONG_MAX_SAMPLES];
+    int xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
+} phong__ms_tri;
+
+/* Top, middle and bottom vertex, ties broken by x, as phong__raster does. */
+static inline void phong__ms_sort(const phong__sv *const v[3], phong__ms_tri *m) {
+    int i, top = 0, bot;
+    if (v[1]->y < v[top]->y || (v[1]->y == v[top]->y && v[1]->x < v[top]->x))
+        top = 1;
+    if (v[2]->y < v[top]->y || (v[2]->y == v[top]->y && v[2]->x < v[top]->x))
+        top = 2;
+    bot = top == 0 ? 1 : 0;
+    for (i = 0; i < 3; i++)
+        if (i != top && (v[i]->y > v[bot]->y || (v[i]->y == v[bot]->y && v[i]->x > v[bot]->x)))
+            bot = i;
+    m->top = v[top];
+    m->mid = v[3 - top - bot];
+    m->bot = v[bot];
+    m->side = (int64_t)(m->bot->x - m->top->x) * (m->mid->y - m->top->y) -
+              (int64_t)(m->mid->x - m->top->x) * (m->bot->y - m->top->y);
+}
+
+/* Sample k's rows, within the scissor. */
+static inline void phong__ms_walk_init(const phong__ctx *c, phong__ms_tri *m, int k) {
+    phong__ms_walk *w = &m->w[k];
+    w->dx = 16 * (int32_t)m->pat[2 * k];
+    w->dy = 16 * (int32_t)m->pat[2 * k + 1];
+    w->ys = phong__first_row((int64_t)m->top->y - w->dy);
+    w->ym = phong__first_row((int64_t)m->mid->y - w->dy);
+    w->ye = phong__first_row((int64_t)m->bot->y - w->dy);
+    w->ys = w->ys > c->y0 ? w->ys : c->y0;
+    w->ye = w->ye < c->y1 ? w->ye : c->y1;
+}
+
+/* Sample k's span on row y into m->xa[k], m->xb[k] (empty outside its
+ * rows), its edges then one row on: phong__raster's walk on the shifted
+ * vertices, the edges started where it starts them. */
+static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, int k, int y) {
+    phong__ms_walk *w = &m->w[k];
+    const int64_t dx = w->dx, dy = w->dy;
+    phong__edge *left, *right;
+    m->xa[k] = m->xb[k] = 0;
+    if (y < w->ys || y >= w->ye)
+        return;
+    if (y == w->ys)
+        phong__edge_init(&w->lng, m->top->x - dx, m->top->y - dy, m->bot->x - dx, m->bot->y - dy, y,
+                         w->ye - y);
+    if (y == w->ys && y < w->ym)
+        phong__edge_init(&w->sh, m->top->x - dx, m->top->y - dy, m->mid->x - dx, m->mid->y - dy, y,
+                         (w->ym < w->ye ? w->ym : w->ye) - y);
+    else if (y == (w->ym > w->ys ? w->ym : w->ys))
+        phong__edge_init(&w->sh, m->mid->x - dx, m->mid->y - dy, m->bot->x - dx, m->bot->y - dy, y,
+                         w->ye - y);
+    left = m->side > 0 ? &w->sh : &w->lng;
+    right = m->side > 0 ? &w->lng : &w->sh;
+    m->xa[k] = phong__clampi(left->q, c->x0, c->x1);
+    m->xb[k] = phong__clampi(right->q, c->x0, c->x1);
+    phong__edge_step(left);
+    phong__edge_step(right);
+}
+
+/* The pixels [p0, p1) of row y: each sample's depth test (bit k of mask[x -
+ * p0] when sample k passes, its depth in z), then the span kernel on the
+ * pixels with a passing sample into a scratch row, then the samples. tl is
+ * tr with its reference pixel moved by -p0, so the kernel evaluates every
+ * pixel's planes at the same offset from it, and so to the same bits. */
+PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__tri *tl,
+                             phong__span_fn span, const phong__ms_tri *m, int y, int p0, int p1) {
+    float z[PHONG__MS_RUN * PHONG_MAX_SAMPLES], rgb[3 * PHONG__MS_RUN];
+    unsigned mask[PHONG__MS_RUN];
+    phong_target *t = c->t, st;
+    phong__ctx sc;
+    const size_t ns = (size_t)m->n, row = (size_t)y * (size_t)t->width;
+    float *sd = t->sample_depth, fy = (float)(y - tr->iy);
+    int k, x, s0 = p1, s1 = p0;
+    for (x = p0; x < p1; x++)
+        mask[x - p0] = 0u;
+    for (k = 0; k < m->n; k++) {
+        int lo = m->xa[k] > p0 ? m->xa[k] : p0, hi = m->xb[k] < p1 ? m->xb[k] : p1;
+        float ox = (float)m->pat[2 * k] / 16.0f, oy = (float)m->pat[2 * k + 1] / 16.0f;
+        float zr = tr->z0 + tr->dzdy * (fy + oy);
+        for (x = lo; x < hi; x++) {
+            float zz = zr + tr->dzdx * ((float)(x - tr->ix) + ox);
+            zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
+            if (sd && c->depth_test && !(zz < sd[(row + (size_t)x) * ns + (size_t)k]))
+                continue;
+            mask[x - p0] |= 1u << k;
+            z[(size_t)(x - p0) * ns + (size_t)k] = zz;
+            s0 = x < s0 ? x : s0;
+            s1 = x >= s1 ? x + 1 : s1;
+        }
+    }
+    if (s0 >= s1)
+        return;
+    memset(&st, 0, sizeof st);
+    st.width = PHONG__MS_RUN;
+    st.height = 1;
+    st.rgb = rgb;
+    sc = *c;
+    sc.t = &st;
+    sc.row0 = y;
+    tl->ix = tr->ix - p0;
+    span(&sc, tl, y, s0 - p0, s1 - p0);
+    for (x = s0; x < s1; x++) {
+        const float *col = rgb + 3 * (x - p0);
+        size_t i = (row + (size_t)x) * ns;
+        for (k = 0; k < m->n; k++)
+            if (mask[x - p0] >> k & 1u) {
+                memcpy(t->sample_rgb + 3 * (i + (size_t)k), col, 3 * sizeof(float));
+                if (sd && c->depth_write)
+                    sd[i + (size_t)k] = z[(size_t)(x - p0) * ns + (size_t)k];
+                c->pixels++;
+            }
+    }
+}
+
+/* phong__raster for a multisampled target: the same triangle, covered per
+ * sample; planes and flat colour set up once the first sample is reached. */
+static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
+                                    phong__span_fn span, const phong__vx *const *facet) {
+    phong__ms_tri m;
+    phong__tri tr, tl;
+    phong__sv vb[3];
+    const phong__sv *vbp[3];
+    int i, k, y, ys = c->y1, ye = c->y0, ready = 0;
+    m.n = c->t->samples;
+    m.pat = phong__ms_pattern(m.n);
+    phong__ms_sort(v, &m);
+    for (k = 0; k < m.n; k++) {
+        phong__ms_walk_init(c, &m, k);
+        if (m.w[k].ys < m.w[k].ye) {
+            ys = m.w[k].ys < ys ? m.w[k].ys : ys;
+            ye = m.w[k].ye > ye ? m.w[k].ye : ye;
+        }
+    }
+    if (ys >= ye)
+        return;
+    tr.nsign = c->sh->two_sided && area > 0 ? -1.0f : 1.0f; /* as phong__raster */
+    if (tr.nsign < 0.0f && na == 3) {
+        for (i = 0; i < 3; i++) {
+            vb[i] = *v[i];
+            vb[i].a = v[i]->a + 3;
+            vbp[i] = &vb[i];
+        }
+        v = vbp;
+    }
+    for (y = ys; y < ye; y++) {
+        int h0 = c->x1, h1 = c->x0, p0;
+        for (k = 0; k < m.n; k++) {
+            phong__ms_walk_row(c, &m, k, y);
+            if (m.xa[k] < m.xb[k]) {
+                h0 = m.xa[k] < h0 ? m.xa[k] : h0;
+                h1 = m.xb[k] > h1 ? m.xb[k] : h1;
+            }
+        }
+        if (h0 >= h1)
+            continue;
+        if (!ready) {
+            phong__setup_planes(c, v, area, na, &tr);
+            if (facet)
+                phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
+            tl = tr;
+            ready = 1;
+        }
+        for (p0 = h0; p0 < h1; p0 += PHONG__MS_RUN)
+            phong__ms_run(c, &tr, &tl, span, &m, y, p0,
+                          h1 - p0 < PHONG__MS_RUN ? h1 : p0 + PHONG__MS_RUN);
+    }
+}
+
+/* phong__poly_box widened by the samples' reach: the pixels some sample of
+ * which the polygon's bounding box can hold. */
+static inline int phong__poly_box_ms(const phong__poly *o, const phong_render *rs, int b[4]) {
+    int64_t x0 = o->v[0]->x, x1 = x0, y0 = o->v[0]->y, y1 = y0;
+    int k;
+    for (k = 1; k < o->n; k++) {
+        x0 = o->v[k]->x < x0 ? o->v[k]->x : x0;
+        x1 = o->v[k]->x > x1 ? o->v[k]->x : x1;
+        y0 = o->v[k]->y < y0 ? o->v[k]->y : y0;
+        y1 = o->v[k]->y > y1 ? o->v[k]->y : y1;
+    }
+    b[0] = phong__clampi(phong__first_row(x0 - PHONG__MS_REACH), rs->x0, rs->x1);
+    b[1] = phong__clampi(phong__first_row(y0 - PHONG__MS_REACH), rs->y0, rs->y1);
+    b[2] = phong__clampi(phong__first_row(x1 + PHONG__MS_REACH + 1), rs->x0, rs->x1);
+    b[3] = phong__clampi(phong__first_row(y1 + PHONG__MS_REACH + 1), rs->y0, rs->y1);
+    return b[0] < b[2] && b[1] < b[3];
+}
+
 /* ---- draw: tile raster -----------------------------------------------------------
  * Rasterizes set-up polygons inside one scissor rectangle (a tile, or the
  * whole draw). Planes are evaluated at each pixel centre, so a pixel's bits
@@ -4231,6 +4613,7 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, int x0, 
 
 static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o) {
     const phong__vx *const *facet = p->mode == PHONG__MODE_FLAT ? o->facet : NULL;
+    const int ms = c->t->samples > 1; /* the one test of multisampling per triangle */
     int k;
     for (k = 0; k + 2 < o->n; k++)
         if (o->area[k] != 0) {
@@ -4238,7 +4621,10 @@ static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const
             sv[0] = o->v[0];
             sv[1] = o->v[k + 1];
             sv[2] = o->v[k + 2];
-            phong__raster(c, sv, o->area[k], p->na, p->span, facet);
+            if (ms)
+                phong__raster_ms(c, sv, o->area[k], p->na, p->span, facet);
+            else
+                phong__raster(c, sv, o->area[k], p->na, p->span, facet);
         }
 }
 
@@ -4515,6 +4901,13 @@ PHONGDEF phong_error phong_job_vertices(phong_job *job, int part) {
     return PHONG_OK;
 }
 
+/* The pixels a set-up polygon can reach (a sample's reach further when multisampled). */
+static inline int phong__job_box(const phong_job *job, const phong__poly *o, int b[4]) {
+    if (job->p.t->samples > 1)
+        return phong__poly_box_ms(o, &job->p.rs, b);
+    return phong__poly_box(o, &job->p.rs, b);
+}
+
 /* Appends triangle i to the bins of the tiles that box b touches. */
 PHONG__FN void phong__bin(phong_job *job, phong__part *P, const int b[4], int i) {
     int tx, ty, tx0 = b[0] / job->tile_w, tx1 = (b[2] - 1) / job->tile_w;
@@ -4557,7 +4950,7 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
     for (i = P.first; i < P.last && !job->empty; i++) {
         int fate = phong__triangle_setup(&job->p, i, &poly);
         phong__count_fate(&P.st, fate, poly.imprecise);
-        if (fate == PHONG__T_DRAWN && !P.overflow && phong__poly_box(&poly, &job->p.rs, b))
+        if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(job, &poly, b))
             phong__bin(job, &P, b, i);
     }
     job->part[part] = P;
@@ -4571,7 +4964,7 @@ PHONG__FN void phong__tile_scan(phong_job *job, phong__ctx *c, const phong__part
     int i, b[4];
     for (i = P->first; i < P->last; i++)
         if (phong__triangle_setup(&job->p, i, &poly) == PHONG__T_DRAWN &&
-            phong__poly_box(&poly, &job->p.rs, b) && b[0] < c->x1 && b[2] > c->x0 && b[1] < c->y1 &&
+            phong__job_box(job, &poly, b) && b[0] < c->x1 && b[2] > c->x0 && b[1] < c->y1 &&
             b[3] > c->y0)
             phong__raster_poly(c, &job->p, &poly);
 }
