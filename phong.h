@@ -643,10 +643,18 @@ typedef struct phong_target {
      * only the samples, and phong_target_resolve turns them into rgb, rgba8
      * and depth. Sample k of pixel (x, y) is element (y * width + x) *
      * samples + k: 3 floats (linear RGB) in sample_rgb, 1 in sample_depth
-     * (NULL: no depth test). Any other count is PHONG_ERROR_INVALID_ARGUMENT. */
+     * (NULL: no depth test). Any other count is PHONG_ERROR_INVALID_ARGUMENT.
+     * sample_state (optional, one byte a pixel; it needs rgb, and depth when
+     * sample_depth is there) makes clears lazy: a clear writes the pixel's
+     * rgb, rgba8 and depth and state 0 ("cleared": every sample is the
+     * pixel's rgb and depth), the first draw to reach the pixel copies them
+     * into its samples and sets 1, and the resolve skips cleared pixels.
+     * Without it, a clear writes every sample and the resolve reads every
+     * pixel. */
     int samples;
     float *sample_rgb;
     float *sample_depth;
+    unsigned char *sample_state;
 } phong_target;
 
 /* Allocates the buffers named in `buffers` (PHONG_BUFFER_* bits); the
@@ -664,7 +672,9 @@ PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, i
 /* The multisample counts: 1 (none), 4, 8, 16. */
 #define PHONG_MAX_SAMPLES 16
 /* phong_target_create with `samples` samples a pixel: also allocates
- * sample_rgb, and sample_depth when buffers has PHONG_BUFFER_DEPTH. samples
+ * sample_rgb and sample_state (and rgb, which sample_state needs, even when
+ * buffers lacks PHONG_BUFFER_RGB), and sample_depth when buffers has
+ * PHONG_BUFFER_DEPTH. samples
  * 0 or 1 is phong_target_create; a count other than 0, 1, 4, 8, 16 is
  * PHONG_ERROR_INVALID_ARGUMENT (and *t zeroed). */
 PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int height,
@@ -1689,6 +1699,7 @@ PHONGDEF void phong_target_destroy(phong_target *t) {
     PHONG_FREE(t->depth);
     PHONG_FREE(t->sample_rgb);
     PHONG_FREE(t->sample_depth);
+    PHONG_FREE(t->sample_state);
     memset(t, 0, sizeof *t);
 }
 
@@ -1704,10 +1715,12 @@ PHONG__FN const signed char *phong__ms_pattern(int samples) {
 }
 
 /* The target's sample set-up is usable: 0 or 1 sample, or a pattern's count
- * with its colour samples present. */
+ * with its colour samples present, and with a state buffer the buffers
+ * that hold a cleared pixel's samples. */
 PHONG__FN int phong__samples_ok(const phong_target *t) {
     return t->samples == 0 || t->samples == 1 ||
-           (phong__ms_pattern(t->samples) != NULL && t->sample_rgb != NULL);
+           (phong__ms_pattern(t->samples) != NULL && t->sample_rgb != NULL &&
+            (!t->sample_state || (t->rgb && (t->depth || !t->sample_depth))));
 }
 
 PHONGDEF phong_error phong_sample_offset(int samples, int k, int *dx16, int *dy16) {
@@ -1727,7 +1740,7 @@ PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int
         memset(t, 0, sizeof *t);
         return PHONG_ERROR_INVALID_ARGUMENT;
     }
-    e = phong_target_create(t, width, height, buffers);
+    e = phong_target_create(t, width, height, samples > 1 ? buffers | PHONG_BUFFER_RGB : buffers);
     if (e != PHONG_OK || samples <= 1)
         return e;
     n = (size_t)width * (size_t)height * (size_t)samples; /* <= 2^32 */
@@ -1737,9 +1750,11 @@ PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int
     }
     t->samples = samples;
     t->sample_rgb = (float *)PHONG_MALLOC(n * 3 * sizeof(float));
+    t->sample_state = (unsigned char *)PHONG_MALLOC(n / (size_t)samples);
     if (buffers & PHONG_BUFFER_DEPTH)
         t->sample_depth = (float *)PHONG_MALLOC(n * sizeof(float));
-    if (!t->sample_rgb || ((buffers & PHONG_BUFFER_DEPTH) && !t->sample_depth)) {
+    if (!t->sample_rgb || !t->sample_state ||
+        ((buffers & PHONG_BUFFER_DEPTH) && !t->sample_depth)) {
         phong_target_destroy(t);
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
@@ -1757,6 +1772,32 @@ static inline unsigned char phong__to8(float c, int srgb) {
     if (srgb)
         c = phong__srgb_encode(c);
     return (unsigned char)(c * 255.0f + 0.5f);
+}
+
+/* The samples of n pixels from pixel i0: with a state buffer, state 0 (the
+ * pixel's rgb and depth hold its samples until a draw reaches it), else
+ * every sample. */
+PHONG__FN void phong__clear_samples(phong_target *t, size_t i0, size_t n, phong_vec3 color,
+                                    float depth) {
+    const size_t s = (size_t)t->samples;
+    size_t i;
+    if (t->sample_state && phong__samples_ok(t)) {
+        memset(t->sample_state + i0, 0, n);
+        return;
+    }
+    if (t->sample_rgb) {
+        float *o = t->sample_rgb + 3 * i0 * s;
+        for (i = 0; i < n * s; i++) {
+            o[3 * i] = color.x;
+            o[3 * i + 1] = color.y;
+            o[3 * i + 2] = color.z;
+        }
+    }
+    if (t->sample_depth) {
+        float *o = t->sample_depth + i0 * s;
+        for (i = 0; i < n * s; i++)
+            o[i] = depth;
+    }
 }
 
 /* Fills n pixels from pixel i0 of every buffer t has. */
@@ -1793,22 +1834,8 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
         for (i = 0; i < n; i++)
             o[i] = depth;
     }
-    if (t->samples > 1) { /* the samples of those pixels: t->samples times as many */
-        size_t s = (size_t)t->samples;
-        if (t->sample_rgb) {
-            float *o = t->sample_rgb + 3 * i0 * s;
-            for (i = 0; i < n * s; i++) {
-                o[3 * i] = color.x;
-                o[3 * i + 1] = color.y;
-                o[3 * i + 2] = color.z;
-            }
-        }
-        if (t->sample_depth) {
-            float *o = t->sample_depth + i0 * s;
-            for (i = 0; i < n * s; i++)
-                o[i] = depth;
-        }
-    }
+    if (t->samples > 1)
+        phong__clear_samples(t, i0, n, color, depth);
 }
 
 PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
@@ -1836,45 +1863,111 @@ PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth)
         phong_target_clear_rect(t, 0, 0, t->width, t->height, color, depth);
 }
 
-/* Pixel i's samples (s of them, a power of two) into its colour and depth:
- * the mean in linear light, the nearest depth. The sum is pairwise, in
- * sample order: the mean of equal samples is that value exactly, and a
- * pixel's bits do not depend on the rectangle resolved. */
-PHONG__FN void phong__resolve_pixel(phong_target *t, size_t i, size_t s, float inv) {
-    float c[3 * PHONG_MAX_SAMPLES];
-    size_t k, h;
-    memcpy(c, t->sample_rgb + 3 * i * s, 3 * s * sizeof(float));
-    for (h = s / 2; h > 0; h /= 2)
-        for (k = 0; k < h; k++) {
-            c[3 * k] = c[6 * k] + c[6 * k + 3];
-            c[3 * k + 1] = c[6 * k + 1] + c[6 * k + 4];
-            c[3 * k + 2] = c[6 * k + 2] + c[6 * k + 5];
-        }
-    c[0] *= inv; /* 1 / s, a power of two: exact */
-    c[1] *= inv;
-    c[2] *= inv;
-    if (t->rgb)
-        memcpy(t->rgb + 3 * i, c, 3 * sizeof(float));
-    if (t->rgba8) {
-        unsigned char *o = t->rgba8 + 4 * i;
-        o[0] = phong__to8(c[0], t->srgb);
-        o[1] = phong__to8(c[1], t->srgb);
-        o[2] = phong__to8(c[2], t->srgb);
-        o[3] = 255;
+#if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
+#define PHONG__MS_VEC 1 /* four samples at a time in vector extensions */
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+typedef float phong__ms_f4 __attribute__((vector_size(16)));
+typedef int32_t phong__ms_i4 __attribute__((vector_size(16)));
+
+/* The lanes of a mask as bits 0-3. */
+static inline unsigned phong__ms_bits(phong__ms_i4 m) {
+#if defined(__SSE__)
+    return (unsigned)_mm_movemask_ps((__m128)m);
+#else
+    return (unsigned)((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+#endif
+}
+
+/* rgb (+ alpha 1) saturated (NaN to 0) and rounded to 8 bits, as phong__to8
+ * without sRGB, into o[0..3]. */
+static inline void phong__ms_to8(unsigned char *o, float r, float g, float b) {
+    const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
+    phong__ms_f4 c = {r, g, b, 1.0f};
+    phong__ms_i4 lt = c < one, q;
+    int k;
+    c = (phong__ms_f4)(((phong__ms_i4)c & lt) | ((phong__ms_i4)one & ~lt));
+    c = (phong__ms_f4)((phong__ms_i4)c & (c > zero));
+    q = __builtin_convertvector(c * 255.0f + 0.5f, phong__ms_i4);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    {
+        uint32_t w = (uint32_t)q[0] | (uint32_t)q[1] << 8 | (uint32_t)q[2] << 16 | 0xff000000u;
+        (void)k;
+        memcpy(o, &w, 4);
     }
-    if (t->depth && t->sample_depth) {
-        const float *d = t->sample_depth + i * s;
-        float z = d[0];
-        for (k = 1; k < s; k++)
-            z = d[k] < z ? d[k] : z;
-        t->depth[i] = z;
+#else
+    for (k = 0; k < 4; k++)
+        o[k] = (unsigned char)q[k];
+#endif
+}
+#endif
+
+/* The resolve of pixels [i0, i0 + n) with s samples (a power of two, a
+ * constant where inlined): colour the mean in linear light, depth the
+ * nearest sample's. The sum is pairwise in sample order, so the mean of
+ * equal samples is that value exactly (and a pixel whose samples one
+ * triangle wrote alike, state 2, is its sample 0), and a pixel's bits do
+ * not depend on the rectangle resolved. Cleared pixels are skipped: their
+ * buffers hold the clear. The buffers are in locals: a byte store could
+ * alias *t. */
+PHONG__ALWAYS_INLINE void phong__resolve_run(const phong_target *t, size_t i0, size_t n, size_t s) {
+    const unsigned char *const st = t->sample_state;
+    const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
+    float *const rgb = t->rgb, *const depth = sd ? t->depth : NULL;
+    unsigned char *const rgba8 = t->rgba8;
+    const int enc = t->srgb;
+    const float inv = 1.0f / (float)s; /* exact */
+    size_t i, j, h;
+    for (i = i0; i < i0 + n; i++) {
+        float c[3 * PHONG_MAX_SAMPLES];
+        if (st && st[i] == 0) {
+            uint64_t eight = 1;
+            while (i + 8 < i0 + n && (memcpy(&eight, st + i + 1, 8), eight == 0))
+                i += 8; /* a run of cleared pixels, eight at a time */
+            continue;
+        }
+        if (st && st[i] == 2) {
+            memcpy(c, srgb + 3 * i * s, 3 * sizeof(float));
+        } else {
+            memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
+            for (h = s / 2; h > 0; h /= 2)
+                for (j = 0; j < h; j++) { /* sample j = samples 2j + 2j+1 */
+                    c[3 * j] = c[6 * j] + c[6 * j + 3];
+                    c[3 * j + 1] = c[6 * j + 1] + c[6 * j + 4];
+                    c[3 * j + 2] = c[6 * j + 2] + c[6 * j + 5];
+                }
+            c[0] *= inv;
+            c[1] *= inv;
+            c[2] *= inv;
+        }
+        if (rgb)
+            memcpy(rgb + 3 * i, c, 3 * sizeof(float));
+        if (rgba8) {
+            unsigned char *o = rgba8 + 4 * i;
+#ifdef PHONG__MS_VEC
+            if (!enc) {
+                phong__ms_to8(o, c[0], c[1], c[2]);
+            } else
+#endif
+            {
+                o[0] = phong__to8(c[0], enc);
+                o[1] = phong__to8(c[1], enc);
+                o[2] = phong__to8(c[2], enc);
+                o[3] = 255;
+            }
+        }
+        if (depth) {
+            float z = sd[i * s];
+            for (j = 1; j < s; j++)
+                z = sd[i * s + j] < z ? sd[i * s + j] : z;
+            depth[i] = z;
+        }
     }
 }
 
 PHONGDEF phong_error phong_target_resolve_rect(phong_target *t, int x0, int y0, int x1, int y1) {
-    size_t s;
-    float inv;
-    int x, y;
+    int y;
     if (!t || !phong__size_ok(t->width, t->height) || !phong__samples_ok(t))
         return PHONG_ERROR_INVALID_ARGUMENT;
     if (t->samples <= 1)
@@ -1883,11 +1976,15 @@ PHONGDEF phong_error phong_target_resolve_rect(phong_target *t, int x0, int y0, 
     y0 = y0 > 0 ? y0 : 0;
     x1 = x1 < t->width ? x1 : t->width;
     y1 = y1 < t->height ? y1 : t->height;
-    s = (size_t)t->samples;
-    inv = 1.0f / (float)t->samples;
-    for (y = y0; y < y1; y++)
-        for (x = x0; x < x1; x++)
-            phong__resolve_pixel(t, (size_t)y * (size_t)t->width + (size_t)x, s, inv);
+    for (y = y0; y < y1 && x0 < x1; y++) {
+        size_t i0 = (size_t)y * (size_t)t->width + (size_t)x0, n = (size_t)(x1 - x0);
+        if (t->samples == 4) /* one loop per count, the count a constant in each */
+            phong__resolve_run(t, i0, n, 4);
+        else if (t->samples == 8)
+            phong__resolve_run(t, i0, n, 8);
+        else
+            phong__resolve_run(t, i0, n, 16);
+    }
     return PHONG_OK;
 }
 
@@ -4387,7 +4484,7 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
  * centres, into a one-row scratch target; each passing sample takes its
  * pixel's colour. A target of one sample never comes here. */
 
-#define PHONG__MS_RUN   64  /* pixels shaded together into the scratch row */
+#define PHONG__MS_RUN   128 /* pixels shaded together into the scratch row */
 #define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
 
 /* One sample's walk over a triangle: rows [ys, ye), from ym below the middle vertex. */
@@ -4465,36 +4562,132 @@ static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, int
     phong__edge_step(right);
 }
 
-/* The pixels [p0, p1) of row y: each sample's depth test (bit k of mask[x -
- * p0] when sample k passes, its depth in z), then the span kernel on the
- * pixels with a passing sample into a scratch row, then the samples. tl is
- * tr with its reference pixel moved by -p0, so the kernel evaluates every
- * pixel's planes at the same offset from it, and so to the same bits. */
-PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__tri *tl,
-                             phong__span_fn span, const phong__ms_tri *m, int y, int p0, int p1) {
-    float z[PHONG__MS_RUN * PHONG_MAX_SAMPLES], rgb[3 * PHONG__MS_RUN];
-    unsigned mask[PHONG__MS_RUN];
-    phong_target *t = c->t, st;
-    phong__ctx sc;
-    const size_t ns = (size_t)m->n, row = (size_t)y * (size_t)t->width;
-    float *sd = t->sample_depth, fy = (float)(y - tr->iy);
-    int k, x, s0 = p1, s1 = p0;
-    for (x = p0; x < p1; x++)
-        mask[x - p0] = 0u;
-    for (k = 0; k < m->n; k++) {
-        int lo = m->xa[k] > p0 ? m->xa[k] : p0, hi = m->xb[k] < p1 ? m->xb[k] : p1;
-        float ox = (float)m->pat[2 * k] / 16.0f, oy = (float)m->pat[2 * k + 1] / 16.0f;
-        float zr = tr->z0 + tr->dzdy * (fy + oy);
-        for (x = lo; x < hi; x++) {
-            float zz = zr + tr->dzdx * ((float)(x - tr->ix) + ox);
-            zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
-            if (sd && c->depth_test && !(zz < sd[(row + (size_t)x) * ns + (size_t)k]))
-                continue;
-            mask[x - p0] |= 1u << k;
-            z[(size_t)(x - p0) * ns + (size_t)k] = zz;
-            s0 = x < s0 ? x : s0;
-            s1 = x >= s1 ? x + 1 : s1;
+
+/* What the depth test of one row's samples reads: per sample its depth at
+ * the reference pixel's column (zr) and x offset (ox), and its span. */
+typedef struct phong__ms_row {
+    float zr[PHONG_MAX_SAMPLES], ox[PHONG_MAX_SAMPLES];
+    int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
+    float dzdx;
+    int test, write;
+    /* the target's buffers (locals: byte stores could alias *t) */
+    float *sd, *srgb;
+    const float *depth, *crgb;
+    unsigned char *state;
+    float none[PHONG_MAX_SAMPLES]; /* the depths of a target without them */
+} phong__ms_row;
+
+/* The depth test of one pixel's n samples at column x (offset fx from the
+ * reference pixel) against d, their depths: bit k of the result set when
+ * sample k is covered (x in its span) and passes (always, without `test`);
+ * with `write` a passing sample's depth goes to out (d, or the samples of a
+ * cleared pixel), the others' d. The clamp is phong__span's (NaN to 0). */
+PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float *d, int dstep,
+                                             float *out, float fx, int x, int n, int allcov) {
+    unsigned mk = 0u;
+    int k;
+#ifdef PHONG__MS_VEC
+    const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
+    const phong__ms_i4 xv = {x, x, x, x}, all = {-1, -1, -1, -1};
+    for (k = 0; k < n; k += 4) {
+        phong__ms_f4 zr, ox, zz, dv = {d[0], d[0], d[0], d[0]};
+        phong__ms_i4 xa, xb, lt, pass;
+        memcpy(&zr, R->zr + k, 16);
+        memcpy(&ox, R->ox + k, 16);
+        memcpy(&xa, R->xa + k, 16);
+        memcpy(&xb, R->xb + k, 16);
+        if (dstep)
+            memcpy(&dv, d + k, 16);
+        zz = zr + R->dzdx * (fx + ox);
+        lt = zz < one;
+        zz = (phong__ms_f4)(((phong__ms_i4)zz & lt) | ((phong__ms_i4)one & ~lt));
+        zz = (phong__ms_f4)((phong__ms_i4)zz & (zz > zero));
+        pass = (allcov ? all : (xv >= xa) & (xv < xb)) & (R->test ? (phong__ms_i4)(zz < dv) : all);
+        if (R->write) {
+            phong__ms_f4 o = (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass));
+            memcpy(out + k, &o, 16);
+        } else if (out != d) {
+            memcpy(out + k, &dv, 16);
         }
+        mk |= phong__ms_bits(pass) << k;
+    }
+#else
+    for (k = 0; k < n; k++) {
+        float zz = R->zr[k] + R->dzdx * (fx + R->ox[k]), dk = d[dstep * k];
+        int pass;
+        zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
+        pass = (allcov || (x >= R->xa[k] && x < R->xb[k])) && (!R->test || zz < dk);
+        out[k] = R->write && pass ? zz : dk;
+        mk |= (unsigned)pass << k;
+    }
+#endif
+    return mk;
+}
+
+/* The depth test of pixel i (column x) of n samples; allcov: x is in every
+ * sample's span. A cleared pixel is tested against its depth, and gets its
+ * rgb in the samples that fail. */
+PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x, float fx, int n,
+                                              int allcov) {
+    const size_t ns = (size_t)n;
+    const unsigned full = (1u << n) - 1u;
+    unsigned mk;
+    int k;
+    if (R->state && !R->state[i]) { /* cleared: its samples are its rgb and depth */
+        float *out = R->sd ? R->sd + i * ns : R->none;
+        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, out, fx, x, n, allcov);
+        R->state[i] = 1; /* 2 later, when this triangle writes all its samples */
+        for (k = 0; k < n && mk != full; k++)
+            if (!(mk >> k & 1u))
+                memcpy(R->srgb + 3 * (i * ns + (size_t)k), R->crgb + 3 * i, 3 * sizeof(float));
+        return mk;
+    }
+    if (!R->sd)
+        return phong__ms_test(R, R->none, 1, R->none, fx, x, n, allcov);
+    return phong__ms_test(R, R->sd + i * ns, 1, R->sd + i * ns, fx, x, n, allcov);
+}
+
+/* phong__ms_run for n samples (a constant where inlined). */
+PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, phong__tri *tl,
+                                          phong__span_fn span, const phong__ms_tri *m, int y,
+                                          int p0, int p1, int n) {
+    float rgb[3 * PHONG__MS_RUN];
+    unsigned mask[PHONG__MS_RUN];
+    unsigned char rgba8[4 * PHONG__MS_RUN]; /* unused; it keeps the kernels' vector stores */
+    phong_target *t = c->t, st;
+    phong__ms_row R;
+    phong__ctx sc;
+    const size_t ns = (size_t)n, row = (size_t)y * (size_t)t->width;
+    const unsigned full = (1u << n) - 1u;
+    float *const srgb = t->sample_rgb, fy = (float)(y - tr->iy);
+    unsigned char *const state = t->sample_state;
+    const int ix = tr->ix;
+    int k, x, s0 = p1, s1 = p0, in0 = p0, in1 = p1; /* [in0, in1): in every sample's span */
+    long written = 0;
+    for (k = 0; k < n; k++) {
+        R.ox[k] = (float)m->pat[2 * k] / 16.0f;
+        R.zr[k] = tr->z0 + tr->dzdy * (fy + (float)m->pat[2 * k + 1] / 16.0f);
+        R.xa[k] = m->xa[k];
+        R.xb[k] = m->xb[k];
+        R.none[k] = 1.0f;
+        in0 = m->xa[k] > in0 ? m->xa[k] : in0;
+        in1 = m->xb[k] < in1 ? m->xb[k] : in1;
+    }
+    R.dzdx = tr->dzdx;
+    R.sd = t->sample_depth;
+    R.srgb = srgb;
+    R.depth = t->depth;
+    R.crgb = t->rgb;
+    R.state = state;
+    R.test = R.sd && c->depth_test;
+    R.write = R.sd && c->depth_write;
+    for (x = p0; x < p1; x++) {
+        const size_t i = row + (size_t)x;
+        const unsigned mk = x >= in0 && x < in1 ? phong__ms_pixel(&R, i, x, (float)(x - ix), n, 1)
+                                                : phong__ms_pixel(&R, i, x, (float)(x - ix), n, 0);
+        mask[x - p0] = mk;
+        s0 = mk && x < s0 ? x : s0;
+        s1 = mk ? x + 1 : s1;
     }
     if (s0 >= s1)
         return;
@@ -4502,22 +4695,59 @@ PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__tri *tl
     st.width = PHONG__MS_RUN;
     st.height = 1;
     st.rgb = rgb;
+    st.rgba8 = rgba8;
     sc = *c;
     sc.t = &st;
     sc.row0 = y;
-    tl->ix = tr->ix - p0;
+    tl->ix = ix - p0;
     span(&sc, tl, y, s0 - p0, s1 - p0);
     for (x = s0; x < s1; x++) {
         const float *col = rgb + 3 * (x - p0);
-        size_t i = (row + (size_t)x) * ns;
-        for (k = 0; k < m->n; k++)
-            if (mask[x - p0] >> k & 1u) {
-                memcpy(t->sample_rgb + 3 * (i + (size_t)k), col, 3 * sizeof(float));
-                if (sd && c->depth_write)
-                    sd[i + (size_t)k] = z[(size_t)(x - p0) * ns + (size_t)k];
-                c->pixels++;
+        float *o = srgb + 3 * (row + (size_t)x) * ns;
+        const unsigned mk = mask[x - p0];
+        if (state && mk)
+            state[row + (size_t)x] = mk == full ? 2 : 1; /* 2: all samples alike */
+        if (mk == full) {
+#ifdef PHONG__MS_VEC
+            /* four samples are three vectors: r g b r, g b r g, b r g b */
+            const phong__ms_f4 v0 = {col[0], col[1], col[2], col[0]};
+            const phong__ms_f4 v1 = {col[1], col[2], col[0], col[1]};
+            const phong__ms_f4 v2 = {col[2], col[0], col[1], col[2]};
+            for (k = 0; k < n; k += 4) {
+                memcpy(o + 3 * k, &v0, 16);
+                memcpy(o + 3 * k + 4, &v1, 16);
+                memcpy(o + 3 * k + 8, &v2, 16);
+            }
+#else
+            for (k = 0; k < n; k++)
+                memcpy(o + 3 * k, col, 3 * sizeof(float));
+#endif
+            written += n;
+            continue;
+        }
+        for (k = 0; k < n; k++)
+            if (mk >> k & 1u) {
+                memcpy(o + 3 * k, col, 3 * sizeof(float));
+                written++;
             }
     }
+    c->pixels += written;
+}
+
+/* The pixels [p0, p1) of row y: each sample's depth test (its depth is
+ * written then), the span kernel on the pixels with a passing sample into a
+ * scratch row, then the passing samples take their pixel's colour. tl is tr
+ * with its reference pixel moved by -p0, so the kernel evaluates every
+ * pixel's planes at the same offset from it as in place, and so to the
+ * same bits. */
+PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__tri *tl,
+                             phong__span_fn span, const phong__ms_tri *m, int y, int p0, int p1) {
+    if (m->n == 4) /* the count a constant in each */
+        phong__ms_run_n(c, tr, tl, span, m, y, p0, p1, 4);
+    else if (m->n == 8)
+        phong__ms_run_n(c, tr, tl, span, m, y, p0, p1, 8);
+    else
+        phong__ms_run_n(c, tr, tl, span, m, y, p0, p1, 16);
 }
 
 /* phong__raster for a multisampled target: the same triangle, covered per

@@ -14,7 +14,11 @@
  *
  *   bench --seg 64 --w 1024 --h 1024 --mode phong --frames 50 [--warmup 3]
  *         [--spot] [--point] [--threads T] [--tiles N] [--maxms T] [--check]
- *         [--noextra] [--out f.ppm]
+ *         [--noextra] [--samples S] [--out f.ppm]
+ *
+ * --samples S (1, 4, 8 or 16; default 1) multisamples the target: a frame is
+ * then clear + draw + phong_target_resolve (each band resolved after it is
+ * rasterized, with threads).
  *
  * Output, one line each:
  *   RESULT   as the peer's: median/min/max ms per frame, covered pixels (any
@@ -250,6 +254,8 @@ static void run_share(pool *p, int id) {
         int y0 = k * bh, y1 = y0 + bh < p->t->height ? y0 + bh : p->t->height;
         phong_target_clear_rect(p->t, 0, y0, p->t->width, y1, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
         e = phong_job_tile(p->job, k);
+        if (e == PHONG_OK && p->t->samples > 1)
+            e = phong_target_resolve_rect(p->t, 0, y0, p->t->width, y1);
     }
     p->err[id] = e;
 }
@@ -323,7 +329,8 @@ static phong_error frame(pool *p, phong_target *t, const scene *s, unsigned flag
         r.scratch = bench_scratch[0];
         r.scratch_bytes = bench_scratch_bytes;
         phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
-        return phong_draw(t, &s->mesh, &s->mat, &s->env, &r, NULL);
+        e = phong_draw(t, &s->mesh, &s->mat, &s->env, &r, NULL);
+        return e == PHONG_OK && t->samples > 1 ? phong_target_resolve(t) : e;
     }
     d = band_desc(p, t);
     e = phong_job_begin(&p->job, t, &s->mesh, &s->mat, &s->env, &r, &d);
@@ -381,7 +388,7 @@ static const cli bench_cli = {
     "bench",
     "usage: bench [--seg N] [--w W] [--h H] [--mode flat|gouraud|phong] [--frames K]\n"
     "             [--warmup N] [--spot] [--point] [--threads T] [--tiles N] [--maxms T]\n"
-    "             [--check] [--noextra] [--out FILE.ppm]\n",
+    "             [--check] [--noextra] [--samples S] [--out FILE.ppm]\n",
     "Times phong.h on the peer benchmarks' scene: a plastic UV sphere of N segments\n"
     "filling 80% of the image height, a directional light, local viewer, back faces\n"
     "culled, RGBA8 + depth; a frame is a clear and one draw. Prints the peer's RESULT\n"
@@ -402,12 +409,14 @@ static const cli bench_cli = {
     "  --maxms T     stop timing after T ms in all (default: no limit)\n"
     "  --check       check that T threads give the pixels of one\n"
     "  --noextra     skip the GENERIC, SPLIT and FLOOR lines\n"
+    "  --samples S   samples a pixel: 1, 4, 8 or 16 (default 1); a frame then ends\n"
+    "                with phong_target_resolve\n"
     "  --out FILE    write the last frame as a PPM\n"
     "  -h, --help    print this help and exit\n"};
 
 int main(int argc, char **argv) {
     int seg = 64, w = 1024, h = 1024, frames = 50, warm = 3, spot = 0, point = 0, threads = 1;
-    int tiles = 0, check = 0, extra = 1, i, n;
+    int tiles = 0, check = 0, extra = 1, samples = 1, i, n;
     double maxms = 1e30, *ft;
     const char *mode = "gouraud", *out = NULL;
     phong_shading shading;
@@ -454,7 +463,12 @@ int main(int argc, char **argv) {
             check = 1;
         else if (!strcmp(a, "--noextra"))
             extra = 0;
-        else
+        else if (!strcmp(a, "--samples")) {
+            const char *v = cli_value(&bench_cli, argc, argv, &i);
+            samples = cli_int(&bench_cli, a, v, 1, 16);
+            if (samples != 1 && samples != 4 && samples != 8 && samples != 16)
+                cli_bad_value(&bench_cli, a, v, "1, 4, 8 or 16");
+        } else
             cli_unknown(&bench_cli, a);
     }
     shading = PHONG_SHADING_PHONG;
@@ -472,7 +486,7 @@ int main(int argc, char **argv) {
     e = scene_make(&s, seg, w, h, shading, spot, point);
     if (e != PHONG_OK)
         die("scene", e);
-    e = phong_target_create(&t, w, h, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
+    e = phong_target_create_samples(&t, w, h, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, samples);
     if (e != PHONG_OK)
         die("target", e);
     bench_scratch_bytes = phong_draw_scratch_bytes(&s.mesh, s.env.light_count);
@@ -497,6 +511,8 @@ int main(int argc, char **argv) {
     cracks = count_cracks(&t);
     snprintf(who, sizeof who, "phong%s%s%s%s%s", spot || point ? "[" : "", spot ? "spot" : "",
              spot && point ? "," : "", point ? "point" : "", spot || point ? "]" : "");
+    if (samples > 1) /* a field of the RESULT line of its own, after the name */
+        snprintf(who + strlen(who), sizeof who - strlen(who), " samples=%d", samples);
     {
         double mn = 1e30, mx = 0.0, med;
         for (i = 0; i < n; i++) {

@@ -135,9 +135,30 @@ static int64_t sample_y(int py, int k, int n) {
     return (int64_t)py * SUB + SUB / 2 + 16 * pattern(n)[2 * k + 1];
 }
 
+/* Sample k of pixel (px, py), red: a cleared pixel's samples are its rgb (see sample_state). */
 static float sample_red(const phong_target *t, int px, int py, int k) {
-    return t->sample_rgb[3 * (((size_t)py * (size_t)t->width + (size_t)px) * (size_t)t->samples +
-                              (size_t)k)];
+    size_t i = (size_t)py * (size_t)t->width + (size_t)px;
+    if (t->sample_state && !t->sample_state[i])
+        return t->rgb[3 * i];
+    return t->sample_rgb[3 * (i * (size_t)t->samples + (size_t)k)];
+}
+
+/* The samples of two targets of one size are the same bits: the same pixels cleared, and the
+ * same samples elsewhere. */
+static void assert_same_samples(const phong_target *a, const phong_target *b) {
+    size_t i, np = (size_t)a->width * (size_t)a->height, ns = (size_t)a->samples;
+    for (i = 0; i < np; i++) {
+        int live = !a->sample_state || a->sample_state[i];
+        if (a->sample_state && b->sample_state)
+            assert_int_equal(a->sample_state[i] != 0, b->sample_state[i] != 0);
+        if (!live)
+            continue;
+        assert_memory_equal(a->sample_rgb + 3 * i * ns, b->sample_rgb + 3 * i * ns,
+                            3 * ns * sizeof(float));
+        if (a->sample_depth)
+            assert_memory_equal(a->sample_depth + i * ns, b->sample_depth + i * ns,
+                                ns * sizeof(float));
+    }
 }
 
 /* Draws triangle v in colour 1 on 0 and checks every sample against ref_in; returns the count. */
@@ -570,6 +591,8 @@ static void test_centre_shading_bits(void **state) {
                     const float *p = a.rgb + 3 * (y * 40 + x);
                     const float *sm = b.sample_rgb + 3 * (size_t)(y * 40 + x) * (size_t)n;
                     int cov = 0;
+                    if (!b.sample_state[y * 40 + x])
+                        continue; /* no sample drawn */
                     for (k = 0; k < n; k++) {
                         if (sm[3 * k] < 0.0f)
                             continue;
@@ -670,8 +693,7 @@ static void test_jobs_match_draw(void **state) {
             phong_job_end(job[j], &sb);
         assert_int_equal(sa.pixels, sb.pixels);
         assert_true(sa.pixels > 0);
-        assert_memory_equal(a.sample_rgb, b.sample_rgb, (size_t)(W * H * n * 3) * sizeof(float));
-        assert_memory_equal(a.sample_depth, b.sample_depth, (size_t)(W * H * n) * sizeof(float));
+        assert_same_samples(&a, &b);
         assert_memory_equal(a.rgb, b.rgb, (size_t)(W * H * 3) * sizeof(float));
         assert_memory_equal(a.rgba8, b.rgba8, (size_t)(W * H * 4));
         assert_memory_equal(a.depth, b.depth, (size_t)(W * H) * sizeof(float));
