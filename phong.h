@@ -639,18 +639,18 @@ typedef struct phong_target {
     float *depth;
     int srgb; /* nonzero: rgba8 stores sRGB-encoded colour */
     /* Multisampling (see MULTISAMPLING in the manual). samples 0 or 1: the
-     * plain target above, the two pointers unused. 4, 8 or 16: draws write
-     * only the samples, and phong_target_resolve turns them into rgb, rgba8
-     * and depth. Sample k of pixel (x, y) is element (y * width + x) *
-     * samples + k: 3 floats (linear RGB) in sample_rgb, 1 in sample_depth
-     * (NULL: no depth test). Any other count is PHONG_ERROR_INVALID_ARGUMENT.
-     * sample_state (optional, one byte a pixel; it needs rgb, and depth when
-     * sample_depth is there) makes clears lazy: a clear writes the pixel's
-     * rgb, rgba8 and depth and state 0 ("cleared": every sample is the
-     * pixel's rgb and depth), the first draw to reach the pixel copies them
-     * into its samples and sets 1, and the resolve skips cleared pixels.
-     * Without it, a clear writes every sample and the resolve reads every
-     * pixel. */
+     * plain target above, the pointers below unused. 4, 8 or 16: draws write
+     * samples, and phong_target_resolve turns them into rgb, rgba8 and depth.
+     * Sample k of pixel (x, y) is element (y * width + x) * samples + k: 3
+     * floats (linear RGB) in sample_rgb, 1 in sample_depth (NULL: no depth
+     * test). sample_state, a byte a pixel, says where a pixel's samples are:
+     * 0 cleared (each is the pixel's rgb and depth, as the clear wrote them),
+     * 2 alike (one triangle wrote them all: colour the pixel's rgb and rgba8,
+     * depths in sample_depth, their minimum in depth), 1 in sample_rgb and
+     * sample_depth. A draw keeps rgb, rgba8 and depth final for states 0 and
+     * 2; the resolve works out state 1. So a multisampled target needs rgb
+     * and sample_state, and depth with sample_depth. Any other sample count
+     * is PHONG_ERROR_INVALID_ARGUMENT. */
     int samples;
     float *sample_rgb;
     float *sample_depth;
@@ -671,21 +671,21 @@ PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, i
 
 /* The multisample counts: 1 (none), 4, 8, 16. */
 #define PHONG_MAX_SAMPLES 16
-/* phong_target_create with `samples` samples a pixel: also allocates
- * sample_rgb and sample_state (and rgb, which sample_state needs, even when
- * buffers lacks PHONG_BUFFER_RGB), and sample_depth when buffers has
- * PHONG_BUFFER_DEPTH. samples
- * 0 or 1 is phong_target_create; a count other than 0, 1, 4, 8, 16 is
+/* phong_target_create with `samples` samples a pixel: also allocates rgb
+ * (even when buffers lacks PHONG_BUFFER_RGB), sample_rgb and sample_state,
+ * and sample_depth when buffers has PHONG_BUFFER_DEPTH. samples 0 or 1 is
+ * phong_target_create; a count other than 0, 1, 4, 8, 16 is
  * PHONG_ERROR_INVALID_ARGUMENT (and *t zeroed). */
 PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int height,
                                                  unsigned buffers, int samples);
 /* Resolves the samples of pixels [x0, x1) x [y0, y1) (clamped to the target)
  * into rgb, rgba8 and depth, those that exist: colour is the mean of the
  * samples in linear light (a box filter; then saturated and, with srgb set,
- * sRGB-encoded for rgba8), depth the nearest sample's. Nothing to do (PHONG_OK)
- * for a target of one sample. PHONG_ERROR_INVALID_ARGUMENT for a NULL t, a
- * bad sample count or sample_rgb NULL. The rect form is for tiles: resolve
- * a tile after its phong_job_tile calls, on the same thread. */
+ * sRGB-encoded for rgba8), depth the nearest sample's. Only pixels of state
+ * 1 have work to do. Nothing to do (PHONG_OK) for a target of one sample.
+ * PHONG_ERROR_INVALID_ARGUMENT for a NULL t or a multisampled target without
+ * the buffers it needs. The rect form is for tiles: resolve a tile after its
+ * phong_job_tile calls, on the same thread. */
 PHONGDEF phong_error phong_target_resolve(phong_target *t);
 PHONGDEF phong_error phong_target_resolve_rect(phong_target *t, int x0, int y0, int x1, int y1);
 /* Offset of sample k of a `samples`-sample pixel from the pixel centre, in
@@ -1715,12 +1715,11 @@ PHONG__FN const signed char *phong__ms_pattern(int samples) {
 }
 
 /* The target's sample set-up is usable: 0 or 1 sample, or a pattern's count
- * with its colour samples present, and with a state buffer the buffers
- * that hold a cleared pixel's samples. */
+ * with the buffers that hold its samples. */
 PHONG__FN int phong__samples_ok(const phong_target *t) {
     return t->samples == 0 || t->samples == 1 ||
            (phong__ms_pattern(t->samples) != NULL && t->sample_rgb != NULL &&
-            (!t->sample_state || (t->rgb && (t->depth || !t->sample_depth))));
+            t->sample_state != NULL && t->rgb != NULL && (t->depth || !t->sample_depth));
 }
 
 PHONGDEF phong_error phong_sample_offset(int samples, int k, int *dx16, int *dy16) {
@@ -1774,32 +1773,6 @@ static inline unsigned char phong__to8(float c, int srgb) {
     return (unsigned char)(c * 255.0f + 0.5f);
 }
 
-/* The samples of n pixels from pixel i0: with a state buffer, state 0 (the
- * pixel's rgb and depth hold its samples until a draw reaches it), else
- * every sample. */
-PHONG__FN void phong__clear_samples(phong_target *t, size_t i0, size_t n, phong_vec3 color,
-                                    float depth) {
-    const size_t s = (size_t)t->samples;
-    size_t i;
-    if (t->sample_state && phong__samples_ok(t)) {
-        memset(t->sample_state + i0, 0, n);
-        return;
-    }
-    if (t->sample_rgb) {
-        float *o = t->sample_rgb + 3 * i0 * s;
-        for (i = 0; i < n * s; i++) {
-            o[3 * i] = color.x;
-            o[3 * i + 1] = color.y;
-            o[3 * i + 2] = color.z;
-        }
-    }
-    if (t->sample_depth) {
-        float *o = t->sample_depth + i0 * s;
-        for (i = 0; i < n * s; i++)
-            o[i] = depth;
-    }
-}
-
 /* Fills n pixels from pixel i0 of every buffer t has. */
 PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3 color,
                                 float depth) {
@@ -1834,8 +1807,8 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
         for (i = 0; i < n; i++)
             o[i] = depth;
     }
-    if (t->samples > 1)
-        phong__clear_samples(t, i0, n, color, depth);
+    if (t->samples > 1 && phong__samples_ok(t)) /* the samples are the pixel's rgb and depth */
+        memset(t->sample_state + i0, 0, n);
 }
 
 PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
@@ -1863,54 +1836,14 @@ PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth)
         phong_target_clear_rect(t, 0, 0, t->width, t->height, color, depth);
 }
 
-#if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
-#define PHONG__MS_VEC 1 /* four samples at a time in vector extensions */
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
-typedef float phong__ms_f4 __attribute__((vector_size(16)));
-typedef int32_t phong__ms_i4 __attribute__((vector_size(16)));
-
-/* The lanes of a mask as bits 0-3. */
-static inline unsigned phong__ms_bits(phong__ms_i4 m) {
-#if defined(__SSE__)
-    return (unsigned)_mm_movemask_ps((__m128)m);
-#else
-    return (unsigned)((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
-#endif
-}
-
-/* rgb (+ alpha 1) saturated (NaN to 0) and rounded to 8 bits, as phong__to8
- * without sRGB, into o[0..3]. */
-static inline void phong__ms_to8(unsigned char *o, float r, float g, float b) {
-    const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
-    phong__ms_f4 c = {r, g, b, 1.0f};
-    phong__ms_i4 lt = c < one, q;
-    int k;
-    c = (phong__ms_f4)(((phong__ms_i4)c & lt) | ((phong__ms_i4)one & ~lt));
-    c = (phong__ms_f4)((phong__ms_i4)c & (c > zero));
-    q = __builtin_convertvector(c * 255.0f + 0.5f, phong__ms_i4);
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    {
-        uint32_t w = (uint32_t)q[0] | (uint32_t)q[1] << 8 | (uint32_t)q[2] << 16 | 0xff000000u;
-        (void)k;
-        memcpy(o, &w, 4);
-    }
-#else
-    for (k = 0; k < 4; k++)
-        o[k] = (unsigned char)q[k];
-#endif
-}
-#endif
 
 /* The resolve of pixels [i0, i0 + n) with s samples (a power of two, a
  * constant where inlined): colour the mean in linear light, depth the
- * nearest sample's. The sum is pairwise in sample order, so the mean of
- * equal samples is that value exactly (and a pixel whose samples one
- * triangle wrote alike, state 2, is its sample 0), and a pixel's bits do
- * not depend on the rectangle resolved. Cleared pixels are skipped: their
- * buffers hold the clear. The buffers are in locals: a byte store could
- * alias *t. */
+ * nearest sample's, for the pixels of state 1 (those of 0 and 2 are
+ * resolved already). The sum is pairwise in sample order, so the mean of
+ * equal samples is that value exactly, as state 2 has it, and a pixel's
+ * bits do not depend on the rectangle resolved. The buffers are in locals:
+ * a byte store could alias *t. */
 PHONG__ALWAYS_INLINE void phong__resolve_run(const phong_target *t, size_t i0, size_t n, size_t s) {
     const unsigned char *const st = t->sample_state;
     const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
@@ -1918,44 +1851,34 @@ PHONG__ALWAYS_INLINE void phong__resolve_run(const phong_target *t, size_t i0, s
     unsigned char *const rgba8 = t->rgba8;
     const int enc = t->srgb;
     const float inv = 1.0f / (float)s; /* exact */
-    size_t i, j, h;
-    for (i = i0; i < i0 + n; i++) {
+    size_t i = i0, j, h;
+    while (i < i0 + n) {
         float c[3 * PHONG_MAX_SAMPLES];
-        if (st && st[i] == 0) {
-            uint64_t eight = 1;
-            while (i + 8 < i0 + n && (memcpy(&eight, st + i + 1, 8), eight == 0))
-                i += 8; /* a run of cleared pixels, eight at a time */
+        uint64_t eight;
+        if (i + 8 <= i0 + n && (memcpy(&eight, st + i, 8), !(eight & 0x0101010101010101u))) {
+            i += 8; /* eight pixels of state 0 or 2 */
             continue;
         }
-        if (st && st[i] == 2) {
-            memcpy(c, srgb + 3 * i * s, 3 * sizeof(float));
-        } else {
-            memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
-            for (h = s / 2; h > 0; h /= 2)
-                for (j = 0; j < h; j++) { /* sample j = samples 2j + 2j+1 */
-                    c[3 * j] = c[6 * j] + c[6 * j + 3];
-                    c[3 * j + 1] = c[6 * j + 1] + c[6 * j + 4];
-                    c[3 * j + 2] = c[6 * j + 2] + c[6 * j + 5];
-                }
-            c[0] *= inv;
-            c[1] *= inv;
-            c[2] *= inv;
+        if (st[i] != 1) {
+            i++;
+            continue;
         }
-        if (rgb)
-            memcpy(rgb + 3 * i, c, 3 * sizeof(float));
-        if (rgba8) {
-            unsigned char *o = rgba8 + 4 * i;
-#ifdef PHONG__MS_VEC
-            if (!enc) {
-                phong__ms_to8(o, c[0], c[1], c[2]);
-            } else
-#endif
-            {
-                o[0] = phong__to8(c[0], enc);
-                o[1] = phong__to8(c[1], enc);
-                o[2] = phong__to8(c[2], enc);
-                o[3] = 255;
+        memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
+        for (h = s / 2; h > 0; h /= 2)
+            for (j = 0; j < h; j++) { /* sample j = samples 2j + 2j+1 */
+                c[3 * j] = c[6 * j] + c[6 * j + 3];
+                c[3 * j + 1] = c[6 * j + 1] + c[6 * j + 4];
+                c[3 * j + 2] = c[6 * j + 2] + c[6 * j + 5];
             }
+        c[0] *= inv;
+        c[1] *= inv;
+        c[2] *= inv;
+        memcpy(rgb + 3 * i, c, 3 * sizeof(float));
+        if (rgba8) {
+            rgba8[4 * i] = phong__to8(c[0], enc);
+            rgba8[4 * i + 1] = phong__to8(c[1], enc);
+            rgba8[4 * i + 2] = phong__to8(c[2], enc);
+            rgba8[4 * i + 3] = 255;
         }
         if (depth) {
             float z = sd[i * s];
@@ -1963,6 +1886,7 @@ PHONG__ALWAYS_INLINE void phong__resolve_run(const phong_target *t, size_t i0, s
                 z = sd[i * s + j] < z ? sd[i * s + j] : z;
             depth[i] = z;
         }
+        i++;
     }
 }
 
@@ -4484,7 +4408,7 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
  * centres, into a one-row scratch target; each passing sample takes its
  * pixel's colour. A target of one sample never comes here. */
 
-#define PHONG__MS_RUN   128 /* pixels shaded together into the scratch row */
+#define PHONG__MS_RUN   256 /* pixels depth tested, then shaded, together */
 #define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
 
 /* One sample's walk over a triangle: rows [ys, ye), from ym below the middle vertex. */
@@ -4563,106 +4487,147 @@ static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, int
 }
 
 
+#if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
+#define PHONG__MS_VEC 1 /* four samples at a time in vector extensions */
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+typedef float phong__ms_f4 __attribute__((vector_size(16)));
+typedef int32_t phong__ms_i4 __attribute__((vector_size(16)));
+
+/* The lanes of a mask as bits 0-3. */
+static inline unsigned phong__ms_bits(phong__ms_i4 m) {
+#if defined(__SSE__)
+    return (unsigned)_mm_movemask_ps((__m128)m);
+#else
+    return (unsigned)((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+#endif
+}
+
+#endif
+
 /* What the depth test of one row's samples reads: per sample its depth at
- * the reference pixel's column (zr) and x offset (ox), and its span. */
+ * the reference pixel's column (zr) and x offset (ox), and its span; the
+ * target's buffers, in locals (byte stores could alias *t). */
 typedef struct phong__ms_row {
     float zr[PHONG_MAX_SAMPLES], ox[PHONG_MAX_SAMPLES];
     int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
     float dzdx;
     int test, write;
-    /* the target's buffers (locals: byte stores could alias *t) */
-    float *sd, *srgb;
-    const float *depth, *crgb;
+    float *sd, *srgb, *depth;
+    const float *rgb;
     unsigned char *state;
-    float none[PHONG_MAX_SAMPLES]; /* the depths of a target without them */
+    float none[PHONG_MAX_SAMPLES]; /* the sample depths of a target without them */
 } phong__ms_row;
 
 /* The depth test of one pixel's n samples at column x (offset fx from the
- * reference pixel) against d, their depths: bit k of the result set when
- * sample k is covered (x in its span) and passes (always, without `test`);
- * with `write` a passing sample's depth goes to out (d, or the samples of a
- * cleared pixel), the others' d. The clamp is phong__span's (NaN to 0). */
+ * reference pixel) against d, their depths (all d[0] when dstep is 0): bit
+ * k of the result set when sample k is covered (x in its span, always with
+ * allcov) and passes (always, without `test`). out receives the samples'
+ * depths afterwards (a passing one's with `write`, else d's), *zmin their
+ * minimum. The clamp is phong__span's (NaN to 0). */
 PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float *d, int dstep,
-                                             float *out, float fx, int x, int n, int allcov) {
+                                             float *out, float fx, int x, int n, int allcov,
+                                             float *zmin) {
     unsigned mk = 0u;
     int k;
 #ifdef PHONG__MS_VEC
     const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
     const phong__ms_i4 xv = {x, x, x, x}, all = {-1, -1, -1, -1};
+    phong__ms_f4 mn = one;
     for (k = 0; k < n; k += 4) {
-        phong__ms_f4 zr, ox, zz, dv = {d[0], d[0], d[0], d[0]};
+        phong__ms_f4 zr, ox, zz, o, dv = {d[0], d[0], d[0], d[0]};
         phong__ms_i4 xa, xb, lt, pass;
         memcpy(&zr, R->zr + k, 16);
         memcpy(&ox, R->ox + k, 16);
-        memcpy(&xa, R->xa + k, 16);
-        memcpy(&xb, R->xb + k, 16);
         if (dstep)
             memcpy(&dv, d + k, 16);
         zz = zr + R->dzdx * (fx + ox);
         lt = zz < one;
         zz = (phong__ms_f4)(((phong__ms_i4)zz & lt) | ((phong__ms_i4)one & ~lt));
         zz = (phong__ms_f4)((phong__ms_i4)zz & (zz > zero));
-        pass = (allcov ? all : (xv >= xa) & (xv < xb)) & (R->test ? (phong__ms_i4)(zz < dv) : all);
-        if (R->write) {
-            phong__ms_f4 o = (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass));
-            memcpy(out + k, &o, 16);
-        } else if (out != d) {
-            memcpy(out + k, &dv, 16);
+        pass = R->test ? (phong__ms_i4)(zz < dv) : all;
+        if (!allcov) {
+            memcpy(&xa, R->xa + k, 16);
+            memcpy(&xb, R->xb + k, 16);
+            pass &= (xv >= xa) & (xv < xb);
         }
+        o = R->write ? (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass)) : dv;
+        memcpy(out + k, &o, 16);
+        lt = o < mn;
+        mn = (phong__ms_f4)(((phong__ms_i4)o & lt) | ((phong__ms_i4)mn & ~lt));
         mk |= phong__ms_bits(pass) << k;
     }
+#if defined(__SSE__)
+    {
+        __m128 a = (__m128)mn;
+        a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
+        a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
+        *zmin = _mm_cvtss_f32(a);
+    }
 #else
+    mn[0] = mn[1] < mn[0] ? mn[1] : mn[0];
+    mn[2] = mn[3] < mn[2] ? mn[3] : mn[2];
+    *zmin = mn[2] < mn[0] ? mn[2] : mn[0];
+#endif
+#else
+    float mn = 1.0f;
     for (k = 0; k < n; k++) {
         float zz = R->zr[k] + R->dzdx * (fx + R->ox[k]), dk = d[dstep * k];
         int pass;
         zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
         pass = (allcov || (x >= R->xa[k] && x < R->xb[k])) && (!R->test || zz < dk);
         out[k] = R->write && pass ? zz : dk;
+        mn = out[k] < mn ? out[k] : mn;
         mk |= (unsigned)pass << k;
     }
+    *zmin = mn;
 #endif
     return mk;
 }
 
-/* The depth test of pixel i (column x) of n samples; allcov: x is in every
- * sample's span. A cleared pixel is tested against its depth, and gets its
- * rgb in the samples that fail. */
+/* The depth test of pixel i (column x) of n samples (allcov: x is in every
+ * sample's span), and its new state: 2 when every sample passed (its depth
+ * the samples' minimum; the kernel writes its colour), else 1 when some
+ * did, the colour of a pixel of state 0 or 2, its rgb, copied first into
+ * the samples that failed. A cleared pixel is tested against its depth. */
 PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x, float fx, int n,
                                               int allcov) {
     const size_t ns = (size_t)n;
-    const unsigned full = (1u << n) - 1u;
+    const unsigned full = (1u << n) - 1u, st = R->state[i];
+    float *out = R->sd ? R->sd + i * ns : R->none, zmin;
     unsigned mk;
     int k;
-    if (R->state && !R->state[i]) { /* cleared: its samples are its rgb and depth */
-        float *out = R->sd ? R->sd + i * ns : R->none;
-        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, out, fx, x, n, allcov);
-        R->state[i] = 1; /* 2 later, when this triangle writes all its samples */
-        for (k = 0; k < n && mk != full; k++)
-            if (!(mk >> k & 1u))
-                memcpy(R->srgb + 3 * (i * ns + (size_t)k), R->crgb + 3 * i, 3 * sizeof(float));
-        return mk;
+    if (st == 0)
+        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, out, fx, x, n, allcov, &zmin);
+    else
+        mk = phong__ms_test(R, out, 1, out, fx, x, n, allcov, &zmin);
+    if (mk == full) {
+        R->state[i] = 2;
+        if (R->sd)
+            R->depth[i] = zmin;
+    } else if (mk) {
+        if (st != 1) /* the others take the pixel's colour after the kernel */
+            for (k = 0; k < n; k++)
+                if (!(mk >> k & 1u))
+                    memcpy(R->srgb + 3 * (i * ns + (size_t)k), R->rgb + 3 * i, 3 * sizeof(float));
+        R->state[i] = 1;
     }
-    if (!R->sd)
-        return phong__ms_test(R, R->none, 1, R->none, fx, x, n, allcov);
-    return phong__ms_test(R, R->sd + i * ns, 1, R->sd + i * ns, fx, x, n, allcov);
+    return mk;
 }
 
 /* phong__ms_run for n samples (a constant where inlined). */
-PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, phong__tri *tl,
-                                          phong__span_fn span, const phong__ms_tri *m, int y,
-                                          int p0, int p1, int n) {
-    float rgb[3 * PHONG__MS_RUN];
+PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
+                                          const phong__ms_tri *m, int y, int p0, int p1, int n) {
     unsigned mask[PHONG__MS_RUN];
-    unsigned char rgba8[4 * PHONG__MS_RUN]; /* unused; it keeps the kernels' vector stores */
-    phong_target *t = c->t, st;
+    phong_target *t = c->t, view;
     phong__ms_row R;
-    phong__ctx sc;
+    phong__ctx vc;
     const size_t ns = (size_t)n, row = (size_t)y * (size_t)t->width;
     const unsigned full = (1u << n) - 1u;
-    float *const srgb = t->sample_rgb, fy = (float)(y - tr->iy);
-    unsigned char *const state = t->sample_state;
-    const int ix = tr->ix;
-    int k, x, s0 = p1, s1 = p0, in0 = p0, in1 = p1; /* [in0, in1): in every sample's span */
+    const float fy = (float)(y - tr->iy);
+    int k, x, in0 = p0, in1 = p1; /* [in0, in1): in every sample's span */
+    int nfull = 0, nzero = 0;
     long written = 0;
     for (k = 0; k < n; k++) {
         R.ox[k] = (float)m->pat[2 * k] / 16.0f;
@@ -4675,79 +4640,69 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, p
     }
     R.dzdx = tr->dzdx;
     R.sd = t->sample_depth;
-    R.srgb = srgb;
+    R.srgb = t->sample_rgb;
     R.depth = t->depth;
-    R.crgb = t->rgb;
-    R.state = state;
+    R.rgb = t->rgb;
+    R.state = t->sample_state;
     R.test = R.sd && c->depth_test;
     R.write = R.sd && c->depth_write;
     for (x = p0; x < p1; x++) {
         const size_t i = row + (size_t)x;
-        const unsigned mk = x >= in0 && x < in1 ? phong__ms_pixel(&R, i, x, (float)(x - ix), n, 1)
-                                                : phong__ms_pixel(&R, i, x, (float)(x - ix), n, 0);
+        const unsigned mk = x >= in0 && x < in1
+                                ? phong__ms_pixel(&R, i, x, (float)(x - tr->ix), n, 1)
+                                : phong__ms_pixel(&R, i, x, (float)(x - tr->ix), n, 0);
         mask[x - p0] = mk;
-        s0 = mk && x < s0 ? x : s0;
-        s1 = mk ? x + 1 : s1;
+        nfull += mk == full;
+        nzero += mk == 0u;
     }
-    if (s0 >= s1)
-        return;
-    memset(&st, 0, sizeof st);
-    st.width = PHONG__MS_RUN;
-    st.height = 1;
-    st.rgb = rgb;
-    st.rgba8 = rgba8;
-    sc = *c;
-    sc.t = &st;
-    sc.row0 = y;
-    tl->ix = ix - p0;
-    span(&sc, tl, y, s0 - p0, s1 - p0);
-    for (x = s0; x < s1; x++) {
-        const float *col = rgb + 3 * (x - p0);
-        float *o = srgb + 3 * (row + (size_t)x) * ns;
+    /* the kernel shades the runs of pixels some sample passed, in place: rgb
+     * and rgba8, no depth (the samples have theirs) */
+    memset(&view, 0, sizeof view);
+    view.width = t->width;
+    view.height = t->height;
+    view.rgb = t->rgb;
+    view.rgba8 = t->rgba8;
+    view.srgb = t->srgb;
+    vc = *c;
+    vc.t = &view;
+    for (x = p0; nzero > 0 && x < p1;) {
+        int x1 = x;
+        while (x1 < p1 && mask[x1 - p0])
+            x1++;
+        if (x1 > x)
+            span(&vc, tr, y, x, x1);
+        x = x1 + 1;
+    }
+    if (nzero == 0) /* the common case: one run */
+        span(&vc, tr, y, p0, p1);
+    written = (long)nfull * n;
+    for (x = p0; nfull + nzero < p1 - p0 && x < p1; x++) { /* where some, not all, passed */
         const unsigned mk = mask[x - p0];
-        if (state && mk)
-            state[row + (size_t)x] = mk == full ? 2 : 1; /* 2: all samples alike */
-        if (mk == full) {
-#ifdef PHONG__MS_VEC
-            /* four samples are three vectors: r g b r, g b r g, b r g b */
-            const phong__ms_f4 v0 = {col[0], col[1], col[2], col[0]};
-            const phong__ms_f4 v1 = {col[1], col[2], col[0], col[1]};
-            const phong__ms_f4 v2 = {col[2], col[0], col[1], col[2]};
-            for (k = 0; k < n; k += 4) {
-                memcpy(o + 3 * k, &v0, 16);
-                memcpy(o + 3 * k + 4, &v1, 16);
-                memcpy(o + 3 * k + 8, &v2, 16);
-            }
-#else
-            for (k = 0; k < n; k++)
-                memcpy(o + 3 * k, col, 3 * sizeof(float));
-#endif
-            written += n;
+        const float *col = t->rgb + 3 * (row + (size_t)x);
+        if (mk == full)
             continue;
-        }
         for (k = 0; k < n; k++)
             if (mk >> k & 1u) {
-                memcpy(o + 3 * k, col, 3 * sizeof(float));
+                memcpy(t->sample_rgb + 3 * ((row + (size_t)x) * ns + (size_t)k), col,
+                       3 * sizeof(float));
                 written++;
             }
     }
     c->pixels += written;
 }
 
-/* The pixels [p0, p1) of row y: each sample's depth test (its depth is
- * written then), the span kernel on the pixels with a passing sample into a
- * scratch row, then the passing samples take their pixel's colour. tl is tr
- * with its reference pixel moved by -p0, so the kernel evaluates every
- * pixel's planes at the same offset from it as in place, and so to the
- * same bits. */
-PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__tri *tl,
-                             phong__span_fn span, const phong__ms_tri *m, int y, int p0, int p1) {
+/* The pixels [p0, p1) of row y: each sample's depth test (its depth written
+ * then) and the pixels' new states, the span kernel on the pixels some
+ * sample passed, in place (the planes at the pixel centres, as without
+ * samples), then that colour into the samples that passed where not all did. */
+PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
+                             const phong__ms_tri *m, int y, int p0, int p1) {
     if (m->n == 4) /* the count a constant in each */
-        phong__ms_run_n(c, tr, tl, span, m, y, p0, p1, 4);
+        phong__ms_run_n(c, tr, span, m, y, p0, p1, 4);
     else if (m->n == 8)
-        phong__ms_run_n(c, tr, tl, span, m, y, p0, p1, 8);
+        phong__ms_run_n(c, tr, span, m, y, p0, p1, 8);
     else
-        phong__ms_run_n(c, tr, tl, span, m, y, p0, p1, 16);
+        phong__ms_run_n(c, tr, span, m, y, p0, p1, 16);
 }
 
 /* phong__raster for a multisampled target: the same triangle, covered per
@@ -4755,7 +4710,7 @@ PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__tri *tl
 static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
                                     phong__span_fn span, const phong__vx *const *facet) {
     phong__ms_tri m;
-    phong__tri tr, tl;
+    phong__tri tr;
     phong__sv vb[3];
     const phong__sv *vbp[3];
     int i, k, y, ys = c->y1, ye = c->y0, ready = 0;
@@ -4795,11 +4750,10 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
             phong__setup_planes(c, v, area, na, &tr);
             if (facet)
                 phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
-            tl = tr;
             ready = 1;
         }
         for (p0 = h0; p0 < h1; p0 += PHONG__MS_RUN)
-            phong__ms_run(c, &tr, &tl, span, &m, y, p0,
+            phong__ms_run(c, &tr, span, &m, y, p0,
                           h1 - p0 < PHONG__MS_RUN ? h1 : p0 + PHONG__MS_RUN);
     }
 }

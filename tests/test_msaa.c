@@ -135,27 +135,27 @@ static int64_t sample_y(int py, int k, int n) {
     return (int64_t)py * SUB + SUB / 2 + 16 * pattern(n)[2 * k + 1];
 }
 
-/* Sample k of pixel (px, py), red: a cleared pixel's samples are its rgb (see sample_state). */
-static float sample_red(const phong_target *t, int px, int py, int k) {
-    size_t i = (size_t)py * (size_t)t->width + (size_t)px;
-    if (t->sample_state && !t->sample_state[i])
-        return t->rgb[3 * i];
-    return t->sample_rgb[3 * (i * (size_t)t->samples + (size_t)k)];
+/* Sample k's colour of pixel i: for states 0 (cleared) and 2 (all alike) the pixel's rgb, else
+ * its own (see phong_target.sample_state). */
+static const float *sample_col(const phong_target *t, size_t i, int k) {
+    if (t->sample_state[i] != 1)
+        return t->rgb + 3 * i;
+    return t->sample_rgb + 3 * (i * (size_t)t->samples + (size_t)k);
 }
 
-/* The samples of two targets of one size are the same bits: the same pixels cleared, and the
- * same samples elsewhere. */
+static float sample_red(const phong_target *t, int px, int py, int k) {
+    return sample_col(t, (size_t)py * (size_t)t->width + (size_t)px, k)[0];
+}
+
+/* The samples of two targets of one size are the same bits: the same states, colours and depths. */
 static void assert_same_samples(const phong_target *a, const phong_target *b) {
     size_t i, np = (size_t)a->width * (size_t)a->height, ns = (size_t)a->samples;
+    int k;
     for (i = 0; i < np; i++) {
-        int live = !a->sample_state || a->sample_state[i];
-        if (a->sample_state && b->sample_state)
-            assert_int_equal(a->sample_state[i] != 0, b->sample_state[i] != 0);
-        if (!live)
-            continue;
-        assert_memory_equal(a->sample_rgb + 3 * i * ns, b->sample_rgb + 3 * i * ns,
-                            3 * ns * sizeof(float));
-        if (a->sample_depth)
+        assert_int_equal(a->sample_state[i], b->sample_state[i]);
+        for (k = 0; k < a->samples; k++)
+            assert_memory_equal(sample_col(a, i, k), sample_col(b, i, k), 3 * sizeof(float));
+        if (a->sample_state[i] != 0 && a->sample_depth)
             assert_memory_equal(a->sample_depth + i * ns, b->sample_depth + i * ns,
                                 ns * sizeof(float));
     }
@@ -444,7 +444,8 @@ static void test_resolve_fraction(void **state) {
 static void test_resolve_rect(void **state) {
     const double v[6] = {1.5, 2.0, 30.25, 12.0, 9.0, 31.0};
     phong_target a, b;
-    int x0, y0, i;
+    float before[32 * 32 * 3];
+    int x0, y0, i, changed = 0;
     (void)state;
     assert_int_equal(
         phong_target_create_samples(&a, 32, 32, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8, 8),
@@ -457,9 +458,15 @@ static void test_resolve_rect(void **state) {
     phong_target_clear(&b, phong_v3(0.1f, 0.2f, 0.3f), 1.0f);
     draw_tri(&a, v, 0.0f, phong_v3(0.9f, 0.6f, 0.3f), NULL);
     draw_tri(&b, v, 0.0f, phong_v3(0.9f, 0.6f, 0.3f), NULL);
-    /* a pixel outside the rect keeps its clear colour */
-    assert_int_equal(phong_target_resolve_rect(&a, 0, 0, 8, 8), PHONG_OK);
-    assert_true(a.rgb[3 * (20 * 32 + 20)] == 0.1f);
+    /* pixels outside the rect are left as they are */
+    memcpy(before, a.rgb, sizeof before);
+    assert_int_equal(phong_target_resolve_rect(&a, 0, 0, 16, 8), PHONG_OK);
+    for (i = 0; i < 32 * 32; i++)
+        if (i % 32 >= 16 || i / 32 >= 8)
+            assert_memory_equal(a.rgb + 3 * i, before + 3 * i, 3 * sizeof(float));
+        else
+            changed += memcmp(a.rgb + 3 * i, before + 3 * i, 3 * sizeof(float)) != 0;
+    assert_true(changed > 0); /* the edge pixels inside it are resolved */
     for (y0 = 0; y0 < 32; y0 += 12)
         for (x0 = -5; x0 < 32; x0 += 7) /* clamped to the target */
             assert_int_equal(phong_target_resolve_rect(&a, x0, y0, x0 + 7, y0 + 12), PHONG_OK);
@@ -589,18 +596,15 @@ static void test_centre_shading_bits(void **state) {
             for (y = 0; y < 40; y++)
                 for (x = 0; x < 40; x++) {
                     const float *p = a.rgb + 3 * (y * 40 + x);
-                    const float *sm = b.sample_rgb + 3 * (size_t)(y * 40 + x) * (size_t)n;
                     int cov = 0;
-                    if (!b.sample_state[y * 40 + x])
-                        continue; /* no sample drawn */
                     for (k = 0; k < n; k++) {
-                        if (sm[3 * k] < 0.0f)
+                        const float *sm = sample_col(&b, (size_t)(y * 40 + x), k);
+                        if (sm[0] < 0.0f)
                             continue;
                         cov++;
-                        assert_true(isfinite(sm[3 * k]) && sm[3 * k + 1] >= 0 &&
-                                    sm[3 * k + 2] >= 0);
+                        assert_true(isfinite(sm[0]) && sm[1] >= 0 && sm[2] >= 0);
                         if (p[0] >= 0.0f)
-                            assert_memory_equal(sm + 3 * k, p, 3 * sizeof(float));
+                            assert_memory_equal(sm, p, 3 * sizeof(float));
                     }
                     if (cov == n && p[0] >= 0.0f) {
                         assert_memory_equal(b.rgb + 3 * (y * 40 + x), p, 3 * sizeof(float));
