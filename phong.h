@@ -645,12 +645,13 @@ typedef struct phong_target {
      * floats (linear RGB) in sample_rgb, 1 in sample_depth (NULL: no depth
      * test). sample_state, a byte a pixel, says where a pixel's samples are:
      * 0 cleared (each is the pixel's rgb and depth, as the clear wrote them),
-     * 2 alike (one triangle wrote them all: colour the pixel's rgb and rgba8,
-     * depths in sample_depth, their minimum in depth), 1 in sample_rgb and
-     * sample_depth. A draw keeps rgb, rgba8 and depth final for states 0 and
-     * 2; the resolve works out state 1. So a multisampled target needs rgb
-     * and sample_state, and depth with sample_depth. Any other sample count
-     * is PHONG_ERROR_INVALID_ARGUMENT. */
+     * 2 alike (one triangle wrote them all: colour the pixel's rgb, depths in
+     * sample_depth), 3 in sample_rgb and sample_depth, resolved; 1 the same,
+     * not resolved yet (the state for a caller who writes samples). A draw
+     * leaves rgb, rgba8 and depth resolved in every state but 1: the resolve
+     * has only those to do. So a multisampled target needs rgb and
+     * sample_state, and depth with sample_depth. Any other sample count is
+     * PHONG_ERROR_INVALID_ARGUMENT. */
     int samples;
     float *sample_rgb;
     float *sample_depth;
@@ -681,8 +682,10 @@ PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int
 /* Resolves the samples of pixels [x0, x1) x [y0, y1) (clamped to the target)
  * into rgb, rgba8 and depth, those that exist: colour is the mean of the
  * samples in linear light (a box filter; then saturated and, with srgb set,
- * sRGB-encoded for rgba8), depth the nearest sample's. Only pixels of state
- * 1 have work to do. Nothing to do (PHONG_OK) for a target of one sample.
+ * sRGB-encoded for rgba8), depth the nearest sample's. The draws resolve
+ * every pixel they touch as they go, so only pixels of state 1 (samples a
+ * caller wrote) have work to do; calling it after the draws costs a scan of
+ * the states. Nothing to do (PHONG_OK) for a target of one sample.
  * PHONG_ERROR_INVALID_ARGUMENT for a NULL t or a multisampled target without
  * the buffers it needs. The rect form is for tiles: resolve a tile after its
  * phong_job_tile calls, on the same thread. */
@@ -1837,54 +1840,61 @@ PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth)
 }
 
 
-/* The resolve of pixels [i0, i0 + n) with s samples (a power of two, a
- * constant where inlined): colour the mean in linear light, depth the
- * nearest sample's, for the pixels of state 1 (those of 0 and 2 are
- * resolved already). The sum is pairwise in sample order, so the mean of
- * equal samples is that value exactly, as state 2 has it, and a pixel's
- * bits do not depend on the rectangle resolved. The buffers are in locals:
- * a byte store could alias *t. */
+/* Pixel i's s samples (a power of two, a constant where inlined) into its
+ * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
+ * linear light, depth the nearest sample's. The sum is pairwise in sample
+ * order, so the mean of equal samples is that value exactly (as state 2
+ * has it), and the bits do not depend on where or when a pixel is resolved. */
+PHONG__ALWAYS_INLINE void phong__resolve_pixel(const float *srgb, const float *sd, float *rgb,
+                                               float *depth, unsigned char *rgba8, int enc,
+                                               size_t i, size_t s) {
+    const float inv = 1.0f / (float)s; /* exact */
+    float c[3 * PHONG_MAX_SAMPLES];
+    size_t j, h;
+    memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
+    for (h = s / 2; h > 0; h /= 2)
+        for (j = 0; j < h; j++) { /* sample j = samples 2j + 2j+1 */
+            c[3 * j] = c[6 * j] + c[6 * j + 3];
+            c[3 * j + 1] = c[6 * j + 1] + c[6 * j + 4];
+            c[3 * j + 2] = c[6 * j + 2] + c[6 * j + 5];
+        }
+    c[0] *= inv;
+    c[1] *= inv;
+    c[2] *= inv;
+    memcpy(rgb + 3 * i, c, 3 * sizeof(float));
+    if (rgba8) {
+        rgba8[4 * i] = phong__to8(c[0], enc);
+        rgba8[4 * i + 1] = phong__to8(c[1], enc);
+        rgba8[4 * i + 2] = phong__to8(c[2], enc);
+        rgba8[4 * i + 3] = 255;
+    }
+    if (sd) {
+        float z = sd[i * s];
+        for (j = 1; j < s; j++)
+            z = sd[i * s + j] < z ? sd[i * s + j] : z;
+        depth[i] = z;
+    }
+}
+
+/* The pixels of state 1 among [i0, i0 + n), resolved into state 3. The
+ * buffers are in locals: a byte store could alias *t. */
 PHONG__ALWAYS_INLINE void phong__resolve_run(const phong_target *t, size_t i0, size_t n, size_t s) {
-    const unsigned char *const st = t->sample_state;
+    unsigned char *const st = t->sample_state;
     const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
-    float *const rgb = t->rgb, *const depth = sd ? t->depth : NULL;
+    float *const rgb = t->rgb, *const depth = t->depth;
     unsigned char *const rgba8 = t->rgba8;
     const int enc = t->srgb;
-    const float inv = 1.0f / (float)s; /* exact */
-    size_t i = i0, j, h;
+    const uint64_t ones = 0x0101010101010101u;
+    size_t i = i0;
     while (i < i0 + n) {
-        float c[3 * PHONG_MAX_SAMPLES];
-        uint64_t eight;
-        if (i + 8 <= i0 + n && (memcpy(&eight, st + i, 8), !(eight & 0x0101010101010101u))) {
-            i += 8; /* eight pixels of state 0 or 2 */
+        uint64_t e;
+        if (i + 8 <= i0 + n && (memcpy(&e, st + i, 8), e ^= ones, !((e - ones) & ~e & ones << 7))) {
+            i += 8; /* no byte of the eight is 1 */
             continue;
         }
-        if (st[i] != 1) {
-            i++;
-            continue;
-        }
-        memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
-        for (h = s / 2; h > 0; h /= 2)
-            for (j = 0; j < h; j++) { /* sample j = samples 2j + 2j+1 */
-                c[3 * j] = c[6 * j] + c[6 * j + 3];
-                c[3 * j + 1] = c[6 * j + 1] + c[6 * j + 4];
-                c[3 * j + 2] = c[6 * j + 2] + c[6 * j + 5];
-            }
-        c[0] *= inv;
-        c[1] *= inv;
-        c[2] *= inv;
-        memcpy(rgb + 3 * i, c, 3 * sizeof(float));
-        if (rgba8) {
-            rgba8[4 * i] = phong__to8(c[0], enc);
-            rgba8[4 * i + 1] = phong__to8(c[1], enc);
-            rgba8[4 * i + 2] = phong__to8(c[2], enc);
-            rgba8[4 * i + 3] = 255;
-        }
-        if (depth) {
-            float z = sd[i * s];
-            for (j = 1; j < s; j++)
-                z = sd[i * s + j] < z ? sd[i * s + j] : z;
-            depth[i] = z;
+        if (st[i] == 1) {
+            phong__resolve_pixel(srgb, sd, rgb, depth, rgba8, enc, i, s);
+            st[i] = 3;
         }
         i++;
     }
@@ -4607,11 +4617,11 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x,
         if (R->sd)
             R->depth[i] = zmin;
     } else if (mk) {
-        if (st != 1) /* the others take the pixel's colour after the kernel */
+        if (st == 0 || st == 2) /* the others take the pixel's colour after the kernel */
             for (k = 0; k < n; k++)
                 if (!(mk >> k & 1u))
                     memcpy(R->srgb + 3 * (i * ns + (size_t)k), R->rgb + 3 * i, 3 * sizeof(float));
-        R->state[i] = 1;
+        R->state[i] = 3; /* resolved after the kernel */
     }
     return mk;
 }
@@ -4679,7 +4689,7 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, p
     for (x = p0; nfull + nzero < p1 - p0 && x < p1; x++) { /* where some, not all, passed */
         const unsigned mk = mask[x - p0];
         const float *col = t->rgb + 3 * (row + (size_t)x);
-        if (mk == full)
+        if (mk == full || mk == 0u)
             continue;
         for (k = 0; k < n; k++)
             if (mk >> k & 1u) {
@@ -4687,6 +4697,9 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, p
                        3 * sizeof(float));
                 written++;
             }
+        /* resolved now, while its samples are in cache */
+        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb,
+                             row + (size_t)x, ns);
     }
     c->pixels += written;
 }

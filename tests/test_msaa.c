@@ -138,7 +138,7 @@ static int64_t sample_y(int py, int k, int n) {
 /* Sample k's colour of pixel i: for states 0 (cleared) and 2 (all alike) the pixel's rgb, else
  * its own (see phong_target.sample_state). */
 static const float *sample_col(const phong_target *t, size_t i, int k) {
-    if (t->sample_state[i] != 1)
+    if (t->sample_state[i] == 0 || t->sample_state[i] == 2)
         return t->rgb + 3 * i;
     return t->sample_rgb + 3 * (i * (size_t)t->samples + (size_t)k);
 }
@@ -439,43 +439,52 @@ static void test_resolve_fraction(void **state) {
     }
 }
 
-/* The resolve of a rectangle touches only its pixels; rects that tile the target give the bits of
- * one whole resolve. */
+/* The draw resolves the pixels it touches; phong_target_resolve(_rect) resolves those of state 1
+ * (samples a caller wrote), into state 3, with the same bits, and touches only its rectangle:
+ * here the draw's partly covered pixels are set back to state 1 with a wrong colour, and
+ * rectangles that tile the target give the draw's pixels again. */
 static void test_resolve_rect(void **state) {
     const double v[6] = {1.5, 2.0, 30.25, 12.0, 9.0, 31.0};
-    phong_target a, b;
-    float before[32 * 32 * 3];
-    int x0, y0, i, changed = 0;
+    phong_target a;
+    float rgb[32 * 32 * 3];
+    unsigned char rgba8[32 * 32 * 4];
+    int x0, y0, i, partial = 0;
     (void)state;
     assert_int_equal(
         phong_target_create_samples(&a, 32, 32, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8, 8),
         PHONG_OK);
-    assert_int_equal(
-        phong_target_create_samples(&b, 32, 32, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8, 8),
-        PHONG_OK);
-    a.srgb = b.srgb = 1;
+    a.srgb = 1;
     phong_target_clear(&a, phong_v3(0.1f, 0.2f, 0.3f), 1.0f);
-    phong_target_clear(&b, phong_v3(0.1f, 0.2f, 0.3f), 1.0f);
     draw_tri(&a, v, 0.0f, phong_v3(0.9f, 0.6f, 0.3f), NULL);
-    draw_tri(&b, v, 0.0f, phong_v3(0.9f, 0.6f, 0.3f), NULL);
-    /* pixels outside the rect are left as they are */
-    memcpy(before, a.rgb, sizeof before);
-    assert_int_equal(phong_target_resolve_rect(&a, 0, 0, 16, 8), PHONG_OK);
+    memcpy(rgb, a.rgb, sizeof rgb);
+    memcpy(rgba8, a.rgba8, sizeof rgba8);
     for (i = 0; i < 32 * 32; i++)
-        if (i % 32 >= 16 || i / 32 >= 8)
-            assert_memory_equal(a.rgb + 3 * i, before + 3 * i, 3 * sizeof(float));
-        else
-            changed += memcmp(a.rgb + 3 * i, before + 3 * i, 3 * sizeof(float)) != 0;
-    assert_true(changed > 0); /* the edge pixels inside it are resolved */
+        if (a.sample_state[i] == 3) {
+            a.sample_state[i] = 1;
+            a.rgb[3 * i] = -1.0f;
+            a.rgba8[4 * i] = 7;
+            partial++;
+        }
+    assert_true(partial > 20);
+    assert_int_equal(phong_target_resolve_rect(&a, 0, 0, 16, 8), PHONG_OK);
+    for (i = 0; i < 32 * 32; i++) {
+        int in = i % 32 < 16 && i / 32 < 8;
+        if (a.sample_state[i] == 1) {
+            assert_false(in);
+            assert_true(a.rgb[3 * i] == -1.0f && a.rgba8[4 * i] == 7);
+        } else {
+            assert_memory_equal(a.rgb + 3 * i, rgb + 3 * i, 3 * sizeof(float));
+            assert_memory_equal(a.rgba8 + 4 * i, rgba8 + 4 * i, 4);
+        }
+    }
     for (y0 = 0; y0 < 32; y0 += 12)
         for (x0 = -5; x0 < 32; x0 += 7) /* clamped to the target */
             assert_int_equal(phong_target_resolve_rect(&a, x0, y0, x0 + 7, y0 + 12), PHONG_OK);
-    assert_int_equal(phong_target_resolve(&b), PHONG_OK);
-    for (i = 0; i < 32 * 32 * 3; i++)
-        assert_true(a.rgb[i] == b.rgb[i]);
-    assert_memory_equal(a.rgba8, b.rgba8, 32 * 32 * 4);
+    assert_memory_equal(a.rgb, rgb, sizeof rgb);
+    assert_memory_equal(a.rgba8, rgba8, sizeof rgba8);
+    for (i = 0; i < 32 * 32; i++)
+        assert_int_not_equal(a.sample_state[i], 1);
     phong_target_destroy(&a);
-    phong_target_destroy(&b);
 }
 
 /* ---- shading -----------------------------------------------------------------------------------
