@@ -233,6 +233,46 @@
  *   machines can share a frame the same way: each draws a band of rows with
  *   phong_render's scissor (render --band I/N in examples/).
  *
+ * MULTISAMPLING (phong_target_create_samples, phong_target_resolve)
+ *   A target of 4, 8 or 16 samples a pixel antialiases edges. Coverage is
+ *   per sample, with the top-left rule and 1/256-pixel snapping of pixels:
+ *   a sample at offset (dx, dy) from its pixel centre is covered exactly
+ *   when the triangle moved by (-dx, -dy) covers the centre, and offsets are
+ *   multiples of 1/16 pixel, so that move is an exact shift of the snapped
+ *   vertices and every sample is watertight along shared edges. Depth is
+ *   tested and written per sample. Each triangle is shaded once per pixel,
+ *   at the pixel centre, by the draw's own span kernel (flat, Gouraud,
+ *   Phong, every specialisation), and that colour goes to the samples it
+ *   covers that pass. The resolve is the mean of a pixel's samples in linear
+ *   light (a box filter), then, for rgba8, saturation and sRGB encoding.
+ *   Samples 0 or 1 is the plain target: the same bits, and no sample code runs.
+ *   Sample offsets in 1/16 pixel, x right, y down (Direct3D's standard
+ *   patterns; phong_sample_offset returns them):
+ *     4   (-2,-6) (6,-2) (-6,2) (2,6)
+ *     8   (1,-3) (-1,3) (5,1) (-3,-5) (-5,5) (-7,-1) (3,7) (7,-7)
+ *     16  (1,1) (-1,-3) (-3,2) (4,-1) (-5,-2) (2,5) (5,3) (3,-5)
+ *         (-2,6) (0,-7) (-4,-6) (-6,4) (-8,0) (7,-4) (6,7) (-7,-8)
+ *   Why the centre and not the centroid of the covered samples: the kernels
+ *   evaluate their planes at pixel centres, so the centre reuses all of them
+ *   unchanged, keeps every pixel whose centre a triangle covers at exactly
+ *   its colour without samples (interiors do not change, only edges), and
+ *   keeps shading continuous across a mesh (a centroid moves with the
+ *   coverage, so neighbours along an edge are shaded at scattered points).
+ *   The price is a shading point up to 0.71 pixel outside a triangle for
+ *   pixels whose centre it misses: the planes are extrapolated that far, with
+ *   1/w clamped to the vertices' range and colours to >= 0, so the colour
+ *   stays finite and non-negative, and the error is the gradient times under
+ *   a pixel (a highlight can bleed that far along a silhouette).
+ *   Use: phong_target_create_samples (or fill samples, sample_rgb,
+ *   sample_state, rgb, and sample_depth with depth, yourself), clear, draw
+ *   with phong_draw or jobs (a tile owns the samples of its pixels; clear it
+ *   with phong_target_clear_rect), then phong_target_resolve(_rect). The
+ *   draws keep rgb, rgba8 and depth resolved as they go (sample_state tells
+ *   which pixels have samples of their own), so the resolve has only samples
+ *   a caller wrote to do; call it anyway. phong_stats.pixels counts samples.
+ *   Memory: 16 bytes a sample (colour and depth) and 13 a pixel besides;
+ *   only partly covered pixels touch their samples' colours.
+
  * CONVENTIONS
  *   - Right-handed world and eye space; the camera looks down -Z in eye space.
  *   - Matrices are column-major 4x4 (OpenGL layout): element (row r, column c)
@@ -276,7 +316,9 @@
  *   non-negative colours; phong_lighting_validate() tells whether an
  *   environment and material are well formed (phong_draw calls it).
  *   Non-finite geometry is not an error of the draw: the triangle is skipped
- *   and counted in phong_stats.non_finite.
+ *   and counted in phong_stats.non_finite. A sample count other than 0, 1,
+ *   4, 8 or 16, or a multisampled target without the buffers its samples
+ *   need, is PHONG_ERROR_INVALID_ARGUMENT for every function taking it.
  *   Every public function checks its pointers and ranges: one returning a
  *   phong_error returns PHONG_ERROR_INVALID_ARGUMENT (or BAD_SIZE,
  *   BAD_INDEX) and changes nothing; one that cannot fail returns a defined
@@ -4605,12 +4647,14 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x,
                                               int allcov) {
     const size_t ns = (size_t)n;
     const unsigned full = (1u << n) - 1u, st = R->state[i];
-    float *out = R->sd ? R->sd + i * ns : R->none, zmin;
+    float *out = R->sd ? R->sd + i * ns : R->none, zmin, z0[PHONG_MAX_SAMPLES];
     unsigned mk;
     int k;
-    if (st == 0)
-        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, out, fx, x, n, allcov, &zmin);
-    else
+    if (st == 0) { /* its sample depths are written only when some sample passes */
+        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, z0, fx, x, n, allcov, &zmin);
+        if (mk)
+            memcpy(out, z0, ns * sizeof(float));
+    } else
         mk = phong__ms_test(R, out, 1, out, fx, x, n, allcov, &zmin);
     if (mk == full) {
         R->state[i] = 2;

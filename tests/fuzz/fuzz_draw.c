@@ -30,6 +30,11 @@
  *     counters included; a job on invalid input fails as phong_draw does; and (Phong shading) the
  * draw with the general kernel (PHONG_GENERIC) gives the same pixels (RGB compared as values, so -0
  * and +0 are equal; RGBA8 and depth bit for bit);
+ *   - a byte after the case (0 when missing) picks a sample count: none, 4, 8,
+ *     16, or an invalid one (a draw then fails); multisampled buffers start
+ *     with every pixel state and in-range colours and depths (the resolve
+ *     mixes old samples with new), are compared with the rest, and a resolve
+ *     after the draw succeeds and keeps colours finite;
  *   - phong_lighting_validate's verdict agrees with phong_draw (an invalid
  *     environment or material is never drawn);
  *   - for a valid environment and material, phong_shade and
@@ -397,12 +402,45 @@ static int size_valid(const phong_target *t) {
            t->height <= PHONG_MAX_TARGET_SIZE;
 }
 
+/* The samples of a multisampled target: none for 0 or 1, or an invalid count. */
+static size_t nsamp(const phong_target *t) {
+    return t->samples == 4 || t->samples == 8 || t->samples == 16 ? (size_t)t->samples : 0;
+}
+
+/* A multisampled target's samples, states (every value) and rgb, in range: a
+ * pixel that keeps old samples mixes them into its new colour. */
+static void samples_alloc(phong_target *t, int bufs, unsigned seed) {
+    size_t n = npix(t), s = nsamp(t), i;
+    t->sample_rgb = (float *)malloc(n * s * 3 * sizeof(float));
+    t->sample_state = (unsigned char *)malloc(n);
+    CHECK(t->sample_rgb != NULL && t->sample_state != NULL);
+    for (i = 0; i < 3 * n * s; i++)
+        t->sample_rgb[i] = 0.25f * (float)((seed + i) % 5);
+    for (i = 0; i < n; i++)
+        t->sample_state[i] = (unsigned char)((seed + i * 7u) % 5u);
+    if (bufs & 4) {
+        t->sample_depth = (float *)malloc(n * s * sizeof(float));
+        CHECK(t->sample_depth != NULL);
+        for (i = 0; i < n * s; i++)
+            t->sample_depth[i] = 0.25f * (float)((seed + i * 3u) % 5u);
+    }
+    if (t->rgb)
+        for (i = 0; i < 3 * n; i++)
+            t->rgb[i] = 0.125f * (float)((seed + i) % 9);
+    if (t->depth)
+        for (i = 0; i < n; i++)
+            t->depth[i] = 0.25f * (float)((seed + i) % 5u);
+}
+
 /* Allocates the buffers at their exact size, filled with values taken from seed. */
 static void target_alloc(phong_target *t, int bufs, unsigned seed) {
     size_t n = npix(t), i;
     t->rgb = NULL;
     t->rgba8 = NULL;
     t->depth = NULL;
+    t->sample_rgb = NULL;
+    t->sample_depth = NULL;
+    t->sample_state = NULL;
     if (!size_valid(t))
         return;
     if (bufs & 1) {
@@ -425,6 +463,15 @@ static void target_alloc(phong_target *t, int bufs, unsigned seed) {
             t->depth[i] = k == 0 ? 2.0f : k == 1 ? 0.25f : k == 2 ? 1.0f : k == 3 ? 0.75f : -1.0f;
         }
     }
+    if (nsamp(t))
+        samples_alloc(t, bufs, seed);
+}
+
+static float *dup_floats(const float *p, size_t n) {
+    float *q = (float *)malloc(n * sizeof(float));
+    CHECK(q != NULL);
+    memcpy(q, p, n * sizeof(float));
+    return q;
 }
 
 static void target_copy(phong_target *dst, const phong_target *src) {
@@ -450,15 +497,29 @@ static void target_copy(phong_target *dst, const phong_target *src) {
         CHECK(dst->depth != NULL);
         memcpy(dst->depth, src->depth, n * sizeof(float));
     }
+    dst->sample_rgb = src->sample_rgb ? dup_floats(src->sample_rgb, n * nsamp(src) * 3) : NULL;
+    dst->sample_depth = src->sample_depth ? dup_floats(src->sample_depth, n * nsamp(src)) : NULL;
+    dst->sample_state = NULL;
+    if (src->sample_state) {
+        dst->sample_state = (unsigned char *)malloc(n);
+        CHECK(dst->sample_state != NULL);
+        memcpy(dst->sample_state, src->sample_state, n);
+    }
 }
 
 static void target_free(phong_target *t) {
     free(t->rgb);
     free(t->rgba8);
     free(t->depth);
+    free(t->sample_rgb);
+    free(t->sample_depth);
+    free(t->sample_state);
     t->rgb = NULL;
     t->rgba8 = NULL;
     t->depth = NULL;
+    t->sample_rgb = NULL;
+    t->sample_depth = NULL;
+    t->sample_state = NULL;
 }
 
 static int target_equal(const phong_target *a, const phong_target *b) {
@@ -470,6 +531,14 @@ static int target_equal(const phong_target *a, const phong_target *b) {
     if (a->rgba8 && memcmp(a->rgba8, b->rgba8, n * 4) != 0)
         return 0;
     if (a->depth && memcmp(a->depth, b->depth, n * sizeof(float)) != 0)
+        return 0;
+    if (a->sample_rgb &&
+        memcmp(a->sample_rgb, b->sample_rgb, n * nsamp(a) * 3 * sizeof(float)) != 0)
+        return 0;
+    if (a->sample_depth &&
+        memcmp(a->sample_depth, b->sample_depth, n * nsamp(a) * sizeof(float)) != 0)
+        return 0;
+    if (a->sample_state && memcmp(a->sample_state, b->sample_state, n) != 0)
         return 0;
     return 1;
 }
@@ -489,9 +558,15 @@ static int target_same_values(const phong_target *a, const phong_target *b) {
 }
 
 static int pixel_changed(const phong_target *a, const phong_target *b, size_t i) {
+    size_t s = nsamp(a);
     return (a->rgb && memcmp(a->rgb + 3 * i, b->rgb + 3 * i, 3 * sizeof(float)) != 0) ||
            (a->rgba8 && memcmp(a->rgba8 + 4 * i, b->rgba8 + 4 * i, 4) != 0) ||
-           (a->depth && memcmp(a->depth + i, b->depth + i, sizeof(float)) != 0);
+           (a->depth && memcmp(a->depth + i, b->depth + i, sizeof(float)) != 0) ||
+           (a->sample_rgb &&
+            memcmp(a->sample_rgb + 3 * i * s, b->sample_rgb + 3 * i * s, 3 * s * sizeof(float))) ||
+           (a->sample_depth &&
+            memcmp(a->sample_depth + i * s, b->sample_depth + i * s, s * sizeof(float))) ||
+           (a->sample_state && a->sample_state[i] != b->sample_state[i]);
 }
 
 static int vec3_ok(phong_vec3 v) {
@@ -616,6 +691,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     r.n = size;
     decode_case(&r, &c);
     cuts = rd_u8(&r) | (rd_u8(&r) << 8);
+    {
+        static const int counts[8] = {0, 0, 0, 0, 4, 8, 16, 2}; /* 2: refused */
+        c.t.samples = counts[rd_u8(&r) % 8u];
+    }
 
     ev = phong_lighting_validate(&c.env, &c.mat);
     if (ev == PHONG_OK)
@@ -637,7 +716,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
 #endif
 
-    if (ev != PHONG_OK || c.bad_index || !size_valid(&c.t))
+    if (ev != PHONG_OK || c.bad_index || !size_valid(&c.t) || c.t.samples == 2 ||
+        (nsamp(&c.t) && !c.t.rgb))
         CHECK(e != PHONG_OK);
     if (e != PHONG_OK) {
         CHECK(target_equal(&c.t, &before));
@@ -720,6 +800,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         /* the same pixels; a zero may differ in sign (a Cd of -0 passes validation) */
         CHECK(target_same_values(&again, &c.t));
         target_free(&again);
+    }
+
+    /* the resolve: state 1 pixels, into colours that stay finite */
+    if (nsamp(&c.t)) {
+        CHECK(phong_target_resolve(&c.t) == PHONG_OK);
+        for (n = 0; n < 3 * npix(&c.t); n++)
+            CHECK(isfinite(c.t.rgb[n]));
     }
 
     target_free(&c.t);
