@@ -3597,8 +3597,9 @@ static inline void phong__setup_planes(const phong__ctx *c, const phong__sv *v[3
 }
 
 typedef struct phong__vx phong__vx;
-PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, const phong__vx *b,
-                                 const phong__vx *c, const phong_target *t, phong__tri *out);
+PHONG__ALWAYS_INLINE void phong__flat_color(const phong__shader *sh, const phong__vx *a,
+                                            const phong__vx *b, const phong__vx *c,
+                                            const phong_target *t, phong__tri *out);
 
 /* Sets up and rasterizes one triangle of non-zero area. `facet` (flat
  * shading) names the original triangle's vertices: its colour is computed
@@ -4081,8 +4082,9 @@ PHONG__FN void phong__mvp_double(const phong_mat4 *p, const phong_mat4 *v, const
 
 /* The flat colour of a facet: the equation at its eye-space centroid with
  * its face normal (times out->nsign), and the mean of its vertex colours as Cd. */
-PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, const phong__vx *b,
-                                 const phong__vx *c, const phong_target *t, phong__tri *out) {
+PHONG__ALWAYS_INLINE void phong__flat_color(const phong__shader *sh, const phong__vx *a,
+                                            const phong__vx *b, const phong__vx *c,
+                                            const phong_target *t, phong__tri *out) {
     phong_vec3 pa = phong_v3(a->a[0], a->a[1], a->a[2]), pb = phong_v3(b->a[0], b->a[1], b->a[2]),
                pc = phong_v3(c->a[0], c->a[1], c->a[2]);
     phong_vec3 ctr = phong_scale(phong_add(pa, phong_add(pb, pc)), 1.0f / 3.0f);
