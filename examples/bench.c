@@ -31,6 +31,8 @@
  *            scissored to the pixel (0,0), which runs the vertex stage,
  *            clipping and triangle setup but (almost) no spans.
  *   FLOOR    phong_target_clear alone: the memory-bandwidth floor.
+ *   SAMPLES  (--samples S, S > 1) frames of S samples interleaved with frames
+ *            of a one-sample target: both medians and their ratio.
  *   CHECK    (--check) one thread against T threads: images identical?
  * --noextra skips GENERIC, SPLIT and FLOOR (the comparison script uses it).
  *
@@ -394,7 +396,8 @@ static const cli bench_cli = {
     "culled, RGBA8 + depth; a frame is a clear and one draw. Prints the peer's RESULT\n"
     "line (median/min/max ms per frame, covered pixels, cracks, Mpix/s, Mtri/s), then\n"
     "CONFIG and, unless --noextra, GENERIC (the general kernel), SPLIT (vertex stage\n"
-    "and setup against spans) and FLOOR (the clear alone).\n"
+    "and setup against spans), FLOOR (the clear alone) and, with --samples, SAMPLES\n"
+    "(against one sample, interleaved).\n"
     "\n"
     "Options:\n"
     "  --seg N       sphere segments (rings N/2), 4 to 16384 (default 64)\n"
@@ -595,6 +598,32 @@ int main(int argc, char **argv) {
             clr = median(ft, frames);
             printf("FLOOR clear_ms=%.3f Gpix_s=%.3f GB_s=%.2f frame_over_clear=%.1f\n", clr,
                    (double)npix / (clr * 1e6), (double)npix * 8.0 / (clr * 1e6), med / clr);
+
+            /* the cost of the samples: frames against one-sample frames, interleaved */
+            if (samples > 1) {
+                phong_target one;
+                double *f1 = (double *)malloc(sizeof *f1 * (size_t)frames), ms, m1;
+                if (!f1 || phong_target_create(&one, w, h, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH))
+                    die("one-sample target", PHONG_ERROR_OUT_OF_MEMORY);
+                for (k = -warm; k < frames; k++) {
+                    double t0 = now_ms(), tm;
+                    if ((e = frame(pp, &t, &s, 0u)) != PHONG_OK)
+                        die("phong_draw", e);
+                    tm = now_ms();
+                    if ((e = frame(pp, &one, &s, 0u)) != PHONG_OK)
+                        die("phong_draw", e);
+                    if (k >= 0) {
+                        ft[k] = tm - t0;
+                        f1[k] = now_ms() - tm;
+                    }
+                }
+                ms = median(ft, frames);
+                m1 = median(f1, frames);
+                printf("SAMPLES n=%d ms_med=%.3f one_ms_med=%.3f ratio=%.3f\n", samples, ms, m1,
+                       ms / m1);
+                free(f1);
+                phong_target_destroy(&one);
+            }
         }
     }
 
