@@ -4581,7 +4581,7 @@ typedef struct phong__ms_row {
  * depths afterwards (a passing one's with `write`, else d's), *zmin their
  * minimum. The clamp is phong__span's (NaN to 0). */
 PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float *d, int dstep,
-                                             float *out, float fx, int x, int n, int allcov,
+                                             float *out, float fx, int x, int n, int allcov, int tw,
                                              float *zmin) {
     unsigned mk = 0u;
     int k;
@@ -4600,13 +4600,14 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float
         lt = zz < one;
         zz = (phong__ms_f4)(((phong__ms_i4)zz & lt) | ((phong__ms_i4)one & ~lt));
         zz = (phong__ms_f4)((phong__ms_i4)zz & (zz > zero));
-        pass = R->test ? (phong__ms_i4)(zz < dv) : all;
+        pass = tw || R->test ? (phong__ms_i4)(zz < dv) : all;
         if (!allcov) {
             memcpy(&xa, R->xa + k, 16);
             memcpy(&xb, R->xb + k, 16);
             pass &= (xv >= xa) & (xv < xb);
         }
-        o = R->write ? (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass)) : dv;
+        o = tw || R->write ? (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass))
+                           : dv;
         memcpy(out + k, &o, 16);
         lt = o < mn;
         mn = (phong__ms_f4)(((phong__ms_i4)o & lt) | ((phong__ms_i4)mn & ~lt));
@@ -4630,8 +4631,8 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float
         float zz = R->zr[k] + R->dzdx * (fx + R->ox[k]), dk = d[dstep * k];
         int pass;
         zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
-        pass = (allcov || (x >= R->xa[k] && x < R->xb[k])) && (!R->test || zz < dk);
-        out[k] = R->write && pass ? zz : dk;
+        pass = (allcov || (x >= R->xa[k] && x < R->xb[k])) && (!(tw || R->test) || zz < dk);
+        out[k] = (tw || R->write) && pass ? zz : dk;
         mn = out[k] < mn ? out[k] : mn;
         mk |= (unsigned)pass << k;
     }
@@ -4646,18 +4647,18 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float
  * did, the colour of a pixel of state 0 or 2, its rgb, copied first into
  * the samples that failed. A cleared pixel is tested against its depth. */
 PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x, float fx, int n,
-                                              int allcov) {
+                                              int allcov, int tw) {
     const size_t ns = (size_t)n;
     const unsigned full = (1u << n) - 1u, st = R->state[i];
     float *out = R->sd ? R->sd + i * ns : R->none, zmin, z0[PHONG_MAX_SAMPLES];
     unsigned mk;
     int k;
     if (st == 0) { /* its sample depths are written only when some sample passes */
-        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, z0, fx, x, n, allcov, &zmin);
+        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, z0, fx, x, n, allcov, tw, &zmin);
         if (mk)
             memcpy(out, z0, ns * sizeof(float));
     } else
-        mk = phong__ms_test(R, out, 1, out, fx, x, n, allcov, &zmin);
+        mk = phong__ms_test(R, out, 1, out, fx, x, n, allcov, tw, &zmin);
     if (mk == full) {
         R->state[i] = 2;
         if (R->sd)
@@ -4672,6 +4673,29 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x,
     return mk;
 }
 
+/* The depth tests of pixels [p0, p1) of a row into mask, counting those
+ * all samples passed and none did, and the range of the others; tw: the
+ * depth test and write are on. */
+PHONG__ALWAYS_INLINE void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_t row, int p0,
+                                         int p1, int in0, int in1, int ix, int n, int tw,
+                                         int *nfull, int *nzero, int *lo, int *hi) {
+    const unsigned full = (1u << n) - 1u;
+    int x;
+    for (x = p0; x < p1; x++) {
+        const size_t i = row + (size_t)x;
+        const unsigned mk = x >= in0 && x < in1
+                                ? phong__ms_pixel(R, i, x, (float)(x - ix), n, 1, tw)
+                                : phong__ms_pixel(R, i, x, (float)(x - ix), n, 0, tw);
+        mask[x - p0] = mk;
+        *nfull += mk == full;
+        *nzero += mk == 0u;
+        if (mk != full && mk) {
+            *lo = x < *lo ? x : *lo;
+            *hi = x + 1;
+        }
+    }
+}
+
 /* phong__ms_run for n samples (a constant where inlined). */
 PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
                                           const phong__ms_tri *m, int y, int p0, int p1, int n) {
@@ -4682,8 +4706,8 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, p
     const size_t ns = (size_t)n, row = (size_t)y * (size_t)t->width;
     const unsigned full = (1u << n) - 1u;
     const float fy = (float)(y - tr->iy);
-    int k, x, in0 = p0, in1 = p1; /* [in0, in1): in every sample's span */
-    int nfull = 0, nzero = 0;
+    int k, x, in0 = p0, in1 = p1;               /* [in0, in1): in every sample's span */
+    int nfull = 0, nzero = 0, lo = p1, hi = p0; /* [lo, hi): the pixels some, not all, passed */
     long written = 0;
     for (k = 0; k < n; k++) {
         R.ox[k] = (float)m->pat[2 * k] / 16.0f;
@@ -4702,15 +4726,10 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, p
     R.state = t->sample_state;
     R.test = R.sd && c->depth_test;
     R.write = R.sd && c->depth_write;
-    for (x = p0; x < p1; x++) {
-        const size_t i = row + (size_t)x;
-        const unsigned mk = x >= in0 && x < in1
-                                ? phong__ms_pixel(&R, i, x, (float)(x - tr->ix), n, 1)
-                                : phong__ms_pixel(&R, i, x, (float)(x - tr->ix), n, 0);
-        mask[x - p0] = mk;
-        nfull += mk == full;
-        nzero += mk == 0u;
-    }
+    if (R.test && R.write) /* the common case, its tests folded away */
+        phong__ms_pass(&R, mask, row, p0, p1, in0, in1, tr->ix, n, 1, &nfull, &nzero, &lo, &hi);
+    else
+        phong__ms_pass(&R, mask, row, p0, p1, in0, in1, tr->ix, n, 0, &nfull, &nzero, &lo, &hi);
     /* the kernel shades the runs of pixels some sample passed, in place: rgb
      * and rgba8, no depth (the samples have theirs) */
     memset(&view, 0, sizeof view);
@@ -4732,7 +4751,7 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, p
     if (nzero == 0) /* the common case: one run */
         span(&vc, tr, y, p0, p1);
     written = (long)nfull * n;
-    for (x = p0; nfull + nzero < p1 - p0 && x < p1; x++) { /* where some, not all, passed */
+    for (x = lo; x < hi; x++) { /* where some, not all, passed */
         const unsigned mk = mask[x - p0];
         const float *col = t->rgb + 3 * (row + (size_t)x);
         if (mk == full || mk == 0u)
