@@ -656,6 +656,55 @@ static void test_sample_depth(void **state) {
     }
 }
 
+/* The depth flags per sample: with PHONG_NO_DEPTH_WRITE the sample depths stay the clear's (a
+ * second triangle behind the first still draws), with PHONG_NO_DEPTH_TEST a triangle behind
+ * covers the first on all its samples. */
+static void test_sample_depth_flags(void **state) {
+    const double a[6] = {4.125, 3.5, 27.0625, 14.25, 10.5, 28.75};
+    const double b[6] = {1.0, 1.0, 31.0, 1.0, 16.0, 31.0};
+    phong_vec3 pos[3];
+    unsigned idx[3] = {0, 1, 2};
+    phong_mesh m;
+    phong_lighting env = env_ambient();
+    int f, x, y, k, q;
+    (void)state;
+    for (f = 0; f < 2; f++) {
+        const unsigned flag = f == 0 ? PHONG_NO_DEPTH_WRITE : PHONG_NO_DEPTH_TEST;
+        phong_target t;
+        int64_t AX[3], AY[3], BX[3], BY[3];
+        ms_make(&t, 32, 32, 8, phong_v3(0, 0, 0));
+        for (q = 0; q < 2; q++) {
+            const double *v = q == 0 ? a : b;
+            phong_material mat = mat_solid(q == 0 ? 1.0f : 0.5f, 0, 0);
+            phong_render r = render_mode(PHONG_SHADING_FLAT);
+            r.flags = q == 0 ? flag : 0u; /* the second is drawn with both on */
+            if (f == 1)
+                r.flags = flag;
+            for (k = 0; k < 3; k++)
+                pos[k] =
+                    phong_v3(ndc_x(v[2 * k], 32), ndc_y(v[2 * k + 1], 32), q == 0 ? -0.5f : 0.5f);
+            memset(&m, 0, sizeof m);
+            m.positions = pos;
+            m.vertex_count = 3;
+            m.indices = idx;
+            m.triangle_count = 1;
+            assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
+        }
+        ref_fixed(a, AX, AY);
+        ref_fixed(b, BX, BY);
+        for (y = 0; y < 32; y++)
+            for (x = 0; x < 32; x++)
+                for (k = 0; k < 8; k++) {
+                    int64_t sx = sample_x(x, k, 8), sy = sample_y(y, k, 8);
+                    int ina = ref_in(AX, AY, sx, sy), inb = ref_in(BX, BY, sx, sy);
+                    /* no depth written by a (f 0), or no test at all (f 1): b wins where it is */
+                    float want = inb ? 0.5f : ina ? 1.0f : 0.0f;
+                    assert_true(sample_red(&t, x, y, k) == want);
+                }
+        phong_target_destroy(&t);
+    }
+}
+
 /* ---- tiles and jobs ------------------------------------------------------------------------- */
 
 /* A job split into tiles and parts, its tiles run in any order (and each tile resolved on its
@@ -768,6 +817,7 @@ int main(void) {
         cmocka_unit_test(test_one_sample_identical),
         cmocka_unit_test(test_centre_shading_bits),
         cmocka_unit_test(test_sample_depth),
+        cmocka_unit_test(test_sample_depth_flags),
         cmocka_unit_test(test_jobs_match_draw),
         cmocka_unit_test(test_job_subpixel_triangle),
     };
