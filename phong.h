@@ -233,6 +233,46 @@
  *   machines can share a frame the same way: each draws a band of rows with
  *   phong_render's scissor (render --band I/N in examples/).
  *
+ * MULTISAMPLING (phong_target_create_samples, phong_target_resolve)
+ *   A target of 4, 8 or 16 samples a pixel antialiases edges. Coverage is
+ *   per sample, with the top-left rule and 1/256-pixel snapping of pixels:
+ *   a sample at offset (dx, dy) from its pixel centre is covered exactly
+ *   when the triangle moved by (-dx, -dy) covers the centre, and offsets are
+ *   multiples of 1/16 pixel, so that move is an exact shift of the snapped
+ *   vertices and every sample is watertight along shared edges. Depth is
+ *   tested and written per sample. Each triangle is shaded once per pixel,
+ *   at the pixel centre, by the draw's own span kernel (flat, Gouraud,
+ *   Phong, every specialisation), and that colour goes to the samples it
+ *   covers that pass. The resolve is the mean of a pixel's samples in linear
+ *   light (a box filter), then, for rgba8, saturation and sRGB encoding.
+ *   Samples 0 or 1 is the plain target: the same bits, and no sample code runs.
+ *   Sample offsets in 1/16 pixel, x right, y down (Direct3D's standard
+ *   patterns; phong_sample_offset returns them):
+ *     4   (-2,-6) (6,-2) (-6,2) (2,6)
+ *     8   (1,-3) (-1,3) (5,1) (-3,-5) (-5,5) (-7,-1) (3,7) (7,-7)
+ *     16  (1,1) (-1,-3) (-3,2) (4,-1) (-5,-2) (2,5) (5,3) (3,-5)
+ *         (-2,6) (0,-7) (-4,-6) (-6,4) (-8,0) (7,-4) (6,7) (-7,-8)
+ *   Why the centre and not the centroid of the covered samples: the kernels
+ *   evaluate their planes at pixel centres, so the centre reuses all of them
+ *   unchanged, keeps every pixel whose centre a triangle covers at exactly
+ *   its colour without samples (interiors do not change, only edges), and
+ *   keeps shading continuous across a mesh (a centroid moves with the
+ *   coverage, so neighbours along an edge are shaded at scattered points).
+ *   The price is a shading point up to 0.71 pixel outside a triangle for
+ *   pixels whose centre it misses: the planes are extrapolated that far, with
+ *   1/w clamped to the vertices' range and colours to >= 0, so the colour
+ *   stays finite and non-negative, and the error is the gradient times under
+ *   a pixel (a highlight can bleed that far along a silhouette).
+ *   Use: phong_target_create_samples (or fill samples, sample_rgb,
+ *   sample_state, rgb, and sample_depth with depth, yourself), clear, draw
+ *   with phong_draw or jobs (a tile owns the samples of its pixels; clear it
+ *   with phong_target_clear_rect), then phong_target_resolve(_rect). The
+ *   draws keep rgb, rgba8 and depth resolved as they go (sample_state tells
+ *   which pixels have samples of their own), so the resolve has only samples
+ *   a caller wrote to do; call it anyway. phong_stats.pixels counts samples.
+ *   Memory: 16 bytes a sample (colour and depth) and 13 a pixel besides;
+ *   only partly covered pixels touch their samples' colours.
+
  * CONVENTIONS
  *   - Right-handed world and eye space; the camera looks down -Z in eye space.
  *   - Matrices are column-major 4x4 (OpenGL layout): element (row r, column c)
@@ -276,7 +316,9 @@
  *   non-negative colours; phong_lighting_validate() tells whether an
  *   environment and material are well formed (phong_draw calls it).
  *   Non-finite geometry is not an error of the draw: the triangle is skipped
- *   and counted in phong_stats.non_finite.
+ *   and counted in phong_stats.non_finite. A sample count other than 0, 1,
+ *   4, 8 or 16, or a multisampled target without the buffers its samples
+ *   need, is PHONG_ERROR_INVALID_ARGUMENT for every function taking it.
  *   Every public function checks its pointers and ranges: one returning a
  *   phong_error returns PHONG_ERROR_INVALID_ARGUMENT (or BAD_SIZE,
  *   BAD_INDEX) and changes nothing; one that cannot fail returns a defined
@@ -638,6 +680,24 @@ typedef struct phong_target {
     unsigned char *rgba8;
     float *depth;
     int srgb; /* nonzero: rgba8 stores sRGB-encoded colour */
+    /* Multisampling (see MULTISAMPLING in the manual). samples 0 or 1: the
+     * plain target above, the pointers below unused. 4, 8 or 16: draws write
+     * samples, and phong_target_resolve turns them into rgb, rgba8 and depth.
+     * Sample k of pixel (x, y) is element (y * width + x) * samples + k: 3
+     * floats (linear RGB) in sample_rgb, 1 in sample_depth (NULL: no depth
+     * test). sample_state, a byte a pixel, says where a pixel's samples are:
+     * 0 cleared (each is the pixel's rgb and depth, as the clear wrote them),
+     * 2 alike (one triangle wrote them all: colour the pixel's rgb, depths in
+     * sample_depth), 3 in sample_rgb and sample_depth, resolved; 1 the same,
+     * not resolved yet (the state for a caller who writes samples). A draw
+     * leaves rgb, rgba8 and depth resolved in every state but 1: the resolve
+     * has only those to do. So a multisampled target needs rgb and
+     * sample_state, and depth with sample_depth. Any other sample count is
+     * PHONG_ERROR_INVALID_ARGUMENT. */
+    int samples;
+    float *sample_rgb;
+    float *sample_depth;
+    unsigned char *sample_state;
 } phong_target;
 
 /* Allocates the buffers named in `buffers` (PHONG_BUFFER_* bits); the
@@ -651,6 +711,32 @@ PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth)
  * e.g. the tile a thread is about to rasterize (phong_job_tile). */
 PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
                                       phong_vec3 color, float depth);
+
+/* The multisample counts: 1 (none), 4, 8, 16. */
+#define PHONG_MAX_SAMPLES 16
+/* phong_target_create with `samples` samples a pixel: also allocates rgb
+ * (even when buffers lacks PHONG_BUFFER_RGB), sample_rgb and sample_state,
+ * and sample_depth when buffers has PHONG_BUFFER_DEPTH. samples 0 or 1 is
+ * phong_target_create; a count other than 0, 1, 4, 8, 16 is
+ * PHONG_ERROR_INVALID_ARGUMENT (and *t zeroed). */
+PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int height,
+                                                 unsigned buffers, int samples);
+/* Resolves the samples of pixels [x0, x1) x [y0, y1) (clamped to the target)
+ * into rgb, rgba8 and depth, those that exist: colour is the mean of the
+ * samples in linear light (a box filter; then saturated and, with srgb set,
+ * sRGB-encoded for rgba8), depth the nearest sample's. The draws resolve
+ * every pixel they touch as they go, so only pixels of state 1 (samples a
+ * caller wrote) have work to do; calling it after the draws costs a scan of
+ * the states. Nothing to do (PHONG_OK) for a target of one sample.
+ * PHONG_ERROR_INVALID_ARGUMENT for a NULL t or a multisampled target without
+ * the buffers it needs. The rect form is for tiles: resolve a tile after its
+ * phong_job_tile calls, on the same thread. */
+PHONGDEF phong_error phong_target_resolve(phong_target *t);
+PHONGDEF phong_error phong_target_resolve_rect(phong_target *t, int x0, int y0, int x1, int y1);
+/* Offset of sample k of a `samples`-sample pixel from the pixel centre, in
+ * 1/16 pixel, y down (the table in MULTISAMPLING). PHONG_ERROR_INVALID_ARGUMENT
+ * (and nothing stored) for a bad count, k outside [0, samples) or a NULL. */
+PHONGDEF phong_error phong_sample_offset(int samples, int k, int *dx16, int *dy16);
 
 /* An indexed triangle mesh. normals and colors are optional (NULL);
  * colors, when present, are a per-vertex Cd replacing the material's. */
@@ -1656,7 +1742,67 @@ PHONGDEF void phong_target_destroy(phong_target *t) {
     PHONG_FREE(t->rgb);
     PHONG_FREE(t->rgba8);
     PHONG_FREE(t->depth);
+    PHONG_FREE(t->sample_rgb);
+    PHONG_FREE(t->sample_depth);
+    PHONG_FREE(t->sample_state);
     memset(t, 0, sizeof *t);
+}
+
+/* The sample pattern of a count: offsets from the pixel centre in 1/16
+ * pixel, (x, y) pairs, y down (Direct3D's standard patterns); NULL for a
+ * count that is not multisampled or not supported. */
+PHONG__FN const signed char *phong__ms_pattern(int samples) {
+    static const signed char p4[8] = {-2, -6, 6, -2, -6, 2, 2, 6};
+    static const signed char p8[16] = {1, -3, -1, 3, 5, 1, -3, -5, -5, 5, -7, -1, 3, 7, 7, -7};
+    static const signed char p16[32] = {1,  1, -1, -3, -3, 2,  4,  -1, -5, -2, 2, 5,  5, 3, 3,  -5,
+                                        -2, 6, 0,  -7, -4, -6, -6, 4,  -8, 0,  7, -4, 6, 7, -7, -8};
+    return samples == 4 ? p4 : samples == 8 ? p8 : samples == 16 ? p16 : NULL;
+}
+
+/* The target's sample set-up is usable: 0 or 1 sample, or a pattern's count
+ * with the buffers that hold its samples. */
+PHONG__FN int phong__samples_ok(const phong_target *t) {
+    return t->samples == 0 || t->samples == 1 ||
+           (phong__ms_pattern(t->samples) != NULL && t->sample_rgb != NULL &&
+            t->sample_state != NULL && t->rgb != NULL && (t->depth || !t->sample_depth));
+}
+
+PHONGDEF phong_error phong_sample_offset(int samples, int k, int *dx16, int *dy16) {
+    const signed char *pat = phong__ms_pattern(samples);
+    if (!dx16 || !dy16 || k < 0 || (samples != 1 && !pat) || k >= samples)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    *dx16 = pat ? pat[2 * k] : 0;
+    *dy16 = pat ? pat[2 * k + 1] : 0;
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int height,
+                                                 unsigned buffers, int samples) {
+    phong_error e;
+    size_t n;
+    if (t && samples != 0 && samples != 1 && !phong__ms_pattern(samples)) {
+        memset(t, 0, sizeof *t);
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    }
+    e = phong_target_create(t, width, height, samples > 1 ? buffers | PHONG_BUFFER_RGB : buffers);
+    if (e != PHONG_OK || samples <= 1)
+        return e;
+    n = (size_t)width * (size_t)height * (size_t)samples; /* <= 2^32 */
+    if (n > (size_t)-1 / (3 * sizeof(float))) {
+        phong_target_destroy(t);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    t->samples = samples;
+    t->sample_rgb = (float *)PHONG_MALLOC(n * 3 * sizeof(float));
+    t->sample_state = (unsigned char *)PHONG_MALLOC(n / (size_t)samples);
+    if (buffers & PHONG_BUFFER_DEPTH)
+        t->sample_depth = (float *)PHONG_MALLOC(n * sizeof(float));
+    if (!t->sample_rgb || !t->sample_state ||
+        ((buffers & PHONG_BUFFER_DEPTH) && !t->sample_depth)) {
+        phong_target_destroy(t);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    return PHONG_OK;
 }
 
 /* Linear [0, 1] to the sRGB transfer curve. */
@@ -1706,6 +1852,8 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
         for (i = 0; i < n; i++)
             o[i] = depth;
     }
+    if (t->samples > 1 && phong__samples_ok(t)) /* the samples are the pixel's rgb and depth */
+        memset(t->sample_state + i0, 0, n);
 }
 
 PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
@@ -1731,6 +1879,95 @@ PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, i
 PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth) {
     if (t)
         phong_target_clear_rect(t, 0, 0, t->width, t->height, color, depth);
+}
+
+
+/* Pixel i's s samples (a power of two, a constant where inlined) into its
+ * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
+ * linear light, depth the nearest sample's. The sum is pairwise in sample
+ * order, so the mean of equal samples is that value exactly (as state 2
+ * has it), and the bits do not depend on where or when a pixel is resolved. */
+PHONG__ALWAYS_INLINE void phong__resolve_pixel(const float *srgb, const float *sd, float *rgb,
+                                               float *depth, unsigned char *rgba8, int enc,
+                                               size_t i, size_t s) {
+    const float inv = 1.0f / (float)s; /* exact */
+    float c[3 * PHONG_MAX_SAMPLES];
+    size_t j, h;
+    memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
+    for (h = s / 2; h > 0; h /= 2)
+        for (j = 0; j < h; j++) { /* sample j = samples 2j + 2j+1 */
+            c[3 * j] = c[6 * j] + c[6 * j + 3];
+            c[3 * j + 1] = c[6 * j + 1] + c[6 * j + 4];
+            c[3 * j + 2] = c[6 * j + 2] + c[6 * j + 5];
+        }
+    c[0] *= inv;
+    c[1] *= inv;
+    c[2] *= inv;
+    memcpy(rgb + 3 * i, c, 3 * sizeof(float));
+    if (rgba8) {
+        rgba8[4 * i] = phong__to8(c[0], enc);
+        rgba8[4 * i + 1] = phong__to8(c[1], enc);
+        rgba8[4 * i + 2] = phong__to8(c[2], enc);
+        rgba8[4 * i + 3] = 255;
+    }
+    if (sd) {
+        float z = sd[i * s];
+        for (j = 1; j < s; j++)
+            z = sd[i * s + j] < z ? sd[i * s + j] : z;
+        depth[i] = z;
+    }
+}
+
+/* The pixels of state 1 among [i0, i0 + n), resolved into state 3. The
+ * buffers are in locals: a byte store could alias *t. */
+PHONG__ALWAYS_INLINE void phong__resolve_run(const phong_target *t, size_t i0, size_t n, size_t s) {
+    unsigned char *const st = t->sample_state;
+    const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
+    float *const rgb = t->rgb, *const depth = t->depth;
+    unsigned char *const rgba8 = t->rgba8;
+    const int enc = t->srgb;
+    const uint64_t ones = 0x0101010101010101u;
+    size_t i = i0;
+    while (i < i0 + n) {
+        uint64_t e;
+        if (i + 8 <= i0 + n && (memcpy(&e, st + i, 8), e ^= ones, !((e - ones) & ~e & ones << 7))) {
+            i += 8; /* no byte of the eight is 1 */
+            continue;
+        }
+        if (st[i] == 1) {
+            phong__resolve_pixel(srgb, sd, rgb, depth, rgba8, enc, i, s);
+            st[i] = 3;
+        }
+        i++;
+    }
+}
+
+PHONGDEF phong_error phong_target_resolve_rect(phong_target *t, int x0, int y0, int x1, int y1) {
+    int y;
+    if (!t || !phong__size_ok(t->width, t->height) || !phong__samples_ok(t))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (t->samples <= 1)
+        return PHONG_OK;
+    x0 = x0 > 0 ? x0 : 0;
+    y0 = y0 > 0 ? y0 : 0;
+    x1 = x1 < t->width ? x1 : t->width;
+    y1 = y1 < t->height ? y1 : t->height;
+    for (y = y0; y < y1 && x0 < x1; y++) {
+        size_t i0 = (size_t)y * (size_t)t->width + (size_t)x0, n = (size_t)(x1 - x0);
+        if (t->samples == 4) /* one loop per count, the count a constant in each */
+            phong__resolve_run(t, i0, n, 4);
+        else if (t->samples == 8)
+            phong__resolve_run(t, i0, n, 8);
+        else
+            phong__resolve_run(t, i0, n, 16);
+    }
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_target_resolve(phong_target *t) {
+    if (!t)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    return phong_target_resolve_rect(t, 0, 0, t->width, t->height);
 }
 
 /* ---- meshes ---------------------------------------------------------------- */
@@ -3380,8 +3617,9 @@ static inline void phong__setup_planes(const phong__ctx *c, const phong__sv *v[3
 }
 
 typedef struct phong__vx phong__vx;
-PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, const phong__vx *b,
-                                 const phong__vx *c, const phong_target *t, phong__tri *out);
+PHONG__ALWAYS_INLINE void phong__flat_color(const phong__shader *sh, const phong__vx *a,
+                                            const phong__vx *b, const phong__vx *c,
+                                            const phong_target *t, phong__tri *out);
 
 #define PHONG__ROWS 32 /* rows whose span ends are worked out together */
 
@@ -3928,8 +4166,9 @@ PHONG__FN void phong__mvp_double(const phong_mat4 *p, const phong_mat4 *v, const
 
 /* The flat colour of a facet: the equation at its eye-space centroid with
  * its face normal (times out->nsign), and the mean of its vertex colours as Cd. */
-PHONG__FN void phong__flat_color(const phong__shader *sh, const phong__vx *a, const phong__vx *b,
-                                 const phong__vx *c, const phong_target *t, phong__tri *out) {
+PHONG__ALWAYS_INLINE void phong__flat_color(const phong__shader *sh, const phong__vx *a,
+                                            const phong__vx *b, const phong__vx *c,
+                                            const phong_target *t, phong__tri *out) {
     phong_vec3 pa = phong_v3(a->a[0], a->a[1], a->a[2]), pb = phong_v3(b->a[0], b->a[1], b->a[2]),
                pc = phong_v3(c->a[0], c->a[1], c->a[2]);
     phong_vec3 ctr = phong_scale(phong_add(pa, phong_add(pb, pc)), 1.0f / 3.0f);
@@ -3974,6 +4213,8 @@ PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *m
         memset(rs, 0, sizeof *rs);
     if (!phong__size_ok(t->width, t->height))
         return PHONG_ERROR_BAD_SIZE;
+    if (!phong__samples_ok(t))
+        return PHONG_ERROR_INVALID_ARGUMENT;
     if (mesh->vertex_count < 0 || mesh->triangle_count < 0 ||
         (mesh->vertex_count > 0 && !mesh->positions) ||
         (mesh->triangle_count > 0 && !mesh->indices) || mesh->vertex_count > (1 << 26) ||
@@ -4315,6 +4556,409 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
     return b[0] < b[2] && b[1] < b[3];
 }
 
+/* ---- draw: multisampling ------------------------------------------------------------
+ * A sample at offset (dx, dy) from its pixel centre is covered exactly when
+ * the triangle moved by (-dx, -dy) covers the centre. Offsets are multiples
+ * of 1/16 pixel, so that move is an exact shift of the snapped vertices by
+ * 16 units a step, and each sample's spans come from the same exact edge
+ * walk as the pixels' (phong__edge_*): the top-left rule and watertightness
+ * hold per sample. Per row, every sample's span is depth tested at the
+ * sample; the span kernel shades the pixels some sample passed, at their
+ * centres, into a one-row scratch target; each passing sample takes its
+ * pixel's colour. A target of one sample never comes here. */
+
+#define PHONG__MS_RUN   256 /* pixels depth tested, then shaded, together */
+#define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
+
+/* One sample's walk over a triangle: rows [ys, ye), from ym below the middle vertex. */
+typedef struct phong__ms_walk {
+    phong__edge lng, sh;
+    int ys, ym, ye;
+    int32_t dx, dy; /* the vertices' shift, 1/256 pixel */
+} phong__ms_walk;
+
+/* A triangle being multisampled: its vertices top to bottom, the side of
+ * the middle one, each sample's walk and its span on the current row. */
+typedef struct phong__ms_tri {
+    const phong__sv *top, *mid, *bot;
+    int64_t side; /* > 0: the middle vertex is left of the long edge */
+    int n;        /* samples */
+    const signed char *pat;
+    phong__ms_walk w[PHONG_MAX_SAMPLES];
+    int xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
+} phong__ms_tri;
+
+/* Top, middle and bottom vertex, ties broken by x, as phong__raster does. */
+static inline void phong__ms_sort(const phong__sv *const v[3], phong__ms_tri *m) {
+    int i, top = 0, bot;
+    if (v[1]->y < v[top]->y || (v[1]->y == v[top]->y && v[1]->x < v[top]->x))
+        top = 1;
+    if (v[2]->y < v[top]->y || (v[2]->y == v[top]->y && v[2]->x < v[top]->x))
+        top = 2;
+    bot = top == 0 ? 1 : 0;
+    for (i = 0; i < 3; i++)
+        if (i != top && (v[i]->y > v[bot]->y || (v[i]->y == v[bot]->y && v[i]->x > v[bot]->x)))
+            bot = i;
+    m->top = v[top];
+    m->mid = v[3 - top - bot];
+    m->bot = v[bot];
+    m->side = (int64_t)(m->bot->x - m->top->x) * (m->mid->y - m->top->y) -
+              (int64_t)(m->mid->x - m->top->x) * (m->bot->y - m->top->y);
+}
+
+/* Sample k's rows, within the scissor. */
+static inline void phong__ms_walk_init(const phong__ctx *c, phong__ms_tri *m, int k) {
+    phong__ms_walk *w = &m->w[k];
+    w->dx = 16 * (int32_t)m->pat[2 * k];
+    w->dy = 16 * (int32_t)m->pat[2 * k + 1];
+    w->ys = phong__first_row((int64_t)m->top->y - w->dy);
+    w->ym = phong__first_row((int64_t)m->mid->y - w->dy);
+    w->ye = phong__first_row((int64_t)m->bot->y - w->dy);
+    w->ys = w->ys > c->y0 ? w->ys : c->y0;
+    w->ye = w->ye < c->y1 ? w->ye : c->y1;
+}
+
+/* Sample k's span on row y into m->xa[k], m->xb[k] (empty outside its
+ * rows), its edges then one row on: phong__raster's walk on the shifted
+ * vertices, the edges started where it starts them. */
+static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, int k, int y) {
+    phong__ms_walk *w = &m->w[k];
+    const int64_t dx = w->dx, dy = w->dy;
+    phong__edge *left, *right;
+    m->xa[k] = m->xb[k] = 0;
+    if (y < w->ys || y >= w->ye)
+        return;
+    if (y == w->ys)
+        phong__edge_init(&w->lng, m->top->x - dx, m->top->y - dy, m->bot->x - dx, m->bot->y - dy, y,
+                         w->ye - y);
+    if (y == w->ys && y < w->ym)
+        phong__edge_init(&w->sh, m->top->x - dx, m->top->y - dy, m->mid->x - dx, m->mid->y - dy, y,
+                         (w->ym < w->ye ? w->ym : w->ye) - y);
+    else if (y == (w->ym > w->ys ? w->ym : w->ys))
+        phong__edge_init(&w->sh, m->mid->x - dx, m->mid->y - dy, m->bot->x - dx, m->bot->y - dy, y,
+                         w->ye - y);
+    left = m->side > 0 ? &w->sh : &w->lng;
+    right = m->side > 0 ? &w->lng : &w->sh;
+    m->xa[k] = phong__clampi(left->q, c->x0, c->x1);
+    m->xb[k] = phong__clampi(right->q, c->x0, c->x1);
+    phong__edge_step(left);
+    phong__edge_step(right);
+}
+
+
+#if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
+#define PHONG__MS_VEC 1 /* four samples at a time in vector extensions */
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+typedef float phong__ms_f4 __attribute__((vector_size(16)));
+typedef int32_t phong__ms_i4 __attribute__((vector_size(16)));
+
+/* The lanes of a mask as bits 0-3. */
+static inline unsigned phong__ms_bits(phong__ms_i4 m) {
+#if defined(__SSE__)
+    return (unsigned)_mm_movemask_ps((__m128)m);
+#else
+    return (unsigned)((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+#endif
+}
+
+#endif
+
+/* What the depth test of one row's samples reads: per sample its depth at
+ * the reference pixel's column (zr) and x offset (ox), and its span; the
+ * target's buffers, in locals (byte stores could alias *t). */
+typedef struct phong__ms_row {
+    float zr[PHONG_MAX_SAMPLES], ox[PHONG_MAX_SAMPLES];
+    int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
+    float dzdx;
+    int test, write;
+    float *sd, *srgb, *depth;
+    const float *rgb;
+    unsigned char *state;
+    float none[PHONG_MAX_SAMPLES]; /* the sample depths of a target without them */
+} phong__ms_row;
+
+/* The depth test of one pixel's n samples at column x (offset fx from the
+ * reference pixel) against d, their depths (all d[0] when dstep is 0): bit
+ * k of the result set when sample k is covered (x in its span, always with
+ * allcov) and passes (always, without `test`). out receives the samples'
+ * depths afterwards (a passing one's with `write`, else d's), *zmin their
+ * minimum. The clamp is phong__span's (NaN to 0). */
+PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float *d, int dstep,
+                                             float *out, float fx, int x, int n, int allcov, int tw,
+                                             float *zmin) {
+    unsigned mk = 0u;
+    int k;
+#ifdef PHONG__MS_VEC
+    const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
+    const phong__ms_i4 xv = {x, x, x, x}, all = {-1, -1, -1, -1};
+    phong__ms_f4 mn = one;
+    for (k = 0; k < n; k += 4) {
+        phong__ms_f4 zr, ox, zz, o, dv = {d[0], d[0], d[0], d[0]};
+        phong__ms_i4 xa, xb, lt, pass;
+        memcpy(&zr, R->zr + k, 16);
+        memcpy(&ox, R->ox + k, 16);
+        if (dstep)
+            memcpy(&dv, d + k, 16);
+        zz = zr + R->dzdx * (fx + ox);
+        lt = zz < one;
+        zz = (phong__ms_f4)(((phong__ms_i4)zz & lt) | ((phong__ms_i4)one & ~lt));
+        zz = (phong__ms_f4)((phong__ms_i4)zz & (zz > zero));
+        pass = tw || R->test ? (phong__ms_i4)(zz < dv) : all;
+        if (!allcov) {
+            memcpy(&xa, R->xa + k, 16);
+            memcpy(&xb, R->xb + k, 16);
+            pass &= (xv >= xa) & (xv < xb);
+        }
+        o = tw || R->write ? (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass))
+                           : dv;
+        memcpy(out + k, &o, 16);
+        lt = o < mn;
+        mn = (phong__ms_f4)(((phong__ms_i4)o & lt) | ((phong__ms_i4)mn & ~lt));
+        mk |= phong__ms_bits(pass) << k;
+    }
+#if defined(__SSE__)
+    {
+        __m128 a = (__m128)mn;
+        a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
+        a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
+        *zmin = _mm_cvtss_f32(a);
+    }
+#else
+    mn[0] = mn[1] < mn[0] ? mn[1] : mn[0];
+    mn[2] = mn[3] < mn[2] ? mn[3] : mn[2];
+    *zmin = mn[2] < mn[0] ? mn[2] : mn[0];
+#endif
+#else
+    float mn = 1.0f;
+    for (k = 0; k < n; k++) {
+        float zz = R->zr[k] + R->dzdx * (fx + R->ox[k]), dk = d[dstep * k];
+        int pass;
+        zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
+        pass = (allcov || (x >= R->xa[k] && x < R->xb[k])) && (!(tw || R->test) || zz < dk);
+        out[k] = (tw || R->write) && pass ? zz : dk;
+        mn = out[k] < mn ? out[k] : mn;
+        mk |= (unsigned)pass << k;
+    }
+    *zmin = mn;
+#endif
+    return mk;
+}
+
+/* The depth test of pixel i (column x) of n samples (allcov: x is in every
+ * sample's span), and its new state: 2 when every sample passed (its depth
+ * the samples' minimum; the kernel writes its colour), else 1 when some
+ * did, the colour of a pixel of state 0 or 2, its rgb, copied first into
+ * the samples that failed. A cleared pixel is tested against its depth. */
+PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x, float fx, int n,
+                                              int allcov, int tw) {
+    const size_t ns = (size_t)n;
+    const unsigned full = (1u << n) - 1u, st = R->state[i];
+    float *out = R->sd ? R->sd + i * ns : R->none, zmin, z0[PHONG_MAX_SAMPLES];
+    unsigned mk;
+    int k;
+    if (st == 0) { /* its sample depths are written only when some sample passes */
+        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, z0, fx, x, n, allcov, tw, &zmin);
+        if (mk)
+            memcpy(out, z0, ns * sizeof(float));
+    } else
+        mk = phong__ms_test(R, out, 1, out, fx, x, n, allcov, tw, &zmin);
+    if (mk == full) {
+        R->state[i] = 2;
+        if (R->sd)
+            R->depth[i] = zmin;
+    } else if (mk) {
+        if (st == 0 || st == 2) /* the others take the pixel's colour after the kernel */
+            for (k = 0; k < n; k++)
+                if (!(mk >> k & 1u))
+                    memcpy(R->srgb + 3 * (i * ns + (size_t)k), R->rgb + 3 * i, 3 * sizeof(float));
+        R->state[i] = 3; /* resolved after the kernel */
+    }
+    return mk;
+}
+
+/* The depth tests of pixels [p0, p1) of a row into mask, counting those
+ * all samples passed and none did, and the range of the others; tw: the
+ * depth test and write are on. */
+PHONG__ALWAYS_INLINE void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_t row, int p0,
+                                         int p1, int in0, int in1, int ix, int n, int tw,
+                                         int *nfull, int *nzero, int *lo, int *hi) {
+    const unsigned full = (1u << n) - 1u;
+    int x;
+    for (x = p0; x < p1; x++) {
+        const size_t i = row + (size_t)x;
+        const unsigned mk = x >= in0 && x < in1
+                                ? phong__ms_pixel(R, i, x, (float)(x - ix), n, 1, tw)
+                                : phong__ms_pixel(R, i, x, (float)(x - ix), n, 0, tw);
+        mask[x - p0] = mk;
+        *nfull += mk == full;
+        *nzero += mk == 0u;
+        if (mk != full && mk) {
+            *lo = x < *lo ? x : *lo;
+            *hi = x + 1;
+        }
+    }
+}
+
+/* phong__ms_run for n samples (a constant where inlined). */
+PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
+                                          const phong__ms_tri *m, int y, int p0, int p1, int n) {
+    unsigned mask[PHONG__MS_RUN];
+    phong_target *t = c->t, view;
+    phong__ms_row R;
+    phong__ctx vc;
+    const size_t ns = (size_t)n, row = (size_t)y * (size_t)t->width;
+    const unsigned full = (1u << n) - 1u;
+    const float fy = (float)(y - tr->iy);
+    int k, x, in0 = p0, in1 = p1;               /* [in0, in1): in every sample's span */
+    int nfull = 0, nzero = 0, lo = p1, hi = p0; /* [lo, hi): the pixels some, not all, passed */
+    long written = 0;
+    for (k = 0; k < n; k++) {
+        R.ox[k] = (float)m->pat[2 * k] / 16.0f;
+        R.zr[k] = tr->z0 + tr->dzdy * (fy + (float)m->pat[2 * k + 1] / 16.0f);
+        R.xa[k] = m->xa[k];
+        R.xb[k] = m->xb[k];
+        R.none[k] = 1.0f;
+        in0 = m->xa[k] > in0 ? m->xa[k] : in0;
+        in1 = m->xb[k] < in1 ? m->xb[k] : in1;
+    }
+    R.dzdx = tr->dzdx;
+    R.sd = t->sample_depth;
+    R.srgb = t->sample_rgb;
+    R.depth = t->depth;
+    R.rgb = t->rgb;
+    R.state = t->sample_state;
+    R.test = R.sd && c->depth_test;
+    R.write = R.sd && c->depth_write;
+    if (R.test && R.write) /* the common case, its tests folded away */
+        phong__ms_pass(&R, mask, row, p0, p1, in0, in1, tr->ix, n, 1, &nfull, &nzero, &lo, &hi);
+    else
+        phong__ms_pass(&R, mask, row, p0, p1, in0, in1, tr->ix, n, 0, &nfull, &nzero, &lo, &hi);
+    /* the kernel shades the runs of pixels some sample passed, in place: rgb
+     * and rgba8, no depth (the samples have theirs) */
+    memset(&view, 0, sizeof view);
+    view.width = t->width;
+    view.height = t->height;
+    view.rgb = t->rgb;
+    view.rgba8 = t->rgba8;
+    view.srgb = t->srgb;
+    vc = *c;
+    vc.t = &view;
+    for (x = p0; nzero > 0 && x < p1;) {
+        int x1 = x;
+        while (x1 < p1 && mask[x1 - p0])
+            x1++;
+        if (x1 > x)
+            span(&vc, tr, y, x, x1);
+        x = x1 + 1;
+    }
+    if (nzero == 0) /* the common case: one run */
+        span(&vc, tr, y, p0, p1);
+    written = (long)nfull * n;
+    for (x = lo; x < hi; x++) { /* where some, not all, passed */
+        const unsigned mk = mask[x - p0];
+        const float *col = t->rgb + 3 * (row + (size_t)x);
+        if (mk == full || mk == 0u)
+            continue;
+        for (k = 0; k < n; k++)
+            if (mk >> k & 1u) {
+                memcpy(t->sample_rgb + 3 * ((row + (size_t)x) * ns + (size_t)k), col,
+                       3 * sizeof(float));
+                written++;
+            }
+        /* resolved now, while its samples are in cache */
+        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb,
+                             row + (size_t)x, ns);
+    }
+    c->pixels += written;
+}
+
+/* The pixels [p0, p1) of row y: each sample's depth test (its depth written
+ * then) and the pixels' new states, the span kernel on the pixels some
+ * sample passed, in place (the planes at the pixel centres, as without
+ * samples), then that colour into the samples that passed where not all did. */
+PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
+                             const phong__ms_tri *m, int y, int p0, int p1) {
+    if (m->n == 4) /* the count a constant in each */
+        phong__ms_run_n(c, tr, span, m, y, p0, p1, 4);
+    else if (m->n == 8)
+        phong__ms_run_n(c, tr, span, m, y, p0, p1, 8);
+    else
+        phong__ms_run_n(c, tr, span, m, y, p0, p1, 16);
+}
+
+/* phong__raster for a multisampled target: the same triangle, covered per
+ * sample; planes and flat colour set up once the first sample is reached. */
+static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
+                                    phong__span_fn span, const phong__vx *const *facet) {
+    phong__ms_tri m;
+    phong__tri tr;
+    phong__sv vb[3];
+    const phong__sv *vbp[3];
+    int i, k, y, ys = c->y1, ye = c->y0, ready = 0;
+    m.n = c->t->samples;
+    m.pat = phong__ms_pattern(m.n);
+    phong__ms_sort(v, &m);
+    for (k = 0; k < m.n; k++) {
+        phong__ms_walk_init(c, &m, k);
+        if (m.w[k].ys < m.w[k].ye) {
+            ys = m.w[k].ys < ys ? m.w[k].ys : ys;
+            ye = m.w[k].ye > ye ? m.w[k].ye : ye;
+        }
+    }
+    if (ys >= ye)
+        return;
+    tr.nsign = c->sh->two_sided && area > 0 ? -1.0f : 1.0f; /* as phong__raster */
+    if (tr.nsign < 0.0f && na == 3) {
+        for (i = 0; i < 3; i++) {
+            vb[i] = *v[i];
+            vb[i].a = v[i]->a + 3;
+            vbp[i] = &vb[i];
+        }
+        v = vbp;
+    }
+    for (y = ys; y < ye; y++) {
+        int h0 = c->x1, h1 = c->x0, p0;
+        for (k = 0; k < m.n; k++) {
+            phong__ms_walk_row(c, &m, k, y);
+            if (m.xa[k] < m.xb[k]) {
+                h0 = m.xa[k] < h0 ? m.xa[k] : h0;
+                h1 = m.xb[k] > h1 ? m.xb[k] : h1;
+            }
+        }
+        if (h0 >= h1)
+            continue;
+        if (!ready) {
+            phong__setup_planes(c, v, area, na, &tr);
+            if (facet)
+                phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
+            ready = 1;
+        }
+        for (p0 = h0; p0 < h1; p0 += PHONG__MS_RUN)
+            phong__ms_run(c, &tr, span, &m, y, p0,
+                          h1 - p0 < PHONG__MS_RUN ? h1 : p0 + PHONG__MS_RUN);
+    }
+}
+
+/* phong__poly_box widened by the samples' reach: the pixels some sample of
+ * which the polygon's bounding box can hold. */
+static inline int phong__poly_box_ms(const phong__poly *o, const phong_render *rs, int b[4]) {
+    int64_t x0 = o->v[0]->x, x1 = x0, y0 = o->v[0]->y, y1 = y0;
+    int k;
+    for (k = 1; k < o->n; k++) {
+        x0 = o->v[k]->x < x0 ? o->v[k]->x : x0;
+        x1 = o->v[k]->x > x1 ? o->v[k]->x : x1;
+        y0 = o->v[k]->y < y0 ? o->v[k]->y : y0;
+        y1 = o->v[k]->y > y1 ? o->v[k]->y : y1;
+    }
+    b[0] = phong__clampi(phong__first_row(x0 - PHONG__MS_REACH), rs->x0, rs->x1);
+    b[1] = phong__clampi(phong__first_row(y0 - PHONG__MS_REACH), rs->y0, rs->y1);
+    b[2] = phong__clampi(phong__first_row(x1 + PHONG__MS_REACH + 1), rs->x0, rs->x1);
+    b[3] = phong__clampi(phong__first_row(y1 + PHONG__MS_REACH + 1), rs->y0, rs->y1);
+    return b[0] < b[2] && b[1] < b[3];
+}
+
 /* ---- draw: tile raster -----------------------------------------------------------
  * Rasterizes set-up polygons inside one scissor rectangle (a tile, or the
  * whole draw). Planes are evaluated at each pixel centre, so a pixel's bits
@@ -4336,6 +4980,7 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, int x0, 
 
 static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o) {
     const phong__vx *const *facet = p->mode == PHONG__MODE_FLAT ? o->facet : NULL;
+    const int ms = c->t->samples > 1; /* the one test of multisampling per triangle */
     int k;
     for (k = 0; k + 2 < o->n; k++)
         if (o->area[k] != 0) {
@@ -4343,7 +4988,10 @@ static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const
             sv[0] = o->v[0];
             sv[1] = o->v[k + 1];
             sv[2] = o->v[k + 2];
-            phong__raster(c, sv, o->area[k], p->na, p->span, facet);
+            if (ms)
+                phong__raster_ms(c, sv, o->area[k], p->na, p->span, facet);
+            else
+                phong__raster(c, sv, o->area[k], p->na, p->span, facet);
         }
 }
 
@@ -4620,6 +5268,13 @@ PHONGDEF phong_error phong_job_vertices(phong_job *job, int part) {
     return PHONG_OK;
 }
 
+/* The pixels a set-up polygon can reach (a sample's reach further when multisampled). */
+static inline int phong__job_box(const phong_job *job, const phong__poly *o, int b[4]) {
+    if (job->p.t->samples > 1)
+        return phong__poly_box_ms(o, &job->p.rs, b);
+    return phong__poly_box(o, &job->p.rs, b);
+}
+
 /* Appends triangle i to the bins of the tiles that box b touches. */
 PHONG__FN void phong__bin(phong_job *job, phong__part *P, const int b[4], int i) {
     int tx, ty, tx0 = b[0] / job->tile_w, tx1 = (b[2] - 1) / job->tile_w;
@@ -4662,7 +5317,7 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
     for (i = P.first; i < P.last && !job->empty; i++) {
         int fate = phong__triangle_setup(&job->p, i, &poly);
         phong__count_fate(&P.st, fate, poly.imprecise);
-        if (fate == PHONG__T_DRAWN && !P.overflow && phong__poly_box(&poly, &job->p.rs, b))
+        if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(job, &poly, b))
             phong__bin(job, &P, b, i);
     }
     job->part[part] = P;
@@ -4676,7 +5331,7 @@ PHONG__FN void phong__tile_scan(phong_job *job, phong__ctx *c, const phong__part
     int i, b[4];
     for (i = P->first; i < P->last; i++)
         if (phong__triangle_setup(&job->p, i, &poly) == PHONG__T_DRAWN &&
-            phong__poly_box(&poly, &job->p.rs, b) && b[0] < c->x1 && b[2] > c->x0 && b[1] < c->y1 &&
+            phong__job_box(job, &poly, b) && b[0] < c->x1 && b[2] > c->x0 && b[1] < c->y1 &&
             b[3] > c->y0)
             phong__raster_poly(c, &job->p, &poly);
 }
