@@ -38,6 +38,8 @@
  *     size W H                   image size in pixels, 1..16384     [640 480]
  *     background R G B           colour the image is cleared to     [0 0 0]
  *     srgb on|off                sRGB-encode the 8-bit output        [off]
+ *     samples N                  samples per pixel: 1, 4, 8 or 16; above 1
+ *                                the image is multisampled and resolved [1]
  *     camera OPTIONS             several camera lines add up:
  *       eye X Y Z                camera position                    [0 0 5]
  *       center X Y Z             the point looked at                [0 0 0]
@@ -198,6 +200,7 @@ typedef struct phong_scene {
     int width, height;
     phong_vec3 background;
     int srgb;
+    int samples; /* per pixel: 1 (no multisampling), 4, 8 or 16 */
     /* The camera as written; render.view and render.projection are made from it. */
     phong_vec3 eye, center, up;
     int orthographic;
@@ -507,6 +510,24 @@ PHONG_SCENE__FN phong_error phong_scene__shading(phong_scene__parser *p, phong_s
     if (r == PHONG_OK)
         *out = modes[i];
     return r;
+}
+
+/* samples N: the counts the rasterizer offers; the value as written in the message. */
+PHONG_SCENE__FN phong_error phong_scene__samples(phong_scene__parser *p, int *out) {
+    const char *save = p->s, *ts, *te;
+    char show[48];
+    int v = 0;
+    phong_error r = phong_scene__int(p, "samples", INT_MIN, INT_MAX, &v);
+    if (r != PHONG_OK)
+        return r;
+    if (v == 1 || v == 4 || v == 8 || v == 16) {
+        *out = v;
+        return PHONG_OK;
+    }
+    p->s = save;
+    phong_scene__token(p, &ts, &te);
+    return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'samples' must be 1, 4, 8 or 16, got '%s'",
+                             phong_scene__show(ts, te, show, sizeof show));
 }
 
 /* The line must end here. */
@@ -1062,6 +1083,8 @@ PHONG_SCENE__FN phong_error phong_scene__line(phong_scene__parser *p) {
         r = phong_scene__color(p, "ambient", &sc->lighting.ambient);
     } else if (phong_scene__is(ks, ke, "srgb")) {
         r = phong_scene__onoff(p, "srgb", &sc->srgb);
+    } else if (phong_scene__is(ks, ke, "samples")) {
+        r = phong_scene__samples(p, &sc->samples);
     } else if (phong_scene__is(ks, ke, "two_sided")) {
         r = phong_scene__onoff(p, "two_sided", &sc->lighting.two_sided);
     } else if (phong_scene__is(ks, ke, "viewer")) {
@@ -1195,6 +1218,7 @@ PHONG_SCENEDEF phong_error phong_scene_parse(const char *text, size_t len, const
 
     scene->width = 640;
     scene->height = 480;
+    scene->samples = 1;
     scene->eye = phong_v3(0, 0, 5);
     scene->up = phong_v3(0, 1, 0);
     scene->fovy_degrees = 45.0f;

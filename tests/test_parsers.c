@@ -615,6 +615,44 @@ static void test_scene_errors(void **state) {
     expect_scene_error("camera near 2 far 1\n", 1, "must exceed near");
 }
 
+/* samples N: the sample counts the rasterizer offers (1, 4, 8, 16), default
+ * 1 (no multisampling); a setting like the others, so a repeat is allowed
+ * and the last one wins. Every other value is an error at its line. */
+static void test_scene_samples(void **state) {
+    static const int valid[4] = {1, 4, 8, 16};
+    phong_scene s;
+    phong_scene_error e;
+    char text[64];
+    int i;
+    (void)state;
+    assert_int_equal(parse_scene("cube\n", &s, &e), PHONG_OK);
+    assert_int_equal(s.samples, 1);
+    phong_scene_free(&s);
+    for (i = 0; i < 4; i++) {
+        snprintf(text, sizeof text, "size 8 8\nsamples %d\ncube\n", valid[i]);
+        if (parse_scene(text, &s, &e) != PHONG_OK)
+            fail_msg("samples %d: %s:%d: %s", valid[i], e.file, e.line, e.message);
+        assert_int_equal(s.samples, valid[i]);
+        phong_scene_free(&s);
+    }
+    assert_int_equal(parse_scene("samples 4\ncube\nsamples 16 # last wins\n", &s, &e), PHONG_OK);
+    assert_int_equal(s.samples, 16);
+    phong_scene_free(&s);
+
+    expect_scene_error("cube\nsamples 0\n", 2, "'samples' must be 1, 4, 8 or 16, got '0'");
+    expect_scene_error("samples 2\n", 1, "'samples' must be 1, 4, 8 or 16, got '2'");
+    expect_scene_error("\n\nsamples 3\n", 3, "'samples' must be 1, 4, 8 or 16, got '3'");
+    expect_scene_error("samples 32\n", 1, "'samples' must be 1, 4, 8 or 16, got '32'");
+    expect_scene_error("samples -4\n", 1, "'samples' must be 1, 4, 8 or 16, got '-4'");
+    expect_scene_error("samples 99999999999\n", 1, "got '99999999999'");
+    expect_scene_error("samples 4x\n", 1, "expected an integer after 'samples', got '4x'");
+    expect_scene_error("samples 4.0\n", 1, "expected an integer after 'samples', got '4.0'");
+    expect_scene_error("size 8 8\nsamples\n", 2, "expected an integer after 'samples'");
+    expect_scene_error("samples # none\n", 1, "expected an integer after 'samples'");
+    expect_scene_error("samples 4 4\n", 1, "unexpected '4' after 'samples'");
+    expect_scene_error("samples 4 16\n", 1, "unexpected '16' after 'samples'");
+}
+
 static int g_loader_calls;
 
 static phong_error fake_loader(void *user, const char *path, phong_mesh *mesh,
@@ -1092,6 +1130,7 @@ int main(void) {
         cmocka_unit_test(test_scene_complete),
         cmocka_unit_test(test_scene_defaults_and_ortho),
         cmocka_unit_test(test_scene_errors),
+        cmocka_unit_test(test_scene_samples),
         cmocka_unit_test(test_scene_mesh_loader),
         cmocka_unit_test(test_scene_vertex_budget),
         cmocka_unit_test(test_scene_shipped),
