@@ -5,7 +5,9 @@
  *
  * Nothing here calls phong.h's lighting or raster code: the equation below is
  * written again from DESIGN.md (EQ 1-11), and the image is ray cast, one ray
- * per pixel centre, to the exact surfaces with their exact normals.
+ * per pixel centre, to the exact surfaces with their exact normals. Pixels an
+ * edge may cross can be replaced by their area average (the box filter),
+ * integrated on squares refined where the edge is (gt_render_edges).
  *
  * Camera model (the one phong_draw uses): pixel (x, y) has its centre at
  * screen (x + 0.5, y + 0.5); screen x = (ndc_x * 0.5 + 0.5) * W and
@@ -367,26 +369,127 @@ GT_FN int gt_trace(const gt_scene *s, const double o[3], const double d[3], doub
     return id;
 }
 
+/* The exact colour c seen at screen point (sx, sy); returns the object's id
+ * (GT_NONE: the background). */
+GT_FN int gt_sample(const gt_scene *s, double sx, double sy, double c[3]) {
+    double o[3], d[3], p[3], n[3];
+    const gt_material *mat = NULL;
+    int id;
+    gt_pixel_ray(s, sx, sy, o, d);
+    id = gt_trace(s, o, d, p, n, &mat);
+    if (id == GT_NONE)
+        memcpy(c, s->background, 3 * sizeof *c);
+    else
+        gt_shade(&s->env, mat, p, n, c);
+    return id;
+}
+
 /* The exact image: rgb (width*height*3, linear, unclamped) and the id of the
  * object seen at each pixel centre (GT_NONE for the background). */
 GT_FN void gt_render(const gt_scene *s, double *rgb, int *ids) {
-    int x, y, k;
+    int x, y;
     for (y = 0; y < s->height; y++)
         for (x = 0; x < s->width; x++) {
             size_t i = (size_t)y * (size_t)s->width + (size_t)x;
-            double o[3], d[3], p[3], n[3], c[3];
-            const gt_material *mat = NULL;
-            int id;
-            gt_pixel_ray(s, x + 0.5, y + 0.5, o, d);
-            id = gt_trace(s, o, d, p, n, &mat);
-            if (id == GT_NONE)
-                memcpy(c, s->background, sizeof c);
-            else
-                gt_shade(&s->env, mat, p, n, c);
-            for (k = 0; k < 3; k++)
-                rgb[3 * i + (size_t)k] = c[k];
-            ids[i] = id;
+            ids[i] = gt_sample(s, x + 0.5, y + 0.5, rgb + 3 * i);
         }
+}
+
+/* ---- area averages (the box filter) --------------------------------------------- */
+
+/* One point of a cell corner: its colour and object. */
+typedef struct gt__corner {
+    double c[3];
+    int id;
+} gt__corner;
+
+/* Adds area * (the integral's estimate over the square of side h at (x0, y0)
+ * with corners q: 0 top left, 1 top right, 2 bottom left, 3 bottom right)
+ * to acc. A square whose corners see one object is smooth there: the
+ * trapezoid rule (mean of the corners). One whose corners differ holds an
+ * edge: cut in four, down to depth 0, where the trapezoid rule weighs each
+ * object by its corners (a straight edge always parts the corners of a
+ * square it crosses, so no edge is missed; a curved one can hide only a
+ * sliver thinner than its sagitta over the square). */
+GT_FN void gt__cell(const gt_scene *s, double x0, double y0, double h, const gt__corner q[4],
+                    int depth, double acc[3]) {
+    gt__corner m[5], sub[4];
+    int k, j;
+    if (depth <= 0 || (q[0].id == q[1].id && q[0].id == q[2].id && q[0].id == q[3].id)) {
+        for (k = 0; k < 3; k++)
+            acc[k] += h * h * 0.25 * (q[0].c[k] + q[1].c[k] + q[2].c[k] + q[3].c[k]);
+        return;
+    }
+    /* top, left, centre, right, bottom midpoints */
+    m[0].id = gt_sample(s, x0 + 0.5 * h, y0, m[0].c);
+    m[1].id = gt_sample(s, x0, y0 + 0.5 * h, m[1].c);
+    m[2].id = gt_sample(s, x0 + 0.5 * h, y0 + 0.5 * h, m[2].c);
+    m[3].id = gt_sample(s, x0 + h, y0 + 0.5 * h, m[3].c);
+    m[4].id = gt_sample(s, x0 + 0.5 * h, y0 + h, m[4].c);
+    for (j = 0; j < 4; j++) {
+        int cx = j & 1, cy = j >> 1;
+        /* child j's corners: q[j], then the midpoints around it */
+        sub[j] = q[j];
+        sub[j ^ 1] = cy ? m[4] : m[0];
+        sub[j ^ 2] = cx ? m[3] : m[1];
+        sub[j ^ 3] = m[2];
+        gt__cell(s, x0 + 0.5 * h * cx, y0 + 0.5 * h * cy, 0.5 * h, sub, depth - 1, acc);
+    }
+}
+
+#define GT_AREA_GRID 4 /* the first cut of a pixel: GT_AREA_GRID^2 squares */
+
+/* Pixel (x, y)'s colour averaged over its square [x, x+1] x [y, y+1] (the
+ * box filter): a grid of GT_AREA_GRID^2 squares, each refined where an edge
+ * crosses it down to squares of side 2^-depth pixel (depth >= 2). */
+GT_FN void gt_pixel_average(const gt_scene *s, int x, int y, int depth, double out[3]) {
+    gt__corner g[GT_AREA_GRID + 1][GT_AREA_GRID + 1], q[4];
+    const double h = 1.0 / GT_AREA_GRID;
+    int i, j, k;
+    for (k = 0; k < 3; k++)
+        out[k] = 0.0;
+    for (j = 0; j <= GT_AREA_GRID; j++)
+        for (i = 0; i <= GT_AREA_GRID; i++)
+            g[j][i].id = gt_sample(s, x + i * h, y + j * h, g[j][i].c);
+    for (j = 0; j < GT_AREA_GRID; j++)
+        for (i = 0; i < GT_AREA_GRID; i++) {
+            q[0] = g[j][i];
+            q[1] = g[j][i + 1];
+            q[2] = g[j + 1][i];
+            q[3] = g[j + 1][i + 1];
+            gt__cell(s, x + i * h, y + j * h, h, q, depth - 2, out);
+        }
+}
+
+/* Whether the truth's 3x3 neighbourhood of (x, y), inside the image, sees
+ * one object only (the pixel is then wholly on it, or wholly background). */
+GT_FN int gt_uniform(const int *truth_id, int w, int h, int x, int y) {
+    int t = truth_id[(size_t)y * (size_t)w + (size_t)x], dx, dy;
+    for (dy = -1; dy <= 1; dy++)
+        for (dx = -1; dx <= 1; dx++) {
+            int xx = x + dx, yy = y + dy;
+            if (xx < 0 || yy < 0 || xx >= w || yy >= h)
+                continue;
+            if (truth_id[(size_t)yy * (size_t)w + (size_t)xx] != t)
+                return 0;
+        }
+    return 1;
+}
+
+/* Replaces in rgb (from gt_render, with its ids) the colour of every pixel
+ * whose neighbourhood is not uniform (gt_uniform: the pixels an edge can
+ * cross) by its area average at depth (gt_pixel_average). Returns how many. */
+GT_FN size_t gt_render_edges(const gt_scene *s, const int *ids, int depth, double *rgb) {
+    size_t n = 0;
+    int x, y;
+    for (y = 0; y < s->height; y++)
+        for (x = 0; x < s->width; x++)
+            if (!gt_uniform(ids, s->width, s->height, x, y)) {
+                gt_pixel_average(s, x, y, depth,
+                                 rgb + 3 * ((size_t)y * (size_t)s->width + (size_t)x));
+                n++;
+            }
+    return n;
 }
 
 /* ---- comparing an image with the truth ---------------------------------------- */
@@ -400,29 +503,21 @@ static inline int gt_to8(double c) {
 /* Silhouette pixels: coverage differs (render id != truth id), or the truth's
  * 3x3 neighbourhood (inside the image) holds another object or background.
  * Interior: both see the same object and the neighbourhood is that object
- * only. Empty: background in both (not counted). */
+ * only. Empty: the same with background (not counted); a background pixel
+ * next to an object is a silhouette pixel, as an edge may cross it (its area
+ * average, gt_render_edges, is not the background). A render's id may be any
+ * value that is no object's (say -2) for a pixel its samples split. */
 GT_FN void gt_classify(const int *truth_id, const int *render_id, int w, int h,
                        unsigned char *cls) {
-    int x, y, dx, dy;
+    int x, y;
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
             size_t i = (size_t)y * (size_t)w + (size_t)x;
-            int t = truth_id[i], uniform = 1;
-            if (t == GT_NONE && render_id[i] == GT_NONE) {
-                cls[i] = GT_CLASS_EMPTY;
-                continue;
-            }
-            for (dy = -1; dy <= 1 && uniform; dy++)
-                for (dx = -1; dx <= 1; dx++) {
-                    int xx = x + dx, yy = y + dy;
-                    if (xx < 0 || yy < 0 || xx >= w || yy >= h)
-                        continue;
-                    if (truth_id[(size_t)yy * (size_t)w + (size_t)xx] != t) {
-                        uniform = 0;
-                        break;
-                    }
-                }
-            cls[i] = (render_id[i] == t && uniform) ? GT_CLASS_INTERIOR : GT_CLASS_SILHOUETTE;
+            int t = truth_id[i], uniform = gt_uniform(truth_id, w, h, x, y);
+            if (render_id[i] != t || !uniform)
+                cls[i] = GT_CLASS_SILHOUETTE;
+            else
+                cls[i] = t == GT_NONE ? GT_CLASS_EMPTY : GT_CLASS_INTERIOR;
         }
 }
 

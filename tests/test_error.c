@@ -246,6 +246,137 @@ static void test_truth_centre_ray(void **state) {
     assert_int_equal(f->truth_id[0], GT_NONE); /* a corner sees the background */
 }
 
+/* ---- the truth's area averages ------------------------------------------------------- */
+
+/* G(x) = integral from 0 to x of sqrt(r^2 - t^2) dt, x clamped to [-r, r]. */
+static double half_chord_integral(double r, double x) {
+    x = x < -r ? -r : x > r ? r : x;
+    return 0.5 * (x * sqrt(r * r - x * x) + r * r * asin(x / r));
+}
+
+/* Area of the disc of radius r at the origin below and left of (a, b): the
+ * integral over x <= a of the chord's part under y = b, which is
+ * clamp(b + s, 0, 2 s) with s = sqrt(r^2 - x^2); b + s where |x| < c =
+ * sqrt(r^2 - b^2), and beyond c the whole chord (b >= 0) or nothing. */
+static double disc_below_left(double r, double a, double b) {
+    double c, lo, hi, area = 0.0;
+    a = a > r ? r : a;
+    if (a <= -r || b <= -r)
+        return 0.0;
+    if (b >= r)
+        return 2.0 * (half_chord_integral(r, a) - half_chord_integral(r, -r));
+    c = sqrt(r * r - b * b);
+    lo = -c;
+    hi = a < c ? a : c;
+    if (lo < hi)
+        area += b * (hi - lo) + half_chord_integral(r, hi) - half_chord_integral(r, lo);
+    if (b > 0.0) {
+        area += 2.0 * (half_chord_integral(r, a < -c ? a : -c) - half_chord_integral(r, -r));
+        if (a > c)
+            area += 2.0 * (half_chord_integral(r, a) - half_chord_integral(r, c));
+    }
+    return area;
+}
+
+/* The exact share of pixel (x, y) covered by the disc at (cx, cy), radius r
+ * (inclusion-exclusion of the four corner regions). */
+static double disc_pixel_area(double cx, double cy, double r, int x, int y) {
+    double x0 = x - cx, y0 = y - cy, x1 = x0 + 1.0, y1 = y0 + 1.0;
+    return disc_below_left(r, x1, y1) - disc_below_left(r, x0, y1) - disc_below_left(r, x1, y0) +
+           disc_below_left(r, x0, y0);
+}
+
+#define DISC_R  24.0 /* pixels: the unit sphere under an ortho view 4 units tall, 96 pixels */
+#define DISC_CX 0.1234567
+#define DISC_CY -0.0765432
+
+/* A unit sphere at (DISC_CX, DISC_CY, 0) in exactly one colour, 1 (ka = 1,
+ * ambient 1, nothing else), on a black background, seen by an orthographic
+ * camera from +z: its image is the disc of radius 24 pixels at screen
+ * (48 + 24 DISC_CX, 48 - 24 DISC_CY), and a pixel's area average is the
+ * disc's share of the pixel. Every matrix entry is exact in binary. */
+static void disc_scene(gt_scene *g) {
+    double proj[16], view[16];
+    memset(g, 0, sizeof *g);
+    memset(proj, 0, sizeof proj);
+    memset(view, 0, sizeof view);
+    proj[0] = proj[5] = 0.5; /* ortho l = b = -2, r = t = 2 */
+    proj[10] = -0.25;        /* near 1, far 9 */
+    proj[14] = -1.25;
+    proj[15] = 1.0;
+    view[0] = view[5] = view[10] = view[15] = 1.0;
+    view[14] = -5.0; /* the eye at z = 5, looking down -z */
+    g->width = W;
+    g->height = H;
+    g->sphere_count = 1;
+    g->spheres[0].center[0] = DISC_CX;
+    g->spheres[0].center[1] = DISC_CY;
+    g->spheres[0].radius = 1.0;
+    g->spheres[0].mat.cd[0] = g->spheres[0].mat.cd[1] = g->spheres[0].mat.cd[2] = 1.0;
+    g->spheres[0].mat.ka = 1.0;
+    g->env.ambient[0] = g->env.ambient[1] = g->env.ambient[2] = 1.0;
+    g->env.eye[2] = 5.0;
+    assert_true(gt_set_camera(g, proj, view));
+}
+
+/* The area-averaged truth (gt_render_edges) against the exact disc coverage,
+ * on every pixel, at cells of 1/256 and 1/512 pixel (depth 8 and 9).
+ *
+ * What the refinement leaves: an edge crosses at most ~2 * 2^d * sqrt(2)
+ * leaf cells of a pixel (724 at d = 8), and the trapezoid rule misjudges
+ * the covered share of each by at most 1/2 of its area 4^-d, so no pixel is
+ * off by more than ~5.5e-3 (a straight edge; the disc's curvature over a cell
+ * of 1/256 px is ~1e-7 px). The errors of the cells are of either sign and
+ * largely cancel: observed ~2e-4. Asserted: every pixel within 1e-3 of the
+ * exact share at d = 8 and within 5e-4 at d = 9, the two depths within 1e-3 of
+ * each other (the difference that error_vs_time reports as the truth's own
+ * error), the difference bounding the finer depth's actual error, and the
+ * coverage summed over the image within 0.01 px^2 of pi r^2. The centre
+ * sample alone (gt_render) is off by up to ~0.5 on the edge. */
+static void test_truth_area_average_disc(void **state) {
+    static double c8[W * H * 3], c9[W * H * 3];
+    static int ids[W * H];
+    gt_scene g;
+    double cx = 48.0 + 24.0 * DISC_CX, cy = 48.0 - 24.0 * DISC_CY;
+    double max8 = 0.0, max9 = 0.0, max_diff = 0.0, max_centre = 0.0, sum = 0.0;
+    size_t n8, n9;
+    int x, y;
+    (void)state;
+    disc_scene(&g);
+    gt_render(&g, c8, ids);
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++) {
+            double e = fabs(c8[3 * (y * W + x)] - disc_pixel_area(cx, cy, DISC_R, x, y));
+            max_centre = e > max_centre ? e : max_centre;
+        }
+    memcpy(c9, c8, sizeof c8);
+    n8 = gt_render_edges(&g, ids, 8, c8);
+    n9 = gt_render_edges(&g, ids, 9, c9);
+    /* the pixels with centres on both sides of the edge in their 3x3
+     * neighbourhood: a ring about 2.5 pixels wide, 2.5 * 2 pi 24 ~ 377 */
+    assert_true(n8 == n9 && n8 > 300 && n8 < 450);
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++) {
+            size_t i = 3 * (size_t)(y * W + x);
+            double exact = disc_pixel_area(cx, cy, DISC_R, x, y);
+            double e8 = fabs(c8[i] - exact), e9 = fabs(c9[i] - exact), d = fabs(c8[i] - c9[i]);
+            assert_true(c8[i + 1] == c8[i] && c8[i + 2] == c8[i]); /* grey: one channel */
+            max8 = e8 > max8 ? e8 : max8;
+            max9 = e9 > max9 ? e9 : max9;
+            max_diff = d > max_diff ? d : max_diff;
+            sum += c9[i];
+        }
+    print_message("disc coverage, max error: centre sample %.3g, depth 8 %.3g, depth 9 %.3g; "
+                  "depth 8 vs 9 %.3g; area %.6f of %.6f\n",
+                  max_centre, max8, max9, max_diff, sum, 3.14159265358979 * DISC_R * DISC_R);
+    assert_true(max_centre > 0.3);
+    assert_true(max8 < 1e-3);
+    assert_true(max9 < 5e-4);
+    assert_true(max_diff < 1e-3);
+    assert_true(max9 <= max_diff);
+    assert_close(sum, 3.14159265358979 * DISC_R * DISC_R, 0.01);
+}
+
 /* ---- convergence -------------------------------------------------------------------- */
 
 /* Each doubling of s halves h, so an O(h^2) error drops ~4x and an O(h) one
@@ -335,6 +466,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_truth_matches_phong_shade),
         cmocka_unit_test_setup_teardown(test_truth_centre_ray, setup, teardown),
+        cmocka_unit_test(test_truth_area_average_disc),
         cmocka_unit_test_setup_teardown(test_gouraud_error_falls, setup, teardown),
         cmocka_unit_test_setup_teardown(test_phong_error_falls, setup, teardown),
         cmocka_unit_test_setup_teardown(test_phong_below_gouraud, setup, teardown),
