@@ -217,17 +217,23 @@ static long scene_tessellate(scene *s, int seg) {
     return tris;
 }
 
-/* One frame: clear, draw every object. With ids, also records which object
- * wrote each pixel last (the depth test is strict, so a write always lowers
- * the stored depth): the render's coverage. */
+#define ID_MIXED (-2) /* a pixel whose samples see more than one object */
+
+/* One frame: clear, draw every object, resolve the samples (a multisampled
+ * target). With ids, also records which object wrote each sample last (the
+ * depth test is strict, so a write always lowers the stored depth): the
+ * render's coverage, per pixel the object of all its samples or ID_MIXED.
+ * sample_ids and depth_copy hold a value per sample. */
 static phong_error render_frame(const scene *s, phong_target *t, phong_shading shading,
-                                unsigned flags, int *ids, float *depth_copy) {
-    size_t n = (size_t)t->width * (size_t)t->height, i;
+                                unsigned flags, int *ids, int *sample_ids, float *depth_copy) {
+    size_t spp = (size_t)(t->samples > 1 ? t->samples : 1);
+    size_t n = (size_t)t->width * (size_t)t->height * spp, i, k;
+    float *depth = spp > 1 ? t->sample_depth : t->depth;
     int o;
     phong_target_clear(t, s->background, 1.0f);
     if (ids)
         for (i = 0; i < n; i++)
-            ids[i] = GT_NONE;
+            sample_ids[i] = GT_NONE;
     for (o = 0; o < N_OBJECTS; o++) {
         phong_render r;
         phong_error e;
@@ -238,15 +244,25 @@ static phong_error render_frame(const scene *s, phong_target *t, phong_shading s
         r.shading = shading;
         r.flags = flags;
         if (ids)
-            memcpy(depth_copy, t->depth, n * sizeof(float));
+            memcpy(depth_copy, depth, n * sizeof(float));
         e = phong_draw(t, &s->obj[o].mesh, &s->obj[o].mat, &s->env, &r, NULL);
         if (e != PHONG_OK)
             return e;
         if (ids)
             for (i = 0; i < n; i++)
-                if (t->depth[i] != depth_copy[i])
-                    ids[i] = o;
+                if (depth[i] != depth_copy[i])
+                    sample_ids[i] = o;
     }
+    if (spp > 1 && phong_target_resolve(t) != PHONG_OK)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (ids)
+        for (i = 0; i < n / spp; i++) {
+            int id = sample_ids[i * spp];
+            for (k = 1; k < spp; k++)
+                if (sample_ids[i * spp + k] != id)
+                    id = ID_MIXED;
+            ids[i] = id;
+        }
     return PHONG_OK;
 }
 
@@ -290,20 +306,43 @@ static const variant variants[N_VARIANTS] = {
     {"phong", "affine", PHONG_SHADING_PHONG, PHONG_AFFINE},
 };
 
+/* The sweep at each tessellation: every variant at one sample, and each
+ * shading mode (perspective-correct) at 4 and 16 samples. */
+typedef struct run {
+    int variant, samples;
+} run;
+
+#define N_RUNS 11
+#define N_SPP  3 /* the sample counts, 1, 4, 16: a target each */
+
+static const run runs[N_RUNS] = {{0, 1}, {1, 1}, {2, 1},  {3, 1},  {4, 1}, {0, 4},
+                                 {1, 4}, {3, 4}, {0, 16}, {1, 16}, {3, 16}};
+static const int spp_counts[N_SPP] = {1, 4, 16};
+
+static int spp_index(int samples) {
+    return samples == 16 ? 2 : samples == 4 ? 1 : 0;
+}
+
+/* "" for one sample, else "_4x", "_16x": the image file names. */
+static const char *spp_suffix(int samples) {
+    return samples == 16 ? "_16x" : samples == 4 ? "_4x" : "";
+}
+
 typedef struct point {
-    int variant, segments;
+    int variant, samples, segments;
     long triangles;
     double t_med, t_min, t_max, cpu_med;
     gt_stats in, in8, sil, sil8;
+    gt_stats whole;          /* every pixel of the image, background included */
     double order, order_max; /* NAN for the first level */
 } point;
 
 typedef struct buffers {
     double *truth;
-    int *truth_id, *ids;
+    int *truth_id, *ids, *sample_ids;
     float *depth_copy;
     unsigned char *cls;
-    double *e_in, *e_in8, *e_sil, *e_sil8;
+    double *e_in, *e_in8, *e_sil, *e_sil8, *e_all;
     double *err; /* per-pixel linear error, for the error image */
 } buffers;
 
@@ -328,6 +367,7 @@ static void measure(const scene *s, const phong_target *t, buffers *b, point *pt
             e8 = d8 > e8 ? d8 : e8;
         }
         b->err[i] = e;
+        b->e_all[i] = e;
         if (b->cls[i] == GT_CLASS_INTERIOR) {
             b->e_in[ni] = e;
             b->e_in8[ni++] = e8;
@@ -340,6 +380,64 @@ static void measure(const scene *s, const phong_target *t, buffers *b, point *pt
     pt->in8 = gt_error_stats(b->e_in8, ni);
     pt->sil = gt_error_stats(b->e_sil, ns);
     pt->sil8 = gt_error_stats(b->e_sil8, ns);
+    pt->whole = gt_error_stats(b->e_all, n);
+}
+
+/* ---- the truth at the edges ---------------------------------------------------------- */
+
+#define TRUTH_DEPTH 9 /* edge pixels: squares refined down to 1/512 pixel */
+
+typedef struct truth_info {
+    size_t edge_pixels;
+    gt_stats self;      /* edge pixels: depth TRUTH_DEPTH - 1 against TRUTH_DEPTH */
+    gt_stats prefilter; /* wholly covered pixels: area average against the centre */
+    double ms;
+} truth_info;
+
+/* The largest channel difference of two colours. */
+static double max_channel(const double *a, const double *b) {
+    double e = 0.0;
+    int k;
+    for (k = 0; k < 3; k++)
+        e = fabs(a[k] - b[k]) > e ? fabs(a[k] - b[k]) : e;
+    return e;
+}
+
+/* b->truth (from gt_render) gets the area average at every pixel an edge may
+ * cross (gt_render_edges at TRUTH_DEPTH). The same at one level less (squares
+ * twice as large, a quarter of the samples) measures the truth's own error:
+ * the two differ by about the coarser one's error, an upper estimate of the
+ * finer one's (tests/test_error.c checks both against a disc's exact
+ * coverage). Wholly covered pixels keep the centre value, which is what a
+ * renderer shading once per pixel estimates there; how far their area
+ * average is from it (on a 4x4 grid of squares) is reported as prefilter. */
+static truth_info truth_edges(const scene *s, buffers *b) {
+    size_t n = (size_t)s->width * (size_t)s->height, i, ne = 0, ni = 0;
+    double *coarse = (double *)malloc(n * 3 * sizeof(double)), t0 = now_ms();
+    truth_info ti;
+    int x, y;
+    memset(&ti, 0, sizeof ti);
+    if (!coarse)
+        return ti;
+    memcpy(coarse, b->truth, n * 3 * sizeof(double));
+    ti.edge_pixels = gt_render_edges(&s->gt, b->truth_id, TRUTH_DEPTH, b->truth);
+    gt_render_edges(&s->gt, b->truth_id, TRUTH_DEPTH - 1, coarse);
+    for (y = 0; y < s->height; y++)
+        for (x = 0; x < s->width; x++) {
+            i = (size_t)y * (size_t)s->width + (size_t)x;
+            if (!gt_uniform(b->truth_id, s->width, s->height, x, y)) {
+                b->e_sil[ne++] = max_channel(b->truth + 3 * i, coarse + 3 * i);
+            } else if (b->truth_id[i] != GT_NONE) {
+                double avg[3];
+                gt_pixel_average(&s->gt, x, y, 2, avg);
+                b->e_in[ni++] = max_channel(b->truth + 3 * i, avg);
+            }
+        }
+    ti.self = gt_error_stats(b->e_sil, ne);
+    ti.prefilter = gt_error_stats(b->e_in, ni);
+    ti.ms = now_ms() - t0;
+    free(coarse);
+    return ti;
 }
 
 /* ---- images -------------------------------------------------------------------------- */
@@ -404,7 +502,8 @@ static void draw_legend(unsigned char *img, int w, int h, int y0) {
         font_draw(img, w, h, x, y0 + 29, 1, text, "bar: max channel error, linear");
 }
 
-static int write_error_image(const char *dir, const char *mode, const scene *s, const buffers *b) {
+static int write_error_image(const char *dir, const char *mode, int samples, const scene *s,
+                             const buffers *b) {
     size_t n = (size_t)s->width * (size_t)s->height, i;
     unsigned char *img = (unsigned char *)malloc((n + (size_t)s->width * LEGEND_H) * 3);
     char path[1024], name[64];
@@ -421,7 +520,7 @@ static int write_error_image(const char *dir, const char *mode, const scene *s, 
             false_colour(b->err[i], o);
     }
     draw_legend(img, s->width, s->height + LEGEND_H, s->height);
-    snprintf(name, sizeof name, "evt_%s_error.ppm", mode);
+    snprintf(name, sizeof name, "evt_%s%s_error.ppm", mode, spp_suffix(samples));
     e = join_path(path, sizeof path, dir, name)
             ? phong_write_ppm_rgb8(path, img, s->width, s->height + LEGEND_H)
             : PHONG_ERROR_IO;
@@ -682,6 +781,111 @@ static int write_svg(const char *path, const point *pts, int np, int width, int 
     return fclose(f) == 0;
 }
 
+#define AA_SEG 64 /* the tessellation of the samples plot (in both sweeps) */
+
+/* Silhouette RMS and max and whole-image RMS against median time at AA_SEG
+ * segments, log-log, a curve per mode through 1, 4 and 16 samples. */
+static int write_aa_svg(const char *path, const point *pts, int np, int width, int height,
+                        int quick) {
+    static const int modes[3] = {0, 1, 3}; /* flat, gouraud, phong (perspective-correct) */
+    static const char *const what[3] = {"silhouette RMS", "silhouette max", "whole-image RMS"};
+    static const char *const dash[3] = {"", " stroke-dasharray=\"2,3\"",
+                                        " stroke-dasharray=\"7,4\""};
+    const double W = 820.0, H = 560.0, ml = 80.0, mr = 200.0, mt = 40.0, mb = 60.0;
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+    int i, m, w, k;
+    FILE *f;
+#define AA_ERR(p, w) ((w) == 0 ? (p)->sil.rms : (w) == 1 ? (p)->sil.max : (p)->whole.rms)
+    for (i = 0; i < np; i++)
+        if (pts[i].segments == AA_SEG && strcmp(variants[pts[i].variant].interp, "affine") != 0)
+            for (w = 0; w < 3; w++) {
+                double lx = log10(pts[i].t_med), ly = log10(AA_ERR(&pts[i], w));
+                x0 = lx < x0 ? lx : x0;
+                x1 = lx > x1 ? lx : x1;
+                y0 = ly < y0 ? ly : y0;
+                y1 = ly > y1 ? ly : y1;
+            }
+    if (!(x0 <= x1))
+        return 1;               /* no points at AA_SEG: nothing to plot */
+    x0 = floor(x0 * 2.0) / 2.0; /* half decades: the times span little */
+    x1 = ceil(x1 * 2.0) / 2.0;
+    y0 = floor(y0);
+    y1 = ceil(y1);
+    if (x1 <= x0)
+        x1 = x0 + 0.5;
+    if (y1 <= y0)
+        y1 = y0 + 1.0;
+#define SX(lx) (ml + ((lx)-x0) / (x1 - x0) * (W - ml - mr))
+#define SY(ly) (H - mb - ((ly)-y0) / (y1 - y0) * (H - mt - mb))
+    if (!(f = fopen(path, "w")))
+        return 0;
+    fprintf(f,
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+            "viewBox=\"0 0 %.0f %.0f\" font-family=\"sans-serif\" font-size=\"12\">\n"
+            "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
+            "<text x=\"%.1f\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">Edge and "
+            "whole-image error against time, 1, 4, 16 samples (%d segments, %dx%d%s)</text>\n",
+            W, H, W, H, (ml + W - mr) / 2.0, AA_SEG, width, height, quick ? ", quick" : "");
+    for (k = 0; k <= (int)((x1 - x0) * 2.0 + 0.5); k++) {
+        double lx = x0 + 0.5 * k;
+        fprintf(f,
+                "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>"
+                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.3g</text>\n",
+                SX(lx), mt, SX(lx), H - mb, SX(lx), H - mb + 18.0, pow(10.0, lx));
+    }
+    for (k = (int)y0; k <= (int)y1; k++)
+        fprintf(f,
+                "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#bbb\"/>"
+                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">1e%d</text>\n",
+                ml, SY((double)k), W - mr, SY((double)k), ml - 6.0, SY((double)k) + 4.0, k);
+    fprintf(f,
+            "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+            "stroke=\"black\"/>\n<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">median "
+            "time per frame (ms, clear + draw + resolve)</text>\n<text transform=\"translate(20 "
+            "%.1f) rotate(-90)\" text-anchor=\"middle\">error (linear units, max channel)</text>\n",
+            ml, mt, W - ml - mr, H - mt - mb, (ml + W - mr) / 2.0, H - 18.0, (mt + H - mb) / 2.0);
+    for (m = 0; m < 3; m++)
+        for (w = 0; w < 3; w++) {
+            int first = 1;
+            fprintf(f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\"%s points=\"",
+                    variant_colour(modes[m]), dash[w]);
+            for (i = 0; i < np; i++)
+                if (pts[i].segments == AA_SEG && pts[i].variant == modes[m]) {
+                    fprintf(f, "%s%.1f,%.1f", first ? "" : " ", SX(log10(pts[i].t_med)),
+                            SY(log10(AA_ERR(&pts[i], w))));
+                    first = 0;
+                }
+            fprintf(f, "\"/>\n");
+            for (i = 0; i < np; i++)
+                if (pts[i].segments == AA_SEG && pts[i].variant == modes[m]) {
+                    double cx = SX(log10(pts[i].t_med)), cy = SY(log10(AA_ERR(&pts[i], w)));
+                    fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", cx, cy,
+                            variant_colour(modes[m]));
+                    if (w == 0)
+                        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\">%dx</text>\n",
+                                cx + 5.0, cy - 5.0, pts[i].samples);
+                }
+        }
+    for (m = 0; m < 3; m++) /* legend: modes by colour, measures by dash */
+        fprintf(f,
+                "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                "stroke-width=\"2\"/><text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
+                W - mr + 15.0, mt + 10.0 + 20.0 * m, W - mr + 43.0, mt + 10.0 + 20.0 * m,
+                variant_colour(modes[m]), W - mr + 49.0, mt + 14.0 + 20.0 * m,
+                variants[modes[m]].mode);
+    for (w = 0; w < 3; w++)
+        fprintf(f,
+                "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\" "
+                "stroke-width=\"2\"%s/><text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
+                W - mr + 15.0, mt + 90.0 + 20.0 * w, W - mr + 43.0, mt + 90.0 + 20.0 * w, dash[w],
+                W - mr + 49.0, mt + 94.0 + 20.0 * w, what[w]);
+#undef SX
+#undef SY
+#undef AA_ERR
+    fprintf(f, "</svg>\n");
+    return fclose(f) == 0;
+}
+
 /* ---- main ------------------------------------------------------------------------------ */
 
 static int make_dir(const char *dir) {
@@ -709,7 +913,7 @@ static double fitted_order(const point *pts, int np, int v, int min_seg, int whi
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int i, n = 0;
     for (i = 0; i < np; i++)
-        if (pts[i].variant == v && pts[i].segments >= min_seg) {
+        if (pts[i].variant == v && pts[i].samples == 1 && pts[i].segments >= min_seg) {
             double x = -0.5 * log((double)pts[i].triangles);
             double y = log(which ? pts[i].in.max : pts[i].in.rms);
             sx += x;
@@ -730,14 +934,16 @@ int main(int argc, char **argv) {
     const int *levels;
     int quick = 0, nlev, reps, image_seg, i, v, np = 0, W, H, fit_from, fit_fine;
     scene *s;
-    phong_target t;
+    phong_target targets[N_SPP];
     buffers b;
     point *pts;
     size_t npx;
     char path[1024];
     FILE *csv;
+    truth_info ti;
     double t_start = now_ms();
-    static double times[N_VARIANTS][MAX_REPS], cpu[N_VARIANTS][MAX_REPS];
+    static double times[N_RUNS][MAX_REPS], cpu[N_RUNS][MAX_REPS];
+    int ok = 1;
 
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0)
@@ -764,22 +970,26 @@ int main(int argc, char **argv) {
     }
 
     s = (scene *)calloc(1, sizeof *s);
-    pts = (point *)calloc((size_t)(nlev * N_VARIANTS), sizeof *pts);
+    pts = (point *)calloc((size_t)(nlev * N_RUNS), sizeof *pts);
     npx = (size_t)W * (size_t)H;
     memset(&b, 0, sizeof b);
     b.truth = (double *)malloc(npx * 3 * sizeof(double));
     b.truth_id = (int *)malloc(npx * sizeof(int));
     b.ids = (int *)malloc(npx * sizeof(int));
-    b.depth_copy = (float *)malloc(npx * sizeof(float));
+    b.sample_ids = (int *)malloc(npx * PHONG_MAX_SAMPLES * sizeof(int));
+    b.depth_copy = (float *)malloc(npx * PHONG_MAX_SAMPLES * sizeof(float));
     b.cls = (unsigned char *)malloc(npx);
     b.e_in = (double *)malloc(npx * sizeof(double));
     b.e_in8 = (double *)malloc(npx * sizeof(double));
     b.e_sil = (double *)malloc(npx * sizeof(double));
     b.e_sil8 = (double *)malloc(npx * sizeof(double));
+    b.e_all = (double *)malloc(npx * sizeof(double));
     b.err = (double *)malloc(npx * sizeof(double));
-    if (!s || !pts || !b.truth || !b.truth_id || !b.ids || !b.depth_copy || !b.cls || !b.e_in ||
-        !b.e_in8 || !b.e_sil || !b.e_sil8 || !b.err ||
-        phong_target_create(&t, W, H, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH) != PHONG_OK) {
+    for (i = 0; i < N_SPP; i++)
+        ok &= phong_target_create_samples(&targets[i], W, H, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH,
+                                          spp_counts[i]) == PHONG_OK;
+    if (!ok || !s || !pts || !b.truth || !b.truth_id || !b.ids || !b.sample_ids || !b.depth_copy ||
+        !b.cls || !b.e_in || !b.e_in8 || !b.e_sil || !b.e_sil8 || !b.e_all || !b.err) {
         fprintf(stderr, "error_vs_time: out of memory\n");
         return 1;
     }
@@ -787,6 +997,16 @@ int main(int argc, char **argv) {
     scene_init(s, W, H);
     fprintf(stderr, "error_vs_time: ground truth %dx%d ...\n", W, H);
     gt_render(&s->gt, b.truth, b.truth_id);
+    ti = truth_edges(s, &b);
+    if (ti.edge_pixels == 0) {
+        fprintf(stderr, "error_vs_time: out of memory\n");
+        return 1;
+    }
+    fprintf(stderr,
+            "error_vs_time: %zu edge pixels area-averaged in %.0f ms; their own error "
+            "(1/%d against 1/%d pixel squares) RMS %.2e max %.2e\n",
+            ti.edge_pixels, ti.ms, 1 << (TRUTH_DEPTH - 1), 1 << TRUTH_DEPTH, ti.self.rms,
+            ti.self.max);
     if (!write_truth_image(dir, s, b.truth))
         fprintf(stderr, "error_vs_time: cannot write %s/evt_truth.ppm\n", dir);
 
@@ -800,36 +1020,41 @@ int main(int argc, char **argv) {
         }
         fprintf(stderr, "[level %2d/%2d] s = %3d, %6ld triangles: measuring", i + 1, nlev,
                 levels[i], tris);
-        for (v = 0; v < N_VARIANTS; v++) {
+        for (v = 0; v < N_RUNS; v++) {
             point *p = &lev[v];
+            const variant *va = &variants[runs[v].variant];
+            phong_target *t = &targets[spp_index(runs[v].samples)];
             phong_error e;
-            p->variant = v;
+            p->variant = runs[v].variant;
+            p->samples = runs[v].samples;
             p->segments = levels[i];
             p->triangles = tris;
             /* the measured frame (also the warm-up of the timed ones) */
-            e = render_frame(s, &t, variants[v].shading, variants[v].flags, b.ids, b.depth_copy);
+            e = render_frame(s, t, va->shading, va->flags, b.ids, b.sample_ids, b.depth_copy);
             if (e != PHONG_OK) {
                 fprintf(stderr, "\nerror_vs_time: phong_draw: %s\n", phong_error_string(e));
                 return 1;
             }
-            measure(s, &t, &b, p);
-            if (levels[i] == image_seg && strcmp(variants[v].interp, "affine") != 0) {
+            measure(s, t, &b, p);
+            if (levels[i] == image_seg && strcmp(va->interp, "affine") != 0) {
                 char name[64];
-                snprintf(name, sizeof name, "evt_%s.ppm", variants[v].mode);
+                snprintf(name, sizeof name, "evt_%s%s.ppm", va->mode, spp_suffix(p->samples));
                 if (!join_path(path, sizeof path, dir, name) ||
-                    phong_write_ppm(path, &t) != PHONG_OK ||
-                    !write_error_image(dir, variants[v].mode, s, &b))
+                    phong_write_ppm(path, t) != PHONG_OK ||
+                    !write_error_image(dir, va->mode, p->samples, s, &b))
                     fprintf(stderr, "\nerror_vs_time: cannot write images to %s\n", dir);
             }
             fputc('.', stderr);
         }
-        /* timed frames, clear + draws only; the variants take turns, so a
-         * burst of load on a shared machine hits them alike */
+        /* timed frames, clear + draws (+ resolve) only; the runs take turns,
+         * so a burst of load on a shared machine hits them alike */
         fprintf(stderr, " timing");
         for (r = 0; r < reps; r++) {
-            for (v = 0; v < N_VARIANTS; v++) {
+            for (v = 0; v < N_RUNS; v++) {
+                const variant *va = &variants[runs[v].variant];
                 double t0 = now_ms(), c0 = cpu_ms();
-                render_frame(s, &t, variants[v].shading, variants[v].flags, NULL, NULL);
+                render_frame(s, &targets[spp_index(runs[v].samples)], va->shading, va->flags, NULL,
+                             NULL, NULL);
                 times[v][r] = now_ms() - t0;
                 cpu[v][r] = cpu_ms() - c0;
             }
@@ -837,7 +1062,7 @@ int main(int argc, char **argv) {
                 fputc('.', stderr);
         }
         fputc('\n', stderr);
-        for (v = 0; v < N_VARIANTS; v++) {
+        for (v = 0; v < N_RUNS; v++) {
             point *p = &lev[v];
             qsort(times[v], (size_t)reps, sizeof(double), cmp_double);
             qsort(cpu[v], (size_t)reps, sizeof(double), cmp_double);
@@ -849,15 +1074,18 @@ int main(int argc, char **argv) {
                 reps % 2 ? times[v][reps / 2] : 0.5 * (times[v][reps / 2 - 1] + times[v][reps / 2]);
             p->order = p->order_max = NAN;
             if (i > 0) {
-                const point *q = p - N_VARIANTS;
+                const point *q = p - N_RUNS;
                 double lt = log((double)p->triangles / (double)q->triangles);
                 p->order = 2.0 * log(q->in.rms / p->in.rms) / lt;
                 p->order_max = 2.0 * log(q->in.max / p->in.max) / lt;
             }
-            fprintf(stderr, "    %-7s %-6s %8.3f ms   interior RMS %.3e  max %.3e\n",
-                    variants[v].mode, variants[v].interp, p->t_med, p->in.rms, p->in.max);
+            fprintf(stderr,
+                    "    %-7s %-6s %2dx %8.3f ms   interior RMS %.3e  max %.3e   silhouette RMS "
+                    "%.3e  max %.3e\n",
+                    variants[p->variant].mode, variants[p->variant].interp, p->samples, p->t_med,
+                    p->in.rms, p->in.max, p->sil.rms, p->sil.max);
         }
-        np += N_VARIANTS;
+        np += N_RUNS;
     }
 
     /* the table */
@@ -866,20 +1094,26 @@ int main(int argc, char **argv) {
            W, H, reps);
     printf("scene: copper, plastic (m 40), pottery (m 1) spheres + floor; directional, "
            "positional (EQ 11),\n       spot (EQ 7 + EQ 10), cone (EQ 8-9) lights; order = "
-           "2 log(e_prev/e) / log(T/T_prev), h ~ 1/sqrt(T)\n\n");
-    printf("%-7s %-6s %4s %7s | %8s %8s %8s %8s | %9s %9s %9s | %5s %4s %4s | %9s %9s %6s | "
-           "%5s %5s\n",
-           "mode", "interp", "seg", "tris", "t_med", "t_min", "t_max", "cpu_med", "rms_in",
-           "p99_in", "max_in", "rms8", "p99", "max", "rms_sil", "max_sil", "n_sil", "order",
-           "o_max");
+           "2 log(e_prev/e) / log(T/T_prev), h ~ 1/sqrt(T)\n");
+    printf("truth: pixel centres; the %zu pixels an edge may cross area-averaged (squares down "
+           "to 1/%d pixel),\n       their own error (against 1/%d pixel squares) RMS %.2e max "
+           "%.2e; wholly covered pixels:\n       area average - centre RMS %.2e max %.2e "
+           "(not counted: the renderer shades at the centre)\n\n",
+           ti.edge_pixels, 1 << TRUTH_DEPTH, 1 << (TRUTH_DEPTH - 1), ti.self.rms, ti.self.max,
+           ti.prefilter.rms, ti.prefilter.max);
+    printf("%-7s %-6s %3s %4s %7s | %8s %8s %8s %8s | %9s %9s %9s | %5s %4s %4s | %9s %9s %6s | "
+           "%9s | %5s %5s\n",
+           "mode", "interp", "spp", "seg", "tris", "t_med", "t_min", "t_max", "cpu_med", "rms_in",
+           "p99_in", "max_in", "rms8", "p99", "max", "rms_sil", "max_sil", "n_sil", "rms_img",
+           "order", "o_max");
     for (i = 0; i < np; i++) {
         const point *p = &pts[i];
-        printf("%-7s %-6s %4d %7ld | %8.3f %8.3f %8.3f %8.3f | %9.3e %9.3e %9.3e | %5.2f %4.0f "
-               "%4.0f | %9.3e %9.3e %6zu | %5.2f %5.2f\n",
-               variants[p->variant].mode, variants[p->variant].interp, p->segments, p->triangles,
-               p->t_med, p->t_min, p->t_max, p->cpu_med, p->in.rms, p->in.p99, p->in.max,
-               p->in8.rms, p->in8.p99, p->in8.max, p->sil.rms, p->sil.max, p->sil.count, p->order,
-               p->order_max);
+        printf("%-7s %-6s %3d %4d %7ld | %8.3f %8.3f %8.3f %8.3f | %9.3e %9.3e %9.3e | %5.2f "
+               "%4.0f %4.0f | %9.3e %9.3e %6zu | %9.3e | %5.2f %5.2f\n",
+               variants[p->variant].mode, variants[p->variant].interp, p->samples, p->segments,
+               p->triangles, p->t_med, p->t_min, p->t_max, p->cpu_med, p->in.rms, p->in.p99,
+               p->in.max, p->in8.rms, p->in8.p99, p->in8.max, p->sil.rms, p->sil.max, p->sil.count,
+               p->whole.rms, p->order, p->order_max);
     }
     printf("\nfitted convergence order (least-squares slope of log error against log h, h = "
            "1/sqrt(T));\ntheory: flat 1, Gouraud and Phong 2 in the interior\n");
@@ -895,21 +1129,22 @@ int main(int argc, char **argv) {
         fprintf(stderr, "error_vs_time: cannot write %s/error_vs_time.csv\n", dir);
         return 1;
     }
-    fprintf(csv, "mode,interp,segments,triangles,width,height,repeats,time_ms,time_min_ms,"
+    fprintf(csv, "mode,interp,samples,segments,triangles,width,height,repeats,time_ms,time_min_ms,"
                  "time_max_ms,cpu_ms,n_interior,rms_interior,p99_interior,max_interior,"
                  "rms_interior_8bit,p99_interior_8bit,max_interior_8bit,n_silhouette,"
                  "rms_silhouette,p99_silhouette,max_silhouette,rms_silhouette_8bit,"
-                 "p99_silhouette_8bit,max_silhouette_8bit,order,order_max\n");
+                 "p99_silhouette_8bit,max_silhouette_8bit,rms_image,max_image,order,order_max\n");
     for (i = 0; i < np; i++) {
         const point *p = &pts[i];
         fprintf(
             csv,
-            "%s,%s,%d,%ld,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.6g,"
-            "%.6g,%.6g,%.6g,%.6g,%.6g,",
-            variants[p->variant].mode, variants[p->variant].interp, p->segments, p->triangles, W, H,
-            reps, p->t_med, p->t_min, p->t_max, p->cpu_med, p->in.count, p->in.rms, p->in.p99,
-            p->in.max, p->in8.rms, p->in8.p99, p->in8.max, p->sil.count, p->sil.rms, p->sil.p99,
-            p->sil.max, p->sil8.rms, p->sil8.p99, p->sil8.max);
+            "%s,%s,%d,%d,%ld,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,"
+            "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,",
+            variants[p->variant].mode, variants[p->variant].interp, p->samples, p->segments,
+            p->triangles, W, H, reps, p->t_med, p->t_min, p->t_max, p->cpu_med, p->in.count,
+            p->in.rms, p->in.p99, p->in.max, p->in8.rms, p->in8.p99, p->in8.max, p->sil.count,
+            p->sil.rms, p->sil.p99, p->sil.max, p->sil8.rms, p->sil8.p99, p->sil8.max, p->whole.rms,
+            p->whole.max);
         if (isnan(p->order))
             fprintf(csv, ",\n");
         else
@@ -946,29 +1181,47 @@ int main(int argc, char **argv) {
         }
     }
 
-    if (!join_path(path, sizeof path, dir, "error_vs_time.svg") ||
-        !write_svg(path, pts, np, W, H, quick)) {
-        fprintf(stderr, "error_vs_time: cannot write %s/error_vs_time.svg\n", dir);
+    {
+        /* the interior plot is about tessellation: one sample */
+        point *one = (point *)malloc((size_t)np * sizeof *one);
+        int n1 = 0;
+        for (i = 0; one && i < np; i++)
+            if (pts[i].samples == 1)
+                one[n1++] = pts[i];
+        if (!one || !join_path(path, sizeof path, dir, "error_vs_time.svg") ||
+            !write_svg(path, one, n1, W, H, quick)) {
+            fprintf(stderr, "error_vs_time: cannot write %s/error_vs_time.svg\n", dir);
+            return 1;
+        }
+        free(one);
+    }
+    if (!join_path(path, sizeof path, dir, "error_vs_samples.svg") ||
+        !write_aa_svg(path, pts, np, W, H, quick)) {
+        fprintf(stderr, "error_vs_time: cannot write %s/error_vs_samples.svg\n", dir);
         return 1;
     }
-    printf("\nwrote %s/error_vs_time.csv, error_vs_time.svg, float_vs_double.csv, evt_*.ppm "
+    printf("\nwrote %s/error_vs_time.csv, error_vs_time.svg, error_vs_samples.svg, "
+           "float_vs_double.csv, evt_*.ppm "
            "(images at s = %d)\n",
            dir, image_seg);
     fprintf(stderr, "error_vs_time: done in %.1f s\n", (now_ms() - t_start) * 1e-3);
 
     scene_free_meshes(s);
-    phong_target_destroy(&t);
+    for (i = 0; i < N_SPP; i++)
+        phong_target_destroy(&targets[i]);
     free(s);
     free(pts);
     free(b.truth);
     free(b.truth_id);
     free(b.ids);
+    free(b.sample_ids);
     free(b.depth_copy);
     free(b.cls);
     free(b.e_in);
     free(b.e_in8);
     free(b.e_sil);
     free(b.e_sil8);
+    free(b.e_all);
     free(b.err);
     return 0;
 }

@@ -7,6 +7,9 @@
  * top to bottom, are the whole image bit for bit, so separate processes or
  * machines can share one frame (the README shows it with a job runner).
  *
+ * A scene with `samples N` (4, 8 or 16) is drawn into a multisampled target
+ * and its rows resolved (a box filter in linear light) before writing.
+ *
  * The extension of OUT chooses the format: .ppm 8-bit binary PPM, .pfm float
  * PFM (linear RGB, unclamped), .png 8-bit PNG; any other is a usage error.
  * Exit status: 0 on success; 1 when the scene cannot be read or drawn (the
@@ -88,6 +91,10 @@ static phong_target band_rows(const phong_target *t, int y0, int y1) {
     b.rgb = t->rgb ? t->rgb + 3 * skip : NULL;
     b.rgba8 = t->rgba8 ? t->rgba8 + 4 * skip : NULL;
     b.depth = t->depth ? t->depth + skip : NULL;
+    if (t->samples > 1) {
+        b.sample_rgb = t->sample_rgb + 3 * skip * (size_t)t->samples;
+        b.sample_depth = t->sample_depth ? t->sample_depth + skip * (size_t)t->samples : NULL;
+    }
     b.height = y1 - y0;
     return b;
 }
@@ -144,9 +151,10 @@ int main(int argc, char **argv) {
     y0 = (int)((long)band_i * scene.height / band_n);
     y1 = (int)((long)(band_i + 1) * scene.height / band_n);
 
-    r = phong_target_create(&target, scene.width, scene.height,
-                            (format == OUT_PFM ? PHONG_BUFFER_RGB : PHONG_BUFFER_RGBA8) |
-                                PHONG_BUFFER_DEPTH);
+    r = phong_target_create_samples(&target, scene.width, scene.height,
+                                    (format == OUT_PFM ? PHONG_BUFFER_RGB : PHONG_BUFFER_RGBA8) |
+                                        PHONG_BUFFER_DEPTH,
+                                    scene.samples);
     if (r != PHONG_OK) {
         fprintf(stderr, "render: cannot create a %dx%d target: %s\n", scene.width, scene.height,
                 phong_error_string(r));
@@ -176,6 +184,13 @@ int main(int argc, char **argv) {
         }
     }
 
+    r = phong_target_resolve_rect(&target, 0, y0, scene.width, y1); /* nothing at 1 sample */
+    if (r != PHONG_OK) {
+        fprintf(stderr, "render: cannot resolve the samples: %s\n", phong_error_string(r));
+        phong_target_destroy(&target);
+        phong_scene_free(&scene);
+        return 1;
+    }
     band_target = band_rows(&target, y0, y1);
     r = write_out(files[1], format, &band_target);
     if (r != PHONG_OK) {

@@ -514,7 +514,7 @@ PHONG_SCENE__FN phong_error phong_scene__shading(phong_scene__parser *p, phong_s
 
 /* samples N: the counts the rasterizer offers; the value as written in the message. */
 PHONG_SCENE__FN phong_error phong_scene__samples(phong_scene__parser *p, int *out) {
-    const char *save = p->s, *ts, *te;
+    const char *save = p->s, *ts = save, *te = save;
     char show[48];
     int v = 0;
     phong_error r = phong_scene__int(p, "samples", INT_MIN, INT_MAX, &v);

@@ -477,6 +477,78 @@ static void test_render_band_errors(void **state) {
     }
 }
 
+/* ---- render with samples N ------------------------------------------------------- */
+
+static void write_text(const char *path, const char *text) {
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_true(fputs(text, f) >= 0);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* A white square on black, 8x8 pixels, its edges through pixel centres: the
+ * orthographic camera 8 units tall maps world x to screen x + 4 and y to
+ * 4 - y, so the square [-2.5, 2.5]^2 covers screen [1.5, 6.5]^2, and the
+ * square's colour is ka Cd Ia = 1. With one sample the top-left rule takes
+ * the centres on the left and top edges (255) and leaves those on the right
+ * and bottom (0). With N samples an edge through the centre covers the
+ * samples on its inner side, half of them in every pattern that is
+ * symmetric about the centre (4: Direct3D's rotated grid, x offsets -2, 6,
+ * -6, 2 sixteenths), so the edge pixels resolve to 0.5, 8-bit 128; the
+ * corner pixel (1, 1) to the samples right of and below the centre, 1/4 at
+ * 4 samples (only (2, 6)): 0.25 * 255 + 0.5 -> 64. */
+static void test_render_samples(void **state) {
+    static const char scene[] = "size 8 8\n"
+                                "ambient 1 1 1\n"
+                                "camera eye 0 0 5 center 0 0 0 ortho 8\n"
+                                "material white cd 1 1 1 ka 1 kd 0 ks 0\n"
+                                "plane material white scale 2.5\n";
+    static const char *const args[] = {"cli_samples.scene", "cli_samples.ppm", NULL};
+    static const int counts[3] = {1, 4, 16};
+    char text[512];
+    int k, x, y;
+    (void)state;
+    for (k = 0; k < 3; k++) {
+        unsigned char *px;
+        int w, h;
+        snprintf(text, sizeof text, "%ssamples %d\n", scene, counts[k]);
+        write_text("cli_samples.scene", text);
+        remove("cli_samples.ppm");
+        assert_int_equal(run("render", args), 0);
+        assert_int_equal(phong_read_ppm("cli_samples.ppm", &px, &w, &h), PHONG_OK);
+        assert_true(w == 8 && h == 8);
+        for (y = 0; y < 8; y++)
+            for (x = 0; x < 8; x++) {
+                int in_x = x >= 2 && x <= 5, in_y = y >= 2 && y <= 5;
+                int edge_x = x == 1 || x == 6, edge_y = y == 1 || y == 6, want;
+                if (counts[k] == 1)
+                    want = (x >= 1 && x <= 5 && y >= 1 && y <= 5) ? 255 : 0;
+                else if (in_x && in_y)
+                    want = 255;
+                else if ((in_x && edge_y) || (edge_x && in_y))
+                    want = 128;
+                else
+                    want = -1; /* corners: below */
+                if (want >= 0 && px[3 * (y * 8 + x)] != want)
+                    fail_msg("samples %d: pixel (%d, %d) = %d, expected %d", counts[k], x, y,
+                             px[3 * (y * 8 + x)], want);
+            }
+        if (counts[k] == 4)
+            assert_int_equal(px[3 * (1 * 8 + 1)], 64);
+        if (counts[k] > 1)
+            assert_int_equal(px[0], 0);
+        phong_free(px);
+    }
+    /* any other count is the scene's error, at its line: exit 1, no file */
+    snprintf(text, sizeof text, "%ssamples 3\n", scene);
+    write_text("cli_samples.scene", text);
+    remove("cli_samples.ppm");
+    assert_int_equal(run("render", args), 1);
+    assert_true(
+        starts_with(err_text, "cli_samples.scene:6: 'samples' must be 1, 4, 8 or 16, got '3'"));
+    assert_false(file_exists("cli_samples.ppm"));
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help),
@@ -491,6 +563,7 @@ int main(void) {
         cmocka_unit_test(test_error_image_scale),
         cmocka_unit_test(test_render_bands_stack),
         cmocka_unit_test(test_render_band_errors),
+        cmocka_unit_test(test_render_samples),
     };
     snprintf(out_path, sizeof out_path, "cli_test_%ld.out", (long)getpid());
     snprintf(err_path, sizeof err_path, "cli_test_%ld.err", (long)getpid());
