@@ -15,19 +15,33 @@
  *
  * The ground truth (ground_truth.h) casts one ray per pixel centre through the
  * inverse of projection * view to the exact spheres and rectangle and
- * evaluates the lighting equation in double with the exact normal.
+ * evaluates the lighting equation in double with the exact normal. Every
+ * pixel an edge may cross (the centres of its 3x3 neighbourhood see more than
+ * one object) is replaced by its exact area average, the box filter that a
+ * multisampled resolve approximates: squares refined where the edge is, down
+ * to 1/512 pixel; the same at 1/256 pixel measures the truth's own error
+ * (printed; tests/test_error.c checks it against a disc's exact coverage).
+ * Wholly covered pixels keep the centre value: a renderer that shades once per
+ * pixel, at the centre, multisampled or not, estimates that value there, and
+ * their area average differs from it by a pixel-scale term (printed as
+ * "area average - centre") that no tessellation or sample count removes.
  *
  * The sweep: shading mode (flat, Gouraud, Phong) x tessellation (sphere
  * segments s = 8 .. 384, rings s/2, floor (s/2)^2 cells: from 48 to 146688
  * triangles a sphere) x interpolation (perspective-correct, and the course's
  * screen-affine PHONG_AFFINE; flat shading interpolates nothing, its interp is
- * "none"). Full sweep: 640x480, s = 8, 12, 16, 24, ..., 256, 384, 15 repeats
- * (under a minute at -O2); --quick: 192x144, s = 8, 16, 32, 64, 5 repeats
- * (under a second). For each point it reports:
+ * "none") at one sample a pixel, and each mode (perspective-correct) at 4 and
+ * 16 samples (phong_target_create_samples, resolved by phong_target_resolve).
+ * Full sweep: 640x480, s = 8, 12, 16, 24, ..., 256, 384, 15 repeats, the
+ * multisampled runs at s = 16, 32, 64 and 256 (a few minutes at -O2); --quick:
+ * 192x144, s = 8, 16, 32, 64, all runs at each, 5 repeats (a few seconds).
+ * For each point it reports:
+ *   samples      per pixel: 1, 4 or 16;
  *   triangles    of the whole scene (3 spheres + floor);
  *   time_ms      median over the repeats of phong_target_clear + the four
- *                phong_draw calls (clock_gettime(CLOCK_MONOTONIC)), with min
- *                and max; the variants of a tessellation take turns, repeat
+ *                phong_draw calls (+ phong_target_resolve when multisampled;
+ *                clock_gettime(CLOCK_MONOTONIC)), with min
+ *                and max; the runs of a tessellation take turns, repeat
  *                by repeat. cpu_ms is the median process CPU time of the
  *                same frames (CLOCK_PROCESS_CPUTIME_ID), which preemption on
  *                a loaded machine does not inflate;
@@ -35,10 +49,13 @@
  *                in linear units (float RGB target against the double truth)
  *                and in 8-bit levels (both saturated and rounded as phong.h
  *                writes rgba8); RMS, 99th percentile (nearest rank) and max,
- *                interior and silhouette pixels apart. Silhouette: coverage
- *                differs from the truth, or the truth's 3x3 neighbourhood
- *                holds another object or background. Interior: the rest
- *                where both see the same object.
+ *                interior and silhouette pixels apart, and the RMS and max
+ *                over the whole image (every pixel, background included).
+ *                Silhouette: coverage differs from the truth (multisampled:
+ *                not all samples show the object the truth's centre does),
+ *                or the truth's 3x3 neighbourhood holds another object or
+ *                background. Interior: the rest where both see the same
+ *                object.
  *   order        the observed convergence order of the interior RMS between
  *                successive tessellations with respect to the edge length
  *                h ~ 1/sqrt(triangles): order = 2 log(e_prev/e) / log(T/T_prev).
@@ -54,11 +71,16 @@
  *   error_vs_time.csv      one row per sweep point (header row first)
  *   error_vs_time.svg      interior RMS against median time, log-log, one curve
  *                          per mode (affine variants dashed), Pareto front marked
+ *                          (one sample)
+ *   error_vs_samples.svg   silhouette RMS and max and whole-image RMS against
+ *                          median time at s = 64, log-log, a curve per mode
+ *                          through 1, 4 and 16 samples
  *   float_vs_double.csv    the float-lighting table
  *   evt_truth.ppm          the exact image
  *   evt_<mode>.ppm         flat, gouraud, phong at one tessellation (s = 32 full,
- *                          s = 16 quick), perspective-correct
- *   evt_<mode>_error.ppm   false-colour error: black = background, grey =
+ *                          s = 16 quick), perspective-correct; evt_<mode>_4x.ppm
+ *                          and _16x.ppm the same multisampled
+ *   evt_<mode>[_Nx]_error.ppm false-colour error: black = background, grey =
  *                          silhouette, else log10 of the error from 1e-4
  *                          (dark blue) through cyan, green, yellow to 1e-1 and
  *                          above (red, white at 1); a band under the image
@@ -895,17 +917,29 @@ static int make_dir(const char *dir) {
 static const cli evt_cli = {
     "error_vs_time", "usage: error_vs_time [--quick] [--out DIR]\n",
     "Scores every shading mode (flat, Gouraud, Phong; perspective-correct and\n"
-    "screen-affine) and tessellation of a reference scene against its exact image\n"
-    "(a double-precision ray cast of the true spheres and plane), and times each.\n"
-    "Prints the table of interior error against time on stdout, progress on stderr,\n"
-    "and writes into DIR: error_vs_time.csv and .svg, float_vs_double.csv, the exact\n"
-    "image, the image of each mode and its false-colour error image with a scale.\n"
+    "screen-affine) and tessellation of a reference scene, at 1, 4 and 16 samples a\n"
+    "pixel, against its exact image (a double-precision ray cast of the true spheres\n"
+    "and plane, area-averaged where an edge crosses a pixel), and times each.\n"
+    "Prints the table of interior, silhouette and whole-image error against time on\n"
+    "stdout, progress on stderr, and writes into DIR: error_vs_time.csv and .svg,\n"
+    "error_vs_samples.svg, float_vs_double.csv, the exact image, the image of each\n"
+    "mode and its false-colour error image with a scale.\n"
     "\n"
     "Options:\n"
-    "  --quick     192x144, 4 tessellations, 5 repeats (under a second) instead of\n"
-    "              640x480, 12 tessellations, 15 repeats (about a minute)\n"
+    "  --quick     192x144, 4 tessellations, 5 repeats (a few seconds) instead of\n"
+    "              640x480, 12 tessellations, 15 repeats (a few minutes)\n"
     "  --out DIR   write the files into DIR, created if missing (default: out)\n"
     "  -h, --help  print this help and exit\n"};
+
+/* The point of p's variant and samples at the tessellation before p's, among
+ * pts[0 .. lev) (those of earlier tessellations), or NULL. */
+static const point *previous_point(const point *pts, const point *lev, const point *p) {
+    const point *q;
+    for (q = lev; q-- > pts;)
+        if (q->variant == p->variant && q->samples == p->samples)
+            return q->segments == lev[-1].segments ? q : NULL;
+    return NULL;
+}
 
 /* Least-squares slope of log(err) against log(h), h = 1/sqrt(triangles), over
  * the points of variant v with segments >= min_seg. which: 0 RMS, 1 max. */
@@ -1013,14 +1047,19 @@ int main(int argc, char **argv) {
     for (i = 0; i < nlev; i++) {
         long tris = scene_tessellate(s, levels[i]);
         point *lev = &pts[np];
-        int r;
+        /* runs[] has the one-sample runs first; the full sweep multisamples
+         * at a few tessellations only, to stay near its minute */
+        int r, nrun = quick || levels[i] == 16 || levels[i] == image_seg || levels[i] == AA_SEG ||
+                              levels[i] == 256
+                          ? N_RUNS
+                          : N_VARIANTS;
         if (tris < 0) {
             fprintf(stderr, "error_vs_time: mesh generation failed\n");
             return 1;
         }
         fprintf(stderr, "[level %2d/%2d] s = %3d, %6ld triangles: measuring", i + 1, nlev,
                 levels[i], tris);
-        for (v = 0; v < N_RUNS; v++) {
+        for (v = 0; v < nrun; v++) {
             point *p = &lev[v];
             const variant *va = &variants[runs[v].variant];
             phong_target *t = &targets[spp_index(runs[v].samples)];
@@ -1050,7 +1089,7 @@ int main(int argc, char **argv) {
          * so a burst of load on a shared machine hits them alike */
         fprintf(stderr, " timing");
         for (r = 0; r < reps; r++) {
-            for (v = 0; v < N_RUNS; v++) {
+            for (v = 0; v < nrun; v++) {
                 const variant *va = &variants[runs[v].variant];
                 double t0 = now_ms(), c0 = cpu_ms();
                 render_frame(s, &targets[spp_index(runs[v].samples)], va->shading, va->flags, NULL,
@@ -1062,8 +1101,9 @@ int main(int argc, char **argv) {
                 fputc('.', stderr);
         }
         fputc('\n', stderr);
-        for (v = 0; v < N_RUNS; v++) {
+        for (v = 0; v < nrun; v++) {
             point *p = &lev[v];
+            const point *q = previous_point(pts, lev, p);
             qsort(times[v], (size_t)reps, sizeof(double), cmp_double);
             qsort(cpu[v], (size_t)reps, sizeof(double), cmp_double);
             p->cpu_med =
@@ -1073,8 +1113,7 @@ int main(int argc, char **argv) {
             p->t_med =
                 reps % 2 ? times[v][reps / 2] : 0.5 * (times[v][reps / 2 - 1] + times[v][reps / 2]);
             p->order = p->order_max = NAN;
-            if (i > 0) {
-                const point *q = p - N_RUNS;
+            if (q) {
                 double lt = log((double)p->triangles / (double)q->triangles);
                 p->order = 2.0 * log(q->in.rms / p->in.rms) / lt;
                 p->order_max = 2.0 * log(q->in.max / p->in.max) / lt;
@@ -1085,7 +1124,7 @@ int main(int argc, char **argv) {
                     variants[p->variant].mode, variants[p->variant].interp, p->samples, p->t_med,
                     p->in.rms, p->in.max, p->sil.rms, p->sil.max);
         }
-        np += N_RUNS;
+        np += nrun;
     }
 
     /* the table */
