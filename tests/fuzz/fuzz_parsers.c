@@ -21,10 +21,11 @@
  *   - a parsed mesh is valid: counts within limits, indices in range,
  *     finite positions and normals, no colours; parsing twice gives the
  *     same arrays; phong_draw accepts it and writes finite colours;
- *   - a parsed scene is valid: size 1..16384, every object's material and
- *     the lights pass phong_lighting_validate, every object's mesh is valid,
- *     the model matrix is finite, and every object draws (PHONG_OK, finite
- *     colours) into a small target with the scene's camera and state;
+ *   - a parsed scene is valid: size 1..16384, samples 1, 4, 8 or 16, every
+ *     object's material and the lights pass phong_lighting_validate, every
+ *     object's mesh is valid, the model matrix is finite, and every object
+ *     draws (PHONG_OK, finite colours) into a small target with the scene's
+ *     camera, state and samples (resolved);
  *   - the loader runs once per distinct mesh path, and an object that
  *     shares a mesh shares it with an earlier object of the same path;
  *   - a UTF-8 byte order mark in front of either text changes nothing: the
@@ -102,21 +103,24 @@ static int same_mesh(const phong_mesh *a, const phong_mesh *b) {
     return 1;
 }
 
-/* Draws mesh into a small target; the draw must succeed and write finite colours. */
+/* Draws mesh into a small target of `samples` samples a pixel (resolved);
+ * the draw must succeed and write finite colours. */
 static void draw_check(const phong_mesh *mesh, const phong_material *mat, const phong_lighting *env,
-                       const phong_render *r, int w, int h) {
+                       const phong_render *r, int w, int h, int samples) {
     phong_target t;
     phong_stats st;
     phong_error e;
     size_t i, n;
-    CHECK(phong_target_create(
-              &t, w, h, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH) == PHONG_OK);
+    CHECK(phong_target_create_samples(&t, w, h,
+                                      PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH,
+                                      samples) == PHONG_OK);
     phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
     memset(&st, 0, sizeof st);
     e = phong_draw(&t, mesh, mat, env, r, &st);
     if (e != PHONG_OK)
         fprintf(stderr, "fuzz_parsers: phong_draw: %s\n", phong_error_string(e));
     CHECK(e == PHONG_OK);
+    CHECK(phong_target_resolve(&t) == PHONG_OK);
     CHECK(st.triangles == mesh->triangle_count);
     n = (size_t)w * (size_t)h;
     for (i = 0; i < 3 * n; i++)
@@ -193,9 +197,9 @@ static void fuzz_obj(const char *text, size_t len) {
         r.view = phong_mat4_look_at(phong_v3(0, 0, 4), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
         r.projection = phong_mat4_perspective(0.8f, 1.0f, 0.1f, 100.0f);
         r.shading = PHONG_SHADING_PHONG;
-        draw_check(&m, &mat, &env, &r, 16, 16);
+        draw_check(&m, &mat, &env, &r, 16, 16, 1);
         r.shading = PHONG_SHADING_GOURAUD;
-        draw_check(&m, &mat, &env, &r, 16, 16);
+        draw_check(&m, &mat, &env, &r, 16, 16, 1);
     }
     phong_mesh_free(&m);
 }
@@ -299,6 +303,7 @@ static void fuzz_scene(const char *text, size_t len, const char *obj, size_t obj
     }
     CHECK(sc.width >= 1 && sc.width <= PHONG_MAX_TARGET_SIZE);
     CHECK(sc.height >= 1 && sc.height <= PHONG_MAX_TARGET_SIZE);
+    CHECK(sc.samples == 1 || sc.samples == 4 || sc.samples == 8 || sc.samples == 16);
     CHECK(sc.lighting.light_count >= 0 && sc.lighting.light_count <= PHONG_SCENE_MAX_LIGHTS);
     CHECK(sc.lighting.light_count == 0 || sc.lighting.lights == sc.lights);
     CHECK(sc.object_count >= 0 && sc.object_count <= PHONG_SCENE_MAX_OBJECTS);
@@ -319,7 +324,7 @@ static void fuzz_scene(const char *text, size_t len, const char *obj, size_t obj
             continue;
         r.model = o->model;
         r.shading = o->shading;
-        draw_check(&o->mesh, &o->material, &sc.lighting, &r, w, h);
+        draw_check(&o->mesh, &o->material, &sc.lighting, &r, w, h, sc.samples);
     }
     phong_scene_free(&sc);
     CHECK(all_zero(&sc, sizeof sc));
