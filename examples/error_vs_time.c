@@ -1154,6 +1154,20 @@ int main(int argc, char **argv) {
                p->in.max, p->in8.rms, p->in8.p99, p->in8.max, p->sil.rms, p->sil.max, p->sil.count,
                p->whole.rms, p->order, p->order_max);
     }
+    {
+        /* the truth's own error beside the smallest silhouette figures */
+        const point *lo = &pts[0], *lo_max = &pts[0];
+        for (i = 1; i < np; i++) {
+            lo = pts[i].sil.rms < lo->sil.rms ? &pts[i] : lo;
+            lo_max = pts[i].sil.max < lo_max->sil.max ? &pts[i] : lo_max;
+        }
+        printf("\nsmallest silhouette RMS %.3e (%s, %d samples, s = %d), max %.3e (%s, %d "
+               "samples, s = %d);\nthe truth's own error at the edges, RMS %.2e max %.2e, is "
+               "%.0f and %.0f times below\n",
+               lo->sil.rms, variants[lo->variant].mode, lo->samples, lo->segments, lo_max->sil.max,
+               variants[lo_max->variant].mode, lo_max->samples, lo_max->segments, ti.self.rms,
+               ti.self.max, lo->sil.rms / ti.self.rms, lo_max->sil.max / ti.self.max);
+    }
     printf("\nfitted convergence order (least-squares slope of log error against log h, h = "
            "1/sqrt(T));\ntheory: flat 1, Gouraud and Phong 2 in the interior\n");
     printf("  %-7s %-6s   RMS s>=%-3d max s>=%-3d    RMS s>=%-3d max s>=%d\n", "mode", "interp",

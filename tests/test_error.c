@@ -15,7 +15,10 @@
  *     normal is off by half a facet angle), Phong's O(h^2) (linear
  *     interpolation of a smooth normal field), so flat's observed order is
  *     about 1 and Phong's about 2, and the ratio flat / Phong grows like 1/h;
- *   - the double ground-truth equation agrees with phong_shade to 1e-5.
+ *   - the double ground-truth equation agrees with phong_shade to 1e-5;
+ *   - the truth's area averages (gt_render_edges), on a disc under an
+ *     orthographic camera, match the disc's exact pixel coverage, and two
+ *     refinement depths agree (the check error_vs_time reports).
  * The thresholds are explained where they are asserted. */
 #include "test_util.h"
 
