@@ -241,6 +241,16 @@ static long scene_tessellate(scene *s, int seg) {
 
 #define ID_MIXED (-2) /* a pixel whose samples see more than one object */
 
+/* Depth of sample j (pixel j / spp) as a draw sees it: a pixel still in its
+ * lazily cleared state holds it in the pixel's depth, not in its samples. */
+static float sample_depth_of(const phong_target *t, size_t j, size_t spp) {
+    if (spp == 1)
+        return t->depth[j];
+    if (t->sample_state && t->sample_state[j / spp] == 0)
+        return t->depth[j / spp];
+    return t->sample_depth[j];
+}
+
 /* One frame: clear, draw every object, resolve the samples (a multisampled
  * target). With ids, also records which object wrote each sample last (the
  * depth test is strict, so a write always lowers the stored depth): the
@@ -250,7 +260,6 @@ static phong_error render_frame(const scene *s, phong_target *t, phong_shading s
                                 unsigned flags, int *ids, int *sample_ids, float *depth_copy) {
     size_t spp = (size_t)(t->samples > 1 ? t->samples : 1);
     size_t n = (size_t)t->width * (size_t)t->height * spp, i, k;
-    float *depth = spp > 1 ? t->sample_depth : t->depth;
     int o;
     phong_target_clear(t, s->background, 1.0f);
     if (ids)
@@ -266,13 +275,14 @@ static phong_error render_frame(const scene *s, phong_target *t, phong_shading s
         r.shading = shading;
         r.flags = flags;
         if (ids)
-            memcpy(depth_copy, depth, n * sizeof(float));
+            for (i = 0; i < n; i++)
+                depth_copy[i] = sample_depth_of(t, i, spp);
         e = phong_draw(t, &s->obj[o].mesh, &s->obj[o].mat, &s->env, &r, NULL);
         if (e != PHONG_OK)
             return e;
         if (ids)
             for (i = 0; i < n; i++)
-                if (depth[i] != depth_copy[i])
+                if (sample_depth_of(t, i, spp) != depth_copy[i])
                     sample_ids[i] = o;
     }
     if (spp > 1 && phong_target_resolve(t) != PHONG_OK)

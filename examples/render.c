@@ -94,6 +94,7 @@ static phong_target band_rows(const phong_target *t, int y0, int y1) {
     if (t->samples > 1) {
         b.sample_rgb = t->sample_rgb + 3 * skip * (size_t)t->samples;
         b.sample_depth = t->sample_depth ? t->sample_depth + skip * (size_t)t->samples : NULL;
+        b.sample_state = t->sample_state ? t->sample_state + skip : NULL;
     }
     b.height = y1 - y0;
     return b;
