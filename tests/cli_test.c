@@ -398,6 +398,67 @@ static void test_demo_labels(void **state) {
     free(img);
 }
 
+/* Field k (0-based) of a CSV line, copied into out. */
+static void csv_field(const char *line, int k, char *out, size_t size) {
+    size_t n = 0;
+    for (; k > 0 && *line; line++)
+        k -= *line == ',';
+    while (line[n] && line[n] != ',' && line[n] != '\n' && n + 1 < size) {
+        out[n] = line[n];
+        n++;
+    }
+    out[n] = '\0';
+}
+
+/* error_vs_time --quick's CSV: a samples column (field 2), each mode
+ * (perspective-correct) at 1, 4 and 16 samples at each of the 4
+ * tessellations, and at 64 segments, where the outline of the mesh is
+ * within a pixel of the true one, the silhouette RMS (field 20) at 16
+ * samples below half of one sample's: one sample leaves each edge pixel
+ * 0 or 1 covered, 16 estimate its coverage to 1/16. */
+static void check_evt_csv(const char *path) {
+    static const char *const modes[3] = {"flat", "gouraud", "phong"};
+    char line[2048], f[64];
+    int count[3][3], m, k;
+    double sil64[3][3];
+    FILE *csv = fopen(path, "r");
+    memset(count, 0, sizeof count);
+    memset(sil64, 0, sizeof sil64);
+    assert_non_null(csv);
+    assert_non_null(fgets(line, sizeof line, csv));
+    assert_true(starts_with(line, "mode,interp,samples,segments,"));
+    assert_non_null(strstr(line, ",rms_silhouette,"));
+    assert_non_null(strstr(line, ",rms_image,max_image,"));
+    while (fgets(line, sizeof line, csv)) {
+        int spp, seg;
+        csv_field(line, 1, f, sizeof f);
+        if (strcmp(f, "affine") == 0)
+            continue;
+        csv_field(line, 2, f, sizeof f);
+        spp = atoi(f);
+        csv_field(line, 3, f, sizeof f);
+        seg = atoi(f);
+        k = spp == 1 ? 0 : spp == 4 ? 1 : spp == 16 ? 2 : -1;
+        assert_true(k >= 0);
+        for (m = 0; m < 3; m++)
+            if (starts_with(line, modes[m]) && line[strlen(modes[m])] == ',') {
+                count[m][k]++;
+                csv_field(line, 20, f, sizeof f);
+                if (seg == 64)
+                    sil64[m][k] = atof(f);
+            }
+    }
+    fclose(csv);
+    for (m = 0; m < 3; m++) {
+        for (k = 0; k < 3; k++)
+            assert_int_equal(count[m][k], 4);
+        print_message("%s silhouette RMS at 64 segments, 1 4 16 samples: %g %g %g\n", modes[m],
+                      sil64[m][0], sil64[m][1], sil64[m][2]);
+        assert_true(sil64[m][0] > 0.0 && sil64[m][2] < 0.5 * sil64[m][0]);
+        assert_true(sil64[m][1] < sil64[m][0] && sil64[m][2] < sil64[m][1]);
+    }
+}
+
 /* error_vs_time's error images grow a 40-row scale band: the bar runs from
  * x = 14 over 162 columns at --quick's width 192 ((192 - 28) / 3 * 3), from
  * false_colour(1e-4) = (0.05, 0.05, 0.25) * 255 rounded = (13, 13, 64) to
@@ -416,6 +477,7 @@ static void test_error_image_scale(void **state) {
     assert_int_equal(count_colour(img, w, 14 + 162, y0 + 4, 14 + 163, y0 + 12, 230, 13, 0), 8);
     assert_true(count_colour(img, w, 0, y0 + 16, w, y0 + 26, 220, 220, 220) > 40);
     phong_free(img);
+    check_evt_csv("cli_evt/error_vs_time.csv");
 }
 
 /* ---- render --band ------------------------------------------------------------- */
