@@ -398,6 +398,67 @@ static void test_demo_labels(void **state) {
     free(img);
 }
 
+/* Field k (0-based) of a CSV line, copied into out. */
+static void csv_field(const char *line, int k, char *out, size_t size) {
+    size_t n = 0;
+    for (; k > 0 && *line; line++)
+        k -= *line == ',';
+    while (line[n] && line[n] != ',' && line[n] != '\n' && n + 1 < size) {
+        out[n] = line[n];
+        n++;
+    }
+    out[n] = '\0';
+}
+
+/* error_vs_time --quick's CSV: a samples column (field 2), each mode
+ * (perspective-correct) at 1, 4 and 16 samples at each of the 4
+ * tessellations, and at 64 segments, where the outline of the mesh is
+ * within a pixel of the true one, the silhouette RMS (field 20) at 16
+ * samples below half of one sample's: one sample leaves each edge pixel
+ * 0 or 1 covered, 16 estimate its coverage to 1/16. */
+static void check_evt_csv(const char *path) {
+    static const char *const modes[3] = {"flat", "gouraud", "phong"};
+    char line[2048], f[64];
+    int count[3][3], m, k;
+    double sil64[3][3];
+    FILE *csv = fopen(path, "r");
+    memset(count, 0, sizeof count);
+    memset(sil64, 0, sizeof sil64);
+    assert_non_null(csv);
+    assert_non_null(fgets(line, sizeof line, csv));
+    assert_true(starts_with(line, "mode,interp,samples,segments,"));
+    assert_non_null(strstr(line, ",rms_silhouette,"));
+    assert_non_null(strstr(line, ",rms_image,max_image,"));
+    while (fgets(line, sizeof line, csv)) {
+        int spp, seg;
+        csv_field(line, 1, f, sizeof f);
+        if (strcmp(f, "affine") == 0)
+            continue;
+        csv_field(line, 2, f, sizeof f);
+        spp = atoi(f);
+        csv_field(line, 3, f, sizeof f);
+        seg = atoi(f);
+        k = spp == 1 ? 0 : spp == 4 ? 1 : spp == 16 ? 2 : -1;
+        assert_true(k >= 0);
+        for (m = 0; m < 3; m++)
+            if (starts_with(line, modes[m]) && line[strlen(modes[m])] == ',') {
+                count[m][k]++;
+                csv_field(line, 20, f, sizeof f);
+                if (seg == 64)
+                    sil64[m][k] = atof(f);
+            }
+    }
+    fclose(csv);
+    for (m = 0; m < 3; m++) {
+        for (k = 0; k < 3; k++)
+            assert_int_equal(count[m][k], 4);
+        print_message("%s silhouette RMS at 64 segments, 1 4 16 samples: %g %g %g\n", modes[m],
+                      sil64[m][0], sil64[m][1], sil64[m][2]);
+        assert_true(sil64[m][0] > 0.0 && sil64[m][2] < 0.5 * sil64[m][0]);
+        assert_true(sil64[m][1] < sil64[m][0] && sil64[m][2] < sil64[m][1]);
+    }
+}
+
 /* error_vs_time's error images grow a 40-row scale band: the bar runs from
  * x = 14 over 162 columns at --quick's width 192 ((192 - 28) / 3 * 3), from
  * false_colour(1e-4) = (0.05, 0.05, 0.25) * 255 rounded = (13, 13, 64) to
@@ -416,6 +477,7 @@ static void test_error_image_scale(void **state) {
     assert_int_equal(count_colour(img, w, 14 + 162, y0 + 4, 14 + 163, y0 + 12, 230, 13, 0), 8);
     assert_true(count_colour(img, w, 0, y0 + 16, w, y0 + 26, 220, 220, 220) > 40);
     phong_free(img);
+    check_evt_csv("cli_evt/error_vs_time.csv");
 }
 
 /* ---- render --band ------------------------------------------------------------- */
@@ -477,6 +539,78 @@ static void test_render_band_errors(void **state) {
     }
 }
 
+/* ---- render with samples N ------------------------------------------------------- */
+
+static void write_text(const char *path, const char *text) {
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_true(fputs(text, f) >= 0);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* A white square on black, 8x8 pixels, its edges through pixel centres: the
+ * orthographic camera 8 units tall maps world x to screen x + 4 and y to
+ * 4 - y, so the square [-2.5, 2.5]^2 covers screen [1.5, 6.5]^2, and the
+ * square's colour is ka Cd Ia = 1. With one sample the top-left rule takes
+ * the centres on the left and top edges (255) and leaves those on the right
+ * and bottom (0). With N samples an edge through the centre covers the
+ * samples on its inner side, half of them in every pattern that is
+ * symmetric about the centre (4: Direct3D's rotated grid, x offsets -2, 6,
+ * -6, 2 sixteenths), so the edge pixels resolve to 0.5, 8-bit 128; the
+ * corner pixel (1, 1) to the samples right of and below the centre, 1/4 at
+ * 4 samples (only (2, 6)): 0.25 * 255 + 0.5 -> 64. */
+static void test_render_samples(void **state) {
+    static const char scene[] = "size 8 8\n"
+                                "ambient 1 1 1\n"
+                                "camera eye 0 0 5 center 0 0 0 ortho 8\n"
+                                "material white cd 1 1 1 ka 1 kd 0 ks 0\n"
+                                "plane material white scale 2.5\n";
+    static const char *const args[] = {"cli_samples.scene", "cli_samples.ppm", NULL};
+    static const int counts[3] = {1, 4, 16};
+    char text[512];
+    int k, x, y;
+    (void)state;
+    for (k = 0; k < 3; k++) {
+        unsigned char *px;
+        int w, h;
+        snprintf(text, sizeof text, "%ssamples %d\n", scene, counts[k]);
+        write_text("cli_samples.scene", text);
+        remove("cli_samples.ppm");
+        assert_int_equal(run("render", args), 0);
+        assert_int_equal(phong_read_ppm("cli_samples.ppm", &px, &w, &h), PHONG_OK);
+        assert_true(w == 8 && h == 8);
+        for (y = 0; y < 8; y++)
+            for (x = 0; x < 8; x++) {
+                int in_x = x >= 2 && x <= 5, in_y = y >= 2 && y <= 5;
+                int edge_x = x == 1 || x == 6, edge_y = y == 1 || y == 6, want;
+                if (counts[k] == 1)
+                    want = (x >= 1 && x <= 5 && y >= 1 && y <= 5) ? 255 : 0;
+                else if (in_x && in_y)
+                    want = 255;
+                else if ((in_x && edge_y) || (edge_x && in_y))
+                    want = 128;
+                else
+                    want = -1; /* corners: below */
+                if (want >= 0 && px[3 * (y * 8 + x)] != want)
+                    fail_msg("samples %d: pixel (%d, %d) = %d, expected %d", counts[k], x, y,
+                             px[3 * (y * 8 + x)], want);
+            }
+        if (counts[k] == 4)
+            assert_int_equal(px[3 * (1 * 8 + 1)], 64);
+        if (counts[k] > 1)
+            assert_int_equal(px[0], 0);
+        phong_free(px);
+    }
+    /* any other count is the scene's error, at its line: exit 1, no file */
+    snprintf(text, sizeof text, "%ssamples 3\n", scene);
+    write_text("cli_samples.scene", text);
+    remove("cli_samples.ppm");
+    assert_int_equal(run("render", args), 1);
+    assert_true(
+        starts_with(err_text, "cli_samples.scene:6: 'samples' must be 1, 4, 8 or 16, got '3'"));
+    assert_false(file_exists("cli_samples.ppm"));
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help),
@@ -491,6 +625,7 @@ int main(void) {
         cmocka_unit_test(test_error_image_scale),
         cmocka_unit_test(test_render_bands_stack),
         cmocka_unit_test(test_render_band_errors),
+        cmocka_unit_test(test_render_samples),
     };
     snprintf(out_path, sizeof out_path, "cli_test_%ld.out", (long)getpid());
     snprintf(err_path, sizeof err_path, "cli_test_%ld.err", (long)getpid());
