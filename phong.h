@@ -774,6 +774,12 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                                 const phong_lighting *env, const phong_render *r,
                                 phong_stats *stats);
 
+/* The instruction set a draw started now shades its pixels with: "avx512",
+ * "avx2", "sse2" (x86 without either, or the environment variable
+ * PHONG_ISA narrowing the choice), "simd" (vector extensions of another
+ * target) or "c" (PHONG_NO_SIMD, or a compiler other than GCC or Clang). */
+PHONGDEF const char *phong_isa(void);
+
 /* Staged draws, for the caller's threads. phong_draw runs validate -> prepare
  * -> vertex stage -> triangle setup -> tile raster on the calling thread; a
  * job runs the same stages as separate calls that threads can share:
@@ -2472,14 +2478,27 @@ static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p,
     return phong_add(c, phong__light_sum(sh->lights, sh->light_count, &s, p, n, v));
 }
 
-/* ---- draw: per-pixel lighting, four pixels at a time ---------------------------
- * With GCC or Clang the per-pixel work runs on 4-lane vectors (compiler vector
- * extensions; PHONG_NO_SIMD turns them off). `feat` is a compile-time constant
- * in each kernel: with PHONG__F_ALL every choice is made at run time, a
- * narrower mask compiles the unneeded work away, and both give the same bits,
- * because what is left out is exactly a multiplication by 1 or an addition of
- * 0. The plain-C path evaluates phong__shade_eye per pixel: the same equation,
- * equal to the vector path within a few float ulps (operation order differs). */
+/* ---- draw: per-pixel lighting, a chunk of pixels at a time --------------------
+ * With GCC or Clang the per-pixel work runs on vectors of PHONG__CHUNK lanes
+ * (compiler vector extensions; PHONG_NO_SIMD turns them off), which the
+ * compiler lowers to the registers of the target it compiles for: four SSE,
+ * two AVX2 or one AVX-512 register per operation. On x86 every span kernel is
+ * built three times, for the build's own target and, through target
+ * attributes, for AVX2 + FMA and AVX-512; each draw takes the widest the CPU
+ * runs (phong__isa; PHONG_ISA in the environment narrows it). `feat` is a
+ * compile-time constant in each kernel: with PHONG__F_ALL every choice is made
+ * at run time, a narrower mask compiles the unneeded work away, and both give
+ * the same bits, because what is left out is exactly a multiplication by 1 or
+ * an addition of 0. Its bits from PHONG__ISA_SHIFT on name the instruction
+ * set, so each kernel calls the primitives of its own. The plain-C path
+ * evaluates phong__shade_eye per pixel: the same equation, equal to the
+ * vector path within a few float ulps (operation order differs). */
+
+#define PHONG__ISA_SHIFT    8 /* feat bits 8-9 (SIMD kernels): the kernel's instruction set */
+#define PHONG__ISA_BASE     0u
+#define PHONG__ISA_AVX2     1u
+#define PHONG__ISA_AVX512   2u
+#define PHONG__ISA_OF(feat) (((feat) >> PHONG__ISA_SHIFT) & 3u)
 
 #if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
 #define PHONG__SIMD 1
@@ -2811,6 +2830,536 @@ PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, 
 }
 #endif /* PHONG__SIMD */
 
+#if defined(PHONG__SIMD) && (defined(__x86_64__) || defined(__i386__)) && \
+    !defined(PHONG_NO_DISPATCH) && (defined(__clang__) ? __clang_major__ >= 7 : __GNUC__ >= 8)
+#define PHONG__DISPATCH 1 /* wide kernels, picked at run time */
+#if defined(__clang__)
+#define PHONG__DISPATCH_AVX2 1 /* GCC keeps 16-lane vectors in memory below AVX-512 */
+#endif
+#ifdef __cplusplus
+} /* system headers outside the extern "C" block */
+#endif
+#include <immintrin.h>
+#include <stdlib.h> /* getenv */
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One chunk of pixels: 64-byte vectors. They never cross a call boundary by
+ * value (that would depend on the ABI of the target): every helper is
+ * inlined, and the per-ISA primitives take pointers. */
+typedef float phong__vf __attribute__((vector_size(4 * PHONG__CHUNK)));
+typedef int32_t phong__vi __attribute__((vector_size(4 * PHONG__CHUNK)));
+
+/* m ? a : b and m ? a : 0, lane by lane (m from a comparison) */
+#define PHONG__SEL(m, a, b) ((phong__vf)(((m) & (phong__vi)(a)) | (~(m) & (phong__vi)(b))))
+#define PHONG__AND(m, a)    ((phong__vf)((m) & (phong__vi)(a)))
+/* Each lane set in bits, lowest first. */
+#define PHONG__FOR_BITS(i, bits, b) \
+    for ((b) = (bits); (b) && ((i) = __builtin_ctz(b), 1); (b) &= (b)-1u)
+
+/* m = a OP b lane by lane, as the C operator gives it (false for NaN but for
+ * ne), and float to int32 by truncation: on vectors wider than the target's
+ * registers the compiler would lower these lane by lane. */
+#define PHONG__CMPS(X)              \
+    X(lt, _mm_cmplt_ps, _CMP_LT_OQ) \
+    X(le, _mm_cmple_ps, _CMP_LE_OQ) \
+    X(gt, _mm_cmpgt_ps, _CMP_GT_OQ) \
+    X(ge, _mm_cmpge_ps, _CMP_GE_OQ) \
+    X(ne, _mm_cmpneq_ps, _CMP_NEQ_UQ)
+
+#define PHONG__T_AVX2   __attribute__((target("avx2,fma")))
+#define PHONG__T_AVX512 __attribute__((target("avx512f,avx512dq,avx2,fma")))
+
+/* AVX2: two 8-lane halves. */
+PHONG__T_AVX2 static inline void phong__vsqrt_a2(phong__vf *r, const phong__vf *v) {
+    int i;
+    for (i = 0; i < PHONG__CHUNK; i += 8)
+        _mm256_storeu_ps((float *)r + i, _mm256_sqrt_ps(_mm256_loadu_ps((const float *)v + i)));
+}
+PHONG__T_AVX2 static inline void phong__vmax_a2(phong__vf *r, const phong__vf *a,
+                                                const phong__vf *b) {
+    int i;
+    for (i = 0; i < PHONG__CHUNK; i += 8)
+        _mm256_storeu_ps((float *)r + i, _mm256_max_ps(_mm256_loadu_ps((const float *)a + i),
+                                                       _mm256_loadu_ps((const float *)b + i)));
+}
+PHONG__T_AVX2 static inline void phong__vmin_a2(phong__vf *r, const phong__vf *a,
+                                                const phong__vf *b) {
+    int i;
+    for (i = 0; i < PHONG__CHUNK; i += 8)
+        _mm256_storeu_ps((float *)r + i, _mm256_min_ps(_mm256_loadu_ps((const float *)a + i),
+                                                       _mm256_loadu_ps((const float *)b + i)));
+}
+PHONG__T_AVX2 static inline unsigned phong__vbits_a2(const phong__vi *m) {
+    return (unsigned)_mm256_movemask_ps(_mm256_loadu_ps((const float *)m)) |
+           (unsigned)_mm256_movemask_ps(_mm256_loadu_ps((const float *)m + 8)) << 8;
+}
+PHONG__T_AVX2 static inline void phong__vload_a2(phong__vf *r, const float *p, int n) {
+    const __m256i ramp = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    int i;
+    for (i = 0; i < PHONG__CHUNK; i += 8) /* the masked load reads only lanes < n */
+        _mm256_storeu_ps(
+            (float *)r + i,
+            _mm256_maskload_ps(p + i, _mm256_cmpgt_epi32(_mm256_set1_epi32(n - i), ramp)));
+}
+PHONG__T_AVX2 static inline void phong__vstore_a2(void *p, const void *v, unsigned bits) {
+    const __m256i lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    int i;
+    for (i = 0; i < PHONG__CHUNK; i += 8) {
+        unsigned q = bits >> i & 255u;
+        __m256 x = _mm256_loadu_ps((const float *)v + i);
+        if (q == 255u)
+            _mm256_storeu_ps((float *)p + i, x);
+        else if (q) {
+            __m256i k = _mm256_and_si256(_mm256_set1_epi32((int)q), lane);
+            _mm256_maskstore_ps((float *)p + i, _mm256_cmpeq_epi32(k, lane), x);
+        }
+    }
+}
+
+#define PHONG__CMP_A2(op, sse, avx)                                                          \
+    PHONG__T_AVX2 static inline void phong__vcmp_##op##_a2(phong__vi *m, const phong__vf *a, \
+                                                           const phong__vf *b) {             \
+        int i;                                                                               \
+        for (i = 0; i < PHONG__CHUNK; i += 8)                                                \
+            _mm256_storeu_ps((float *)m + i,                                                 \
+                             _mm256_cmp_ps(_mm256_loadu_ps((const float *)a + i),            \
+                                           _mm256_loadu_ps((const float *)b + i), avx));     \
+    }
+PHONG__CMPS(PHONG__CMP_A2)
+PHONG__T_AVX2 static inline void phong__vcvt_a2(phong__vi *r, const phong__vf *v) {
+    int i;
+    for (i = 0; i < PHONG__CHUNK; i += 8)
+        _mm256_storeu_si256((__m256i *)r + i / 8,
+                            _mm256_cvttps_epi32(_mm256_loadu_ps((const float *)v + i)));
+}
+
+/* AVX-512: one register. The zero-masking forms with every lane set are
+ * the plain instructions; GCC's unmasked ones read an undefined register,
+ * which its C++ front end warns about. */
+PHONG__T_AVX512 static inline void phong__vsqrt_a5(phong__vf *r, const phong__vf *v) {
+    _mm512_storeu_ps(r, _mm512_maskz_sqrt_ps((__mmask16)0xffff, _mm512_loadu_ps(v)));
+}
+PHONG__T_AVX512 static inline void phong__vmax_a5(phong__vf *r, const phong__vf *a,
+                                                  const phong__vf *b) {
+    _mm512_storeu_ps(
+        r, _mm512_maskz_max_ps((__mmask16)0xffff, _mm512_loadu_ps(a), _mm512_loadu_ps(b)));
+}
+PHONG__T_AVX512 static inline void phong__vmin_a5(phong__vf *r, const phong__vf *a,
+                                                  const phong__vf *b) {
+    _mm512_storeu_ps(
+        r, _mm512_maskz_min_ps((__mmask16)0xffff, _mm512_loadu_ps(a), _mm512_loadu_ps(b)));
+}
+PHONG__T_AVX512 static inline unsigned phong__vbits_a5(const phong__vi *m) {
+    return (unsigned)_mm512_movepi32_mask(_mm512_loadu_si512(m));
+}
+PHONG__T_AVX512 static inline void phong__vload_a5(phong__vf *r, const float *p, int n) {
+    _mm512_storeu_ps(r, _mm512_maskz_loadu_ps((__mmask16)((1u << n) - 1u), p));
+}
+PHONG__T_AVX512 static inline void phong__vstore_a5(void *p, const void *v, unsigned bits) {
+    _mm512_mask_storeu_epi32(p, (__mmask16)bits, _mm512_loadu_si512(v));
+}
+
+#define PHONG__CMP_A5(op, sse, avx)                                                             \
+    PHONG__T_AVX512 static inline void phong__vcmp_##op##_a5(phong__vi *m, const phong__vf *a,  \
+                                                             const phong__vf *b) {              \
+        _mm512_storeu_si512(m, _mm512_movm_epi32(_mm512_cmp_ps_mask(_mm512_loadu_ps(a),         \
+                                                                    _mm512_loadu_ps(b), avx))); \
+    }
+PHONG__CMPS(PHONG__CMP_A5)
+PHONG__T_AVX512 static inline void phong__vcvt_a5(phong__vi *r, const phong__vf *v) {
+    _mm512_storeu_si512(r, _mm512_maskz_cvttps_epi32((__mmask16)0xffff, _mm512_loadu_ps(v)));
+}
+
+/* The primitive `name` of the instruction set isa (a constant in each kernel:
+ * the compiler keeps only that branch, with the primitive inlined). */
+#define PHONG__ISA_CALL(isa, name, args) \
+    ((isa) == PHONG__ISA_AVX512 ? name##_a5 args : name##_a2 args)
+
+
+/* m = a op b (lt, le, gt, ge, ne) in a kernel of feat, a and b lvalues. */
+#define PHONG__VCMP(feat, m, a, op, b) \
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vcmp_##op, (&(m), &(a), &(b)))
+
+/* In place, with phong_normalize's exact result: v * (1 / sqrt(v.v)) when
+ * v.v is a normal float, the careful scalar path for the rare other lanes
+ * (of those in bits: the others are never stored). */
+PHONG__ALWAYS_INLINE void phong__normalize16(phong__vf *x, phong__vf *y, phong__vf *z,
+                                             unsigned feat, unsigned bits) {
+    const phong__vf zero = {0.0f}, one = zero + 1.0f;
+    const phong__vf lo = zero + FLT_MIN, hi = zero + FLT_MAX;
+    phong__vf d = *x * *x + *y * *y + *z * *z, s, inv;
+    phong__vi ok, ok2;
+    unsigned bad, b;
+    int i;
+    PHONG__VCMP(feat, ok, d, ge, lo);
+    PHONG__VCMP(feat, ok2, d, le, hi);
+    ok &= ok2;
+    s = PHONG__SEL(ok, d, one);
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vsqrt, (&s, &s));
+    inv = PHONG__SEL(ok, one / s, one);
+    bad = bits & ~PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vbits, (&ok));
+    PHONG__FOR_BITS(i, bad, b) {
+        phong_vec3 v = phong_normalize(phong_v3((*x)[i], (*y)[i], (*z)[i]));
+        (*x)[i] = v.x;
+        (*y)[i] = v.y;
+        (*z)[i] = v.z;
+    }
+    *x *= inv;
+    *y *= inv;
+    *z *= inv;
+}
+
+/* phong__pow01 of the material's exponent (phong__pow1m when
+ * m > PHONG__PEAK_EXP: x is q = 1 - cos then). For an integer m, lanes whose
+ * m-th power would fall below FLT_MIN are zeroed up front (at pow_floor),
+ * which keeps every square on the way a normal float. */
+PHONG__ALWAYS_INLINE void phong__pow16(const phong__shader *sh, phong__vf *out, const phong__vf *x,
+                                       unsigned feat, unsigned bits) {
+    const phong__vf zero = {0.0f}, one = zero + 1.0f;
+    unsigned b;
+    int i;
+    if (sh->powi) {
+        phong__vf floor_ = zero + sh->pow_floor, tiny = zero + FLT_MIN, p, r = one;
+        phong__vi m;
+        unsigned k = sh->powi_e;
+        /* clamped to [0, 1] (NaN to 0), then zero below the floor */
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&p, x, &zero));
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&p, &p, &one));
+        PHONG__VCMP(feat, m, p, gt, floor_);
+        p = PHONG__AND(m, p);
+        for (;;) {
+            if (k & 1u)
+                r *= p;
+            k >>= 1;
+            if (!k)
+                break;
+            p *= p;
+        }
+        PHONG__VCMP(feat, m, r, ge, tiny);
+        *out = PHONG__AND(m, r);
+        return;
+    }
+    *out = zero;
+    if (sh->surf.m > PHONG__PEAK_EXP) {
+        PHONG__FOR_BITS(i, bits, b) {
+            (*out)[i] = phong__pow1m((*x)[i], sh->surf.m);
+        }
+    } else {
+        PHONG__FOR_BITS(i, bits, b) {
+            (*out)[i] = phong__pow01((*x)[i], sh->surf.m);
+        }
+    }
+}
+
+typedef struct phong__px16 {
+    phong__vf px, py, pz;
+    phong__vf nx, ny, nz;
+    phong__vf dr, dg, db;
+    phong__vf r, g, b; /* the result */
+} phong__px16;
+
+/* Three components for a chunk: a direction or a colour. */
+typedef struct phong__v3_16 {
+    phong__vf x, y, z;
+} phong__v3_16;
+
+/* The unit vector v to the viewer: from the position for a local viewer,
+ * else +z (the viewer at infinity). */
+PHONG__ALWAYS_INLINE void phong__view16(const phong__shader *sh, const phong__px16 *P,
+                                        unsigned feat, unsigned bits, phong__v3_16 *v) {
+    const phong__vf zero = {0.0f};
+    if ((feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL)) {
+        v->x = -P->px;
+        v->y = -P->py;
+        v->z = -P->pz;
+        phong__normalize16(&v->x, &v->y, &v->z, feat, bits);
+    } else {
+        v->x = zero;
+        v->y = zero;
+        v->z = zero + 1.0f;
+    }
+}
+
+/* kd * Cd into k and the ambient term into the result, per pixel when the
+ * vertices carry a colour, else the material's. */
+PHONG__ALWAYS_INLINE void phong__ambient16(const phong__shader *sh, phong__px16 *P, unsigned feat,
+                                           phong__v3_16 *k) {
+    const phong__vf zero = {0.0f};
+    if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
+        k->x = P->dr * sh->kd;
+        k->y = P->dg * sh->kd;
+        k->z = P->db * sh->kd;
+        P->r = P->dr * sh->ka_ia.x;
+        P->g = P->dg * sh->ka_ia.y;
+        P->b = P->db * sh->ka_ia.z;
+    } else {
+        k->x = zero + sh->surf.kd_cd.x;
+        k->y = zero + sh->surf.kd_cd.y;
+        k->z = zero + sh->surf.kd_cd.z;
+        P->r = zero + sh->ambient.x;
+        P->g = zero + sh->ambient.y;
+        P->b = zero + sh->ambient.z;
+    }
+}
+
+/* phong__pow01(x, e) lane by lane, by the same operations (so the same bits):
+ * repeated squaring for an integer e, powf for the lanes in bits otherwise. */
+PHONG__ALWAYS_INLINE void phong__pow0116(phong__vf *out, const phong__vf *x, float e, unsigned feat,
+                                         unsigned bits) {
+    const phong__vf zero = {0.0f}, one = zero + 1.0f, tiny = zero + FLT_MIN;
+    phong__vf r = one, p = *x;
+    phong__vi m;
+    unsigned b;
+    int i;
+    if (e == 0.0f) {
+        *out = one;
+        return;
+    }
+    if (!phong__powi_ok(e)) {
+        *out = zero;
+        PHONG__FOR_BITS(i, bits, b) {
+            (*out)[i] = phong__pow01((*x)[i], e);
+        }
+        return;
+    }
+    for (b = (unsigned)e; b; b >>= 1) { /* phong__powi01 */
+        if (b & 1u)
+            r *= p;
+        p *= p;
+        PHONG__VCMP(feat, m, p, ge, tiny);
+        p = PHONG__AND(m, p);
+    }
+    PHONG__VCMP(feat, m, r, ge, tiny);
+    r = PHONG__AND(m, r);
+    PHONG__VCMP(feat, m, *x, ge, one);
+    r = PHONG__SEL(m, one, r);
+    PHONG__VCMP(feat, m, *x, gt, zero);
+    *out = PHONG__AND(m, r);
+}
+
+/* phong__beam_factor on a chunk, with the same operations lane by lane (so
+ * the same bits), into the lanes of f that are not 0 (0: the light sits at
+ * the point). d is the distance, l the unit direction to the light. */
+PHONG__ALWAYS_INLINE void phong__beam16(const phong__plight *L, const phong__v3_16 *l,
+                                        const phong__vf *d, unsigned feat, unsigned bits,
+                                        phong__vf *f) {
+    const phong__vf zero = {0.0f}, one = zero + 1.0f;
+    phong__vf g = one;
+    phong__vi keep, m;
+    unsigned b;
+    int i;
+    PHONG__VCMP(feat, keep, *f, ne, zero);
+    if ((feat & PHONG__F_BEAM) && L->beam) {
+        /* a is the angle between the axis and the ray light -> point (-l) */
+        phong__vf rx = l->x * -1.0f, ry = l->y * -1.0f, rz = l->z * -1.0f;
+        phong__vf cx = rx - L->axis.x, cy = ry - L->axis.y, cz = rz - L->axis.z;
+        phong__vf c2 = cx * cx + cy * cy + cz * cz; /* 2 - 2 cos a */
+        if (L->beam & PHONG_BEAM_CONE) {
+            phong__vf ch = zero + L->cone_chord2;
+            PHONG__VCMP(feat, m, c2, le, ch);
+            keep &= m;
+        }
+        if ((L->beam & PHONG_BEAM_SPOT) && L->spot_exponent > PHONG__PEAK_EXP) {
+            bits &= PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vbits, (&keep));
+            PHONG__FOR_BITS(i, bits, b) {
+                g[i] = phong__pow1m(0.5f * c2[i], L->spot_exponent);
+            }
+        } else if (L->beam & PHONG_BEAM_SPOT) {
+            phong__vf ca = rx * L->axis.x + ry * L->axis.y + rz * L->axis.z;
+            PHONG__VCMP(feat, m, ca, ge, zero); /* behind the light: 0 */
+            keep &= m;
+            phong__pow0116(&g, &ca, L->spot_exponent, feat, bits);
+        }
+    }
+    if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_INVERSE) {
+        phong__vf a = zero + L->atten;
+        PHONG__VCMP(feat, m, a, ge, *d);
+        g *= PHONG__SEL(m, one, a / *d); /* min(1, atten/D); also D = 0 */
+    } else if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_QUADRATIC) {
+        phong__vf q = L->c1 + *d * (L->c2 + L->c3 * *d); /* Horner, as the scalar */
+        PHONG__VCMP(feat, m, q, gt, one);
+        g *= PHONG__SEL(m, one / q, one);
+    }
+    *f = PHONG__AND(keep, g);
+}
+
+/* A positional light: the unit vector l to it and its factor f (spot or cone
+ * times attenuation, 0 when the light sits at the point); distances whose
+ * square under- or overflows take the careful scalar path. */
+PHONG__ALWAYS_INLINE void phong__incident_pos16(const phong__plight *L, const phong__px16 *P,
+                                                unsigned feat, unsigned bits, phong__v3_16 *l,
+                                                phong__vf *f) {
+    const phong__vf zero = {0.0f}, one = zero + 1.0f;
+    const phong__vf lo = zero + FLT_MIN, hi = zero + FLT_MAX;
+    phong__vf d2, d, inv;
+    phong__vi ok, ok2;
+    unsigned bad, b;
+    int i;
+    l->x = L->pos.x - P->px;
+    l->y = L->pos.y - P->py;
+    l->z = L->pos.z - P->pz;
+    d2 = l->x * l->x + l->y * l->y + l->z * l->z;
+    PHONG__VCMP(feat, ok, d2, ge, lo);
+    PHONG__VCMP(feat, ok2, d2, le, hi);
+    ok &= ok2;
+    d = PHONG__SEL(ok, d2, one);
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vsqrt, (&d, &d));
+    inv = PHONG__SEL(ok, one / d, one);
+    l->x *= inv;
+    l->y *= inv;
+    l->z *= inv;
+    *f = one;
+    bad = bits & ~PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vbits, (&ok));
+    PHONG__FOR_BITS(i, bad, b) {
+        phong_vec3 dv = phong_v3(l->x[i], l->y[i], l->z[i]), u = phong_normalize(dv);
+        d[i] = phong_length(dv);
+        l->x[i] = u.x;
+        l->y[i] = u.y;
+        l->z[i] = u.z;
+        (*f)[i] = d[i] > 0.0f ? 1.0f : 0.0f; /* light at the point */
+    }
+    if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
+        (L->beam || L->attenuation != PHONG_ATTEN_NONE))
+        phong__beam16(L, l, &d, feat, bits, f);
+}
+
+/* The incident light of one light: unit vector l to it and factor f. */
+PHONG__ALWAYS_INLINE void phong__incident16(const phong__plight *L, const phong__px16 *P,
+                                            unsigned feat, unsigned bits, phong__v3_16 *l,
+                                            phong__vf *f) {
+    const phong__vf zero = {0.0f};
+    if ((feat & PHONG__F_POS) && L->positional) {
+        phong__incident_pos16(L, P, feat, bits, l, f);
+        return;
+    }
+    l->x = zero + L->dir.x; /* directional: the same for every pixel */
+    l->y = zero + L->dir.y;
+    l->z = zero + L->dir.z;
+    *f = zero + 1.0f;
+}
+
+/* The specular power sp of one light: (r.v)^m (EQ 6), (n.h)^m for Blinn, or
+ * from q = 1 - cos per lane for a peak exponent, as phong__light_sum. */
+PHONG__ALWAYS_INLINE void phong__spec16(const phong__shader *sh, const phong__px16 *P,
+                                        unsigned feat, unsigned bits, const phong__v3_16 *l,
+                                        const phong__v3_16 *v, const phong__vf *nl, phong__vf *sp) {
+    const int blinn = (feat & PHONG__F_BLINN) && sh->surf.blinn;
+    const phong__vf zero = {0.0f};
+    phong__vf t = zero;
+    unsigned b;
+    int i;
+    if (sh->surf.m > PHONG__PEAK_EXP) {
+        PHONG__FOR_BITS(i, bits, b) {
+            t[i] = phong__spec_q(phong_v3(P->nx[i], P->ny[i], P->nz[i]),
+                                 phong_v3(l->x[i], l->y[i], l->z[i]),
+                                 phong_v3(v->x[i], v->y[i], v->z[i]), blinn);
+        }
+    } else if (blinn) {
+        phong__v3_16 h;
+        h.x = l->x + v->x;
+        h.y = l->y + v->y;
+        h.z = l->z + v->z;
+        phong__normalize16(&h.x, &h.y, &h.z, feat, bits);
+        t = P->nx * h.x + P->ny * h.y + P->nz * h.z;
+    } else {
+        /* r = 2 n (n.l) - l (EQ 6), and r.v */
+        phong__vf k2 = 2.0f * *nl;
+        phong__vf rx = P->nx * k2 - l->x, ry = P->ny * k2 - l->y, rz = P->nz * k2 - l->z;
+        t = rx * v->x + ry * v->y + rz * v->z;
+    }
+    phong__pow16(sh, sp, &t, feat, bits);
+}
+
+/* Adds one light's Ij f (kd Cd n.l + ks Cs sp) to the lanes it lights
+ * (n.l > 0, f != 0); without specular (spec 0) the sum has no sp term. */
+PHONG__ALWAYS_INLINE void phong__accum16(const phong__shader *sh, const phong__plight *L,
+                                         phong__px16 *P, const phong__v3_16 *k, const phong__vf *nl,
+                                         const phong__vf *f, const phong__vf *sp, unsigned feat) {
+    const int spec = (feat & PHONG__F_SPEC) != 0u;
+    const phong__vf zero = {0.0f};
+    phong__vi lit, m;
+    PHONG__VCMP(feat, lit, *nl, gt, zero);
+    PHONG__VCMP(feat, m, *f, ne, zero);
+    lit &= m;
+    if (spec) {
+        P->r += PHONG__AND(lit, (L->ij.x * *f) * (k->x * *nl + sh->surf.ks_cs.x * *sp));
+        P->g += PHONG__AND(lit, (L->ij.y * *f) * (k->y * *nl + sh->surf.ks_cs.y * *sp));
+        P->b += PHONG__AND(lit, (L->ij.z * *f) * (k->z * *nl + sh->surf.ks_cs.z * *sp));
+    } else {
+        P->r += PHONG__AND(lit, (L->ij.x * *f) * (k->x * *nl));
+        P->g += PHONG__AND(lit, (L->ij.y * *f) * (k->y * *nl));
+        P->b += PHONG__AND(lit, (L->ij.z * *f) * (k->z * *nl));
+    }
+}
+
+/* The equation for a chunk of eye-space points (the lanes in bits are stored). */
+PHONG__ALWAYS_INLINE void phong__shade16(const phong__shader *sh, phong__px16 *P, unsigned feat,
+                                         unsigned bits) {
+    phong__v3_16 v, k;
+    int li;
+    phong__normalize16(&P->nx, &P->ny, &P->nz, feat, bits);
+    phong__view16(sh, P, feat, bits, &v);
+    phong__ambient16(sh, P, feat, &k);
+    for (li = 0; li < sh->light_count; li++) {
+        const phong__plight *L = &sh->lights[li];
+        phong__v3_16 l;
+        phong__vf f, nl, sp = {0.0f};
+        phong__incident16(L, P, feat, bits, &l, &f);
+        nl = P->nx * l.x + P->ny * l.y + P->nz * l.z;
+        if (feat & PHONG__F_SPEC)
+            phong__spec16(sh, P, feat, bits, &l, &v, &nl, &sp);
+        phong__accum16(sh, L, P, &k, &nl, &f, &sp, feat);
+    }
+}
+#endif /* PHONG__DISPATCH */
+
+/* The kernels' instruction set for this draw: the widest the CPU has, or a
+ * narrower one named by the environment variable PHONG_ISA (sse2, avx2,
+ * avx512; a wider one than the CPU has is not taken, other values are
+ * ignored). Read at every draw: the library keeps no state. */
+PHONG__FN unsigned phong__isa(void) {
+#ifdef PHONG__DISPATCH
+    const char *s = getenv("PHONG_ISA");
+    unsigned best = PHONG__ISA_BASE, want = PHONG__ISA_AVX512;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+        best = PHONG__ISA_AVX2;
+        if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
+            best = PHONG__ISA_AVX512;
+    }
+    if (s && !strcmp(s, "sse2"))
+        want = PHONG__ISA_BASE;
+    else if (s && !strcmp(s, "avx2"))
+        want = PHONG__ISA_AVX2;
+    best = want < best ? want : best;
+#ifndef PHONG__DISPATCH_AVX2
+    if (best == PHONG__ISA_AVX2)
+        best = PHONG__ISA_BASE; /* built without AVX2 kernels */
+#endif
+    return best;
+#else
+    return PHONG__ISA_BASE;
+#endif
+}
+
+PHONGDEF const char *phong_isa(void) {
+#if defined(PHONG__DISPATCH)
+#if defined(__SSE2__)
+    static const char *const names[] = {"sse2", "avx2", "avx512"};
+#else
+    static const char *const names[] = {"simd", "avx2", "avx512"};
+#endif
+    return names[phong__isa()];
+#elif defined(PHONG__SIMD) && defined(__SSE2__)
+    return "sse2";
+#elif defined(PHONG__SIMD)
+    return "simd";
+#else
+    return "c";
+#endif
+}
+
 /* ---- draw: spans ------------------------------------------------------------- */
 
 /* A triangle after setup: plane equations a(x, y) = a0 + dadx (x - ix) +
@@ -3119,6 +3668,218 @@ PHONG__ALWAYS_INLINE long phong__span_plain(const phong__ctx *c, const phong__tr
 }
 #endif /* PHONG__SIMD */
 
+#ifdef PHONG__DISPATCH
+/* The depth test of the chunk of n pixels at x0 against dtest (the depth
+ * buffer, NULL for no test): the pixels' offsets fx from the reference pixel,
+ * their clamped depth z, and as the result the lanes that pass as bits
+ * (lanes past the span never do). */
+PHONG__ALWAYS_INLINE unsigned phong__depth16(const float *dtest, const phong__tri *tr, size_t row,
+                                             float zr, int x0, int n, unsigned feat, phong__vf *fx,
+                                             phong__vf *z) {
+    const phong__vf ramp = {0.0f, 1.0f, 2.0f,  3.0f,  4.0f,  5.0f,  6.0f,  7.0f,
+                            8.0f, 9.0f, 10.0f, 11.0f, 12.0f, 13.0f, 14.0f, 15.0f};
+    const phong__vf zero = {0.0f}, one = zero + 1.0f;
+    unsigned bits = n < PHONG__CHUNK ? (1u << n) - 1u : (1u << PHONG__CHUNK) - 1u;
+    phong__vf d;
+    *fx = (float)(x0 - tr->ix) + ramp;
+    *z = zr + tr->dzdx * *fx;
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (z, z, &zero));
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (z, z, &one));
+    if (dtest) {
+        phong__vi pass;
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vload, (&d, dtest + row + (size_t)x0, n));
+        PHONG__VCMP(feat, pass, *z, lt, d);
+        bits &= PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vbits, (&pass));
+    }
+    return bits;
+}
+
+/* Flat shading: the one colour into the lanes in bits of pixel p0 on. */
+PHONG__ALWAYS_INLINE void phong__store_flat16(phong_target *t, const phong__tri *tr, size_t p0,
+                                              unsigned feat, unsigned bits) {
+    unsigned b;
+    int i;
+    if (t->rgba8) {
+        phong__vi px8 = {0};
+        int32_t word;
+        memcpy(&word, tr->flat8, 4);
+        px8 += word;
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vstore, (t->rgba8 + 4 * p0, &px8, bits));
+    }
+    if (t->rgb) {
+        PHONG__FOR_BITS(i, bits, b) {
+            memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
+        }
+    }
+}
+
+/* The varyings at the chunk's pixel centres, perspective-correct (divided by
+ * the clamped 1/w): Gouraud's colour straight into the result, Phong's eye
+ * position, normal (sign flipped for a back face lit two-sided) and, when the
+ * vertices carry one, colour. */
+PHONG__ALWAYS_INLINE void phong__vary16(const phong__shader *sh, const phong__tri *tr,
+                                        const float *ar, float wr, const phong__vf *fx, int mode,
+                                        unsigned feat, phong__px16 *P) {
+    const phong__vf zero = {0.0f}, one = zero + 1.0f;
+    const phong__vf wlo = zero + tr->wmin, whi = zero + tr->wmax;
+    phong__vf ww = wr + tr->dwdx * *fx, w;
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&ww, &ww, &wlo));
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&ww, &ww, &whi));
+    w = one / ww;
+    if (mode == PHONG__MODE_GOURAUD) {
+        P->r = (ar[0] + tr->dadx[0] * *fx) * w;
+        P->g = (ar[1] + tr->dadx[1] * *fx) * w;
+        P->b = (ar[2] + tr->dadx[2] * *fx) * w;
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->r, &P->r, &zero));
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->g, &P->g, &zero));
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->b, &P->b, &zero));
+        return;
+    }
+    P->px = (ar[0] + tr->dadx[0] * *fx) * w;
+    P->py = (ar[1] + tr->dadx[1] * *fx) * w;
+    P->pz = (ar[2] + tr->dadx[2] * *fx) * w;
+    P->nx = (ar[3] + tr->dadx[3] * *fx) * w * tr->nsign;
+    P->ny = (ar[4] + tr->dadx[4] * *fx) * w * tr->nsign;
+    P->nz = (ar[5] + tr->dadx[5] * *fx) * w * tr->nsign;
+    if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
+        P->dr = (ar[6] + tr->dadx[6] * *fx) * w;
+        P->dg = (ar[7] + tr->dadx[7] * *fx) * w;
+        P->db = (ar[8] + tr->dadx[8] * *fx) * w;
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->dr, &P->dr, &zero));
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->dg, &P->dg, &zero));
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->db, &P->db, &zero));
+    }
+}
+
+/* The chunk's colours into linear rgba8 from pixel p0 on, the lanes in bits:
+ * saturated (NaN to 0) and rounded all lanes at once, as phong__to8. */
+PHONG__ALWAYS_INLINE void phong__store_rgba816(phong_target *t, size_t p0, unsigned feat,
+                                               unsigned bits, const phong__px16 *P) {
+    const phong__vf zero = {0.0f}, one = zero + 1.0f;
+    phong__vf r8, g8, b8;
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&r8, &P->r, &zero));
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&g8, &P->g, &zero));
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&b8, &P->b, &zero));
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&r8, &r8, &one));
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&g8, &g8, &one));
+    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&b8, &b8, &one));
+    r8 = r8 * 255.0f + 0.5f;
+    g8 = g8 * 255.0f + 0.5f;
+    b8 = b8 * 255.0f + 0.5f;
+    {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+        phong__vi px, i8;
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vcvt, (&px, &r8));
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vcvt, (&i8, &g8));
+        px |= i8 << 8;
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vcvt, (&i8, &b8));
+        px |= (i8 << 16) | (int32_t)0xff000000u;
+        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vstore, (t->rgba8 + 4 * p0, &px, bits));
+#else
+        unsigned b;
+        int i;
+        PHONG__FOR_BITS(i, bits, b) {
+            unsigned char *o = t->rgba8 + 4 * (p0 + (size_t)i);
+            o[0] = (unsigned char)r8[i];
+            o[1] = (unsigned char)g8[i];
+            o[2] = (unsigned char)b8[i];
+            o[3] = 255;
+        }
+#endif
+    }
+}
+
+/* The shaded colours of the chunk into the lanes in bits of pixel p0 on:
+ * linear rgba8 packed in vectors, sRGB through phong__store. */
+PHONG__ALWAYS_INLINE void phong__store16(phong_target *t, size_t p0, unsigned feat, unsigned bits,
+                                         const phong__px16 *P) {
+    unsigned b;
+    int i;
+    if (t->rgba8 && !t->srgb) {
+        phong__store_rgba816(t, p0, feat, bits, P);
+        if (t->rgb) {
+            PHONG__FOR_BITS(i, bits, b) {
+                float *o = t->rgb + 3 * (p0 + (size_t)i);
+                o[0] = P->r[i];
+                o[1] = P->g[i];
+                o[2] = P->b[i];
+            }
+        }
+        return;
+    }
+    PHONG__FOR_BITS(i, bits, b) {
+        phong__store(t, p0 + (size_t)i, P->r[i], P->g[i], P->b[i]);
+    }
+}
+#endif /* PHONG__DISPATCH */
+
+#ifdef PHONG__SIMD
+/* The chunks of a span on 4-lane vectors (the build's own target); lanes
+ * that fail the depth test or lie past the span are shaded but never
+ * stored. Returns the pixels written. */
+PHONG__ALWAYS_INLINE long phong__span4(phong__ctx *c, const phong__tri *tr, size_t row, float zr,
+                                       float wr, const float *ar, int xa, int xb, int mode,
+                                       unsigned feat) {
+    phong_target *t = c->t;
+    const float *dtest = c->depth_test ? t->depth : NULL; /* NULL: no test */
+    float *dwrite = c->depth_write ? t->depth : NULL;     /* NULL: no write */
+    long written = 0;
+    int x0;
+    for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
+        const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, ng = (n + 3) / 4;
+        phong__f4 fx[PHONG__G], z[PHONG__G];
+        int bits[PHONG__G];
+        phong__pxg P;
+        if (!phong__depth4(dtest, tr, row, zr, x0, n, ng, fx, z, bits))
+            continue;
+        if (mode == PHONG__MODE_FLAT) { /* one colour: the depth test was the work */
+            written += phong__store_flat4(t, dwrite, tr, row, x0, ng, z, bits);
+            continue;
+        }
+        phong__vary4(c->sh, tr, ar, wr, fx, ng, mode, feat, &P);
+        if (mode == PHONG__MODE_PHONG)
+            phong__shade4(c->sh, &P, ng, feat);
+        written += phong__store4(t, dwrite, row, x0, ng, z, bits, &P);
+    }
+    return written;
+}
+#endif
+
+#ifdef PHONG__DISPATCH
+/* The same on whole chunks, one 16-lane vector each (the AVX2 and AVX-512
+ * kernels). */
+PHONG__ALWAYS_INLINE long phong__span16(phong__ctx *c, const phong__tri *tr, size_t row, float zr,
+                                        float wr, const float *ar, int xa, int xb, int mode,
+                                        unsigned feat) {
+    phong_target *t = c->t;
+    const float *dtest = c->depth_test ? t->depth : NULL; /* NULL: no test */
+    float *dwrite = c->depth_write ? t->depth : NULL;     /* NULL: no write */
+    long written = 0;
+    int x0;
+    for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
+        const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK;
+        phong__vf fx, z;
+        phong__px16 P;
+        unsigned bits = phong__depth16(dtest, tr, row, zr, x0, n, feat, &fx, &z);
+        if (!bits)
+            continue;
+        written += __builtin_popcount(bits);
+        if (dwrite)
+            PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vstore,
+                            (dwrite + row + (size_t)x0, &z, bits));
+        if (mode == PHONG__MODE_FLAT) { /* one colour: the depth test was the work */
+            phong__store_flat16(t, tr, row + (size_t)x0, feat, bits);
+            continue;
+        }
+        phong__vary16(c->sh, tr, ar, wr, &fx, mode, feat, &P);
+        if (mode == PHONG__MODE_PHONG)
+            phong__shade16(c->sh, &P, feat, bits);
+        phong__store16(t, row + (size_t)x0, feat, bits, &P);
+    }
+    return written;
+}
+#endif
+
 /* One span [xa, xb) of row y, PHONG__CHUNK pixels at a time: the depth test
  * first (hidden pixels are never shaded), then colour by mode. */
 PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
@@ -3129,33 +3890,16 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
     float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
     float ar[PHONG__MAX_VARY];
     int k, na = mode == PHONG__MODE_FLAT ? 0 : mode == PHONG__MODE_GOURAUD ? 3 : 9;
-    long written = 0;
+    long written;
     for (k = 0; k < na; k++)
         ar[k] = tr->a0[k] + tr->dady[k] * fy;
-#ifdef PHONG__SIMD
-    {
-        /* PHONG__CHUNK pixels at a time as PHONG__G vectors; lanes that fail
-         * the depth test or lie past the span are shaded but never stored */
-        const float *dtest = c->depth_test ? t->depth : NULL; /* NULL: no test */
-        float *dwrite = c->depth_write ? t->depth : NULL;     /* NULL: no write */
-        int x0;
-        for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
-            const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, ng = (n + 3) / 4;
-            phong__f4 fx[PHONG__G], z[PHONG__G];
-            int bits[PHONG__G];
-            phong__pxg P;
-            if (!phong__depth4(dtest, tr, row, zr, x0, n, ng, fx, z, bits))
-                continue;
-            if (mode == PHONG__MODE_FLAT) { /* one colour: the depth test was the work */
-                written += phong__store_flat4(t, dwrite, tr, row, x0, ng, z, bits);
-                continue;
-            }
-            phong__vary4(c->sh, tr, ar, wr, fx, ng, mode, feat, &P);
-            if (mode == PHONG__MODE_PHONG)
-                phong__shade4(c->sh, &P, ng, feat);
-            written += phong__store4(t, dwrite, row, x0, ng, z, bits, &P);
-        }
-    }
+#if defined(PHONG__DISPATCH)
+    if (PHONG__ISA_OF(feat) != PHONG__ISA_BASE)
+        written = phong__span16(c, tr, row, zr, wr, ar, xa, xb, mode, feat);
+    else
+        written = phong__span4(c, tr, row, zr, wr, ar, xa, xb, mode, feat);
+#elif defined(PHONG__SIMD)
+    written = phong__span4(c, tr, row, zr, wr, ar, xa, xb, mode, feat);
 #else
     (void)feat;
     if (mode == PHONG__MODE_FLAT)
@@ -3168,15 +3912,9 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
 
 typedef void (*phong__span_fn)(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb);
 
-static void phong__span_flat(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
-    phong__span(c, tr, y, xa, xb, PHONG__MODE_FLAT, 0u);
-}
-static void phong__span_gouraud(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
-    phong__span(c, tr, y, xa, xb, PHONG__MODE_GOURAUD, 0u);
-}
-
-/* Phong span kernels, one per constant feature mask (Mesa's s_tritemp idea:
- * one template, instantiated with the features fixed). The last is general. */
+/* The span kernels: flat, Gouraud, and one Phong kernel per constant feature
+ * mask (Mesa's s_tritemp idea: one template, instantiated with the features
+ * fixed; the last is general), each built for every instruction set. */
 #define PHONG__KERNELS(X)                                                                \
     X(0, 0u)                                                                             \
     X(1, PHONG__F_SPEC)                                                                  \
@@ -3187,22 +3925,81 @@ static void phong__span_gouraud(phong__ctx *c, const phong__tri *tr, int y, int 
     X(6, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
     X(7, PHONG__F_ALL)
 
-#define PHONG__KERNEL_FN(id, mask)                                                         \
-    static void phong__span_phong_##id(phong__ctx *c, const phong__tri *tr, int y, int xa, \
-                                       int xb) {                                           \
-        phong__span(c, tr, y, xa, xb, PHONG__MODE_PHONG, (mask));                          \
+/* The kernels of one instruction set: attr is its target attribute, suffix
+ * ends the names, isa goes into feat. */
+#define PHONG__SPAN_FN(name, attr, mode, feat)                                          \
+    attr static void name(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) { \
+        phong__span(c, tr, y, xa, xb, (mode), (feat));                                  \
     }
+#define PHONG__KERNEL_FN(id, mask) \
+    PHONG__SPAN_FN(phong__span_phong_##id, , PHONG__MODE_PHONG, (mask))
+PHONG__SPAN_FN(phong__span_flat, , PHONG__MODE_FLAT, 0u)
+PHONG__SPAN_FN(phong__span_gouraud, , PHONG__MODE_GOURAUD, 0u)
 PHONG__KERNELS(PHONG__KERNEL_FN)
 #undef PHONG__KERNEL_FN
+#ifdef PHONG__DISPATCH
+#define PHONG__F_AVX2   (PHONG__ISA_AVX2 << PHONG__ISA_SHIFT)
+#define PHONG__F_AVX512 (PHONG__ISA_AVX512 << PHONG__ISA_SHIFT)
+#define PHONG__KERNEL_FN(id, mask)                                                      \
+    PHONG__SPAN_FN(phong__span_phong_##id##_avx512, PHONG__T_AVX512, PHONG__MODE_PHONG, \
+                   (mask) | PHONG__F_AVX512)
+PHONG__SPAN_FN(phong__span_flat_avx512, PHONG__T_AVX512, PHONG__MODE_FLAT, PHONG__F_AVX512)
+PHONG__SPAN_FN(phong__span_gouraud_avx512, PHONG__T_AVX512, PHONG__MODE_GOURAUD, PHONG__F_AVX512)
+PHONG__KERNELS(PHONG__KERNEL_FN)
+#undef PHONG__KERNEL_FN
+#endif
+#ifdef PHONG__DISPATCH_AVX2
+#define PHONG__KERNEL_FN(id, mask)                                                  \
+    PHONG__SPAN_FN(phong__span_phong_##id##_avx2, PHONG__T_AVX2, PHONG__MODE_PHONG, \
+                   (mask) | PHONG__F_AVX2)
+PHONG__SPAN_FN(phong__span_flat_avx2, PHONG__T_AVX2, PHONG__MODE_FLAT, PHONG__F_AVX2)
+PHONG__SPAN_FN(phong__span_gouraud_avx2, PHONG__T_AVX2, PHONG__MODE_GOURAUD, PHONG__F_AVX2)
+PHONG__KERNELS(PHONG__KERNEL_FN)
+#undef PHONG__KERNEL_FN
+#endif
 
-/* The narrowest kernel whose mask covers what the scene needs. */
-PHONG__FN phong__span_fn phong__pick_phong_kernel(unsigned need) {
+/* The number of the narrowest Phong kernel whose mask covers what the scene needs. */
+PHONG__FN int phong__phong_kernel_id(unsigned need) {
 #define PHONG__KERNEL_PICK(id, mask)      \
     if ((need & ~(unsigned)(mask)) == 0u) \
-        return phong__span_phong_##id;
+        return id;
     PHONG__KERNELS(PHONG__KERNEL_PICK)
 #undef PHONG__KERNEL_PICK
-    return phong__span_phong_7;
+    return 7;
+}
+
+/* The span kernel for a shading mode, what the scene needs and an
+ * instruction set (phong__isa). */
+PHONG__FN phong__span_fn phong__pick_span(int mode, unsigned need, unsigned isa) {
+#define PHONG__KERNEL_ENTRY(id, mask)        phong__span_phong_##id,
+#define PHONG__KERNEL_ENTRY_AVX2(id, mask)   phong__span_phong_##id##_avx2,
+#define PHONG__KERNEL_ENTRY_AVX512(id, mask) phong__span_phong_##id##_avx512,
+    static const phong__span_fn kernels[][10] = {
+        {phong__span_flat, phong__span_gouraud, PHONG__KERNELS(PHONG__KERNEL_ENTRY)},
+#ifdef PHONG__DISPATCH
+#ifdef PHONG__DISPATCH_AVX2
+        {phong__span_flat_avx2, phong__span_gouraud_avx2, PHONG__KERNELS(PHONG__KERNEL_ENTRY_AVX2)},
+#else
+        {phong__span_flat, phong__span_gouraud, PHONG__KERNELS(PHONG__KERNEL_ENTRY)},
+#endif
+        {phong__span_flat_avx512, phong__span_gouraud_avx512,
+         PHONG__KERNELS(PHONG__KERNEL_ENTRY_AVX512)},
+#endif
+    };
+#undef PHONG__KERNEL_ENTRY
+#undef PHONG__KERNEL_ENTRY_AVX2
+#undef PHONG__KERNEL_ENTRY_AVX512
+    int i = mode == PHONG__MODE_FLAT      ? 0
+            : mode == PHONG__MODE_GOURAUD ? 1
+                                          : 2 + phong__phong_kernel_id(need);
+    if (isa >= sizeof kernels / sizeof kernels[0])
+        isa = PHONG__ISA_BASE;
+    return kernels[isa][i];
+}
+
+/* The narrowest Phong kernel of the build's own target for what the scene needs. */
+PHONG__FN phong__span_fn phong__pick_phong_kernel(unsigned need) {
+    return phong__pick_span(PHONG__MODE_PHONG, need, PHONG__ISA_BASE);
 }
 
 /* ---- draw: scanline rasterization --------------------------------------------
@@ -4023,13 +4820,8 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
     if (p->mesh->colors)
         need |= PHONG__F_VCOLOR;
     sh->feat = need;
-    if (p->mode == PHONG__MODE_FLAT)
-        p->span = phong__span_flat;
-    else if (p->mode == PHONG__MODE_GOURAUD)
-        p->span = phong__span_gouraud;
-    else
-        p->span =
-            (p->rs.flags & PHONG_GENERIC) ? phong__span_phong_7 : phong__pick_phong_kernel(need);
+    p->span = phong__pick_span(p->mode, (p->rs.flags & PHONG_GENERIC) ? PHONG__F_ALL : need,
+                               phong__isa());
 }
 
 /* ---- draw: vertex stage ----------------------------------------------------------
