@@ -2839,7 +2839,9 @@ PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, 
 #ifdef __cplusplus
 } /* system headers outside the extern "C" block */
 #endif
-#include <immintrin.h>
+#if defined(__clang__)
+#include <immintrin.h> /* GCC's builtins below spare its parsing, a tenth of the build */
+#endif
 #include <stdlib.h> /* getenv */
 #ifdef __cplusplus
 extern "C" {
@@ -2860,17 +2862,14 @@ typedef int32_t phong__vi __attribute__((vector_size(4 * PHONG__CHUNK)));
 
 /* m = a OP b lane by lane, as the C operator gives it (false for NaN but for
  * ne), and float to int32 by truncation: on vectors wider than the target's
- * registers the compiler would lower these lane by lane. */
-#define PHONG__CMPS(X)              \
-    X(lt, _mm_cmplt_ps, _CMP_LT_OQ) \
-    X(le, _mm_cmple_ps, _CMP_LE_OQ) \
-    X(gt, _mm_cmpgt_ps, _CMP_GT_OQ) \
-    X(ge, _mm_cmpge_ps, _CMP_GE_OQ) \
-    X(ne, _mm_cmpneq_ps, _CMP_NEQ_UQ)
+ * registers the compiler would lower these lane by lane. The predicates are
+ * those of vcmpps (_CMP_LT_OQ, ...). */
+#define PHONG__CMPS(X) X(lt, 0x11) X(le, 0x12) X(gt, 0x1e) X(ge, 0x1d) X(ne, 0x04)
 
 #define PHONG__T_AVX2   __attribute__((target("avx2,fma")))
 #define PHONG__T_AVX512 __attribute__((target("avx512f,avx512dq,avx2,fma")))
 
+#ifdef PHONG__DISPATCH_AVX2
 /* AVX2: two 8-lane halves. */
 PHONG__T_AVX2 static inline void phong__vsqrt_a2(phong__vf *r, const phong__vf *v) {
     int i;
@@ -2918,7 +2917,7 @@ PHONG__T_AVX2 static inline void phong__vstore_a2(void *p, const void *v, unsign
     }
 }
 
-#define PHONG__CMP_A2(op, sse, avx)                                                          \
+#define PHONG__CMP_A2(op, avx)                                                               \
     PHONG__T_AVX2 static inline void phong__vcmp_##op##_a2(phong__vi *m, const phong__vf *a, \
                                                            const phong__vf *b) {             \
         int i;                                                                               \
@@ -2935,9 +2934,10 @@ PHONG__T_AVX2 static inline void phong__vcvt_a2(phong__vi *r, const phong__vf *v
                             _mm256_cvttps_epi32(_mm256_loadu_ps((const float *)v + i)));
 }
 
-/* AVX-512: one register. The zero-masking forms with every lane set are
- * the plain instructions; GCC's unmasked ones read an undefined register,
- * which its C++ front end warns about. */
+#endif /* PHONG__DISPATCH_AVX2 */
+
+#if defined(__clang__)
+/* AVX-512: one register. */
 PHONG__T_AVX512 static inline void phong__vsqrt_a5(phong__vf *r, const phong__vf *v) {
     _mm512_storeu_ps(r, _mm512_maskz_sqrt_ps((__mmask16)0xffff, _mm512_loadu_ps(v)));
 }
@@ -2961,7 +2961,7 @@ PHONG__T_AVX512 static inline void phong__vstore_a5(void *p, const void *v, unsi
     _mm512_mask_storeu_epi32(p, (__mmask16)bits, _mm512_loadu_si512(v));
 }
 
-#define PHONG__CMP_A5(op, sse, avx)                                                             \
+#define PHONG__CMP_A5(op, avx)                                                                  \
     PHONG__T_AVX512 static inline void phong__vcmp_##op##_a5(phong__vi *m, const phong__vf *a,  \
                                                              const phong__vf *b) {              \
         _mm512_storeu_si512(m, _mm512_movm_epi32(_mm512_cmp_ps_mask(_mm512_loadu_ps(a),         \
@@ -2971,11 +2971,55 @@ PHONG__CMPS(PHONG__CMP_A5)
 PHONG__T_AVX512 static inline void phong__vcvt_a5(phong__vi *r, const phong__vf *v) {
     _mm512_storeu_si512(r, _mm512_maskz_cvttps_epi32((__mmask16)0xffff, _mm512_loadu_ps(v)));
 }
+#else
+/* AVX-512 with GCC's builtins (those <immintrin.h> wraps; all lanes set in
+ * the masks, rounding as the current mode: 4). */
+#define PHONG__ALL16  ((unsigned short)0xffff)
+#define PHONG__ALL16S ((short)-1) /* the type some of them declare */
+PHONG__T_AVX512 static inline void phong__vsqrt_a5(phong__vf *r, const phong__vf *v) {
+    *r = __builtin_ia32_sqrtps512_mask(*v, *v, PHONG__ALL16S, 4);
+}
+PHONG__T_AVX512 static inline void phong__vmax_a5(phong__vf *r, const phong__vf *a,
+                                                  const phong__vf *b) {
+    *r = __builtin_ia32_maxps512_mask(*a, *b, *a, PHONG__ALL16S, 4);
+}
+PHONG__T_AVX512 static inline void phong__vmin_a5(phong__vf *r, const phong__vf *a,
+                                                  const phong__vf *b) {
+    *r = __builtin_ia32_minps512_mask(*a, *b, *a, PHONG__ALL16S, 4);
+}
+PHONG__T_AVX512 static inline unsigned phong__vbits_a5(const phong__vi *m) {
+    return (unsigned)__builtin_ia32_cvtd2mask512(*m);
+}
+PHONG__T_AVX512 static inline void phong__vload_a5(phong__vf *r, const float *p, int n) {
+    const phong__vf zero = {0.0f};
+    *r = __builtin_ia32_loadups512_mask(p, zero, (unsigned short)((1u << n) - 1u));
+}
+PHONG__T_AVX512 static inline void phong__vstore_a5(void *p, const void *v, unsigned bits) {
+    phong__vi x;
+    memcpy(&x, v, sizeof x);
+    __builtin_ia32_storedqusi512_mask((int *)p, x, (unsigned short)bits);
+}
+#define PHONG__CMP_A5(op, pred)                                                                \
+    PHONG__T_AVX512 static inline void phong__vcmp_##op##_a5(phong__vi *m, const phong__vf *a, \
+                                                             const phong__vf *b) {             \
+        *m = __builtin_ia32_cvtmask2d512(                                                      \
+            __builtin_ia32_cmpps512_mask(*a, *b, pred, PHONG__ALL16, 4));                      \
+    }
+PHONG__CMPS(PHONG__CMP_A5)
+PHONG__T_AVX512 static inline void phong__vcvt_a5(phong__vi *r, const phong__vf *v) {
+    const phong__vi zero = {0};
+    *r = __builtin_ia32_cvttps2dq512_mask(*v, zero, PHONG__ALL16S, 4);
+}
+#endif
 
 /* The primitive `name` of the instruction set isa (a constant in each kernel:
  * the compiler keeps only that branch, with the primitive inlined). */
+#ifdef PHONG__DISPATCH_AVX2
 #define PHONG__ISA_CALL(isa, name, args) \
     ((isa) == PHONG__ISA_AVX512 ? name##_a5 args : name##_a2 args)
+#else
+#define PHONG__ISA_CALL(isa, name, args) ((void)(isa), name##_a5 args)
+#endif
 
 
 /* m = a op b (lt, le, gt, ge, ne) in a kernel of feat, a and b lvalues. */
@@ -3914,7 +3958,7 @@ typedef void (*phong__span_fn)(phong__ctx *c, const phong__tri *tr, int y, int x
 
 /* The span kernels: flat, Gouraud, and one Phong kernel per constant feature
  * mask (Mesa's s_tritemp idea: one template, instantiated with the features
- * fixed; the last is general), each built for every instruction set. */
+ * fixed; the last is general). */
 #define PHONG__KERNELS(X)                                                                \
     X(0, 0u)                                                                             \
     X(1, PHONG__F_SPEC)                                                                  \
@@ -3924,6 +3968,15 @@ typedef void (*phong__span_fn)(phong__ctx *c, const phong__tri *tr, int y, int x
     X(5, PHONG__F_POS | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL)                 \
     X(6, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
     X(7, PHONG__F_ALL)
+
+/* The wide instruction sets have three of them, 2, 6 and 7 (compile time:
+ * what the others leave out costs little at 16 lanes); WIDE_OF lists, for
+ * each kernel above, the narrowest of those that covers its mask. */
+#define PHONG__KERNELS_WIDE(X)                                                           \
+    X(2, PHONG__F_SPEC | PHONG__F_LOCAL)                                                 \
+    X(6, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
+    X(7, PHONG__F_ALL)
+#define PHONG__KERNELS_WIDE_OF(X) X(2) X(2) X(2) X(6) X(6) X(6) X(6) X(7)
 
 /* The kernels of one instruction set: attr is its target attribute, suffix
  * ends the names, isa goes into feat. */
@@ -3945,7 +3998,7 @@ PHONG__KERNELS(PHONG__KERNEL_FN)
                    (mask) | PHONG__F_AVX512)
 PHONG__SPAN_FN(phong__span_flat_avx512, PHONG__T_AVX512, PHONG__MODE_FLAT, PHONG__F_AVX512)
 PHONG__SPAN_FN(phong__span_gouraud_avx512, PHONG__T_AVX512, PHONG__MODE_GOURAUD, PHONG__F_AVX512)
-PHONG__KERNELS(PHONG__KERNEL_FN)
+PHONG__KERNELS_WIDE(PHONG__KERNEL_FN)
 #undef PHONG__KERNEL_FN
 #endif
 #ifdef PHONG__DISPATCH_AVX2
@@ -3954,7 +4007,7 @@ PHONG__KERNELS(PHONG__KERNEL_FN)
                    (mask) | PHONG__F_AVX2)
 PHONG__SPAN_FN(phong__span_flat_avx2, PHONG__T_AVX2, PHONG__MODE_FLAT, PHONG__F_AVX2)
 PHONG__SPAN_FN(phong__span_gouraud_avx2, PHONG__T_AVX2, PHONG__MODE_GOURAUD, PHONG__F_AVX2)
-PHONG__KERNELS(PHONG__KERNEL_FN)
+PHONG__KERNELS_WIDE(PHONG__KERNEL_FN)
 #undef PHONG__KERNEL_FN
 #endif
 
@@ -3971,19 +4024,20 @@ PHONG__FN int phong__phong_kernel_id(unsigned need) {
 /* The span kernel for a shading mode, what the scene needs and an
  * instruction set (phong__isa). */
 PHONG__FN phong__span_fn phong__pick_span(int mode, unsigned need, unsigned isa) {
-#define PHONG__KERNEL_ENTRY(id, mask)        phong__span_phong_##id,
-#define PHONG__KERNEL_ENTRY_AVX2(id, mask)   phong__span_phong_##id##_avx2,
-#define PHONG__KERNEL_ENTRY_AVX512(id, mask) phong__span_phong_##id##_avx512,
+#define PHONG__KERNEL_ENTRY(id, mask)  phong__span_phong_##id,
+#define PHONG__KERNEL_ENTRY_AVX2(id)   phong__span_phong_##id##_avx2,
+#define PHONG__KERNEL_ENTRY_AVX512(id) phong__span_phong_##id##_avx512,
     static const phong__span_fn kernels[][10] = {
         {phong__span_flat, phong__span_gouraud, PHONG__KERNELS(PHONG__KERNEL_ENTRY)},
 #ifdef PHONG__DISPATCH
 #ifdef PHONG__DISPATCH_AVX2
-        {phong__span_flat_avx2, phong__span_gouraud_avx2, PHONG__KERNELS(PHONG__KERNEL_ENTRY_AVX2)},
+        {phong__span_flat_avx2, phong__span_gouraud_avx2,
+         PHONG__KERNELS_WIDE_OF(PHONG__KERNEL_ENTRY_AVX2)},
 #else
         {phong__span_flat, phong__span_gouraud, PHONG__KERNELS(PHONG__KERNEL_ENTRY)},
 #endif
         {phong__span_flat_avx512, phong__span_gouraud_avx512,
-         PHONG__KERNELS(PHONG__KERNEL_ENTRY_AVX512)},
+         PHONG__KERNELS_WIDE_OF(PHONG__KERNEL_ENTRY_AVX512)},
 #endif
     };
 #undef PHONG__KERNEL_ENTRY
