@@ -108,6 +108,24 @@
  *   PHONG_NO_SIMD         per-pixel lighting in plain C instead of GCC/Clang
  *                         vector extensions (the same equation; results
  *                         agree within a few float ulps).
+ *   PHONG_NO_DISPATCH     only the span kernels of the build's own target
+ *                         (SSE2 on x86-64 without -m flags), none picked at
+ *                         run time.
+ *   Instruction sets: on x86 with GCC 8+ or Clang 7+ the span kernels are
+ *   also built for AVX-512 (F and DQ) and, with Clang, for AVX2 + FMA
+ *   (through target attributes, from a plain build), and each draw takes the
+ *   widest the CPU runs. The environment variable PHONG_ISA, read at every
+ *   draw, narrows the choice: sse2, avx2 or avx512 (never wider than the CPU;
+ *   other values are ignored; avx2 is sse2 in a GCC build). phong_isa() names
+ *   the path a draw would take. The paths do the same operations lane by lane
+ *   and give the same bits, unless the compiler fuses a*b+c into one FMA in
+ *   the AVX2/AVX-512 kernels (Clang by default, GCC in its GNU modes; GCC in
+ *   ISO C mode, -std=c99, never does). Then a colour channel may differ from
+ *   the SSE2 path's by up to 2^-20 (8 + m + s) S, with m the material's
+ *   exponent, s the largest spot exponent and S = ka Cd Ia + sum_j Ij (kd Cd
+ *   + ks Cs); an 8-bit channel by one step; depth by 2^-22 (so surfaces that
+ *   close may hide each other differently). tests/test_isa.c holds the bound
+ *   (Clang 14 here: 0.15 of it at most).
  *   Each draw picks a kernel specialised for what its scene needs; all give
  *   the same bits as the general one (the flag PHONG_GENERIC in
  *   phong_render.flags forces it), as long as the compiler does not contract
@@ -2479,20 +2497,22 @@ static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p,
 }
 
 /* ---- draw: per-pixel lighting, a chunk of pixels at a time --------------------
- * With GCC or Clang the per-pixel work runs on vectors of PHONG__CHUNK lanes
- * (compiler vector extensions; PHONG_NO_SIMD turns them off), which the
- * compiler lowers to the registers of the target it compiles for: four SSE,
- * two AVX2 or one AVX-512 register per operation. On x86 every span kernel is
- * built three times, for the build's own target and, through target
- * attributes, for AVX2 + FMA and AVX-512; each draw takes the widest the CPU
- * runs (phong__isa; PHONG_ISA in the environment narrows it). `feat` is a
- * compile-time constant in each kernel: with PHONG__F_ALL every choice is made
- * at run time, a narrower mask compiles the unneeded work away, and both give
- * the same bits, because what is left out is exactly a multiplication by 1 or
- * an addition of 0. Its bits from PHONG__ISA_SHIFT on name the instruction
- * set, so each kernel calls the primitives of its own. The plain-C path
- * evaluates phong__shade_eye per pixel: the same equation, equal to the
- * vector path within a few float ulps (operation order differs). */
+ * With GCC or Clang the per-pixel work runs on compiler vector extensions
+ * (PHONG_NO_SIMD turns them off). The build's own target (SSE2 on x86-64)
+ * works on PHONG__G vectors of 4 lanes side by side. On x86 the kernels are
+ * also built, through target attributes, on one 16-lane vector per chunk for
+ * AVX-512 (and, with Clang, AVX2 + FMA: GCC keeps 16-lane vectors in memory
+ * below AVX-512, so it would gain nothing there); each draw takes the widest
+ * the CPU runs (phong__isa). Both do the same operations lane by lane, so
+ * they agree bit for bit but where the compiler fuses a multiply-add (OPTIONS
+ * in the manual). `feat` is a compile-time constant in each kernel: with
+ * PHONG__F_ALL every choice is made at run time, a narrower mask compiles the
+ * unneeded work away, and both give the same bits, because what is left out
+ * is exactly a multiplication by 1 or an addition of 0. Its bits from
+ * PHONG__ISA_SHIFT on name the instruction set, so each wide kernel calls the
+ * primitives of its own. The plain-C path evaluates phong__shade_eye per
+ * pixel: the same equation, equal to the vector path within a few float ulps
+ * (operation order differs). */
 
 #define PHONG__ISA_SHIFT    8 /* feat bits 8-9 (SIMD kernels): the kernel's instruction set */
 #define PHONG__ISA_BASE     0u
@@ -2847,9 +2867,9 @@ PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, 
 extern "C" {
 #endif
 
-/* One chunk of pixels: 64-byte vectors. They never cross a call boundary by
- * value (that would depend on the ABI of the target): every helper is
- * inlined, and the per-ISA primitives take pointers. */
+/* The wide kernels: one chunk of pixels is one 64-byte vector. Vectors never
+ * cross a call boundary by value (that would depend on the ABI of the
+ * target): every helper is inlined, and the per-ISA primitives take pointers. */
 typedef float phong__vf __attribute__((vector_size(4 * PHONG__CHUNK)));
 typedef int32_t phong__vi __attribute__((vector_size(4 * PHONG__CHUNK)));
 

@@ -20,7 +20,9 @@
  *   RESULT   as the peer's: median/min/max ms per frame, covered pixels (any
  *            channel non-zero), cracks (uncovered pixels between covered ones
  *            of a row), Mpix/s, Mtri/s.
- *   CONFIG   threads, tiles, compiler.
+ *   CONFIG   threads, tiles, compiler, the span kernels' instruction set
+ *            (phong_isa(); PHONG_ISA=sse2|avx2|avx512 in the environment
+ *            narrows it).
  *   GENERIC  the same frames with PHONG_GENERIC (the general kernel): median
  *            ms, generic/specialised ratio, whether the pixels are identical.
  *   SPLIT    one thread, draw only (no clear): the whole draw against a draw
@@ -508,7 +510,8 @@ int main(int argc, char **argv) {
                "ms_med=%.3f ms_min=%.3f ms_max=%.3f Mpix_s=%.2f Mtri_s=%.3f\n",
                who, mode, seg, w, h, s.mesh.triangle_count, covered, cracks, n, med, mn, mx,
                (double)covered / (med * 1e3), (double)s.mesh.triangle_count / (med * 1e3));
-        printf("CONFIG threads=%d tiles=%d compiler=\"%s\"\n", threads, tiles, compiler());
+        printf("CONFIG threads=%d tiles=%d compiler=\"%s\" isa=%s\n", threads, tiles, compiler(),
+               phong_isa());
         fflush(stdout);
 
         if (out && (e = phong_write_ppm(out, &t)) != PHONG_OK)
