@@ -2707,6 +2707,67 @@ PHONG__ALWAYS_INLINE void phong__ambient4(const phong__shader *sh, phong__pxg *P
     }
 }
 
+/* phong__pow01(x, e) on 4 lanes by the same operations (so the same bits):
+ * repeated squaring for an integer e (phong__powi01), powf otherwise. */
+PHONG__ALWAYS_INLINE phong__f4 phong__pow01_f4(phong__f4 x, float e) {
+    phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
+    phong__f4 tiny = phong__f4_set(FLT_MIN), r = one, p = x;
+    unsigned b;
+    int i;
+    if (e == 0.0f)
+        return one;
+    if (!phong__powi_ok(e)) {
+        for (i = 0; i < 4; i++)
+            r[i] = phong__pow01(x[i], e);
+        return r;
+    }
+    for (b = (unsigned)e; b; b >>= 1) {
+        if (b & 1u)
+            r *= p;
+        p *= p;
+        p = phong__and4(p >= tiny, p);
+    }
+    r = phong__and4(r >= tiny, r);
+    r = phong__sel4(x >= one, one, r);
+    return phong__and4(x > zero, r);
+}
+
+/* phong__beam_factor on 4 lanes with the same operations (so the same bits),
+ * for the lanes where f is not 0 (0: the light sits at the point); d is the
+ * distance, l the unit direction to the light. */
+PHONG__ALWAYS_INLINE phong__f4 phong__beam_f4(const phong__plight *L, phong__f4 lx, phong__f4 ly,
+                                              phong__f4 lz, phong__f4 d, phong__f4 f,
+                                              unsigned feat) {
+    phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f), g = one;
+    phong__m4 keep = f != zero;
+    int i;
+    if ((feat & PHONG__F_BEAM) && L->beam) {
+        /* a is the angle between the axis and the ray light -> point (-l) */
+        phong__f4 rx = lx * -1.0f, ry = ly * -1.0f, rz = lz * -1.0f;
+        phong__f4 cx = rx - L->axis.x, cy = ry - L->axis.y, cz = rz - L->axis.z;
+        phong__f4 c2 = cx * cx + cy * cy + cz * cz; /* 2 - 2 cos a */
+        if (L->beam & PHONG_BEAM_CONE)
+            keep &= c2 <= phong__f4_set(L->cone_chord2);
+        if ((L->beam & PHONG_BEAM_SPOT) && L->spot_exponent > PHONG__PEAK_EXP) {
+            for (i = 0; i < 4; i++)
+                if (keep[i])
+                    g[i] = phong__pow1m(0.5f * c2[i], L->spot_exponent);
+        } else if (L->beam & PHONG_BEAM_SPOT) {
+            phong__f4 ca = rx * L->axis.x + ry * L->axis.y + rz * L->axis.z;
+            keep &= ca >= zero; /* behind the light: 0 */
+            g = phong__pow01_f4(ca, L->spot_exponent);
+        }
+    }
+    if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_INVERSE) {
+        phong__f4 a = phong__f4_set(L->atten);
+        g *= phong__sel4(a >= d, one, a / d); /* min(1, atten/D); also D = 0 */
+    } else if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_QUADRATIC) {
+        phong__f4 q = L->c1 + d * (L->c2 + L->c3 * d); /* Horner, as the scalar */
+        g *= phong__sel4(q > one, one / q, one);
+    }
+    return phong__and4(keep, g);
+}
+
 /* A positional light: the unit vector l to it and its factor f (spot or cone
  * times attenuation, 0 when the light sits at the point); distances whose
  * square under- or overflows take the careful scalar path. */
@@ -2742,12 +2803,8 @@ PHONG__ALWAYS_INLINE void phong__incident_pos4(const phong__plight *L, const pho
                 }
         }
         if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
-            (L->beam || L->attenuation != PHONG_ATTEN_NONE)) {
-            for (i = 0; i < 4; i++)
-                if (f[g][i] != 0.0f)
-                    f[g][i] =
-                        phong__beam_factor(L, phong_v3(l->x[g][i], l->y[g][i], l->z[g][i]), d[i]);
-        }
+            (L->beam || L->attenuation != PHONG_ATTEN_NONE))
+            f[g] = phong__beam_f4(L, l->x[g], l->y[g], l->z[g], d, f[g], feat);
     }
 }
 
