@@ -4046,9 +4046,10 @@ typedef void (*phong__span_fn)(phong__ctx *c, const phong__tri *tr, int y, int x
     X(6, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
     X(7, PHONG__F_ALL)
 
-/* The wide instruction sets have three of them, 2, 6 and 7 (compile time:
- * what the others leave out costs little at 16 lanes); WIDE_OF lists, for
- * each kernel above, the narrowest of those that covers its mask. */
+/* The wide instruction sets have three of them, 2, 6 and 7, for compile time
+ * (at 16 lanes the general kernel ran within about 20 % of kernel 2 on the
+ * one-light benchmark scene, and as fast with three lights); WIDE_OF lists,
+ * for each kernel above, the narrowest of those that covers its mask. */
 #define PHONG__KERNELS_WIDE(X)                                                           \
     X(2, PHONG__F_SPEC | PHONG__F_LOCAL)                                                 \
     X(6, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
