@@ -3527,9 +3527,10 @@ static inline void phong__store(phong_target *t, size_t i, float r, float g, flo
 }
 
 #ifdef PHONG__SIMD
-/* How many lanes the mask bits select. */
+/* How many lanes the mask bits select (one load: this runs per vector). */
 static inline int phong__count4(int bits) {
-    return (bits & 1) + (bits >> 1 & 1) + (bits >> 2 & 1) + (bits >> 3);
+    static const unsigned char n[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    return n[bits & 15];
 }
 
 /* The depth test of the chunk of n pixels at x0 (ng vectors) against dtest
