@@ -4570,21 +4570,28 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
 #define PHONG__MS_RUN   256 /* pixels depth tested, then shaded, together */
 #define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
 
-/* One sample's walk over a triangle: rows [ys, ye), from ym below the middle vertex. */
-typedef struct phong__ms_walk {
-    phong__edge lng, sh;
-    int ys, ym, ye;
-    int32_t dx, dy; /* the vertices' shift, 1/256 pixel */
-} phong__ms_walk;
+/* One edge of a triangle for every sample: sample k's shifted edge has
+ * A + c_k where the edge has A (phong__edge_init's numerator; c_k = dy DX -
+ * dx DY for the shift (dx, dy) and the edge's (DX, DY)), so with c_k = C_k B
+ * + R_k, R_k in [0, B), and A = q B + r, r in (-B, 0], the sample's first
+ * pixel is q + C_k + (r + R_k > 0): exact, one walk for all the samples. */
+typedef struct phong__ms_edge {
+    phong__edge e;
+    int64_t c[PHONG_MAX_SAMPLES], r[PHONG_MAX_SAMPLES];
+} phong__ms_edge;
 
 /* A triangle being multisampled: its vertices top to bottom, the side of
- * the middle one, each sample's walk and its span on the current row. */
+ * the middle one, its edges (long, top -> mid, mid -> bot) walked together
+ * from row ys, each sample's rows [ys, ye) split at ym, and each sample's
+ * span on the current row. */
 typedef struct phong__ms_tri {
     const phong__sv *top, *mid, *bot;
     int64_t side; /* > 0: the middle vertex is left of the long edge */
     int n;        /* samples */
     const signed char *pat;
-    phong__ms_walk w[PHONG_MAX_SAMPLES];
+    phong__ms_edge lng, sh[2];
+    int ys[PHONG_MAX_SAMPLES], ym[PHONG_MAX_SAMPLES], ye[PHONG_MAX_SAMPLES];
+    int ys_lo, ys_hi, ym_lo, ym_hi, ye_lo, ye_hi; /* their ranges */
     int xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
 } phong__ms_tri;
 
@@ -4606,45 +4613,78 @@ static inline void phong__ms_sort(const phong__sv *const v[3], phong__ms_tri *m)
               (int64_t)(m->mid->x - m->top->x) * (m->bot->y - m->top->y);
 }
 
-/* Sample k's rows, within the scissor. */
-static inline void phong__ms_walk_init(const phong__ctx *c, phong__ms_tri *m, int k) {
-    phong__ms_walk *w = &m->w[k];
-    w->dx = 16 * (int32_t)m->pat[2 * k];
-    w->dy = 16 * (int32_t)m->pat[2 * k + 1];
-    w->ys = phong__first_row((int64_t)m->top->y - w->dy);
-    w->ym = phong__first_row((int64_t)m->mid->y - w->dy);
-    w->ye = phong__first_row((int64_t)m->bot->y - w->dy);
-    w->ys = w->ys > c->y0 ? w->ys : c->y0;
-    w->ye = w->ye < c->y1 ? w->ye : c->y1;
+/* Each sample's rows (first rows of its shifted vertices) and their
+ * ranges; returns the rows some sample has, within the scissor, in *ys, *ye. */
+static inline void phong__ms_rows(const phong__ctx *c, phong__ms_tri *m, int *ys, int *ye) {
+    int k;
+    m->ys_lo = m->ym_lo = m->ye_lo = 1 << 30; /* past any row */
+    m->ys_hi = m->ym_hi = m->ye_hi = -(1 << 30);
+    for (k = 0; k < m->n; k++) {
+        const int64_t dy = 16 * (int64_t)m->pat[2 * k + 1];
+        m->ys[k] = phong__first_row((int64_t)m->top->y - dy);
+        m->ym[k] = phong__first_row((int64_t)m->mid->y - dy);
+        m->ye[k] = phong__first_row((int64_t)m->bot->y - dy);
+#define PHONG__MS_RANGE(f)                                 \
+    m->f##_lo = m->f[k] < m->f##_lo ? m->f[k] : m->f##_lo; \
+    m->f##_hi = m->f[k] > m->f##_hi ? m->f[k] : m->f##_hi;
+        PHONG__MS_RANGE(ys)
+        PHONG__MS_RANGE(ym)
+        PHONG__MS_RANGE(ye)
+#undef PHONG__MS_RANGE
+    }
+    *ys = m->ys_lo > c->y0 ? m->ys_lo : c->y0;
+    *ye = m->ye_hi < c->y1 ? m->ye_hi : c->y1;
 }
 
-/* Sample k's span on row y into m->xa[k], m->xb[k] (empty outside its
- * rows), its edges then one row on: phong__raster's walk on the shifted
- * vertices, the edges started where it starts them. */
-static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, int k, int y) {
-    phong__ms_walk *w = &m->w[k];
-    const int64_t dx = w->dx, dy = w->dy;
-    phong__edge *left, *right;
-    m->xa[k] = m->xb[k] = 0;
-    if (y < w->ys || y >= w->ye)
+/* The edge a -> b (a above b) at row y, to be walked `rows` rows, and each
+ * sample's C_k, R_k. An edge with no rows (a and b on one row) stays zero:
+ * no sample's row takes it, and its steps change nothing. */
+static inline void phong__ms_edge_init(const phong__ms_tri *m, phong__ms_edge *me,
+                                       const phong__sv *a, const phong__sv *b, int y, int rows) {
+    const int64_t ex = (int64_t)b->x - a->x, ey = (int64_t)b->y - a->y;
+    int k;
+    memset(me, 0, sizeof *me);
+    if (ey <= 0)
         return;
-    if (y == w->ys)
-        phong__edge_init(&w->lng, m->top->x - dx, m->top->y - dy, m->bot->x - dx, m->bot->y - dy, y,
-                         w->ye - y);
-    if (y == w->ys && y < w->ym)
-        phong__edge_init(&w->sh, m->top->x - dx, m->top->y - dy, m->mid->x - dx, m->mid->y - dy, y,
-                         (w->ym < w->ye ? w->ym : w->ye) - y);
-    else if (y == (w->ym > w->ys ? w->ym : w->ys))
-        phong__edge_init(&w->sh, m->mid->x - dx, m->mid->y - dy, m->bot->x - dx, m->bot->y - dy, y,
-                         w->ye - y);
-    left = m->side > 0 ? &w->sh : &w->lng;
-    right = m->side > 0 ? &w->lng : &w->sh;
-    m->xa[k] = phong__clampi(left->q, c->x0, c->x1);
-    m->xb[k] = phong__clampi(right->q, c->x0, c->x1);
-    phong__edge_step(left);
-    phong__edge_step(right);
+    phong__edge_init(&me->e, a->x, a->y, b->x, b->y, y, rows);
+    for (k = 0; k < m->n; k++) {
+        const int64_t dx = 16 * (int64_t)m->pat[2 * k], dy = 16 * (int64_t)m->pat[2 * k + 1];
+        phong__floordiv(dy * ex - dx * ey, me->e.b, &me->c[k], &me->r[k]);
+    }
 }
 
+/* Sample k's first pixel on edge me's current row. */
+static inline int64_t phong__ms_edge_x(const phong__ms_edge *me, int k) {
+    return me->e.q + me->c[k] + (me->e.r + me->r[k] > 0);
+}
+
+/* Each sample's span on row y into m->xa, m->xb (empty outside its rows),
+ * the edges then one row on. */
+static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, int y) {
+    const int lft = m->side > 0;
+    int k;
+    if (y >= m->ys_hi && y < m->ye_lo && (y < m->ym_lo || y >= m->ym_hi)) {
+        /* every sample on this row, all on one short edge */
+        const phong__ms_edge *s = y < m->ym_lo ? &m->sh[0] : &m->sh[1];
+        const phong__ms_edge *l = lft ? s : &m->lng, *r = lft ? &m->lng : s;
+        for (k = 0; k < m->n; k++) {
+            m->xa[k] = phong__clampi(phong__ms_edge_x(l, k), c->x0, c->x1);
+            m->xb[k] = phong__clampi(phong__ms_edge_x(r, k), c->x0, c->x1);
+        }
+    } else
+        for (k = 0; k < m->n; k++) {
+            const phong__ms_edge *s = y < m->ym[k] ? &m->sh[0] : &m->sh[1];
+            const phong__ms_edge *l = lft ? s : &m->lng, *r = lft ? &m->lng : s;
+            m->xa[k] = m->xb[k] = 0;
+            if (y < m->ys[k] || y >= m->ye[k])
+                continue;
+            m->xa[k] = phong__clampi(phong__ms_edge_x(l, k), c->x0, c->x1);
+            m->xb[k] = phong__clampi(phong__ms_edge_x(r, k), c->x0, c->x1);
+        }
+    phong__edge_step(&m->lng.e);
+    phong__edge_step(&m->sh[0].e);
+    phong__edge_step(&m->sh[1].e);
+}
 
 #if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
 #define PHONG__MS_VEC 1 /* four samples at a time in vector extensions */
@@ -4669,10 +4709,11 @@ static inline unsigned phong__ms_bits(phong__ms_i4 m) {
  * the reference pixel's column (zr) and x offset (ox), and its span; the
  * target's buffers, in locals (byte stores could alias *t). */
 typedef struct phong__ms_row {
-    float zr[PHONG_MAX_SAMPLES], ox[PHONG_MAX_SAMPLES];
+    float zr[PHONG_MAX_SAMPLES], ox[PHONG_MAX_SAMPLES], oy[PHONG_MAX_SAMPLES];
     int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
+    int in0, in1; /* the columns in every sample's span */
     float dzdx;
-    int test, write;
+    int n, test, write;
     float *sd, *srgb, *depth;
     const float *rgb;
     unsigned char *state;
@@ -4755,18 +4796,19 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x,
                                               int allcov, int tw) {
     const size_t ns = (size_t)n;
     const unsigned full = (1u << n) - 1u, st = R->state[i];
-    float *out = R->sd ? R->sd + i * ns : R->none, zmin, z0[PHONG_MAX_SAMPLES];
+    const int sd = tw || R->sd; /* the test implies sample depths */
+    float *out = sd ? R->sd + i * ns : R->none, zmin, z0[PHONG_MAX_SAMPLES];
     unsigned mk;
     int k;
     if (st == 0) { /* its sample depths are written only when some sample passes */
-        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, z0, fx, x, n, allcov, tw, &zmin);
+        mk = phong__ms_test(R, sd ? R->depth + i : R->none, 0, z0, fx, x, n, allcov, tw, &zmin);
         if (mk)
             memcpy(out, z0, ns * sizeof(float));
     } else
         mk = phong__ms_test(R, out, 1, out, fx, x, n, allcov, tw, &zmin);
     if (mk == full) {
         R->state[i] = 2;
-        if (R->sd)
+        if (sd)
             R->depth[i] = zmin;
     } else if (mk) {
         if (st == 0 || st == 2) /* the others take the pixel's colour after the kernel */
@@ -4778,19 +4820,16 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x,
     return mk;
 }
 
-/* The depth tests of pixels [p0, p1) of a row into mask, counting those
- * all samples passed and none did, and the range of the others; tw: the
- * depth test and write are on. */
+/* The depth tests of pixels [a, b) of a row (allcov: in every sample's
+ * span) into mask, counting those all samples passed and none did, and the
+ * range of the others; tw: the depth test and write are on. */
 PHONG__ALWAYS_INLINE void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_t row, int p0,
-                                         int p1, int in0, int in1, int ix, int n, int tw,
+                                         int a, int b, int ix, int n, int allcov, int tw,
                                          int *nfull, int *nzero, int *lo, int *hi) {
     const unsigned full = (1u << n) - 1u;
     int x;
-    for (x = p0; x < p1; x++) {
-        const size_t i = row + (size_t)x;
-        const unsigned mk = x >= in0 && x < in1
-                                ? phong__ms_pixel(R, i, x, (float)(x - ix), n, 1, tw)
-                                : phong__ms_pixel(R, i, x, (float)(x - ix), n, 0, tw);
+    for (x = a; x < b; x++) {
+        const unsigned mk = phong__ms_pixel(R, row + (size_t)x, x, (float)(x - ix), n, allcov, tw);
         mask[x - p0] = mk;
         *nfull += mk == full;
         *nzero += mk == 0u;
@@ -4801,60 +4840,74 @@ PHONG__ALWAYS_INLINE void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_
     }
 }
 
+/* phong__ms_pass over the pixels [a, b) that every sample's span holds, the
+ * counts left to a second look at the mask when some pixel was not wholly
+ * passed (rare inside a span: a nearer surface already there). */
+PHONG__ALWAYS_INLINE void phong__ms_pass_in(phong__ms_row *R, unsigned *mask, size_t row, int p0,
+                                            int a, int b, int ix, int n, int tw, int *nfull,
+                                            int *nzero, int *lo, int *hi) {
+    const unsigned full = (1u << n) - 1u;
+    unsigned bad = 0u;
+    int x;
+    for (x = a; x < b; x++) {
+        const unsigned mk = phong__ms_pixel(R, row + (size_t)x, x, (float)(x - ix), n, 1, tw);
+        mask[x - p0] = mk;
+        bad |= mk ^ full;
+    }
+    if (!bad) {
+        *nfull += b - a;
+        return;
+    }
+    for (x = a; x < b; x++) {
+        const unsigned mk = mask[x - p0];
+        *nfull += mk == full;
+        *nzero += mk == 0u;
+        if (mk != full && mk) {
+            *lo = x < *lo ? x : *lo;
+            *hi = x + 1;
+        }
+    }
+}
+
+/* The depth tests of pixels [p0, p1), [a, b) of them in every sample's span. */
+PHONG__ALWAYS_INLINE void phong__ms_tests(phong__ms_row *R, unsigned *mask, size_t row, int p0,
+                                          int p1, int a, int b, int ix, int n, int tw, int *nfull,
+                                          int *nzero, int *lo, int *hi) {
+    phong__ms_pass(R, mask, row, p0, p0, a, ix, n, 0, tw, nfull, nzero, lo, hi);
+    phong__ms_pass_in(R, mask, row, p0, a, b, ix, n, tw, nfull, nzero, lo, hi);
+    phong__ms_pass(R, mask, row, p0, b, p1, ix, n, 0, tw, nfull, nzero, lo, hi);
+}
+
 /* phong__ms_run for n samples (a constant where inlined). */
-PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
-                                          const phong__ms_tri *m, int y, int p0, int p1, int n) {
+PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
+                                          phong__span_fn span, phong__ms_row *R, int y, int p0,
+                                          int p1, int n) {
     unsigned mask[PHONG__MS_RUN];
-    phong_target *t = c->t, view;
-    phong__ms_row R;
-    phong__ctx vc;
+    phong_target *t = c->t;
     const size_t ns = (size_t)n, row = (size_t)y * (size_t)t->width;
     const unsigned full = (1u << n) - 1u;
-    const float fy = (float)(y - tr->iy);
-    int k, x, in0 = p0, in1 = p1;               /* [in0, in1): in every sample's span */
+    /* [a, b): in every sample's span */
+    const int a = R->in0 < p0 ? p0 : R->in0 > p1 ? p1 : R->in0;
+    const int b = R->in1 < a ? a : R->in1 > p1 ? p1 : R->in1;
+    int k, x;
     int nfull = 0, nzero = 0, lo = p1, hi = p0; /* [lo, hi): the pixels some, not all, passed */
     long written = 0;
-    for (k = 0; k < n; k++) {
-        R.ox[k] = (float)m->pat[2 * k] / 16.0f;
-        R.zr[k] = tr->z0 + tr->dzdy * (fy + (float)m->pat[2 * k + 1] / 16.0f);
-        R.xa[k] = m->xa[k];
-        R.xb[k] = m->xb[k];
-        R.none[k] = 1.0f;
-        in0 = m->xa[k] > in0 ? m->xa[k] : in0;
-        in1 = m->xb[k] < in1 ? m->xb[k] : in1;
-    }
-    R.dzdx = tr->dzdx;
-    R.sd = t->sample_depth;
-    R.srgb = t->sample_rgb;
-    R.depth = t->depth;
-    R.rgb = t->rgb;
-    R.state = t->sample_state;
-    R.test = R.sd && c->depth_test;
-    R.write = R.sd && c->depth_write;
-    if (R.test && R.write) /* the common case, its tests folded away */
-        phong__ms_pass(&R, mask, row, p0, p1, in0, in1, tr->ix, n, 1, &nfull, &nzero, &lo, &hi);
+    if (R->test && R->write) /* the common case, its tests folded away */
+        phong__ms_tests(R, mask, row, p0, p1, a, b, tr->ix, n, 1, &nfull, &nzero, &lo, &hi);
     else
-        phong__ms_pass(&R, mask, row, p0, p1, in0, in1, tr->ix, n, 0, &nfull, &nzero, &lo, &hi);
+        phong__ms_tests(R, mask, row, p0, p1, a, b, tr->ix, n, 0, &nfull, &nzero, &lo, &hi);
     /* the kernel shades the runs of pixels some sample passed, in place: rgb
      * and rgba8, no depth (the samples have theirs) */
-    memset(&view, 0, sizeof view);
-    view.width = t->width;
-    view.height = t->height;
-    view.rgb = t->rgb;
-    view.rgba8 = t->rgba8;
-    view.srgb = t->srgb;
-    vc = *c;
-    vc.t = &view;
     for (x = p0; nzero > 0 && x < p1;) {
         int x1 = x;
         while (x1 < p1 && mask[x1 - p0])
             x1++;
         if (x1 > x)
-            span(&vc, tr, y, x, x1);
+            span(vc, tr, y, x, x1);
         x = x1 + 1;
     }
     if (nzero == 0) /* the common case: one run */
-        span(&vc, tr, y, p0, p1);
+        span(vc, tr, y, p0, p1);
     written = (long)nfull * n;
     for (x = lo; x < hi; x++) { /* where some, not all, passed */
         const unsigned mk = mask[x - p0];
@@ -4877,15 +4930,54 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, p
 /* The pixels [p0, p1) of row y: each sample's depth test (its depth written
  * then) and the pixels' new states, the span kernel on the pixels some
  * sample passed, in place (the planes at the pixel centres, as without
- * samples), then that colour into the samples that passed where not all did. */
-PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
-                             const phong__ms_tri *m, int y, int p0, int p1) {
-    if (m->n == 4) /* the count a constant in each */
-        phong__ms_run_n(c, tr, span, m, y, p0, p1, 4);
-    else if (m->n == 8)
-        phong__ms_run_n(c, tr, span, m, y, p0, p1, 8);
+ * samples; vc draws into rgb and rgba8 only), then that colour into the
+ * samples that passed where not all did. */
+PHONG__FN void phong__ms_run(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
+                             phong__span_fn span, phong__ms_row *R, int y, int p0, int p1) {
+    if (R->n == 4) /* the count a constant in each */
+        phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 4);
+    else if (R->n == 8)
+        phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 8);
     else
-        phong__ms_run_n(c, tr, span, m, y, p0, p1, 16);
+        phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 16);
+}
+
+/* What the depth tests read that holds for the whole triangle. */
+static inline void phong__ms_row_init(const phong__ctx *c, const phong__tri *tr,
+                                      const phong__ms_tri *m, phong__ms_row *R) {
+    phong_target *t = c->t;
+    int k;
+    R->n = m->n;
+    for (k = 0; k < m->n; k++) {
+        R->ox[k] = (float)m->pat[2 * k] / 16.0f;
+        R->oy[k] = (float)m->pat[2 * k + 1] / 16.0f;
+        R->none[k] = 1.0f;
+    }
+    R->dzdx = tr->dzdx;
+    R->sd = t->sample_depth;
+    R->srgb = t->sample_rgb;
+    R->depth = t->depth;
+    R->rgb = t->rgb;
+    R->state = t->sample_state;
+    R->test = R->sd && c->depth_test;
+    R->write = R->sd && c->depth_write;
+}
+
+/* The row's part: each sample's depth at the reference column and span,
+ * and the columns [in0, in1) in every span. */
+static inline void phong__ms_row_set(const phong__tri *tr, const phong__ms_tri *m, phong__ms_row *R,
+                                     int y, int h0, int h1) {
+    const float fy = (float)(y - tr->iy);
+    int k;
+    R->in0 = h0;
+    R->in1 = h1;
+    for (k = 0; k < m->n; k++) {
+        R->zr[k] = tr->z0 + tr->dzdy * (fy + R->oy[k]);
+        R->xa[k] = m->xa[k];
+        R->xb[k] = m->xb[k];
+        R->in0 = m->xa[k] > R->in0 ? m->xa[k] : R->in0;
+        R->in1 = m->xb[k] < R->in1 ? m->xb[k] : R->in1;
+    }
 }
 
 /* phong__raster for a multisampled target: the same triangle, covered per
@@ -4893,22 +4985,22 @@ PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__span_fn
 static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
                                     phong__span_fn span, const phong__vx *const *facet) {
     phong__ms_tri m;
+    phong__ms_row R;
     phong__tri tr;
     phong__sv vb[3];
     const phong__sv *vbp[3];
-    int i, k, y, ys = c->y1, ye = c->y0, ready = 0;
+    phong_target view;
+    phong__ctx vc;
+    int i, k, y, ys, ye, ready = 0;
     m.n = c->t->samples;
     m.pat = phong__ms_pattern(m.n);
     phong__ms_sort(v, &m);
-    for (k = 0; k < m.n; k++) {
-        phong__ms_walk_init(c, &m, k);
-        if (m.w[k].ys < m.w[k].ye) {
-            ys = m.w[k].ys < ys ? m.w[k].ys : ys;
-            ye = m.w[k].ye > ye ? m.w[k].ye : ye;
-        }
-    }
+    phong__ms_rows(c, &m, &ys, &ye);
     if (ys >= ye)
         return;
+    phong__ms_edge_init(&m, &m.lng, m.top, m.bot, ys, ye - ys);
+    phong__ms_edge_init(&m, &m.sh[0], m.top, m.mid, ys, ye - ys);
+    phong__ms_edge_init(&m, &m.sh[1], m.mid, m.bot, ys, ye - ys);
     tr.nsign = c->sh->two_sided && area > 0 ? -1.0f : 1.0f; /* as phong__raster */
     if (tr.nsign < 0.0f && na == 3) {
         for (i = 0; i < 3; i++) {
@@ -4920,23 +5012,32 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
     }
     for (y = ys; y < ye; y++) {
         int h0 = c->x1, h1 = c->x0, p0;
-        for (k = 0; k < m.n; k++) {
-            phong__ms_walk_row(c, &m, k, y);
+        phong__ms_walk_row(c, &m, y);
+        for (k = 0; k < m.n; k++)
             if (m.xa[k] < m.xb[k]) {
                 h0 = m.xa[k] < h0 ? m.xa[k] : h0;
                 h1 = m.xb[k] > h1 ? m.xb[k] : h1;
             }
-        }
         if (h0 >= h1)
             continue;
         if (!ready) {
             phong__setup_planes(c, v, area, na, &tr);
             if (facet)
                 phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
+            phong__ms_row_init(c, &tr, &m, &R);
+            memset(&view, 0, sizeof view);
+            view.width = c->t->width;
+            view.height = c->t->height;
+            view.rgb = c->t->rgb;
+            view.rgba8 = c->t->rgba8;
+            view.srgb = c->t->srgb;
+            vc = *c;
+            vc.t = &view;
             ready = 1;
         }
+        phong__ms_row_set(&tr, &m, &R, y, h0, h1);
         for (p0 = h0; p0 < h1; p0 += PHONG__MS_RUN)
-            phong__ms_run(c, &tr, span, &m, y, p0,
+            phong__ms_run(c, &vc, &tr, span, &R, y, p0,
                           h1 - p0 < PHONG__MS_RUN ? h1 : p0 + PHONG__MS_RUN);
     }
 }
