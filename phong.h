@@ -4840,6 +4840,76 @@ PHONG__ALWAYS_INLINE void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_
     }
 }
 
+#ifdef PHONG__MS_VEC
+/* The least lane. */
+static inline float phong__ms_hmin(phong__ms_f4 v) {
+#if defined(__SSE__)
+    __m128 a = (__m128)v;
+    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
+    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
+    return _mm_cvtss_f32(a);
+#else
+    v[0] = v[1] < v[0] ? v[1] : v[0];
+    v[2] = v[3] < v[2] ? v[3] : v[2];
+    return v[2] < v[0] ? v[2] : v[0];
+#endif
+}
+
+/* phong__ms_pixel with test and write over pixels [a, b) in every sample's
+ * span, the pixels all of whose samples pass (nearly all) done here with
+ * everything in registers (a byte store could alias the row's fields), the
+ * others by phong__ms_pixel. The depths are its, lane for lane; their
+ * minimum too (no NaN, no -0 after the clamp: min is exact in any order).
+ * Returns the bits of the masks that were not full, or-ed. */
+PHONG__ALWAYS_INLINE unsigned phong__ms_pass_tw(phong__ms_row *R, unsigned *mask, size_t row,
+                                                int p0, int a, int b, int ix, int n) {
+    const unsigned full = (1u << n) - 1u;
+    const size_t ns = (size_t)n;
+    const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
+    phong__ms_f4 zr[PHONG_MAX_SAMPLES / 4], ox[PHONG_MAX_SAMPLES / 4];
+    unsigned char *const state = R->state;
+    float *const sd = R->sd, *const depth = R->depth;
+    const float dzdx = R->dzdx;
+    unsigned bad = 0u;
+    int g, x;
+    for (g = 0; g < n / 4; g++) {
+        memcpy(&zr[g], R->zr + 4 * g, 16);
+        memcpy(&ox[g], R->ox + 4 * g, 16);
+    }
+    for (x = a; x < b; x++) {
+        const size_t i = row + (size_t)x;
+        const float fx = (float)(x - ix);
+        phong__ms_f4 zz[PHONG_MAX_SAMPLES / 4], mn = one;
+        unsigned mk = 0u;
+        for (g = 0; g < n / 4; g++) {
+            phong__ms_f4 dv;
+            phong__ms_i4 lt;
+            if (state[i] == 0)
+                dv = (phong__ms_f4){depth[i], depth[i], depth[i], depth[i]};
+            else
+                memcpy(&dv, sd + i * ns + 4 * (size_t)g, 16);
+            zz[g] = zr[g] + dzdx * (fx + ox[g]);
+            lt = zz[g] < one;
+            zz[g] = (phong__ms_f4)(((phong__ms_i4)zz[g] & lt) | ((phong__ms_i4)one & ~lt));
+            zz[g] = (phong__ms_f4)((phong__ms_i4)zz[g] & (zz[g] > zero));
+            mk |= phong__ms_bits((phong__ms_i4)(zz[g] < dv)) << 4 * g;
+            lt = zz[g] < mn;
+            mn = (phong__ms_f4)(((phong__ms_i4)zz[g] & lt) | ((phong__ms_i4)mn & ~lt));
+        }
+        if (mk == full) {
+            memcpy(sd + i * ns, zz, ns * sizeof(float));
+            state[i] = 2;
+            depth[i] = phong__ms_hmin(mn);
+        } else {
+            mk = phong__ms_pixel(R, i, x, fx, n, 1, 1);
+            bad |= mk ^ full;
+        }
+        mask[x - p0] = mk;
+    }
+    return bad;
+}
+#endif
+
 /* phong__ms_pass over the pixels [a, b) that every sample's span holds, the
  * counts left to a second look at the mask when some pixel was not wholly
  * passed (rare inside a span: a nearer surface already there). */
@@ -4849,11 +4919,16 @@ PHONG__ALWAYS_INLINE void phong__ms_pass_in(phong__ms_row *R, unsigned *mask, si
     const unsigned full = (1u << n) - 1u;
     unsigned bad = 0u;
     int x;
-    for (x = a; x < b; x++) {
-        const unsigned mk = phong__ms_pixel(R, row + (size_t)x, x, (float)(x - ix), n, 1, tw);
-        mask[x - p0] = mk;
-        bad |= mk ^ full;
-    }
+#ifdef PHONG__MS_VEC
+    if (tw)
+        bad = phong__ms_pass_tw(R, mask, row, p0, a, b, ix, n);
+    else
+#endif
+        for (x = a; x < b; x++) {
+            const unsigned mk = phong__ms_pixel(R, row + (size_t)x, x, (float)(x - ix), n, 1, tw);
+            mask[x - p0] = mk;
+            bad |= mk ^ full;
+        }
     if (!bad) {
         *nfull += b - a;
         return;
