@@ -4703,6 +4703,27 @@ static inline unsigned phong__ms_bits(phong__ms_i4 m) {
 #endif
 }
 
+
+/* a < b ? a : b and a > b ? a : b, lane by lane (SSE's min and max are
+ * exactly these, NaN and signed zeros included). */
+static inline phong__ms_f4 phong__ms_min4(phong__ms_f4 a, phong__ms_f4 b) {
+#if defined(__SSE__)
+    return (phong__ms_f4)_mm_min_ps((__m128)a, (__m128)b);
+#else
+    const phong__ms_i4 lt = a < b;
+    return (phong__ms_f4)(((phong__ms_i4)a & lt) | ((phong__ms_i4)b & ~lt));
+#endif
+}
+
+static inline phong__ms_f4 phong__ms_max4(phong__ms_f4 a, phong__ms_f4 b) {
+#if defined(__SSE__)
+    return (phong__ms_f4)_mm_max_ps((__m128)a, (__m128)b);
+#else
+    const phong__ms_i4 gt = a > b;
+    return (phong__ms_f4)(((phong__ms_i4)a & gt) | ((phong__ms_i4)b & ~gt));
+#endif
+}
+
 #endif
 
 /* What the depth test of one row's samples reads: per sample its depth at
@@ -4737,15 +4758,12 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float
     phong__ms_f4 mn = one;
     for (k = 0; k < n; k += 4) {
         phong__ms_f4 zr, ox, zz, o, dv = {d[0], d[0], d[0], d[0]};
-        phong__ms_i4 xa, xb, lt, pass;
+        phong__ms_i4 xa, xb, pass;
         memcpy(&zr, R->zr + k, 16);
         memcpy(&ox, R->ox + k, 16);
         if (dstep)
             memcpy(&dv, d + k, 16);
-        zz = zr + R->dzdx * (fx + ox);
-        lt = zz < one;
-        zz = (phong__ms_f4)(((phong__ms_i4)zz & lt) | ((phong__ms_i4)one & ~lt));
-        zz = (phong__ms_f4)((phong__ms_i4)zz & (zz > zero));
+        zz = phong__ms_max4(phong__ms_min4(zr + R->dzdx * (fx + ox), one), zero);
         pass = tw || R->test ? (phong__ms_i4)(zz < dv) : all;
         if (!allcov) {
             memcpy(&xa, R->xa + k, 16);
@@ -4755,8 +4773,7 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float
         o = tw || R->write ? (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass))
                            : dv;
         memcpy(out + k, &o, 16);
-        lt = o < mn;
-        mn = (phong__ms_f4)(((phong__ms_i4)o & lt) | ((phong__ms_i4)mn & ~lt));
+        mn = phong__ms_min4(o, mn);
         mk |= phong__ms_bits(pass) << k;
     }
 #if defined(__SSE__)
@@ -4866,35 +4883,33 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pass_tw(phong__ms_row *R, unsigned *mask
     const unsigned full = (1u << n) - 1u;
     const size_t ns = (size_t)n;
     const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
-    phong__ms_f4 zr[PHONG_MAX_SAMPLES / 4], ox[PHONG_MAX_SAMPLES / 4];
+    phong__ms_f4 zr[PHONG_MAX_SAMPLES / 4], ox[PHONG_MAX_SAMPLES / 4], fo[PHONG_MAX_SAMPLES / 4];
     unsigned char *const state = R->state;
     float *const sd = R->sd, *const depth = R->depth;
     const float dzdx = R->dzdx;
     unsigned bad = 0u;
     int g, x;
+    float fx = (float)(a - ix);
     for (g = 0; g < n / 4; g++) {
         memcpy(&zr[g], R->zr + 4 * g, 16);
         memcpy(&ox[g], R->ox + 4 * g, 16);
+        fo[g] = fx + ox[g];
     }
-    for (x = a; x < b; x++) {
+    /* fx + ox stepped by 1: exact, as each is a multiple of 1/16 under 2^17 */
+    for (x = a; x < b; x++, fx += 1.0f) {
         const size_t i = row + (size_t)x;
-        const float fx = (float)(x - ix);
         phong__ms_f4 zz[PHONG_MAX_SAMPLES / 4], mn = one;
         unsigned mk = 0u;
         for (g = 0; g < n / 4; g++) {
             phong__ms_f4 dv;
-            phong__ms_i4 lt;
             if (state[i] == 0)
                 dv = (phong__ms_f4){depth[i], depth[i], depth[i], depth[i]};
             else
                 memcpy(&dv, sd + i * ns + 4 * (size_t)g, 16);
-            zz[g] = zr[g] + dzdx * (fx + ox[g]);
-            lt = zz[g] < one;
-            zz[g] = (phong__ms_f4)(((phong__ms_i4)zz[g] & lt) | ((phong__ms_i4)one & ~lt));
-            zz[g] = (phong__ms_f4)((phong__ms_i4)zz[g] & (zz[g] > zero));
+            zz[g] = phong__ms_max4(phong__ms_min4(zr[g] + dzdx * fo[g], one), zero);
+            fo[g] += 1.0f;
             mk |= phong__ms_bits((phong__ms_i4)(zz[g] < dv)) << 4 * g;
-            lt = zz[g] < mn;
-            mn = (phong__ms_f4)(((phong__ms_i4)zz[g] & lt) | ((phong__ms_i4)mn & ~lt));
+            mn = phong__ms_min4(zz[g], mn);
         }
         if (mk == full) {
             memcpy(sd + i * ns, zz, ns * sizeof(float));
