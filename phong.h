@@ -4582,8 +4582,7 @@ typedef struct phong__ms_edge {
 
 /* A triangle being multisampled: its vertices top to bottom, the side of
  * the middle one, its edges (long, top -> mid, mid -> bot) walked together
- * from row ys, each sample's rows [ys, ye) split at ym, and each sample's
- * span on the current row. */
+ * from row ys, and each sample's rows [ys, ye) split at ym. */
 typedef struct phong__ms_tri {
     const phong__sv *top, *mid, *bot;
     int64_t side; /* > 0: the middle vertex is left of the long edge */
@@ -4591,8 +4590,6 @@ typedef struct phong__ms_tri {
     const signed char *pat;
     phong__ms_edge lng, sh[2];
     int ys[PHONG_MAX_SAMPLES], ym[PHONG_MAX_SAMPLES], ye[PHONG_MAX_SAMPLES];
-    int ys_lo, ys_hi, ym_lo, ym_hi, ye_lo, ye_hi; /* their ranges */
-    int xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
 } phong__ms_tri;
 
 /* Top, middle and bottom vertex, ties broken by x, as phong__raster does. */
@@ -4613,27 +4610,20 @@ static inline void phong__ms_sort(const phong__sv *const v[3], phong__ms_tri *m)
               (int64_t)(m->mid->x - m->top->x) * (m->bot->y - m->top->y);
 }
 
-/* Each sample's rows (first rows of its shifted vertices) and their
- * ranges; returns the rows some sample has, within the scissor, in *ys, *ye. */
+/* Each sample's rows (first rows of its shifted vertices); the rows some
+ * sample has, within the scissor, into *ys, *ye. */
 static inline void phong__ms_rows(const phong__ctx *c, phong__ms_tri *m, int *ys, int *ye) {
-    int k;
-    m->ys_lo = m->ym_lo = m->ye_lo = 1 << 30; /* past any row */
-    m->ys_hi = m->ym_hi = m->ye_hi = -(1 << 30);
+    int k, lo = c->y1, hi = c->y0;
     for (k = 0; k < m->n; k++) {
         const int64_t dy = 16 * (int64_t)m->pat[2 * k + 1];
         m->ys[k] = phong__first_row((int64_t)m->top->y - dy);
         m->ym[k] = phong__first_row((int64_t)m->mid->y - dy);
         m->ye[k] = phong__first_row((int64_t)m->bot->y - dy);
-#define PHONG__MS_RANGE(f)                                 \
-    m->f##_lo = m->f[k] < m->f##_lo ? m->f[k] : m->f##_lo; \
-    m->f##_hi = m->f[k] > m->f##_hi ? m->f[k] : m->f##_hi;
-        PHONG__MS_RANGE(ys)
-        PHONG__MS_RANGE(ym)
-        PHONG__MS_RANGE(ye)
-#undef PHONG__MS_RANGE
+        lo = m->ys[k] < lo ? m->ys[k] : lo;
+        hi = m->ye[k] > hi ? m->ye[k] : hi;
     }
-    *ys = m->ys_lo > c->y0 ? m->ys_lo : c->y0;
-    *ye = m->ye_hi < c->y1 ? m->ye_hi : c->y1;
+    *ys = lo > c->y0 ? lo : c->y0;
+    *ye = hi < c->y1 ? hi : c->y1;
 }
 
 /* The edge a -> b (a above b) at row y, to be walked `rows` rows, and each
@@ -4656,34 +4646,6 @@ static inline void phong__ms_edge_init(const phong__ms_tri *m, phong__ms_edge *m
 /* Sample k's first pixel on edge me's current row. */
 static inline int64_t phong__ms_edge_x(const phong__ms_edge *me, int k) {
     return me->e.q + me->c[k] + (me->e.r + me->r[k] > 0);
-}
-
-/* Each sample's span on row y into m->xa, m->xb (empty outside its rows),
- * the edges then one row on. */
-static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, int y) {
-    const int lft = m->side > 0;
-    int k;
-    if (y >= m->ys_hi && y < m->ye_lo && (y < m->ym_lo || y >= m->ym_hi)) {
-        /* every sample on this row, all on one short edge */
-        const phong__ms_edge *s = y < m->ym_lo ? &m->sh[0] : &m->sh[1];
-        const phong__ms_edge *l = lft ? s : &m->lng, *r = lft ? &m->lng : s;
-        for (k = 0; k < m->n; k++) {
-            m->xa[k] = phong__clampi(phong__ms_edge_x(l, k), c->x0, c->x1);
-            m->xb[k] = phong__clampi(phong__ms_edge_x(r, k), c->x0, c->x1);
-        }
-    } else
-        for (k = 0; k < m->n; k++) {
-            const phong__ms_edge *s = y < m->ym[k] ? &m->sh[0] : &m->sh[1];
-            const phong__ms_edge *l = lft ? s : &m->lng, *r = lft ? &m->lng : s;
-            m->xa[k] = m->xb[k] = 0;
-            if (y < m->ys[k] || y >= m->ye[k])
-                continue;
-            m->xa[k] = phong__clampi(phong__ms_edge_x(l, k), c->x0, c->x1);
-            m->xb[k] = phong__clampi(phong__ms_edge_x(r, k), c->x0, c->x1);
-        }
-    phong__edge_step(&m->lng.e);
-    phong__edge_step(&m->sh[0].e);
-    phong__edge_step(&m->sh[1].e);
 }
 
 #if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
@@ -5032,6 +4994,39 @@ PHONG__FN void phong__ms_run(phong__ctx *c, phong__ctx *vc, const phong__tri *tr
         phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 16);
 }
 
+/* Each sample's span on row y into R->xa, R->xb (empty outside its rows),
+ * R->in0, R->in1 the columns in all of them, h[0], h[1] the columns in any;
+ * the edges then one row on. */
+static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, phong__ms_row *R,
+                                      int y, int h[2]) {
+    const int lft = m->side > 0;
+    int k, h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
+    for (k = 0; k < m->n; k++) {
+        const phong__ms_edge *s = y < m->ym[k] ? &m->sh[0] : &m->sh[1];
+        const phong__ms_edge *l = lft ? s : &m->lng, *r = lft ? &m->lng : s;
+        int xa = 0, xb = 0;
+        if (y >= m->ys[k] && y < m->ye[k]) {
+            xa = phong__clampi(phong__ms_edge_x(l, k), c->x0, c->x1);
+            xb = phong__clampi(phong__ms_edge_x(r, k), c->x0, c->x1);
+        }
+        R->xa[k] = xa;
+        R->xb[k] = xb;
+        in0 = xa > in0 ? xa : in0;
+        in1 = xb < in1 ? xb : in1;
+        if (xa < xb) {
+            h0 = xa < h0 ? xa : h0;
+            h1 = xb > h1 ? xb : h1;
+        }
+    }
+    R->in0 = in0;
+    R->in1 = in1;
+    h[0] = h0;
+    h[1] = h1;
+    phong__edge_step(&m->lng.e);
+    phong__edge_step(&m->sh[0].e);
+    phong__edge_step(&m->sh[1].e);
+}
+
 /* What the depth tests read that holds for the whole triangle. */
 static inline void phong__ms_row_init(const phong__ctx *c, const phong__tri *tr,
                                       const phong__ms_tri *m, phong__ms_row *R) {
@@ -5053,21 +5048,12 @@ static inline void phong__ms_row_init(const phong__ctx *c, const phong__tri *tr,
     R->write = R->sd && c->depth_write;
 }
 
-/* The row's part: each sample's depth at the reference column and span,
- * and the columns [in0, in1) in every span. */
-static inline void phong__ms_row_set(const phong__tri *tr, const phong__ms_tri *m, phong__ms_row *R,
-                                     int y, int h0, int h1) {
+/* The row's part of the depth tests: each sample's depth at the reference column. */
+static inline void phong__ms_row_set(const phong__tri *tr, phong__ms_row *R, int y) {
     const float fy = (float)(y - tr->iy);
     int k;
-    R->in0 = h0;
-    R->in1 = h1;
-    for (k = 0; k < m->n; k++) {
+    for (k = 0; k < R->n; k++)
         R->zr[k] = tr->z0 + tr->dzdy * (fy + R->oy[k]);
-        R->xa[k] = m->xa[k];
-        R->xb[k] = m->xb[k];
-        R->in0 = m->xa[k] > R->in0 ? m->xa[k] : R->in0;
-        R->in1 = m->xb[k] < R->in1 ? m->xb[k] : R->in1;
-    }
 }
 
 /* phong__raster for a multisampled target: the same triangle, covered per
@@ -5081,7 +5067,7 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
     const phong__sv *vbp[3];
     phong_target view;
     phong__ctx vc;
-    int i, k, y, ys, ye, ready = 0;
+    int i, y, ys, ye, ready = 0;
     m.n = c->t->samples;
     m.pat = phong__ms_pattern(m.n);
     phong__ms_sort(v, &m);
@@ -5101,14 +5087,9 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
         v = vbp;
     }
     for (y = ys; y < ye; y++) {
-        int h0 = c->x1, h1 = c->x0, p0;
-        phong__ms_walk_row(c, &m, y);
-        for (k = 0; k < m.n; k++)
-            if (m.xa[k] < m.xb[k]) {
-                h0 = m.xa[k] < h0 ? m.xa[k] : h0;
-                h1 = m.xb[k] > h1 ? m.xb[k] : h1;
-            }
-        if (h0 >= h1)
+        int h[2], p0;
+        phong__ms_walk_row(c, &m, &R, y, h);
+        if (h[0] >= h[1])
             continue;
         if (!ready) {
             phong__setup_planes(c, v, area, na, &tr);
@@ -5125,10 +5106,10 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
             vc.t = &view;
             ready = 1;
         }
-        phong__ms_row_set(&tr, &m, &R, y, h0, h1);
-        for (p0 = h0; p0 < h1; p0 += PHONG__MS_RUN)
+        phong__ms_row_set(&tr, &R, y);
+        for (p0 = h[0]; p0 < h[1]; p0 += PHONG__MS_RUN)
             phong__ms_run(c, &vc, &tr, span, &R, y, p0,
-                          h1 - p0 < PHONG__MS_RUN ? h1 : p0 + PHONG__MS_RUN);
+                          h[1] - p0 < PHONG__MS_RUN ? h[1] : p0 + PHONG__MS_RUN);
     }
 }
 
