@@ -4930,6 +4930,25 @@ PHONG__ALWAYS_INLINE void phong__ms_tests(phong__ms_row *R, unsigned *mask, size
     phong__ms_pass(R, mask, row, p0, b, p1, ix, n, 0, tw, nfull, nzero, lo, hi);
 }
 
+/* Asks for the sample colours of pixels [a, b) of a row, for writing: the
+ * pixels not in every sample's span, which are mostly partly covered, so
+ * their colours (a cache line or three each, rarely touched) are wanted
+ * after the depth tests and the kernel; the misses overlap that work. */
+static inline void phong__ms_prefetch(const float *srgb, size_t row, int a, int b, size_t ns) {
+#if defined(__GNUC__) || defined(__clang__)
+    int x;
+    for (x = a; x < b; x++) {
+        const char *p = (const char *)(srgb + 3 * (row + (size_t)x) * ns);
+        size_t o;
+        for (o = 0; o < 12 * ns; o += 64) /* each line of the pixel's, the last one too */
+            __builtin_prefetch(p + o, 1);
+        __builtin_prefetch(p + 12 * ns - 1, 1);
+    }
+#else
+    (void)srgb, (void)row, (void)a, (void)b, (void)ns;
+#endif
+}
+
 /* phong__ms_run for n samples (a constant where inlined). */
 PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
                                           phong__span_fn span, phong__ms_row *R, int y, int p0,
@@ -4944,6 +4963,8 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const p
     int k, x;
     int nfull = 0, nzero = 0, lo = p1, hi = p0; /* [lo, hi): the pixels some, not all, passed */
     long written = 0;
+    phong__ms_prefetch(t->sample_rgb, row, p0, a, ns);
+    phong__ms_prefetch(t->sample_rgb, row, b, p1, ns);
     if (R->test && R->write) /* the common case, its tests folded away */
         phong__ms_tests(R, mask, row, p0, p1, a, b, tr->ix, n, 1, &nfull, &nzero, &lo, &hi);
     else
