@@ -4863,10 +4863,8 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pass_tw(phong__ms_row *R, unsigned *mask
         phong__ms_f4 zz[PHONG_MAX_SAMPLES / 4], mn = one;
         unsigned mk = 0u;
         for (g = 0; g < n / 4; g++) {
-            phong__ms_f4 dv;
-            if (state[i] == 0)
-                dv = (phong__ms_f4){depth[i], depth[i], depth[i], depth[i]};
-            else
+            phong__ms_f4 dv = {depth[i], depth[i], depth[i], depth[i]};
+            if (state[i] != 0)
                 memcpy(&dv, sd + i * ns + 4 * (size_t)g, 16);
             zz[g] = phong__ms_max4(phong__ms_min4(zr[g] + dzdx * fo[g], one), zero);
             fo[g] += 1.0f;
@@ -4930,6 +4928,54 @@ PHONG__ALWAYS_INLINE void phong__ms_tests(phong__ms_row *R, unsigned *mask, size
     phong__ms_pass(R, mask, row, p0, b, p1, ix, n, 0, tw, nfull, nzero, lo, hi);
 }
 
+#ifdef PHONG__MS_VEC
+/* The samples in mask mk of pixel i take its colour (its rgb, as the kernel
+ * left it), then the pixel is resolved: phong__resolve_pixel on n samples,
+ * lane for lane (the same pairwise sums in sample order), with the passing
+ * samples' colours from registers and the others' loaded once. Returns the
+ * samples written. */
+PHONG__ALWAYS_INLINE long phong__ms_finish(phong_target *t, size_t i, unsigned mk, int n) {
+    const size_t ns = (size_t)n;
+    const float inv = 1.0f / (float)n; /* exact */
+    float *const p = t->sample_rgb + 3 * i * ns, *const rgb = t->rgb + 3 * i;
+    const phong__ms_f4 col = {rgb[0], rgb[1], rgb[2], 0.0f};
+    phong__ms_f4 v[PHONG_MAX_SAMPLES];
+    long w = 0;
+    int k, h;
+    for (k = 0; k < n; k++)
+        if (mk >> k & 1u) {
+            memcpy(p + 3 * k, &col, 3 * sizeof(float));
+            v[k] = col;
+            w++;
+        } else {
+            const phong__ms_f4 o = {p[3 * k], p[3 * k + 1], p[3 * k + 2], 0.0f};
+            v[k] = o;
+        }
+    for (h = n / 2; h > 0; h /= 2)
+        for (k = 0; k < h; k++)
+            v[k] = v[2 * k] + v[2 * k + 1];
+    v[0] *= inv;
+    rgb[0] = v[0][0];
+    rgb[1] = v[0][1];
+    rgb[2] = v[0][2];
+    if (t->rgba8) {
+        unsigned char *o = t->rgba8 + 4 * i;
+        o[0] = phong__to8(v[0][0], t->srgb);
+        o[1] = phong__to8(v[0][1], t->srgb);
+        o[2] = phong__to8(v[0][2], t->srgb);
+        o[3] = 255;
+    }
+    if (t->sample_depth) {
+        const float *sd = t->sample_depth + i * ns;
+        float z = sd[0];
+        for (k = 1; k < n; k++)
+            z = sd[k] < z ? sd[k] : z;
+        t->depth[i] = z;
+    }
+    return w;
+}
+#endif
+
 /* Asks for the sample colours of pixels [a, b) of a row, for writing: the
  * pixels not in every sample's span, which are mostly partly covered, so
  * their colours (a cache line or three each, rarely touched) are wanted
@@ -4987,6 +5033,10 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const p
         const float *col = t->rgb + 3 * (row + (size_t)x);
         if (mk == full || mk == 0u)
             continue;
+#ifdef PHONG__MS_VEC
+        (void)col, (void)k;
+        written += phong__ms_finish(t, row + (size_t)x, mk, n);
+#else
         for (k = 0; k < n; k++)
             if (mk >> k & 1u) {
                 memcpy(t->sample_rgb + 3 * ((row + (size_t)x) * ns + (size_t)k), col,
@@ -4996,6 +5046,7 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const p
         /* resolved now, while its samples are in cache */
         phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb,
                              row + (size_t)x, ns);
+#endif
     }
     c->pixels += written;
 }
