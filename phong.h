@@ -4960,9 +4960,18 @@ PHONG__ALWAYS_INLINE long phong__ms_finish(phong_target *t, size_t i, unsigned m
     rgb[2] = v[0][2];
     if (t->rgba8) {
         unsigned char *o = t->rgba8 + 4 * i;
-        o[0] = phong__to8(v[0][0], t->srgb);
-        o[1] = phong__to8(v[0][1], t->srgb);
-        o[2] = phong__to8(v[0][2], t->srgb);
+        if (!t->srgb) { /* phong__to8's clamp as max then min (NaN to 0), its rounding */
+            const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
+            const phong__ms_i4 q = __builtin_convertvector(
+                phong__ms_min4(phong__ms_max4(v[0], zero), one) * 255.0f + 0.5f, phong__ms_i4);
+            o[0] = (unsigned char)q[0];
+            o[1] = (unsigned char)q[1];
+            o[2] = (unsigned char)q[2];
+        } else {
+            o[0] = phong__to8(v[0][0], 1);
+            o[1] = phong__to8(v[0][1], 1);
+            o[2] = phong__to8(v[0][2], 1);
+        }
         o[3] = 255;
     }
     if (t->sample_depth) {
