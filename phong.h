@@ -4560,12 +4560,13 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
  * A sample at offset (dx, dy) from its pixel centre is covered exactly when
  * the triangle moved by (-dx, -dy) covers the centre. Offsets are multiples
  * of 1/16 pixel, so that move is an exact shift of the snapped vertices by
- * 16 units a step, and each sample's spans come from the same exact edge
- * walk as the pixels' (phong__edge_*): the top-left rule and watertightness
- * hold per sample. Per row, every sample's span is depth tested at the
- * sample; the span kernel shades the pixels some sample passed, at their
- * centres, into a one-row scratch target; each passing sample takes its
- * pixel's colour. A target of one sample never comes here. */
+ * 16 units a step, and each sample's spans are the same exact edge walk
+ * as the pixels' (phong__edge_*) on the shifted edges, all samples' taken
+ * from one walk (phong__ms_edge): the top-left rule and watertightness hold
+ * per sample. Per row, every sample's span is depth tested at the sample;
+ * the span kernel shades the pixels some sample passed, at their centres,
+ * in place (rgb and rgba8, no depth); each passing sample takes its pixel's
+ * colour. A target of one sample never comes here. */
 
 #define PHONG__MS_RUN   256 /* pixels depth tested, then shaded, together */
 #define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
