@@ -5485,32 +5485,37 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
  * A sample at offset (dx, dy) from its pixel centre is covered exactly when
  * the triangle moved by (-dx, -dy) covers the centre. Offsets are multiples
  * of 1/16 pixel, so that move is an exact shift of the snapped vertices by
- * 16 units a step, and each sample's spans come from the same exact edge
- * walk as the pixels' (phong__edge_*): the top-left rule and watertightness
- * hold per sample. Per row, every sample's span is depth tested at the
- * sample; the span kernel shades the pixels some sample passed, at their
- * centres, into a one-row scratch target; each passing sample takes its
- * pixel's colour. A target of one sample never comes here. */
+ * 16 units a step, and each sample's spans are the same exact edge walk
+ * as the pixels' (phong__edge_*) on the shifted edges, all samples' taken
+ * from one walk (phong__ms_edge): the top-left rule and watertightness hold
+ * per sample. Per row, every sample's span is depth tested at the sample;
+ * the span kernel shades the pixels some sample passed, at their centres,
+ * in place (rgb and rgba8, no depth); each passing sample takes its pixel's
+ * colour. A target of one sample never comes here. */
 
 #define PHONG__MS_RUN   256 /* pixels depth tested, then shaded, together */
 #define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
 
-/* One sample's walk over a triangle: rows [ys, ye), from ym below the middle vertex. */
-typedef struct phong__ms_walk {
-    phong__edge lng, sh;
-    int ys, ym, ye;
-    int32_t dx, dy; /* the vertices' shift, 1/256 pixel */
-} phong__ms_walk;
+/* One edge of a triangle for every sample: sample k's shifted edge has
+ * A + c_k where the edge has A (phong__edge_init's numerator; c_k = dy DX -
+ * dx DY for the shift (dx, dy) and the edge's (DX, DY)), so with c_k = C_k B
+ * + R_k, R_k in [0, B), and A = q B + r, r in (-B, 0], the sample's first
+ * pixel is q + C_k + (r + R_k > 0): exact, one walk for all the samples. */
+typedef struct phong__ms_edge {
+    phong__edge e;
+    int64_t c[PHONG_MAX_SAMPLES], r[PHONG_MAX_SAMPLES];
+} phong__ms_edge;
 
 /* A triangle being multisampled: its vertices top to bottom, the side of
- * the middle one, each sample's walk and its span on the current row. */
+ * the middle one, its edges (long, top -> mid, mid -> bot) walked together
+ * from row ys, and each sample's rows [ys, ye) split at ym. */
 typedef struct phong__ms_tri {
     const phong__sv *top, *mid, *bot;
     int64_t side; /* > 0: the middle vertex is left of the long edge */
     int n;        /* samples */
     const signed char *pat;
-    phong__ms_walk w[PHONG_MAX_SAMPLES];
-    int xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
+    phong__ms_edge lng, sh[2];
+    int ys[PHONG_MAX_SAMPLES], ym[PHONG_MAX_SAMPLES], ye[PHONG_MAX_SAMPLES];
 } phong__ms_tri;
 
 /* Top, middle and bottom vertex, ties broken by x, as phong__raster does. */
@@ -5531,45 +5536,43 @@ static inline void phong__ms_sort(const phong__sv *const v[3], phong__ms_tri *m)
               (int64_t)(m->mid->x - m->top->x) * (m->bot->y - m->top->y);
 }
 
-/* Sample k's rows, within the scissor. */
-static inline void phong__ms_walk_init(const phong__ctx *c, phong__ms_tri *m, int k) {
-    phong__ms_walk *w = &m->w[k];
-    w->dx = 16 * (int32_t)m->pat[2 * k];
-    w->dy = 16 * (int32_t)m->pat[2 * k + 1];
-    w->ys = phong__first_row((int64_t)m->top->y - w->dy);
-    w->ym = phong__first_row((int64_t)m->mid->y - w->dy);
-    w->ye = phong__first_row((int64_t)m->bot->y - w->dy);
-    w->ys = w->ys > c->y0 ? w->ys : c->y0;
-    w->ye = w->ye < c->y1 ? w->ye : c->y1;
+/* Each sample's rows (first rows of its shifted vertices); the rows some
+ * sample has, within the scissor, into *ys, *ye. */
+static inline void phong__ms_rows(const phong__ctx *c, phong__ms_tri *m, int *ys, int *ye) {
+    int k, lo = c->y1, hi = c->y0;
+    for (k = 0; k < m->n; k++) {
+        const int64_t dy = 16 * (int64_t)m->pat[2 * k + 1];
+        m->ys[k] = phong__first_row((int64_t)m->top->y - dy);
+        m->ym[k] = phong__first_row((int64_t)m->mid->y - dy);
+        m->ye[k] = phong__first_row((int64_t)m->bot->y - dy);
+        lo = m->ys[k] < lo ? m->ys[k] : lo;
+        hi = m->ye[k] > hi ? m->ye[k] : hi;
+    }
+    *ys = lo > c->y0 ? lo : c->y0;
+    *ye = hi < c->y1 ? hi : c->y1;
 }
 
-/* Sample k's span on row y into m->xa[k], m->xb[k] (empty outside its
- * rows), its edges then one row on: phong__raster's walk on the shifted
- * vertices, the edges started where it starts them. */
-static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, int k, int y) {
-    phong__ms_walk *w = &m->w[k];
-    const int64_t dx = w->dx, dy = w->dy;
-    phong__edge *left, *right;
-    m->xa[k] = m->xb[k] = 0;
-    if (y < w->ys || y >= w->ye)
+/* The edge a -> b (a above b) at row y, to be walked `rows` rows, and each
+ * sample's C_k, R_k. An edge with no rows (a and b on one row) stays zero:
+ * no sample's row takes it, and its steps change nothing. */
+static inline void phong__ms_edge_init(const phong__ms_tri *m, phong__ms_edge *me,
+                                       const phong__sv *a, const phong__sv *b, int y, int rows) {
+    const int64_t ex = (int64_t)b->x - a->x, ey = (int64_t)b->y - a->y;
+    int k;
+    memset(me, 0, sizeof *me);
+    if (ey <= 0)
         return;
-    if (y == w->ys)
-        phong__edge_init(&w->lng, m->top->x - dx, m->top->y - dy, m->bot->x - dx, m->bot->y - dy, y,
-                         w->ye - y);
-    if (y == w->ys && y < w->ym)
-        phong__edge_init(&w->sh, m->top->x - dx, m->top->y - dy, m->mid->x - dx, m->mid->y - dy, y,
-                         (w->ym < w->ye ? w->ym : w->ye) - y);
-    else if (y == (w->ym > w->ys ? w->ym : w->ys))
-        phong__edge_init(&w->sh, m->mid->x - dx, m->mid->y - dy, m->bot->x - dx, m->bot->y - dy, y,
-                         w->ye - y);
-    left = m->side > 0 ? &w->sh : &w->lng;
-    right = m->side > 0 ? &w->lng : &w->sh;
-    m->xa[k] = phong__clampi(left->q, c->x0, c->x1);
-    m->xb[k] = phong__clampi(right->q, c->x0, c->x1);
-    phong__edge_step(left);
-    phong__edge_step(right);
+    phong__edge_init(&me->e, a->x, a->y, b->x, b->y, y, rows);
+    for (k = 0; k < m->n; k++) {
+        const int64_t dx = 16 * (int64_t)m->pat[2 * k], dy = 16 * (int64_t)m->pat[2 * k + 1];
+        phong__floordiv(dy * ex - dx * ey, me->e.b, &me->c[k], &me->r[k]);
+    }
 }
 
+/* Sample k's first pixel on edge me's current row. */
+static inline int64_t phong__ms_edge_x(const phong__ms_edge *me, int k) {
+    return me->e.q + me->c[k] + (me->e.r + me->r[k] > 0);
+}
 
 #if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
 #define PHONG__MS_VEC 1 /* four samples at a time in vector extensions */
@@ -5588,16 +5591,38 @@ static inline unsigned phong__ms_bits(phong__ms_i4 m) {
 #endif
 }
 
+
+/* a < b ? a : b and a > b ? a : b, lane by lane (SSE's min and max are
+ * exactly these, NaN and signed zeros included). */
+static inline phong__ms_f4 phong__ms_min4(phong__ms_f4 a, phong__ms_f4 b) {
+#if defined(__SSE__)
+    return (phong__ms_f4)_mm_min_ps((__m128)a, (__m128)b);
+#else
+    const phong__ms_i4 lt = a < b;
+    return (phong__ms_f4)(((phong__ms_i4)a & lt) | ((phong__ms_i4)b & ~lt));
+#endif
+}
+
+static inline phong__ms_f4 phong__ms_max4(phong__ms_f4 a, phong__ms_f4 b) {
+#if defined(__SSE__)
+    return (phong__ms_f4)_mm_max_ps((__m128)a, (__m128)b);
+#else
+    const phong__ms_i4 gt = a > b;
+    return (phong__ms_f4)(((phong__ms_i4)a & gt) | ((phong__ms_i4)b & ~gt));
+#endif
+}
+
 #endif
 
 /* What the depth test of one row's samples reads: per sample its depth at
  * the reference pixel's column (zr) and x offset (ox), and its span; the
  * target's buffers, in locals (byte stores could alias *t). */
 typedef struct phong__ms_row {
-    float zr[PHONG_MAX_SAMPLES], ox[PHONG_MAX_SAMPLES];
+    float zr[PHONG_MAX_SAMPLES], ox[PHONG_MAX_SAMPLES], oy[PHONG_MAX_SAMPLES];
     int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
+    int in0, in1; /* the columns in every sample's span */
     float dzdx;
-    int test, write;
+    int n, test, write;
     float *sd, *srgb, *depth;
     const float *rgb;
     unsigned char *state;
@@ -5621,15 +5646,12 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float
     phong__ms_f4 mn = one;
     for (k = 0; k < n; k += 4) {
         phong__ms_f4 zr, ox, zz, o, dv = {d[0], d[0], d[0], d[0]};
-        phong__ms_i4 xa, xb, lt, pass;
+        phong__ms_i4 xa, xb, pass;
         memcpy(&zr, R->zr + k, 16);
         memcpy(&ox, R->ox + k, 16);
         if (dstep)
             memcpy(&dv, d + k, 16);
-        zz = zr + R->dzdx * (fx + ox);
-        lt = zz < one;
-        zz = (phong__ms_f4)(((phong__ms_i4)zz & lt) | ((phong__ms_i4)one & ~lt));
-        zz = (phong__ms_f4)((phong__ms_i4)zz & (zz > zero));
+        zz = phong__ms_max4(phong__ms_min4(zr + R->dzdx * (fx + ox), one), zero);
         pass = tw || R->test ? (phong__ms_i4)(zz < dv) : all;
         if (!allcov) {
             memcpy(&xa, R->xa + k, 16);
@@ -5639,8 +5661,7 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float
         o = tw || R->write ? (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass))
                            : dv;
         memcpy(out + k, &o, 16);
-        lt = o < mn;
-        mn = (phong__ms_f4)(((phong__ms_i4)o & lt) | ((phong__ms_i4)mn & ~lt));
+        mn = phong__ms_min4(o, mn);
         mk |= phong__ms_bits(pass) << k;
     }
 #if defined(__SSE__)
@@ -5680,18 +5701,19 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x,
                                               int allcov, int tw) {
     const size_t ns = (size_t)n;
     const unsigned full = (1u << n) - 1u, st = R->state[i];
-    float *out = R->sd ? R->sd + i * ns : R->none, zmin, z0[PHONG_MAX_SAMPLES];
+    const int sd = tw || R->sd; /* the test implies sample depths */
+    float *out = sd ? R->sd + i * ns : R->none, zmin, z0[PHONG_MAX_SAMPLES];
     unsigned mk;
     int k;
     if (st == 0) { /* its sample depths are written only when some sample passes */
-        mk = phong__ms_test(R, R->sd ? R->depth + i : R->none, 0, z0, fx, x, n, allcov, tw, &zmin);
+        mk = phong__ms_test(R, sd ? R->depth + i : R->none, 0, z0, fx, x, n, allcov, tw, &zmin);
         if (mk)
             memcpy(out, z0, ns * sizeof(float));
     } else
         mk = phong__ms_test(R, out, 1, out, fx, x, n, allcov, tw, &zmin);
     if (mk == full) {
         R->state[i] = 2;
-        if (R->sd)
+        if (sd)
             R->depth[i] = zmin;
     } else if (mk) {
         if (st == 0 || st == 2) /* the others take the pixel's colour after the kernel */
@@ -5703,19 +5725,16 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x,
     return mk;
 }
 
-/* The depth tests of pixels [p0, p1) of a row into mask, counting those
- * all samples passed and none did, and the range of the others; tw: the
- * depth test and write are on. */
+/* The depth tests of pixels [a, b) of a row (allcov: in every sample's
+ * span) into mask, counting those all samples passed and none did, and the
+ * range of the others; tw: the depth test and write are on. */
 PHONG__ALWAYS_INLINE void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_t row, int p0,
-                                         int p1, int in0, int in1, int ix, int n, int tw,
+                                         int a, int b, int ix, int n, int allcov, int tw,
                                          int *nfull, int *nzero, int *lo, int *hi) {
     const unsigned full = (1u << n) - 1u;
     int x;
-    for (x = p0; x < p1; x++) {
-        const size_t i = row + (size_t)x;
-        const unsigned mk = x >= in0 && x < in1
-                                ? phong__ms_pixel(R, i, x, (float)(x - ix), n, 1, tw)
-                                : phong__ms_pixel(R, i, x, (float)(x - ix), n, 0, tw);
+    for (x = a; x < b; x++) {
+        const unsigned mk = phong__ms_pixel(R, row + (size_t)x, x, (float)(x - ix), n, allcov, tw);
         mask[x - p0] = mk;
         *nfull += mk == full;
         *nzero += mk == 0u;
@@ -5726,66 +5745,233 @@ PHONG__ALWAYS_INLINE void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_
     }
 }
 
+#ifdef PHONG__MS_VEC
+/* The least lane. */
+static inline float phong__ms_hmin(phong__ms_f4 v) {
+#if defined(__SSE__)
+    __m128 a = (__m128)v;
+    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
+    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
+    return _mm_cvtss_f32(a);
+#else
+    v[0] = v[1] < v[0] ? v[1] : v[0];
+    v[2] = v[3] < v[2] ? v[3] : v[2];
+    return v[2] < v[0] ? v[2] : v[0];
+#endif
+}
+
+/* phong__ms_pixel with test and write over pixels [a, b) in every sample's
+ * span, the pixels all of whose samples pass (nearly all) done here with
+ * everything in registers (a byte store could alias the row's fields), the
+ * others by phong__ms_pixel. The depths are its, lane for lane; their
+ * minimum too (no NaN, no -0 after the clamp: min is exact in any order).
+ * Returns the bits of the masks that were not full, or-ed. */
+PHONG__ALWAYS_INLINE unsigned phong__ms_pass_tw(phong__ms_row *R, unsigned *mask, size_t row,
+                                                int p0, int a, int b, int ix, int n) {
+    const unsigned full = (1u << n) - 1u;
+    const size_t ns = (size_t)n;
+    const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
+    phong__ms_f4 zr[PHONG_MAX_SAMPLES / 4], ox[PHONG_MAX_SAMPLES / 4], fo[PHONG_MAX_SAMPLES / 4];
+    unsigned char *const state = R->state;
+    float *const sd = R->sd, *const depth = R->depth;
+    const float dzdx = R->dzdx;
+    unsigned bad = 0u;
+    int g, x;
+    float fx = (float)(a - ix);
+    for (g = 0; g < n / 4; g++) {
+        memcpy(&zr[g], R->zr + 4 * g, 16);
+        memcpy(&ox[g], R->ox + 4 * g, 16);
+        fo[g] = fx + ox[g];
+    }
+    /* fx + ox stepped by 1: exact, as each is a multiple of 1/16 under 2^17 */
+    for (x = a; x < b; x++, fx += 1.0f) {
+        const size_t i = row + (size_t)x;
+        phong__ms_f4 zz[PHONG_MAX_SAMPLES / 4], mn = one;
+        unsigned mk = 0u;
+        for (g = 0; g < n / 4; g++) {
+            phong__ms_f4 dv = {depth[i], depth[i], depth[i], depth[i]};
+            if (state[i] != 0)
+                memcpy(&dv, sd + i * ns + 4 * (size_t)g, 16);
+            zz[g] = phong__ms_max4(phong__ms_min4(zr[g] + dzdx * fo[g], one), zero);
+            fo[g] += 1.0f;
+            mk |= phong__ms_bits((phong__ms_i4)(zz[g] < dv)) << 4 * g;
+            mn = phong__ms_min4(zz[g], mn);
+        }
+        if (mk == full) {
+            memcpy(sd + i * ns, zz, ns * sizeof(float));
+            state[i] = 2;
+            depth[i] = phong__ms_hmin(mn);
+        } else {
+            mk = phong__ms_pixel(R, i, x, fx, n, 1, 1);
+            bad |= mk ^ full;
+        }
+        mask[x - p0] = mk;
+    }
+    return bad;
+}
+#endif
+
+/* phong__ms_pass over the pixels [a, b) that every sample's span holds, the
+ * counts left to a second look at the mask when some pixel was not wholly
+ * passed (rare inside a span: a nearer surface already there). */
+PHONG__ALWAYS_INLINE void phong__ms_pass_in(phong__ms_row *R, unsigned *mask, size_t row, int p0,
+                                            int a, int b, int ix, int n, int tw, int *nfull,
+                                            int *nzero, int *lo, int *hi) {
+    const unsigned full = (1u << n) - 1u;
+    unsigned bad = 0u;
+    int x;
+#ifdef PHONG__MS_VEC
+    if (tw)
+        bad = phong__ms_pass_tw(R, mask, row, p0, a, b, ix, n);
+    else
+#endif
+        for (x = a; x < b; x++) {
+            const unsigned mk = phong__ms_pixel(R, row + (size_t)x, x, (float)(x - ix), n, 1, tw);
+            mask[x - p0] = mk;
+            bad |= mk ^ full;
+        }
+    if (!bad) {
+        *nfull += b - a;
+        return;
+    }
+    for (x = a; x < b; x++) {
+        const unsigned mk = mask[x - p0];
+        *nfull += mk == full;
+        *nzero += mk == 0u;
+        if (mk != full && mk) {
+            *lo = x < *lo ? x : *lo;
+            *hi = x + 1;
+        }
+    }
+}
+
+/* The depth tests of pixels [p0, p1), [a, b) of them in every sample's span. */
+PHONG__ALWAYS_INLINE void phong__ms_tests(phong__ms_row *R, unsigned *mask, size_t row, int p0,
+                                          int p1, int a, int b, int ix, int n, int tw, int *nfull,
+                                          int *nzero, int *lo, int *hi) {
+    phong__ms_pass(R, mask, row, p0, p0, a, ix, n, 0, tw, nfull, nzero, lo, hi);
+    phong__ms_pass_in(R, mask, row, p0, a, b, ix, n, tw, nfull, nzero, lo, hi);
+    phong__ms_pass(R, mask, row, p0, b, p1, ix, n, 0, tw, nfull, nzero, lo, hi);
+}
+
+#ifdef PHONG__MS_VEC
+/* The samples in mask mk of pixel i take its colour (its rgb, as the kernel
+ * left it), then the pixel is resolved: phong__resolve_pixel on n samples,
+ * lane for lane (the same pairwise sums in sample order), with the passing
+ * samples' colours from registers and the others' loaded once. Returns the
+ * samples written. */
+PHONG__ALWAYS_INLINE long phong__ms_finish(phong_target *t, size_t i, unsigned mk, int n) {
+    const size_t ns = (size_t)n;
+    const float inv = 1.0f / (float)n; /* exact */
+    float *const p = t->sample_rgb + 3 * i * ns, *const rgb = t->rgb + 3 * i;
+    const phong__ms_f4 col = {rgb[0], rgb[1], rgb[2], 0.0f};
+    phong__ms_f4 v[PHONG_MAX_SAMPLES];
+    long w = 0;
+    int k, h;
+    for (k = 0; k < n; k++)
+        if (mk >> k & 1u) {
+            memcpy(p + 3 * k, &col, 3 * sizeof(float));
+            v[k] = col;
+            w++;
+        } else {
+            const phong__ms_f4 o = {p[3 * k], p[3 * k + 1], p[3 * k + 2], 0.0f};
+            v[k] = o;
+        }
+    for (h = n / 2; h > 0; h /= 2)
+        for (k = 0; k < h; k++)
+            v[k] = v[2 * k] + v[2 * k + 1];
+    v[0] *= inv;
+    rgb[0] = v[0][0];
+    rgb[1] = v[0][1];
+    rgb[2] = v[0][2];
+    if (t->rgba8) {
+        unsigned char *o = t->rgba8 + 4 * i;
+        if (!t->srgb) { /* phong__to8's clamp as max then min (NaN to 0), its rounding */
+            const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
+            const phong__ms_i4 q = __builtin_convertvector(
+                phong__ms_min4(phong__ms_max4(v[0], zero), one) * 255.0f + 0.5f, phong__ms_i4);
+            o[0] = (unsigned char)q[0];
+            o[1] = (unsigned char)q[1];
+            o[2] = (unsigned char)q[2];
+        } else {
+            o[0] = phong__to8(v[0][0], 1);
+            o[1] = phong__to8(v[0][1], 1);
+            o[2] = phong__to8(v[0][2], 1);
+        }
+        o[3] = 255;
+    }
+    if (t->sample_depth) {
+        const float *sd = t->sample_depth + i * ns;
+        float z = sd[0];
+        for (k = 1; k < n; k++)
+            z = sd[k] < z ? sd[k] : z;
+        t->depth[i] = z;
+    }
+    return w;
+}
+#endif
+
+/* Asks for the sample colours of pixels [a, b) of a row, for writing: the
+ * pixels not in every sample's span, which are mostly partly covered, so
+ * their colours (a cache line or three each, rarely touched) are wanted
+ * after the depth tests and the kernel; the misses overlap that work. */
+static inline void phong__ms_prefetch(const float *srgb, size_t row, int a, int b, size_t ns) {
+#if defined(__GNUC__) || defined(__clang__)
+    int x;
+    for (x = a; x < b; x++) {
+        const char *p = (const char *)(srgb + 3 * (row + (size_t)x) * ns);
+        size_t o;
+        for (o = 0; o < 12 * ns; o += 64) /* each line of the pixel's, the last one too */
+            __builtin_prefetch(p + o, 1);
+        __builtin_prefetch(p + 12 * ns - 1, 1);
+    }
+#else
+    (void)srgb, (void)row, (void)a, (void)b, (void)ns;
+#endif
+}
+
 /* phong__ms_run for n samples (a constant where inlined). */
-PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
-                                          const phong__ms_tri *m, int y, int p0, int p1, int n) {
+PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
+                                          phong__span_fn span, phong__ms_row *R, int y, int p0,
+                                          int p1, int n) {
     unsigned mask[PHONG__MS_RUN];
-    phong_target *t = c->t, view;
-    phong__ms_row R;
-    phong__ctx vc;
+    phong_target *t = c->t;
     const size_t ns = (size_t)n, row = (size_t)y * (size_t)t->width;
     const unsigned full = (1u << n) - 1u;
-    const float fy = (float)(y - tr->iy);
-    int k, x, in0 = p0, in1 = p1;               /* [in0, in1): in every sample's span */
+    /* [a, b): in every sample's span */
+    const int a = R->in0 < p0 ? p0 : R->in0 > p1 ? p1 : R->in0;
+    const int b = R->in1 < a ? a : R->in1 > p1 ? p1 : R->in1;
+    int k, x;
     int nfull = 0, nzero = 0, lo = p1, hi = p0; /* [lo, hi): the pixels some, not all, passed */
     long written = 0;
-    for (k = 0; k < n; k++) {
-        R.ox[k] = (float)m->pat[2 * k] / 16.0f;
-        R.zr[k] = tr->z0 + tr->dzdy * (fy + (float)m->pat[2 * k + 1] / 16.0f);
-        R.xa[k] = m->xa[k];
-        R.xb[k] = m->xb[k];
-        R.none[k] = 1.0f;
-        in0 = m->xa[k] > in0 ? m->xa[k] : in0;
-        in1 = m->xb[k] < in1 ? m->xb[k] : in1;
-    }
-    R.dzdx = tr->dzdx;
-    R.sd = t->sample_depth;
-    R.srgb = t->sample_rgb;
-    R.depth = t->depth;
-    R.rgb = t->rgb;
-    R.state = t->sample_state;
-    R.test = R.sd && c->depth_test;
-    R.write = R.sd && c->depth_write;
-    if (R.test && R.write) /* the common case, its tests folded away */
-        phong__ms_pass(&R, mask, row, p0, p1, in0, in1, tr->ix, n, 1, &nfull, &nzero, &lo, &hi);
+    phong__ms_prefetch(t->sample_rgb, row, p0, a, ns);
+    phong__ms_prefetch(t->sample_rgb, row, b, p1, ns);
+    if (R->test && R->write) /* the common case, its tests folded away */
+        phong__ms_tests(R, mask, row, p0, p1, a, b, tr->ix, n, 1, &nfull, &nzero, &lo, &hi);
     else
-        phong__ms_pass(&R, mask, row, p0, p1, in0, in1, tr->ix, n, 0, &nfull, &nzero, &lo, &hi);
+        phong__ms_tests(R, mask, row, p0, p1, a, b, tr->ix, n, 0, &nfull, &nzero, &lo, &hi);
     /* the kernel shades the runs of pixels some sample passed, in place: rgb
      * and rgba8, no depth (the samples have theirs) */
-    memset(&view, 0, sizeof view);
-    view.width = t->width;
-    view.height = t->height;
-    view.rgb = t->rgb;
-    view.rgba8 = t->rgba8;
-    view.srgb = t->srgb;
-    vc = *c;
-    vc.t = &view;
     for (x = p0; nzero > 0 && x < p1;) {
         int x1 = x;
         while (x1 < p1 && mask[x1 - p0])
             x1++;
         if (x1 > x)
-            span(&vc, tr, y, x, x1);
+            span(vc, tr, y, x, x1);
         x = x1 + 1;
     }
     if (nzero == 0) /* the common case: one run */
-        span(&vc, tr, y, p0, p1);
+        span(vc, tr, y, p0, p1);
     written = (long)nfull * n;
     for (x = lo; x < hi; x++) { /* where some, not all, passed */
         const unsigned mk = mask[x - p0];
         const float *col = t->rgb + 3 * (row + (size_t)x);
         if (mk == full || mk == 0u)
             continue;
+#ifdef PHONG__MS_VEC
+        (void)col, (void)k;
+        written += phong__ms_finish(t, row + (size_t)x, mk, n);
+#else
         for (k = 0; k < n; k++)
             if (mk >> k & 1u) {
                 memcpy(t->sample_rgb + 3 * ((row + (size_t)x) * ns + (size_t)k), col,
@@ -5795,6 +5981,7 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, p
         /* resolved now, while its samples are in cache */
         phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb,
                              row + (size_t)x, ns);
+#endif
     }
     c->pixels += written;
 }
@@ -5802,15 +5989,78 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, const phong__tri *tr, p
 /* The pixels [p0, p1) of row y: each sample's depth test (its depth written
  * then) and the pixels' new states, the span kernel on the pixels some
  * sample passed, in place (the planes at the pixel centres, as without
- * samples), then that colour into the samples that passed where not all did. */
-PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__span_fn span,
-                             const phong__ms_tri *m, int y, int p0, int p1) {
-    if (m->n == 4) /* the count a constant in each */
-        phong__ms_run_n(c, tr, span, m, y, p0, p1, 4);
-    else if (m->n == 8)
-        phong__ms_run_n(c, tr, span, m, y, p0, p1, 8);
+ * samples; vc draws into rgb and rgba8 only), then that colour into the
+ * samples that passed where not all did. */
+PHONG__FN void phong__ms_run(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
+                             phong__span_fn span, phong__ms_row *R, int y, int p0, int p1) {
+    if (R->n == 4) /* the count a constant in each */
+        phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 4);
+    else if (R->n == 8)
+        phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 8);
     else
-        phong__ms_run_n(c, tr, span, m, y, p0, p1, 16);
+        phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 16);
+}
+
+/* Each sample's span on row y into R->xa, R->xb (empty outside its rows),
+ * R->in0, R->in1 the columns in all of them, h[0], h[1] the columns in any;
+ * the edges then one row on. */
+static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, phong__ms_row *R,
+                                      int y, int h[2]) {
+    const int lft = m->side > 0;
+    int k, h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
+    for (k = 0; k < m->n; k++) {
+        const phong__ms_edge *s = y < m->ym[k] ? &m->sh[0] : &m->sh[1];
+        const phong__ms_edge *l = lft ? s : &m->lng, *r = lft ? &m->lng : s;
+        int xa = 0, xb = 0;
+        if (y >= m->ys[k] && y < m->ye[k]) {
+            xa = phong__clampi(phong__ms_edge_x(l, k), c->x0, c->x1);
+            xb = phong__clampi(phong__ms_edge_x(r, k), c->x0, c->x1);
+        }
+        R->xa[k] = xa;
+        R->xb[k] = xb;
+        in0 = xa > in0 ? xa : in0;
+        in1 = xb < in1 ? xb : in1;
+        if (xa < xb) {
+            h0 = xa < h0 ? xa : h0;
+            h1 = xb > h1 ? xb : h1;
+        }
+    }
+    R->in0 = in0;
+    R->in1 = in1;
+    h[0] = h0;
+    h[1] = h1;
+    phong__edge_step(&m->lng.e);
+    phong__edge_step(&m->sh[0].e);
+    phong__edge_step(&m->sh[1].e);
+}
+
+/* What the depth tests read that holds for the whole triangle. */
+static inline void phong__ms_row_init(const phong__ctx *c, const phong__tri *tr,
+                                      const phong__ms_tri *m, phong__ms_row *R) {
+    phong_target *t = c->t;
+    int k;
+    R->n = m->n;
+    for (k = 0; k < m->n; k++) {
+        R->ox[k] = (float)m->pat[2 * k] / 16.0f;
+        R->oy[k] = (float)m->pat[2 * k + 1] / 16.0f;
+        R->none[k] = 1.0f;
+    }
+    R->dzdx = tr->dzdx;
+    R->sd = t->sample_depth;
+    R->srgb = t->sample_rgb;
+    R->depth = t->depth;
+    R->rgb = t->rgb;
+    R->state = t->sample_state;
+    R->test = R->sd && c->depth_test;
+    R->write = R->sd && c->depth_write;
+}
+
+/* The row's part of the depth tests: each sample's depth at the reference column. */
+static inline void phong__ms_row_set(const phong__tri *tr, phong__ms_row *R, int y) {
+    const float fy = (float)(y - tr->iy);
+    int k;
+    for (k = 0; k < R->n; k++)
+        R->zr[k] = tr->z0 + tr->dzdy * (fy + R->oy[k]);
 }
 
 /* phong__raster for a multisampled target: the same triangle, covered per
@@ -5818,22 +6068,22 @@ PHONG__FN void phong__ms_run(phong__ctx *c, const phong__tri *tr, phong__span_fn
 static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
                                     phong__span_fn span, const phong__vx *const *facet) {
     phong__ms_tri m;
+    phong__ms_row R;
     phong__tri tr;
     phong__sv vb[3];
     const phong__sv *vbp[3];
-    int i, k, y, ys = c->y1, ye = c->y0, ready = 0;
+    phong_target view;
+    phong__ctx vc;
+    int i, y, ys, ye, ready = 0;
     m.n = c->t->samples;
     m.pat = phong__ms_pattern(m.n);
     phong__ms_sort(v, &m);
-    for (k = 0; k < m.n; k++) {
-        phong__ms_walk_init(c, &m, k);
-        if (m.w[k].ys < m.w[k].ye) {
-            ys = m.w[k].ys < ys ? m.w[k].ys : ys;
-            ye = m.w[k].ye > ye ? m.w[k].ye : ye;
-        }
-    }
+    phong__ms_rows(c, &m, &ys, &ye);
     if (ys >= ye)
         return;
+    phong__ms_edge_init(&m, &m.lng, m.top, m.bot, ys, ye - ys);
+    phong__ms_edge_init(&m, &m.sh[0], m.top, m.mid, ys, ye - ys);
+    phong__ms_edge_init(&m, &m.sh[1], m.mid, m.bot, ys, ye - ys);
     tr.nsign = c->sh->two_sided && area > 0 ? -1.0f : 1.0f; /* as phong__raster */
     if (tr.nsign < 0.0f && na == 3) {
         for (i = 0; i < 3; i++) {
@@ -5844,25 +6094,29 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
         v = vbp;
     }
     for (y = ys; y < ye; y++) {
-        int h0 = c->x1, h1 = c->x0, p0;
-        for (k = 0; k < m.n; k++) {
-            phong__ms_walk_row(c, &m, k, y);
-            if (m.xa[k] < m.xb[k]) {
-                h0 = m.xa[k] < h0 ? m.xa[k] : h0;
-                h1 = m.xb[k] > h1 ? m.xb[k] : h1;
-            }
-        }
-        if (h0 >= h1)
+        int h[2], p0;
+        phong__ms_walk_row(c, &m, &R, y, h);
+        if (h[0] >= h[1])
             continue;
         if (!ready) {
             phong__setup_planes(c, v, area, na, &tr);
             if (facet)
                 phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
+            phong__ms_row_init(c, &tr, &m, &R);
+            memset(&view, 0, sizeof view);
+            view.width = c->t->width;
+            view.height = c->t->height;
+            view.rgb = c->t->rgb;
+            view.rgba8 = c->t->rgba8;
+            view.srgb = c->t->srgb;
+            vc = *c;
+            vc.t = &view;
             ready = 1;
         }
-        for (p0 = h0; p0 < h1; p0 += PHONG__MS_RUN)
-            phong__ms_run(c, &tr, span, &m, y, p0,
-                          h1 - p0 < PHONG__MS_RUN ? h1 : p0 + PHONG__MS_RUN);
+        phong__ms_row_set(&tr, &R, y);
+        for (p0 = h[0]; p0 < h[1]; p0 += PHONG__MS_RUN)
+            phong__ms_run(c, &vc, &tr, span, &R, y, p0,
+                          h[1] - p0 < PHONG__MS_RUN ? h[1] : p0 + PHONG__MS_RUN);
     }
 }
 
