@@ -3800,41 +3800,125 @@ PHONG__ALWAYS_INLINE int phong__depth4(const float *dtest, const phong__tri *tr,
     return any;
 }
 
-/* Flat shading: the one colour (and the depth) into the lanes that passed,
- * whole vectors at once where all four did. Returns the pixels written. */
-PHONG__ALWAYS_INLINE long phong__store_flat4(phong_target *t, float *dwrite, const phong__tri *tr,
-                                             size_t row, int x0, int ng, const phong__f4 *z,
-                                             const int *bits) {
-    phong__m4 px8;
-    int32_t word;
-    long written = 0;
-    int g, i;
-    memcpy(&word, tr->flat8, 4);
-    px8 = phong__m4_set(word);
-    for (g = 0; g < ng; g++) {
-        size_t p0 = row + (size_t)(x0 + 4 * g);
-        if (!bits[g])
-            continue;
-        written += phong__count4(bits[g]);
-        if (bits[g] == 15) {
-            if (dwrite)
-                memcpy(dwrite + p0, &z[g], 16);
-            if (t->rgba8)
-                memcpy(t->rgba8 + 4 * p0, &px8, 16);
-            if (t->rgb)
-                for (i = 0; i < 4; i++)
-                    memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
-            continue;
+/* The first n (1 to 4) lanes of a vector from p, the others 0, and back:
+ * constant sizes, so each is one or two moves and nothing past them is
+ * touched. */
+static inline phong__m4 phong__load4n(const void *p, int n) {
+    phong__m4 v = phong__m4_set(0);
+    if (n == 4)
+        memcpy(&v, p, 16);
+    else if (n == 3)
+        memcpy(&v, p, 12);
+    else if (n == 2)
+        memcpy(&v, p, 8);
+    else
+        memcpy(&v, p, 4);
+    return v;
+}
+static inline void phong__put4n(void *p, phong__m4 v, int n) {
+    if (n == 4)
+        memcpy(p, &v, 16);
+    else if (n == 3)
+        memcpy(p, &v, 12);
+    else if (n == 2)
+        memcpy(p, &v, 8);
+    else
+        memcpy(p, &v, 4);
+}
+
+/* Flat and Gouraud shading of one vector of 4 pixels from p0 = row + x on,
+ * fx their offsets from the reference pixel: the lanes of `lanes` are in the
+ * span, and its first n lanes (4, or the whole of a shorter span) may be read
+ * and written. Where some lane is not written, the vector is merged with what
+ * the buffers hold (those pixels are in the span, so the same bits go back);
+ * nothing past n is touched. Returns the pixels written. */
+PHONG__ALWAYS_INLINE long phong__vec4(const phong__ctx *c, const phong__tri *tr, size_t p0,
+                                      phong__f4 fx, float zr, float wr, const float *ar,
+                                      phong__m4 lanes, int n, int mode) {
+    phong_target *t = c->t;
+    const phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
+    phong__f4 z = phong__clamp4(zr + tr->dzdx * fx, zero, one), d = one, r, g, b;
+    phong__m4 m = lanes, px;
+    int bits, i;
+    if (t->depth && (c->depth_test || c->depth_write))
+        d = (phong__f4)phong__load4n(t->depth + p0, n);
+    if (t->depth && c->depth_test)
+        m &= z < d;
+    bits = phong__bits4(m);
+    if (!bits)
+        return 0;
+    if (t->depth && c->depth_write)
+        phong__put4n(t->depth + p0, (phong__m4)(bits == 15 ? z : phong__sel4(m, z, d)), n);
+    if (mode == PHONG__MODE_FLAT) {
+        if (t->rgba8) {
+            int32_t word;
+            memcpy(&word, tr->flat8, 4);
+            px = phong__m4_set(word);
+            if (bits != 15)
+                px = (m & px) | (~m & phong__load4n(t->rgba8 + 4 * p0, n));
+            phong__put4n(t->rgba8 + 4 * p0, px, n);
         }
-        for (i = 0; i < 4; i++)
-            if (bits[g] >> i & 1) {
-                if (dwrite)
-                    dwrite[p0 + (size_t)i] = z[g][i];
-                if (t->rgba8)
-                    memcpy(t->rgba8 + 4 * (p0 + (size_t)i), tr->flat8, 4);
-                if (t->rgb)
+        if (t->rgb)
+            for (i = 0; i < 4; i++)
+                if (bits >> i & 1)
                     memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
-            }
+        return phong__count4(bits);
+    }
+    {
+        phong__f4 ww = phong__clamp4(wr + tr->dwdx * fx, phong__f4_set(tr->wmin),
+                                     phong__f4_set(tr->wmax)),
+                  w = one / ww;
+        r = phong__max04((ar[0] + tr->dadx[0] * fx) * w);
+        g = phong__max04((ar[1] + tr->dadx[1] * fx) * w);
+        b = phong__max04((ar[2] + tr->dadx[2] * fx) * w);
+    }
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if (t->rgba8 && !t->srgb) { /* saturated (NaN to 0) and rounded, as phong__to8 */
+        const phong__f4 s255 = phong__f4_set(255.0f), half = phong__f4_set(0.5f);
+        px = __builtin_convertvector(phong__clamp4(r, zero, one) * s255 + half, phong__m4) |
+             (__builtin_convertvector(phong__clamp4(g, zero, one) * s255 + half, phong__m4) << 8) |
+             (__builtin_convertvector(phong__clamp4(b, zero, one) * s255 + half, phong__m4) << 16) |
+             (int32_t)0xff000000u;
+        if (bits != 15)
+            px = (m & px) | (~m & phong__load4n(t->rgba8 + 4 * p0, n));
+        phong__put4n(t->rgba8 + 4 * p0, px, n);
+        if (t->rgb)
+            for (i = 0; i < 4; i++)
+                if (bits >> i & 1) {
+                    float *o = t->rgb + 3 * (p0 + (size_t)i);
+                    o[0] = r[i];
+                    o[1] = g[i];
+                    o[2] = b[i];
+                }
+        return phong__count4(bits);
+    }
+#endif
+    for (i = 0; i < 4; i++)
+        if (bits >> i & 1)
+            phong__store(t, p0 + (size_t)i, r[i], g[i], b[i]);
+    return phong__count4(bits);
+}
+
+/* A flat or Gouraud span on 4-lane vectors: whole vectors from xa on, then
+ * the last one ending at xb (overlapping the one before, its lanes already
+ * done left out), or one short vector for a span of fewer than 4 pixels.
+ * Returns the pixels written. */
+PHONG__ALWAYS_INLINE long phong__span4_fg(const phong__ctx *c, const phong__tri *tr, size_t row,
+                                          float zr, float wr, const float *ar, int xa, int xb,
+                                          int mode) {
+    const phong__m4 lane = {0, 1, 2, 3};
+    const phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f};
+    phong__f4 fx = (float)(xa - tr->ix) + ramp; /* whole numbers: exact steps */
+    long written = 0;
+    int x = xa;
+    if (xb - xa < 4)
+        return phong__vec4(c, tr, row + (size_t)xa, fx, zr, wr, ar, lane < xb - xa, xb - xa, mode);
+    for (; x + 4 <= xb; x += 4, fx += 4.0f)
+        written += phong__vec4(c, tr, row + (size_t)x, fx, zr, wr, ar, phong__m4_set(-1), 4, mode);
+    if (x < xb) {
+        const int back = 4 - (xb - x);
+        written += phong__vec4(c, tr, row + (size_t)(xb - 4), fx - (float)back, zr, wr, ar,
+                               lane >= back, 4, mode);
     }
     return written;
 }
@@ -4184,6 +4268,8 @@ PHONG__ALWAYS_INLINE long phong__span4(phong__ctx *c, const phong__tri *tr, size
     float *dwrite = c->depth_write ? t->depth : NULL;     /* NULL: no write */
     long written = 0;
     int x0;
+    if (mode != PHONG__MODE_PHONG)
+        return phong__span4_fg(c, tr, row, zr, wr, ar, xa, xb, mode);
     for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
         const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, ng = (n + 3) / 4;
         phong__f4 fx[PHONG__G], z[PHONG__G];
@@ -4191,10 +4277,6 @@ PHONG__ALWAYS_INLINE long phong__span4(phong__ctx *c, const phong__tri *tr, size
         phong__pxg P;
         if (!phong__depth4(dtest, tr, row, zr, x0, n, ng, fx, z, bits))
             continue;
-        if (mode == PHONG__MODE_FLAT) { /* one colour: the depth test was the work */
-            written += phong__store_flat4(t, dwrite, tr, row, x0, ng, z, bits);
-            continue;
-        }
         phong__vary4(c->sh, tr, ar, wr, fx, ng, mode, feat, &P);
         if (mode == PHONG__MODE_PHONG)
             phong__shade4(c->sh, &P, ng, feat);
