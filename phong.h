@@ -3826,66 +3826,78 @@ static inline void phong__put4n(void *p, phong__m4 v, int n) {
         memcpy(p, &v, 4);
 }
 
+/* What a flat or Gouraud span needs, read once per span into locals: a
+ * store through the rgba8 bytes may alias anything, so fields read through
+ * the context and the triangle would be loaded again for every vector. */
+typedef struct phong__fg4 {
+    phong_target *t;       /* for sRGB, pixel by pixel */
+    float *dtest, *dwrite; /* the depth buffer, NULL for no test, no write */
+    unsigned char *rgba8;
+    float *rgb;
+    int srgb;
+    phong__m4 px8;                          /* the flat colour as stored in rgba8 */
+    float flat[3];                          /* and in rgb */
+    phong__f4 zr, dzdx, wr, dwdx, wlo, whi; /* the row's planes */
+    phong__f4 ar[3], dadx[3];               /* Gouraud's colour planes */
+} phong__fg4;
+
 /* Flat and Gouraud shading of one vector of 4 pixels from p0 = row + x on,
  * fx their offsets from the reference pixel: the lanes of `lanes` are in the
  * span, and its first n lanes (4, or the whole of a shorter span) may be read
  * and written. Where some lane is not written, the vector is merged with what
  * the buffers hold (those pixels are in the span, so the same bits go back);
  * nothing past n is touched. Returns the pixels written. */
-PHONG__ALWAYS_INLINE long phong__vec4(const phong__ctx *c, const phong__tri *tr, size_t p0,
-                                      phong__f4 fx, float zr, float wr, const float *ar,
-                                      phong__m4 lanes, int n, int mode) {
-    phong_target *t = c->t;
+PHONG__ALWAYS_INLINE long phong__vec4(const phong__fg4 *s, size_t p0, phong__f4 fx, phong__m4 lanes,
+                                      int n, int mode) {
     const phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
-    phong__f4 z = phong__clamp4(zr + tr->dzdx * fx, zero, one), d = one, r, g, b;
+    phong__f4 z = phong__clamp4(s->zr + s->dzdx * fx, zero, one), d = one, r, g, b;
     phong__m4 m = lanes, px;
     int bits, i;
-    if (t->depth && (c->depth_test || c->depth_write))
-        d = (phong__f4)phong__load4n(t->depth + p0, n);
-    if (t->depth && c->depth_test)
+    if (s->dtest) {
+        d = (phong__f4)phong__load4n(s->dtest + p0, n);
         m &= z < d;
+    }
     bits = phong__bits4(m);
     if (!bits)
         return 0;
-    if (t->depth && c->depth_write)
-        phong__put4n(t->depth + p0, (phong__m4)(bits == 15 ? z : phong__sel4(m, z, d)), n);
+    if (s->dwrite) {
+        if (bits != 15)
+            z = phong__sel4(m, z, s->dtest ? d : (phong__f4)phong__load4n(s->dwrite + p0, n));
+        phong__put4n(s->dwrite + p0, (phong__m4)z, n);
+    }
     if (mode == PHONG__MODE_FLAT) {
-        if (t->rgba8) {
-            int32_t word;
-            memcpy(&word, tr->flat8, 4);
-            px = phong__m4_set(word);
+        if (s->rgba8) {
+            px = s->px8;
             if (bits != 15)
-                px = (m & px) | (~m & phong__load4n(t->rgba8 + 4 * p0, n));
-            phong__put4n(t->rgba8 + 4 * p0, px, n);
+                px = (m & px) | (~m & phong__load4n(s->rgba8 + 4 * p0, n));
+            phong__put4n(s->rgba8 + 4 * p0, px, n);
         }
-        if (t->rgb)
+        if (s->rgb)
             for (i = 0; i < 4; i++)
                 if (bits >> i & 1)
-                    memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
+                    memcpy(s->rgb + 3 * (p0 + (size_t)i), s->flat, sizeof(float) * 3);
         return phong__count4(bits);
     }
     {
-        phong__f4 ww = phong__clamp4(wr + tr->dwdx * fx, phong__f4_set(tr->wmin),
-                                     phong__f4_set(tr->wmax)),
-                  w = one / ww;
-        r = phong__max04((ar[0] + tr->dadx[0] * fx) * w);
-        g = phong__max04((ar[1] + tr->dadx[1] * fx) * w);
-        b = phong__max04((ar[2] + tr->dadx[2] * fx) * w);
+        phong__f4 w = one / phong__clamp4(s->wr + s->dwdx * fx, s->wlo, s->whi);
+        r = phong__max04((s->ar[0] + s->dadx[0] * fx) * w);
+        g = phong__max04((s->ar[1] + s->dadx[1] * fx) * w);
+        b = phong__max04((s->ar[2] + s->dadx[2] * fx) * w);
     }
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    if (t->rgba8 && !t->srgb) { /* saturated (NaN to 0) and rounded, as phong__to8 */
+    if (s->rgba8 && !s->srgb) { /* saturated (NaN to 0) and rounded, as phong__to8 */
         const phong__f4 s255 = phong__f4_set(255.0f), half = phong__f4_set(0.5f);
         px = __builtin_convertvector(phong__clamp4(r, zero, one) * s255 + half, phong__m4) |
              (__builtin_convertvector(phong__clamp4(g, zero, one) * s255 + half, phong__m4) << 8) |
              (__builtin_convertvector(phong__clamp4(b, zero, one) * s255 + half, phong__m4) << 16) |
              (int32_t)0xff000000u;
         if (bits != 15)
-            px = (m & px) | (~m & phong__load4n(t->rgba8 + 4 * p0, n));
-        phong__put4n(t->rgba8 + 4 * p0, px, n);
-        if (t->rgb)
+            px = (m & px) | (~m & phong__load4n(s->rgba8 + 4 * p0, n));
+        phong__put4n(s->rgba8 + 4 * p0, px, n);
+        if (s->rgb)
             for (i = 0; i < 4; i++)
                 if (bits >> i & 1) {
-                    float *o = t->rgb + 3 * (p0 + (size_t)i);
+                    float *o = s->rgb + 3 * (p0 + (size_t)i);
                     o[0] = r[i];
                     o[1] = g[i];
                     o[2] = b[i];
@@ -3895,7 +3907,7 @@ PHONG__ALWAYS_INLINE long phong__vec4(const phong__ctx *c, const phong__tri *tr,
 #endif
     for (i = 0; i < 4; i++)
         if (bits >> i & 1)
-            phong__store(t, p0 + (size_t)i, r[i], g[i], b[i]);
+            phong__store(s->t, p0 + (size_t)i, r[i], g[i], b[i]);
     return phong__count4(bits);
 }
 
@@ -3909,16 +3921,40 @@ PHONG__ALWAYS_INLINE long phong__span4_fg(const phong__ctx *c, const phong__tri 
     const phong__m4 lane = {0, 1, 2, 3};
     const phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f};
     phong__f4 fx = (float)(xa - tr->ix) + ramp; /* whole numbers: exact steps */
+    phong_target *t = c->t;
+    phong__fg4 s;
     long written = 0;
-    int x = xa;
+    int x = xa, k;
+    s.t = t;
+    s.dtest = c->depth_test ? t->depth : NULL;
+    s.dwrite = c->depth_write ? t->depth : NULL;
+    s.rgba8 = t->rgba8;
+    s.rgb = t->rgb;
+    s.srgb = t->srgb;
+    s.zr = phong__f4_set(zr);
+    s.dzdx = phong__f4_set(tr->dzdx);
+    if (mode == PHONG__MODE_FLAT) {
+        int32_t word;
+        memcpy(&word, tr->flat8, 4);
+        s.px8 = phong__m4_set(word);
+        memcpy(s.flat, &tr->flat, sizeof s.flat);
+    } else {
+        s.wr = phong__f4_set(wr);
+        s.dwdx = phong__f4_set(tr->dwdx);
+        s.wlo = phong__f4_set(tr->wmin);
+        s.whi = phong__f4_set(tr->wmax);
+        for (k = 0; k < 3; k++) {
+            s.ar[k] = phong__f4_set(ar[k]);
+            s.dadx[k] = phong__f4_set(tr->dadx[k]);
+        }
+    }
     if (xb - xa < 4)
-        return phong__vec4(c, tr, row + (size_t)xa, fx, zr, wr, ar, lane < xb - xa, xb - xa, mode);
+        return phong__vec4(&s, row + (size_t)xa, fx, lane < xb - xa, xb - xa, mode);
     for (; x + 4 <= xb; x += 4, fx += 4.0f)
-        written += phong__vec4(c, tr, row + (size_t)x, fx, zr, wr, ar, phong__m4_set(-1), 4, mode);
+        written += phong__vec4(&s, row + (size_t)x, fx, phong__m4_set(-1), 4, mode);
     if (x < xb) {
         const int back = 4 - (xb - x);
-        written += phong__vec4(c, tr, row + (size_t)(xb - 4), fx - (float)back, zr, wr, ar,
-                               lane >= back, 4, mode);
+        written += phong__vec4(&s, row + (size_t)(xb - 4), fx - (float)back, lane >= back, 4, mode);
     }
     return written;
 }
