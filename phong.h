@@ -3801,9 +3801,18 @@ PHONG__ALWAYS_INLINE int phong__depth4(const float *dtest, const phong__tri *tr,
 }
 
 /* The first n (1 to 4) lanes of a vector from p, the others 0, and back:
- * constant sizes, so each is one or two moves and nothing past them is
- * touched. */
+ * nothing past them is touched. */
 static inline phong__m4 phong__load4n(const void *p, int n) {
+#if defined(__SSE__)
+    const float *f = (const float *)p;
+    __m128 v;
+    if (n == 4)
+        return (phong__m4)_mm_loadu_ps(f);
+    if (n == 1)
+        return (phong__m4)_mm_load_ss(f);
+    v = _mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)p);
+    return (phong__m4)(n == 2 ? v : _mm_movelh_ps(v, _mm_load_ss(f + 2)));
+#else
     phong__m4 v = phong__m4_set(0);
     if (n == 4)
         memcpy(&v, p, 16);
@@ -3814,8 +3823,23 @@ static inline phong__m4 phong__load4n(const void *p, int n) {
     else
         memcpy(&v, p, 4);
     return v;
+#endif
 }
 static inline void phong__put4n(void *p, phong__m4 v, int n) {
+#if defined(__SSE__)
+    float *f = (float *)p;
+    if (n == 4) {
+        _mm_storeu_ps(f, (__m128)v);
+        return;
+    }
+    if (n == 1) {
+        _mm_store_ss(f, (__m128)v);
+        return;
+    }
+    _mm_storel_pi((__m64 *)p, (__m128)v);
+    if (n == 3)
+        _mm_store_ss(f + 2, _mm_movehl_ps((__m128)v, (__m128)v));
+#else
     if (n == 4)
         memcpy(p, &v, 16);
     else if (n == 3)
@@ -3824,6 +3848,7 @@ static inline void phong__put4n(void *p, phong__m4 v, int n) {
         memcpy(p, &v, 8);
     else
         memcpy(p, &v, 4);
+#endif
 }
 
 /* What a flat or Gouraud span needs, read once per span into locals: a
@@ -3846,36 +3871,42 @@ typedef struct phong__fg4 {
  * span, and its first n lanes (4, or the whole of a shorter span) may be read
  * and written. Where some lane is not written, the vector is merged with what
  * the buffers hold (those pixels are in the span, so the same bits go back);
- * nothing past n is touched. Returns the pixels written. */
+ * nothing past n is touched. `common` (a constant): the target is rgba8 and
+ * depth, linear for Gouraud, the depth tested and written. Returns the pixels
+ * written. */
 PHONG__ALWAYS_INLINE long phong__vec4(const phong__fg4 *s, size_t p0, phong__f4 fx, phong__m4 lanes,
-                                      int n, int mode) {
+                                      int n, int mode, int common) {
     const phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
+    float *const dtest = common ? s->dwrite : s->dtest, *const dwrite = s->dwrite;
+    unsigned char *const rgba8 = s->rgba8;
+    float *const rgb = common ? NULL : s->rgb;
+    const int srgb = common ? 0 : s->srgb;
     phong__f4 z = phong__clamp4(s->zr + s->dzdx * fx, zero, one), d = one, r, g, b;
     phong__m4 m = lanes, px;
     int bits, i;
-    if (s->dtest) {
-        d = (phong__f4)phong__load4n(s->dtest + p0, n);
+    if (common || dtest) {
+        d = (phong__f4)phong__load4n(dtest + p0, n);
         m &= z < d;
     }
     bits = phong__bits4(m);
     if (!bits)
         return 0;
-    if (s->dwrite) {
+    if (common || dwrite) {
         if (bits != 15)
-            z = phong__sel4(m, z, s->dtest ? d : (phong__f4)phong__load4n(s->dwrite + p0, n));
-        phong__put4n(s->dwrite + p0, (phong__m4)z, n);
+            z = phong__sel4(m, z, (common || dtest) ? d : (phong__f4)phong__load4n(dwrite + p0, n));
+        phong__put4n(dwrite + p0, (phong__m4)z, n);
     }
     if (mode == PHONG__MODE_FLAT) {
-        if (s->rgba8) {
+        if (common || rgba8) {
             px = s->px8;
             if (bits != 15)
-                px = (m & px) | (~m & phong__load4n(s->rgba8 + 4 * p0, n));
-            phong__put4n(s->rgba8 + 4 * p0, px, n);
+                px = (m & px) | (~m & phong__load4n(rgba8 + 4 * p0, n));
+            phong__put4n(rgba8 + 4 * p0, px, n);
         }
-        if (s->rgb)
+        if (rgb)
             for (i = 0; i < 4; i++)
                 if (bits >> i & 1)
-                    memcpy(s->rgb + 3 * (p0 + (size_t)i), s->flat, sizeof(float) * 3);
+                    memcpy(rgb + 3 * (p0 + (size_t)i), s->flat, sizeof(float) * 3);
         return phong__count4(bits);
     }
     {
@@ -3885,19 +3916,19 @@ PHONG__ALWAYS_INLINE long phong__vec4(const phong__fg4 *s, size_t p0, phong__f4 
         b = phong__max04((s->ar[2] + s->dadx[2] * fx) * w);
     }
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    if (s->rgba8 && !s->srgb) { /* saturated (NaN to 0) and rounded, as phong__to8 */
+    if ((common || rgba8) && !srgb) { /* saturated (NaN to 0) and rounded, as phong__to8 */
         const phong__f4 s255 = phong__f4_set(255.0f), half = phong__f4_set(0.5f);
         px = __builtin_convertvector(phong__clamp4(r, zero, one) * s255 + half, phong__m4) |
              (__builtin_convertvector(phong__clamp4(g, zero, one) * s255 + half, phong__m4) << 8) |
              (__builtin_convertvector(phong__clamp4(b, zero, one) * s255 + half, phong__m4) << 16) |
              (int32_t)0xff000000u;
         if (bits != 15)
-            px = (m & px) | (~m & phong__load4n(s->rgba8 + 4 * p0, n));
-        phong__put4n(s->rgba8 + 4 * p0, px, n);
-        if (s->rgb)
+            px = (m & px) | (~m & phong__load4n(rgba8 + 4 * p0, n));
+        phong__put4n(rgba8 + 4 * p0, px, n);
+        if (rgb)
             for (i = 0; i < 4; i++)
                 if (bits >> i & 1) {
-                    float *o = s->rgb + 3 * (p0 + (size_t)i);
+                    float *o = rgb + 3 * (p0 + (size_t)i);
                     o[0] = r[i];
                     o[1] = g[i];
                     o[2] = b[i];
@@ -3911,20 +3942,36 @@ PHONG__ALWAYS_INLINE long phong__vec4(const phong__fg4 *s, size_t p0, phong__f4 
     return phong__count4(bits);
 }
 
-/* A flat or Gouraud span on 4-lane vectors: whole vectors from xa on, then
- * the last one ending at xb (overlapping the one before, its lanes already
- * done left out), or one short vector for a span of fewer than 4 pixels.
- * Returns the pixels written. */
+/* The vectors of a span [xa, xb): whole ones from xa on, then the last one
+ * ending at xb (overlapping the one before, its lanes already done left out),
+ * or one short vector for a span of fewer than 4 pixels. */
+PHONG__ALWAYS_INLINE long phong__run4(const phong__fg4 *s, size_t row, phong__f4 fx, int xa, int xb,
+                                      int mode, int common) {
+    const phong__m4 lane = {0, 1, 2, 3};
+    long written = 0;
+    int x = xa;
+    if (xb - xa < 4)
+        return phong__vec4(s, row + (size_t)xa, fx, lane < xb - xa, xb - xa, mode, common);
+    for (; x + 4 <= xb; x += 4, fx += 4.0f)
+        written += phong__vec4(s, row + (size_t)x, fx, phong__m4_set(-1), 4, mode, common);
+    if (x < xb) {
+        const int back = 4 - (xb - x);
+        written +=
+            phong__vec4(s, row + (size_t)(xb - 4), fx - (float)back, lane >= back, 4, mode, common);
+    }
+    return written;
+}
+
+/* A flat or Gouraud span on 4-lane vectors, the common target on a path of
+ * its own. Returns the pixels written. */
 PHONG__ALWAYS_INLINE long phong__span4_fg(const phong__ctx *c, const phong__tri *tr, size_t row,
                                           float zr, float wr, const float *ar, int xa, int xb,
                                           int mode) {
-    const phong__m4 lane = {0, 1, 2, 3};
     const phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f};
-    phong__f4 fx = (float)(xa - tr->ix) + ramp; /* whole numbers: exact steps */
+    const phong__f4 fx = (float)(xa - tr->ix) + ramp; /* whole numbers: exact steps */
     phong_target *t = c->t;
     phong__fg4 s;
-    long written = 0;
-    int x = xa, k;
+    int k;
     s.t = t;
     s.dtest = c->depth_test ? t->depth : NULL;
     s.dwrite = c->depth_write ? t->depth : NULL;
@@ -3948,15 +3995,9 @@ PHONG__ALWAYS_INLINE long phong__span4_fg(const phong__ctx *c, const phong__tri 
             s.dadx[k] = phong__f4_set(tr->dadx[k]);
         }
     }
-    if (xb - xa < 4)
-        return phong__vec4(&s, row + (size_t)xa, fx, lane < xb - xa, xb - xa, mode);
-    for (; x + 4 <= xb; x += 4, fx += 4.0f)
-        written += phong__vec4(&s, row + (size_t)x, fx, phong__m4_set(-1), 4, mode);
-    if (x < xb) {
-        const int back = 4 - (xb - x);
-        written += phong__vec4(&s, row + (size_t)(xb - 4), fx - (float)back, lane >= back, 4, mode);
-    }
-    return written;
+    if (s.dtest && s.dwrite && s.rgba8 && !s.rgb && (mode == PHONG__MODE_FLAT || !s.srgb))
+        return phong__run4(&s, row, fx, xa, xb, mode, 1);
+    return phong__run4(&s, row, fx, xa, xb, mode, 0);
 }
 
 /* The varyings at the chunk's pixel centres, perspective-correct (divided by
