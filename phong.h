@@ -3889,7 +3889,7 @@ PHONG__ALWAYS_INLINE long phong__vec4(const phong__fg4 *s, size_t p0, phong__f4 
         m &= z < d;
     }
     bits = phong__bits4(m);
-    if (!bits)
+    if (bits != 15 && !bits) /* the common case first: all passed */
         return 0;
     if (common || dwrite) {
         if (bits != 15)
@@ -3907,7 +3907,7 @@ PHONG__ALWAYS_INLINE long phong__vec4(const phong__fg4 *s, size_t p0, phong__f4 
             for (i = 0; i < 4; i++)
                 if (bits >> i & 1)
                     memcpy(rgb + 3 * (p0 + (size_t)i), s->flat, sizeof(float) * 3);
-        return phong__count4(bits);
+        return bits == 15 ? 4 : phong__count4(bits);
     }
     {
         phong__f4 w = one / phong__clamp4(s->wr + s->dwdx * fx, s->wlo, s->whi);
@@ -3933,7 +3933,7 @@ PHONG__ALWAYS_INLINE long phong__vec4(const phong__fg4 *s, size_t p0, phong__f4 
                     o[1] = g[i];
                     o[2] = b[i];
                 }
-        return phong__count4(bits);
+        return bits == 15 ? 4 : phong__count4(bits);
     }
 #endif
     for (i = 0; i < 4; i++)
