@@ -605,6 +605,74 @@ static void test_depth_order(void **state) {
     phong_target_destroy(&b);
 }
 
+/* Spans of every length 1..20 from every start column 0..7 (so every way a span meets 4-, 8-
+ * and 16-pixel vectors), one row each, flat and Gouraud, on targets whose pixels all start
+ * different (bytes 3 i + 1, depth 1 or, every third pixel, 0.25): a pixel changes only inside
+ * the span and where it passes, nothing else is written, not even with its old value merged
+ * wrongly. The quad is at NDC z = 0 (depth 0 * 0.5 + 0.5 = 0.5 exactly), its colour Cd =
+ * (1, 0, 1) (ka = 1, Ia = 1: exact; Gouraud interpolates three equal colours at w = 1, also
+ * exact), in linear rgba8 (255, 0, 255, 255). Flags: depth tested and written (the 0.25
+ * pixels are nearer: kept), no test (all written, depth 0.5), no write (tested, depth kept). */
+static void test_span_bounds(void **state) {
+    static const unsigned flags[3] = {0, PHONG_NO_DEPTH_TEST, PHONG_NO_DEPTH_WRITE};
+    const int W = 32, H = 4;
+    phong_material mat = mat_solid(1.0f, 0.0f, 1.0f);
+    phong_target t;
+    int len, x0, mode, f, i, buf;
+    (void)state;
+    for (buf = 0; buf < 2; buf++) { /* rgba8 and depth; then rgb too */
+        unsigned b = PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH | (buf ? PHONG_BUFFER_RGB : 0u);
+        assert_int_equal(phong_target_create(&t, W, H, b), PHONG_OK);
+        for (mode = 0; mode < 2; mode++)
+            for (f = 0; f < 3; f++)
+                for (len = 1; len <= 20; len++)
+                    for (x0 = 0; x0 < 8; x0++) {
+                        phong_vec3 pos[4];
+                        unsigned idx[6] = {0, 1, 2, 0, 2, 3};
+                        phong_mesh m;
+                        phong_lighting env = env_ambient();
+                        phong_render r = render_flat();
+                        phong_stats st;
+                        long passed = 0;
+                        r.shading = mode ? PHONG_SHADING_GOURAUD : PHONG_SHADING_FLAT;
+                        r.flags = flags[f];
+                        for (i = 0; i < W * H; i++) {
+                            t.depth[i] = i % 3 ? 1.0f : 0.25f;
+                            memset(t.rgba8 + 4 * i, 3 * i + 1, 4);
+                            if (t.rgb)
+                                t.rgb[3 * i] = t.rgb[3 * i + 1] = t.rgb[3 * i + 2] = (float)i;
+                        }
+                        pos[0] = phong_v3(ndc_x(x0, W), ndc_y(1, H), 0.0f);
+                        pos[1] = phong_v3(ndc_x(x0 + len, W), ndc_y(1, H), 0.0f);
+                        pos[2] = phong_v3(ndc_x(x0 + len, W), ndc_y(2, H), 0.0f);
+                        pos[3] = phong_v3(ndc_x(x0, W), ndc_y(2, H), 0.0f);
+                        m = mesh_of(pos, 4, idx, 2);
+                        memset(&st, 0, sizeof st);
+                        assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+                        for (i = 0; i < W * H; i++) {
+                            int x = i % W, y = i / W, in = y == 1 && x >= x0 && x < x0 + len;
+                            float old = i % 3 ? 1.0f : 0.25f;
+                            int pass = in && (flags[f] == PHONG_NO_DEPTH_TEST || old > 0.5f);
+                            unsigned char o = (unsigned char)(3 * i + 1);
+                            const unsigned char *p = t.rgba8 + 4 * i;
+                            passed += pass;
+                            assert_true(t.depth[i] ==
+                                        (pass && flags[f] != PHONG_NO_DEPTH_WRITE ? 0.5f : old));
+                            if (pass)
+                                assert_true(p[0] == 255 && p[1] == 0 && p[2] == 255 && p[3] == 255);
+                            else
+                                assert_true(p[0] == o && p[1] == o && p[2] == o && p[3] == o);
+                            if (t.rgb)
+                                assert_true(t.rgb[3 * i] == (pass ? 1.0f : (float)i) &&
+                                            t.rgb[3 * i + 1] == (pass ? 0.0f : (float)i) &&
+                                            t.rgb[3 * i + 2] == (pass ? 1.0f : (float)i));
+                        }
+                        assert_int_equal(st.pixels, passed);
+                    }
+        phong_target_destroy(&t);
+    }
+}
+
 /* Less-than: an equal depth does not pass, so the first of two coplanar quads stays. */
 static void test_depth_equal_keeps_first(void **state) {
     phong_material red = mat_solid(1.0f, 0.0f, 0.0f), green = mat_solid(0.0f, 1.0f, 0.0f);
@@ -1317,6 +1385,7 @@ int main(void) {
         cmocka_unit_test(test_grid_watertight),
         cmocka_unit_test(test_depth_order),
         cmocka_unit_test(test_depth_equal_keeps_first),
+        cmocka_unit_test(test_span_bounds),
         cmocka_unit_test(test_depth_interpenetrating),
         cmocka_unit_test(test_near_clip_one_behind),
         cmocka_unit_test(test_near_clip_two_behind),
