@@ -3770,36 +3770,6 @@ static inline int phong__count4(int bits) {
     return n[bits & 15];
 }
 
-/* The depth test of the chunk of n pixels at x0 (ng vectors) against dtest
- * (the depth buffer, NULL for no test): the pixels' offsets fx from the
- * reference pixel, their clamped depth z and, per vector, the lanes that pass
- * as bits (lanes past the span never do). Returns whether any lane passed. */
-PHONG__ALWAYS_INLINE int phong__depth4(const float *dtest, const phong__tri *tr, size_t row,
-                                       float zr, int x0, int n, int ng, phong__f4 *fx, phong__f4 *z,
-                                       int *bits) {
-    phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f}, zero = phong__f4_set(0.0f);
-    phong__f4 one = phong__f4_set(1.0f);
-    int g, i, any = 0;
-    for (g = 0; g < ng; g++) {
-        int lanes = n - 4 * g < 4 ? n - 4 * g : 4;
-        const float *db = dtest ? dtest + row + (size_t)(x0 + 4 * g) : NULL;
-        fx[g] = (float)(x0 + 4 * g - tr->ix) + ramp;
-        z[g] = phong__clamp4(zr + tr->dzdx * fx[g], zero, one);
-        bits[g] = (1 << lanes) - 1;
-        if (db) {
-            phong__f4 d = one;
-            if (lanes == 4)
-                memcpy(&d, db, 16);
-            else
-                for (i = 0; i < lanes; i++)
-                    d[i] = db[i];
-            bits[g] &= phong__bits4(z[g] < d);
-        }
-        any |= bits[g];
-    }
-    return any;
-}
-
 /* The first n (1 to 4) lanes of a vector from p, the others 0, and back:
  * nothing past them is touched. */
 static inline phong__m4 phong__load4n(const void *p, int n) {
@@ -3849,6 +3819,29 @@ static inline void phong__put4n(void *p, phong__m4 v, int n) {
     else
         memcpy(p, &v, 4);
 #endif
+}
+
+/* The depth test of the chunk of n pixels at x0 (ng vectors) against dtest
+ * (the depth buffer, NULL for no test): the pixels' offsets fx from the
+ * reference pixel, their clamped depth z and, per vector, the lanes that pass
+ * as bits (lanes past the span never do). Returns whether any lane passed. */
+PHONG__ALWAYS_INLINE int phong__depth4(const float *dtest, const phong__tri *tr, size_t row,
+                                       float zr, int x0, int n, int ng, phong__f4 *fx, phong__f4 *z,
+                                       int *bits) {
+    phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f}, zero = phong__f4_set(0.0f);
+    phong__f4 one = phong__f4_set(1.0f);
+    int g, any = 0;
+    for (g = 0; g < ng; g++) {
+        int lanes = n - 4 * g < 4 ? n - 4 * g : 4;
+        const float *db = dtest ? dtest + row + (size_t)(x0 + 4 * g) : NULL;
+        fx[g] = (float)(x0 + 4 * g - tr->ix) + ramp;
+        z[g] = phong__clamp4(zr + tr->dzdx * fx[g], zero, one);
+        bits[g] = (1 << lanes) - 1;
+        if (db)
+            bits[g] &= phong__bits4(z[g] < (phong__f4)phong__load4n(db, lanes));
+        any |= bits[g];
+    }
+    return any;
 }
 
 /* What a flat or Gouraud span needs, read once per span into locals: a
