@@ -3770,6 +3770,57 @@ static inline int phong__count4(int bits) {
     return n[bits & 15];
 }
 
+/* The first n (1 to 4) lanes of a vector from p, the others 0, and back:
+ * nothing past them is touched. */
+static inline phong__m4 phong__load4n(const void *p, int n) {
+#if defined(__SSE__)
+    const float *f = (const float *)p;
+    __m128 v;
+    if (n == 4)
+        return (phong__m4)_mm_loadu_ps(f);
+    if (n == 1)
+        return (phong__m4)_mm_load_ss(f);
+    v = _mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)p);
+    return (phong__m4)(n == 2 ? v : _mm_movelh_ps(v, _mm_load_ss(f + 2)));
+#else
+    phong__m4 v = phong__m4_set(0);
+    if (n == 4)
+        memcpy(&v, p, 16);
+    else if (n == 3)
+        memcpy(&v, p, 12);
+    else if (n == 2)
+        memcpy(&v, p, 8);
+    else
+        memcpy(&v, p, 4);
+    return v;
+#endif
+}
+static inline void phong__put4n(void *p, phong__m4 v, int n) {
+#if defined(__SSE__)
+    float *f = (float *)p;
+    if (n == 4) {
+        _mm_storeu_ps(f, (__m128)v);
+        return;
+    }
+    if (n == 1) {
+        _mm_store_ss(f, (__m128)v);
+        return;
+    }
+    _mm_storel_pi((__m64 *)p, (__m128)v);
+    if (n == 3)
+        _mm_store_ss(f + 2, _mm_movehl_ps((__m128)v, (__m128)v));
+#else
+    if (n == 4)
+        memcpy(p, &v, 16);
+    else if (n == 3)
+        memcpy(p, &v, 12);
+    else if (n == 2)
+        memcpy(p, &v, 8);
+    else
+        memcpy(p, &v, 4);
+#endif
+}
+
 /* The depth test of the chunk of n pixels at x0 (ng vectors) against dtest
  * (the depth buffer, NULL for no test): the pixels' offsets fx from the
  * reference pixel, their clamped depth z and, per vector, the lanes that pass
@@ -3779,64 +3830,167 @@ PHONG__ALWAYS_INLINE int phong__depth4(const float *dtest, const phong__tri *tr,
                                        int *bits) {
     phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f}, zero = phong__f4_set(0.0f);
     phong__f4 one = phong__f4_set(1.0f);
-    int g, i, any = 0;
+    int g, any = 0;
     for (g = 0; g < ng; g++) {
         int lanes = n - 4 * g < 4 ? n - 4 * g : 4;
         const float *db = dtest ? dtest + row + (size_t)(x0 + 4 * g) : NULL;
         fx[g] = (float)(x0 + 4 * g - tr->ix) + ramp;
         z[g] = phong__clamp4(zr + tr->dzdx * fx[g], zero, one);
         bits[g] = (1 << lanes) - 1;
-        if (db) {
-            phong__f4 d = one;
-            if (lanes == 4)
-                memcpy(&d, db, 16);
-            else
-                for (i = 0; i < lanes; i++)
-                    d[i] = db[i];
-            bits[g] &= phong__bits4(z[g] < d);
-        }
+        if (db)
+            bits[g] &= phong__bits4(z[g] < (phong__f4)phong__load4n(db, lanes));
         any |= bits[g];
     }
     return any;
 }
 
-/* Flat shading: the one colour (and the depth) into the lanes that passed,
- * whole vectors at once where all four did. Returns the pixels written. */
-PHONG__ALWAYS_INLINE long phong__store_flat4(phong_target *t, float *dwrite, const phong__tri *tr,
-                                             size_t row, int x0, int ng, const phong__f4 *z,
-                                             const int *bits) {
-    phong__m4 px8;
-    int32_t word;
-    long written = 0;
-    int g, i;
-    memcpy(&word, tr->flat8, 4);
-    px8 = phong__m4_set(word);
-    for (g = 0; g < ng; g++) {
-        size_t p0 = row + (size_t)(x0 + 4 * g);
-        if (!bits[g])
-            continue;
-        written += phong__count4(bits[g]);
-        if (bits[g] == 15) {
-            if (dwrite)
-                memcpy(dwrite + p0, &z[g], 16);
-            if (t->rgba8)
-                memcpy(t->rgba8 + 4 * p0, &px8, 16);
-            if (t->rgb)
-                for (i = 0; i < 4; i++)
-                    memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
-            continue;
+/* What a flat or Gouraud span needs, read once per span into locals: a
+ * store through the rgba8 bytes may alias anything, so fields read through
+ * the context and the triangle would be loaded again for every vector. */
+typedef struct phong__fg4 {
+    phong_target *t;       /* for sRGB, pixel by pixel */
+    float *dtest, *dwrite; /* the depth buffer, NULL for no test, no write */
+    unsigned char *rgba8;
+    float *rgb;
+    int srgb;
+    phong__m4 px8;                          /* the flat colour as stored in rgba8 */
+    float flat[3];                          /* and in rgb */
+    phong__f4 zr, dzdx, wr, dwdx, wlo, whi; /* the row's planes */
+    phong__f4 ar[3], dadx[3];               /* Gouraud's colour planes */
+} phong__fg4;
+
+/* Flat and Gouraud shading of one vector of 4 pixels from p0 = row + x on,
+ * fx their offsets from the reference pixel: the lanes of `lanes` are in the
+ * span, and its first n lanes (4, or the whole of a shorter span) may be read
+ * and written. Where some lane is not written, the vector is merged with what
+ * the buffers hold (those pixels are in the span, so the same bits go back);
+ * nothing past n is touched. `common` (a constant): the target is rgba8 and
+ * depth, linear for Gouraud, the depth tested and written. Returns the pixels
+ * written. */
+PHONG__ALWAYS_INLINE long phong__vec4(const phong__fg4 *s, size_t p0, phong__f4 fx, phong__m4 lanes,
+                                      int n, int mode, int common) {
+    const phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
+    float *const dtest = common ? s->dwrite : s->dtest, *const dwrite = s->dwrite;
+    unsigned char *const rgba8 = s->rgba8;
+    float *const rgb = common ? NULL : s->rgb;
+    const int srgb = common ? 0 : s->srgb;
+    phong__f4 z = phong__clamp4(s->zr + s->dzdx * fx, zero, one), d = one, r, g, b;
+    phong__m4 m = lanes, px;
+    int bits, i;
+    if (common || dtest) {
+        d = (phong__f4)phong__load4n(dtest + p0, n);
+        m &= z < d;
+    }
+    bits = phong__bits4(m);
+    if (bits != 15 && !bits) /* the common case first: all passed */
+        return 0;
+    if (common || dwrite) {
+        if (bits != 15)
+            z = phong__sel4(m, z, (common || dtest) ? d : (phong__f4)phong__load4n(dwrite + p0, n));
+        phong__put4n(dwrite + p0, (phong__m4)z, n);
+    }
+    if (mode == PHONG__MODE_FLAT) {
+        if (common || rgba8) {
+            px = s->px8;
+            if (bits != 15)
+                px = (m & px) | (~m & phong__load4n(rgba8 + 4 * p0, n));
+            phong__put4n(rgba8 + 4 * p0, px, n);
         }
-        for (i = 0; i < 4; i++)
-            if (bits[g] >> i & 1) {
-                if (dwrite)
-                    dwrite[p0 + (size_t)i] = z[g][i];
-                if (t->rgba8)
-                    memcpy(t->rgba8 + 4 * (p0 + (size_t)i), tr->flat8, 4);
-                if (t->rgb)
-                    memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
-            }
+        if (rgb)
+            for (i = 0; i < 4; i++)
+                if (bits >> i & 1)
+                    memcpy(rgb + 3 * (p0 + (size_t)i), s->flat, sizeof(float) * 3);
+        return bits == 15 ? 4 : phong__count4(bits);
+    }
+    {
+        phong__f4 w = one / phong__clamp4(s->wr + s->dwdx * fx, s->wlo, s->whi);
+        r = phong__max04((s->ar[0] + s->dadx[0] * fx) * w);
+        g = phong__max04((s->ar[1] + s->dadx[1] * fx) * w);
+        b = phong__max04((s->ar[2] + s->dadx[2] * fx) * w);
+    }
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if ((common || rgba8) && !srgb) { /* saturated (NaN to 0) and rounded, as phong__to8 */
+        const phong__f4 s255 = phong__f4_set(255.0f), half = phong__f4_set(0.5f);
+        px = __builtin_convertvector(phong__clamp4(r, zero, one) * s255 + half, phong__m4) |
+             (__builtin_convertvector(phong__clamp4(g, zero, one) * s255 + half, phong__m4) << 8) |
+             (__builtin_convertvector(phong__clamp4(b, zero, one) * s255 + half, phong__m4) << 16) |
+             (int32_t)0xff000000u;
+        if (bits != 15)
+            px = (m & px) | (~m & phong__load4n(rgba8 + 4 * p0, n));
+        phong__put4n(rgba8 + 4 * p0, px, n);
+        if (rgb)
+            for (i = 0; i < 4; i++)
+                if (bits >> i & 1) {
+                    float *o = rgb + 3 * (p0 + (size_t)i);
+                    o[0] = r[i];
+                    o[1] = g[i];
+                    o[2] = b[i];
+                }
+        return bits == 15 ? 4 : phong__count4(bits);
+    }
+#endif
+    for (i = 0; i < 4; i++)
+        if (bits >> i & 1)
+            phong__store(s->t, p0 + (size_t)i, r[i], g[i], b[i]);
+    return phong__count4(bits);
+}
+
+/* The vectors of a span [xa, xb): whole ones from xa on, then the last one
+ * ending at xb (overlapping the one before, its lanes already done left out),
+ * or one short vector for a span of fewer than 4 pixels. */
+PHONG__ALWAYS_INLINE long phong__run4(const phong__fg4 *s, size_t row, phong__f4 fx, int xa, int xb,
+                                      int mode, int common) {
+    const phong__m4 lane = {0, 1, 2, 3};
+    long written = 0;
+    int x = xa;
+    if (xb - xa < 4)
+        return phong__vec4(s, row + (size_t)xa, fx, lane < xb - xa, xb - xa, mode, common);
+    for (; x + 4 <= xb; x += 4, fx += 4.0f)
+        written += phong__vec4(s, row + (size_t)x, fx, phong__m4_set(-1), 4, mode, common);
+    if (x < xb) {
+        const int back = 4 - (xb - x);
+        written +=
+            phong__vec4(s, row + (size_t)(xb - 4), fx - (float)back, lane >= back, 4, mode, common);
     }
     return written;
+}
+
+/* A flat or Gouraud span on 4-lane vectors, the common target on a path of
+ * its own. Returns the pixels written. */
+PHONG__ALWAYS_INLINE long phong__span4_fg(const phong__ctx *c, const phong__tri *tr, size_t row,
+                                          float zr, float wr, const float *ar, int xa, int xb,
+                                          int mode) {
+    const phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f};
+    const phong__f4 fx = (float)(xa - tr->ix) + ramp; /* whole numbers: exact steps */
+    phong_target *t = c->t;
+    phong__fg4 s;
+    int k;
+    s.t = t;
+    s.dtest = c->depth_test ? t->depth : NULL;
+    s.dwrite = c->depth_write ? t->depth : NULL;
+    s.rgba8 = t->rgba8;
+    s.rgb = t->rgb;
+    s.srgb = t->srgb;
+    s.zr = phong__f4_set(zr);
+    s.dzdx = phong__f4_set(tr->dzdx);
+    if (mode == PHONG__MODE_FLAT) {
+        int32_t word;
+        memcpy(&word, tr->flat8, 4);
+        s.px8 = phong__m4_set(word);
+        memcpy(s.flat, &tr->flat, sizeof s.flat);
+    } else {
+        s.wr = phong__f4_set(wr);
+        s.dwdx = phong__f4_set(tr->dwdx);
+        s.wlo = phong__f4_set(tr->wmin);
+        s.whi = phong__f4_set(tr->wmax);
+        for (k = 0; k < 3; k++) {
+            s.ar[k] = phong__f4_set(ar[k]);
+            s.dadx[k] = phong__f4_set(tr->dadx[k]);
+        }
+    }
+    if (s.dtest && s.dwrite && s.rgba8 && !s.rgb && (mode == PHONG__MODE_FLAT || !s.srgb))
+        return phong__run4(&s, row, fx, xa, xb, mode, 1);
+    return phong__run4(&s, row, fx, xa, xb, mode, 0);
 }
 
 /* The varyings at the chunk's pixel centres, perspective-correct (divided by
@@ -4184,6 +4338,8 @@ PHONG__ALWAYS_INLINE long phong__span4(phong__ctx *c, const phong__tri *tr, size
     float *dwrite = c->depth_write ? t->depth : NULL;     /* NULL: no write */
     long written = 0;
     int x0;
+    if (mode != PHONG__MODE_PHONG)
+        return phong__span4_fg(c, tr, row, zr, wr, ar, xa, xb, mode);
     for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
         const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, ng = (n + 3) / 4;
         phong__f4 fx[PHONG__G], z[PHONG__G];
@@ -4191,10 +4347,6 @@ PHONG__ALWAYS_INLINE long phong__span4(phong__ctx *c, const phong__tri *tr, size
         phong__pxg P;
         if (!phong__depth4(dtest, tr, row, zr, x0, n, ng, fx, z, bits))
             continue;
-        if (mode == PHONG__MODE_FLAT) { /* one colour: the depth test was the work */
-            written += phong__store_flat4(t, dwrite, tr, row, x0, ng, z, bits);
-            continue;
-        }
         phong__vary4(c->sh, tr, ar, wr, fx, ng, mode, feat, &P);
         if (mode == PHONG__MODE_PHONG)
             phong__shade4(c->sh, &P, ng, feat);
