@@ -4391,6 +4391,26 @@ PHONG__ALWAYS_INLINE long phong__span16(phong__ctx *c, const phong__tri *tr, siz
 }
 #endif
 
+/* The next row's depth and colour where this span lies, asked for ahead:
+ * the next span of the triangle starts near it, and a cache miss there would
+ * otherwise wait on this span's shading (the chunks run one after another). */
+static inline void phong__prefetch_row(const phong_target *t, size_t next, int y, int xa, int xb) {
+#if defined(__GNUC__) || defined(__clang__)
+    if (y >= t->height)
+        return;
+    if (t->depth) {
+        __builtin_prefetch(t->depth + next + (size_t)xa, 1);
+        __builtin_prefetch(t->depth + next + (size_t)(xb - 1), 1);
+    }
+    if (t->rgba8) {
+        __builtin_prefetch(t->rgba8 + 4 * (next + (size_t)xa), 1);
+        __builtin_prefetch(t->rgba8 + 4 * (next + (size_t)(xb - 1)), 1);
+    }
+#else
+    (void)t, (void)next, (void)y, (void)xa, (void)xb;
+#endif
+}
+
 /* One span [xa, xb) of row y, PHONG__CHUNK pixels at a time: the depth test
  * first (hidden pixels are never shaded), then colour by mode. */
 PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
@@ -4404,6 +4424,7 @@ PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y
     long written;
     for (k = 0; k < na; k++)
         ar[k] = tr->a0[k] + tr->dady[k] * fy;
+    phong__prefetch_row(t, row + (size_t)t->width, y - c->row0 + 1, xa, xb);
 #if defined(PHONG__DISPATCH)
     if (PHONG__ISA_OF(feat) != PHONG__ISA_BASE)
         written = phong__span16(c, tr, row, zr, wr, ar, xa, xb, mode, feat);
