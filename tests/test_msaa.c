@@ -30,22 +30,6 @@ static const int *pattern(int n) {
 
 /* ---- helpers --------------------------------------------------------------------------------- */
 
-static phong_lighting env_ambient(void) {
-    phong_lighting e;
-    memset(&e, 0, sizeof e);
-    e.ambient = phong_v3(1.0f, 1.0f, 1.0f);
-    return e;
-}
-
-/* I = ka Cd Ia = Cd exactly. */
-static phong_material mat_solid(float r, float g, float b) {
-    phong_material m;
-    memset(&m, 0, sizeof m);
-    m.cd = phong_v3(r, g, b);
-    m.ka = 1.0f;
-    return m;
-}
-
 static phong_render render_mode(phong_shading s) {
     phong_render r;
     memset(&r, 0, sizeof r);

@@ -69,4 +69,22 @@ static inline phong_material mat_make(phong_vec3 cd, phong_vec3 cs, float m, flo
     return r;
 }
 
+
+/* Ambient light 1 only, nothing else: with mat_solid, I = ka Cd Ia = Cd. */
+static inline phong_lighting env_ambient(void) {
+    phong_lighting e;
+    memset(&e, 0, sizeof e);
+    e.ambient = phong_v3(1.0f, 1.0f, 1.0f);
+    return e;
+}
+
+/* I = ka Cd Ia = Cd exactly (1 * Cd * 1 in float), whatever the geometry. */
+static inline phong_material mat_solid(float r, float g, float b) {
+    phong_material m;
+    memset(&m, 0, sizeof m);
+    m.cd = phong_v3(r, g, b);
+    m.ka = 1.0f;
+    return m;
+}
+
 #endif
