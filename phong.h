@@ -1025,9 +1025,9 @@ extern ssize_t readlink(const char *, char *, size_t);
 #define PHONG__FN static
 #endif
 
-/* The span template must be inlined into each kernel, or the kernels would
- * not be specialised at all. */
-#if defined(__GNUC__) || defined(__clang__)
+/* Inlined when optimising (what specialises a caller with constant
+ * arguments), never at -O0, where it would only cost compile time. */
+#if defined(__OPTIMIZE__) && (defined(__GNUC__) || defined(__clang__))
 #define PHONG__ALWAYS_INLINE static inline __attribute__((always_inline))
 #else
 #define PHONG__ALWAYS_INLINE static inline
@@ -2699,7 +2699,6 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
 #define PHONG__GUARD    2.0f /* clip x and y at +-2 w: screen within [-W/2, 3W/2] */
 #define PHONG__SUB      256  /* sub-pixel steps: coordinates snap to 1/256 pixel */
 #define PHONG__MAX_VARY 9    /* eye position, normal, colour */
-#define PHONG__CHUNK    16   /* pixels shaded together: PHONG__G vectors of 4 */
 
 typedef struct phong__shader {
     const phong__plight *lights;
@@ -2733,992 +2732,43 @@ static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p,
     return phong_add(c, phong__light_sum(sh->lights, sh->light_count, &s, p, n, v));
 }
 
-/* ---- draw: per-pixel lighting, a chunk of pixels at a time --------------------
- * With GCC or Clang the per-pixel work runs on compiler vector extensions
- * (PHONG_NO_SIMD turns them off). The build's own target (SSE2 on x86-64)
- * works on PHONG__G vectors of 4 lanes side by side. On x86 the kernels are
- * also built, through target attributes, on one 16-lane vector per chunk for
- * AVX-512 (and, with Clang, AVX2 + FMA: GCC keeps 16-lane vectors in memory
- * below AVX-512, so it would gain nothing there); each draw takes the widest
- * the CPU runs (phong__isa). Both do the same operations lane by lane, so
- * they agree bit for bit but where the compiler fuses a multiply-add (OPTIONS
- * in the manual). `feat` is a compile-time constant in each kernel: with
- * PHONG__F_ALL every choice is made at run time, a narrower mask compiles the
- * unneeded work away, and both give the same bits, because what is left out
- * is exactly a multiplication by 1 or an addition of 0. Its bits from
- * PHONG__ISA_SHIFT on name the instruction set, so each wide kernel calls the
- * primitives of its own. The plain-C path evaluates phong__shade_eye per
- * pixel: the same equation, equal to the vector path within a few float ulps
- * (operation order differs). */
+/* ---- draw: span kernels --------------------------------------------------------
+ * The per-pixel work (depth test, interpolation, lighting, stores) is one
+ * source, at the end of this file, that phong.h reads once per instruction
+ * set by including itself: plain C (one lane), SSE2 (4 lanes), AVX2 (8) and
+ * AVX-512 (16), each at its register width (see "the vector layer" there).
+ * On x86 with GCC 8+ or Clang 7+ the SSE2 kernels are the build's own and the
+ * AVX2 and AVX-512 kernels are built through target pragmas from a plain
+ * build; each draw takes the widest the CPU runs (phong__isa), PHONG_ISA
+ * narrows the choice. Elsewhere, with PHONG_NO_SIMD, or with another compiler
+ * the one-lane kernels run. No pass lets the compiler contract a*b+c into a
+ * fused multiply-add (the pragmas below), and every primitive is the same
+ * operation on each lane, so every path gives the same bits. */
 
-#define PHONG__ISA_SHIFT    8 /* feat bits 8-9 (SIMD kernels): the kernel's instruction set */
-#define PHONG__ISA_BASE     0u
-#define PHONG__ISA_AVX2     1u
-#define PHONG__ISA_AVX512   2u
-#define PHONG__ISA_OF(feat) (((feat) >> PHONG__ISA_SHIFT) & 3u)
+#define PHONG__ISA_BASE   0u /* the build's own: SSE2 on x86, else plain C */
+#define PHONG__ISA_AVX2   1u
+#define PHONG__ISA_AVX512 2u
 
-#if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
-#define PHONG__SIMD 1
-#if defined(__SSE__)
-#include <xmmintrin.h>
+#if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__)) && \
+    (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
+#define PHONG__SSE2 1
+#if !defined(PHONG_NO_DISPATCH) && (defined(__clang__) ? __clang_major__ >= 7 : __GNUC__ >= 8)
+#define PHONG__DISPATCH 1 /* AVX2 and AVX-512 kernels, picked at run time */
 #endif
-typedef float phong__f4 __attribute__((vector_size(16)));
-typedef int32_t phong__m4 __attribute__((vector_size(16)));
-
-static inline phong__f4 phong__f4_set(float s) {
-    phong__f4 v = {s, s, s, s};
-    return v;
-}
-static inline phong__m4 phong__m4_set(int32_t s) {
-    phong__m4 v = {s, s, s, s};
-    return v;
-}
-static inline phong__f4 phong__sel4(phong__m4 m, phong__f4 a, phong__f4 b) {
-    return (phong__f4)((m & (phong__m4)a) | (~m & (phong__m4)b));
-}
-/* Bit i set when lane i of the mask is set. */
-static inline int phong__bits4(phong__m4 m) {
-#if defined(__SSE__)
-    return _mm_movemask_ps((__m128)m);
-#else
-    return (m[0] != 0) | (m[1] != 0) << 1 | (m[2] != 0) << 2 | (m[3] != 0) << 3;
 #endif
-}
-static inline int phong__all4(phong__m4 m) {
-    return phong__bits4(m) == 15;
-}
-/* v clamped to [lo, hi], NaN to lo: the scalar "v > lo ? (v < hi ? v : hi) : lo". */
-static inline phong__f4 phong__clamp4(phong__f4 v, phong__f4 lo, phong__f4 hi) {
-#if defined(__SSE__)
-    return _mm_min_ps(_mm_max_ps((__m128)v, (__m128)lo), (__m128)hi); /* maxps gives lo for NaN */
-#else
-    return phong__sel4(v > lo, phong__sel4(v < hi, v, hi), lo);
-#endif
-}
-/* max(v, 0), NaN to 0 */
-static inline phong__f4 phong__max04(phong__f4 v) {
-#if defined(__SSE__)
-    return _mm_max_ps((__m128)v, _mm_setzero_ps());
-#else
-    return phong__sel4(v > phong__f4_set(0.0f), v, phong__f4_set(0.0f));
-#endif
-}
-/* m ? a : 0 */
-static inline phong__f4 phong__and4(phong__m4 m, phong__f4 a) {
-    return (phong__f4)(m & (phong__m4)a);
-}
-/* Correctly rounded either way: SSE's sqrtps and the scalar sqrtf agree. */
-static inline phong__f4 phong__sqrt4(phong__f4 v) {
-#if defined(__SSE__)
-    return (phong__f4)_mm_sqrt_ps((__m128)v);
-#else
-    phong__f4 r;
-    int i;
-    for (i = 0; i < 4; i++)
-        r[i] = sqrtf(v[i]);
-    return r;
-#endif
-}
 
-/* The per-pixel work runs on PHONG__G vectors of 4 pixels side by side, so
- * the long dependency chains (square roots, divisions, the power by
- * squaring) of different pixels overlap. */
-#define PHONG__G (PHONG__CHUNK / 4)
-
-/* In place, with phong_normalize's exact result: v * (1 / sqrt(v.v)) when
- * v.v is a normal float, the careful scalar path for the rare other lanes. */
-PHONG__ALWAYS_INLINE void phong__normalize4(phong__f4 *x, phong__f4 *y, phong__f4 *z, int ng) {
-    phong__f4 one = phong__f4_set(1.0f), lo = phong__f4_set(FLT_MIN), hi = phong__f4_set(FLT_MAX);
-    int g;
-    for (g = 0; g < ng; g++) {
-        phong__f4 d = x[g] * x[g] + y[g] * y[g] + z[g] * z[g];
-        phong__m4 ok = (d >= lo) & (d <= hi);
-        phong__f4 inv = phong__sel4(ok, one / phong__sqrt4(phong__sel4(ok, d, one)), one);
-        if (!phong__all4(ok)) {
-            int i;
-            for (i = 0; i < 4; i++)
-                if (!ok[i]) {
-                    phong_vec3 v = phong_normalize(phong_v3(x[g][i], y[g][i], z[g][i]));
-                    x[g][i] = v.x;
-                    y[g][i] = v.y;
-                    z[g][i] = v.z;
-                }
-        }
-        x[g] *= inv;
-        y[g] *= inv;
-        z[g] *= inv;
-    }
-}
-
-/* phong__pow01 of the material's exponent on ng vectors (phong__pow1m when
- * m > PHONG__PEAK_EXP: x is q = 1 - cos then). For an integer m, lanes whose
- * m-th power would fall below FLT_MIN are zeroed up front (at pow_floor),
- * which keeps every square on the way a normal float. */
-PHONG__ALWAYS_INLINE void phong__pow4(const phong__shader *sh, phong__f4 *out, const phong__f4 *x,
-                                      int ng) {
-    int g, i;
-    if (sh->powi) {
-        phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
-        phong__f4 floor_ = phong__f4_set(sh->pow_floor), tiny = phong__f4_set(FLT_MIN);
-        phong__f4 b[PHONG__G];
-        unsigned k = sh->powi_e;
-        for (g = 0; g < ng; g++) {
-            /* clamped to [0, 1] (NaN to 0), then zero below the floor */
-            b[g] = phong__clamp4(x[g], zero, one);
-            b[g] = phong__and4(b[g] > floor_, b[g]);
-            out[g] = one;
-        }
-        for (;;) {
-            if (k & 1u)
-                for (g = 0; g < ng; g++)
-                    out[g] *= b[g];
-            k >>= 1;
-            if (!k)
-                break;
-            for (g = 0; g < ng; g++)
-                b[g] *= b[g];
-        }
-        for (g = 0; g < ng; g++)
-            out[g] = phong__and4(out[g] >= tiny, out[g]);
-    } else if (sh->surf.m > PHONG__PEAK_EXP) {
-        for (g = 0; g < ng; g++)
-            for (i = 0; i < 4; i++)
-                out[g][i] = phong__pow1m(x[g][i], sh->surf.m);
-    } else {
-        for (g = 0; g < ng; g++)
-            for (i = 0; i < 4; i++)
-                out[g][i] = phong__pow01(x[g][i], sh->surf.m);
-    }
-}
-
-typedef struct phong__pxg {
-    phong__f4 px[PHONG__G], py[PHONG__G], pz[PHONG__G];
-    phong__f4 nx[PHONG__G], ny[PHONG__G], nz[PHONG__G];
-    phong__f4 dr[PHONG__G], dg[PHONG__G], db[PHONG__G];
-    phong__f4 r[PHONG__G], g[PHONG__G], b[PHONG__G]; /* the result */
-} phong__pxg;
-
-/* Three components for ng vectors of 4 pixels: a direction or a colour each. */
-typedef struct phong__v3g {
-    phong__f4 x[PHONG__G], y[PHONG__G], z[PHONG__G];
-} phong__v3g;
-
-/* The unit vector v to the viewer: from the position for a local viewer,
- * else +z (the viewer at infinity). */
-PHONG__ALWAYS_INLINE void phong__view4(const phong__shader *sh, const phong__pxg *P, int ng,
-                                       unsigned feat, phong__v3g *v) {
-    const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
-    phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
-    int g;
-    for (g = 0; g < ng; g++) {
-        v->x[g] = local ? -P->px[g] : zero;
-        v->y[g] = local ? -P->py[g] : zero;
-        v->z[g] = local ? -P->pz[g] : one;
-    }
-    if (local)
-        phong__normalize4(v->x, v->y, v->z, ng);
-}
-
-/* kd * Cd into k and the ambient term into the result, per pixel when the
- * vertices carry a colour, else the material's. */
-PHONG__ALWAYS_INLINE void phong__ambient4(const phong__shader *sh, phong__pxg *P, int ng,
-                                          unsigned feat, phong__v3g *k) {
-    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
-    int g;
-    for (g = 0; g < ng; g++) {
-        if (vcolor) {
-            k->x[g] = P->dr[g] * sh->kd;
-            k->y[g] = P->dg[g] * sh->kd;
-            k->z[g] = P->db[g] * sh->kd;
-            P->r[g] = P->dr[g] * sh->ka_ia.x;
-            P->g[g] = P->dg[g] * sh->ka_ia.y;
-            P->b[g] = P->db[g] * sh->ka_ia.z;
-        } else {
-            k->x[g] = phong__f4_set(sh->surf.kd_cd.x);
-            k->y[g] = phong__f4_set(sh->surf.kd_cd.y);
-            k->z[g] = phong__f4_set(sh->surf.kd_cd.z);
-            P->r[g] = phong__f4_set(sh->ambient.x);
-            P->g[g] = phong__f4_set(sh->ambient.y);
-            P->b[g] = phong__f4_set(sh->ambient.z);
-        }
-    }
-}
-
-/* phong__pow01(x, e) on 4 lanes by the same operations (so the same bits):
- * repeated squaring for an integer e (phong__powi01), powf otherwise. */
-PHONG__ALWAYS_INLINE phong__f4 phong__pow01_f4(phong__f4 x, float e) {
-    phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
-    phong__f4 tiny = phong__f4_set(FLT_MIN), r = one, p = x;
-    unsigned b;
-    int i;
-    if (e == 0.0f)
-        return one;
-    if (!phong__powi_ok(e)) {
-        for (i = 0; i < 4; i++)
-            r[i] = phong__pow01(x[i], e);
-        return r;
-    }
-    for (b = (unsigned)e; b; b >>= 1) {
-        if (b & 1u)
-            r *= p;
-        p *= p;
-        p = phong__and4(p >= tiny, p);
-    }
-    r = phong__and4(r >= tiny, r);
-    r = phong__sel4(x >= one, one, r);
-    return phong__and4(x > zero, r);
-}
-
-/* phong__beam_factor on 4 lanes with the same operations (so the same bits),
- * for the lanes where f is not 0 (0: the light sits at the point); d is the
- * distance, l the unit direction to the light. */
-PHONG__ALWAYS_INLINE phong__f4 phong__beam_f4(const phong__plight *L, phong__f4 lx, phong__f4 ly,
-                                              phong__f4 lz, phong__f4 d, phong__f4 f,
-                                              unsigned feat) {
-    phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f), g = one;
-    phong__m4 keep = f != zero;
-    int i;
-    if ((feat & PHONG__F_BEAM) && L->beam) {
-        /* a is the angle between the axis and the ray light -> point (-l) */
-        phong__f4 rx = lx * -1.0f, ry = ly * -1.0f, rz = lz * -1.0f;
-        phong__f4 cx = rx - L->axis.x, cy = ry - L->axis.y, cz = rz - L->axis.z;
-        phong__f4 c2 = cx * cx + cy * cy + cz * cz; /* 2 - 2 cos a */
-        if (L->beam & PHONG_BEAM_CONE)
-            keep &= c2 <= phong__f4_set(L->cone_chord2);
-        if ((L->beam & PHONG_BEAM_SPOT) && L->spot_exponent > PHONG__PEAK_EXP) {
-            for (i = 0; i < 4; i++)
-                if (keep[i])
-                    g[i] = phong__pow1m(0.5f * c2[i], L->spot_exponent);
-        } else if (L->beam & PHONG_BEAM_SPOT) {
-            phong__f4 ca = rx * L->axis.x + ry * L->axis.y + rz * L->axis.z;
-            keep &= ca >= zero; /* behind the light: 0 */
-            g = phong__pow01_f4(ca, L->spot_exponent);
-        }
-    }
-    if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_INVERSE) {
-        phong__f4 a = phong__f4_set(L->atten);
-        g *= phong__sel4(a >= d, one, a / d); /* min(1, atten/D); also D = 0 */
-    } else if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_QUADRATIC) {
-        phong__f4 q = L->c1 + d * (L->c2 + L->c3 * d); /* Horner, as the scalar */
-        g *= phong__sel4(q > one, one / q, one);
-    }
-    return phong__and4(keep, g);
-}
-
-/* A positional light: the unit vector l to it and its factor f (spot or cone
- * times attenuation, 0 when the light sits at the point); distances whose
- * square under- or overflows take the careful scalar path. */
-PHONG__ALWAYS_INLINE void phong__incident_pos4(const phong__plight *L, const phong__pxg *P, int ng,
-                                               unsigned feat, phong__v3g *l, phong__f4 *f) {
-    phong__f4 one = phong__f4_set(1.0f);
-    phong__f4 lo = phong__f4_set(FLT_MIN), hi = phong__f4_set(FLT_MAX);
-    int g, i;
-    for (g = 0; g < ng; g++) {
-        phong__f4 d2, d, inv;
-        phong__m4 ok;
-        l->x[g] = L->pos.x - P->px[g];
-        l->y[g] = L->pos.y - P->py[g];
-        l->z[g] = L->pos.z - P->pz[g];
-        d2 = l->x[g] * l->x[g] + l->y[g] * l->y[g] + l->z[g] * l->z[g];
-        ok = (d2 >= lo) & (d2 <= hi);
-        d = phong__sqrt4(phong__sel4(ok, d2, one));
-        inv = phong__sel4(ok, one / d, one);
-        l->x[g] *= inv;
-        l->y[g] *= inv;
-        l->z[g] *= inv;
-        f[g] = one;
-        if (!phong__all4(ok)) {
-            for (i = 0; i < 4; i++)
-                if (!ok[i]) {
-                    phong_vec3 dv = phong_v3(l->x[g][i], l->y[g][i], l->z[g][i]);
-                    phong_vec3 u = phong_normalize(dv);
-                    d[i] = phong_length(dv);
-                    l->x[g][i] = u.x;
-                    l->y[g][i] = u.y;
-                    l->z[g][i] = u.z;
-                    f[g][i] = d[i] > 0.0f ? 1.0f : 0.0f; /* light at the point */
-                }
-        }
-        if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
-            (L->beam || L->attenuation != PHONG_ATTEN_NONE))
-            f[g] = phong__beam_f4(L, l->x[g], l->y[g], l->z[g], d, f[g], feat);
-    }
-}
-
-/* The incident light of one light: unit vector l to it and factor f. */
-PHONG__ALWAYS_INLINE void phong__incident4(const phong__plight *L, const phong__pxg *P, int ng,
-                                           unsigned feat, phong__v3g *l, phong__f4 *f) {
-    int g;
-    if ((feat & PHONG__F_POS) && L->positional) {
-        phong__incident_pos4(L, P, ng, feat, l, f);
-        return;
-    }
-    for (g = 0; g < ng; g++) { /* directional: the same for every pixel */
-        l->x[g] = phong__f4_set(L->dir.x);
-        l->y[g] = phong__f4_set(L->dir.y);
-        l->z[g] = phong__f4_set(L->dir.z);
-        f[g] = phong__f4_set(1.0f);
-    }
-}
-
-/* The specular power sp of one light: (r.v)^m (EQ 6), (n.h)^m for Blinn, or
- * from q = 1 - cos per lane for a peak exponent, as phong__light_sum. */
-PHONG__ALWAYS_INLINE void phong__spec4(const phong__shader *sh, const phong__pxg *P, int ng,
-                                       unsigned feat, const phong__v3g *l, const phong__v3g *v,
-                                       const phong__f4 *nl, phong__f4 *sp) {
-    const int blinn = (feat & PHONG__F_BLINN) && sh->surf.blinn;
-    phong__f4 t[PHONG__G];
-    int g, i;
-    if (sh->surf.m > PHONG__PEAK_EXP) {
-        for (g = 0; g < ng; g++)
-            for (i = 0; i < 4; i++)
-                t[g][i] = phong__spec_q(phong_v3(P->nx[g][i], P->ny[g][i], P->nz[g][i]),
-                                        phong_v3(l->x[g][i], l->y[g][i], l->z[g][i]),
-                                        phong_v3(v->x[g][i], v->y[g][i], v->z[g][i]), blinn);
-    } else if (blinn) {
-        phong__v3g h;
-        for (g = 0; g < ng; g++) {
-            h.x[g] = l->x[g] + v->x[g];
-            h.y[g] = l->y[g] + v->y[g];
-            h.z[g] = l->z[g] + v->z[g];
-        }
-        phong__normalize4(h.x, h.y, h.z, ng);
-        for (g = 0; g < ng; g++)
-            t[g] = P->nx[g] * h.x[g] + P->ny[g] * h.y[g] + P->nz[g] * h.z[g];
-    } else {
-        for (g = 0; g < ng; g++) {
-            /* r = 2 n (n.l) - l (EQ 6), and r.v */
-            phong__f4 k2 = 2.0f * nl[g];
-            phong__f4 rx = P->nx[g] * k2 - l->x[g], ry = P->ny[g] * k2 - l->y[g];
-            phong__f4 rz = P->nz[g] * k2 - l->z[g];
-            t[g] = rx * v->x[g] + ry * v->y[g] + rz * v->z[g];
-        }
-    }
-    phong__pow4(sh, sp, t, ng);
-}
-
-/* Adds one light's Ij f (kd Cd n.l + ks Cs sp) to the lanes it lights
- * (n.l > 0, f != 0); without specular (spec 0) the sum has no sp term. */
-PHONG__ALWAYS_INLINE void phong__accum4(const phong__shader *sh, const phong__plight *L,
-                                        phong__pxg *P, int ng, const phong__v3g *k,
-                                        const phong__f4 *nl, const phong__f4 *f,
-                                        const phong__f4 *sp, int spec) {
-    phong__f4 zero = phong__f4_set(0.0f);
-    int g;
-    for (g = 0; g < ng; g++) {
-        phong__m4 lit = (nl[g] > zero) & (f[g] != zero);
-        if (spec) {
-            P->r[g] +=
-                phong__and4(lit, (L->ij.x * f[g]) * (k->x[g] * nl[g] + sh->surf.ks_cs.x * sp[g]));
-            P->g[g] +=
-                phong__and4(lit, (L->ij.y * f[g]) * (k->y[g] * nl[g] + sh->surf.ks_cs.y * sp[g]));
-            P->b[g] +=
-                phong__and4(lit, (L->ij.z * f[g]) * (k->z[g] * nl[g] + sh->surf.ks_cs.z * sp[g]));
-        } else {
-            P->r[g] += phong__and4(lit, (L->ij.x * f[g]) * (k->x[g] * nl[g]));
-            P->g[g] += phong__and4(lit, (L->ij.y * f[g]) * (k->y[g] * nl[g]));
-            P->b[g] += phong__and4(lit, (L->ij.z * f[g]) * (k->z[g] * nl[g]));
-        }
-    }
-}
-
-/* The equation for ng vectors of eye-space points. */
-PHONG__ALWAYS_INLINE void phong__shade4(const phong__shader *sh, phong__pxg *P, int ng,
-                                        unsigned feat) {
-    phong__v3g v, k;
-    int li, g;
-    phong__normalize4(P->nx, P->ny, P->nz, ng);
-    phong__view4(sh, P, ng, feat, &v);
-    phong__ambient4(sh, P, ng, feat, &k);
-    for (li = 0; li < sh->light_count; li++) {
-        const phong__plight *L = &sh->lights[li];
-        phong__v3g l;
-        phong__f4 f[PHONG__G], nl[PHONG__G], sp[PHONG__G];
-        phong__incident4(L, P, ng, feat, &l, f);
-        for (g = 0; g < ng; g++)
-            nl[g] = P->nx[g] * l.x[g] + P->ny[g] * l.y[g] + P->nz[g] * l.z[g];
-        if (feat & PHONG__F_SPEC)
-            phong__spec4(sh, P, ng, feat, &l, &v, nl, sp);
-        phong__accum4(sh, L, P, ng, &k, nl, f, sp, (feat & PHONG__F_SPEC) != 0u);
-    }
-}
-#endif /* PHONG__SIMD */
-
-#if defined(PHONG__SIMD) && (defined(__x86_64__) || defined(__i386__)) && \
-    !defined(PHONG_NO_DISPATCH) && (defined(__clang__) ? __clang_major__ >= 7 : __GNUC__ >= 8)
-#define PHONG__DISPATCH 1 /* wide kernels, picked at run time */
-#if defined(__clang__)
-#define PHONG__DISPATCH_AVX2 1 /* GCC keeps 16-lane vectors in memory below AVX-512 */
-#endif
 #ifdef __cplusplus
 } /* system headers outside the extern "C" block */
 #endif
-#if defined(__clang__)
-#include <immintrin.h> /* GCC's builtins below spare its parsing, a tenth of the build */
-#endif
+#if defined(PHONG__DISPATCH)
+#include <immintrin.h>
 #include <stdlib.h> /* getenv */
+#elif defined(PHONG__SSE2)
+#include <emmintrin.h>
+#endif
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* The wide kernels: one chunk of pixels is one 64-byte vector. Vectors never
- * cross a call boundary by value (that would depend on the ABI of the
- * target): every helper is inlined, and the per-ISA primitives take pointers. */
-typedef float phong__vf __attribute__((vector_size(4 * PHONG__CHUNK)));
-typedef int32_t phong__vi __attribute__((vector_size(4 * PHONG__CHUNK)));
-
-/* m ? a : b and m ? a : 0, lane by lane (m from a comparison) */
-#define PHONG__SEL(m, a, b) ((phong__vf)(((m) & (phong__vi)(a)) | (~(m) & (phong__vi)(b))))
-#define PHONG__AND(m, a)    ((phong__vf)((m) & (phong__vi)(a)))
-/* Each lane set in bits, lowest first. */
-#define PHONG__FOR_BITS(i, bits, b) \
-    for ((b) = (bits); (b) && ((i) = __builtin_ctz(b), 1); (b) &= (b)-1u)
-
-/* m = a OP b lane by lane, as the C operator gives it (false for NaN but for
- * ne), and float to int32 by truncation: on vectors wider than the target's
- * registers the compiler would lower these lane by lane. The predicates are
- * those of vcmpps (_CMP_LT_OQ, ...). */
-#define PHONG__CMPS(X) X(lt, 0x11) X(le, 0x12) X(gt, 0x1e) X(ge, 0x1d) X(ne, 0x04)
-
-#define PHONG__T_AVX2   __attribute__((target("avx2,fma")))
-#define PHONG__T_AVX512 __attribute__((target("avx512f,avx512dq,avx2,fma")))
-
-#ifdef PHONG__DISPATCH_AVX2
-/* AVX2: two 8-lane halves. */
-PHONG__T_AVX2 static inline void phong__vsqrt_a2(phong__vf *r, const phong__vf *v) {
-    int i;
-    for (i = 0; i < PHONG__CHUNK; i += 8)
-        _mm256_storeu_ps((float *)r + i, _mm256_sqrt_ps(_mm256_loadu_ps((const float *)v + i)));
-}
-PHONG__T_AVX2 static inline void phong__vmax_a2(phong__vf *r, const phong__vf *a,
-                                                const phong__vf *b) {
-    int i;
-    for (i = 0; i < PHONG__CHUNK; i += 8)
-        _mm256_storeu_ps((float *)r + i, _mm256_max_ps(_mm256_loadu_ps((const float *)a + i),
-                                                       _mm256_loadu_ps((const float *)b + i)));
-}
-PHONG__T_AVX2 static inline void phong__vmin_a2(phong__vf *r, const phong__vf *a,
-                                                const phong__vf *b) {
-    int i;
-    for (i = 0; i < PHONG__CHUNK; i += 8)
-        _mm256_storeu_ps((float *)r + i, _mm256_min_ps(_mm256_loadu_ps((const float *)a + i),
-                                                       _mm256_loadu_ps((const float *)b + i)));
-}
-PHONG__T_AVX2 static inline unsigned phong__vbits_a2(const phong__vi *m) {
-    return (unsigned)_mm256_movemask_ps(_mm256_loadu_ps((const float *)m)) |
-           (unsigned)_mm256_movemask_ps(_mm256_loadu_ps((const float *)m + 8)) << 8;
-}
-PHONG__T_AVX2 static inline void phong__vload_a2(phong__vf *r, const float *p, int n) {
-    const __m256i ramp = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    int i;
-    for (i = 0; i < PHONG__CHUNK; i += 8) /* the masked load reads only lanes < n */
-        _mm256_storeu_ps(
-            (float *)r + i,
-            _mm256_maskload_ps(p + i, _mm256_cmpgt_epi32(_mm256_set1_epi32(n - i), ramp)));
-}
-PHONG__T_AVX2 static inline void phong__vstore_a2(void *p, const void *v, unsigned bits) {
-    const __m256i lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-    int i;
-    for (i = 0; i < PHONG__CHUNK; i += 8) {
-        unsigned q = bits >> i & 255u;
-        __m256 x = _mm256_loadu_ps((const float *)v + i);
-        if (q == 255u)
-            _mm256_storeu_ps((float *)p + i, x);
-        else if (q) {
-            __m256i k = _mm256_and_si256(_mm256_set1_epi32((int)q), lane);
-            _mm256_maskstore_ps((float *)p + i, _mm256_cmpeq_epi32(k, lane), x);
-        }
-    }
-}
-
-#define PHONG__CMP_A2(op, avx)                                                               \
-    PHONG__T_AVX2 static inline void phong__vcmp_##op##_a2(phong__vi *m, const phong__vf *a, \
-                                                           const phong__vf *b) {             \
-        int i;                                                                               \
-        for (i = 0; i < PHONG__CHUNK; i += 8)                                                \
-            _mm256_storeu_ps((float *)m + i,                                                 \
-                             _mm256_cmp_ps(_mm256_loadu_ps((const float *)a + i),            \
-                                           _mm256_loadu_ps((const float *)b + i), avx));     \
-    }
-PHONG__CMPS(PHONG__CMP_A2)
-PHONG__T_AVX2 static inline void phong__vcvt_a2(phong__vi *r, const phong__vf *v) {
-    int i;
-    for (i = 0; i < PHONG__CHUNK; i += 8)
-        _mm256_storeu_si256((__m256i *)r + i / 8,
-                            _mm256_cvttps_epi32(_mm256_loadu_ps((const float *)v + i)));
-}
-
-#endif /* PHONG__DISPATCH_AVX2 */
-
-#if defined(__clang__)
-/* AVX-512: one register. */
-PHONG__T_AVX512 static inline void phong__vsqrt_a5(phong__vf *r, const phong__vf *v) {
-    _mm512_storeu_ps(r, _mm512_maskz_sqrt_ps((__mmask16)0xffff, _mm512_loadu_ps(v)));
-}
-PHONG__T_AVX512 static inline void phong__vmax_a5(phong__vf *r, const phong__vf *a,
-                                                  const phong__vf *b) {
-    _mm512_storeu_ps(
-        r, _mm512_maskz_max_ps((__mmask16)0xffff, _mm512_loadu_ps(a), _mm512_loadu_ps(b)));
-}
-PHONG__T_AVX512 static inline void phong__vmin_a5(phong__vf *r, const phong__vf *a,
-                                                  const phong__vf *b) {
-    _mm512_storeu_ps(
-        r, _mm512_maskz_min_ps((__mmask16)0xffff, _mm512_loadu_ps(a), _mm512_loadu_ps(b)));
-}
-PHONG__T_AVX512 static inline unsigned phong__vbits_a5(const phong__vi *m) {
-    return (unsigned)_mm512_movepi32_mask(_mm512_loadu_si512(m));
-}
-PHONG__T_AVX512 static inline void phong__vload_a5(phong__vf *r, const float *p, int n) {
-    _mm512_storeu_ps(r, _mm512_maskz_loadu_ps((__mmask16)((1u << n) - 1u), p));
-}
-PHONG__T_AVX512 static inline void phong__vstore_a5(void *p, const void *v, unsigned bits) {
-    _mm512_mask_storeu_epi32(p, (__mmask16)bits, _mm512_loadu_si512(v));
-}
-
-#define PHONG__CMP_A5(op, avx)                                                                  \
-    PHONG__T_AVX512 static inline void phong__vcmp_##op##_a5(phong__vi *m, const phong__vf *a,  \
-                                                             const phong__vf *b) {              \
-        _mm512_storeu_si512(m, _mm512_movm_epi32(_mm512_cmp_ps_mask(_mm512_loadu_ps(a),         \
-                                                                    _mm512_loadu_ps(b), avx))); \
-    }
-PHONG__CMPS(PHONG__CMP_A5)
-PHONG__T_AVX512 static inline void phong__vcvt_a5(phong__vi *r, const phong__vf *v) {
-    _mm512_storeu_si512(r, _mm512_maskz_cvttps_epi32((__mmask16)0xffff, _mm512_loadu_ps(v)));
-}
-#else
-/* AVX-512 with GCC's builtins (those <immintrin.h> wraps; all lanes set in
- * the masks, rounding as the current mode: 4). */
-#define PHONG__ALL16  ((unsigned short)0xffff)
-#define PHONG__ALL16S ((short)-1) /* the type some of them declare */
-PHONG__T_AVX512 static inline void phong__vsqrt_a5(phong__vf *r, const phong__vf *v) {
-    *r = __builtin_ia32_sqrtps512_mask(*v, *v, PHONG__ALL16S, 4);
-}
-PHONG__T_AVX512 static inline void phong__vmax_a5(phong__vf *r, const phong__vf *a,
-                                                  const phong__vf *b) {
-    *r = __builtin_ia32_maxps512_mask(*a, *b, *a, PHONG__ALL16S, 4);
-}
-PHONG__T_AVX512 static inline void phong__vmin_a5(phong__vf *r, const phong__vf *a,
-                                                  const phong__vf *b) {
-    *r = __builtin_ia32_minps512_mask(*a, *b, *a, PHONG__ALL16S, 4);
-}
-PHONG__T_AVX512 static inline unsigned phong__vbits_a5(const phong__vi *m) {
-    return (unsigned)__builtin_ia32_cvtd2mask512(*m);
-}
-PHONG__T_AVX512 static inline void phong__vload_a5(phong__vf *r, const float *p, int n) {
-    const phong__vf zero = {0.0f};
-    *r = __builtin_ia32_loadups512_mask(p, zero, (unsigned short)((1u << n) - 1u));
-}
-PHONG__T_AVX512 static inline void phong__vstore_a5(void *p, const void *v, unsigned bits) {
-    phong__vi x;
-    memcpy(&x, v, sizeof x);
-    __builtin_ia32_storedqusi512_mask((int *)p, x, (unsigned short)bits);
-}
-#define PHONG__CMP_A5(op, pred)                                                                \
-    PHONG__T_AVX512 static inline void phong__vcmp_##op##_a5(phong__vi *m, const phong__vf *a, \
-                                                             const phong__vf *b) {             \
-        *m = __builtin_ia32_cvtmask2d512(                                                      \
-            __builtin_ia32_cmpps512_mask(*a, *b, pred, PHONG__ALL16, 4));                      \
-    }
-PHONG__CMPS(PHONG__CMP_A5)
-PHONG__T_AVX512 static inline void phong__vcvt_a5(phong__vi *r, const phong__vf *v) {
-    const phong__vi zero = {0};
-    *r = __builtin_ia32_cvttps2dq512_mask(*v, zero, PHONG__ALL16S, 4);
-}
-#endif
-
-/* The primitive `name` of the instruction set isa (a constant in each kernel:
- * the compiler keeps only that branch, with the primitive inlined). */
-#ifdef PHONG__DISPATCH_AVX2
-#define PHONG__ISA_CALL(isa, name, args) \
-    ((isa) == PHONG__ISA_AVX512 ? name##_a5 args : name##_a2 args)
-#else
-#define PHONG__ISA_CALL(isa, name, args) ((void)(isa), name##_a5 args)
-#endif
-
-
-/* m = a op b (lt, le, gt, ge, ne) in a kernel of feat, a and b lvalues. */
-#define PHONG__VCMP(feat, m, a, op, b) \
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vcmp_##op, (&(m), &(a), &(b)))
-
-/* In place, with phong_normalize's exact result: v * (1 / sqrt(v.v)) when
- * v.v is a normal float, the careful scalar path for the rare other lanes
- * (of those in bits: the others are never stored). */
-PHONG__ALWAYS_INLINE void phong__normalize16(phong__vf *x, phong__vf *y, phong__vf *z,
-                                             unsigned feat, unsigned bits) {
-    const phong__vf zero = {0.0f}, one = zero + 1.0f;
-    const phong__vf lo = zero + FLT_MIN, hi = zero + FLT_MAX;
-    phong__vf d = *x * *x + *y * *y + *z * *z, s, inv;
-    phong__vi ok, ok2;
-    unsigned bad, b;
-    int i;
-    PHONG__VCMP(feat, ok, d, ge, lo);
-    PHONG__VCMP(feat, ok2, d, le, hi);
-    ok &= ok2;
-    s = PHONG__SEL(ok, d, one);
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vsqrt, (&s, &s));
-    inv = PHONG__SEL(ok, one / s, one);
-    bad = bits & ~PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vbits, (&ok));
-    PHONG__FOR_BITS(i, bad, b) {
-        phong_vec3 v = phong_normalize(phong_v3((*x)[i], (*y)[i], (*z)[i]));
-        (*x)[i] = v.x;
-        (*y)[i] = v.y;
-        (*z)[i] = v.z;
-    }
-    *x *= inv;
-    *y *= inv;
-    *z *= inv;
-}
-
-/* phong__pow01 of the material's exponent (phong__pow1m when
- * m > PHONG__PEAK_EXP: x is q = 1 - cos then). For an integer m, lanes whose
- * m-th power would fall below FLT_MIN are zeroed up front (at pow_floor),
- * which keeps every square on the way a normal float. */
-PHONG__ALWAYS_INLINE void phong__pow16(const phong__shader *sh, phong__vf *out, const phong__vf *x,
-                                       unsigned feat, unsigned bits) {
-    const phong__vf zero = {0.0f}, one = zero + 1.0f;
-    unsigned b;
-    int i;
-    if (sh->powi) {
-        phong__vf floor_ = zero + sh->pow_floor, tiny = zero + FLT_MIN, p, r = one;
-        phong__vi m;
-        unsigned k = sh->powi_e;
-        /* clamped to [0, 1] (NaN to 0), then zero below the floor */
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&p, x, &zero));
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&p, &p, &one));
-        PHONG__VCMP(feat, m, p, gt, floor_);
-        p = PHONG__AND(m, p);
-        for (;;) {
-            if (k & 1u)
-                r *= p;
-            k >>= 1;
-            if (!k)
-                break;
-            p *= p;
-        }
-        PHONG__VCMP(feat, m, r, ge, tiny);
-        *out = PHONG__AND(m, r);
-        return;
-    }
-    *out = zero;
-    if (sh->surf.m > PHONG__PEAK_EXP) {
-        PHONG__FOR_BITS(i, bits, b) {
-            (*out)[i] = phong__pow1m((*x)[i], sh->surf.m);
-        }
-    } else {
-        PHONG__FOR_BITS(i, bits, b) {
-            (*out)[i] = phong__pow01((*x)[i], sh->surf.m);
-        }
-    }
-}
-
-typedef struct phong__px16 {
-    phong__vf px, py, pz;
-    phong__vf nx, ny, nz;
-    phong__vf dr, dg, db;
-    phong__vf r, g, b; /* the result */
-} phong__px16;
-
-/* Three components for a chunk: a direction or a colour. */
-typedef struct phong__v3_16 {
-    phong__vf x, y, z;
-} phong__v3_16;
-
-/* The unit vector v to the viewer: from the position for a local viewer,
- * else +z (the viewer at infinity). */
-PHONG__ALWAYS_INLINE void phong__view16(const phong__shader *sh, const phong__px16 *P,
-                                        unsigned feat, unsigned bits, phong__v3_16 *v) {
-    const phong__vf zero = {0.0f};
-    if ((feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL)) {
-        v->x = -P->px;
-        v->y = -P->py;
-        v->z = -P->pz;
-        phong__normalize16(&v->x, &v->y, &v->z, feat, bits);
-    } else {
-        v->x = zero;
-        v->y = zero;
-        v->z = zero + 1.0f;
-    }
-}
-
-/* kd * Cd into k and the ambient term into the result, per pixel when the
- * vertices carry a colour, else the material's. */
-PHONG__ALWAYS_INLINE void phong__ambient16(const phong__shader *sh, phong__px16 *P, unsigned feat,
-                                           phong__v3_16 *k) {
-    const phong__vf zero = {0.0f};
-    if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
-        k->x = P->dr * sh->kd;
-        k->y = P->dg * sh->kd;
-        k->z = P->db * sh->kd;
-        P->r = P->dr * sh->ka_ia.x;
-        P->g = P->dg * sh->ka_ia.y;
-        P->b = P->db * sh->ka_ia.z;
-    } else {
-        k->x = zero + sh->surf.kd_cd.x;
-        k->y = zero + sh->surf.kd_cd.y;
-        k->z = zero + sh->surf.kd_cd.z;
-        P->r = zero + sh->ambient.x;
-        P->g = zero + sh->ambient.y;
-        P->b = zero + sh->ambient.z;
-    }
-}
-
-/* phong__pow01(x, e) lane by lane, by the same operations (so the same bits):
- * repeated squaring for an integer e, powf for the lanes in bits otherwise. */
-PHONG__ALWAYS_INLINE void phong__pow0116(phong__vf *out, const phong__vf *x, float e, unsigned feat,
-                                         unsigned bits) {
-    const phong__vf zero = {0.0f}, one = zero + 1.0f, tiny = zero + FLT_MIN;
-    phong__vf r = one, p = *x;
-    phong__vi m;
-    unsigned b;
-    int i;
-    if (e == 0.0f) {
-        *out = one;
-        return;
-    }
-    if (!phong__powi_ok(e)) {
-        *out = zero;
-        PHONG__FOR_BITS(i, bits, b) {
-            (*out)[i] = phong__pow01((*x)[i], e);
-        }
-        return;
-    }
-    for (b = (unsigned)e; b; b >>= 1) { /* phong__powi01 */
-        if (b & 1u)
-            r *= p;
-        p *= p;
-        PHONG__VCMP(feat, m, p, ge, tiny);
-        p = PHONG__AND(m, p);
-    }
-    PHONG__VCMP(feat, m, r, ge, tiny);
-    r = PHONG__AND(m, r);
-    PHONG__VCMP(feat, m, *x, ge, one);
-    r = PHONG__SEL(m, one, r);
-    PHONG__VCMP(feat, m, *x, gt, zero);
-    *out = PHONG__AND(m, r);
-}
-
-/* phong__beam_factor on a chunk, with the same operations lane by lane (so
- * the same bits), into the lanes of f that are not 0 (0: the light sits at
- * the point). d is the distance, l the unit direction to the light. */
-PHONG__ALWAYS_INLINE void phong__beam16(const phong__plight *L, const phong__v3_16 *l,
-                                        const phong__vf *d, unsigned feat, unsigned bits,
-                                        phong__vf *f) {
-    const phong__vf zero = {0.0f}, one = zero + 1.0f;
-    phong__vf g = one;
-    phong__vi keep, m;
-    unsigned b;
-    int i;
-    PHONG__VCMP(feat, keep, *f, ne, zero);
-    if ((feat & PHONG__F_BEAM) && L->beam) {
-        /* a is the angle between the axis and the ray light -> point (-l) */
-        phong__vf rx = l->x * -1.0f, ry = l->y * -1.0f, rz = l->z * -1.0f;
-        phong__vf cx = rx - L->axis.x, cy = ry - L->axis.y, cz = rz - L->axis.z;
-        phong__vf c2 = cx * cx + cy * cy + cz * cz; /* 2 - 2 cos a */
-        if (L->beam & PHONG_BEAM_CONE) {
-            phong__vf ch = zero + L->cone_chord2;
-            PHONG__VCMP(feat, m, c2, le, ch);
-            keep &= m;
-        }
-        if ((L->beam & PHONG_BEAM_SPOT) && L->spot_exponent > PHONG__PEAK_EXP) {
-            bits &= PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vbits, (&keep));
-            PHONG__FOR_BITS(i, bits, b) {
-                g[i] = phong__pow1m(0.5f * c2[i], L->spot_exponent);
-            }
-        } else if (L->beam & PHONG_BEAM_SPOT) {
-            phong__vf ca = rx * L->axis.x + ry * L->axis.y + rz * L->axis.z;
-            PHONG__VCMP(feat, m, ca, ge, zero); /* behind the light: 0 */
-            keep &= m;
-            phong__pow0116(&g, &ca, L->spot_exponent, feat, bits);
-        }
-    }
-    if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_INVERSE) {
-        phong__vf a = zero + L->atten;
-        PHONG__VCMP(feat, m, a, ge, *d);
-        g *= PHONG__SEL(m, one, a / *d); /* min(1, atten/D); also D = 0 */
-    } else if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_QUADRATIC) {
-        phong__vf q = L->c1 + *d * (L->c2 + L->c3 * *d); /* Horner, as the scalar */
-        PHONG__VCMP(feat, m, q, gt, one);
-        g *= PHONG__SEL(m, one / q, one);
-    }
-    *f = PHONG__AND(keep, g);
-}
-
-/* A positional light: the unit vector l to it and its factor f (spot or cone
- * times attenuation, 0 when the light sits at the point); distances whose
- * square under- or overflows take the careful scalar path. */
-PHONG__ALWAYS_INLINE void phong__incident_pos16(const phong__plight *L, const phong__px16 *P,
-                                                unsigned feat, unsigned bits, phong__v3_16 *l,
-                                                phong__vf *f) {
-    const phong__vf zero = {0.0f}, one = zero + 1.0f;
-    const phong__vf lo = zero + FLT_MIN, hi = zero + FLT_MAX;
-    phong__vf d2, d, inv;
-    phong__vi ok, ok2;
-    unsigned bad, b;
-    int i;
-    l->x = L->pos.x - P->px;
-    l->y = L->pos.y - P->py;
-    l->z = L->pos.z - P->pz;
-    d2 = l->x * l->x + l->y * l->y + l->z * l->z;
-    PHONG__VCMP(feat, ok, d2, ge, lo);
-    PHONG__VCMP(feat, ok2, d2, le, hi);
-    ok &= ok2;
-    d = PHONG__SEL(ok, d2, one);
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vsqrt, (&d, &d));
-    inv = PHONG__SEL(ok, one / d, one);
-    l->x *= inv;
-    l->y *= inv;
-    l->z *= inv;
-    *f = one;
-    bad = bits & ~PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vbits, (&ok));
-    PHONG__FOR_BITS(i, bad, b) {
-        phong_vec3 dv = phong_v3(l->x[i], l->y[i], l->z[i]), u = phong_normalize(dv);
-        d[i] = phong_length(dv);
-        l->x[i] = u.x;
-        l->y[i] = u.y;
-        l->z[i] = u.z;
-        (*f)[i] = d[i] > 0.0f ? 1.0f : 0.0f; /* light at the point */
-    }
-    if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
-        (L->beam || L->attenuation != PHONG_ATTEN_NONE))
-        phong__beam16(L, l, &d, feat, bits, f);
-}
-
-/* The incident light of one light: unit vector l to it and factor f. */
-PHONG__ALWAYS_INLINE void phong__incident16(const phong__plight *L, const phong__px16 *P,
-                                            unsigned feat, unsigned bits, phong__v3_16 *l,
-                                            phong__vf *f) {
-    const phong__vf zero = {0.0f};
-    if ((feat & PHONG__F_POS) && L->positional) {
-        phong__incident_pos16(L, P, feat, bits, l, f);
-        return;
-    }
-    l->x = zero + L->dir.x; /* directional: the same for every pixel */
-    l->y = zero + L->dir.y;
-    l->z = zero + L->dir.z;
-    *f = zero + 1.0f;
-}
-
-/* The specular power sp of one light: (r.v)^m (EQ 6), (n.h)^m for Blinn, or
- * from q = 1 - cos per lane for a peak exponent, as phong__light_sum. */
-PHONG__ALWAYS_INLINE void phong__spec16(const phong__shader *sh, const phong__px16 *P,
-                                        unsigned feat, unsigned bits, const phong__v3_16 *l,
-                                        const phong__v3_16 *v, const phong__vf *nl, phong__vf *sp) {
-    const int blinn = (feat & PHONG__F_BLINN) && sh->surf.blinn;
-    const phong__vf zero = {0.0f};
-    phong__vf t = zero;
-    unsigned b;
-    int i;
-    if (sh->surf.m > PHONG__PEAK_EXP) {
-        PHONG__FOR_BITS(i, bits, b) {
-            t[i] = phong__spec_q(phong_v3(P->nx[i], P->ny[i], P->nz[i]),
-                                 phong_v3(l->x[i], l->y[i], l->z[i]),
-                                 phong_v3(v->x[i], v->y[i], v->z[i]), blinn);
-        }
-    } else if (blinn) {
-        phong__v3_16 h;
-        h.x = l->x + v->x;
-        h.y = l->y + v->y;
-        h.z = l->z + v->z;
-        phong__normalize16(&h.x, &h.y, &h.z, feat, bits);
-        t = P->nx * h.x + P->ny * h.y + P->nz * h.z;
-    } else {
-        /* r = 2 n (n.l) - l (EQ 6), and r.v */
-        phong__vf k2 = 2.0f * *nl;
-        phong__vf rx = P->nx * k2 - l->x, ry = P->ny * k2 - l->y, rz = P->nz * k2 - l->z;
-        t = rx * v->x + ry * v->y + rz * v->z;
-    }
-    phong__pow16(sh, sp, &t, feat, bits);
-}
-
-/* Adds one light's Ij f (kd Cd n.l + ks Cs sp) to the lanes it lights
- * (n.l > 0, f != 0); without specular (spec 0) the sum has no sp term. */
-PHONG__ALWAYS_INLINE void phong__accum16(const phong__shader *sh, const phong__plight *L,
-                                         phong__px16 *P, const phong__v3_16 *k, const phong__vf *nl,
-                                         const phong__vf *f, const phong__vf *sp, unsigned feat) {
-    const int spec = (feat & PHONG__F_SPEC) != 0u;
-    const phong__vf zero = {0.0f};
-    phong__vi lit, m;
-    PHONG__VCMP(feat, lit, *nl, gt, zero);
-    PHONG__VCMP(feat, m, *f, ne, zero);
-    lit &= m;
-    if (spec) {
-        P->r += PHONG__AND(lit, (L->ij.x * *f) * (k->x * *nl + sh->surf.ks_cs.x * *sp));
-        P->g += PHONG__AND(lit, (L->ij.y * *f) * (k->y * *nl + sh->surf.ks_cs.y * *sp));
-        P->b += PHONG__AND(lit, (L->ij.z * *f) * (k->z * *nl + sh->surf.ks_cs.z * *sp));
-    } else {
-        P->r += PHONG__AND(lit, (L->ij.x * *f) * (k->x * *nl));
-        P->g += PHONG__AND(lit, (L->ij.y * *f) * (k->y * *nl));
-        P->b += PHONG__AND(lit, (L->ij.z * *f) * (k->z * *nl));
-    }
-}
-
-/* The equation for a chunk of eye-space points (the lanes in bits are stored). */
-PHONG__ALWAYS_INLINE void phong__shade16(const phong__shader *sh, phong__px16 *P, unsigned feat,
-                                         unsigned bits) {
-    phong__v3_16 v, k;
-    int li;
-    phong__normalize16(&P->nx, &P->ny, &P->nz, feat, bits);
-    phong__view16(sh, P, feat, bits, &v);
-    phong__ambient16(sh, P, feat, &k);
-    for (li = 0; li < sh->light_count; li++) {
-        const phong__plight *L = &sh->lights[li];
-        phong__v3_16 l;
-        phong__vf f, nl, sp = {0.0f};
-        phong__incident16(L, P, feat, bits, &l, &f);
-        nl = P->nx * l.x + P->ny * l.y + P->nz * l.z;
-        if (feat & PHONG__F_SPEC)
-            phong__spec16(sh, P, feat, bits, &l, &v, &nl, &sp);
-        phong__accum16(sh, L, P, &k, &nl, &f, &sp, feat);
-    }
-}
-#endif /* PHONG__DISPATCH */
-
-/* The kernels' instruction set for this draw: the widest the CPU has, or a
- * narrower one named by the environment variable PHONG_ISA (sse2, avx2,
- * avx512; a wider one than the CPU has is not taken, other values are
- * ignored). Read at every draw: the library keeps no state. */
-PHONG__FN unsigned phong__isa(void) {
-#ifdef PHONG__DISPATCH
-    const char *s = getenv("PHONG_ISA");
-    unsigned best = PHONG__ISA_BASE, want = PHONG__ISA_AVX512;
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-        best = PHONG__ISA_AVX2;
-        if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
-            best = PHONG__ISA_AVX512;
-    }
-    if (s && !strcmp(s, "sse2"))
-        want = PHONG__ISA_BASE;
-    else if (s && !strcmp(s, "avx2"))
-        want = PHONG__ISA_AVX2;
-    best = want < best ? want : best;
-#ifndef PHONG__DISPATCH_AVX2
-    if (best == PHONG__ISA_AVX2)
-        best = PHONG__ISA_BASE; /* built without AVX2 kernels */
-#endif
-    return best;
-#else
-    return PHONG__ISA_BASE;
-#endif
-}
-
-PHONGDEF const char *phong_isa(void) {
-#if defined(PHONG__DISPATCH)
-#if defined(__SSE2__)
-    static const char *const names[] = {"sse2", "avx2", "avx512"};
-#else
-    static const char *const names[] = {"simd", "avx2", "avx512"};
-#endif
-    return names[phong__isa()];
-#elif defined(PHONG__SIMD) && defined(__SSE2__)
-    return "sse2";
-#elif defined(PHONG__SIMD)
-    return "simd";
-#else
-    return "c";
-#endif
-}
-
-/* ---- draw: spans ------------------------------------------------------------- */
 
 /* A triangle after setup: plane equations a(x, y) = a0 + dadx (x - ix) +
  * dady (y - iy), evaluated at each pixel centre directly (no running sums),
@@ -3734,14 +2784,33 @@ typedef struct phong__tri {
     unsigned char flat8[4]; /* and as stored in rgba8 */
 } phong__tri;
 
-typedef struct phong__ctx {
+/* Phong shading's fragments that passed the depth test, waiting to be shaded:
+ * their offsets from the triangle's reference pixel and their pixel index
+ * (below 2^28: PHONG_MAX_TARGET_SIZE squared). A multiple of every group of
+ * vectors shaded together. */
+#define PHONG__FRAGS 128
+typedef struct phong__frags {
+    int n;
+    float fx[PHONG__FRAGS], fy[PHONG__FRAGS];
+    int32_t at[PHONG__FRAGS];
+} phong__frags;
+
+typedef struct phong__ctx phong__ctx;
+/* A span [xa, xb) of row y; shading the first n buffered fragments (Phong). */
+typedef void (*phong__span_fn)(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb);
+typedef void (*phong__shade_fn)(phong__ctx *c, const phong__tri *tr, int n);
+
+struct phong__ctx {
     phong_target *t;
     const phong__shader *sh;
     int x0, y0, x1, y1; /* scissor */
     int affine, depth_test, depth_write;
     int row0; /* pixel row y is buffer row y - row0 (0 but for a one-row scratch target) */
     long pixels;
-} phong__ctx;
+    phong__shade_fn shade; /* the draw's Phong kernel */
+    phong__frags *frags;   /* fr, or a context's it shares */
+    phong__frags fr;
+};
 
 #define PHONG__MODE_FLAT    0
 #define PHONG__MODE_GOURAUD 1
@@ -3763,637 +2832,9 @@ static inline void phong__store(phong_target *t, size_t i, float r, float g, flo
     }
 }
 
-#ifdef PHONG__SIMD
-/* How many lanes the mask bits select (one load: this runs per vector). */
-static inline int phong__count4(int bits) {
-    static const unsigned char n[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-    return n[bits & 15];
-}
-
-/* The first n (1 to 4) lanes of a vector from p, the others 0, and back:
- * nothing past them is touched. */
-static inline phong__m4 phong__load4n(const void *p, int n) {
-#if defined(__SSE__)
-    const float *f = (const float *)p;
-    __m128 v;
-    if (n == 4)
-        return (phong__m4)_mm_loadu_ps(f);
-    if (n == 1)
-        return (phong__m4)_mm_load_ss(f);
-    v = _mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)p);
-    return (phong__m4)(n == 2 ? v : _mm_movelh_ps(v, _mm_load_ss(f + 2)));
-#else
-    phong__m4 v = phong__m4_set(0);
-    if (n == 4)
-        memcpy(&v, p, 16);
-    else if (n == 3)
-        memcpy(&v, p, 12);
-    else if (n == 2)
-        memcpy(&v, p, 8);
-    else
-        memcpy(&v, p, 4);
-    return v;
-#endif
-}
-static inline void phong__put4n(void *p, phong__m4 v, int n) {
-#if defined(__SSE__)
-    float *f = (float *)p;
-    if (n == 4) {
-        _mm_storeu_ps(f, (__m128)v);
-        return;
-    }
-    if (n == 1) {
-        _mm_store_ss(f, (__m128)v);
-        return;
-    }
-    _mm_storel_pi((__m64 *)p, (__m128)v);
-    if (n == 3)
-        _mm_store_ss(f + 2, _mm_movehl_ps((__m128)v, (__m128)v));
-#else
-    if (n == 4)
-        memcpy(p, &v, 16);
-    else if (n == 3)
-        memcpy(p, &v, 12);
-    else if (n == 2)
-        memcpy(p, &v, 8);
-    else
-        memcpy(p, &v, 4);
-#endif
-}
-
-/* The depth test of the chunk of n pixels at x0 (ng vectors) against dtest
- * (the depth buffer, NULL for no test): the pixels' offsets fx from the
- * reference pixel, their clamped depth z and, per vector, the lanes that pass
- * as bits (lanes past the span never do). Returns whether any lane passed. */
-PHONG__ALWAYS_INLINE int phong__depth4(const float *dtest, const phong__tri *tr, size_t row,
-                                       float zr, int x0, int n, int ng, phong__f4 *fx, phong__f4 *z,
-                                       int *bits) {
-    phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f}, zero = phong__f4_set(0.0f);
-    phong__f4 one = phong__f4_set(1.0f);
-    int g, any = 0;
-    for (g = 0; g < ng; g++) {
-        int lanes = n - 4 * g < 4 ? n - 4 * g : 4;
-        const float *db = dtest ? dtest + row + (size_t)(x0 + 4 * g) : NULL;
-        fx[g] = (float)(x0 + 4 * g - tr->ix) + ramp;
-        z[g] = phong__clamp4(zr + tr->dzdx * fx[g], zero, one);
-        bits[g] = (1 << lanes) - 1;
-        if (db)
-            bits[g] &= phong__bits4(z[g] < (phong__f4)phong__load4n(db, lanes));
-        any |= bits[g];
-    }
-    return any;
-}
-
-/* What a flat or Gouraud span needs, read once per span into locals: a
- * store through the rgba8 bytes may alias anything, so fields read through
- * the context and the triangle would be loaded again for every vector. */
-typedef struct phong__fg4 {
-    phong_target *t;       /* for sRGB, pixel by pixel */
-    float *dtest, *dwrite; /* the depth buffer, NULL for no test, no write */
-    unsigned char *rgba8;
-    float *rgb;
-    int srgb;
-    phong__m4 px8;                          /* the flat colour as stored in rgba8 */
-    float flat[3];                          /* and in rgb */
-    phong__f4 zr, dzdx, wr, dwdx, wlo, whi; /* the row's planes */
-    phong__f4 ar[3], dadx[3];               /* Gouraud's colour planes */
-} phong__fg4;
-
-/* Flat and Gouraud shading of one vector of 4 pixels from p0 = row + x on,
- * fx their offsets from the reference pixel: the lanes of `lanes` are in the
- * span, and its first n lanes (4, or the whole of a shorter span) may be read
- * and written. Where some lane is not written, the vector is merged with what
- * the buffers hold (those pixels are in the span, so the same bits go back);
- * nothing past n is touched. `common` (a constant): the target is rgba8 and
- * depth, linear for Gouraud, the depth tested and written. Returns the pixels
- * written. */
-PHONG__ALWAYS_INLINE long phong__vec4(const phong__fg4 *s, size_t p0, phong__f4 fx, phong__m4 lanes,
-                                      int n, int mode, int common) {
-    const phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
-    float *const dtest = common ? s->dwrite : s->dtest, *const dwrite = s->dwrite;
-    unsigned char *const rgba8 = s->rgba8;
-    float *const rgb = common ? NULL : s->rgb;
-    const int srgb = common ? 0 : s->srgb;
-    phong__f4 z = phong__clamp4(s->zr + s->dzdx * fx, zero, one), d = one, r, g, b;
-    phong__m4 m = lanes, px;
-    int bits, i;
-    if (common || dtest) {
-        d = (phong__f4)phong__load4n(dtest + p0, n);
-        m &= z < d;
-    }
-    bits = phong__bits4(m);
-    if (bits != 15 && !bits) /* the common case first: all passed */
-        return 0;
-    if (common || dwrite) {
-        if (bits != 15)
-            z = phong__sel4(m, z, (common || dtest) ? d : (phong__f4)phong__load4n(dwrite + p0, n));
-        phong__put4n(dwrite + p0, (phong__m4)z, n);
-    }
-    if (mode == PHONG__MODE_FLAT) {
-        if (common || rgba8) {
-            px = s->px8;
-            if (bits != 15)
-                px = (m & px) | (~m & phong__load4n(rgba8 + 4 * p0, n));
-            phong__put4n(rgba8 + 4 * p0, px, n);
-        }
-        if (rgb)
-            for (i = 0; i < 4; i++)
-                if (bits >> i & 1)
-                    memcpy(rgb + 3 * (p0 + (size_t)i), s->flat, sizeof(float) * 3);
-        return bits == 15 ? 4 : phong__count4(bits);
-    }
-    {
-        phong__f4 w = one / phong__clamp4(s->wr + s->dwdx * fx, s->wlo, s->whi);
-        r = phong__max04((s->ar[0] + s->dadx[0] * fx) * w);
-        g = phong__max04((s->ar[1] + s->dadx[1] * fx) * w);
-        b = phong__max04((s->ar[2] + s->dadx[2] * fx) * w);
-    }
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    if ((common || rgba8) && !srgb) { /* saturated (NaN to 0) and rounded, as phong__to8 */
-        const phong__f4 s255 = phong__f4_set(255.0f), half = phong__f4_set(0.5f);
-        px = __builtin_convertvector(phong__clamp4(r, zero, one) * s255 + half, phong__m4) |
-             (__builtin_convertvector(phong__clamp4(g, zero, one) * s255 + half, phong__m4) << 8) |
-             (__builtin_convertvector(phong__clamp4(b, zero, one) * s255 + half, phong__m4) << 16) |
-             (int32_t)0xff000000u;
-        if (bits != 15)
-            px = (m & px) | (~m & phong__load4n(rgba8 + 4 * p0, n));
-        phong__put4n(rgba8 + 4 * p0, px, n);
-        if (rgb)
-            for (i = 0; i < 4; i++)
-                if (bits >> i & 1) {
-                    float *o = rgb + 3 * (p0 + (size_t)i);
-                    o[0] = r[i];
-                    o[1] = g[i];
-                    o[2] = b[i];
-                }
-        return bits == 15 ? 4 : phong__count4(bits);
-    }
-#endif
-    for (i = 0; i < 4; i++)
-        if (bits >> i & 1)
-            phong__store(s->t, p0 + (size_t)i, r[i], g[i], b[i]);
-    return phong__count4(bits);
-}
-
-/* The vectors of a span [xa, xb): whole ones from xa on, then the last one
- * ending at xb (overlapping the one before, its lanes already done left out),
- * or one short vector for a span of fewer than 4 pixels. */
-PHONG__ALWAYS_INLINE long phong__run4(const phong__fg4 *s, size_t row, phong__f4 fx, int xa, int xb,
-                                      int mode, int common) {
-    const phong__m4 lane = {0, 1, 2, 3};
-    long written = 0;
-    int x = xa;
-    if (xb - xa < 4)
-        return phong__vec4(s, row + (size_t)xa, fx, lane < xb - xa, xb - xa, mode, common);
-    for (; x + 4 <= xb; x += 4, fx += 4.0f)
-        written += phong__vec4(s, row + (size_t)x, fx, phong__m4_set(-1), 4, mode, common);
-    if (x < xb) {
-        const int back = 4 - (xb - x);
-        written +=
-            phong__vec4(s, row + (size_t)(xb - 4), fx - (float)back, lane >= back, 4, mode, common);
-    }
-    return written;
-}
-
-/* A flat or Gouraud span on 4-lane vectors, the common target on a path of
- * its own. Returns the pixels written. */
-PHONG__ALWAYS_INLINE long phong__span4_fg(const phong__ctx *c, const phong__tri *tr, size_t row,
-                                          float zr, float wr, const float *ar, int xa, int xb,
-                                          int mode) {
-    const phong__f4 ramp = {0.0f, 1.0f, 2.0f, 3.0f};
-    const phong__f4 fx = (float)(xa - tr->ix) + ramp; /* whole numbers: exact steps */
-    phong_target *t = c->t;
-    phong__fg4 s;
-    int k;
-    s.t = t;
-    s.dtest = c->depth_test ? t->depth : NULL;
-    s.dwrite = c->depth_write ? t->depth : NULL;
-    s.rgba8 = t->rgba8;
-    s.rgb = t->rgb;
-    s.srgb = t->srgb;
-    s.zr = phong__f4_set(zr);
-    s.dzdx = phong__f4_set(tr->dzdx);
-    if (mode == PHONG__MODE_FLAT) {
-        int32_t word;
-        memcpy(&word, tr->flat8, 4);
-        s.px8 = phong__m4_set(word);
-        memcpy(s.flat, &tr->flat, sizeof s.flat);
-    } else {
-        s.wr = phong__f4_set(wr);
-        s.dwdx = phong__f4_set(tr->dwdx);
-        s.wlo = phong__f4_set(tr->wmin);
-        s.whi = phong__f4_set(tr->wmax);
-        for (k = 0; k < 3; k++) {
-            s.ar[k] = phong__f4_set(ar[k]);
-            s.dadx[k] = phong__f4_set(tr->dadx[k]);
-        }
-    }
-    if (s.dtest && s.dwrite && s.rgba8 && !s.rgb && (mode == PHONG__MODE_FLAT || !s.srgb))
-        return phong__run4(&s, row, fx, xa, xb, mode, 1);
-    return phong__run4(&s, row, fx, xa, xb, mode, 0);
-}
-
-/* The varyings at the chunk's pixel centres, perspective-correct (divided by
- * the clamped 1/w): Gouraud's colour straight into the result, Phong's eye
- * position, normal (sign flipped for a back face lit two-sided) and, when the
- * vertices carry one, colour. */
-PHONG__ALWAYS_INLINE void phong__vary4(const phong__shader *sh, const phong__tri *tr,
-                                       const float *ar, float wr, const phong__f4 *fx, int ng,
-                                       int mode, unsigned feat, phong__pxg *P) {
-    phong__f4 one = phong__f4_set(1.0f), wlo = phong__f4_set(tr->wmin);
-    phong__f4 whi = phong__f4_set(tr->wmax);
-    int g;
-    for (g = 0; g < ng; g++) {
-        phong__f4 ww = phong__clamp4(wr + tr->dwdx * fx[g], wlo, whi), w = one / ww;
-        if (mode == PHONG__MODE_GOURAUD) {
-            P->r[g] = phong__max04((ar[0] + tr->dadx[0] * fx[g]) * w);
-            P->g[g] = phong__max04((ar[1] + tr->dadx[1] * fx[g]) * w);
-            P->b[g] = phong__max04((ar[2] + tr->dadx[2] * fx[g]) * w);
-        } else {
-            P->px[g] = (ar[0] + tr->dadx[0] * fx[g]) * w;
-            P->py[g] = (ar[1] + tr->dadx[1] * fx[g]) * w;
-            P->pz[g] = (ar[2] + tr->dadx[2] * fx[g]) * w;
-            P->nx[g] = (ar[3] + tr->dadx[3] * fx[g]) * w * tr->nsign;
-            P->ny[g] = (ar[4] + tr->dadx[4] * fx[g]) * w * tr->nsign;
-            P->nz[g] = (ar[5] + tr->dadx[5] * fx[g]) * w * tr->nsign;
-            if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
-                P->dr[g] = phong__max04((ar[6] + tr->dadx[6] * fx[g]) * w);
-                P->dg[g] = phong__max04((ar[7] + tr->dadx[7] * fx[g]) * w);
-                P->db[g] = phong__max04((ar[8] + tr->dadx[8] * fx[g]) * w);
-            }
-        }
-    }
-}
-
-/* One vector of colours into linear rgba8 at pixel p0, the lanes in bits:
- * saturated (NaN to 0) and rounded four lanes at once, as phong__to8. */
-PHONG__ALWAYS_INLINE void phong__store_rgba8_4(phong_target *t, size_t p0, int bits, phong__f4 r,
-                                               phong__f4 g, phong__f4 b) {
-    phong__f4 zero = phong__f4_set(0.0f), one = phong__f4_set(1.0f);
-    phong__f4 half = phong__f4_set(0.5f), s255 = phong__f4_set(255.0f);
-    phong__f4 r8 = phong__clamp4(r, zero, one) * s255 + half;
-    phong__f4 g8 = phong__clamp4(g, zero, one) * s255 + half;
-    phong__f4 b8 = phong__clamp4(b, zero, one) * s255 + half;
-    int i;
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    phong__m4 px = __builtin_convertvector(r8, phong__m4) |
-                   (__builtin_convertvector(g8, phong__m4) << 8) |
-                   (__builtin_convertvector(b8, phong__m4) << 16) | (int32_t)0xff000000u;
-    if (bits == 15)
-        memcpy(t->rgba8 + 4 * p0, &px, 16);
-    else
-        for (i = 0; i < 4; i++)
-            if (bits >> i & 1)
-                memcpy(t->rgba8 + 4 * (p0 + (size_t)i), (int32_t *)&px + i, 4);
-#else
-    for (i = 0; i < 4; i++)
-        if (bits >> i & 1) {
-            unsigned char *o = t->rgba8 + 4 * (p0 + (size_t)i);
-            o[0] = (unsigned char)r8[i];
-            o[1] = (unsigned char)g8[i];
-            o[2] = (unsigned char)b8[i];
-            o[3] = 255;
-        }
-#endif
-}
-
-/* The shaded colours (and the depth) of the chunk into the lanes that
- * passed: linear rgba8 packed in vectors, sRGB through phong__store.
- * Returns the pixels written. */
-PHONG__ALWAYS_INLINE long phong__store4(phong_target *t, float *dwrite, size_t row, int x0, int ng,
-                                        const phong__f4 *z, const int *bits, const phong__pxg *P) {
-    long written = 0;
-    int g, i;
-    for (g = 0; g < ng; g++) {
-        size_t p0 = row + (size_t)(x0 + 4 * g);
-        if (!bits[g])
-            continue;
-        written += phong__count4(bits[g]);
-        if (dwrite) {
-            if (bits[g] == 15)
-                memcpy(dwrite + p0, &z[g], 16);
-            else
-                for (i = 0; i < 4; i++)
-                    if (bits[g] >> i & 1)
-                        dwrite[p0 + (size_t)i] = z[g][i];
-        }
-        if (t->rgba8 && !t->srgb) {
-            phong__store_rgba8_4(t, p0, bits[g], P->r[g], P->g[g], P->b[g]);
-            if (t->rgb)
-                for (i = 0; i < 4; i++)
-                    if (bits[g] >> i & 1) {
-                        float *o = t->rgb + 3 * (p0 + (size_t)i);
-                        o[0] = P->r[g][i];
-                        o[1] = P->g[g][i];
-                        o[2] = P->b[g][i];
-                    }
-        } else {
-            for (i = 0; i < 4; i++)
-                if (bits[g] >> i & 1)
-                    phong__store(t, p0 + (size_t)i, P->r[g][i], P->g[g][i], P->b[g][i]);
-        }
-    }
-    return written;
-}
-#else
-/* Plain C, flat shading: one colour, so test and store pixel by pixel.
- * Returns the pixels written. */
-PHONG__ALWAYS_INLINE long phong__span_plain_flat(const phong__ctx *c, const phong__tri *tr,
-                                                 size_t row, float zr, int xa, int xb) {
-    phong_target *t = c->t;
-    long written = 0;
-    int x;
-    for (x = xa; x < xb; x++) {
-        size_t i = row + (size_t)x;
-        float zz = zr + tr->dzdx * (float)(x - tr->ix);
-        zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
-        if (t->depth) {
-            if (c->depth_test && !(zz < t->depth[i]))
-                continue;
-            if (c->depth_write)
-                t->depth[i] = zz;
-        }
-        if (t->rgb) {
-            t->rgb[3 * i] = tr->flat.x;
-            t->rgb[3 * i + 1] = tr->flat.y;
-            t->rgb[3 * i + 2] = tr->flat.z;
-        }
-        if (t->rgba8)
-            memcpy(t->rgba8 + 4 * i, tr->flat8, 4);
-        written++;
-    }
-    return written;
-}
-
-/* Plain C, Gouraud and Phong: per chunk the depth test first (the visible
- * pixels' indices), then each visible pixel interpolated and shaded by
- * phong__shade_eye. Returns the pixels written. */
-PHONG__ALWAYS_INLINE long phong__span_plain(const phong__ctx *c, const phong__tri *tr, size_t row,
-                                            float zr, float wr, const float *ar, int xa, int xb,
-                                            int mode) {
-    phong_target *t = c->t;
-    const phong__shader *sh = c->sh;
-    int x0, k, na = mode == PHONG__MODE_GOURAUD ? 3 : 9;
-    long written = 0;
-    for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
-        int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, j, cnt = 0;
-        int idx[PHONG__CHUNK];
-        float z[PHONG__CHUNK];
-        float *db = t->depth ? t->depth + row + (size_t)x0 : NULL;
-        for (j = 0; j < n; j++) {
-            float zz = zr + tr->dzdx * (float)(x0 + j - tr->ix);
-            z[j] = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
-        }
-        if (db && c->depth_test) {
-            for (j = 0; j < n; j++)
-                if (z[j] < db[j])
-                    idx[cnt++] = j;
-        } else {
-            for (j = 0; j < n; j++)
-                idx[j] = j;
-            cnt = n;
-        }
-        if (db && c->depth_write)
-            for (j = 0; j < cnt; j++)
-                db[idx[j]] = z[idx[j]];
-        written += cnt;
-        for (j = 0; j < cnt; j++) {
-            float fx = (float)(x0 + idx[j] - tr->ix), w = wr + tr->dwdx * fx, a[PHONG__MAX_VARY];
-            phong_vec3 col;
-            w = 1.0f / (w > tr->wmin ? (w < tr->wmax ? w : tr->wmax) : tr->wmin);
-            for (k = 0; k < na; k++)
-                a[k] = (ar[k] + tr->dadx[k] * fx) * w;
-            if (mode == PHONG__MODE_GOURAUD) {
-                col = phong_v3(phong__maxf(a[0], 0.0f), phong__maxf(a[1], 0.0f),
-                               phong__maxf(a[2], 0.0f));
-            } else {
-                phong_vec3 cd = phong_v3(phong__maxf(a[6], 0.0f), phong__maxf(a[7], 0.0f),
-                                         phong__maxf(a[8], 0.0f));
-                col = phong__shade_eye(
-                    sh, phong_v3(a[0], a[1], a[2]),
-                    phong_normalize(phong_v3(a[3] * tr->nsign, a[4] * tr->nsign, a[5] * tr->nsign)),
-                    cd);
-            }
-            phong__store(t, row + (size_t)(x0 + idx[j]), col.x, col.y, col.z);
-        }
-    }
-    return written;
-}
-#endif /* PHONG__SIMD */
-
-#ifdef PHONG__DISPATCH
-/* The depth test of the chunk of n pixels at x0 against dtest (the depth
- * buffer, NULL for no test): the pixels' offsets fx from the reference pixel,
- * their clamped depth z, and as the result the lanes that pass as bits
- * (lanes past the span never do). */
-PHONG__ALWAYS_INLINE unsigned phong__depth16(const float *dtest, const phong__tri *tr, size_t row,
-                                             float zr, int x0, int n, unsigned feat, phong__vf *fx,
-                                             phong__vf *z) {
-    const phong__vf ramp = {0.0f, 1.0f, 2.0f,  3.0f,  4.0f,  5.0f,  6.0f,  7.0f,
-                            8.0f, 9.0f, 10.0f, 11.0f, 12.0f, 13.0f, 14.0f, 15.0f};
-    const phong__vf zero = {0.0f}, one = zero + 1.0f;
-    unsigned bits = n < PHONG__CHUNK ? (1u << n) - 1u : (1u << PHONG__CHUNK) - 1u;
-    phong__vf d;
-    *fx = (float)(x0 - tr->ix) + ramp;
-    *z = zr + tr->dzdx * *fx;
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (z, z, &zero));
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (z, z, &one));
-    if (dtest) {
-        phong__vi pass;
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vload, (&d, dtest + row + (size_t)x0, n));
-        PHONG__VCMP(feat, pass, *z, lt, d);
-        bits &= PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vbits, (&pass));
-    }
-    return bits;
-}
-
-/* Flat shading: the one colour into the lanes in bits of pixel p0 on. */
-PHONG__ALWAYS_INLINE void phong__store_flat16(phong_target *t, const phong__tri *tr, size_t p0,
-                                              unsigned feat, unsigned bits) {
-    unsigned b;
-    int i;
-    if (t->rgba8) {
-        phong__vi px8 = {0};
-        int32_t word;
-        memcpy(&word, tr->flat8, 4);
-        px8 += word;
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vstore, (t->rgba8 + 4 * p0, &px8, bits));
-    }
-    if (t->rgb) {
-        PHONG__FOR_BITS(i, bits, b) {
-            memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
-        }
-    }
-}
-
-/* The varyings at the chunk's pixel centres, perspective-correct (divided by
- * the clamped 1/w): Gouraud's colour straight into the result, Phong's eye
- * position, normal (sign flipped for a back face lit two-sided) and, when the
- * vertices carry one, colour. */
-PHONG__ALWAYS_INLINE void phong__vary16(const phong__shader *sh, const phong__tri *tr,
-                                        const float *ar, float wr, const phong__vf *fx, int mode,
-                                        unsigned feat, phong__px16 *P) {
-    const phong__vf zero = {0.0f}, one = zero + 1.0f;
-    const phong__vf wlo = zero + tr->wmin, whi = zero + tr->wmax;
-    phong__vf ww = wr + tr->dwdx * *fx, w;
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&ww, &ww, &wlo));
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&ww, &ww, &whi));
-    w = one / ww;
-    if (mode == PHONG__MODE_GOURAUD) {
-        P->r = (ar[0] + tr->dadx[0] * *fx) * w;
-        P->g = (ar[1] + tr->dadx[1] * *fx) * w;
-        P->b = (ar[2] + tr->dadx[2] * *fx) * w;
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->r, &P->r, &zero));
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->g, &P->g, &zero));
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->b, &P->b, &zero));
-        return;
-    }
-    P->px = (ar[0] + tr->dadx[0] * *fx) * w;
-    P->py = (ar[1] + tr->dadx[1] * *fx) * w;
-    P->pz = (ar[2] + tr->dadx[2] * *fx) * w;
-    P->nx = (ar[3] + tr->dadx[3] * *fx) * w * tr->nsign;
-    P->ny = (ar[4] + tr->dadx[4] * *fx) * w * tr->nsign;
-    P->nz = (ar[5] + tr->dadx[5] * *fx) * w * tr->nsign;
-    if ((feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR)) {
-        P->dr = (ar[6] + tr->dadx[6] * *fx) * w;
-        P->dg = (ar[7] + tr->dadx[7] * *fx) * w;
-        P->db = (ar[8] + tr->dadx[8] * *fx) * w;
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->dr, &P->dr, &zero));
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->dg, &P->dg, &zero));
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&P->db, &P->db, &zero));
-    }
-}
-
-/* The chunk's colours into linear rgba8 from pixel p0 on, the lanes in bits:
- * saturated (NaN to 0) and rounded all lanes at once, as phong__to8. */
-PHONG__ALWAYS_INLINE void phong__store_rgba816(phong_target *t, size_t p0, unsigned feat,
-                                               unsigned bits, const phong__px16 *P) {
-    const phong__vf zero = {0.0f}, one = zero + 1.0f;
-    phong__vf r8, g8, b8;
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&r8, &P->r, &zero));
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&g8, &P->g, &zero));
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmax, (&b8, &P->b, &zero));
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&r8, &r8, &one));
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&g8, &g8, &one));
-    PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vmin, (&b8, &b8, &one));
-    r8 = r8 * 255.0f + 0.5f;
-    g8 = g8 * 255.0f + 0.5f;
-    b8 = b8 * 255.0f + 0.5f;
-    {
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-        phong__vi px, i8;
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vcvt, (&px, &r8));
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vcvt, (&i8, &g8));
-        px |= i8 << 8;
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vcvt, (&i8, &b8));
-        px |= (i8 << 16) | (int32_t)0xff000000u;
-        PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vstore, (t->rgba8 + 4 * p0, &px, bits));
-#else
-        unsigned b;
-        int i;
-        PHONG__FOR_BITS(i, bits, b) {
-            unsigned char *o = t->rgba8 + 4 * (p0 + (size_t)i);
-            o[0] = (unsigned char)r8[i];
-            o[1] = (unsigned char)g8[i];
-            o[2] = (unsigned char)b8[i];
-            o[3] = 255;
-        }
-#endif
-    }
-}
-
-/* The shaded colours of the chunk into the lanes in bits of pixel p0 on:
- * linear rgba8 packed in vectors, sRGB through phong__store. */
-PHONG__ALWAYS_INLINE void phong__store16(phong_target *t, size_t p0, unsigned feat, unsigned bits,
-                                         const phong__px16 *P) {
-    unsigned b;
-    int i;
-    if (t->rgba8 && !t->srgb) {
-        phong__store_rgba816(t, p0, feat, bits, P);
-        if (t->rgb) {
-            PHONG__FOR_BITS(i, bits, b) {
-                float *o = t->rgb + 3 * (p0 + (size_t)i);
-                o[0] = P->r[i];
-                o[1] = P->g[i];
-                o[2] = P->b[i];
-            }
-        }
-        return;
-    }
-    PHONG__FOR_BITS(i, bits, b) {
-        phong__store(t, p0 + (size_t)i, P->r[i], P->g[i], P->b[i]);
-    }
-}
-#endif /* PHONG__DISPATCH */
-
-#ifdef PHONG__SIMD
-/* The chunks of a span on 4-lane vectors (the build's own target); lanes
- * that fail the depth test or lie past the span are shaded but never
- * stored. Returns the pixels written. */
-PHONG__ALWAYS_INLINE long phong__span4(phong__ctx *c, const phong__tri *tr, size_t row, float zr,
-                                       float wr, const float *ar, int xa, int xb, int mode,
-                                       unsigned feat) {
-    phong_target *t = c->t;
-    const float *dtest = c->depth_test ? t->depth : NULL; /* NULL: no test */
-    float *dwrite = c->depth_write ? t->depth : NULL;     /* NULL: no write */
-    long written = 0;
-    int x0;
-    if (mode != PHONG__MODE_PHONG)
-        return phong__span4_fg(c, tr, row, zr, wr, ar, xa, xb, mode);
-    for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
-        const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK, ng = (n + 3) / 4;
-        phong__f4 fx[PHONG__G], z[PHONG__G];
-        int bits[PHONG__G];
-        phong__pxg P;
-        if (!phong__depth4(dtest, tr, row, zr, x0, n, ng, fx, z, bits))
-            continue;
-        phong__vary4(c->sh, tr, ar, wr, fx, ng, mode, feat, &P);
-        if (mode == PHONG__MODE_PHONG)
-            phong__shade4(c->sh, &P, ng, feat);
-        written += phong__store4(t, dwrite, row, x0, ng, z, bits, &P);
-    }
-    return written;
-}
-#endif
-
-#ifdef PHONG__DISPATCH
-/* The same on whole chunks, one 16-lane vector each (the AVX2 and AVX-512
- * kernels). */
-PHONG__ALWAYS_INLINE long phong__span16(phong__ctx *c, const phong__tri *tr, size_t row, float zr,
-                                        float wr, const float *ar, int xa, int xb, int mode,
-                                        unsigned feat) {
-    phong_target *t = c->t;
-    const float *dtest = c->depth_test ? t->depth : NULL; /* NULL: no test */
-    float *dwrite = c->depth_write ? t->depth : NULL;     /* NULL: no write */
-    long written = 0;
-    int x0;
-    for (x0 = xa; x0 < xb; x0 += PHONG__CHUNK) {
-        const int n = xb - x0 < PHONG__CHUNK ? xb - x0 : PHONG__CHUNK;
-        phong__vf fx, z;
-        phong__px16 P;
-        unsigned bits = phong__depth16(dtest, tr, row, zr, x0, n, feat, &fx, &z);
-        if (!bits)
-            continue;
-        written += __builtin_popcount(bits);
-        if (dwrite)
-            PHONG__ISA_CALL(PHONG__ISA_OF(feat), phong__vstore,
-                            (dwrite + row + (size_t)x0, &z, bits));
-        if (mode == PHONG__MODE_FLAT) { /* one colour: the depth test was the work */
-            phong__store_flat16(t, tr, row + (size_t)x0, feat, bits);
-            continue;
-        }
-        phong__vary16(c->sh, tr, ar, wr, &fx, mode, feat, &P);
-        if (mode == PHONG__MODE_PHONG)
-            phong__shade16(c->sh, &P, feat, bits);
-        phong__store16(t, row + (size_t)x0, feat, bits, &P);
-    }
-    return written;
-}
-#endif
-
 /* The next row's depth and colour where this span lies, asked for ahead:
  * the next span of the triangle starts near it, and a cache miss there would
- * otherwise wait on this span's shading (the chunks run one after another). */
+ * otherwise wait on this span's work. */
 static inline void phong__prefetch_row(const phong_target *t, size_t next, int y, int xa, int xb) {
 #if defined(__GNUC__) || defined(__clang__)
     if (y >= t->height)
@@ -4411,94 +2852,158 @@ static inline void phong__prefetch_row(const phong_target *t, size_t next, int y
 #endif
 }
 
-/* One span [xa, xb) of row y, PHONG__CHUNK pixels at a time: the depth test
- * first (hidden pixels are never shaded), then colour by mode. */
-PHONG__ALWAYS_INLINE void phong__span(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
-                                      int mode, unsigned feat) {
-    phong_target *t = c->t;
-    size_t row = (size_t)(y - c->row0) * (size_t)t->width;
-    float fy = (float)(y - tr->iy);
-    float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
-    float ar[PHONG__MAX_VARY];
-    int k, na = mode == PHONG__MODE_FLAT ? 0 : mode == PHONG__MODE_GOURAUD ? 3 : 9;
-    long written;
-    for (k = 0; k < na; k++)
-        ar[k] = tr->a0[k] + tr->dady[k] * fy;
-    phong__prefetch_row(t, row + (size_t)t->width, y - c->row0 + 1, xa, xb);
-#if defined(PHONG__DISPATCH)
-    if (PHONG__ISA_OF(feat) != PHONG__ISA_BASE)
-        written = phong__span16(c, tr, row, zr, wr, ar, xa, xb, mode, feat);
-    else
-        written = phong__span4(c, tr, row, zr, wr, ar, xa, xb, mode, feat);
-#elif defined(PHONG__SIMD)
-    written = phong__span4(c, tr, row, zr, wr, ar, xa, xb, mode, feat);
+/* The Phong kernels, one per constant feature mask, the narrowest that covers
+ * a scene's needs taken (the last is general). A light's own kind (positional,
+ * spot, attenuated) is a branch uniform over the vectors, so three masks cover
+ * the common scenes at little cost. */
+#define PHONG__KERNELS(X)                                                                \
+    X(0, PHONG__F_SPEC | PHONG__F_LOCAL)                                                 \
+    X(1, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
+    X(2, PHONG__F_ALL)
+#define PHONG__KERNEL_COUNT 3
+
+/* The kernel passes. A pass's functions are always inlined into its kernels
+ * when optimising (that is what specialises them), never at -O0, where it
+ * would only cost compile time. */
+#if defined(__OPTIMIZE__) && (defined(__GNUC__) || defined(__clang__))
+#define PHONG__VI static inline __attribute__((always_inline))
 #else
-    (void)feat;
-    if (mode == PHONG__MODE_FLAT)
-        written = phong__span_plain_flat(c, tr, row, zr, xa, xb);
-    else
-        written = phong__span_plain(c, tr, row, zr, wr, ar, xa, xb, mode);
+#define PHONG__VI static inline
 #endif
-    c->pixels += written;
+#define PHONG__CAT2(a, b) a##b
+#define PHONG__CAT(a, b)  PHONG__CAT2(a, b)
+#define PHONG__V(name)    PHONG__CAT(name, PHONG__SUFFIX)
+#ifndef PHONG_HEADER_FILE
+#define PHONG_HEADER_FILE "phong.h"
+#endif
+#define PHONG__KERNEL_PASS 1
+
+#define PHONG__PRAGMA(x) _Pragma(#x)
+#if defined(__clang__)
+#define PHONG__PASS_BEGIN(isa)                                                             \
+    PHONG__PRAGMA(clang attribute push(__attribute__((target(isa))), apply_to = function)) \
+    PHONG__PRAGMA(float_control(push)) PHONG__PRAGMA(clang fp contract(off))
+#define PHONG__PASS_END    PHONG__PRAGMA(float_control(pop)) PHONG__PRAGMA(clang attribute pop)
+#define PHONG__PLAIN_BEGIN PHONG__PRAGMA(float_control(push)) PHONG__PRAGMA(clang fp contract(off))
+#define PHONG__PLAIN_END   PHONG__PRAGMA(float_control(pop))
+#elif defined(__GNUC__)
+#define PHONG__PASS_BEGIN(isa)      \
+    PHONG__PRAGMA(GCC push_options) \
+    PHONG__PRAGMA(GCC target(isa)) PHONG__PRAGMA(GCC optimize("fp-contract=off"))
+#define PHONG__PASS_END PHONG__PRAGMA(GCC pop_options)
+#define PHONG__PLAIN_BEGIN \
+    PHONG__PRAGMA(GCC push_options) PHONG__PRAGMA(GCC optimize("fp-contract=off"))
+#define PHONG__PLAIN_END PHONG__PRAGMA(GCC pop_options)
+#else
+#define PHONG__PLAIN_BEGIN
+#define PHONG__PLAIN_END
+#endif
+
+#define PHONG__G 4 /* vectors in flight at 1 and 4 lanes (16 fragments) */
+#ifdef PHONG__SSE2
+#define PHONG__W      4
+#define PHONG__SUFFIX _sse2
+PHONG__PASS_BEGIN("sse2")
+#include PHONG_HEADER_FILE
+PHONG__PASS_END
+#else
+#define PHONG__W      1
+#define PHONG__SUFFIX _c
+PHONG__PLAIN_BEGIN
+#include PHONG_HEADER_FILE
+PHONG__PLAIN_END
+#endif
+#undef PHONG__W
+#undef PHONG__G
+#undef PHONG__SUFFIX
+#ifdef PHONG__DISPATCH
+#define PHONG__G      2 /* 16 and 32 fragments */
+#define PHONG__W      8
+#define PHONG__SUFFIX _avx2
+PHONG__PASS_BEGIN("avx2")
+#include PHONG_HEADER_FILE
+PHONG__PASS_END
+#undef PHONG__W
+#undef PHONG__SUFFIX
+#define PHONG__W      16
+#define PHONG__SUFFIX _avx512
+PHONG__PASS_BEGIN("avx512f,avx2")
+#include PHONG_HEADER_FILE
+PHONG__PASS_END
+#undef PHONG__W
+#undef PHONG__G
+#undef PHONG__SUFFIX
+#endif
+#undef PHONG__KERNEL_PASS
+
+/* The kernels of each instruction set, in phong__isa's order. */
+typedef struct phong__kernels {
+    phong__span_fn flat, gouraud, phong; /* phong: the depth test, fragments packed */
+    phong__shade_fn shade[PHONG__KERNEL_COUNT];
+} phong__kernels;
+#define PHONG__SHADE_ENTRY(id, mask) PHONG__V(phong__shade_##id),
+#define PHONG__KERNELS_OF(sfx)                                                    \
+    {                                                                             \
+        phong__span_flat##sfx, phong__span_gouraud##sfx, phong__span_pack##sfx, { \
+            PHONG__KERNELS(PHONG__SHADE_ENTRY)                                    \
+        }                                                                         \
+    }
+
+PHONG__FN const phong__kernels *phong__kernels_of(unsigned isa) {
+    static const phong__kernels k[] = {
+#ifdef PHONG__SSE2
+#define PHONG__SUFFIX _sse2
+        PHONG__KERNELS_OF(_sse2),
+#else
+#define PHONG__SUFFIX _c
+        PHONG__KERNELS_OF(_c),
+#endif
+#undef PHONG__SUFFIX
+#ifdef PHONG__DISPATCH
+#define PHONG__SUFFIX _avx2
+        PHONG__KERNELS_OF(_avx2),
+#undef PHONG__SUFFIX
+#define PHONG__SUFFIX _avx512
+        PHONG__KERNELS_OF(_avx512),
+#undef PHONG__SUFFIX
+#endif
+    };
+    return &k[isa < sizeof k / sizeof k[0] ? isa : PHONG__ISA_BASE];
 }
 
-typedef void (*phong__span_fn)(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb);
-
-/* The span kernels: flat, Gouraud, and one Phong kernel per constant feature
- * mask (Mesa's s_tritemp idea: one template, instantiated with the features
- * fixed; the last is general). */
-#define PHONG__KERNELS(X)                                                                \
-    X(0, 0u)                                                                             \
-    X(1, PHONG__F_SPEC)                                                                  \
-    X(2, PHONG__F_SPEC | PHONG__F_LOCAL)                                                 \
-    X(3, PHONG__F_POS | PHONG__F_LOCAL)                                                  \
-    X(4, PHONG__F_POS | PHONG__F_SPEC | PHONG__F_LOCAL)                                  \
-    X(5, PHONG__F_POS | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL)                 \
-    X(6, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
-    X(7, PHONG__F_ALL)
-
-/* The wide instruction sets have three of them, 2, 6 and 7, for compile time
- * (at 16 lanes the general kernel ran within about 20 % of kernel 2 on the
- * one-light benchmark scene, and as fast with three lights); WIDE_OF lists,
- * for each kernel above, the narrowest of those that covers its mask. */
-#define PHONG__KERNELS_WIDE(X)                                                           \
-    X(2, PHONG__F_SPEC | PHONG__F_LOCAL)                                                 \
-    X(6, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
-    X(7, PHONG__F_ALL)
-#define PHONG__KERNELS_WIDE_OF(X) X(2) X(2) X(2) X(6) X(6) X(6) X(6) X(7)
-
-/* The kernels of one instruction set: attr is its target attribute, suffix
- * ends the names, isa goes into feat. */
-#define PHONG__SPAN_FN(name, attr, mode, feat)                                          \
-    attr static void name(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) { \
-        phong__span(c, tr, y, xa, xb, (mode), (feat));                                  \
-    }
-#define PHONG__KERNEL_FN(id, mask) \
-    PHONG__SPAN_FN(phong__span_phong_##id, , PHONG__MODE_PHONG, (mask))
-PHONG__SPAN_FN(phong__span_flat, , PHONG__MODE_FLAT, 0u)
-PHONG__SPAN_FN(phong__span_gouraud, , PHONG__MODE_GOURAUD, 0u)
-PHONG__KERNELS(PHONG__KERNEL_FN)
-#undef PHONG__KERNEL_FN
+/* The kernels' instruction set for this draw: the widest the CPU has, or a
+ * narrower one named by the environment variable PHONG_ISA (sse2, avx2,
+ * avx512; a wider one than the CPU has is not taken, other values are
+ * ignored). Read at every draw: the library keeps no state. */
+PHONG__FN unsigned phong__isa(void) {
 #ifdef PHONG__DISPATCH
-#define PHONG__F_AVX2   (PHONG__ISA_AVX2 << PHONG__ISA_SHIFT)
-#define PHONG__F_AVX512 (PHONG__ISA_AVX512 << PHONG__ISA_SHIFT)
-#define PHONG__KERNEL_FN(id, mask)                                                      \
-    PHONG__SPAN_FN(phong__span_phong_##id##_avx512, PHONG__T_AVX512, PHONG__MODE_PHONG, \
-                   (mask) | PHONG__F_AVX512)
-PHONG__SPAN_FN(phong__span_flat_avx512, PHONG__T_AVX512, PHONG__MODE_FLAT, PHONG__F_AVX512)
-PHONG__SPAN_FN(phong__span_gouraud_avx512, PHONG__T_AVX512, PHONG__MODE_GOURAUD, PHONG__F_AVX512)
-PHONG__KERNELS_WIDE(PHONG__KERNEL_FN)
-#undef PHONG__KERNEL_FN
+    const char *s = getenv("PHONG_ISA");
+    unsigned best = PHONG__ISA_BASE, want = PHONG__ISA_AVX512;
+    if (__builtin_cpu_supports("avx2")) {
+        best = PHONG__ISA_AVX2;
+        if (__builtin_cpu_supports("avx512f"))
+            best = PHONG__ISA_AVX512;
+    }
+    if (s && !strcmp(s, "sse2"))
+        want = PHONG__ISA_BASE;
+    else if (s && !strcmp(s, "avx2"))
+        want = PHONG__ISA_AVX2;
+    return want < best ? want : best;
+#else
+    return PHONG__ISA_BASE;
 #endif
-#ifdef PHONG__DISPATCH_AVX2
-#define PHONG__KERNEL_FN(id, mask)                                                  \
-    PHONG__SPAN_FN(phong__span_phong_##id##_avx2, PHONG__T_AVX2, PHONG__MODE_PHONG, \
-                   (mask) | PHONG__F_AVX2)
-PHONG__SPAN_FN(phong__span_flat_avx2, PHONG__T_AVX2, PHONG__MODE_FLAT, PHONG__F_AVX2)
-PHONG__SPAN_FN(phong__span_gouraud_avx2, PHONG__T_AVX2, PHONG__MODE_GOURAUD, PHONG__F_AVX2)
-PHONG__KERNELS_WIDE(PHONG__KERNEL_FN)
-#undef PHONG__KERNEL_FN
+}
+
+PHONGDEF const char *phong_isa(void) {
+    static const char *const names[] = {
+#ifdef PHONG__SSE2
+        "sse2",
+#else
+        "c",
 #endif
+        "avx2", "avx512"};
+    return names[phong__isa()];
+}
 
 /* The number of the narrowest Phong kernel whose mask covers what the scene needs. */
 PHONG__FN int phong__phong_kernel_id(unsigned need) {
@@ -4507,42 +3012,14 @@ PHONG__FN int phong__phong_kernel_id(unsigned need) {
         return id;
     PHONG__KERNELS(PHONG__KERNEL_PICK)
 #undef PHONG__KERNEL_PICK
-    return 7;
+    return PHONG__KERNEL_COUNT - 1;
 }
 
-/* The span kernel for a shading mode, what the scene needs and an
- * instruction set (phong__isa). */
-PHONG__FN phong__span_fn phong__pick_span(int mode, unsigned need, unsigned isa) {
-#define PHONG__KERNEL_ENTRY(id, mask)  phong__span_phong_##id,
-#define PHONG__KERNEL_ENTRY_AVX2(id)   phong__span_phong_##id##_avx2,
-#define PHONG__KERNEL_ENTRY_AVX512(id) phong__span_phong_##id##_avx512,
-    static const phong__span_fn kernels[][10] = {
-        {phong__span_flat, phong__span_gouraud, PHONG__KERNELS(PHONG__KERNEL_ENTRY)},
-#ifdef PHONG__DISPATCH
-#ifdef PHONG__DISPATCH_AVX2
-        {phong__span_flat_avx2, phong__span_gouraud_avx2,
-         PHONG__KERNELS_WIDE_OF(PHONG__KERNEL_ENTRY_AVX2)},
-#else
-        {phong__span_flat, phong__span_gouraud, PHONG__KERNELS(PHONG__KERNEL_ENTRY)},
-#endif
-        {phong__span_flat_avx512, phong__span_gouraud_avx512,
-         PHONG__KERNELS_WIDE_OF(PHONG__KERNEL_ENTRY_AVX512)},
-#endif
-    };
-#undef PHONG__KERNEL_ENTRY
-#undef PHONG__KERNEL_ENTRY_AVX2
-#undef PHONG__KERNEL_ENTRY_AVX512
-    int i = mode == PHONG__MODE_FLAT      ? 0
-            : mode == PHONG__MODE_GOURAUD ? 1
-                                          : 2 + phong__phong_kernel_id(need);
-    if (isa >= sizeof kernels / sizeof kernels[0])
-        isa = PHONG__ISA_BASE;
-    return kernels[isa][i];
-}
-
-/* The narrowest Phong kernel of the build's own target for what the scene needs. */
-PHONG__FN phong__span_fn phong__pick_phong_kernel(unsigned need) {
-    return phong__pick_span(PHONG__MODE_PHONG, need, PHONG__ISA_BASE);
+/* Shades what the fragment buffer still holds: at the end of each triangle
+ * (a triangle's fragments are never shaded with another's planes). */
+static inline void phong__flush(phong__ctx *c, const phong__tri *tr) {
+    if (c->frags->n)
+        c->shade(c, tr, c->frags->n);
 }
 
 /* ---- draw: scanline rasterization --------------------------------------------
@@ -4863,6 +3340,8 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
             if (x[2 * i] < x[2 * i + 1])
                 span(c, &tr, y + i, x[2 * i], x[2 * i + 1]);
     }
+    if (ready)
+        phong__flush(c, &tr);
 }
 
 /* ---- draw: clipping ------------------------------------------------------------
@@ -5366,8 +3845,9 @@ typedef struct phong__prep {
     phong_vec3 cd;  /* the material's Cd */
     int mv_affine, mode, na;
     phong__shader sh;
-    phong__span_fn span;
-    phong__vx *vx; /* the vertex stage's output, one per vertex of mesh */
+    phong__span_fn span;   /* the draw's span kernel */
+    phong__shade_fn shade; /* and for Phong shading its fragment kernel */
+    phong__vx *vx;         /* the vertex stage's output, one per vertex of mesh */
 } phong__prep;
 
 /* Matrices, shading mode, and the mesh to draw. On error nothing is left allocated. */
@@ -5451,8 +3931,14 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
     if (p->mesh->colors)
         need |= PHONG__F_VCOLOR;
     sh->feat = need;
-    p->span = phong__pick_span(p->mode, (p->rs.flags & PHONG_GENERIC) ? PHONG__F_ALL : need,
-                               phong__isa());
+    {
+        const phong__kernels *k = phong__kernels_of(phong__isa());
+        p->span = p->mode == PHONG__MODE_FLAT      ? k->flat
+                  : p->mode == PHONG__MODE_GOURAUD ? k->gouraud
+                                                   : k->phong;
+        p->shade =
+            k->shade[phong__phong_kernel_id((p->rs.flags & PHONG_GENERIC) ? PHONG__F_ALL : need)];
+    }
 }
 
 /* ---- draw: vertex stage ----------------------------------------------------------
@@ -6135,6 +4621,7 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const p
     }
     if (nzero == 0) /* the common case: one run */
         span(vc, tr, y, p0, p1);
+    phong__flush(vc, tr); /* the colours are read back below */
     written = (long)nfull * n;
     for (x = lo; x < hi; x++) { /* where some, not all, passed */
         const unsigned mk = mask[x - p0];
@@ -6328,6 +4815,8 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, int x0, 
     c->affine = (p->rs.flags & PHONG_AFFINE) != 0;
     c->depth_test = !(p->rs.flags & PHONG_NO_DEPTH_TEST);
     c->depth_write = !(p->rs.flags & PHONG_NO_DEPTH_WRITE);
+    c->shade = p->shade;
+    c->frags = &c->fr;
 }
 
 static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o) {
@@ -7088,6 +5577,918 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
 #endif
 #endif /* PHONG__IMPLEMENTED */
 #endif /* PHONG_IMPLEMENTATION */
+
+/* =========================================================================
+ * The span kernels' source, read once per instruction set: the section
+ * "draw: span kernels" includes this file again with PHONG__KERNEL_PASS
+ * defined, PHONG__W (lanes), PHONG__G (vectors in flight) and PHONG__SUFFIX
+ * set, so every name below ends in that instruction set's suffix
+ * (phong__span_flat_avx2, ...). The vector layer comes first; everything
+ * after it is written once, against it.
+ * ========================================================================= */
+#if defined(PHONG_IMPLEMENTATION) && defined(PHONG__KERNEL_PASS) && !defined(PHONG_NO_RASTER)
+
+/* The pass's names, each ending in its instruction set's suffix. */
+#define phong__vf           PHONG__V(phong__vf)
+#define phong__vi           PHONG__V(phong__vi)
+#define phong__v_set        PHONG__V(phong__v_set)
+#define phong__v_seti       PHONG__V(phong__v_seti)
+#define phong__v_lt         PHONG__V(phong__v_lt)
+#define phong__v_le         PHONG__V(phong__v_le)
+#define phong__v_gt         PHONG__V(phong__v_gt)
+#define phong__v_ge         PHONG__V(phong__v_ge)
+#define phong__v_ne         PHONG__V(phong__v_ne)
+#define phong__v_ramp       PHONG__V(phong__v_ramp)
+#define phong__v_rampi      PHONG__V(phong__v_rampi)
+#define phong__v_sel        PHONG__V(phong__v_sel)
+#define phong__v_and        PHONG__V(phong__v_and)
+#define phong__v_max        PHONG__V(phong__v_max)
+#define phong__v_min        PHONG__V(phong__v_min)
+#define phong__v_sqrt       PHONG__V(phong__v_sqrt)
+#define phong__v_bits       PHONG__V(phong__v_bits)
+#define phong__v_trunc      PHONG__V(phong__v_trunc)
+#define phong__v_lane       PHONG__V(phong__v_lane)
+#define phong__v_set_lane   PHONG__V(phong__v_set_lane)
+#define phong__v_loadn      PHONG__V(phong__v_loadn)
+#define phong__v_storem     PHONG__V(phong__v_storem)
+#define phong__v_as_f       PHONG__V(phong__v_as_f)
+#define phong__v_count      PHONG__V(phong__v_count)
+#define phong__v3g          PHONG__V(phong__v3g)
+#define phong__fgroup       PHONG__V(phong__fgroup)
+#define phong__normalize    PHONG__V(phong__normalize)
+#define phong__powi         PHONG__V(phong__powi)
+#define phong__pow_m        PHONG__V(phong__pow_m)
+#define phong__pow01_v      PHONG__V(phong__pow01_v)
+#define phong__beam         PHONG__V(phong__beam)
+#define phong__incident_pos PHONG__V(phong__incident_pos)
+#define phong__incident     PHONG__V(phong__incident)
+#define phong__specular     PHONG__V(phong__specular)
+#define phong__shade_group  PHONG__V(phong__shade_group)
+#define phong__rgba8_words  PHONG__V(phong__rgba8_words)
+#define phong__store_frags  PHONG__V(phong__store_frags)
+#define phong__span_vector  PHONG__V(phong__span_vector)
+#define phong__span_fg      PHONG__V(phong__span_fg)
+#define phong__span_flat    PHONG__V(phong__span_flat)
+#define phong__span_gouraud PHONG__V(phong__span_gouraud)
+#define phong__span_pack    PHONG__V(phong__span_pack)
+#define phong__vary         PHONG__V(phong__vary)
+#define phong__shade_frags  PHONG__V(phong__shade_frags)
+
+/* ---- the vector layer --------------------------------------------------------
+ * phong__vf holds PHONG__W floats, phong__vi PHONG__W int32 lanes (a mask:
+ * all bits set or none). Arithmetic is the C operators (GCC and Clang vector
+ * extensions; plain float and int32_t at one lane); the rest is here. Each
+ * primitive is the same operation on every lane whatever the width, so one
+ * lane gives the same bits at every width. */
+#if PHONG__W == 1
+typedef float phong__vf;
+typedef int32_t phong__vi;
+#define PHONG__MASK(c) (-(int32_t)(c)) /* a comparison as a mask */
+#else
+typedef float phong__vf __attribute__((vector_size(4 * PHONG__W)));
+typedef int32_t phong__vi __attribute__((vector_size(4 * PHONG__W)));
+#define PHONG__MASK(c) ((phong__vi)(c))
+#endif
+#define PHONG__LANES ((1u << PHONG__W) - 1u) /* every lane, as bits */
+
+PHONG__VI phong__vf phong__v_set(float s) {
+    phong__vf z = {0};
+    return z + s;
+}
+PHONG__VI phong__vi phong__v_seti(int32_t s) {
+    phong__vi z = {0};
+    return z + s;
+}
+PHONG__VI phong__vi phong__v_lt(phong__vf a, phong__vf b) {
+    return PHONG__MASK(a < b);
+}
+PHONG__VI phong__vi phong__v_le(phong__vf a, phong__vf b) {
+    return PHONG__MASK(a <= b);
+}
+PHONG__VI phong__vi phong__v_gt(phong__vf a, phong__vf b) {
+    return PHONG__MASK(a > b);
+}
+PHONG__VI phong__vi phong__v_ge(phong__vf a, phong__vf b) {
+    return PHONG__MASK(a >= b);
+}
+PHONG__VI phong__vi phong__v_ne(phong__vf a, phong__vf b) {
+    return PHONG__MASK(a != b);
+}
+
+#if PHONG__W == 1
+PHONG__VI phong__vf phong__v_ramp(void) {
+    return 0.0f;
+}
+PHONG__VI phong__vi phong__v_rampi(void) {
+    return 0;
+}
+/* m ? a : b and m ? a : 0, lane by lane */
+PHONG__VI phong__vf phong__v_sel(phong__vi m, phong__vf a, phong__vf b) {
+    return m ? a : b;
+}
+PHONG__VI phong__vf phong__v_and(phong__vi m, phong__vf a) {
+    return m ? a : 0.0f;
+}
+/* a > b ? a : b and a < b ? a : b: b where either is NaN (as maxps, minps) */
+PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+    return a > b ? a : b;
+}
+PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+    return a < b ? a : b;
+}
+PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+    return sqrtf(v);
+}
+PHONG__VI unsigned phong__v_bits(phong__vi m) { /* bit i set when lane i is */
+    return m != 0;
+}
+PHONG__VI phong__vi phong__v_trunc(phong__vf v) { /* float to int32, toward 0 */
+    return (int32_t)v;
+}
+PHONG__VI float phong__v_lane(phong__vf v, int i) {
+    (void)i;
+    return v;
+}
+PHONG__VI void phong__v_set_lane(phong__vf *v, int i, float s) {
+    (void)i;
+    *v = s;
+}
+/* The first n lanes (1 to PHONG__W) of p, the others 0: nothing past them read. */
+PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+    float v;
+    (void)n;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+/* v into the lanes of m at p; m has no lane past the first n (1 to PHONG__W),
+ * and no other lane is written. */
+PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+    (void)n;
+    if (m)
+        memcpy(p, &v, sizeof v);
+}
+PHONG__VI int phong__v_count(unsigned bits) { /* lanes set */
+    return (int)bits;
+}
+PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
+    float f;
+    memcpy(&f, &v, sizeof f);
+    return f;
+}
+#else
+PHONG__VI phong__vf phong__v_ramp(void) {
+    phong__vf r;
+    int i;
+    for (i = 0; i < PHONG__W; i++)
+        r[i] = (float)i;
+    return r;
+}
+PHONG__VI phong__vi phong__v_rampi(void) {
+    phong__vi r;
+    int i;
+    for (i = 0; i < PHONG__W; i++)
+        r[i] = i;
+    return r;
+}
+PHONG__VI phong__vf phong__v_sel(phong__vi m, phong__vf a, phong__vf b) {
+    return (phong__vf)((m & (phong__vi)a) | (~m & (phong__vi)b));
+}
+PHONG__VI phong__vf phong__v_and(phong__vi m, phong__vf a) {
+    return (phong__vf)(m & (phong__vi)a);
+}
+PHONG__VI float phong__v_lane(phong__vf v, int i) {
+    return v[i];
+}
+PHONG__VI void phong__v_set_lane(phong__vf *v, int i, float s) {
+    (*v)[i] = s;
+}
+PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
+    return (phong__vf)v;
+}
+PHONG__VI int phong__v_count(unsigned bits) {
+    return __builtin_popcount(bits);
+}
+#endif
+
+#if PHONG__W == 4 /* SSE2 */
+PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+    return (phong__vf)_mm_max_ps((__m128)a, (__m128)b);
+}
+PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+    return (phong__vf)_mm_min_ps((__m128)a, (__m128)b);
+}
+PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+    return (phong__vf)_mm_sqrt_ps((__m128)v);
+}
+PHONG__VI unsigned phong__v_bits(phong__vi m) {
+    return (unsigned)_mm_movemask_ps((__m128)m);
+}
+PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
+    return (phong__vi)_mm_cvttps_epi32((__m128)v);
+}
+PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+    const float *f = (const float *)p;
+    __m128 v;
+    if (n >= 4)
+        return (phong__vf)_mm_loadu_ps(f);
+    if (n == 1)
+        return (phong__vf)_mm_load_ss(f);
+    v = _mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)p);
+    return (phong__vf)(n == 2 ? v : _mm_movelh_ps(v, _mm_load_ss(f + 2)));
+}
+/* SSE2 has no masked store that is not slow: the first n lanes are written,
+ * those outside m with what they held. */
+PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+    float *f = (float *)p;
+    __m128 x;
+    if (n >= 4 && _mm_movemask_ps((__m128)m) == 15) {
+        _mm_storeu_ps(f, (__m128)v);
+        return;
+    }
+    x = (__m128)phong__v_sel(m, v, phong__v_loadn(p, n));
+    if (n >= 4) {
+        _mm_storeu_ps(f, x);
+        return;
+    }
+    if (n == 1) {
+        _mm_store_ss(f, x);
+        return;
+    }
+    _mm_storel_pi((__m64 *)p, x);
+    if (n == 3)
+        _mm_store_ss(f + 2, _mm_movehl_ps(x, x));
+}
+#elif PHONG__W == 8  /* AVX2 */
+PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+    return (phong__vf)_mm256_max_ps((__m256)a, (__m256)b);
+}
+PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+    return (phong__vf)_mm256_min_ps((__m256)a, (__m256)b);
+}
+PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+    return (phong__vf)_mm256_sqrt_ps((__m256)v);
+}
+PHONG__VI unsigned phong__v_bits(phong__vi m) {
+    return (unsigned)_mm256_movemask_ps((__m256)m);
+}
+PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
+    return (phong__vi)_mm256_cvttps_epi32((__m256)v);
+}
+PHONG__VI phong__vf phong__v_loadn(const void *p, int n) { /* reads only lanes < n */
+    phong__vi in = PHONG__MASK(phong__v_rampi() < n);
+    return (phong__vf)_mm256_maskload_ps((const float *)p, (__m256i)in);
+}
+PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+    (void)n;
+    _mm256_maskstore_ps((float *)p, (__m256i)m, (__m256)v);
+}
+#elif PHONG__W == 16 /* AVX-512 */
+/* the zero-masked forms: the plain ones start from an undefined vector,
+ * which g++ warns about */
+#define PHONG__ALL16 ((__mmask16)0xffff)
+PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+    return (phong__vf)_mm512_maskz_max_ps(PHONG__ALL16, (__m512)a, (__m512)b);
+}
+PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+    return (phong__vf)_mm512_maskz_min_ps(PHONG__ALL16, (__m512)a, (__m512)b);
+}
+PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+    return (phong__vf)_mm512_maskz_sqrt_ps(PHONG__ALL16, (__m512)v);
+}
+PHONG__VI unsigned phong__v_bits(phong__vi m) {
+    return (unsigned)_mm512_cmplt_epi32_mask((__m512i)m, _mm512_setzero_si512());
+}
+PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
+    return (phong__vi)_mm512_maskz_cvttps_epi32(PHONG__ALL16, (__m512)v);
+}
+PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+    return (phong__vf)_mm512_maskz_loadu_ps((__mmask16)((1u << n) - 1u), p);
+}
+PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+    (void)n;
+    _mm512_mask_storeu_ps(p, (__mmask16)phong__v_bits(m), (__m512)v);
+}
+#endif
+
+/* ---- per-fragment lighting on PHONG__G vectors -------------------------------
+ * The same operations, lane by lane, as phong__light_sum on the eye-space
+ * point; G vectors side by side, so the long dependency chains of different
+ * fragments (square roots, divisions, the power by squaring) overlap. `feat`
+ * is a constant in each kernel: with PHONG__F_ALL every choice is made at run
+ * time, a narrower mask compiles the unneeded work away, and both give the
+ * same bits, because what is left out is a multiplication by 1 or an addition
+ * of 0. Lanes not in `live` are padding: computed, never stored, and never
+ * given the careful scalar paths. */
+
+typedef struct phong__v3g {
+    phong__vf x[PHONG__G], y[PHONG__G], z[PHONG__G];
+} phong__v3g;
+
+typedef struct phong__fgroup {
+    phong__vf px[PHONG__G], py[PHONG__G], pz[PHONG__G]; /* eye position */
+    phong__vf nx[PHONG__G], ny[PHONG__G], nz[PHONG__G]; /* normal */
+    phong__vf dr[PHONG__G], dg[PHONG__G], db[PHONG__G]; /* vertex colour */
+    phong__vf r[PHONG__G], g[PHONG__G], b[PHONG__G];    /* the result */
+    unsigned live[PHONG__G];                            /* lanes that are fragments */
+} phong__fgroup;
+
+/* In place, with phong_normalize's exact result: v * (1 / sqrt(v.v)) when
+ * v.v is a normal float, the careful scalar path for the rare other lanes. */
+PHONG__VI void phong__normalize(phong__vf *x, phong__vf *y, phong__vf *z, const unsigned *live) {
+    const phong__vf one = phong__v_set(1.0f), lo = phong__v_set(FLT_MIN);
+    const phong__vf hi = phong__v_set(FLT_MAX);
+    int g, i;
+    for (g = 0; g < PHONG__G; g++) {
+        phong__vf d = x[g] * x[g] + y[g] * y[g] + z[g] * z[g];
+        phong__vi ok = phong__v_ge(d, lo) & phong__v_le(d, hi);
+        phong__vf inv = phong__v_sel(ok, one / phong__v_sqrt(phong__v_sel(ok, d, one)), one);
+        unsigned bad = live[g] & ~phong__v_bits(ok);
+        for (i = 0; bad && i < PHONG__W; i++)
+            if (bad >> i & 1u) {
+                phong_vec3 u = phong_normalize(phong_v3(
+                    phong__v_lane(x[g], i), phong__v_lane(y[g], i), phong__v_lane(z[g], i)));
+                phong__v_set_lane(&x[g], i, u.x);
+                phong__v_set_lane(&y[g], i, u.y);
+                phong__v_set_lane(&z[g], i, u.z);
+            }
+        x[g] *= inv;
+        y[g] *= inv;
+        z[g] *= inv;
+    }
+}
+
+/* x^e for an integer e by squaring, as phong__powi01 after a clamp to
+ * [0, 1] (NaN to 0): lanes whose power would fall below FLT_MIN are zeroed
+ * up front (at `floor`), which keeps every square a normal float. */
+PHONG__VI void phong__powi(phong__vf *out, const phong__vf *x, unsigned e, float floor) {
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    const phong__vf fl = phong__v_set(floor), tiny = phong__v_set(FLT_MIN);
+    phong__vf b[PHONG__G];
+    int g;
+    for (g = 0; g < PHONG__G; g++) {
+        b[g] = phong__v_min(phong__v_max(x[g], zero), one);
+        b[g] = phong__v_and(phong__v_gt(b[g], fl), b[g]);
+        out[g] = one;
+    }
+    for (;;) {
+        if (e & 1u)
+            for (g = 0; g < PHONG__G; g++)
+                out[g] *= b[g];
+        e >>= 1;
+        if (!e)
+            break;
+        for (g = 0; g < PHONG__G; g++)
+            b[g] *= b[g];
+    }
+    for (g = 0; g < PHONG__G; g++)
+        out[g] = phong__v_and(phong__v_ge(out[g], tiny), out[g]);
+}
+
+/* The material's power of the specular base (phong__pow01; phong__pow1m of
+ * q = 1 - cos when m > PHONG__PEAK_EXP), lane by lane where not an integer. */
+PHONG__VI void phong__pow_m(const phong__shader *sh, phong__vf *out, const phong__vf *x,
+                            const unsigned *live) {
+    int g, i;
+    if (sh->powi) {
+        phong__powi(out, x, sh->powi_e, sh->pow_floor);
+        return;
+    }
+    for (g = 0; g < PHONG__G; g++) {
+        out[g] = phong__v_set(0.0f);
+        for (i = 0; i < PHONG__W; i++)
+            if (live[g] >> i & 1u)
+                phong__v_set_lane(&out[g], i,
+                                  sh->surf.m > PHONG__PEAK_EXP
+                                      ? phong__pow1m(phong__v_lane(x[g], i), sh->surf.m)
+                                      : phong__pow01(phong__v_lane(x[g], i), sh->surf.m));
+    }
+}
+
+/* phong__pow01(x, e) on one vector by the same operations: repeated squaring
+ * for an integer e (phong__powi01), powf lane by lane otherwise. */
+PHONG__VI phong__vf phong__pow01_v(phong__vf x, float e, unsigned live) {
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    const phong__vf tiny = phong__v_set(FLT_MIN);
+    phong__vf r = one, p = x;
+    unsigned b;
+    int i;
+    if (e == 0.0f)
+        return one;
+    if (!phong__powi_ok(e)) {
+        r = zero;
+        for (i = 0; i < PHONG__W; i++)
+            if (live >> i & 1u)
+                phong__v_set_lane(&r, i, phong__pow01(phong__v_lane(x, i), e));
+        return r;
+    }
+    for (b = (unsigned)e; b; b >>= 1) {
+        if (b & 1u)
+            r *= p;
+        p *= p;
+        p = phong__v_and(phong__v_ge(p, tiny), p);
+    }
+    r = phong__v_and(phong__v_ge(r, tiny), r);
+    r = phong__v_sel(phong__v_ge(x, one), one, r);
+    return phong__v_and(phong__v_gt(x, zero), r);
+}
+
+/* phong__beam_factor with the same operations lane by lane, for the lanes
+ * where f is not 0 (0: the light sits at the point); d is the distance, l
+ * the unit direction to the light. */
+PHONG__VI phong__vf phong__beam(const phong__plight *L, phong__vf lx, phong__vf ly, phong__vf lz,
+                                phong__vf d, phong__vf f, unsigned live, unsigned feat) {
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    phong__vf g = one;
+    phong__vi keep = phong__v_ne(f, zero);
+    int i;
+    if ((feat & PHONG__F_BEAM) && L->beam) {
+        /* a is the angle between the axis and the ray light -> point (-l) */
+        phong__vf rx = lx * -1.0f, ry = ly * -1.0f, rz = lz * -1.0f;
+        phong__vf cx = rx - L->axis.x, cy = ry - L->axis.y, cz = rz - L->axis.z;
+        phong__vf c2 = cx * cx + cy * cy + cz * cz; /* 2 - 2 cos a */
+        if (L->beam & PHONG_BEAM_CONE)
+            keep &= phong__v_le(c2, phong__v_set(L->cone_chord2));
+        if ((L->beam & PHONG_BEAM_SPOT) && L->spot_exponent > PHONG__PEAK_EXP) {
+            unsigned k = live & phong__v_bits(keep);
+            for (i = 0; i < PHONG__W; i++)
+                if (k >> i & 1u)
+                    phong__v_set_lane(&g, i,
+                                      phong__pow1m(0.5f * phong__v_lane(c2, i), L->spot_exponent));
+        } else if (L->beam & PHONG_BEAM_SPOT) {
+            phong__vf ca = rx * L->axis.x + ry * L->axis.y + rz * L->axis.z;
+            keep &= phong__v_ge(ca, zero); /* behind the light: 0 */
+            g = phong__pow01_v(ca, L->spot_exponent, live);
+        }
+    }
+    if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_INVERSE) {
+        phong__vf a = phong__v_set(L->atten);
+        g *= phong__v_sel(phong__v_ge(a, d), one, a / d); /* min(1, atten/D); also D = 0 */
+    } else if ((feat & PHONG__F_ATTEN) && L->attenuation == PHONG_ATTEN_QUADRATIC) {
+        phong__vf q = L->c1 + d * (L->c2 + L->c3 * d); /* Horner, as the scalar */
+        g *= phong__v_sel(phong__v_gt(q, one), one / q, one);
+    }
+    return phong__v_and(keep, g);
+}
+
+/* A positional light: the unit vector l to it and its factor f (spot or cone
+ * times attenuation, 0 when the light sits at the point); distances whose
+ * square under- or overflows take the careful scalar path. */
+PHONG__VI void phong__incident_pos(const phong__plight *L, const phong__fgroup *P, unsigned feat,
+                                   phong__v3g *l, phong__vf *f) {
+    const phong__vf one = phong__v_set(1.0f), lo = phong__v_set(FLT_MIN);
+    const phong__vf hi = phong__v_set(FLT_MAX);
+    int g, i;
+    for (g = 0; g < PHONG__G; g++) {
+        phong__vf d2, d, inv;
+        phong__vi ok;
+        unsigned bad;
+        l->x[g] = L->pos.x - P->px[g];
+        l->y[g] = L->pos.y - P->py[g];
+        l->z[g] = L->pos.z - P->pz[g];
+        d2 = l->x[g] * l->x[g] + l->y[g] * l->y[g] + l->z[g] * l->z[g];
+        ok = phong__v_ge(d2, lo) & phong__v_le(d2, hi);
+        d = phong__v_sqrt(phong__v_sel(ok, d2, one));
+        inv = phong__v_sel(ok, one / d, one);
+        l->x[g] *= inv;
+        l->y[g] *= inv;
+        l->z[g] *= inv;
+        f[g] = one;
+        bad = P->live[g] & ~phong__v_bits(ok);
+        for (i = 0; bad && i < PHONG__W; i++)
+            if (bad >> i & 1u) {
+                phong_vec3 dv = phong_v3(phong__v_lane(l->x[g], i), phong__v_lane(l->y[g], i),
+                                         phong__v_lane(l->z[g], i));
+                phong_vec3 u = phong_normalize(dv);
+                float len = phong_length(dv);
+                phong__v_set_lane(&d, i, len);
+                phong__v_set_lane(&l->x[g], i, u.x);
+                phong__v_set_lane(&l->y[g], i, u.y);
+                phong__v_set_lane(&l->z[g], i, u.z);
+                phong__v_set_lane(&f[g], i, len > 0.0f ? 1.0f : 0.0f); /* light at the point */
+            }
+        if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
+            (L->beam || L->attenuation != PHONG_ATTEN_NONE))
+            f[g] = phong__beam(L, l->x[g], l->y[g], l->z[g], d, f[g], P->live[g], feat);
+    }
+}
+
+/* The incident light of one light: unit vector l to it and factor f. */
+PHONG__VI void phong__incident(const phong__plight *L, const phong__fgroup *P, unsigned feat,
+                               phong__v3g *l, phong__vf *f) {
+    int g;
+    if ((feat & PHONG__F_POS) && L->positional) {
+        phong__incident_pos(L, P, feat, l, f);
+        return;
+    }
+    for (g = 0; g < PHONG__G; g++) { /* directional: the same for every fragment */
+        l->x[g] = phong__v_set(L->dir.x);
+        l->y[g] = phong__v_set(L->dir.y);
+        l->z[g] = phong__v_set(L->dir.z);
+        f[g] = phong__v_set(1.0f);
+    }
+}
+
+/* The specular power sp of one light: (r.v)^m (EQ 6), (n.h)^m for Blinn, or
+ * from q = 1 - cos per lane for a peak exponent, as phong__light_sum. */
+PHONG__VI void phong__specular(const phong__shader *sh, const phong__fgroup *P, unsigned feat,
+                               const phong__v3g *l, const phong__v3g *v, const phong__vf *nl,
+                               phong__vf *sp) {
+    const int blinn = (feat & PHONG__F_BLINN) && sh->surf.blinn;
+    phong__vf t[PHONG__G];
+    int g, i;
+    if (sh->surf.m > PHONG__PEAK_EXP) {
+        for (g = 0; g < PHONG__G; g++) {
+            t[g] = phong__v_set(0.0f);
+            for (i = 0; i < PHONG__W; i++)
+                if (P->live[g] >> i & 1u)
+                    phong__v_set_lane(
+                        &t[g], i,
+                        phong__spec_q(phong_v3(phong__v_lane(P->nx[g], i),
+                                               phong__v_lane(P->ny[g], i),
+                                               phong__v_lane(P->nz[g], i)),
+                                      phong_v3(phong__v_lane(l->x[g], i), phong__v_lane(l->y[g], i),
+                                               phong__v_lane(l->z[g], i)),
+                                      phong_v3(phong__v_lane(v->x[g], i), phong__v_lane(v->y[g], i),
+                                               phong__v_lane(v->z[g], i)),
+                                      blinn));
+        }
+    } else if (blinn) {
+        phong__v3g h;
+        for (g = 0; g < PHONG__G; g++) {
+            h.x[g] = l->x[g] + v->x[g];
+            h.y[g] = l->y[g] + v->y[g];
+            h.z[g] = l->z[g] + v->z[g];
+        }
+        phong__normalize(h.x, h.y, h.z, P->live);
+        for (g = 0; g < PHONG__G; g++)
+            t[g] = P->nx[g] * h.x[g] + P->ny[g] * h.y[g] + P->nz[g] * h.z[g];
+    } else {
+        for (g = 0; g < PHONG__G; g++) {
+            /* r = 2 n (n.l) - l (EQ 6), and r.v */
+            phong__vf k2 = 2.0f * nl[g];
+            phong__vf rx = P->nx[g] * k2 - l->x[g], ry = P->ny[g] * k2 - l->y[g];
+            phong__vf rz = P->nz[g] * k2 - l->z[g];
+            t[g] = rx * v->x[g] + ry * v->y[g] + rz * v->z[g];
+        }
+    }
+    phong__pow_m(sh, sp, t, P->live);
+}
+
+/* The equation for a group of fragments: the viewer v and kd Cd k, the
+ * ambient term, then each light's Ij f (kd Cd n.l + ks Cs sp) added to the
+ * lanes it lights (n.l > 0, f != 0). */
+PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, unsigned feat) {
+    const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
+    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    phong__v3g v, k;
+    int li, g;
+    phong__normalize(P->nx, P->ny, P->nz, P->live);
+    for (g = 0; g < PHONG__G; g++) {
+        v.x[g] = local ? -P->px[g] : zero;
+        v.y[g] = local ? -P->py[g] : zero;
+        v.z[g] = local ? -P->pz[g] : one;
+        k.x[g] = vcolor ? P->dr[g] * sh->kd : phong__v_set(sh->surf.kd_cd.x);
+        k.y[g] = vcolor ? P->dg[g] * sh->kd : phong__v_set(sh->surf.kd_cd.y);
+        k.z[g] = vcolor ? P->db[g] * sh->kd : phong__v_set(sh->surf.kd_cd.z);
+        P->r[g] = vcolor ? P->dr[g] * sh->ka_ia.x : phong__v_set(sh->ambient.x);
+        P->g[g] = vcolor ? P->dg[g] * sh->ka_ia.y : phong__v_set(sh->ambient.y);
+        P->b[g] = vcolor ? P->db[g] * sh->ka_ia.z : phong__v_set(sh->ambient.z);
+    }
+    if (local)
+        phong__normalize(v.x, v.y, v.z, P->live);
+    for (li = 0; li < sh->light_count; li++) {
+        const phong__plight *L = &sh->lights[li];
+        phong__v3g l;
+        phong__vf f[PHONG__G], nl[PHONG__G], sp[PHONG__G];
+        phong__incident(L, P, feat, &l, f);
+        for (g = 0; g < PHONG__G; g++)
+            nl[g] = P->nx[g] * l.x[g] + P->ny[g] * l.y[g] + P->nz[g] * l.z[g];
+        if (feat & PHONG__F_SPEC)
+            phong__specular(sh, P, feat, &l, &v, nl, sp);
+        for (g = 0; g < PHONG__G; g++) {
+            phong__vi lit = phong__v_gt(nl[g], zero) & phong__v_ne(f[g], zero);
+            phong__vf kr = k.x[g] * nl[g], kg = k.y[g] * nl[g], kb = k.z[g] * nl[g];
+            if (feat & PHONG__F_SPEC) {
+                kr = kr + sh->surf.ks_cs.x * sp[g];
+                kg = kg + sh->surf.ks_cs.y * sp[g];
+                kb = kb + sh->surf.ks_cs.z * sp[g];
+            }
+            P->r[g] += phong__v_and(lit, (L->ij.x * f[g]) * kr);
+            P->g[g] += phong__v_and(lit, (L->ij.y * f[g]) * kg);
+            P->b[g] += phong__v_and(lit, (L->ij.z * f[g]) * kb);
+        }
+    }
+}
+
+/* ---- colours to the target ------------------------------------------------------- */
+
+/* Linear colours as rgba8 words: saturated (NaN to 0) and rounded, as
+ * phong__to8, alpha 255. Little-endian (every target with more than one
+ * lane is x86); one lane is packed byte by byte into the word's memory. */
+PHONG__VI phong__vi phong__rgba8_words(phong__vf r, phong__vf g, phong__vf b) {
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    const phong__vf half = phong__v_set(0.5f);
+    phong__vi r8 = phong__v_trunc(phong__v_min(phong__v_max(r, zero), one) * 255.0f + half);
+    phong__vi g8 = phong__v_trunc(phong__v_min(phong__v_max(g, zero), one) * 255.0f + half);
+    phong__vi b8 = phong__v_trunc(phong__v_min(phong__v_max(b, zero), one) * 255.0f + half);
+#if PHONG__W == 1
+    unsigned char px[4];
+    int32_t w;
+    px[0] = (unsigned char)r8;
+    px[1] = (unsigned char)g8;
+    px[2] = (unsigned char)b8;
+    px[3] = 255;
+    memcpy(&w, px, 4);
+    return w;
+#else
+    return r8 | (g8 << 8) | (b8 << 16) | (int32_t)0xff000000u;
+#endif
+}
+
+/* The colours of the lanes in `live` to pixels at[0..W): rgba8 words for a
+ * linear target, sRGB and float through phong__store. */
+PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned live, phong__vf r,
+                                  phong__vf g, phong__vf b) {
+    int i;
+    if (t->rgba8 && !t->srgb) {
+        int32_t w[PHONG__W];
+        phong__vi px = phong__rgba8_words(r, g, b);
+        memcpy(w, &px, sizeof w);
+        for (i = 0; i < PHONG__W; i++)
+            if (live >> i & 1u)
+                memcpy(t->rgba8 + 4 * (size_t)at[i], &w[i], 4);
+        if (!t->rgb)
+            return;
+        for (i = 0; i < PHONG__W; i++)
+            if (live >> i & 1u) {
+                float *o = t->rgb + 3 * (size_t)at[i];
+                o[0] = phong__v_lane(r, i);
+                o[1] = phong__v_lane(g, i);
+                o[2] = phong__v_lane(b, i);
+            }
+        return;
+    }
+    for (i = 0; i < PHONG__W; i++)
+        if (live >> i & 1u)
+            phong__store(t, (size_t)at[i], phong__v_lane(r, i), phong__v_lane(g, i),
+                         phong__v_lane(b, i));
+}
+
+/* ---- flat and Gouraud spans ---------------------------------------------------------
+ * A vector of pixels at a time along the span: the depth test, then the
+ * colour (one per facet, or interpolated) stored where it passed; a span is
+ * contiguous, so the stores are whole vectors. */
+
+/* One vector of n pixels (1 to W) from pixel p0 = row + x, fx their offsets
+ * from the reference pixel. Returns the pixels written. */
+PHONG__VI long phong__span_vector(const phong__ctx *c, const phong__tri *tr, size_t p0,
+                                  phong__vf fx, float zr, float wr, const float *ar, int n,
+                                  int mode) {
+    phong_target *t = c->t;
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    phong__vf z = phong__v_min(phong__v_max(zr + tr->dzdx * fx, zero), one);
+    phong__vi m = PHONG__MASK(phong__v_rampi() < n);
+    phong__vf r, g, b;
+    unsigned bits;
+    int i;
+    if (t->depth && c->depth_test)
+        m &= phong__v_lt(z, phong__v_loadn(t->depth + p0, n));
+    bits = phong__v_bits(m);
+    if (!bits)
+        return 0;
+    if (t->depth && c->depth_write)
+        phong__v_storem(t->depth + p0, z, m, n);
+    if (mode == PHONG__MODE_FLAT) {
+        int32_t word;
+        memcpy(&word, tr->flat8, 4);
+        if (t->rgba8)
+            phong__v_storem(t->rgba8 + 4 * p0, phong__v_as_f(phong__v_seti(word)), m, n);
+        for (i = 0; t->rgb && i < PHONG__W; i++)
+            if (bits >> i & 1u)
+                memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
+    } else {
+        phong__vf w = one / phong__v_min(phong__v_max(wr + tr->dwdx * fx, phong__v_set(tr->wmin)),
+                                         phong__v_set(tr->wmax));
+        r = phong__v_max((ar[0] + tr->dadx[0] * fx) * w, zero);
+        g = phong__v_max((ar[1] + tr->dadx[1] * fx) * w, zero);
+        b = phong__v_max((ar[2] + tr->dadx[2] * fx) * w, zero);
+        if (t->rgba8 && !t->srgb)
+            phong__v_storem(t->rgba8 + 4 * p0, phong__v_as_f(phong__rgba8_words(r, g, b)), m, n);
+        for (i = 0; (t->rgb || t->srgb) && i < PHONG__W; i++)
+            if (bits >> i & 1u) {
+                float cr = phong__v_lane(r, i), cg = phong__v_lane(g, i), cb = phong__v_lane(b, i);
+                if (t->srgb)
+                    phong__store(t, p0 + (size_t)i, cr, cg, cb);
+                else {
+                    float *o = t->rgb + 3 * (p0 + (size_t)i);
+                    o[0] = cr;
+                    o[1] = cg;
+                    o[2] = cb;
+                }
+            }
+    }
+    return phong__v_count(bits);
+}
+
+/* A flat or Gouraud span [xa, xb) of row y. */
+PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
+                              int mode) {
+    phong_target *t = c->t;
+    const size_t row = (size_t)(y - c->row0) * (size_t)t->width;
+    const float fy = (float)(y - tr->iy);
+    const float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
+    phong__vf fx = (float)(xa - tr->ix) + phong__v_ramp(); /* whole numbers: exact steps */
+    float ar[3];
+    long written = 0;
+    int x, k;
+    for (k = 0; mode != PHONG__MODE_FLAT && k < 3; k++)
+        ar[k] = tr->a0[k] + tr->dady[k] * fy;
+    phong__prefetch_row(t, row + (size_t)t->width, y - c->row0 + 1, xa, xb);
+    for (x = xa; x < xb; x += PHONG__W, fx += (float)PHONG__W)
+        written += phong__span_vector(c, tr, row + (size_t)x, fx, zr, wr, ar,
+                                      xb - x < PHONG__W ? xb - x : PHONG__W, mode);
+    c->pixels += written;
+}
+
+PHONG__FN void phong__span_flat(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
+    phong__span_fg(c, tr, y, xa, xb, PHONG__MODE_FLAT);
+}
+PHONG__FN void phong__span_gouraud(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
+    phong__span_fg(c, tr, y, xa, xb, PHONG__MODE_GOURAUD);
+}
+
+/* ---- Phong: packed fragments ------------------------------------------------------
+ * A span's pixels are depth-tested (and their depth written) a vector at a
+ * time; those that pass join the context's fragment buffer, rows of one
+ * triangle together, and are shaded PHONG__G vectors at a time when the
+ * buffer fills and when the triangle ends. A triangle does not overlap
+ * itself, so shading after all its tests gives the bits of shading at once;
+ * short spans no longer leave lanes empty. */
+
+/* The depth test of span [xa, xb) of row y; the passing pixels to the buffer. */
+PHONG__FN void phong__span_pack(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
+    phong_target *t = c->t;
+    phong__frags *F = c->frags;
+    const size_t row = (size_t)(y - c->row0) * (size_t)t->width;
+    const float fy = (float)(y - tr->iy), zr = tr->z0 + tr->dzdy * fy;
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    const phong__vi lane = phong__v_rampi();
+    float *depth = t->depth;
+    phong__vf fx = (float)(xa - tr->ix) + phong__v_ramp();
+    int x, i;
+    phong__prefetch_row(t, row + (size_t)t->width, y - c->row0 + 1, xa, xb);
+    for (x = xa; x < xb; x += PHONG__W, fx += (float)PHONG__W) {
+        const int n = xb - x < PHONG__W ? xb - x : PHONG__W;
+        const size_t p0 = row + (size_t)x;
+        phong__vf z = phong__v_min(phong__v_max(zr + tr->dzdx * fx, zero), one);
+        phong__vi m = PHONG__MASK(lane < n);
+        unsigned bits;
+        if (depth && c->depth_test)
+            m &= phong__v_lt(z, phong__v_loadn(depth + p0, n));
+        bits = phong__v_bits(m);
+        if (!bits)
+            continue;
+        if (depth && c->depth_write)
+            phong__v_storem(depth + p0, z, m, n);
+        c->pixels += phong__v_count(bits);
+        if (bits == PHONG__LANES) { /* the common case: whole vectors */
+            phong__vi at = (int32_t)p0 + lane;
+            memcpy(F->fx + F->n, &fx, sizeof fx);
+            memcpy(F->at + F->n, &at, sizeof at);
+            for (i = 0; i < PHONG__W; i++)
+                F->fy[F->n + i] = fy;
+            F->n += PHONG__W;
+        } else {
+            for (i = 0; i < PHONG__W; i++)
+                if (bits >> i & 1u) {
+                    F->fx[F->n] = phong__v_lane(fx, i);
+                    F->fy[F->n] = fy;
+                    F->at[F->n] = (int32_t)p0 + i;
+                    F->n++;
+                }
+        }
+        if (F->n > PHONG__FRAGS - PHONG__W) /* no room for another vector */
+            c->shade(c, tr, F->n - F->n % (PHONG__W * PHONG__G));
+    }
+}
+
+/* The varyings of the group of fragments from k on, perspective-correct
+ * (divided by the clamped 1/w): eye position, normal (sign flipped for a
+ * back face lit two-sided) and, when the vertices carry one, colour. Each is
+ * (a0 + dady fy) + dadx fx, as at a span's pixels. */
+PHONG__VI void phong__vary(const phong__shader *sh, const phong__tri *tr, const phong__frags *F,
+                           int k, unsigned feat, phong__fgroup *P) {
+    const phong__vf one = phong__v_set(1.0f), zero = phong__v_set(0.0f);
+    const phong__vf wlo = phong__v_set(tr->wmin), whi = phong__v_set(tr->wmax);
+    const int na = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR) ? 9 : 6;
+    int g, j;
+    for (g = 0; g < PHONG__G; g++) {
+        phong__vf fx, fy, w, a[PHONG__MAX_VARY];
+        memcpy(&fx, F->fx + k + g * PHONG__W, sizeof fx);
+        memcpy(&fy, F->fy + k + g * PHONG__W, sizeof fy);
+        w = one / phong__v_min(phong__v_max((tr->w0 + tr->dwdy * fy) + tr->dwdx * fx, wlo), whi);
+        for (j = 0; j < na; j++)
+            a[j] = ((tr->a0[j] + tr->dady[j] * fy) + tr->dadx[j] * fx) * w;
+        P->px[g] = a[0];
+        P->py[g] = a[1];
+        P->pz[g] = a[2];
+        P->nx[g] = a[3] * tr->nsign;
+        P->ny[g] = a[4] * tr->nsign;
+        P->nz[g] = a[5] * tr->nsign;
+        if (na == 9) {
+            P->dr[g] = phong__v_max(a[6], zero);
+            P->dg[g] = phong__v_max(a[7], zero);
+            P->db[g] = phong__v_max(a[8], zero);
+        }
+    }
+}
+
+/* Shades the first n fragments of the buffer (whole groups, or all of them
+ * when the triangle ends) and keeps the rest for later. */
+PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, unsigned feat) {
+    phong__frags *F = c->frags;
+    int k, g, i;
+    for (i = n; i % (PHONG__W * PHONG__G); i++) { /* padding: the reference pixel */
+        F->fx[i] = 0.0f;
+        F->fy[i] = 0.0f;
+    }
+    for (k = 0; k < n; k += PHONG__W * PHONG__G) {
+        phong__fgroup P;
+        for (g = 0; g < PHONG__G; g++) {
+            const int left = n - k - g * PHONG__W;
+            P.live[g] = left >= PHONG__W ? PHONG__LANES : left > 0 ? (1u << left) - 1u : 0u;
+        }
+        phong__vary(c->sh, tr, F, k, feat, &P);
+        phong__shade_group(c->sh, &P, feat);
+        for (g = 0; g < PHONG__G; g++)
+            if (P.live[g])
+                phong__store_frags(c->t, F->at + k + g * PHONG__W, P.live[g], P.r[g], P.g[g],
+                                   P.b[g]);
+    }
+    F->n -= n;
+    memmove(F->fx, F->fx + n, sizeof(float) * (size_t)F->n);
+    memmove(F->fy, F->fy + n, sizeof(float) * (size_t)F->n);
+    memmove(F->at, F->at + n, sizeof(int32_t) * (size_t)F->n);
+}
+
+/* One shading kernel per constant feature mask (Mesa's s_tritemp idea: one
+ * template, instantiated with the features fixed; the last is general). */
+#define PHONG__SHADE_FN(id, mask)                                                             \
+    PHONG__FN void PHONG__V(phong__shade_##id)(phong__ctx * c, const phong__tri *tr, int n) { \
+        phong__shade_frags(c, tr, n, (mask));                                                 \
+    }
+PHONG__KERNELS(PHONG__SHADE_FN)
+#undef PHONG__SHADE_FN
+
+#undef phong__vf
+#undef phong__vi
+#undef phong__v_set
+#undef phong__v_seti
+#undef phong__v_lt
+#undef phong__v_le
+#undef phong__v_gt
+#undef phong__v_ge
+#undef phong__v_ne
+#undef phong__v_ramp
+#undef phong__v_rampi
+#undef phong__v_sel
+#undef phong__v_and
+#undef phong__v_max
+#undef phong__v_min
+#undef phong__v_sqrt
+#undef phong__v_bits
+#undef phong__v_trunc
+#undef phong__v_lane
+#undef phong__v_set_lane
+#undef phong__v_loadn
+#undef phong__v_storem
+#undef phong__v_as_f
+#undef phong__v_count
+#undef phong__v3g
+#undef phong__fgroup
+#undef phong__normalize
+#undef phong__powi
+#undef phong__pow_m
+#undef phong__pow01_v
+#undef phong__beam
+#undef phong__incident_pos
+#undef phong__incident
+#undef phong__specular
+#undef phong__shade_group
+#undef phong__rgba8_words
+#undef phong__store_frags
+#undef phong__span_vector
+#undef phong__span_fg
+#undef phong__span_flat
+#undef phong__span_gouraud
+#undef phong__span_pack
+#undef phong__vary
+#undef phong__shade_frags
+#undef PHONG__MASK
+#undef PHONG__LANES
+#undef PHONG__ALL16
+#endif /* PHONG__KERNEL_PASS */
 
 /*
 ------------------------------------------------------------------------------
