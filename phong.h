@@ -2760,11 +2760,11 @@ static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p,
 #ifdef __cplusplus
 } /* system headers outside the extern "C" block */
 #endif
-#if defined(PHONG__DISPATCH)
-#include <immintrin.h>
+#ifdef PHONG__SSE2
+#include <emmintrin.h> /* the wider sets use builtins: <immintrin.h> would cost a fifth of the build */
+#endif
+#ifdef PHONG__DISPATCH
 #include <stdlib.h> /* getenv */
-#elif defined(PHONG__SSE2)
-#include <emmintrin.h>
 #endif
 #ifdef __cplusplus
 extern "C" {
@@ -2850,6 +2850,91 @@ static inline void phong__prefetch_row(const phong_target *t, size_t next, int y
 #else
     (void)t, (void)next, (void)y, (void)xa, (void)xb;
 #endif
+}
+
+/* The kernels' rare lanes, out of line: lanes whose squared length under- or
+ * overflows, exponents that are not small integers, peak exponents, sRGB and
+ * float stores. They work on the lanes in `bits` of arrays of at most 16
+ * floats (a vector stored), so every instruction set shares them and no
+ * kernel carries a copy per lane. */
+#if defined(__GNUC__) || defined(__clang__)
+#define PHONG__LANES_FN static __attribute__((noinline, unused))
+#else
+#define PHONG__LANES_FN static
+#endif
+
+/* phong_normalize of each lane (x, y, z). */
+PHONG__LANES_FN void phong__normalize_lanes(float *x, float *y, float *z, unsigned bits) {
+    int i;
+    for (i = 0; bits; i++, bits >>= 1)
+        if (bits & 1u) {
+            phong_vec3 u = phong_normalize(phong_v3(x[i], y[i], z[i]));
+            x[i] = u.x;
+            y[i] = u.y;
+            z[i] = u.z;
+        }
+}
+
+/* The direction (x, y, z) to a light made unit, its length into d and the
+ * factor f 1, or 0 where the light sits at the point. */
+PHONG__LANES_FN void phong__incident_lanes(float *x, float *y, float *z, float *d, float *f,
+                                           unsigned bits) {
+    int i;
+    for (i = 0; bits; i++, bits >>= 1)
+        if (bits & 1u) {
+            phong_vec3 v = phong_v3(x[i], y[i], z[i]), u = phong_normalize(v);
+            d[i] = phong_length(v);
+            x[i] = u.x;
+            y[i] = u.y;
+            z[i] = u.z;
+            f[i] = d[i] > 0.0f ? 1.0f : 0.0f;
+        }
+}
+
+/* out = x^e: phong__pow1m (x is q = 1 - cos then) when peak, else phong__pow01;
+ * the other lanes 0. */
+PHONG__LANES_FN void phong__pow_lanes(float *out, const float *x, float e, int peak, int n,
+                                      unsigned bits) {
+    int i;
+    for (i = 0; i < n; i++, bits >>= 1)
+        out[i] = !(bits & 1u) ? 0.0f : peak ? phong__pow1m(x[i], e) : phong__pow01(x[i], e);
+}
+
+/* A peak exponent's specular base, q = 1 - cos from the unit vectors in
+ * double (phong__spec_q); the other lanes 0. v: n, l, v, each x, y, z. */
+PHONG__LANES_FN void phong__spec_q_lanes(float *q, float v[9][16], int blinn, int n,
+                                         unsigned bits) {
+    int i;
+    for (i = 0; i < n; i++, bits >>= 1)
+        q[i] = !(bits & 1u) ? 0.0f
+                            : phong__spec_q(phong_v3(v[0][i], v[1][i], v[2][i]),
+                                            phong_v3(v[3][i], v[4][i], v[5][i]),
+                                            phong_v3(v[6][i], v[7][i], v[8][i]), blinn);
+}
+
+/* Colours through phong__store: pixel p0 + i for lane i when at is NULL,
+ * else pixel at[i]. */
+PHONG__LANES_FN void phong__store_lanes(phong_target *t, size_t p0, const int32_t *at,
+                                        const float *r, const float *g, const float *b,
+                                        unsigned bits) {
+    int i;
+    for (i = 0; bits; i++, bits >>= 1)
+        if (bits & 1u)
+            phong__store(t, at ? (size_t)at[i] : p0 + (size_t)i, r[i], g[i], b[i]);
+}
+
+/* Float colours only (rgb), as phong__store_lanes. */
+PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t *at,
+                                            const float *r, const float *g, const float *b,
+                                            unsigned bits) {
+    int i;
+    for (i = 0; bits; i++, bits >>= 1)
+        if (bits & 1u) {
+            float *o = rgb + 3 * (at ? (size_t)at[i] : p0 + (size_t)i);
+            o[0] = r[i];
+            o[1] = g[i];
+            o[2] = b[i];
+        }
 }
 
 /* The Phong kernels, one per constant feature mask, the narrowest that covers
@@ -5818,55 +5903,72 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     if (n == 3)
         _mm_store_ss(f + 2, _mm_movehl_ps(x, x));
 }
-#elif PHONG__W == 8  /* AVX2 */
+#elif PHONG__W == 8  /* AVX2, on the builtins that GCC's and Clang's intrinsics wrap */
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
-    return (phong__vf)_mm256_max_ps((__m256)a, (__m256)b);
+    return __builtin_ia32_maxps256(a, b);
 }
 PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
-    return (phong__vf)_mm256_min_ps((__m256)a, (__m256)b);
+    return __builtin_ia32_minps256(a, b);
 }
 PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
-    return (phong__vf)_mm256_sqrt_ps((__m256)v);
+    return __builtin_ia32_sqrtps256(v);
 }
 PHONG__VI unsigned phong__v_bits(phong__vi m) {
-    return (unsigned)_mm256_movemask_ps((__m256)m);
+    return (unsigned)__builtin_ia32_movmskps256((phong__vf)m);
 }
 PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
-    return (phong__vi)_mm256_cvttps_epi32((__m256)v);
+    return __builtin_ia32_cvttps2dq256(v);
 }
 PHONG__VI phong__vf phong__v_loadn(const void *p, int n) { /* reads only lanes < n */
-    phong__vi in = PHONG__MASK(phong__v_rampi() < n);
-    return (phong__vf)_mm256_maskload_ps((const float *)p, (__m256i)in);
+    return __builtin_ia32_maskloadps256((const phong__vf *)p, PHONG__MASK(phong__v_rampi() < n));
 }
 PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     (void)n;
-    _mm256_maskstore_ps((float *)p, (__m256i)m, (__m256)v);
+    __builtin_ia32_maskstoreps256((phong__vf *)p, m, v);
 }
-#elif PHONG__W == 16 /* AVX-512 */
-/* the zero-masked forms: the plain ones start from an undefined vector,
- * which g++ warns about */
-#define PHONG__ALL16 ((__mmask16)0xffff)
+#elif PHONG__W == 16 /* AVX-512 (F), on builtins as AVX2; all lanes, current rounding */
+#define PHONG__ALL16 ((unsigned short)0xffff)
+#if defined(__clang__)
+#define PHONG__ALL16S PHONG__ALL16
+#else
+#define PHONG__ALL16S ((short)-1) /* the type some of GCC's builtins declare */
+#endif
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
-    return (phong__vf)_mm512_maskz_max_ps(PHONG__ALL16, (__m512)a, (__m512)b);
+#if defined(__clang__)
+    return __builtin_ia32_maxps512(a, b, 4);
+#else
+    return __builtin_ia32_maxps512_mask(a, b, a, PHONG__ALL16S, 4);
+#endif
 }
 PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
-    return (phong__vf)_mm512_maskz_min_ps(PHONG__ALL16, (__m512)a, (__m512)b);
+#if defined(__clang__)
+    return __builtin_ia32_minps512(a, b, 4);
+#else
+    return __builtin_ia32_minps512_mask(a, b, a, PHONG__ALL16S, 4);
+#endif
 }
 PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
-    return (phong__vf)_mm512_maskz_sqrt_ps(PHONG__ALL16, (__m512)v);
+#if defined(__clang__)
+    return __builtin_ia32_sqrtps512(v, 4);
+#else
+    return __builtin_ia32_sqrtps512_mask(v, v, PHONG__ALL16S, 4);
+#endif
 }
-PHONG__VI unsigned phong__v_bits(phong__vi m) {
-    return (unsigned)_mm512_cmplt_epi32_mask((__m512i)m, _mm512_setzero_si512());
+PHONG__VI unsigned phong__v_bits(phong__vi m) { /* the lanes below zero: sign bits */
+    const phong__vi zero = {0};
+    return (unsigned)__builtin_ia32_cmpd512_mask(m, zero, 1, PHONG__ALL16);
 }
 PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
-    return (phong__vi)_mm512_maskz_cvttps_epi32(PHONG__ALL16, (__m512)v);
+    const phong__vi zero = {0};
+    return __builtin_ia32_cvttps2dq512_mask(v, zero, PHONG__ALL16S, 4);
 }
 PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
-    return (phong__vf)_mm512_maskz_loadu_ps((__mmask16)((1u << n) - 1u), p);
+    const phong__vf zero = {0};
+    return __builtin_ia32_loadups512_mask((const float *)p, zero, (unsigned short)((1u << n) - 1u));
 }
 PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     (void)n;
-    _mm512_mask_storeu_ps(p, (__mmask16)phong__v_bits(m), (__m512)v);
+    __builtin_ia32_storeups512_mask((float *)p, v, (unsigned short)phong__v_bits(m));
 }
 #endif
 
@@ -5897,20 +5999,22 @@ typedef struct phong__fgroup {
 PHONG__VI void phong__normalize(phong__vf *x, phong__vf *y, phong__vf *z, const unsigned *live) {
     const phong__vf one = phong__v_set(1.0f), lo = phong__v_set(FLT_MIN);
     const phong__vf hi = phong__v_set(FLT_MAX);
-    int g, i;
+    int g;
     for (g = 0; g < PHONG__G; g++) {
         phong__vf d = x[g] * x[g] + y[g] * y[g] + z[g] * z[g];
         phong__vi ok = phong__v_ge(d, lo) & phong__v_le(d, hi);
         phong__vf inv = phong__v_sel(ok, one / phong__v_sqrt(phong__v_sel(ok, d, one)), one);
         unsigned bad = live[g] & ~phong__v_bits(ok);
-        for (i = 0; bad && i < PHONG__W; i++)
-            if (bad >> i & 1u) {
-                phong_vec3 u = phong_normalize(phong_v3(
-                    phong__v_lane(x[g], i), phong__v_lane(y[g], i), phong__v_lane(z[g], i)));
-                phong__v_set_lane(&x[g], i, u.x);
-                phong__v_set_lane(&y[g], i, u.y);
-                phong__v_set_lane(&z[g], i, u.z);
-            }
+        if (bad) {
+            float a[3][PHONG__W];
+            memcpy(a[0], &x[g], sizeof a[0]);
+            memcpy(a[1], &y[g], sizeof a[1]);
+            memcpy(a[2], &z[g], sizeof a[2]);
+            phong__normalize_lanes(a[0], a[1], a[2], bad);
+            memcpy(&x[g], a[0], sizeof a[0]);
+            memcpy(&y[g], a[1], sizeof a[1]);
+            memcpy(&z[g], a[2], sizeof a[2]);
+        }
         x[g] *= inv;
         y[g] *= inv;
         z[g] *= inv;
@@ -5948,19 +6052,16 @@ PHONG__VI void phong__powi(phong__vf *out, const phong__vf *x, unsigned e, float
  * q = 1 - cos when m > PHONG__PEAK_EXP), lane by lane where not an integer. */
 PHONG__VI void phong__pow_m(const phong__shader *sh, phong__vf *out, const phong__vf *x,
                             const unsigned *live) {
-    int g, i;
+    int g;
     if (sh->powi) {
         phong__powi(out, x, sh->powi_e, sh->pow_floor);
         return;
     }
     for (g = 0; g < PHONG__G; g++) {
-        out[g] = phong__v_set(0.0f);
-        for (i = 0; i < PHONG__W; i++)
-            if (live[g] >> i & 1u)
-                phong__v_set_lane(&out[g], i,
-                                  sh->surf.m > PHONG__PEAK_EXP
-                                      ? phong__pow1m(phong__v_lane(x[g], i), sh->surf.m)
-                                      : phong__pow01(phong__v_lane(x[g], i), sh->surf.m));
+        float a[2][PHONG__W];
+        memcpy(a[0], &x[g], sizeof a[0]);
+        phong__pow_lanes(a[1], a[0], sh->surf.m, sh->surf.m > PHONG__PEAK_EXP, PHONG__W, live[g]);
+        memcpy(&out[g], a[1], sizeof a[1]);
     }
 }
 
@@ -5971,14 +6072,13 @@ PHONG__VI phong__vf phong__pow01_v(phong__vf x, float e, unsigned live) {
     const phong__vf tiny = phong__v_set(FLT_MIN);
     phong__vf r = one, p = x;
     unsigned b;
-    int i;
     if (e == 0.0f)
         return one;
     if (!phong__powi_ok(e)) {
-        r = zero;
-        for (i = 0; i < PHONG__W; i++)
-            if (live >> i & 1u)
-                phong__v_set_lane(&r, i, phong__pow01(phong__v_lane(x, i), e));
+        float a[2][PHONG__W];
+        memcpy(a[0], &x, sizeof a[0]);
+        phong__pow_lanes(a[1], a[0], e, 0, PHONG__W, live);
+        memcpy(&r, a[1], sizeof a[1]);
         return r;
     }
     for (b = (unsigned)e; b; b >>= 1) {
@@ -6000,7 +6100,6 @@ PHONG__VI phong__vf phong__beam(const phong__plight *L, phong__vf lx, phong__vf 
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     phong__vf g = one;
     phong__vi keep = phong__v_ne(f, zero);
-    int i;
     if ((feat & PHONG__F_BEAM) && L->beam) {
         /* a is the angle between the axis and the ray light -> point (-l) */
         phong__vf rx = lx * -1.0f, ry = ly * -1.0f, rz = lz * -1.0f;
@@ -6009,11 +6108,11 @@ PHONG__VI phong__vf phong__beam(const phong__plight *L, phong__vf lx, phong__vf 
         if (L->beam & PHONG_BEAM_CONE)
             keep &= phong__v_le(c2, phong__v_set(L->cone_chord2));
         if ((L->beam & PHONG_BEAM_SPOT) && L->spot_exponent > PHONG__PEAK_EXP) {
-            unsigned k = live & phong__v_bits(keep);
-            for (i = 0; i < PHONG__W; i++)
-                if (k >> i & 1u)
-                    phong__v_set_lane(&g, i,
-                                      phong__pow1m(0.5f * phong__v_lane(c2, i), L->spot_exponent));
+            float a[2][PHONG__W]; /* q = 1 - cos a = c2 / 2 */
+            phong__vf q = 0.5f * c2;
+            memcpy(a[0], &q, sizeof a[0]);
+            phong__pow_lanes(a[1], a[0], L->spot_exponent, 1, PHONG__W, live & phong__v_bits(keep));
+            memcpy(&g, a[1], sizeof a[1]);
         } else if (L->beam & PHONG_BEAM_SPOT) {
             phong__vf ca = rx * L->axis.x + ry * L->axis.y + rz * L->axis.z;
             keep &= phong__v_ge(ca, zero); /* behind the light: 0 */
@@ -6037,7 +6136,7 @@ PHONG__VI void phong__incident_pos(const phong__plight *L, const phong__fgroup *
                                    phong__v3g *l, phong__vf *f) {
     const phong__vf one = phong__v_set(1.0f), lo = phong__v_set(FLT_MIN);
     const phong__vf hi = phong__v_set(FLT_MAX);
-    int g, i;
+    int g;
     for (g = 0; g < PHONG__G; g++) {
         phong__vf d2, d, inv;
         phong__vi ok;
@@ -6054,18 +6153,20 @@ PHONG__VI void phong__incident_pos(const phong__plight *L, const phong__fgroup *
         l->z[g] *= inv;
         f[g] = one;
         bad = P->live[g] & ~phong__v_bits(ok);
-        for (i = 0; bad && i < PHONG__W; i++)
-            if (bad >> i & 1u) {
-                phong_vec3 dv = phong_v3(phong__v_lane(l->x[g], i), phong__v_lane(l->y[g], i),
-                                         phong__v_lane(l->z[g], i));
-                phong_vec3 u = phong_normalize(dv);
-                float len = phong_length(dv);
-                phong__v_set_lane(&d, i, len);
-                phong__v_set_lane(&l->x[g], i, u.x);
-                phong__v_set_lane(&l->y[g], i, u.y);
-                phong__v_set_lane(&l->z[g], i, u.z);
-                phong__v_set_lane(&f[g], i, len > 0.0f ? 1.0f : 0.0f); /* light at the point */
-            }
+        if (bad) {
+            float a[5][PHONG__W];
+            memcpy(a[0], &l->x[g], sizeof a[0]);
+            memcpy(a[1], &l->y[g], sizeof a[1]);
+            memcpy(a[2], &l->z[g], sizeof a[2]);
+            memcpy(a[3], &d, sizeof a[3]);
+            memcpy(a[4], &f[g], sizeof a[4]);
+            phong__incident_lanes(a[0], a[1], a[2], a[3], a[4], bad);
+            memcpy(&l->x[g], a[0], sizeof a[0]);
+            memcpy(&l->y[g], a[1], sizeof a[1]);
+            memcpy(&l->z[g], a[2], sizeof a[2]);
+            memcpy(&d, a[3], sizeof a[3]);
+            memcpy(&f[g], a[4], sizeof a[4]);
+        }
         if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
             (L->beam || L->attenuation != PHONG_ATTEN_NONE))
             f[g] = phong__beam(L, l->x[g], l->y[g], l->z[g], d, f[g], P->live[g], feat);
@@ -6095,22 +6196,19 @@ PHONG__VI void phong__specular(const phong__shader *sh, const phong__fgroup *P, 
                                phong__vf *sp) {
     const int blinn = (feat & PHONG__F_BLINN) && sh->surf.blinn;
     phong__vf t[PHONG__G];
-    int g, i;
+    int g;
     if (sh->surf.m > PHONG__PEAK_EXP) {
         for (g = 0; g < PHONG__G; g++) {
-            t[g] = phong__v_set(0.0f);
-            for (i = 0; i < PHONG__W; i++)
-                if (P->live[g] >> i & 1u)
-                    phong__v_set_lane(
-                        &t[g], i,
-                        phong__spec_q(phong_v3(phong__v_lane(P->nx[g], i),
-                                               phong__v_lane(P->ny[g], i),
-                                               phong__v_lane(P->nz[g], i)),
-                                      phong_v3(phong__v_lane(l->x[g], i), phong__v_lane(l->y[g], i),
-                                               phong__v_lane(l->z[g], i)),
-                                      phong_v3(phong__v_lane(v->x[g], i), phong__v_lane(v->y[g], i),
-                                               phong__v_lane(v->z[g], i)),
-                                      blinn));
+            float a[9][16], q[PHONG__W];
+            const phong__vf *in[9];
+            int j;
+            in[0] = &P->nx[g], in[1] = &P->ny[g], in[2] = &P->nz[g];
+            in[3] = &l->x[g], in[4] = &l->y[g], in[5] = &l->z[g];
+            in[6] = &v->x[g], in[7] = &v->y[g], in[8] = &v->z[g];
+            for (j = 0; j < 9; j++)
+                memcpy(a[j], in[j], sizeof q);
+            phong__spec_q_lanes(q, a, blinn, PHONG__W, P->live[g]);
+            memcpy(&t[g], q, sizeof q);
         }
     } else if (blinn) {
         phong__v3g h;
@@ -6210,6 +6308,7 @@ PHONG__VI phong__vi phong__rgba8_words(phong__vf r, phong__vf g, phong__vf b) {
  * linear target, sRGB and float through phong__store. */
 PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned live, phong__vf r,
                                   phong__vf g, phong__vf b) {
+    float c[3][PHONG__W];
     int i;
     if (t->rgba8 && !t->srgb) {
         int32_t w[PHONG__W];
@@ -6220,19 +6319,14 @@ PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned l
                 memcpy(t->rgba8 + 4 * (size_t)at[i], &w[i], 4);
         if (!t->rgb)
             return;
-        for (i = 0; i < PHONG__W; i++)
-            if (live >> i & 1u) {
-                float *o = t->rgb + 3 * (size_t)at[i];
-                o[0] = phong__v_lane(r, i);
-                o[1] = phong__v_lane(g, i);
-                o[2] = phong__v_lane(b, i);
-            }
-        return;
     }
-    for (i = 0; i < PHONG__W; i++)
-        if (live >> i & 1u)
-            phong__store(t, (size_t)at[i], phong__v_lane(r, i), phong__v_lane(g, i),
-                         phong__v_lane(b, i));
+    memcpy(c[0], &r, sizeof c[0]);
+    memcpy(c[1], &g, sizeof c[1]);
+    memcpy(c[2], &b, sizeof c[2]);
+    if (t->rgba8 && !t->srgb)
+        phong__store_rgb_lanes(t->rgb, 0, at, c[0], c[1], c[2], live);
+    else
+        phong__store_lanes(t, 0, at, c[0], c[1], c[2], live);
 }
 
 /* ---- flat and Gouraud spans ---------------------------------------------------------
@@ -6275,18 +6369,16 @@ PHONG__VI long phong__span_vector(const phong__ctx *c, const phong__tri *tr, siz
         b = phong__v_max((ar[2] + tr->dadx[2] * fx) * w, zero);
         if (t->rgba8 && !t->srgb)
             phong__v_storem(t->rgba8 + 4 * p0, phong__v_as_f(phong__rgba8_words(r, g, b)), m, n);
-        for (i = 0; (t->rgb || t->srgb) && i < PHONG__W; i++)
-            if (bits >> i & 1u) {
-                float cr = phong__v_lane(r, i), cg = phong__v_lane(g, i), cb = phong__v_lane(b, i);
-                if (t->srgb)
-                    phong__store(t, p0 + (size_t)i, cr, cg, cb);
-                else {
-                    float *o = t->rgb + 3 * (p0 + (size_t)i);
-                    o[0] = cr;
-                    o[1] = cg;
-                    o[2] = cb;
-                }
-            }
+        if (t->rgb || t->srgb) {
+            float cl[3][PHONG__W];
+            memcpy(cl[0], &r, sizeof cl[0]);
+            memcpy(cl[1], &g, sizeof cl[1]);
+            memcpy(cl[2], &b, sizeof cl[2]);
+            if (t->srgb)
+                phong__store_lanes(t, p0, NULL, cl[0], cl[1], cl[2], bits);
+            else
+                phong__store_rgb_lanes(t->rgb, p0, NULL, cl[0], cl[1], cl[2], bits);
+        }
     }
     return phong__v_count(bits);
 }
@@ -6488,6 +6580,7 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef PHONG__MASK
 #undef PHONG__LANES
 #undef PHONG__ALL16
+#undef PHONG__ALL16S
 #endif /* PHONG__KERNEL_PASS */
 
 /*
