@@ -1025,14 +1025,6 @@ extern ssize_t readlink(const char *, char *, size_t);
 #define PHONG__FN static
 #endif
 
-/* Inlined when optimising (what specialises a caller with constant
- * arguments), never at -O0, where it would only cost compile time. */
-#if defined(__OPTIMIZE__) && (defined(__GNUC__) || defined(__clang__))
-#define PHONG__ALWAYS_INLINE static inline __attribute__((always_inline))
-#else
-#define PHONG__ALWAYS_INLINE static inline
-#endif
-
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -1911,9 +1903,9 @@ PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth)
  * linear light, depth the nearest sample's. The sum is pairwise in sample
  * order, so the mean of equal samples is that value exactly (as state 2
  * has it), and the bits do not depend on where or when a pixel is resolved. */
-PHONG__ALWAYS_INLINE void phong__resolve_pixel(const float *srgb, const float *sd, float *rgb,
-                                               float *depth, unsigned char *rgba8, int enc,
-                                               size_t i, size_t s) {
+static inline void phong__resolve_pixel(const float *srgb, const float *sd, float *rgb,
+                                        float *depth, unsigned char *rgba8, int enc, size_t i,
+                                        size_t s) {
     const float inv = 1.0f / (float)s; /* exact */
     float c[3 * PHONG_MAX_SAMPLES];
     size_t j, h;
@@ -1944,7 +1936,7 @@ PHONG__ALWAYS_INLINE void phong__resolve_pixel(const float *srgb, const float *s
 
 /* The pixels of state 1 among [i0, i0 + n), resolved into state 3. The
  * buffers are in locals: a byte store could alias *t. */
-PHONG__ALWAYS_INLINE void phong__resolve_run(const phong_target *t, size_t i0, size_t n, size_t s) {
+static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n, size_t s) {
     unsigned char *const st = t->sample_state;
     const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
     float *const rgb = t->rgb, *const depth = t->depth;
@@ -3282,9 +3274,9 @@ static inline void phong__setup_planes(const phong__ctx *c, const phong__sv *v[3
 }
 
 typedef struct phong__vx phong__vx;
-PHONG__ALWAYS_INLINE void phong__flat_color(const phong__shader *sh, const phong__vx *a,
-                                            const phong__vx *b, const phong__vx *c,
-                                            const phong_target *t, phong__tri *out);
+static inline void phong__flat_color(const phong__shader *sh, const phong__vx *a,
+                                     const phong__vx *b, const phong__vx *c, const phong_target *t,
+                                     phong__tri *out);
 
 #define PHONG__ROWS 32 /* rows whose span ends are worked out together */
 
@@ -3833,9 +3825,9 @@ PHONG__FN void phong__mvp_double(const phong_mat4 *p, const phong_mat4 *v, const
 
 /* The flat colour of a facet: the equation at its eye-space centroid with
  * its face normal (times out->nsign), and the mean of its vertex colours as Cd. */
-PHONG__ALWAYS_INLINE void phong__flat_color(const phong__shader *sh, const phong__vx *a,
-                                            const phong__vx *b, const phong__vx *c,
-                                            const phong_target *t, phong__tri *out) {
+static inline void phong__flat_color(const phong__shader *sh, const phong__vx *a,
+                                     const phong__vx *b, const phong__vx *c, const phong_target *t,
+                                     phong__tri *out) {
     phong_vec3 pa = phong_v3(a->a[0], a->a[1], a->a[2]), pb = phong_v3(b->a[0], b->a[1], b->a[2]),
                pc = phong_v3(c->a[0], c->a[1], c->a[2]);
     phong_vec3 ctr = phong_scale(phong_add(pa, phong_add(pb, pc)), 1.0f / 3.0f);
@@ -4034,8 +4026,7 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
 
 /* The stage for one shading mode; called with a constant mode, so each copy
  * keeps only that mode's work (no normals for flat, no lighting but Gouraud's). */
-PHONG__ALWAYS_INLINE void phong__vertex_range(const phong__prep *pp, int first, int last,
-                                              const int mode) {
+static inline void phong__vertex_range(const phong__prep *pp, int first, int last, const int mode) {
     const phong_mesh *me = pp->mesh;
     phong__vx *vx = pp->vx;
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
@@ -4379,9 +4370,8 @@ typedef struct phong__ms_row {
  * allcov) and passes (always, without `test`). out receives the samples'
  * depths afterwards (a passing one's with `write`, else d's), *zmin their
  * minimum. The clamp is phong__span's (NaN to 0). */
-PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float *d, int dstep,
-                                             float *out, float fx, int x, int n, int allcov, int tw,
-                                             float *zmin) {
+static inline unsigned phong__ms_test(const phong__ms_row *R, const float *d, int dstep, float *out,
+                                      float fx, int x, int n, int allcov, int tw, float *zmin) {
     unsigned mk = 0u;
     int k;
 #ifdef PHONG__MS_VEC
@@ -4441,8 +4431,8 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_test(const phong__ms_row *R, const float
  * the samples' minimum; the kernel writes its colour), else 1 when some
  * did, the colour of a pixel of state 0 or 2, its rgb, copied first into
  * the samples that failed. A cleared pixel is tested against its depth. */
-PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x, float fx, int n,
-                                              int allcov, int tw) {
+static inline unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x, float fx, int n,
+                                       int allcov, int tw) {
     const size_t ns = (size_t)n;
     const unsigned full = (1u << n) - 1u, st = R->state[i];
     const int sd = tw || R->sd; /* the test implies sample depths */
@@ -4472,9 +4462,9 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x,
 /* The depth tests of pixels [a, b) of a row (allcov: in every sample's
  * span) into mask, counting those all samples passed and none did, and the
  * range of the others; tw: the depth test and write are on. */
-PHONG__ALWAYS_INLINE void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_t row, int p0,
-                                         int a, int b, int ix, int n, int allcov, int tw,
-                                         int *nfull, int *nzero, int *lo, int *hi) {
+static inline void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_t row, int p0, int a,
+                                  int b, int ix, int n, int allcov, int tw, int *nfull, int *nzero,
+                                  int *lo, int *hi) {
     const unsigned full = (1u << n) - 1u;
     int x;
     for (x = a; x < b; x++) {
@@ -4510,8 +4500,8 @@ static inline float phong__ms_hmin(phong__ms_f4 v) {
  * others by phong__ms_pixel. The depths are its, lane for lane; their
  * minimum too (no NaN, no -0 after the clamp: min is exact in any order).
  * Returns the bits of the masks that were not full, or-ed. */
-PHONG__ALWAYS_INLINE unsigned phong__ms_pass_tw(phong__ms_row *R, unsigned *mask, size_t row,
-                                                int p0, int a, int b, int ix, int n) {
+static inline unsigned phong__ms_pass_tw(phong__ms_row *R, unsigned *mask, size_t row, int p0,
+                                         int a, int b, int ix, int n) {
     const unsigned full = (1u << n) - 1u;
     const size_t ns = (size_t)n;
     const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
@@ -4558,9 +4548,9 @@ PHONG__ALWAYS_INLINE unsigned phong__ms_pass_tw(phong__ms_row *R, unsigned *mask
 /* phong__ms_pass over the pixels [a, b) that every sample's span holds, the
  * counts left to a second look at the mask when some pixel was not wholly
  * passed (rare inside a span: a nearer surface already there). */
-PHONG__ALWAYS_INLINE void phong__ms_pass_in(phong__ms_row *R, unsigned *mask, size_t row, int p0,
-                                            int a, int b, int ix, int n, int tw, int *nfull,
-                                            int *nzero, int *lo, int *hi) {
+static inline void phong__ms_pass_in(phong__ms_row *R, unsigned *mask, size_t row, int p0, int a,
+                                     int b, int ix, int n, int tw, int *nfull, int *nzero, int *lo,
+                                     int *hi) {
     const unsigned full = (1u << n) - 1u;
     unsigned bad = 0u;
     int x;
@@ -4590,9 +4580,9 @@ PHONG__ALWAYS_INLINE void phong__ms_pass_in(phong__ms_row *R, unsigned *mask, si
 }
 
 /* The depth tests of pixels [p0, p1), [a, b) of them in every sample's span. */
-PHONG__ALWAYS_INLINE void phong__ms_tests(phong__ms_row *R, unsigned *mask, size_t row, int p0,
-                                          int p1, int a, int b, int ix, int n, int tw, int *nfull,
-                                          int *nzero, int *lo, int *hi) {
+static inline void phong__ms_tests(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
+                                   int a, int b, int ix, int n, int tw, int *nfull, int *nzero,
+                                   int *lo, int *hi) {
     phong__ms_pass(R, mask, row, p0, p0, a, ix, n, 0, tw, nfull, nzero, lo, hi);
     phong__ms_pass_in(R, mask, row, p0, a, b, ix, n, tw, nfull, nzero, lo, hi);
     phong__ms_pass(R, mask, row, p0, b, p1, ix, n, 0, tw, nfull, nzero, lo, hi);
@@ -4604,7 +4594,7 @@ PHONG__ALWAYS_INLINE void phong__ms_tests(phong__ms_row *R, unsigned *mask, size
  * lane for lane (the same pairwise sums in sample order), with the passing
  * samples' colours from registers and the others' loaded once. Returns the
  * samples written. */
-PHONG__ALWAYS_INLINE long phong__ms_finish(phong_target *t, size_t i, unsigned mk, int n) {
+static inline long phong__ms_finish(phong_target *t, size_t i, unsigned mk, int n) {
     const size_t ns = (size_t)n;
     const float inv = 1.0f / (float)n; /* exact */
     float *const p = t->sample_rgb + 3 * i * ns, *const rgb = t->rgb + 3 * i;
@@ -4675,9 +4665,9 @@ static inline void phong__ms_prefetch(const float *srgb, size_t row, int a, int 
 }
 
 /* phong__ms_run for n samples (a constant where inlined). */
-PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
-                                          phong__span_fn span, phong__ms_row *R, int y, int p0,
-                                          int p1, int n) {
+static inline void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
+                                   phong__span_fn span, phong__ms_row *R, int y, int p0, int p1,
+                                   int n) {
     unsigned mask[PHONG__MS_RUN];
     phong_target *t = c->t;
     const size_t ns = (size_t)n, row = (size_t)y * (size_t)t->width;
@@ -4706,7 +4696,8 @@ PHONG__ALWAYS_INLINE void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const p
     }
     if (nzero == 0) /* the common case: one run */
         span(vc, tr, y, p0, p1);
-    phong__flush(vc, tr); /* the colours are read back below */
+    if (lo < hi) /* their colours are read back below; the rest waits for the triangle's end */
+        phong__flush(vc, tr);
     written = (long)nfull * n;
     for (x = lo; x < hi; x++) { /* where some, not all, passed */
         const unsigned mk = mask[x - p0];
@@ -4863,6 +4854,8 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
             phong__ms_run(c, &vc, &tr, span, &R, y, p0,
                           h[1] - p0 < PHONG__MS_RUN ? h[1] : p0 + PHONG__MS_RUN);
     }
+    if (ready)
+        phong__flush(&vc, &tr);
 }
 
 /* phong__poly_box widened by the samples' reach: the pixels some sample of
