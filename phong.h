@@ -2785,6 +2785,11 @@ typedef struct phong__frags {
     int n;
     float fx[PHONG__FRAGS], fy[PHONG__FRAGS];
     int32_t at[PHONG__FRAGS];
+    /* multisampling: pixels some but not all samples of which passed, and
+     * those samples, waiting for their colour */
+    int np;
+    int32_t part[PHONG__FRAGS];
+    unsigned part_mask[PHONG__FRAGS];
 } phong__frags;
 
 typedef struct phong__ctx phong__ctx;
@@ -4664,6 +4669,38 @@ static inline void phong__ms_prefetch(const float *srgb, size_t row, int a, int 
 #endif
 }
 
+/* The colour of the waiting partly covered pixels (shaded first: the
+ * kernel's fragments are flushed) into the samples that passed, each pixel
+ * then resolved, while its samples are in cache. */
+static void phong__ms_settle(phong__ctx *c, phong__ctx *vc, const phong__tri *tr) {
+    phong_target *t = c->t;
+    phong__frags *F = c->frags;
+    const int n = t->samples;
+    const size_t ns = (size_t)n;
+    long written = 0;
+    int j, k;
+    phong__flush(vc, tr);
+    for (j = 0; j < F->np; j++) {
+        const size_t i = (size_t)F->part[j];
+        const unsigned mk = F->part_mask[j];
+#ifdef PHONG__MS_VEC
+        (void)k, (void)ns;
+        written += phong__ms_finish(t, i, mk, n);
+#else
+        for (k = 0; k < n; k++)
+            if (mk >> k & 1u) {
+                memcpy(t->sample_rgb + 3 * (i * ns + (size_t)k), t->rgb + 3 * i,
+                       3 * sizeof(float));
+                written++;
+            }
+        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb,
+                             i, ns);
+#endif
+    }
+    F->np = 0;
+    c->pixels += written;
+}
+
 /* phong__ms_run for n samples (a constant where inlined). */
 static inline void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
                                    phong__span_fn span, phong__ms_row *R, int y, int p0, int p1,
@@ -4675,7 +4712,8 @@ static inline void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__t
     /* [a, b): in every sample's span */
     const int a = R->in0 < p0 ? p0 : R->in0 > p1 ? p1 : R->in0;
     const int b = R->in1 < a ? a : R->in1 > p1 ? p1 : R->in1;
-    int k, x;
+    phong__frags *F = c->frags;
+    int x;
     int nfull = 0, nzero = 0, lo = p1, hi = p0; /* [lo, hi): the pixels some, not all, passed */
     long written = 0;
     phong__ms_prefetch(t->sample_rgb, row, p0, a, ns);
@@ -4696,28 +4734,15 @@ static inline void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__t
     }
     if (nzero == 0) /* the common case: one run */
         span(vc, tr, y, p0, p1);
-    if (lo < hi) /* their colours are read back below; the rest waits for the triangle's end */
-        phong__flush(vc, tr);
     written = (long)nfull * n;
-    for (x = lo; x < hi; x++) { /* where some, not all, passed */
+    for (x = lo; x < hi; x++) { /* where some, not all, passed: once shaded */
         const unsigned mk = mask[x - p0];
-        const float *col = t->rgb + 3 * (row + (size_t)x);
         if (mk == full || mk == 0u)
             continue;
-#ifdef PHONG__MS_VEC
-        (void)col, (void)k;
-        written += phong__ms_finish(t, row + (size_t)x, mk, n);
-#else
-        for (k = 0; k < n; k++)
-            if (mk >> k & 1u) {
-                memcpy(t->sample_rgb + 3 * ((row + (size_t)x) * ns + (size_t)k), col,
-                       3 * sizeof(float));
-                written++;
-            }
-        /* resolved now, while its samples are in cache */
-        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb,
-                             row + (size_t)x, ns);
-#endif
+        F->part[F->np] = (int32_t)(row + (size_t)x);
+        F->part_mask[F->np++] = mk;
+        if (F->np == PHONG__FRAGS)
+            phong__ms_settle(c, vc, tr);
     }
     c->pixels += written;
 }
@@ -4855,7 +4880,7 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
                           h[1] - p0 < PHONG__MS_RUN ? h[1] : p0 + PHONG__MS_RUN);
     }
     if (ready)
-        phong__flush(&vc, &tr);
+        phong__ms_settle(c, &vc, &tr);
 }
 
 /* phong__poly_box widened by the samples' reach: the pixels some sample of
