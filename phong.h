@@ -4689,12 +4689,11 @@ static void phong__ms_settle(phong__ctx *c, phong__ctx *vc, const phong__tri *tr
 #else
         for (k = 0; k < n; k++)
             if (mk >> k & 1u) {
-                memcpy(t->sample_rgb + 3 * (i * ns + (size_t)k), t->rgb + 3 * i,
-                       3 * sizeof(float));
+                memcpy(t->sample_rgb + 3 * (i * ns + (size_t)k), t->rgb + 3 * i, 3 * sizeof(float));
                 written++;
             }
-        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb,
-                             i, ns);
+        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb, i,
+                             ns);
 #endif
     }
     F->np = 0;
@@ -6341,10 +6340,17 @@ PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned l
     memcpy(c[0], &r, sizeof c[0]);
     memcpy(c[1], &g, sizeof c[1]);
     memcpy(c[2], &b, sizeof c[2]);
-    if (t->rgba8 && !t->srgb)
-        phong__store_rgb_lanes(t->rgb, 0, at, c[0], c[1], c[2], live);
-    else
+    if (t->rgba8 && t->srgb) {
         phong__store_lanes(t, 0, at, c[0], c[1], c[2], live);
+        return;
+    }
+    for (i = 0; i < PHONG__W; i++) /* float colours: the multisampled targets' common case */
+        if (live >> i & 1u) {
+            float *o = t->rgb + 3 * (size_t)at[i];
+            o[0] = c[0][i];
+            o[1] = c[1][i];
+            o[2] = c[2][i];
+        }
 }
 
 /* ---- flat and Gouraud spans ---------------------------------------------------------
