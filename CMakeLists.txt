@@ -269,6 +269,12 @@ if(PHONG_BUILD_TESTS)
         target_sources(test_usage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/phongdef_static.c)
     endif()
 
+    # A private plain-C copy of the library beside the full one: its kernels'
+    # bits against the vector paths'.
+    if(TARGET test_isa)
+        target_sources(test_isa PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/isa_plain.c)
+    endif()
+
     # The two-translation-unit link test: one PHONG_IMPLEMENTATION, two includes.
     set(PHONG_TWO_TU_A ${CMAKE_CURRENT_SOURCE_DIR}/tests/two_tu_a.c)
     set(PHONG_TWO_TU_B ${CMAKE_CURRENT_SOURCE_DIR}/tests/two_tu_b.c)

@@ -105,32 +105,30 @@
  *   PHONG_NO_SPOT, PHONG_NO_CONE, PHONG_NO_ATTENUATION
  *                         drop that light feature: the field stays in
  *                         phong_light but is ignored, and its code is gone.
- *   PHONG_NO_SIMD         per-pixel lighting in plain C instead of GCC/Clang
- *                         vector extensions (the same equation; results
- *                         agree within a few float ulps).
+ *   PHONG_NO_SIMD         the span kernels in plain C, one lane (the same
+ *                         operations, so the same bits as the vector paths).
  *   PHONG_NO_DISPATCH     only the span kernels of the build's own target
  *                         (SSE2 on x86-64 without -m flags), none picked at
  *                         run time.
- *   Instruction sets: on x86 with GCC 8+ or Clang 7+ the span kernels are
- *   also built for AVX-512 (F and DQ) and, with Clang, for AVX2 + FMA
- *   (through target attributes, from a plain build), and each draw takes the
- *   widest the CPU runs. The environment variable PHONG_ISA, read at every
- *   draw, narrows the choice: sse2, avx2 or avx512 (never wider than the CPU;
- *   other values are ignored; avx2 is sse2 in a GCC build). phong_isa() names
- *   the path a draw would take. The paths do the same operations lane by lane
- *   and give the same bits, unless the compiler fuses a*b+c into one FMA in
- *   the AVX2/AVX-512 kernels (Clang by default, GCC in its GNU modes; GCC in
- *   ISO C mode, -std=c99, never does). Then a colour channel may differ from
- *   the SSE2 path's by up to 2^-20 (8 + m + s) S, with m the material's
- *   exponent, s the largest spot exponent and S = ka Cd Ia + sum_j Ij (kd Cd
- *   + ks Cs); an 8-bit channel by one step; depth by 2^-22 (so surfaces that
- *   close may hide each other differently). tests/test_isa.c holds the bound
- *   (Clang 14 here: 0.15 of it at most).
+ *   PHONG_HEADER_FILE     the name phong.h includes itself by (below), as a
+ *                         string; define it if you renamed the file.
+ *   Instruction sets: the span kernels are one source that the implementation
+ *   compiles once per instruction set by including phong.h again (so keep
+ *   its name, or set PHONG_HEADER_FILE): on x86 with GCC 8+ or Clang 7+,
+ *   SSE2 (4 lanes, the build's own), AVX2 (8 lanes) and AVX-512 F (16 lanes)
+ *   through target pragmas from a plain build, each draw taking the widest
+ *   the CPU runs; elsewhere, and with another compiler, plain C (one lane).
+ *   The environment variable PHONG_ISA, read at every draw, narrows the
+ *   choice: sse2, avx2 or avx512 (never wider than the CPU; other values are
+ *   ignored). phong_isa() names the path a draw would take. Every path does
+ *   the same operations in the same order on each lane, with contraction of
+ *   a*b+c into one fused multiply-add turned off in the kernels (pragmas), so
+ *   all give the same bits: pixels, depth and counters, and bands drawn on
+ *   different CPUs stitch exactly. A fast-math build (-ffast-math, or Clang's
+ *   -ffp-contract=fast, which overrides the pragmas) gives up that promise.
  *   Each draw picks a kernel specialised for what its scene needs; all give
  *   the same bits as the general one (the flag PHONG_GENERIC in
- *   phong_render.flags forces it), as long as the compiler does not contract
- *   a*b+c into FMA differently per kernel (GCC in ISO C mode and default
- *   flags never does).
+ *   phong_render.flags forces it).
  *
  * THREADS (phong_job_*; the library starts no thread of its own)
  *   A draw is validate -> prepare -> vertex stage -> triangle setup -> tile
@@ -878,10 +876,11 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                                 const phong_lighting *env, const phong_render *r,
                                 phong_stats *stats);
 
-/* The instruction set a draw started now shades its pixels with: "avx512",
- * "avx2", "sse2" (x86 without either, or the environment variable
- * PHONG_ISA narrowing the choice), "simd" (vector extensions of another
- * target) or "c" (PHONG_NO_SIMD, or a compiler other than GCC or Clang). */
+/* The instruction set a draw started now shades its pixels with: "avx512"
+ * (16 lanes), "avx2" (8), "sse2" (4; x86 without either, or the environment
+ * variable PHONG_ISA narrowing the choice) or "c" (one lane: PHONG_NO_SIMD,
+ * a target other than x86, or a compiler other than GCC or Clang). Every
+ * path gives the same bits. */
 PHONGDEF const char *phong_isa(void);
 
 /* Staged draws, for the caller's threads. phong_draw runs validate -> prepare
@@ -2960,41 +2959,15 @@ PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t
 #endif
 #define PHONG__KERNEL_PASS 1
 
-#define PHONG__PRAGMA(x) _Pragma(#x)
-#if defined(__clang__)
-#define PHONG__PASS_BEGIN(isa)                                                             \
-    PHONG__PRAGMA(clang attribute push(__attribute__((target(isa))), apply_to = function)) \
-    PHONG__PRAGMA(float_control(push)) PHONG__PRAGMA(clang fp contract(off))
-#define PHONG__PASS_END    PHONG__PRAGMA(float_control(pop)) PHONG__PRAGMA(clang attribute pop)
-#define PHONG__PLAIN_BEGIN PHONG__PRAGMA(float_control(push)) PHONG__PRAGMA(clang fp contract(off))
-#define PHONG__PLAIN_END   PHONG__PRAGMA(float_control(pop))
-#elif defined(__GNUC__)
-#define PHONG__PASS_BEGIN(isa)      \
-    PHONG__PRAGMA(GCC push_options) \
-    PHONG__PRAGMA(GCC target(isa)) PHONG__PRAGMA(GCC optimize("fp-contract=off"))
-#define PHONG__PASS_END PHONG__PRAGMA(GCC pop_options)
-#define PHONG__PLAIN_BEGIN \
-    PHONG__PRAGMA(GCC push_options) PHONG__PRAGMA(GCC optimize("fp-contract=off"))
-#define PHONG__PLAIN_END PHONG__PRAGMA(GCC pop_options)
-#else
-#define PHONG__PLAIN_BEGIN
-#define PHONG__PLAIN_END
-#endif
-
 #define PHONG__G 4 /* vectors in flight at 1 and 4 lanes (16 fragments) */
 #ifdef PHONG__SSE2
 #define PHONG__W      4
 #define PHONG__SUFFIX _sse2
-PHONG__PASS_BEGIN("sse2")
-#include PHONG_HEADER_FILE
-PHONG__PASS_END
 #else
 #define PHONG__W      1
 #define PHONG__SUFFIX _c
-PHONG__PLAIN_BEGIN
-#include PHONG_HEADER_FILE
-PHONG__PLAIN_END
 #endif
+#include PHONG_HEADER_FILE
 #undef PHONG__W
 #undef PHONG__G
 #undef PHONG__SUFFIX
@@ -3002,16 +2975,12 @@ PHONG__PLAIN_END
 #define PHONG__G      2 /* 16 and 32 fragments */
 #define PHONG__W      8
 #define PHONG__SUFFIX _avx2
-PHONG__PASS_BEGIN("avx2")
 #include PHONG_HEADER_FILE
-PHONG__PASS_END
 #undef PHONG__W
 #undef PHONG__SUFFIX
 #define PHONG__W      16
 #define PHONG__SUFFIX _avx512
-PHONG__PASS_BEGIN("avx512f,avx2")
 #include PHONG_HEADER_FILE
-PHONG__PASS_END
 #undef PHONG__W
 #undef PHONG__G
 #undef PHONG__SUFFIX
@@ -5690,6 +5659,27 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
  * ========================================================================= */
 #if defined(PHONG_IMPLEMENTATION) && defined(PHONG__KERNEL_PASS) && !defined(PHONG_NO_RASTER)
 
+/* The pass's instruction set for its functions, and no contraction of a*b+c
+ * into a fused multiply-add (so every path rounds alike). Real #pragma lines:
+ * GCC 12 drops an optimize pragma that comes through _Pragma. */
+#if defined(__clang__)
+#if PHONG__W == 8
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#elif PHONG__W == 16
+#pragma clang attribute push(__attribute__((target("avx512f,avx2"))), apply_to = function)
+#endif
+#pragma float_control(push)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC push_options
+#if PHONG__W == 8
+#pragma GCC target("avx2")
+#elif PHONG__W == 16
+#pragma GCC target("avx512f,avx2")
+#endif
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 /* The pass's names, each ending in its instruction set's suffix. */
 #define phong__vf           PHONG__V(phong__vf)
 #define phong__vi           PHONG__V(phong__vi)
@@ -6344,6 +6334,8 @@ PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned l
         phong__store_lanes(t, 0, at, c[0], c[1], c[2], live);
         return;
     }
+    if (!t->rgb)
+        return;
     for (i = 0; i < PHONG__W; i++) /* float colours: the multisampled targets' common case */
         if (live >> i & 1u) {
             float *o = t->rgb + 3 * (size_t)at[i];
@@ -6605,6 +6597,14 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef PHONG__LANES
 #undef PHONG__ALL16
 #undef PHONG__ALL16S
+#if defined(__clang__)
+#pragma float_control(pop)
+#if PHONG__W == 8 || PHONG__W == 16
+#pragma clang attribute pop
+#endif
+#elif defined(__GNUC__)
+#pragma GCC pop_options
+#endif
 #endif /* PHONG__KERNEL_PASS */
 
 /*

@@ -1,32 +1,18 @@
 /* test_isa.c - the span kernels' instruction sets: the environment variable
  * PHONG_ISA narrows the choice and phong_isa() names it; every path the CPU
- * runs draws the pixels of the baseline (SSE2) path within the manual's
- * bound.
- *
- * The bound (manual, OPTIONS): the paths do the same operations lane by
- * lane, so they differ only where the compiler fuses a*b+c into one FMA in
- * the AVX2/AVX-512 kernels (Clang by default, GCC in its GNU modes): one
- * rounding of a product less, <= 2^-24 relative, per fused operation. A
- * pixel's colour is ambient + sum_j Ij f_j (kd Cd n.l + ks Cs sp). Each unit
- * vector (n, l, v, r, h) goes through about 16 such operations (interpolation,
- * dot product, square root, division), so n.l and r.v move by at most
- * 16 * 2^-24 = 2^-20 absolute; x^e multiplies that by e (d(x^e) <= e dx for
- * x <= 1), for the material's m and the spot exponent s alike. So, per
- * channel, |colour - baseline| <= 2^-20 (8 + m + s) * S with
- * S = ambient + sum_j Ij (kd Cd + ks Cs), the largest the colour can be
- * (8 covers the diffuse term, attenuation and the accumulation). An 8-bit
- * channel, rounded from such a colour, moves by at most one step. Depth,
- * z0 + dzdy fy + dzdx fx with products the size of depth differences over
- * the triangle (<= 1), moves by at most 2^-22.
- * Where nothing is fused (GCC in ISO C mode, as this project builds it) the
- * paths agree bit for bit, and the test holds them to that. */
+ * runs, and the plain-C kernels (a copy of the library built with
+ * PHONG_NO_SIMD, isa_plain.c), draw the same bits as the SSE2 path: colour,
+ * 8-bit colour, depth and the pixel count, one sample and four. The kernels
+ * are one source with the same operations per lane on every path and no
+ * contraction of a*b+c (manual, OPTIONS), so nothing less than equality is
+ * right. */
 #define _POSIX_C_SOURCE 200112L /* setenv */
 #include "test_util.h"
 
 #define W 72
 #define H 72
 
-/* One scene: mesh, material, lights, and the exponents of the bound. */
+/* One scene: mesh, material, lights. */
 typedef struct scene {
     const char *name;
     phong_mesh *mesh;
@@ -34,68 +20,50 @@ typedef struct scene {
     phong_lighting env;
     phong_light lights[4];
     phong_render r;
-    float spot; /* the largest spot exponent of its lights */
 } scene;
 
-static void draw_with(const scene *s, const char *isa, phong_target *t) {
+const char *isa_plain_name(void);
+phong_error isa_plain_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
+                           const phong_lighting *env, const phong_render *r, phong_stats *stats);
+
+/* Draws s with the path isa ("c": the plain copy of the library); returns the pixel count. */
+static long draw_with(const scene *s, const char *isa, int samples, phong_target *t) {
+    phong_stats st;
+    memset(&st, 0, sizeof st);
     assert_int_equal(setenv("PHONG_ISA", isa, 1), 0);
     assert_int_equal(
-        phong_target_create(t, W, H, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH),
+        phong_target_create_samples(
+            t, W, H, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, samples),
         PHONG_OK);
     phong_target_clear(t, phong_v3(0, 0, 0), 1.0f);
-    assert_int_equal(phong_draw(t, s->mesh, &s->mat, &s->env, &s->r, NULL), PHONG_OK);
+    if (!strcmp(isa, "c"))
+        assert_int_equal(isa_plain_draw(t, s->mesh, &s->mat, &s->env, &s->r, &st), PHONG_OK);
+    else
+        assert_int_equal(phong_draw(t, s->mesh, &s->mat, &s->env, &s->r, &st), PHONG_OK);
+    if (samples > 1)
+        phong_target_resolve(t);
+    return st.pixels;
 }
 
-/* S of the bound, per channel: ambient + sum_j Ij (kd Cd + ks Cs), with the
- * brightest vertex colour (1) in place of Cd. */
-static double colour_scale(const scene *s, int ch) {
-    const float *cd = &s->mat.cd.x, *cs = &s->mat.cs.x, *ia = &s->env.ambient.x;
-    double cdm = s->mesh->colors ? 1.0 : cd[ch], sum = s->mat.ka * cdm * ia[ch];
-    int j;
-    for (j = 0; j < s->env.light_count; j++) {
-        const float *c = &s->env.lights[j].color.x;
-        sum += s->env.lights[j].intensity * c[ch] * (s->mat.kd * cdm + s->mat.ks * cs[ch]);
-    }
-    return sum;
-}
-
-/* Draws s through path isa and through sse2; holds them to the bound. Returns
- * the largest difference found, in units of the bound. */
-static double compare_path(const scene *s, const char *isa) {
+/* The path isa against SSE2: every buffer bit for bit. */
+static void compare_path(const scene *s, const char *isa, int samples) {
     phong_target a, b;
-    double worst = 0.0, lit = 0;
-    int i, ch;
-    const double m = s->mat.m;
-    draw_with(s, "sse2", &a);
-    draw_with(s, isa, &b);
-    for (i = 0; i < W * H; i++) {
+    long pa = draw_with(s, "sse2", samples, &a), pb = draw_with(s, isa, samples, &b);
+    int i, lit = 0;
+    for (i = 0; i < W * H; i++)
         lit += a.rgb[3 * i] + a.rgb[3 * i + 1] + a.rgb[3 * i + 2] > 0.0f;
-        for (ch = 0; ch < 3; ch++) {
-            double bound = ldexp(8.0 + m + s->spot, -20) * colour_scale(s, ch);
-            double d = fabs((double)a.rgb[3 * i + ch] - (double)b.rgb[3 * i + ch]);
-            int d8 = abs(a.rgba8[4 * i + ch] - b.rgba8[4 * i + ch]);
-            if (d / bound > worst)
-                worst = d / bound;
-            if (d > bound || d8 > 1) {
-                print_error("%s, %s: pixel %d channel %d: %.9g against %.9g (bound %.3g), "
-                            "8-bit %d against %d\n",
-                            s->name, isa, i, ch, (double)b.rgb[3 * i + ch],
-                            (double)a.rgb[3 * i + ch], bound, b.rgba8[4 * i + ch],
-                            a.rgba8[4 * i + ch]);
-                fail();
-            }
+    for (i = 0; i < 3 * W * H; i++)
+        if (memcmp(&a.rgb[i], &b.rgb[i], sizeof(float)) != 0) {
+            print_error("%s, %s, %d samples: pixel %d channel %d: %.9g against sse2's %.9g\n",
+                        s->name, isa, samples, i / 3, i % 3, (double)b.rgb[i], (double)a.rgb[i]);
+            fail();
         }
-    }
-    for (i = 0; i < W * H; i++) /* z = zr + dzdx fx, zr = z0 + dzdy fy: two fusable operations */
-        assert_true(fabs((double)a.depth[i] - (double)b.depth[i]) <= ldexp(1.0, -22));
-#if !defined(__clang__) && defined(__STRICT_ANSI__)
-    /* GCC in ISO C mode fuses nothing: the same bits */
-    assert_memory_equal(a.rgb, b.rgb, sizeof(float) * 3 * W * H);
-#endif
+    assert_memory_equal(a.rgba8, b.rgba8, (size_t)4 * W * H);
+    assert_memory_equal(a.depth, b.depth, sizeof(float) * W * H);
+    assert_int_equal(pa, pb);
     assert_true(lit > 500); /* a real image */
     phong_target_destroy(&a);
     phong_target_destroy(&b);
-    return worst;
 }
 
 static void scene_base(scene *s, const char *name, phong_mesh *mesh) {
@@ -117,11 +85,11 @@ static void scene_base(scene *s, const char *name, phong_mesh *mesh) {
     s->env.light_count = 1;
 }
 
-/* The scenes: each Phong kernel of the wide paths (2, 6, 7), the scalar
- * lanes (non-integer and peak exponents), and flat and Gouraud spans. */
+/* The scenes: each Phong kernel (PHONG__KERNELS), the out-of-line lanes
+ * (non-integer and peak exponents), and flat and Gouraud spans. */
 static int make_scenes(scene *sc, phong_mesh *sphere, phong_mesh *csphere) {
     int n = 0;
-    scene_base(&sc[n++], "one directional light (kernel 2)", sphere);
+    scene_base(&sc[n++], "one directional light (Phong kernel 0)", sphere);
     sc[n] = sc[n - 1];
     sc[n].name = "flat";
     sc[n++].r.shading = PHONG_SHADING_FLAT;
@@ -129,7 +97,7 @@ static int make_scenes(scene *sc, phong_mesh *sphere, phong_mesh *csphere) {
     sc[n].name = "gouraud";
     sc[n++].r.shading = PHONG_SHADING_GOURAUD;
 
-    scene_base(&sc[n], "spot with cone, point lights (kernel 6)", sphere);
+    scene_base(&sc[n], "spot with cone, point lights (Phong kernel 1)", sphere);
     sc[n].lights[1] = phong_light_spot(phong_v3(1.5f, 1.5f, 2.5f), phong_v3(-1.5f, -1.5f, -2.5f),
                                        20.0f, phong_v3(1, 0.9f, 0.8f), 1.0f);
     sc[n].lights[1].beam |= PHONG_BEAM_CONE;
@@ -141,13 +109,12 @@ static int make_scenes(scene *sc, phong_mesh *sphere, phong_mesh *csphere) {
     sc[n].lights[3] =
         phong_light_attenuated(phong_v3(0.3f, 1.2f, 1.0f), 0.8f, phong_v3(0.5f, 0.5f, 0.5f), 1.0f);
     sc[n].env.light_count = 4;
-    sc[n].spot = 20.0f;
     n++;
     sc[n] = sc[n - 1];
     sc[n].name = "spot, cone and attenuation, Gouraud";
     sc[n++].r.shading = PHONG_SHADING_GOURAUD;
 
-    scene_base(&sc[n], "Blinn, vertex colours, infinite viewer (kernel 7)", csphere);
+    scene_base(&sc[n], "Blinn, vertex colours, infinite viewer (Phong kernel 2)", csphere);
     sc[n].env.specular = PHONG_SPECULAR_BLINN;
     sc[n].env.viewer = PHONG_VIEWER_INFINITE;
     sc[n].lights[1] = phong_light_positional(phong_v3(-1, 2, 2), phong_v3(1, 0.8f, 0.6f), 0.7f);
@@ -159,7 +126,6 @@ static int make_scenes(scene *sc, phong_mesh *sphere, phong_mesh *csphere) {
     sc[n].lights[1] = phong_light_spot(phong_v3(1, 1, 2.5f), phong_v3(-1, -1, -2.5f), 3.5f,
                                        phong_v3(1, 1, 1), 1.0f);
     sc[n].env.light_count = 2;
-    sc[n].spot = 3.5f;
     n++;
 
     scene_base(&sc[n], "peak exponents (the q = 1 - cos lanes)", sphere);
@@ -167,16 +133,15 @@ static int make_scenes(scene *sc, phong_mesh *sphere, phong_mesh *csphere) {
     sc[n].lights[1] = phong_light_spot(phong_v3(1, 1, 2.5f), phong_v3(-1, -1, -2.5f), 150.0f,
                                        phong_v3(1, 1, 1), 1.0f);
     sc[n].env.light_count = 2;
-    sc[n].spot = 150.0f;
     n++;
     return n;
 }
 
 static void test_isa_paths_agree(void **state) {
-    static const char *const paths[] = {"avx2", "avx512"};
+    static const char *const paths[] = {"c", "avx2", "avx512"};
     phong_mesh sphere, csphere;
     scene sc[8];
-    int n, k, p, i;
+    int n, k, p, i, runs = 0;
     (void)state;
     assert_int_equal(phong_mesh_sphere(&sphere, 24, 12), PHONG_OK);
     assert_int_equal(phong_mesh_sphere(&csphere, 24, 12), PHONG_OK);
@@ -187,19 +152,21 @@ static void test_isa_paths_agree(void **state) {
             phong_v3(0.5f + 0.5f * csphere.positions[i].x, 0.5f + 0.5f * csphere.positions[i].y,
                      0.5f + 0.5f * csphere.positions[i].z);
     n = make_scenes(sc, &sphere, &csphere);
-    for (p = 0; p < 2; p++) {
-        double worst = 0.0;
+    assert_string_equal(isa_plain_name(), "c");
+    for (p = 0; p < 3; p++) {
         assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
-        if (strcmp(phong_isa(), paths[p]) != 0) {
+        if (p > 0 && strcmp(phong_isa(), paths[p]) != 0) {
             print_message("path %s: not run here (%s instead)\n", paths[p], phong_isa());
             continue;
         }
         for (k = 0; k < n; k++) {
-            double w = compare_path(&sc[k], paths[p]);
-            worst = w > worst ? w : worst;
+            compare_path(&sc[k], paths[p], 1);
+            compare_path(&sc[k], paths[p], 4);
         }
-        print_message("path %s: largest difference from sse2 %.3g of the bound\n", paths[p], worst);
+        runs++;
+        print_message("path %s: the bits of sse2 in %d scenes, 1 and 4 samples\n", paths[p], n);
     }
+    assert_true(runs > 0);
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
     free(csphere.colors);
     csphere.colors = NULL;
@@ -215,7 +182,7 @@ static void test_isa_names(void **state) {
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
     widest = phong_isa();
     assert_true(!strcmp(widest, "avx512") || !strcmp(widest, "avx2") || !strcmp(widest, "sse2") ||
-                !strcmp(widest, "simd") || !strcmp(widest, "c"));
+                !strcmp(widest, "c"));
     assert_int_equal(setenv("PHONG_ISA", "no-such-isa", 1), 0);
     assert_string_equal(phong_isa(), widest);
     assert_int_equal(setenv("PHONG_ISA", "sse2", 1), 0);
@@ -224,8 +191,8 @@ static void test_isa_names(void **state) {
     else
         assert_string_equal(phong_isa(), widest); /* nothing narrower to take */
     assert_int_equal(setenv("PHONG_ISA", "avx2", 1), 0);
-    if (!strcmp(widest, "avx512")) /* avx2, or sse2 where no AVX2 kernels are built (GCC) */
-        assert_true(!strcmp(phong_isa(), "avx2") || !strcmp(phong_isa(), "sse2"));
+    if (!strcmp(widest, "avx512"))
+        assert_string_equal(phong_isa(), "avx2");
     else
         assert_string_equal(phong_isa(), widest);
     assert_int_equal(setenv("PHONG_ISA", "avx512", 1), 0);
