@@ -6320,10 +6320,15 @@ PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned l
     if (t->rgba8 && !t->srgb) {
         int32_t w[PHONG__W];
         phong__vi px = phong__rgba8_words(r, g, b);
-        memcpy(w, &px, sizeof w);
-        for (i = 0; i < PHONG__W; i++)
-            if (live >> i & 1u)
-                memcpy(t->rgba8 + 4 * (size_t)at[i], &w[i], 4);
+        if (live == PHONG__LANES && at[PHONG__W - 1] - at[0] == PHONG__W - 1) /* one run */
+            phong__v_storem(t->rgba8 + 4 * (size_t)at[0], phong__v_as_f(px), phong__v_seti(-1),
+                            PHONG__W);
+        else {
+            memcpy(w, &px, sizeof w);
+            for (i = 0; i < PHONG__W; i++)
+                if (live >> i & 1u)
+                    memcpy(t->rgba8 + 4 * (size_t)at[i], &w[i], 4);
+        }
         if (!t->rgb)
             return;
     }
@@ -6462,10 +6467,10 @@ PHONG__FN void phong__span_pack(phong__ctx *c, const phong__tri *tr, int y, int 
         c->pixels += phong__v_count(bits);
         if (bits == PHONG__LANES) { /* the common case: whole vectors */
             phong__vi at = (int32_t)p0 + lane;
+            phong__vf vy = phong__v_set(fy);
             memcpy(F->fx + F->n, &fx, sizeof fx);
+            memcpy(F->fy + F->n, &vy, sizeof vy);
             memcpy(F->at + F->n, &at, sizeof at);
-            for (i = 0; i < PHONG__W; i++)
-                F->fy[F->n + i] = fy;
             F->n += PHONG__W;
         } else {
             for (i = 0; i < PHONG__W; i++)
