@@ -2935,13 +2935,16 @@ PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t
 
 /* The Phong kernels, one per constant feature mask, the narrowest that covers
  * a scene's needs taken (the last is general). A light's own kind (positional,
- * spot, attenuated) is a branch uniform over the vectors, so three masks cover
- * the common scenes at little cost. */
-#define PHONG__KERNELS(X)                                                                \
-    X(0, PHONG__F_SPEC | PHONG__F_LOCAL)                                                 \
-    X(1, PHONG__F_POS | PHONG__F_BEAM | PHONG__F_ATTEN | PHONG__F_SPEC | PHONG__F_LOCAL) \
-    X(2, PHONG__F_ALL)
-#define PHONG__KERNEL_COUNT 3
+ * spot, attenuated), Blinn and vertex colours are branches uniform over the
+ * vectors: the general kernel runs the benchmark's spot and point lights in
+ * 1.6 % (AVX2) to 3.6 % (SSE2) more instructions than one specialised for
+ * them, which would cost a seventh of the implementation's build. Kernel 0,
+ * directional lights only, saves 4 % (AVX2) to 9 % (SSE2) of the one-light
+ * frame's instructions against the general kernel. */
+#define PHONG__KERNELS(X)                \
+    X(0, PHONG__F_SPEC | PHONG__F_LOCAL) \
+    X(1, PHONG__F_ALL)
+#define PHONG__KERNEL_COUNT 2
 
 /* The kernel passes. A pass's functions are always inlined into its kernels
  * when optimising (that is what specialises them), never at -O0, where it
@@ -6494,27 +6497,27 @@ PHONG__VI void phong__vary(const phong__shader *sh, const phong__tri *tr, const 
                            int k, unsigned feat, phong__fgroup *P) {
     const phong__vf one = phong__v_set(1.0f), zero = phong__v_set(0.0f);
     const phong__vf wlo = phong__v_set(tr->wmin), whi = phong__v_set(tr->wmax);
-    const int na = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR) ? 9 : 6;
-    int g, j;
+    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
+    int g;
+#define PHONG__VARYING(j) (((tr->a0[j] + tr->dady[j] * fy) + tr->dadx[j] * fx) * w)
     for (g = 0; g < PHONG__G; g++) {
-        phong__vf fx, fy, w, a[PHONG__MAX_VARY];
+        phong__vf fx, fy, w;
         memcpy(&fx, F->fx + k + g * PHONG__W, sizeof fx);
         memcpy(&fy, F->fy + k + g * PHONG__W, sizeof fy);
         w = one / phong__v_min(phong__v_max((tr->w0 + tr->dwdy * fy) + tr->dwdx * fx, wlo), whi);
-        for (j = 0; j < na; j++)
-            a[j] = ((tr->a0[j] + tr->dady[j] * fy) + tr->dadx[j] * fx) * w;
-        P->px[g] = a[0];
-        P->py[g] = a[1];
-        P->pz[g] = a[2];
-        P->nx[g] = a[3] * tr->nsign;
-        P->ny[g] = a[4] * tr->nsign;
-        P->nz[g] = a[5] * tr->nsign;
-        if (na == 9) {
-            P->dr[g] = phong__v_max(a[6], zero);
-            P->dg[g] = phong__v_max(a[7], zero);
-            P->db[g] = phong__v_max(a[8], zero);
+        P->px[g] = PHONG__VARYING(0);
+        P->py[g] = PHONG__VARYING(1);
+        P->pz[g] = PHONG__VARYING(2);
+        P->nx[g] = PHONG__VARYING(3) * tr->nsign;
+        P->ny[g] = PHONG__VARYING(4) * tr->nsign;
+        P->nz[g] = PHONG__VARYING(5) * tr->nsign;
+        if (vcolor) {
+            P->dr[g] = phong__v_max(PHONG__VARYING(6), zero);
+            P->dg[g] = phong__v_max(PHONG__VARYING(7), zero);
+            P->db[g] = phong__v_max(PHONG__VARYING(8), zero);
         }
     }
+#undef PHONG__VARYING
 }
 
 /* Shades the first n fragments of the buffer (whole groups, or all of them

@@ -43,8 +43,8 @@
  * split into 4T parts, then N horizontal bands (--tiles, default T) as the
  * tiles; each thread takes the next part or band from a shared counter (so
  * a slower core takes less), and clears each band before rasterizing it.
- * The job's memory is allocated once, so frames allocate nothing. With one thread and one tile a frame is phong_target_clear +
- * phong_draw. */
+ * The job's memory is allocated once, so frames allocate nothing. With one thread and one tile a
+ * frame is phong_target_clear + phong_draw. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
@@ -419,6 +419,11 @@ static const cli bench_cli = {
     "  --out FILE    write the last frame as a PPM\n"
     "  -h, --help    print this help and exit\n"};
 
+/* The vector width of the span kernels phong_isa() names. */
+static int isa_lanes(const char *isa) {
+    return !strcmp(isa, "avx512") ? 16 : !strcmp(isa, "avx2") ? 8 : !strcmp(isa, "sse2") ? 4 : 1;
+}
+
 int main(int argc, char **argv) {
     int seg = 64, w = 1024, h = 1024, frames = 50, warm = 3, spot = 0, point = 0, threads = 1;
     int tiles = 0, check = 0, extra = 1, samples = 1, i, n;
@@ -529,8 +534,8 @@ int main(int argc, char **argv) {
                "ms_med=%.3f ms_min=%.3f ms_max=%.3f Mpix_s=%.2f Mtri_s=%.3f\n",
                who, mode, seg, w, h, s.mesh.triangle_count, covered, cracks, n, med, mn, mx,
                (double)covered / (med * 1e3), (double)s.mesh.triangle_count / (med * 1e3));
-        printf("CONFIG threads=%d tiles=%d compiler=\"%s\" isa=%s\n", threads, tiles, compiler(),
-               phong_isa());
+        printf("CONFIG threads=%d tiles=%d compiler=\"%s\" isa=%s lanes=%d\n", threads, tiles,
+               compiler(), phong_isa(), isa_lanes(phong_isa()));
         fflush(stdout);
 
         if (out && (e = phong_write_ppm(out, &t)) != PHONG_OK)
