@@ -2898,14 +2898,16 @@ PHONG__LANES_FN void phong__pow_lanes(float *out, const float *x, float e, int p
 
 /* A peak exponent's specular base, q = 1 - cos from the unit vectors in
  * double (phong__spec_q); the other lanes 0. v: n, l, v, each x, y, z. */
-PHONG__LANES_FN void phong__spec_q_lanes(float *q, float v[9][16], int blinn, int n,
-                                         unsigned bits) {
+PHONG__LANES_FN void phong__spec_q_lanes(float *q, const float *nx, const float *ny,
+                                         const float *nz, const float *lx, const float *ly,
+                                         const float *lz, const float *vx, const float *vy,
+                                         const float *vz, int blinn, int n, unsigned bits) {
     int i;
     for (i = 0; i < n; i++, bits >>= 1)
-        q[i] = !(bits & 1u) ? 0.0f
-                            : phong__spec_q(phong_v3(v[0][i], v[1][i], v[2][i]),
-                                            phong_v3(v[3][i], v[4][i], v[5][i]),
-                                            phong_v3(v[6][i], v[7][i], v[8][i]), blinn);
+        q[i] = !(bits & 1u)
+                   ? 0.0f
+                   : phong__spec_q(phong_v3(nx[i], ny[i], nz[i]), phong_v3(lx[i], ly[i], lz[i]),
+                                   phong_v3(vx[i], vy[i], vz[i]), blinn);
 }
 
 /* Colours through phong__store: pixel p0 + i for lane i when at is NULL,
@@ -5709,6 +5711,7 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
 #define phong__v_as_f       PHONG__V(phong__v_as_f)
 #define phong__v_count      PHONG__V(phong__v_count)
 #define phong__v3g          PHONG__V(phong__v3g)
+#define phong__lanes        PHONG__V(phong__lanes)
 #define phong__fgroup       PHONG__V(phong__fgroup)
 #define phong__normalize    PHONG__V(phong__normalize)
 #define phong__powi         PHONG__V(phong__powi)
@@ -5992,6 +5995,12 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
  * of 0. Lanes not in `live` are padding: computed, never stored, and never
  * given the careful scalar paths. */
 
+/* A vector and its lanes, for the out-of-line lane helpers. */
+typedef union phong__lanes {
+    phong__vf v;
+    float f[PHONG__W];
+} phong__lanes;
+
 typedef struct phong__v3g {
     phong__vf x[PHONG__G], y[PHONG__G], z[PHONG__G];
 } phong__v3g;
@@ -6016,14 +6025,10 @@ PHONG__VI void phong__normalize(phong__vf *x, phong__vf *y, phong__vf *z, const 
         phong__vf inv = phong__v_sel(ok, one / phong__v_sqrt(phong__v_sel(ok, d, one)), one);
         unsigned bad = live[g] & ~phong__v_bits(ok);
         if (bad) {
-            float a[3][PHONG__W];
-            memcpy(a[0], &x[g], sizeof a[0]);
-            memcpy(a[1], &y[g], sizeof a[1]);
-            memcpy(a[2], &z[g], sizeof a[2]);
-            phong__normalize_lanes(a[0], a[1], a[2], bad);
-            memcpy(&x[g], a[0], sizeof a[0]);
-            memcpy(&y[g], a[1], sizeof a[1]);
-            memcpy(&z[g], a[2], sizeof a[2]);
+            phong__lanes a[3];
+            a[0].v = x[g], a[1].v = y[g], a[2].v = z[g];
+            phong__normalize_lanes(a[0].f, a[1].f, a[2].f, bad);
+            x[g] = a[0].v, y[g] = a[1].v, z[g] = a[2].v;
         }
         x[g] *= inv;
         y[g] *= inv;
@@ -6068,10 +6073,11 @@ PHONG__VI void phong__pow_m(const phong__shader *sh, phong__vf *out, const phong
         return;
     }
     for (g = 0; g < PHONG__G; g++) {
-        float a[2][PHONG__W];
-        memcpy(a[0], &x[g], sizeof a[0]);
-        phong__pow_lanes(a[1], a[0], sh->surf.m, sh->surf.m > PHONG__PEAK_EXP, PHONG__W, live[g]);
-        memcpy(&out[g], a[1], sizeof a[1]);
+        phong__lanes a[2];
+        a[0].v = x[g];
+        phong__pow_lanes(a[1].f, a[0].f, sh->surf.m, sh->surf.m > PHONG__PEAK_EXP, PHONG__W,
+                         live[g]);
+        out[g] = a[1].v;
     }
 }
 
@@ -6085,11 +6091,10 @@ PHONG__VI phong__vf phong__pow01_v(phong__vf x, float e, unsigned live) {
     if (e == 0.0f)
         return one;
     if (!phong__powi_ok(e)) {
-        float a[2][PHONG__W];
-        memcpy(a[0], &x, sizeof a[0]);
-        phong__pow_lanes(a[1], a[0], e, 0, PHONG__W, live);
-        memcpy(&r, a[1], sizeof a[1]);
-        return r;
+        phong__lanes a[2];
+        a[0].v = x;
+        phong__pow_lanes(a[1].f, a[0].f, e, 0, PHONG__W, live);
+        return a[1].v;
     }
     for (b = (unsigned)e; b; b >>= 1) {
         if (b & 1u)
@@ -6118,11 +6123,11 @@ PHONG__VI phong__vf phong__beam(const phong__plight *L, phong__vf lx, phong__vf 
         if (L->beam & PHONG_BEAM_CONE)
             keep &= phong__v_le(c2, phong__v_set(L->cone_chord2));
         if ((L->beam & PHONG_BEAM_SPOT) && L->spot_exponent > PHONG__PEAK_EXP) {
-            float a[2][PHONG__W]; /* q = 1 - cos a = c2 / 2 */
-            phong__vf q = 0.5f * c2;
-            memcpy(a[0], &q, sizeof a[0]);
-            phong__pow_lanes(a[1], a[0], L->spot_exponent, 1, PHONG__W, live & phong__v_bits(keep));
-            memcpy(&g, a[1], sizeof a[1]);
+            phong__lanes a[2];
+            a[0].v = 0.5f * c2; /* q = 1 - cos a */
+            phong__pow_lanes(a[1].f, a[0].f, L->spot_exponent, 1, PHONG__W,
+                             live & phong__v_bits(keep));
+            g = a[1].v;
         } else if (L->beam & PHONG_BEAM_SPOT) {
             phong__vf ca = rx * L->axis.x + ry * L->axis.y + rz * L->axis.z;
             keep &= phong__v_ge(ca, zero); /* behind the light: 0 */
@@ -6164,18 +6169,10 @@ PHONG__VI void phong__incident_pos(const phong__plight *L, const phong__fgroup *
         f[g] = one;
         bad = P->live[g] & ~phong__v_bits(ok);
         if (bad) {
-            float a[5][PHONG__W];
-            memcpy(a[0], &l->x[g], sizeof a[0]);
-            memcpy(a[1], &l->y[g], sizeof a[1]);
-            memcpy(a[2], &l->z[g], sizeof a[2]);
-            memcpy(a[3], &d, sizeof a[3]);
-            memcpy(a[4], &f[g], sizeof a[4]);
-            phong__incident_lanes(a[0], a[1], a[2], a[3], a[4], bad);
-            memcpy(&l->x[g], a[0], sizeof a[0]);
-            memcpy(&l->y[g], a[1], sizeof a[1]);
-            memcpy(&l->z[g], a[2], sizeof a[2]);
-            memcpy(&d, a[3], sizeof a[3]);
-            memcpy(&f[g], a[4], sizeof a[4]);
+            phong__lanes a[5];
+            a[0].v = l->x[g], a[1].v = l->y[g], a[2].v = l->z[g], a[3].v = d, a[4].v = f[g];
+            phong__incident_lanes(a[0].f, a[1].f, a[2].f, a[3].f, a[4].f, bad);
+            l->x[g] = a[0].v, l->y[g] = a[1].v, l->z[g] = a[2].v, d = a[3].v, f[g] = a[4].v;
         }
         if ((feat & (PHONG__F_BEAM | PHONG__F_ATTEN)) &&
             (L->beam || L->attenuation != PHONG_ATTEN_NONE))
@@ -6209,16 +6206,13 @@ PHONG__VI void phong__specular(const phong__shader *sh, const phong__fgroup *P, 
     int g;
     if (sh->surf.m > PHONG__PEAK_EXP) {
         for (g = 0; g < PHONG__G; g++) {
-            float a[9][16], q[PHONG__W];
-            const phong__vf *in[9];
-            int j;
-            in[0] = &P->nx[g], in[1] = &P->ny[g], in[2] = &P->nz[g];
-            in[3] = &l->x[g], in[4] = &l->y[g], in[5] = &l->z[g];
-            in[6] = &v->x[g], in[7] = &v->y[g], in[8] = &v->z[g];
-            for (j = 0; j < 9; j++)
-                memcpy(a[j], in[j], sizeof q);
-            phong__spec_q_lanes(q, a, blinn, PHONG__W, P->live[g]);
-            memcpy(&t[g], q, sizeof q);
+            phong__lanes a[9], q;
+            a[0].v = P->nx[g], a[1].v = P->ny[g], a[2].v = P->nz[g];
+            a[3].v = l->x[g], a[4].v = l->y[g], a[5].v = l->z[g];
+            a[6].v = v->x[g], a[7].v = v->y[g], a[8].v = v->z[g];
+            phong__spec_q_lanes(q.f, a[0].f, a[1].f, a[2].f, a[3].f, a[4].f, a[5].f, a[6].f, a[7].f,
+                                a[8].f, blinn, PHONG__W, P->live[g]);
+            t[g] = q.v;
         }
     } else if (blinn) {
         phong__v3g h;
@@ -6468,13 +6462,13 @@ PHONG__FN void phong__span_pack(phong__ctx *c, const phong__tri *tr, int y, int 
         if (depth && c->depth_write)
             phong__v_storem(depth + p0, z, m, n);
         c->pixels += phong__v_count(bits);
-        if (bits == PHONG__LANES) { /* the common case: whole vectors */
-            phong__vi at = (int32_t)p0 + lane;
+        if ((bits & (bits + 1u)) == 0u) {      /* the first lanes (the common case): the whole */
+            phong__vi at = (int32_t)p0 + lane; /* vector, the lanes past them overwritten next */
             phong__vf vy = phong__v_set(fy);
             memcpy(F->fx + F->n, &fx, sizeof fx);
             memcpy(F->fy + F->n, &vy, sizeof vy);
             memcpy(F->at + F->n, &at, sizeof at);
-            F->n += PHONG__W;
+            F->n += phong__v_count(bits);
         } else {
             for (i = 0; i < PHONG__W; i++)
                 if (bits >> i & 1u) {
@@ -6582,6 +6576,7 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__v_as_f
 #undef phong__v_count
 #undef phong__v3g
+#undef phong__lanes
 #undef phong__fgroup
 #undef phong__normalize
 #undef phong__powi
