@@ -5724,6 +5724,8 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
 #define phong__shade_group  PHONG__V(phong__shade_group)
 #define phong__rgba8_words  PHONG__V(phong__rgba8_words)
 #define phong__store_frags  PHONG__V(phong__store_frags)
+#define phong__fgspan       PHONG__V(phong__fgspan)
+#define phong__span_run     PHONG__V(phong__span_run)
 #define phong__span_vector  PHONG__V(phong__span_vector)
 #define phong__span_fg      PHONG__V(phong__span_fg)
 #define phong__span_flat    PHONG__V(phong__span_flat)
@@ -6352,73 +6354,112 @@ PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned l
  * colour (one per facet, or interpolated) stored where it passed; a span is
  * contiguous, so the stores are whole vectors. */
 
-/* One vector of n pixels (1 to W) from pixel p0 = row + x, fx their offsets
- * from the reference pixel. Returns the pixels written. */
-PHONG__VI long phong__span_vector(const phong__ctx *c, const phong__tri *tr, size_t p0,
-                                  phong__vf fx, float zr, float wr, const float *ar, int n,
-                                  int mode) {
-    phong_target *t = c->t;
+/* What a flat or Gouraud span reads, once per span into locals: a store
+ * through a buffer may alias anything, so fields read through the context and
+ * the triangle would be loaded again for every vector. */
+typedef struct phong__fgspan {
+    phong_target *t;
+    float *depth, *rgb; /* NULL: no depth test (write), no float colour */
+    unsigned char *rgba8;
+    int test, write, srgb;
+    int32_t flat8;     /* the flat colour as stored in rgba8 */
+    const float *flat; /* and in rgb */
+    phong__vf zr, dzdx, wr, dwdx, wlo, whi, ar[3], dadx[3];
+} phong__fgspan;
+
+/* One vector of n pixels (1 to W) from pixel p0, fx their offsets from the
+ * reference pixel. `common` (a constant): the target is rgba8 and depth,
+ * linear, tested and written, nothing else. Returns the pixels written. */
+PHONG__VI long phong__span_vector(const phong__fgspan *s, size_t p0, phong__vf fx, int n, int mode,
+                                  int common) {
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
-    phong__vf z = phong__v_min(phong__v_max(zr + tr->dzdx * fx, zero), one);
+    const int test = common || s->test, write = common || s->write;
+    const int srgb = !common && s->srgb;
+    unsigned char *const rgba8 = s->rgba8;
+    float *const rgb = common ? NULL : s->rgb;
+    phong__vf z = phong__v_min(phong__v_max(s->zr + s->dzdx * fx, zero), one);
     phong__vi m = PHONG__MASK(phong__v_rampi() < n);
     phong__vf r, g, b;
     unsigned bits;
     int i;
-    if (t->depth && c->depth_test)
-        m &= phong__v_lt(z, phong__v_loadn(t->depth + p0, n));
+    if (test)
+        m &= phong__v_lt(z, phong__v_loadn(s->depth + p0, n));
     bits = phong__v_bits(m);
     if (!bits)
         return 0;
-    if (t->depth && c->depth_write)
-        phong__v_storem(t->depth + p0, z, m, n);
+    if (write)
+        phong__v_storem(s->depth + p0, z, m, n);
     if (mode == PHONG__MODE_FLAT) {
-        int32_t word;
-        memcpy(&word, tr->flat8, 4);
-        if (t->rgba8)
-            phong__v_storem(t->rgba8 + 4 * p0, phong__v_as_f(phong__v_seti(word)), m, n);
-        for (i = 0; t->rgb && i < PHONG__W; i++)
+        if (common || rgba8)
+            phong__v_storem(rgba8 + 4 * p0, phong__v_as_f(phong__v_seti(s->flat8)), m, n);
+        for (i = 0; rgb && i < PHONG__W; i++)
             if (bits >> i & 1u)
-                memcpy(t->rgb + 3 * (p0 + (size_t)i), &tr->flat, sizeof(float) * 3);
-    } else {
-        phong__vf w = one / phong__v_min(phong__v_max(wr + tr->dwdx * fx, phong__v_set(tr->wmin)),
-                                         phong__v_set(tr->wmax));
-        r = phong__v_max((ar[0] + tr->dadx[0] * fx) * w, zero);
-        g = phong__v_max((ar[1] + tr->dadx[1] * fx) * w, zero);
-        b = phong__v_max((ar[2] + tr->dadx[2] * fx) * w, zero);
-        if (t->rgba8 && !t->srgb)
-            phong__v_storem(t->rgba8 + 4 * p0, phong__v_as_f(phong__rgba8_words(r, g, b)), m, n);
-        if (t->rgb || t->srgb) {
-            float cl[3][PHONG__W];
-            memcpy(cl[0], &r, sizeof cl[0]);
-            memcpy(cl[1], &g, sizeof cl[1]);
-            memcpy(cl[2], &b, sizeof cl[2]);
-            if (t->srgb)
-                phong__store_lanes(t, p0, NULL, cl[0], cl[1], cl[2], bits);
-            else
-                phong__store_rgb_lanes(t->rgb, p0, NULL, cl[0], cl[1], cl[2], bits);
-        }
+                memcpy(rgb + 3 * (p0 + (size_t)i), s->flat, sizeof(float) * 3);
+        return phong__v_count(bits);
+    }
+    {
+        phong__vf w = one / phong__v_min(phong__v_max(s->wr + s->dwdx * fx, s->wlo), s->whi);
+        r = phong__v_max((s->ar[0] + s->dadx[0] * fx) * w, zero);
+        g = phong__v_max((s->ar[1] + s->dadx[1] * fx) * w, zero);
+        b = phong__v_max((s->ar[2] + s->dadx[2] * fx) * w, zero);
+    }
+    if ((common || rgba8) && !srgb)
+        phong__v_storem(rgba8 + 4 * p0, phong__v_as_f(phong__rgba8_words(r, g, b)), m, n);
+    if (rgb || srgb) {
+        phong__lanes cl[3];
+        cl[0].v = r, cl[1].v = g, cl[2].v = b;
+        if (srgb)
+            phong__store_lanes(s->t, p0, NULL, cl[0].f, cl[1].f, cl[2].f, bits);
+        else
+            phong__store_rgb_lanes(rgb, p0, NULL, cl[0].f, cl[1].f, cl[2].f, bits);
     }
     return phong__v_count(bits);
 }
 
-/* A flat or Gouraud span [xa, xb) of row y. */
+/* The vectors of a span [xa, xb) from pixel row + xa on. */
+PHONG__VI long phong__span_run(const phong__fgspan *s, size_t row, int xa, int xb, phong__vf fx,
+                               int mode, int common) {
+    long written = 0;
+    int x;
+    for (x = xa; x < xb; x += PHONG__W, fx += (float)PHONG__W)
+        written += phong__span_vector(s, row + (size_t)x, fx, xb - x < PHONG__W ? xb - x : PHONG__W,
+                                      mode, common);
+    return written;
+}
+
+/* A flat or Gouraud span [xa, xb) of row y, the common target on a path of its own. */
 PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
                               int mode) {
     phong_target *t = c->t;
     const size_t row = (size_t)(y - c->row0) * (size_t)t->width;
     const float fy = (float)(y - tr->iy);
-    const float zr = tr->z0 + tr->dzdy * fy, wr = tr->w0 + tr->dwdy * fy;
-    phong__vf fx = (float)(xa - tr->ix) + phong__v_ramp(); /* whole numbers: exact steps */
-    float ar[3];
-    long written = 0;
-    int x, k;
-    for (k = 0; mode != PHONG__MODE_FLAT && k < 3; k++)
-        ar[k] = tr->a0[k] + tr->dady[k] * fy;
+    const phong__vf fx = (float)(xa - tr->ix) + phong__v_ramp(); /* whole numbers: exact steps */
+    phong__fgspan s;
+    int k;
+    s.t = t;
+    s.depth = t->depth;
+    s.rgb = t->rgb;
+    s.rgba8 = t->rgba8;
+    s.test = t->depth && c->depth_test;
+    s.write = t->depth && c->depth_write;
+    s.srgb = t->srgb;
+    memcpy(&s.flat8, tr->flat8, 4);
+    s.flat = &tr->flat.x;
+    s.zr = phong__v_set(tr->z0 + tr->dzdy * fy);
+    s.dzdx = phong__v_set(tr->dzdx);
+    s.wr = phong__v_set(tr->w0 + tr->dwdy * fy);
+    s.dwdx = phong__v_set(tr->dwdx);
+    s.wlo = phong__v_set(tr->wmin);
+    s.whi = phong__v_set(tr->wmax);
+    for (k = 0; k < 3; k++) {
+        s.ar[k] = phong__v_set(tr->a0[k] + tr->dady[k] * fy);
+        s.dadx[k] = phong__v_set(tr->dadx[k]);
+    }
     phong__prefetch_row(t, row + (size_t)t->width, y - c->row0 + 1, xa, xb);
-    for (x = xa; x < xb; x += PHONG__W, fx += (float)PHONG__W)
-        written += phong__span_vector(c, tr, row + (size_t)x, fx, zr, wr, ar,
-                                      xb - x < PHONG__W ? xb - x : PHONG__W, mode);
-    c->pixels += written;
+    if (s.test && s.write && s.rgba8 && !s.rgb && !s.srgb)
+        c->pixels += phong__span_run(&s, row, xa, xb, fx, mode, 1);
+    else
+        c->pixels += phong__span_run(&s, row, xa, xb, fx, mode, 0);
 }
 
 PHONG__FN void phong__span_flat(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
@@ -6590,6 +6631,8 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__rgba8_words
 #undef phong__store_frags
 #undef phong__span_vector
+#undef phong__span_run
+#undef phong__fgspan
 #undef phong__span_fg
 #undef phong__span_flat
 #undef phong__span_gouraud
