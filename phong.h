@@ -6238,23 +6238,20 @@ PHONG__VI void phong__specular(const phong__shader *sh, const phong__fgroup *P, 
     phong__pow_m(sh, sp, t, P->live);
 }
 
-/* The equation for a group of fragments: the viewer v and kd Cd k, the
- * ambient term, then each light's Ij f (kd Cd n.l + ks Cs sp) added to the
- * lanes it lights (n.l > 0, f != 0). */
+/* The equation for a group of fragments: the viewer v, the ambient term,
+ * then each light's Ij f (kd Cd n.l + ks Cs sp) added to the lanes it lights
+ * (n.l > 0, f != 0). */
 PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, unsigned feat) {
     const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
     const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
-    phong__v3g v, k;
+    phong__v3g v;
     int li, g;
     phong__normalize(P->nx, P->ny, P->nz, P->live);
     for (g = 0; g < PHONG__G; g++) {
         v.x[g] = local ? -P->px[g] : zero;
         v.y[g] = local ? -P->py[g] : zero;
         v.z[g] = local ? -P->pz[g] : one;
-        k.x[g] = vcolor ? P->dr[g] * sh->kd : phong__v_set(sh->surf.kd_cd.x);
-        k.y[g] = vcolor ? P->dg[g] * sh->kd : phong__v_set(sh->surf.kd_cd.y);
-        k.z[g] = vcolor ? P->db[g] * sh->kd : phong__v_set(sh->surf.kd_cd.z);
         P->r[g] = vcolor ? P->dr[g] * sh->ka_ia.x : phong__v_set(sh->ambient.x);
         P->g[g] = vcolor ? P->dg[g] * sh->ka_ia.y : phong__v_set(sh->ambient.y);
         P->b[g] = vcolor ? P->db[g] * sh->ka_ia.z : phong__v_set(sh->ambient.z);
@@ -6272,7 +6269,10 @@ PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, uns
             phong__specular(sh, P, feat, &l, &v, nl, sp);
         for (g = 0; g < PHONG__G; g++) {
             phong__vi lit = phong__v_gt(nl[g], zero) & phong__v_ne(f[g], zero);
-            phong__vf kr = k.x[g] * nl[g], kg = k.y[g] * nl[g], kb = k.z[g] * nl[g];
+            /* kd Cd n.l (+ ks Cs sp); kd Cd per fragment where the vertices carry Cd */
+            phong__vf kr = (vcolor ? P->dr[g] * sh->kd : phong__v_set(sh->surf.kd_cd.x)) * nl[g];
+            phong__vf kg = (vcolor ? P->dg[g] * sh->kd : phong__v_set(sh->surf.kd_cd.y)) * nl[g];
+            phong__vf kb = (vcolor ? P->db[g] * sh->kd : phong__v_set(sh->surf.kd_cd.z)) * nl[g];
             if (feat & PHONG__F_SPEC) {
                 kr = kr + sh->surf.ks_cs.x * sp[g];
                 kg = kg + sh->surf.ks_cs.y * sp[g];
