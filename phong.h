@@ -4176,11 +4176,13 @@ static inline void phong__count_fate(phong_stats *st, int fate, int imprecise) {
         st->non_finite++;
 }
 
-/* The pixels whose centres the polygon's bounding box holds, within the
- * scissor: [b[0], b[2]) x [b[1], b[3]); 0 when there are none. The span
- * ends of phong__raster never leave this box. */
-static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, int b[4]) {
-    int32_t x0 = o->v[0]->x, x1 = x0, y0 = o->v[0]->y, y1 = y0;
+/* The pixels whose centres the polygon's bounding box, grown by lo below and
+ * hi above (in 1/256 pixel), holds within the scissor: [b[0], b[2]) x
+ * [b[1], b[3]); 0 when there are none. The span ends of phong__raster never
+ * leave the box of lo = hi = 0. */
+static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, int64_t lo,
+                                  int64_t hi, int b[4]) {
+    int64_t x0 = o->v[0]->x, x1 = x0, y0 = o->v[0]->y, y1 = y0;
     int k;
     for (k = 1; k < o->n; k++) {
         x0 = o->v[k]->x < x0 ? o->v[k]->x : x0;
@@ -4188,10 +4190,10 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
         y0 = o->v[k]->y < y0 ? o->v[k]->y : y0;
         y1 = o->v[k]->y > y1 ? o->v[k]->y : y1;
     }
-    b[0] = phong__clampi(phong__first_row(x0), rs->x0, rs->x1);
-    b[1] = phong__clampi(phong__first_row(y0), rs->y0, rs->y1);
-    b[2] = phong__clampi(phong__first_row(x1), rs->x0, rs->x1);
-    b[3] = phong__clampi(phong__first_row(y1), rs->y0, rs->y1);
+    b[0] = phong__clampi(phong__first_row(x0 - lo), rs->x0, rs->x1);
+    b[1] = phong__clampi(phong__first_row(y0 - lo), rs->y0, rs->y1);
+    b[2] = phong__clampi(phong__first_row(x1 + hi), rs->x0, rs->x1);
+    b[3] = phong__clampi(phong__first_row(y1 + hi), rs->y0, rs->y1);
     return b[0] < b[2] && b[1] < b[3];
 }
 
@@ -4856,24 +4858,6 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
         phong__ms_settle(c, &vc, &tr);
 }
 
-/* phong__poly_box widened by the samples' reach: the pixels some sample of
- * which the polygon's bounding box can hold. */
-static inline int phong__poly_box_ms(const phong__poly *o, const phong_render *rs, int b[4]) {
-    int64_t x0 = o->v[0]->x, x1 = x0, y0 = o->v[0]->y, y1 = y0;
-    int k;
-    for (k = 1; k < o->n; k++) {
-        x0 = o->v[k]->x < x0 ? o->v[k]->x : x0;
-        x1 = o->v[k]->x > x1 ? o->v[k]->x : x1;
-        y0 = o->v[k]->y < y0 ? o->v[k]->y : y0;
-        y1 = o->v[k]->y > y1 ? o->v[k]->y : y1;
-    }
-    b[0] = phong__clampi(phong__first_row(x0 - PHONG__MS_REACH), rs->x0, rs->x1);
-    b[1] = phong__clampi(phong__first_row(y0 - PHONG__MS_REACH), rs->y0, rs->y1);
-    b[2] = phong__clampi(phong__first_row(x1 + PHONG__MS_REACH + 1), rs->x0, rs->x1);
-    b[3] = phong__clampi(phong__first_row(y1 + PHONG__MS_REACH + 1), rs->y0, rs->y1);
-    return b[0] < b[2] && b[1] < b[3];
-}
-
 /* ---- draw: tile raster -----------------------------------------------------------
  * Rasterizes set-up polygons inside one scissor rectangle (a tile, or the
  * whole draw). Planes are evaluated at each pixel centre, so a pixel's bits
@@ -5187,9 +5171,9 @@ PHONGDEF phong_error phong_job_vertices(phong_job *job, int part) {
 
 /* The pixels a set-up polygon can reach (a sample's reach further when multisampled). */
 static inline int phong__job_box(const phong_job *job, const phong__poly *o, int b[4]) {
-    if (job->p.t->samples > 1)
-        return phong__poly_box_ms(o, &job->p.rs, b);
-    return phong__poly_box(o, &job->p.rs, b);
+    if (job->p.t->samples > 1) /* the pixels some sample of which the box can hold */
+        return phong__poly_box(o, &job->p.rs, PHONG__MS_REACH, PHONG__MS_REACH + 1, b);
+    return phong__poly_box(o, &job->p.rs, 0, 0, b);
 }
 
 /* Appends triangle i to the bins of the tiles that box b touches. */
