@@ -2,7 +2,9 @@
  * span kernels (PHONG_NO_SIMD), linked beside the full library in test_isa,
  * so that the plain path can be held to the vector paths' bits. */
 #define PHONG_STATIC
+#ifndef PHONG_NO_SIMD /* a build may set it for every file */
 #define PHONG_NO_SIMD
+#endif
 #define PHONG_IMPLEMENTATION
 #include "phong.h"
 
