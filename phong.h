@@ -2804,8 +2804,7 @@ struct phong__ctx {
     int row0; /* pixel row y is buffer row y - row0 (0 but for a one-row scratch target) */
     long pixels;
     phong__shade_fn shade; /* the draw's Phong kernel */
-    phong__frags *frags;   /* fr, or a context's it shares */
-    phong__frags fr;
+    phong__frags *frags;   /* the caller's, shared by a scratch context */
 };
 
 #define PHONG__MODE_FLAT    0
@@ -4863,8 +4862,8 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
  * whole draw). Planes are evaluated at each pixel centre, so a pixel's bits
  * do not depend on the rectangle it was drawn in. */
 
-static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, int x0, int y0, int x1,
-                                   int y1) {
+static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__frags *frags, int x0,
+                                   int y0, int x1, int y1) {
     memset(c, 0, sizeof *c);
     c->t = p->t;
     c->sh = &p->sh;
@@ -4876,7 +4875,8 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, int x0, 
     c->depth_test = !(p->rs.flags & PHONG_NO_DEPTH_TEST);
     c->depth_write = !(p->rs.flags & PHONG_NO_DEPTH_WRITE);
     c->shade = p->shade;
-    c->frags = &c->fr;
+    c->frags = frags;
+    frags->n = frags->np = 0;
 }
 
 static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o) {
@@ -4916,6 +4916,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     phong_render rs;
     phong__prep p;
     phong__ctx ctx;
+    phong__frags frags; /* Phong fragments waiting to be shaded */
     phong__poly poly;
     phong_stats st;
     phong_error e;
@@ -4948,7 +4949,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     p.vx = (phong__vx *)mem;
     phong__prepare_shading(&p, mat, env, (phong__plight *)(void *)(p.vx + p.mesh->vertex_count));
     phong__vertex_stage(&p, 0, p.mesh->vertex_count);
-    phong__ctx_init(&ctx, &p, rs.x0, rs.y0, rs.x1, rs.y1);
+    phong__ctx_init(&ctx, &p, &frags, rs.x0, rs.y0, rs.x1, rs.y1);
     for (i = 0; i < p.mesh->triangle_count; i++) {
         int fate = phong__triangle_setup(&p, i, &poly);
         phong__count_fate(&st, fate, poly.imprecise);
@@ -5239,6 +5240,7 @@ PHONG__FN void phong__tile_scan(phong_job *job, phong__ctx *c, const phong__part
 
 PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
     phong__ctx ctx;
+    phong__frags frags;
     phong__poly poly;
     const phong_render *rs;
     int k, tx, ty;
@@ -5250,7 +5252,7 @@ PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
     rs = &job->p.rs;
     tx = tile % job->tiles_x * job->tile_w;
     ty = tile / job->tiles_x * job->tile_h;
-    phong__ctx_init(&ctx, &job->p, tx > rs->x0 ? tx : rs->x0, ty > rs->y0 ? ty : rs->y0,
+    phong__ctx_init(&ctx, &job->p, &frags, tx > rs->x0 ? tx : rs->x0, ty > rs->y0 ? ty : rs->y0,
                     tx + job->tile_w < rs->x1 ? tx + job->tile_w : rs->x1,
                     ty + job->tile_h < rs->y1 ? ty + job->tile_h : rs->y1);
     if (ctx.x0 >= ctx.x1 || ctx.y0 >= ctx.y1)
