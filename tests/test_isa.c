@@ -45,8 +45,8 @@ static long draw_with(const scene *s, const char *isa, int samples, phong_target
     return st.pixels;
 }
 
-/* The path isa against SSE2: every buffer bit for bit. */
-static void compare_path(const scene *s, const char *isa, int samples) {
+/* The path isa against SSE2: every buffer bit for bit; the number of lit pixels. */
+static int compare_path(const scene *s, const char *isa, int samples) {
     phong_target a, b;
     long pa = draw_with(s, "sse2", samples, &a), pb = draw_with(s, isa, samples, &b);
     int i, lit = 0;
@@ -61,9 +61,9 @@ static void compare_path(const scene *s, const char *isa, int samples) {
     assert_memory_equal(a.rgba8, b.rgba8, (size_t)4 * W * H);
     assert_memory_equal(a.depth, b.depth, sizeof(float) * W * H);
     assert_int_equal(pa, pb);
-    assert_true(lit > 500); /* a real image */
     phong_target_destroy(&a);
     phong_target_destroy(&b);
+    return lit;
 }
 
 static void scene_base(scene *s, const char *name, phong_mesh *mesh) {
@@ -160,8 +160,8 @@ static void test_isa_paths_agree(void **state) {
             continue;
         }
         for (k = 0; k < n; k++) {
-            compare_path(&sc[k], paths[p], 1);
-            compare_path(&sc[k], paths[p], 4);
+            assert_true(compare_path(&sc[k], paths[p], 1) > 500); /* a real image */
+            assert_true(compare_path(&sc[k], paths[p], 4) > 500);
         }
         runs++;
         print_message("path %s: the bits of sse2 in %d scenes, 1 and 4 samples\n", paths[p], n);
@@ -172,6 +172,87 @@ static void test_isa_paths_agree(void **state) {
     csphere.colors = NULL;
     phong_mesh_free(&csphere);
     phong_mesh_free(&sphere);
+}
+
+/* A small deterministic generator (the tests must not depend on rand()'s). */
+static unsigned rng_next(unsigned *s) {
+    *s = *s * 1664525u + 1013904223u;
+    return *s >> 8;
+}
+static float rng_unit(unsigned *s) { /* [0, 1) */
+    return (float)rng_next(s) / 16777216.0f;
+}
+static float rng_range(unsigned *s, float lo, float hi) {
+    return lo + (hi - lo) * rng_unit(s);
+}
+static phong_vec3 rng_v3(unsigned *s, float lo, float hi) {
+    return phong_v3(rng_range(s, lo, hi), rng_range(s, lo, hi), rng_range(s, lo, hi));
+}
+
+/* Random scenes of a few triangles, a third of them slivers (a vertex a hair
+ * off the line through the other two: steep depth planes, long thin spans),
+ * random lights of every kind, exponents, viewers, shading modes and sample
+ * counts: every path against SSE2, bit for bit. */
+static void test_isa_random_slivers(void **state) {
+    static const char *const paths[] = {"c", "avx2", "avx512"};
+    static const float exps[] = {1.0f, 7.3f, 40.0f, 300.0f};
+    enum { SCENES = 60, TRIS = 6 };
+    phong_vec3 pos[3 * TRIS], nrm[3 * TRIS];
+    unsigned idx[3 * TRIS], seed = 12345u;
+    phong_mesh mesh;
+    int k, i, p, drawn = 0;
+    (void)state;
+    for (k = 0; k < SCENES; k++) {
+        scene s;
+        int samples = rng_next(&seed) % 3 == 0 ? 4 : 1, lit = 0;
+        for (i = 0; i < TRIS; i++) {
+            phong_vec3 a = rng_v3(&seed, -1.2f, 1.2f), b = rng_v3(&seed, -1.2f, 1.2f);
+            phong_vec3 c = rng_v3(&seed, -1.2f, 1.2f);
+            if (rng_next(&seed) % 3 == 0) /* a sliver */
+                c = phong_add(phong_add(a, phong_scale(phong_sub(b, a), rng_unit(&seed))),
+                              rng_v3(&seed, -1e-4f, 1e-4f));
+            pos[3 * i] = a, pos[3 * i + 1] = b, pos[3 * i + 2] = c;
+        }
+        for (i = 0; i < 3 * TRIS; i++) {
+            nrm[i] = rng_v3(&seed, -1.0f, 1.0f); /* not unit: the kernels renormalise */
+            idx[i] = (unsigned)i;
+        }
+        memset(&mesh, 0, sizeof mesh);
+        mesh.positions = pos;
+        mesh.normals = nrm;
+        mesh.vertex_count = 3 * TRIS;
+        mesh.indices = idx;
+        mesh.triangle_count = TRIS;
+        scene_base(&s, "random", &mesh);
+        s.r.cull = PHONG_CULL_NONE;
+        s.r.shading = (phong_shading)(PHONG_SHADING_FLAT + (int)(rng_next(&seed) % 3));
+        s.r.view = phong_mat4_look_at(phong_scale(phong_normalize(rng_v3(&seed, -1, 1)), 3.0f),
+                                      phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+        s.mat.m = exps[rng_next(&seed) % 4];
+        s.env.viewer = rng_next(&seed) % 2 ? PHONG_VIEWER_LOCAL : PHONG_VIEWER_INFINITE;
+        s.env.specular = rng_next(&seed) % 3 ? PHONG_SPECULAR_REFLECT : PHONG_SPECULAR_BLINN;
+        s.env.two_sided = (int)(rng_next(&seed) % 2);
+        s.lights[1] = phong_light_spot(rng_v3(&seed, -3, 3), rng_v3(&seed, -1, 1),
+                                       exps[rng_next(&seed) % 4], phong_v3(1, 0.9f, 0.8f), 1.0f);
+        s.lights[1].beam |= rng_next(&seed) % 2 ? PHONG_BEAM_CONE : 0u;
+        s.lights[1].cone_angle = rng_range(&seed, 0.1f, 1.2f);
+        s.lights[2] = phong_light_attenuated_quadratic(rng_v3(&seed, -3, 3), 1.0f, 0.2f, 0.1f,
+                                                       phong_v3(0.8f, 0.9f, 1), 1.0f);
+        s.lights[3] =
+            phong_light_attenuated(rng_v3(&seed, -3, 3), 0.8f, phong_v3(0.5f, 0.5f, 0.5f), 1.0f);
+        s.env.light_count = 1 + (int)(rng_next(&seed) % 4);
+        for (p = 0; p < 3; p++) {
+            assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
+            if (p > 0 && strcmp(phong_isa(), paths[p]) != 0)
+                continue;
+            lit = compare_path(&s, paths[p], samples);
+        }
+        drawn += lit > 0;
+    }
+    assert_int_equal(unsetenv("PHONG_ISA"), 0);
+    print_message("%d of %d random scenes drew something, every path the bits of sse2\n", drawn,
+                  SCENES);
+    assert_true(drawn > SCENES / 2);
 }
 
 /* PHONG_ISA narrows the choice, never widens it; other values are ignored;
@@ -204,6 +285,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_isa_names),
         cmocka_unit_test(test_isa_paths_agree),
+        cmocka_unit_test(test_isa_random_slivers),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
