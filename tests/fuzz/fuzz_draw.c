@@ -25,7 +25,8 @@
  *     in [0, 1], counts every submitted triangle, and changes at most
  *     stats.pixels pixels;
  *   - the same draw, split into tiles (the scissor cut in pieces), gives the
- *     same bits; so does the draw repeated, and the draw as a staged job
+ *     same bits; so does the draw repeated, on each narrower instruction-set
+ *     path (PHONG_ISA=sse2, avx2), and the draw as a staged job
  *     (phong_job_*) with a random part count, tile size and tile order,
  *     counters included; a job on invalid input fails as phong_draw does; and (Phong shading) the
  * draw with the general kernel (PHONG_GENERIC) gives the same pixels (RGB compared as values, so -0
@@ -772,6 +773,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     CHECK(e == PHONG_OK);
     CHECK(target_equal(&again, &c.t));
     target_free(&again);
+
+    /* on every narrower instruction-set path: same bits */
+    {
+        static const char *const isas[] = {"sse2", "avx2"};
+        int q;
+        for (q = 0; q < 2; q++) {
+            setenv("PHONG_ISA", isas[q], 1);
+            target_copy(&again, &before);
+            e = phong_draw(&again, &c.mesh, &c.mat, &c.env, &c.rs, NULL);
+            CHECK(e == PHONG_OK);
+            CHECK(target_equal(&again, &c.t));
+            target_free(&again);
+        }
+        unsetenv("PHONG_ISA");
+    }
 
     /* split into tiles: same bits */
     draw_tiled(&c, &before, &again, cuts);
