@@ -896,8 +896,13 @@ PHONGDEF const char *phong_isa(void);
  * Every phong_job_vertices call must finish before any phong_job_triangles
  * call starts, and all of those before any phong_job_tile (a barrier between
  * the phases). Within a phase the calls take different parts or tiles and
- * may run on any thread in any order. The pixels are bit-identical to
- * phong_draw's for every tile size, part count, tile order and thread count.
+ * may run on any thread in any order. A call out of that order (a triangle
+ * part before every vertex part has run, a vertex part after a triangle
+ * part, a tile before every triangle part), and any call after
+ * phong_job_end on a job in the caller's memory, returns
+ * PHONG_ERROR_INVALID_ARGUMENT and does nothing. The pixels are
+ * bit-identical to phong_draw's for every tile size, part count, tile order
+ * and thread count.
  * Several jobs into one target compose: run tile i of each job in
  * submission order (tiles of different index are independent), and the
  * result is that of the draws one after another. Tiles cover the whole
@@ -933,7 +938,8 @@ PHONGDEF phong_error phong_job_begin(phong_job **job, phong_target *t, const pho
                                      const phong_render *r, const phong_job_desc *d);
 PHONGDEF int phong_job_tile_count(const phong_job *job);
 PHONGDEF int phong_job_part_count(const phong_job *job);
-/* PHONG_ERROR_INVALID_ARGUMENT for a NULL job or a part or tile out of range. */
+/* PHONG_ERROR_INVALID_ARGUMENT for a NULL job, a part or tile out of range,
+ * or a call out of phase order (above). */
 PHONGDEF phong_error phong_job_vertices(phong_job *job, int part);
 PHONGDEF phong_error phong_job_triangles(phong_job *job, int part);
 PHONGDEF phong_error phong_job_tile(phong_job *job, int tile);
@@ -4987,9 +4993,13 @@ typedef struct phong__part {
     phong__bin_block *blocks;
     int32_t used, capacity;
     int overflow;
+    int vertices_done, triangles_done; /* this part's phases have run */
 } phong__part;
 
+#define PHONG__JOB_LIVE 0x70686a62u /* from phong_job_begin until phong_job_end */
+
 struct phong_job {
+    unsigned live;
     phong__prep p;
     int empty; /* nothing to draw: no triangle or an empty scissor */
     int parts, tile_w, tile_h, tiles_x, tiles_y;
@@ -5146,8 +5156,22 @@ PHONGDEF phong_error phong_job_begin(phong_job **out, phong_target *t, const pho
         job->p.vx = (phong__vx *)(void *)(mem + L.vx);
         phong__prepare_shading(&job->p, mat, env, (phong__plight *)(void *)(mem + L.lights));
     }
+    job->live = PHONG__JOB_LIVE;
     *out = job;
     return PHONG_OK;
+}
+
+/* Whether a job is live and every part has run phase 1 (vertices) or 2
+ * (triangles) before; phase 0 asks only that no part has run triangles. */
+static inline int phong__job_ready(const phong_job *job, int phase) {
+    int k;
+    if (!job || job->live != PHONG__JOB_LIVE)
+        return 0;
+    for (k = 0; k < job->parts; k++)
+        if (phase == 0 ? job->part[k].triangles_done
+                       : !(phase == 1 ? job->part[k].vertices_done : job->part[k].triangles_done))
+            return 0;
+    return 1;
 }
 
 PHONGDEF int phong_job_tile_count(const phong_job *job) {
@@ -5160,8 +5184,9 @@ PHONGDEF int phong_job_part_count(const phong_job *job) {
 
 PHONGDEF phong_error phong_job_vertices(phong_job *job, int part) {
     int nv;
-    if (!job || part < 0 || part >= job->parts)
+    if (!phong__job_ready(job, 0) || part < 0 || part >= job->parts)
         return PHONG_ERROR_INVALID_ARGUMENT;
+    job->part[part].vertices_done = 1;
     if (job->empty)
         return PHONG_OK;
     nv = job->p.mesh->vertex_count;
@@ -5207,7 +5232,7 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
     phong__poly poly;
     phong__part P; /* a local copy, written back once: parts share cache lines */
     int i, b[4], tiles;
-    if (!job || part < 0 || part >= job->parts)
+    if (!phong__job_ready(job, 1) || part < 0 || part >= job->parts)
         return PHONG_ERROR_INVALID_ARGUMENT;
     P = job->part[part];
     tiles = job->tiles_x * job->tiles_y;
@@ -5222,6 +5247,7 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
         if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(job, &poly, b))
             phong__bin(job, &P, b, i);
     }
+    P.triangles_done = 1;
     job->part[part] = P;
     return PHONG_OK;
 }
@@ -5244,7 +5270,7 @@ PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
     phong__poly poly;
     const phong_render *rs;
     int k, tx, ty;
-    if (!job || tile < 0 || tile >= job->tiles_x * job->tiles_y)
+    if (!phong__job_ready(job, 2) || tile < 0 || tile >= job->tiles_x * job->tiles_y)
         return PHONG_ERROR_INVALID_ARGUMENT;
     job->pixels[tile] = 0;
     if (job->empty)
@@ -5280,8 +5306,9 @@ PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats) {
     phong_stats st;
     void *owned;
     int k, tiles;
-    if (!job)
+    if (!job || job->live != PHONG__JOB_LIVE)
         return;
+    job->live = 0; /* a job in the caller's memory answers nothing from now on */
     memset(&st, 0, sizeof st);
     st.triangles = job->p.mesh->triangle_count;
     for (k = 0; k < job->parts; k++) {

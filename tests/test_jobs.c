@@ -480,6 +480,68 @@ static void test_jobs_errors(void **state) {
     world_free(&w);
 }
 
+/* Phases out of order, in caller memory that starts all 0 and all 0x01: each
+ * early call is refused and changes no pixel (no endless walk of bins that
+ * were never built), the job then runs in order to phong_draw's pixels, and
+ * after phong_job_end every call is refused. */
+static void test_jobs_phase_order(void **state) {
+    static const unsigned char fills[] = {0x00, 0x01};
+    world w;
+    phong_target ref, t;
+    phong_job *job;
+    phong_job_desc d;
+    const scene *s;
+    unsigned char *before;
+    size_t n = (size_t)W * H * 4;
+    int f, k;
+    (void)state;
+    world_make(&w);
+    s = &w.sc[2];
+    target_fill(&ref);
+    assert_int_equal(phong_draw(&ref, s->mesh, &s->mat, &s->env, &s->r, NULL), PHONG_OK);
+    before = (unsigned char *)malloc(n);
+    assert_non_null(before);
+    for (f = 0; f < 2; f++) {
+        memset(&d, 0, sizeof d);
+        d.parts = 2;
+        d.tile_width = W / 2;
+        d.memory_bytes = phong_job_bytes(&ref, s->mesh, s->env.light_count, &d);
+        d.memory = malloc(d.memory_bytes);
+        assert_non_null(d.memory);
+        memset(d.memory, fills[f], d.memory_bytes);
+        target_fill(&t);
+        memcpy(before, t.rgba8, n);
+        assert_int_equal(phong_job_begin(&job, &t, s->mesh, &s->mat, &s->env, &s->r, &d), PHONG_OK);
+        assert_ptr_equal(job, d.memory); /* in the caller's memory */
+        assert_int_equal(phong_job_tile(job, 0), PHONG_ERROR_INVALID_ARGUMENT);
+        assert_int_equal(phong_job_triangles(job, 0), PHONG_ERROR_INVALID_ARGUMENT);
+        assert_int_equal(phong_job_vertices(job, 0), PHONG_OK);
+        assert_int_equal(phong_job_triangles(job, 0), PHONG_ERROR_INVALID_ARGUMENT); /* part 1 */
+        assert_int_equal(phong_job_vertices(job, 1), PHONG_OK);
+        assert_int_equal(phong_job_triangles(job, 1), PHONG_OK);
+        assert_int_equal(phong_job_tile(job, 0), PHONG_ERROR_INVALID_ARGUMENT); /* part 0 */
+        assert_int_equal(phong_job_vertices(job, 0), PHONG_ERROR_INVALID_ARGUMENT);
+        assert_int_equal(memcmp(before, t.rgba8, n), 0);
+        assert_int_equal(phong_job_triangles(job, 0), PHONG_OK);
+        for (k = 0; k < phong_job_tile_count(job); k++)
+            assert_int_equal(phong_job_tile(job, k), PHONG_OK);
+        phong_job_end(job, NULL);
+        {
+            split sp = {2, W / 2, 0, 1, 0};
+            assert_same_image(&ref, &t, "phases out of order first", sp);
+        }
+        assert_int_equal(phong_job_tile(job, 0), PHONG_ERROR_INVALID_ARGUMENT);
+        assert_int_equal(phong_job_triangles(job, 0), PHONG_ERROR_INVALID_ARGUMENT);
+        assert_int_equal(phong_job_vertices(job, 0), PHONG_ERROR_INVALID_ARGUMENT);
+        phong_job_end(job, NULL); /* a second end does nothing */
+        free(d.memory);
+        phong_target_destroy(&t);
+    }
+    free(before);
+    phong_target_destroy(&ref);
+    world_free(&w);
+}
+
 /* The tile grid: ceil(W / tw) x ceil(H / th), and sizes past the target mean one tile. */
 static void test_jobs_tile_grid(void **state) {
     world w;
@@ -547,6 +609,7 @@ int main(void) {
         cmocka_unit_test(test_jobs_match_draw),    cmocka_unit_test(test_jobs_compose),
         cmocka_unit_test(test_jobs_caller_memory), cmocka_unit_test(test_jobs_errors),
         cmocka_unit_test(test_jobs_tile_grid),     cmocka_unit_test(test_clear_rect),
+        cmocka_unit_test(test_jobs_phase_order),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
