@@ -964,7 +964,9 @@ PHONGDEF phong_error phong_write_pfm(const char *path, const phong_target *t);
 PHONGDEF phong_error phong_write_ppm_rgb8(const char *path, const unsigned char *rgb, int width,
                                           int height);
 /* Reads a P6 file with maxval 255 (comments allowed); *rgb is allocated
- * (w*h*3 bytes), free it with phong_free. */
+ * (w*h*3 bytes), free it with phong_free. PHONG_ERROR_IO when the file
+ * cannot be opened or read (a directory), PHONG_ERROR_FORMAT when it is not
+ * such a P6 file. */
 PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *width, int *height);
 #endif
 #endif /* PHONG_NO_RASTER */
@@ -5634,8 +5636,9 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
         return PHONG_ERROR_IO;
     if (fgetc(f) != 'P' || fgetc(f) != '6' || !phong__ppm_int(f, &w) || !phong__ppm_int(f, &h) ||
         !phong__ppm_int(f, &maxv) || maxv != 255) {
+        int io = ferror(f) != 0; /* a directory, say: it opens, but cannot be read */
         fclose(f);
-        return PHONG_ERROR_FORMAT;
+        return io ? PHONG_ERROR_IO : PHONG_ERROR_FORMAT;
     }
     if (w <= 0 || h <= 0 || w > PHONG_MAX_TARGET_SIZE || h > PHONG_MAX_TARGET_SIZE) {
         fclose(f);
@@ -5648,9 +5651,10 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
     if (fread(buf, 1, n, f) != n) {
+        int io = ferror(f) != 0;
         PHONG_FREE(buf);
         fclose(f);
-        return PHONG_ERROR_FORMAT;
+        return io ? PHONG_ERROR_IO : PHONG_ERROR_FORMAT;
     }
     fclose(f);
     *rgb = buf;

@@ -89,7 +89,9 @@ PHONG_OBJDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phon
 /* Reads a whole file of at most max_bytes into *text (malloc'd, free with
  * free; not NUL-terminated) and its size into *len. A file of exactly
  * max_bytes is read; a longer one (or an endless device) is
- * PHONG_ERROR_BAD_SIZE after reading max_bytes + 1 bytes, never more. On
+ * PHONG_ERROR_BAD_SIZE after reading max_bytes + 1 bytes, never more. A NUL
+ * byte is no text: PHONG_ERROR_FORMAT as soon as the block holding it is
+ * read (binary files and /dev/zero fail at once), msg naming its line. On
  * failure says why in msg (msg_size bytes). scene_file.h reads scenes with
  * it too. */
 PHONG_OBJDEF phong_error phong_obj_read_file(const char *path, size_t max_bytes, char **text,
@@ -631,6 +633,16 @@ PHONG_OBJDEF phong_error phong_obj_read_file(const char *path, size_t max_bytes,
             cap = ncap;
         }
         got = fread(buf + n, 1, cap - n, f);
+        if (got > 0 && memchr(buf + n, '\0', got)) { /* binary: refused at its first NUL */
+            const char *z = (const char *)memchr(buf + n, '\0', got), *c;
+            unsigned long line = 1;
+            for (c = buf; c < z; c++)
+                line += *c == '\n';
+            free(buf);
+            fclose(f);
+            snprintf(msg, msg_size, "line %lu: a NUL byte: not a text file", line);
+            return PHONG_ERROR_FORMAT;
+        }
         n += got;
     } while (got > 0 && n < limit);
     if (n > max_bytes || ferror(f)) {

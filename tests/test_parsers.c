@@ -879,11 +879,41 @@ static void test_read_file_limit_exact(void **state) {
     assert_int_equal(read_limited(path, 100000, &len), PHONG_ERROR_BAD_SIZE);
     remove(path);
     z = fopen("/dev/zero", "rb");
-    if (z) { /* endless: refused after max_bytes + 1 bytes */
+    if (z) { /* endless, and NUL bytes: refused at the first block */
         fclose(z);
-        assert_int_equal(read_limited("/dev/zero", 100000, &len), PHONG_ERROR_BAD_SIZE);
-        assert_int_equal(read_limited("/dev/zero", 0, &len), PHONG_ERROR_BAD_SIZE);
+        assert_int_equal(read_limited("/dev/zero", 100000, &len), PHONG_ERROR_FORMAT);
+        assert_int_equal(read_limited("/dev/zero", 0, &len), PHONG_ERROR_FORMAT);
+        assert_int_equal(read_limited("/dev/zero", (size_t)1 << 30, &len), PHONG_ERROR_FORMAT);
     }
+}
+
+/* A NUL byte is no text: the OBJ reader and the scene reader refuse it at
+ * once, naming its line, wherever it lies in the file. */
+static void test_read_file_nul_byte(void **state) {
+    static const char obj[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\0 3\n";
+    static const char scn[] = "size 8 8\ncube\n\0\n";
+    const char *po = "test_parsers_nul.obj", *ps = "test_parsers_nul.scene";
+    phong_mesh m;
+    phong_obj_error oe;
+    phong_scene s;
+    phong_scene_error se;
+    FILE *f;
+    (void)state;
+    f = fopen(po, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(obj, 1, sizeof obj - 1, f), sizeof obj - 1);
+    fclose(f);
+    assert_int_equal(phong_obj_load(po, &m, &oe), PHONG_ERROR_FORMAT);
+    assert_non_null(strstr(oe.message, "line 4"));
+    assert_non_null(strstr(oe.message, "NUL"));
+    f = fopen(ps, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(scn, 1, sizeof scn - 1, f), sizeof scn - 1);
+    fclose(f);
+    assert_int_not_equal(phong_scene_load(ps, &s, &se), PHONG_OK);
+    assert_non_null(strstr(se.message, "NUL"));
+    remove(po);
+    remove(ps);
 }
 
 /* A scene of exactly PHONG_SCENE_MAX_FILE bytes loads; one byte more does not. */
@@ -1137,6 +1167,7 @@ int main(void) {
         cmocka_unit_test(test_scene_load_files),
         cmocka_unit_test(test_scene_robust),
         cmocka_unit_test(test_read_file_limit_exact),
+        cmocka_unit_test(test_read_file_nul_byte),
         cmocka_unit_test(test_scene_file_of_max_size),
         cmocka_unit_test(test_long_numbers),
         cmocka_unit_test(test_errors_show_value_as_written),

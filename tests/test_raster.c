@@ -1316,6 +1316,10 @@ static void test_ppm_bad_directory(void **state) {
     assert_false(file_exists("test_raster_no_such_dir/sub/out.ppm.part"));
     assert_int_equal(phong_read_ppm(path, &got, &w, &h), PHONG_ERROR_IO);
     assert_null(got);
+    got = (unsigned char *)&t;
+    /* a directory opens but cannot be read: an I/O error, not a format one */
+    assert_int_equal(phong_read_ppm(".", &got, &w, &h), PHONG_ERROR_IO);
+    assert_null(got);
     phong_target_destroy(&t);
 }
 
