@@ -422,10 +422,12 @@
  *     half a pixel of the target's larger side where it crosses the guard
  *     square, or whose side of the eye (the sign of the plane's determinant,
  *     0 included) is within its rounding bound. The bound grows with
- *     |clip| / near distance: the ground plane above, 64 pixels wide, is
- *     counted from +-1e13 (exact to +-1e15, nothing drawn from +-1e17); a
- *     4096-pixel target reaches the half pixel about 64 times sooner. The
- *     vertex stage's own rounding is not in the bound.
+ *     |clip| / near distance: a ground plane y = -1 of +-S, the eye at the
+ *     origin, near 1, far 100, fovy 1 rad, 64 pixels wide, is counted from
+ *     S = 1e13, drawn exactly up to S = 3e15 and not at all from S = 1e16
+ *     (measured; tests/test_stability.c holds it); a 4096-pixel target
+ *     reaches the half pixel about 64 times sooner. The vertex stage's own
+ *     rounding is not in the bound.
  *   - Targets from 1x1 to PHONG_MAX_TARGET_SIZE square; 0, negative or larger
  *     sizes are PHONG_ERROR_BAD_SIZE; byte counts are computed in size_t.
  *   - Nothing is written outside the target or outside the scissor rectangle.

@@ -3685,6 +3685,55 @@ static void test_huge_ground_plane_counted(void **state) {
     assert_int_equal(failures, 0);
 }
 
+/* The manual's ground plane (EXTREME INPUT): y = -1, +-S, the eye at the
+ * origin looking down -z, near 1, far 100, fovy 1 rad, 64x64. Returns the
+ * pixels drawn and the triangles counted imprecise. */
+static long manual_ground_plane(phong_target *t, float S, long *imprecise) {
+    phong_vec3 pos[4], nrm[4];
+    unsigned idx[6] = {0, 2, 1, 0, 3, 2};
+    phong_mesh m;
+    scene sc;
+    phong_render r = render_default();
+    phong_stats st;
+    long drawn = 0;
+    int k;
+    scene_init(&sc);
+    pos[0] = phong_v3(-S, -1, -S), pos[1] = phong_v3(S, -1, -S);
+    pos[2] = phong_v3(S, -1, S), pos[3] = phong_v3(-S, -1, S);
+    for (k = 0; k < 4; k++)
+        nrm[k] = phong_v3(0, 1, 0);
+    mesh_set(&m, pos, nrm, 4, idx, 2);
+    r.shading = PHONG_SHADING_FLAT;
+    r.cull = PHONG_CULL_NONE;
+    r.view = phong_mat4_identity();
+    r.projection = phong_mat4_perspective(1.0f, 1.0f, 1.0f, 100.0f);
+    phong_target_clear(t, v3s(0.0f), 1.0f);
+    memset(&st, 0, sizeof st);
+    assert_int_equal(phong_draw(t, &m, &sc.mat, &sc.env, &r, &st), PHONG_OK);
+    for (k = 0; k < 64 * 64; k++)
+        drawn += t->depth[k] < 1.0f;
+    *imprecise = st.imprecise;
+    return drawn;
+}
+
+/* The magnitudes the manual states for that plane: exact up to 3e15 (the
+ * pixels of S = 1e12), counted from 1e13, nothing drawn from 1e16. */
+static void test_ground_plane_manual_magnitudes(void **state) {
+    phong_target t;
+    long ref, imp;
+    (void)state;
+    assert_int_equal(phong_target_create(&t, 64, 64, ALL_BUFS), PHONG_OK);
+    ref = manual_ground_plane(&t, 1e12f, &imp);
+    assert_true(ref > 1000);
+    assert_int_equal(imp, 0);
+    assert_int_equal(manual_ground_plane(&t, 1e13f, &imp), ref);
+    assert_true(imp > 0);
+    assert_int_equal(manual_ground_plane(&t, 3e15f, &imp), ref);
+    assert_int_equal(manual_ground_plane(&t, 1e16f, &imp), 0);
+    assert_true(imp > 0);
+    phong_target_destroy(&t);
+}
+
 int main(int argc, char **argv) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_spec_exponent_zero),
@@ -3746,6 +3795,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_write_concurrent_writers),
         cmocka_unit_test(test_invalid_arguments_defined),
         cmocka_unit_test(test_huge_ground_plane_counted),
+        cmocka_unit_test(test_ground_plane_manual_magnitudes),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);
