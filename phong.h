@@ -384,6 +384,12 @@
  *     ray gives cos a = 1.
  *   - Normals of any length are normalised first; a zero normal (including
  *     a Phong-interpolated one passing through zero) gives ambient only.
+ *   - Any model matrix, singular ones too (a flattening scale, a planar
+ *     shadow, a scale of 1e-39): normals go through the model-view's inverse
+ *     transpose, or where that does not exist in float through its cofactor
+ *     matrix (the same directions, signed by the determinant), so every
+ *     shading mode covers the same pixels; a normal the matrix flattens to
+ *     zero gives ambient only.
  *   - Colours, intensities and coefficients in [0, 1e6] (values above 1
  *     are fine and stay unclamped in float targets); outside is rejected,
  *     so no product in the equation can overflow. Denormal inputs are fine.
@@ -1225,17 +1231,10 @@ PHONGDEF phong_mat4 phong_mat4_transpose(phong_mat4 a) {
     return r;
 }
 
-PHONGDEF int phong_mat4_inverse(phong_mat4 a, phong_mat4 *out) {
-    /* Cofactor expansion in double, so near-singular float matrices keep their digits. */
-    double m[16], inv[16], det;
-    int i;
-    if (!out)
-        return 0;
-    for (i = 0; i < 16; i++) {
-        if (!phong__finite(a.m[i]))
-            return 0;
-        m[i] = a.m[i];
-    }
+/* The adjugate of m (the transposed cofactors, column-major as m) by
+ * cofactor expansion in double, so near-singular float matrices keep their
+ * digits; returns the determinant. */
+static double phong__adjugate4(const double *m, double *inv) {
     inv[0] = m[5] * m[10] * m[15] - m[5] * m[11] * m[14] - m[9] * m[6] * m[15] +
              m[9] * m[7] * m[14] + m[13] * m[6] * m[11] - m[13] * m[7] * m[10];
     inv[4] = -m[4] * m[10] * m[15] + m[4] * m[11] * m[14] + m[8] * m[6] * m[15] -
@@ -1268,7 +1267,20 @@ PHONGDEF int phong_mat4_inverse(phong_mat4 a, phong_mat4 *out) {
               m[8] * m[1] * m[7] + m[8] * m[3] * m[5];
     inv[15] = m[0] * m[5] * m[10] - m[0] * m[6] * m[9] - m[4] * m[1] * m[10] + m[4] * m[2] * m[9] +
               m[8] * m[1] * m[6] - m[8] * m[2] * m[5];
-    det = m[0] * inv[0] + m[1] * inv[4] + m[2] * inv[8] + m[3] * inv[12];
+    return m[0] * inv[0] + m[1] * inv[4] + m[2] * inv[8] + m[3] * inv[12];
+}
+
+PHONGDEF int phong_mat4_inverse(phong_mat4 a, phong_mat4 *out) {
+    double m[16], inv[16], det;
+    int i;
+    if (!out)
+        return 0;
+    for (i = 0; i < 16; i++) {
+        if (!phong__finite(a.m[i]))
+            return 0;
+        m[i] = a.m[i];
+    }
+    det = phong__adjugate4(m, inv);
     if (det == 0.0 || det - det != 0.0)
         return 0;
     det = 1.0 / det;
@@ -3915,10 +3927,38 @@ typedef struct phong__prep {
     phong__vx *vx;         /* the vertex stage's output, one per vertex of mesh */
 } phong__prep;
 
+/* The normal matrix of a model-view: its inverse transpose where that exists
+ * in float, else (a singular matrix: a flattening, a planar shadow; or one so
+ * near it that the inverse overflows) the cofactor matrix, the inverse
+ * transpose times the determinant, scaled to a largest entry of 1 and signed
+ * as the determinant (a mirror keeps its normals outward). The directions are
+ * the same where both exist; normals are renormalised after it, and a normal
+ * the matrix flattens to zero lights as a zero normal does. */
+static phong_mat4 phong__normal_matrix(phong_mat4 mv) {
+    phong_mat4 inv, nm;
+    double m[16], adj[16], det, big = 0.0;
+    int i;
+    if (phong_mat4_inverse(mv, &inv))
+        return phong_mat4_transpose(inv);
+    for (i = 0; i < 16; i++)
+        m[i] = phong__finite(mv.m[i]) ? mv.m[i] : 0.0; /* a non-finite one fails the vertex */
+    det = phong__adjugate4(m, adj);
+    for (i = 0; i < 16; i++)
+        big = fabs(adj[i]) > big ? fabs(adj[i]) : big;
+    if (!(big > 0.0) || big - big != 0.0) { /* rank 1 or 0: every normal flattened to 0 */
+        memset(&nm, 0, sizeof nm);
+        return nm;
+    }
+    big = (det < 0.0 ? -1.0 : 1.0) / big;
+    for (i = 0; i < 16; i++) /* transposed: the cofactors themselves */
+        nm.m[i] = (float)(adj[4 * (i % 4) + i / 4] * big);
+    return nm;
+}
+
 /* Matrices, shading mode, and the mesh to draw. On error nothing is left allocated. */
 PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
                                               const phong_mesh *mesh, const phong_render *rs) {
-    phong_mat4 model, proj, inv;
+    phong_mat4 model, proj;
     phong_error e;
     memset(p, 0, sizeof *p);
     p->t = t;
@@ -3935,12 +3975,7 @@ PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
     phong__mvp_double(&proj, &p->view, &model, p->mvp);
     p->mv_affine =
         p->mv.m[3] == 0.0f && p->mv.m[7] == 0.0f && p->mv.m[11] == 0.0f && p->mv.m[15] == 1.0f;
-    if (!phong_mat4_inverse(p->mv, &inv)) {
-        if (p->mode != PHONG__MODE_FLAT)
-            return PHONG_ERROR_INVALID_ARGUMENT; /* normals need an invertible model-view */
-        inv = phong_mat4_identity();
-    }
-    p->nm = phong_mat4_transpose(inv);
+    p->nm = phong__normal_matrix(p->mv);
     if (p->mode != PHONG__MODE_FLAT && !mesh->normals) {
         e = phong__mesh_normals(mesh, &p->tmp, PHONG_NORMALS_MEAN, 0.0f, 1);
         if (e != PHONG_OK)
@@ -4007,7 +4042,7 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
 }
 
 /* ---- draw: vertex stage ----------------------------------------------------------
- * Per vertex: clip and eye position, the eye-space normal (inverse transpose),
+ * Per vertex: clip and eye position, the eye-space normal (phong__normal_matrix),
  * Gouraud lighting, the outcode and, inside the view volume, the snapped
  * screen position. Vertices are independent, so any split into ranges gives
  * the same records. */

@@ -1929,6 +1929,58 @@ static void test_transform_overflow_skipped(void **state) {
     }
 }
 
+/* Singular and near-singular model matrices (a sphere flattened to a disc by
+ * a scale of (1, 0, 1), seen from above; one squashed by 1e-39 in x, seen
+ * from +x): flat, Gouraud and Phong shading draw, cover the same pixels, and
+ * a job begins and draws them as phong_draw does. */
+static void test_singular_model_matrix(void **state) {
+    phong_mesh sphere;
+    scene sc;
+    int k, s, i;
+    (void)state;
+    scene_init(&sc);
+    assert_int_equal(phong_mesh_sphere(&sphere, 24, 12), PHONG_OK);
+    for (k = 0; k < 2; k++) {
+        phong_render r = render_default();
+        phong_target t[3], jt;
+        phong_job *job;
+        long lit = 0;
+        r.model = phong_mat4_scale(k == 0 ? phong_v3(1, 0, 1) : phong_v3(1e-39f, 1, 1));
+        r.view = k == 0
+                     ? phong_mat4_look_at(phong_v3(0, 3, 0), phong_v3(0, 0, 0), phong_v3(0, 0, -1))
+                     : phong_mat4_look_at(phong_v3(3, 0, 0), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+        r.projection = phong_mat4_perspective(0.9f, 1.0f, 0.5f, 10.0f);
+        r.cull = PHONG_CULL_NONE;
+        for (s = 0; s < 3; s++) {
+            phong_stats st;
+            memset(&st, 0, sizeof st);
+            r.shading = (phong_shading)(PHONG_SHADING_FLAT + s);
+            tgt_make(&t[s], 48, 48, ALL_BUFS);
+            assert_int_equal(phong_draw(&t[s], &sphere, &sc.mat, &sc.env, &r, &st), PHONG_OK);
+            assert_true(rgb_all_finite(&t[s]));
+            assert_int_equal(st.non_finite, 0);
+        }
+        for (i = 0; i < 48 * 48; i++) {
+            int c = t[0].depth[i] < 1.0f;
+            lit += c;
+            assert_int_equal(t[1].depth[i] < 1.0f, c);
+            assert_int_equal(t[2].depth[i] < 1.0f, c);
+        }
+        assert_true(lit > 300); /* the disc is drawn */
+        tgt_make(&jt, 48, 48, ALL_BUFS);
+        assert_int_equal(phong_job_begin(&job, &jt, &sphere, &sc.mat, &sc.env, &r, NULL), PHONG_OK);
+        assert_int_equal(phong_job_vertices(job, 0), PHONG_OK);
+        assert_int_equal(phong_job_triangles(job, 0), PHONG_OK);
+        assert_int_equal(phong_job_tile(job, 0), PHONG_OK);
+        phong_job_end(job, NULL);
+        assert_memory_equal(jt.rgba8, t[2].rgba8, (size_t)4 * 48 * 48);
+        phong_target_destroy(&jt);
+        for (s = 0; s < 3; s++)
+            phong_target_destroy(&t[s]);
+    }
+    phong_mesh_free(&sphere);
+}
+
 /* NaN or Inf in a matrix, a light, the material or the environment: the
  * draw returns PHONG_ERROR_NON_FINITE and touches no pixel. */
 static void test_non_finite_state_rejected(void **state) {
@@ -3771,6 +3823,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_non_finite_vertex_skipped),
         cmocka_unit_test(test_vertex_color_out_of_range_skipped),
         cmocka_unit_test(test_transform_overflow_skipped),
+        cmocka_unit_test(test_singular_model_matrix),
         cmocka_unit_test(test_non_finite_state_rejected),
         cmocka_unit_test(test_no_nan_from_finite_input),
         cmocka_unit_test(test_same_bits_runs_and_tiles),
