@@ -957,8 +957,9 @@ PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats);
 #ifndef PHONG_NO_STDIO
 /* Writes P6 (8-bit RGB) from rgba8, or from rgb saturated if there is no
  * rgba8. A regular file (or a new one) is replaced atomically: the image
- * goes to a temporary "PATH.XXXXXXXX.part", created exclusively (it never
- * is an existing file) in the directory of the file it replaces, then
+ * goes to a temporary "PATH.XXXXXXXX.part" (the name cut to fit 255 bytes),
+ * created exclusively (it never is an existing file) in the directory of
+ * the file it replaces, then
  * renamed over it, so `path` holds the old file or the whole new image,
  * never a part, even with other writers at once. A symbolic link is
  * followed: its target is replaced and the link stays. A device or FIFO is
@@ -971,6 +972,9 @@ PHONGDEF phong_error phong_write_pfm(const char *path, const phong_target *t);
 /* Writes an 8-bit RGB array (w*h*3 bytes, top row first) as P6. */
 PHONGDEF phong_error phong_write_ppm_rgb8(const char *path, const unsigned char *rgb, int width,
                                           int height);
+/* Writes n bytes (an image encoded by the caller: a PNG, say) to path with
+ * the writers' guarantees above. */
+PHONGDEF phong_error phong_write_bytes(const char *path, const void *data, size_t n);
 /* Reads a P6 file with maxval 255 (comments allowed); *rgb is allocated
  * (w*h*3 bytes), free it with phong_free. PHONG_ERROR_IO when the file
  * cannot be opened or read (a directory), PHONG_ERROR_FORMAT when it is not
@@ -5371,12 +5375,17 @@ PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats) {
 #ifndef PHONG_NO_STDIO
 /* ---- image files ------------------------------------------------------------------ */
 
-/* "PATH.XXXXXXXX.part" for the writer's temporary file. The exclusive
+/* Bytes of a file name (without its directory) that file systems take: the
+ * POSIX NAME_MAX of Linux, the BSDs, macOS and Windows. */
+#define PHONG__NAME_MAX 255
+
+/* "PATH.XXXXXXXX.part" for the writer's temporary file, the name (after the
+ * last '/') cut where needed so that it fits PHONG__NAME_MAX. The exclusive
  * create makes it unique; the hex digits, mixed (FNV-1a) from salt, the
  * attempt, the clock and the address of a local (it differs between
  * threads), only make a collision and so a retry unlikely. NULL: no memory. */
 PHONG__FN char *phong__tmp_name(const char *path, unsigned attempt, unsigned salt) {
-    size_t plen = strlen(path), i;
+    size_t plen = strlen(path), base = 0, i;
     char *name = (char *)PHONG_MALLOC(plen + 15);
     uint32_t h = 2166136261u;
     const void *where = &h;
@@ -5392,6 +5401,10 @@ PHONG__FN char *phong__tmp_name(const char *path, unsigned attempt, unsigned sal
     memcpy(b + sizeof b - sizeof salt, &salt, sizeof salt);
     for (i = 0; i < sizeof b; i++)
         h = (h ^ b[i]) * 16777619u;
+    for (i = 0; i < plen; i++)
+        base = path[i] == '/' ? i + 1 : base;
+    if (plen - base > PHONG__NAME_MAX - 14) /* room for ".XXXXXXXX.part" */
+        plen = base + PHONG__NAME_MAX - 14;
     memcpy(name, path, plen);
     name[plen] = '.';
     for (i = 0; i < 8; i++)
@@ -5569,6 +5582,12 @@ PHONG__FN phong_error phong__write_file(const char *path, const char *header, si
     return ok ? PHONG_OK : PHONG_ERROR_IO;
 }
 #endif
+
+PHONGDEF phong_error phong_write_bytes(const char *path, const void *data, size_t n) {
+    if (!data && n)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    return phong__write_file(path, "", 0, (const unsigned char *)data, n);
+}
 
 PHONGDEF phong_error phong_write_ppm_rgb8(const char *path, const unsigned char *rgb, int width,
                                           int height) {

@@ -8,9 +8,12 @@
  *                     int height, int channels);
  *
  * pixels: width * height pixels of `channels` bytes (3: RGB, 4: RGBA whose
- * alpha is dropped), top row first. Writes to "path.tmp" and renames it, so
- * no partial file is left under path. Returns 0 on success, -1 on failure
- * (errno tells why). A header of static functions. */
+ * alpha is dropped), top row first. The file is made in memory and written
+ * by phong_write_bytes, with the guarantees of phong.h's PPM writer (an
+ * exclusive temporary, links followed, devices and FIFOs written in place,
+ * nothing else touched, nothing left on failure). Returns 0 on success, -1
+ * on failure (errno EINVAL, ENOMEM or EIO). Include phong.h first; a header
+ * of static functions. */
 #ifndef PHONG_EXAMPLE_PNG_WRITE_H
 #define PHONG_EXAMPLE_PNG_WRITE_H
 
@@ -18,6 +21,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "phong.h" /* phong_write_bytes */
 
 /* CRC-32, reflected polynomial 0xEDB88320, one table built per file. */
 typedef struct png__crc {
@@ -42,18 +47,28 @@ static unsigned long png__crc_update(const png__crc *c, unsigned long crc, const
     return crc;
 }
 
-/* Writes bytes into the current chunk: to the file, and into its CRC. */
+/* Writes bytes into the current chunk: to the file's memory (sized up
+ * front, exactly), and into its CRC. */
 typedef struct png__out {
-    FILE *f;
+    unsigned char *buf;
+    size_t n, cap;
     png__crc crc;
     unsigned long chunk_crc;
     unsigned long adler_a, adler_b; /* Adler-32 of the uncompressed data */
     int ok;
 } png__out;
 
-static void png__put(png__out *o, const unsigned char *p, size_t n) {
-    if (n && fwrite(p, 1, n, o->f) != n)
+static void png__raw(png__out *o, const unsigned char *p, size_t n) {
+    if (n > o->cap - o->n) {
         o->ok = 0;
+        return;
+    }
+    memcpy(o->buf + o->n, p, n);
+    o->n += n;
+}
+
+static void png__put(png__out *o, const unsigned char *p, size_t n) {
+    png__raw(o, p, n);
     o->chunk_crc = png__crc_update(&o->crc, o->chunk_crc, p, n);
 }
 
@@ -68,8 +83,7 @@ static void png__be32(unsigned char *b, unsigned long v) {
 static void png__chunk_begin(png__out *o, const char *type, unsigned long length) {
     unsigned char b[4];
     png__be32(b, length);
-    if (fwrite(b, 1, 4, o->f) != 4)
-        o->ok = 0;
+    png__raw(o, b, 4);
     o->chunk_crc = 0xFFFFFFFFul;
     png__put(o, (const unsigned char *)type, 4);
 }
@@ -77,8 +91,7 @@ static void png__chunk_begin(png__out *o, const char *type, unsigned long length
 static void png__chunk_end(png__out *o) {
     unsigned char b[4];
     png__be32(b, o->chunk_crc ^ 0xFFFFFFFFul);
-    if (fwrite(b, 1, 4, o->f) != 4)
-        o->ok = 0;
+    png__raw(o, b, 4);
 }
 
 /* Uncompressed data: into the stream and into the Adler-32 sums (mod 65521;
@@ -148,37 +161,31 @@ static int png_write_rgb(const char *path, const unsigned char *pixels, int widt
                          int channels) {
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
     unsigned char ihdr[13];
+    unsigned long raw;
     png__out o;
-    char *tmp;
     unsigned char *row;
-    size_t len = strlen(path);
+    phong_error e;
     /* Keeps the IDAT length (about 3 w h bytes) far below PNG's 2^31 limit. */
     if (!pixels || width < 1 || height < 1 || width > 16384 || height > 16384 ||
         (channels != 3 && channels != 4)) {
         errno = EINVAL;
         return -1;
     }
-    tmp = (char *)malloc(len + 5);
+    raw = (unsigned long)height * (1ul + 3ul * (unsigned long)width);
+    memset(&o, 0, sizeof o);
+    /* signature, IHDR, IDAT (zlib head, block heads, rows, Adler-32), IEND */
+    o.cap = 8u + 25u + 12u + 2u + 5u * ((raw + PNG__BLOCK - 1) / PNG__BLOCK) + raw + 4u + 12u;
+    o.buf = (unsigned char *)malloc(o.cap);
     row = (unsigned char *)malloc(1u + 3u * (size_t)width);
-    if (!tmp || !row) {
-        free(tmp);
+    if (!o.buf || !row) {
+        free(o.buf);
         free(row);
         errno = ENOMEM;
         return -1;
     }
-    memcpy(tmp, path, len);
-    memcpy(tmp + len, ".tmp", 5);
-    memset(&o, 0, sizeof o);
     o.ok = 1;
     png__crc_init(&o.crc);
-    o.f = fopen(tmp, "wb");
-    if (!o.f) {
-        free(tmp);
-        free(row);
-        return -1;
-    }
-    if (fwrite(sig, 1, 8, o.f) != 8)
-        o.ok = 0;
+    png__raw(&o, sig, 8);
     png__be32(ihdr, (unsigned long)width);
     png__be32(ihdr + 4, (unsigned long)height);
     ihdr[8] = 8;  /* bit depth */
@@ -193,16 +200,12 @@ static int png_write_rgb(const char *path, const unsigned char *pixels, int widt
     png__chunk_begin(&o, "IEND", 0);
     png__chunk_end(&o);
     free(row);
-    if (fclose(o.f) != 0)
-        o.ok = 0;
-    if (!o.ok || rename(tmp, path) != 0) {
-        int saved = errno;
-        remove(tmp);
-        free(tmp);
-        errno = saved ? saved : EIO;
+    e = o.ok && o.n == o.cap ? phong_write_bytes(path, o.buf, o.n) : PHONG_ERROR_IO;
+    free(o.buf);
+    if (e != PHONG_OK) {
+        errno = e == PHONG_ERROR_OUT_OF_MEMORY ? ENOMEM : e == PHONG_ERROR_IO ? EIO : EINVAL;
         return -1;
     }
-    free(tmp);
     return 0;
 }
 

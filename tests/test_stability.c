@@ -29,6 +29,8 @@
 #endif
 #include "test_util.h"
 
+#include "png_write.h"
+
 #include <float.h>
 #include <limits.h>
 
@@ -3546,6 +3548,113 @@ static void test_write_concurrent_writers(void **state) {
 #endif
 }
 
+/* File names up to 255 bytes (NAME_MAX) are written, new or replacing a file,
+ * by the PPM, PFM and byte writers: the temporary's name is cut to fit. */
+static void test_write_long_names(void **state) {
+#ifdef HAVE_FORK
+    char dir[32], name[300], p[600];
+    phong_target t;
+    int len;
+    (void)state;
+    wr_mkdir(dir);
+    assert_int_equal(phong_target_create(&t, 2, 2, PHONG_BUFFER_RGB), PHONG_OK);
+    phong_target_clear(&t, v3s(0.5f), 1.0f);
+    for (len = 238; len <= 255; len++) {
+        memset(name, 'n', (size_t)len);
+        name[len] = '\0';
+        snprintf(p, sizeof p, "%s/%s", dir, name);
+        assert_int_equal(phong_write_ppm_rgb8(p, wr_px, 2, 2), PHONG_OK);
+        assert_true(wr_is_image(p, wr_px));
+        assert_int_equal(phong_write_ppm_rgb8(p, wr_px, 2, 2), PHONG_OK); /* replacing it */
+        assert_int_equal(phong_write_pfm(p, &t), PHONG_OK);
+        assert_int_equal(phong_write_bytes(p, "x", 1), PHONG_OK);
+        assert_true(wr_has_text(p, "x"));
+        assert_int_equal(wr_count(dir), 1); /* no temporary left */
+        unlink(p);
+    }
+    phong_target_destroy(&t);
+    wr_rmdir(dir);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
+#ifdef HAVE_FORK
+/* The reader of a PNG through a FIFO: the signature and then the rest. */
+static int png_fifo_reader(void) {
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    unsigned char buf[256];
+    size_t n = 0;
+    int fd;
+    alarm(10);
+    fd = open(wr_fifo, O_RDONLY);
+    if (fd < 0)
+        return 0;
+    for (;;) {
+        ssize_t got = read(fd, buf + (n < 128 ? n : 128), 128);
+        if (got <= 0)
+            break;
+        n += (size_t)got;
+    }
+    close(fd);
+    return n > 8 && memcmp(buf, sig, 8) == 0;
+}
+
+static int png_fifo_case(void) {
+    struct stat st;
+    pid_t pid;
+    int status = 0, ok;
+    alarm(20);
+    pid = fork();
+    if (pid < 0)
+        return 0;
+    if (pid == 0)
+        _exit(png_fifo_reader() ? 0 : 1);
+    ok = png_write_rgb(wr_fifo, wr_px, 2, 2, 3) == 0;
+    ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
+    return ok && stat(wr_fifo, &st) == 0 && S_ISFIFO(st.st_mode);
+}
+#endif
+
+/* The example PNG writer goes through phong_write_bytes, so OUT.png has the
+ * PPM writer's guarantees: an existing OUT.png.tmp is left alone, a link
+ * planted there is not followed, a link as OUT stays a link (its target gets
+ * the image), a FIFO is written in place, a long name is written. */
+static void test_png_writer_guarantees(void **state) {
+#ifdef HAVE_FORK
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    char dir[32], a[512], b[512], v[512], name[300];
+    unsigned char buf[16];
+    struct stat st;
+    (void)state;
+    wr_mkdir(dir);
+    wr_put(wr_path(a, dir, "out.png.tmp"), "keep");
+    assert_int_equal(png_write_rgb(wr_path(b, dir, "out.png"), wr_px, 2, 2, 3), 0);
+    assert_true(wr_has_text(a, "keep"));
+    assert_true(wr_read(b, buf, sizeof buf) >= 8 && memcmp(buf, sig, 8) == 0);
+    wr_put(wr_path(v, dir, "victim"), "victim");
+    assert_int_equal(symlink("victim", wr_path(a, dir, "b.png.tmp")), 0);
+    assert_int_equal(png_write_rgb(wr_path(b, dir, "b.png"), wr_px, 2, 2, 3), 0);
+    assert_true(wr_has_text(v, "victim"));
+    assert_int_equal(symlink("real.png", wr_path(a, dir, "link.png")), 0);
+    assert_int_equal(png_write_rgb(a, wr_px, 2, 2, 3), 0);
+    assert_true(lstat(a, &st) == 0 && S_ISLNK(st.st_mode));
+    assert_true(wr_read(wr_path(b, dir, "real.png"), buf, sizeof buf) >= 8 &&
+                memcmp(buf, sig, 8) == 0);
+    memset(name, 'p', 251);
+    memcpy(name + 251, ".png", 5); /* 255 bytes */
+    assert_int_equal(png_write_rgb(wr_path(b, dir, name), wr_px, 2, 2, 3), 0);
+    assert_int_equal(wr_count(dir), 8); /* out.png(.tmp), victim, b.png(.tmp), link, real, name */
+    assert_int_equal(mkfifo(wr_path(wr_fifo, dir, "f.png"), 0600), 0);
+    assert_int_equal(run_isolated(png_fifo_case), 1);
+    wr_rmdir(dir);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
 /* ======================================================================================
  * Invalid arguments to the functions that cannot fail
  * ====================================================================================== */
@@ -3846,6 +3955,8 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_write_symlink_target),
         cmocka_unit_test(test_write_failure_leaves_nothing),
         cmocka_unit_test(test_write_concurrent_writers),
+        cmocka_unit_test(test_write_long_names),
+        cmocka_unit_test(test_png_writer_guarantees),
         cmocka_unit_test(test_invalid_arguments_defined),
         cmocka_unit_test(test_huge_ground_plane_counted),
         cmocka_unit_test(test_ground_plane_manual_magnitudes),
