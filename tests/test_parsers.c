@@ -750,11 +750,16 @@ static void test_scene_shipped(void **state) {
     load_shipped("meshes.scene", 2, 6);
 }
 
-static void write_file(const char *path, const char *text) {
+/* n bytes of data (NUL bytes too) as the file at path. */
+static void write_bytes(const char *path, const char *data, size_t n) {
     FILE *f = fopen(path, "wb");
     assert_non_null(f);
-    assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
+    assert_int_equal(fwrite(data, 1, n, f), n);
     assert_int_equal(fclose(f), 0);
+}
+
+static void write_file(const char *path, const char *text) {
+    write_bytes(path, text, strlen(text));
 }
 
 static void test_scene_load_files(void **state) {
@@ -897,19 +902,12 @@ static void test_read_file_nul_byte(void **state) {
     phong_obj_error oe;
     phong_scene s;
     phong_scene_error se;
-    FILE *f;
     (void)state;
-    f = fopen(po, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(obj, 1, sizeof obj - 1, f), sizeof obj - 1);
-    fclose(f);
+    write_bytes(po, obj, sizeof obj - 1);
     assert_int_equal(phong_obj_load(po, &m, &oe), PHONG_ERROR_FORMAT);
     assert_non_null(strstr(oe.message, "line 4"));
     assert_non_null(strstr(oe.message, "NUL"));
-    f = fopen(ps, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(scn, 1, sizeof scn - 1, f), sizeof scn - 1);
-    fclose(f);
+    write_bytes(ps, scn, sizeof scn - 1);
     assert_int_not_equal(phong_scene_load(ps, &s, &se), PHONG_OK);
     assert_non_null(strstr(se.message, "NUL"));
     remove(po);

@@ -3394,6 +3394,13 @@ static int fifo_reader(void) {
            memcmp(buf + sizeof wr_hdr - 1, wr_px, 12) == 0;
 }
 
+static int fifo_write_ppm(void) {
+    return phong_write_ppm_rgb8(wr_fifo, wr_px, 2, 2) == PHONG_OK;
+}
+
+/* The reader and the writer of a FIFO case (the PPM's, or the PNG's below). */
+static int (*fifo_read)(void) = fifo_reader, (*fifo_write)(void) = fifo_write_ppm;
+
 static int fifo_case(void) {
     struct stat st;
     pid_t pid;
@@ -3403,8 +3410,8 @@ static int fifo_case(void) {
     if (pid < 0)
         return 0;
     if (pid == 0)
-        _exit(fifo_reader() ? 0 : 1);
-    ok = phong_write_ppm_rgb8(wr_fifo, wr_px, 2, 2) == PHONG_OK;
+        _exit(fifo_read() ? 0 : 1);
+    ok = fifo_write();
     ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
     return ok && stat(wr_fifo, &st) == 0 && S_ISFIFO(st.st_mode);
 }
@@ -3601,19 +3608,8 @@ static int png_fifo_reader(void) {
     return n > 8 && memcmp(buf, sig, 8) == 0;
 }
 
-static int png_fifo_case(void) {
-    struct stat st;
-    pid_t pid;
-    int status = 0, ok;
-    alarm(20);
-    pid = fork();
-    if (pid < 0)
-        return 0;
-    if (pid == 0)
-        _exit(png_fifo_reader() ? 0 : 1);
-    ok = png_write_rgb(wr_fifo, wr_px, 2, 2, 3) == 0;
-    ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
-    return ok && stat(wr_fifo, &st) == 0 && S_ISFIFO(st.st_mode);
+static int png_fifo_write(void) {
+    return png_write_rgb(wr_fifo, wr_px, 2, 2, 3) == 0;
 }
 #endif
 
@@ -3647,7 +3643,11 @@ static void test_png_writer_guarantees(void **state) {
     assert_int_equal(png_write_rgb(wr_path(b, dir, name), wr_px, 2, 2, 3), 0);
     assert_int_equal(wr_count(dir), 8); /* out.png(.tmp), victim, b.png(.tmp), link, real, name */
     assert_int_equal(mkfifo(wr_path(wr_fifo, dir, "f.png"), 0600), 0);
-    assert_int_equal(run_isolated(png_fifo_case), 1);
+    fifo_read = png_fifo_reader;
+    fifo_write = png_fifo_write;
+    assert_int_equal(run_isolated(fifo_case), 1);
+    fifo_read = fifo_reader;
+    fifo_write = fifo_write_ppm;
     wr_rmdir(dir);
 #else
     (void)state;
