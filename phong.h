@@ -6435,9 +6435,9 @@ typedef struct phong__fgspan {
     float *depth, *rgb; /* NULL: no depth test (write), no float colour */
     unsigned char *rgba8;
     int test, write, srgb;
-    int32_t flat8;     /* the flat colour as stored in rgba8 */
-    const float *flat; /* and in rgb */
-    phong__vf zr, dzdx, wr, dwdx, wlo, whi, ar[3], dadx[3];
+    int32_t flat8;                                      /* the flat colour as stored in rgba8 */
+    const float *flat;                                  /* and in rgb */
+    float zr, dzdx, wr, dwdx, wlo, whi, ar[3], dadx[3]; /* the row's planes */
 } phong__fgspan;
 
 /* One vector of n pixels (1 to W) from pixel p0, fx their offsets from the
@@ -6471,7 +6471,8 @@ PHONG__VI long phong__span_vector(const phong__fgspan *s, size_t p0, phong__vf f
         return phong__v_count(bits);
     }
     {
-        phong__vf w = one / phong__v_min(phong__v_max(s->wr + s->dwdx * fx, s->wlo), s->whi);
+        phong__vf w = one / phong__v_min(phong__v_max(s->wr + s->dwdx * fx, phong__v_set(s->wlo)),
+                                         phong__v_set(s->whi));
         r = phong__v_max((s->ar[0] + s->dadx[0] * fx) * w, zero);
         g = phong__v_max((s->ar[1] + s->dadx[1] * fx) * w, zero);
         b = phong__v_max((s->ar[2] + s->dadx[2] * fx) * w, zero);
@@ -6518,15 +6519,15 @@ PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int xa
     s.srgb = t->srgb;
     memcpy(&s.flat8, tr->flat8, 4);
     s.flat = &tr->flat.x;
-    s.zr = phong__v_set(tr->z0 + tr->dzdy * fy);
-    s.dzdx = phong__v_set(tr->dzdx);
-    s.wr = phong__v_set(tr->w0 + tr->dwdy * fy);
-    s.dwdx = phong__v_set(tr->dwdx);
-    s.wlo = phong__v_set(tr->wmin);
-    s.whi = phong__v_set(tr->wmax);
+    s.zr = tr->z0 + tr->dzdy * fy;
+    s.dzdx = tr->dzdx;
+    s.wr = tr->w0 + tr->dwdy * fy;
+    s.dwdx = tr->dwdx;
+    s.wlo = tr->wmin;
+    s.whi = tr->wmax;
     for (k = 0; k < 3; k++) {
-        s.ar[k] = phong__v_set(tr->a0[k] + tr->dady[k] * fy);
-        s.dadx[k] = phong__v_set(tr->dadx[k]);
+        s.ar[k] = tr->a0[k] + tr->dady[k] * fy;
+        s.dadx[k] = tr->dadx[k];
     }
     phong__prefetch_row(t, row + (size_t)t->width, y - c->row0 + 1, xa, xb);
     if (s.test && s.write && s.rgba8 && !s.rgb && !s.srgb)
