@@ -6095,7 +6095,10 @@ PHONG__VI void phong__normalize(phong__vf *x, phong__vf *y, phong__vf *z, const 
     const phong__vf hi = phong__v_set(FLT_MAX);
     int g;
     for (g = 0; g < PHONG__G; g++) {
-        phong__vf d = x[g] * x[g] + y[g] * y[g] + z[g] * z[g];
+        phong__vf d;
+        if (!live[g]) /* padding of a triangle's last group: zeros, left so */
+            continue;
+        d = x[g] * x[g] + y[g] * y[g] + z[g] * z[g];
         phong__vi ok = phong__v_ge(d, lo) & phong__v_le(d, hi);
         phong__vf inv = phong__v_sel(ok, one / phong__v_sqrt(phong__v_sel(ok, d, one)), one);
         unsigned bad = live[g] & ~phong__v_bits(ok);
@@ -6231,6 +6234,10 @@ PHONG__VI void phong__incident_pos(const phong__plight *L, const phong__fgroup *
         phong__vf d2, d, inv;
         phong__vi ok;
         unsigned bad;
+        if (!P->live[g]) { /* padding: no light */
+            l->x[g] = l->y[g] = l->z[g] = f[g] = phong__v_set(0.0f);
+            continue;
+        }
         l->x[g] = L->pos.x - P->px[g];
         l->y[g] = L->pos.y - P->py[g];
         l->z[g] = L->pos.z - P->pz[g];
@@ -6611,6 +6618,12 @@ PHONG__VI void phong__vary(const phong__shader *sh, const phong__tri *tr, const 
 #define PHONG__VARYING(j) (((tr->a0[j] + tr->dady[j] * fy) + tr->dadx[j] * fx) * w)
     for (g = 0; g < PHONG__G; g++) {
         phong__vf fx, fy, w;
+        if (!P->live[g]) { /* padding of a triangle's last group */
+            P->px[g] = P->py[g] = P->pz[g] = zero;
+            P->nx[g] = P->ny[g] = P->nz[g] = zero;
+            P->dr[g] = P->dg[g] = P->db[g] = zero;
+            continue;
+        }
         memcpy(&fx, F->fx + k + g * PHONG__W, sizeof fx);
         memcpy(&fy, F->fy + k + g * PHONG__W, sizeof fy);
         w = one / phong__v_min(phong__v_max((tr->w0 + tr->dwdy * fy) + tr->dwdx * fx, wlo), whi);
@@ -6634,7 +6647,7 @@ PHONG__VI void phong__vary(const phong__shader *sh, const phong__tri *tr, const 
 PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, unsigned feat) {
     phong__frags *F = c->frags;
     int k, g, i;
-    for (i = n; i % (PHONG__W * PHONG__G); i++) { /* padding: the reference pixel */
+    for (i = n; i % PHONG__W; i++) { /* a last, partial vector: the reference pixel */
         F->fx[i] = 0.0f;
         F->fy[i] = 0.0f;
     }
