@@ -1044,6 +1044,16 @@ extern ssize_t readlink(const char *, char *, size_t);
 #define PHONG__FN static
 #endif
 
+/* A template: a function called with constant arguments that select its
+ * work (a shading mode, a feature mask), inlined when optimising so each
+ * call keeps only that work; never forced at -O0, where it would only cost
+ * compile time. */
+#if defined(__OPTIMIZE__) && (defined(__GNUC__) || defined(__clang__))
+#define PHONG__TEMPLATE static inline __attribute__((always_inline))
+#else
+#define PHONG__TEMPLATE static inline
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -2973,14 +2983,8 @@ PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t
     X(1, PHONG__F_ALL)
 #define PHONG__KERNEL_COUNT 2
 
-/* The kernel passes. A pass's functions are always inlined into its kernels
- * when optimising (that is what specialises them), never at -O0, where it
- * would only cost compile time. */
-#if defined(__OPTIMIZE__) && (defined(__GNUC__) || defined(__clang__))
-#define PHONG__VI static inline __attribute__((always_inline))
-#else
-#define PHONG__VI static inline
-#endif
+/* The kernel passes' functions are templates of their kernels. */
+#define PHONG__VI         PHONG__TEMPLATE
 #define PHONG__CAT2(a, b) a##b
 #define PHONG__CAT(a, b)  PHONG__CAT2(a, b)
 #define PHONG__V(name)    PHONG__CAT(name, PHONG__SUFFIX)
@@ -4053,7 +4057,8 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
 
 /* The stage for one shading mode; called with a constant mode, so each copy
  * keeps only that mode's work (no normals for flat, no lighting but Gouraud's). */
-static inline void phong__vertex_range(const phong__prep *pp, int first, int last, const int mode) {
+PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int last,
+                                         const int mode) {
     const phong_mesh *me = pp->mesh;
     phong__vx *vx = pp->vx;
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
