@@ -6670,6 +6670,8 @@ PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, un
                                    P.b[g]);
     }
     F->n -= n;
+    if (!F->n) /* the end of a triangle: nothing kept */
+        return;
     memmove(F->fx, F->fx + n, sizeof(float) * (size_t)F->n);
     memmove(F->fy, F->fy + n, sizeof(float) * (size_t)F->n);
     memmove(F->at, F->at + n, sizeof(int32_t) * (size_t)F->n);
