@@ -5944,7 +5944,12 @@ PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
     return (phong__vf)v;
 }
 PHONG__VI int phong__v_count(unsigned bits) {
+#if PHONG__W == 4 /* x86-64's baseline has no popcnt: GCC would call libgcc */
+    static const unsigned char n[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    return n[bits & 15u];
+#else
     return __builtin_popcount(bits);
+#endif
 }
 #endif
 
