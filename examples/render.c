@@ -1,6 +1,10 @@
 /* render - draws a scene file (see scene_file.h for the format) into an image.
  *
- *   render [--band I/N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png
+ *   render [--band I/N] [--threads N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png
+ *
+ * --threads N draws each object as a staged job (phong_job_*) on N threads
+ * (default: the processors online; 1 is one plain phong_draw per object):
+ * the same bits whatever N.
  *
  * --band I/N draws only rows floor(I*H/N) to floor((I+1)*H/N) - 1 of the H
  * rows and writes them as a W x (band height) image: the N bands, stacked
@@ -15,7 +19,8 @@
  * Exit status: 0 on success; 1 when the scene cannot be read or drawn (the
  * message is "file:line: what was expected" on stderr, and no output file is
  * written); 2 for a usage error (no file is written either). */
-#include "phong.h" /* the implementation is compiled once, in phong_impl.c */
+#define _POSIX_C_SOURCE 200112L /* sysconf, pthread barriers */
+#include "phong.h"              /* the implementation is compiled once, in phong_impl.c */
 #define PHONG_OBJ_IMPLEMENTATION
 #include "obj.h"
 #define PHONG_SCENE_IMPLEMENTATION
@@ -24,11 +29,13 @@
 #include "cli.h"
 #include "png_write.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 static const cli render_cli = {
-    "render", "usage: render [--band I/N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png\n",
+    "render", "usage: render [--band I/N] [--threads N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png\n",
     "Renders a scene described in a text file (the format is in examples/scene_file.h;\n"
     "examples/scenes/ has three) and writes the image to OUT. The extension of OUT\n"
     "chooses the format: .ppm 8-bit binary PPM, .pfm float PFM (linear RGB, not\n"
@@ -40,7 +47,86 @@ static const cli render_cli = {
     "               floor(I*H/N) to floor((I+1)*H/N) - 1, written as an image of\n"
     "               that many rows; the N bands stacked top to bottom are the\n"
     "               whole image bit for bit\n"
+    "  --threads N  draw on N threads, 1 to 64 (default: the processors\n"
+    "               online); the image is the same bits whatever N\n"
     "  -h, --help   print this help and exit\n"};
+
+/* One object drawn as a job by a thread team: each thread runs part `id` of
+ * the vertex stage and of triangle setup, then tiles id, id + N, ... The
+ * barriers are the job's phase boundaries. */
+typedef struct job_team {
+    phong_job *job;
+    int threads;
+    pthread_barrier_t phase;
+    phong_error err[64];
+} job_team;
+
+typedef struct job_member {
+    job_team *team;
+    int id;
+} job_member;
+
+static void *job_member_run(void *arg) {
+    job_member *m = (job_member *)arg;
+    job_team *T = m->team;
+    phong_error e = phong_job_vertices(T->job, m->id);
+    int k;
+    pthread_barrier_wait(&T->phase);
+    if (e == PHONG_OK)
+        e = phong_job_triangles(T->job, m->id);
+    pthread_barrier_wait(&T->phase);
+    for (k = m->id; e == PHONG_OK && k < phong_job_tile_count(T->job); k += T->threads)
+        e = phong_job_tile(T->job, k);
+    T->err[m->id] = e;
+    return NULL;
+}
+
+/* phong_draw's work for one object on `threads` threads, in rows of tiles. */
+static phong_error draw_threaded(phong_target *t, const phong_scene_object *o,
+                                 const phong_lighting *env, const phong_render *rs, int threads,
+                                 phong_stats *stats) {
+    pthread_t th[64];
+    job_member m[64];
+    job_team T;
+    phong_job_desc d;
+    phong_error e;
+    int k, tile_rows = (rs->y1 - rs->y0 + 4 * threads - 1) / (4 * threads);
+    memset(&d, 0, sizeof d);
+    d.parts = threads;
+    d.tile_height = tile_rows > 0 ? tile_rows : 1; /* four bands of rows a thread */
+    e = phong_job_begin(&T.job, t, &o->mesh, &o->material, env, rs, &d);
+    if (e != PHONG_OK)
+        return e;
+    T.threads = threads;
+    if (pthread_barrier_init(&T.phase, NULL, (unsigned)threads) != 0) {
+        phong_job_end(T.job, NULL);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    for (k = 0; k < threads; k++) {
+        m[k].team = &T;
+        m[k].id = k;
+        T.err[k] = PHONG_OK;
+        if (k > 0 && pthread_create(&th[k], NULL, job_member_run, &m[k]) != 0) {
+            fprintf(stderr, "render: cannot start a thread\n");
+            exit(1); /* the others wait at a barrier for it */
+        }
+    }
+    job_member_run(&m[0]);
+    for (k = 1; k < threads; k++)
+        pthread_join(th[k], NULL);
+    pthread_barrier_destroy(&T.phase);
+    phong_job_end(T.job, stats);
+    for (k = 0; k < threads; k++)
+        if (T.err[k] != PHONG_OK)
+            return T.err[k];
+    return PHONG_OK;
+}
+
+/* The processors online, 1 to 64. */
+static int online_processors(void) {
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : n > 64 ? 64 : (int)n;
+}
 
 /* --band I/N: two whole decimal numbers, 0 <= I < N (N against the height
  * once the scene is read). */
@@ -115,7 +201,7 @@ int main(int argc, char **argv) {
     phong_target target, band_target;
     phong_stats stats;
     phong_error r;
-    int i, nfiles = 0, format, band_i = 0, band_n = 1, y0, y1;
+    int i, nfiles = 0, format, band_i = 0, band_n = 1, y0, y1, threads = online_processors();
     const char *files[2] = {NULL, NULL}, *band = NULL;
 
     for (i = 1; i < argc; i++) {
@@ -123,6 +209,9 @@ int main(int argc, char **argv) {
             cli_help(&render_cli);
         else if (strcmp(argv[i], "--band") == 0)
             parse_band(band = cli_value(&render_cli, argc, argv, &i), &band_i, &band_n);
+        else if (strcmp(argv[i], "--threads") == 0)
+            threads =
+                cli_int(&render_cli, "--threads", cli_value(&render_cli, argc, argv, &i), 1, 64);
         else if (argv[i][0] == '-' && argv[i][1] != '\0')
             cli_unknown(&render_cli, argv[i]);
         else if (nfiles == 2 || argv[i][0] == '\0')
@@ -175,7 +264,8 @@ int main(int argc, char **argv) {
         rs.y0 = y0;
         rs.x1 = scene.width;
         rs.y1 = y1;
-        r = phong_draw(&target, &o->mesh, &o->material, &scene.lighting, &rs, &stats);
+        r = threads > 1 ? draw_threaded(&target, o, &scene.lighting, &rs, threads, &stats)
+                        : phong_draw(&target, &o->mesh, &o->material, &scene.lighting, &rs, &stats);
         if (r != PHONG_OK) {
             fprintf(stderr, "%s:%d: cannot draw this object: %s\n", files[0], o->line,
                     phong_error_string(r));

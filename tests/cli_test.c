@@ -72,6 +72,24 @@ static int file_exists(const char *path) {
     return stat(path, &st) == 0;
 }
 
+/* The whole file at path, malloc'd, its size in *n; fails the test when unreadable. */
+static unsigned char *read_all(const char *path, size_t *n) {
+    FILE *f = fopen(path, "rb");
+    unsigned char *buf;
+    long size;
+    assert_non_null(f);
+    assert_int_equal(fseek(f, 0, SEEK_END), 0);
+    size = ftell(f);
+    assert_true(size > 0);
+    rewind(f);
+    buf = (unsigned char *)malloc((size_t)size);
+    assert_non_null(buf);
+    assert_int_equal(fread(buf, 1, (size_t)size, f), (size_t)size);
+    fclose(f);
+    *n = (size_t)size;
+    return buf;
+}
+
 /* ---- --help, unknown options, bad values --------------------------------------- */
 
 typedef struct program {
@@ -80,7 +98,7 @@ typedef struct program {
 } program;
 
 static const program programs[4] = {
-    {"render", {"--band", "--help", NULL}},
+    {"render", {"--band", "--threads", "--help", NULL}},
     {"demo", {"--out", "--format", "--help", NULL}},
     {"bench",
      {"--seg", "--w", "--h", "--mode", "--frames", "--warmup", "--spot", "--point", "--threads",
@@ -213,20 +231,11 @@ static unsigned long crc_bitwise(const unsigned char *p, size_t n) {
 /* Reads a PNG of 8-bit RGB, filter 0 rows, stored deflate blocks, into a
  * malloc'd w*h*3 array; fails the test on anything else. */
 static unsigned char *png_read_stored(const char *path, int *w, int *h) {
-    FILE *f = fopen(path, "rb");
     unsigned char *file, *z = NULL, *raw, *rgb;
-    long size;
-    size_t pos = 8, zn = 0, zpos, rn = 0, rcap;
+    size_t size, pos = 8, zn = 0, zpos, rn = 0, rcap;
     unsigned long a = 1, b = 0, len;
     int y, last = 0;
-    assert_non_null(f);
-    assert_int_equal(fseek(f, 0, SEEK_END), 0);
-    size = ftell(f);
-    rewind(f);
-    file = (unsigned char *)malloc((size_t)size);
-    assert_non_null(file);
-    assert_int_equal(fread(file, 1, (size_t)size, f), (size_t)size);
-    fclose(f);
+    file = read_all(path, &size);
     assert_memory_equal(file, "\x89PNG\r\n\x1a\n", 8);
     *w = *h = 0;
     while (pos + 12 <= (size_t)size) {
@@ -516,6 +525,52 @@ static void test_render_bands_stack(void **state) {
 }
 
 /* A bad I/N is a usage error naming the value: exit 2, no file. */
+/* --threads N draws the same bits as one thread, whole and in bands, one
+ * sample and four; a count outside 1..64 is a usage error. */
+static void test_render_threads(void **state) {
+    static const char *const scenes[] = {SCENE, PHONG_SOURCE_DIR "/examples/scenes/meshes.scene"};
+    static const char *const counts[] = {"2", "3", "7", "64"};
+    static const char *const bad[] = {"0", "65", "-1", "x", ""};
+    int s, k;
+    (void)state;
+    for (s = 0; s < 2; s++) {
+        const char *one[] = {"--threads", "1", scenes[s], "cli_threads_1.pfm", NULL};
+        unsigned char *a, *b;
+        size_t na, nb;
+        assert_int_equal(run("render", one), 0);
+        a = read_all("cli_threads_1.pfm", &na);
+        for (k = 0; k < 4; k++) {
+            const char *many[] = {"--threads", counts[k], scenes[s], "cli_threads_n.pfm", NULL};
+            remove("cli_threads_n.pfm");
+            assert_int_equal(run("render", many), 0);
+            b = read_all("cli_threads_n.pfm", &nb);
+            assert_int_equal(na, nb);
+            assert_memory_equal(a, b, na);
+            free(b);
+        }
+        free(a);
+    }
+    {
+        const char *one[] = {"--threads", "1", "--band", "1/3", SCENE, "cli_threads_1.ppm", NULL};
+        const char *many[] = {"--band", "1/3", "--threads", "5", SCENE, "cli_threads_n.ppm", NULL};
+        unsigned char *a, *b;
+        size_t na, nb;
+        assert_int_equal(run("render", one), 0);
+        assert_int_equal(run("render", many), 0);
+        a = read_all("cli_threads_1.ppm", &na);
+        b = read_all("cli_threads_n.ppm", &nb);
+        assert_int_equal(na, nb);
+        assert_memory_equal(a, b, na);
+        free(a);
+        free(b);
+    }
+    for (k = 0; k < 5; k++) {
+        const char *args[] = {"--threads", bad[k], SCENE, "cli_threads_bad.ppm", NULL};
+        assert_int_equal(run("render", args), 2);
+        assert_false(file_exists("cli_threads_bad.ppm"));
+    }
+}
+
 static void test_render_band_errors(void **state) {
     static const char *const bad[] = {"3/3", "0/0", "-1/2", "a/b",  "1/2x",          "1/",
                                       "/2",  "",    " 1/2", "1/+2", "1/99999999999", "1/401"};
@@ -624,6 +679,7 @@ int main(void) {
         cmocka_unit_test(test_demo_labels),
         cmocka_unit_test(test_error_image_scale),
         cmocka_unit_test(test_render_bands_stack),
+        cmocka_unit_test(test_render_threads),
         cmocka_unit_test(test_render_band_errors),
         cmocka_unit_test(test_render_samples),
     };
