@@ -4343,44 +4343,12 @@ static inline int64_t phong__ms_edge_x(const phong__ms_edge *me, int k) {
     return me->e.q + me->c[k] + (me->e.r + me->r[k] > 0);
 }
 
-#if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__))
-#define PHONG__MS_VEC 1 /* four samples at a time in vector extensions */
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
-typedef float phong__ms_f4 __attribute__((vector_size(16)));
-typedef int32_t phong__ms_i4 __attribute__((vector_size(16)));
-
-/* The lanes of a mask as bits 0-3. */
-static inline unsigned phong__ms_bits(phong__ms_i4 m) {
-#if defined(__SSE__)
-    return (unsigned)_mm_movemask_ps((__m128)m);
-#else
-    return (unsigned)((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
-#endif
-}
-
-
-/* a < b ? a : b and a > b ? a : b, lane by lane (SSE's min and max are
- * exactly these, NaN and signed zeros included). */
-static inline phong__ms_f4 phong__ms_min4(phong__ms_f4 a, phong__ms_f4 b) {
-#if defined(__SSE__)
-    return (phong__ms_f4)_mm_min_ps((__m128)a, (__m128)b);
-#else
-    const phong__ms_i4 lt = a < b;
-    return (phong__ms_f4)(((phong__ms_i4)a & lt) | ((phong__ms_i4)b & ~lt));
-#endif
-}
-
-static inline phong__ms_f4 phong__ms_max4(phong__ms_f4 a, phong__ms_f4 b) {
-#if defined(__SSE__)
-    return (phong__ms_f4)_mm_max_ps((__m128)a, (__m128)b);
-#else
-    const phong__ms_i4 gt = a > b;
-    return (phong__ms_f4)(((phong__ms_i4)a & gt) | ((phong__ms_i4)b & ~gt));
-#endif
-}
-
+#ifdef PHONG__SSE2
+/* Four samples at a time, on the vector layer's SSE2 instance (the build's
+ * own); elsewhere the samples go one by one. */
+#define PHONG__MS_VEC 1
+typedef phong__vf_sse2 phong__ms_f4;
+typedef phong__vi_sse2 phong__ms_i4;
 #endif
 
 /* What the depth test of one row's samples reads: per sample its depth at
@@ -4419,7 +4387,7 @@ static inline unsigned phong__ms_test(const phong__ms_row *R, const float *d, in
         memcpy(&ox, R->ox + k, 16);
         if (dstep)
             memcpy(&dv, d + k, 16);
-        zz = phong__ms_max4(phong__ms_min4(zr + R->dzdx * (fx + ox), one), zero);
+        zz = phong__v_max_sse2(phong__v_min_sse2(zr + R->dzdx * (fx + ox), one), zero);
         pass = tw || R->test ? (phong__ms_i4)(zz < dv) : all;
         if (!allcov) {
             memcpy(&xa, R->xa + k, 16);
@@ -4429,21 +4397,10 @@ static inline unsigned phong__ms_test(const phong__ms_row *R, const float *d, in
         o = tw || R->write ? (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass))
                            : dv;
         memcpy(out + k, &o, 16);
-        mn = phong__ms_min4(o, mn);
-        mk |= phong__ms_bits(pass) << k;
+        mn = phong__v_min_sse2(o, mn);
+        mk |= phong__v_bits_sse2(pass) << k;
     }
-#if defined(__SSE__)
-    {
-        __m128 a = (__m128)mn;
-        a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
-        a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
-        *zmin = _mm_cvtss_f32(a);
-    }
-#else
-    mn[0] = mn[1] < mn[0] ? mn[1] : mn[0];
-    mn[2] = mn[3] < mn[2] ? mn[3] : mn[2];
-    *zmin = mn[2] < mn[0] ? mn[2] : mn[0];
-#endif
+    *zmin = phong__v_hmin_sse2(mn);
 #else
     float mn = 1.0f;
     for (k = 0; k < n; k++) {
@@ -4514,19 +4471,6 @@ static inline void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_t row, 
 }
 
 #ifdef PHONG__MS_VEC
-/* The least lane. */
-static inline float phong__ms_hmin(phong__ms_f4 v) {
-#if defined(__SSE__)
-    __m128 a = (__m128)v;
-    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
-    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
-    return _mm_cvtss_f32(a);
-#else
-    v[0] = v[1] < v[0] ? v[1] : v[0];
-    v[2] = v[3] < v[2] ? v[3] : v[2];
-    return v[2] < v[0] ? v[2] : v[0];
-#endif
-}
 
 /* phong__ms_pixel with test and write over pixels [a, b) in every sample's
  * span, the pixels all of whose samples pass (nearly all) done here with
@@ -4560,15 +4504,15 @@ static inline unsigned phong__ms_pass_tw(phong__ms_row *R, unsigned *mask, size_
             phong__ms_f4 dv = {depth[i], depth[i], depth[i], depth[i]};
             if (state[i] != 0)
                 memcpy(&dv, sd + i * ns + 4 * (size_t)g, 16);
-            zz[g] = phong__ms_max4(phong__ms_min4(zr[g] + dzdx * fo[g], one), zero);
+            zz[g] = phong__v_max_sse2(phong__v_min_sse2(zr[g] + dzdx * fo[g], one), zero);
             fo[g] += 1.0f;
-            mk |= phong__ms_bits((phong__ms_i4)(zz[g] < dv)) << 4 * g;
-            mn = phong__ms_min4(zz[g], mn);
+            mk |= phong__v_bits_sse2((phong__ms_i4)(zz[g] < dv)) << 4 * g;
+            mn = phong__v_min_sse2(zz[g], mn);
         }
         if (mk == full) {
             memcpy(sd + i * ns, zz, ns * sizeof(float));
             state[i] = 2;
-            depth[i] = phong__ms_hmin(mn);
+            depth[i] = phong__v_hmin_sse2(mn);
         } else {
             mk = phong__ms_pixel(R, i, x, fx, n, 1, 1);
             bad |= mk ^ full;
@@ -4656,8 +4600,8 @@ static inline long phong__ms_finish(phong_target *t, size_t i, unsigned mk, int 
         unsigned char *o = t->rgba8 + 4 * i;
         if (!t->srgb) { /* phong__to8's clamp as max then min (NaN to 0), its rounding */
             const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
-            const phong__ms_i4 q = __builtin_convertvector(
-                phong__ms_min4(phong__ms_max4(v[0], zero), one) * 255.0f + 0.5f, phong__ms_i4);
+            const phong__ms_i4 q = phong__v_trunc_sse2(
+                phong__v_min_sse2(phong__v_max_sse2(v[0], zero), one) * 255.0f + 0.5f);
             o[0] = (unsigned char)q[0];
             o[1] = (unsigned char)q[1];
             o[2] = (unsigned char)q[2];
@@ -5788,6 +5732,7 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
 #define phong__v_storem     PHONG__V(phong__v_storem)
 #define phong__v_as_f       PHONG__V(phong__v_as_f)
 #define phong__v_count      PHONG__V(phong__v_count)
+#define phong__v_hmin       PHONG__V(phong__v_hmin)
 #define phong__v3g          PHONG__V(phong__v3g)
 #define phong__lanes        PHONG__V(phong__lanes)
 #define phong__fgroup       PHONG__V(phong__fgroup)
@@ -5954,6 +5899,14 @@ PHONG__VI int phong__v_count(unsigned bits) {
 #endif
 
 #if PHONG__W == 4 /* SSE2 */
+/* The least lane, as min over lanes (0, 1) and (2, 3), then those two (the
+ * multisampling section's four samples use it, on this instance only). */
+PHONG__VI float phong__v_hmin(phong__vf v) {
+    __m128 a = (__m128)v;
+    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
+    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
+    return _mm_cvtss_f32(a);
+}
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return (phong__vf)_mm_max_ps((__m128)a, (__m128)b);
 }
@@ -6715,6 +6668,7 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__v_storem
 #undef phong__v_as_f
 #undef phong__v_count
+#undef phong__v_hmin
 #undef phong__v3g
 #undef phong__lanes
 #undef phong__fgroup
