@@ -40,11 +40,13 @@
  *
  * --threads T renders each frame as a staged draw (phong_job_*) on T threads
  * (the calling thread is one of them): the vertex stage and triangle setup
- * split into 4T parts, then N horizontal bands (--tiles, default T) as the
- * tiles; each thread takes the next part or band from a shared counter (so
- * a slower core takes less), and clears each band before rasterizing it.
- * The job's memory is allocated once, so frames allocate nothing. With one thread and one tile a
- * frame is phong_target_clear + phong_draw. */
+ * split into 4T parts, then N horizontal bands as the tiles (--tiles;
+ * default: bands of about 512 KB of colour and depth, at least 4T); each
+ * thread takes the next part or band from a shared counter (so a slower core
+ * takes less), and clears each band before rasterizing it. The job's memory
+ * is allocated once, so frames allocate nothing. With one thread and one
+ * tile a frame is phong_target_clear + phong_draw. --phases prints where each
+ * thread's time went. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
@@ -183,34 +185,74 @@ static long count_cracks(const phong_target *t) {
 
 /* ---- tiled, threaded frames ------------------------------------------------------- */
 
-/* The barrier between a frame's phases: the threads are all busy on the
- * frame, so a short spin (then yielding the CPU) wakes them sooner than a
- * futex-based pthread barrier, whose wake-up latency is a visible part of a
- * 1-2 ms frame. The frame's start and end keep pthread barriers, so idle
- * workers sleep. */
-typedef struct spin_barrier {
-    int n, count, phase;
-} spin_barrier;
+/* The barriers of a frame: threads spin a while (a frame's phases follow one
+ * another within microseconds, and a futex wake-up costs a visible part of
+ * a 0.3 ms frame on a virtual machine), then sleep on a condition variable,
+ * so idle workers between frames take no processor. */
+typedef struct barrier {
+    int n, count, phase, sleepers, spins;
+    pthread_mutex_t m;
+    pthread_cond_t cv;
+} barrier;
 
-static void spin_wait(spin_barrier *b) {
-    int phase = __atomic_load_n(&b->phase, __ATOMIC_ACQUIRE), spins = 0;
+static int barrier_init(barrier *b, int n, int spins) {
+    memset(b, 0, sizeof *b);
+    b->n = n;
+    b->spins = spins;
+    return pthread_mutex_init(&b->m, NULL) || pthread_cond_init(&b->cv, NULL);
+}
+
+static void barrier_destroy(barrier *b) {
+    pthread_mutex_destroy(&b->m);
+    pthread_cond_destroy(&b->cv);
+}
+
+static void barrier_wait(barrier *b) {
+    int phase = __atomic_load_n(&b->phase, __ATOMIC_ACQUIRE), k;
     if (__atomic_add_fetch(&b->count, 1, __ATOMIC_ACQ_REL) == b->n) {
         __atomic_store_n(&b->count, 0, __ATOMIC_RELAXED);
+        pthread_mutex_lock(&b->m); /* a thread about to sleep sees the new phase */
         __atomic_store_n(&b->phase, phase + 1, __ATOMIC_RELEASE);
+        if (b->sleepers)
+            pthread_cond_broadcast(&b->cv);
+        pthread_mutex_unlock(&b->m);
         return;
     }
+    for (k = 0; k < b->spins; k++)
+        if (__atomic_load_n(&b->phase, __ATOMIC_ACQUIRE) != phase)
+            return;
+    pthread_mutex_lock(&b->m);
+    b->sleepers++;
     while (__atomic_load_n(&b->phase, __ATOMIC_ACQUIRE) == phase)
-        if (++spins >= 4000) {
-            sched_yield();
-            spins = 0;
-        }
+        pthread_cond_wait(&b->cv, &b->m);
+    b->sleepers--;
+    pthread_mutex_unlock(&b->m);
 }
+
+/* What a thread's time in a frame went to (--phases): job_begin and job_end
+ * (the calling thread only), the vertex parts, setup and binning, the
+ * bands' clears, rasterization and resolves, and the waits at the three
+ * barriers (after the vertices, after setup, at the frame's end). */
+enum {
+    PH_BEGIN,
+    PH_VERT,
+    PH_WAIT1,
+    PH_TRI,
+    PH_WAIT2,
+    PH_CLEAR,
+    PH_TILE,
+    PH_RESOLVE,
+    PH_WAIT3,
+    PH_END,
+    PH_N
+};
+static const char *const phase_names[PH_N] = {"begin", "vertices", "wait1",   "triangles", "wait2",
+                                              "clear", "raster",   "resolve", "wait3",     "end"};
 
 typedef struct pool {
     int threads, tiles;
     pthread_t *th;
-    pthread_barrier_t go, done;
-    spin_barrier mid;
+    barrier go, mid, done;
     int quit;
     /* the job of the current frame */
     phong_target *t;
@@ -219,6 +261,10 @@ typedef struct pool {
     phong_error *err; /* one per thread */
     void *mem;        /* the job's memory, allocated once */
     size_t mem_bytes;
+    /* --phases: ms per thread and phase of the current frame, and of each frame */
+    double cur[BENCH_MAX_THREADS][16]; /* PH_N used; a row of 128 bytes a thread */
+    double *hist;                      /* frames x threads x PH_N, or NULL */
+    int hist_cap, hist_n;
 } pool;
 
 typedef struct worker_arg {
@@ -226,6 +272,17 @@ typedef struct worker_arg {
     int id;
 } worker_arg;
 
+/* Default bands: about 512 KB of colour and depth each (a band is cleared
+ * and then drawn while it is in the core's L2), at least four a thread so
+ * that a core that got the heavier bands or was held up shares the rest. */
+static int default_tiles(int threads, int w, int h, int samples) {
+    long bytes = 8L * samples + (samples > 1 ? 4 : 0); /* a pixel's samples, the resolved rgba8 */
+    long rows = 524288L / (bytes * w), n;
+    rows = rows < 8 ? 8 : rows;
+    n = (h + rows - 1) / rows;
+    n = n < 4L * threads ? 4L * threads : n;
+    return (int)(n < h ? n : h);
+}
 
 /* The tiles are bands of rows, the full width each. */
 static phong_job_desc band_desc(const pool *p, const phong_target *t) {
@@ -239,40 +296,56 @@ static phong_job_desc band_desc(const pool *p, const phong_target *t) {
     return d;
 }
 
+/* Adds the time since *t0 to phase ph of thread id, and restarts *t0. */
+static void lap(pool *p, int id, int ph, double *t0) {
+    double t1 = now_ms();
+    p->cur[id][ph] += t1 - *t0;
+    *t0 = t1;
+}
+
 /* Thread id's share of a frame: parts of the vertex stage, then of setup,
  * then bands (each cleared, then rasterized), each taken from a shared
  * counter as the thread gets to it, so the work balances itself when one
  * core is slower (a shared machine); the pixels do not depend on who drew
  * what. */
-static void run_share(pool *p, int id) {
+static void run_share(pool *p, int id, double *t0) {
     int parts = phong_job_part_count(p->job), n = phong_job_tile_count(p->job);
     int k, bh = (p->t->height + p->tiles - 1) / p->tiles;
     phong_error e = PHONG_OK;
     while ((k = __atomic_fetch_add(&p->next[0], 1, __ATOMIC_RELAXED)) < parts)
         e = e != PHONG_OK ? e : phong_job_vertices(p->job, k);
-    spin_wait(&p->mid);
+    lap(p, id, PH_VERT, t0);
+    barrier_wait(&p->mid);
+    lap(p, id, PH_WAIT1, t0);
     while ((k = __atomic_fetch_add(&p->next[1], 1, __ATOMIC_RELAXED)) < parts)
         e = e != PHONG_OK ? e : phong_job_triangles(p->job, k);
-    spin_wait(&p->mid);
+    lap(p, id, PH_TRI, t0);
+    barrier_wait(&p->mid);
+    lap(p, id, PH_WAIT2, t0);
     while ((k = __atomic_fetch_add(&p->next[2], 1, __ATOMIC_RELAXED)) < n && e == PHONG_OK) {
         int y0 = k * bh, y1 = y0 + bh < p->t->height ? y0 + bh : p->t->height;
         phong_target_clear_rect(p->t, 0, y0, p->t->width, y1, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+        lap(p, id, PH_CLEAR, t0);
         e = phong_job_tile(p->job, k);
+        lap(p, id, PH_TILE, t0);
         if (e == PHONG_OK && p->t->samples > 1)
             e = phong_target_resolve_rect(p->t, 0, y0, p->t->width, y1);
+        lap(p, id, PH_RESOLVE, t0);
     }
     p->err[id] = e;
+    barrier_wait(&p->done);
+    lap(p, id, PH_WAIT3, t0);
 }
 
 static void *worker(void *arg) {
     worker_arg *wa = (worker_arg *)arg;
     pool *p = wa->p;
     for (;;) {
-        pthread_barrier_wait(&p->go);
+        barrier_wait(&p->go);
         if (p->quit)
             break;
-        run_share(p, wa->id);
-        pthread_barrier_wait(&p->done);
+        double t0 = now_ms();
+        run_share(p, wa->id, &t0);
     }
     return NULL;
 }
@@ -293,9 +366,9 @@ static int pool_start(pool *p, int threads, int tiles, const phong_target *t, co
     pool_args = (worker_arg *)calloc((size_t)threads, sizeof *pool_args);
     if (!p->mem || !p->th || !p->err || !pool_args)
         return -1;
-    p->mid.n = threads;
-    if (pthread_barrier_init(&p->go, NULL, (unsigned)threads) ||
-        pthread_barrier_init(&p->done, NULL, (unsigned)threads))
+    /* spin up to ~0.1 ms (go: the next frame; mid: the other threads' phase) */
+    if (barrier_init(&p->go, threads, 20000) || barrier_init(&p->mid, threads, 20000) ||
+        barrier_init(&p->done, threads, 20000))
         return -1;
     for (i = 1; i < threads; i++) {
         pool_args[i].p = p;
@@ -309,16 +382,29 @@ static int pool_start(pool *p, int threads, int tiles, const phong_target *t, co
 static void pool_stop(pool *p) {
     int i;
     p->quit = 1;
-    pthread_barrier_wait(&p->go);
+    barrier_wait(&p->go);
     for (i = 1; i < p->threads; i++)
         pthread_join(p->th[i], NULL);
-    pthread_barrier_destroy(&p->go);
-    pthread_barrier_destroy(&p->done);
+    barrier_destroy(&p->go);
+    barrier_destroy(&p->mid);
+    barrier_destroy(&p->done);
     free(p->mem);
     free(p->th);
     free(p->err);
+    free(p->hist);
     free(pool_args);
     pool_args = NULL;
+}
+
+/* Keeps the current frame's phase times (--phases). */
+static void pool_record(pool *p) {
+    double *h;
+    int id;
+    if (!p->hist || p->hist_n >= p->hist_cap)
+        return;
+    h = p->hist + (size_t)p->hist_n++ * (size_t)p->threads * PH_N;
+    for (id = 0; id < p->threads; id++)
+        memcpy(h + (size_t)id * PH_N, p->cur[id], PH_N * sizeof(double));
 }
 
 /* One frame: clear + draw, on one thread (phong_target_clear, phong_draw) or
@@ -327,6 +413,7 @@ static phong_error frame(pool *p, phong_target *t, const scene *s, unsigned flag
     phong_render r = s->r;
     phong_job_desc d;
     phong_error e;
+    double t0;
     int i;
     r.flags |= flags;
     if (!p) {
@@ -336,20 +423,49 @@ static phong_error frame(pool *p, phong_target *t, const scene *s, unsigned flag
         e = phong_draw(t, &s->mesh, &s->mat, &s->env, &r, NULL);
         return e == PHONG_OK && t->samples > 1 ? phong_target_resolve(t) : e;
     }
+    memset(p->cur, 0, sizeof p->cur);
+    t0 = now_ms();
     d = band_desc(p, t);
     e = phong_job_begin(&p->job, t, &s->mesh, &s->mat, &s->env, &r, &d);
     if (e != PHONG_OK)
         return e;
     p->t = t;
     p->next[0] = p->next[1] = p->next[2] = 0;
-    pthread_barrier_wait(&p->go);
-    run_share(p, 0);
-    pthread_barrier_wait(&p->done);
+    lap(p, 0, PH_BEGIN, &t0);
+    barrier_wait(&p->go);
+    run_share(p, 0, &t0);
     phong_job_end(p->job, NULL);
+    lap(p, 0, PH_END, &t0);
     for (i = 0; i < p->threads; i++)
         if (p->err[i] != PHONG_OK)
             e = p->err[i];
+    pool_record(p);
     return e;
+}
+
+/* PHASES lines (--phases): per thread, the median ms of each phase over the
+ * timed frames, and their sum. */
+static void print_phases(pool *p) {
+    double *v = (double *)malloc(sizeof *v * (size_t)(p->hist_n > 0 ? p->hist_n : 1));
+    int id, ph, f;
+    if (!v || p->hist_n == 0) {
+        free(v);
+        return;
+    }
+    for (id = 0; id < p->threads; id++) {
+        double sum = 0.0;
+        printf("PHASES thread=%d", id);
+        for (ph = 0; ph < PH_N; ph++) {
+            double m;
+            for (f = 0; f < p->hist_n; f++)
+                v[f] = p->hist[((size_t)f * (size_t)p->threads + (size_t)id) * PH_N + (size_t)ph];
+            m = median(v, p->hist_n);
+            sum += m;
+            printf(" %s=%.3f", phase_names[ph], m);
+        }
+        printf(" sum=%.3f\n", sum);
+    }
+    free(v);
 }
 
 /* Times `frames` frames after `warm` untimed ones; stops early after maxms
@@ -365,6 +481,8 @@ static int time_frames(pool *p, phong_target *t, const scene *s, unsigned flags,
             die("phong_draw", e);
         if (i < 0) {
             start = now_ms();
+            if (p)
+                p->hist_n = 0; /* --phases keeps the timed frames only */
             continue;
         }
         ft[i] = now_ms() - t0;
@@ -392,7 +510,7 @@ static const cli bench_cli = {
     "bench",
     "usage: bench [--seg N] [--w W] [--h H] [--mode flat|gouraud|phong] [--frames K]\n"
     "             [--warmup N] [--spot] [--point] [--threads T] [--tiles N] [--maxms T]\n"
-    "             [--check] [--noextra] [--samples S] [--out FILE.ppm]\n",
+    "             [--check] [--noextra] [--phases] [--samples S] [--out FILE.ppm]\n",
     "Times phong.h on the peer benchmarks' scene: a plastic UV sphere of N segments\n"
     "filling 80% of the image height, a directional light, local viewer, back faces\n"
     "culled, RGBA8 + depth; a frame is a clear and one draw. Prints the peer's RESULT\n"
@@ -410,10 +528,14 @@ static const cli bench_cli = {
     "  --spot        add a spot light with a 15 degree cone\n"
     "  --point       add a point light with EQ 11 attenuation\n"
     "  --threads T   draw each frame in bands on T threads, 1 to 64 (default 1)\n"
-    "  --tiles N     number of bands, 1 to 4096, at least T (default T)\n"
+    "  --tiles N     number of bands, 1 to 4096, at least T (default: bands of\n"
+    "                about 512 KB of colour and depth, at least 4 a thread)\n"
     "  --maxms T     stop timing after T ms in all (default: no limit)\n"
     "  --check       check that T threads give the pixels of one\n"
     "  --noextra     skip the GENERIC, SPLIT and FLOOR lines\n"
+    "  --phases      with threads: a PHASES line per thread, the median ms of each\n"
+    "                phase of a frame (begin, vertices, setup, clear, raster,\n"
+    "                resolve, end) and of each wait at a barrier\n"
     "  --samples S   samples a pixel: 1, 4, 8 or 16 (default 1); a frame then ends\n"
     "                with phong_target_resolve\n"
     "  --out FILE    write the last frame as a PPM\n"
@@ -426,7 +548,7 @@ static int isa_lanes(const char *isa) {
 
 int main(int argc, char **argv) {
     int seg = 64, w = 1024, h = 1024, frames = 50, warm = 3, spot = 0, point = 0, threads = 1;
-    int tiles = 0, check = 0, extra = 1, samples = 1, i, n;
+    int tiles = 0, check = 0, extra = 1, samples = 1, phases = 0, i, n;
     double maxms = 1e30, *ft;
     const char *mode = "gouraud", *out = NULL;
     phong_shading shading;
@@ -473,6 +595,8 @@ int main(int argc, char **argv) {
             check = 1;
         else if (!strcmp(a, "--noextra"))
             extra = 0;
+        else if (!strcmp(a, "--phases"))
+            phases = 1;
         else if (!strcmp(a, "--samples")) {
             const char *v = cli_value(&bench_cli, argc, argv, &i);
             samples = cli_int(&bench_cli, a, v, 1, 16);
@@ -489,7 +613,7 @@ int main(int argc, char **argv) {
     else if (strcmp(mode, "phong") != 0)
         cli_bad_value(&bench_cli, "--mode", mode, "flat, gouraud or phong");
     if (tiles == 0)
-        tiles = threads;
+        tiles = threads > 1 ? default_tiles(threads, w, h, samples) : 1;
     if (tiles < threads)
         tiles = threads;
 
@@ -513,6 +637,10 @@ int main(int argc, char **argv) {
             return 1;
         }
         pp = &pl;
+        if (phases && !(pl.hist = (double *)malloc(sizeof *pl.hist * (size_t)frames *
+                                                   (size_t)threads * PH_N)))
+            die("phase times", PHONG_ERROR_OUT_OF_MEMORY);
+        pl.hist_cap = frames;
     }
 
     /* the measured frames */
@@ -536,6 +664,11 @@ int main(int argc, char **argv) {
                (double)covered / (med * 1e3), (double)s.mesh.triangle_count / (med * 1e3));
         printf("CONFIG threads=%d tiles=%d compiler=\"%s\" isa=%s lanes=%d\n", threads, tiles,
                compiler(), phong_isa(), isa_lanes(phong_isa()));
+        if (pp && pp->hist) {
+            print_phases(pp);
+            free(pp->hist);
+            pp->hist = NULL;
+        }
         fflush(stdout);
 
         if (out && (e = phong_write_ppm(out, &t)) != PHONG_OK)
