@@ -3867,11 +3867,28 @@ PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count
  * Every argument is checked once, before anything is written. *rs receives the
  * render state with the whole-target scissor resolved. */
 
+/* Whether every index is below nv. Blocks of a fixed length without an exit
+ * let compilers vectorise the test (a job runs it on one thread before the
+ * work splits: 6 million indices at 1024 segments). */
+static inline int phong__indices_ok(const unsigned *ix, size_t n, unsigned nv) {
+    size_t i = 0, k;
+    for (; n - i >= 1024; i += 1024) {
+        unsigned bad = 0;
+        for (k = 0; k < 1024; k++)
+            bad |= (unsigned)(ix[i + k] >= nv);
+        if (bad)
+            return 0;
+    }
+    for (; i < n; i++)
+        if (ix[i] >= nv)
+            return 0;
+    return 1;
+}
+
 PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *mesh,
                                       const phong_material *mat, const phong_lighting *env,
                                       const phong_render *r, phong_render *rs) {
     phong_error e;
-    int i;
     if (!t || !mesh || !mat || !env)
         return PHONG_ERROR_INVALID_ARGUMENT;
     if (r)
@@ -3904,9 +3921,9 @@ PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *m
     if (rs->x0 < 0 || rs->y0 < 0 || rs->x1 > t->width || rs->y1 > t->height || rs->x0 > rs->x1 ||
         rs->y0 > rs->y1)
         return PHONG_ERROR_INVALID_ARGUMENT;
-    for (i = 0; i < 3 * mesh->triangle_count; i++)
-        if (mesh->indices[i] >= (unsigned)mesh->vertex_count)
-            return PHONG_ERROR_BAD_INDEX;
+    if (!phong__indices_ok(mesh->indices, 3 * (size_t)mesh->triangle_count,
+                           (unsigned)mesh->vertex_count))
+        return PHONG_ERROR_BAD_INDEX;
     return PHONG_OK;
 }
 

@@ -1168,6 +1168,37 @@ static void test_bad_index(void **state) {
     phong_target_destroy(&t);
 }
 
+/* The index check runs in blocks: one bad index anywhere among 2500 triangles
+ * (7500 indices: seven whole blocks of 1024 and a tail) is found, first,
+ * last, at a block's edges, in the tail, at vertex_count and at the largest
+ * value; with every index valid the draw succeeds. */
+static void test_bad_index_anywhere(void **state) {
+    enum { NT = 2500, NI = 3 * NT };
+    phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
+    static unsigned idx[NI];
+    const int at[] = {0, 1, 1023, 1024, 1025, 2047, 4096, 7167, 7168, 7169, NI - 1};
+    const unsigned bad[] = {3u, 4u, 0x7FFFFFFFu, 0xFFFFFFFFu};
+    phong_mesh m = mesh_of(pos, 3, idx, NT);
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r = render_flat();
+    phong_target t;
+    size_t i, j, k;
+    (void)state;
+    target_make(&t, 8, 8);
+    for (i = 0; i < NI; i++)
+        idx[i] = (unsigned)(i % 3);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
+    for (j = 0; j < sizeof at / sizeof at[0]; j++)
+        for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+            idx[at[j]] = bad[k];
+            assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_ERROR_BAD_INDEX);
+            idx[at[j]] = (unsigned)(at[j] % 3);
+        }
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
+    phong_target_destroy(&t);
+}
+
 static void test_bad_size(void **state) {
     phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
     unsigned idx[3] = {0, 1, 2};
@@ -1384,6 +1415,7 @@ int main(void) {
         cmocka_unit_test(test_tiles),
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_bad_index),
+        cmocka_unit_test(test_bad_index_anywhere),
         cmocka_unit_test(test_bad_size),
         cmocka_unit_test(test_non_finite_vertex),
         cmocka_unit_test(test_ppm_roundtrip),
