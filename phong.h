@@ -3787,9 +3787,15 @@ PHONG__FN int phong__clip_tri(const phong_target *t, const double *const clip[3]
 struct phong__vx {
     double clip[4];           /* mvp * position in double: exact products of floats */
     float a[PHONG__MAX_VARY]; /* eye position (Gouraud: lit colour), unit eye normal, Cd */
-    phong__sv s;              /* screen position when the vertex is inside (code 0) */
-    unsigned code;            /* clip planes outside; PHONG__NONFINITE if not finite */
 };
+
+/* What triangle setup reads of a vertex, apart from the rest: setup (twice
+ * in a job: binning, then each tile) touches a third of the bytes, and
+ * culled triangles, half of a closed mesh, touch nothing else. */
+typedef struct phong__vscreen {
+    phong__sv s;   /* screen position when the vertex is inside (code 0) */
+    unsigned code; /* clip planes outside; PHONG__NONFINITE if not finite */
+} phong__vscreen;
 
 #define PHONG__NONFINITE 0x80000000u
 
@@ -3860,7 +3866,7 @@ PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count
         return 0; /* what phong_draw rejects as PHONG_ERROR_INVALID_ARGUMENT */
     nv = (size_t)mesh->vertex_count;
     nl = (size_t)light_count;
-    return nv * sizeof(phong__vx) + nl * sizeof(phong__plight) + 1;
+    return nv * (sizeof(phong__vx) + sizeof(phong__vscreen)) + nl * sizeof(phong__plight) + 1;
 }
 
 /* ---- draw: validate ------------------------------------------------------------
@@ -3950,6 +3956,7 @@ typedef struct phong__prep {
     phong__span_fn span;   /* the draw's span kernel */
     phong__shade_fn shade; /* and for Phong shading its fragment kernel */
     phong__vx *vx;         /* the vertex stage's output, one per vertex of mesh */
+    phong__vscreen *vs;    /* and its screen positions, apart (phong__vscreen) */
 } phong__prep;
 
 /* The normal matrix of a model-view: its inverse transpose where that exists
@@ -4078,6 +4085,7 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
                                          const int mode) {
     const phong_mesh *me = pp->mesh;
     phong__vx *vx = pp->vx;
+    phong__vscreen *vs = pp->vs;
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
     float mv[16];
     const phong__screen scr = phong__screen_of(pp->t); /* once, not per vertex */
@@ -4130,9 +4138,9 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
         o->a[6] = col.x;
         o->a[7] = col.y;
         o->a[8] = col.z;
-        o->code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
-        if (o->code == 0)
-            phong__to_screen_k(&scr, o->clip, o->a, &o->s);
+        vs[i].code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
+        if (vs[i].code == 0)
+            phong__to_screen_k(&scr, o->clip, o->a, &vs[i].s);
     }
 }
 
@@ -4205,29 +4213,29 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
  * culled and degenerate triangles store nothing but o->imprecise. */
 static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly *o) {
     const unsigned *q = p->mesh->indices + 3 * (size_t)i;
-    const phong__vx *f0 = &p->vx[q[0]], *f1 = &p->vx[q[1]], *f2 = &p->vx[q[2]];
-    unsigned any = f0->code | f1->code | f2->code;
+    const phong__vscreen *s0 = &p->vs[q[0]], *s1 = &p->vs[q[1]], *s2 = &p->vs[q[2]];
+    unsigned any = s0->code | s1->code | s2->code;
     o->imprecise = 0;
     if (any == 0) {
-        int64_t area = phong__area(&f0->s, &f1->s, &f2->s);
+        int64_t area = phong__area(&s0->s, &s1->s, &s2->s);
         if (area == 0)
             return PHONG__T_DEGENERATE;
         if (phong__culled(&p->rs, area))
             return PHONG__T_CULLED;
-        o->v[0] = &f0->s;
-        o->v[1] = &f1->s;
-        o->v[2] = &f2->s;
+        o->v[0] = &s0->s;
+        o->v[1] = &s1->s;
+        o->v[2] = &s2->s;
         o->area[0] = area;
         o->n = 3;
     }
-    o->facet[0] = f0;
-    o->facet[1] = f1;
-    o->facet[2] = f2;
+    o->facet[0] = &p->vx[q[0]];
+    o->facet[1] = &p->vx[q[1]];
+    o->facet[2] = &p->vx[q[2]];
     if (any == 0)
         return PHONG__T_DRAWN;
     if (any & PHONG__NONFINITE)
         return PHONG__T_NONFINITE;
-    if (f0->code & f1->code & f2->code)
+    if (s0->code & s1->code & s2->code)
         return PHONG__T_CLIPPED;
     return phong__setup_clipped(p, any, o);
 }
@@ -4962,7 +4970,8 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
     p.vx = (phong__vx *)mem;
-    phong__prepare_shading(&p, mat, env, (phong__plight *)(void *)(p.vx + p.mesh->vertex_count));
+    p.vs = (phong__vscreen *)(void *)(p.vx + p.mesh->vertex_count);
+    phong__prepare_shading(&p, mat, env, (phong__plight *)(void *)(p.vs + p.mesh->vertex_count));
     phong__vertex_stage(&p, 0, p.mesh->vertex_count);
     phong__ctx_init(&ctx, &p, &frags, rs.x0, rs.y0, rs.x1, rs.y1);
     for (i = 0; i < p.mesh->triangle_count; i++) {
@@ -5019,7 +5028,7 @@ struct phong_job {
 
 /* Where each piece of a job's memory lies, for nv vertices, nt triangles. */
 typedef struct phong__job_layout {
-    size_t part, heads, blocks, pixels, lights, vx, total;
+    size_t part, heads, blocks, pixels, lights, vx, vs, total;
     int parts, tile_w, tile_h, tiles;
 } phong__job_layout;
 
@@ -5076,6 +5085,8 @@ PHONG__FN size_t phong__job_layout_of(const phong_target *t, int nv, int nt, int
     n += phong__align16((size_t)nl * sizeof(phong__plight));
     L->vx = n;
     n += (size_t)nv * sizeof(phong__vx);
+    L->vs = n;
+    n += (size_t)nv * sizeof(phong__vscreen);
     L->total = n;
     return n;
 }
@@ -5163,6 +5174,7 @@ PHONGDEF phong_error phong_job_begin(phong_job **out, phong_target *t, const pho
     job->p.rs = rs;
     if (!empty) {
         job->p.vx = (phong__vx *)(void *)(mem + L.vx);
+        job->p.vs = (phong__vscreen *)(void *)(mem + L.vs);
         phong__prepare_shading(&job->p, mat, env, (phong__plight *)(void *)(mem + L.lights));
     }
     job->live = PHONG__JOB_LIVE;
