@@ -324,6 +324,13 @@
  *   and the facet lit with -n; seen counter-clockwise: never flipped, whatever
  *   the normals), while phong_shade, which has no triangle, flips n at a
  *   point where n.v < 0.
+ *   The terms one by one: phong_shade_terms is phong_shade (the same code,
+ *   the same bits) that also reports, at the point, the unit n and v, the
+ *   ambient term ka Cd Ia, and per light the direction l, the distance D,
+ *   the beam factor (spot and cone) and f(D), Ij, n.l, r.v (or n.h), the
+ *   power, the diffuse and specular terms and what the light adds; the
+ *   ambient term plus those sums, in order, is the colour bit for bit. The
+ *   course explorer (examples/explorer/) shows them for a clicked pixel.
  *
  * ERRORS
  *   Functions that can fail return a phong_error (PHONG_OK is 0);
@@ -673,6 +680,39 @@ PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const ph
  * env or mat, or lights NULL with light_count > 0, gives black (0, 0, 0). */
 PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
                                 phong_vec3 n);
+
+/* One light's part of the equation at a point (phong_shade_terms). */
+typedef struct phong_light_terms {
+    phong_vec3 l;        /* unit direction toward the light; zero when it has none (D = 0) */
+    float distance;      /* D, positional lights (0 for directional ones) */
+    float beam;          /* spot (cos a)^spot times cone 1 or 0 (EQ 7-9); 1 without either */
+    float attenuation;   /* f(D) of EQ 10 or 11; 1 without (and where beam is 0) */
+    phong_vec3 incident; /* Ij = I c beam attenuation */
+    float nl;            /* n.l; the light adds nothing unless n.l > 0 */
+    float rv;            /* r.v (n.h under Blinn; 1 - q above m = 64); 0 unless n.l > 0 */
+    float spec;          /* max(0, r.v)^m; 0 unless n.l > 0 */
+    phong_vec3 diffuse;  /* kd Cd Ij max(0, n.l) */
+    phong_vec3 specular; /* ks Cs Ij spec */
+    phong_vec3 sum;      /* Ij (kd Cd n.l + ks Cs spec): what the light adds, as phong_shade does */
+} phong_light_terms;
+
+/* The whole equation at a point (phong_shade_terms). */
+typedef struct phong_terms {
+    phong_vec3 n, v;    /* the unit normal as lit (reversed by two_sided) and unit v */
+    phong_vec3 ambient; /* ka Cd Ia */
+    phong_vec3 color;   /* ambient + the lights' sums, added in order: phong_shade's result */
+    int light_count;    /* entries filled in the lights array */
+} phong_terms;
+
+/* phong_shade, term by term: returns phong_shade's colour (the same bits,
+ * from the same code) and fills *terms (may be NULL) and the first
+ * min(light_count, capacity) entries of lights (may be NULL). The sums are
+ * phong_shade's own; a light's diffuse + specular differs from its sum only
+ * by the rounding of the products. Invalid input (as phong_shade): black,
+ * *terms zeroed. */
+PHONGDEF phong_vec3 phong_shade_terms(const phong_lighting *env, const phong_material *mat,
+                                      phong_vec3 p, phong_vec3 n, phong_terms *terms,
+                                      phong_light_terms *lights, int capacity);
 
 /* What one light delivers at p: returns Ij (RGB, after spot, cone and
  * attenuation) and stores the unit direction toward the light in *l
@@ -1614,9 +1654,9 @@ static inline float phong__spec_q(phong_vec3 n, phong_vec3 l, phong_vec3 v, int 
     return (float)(0.5 * (dx * dx + dy * dy + dz * dz));
 }
 
-/* Beam and attenuation factor of a positional light for a point at distance
- * d in unit direction l (point to light). */
-static inline float phong__beam_factor(const phong__plight *L, phong_vec3 l, float d) {
+/* Beam factor (spot, cone) of a positional light for a point in unit
+ * direction l (point to light); 1 without either. */
+static inline float phong__beam(const phong__plight *L, phong_vec3 l) {
     float f = 1.0f;
     if (L->beam) {
         /* a is the angle between the axis and the ray light -> point (-l) */
@@ -1636,27 +1676,33 @@ static inline float phong__beam_factor(const phong__plight *L, phong_vec3 l, flo
             }
         }
     }
-    if (L->attenuation == PHONG_ATTEN_INVERSE) {
-        float g = L->atten >= d ? 1.0f : L->atten / d; /* min(1, atten/D); also D = 0 */
-        f *= g;
-    } else if (L->attenuation == PHONG_ATTEN_QUADRATIC) {
-        /* Horner form: no 0 * inf when c3 = 0 and D is huge. */
-        float q = L->c1 + d * (L->c2 + L->c3 * d);
-        f *= q > 1.0f ? 1.0f / q : 1.0f;
-    }
     return f;
 }
 
-/* Direction to the light and Ij at p; returns 0 when the light cannot reach p. */
+/* Attenuation factor f(D) of a positional light at distance d; 1 without. */
+static inline float phong__atten_factor(const phong__plight *L, float d) {
+    if (L->attenuation == PHONG_ATTEN_INVERSE)
+        return L->atten >= d ? 1.0f : L->atten / d; /* min(1, atten/D); also D = 0 */
+    if (L->attenuation == PHONG_ATTEN_QUADRATIC) {
+        /* Horner form: no 0 * inf when c3 = 0 and D is huge. */
+        float q = L->c1 + d * (L->c2 + L->c3 * d);
+        return q > 1.0f ? 1.0f / q : 1.0f;
+    }
+    return 1.0f;
+}
+
+/* Direction to the light and Ij at p, and in *t (when not NULL) the
+ * distance and the beam and attenuation factors; returns 0 when the light
+ * cannot reach p (*l is then the direction, or untouched where none). */
 static inline int phong__incident(const phong__plight *L, phong_vec3 p, phong_vec3 *l,
-                                  phong_vec3 *ij) {
+                                  phong_vec3 *ij, phong_light_terms *t) {
     if (!L->positional) {
         *l = L->dir;
         *ij = L->ij;
         return 1;
     } else {
         phong_vec3 dv = phong_sub(L->pos, p);
-        float d2 = phong_dot(dv, dv), d, f;
+        float d2 = phong_dot(dv, dv), d, fb, fa;
         if (d2 >= FLT_MIN && d2 <= FLT_MAX) {
             d = sqrtf(d2);
             *l = phong_scale(dv, 1.0f / d);
@@ -1666,10 +1712,17 @@ static inline int phong__incident(const phong__plight *L, phong_vec3 p, phong_ve
                 return 0; /* light at the point: no direction */
             *l = phong_normalize(dv);
         }
-        f = phong__beam_factor(L, *l, d);
-        if (f == 0.0f)
+        fb = phong__beam(L, *l);
+        fa = fb == 0.0f ? 1.0f : phong__atten_factor(L, d); /* f(D) unused past a 0 beam */
+        if (t) {
+            t->distance = d;
+            t->beam = fb;
+            t->attenuation = fa;
+        }
+        fb *= fa; /* the spot's and f(D) compose by a product; 1 for absent ones */
+        if (fb == 0.0f)
             return 0;
-        *ij = phong_scale(L->ij, f);
+        *ij = phong_scale(L->ij, fb);
         return 1;
     }
 }
@@ -1683,32 +1736,66 @@ typedef struct phong__surface {
     int blinn;
 } phong__surface;
 
+/* What light L adds at p for unit n and unit v: Ij (kd Cd n.l + ks Cs spec),
+ * and in *t (when not NULL) each term of it. The one scalar evaluation of
+ * the equation's light part: phong_shade, phong_shade_terms and the draw's
+ * flat and Gouraud lighting share it (the span kernels do the same
+ * operations lane by lane). */
+static inline phong_vec3 phong__light_term(const phong__plight *L, const phong__surface *s,
+                                           phong_vec3 p, phong_vec3 n, phong_vec3 v,
+                                           phong_light_terms *t) {
+    phong_vec3 l = phong_v3(0.0f, 0.0f, 0.0f), ij = l, c = l;
+    float nl, rv, sp;
+    if (t) {
+        memset(t, 0, sizeof *t);
+        t->beam = t->attenuation = 1.0f;
+    }
+    if (!phong__incident(L, p, &l, &ij, t)) {
+        if (t)
+            t->l = l;
+        return c;
+    }
+    nl = phong_dot(n, l);
+    if (t) {
+        t->l = l;
+        t->incident = ij;
+        t->nl = nl;
+    }
+    if (!(nl > 0.0f))
+        return c; /* unlit side: no diffuse, no highlight */
+    if (s->m > PHONG__PEAK_EXP) {
+        float q = phong__spec_q(n, l, v, s->blinn);
+        rv = 1.0f - q;
+        sp = phong__pow1m(q, s->m);
+    } else if (s->blinn) {
+        phong_vec3 h = phong_normalize(phong_add(l, v));
+        rv = phong_dot(n, h);
+        sp = phong__pow01(rv, s->m);
+    } else {
+        phong_vec3 r = phong_sub(phong_scale(n, 2.0f * nl), l); /* EQ 6 */
+        rv = phong_dot(r, v);
+        sp = phong__pow01(rv, s->m);
+    }
+    c.x = ij.x * (s->kd_cd.x * nl + s->ks_cs.x * sp);
+    c.y = ij.y * (s->kd_cd.y * nl + s->ks_cs.y * sp);
+    c.z = ij.z * (s->kd_cd.z * nl + s->ks_cs.z * sp);
+    if (t) {
+        t->rv = rv;
+        t->spec = sp;
+        t->diffuse = phong_mul(ij, phong_scale(s->kd_cd, nl));
+        t->specular = phong_mul(ij, phong_scale(s->ks_cs, sp));
+        t->sum = c;
+    }
+    return c;
+}
+
 static inline phong_vec3 phong__light_sum(const phong__plight *lights, int count,
                                           const phong__surface *s, phong_vec3 p, phong_vec3 n,
                                           phong_vec3 v) {
     phong_vec3 c = phong_v3(0.0f, 0.0f, 0.0f);
     int j;
-    for (j = 0; j < count; j++) {
-        phong_vec3 l, ij;
-        float nl, sp;
-        if (!phong__incident(&lights[j], p, &l, &ij))
-            continue;
-        nl = phong_dot(n, l);
-        if (!(nl > 0.0f))
-            continue; /* unlit side: no diffuse, no highlight */
-        if (s->m > PHONG__PEAK_EXP) {
-            sp = phong__pow1m(phong__spec_q(n, l, v, s->blinn), s->m);
-        } else if (s->blinn) {
-            phong_vec3 h = phong_normalize(phong_add(l, v));
-            sp = phong__pow01(phong_dot(n, h), s->m);
-        } else {
-            phong_vec3 r = phong_sub(phong_scale(n, 2.0f * nl), l); /* EQ 6 */
-            sp = phong__pow01(phong_dot(r, v), s->m);
-        }
-        c.x += ij.x * (s->kd_cd.x * nl + s->ks_cs.x * sp);
-        c.y += ij.y * (s->kd_cd.y * nl + s->ks_cs.y * sp);
-        c.z += ij.z * (s->kd_cd.z * nl + s->ks_cs.z * sp);
-    }
+    for (j = 0; j < count; j++)
+        c = phong_add(c, phong__light_term(&lights[j], s, p, n, v, NULL));
     return c;
 }
 
@@ -1721,7 +1808,7 @@ PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p,
         return ij;
     }
     L = phong__prepare_light(light);
-    if (!phong__incident(&L, p, &dir, &ij)) {
+    if (!phong__incident(&L, p, &dir, &ij, NULL)) {
         dir = phong_v3(0.0f, 0.0f, 0.0f);
         ij = dir;
     }
@@ -1730,11 +1817,16 @@ PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p,
     return ij;
 }
 
-PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
-                                phong_vec3 n) {
+/* phong_shade and phong_shade_terms in one body, inlined into each (so
+ * phong_shade keeps no terms). */
+static inline phong_vec3 phong__shade_point(const phong_lighting *env, const phong_material *mat,
+                                            phong_vec3 p, phong_vec3 n, phong_terms *terms,
+                                            phong_light_terms *lights, int capacity) {
     phong__surface s;
     phong_vec3 v, c;
     int j;
+    if (terms)
+        memset(terms, 0, sizeof *terms);
     if (!env || !mat || (env->light_count > 0 && !env->lights))
         return phong_v3(0.0f, 0.0f, 0.0f); /* invalid input: black, as documented */
     n = phong_normalize(n);
@@ -1747,11 +1839,31 @@ PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material 
     s.m = mat->m;
     s.blinn = env->specular == PHONG_SPECULAR_BLINN;
     c = phong_mul(phong_scale(mat->cd, mat->ka), env->ambient);
+    if (!lights || capacity < 0)
+        capacity = 0;
     for (j = 0; j < env->light_count; j++) {
         phong__plight L = phong__prepare_light(&env->lights[j]);
-        c = phong_add(c, phong__light_sum(&L, 1, &s, p, n, v));
+        c = phong_add(c, phong__light_term(&L, &s, p, n, v, j < capacity ? &lights[j] : NULL));
+    }
+    if (terms) {
+        terms->n = n;
+        terms->v = v;
+        terms->ambient = phong_mul(phong_scale(mat->cd, mat->ka), env->ambient);
+        terms->color = c;
+        terms->light_count = env->light_count < capacity ? env->light_count : capacity;
     }
     return c;
+}
+
+PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
+                                phong_vec3 n) {
+    return phong__shade_point(env, mat, p, n, NULL, NULL, 0);
+}
+
+PHONGDEF phong_vec3 phong_shade_terms(const phong_lighting *env, const phong_material *mat,
+                                      phong_vec3 p, phong_vec3 n, phong_terms *terms,
+                                      phong_light_terms *lights, int capacity) {
+    return phong__shade_point(env, mat, p, n, terms, lights, capacity);
 }
 #ifndef PHONG_NO_RASTER
 /* ---- render targets -------------------------------------------------------- */
