@@ -1,0 +1,21 @@
+#!/bin/sh
+# test.sh [OUT_DIR] - the course explorer's browser test: builds the page
+# (build.sh) and the native render, then drives headless Chromium through
+# chromedriver (browser_test.py says what it checks) and saves a screenshot
+# at 1280x800 as OUT_DIR/explorer.png. OUT_DIR defaults to build/explorer-test.
+# Needs emscripten, chromium and chromium-driver (Debian packages) and python3.
+set -eu
+
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+out=${1:-"$root/build/explorer-test"}
+mkdir -p "$out"
+
+"$here/build.sh" "$out/page"
+
+# The native side: render, compiled as CMake compiles it (plain, -O2).
+cc=${CC:-cc}
+"$cc" -std=c99 -O2 -Wall -Wextra -Werror -pthread -I"$root" -I"$root/examples" \
+    "$root/examples/render.c" "$root/examples/phong_impl.c" -lm -o "$out/render"
+
+python3 "$here/browser_test.py" "$out/page" "$out/render" "$out"
