@@ -267,7 +267,11 @@ def main():
         wide = d.js("return document.documentElement.scrollWidth - window.innerWidth;")
         if wide > 0:
             fail("at 390 px wide the page is %d px too wide" % wide)
+        # a viewport of 1280 x 800: the window is that plus its frame
         d.call("POST", d.s("/window/rect"), {"width": 1280, "height": 800})
+        extra = d.js("return [window.outerWidth - window.innerWidth, "
+                     "window.outerHeight - window.innerHeight];")
+        d.call("POST", d.s("/window/rect"), {"width": 1280 + extra[0], "height": 800 + extra[1]})
         d.call("POST", d.s("/url"), {"url": "file://%s/index.html#%s" % (page, STATE)})
         d.call("POST", d.s("/refresh"), {})
         d.wait("return Number(document.getElementById('status').dataset.frames || 0) >= 1;",

@@ -27,6 +27,7 @@ fi
 # warns); the "clang fp contract(off)" between them still holds, and wasm has
 # no fused multiply-add to contract into anyway.
 mkdir -p "$out"
+out=$(cd "$out" && pwd) # absolute: the build runs in examples/
 cd "$root/examples"
 emcc -std=c99 -O2 -Wall -Wextra -Wpedantic -Wshadow -Werror -Wno-ignored-pragmas -I.. -I. \
     explorer/explorer.c -o "$out/explorer.js" \

@@ -8,8 +8,9 @@
  * examples/ground_truth.h (a sphere or a plane), in false colour. ex_probe
  * gives the equation at a pixel, term by term, from phong_shade_terms.
  *
- * The same file builds natively (no emscripten.h), which the CI's -Werror
- * builds check; the page's pixels are compared with render's in test.sh. */
+ * The same file builds natively too (no emscripten.h): test.sh compiles it
+ * with -Werror and runs it once; the page's pixels are compared there with
+ * those of the native render. */
 #define PHONG_IMPLEMENTATION
 #include "phong.h"
 #define PHONG_OBJ_IMPLEMENTATION

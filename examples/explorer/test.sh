@@ -10,12 +10,20 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 out=${1:-"$root/build/explorer-test"}
 mkdir -p "$out"
+out=$(cd "$out" && pwd)
 
 "$here/build.sh" "$out/page"
 
-# The native side: render, compiled as CMake compiles it (plain, -O2).
+# The native side: render, with the span kernels the CPU picks (SSE2, AVX2 or
+# AVX-512 on x86; the page runs the plain-C ones: the same bits, DESIGN.md).
 cc=${CC:-cc}
 "$cc" -std=c99 -O2 -Wall -Wextra -Werror -pthread -I"$root" -I"$root/examples" \
     "$root/examples/render.c" "$root/examples/phong_impl.c" -lm -o "$out/render"
+
+# explorer.c natively, warnings as errors, run once on a scene of its own.
+"$cc" -std=c99 -O2 -Wall -Wextra -Wpedantic -Wshadow -Werror -I"$root" -I"$root/examples" \
+    "$here/explorer.c" -lm -o "$out/explorer"
+printf 'size 32 32\nlight directional dir 1 1 1\nsphere material copper\n' >"$out/native.scene"
+"$out/explorer" "$out/native.scene" >/dev/null
 
 python3 "$here/browser_test.py" "$out/page" "$out/render" "$out"
