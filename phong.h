@@ -365,8 +365,8 @@
  *     r - v (n - h) in double: for every m up to 10^6 (and beyond) the
  *     specular term (r.v)^m or (n.h)^m and the spot factor (cos a)^spot
  *     are within 1e-3 relative of the exact power of the float inputs
- *     wherever they exceed 1e-6 of their peak (measured: below 4e-4), and
- *     exactly 1 where r = v.
+ *     wherever they exceed 1e-6 of their peak (tests/test_stability.c
+ *     holds them to it and prints the worst case), and exactly 1 where r = v.
  *   - Grazing light or view: n.l <= 0 adds nothing; r.v < 0 adds no
  *     highlight; values a few ulps either side of 0 follow the same rule.
  *   - Light at the shaded point (D = 0): l is undefined, so the light adds
