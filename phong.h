@@ -260,7 +260,9 @@
  *   at the pixel centre, by the draw's own span kernel (flat, Gouraud,
  *   Phong, every specialisation), and that colour goes to the samples it
  *   covers that pass. The resolve is the mean of a pixel's samples in linear
- *   light (a box filter), then, for rgba8, saturation and sRGB encoding.
+ *   light (a box filter), then, for rgba8, saturation and sRGB encoding; its
+ *   alpha is the mean of the samples' alphas (255 where a draw wrote, the
+ *   clear's elsewhere), rounded to nearest, halves up: the covered fraction.
  *   Samples 0 or 1 is the plain target: the same bits, and no sample code runs.
  *   Sample offsets in 1/16 pixel, x right, y down (Direct3D's standard
  *   patterns; phong_sample_offset returns them):
@@ -286,8 +288,8 @@
  *   draws keep rgb, rgba8 and depth resolved as they go (sample_state tells
  *   which pixels have samples of their own), so the resolve has only samples
  *   a caller wrote to do; call it anyway. phong_stats.pixels counts samples.
- *   Memory: 16 bytes a sample (colour and depth) and 13 a pixel besides;
- *   only partly covered pixels touch their samples' colours.
+ *   Memory: 16 bytes a sample (colour and depth), 17 with rgba8 (alpha), and
+ *   13 a pixel besides; only partly covered pixels touch their samples.
 
  * CONVENTIONS
  *   - Right-handed world and eye space; the camera looks down -Z in eye space.
@@ -300,7 +302,20 @@
  *     from the surface point to the light, v from the point to the eye, n is
  *     the unit normal. Inputs need not be unit: phong_shade normalises them.
  *   - Colours are linear non-negative floats; nothing is clamped until a
- *     colour is written to an 8-bit buffer (saturated, optionally sRGB).
+ *     colour is written to an 8-bit buffer. Which buffers are linear and
+ *     which encoded: rgb, sample_rgb, PFM files and phong_shade's results
+ *     are linear light, unclamped; rgba8 is saturated to [0, 1] and rounded
+ *     to 8 bits, linear unless the target has srgb set (made with
+ *     PHONG_BUFFER_SRGB8, or t.srgb = 1), then sRGB-encoded (the IEC
+ *     61966-2-1 curve: 12.92 c up to 0.0031308, else 1.055 c^(1/2.4) -
+ *     0.055). PPM and PNG files hold rgba8's bytes as they are (or rgb's,
+ *     saturated and encoded the same way). Image viewers expect sRGB: linear
+ *     bytes look dark. Alpha is never encoded.
+ *   - Alpha is coverage: rgba8's alpha is 255 where a draw wrote a pixel
+ *     (covered and passed the depth test), the clear's alpha elsewhere
+ *     (phong_target_clear_rgba; phong_target_clear gives 255), and the
+ *     covered fraction after a multisampled resolve. Cleared to transparent
+ *     black, rgba8 is linear colour premultiplied by coverage, then encoded.
  *
  * THE LIGHTING EQUATION (numbered as in the course)
  *   I = ka Cd Ia + sum_j [ kd Cd Ij max(0, n.l_j) + ks Cs Ij max(0, r_j.v)^m ]  (EQ 1-5)
@@ -692,8 +707,11 @@ PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p,
 #define PHONG_MAX_TARGET_SIZE 16384
 
 #define PHONG_BUFFER_RGB   1u /* float linear RGB, 3 floats a pixel */
-#define PHONG_BUFFER_RGBA8 2u /* 8-bit RGBA, saturated (sRGB when srgb is set) */
+#define PHONG_BUFFER_RGBA8 2u /* 8-bit RGBA, saturated, linear (sRGB when srgb is set) */
 #define PHONG_BUFFER_DEPTH 4u /* float depth in [0, 1] */
+/* 8-bit RGBA with sRGB-encoded colour: rgba8, and srgb set (what image
+ * viewers expect; see CONVENTIONS in the manual). */
+#define PHONG_BUFFER_SRGB8 (8u | PHONG_BUFFER_RGBA8)
 
 /* A render target. Rows are contiguous, top row first, width pixels each.
  * Any of the buffers may be NULL: the draw writes those that exist (and
@@ -703,7 +721,7 @@ typedef struct phong_target {
     float *rgb;
     unsigned char *rgba8;
     float *depth;
-    int srgb; /* nonzero: rgba8 stores sRGB-encoded colour */
+    int srgb; /* nonzero: rgba8 stores sRGB-encoded colour (PHONG_BUFFER_SRGB8 sets it) */
     /* Multisampling (see MULTISAMPLING in the manual). samples 0 or 1: the
      * plain target above, the pointers below unused. 4, 8 or 16: draws write
      * samples, and phong_target_resolve turns them into rgb, rgba8 and depth.
@@ -717,11 +735,16 @@ typedef struct phong_target {
      * leaves rgb, rgba8 and depth resolved in every state but 1: the resolve
      * has only those to do. So a multisampled target needs rgb and
      * sample_state, and depth with sample_depth. Any other sample count is
-     * PHONG_ERROR_INVALID_ARGUMENT. */
+     * PHONG_ERROR_INVALID_ARGUMENT. sample_alpha (optional, read with rgba8
+     * only) holds each sample's alpha, a byte, indexed as sample_depth: in
+     * states 0 and 2 the pixel's rgba8 alpha stands for every sample, in 1
+     * and 3 each has its own (255 where a draw wrote it). Without it a
+     * resolved pixel's alpha is 255. */
     int samples;
     float *sample_rgb;
     float *sample_depth;
     unsigned char *sample_state;
+    unsigned char *sample_alpha;
 } phong_target;
 
 /* Allocates the buffers named in `buffers` (PHONG_BUFFER_* bits); the
@@ -735,12 +758,19 @@ PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth)
  * e.g. the tile a thread is about to rasterize (phong_job_tile). */
 PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
                                       phong_vec3 color, float depth);
+/* The two above with rgba8's alpha given (saturated to [0, 1], rounded to
+ * 8 bits, never sRGB-encoded): alpha 0 leaves what no draw covers
+ * transparent, for compositing (see CONVENTIONS in the manual). */
+PHONGDEF void phong_target_clear_rgba(phong_target *t, phong_vec3 color, float alpha, float depth);
+PHONGDEF void phong_target_clear_rect_rgba(phong_target *t, int x0, int y0, int x1, int y1,
+                                           phong_vec3 color, float alpha, float depth);
 
 /* The multisample counts: 1 (none), 4, 8, 16. */
 #define PHONG_MAX_SAMPLES 16
 /* phong_target_create with `samples` samples a pixel: also allocates rgb
  * (even when buffers lacks PHONG_BUFFER_RGB), sample_rgb and sample_state,
- * and sample_depth when buffers has PHONG_BUFFER_DEPTH. samples 0 or 1 is
+ * sample_depth when buffers has PHONG_BUFFER_DEPTH and sample_alpha when it
+ * has PHONG_BUFFER_RGBA8. samples 0 or 1 is
  * phong_target_create; a count other than 0, 1, 4, 8, 16 is
  * PHONG_ERROR_INVALID_ARGUMENT (and *t zeroed). */
 PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int height,
@@ -1767,7 +1797,10 @@ PHONGDEF phong_error phong_target_create(phong_target *t, int width, int height,
     memset(t, 0, sizeof *t);
     if (!phong__size_ok(width, height))
         return PHONG_ERROR_BAD_SIZE;
-    if (buffers & ~(PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH))
+    /* unknown bits, or the sRGB bit of PHONG_BUFFER_SRGB8 without rgba8 */
+    if ((buffers & ~(PHONG_BUFFER_RGB | PHONG_BUFFER_SRGB8 | PHONG_BUFFER_DEPTH)) ||
+        (buffers & (PHONG_BUFFER_SRGB8 | PHONG_BUFFER_RGBA8)) ==
+            (PHONG_BUFFER_SRGB8 & ~PHONG_BUFFER_RGBA8))
         return PHONG_ERROR_INVALID_ARGUMENT;
     n = (size_t)width * (size_t)height; /* <= 2^28: every byte count below fits size_t */
     if (buffers & PHONG_BUFFER_RGB)
@@ -1784,6 +1817,7 @@ PHONGDEF phong_error phong_target_create(phong_target *t, int width, int height,
     }
     t->width = width;
     t->height = height;
+    t->srgb = (buffers & PHONG_BUFFER_SRGB8) == PHONG_BUFFER_SRGB8;
     return PHONG_OK;
 }
 
@@ -1796,6 +1830,7 @@ PHONGDEF void phong_target_destroy(phong_target *t) {
     PHONG_FREE(t->sample_rgb);
     PHONG_FREE(t->sample_depth);
     PHONG_FREE(t->sample_state);
+    PHONG_FREE(t->sample_alpha);
     memset(t, 0, sizeof *t);
 }
 
@@ -1848,8 +1883,11 @@ PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int
     t->sample_state = (unsigned char *)PHONG_MALLOC(n / (size_t)samples);
     if (buffers & PHONG_BUFFER_DEPTH)
         t->sample_depth = (float *)PHONG_MALLOC(n * sizeof(float));
+    if (buffers & PHONG_BUFFER_RGBA8)
+        t->sample_alpha = (unsigned char *)PHONG_MALLOC(n);
     if (!t->sample_rgb || !t->sample_state ||
-        ((buffers & PHONG_BUFFER_DEPTH) && !t->sample_depth)) {
+        ((buffers & PHONG_BUFFER_DEPTH) && !t->sample_depth) ||
+        ((buffers & PHONG_BUFFER_RGBA8) && !t->sample_alpha)) {
         phong_target_destroy(t);
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
@@ -1871,7 +1909,7 @@ static inline unsigned char phong__to8(float c, int srgb) {
 
 /* Fills n pixels from pixel i0 of every buffer t has. */
 PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3 color,
-                                float depth) {
+                                unsigned char alpha, float depth) {
     size_t i;
     if (t->rgb) {
         float *o = t->rgb + 3 * i0;
@@ -1887,7 +1925,7 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
         px[0] = phong__to8(color.x, t->srgb);
         px[1] = phong__to8(color.y, t->srgb);
         px[2] = phong__to8(color.z, t->srgb);
-        px[3] = 255;
+        px[3] = alpha;
         memcpy(&word, px, 4); /* the pixel's bytes as they lie in memory, any byte order */
         if ((uintptr_t)t->rgba8 % 4 == 0) {
             uint32_t *o = (uint32_t *)(void *)t->rgba8 + i0;
@@ -1907,8 +1945,9 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
         memset(t->sample_state + i0, 0, n);
 }
 
-PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
-                                      phong_vec3 color, float depth) {
+PHONGDEF void phong_target_clear_rect_rgba(phong_target *t, int x0, int y0, int x1, int y1,
+                                           phong_vec3 color, float alpha, float depth) {
+    const unsigned char a8 = phong__to8(alpha, 0);
     size_t w;
     int y;
     if (!t || !phong__size_ok(t->width, t->height))
@@ -1921,26 +1960,47 @@ PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, i
         return;
     w = (size_t)t->width;
     if (x0 == 0 && x1 == t->width) /* whole rows are one run */
-        phong__clear_run(t, (size_t)y0 * w, (size_t)(y1 - y0) * w, color, depth);
+        phong__clear_run(t, (size_t)y0 * w, (size_t)(y1 - y0) * w, color, a8, depth);
     else
         for (y = y0; y < y1; y++)
-            phong__clear_run(t, (size_t)y * w + (size_t)x0, (size_t)(x1 - x0), color, depth);
+            phong__clear_run(t, (size_t)y * w + (size_t)x0, (size_t)(x1 - x0), color, a8, depth);
+}
+
+PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
+                                      phong_vec3 color, float depth) {
+    phong_target_clear_rect_rgba(t, x0, y0, x1, y1, color, 1.0f, depth);
+}
+
+PHONGDEF void phong_target_clear_rgba(phong_target *t, phong_vec3 color, float alpha, float depth) {
+    if (t)
+        phong_target_clear_rect_rgba(t, 0, 0, t->width, t->height, color, alpha, depth);
 }
 
 PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth) {
     if (t)
-        phong_target_clear_rect(t, 0, 0, t->width, t->height, color, depth);
+        phong_target_clear_rect_rgba(t, 0, 0, t->width, t->height, color, 1.0f, depth);
 }
 
+/* The alpha of pixel i from its s sample alphas (NULL: 255): their mean,
+ * rounded to nearest, halves up (2 of 4 samples at 255 on 0: 128). */
+static inline unsigned char phong__alpha_mean(const unsigned char *sa, size_t i, size_t s) {
+    unsigned sum = 0;
+    size_t k;
+    if (!sa)
+        return 255;
+    for (k = 0; k < s; k++)
+        sum += sa[i * s + k];
+    return (unsigned char)((sum + (unsigned)s / 2u) / (unsigned)s);
+}
 
 /* Pixel i's s samples (a power of two, a constant where inlined) into its
  * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
  * linear light, depth the nearest sample's. The sum is pairwise in sample
  * order, so the mean of equal samples is that value exactly (as state 2
  * has it), and the bits do not depend on where or when a pixel is resolved. */
-static inline void phong__resolve_pixel(const float *srgb, const float *sd, float *rgb,
-                                        float *depth, unsigned char *rgba8, int enc, size_t i,
-                                        size_t s) {
+static inline void phong__resolve_pixel(const float *srgb, const float *sd, const unsigned char *sa,
+                                        float *rgb, float *depth, unsigned char *rgba8, int enc,
+                                        size_t i, size_t s) {
     const float inv = 1.0f / (float)s; /* exact */
     float c[3 * PHONG_MAX_SAMPLES];
     size_t j, h;
@@ -1959,7 +2019,7 @@ static inline void phong__resolve_pixel(const float *srgb, const float *sd, floa
         rgba8[4 * i] = phong__to8(c[0], enc);
         rgba8[4 * i + 1] = phong__to8(c[1], enc);
         rgba8[4 * i + 2] = phong__to8(c[2], enc);
-        rgba8[4 * i + 3] = 255;
+        rgba8[4 * i + 3] = phong__alpha_mean(sa, i, s);
     }
     if (sd) {
         float z = sd[i * s];
@@ -1976,6 +2036,7 @@ static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n
     const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
     float *const rgb = t->rgb, *const depth = t->depth;
     unsigned char *const rgba8 = t->rgba8;
+    const unsigned char *const sa = t->sample_alpha;
     const int enc = t->srgb;
     const uint64_t ones = 0x0101010101010101u;
     size_t i = i0;
@@ -1986,7 +2047,7 @@ static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n
             continue;
         }
         if (st[i] == 1) {
-            phong__resolve_pixel(srgb, sd, rgb, depth, rgba8, enc, i, s);
+            phong__resolve_pixel(srgb, sd, sa, rgb, depth, rgba8, enc, i, s);
             st[i] = 3;
         }
         i++;
@@ -4363,6 +4424,8 @@ typedef struct phong__ms_row {
     float *sd, *srgb, *depth;
     const float *rgb;
     unsigned char *state;
+    unsigned char *sa; /* sample alphas, with rgba8 (else NULL) */
+    const unsigned char *rgba8;
     float none[PHONG_MAX_SAMPLES]; /* the sample depths of a target without them */
 } phong__ms_row;
 
@@ -4417,6 +4480,19 @@ static inline unsigned phong__ms_test(const phong__ms_row *R, const float *d, in
     return mk;
 }
 
+/* The alphas a of a pixel's n samples, mk those a draw now writes (255);
+ * with `fill` (states 0 and 2, where the pixel's alpha a0 stood for all
+ * samples) the others take a0. */
+static inline void phong__ms_alpha(unsigned char *a, unsigned mk, int n, int fill,
+                                   unsigned char a0) {
+    int k;
+    for (k = 0; k < n; k++)
+        if (mk >> k & 1u)
+            a[k] = 255;
+        else if (fill)
+            a[k] = a0;
+}
+
 /* The depth test of pixel i (column x) of n samples (allcov: x is in every
  * sample's span), and its new state: 2 when every sample passed (its depth
  * the samples' minimum; the kernel writes its colour), else 1 when some
@@ -4445,6 +4521,8 @@ static inline unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x, float 
             for (k = 0; k < n; k++)
                 if (!(mk >> k & 1u))
                     memcpy(R->srgb + 3 * (i * ns + (size_t)k), R->rgb + 3 * i, 3 * sizeof(float));
+        if (R->sa) /* coverage: the passing samples' alpha 255, the others' kept */
+            phong__ms_alpha(R->sa + i * ns, mk, n, st == 0 || st == 2, R->rgba8[4 * i + 3]);
         R->state[i] = 3; /* resolved after the kernel */
     }
     return mk;
@@ -4610,7 +4688,7 @@ static inline long phong__ms_finish(phong_target *t, size_t i, unsigned mk, int 
             o[1] = phong__to8(v[0][1], 1);
             o[2] = phong__to8(v[0][2], 1);
         }
-        o[3] = 255;
+        o[3] = phong__alpha_mean(t->sample_alpha, i, ns);
     }
     if (t->sample_depth) {
         const float *sd = t->sample_depth + i * ns;
@@ -4665,8 +4743,8 @@ static void phong__ms_settle(phong__ctx *c, phong__ctx *vc, const phong__tri *tr
                 memcpy(t->sample_rgb + 3 * (i * ns + (size_t)k), t->rgb + 3 * i, 3 * sizeof(float));
                 written++;
             }
-        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb, i,
-                             ns);
+        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->sample_alpha, t->rgb, t->depth,
+                             t->rgba8, t->srgb, i, ns);
 #endif
     }
     F->np = 0;
@@ -4784,6 +4862,8 @@ static inline void phong__ms_row_init(const phong__ctx *c, const phong__tri *tr,
     R->depth = t->depth;
     R->rgb = t->rgb;
     R->state = t->sample_state;
+    R->sa = t->rgba8 ? t->sample_alpha : NULL;
+    R->rgba8 = t->rgba8;
     R->test = R->sd && c->depth_test;
     R->write = R->sd && c->depth_write;
 }

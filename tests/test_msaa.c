@@ -423,6 +423,91 @@ static void test_resolve_fraction(void **state) {
     }
 }
 
+/* Alpha is coverage: on a clear of alpha a0, two triangles sharing an edge (drawn one after the
+ * other, so pixels on the edge go from state 0 to 3 and then stay 3 or fill up), a pixel's alpha
+ * is the mean of its samples' alphas, 255 for a sample either triangle covers and a0 for the
+ * others, rounded to nearest, halves up: floor(mean + 1/2). Counted with ref_in, per sample. On
+ * a clear of alpha 0 with 4 samples, 2 covered gives 128 (127.5 rounded up); the test sees it. */
+static void test_resolve_alpha_coverage(void **state) {
+    static const int counts[3] = {4, 8, 16};
+    static const float clear_alpha[2] = {0.0f, 0.5f}; /* 0 and 128 in 8 bits */
+    const double a[6] = {2.25, 3.0625, 29.5, 9.75, 11.0, 30.125};
+    const double b[6] = {2.25, 3.0625, 11.0, 30.125, 0.5, 31.5}; /* shares a's edge 0-2 */
+    int c, ca, x, y, k, seen_half = 0, seen_mixed = 0;
+    (void)state;
+    for (ca = 0; ca < 2; ca++)
+        for (c = 0; c < 3; c++) {
+            int n = counts[c];
+            const int a0 = ca ? 128 : 0;
+            phong_target t;
+            int64_t XA[3], YA[3], XB[3], YB[3];
+            assert_int_equal(
+                phong_target_create_samples(
+                    &t, 32, 32, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, n),
+                PHONG_OK);
+            assert_non_null(t.sample_alpha);
+            phong_target_clear_rgba(&t, phong_v3(0, 0, 0), clear_alpha[ca], 1.0f);
+            draw_tri(&t, a, 0.0f, phong_v3(1, 1, 1), NULL);
+            draw_tri(&t, b, 0.0f, phong_v3(0.5f, 0.5f, 0.5f), NULL);
+            assert_int_equal(phong_target_resolve(&t), PHONG_OK);
+            ref_fixed(a, XA, YA);
+            ref_fixed(b, XB, YB);
+            for (y = 0; y < 32; y++)
+                for (x = 0; x < 32; x++) {
+                    int cov = 0, ina = 0, i = y * 32 + x, want;
+                    for (k = 0; k < n; k++) {
+                        int64_t sx = sample_x(x, k, n), sy = sample_y(y, k, n);
+                        int hit_a = ref_in(XA, YA, sx, sy), hit_b = ref_in(XB, YB, sx, sy);
+                        assert_false(hit_a && hit_b); /* watertight: never both */
+                        cov += hit_a || hit_b;
+                        ina += hit_a;
+                    }
+                    want = (int)floor((cov * 255.0 + (n - cov) * a0) / n + 0.5);
+                    if (t.rgba8[4 * i + 3] != want)
+                        fail_msg("samples %d, clear alpha %d, pixel (%d, %d): %d covered, alpha "
+                                 "%d, expected %d",
+                                 n, a0, x, y, cov, t.rgba8[4 * i + 3], want);
+                    seen_half += n == 4 && a0 == 0 && cov == 2 && want == 128;
+                    seen_mixed += cov == n && ina > 0 && ina < n; /* filled by both */
+                }
+            phong_target_destroy(&t);
+        }
+    assert_true(seen_half > 0);
+    assert_true(seen_mixed > 0);
+}
+
+/* Samples a caller wrote (state 1) resolve to the mean of their sample_alpha bytes, rounded half
+ * up: 255, 0, 0, 0 -> 63.75 -> 64; 255, 255, 0, 1 -> 127.75 -> 128; without sample_alpha 255. */
+static void test_resolve_caller_alpha(void **state) {
+    static const unsigned char sa[2][4] = {{255, 0, 0, 0}, {255, 255, 0, 1}};
+    static const int want[2] = {64, 128};
+    phong_target t;
+    int j, k;
+    (void)state;
+    assert_int_equal(phong_target_create_samples(&t, 2, 1, PHONG_BUFFER_RGBA8, 4), PHONG_OK);
+    phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+    for (j = 0; j < 2; j++) {
+        for (k = 0; k < 4; k++) {
+            t.sample_alpha[4 * j + k] = sa[j][k];
+            t.sample_rgb[3 * (4 * j + k)] = 0.25f;
+            t.sample_rgb[3 * (4 * j + k) + 1] = 0.0f;
+            t.sample_rgb[3 * (4 * j + k) + 2] = 0.0f;
+        }
+        t.sample_state[j] = 1;
+    }
+    assert_int_equal(phong_target_resolve(&t), PHONG_OK);
+    for (j = 0; j < 2; j++) {
+        assert_int_equal(t.rgba8[4 * j], 64); /* 0.25 * 255 + 0.5 = 64.25 */
+        assert_int_equal(t.rgba8[4 * j + 3], want[j]);
+    }
+    t.sample_state[0] = 1; /* without sample alphas: 255 */
+    free(t.sample_alpha);
+    t.sample_alpha = NULL;
+    assert_int_equal(phong_target_resolve(&t), PHONG_OK);
+    assert_int_equal(t.rgba8[3], 255);
+    phong_target_destroy(&t);
+}
+
 /* The draw resolves the pixels it touches; phong_target_resolve(_rect) resolves those of state 1
  * (samples a caller wrote), into state 3, with the same bits, and touches only its rectangle:
  * here the draw's partly covered pixels are set back to state 1 with a wrong colour, and
@@ -797,6 +882,8 @@ int main(void) {
         cmocka_unit_test(test_slopes_exact),
         cmocka_unit_test(test_shared_edge_once),
         cmocka_unit_test(test_resolve_fraction),
+        cmocka_unit_test(test_resolve_alpha_coverage),
+        cmocka_unit_test(test_resolve_caller_alpha),
         cmocka_unit_test(test_resolve_rect),
         cmocka_unit_test(test_one_sample_identical),
         cmocka_unit_test(test_centre_shading_bits),

@@ -657,6 +657,104 @@ static void test_span_bounds(void **state) {
     }
 }
 
+/* rgba8's alpha is coverage on a one-sample target: a clear of alpha 0.25 stores
+ * floor(0.25 * 255 + 0.5) = 64 (never sRGB-encoded, on an sRGB target too), a draw stores 255
+ * where it wrote (flat, Gouraud, Phong; where the depth test passes) and leaves 64 elsewhere. A
+ * quad [4, 12) x [2, 6) at depth 0.5 over a left half of depth 0.25 (nearer: kept). */
+static void test_alpha_coverage(void **state) {
+    const int W = 16, H = 8;
+    phong_material mat = mat_solid(0.5f, 0.25f, 1.0f);
+    phong_target t;
+    int mode, enc, i;
+    (void)state;
+    for (enc = 0; enc < 2; enc++)
+        for (mode = 1; mode <= 3; mode++) {
+            phong_vec3 pos[4], nrm[4];
+            unsigned idx[6] = {0, 1, 2, 0, 2, 3};
+            phong_mesh m;
+            phong_lighting env = env_ambient();
+            phong_render r = render_flat();
+            r.shading = (phong_shading)mode;
+            assert_int_equal(phong_target_create(&t, W, H,
+                                                 (enc ? PHONG_BUFFER_SRGB8 : PHONG_BUFFER_RGBA8) |
+                                                     PHONG_BUFFER_DEPTH),
+                             PHONG_OK);
+            phong_target_clear_rgba(&t, phong_v3(0.2f, 0.2f, 0.2f), 0.25f, 1.0f);
+            for (i = 0; i < W * H; i++) {
+                assert_int_equal(t.rgba8[4 * i + 3], 64);
+                if (i % W < 8)
+                    t.depth[i] = 0.25f;
+            }
+            pos[0] = phong_v3(ndc_x(4, W), ndc_y(2, H), 0.0f);
+            pos[1] = phong_v3(ndc_x(12, W), ndc_y(2, H), 0.0f);
+            pos[2] = phong_v3(ndc_x(12, W), ndc_y(6, H), 0.0f);
+            pos[3] = phong_v3(ndc_x(4, W), ndc_y(6, H), 0.0f);
+            for (i = 0; i < 4; i++)
+                nrm[i] = phong_v3(0, 0, 1);
+            m = mesh_of(pos, 4, idx, 2);
+            m.normals = nrm;
+            r.cull = PHONG_CULL_NONE;
+            assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
+            for (i = 0; i < W * H; i++) {
+                int x = i % W, y = i / W, in = x >= 8 && x < 12 && y >= 2 && y < 6;
+                assert_int_equal(t.rgba8[4 * i + 3], in ? 255 : 64);
+            }
+            phong_target_destroy(&t);
+        }
+}
+
+/* PHONG_BUFFER_SRGB8 makes rgba8 with srgb set, and rgba8 holds the sRGB encoding of the linear
+ * colour: 12.92 c for c <= 0.0031308, else 1.055 c^(1/2.4) - 0.055 (IEC 61966-2-1), times 255,
+ * rounded; worked out here in double for values whose 8-bit result is far from a tie. The clear
+ * and a draw (flat, colour Cd exactly) both encode; PHONG_BUFFER_RGBA8 alone stores linear. */
+static void test_srgb_buffer_flag(void **state) {
+    static const float lin[4] = {0.002f, 0.2f, 0.8f, 1.0f};
+    phong_target t, u;
+    int j;
+    (void)state;
+    assert_int_equal(phong_target_create(&t, 4, 4, PHONG_BUFFER_SRGB8 | PHONG_BUFFER_DEPTH),
+                     PHONG_OK);
+    assert_non_null(t.rgba8);
+    assert_non_null(t.depth);
+    assert_null(t.rgb);
+    assert_true(t.srgb != 0);
+    assert_int_equal(phong_target_create(&u, 4, 4, PHONG_BUFFER_RGBA8), PHONG_OK);
+    assert_int_equal(u.srgb, 0);
+    for (j = 0; j < 4; j++) {
+        const double c = lin[j];
+        const double e = c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+        const double v = e * 255.0;
+        const int want = (int)floor(v + 0.5), want_lin = (int)floor(c * 255.0 + 0.5);
+        const double q[6] = {0, 0, 4, 0, 0, 4}; /* covers the pixels (0..2, 0) and more */
+        phong_render r = render_flat();
+        assert_true(fabs(v - floor(v) - 0.5) > 0.05 || v == 255.0);
+        phong_target_clear(&t, phong_v3(lin[j], lin[j], lin[j]), 1.0f);
+        phong_target_clear(&u, phong_v3(lin[j], lin[j], lin[j]), 1.0f);
+        assert_int_equal(t.rgba8[0], want);
+        assert_int_equal(t.rgba8[2], want);
+        assert_int_equal(u.rgba8[1], want_lin);
+        phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+        {
+            phong_vec3 pos[3];
+            unsigned idx[3] = {0, 1, 2};
+            phong_material mat = mat_solid(lin[j], 0.0f, lin[j]);
+            phong_lighting env = env_ambient();
+            phong_mesh m;
+            int k;
+            for (k = 0; k < 3; k++)
+                pos[k] = phong_v3(ndc_x(q[2 * k], 4), ndc_y(q[2 * k + 1], 4), 0.0f);
+            m = mesh_of(pos, 3, idx, 1);
+            assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
+        }
+        assert_int_equal(t.rgba8[0], want);
+        assert_int_equal(t.rgba8[1], 0);
+        assert_int_equal(t.rgba8[2], want);
+        assert_int_equal(t.rgba8[3], 255);
+    }
+    phong_target_destroy(&t);
+    phong_target_destroy(&u);
+}
+
 /* Less-than: an equal depth does not pass, so the first of two coplanar quads stays. */
 static void test_depth_equal_keeps_first(void **state) {
     phong_material red = mat_solid(1.0f, 0.0f, 0.0f), green = mat_solid(0.0f, 1.0f, 0.0f);
@@ -1386,6 +1484,8 @@ int main(void) {
         cmocka_unit_test(test_bad_index),
         cmocka_unit_test(test_bad_size),
         cmocka_unit_test(test_non_finite_vertex),
+        cmocka_unit_test(test_alpha_coverage),
+        cmocka_unit_test(test_srgb_buffer_flag),
         cmocka_unit_test(test_ppm_roundtrip),
         cmocka_unit_test(test_ppm_bad_directory),
         cmocka_unit_test(test_pfm_header),
