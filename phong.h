@@ -98,10 +98,15 @@
  *   PHONG_MALLOC(n), PHONG_FREE(p)
  *                         allocator used by the few functions that allocate
  *                         (target_create, mesh generators and normals,
- *                         phong_draw without scratch memory, the PPM/PFM
- *                         writers and reader). Define both or neither.
+ *                         phong_draw without scratch memory, the file
+ *                         writers and readers, the OBJ parser). Define
+ *                         both or neither.
  *   PHONG_NO_RASTER       lighting only: no targets, meshes or phong_draw.
- *   PHONG_NO_STDIO        no file I/O (PPM/PFM read and write).
+ *   PHONG_NO_STDIO        no file I/O: no PPM/PFM/PNG writing or reading,
+ *                         no phong_read_text or phong_obj_load
+ *                         (phong_obj_parse stays, unless PHONG_NO_OBJ).
+ *   PHONG_NO_OBJ          no OBJ mesh loading (phong_obj_parse, _load).
+ *   PHONG_NO_PNG          no PNG writing (phong_write_png, _pixels).
  *   PHONG_NO_SPOT, PHONG_NO_CONE, PHONG_NO_ATTENUATION
  *                         drop that light feature: the field stays in
  *                         phong_light but is ignored, and its code is gone.
@@ -1010,10 +1015,81 @@ PHONGDEF phong_error phong_write_bytes(const char *path, const void *data, size_
  * cannot be opened or read (a directory), PHONG_ERROR_FORMAT when it is not
  * such a P6 file. */
 PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *width, int *height);
+/* Reads a whole text file of at most max_bytes into *text (allocated, free
+ * it with phong_free; not NUL-terminated) and its size into *len. A file of
+ * exactly max_bytes is read; a longer one (or an endless device) is
+ * PHONG_ERROR_BAD_SIZE after reading max_bytes + 1 bytes, never more. A NUL
+ * byte is no text: PHONG_ERROR_FORMAT as soon as the block holding it is
+ * read (binary files and /dev/zero fail at once). PHONG_ERROR_IO when the
+ * file cannot be opened or read. On failure *text is NULL and msg (msg_size
+ * bytes; NULL with 0) says why, naming the line of a NUL. */
+PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
+                                     char *msg, size_t msg_size);
+#ifndef PHONG_NO_PNG
+/* Writes an 8-bit PNG of rgba8 (RGBA when some alpha is not 255, else RGB),
+ * or of rgb saturated (and encoded, with srgb set) if there is no rgba8,
+ * with the writers' guarantees above. Uncompressed (stored deflate blocks):
+ * about the size of a PPM. */
+PHONGDEF phong_error phong_write_png(const char *path, const phong_target *t);
+/* The same from width * height pixels of `channels` bytes (3 RGB, 4 RGBA),
+ * top row first; with 4, the alpha is kept when some pixel's is not 255. */
+PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned char *pixels,
+                                            int width, int height, int channels);
 #endif
+#endif
+
+#ifndef PHONG_NO_OBJ
+/* =========================================================================
+ * OBJ MESHES: Wavefront OBJ text to a phong_mesh
+ * =========================================================================
+ * What is read:
+ *   v x y z [w]      a position; w (a rational-curve weight) is checked and ignored
+ *   vn x y z         a normal
+ *   vt ...           counted (so that v/vt indices can be checked), otherwise ignored
+ *   f c1 c2 c3 ...   a face; each corner is v, v/vt, v//vn or v/vt/vn. Indices
+ *                    start at 1; a negative index counts back from the last
+ *                    element defined so far (-1 = the latest). An index must
+ *                    refer to an element defined above the face. Polygons with
+ *                    more than 3 corners are fanned: (c1 c2 c3), (c1 c3 c4), ...
+ *   # ...            a comment, also after a statement
+ *   anything else    (o, g, s, usemtl, mtllib, l, p, ...) is ignored
+ * Lines end with \n or \r\n; a UTF-8 byte order mark at the start is
+ * skipped. Numbers are decimal ([+-] digits [. digits] [e [+-] digits], any
+ * length); NaN, infinities and values that overflow a float are errors.
+ * The mesh: if every face corner names a normal, each distinct (v, vn) pair
+ * becomes one vertex with that position and normal (OBJ indexes them
+ * separately); otherwise normals are dropped and the vertices are the v
+ * lines in order, so that the draw makes vertex normals. colors is NULL.
+ * The arrays come from PHONG_MALLOC: free the mesh with phong_mesh_free.
+ * Errors: PHONG_ERROR_FORMAT (syntax), PHONG_ERROR_BAD_INDEX (an index out
+ * of range), PHONG_ERROR_NON_FINITE, PHONG_ERROR_BAD_SIZE (a limit below
+ * exceeded), PHONG_ERROR_OUT_OF_MEMORY, PHONG_ERROR_IO,
+ * PHONG_ERROR_INVALID_ARGUMENT; *err (may be NULL) gets the 1-based line (0
+ * when the error is not about one line) and a message saying what was
+ * expected, so a caller prints "file:line: message". On failure *mesh is
+ * zeroed. Any input is safe: nothing is read outside [text, text + len). */
+#define PHONG_OBJ_MAX_VERTICES  (1L << 24) /* of each of v, vn, vt and mesh vertices */
+#define PHONG_OBJ_MAX_TRIANGLES (1L << 24)
+#define PHONG_OBJ_MAX_FILE      ((size_t)1 << 30) /* bytes phong_obj_load reads */
+
+typedef struct phong_obj_error {
+    int line;          /* 1-based; 0 when the error is not about one line */
+    char message[128]; /* what was expected, NUL-terminated */
+} phong_obj_error;
+
+/* Parses OBJ text of len bytes (no NUL terminator needed) into *mesh. */
+PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *mesh,
+                                     phong_obj_error *err);
+#ifndef PHONG_NO_STDIO
+/* Reads the file at path (phong_read_text, at most PHONG_OBJ_MAX_FILE
+ * bytes) and parses it. */
+PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err);
+#endif
+#endif /* PHONG_NO_OBJ */
 #endif /* PHONG_NO_RASTER */
 
-/* Frees memory the library allocated for the caller (phong_read_ppm). */
+/* Frees memory the library allocated for the caller (phong_read_ppm,
+ * phong_read_text). */
 PHONGDEF void phong_free(void *p);
 
 #ifdef __cplusplus
@@ -1033,6 +1109,12 @@ PHONGDEF void phong_free(void *p);
 #include <string.h>
 #ifndef PHONG_NO_RASTER
 #include <stdint.h>
+#ifndef PHONG_NO_OBJ
+#include <limits.h>
+#include <stdarg.h>
+#include <stdio.h>  /* vsnprintf: the OBJ parser's messages */
+#include <stdlib.h> /* strtod */
+#endif
 #ifndef PHONG_NO_STDIO
 #include <stdio.h>
 #include <time.h>
@@ -5747,7 +5829,781 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
     *height = (int)h;
     return PHONG_OK;
 }
+
+PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
+                                     char *msg, size_t msg_size) {
+    /* At most max_bytes + 1 bytes are ever read: one past the limit tells a
+     * file of exactly max_bytes (accepted) from a longer one or an endless
+     * device such as /dev/zero (refused without reading on). */
+    size_t limit = max_bytes < SIZE_MAX ? max_bytes + 1 : SIZE_MAX;
+    FILE *f;
+    char *buf = NULL;
+    size_t n = 0, cap = 0, got;
+    if (!path || !text || !len || (!msg && msg_size)) {
+        if (text)
+            *text = NULL;
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    }
+    *text = NULL;
+    *len = 0;
+    f = fopen(path, "rb");
+    if (!f) {
+        snprintf(msg, msg_size, "cannot open the file");
+        return PHONG_ERROR_IO;
+    }
+    do {
+        if (n == cap) {
+            char *nb;
+            size_t ncap =
+                cap ? (cap <= limit / 2 ? cap * 2 : limit) : (limit < 65536 ? limit : 65536);
+            nb = (char *)PHONG_MALLOC(ncap);
+            if (nb && n)
+                memcpy(nb, buf, n);
+            PHONG_FREE(buf);
+            if (!nb) {
+                fclose(f);
+                snprintf(msg, msg_size, "out of memory");
+                return PHONG_ERROR_OUT_OF_MEMORY;
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        got = fread(buf + n, 1, cap - n, f);
+        if (got > 0 && memchr(buf + n, '\0', got)) { /* binary: refused at its first NUL */
+            const char *z = (const char *)memchr(buf + n, '\0', got), *c;
+            unsigned long line = 1;
+            for (c = buf; c < z; c++)
+                line += *c == '\n';
+            PHONG_FREE(buf);
+            fclose(f);
+            snprintf(msg, msg_size, "line %lu: a NUL byte: not a text file", line);
+            return PHONG_ERROR_FORMAT;
+        }
+        n += got;
+    } while (got > 0 && n < limit);
+    if (n > max_bytes || ferror(f)) {
+        int too_big = n > max_bytes;
+        PHONG_FREE(buf);
+        fclose(f);
+        if (too_big)
+            snprintf(msg, msg_size, "file larger than %lu bytes", (unsigned long)max_bytes);
+        else
+            snprintf(msg, msg_size, "read error");
+        return too_big ? PHONG_ERROR_BAD_SIZE : PHONG_ERROR_IO;
+    }
+    fclose(f);
+    *text = buf;
+    *len = n;
+    return PHONG_OK;
+}
+
+#ifndef PHONG_NO_PNG
+/* ---- PNG files ------------------------------------------------------------------
+ * 8 bits a channel, no interlace, every row with filter 0, the zlib stream
+ * made of stored (uncompressed) deflate blocks: about the size of a PPM, and
+ * every PNG reader opens it. CRC-32 (ISO 3309, as PNG specifies) guards each
+ * chunk, Adler-32 the zlib stream. Made in memory, written by
+ * phong__write_file like every other image. */
+
+/* The PNG file being made: its memory (sized up front, exactly), the CRC
+ * table and the running sums. */
+typedef struct phong__png {
+    unsigned char *buf;
+    size_t n, cap;
+    uint32_t table[256];
+    uint32_t crc, adler_a, adler_b;
+} phong__png;
+
+PHONG__FN void phong__png_raw(phong__png *o, const unsigned char *p, size_t n) {
+    if (n > o->cap - o->n)
+        n = o->cap - o->n; /* cannot happen: the size is worked out first */
+    memcpy(o->buf + o->n, p, n);
+    o->n += n;
+}
+
+/* Bytes of the current chunk: into the file and into its CRC (reflected
+ * polynomial 0xEDB88320). */
+PHONG__FN void phong__png_put(phong__png *o, const unsigned char *p, size_t n) {
+    size_t i;
+    phong__png_raw(o, p, n);
+    for (i = 0; i < n; i++)
+        o->crc = o->table[(o->crc ^ p[i]) & 0xFFu] ^ (o->crc >> 8);
+}
+
+PHONG__FN void phong__png_be32(unsigned char *b, uint32_t v) {
+    b[0] = (unsigned char)(v >> 24);
+    b[1] = (unsigned char)(v >> 16);
+    b[2] = (unsigned char)(v >> 8);
+    b[3] = (unsigned char)v;
+}
+
+/* A chunk: its length, then type and data under the CRC, then the CRC. */
+PHONG__FN void phong__png_begin(phong__png *o, const char *type, uint32_t length) {
+    unsigned char b[4];
+    phong__png_be32(b, length);
+    phong__png_raw(o, b, 4);
+    o->crc = 0xFFFFFFFFu;
+    phong__png_put(o, (const unsigned char *)type, 4);
+}
+
+PHONG__FN void phong__png_end(phong__png *o) {
+    unsigned char b[4];
+    phong__png_be32(b, o->crc ^ 0xFFFFFFFFu);
+    phong__png_raw(o, b, 4);
+}
+
+/* Uncompressed data: into the stream and into the Adler-32 sums (mod 65521;
+ * 5552 bytes is the most that cannot overflow 32 bits between reductions). */
+PHONG__FN void phong__png_data(phong__png *o, const unsigned char *p, size_t n) {
+    size_t i = 0;
+    phong__png_put(o, p, n);
+    while (i < n) {
+        size_t end = i + 5552 < n ? i + 5552 : n;
+        for (; i < end; i++) {
+            o->adler_a += p[i];
+            o->adler_b += o->adler_a;
+        }
+        o->adler_a %= 65521u;
+        o->adler_b %= 65521u;
+    }
+}
+
+#define PHONG__PNG_BLOCK 65535u /* the largest stored deflate block */
+
+/* The IDAT chunk: zlib header, the rows (filter byte 0, then bpp bytes a
+ * pixel from the first bpp of each pixel's ch) cut into stored blocks,
+ * Adler-32. raw is the bytes of the rows (all of them, each w pixels); row
+ * has room for one. */
+PHONG__FN void phong__png_idat(phong__png *o, const unsigned char *px, int w, int ch, int bpp,
+                               size_t raw, unsigned char *row) {
+    static const unsigned char zhead[2] = {0x78, 0x01}; /* deflate, 32K window, no dict */
+    const size_t row_bytes = 1u + (size_t)bpp * (size_t)w;
+    size_t left = raw, block = 0, pos = row_bytes,
+           nblocks = (raw + PHONG__PNG_BLOCK - 1) / PHONG__PNG_BLOCK;
+    unsigned char b[5];
+    int y = -1, x;
+    phong__png_begin(o, "IDAT", (uint32_t)(2u + 5u * nblocks + raw + 4u));
+    phong__png_put(o, zhead, 2);
+    o->adler_a = 1;
+    o->adler_b = 0;
+    while (left > 0) {
+        size_t take;
+        if (block == 0) { /* a block header: BFINAL, BTYPE 00, LEN, ~LEN */
+            block = left < PHONG__PNG_BLOCK ? left : PHONG__PNG_BLOCK;
+            b[0] = (unsigned char)(block == left);
+            b[1] = (unsigned char)(block & 0xFFu);
+            b[2] = (unsigned char)(block >> 8);
+            b[3] = (unsigned char)(~block & 0xFFu);
+            b[4] = (unsigned char)((~block >> 8) & 0xFFu);
+            phong__png_put(o, b, 5);
+        }
+        if (pos == row_bytes) { /* the next row, filter type 0 */
+            const unsigned char *src = px + (size_t)++y * (size_t)w * (size_t)ch;
+            row[0] = 0;
+            for (x = 0; x < w; x++)
+                memcpy(row + 1 + (size_t)bpp * (size_t)x, src + (size_t)x * (size_t)ch,
+                       (size_t)bpp);
+            pos = 0;
+        }
+        take = row_bytes - pos < block ? row_bytes - pos : block;
+        phong__png_data(o, row + pos, take);
+        pos += take;
+        block -= take;
+        left -= take;
+    }
+    phong__png_be32(b, (o->adler_b << 16) | o->adler_a);
+    phong__png_put(o, b, 4);
+    phong__png_end(o);
+}
+
+/* 1 when some pixel of n RGBA pixels has an alpha other than 255. */
+PHONG__FN int phong__png_has_alpha(const unsigned char *rgba, size_t n) {
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (rgba[4 * i + 3] != 255)
+            return 1;
+    return 0;
+}
+
+PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned char *pixels,
+                                            int width, int height, int channels) {
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    unsigned char ihdr[13], *row;
+    size_t raw, n;
+    uint32_t k, v, j;
+    int bpp;
+    phong__png o;
+    phong_error e;
+    if (!pixels || (channels != 3 && channels != 4))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (!phong__size_ok(width, height)) /* the IDAT length stays far below 2^31 */
+        return PHONG_ERROR_BAD_SIZE;
+    n = (size_t)width * (size_t)height;
+    bpp = channels == 4 && phong__png_has_alpha(pixels, n) ? 4 : 3;
+    raw = (size_t)height * (1u + (size_t)bpp * (size_t)width);
+    memset(&o, 0, sizeof o);
+    /* signature, IHDR, IDAT (zlib head, block heads, rows, Adler-32), IEND */
+    o.cap = 8u + 25u + 12u + 2u + 5u * ((raw + PHONG__PNG_BLOCK - 1) / PHONG__PNG_BLOCK) + raw +
+            4u + 12u;
+    o.buf = (unsigned char *)PHONG_MALLOC(o.cap);
+    row = (unsigned char *)PHONG_MALLOC(1u + 4u * (size_t)width);
+    if (!o.buf || !row) {
+        PHONG_FREE(o.buf);
+        PHONG_FREE(row);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    for (k = 0; k < 256; k++) {
+        for (v = k, j = 0; j < 8; j++)
+            v = (v & 1u) ? 0xEDB88320u ^ (v >> 1) : v >> 1;
+        o.table[k] = v;
+    }
+    phong__png_raw(&o, sig, 8);
+    phong__png_be32(ihdr, (uint32_t)width);
+    phong__png_be32(ihdr + 4, (uint32_t)height);
+    ihdr[8] = 8;                                 /* bit depth */
+    ihdr[9] = (unsigned char)(bpp == 4 ? 6 : 2); /* colour type: RGBA or RGB */
+    ihdr[10] = ihdr[11] = ihdr[12] = 0;          /* deflate, filter method 0, no interlace */
+    phong__png_begin(&o, "IHDR", 13);
+    phong__png_put(&o, ihdr, 13);
+    phong__png_end(&o);
+    phong__png_idat(&o, pixels, width, channels, bpp, raw, row);
+    phong__png_begin(&o, "IEND", 0);
+    phong__png_end(&o);
+    PHONG_FREE(row);
+    e = o.n == o.cap ? phong__write_file(path, "", 0, o.buf, o.n) : PHONG_ERROR_IO;
+    PHONG_FREE(o.buf);
+    return e;
+}
+
+PHONGDEF phong_error phong_write_png(const char *path, const phong_target *t) {
+    size_t n, i;
+    unsigned char *buf;
+    phong_error e;
+    if (!t || (!t->rgb && !t->rgba8))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (t->rgba8)
+        return phong_write_png_pixels(path, t->rgba8, t->width, t->height, 4);
+    if (!phong__size_ok(t->width, t->height))
+        return PHONG_ERROR_BAD_SIZE;
+    n = (size_t)t->width * (size_t)t->height * 3;
+    buf = (unsigned char *)PHONG_MALLOC(n);
+    if (!buf)
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < n; i++) /* as phong_write_ppm: saturated, encoded when srgb is set */
+        buf[i] = phong__to8(t->rgb[i], t->srgb);
+    e = phong_write_png_pixels(path, buf, t->width, t->height, 3);
+    PHONG_FREE(buf);
+    return e;
+}
+#endif /* PHONG_NO_PNG */
 #endif /* PHONG_NO_STDIO */
+
+#ifndef PHONG_NO_OBJ
+/* ---- OBJ meshes ------------------------------------------------------------------- */
+
+#define PHONG__OBJ_NO_NORMAL 0xffffffffu
+
+typedef struct phong__obj_parser {
+    int line;
+    phong_obj_error *err;
+    phong_vec3 *v; /* positions */
+    size_t nv, cap_v;
+    phong_vec3 *vn; /* normals */
+    size_t nvn, cap_vn;
+    size_t nvt;
+    unsigned *corners; /* (v, vn) pairs, 3 corners per triangle */
+    size_t ncorners, cap_corners;
+    int all_normals;
+} phong__obj_parser;
+
+PHONG__FN phong_error phong__obj_fail(phong__obj_parser *p, phong_error code, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+PHONG__FN phong_error phong__obj_fail(phong__obj_parser *p, phong_error code, const char *fmt,
+                                      ...) {
+    if (p->err) {
+        va_list ap;
+        p->err->line = p->line;
+        va_start(ap, fmt);
+        vsnprintf(p->err->message, sizeof p->err->message, fmt, ap);
+        va_end(ap);
+    }
+    return code;
+}
+
+/* A printable copy of a token for messages: at most 24 bytes, others as '?'. */
+PHONG__FN const char *phong__obj_show(const char *s, const char *e, char *buf, size_t n) {
+    size_t i = 0, max = n - 1 < 24 ? n - 1 : 24;
+    for (; s < e && i < max; s++, i++)
+        buf[i] = (*s >= 0x20 && *s < 0x7f) ? *s : '?';
+    if (s < e && i >= 3) {
+        buf[i - 3] = buf[i - 2] = buf[i - 1] = '.';
+    }
+    buf[i] = '\0';
+    return buf;
+}
+
+PHONG__FN int phong__obj_space(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+/* Next whitespace-separated token of [*s, e): sets *ts, *te; 0 at the end. */
+PHONG__FN int phong__obj_token(const char **s, const char *e, const char **ts, const char **te) {
+    const char *c = *s;
+    while (c < e && phong__obj_space(*c))
+        c++;
+    if (c == e) {
+        *s = c;
+        return 0;
+    }
+    *ts = c;
+    while (c < e && !phong__obj_space(*c))
+        c++;
+    *te = c;
+    *s = c;
+    return 1;
+}
+
+PHONG__FN int phong__obj_is(const char *s, const char *e, const char *word) {
+    size_t n = strlen(word);
+    return (size_t)(e - s) == n && memcmp(s, word, n) == 0;
+}
+
+/* Decimal number syntax check: [+-] (digits [. digits*] | . digits) [e [+-] digits]. */
+PHONG__FN int phong__obj_number_syntax(const char *s, const char *e) {
+    int digits = 0;
+    if (s < e && (*s == '+' || *s == '-'))
+        s++;
+    while (s < e && *s >= '0' && *s <= '9')
+        s++, digits++;
+    if (s < e && *s == '.') {
+        s++;
+        while (s < e && *s >= '0' && *s <= '9')
+            s++, digits++;
+    }
+    if (!digits)
+        return 0;
+    if (s < e && (*s == 'e' || *s == 'E')) {
+        int edigits = 0;
+        s++;
+        if (s < e && (*s == '+' || *s == '-'))
+            s++;
+        while (s < e && *s >= '0' && *s <= '9')
+            s++, edigits++;
+        if (!edigits)
+            return 0;
+    }
+    return s == e;
+}
+
+/* 1: *out is the number; 0: not a number; -1: a number but not a finite float
+ * (or no memory for a copy of a long one). Any length is read exactly:
+ * strtod takes every digit, so 100 digits of 0.111... or 000...01 are fine. */
+PHONG__FN int phong__obj_float(const char *s, const char *e, float *out) {
+    char small[80], *buf = small;
+    size_t n = (size_t)(e - s);
+    double d;
+    float f;
+    if (!phong__obj_number_syntax(s, e))
+        return 0;
+    if (n >= sizeof small && !(buf = (char *)PHONG_MALLOC(n + 1)))
+        return -1;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    d = strtod(buf, NULL);
+    if (buf != small)
+        PHONG_FREE(buf);
+    if (!(d - d == 0.0) || d > 3.4028234663852886e38 || d < -3.4028234663852886e38)
+        return -1;
+    f = (float)d;
+    if (!(f - f == 0.0f))
+        return -1;
+    *out = f;
+    return 1;
+}
+
+/* 3 when text starts with a UTF-8 byte order mark (which editors may put
+ * first and which is not part of the first statement), else 0. */
+PHONG__FN size_t phong__obj_bom(const char *text, size_t len) {
+    return text && len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
+}
+
+PHONG__FN int phong__obj_grow(void **ptr, size_t *cap, size_t need, size_t elem) {
+    size_t ncap;
+    void *np;
+    if (need <= *cap)
+        return 1;
+    ncap = *cap ? *cap : 64;
+    while (ncap < need) {
+        if (ncap > SIZE_MAX / 2)
+            return 0;
+        ncap *= 2;
+    }
+    if (ncap > SIZE_MAX / elem || !(np = PHONG_MALLOC(ncap * elem)))
+        return 0;
+    if (*cap) /* no realloc: PHONG_MALLOC and PHONG_FREE are the allocator */
+        memcpy(np, *ptr, *cap * elem);
+    PHONG_FREE(*ptr);
+    *ptr = np;
+    *cap = ncap;
+    return 1;
+}
+
+/* v / vn: reads min..max numbers after the keyword. */
+PHONG__FN phong_error phong__obj_numbers(phong__obj_parser *p, const char *s, const char *e,
+                                         const char *kw, int min, int max, float *out) {
+    const char *ts, *te;
+    int n = 0;
+    char show[32];
+    while (phong__obj_token(&s, e, &ts, &te)) {
+        int r;
+        if (n == max) {
+            if (min == max)
+                return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                                       "expected %d numbers after '%s', got more", min, kw);
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                                   "expected %d or %d numbers after '%s', got more", min, max, kw);
+        }
+        r = phong__obj_float(ts, te, &out[n]);
+        if (r == 0)
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
+                                   kw, phong__obj_show(ts, te, show, sizeof show));
+        if (r < 0)
+            return phong__obj_fail(p, PHONG_ERROR_NON_FINITE,
+                                   "number '%s' after '%s' is not a finite float",
+                                   phong__obj_show(ts, te, show, sizeof show), kw);
+        n++;
+    }
+    if (n < min)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected %d numbers after '%s'", min, kw);
+    return PHONG_OK;
+}
+
+/* An OBJ index (nonzero integer, sign allowed) resolved against count elements
+ * defined so far; *out is 0-based. what names the element for messages. */
+PHONG__FN phong_error phong__obj_index(phong__obj_parser *p, const char *s, const char *e,
+                                       size_t count, const char *what, const char *whats,
+                                       unsigned *out) {
+    int neg = 0;
+    long long v = 0;
+    const char *c = s;
+    char show[32];
+    if (c < e && (*c == '-' || *c == '+'))
+        neg = *c++ == '-';
+    if (c == e)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a %s index, got '%s'", what,
+                               phong__obj_show(s, e, show, sizeof show));
+    for (; c < e; c++) {
+        if (*c < '0' || *c > '9')
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a %s index, got '%s'", what,
+                                   phong__obj_show(s, e, show, sizeof show));
+        if (v <= (long long)PHONG_OBJ_MAX_VERTICES * 4)
+            v = v * 10 + (*c - '0');
+    }
+    if (v == 0)
+        return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX,
+                               "%s index 0 is invalid (indices start at 1)", what);
+    if ((unsigned long long)v > (unsigned long long)count) {
+        if (v > (long long)PHONG_OBJ_MAX_VERTICES * 4)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX, "%s index '%s' out of range (%lu %s)",
+                                   what, phong__obj_show(s, e, show, sizeof show),
+                                   (unsigned long)count, whats);
+        return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX, "%s index %s%lld out of range (%lu %s)",
+                               what, neg ? "-" : "", v, (unsigned long)count, whats);
+    }
+    *out = (unsigned)(neg ? (long long)count - v : v - 1);
+    return PHONG_OK;
+}
+
+/* One face corner: v, v/vt, v//vn, v/vt/vn. */
+PHONG__FN phong_error phong__obj_corner(phong__obj_parser *p, const char *s, const char *e,
+                                        unsigned *vi, unsigned *ni) {
+    const char *a = s, *b;
+    phong_error r;
+    unsigned ti;
+    char show[32];
+    int slashes = 0;
+    for (b = s; b < e; b++)
+        slashes += *b == '/';
+    if (slashes > 2)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                               "expected v, v/vt, v//vn or v/vt/vn, got '%s'",
+                               phong__obj_show(s, e, show, sizeof show));
+    b = a;
+    while (b < e && *b != '/')
+        b++;
+    r = phong__obj_index(p, a, b, p->nv, "vertex", "vertices", vi);
+    if (r != PHONG_OK)
+        return r;
+    *ni = PHONG__OBJ_NO_NORMAL;
+    if (b == e)
+        return PHONG_OK;
+    a = ++b; /* after the first '/' */
+    while (b < e && *b != '/')
+        b++;
+    if (b > a) {
+        r = phong__obj_index(p, a, b, p->nvt, "texture", "texture coordinates", &ti);
+        if (r != PHONG_OK)
+            return r;
+    }
+    if (b == e)
+        return PHONG_OK;
+    a = b + 1; /* after the second '/', which is the last */
+    return phong__obj_index(p, a, e, p->nvn, "normal", "normals", ni);
+}
+
+PHONG__FN phong_error phong__obj_face(phong__obj_parser *p, const char *s, const char *e) {
+    const char *ts, *te;
+    unsigned first[2] = {0, 0}, prev[2] = {0, 0}, cur[2];
+    long n = 0;
+    while (phong__obj_token(&s, e, &ts, &te)) {
+        phong_error r = phong__obj_corner(p, ts, te, &cur[0], &cur[1]);
+        if (r != PHONG_OK)
+            return r;
+        if (cur[1] == PHONG__OBJ_NO_NORMAL)
+            p->all_normals = 0;
+        if (n >= 2) {
+            if (p->ncorners / 3 >= (size_t)PHONG_OBJ_MAX_TRIANGLES)
+                return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld triangles",
+                                       (long)PHONG_OBJ_MAX_TRIANGLES);
+            if (!phong__obj_grow((void **)&p->corners, &p->cap_corners, 2 * (p->ncorners + 3),
+                                 sizeof(unsigned)))
+                return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+            memcpy(&p->corners[2 * p->ncorners], first, sizeof first);
+            memcpy(&p->corners[2 * p->ncorners + 2], prev, sizeof prev);
+            memcpy(&p->corners[2 * p->ncorners + 4], cur, sizeof cur);
+            p->ncorners += 3;
+        }
+        if (n == 0)
+            memcpy(first, cur, sizeof cur);
+        memcpy(prev, cur, sizeof cur);
+        n++;
+    }
+    if (n < 3)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "face needs at least 3 vertices, got %ld", n);
+    return PHONG_OK;
+}
+
+PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const char *e) {
+    const char *ks, *ke;
+    const char *hash = (const char *)memchr(s, '#', (size_t)(e - s));
+    if (hash)
+        e = hash;
+    if (!phong__obj_token(&s, e, &ks, &ke))
+        return PHONG_OK; /* blank or comment */
+    if (phong__obj_is(ks, ke, "v")) {
+        float xyzw[4];
+        phong_error r = phong__obj_numbers(p, s, e, "v", 3, 4, xyzw);
+        if (r != PHONG_OK)
+            return r;
+        if (p->nv >= (size_t)PHONG_OBJ_MAX_VERTICES)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld vertices",
+                                   (long)PHONG_OBJ_MAX_VERTICES);
+        if (!phong__obj_grow((void **)&p->v, &p->cap_v, p->nv + 1, sizeof(phong_vec3)))
+            return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+        p->v[p->nv++] = phong_v3(xyzw[0], xyzw[1], xyzw[2]);
+    } else if (phong__obj_is(ks, ke, "vn")) {
+        float xyz[3];
+        phong_error r = phong__obj_numbers(p, s, e, "vn", 3, 3, xyz);
+        if (r != PHONG_OK)
+            return r;
+        if (p->nvn >= (size_t)PHONG_OBJ_MAX_VERTICES)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld normals",
+                                   (long)PHONG_OBJ_MAX_VERTICES);
+        if (!phong__obj_grow((void **)&p->vn, &p->cap_vn, p->nvn + 1, sizeof(phong_vec3)))
+            return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+        p->vn[p->nvn++] = phong_v3(xyz[0], xyz[1], xyz[2]);
+    } else if (phong__obj_is(ks, ke, "vt")) {
+        if (p->nvt >= (size_t)PHONG_OBJ_MAX_VERTICES)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld texture coordinates",
+                                   (long)PHONG_OBJ_MAX_VERTICES);
+        p->nvt++;
+    } else if (phong__obj_is(ks, ke, "f")) {
+        return phong__obj_face(p, s, e);
+    }
+    /* every other statement is ignored */
+    return PHONG_OK;
+}
+
+/* One output vertex per distinct (v, vn) corner pair: idx[corner] its index,
+ * outv/outn (ncorners each) its v and vn; returns the count. An open-
+ * addressing hash of output indices + 1, of a power of two >= 2 * corners. */
+PHONG__FN size_t phong__obj_pairs(const phong__obj_parser *p, unsigned *table, size_t mask,
+                                  unsigned *idx, unsigned *outv, unsigned *outn) {
+    size_t i, nout = 0;
+    for (i = 0; i < p->ncorners; i++) {
+        unsigned cv = p->corners[2 * i], cn = p->corners[2 * i + 1];
+        uint64_t h =
+            ((uint64_t)cv * 0x9E3779B97F4A7C15ull) ^ ((uint64_t)cn * 0xC2B2AE3D27D4EB4Full);
+        size_t slot;
+        h ^= h >> 29;
+        slot = (size_t)h & mask;
+        for (;;) {
+            unsigned t = table[slot];
+            if (t == 0) {
+                outv[nout] = cv;
+                outn[nout] = cn;
+                table[slot] = (unsigned)(nout + 1);
+                idx[i] = (unsigned)nout;
+                nout++;
+                break;
+            }
+            if (outv[t - 1] == cv && outn[t - 1] == cn) {
+                idx[i] = t - 1;
+                break;
+            }
+            slot = (slot + 1) & mask;
+        }
+    }
+    return nout;
+}
+
+/* The vertices of a file whose every corner names a normal: one per
+ * distinct (v, vn) pair, into *pos and *nor (allocated), *nout of them. */
+PHONG__FN phong_error phong__obj_build_pairs(phong__obj_parser *p, unsigned *idx, phong_vec3 **pos,
+                                             phong_vec3 **nor, size_t *nout) {
+    size_t tsize = 16, i, n;
+    unsigned *table, *outv, *outn;
+    phong_error e = PHONG_OK;
+    while (tsize < 2 * p->ncorners)
+        tsize *= 2;
+    table = (unsigned *)PHONG_MALLOC(tsize * sizeof(unsigned));
+    outv = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
+    outn = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
+    if (table && outv && outn) {
+        memset(table, 0, tsize * sizeof(unsigned));
+        n = phong__obj_pairs(p, table, tsize - 1, idx, outv, outn);
+        if (n > (size_t)PHONG_OBJ_MAX_VERTICES) {
+            p->line = 0;
+            e = phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld distinct (v, vn) pairs",
+                                (long)PHONG_OBJ_MAX_VERTICES);
+        } else {
+            *pos = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
+            *nor = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
+            e = *pos && *nor ? PHONG_OK : PHONG_ERROR_OUT_OF_MEMORY;
+            for (i = 0; e == PHONG_OK && i < n; i++) {
+                (*pos)[i] = p->v[outv[i]];
+                (*nor)[i] = p->vn[outn[i]];
+            }
+            *nout = n;
+        }
+    } else
+        e = PHONG_ERROR_OUT_OF_MEMORY;
+    PHONG_FREE(table);
+    PHONG_FREE(outv);
+    PHONG_FREE(outn);
+    return e;
+}
+
+/* Builds the output mesh from the parsed arrays. */
+PHONG__FN phong_error phong__obj_build(phong__obj_parser *p, phong_mesh *mesh) {
+    size_t i, nout = 0, ntri = p->ncorners / 3;
+    phong_vec3 *pos = NULL, *nor = NULL;
+    unsigned *idx;
+    phong_error e = PHONG_ERROR_OUT_OF_MEMORY;
+    if (ntri == 0)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "no faces ('f' lines) in the file");
+    idx = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
+    if (idx && (!p->all_normals || p->nvn == 0)) {
+        /* normals dropped: the v lines in order */
+        pos = (phong_vec3 *)PHONG_MALLOC(p->nv * sizeof(phong_vec3));
+        if (pos) {
+            memcpy(pos, p->v, p->nv * sizeof(phong_vec3));
+            for (i = 0; i < p->ncorners; i++)
+                idx[i] = p->corners[2 * i];
+            nout = p->nv;
+            e = PHONG_OK;
+        }
+    } else if (idx)
+        e = phong__obj_build_pairs(p, idx, &pos, &nor, &nout);
+    if (e != PHONG_OK) {
+        PHONG_FREE(pos);
+        PHONG_FREE(nor);
+        PHONG_FREE(idx);
+        if (e != PHONG_ERROR_OUT_OF_MEMORY)
+            return e; /* already described */
+        p->line = 0;
+        return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+    }
+    mesh->positions = pos;
+    mesh->normals = nor;
+    mesh->colors = NULL;
+    mesh->vertex_count = (int)nout;
+    mesh->indices = idx;
+    mesh->triangle_count = (int)ntri;
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *mesh,
+                                     phong_obj_error *err) {
+    phong__obj_parser p;
+    const char *s = text, *end;
+    phong_error r = PHONG_OK;
+    memset(&p, 0, sizeof p);
+    p.err = err;
+    p.all_normals = 1;
+    if (err) {
+        err->line = 0;
+        err->message[0] = '\0';
+    }
+    if (mesh)
+        memset(mesh, 0, sizeof *mesh);
+    if (!mesh || (!text && len))
+        return phong__obj_fail(&p, PHONG_ERROR_INVALID_ARGUMENT, "invalid argument");
+    end = text + len;
+    if (text)
+        s += phong__obj_bom(text, len);
+    while (s && s < end) {
+        const char *nl = (const char *)memchr(s, '\n', (size_t)(end - s));
+        const char *le = nl ? nl : end;
+        if (p.line == INT_MAX) {
+            r = phong__obj_fail(&p, PHONG_ERROR_BAD_SIZE, "too many lines");
+            break;
+        }
+        p.line++;
+        r = phong__obj_line(&p, s, le);
+        if (r != PHONG_OK)
+            break;
+        s = nl ? nl + 1 : end;
+    }
+    if (r == PHONG_OK)
+        r = phong__obj_build(&p, mesh);
+    PHONG_FREE(p.v);
+    PHONG_FREE(p.vn);
+    PHONG_FREE(p.corners);
+    return r;
+}
+
+#ifndef PHONG_NO_STDIO
+PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err) {
+    char *buf = NULL, scratch[128];
+    size_t len = 0;
+    phong_error r;
+    if (mesh)
+        memset(mesh, 0, sizeof *mesh);
+    if (err) {
+        err->line = 0;
+        err->message[0] = '\0';
+    }
+    if (!path || !mesh) {
+        if (err)
+            snprintf(err->message, sizeof err->message, "invalid argument");
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    }
+    r = phong_read_text(path, PHONG_OBJ_MAX_FILE, &buf, &len, err ? err->message : scratch,
+                        err ? sizeof err->message : sizeof scratch);
+    if (r != PHONG_OK)
+        return r;
+    r = phong_obj_parse(buf, len, mesh, err);
+    PHONG_FREE(buf);
+    return r;
+}
+
+#endif
+#endif /* PHONG_NO_OBJ */
 #endif /* PHONG_NO_RASTER */
 
 #ifdef __cplusplus

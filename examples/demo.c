@@ -20,7 +20,6 @@
 
 #include "cli.h"
 #include "font.h"
-#include "png_write.h"
 
 static const cli demo_cli = {
     "demo", "usage: demo [--out DIR] [--format ppm|png]\n",
@@ -127,8 +126,7 @@ static void write_target(const char *dir, const char *name, const phong_target *
                          const char *description) {
     char path[4096];
     join(path, sizeof path, dir, name);
-    if (out_png ? png_write_rgb(path, t->rgba8, t->width, t->height, 4) != 0
-                : phong_write_ppm(path, t) != PHONG_OK)
+    if ((out_png ? phong_write_png(path, t) : phong_write_ppm(path, t)) != PHONG_OK)
         die(path, "cannot write the file");
     printf("wrote %s (%dx%d): %s\n", path, t->width, t->height, description);
 }
@@ -137,8 +135,8 @@ static void write_image(const char *dir, const char *name, const unsigned char *
                         const char *description) {
     char path[4096];
     join(path, sizeof path, dir, name);
-    if (out_png ? png_write_rgb(path, rgb, w, h, 3) != 0
-                : phong_write_ppm_rgb8(path, rgb, w, h) != PHONG_OK)
+    if ((out_png ? phong_write_png_pixels(path, rgb, w, h, 3)
+                 : phong_write_ppm_rgb8(path, rgb, w, h)) != PHONG_OK)
         die(path, "cannot write the file");
     printf("wrote %s (%dx%d): %s\n", path, w, h, description);
 }

@@ -1,6 +1,10 @@
 /* render - draws a scene file (see scene_file.h for the format) into an image.
  *
- *   render [--band I/N] [--threads N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png
+ *   render [--band I/N] [--threads N] [--linear] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png
+ *
+ * 8-bit output (PPM, PNG) is sRGB-encoded unless the scene says `srgb off`
+ * or --linear is given; a PNG keeps the alpha (coverage over the scene's
+ * `background R G B A`) when some pixel's is not 255.
  *
  * --threads N draws each object as a staged job (phong_job_*) on N threads
  * (default: the processors online; 1 is one plain phong_draw per object):
@@ -21,13 +25,10 @@
  * written); 2 for a usage error (no file is written either). */
 #define _POSIX_C_SOURCE 200112L /* sysconf, pthread barriers */
 #include "phong.h"              /* the implementation is compiled once, in phong_impl.c */
-#define PHONG_OBJ_IMPLEMENTATION
-#include "obj.h"
 #define PHONG_SCENE_IMPLEMENTATION
 #include "scene_file.h"
 
 #include "cli.h"
-#include "png_write.h"
 
 #include <pthread.h>
 #include <stdio.h>
@@ -35,11 +36,15 @@
 #include <unistd.h>
 
 static const cli render_cli = {
-    "render", "usage: render [--band I/N] [--threads N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png\n",
+    "render",
+    "usage: render [--band I/N] [--threads N] [--linear] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png\n",
     "Renders a scene described in a text file (the format is in examples/scene_file.h;\n"
     "examples/scenes/ has three) and writes the image to OUT. The extension of OUT\n"
     "chooses the format: .ppm 8-bit binary PPM, .pfm float PFM (linear RGB, not\n"
-    "clamped), .png 8-bit PNG. A scene error names the file and line; then, as for\n"
+    "clamped), .png 8-bit PNG. 8-bit output is sRGB-encoded (what image viewers\n"
+    "expect) unless the scene says 'srgb off' or --linear is given; a PNG keeps\n"
+    "the alpha (1 where an object covers, the background's alpha elsewhere) when\n"
+    "it is not 1 everywhere. A scene error names the file and line; then, as for\n"
     "any other error, no output file is written.\n"
     "\n"
     "Options:\n"
@@ -49,6 +54,7 @@ static const cli render_cli = {
     "               whole image bit for bit\n"
     "  --threads N  draw on N threads, 1 to 64 (default: the processors\n"
     "               online); the image is the same bits whatever N\n"
+    "  --linear     write linear 8-bit values, not sRGB (as 'srgb off')\n"
     "  -h, --help   print this help and exit\n"};
 
 /* One object drawn as a job by a thread team: each thread runs part `id` of
@@ -181,6 +187,7 @@ static phong_target band_rows(const phong_target *t, int y0, int y1) {
         b.sample_rgb = t->sample_rgb + 3 * skip * (size_t)t->samples;
         b.sample_depth = t->sample_depth ? t->sample_depth + skip * (size_t)t->samples : NULL;
         b.sample_state = t->sample_state ? t->sample_state + skip : NULL;
+        b.sample_alpha = t->sample_alpha ? t->sample_alpha + skip * (size_t)t->samples : NULL;
     }
     b.height = y1 - y0;
     return b;
@@ -190,8 +197,7 @@ static phong_error write_out(const char *path, int format, const phong_target *t
     if (format == OUT_PFM)
         return phong_write_pfm(path, t);
     if (format == OUT_PNG)
-        return png_write_rgb(path, t->rgba8, t->width, t->height, 4) == 0 ? PHONG_OK
-                                                                          : PHONG_ERROR_IO;
+        return phong_write_png(path, t);
     return phong_write_ppm(path, t);
 }
 
@@ -202,6 +208,7 @@ int main(int argc, char **argv) {
     phong_stats stats;
     phong_error r;
     int i, nfiles = 0, format, band_i = 0, band_n = 1, y0, y1, threads = online_processors();
+    int linear = 0;
     const char *files[2] = {NULL, NULL}, *band = NULL;
 
     for (i = 1; i < argc; i++) {
@@ -212,6 +219,8 @@ int main(int argc, char **argv) {
         else if (strcmp(argv[i], "--threads") == 0)
             threads =
                 cli_int(&render_cli, "--threads", cli_value(&render_cli, argc, argv, &i), 1, 64);
+        else if (strcmp(argv[i], "--linear") == 0)
+            linear = 1;
         else if (argv[i][0] == '-' && argv[i][1] != '\0')
             cli_unknown(&render_cli, argv[i]);
         else if (nfiles == 2 || argv[i][0] == '\0')
@@ -251,8 +260,8 @@ int main(int argc, char **argv) {
         phong_scene_free(&scene);
         return 1;
     }
-    target.srgb = scene.srgb;
-    phong_target_clear(&target, scene.background, 1.0f);
+    target.srgb = scene.srgb && !linear;
+    phong_target_clear_rgba(&target, scene.background, scene.background_alpha, 1.0f);
 
     memset(&stats, 0, sizeof stats);
     for (i = 0; i < scene.object_count; i++) {

@@ -5,8 +5,7 @@
  * USAGE
  *   In one C file, after phong.h:
  *
- *       #define PHONG_OBJ_IMPLEMENTATION      // scene_file.h loads meshes with obj.h
- *       #define PHONG_SCENE_IMPLEMENTATION
+ *       #define PHONG_SCENE_IMPLEMENTATION    // meshes load with phong_obj_load
  *       #include "scene_file.h"
  *
  *       phong_scene scene;
@@ -36,8 +35,10 @@
  *
  *   Image and camera
  *     size W H                   image size in pixels, 1..16384     [640 480]
- *     background R G B           colour the image is cleared to     [0 0 0]
- *     srgb on|off                sRGB-encode the 8-bit output        [off]
+ *     background R G B [A]       colour the image is cleared to, and
+ *                                its alpha in [0, 1] (0: transparent
+ *                                where no object covers)            [0 0 0 1]
+ *     srgb on|off                sRGB-encode the 8-bit output        [on]
  *     samples N                  samples per pixel: 1, 4, 8 or 16; above 1
  *                                the image is multisampled and resolved [1]
  *     camera OPTIONS             several camera lines add up:
@@ -101,7 +102,7 @@
  *     torus [major R] [minor r] [segments N] [rings N]
  *                                    torus around the y axis     [1 0.25 48 16]
  *                                    (R, r > 0; segments and rings 3..4096)
- *     mesh FILE [...]                a Wavefront OBJ (see obj.h); FILE (no
+ *     mesh FILE [...]                a Wavefront OBJ (phong_obj_load); FILE (no
  *                                    spaces) is relative to the scene file's
  *                                    directory unless it starts with '/'
  *     and, for every object:
@@ -128,7 +129,7 @@
  *
  * ERRORS
  *   The parse functions return a phong_error (PHONG_ERROR_FORMAT for syntax,
- *   others from obj.h or the mesh generators) and fill a phong_scene_error
+ *   others from phong_obj_load or the mesh generators) and fill a phong_scene_error
  *   with the file, the 1-based line and what was expected, e.g.
  *   "scenes/a.scene:12: expected a number after 'intensity'". An error inside
  *   an OBJ file names that file and its line. Any input is safe: nothing is
@@ -141,7 +142,6 @@
 #include <stddef.h>
 
 #include "phong.h"
-#include "obj.h"
 
 #if defined(PHONG_SCENE_STATIC) || defined(PHONG_STATIC)
 #if defined(__GNUC__) || defined(__clang__)
@@ -199,6 +199,7 @@ typedef struct phong_scene_object {
 typedef struct phong_scene {
     int width, height;
     phong_vec3 background;
+    float background_alpha; /* in [0, 1] */
     int srgb;
     int samples; /* per pixel: 1 (no multisampling), 4, 8 or 16 */
     /* The camera as written; render.view and render.projection are made from it. */
@@ -252,9 +253,6 @@ PHONG_SCENEDEF void phong_scene_free(phong_scene *scene);
 #endif /* PHONG_SCENE_FILE_H */
 
 #ifdef PHONG_SCENE_IMPLEMENTATION
-#ifndef PHONG_OBJ_IMPLEMENTATION
-#error "scene_file.h: define PHONG_OBJ_IMPLEMENTATION in the same file (it loads meshes with obj.h)"
-#endif
 #ifndef PHONG_SCENE__IMPLEMENTED
 #define PHONG_SCENE__IMPLEMENTED
 
@@ -362,9 +360,55 @@ PHONG_SCENE__FN int phong_scene__token(phong_scene__parser *p, const char **ts, 
     return 1;
 }
 
-/* Words and numbers are read with obj.h's own helpers (its implementation is
- * in this translation unit, see USAGE). */
-#define phong_scene__is phong_obj__is
+PHONG_SCENE__FN int phong_scene__is(const char *s, const char *e, const char *word) {
+    size_t n = strlen(word);
+    return (size_t)(e - s) == n && memcmp(s, word, n) == 0;
+}
+
+/* Decimal number syntax, as phong.h's OBJ parser reads numbers:
+ * [+-] (digits [. digits*] | . digits) [e [+-] digits]. */
+PHONG_SCENE__FN int phong_scene__number_syntax(const char *s, const char *e) {
+    int digits = 0, edigits = 0;
+    if (s < e && (*s == '+' || *s == '-'))
+        s++;
+    for (; s < e && *s >= '0' && *s <= '9'; s++)
+        digits++;
+    if (s < e && *s == '.')
+        for (s++; s < e && *s >= '0' && *s <= '9'; s++)
+            digits++;
+    if (!digits)
+        return 0;
+    if (s < e && (*s == 'e' || *s == 'E')) {
+        if (++s < e && (*s == '+' || *s == '-'))
+            s++;
+        for (; s < e && *s >= '0' && *s <= '9'; s++)
+            edigits++;
+        if (!edigits)
+            return 0;
+    }
+    return s == e;
+}
+
+/* 1: *out is the number; 0: not a number; -1: a number but not a finite
+ * float (or no memory for a copy of a long one). strtod reads every digit. */
+PHONG_SCENE__FN int phong_scene__float(const char *s, const char *e, float *out) {
+    char small[80], *buf = small;
+    size_t n = (size_t)(e - s);
+    double d;
+    if (!phong_scene__number_syntax(s, e))
+        return 0;
+    if (n >= sizeof small && !(buf = (char *)malloc(n + 1)))
+        return -1;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    d = strtod(buf, NULL);
+    if (buf != small)
+        free(buf);
+    if (!(d >= -3.4028234663852886e38 && d <= 3.4028234663852886e38))
+        return -1;
+    *out = (float)d;
+    return 1;
+}
 
 /* Reads one number after option/keyword `after`. */
 PHONG_SCENE__FN phong_error phong_scene__number(phong_scene__parser *p, const char *after,
@@ -377,7 +421,7 @@ PHONG_SCENE__FN phong_error phong_scene__number(phong_scene__parser *p, const ch
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s'", after);
     p->num_s = ts;
     p->num_e = te;
-    r = phong_obj__float(ts, te, &f);
+    r = phong_scene__float(ts, te, &f);
     if (r == 0)
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
                                  after, phong_scene__show(ts, te, show, sizeof show));
@@ -434,6 +478,24 @@ PHONG_SCENE__FN phong_error phong_scene__color(phong_scene__parser *p, const cha
     phong_error r = phong_scene__vec3(p, after, v);
     if (r == PHONG_OK && !(v->x >= 0.0f && v->y >= 0.0f && v->z >= 0.0f))
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'%s' needs 3 numbers >= 0", after);
+    return r;
+}
+
+/* background R G B [A]: the alpha when a number follows, in [0, 1]. */
+PHONG_SCENE__FN phong_error phong_scene__background(phong_scene__parser *p, phong_scene *sc) {
+    const char *ts, *te, *save;
+    phong_error r = phong_scene__color(p, "background", &sc->background);
+    save = p->s;
+    if (r != PHONG_OK || !phong_scene__token(p, &ts, &te) || !phong_scene__number_syntax(ts, te)) {
+        p->s = save;
+        return r;
+    }
+    p->s = save;
+    r = phong_scene__number(p, "background", &sc->background_alpha);
+    if (r == PHONG_OK && !(sc->background_alpha >= 0.0f && sc->background_alpha <= 1.0f))
+        return phong_scene__fail(p, PHONG_ERROR_FORMAT,
+                                 "the alpha of 'background' must be in [0, 1], got %s",
+                                 phong_scene__as_written(p));
     return r;
 }
 
@@ -919,7 +981,7 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
             scale.y = scale.z = scale.x;
             save = p->s;
             if (r == PHONG_OK && phong_scene__token(p, &ts, &te) &&
-                phong_obj__number_syntax(ts, te)) {
+                phong_scene__number_syntax(ts, te)) {
                 p->s = save;
                 r = phong_scene__number(p, "scale", &scale.y);
                 if (r == PHONG_OK)
@@ -1078,7 +1140,7 @@ PHONG_SCENE__FN phong_error phong_scene__line(phong_scene__parser *p) {
         if (r == PHONG_OK)
             r = phong_scene__int(p, "size", 1, PHONG_MAX_TARGET_SIZE, &sc->height);
     } else if (phong_scene__is(ks, ke, "background")) {
-        r = phong_scene__color(p, "background", &sc->background);
+        r = phong_scene__background(p, sc);
     } else if (phong_scene__is(ks, ke, "ambient")) {
         r = phong_scene__color(p, "ambient", &sc->lighting.ambient);
     } else if (phong_scene__is(ks, ke, "srgb")) {
@@ -1219,6 +1281,8 @@ PHONG_SCENEDEF phong_error phong_scene_parse(const char *text, size_t len, const
     scene->width = 640;
     scene->height = 480;
     scene->samples = 1;
+    scene->background_alpha = 1.0f;
+    scene->srgb = 1;
     scene->eye = phong_v3(0, 0, 5);
     scene->up = phong_v3(0, 1, 0);
     scene->fovy_degrees = 45.0f;
@@ -1238,7 +1302,7 @@ PHONG_SCENEDEF phong_error phong_scene_parse(const char *text, size_t len, const
 
     end = text + len;
     if (text)
-        s += phong_obj__bom(text, len); /* a UTF-8 byte order mark is not a keyword */
+        s += len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0; /* a UTF-8 BOM */
     while (s && s < end) {
         const char *nl = (const char *)memchr(s, '\n', (size_t)(end - s));
         const char *le = nl ? nl : end;
@@ -1298,9 +1362,8 @@ PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene
         phong_scene__set_file(err, path);
     {
         char scratch[256];
-        r = phong_obj_read_file(path, PHONG_SCENE_MAX_FILE, &buf, &len,
-                                err ? err->message : scratch,
-                                err ? sizeof err->message : sizeof scratch);
+        r = phong_read_text(path, PHONG_SCENE_MAX_FILE, &buf, &len, err ? err->message : scratch,
+                            err ? sizeof err->message : sizeof scratch);
         if (r != PHONG_OK)
             return r;
     }
@@ -1315,7 +1378,7 @@ PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene
     }
     dir = (char *)malloc(dlen + 1);
     if (!dir) {
-        free(buf);
+        phong_free(buf);
         if (err)
             snprintf(err->message, sizeof err->message, "out of memory");
         return PHONG_ERROR_OUT_OF_MEMORY;
@@ -1327,7 +1390,7 @@ PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene
     opt.load_mesh = phong_scene_obj_loader;
     r = phong_scene_parse(buf, len, path, &opt, scene, err);
     free(dir);
-    free(buf);
+    phong_free(buf);
     return r;
 }
 

@@ -9,7 +9,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
-#include "png_write.h"
+#include "png_check.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -98,7 +98,7 @@ typedef struct program {
 } program;
 
 static const program programs[4] = {
-    {"render", {"--band", "--threads", "--help", NULL}},
+    {"render", {"--band", "--threads", "--linear", "--help", NULL}},
     {"demo", {"--out", "--format", "--help", NULL}},
     {"bench",
      {"--seg", "--w", "--h", "--mode", "--frames", "--warmup", "--spot", "--point", "--threads",
@@ -210,132 +210,12 @@ static void test_render_usage_errors(void **state) {
 
 /* ---- PNG read back ------------------------------------------------------------- */
 
-static unsigned long be32(const unsigned char *p) {
-    return ((unsigned long)p[0] << 24) | ((unsigned long)p[1] << 16) | ((unsigned long)p[2] << 8) |
-           (unsigned long)p[3];
-}
-
-/* CRC-32 of PNG, bit by bit: reflected polynomial 0xEDB88320, init and final xor ~0. */
-static unsigned long crc_bitwise(const unsigned char *p, size_t n) {
-    unsigned long c = 0xFFFFFFFFul;
-    size_t i;
-    int k;
-    for (i = 0; i < n; i++) {
-        c ^= p[i];
-        for (k = 0; k < 8; k++)
-            c = (c >> 1) ^ (0xEDB88320ul & (0ul - (c & 1ul)));
-    }
-    return c ^ 0xFFFFFFFFul;
-}
-
-/* Reads a PNG of 8-bit RGB, filter 0 rows, stored deflate blocks, into a
- * malloc'd w*h*3 array; fails the test on anything else. */
+/* An RGB PNG read back by the tests' own reader, png_check.h. */
 static unsigned char *png_read_stored(const char *path, int *w, int *h) {
-    unsigned char *file, *z = NULL, *raw, *rgb;
-    size_t size, pos = 8, zn = 0, zpos, rn = 0, rcap;
-    unsigned long a = 1, b = 0, len;
-    int y, last = 0;
-    file = read_all(path, &size);
-    assert_memory_equal(file, "\x89PNG\r\n\x1a\n", 8);
-    *w = *h = 0;
-    while (pos + 12 <= (size_t)size) {
-        len = be32(file + pos);
-        assert_true(pos + 12 + len <= (size_t)size);
-        assert_int_equal(crc_bitwise(file + pos + 4, 4 + len), be32(file + pos + 8 + len));
-        if (memcmp(file + pos + 4, "IHDR", 4) == 0) {
-            const unsigned char *d = file + pos + 8;
-            assert_int_equal(len, 13);
-            *w = (int)be32(d);
-            *h = (int)be32(d + 4);
-            assert_memory_equal(d + 8, "\x08\x02\x00\x00\x00", 5); /* 8-bit RGB, plain */
-        } else if (memcmp(file + pos + 4, "IDAT", 4) == 0) {
-            z = (unsigned char *)realloc(z, zn + len);
-            assert_non_null(z);
-            memcpy(z + zn, file + pos + 8, len);
-            zn += len;
-        } else if (memcmp(file + pos + 4, "IEND", 4) == 0) {
-            last = 1;
-        }
-        pos += 12 + len;
-    }
-    assert_true(last && *w > 0 && *h > 0 && z != NULL);
-    free(file);
-    /* zlib: CMF 0x78 (deflate, 32K window), FCHECK makes CMF*256+FLG a multiple of 31 */
-    assert_true(zn >= 6 && z[0] == 0x78 && (z[0] * 256 + z[1]) % 31 == 0 && !(z[1] & 0x20));
-    rcap = (size_t)*h * (1u + 3u * (size_t)*w);
-    raw = (unsigned char *)malloc(rcap);
-    assert_non_null(raw);
-    zpos = 2;
-    for (last = 0; !last;) {
-        unsigned long n, nn;
-        assert_true(zpos + 5 <= zn);
-        assert_int_equal(z[zpos] & 0x06, 0); /* BTYPE 00: stored */
-        last = z[zpos] & 1;
-        n = z[zpos + 1] | ((unsigned long)z[zpos + 2] << 8);
-        nn = z[zpos + 3] | ((unsigned long)z[zpos + 4] << 8);
-        assert_int_equal(n ^ 0xFFFFul, nn);
-        zpos += 5;
-        assert_true(zpos + n <= zn && rn + n <= rcap);
-        memcpy(raw + rn, z + zpos, n);
-        rn += n;
-        zpos += n;
-    }
-    assert_int_equal(rn, rcap);
-    for (pos = 0; pos < rn; pos++) {
-        a = (a + raw[pos]) % 65521ul;
-        b = (b + a) % 65521ul;
-    }
-    assert_true(zpos + 4 == zn);
-    assert_int_equal(be32(z + zpos), (b << 16) | a);
-    free(z);
-    rgb = (unsigned char *)malloc((size_t)*w * (size_t)*h * 3u);
-    assert_non_null(rgb);
-    for (y = 0; y < *h; y++) {
-        const unsigned char *row = raw + (size_t)y * (1u + 3u * (size_t)*w);
-        assert_int_equal(row[0], 0);
-        memcpy(rgb + (size_t)y * (size_t)*w * 3u, row + 1, (size_t)*w * 3u);
-    }
-    free(raw);
-    return rgb;
-}
-
-/* An image of several stored blocks (raw size 250 * (1 + 3 * 300) = 225250
- * bytes = 3 full blocks of 65535 + 28645), RGBA in, RGB back, alpha dropped. */
-static void test_png_writer_round_trip(void **state) {
-    const int w = 300, h = 250;
-    unsigned char *rgba = (unsigned char *)malloc((size_t)w * (size_t)h * 4u), *back;
-    int x, y, rw, rh;
-    (void)state;
-    assert_non_null(rgba);
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            unsigned char *p = rgba + ((size_t)y * (size_t)w + (size_t)x) * 4u;
-            p[0] = (unsigned char)x;
-            p[1] = (unsigned char)y;
-            p[2] = (unsigned char)(x * 7 + y * 13);
-            p[3] = (unsigned char)(x ^ y);
-        }
-    assert_int_equal(png_write_rgb("cli_round_trip.png", rgba, w, h, 4), 0);
-    assert_false(file_exists("cli_round_trip.png.tmp"));
-    back = png_read_stored("cli_round_trip.png", &rw, &rh);
-    assert_int_equal(rw, w);
-    assert_int_equal(rh, h);
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            const unsigned char *p = rgba + ((size_t)y * (size_t)w + (size_t)x) * 4u;
-            const unsigned char *q = back + ((size_t)y * (size_t)w + (size_t)x) * 3u;
-            assert_memory_equal(p, q, 3);
-        }
-    free(back);
-    /* 1x1: one block of 4 bytes */
-    assert_int_equal(png_write_rgb("cli_tiny.png", rgba, 1, 1, 3), 0);
-    back = png_read_stored("cli_tiny.png", &rw, &rh);
-    assert_true(rw == 1 && rh == 1);
-    assert_memory_equal(back, rgba, 3);
-    free(back);
-    free(rgba);
-    assert_int_equal(png_write_rgb("cli_bad.png", NULL, 1, 1, 3), -1);
-    assert_false(file_exists("cli_bad.png"));
+    int ch;
+    unsigned char *px = png_check_read(path, w, h, &ch);
+    assert_int_equal(ch, 3);
+    return px;
 }
 
 /* render SCENE out.png holds the same pixels as render SCENE out.ppm. */
@@ -594,14 +474,65 @@ static void test_render_band_errors(void **state) {
     }
 }
 
-/* ---- render with samples N ------------------------------------------------------- */
-
 static void write_text(const char *path, const char *text) {
     FILE *f = fopen(path, "w");
     assert_non_null(f);
     assert_true(fputs(text, f) >= 0);
     assert_int_equal(fclose(f), 0);
 }
+
+/* ---- render: sRGB by default, --linear, alpha --------------------------------------- */
+
+/* The white-square scene of test_render_samples in colour 0.25 on a background of alpha 0 (one
+ * sample): by default the 8-bit bytes are the sRGB encoding of 0.25, worked out here from the
+ * formula (1.055 c^(1/2.4) - 0.055, times 255, rounded: 136.96 -> 137), with --linear or `srgb
+ * off` they are 0.25 * 255 + 0.5 -> 64; the PNG is RGBA, alpha 255 on the square (columns and
+ * rows 1..5) and 0 elsewhere; a background of alpha 1 gives an RGB PNG. */
+static void test_render_srgb_and_alpha(void **state) {
+    static const char scene[] = "size 8 8\n"
+                                "ambient 1 1 1\n"
+                                "camera eye 0 0 5 center 0 0 0 ortho 8\n"
+                                "material grey cd 0.25 0.25 0.25 ka 1 kd 0 ks 0\n"
+                                "plane material grey scale 2.5\n";
+    const double enc = (1.055 * pow(0.25, 1.0 / 2.4) - 0.055) * 255.0;
+    const int want_srgb = (int)floor(enc + 0.5), want_lin = (int)floor(0.25 * 255.0 + 0.5);
+    static const char *const plain[] = {"cli_alpha.scene", "cli_alpha.png", NULL};
+    static const char *const linear[] = {"--linear", "cli_alpha.scene", "cli_alpha.png", NULL};
+    char text[512];
+    int pass, x, y, w, h, ch;
+    (void)state;
+    assert_true(fabs(enc - floor(enc) - 0.5) > 0.1);
+    for (pass = 0; pass < 4; pass++) { /* default, --linear, srgb off, opaque background */
+        unsigned char *px;
+        int want = pass == 1 || pass == 2 ? want_lin : want_srgb;
+        snprintf(text, sizeof text, "%sbackground 0 0 0 %s\n%s", scene, pass == 3 ? "1" : "0",
+                 pass == 2 ? "srgb off\n" : "");
+        write_text("cli_alpha.scene", text);
+        assert_int_equal(run("render", pass == 1 ? linear : plain), 0);
+        px = png_check_read("cli_alpha.png", &w, &h, &ch);
+        assert_true(w == 8 && h == 8);
+        assert_int_equal(ch, pass == 3 ? 3 : 4);
+        for (y = 0; y < 8; y++)
+            for (x = 0; x < 8; x++) {
+                const unsigned char *p = px + (size_t)ch * (size_t)(y * 8 + x);
+                int in = x >= 1 && x <= 5 && y >= 1 && y <= 5;
+                assert_int_equal(p[0], in ? want : 0);
+                if (ch == 4)
+                    assert_int_equal(p[3], in ? 255 : 0);
+            }
+        free(px);
+    }
+    /* the alpha is checked: in [0, 1] */
+    snprintf(text, sizeof text, "%sbackground 0 0 0 2\n", scene);
+    write_text("cli_alpha.scene", text);
+    remove("cli_alpha.png");
+    assert_int_equal(run("render", plain), 1);
+    assert_true(starts_with(err_text, "cli_alpha.scene:6: the alpha of 'background' must be in"));
+    assert_false(file_exists("cli_alpha.png"));
+    remove("cli_alpha.scene");
+}
+
+/* ---- render with samples N ------------------------------------------------------- */
 
 /* A white square on black, 8x8 pixels, its edges through pixel centres: the
  * orthographic camera 8 units tall maps world x to screen x + 4 and y to
@@ -613,14 +544,15 @@ static void write_text(const char *path, const char *text) {
  * symmetric about the centre (4: Direct3D's rotated grid, x offsets -2, 6,
  * -6, 2 sixteenths), so the edge pixels resolve to 0.5, 8-bit 128; the
  * corner pixel (1, 1) to the samples right of and below the centre, 1/4 at
- * 4 samples (only (2, 6)): 0.25 * 255 + 0.5 -> 64. */
+ * 4 samples (only (2, 6)): 0.25 * 255 + 0.5 -> 64. Written --linear, so
+ * the bytes are those fractions (sRGB is the default). */
 static void test_render_samples(void **state) {
     static const char scene[] = "size 8 8\n"
                                 "ambient 1 1 1\n"
                                 "camera eye 0 0 5 center 0 0 0 ortho 8\n"
                                 "material white cd 1 1 1 ka 1 kd 0 ks 0\n"
                                 "plane material white scale 2.5\n";
-    static const char *const args[] = {"cli_samples.scene", "cli_samples.ppm", NULL};
+    static const char *const args[] = {"--linear", "cli_samples.scene", "cli_samples.ppm", NULL};
     static const int counts[3] = {1, 4, 16};
     char text[512];
     int k, x, y;
@@ -674,7 +606,6 @@ int main(void) {
         cmocka_unit_test(test_missing_value),
         cmocka_unit_test(test_render_refuses_other_extensions),
         cmocka_unit_test(test_render_usage_errors),
-        cmocka_unit_test(test_png_writer_round_trip),
         cmocka_unit_test(test_render_png_equals_ppm),
         cmocka_unit_test(test_demo_labels),
         cmocka_unit_test(test_error_image_scale),
@@ -682,6 +613,7 @@ int main(void) {
         cmocka_unit_test(test_render_threads),
         cmocka_unit_test(test_render_band_errors),
         cmocka_unit_test(test_render_samples),
+        cmocka_unit_test(test_render_srgb_and_alpha),
     };
     snprintf(out_path, sizeof out_path, "cli_test_%ld.out", (long)getpid());
     snprintf(err_path, sizeof err_path, "cli_test_%ld.err", (long)getpid());

@@ -29,6 +29,25 @@ static void test_no_stdio(void **state) {
     render_without(0u, 0);
     assert_int_equal(optout_no_stdio_render(&l, cut), 0);
     assert_memory_equal(full, cut, sizeof full);
+    assert_int_equal(optout_no_stdio_obj(), 1); /* OBJ text from memory stays */
+}
+
+static void test_no_obj(void **state) {
+    phong_light l = optout_light();
+    (void)state;
+    render_without(0u, 0);
+    assert_int_equal(optout_no_obj_render(&l, cut), 0);
+    assert_memory_equal(full, cut, sizeof full);
+}
+
+/* Without PNG writing the rest is there: the same pixels, and the OBJ parser. */
+static void test_no_png(void **state) {
+    phong_light l = optout_light();
+    (void)state;
+    render_without(0u, 0);
+    assert_int_equal(optout_no_png_render(&l, cut), 0);
+    assert_memory_equal(full, cut, sizeof full);
+    assert_int_equal(optout_no_png_obj(), 1);
 }
 
 static void test_no_spot(void **state) {
@@ -66,7 +85,8 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_no_raster),      cmocka_unit_test(test_no_stdio),
         cmocka_unit_test(test_no_spot),        cmocka_unit_test(test_no_cone),
-        cmocka_unit_test(test_no_attenuation),
+        cmocka_unit_test(test_no_attenuation), cmocka_unit_test(test_no_obj),
+        cmocka_unit_test(test_no_png),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,8 +1,6 @@
-/* test_parsers.c - the example parsers: obj.h (Wavefront OBJ) and
- * scene_file.h (the text scene format). */
+/* test_parsers.c - the parsers: phong.h's Wavefront OBJ reader and text
+ * file reader, and scene_file.h (the text scene format of the examples). */
 #include "test_util.h"
-#define PHONG_OBJ_IMPLEMENTATION
-#include "obj.h"
 #define PHONG_SCENE_IMPLEMENTATION
 #include "scene_file.h"
 
@@ -849,12 +847,12 @@ static void write_sized(const char *path, size_t n) {
 
 static phong_error read_limited(const char *path, size_t max, size_t *len) {
     char *text = NULL, msg[128];
-    phong_error r = phong_obj_read_file(path, max, &text, len, msg, sizeof msg);
+    phong_error r = phong_read_text(path, max, &text, len, msg, sizeof msg);
     if (r == PHONG_OK)
         assert_non_null(text);
     else
         assert_null(text);
-    free(text);
+    phong_free(text);
     return r;
 }
 

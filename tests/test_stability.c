@@ -29,7 +29,6 @@
 #endif
 #include "test_util.h"
 
-#include "png_write.h"
 
 #include <float.h>
 #include <limits.h>
@@ -3609,11 +3608,11 @@ static int png_fifo_reader(void) {
 }
 
 static int png_fifo_write(void) {
-    return png_write_rgb(wr_fifo, wr_px, 2, 2, 3) == 0;
+    return phong_write_png_pixels(wr_fifo, wr_px, 2, 2, 3) == PHONG_OK;
 }
 #endif
 
-/* The example PNG writer goes through phong_write_bytes, so OUT.png has the
+/* phong_write_png goes through the one safe writer, so OUT.png has the
  * PPM writer's guarantees: an existing OUT.png.tmp is left alone, a link
  * planted there is not followed, a link as OUT stays a link (its target gets
  * the image), a FIFO is written in place, a long name is written. */
@@ -3626,21 +3625,21 @@ static void test_png_writer_guarantees(void **state) {
     (void)state;
     wr_mkdir(dir);
     wr_put(wr_path(a, dir, "out.png.tmp"), "keep");
-    assert_int_equal(png_write_rgb(wr_path(b, dir, "out.png"), wr_px, 2, 2, 3), 0);
+    assert_int_equal(phong_write_png_pixels(wr_path(b, dir, "out.png"), wr_px, 2, 2, 3), PHONG_OK);
     assert_true(wr_has_text(a, "keep"));
     assert_true(wr_read(b, buf, sizeof buf) >= 8 && memcmp(buf, sig, 8) == 0);
     wr_put(wr_path(v, dir, "victim"), "victim");
     assert_int_equal(symlink("victim", wr_path(a, dir, "b.png.tmp")), 0);
-    assert_int_equal(png_write_rgb(wr_path(b, dir, "b.png"), wr_px, 2, 2, 3), 0);
+    assert_int_equal(phong_write_png_pixels(wr_path(b, dir, "b.png"), wr_px, 2, 2, 3), PHONG_OK);
     assert_true(wr_has_text(v, "victim"));
     assert_int_equal(symlink("real.png", wr_path(a, dir, "link.png")), 0);
-    assert_int_equal(png_write_rgb(a, wr_px, 2, 2, 3), 0);
+    assert_int_equal(phong_write_png_pixels(a, wr_px, 2, 2, 3), PHONG_OK);
     assert_true(lstat(a, &st) == 0 && S_ISLNK(st.st_mode));
     assert_true(wr_read(wr_path(b, dir, "real.png"), buf, sizeof buf) >= 8 &&
                 memcmp(buf, sig, 8) == 0);
     memset(name, 'p', 251);
     memcpy(name + 251, ".png", 5); /* 255 bytes */
-    assert_int_equal(png_write_rgb(wr_path(b, dir, name), wr_px, 2, 2, 3), 0);
+    assert_int_equal(phong_write_png_pixels(wr_path(b, dir, name), wr_px, 2, 2, 3), PHONG_OK);
     assert_int_equal(wr_count(dir), 8); /* out.png(.tmp), victim, b.png(.tmp), link, real, name */
     assert_int_equal(mkfifo(wr_path(wr_fifo, dir, "f.png"), 0600), 0);
     fifo_read = png_fifo_reader;

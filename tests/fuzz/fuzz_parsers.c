@@ -1,4 +1,4 @@
-/* fuzz_parsers.c - libFuzzer harness for the OBJ parser (examples/obj.h) and
+/* fuzz_parsers.c - libFuzzer harness for the OBJ parser (phong.h) and
  * the scene-file parser (examples/scene_file.h), from memory only: no file
  * is opened.
  *
@@ -32,7 +32,6 @@
  *     same result, the same mesh, the same error line. */
 #define PHONG_IMPLEMENTATION
 #include "phong.h"
-#define PHONG_OBJ_IMPLEMENTATION
 #define PHONG_SCENE_IMPLEMENTATION
 #include "scene_file.h"
 

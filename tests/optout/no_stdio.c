@@ -4,11 +4,19 @@
 #define PHONG_IMPLEMENTATION
 #include "optout.h"
 
-int optout_no_stdio_render(const phong_light *light, float *rgb) {
-    return optout_render(light, rgb);
+/* No file I/O, so no PNG writer and no phong_obj_load (see no_obj.c). */
+static int phong_write_png(int x) {
+    return x;
+}
+static int phong_obj_load(int x) {
+    return x;
 }
 
-#ifdef PHONG_NO_STDIO
-/* the file functions must be gone, not merely unused */
-#define phong_write_ppm phong_write_ppm_must_not_exist
-#endif
+int optout_no_stdio_render(const phong_light *light, float *rgb) {
+    return optout_render(light, rgb) + phong_write_png(0) + phong_obj_load(0);
+}
+
+/* What stays: the OBJ parser, from memory (one triangle). */
+int optout_no_stdio_obj(void) {
+    return optout_obj_triangles();
+}

@@ -68,10 +68,30 @@ static inline phong_vec3 optout_shade(const phong_light *light) {
     return phong_shade(&env, &mat, phong_v3(0.1f, 0.0f, 0.2f), phong_v3(0.0f, 0.6f, 0.8f));
 }
 
+/* Triangles of a one-triangle OBJ text parsed by this unit's copy (-1 on error). */
+static inline int optout_obj_triangles(void) {
+#if !defined(PHONG_NO_RASTER) && !defined(PHONG_NO_OBJ)
+    static const char text[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    phong_mesh m;
+    int n;
+    if (phong_obj_parse(text, sizeof text - 1, &m, NULL) != PHONG_OK)
+        return -1;
+    n = m.triangle_count;
+    phong_mesh_free(&m);
+    return n;
+#else
+    return -1;
+#endif
+}
+
 phong_vec3 optout_no_raster_shade(const phong_light *light);
 int optout_no_stdio_render(const phong_light *light, float *rgb);
 int optout_no_spot_render(const phong_light *light, float *rgb);
 int optout_no_cone_render(const phong_light *light, float *rgb);
 int optout_no_attenuation_render(const phong_light *light, float *rgb);
+int optout_no_obj_render(const phong_light *light, float *rgb);
+int optout_no_png_render(const phong_light *light, float *rgb);
+int optout_no_stdio_obj(void);
+int optout_no_png_obj(void);
 
 #endif
