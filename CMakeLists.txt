@@ -306,7 +306,7 @@ if(PHONG_BUILD_TESTS)
     target_compile_options(readme_example_cxx PRIVATE
         $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Werror>)
     phong_quick_build(readme_example_cxx)
-    # Its own directory: both programs write sphere.ppm.
+    # Its own directory: both programs write sphere.png.
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
     set_tests_properties(readme_example_cxx PROPERTIES
         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)

@@ -61,7 +61,8 @@
  *           r.shading = PHONG_SHADING_PHONG;
  *           r.cull = PHONG_CULL_BACK;
  *
- *           e = phong_target_create(&t, 640, 480, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
+ *           // 8-bit sRGB (what image viewers expect; see CONVENTIONS)
+ *           e = phong_target_create(&t, 640, 480, PHONG_BUFFER_SRGB8 | PHONG_BUFFER_DEPTH);
  *           if (e != PHONG_OK || phong_mesh_sphere(&ball, 64, 32) != PHONG_OK ||
  *               phong_mesh_plane(&ground, 8, 8) != PHONG_OK)
  *               return 1; // (a real program frees what it made)
@@ -77,7 +78,7 @@
  *           if (e == PHONG_OK)
  *               e = phong_draw(&t, &ground, &pottery, &env, &r, NULL);
  *           if (e == PHONG_OK)
- *               e = phong_write_ppm("scene.ppm", &t);
+ *               e = phong_write_png("scene.png", &t);
  *
  *           // Lighting alone (a ray tracer, a game's CPU path): phong_shade reads
  *           // the eye from env.eye (local viewer) or env.view_direction (infinite).
