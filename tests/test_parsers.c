@@ -391,8 +391,8 @@ static void test_obj_robust(void **state) {
 static const char complete_scene[] =
     "# every feature\n"
     "size 320 200\n"
-    "background 0.1 0.2 0.3\n"
-    "srgb on\n"
+    "background 0.1 0.2 0.3 0.25\n"
+    "srgb off\n"
     "camera eye 1 2 5 center 0 0.5 0 up 0 1 0\n"
     "camera fovy 40 near 0.5 far 50\n"
     "shading gouraud\n"
@@ -449,7 +449,8 @@ static void test_scene_complete(void **state) {
     assert_int_equal(s.width, 320);
     assert_int_equal(s.height, 200);
     assert_vec3_close(s.background, 0.1f, 0.2f, 0.3f, 0);
-    assert_int_equal(s.srgb, 1);
+    assert_close(s.background_alpha, 0.25f, 0);
+    assert_int_equal(s.srgb, 0);
     assert_vec3_close(s.eye, 1, 2, 5, 0);
     assert_vec3_close(s.center, 0, 0.5f, 0, 0);
     assert_int_equal(s.orthographic, 0);
@@ -555,6 +556,9 @@ static void test_scene_defaults_and_ortho(void **state) {
     assert_int_equal(parse_scene("", &s, &e), PHONG_OK);
     assert_int_equal(s.width, 640);
     assert_int_equal(s.height, 480);
+    assert_vec3_close(s.background, 0, 0, 0, 0);
+    assert_close(s.background_alpha, 1.0f, 0); /* opaque */
+    assert_int_equal(s.srgb, 1);               /* 8-bit output sRGB-encoded */
     assert_int_equal(s.render.shading, PHONG_SHADING_PHONG);
     assert_int_equal(s.render.cull, PHONG_CULL_NONE);
     assert_int_equal(s.light_count, 0);
@@ -597,6 +601,8 @@ static void test_scene_errors(void **state) {
     expect_scene_error("size 10 10 10\n", 1, "unexpected '10' after 'size'");
     expect_scene_error("shading smooth\n", 1, "expected flat, gouraud or phong after 'shading'");
     expect_scene_error("srgb yes\n", 1, "expected on or off after 'srgb'");
+    expect_scene_error("background 0 0 0 -0.5\n", 1, "the alpha of 'background' must be in [0, 1]");
+    expect_scene_error("background 0 0 0 1 2\n", 1, "unexpected '2' after 'background'");
     expect_scene_error("cube\nsphere material gold\n", 2, "unknown material 'gold'");
     expect_scene_error("sphere segments 2\n", 1, "'segments' must be in 3..4096");
     expect_scene_error("cube segments 8\n", 1, "unknown option 'segments' for 'cube'");
