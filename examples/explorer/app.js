@@ -156,6 +156,7 @@ function sceneText() {
     "size " + state.size + " " + state.size + "\n" +
     "samples " + state.samples + "\n" +
     "background 0.05 0.05 0.07\n" +
+    "srgb off # linear 8-bit values: the equation's numbers, as the panel shows them\n" +
     "camera eye " + eye.map(fmt).join(" ") + " center 0 0 0 up 0 1 0 fovy 35 near 0.1 far 100\n" +
     "shading phong # the explorer draws flat, gouraud and phong\n" +
     "ambient " + triple(state.amb) + "\n" +

@@ -13,8 +13,6 @@
  * those of the native render. */
 #define PHONG_IMPLEMENTATION
 #include "phong.h"
-#define PHONG_OBJ_IMPLEMENTATION
-#include "obj.h"
 #define PHONG_SCENE_IMPLEMENTATION
 #include "scene_file.h"
 
