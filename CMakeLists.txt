@@ -226,18 +226,31 @@ if(PHONG_BUILD_TESTS)
         endif()
         target_compile_definitions(${name} PRIVATE PHONG_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
         phong_set_warnings(${name})
+        if(NOT PHONG_WERROR)
+            phong_test_opt(${name} -O0)
+        endif()
         add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
     endfunction()
 
-    # The suites below that each compile the implementation in a configuration
-    # of their own check that it compiles, links and gives the same pixels;
-    # the optimised build of the implementation is phong_impl's. At -O1 they
-    # build in a third of the -O3 time and keep the flow-based warnings.
-    function(phong_quick_build target)
+    # Test programs check behaviour, not speed: the optimised build of the
+    # implementation is phong_impl's, which most suites link, and the suites
+    # that compile the implementation in a configuration of their own check
+    # that it compiles, links and gives the same pixels. So in an optimised
+    # build the test programs compile at -O0 (about a ninth of the -O3 time),
+    # except with PHONG_WERROR, the warning builds: there they keep the build
+    # type's level and those own-configuration suites take -O1 (marked by
+    # phong_quick_build), which keeps the flow-based warnings at a third of
+    # the -O3 time.
+    function(phong_test_opt target level)
         foreach(lang C CXX)
             target_compile_options(${target} PRIVATE
-                "$<$<AND:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>,$<COMPILE_LANG_AND_ID:${lang},GNU,Clang,AppleClang>>:-O1>")
+                "$<$<AND:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>,$<COMPILE_LANG_AND_ID:${lang},GNU,Clang,AppleClang>>:${level}>")
         endforeach()
+    endfunction()
+    function(phong_quick_build target)
+        if(PHONG_WERROR)
+            phong_test_opt(${target} -O1)
+        endif()
     endfunction()
 
     file(GLOB PHONG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.c)

@@ -330,7 +330,8 @@
  *   phong_error_string() names it. The library never prints, exits or aborts.
  *   phong_shade() cannot fail: for finite input it returns finite,
  *   non-negative colours; phong_lighting_validate() tells whether an
- *   environment and material are well formed (phong_draw calls it).
+ *   environment and material are well formed (phong_draw calls it), and
+ *   phong_lighting_validate_detail() which light and which field failed.
  *   Non-finite geometry is not an error of the draw: the triangle is skipped
  *   and counted in phong_stats.non_finite. A sample count other than 0, 1,
  *   4, 8 or 16, or a multisampled target without the buffers its samples
@@ -665,8 +666,29 @@ PHONGDEF phong_lighting phong_lighting_defaults(void);
 
 /* PHONG_OK, or what is wrong: NULL pointers, light_count < 0, non-finite
  * values, negative exponents/coefficients/intensities, cone_angle outside
- * [0, pi], unknown enum values. */
+ * [0, pi], unknown enum values, and (PHONG_ERROR_BAD_LIGHT) a zero direction
+ * of a directional light or a zero axis of a spot or cone, which would
+ * otherwise light nothing; a light of zero intensity or colour adds nothing
+ * anyway and passes (a zeroed phong_light is valid). */
 PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const phong_material *mat);
+
+/* Which check failed, for a message that names it: "light 2: light.cone_angle
+ * must be in [0, pi] (radians)". */
+typedef struct phong_validation {
+    phong_error error; /* what phong_lighting_validate returns */
+    int light;         /* index into env->lights of the light at fault, or -1 */
+    const char *field; /* "light.cone_angle", "material.m", "lighting.ambient", ...; NULL if OK */
+    const char *rule;  /* what the field must be: "finite", "in [0, 1e6]", ...; NULL if OK */
+} phong_validation;
+
+/* phong_lighting_validate that also fills *detail (may be NULL) with the
+ * first check that failed, in the order phong_lighting_validate makes them.
+ * phong_draw and phong_job_begin return the same error for the same input:
+ * call this after one of them returns BAD_LIGHT, BAD_MATERIAL, NON_FINITE
+ * or INVALID_ARGUMENT to learn whether lighting was the cause, and where. */
+PHONGDEF phong_error phong_lighting_validate_detail(const phong_lighting *env,
+                                                    const phong_material *mat,
+                                                    phong_validation *detail);
 
 /* The lighting equation at point p with normal n (EQ 1-6). Inputs are
  * assumed valid (see phong_lighting_validate); n need not be unit. A NULL
@@ -1419,52 +1441,118 @@ static inline int phong__coef3_ok(phong_vec3 v) {
     return phong__coef_ok(v.x) && phong__coef_ok(v.y) && phong__coef_ok(v.z);
 }
 
-PHONG__FN phong_error phong__light_validate(const phong_light *l) {
-    if (l->type != PHONG_LIGHT_DIRECTIONAL && l->type != PHONG_LIGHT_POSITIONAL)
-        return PHONG_ERROR_BAD_LIGHT;
-    if (!phong__finite3(l->color) || !phong__finite(l->intensity) ||
-        !phong__finite3(l->direction) || !phong__finite3(l->position) || !phong__finite3(l->axis) ||
-        !phong__finite(l->spot_exponent) || !phong__finite(l->cone_angle) ||
-        !phong__finite(l->atten) || !phong__finite(l->c1) || !phong__finite(l->c2) ||
-        !phong__finite(l->c3))
-        return PHONG_ERROR_NON_FINITE;
-    if (!phong__coef3_ok(l->color) || !phong__coef_ok(l->intensity))
-        return PHONG_ERROR_BAD_LIGHT;
-    if (l->beam & ~(PHONG_BEAM_SPOT | PHONG_BEAM_CONE))
-        return PHONG_ERROR_BAD_LIGHT;
-    if (l->spot_exponent < 0.0f || l->cone_angle < 0.0f || l->cone_angle > 3.14159274f)
-        return PHONG_ERROR_BAD_LIGHT;
-    if ((unsigned)l->attenuation > (unsigned)PHONG_ATTEN_QUADRATIC)
-        return PHONG_ERROR_BAD_LIGHT;
-    if (l->atten < 0.0f || l->c1 < 0.0f || l->c2 < 0.0f || l->c3 < 0.0f)
-        return PHONG_ERROR_BAD_LIGHT;
+/* The first failed check, recorded for phong_lighting_validate_detail. */
+PHONG__FN phong_error phong__invalid(phong_validation *d, phong_error e, const char *field,
+                                     const char *rule) {
+    if (d) {
+        d->error = e;
+        d->field = field;
+        d->rule = rule;
+    }
+    return e;
+}
+#define PHONG__CHECK(ok, e, field, rule)              \
+    do {                                              \
+        if (!(ok))                                    \
+            return phong__invalid(d, e, field, rule); \
+    } while (0)
+
+static inline int phong__zero3(phong_vec3 v) {
+    return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
+}
+
+/* The checks in groups (type; finiteness; ranges; zero vectors): the group
+ * decides which error a light with several faults gets. */
+PHONG__FN phong_error phong__light_validate(const phong_light *l, phong_validation *d) {
+    const phong_error nf = PHONG_ERROR_NON_FINITE, bad = PHONG_ERROR_BAD_LIGHT;
+    const char *fin = "finite", *coef = "in [0, 1e6]", *nonneg = ">= 0";
+    int directional = l->type == PHONG_LIGHT_DIRECTIONAL;
+    PHONG__CHECK(directional || l->type == PHONG_LIGHT_POSITIONAL, bad, "light.type",
+                 "PHONG_LIGHT_DIRECTIONAL or PHONG_LIGHT_POSITIONAL");
+    PHONG__CHECK(phong__finite3(l->color), nf, "light.color", fin);
+    PHONG__CHECK(phong__finite(l->intensity), nf, "light.intensity", fin);
+    PHONG__CHECK(phong__finite3(l->direction), nf, "light.direction", fin);
+    PHONG__CHECK(phong__finite3(l->position), nf, "light.position", fin);
+    PHONG__CHECK(phong__finite3(l->axis), nf, "light.axis", fin);
+    PHONG__CHECK(phong__finite(l->spot_exponent), nf, "light.spot_exponent", fin);
+    PHONG__CHECK(phong__finite(l->cone_angle), nf, "light.cone_angle", fin);
+    PHONG__CHECK(phong__finite(l->atten), nf, "light.atten", fin);
+    PHONG__CHECK(phong__finite(l->c1), nf, "light.c1", fin);
+    PHONG__CHECK(phong__finite(l->c2), nf, "light.c2", fin);
+    PHONG__CHECK(phong__finite(l->c3), nf, "light.c3", fin);
+    PHONG__CHECK(phong__coef3_ok(l->color), bad, "light.color", coef);
+    PHONG__CHECK(phong__coef_ok(l->intensity), bad, "light.intensity", coef);
+    PHONG__CHECK(!(l->beam & ~(PHONG_BEAM_SPOT | PHONG_BEAM_CONE)), bad, "light.beam",
+                 "0, PHONG_BEAM_SPOT, PHONG_BEAM_CONE or both");
+    PHONG__CHECK(l->spot_exponent >= 0.0f, bad, "light.spot_exponent", nonneg);
+    PHONG__CHECK(l->cone_angle >= 0.0f && l->cone_angle <= 3.14159274f, bad, "light.cone_angle",
+                 "in [0, pi] (radians)");
+    PHONG__CHECK((unsigned)l->attenuation <= (unsigned)PHONG_ATTEN_QUADRATIC, bad,
+                 "light.attenuation", "PHONG_ATTEN_NONE, _INVERSE or _QUADRATIC");
+    PHONG__CHECK(l->atten >= 0.0f, bad, "light.atten", nonneg);
+    PHONG__CHECK(l->c1 >= 0.0f, bad, "light.c1", nonneg);
+    PHONG__CHECK(l->c2 >= 0.0f, bad, "light.c2", nonneg);
+    PHONG__CHECK(l->c3 >= 0.0f, bad, "light.c3", nonneg);
+    /* A zero vector would light nothing, silently; a dark light does that anyway. */
+    if (l->intensity > 0.0f && !phong__zero3(l->color)) {
+        PHONG__CHECK(!directional || !phong__zero3(l->direction), bad, "light.direction",
+                     "nonzero for a directional light");
+        PHONG__CHECK(directional || !l->beam || !phong__zero3(l->axis), bad, "light.axis",
+                     "nonzero for a spot or cone");
+    }
     return PHONG_OK;
 }
 
-PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const phong_material *mat) {
+PHONGDEF phong_error phong_lighting_validate_detail(const phong_lighting *env,
+                                                    const phong_material *mat,
+                                                    phong_validation *d) {
+    const phong_error inv = PHONG_ERROR_INVALID_ARGUMENT, nf = PHONG_ERROR_NON_FINITE;
+    const phong_error badm = PHONG_ERROR_BAD_MATERIAL;
+    const char *fin = "finite", *coef = "in [0, 1e6]";
     int j;
-    if (!env || !mat || env->light_count < 0 || (env->light_count > 0 && !env->lights))
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    if (!phong__finite3(env->ambient) || !phong__finite3(env->eye) ||
-        !phong__finite3(env->view_direction))
-        return PHONG_ERROR_NON_FINITE;
-    if (!phong__coef3_ok(env->ambient))
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    if ((unsigned)env->viewer > (unsigned)PHONG_VIEWER_INFINITE ||
-        (unsigned)env->specular > (unsigned)PHONG_SPECULAR_BLINN)
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    if (!phong__finite3(mat->cd) || !phong__finite3(mat->cs) || !phong__finite(mat->m) ||
-        !phong__finite(mat->ka) || !phong__finite(mat->kd) || !phong__finite(mat->ks))
-        return PHONG_ERROR_NON_FINITE;
-    if (!phong__coef3_ok(mat->cd) || !phong__coef3_ok(mat->cs) || !phong__coef_ok(mat->ka) ||
-        !phong__coef_ok(mat->kd) || !phong__coef_ok(mat->ks) || mat->m < 0.0f)
-        return PHONG_ERROR_BAD_MATERIAL;
+    if (d) {
+        d->light = -1;
+        phong__invalid(d, PHONG_OK, NULL, NULL);
+    }
+    PHONG__CHECK(env, inv, "lighting", "not NULL");
+    PHONG__CHECK(mat, inv, "material", "not NULL");
+    PHONG__CHECK(env->light_count >= 0, inv, "lighting.light_count", ">= 0");
+    PHONG__CHECK(env->light_count == 0 || env->lights, inv, "lighting.lights",
+                 "not NULL when light_count > 0");
+    PHONG__CHECK(phong__finite3(env->ambient), nf, "lighting.ambient", fin);
+    PHONG__CHECK(phong__finite3(env->eye), nf, "lighting.eye", fin);
+    PHONG__CHECK(phong__finite3(env->view_direction), nf, "lighting.view_direction", fin);
+    PHONG__CHECK(phong__coef3_ok(env->ambient), inv, "lighting.ambient", coef);
+    PHONG__CHECK((unsigned)env->viewer <= (unsigned)PHONG_VIEWER_INFINITE, inv, "lighting.viewer",
+                 "PHONG_VIEWER_LOCAL or PHONG_VIEWER_INFINITE");
+    PHONG__CHECK((unsigned)env->specular <= (unsigned)PHONG_SPECULAR_BLINN, inv,
+                 "lighting.specular", "PHONG_SPECULAR_REFLECT or PHONG_SPECULAR_BLINN");
+    PHONG__CHECK(phong__finite3(mat->cd), nf, "material.cd", fin);
+    PHONG__CHECK(phong__finite3(mat->cs), nf, "material.cs", fin);
+    PHONG__CHECK(phong__finite(mat->m), nf, "material.m", fin);
+    PHONG__CHECK(phong__finite(mat->ka), nf, "material.ka", fin);
+    PHONG__CHECK(phong__finite(mat->kd), nf, "material.kd", fin);
+    PHONG__CHECK(phong__finite(mat->ks), nf, "material.ks", fin);
+    PHONG__CHECK(phong__coef3_ok(mat->cd), badm, "material.cd", coef);
+    PHONG__CHECK(phong__coef3_ok(mat->cs), badm, "material.cs", coef);
+    PHONG__CHECK(phong__coef_ok(mat->ka), badm, "material.ka", coef);
+    PHONG__CHECK(phong__coef_ok(mat->kd), badm, "material.kd", coef);
+    PHONG__CHECK(phong__coef_ok(mat->ks), badm, "material.ks", coef);
+    PHONG__CHECK(mat->m >= 0.0f, badm, "material.m", ">= 0");
     for (j = 0; j < env->light_count; j++) {
-        phong_error e = phong__light_validate(&env->lights[j]);
-        if (e != PHONG_OK)
+        phong_error e = phong__light_validate(&env->lights[j], d);
+        if (e != PHONG_OK) {
+            if (d)
+                d->light = j;
             return e;
+        }
     }
     return PHONG_OK;
+}
+#undef PHONG__CHECK
+
+PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const phong_material *mat) {
+    return phong_lighting_validate_detail(env, mat, NULL);
 }
 
 /* ---- the lighting equation --------------------------------------------------

@@ -736,6 +736,151 @@ static void test_validate(void **state) {
     assert_int_equal(phong_lighting_validate(&env, NULL), PHONG_ERROR_INVALID_ARGUMENT);
 }
 
+/* A zero direction (directional) or a zero axis (spot, cone) would make a
+ * light add nothing at every point: the validation rejects it as
+ * PHONG_ERROR_BAD_LIGHT, also through phong_draw, which then writes nothing.
+ * A light with Ij = I c = 0 adds nothing whatever its direction, so a zeroed
+ * phong_light stays valid (the manual's promise). */
+static void test_validate_zero_direction_and_axis(void **state) {
+    phong_light lights[2];
+    phong_lighting env = env_empty();
+    phong_material mat = phong_material_plastic();
+    phong_vec3 zero = phong_v3(0.0f, 0.0f, 0.0f);
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 pos[3] = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};
+    unsigned idx[3] = {0, 1, 2};
+    int beam;
+    (void)state;
+    lights[0] = phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), white(), 1.0f);
+    lights[1] = phong_light_positional(phong_v3(0.0f, 0.0f, 5.0f), white(), 1.0f);
+    env.lights = lights;
+    env.light_count = 2;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    /* a positional light without a beam never reads its axis */
+    lights[1].axis = zero;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    for (beam = 1; beam <= 3; beam++) { /* spot, cone, both */
+        lights[1].beam = (unsigned)beam;
+        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_LIGHT);
+        lights[1].axis = phong_v3(0.0f, 0.0f, -1e-30f); /* tiny is not zero */
+        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+        lights[1].axis = zero;
+    }
+    lights[1].beam = 0;
+    lights[0].direction = zero;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_LIGHT);
+    lights[0].direction = phong_v3(-0.0f, 0.0f, -0.0f); /* -0 is 0 */
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_LIGHT);
+    /* a positional light never reads direction */
+    lights[0] = phong_light_positional(phong_v3(1.0f, 0.0f, 0.0f), white(), 1.0f);
+    lights[0].direction = zero;
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    /* dark lights pass: zeroed, intensity 0, colour 0 */
+    memset(&lights[0], 0, sizeof lights[0]);
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    lights[0] = phong_light_directional(zero, white(), 0.0f);
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    lights[1] = phong_light_spot(phong_v3(0, 0, 5), zero, 4.0f, zero, 1.0f);
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    /* the draw refuses it and leaves the target as it was */
+    lights[1].color = phong_v3(0.0f, 0.5f, 0.0f);
+    assert_int_equal(phong_target_create(&t, 4, 4, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH),
+                     PHONG_OK);
+    phong_target_clear(&t, zero, 1.0f);
+    memset(&mesh, 0, sizeof mesh);
+    mesh.positions = pos;
+    mesh.vertex_count = 3;
+    mesh.indices = idx;
+    mesh.triangle_count = 1;
+    assert_int_equal(phong_draw(&t, &mesh, &mat, &env, NULL, NULL), PHONG_ERROR_BAD_LIGHT);
+    assert_int_equal(t.rgba8[4 * 5], 0); /* pixel (1, 1), inside the triangle */
+    assert_true(t.depth[5] == 1.0f);
+    phong_target_destroy(&t);
+}
+
+/* phong_lighting_validate_detail names the light and the field of the first
+ * failed check; its error is phong_lighting_validate's for every input here. */
+static void test_validate_detail(void **state) {
+    phong_light lights[3];
+    phong_lighting env = env_empty();
+    phong_material mat = phong_material_plastic();
+    phong_validation d;
+    (void)state;
+    lights[0] = phong_light_directional(phong_v3(0.0f, 1.0f, 1.0f), white(), 1.0f);
+    lights[1] = phong_light_positional(phong_v3(0.0f, 0.0f, 5.0f), white(), 1.0f);
+    lights[2] = phong_light_cone(phong_v3(0.0f, 3.0f, 0.0f), phong_v3(0.0f, -1.0f, 0.0f), 0.5f,
+                                 white(), 1.0f);
+    env.lights = lights;
+    env.light_count = 3;
+    memset(&d, 0xff, sizeof d);
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_OK);
+    assert_int_equal(d.error, PHONG_OK);
+    assert_int_equal(d.light, -1);
+    assert_null(d.field);
+    assert_null(d.rule);
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, NULL), PHONG_OK);
+
+    /* the case: a cone of 30 meant as degrees */
+    lights[2].cone_angle = 30.0f;
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_BAD_LIGHT);
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_LIGHT);
+    assert_int_equal(d.error, PHONG_ERROR_BAD_LIGHT);
+    assert_int_equal(d.light, 2);
+    assert_string_equal(d.field, "light.cone_angle");
+    assert_string_equal(d.rule, "in [0, pi] (radians)");
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, NULL), PHONG_ERROR_BAD_LIGHT);
+    lights[2].cone_angle = 0.5f;
+
+    lights[0].direction = phong_v3(0.0f, 0.0f, 0.0f);
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_BAD_LIGHT);
+    assert_int_equal(d.light, 0);
+    assert_string_equal(d.field, "light.direction");
+    lights[0].direction = phong_v3(0.0f, 1.0f, 1.0f);
+
+    lights[2].axis = phong_v3(0.0f, 0.0f, 0.0f);
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_BAD_LIGHT);
+    assert_int_equal(d.light, 2);
+    assert_string_equal(d.field, "light.axis");
+    lights[2].axis = phong_v3(0.0f, -1.0f, 0.0f);
+
+    lights[1].c2 = NAN; /* non-finite before out of range, as validate orders them */
+    lights[1].intensity = -1.0f;
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_NON_FINITE);
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_NON_FINITE);
+    assert_int_equal(d.light, 1);
+    assert_string_equal(d.field, "light.c2");
+    assert_string_equal(d.rule, "finite");
+    lights[1].c2 = 0.0f;
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_BAD_LIGHT);
+    assert_string_equal(d.field, "light.intensity");
+    assert_string_equal(d.rule, "in [0, 1e6]");
+    lights[1].intensity = 1.0f;
+    lights[1].attenuation = (phong_attenuation)7;
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_BAD_LIGHT);
+    assert_string_equal(d.field, "light.attenuation");
+    lights[1].attenuation = PHONG_ATTEN_NONE;
+
+    /* not a light: index -1 */
+    mat.m = -2.0f;
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_BAD_MATERIAL);
+    assert_int_equal(d.light, -1);
+    assert_string_equal(d.field, "material.m");
+    mat.m = 40.0f;
+    env.ambient.y = INFINITY;
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_NON_FINITE);
+    assert_int_equal(d.light, -1);
+    assert_string_equal(d.field, "lighting.ambient");
+    env.ambient.y = 0.0f;
+    env.light_count = -1;
+    assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_string_equal(d.field, "lighting.light_count");
+    assert_int_equal(phong_lighting_validate_detail(NULL, &mat, &d), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_string_equal(d.field, "lighting");
+    assert_int_equal(phong_lighting_validate_detail(&env, NULL, &d), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_string_equal(d.field, "material");
+}
+
 /* Zero-length normal: no diffuse or specular, ambient only, no NaN. */
 static void test_zero_normal(void **state) {
     phong_lighting env = env_empty();
@@ -859,6 +1004,8 @@ int main(void) {
         cmocka_unit_test(test_light_incident),
         cmocka_unit_test(test_light_at_point),
         cmocka_unit_test(test_validate),
+        cmocka_unit_test(test_validate_zero_direction_and_axis),
+        cmocka_unit_test(test_validate_detail),
         cmocka_unit_test(test_zero_normal),
         cmocka_unit_test(test_normalize_length),
         cmocka_unit_test(test_normalize_denormal),
