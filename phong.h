@@ -344,7 +344,8 @@
  *   phong_draw_scratch_bytes 0; the void ones (destroy, free, clear) do
  *   nothing with a NULL. Each says which in its comment below.
  *   Files: the writers return PHONG_ERROR_IO when the file cannot be
- *   created, written or renamed into place, and then leave every file as it
+ *   created, written or renamed into place (errno then holds the failed
+ *   call's reason, for strerror), and leave every file as it
  *   was (see phong_write_ppm); they touch no file but `path` (or the file a
  *   link at `path` points to) and their own exclusive temporary. Without
  *   POSIX (not __unix__ or __APPLE__) the temporary is created with C11's
@@ -5560,8 +5561,11 @@ PHONG__FN phong_error phong__write_file(const char *path, const char *header, si
     ok = fd >= 0 && phong__write_fd(fd, header, hlen, data, n);
     if (ok && rename(tmp, target) != 0)
         ok = 0;
-    if (!ok && fd >= 0)
-        unlink(tmp); /* ours: created exclusively above */
+    if (!ok && fd >= 0) {
+        int why = errno; /* the failed call's reason, for the caller */
+        unlink(tmp);     /* ours: created exclusively above */
+        errno = why;
+    }
     if (tmp)
         PHONG_FREE(tmp);
     PHONG_FREE(target);
@@ -5613,8 +5617,11 @@ PHONG__FN phong_error phong__write_file(const char *path, const char *header, si
 #else
     ok = ok && rename(tmp, path) == 0;
 #endif
-    if (!ok && f)
+    if (!ok && f) {
+        int why = errno;
         remove(tmp);
+        errno = why;
+    }
     PHONG_FREE(tmp);
     return ok ? PHONG_OK : PHONG_ERROR_IO;
 }

@@ -388,6 +388,12 @@ static const char *compiler(void) {
 #endif
 }
 
+static const char *const bench_valued[] = {"--seg",    "--w",    "--h",       "--frames",
+                                           "--warmup", "--mode", "--threads", "--tiles",
+                                           "--maxms",  "--out",  "--samples", NULL};
+static const char *const bench_flags[] = {"--spot",    "--point", "--check",
+                                          "--noextra", "--help",  NULL};
+
 static const cli bench_cli = {
     "bench",
     "usage: bench [--seg N] [--w W] [--h H] [--mode flat|gouraud|phong] [--frames K]\n"
@@ -417,7 +423,8 @@ static const cli bench_cli = {
     "  --samples S   samples a pixel: 1, 4, 8 or 16 (default 1); a frame then ends\n"
     "                with phong_target_resolve\n"
     "  --out FILE    write the last frame as a PPM\n"
-    "  -h, --help    print this help and exit\n"};
+    "  -h, --help    print this help and exit\n",
+    bench_valued, bench_flags};
 
 /* The vector width of the span kernels phong_isa() names. */
 static int isa_lanes(const char *isa) {
@@ -440,6 +447,7 @@ int main(int argc, char **argv) {
     float *refz = NULL;
     size_t npix;
 
+    argv = cli_args(&bench_cli, &argc, argv);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (cli_is_help(a))

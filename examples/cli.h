@@ -4,6 +4,9 @@
  *                    stdout; exit 0
  *   unknown option   "PROG: unknown option '--x'" and the usage, on stderr; exit 2
  *   bad value        "PROG: bad value for --opt: 'abc' (what is expected)"; exit 2
+ *   --opt=VALUE      the same as --opt VALUE, for every option that takes a
+ *                    value (cli_args); "--flag=x" of one that takes none is a
+ *                    usage error
  * A header of static functions (for the examples, not part of phong.h). */
 #ifndef PHONG_EXAMPLE_CLI_H
 #define PHONG_EXAMPLE_CLI_H
@@ -25,9 +28,11 @@
 #endif
 
 typedef struct cli {
-    const char *prog;  /* the program's name in messages */
-    const char *usage; /* "usage: PROG ..." lines, each ending in '\n' */
-    const char *help;  /* what it does, then the options, each line ending in '\n' */
+    const char *prog;          /* the program's name in messages */
+    const char *usage;         /* "usage: PROG ..." lines, each ending in '\n' */
+    const char *help;          /* what it does, then the options, each line ending in '\n' */
+    const char *const *valued; /* the options that take a value, NULL-terminated */
+    const char *const *flags;  /* the options that take none, NULL-terminated */
 } cli;
 
 CLI_FN int cli_is_help(const char *arg) {
@@ -48,6 +53,52 @@ CLI_EXIT void cli_fail(const cli *c, const char *message) {
     fputs(c->usage, stderr);
     fprintf(stderr, "Try '%s --help' for more.\n", c->prog);
     exit(2);
+}
+
+/* Whether the first n bytes of arg are one of names (a NULL-terminated list). */
+CLI_FN int cli__listed(const char *const *names, const char *arg, size_t n) {
+    for (; names && *names; names++)
+        if (strlen(*names) == n && strncmp(*names, arg, n) == 0)
+            return 1;
+    return 0;
+}
+
+/* argv with every "--opt=VALUE" of an option that takes a value split into
+ * "--opt" and "VALUE", so that the parsers see one form only; *argc is
+ * updated. Called first thing in main; the array lives until exit. */
+CLI_FN char **cli_args(const cli *c, int *argc, char **argv) {
+    char **out = (char **)malloc((2 * (size_t)*argc + 1) * sizeof *out);
+    int i, n = 0;
+    if (!out) {
+        fprintf(stderr, "%s: out of memory\n", c->prog);
+        exit(1);
+    }
+    for (i = 0; i < *argc; i++) {
+        const char *a = argv[i], *eq = strchr(a, '=');
+        size_t len = eq ? (size_t)(eq - a) : 0;
+        if (i > 0 && eq && a[0] == '-' && a[1] == '-' && cli__listed(c->valued, a, len)) {
+            char *name = (char *)malloc(len + 1);
+            if (!name) {
+                fprintf(stderr, "%s: out of memory\n", c->prog);
+                exit(1);
+            }
+            memcpy(name, a, len);
+            name[len] = '\0';
+            out[n++] = name;
+            out[n++] = argv[i] + len + 1;
+            continue;
+        }
+        if (i > 0 && eq && a[0] == '-' && a[1] == '-' && cli__listed(c->flags, a, len)) {
+            char msg[256];
+            snprintf(msg, sizeof msg, "option '%.*s' takes no value", (int)(len < 200 ? len : 200),
+                     a);
+            cli_fail(c, msg);
+        }
+        out[n++] = argv[i];
+    }
+    out[n] = NULL;
+    *argc = n;
+    return out;
 }
 
 CLI_EXIT void cli_unknown(const cli *c, const char *arg) {

@@ -22,6 +22,9 @@
 #include "font.h"
 #include "png_write.h"
 
+static const char *const demo_valued[] = {"--out", "--format", NULL};
+static const char *const demo_flags[] = {"--help", NULL};
+
 static const cli demo_cli = {
     "demo", "usage: demo [--out DIR] [--format ppm|png]\n",
     "Renders the README's pictures with phong.h, from no input files: a contact\n"
@@ -33,7 +36,8 @@ static const cli demo_cli = {
     "Options:\n"
     "  --out DIR         write into DIR, created if missing (default: out)\n"
     "  --format FORMAT   ppm (8-bit binary PPM, the default) or png\n"
-    "  -h, --help        print this help and exit\n"};
+    "  -h, --help        print this help and exit\n",
+    demo_valued, demo_flags};
 
 /* The image format of every file written (--format): 0 PPM, 1 PNG. */
 static int out_png;
@@ -46,6 +50,14 @@ static float deg(float d) {
 
 static void die(const char *what, const char *detail) {
     fprintf(stderr, "demo: %s: %s\n", what, detail);
+    exit(1);
+}
+
+/* A file that could not be written, and the system's reason (the writers
+ * leave it in errno). */
+static void die_write(const char *path) {
+    fprintf(stderr, "demo: cannot write %s: %s\n", path,
+            errno != 0 ? strerror(errno) : "unknown reason");
     exit(1);
 }
 
@@ -70,7 +82,7 @@ static void make_dirs(const char *dir) {
             if (mkdir(path, 0777) != 0 && errno != EEXIST)
                 die(path, strerror(errno));
             if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode))
-                die(path, "not a directory");
+                die(path, strerror(ENOTDIR));
             path[i] = saved;
         }
     }
@@ -129,7 +141,7 @@ static void write_target(const char *dir, const char *name, const phong_target *
     join(path, sizeof path, dir, name);
     if (out_png ? png_write_rgb(path, t->rgba8, t->width, t->height, 4) != 0
                 : phong_write_ppm(path, t) != PHONG_OK)
-        die(path, "cannot write the file");
+        die_write(path);
     printf("wrote %s (%dx%d): %s\n", path, t->width, t->height, description);
 }
 
@@ -139,7 +151,7 @@ static void write_image(const char *dir, const char *name, const unsigned char *
     join(path, sizeof path, dir, name);
     if (out_png ? png_write_rgb(path, rgb, w, h, 3) != 0
                 : phong_write_ppm_rgb8(path, rgb, w, h) != PHONG_OK)
-        die(path, "cannot write the file");
+        die_write(path);
     printf("wrote %s (%dx%d): %s\n", path, w, h, description);
 }
 
@@ -352,6 +364,7 @@ static void light_gallery(const char *dir) {
 int main(int argc, char **argv) {
     const char *dir = "out";
     int i;
+    argv = cli_args(&demo_cli, &argc, argv);
     for (i = 1; i < argc; ++i) {
         if (cli_is_help(argv[i])) {
             cli_help(&demo_cli);

@@ -924,6 +924,9 @@ static int make_dir(const char *dir) {
     return mkdir(dir, 0777) == 0 || errno == EEXIST;
 }
 
+static const char *const evt_valued[] = {"--out", NULL};
+static const char *const evt_flags[] = {"--quick", "--help", NULL};
+
 static const cli evt_cli = {
     "error_vs_time", "usage: error_vs_time [--quick] [--out DIR]\n",
     "Scores every shading mode (flat, Gouraud, Phong; perspective-correct and\n"
@@ -939,7 +942,8 @@ static const cli evt_cli = {
     "  --quick     192x144, 4 tessellations, 5 repeats (a few seconds) instead of\n"
     "              640x480, 12 tessellations, 15 repeats (a few minutes)\n"
     "  --out DIR   write the files into DIR, created if missing (default: out)\n"
-    "  -h, --help  print this help and exit\n"};
+    "  -h, --help  print this help and exit\n",
+    evt_valued, evt_flags};
 
 /* The point of p's variant and samples at the tessellation before p's, among
  * pts[0 .. lev) (those of earlier tessellations), or NULL. */
@@ -989,6 +993,7 @@ int main(int argc, char **argv) {
     static double times[N_RUNS][MAX_REPS], cpu[N_RUNS][MAX_REPS];
     int ok = 1;
 
+    argv = cli_args(&evt_cli, &argc, argv);
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0)
             quick = 1;

@@ -16,9 +16,12 @@
  *
  * The extension of OUT chooses the format: .ppm 8-bit binary PPM, .pfm float
  * PFM (linear RGB, unclamped), .png 8-bit PNG; any other is a usage error.
+ * OUT "-" writes a PPM to standard output (the summary line then goes to
+ * standard error). Every option may also be written --opt=VALUE.
  * Exit status: 0 on success; 1 when the scene cannot be read or drawn (the
  * message is "file:line: what was expected" on stderr, and no output file is
- * written); 2 for a usage error (no file is written either). */
+ * written) or the output cannot be written (the message names the path and
+ * the system's reason); 2 for a usage error (no file is written either). */
 #define _POSIX_C_SOURCE 200112L /* sysconf, pthread barriers */
 #include "phong.h"              /* the implementation is compiled once, in phong_impl.c */
 #define PHONG_OBJ_IMPLEMENTATION
@@ -29,18 +32,23 @@
 #include "cli.h"
 #include "png_write.h"
 
+#include <errno.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
+static const char *const render_valued[] = {"--band", "--threads", NULL};
+static const char *const render_flags[] = {"--help", NULL};
+
 static const cli render_cli = {
-    "render", "usage: render [--band I/N] [--threads N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png\n",
+    "render", "usage: render [--band I/N] [--threads N] SCENE_FILE OUT.ppm|OUT.pfm|OUT.png|-\n",
     "Renders a scene described in a text file (the format is in examples/scene_file.h;\n"
     "examples/scenes/ has three) and writes the image to OUT. The extension of OUT\n"
     "chooses the format: .ppm 8-bit binary PPM, .pfm float PFM (linear RGB, not\n"
-    "clamped), .png 8-bit PNG. A scene error names the file and line; then, as for\n"
-    "any other error, no output file is written.\n"
+    "clamped), .png 8-bit PNG; OUT - writes a PPM to standard output. A scene error\n"
+    "names the file and line; then, as for any other error, no output file is\n"
+    "written. An option's value may also follow an '=': --threads=4.\n"
     "\n"
     "Options:\n"
     "  --band I/N   render band I of N (0 <= I < N <= image height): rows\n"
@@ -49,7 +57,8 @@ static const cli render_cli = {
     "               whole image bit for bit\n"
     "  --threads N  draw on N threads, 1 to 64 (default: the processors\n"
     "               online); the image is the same bits whatever N\n"
-    "  -h, --help   print this help and exit\n"};
+    "  -h, --help   print this help and exit\n",
+    render_valued, render_flags};
 
 /* One object drawn as a job by a thread team: each thread runs part `id` of
  * the vertex stage and of triangle setup, then tiles id, id + N, ... The
@@ -128,6 +137,41 @@ static int online_processors(void) {
     return n < 1 ? 1 : n > 64 ? 64 : (int)n;
 }
 
+/* Why a call failed: the system's reason for an I/O error (err is errno
+ * just after it), else the library's. */
+static const char *reason(phong_error r, int err) {
+    return r == PHONG_ERROR_IO && err != 0 ? strerror(err) : phong_error_string(r);
+}
+
+/* "N thing" or "N things". */
+static void count(FILE *f, const char *sep, long n, const char *thing) {
+    fprintf(f, "%s%ld %s%s", sep, n, thing, n == 1 ? "" : "s");
+}
+
+/* The line render prints when done: what was drawn, and the writes that
+ * passed the depth test: pixels, or for a multisampled target samples, then
+ * the pixels (of the band) that those fell in. */
+static void summary(FILE *f, const char *out, const phong_scene *scene, const phong_target *band,
+                    const phong_stats *stats) {
+    fprintf(f, "%s: %dx%d", out, band->width, band->height);
+    count(f, ", ", scene->object_count, "object");
+    count(f, ", ", scene->light_count, "light");
+    count(f, ", ", stats->triangles, "triangle");
+    if (band->samples > 1) {
+        long touched = 0;
+        size_t i, n = (size_t)band->width * (size_t)band->height;
+        for (i = 0; i < n; i++)
+            touched += band->sample_state[i] != 0;
+        count(f, ", ", stats->pixels, "sample");
+        fprintf(f, " written (%d a pixel)", band->samples);
+        count(f, " in ", touched, "pixel");
+        fputs("\n", f);
+    } else {
+        count(f, ", ", stats->pixels, "pixel");
+        fputs(" written\n", f);
+    }
+}
+
 /* --band I/N: two whole decimal numbers, 0 <= I < N (N against the height
  * once the scene is read). */
 static void parse_band(const char *arg, int *bi, int *bn) {
@@ -147,13 +191,15 @@ static void parse_band(const char *arg, int *bi, int *bn) {
     *bn = (int)n;
 }
 
-enum { OUT_PPM, OUT_PFM, OUT_PNG };
+enum { OUT_PPM, OUT_PFM, OUT_PNG, OUT_STDOUT };
 
 /* The format named by path's extension (any case), or -1. */
 static int out_format(const char *path) {
     static const char *const ext[3] = {".ppm", ".pfm", ".png"};
     size_t n = strlen(path);
     int f, i;
+    if (strcmp(path, "-") == 0)
+        return OUT_STDOUT;
     for (f = 0; f < 3; f++) {
         if (n <= 4)
             continue;
@@ -186,7 +232,18 @@ static phong_target band_rows(const phong_target *t, int y0, int y1) {
     return b;
 }
 
+/* P6 of t's rgba8 on standard output; PHONG_ERROR_IO (errno set) when it fails. */
+static phong_error write_stdout_ppm(const phong_target *t) {
+    size_t i, n = (size_t)t->width * (size_t)t->height;
+    printf("P6\n%d %d\n255\n", t->width, t->height);
+    for (i = 0; i < n; i++)
+        fwrite(t->rgba8 + 4 * i, 1, 3, stdout);
+    return fflush(stdout) == 0 && !ferror(stdout) ? PHONG_OK : PHONG_ERROR_IO;
+}
+
 static phong_error write_out(const char *path, int format, const phong_target *t) {
+    if (format == OUT_STDOUT)
+        return write_stdout_ppm(t);
     if (format == OUT_PFM)
         return phong_write_pfm(path, t);
     if (format == OUT_PNG)
@@ -204,6 +261,7 @@ int main(int argc, char **argv) {
     int i, nfiles = 0, format, band_i = 0, band_n = 1, y0, y1, threads = online_processors();
     const char *files[2] = {NULL, NULL}, *band = NULL;
 
+    argv = cli_args(&render_cli, &argc, argv);
     for (i = 1; i < argc; i++) {
         if (cli_is_help(argv[i]))
             cli_help(&render_cli);
@@ -223,7 +281,8 @@ int main(int argc, char **argv) {
         cli_fail(&render_cli, "expected a scene file and an output file");
     format = out_format(files[1]);
     if (format < 0)
-        cli_bad_value(&render_cli, "OUT", files[1], "a file name ending in .ppm, .pfm or .png");
+        cli_bad_value(&render_cli, "OUT", files[1],
+                      "a file name ending in .ppm, .pfm or .png, or - for standard output");
 
     r = phong_scene_load(files[0], &scene, &err);
     if (r != PHONG_OK) {
@@ -283,16 +342,17 @@ int main(int argc, char **argv) {
         return 1;
     }
     band_target = band_rows(&target, y0, y1);
+    errno = 0;
     r = write_out(files[1], format, &band_target);
     if (r != PHONG_OK) {
-        fprintf(stderr, "render: cannot write %s: %s\n", files[1], phong_error_string(r));
+        fprintf(stderr, "render: cannot write %s: %s\n",
+                format == OUT_STDOUT ? "to standard output" : files[1], reason(r, errno));
         phong_target_destroy(&target);
         phong_scene_free(&scene);
         return 1;
     }
-    printf("%s: %dx%d, %d objects, %d lights, %ld triangles, %ld pixels written\n", files[1],
-           scene.width, y1 - y0, scene.object_count, scene.light_count, stats.triangles,
-           stats.pixels);
+    summary(format == OUT_STDOUT ? stderr : stdout, format == OUT_STDOUT ? "-" : files[1], &scene,
+            &band_target, &stats);
     phong_target_destroy(&target);
     phong_scene_free(&scene);
     return 0;

@@ -258,6 +258,7 @@ PHONG_SCENEDEF void phong_scene_free(phong_scene *scene);
 #ifndef PHONG_SCENE__IMPLEMENTED
 #define PHONG_SCENE__IMPLEMENTED
 
+#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -1025,16 +1026,21 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
             memset(&merr, 0, sizeof merr);
             r = p->opt->load_mesh(p->opt->user, o.path, &o.mesh, &merr);
             if (r != PHONG_OK) {
-                free(o.path);
+                const char *why = merr.message[0] ? merr.message : phong_error_string(r);
                 phong_mesh_free(&o.mesh);
                 if (merr.file[0]) {
+                    free(o.path);
                     if (p->err)
                         *p->err = merr;
                     return r;
                 }
-                return phong_scene__fail(p, r, "mesh '%s': %s",
-                                         phong_scene__show(fs, fe, show, sizeof show),
-                                         merr.message[0] ? merr.message : phong_error_string(r));
+                phong_scene__show(fs, fe, show, sizeof show);
+                if (strcmp(show, o.path) != 0) /* say where it was looked for */
+                    r = phong_scene__fail(p, r, "mesh '%s' (at '%.200s'): %s", show, o.path, why);
+                else
+                    r = phong_scene__fail(p, r, "mesh '%s': %s", show, why);
+                free(o.path);
+                return r;
             }
         }
         break;
@@ -1263,18 +1269,32 @@ PHONG_SCENEDEF phong_error phong_scene_parse(const char *text, size_t len, const
     return r;
 }
 
+/* msg, and for an I/O error the system's reason (errno `why`): "cannot open
+ * the file: No such file or directory". */
+PHONG_SCENE__FN void phong_scene__reason(char *out, size_t size, const char *msg, phong_error r,
+                                         int why) {
+    int n = r == PHONG_ERROR_IO && why != 0 ? snprintf(out, size, "%s: %s", msg, strerror(why))
+                                            : snprintf(out, size, "%s", msg);
+    if (n < 0) /* a cut message is still one */
+        out[0] = '\0';
+}
+
 PHONG_SCENEDEF phong_error phong_scene_obj_loader(void *user, const char *path, phong_mesh *mesh,
                                                   phong_scene_error *err) {
     phong_obj_error oerr;
-    phong_error r = phong_obj_load(path, mesh, &oerr);
+    phong_error r;
+    int why;
     (void)user;
+    errno = 0;
+    r = phong_obj_load(path, mesh, &oerr);
+    why = errno;
     if (r != PHONG_OK && err) {
         memset(err, 0, sizeof *err);
         if (oerr.line > 0) {
             phong_scene__set_file(err, path);
             err->line = oerr.line;
         }
-        snprintf(err->message, sizeof err->message, "%s", oerr.message);
+        phong_scene__reason(err->message, sizeof err->message, oerr.message, r, why);
     }
     return r;
 }
@@ -1297,12 +1317,16 @@ PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene
     if (err)
         phong_scene__set_file(err, path);
     {
-        char scratch[256];
-        r = phong_obj_read_file(path, PHONG_SCENE_MAX_FILE, &buf, &len,
-                                err ? err->message : scratch,
-                                err ? sizeof err->message : sizeof scratch);
-        if (r != PHONG_OK)
+        char msg[256];
+        int why;
+        errno = 0;
+        r = phong_obj_read_file(path, PHONG_SCENE_MAX_FILE, &buf, &len, msg, sizeof msg);
+        why = errno;
+        if (r != PHONG_OK) {
+            if (err)
+                phong_scene__reason(err->message, sizeof err->message, msg, r, why);
             return r;
+        }
     }
     /* the directory of path, with its trailing separator */
     for (i = 0; path[i]; i++) {

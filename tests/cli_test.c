@@ -1,6 +1,8 @@
 /* cli_test.c - the example programs' command lines (render, demo, bench,
  * error_vs_time) and the PNG files they write. Each program runs as a child
- * process with stdout and stderr captured in files.
+ * process with stdout and stderr captured in files. Everything the tests
+ * write goes into a temporary directory of the working directory, which is
+ * removed at the end.
  *
  * PNG files are read back by the small independent reader below: it checks
  * every chunk's CRC-32 (bit by bit, no table) and the zlib stream's Adler-32
@@ -11,6 +13,7 @@
 
 #include "png_write.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -61,6 +64,30 @@ static int run(const char *prog, const char *const *args) {
     slurp(out_path, out_text, sizeof out_text);
     slurp(err_path, err_text, sizeof err_text);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/* rm -r path (no links are followed: they are removed as they are). */
+static int remove_tree(const char *path) {
+    struct stat st;
+    DIR *d;
+    struct dirent *e;
+    int bad = 0;
+    if (lstat(path, &st) != 0)
+        return -1;
+    if (!S_ISDIR(st.st_mode))
+        return unlink(path);
+    d = opendir(path);
+    if (!d)
+        return -1;
+    while ((e = readdir(d)) != NULL) {
+        char sub[4096];
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+        bad |= remove_tree(sub) != 0;
+    }
+    closedir(d);
+    return bad ? -1 : rmdir(path);
 }
 
 static int starts_with(const char *s, const char *prefix) {
@@ -666,6 +693,127 @@ static void test_render_samples(void **state) {
     assert_false(file_exists("cli_samples.ppm"));
 }
 
+/* ---- --opt=VALUE, "-" for standard output, the summary line ------------------- */
+
+/* Every option that takes a value takes it after '=' too: the same output
+ * as the two-argument form; an option without a value refuses one. */
+static void test_equals_form(void **state) {
+    static const char *const split[] = {"--threads", "2",         "--band", "1/3",
+                                        SCENE,       "cli_a.ppm", NULL};
+    static const char *const joined[] = {"--threads=2", "--band=1/3", SCENE, "cli_b.ppm", NULL};
+    static const char *const empty[] = {"--band=", SCENE, "cli_c.ppm", NULL};
+    static const char *const demo_args[] = {"--out=cli_eq_demo", "--format=ppm", NULL};
+    static const char *const quick[] = {"--quick=1", NULL};
+    static const char *const spot[] = {"--spot=yes", NULL};
+    static const char *const unknown[] = {"--x=1", NULL};
+    static const char *const bench_bad[] = {"--seg=2", NULL};
+    unsigned char *a, *b;
+    size_t na, nb;
+    (void)state;
+    assert_int_equal(run("render", split), 0);
+    assert_int_equal(run("render", joined), 0);
+    assert_true(starts_with(out_text, "cli_b.ppm: "));
+    a = read_all("cli_a.ppm", &na);
+    b = read_all("cli_b.ppm", &nb);
+    assert_true(na == nb);
+    assert_memory_equal(a, b, na);
+    free(a);
+    free(b);
+    expect_bad_value("render", empty, "--band", "");
+    assert_false(file_exists("cli_c.ppm"));
+    assert_int_equal(run("demo", demo_args), 0);
+    assert_true(file_exists("cli_eq_demo/contact_sheet.ppm"));
+    expect_bad_value("bench", bench_bad, "--seg", "2");
+    assert_int_equal(run("error_vs_time", quick), 2);
+    assert_true(starts_with(err_text, "error_vs_time: option '--quick' takes no value\n"));
+    assert_int_equal(run("bench", spot), 2);
+    assert_true(starts_with(err_text, "bench: option '--spot' takes no value\n"));
+    assert_int_equal(run("render", unknown), 2);
+    assert_true(starts_with(err_text, "render: unknown option '--x=1'\n"));
+}
+
+/* render SCENE - writes the PPM that render SCENE FILE.ppm writes, to
+ * standard output, and the summary line to standard error. */
+static void test_render_stdout(void **state) {
+    static const char *const file_args[] = {SCENE, "cli_file.ppm", NULL};
+    static const char *const out_args[] = {SCENE, "-", NULL};
+    unsigned char *want;
+    size_t n;
+    (void)state;
+    assert_int_equal(run("render", file_args), 0);
+    want = read_all("cli_file.ppm", &n);
+    assert_int_equal(run("render", out_args), 0);
+    assert_true(n > 15 && memcmp(out_text, "P6\n", 3) == 0);
+    assert_true(starts_with(err_text, "-: "));
+    free(want);
+    /* out_text is a C string: compare through the file the run captured */
+    want = read_all("cli_file.ppm", &n);
+    {
+        size_t m;
+        unsigned char *got = read_all(out_path, &m);
+        assert_true(m == n);
+        assert_memory_equal(got, want, n);
+        free(got);
+    }
+    free(want);
+    assert_false(file_exists("-"));
+}
+
+/* The summary counts in words that agree with the number (1 object, 0
+ * lights, 2 triangles) and tells samples from pixels. The scene is
+ * test_render_samples' square: at one sample it covers the 5 x 5 centres
+ * of pixels 1..5; at 4 samples (offsets (-2,-6) (6,-2) (-6,2) (2,6)
+ * sixteenths) the 4 x 4 inner pixels have all 4 samples covered (64), the
+ * 16 edge pixels 2 each (32), each corner pixel 1 (4, worked out in
+ * test_render_samples for (1, 1); the others by the pattern's symmetry):
+ * 100 samples in 36 pixels. */
+static void test_render_summary(void **state) {
+    static const char scene[] = "size 8 8\n"
+                                "ambient 1 1 1\n"
+                                "camera eye 0 0 5 center 0 0 0 ortho 8\n"
+                                "material white cd 1 1 1 ka 1 kd 0 ks 0\n"
+                                "plane material white scale 2.5\n";
+    static const char *const args[] = {"cli_summary.scene", "cli_summary.ppm", NULL};
+    char text[512];
+    (void)state;
+    write_text("cli_summary.scene", scene);
+    assert_int_equal(run("render", args), 0);
+    assert_string_equal(
+        out_text, "cli_summary.ppm: 8x8, 1 object, 0 lights, 2 triangles, 25 pixels written\n");
+    snprintf(text, sizeof text, "%slight directional dir 0 0 1\nsamples 4\n", scene);
+    write_text("cli_summary.scene", text);
+    assert_int_equal(run("render", args), 0);
+    assert_string_equal(out_text, "cli_summary.ppm: 8x8, 1 object, 1 light, 2 triangles, "
+                                  "100 samples written (4 a pixel) in 36 pixels\n");
+}
+
+/* A file that cannot be read or written is named, with the system's reason. */
+static void test_file_errors(void **state) {
+    static const char *const no_dir[] = {SCENE, "cli_no_such_dir/x.ppm", NULL};
+    static const char *const no_scene[] = {"cli_no_such.scene", "cli_x.ppm", NULL};
+    static const char *const no_mesh[] = {"cli_mesh_dir/m.scene", "cli_x.ppm", NULL};
+    static const char *const demo_args[] = {"--out", "cli_not_a_dir/sub", NULL};
+    (void)state;
+    assert_int_equal(run("render", no_dir), 1);
+    assert_string_equal(err_text,
+                        "render: cannot write cli_no_such_dir/x.ppm: No such file or directory\n");
+    assert_int_equal(run("render", no_scene), 1);
+    assert_string_equal(err_text,
+                        "cli_no_such.scene: cannot open the file: No such file or directory\n");
+    /* a mesh path is relative to the scene's directory: the message says where it looked */
+    assert_int_equal(mkdir("cli_mesh_dir", 0777), 0);
+    write_text("cli_mesh_dir/m.scene", "size 8 8\nmesh gone.obj\n");
+    assert_int_equal(run("render", no_mesh), 1);
+    assert_string_equal(err_text, "cli_mesh_dir/m.scene:2: mesh 'gone.obj' (at "
+                                  "'cli_mesh_dir/gone.obj'): cannot open the file: No such file "
+                                  "or directory\n");
+    assert_false(file_exists("cli_x.ppm"));
+    /* demo: a directory that cannot be made */
+    write_text("cli_not_a_dir", "a file\n");
+    assert_int_equal(run("demo", demo_args), 1);
+    assert_string_equal(err_text, "demo: cli_not_a_dir: Not a directory\n");
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help),
@@ -682,8 +830,24 @@ int main(void) {
         cmocka_unit_test(test_render_threads),
         cmocka_unit_test(test_render_band_errors),
         cmocka_unit_test(test_render_samples),
+        cmocka_unit_test(test_equals_form),
+        cmocka_unit_test(test_render_stdout),
+        cmocka_unit_test(test_render_summary),
+        cmocka_unit_test(test_file_errors),
     };
-    snprintf(out_path, sizeof out_path, "cli_test_%ld.out", (long)getpid());
-    snprintf(err_path, sizeof err_path, "cli_test_%ld.err", (long)getpid());
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    char dir[] = "cli_test_XXXXXX";
+    int failed;
+    /* Every file the tests write goes into a fresh directory, removed at the end. */
+    if (!mkdtemp(dir) || chdir(dir) != 0) {
+        perror("cli_test: a working directory");
+        return 1;
+    }
+    snprintf(out_path, sizeof out_path, "run.out");
+    snprintf(err_path, sizeof err_path, "run.err");
+    failed = cmocka_run_group_tests(tests, NULL, NULL);
+    if (chdir("..") != 0 || remove_tree(dir) != 0) {
+        perror("cli_test: removing its working directory");
+        return 1;
+    }
+    return failed;
 }

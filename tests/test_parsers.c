@@ -945,7 +945,7 @@ static void test_scene_file_of_max_size(void **state) {
  * division; the digits differ from 1/9 by 1e-101), 100 zeros then 1 is 1,
  * and 1 followed by 99 zeros, e-99, is 1. */
 static void test_long_numbers(void **state) {
-    char ones[128], zeros[128], big[128], obj[512], sc[512];
+    char ones[128], zeros[128], big[128], obj[512], sc[1024];
     phong_mesh m;
     phong_obj_error e;
     phong_scene s;
