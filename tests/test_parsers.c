@@ -700,10 +700,16 @@ static void test_scene_mesh_loader(void **state) {
     assert_contains(e.message, "expected 3 numbers after 'v'");
     assert_null(s.objects);
 
-    /* an error about the file as a whole is reported at the scene line */
+    /* an error about the file as a whole is reported at the scene line, with
+     * the path the mesh was looked for at */
     assert_int_equal(parse_scene_opt("cube\n\nmesh missing.obj\n", &opt, &s, &e), PHONG_ERROR_IO);
     assert_string_equal(e.file, "t.scene");
     assert_int_equal(e.line, 3);
+    assert_contains(e.message,
+                    "mesh 'missing.obj' (at 'base/dir/missing.obj'): cannot open the file");
+    /* written as the path itself: named once */
+    opt.base_dir = NULL;
+    assert_int_equal(parse_scene_opt("mesh missing.obj\n", &opt, &s, &e), PHONG_ERROR_IO);
     assert_contains(e.message, "mesh 'missing.obj': cannot open the file");
 }
 
