@@ -12,8 +12,14 @@
  *   Define PHONG_STATIC as well to make every function static (a private copy
  *   for one translation unit; no unused-function warnings).
  *
- *   Start structs from phong_render_defaults() and phong_lighting_defaults():
- *   unlike `= {0}` they are warning-free in C++ under -Wextra too.
+ *   Start every struct you fill from a function, never from `= {0}` (which
+ *   warns in C++ under -Wextra; `T x{};` is fine there): phong_lighting_defaults,
+ *   phong_render_defaults, phong_stats_defaults, phong_job_desc_defaults,
+ *   phong_target_defaults and phong_mesh_defaults (for memory of your own;
+ *   else phong_target_create and the mesh generators), the light
+ *   constructors (phong_light_directional, ...; a zeroed light adds
+ *   nothing), phong_material_make and the presets, phong_v3 and the
+ *   phong_mat4_* functions.
  *
  *   THE EYE. phong_draw takes the eye (the viewer of EQ 1-6) from the camera,
  *   r.view: it ignores env.eye and env.view_direction. Those two fields are
@@ -174,7 +180,7 @@
  *           phong_mesh mesh[2];
  *           phong_material mat[2];
  *           phong_light sun = phong_light_directional(phong_v3(1, 2, 2), phong_v3(1, 1, 1), 1);
- *           phong_lighting env;
+ *           phong_lighting env = phong_lighting_defaults();
  *           phong_render r[2];
  *           phong_job_desc d[2];
  *           phong_job *jobs[2];
@@ -188,13 +194,12 @@
  *           phong_mesh_plane(&mesh[1], 8, 8);
  *           mat[0] = phong_material_plastic();
  *           mat[1] = phong_material_pottery();
- *           memset(&env, 0, sizeof env);
  *           env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
  *           env.lights = &sun;
  *           env.light_count = 1;
- *           memset(r, 0, sizeof r);
- *           memset(d, 0, sizeof d);
  *           for (j = 0; j < 2; j++) {
+ *               r[j] = phong_render_defaults();
+ *               d[j] = phong_job_desc_defaults();
  *               r[j].view =
  *                   phong_mat4_look_at(phong_v3(0, 1, 4), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
  *               r[j].projection = phong_mat4_perspective(0.8f, 640.0f / 480.0f, 0.5f, 20.0f);
@@ -750,6 +755,9 @@ typedef struct phong_target {
 /* Allocates the buffers named in `buffers` (PHONG_BUFFER_* bits); the
  * target is zeroed first, so on failure phong_target_destroy is harmless. */
 PHONGDEF phong_error phong_target_create(phong_target *t, int width, int height, unsigned buffers);
+/* A target with no buffers (every field 0, one sample): the start for a
+ * target in the caller's memory, whose pointers and size the caller sets. */
+PHONGDEF phong_target phong_target_defaults(void);
 /* Frees buffers allocated by phong_target_create and zeroes *t. */
 PHONGDEF void phong_target_destroy(phong_target *t);
 /* Fills every buffer that exists: colour (rgba8 alpha 255) and depth. */
@@ -795,6 +803,10 @@ typedef struct phong_mesh {
     unsigned *indices; /* 3 per triangle */
     int triangle_count;
 } phong_mesh;
+
+/* An empty mesh (no arrays, counts 0): the start for a mesh in the
+ * caller's memory (set the pointers and counts; free it yourself). */
+PHONGDEF phong_mesh phong_mesh_defaults(void);
 
 /* Generators (allocate; free with phong_mesh_free). Normals are the exact
  * analytic ones. All are counter-clockwise seen from outside. */
@@ -878,7 +890,7 @@ typedef struct phong_render {
  * works too; `= {0}` warns under -Wextra there). */
 PHONGDEF phong_render phong_render_defaults(void);
 
-/* Counters a draw adds to (the caller zeroes them). */
+/* Counters a draw adds to (the caller zeroes them: phong_stats_defaults). */
 typedef struct phong_stats {
     long triangles;  /* submitted */
     long culled;     /* back/front-face culled */
@@ -888,6 +900,10 @@ typedef struct phong_stats {
     long pixels;     /* fragments that passed the depth test and were written */
     long imprecise;  /* clipped where double precision ran out: drawn as computed */
 } phong_stats;
+
+/* All counters 0: `phong_stats st = phong_stats_defaults();` (in C++,
+ * `phong_stats st{};` too; `= {0}` warns under -Wextra there). */
+PHONGDEF phong_stats phong_stats_defaults(void);
 
 /* Bytes of working memory a draw of this mesh with light_count lights
  * needs (transformed vertices and eye-space lights; about 100 bytes a vertex).
@@ -976,6 +992,9 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part);
 PHONGDEF phong_error phong_job_tile(phong_job *job, int tile);
 /* Adds the job's counters to *stats (may be NULL); the job is gone afterwards. */
 PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats);
+/* The zero-initialised split above (one tile, one part, memory allocated by
+ * phong_job_begin), warning-free in C and C++. */
+PHONGDEF phong_job_desc phong_job_desc_defaults(void);
 
 #ifndef PHONG_NO_STDIO
 /* Writes P6 (8-bit RGB) from rgba8, or from rgb saturated if there is no
@@ -1116,6 +1135,30 @@ PHONGDEF phong_render phong_render_defaults(void) {
     r.view = r.model;
     r.projection = r.model;
     return r;
+}
+
+PHONGDEF phong_stats phong_stats_defaults(void) {
+    phong_stats st;
+    memset(&st, 0, sizeof st);
+    return st;
+}
+
+PHONGDEF phong_target phong_target_defaults(void) {
+    phong_target t;
+    memset(&t, 0, sizeof t);
+    return t;
+}
+
+PHONGDEF phong_mesh phong_mesh_defaults(void) {
+    phong_mesh m;
+    memset(&m, 0, sizeof m);
+    return m;
+}
+
+PHONGDEF phong_job_desc phong_job_desc_defaults(void) {
+    phong_job_desc d;
+    memset(&d, 0, sizeof d);
+    return d;
 }
 #endif
 

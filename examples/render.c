@@ -100,7 +100,7 @@ static phong_error draw_threaded(phong_target *t, const phong_scene_object *o,
     phong_job_desc d;
     phong_error e;
     int k, tile_rows = (rs->y1 - rs->y0 + 4 * threads - 1) / (4 * threads);
-    memset(&d, 0, sizeof d);
+    d = phong_job_desc_defaults();
     d.parts = threads;
     d.tile_height = tile_rows > 0 ? tile_rows : 1; /* four bands of rows a thread */
     e = phong_job_begin(&T.job, t, &o->mesh, &o->material, env, rs, &d);
@@ -313,7 +313,7 @@ int main(int argc, char **argv) {
     target.srgb = scene.srgb;
     phong_target_clear(&target, scene.background, 1.0f);
 
-    memset(&stats, 0, sizeof stats);
+    stats = phong_stats_defaults();
     for (i = 0; i < scene.object_count; i++) {
         const phong_scene_object *o = &scene.objects[i];
         phong_render rs = scene.render;

@@ -10,6 +10,47 @@ static void test_lighting_defaults_zeroed(void **state) {
     assert_memory_equal(&env, &zero, sizeof env);
 }
 
+/* The other initialisers are their zeroed structs, field by field: no
+ * counts (stats), the whole target as one tile and one part with memory
+ * allocated by phong_job_begin (job_desc), no buffers and one sample
+ * (target), no arrays (mesh). */
+static void test_zeroed_defaults(void **state) {
+    phong_stats st = phong_stats_defaults();
+    phong_job_desc d = phong_job_desc_defaults();
+    phong_target t = phong_target_defaults();
+    phong_mesh m = phong_mesh_defaults();
+    (void)state;
+    assert_true(st.triangles == 0 && st.culled == 0 && st.clipped == 0 && st.degenerate == 0 &&
+                st.non_finite == 0 && st.pixels == 0 && st.imprecise == 0);
+    assert_true(d.tile_width == 0 && d.tile_height == 0 && d.parts == 0 && d.memory == NULL &&
+                d.memory_bytes == 0);
+    assert_true(t.width == 0 && t.height == 0 && t.rgb == NULL && t.rgba8 == NULL &&
+                t.depth == NULL && t.srgb == 0 && t.samples == 0 && t.sample_rgb == NULL &&
+                t.sample_depth == NULL && t.sample_state == NULL);
+    assert_true(m.positions == NULL && m.normals == NULL && m.colors == NULL &&
+                m.vertex_count == 0 && m.indices == NULL && m.triangle_count == 0);
+}
+
+/* A job started from phong_job_desc_defaults is one tile and one part. */
+static void test_job_desc_defaults_one_tile(void **state) {
+    phong_target t;
+    phong_mesh sphere;
+    phong_material mat = phong_material_plastic();
+    phong_lighting env = phong_lighting_defaults();
+    phong_render r = phong_render_defaults();
+    phong_job_desc d = phong_job_desc_defaults();
+    phong_job *job;
+    (void)state;
+    assert_int_equal(phong_target_create(&t, 40, 24, PHONG_BUFFER_RGBA8), PHONG_OK);
+    assert_int_equal(phong_mesh_sphere(&sphere, 8, 4), PHONG_OK);
+    assert_int_equal(phong_job_begin(&job, &t, &sphere, &mat, &env, &r, &d), PHONG_OK);
+    assert_int_equal(phong_job_tile_count(job), 1);
+    assert_int_equal(phong_job_part_count(job), 1);
+    phong_job_end(job, NULL);
+    phong_mesh_free(&sphere);
+    phong_target_destroy(&t);
+}
+
 /* phong_render_defaults: identity matrices spelled out, every other field 0. */
 static void test_render_defaults_fields(void **state) {
     phong_render r = phong_render_defaults();
@@ -52,7 +93,7 @@ static void test_render_defaults_draw_like_zero(void **state) {
     assert_int_equal(phong_mesh_sphere(&sphere, 16, 8), 0);
     phong_target_clear(&a, phong_v3(0, 0, 0), 1.0f);
     phong_target_clear(&b, phong_v3(0, 0, 0), 1.0f);
-    memset(&st, 0, sizeof st);
+    st = phong_stats_defaults();
     assert_int_equal(phong_draw(&a, &sphere, &mat, &env, &zero, &st), PHONG_OK);
     assert_true(st.pixels > 0);
     assert_int_equal(phong_draw(&b, &sphere, &mat, &env, &r, NULL), PHONG_OK);
@@ -92,6 +133,8 @@ static void test_version_macros(void **state) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lighting_defaults_zeroed),
+        cmocka_unit_test(test_zeroed_defaults),
+        cmocka_unit_test(test_job_desc_defaults_one_tile),
         cmocka_unit_test(test_render_defaults_fields),
         cmocka_unit_test(test_render_defaults_draw_like_zero),
         cmocka_unit_test(test_phongdef_override),
