@@ -113,13 +113,24 @@ Version: ${PROJECT_VERSION}\n\
 Cflags: -I\${includedir}\n\
 Libs: ${PHONG_PC_LIBS}\n")
 
+# phong is in an installed export set even without PHONG_INSTALL: a project
+# that add_subdirectory()s phong and install(EXPORT)s a library of its own
+# linking phong::phong fails to generate otherwise ("requires target phong
+# that is not in any export set"). Without PHONG_INSTALL the set is in a
+# component of its own, left out of a plain install, so nothing is installed.
+install(TARGETS phong EXPORT phongTargets)
+if(PHONG_INSTALL)
+    set(PHONG_EXPORT_WHERE "")
+else()
+    set(PHONG_EXPORT_WHERE COMPONENT phong_export EXCLUDE_FROM_ALL)
+endif()
+install(EXPORT phongTargets
+    NAMESPACE phong::
+    FILE phongTargets.cmake
+    DESTINATION ${PHONG_CMAKE_INSTALL_DIR}
+    ${PHONG_EXPORT_WHERE})
 if(PHONG_INSTALL)
     install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/phong.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-    install(TARGETS phong EXPORT phongTargets)
-    install(EXPORT phongTargets
-        NAMESPACE phong::
-        FILE phongTargets.cmake
-        DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
     install(FILES
         ${CMAKE_CURRENT_BINARY_DIR}/phongConfig.cmake
         ${CMAKE_CURRENT_BINARY_DIR}/phongConfigVersion.cmake
@@ -373,6 +384,13 @@ if(PHONG_BUILD_TESTS)
                     -DSOURCE=${CMAKE_CURRENT_BINARY_DIR}/readme_example.c
                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_pkgconfig.cmake)
     endif()
+
+    # A project that add_subdirectory()s phong can export a library of its own
+    # that links it (see the install rules above).
+    add_test(NAME subdirectory_export
+        COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                -DWORK_DIR=${CMAKE_BINARY_DIR}/subdirectory_export -DCC=${CMAKE_C_COMPILER}
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/subdirectory_export.cmake)
 
     # The header must also compile as C++.
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)
