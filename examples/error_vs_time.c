@@ -38,13 +38,14 @@
  * For each point it reports:
  *   samples      per pixel: 1, 4 or 16;
  *   triangles    of the whole scene (3 spheres + floor);
- *   time_ms      median over the repeats of phong_target_clear + the four
- *                phong_draw calls (+ phong_target_resolve when multisampled;
- *                clock_gettime(CLOCK_MONOTONIC)), with min
- *                and max; the runs of a tessellation take turns, repeat
- *                by repeat. cpu_ms is the median process CPU time of the
- *                same frames (CLOCK_PROCESS_CPUTIME_ID), which preemption on
- *                a loaded machine does not inflate;
+ *   cpu_ms       the process CPU time of a frame (CLOCK_PROCESS_CPUTIME_ID):
+ *                phong_target_clear + the four phong_draw calls (+
+ *                phong_target_resolve when multisampled), the median over
+ *                the repeats, with min and max; the runs of a tessellation
+ *                take turns, repeat by repeat. The plots and the conclusion
+ *                use it: preemption on a loaded machine does not inflate it,
+ *                where the wall time of the same frames (wall_ms, the median,
+ *                CLOCK_MONOTONIC; kept beside it) zig-zags;
  *   errors       per pixel, the largest channel difference |render - truth|,
  *                in linear units (float RGB target against the double truth)
  *                and in 8-bit levels (both saturated and rounded as phong.h
@@ -67,13 +68,16 @@
  * and normals (exact surface points of the scene), which isolates the error of
  * the float arithmetic from the discretisation.
  *
- * Output: the table on stdout, progress on stderr, and in DIR:
+ * Output: the table on stdout (a header row of units, then one of column
+ * names), then in words, for each interior error level, the cheapest mode and
+ * tessellation that reaches it; progress on stderr (stdout is line-buffered,
+ * so the two interleave by whole lines); and in DIR:
  *   error_vs_time.csv      one row per sweep point (header row first)
- *   error_vs_time.svg      interior RMS against median time, log-log, one curve
+ *   error_vs_time.svg      interior RMS against median CPU time, log-log, one curve
  *                          per mode (affine variants dashed), Pareto front marked
  *                          (one sample)
  *   error_vs_samples.svg   silhouette RMS and max and whole-image RMS against
- *                          median time at s = 64, log-log, a curve per mode
+ *                          median CPU time at s = 64, log-log, a curve per mode
  *                          through 1, 4 and 16 samples
  *   float_vs_double.csv    the float-lighting table
  *   evt_truth.ppm          the exact image
@@ -363,7 +367,8 @@ static const char *spp_suffix(int samples) {
 typedef struct point {
     int variant, samples, segments;
     long triangles;
-    double t_med, t_min, t_max, cpu_med;
+    double cpu_med, cpu_min, cpu_max; /* process CPU time per frame, ms */
+    double wall_med;                  /* wall-clock time per frame, ms */
     gt_stats in, in8, sil, sil8;
     gt_stats whole;          /* every pixel of the image, background included */
     double order, order_max; /* NAN for the first level */
@@ -676,7 +681,7 @@ static int write_svg(const char *path, const point *pts, int np, int width, int 
     int i, v, k, *order, nf = 0;
     FILE *f;
     for (i = 0; i < np; i++) {
-        double lx = log10(pts[i].t_med), ly = log10(pts[i].in.rms);
+        double lx = log10(pts[i].cpu_med), ly = log10(pts[i].in.rms);
         x0 = lx < x0 ? lx : x0;
         x1 = lx > x1 ? lx : x1;
         y0 = ly < y0 ? ly : y0;
@@ -726,8 +731,8 @@ static int write_svg(const char *path, const point *pts, int np, int width, int 
             "stroke=\"black\"/>\n",
             ml, mt, W - ml - mr, H - mt - mb);
     fprintf(f,
-            "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">median time per frame (ms, "
-            "clear + draw)</text>\n",
+            "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">median CPU time per frame "
+            "(ms, clear + draw)</text>\n",
             (ml + W - mr) / 2.0, H - 18.0);
     fprintf(f,
             "<text transform=\"translate(20 %.1f) rotate(-90)\" text-anchor=\"middle\">interior "
@@ -740,7 +745,7 @@ static int write_svg(const char *path, const point *pts, int np, int width, int 
                 variant_colour(v), affine ? "1.2" : "2", affine ? " stroke-dasharray=\"5,4\"" : "");
         for (i = 0; i < np; i++)
             if (pts[i].variant == v) {
-                fprintf(f, "%s%.1f,%.1f", first ? "" : " ", SX(log10(pts[i].t_med)),
+                fprintf(f, "%s%.1f,%.1f", first ? "" : " ", SX(log10(pts[i].cpu_med)),
                         SY(log10(pts[i].in.rms)));
                 first = 0;
             }
@@ -748,7 +753,7 @@ static int write_svg(const char *path, const point *pts, int np, int width, int 
         for (i = 0; i < np; i++)
             if (pts[i].variant == v)
                 fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\" stroke=\"%s\"/>\n",
-                        SX(log10(pts[i].t_med)), SY(log10(pts[i].in.rms)),
+                        SX(log10(pts[i].cpu_med)), SY(log10(pts[i].in.rms)),
                         affine ? "white" : variant_colour(v), variant_colour(v));
     }
     /* Pareto front: no other point is both faster and more accurate */
@@ -759,8 +764,8 @@ static int write_svg(const char *path, const point *pts, int np, int width, int 
             order[i] = i;
         for (i = 1; i < np; i++) { /* insertion sort by time, then error */
             int j = i, cur = order[i];
-            while (j > 0 && (pts[order[j - 1]].t_med > pts[cur].t_med ||
-                             (pts[order[j - 1]].t_med == pts[cur].t_med &&
+            while (j > 0 && (pts[order[j - 1]].cpu_med > pts[cur].cpu_med ||
+                             (pts[order[j - 1]].cpu_med == pts[cur].cpu_med &&
                               pts[order[j - 1]].in.rms > pts[cur].in.rms))) {
                 order[j] = order[j - 1];
                 j--;
@@ -773,7 +778,8 @@ static int write_svg(const char *path, const point *pts, int np, int width, int 
             const point *p = &pts[order[i]];
             if (p->in.rms < best) {
                 best = p->in.rms;
-                fprintf(f, "%s%.1f,%.1f", nf ? " " : "", SX(log10(p->t_med)), SY(log10(p->in.rms)));
+                fprintf(f, "%s%.1f,%.1f", nf ? " " : "", SX(log10(p->cpu_med)),
+                        SY(log10(p->in.rms)));
                 order[nf++] = order[i];
             }
         }
@@ -782,7 +788,7 @@ static int write_svg(const char *path, const point *pts, int np, int width, int 
             fprintf(f,
                     "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"6.5\" fill=\"none\" stroke=\"black\" "
                     "stroke-width=\"1.5\"/>\n",
-                    SX(log10(pts[order[i]].t_med)), SY(log10(pts[order[i]].in.rms)));
+                    SX(log10(pts[order[i]].cpu_med)), SY(log10(pts[order[i]].in.rms)));
         free(order);
     }
     /* legend */
@@ -831,7 +837,7 @@ static int write_aa_svg(const char *path, const point *pts, int np, int width, i
     for (i = 0; i < np; i++)
         if (pts[i].segments == AA_SEG && strcmp(variants[pts[i].variant].interp, "affine") != 0)
             for (w = 0; w < 3; w++) {
-                double lx = log10(pts[i].t_med), ly = log10(AA_ERR(&pts[i], w));
+                double lx = log10(pts[i].cpu_med), ly = log10(AA_ERR(&pts[i], w));
                 x0 = lx < x0 ? lx : x0;
                 x1 = lx > x1 ? lx : x1;
                 y0 = ly < y0 ? ly : y0;
@@ -870,12 +876,13 @@ static int write_aa_svg(const char *path, const point *pts, int np, int width, i
                 "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#bbb\"/>"
                 "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">1e%d</text>\n",
                 ml, SY((double)k), W - mr, SY((double)k), ml - 6.0, SY((double)k) + 4.0, k);
-    fprintf(f,
-            "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
-            "stroke=\"black\"/>\n<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">median "
-            "time per frame (ms, clear + draw + resolve)</text>\n<text transform=\"translate(20 "
-            "%.1f) rotate(-90)\" text-anchor=\"middle\">error (linear units, max channel)</text>\n",
-            ml, mt, W - ml - mr, H - mt - mb, (ml + W - mr) / 2.0, H - 18.0, (mt + H - mb) / 2.0);
+    fprintf(
+        f,
+        "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+        "stroke=\"black\"/>\n<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">median "
+        "CPU time per frame (ms, clear + draw + resolve)</text>\n<text transform=\"translate(20 "
+        "%.1f) rotate(-90)\" text-anchor=\"middle\">error (linear units, max channel)</text>\n",
+        ml, mt, W - ml - mr, H - mt - mb, (ml + W - mr) / 2.0, H - 18.0, (mt + H - mb) / 2.0);
     for (m = 0; m < 3; m++)
         for (w = 0; w < 3; w++) {
             int first = 1;
@@ -883,14 +890,14 @@ static int write_aa_svg(const char *path, const point *pts, int np, int width, i
                     variant_colour(modes[m]), dash[w]);
             for (i = 0; i < np; i++)
                 if (pts[i].segments == AA_SEG && pts[i].variant == modes[m]) {
-                    fprintf(f, "%s%.1f,%.1f", first ? "" : " ", SX(log10(pts[i].t_med)),
+                    fprintf(f, "%s%.1f,%.1f", first ? "" : " ", SX(log10(pts[i].cpu_med)),
                             SY(log10(AA_ERR(&pts[i], w))));
                     first = 0;
                 }
             fprintf(f, "\"/>\n");
             for (i = 0; i < np; i++)
                 if (pts[i].segments == AA_SEG && pts[i].variant == modes[m]) {
-                    double cx = SX(log10(pts[i].t_med)), cy = SY(log10(AA_ERR(&pts[i], w)));
+                    double cx = SX(log10(pts[i].cpu_med)), cy = SY(log10(AA_ERR(&pts[i], w)));
                     fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", cx, cy,
                             variant_colour(modes[m]));
                     if (w == 0)
@@ -922,6 +929,39 @@ static int write_aa_svg(const char *path, const point *pts, int np, int width, i
 
 static int make_dir(const char *dir) {
     return mkdir(dir, 0777) == 0 || errno == EEXIST;
+}
+
+/* The conclusion in words: for each interior error level the sweep reaches
+ * but not every point meets, the cheapest point (median CPU time per frame)
+ * at or below it; then the first level no point reaches. */
+static void print_cheapest(const point *pts, int np) {
+    static const double levels[] = {1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6};
+    double worst = 0.0;
+    int i, k;
+    for (i = 0; i < np; i++)
+        worst = pts[i].in.rms > worst ? pts[i].in.rms : worst;
+    printf("\nthe cheapest way to each interior RMS error (linear units; median CPU time "
+           "per frame):\n");
+    for (k = 0; k < (int)(sizeof levels / sizeof levels[0]); k++) {
+        const point *best = NULL;
+        if (levels[k] >= worst)
+            continue; /* every point meets it */
+        for (i = 0; i < np; i++)
+            if (pts[i].in.rms <= levels[k] && (!best || pts[i].cpu_med < best->cpu_med))
+                best = &pts[i];
+        if (!best) {
+            printf("  error <= %.0e: not reached by any mode or tessellation of this sweep\n",
+                   levels[k]);
+            break;
+        }
+        printf("  error <= %.0e: %s shading%s%s, %d sample%s a pixel, s = %d (%ld triangles): "
+               "%.3g ms (its error %.2e)\n",
+               levels[k], variants[best->variant].mode,
+               strcmp(variants[best->variant].interp, "affine") == 0 ? ", screen-affine" : "",
+               strcmp(variants[best->variant].interp, "persp") == 0 ? ", perspective-correct" : "",
+               best->samples, best->samples == 1 ? "" : "s", best->segments, best->triangles,
+               best->cpu_med, best->in.rms);
+    }
 }
 
 static const char *const evt_valued[] = {"--out", NULL};
@@ -993,6 +1033,9 @@ int main(int argc, char **argv) {
     static double times[N_RUNS][MAX_REPS], cpu[N_RUNS][MAX_REPS];
     int ok = 1;
 
+    /* Whole lines of the table on stdout, so that a message on stderr sharing
+     * the terminal or file lands between two rows, never inside one. */
+    setvbuf(stdout, NULL, _IOLBF, 0);
     argv = cli_args(&evt_cli, &argc, argv);
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0)
@@ -1123,9 +1166,9 @@ int main(int argc, char **argv) {
             qsort(cpu[v], (size_t)reps, sizeof(double), cmp_double);
             p->cpu_med =
                 reps % 2 ? cpu[v][reps / 2] : 0.5 * (cpu[v][reps / 2 - 1] + cpu[v][reps / 2]);
-            p->t_min = times[v][0];
-            p->t_max = times[v][reps - 1];
-            p->t_med =
+            p->cpu_min = cpu[v][0];
+            p->cpu_max = cpu[v][reps - 1];
+            p->wall_med =
                 reps % 2 ? times[v][reps / 2] : 0.5 * (times[v][reps / 2 - 1] + times[v][reps / 2]);
             p->order = p->order_max = NAN;
             if (q) {
@@ -1134,9 +1177,9 @@ int main(int argc, char **argv) {
                 p->order_max = 2.0 * log(q->in.max / p->in.max) / lt;
             }
             fprintf(stderr,
-                    "    %-7s %-6s %2dx %8.3f ms   interior RMS %.3e  max %.3e   silhouette RMS "
-                    "%.3e  max %.3e\n",
-                    variants[p->variant].mode, variants[p->variant].interp, p->samples, p->t_med,
+                    "    %-7s %-6s %2dx %8.3f ms CPU   interior RMS %.3e  max %.3e   silhouette "
+                    "RMS %.3e  max %.3e\n",
+                    variants[p->variant].mode, variants[p->variant].interp, p->samples, p->cpu_med,
                     p->in.rms, p->in.max, p->sil.rms, p->sil.max);
         }
         np += nrun;
@@ -1155,17 +1198,20 @@ int main(int argc, char **argv) {
            "(not counted: the renderer shades at the centre)\n\n",
            ti.edge_pixels, 1 << TRUTH_DEPTH, 1 << (TRUTH_DEPTH - 1), ti.self.rms, ti.self.max,
            ti.prefilter.rms, ti.prefilter.max);
+    /* two header rows: what a group of columns is, in which unit; then the columns */
+    printf("%-7s %-6s %3s %4s %7s | %-35s | %-29s | %-15s | %-26s | %-9s | %s\n", "", "", "", "",
+           "", "time per frame, ms", "interior error, linear", "interior, 8-bit",
+           "silhouette error, linear", "image lin", "order");
     printf("%-7s %-6s %3s %4s %7s | %8s %8s %8s %8s | %9s %9s %9s | %5s %4s %4s | %9s %9s %6s | "
            "%9s | %5s %5s\n",
-           "mode", "interp", "spp", "seg", "tris", "t_med", "t_min", "t_max", "cpu_med", "rms_in",
-           "p99_in", "max_in", "rms8", "p99", "max", "rms_sil", "max_sil", "n_sil", "rms_img",
-           "order", "o_max");
+           "mode", "interp", "spp", "seg", "tris", "cpu_med", "cpu_min", "cpu_max", "wall_med",
+           "rms", "p99", "max", "rms", "p99", "max", "rms", "max", "pixels", "rms", "rms", "max");
     for (i = 0; i < np; i++) {
         const point *p = &pts[i];
         printf("%-7s %-6s %3d %4d %7ld | %8.3f %8.3f %8.3f %8.3f | %9.3e %9.3e %9.3e | %5.2f "
                "%4.0f %4.0f | %9.3e %9.3e %6zu | %9.3e | %5.2f %5.2f\n",
                variants[p->variant].mode, variants[p->variant].interp, p->samples, p->segments,
-               p->triangles, p->t_med, p->t_min, p->t_max, p->cpu_med, p->in.rms, p->in.p99,
+               p->triangles, p->cpu_med, p->cpu_min, p->cpu_max, p->wall_med, p->in.rms, p->in.p99,
                p->in.max, p->in8.rms, p->in8.p99, p->in8.max, p->sil.rms, p->sil.max, p->sil.count,
                p->whole.rms, p->order, p->order_max);
     }
@@ -1192,13 +1238,15 @@ int main(int argc, char **argv) {
                fitted_order(pts, np, v, fit_from, 0), fitted_order(pts, np, v, fit_from, 1),
                fitted_order(pts, np, v, fit_fine, 0), fitted_order(pts, np, v, fit_fine, 1));
 
+    print_cheapest(pts, np);
+
     /* the CSV */
     if (!join_path(path, sizeof path, dir, "error_vs_time.csv") || !(csv = fopen(path, "w"))) {
         fprintf(stderr, "error_vs_time: cannot write %s/error_vs_time.csv\n", dir);
         return 1;
     }
-    fprintf(csv, "mode,interp,samples,segments,triangles,width,height,repeats,time_ms,time_min_ms,"
-                 "time_max_ms,cpu_ms,n_interior,rms_interior,p99_interior,max_interior,"
+    fprintf(csv, "mode,interp,samples,segments,triangles,width,height,repeats,cpu_ms,cpu_min_ms,"
+                 "cpu_max_ms,wall_ms,n_interior,rms_interior,p99_interior,max_interior,"
                  "rms_interior_8bit,p99_interior_8bit,max_interior_8bit,n_silhouette,"
                  "rms_silhouette,p99_silhouette,max_silhouette,rms_silhouette_8bit,"
                  "p99_silhouette_8bit,max_silhouette_8bit,rms_image,max_image,order,order_max\n");
@@ -1209,7 +1257,7 @@ int main(int argc, char **argv) {
             "%s,%s,%d,%d,%ld,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,"
             "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,",
             variants[p->variant].mode, variants[p->variant].interp, p->samples, p->segments,
-            p->triangles, W, H, reps, p->t_med, p->t_min, p->t_max, p->cpu_med, p->in.count,
+            p->triangles, W, H, reps, p->cpu_med, p->cpu_min, p->cpu_max, p->wall_med, p->in.count,
             p->in.rms, p->in.p99, p->in.max, p->in8.rms, p->in8.p99, p->in8.max, p->sil.count,
             p->sil.rms, p->sil.p99, p->sil.max, p->sil8.rms, p->sil8.p99, p->sil8.max, p->whole.rms,
             p->whole.max);
@@ -1272,6 +1320,7 @@ int main(int argc, char **argv) {
            "float_vs_double.csv, evt_*.ppm "
            "(images at s = %d)\n",
            dir, image_seg);
+    fflush(stdout); /* the table ends before the last progress line starts */
     fprintf(stderr, "error_vs_time: done in %.1f s\n", (now_ms() - t_start) * 1e-3);
 
     scene_free_meshes(s);

@@ -25,6 +25,7 @@
 #endif
 
 static char out_path[64], err_path[64];
+static int merge_streams; /* nonzero: the child's stderr goes to stdout's file too */
 static char out_text[65536], err_text[65536];
 
 static void slurp(const char *path, char *buf, size_t size) {
@@ -54,7 +55,7 @@ static int run(const char *prog, const char *const *args) {
     assert_true(pid >= 0);
     if (pid == 0) {
         int o = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        int e = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int e = merge_streams ? dup(o) : open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
         if (o < 0 || e < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0)
             _exit(127);
         execv(path, argv);
@@ -462,7 +463,8 @@ static void check_evt_csv(const char *path) {
     memset(sil64, 0, sizeof sil64);
     assert_non_null(csv);
     assert_non_null(fgets(line, sizeof line, csv));
-    assert_true(starts_with(line, "mode,interp,samples,segments,"));
+    assert_true(starts_with(line, "mode,interp,samples,segments,triangles,width,height,repeats,"
+                                  "cpu_ms,cpu_min_ms,cpu_max_ms,wall_ms,n_interior,rms_interior,"));
     assert_non_null(strstr(line, ",rms_silhouette,"));
     assert_non_null(strstr(line, ",rms_image,max_image,"));
     while (fgets(line, sizeof line, csv)) {
@@ -495,17 +497,76 @@ static void check_evt_csv(const char *path) {
     }
 }
 
-/* error_vs_time's error images grow a 40-row scale band: the bar runs from
+/* error_vs_time's text, stdout and stderr in one file: every table row whole
+ * (as long as the header row of column names; the progress lines on stderr
+ * come between rows), a header row of units above it, the run's last line
+ * the stderr "done" line, and the conclusion in words right: for each error
+ * level it names, the cheapest point of the CSV (median CPU time, cpu_ms) at
+ * or below that level. */
+static void check_evt_text(const char *text, const char *csv_path) {
+    const char *names = strstr(text, "\nmode    interp "), *units, *p, *done;
+    size_t width;
+    int rows = 0, levels = 0;
+    assert_non_null(names);
+    names++;
+    width = (size_t)(strchr(names, '\n') - names);
+    units = names - 2;
+    while (units > text && units[-1] != '\n')
+        units--;
+    assert_true(starts_with(units, "                                | time per frame, ms "));
+    for (p = strchr(names, '\n') + 1;
+         starts_with(p, "flat ") || starts_with(p, "gouraud ") || starts_with(p, "phong ");
+         p = strchr(p, '\n') + 1) {
+        assert_int_equal((size_t)(strchr(p, '\n') - p), width);
+        rows++;
+    }
+    assert_int_equal(rows, 4 * (5 + 2 * 3)); /* 4 levels: 5 variants at 1 sample, 3 at 4 and 16 */
+    done = strstr(text, "\nerror_vs_time: done in ");
+    assert_non_null(done);
+    assert_int_equal(strchr(done + 1, '\n')[1], '\0');
+    for (p = strstr(text, "\n  error <= "); p; p = strstr(p + 1, "\n  error <= ")) {
+        double level = atof(p + 12), best = HUGE_VAL, shown;
+        const char *ms = strstr(p, "): ");
+        char line[2048], f[64];
+        FILE *csv;
+        if (strncmp(strchr(p, ':'), ": not reached", 13) == 0)
+            break;
+        assert_non_null(ms);
+        shown = atof(ms + 3);
+        csv = fopen(csv_path, "r");
+        assert_non_null(csv);
+        assert_non_null(fgets(line, sizeof line, csv));
+        while (fgets(line, sizeof line, csv)) {
+            double cpu, rms;
+            csv_field(line, 8, f, sizeof f);
+            cpu = atof(f);
+            csv_field(line, 13, f, sizeof f);
+            rms = atof(f);
+            if (rms <= level && cpu < best)
+                best = cpu;
+        }
+        fclose(csv);
+        assert_true(fabs(shown - best) <= 0.0051 * best); /* printed with 3 digits */
+        levels++;
+    }
+    assert_true(levels >= 2);
+}
+
+/* error_vs_time --quick: its text (check_evt_text), its CSV (check_evt_csv),
+ * and its error images, which grow a 40-row scale band: the bar runs from
  * x = 14 over 162 columns at --quick's width 192 ((192 - 28) / 3 * 3), from
  * false_colour(1e-4) = (0.05, 0.05, 0.25) * 255 rounded = (13, 13, 64) to
  * false_colour(1e-1) = (0.9, 0.05, 0) * 255 = (230, 13, 0); the decade labels
  * are written under it in (220, 220, 220). */
-static void test_error_image_scale(void **state) {
+static void test_error_vs_time_quick(void **state) {
     static const char *const args[] = {"--quick", "--out", "cli_evt", NULL};
     unsigned char *img;
     int w, h, y0 = 144;
     (void)state;
+    merge_streams = 1;
     assert_int_equal(run("error_vs_time", args), 0);
+    merge_streams = 0;
+    check_evt_text(out_text, "cli_evt/error_vs_time.csv");
     assert_int_equal(phong_read_ppm("cli_evt/evt_phong_error.ppm", &img, &w, &h), PHONG_OK);
     assert_int_equal(w, 192);
     assert_int_equal(h, 144 + 40);
@@ -825,7 +886,7 @@ int main(void) {
         cmocka_unit_test(test_png_writer_round_trip),
         cmocka_unit_test(test_render_png_equals_ppm),
         cmocka_unit_test(test_demo_labels),
-        cmocka_unit_test(test_error_image_scale),
+        cmocka_unit_test(test_error_vs_time_quick),
         cmocka_unit_test(test_render_bands_stack),
         cmocka_unit_test(test_render_threads),
         cmocka_unit_test(test_render_band_errors),
