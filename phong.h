@@ -301,6 +301,9 @@
  *   - Image row 0 is the top row; pixel (x, y) has its centre at
  *     (x + 0.5, y + 0.5). Depth is NDC z mapped to [0, 1]; less-than test.
  *   - Triangles are counter-clockwise when seen from their front side.
+ *   - Fill rule (top-left): a pixel centre, or a sample, is covered when it
+ *     is inside a triangle, or on a left edge or a horizontal top edge, so
+ *     triangles that share an edge cover each point along it exactly once.
  *   - All direction vectors of the lighting equation are unit length: l points
  *     from the surface point to the light, v from the point to the eye, n is
  *     the unit normal. Inputs need not be unit: phong_shade normalises them.

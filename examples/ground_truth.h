@@ -4,7 +4,8 @@
  * tests/test_error.c).
  *
  * Nothing here calls phong.h's lighting or raster code: the equation below is
- * written again from DESIGN.md (EQ 1-11), and the image is ray cast, one ray
+ * written again from the course (EQ 1-11, as phong.h's manual states them in
+ * THE LIGHTING EQUATION), and the image is ray cast, one ray
  * per pixel centre, to the exact surfaces with their exact normals. Pixels an
  * edge may cross can be replaced by their area average (the box filter),
  * integrated on squares refined where the edge is (gt_render_edges).
@@ -185,7 +186,7 @@ GT_FN int gt_set_camera(gt_scene *s, const double projection[16], const double v
     return gt_mat4_inverse(pv, s->inv_pv);
 }
 
-/* ---- the lighting equation (DESIGN.md section 2, EQ 1-11) ---------------------- */
+/* ---- the lighting equation (the course's EQ 1-11) ------------------------------- */
 
 /* x^e for x >= 0 with 0^0 = 1. */
 static inline double gt_pow(double x, double e) {

@@ -9,8 +9,9 @@
  * values and the library's snapped screen positions are exact (as in
  * test_raster.c), and every expected count is exact.
  *
- * The expected coverage comes from ref_in(), the rule of DESIGN.md (a point
- * is covered when it is inside, or on a left edge or a horizontal top edge)
+ * The expected coverage comes from ref_in(), the fill rule of the manual
+ * (phong.h, CONVENTIONS: a point is covered when it is inside, or on a left
+ * edge or a horizontal top edge)
  * in exact integer arithmetic at each sample point, with the sample
  * positions copied from the manual's table: it shares nothing with the
  * library's scanline edge walk. */

@@ -15,9 +15,9 @@
  * coverage is then exact, and is asserted exactly (no tolerance).
  *
  * Expected coverage comes either from hand counts (in the comments) or from
- * ref_covers(), an edge-function rasterizer written from the rule in
- * DESIGN.md (centre inside, or on an edge that is a left edge or a
- * horizontal top edge) in exact integer arithmetic, independent of the
+ * ref_covers(), an edge-function rasterizer written from the fill rule of
+ * the manual (phong.h, CONVENTIONS: centre inside, or on an edge that is a
+ * left edge or a horizontal top edge) in exact integer arithmetic, independent of the
  * library's scanline edge walking. */
 #include "test_util.h"
 

@@ -3,8 +3,9 @@
  * convergence of Phong-shaded spheres to the exact sphere, and the
  * specialised per-pixel kernels against the general one.
  *
- * Every expected value comes from ref_shade(), the lighting equation of
- * DESIGN.md (EQ 1-11) written out again here in double precision, evaluated
+ * Every expected value comes from ref_shade(), the lighting equation of the
+ * course (EQ 1-11, as the manual's THE LIGHTING EQUATION in phong.h states
+ * it) written out again here in double precision, evaluated
  * at points and normals the test computes itself (world space: the equation
  * is invariant under the rigid view transform, so the library's eye-space
  * evaluation must agree). Nothing expected is obtained from phong.h.

@@ -2,10 +2,11 @@
  * input, and the numeric guarantees (no NaN/Inf from finite input, same bits
  * run after run and tile split after tile split).
  *
- * Each test states the exact behaviour expected: the header's EXTREME INPUT
- * section, DESIGN.md ("never produces NaN or Inf from finite input, never
- * writes outside the target; non-finite input is rejected, the triangle is
- * skipped and counted"), and, where neither says, the limit of the equation.
+ * Each test states the exact behaviour expected: the manual's EXTREME INPUT
+ * and ERRORS sections in phong.h (finite input gives finite, non-negative
+ * colours; nothing is written outside the target; non-finite lighting input
+ * is rejected, a non-finite triangle skipped and counted), and, where
+ * neither says, the limit of the equation.
  * Expected values are worked out by hand (in the comments) or bounded.
  *
  * Geometry tests work in screen pixels: with identity matrices NDC is eye

@@ -1,7 +1,8 @@
 /* test_util.h - helpers shared by the cmocka suites. Each suite is one .c
  * file that includes this header and links the implementation compiled once
- * (tests/phong_impl.c); suites that need a configuration of their own
- * (opt-outs, C++, two translation units) build it themselves. */
+ * (examples/phong_impl.c, CMake target phong_impl); suites that need a
+ * configuration of their own (opt-outs, C++, two translation units) build
+ * it themselves. */
 #ifndef PHONG_TEST_UTIL_H
 #define PHONG_TEST_UTIL_H
 
