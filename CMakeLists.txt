@@ -319,7 +319,24 @@ if(PHONG_BUILD_TESTS)
     set(PHONG_README_EXAMPLE "${CMAKE_MATCH_1}")
     file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c "${PHONG_README_EXAMPLE}")
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/README.md)
+    # The example programs write their pictures into test_runs/NAME, made
+    # before and removed after the tests that need it (a fixture), so the
+    # test run leaves no file in the build directory.
+    set(PHONG_RUNS ${CMAKE_BINARY_DIR}/test_runs)
+    add_test(NAME test_runs_setup
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${PHONG_RUNS}/readme_example
+                ${PHONG_RUNS}/readme_example_cxx ${PHONG_RUNS}/manual_example
+                ${PHONG_RUNS}/threads_example)
+    add_test(NAME test_runs_cleanup COMMAND ${CMAKE_COMMAND} -E rm -rf ${PHONG_RUNS})
+    set_tests_properties(test_runs_setup PROPERTIES FIXTURES_SETUP phong_runs)
+    set_tests_properties(test_runs_cleanup PROPERTIES FIXTURES_CLEANUP phong_runs)
+    function(phong_run_in_own_dir name)
+        set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${PHONG_RUNS}/${name}
+                             FIXTURES_REQUIRED phong_runs)
+    endfunction()
+
     phong_add_test(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c)
+    phong_run_in_own_dir(readme_example)
     target_compile_options(readme_example PRIVATE
         $<$<C_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Werror>)
     phong_quick_build(readme_example)
@@ -330,10 +347,7 @@ if(PHONG_BUILD_TESTS)
     target_compile_options(readme_example_cxx PRIVATE
         $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Werror>)
     phong_quick_build(readme_example_cxx)
-    # Its own directory: both programs write sphere.ppm.
-    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
-    set_tests_properties(readme_example_cxx PROPERTIES
-        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
+    phong_run_in_own_dir(readme_example_cxx) # both programs write sphere.ppm
 
     # The manual's examples are complete programs: each is cut out of the
     # header comment at configure time (REGEX's first group, the comment's
@@ -349,8 +363,7 @@ if(PHONG_BUILD_TESTS)
         string(REPLACE "\n *\n" "\n\n" src "${src}")
         file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${name}.c "${src}\n")
         phong_add_test(${name} ${CMAKE_CURRENT_BINARY_DIR}/${name}.c)
-        file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${name}_run)
-        set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${name}_run)
+        phong_run_in_own_dir(${name})
     endfunction()
 
     # USAGE's whole scene

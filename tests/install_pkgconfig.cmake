@@ -5,6 +5,12 @@
 #     -DSOURCE=.. -P install_pkgconfig.cmake
 set(prefix ${BUILD_DIR}/install_pkgconfig)
 file(REMOVE_RECURSE ${prefix})
+# cmake --install writes install_manifest.txt; it goes again unless it was there before
+set(manifest ${BUILD_DIR}/install_manifest.txt)
+set(had_manifest OFF)
+if(EXISTS ${manifest})
+    set(had_manifest ON)
+endif()
 
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --config ${CONFIG} --prefix ${prefix}
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -38,4 +44,9 @@ endif()
 execute_process(COMMAND ${prefix}/consumer WORKING_DIRECTORY ${prefix} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "the consumer failed (${rc})")
+endif()
+# Passed: leave nothing behind (a failure leaves the prefix to look at).
+file(REMOVE_RECURSE ${prefix})
+if(NOT had_manifest)
+    file(REMOVE ${manifest})
 endif()
