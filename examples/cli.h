@@ -63,6 +63,8 @@ CLI_FN int cli__listed(const char *const *names, const char *arg, size_t n) {
     return 0;
 }
 
+static char **cli__kept;
+
 /* argv with every "--opt=VALUE" of an option that takes a value split into
  * "--opt" and "VALUE", so that the parsers see one form only; *argc is
  * updated. Called first thing in main; the array lives until exit. */
@@ -98,6 +100,7 @@ CLI_FN char **cli_args(const cli *c, int *argc, char **argv) {
     }
     out[n] = NULL;
     *argc = n;
+    cli__kept = out; /* reachable to the end: not a leak */
     return out;
 }
 
