@@ -347,7 +347,7 @@ if(PHONG_BUILD_TESTS)
     target_compile_options(readme_example_cxx PRIVATE
         $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Werror>)
     phong_quick_build(readme_example_cxx)
-    phong_run_in_own_dir(readme_example_cxx) # both programs write sphere.ppm
+    phong_run_in_own_dir(readme_example_cxx) # both programs write sphere.png
 
     # The manual's examples are complete programs: each is cut out of the
     # header comment at configure time (REGEX's first group, the comment's

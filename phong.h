@@ -67,7 +67,8 @@
  *           r.shading = PHONG_SHADING_PHONG;
  *           r.cull = PHONG_CULL_BACK;
  *
- *           e = phong_target_create(&t, 640, 480, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH);
+ *           // 8-bit sRGB (what image viewers expect; see CONVENTIONS)
+ *           e = phong_target_create(&t, 640, 480, PHONG_BUFFER_SRGB8 | PHONG_BUFFER_DEPTH);
  *           if (e != PHONG_OK || phong_mesh_sphere(&ball, 64, 32) != PHONG_OK ||
  *               phong_mesh_plane(&ground, 8, 8) != PHONG_OK)
  *               return 1; // (a real program frees what it made)
@@ -83,7 +84,7 @@
  *           if (e == PHONG_OK)
  *               e = phong_draw(&t, &ground, &pottery, &env, &r, NULL);
  *           if (e == PHONG_OK)
- *               e = phong_write_ppm("scene.ppm", &t);
+ *               e = phong_write_png("scene.png", &t);
  *
  *           // Lighting alone (a ray tracer, a game's CPU path): phong_shade reads
  *           // the eye from env.eye (local viewer) or env.view_direction (infinite).
@@ -104,10 +105,15 @@
  *   PHONG_MALLOC(n), PHONG_FREE(p)
  *                         allocator used by the few functions that allocate
  *                         (target_create, mesh generators and normals,
- *                         phong_draw without scratch memory, the PPM/PFM
- *                         writers and reader). Define both or neither.
+ *                         phong_draw without scratch memory, the file
+ *                         writers and readers, the OBJ parser). Define
+ *                         both or neither.
  *   PHONG_NO_RASTER       lighting only: no targets, meshes or phong_draw.
- *   PHONG_NO_STDIO        no file I/O (PPM/PFM read and write).
+ *   PHONG_NO_STDIO        no file I/O: no PPM/PFM/PNG writing or reading,
+ *                         no phong_read_text or phong_obj_load
+ *                         (phong_obj_parse stays, unless PHONG_NO_OBJ).
+ *   PHONG_NO_OBJ          no OBJ mesh loading (phong_obj_parse, _load).
+ *   PHONG_NO_PNG          no PNG writing (phong_write_png, _pixels).
  *   PHONG_NO_SPOT, PHONG_NO_CONE, PHONG_NO_ATTENUATION
  *                         drop that light feature: the field stays in
  *                         phong_light but is ignored, and its code is gone.
@@ -265,7 +271,9 @@
  *   at the pixel centre, by the draw's own span kernel (flat, Gouraud,
  *   Phong, every specialisation), and that colour goes to the samples it
  *   covers that pass. The resolve is the mean of a pixel's samples in linear
- *   light (a box filter), then, for rgba8, saturation and sRGB encoding.
+ *   light (a box filter), then, for rgba8, saturation and sRGB encoding; its
+ *   alpha is the mean of the samples' alphas (255 where a draw wrote, the
+ *   clear's elsewhere), rounded to nearest, halves up: the covered fraction.
  *   Samples 0 or 1 is the plain target: the same bits, and no sample code runs.
  *   Sample offsets in 1/16 pixel, x right, y down (Direct3D's standard
  *   patterns; phong_sample_offset returns them):
@@ -291,8 +299,8 @@
  *   draws keep rgb, rgba8 and depth resolved as they go (sample_state tells
  *   which pixels have samples of their own), so the resolve has only samples
  *   a caller wrote to do; call it anyway. phong_stats.pixels counts samples.
- *   Memory: 16 bytes a sample (colour and depth) and 13 a pixel besides;
- *   only partly covered pixels touch their samples' colours.
+ *   Memory: 16 bytes a sample (colour and depth), 17 with rgba8 (alpha), and
+ *   13 a pixel besides; only partly covered pixels touch their samples.
 
  * CONVENTIONS
  *   - Right-handed world and eye space; the camera looks down -Z in eye space.
@@ -308,7 +316,20 @@
  *     from the surface point to the light, v from the point to the eye, n is
  *     the unit normal. Inputs need not be unit: phong_shade normalises them.
  *   - Colours are linear non-negative floats; nothing is clamped until a
- *     colour is written to an 8-bit buffer (saturated, optionally sRGB).
+ *     colour is written to an 8-bit buffer. Which buffers are linear and
+ *     which encoded: rgb, sample_rgb, PFM files and phong_shade's results
+ *     are linear light, unclamped; rgba8 is saturated to [0, 1] and rounded
+ *     to 8 bits, linear unless the target has srgb set (made with
+ *     PHONG_BUFFER_SRGB8, or t.srgb = 1), then sRGB-encoded (the IEC
+ *     61966-2-1 curve: 12.92 c up to 0.0031308, else 1.055 c^(1/2.4) -
+ *     0.055). PPM and PNG files hold rgba8's bytes as they are (or rgb's,
+ *     saturated and encoded the same way). Image viewers expect sRGB: linear
+ *     bytes look dark. Alpha is never encoded.
+ *   - Alpha is coverage: rgba8's alpha is 255 where a draw wrote a pixel
+ *     (covered and passed the depth test), the clear's alpha elsewhere
+ *     (phong_target_clear_rgba; phong_target_clear gives 255), and the
+ *     covered fraction after a multisampled resolve. Cleared to transparent
+ *     black, rgba8 is linear colour premultiplied by coverage, then encoded.
  *
  * THE LIGHTING EQUATION (numbered as in the course)
  *   I = ka Cd Ia + sum_j [ kd Cd Ij max(0, n.l_j) + ks Cs Ij max(0, r_j.v)^m ]  (EQ 1-5)
@@ -332,6 +353,13 @@
  *   and the facet lit with -n; seen counter-clockwise: never flipped, whatever
  *   the normals), while phong_shade, which has no triangle, flips n at a
  *   point where n.v < 0.
+ *   The terms one by one: phong_shade_terms is phong_shade (the same code,
+ *   the same bits) that also reports, at the point, the unit n and v, the
+ *   ambient term ka Cd Ia, and per light the direction l, the distance D,
+ *   the beam factor (spot and cone) and f(D), Ij, n.l, r.v (or n.h), the
+ *   power, the diffuse and specular terms and what the light adds; the
+ *   ambient term plus those sums, in order, is the colour bit for bit. The
+ *   course explorer (examples/explorer/) shows them for a clicked pixel.
  *
  * ERRORS
  *   Functions that can fail return a phong_error (PHONG_OK is 0);
@@ -375,8 +403,8 @@
  *     r - v (n - h) in double: for every m up to 10^6 (and beyond) the
  *     specular term (r.v)^m or (n.h)^m and the spot factor (cos a)^spot
  *     are within 1e-3 relative of the exact power of the float inputs
- *     wherever they exceed 1e-6 of their peak (measured: below 4e-4), and
- *     exactly 1 where r = v.
+ *     wherever they exceed 1e-6 of their peak (tests/test_stability.c
+ *     holds them to it and prints the worst case), and exactly 1 where r = v.
  *   - Grazing light or view: n.l <= 0 adds nothing; r.v < 0 adds no
  *     highlight; values a few ulps either side of 0 follow the same rule.
  *   - Light at the shaded point (D = 0): l is undefined, so the light adds
@@ -705,6 +733,39 @@ PHONGDEF phong_error phong_lighting_validate_detail(const phong_lighting *env,
 PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
                                 phong_vec3 n);
 
+/* One light's part of the equation at a point (phong_shade_terms). */
+typedef struct phong_light_terms {
+    phong_vec3 l;        /* unit direction toward the light; zero when it has none (D = 0) */
+    float distance;      /* D, positional lights (0 for directional ones) */
+    float beam;          /* spot (cos a)^spot times cone 1 or 0 (EQ 7-9); 1 without either */
+    float attenuation;   /* f(D) of EQ 10 or 11; 1 without (and where beam is 0) */
+    phong_vec3 incident; /* Ij = I c beam attenuation */
+    float nl;            /* n.l; the light adds nothing unless n.l > 0 */
+    float rv;            /* r.v (n.h under Blinn; 1 - q above m = 64); 0 unless n.l > 0 */
+    float spec;          /* max(0, r.v)^m; 0 unless n.l > 0 */
+    phong_vec3 diffuse;  /* kd Cd Ij max(0, n.l) */
+    phong_vec3 specular; /* ks Cs Ij spec */
+    phong_vec3 sum;      /* Ij (kd Cd n.l + ks Cs spec): what the light adds, as phong_shade does */
+} phong_light_terms;
+
+/* The whole equation at a point (phong_shade_terms). */
+typedef struct phong_terms {
+    phong_vec3 n, v;    /* the unit normal as lit (reversed by two_sided) and unit v */
+    phong_vec3 ambient; /* ka Cd Ia */
+    phong_vec3 color;   /* ambient + the lights' sums, added in order: phong_shade's result */
+    int light_count;    /* entries filled in the lights array */
+} phong_terms;
+
+/* phong_shade, term by term: returns phong_shade's colour (the same bits,
+ * from the same code) and fills *terms (may be NULL) and the first
+ * min(light_count, capacity) entries of lights (may be NULL). The sums are
+ * phong_shade's own; a light's diffuse + specular differs from its sum only
+ * by the rounding of the products. Invalid input (as phong_shade): black,
+ * *terms zeroed. */
+PHONGDEF phong_vec3 phong_shade_terms(const phong_lighting *env, const phong_material *mat,
+                                      phong_vec3 p, phong_vec3 n, phong_terms *terms,
+                                      phong_light_terms *lights, int capacity);
+
 /* What one light delivers at p: returns Ij (RGB, after spot, cone and
  * attenuation) and stores the unit direction toward the light in *l
  * (may be NULL). Zero (and a zero *l) when the light cannot reach p or
@@ -723,8 +784,11 @@ PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p,
 #define PHONG_MAX_TARGET_SIZE 16384
 
 #define PHONG_BUFFER_RGB   1u /* float linear RGB, 3 floats a pixel */
-#define PHONG_BUFFER_RGBA8 2u /* 8-bit RGBA, saturated (sRGB when srgb is set) */
+#define PHONG_BUFFER_RGBA8 2u /* 8-bit RGBA, saturated, linear (sRGB when srgb is set) */
 #define PHONG_BUFFER_DEPTH 4u /* float depth in [0, 1] */
+/* 8-bit RGBA with sRGB-encoded colour: rgba8, and srgb set (what image
+ * viewers expect; see CONVENTIONS in the manual). */
+#define PHONG_BUFFER_SRGB8 (8u | PHONG_BUFFER_RGBA8)
 
 /* A render target. Rows are contiguous, top row first, width pixels each.
  * Any of the buffers may be NULL: the draw writes those that exist (and
@@ -734,7 +798,7 @@ typedef struct phong_target {
     float *rgb;
     unsigned char *rgba8;
     float *depth;
-    int srgb; /* nonzero: rgba8 stores sRGB-encoded colour */
+    int srgb; /* nonzero: rgba8 stores sRGB-encoded colour (PHONG_BUFFER_SRGB8 sets it) */
     /* Multisampling (see MULTISAMPLING in the manual). samples 0 or 1: the
      * plain target above, the pointers below unused. 4, 8 or 16: draws write
      * samples, and phong_target_resolve turns them into rgb, rgba8 and depth.
@@ -748,11 +812,16 @@ typedef struct phong_target {
      * leaves rgb, rgba8 and depth resolved in every state but 1: the resolve
      * has only those to do. So a multisampled target needs rgb and
      * sample_state, and depth with sample_depth. Any other sample count is
-     * PHONG_ERROR_INVALID_ARGUMENT. */
+     * PHONG_ERROR_INVALID_ARGUMENT. sample_alpha (optional, read with rgba8
+     * only) holds each sample's alpha, a byte, indexed as sample_depth: in
+     * states 0 and 2 the pixel's rgba8 alpha stands for every sample, in 1
+     * and 3 each has its own (255 where a draw wrote it). Without it a
+     * resolved pixel's alpha is 255. */
     int samples;
     float *sample_rgb;
     float *sample_depth;
     unsigned char *sample_state;
+    unsigned char *sample_alpha;
 } phong_target;
 
 /* Allocates the buffers named in `buffers` (PHONG_BUFFER_* bits); the
@@ -769,12 +838,19 @@ PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth)
  * e.g. the tile a thread is about to rasterize (phong_job_tile). */
 PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
                                       phong_vec3 color, float depth);
+/* The two above with rgba8's alpha given (saturated to [0, 1], rounded to
+ * 8 bits, never sRGB-encoded): alpha 0 leaves what no draw covers
+ * transparent, for compositing (see CONVENTIONS in the manual). */
+PHONGDEF void phong_target_clear_rgba(phong_target *t, phong_vec3 color, float alpha, float depth);
+PHONGDEF void phong_target_clear_rect_rgba(phong_target *t, int x0, int y0, int x1, int y1,
+                                           phong_vec3 color, float alpha, float depth);
 
 /* The multisample counts: 1 (none), 4, 8, 16. */
 #define PHONG_MAX_SAMPLES 16
 /* phong_target_create with `samples` samples a pixel: also allocates rgb
  * (even when buffers lacks PHONG_BUFFER_RGB), sample_rgb and sample_state,
- * and sample_depth when buffers has PHONG_BUFFER_DEPTH. samples 0 or 1 is
+ * sample_depth when buffers has PHONG_BUFFER_DEPTH and sample_alpha when it
+ * has PHONG_BUFFER_RGBA8. samples 0 or 1 is
  * phong_target_create; a count other than 0, 1, 4, 8, 16 is
  * PHONG_ERROR_INVALID_ARGUMENT (and *t zeroed). */
 PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int height,
@@ -1025,10 +1101,81 @@ PHONGDEF phong_error phong_write_bytes(const char *path, const void *data, size_
  * cannot be opened or read (a directory), PHONG_ERROR_FORMAT when it is not
  * such a P6 file. */
 PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *width, int *height);
+/* Reads a whole text file of at most max_bytes into *text (allocated, free
+ * it with phong_free; not NUL-terminated) and its size into *len. A file of
+ * exactly max_bytes is read; a longer one (or an endless device) is
+ * PHONG_ERROR_BAD_SIZE after reading max_bytes + 1 bytes, never more. A NUL
+ * byte is no text: PHONG_ERROR_FORMAT as soon as the block holding it is
+ * read (binary files and /dev/zero fail at once). PHONG_ERROR_IO when the
+ * file cannot be opened or read. On failure *text is NULL and msg (msg_size
+ * bytes; NULL with 0) says why, naming the line of a NUL. */
+PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
+                                     char *msg, size_t msg_size);
+#ifndef PHONG_NO_PNG
+/* Writes an 8-bit PNG of rgba8 (RGBA when some alpha is not 255, else RGB),
+ * or of rgb saturated (and encoded, with srgb set) if there is no rgba8,
+ * with the writers' guarantees above. Uncompressed (stored deflate blocks):
+ * about the size of a PPM. */
+PHONGDEF phong_error phong_write_png(const char *path, const phong_target *t);
+/* The same from width * height pixels of `channels` bytes (3 RGB, 4 RGBA),
+ * top row first; with 4, the alpha is kept when some pixel's is not 255. */
+PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned char *pixels,
+                                            int width, int height, int channels);
 #endif
+#endif
+
+#ifndef PHONG_NO_OBJ
+/* =========================================================================
+ * OBJ MESHES: Wavefront OBJ text to a phong_mesh
+ * =========================================================================
+ * What is read:
+ *   v x y z [w]      a position; w (a rational-curve weight) is checked and ignored
+ *   vn x y z         a normal
+ *   vt ...           counted (so that v/vt indices can be checked), otherwise ignored
+ *   f c1 c2 c3 ...   a face; each corner is v, v/vt, v//vn or v/vt/vn. Indices
+ *                    start at 1; a negative index counts back from the last
+ *                    element defined so far (-1 = the latest). An index must
+ *                    refer to an element defined above the face. Polygons with
+ *                    more than 3 corners are fanned: (c1 c2 c3), (c1 c3 c4), ...
+ *   # ...            a comment, also after a statement
+ *   anything else    (o, g, s, usemtl, mtllib, l, p, ...) is ignored
+ * Lines end with \n or \r\n; a UTF-8 byte order mark at the start is
+ * skipped. Numbers are decimal ([+-] digits [. digits] [e [+-] digits], any
+ * length); NaN, infinities and values that overflow a float are errors.
+ * The mesh: if every face corner names a normal, each distinct (v, vn) pair
+ * becomes one vertex with that position and normal (OBJ indexes them
+ * separately); otherwise normals are dropped and the vertices are the v
+ * lines in order, so that the draw makes vertex normals. colors is NULL.
+ * The arrays come from PHONG_MALLOC: free the mesh with phong_mesh_free.
+ * Errors: PHONG_ERROR_FORMAT (syntax), PHONG_ERROR_BAD_INDEX (an index out
+ * of range), PHONG_ERROR_NON_FINITE, PHONG_ERROR_BAD_SIZE (a limit below
+ * exceeded), PHONG_ERROR_OUT_OF_MEMORY, PHONG_ERROR_IO,
+ * PHONG_ERROR_INVALID_ARGUMENT; *err (may be NULL) gets the 1-based line (0
+ * when the error is not about one line) and a message saying what was
+ * expected, so a caller prints "file:line: message". On failure *mesh is
+ * zeroed. Any input is safe: nothing is read outside [text, text + len). */
+#define PHONG_OBJ_MAX_VERTICES  (1L << 24) /* of each of v, vn, vt and mesh vertices */
+#define PHONG_OBJ_MAX_TRIANGLES (1L << 24)
+#define PHONG_OBJ_MAX_FILE      ((size_t)1 << 30) /* bytes phong_obj_load reads */
+
+typedef struct phong_obj_error {
+    int line;          /* 1-based; 0 when the error is not about one line */
+    char message[128]; /* what was expected, NUL-terminated */
+} phong_obj_error;
+
+/* Parses OBJ text of len bytes (no NUL terminator needed) into *mesh. */
+PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *mesh,
+                                     phong_obj_error *err);
+#ifndef PHONG_NO_STDIO
+/* Reads the file at path (phong_read_text, at most PHONG_OBJ_MAX_FILE
+ * bytes) and parses it. */
+PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err);
+#endif
+#endif /* PHONG_NO_OBJ */
 #endif /* PHONG_NO_RASTER */
 
-/* Frees memory the library allocated for the caller (phong_read_ppm). */
+/* Frees memory the library allocated for the caller (phong_read_ppm,
+ * phong_read_text). */
 PHONGDEF void phong_free(void *p);
 
 #ifdef __cplusplus
@@ -1048,6 +1195,12 @@ PHONGDEF void phong_free(void *p);
 #include <string.h>
 #ifndef PHONG_NO_RASTER
 #include <stdint.h>
+#ifndef PHONG_NO_OBJ
+#include <limits.h>
+#include <stdarg.h>
+#include <stdio.h>  /* vsnprintf: the OBJ parser's messages */
+#include <stdlib.h> /* strtod */
+#endif
 #ifndef PHONG_NO_STDIO
 #include <stdio.h>
 #include <time.h>
@@ -1749,9 +1902,9 @@ static inline float phong__spec_q(phong_vec3 n, phong_vec3 l, phong_vec3 v, int 
     return (float)(0.5 * (dx * dx + dy * dy + dz * dz));
 }
 
-/* Beam and attenuation factor of a positional light for a point at distance
- * d in unit direction l (point to light). */
-static inline float phong__beam_factor(const phong__plight *L, phong_vec3 l, float d) {
+/* Beam factor (spot, cone) of a positional light for a point in unit
+ * direction l (point to light); 1 without either. */
+static inline float phong__beam(const phong__plight *L, phong_vec3 l) {
     float f = 1.0f;
     if (L->beam) {
         /* a is the angle between the axis and the ray light -> point (-l) */
@@ -1771,27 +1924,33 @@ static inline float phong__beam_factor(const phong__plight *L, phong_vec3 l, flo
             }
         }
     }
-    if (L->attenuation == PHONG_ATTEN_INVERSE) {
-        float g = L->atten >= d ? 1.0f : L->atten / d; /* min(1, atten/D); also D = 0 */
-        f *= g;
-    } else if (L->attenuation == PHONG_ATTEN_QUADRATIC) {
-        /* Horner form: no 0 * inf when c3 = 0 and D is huge. */
-        float q = L->c1 + d * (L->c2 + L->c3 * d);
-        f *= q > 1.0f ? 1.0f / q : 1.0f;
-    }
     return f;
 }
 
-/* Direction to the light and Ij at p; returns 0 when the light cannot reach p. */
+/* Attenuation factor f(D) of a positional light at distance d; 1 without. */
+static inline float phong__atten_factor(const phong__plight *L, float d) {
+    if (L->attenuation == PHONG_ATTEN_INVERSE)
+        return L->atten >= d ? 1.0f : L->atten / d; /* min(1, atten/D); also D = 0 */
+    if (L->attenuation == PHONG_ATTEN_QUADRATIC) {
+        /* Horner form: no 0 * inf when c3 = 0 and D is huge. */
+        float q = L->c1 + d * (L->c2 + L->c3 * d);
+        return q > 1.0f ? 1.0f / q : 1.0f;
+    }
+    return 1.0f;
+}
+
+/* Direction to the light and Ij at p, and in *t (when not NULL) the
+ * distance and the beam and attenuation factors; returns 0 when the light
+ * cannot reach p (*l is then the direction, or untouched where none). */
 static inline int phong__incident(const phong__plight *L, phong_vec3 p, phong_vec3 *l,
-                                  phong_vec3 *ij) {
+                                  phong_vec3 *ij, phong_light_terms *t) {
     if (!L->positional) {
         *l = L->dir;
         *ij = L->ij;
         return 1;
     } else {
         phong_vec3 dv = phong_sub(L->pos, p);
-        float d2 = phong_dot(dv, dv), d, f;
+        float d2 = phong_dot(dv, dv), d, fb, fa;
         if (d2 >= FLT_MIN && d2 <= FLT_MAX) {
             d = sqrtf(d2);
             *l = phong_scale(dv, 1.0f / d);
@@ -1801,10 +1960,17 @@ static inline int phong__incident(const phong__plight *L, phong_vec3 p, phong_ve
                 return 0; /* light at the point: no direction */
             *l = phong_normalize(dv);
         }
-        f = phong__beam_factor(L, *l, d);
-        if (f == 0.0f)
+        fb = phong__beam(L, *l);
+        fa = fb == 0.0f ? 1.0f : phong__atten_factor(L, d); /* f(D) unused past a 0 beam */
+        if (t) {
+            t->distance = d;
+            t->beam = fb;
+            t->attenuation = fa;
+        }
+        fb *= fa; /* the spot's and f(D) compose by a product; 1 for absent ones */
+        if (fb == 0.0f)
             return 0;
-        *ij = phong_scale(L->ij, f);
+        *ij = phong_scale(L->ij, fb);
         return 1;
     }
 }
@@ -1818,32 +1984,66 @@ typedef struct phong__surface {
     int blinn;
 } phong__surface;
 
+/* What light L adds at p for unit n and unit v: Ij (kd Cd n.l + ks Cs spec),
+ * and in *t (when not NULL) each term of it. The one scalar evaluation of
+ * the equation's light part: phong_shade, phong_shade_terms and the draw's
+ * flat and Gouraud lighting share it (the span kernels do the same
+ * operations lane by lane). */
+static inline phong_vec3 phong__light_term(const phong__plight *L, const phong__surface *s,
+                                           phong_vec3 p, phong_vec3 n, phong_vec3 v,
+                                           phong_light_terms *t) {
+    phong_vec3 l = phong_v3(0.0f, 0.0f, 0.0f), ij = l, c = l;
+    float nl, rv, sp;
+    if (t) {
+        memset(t, 0, sizeof *t);
+        t->beam = t->attenuation = 1.0f;
+    }
+    if (!phong__incident(L, p, &l, &ij, t)) {
+        if (t)
+            t->l = l;
+        return c;
+    }
+    nl = phong_dot(n, l);
+    if (t) {
+        t->l = l;
+        t->incident = ij;
+        t->nl = nl;
+    }
+    if (!(nl > 0.0f))
+        return c; /* unlit side: no diffuse, no highlight */
+    if (s->m > PHONG__PEAK_EXP) {
+        float q = phong__spec_q(n, l, v, s->blinn);
+        rv = 1.0f - q;
+        sp = phong__pow1m(q, s->m);
+    } else if (s->blinn) {
+        phong_vec3 h = phong_normalize(phong_add(l, v));
+        rv = phong_dot(n, h);
+        sp = phong__pow01(rv, s->m);
+    } else {
+        phong_vec3 r = phong_sub(phong_scale(n, 2.0f * nl), l); /* EQ 6 */
+        rv = phong_dot(r, v);
+        sp = phong__pow01(rv, s->m);
+    }
+    c.x = ij.x * (s->kd_cd.x * nl + s->ks_cs.x * sp);
+    c.y = ij.y * (s->kd_cd.y * nl + s->ks_cs.y * sp);
+    c.z = ij.z * (s->kd_cd.z * nl + s->ks_cs.z * sp);
+    if (t) {
+        t->rv = rv;
+        t->spec = sp;
+        t->diffuse = phong_mul(ij, phong_scale(s->kd_cd, nl));
+        t->specular = phong_mul(ij, phong_scale(s->ks_cs, sp));
+        t->sum = c;
+    }
+    return c;
+}
+
 static inline phong_vec3 phong__light_sum(const phong__plight *lights, int count,
                                           const phong__surface *s, phong_vec3 p, phong_vec3 n,
                                           phong_vec3 v) {
     phong_vec3 c = phong_v3(0.0f, 0.0f, 0.0f);
     int j;
-    for (j = 0; j < count; j++) {
-        phong_vec3 l, ij;
-        float nl, sp;
-        if (!phong__incident(&lights[j], p, &l, &ij))
-            continue;
-        nl = phong_dot(n, l);
-        if (!(nl > 0.0f))
-            continue; /* unlit side: no diffuse, no highlight */
-        if (s->m > PHONG__PEAK_EXP) {
-            sp = phong__pow1m(phong__spec_q(n, l, v, s->blinn), s->m);
-        } else if (s->blinn) {
-            phong_vec3 h = phong_normalize(phong_add(l, v));
-            sp = phong__pow01(phong_dot(n, h), s->m);
-        } else {
-            phong_vec3 r = phong_sub(phong_scale(n, 2.0f * nl), l); /* EQ 6 */
-            sp = phong__pow01(phong_dot(r, v), s->m);
-        }
-        c.x += ij.x * (s->kd_cd.x * nl + s->ks_cs.x * sp);
-        c.y += ij.y * (s->kd_cd.y * nl + s->ks_cs.y * sp);
-        c.z += ij.z * (s->kd_cd.z * nl + s->ks_cs.z * sp);
-    }
+    for (j = 0; j < count; j++)
+        c = phong_add(c, phong__light_term(&lights[j], s, p, n, v, NULL));
     return c;
 }
 
@@ -1856,7 +2056,7 @@ PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p,
         return ij;
     }
     L = phong__prepare_light(light);
-    if (!phong__incident(&L, p, &dir, &ij)) {
+    if (!phong__incident(&L, p, &dir, &ij, NULL)) {
         dir = phong_v3(0.0f, 0.0f, 0.0f);
         ij = dir;
     }
@@ -1865,11 +2065,16 @@ PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p,
     return ij;
 }
 
-PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
-                                phong_vec3 n) {
+/* phong_shade and phong_shade_terms in one body, inlined into each (so
+ * phong_shade keeps no terms). */
+static inline phong_vec3 phong__shade_point(const phong_lighting *env, const phong_material *mat,
+                                            phong_vec3 p, phong_vec3 n, phong_terms *terms,
+                                            phong_light_terms *lights, int capacity) {
     phong__surface s;
     phong_vec3 v, c;
     int j;
+    if (terms)
+        memset(terms, 0, sizeof *terms);
     if (!env || !mat || (env->light_count > 0 && !env->lights))
         return phong_v3(0.0f, 0.0f, 0.0f); /* invalid input: black, as documented */
     n = phong_normalize(n);
@@ -1882,11 +2087,31 @@ PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material 
     s.m = mat->m;
     s.blinn = env->specular == PHONG_SPECULAR_BLINN;
     c = phong_mul(phong_scale(mat->cd, mat->ka), env->ambient);
+    if (!lights || capacity < 0)
+        capacity = 0;
     for (j = 0; j < env->light_count; j++) {
         phong__plight L = phong__prepare_light(&env->lights[j]);
-        c = phong_add(c, phong__light_sum(&L, 1, &s, p, n, v));
+        c = phong_add(c, phong__light_term(&L, &s, p, n, v, j < capacity ? &lights[j] : NULL));
+    }
+    if (terms) {
+        terms->n = n;
+        terms->v = v;
+        terms->ambient = phong_mul(phong_scale(mat->cd, mat->ka), env->ambient);
+        terms->color = c;
+        terms->light_count = env->light_count < capacity ? env->light_count : capacity;
     }
     return c;
+}
+
+PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
+                                phong_vec3 n) {
+    return phong__shade_point(env, mat, p, n, NULL, NULL, 0);
+}
+
+PHONGDEF phong_vec3 phong_shade_terms(const phong_lighting *env, const phong_material *mat,
+                                      phong_vec3 p, phong_vec3 n, phong_terms *terms,
+                                      phong_light_terms *lights, int capacity) {
+    return phong__shade_point(env, mat, p, n, terms, lights, capacity);
 }
 #ifndef PHONG_NO_RASTER
 /* ---- render targets -------------------------------------------------------- */
@@ -1902,7 +2127,10 @@ PHONGDEF phong_error phong_target_create(phong_target *t, int width, int height,
     memset(t, 0, sizeof *t);
     if (!phong__size_ok(width, height))
         return PHONG_ERROR_BAD_SIZE;
-    if (buffers & ~(PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH))
+    /* unknown bits, or the sRGB bit of PHONG_BUFFER_SRGB8 without rgba8 */
+    if ((buffers & ~(PHONG_BUFFER_RGB | PHONG_BUFFER_SRGB8 | PHONG_BUFFER_DEPTH)) ||
+        (buffers & (PHONG_BUFFER_SRGB8 | PHONG_BUFFER_RGBA8)) ==
+            (PHONG_BUFFER_SRGB8 & ~PHONG_BUFFER_RGBA8))
         return PHONG_ERROR_INVALID_ARGUMENT;
     n = (size_t)width * (size_t)height; /* <= 2^28: every byte count below fits size_t */
     if (buffers & PHONG_BUFFER_RGB)
@@ -1919,6 +2147,7 @@ PHONGDEF phong_error phong_target_create(phong_target *t, int width, int height,
     }
     t->width = width;
     t->height = height;
+    t->srgb = (buffers & PHONG_BUFFER_SRGB8) == PHONG_BUFFER_SRGB8;
     return PHONG_OK;
 }
 
@@ -1931,6 +2160,7 @@ PHONGDEF void phong_target_destroy(phong_target *t) {
     PHONG_FREE(t->sample_rgb);
     PHONG_FREE(t->sample_depth);
     PHONG_FREE(t->sample_state);
+    PHONG_FREE(t->sample_alpha);
     memset(t, 0, sizeof *t);
 }
 
@@ -1983,8 +2213,11 @@ PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int
     t->sample_state = (unsigned char *)PHONG_MALLOC(n / (size_t)samples);
     if (buffers & PHONG_BUFFER_DEPTH)
         t->sample_depth = (float *)PHONG_MALLOC(n * sizeof(float));
+    if (buffers & PHONG_BUFFER_RGBA8)
+        t->sample_alpha = (unsigned char *)PHONG_MALLOC(n);
     if (!t->sample_rgb || !t->sample_state ||
-        ((buffers & PHONG_BUFFER_DEPTH) && !t->sample_depth)) {
+        ((buffers & PHONG_BUFFER_DEPTH) && !t->sample_depth) ||
+        ((buffers & PHONG_BUFFER_RGBA8) && !t->sample_alpha)) {
         phong_target_destroy(t);
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
@@ -2006,7 +2239,7 @@ static inline unsigned char phong__to8(float c, int srgb) {
 
 /* Fills n pixels from pixel i0 of every buffer t has. */
 PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3 color,
-                                float depth) {
+                                unsigned char alpha, float depth) {
     size_t i;
     if (t->rgb) {
         float *o = t->rgb + 3 * i0;
@@ -2022,7 +2255,7 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
         px[0] = phong__to8(color.x, t->srgb);
         px[1] = phong__to8(color.y, t->srgb);
         px[2] = phong__to8(color.z, t->srgb);
-        px[3] = 255;
+        px[3] = alpha;
         memcpy(&word, px, 4); /* the pixel's bytes as they lie in memory, any byte order */
         if ((uintptr_t)t->rgba8 % 4 == 0) {
             uint32_t *o = (uint32_t *)(void *)t->rgba8 + i0;
@@ -2042,8 +2275,9 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
         memset(t->sample_state + i0, 0, n);
 }
 
-PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
-                                      phong_vec3 color, float depth) {
+PHONGDEF void phong_target_clear_rect_rgba(phong_target *t, int x0, int y0, int x1, int y1,
+                                           phong_vec3 color, float alpha, float depth) {
+    const unsigned char a8 = phong__to8(alpha, 0);
     size_t w;
     int y;
     if (!t || !phong__size_ok(t->width, t->height))
@@ -2056,26 +2290,47 @@ PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, i
         return;
     w = (size_t)t->width;
     if (x0 == 0 && x1 == t->width) /* whole rows are one run */
-        phong__clear_run(t, (size_t)y0 * w, (size_t)(y1 - y0) * w, color, depth);
+        phong__clear_run(t, (size_t)y0 * w, (size_t)(y1 - y0) * w, color, a8, depth);
     else
         for (y = y0; y < y1; y++)
-            phong__clear_run(t, (size_t)y * w + (size_t)x0, (size_t)(x1 - x0), color, depth);
+            phong__clear_run(t, (size_t)y * w + (size_t)x0, (size_t)(x1 - x0), color, a8, depth);
+}
+
+PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
+                                      phong_vec3 color, float depth) {
+    phong_target_clear_rect_rgba(t, x0, y0, x1, y1, color, 1.0f, depth);
+}
+
+PHONGDEF void phong_target_clear_rgba(phong_target *t, phong_vec3 color, float alpha, float depth) {
+    if (t)
+        phong_target_clear_rect_rgba(t, 0, 0, t->width, t->height, color, alpha, depth);
 }
 
 PHONGDEF void phong_target_clear(phong_target *t, phong_vec3 color, float depth) {
     if (t)
-        phong_target_clear_rect(t, 0, 0, t->width, t->height, color, depth);
+        phong_target_clear_rect_rgba(t, 0, 0, t->width, t->height, color, 1.0f, depth);
 }
 
+/* The alpha of pixel i from its s sample alphas (NULL: 255): their mean,
+ * rounded to nearest, halves up (2 of 4 samples at 255 on 0: 128). */
+static inline unsigned char phong__alpha_mean(const unsigned char *sa, size_t i, size_t s) {
+    unsigned sum = 0;
+    size_t k;
+    if (!sa)
+        return 255;
+    for (k = 0; k < s; k++)
+        sum += sa[i * s + k];
+    return (unsigned char)((sum + (unsigned)s / 2u) / (unsigned)s);
+}
 
 /* Pixel i's s samples (a power of two, a constant where inlined) into its
  * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
  * linear light, depth the nearest sample's. The sum is pairwise in sample
  * order, so the mean of equal samples is that value exactly (as state 2
  * has it), and the bits do not depend on where or when a pixel is resolved. */
-static inline void phong__resolve_pixel(const float *srgb, const float *sd, float *rgb,
-                                        float *depth, unsigned char *rgba8, int enc, size_t i,
-                                        size_t s) {
+static inline void phong__resolve_pixel(const float *srgb, const float *sd, const unsigned char *sa,
+                                        float *rgb, float *depth, unsigned char *rgba8, int enc,
+                                        size_t i, size_t s) {
     const float inv = 1.0f / (float)s; /* exact */
     float c[3 * PHONG_MAX_SAMPLES];
     size_t j, h;
@@ -2094,7 +2349,7 @@ static inline void phong__resolve_pixel(const float *srgb, const float *sd, floa
         rgba8[4 * i] = phong__to8(c[0], enc);
         rgba8[4 * i + 1] = phong__to8(c[1], enc);
         rgba8[4 * i + 2] = phong__to8(c[2], enc);
-        rgba8[4 * i + 3] = 255;
+        rgba8[4 * i + 3] = phong__alpha_mean(sa, i, s);
     }
     if (sd) {
         float z = sd[i * s];
@@ -2111,6 +2366,7 @@ static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n
     const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
     float *const rgb = t->rgb, *const depth = t->depth;
     unsigned char *const rgba8 = t->rgba8;
+    const unsigned char *const sa = t->sample_alpha;
     const int enc = t->srgb;
     const uint64_t ones = 0x0101010101010101u;
     size_t i = i0;
@@ -2121,7 +2377,7 @@ static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n
             continue;
         }
         if (st[i] == 1) {
-            phong__resolve_pixel(srgb, sd, rgb, depth, rgba8, enc, i, s);
+            phong__resolve_pixel(srgb, sd, sa, rgb, depth, rgba8, enc, i, s);
             st[i] = 3;
         }
         i++;
@@ -3922,9 +4178,15 @@ PHONG__FN int phong__clip_tri(const phong_target *t, const double *const clip[3]
 struct phong__vx {
     double clip[4];           /* mvp * position in double: exact products of floats */
     float a[PHONG__MAX_VARY]; /* eye position (Gouraud: lit colour), unit eye normal, Cd */
-    phong__sv s;              /* screen position when the vertex is inside (code 0) */
-    unsigned code;            /* clip planes outside; PHONG__NONFINITE if not finite */
 };
+
+/* What triangle setup reads of a vertex, apart from the rest: setup (twice
+ * in a job: binning, then each tile) touches a third of the bytes, and
+ * culled triangles, half of a closed mesh, touch nothing else. */
+typedef struct phong__vscreen {
+    phong__sv s;   /* screen position when the vertex is inside (code 0) */
+    unsigned code; /* clip planes outside; PHONG__NONFINITE if not finite */
+} phong__vscreen;
 
 #define PHONG__NONFINITE 0x80000000u
 
@@ -3995,18 +4257,35 @@ PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count
         return 0; /* what phong_draw rejects as PHONG_ERROR_INVALID_ARGUMENT */
     nv = (size_t)mesh->vertex_count;
     nl = (size_t)light_count;
-    return nv * sizeof(phong__vx) + nl * sizeof(phong__plight) + 1;
+    return nv * (sizeof(phong__vx) + sizeof(phong__vscreen)) + nl * sizeof(phong__plight) + 1;
 }
 
 /* ---- draw: validate ------------------------------------------------------------
  * Every argument is checked once, before anything is written. *rs receives the
  * render state with the whole-target scissor resolved. */
 
+/* Whether every index is below nv. Blocks of a fixed length without an exit
+ * let compilers vectorise the test (a job runs it on one thread before the
+ * work splits: 6 million indices at 1024 segments). */
+static inline int phong__indices_ok(const unsigned *ix, size_t n, unsigned nv) {
+    size_t i = 0, k;
+    for (; n - i >= 1024; i += 1024) {
+        unsigned bad = 0;
+        for (k = 0; k < 1024; k++)
+            bad |= (unsigned)(ix[i + k] >= nv);
+        if (bad)
+            return 0;
+    }
+    for (; i < n; i++)
+        if (ix[i] >= nv)
+            return 0;
+    return 1;
+}
+
 PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *mesh,
                                       const phong_material *mat, const phong_lighting *env,
                                       const phong_render *r, phong_render *rs) {
     phong_error e;
-    int i;
     if (!t || !mesh || !mat || !env)
         return PHONG_ERROR_INVALID_ARGUMENT;
     if (r)
@@ -4039,9 +4318,9 @@ PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *m
     if (rs->x0 < 0 || rs->y0 < 0 || rs->x1 > t->width || rs->y1 > t->height || rs->x0 > rs->x1 ||
         rs->y0 > rs->y1)
         return PHONG_ERROR_INVALID_ARGUMENT;
-    for (i = 0; i < 3 * mesh->triangle_count; i++)
-        if (mesh->indices[i] >= (unsigned)mesh->vertex_count)
-            return PHONG_ERROR_BAD_INDEX;
+    if (!phong__indices_ok(mesh->indices, 3 * (size_t)mesh->triangle_count,
+                           (unsigned)mesh->vertex_count))
+        return PHONG_ERROR_BAD_INDEX;
     return PHONG_OK;
 }
 
@@ -4068,6 +4347,7 @@ typedef struct phong__prep {
     phong__span_fn span;   /* the draw's span kernel */
     phong__shade_fn shade; /* and for Phong shading its fragment kernel */
     phong__vx *vx;         /* the vertex stage's output, one per vertex of mesh */
+    phong__vscreen *vs;    /* and its screen positions, apart (phong__vscreen) */
 } phong__prep;
 
 /* The normal matrix of a model-view: its inverse transpose where that exists
@@ -4196,6 +4476,7 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
                                          const int mode) {
     const phong_mesh *me = pp->mesh;
     phong__vx *vx = pp->vx;
+    phong__vscreen *vs = pp->vs;
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
     float mv[16];
     const phong__screen scr = phong__screen_of(pp->t); /* once, not per vertex */
@@ -4248,9 +4529,9 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
         o->a[6] = col.x;
         o->a[7] = col.y;
         o->a[8] = col.z;
-        o->code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
-        if (o->code == 0)
-            phong__to_screen_k(&scr, o->clip, o->a, &o->s);
+        vs[i].code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
+        if (vs[i].code == 0)
+            phong__to_screen_k(&scr, o->clip, o->a, &vs[i].s);
     }
 }
 
@@ -4323,29 +4604,29 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
  * culled and degenerate triangles store nothing but o->imprecise. */
 static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly *o) {
     const unsigned *q = p->mesh->indices + 3 * (size_t)i;
-    const phong__vx *f0 = &p->vx[q[0]], *f1 = &p->vx[q[1]], *f2 = &p->vx[q[2]];
-    unsigned any = f0->code | f1->code | f2->code;
+    const phong__vscreen *s0 = &p->vs[q[0]], *s1 = &p->vs[q[1]], *s2 = &p->vs[q[2]];
+    unsigned any = s0->code | s1->code | s2->code;
     o->imprecise = 0;
     if (any == 0) {
-        int64_t area = phong__area(&f0->s, &f1->s, &f2->s);
+        int64_t area = phong__area(&s0->s, &s1->s, &s2->s);
         if (area == 0)
             return PHONG__T_DEGENERATE;
         if (phong__culled(&p->rs, area))
             return PHONG__T_CULLED;
-        o->v[0] = &f0->s;
-        o->v[1] = &f1->s;
-        o->v[2] = &f2->s;
+        o->v[0] = &s0->s;
+        o->v[1] = &s1->s;
+        o->v[2] = &s2->s;
         o->area[0] = area;
         o->n = 3;
     }
-    o->facet[0] = f0;
-    o->facet[1] = f1;
-    o->facet[2] = f2;
+    o->facet[0] = &p->vx[q[0]];
+    o->facet[1] = &p->vx[q[1]];
+    o->facet[2] = &p->vx[q[2]];
     if (any == 0)
         return PHONG__T_DRAWN;
     if (any & PHONG__NONFINITE)
         return PHONG__T_NONFINITE;
-    if (f0->code & f1->code & f2->code)
+    if (s0->code & s1->code & s2->code)
         return PHONG__T_CLIPPED;
     return phong__setup_clipped(p, any, o);
 }
@@ -4498,6 +4779,8 @@ typedef struct phong__ms_row {
     float *sd, *srgb, *depth;
     const float *rgb;
     unsigned char *state;
+    unsigned char *sa; /* sample alphas, with rgba8 (else NULL) */
+    const unsigned char *rgba8;
     float none[PHONG_MAX_SAMPLES]; /* the sample depths of a target without them */
 } phong__ms_row;
 
@@ -4552,6 +4835,19 @@ static inline unsigned phong__ms_test(const phong__ms_row *R, const float *d, in
     return mk;
 }
 
+/* The alphas a of a pixel's n samples, mk those a draw now writes (255);
+ * with `fill` (states 0 and 2, where the pixel's alpha a0 stood for all
+ * samples) the others take a0. */
+static inline void phong__ms_alpha(unsigned char *a, unsigned mk, int n, int fill,
+                                   unsigned char a0) {
+    int k;
+    for (k = 0; k < n; k++)
+        if (mk >> k & 1u)
+            a[k] = 255;
+        else if (fill)
+            a[k] = a0;
+}
+
 /* The depth test of pixel i (column x) of n samples (allcov: x is in every
  * sample's span), and its new state: 2 when every sample passed (its depth
  * the samples' minimum; the kernel writes its colour), else 1 when some
@@ -4580,6 +4876,8 @@ static inline unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x, float 
             for (k = 0; k < n; k++)
                 if (!(mk >> k & 1u))
                     memcpy(R->srgb + 3 * (i * ns + (size_t)k), R->rgb + 3 * i, 3 * sizeof(float));
+        if (R->sa) /* coverage: the passing samples' alpha 255, the others' kept */
+            phong__ms_alpha(R->sa + i * ns, mk, n, st == 0 || st == 2, R->rgba8[4 * i + 3]);
         R->state[i] = 3; /* resolved after the kernel */
     }
     return mk;
@@ -4745,7 +5043,7 @@ static inline long phong__ms_finish(phong_target *t, size_t i, unsigned mk, int 
             o[1] = phong__to8(v[0][1], 1);
             o[2] = phong__to8(v[0][2], 1);
         }
-        o[3] = 255;
+        o[3] = phong__alpha_mean(t->sample_alpha, i, ns);
     }
     if (t->sample_depth) {
         const float *sd = t->sample_depth + i * ns;
@@ -4800,8 +5098,8 @@ static void phong__ms_settle(phong__ctx *c, phong__ctx *vc, const phong__tri *tr
                 memcpy(t->sample_rgb + 3 * (i * ns + (size_t)k), t->rgb + 3 * i, 3 * sizeof(float));
                 written++;
             }
-        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->rgb, t->depth, t->rgba8, t->srgb, i,
-                             ns);
+        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->sample_alpha, t->rgb, t->depth,
+                             t->rgba8, t->srgb, i, ns);
 #endif
     }
     F->np = 0;
@@ -4919,6 +5217,8 @@ static inline void phong__ms_row_init(const phong__ctx *c, const phong__tri *tr,
     R->depth = t->depth;
     R->rgb = t->rgb;
     R->state = t->sample_state;
+    R->sa = t->rgba8 ? t->sample_alpha : NULL;
+    R->rgba8 = t->rgba8;
     R->test = R->sd && c->depth_test;
     R->write = R->sd && c->depth_write;
 }
@@ -5080,7 +5380,8 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
     p.vx = (phong__vx *)mem;
-    phong__prepare_shading(&p, mat, env, (phong__plight *)(void *)(p.vx + p.mesh->vertex_count));
+    p.vs = (phong__vscreen *)(void *)(p.vx + p.mesh->vertex_count);
+    phong__prepare_shading(&p, mat, env, (phong__plight *)(void *)(p.vs + p.mesh->vertex_count));
     phong__vertex_stage(&p, 0, p.mesh->vertex_count);
     phong__ctx_init(&ctx, &p, &frags, rs.x0, rs.y0, rs.x1, rs.y1);
     for (i = 0; i < p.mesh->triangle_count; i++) {
@@ -5137,7 +5438,7 @@ struct phong_job {
 
 /* Where each piece of a job's memory lies, for nv vertices, nt triangles. */
 typedef struct phong__job_layout {
-    size_t part, heads, blocks, pixels, lights, vx, total;
+    size_t part, heads, blocks, pixels, lights, vx, vs, total;
     int parts, tile_w, tile_h, tiles;
 } phong__job_layout;
 
@@ -5194,6 +5495,8 @@ PHONG__FN size_t phong__job_layout_of(const phong_target *t, int nv, int nt, int
     n += phong__align16((size_t)nl * sizeof(phong__plight));
     L->vx = n;
     n += (size_t)nv * sizeof(phong__vx);
+    L->vs = n;
+    n += (size_t)nv * sizeof(phong__vscreen);
     L->total = n;
     return n;
 }
@@ -5281,6 +5584,7 @@ PHONGDEF phong_error phong_job_begin(phong_job **out, phong_target *t, const pho
     job->p.rs = rs;
     if (!empty) {
         job->p.vx = (phong__vx *)(void *)(mem + L.vx);
+        job->p.vs = (phong__vscreen *)(void *)(mem + L.vs);
         phong__prepare_shading(&job->p, mat, env, (phong__plight *)(void *)(mem + L.lights));
     }
     job->live = PHONG__JOB_LIVE;
@@ -5808,7 +6112,781 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
     *height = (int)h;
     return PHONG_OK;
 }
+
+PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
+                                     char *msg, size_t msg_size) {
+    /* At most max_bytes + 1 bytes are ever read: one past the limit tells a
+     * file of exactly max_bytes (accepted) from a longer one or an endless
+     * device such as /dev/zero (refused without reading on). */
+    size_t limit = max_bytes < SIZE_MAX ? max_bytes + 1 : SIZE_MAX;
+    FILE *f;
+    char *buf = NULL;
+    size_t n = 0, cap = 0, got;
+    if (!path || !text || !len || (!msg && msg_size)) {
+        if (text)
+            *text = NULL;
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    }
+    *text = NULL;
+    *len = 0;
+    f = fopen(path, "rb");
+    if (!f) {
+        snprintf(msg, msg_size, "cannot open the file");
+        return PHONG_ERROR_IO;
+    }
+    do {
+        if (n == cap) {
+            char *nb;
+            size_t ncap =
+                cap ? (cap <= limit / 2 ? cap * 2 : limit) : (limit < 65536 ? limit : 65536);
+            nb = (char *)PHONG_MALLOC(ncap);
+            if (nb && n)
+                memcpy(nb, buf, n);
+            PHONG_FREE(buf);
+            if (!nb) {
+                fclose(f);
+                snprintf(msg, msg_size, "out of memory");
+                return PHONG_ERROR_OUT_OF_MEMORY;
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        got = fread(buf + n, 1, cap - n, f);
+        if (got > 0 && memchr(buf + n, '\0', got)) { /* binary: refused at its first NUL */
+            const char *z = (const char *)memchr(buf + n, '\0', got), *c;
+            unsigned long line = 1;
+            for (c = buf; c < z; c++)
+                line += *c == '\n';
+            PHONG_FREE(buf);
+            fclose(f);
+            snprintf(msg, msg_size, "line %lu: a NUL byte: not a text file", line);
+            return PHONG_ERROR_FORMAT;
+        }
+        n += got;
+    } while (got > 0 && n < limit);
+    if (n > max_bytes || ferror(f)) {
+        int too_big = n > max_bytes;
+        PHONG_FREE(buf);
+        fclose(f);
+        if (too_big)
+            snprintf(msg, msg_size, "file larger than %lu bytes", (unsigned long)max_bytes);
+        else
+            snprintf(msg, msg_size, "read error");
+        return too_big ? PHONG_ERROR_BAD_SIZE : PHONG_ERROR_IO;
+    }
+    fclose(f);
+    *text = buf;
+    *len = n;
+    return PHONG_OK;
+}
+
+#ifndef PHONG_NO_PNG
+/* ---- PNG files ------------------------------------------------------------------
+ * 8 bits a channel, no interlace, every row with filter 0, the zlib stream
+ * made of stored (uncompressed) deflate blocks: about the size of a PPM, and
+ * every PNG reader opens it. CRC-32 (ISO 3309, as PNG specifies) guards each
+ * chunk, Adler-32 the zlib stream. Made in memory, written by
+ * phong__write_file like every other image. */
+
+/* The PNG file being made: its memory (sized up front, exactly), the CRC
+ * table and the running sums. */
+typedef struct phong__png {
+    unsigned char *buf;
+    size_t n, cap;
+    uint32_t table[256];
+    uint32_t crc, adler_a, adler_b;
+} phong__png;
+
+PHONG__FN void phong__png_raw(phong__png *o, const unsigned char *p, size_t n) {
+    if (n > o->cap - o->n)
+        n = o->cap - o->n; /* cannot happen: the size is worked out first */
+    memcpy(o->buf + o->n, p, n);
+    o->n += n;
+}
+
+/* Bytes of the current chunk: into the file and into its CRC (reflected
+ * polynomial 0xEDB88320). */
+PHONG__FN void phong__png_put(phong__png *o, const unsigned char *p, size_t n) {
+    size_t i;
+    phong__png_raw(o, p, n);
+    for (i = 0; i < n; i++)
+        o->crc = o->table[(o->crc ^ p[i]) & 0xFFu] ^ (o->crc >> 8);
+}
+
+PHONG__FN void phong__png_be32(unsigned char *b, uint32_t v) {
+    b[0] = (unsigned char)(v >> 24);
+    b[1] = (unsigned char)(v >> 16);
+    b[2] = (unsigned char)(v >> 8);
+    b[3] = (unsigned char)v;
+}
+
+/* A chunk: its length, then type and data under the CRC, then the CRC. */
+PHONG__FN void phong__png_begin(phong__png *o, const char *type, uint32_t length) {
+    unsigned char b[4];
+    phong__png_be32(b, length);
+    phong__png_raw(o, b, 4);
+    o->crc = 0xFFFFFFFFu;
+    phong__png_put(o, (const unsigned char *)type, 4);
+}
+
+PHONG__FN void phong__png_end(phong__png *o) {
+    unsigned char b[4];
+    phong__png_be32(b, o->crc ^ 0xFFFFFFFFu);
+    phong__png_raw(o, b, 4);
+}
+
+/* Uncompressed data: into the stream and into the Adler-32 sums (mod 65521;
+ * 5552 bytes is the most that cannot overflow 32 bits between reductions). */
+PHONG__FN void phong__png_data(phong__png *o, const unsigned char *p, size_t n) {
+    size_t i = 0;
+    phong__png_put(o, p, n);
+    while (i < n) {
+        size_t end = i + 5552 < n ? i + 5552 : n;
+        for (; i < end; i++) {
+            o->adler_a += p[i];
+            o->adler_b += o->adler_a;
+        }
+        o->adler_a %= 65521u;
+        o->adler_b %= 65521u;
+    }
+}
+
+#define PHONG__PNG_BLOCK 65535u /* the largest stored deflate block */
+
+/* The IDAT chunk: zlib header, the rows (filter byte 0, then bpp bytes a
+ * pixel from the first bpp of each pixel's ch) cut into stored blocks,
+ * Adler-32. raw is the bytes of the rows (all of them, each w pixels); row
+ * has room for one. */
+PHONG__FN void phong__png_idat(phong__png *o, const unsigned char *px, int w, int ch, int bpp,
+                               size_t raw, unsigned char *row) {
+    static const unsigned char zhead[2] = {0x78, 0x01}; /* deflate, 32K window, no dict */
+    const size_t row_bytes = 1u + (size_t)bpp * (size_t)w;
+    size_t left = raw, block = 0, pos = row_bytes,
+           nblocks = (raw + PHONG__PNG_BLOCK - 1) / PHONG__PNG_BLOCK;
+    unsigned char b[5];
+    int y = -1, x;
+    phong__png_begin(o, "IDAT", (uint32_t)(2u + 5u * nblocks + raw + 4u));
+    phong__png_put(o, zhead, 2);
+    o->adler_a = 1;
+    o->adler_b = 0;
+    while (left > 0) {
+        size_t take;
+        if (block == 0) { /* a block header: BFINAL, BTYPE 00, LEN, ~LEN */
+            block = left < PHONG__PNG_BLOCK ? left : PHONG__PNG_BLOCK;
+            b[0] = (unsigned char)(block == left);
+            b[1] = (unsigned char)(block & 0xFFu);
+            b[2] = (unsigned char)(block >> 8);
+            b[3] = (unsigned char)(~block & 0xFFu);
+            b[4] = (unsigned char)((~block >> 8) & 0xFFu);
+            phong__png_put(o, b, 5);
+        }
+        if (pos == row_bytes) { /* the next row, filter type 0 */
+            const unsigned char *src = px + (size_t)++y * (size_t)w * (size_t)ch;
+            row[0] = 0;
+            for (x = 0; x < w; x++)
+                memcpy(row + 1 + (size_t)bpp * (size_t)x, src + (size_t)x * (size_t)ch,
+                       (size_t)bpp);
+            pos = 0;
+        }
+        take = row_bytes - pos < block ? row_bytes - pos : block;
+        phong__png_data(o, row + pos, take);
+        pos += take;
+        block -= take;
+        left -= take;
+    }
+    phong__png_be32(b, (o->adler_b << 16) | o->adler_a);
+    phong__png_put(o, b, 4);
+    phong__png_end(o);
+}
+
+/* 1 when some pixel of n RGBA pixels has an alpha other than 255. */
+PHONG__FN int phong__png_has_alpha(const unsigned char *rgba, size_t n) {
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (rgba[4 * i + 3] != 255)
+            return 1;
+    return 0;
+}
+
+PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned char *pixels,
+                                            int width, int height, int channels) {
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    unsigned char ihdr[13], *row;
+    size_t raw, n;
+    uint32_t k, v, j;
+    int bpp;
+    phong__png o;
+    phong_error e;
+    if (!pixels || (channels != 3 && channels != 4))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (!phong__size_ok(width, height)) /* the IDAT length stays far below 2^31 */
+        return PHONG_ERROR_BAD_SIZE;
+    n = (size_t)width * (size_t)height;
+    bpp = channels == 4 && phong__png_has_alpha(pixels, n) ? 4 : 3;
+    raw = (size_t)height * (1u + (size_t)bpp * (size_t)width);
+    memset(&o, 0, sizeof o);
+    /* signature, IHDR, IDAT (zlib head, block heads, rows, Adler-32), IEND */
+    o.cap = 8u + 25u + 12u + 2u + 5u * ((raw + PHONG__PNG_BLOCK - 1) / PHONG__PNG_BLOCK) + raw +
+            4u + 12u;
+    o.buf = (unsigned char *)PHONG_MALLOC(o.cap);
+    row = (unsigned char *)PHONG_MALLOC(1u + 4u * (size_t)width);
+    if (!o.buf || !row) {
+        PHONG_FREE(o.buf);
+        PHONG_FREE(row);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    for (k = 0; k < 256; k++) {
+        for (v = k, j = 0; j < 8; j++)
+            v = (v & 1u) ? 0xEDB88320u ^ (v >> 1) : v >> 1;
+        o.table[k] = v;
+    }
+    phong__png_raw(&o, sig, 8);
+    phong__png_be32(ihdr, (uint32_t)width);
+    phong__png_be32(ihdr + 4, (uint32_t)height);
+    ihdr[8] = 8;                                 /* bit depth */
+    ihdr[9] = (unsigned char)(bpp == 4 ? 6 : 2); /* colour type: RGBA or RGB */
+    ihdr[10] = ihdr[11] = ihdr[12] = 0;          /* deflate, filter method 0, no interlace */
+    phong__png_begin(&o, "IHDR", 13);
+    phong__png_put(&o, ihdr, 13);
+    phong__png_end(&o);
+    phong__png_idat(&o, pixels, width, channels, bpp, raw, row);
+    phong__png_begin(&o, "IEND", 0);
+    phong__png_end(&o);
+    PHONG_FREE(row);
+    e = o.n == o.cap ? phong__write_file(path, "", 0, o.buf, o.n) : PHONG_ERROR_IO;
+    PHONG_FREE(o.buf);
+    return e;
+}
+
+PHONGDEF phong_error phong_write_png(const char *path, const phong_target *t) {
+    size_t n, i;
+    unsigned char *buf;
+    phong_error e;
+    if (!t || (!t->rgb && !t->rgba8))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (t->rgba8)
+        return phong_write_png_pixels(path, t->rgba8, t->width, t->height, 4);
+    if (!phong__size_ok(t->width, t->height))
+        return PHONG_ERROR_BAD_SIZE;
+    n = (size_t)t->width * (size_t)t->height * 3;
+    buf = (unsigned char *)PHONG_MALLOC(n);
+    if (!buf)
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < n; i++) /* as phong_write_ppm: saturated, encoded when srgb is set */
+        buf[i] = phong__to8(t->rgb[i], t->srgb);
+    e = phong_write_png_pixels(path, buf, t->width, t->height, 3);
+    PHONG_FREE(buf);
+    return e;
+}
+#endif /* PHONG_NO_PNG */
 #endif /* PHONG_NO_STDIO */
+
+#ifndef PHONG_NO_OBJ
+/* ---- OBJ meshes ------------------------------------------------------------------- */
+
+#define PHONG__OBJ_NO_NORMAL 0xffffffffu
+
+typedef struct phong__obj_parser {
+    int line;
+    phong_obj_error *err;
+    phong_vec3 *v; /* positions */
+    size_t nv, cap_v;
+    phong_vec3 *vn; /* normals */
+    size_t nvn, cap_vn;
+    size_t nvt;
+    unsigned *corners; /* (v, vn) pairs, 3 corners per triangle */
+    size_t ncorners, cap_corners;
+    int all_normals;
+} phong__obj_parser;
+
+PHONG__FN phong_error phong__obj_fail(phong__obj_parser *p, phong_error code, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+PHONG__FN phong_error phong__obj_fail(phong__obj_parser *p, phong_error code, const char *fmt,
+                                      ...) {
+    if (p->err) {
+        va_list ap;
+        p->err->line = p->line;
+        va_start(ap, fmt);
+        vsnprintf(p->err->message, sizeof p->err->message, fmt, ap);
+        va_end(ap);
+    }
+    return code;
+}
+
+/* A printable copy of a token for messages: at most 24 bytes, others as '?'. */
+PHONG__FN const char *phong__obj_show(const char *s, const char *e, char *buf, size_t n) {
+    size_t i = 0, max = n - 1 < 24 ? n - 1 : 24;
+    for (; s < e && i < max; s++, i++)
+        buf[i] = (*s >= 0x20 && *s < 0x7f) ? *s : '?';
+    if (s < e && i >= 3) {
+        buf[i - 3] = buf[i - 2] = buf[i - 1] = '.';
+    }
+    buf[i] = '\0';
+    return buf;
+}
+
+PHONG__FN int phong__obj_space(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+/* Next whitespace-separated token of [*s, e): sets *ts, *te; 0 at the end. */
+PHONG__FN int phong__obj_token(const char **s, const char *e, const char **ts, const char **te) {
+    const char *c = *s;
+    while (c < e && phong__obj_space(*c))
+        c++;
+    if (c == e) {
+        *s = c;
+        return 0;
+    }
+    *ts = c;
+    while (c < e && !phong__obj_space(*c))
+        c++;
+    *te = c;
+    *s = c;
+    return 1;
+}
+
+PHONG__FN int phong__obj_is(const char *s, const char *e, const char *word) {
+    size_t n = strlen(word);
+    return (size_t)(e - s) == n && memcmp(s, word, n) == 0;
+}
+
+/* Decimal number syntax check: [+-] (digits [. digits*] | . digits) [e [+-] digits]. */
+PHONG__FN int phong__obj_number_syntax(const char *s, const char *e) {
+    int digits = 0;
+    if (s < e && (*s == '+' || *s == '-'))
+        s++;
+    while (s < e && *s >= '0' && *s <= '9')
+        s++, digits++;
+    if (s < e && *s == '.') {
+        s++;
+        while (s < e && *s >= '0' && *s <= '9')
+            s++, digits++;
+    }
+    if (!digits)
+        return 0;
+    if (s < e && (*s == 'e' || *s == 'E')) {
+        int edigits = 0;
+        s++;
+        if (s < e && (*s == '+' || *s == '-'))
+            s++;
+        while (s < e && *s >= '0' && *s <= '9')
+            s++, edigits++;
+        if (!edigits)
+            return 0;
+    }
+    return s == e;
+}
+
+/* 1: *out is the number; 0: not a number; -1: a number but not a finite float
+ * (or no memory for a copy of a long one). Any length is read exactly:
+ * strtod takes every digit, so 100 digits of 0.111... or 000...01 are fine. */
+PHONG__FN int phong__obj_float(const char *s, const char *e, float *out) {
+    char small[80], *buf = small;
+    size_t n = (size_t)(e - s);
+    double d;
+    float f;
+    if (!phong__obj_number_syntax(s, e))
+        return 0;
+    if (n >= sizeof small && !(buf = (char *)PHONG_MALLOC(n + 1)))
+        return -1;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    d = strtod(buf, NULL);
+    if (buf != small)
+        PHONG_FREE(buf);
+    if (!(d - d == 0.0) || d > 3.4028234663852886e38 || d < -3.4028234663852886e38)
+        return -1;
+    f = (float)d;
+    if (!(f - f == 0.0f))
+        return -1;
+    *out = f;
+    return 1;
+}
+
+/* 3 when text starts with a UTF-8 byte order mark (which editors may put
+ * first and which is not part of the first statement), else 0. */
+PHONG__FN size_t phong__obj_bom(const char *text, size_t len) {
+    return text && len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
+}
+
+PHONG__FN int phong__obj_grow(void **ptr, size_t *cap, size_t need, size_t elem) {
+    size_t ncap;
+    void *np;
+    if (need <= *cap)
+        return 1;
+    ncap = *cap ? *cap : 64;
+    while (ncap < need) {
+        if (ncap > SIZE_MAX / 2)
+            return 0;
+        ncap *= 2;
+    }
+    if (ncap > SIZE_MAX / elem || !(np = PHONG_MALLOC(ncap * elem)))
+        return 0;
+    if (*cap) /* no realloc: PHONG_MALLOC and PHONG_FREE are the allocator */
+        memcpy(np, *ptr, *cap * elem);
+    PHONG_FREE(*ptr);
+    *ptr = np;
+    *cap = ncap;
+    return 1;
+}
+
+/* v / vn: reads min..max numbers after the keyword. */
+PHONG__FN phong_error phong__obj_numbers(phong__obj_parser *p, const char *s, const char *e,
+                                         const char *kw, int min, int max, float *out) {
+    const char *ts, *te;
+    int n = 0;
+    char show[32];
+    while (phong__obj_token(&s, e, &ts, &te)) {
+        int r;
+        if (n == max) {
+            if (min == max)
+                return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                                       "expected %d numbers after '%s', got more", min, kw);
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                                   "expected %d or %d numbers after '%s', got more", min, max, kw);
+        }
+        r = phong__obj_float(ts, te, &out[n]);
+        if (r == 0)
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
+                                   kw, phong__obj_show(ts, te, show, sizeof show));
+        if (r < 0)
+            return phong__obj_fail(p, PHONG_ERROR_NON_FINITE,
+                                   "number '%s' after '%s' is not a finite float",
+                                   phong__obj_show(ts, te, show, sizeof show), kw);
+        n++;
+    }
+    if (n < min)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected %d numbers after '%s'", min, kw);
+    return PHONG_OK;
+}
+
+/* An OBJ index (nonzero integer, sign allowed) resolved against count elements
+ * defined so far; *out is 0-based. what names the element for messages. */
+PHONG__FN phong_error phong__obj_index(phong__obj_parser *p, const char *s, const char *e,
+                                       size_t count, const char *what, const char *whats,
+                                       unsigned *out) {
+    int neg = 0;
+    long long v = 0;
+    const char *c = s;
+    char show[32];
+    if (c < e && (*c == '-' || *c == '+'))
+        neg = *c++ == '-';
+    if (c == e)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a %s index, got '%s'", what,
+                               phong__obj_show(s, e, show, sizeof show));
+    for (; c < e; c++) {
+        if (*c < '0' || *c > '9')
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a %s index, got '%s'", what,
+                                   phong__obj_show(s, e, show, sizeof show));
+        if (v <= (long long)PHONG_OBJ_MAX_VERTICES * 4)
+            v = v * 10 + (*c - '0');
+    }
+    if (v == 0)
+        return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX,
+                               "%s index 0 is invalid (indices start at 1)", what);
+    if ((unsigned long long)v > (unsigned long long)count) {
+        if (v > (long long)PHONG_OBJ_MAX_VERTICES * 4)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX, "%s index '%s' out of range (%lu %s)",
+                                   what, phong__obj_show(s, e, show, sizeof show),
+                                   (unsigned long)count, whats);
+        return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX, "%s index %s%lld out of range (%lu %s)",
+                               what, neg ? "-" : "", v, (unsigned long)count, whats);
+    }
+    *out = (unsigned)(neg ? (long long)count - v : v - 1);
+    return PHONG_OK;
+}
+
+/* One face corner: v, v/vt, v//vn, v/vt/vn. */
+PHONG__FN phong_error phong__obj_corner(phong__obj_parser *p, const char *s, const char *e,
+                                        unsigned *vi, unsigned *ni) {
+    const char *a = s, *b;
+    phong_error r;
+    unsigned ti;
+    char show[32];
+    int slashes = 0;
+    for (b = s; b < e; b++)
+        slashes += *b == '/';
+    if (slashes > 2)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                               "expected v, v/vt, v//vn or v/vt/vn, got '%s'",
+                               phong__obj_show(s, e, show, sizeof show));
+    b = a;
+    while (b < e && *b != '/')
+        b++;
+    r = phong__obj_index(p, a, b, p->nv, "vertex", "vertices", vi);
+    if (r != PHONG_OK)
+        return r;
+    *ni = PHONG__OBJ_NO_NORMAL;
+    if (b == e)
+        return PHONG_OK;
+    a = ++b; /* after the first '/' */
+    while (b < e && *b != '/')
+        b++;
+    if (b > a) {
+        r = phong__obj_index(p, a, b, p->nvt, "texture", "texture coordinates", &ti);
+        if (r != PHONG_OK)
+            return r;
+    }
+    if (b == e)
+        return PHONG_OK;
+    a = b + 1; /* after the second '/', which is the last */
+    return phong__obj_index(p, a, e, p->nvn, "normal", "normals", ni);
+}
+
+PHONG__FN phong_error phong__obj_face(phong__obj_parser *p, const char *s, const char *e) {
+    const char *ts, *te;
+    unsigned first[2] = {0, 0}, prev[2] = {0, 0}, cur[2];
+    long n = 0;
+    while (phong__obj_token(&s, e, &ts, &te)) {
+        phong_error r = phong__obj_corner(p, ts, te, &cur[0], &cur[1]);
+        if (r != PHONG_OK)
+            return r;
+        if (cur[1] == PHONG__OBJ_NO_NORMAL)
+            p->all_normals = 0;
+        if (n >= 2) {
+            if (p->ncorners / 3 >= (size_t)PHONG_OBJ_MAX_TRIANGLES)
+                return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld triangles",
+                                       (long)PHONG_OBJ_MAX_TRIANGLES);
+            if (!phong__obj_grow((void **)&p->corners, &p->cap_corners, 2 * (p->ncorners + 3),
+                                 sizeof(unsigned)))
+                return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+            memcpy(&p->corners[2 * p->ncorners], first, sizeof first);
+            memcpy(&p->corners[2 * p->ncorners + 2], prev, sizeof prev);
+            memcpy(&p->corners[2 * p->ncorners + 4], cur, sizeof cur);
+            p->ncorners += 3;
+        }
+        if (n == 0)
+            memcpy(first, cur, sizeof cur);
+        memcpy(prev, cur, sizeof cur);
+        n++;
+    }
+    if (n < 3)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "face needs at least 3 vertices, got %ld", n);
+    return PHONG_OK;
+}
+
+PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const char *e) {
+    const char *ks, *ke;
+    const char *hash = (const char *)memchr(s, '#', (size_t)(e - s));
+    if (hash)
+        e = hash;
+    if (!phong__obj_token(&s, e, &ks, &ke))
+        return PHONG_OK; /* blank or comment */
+    if (phong__obj_is(ks, ke, "v")) {
+        float xyzw[4];
+        phong_error r = phong__obj_numbers(p, s, e, "v", 3, 4, xyzw);
+        if (r != PHONG_OK)
+            return r;
+        if (p->nv >= (size_t)PHONG_OBJ_MAX_VERTICES)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld vertices",
+                                   (long)PHONG_OBJ_MAX_VERTICES);
+        if (!phong__obj_grow((void **)&p->v, &p->cap_v, p->nv + 1, sizeof(phong_vec3)))
+            return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+        p->v[p->nv++] = phong_v3(xyzw[0], xyzw[1], xyzw[2]);
+    } else if (phong__obj_is(ks, ke, "vn")) {
+        float xyz[3];
+        phong_error r = phong__obj_numbers(p, s, e, "vn", 3, 3, xyz);
+        if (r != PHONG_OK)
+            return r;
+        if (p->nvn >= (size_t)PHONG_OBJ_MAX_VERTICES)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld normals",
+                                   (long)PHONG_OBJ_MAX_VERTICES);
+        if (!phong__obj_grow((void **)&p->vn, &p->cap_vn, p->nvn + 1, sizeof(phong_vec3)))
+            return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+        p->vn[p->nvn++] = phong_v3(xyz[0], xyz[1], xyz[2]);
+    } else if (phong__obj_is(ks, ke, "vt")) {
+        if (p->nvt >= (size_t)PHONG_OBJ_MAX_VERTICES)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld texture coordinates",
+                                   (long)PHONG_OBJ_MAX_VERTICES);
+        p->nvt++;
+    } else if (phong__obj_is(ks, ke, "f")) {
+        return phong__obj_face(p, s, e);
+    }
+    /* every other statement is ignored */
+    return PHONG_OK;
+}
+
+/* One output vertex per distinct (v, vn) corner pair: idx[corner] its index,
+ * outv/outn (ncorners each) its v and vn; returns the count. An open-
+ * addressing hash of output indices + 1, of a power of two >= 2 * corners. */
+PHONG__FN size_t phong__obj_pairs(const phong__obj_parser *p, unsigned *table, size_t mask,
+                                  unsigned *idx, unsigned *outv, unsigned *outn) {
+    size_t i, nout = 0;
+    for (i = 0; i < p->ncorners; i++) {
+        unsigned cv = p->corners[2 * i], cn = p->corners[2 * i + 1];
+        uint64_t h =
+            ((uint64_t)cv * 0x9E3779B97F4A7C15ull) ^ ((uint64_t)cn * 0xC2B2AE3D27D4EB4Full);
+        size_t slot;
+        h ^= h >> 29;
+        slot = (size_t)h & mask;
+        for (;;) {
+            unsigned t = table[slot];
+            if (t == 0) {
+                outv[nout] = cv;
+                outn[nout] = cn;
+                table[slot] = (unsigned)(nout + 1);
+                idx[i] = (unsigned)nout;
+                nout++;
+                break;
+            }
+            if (outv[t - 1] == cv && outn[t - 1] == cn) {
+                idx[i] = t - 1;
+                break;
+            }
+            slot = (slot + 1) & mask;
+        }
+    }
+    return nout;
+}
+
+/* The vertices of a file whose every corner names a normal: one per
+ * distinct (v, vn) pair, into *pos and *nor (allocated), *nout of them. */
+PHONG__FN phong_error phong__obj_build_pairs(phong__obj_parser *p, unsigned *idx, phong_vec3 **pos,
+                                             phong_vec3 **nor, size_t *nout) {
+    size_t tsize = 16, i, n;
+    unsigned *table, *outv, *outn;
+    phong_error e = PHONG_OK;
+    while (tsize < 2 * p->ncorners)
+        tsize *= 2;
+    table = (unsigned *)PHONG_MALLOC(tsize * sizeof(unsigned));
+    outv = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
+    outn = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
+    if (table && outv && outn) {
+        memset(table, 0, tsize * sizeof(unsigned));
+        n = phong__obj_pairs(p, table, tsize - 1, idx, outv, outn);
+        if (n > (size_t)PHONG_OBJ_MAX_VERTICES) {
+            p->line = 0;
+            e = phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld distinct (v, vn) pairs",
+                                (long)PHONG_OBJ_MAX_VERTICES);
+        } else {
+            *pos = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
+            *nor = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
+            e = *pos && *nor ? PHONG_OK : PHONG_ERROR_OUT_OF_MEMORY;
+            for (i = 0; e == PHONG_OK && i < n; i++) {
+                (*pos)[i] = p->v[outv[i]];
+                (*nor)[i] = p->vn[outn[i]];
+            }
+            *nout = n;
+        }
+    } else
+        e = PHONG_ERROR_OUT_OF_MEMORY;
+    PHONG_FREE(table);
+    PHONG_FREE(outv);
+    PHONG_FREE(outn);
+    return e;
+}
+
+/* Builds the output mesh from the parsed arrays. */
+PHONG__FN phong_error phong__obj_build(phong__obj_parser *p, phong_mesh *mesh) {
+    size_t i, nout = 0, ntri = p->ncorners / 3;
+    phong_vec3 *pos = NULL, *nor = NULL;
+    unsigned *idx;
+    phong_error e = PHONG_ERROR_OUT_OF_MEMORY;
+    if (ntri == 0)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "no faces ('f' lines) in the file");
+    idx = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
+    if (idx && (!p->all_normals || p->nvn == 0)) {
+        /* normals dropped: the v lines in order */
+        pos = (phong_vec3 *)PHONG_MALLOC(p->nv * sizeof(phong_vec3));
+        if (pos) {
+            memcpy(pos, p->v, p->nv * sizeof(phong_vec3));
+            for (i = 0; i < p->ncorners; i++)
+                idx[i] = p->corners[2 * i];
+            nout = p->nv;
+            e = PHONG_OK;
+        }
+    } else if (idx)
+        e = phong__obj_build_pairs(p, idx, &pos, &nor, &nout);
+    if (e != PHONG_OK) {
+        PHONG_FREE(pos);
+        PHONG_FREE(nor);
+        PHONG_FREE(idx);
+        if (e != PHONG_ERROR_OUT_OF_MEMORY)
+            return e; /* already described */
+        p->line = 0;
+        return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+    }
+    mesh->positions = pos;
+    mesh->normals = nor;
+    mesh->colors = NULL;
+    mesh->vertex_count = (int)nout;
+    mesh->indices = idx;
+    mesh->triangle_count = (int)ntri;
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *mesh,
+                                     phong_obj_error *err) {
+    phong__obj_parser p;
+    const char *s = text, *end;
+    phong_error r = PHONG_OK;
+    memset(&p, 0, sizeof p);
+    p.err = err;
+    p.all_normals = 1;
+    if (err) {
+        err->line = 0;
+        err->message[0] = '\0';
+    }
+    if (mesh)
+        memset(mesh, 0, sizeof *mesh);
+    if (!mesh || (!text && len))
+        return phong__obj_fail(&p, PHONG_ERROR_INVALID_ARGUMENT, "invalid argument");
+    end = text + len;
+    if (text)
+        s += phong__obj_bom(text, len);
+    while (s && s < end) {
+        const char *nl = (const char *)memchr(s, '\n', (size_t)(end - s));
+        const char *le = nl ? nl : end;
+        if (p.line == INT_MAX) {
+            r = phong__obj_fail(&p, PHONG_ERROR_BAD_SIZE, "too many lines");
+            break;
+        }
+        p.line++;
+        r = phong__obj_line(&p, s, le);
+        if (r != PHONG_OK)
+            break;
+        s = nl ? nl + 1 : end;
+    }
+    if (r == PHONG_OK)
+        r = phong__obj_build(&p, mesh);
+    PHONG_FREE(p.v);
+    PHONG_FREE(p.vn);
+    PHONG_FREE(p.corners);
+    return r;
+}
+
+#ifndef PHONG_NO_STDIO
+PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err) {
+    char *buf = NULL, scratch[128];
+    size_t len = 0;
+    phong_error r;
+    if (mesh)
+        memset(mesh, 0, sizeof *mesh);
+    if (err) {
+        err->line = 0;
+        err->message[0] = '\0';
+    }
+    if (!path || !mesh) {
+        if (err)
+            snprintf(err->message, sizeof err->message, "invalid argument");
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    }
+    r = phong_read_text(path, PHONG_OBJ_MAX_FILE, &buf, &len, err ? err->message : scratch,
+                        err ? sizeof err->message : sizeof scratch);
+    if (r != PHONG_OK)
+        return r;
+    r = phong_obj_parse(buf, len, mesh, err);
+    PHONG_FREE(buf);
+    return r;
+}
+
+#endif
+#endif /* PHONG_NO_OBJ */
 #endif /* PHONG_NO_RASTER */
 
 #ifdef __cplusplus
