@@ -17,8 +17,8 @@ target_link_libraries(mylib PUBLIC phong::phong)
 install(TARGETS mylib EXPORT myTargets)
 install(EXPORT myTargets NAMESPACE my:: DESTINATION lib/cmake/my)
 ")
-file(WRITE ${src}/mylib.c "#define PHONG_IMPLEMENTATION\n#include \"phong.h\"\n\
-float mylib_length(void) { return phong_length(phong_v3(3, 4, 0)); }\n")
+# phong_v3 is inline: the library needs phong's include path, not its implementation
+file(WRITE ${src}/mylib.c "#include \"phong.h\"\nfloat mylib_x(void) { return phong_v3(3, 4, 0).x; }\n")
 
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${src} -B ${bin} -DCMAKE_C_COMPILER=${CC}
                         -DCMAKE_BUILD_TYPE=Debug
