@@ -113,13 +113,24 @@ Version: ${PROJECT_VERSION}\n\
 Cflags: -I\${includedir}\n\
 Libs: ${PHONG_PC_LIBS}\n")
 
+# phong is in an installed export set even without PHONG_INSTALL: a project
+# that add_subdirectory()s phong and install(EXPORT)s a library of its own
+# linking phong::phong fails to generate otherwise ("requires target phong
+# that is not in any export set"). Without PHONG_INSTALL the set is in a
+# component of its own, left out of a plain install, so nothing is installed.
+install(TARGETS phong EXPORT phongTargets)
+if(PHONG_INSTALL)
+    set(PHONG_EXPORT_WHERE "")
+else()
+    set(PHONG_EXPORT_WHERE COMPONENT phong_export EXCLUDE_FROM_ALL)
+endif()
+install(EXPORT phongTargets
+    NAMESPACE phong::
+    FILE phongTargets.cmake
+    DESTINATION ${PHONG_CMAKE_INSTALL_DIR}
+    ${PHONG_EXPORT_WHERE})
 if(PHONG_INSTALL)
     install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/phong.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-    install(TARGETS phong EXPORT phongTargets)
-    install(EXPORT phongTargets
-        NAMESPACE phong::
-        FILE phongTargets.cmake
-        DESTINATION ${PHONG_CMAKE_INSTALL_DIR})
     install(FILES
         ${CMAKE_CURRENT_BINARY_DIR}/phongConfig.cmake
         ${CMAKE_CURRENT_BINARY_DIR}/phongConfigVersion.cmake
@@ -226,18 +237,31 @@ if(PHONG_BUILD_TESTS)
         endif()
         target_compile_definitions(${name} PRIVATE PHONG_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
         phong_set_warnings(${name})
+        if(NOT PHONG_WERROR)
+            phong_test_opt(${name} -O0)
+        endif()
         add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
     endfunction()
 
-    # The suites below that each compile the implementation in a configuration
-    # of their own check that it compiles, links and gives the same pixels;
-    # the optimised build of the implementation is phong_impl's. At -O1 they
-    # build in a third of the -O3 time and keep the flow-based warnings.
-    function(phong_quick_build target)
+    # Test programs check behaviour, not speed: the optimised build of the
+    # implementation is phong_impl's, which most suites link, and the suites
+    # that compile the implementation in a configuration of their own check
+    # that it compiles, links and gives the same pixels. So in an optimised
+    # build the test programs compile at -O0 (about a ninth of the -O3 time),
+    # except with PHONG_WERROR, the warning builds: there they keep the build
+    # type's level and those own-configuration suites take -O1 (marked by
+    # phong_quick_build), which keeps the flow-based warnings at a third of
+    # the -O3 time.
+    function(phong_test_opt target level)
         foreach(lang C CXX)
             target_compile_options(${target} PRIVATE
-                "$<$<AND:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>,$<COMPILE_LANG_AND_ID:${lang},GNU,Clang,AppleClang>>:-O1>")
+                "$<$<AND:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>,$<COMPILE_LANG_AND_ID:${lang},GNU,Clang,AppleClang>>:${level}>")
         endforeach()
+    endfunction()
+    function(phong_quick_build target)
+        if(PHONG_WERROR)
+            phong_test_opt(${target} -O1)
+        endif()
     endfunction()
 
     file(GLOB PHONG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.c)
@@ -295,7 +319,24 @@ if(PHONG_BUILD_TESTS)
     set(PHONG_README_EXAMPLE "${CMAKE_MATCH_1}")
     file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c "${PHONG_README_EXAMPLE}")
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/README.md)
+    # The example programs write their pictures into test_runs/NAME, made
+    # before and removed after the tests that need it (a fixture), so the
+    # test run leaves no file in the build directory.
+    set(PHONG_RUNS ${CMAKE_BINARY_DIR}/test_runs)
+    add_test(NAME test_runs_setup
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${PHONG_RUNS}/readme_example
+                ${PHONG_RUNS}/readme_example_cxx ${PHONG_RUNS}/manual_example
+                ${PHONG_RUNS}/threads_example)
+    add_test(NAME test_runs_cleanup COMMAND ${CMAKE_COMMAND} -E rm -rf ${PHONG_RUNS})
+    set_tests_properties(test_runs_setup PROPERTIES FIXTURES_SETUP phong_runs)
+    set_tests_properties(test_runs_cleanup PROPERTIES FIXTURES_CLEANUP phong_runs)
+    function(phong_run_in_own_dir name)
+        set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${PHONG_RUNS}/${name}
+                             FIXTURES_REQUIRED phong_runs)
+    endfunction()
+
     phong_add_test(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c)
+    phong_run_in_own_dir(readme_example)
     target_compile_options(readme_example PRIVATE
         $<$<C_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Werror>)
     phong_quick_build(readme_example)
@@ -306,10 +347,7 @@ if(PHONG_BUILD_TESTS)
     target_compile_options(readme_example_cxx PRIVATE
         $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Werror>)
     phong_quick_build(readme_example_cxx)
-    # Its own directory: both programs write sphere.png.
-    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
-    set_tests_properties(readme_example_cxx PROPERTIES
-        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/readme_cxx)
+    phong_run_in_own_dir(readme_example_cxx) # both programs write sphere.png
 
     # The manual's examples are complete programs: each is cut out of the
     # header comment at configure time (REGEX's first group, the comment's
@@ -325,8 +363,7 @@ if(PHONG_BUILD_TESTS)
         string(REPLACE "\n *\n" "\n\n" src "${src}")
         file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${name}.c "${src}\n")
         phong_add_test(${name} ${CMAKE_CURRENT_BINARY_DIR}/${name}.c)
-        file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${name}_run)
-        set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${name}_run)
+        phong_run_in_own_dir(${name})
     endfunction()
 
     # USAGE's whole scene
@@ -360,6 +397,13 @@ if(PHONG_BUILD_TESTS)
                     -DSOURCE=${CMAKE_CURRENT_BINARY_DIR}/readme_example.c
                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_pkgconfig.cmake)
     endif()
+
+    # A project that add_subdirectory()s phong can export a library of its own
+    # that links it (see the install rules above).
+    add_test(NAME subdirectory_export
+        COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                -DWORK_DIR=${CMAKE_BINARY_DIR}/subdirectory_export -DCC=${CMAKE_C_COMPILER}
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/subdirectory_export.cmake)
 
     # The header must also compile as C++.
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)

@@ -1,6 +1,8 @@
 /* cli_test.c - the example programs' command lines (render, demo, bench,
  * error_vs_time) and the PNG files they write. Each program runs as a child
- * process with stdout and stderr captured in files.
+ * process with stdout and stderr captured in files. Everything the tests
+ * write goes into a temporary directory of the working directory, which is
+ * removed at the end.
  *
  * PNG files are read back by the small independent reader below: it checks
  * every chunk's CRC-32 (bit by bit, no table) and the zlib stream's Adler-32
@@ -11,6 +13,7 @@
 
 #include "png_check.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -22,6 +25,7 @@
 #endif
 
 static char out_path[64], err_path[64];
+static int merge_streams; /* nonzero: the child's stderr goes to stdout's file too */
 static char out_text[65536], err_text[65536];
 
 static void slurp(const char *path, char *buf, size_t size) {
@@ -51,7 +55,7 @@ static int run(const char *prog, const char *const *args) {
     assert_true(pid >= 0);
     if (pid == 0) {
         int o = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        int e = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int e = merge_streams ? dup(o) : open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
         if (o < 0 || e < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0)
             _exit(127);
         execv(path, argv);
@@ -61,6 +65,30 @@ static int run(const char *prog, const char *const *args) {
     slurp(out_path, out_text, sizeof out_text);
     slurp(err_path, err_text, sizeof err_text);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/* rm -r path (no links are followed: they are removed as they are). */
+static int remove_tree(const char *path) {
+    struct stat st;
+    DIR *d;
+    struct dirent *e;
+    int bad = 0;
+    if (lstat(path, &st) != 0)
+        return -1;
+    if (!S_ISDIR(st.st_mode))
+        return unlink(path);
+    d = opendir(path);
+    if (!d)
+        return -1;
+    while ((e = readdir(d)) != NULL) {
+        char sub[4096];
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+        bad |= remove_tree(sub) != 0;
+    }
+    closedir(d);
+    return bad ? -1 : rmdir(path);
 }
 
 static int starts_with(const char *s, const char *prefix) {
@@ -218,6 +246,278 @@ static unsigned char *png_read_stored(const char *path, int *w, int *h) {
     return px;
 }
 
+/* ---- a general PNG reader, for the committed README pictures ------------------
+ * Those are recompressed (deflate with Huffman codes, adaptive filters) to keep
+ * the repository small, so comparing them with demo's output needs a whole
+ * inflate (RFC 1951) and PNG's five row filters. 8-bit RGB, no interlace. */
+
+typedef struct bits_in {
+    const unsigned char *p;
+    size_t n, pos;
+    unsigned long buf;
+    int have;
+} bits_in;
+
+/* The next `need` bits, least significant first; -1 past the end. */
+static long take_bits(bits_in *b, int need) {
+    long v;
+    while (b->have < need) {
+        if (b->pos >= b->n)
+            return -1;
+        b->buf |= (unsigned long)b->p[b->pos++] << b->have;
+        b->have += 8;
+    }
+    v = (long)(b->buf & ((1ul << need) - 1ul));
+    b->buf >>= need;
+    b->have -= need;
+    return v;
+}
+
+/* A canonical Huffman code: how many codes of each length, symbols in code order. */
+typedef struct huffman {
+    short count[16], symbol[320];
+} huffman;
+
+static void huffman_build(huffman *h, const unsigned char *len, int n) {
+    short offs[16];
+    int i;
+    memset(h->count, 0, sizeof h->count);
+    for (i = 0; i < n; i++)
+        h->count[len[i]]++;
+    h->count[0] = 0;
+    offs[1] = 0;
+    for (i = 1; i < 15; i++)
+        offs[i + 1] = (short)(offs[i] + h->count[i]);
+    for (i = 0; i < n; i++)
+        if (len[i])
+            h->symbol[offs[len[i]]++] = (short)i;
+}
+
+/* Codes are read bit by bit, most significant first: at each length, the
+ * codes of that length are the next count[len] values. */
+static int huffman_decode(bits_in *b, const huffman *h) {
+    long code = 0, first = 0, index = 0, bit;
+    int len;
+    for (len = 1; len < 16; len++) {
+        if ((bit = take_bits(b, 1)) < 0)
+            return -1;
+        code |= bit;
+        if (code - h->count[len] < first)
+            return h->symbol[index + (code - first)];
+        index += h->count[len];
+        first = (first + h->count[len]) << 1;
+        code <<= 1;
+    }
+    return -1;
+}
+
+/* Appends to *out (capacity cap); 0 when the data is not valid deflate. */
+static int inflate_all(const unsigned char *z, size_t zn, unsigned char *out, size_t cap,
+                       size_t *outn) {
+    static const short lbase[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
+                                    31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+    static const short lextra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
+                                     2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+    static const short dbase[30] = {1,    2,    3,    4,    5,    7,    9,    13,    17,    25,
+                                    33,   49,   65,   97,   129,  193,  257,  385,   513,   769,
+                                    1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
+    static const short dextra[30] = {0, 0, 0, 0, 1, 1, 2, 2,  3,  3,  4,  4,  5,  5,  6,
+                                     6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
+    static const unsigned char order[19] = {16, 17, 18, 0, 8,  7, 9,  6, 10, 5,
+                                            11, 4,  12, 3, 13, 2, 14, 1, 15};
+    bits_in b;
+    size_t n = 0;
+    long last = 0, type;
+    memset(&b, 0, sizeof b);
+    b.p = z;
+    b.n = zn;
+    while (!last) {
+        huffman lit, dist;
+        unsigned char len[320];
+        int i, sym;
+        last = take_bits(&b, 1);
+        type = take_bits(&b, 2);
+        if (last < 0 || type < 0 || type == 3)
+            return 0;
+        if (type == 0) { /* stored: byte-aligned LEN, NLEN, bytes */
+            size_t k, cnt;
+            b.buf = 0;
+            b.have = 0;
+            if (b.pos + 4 > zn)
+                return 0;
+            cnt = (size_t)z[b.pos] | (size_t)z[b.pos + 1] << 8;
+            if ((cnt ^ ((size_t)z[b.pos + 2] | (size_t)z[b.pos + 3] << 8)) != 0xFFFF)
+                return 0;
+            b.pos += 4;
+            if (b.pos + cnt > zn || n + cnt > cap)
+                return 0;
+            for (k = 0; k < cnt; k++)
+                out[n++] = z[b.pos++];
+            continue;
+        }
+        if (type == 1) { /* fixed codes */
+            for (i = 0; i < 288; i++)
+                len[i] = (unsigned char)(i < 144 ? 8 : i < 256 ? 9 : i < 280 ? 7 : 8);
+            huffman_build(&lit, len, 288);
+            for (i = 0; i < 30; i++)
+                len[i] = 5;
+            huffman_build(&dist, len, 30);
+        } else { /* dynamic: the code lengths, themselves Huffman-coded */
+            long nlen = take_bits(&b, 5) + 257, ndist = take_bits(&b, 5) + 1;
+            long ncode = take_bits(&b, 4) + 4;
+            huffman lencode;
+            memset(len, 0, sizeof len);
+            if (nlen > 286 || ndist > 30 || ncode < 4)
+                return 0;
+            for (i = 0; i < ncode; i++) {
+                long v = take_bits(&b, 3);
+                if (v < 0)
+                    return 0;
+                len[order[i]] = (unsigned char)v;
+            }
+            huffman_build(&lencode, len, 19);
+            memset(len, 0, sizeof len);
+            for (i = 0; i < nlen + ndist;) {
+                long rep, v = 0;
+                sym = huffman_decode(&b, &lencode);
+                if (sym < 0)
+                    return 0;
+                if (sym < 16) {
+                    len[i++] = (unsigned char)sym;
+                    continue;
+                }
+                if (sym == 16) {
+                    if (i == 0)
+                        return 0;
+                    v = len[i - 1];
+                    rep = 3 + take_bits(&b, 2);
+                } else {
+                    rep = sym == 17 ? 3 + take_bits(&b, 3) : 11 + take_bits(&b, 7);
+                }
+                if (rep < 3 || i + rep > nlen + ndist)
+                    return 0;
+                while (rep--)
+                    len[i++] = (unsigned char)v;
+            }
+            huffman_build(&lit, len, (int)nlen);
+            huffman_build(&dist, len + nlen, (int)ndist);
+        }
+        while ((sym = huffman_decode(&b, &lit)) != 256) {
+            long length, d, e;
+            if (sym < 0)
+                return 0;
+            if (sym < 256) {
+                if (n >= cap)
+                    return 0;
+                out[n++] = (unsigned char)sym;
+                continue;
+            }
+            sym -= 257;
+            if (sym >= 29 || (e = take_bits(&b, lextra[sym])) < 0)
+                return 0;
+            length = lbase[sym] + e;
+            sym = huffman_decode(&b, &dist);
+            if (sym < 0 || sym >= 30 || (e = take_bits(&b, dextra[sym])) < 0)
+                return 0;
+            d = dbase[sym] + e;
+            if ((size_t)d > n || n + (size_t)length > cap)
+                return 0;
+            for (; length > 0; length--, n++)
+                out[n] = out[n - (size_t)d];
+        }
+    }
+    *outn = n;
+    return 1;
+}
+
+static int paeth(int a, int b, int c) {
+    int p = a + b - c, pa = abs(p - a), pb = abs(p - b), pc = abs(p - c);
+    return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+}
+
+/* Any 8-bit RGB PNG without interlace, into a malloc'd w*h*3 array. */
+static unsigned char *png_read_any(const char *path, int *w, int *h) {
+    unsigned char *file, *z = NULL, *raw, *rgb;
+    size_t size, pos = 8, zn = 0, rn = 0, stride;
+    int x, y;
+    file = read_all(path, &size);
+    assert_memory_equal(file, "\x89PNG\r\n\x1a\n", 8);
+    *w = *h = 0;
+    while (pos + 12 <= size) {
+        unsigned long len = png_check_be32(file + pos);
+        assert_true(pos + 12 + len <= size);
+        if (memcmp(file + pos + 4, "IHDR", 4) == 0) {
+            *w = (int)png_check_be32(file + pos + 8);
+            *h = (int)png_check_be32(file + pos + 12);
+            assert_memory_equal(file + pos + 16, "\x08\x02\x00\x00\x00", 5);
+        } else if (memcmp(file + pos + 4, "IDAT", 4) == 0) {
+            z = (unsigned char *)realloc(z, zn + len);
+            assert_non_null(z);
+            memcpy(z + zn, file + pos + 8, len);
+            zn += len;
+        }
+        pos += 12 + len;
+    }
+    free(file);
+    assert_true(*w > 0 && *h > 0 && zn > 6);
+    stride = 3u * (size_t)*w;
+    raw = (unsigned char *)malloc((size_t)*h * (stride + 1));
+    rgb = (unsigned char *)malloc((size_t)*h * stride);
+    assert_true(raw && rgb);
+    assert_true(
+        inflate_all(z + 2, zn - 6, raw, (size_t)*h * (stride + 1), &rn)); /* zlib head, Adler */
+    assert_int_equal(rn, (size_t)*h * (stride + 1));
+    free(z);
+    for (y = 0; y < *h; y++) {
+        const unsigned char *f = raw + (size_t)y * (stride + 1) + 1;
+        unsigned char *o = rgb + (size_t)y * stride, *up = y ? o - stride : NULL;
+        int filter = f[-1];
+        assert_true(filter <= 4);
+        for (x = 0; x < (int)stride; x++) {
+            int a = x >= 3 ? o[x - 3] : 0, b = up ? up[x] : 0, c = up && x >= 3 ? up[x - 3] : 0;
+            int pred = filter == 1   ? a
+                       : filter == 2 ? b
+                       : filter == 3 ? (a + b) / 2
+                       : filter == 4 ? paeth(a, b, c)
+                                     : 0;
+            o[x] = (unsigned char)(f[x] + pred);
+        }
+    }
+    free(raw);
+    return rgb;
+}
+
+/* The README's pictures (examples/images) are what demo draws now, pixel for
+ * pixel. After a change that alters them: build/demo --out DIR --format png,
+ * then put DIR/contact_sheet.png and DIR/lights.png there (recompressed if
+ * you like: only the pixels are compared). */
+static void test_readme_images_are_demos(void **state) {
+    static const char *const args[] = {"--out", "cli_readme", "--format", "png", NULL};
+    static const char *const names[2] = {"contact_sheet", "lights"};
+    int k;
+    (void)state;
+    assert_int_equal(run("demo", args), 0);
+    for (k = 0; k < 2; k++) {
+        char path[4096];
+        unsigned char *fresh, *committed;
+        int w, h, cw, ch;
+        size_t i, n, differ = 0;
+        snprintf(path, sizeof path, "cli_readme/%s.png", names[k]);
+        fresh = png_read_stored(path, &w, &h);
+        snprintf(path, sizeof path, "%s/examples/images/%s.png", PHONG_SOURCE_DIR, names[k]);
+        committed = png_read_any(path, &cw, &ch);
+        assert_true(w == cw && h == ch);
+        n = (size_t)w * (size_t)h * 3u;
+        for (i = 0; i < n; i++)
+            differ += fresh[i] != committed[i];
+        if (differ)
+            fail_msg("examples/images/%s.png: %zu bytes differ from demo's picture", names[k],
+                     differ);
+        free(fresh);
+        free(committed);
+    }
+}
+
 /* render SCENE out.png holds the same pixels as render SCENE out.ppm. */
 static void test_render_png_equals_ppm(void **state) {
     static const char *const png_args[] = {SCENE, "cli_render.png", NULL};
@@ -315,7 +615,8 @@ static void check_evt_csv(const char *path) {
     memset(sil64, 0, sizeof sil64);
     assert_non_null(csv);
     assert_non_null(fgets(line, sizeof line, csv));
-    assert_true(starts_with(line, "mode,interp,samples,segments,"));
+    assert_true(starts_with(line, "mode,interp,samples,segments,triangles,width,height,repeats,"
+                                  "cpu_ms,cpu_min_ms,cpu_max_ms,wall_ms,n_interior,rms_interior,"));
     assert_non_null(strstr(line, ",rms_silhouette,"));
     assert_non_null(strstr(line, ",rms_image,max_image,"));
     while (fgets(line, sizeof line, csv)) {
@@ -348,17 +649,76 @@ static void check_evt_csv(const char *path) {
     }
 }
 
-/* error_vs_time's error images grow a 40-row scale band: the bar runs from
+/* error_vs_time's text, stdout and stderr in one file: every table row whole
+ * (as long as the header row of column names; the progress lines on stderr
+ * come between rows), a header row of units above it, the run's last line
+ * the stderr "done" line, and the conclusion in words right: for each error
+ * level it names, the cheapest point of the CSV (median CPU time, cpu_ms) at
+ * or below that level. */
+static void check_evt_text(const char *text, const char *csv_path) {
+    const char *names = strstr(text, "\nmode    interp "), *units, *p, *done;
+    size_t width;
+    int rows = 0, levels = 0;
+    assert_non_null(names);
+    names++;
+    width = (size_t)(strchr(names, '\n') - names);
+    units = names - 2;
+    while (units > text && units[-1] != '\n')
+        units--;
+    assert_true(starts_with(units, "                                | time per frame, ms "));
+    for (p = strchr(names, '\n') + 1;
+         starts_with(p, "flat ") || starts_with(p, "gouraud ") || starts_with(p, "phong ");
+         p = strchr(p, '\n') + 1) {
+        assert_int_equal((size_t)(strchr(p, '\n') - p), width);
+        rows++;
+    }
+    assert_int_equal(rows, 4 * (5 + 2 * 3)); /* 4 levels: 5 variants at 1 sample, 3 at 4 and 16 */
+    done = strstr(text, "\nerror_vs_time: done in ");
+    assert_non_null(done);
+    assert_int_equal(strchr(done + 1, '\n')[1], '\0');
+    for (p = strstr(text, "\n  error <= "); p; p = strstr(p + 1, "\n  error <= ")) {
+        double level = atof(p + 12), best = HUGE_VAL, shown;
+        const char *ms = strstr(p, "): ");
+        char line[2048], f[64];
+        FILE *csv;
+        if (strncmp(strchr(p, ':'), ": not reached", 13) == 0)
+            break;
+        assert_non_null(ms);
+        shown = atof(ms + 3);
+        csv = fopen(csv_path, "r");
+        assert_non_null(csv);
+        assert_non_null(fgets(line, sizeof line, csv));
+        while (fgets(line, sizeof line, csv)) {
+            double cpu, rms;
+            csv_field(line, 8, f, sizeof f);
+            cpu = atof(f);
+            csv_field(line, 13, f, sizeof f);
+            rms = atof(f);
+            if (rms <= level && cpu < best)
+                best = cpu;
+        }
+        fclose(csv);
+        assert_true(fabs(shown - best) <= 0.0051 * best); /* printed with 3 digits */
+        levels++;
+    }
+    assert_true(levels >= 2);
+}
+
+/* error_vs_time --quick: its text (check_evt_text), its CSV (check_evt_csv),
+ * and its error images, which grow a 40-row scale band: the bar runs from
  * x = 14 over 162 columns at --quick's width 192 ((192 - 28) / 3 * 3), from
  * false_colour(1e-4) = (0.05, 0.05, 0.25) * 255 rounded = (13, 13, 64) to
  * false_colour(1e-1) = (0.9, 0.05, 0) * 255 = (230, 13, 0); the decade labels
  * are written under it in (220, 220, 220). */
-static void test_error_image_scale(void **state) {
+static void test_error_vs_time_quick(void **state) {
     static const char *const args[] = {"--quick", "--out", "cli_evt", NULL};
     unsigned char *img;
     int w, h, y0 = 144;
     (void)state;
+    merge_streams = 1;
     assert_int_equal(run("error_vs_time", args), 0);
+    merge_streams = 0;
+    check_evt_text(out_text, "cli_evt/error_vs_time.csv");
     assert_int_equal(phong_read_ppm("cli_evt/evt_phong_error.ppm", &img, &w, &h), PHONG_OK);
     assert_int_equal(w, 192);
     assert_int_equal(h, 144 + 40);
@@ -598,6 +958,127 @@ static void test_render_samples(void **state) {
     assert_false(file_exists("cli_samples.ppm"));
 }
 
+/* ---- --opt=VALUE, "-" for standard output, the summary line ------------------- */
+
+/* Every option that takes a value takes it after '=' too: the same output
+ * as the two-argument form; an option without a value refuses one. */
+static void test_equals_form(void **state) {
+    static const char *const split[] = {"--threads", "2",         "--band", "1/3",
+                                        SCENE,       "cli_a.ppm", NULL};
+    static const char *const joined[] = {"--threads=2", "--band=1/3", SCENE, "cli_b.ppm", NULL};
+    static const char *const empty[] = {"--band=", SCENE, "cli_c.ppm", NULL};
+    static const char *const demo_args[] = {"--out=cli_eq_demo", "--format=ppm", NULL};
+    static const char *const quick[] = {"--quick=1", NULL};
+    static const char *const spot[] = {"--spot=yes", NULL};
+    static const char *const unknown[] = {"--x=1", NULL};
+    static const char *const bench_bad[] = {"--seg=2", NULL};
+    unsigned char *a, *b;
+    size_t na, nb;
+    (void)state;
+    assert_int_equal(run("render", split), 0);
+    assert_int_equal(run("render", joined), 0);
+    assert_true(starts_with(out_text, "cli_b.ppm: "));
+    a = read_all("cli_a.ppm", &na);
+    b = read_all("cli_b.ppm", &nb);
+    assert_true(na == nb);
+    assert_memory_equal(a, b, na);
+    free(a);
+    free(b);
+    expect_bad_value("render", empty, "--band", "");
+    assert_false(file_exists("cli_c.ppm"));
+    assert_int_equal(run("demo", demo_args), 0);
+    assert_true(file_exists("cli_eq_demo/contact_sheet.ppm"));
+    expect_bad_value("bench", bench_bad, "--seg", "2");
+    assert_int_equal(run("error_vs_time", quick), 2);
+    assert_true(starts_with(err_text, "error_vs_time: option '--quick' takes no value\n"));
+    assert_int_equal(run("bench", spot), 2);
+    assert_true(starts_with(err_text, "bench: option '--spot' takes no value\n"));
+    assert_int_equal(run("render", unknown), 2);
+    assert_true(starts_with(err_text, "render: unknown option '--x=1'\n"));
+}
+
+/* render SCENE - writes the PPM that render SCENE FILE.ppm writes, to
+ * standard output, and the summary line to standard error. */
+static void test_render_stdout(void **state) {
+    static const char *const file_args[] = {SCENE, "cli_file.ppm", NULL};
+    static const char *const out_args[] = {SCENE, "-", NULL};
+    unsigned char *want;
+    size_t n;
+    (void)state;
+    assert_int_equal(run("render", file_args), 0);
+    want = read_all("cli_file.ppm", &n);
+    assert_int_equal(run("render", out_args), 0);
+    assert_true(n > 15 && memcmp(out_text, "P6\n", 3) == 0);
+    assert_true(starts_with(err_text, "-: "));
+    free(want);
+    /* out_text is a C string: compare through the file the run captured */
+    want = read_all("cli_file.ppm", &n);
+    {
+        size_t m;
+        unsigned char *got = read_all(out_path, &m);
+        assert_true(m == n);
+        assert_memory_equal(got, want, n);
+        free(got);
+    }
+    free(want);
+    assert_false(file_exists("-"));
+}
+
+/* The summary counts in words that agree with the number (1 object, 0
+ * lights, 2 triangles) and tells samples from pixels. The scene is
+ * test_render_samples' square: at one sample it covers the 5 x 5 centres
+ * of pixels 1..5; at 4 samples (offsets (-2,-6) (6,-2) (-6,2) (2,6)
+ * sixteenths) the 4 x 4 inner pixels have all 4 samples covered (64), the
+ * 16 edge pixels 2 each (32), each corner pixel 1 (4, worked out in
+ * test_render_samples for (1, 1); the others by the pattern's symmetry):
+ * 100 samples in 36 pixels. */
+static void test_render_summary(void **state) {
+    static const char scene[] = "size 8 8\n"
+                                "ambient 1 1 1\n"
+                                "camera eye 0 0 5 center 0 0 0 ortho 8\n"
+                                "material white cd 1 1 1 ka 1 kd 0 ks 0\n"
+                                "plane material white scale 2.5\n";
+    static const char *const args[] = {"cli_summary.scene", "cli_summary.ppm", NULL};
+    char text[512];
+    (void)state;
+    write_text("cli_summary.scene", scene);
+    assert_int_equal(run("render", args), 0);
+    assert_string_equal(
+        out_text, "cli_summary.ppm: 8x8, 1 object, 0 lights, 2 triangles, 25 pixels written\n");
+    snprintf(text, sizeof text, "%slight directional dir 0 0 1\nsamples 4\n", scene);
+    write_text("cli_summary.scene", text);
+    assert_int_equal(run("render", args), 0);
+    assert_string_equal(out_text, "cli_summary.ppm: 8x8, 1 object, 1 light, 2 triangles, "
+                                  "100 samples written (4 a pixel) in 36 pixels\n");
+}
+
+/* A file that cannot be read or written is named, with the system's reason. */
+static void test_file_errors(void **state) {
+    static const char *const no_dir[] = {SCENE, "cli_no_such_dir/x.ppm", NULL};
+    static const char *const no_scene[] = {"cli_no_such.scene", "cli_x.ppm", NULL};
+    static const char *const no_mesh[] = {"cli_mesh_dir/m.scene", "cli_x.ppm", NULL};
+    static const char *const demo_args[] = {"--out", "cli_not_a_dir/sub", NULL};
+    (void)state;
+    assert_int_equal(run("render", no_dir), 1);
+    assert_string_equal(err_text,
+                        "render: cannot write cli_no_such_dir/x.ppm: No such file or directory\n");
+    assert_int_equal(run("render", no_scene), 1);
+    assert_string_equal(err_text,
+                        "cli_no_such.scene: cannot open the file: No such file or directory\n");
+    /* a mesh path is relative to the scene's directory: the message says where it looked */
+    assert_int_equal(mkdir("cli_mesh_dir", 0777), 0);
+    write_text("cli_mesh_dir/m.scene", "size 8 8\nmesh gone.obj\n");
+    assert_int_equal(run("render", no_mesh), 1);
+    assert_string_equal(err_text, "cli_mesh_dir/m.scene:2: mesh 'gone.obj' (at "
+                                  "'cli_mesh_dir/gone.obj'): cannot open the file: No such file "
+                                  "or directory\n");
+    assert_false(file_exists("cli_x.ppm"));
+    /* demo: a directory that cannot be made */
+    write_text("cli_not_a_dir", "a file\n");
+    assert_int_equal(run("demo", demo_args), 1);
+    assert_string_equal(err_text, "demo: cli_not_a_dir: Not a directory\n");
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help),
@@ -608,14 +1089,31 @@ int main(void) {
         cmocka_unit_test(test_render_usage_errors),
         cmocka_unit_test(test_render_png_equals_ppm),
         cmocka_unit_test(test_demo_labels),
-        cmocka_unit_test(test_error_image_scale),
+        cmocka_unit_test(test_readme_images_are_demos),
+        cmocka_unit_test(test_error_vs_time_quick),
         cmocka_unit_test(test_render_bands_stack),
         cmocka_unit_test(test_render_threads),
         cmocka_unit_test(test_render_band_errors),
         cmocka_unit_test(test_render_samples),
         cmocka_unit_test(test_render_srgb_and_alpha),
+        cmocka_unit_test(test_equals_form),
+        cmocka_unit_test(test_render_stdout),
+        cmocka_unit_test(test_render_summary),
+        cmocka_unit_test(test_file_errors),
     };
-    snprintf(out_path, sizeof out_path, "cli_test_%ld.out", (long)getpid());
-    snprintf(err_path, sizeof err_path, "cli_test_%ld.err", (long)getpid());
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    char dir[] = "cli_test_XXXXXX";
+    int failed;
+    /* Every file the tests write goes into a fresh directory, removed at the end. */
+    if (!mkdtemp(dir) || chdir(dir) != 0) {
+        perror("cli_test: a working directory");
+        return 1;
+    }
+    snprintf(out_path, sizeof out_path, "run.out");
+    snprintf(err_path, sizeof err_path, "run.err");
+    failed = cmocka_run_group_tests(tests, NULL, NULL);
+    if (chdir("..") != 0 || remove_tree(dir) != 0) {
+        perror("cli_test: removing its working directory");
+        return 1;
+    }
+    return failed;
 }

@@ -17,8 +17,10 @@ static phong_material mat_exact(void) {
                     0.5f);
 }
 
-/* The eye on +z, the surface z = 0 facing it at the origin: v = (0, 0, 1). */
-static phong_lighting env_exact(const phong_light *lights, int count) {
+/* The eye on +z, the surface z = 0 facing it at the origin: v = (0, 0, 1).
+ * lights is not const: the tests fill them after making the environment, and
+ * GCC warns about an array not yet written passed as a pointer to const. */
+static phong_lighting env_exact(phong_light *lights, int count) {
     phong_lighting env = phong_lighting_defaults();
     env.ambient = phong_v3(0.5f, 0.5f, 0.5f);
     env.lights = lights;
