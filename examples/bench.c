@@ -41,7 +41,7 @@
  * --threads T renders each frame as a staged draw (phong_job_*) on T threads
  * (the calling thread is one of them): the vertex stage and triangle setup
  * split into 4T parts, then N horizontal bands as the tiles (--tiles;
- * default: bands of about 512 KB of colour and depth, at least 4T); each
+ * default: bands of about 512 KB of colour and depth, at least 2T); each
  * thread takes the next part or band from a shared counter (so a slower core
  * takes less), and clears each band before rasterizing it. The job's memory
  * is allocated once, so frames allocate nothing. With one thread and one
@@ -185,20 +185,21 @@ static long count_cracks(const phong_target *t) {
 
 /* ---- tiled, threaded frames ------------------------------------------------------- */
 
-/* The barriers of a frame: threads spin a while (a frame's phases follow one
- * another within microseconds, and a futex wake-up costs a visible part of
- * a 0.3 ms frame on a virtual machine), then sleep on a condition variable,
+/* The barriers of a frame: threads spin up to 0.2 ms (a frame's phases follow
+ * one another within microseconds, and a futex wake-up costs a visible part
+ * of a 0.2 ms frame on a virtual machine), then sleep on a condition variable,
  * so idle workers between frames take no processor. */
 typedef struct barrier {
-    int n, count, phase, sleepers, spins;
+    int n, count, phase, sleepers;
+    double spin_ms; /* how long a waiter spins before it sleeps */
     pthread_mutex_t m;
     pthread_cond_t cv;
 } barrier;
 
-static int barrier_init(barrier *b, int n, int spins) {
+static int barrier_init(barrier *b, int n, double spin_ms) {
     memset(b, 0, sizeof *b);
     b->n = n;
-    b->spins = spins;
+    b->spin_ms = spin_ms;
     return pthread_mutex_init(&b->m, NULL) || pthread_cond_init(&b->cv, NULL);
 }
 
@@ -207,8 +208,11 @@ static void barrier_destroy(barrier *b) {
     pthread_cond_destroy(&b->cv);
 }
 
+static double now_ms(void);
+
 static void barrier_wait(barrier *b) {
     int phase = __atomic_load_n(&b->phase, __ATOMIC_ACQUIRE), k;
+    double until;
     if (__atomic_add_fetch(&b->count, 1, __ATOMIC_ACQ_REL) == b->n) {
         __atomic_store_n(&b->count, 0, __ATOMIC_RELAXED);
         pthread_mutex_lock(&b->m); /* a thread about to sleep sees the new phase */
@@ -218,9 +222,12 @@ static void barrier_wait(barrier *b) {
         pthread_mutex_unlock(&b->m);
         return;
     }
-    for (k = 0; k < b->spins; k++)
-        if (__atomic_load_n(&b->phase, __ATOMIC_ACQUIRE) != phase)
-            return;
+    until = now_ms() + b->spin_ms; /* a clock read every 256 polls */
+    do
+        for (k = 0; k < 256; k++)
+            if (__atomic_load_n(&b->phase, __ATOMIC_ACQUIRE) != phase)
+                return;
+    while (now_ms() < until);
     pthread_mutex_lock(&b->m);
     b->sleepers++;
     while (__atomic_load_n(&b->phase, __ATOMIC_ACQUIRE) == phase)
@@ -273,14 +280,16 @@ typedef struct worker_arg {
 } worker_arg;
 
 /* Default bands: about 512 KB of colour and depth each (a band is cleared
- * and then drawn while it is in the core's L2), at least four a thread so
- * that a core that got the heavier bands or was held up shares the rest. */
+ * and then drawn while it is in the core's L2), at least two a thread so
+ * that a core that got the heavier band or was held up shares the rest
+ * (more cost more: each band sets up again the triangles it shares with
+ * another, and finds its flat colours again). */
 static int default_tiles(int threads, int w, int h, int samples) {
     long bytes = 8L * samples + (samples > 1 ? 4 : 0); /* a pixel's samples, the resolved rgba8 */
     long rows = 524288L / (bytes * w), n;
     rows = rows < 8 ? 8 : rows;
     n = (h + rows - 1) / rows;
-    n = n < 4L * threads ? 4L * threads : n;
+    n = n < 2L * threads ? 2L * threads : n;
     return (int)(n < h ? n : h);
 }
 
@@ -366,9 +375,9 @@ static int pool_start(pool *p, int threads, int tiles, const phong_target *t, co
     pool_args = (worker_arg *)calloc((size_t)threads, sizeof *pool_args);
     if (!p->mem || !p->th || !p->err || !pool_args)
         return -1;
-    /* spin up to ~0.1 ms (go: the next frame; mid: the other threads' phase) */
-    if (barrier_init(&p->go, threads, 20000) || barrier_init(&p->mid, threads, 20000) ||
-        barrier_init(&p->done, threads, 20000))
+    /* spin up to 0.2 ms (go: the next frame; mid: the other threads' phase) */
+    if (barrier_init(&p->go, threads, 0.2) || barrier_init(&p->mid, threads, 0.2) ||
+        barrier_init(&p->done, threads, 0.2))
         return -1;
     for (i = 1; i < threads; i++) {
         pool_args[i].p = p;
@@ -535,7 +544,7 @@ static const cli bench_cli = {
     "  --point       add a point light with EQ 11 attenuation\n"
     "  --threads T   draw each frame in bands on T threads, 1 to 64 (default 1)\n"
     "  --tiles N     number of bands, 1 to 4096, at least T (default: bands of\n"
-    "                about 512 KB of colour and depth, at least 4 a thread)\n"
+    "                about 512 KB of colour and depth, at least 2 a thread)\n"
     "  --maxms T     stop timing after T ms in all (default: no limit)\n"
     "  --check       check that T threads give the pixels of one\n"
     "  --noextra     skip the GENERIC, SPLIT and FLOOR lines\n"
