@@ -3374,6 +3374,14 @@ PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t
     X(1, PHONG__F_ALL)
 #define PHONG__KERNEL_COUNT 2
 
+/* A vertex's outcode when its position, normal or colour is not finite. */
+#define PHONG__NONFINITE 0x80000000u
+
+/* Gouraud's lighting of n vertices, whose a[0..8] lie `stride` floats apart
+ * and outcodes `code_stride` unsigneds apart (phong__vx, phong__vscreen). */
+typedef void (*phong__vlight_fn)(const phong__shader *sh, float *a, size_t stride,
+                                 const unsigned *code, size_t code_stride, int n);
+
 /* The kernel passes' functions are templates of their kernels. */
 #define PHONG__VI         PHONG__TEMPLATE
 #define PHONG__CAT2(a, b) a##b
@@ -3416,13 +3424,13 @@ PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t
 typedef struct phong__kernels {
     phong__span_fn flat, gouraud, phong; /* phong: the depth test, fragments packed */
     phong__shade_fn shade[PHONG__KERNEL_COUNT];
+    phong__vlight_fn light_vertices;
 } phong__kernels;
 #define PHONG__SHADE_ENTRY(id, mask) PHONG__V(phong__shade_##id),
-#define PHONG__KERNELS_OF(sfx)                                                    \
-    {                                                                             \
-        phong__span_flat##sfx, phong__span_gouraud##sfx, phong__span_pack##sfx, { \
-            PHONG__KERNELS(PHONG__SHADE_ENTRY)                                    \
-        }                                                                         \
+#define PHONG__KERNELS_OF(sfx)                                                  \
+    {                                                                           \
+        phong__span_flat##sfx, phong__span_gouraud##sfx, phong__span_pack##sfx, \
+            {PHONG__KERNELS(PHONG__SHADE_ENTRY)}, phong__light_vertices##sfx    \
     }
 
 PHONG__FN const phong__kernels *phong__kernels_of(unsigned isa) {
@@ -4188,7 +4196,6 @@ typedef struct phong__vscreen {
     unsigned code; /* clip planes outside; PHONG__NONFINITE if not finite */
 } phong__vscreen;
 
-#define PHONG__NONFINITE 0x80000000u
 
 static inline int phong__mat_is_zero(const phong_mat4 *m) {
     int i;
@@ -4344,10 +4351,11 @@ typedef struct phong__prep {
     phong_vec3 cd;  /* the material's Cd */
     int mv_affine, mode, na;
     phong__shader sh;
-    phong__span_fn span;   /* the draw's span kernel */
-    phong__shade_fn shade; /* and for Phong shading its fragment kernel */
-    phong__vx *vx;         /* the vertex stage's output, one per vertex of mesh */
-    phong__vscreen *vs;    /* and its screen positions, apart (phong__vscreen) */
+    phong__span_fn span;             /* the draw's span kernel */
+    phong__shade_fn shade;           /* and for Phong shading its fragment kernel */
+    phong__vlight_fn light_vertices; /* Gouraud's lighting at the vertices */
+    phong__vx *vx;                   /* the vertex stage's output, one per vertex of mesh */
+    phong__vscreen *vs;              /* and its screen positions, apart (phong__vscreen) */
 } phong__prep;
 
 /* The normal matrix of a model-view: its inverse transpose where that exists
@@ -4461,17 +4469,19 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
                                                    : k->phong;
         p->shade =
             k->shade[phong__phong_kernel_id((p->rs.flags & PHONG_GENERIC) ? PHONG__F_ALL : need)];
+        p->light_vertices = k->light_vertices;
     }
 }
 
 /* ---- draw: vertex stage ----------------------------------------------------------
  * Per vertex: clip and eye position, the eye-space normal (phong__normal_matrix),
- * Gouraud lighting, the outcode and, inside the view volume, the snapped
+ * Gouraud lighting (phong__light_vertices, in the span kernels' instruction
+ * set), the outcode and, inside the view volume, the snapped
  * screen position. Vertices are independent, so any split into ranges gives
  * the same records. */
 
-/* The stage for one shading mode; called with a constant mode, so each copy
- * keeps only that mode's work (no normals for flat, no lighting but Gouraud's). */
+/* The stage for one shading mode, flat or Phong (Gouraud lights these records
+ * afterwards); called with a constant mode, so flat's copy makes no normals. */
 PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int last,
                                          const int mode) {
     const phong_mesh *me = pp->mesh;
@@ -4511,15 +4521,6 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
              (!me->colors || phong__coef3_ok(col));
         if (mode != PHONG__MODE_FLAT)
             n = phong_normalize(n);
-        if (ok && mode == PHONG__MODE_GOURAUD) {
-            phong_vec3 back = pp->sh.two_sided
-                                  ? phong__shade_eye(&pp->sh, pe, phong_scale(n, -1.0f), col)
-                                  : phong_v3(0.0f, 0.0f, 0.0f);
-            col = phong__shade_eye(&pp->sh, pe, n, col);
-            n = back; /* the colour of back-facing triangles, in the unused normal slots */
-        }
-        if (mode == PHONG__MODE_GOURAUD) /* the lit colours are all a Gouraud span needs */
-            pe = col;
         o->a[0] = pe.x;
         o->a[1] = pe.y;
         o->a[2] = pe.z;
@@ -4535,13 +4536,22 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
     }
 }
 
+/* Gouraud vertices are prepared as Phong's (eye position, unit normal, Cd),
+ * then lit by the span kernels' instruction set, a run at a time while the
+ * run is in the L1 cache. */
 PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
-    if (pp->mode == PHONG__MODE_FLAT)
+    int i, end;
+    if (pp->mode == PHONG__MODE_FLAT) {
         phong__vertex_range(pp, first, last, PHONG__MODE_FLAT);
-    else if (pp->mode == PHONG__MODE_GOURAUD)
-        phong__vertex_range(pp, first, last, PHONG__MODE_GOURAUD);
-    else
-        phong__vertex_range(pp, first, last, PHONG__MODE_PHONG);
+        return;
+    }
+    for (i = first; i < last; i = end) {
+        end = last - i > 256 ? i + 256 : last;
+        phong__vertex_range(pp, i, end, PHONG__MODE_PHONG);
+        if (pp->mode == PHONG__MODE_GOURAUD)
+            pp->light_vertices(&pp->sh, pp->vx[i].a, sizeof(phong__vx) / sizeof(float),
+                               &pp->vs[i].code, sizeof(phong__vscreen) / sizeof(unsigned), end - i);
+    }
 }
 
 /* ---- draw: triangle setup ---------------------------------------------------------
@@ -6927,54 +6937,56 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #endif
 
 /* The pass's names, each ending in its instruction set's suffix. */
-#define phong__vf           PHONG__V(phong__vf)
-#define phong__vi           PHONG__V(phong__vi)
-#define phong__v_set        PHONG__V(phong__v_set)
-#define phong__v_seti       PHONG__V(phong__v_seti)
-#define phong__v_lt         PHONG__V(phong__v_lt)
-#define phong__v_le         PHONG__V(phong__v_le)
-#define phong__v_gt         PHONG__V(phong__v_gt)
-#define phong__v_ge         PHONG__V(phong__v_ge)
-#define phong__v_ne         PHONG__V(phong__v_ne)
-#define phong__v_ramp       PHONG__V(phong__v_ramp)
-#define phong__v_rampi      PHONG__V(phong__v_rampi)
-#define phong__v_sel        PHONG__V(phong__v_sel)
-#define phong__v_and        PHONG__V(phong__v_and)
-#define phong__v_max        PHONG__V(phong__v_max)
-#define phong__v_min        PHONG__V(phong__v_min)
-#define phong__v_sqrt       PHONG__V(phong__v_sqrt)
-#define phong__v_bits       PHONG__V(phong__v_bits)
-#define phong__v_trunc      PHONG__V(phong__v_trunc)
-#define phong__v_lane       PHONG__V(phong__v_lane)
-#define phong__v_set_lane   PHONG__V(phong__v_set_lane)
-#define phong__v_loadn      PHONG__V(phong__v_loadn)
-#define phong__v_storem     PHONG__V(phong__v_storem)
-#define phong__v_as_f       PHONG__V(phong__v_as_f)
-#define phong__v_count      PHONG__V(phong__v_count)
-#define phong__v_hmin       PHONG__V(phong__v_hmin)
-#define phong__v3g          PHONG__V(phong__v3g)
-#define phong__lanes        PHONG__V(phong__lanes)
-#define phong__fgroup       PHONG__V(phong__fgroup)
-#define phong__normalize    PHONG__V(phong__normalize)
-#define phong__powi         PHONG__V(phong__powi)
-#define phong__pow_m        PHONG__V(phong__pow_m)
-#define phong__pow01_v      PHONG__V(phong__pow01_v)
-#define phong__beam         PHONG__V(phong__beam)
-#define phong__incident_pos PHONG__V(phong__incident_pos)
-#define phong__incident     PHONG__V(phong__incident)
-#define phong__specular     PHONG__V(phong__specular)
-#define phong__shade_group  PHONG__V(phong__shade_group)
-#define phong__rgba8_words  PHONG__V(phong__rgba8_words)
-#define phong__store_frags  PHONG__V(phong__store_frags)
-#define phong__fgspan       PHONG__V(phong__fgspan)
-#define phong__span_run     PHONG__V(phong__span_run)
-#define phong__span_vector  PHONG__V(phong__span_vector)
-#define phong__span_fg      PHONG__V(phong__span_fg)
-#define phong__span_flat    PHONG__V(phong__span_flat)
-#define phong__span_gouraud PHONG__V(phong__span_gouraud)
-#define phong__span_pack    PHONG__V(phong__span_pack)
-#define phong__vary         PHONG__V(phong__vary)
-#define phong__shade_frags  PHONG__V(phong__shade_frags)
+#define phong__vf             PHONG__V(phong__vf)
+#define phong__vi             PHONG__V(phong__vi)
+#define phong__v_set          PHONG__V(phong__v_set)
+#define phong__v_seti         PHONG__V(phong__v_seti)
+#define phong__v_lt           PHONG__V(phong__v_lt)
+#define phong__v_le           PHONG__V(phong__v_le)
+#define phong__v_gt           PHONG__V(phong__v_gt)
+#define phong__v_ge           PHONG__V(phong__v_ge)
+#define phong__v_ne           PHONG__V(phong__v_ne)
+#define phong__v_ramp         PHONG__V(phong__v_ramp)
+#define phong__v_rampi        PHONG__V(phong__v_rampi)
+#define phong__v_sel          PHONG__V(phong__v_sel)
+#define phong__v_and          PHONG__V(phong__v_and)
+#define phong__v_max          PHONG__V(phong__v_max)
+#define phong__v_min          PHONG__V(phong__v_min)
+#define phong__v_sqrt         PHONG__V(phong__v_sqrt)
+#define phong__v_bits         PHONG__V(phong__v_bits)
+#define phong__v_trunc        PHONG__V(phong__v_trunc)
+#define phong__v_lane         PHONG__V(phong__v_lane)
+#define phong__v_set_lane     PHONG__V(phong__v_set_lane)
+#define phong__v_loadn        PHONG__V(phong__v_loadn)
+#define phong__v_storem       PHONG__V(phong__v_storem)
+#define phong__v_as_f         PHONG__V(phong__v_as_f)
+#define phong__v_count        PHONG__V(phong__v_count)
+#define phong__v_hmin         PHONG__V(phong__v_hmin)
+#define phong__v3g            PHONG__V(phong__v3g)
+#define phong__lanes          PHONG__V(phong__lanes)
+#define phong__fgroup         PHONG__V(phong__fgroup)
+#define phong__normalize      PHONG__V(phong__normalize)
+#define phong__powi           PHONG__V(phong__powi)
+#define phong__pow_m          PHONG__V(phong__pow_m)
+#define phong__pow01_v        PHONG__V(phong__pow01_v)
+#define phong__beam           PHONG__V(phong__beam)
+#define phong__incident_pos   PHONG__V(phong__incident_pos)
+#define phong__incident       PHONG__V(phong__incident)
+#define phong__specular       PHONG__V(phong__specular)
+#define phong__shade_group    PHONG__V(phong__shade_group)
+#define phong__rgba8_words    PHONG__V(phong__rgba8_words)
+#define phong__store_frags    PHONG__V(phong__store_frags)
+#define phong__fgspan         PHONG__V(phong__fgspan)
+#define phong__span_run       PHONG__V(phong__span_run)
+#define phong__span_vector    PHONG__V(phong__span_vector)
+#define phong__span_fg        PHONG__V(phong__span_fg)
+#define phong__span_flat      PHONG__V(phong__span_flat)
+#define phong__span_gouraud   PHONG__V(phong__span_gouraud)
+#define phong__span_pack      PHONG__V(phong__span_pack)
+#define phong__vary           PHONG__V(phong__vary)
+#define phong__shade_frags    PHONG__V(phong__shade_frags)
+#define phong__light_eye      PHONG__V(phong__light_eye)
+#define phong__put_vertex_rgb PHONG__V(phong__put_vertex_rgb)
 
 /* ---- the vector layer --------------------------------------------------------
  * phong__vf holds PHONG__W floats, phong__vi PHONG__W int32 lanes (a mask:
@@ -7854,6 +7866,108 @@ PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, un
     memmove(F->at, F->at + n, sizeof(int32_t) * (size_t)F->n);
 }
 
+/* ---- Gouraud's vertex lighting ----------------------------------------------------- */
+
+/* The equation at W G vertices whose eye position, unit normal and Cd are in
+ * P: phong__shade_eye's operations in its order (the lights' terms summed
+ * from zero, then added to the ambient term), lane by lane, so the colours
+ * are its bits. */
+PHONG__VI void phong__light_eye(const phong__shader *sh, phong__fgroup *P) {
+    const unsigned feat = PHONG__F_ALL;
+    const int local = (sh->feat & PHONG__F_LOCAL) != 0, vcolor = (sh->feat & PHONG__F_VCOLOR) != 0;
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    phong__vf sr[PHONG__G], sg[PHONG__G], sb[PHONG__G];
+    phong__v3g v;
+    int li, g;
+    for (g = 0; g < PHONG__G; g++) {
+        v.x[g] = local ? -P->px[g] : zero;
+        v.y[g] = local ? -P->py[g] : zero;
+        v.z[g] = local ? -P->pz[g] : one;
+        sr[g] = sg[g] = sb[g] = zero;
+    }
+    if (local)
+        phong__normalize(v.x, v.y, v.z, P->live);
+    for (li = 0; li < sh->light_count; li++) {
+        const phong__plight *L = &sh->lights[li];
+        phong__v3g l;
+        phong__vf f[PHONG__G], nl[PHONG__G], sp[PHONG__G];
+        phong__incident(L, P, feat, &l, f);
+        for (g = 0; g < PHONG__G; g++)
+            nl[g] = P->nx[g] * l.x[g] + P->ny[g] * l.y[g] + P->nz[g] * l.z[g];
+        phong__specular(sh, P, feat, &l, &v, nl, sp);
+        for (g = 0; g < PHONG__G; g++) {
+            phong__vi lit = phong__v_gt(nl[g], zero) & phong__v_ne(f[g], zero);
+            phong__vf kr = (vcolor ? P->dr[g] * sh->kd : phong__v_set(sh->surf.kd_cd.x)) * nl[g];
+            phong__vf kg = (vcolor ? P->dg[g] * sh->kd : phong__v_set(sh->surf.kd_cd.y)) * nl[g];
+            phong__vf kb = (vcolor ? P->db[g] * sh->kd : phong__v_set(sh->surf.kd_cd.z)) * nl[g];
+            kr = kr + sh->surf.ks_cs.x * sp[g];
+            kg = kg + sh->surf.ks_cs.y * sp[g];
+            kb = kb + sh->surf.ks_cs.z * sp[g];
+            sr[g] += phong__v_and(lit, (L->ij.x * f[g]) * kr);
+            sg[g] += phong__v_and(lit, (L->ij.y * f[g]) * kg);
+            sb[g] += phong__v_and(lit, (L->ij.z * f[g]) * kb);
+        }
+    }
+    for (g = 0; g < PHONG__G; g++) {
+        P->r[g] = (vcolor ? P->dr[g] * sh->ka_ia.x : phong__v_set(sh->ambient.x)) + sr[g];
+        P->g[g] = (vcolor ? P->dg[g] * sh->ka_ia.y : phong__v_set(sh->ambient.y)) + sg[g];
+        P->b[g] = (vcolor ? P->db[g] * sh->ka_ia.z : phong__v_set(sh->ambient.z)) + sb[g];
+    }
+}
+
+/* Stores the colours of the live lanes of group g at a[o .. o + 2] of their
+ * vertices, k the group's first vertex. */
+PHONG__VI void phong__put_vertex_rgb(const phong__fgroup *P, int g, float *a, size_t stride, int k,
+                                     int o) {
+    phong__lanes r, gg, b;
+    int i;
+    r.v = P->r[g], gg.v = P->g[g], b.v = P->b[g];
+    for (i = 0; i < PHONG__W; i++)
+        if (P->live[g] >> i & 1u) {
+            float *d = a + (size_t)(k + g * PHONG__W + i) * stride + o;
+            d[0] = r.f[i], d[1] = gg.f[i], d[2] = b.f[i];
+        }
+}
+
+/* Each vertex's a[0..8] (eye position, unit normal, Cd) becomes its lit
+ * colour in a[0..2] and, two-sided, the colour of its back (lit with -n) in
+ * a[3..5], else zeros there; a vertex that is not finite takes its Cd, its
+ * normal left (as the vertex stage did before it lit by vectors). */
+PHONG__FN void PHONG__V(phong__light_vertices)(const phong__shader *sh, float *a, size_t stride,
+                                               const unsigned *code, size_t code_stride, int n) {
+    int k, g, i, j;
+    for (k = 0; k < n; k += PHONG__W * PHONG__G) {
+        phong__fgroup P;
+        phong__lanes in[9];
+        for (g = 0; g < PHONG__G; g++) {
+            P.live[g] = 0;
+            for (i = 0; i < PHONG__W; i++) {
+                const int at = k + g * PHONG__W + i;
+                for (j = 0; j < 9; j++)
+                    in[j].f[i] = at < n ? a[(size_t)at * stride + (size_t)j] : 0.0f;
+                if (at < n && code[(size_t)at * code_stride] != PHONG__NONFINITE)
+                    P.live[g] |= 1u << i;
+                else if (at < n)
+                    memcpy(a + (size_t)at * stride, a + (size_t)at * stride + 6, 3 * sizeof(float));
+            }
+            P.px[g] = in[0].v, P.py[g] = in[1].v, P.pz[g] = in[2].v;
+            P.nx[g] = in[3].v, P.ny[g] = in[4].v, P.nz[g] = in[5].v;
+            P.dr[g] = in[6].v, P.dg[g] = in[7].v, P.db[g] = in[8].v;
+        }
+        phong__light_eye(sh, &P);
+        for (g = 0; g < PHONG__G; g++) {
+            phong__put_vertex_rgb(&P, g, a, stride, k, 0);
+            P.nx[g] = -P.nx[g], P.ny[g] = -P.ny[g], P.nz[g] = -P.nz[g];
+            if (!sh->two_sided)
+                P.r[g] = P.g[g] = P.b[g] = phong__v_set(0.0f);
+        }
+        if (sh->two_sided)
+            phong__light_eye(sh, &P);
+        for (g = 0; g < PHONG__G; g++)
+            phong__put_vertex_rgb(&P, g, a, stride, k, 3);
+    }
+}
+
 /* One shading kernel per constant feature mask (Mesa's s_tritemp idea: one
  * template, instantiated with the features fixed; the last is general). */
 #define PHONG__SHADE_FN(id, mask)                                                             \
@@ -7911,6 +8025,8 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__span_pack
 #undef phong__vary
 #undef phong__shade_frags
+#undef phong__light_eye
+#undef phong__put_vertex_rgb
 #undef PHONG__MASK
 #undef PHONG__LANES
 #undef PHONG__ALL16
