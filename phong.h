@@ -328,8 +328,11 @@
  *   - Alpha is coverage: rgba8's alpha is 255 where a draw wrote a pixel
  *     (covered and passed the depth test), the clear's alpha elsewhere
  *     (phong_target_clear_rgba; phong_target_clear gives 255), and the
- *     covered fraction after a multisampled resolve. Cleared to transparent
- *     black, rgba8 is linear colour premultiplied by coverage, then encoded.
+ *     covered fraction after a multisampled resolve. rgba8's colour is
+ *     straight, not premultiplied (what PNG files and compositing take): a
+ *     resolved pixel whose samples' alphas differ has the mean of their
+ *     colours weighted by their alphas (over a transparent clear, the mean of
+ *     the drawn samples alone), while rgb keeps the plain mean of the samples.
  *
  * THE LIGHTING EQUATION (numbered as in the course)
  *   I = ka Cd Ia + sum_j [ kd Cd Ij max(0, n.l_j) + ks Cs Ij max(0, r_j.v)^m ]  (EQ 1-5)
@@ -2323,6 +2326,32 @@ static inline unsigned char phong__alpha_mean(const unsigned char *sa, size_t i,
     return (unsigned char)((sum + (unsigned)s / 2u) / (unsigned)s);
 }
 
+/* The colour rgba8 holds for pixel i when its s samples' alphas differ: the
+ * mean of the sample colours weighted by their alphas, so straight (not
+ * premultiplied) alpha, as PNG files and compositing take it: a transparent
+ * clear's colour does not bleed into the edge. Returns 0, out untouched,
+ * when every alpha is the same (rgba8 then takes the plain mean: the bits of
+ * an opaque target). */
+static inline int phong__straight_rgb(const float *srgb, const unsigned char *sa, size_t i,
+                                      size_t s, float out[3]) {
+    const unsigned char *a = sa ? sa + i * s : NULL;
+    double w = 0.0, c[3] = {0.0, 0.0, 0.0};
+    size_t k;
+    int j;
+    for (k = 1; a && k < s && a[k] == a[0]; k++)
+        ;
+    if (!a || k == s)
+        return 0;
+    for (k = 0; k < s; k++) {
+        w += a[k];
+        for (j = 0; j < 3; j++)
+            c[j] += a[k] * (double)srgb[3 * (i * s + k) + (size_t)j];
+    }
+    for (j = 0; j < 3; j++) /* w > 0: the alphas differ */
+        out[j] = (float)(c[j] / w);
+    return 1;
+}
+
 /* Pixel i's s samples (a power of two, a constant where inlined) into its
  * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
  * linear light, depth the nearest sample's. The sum is pairwise in sample
@@ -2346,9 +2375,11 @@ static inline void phong__resolve_pixel(const float *srgb, const float *sd, cons
     c[2] *= inv;
     memcpy(rgb + 3 * i, c, 3 * sizeof(float));
     if (rgba8) {
-        rgba8[4 * i] = phong__to8(c[0], enc);
-        rgba8[4 * i + 1] = phong__to8(c[1], enc);
-        rgba8[4 * i + 2] = phong__to8(c[2], enc);
+        float st[3];
+        const float *o = phong__straight_rgb(srgb, sa, i, s, st) ? st : c;
+        rgba8[4 * i] = phong__to8(o[0], enc);
+        rgba8[4 * i + 1] = phong__to8(o[1], enc);
+        rgba8[4 * i + 2] = phong__to8(o[2], enc);
         rgba8[4 * i + 3] = phong__alpha_mean(sa, i, s);
     }
     if (sd) {
@@ -5041,7 +5072,12 @@ static inline long phong__ms_finish(phong_target *t, size_t i, unsigned mk, int 
     rgb[2] = v[0][2];
     if (t->rgba8) {
         unsigned char *o = t->rgba8 + 4 * i;
-        if (!t->srgb) { /* phong__to8's clamp as max then min (NaN to 0), its rounding */
+        float st[3];
+        if (phong__straight_rgb(p, t->sample_alpha ? t->sample_alpha + i * ns : NULL, 0, ns, st)) {
+            o[0] = phong__to8(st[0], t->srgb);
+            o[1] = phong__to8(st[1], t->srgb);
+            o[2] = phong__to8(st[2], t->srgb);
+        } else if (!t->srgb) { /* phong__to8's clamp as max then min (NaN to 0), its rounding */
             const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
             const phong__ms_i4 q = phong__v_trunc_sse2(
                 phong__v_min_sse2(phong__v_max_sse2(v[0], zero), one) * 255.0f + 0.5f);

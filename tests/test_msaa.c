@@ -477,6 +477,54 @@ static void test_resolve_alpha_coverage(void **state) {
     assert_true(seen_mixed > 0);
 }
 
+/* rgba8's colour is straight alpha: over a transparent red clear, a partly covered pixel of a
+ * flat grey (0.5) triangle has the triangle's colour (the alpha-weighted mean of its samples:
+ * 255 k 0.5 / (255 k) = 0.5 exactly, 128 in 8 bits) and the coverage as alpha, while rgb keeps
+ * the plain mean, red included ((k 0.5 + (n - k) 1) / n in red). Over an opaque red clear the
+ * alphas are all 255 and rgba8 is the plain mean, red bleeding in as before. */
+static void test_resolve_straight_alpha(void **state) {
+    const double a[6] = {2.25, 3.0625, 29.5, 9.75, 11.0, 30.125};
+    int op, x, y, k, seen = 0;
+    (void)state;
+    for (op = 0; op < 2; op++) {
+        phong_target t;
+        int64_t XA[3], YA[3];
+        assert_int_equal(
+            phong_target_create_samples(
+                &t, 32, 32, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, 4),
+            PHONG_OK);
+        phong_target_clear_rgba(&t, phong_v3(1, 0, 0), op ? 1.0f : 0.0f, 1.0f);
+        draw_tri(&t, a, 0.0f, phong_v3(0.5f, 0.5f, 0.5f), NULL);
+        assert_int_equal(phong_target_resolve(&t), PHONG_OK);
+        ref_fixed(a, XA, YA);
+        for (y = 0; y < 32; y++)
+            for (x = 0; x < 32; x++) {
+                int cov = 0, i = y * 32 + x;
+                const unsigned char *px = t.rgba8 + 4 * i;
+                double red;
+                for (k = 0; k < 4; k++)
+                    cov += ref_in(XA, YA, sample_x(x, k, 4), sample_y(y, k, 4));
+                if (cov == 0 || cov == 4)
+                    continue;
+                seen++;
+                red = (cov * 0.5 + (4 - cov) * 1.0) / 4.0; /* the plain mean's red */
+                assert_true(fabs(t.rgb[3 * i] - red) < 1e-6);
+                assert_true(fabs(t.rgb[3 * i + 1] - cov * 0.5 / 4.0) < 1e-6);
+                if (op) { /* opaque: the plain mean */
+                    assert_int_equal(px[0], (int)floor(red * 255.0 + 0.5));
+                    assert_int_equal(px[3], 255);
+                } else { /* transparent: the triangle's colour, coverage as alpha */
+                    assert_int_equal(px[0], 128);
+                    assert_int_equal(px[1], 128);
+                    assert_int_equal(px[2], 128);
+                    assert_int_equal(px[3], (int)floor(cov * 255.0 / 4.0 + 0.5));
+                }
+            }
+        phong_target_destroy(&t);
+    }
+    assert_true(seen > 0);
+}
+
 /* Samples a caller wrote (state 1) resolve to the mean of their sample_alpha bytes, rounded half
  * up: 255, 0, 0, 0 -> 63.75 -> 64; 255, 255, 0, 1 -> 127.75 -> 128; without sample_alpha 255. */
 static void test_resolve_caller_alpha(void **state) {
@@ -884,6 +932,7 @@ int main(void) {
         cmocka_unit_test(test_shared_edge_once),
         cmocka_unit_test(test_resolve_fraction),
         cmocka_unit_test(test_resolve_alpha_coverage),
+        cmocka_unit_test(test_resolve_straight_alpha),
         cmocka_unit_test(test_resolve_caller_alpha),
         cmocka_unit_test(test_resolve_rect),
         cmocka_unit_test(test_one_sample_identical),
