@@ -330,6 +330,18 @@ if(PHONG_BUILD_TESTS)
     add_test(NAME test_runs_cleanup COMMAND ${CMAKE_COMMAND} -E rm -rf ${PHONG_RUNS})
     set_tests_properties(test_runs_setup PROPERTIES FIXTURES_SETUP phong_runs)
     set_tests_properties(test_runs_cleanup PROPERTIES FIXTURES_CLEANUP phong_runs)
+    # A locale whose decimal point is ',' for test_parsers (the parsers must
+    # read '.' whatever the locale), made where localedef can make one;
+    # the test is skipped where none exists.
+    find_program(PHONG_LOCALEDEF localedef)
+    if(PHONG_LOCALEDEF)
+        add_test(NAME locale_setup
+            COMMAND sh -c "mkdir -p '${PHONG_RUNS}/locales' && '${PHONG_LOCALEDEF}' -i de_DE -f UTF-8 '${PHONG_RUNS}/locales/de_DE.UTF-8' >/dev/null 2>&1 || true")
+        set_tests_properties(locale_setup PROPERTIES FIXTURES_SETUP phong_locale
+                             FIXTURES_REQUIRED phong_runs)
+        set_tests_properties(test_parsers PROPERTIES FIXTURES_REQUIRED phong_locale
+                             ENVIRONMENT "LOCPATH=${PHONG_RUNS}/locales")
+    endif()
     function(phong_run_in_own_dir name)
         set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${PHONG_RUNS}/${name}
                              FIXTURES_REQUIRED phong_runs)

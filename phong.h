@@ -1202,6 +1202,7 @@ PHONGDEF void phong_free(void *p);
 #include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>  /* vsnprintf: the OBJ parser's messages */
+#include <locale.h> /* localeconv: strtod reads the decimal point of the locale */
 #include <stdlib.h> /* strtod */
 #endif
 #ifndef PHONG_NO_STDIO
@@ -6528,6 +6529,24 @@ PHONG__FN int phong__obj_number_syntax(const char *s, const char *e) {
     return s == e;
 }
 
+/* strtod of the n bytes at buf, a number of the syntax above (the point '.'),
+ * whatever the program's locale: strtod takes the locale's decimal point,
+ * and a program that called setlocale (",", in much of Europe) would read
+ * 0.5 as 0. NaN when strtod stops short (a locale's point of several bytes). */
+static inline double phong__strtod_dot(char *buf, size_t n) {
+    const struct lconv *lc = localeconv();
+    char *end;
+    double d;
+    size_t k;
+    if (lc && lc->decimal_point && lc->decimal_point[0] && lc->decimal_point[0] != '.' &&
+        !lc->decimal_point[1])
+        for (k = 0; k < n; k++)
+            if (buf[k] == '.')
+                buf[k] = lc->decimal_point[0];
+    d = strtod(buf, &end);
+    return end == buf + n ? d : (double)NAN;
+}
+
 /* 1: *out is the number; 0: not a number; -1: a number but not a finite float
  * (or no memory for a copy of a long one). Any length is read exactly:
  * strtod takes every digit, so 100 digits of 0.111... or 000...01 are fine. */
@@ -6542,7 +6561,7 @@ PHONG__FN int phong__obj_float(const char *s, const char *e, float *out) {
         return -1;
     memcpy(buf, s, n);
     buf[n] = '\0';
-    d = strtod(buf, NULL);
+    d = phong__strtod_dot(buf, n);
     if (buf != small)
         PHONG_FREE(buf);
     if (!(d - d == 0.0) || d > 3.4028234663852886e38 || d < -3.4028234663852886e38)

@@ -258,6 +258,7 @@ PHONG_SCENEDEF void phong_scene_free(phong_scene *scene);
 
 #include <errno.h>
 #include <limits.h>
+#include <locale.h> /* localeconv: strtod reads the locale's decimal point */
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -392,6 +393,22 @@ PHONG_SCENE__FN int phong_scene__number_syntax(const char *s, const char *e) {
 
 /* 1: *out is the number; 0: not a number; -1: a number but not a finite
  * float (or no memory for a copy of a long one). strtod reads every digit. */
+/* strtod of a number written with '.', whatever the locale (as phong.h's OBJ
+ * reader: a program that called setlocale may use ","); NaN if it stops short. */
+static double phong_scene__strtod_dot(char *buf, size_t n) {
+    const struct lconv *lc = localeconv();
+    char *end;
+    double d;
+    size_t k;
+    if (lc && lc->decimal_point && lc->decimal_point[0] && lc->decimal_point[0] != '.' &&
+        !lc->decimal_point[1])
+        for (k = 0; k < n; k++)
+            if (buf[k] == '.')
+                buf[k] = lc->decimal_point[0];
+    d = strtod(buf, &end);
+    return end == buf + n ? d : (double)NAN;
+}
+
 PHONG_SCENE__FN int phong_scene__float(const char *s, const char *e, float *out) {
     char small[80], *buf = small;
     size_t n = (size_t)(e - s);
@@ -402,7 +419,7 @@ PHONG_SCENE__FN int phong_scene__float(const char *s, const char *e, float *out)
         return -1;
     memcpy(buf, s, n);
     buf[n] = '\0';
-    d = strtod(buf, NULL);
+    d = phong_scene__strtod_dot(buf, n);
     if (buf != small)
         free(buf);
     if (!(d >= -3.4028234663852886e38 && d <= 3.4028234663852886e38))

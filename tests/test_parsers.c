@@ -1,5 +1,6 @@
 /* test_parsers.c - the parsers: phong.h's Wavefront OBJ reader and text
  * file reader, and scene_file.h (the text scene format of the examples). */
+#include <locale.h>
 #include "test_util.h"
 #define PHONG_SCENE_IMPLEMENTATION
 #include "scene_file.h"
@@ -95,6 +96,39 @@ static void expect_scene_error(const char *text, int line, const char *msg) {
 #define QUAD_V "v 0 0 0\nv 1 0 0\nv 2 1 0\nv 3 1 0\n"
 
 /* ---- OBJ: face index forms ------------------------------------------------ */
+
+/* Numbers are read with '.' whatever the program's locale: under a locale whose decimal point is
+ * ',' (de_DE, made by the test setup with localedef where it can), 0.5 stays 0.5 in an OBJ file
+ * and in a scene file, and "0,5" is no number. Skipped where no such locale exists. */
+static void test_numbers_ignore_locale(void **state) {
+    static const char *const names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "de_DE"};
+    phong_mesh m;
+    phong_obj_error e;
+    phong_scene sc;
+    phong_scene_error se;
+    size_t k;
+    int found = 0;
+    (void)state;
+    for (k = 0; k < sizeof names / sizeof names[0] && !found; k++)
+        found = setlocale(LC_NUMERIC, names[k]) != NULL && localeconv()->decimal_point[0] == ',';
+    if (!found) {
+        setlocale(LC_NUMERIC, "C");
+        skip();
+    }
+    assert_true(strtod("0.5", NULL) == 0.0); /* what a plain strtod would read */
+    assert_int_equal(parse_obj("v 0.5 0.25 -1.5e-1\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", &m, &e),
+                     PHONG_OK);
+    assert_true(m.positions[0].x == 0.5f && m.positions[0].y == 0.25f);
+    assert_true(m.positions[0].z == -0.15f);
+    phong_mesh_free(&m);
+    assert_int_equal(parse_obj("v 0,5 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", &m, &e),
+                     PHONG_ERROR_FORMAT);
+    assert_int_equal(parse_scene("light directional dir 0 1 0 intensity 0.75\nsphere\n", &sc, &se),
+                     PHONG_OK);
+    assert_true(sc.lights[0].intensity == 0.75f);
+    phong_scene_free(&sc);
+    setlocale(LC_NUMERIC, "C");
+}
 
 static void test_obj_form_v(void **state) {
     phong_mesh m;
@@ -1153,6 +1187,7 @@ static void test_scene_mesh_loaded_once(void **state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_numbers_ignore_locale),
         cmocka_unit_test(test_obj_form_v),
         cmocka_unit_test(test_obj_form_v_vt),
         cmocka_unit_test(test_obj_form_v_vn),
