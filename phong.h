@@ -6852,8 +6852,10 @@ PHONG__FN phong_error phong__obj_build(phong__obj_parser *p, phong_mesh *mesh) {
     phong_vec3 *pos = NULL, *nor = NULL;
     unsigned *idx;
     phong_error e = PHONG_ERROR_OUT_OF_MEMORY;
-    if (ntri == 0)
+    if (ntri == 0) {
+        p->line = 0; /* the file's fault, not a line's */
         return phong__obj_fail(p, PHONG_ERROR_FORMAT, "no faces ('f' lines) in the file");
+    }
     idx = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
     if (idx && (!p->all_normals || p->nvn == 0)) {
         /* normals dropped: the v lines in order */
@@ -6901,7 +6903,7 @@ PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *m
         memset(mesh, 0, sizeof *mesh);
     if (!mesh || (!text && len))
         return phong__obj_fail(&p, PHONG_ERROR_INVALID_ARGUMENT, "invalid argument");
-    end = text + len;
+    end = text ? text + len : text; /* no arithmetic on a null pointer (len 0) */
     if (text)
         s += phong__obj_bom(text, len);
     while (s && s < end) {

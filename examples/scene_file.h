@@ -1323,7 +1323,7 @@ PHONG_SCENEDEF phong_error phong_scene_parse(const char *text, size_t len, const
         return r;
     }
 
-    end = text + len;
+    end = text ? text + len : text; /* no arithmetic on a null pointer (len 0) */
     if (text)
         s += len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0; /* a UTF-8 BOM */
     while (s && s < end) {

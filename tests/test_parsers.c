@@ -326,7 +326,7 @@ static void test_obj_errors(void **state) {
                      "expected a normal index");
     expect_obj_error(QUAD_V "f 1 2 99999999999999999999\n", PHONG_ERROR_BAD_INDEX, 5,
                      "out of range");
-    expect_obj_error("v 0 0 0\n", PHONG_ERROR_FORMAT, 1, "no faces");
+    expect_obj_error("v 0 0 0\n", PHONG_ERROR_FORMAT, 0, "no faces"); /* the file's fault: line 0 */
     expect_obj_error("", PHONG_ERROR_FORMAT, 0, "no faces");
 }
 
