@@ -1083,7 +1083,7 @@ PHONGDEF phong_job_desc phong_job_desc_defaults(void);
  * rgba8. A regular file (or a new one) is replaced atomically: the image
  * goes to a temporary "PATH.XXXXXXXX.part" (the name cut to fit 255 bytes),
  * created exclusively (it never is an existing file) in the directory of
- * the file it replaces, then
+ * the file it replaces, with that file's permissions (POSIX), then
  * renamed over it, so `path` holds the old file or the whole new image,
  * never a part, even with other writers at once. A symbolic link is
  * followed: its target is replaced and the link stays. A device or FIFO is
@@ -1217,14 +1217,17 @@ PHONGDEF void phong_free(void *p);
 #include <sys/stat.h>
 #include <unistd.h>
 #if defined(_POSIX_VERSION) && _POSIX_VERSION >= 200112L
-#define PHONG__HAVE_LSTAT 1
+#define PHONG__HAVE_LSTAT  1
+#define PHONG__HAVE_FCHMOD 1
 #elif defined(__GLIBC__) && defined(__LP64__) && !defined(__cplusplus)
 /* glibc declares these only from POSIX.1-2001 on (so not under -std=c99
  * without _POSIX_C_SOURCE), yet they are in libc; on LP64 struct stat has
  * one layout, so the plain declarations are exact. */
-#define PHONG__HAVE_LSTAT 1
+#define PHONG__HAVE_LSTAT  1
+#define PHONG__HAVE_FCHMOD 1
 extern int lstat(const char *, struct stat *);
 extern ssize_t readlink(const char *, char *, size_t);
+extern int fchmod(int, mode_t);
 #endif
 #endif
 #endif
@@ -5922,20 +5925,22 @@ PHONG__FN int phong__write_fd(int fd, const char *header, size_t hlen, const uns
 }
 
 /* A regular file (or none yet) is replaced atomically: a temporary created
- * exclusively next to it, then renamed over it. A device or FIFO cannot be
- * replaced, so it is written in place. Links are followed first. */
+ * exclusively next to it, with the old file's permissions, then renamed over
+ * it. A device or FIFO cannot be replaced, so it is written in place. Links
+ * are followed first. */
 PHONG__FN phong_error phong__write_file(const char *path, const char *header, size_t hlen,
                                         const unsigned char *data, size_t n) {
     char *target, *tmp = NULL;
     struct stat st;
-    int fd = -1, ok;
+    int fd = -1, ok, exists;
     unsigned attempt;
     phong_error e;
     if (!path || !*path)
         return PHONG_ERROR_INVALID_ARGUMENT;
     if ((e = phong__resolve_links(path, &target)) != PHONG_OK)
         return e;
-    if (stat(target, &st) == 0 && !S_ISREG(st.st_mode)) {
+    exists = stat(target, &st) == 0;
+    if (exists && !S_ISREG(st.st_mode)) {
         do
             fd = open(target, O_WRONLY | O_NOCTTY);
         while (fd < 0 && errno == EINTR);
@@ -5955,6 +5960,10 @@ PHONG__FN phong_error phong__write_file(const char *path, const char *header, si
             break; /* the directory is missing or not writable: no point retrying */
     }
     e = tmp ? PHONG_ERROR_IO : PHONG_ERROR_OUT_OF_MEMORY;
+#ifdef PHONG__HAVE_FCHMOD
+    if (fd >= 0 && exists) /* the replacement keeps the file's permissions (0600 stays 0600) */
+        (void)fchmod(fd, st.st_mode & 07777);
+#endif
     ok = fd >= 0 && phong__write_fd(fd, header, hlen, data, n);
     if (ok && rename(tmp, target) != 0)
         ok = 0;

@@ -3641,6 +3641,13 @@ static void test_png_writer_guarantees(void **state) {
     memset(name, 'p', 251);
     memcpy(name + 251, ".png", 5); /* 255 bytes */
     assert_int_equal(phong_write_png_pixels(wr_path(b, dir, name), wr_px, 2, 2, 3), PHONG_OK);
+    /* a replaced file keeps its permissions, whatever the umask: 0600 stays 0600 */
+    assert_int_equal(chmod(b, 0600), 0);
+    assert_int_equal(phong_write_png_pixels(b, wr_px, 2, 2, 3), PHONG_OK);
+    assert_true(stat(b, &st) == 0 && (st.st_mode & 07777) == 0600);
+    assert_int_equal(chmod(b, 0640), 0);
+    assert_int_equal(phong_write_ppm_rgb8(b, wr_px, 2, 2), PHONG_OK);
+    assert_true(stat(b, &st) == 0 && (st.st_mode & 07777) == 0640);
     assert_int_equal(wr_count(dir), 8); /* out.png(.tmp), victim, b.png(.tmp), link, real, name */
     assert_int_equal(mkfifo(wr_path(wr_fifo, dir, "f.png"), 0600), 0);
     fifo_read = png_fifo_reader;
