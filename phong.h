@@ -21,6 +21,16 @@
  *   nothing), phong_material_make and the presets, phong_v3 and the
  *   phong_mat4_* functions.
  *
+ *   FILES. Meshes from Wavefront OBJ: phong_obj_load(path, &mesh, &err) (or
+ *   phong_obj_parse of text in memory); on failure err.line and err.message
+ *   say where and why, and the mesh is zeroed; free a loaded mesh with
+ *   phong_mesh_free. A file without `vn` lines gets the course's mean
+ *   normals, which round off a cube's corners under Gouraud and Phong
+ *   shading: draw it flat, or make creased normals with phong_mesh_normals.
+ *   Images: phong_write_png (uncompressed, RGBA when some alpha is not 255),
+ *   phong_write_ppm, phong_write_pfm. Each function's full reference is the
+ *   comment at its declaration below.
+ *
  *   THE EYE. phong_draw takes the eye (the viewer of EQ 1-6) from the camera,
  *   r.view: it ignores env.eye and env.view_direction. Those two fields are
  *   read only by phong_shade, which has no camera. Lights are given in world
