@@ -1006,7 +1006,8 @@ PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count
 
 /* Draws mesh into t. Lighting happens in eye space: lights are transformed
  * by r->view, the eye is the camera (env->eye and env->view_direction are
- * not used; an infinite viewer looks along -Z, so v = +Z in eye space).
+ * not used, nor checked; an infinite viewer looks along -Z, so v = +Z in eye
+ * space).
  * A draw allocates its working memory unless r->scratch provides it, and,
  * when Gouraud or Phong shading needs vertex normals the mesh lacks, a
  * temporary copy of the mesh with mean-rule normals (phong_mesh_normals).
@@ -2220,11 +2221,13 @@ PHONGDEF phong_error phong_target_create_samples(phong_target *t, int width, int
     e = phong_target_create(t, width, height, samples > 1 ? buffers | PHONG_BUFFER_RGB : buffers);
     if (e != PHONG_OK || samples <= 1)
         return e;
-    n = (size_t)width * (size_t)height * (size_t)samples; /* <= 2^32 */
-    if (n > (size_t)-1 / (3 * sizeof(float))) {
+    /* up to 2^32 samples: counted in 64 bits, so a 32-bit size_t cannot wrap */
+    if ((uint64_t)width * (uint64_t)height * (uint64_t)samples >
+        (uint64_t)((size_t)-1 / (3 * sizeof(float)))) {
         phong_target_destroy(t);
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
+    n = (size_t)width * (size_t)height * (size_t)samples;
     t->samples = samples;
     t->sample_rgb = (float *)PHONG_MALLOC(n * 3 * sizeof(float));
     t->sample_state = (unsigned char *)PHONG_MALLOC(n / (size_t)samples);
@@ -4357,7 +4360,11 @@ PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *m
         (unsigned)rs->cull > (unsigned)PHONG_CULL_FRONT ||
         (rs->flags & ~(PHONG_AFFINE | PHONG_NO_DEPTH_TEST | PHONG_NO_DEPTH_WRITE | PHONG_GENERIC)))
         return PHONG_ERROR_INVALID_ARGUMENT;
-    e = phong_lighting_validate(env, mat);
+    {
+        phong_lighting seen = *env; /* the draw reads neither eye nor view_direction */
+        seen.eye = seen.view_direction = phong_v3(0.0f, 0.0f, 0.0f);
+        e = phong_lighting_validate(&seen, mat);
+    }
     if (e != PHONG_OK)
         return e;
     if (!phong__mat_finite(&rs->model) || !phong__mat_finite(&rs->view) ||

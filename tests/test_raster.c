@@ -1297,6 +1297,31 @@ static void test_bad_index_anywhere(void **state) {
     phong_target_destroy(&t);
 }
 
+/* phong_draw takes the eye from the camera: a NaN env.eye or view_direction, which it does not
+ * read, is no error, and the pixels are those of any other value. */
+static void test_draw_ignores_env_eye(void **state) {
+    phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
+    unsigned idx[3] = {0, 1, 2};
+    phong_mesh m = mesh_of(pos, 3, idx, 1);
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r = render_flat();
+    phong_target t;
+    float rgb[8 * 8 * 3];
+    (void)state;
+    target_make(&t, 8, 8);
+    phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
+    memcpy(rgb, t.rgb, sizeof rgb);
+    env.eye = phong_v3(NAN, 0.0f, 0.0f);
+    env.view_direction = phong_v3(0.0f, INFINITY, 0.0f);
+    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_NON_FINITE);
+    phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
+    assert_memory_equal(rgb, t.rgb, sizeof rgb);
+    phong_target_destroy(&t);
+}
+
 static void test_bad_size(void **state) {
     phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
     unsigned idx[3] = {0, 1, 2};
@@ -1514,6 +1539,7 @@ int main(void) {
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_bad_index),
         cmocka_unit_test(test_bad_index_anywhere),
+        cmocka_unit_test(test_draw_ignores_env_eye),
         cmocka_unit_test(test_bad_size),
         cmocka_unit_test(test_non_finite_vertex),
         cmocka_unit_test(test_alpha_coverage),
