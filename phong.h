@@ -2343,6 +2343,22 @@ static inline unsigned char phong__alpha_mean(const unsigned char *sa, size_t i,
     return (unsigned char)((sum + (unsigned)s / 2u) / (unsigned)s);
 }
 
+/* The alpha-weighted mean of pixel i's s sample colours (phong__straight_rgb),
+ * out of line: it runs only at the edges of a draw over a transparent clear. */
+PHONG__FN void phong__straight_mean(const float *srgb, const unsigned char *a, size_t i, size_t s,
+                                    float out[3]) {
+    double w = 0.0, c[3] = {0.0, 0.0, 0.0};
+    size_t k;
+    int j;
+    for (k = 0; k < s; k++) {
+        w += a[k];
+        for (j = 0; j < 3; j++)
+            c[j] += a[k] * (double)srgb[3 * (i * s + k) + (size_t)j];
+    }
+    for (j = 0; j < 3; j++) /* w > 0: the alphas differ */
+        out[j] = (float)(c[j] / w);
+}
+
 /* The colour rgba8 holds for pixel i when its s samples' alphas differ: the
  * mean of the sample colours weighted by their alphas, so straight (not
  * premultiplied) alpha, as PNG files and compositing take it: a transparent
@@ -2352,20 +2368,19 @@ static inline unsigned char phong__alpha_mean(const unsigned char *sa, size_t i,
 static inline int phong__straight_rgb(const float *srgb, const unsigned char *sa, size_t i,
                                       size_t s, float out[3]) {
     const unsigned char *a = sa ? sa + i * s : NULL;
-    double w = 0.0, c[3] = {0.0, 0.0, 0.0};
+    const uint32_t all = a ? a[0] * 0x01010101u : 0u;
+    uint32_t w;
     size_t k;
-    int j;
-    for (k = 1; a && k < s && a[k] == a[0]; k++)
-        ;
-    if (!a || k == s)
+    if (!a)
         return 0;
-    for (k = 0; k < s; k++) {
-        w += a[k];
-        for (j = 0; j < 3; j++)
-            c[j] += a[k] * (double)srgb[3 * (i * s + k) + (size_t)j];
+    for (k = 0; k < s; k += 4) { /* s is 4, 8 or 16: words of four alphas */
+        memcpy(&w, a + k, 4);
+        if (w != all)
+            break;
     }
-    for (j = 0; j < 3; j++) /* w > 0: the alphas differ */
-        out[j] = (float)(c[j] / w);
+    if (k == s)
+        return 0;
+    phong__straight_mean(srgb, a, i, s, out);
     return 1;
 }
 
