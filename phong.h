@@ -7969,8 +7969,8 @@ PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, un
 /* The equation at W G vertices whose eye position, unit normal and Cd are in
  * P: phong__shade_eye's operations in its order (the lights' terms summed
  * from zero, then added to the ambient term), lane by lane, so the colours
- * are its bits. */
-PHONG__VI void phong__light_eye(const phong__shader *sh, phong__fgroup *P) {
+ * are its bits. Out of line: the front and the back call one copy. */
+PHONG__FN void phong__light_eye(const phong__shader *sh, phong__fgroup *P) {
     const unsigned feat = PHONG__F_ALL;
     const int local = (sh->feat & PHONG__F_LOCAL) != 0, vcolor = (sh->feat & PHONG__F_VCOLOR) != 0;
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
