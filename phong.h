@@ -1180,6 +1180,12 @@ typedef struct phong_obj_error {
 /* Parses OBJ text of len bytes (no NUL terminator needed) into *mesh. */
 PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *mesh,
                                      phong_obj_error *err);
+/* The OBJ reader's numbers, for parsers of your own: the bytes [s, e) as a
+ * decimal number, [+-] (digits [. digits] | . digits) [e [+-] digits], with
+ * '.' as the point whatever the locale. 1: *out is it (rounded to float);
+ * 0: not such a number (*out untouched); -1: such a number, but beyond a
+ * float's range (or no memory for a copy of a very long one). */
+PHONGDEF int phong_parse_float(const char *s, const char *e, float *out);
 #ifndef PHONG_NO_STDIO
 /* Reads the file at path (phong_read_text, at most PHONG_OBJ_MAX_FILE
  * bytes) and parses it. */
@@ -6588,10 +6594,9 @@ static inline double phong__strtod_dot(char *buf, size_t n) {
     return end == buf + n ? d : (double)NAN;
 }
 
-/* 1: *out is the number; 0: not a number; -1: a number but not a finite float
- * (or no memory for a copy of a long one). Any length is read exactly:
- * strtod takes every digit, so 100 digits of 0.111... or 000...01 are fine. */
-PHONG__FN int phong__obj_float(const char *s, const char *e, float *out) {
+/* Any length is read exactly: strtod takes every digit, so 100 digits of
+ * 0.111... or 000...01 are fine. */
+PHONGDEF int phong_parse_float(const char *s, const char *e, float *out) {
     char small[80], *buf = small;
     size_t n = (size_t)(e - s);
     double d;
@@ -6656,7 +6661,7 @@ PHONG__FN phong_error phong__obj_numbers(phong__obj_parser *p, const char *s, co
             return phong__obj_fail(p, PHONG_ERROR_FORMAT,
                                    "expected %d or %d numbers after '%s', got more", min, max, kw);
         }
-        r = phong__obj_float(ts, te, &out[n]);
+        r = phong_parse_float(ts, te, &out[n]);
         if (r == 0)
             return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
                                    kw, phong__obj_show(ts, te, show, sizeof show));

@@ -258,7 +258,6 @@ PHONG_SCENEDEF void phong_scene_free(phong_scene *scene);
 
 #include <errno.h>
 #include <limits.h>
-#include <locale.h> /* localeconv: strtod reads the locale's decimal point */
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -367,67 +366,6 @@ PHONG_SCENE__FN int phong_scene__is(const char *s, const char *e, const char *wo
     return (size_t)(e - s) == n && memcmp(s, word, n) == 0;
 }
 
-/* Decimal number syntax, as phong.h's OBJ parser reads numbers:
- * [+-] (digits [. digits*] | . digits) [e [+-] digits]. */
-PHONG_SCENE__FN int phong_scene__number_syntax(const char *s, const char *e) {
-    int digits = 0, edigits = 0;
-    if (s < e && (*s == '+' || *s == '-'))
-        s++;
-    for (; s < e && *s >= '0' && *s <= '9'; s++)
-        digits++;
-    if (s < e && *s == '.')
-        for (s++; s < e && *s >= '0' && *s <= '9'; s++)
-            digits++;
-    if (!digits)
-        return 0;
-    if (s < e && (*s == 'e' || *s == 'E')) {
-        if (++s < e && (*s == '+' || *s == '-'))
-            s++;
-        for (; s < e && *s >= '0' && *s <= '9'; s++)
-            edigits++;
-        if (!edigits)
-            return 0;
-    }
-    return s == e;
-}
-
-/* 1: *out is the number; 0: not a number; -1: a number but not a finite
- * float (or no memory for a copy of a long one). strtod reads every digit. */
-/* strtod of a number written with '.', whatever the locale (as phong.h's OBJ
- * reader: a program that called setlocale may use ","); NaN if it stops short. */
-static double phong_scene__strtod_dot(char *buf, size_t n) {
-    const struct lconv *lc = localeconv();
-    char *end;
-    double d;
-    size_t k;
-    if (lc && lc->decimal_point && lc->decimal_point[0] && lc->decimal_point[0] != '.' &&
-        !lc->decimal_point[1])
-        for (k = 0; k < n; k++)
-            if (buf[k] == '.')
-                buf[k] = lc->decimal_point[0];
-    d = strtod(buf, &end);
-    return end == buf + n ? d : (double)NAN;
-}
-
-PHONG_SCENE__FN int phong_scene__float(const char *s, const char *e, float *out) {
-    char small[80], *buf = small;
-    size_t n = (size_t)(e - s);
-    double d;
-    if (!phong_scene__number_syntax(s, e))
-        return 0;
-    if (n >= sizeof small && !(buf = (char *)malloc(n + 1)))
-        return -1;
-    memcpy(buf, s, n);
-    buf[n] = '\0';
-    d = phong_scene__strtod_dot(buf, n);
-    if (buf != small)
-        free(buf);
-    if (!(d >= -3.4028234663852886e38 && d <= 3.4028234663852886e38))
-        return -1;
-    *out = (float)d;
-    return 1;
-}
-
 /* Reads one number after option/keyword `after`. */
 PHONG_SCENE__FN phong_error phong_scene__number(phong_scene__parser *p, const char *after,
                                                 float *out) {
@@ -439,7 +377,7 @@ PHONG_SCENE__FN phong_error phong_scene__number(phong_scene__parser *p, const ch
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s'", after);
     p->num_s = ts;
     p->num_e = te;
-    r = phong_scene__float(ts, te, &f);
+    r = phong_parse_float(ts, te, &f);
     if (r == 0)
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
                                  after, phong_scene__show(ts, te, show, sizeof show));
@@ -499,12 +437,18 @@ PHONG_SCENE__FN phong_error phong_scene__color(phong_scene__parser *p, const cha
     return r;
 }
 
+/* Whether the token [s, e) is a number (of a float's range or not). */
+PHONG_SCENE__FN int phong_scene__is_number(const char *s, const char *e) {
+    float f;
+    return phong_parse_float(s, e, &f) != 0;
+}
+
 /* background R G B [A]: the alpha when a number follows, in [0, 1]. */
 PHONG_SCENE__FN phong_error phong_scene__background(phong_scene__parser *p, phong_scene *sc) {
     const char *ts, *te, *save;
     phong_error r = phong_scene__color(p, "background", &sc->background);
     save = p->s;
-    if (r != PHONG_OK || !phong_scene__token(p, &ts, &te) || !phong_scene__number_syntax(ts, te)) {
+    if (r != PHONG_OK || !phong_scene__token(p, &ts, &te) || !phong_scene__is_number(ts, te)) {
         p->s = save;
         return r;
     }
@@ -999,7 +943,7 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
             scale.y = scale.z = scale.x;
             save = p->s;
             if (r == PHONG_OK && phong_scene__token(p, &ts, &te) &&
-                phong_scene__number_syntax(ts, te)) {
+                phong_scene__is_number(ts, te)) {
                 p->s = save;
                 r = phong_scene__number(p, "scale", &scale.y);
                 if (r == PHONG_OK)
