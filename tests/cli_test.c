@@ -102,20 +102,7 @@ static int file_exists(const char *path) {
 
 /* The whole file at path, malloc'd, its size in *n; fails the test when unreadable. */
 static unsigned char *read_all(const char *path, size_t *n) {
-    FILE *f = fopen(path, "rb");
-    unsigned char *buf;
-    long size;
-    assert_non_null(f);
-    assert_int_equal(fseek(f, 0, SEEK_END), 0);
-    size = ftell(f);
-    assert_true(size > 0);
-    rewind(f);
-    buf = (unsigned char *)malloc((size_t)size);
-    assert_non_null(buf);
-    assert_int_equal(fread(buf, 1, (size_t)size, f), (size_t)size);
-    fclose(f);
-    *n = (size_t)size;
-    return buf;
+    return png_check_file(path, n); /* png_check.h's reader serves any file */
 }
 
 /* ---- --help, unknown options, bad values --------------------------------------- */
