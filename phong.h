@@ -6781,6 +6781,24 @@ PHONG__FN phong_error phong__obj_face(phong__obj_parser *p, const char *s, const
     return PHONG_OK;
 }
 
+/* A `v` (3 numbers, or 4 with w, checked and dropped) or `vn` (3) line's
+ * vector, appended to *arr (count *n, capacity *cap). */
+PHONG__FN phong_error phong__obj_vector(phong__obj_parser *p, const char *s, const char *e,
+                                        const char *what, int most, phong_vec3 **arr, size_t *n,
+                                        size_t *cap, const char *plural) {
+    float xyzw[4];
+    phong_error r = phong__obj_numbers(p, s, e, what, 3, most, xyzw);
+    if (r != PHONG_OK)
+        return r;
+    if (*n >= (size_t)PHONG_OBJ_MAX_VERTICES)
+        return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld %s",
+                               (long)PHONG_OBJ_MAX_VERTICES, plural);
+    if (!phong__obj_grow((void **)arr, cap, *n + 1, sizeof(phong_vec3)))
+        return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+    (*arr)[(*n)++] = phong_v3(xyzw[0], xyzw[1], xyzw[2]);
+    return PHONG_OK;
+}
+
 PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const char *e) {
     const char *ks, *ke;
     const char *hash = (const char *)memchr(s, '#', (size_t)(e - s));
@@ -6788,29 +6806,11 @@ PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const
         e = hash;
     if (!phong__obj_token(&s, e, &ks, &ke))
         return PHONG_OK; /* blank or comment */
-    if (phong__obj_is(ks, ke, "v")) {
-        float xyzw[4];
-        phong_error r = phong__obj_numbers(p, s, e, "v", 3, 4, xyzw);
-        if (r != PHONG_OK)
-            return r;
-        if (p->nv >= (size_t)PHONG_OBJ_MAX_VERTICES)
-            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld vertices",
-                                   (long)PHONG_OBJ_MAX_VERTICES);
-        if (!phong__obj_grow((void **)&p->v, &p->cap_v, p->nv + 1, sizeof(phong_vec3)))
-            return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
-        p->v[p->nv++] = phong_v3(xyzw[0], xyzw[1], xyzw[2]);
-    } else if (phong__obj_is(ks, ke, "vn")) {
-        float xyz[3];
-        phong_error r = phong__obj_numbers(p, s, e, "vn", 3, 3, xyz);
-        if (r != PHONG_OK)
-            return r;
-        if (p->nvn >= (size_t)PHONG_OBJ_MAX_VERTICES)
-            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld normals",
-                                   (long)PHONG_OBJ_MAX_VERTICES);
-        if (!phong__obj_grow((void **)&p->vn, &p->cap_vn, p->nvn + 1, sizeof(phong_vec3)))
-            return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
-        p->vn[p->nvn++] = phong_v3(xyz[0], xyz[1], xyz[2]);
-    } else if (phong__obj_is(ks, ke, "vt")) {
+    if (phong__obj_is(ks, ke, "v"))
+        return phong__obj_vector(p, s, e, "v", 4, &p->v, &p->nv, &p->cap_v, "vertices");
+    if (phong__obj_is(ks, ke, "vn"))
+        return phong__obj_vector(p, s, e, "vn", 3, &p->vn, &p->nvn, &p->cap_vn, "normals");
+    if (phong__obj_is(ks, ke, "vt")) {
         if (p->nvt >= (size_t)PHONG_OBJ_MAX_VERTICES)
             return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld texture coordinates",
                                    (long)PHONG_OBJ_MAX_VERTICES);
