@@ -700,6 +700,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     ev = phong_lighting_validate(&c.env, &c.mat);
     if (ev == PHONG_OK)
         check_shade(&c);
+    { /* a draw reads neither env.eye nor env.view_direction, and checks neither */
+        phong_lighting seen = c.env;
+        seen.eye = seen.view_direction = phong_v3(0.0f, 0.0f, 0.0f);
+        ev = phong_lighting_validate(&seen, &c.mat);
+    }
 
     target_alloc(&c.t, c.bufs, (unsigned)size);
     target_copy(&before, &c.t);
