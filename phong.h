@@ -122,7 +122,8 @@
  *   PHONG_NO_STDIO        no file I/O: no PPM/PFM/PNG writing or reading,
  *                         no phong_read_text or phong_obj_load
  *                         (phong_obj_parse stays, unless PHONG_NO_OBJ).
- *   PHONG_NO_OBJ          no OBJ mesh loading (phong_obj_parse, _load).
+ *   PHONG_NO_OBJ          no OBJ mesh loading (phong_obj_parse, _load,
+ *                         phong_parse_float).
  *   PHONG_NO_PNG          no PNG writing (phong_write_png, _pixels).
  *   PHONG_NO_SPOT, PHONG_NO_CONE, PHONG_NO_ATTENUATION
  *                         drop that light feature: the field stays in
