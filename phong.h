@@ -3289,8 +3289,11 @@ typedef struct phong__frags {
 } phong__frags;
 
 typedef struct phong__ctx phong__ctx;
-/* A span [xa, xb) of row y; shading the first n buffered fragments (Phong). */
-typedef void (*phong__span_fn)(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb);
+/* The spans of rows y .. y + n - 1: row y + i covers [x[2 i], x[2 i + 1]),
+ * empty when x[2 i] >= x[2 i + 1] (a triangle's rows at once, so the kernel
+ * reads the triangle once for them all); shading the first n buffered
+ * fragments (Phong). */
+typedef void (*phong__span_fn)(phong__ctx *c, const phong__tri *tr, int y, int n, const int *x);
 typedef void (*phong__shade_fn)(phong__ctx *c, const phong__tri *tr, int n);
 
 struct phong__ctx {
@@ -3890,9 +3893,7 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
                 phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
             ready = 1;
         }
-        for (; i < n; i++)
-            if (x[2 * i] < x[2 * i + 1])
-                span(c, &tr, y + i, x[2 * i], x[2 * i + 1]);
+        span(c, &tr, y + i, n - i, x + 2 * i);
     }
     if (ready)
         phong__flush(c, &tr);
@@ -5222,12 +5223,16 @@ static inline void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__t
         int x1 = x;
         while (x1 < p1 && mask[x1 - p0])
             x1++;
-        if (x1 > x)
-            span(vc, tr, y, x, x1);
+        if (x1 > x) {
+            const int run[2] = {x, x1};
+            span(vc, tr, y, 1, run);
+        }
         x = x1 + 1;
     }
-    if (nzero == 0) /* the common case: one run */
-        span(vc, tr, y, p0, p1);
+    if (nzero == 0) { /* the common case: one run */
+        const int run[2] = {p0, p1};
+        span(vc, tr, y, 1, run);
+    }
     written = (long)nfull * n;
     for (x = lo; x < hi; x++) { /* where some, not all, passed: once shaded */
         const unsigned mk = mask[x - p0];
@@ -7087,6 +7092,7 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__span_flat      PHONG__V(phong__span_flat)
 #define phong__span_gouraud   PHONG__V(phong__span_gouraud)
 #define phong__span_pack      PHONG__V(phong__span_pack)
+#define phong__pack_row       PHONG__V(phong__pack_row)
 #define phong__vary           PHONG__V(phong__vary)
 #define phong__shade_frags    PHONG__V(phong__shade_frags)
 #define phong__light_eye      PHONG__V(phong__light_eye)
@@ -7806,15 +7812,13 @@ PHONG__VI long phong__span_run(const phong__fgspan *s, size_t row, int xa, int x
     return written;
 }
 
-/* A flat or Gouraud span [xa, xb) of row y, the common target on a path of its own. */
-PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb,
+/* The flat or Gouraud spans of rows y .. y + n - 1 (phong__span_fn), the
+ * common target on a path of its own; the triangle's constants read once. */
+PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int n, const int *x,
                               int mode) {
     phong_target *t = c->t;
-    const size_t row = (size_t)(y - c->row0) * (size_t)t->width;
-    const float fy = (float)(y - tr->iy);
-    const phong__vf fx = (float)(xa - tr->ix) + phong__v_ramp(); /* whole numbers: exact steps */
     phong__fgspan s;
-    int k;
+    int i, k, common;
     s.t = t;
     s.depth = t->depth;
     s.rgb = t->rgb;
@@ -7824,28 +7828,38 @@ PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int xa
     s.srgb = t->srgb;
     memcpy(&s.flat8, tr->flat8, 4);
     s.flat = &tr->flat.x;
-    s.zr = tr->z0 + tr->dzdy * fy;
     s.dzdx = tr->dzdx;
-    s.wr = tr->w0 + tr->dwdy * fy;
     s.dwdx = tr->dwdx;
     s.wlo = tr->wmin;
     s.whi = tr->wmax;
-    for (k = 0; k < 3; k++) {
-        s.ar[k] = tr->a0[k] + tr->dady[k] * fy;
+    for (k = 0; k < 3; k++)
         s.dadx[k] = tr->dadx[k];
+    common = s.test && s.write && s.rgba8 && !s.rgb && !s.srgb;
+    for (i = 0; i < n; i++) {
+        const int xa = x[2 * i], xb = x[2 * i + 1], yi = y + i;
+        const size_t row = (size_t)(yi - c->row0) * (size_t)t->width;
+        const float fy = (float)(yi - tr->iy);
+        const phong__vf fx = (float)(xa - tr->ix) + phong__v_ramp(); /* whole numbers: exact */
+        if (xa >= xb)
+            continue;
+        s.zr = tr->z0 + tr->dzdy * fy;
+        s.wr = tr->w0 + tr->dwdy * fy;
+        for (k = 0; k < 3; k++)
+            s.ar[k] = tr->a0[k] + tr->dady[k] * fy;
+        phong__prefetch_row(t, row + (size_t)t->width, yi - c->row0 + 1, xa, xb);
+        if (common)
+            c->pixels += phong__span_run(&s, row, xa, xb, fx, mode, 1);
+        else
+            c->pixels += phong__span_run(&s, row, xa, xb, fx, mode, 0);
     }
-    phong__prefetch_row(t, row + (size_t)t->width, y - c->row0 + 1, xa, xb);
-    if (s.test && s.write && s.rgba8 && !s.rgb && !s.srgb)
-        c->pixels += phong__span_run(&s, row, xa, xb, fx, mode, 1);
-    else
-        c->pixels += phong__span_run(&s, row, xa, xb, fx, mode, 0);
 }
 
-PHONG__FN void phong__span_flat(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
-    phong__span_fg(c, tr, y, xa, xb, PHONG__MODE_FLAT);
+PHONG__FN void phong__span_flat(phong__ctx *c, const phong__tri *tr, int y, int n, const int *x) {
+    phong__span_fg(c, tr, y, n, x, PHONG__MODE_FLAT);
 }
-PHONG__FN void phong__span_gouraud(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
-    phong__span_fg(c, tr, y, xa, xb, PHONG__MODE_GOURAUD);
+PHONG__FN void phong__span_gouraud(phong__ctx *c, const phong__tri *tr, int y, int n,
+                                   const int *x) {
+    phong__span_fg(c, tr, y, n, x, PHONG__MODE_GOURAUD);
 }
 
 /* ---- Phong: packed fragments ------------------------------------------------------
@@ -7857,7 +7871,7 @@ PHONG__FN void phong__span_gouraud(phong__ctx *c, const phong__tri *tr, int y, i
  * short spans no longer leave lanes empty. */
 
 /* The depth test of span [xa, xb) of row y; the passing pixels to the buffer. */
-PHONG__FN void phong__span_pack(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
+PHONG__VI void phong__pack_row(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
     phong_target *t = c->t;
     phong__frags *F = c->frags;
     const size_t row = (size_t)(y - c->row0) * (size_t)t->width;
@@ -7901,6 +7915,14 @@ PHONG__FN void phong__span_pack(phong__ctx *c, const phong__tri *tr, int y, int 
         if (F->n > PHONG__FRAGS - PHONG__W) /* no room for another vector */
             c->shade(c, tr, F->n - F->n % (PHONG__W * PHONG__G));
     }
+}
+
+/* The rows y .. y + n - 1 (phong__span_fn): each non-empty span tested and packed. */
+PHONG__FN void phong__span_pack(phong__ctx *c, const phong__tri *tr, int y, int n, const int *x) {
+    int i;
+    for (i = 0; i < n; i++)
+        if (x[2 * i] < x[2 * i + 1])
+            phong__pack_row(c, tr, y + i, x[2 * i], x[2 * i + 1]);
 }
 
 /* The varyings of the group of fragments from k on, perspective-correct
@@ -8127,6 +8149,7 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__span_flat
 #undef phong__span_gouraud
 #undef phong__span_pack
+#undef phong__pack_row
 #undef phong__vary
 #undef phong__shade_frags
 #undef phong__light_eye
