@@ -102,9 +102,15 @@ function stateToHash() {
 function hashToState() {
   resetState();
   location.hash.replace(/^#/, "").split("&").forEach(function (kv) {
-    var i = kv.indexOf("="), key = kv.slice(0, i);
-    if (i > 0 && key in state)
-      state[key] = decodeURIComponent(kv.slice(i + 1).replace(/\+/g, " "));
+    var i = kv.indexOf("="), key = kv.slice(0, i), value;
+    if (i <= 0 || !Object.prototype.hasOwnProperty.call(state, key))
+      return;
+    try { // a malformed escape (#m=%) skips that entry, not the page
+      value = decodeURIComponent(kv.slice(i + 1).replace(/\+/g, " "));
+    } catch (e) {
+      return;
+    }
+    state[key] = value.replace(/[\r\n]/g, " "); // one value, never a line of its own
   });
 }
 
@@ -256,11 +262,19 @@ function applyPreset(name) {
 var wasm = null, started = false, frames = 0, pending = false;
 var VIEW_NAMES = ["flat", "gouraud", "phong"];
 
+// The address follows the state once a frame, not once an event: browsers
+// throttle (or refuse) replaceState calls that come as fast as a drag.
 function changed() {
-  history.replaceState(null, "", "#" + stateToHash());
-  if (!pending && wasm) {
+  if (!pending) {
     pending = true;
-    requestAnimationFrame(function () { pending = false; render(); });
+    requestAnimationFrame(function () {
+      pending = false;
+      try {
+        history.replaceState(null, "", "#" + stateToHash());
+      } catch (e) { /* the picture still follows */ }
+      if (wasm)
+        render();
+    });
   }
 }
 
@@ -322,7 +336,8 @@ function probeTable(r) {
     row("light " + (j + 1), "l; D", rgb(L.l) + "; " + L.distance.toFixed(4));
     row("", "spot/cone &times; f(D)", L.beam.toFixed(4) + " &times; " + L.attenuation.toFixed(4));
     row("", "Ij", rgb(L.incident));
-    row("", "n.l", L.nl.toFixed(4) + (L.nl > 0 ? "" : " (unlit side: adds nothing)"));
+    row("", "n.l", L.beam === 0 || L.attenuation === 0 ? "(outside the spot or cone: adds nothing)"
+                   : L.nl.toFixed(4) + (L.nl > 0 ? "" : " (unlit side: adds nothing)"));
     row("", (blinn ? "n.h" : "r.v") + "; ^m", L.rv.toFixed(4) + "; " + L.spec.toFixed(4));
     row("", "kd Cd Ij n.l", rgb(L.diffuse));
     row("", "ks Cs Ij spec", rgb(L.specular));
@@ -333,7 +348,15 @@ function probeTable(r) {
 }
 
 function probe(x, y) {
-  var r = JSON.parse(wasm.UTF8ToString(wasm._ex_probe(x, y))), out = [], k;
+  var r, out = [], k, size = Number(state.size);
+  // whole pixels of the view only: NaN or 2^32 + 100 would reach C as 0 or 100
+  if (!wasm || !Number.isInteger(x) || !Number.isInteger(y) || x < 0 || y < 0 ||
+      x >= size || y >= size) {
+    document.getElementById("probe-out").innerHTML =
+      "<p>Pick a pixel: whole numbers from 0 to " + (size - 1) + ".</p>";
+    return;
+  }
+  r = JSON.parse(wasm.UTF8ToString(wasm._ex_probe(x, y)));
   probeAt = [x, y];
   document.getElementById("probe-x").value = x;
   document.getElementById("probe-y").value = y;

@@ -31,7 +31,7 @@ import time
 import urllib.error
 import urllib.request
 
-# Plastic, two lights (a spot with EQ 11 attenuation), 4 samples, 160 pixels.
+# Plastic, three lights (a cone with EQ 11 attenuation on the second), 4 samples, 160 pixels.
 STATE = ("preset=plastic&cd=0.6+0.05+0.05&cs=1+1+1&m=40&yaw=30&size=160&samples=4"
          "&l2at=EQ+11&l2cone=1&l3t=point")
 CLICK = (80, 70)  # a pixel on the sphere, in the 160 x 160 views
@@ -197,6 +197,32 @@ def check_probe(d, native):
           (CLICK, len(r["lights"]), r["color"], r["color8"], r["pixel"]["phong"]))
 
 
+def check_mesh_probe(d, page):
+    """An OBJ mesh without normals (the icosahedron, the prism): the panel lights the mean
+    normals the Gouraud and Phong views were drawn with, so its sum is every covered interior
+    pixel's Phong value within one level (one sample: no edge blends)."""
+    for shape in ("icosahedron", "prism"):
+        before = d.js("return Number(document.getElementById('status').dataset.frames || 0);")
+        d.call("POST", d.s("/url"),
+               {"url": "file://%s/index.html#shape=%s&size=64&samples=1&yaw=30" % (page, shape)})
+        d.wait("return Number(document.getElementById('status').dataset.frames || 0) != %d;"
+               % before, "the %s frame" % shape)
+        r = d.js("""var out = [], x, y, p;
+                   for (y = 2; y < 62; y += 3) for (x = 2; x < 62; x += 3) {
+                     p = explorer.probe(x, y);
+                     if (p.hit) out.push([p.color8, p.pixel.phong]);
+                   }
+                   return out;""")
+        worst = max([abs(a - b) for c8, px in r for a, b in zip(c8, px)] or [0])
+        near = sum(1 for c8, px in r if max(abs(a - b) for a, b in zip(c8, px)) <= 1)
+        # silhouette pixels of the probe grid may see another facet than the pixel centre
+        if not r or near < 0.95 * len(r):
+            fail("%s: the panel's sum is within one level of the Phong pixel at %d of %d "
+                 "probed pixels (worst %d)" % (shape, near, len(r), worst))
+        print("browser test: %s panel within one level of the Phong view at %d of %d pixels"
+              % (shape, near, len(r)))
+
+
 def check_changes(d):
     before, n = d.js("return explorer.viewRGB(2);"), frames(d)
     m = d.element("#f-m")
@@ -263,6 +289,7 @@ def main():
         native = compare_native(d, render, work)
         check_probe(d, native)
         check_changes(d)
+        check_mesh_probe(d, page)
         d.call("POST", d.s("/window/rect"), {"width": 390, "height": 844})
         wide = d.js("return document.documentElement.scrollWidth - window.innerWidth;")
         if wide > 0:

@@ -30,9 +30,10 @@
 #define EXPORT
 #endif
 
-#define VIEWS      3 /* flat, Gouraud, Phong */
-#define ERROR_VIEW 3
-#define MAX_LIGHTS 4
+#define VIEWS       3 /* flat, Gouraud, Phong */
+#define ERROR_VIEW  3
+#define MAX_LIGHTS  4
+#define EX_MAX_SIZE 1024 /* pixels a side: three views of 16 samples stay well in memory */
 
 static const phong_shading view_shading[VIEWS] = {PHONG_SHADING_FLAT, PHONG_SHADING_GOURAUD,
                                                   PHONG_SHADING_PHONG};
@@ -43,6 +44,7 @@ static struct {
     phong_scene scene;
     int loaded;
     phong_target view[VIEWS];
+    phong_mesh *probe_mesh;    /* per object: the normals phong_draw makes for a mesh without */
     unsigned char *error_rgba; /* the false-colour error image */
     double ms[VIEWS];          /* time of each view's draws */
     int has_truth;             /* the scene has an analytic image */
@@ -64,13 +66,18 @@ static void release(void) {
     int i;
     for (i = 0; i < VIEWS; i++)
         phong_target_destroy(&ex.view[i]);
+    for (i = 0; ex.probe_mesh && i < ex.scene.object_count; i++)
+        phong_mesh_free(&ex.probe_mesh[i]);
     if (ex.loaded)
         phong_scene_free(&ex.scene);
+    free(ex.probe_mesh);
     free(ex.error_rgba);
     free(ex.truth);
+    ex.probe_mesh = NULL;
     ex.error_rgba = NULL;
     ex.truth = NULL;
     ex.loaded = ex.has_truth = 0;
+    ex.rms = ex.max = 0.0;
 }
 
 /* Draws every object of the scene into t with the given shading. */
@@ -192,6 +199,21 @@ static void make_error(int v) {
     ex.rms = sqrt(sum / (double)n);
 }
 
+/* The probe casts against the normals the Gouraud and Phong views were lit
+ * with: a mesh without them gets the mean-rule normals phong_draw makes. */
+static phong_error make_probe_meshes(void) {
+    int i;
+    phong_error e = PHONG_OK;
+    ex.probe_mesh = (phong_mesh *)calloc((size_t)ex.scene.object_count + 1, sizeof(phong_mesh));
+    if (!ex.probe_mesh)
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < ex.scene.object_count && e == PHONG_OK; i++)
+        if (!ex.scene.objects[i].mesh.normals)
+            e = phong_mesh_normals(&ex.scene.objects[i].mesh, &ex.probe_mesh[i], PHONG_NORMALS_MEAN,
+                                   0.0f);
+    return e;
+}
+
 /* Parses and draws a scene (NUL-terminated text); 0 on success, else the
  * reason is in ex_message(). error_view: which view (0..2) the error image
  * is of. Meshes are read from /scenes (the shipped OBJ files). */
@@ -211,6 +233,12 @@ EXPORT int ex_render(const char *text, int error_view) {
         return 1;
     }
     ex.loaded = 1;
+    if (ex.scene.width > EX_MAX_SIZE || ex.scene.height > EX_MAX_SIZE) {
+        snprintf(ex.message, sizeof ex.message, "the page draws at most %d x %d pixels",
+                 EX_MAX_SIZE, EX_MAX_SIZE);
+        release(); /* nothing half-made for ex_probe to read */
+        return 1;
+    }
     for (v = 0; v < VIEWS; v++) {
         double t0 = now_ms();
         e = draw_view(&ex.view[v], view_shading[v]);
@@ -218,12 +246,16 @@ EXPORT int ex_render(const char *text, int error_view) {
         if (e != PHONG_OK) {
             snprintf(ex.message, sizeof ex.message, "%s view: %s", view_name[v],
                      phong_error_string(e));
+            release();
             return 1;
         }
     }
     ex.error_rgba = (unsigned char *)calloc((size_t)ex.scene.width * (size_t)ex.scene.height, 4);
-    if (!ex.error_rgba)
+    if (!ex.error_rgba || make_probe_meshes() != PHONG_OK) {
+        snprintf(ex.message, sizeof ex.message, "out of memory");
+        release();
         return 1;
+    }
     make_truth();
     make_error(error_view >= 0 && error_view < VIEWS ? error_view : 2);
     return 0;
@@ -268,16 +300,16 @@ static int cast(const double o[3], const double d[3], phong_vec3 *p, phong_vec3 
     double tbest = 1e300;
     for (i = 0; i < ex.scene.object_count; i++) {
         const phong_scene_object *ob = &ex.scene.objects[i];
+        const phong_mesh *me = ex.probe_mesh[i].normals ? &ex.probe_mesh[i] : &ob->mesh;
         phong_mat4 inv, nm = ob->model;
         int f, k;
         if (phong_mat4_inverse(ob->model, &inv))
             nm = phong_mat4_transpose(inv); /* normals by the inverse transpose */
-        for (f = 0; f < ob->mesh.triangle_count; f++) {
+        for (f = 0; f < me->triangle_count; f++) {
             double a[3][3], e1[3], e2[3], q[3], s[3], r[3], det, u, w, t;
             for (k = 0; k < 3; k++)
-                gt_from_v3(
-                    phong_mat4_point(ob->model, ob->mesh.positions[ob->mesh.indices[3 * f + k]]),
-                    a[k]);
+                gt_from_v3(phong_mat4_point(ob->model, me->positions[me->indices[3 * f + k]]),
+                           a[k]);
             for (k = 0; k < 3; k++) {
                 e1[k] = a[1][k] - a[0][k];
                 e2[k] = a[2][k] - a[0][k];
@@ -297,11 +329,11 @@ static int cast(const double o[3], const double d[3], phong_vec3 *p, phong_vec3 
             best = i;
             *p = phong_v3((float)(o[0] + t * d[0]), (float)(o[1] + t * d[1]),
                           (float)(o[2] + t * d[2]));
-            if (ob->mesh.normals) {
-                const unsigned *ix = &ob->mesh.indices[3 * f];
-                phong_vec3 m = phong_add(phong_scale(ob->mesh.normals[ix[0]], (float)(1 - u - w)),
-                                         phong_add(phong_scale(ob->mesh.normals[ix[1]], (float)u),
-                                                   phong_scale(ob->mesh.normals[ix[2]], (float)w)));
+            if (me->normals) {
+                const unsigned *ix = &me->indices[3 * f];
+                phong_vec3 m = phong_add(phong_scale(me->normals[ix[0]], (float)(1 - u - w)),
+                                         phong_add(phong_scale(me->normals[ix[1]], (float)u),
+                                                   phong_scale(me->normals[ix[2]], (float)w)));
                 *n = phong_normalize(phong_mat4_direction(nm, m));
             } else {
                 double c[3];

@@ -15,13 +15,16 @@ out=$(cd "$out" && pwd)
 "$here/build.sh" "$out/page"
 
 # The native side: render, with the span kernels the CPU picks (SSE2, AVX2 or
-# AVX-512 on x86; the page runs the plain-C ones: the same bits, DESIGN.md).
+# AVX-512 on x86; the page runs the plain-C ones: the same bits, as phong.h's
+# manual says under OPTIONS). CC may hold a command and its arguments.
 cc=${CC:-cc}
-"$cc" -std=c99 -O2 -Wall -Wextra -Werror -pthread -I"$root" -I"$root/examples" \
+# shellcheck disable=SC2086 # $cc split on purpose
+$cc -std=c99 -O2 -Wall -Wextra -Werror -pthread -I"$root" -I"$root/examples" \
     "$root/examples/render.c" "$root/examples/phong_impl.c" -lm -o "$out/render"
 
 # explorer.c natively, warnings as errors, run once on a scene of its own.
-"$cc" -std=c99 -O2 -Wall -Wextra -Wpedantic -Wshadow -Werror -I"$root" -I"$root/examples" \
+# shellcheck disable=SC2086
+$cc -std=c99 -O2 -Wall -Wextra -Wpedantic -Wshadow -Werror -I"$root" -I"$root/examples" \
     "$here/explorer.c" -lm -o "$out/explorer"
 printf 'size 32 32\nlight directional dir 1 1 1\nsphere material copper\n' >"$out/native.scene"
 "$out/explorer" "$out/native.scene" >/dev/null
