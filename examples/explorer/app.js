@@ -90,16 +90,19 @@ function resetState() { FIELDS.forEach(function (f) { state[f.key] = String(f.de
 
 // ---- the URL: every value that differs from its default, in the hash ----------------
 
+var MATERIAL_KEYS = ["cd", "cs", "m", "ka", "kd", "ks"];
+
 function stateToHash() {
-  var parts = [];
+  var parts = [], other = state.preset !== "copper"; // a preset's fields always go along
   FIELDS.forEach(function (f) {
-    if (state[f.key] !== String(f.def))
+    if (state[f.key] !== String(f.def) || (other && MATERIAL_KEYS.indexOf(f.key) >= 0))
       parts.push(f.key + "=" + encodeURIComponent(state[f.key]).replace(/%20/g, "+"));
   });
   return parts.join("&");
 }
 
 function hashToState() {
+  var given = {};
   resetState();
   location.hash.replace(/^#/, "").split("&").forEach(function (kv) {
     var i = kv.indexOf("="), key = kv.slice(0, i), value;
@@ -110,8 +113,16 @@ function hashToState() {
     } catch (e) {
       return;
     }
-    state[key] = value.replace(/[\r\n]/g, " "); // one value, never a line of its own
+    given[key] = value.replace(/[\r\n]/g, " "); // one value, never a line of its own
   });
+  // a preset first (its Table 1 values), then every field the address names
+  if (given.preset && PRESETS[given.preset]) {
+    var p = PRESETS[given.preset];
+    state.cd = p.cd;
+    state.cs = p.cs;
+    state.m = String(p.m);
+  }
+  Object.keys(given).forEach(function (key) { state[key] = given[key]; });
 }
 
 // ---- the scene text (render's format, examples/scene_file.h) --------------------------

@@ -223,6 +223,20 @@ def check_mesh_probe(d, page):
               % (shape, near, len(r)))
 
 
+def check_preset_url(d, page):
+    """An address naming only a preset gets that preset's Table 1 values, and the address the
+    page writes back names them, so it reproduces the view alone."""
+    before = d.js("return Number(document.getElementById('status').dataset.frames || 0);")
+    d.call("POST", d.s("/url"), {"url": "file://%s/index.html#preset=pottery" % page})
+    d.wait("return Number(document.getElementById('status').dataset.frames || 0) != %d;" % before,
+           "the pottery frame")
+    text = d.js("return explorer.sceneText();")
+    if "cd 0.5 0.15 0.05" not in text or "cs 0.3 0.1 0.1" not in text:
+        fail("#preset=pottery drew another material:\n" + text)
+    d.wait("return location.hash.indexOf('cd=0.5') >= 0;", "the preset's fields in the address")
+    print("browser test: #preset=pottery draws Table 1's pottery, and the address names its fields")
+
+
 def check_changes(d):
     before, n = d.js("return explorer.viewRGB(2);"), frames(d)
     m = d.element("#f-m")
@@ -290,6 +304,7 @@ def main():
         check_probe(d, native)
         check_changes(d)
         check_mesh_probe(d, page)
+        check_preset_url(d, page)
         d.call("POST", d.s("/window/rect"), {"width": 390, "height": 844})
         wide = d.js("return document.documentElement.scrollWidth - window.innerWidth;")
         if wide > 0:
