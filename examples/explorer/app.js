@@ -289,12 +289,18 @@ function changed() {
   }
 }
 
-function setStatus(text) { document.getElementById("status").textContent = text; }
+// Errors are announced; the frame counter, which changes as a control moves,
+// is not (a live region that speaks every frame drowns a screen reader).
+function setStatus(text, isError) {
+  var el = document.getElementById("status");
+  el.setAttribute("aria-live", isError ? "assertive" : "off");
+  el.textContent = text;
+}
 
 function render() {
   var text = sceneText(), w, h, v, ptr, img, canvas, errof = VIEW_NAMES.indexOf(state.errof);
   if (wasm.ccall("ex_render", "number", ["string", "number"], [text, errof]) !== 0) {
-    setStatus("Scene error: " + wasm.UTF8ToString(wasm._ex_message()));
+    setStatus("Scene error: " + wasm.UTF8ToString(wasm._ex_message()), true);
     return;
   }
   w = wasm._ex_width();
