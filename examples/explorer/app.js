@@ -255,6 +255,32 @@ function showState() {
     else if (input.value !== state[f.key])
       input.value = state[f.key];
   });
+  updateEnabled();
+}
+
+// A control that cannot change the picture is disabled (and so out of the tab
+// order): a light's beam fields unless it is a point light, the spot exponent
+// without the spot, the half-angle without the cone, each attenuation's
+// constants unless it is chosen, the segments of an OBJ mesh.
+function updateEnabled() {
+  var k, p, point, on;
+  function able(key, yes) {
+    var input = document.getElementById("f-" + key);
+    if (input)
+      input.disabled = !yes;
+  }
+  for (k = 0; k < LIGHT_DEFAULTS.length; k++) {
+    p = "l" + (k + 1);
+    on = state[p + "t"] !== "off";
+    point = state[p + "t"] === "point";
+    ["p", "c", "i"].forEach(function (f) { able(p + f, on); });
+    ["a", "spot", "cone", "at"].forEach(function (f) { able(p + f, point); });
+    able(p + "se", point && state[p + "spot"] === "1");
+    able(p + "cd", point && state[p + "cone"] === "1");
+    able(p + "A", point && state[p + "at"] === "EQ 10");
+    able(p + "q", point && state[p + "at"] === "EQ 11");
+  }
+  able("seg", ["sphere", "torus", "plane"].indexOf(state.shape) >= 0);
 }
 
 function applyPreset(name) {
@@ -276,6 +302,7 @@ var VIEW_NAMES = ["flat", "gouraud", "phong"];
 // The address follows the state once a frame, not once an event: browsers
 // throttle (or refuse) replaceState calls that come as fast as a drag.
 function changed() {
+  updateEnabled();
   if (!pending) {
     pending = true;
     requestAnimationFrame(function () {

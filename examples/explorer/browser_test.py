@@ -223,6 +223,18 @@ def check_mesh_probe(d, page):
               % (shape, near, len(r)))
 
 
+def check_enabled(d):
+    """Controls that cannot change the picture are disabled: light 1 is directional (no axis,
+    spot or attenuation), light 2 a point light with EQ 11 (its C1 C2 C3 on, EQ 10's constant
+    off), light 4 off (not even its colour)."""
+    got = d.js("""return ['l1a', 'l1at', 'l2at', 'l2q', 'l2A', 'l2cd', 'l4c'].map(function (k) {
+                    return document.getElementById('f-' + k).disabled; });""")
+    want = [True, True, False, False, True, False, True]
+    if got != want:
+        fail("disabled controls l1a l1at l2at l2q l2A l2cd l4c: %s, expected %s" % (got, want))
+    print("browser test: the controls that cannot change the picture are disabled")
+
+
 def check_preset_url(d, page):
     """An address naming only a preset gets that preset's Table 1 values, and the address the
     page writes back names them, so it reproduces the view alone."""
@@ -302,6 +314,7 @@ def main():
         check_errors(d)
         native = compare_native(d, render, work)
         check_probe(d, native)
+        check_enabled(d)
         check_changes(d)
         check_mesh_probe(d, page)
         check_preset_url(d, page)
