@@ -7024,27 +7024,6 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
  * ========================================================================= */
 #if defined(PHONG_IMPLEMENTATION) && defined(PHONG__KERNEL_PASS) && !defined(PHONG_NO_RASTER)
 
-/* The pass's instruction set for its functions, and no contraction of a*b+c
- * into a fused multiply-add (so every path rounds alike). Real #pragma lines:
- * GCC 12 drops an optimize pragma that comes through _Pragma. */
-#if defined(__clang__)
-#if PHONG__W == 8
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#elif PHONG__W == 16
-#pragma clang attribute push(__attribute__((target("avx512f,avx2"))), apply_to = function)
-#endif
-#pragma float_control(push)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__)
-#pragma GCC push_options
-#if PHONG__W == 8
-#pragma GCC target("avx2")
-#elif PHONG__W == 16
-#pragma GCC target("avx512f,avx2")
-#endif
-#pragma GCC optimize("fp-contract=off")
-#endif
-
 /* The pass's names, each ending in its instruction set's suffix. */
 #define phong__vf             PHONG__V(phong__vf)
 #define phong__vi             PHONG__V(phong__vi)
@@ -7068,6 +7047,7 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__v_set_lane     PHONG__V(phong__v_set_lane)
 #define phong__v_loadn        PHONG__V(phong__v_loadn)
 #define phong__v_storem       PHONG__V(phong__v_storem)
+#define phong__v_rgba_words   PHONG__V(phong__v_rgba_words)
 #define phong__v_as_f         PHONG__V(phong__v_as_f)
 #define phong__v_count        PHONG__V(phong__v_count)
 #define phong__v_hmin         PHONG__V(phong__v_hmin)
@@ -7099,7 +7079,32 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__put_vertex_rgb PHONG__V(phong__put_vertex_rgb)
 
 /* ---- the vector layer --------------------------------------------------------
- * phong__vf holds PHONG__W floats, phong__vi PHONG__W int32 lanes (a mask:
+ * The one section that names an instruction set or a width: below it, the
+ * pass is written against phong__vf and phong__vi alone. First the pass's
+ * instruction set for its functions, and no contraction of a*b+c into a
+ * fused multiply-add (so every path rounds alike). Real #pragma lines: GCC
+ * 12 drops an optimize pragma that comes through _Pragma. */
+#if defined(__clang__)
+#if PHONG__W == 8
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#define PHONG__PASS_TARGET 1 /* popped at the pass's end */
+#elif PHONG__W == 16
+#pragma clang attribute push(__attribute__((target("avx512f,avx2"))), apply_to = function)
+#define PHONG__PASS_TARGET 1
+#endif
+#pragma float_control(push)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC push_options
+#if PHONG__W == 8
+#pragma GCC target("avx2")
+#elif PHONG__W == 16
+#pragma GCC target("avx512f,avx2")
+#endif
+#pragma GCC optimize("fp-contract=off")
+#endif
+
+/* phong__vf holds PHONG__W floats, phong__vi PHONG__W int32 lanes (a mask:
  * all bits set or none). Arithmetic is the C operators (GCC and Clang vector
  * extensions; plain float and int32_t at one lane); the rest is here. Each
  * primitive is the same operation on every lane whatever the width, so one
@@ -7199,6 +7204,18 @@ PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
     memcpy(&f, &v, sizeof f);
     return f;
 }
+/* Bytes r, g, b (0..255 each) and alpha 255 as the rgba8 word of a pixel:
+ * packed in memory order, whatever the machine's byte order. */
+PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
+    unsigned char px[4];
+    int32_t w;
+    px[0] = (unsigned char)r;
+    px[1] = (unsigned char)g;
+    px[2] = (unsigned char)b;
+    px[3] = 255;
+    memcpy(&w, px, 4);
+    return w;
+}
 #else
 PHONG__VI phong__vf phong__v_ramp(void) {
     phong__vf r;
@@ -7228,6 +7245,10 @@ PHONG__VI void phong__v_set_lane(phong__vf *v, int i, float s) {
 }
 PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
     return (phong__vf)v;
+}
+/* The rgba8 words of the lanes (little-endian: every vector target is x86). */
+PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
+    return r | (g << 8) | (b << 16) | (int32_t)0xff000000u;
 }
 PHONG__VI int phong__v_count(unsigned bits) {
 #if PHONG__W == 4 /* x86-64's baseline has no popcnt: GCC would call libgcc */
@@ -7672,26 +7693,14 @@ PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, uns
 /* ---- colours to the target ------------------------------------------------------- */
 
 /* Linear colours as rgba8 words: saturated (NaN to 0) and rounded, as
- * phong__to8, alpha 255. Little-endian (every target with more than one
- * lane is x86); one lane is packed byte by byte into the word's memory. */
+ * phong__to8, alpha 255. */
 PHONG__VI phong__vi phong__rgba8_words(phong__vf r, phong__vf g, phong__vf b) {
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const phong__vf half = phong__v_set(0.5f);
     phong__vi r8 = phong__v_trunc(phong__v_min(phong__v_max(r, zero), one) * 255.0f + half);
     phong__vi g8 = phong__v_trunc(phong__v_min(phong__v_max(g, zero), one) * 255.0f + half);
     phong__vi b8 = phong__v_trunc(phong__v_min(phong__v_max(b, zero), one) * 255.0f + half);
-#if PHONG__W == 1
-    unsigned char px[4];
-    int32_t w;
-    px[0] = (unsigned char)r8;
-    px[1] = (unsigned char)g8;
-    px[2] = (unsigned char)b8;
-    px[3] = 255;
-    memcpy(&w, px, 4);
-    return w;
-#else
-    return r8 | (g8 << 8) | (b8 << 16) | (int32_t)0xff000000u;
-#endif
+    return phong__v_rgba_words(r8, g8, b8);
 }
 
 /* The colours of the lanes in `live` to pixels at[0..W): rgba8 words for a
@@ -8126,6 +8135,7 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__v_loadn
 #undef phong__v_storem
 #undef phong__v_as_f
+#undef phong__v_rgba_words
 #undef phong__v_count
 #undef phong__v_hmin
 #undef phong__v3g
@@ -8160,8 +8170,9 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef PHONG__ALL16S
 #if defined(__clang__)
 #pragma float_control(pop)
-#if PHONG__W == 8 || PHONG__W == 16
+#ifdef PHONG__PASS_TARGET
 #pragma clang attribute pop
+#undef PHONG__PASS_TARGET
 #endif
 #elif defined(__GNUC__)
 #pragma GCC pop_options
