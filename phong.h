@@ -7063,6 +7063,9 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__incident       PHONG__V(phong__incident)
 #define phong__specular       PHONG__V(phong__specular)
 #define phong__shade_group    PHONG__V(phong__shade_group)
+#define phong__viewer         PHONG__V(phong__viewer)
+#define phong__add_lights     PHONG__V(phong__add_lights)
+#define phong__ambient        PHONG__V(phong__ambient)
 #define phong__rgba8_words    PHONG__V(phong__rgba8_words)
 #define phong__store_frags    PHONG__V(phong__store_frags)
 #define phong__fgspan         PHONG__V(phong__fgspan)
@@ -7643,26 +7646,30 @@ PHONG__VI void phong__specular(const phong__shader *sh, const phong__fgroup *P, 
     phong__pow_m(sh, sp, t, P->live);
 }
 
-/* The equation for a group of fragments: the viewer v, the ambient term,
- * then each light's Ij f (kd Cd n.l + ks Cs sp) added to the lanes it lights
- * (n.l > 0, f != 0). */
-PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, unsigned feat) {
+/* The viewer v of every lane: toward the eye from the eye-space position
+ * (local viewer), else +Z. */
+PHONG__VI void phong__viewer(const phong__shader *sh, const phong__fgroup *P, unsigned feat,
+                             phong__v3g *v) {
     const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
-    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
-    phong__v3g v;
-    int li, g;
-    phong__normalize(P->nx, P->ny, P->nz, P->live);
+    int g;
     for (g = 0; g < PHONG__G; g++) {
-        v.x[g] = local ? -P->px[g] : zero;
-        v.y[g] = local ? -P->py[g] : zero;
-        v.z[g] = local ? -P->pz[g] : one;
-        P->r[g] = vcolor ? P->dr[g] * sh->ka_ia.x : phong__v_set(sh->ambient.x);
-        P->g[g] = vcolor ? P->dg[g] * sh->ka_ia.y : phong__v_set(sh->ambient.y);
-        P->b[g] = vcolor ? P->db[g] * sh->ka_ia.z : phong__v_set(sh->ambient.z);
+        v->x[g] = local ? -P->px[g] : zero;
+        v->y[g] = local ? -P->py[g] : zero;
+        v->z[g] = local ? -P->pz[g] : one;
     }
     if (local)
-        phong__normalize(v.x, v.y, v.z, P->live);
+        phong__normalize(v->x, v->y, v->z, P->live);
+}
+
+/* Each light's Ij f (kd Cd n.l + ks Cs sp), added in light order to the
+ * lanes of (r, g, b) it lights (n.l > 0, f != 0): the one vector form of the
+ * equation's light part, for fragments and for Gouraud's vertices. */
+PHONG__VI void phong__add_lights(const phong__shader *sh, const phong__fgroup *P, unsigned feat,
+                                 const phong__v3g *v, phong__vf *r, phong__vf *gr, phong__vf *b) {
+    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
+    const phong__vf zero = phong__v_set(0.0f);
+    int li, g;
     for (li = 0; li < sh->light_count; li++) {
         const phong__plight *L = &sh->lights[li];
         phong__v3g l;
@@ -7671,7 +7678,7 @@ PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, uns
         for (g = 0; g < PHONG__G; g++)
             nl[g] = P->nx[g] * l.x[g] + P->ny[g] * l.y[g] + P->nz[g] * l.z[g];
         if (feat & PHONG__F_SPEC)
-            phong__specular(sh, P, feat, &l, &v, nl, sp);
+            phong__specular(sh, P, feat, &l, v, nl, sp);
         for (g = 0; g < PHONG__G; g++) {
             phong__vi lit = phong__v_gt(nl[g], zero) & phong__v_ne(f[g], zero);
             /* kd Cd n.l (+ ks Cs sp); kd Cd per fragment where the vertices carry Cd */
@@ -7683,11 +7690,33 @@ PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, uns
                 kg = kg + sh->surf.ks_cs.y * sp[g];
                 kb = kb + sh->surf.ks_cs.z * sp[g];
             }
-            P->r[g] += phong__v_and(lit, (L->ij.x * f[g]) * kr);
-            P->g[g] += phong__v_and(lit, (L->ij.y * f[g]) * kg);
-            P->b[g] += phong__v_and(lit, (L->ij.z * f[g]) * kb);
+            r[g] += phong__v_and(lit, (L->ij.x * f[g]) * kr);
+            gr[g] += phong__v_and(lit, (L->ij.y * f[g]) * kg);
+            b[g] += phong__v_and(lit, (L->ij.z * f[g]) * kb);
         }
     }
+}
+
+/* The ka Cd Ia term of group g's lanes (Cd per lane where the vertices carry it). */
+PHONG__VI void phong__ambient(const phong__shader *sh, const phong__fgroup *P, unsigned feat, int g,
+                              phong__vf *r, phong__vf *gr, phong__vf *b) {
+    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
+    *r = vcolor ? P->dr[g] * sh->ka_ia.x : phong__v_set(sh->ambient.x);
+    *gr = vcolor ? P->dg[g] * sh->ka_ia.y : phong__v_set(sh->ambient.y);
+    *b = vcolor ? P->db[g] * sh->ka_ia.z : phong__v_set(sh->ambient.z);
+}
+
+/* The equation for a group of fragments: the viewer v, the ambient term,
+ * then each light's Ij f (kd Cd n.l + ks Cs sp) added to the lanes it lights
+ * (n.l > 0, f != 0). */
+PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, unsigned feat) {
+    phong__v3g v;
+    int g;
+    phong__normalize(P->nx, P->ny, P->nz, P->live);
+    phong__viewer(sh, P, feat, &v);
+    for (g = 0; g < PHONG__G; g++)
+        phong__ambient(sh, P, feat, g, &P->r[g], &P->g[g], &P->b[g]);
+    phong__add_lights(sh, P, feat, &v, P->r, P->g, P->b);
 }
 
 /* ---- colours to the target ------------------------------------------------------- */
@@ -8008,45 +8037,18 @@ PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, un
  * from zero, then added to the ambient term), lane by lane, so the colours
  * are its bits. Out of line: the front and the back call one copy. */
 PHONG__FN void phong__light_eye(const phong__shader *sh, phong__fgroup *P) {
-    const unsigned feat = PHONG__F_ALL;
-    const int local = (sh->feat & PHONG__F_LOCAL) != 0, vcolor = (sh->feat & PHONG__F_VCOLOR) != 0;
-    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
-    phong__vf sr[PHONG__G], sg[PHONG__G], sb[PHONG__G];
+    phong__vf sr[PHONG__G], sg[PHONG__G], sb[PHONG__G], ar, ag, ab;
     phong__v3g v;
-    int li, g;
+    int g;
+    phong__viewer(sh, P, PHONG__F_ALL, &v);
+    for (g = 0; g < PHONG__G; g++)
+        sr[g] = sg[g] = sb[g] = phong__v_set(0.0f);
+    phong__add_lights(sh, P, PHONG__F_ALL, &v, sr, sg, sb);
     for (g = 0; g < PHONG__G; g++) {
-        v.x[g] = local ? -P->px[g] : zero;
-        v.y[g] = local ? -P->py[g] : zero;
-        v.z[g] = local ? -P->pz[g] : one;
-        sr[g] = sg[g] = sb[g] = zero;
-    }
-    if (local)
-        phong__normalize(v.x, v.y, v.z, P->live);
-    for (li = 0; li < sh->light_count; li++) {
-        const phong__plight *L = &sh->lights[li];
-        phong__v3g l;
-        phong__vf f[PHONG__G], nl[PHONG__G], sp[PHONG__G];
-        phong__incident(L, P, feat, &l, f);
-        for (g = 0; g < PHONG__G; g++)
-            nl[g] = P->nx[g] * l.x[g] + P->ny[g] * l.y[g] + P->nz[g] * l.z[g];
-        phong__specular(sh, P, feat, &l, &v, nl, sp);
-        for (g = 0; g < PHONG__G; g++) {
-            phong__vi lit = phong__v_gt(nl[g], zero) & phong__v_ne(f[g], zero);
-            phong__vf kr = (vcolor ? P->dr[g] * sh->kd : phong__v_set(sh->surf.kd_cd.x)) * nl[g];
-            phong__vf kg = (vcolor ? P->dg[g] * sh->kd : phong__v_set(sh->surf.kd_cd.y)) * nl[g];
-            phong__vf kb = (vcolor ? P->db[g] * sh->kd : phong__v_set(sh->surf.kd_cd.z)) * nl[g];
-            kr = kr + sh->surf.ks_cs.x * sp[g];
-            kg = kg + sh->surf.ks_cs.y * sp[g];
-            kb = kb + sh->surf.ks_cs.z * sp[g];
-            sr[g] += phong__v_and(lit, (L->ij.x * f[g]) * kr);
-            sg[g] += phong__v_and(lit, (L->ij.y * f[g]) * kg);
-            sb[g] += phong__v_and(lit, (L->ij.z * f[g]) * kb);
-        }
-    }
-    for (g = 0; g < PHONG__G; g++) {
-        P->r[g] = (vcolor ? P->dr[g] * sh->ka_ia.x : phong__v_set(sh->ambient.x)) + sr[g];
-        P->g[g] = (vcolor ? P->dg[g] * sh->ka_ia.y : phong__v_set(sh->ambient.y)) + sg[g];
-        P->b[g] = (vcolor ? P->db[g] * sh->ka_ia.z : phong__v_set(sh->ambient.z)) + sb[g];
+        phong__ambient(sh, P, PHONG__F_ALL, g, &ar, &ag, &ab);
+        P->r[g] = ar + sr[g];
+        P->g[g] = ag + sg[g];
+        P->b[g] = ab + sb[g];
     }
 }
 
@@ -8150,6 +8152,9 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__incident
 #undef phong__specular
 #undef phong__shade_group
+#undef phong__viewer
+#undef phong__add_lights
+#undef phong__ambient
 #undef phong__rgba8_words
 #undef phong__store_frags
 #undef phong__span_vector
