@@ -3465,7 +3465,12 @@ typedef void (*phong__vlight_fn)(const phong__shader *sh, float *a, size_t strid
 #endif
 #define PHONG__KERNEL_PASS 1
 
-#define PHONG__G 4 /* vectors in flight at 1 and 4 lanes (16 fragments) */
+/* PHONG__G, the vectors in flight, as measured (bench, Phong at 64 and 256
+ * segments, 1024x1024 and 256x256): more lets the exponent chains and the
+ * square roots of different fragments overlap, but wastes more lanes in a
+ * triangle's last group and spills more; 4 at 1, 4 and 8 lanes (AVX2 has 16
+ * registers), 3 at 16. */
+#define PHONG__G 4
 #ifdef PHONG__SSE2
 #define PHONG__W      4
 #define PHONG__SUFFIX _sse2
@@ -3475,22 +3480,22 @@ typedef void (*phong__vlight_fn)(const phong__shader *sh, float *a, size_t strid
 #endif
 #include PHONG_HEADER_FILE
 #undef PHONG__W
-#undef PHONG__G
 #undef PHONG__SUFFIX
 #ifdef PHONG__DISPATCH
-#define PHONG__G      2 /* 16 and 32 fragments */
 #define PHONG__W      8
 #define PHONG__SUFFIX _avx2
 #include PHONG_HEADER_FILE
 #undef PHONG__W
+#undef PHONG__G
 #undef PHONG__SUFFIX
+#define PHONG__G      3
 #define PHONG__W      16
 #define PHONG__SUFFIX _avx512
 #include PHONG_HEADER_FILE
 #undef PHONG__W
-#undef PHONG__G
 #undef PHONG__SUFFIX
 #endif
+#undef PHONG__G
 #undef PHONG__KERNEL_PASS
 
 /* The kernels of each instruction set, in phong__isa's order. */
