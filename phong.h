@@ -3756,6 +3756,14 @@ static inline void phong__setup_planes(const phong__ctx *c, const phong__sv *v[3
                          tr->a0[k], tr->dadx[k], tr->dady[k]);
     }
 #undef PHONG__PLANE
+    /* a back face lit two-sided: the normal's planes negated, which gives the
+     * negated normal at every pixel exactly (a Gouraud vertex's colour, na 3,
+     * has no normal to flip) */
+    for (k = 3; tr->nsign < 0.0f && k < 6 && k < na; k++) {
+        tr->a0[k] = -tr->a0[k];
+        tr->dadx[k] = -tr->dadx[k];
+        tr->dady[k] = -tr->dady[k];
+    }
 }
 
 typedef struct phong__vx phong__vx;
@@ -7053,6 +7061,7 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__v_loadn        PHONG__V(phong__v_loadn)
 #define phong__v_storem       PHONG__V(phong__v_storem)
 #define phong__v_rgba_words   PHONG__V(phong__v_rgba_words)
+#define phong__v_scatter      PHONG__V(phong__v_scatter)
 #define phong__v_as_f         PHONG__V(phong__v_as_f)
 #define phong__v_count        PHONG__V(phong__v_count)
 #define phong__v_hmin         PHONG__V(phong__v_hmin)
@@ -7267,6 +7276,18 @@ PHONG__VI int phong__v_count(unsigned bits) {
 #endif
 }
 #endif
+/* The words of w's lanes in `live` to words at[i] of p: a lane at a time,
+ * which measured faster (SSE2, AVX2) or as fast (AVX-512, also against its
+ * scatter) as a vector store where the lanes run on, taken by a branch that
+ * the row ends of packed fragments make unpredictable. */
+PHONG__VI void phong__v_scatter(void *p, const int32_t *at, phong__vi w, unsigned live) {
+    int32_t x[PHONG__W];
+    int i;
+    memcpy(x, &w, sizeof x);
+    for (i = 0; i < PHONG__W; i++)
+        if (live >> i & 1u)
+            memcpy((char *)p + 4 * (size_t)at[i], &x[i], 4);
+}
 
 #if PHONG__W == 4 /* SSE2 */
 /* The least lane, as min over lanes (0, 1) and (2, 3), then those two (the
@@ -7744,17 +7765,7 @@ PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned l
     float c[3][PHONG__W];
     int i;
     if (t->rgba8 && !t->srgb) {
-        int32_t w[PHONG__W];
-        phong__vi px = phong__rgba8_words(r, g, b);
-        if (live == PHONG__LANES && at[PHONG__W - 1] - at[0] == PHONG__W - 1) /* one run */
-            phong__v_storem(t->rgba8 + 4 * (size_t)at[0], phong__v_as_f(px), phong__v_seti(-1),
-                            PHONG__W);
-        else {
-            memcpy(w, &px, sizeof w);
-            for (i = 0; i < PHONG__W; i++)
-                if (live >> i & 1u)
-                    memcpy(t->rgba8 + 4 * (size_t)at[i], &w[i], 4);
-        }
+        phong__v_scatter(t->rgba8, at, phong__rgba8_words(r, g, b), live);
         if (!t->rgb)
             return;
     }
@@ -7969,8 +7980,9 @@ PHONG__FN void phong__span_pack(phong__ctx *c, const phong__tri *tr, int y, int 
 }
 
 /* The varyings of the group of fragments from k on, perspective-correct
- * (divided by the clamped 1/w): eye position, normal (sign flipped for a
- * back face lit two-sided) and, when the vertices carry one, colour. Each is
+ * (divided by the clamped 1/w): eye position, normal (whose planes setup
+ * negates for a back face lit two-sided) and, when the vertices carry one,
+ * colour. Each is
  * (a0 + dady fy) + dadx fx, as at a span's pixels. */
 PHONG__VI void phong__vary(const phong__shader *sh, const phong__tri *tr, const phong__frags *F,
                            int k, unsigned feat, phong__fgroup *P) {
@@ -7993,9 +8005,9 @@ PHONG__VI void phong__vary(const phong__shader *sh, const phong__tri *tr, const 
         P->px[g] = PHONG__VARYING(0);
         P->py[g] = PHONG__VARYING(1);
         P->pz[g] = PHONG__VARYING(2);
-        P->nx[g] = PHONG__VARYING(3) * tr->nsign;
-        P->ny[g] = PHONG__VARYING(4) * tr->nsign;
-        P->nz[g] = PHONG__VARYING(5) * tr->nsign;
+        P->nx[g] = PHONG__VARYING(3);
+        P->ny[g] = PHONG__VARYING(4);
+        P->nz[g] = PHONG__VARYING(5);
         if (vcolor) {
             P->dr[g] = phong__v_max(PHONG__VARYING(6), zero);
             P->dg[g] = phong__v_max(PHONG__VARYING(7), zero);
@@ -8143,6 +8155,7 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__v_storem
 #undef phong__v_as_f
 #undef phong__v_rgba_words
+#undef phong__v_scatter
 #undef phong__v_count
 #undef phong__v_hmin
 #undef phong__v3g
