@@ -3781,20 +3781,19 @@ static inline void phong__edge_run(phong__edge *left, phong__edge *right, int n,
     int64_t rq = right->q, rr = right->r, rsq = right->sq, rsr = right->sr, rb = right->b;
     int i;
     for (i = 0; i < n; i++) {
+        int64_t lc, rc;
         x[2 * i] = (int)lq; /* inside the guard band: |q| < 2^16 */
         x[2 * i + 1] = (int)rq;
-        lq += lsq;
+        /* the carries without a branch: they follow the slope's fraction,
+         * which no predictor guesses */
         lr += lsr;
-        if (lr > 0) {
-            lq += 1;
-            lr -= lb;
-        }
-        rq += rsq;
+        lc = lr > 0;
+        lq += lsq + lc;
+        lr = lc ? lr - lb : lr;
         rr += rsr;
-        if (rr > 0) {
-            rq += 1;
-            rr -= rb;
-        }
+        rc = rr > 0;
+        rq += rsq + rc;
+        rr = rc ? rr - rb : rr;
     }
     left->q = lq;
     left->r = lr;
