@@ -7850,14 +7850,17 @@ PHONG__VI long phong__span_vector(const phong__fgspan *s, size_t p0, phong__vf f
     {
         phong__vf w = one / phong__v_min(phong__v_max(s->wr + s->dwdx * fx, phong__v_set(s->wlo)),
                                          phong__v_set(s->whi));
-        r = phong__v_max((s->ar[0] + s->dadx[0] * fx) * w, zero);
-        g = phong__v_max((s->ar[1] + s->dadx[1] * fx) * w, zero);
-        b = phong__v_max((s->ar[2] + s->dadx[2] * fx) * w, zero);
+        r = (s->ar[0] + s->dadx[0] * fx) * w;
+        g = (s->ar[1] + s->dadx[1] * fx) * w;
+        b = (s->ar[2] + s->dadx[2] * fx) * w;
     }
-    if ((common || rgba8) && !srgb)
+    if ((common || rgba8) && !srgb) /* which clamps below at 0 itself */
         phong__v_storem(rgba8 + 4 * p0, phong__v_as_f(phong__rgba8_words(r, g, b)), m, n);
     if (rgb || srgb) {
         phong__lanes cl[3];
+        r = phong__v_max(r, zero); /* interpolation can undershoot 0 by a rounding */
+        g = phong__v_max(g, zero);
+        b = phong__v_max(b, zero);
         cl[0].v = r, cl[1].v = g, cl[2].v = b;
         if (srgb)
             phong__store_lanes(s->t, p0, NULL, cl[0].f, cl[1].f, cl[2].f, bits);
