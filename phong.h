@@ -7149,9 +7149,9 @@ typedef int32_t phong__vi __attribute__((vector_size(4 * PHONG__W)));
 #endif
 #define PHONG__LANES ((1u << PHONG__W) - 1u) /* every lane, as bits */
 
-PHONG__VI phong__vf phong__v_set(float s) {
+PHONG__VI phong__vf phong__v_set(float s) { /* s - 0 is s, -0 too: a broadcast, no add */
     phong__vf z = {0};
-    return z + s;
+    return s - z;
 }
 PHONG__VI phong__vi phong__v_seti(int32_t s) {
     phong__vi z = {0};
