@@ -3342,10 +3342,12 @@ static inline void phong__store(phong_target *t, size_t i, float r, float g, flo
 
 /* The next row's depth and colour where this span lies, asked for ahead:
  * the next span of the triangle starts near it, and a cache miss there would
- * otherwise wait on this span's work. */
+ * otherwise wait on this span's work. Not for a target whose colour and
+ * depth fit in a core's L2 (1 MB): there the asking only costs (256x256
+ * Gouraud: 2%). */
 static inline void phong__prefetch_row(const phong_target *t, size_t next, int y, int xa, int xb) {
 #if defined(__GNUC__) || defined(__clang__)
-    if (y >= t->height)
+    if (y >= t->height || (size_t)t->width * (size_t)t->height <= ((size_t)1 << 17))
         return;
     if (t->depth) {
         __builtin_prefetch(t->depth + next + (size_t)xa, 1);
