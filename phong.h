@@ -3318,6 +3318,7 @@ struct phong__ctx {
     long pixels;
     phong__shade_fn shade; /* the draw's Phong kernel */
     phong__frags *frags;   /* the caller's, shared by a scratch context */
+    const float *flat_rgb; /* non-NULL: the next triangle's flat colour, lit already */
 };
 
 #define PHONG__MODE_FLAT    0
@@ -3470,6 +3471,12 @@ PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t
 typedef void (*phong__vlight_fn)(const phong__shader *sh, float *a, size_t stride,
                                  const unsigned *code, size_t code_stride, int n);
 
+/* Flat shading's lighting of n facets: the a[] of facet j's vertices at
+ * fa[3 j .. 3 j + 2] (eye position, normal, Cd, as phong__vx), the sign of its
+ * normal nsign[j]; its colour to rgb[3 j .. 3 j + 2]. */
+typedef void (*phong__flight_fn)(const phong__shader *sh, const float *const *fa,
+                                 const float *nsign, float *rgb, int n);
+
 /* The kernel passes' functions are templates of their kernels. */
 #define PHONG__VI         PHONG__TEMPLATE
 #define PHONG__CAT2(a, b) a##b
@@ -3518,12 +3525,14 @@ typedef struct phong__kernels {
     phong__span_fn flat, gouraud, phong; /* phong: the depth test, fragments packed */
     phong__shade_fn shade[PHONG__KERNEL_COUNT];
     phong__vlight_fn light_vertices;
+    phong__flight_fn light_facets;
 } phong__kernels;
 #define PHONG__SHADE_ENTRY(id, mask) PHONG__V(phong__shade_##id),
 #define PHONG__KERNELS_OF(sfx)                                                  \
     {                                                                           \
         phong__span_flat##sfx, phong__span_gouraud##sfx, phong__span_pack##sfx, \
-            {PHONG__KERNELS(PHONG__SHADE_ENTRY)}, phong__light_vertices##sfx    \
+            {PHONG__KERNELS(PHONG__SHADE_ENTRY)}, phong__light_vertices##sfx,   \
+            phong__light_facets##sfx                                            \
     }
 
 PHONG__FN const phong__kernels *phong__kernels_of(unsigned isa) {
@@ -3786,6 +3795,15 @@ static inline void phong__flat_color(const phong__shader *sh, const phong__vx *a
                                      const phong__vx *b, const phong__vx *c, const phong_target *t,
                                      phong__tri *out);
 
+/* A flat triangle's colour, as the rgb and rgba8 buffers take it. */
+static inline void phong__flat_set(const float *rgb, const phong_target *t, phong__tri *out) {
+    out->flat = phong_v3(rgb[0], rgb[1], rgb[2]);
+    out->flat8[0] = phong__to8(rgb[0], t->srgb);
+    out->flat8[1] = phong__to8(rgb[1], t->srgb);
+    out->flat8[2] = phong__to8(rgb[2], t->srgb);
+    out->flat8[3] = 255;
+}
+
 #define PHONG__ROWS 32 /* rows whose span ends are worked out together */
 
 /* The first pixel right of the left and of the right edge on n rows from
@@ -3918,6 +3936,8 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
             phong__setup_planes(c, v, area, na, &tr);
             if (facet)
                 phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
+            else if (c->flat_rgb)
+                phong__flat_set(c->flat_rgb, c->t, &tr);
             ready = 1;
         }
         span(c, &tr, y + i, n - i, x + 2 * i);
@@ -4347,10 +4367,7 @@ static inline void phong__flat_color(const phong__shader *sh, const phong__vx *a
                                                     phong_v3(c->a[6], c->a[7], c->a[8]))),
                                 1.0f / 3.0f);
     out->flat = phong__shade_eye(sh, ctr, phong_scale(fn, out->nsign), cd);
-    out->flat8[0] = phong__to8(out->flat.x, t->srgb);
-    out->flat8[1] = phong__to8(out->flat.y, t->srgb);
-    out->flat8[2] = phong__to8(out->flat.z, t->srgb);
-    out->flat8[3] = 255;
+    phong__flat_set(&out->flat.x, t, out);
 }
 
 PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count) {
@@ -4456,6 +4473,7 @@ typedef struct phong__prep {
     phong__span_fn span;             /* the draw's span kernel */
     phong__shade_fn shade;           /* and for Phong shading its fragment kernel */
     phong__vlight_fn light_vertices; /* Gouraud's lighting at the vertices */
+    phong__flight_fn light_facets;   /* flat shading's, at the facets */
     phong__vx *vx;                   /* the vertex stage's output, one per vertex of mesh */
     phong__vscreen *vs;              /* and its screen positions, apart (phong__vscreen) */
 } phong__prep;
@@ -4572,6 +4590,7 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
         p->shade =
             k->shade[phong__phong_kernel_id((p->rs.flags & PHONG_GENERIC) ? PHONG__F_ALL : need)];
         p->light_vertices = k->light_vertices;
+        p->light_facets = k->light_facets;
     }
 }
 
@@ -4674,6 +4693,7 @@ typedef struct phong__poly {
     int64_t area[7];           /* doubled area of piece (v0, v[k+1], v[k+2]); 0: not drawn */
     int n;
     int imprecise;   /* clipped where double precision ran out (see phong__clip_tri) */
+    int clipped;     /* v[] points into cs, not at the mesh's screen vertices */
     phong__sv cs[9]; /* clipping's screen vertices and the varyings of the new ones */
     float av[9][PHONG__MAX_VARY];
 } phong__poly;
@@ -4719,6 +4739,7 @@ static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly
     const phong__vscreen *s0 = &p->vs[q[0]], *s1 = &p->vs[q[1]], *s2 = &p->vs[q[2]];
     unsigned any = s0->code | s1->code | s2->code;
     o->imprecise = 0;
+    o->clipped = any != 0;
     if (any == 0) {
         int64_t area = phong__area(&s0->s, &s1->s, &s2->s);
         if (area == 0)
@@ -5430,6 +5451,7 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__f
     c->depth_write = !(p->rs.flags & PHONG_NO_DEPTH_WRITE);
     c->shade = p->shade;
     c->frags = frags;
+    c->flat_rgb = NULL;
     frags->n = frags->np = 0;
 }
 
@@ -5464,6 +5486,51 @@ static inline void phong__add_stats(phong_stats *to, const phong_stats *st) {
 
 /* ---- draw: the whole draw on one thread --------------------------------------------- */
 
+/* Flat triangles wait here, up to PHONG__FACETS, so that their colours are lit
+ * together in the kernels' vectors; clipped ones (whose vertices are the
+ * setup's, not the mesh's) and a full queue flush it first, so triangles are
+ * still drawn in their order. */
+#define PHONG__FACETS 64
+typedef struct phong__facets {
+    const float *fa[3 * PHONG__FACETS];
+    const phong__sv *v[3 * PHONG__FACETS];
+    int64_t area[PHONG__FACETS];
+    float nsign[PHONG__FACETS], rgb[3 * PHONG__FACETS];
+    int n;
+} phong__facets;
+
+static inline void phong__facets_flush(phong__ctx *c, const phong__prep *p, phong__facets *q) {
+    int j;
+    if (!q->n)
+        return;
+    p->light_facets(&p->sh, q->fa, q->nsign, q->rgb, q->n);
+    for (j = 0; j < q->n; j++) {
+        c->flat_rgb = q->rgb + 3 * j;
+        phong__raster(c, q->v + 3 * j, q->area[j], p->na, p->span, NULL);
+    }
+    c->flat_rgb = NULL;
+    q->n = 0;
+}
+
+/* A drawn triangle's polygon: queued when it is flat, whole and of one sample. */
+static inline void phong__draw_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o,
+                                    phong__facets *q) {
+    int k;
+    if (p->mode != PHONG__MODE_FLAT || o->clipped || c->t->samples > 1) {
+        phong__facets_flush(c, p, q);
+        phong__raster_poly(c, p, o);
+        return;
+    }
+    for (k = 0; k < 3; k++) {
+        q->fa[3 * q->n + k] = o->facet[k]->a;
+        q->v[3 * q->n + k] = o->v[k];
+    }
+    q->area[q->n] = o->area[0];
+    q->nsign[q->n] = c->sh->two_sided && o->area[0] > 0 ? -1.0f : 1.0f; /* as phong__raster */
+    if (++q->n == PHONG__FACETS)
+        phong__facets_flush(c, p, q);
+}
+
 PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
                                 const phong_lighting *env, const phong_render *r,
                                 phong_stats *stats) {
@@ -5471,6 +5538,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     phong__prep p;
     phong__ctx ctx;
     phong__frags frags; /* Phong fragments waiting to be shaded */
+    phong__facets facets;
     phong__poly poly;
     phong_stats st;
     phong_error e;
@@ -5505,12 +5573,14 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
     phong__prepare_shading(&p, mat, env, (phong__plight *)(void *)(p.vs + p.mesh->vertex_count));
     phong__vertex_stage(&p, 0, p.mesh->vertex_count);
     phong__ctx_init(&ctx, &p, &frags, rs.x0, rs.y0, rs.x1, rs.y1);
+    facets.n = 0;
     for (i = 0; i < p.mesh->triangle_count; i++) {
         int fate = phong__triangle_setup(&p, i, &poly);
         phong__count_fate(&st, fate, poly.imprecise);
         if (fate == PHONG__T_DRAWN)
-            phong__raster_poly(&ctx, &p, &poly);
+            phong__draw_poly(&ctx, &p, &poly, &facets);
     }
+    phong__facets_flush(&ctx, &p, &facets);
     st.pixels = ctx.pixels;
     phong__add_stats(stats, &st);
     if (owned)
@@ -8136,6 +8206,49 @@ PHONG__FN void PHONG__V(phong__light_vertices)(const phong__shader *sh, float *a
             phong__light_eye(sh, &P);
         for (g = 0; g < PHONG__G; g++)
             phong__put_vertex_rgb(&P, g, a, stride, k, 3);
+    }
+}
+
+/* The facets' centroids, unit normals (times nsign) and mean Cd, each by
+ * phong__flat_color's operations, lane by lane, then lit by phong__light_eye:
+ * the bits of phong__flat_color's colour, W G facets at a time. */
+PHONG__FN void PHONG__V(phong__light_facets)(const phong__shader *sh, const float *const *fa,
+                                             const float *nsign, float *rgb, int n) {
+    const phong__vf third = phong__v_set(1.0f / 3.0f);
+    int k, g, i, j, v;
+    for (k = 0; k < n; k += PHONG__W * PHONG__G) {
+        phong__fgroup P;
+        phong__lanes sg[PHONG__G]; /* nsign */
+        for (g = 0; g < PHONG__G; g++) {
+            phong__lanes in[3][6]; /* per vertex: position, Cd */
+            phong__vf e1[3], e2[3], mean[6];
+            P.live[g] = 0;
+            for (i = 0; i < PHONG__W; i++) {
+                const int at = k + g * PHONG__W + i;
+                for (v = 0; v < 3; v++)
+                    for (j = 0; j < 6; j++)
+                        in[v][j].f[i] = at < n ? fa[3 * at + v][j < 3 ? j : j + 3] : 0.0f;
+                sg[g].f[i] = at < n ? nsign[at] : 1.0f;
+                P.live[g] |= (unsigned)(at < n) << i;
+            }
+            for (j = 0; j < 6; j++) /* ctr = (pa + (pb + pc)) / 3, cd alike */
+                mean[j] = (in[0][j].v + (in[1][j].v + in[2][j].v)) * third;
+            for (j = 0; j < 3; j++) {
+                e1[j] = in[1][j].v - in[0][j].v;
+                e2[j] = in[2][j].v - in[0][j].v;
+            }
+            P.px[g] = mean[0], P.py[g] = mean[1], P.pz[g] = mean[2];
+            P.dr[g] = mean[3], P.dg[g] = mean[4], P.db[g] = mean[5];
+            P.nx[g] = e1[1] * e2[2] - e1[2] * e2[1]; /* phong_cross */
+            P.ny[g] = e1[2] * e2[0] - e1[0] * e2[2];
+            P.nz[g] = e1[0] * e2[1] - e1[1] * e2[0];
+        }
+        phong__normalize(P.nx, P.ny, P.nz, P.live); /* phong_normalize's bits */
+        for (g = 0; g < PHONG__G; g++)
+            P.nx[g] *= sg[g].v, P.ny[g] *= sg[g].v, P.nz[g] *= sg[g].v;
+        phong__light_eye(sh, &P);
+        for (g = 0; g < PHONG__G; g++)
+            phong__put_vertex_rgb(&P, g, rgb, 3, k, 0);
     }
 }
 
