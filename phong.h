@@ -5489,7 +5489,7 @@ static inline void phong__add_stats(phong_stats *to, const phong_stats *st) {
 /* Flat triangles wait here, up to PHONG__FACETS, so that their colours are lit
  * together in the kernels' vectors; clipped ones (whose vertices are the
  * setup's, not the mesh's) and a full queue flush it first, so triangles are
- * still drawn in their order. */
+ * still drawn in their order. A draw and a job's tile each keep one. */
 #define PHONG__FACETS 64
 typedef struct phong__facets {
     const float *fa[3 * PHONG__FACETS];
@@ -5876,19 +5876,21 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
 
 /* Triangles [first, last) of a part whose arena ran out: set up again, kept
  * when they reach the tile. */
-PHONG__FN void phong__tile_scan(phong_job *job, phong__ctx *c, const phong__part *P) {
+PHONG__FN void phong__tile_scan(phong_job *job, phong__ctx *c, const phong__part *P,
+                                phong__facets *q) {
     phong__poly poly;
     int i, b[4];
     for (i = P->first; i < P->last; i++)
         if (phong__triangle_setup(&job->p, i, &poly) == PHONG__T_DRAWN &&
             phong__job_box(job, &poly, b) && b[0] < c->x1 && b[2] > c->x0 && b[1] < c->y1 &&
             b[3] > c->y0)
-            phong__raster_poly(c, &job->p, &poly);
+            phong__draw_poly(c, &job->p, &poly, q);
 }
 
 PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
     phong__ctx ctx;
     phong__frags frags;
+    phong__facets facets;
     phong__poly poly;
     const phong_render *rs;
     int k, tx, ty;
@@ -5905,21 +5907,23 @@ PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
                     ty + job->tile_h < rs->y1 ? ty + job->tile_h : rs->y1);
     if (ctx.x0 >= ctx.x1 || ctx.y0 >= ctx.y1)
         return PHONG_OK;
+    facets.n = 0;
     for (k = 0; k < job->parts; k++) {
         const phong__part *P = &job->part[k];
         int32_t blk;
         if (P->overflow) {
-            phong__tile_scan(job, &ctx, P);
+            phong__tile_scan(job, &ctx, P, &facets);
             continue;
         }
         for (blk = P->head[tile]; blk >= 0; blk = P->blocks[blk].next) {
             int j;
             for (j = 0; j < P->blocks[blk].count; j++) {
                 phong__triangle_setup(&job->p, P->blocks[blk].tri[j], &poly);
-                phong__raster_poly(&ctx, &job->p, &poly);
+                phong__draw_poly(&ctx, &job->p, &poly, &facets);
             }
         }
     }
+    phong__facets_flush(&ctx, &job->p, &facets);
     job->pixels[tile] = ctx.pixels;
     return PHONG_OK;
 }
