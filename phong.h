@@ -7151,6 +7151,8 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__v_set_lane     PHONG__V(phong__v_set_lane)
 #define phong__v_loadn        PHONG__V(phong__v_loadn)
 #define phong__v_storem       PHONG__V(phong__v_storem)
+#define phong__v_loadm        PHONG__V(phong__v_loadm)
+#define phong__span_pair      PHONG__V(phong__span_pair)
 #define phong__v_rgba_words   PHONG__V(phong__v_rgba_words)
 #define phong__v_scatter      PHONG__V(phong__v_scatter)
 #define phong__v_as_f         PHONG__V(phong__v_as_f)
@@ -7459,6 +7461,10 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     (void)n;
     __builtin_ia32_maskstoreps256((phong__vf *)p, m, v);
 }
+/* The lanes of m at p, the others 0 and not read (any m, at 8 and 16 lanes). */
+PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
+    return __builtin_ia32_maskloadps256((const phong__vf *)p, m);
+}
 #elif PHONG__W == 16 /* AVX-512 (F), on builtins as AVX2; all lanes, current rounding */
 #define PHONG__ALL16 ((unsigned short)0xffff)
 #if defined(__clang__)
@@ -7502,6 +7508,10 @@ PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
 PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     (void)n;
     __builtin_ia32_storeups512_mask((float *)p, v, (unsigned short)phong__v_bits(m));
+}
+PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
+    const phong__vf zero = {0};
+    return __builtin_ia32_loadups512_mask((const float *)p, zero, (unsigned short)phong__v_bits(m));
 }
 #endif
 
@@ -7960,6 +7970,52 @@ PHONG__VI long phong__span_run(const phong__fgspan *s, size_t row, int xa, int x
     return written;
 }
 
+#if PHONG__W >= 8
+/* Two short spans, x[0..1] of buffer row `row` (pixel row y) and x[2..3] of
+ * the next, 1 to W/2 pixels each, as one vector: the first in the low half of
+ * the lanes, the second in the high half (the common target: rgba8 and depth,
+ * tested and written). Each lane takes phong__span_vector's operations, its
+ * own row's planes worked out in the lane, so the bits are those of two
+ * vectors; a 256x256 span is 2 pixels, and a vector of 8 or 16 was mostly
+ * empty. Gouraud only: a flat span costs too little for the pairing to pay
+ * (256x256 flat took 5% longer, Gouraud 7% less). */
+PHONG__VI long phong__span_pair(const phong__fgspan *s, const phong__tri *tr, size_t row, int width,
+                                int y, const int *x, int mode) {
+    const int h = PHONG__W / 2;
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    const phong__vi lane = phong__v_rampi(), hi = PHONG__MASK(lane >= h);
+    const phong__vf fy =
+        phong__v_sel(hi, phong__v_set((float)(y + 1 - tr->iy)), phong__v_set((float)(y - tr->iy)));
+    const phong__vf fx = phong__v_sel(hi, phong__v_set((float)(x[2] - tr->ix - h)),
+                                      phong__v_set((float)(x[0] - tr->ix))) +
+                         phong__v_ramp();
+    const size_t p0 = row + (size_t)x[0], p1 = row + (size_t)width + (size_t)x[2] - (size_t)h;
+    const phong__vi lo_m = PHONG__MASK(lane < x[1] - x[0]) & ~hi;
+    const phong__vi hi_m = PHONG__MASK(lane - h < x[3] - x[2]) & hi;
+    const phong__vf z =
+        phong__v_min(phong__v_max((tr->z0 + tr->dzdy * fy) + s->dzdx * fx, zero), one);
+    phong__vi m = (lo_m & phong__v_lt(z, phong__v_loadm(s->depth + p0, lo_m))) |
+                  (hi_m & phong__v_lt(z, phong__v_loadm(s->depth + p1, hi_m)));
+    phong__vi px = phong__v_seti(s->flat8);
+    const unsigned bits = phong__v_bits(m);
+    if (!bits)
+        return 0;
+    phong__v_storem(s->depth + p0, z, m & ~hi, h);
+    phong__v_storem(s->depth + p1, z, m & hi, PHONG__W);
+    if (mode != PHONG__MODE_FLAT) {
+        const phong__vf w = one / phong__v_min(phong__v_max((tr->w0 + tr->dwdy * fy) + s->dwdx * fx,
+                                                            phong__v_set(s->wlo)),
+                                               phong__v_set(s->whi));
+        px = phong__rgba8_words(((tr->a0[0] + tr->dady[0] * fy) + s->dadx[0] * fx) * w,
+                                ((tr->a0[1] + tr->dady[1] * fy) + s->dadx[1] * fx) * w,
+                                ((tr->a0[2] + tr->dady[2] * fy) + s->dadx[2] * fx) * w);
+    }
+    phong__v_storem(s->rgba8 + 4 * p0, phong__v_as_f(px), m & ~hi, h);
+    phong__v_storem(s->rgba8 + 4 * p1, phong__v_as_f(px), m & hi, PHONG__W);
+    return phong__v_count(bits);
+}
+#endif
+
 /* The flat or Gouraud spans of rows y .. y + n - 1 (phong__span_fn), the
  * common target on a path of its own; the triangle's constants read once. */
 PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int n, const int *x,
@@ -7990,6 +8046,15 @@ PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int n,
         const phong__vf fx = (float)(xa - tr->ix) + phong__v_ramp(); /* whole numbers: exact */
         if (xa >= xb)
             continue;
+#if PHONG__W >= 8
+        if (common && mode != PHONG__MODE_FLAT && i + 1 < n && xb - xa <= PHONG__W / 2 &&
+            x[2 * i + 2] < x[2 * i + 3] && x[2 * i + 3] - x[2 * i + 2] <= PHONG__W / 2 &&
+            t->width >= PHONG__W / 2) {
+            c->pixels += phong__span_pair(&s, tr, row, t->width, yi, x + 2 * i, mode);
+            i++; /* the next row's span is done too */
+            continue;
+        }
+#endif
         s.zr = tr->z0 + tr->dzdy * fy;
         s.wr = tr->w0 + tr->dwdy * fy;
         for (k = 0; k < 3; k++)
@@ -8301,6 +8366,8 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__v_set_lane
 #undef phong__v_loadn
 #undef phong__v_storem
+#undef phong__v_loadm
+#undef phong__span_pair
 #undef phong__v_as_f
 #undef phong__v_rgba_words
 #undef phong__v_scatter
