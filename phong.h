@@ -1375,7 +1375,8 @@ PHONGDEF float phong_length(phong_vec3 v) {
     return s * sqrtf(x * x + y * y + z * z);
 }
 
-PHONGDEF phong_vec3 phong_normalize(phong_vec3 v) {
+/* phong_normalize's body, inline for the vertex stage's loop. */
+static inline phong_vec3 phong__normalize3(phong_vec3 v) {
     float d = phong_dot(v, v), s, l;
     if (d >= FLT_MIN && d <= FLT_MAX)
         return phong_scale(v, 1.0f / sqrtf(d));
@@ -1387,6 +1388,10 @@ PHONGDEF phong_vec3 phong_normalize(phong_vec3 v) {
     v = phong_v3(v.x / s, v.y / s, v.z / s);
     l = sqrtf(phong_dot(v, v));
     return phong_scale(v, 1.0f / l);
+}
+
+PHONGDEF phong_vec3 phong_normalize(phong_vec3 v) {
+    return phong__normalize3(v);
 }
 
 PHONGDEF phong_mat4 phong_mat4_identity(void) {
@@ -4644,7 +4649,7 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
              fabs(o->clip[2]) <= FLT_MAX && fabs(o->clip[3]) <= FLT_MAX &&
              (!me->colors || phong__coef3_ok(col));
         if (mode != PHONG__MODE_FLAT)
-            n = phong_normalize(n);
+            n = phong__normalize3(n);
         o->a[0] = pe.x;
         o->a[1] = pe.y;
         o->a[2] = pe.z;
