@@ -2157,7 +2157,7 @@ PHONG__FN int phong__size_ok(int w, int h) {
  * large allocations start at the same offset within a 4 KB page, so pixel
  * p's depth and rgba8 words would share their address's low 12 bits, and a
  * load of one after a store to the other waits for the store (flat spans
- * took 45% longer). 2 KB and a cache line apart, they never meet. */
+ * took 1.6x as long). 2 KB and a cache line apart, they never meet. */
 #define PHONG__DEPTH_SKEW 2112u
 
 PHONGDEF phong_error phong_target_create(phong_target *t, int width, int height, unsigned buffers) {
@@ -2282,14 +2282,15 @@ static inline unsigned char phong__to8(float c, int srgb) {
     return (unsigned char)(c * 255.0f + 0.5f);
 }
 
-/* Fills n pixels from pixel i0 of every buffer t has. */
-/* n 32-bit words w from p on, in the span kernels' instruction set: a clear is
- * all stores, and AVX2's 32-byte ones clear a 1024x1024 target's colour and
- * depth in 0.093 ms, SSE2's 16-byte ones in 0.140 (defined with the kernels). */
-PHONG__FN void phong__fill_words(void *p, size_t n, uint32_t w);
+/* Writes n 32-bit words w from p on. A clear is all stores, so it takes the
+ * span kernels' widest (phong__fill_of, defined with the kernels: 1024x1024
+ * colour and depth in 0.075 ms, against 0.140 with the build's own). */
+typedef void (*phong__fill_fn)(void *p, size_t n, uint32_t w);
+PHONG__FN phong__fill_fn phong__fill_of(void);
 
+/* Fills n pixels from pixel i0 of every buffer t has. */
 PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3 color,
-                                unsigned char alpha, float depth) {
+                                unsigned char alpha, float depth, phong__fill_fn fill) {
     size_t i;
     if (t->rgb) {
         float *o = t->rgb + 3 * i0;
@@ -2307,12 +2308,12 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
         px[2] = phong__to8(color.z, t->srgb);
         px[3] = alpha;
         memcpy(&word, px, 4); /* the pixel's bytes as they lie in memory, any byte order */
-        phong__fill_words(t->rgba8 + 4 * i0, n, word);
+        fill(t->rgba8 + 4 * i0, n, word);
     }
     if (t->depth) {
         uint32_t bits;
         memcpy(&bits, &depth, 4);
-        phong__fill_words(t->depth + i0, n, bits);
+        fill(t->depth + i0, n, bits);
     }
     if (t->samples > 1 && phong__samples_ok(t)) /* the samples are the pixel's rgb and depth */
         memset(t->sample_state + i0, 0, n);
@@ -2321,6 +2322,7 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
 PHONGDEF void phong_target_clear_rect_rgba(phong_target *t, int x0, int y0, int x1, int y1,
                                            phong_vec3 color, float alpha, float depth) {
     const unsigned char a8 = phong__to8(alpha, 0);
+    phong__fill_fn fill;
     size_t w;
     int y;
     if (!t || !phong__size_ok(t->width, t->height))
@@ -2332,11 +2334,13 @@ PHONGDEF void phong_target_clear_rect_rgba(phong_target *t, int x0, int y0, int 
     if (x0 >= x1 || y0 >= y1)
         return;
     w = (size_t)t->width;
+    fill = phong__fill_of();       /* once: the choice reads the environment */
     if (x0 == 0 && x1 == t->width) /* whole rows are one run */
-        phong__clear_run(t, (size_t)y0 * w, (size_t)(y1 - y0) * w, color, a8, depth);
+        phong__clear_run(t, (size_t)y0 * w, (size_t)(y1 - y0) * w, color, a8, depth, fill);
     else
         for (y = y0; y < y1; y++)
-            phong__clear_run(t, (size_t)y * w + (size_t)x0, (size_t)(x1 - x0), color, a8, depth);
+            phong__clear_run(t, (size_t)y * w + (size_t)x0, (size_t)(x1 - x0), color, a8, depth,
+                             fill);
 }
 
 PHONGDEF void phong_target_clear_rect(phong_target *t, int x0, int y0, int x1, int y1,
@@ -3529,7 +3533,7 @@ typedef struct phong__kernels {
     phong__shade_fn shade[PHONG__KERNEL_COUNT];
     phong__vlight_fn light_vertices;
     phong__flight_fn light_facets;
-    void (*fill)(void *p, size_t n, uint32_t w); /* phong__fill_words */
+    phong__fill_fn fill;
 } phong__kernels;
 #define PHONG__SHADE_ENTRY(id, mask) PHONG__V(phong__shade_##id),
 #define PHONG__KERNELS_OF(sfx)                                                  \
@@ -3584,8 +3588,8 @@ PHONG__FN unsigned phong__isa(void) {
 #endif
 }
 
-PHONG__FN void phong__fill_words(void *p, size_t n, uint32_t w) {
-    phong__kernels_of(phong__isa())->fill(p, n, w);
+PHONG__FN phong__fill_fn phong__fill_of(void) {
+    return phong__kernels_of(phong__isa())->fill;
 }
 
 PHONGDEF const char *phong_isa(void) {
@@ -3803,6 +3807,12 @@ static inline void phong__flat_color(const phong__shader *sh, const phong__vx *a
                                      const phong__vx *b, const phong__vx *c, const phong_target *t,
                                      phong__tri *out);
 
+/* The sign of a triangle's normal: two-sided lighting is per facet, as
+ * OpenGL: clockwise on screen (area > 0) is seen from behind, lit with -n. */
+static inline float phong__nsign(const phong__shader *sh, int64_t area) {
+    return sh->two_sided && area > 0 ? -1.0f : 1.0f;
+}
+
 /* A flat triangle's colour, as the rgb and rgba8 buffers take it. */
 static inline void phong__flat_set(const float *rgb, const phong_target *t, phong__tri *out) {
     out->flat = phong_v3(rgb[0], rgb[1], rgb[2]);
@@ -3906,10 +3916,8 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
     if (w.ys >= w.ye)
         return;
     w.ym = phong__first_row(mid->y);
-    /* two-sided lighting is per facet, as OpenGL: clockwise on screen (area > 0)
-     * is seen from behind, so lit with -n; a Gouraud vertex keeps that colour
-     * in its normal slots (a[3..5]) */
-    tr.nsign = c->sh->two_sided && area > 0 ? -1.0f : 1.0f;
+    /* a Gouraud vertex keeps its back's colour in its normal slots (a[3..5]) */
+    tr.nsign = phong__nsign(c->sh, area);
     if (tr.nsign < 0.0f && na == 3) {
         for (i = 0; i < 3; i++) {
             vb[i] = *v[i];
@@ -5402,7 +5410,7 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
     phong__ms_edge_init(&m, &m.lng, m.top, m.bot, ys, ye - ys);
     phong__ms_edge_init(&m, &m.sh[0], m.top, m.mid, ys, ye - ys);
     phong__ms_edge_init(&m, &m.sh[1], m.mid, m.bot, ys, ye - ys);
-    tr.nsign = c->sh->two_sided && area > 0 ? -1.0f : 1.0f; /* as phong__raster */
+    tr.nsign = phong__nsign(c->sh, area);
     if (tr.nsign < 0.0f && na == 3) {
         for (i = 0; i < 3; i++) {
             vb[i] = *v[i];
@@ -5534,7 +5542,7 @@ static inline void phong__draw_poly(phong__ctx *c, const phong__prep *p, const p
         q->v[3 * q->n + k] = o->v[k];
     }
     q->area[q->n] = o->area[0];
-    q->nsign[q->n] = c->sh->two_sided && o->area[0] > 0 ? -1.0f : 1.0f; /* as phong__raster */
+    q->nsign[q->n] = phong__nsign(c->sh, o->area[0]);
     if (++q->n == PHONG__FACETS)
         phong__facets_flush(c, p, q);
 }
@@ -7443,7 +7451,7 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     if (n == 3)
         _mm_store_ss(f + 2, _mm_movehl_ps(x, x));
 }
-#elif PHONG__W == 8  /* AVX2, on the builtins that GCC's and Clang's intrinsics wrap */
+#elif PHONG__W == 8 /* AVX2, on the builtins that GCC's and Clang's intrinsics wrap */
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return __builtin_ia32_maxps256(a, b);
 }
@@ -7466,7 +7474,10 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     (void)n;
     __builtin_ia32_maskstoreps256((phong__vf *)p, m, v);
 }
-/* The lanes of m at p, the others 0 and not read (any m, at 8 and 16 lanes). */
+/* The lanes of m at p, the others 0 and not read. With PHONG__V_ANY_MASK
+ * (here and at 16 lanes) this and phong__v_storem take any lanes, not only
+ * the first n: the spans may then put two rows in one vector. */
+#define PHONG__V_ANY_MASK 1
 PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
     return __builtin_ia32_maskloadps256((const phong__vf *)p, m);
 }
@@ -7514,6 +7525,7 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     (void)n;
     __builtin_ia32_storeups512_mask((float *)p, v, (unsigned short)phong__v_bits(m));
 }
+#define PHONG__V_ANY_MASK 1
 PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
     const phong__vf zero = {0};
     return __builtin_ia32_loadups512_mask((const float *)p, zero, (unsigned short)phong__v_bits(m));
@@ -7975,7 +7987,7 @@ PHONG__VI long phong__span_run(const phong__fgspan *s, size_t row, int xa, int x
     return written;
 }
 
-#if PHONG__W >= 8
+#ifdef PHONG__V_ANY_MASK
 /* Two short spans, x[0..1] of buffer row `row` (pixel row y) and x[2..3] of
  * the next, 1 to W/2 pixels each, as one vector: the first in the low half of
  * the lanes, the second in the high half (the common target: rgba8 and depth,
@@ -8051,7 +8063,7 @@ PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int n,
         const phong__vf fx = (float)(xa - tr->ix) + phong__v_ramp(); /* whole numbers: exact */
         if (xa >= xb)
             continue;
-#if PHONG__W >= 8
+#ifdef PHONG__V_ANY_MASK
         if (common && mode != PHONG__MODE_FLAT && i + 1 < n && xb - xa <= PHONG__W / 2 &&
             x[2 * i + 2] < x[2 * i + 3] && x[2 * i + 3] - x[2 * i + 2] <= PHONG__W / 2 &&
             t->width >= PHONG__W / 2) {
@@ -8329,7 +8341,7 @@ PHONG__FN void PHONG__V(phong__light_facets)(const phong__shader *sh, const floa
     }
 }
 
-/* phong__fill_words: whole vectors, then the words left. */
+/* A phong__fill_fn: whole vectors, then the words left. */
 PHONG__FN void PHONG__V(phong__fill)(void *p, size_t n, uint32_t w) {
     const phong__vi v = phong__v_seti((int32_t)w);
     unsigned char *o = (unsigned char *)p;
@@ -8372,6 +8384,7 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__v_loadn
 #undef phong__v_storem
 #undef phong__v_loadm
+#undef PHONG__V_ANY_MASK
 #undef phong__span_pair
 #undef phong__v_as_f
 #undef phong__v_rgba_words
