@@ -2459,18 +2459,19 @@ static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n
     const unsigned char *const sa = t->sample_alpha;
     const int enc = t->srgb;
     const uint64_t ones = 0x0101010101010101u;
-    size_t i = i0;
+    size_t i = i0, j, e8;
     while (i < i0 + n) {
         uint64_t e;
         if (i + 8 <= i0 + n && (memcpy(&e, st + i, 8), e ^= ones, !((e - ones) & ~e & ones << 7))) {
             i += 8; /* no byte of the eight is 1 */
             continue;
         }
-        if (st[i] == 1) {
-            phong__resolve_pixel(srgb, sd, sa, rgb, depth, rgba8, enc, i, s);
-            st[i] = 3;
-        }
-        i++;
+        for (j = i, e8 = i + 8 < i0 + n ? i + 8 : i0 + n; j < e8; j++) /* some byte is */
+            if (st[j] == 1) {
+                phong__resolve_pixel(srgb, sd, sa, rgb, depth, rgba8, enc, j, s);
+                st[j] = 3;
+            }
+        i = e8;
     }
 }
 
@@ -3302,11 +3303,41 @@ typedef struct phong__frags {
     float fx[PHONG__FRAGS], fy[PHONG__FRAGS];
     int32_t at[PHONG__FRAGS];
     /* multisampling: pixels some but not all samples of which passed, and
-     * those samples, waiting for their colour */
+     * those samples, waiting for their colour (two runs of PHONG__MS_RUN) */
     int np;
-    int32_t part[PHONG__FRAGS];
-    unsigned part_mask[PHONG__FRAGS];
+    int32_t part[512];
+    unsigned part_mask[512];
 } phong__frags;
+
+/* What the sample tests of one row of a multisampled triangle read (the
+ * multisampling section fills it, phong__sample_tests runs it). Lane l of a
+ * vector of samples is sample l % n of pixel l / n, so the per-sample values
+ * stand repeated over 16 lanes, the widest vector's (PHONG_MAX_SAMPLES). */
+typedef struct phong__ms_row {
+    float
+        zr[PHONG_MAX_SAMPLES]; /* the row's depth at the reference column, the lane's sample's y */
+    float po[PHONG_MAX_SAMPLES];   /* the lane's pixel and its sample's x offset, from the pixel */
+    float oy[PHONG_MAX_SAMPLES];   /* its sample's y offset */
+    int32_t pj[PHONG_MAX_SAMPLES]; /* the lane's pixel */
+    int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES]; /* its sample's span on the row */
+    int in0, in1;                                         /* the columns in every sample's span */
+    float dzdx;
+    int n, test, write; /* samples; the depth test and write (with sample depths) */
+    float *sd, *srgb, *depth;
+    const float *rgb;
+    unsigned char *state;
+    unsigned char *sa; /* sample alphas, with rgba8 (else NULL) */
+    const unsigned char *rgba8;
+    phong__frags *frags; /* where the partly covered pixels wait */
+} phong__ms_row;
+
+/* A row's pixels of which all samples passed, none did, and the range of the others. */
+typedef struct phong__ms_count {
+    int nfull, nzero, lo, hi;
+} phong__ms_count;
+typedef void (*phong__sample_fn)(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
+                                 int ix, phong__ms_count *n);
+PHONG__FN void phong__ms_part(phong__ms_row *R, size_t i, unsigned mk);
 
 typedef struct phong__ctx phong__ctx;
 /* The spans of rows y .. y + n - 1: row y + i covers [x[2 i], x[2 i + 1]),
@@ -3323,9 +3354,11 @@ struct phong__ctx {
     int affine, depth_test, depth_write;
     int row0; /* pixel row y is buffer row y - row0 (0 but for a one-row scratch target) */
     long pixels;
-    phong__shade_fn shade; /* the draw's Phong kernel */
-    phong__frags *frags;   /* the caller's, shared by a scratch context */
-    const float *flat_rgb; /* non-NULL: the next triangle's flat colour, lit already */
+    phong__shade_fn shade;         /* the draw's Phong kernel */
+    phong__frags *frags;           /* the caller's, shared by a scratch context */
+    const float *flat_rgb;         /* non-NULL: the next triangle's flat colour, lit already */
+    phong__sample_fn sample_tests; /* the draw's, for a multisampled target */
+    int ms_box[4];                 /* x0, y0, x1, y1: the pixels left to resolve (state 1) */
 };
 
 #define PHONG__MODE_FLAT    0
@@ -3534,13 +3567,14 @@ typedef struct phong__kernels {
     phong__vlight_fn light_vertices;
     phong__flight_fn light_facets;
     phong__fill_fn fill;
+    phong__sample_fn sample_tests;
 } phong__kernels;
 #define PHONG__SHADE_ENTRY(id, mask) PHONG__V(phong__shade_##id),
-#define PHONG__KERNELS_OF(sfx)                                                  \
-    {                                                                           \
-        phong__span_flat##sfx, phong__span_gouraud##sfx, phong__span_pack##sfx, \
-            {PHONG__KERNELS(PHONG__SHADE_ENTRY)}, phong__light_vertices##sfx,   \
-            phong__light_facets##sfx, phong__fill##sfx                          \
+#define PHONG__KERNELS_OF(sfx)                                                   \
+    {                                                                            \
+        phong__span_flat##sfx, phong__span_gouraud##sfx, phong__span_pack##sfx,  \
+            {PHONG__KERNELS(PHONG__SHADE_ENTRY)}, phong__light_vertices##sfx,    \
+            phong__light_facets##sfx, phong__fill##sfx, phong__sample_tests##sfx \
     }
 
 PHONG__FN const phong__kernels *phong__kernels_of(unsigned isa) {
@@ -3852,32 +3886,108 @@ static inline void phong__edge_run(phong__edge *left, phong__edge *right, int n,
     right->r = rr;
 }
 
-/* The edges of a triangle sorted by y (top, mid, bot), positioned at the
- * first row of the part they bound: the long edge top -> bot from row ys, the
- * short ones top -> mid and mid -> bot from the first row of theirs. */
+/* The edges of a triangle sorted by y (top, mid, bot): the long edge top ->
+ * bot and the short ones top -> mid and mid -> bot, each positioned at the
+ * first row it bounds (with samples, at the first row of the triangle).
+ *
+ * Samples are offsets of the same edges: a sample at (dx, dy) from its
+ * pixel centre is covered exactly when the triangle moved by (-dx, -dy)
+ * covers the centre, and offsets are multiples of 1/16 pixel, so the move is
+ * exact in 1/256-pixel units. Moved, an edge (DX, DY) has the numerator A +
+ * c_k of phong__edge_init, c_k = dy DX - dx DY; with c_k = C_k B + R_k, R_k
+ * in [0, B), and A = q B + r, r in (-B, 0], sample k's first pixel is q +
+ * C_k + (r + R_k > 0): one walk for every sample count, exact, the top-left
+ * rule and watertightness per sample (llvmpipe's triangle template does the
+ * same with constant sample offsets of its edge values). */
 typedef struct phong__walk {
     phong__edge lng, sh[2];
-    int ys, ym, ye; /* rows [ys, ym) take sh[0], rows [ym, ye) sh[1] */
+    int ys, ym, ye; /* rows [ys, ye) in the scissor; one sample: [ys, ym) take sh[0] */
     int lft;        /* 1: the short edges are the left ones */
+    /* sample k: its rows [ys_k, ye_k), split at ym_k, and its offsets C_k,
+     * R_k on the long edge and the short ones (edge 0, 1, 2) */
+    int ys_k[PHONG_MAX_SAMPLES], ym_k[PHONG_MAX_SAMPLES], ye_k[PHONG_MAX_SAMPLES];
+    int64_t oc[3][PHONG_MAX_SAMPLES], orr[3][PHONG_MAX_SAMPLES];
 } phong__walk;
 
+/* The vertices top to bottom. By y alone: of two vertices on one row, either
+ * may come first (their edge walks no row, and the other two edges are the
+ * same, for every sample). */
+static inline void phong__walk_sort(const phong__sv *v[3], const phong__sv **top,
+                                    const phong__sv **mid, const phong__sv **bot) {
+    const phong__sv *a = v[0], *b = v[1], *e = v[2], *sw;
+    if (b->y < a->y)
+        sw = a, a = b, b = sw;
+    if (e->y < b->y) {
+        sw = b, b = e, e = sw;
+        if (b->y < a->y)
+            sw = a, a = b, b = sw;
+    }
+    *top = a;
+    *mid = b;
+    *bot = e;
+}
+
+/* Each sample's rows (the first rows of its moved vertices; pat NULL: the
+ * pixel centre alone) and the rows some sample has, inside the scissor rows
+ * [y0, y1), into ys, ye. Returns whether there are any. */
+static inline int phong__walk_rows_of(phong__walk *w, const phong__sv *top, const phong__sv *mid,
+                                      const phong__sv *bot, const signed char *pat, int y0, int y1,
+                                      const int S) {
+    int k, lo = y1, hi = y0;
+    for (k = 0; k < S; k++) {
+        const int64_t dy = S == 1 ? 0 : 16 * (int64_t)pat[2 * k + 1];
+        w->ys_k[k] = phong__first_row((int64_t)top->y - dy);
+        w->ym_k[k] = phong__first_row((int64_t)mid->y - dy);
+        w->ye_k[k] = phong__first_row((int64_t)bot->y - dy);
+        lo = w->ys_k[k] < lo ? w->ys_k[k] : lo;
+        hi = w->ye_k[k] > hi ? w->ye_k[k] : hi;
+    }
+    w->ys = lo > y0 ? lo : y0;
+    w->ye = hi < y1 ? hi : y1;
+    w->ym = w->ym_k[0];
+    return w->ys < w->ye;
+}
+
+/* Edge a -> b at row y for `rows` rows, and each sample's C_k, R_k on it.
+ * An edge within one row (a->y == b->y) walks no row of any sample: zeroed. */
+static inline void phong__walk_edge(phong__walk *w, int j, phong__edge *e, const phong__sv *a,
+                                    const phong__sv *b, const signed char *pat, int y, int rows,
+                                    const int S) {
+    const int64_t ex = (int64_t)b->x - a->x, ey = (int64_t)b->y - a->y;
+    int k;
+    if (ey <= 0) {
+        memset(e, 0, sizeof *e);
+        for (k = 0; S > 1 && k < S; k++)
+            w->oc[j][k] = w->orr[j][k] = 0;
+        return;
+    }
+    phong__edge_init(e, a->x, a->y, b->x, b->y, y, rows);
+    for (k = 0; S > 1 && k < S; k++) {
+        const int64_t dx = 16 * (int64_t)pat[2 * k], dy = 16 * (int64_t)pat[2 * k + 1];
+        phong__floordiv(dy * ex - dx * ey, e->b, &w->oc[j][k], &w->orr[j][k]);
+    }
+}
+
 static inline void phong__walk_init(phong__walk *w, const phong__sv *top, const phong__sv *mid,
-                                    const phong__sv *bot) {
+                                    const phong__sv *bot, const signed char *pat, const int S) {
     /* is the middle vertex left of the long edge (top -> bottom)? */
     int64_t side = (int64_t)(bot->x - top->x) * (mid->y - top->y) -
                    (int64_t)(mid->x - top->x) * (bot->y - top->y);
-    int ya = w->ym > w->ys ? w->ym : w->ys, yb = w->ym < w->ye ? w->ym : w->ye;
+    /* one sample: the short edges from their first row; samples switch from
+     * one to the other on rows of their own, so theirs start at ys */
+    int ya = S > 1 ? w->ys : w->ym > w->ys ? w->ym : w->ys;
+    int yb = S > 1 ? w->ye : w->ym < w->ye ? w->ym : w->ye;
     w->lft = side > 0;
-    phong__edge_init(&w->lng, top->x, top->y, bot->x, bot->y, w->ys, w->ye - w->ys);
+    phong__walk_edge(w, 0, &w->lng, top, bot, pat, w->ys, w->ye - w->ys, S);
     memset(w->sh, 0, sizeof w->sh); /* an empty part's edge is never walked */
     if (w->ys < yb)
-        phong__edge_init(&w->sh[0], top->x, top->y, mid->x, mid->y, w->ys, yb - w->ys);
+        phong__walk_edge(w, 1, &w->sh[0], top, mid, pat, w->ys, yb - w->ys, S);
     if (ya < w->ye)
-        phong__edge_init(&w->sh[1], mid->x, mid->y, bot->x, bot->y, ya, w->ye - ya);
+        phong__walk_edge(w, 2, &w->sh[1], mid, bot, pat, ya, w->ye - ya, S);
 }
 
 /* The span ends of rows [y, y + n), n <= PHONG__ROWS: row y + i covers
- * [x[2 i], x[2 i + 1]) before the scissor. */
+ * [x[2 i], x[2 i + 1]) before the scissor. One sample. */
 static inline void phong__walk_rows(phong__walk *w, int y, int n, int *x) {
     int k = w->ym - y; /* rows above the middle vertex */
     k = k < 0 ? 0 : k > n ? n : k;
@@ -3888,78 +3998,55 @@ static inline void phong__walk_rows(phong__walk *w, int y, int n, int *x) {
                         x + 2 * k);
 }
 
-/* Sets up and rasterizes one triangle of non-zero area. `facet` (flat
- * shading) names the original triangle's vertices: its colour is computed
- * only once the triangle is known to reach a pixel row. */
-static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
-                                 phong__span_fn span, const phong__vx *const *facet) {
-    const phong__sv *top = v[0], *mid = v[1], *bot = v[2], *sw;
-    int i, n, y, clip, ready = 0, x[2 * PHONG__ROWS];
-    phong__walk w;
-    phong__tri tr;
-    phong__sv vb[3];
-    const phong__sv *vbp[3];
-    /* rows first: a triangle between two pixel centres costs nothing more.
-     * Sorted by y alone: of two vertices on one row, either may come first
-     * (their edge walks no row, and the other two edges are the same) */
-    if (mid->y < top->y)
-        sw = top, top = mid, mid = sw;
-    if (bot->y < mid->y) {
-        sw = mid, mid = bot, bot = sw;
-        if (mid->y < top->y)
-            sw = top, top = mid, mid = sw;
-    }
-    w.ys = phong__first_row(top->y);
-    w.ye = phong__first_row(bot->y);
-    w.ys = w.ys > c->y0 ? w.ys : c->y0;
-    w.ye = w.ye < c->y1 ? w.ye : c->y1;
-    if (w.ys >= w.ye)
-        return;
-    w.ym = phong__first_row(mid->y);
-    /* a Gouraud vertex keeps its back's colour in its normal slots (a[3..5]) */
-    tr.nsign = phong__nsign(c->sh, area);
-    if (tr.nsign < 0.0f && na == 3) {
-        for (i = 0; i < 3; i++) {
-            vb[i] = *v[i];
-            vb[i].a = v[i]->a + 3;
-            vbp[i] = &vb[i];
-        }
-        v = vbp;
-    }
-    phong__walk_init(&w, top, mid, bot);
-    /* every span end is a column between those of the leftmost and the
-     * rightmost vertex: inside the scissor, no clamp is needed */
-    {
-        int32_t xl = top->x < mid->x ? top->x : mid->x, xr = top->x < mid->x ? mid->x : top->x;
-        xl = bot->x < xl ? bot->x : xl;
-        xr = bot->x > xr ? bot->x : xr;
-        clip = phong__first_row(xl) < c->x0 || phong__first_row(xr) > c->x1;
-    }
-    for (y = w.ys; y < w.ye; y += n) {
-        n = w.ye - y < PHONG__ROWS ? w.ye - y : PHONG__ROWS;
-        phong__walk_rows(&w, y, n, x);
-        if (clip) /* a left end right of the scissor, or a right end left of it, */
-            for (i = 0; i < n; i++) { /* makes the span empty: one clamp each */
-                x[2 * i] = x[2 * i] > c->x0 ? x[2 * i] : c->x0;
-                x[2 * i + 1] = x[2 * i + 1] < c->x1 ? x[2 * i + 1] : c->x1;
+/* One row of a multisampled triangle: each sample's span, inside the
+ * scissor, and the columns in some sample's span and in every one's. */
+typedef struct phong__srow {
+    int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
+    int h0, h1;   /* [h0, h1): some sample's */
+    int in0, in1; /* [in0, in1): every sample's */
+} phong__srow;
+
+/* Sample k's first pixel on edge j at its current row. */
+static inline int64_t phong__walk_x(const phong__walk *w, const phong__edge *e, int j, int k) {
+    return e->q + w->oc[j][k] + (e->r + w->orr[j][k] > 0);
+}
+
+/* Each sample's spans on rows [y, y + n) into s[0 .. n), the edges left at
+ * the row after. */
+static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int y, int n,
+                                       phong__srow *s, const int S) {
+    int i, k;
+    for (i = 0; i < n; i++, y++) {
+        int h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
+        for (k = 0; k < S; k++) {
+            const int j = y < w->ym_k[k] ? 1 : 2; /* the short edge of the sample's row */
+            const phong__edge *e = j == 1 ? &w->sh[0] : &w->sh[1];
+            int xa = c->x0, xb = c->x0;
+            if (y >= w->ys_k[k] && y < w->ye_k[k]) {
+                xa = phong__clampi(w->lft ? phong__walk_x(w, e, j, k)
+                                          : phong__walk_x(w, &w->lng, 0, k),
+                                   c->x0, c->x1);
+                xb = phong__clampi(w->lft ? phong__walk_x(w, &w->lng, 0, k)
+                                          : phong__walk_x(w, e, j, k),
+                                   c->x0, c->x1);
             }
-        i = 0;
-        if (!ready) { /* only at the first covered pixel are the planes set up */
-            while (i < n && x[2 * i] >= x[2 * i + 1])
-                i++;
-            if (i == n)
-                continue;
-            phong__setup_planes(c, v, area, na, &tr);
-            if (facet)
-                phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
-            else if (c->flat_rgb)
-                phong__flat_set(c->flat_rgb, c->t, &tr);
-            ready = 1;
+            s[i].xa[k] = xa;
+            s[i].xb[k] = xb;
+            in0 = xa > in0 ? xa : in0;
+            in1 = xb < in1 ? xb : in1;
+            if (xa < xb) {
+                h0 = xa < h0 ? xa : h0;
+                h1 = xb > h1 ? xb : h1;
+            }
         }
-        span(c, &tr, y + i, n - i, x + 2 * i);
+        s[i].h0 = h0;
+        s[i].h1 = h1;
+        s[i].in0 = in0;
+        s[i].in1 = in1;
+        phong__edge_step(&w->lng);
+        phong__edge_step(&w->sh[0]);
+        phong__edge_step(&w->sh[1]);
     }
-    if (ready)
-        phong__flush(c, &tr);
 }
 
 /* ---- draw: clipping ------------------------------------------------------------
@@ -4490,6 +4577,7 @@ typedef struct phong__prep {
     phong__shade_fn shade;           /* and for Phong shading its fragment kernel */
     phong__vlight_fn light_vertices; /* Gouraud's lighting at the vertices */
     phong__flight_fn light_facets;   /* flat shading's, at the facets */
+    phong__sample_fn sample_tests;   /* a multisampled target's depth tests */
     phong__vx *vx;                   /* the vertex stage's output, one per vertex of mesh */
     phong__vscreen *vs;              /* and its screen positions, apart (phong__vscreen) */
 } phong__prep;
@@ -4607,6 +4695,7 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
             k->shade[phong__phong_kernel_id((p->rs.flags & PHONG_GENERIC) ? PHONG__F_ALL : need)];
         p->light_vertices = k->light_vertices;
         p->light_facets = k->light_facets;
+        p->sample_tests = k->sample_tests;
     }
 }
 
@@ -4816,173 +4905,18 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
 }
 
 /* ---- draw: multisampling ------------------------------------------------------------
- * A sample at offset (dx, dy) from its pixel centre is covered exactly when
- * the triangle moved by (-dx, -dy) covers the centre. Offsets are multiples
- * of 1/16 pixel, so that move is an exact shift of the snapped vertices by
- * 16 units a step, and each sample's spans are the same exact edge walk
- * as the pixels' (phong__edge_*) on the shifted edges, all samples' taken
- * from one walk (phong__ms_edge): the top-left rule and watertightness hold
- * per sample. Per row, every sample's span is depth tested at the sample;
- * the span kernel shades the pixels some sample passed, at their centres,
- * in place (rgb and rgba8, no depth); each passing sample takes its pixel's
- * colour. A target of one sample never comes here. */
+ * The walk gives each row's sample spans (phong__walk_samples); here each
+ * row's samples are depth tested on the vector layer (phong__sample_tests,
+ * at the kernels' width), the span kernel shades the pixels some sample
+ * passed once, at their centres, in place (rgb and rgba8, no depth), and
+ * then a pixel all of whose samples passed is stored as a one-sample pixel
+ * is (state 2: its colour in rgb and rgba8); the passing samples of the
+ * others take that colour once their triangle is shaded, and those pixels
+ * are resolved once, when the draw or the tile ends (phong__ms_resolve). A
+ * target of one sample never comes here. */
 
 #define PHONG__MS_RUN   256 /* pixels depth tested, then shaded, together */
 #define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
-
-/* One edge of a triangle for every sample: sample k's shifted edge has
- * A + c_k where the edge has A (phong__edge_init's numerator; c_k = dy DX -
- * dx DY for the shift (dx, dy) and the edge's (DX, DY)), so with c_k = C_k B
- * + R_k, R_k in [0, B), and A = q B + r, r in (-B, 0], the sample's first
- * pixel is q + C_k + (r + R_k > 0): exact, one walk for all the samples. */
-typedef struct phong__ms_edge {
-    phong__edge e;
-    int64_t c[PHONG_MAX_SAMPLES], r[PHONG_MAX_SAMPLES];
-} phong__ms_edge;
-
-/* A triangle being multisampled: its vertices top to bottom, the side of
- * the middle one, its edges (long, top -> mid, mid -> bot) walked together
- * from row ys, and each sample's rows [ys, ye) split at ym. */
-typedef struct phong__ms_tri {
-    const phong__sv *top, *mid, *bot;
-    int64_t side; /* > 0: the middle vertex is left of the long edge */
-    int n;        /* samples */
-    const signed char *pat;
-    phong__ms_edge lng, sh[2];
-    int ys[PHONG_MAX_SAMPLES], ym[PHONG_MAX_SAMPLES], ye[PHONG_MAX_SAMPLES];
-} phong__ms_tri;
-
-/* Top, middle and bottom vertex, ties broken by x, as phong__raster does. */
-static inline void phong__ms_sort(const phong__sv *const v[3], phong__ms_tri *m) {
-    int i, top = 0, bot;
-    if (v[1]->y < v[top]->y || (v[1]->y == v[top]->y && v[1]->x < v[top]->x))
-        top = 1;
-    if (v[2]->y < v[top]->y || (v[2]->y == v[top]->y && v[2]->x < v[top]->x))
-        top = 2;
-    bot = top == 0 ? 1 : 0;
-    for (i = 0; i < 3; i++)
-        if (i != top && (v[i]->y > v[bot]->y || (v[i]->y == v[bot]->y && v[i]->x > v[bot]->x)))
-            bot = i;
-    m->top = v[top];
-    m->mid = v[3 - top - bot];
-    m->bot = v[bot];
-    m->side = (int64_t)(m->bot->x - m->top->x) * (m->mid->y - m->top->y) -
-              (int64_t)(m->mid->x - m->top->x) * (m->bot->y - m->top->y);
-}
-
-/* Each sample's rows (first rows of its shifted vertices); the rows some
- * sample has, within the scissor, into *ys, *ye. */
-static inline void phong__ms_rows(const phong__ctx *c, phong__ms_tri *m, int *ys, int *ye) {
-    int k, lo = c->y1, hi = c->y0;
-    for (k = 0; k < m->n; k++) {
-        const int64_t dy = 16 * (int64_t)m->pat[2 * k + 1];
-        m->ys[k] = phong__first_row((int64_t)m->top->y - dy);
-        m->ym[k] = phong__first_row((int64_t)m->mid->y - dy);
-        m->ye[k] = phong__first_row((int64_t)m->bot->y - dy);
-        lo = m->ys[k] < lo ? m->ys[k] : lo;
-        hi = m->ye[k] > hi ? m->ye[k] : hi;
-    }
-    *ys = lo > c->y0 ? lo : c->y0;
-    *ye = hi < c->y1 ? hi : c->y1;
-}
-
-/* The edge a -> b (a above b) at row y, to be walked `rows` rows, and each
- * sample's C_k, R_k. An edge with no rows (a and b on one row) stays zero:
- * no sample's row takes it, and its steps change nothing. */
-static inline void phong__ms_edge_init(const phong__ms_tri *m, phong__ms_edge *me,
-                                       const phong__sv *a, const phong__sv *b, int y, int rows) {
-    const int64_t ex = (int64_t)b->x - a->x, ey = (int64_t)b->y - a->y;
-    int k;
-    memset(me, 0, sizeof *me);
-    if (ey <= 0)
-        return;
-    phong__edge_init(&me->e, a->x, a->y, b->x, b->y, y, rows);
-    for (k = 0; k < m->n; k++) {
-        const int64_t dx = 16 * (int64_t)m->pat[2 * k], dy = 16 * (int64_t)m->pat[2 * k + 1];
-        phong__floordiv(dy * ex - dx * ey, me->e.b, &me->c[k], &me->r[k]);
-    }
-}
-
-/* Sample k's first pixel on edge me's current row. */
-static inline int64_t phong__ms_edge_x(const phong__ms_edge *me, int k) {
-    return me->e.q + me->c[k] + (me->e.r + me->r[k] > 0);
-}
-
-#ifdef PHONG__SSE2
-/* Four samples at a time, on the vector layer's SSE2 instance (the build's
- * own); elsewhere the samples go one by one. */
-#define PHONG__MS_VEC 1
-typedef phong__vf_sse2 phong__ms_f4;
-typedef phong__vi_sse2 phong__ms_i4;
-#endif
-
-/* What the depth test of one row's samples reads: per sample its depth at
- * the reference pixel's column (zr) and x offset (ox), and its span; the
- * target's buffers, in locals (byte stores could alias *t). */
-typedef struct phong__ms_row {
-    float zr[PHONG_MAX_SAMPLES], ox[PHONG_MAX_SAMPLES], oy[PHONG_MAX_SAMPLES];
-    int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
-    int in0, in1; /* the columns in every sample's span */
-    float dzdx;
-    int n, test, write;
-    float *sd, *srgb, *depth;
-    const float *rgb;
-    unsigned char *state;
-    unsigned char *sa; /* sample alphas, with rgba8 (else NULL) */
-    const unsigned char *rgba8;
-    float none[PHONG_MAX_SAMPLES]; /* the sample depths of a target without them */
-} phong__ms_row;
-
-/* The depth test of one pixel's n samples at column x (offset fx from the
- * reference pixel) against d, their depths (all d[0] when dstep is 0): bit
- * k of the result set when sample k is covered (x in its span, always with
- * allcov) and passes (always, without `test`). out receives the samples'
- * depths afterwards (a passing one's with `write`, else d's), *zmin their
- * minimum. The clamp is phong__span's (NaN to 0). */
-static inline unsigned phong__ms_test(const phong__ms_row *R, const float *d, int dstep, float *out,
-                                      float fx, int x, int n, int allcov, int tw, float *zmin) {
-    unsigned mk = 0u;
-    int k;
-#ifdef PHONG__MS_VEC
-    const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
-    const phong__ms_i4 xv = {x, x, x, x}, all = {-1, -1, -1, -1};
-    phong__ms_f4 mn = one;
-    for (k = 0; k < n; k += 4) {
-        phong__ms_f4 zr, ox, zz, o, dv = {d[0], d[0], d[0], d[0]};
-        phong__ms_i4 xa, xb, pass;
-        memcpy(&zr, R->zr + k, 16);
-        memcpy(&ox, R->ox + k, 16);
-        if (dstep)
-            memcpy(&dv, d + k, 16);
-        zz = phong__v_max_sse2(phong__v_min_sse2(zr + R->dzdx * (fx + ox), one), zero);
-        pass = tw || R->test ? (phong__ms_i4)(zz < dv) : all;
-        if (!allcov) {
-            memcpy(&xa, R->xa + k, 16);
-            memcpy(&xb, R->xb + k, 16);
-            pass &= (xv >= xa) & (xv < xb);
-        }
-        o = tw || R->write ? (phong__ms_f4)(((phong__ms_i4)zz & pass) | ((phong__ms_i4)dv & ~pass))
-                           : dv;
-        memcpy(out + k, &o, 16);
-        mn = phong__v_min_sse2(o, mn);
-        mk |= phong__v_bits_sse2(pass) << k;
-    }
-    *zmin = phong__v_hmin_sse2(mn);
-#else
-    float mn = 1.0f;
-    for (k = 0; k < n; k++) {
-        float zz = R->zr[k] + R->dzdx * (fx + R->ox[k]), dk = d[dstep * k];
-        int pass;
-        zz = zz > 0.0f ? (zz < 1.0f ? zz : 1.0f) : 0.0f;
-        pass = (allcov || (x >= R->xa[k] && x < R->xb[k])) && (!(tw || R->test) || zz < dk);
-        out[k] = (tw || R->write) && pass ? zz : dk;
-        mn = out[k] < mn ? out[k] : mn;
-        mk |= (unsigned)pass << k;
-    }
-    *zmin = mn;
-#endif
-    return mk;
-}
 
 /* The alphas a of a pixel's n samples, mk those a draw now writes (255);
  * with `fill` (states 0 and 2, where the pixel's alpha a0 stood for all
@@ -4997,218 +4931,65 @@ static inline void phong__ms_alpha(unsigned char *a, unsigned mk, int n, int fil
             a[k] = a0;
 }
 
-/* The depth test of pixel i (column x) of n samples (allcov: x is in every
- * sample's span), and its new state: 2 when every sample passed (its depth
- * the samples' minimum; the kernel writes its colour), else 1 when some
- * did, the colour of a pixel of state 0 or 2, its rgb, copied first into
- * the samples that failed. A cleared pixel is tested against its depth. */
-static inline unsigned phong__ms_pixel(phong__ms_row *R, size_t i, int x, float fx, int n,
-                                       int allcov, int tw) {
-    const size_t ns = (size_t)n;
-    const unsigned full = (1u << n) - 1u, st = R->state[i];
-    const int sd = tw || R->sd; /* the test implies sample depths */
-    float *out = sd ? R->sd + i * ns : R->none, zmin, z0[PHONG_MAX_SAMPLES];
-    unsigned mk;
-    int k;
-    if (st == 0) { /* its sample depths are written only when some sample passes */
-        mk = phong__ms_test(R, sd ? R->depth + i : R->none, 0, z0, fx, x, n, allcov, tw, &zmin);
-        if (mk)
-            memcpy(out, z0, ns * sizeof(float));
-    } else
-        mk = phong__ms_test(R, out, 1, out, fx, x, n, allcov, tw, &zmin);
-    if (mk == full) {
-        R->state[i] = 2;
-        if (sd)
-            R->depth[i] = zmin;
-    } else if (mk) {
-        if (st == 0 || st == 2) /* the others take the pixel's colour after the kernel */
-            for (k = 0; k < n; k++)
-                if (!(mk >> k & 1u))
-                    memcpy(R->srgb + 3 * (i * ns + (size_t)k), R->rgb + 3 * i, 3 * sizeof(float));
-        if (R->sa) /* coverage: the passing samples' alpha 255, the others' kept */
-            phong__ms_alpha(R->sa + i * ns, mk, n, st == 0 || st == 2, R->rgba8[4 * i + 3]);
-        R->state[i] = 3; /* resolved after the kernel */
-    }
-    return mk;
+/* Pixel i, some but not all of whose samples (mk) passed: where the pixel's
+ * colour stood for every sample (states 0 and 2) the others take it now,
+ * the passing ones' alpha is 255, and the pixel waits for its triangle's
+ * colour (queued) and for the resolve (state 1). */
+PHONG__FN void phong__ms_part(phong__ms_row *R, size_t i, unsigned mk) {
+    const size_t ns = (size_t)R->n;
+    const int alike = R->state[i] == 0 || R->state[i] == 2;
+    size_t k;
+    if (alike)
+        for (k = 0; k < ns; k++)
+            if (!(mk >> k & 1u))
+                memcpy(R->srgb + 3 * (i * ns + k), R->rgb + 3 * i, 3 * sizeof(float));
+    if (R->sa)
+        phong__ms_alpha(R->sa + i * ns, mk, R->n, alike, R->rgba8[4 * i + 3]);
+    R->state[i] = 1;
+    R->frags->part[R->frags->np] = (int32_t)i;
+    R->frags->part_mask[R->frags->np++] = mk;
 }
 
-/* The depth tests of pixels [a, b) of a row (allcov: in every sample's
- * span) into mask, counting those all samples passed and none did, and the
- * range of the others; tw: the depth test and write are on. */
-static inline void phong__ms_pass(phong__ms_row *R, unsigned *mask, size_t row, int p0, int a,
-                                  int b, int ix, int n, int allcov, int tw, int *nfull, int *nzero,
-                                  int *lo, int *hi) {
-    const unsigned full = (1u << n) - 1u;
-    int x;
-    for (x = a; x < b; x++) {
-        const unsigned mk = phong__ms_pixel(R, row + (size_t)x, x, (float)(x - ix), n, allcov, tw);
-        mask[x - p0] = mk;
-        *nfull += mk == full;
-        *nzero += mk == 0u;
-        if (mk != full && mk) {
-            *lo = x < *lo ? x : *lo;
-            *hi = x + 1;
-        }
-    }
-}
+/* A multisampled triangle once it reaches a sample: what its tests read,
+ * and the target as the span kernel sees it (rgb and rgba8, no depth: the
+ * samples have theirs). */
+typedef struct phong__ms {
+    phong__ms_row R;
+    phong_target view;
+    phong__ctx vc;
+} phong__ms;
 
-#ifdef PHONG__MS_VEC
-
-/* phong__ms_pixel with test and write over pixels [a, b) in every sample's
- * span, the pixels all of whose samples pass (nearly all) done here with
- * everything in registers (a byte store could alias the row's fields), the
- * others by phong__ms_pixel. The depths are its, lane for lane; their
- * minimum too (no NaN, no -0 after the clamp: min is exact in any order).
- * Returns the bits of the masks that were not full, or-ed. */
-static inline unsigned phong__ms_pass_tw(phong__ms_row *R, unsigned *mask, size_t row, int p0,
-                                         int a, int b, int ix, int n) {
-    const unsigned full = (1u << n) - 1u;
-    const size_t ns = (size_t)n;
-    const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
-    phong__ms_f4 zr[PHONG_MAX_SAMPLES / 4], ox[PHONG_MAX_SAMPLES / 4], fo[PHONG_MAX_SAMPLES / 4];
-    unsigned char *const state = R->state;
-    float *const sd = R->sd, *const depth = R->depth;
-    const float dzdx = R->dzdx;
-    unsigned bad = 0u;
-    int g, x;
-    float fx = (float)(a - ix);
-    for (g = 0; g < n / 4; g++) {
-        memcpy(&zr[g], R->zr + 4 * g, 16);
-        memcpy(&ox[g], R->ox + 4 * g, 16);
-        fo[g] = fx + ox[g];
+static inline void phong__ms_begin(const phong__ctx *c, const phong__tri *tr,
+                                   const signed char *pat, phong__ms *m, const int S) {
+    phong_target *t = c->t;
+    phong__ms_row *R = &m->R;
+    int l;
+    R->n = S;
+    for (l = 0; l < PHONG_MAX_SAMPLES; l++) { /* lane l: sample l % S of pixel l / S */
+        R->pj[l] = l / S;
+        R->po[l] = (float)(l / S) + (float)pat[2 * (l % S)] / 16.0f; /* exact */
+        R->oy[l] = (float)pat[2 * (l % S) + 1] / 16.0f;
     }
-    /* fx + ox stepped by 1: exact, as each is a multiple of 1/16 under 2^17 */
-    for (x = a; x < b; x++, fx += 1.0f) {
-        const size_t i = row + (size_t)x;
-        phong__ms_f4 zz[PHONG_MAX_SAMPLES / 4], mn = one;
-        unsigned mk = 0u;
-        for (g = 0; g < n / 4; g++) {
-            phong__ms_f4 dv = {depth[i], depth[i], depth[i], depth[i]};
-            if (state[i] != 0)
-                memcpy(&dv, sd + i * ns + 4 * (size_t)g, 16);
-            zz[g] = phong__v_max_sse2(phong__v_min_sse2(zr[g] + dzdx * fo[g], one), zero);
-            fo[g] += 1.0f;
-            mk |= phong__v_bits_sse2((phong__ms_i4)(zz[g] < dv)) << 4 * g;
-            mn = phong__v_min_sse2(zz[g], mn);
-        }
-        if (mk == full) {
-            memcpy(sd + i * ns, zz, ns * sizeof(float));
-            state[i] = 2;
-            depth[i] = phong__v_hmin_sse2(mn);
-        } else {
-            mk = phong__ms_pixel(R, i, x, fx, n, 1, 1);
-            bad |= mk ^ full;
-        }
-        mask[x - p0] = mk;
-    }
-    return bad;
+    R->dzdx = tr->dzdx;
+    R->sd = t->sample_depth;
+    R->srgb = t->sample_rgb;
+    R->depth = t->depth;
+    R->rgb = t->rgb;
+    R->state = t->sample_state;
+    R->sa = t->rgba8 ? t->sample_alpha : NULL;
+    R->rgba8 = t->rgba8;
+    R->frags = c->frags;
+    R->test = R->sd && c->depth_test;
+    R->write = R->sd && c->depth_write;
+    memset(&m->view, 0, sizeof m->view);
+    m->view.width = t->width;
+    m->view.height = t->height;
+    m->view.rgb = t->rgb;
+    m->view.rgba8 = t->rgba8;
+    m->view.srgb = t->srgb;
+    m->vc = *c;
+    m->vc.t = &m->view;
 }
-#endif
-
-/* phong__ms_pass over the pixels [a, b) that every sample's span holds, the
- * counts left to a second look at the mask when some pixel was not wholly
- * passed (rare inside a span: a nearer surface already there). */
-static inline void phong__ms_pass_in(phong__ms_row *R, unsigned *mask, size_t row, int p0, int a,
-                                     int b, int ix, int n, int tw, int *nfull, int *nzero, int *lo,
-                                     int *hi) {
-    const unsigned full = (1u << n) - 1u;
-    unsigned bad = 0u;
-    int x;
-#ifdef PHONG__MS_VEC
-    if (tw)
-        bad = phong__ms_pass_tw(R, mask, row, p0, a, b, ix, n);
-    else
-#endif
-        for (x = a; x < b; x++) {
-            const unsigned mk = phong__ms_pixel(R, row + (size_t)x, x, (float)(x - ix), n, 1, tw);
-            mask[x - p0] = mk;
-            bad |= mk ^ full;
-        }
-    if (!bad) {
-        *nfull += b - a;
-        return;
-    }
-    for (x = a; x < b; x++) {
-        const unsigned mk = mask[x - p0];
-        *nfull += mk == full;
-        *nzero += mk == 0u;
-        if (mk != full && mk) {
-            *lo = x < *lo ? x : *lo;
-            *hi = x + 1;
-        }
-    }
-}
-
-/* The depth tests of pixels [p0, p1), [a, b) of them in every sample's span. */
-static inline void phong__ms_tests(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
-                                   int a, int b, int ix, int n, int tw, int *nfull, int *nzero,
-                                   int *lo, int *hi) {
-    phong__ms_pass(R, mask, row, p0, p0, a, ix, n, 0, tw, nfull, nzero, lo, hi);
-    phong__ms_pass_in(R, mask, row, p0, a, b, ix, n, tw, nfull, nzero, lo, hi);
-    phong__ms_pass(R, mask, row, p0, b, p1, ix, n, 0, tw, nfull, nzero, lo, hi);
-}
-
-#ifdef PHONG__MS_VEC
-/* The samples in mask mk of pixel i take its colour (its rgb, as the kernel
- * left it), then the pixel is resolved: phong__resolve_pixel on n samples,
- * lane for lane (the same pairwise sums in sample order), with the passing
- * samples' colours from registers and the others' loaded once. Returns the
- * samples written. */
-static inline long phong__ms_finish(phong_target *t, size_t i, unsigned mk, int n) {
-    const size_t ns = (size_t)n;
-    const float inv = 1.0f / (float)n; /* exact */
-    float *const p = t->sample_rgb + 3 * i * ns, *const rgb = t->rgb + 3 * i;
-    const phong__ms_f4 col = {rgb[0], rgb[1], rgb[2], 0.0f};
-    phong__ms_f4 v[PHONG_MAX_SAMPLES];
-    long w = 0;
-    int k, h;
-    for (k = 0; k < n; k++)
-        if (mk >> k & 1u) {
-            memcpy(p + 3 * k, &col, 3 * sizeof(float));
-            v[k] = col;
-            w++;
-        } else {
-            const phong__ms_f4 o = {p[3 * k], p[3 * k + 1], p[3 * k + 2], 0.0f};
-            v[k] = o;
-        }
-    for (h = n / 2; h > 0; h /= 2)
-        for (k = 0; k < h; k++)
-            v[k] = v[2 * k] + v[2 * k + 1];
-    v[0] *= inv;
-    rgb[0] = v[0][0];
-    rgb[1] = v[0][1];
-    rgb[2] = v[0][2];
-    if (t->rgba8) {
-        unsigned char *o = t->rgba8 + 4 * i;
-        float st[3];
-        if (phong__straight_rgb(p, t->sample_alpha ? t->sample_alpha + i * ns : NULL, 0, ns, st)) {
-            o[0] = phong__to8(st[0], t->srgb);
-            o[1] = phong__to8(st[1], t->srgb);
-            o[2] = phong__to8(st[2], t->srgb);
-        } else if (!t->srgb) { /* phong__to8's clamp as max then min (NaN to 0), its rounding */
-            const phong__ms_f4 zero = {0.0f, 0.0f, 0.0f, 0.0f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
-            const phong__ms_i4 q = phong__v_trunc_sse2(
-                phong__v_min_sse2(phong__v_max_sse2(v[0], zero), one) * 255.0f + 0.5f);
-            o[0] = (unsigned char)q[0];
-            o[1] = (unsigned char)q[1];
-            o[2] = (unsigned char)q[2];
-        } else {
-            o[0] = phong__to8(v[0][0], 1);
-            o[1] = phong__to8(v[0][1], 1);
-            o[2] = phong__to8(v[0][2], 1);
-        }
-        o[3] = phong__alpha_mean(t->sample_alpha, i, ns);
-    }
-    if (t->sample_depth) {
-        const float *sd = t->sample_depth + i * ns;
-        float z = sd[0];
-        for (k = 1; k < n; k++)
-            z = sd[k] < z ? sd[k] : z;
-        t->depth[i] = z;
-    }
-    return w;
-}
-#endif
 
 /* Asks for the sample colours of pixels [a, b) of a row, for writing: the
  * pixels not in every sample's span, which are mostly partly covered, so
@@ -5230,186 +5011,157 @@ static inline void phong__ms_prefetch(const float *srgb, size_t row, int a, int 
 }
 
 /* The colour of the waiting partly covered pixels (shaded first: the
- * kernel's fragments are flushed) into the samples that passed, each pixel
- * then resolved, while its samples are in cache. */
-static void phong__ms_settle(phong__ctx *c, phong__ctx *vc, const phong__tri *tr) {
+ * kernel's fragments are flushed) into the samples that passed. */
+static void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tri *tr) {
     phong_target *t = c->t;
     phong__frags *F = c->frags;
-    const int n = t->samples;
-    const size_t ns = (size_t)n;
+    const size_t ns = (size_t)t->samples;
     long written = 0;
-    int j, k;
-    phong__flush(vc, tr);
+    size_t k;
+    int j;
+    phong__flush(&m->vc, tr);
     for (j = 0; j < F->np; j++) {
         const size_t i = (size_t)F->part[j];
         const unsigned mk = F->part_mask[j];
-#ifdef PHONG__MS_VEC
-        (void)k, (void)ns;
-        written += phong__ms_finish(t, i, mk, n);
-#else
-        for (k = 0; k < n; k++)
+        for (k = 0; k < ns; k++)
             if (mk >> k & 1u) {
-                memcpy(t->sample_rgb + 3 * (i * ns + (size_t)k), t->rgb + 3 * i, 3 * sizeof(float));
+                memcpy(t->sample_rgb + 3 * (i * ns + k), t->rgb + 3 * i, 3 * sizeof(float));
                 written++;
             }
-        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->sample_alpha, t->rgb, t->depth,
-                             t->rgba8, t->srgb, i, ns);
-#endif
     }
     F->np = 0;
     c->pixels += written;
 }
 
-/* phong__ms_run for n samples (a constant where inlined). */
-static inline void phong__ms_run_n(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
-                                   phong__span_fn span, phong__ms_row *R, int y, int p0, int p1,
-                                   int n) {
+/* The pixels [p0, p1) of row y: the samples' depth tests (which queue the
+ * partly covered pixels for their colour), the span kernel on the runs of
+ * pixels some sample passed, and the box of the pixels left to resolve. */
+static inline void phong__ms_run(phong__ctx *c, phong__ms *m, const phong__tri *tr,
+                                 phong__span_fn span, int y, int p0, int p1, const int S) {
     unsigned mask[PHONG__MS_RUN];
     phong_target *t = c->t;
-    const size_t ns = (size_t)n, row = (size_t)y * (size_t)t->width;
-    const unsigned full = (1u << n) - 1u;
-    /* [a, b): in every sample's span */
-    const int a = R->in0 < p0 ? p0 : R->in0 > p1 ? p1 : R->in0;
-    const int b = R->in1 < a ? a : R->in1 > p1 ? p1 : R->in1;
+    const size_t row = (size_t)y * (size_t)t->width;
+    const int a = m->R.in0 < p0 ? p0 : m->R.in0 > p1 ? p1 : m->R.in0; /* [a, b): in every */
+    const int b = m->R.in1 < a ? a : m->R.in1 > p1 ? p1 : m->R.in1;   /* sample's span */
     phong__frags *F = c->frags;
+    phong__ms_count n;
     int x;
-    int nfull = 0, nzero = 0, lo = p1, hi = p0; /* [lo, hi): the pixels some, not all, passed */
-    long written = 0;
-    phong__ms_prefetch(t->sample_rgb, row, p0, a, ns);
-    phong__ms_prefetch(t->sample_rgb, row, b, p1, ns);
-    if (R->test && R->write) /* the common case, its tests folded away */
-        phong__ms_tests(R, mask, row, p0, p1, a, b, tr->ix, n, 1, &nfull, &nzero, &lo, &hi);
-    else
-        phong__ms_tests(R, mask, row, p0, p1, a, b, tr->ix, n, 0, &nfull, &nzero, &lo, &hi);
-    /* the kernel shades the runs of pixels some sample passed, in place: rgb
-     * and rgba8, no depth (the samples have theirs) */
-    for (x = p0; nzero > 0 && x < p1;) {
+    phong__ms_prefetch(t->sample_rgb, row, p0, a, (size_t)S);
+    phong__ms_prefetch(t->sample_rgb, row, b, p1, (size_t)S);
+    n.nfull = n.nzero = 0;
+    n.lo = p1;
+    n.hi = p0;
+    if (F->np + (p1 - p0) > (int)(sizeof F->part / sizeof F->part[0]))
+        phong__ms_settle(c, m, tr); /* room for every pixel of the run */
+    c->sample_tests(&m->R, mask, row, p0, p1, tr->ix, &n);
+    for (x = p0; n.nzero > 0 && x < p1;) { /* the runs of pixels some sample passed */
         int x1 = x;
         while (x1 < p1 && mask[x1 - p0])
             x1++;
         if (x1 > x) {
             const int run[2] = {x, x1};
-            span(vc, tr, y, 1, run);
+            span(&m->vc, tr, y, 1, run);
         }
         x = x1 + 1;
     }
-    if (nzero == 0) { /* the common case: one run */
+    if (n.nzero == 0) { /* the common case: one run */
         const int run[2] = {p0, p1};
-        span(vc, tr, y, 1, run);
+        span(&m->vc, tr, y, 1, run);
     }
-    written = (long)nfull * n;
-    for (x = lo; x < hi; x++) { /* where some, not all, passed: once shaded */
-        const unsigned mk = mask[x - p0];
-        if (mk == full || mk == 0u)
+    c->pixels += (long)n.nfull * S;
+    if (n.lo >= n.hi)
+        return;
+    c->ms_box[0] = n.lo < c->ms_box[0] ? n.lo : c->ms_box[0];
+    c->ms_box[1] = y < c->ms_box[1] ? y : c->ms_box[1];
+    c->ms_box[2] = n.hi > c->ms_box[2] ? n.hi : c->ms_box[2];
+    c->ms_box[3] = y + 1 > c->ms_box[3] ? y + 1 : c->ms_box[3];
+}
+
+/* Rows [y, y + n) of a triangle, s their sample spans. */
+static inline void phong__ms_rows(phong__ctx *c, phong__ms *m, const phong__tri *tr,
+                                  phong__span_fn span, int y, int n, const phong__srow *s,
+                                  const int S) {
+    phong__ms_row *R = &m->R;
+    int i, l, p0;
+    for (i = 0; i < n; i++) {
+        const float fy = (float)(y + i - tr->iy);
+        if (s[i].h0 >= s[i].h1)
             continue;
-        F->part[F->np] = (int32_t)(row + (size_t)x);
-        F->part_mask[F->np++] = mk;
-        if (F->np == PHONG__FRAGS)
-            phong__ms_settle(c, vc, tr);
-    }
-    c->pixels += written;
-}
-
-/* The pixels [p0, p1) of row y: each sample's depth test (its depth written
- * then) and the pixels' new states, the span kernel on the pixels some
- * sample passed, in place (the planes at the pixel centres, as without
- * samples; vc draws into rgb and rgba8 only), then that colour into the
- * samples that passed where not all did. */
-PHONG__FN void phong__ms_run(phong__ctx *c, phong__ctx *vc, const phong__tri *tr,
-                             phong__span_fn span, phong__ms_row *R, int y, int p0, int p1) {
-    if (R->n == 4) /* the count a constant in each */
-        phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 4);
-    else if (R->n == 8)
-        phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 8);
-    else
-        phong__ms_run_n(c, vc, tr, span, R, y, p0, p1, 16);
-}
-
-/* Each sample's span on row y into R->xa, R->xb (empty outside its rows),
- * R->in0, R->in1 the columns in all of them, h[0], h[1] the columns in any;
- * the edges then one row on. */
-static inline void phong__ms_walk_row(const phong__ctx *c, phong__ms_tri *m, phong__ms_row *R,
-                                      int y, int h[2]) {
-    const int lft = m->side > 0;
-    int k, h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
-    for (k = 0; k < m->n; k++) {
-        const phong__ms_edge *s = y < m->ym[k] ? &m->sh[0] : &m->sh[1];
-        const phong__ms_edge *l = lft ? s : &m->lng, *r = lft ? &m->lng : s;
-        int xa = 0, xb = 0;
-        if (y >= m->ys[k] && y < m->ye[k]) {
-            xa = phong__clampi(phong__ms_edge_x(l, k), c->x0, c->x1);
-            xb = phong__clampi(phong__ms_edge_x(r, k), c->x0, c->x1);
+        for (l = 0; l < S; l++) { /* the row's part, lane l sample l % S */
+            R->zr[l] = tr->z0 + tr->dzdy * (fy + R->oy[l]);
+            R->xa[l] = s[i].xa[l];
+            R->xb[l] = s[i].xb[l];
         }
-        R->xa[k] = xa;
-        R->xb[k] = xb;
-        in0 = xa > in0 ? xa : in0;
-        in1 = xb < in1 ? xb : in1;
-        if (xa < xb) {
-            h0 = xa < h0 ? xa : h0;
-            h1 = xb > h1 ? xb : h1;
+        for (l = S; l < PHONG_MAX_SAMPLES; l *= 2) {
+            memcpy(R->zr + l, R->zr, (size_t)l * sizeof(float));
+            memcpy(R->xa + l, R->xa, (size_t)l * sizeof(int32_t));
+            memcpy(R->xb + l, R->xb, (size_t)l * sizeof(int32_t));
         }
+        R->in0 = s[i].in0;
+        R->in1 = s[i].in1;
+        for (p0 = s[i].h0; p0 < s[i].h1; p0 += PHONG__MS_RUN)
+            phong__ms_run(c, m, tr, span, y + i, p0,
+                          s[i].h1 - p0 < PHONG__MS_RUN ? s[i].h1 : p0 + PHONG__MS_RUN, S);
     }
-    R->in0 = in0;
-    R->in1 = in1;
-    h[0] = h0;
-    h[1] = h1;
-    phong__edge_step(&m->lng.e);
-    phong__edge_step(&m->sh[0].e);
-    phong__edge_step(&m->sh[1].e);
 }
 
-/* What the depth tests read that holds for the whole triangle. */
-static inline void phong__ms_row_init(const phong__ctx *c, const phong__tri *tr,
-                                      const phong__ms_tri *m, phong__ms_row *R) {
-    phong_target *t = c->t;
-    int k;
-    R->n = m->n;
-    for (k = 0; k < m->n; k++) {
-        R->ox[k] = (float)m->pat[2 * k] / 16.0f;
-        R->oy[k] = (float)m->pat[2 * k + 1] / 16.0f;
-        R->none[k] = 1.0f;
+/* The pixels a draw or a tile left partly covered (state 1), resolved once
+ * for all its triangles. */
+static inline void phong__ms_resolve(const phong__ctx *c) {
+    if (c->t->samples > 1 && c->ms_box[0] < c->ms_box[2])
+        (void)phong_target_resolve_rect(c->t, c->ms_box[0], c->ms_box[1], c->ms_box[2],
+                                        c->ms_box[3]);
+}
+
+/* ---- draw: tile raster -----------------------------------------------------------
+ * Rasterizes set-up polygons inside one scissor rectangle (a tile, or the
+ * whole draw). Planes are evaluated at each pixel centre, so a pixel's bits
+ * do not depend on the rectangle it was drawn in. */
+
+/* Clamps span ends to the scissor when the triangle leaves it: a left end
+ * right of the scissor, or a right end left of it, makes the span empty. */
+static inline void phong__clip_spans(const phong__ctx *c, int n, int *x) {
+    int i;
+    for (i = 0; i < n; i++) {
+        x[2 * i] = x[2 * i] > c->x0 ? x[2 * i] : c->x0;
+        x[2 * i + 1] = x[2 * i + 1] < c->x1 ? x[2 * i + 1] : c->x1;
     }
-    R->dzdx = tr->dzdx;
-    R->sd = t->sample_depth;
-    R->srgb = t->sample_rgb;
-    R->depth = t->depth;
-    R->rgb = t->rgb;
-    R->state = t->sample_state;
-    R->sa = t->rgba8 ? t->sample_alpha : NULL;
-    R->rgba8 = t->rgba8;
-    R->test = R->sd && c->depth_test;
-    R->write = R->sd && c->depth_write;
 }
 
-/* The row's part of the depth tests: each sample's depth at the reference column. */
-static inline void phong__ms_row_set(const phong__tri *tr, phong__ms_row *R, int y) {
-    const float fy = (float)(y - tr->iy);
-    int k;
-    for (k = 0; k < R->n; k++)
-        R->zr[k] = tr->z0 + tr->dzdy * (fy + R->oy[k]);
+/* Whether some span end can leave the scissor's columns: every end is a
+ * column between those of the leftmost and the rightmost vertex. */
+static inline int phong__walk_clips(const phong__ctx *c, const phong__sv *a, const phong__sv *b,
+                                    const phong__sv *e) {
+    int32_t xl = a->x < b->x ? a->x : b->x, xr = a->x < b->x ? b->x : a->x;
+    xl = e->x < xl ? e->x : xl;
+    xr = e->x > xr ? e->x : xr;
+    return phong__first_row(xl) < c->x0 || phong__first_row(xr) > c->x1;
 }
 
-/* phong__raster for a multisampled target: the same triangle, covered per
- * sample; planes and flat colour set up once the first sample is reached. */
-static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
-                                    phong__span_fn span, const phong__vx *const *facet) {
-    phong__ms_tri m;
-    phong__ms_row R;
+#define PHONG__MS_ROWS 8 /* multisampled rows whose sample spans are worked out together */
+
+/* Sets up and rasterizes one triangle of non-zero area on a target of S
+ * samples (1, 4, 8, 16; a constant in each instance): the one walk. `facet`
+ * (flat shading) names the original triangle's vertices: its colour, and
+ * the planes, are set up only once the triangle is known to reach a pixel
+ * (or a sample). */
+static inline void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
+                                   phong__span_fn span, const phong__vx *const *facet,
+                                   const int S) {
+    const signed char *pat = S > 1 ? phong__ms_pattern(S) : NULL;
+    const int rows = S > 1 ? PHONG__MS_ROWS : PHONG__ROWS;
+    const phong__sv *top, *mid, *bot;
+    int i, n, y, clip, ready = 0, x[2 * PHONG__ROWS];
+    phong__srow s[PHONG__MS_ROWS];
+    phong__walk w;
     phong__tri tr;
     phong__sv vb[3];
     const phong__sv *vbp[3];
-    phong_target view;
-    phong__ctx vc;
-    int i, y, ys, ye, ready = 0;
-    m.n = c->t->samples;
-    m.pat = phong__ms_pattern(m.n);
-    phong__ms_sort(v, &m);
-    phong__ms_rows(c, &m, &ys, &ye);
-    if (ys >= ye)
-        return;
-    phong__ms_edge_init(&m, &m.lng, m.top, m.bot, ys, ye - ys);
-    phong__ms_edge_init(&m, &m.sh[0], m.top, m.mid, ys, ye - ys);
-    phong__ms_edge_init(&m, &m.sh[1], m.mid, m.bot, ys, ye - ys);
+    phong__ms ms;
+    phong__walk_sort(v, &top, &mid, &bot); /* rows first: a triangle between two */
+    if (!phong__walk_rows_of(&w, top, mid, bot, pat, c->y0, c->y1, S)) /* centres costs */
+        return;                                                        /* nothing more */
+    /* a Gouraud vertex keeps its back's colour in its normal slots (a[3..5]) */
     tr.nsign = phong__nsign(c->sh, area);
     if (tr.nsign < 0.0f && na == 3) {
         for (i = 0; i < 3; i++) {
@@ -5419,39 +5171,61 @@ static inline void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_
         }
         v = vbp;
     }
-    for (y = ys; y < ye; y++) {
-        int h[2], p0;
-        phong__ms_walk_row(c, &m, &R, y, h);
-        if (h[0] >= h[1])
-            continue;
-        if (!ready) {
+    phong__walk_init(&w, top, mid, bot, pat, S);
+    clip = S == 1 && phong__walk_clips(c, top, mid, bot); /* samples clamp their own */
+    for (y = w.ys; y < w.ye; y += n) {
+        n = w.ye - y < rows ? w.ye - y : rows;
+        if (S > 1) {
+            phong__walk_samples(&w, c, y, n, s, S);
+        } else {
+            phong__walk_rows(&w, y, n, x);
+            if (clip)
+                phong__clip_spans(c, n, x);
+        }
+        i = 0;
+        if (!ready) { /* only at the first covered pixel are the planes set up */
+            while (i < n && (S > 1 ? s[i].h0 >= s[i].h1 : x[2 * i] >= x[2 * i + 1]))
+                i++;
+            if (i == n)
+                continue;
             phong__setup_planes(c, v, area, na, &tr);
             if (facet)
                 phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
-            phong__ms_row_init(c, &tr, &m, &R);
-            memset(&view, 0, sizeof view);
-            view.width = c->t->width;
-            view.height = c->t->height;
-            view.rgb = c->t->rgb;
-            view.rgba8 = c->t->rgba8;
-            view.srgb = c->t->srgb;
-            vc = *c;
-            vc.t = &view;
+            else if (c->flat_rgb)
+                phong__flat_set(c->flat_rgb, c->t, &tr);
+            if (S > 1)
+                phong__ms_begin(c, &tr, pat, &ms, S);
             ready = 1;
         }
-        phong__ms_row_set(&tr, &R, y);
-        for (p0 = h[0]; p0 < h[1]; p0 += PHONG__MS_RUN)
-            phong__ms_run(c, &vc, &tr, span, &R, y, p0,
-                          h[1] - p0 < PHONG__MS_RUN ? h[1] : p0 + PHONG__MS_RUN);
+        if (S > 1)
+            phong__ms_rows(c, &ms, &tr, span, y + i, n - i, s + i, S);
+        else
+            span(c, &tr, y + i, n - i, x + 2 * i);
     }
-    if (ready)
-        phong__ms_settle(c, &vc, &tr);
+    if (ready && S > 1)
+        phong__ms_settle(c, &ms, &tr);
+    else if (ready)
+        phong__flush(c, &tr);
 }
 
-/* ---- draw: tile raster -----------------------------------------------------------
- * Rasterizes set-up polygons inside one scissor rectangle (a tile, or the
- * whole draw). Planes are evaluated at each pixel centre, so a pixel's bits
- * do not depend on the rectangle it was drawn in. */
+/* The walk's multisampled instances, out of line: one call per triangle. */
+PHONG__FN void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
+                                phong__span_fn span, const phong__vx *const *facet) {
+    if (c->t->samples == 4)
+        phong__raster_s(c, v, area, na, span, facet, 4);
+    else if (c->t->samples == 8)
+        phong__raster_s(c, v, area, na, span, facet, 8);
+    else
+        phong__raster_s(c, v, area, na, span, facet, 16);
+}
+
+static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
+                                 phong__span_fn span, const phong__vx *const *facet) {
+    if (c->t->samples > 1) /* the one test of multisampling per triangle */
+        phong__raster_ms(c, v, area, na, span, facet);
+    else
+        phong__raster_s(c, v, area, na, span, facet, 1);
+}
 
 static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__frags *frags, int x0,
                                    int y0, int x1, int y1) {
@@ -5468,12 +5242,16 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__f
     c->shade = p->shade;
     c->frags = frags;
     c->flat_rgb = NULL;
+    c->sample_tests = p->sample_tests;
+    c->ms_box[0] = x1; /* empty */
+    c->ms_box[1] = y1;
+    c->ms_box[2] = x0;
+    c->ms_box[3] = y0;
     frags->n = frags->np = 0;
 }
 
 static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o) {
     const phong__vx *const *facet = p->mode == PHONG__MODE_FLAT ? o->facet : NULL;
-    const int ms = c->t->samples > 1; /* the one test of multisampling per triangle */
     int k;
     for (k = 0; k + 2 < o->n; k++)
         if (o->area[k] != 0) {
@@ -5481,10 +5259,7 @@ static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const
             sv[0] = o->v[0];
             sv[1] = o->v[k + 1];
             sv[2] = o->v[k + 2];
-            if (ms)
-                phong__raster_ms(c, sv, o->area[k], p->na, p->span, facet);
-            else
-                phong__raster(c, sv, o->area[k], p->na, p->span, facet);
+            phong__raster(c, sv, o->area[k], p->na, p->span, facet);
         }
 }
 
@@ -5528,11 +5303,11 @@ static inline void phong__facets_flush(phong__ctx *c, const phong__prep *p, phon
     q->n = 0;
 }
 
-/* A drawn triangle's polygon: queued when it is flat, whole and of one sample. */
+/* A drawn triangle's polygon: queued when it is flat and whole. */
 static inline void phong__draw_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o,
                                     phong__facets *q) {
     int k;
-    if (p->mode != PHONG__MODE_FLAT || o->clipped || c->t->samples > 1) {
+    if (p->mode != PHONG__MODE_FLAT || o->clipped) {
         phong__facets_flush(c, p, q);
         phong__raster_poly(c, p, o);
         return;
@@ -5597,6 +5372,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
             phong__draw_poly(&ctx, &p, &poly, &facets);
     }
     phong__facets_flush(&ctx, &p, &facets);
+    phong__ms_resolve(&ctx);
     st.pixels = ctx.pixels;
     phong__add_stats(stats, &st);
     if (owned)
@@ -5940,6 +5716,7 @@ PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
         }
     }
     phong__facets_flush(&ctx, &job->p, &facets);
+    phong__ms_resolve(&ctx);
     job->pixels[tile] = ctx.pixels;
     return PHONG_OK;
 }
@@ -7170,7 +6947,8 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__v_scatter      PHONG__V(phong__v_scatter)
 #define phong__v_as_f         PHONG__V(phong__v_as_f)
 #define phong__v_count        PHONG__V(phong__v_count)
-#define phong__v_hmin         PHONG__V(phong__v_hmin)
+#define phong__v_load         PHONG__V(phong__v_load)
+#define phong__v_store        PHONG__V(phong__v_store)
 #define phong__v3g            PHONG__V(phong__v3g)
 #define phong__lanes          PHONG__V(phong__lanes)
 #define phong__fgroup         PHONG__V(phong__fgroup)
@@ -7200,6 +6978,11 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__shade_frags    PHONG__V(phong__shade_frags)
 #define phong__light_eye      PHONG__V(phong__light_eye)
 #define phong__put_vertex_rgb PHONG__V(phong__put_vertex_rgb)
+#define phong__sample_in      PHONG__V(phong__sample_in)
+#define phong__sample_cleared PHONG__V(phong__sample_cleared)
+#define phong__sample_step    PHONG__V(phong__sample_step)
+#define phong__sample_run     PHONG__V(phong__sample_run)
+#define phong__sample_tests   PHONG__V(phong__sample_tests)
 
 /* ---- the vector layer --------------------------------------------------------
  * The one section that names an instruction set or a width: below it, the
@@ -7395,15 +7178,17 @@ PHONG__VI void phong__v_scatter(void *p, const int32_t *at, phong__vi w, unsigne
             memcpy((char *)p + 4 * (size_t)at[i], &x[i], 4);
 }
 
-#if PHONG__W == 4 /* SSE2 */
-/* The least lane, as min over lanes (0, 1) and (2, 3), then those two (the
- * multisampling section's four samples use it, on this instance only). */
-PHONG__VI float phong__v_hmin(phong__vf v) {
-    __m128 a = (__m128)v;
-    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
-    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
-    return _mm_cvtss_f32(a);
+/* Every lane from p, and to p: an unaligned load and store. */
+PHONG__VI phong__vf phong__v_load(const void *p) {
+    phong__vf v;
+    memcpy(&v, p, sizeof v);
+    return v;
 }
+PHONG__VI void phong__v_store(void *p, phong__vf v) {
+    memcpy(p, &v, sizeof v);
+}
+
+#if PHONG__W == 4 /* SSE2 */
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return (phong__vf)_mm_max_ps((__m128)a, (__m128)b);
 }
@@ -8223,6 +8008,147 @@ PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, un
     memmove(F->at, F->at + n, sizeof(int32_t) * (size_t)F->n);
 }
 
+/* ---- samples: coverage and depth tests -------------------------------------------
+ * The pixels [p0, p1) of a multisampled row, a vector of samples at a time:
+ * lane l is sample l % S of pixel l / S (S <= W), or a pixel's samples fill
+ * S / W vectors. A sample is covered when its pixel is in the sample's span;
+ * it passes when it is covered and nearer than its own depth, or than its
+ * pixel's where the pixel is cleared (state 0: the clear writes no sample).
+ * Depth is the spans' plane, clamp and test, at the sample. A pixel all of
+ * whose samples passed becomes a one-sample pixel (state 2, its depth the
+ * samples' nearest); one some passed goes to phong__ms_part. */
+
+/* The depths a vector of samples of pixels i .. i + np - 1 is tested
+ * against: d (their own) but for the cleared pixels', which take the
+ * pixel's depth (pj: each lane's pixel). */
+PHONG__VI phong__vf phong__sample_cleared(phong__vf d, const unsigned char *state,
+                                          const float *depth, phong__vi pj, int np) {
+    int j;
+    for (j = 0; j < np; j++) {
+        const phong__vi m = PHONG__MASK(pj == j) & phong__v_seti(-(int32_t)(state[j] == 0));
+        d = phong__v_sel(m, phong__v_set(depth[j]), d);
+    }
+    return d;
+}
+
+/* What every step reads, in locals: a byte store could alias the row's fields. */
+typedef struct phong__sample_in {
+    float *sd;
+    const float *depth;
+    const unsigned char *state;
+    float dzdx;
+    int test, write;
+} phong__sample_in;
+
+/* One step: the np pixels from pixel x (buffer index i), vector v of
+ * nv at fo[v] (each lane's offset from the reference column); the
+ * samples' depths afterwards to zs, the passing ones as bits. */
+PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__vf *zr,
+                                      const phong__vf *fo, const phong__vi *xa, const phong__vi *xb,
+                                      const phong__vi *pj, int x, size_t i, int np, float *zs,
+                                      const int S) {
+    const int nv = S > PHONG__W ? S / PHONG__W : 1, px = S > PHONG__W ? 1 : PHONG__W / S;
+    const int nl = np * S < PHONG__W ? np * S : PHONG__W, tail = nv == 1 && np < px;
+    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    const phong__vi live = PHONG__MASK(phong__v_rampi() < nl);
+    unsigned bits = 0u;
+    int v;
+    for (v = 0; v < nv; v++) {
+        const phong__vf z = phong__v_min(phong__v_max(zr[v] + in->dzdx * fo[v], zero), one);
+        const phong__vi xv = phong__v_seti(x) + pj[v];
+        float *const sd = in->sd + i * (size_t)S + (size_t)(v * PHONG__W);
+        phong__vi pass = PHONG__MASK(xv >= xa[v]) & PHONG__MASK(xv < xb[v]);
+        phong__vf d = one, out;
+        if (tail)
+            pass &= live;
+        if (in->sd) {
+            d = tail ? phong__v_loadn(sd, nl) : phong__v_load(sd);
+            if (px == 1)
+                d = in->state[i] == 0 ? phong__v_set(in->depth[i]) : d;
+            else
+                d = phong__sample_cleared(d, in->state + i, in->depth + i, pj[v], np);
+        }
+        if (in->test)
+            pass &= phong__v_lt(z, d);
+        out = in->write ? phong__v_sel(pass, z, d) : d;
+        if (in->sd && tail)
+            phong__v_storem(sd, out, live, nl);
+        else if (in->sd)
+            phong__v_store(sd, out);
+        memcpy(zs + v * PHONG__W, &out, sizeof out);
+        bits |= phong__v_bits(pass) << (v * PHONG__W);
+    }
+    return bits;
+}
+
+/* The tests of pixels [p0, p1) of buffer row `row` (ix: the reference
+ * column), each pixel's mask of passing samples to mask[x - p0], the
+ * pixels all passed and none did counted, the others' range in [lo, hi). */
+PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
+                                 int ix, phong__ms_count *cnt, const int S) {
+    const int nv = S > PHONG__W ? S / PHONG__W : 1, px = S > PHONG__W ? 1 : PHONG__W / S;
+    const unsigned full = (1u << S) - 1u;
+    phong__vf zr[PHONG_MAX_SAMPLES], fo[PHONG_MAX_SAMPLES];
+    phong__vi xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES], pj[PHONG_MAX_SAMPLES];
+    float zs[PHONG_MAX_SAMPLES];
+    unsigned char *const state = R->state;
+    float *const depth = R->depth;
+    phong__sample_in in;
+    int v, x, j, k;
+    in.sd = R->sd;
+    in.depth = depth;
+    in.state = state;
+    in.dzdx = R->dzdx;
+    in.test = R->test;
+    in.write = R->write;
+    for (v = 0; v < nv; v++) { /* lanes v W .. v W + W - 1 of the row's values */
+        phong__vf po;
+        memcpy(&zr[v], R->zr + v * PHONG__W, sizeof zr[v]);
+        memcpy(&po, R->po + v * PHONG__W, sizeof po);
+        memcpy(&xa[v], R->xa + v * PHONG__W, sizeof xa[v]);
+        memcpy(&xb[v], R->xb + v * PHONG__W, sizeof xb[v]);
+        memcpy(&pj[v], R->pj + v * PHONG__W, sizeof pj[v]);
+        fo[v] = (float)(p0 - ix) + po; /* multiples of 1/16 under 2^17: exact, */
+    }                                  /* and so is each step of px */
+    for (x = p0; x < p1; x += px) {
+        const int np = p1 - x < px ? p1 - x : px;
+        const size_t i = row + (size_t)x;
+        const unsigned bits = phong__sample_step(&in, zr, fo, xa, xb, pj, x, i, np, zs, S);
+        for (v = 0; v < nv; v++)
+            fo[v] += (float)px;
+        for (j = 0; j < np; j++) {
+            const unsigned mk = bits >> (j * S) & full;
+            mask[x + j - p0] = mk;
+            if (mk == full) {
+                float z = 1.0f; /* the nearest, as the resolve takes it */
+                for (k = 0; k < S; k++)
+                    z = zs[j * S + k] < z ? zs[j * S + k] : z;
+                state[i + (size_t)j] = 2;
+                if (in.sd)
+                    depth[i + (size_t)j] = z;
+                cnt->nfull++;
+            } else if (mk) {
+                phong__ms_part(R, i + (size_t)j, mk);
+                cnt->lo = x + j < cnt->lo ? x + j : cnt->lo;
+                cnt->hi = x + j + 1;
+            } else {
+                cnt->nzero++;
+            }
+        }
+    }
+}
+
+/* A phong__sample_fn: the count a constant in each instance. */
+PHONG__FN void phong__sample_tests(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
+                                   int ix, phong__ms_count *cnt) {
+    if (R->n == 4)
+        phong__sample_run(R, mask, row, p0, p1, ix, cnt, 4);
+    else if (R->n == 8)
+        phong__sample_run(R, mask, row, p0, p1, ix, cnt, 8);
+    else
+        phong__sample_run(R, mask, row, p0, p1, ix, cnt, 16);
+}
+
 /* ---- Gouraud's vertex lighting ----------------------------------------------------- */
 
 /* The equation at W G vertices whose eye position, unit normal and Cd are in
@@ -8390,7 +8316,8 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__v_rgba_words
 #undef phong__v_scatter
 #undef phong__v_count
-#undef phong__v_hmin
+#undef phong__v_load
+#undef phong__v_store
 #undef phong__v3g
 #undef phong__lanes
 #undef phong__fgroup
@@ -8420,6 +8347,11 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__shade_frags
 #undef phong__light_eye
 #undef phong__put_vertex_rgb
+#undef phong__sample_in
+#undef phong__sample_cleared
+#undef phong__sample_step
+#undef phong__sample_run
+#undef phong__sample_tests
 #undef PHONG__MASK
 #undef PHONG__LANES
 #undef PHONG__ALL16
