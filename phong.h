@@ -2449,8 +2449,28 @@ static inline void phong__resolve_pixel(const float *srgb, const float *sd, cons
     }
 }
 
-/* The pixels of state 1 among [i0, i0 + n), resolved into state 3. The
- * buffers are in locals: a byte store could alias *t. */
+/* Asks for what resolving pixel i reads and writes: its samples lie apart
+ * from the pixels, scattered along the edges, and cold by the end of a draw,
+ * so a batch's misses are made to overlap. */
+static inline void phong__resolve_prefetch(const phong_target *t, size_t i, size_t s) {
+#if defined(__GNUC__) || defined(__clang__)
+    const char *p = (const char *)(t->sample_rgb + 3 * i * s);
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + 12 * s - 1);
+    if (t->sample_depth)
+        __builtin_prefetch(t->sample_depth + i * s);
+    if (t->sample_alpha)
+        __builtin_prefetch(t->sample_alpha + i * s);
+    __builtin_prefetch(t->rgb + 3 * i, 1);
+#else
+    (void)t, (void)i, (void)s;
+#endif
+}
+
+/* The pixels of state 1 among [i0, i0 + n), resolved into state 3: found a
+ * word of eight states at a time, up to 32 of them, whose memory is asked
+ * for before the first is resolved. The buffers are in locals: a byte store
+ * could alias *t. */
 static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n, size_t s) {
     unsigned char *const st = t->sample_state;
     const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
@@ -2459,17 +2479,26 @@ static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n
     const unsigned char *const sa = t->sample_alpha;
     const int enc = t->srgb;
     const uint64_t ones = 0x0101010101010101u;
-    size_t i = i0, j, e8;
-    while (i < i0 + n) {
+    size_t i = i0, j, e8, at[32];
+    int k, nb = 0;
+    while (i < i0 + n || nb > 0) {
         uint64_t e;
+        if (nb > 24 || (i >= i0 + n && nb > 0)) { /* the batch, asked for, now resolved */
+            for (k = 0; k < nb; k++) {
+                phong__resolve_pixel(srgb, sd, sa, rgb, depth, rgba8, enc, at[k], s);
+                st[at[k]] = 3;
+            }
+            nb = 0;
+            continue;
+        }
         if (i + 8 <= i0 + n && (memcpy(&e, st + i, 8), e ^= ones, !((e - ones) & ~e & ones << 7))) {
             i += 8; /* no byte of the eight is 1 */
             continue;
         }
         for (j = i, e8 = i + 8 < i0 + n ? i + 8 : i0 + n; j < e8; j++) /* some byte is */
             if (st[j] == 1) {
-                phong__resolve_pixel(srgb, sd, sa, rgb, depth, rgba8, enc, j, s);
-                st[j] = 3;
+                phong__resolve_prefetch(t, j, s);
+                at[nb++] = j;
             }
         i = e8;
     }
@@ -3899,21 +3928,25 @@ static inline void phong__edge_run(phong__edge *left, phong__edge *right, int n,
  * C_k + (r + R_k > 0): one walk for every sample count, exact, the top-left
  * rule and watertightness per sample (llvmpipe's triangle template does the
  * same with constant sample offsets of its edge values). */
-typedef struct phong__walk {
-    phong__edge lng, sh[2];
-    int ys, ym, ye; /* rows [ys, ye) in the scissor; one sample: [ys, ym) take sh[0] */
-    int lft;        /* 1: the short edges are the left ones */
+typedef struct phong__wsamples {
     /* sample k: its rows [ys_k, ye_k), split at ym_k, and its offsets C_k,
      * R_k on the long edge and the short ones (edge 0, 1, 2) */
     int ys_k[PHONG_MAX_SAMPLES], ym_k[PHONG_MAX_SAMPLES], ye_k[PHONG_MAX_SAMPLES];
     int64_t oc[3][PHONG_MAX_SAMPLES], orr[3][PHONG_MAX_SAMPLES];
+} phong__wsamples;
+
+typedef struct phong__walk {
+    phong__edge lng, sh[2];
+    int ys, ym, ye;      /* rows [ys, ye) in the scissor; one sample: [ys, ym) take sh[0] */
+    int lft;             /* 1: the short edges are the left ones */
+    phong__wsamples *ws; /* with samples, theirs (else NULL) */
 } phong__walk;
 
 /* The vertices top to bottom. By y alone: of two vertices on one row, either
  * may come first (their edge walks no row, and the other two edges are the
  * same, for every sample). */
-static inline void phong__walk_sort(const phong__sv *v[3], const phong__sv **top,
-                                    const phong__sv **mid, const phong__sv **bot) {
+PHONG__TEMPLATE void phong__walk_sort(const phong__sv *v[3], const phong__sv **top,
+                                      const phong__sv **mid, const phong__sv **bot) {
     const phong__sv *a = v[0], *b = v[1], *e = v[2], *sw;
     if (b->y < a->y)
         sw = a, a = b, b = sw;
@@ -3930,46 +3963,55 @@ static inline void phong__walk_sort(const phong__sv *v[3], const phong__sv **top
 /* Each sample's rows (the first rows of its moved vertices; pat NULL: the
  * pixel centre alone) and the rows some sample has, inside the scissor rows
  * [y0, y1), into ys, ye. Returns whether there are any. */
-static inline int phong__walk_rows_of(phong__walk *w, const phong__sv *top, const phong__sv *mid,
-                                      const phong__sv *bot, const signed char *pat, int y0, int y1,
-                                      const int S) {
+PHONG__TEMPLATE int phong__walk_rows_of(phong__walk *w, const phong__sv *top, const phong__sv *mid,
+                                        const phong__sv *bot, const signed char *pat, int y0,
+                                        int y1, const int S) {
+    phong__wsamples *ws = w->ws;
     int k, lo = y1, hi = y0;
-    for (k = 0; k < S; k++) {
-        const int64_t dy = S == 1 ? 0 : 16 * (int64_t)pat[2 * k + 1];
-        w->ys_k[k] = phong__first_row((int64_t)top->y - dy);
-        w->ym_k[k] = phong__first_row((int64_t)mid->y - dy);
-        w->ye_k[k] = phong__first_row((int64_t)bot->y - dy);
-        lo = w->ys_k[k] < lo ? w->ys_k[k] : lo;
-        hi = w->ye_k[k] > hi ? w->ye_k[k] : hi;
+    if (S == 1) {
+        lo = phong__first_row(top->y);
+        hi = phong__first_row(bot->y);
+        w->ym = phong__first_row(mid->y);
+    }
+    for (k = 0; S > 1 && k < S; k++) {
+        const int64_t dy = 16 * (int64_t)pat[2 * k + 1];
+        ws->ys_k[k] = phong__first_row((int64_t)top->y - dy);
+        ws->ym_k[k] = phong__first_row((int64_t)mid->y - dy);
+        ws->ye_k[k] = phong__first_row((int64_t)bot->y - dy);
+        lo = ws->ys_k[k] < lo ? ws->ys_k[k] : lo;
+        hi = ws->ye_k[k] > hi ? ws->ye_k[k] : hi;
     }
     w->ys = lo > y0 ? lo : y0;
     w->ye = hi < y1 ? hi : y1;
-    w->ym = w->ym_k[0];
     return w->ys < w->ye;
 }
 
 /* Edge a -> b at row y for `rows` rows, and each sample's C_k, R_k on it.
  * An edge within one row (a->y == b->y) walks no row of any sample: zeroed. */
-static inline void phong__walk_edge(phong__walk *w, int j, phong__edge *e, const phong__sv *a,
-                                    const phong__sv *b, const signed char *pat, int y, int rows,
-                                    const int S) {
+PHONG__TEMPLATE void phong__walk_edge(phong__walk *w, int j, phong__edge *e, const phong__sv *a,
+                                      const phong__sv *b, const signed char *pat, int y, int rows,
+                                      const int S) {
     const int64_t ex = (int64_t)b->x - a->x, ey = (int64_t)b->y - a->y;
     int k;
+    if (S == 1) { /* one sample walks an edge only when it has rows */
+        phong__edge_init(e, a->x, a->y, b->x, b->y, y, rows);
+        return;
+    }
     if (ey <= 0) {
         memset(e, 0, sizeof *e);
         for (k = 0; S > 1 && k < S; k++)
-            w->oc[j][k] = w->orr[j][k] = 0;
+            w->ws->oc[j][k] = w->ws->orr[j][k] = 0;
         return;
     }
     phong__edge_init(e, a->x, a->y, b->x, b->y, y, rows);
     for (k = 0; S > 1 && k < S; k++) {
         const int64_t dx = 16 * (int64_t)pat[2 * k], dy = 16 * (int64_t)pat[2 * k + 1];
-        phong__floordiv(dy * ex - dx * ey, e->b, &w->oc[j][k], &w->orr[j][k]);
+        phong__floordiv(dy * ex - dx * ey, e->b, &w->ws->oc[j][k], &w->ws->orr[j][k]);
     }
 }
 
-static inline void phong__walk_init(phong__walk *w, const phong__sv *top, const phong__sv *mid,
-                                    const phong__sv *bot, const signed char *pat, const int S) {
+PHONG__TEMPLATE void phong__walk_init(phong__walk *w, const phong__sv *top, const phong__sv *mid,
+                                      const phong__sv *bot, const signed char *pat, const int S) {
     /* is the middle vertex left of the long edge (top -> bottom)? */
     int64_t side = (int64_t)(bot->x - top->x) * (mid->y - top->y) -
                    (int64_t)(mid->x - top->x) * (bot->y - top->y);
@@ -4008,7 +4050,7 @@ typedef struct phong__srow {
 
 /* Sample k's first pixel on edge j at its current row. */
 static inline int64_t phong__walk_x(const phong__walk *w, const phong__edge *e, int j, int k) {
-    return e->q + w->oc[j][k] + (e->r + w->orr[j][k] > 0);
+    return e->q + w->ws->oc[j][k] + (e->r + w->ws->orr[j][k] > 0);
 }
 
 /* Each sample's spans on rows [y, y + n) into s[0 .. n), the edges left at
@@ -4019,10 +4061,10 @@ static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int 
     for (i = 0; i < n; i++, y++) {
         int h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
         for (k = 0; k < S; k++) {
-            const int j = y < w->ym_k[k] ? 1 : 2; /* the short edge of the sample's row */
+            const int j = y < w->ws->ym_k[k] ? 1 : 2; /* the short edge of the sample's row */
             const phong__edge *e = j == 1 ? &w->sh[0] : &w->sh[1];
             int xa = c->x0, xb = c->x0;
-            if (y >= w->ys_k[k] && y < w->ye_k[k]) {
+            if (y >= w->ws->ys_k[k] && y < w->ws->ye_k[k]) {
                 xa = phong__clampi(w->lft ? phong__walk_x(w, e, j, k)
                                           : phong__walk_x(w, &w->lng, 0, k),
                                    c->x0, c->x1);
@@ -4953,7 +4995,10 @@ PHONG__FN void phong__ms_part(phong__ms_row *R, size_t i, unsigned mk) {
 /* A multisampled triangle once it reaches a sample: what its tests read,
  * and the target as the span kernel sees it (rgb and rgba8, no depth: the
  * samples have theirs). */
+#define PHONG__MS_ROWS 8 /* rows whose sample spans are worked out together */
 typedef struct phong__ms {
+    phong__wsamples ws;
+    phong__srow rows[PHONG__MS_ROWS];
     phong__ms_row R;
     phong_target view;
     phong__ctx vc;
@@ -5138,26 +5183,23 @@ static inline int phong__walk_clips(const phong__ctx *c, const phong__sv *a, con
     return phong__first_row(xl) < c->x0 || phong__first_row(xr) > c->x1;
 }
 
-#define PHONG__MS_ROWS 8 /* multisampled rows whose sample spans are worked out together */
-
 /* Sets up and rasterizes one triangle of non-zero area on a target of S
  * samples (1, 4, 8, 16; a constant in each instance): the one walk. `facet`
  * (flat shading) names the original triangle's vertices: its colour, and
  * the planes, are set up only once the triangle is known to reach a pixel
- * (or a sample). */
-static inline void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
-                                   phong__span_fn span, const phong__vx *const *facet,
-                                   const int S) {
+ * (or a sample). ms: room for the samples' state (NULL for one sample). */
+PHONG__TEMPLATE void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
+                                     phong__span_fn span, const phong__vx *const *facet,
+                                     phong__ms *ms, const int S) {
     const signed char *pat = S > 1 ? phong__ms_pattern(S) : NULL;
     const int rows = S > 1 ? PHONG__MS_ROWS : PHONG__ROWS;
     const phong__sv *top, *mid, *bot;
     int i, n, y, clip, ready = 0, x[2 * PHONG__ROWS];
-    phong__srow s[PHONG__MS_ROWS];
     phong__walk w;
     phong__tri tr;
     phong__sv vb[3];
     const phong__sv *vbp[3];
-    phong__ms ms;
+    w.ws = S > 1 ? &ms->ws : NULL;
     phong__walk_sort(v, &top, &mid, &bot); /* rows first: a triangle between two */
     if (!phong__walk_rows_of(&w, top, mid, bot, pat, c->y0, c->y1, S)) /* centres costs */
         return;                                                        /* nothing more */
@@ -5176,7 +5218,7 @@ static inline void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64_t
     for (y = w.ys; y < w.ye; y += n) {
         n = w.ye - y < rows ? w.ye - y : rows;
         if (S > 1) {
-            phong__walk_samples(&w, c, y, n, s, S);
+            phong__walk_samples(&w, c, y, n, ms->rows, S);
         } else {
             phong__walk_rows(&w, y, n, x);
             if (clip)
@@ -5184,7 +5226,7 @@ static inline void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64_t
         }
         i = 0;
         if (!ready) { /* only at the first covered pixel are the planes set up */
-            while (i < n && (S > 1 ? s[i].h0 >= s[i].h1 : x[2 * i] >= x[2 * i + 1]))
+            while (i < n && (S > 1 ? ms->rows[i].h0 >= ms->rows[i].h1 : x[2 * i] >= x[2 * i + 1]))
                 i++;
             if (i == n)
                 continue;
@@ -5194,16 +5236,16 @@ static inline void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64_t
             else if (c->flat_rgb)
                 phong__flat_set(c->flat_rgb, c->t, &tr);
             if (S > 1)
-                phong__ms_begin(c, &tr, pat, &ms, S);
+                phong__ms_begin(c, &tr, pat, ms, S);
             ready = 1;
         }
         if (S > 1)
-            phong__ms_rows(c, &ms, &tr, span, y + i, n - i, s + i, S);
+            phong__ms_rows(c, ms, &tr, span, y + i, n - i, ms->rows + i, S);
         else
             span(c, &tr, y + i, n - i, x + 2 * i);
     }
     if (ready && S > 1)
-        phong__ms_settle(c, &ms, &tr);
+        phong__ms_settle(c, ms, &tr);
     else if (ready)
         phong__flush(c, &tr);
 }
@@ -5211,12 +5253,13 @@ static inline void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64_t
 /* The walk's multisampled instances, out of line: one call per triangle. */
 PHONG__FN void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
                                 phong__span_fn span, const phong__vx *const *facet) {
+    phong__ms ms;
     if (c->t->samples == 4)
-        phong__raster_s(c, v, area, na, span, facet, 4);
+        phong__raster_s(c, v, area, na, span, facet, &ms, 4);
     else if (c->t->samples == 8)
-        phong__raster_s(c, v, area, na, span, facet, 8);
+        phong__raster_s(c, v, area, na, span, facet, &ms, 8);
     else
-        phong__raster_s(c, v, area, na, span, facet, 16);
+        phong__raster_s(c, v, area, na, span, facet, &ms, 16);
 }
 
 static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
@@ -5224,7 +5267,7 @@ static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t a
     if (c->t->samples > 1) /* the one test of multisampling per triangle */
         phong__raster_ms(c, v, area, na, span, facet);
     else
-        phong__raster_s(c, v, area, na, span, facet, 1);
+        phong__raster_s(c, v, area, na, span, facet, NULL, 1);
 }
 
 static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__frags *frags, int x0,
@@ -7893,24 +7936,28 @@ PHONG__VI void phong__pack_row(phong__ctx *c, const phong__tri *tr, int y, int x
     const float fy = (float)(y - tr->iy), zr = tr->z0 + tr->dzdy * fy;
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const phong__vi lane = phong__v_rampi();
-    float *depth = t->depth;
+    float *const depth = t->depth;
+    /* in locals: the stores below could alias the context and the triangle */
+    const int test = depth && c->depth_test, write = depth && c->depth_write;
+    const float dzdx = tr->dzdx;
     phong__vf fx = (float)(xa - tr->ix) + phong__v_ramp();
+    long pixels = 0;
     int x, i;
     phong__prefetch_row(t, row + (size_t)t->width, y - c->row0 + 1, xa, xb);
     for (x = xa; x < xb; x += PHONG__W, fx += (float)PHONG__W) {
         const int n = xb - x < PHONG__W ? xb - x : PHONG__W;
         const size_t p0 = row + (size_t)x;
-        phong__vf z = phong__v_min(phong__v_max(zr + tr->dzdx * fx, zero), one);
+        phong__vf z = phong__v_min(phong__v_max(zr + dzdx * fx, zero), one);
         phong__vi m = PHONG__MASK(lane < n);
         unsigned bits;
-        if (depth && c->depth_test)
+        if (test)
             m &= phong__v_lt(z, phong__v_loadn(depth + p0, n));
         bits = phong__v_bits(m);
         if (!bits)
             continue;
-        if (depth && c->depth_write)
+        if (write)
             phong__v_storem(depth + p0, z, m, n);
-        c->pixels += phong__v_count(bits);
+        pixels += phong__v_count(bits);
         if ((bits & (bits + 1u)) == 0u) {      /* the first lanes (the common case): the whole */
             phong__vi at = (int32_t)p0 + lane; /* vector, the lanes past them overwritten next */
             phong__vf vy = phong__v_set(fy);
@@ -7930,6 +7977,7 @@ PHONG__VI void phong__pack_row(phong__ctx *c, const phong__tri *tr, int y, int x
         if (F->n > PHONG__FRAGS - PHONG__W) /* no room for another vector */
             c->shade(c, tr, F->n - F->n % (PHONG__W * PHONG__G));
     }
+    c->pixels += pixels;
 }
 
 /* The rows y .. y + n - 1 (phong__span_fn): each non-empty span tested and packed. */
