@@ -3338,18 +3338,28 @@ typedef struct phong__frags {
     unsigned part_mask[512];
 } phong__frags;
 
+/* One row of a multisampled triangle: each sample's span, inside the
+ * scissor, repeated over 16 lanes as the sample tests read them (written by
+ * the walk a batch of rows ahead, so their vector loads find them in cache,
+ * not in the store queue), and the columns in some sample's span and in
+ * every one's. */
+typedef struct phong__srow {
+    int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES]; /* lane l: sample l % n's */
+    int h0, h1;                                           /* [h0, h1): some sample's */
+    int in0, in1;                                         /* [in0, in1): every sample's */
+} phong__srow;
+
 /* What the sample tests of one row of a multisampled triangle read (the
  * multisampling section fills it, phong__sample_tests runs it). Lane l of a
  * vector of samples is sample l % n of pixel l / n, so the per-sample values
  * stand repeated over 16 lanes, the widest vector's (PHONG_MAX_SAMPLES). */
 typedef struct phong__ms_row {
-    float
-        zr[PHONG_MAX_SAMPLES]; /* the row's depth at the reference column, the lane's sample's y */
     float po[PHONG_MAX_SAMPLES];   /* the lane's pixel and its sample's x offset, from the pixel */
     float oy[PHONG_MAX_SAMPLES];   /* its sample's y offset */
     int32_t pj[PHONG_MAX_SAMPLES]; /* the lane's pixel */
-    int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES]; /* its sample's span on the row */
-    int in0, in1;                                         /* the columns in every sample's span */
+    const int32_t *xa, *xb;        /* its sample's span on the row, lane by lane (phong__srow) */
+    float z0, dzdy, fy; /* the depth plane's, and the row's offset from the reference pixel */
+    int in0, in1;       /* the columns in every sample's span */
     float dzdx;
     int n, test, write; /* samples; the depth test and write (with sample depths) */
     float *sd, *srgb, *depth;
@@ -3387,7 +3397,6 @@ struct phong__ctx {
     phong__frags *frags;           /* the caller's, shared by a scratch context */
     const float *flat_rgb;         /* non-NULL: the next triangle's flat colour, lit already */
     phong__sample_fn sample_tests; /* the draw's, for a multisampled target */
-    int ms_box[4];                 /* x0, y0, x1, y1: the pixels left to resolve (state 1) */
 };
 
 #define PHONG__MODE_FLAT    0
@@ -4040,13 +4049,6 @@ static inline void phong__walk_rows(phong__walk *w, int y, int n, int *x) {
                         x + 2 * k);
 }
 
-/* One row of a multisampled triangle: each sample's span, inside the
- * scissor, and the columns in some sample's span and in every one's. */
-typedef struct phong__srow {
-    int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES];
-    int h0, h1;   /* [h0, h1): some sample's */
-    int in0, in1; /* [in0, in1): every sample's */
-} phong__srow;
 
 /* Sample k's first pixel on edge j at its current row. */
 static inline int64_t phong__walk_x(const phong__walk *w, const phong__edge *e, int j, int k) {
@@ -4057,7 +4059,7 @@ static inline int64_t phong__walk_x(const phong__walk *w, const phong__edge *e, 
  * the row after. */
 static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int y, int n,
                                        phong__srow *s, const int S) {
-    int i, k;
+    int i, k, l;
     for (i = 0; i < n; i++, y++) {
         int h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
         for (k = 0; k < S; k++) {
@@ -4072,8 +4074,10 @@ static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int 
                                           : phong__walk_x(w, e, j, k),
                                    c->x0, c->x1);
             }
-            s[i].xa[k] = xa;
-            s[i].xb[k] = xb;
+            for (l = k; l < PHONG_MAX_SAMPLES; l += S) { /* lane l: sample l % S */
+                s[i].xa[l] = xa;
+                s[i].xb[l] = xb;
+            }
             in0 = xa > in0 ? xa : in0;
             in1 = xb < in1 ? xb : in1;
             if (xa < xb) {
@@ -5016,6 +5020,8 @@ static inline void phong__ms_begin(const phong__ctx *c, const phong__tri *tr,
         R->oy[l] = (float)pat[2 * (l % S) + 1] / 16.0f;
     }
     R->dzdx = tr->dzdx;
+    R->z0 = tr->z0;
+    R->dzdy = tr->dzdy;
     R->sd = t->sample_depth;
     R->srgb = t->sample_rgb;
     R->depth = t->depth;
@@ -5057,10 +5063,11 @@ static inline void phong__ms_prefetch(const float *srgb, size_t row, int a, int 
 
 /* The colour of the waiting partly covered pixels (shaded first: the
  * kernel's fragments are flushed) into the samples that passed. */
-static void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tri *tr) {
+static inline void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tri *tr,
+                                    const int S) {
     phong_target *t = c->t;
     phong__frags *F = c->frags;
-    const size_t ns = (size_t)t->samples;
+    const size_t ns = (size_t)S;
     long written = 0;
     size_t k;
     int j;
@@ -5073,6 +5080,9 @@ static void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tri *tr) 
                 memcpy(t->sample_rgb + 3 * (i * ns + k), t->rgb + 3 * i, 3 * sizeof(float));
                 written++;
             }
+        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->sample_alpha, t->rgb, t->depth,
+                             t->rgba8, t->srgb, i, ns);
+        t->sample_state[i] = 3;
     }
     F->np = 0;
     c->pixels += written;
@@ -5097,7 +5107,7 @@ static inline void phong__ms_run(phong__ctx *c, phong__ms *m, const phong__tri *
     n.lo = p1;
     n.hi = p0;
     if (F->np + (p1 - p0) > (int)(sizeof F->part / sizeof F->part[0]))
-        phong__ms_settle(c, m, tr); /* room for every pixel of the run */
+        phong__ms_settle(c, m, tr, S); /* room for every pixel of the run */
     c->sample_tests(&m->R, mask, row, p0, p1, tr->ix, &n);
     for (x = p0; n.nzero > 0 && x < p1;) { /* the runs of pixels some sample passed */
         int x1 = x;
@@ -5116,10 +5126,6 @@ static inline void phong__ms_run(phong__ctx *c, phong__ms *m, const phong__tri *
     c->pixels += (long)n.nfull * S;
     if (n.lo >= n.hi)
         return;
-    c->ms_box[0] = n.lo < c->ms_box[0] ? n.lo : c->ms_box[0];
-    c->ms_box[1] = y < c->ms_box[1] ? y : c->ms_box[1];
-    c->ms_box[2] = n.hi > c->ms_box[2] ? n.hi : c->ms_box[2];
-    c->ms_box[3] = y + 1 > c->ms_box[3] ? y + 1 : c->ms_box[3];
 }
 
 /* Rows [y, y + n) of a triangle, s their sample spans. */
@@ -5127,21 +5133,14 @@ static inline void phong__ms_rows(phong__ctx *c, phong__ms *m, const phong__tri 
                                   phong__span_fn span, int y, int n, const phong__srow *s,
                                   const int S) {
     phong__ms_row *R = &m->R;
-    int i, l, p0;
+    int i, p0;
     for (i = 0; i < n; i++) {
         const float fy = (float)(y + i - tr->iy);
         if (s[i].h0 >= s[i].h1)
             continue;
-        for (l = 0; l < S; l++) { /* the row's part, lane l sample l % S */
-            R->zr[l] = tr->z0 + tr->dzdy * (fy + R->oy[l]);
-            R->xa[l] = s[i].xa[l];
-            R->xb[l] = s[i].xb[l];
-        }
-        for (l = S; l < PHONG_MAX_SAMPLES; l *= 2) {
-            memcpy(R->zr + l, R->zr, (size_t)l * sizeof(float));
-            memcpy(R->xa + l, R->xa, (size_t)l * sizeof(int32_t));
-            memcpy(R->xb + l, R->xb, (size_t)l * sizeof(int32_t));
-        }
+        R->fy = fy;
+        R->xa = s[i].xa;
+        R->xb = s[i].xb;
         R->in0 = s[i].in0;
         R->in1 = s[i].in1;
         for (p0 = s[i].h0; p0 < s[i].h1; p0 += PHONG__MS_RUN)
@@ -5150,13 +5149,6 @@ static inline void phong__ms_rows(phong__ctx *c, phong__ms *m, const phong__tri 
     }
 }
 
-/* The pixels a draw or a tile left partly covered (state 1), resolved once
- * for all its triangles. */
-static inline void phong__ms_resolve(const phong__ctx *c) {
-    if (c->t->samples > 1 && c->ms_box[0] < c->ms_box[2])
-        (void)phong_target_resolve_rect(c->t, c->ms_box[0], c->ms_box[1], c->ms_box[2],
-                                        c->ms_box[3]);
-}
 
 /* ---- draw: tile raster -----------------------------------------------------------
  * Rasterizes set-up polygons inside one scissor rectangle (a tile, or the
@@ -5245,7 +5237,7 @@ PHONG__TEMPLATE void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64
             span(c, &tr, y + i, n - i, x + 2 * i);
     }
     if (ready && S > 1)
-        phong__ms_settle(c, ms, &tr);
+        phong__ms_settle(c, ms, &tr, S);
     else if (ready)
         phong__flush(c, &tr);
 }
@@ -5286,10 +5278,6 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__f
     c->frags = frags;
     c->flat_rgb = NULL;
     c->sample_tests = p->sample_tests;
-    c->ms_box[0] = x1; /* empty */
-    c->ms_box[1] = y1;
-    c->ms_box[2] = x0;
-    c->ms_box[3] = y0;
     frags->n = frags->np = 0;
 }
 
@@ -5415,7 +5403,6 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
             phong__draw_poly(&ctx, &p, &poly, &facets);
     }
     phong__facets_flush(&ctx, &p, &facets);
-    phong__ms_resolve(&ctx);
     st.pixels = ctx.pixels;
     phong__add_stats(stats, &st);
     if (owned)
@@ -5759,7 +5746,6 @@ PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
         }
     }
     phong__facets_flush(&ctx, &job->p, &facets);
-    phong__ms_resolve(&ctx);
     job->pixels[tile] = ctx.pixels;
     return PHONG_OK;
 }
@@ -8066,16 +8052,15 @@ PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, un
  * whose samples passed becomes a one-sample pixel (state 2, its depth the
  * samples' nearest); one some passed goes to phong__ms_part. */
 
-/* The depths a vector of samples of pixels i .. i + np - 1 is tested
- * against: d (their own) but for the cleared pixels', which take the
- * pixel's depth (pj: each lane's pixel). */
-PHONG__VI phong__vf phong__sample_cleared(phong__vf d, const unsigned char *state,
-                                          const float *depth, phong__vi pj, int np) {
+/* The depths a vector of samples of pixels 0 .. np - 1 is tested against:
+ * d (their own) but for the cleared pixels' (bit j of `cleared`: pixel j),
+ * which take the pixel's depth (pj: each lane's pixel). */
+PHONG__VI phong__vf phong__sample_cleared(phong__vf d, unsigned cleared, const float *depth,
+                                          phong__vi pj, int np) {
     int j;
-    for (j = 0; j < np; j++) {
-        const phong__vi m = PHONG__MASK(pj == j) & phong__v_seti(-(int32_t)(state[j] == 0));
-        d = phong__v_sel(m, phong__v_set(depth[j]), d);
-    }
+    for (j = 0; j < np; j++)
+        if (cleared >> j & 1u)
+            d = phong__v_sel(PHONG__MASK(pj == j), phong__v_set(depth[j]), d);
     return d;
 }
 
@@ -8109,12 +8094,17 @@ PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__v
         phong__vf d = one, out;
         if (tail)
             pass &= live;
-        if (in->sd) {
-            d = tail ? phong__v_loadn(sd, nl) : phong__v_load(sd);
-            if (px == 1)
-                d = in->state[i] == 0 ? phong__v_set(in->depth[i]) : d;
-            else
-                d = phong__sample_cleared(d, in->state + i, in->depth + i, pj[v], np);
+        if (in->sd && px == 1) {
+            d = in->state[i] == 0 ? phong__v_set(in->depth[i]) : phong__v_load(sd);
+        } else if (in->sd) { /* cleared: a draw's first triangle over a pixel */
+            unsigned cleared = 0u;
+            int j;
+            for (j = 0; j < np; j++)
+                cleared |= (unsigned)(in->state[i + (size_t)j] == 0) << j;
+            if (cleared != (1u << np) - 1u)
+                d = tail ? phong__v_loadn(sd, nl) : phong__v_load(sd);
+            if (cleared)
+                d = phong__sample_cleared(d, cleared, in->depth + i, pj[v], np);
         }
         if (in->test)
             pass &= phong__v_lt(z, d);
@@ -8142,7 +8132,7 @@ PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, i
     unsigned char *const state = R->state;
     float *const depth = R->depth;
     phong__sample_in in;
-    int v, x, j, k;
+    int v, x, j, k, nfull = 0, nzero = 0, lo = cnt->lo, hi = cnt->hi;
     in.sd = R->sd;
     in.depth = depth;
     in.state = state;
@@ -8150,11 +8140,12 @@ PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, i
     in.test = R->test;
     in.write = R->write;
     for (v = 0; v < nv; v++) { /* lanes v W .. v W + W - 1 of the row's values */
-        phong__vf po;
-        memcpy(&zr[v], R->zr + v * PHONG__W, sizeof zr[v]);
-        memcpy(&po, R->po + v * PHONG__W, sizeof po);
+        phong__vf po, oy;
+        memcpy(&oy, R->oy + v * PHONG__W, sizeof oy);
+        zr[v] = R->z0 + R->dzdy * (R->fy + oy); /* the row's depth at the reference column */
         memcpy(&xa[v], R->xa + v * PHONG__W, sizeof xa[v]);
         memcpy(&xb[v], R->xb + v * PHONG__W, sizeof xb[v]);
+        memcpy(&po, R->po + v * PHONG__W, sizeof po);
         memcpy(&pj[v], R->pj + v * PHONG__W, sizeof pj[v]);
         fo[v] = (float)(p0 - ix) + po; /* multiples of 1/16 under 2^17: exact, */
     }                                  /* and so is each step of px */
@@ -8174,16 +8165,20 @@ PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, i
                 state[i + (size_t)j] = 2;
                 if (in.sd)
                     depth[i + (size_t)j] = z;
-                cnt->nfull++;
+                nfull++;
             } else if (mk) {
                 phong__ms_part(R, i + (size_t)j, mk);
-                cnt->lo = x + j < cnt->lo ? x + j : cnt->lo;
-                cnt->hi = x + j + 1;
+                lo = x + j < lo ? x + j : lo;
+                hi = x + j + 1;
             } else {
-                cnt->nzero++;
+                nzero++;
             }
         }
     }
+    cnt->nfull += nfull;
+    cnt->nzero += nzero;
+    cnt->lo = lo;
+    cnt->hi = hi;
 }
 
 /* A phong__sample_fn: the count a constant in each instance. */
