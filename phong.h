@@ -2411,18 +2411,16 @@ static inline int phong__straight_rgb(const float *srgb, const unsigned char *sa
     return 1;
 }
 
-/* Pixel i's s samples (a power of two, a constant where inlined) into its
- * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
- * linear light, depth the nearest sample's. The sum is pairwise in sample
- * order, so the mean of equal samples is that value exactly (as state 2
- * has it), and the bits do not depend on where or when a pixel is resolved. */
-static inline void phong__resolve_pixel(const float *srgb, const float *sd, const unsigned char *sa,
-                                        float *rgb, float *depth, unsigned char *rgba8, int enc,
-                                        size_t i, size_t s) {
+/* A pixel's s sample colours c (3 s floats, a copy: the sums overwrite it),
+ * alphas a (NULL: 255) and depths sd (NULL: none) into its rgb, rgba8 (when
+ * there) and depth. */
+static inline void phong__resolve_samples(float *c, const unsigned char *a, const float *sd,
+                                          float *rgb, float *depth, unsigned char *rgba8, int enc,
+                                          size_t s) {
     const float inv = 1.0f / (float)s; /* exact */
-    float c[3 * PHONG_MAX_SAMPLES];
+    float st[3];
+    const int straight = rgba8 && phong__straight_rgb(c, a, 0, s, st);
     size_t j, h;
-    memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
     for (h = s / 2; h > 0; h /= 2)
         for (j = 0; j < h; j++) { /* sample j = samples 2j + 2j+1 */
             c[3 * j] = c[6 * j] + c[6 * j + 3];
@@ -2432,21 +2430,64 @@ static inline void phong__resolve_pixel(const float *srgb, const float *sd, cons
     c[0] *= inv;
     c[1] *= inv;
     c[2] *= inv;
-    memcpy(rgb + 3 * i, c, 3 * sizeof(float));
+    memcpy(rgb, c, 3 * sizeof(float));
     if (rgba8) {
-        float st[3];
-        const float *o = phong__straight_rgb(srgb, sa, i, s, st) ? st : c;
-        rgba8[4 * i] = phong__to8(o[0], enc);
-        rgba8[4 * i + 1] = phong__to8(o[1], enc);
-        rgba8[4 * i + 2] = phong__to8(o[2], enc);
-        rgba8[4 * i + 3] = phong__alpha_mean(sa, i, s);
+        const float *o = straight ? st : c;
+        rgba8[0] = phong__to8(o[0], enc);
+        rgba8[1] = phong__to8(o[1], enc);
+        rgba8[2] = phong__to8(o[2], enc);
+        rgba8[3] = phong__alpha_mean(a, 0, s);
     }
     if (sd) {
-        float z = sd[i * s];
+        float z = sd[0];
         for (j = 1; j < s; j++)
-            z = sd[i * s + j] < z ? sd[i * s + j] : z;
-        depth[i] = z;
+            z = sd[j] < z ? sd[j] : z;
+        depth[0] = z;
     }
+}
+
+/* phong__resolve_samples with the colours channel by channel in c (summed
+ * in place) and as stored at p (read only where the alphas at a differ). */
+static inline void phong__resolve_channels(float (*c)[PHONG_MAX_SAMPLES], const float *p,
+                                           const unsigned char *a, const float *sd, float *rgb,
+                                           float *depth, unsigned char *rgba8, int enc, size_t s) {
+    const float inv = 1.0f / (float)s; /* exact */
+    size_t j, h, ch;
+    for (h = s / 2; h > 0; h /= 2)
+        for (j = 0; j < h; j++) /* sample j = samples 2j + 2j+1, as phong__resolve_samples */
+            for (ch = 0; ch < 3; ch++)
+                c[ch][j] = c[ch][2 * j] + c[ch][2 * j + 1];
+    rgb[0] = c[0][0] * inv;
+    rgb[1] = c[1][0] * inv;
+    rgb[2] = c[2][0] * inv;
+    if (rgba8) {
+        float st[3];
+        const float *o = phong__straight_rgb(p, a, 0, s, st) ? st : rgb;
+        rgba8[0] = phong__to8(o[0], enc);
+        rgba8[1] = phong__to8(o[1], enc);
+        rgba8[2] = phong__to8(o[2], enc);
+        rgba8[3] = phong__alpha_mean(a, 0, s);
+    }
+    if (sd) {
+        float z = sd[0];
+        for (j = 1; j < s; j++)
+            z = sd[j] < z ? sd[j] : z;
+        depth[0] = z;
+    }
+}
+
+/* Pixel i's s samples (a power of two, a constant where inlined) into its
+ * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
+ * linear light, depth the nearest sample's. The sum is pairwise in sample
+ * order, so the mean of equal samples is that value exactly (as state 2
+ * has it), and the bits do not depend on where or when a pixel is resolved. */
+static inline void phong__resolve_pixel(const float *srgb, const float *sd, const unsigned char *sa,
+                                        float *rgb, float *depth, unsigned char *rgba8, int enc,
+                                        size_t i, size_t s) {
+    float c[3 * PHONG_MAX_SAMPLES];
+    memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
+    phong__resolve_samples(c, sa ? sa + i * s : NULL, sd ? sd + i * s : NULL, rgb + 3 * i,
+                           depth ? depth + i : NULL, rgba8 ? rgba8 + 4 * i : NULL, enc, s);
 }
 
 /* Asks for what resolving pixel i reads and writes: its samples lie apart
@@ -3326,16 +3367,21 @@ typedef struct phong__tri {
  * their offsets from the triangle's reference pixel and their pixel index
  * (below 2^28: PHONG_MAX_TARGET_SIZE squared). A multiple of every group of
  * vectors shaded together. */
-#define PHONG__FRAGS 128
+#define PHONG__FRAGS      128
+#define PHONG__MS_RUN     256         /* multisampled pixels depth tested, then shaded, together */
+#define PHONG__PART_ALIKE 0x80000000u /* a queued pixel's samples were all its colour */
 typedef struct phong__frags {
     int n;
     float fx[PHONG__FRAGS], fy[PHONG__FRAGS];
     int32_t at[PHONG__FRAGS];
     /* multisampling: pixels some but not all samples of which passed, and
-     * those samples, waiting for their colour (two runs of PHONG__MS_RUN) */
+     * those samples (PHONG__PART_ALIKE: the others took the pixel's colour
+     * and alpha, kept here), waiting for their colour; two runs' worth */
     int np;
-    int32_t part[512];
-    unsigned part_mask[512];
+    int32_t part[2 * PHONG__MS_RUN];
+    unsigned part_mask[2 * PHONG__MS_RUN];
+    float part_rgb[3 * 2 * PHONG__MS_RUN];
+    unsigned char part_alpha[2 * PHONG__MS_RUN];
 } phong__frags;
 
 /* One row of a multisampled triangle: each sample's span, inside the
@@ -4961,7 +5007,6 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
  * are resolved once, when the draw or the tile ends (phong__ms_resolve). A
  * target of one sample never comes here. */
 
-#define PHONG__MS_RUN   256 /* pixels depth tested, then shaded, together */
 #define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
 
 /* The alphas a of a pixel's n samples, mk those a draw now writes (255);
@@ -4977,23 +5022,22 @@ static inline void phong__ms_alpha(unsigned char *a, unsigned mk, int n, int fil
             a[k] = a0;
 }
 
-/* Pixel i, some but not all of whose samples (mk) passed: where the pixel's
- * colour stood for every sample (states 0 and 2) the others take it now,
- * the passing ones' alpha is 255, and the pixel waits for its triangle's
- * colour (queued) and for the resolve (state 1). */
+/* Pixel i, some but not all of whose samples (mk) passed, queued for its
+ * triangle's colour: where the pixel's colour and alpha stood for every
+ * sample (states 0 and 2) they are kept for the others, which take them
+ * when the triangle settles (its samples' memory, asked for before the
+ * tests, has arrived by then). State 1 till then. */
 PHONG__FN void phong__ms_part(phong__ms_row *R, size_t i, unsigned mk) {
-    const size_t ns = (size_t)R->n;
-    const int alike = R->state[i] == 0 || R->state[i] == 2;
-    size_t k;
-    if (alike)
-        for (k = 0; k < ns; k++)
-            if (!(mk >> k & 1u))
-                memcpy(R->srgb + 3 * (i * ns + k), R->rgb + 3 * i, 3 * sizeof(float));
-    if (R->sa)
-        phong__ms_alpha(R->sa + i * ns, mk, R->n, alike, R->rgba8[4 * i + 3]);
+    phong__frags *F = R->frags;
+    const int j = F->np++;
+    F->part[j] = (int32_t)i;
+    F->part_mask[j] = mk;
+    if (R->state[i] == 0 || R->state[i] == 2) {
+        F->part_mask[j] |= PHONG__PART_ALIKE;
+        memcpy(F->part_rgb + 3 * j, R->rgb + 3 * i, 3 * sizeof(float));
+        F->part_alpha[j] = R->rgba8 ? R->rgba8[4 * i + 3] : 255;
+    }
     R->state[i] = 1;
-    R->frags->part[R->frags->np] = (int32_t)i;
-    R->frags->part_mask[R->frags->np++] = mk;
 }
 
 /* A multisampled triangle once it reaches a sample: what its tests read,
@@ -5042,27 +5086,32 @@ static inline void phong__ms_begin(const phong__ctx *c, const phong__tri *tr,
     m->vc.t = &m->view;
 }
 
-/* Asks for the sample colours of pixels [a, b) of a row, for writing: the
+/* Asks for the sample colours and alphas of pixels [a, b) of a row, for writing: the
  * pixels not in every sample's span, which are mostly partly covered, so
  * their colours (a cache line or three each, rarely touched) are wanted
  * after the depth tests and the kernel; the misses overlap that work. */
-static inline void phong__ms_prefetch(const float *srgb, size_t row, int a, int b, size_t ns) {
+static inline void phong__ms_prefetch(const phong_target *t, size_t row, int a, int b, size_t ns) {
 #if defined(__GNUC__) || defined(__clang__)
     int x;
     for (x = a; x < b; x++) {
-        const char *p = (const char *)(srgb + 3 * (row + (size_t)x) * ns);
+        const size_t i = row + (size_t)x;
+        const char *p = (const char *)(t->sample_rgb + 3 * i * ns);
         size_t o;
         for (o = 0; o < 12 * ns; o += 64) /* each line of the pixel's, the last one too */
             __builtin_prefetch(p + o, 1);
         __builtin_prefetch(p + 12 * ns - 1, 1);
+        if (t->sample_alpha)
+            __builtin_prefetch(t->sample_alpha + i * ns, 1);
     }
 #else
-    (void)srgb, (void)row, (void)a, (void)b, (void)ns;
+    (void)t, (void)row, (void)a, (void)b, (void)ns;
 #endif
 }
 
 /* The colour of the waiting partly covered pixels (shaded first: the
- * kernel's fragments are flushed) into the samples that passed. */
+ * kernel's fragments are flushed) into the samples that passed, the others
+ * filled where they were alike, and each pixel resolved while its samples
+ * are in cache. */
 static inline void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tri *tr,
                                     const int S) {
     phong_target *t = c->t;
@@ -5074,14 +5123,29 @@ static inline void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tr
     phong__flush(&m->vc, tr);
     for (j = 0; j < F->np; j++) {
         const size_t i = (size_t)F->part[j];
-        const unsigned mk = F->part_mask[j];
-        for (k = 0; k < ns; k++)
-            if (mk >> k & 1u) {
-                memcpy(t->sample_rgb + 3 * (i * ns + k), t->rgb + 3 * i, 3 * sizeof(float));
-                written++;
-            }
-        phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->sample_alpha, t->rgb, t->depth,
-                             t->rgba8, t->srgb, i, ns);
+        const unsigned mk = F->part_mask[j], alike = mk & PHONG__PART_ALIKE;
+        const float *const nc = t->rgb + 3 * i, *const oc = F->part_rgb + 3 * j;
+        float *const p = t->sample_rgb + 3 * i * ns;
+        unsigned char *const a = t->sample_alpha && t->rgba8 ? t->sample_alpha + i * ns : NULL;
+        float ch[3][PHONG_MAX_SAMPLES];      /* channel by channel, stored and read a float at */
+        unsigned char al[PHONG_MAX_SAMPLES]; /* a time: read wider, stores would stall them */
+        for (k = 0; k < ns; k++) {
+            const float *const s = mk >> k & 1u ? nc : alike ? oc : p + 3 * k;
+            ch[0][k] = s[0];
+            ch[1][k] = s[1];
+            ch[2][k] = s[2];
+            p[3 * k] = ch[0][k];
+            p[3 * k + 1] = ch[1][k];
+            p[3 * k + 2] = ch[2][k];
+            /* coverage: a draw's samples 255, the others kept */
+            al[k] = mk >> k & 1u ? 255 : alike ? F->part_alpha[j] : a ? a[k] : 255;
+            written += (long)(mk >> k & 1u);
+        }
+        if (a)
+            memcpy(a, al, ns);
+        phong__resolve_channels(ch, p, a, t->sample_depth ? t->sample_depth + i * ns : NULL,
+                                t->rgb + 3 * i, t->depth + i, t->rgba8 ? t->rgba8 + 4 * i : NULL,
+                                t->srgb, ns);
         t->sample_state[i] = 3;
     }
     F->np = 0;
@@ -5101,8 +5165,8 @@ static inline void phong__ms_run(phong__ctx *c, phong__ms *m, const phong__tri *
     phong__frags *F = c->frags;
     phong__ms_count n;
     int x;
-    phong__ms_prefetch(t->sample_rgb, row, p0, a, (size_t)S);
-    phong__ms_prefetch(t->sample_rgb, row, b, p1, (size_t)S);
+    phong__ms_prefetch(t, row, p0, a, (size_t)S);
+    phong__ms_prefetch(t, row, b, p1, (size_t)S);
     n.nfull = n.nzero = 0;
     n.lo = p1;
     n.hi = p0;
@@ -6977,6 +7041,9 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__v_as_f         PHONG__V(phong__v_as_f)
 #define phong__v_count        PHONG__V(phong__v_count)
 #define phong__v_load         PHONG__V(phong__v_load)
+#define phong__v_min_groups   PHONG__V(phong__v_min_groups)
+#define phong__v_swap         PHONG__V(phong__v_swap)
+#define phong__v_perm         PHONG__V(phong__v_perm)
 #define phong__v_store        PHONG__V(phong__v_store)
 #define phong__v3g            PHONG__V(phong__v3g)
 #define phong__lanes          PHONG__V(phong__lanes)
@@ -7008,7 +7075,7 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__light_eye      PHONG__V(phong__light_eye)
 #define phong__put_vertex_rgb PHONG__V(phong__put_vertex_rgb)
 #define phong__sample_in      PHONG__V(phong__sample_in)
-#define phong__sample_cleared PHONG__V(phong__sample_cleared)
+#define phong__sample_depths  PHONG__V(phong__sample_depths)
 #define phong__sample_step    PHONG__V(phong__sample_step)
 #define phong__sample_run     PHONG__V(phong__sample_run)
 #define phong__sample_tests   PHONG__V(phong__sample_tests)
@@ -7218,6 +7285,20 @@ PHONG__VI void phong__v_store(void *p, phong__vf v) {
 }
 
 #if PHONG__W == 4 /* SSE2 */
+/* Lane i of the result is lane idx[i] of v (SSE2 has no variable permute;
+ * the sample tests need it only where a vector holds several pixels). */
+PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
+    phong__vf r;
+    int i;
+    for (i = 0; i < 4; i++)
+        r[i] = v[idx[i] & 3];
+    return r;
+}
+/* Lane i of the result is lane i ^ d of v (d 1 or 2). */
+PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
+    return d == 1 ? (phong__vf)_mm_shuffle_ps((__m128)v, (__m128)v, _MM_SHUFFLE(2, 3, 0, 1))
+                  : (phong__vf)_mm_shuffle_ps((__m128)v, (__m128)v, _MM_SHUFFLE(1, 0, 3, 2));
+}
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return (phong__vf)_mm_max_ps((__m128)a, (__m128)b);
 }
@@ -7266,6 +7347,9 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
         _mm_store_ss(f + 2, _mm_movehl_ps(x, x));
 }
 #elif PHONG__W == 8 /* AVX2, on the builtins that GCC's and Clang's intrinsics wrap */
+PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
+    return __builtin_ia32_permvarsf256(v, idx);
+}
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return __builtin_ia32_maxps256(a, b);
 }
@@ -7302,6 +7386,13 @@ PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
 #else
 #define PHONG__ALL16S ((short)-1) /* the type some of GCC's builtins declare */
 #endif
+PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
+#if defined(__clang__)
+    return __builtin_ia32_permvarsf512(v, idx);
+#else
+    return __builtin_ia32_permvarsf512_mask(v, idx, v, PHONG__ALL16);
+#endif
+}
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
 #if defined(__clang__)
     return __builtin_ia32_maxps512(a, b, 4);
@@ -7345,6 +7436,29 @@ PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
     return __builtin_ia32_loadups512_mask((const float *)p, zero, (unsigned short)phong__v_bits(m));
 }
 #endif
+
+#if PHONG__W == 1
+PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
+    (void)idx;
+    return v;
+}
+PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
+    (void)d;
+    return v;
+}
+#elif PHONG__W > 4
+PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) { /* lane i ^ d, d < W */
+    return phong__v_perm(v, phong__v_rampi() ^ d);
+}
+#endif
+/* The least of each aligned group of g lanes (g a power of two up to W),
+ * in every lane of the group: exact in any order, for numbers. */
+PHONG__VI phong__vf phong__v_min_groups(phong__vf v, int g) {
+    int d;
+    for (d = 1; d < g && d < PHONG__W; d *= 2)
+        v = phong__v_min(v, phong__v_swap(v, d));
+    return v;
+}
 
 /* ---- per-fragment lighting on PHONG__G vectors -------------------------------
  * The same operations, lane by lane, as phong__light_sum on the eye-space
@@ -8052,18 +8166,6 @@ PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, un
  * whose samples passed becomes a one-sample pixel (state 2, its depth the
  * samples' nearest); one some passed goes to phong__ms_part. */
 
-/* The depths a vector of samples of pixels 0 .. np - 1 is tested against:
- * d (their own) but for the cleared pixels' (bit j of `cleared`: pixel j),
- * which take the pixel's depth (pj: each lane's pixel). */
-PHONG__VI phong__vf phong__sample_cleared(phong__vf d, unsigned cleared, const float *depth,
-                                          phong__vi pj, int np) {
-    int j;
-    for (j = 0; j < np; j++)
-        if (cleared >> j & 1u)
-            d = phong__v_sel(PHONG__MASK(pj == j), phong__v_set(depth[j]), d);
-    return d;
-}
-
 /* What every step reads, in locals: a byte store could alias the row's fields. */
 typedef struct phong__sample_in {
     float *sd;
@@ -8073,17 +8175,49 @@ typedef struct phong__sample_in {
     int test, write;
 } phong__sample_in;
 
-/* One step: the np pixels from pixel x (buffer index i), vector v of
- * nv at fo[v] (each lane's offset from the reference column); the
- * samples' depths afterwards to zs, the passing ones as bits. */
+/* The depths vector v of a step's samples is tested against: their own,
+ * or their pixel's where the pixel is cleared (state 0: the clear wrote no
+ * sample; a draw's first triangle over a pixel). */
+PHONG__VI phong__vf phong__sample_depths(const phong__sample_in *in, size_t i, int v, int np,
+                                         phong__vi pj, const int S) {
+    const int px = S > PHONG__W ? 1 : PHONG__W / S, nl = np * S < PHONG__W ? np * S : PHONG__W;
+    const float *const sd = in->sd + i * (size_t)S + (size_t)(v * PHONG__W);
+    uint32_t words = 0; /* the pixels' states, a byte each, the first lowest */
+    phong__vi cleared;
+    unsigned bits, live;
+    if (px == 1)
+        return in->state[i] == 0 ? phong__v_set(in->depth[i]) : phong__v_load(sd);
+    if (np == px) {
+        memcpy(&words, in->state + i, (size_t)px);
+    } else {
+        int j;
+        for (j = 0; j < np; j++)
+            words |= (uint32_t)in->state[i + (size_t)j] << (8 * j);
+    }
+    cleared = PHONG__MASK(((phong__v_seti((int32_t)words) >> (pj * 8)) & 255) == 0);
+    live = nl < 32 ? (1u << nl) - 1u : ~0u;
+    bits = phong__v_bits(cleared) & live;
+    if (bits == live) /* the pixel's depth, lane by lane */
+        return phong__v_perm(phong__v_loadn(in->depth + i, np), pj);
+    if (!bits)
+        return nl < PHONG__W ? phong__v_loadn(sd, nl) : phong__v_load(sd);
+    return phong__v_sel(cleared, phong__v_perm(phong__v_loadn(in->depth + i, np), pj),
+                        nl < PHONG__W ? phong__v_loadn(sd, nl) : phong__v_load(sd));
+}
+
+/* One step: the np pixels from pixel x (buffer index i), vector v of nv at
+ * fo[v] (each lane's offset from the reference column). The passing
+ * samples as bits; in *zmin, lane j S of pixel j's group: the nearest of
+ * its samples' depths afterwards (and of 1), as the resolve takes it. */
 PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__vf *zr,
                                       const phong__vf *fo, const phong__vi *xa, const phong__vi *xb,
-                                      const phong__vi *pj, int x, size_t i, int np, float *zs,
+                                      const phong__vi *pj, int x, size_t i, int np, phong__vf *zmin,
                                       const int S) {
     const int nv = S > PHONG__W ? S / PHONG__W : 1, px = S > PHONG__W ? 1 : PHONG__W / S;
     const int nl = np * S < PHONG__W ? np * S : PHONG__W, tail = nv == 1 && np < px;
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const phong__vi live = PHONG__MASK(phong__v_rampi() < nl);
+    phong__vf mn = one;
     unsigned bits = 0u;
     int v;
     for (v = 0; v < nv; v++) {
@@ -8094,18 +8228,8 @@ PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__v
         phong__vf d = one, out;
         if (tail)
             pass &= live;
-        if (in->sd && px == 1) {
-            d = in->state[i] == 0 ? phong__v_set(in->depth[i]) : phong__v_load(sd);
-        } else if (in->sd) { /* cleared: a draw's first triangle over a pixel */
-            unsigned cleared = 0u;
-            int j;
-            for (j = 0; j < np; j++)
-                cleared |= (unsigned)(in->state[i + (size_t)j] == 0) << j;
-            if (cleared != (1u << np) - 1u)
-                d = tail ? phong__v_loadn(sd, nl) : phong__v_load(sd);
-            if (cleared)
-                d = phong__sample_cleared(d, cleared, in->depth + i, pj[v], np);
-        }
+        if (in->sd)
+            d = phong__sample_depths(in, i, v, np, pj[v], S);
         if (in->test)
             pass &= phong__v_lt(z, d);
         out = in->write ? phong__v_sel(pass, z, d) : d;
@@ -8113,9 +8237,10 @@ PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__v
             phong__v_storem(sd, out, live, nl);
         else if (in->sd)
             phong__v_store(sd, out);
-        memcpy(zs + v * PHONG__W, &out, sizeof out);
+        mn = phong__v_min(out, mn);
         bits |= phong__v_bits(pass) << (v * PHONG__W);
     }
+    *zmin = phong__v_min_groups(mn, S < PHONG__W ? S : PHONG__W);
     return bits;
 }
 
@@ -8128,11 +8253,10 @@ PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, i
     const unsigned full = (1u << S) - 1u;
     phong__vf zr[PHONG_MAX_SAMPLES], fo[PHONG_MAX_SAMPLES];
     phong__vi xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES], pj[PHONG_MAX_SAMPLES];
-    float zs[PHONG_MAX_SAMPLES];
     unsigned char *const state = R->state;
     float *const depth = R->depth;
     phong__sample_in in;
-    int v, x, j, k, nfull = 0, nzero = 0, lo = cnt->lo, hi = cnt->hi;
+    int v, x, j, nfull = 0, nzero = 0, lo = cnt->lo, hi = cnt->hi;
     in.sd = R->sd;
     in.depth = depth;
     in.state = state;
@@ -8152,19 +8276,17 @@ PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, i
     for (x = p0; x < p1; x += px) {
         const int np = p1 - x < px ? p1 - x : px;
         const size_t i = row + (size_t)x;
-        const unsigned bits = phong__sample_step(&in, zr, fo, xa, xb, pj, x, i, np, zs, S);
+        phong__vf zmin;
+        const unsigned bits = phong__sample_step(&in, zr, fo, xa, xb, pj, x, i, np, &zmin, S);
         for (v = 0; v < nv; v++)
             fo[v] += (float)px;
         for (j = 0; j < np; j++) {
             const unsigned mk = bits >> (j * S) & full;
             mask[x + j - p0] = mk;
             if (mk == full) {
-                float z = 1.0f; /* the nearest, as the resolve takes it */
-                for (k = 0; k < S; k++)
-                    z = zs[j * S + k] < z ? zs[j * S + k] : z;
                 state[i + (size_t)j] = 2;
                 if (in.sd)
-                    depth[i + (size_t)j] = z;
+                    depth[i + (size_t)j] = phong__v_lane(zmin, j * S);
                 nfull++;
             } else if (mk) {
                 phong__ms_part(R, i + (size_t)j, mk);
@@ -8360,6 +8482,9 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__v_scatter
 #undef phong__v_count
 #undef phong__v_load
+#undef phong__v_min_groups
+#undef phong__v_swap
+#undef phong__v_perm
 #undef phong__v_store
 #undef phong__v3g
 #undef phong__lanes
@@ -8391,7 +8516,7 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__light_eye
 #undef phong__put_vertex_rgb
 #undef phong__sample_in
-#undef phong__sample_cleared
+#undef phong__sample_depths
 #undef phong__sample_step
 #undef phong__sample_run
 #undef phong__sample_tests
