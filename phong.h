@@ -2446,36 +2446,6 @@ static inline void phong__resolve_samples(float *c, const unsigned char *a, cons
     }
 }
 
-/* phong__resolve_samples with the colours channel by channel in c (summed
- * in place) and as stored at p (read only where the alphas at a differ). */
-static inline void phong__resolve_channels(float (*c)[PHONG_MAX_SAMPLES], const float *p,
-                                           const unsigned char *a, const float *sd, float *rgb,
-                                           float *depth, unsigned char *rgba8, int enc, size_t s) {
-    const float inv = 1.0f / (float)s; /* exact */
-    size_t j, h, ch;
-    for (h = s / 2; h > 0; h /= 2)
-        for (j = 0; j < h; j++) /* sample j = samples 2j + 2j+1, as phong__resolve_samples */
-            for (ch = 0; ch < 3; ch++)
-                c[ch][j] = c[ch][2 * j] + c[ch][2 * j + 1];
-    rgb[0] = c[0][0] * inv;
-    rgb[1] = c[1][0] * inv;
-    rgb[2] = c[2][0] * inv;
-    if (rgba8) {
-        float st[3];
-        const float *o = phong__straight_rgb(p, a, 0, s, st) ? st : rgb;
-        rgba8[0] = phong__to8(o[0], enc);
-        rgba8[1] = phong__to8(o[1], enc);
-        rgba8[2] = phong__to8(o[2], enc);
-        rgba8[3] = phong__alpha_mean(a, 0, s);
-    }
-    if (sd) {
-        float z = sd[0];
-        for (j = 1; j < s; j++)
-            z = sd[j] < z ? sd[j] : z;
-        depth[0] = z;
-    }
-}
-
 /* Pixel i's s samples (a power of two, a constant where inlined) into its
  * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
  * linear light, depth the nearest sample's. The sum is pairwise in sample
@@ -3423,6 +3393,8 @@ typedef struct phong__ms_count {
 typedef void (*phong__sample_fn)(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
                                  int ix, phong__ms_count *n);
 PHONG__FN void phong__ms_part(phong__ms_row *R, size_t i, unsigned mk);
+/* Resolves the pixels at[0 .. n) of a multisampled target. */
+typedef void (*phong__resolve_fn)(phong_target *t, const int32_t *at, int n);
 
 typedef struct phong__ctx phong__ctx;
 /* The spans of rows y .. y + n - 1: row y + i covers [x[2 i], x[2 i + 1]),
@@ -3443,6 +3415,7 @@ struct phong__ctx {
     phong__frags *frags;           /* the caller's, shared by a scratch context */
     const float *flat_rgb;         /* non-NULL: the next triangle's flat colour, lit already */
     phong__sample_fn sample_tests; /* the draw's, for a multisampled target */
+    phong__resolve_fn resolve;     /* and its resolve of partly covered pixels */
 };
 
 #define PHONG__MODE_FLAT    0
@@ -3652,13 +3625,15 @@ typedef struct phong__kernels {
     phong__flight_fn light_facets;
     phong__fill_fn fill;
     phong__sample_fn sample_tests;
+    phong__resolve_fn resolve;
 } phong__kernels;
 #define PHONG__SHADE_ENTRY(id, mask) PHONG__V(phong__shade_##id),
-#define PHONG__KERNELS_OF(sfx)                                                   \
-    {                                                                            \
-        phong__span_flat##sfx, phong__span_gouraud##sfx, phong__span_pack##sfx,  \
-            {PHONG__KERNELS(PHONG__SHADE_ENTRY)}, phong__light_vertices##sfx,    \
-            phong__light_facets##sfx, phong__fill##sfx, phong__sample_tests##sfx \
+#define PHONG__KERNELS_OF(sfx)                                                    \
+    {                                                                             \
+        phong__span_flat##sfx, phong__span_gouraud##sfx, phong__span_pack##sfx,   \
+            {PHONG__KERNELS(PHONG__SHADE_ENTRY)}, phong__light_vertices##sfx,     \
+            phong__light_facets##sfx, phong__fill##sfx, phong__sample_tests##sfx, \
+            phong__resolve_list##sfx                                              \
     }
 
 PHONG__FN const phong__kernels *phong__kernels_of(unsigned isa) {
@@ -4670,6 +4645,7 @@ typedef struct phong__prep {
     phong__vlight_fn light_vertices; /* Gouraud's lighting at the vertices */
     phong__flight_fn light_facets;   /* flat shading's, at the facets */
     phong__sample_fn sample_tests;   /* a multisampled target's depth tests */
+    phong__resolve_fn resolve;       /* and resolve */
     phong__vx *vx;                   /* the vertex stage's output, one per vertex of mesh */
     phong__vscreen *vs;              /* and its screen positions, apart (phong__vscreen) */
 } phong__prep;
@@ -4788,6 +4764,7 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
         p->light_vertices = k->light_vertices;
         p->light_facets = k->light_facets;
         p->sample_tests = k->sample_tests;
+        p->resolve = k->resolve;
     }
 }
 
@@ -5110,8 +5087,9 @@ static inline void phong__ms_prefetch(const phong_target *t, size_t row, int a, 
 
 /* The colour of the waiting partly covered pixels (shaded first: the
  * kernel's fragments are flushed) into the samples that passed, the others
- * filled where they were alike, and each pixel resolved while its samples
- * are in cache. */
+ * filled where they were alike, and the pixels resolved while their samples
+ * are in cache (at the end of the draw, read again, they were not: 4
+ * samples, Phong seg 64, 1024x1024 took 10.1 ms a frame, not 9.0). */
 static inline void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tri *tr,
                                     const int S) {
     phong_target *t = c->t;
@@ -5127,27 +5105,23 @@ static inline void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tr
         const float *const nc = t->rgb + 3 * i, *const oc = F->part_rgb + 3 * j;
         float *const p = t->sample_rgb + 3 * i * ns;
         unsigned char *const a = t->sample_alpha && t->rgba8 ? t->sample_alpha + i * ns : NULL;
-        float ch[3][PHONG_MAX_SAMPLES];      /* channel by channel, stored and read a float at */
-        unsigned char al[PHONG_MAX_SAMPLES]; /* a time: read wider, stores would stall them */
-        for (k = 0; k < ns; k++) {
-            const float *const s = mk >> k & 1u ? nc : alike ? oc : p + 3 * k;
-            ch[0][k] = s[0];
-            ch[1][k] = s[1];
-            ch[2][k] = s[2];
-            p[3 * k] = ch[0][k];
-            p[3 * k + 1] = ch[1][k];
-            p[3 * k + 2] = ch[2][k];
-            /* coverage: a draw's samples 255, the others kept */
-            al[k] = mk >> k & 1u ? 255 : alike ? F->part_alpha[j] : a ? a[k] : 255;
-            written += (long)(mk >> k & 1u);
+        for (k = 0; k < ns; k++) { /* a float at a time: the resolve gathers floats */
+            if (mk >> k & 1u) {
+                p[3 * k] = nc[0];
+                p[3 * k + 1] = nc[1];
+                p[3 * k + 2] = nc[2];
+                written++;
+            } else if (alike) {
+                p[3 * k] = oc[0];
+                p[3 * k + 1] = oc[1];
+                p[3 * k + 2] = oc[2];
+            }
+            if (a) /* coverage: a draw's samples 255, the others kept */
+                a[k] = mk >> k & 1u ? 255 : alike ? F->part_alpha[j] : a[k];
         }
-        if (a)
-            memcpy(a, al, ns);
-        phong__resolve_channels(ch, p, a, t->sample_depth ? t->sample_depth + i * ns : NULL,
-                                t->rgb + 3 * i, t->depth + i, t->rgba8 ? t->rgba8 + 4 * i : NULL,
-                                t->srgb, ns);
         t->sample_state[i] = 3;
     }
+    c->resolve(t, F->part, F->np); /* the samples' memory is in cache: now, once a triangle */
     F->np = 0;
     c->pixels += written;
 }
@@ -5342,6 +5316,7 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__f
     c->frags = frags;
     c->flat_rgb = NULL;
     c->sample_tests = p->sample_tests;
+    c->resolve = p->resolve;
     frags->n = frags->np = 0;
 }
 
@@ -7041,6 +7016,8 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__v_as_f         PHONG__V(phong__v_as_f)
 #define phong__v_count        PHONG__V(phong__v_count)
 #define phong__v_load         PHONG__V(phong__v_load)
+#define phong__v_gather       PHONG__V(phong__v_gather)
+#define phong__v_as_i         PHONG__V(phong__v_as_i)
 #define phong__v_min_groups   PHONG__V(phong__v_min_groups)
 #define phong__v_swap         PHONG__V(phong__v_swap)
 #define phong__v_perm         PHONG__V(phong__v_perm)
@@ -7079,6 +7056,9 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__sample_step    PHONG__V(phong__sample_step)
 #define phong__sample_run     PHONG__V(phong__sample_run)
 #define phong__sample_tests   PHONG__V(phong__sample_tests)
+#define phong__resolve_list   PHONG__V(phong__resolve_list)
+#define phong__resolve_group  PHONG__V(phong__resolve_group)
+#define phong__resolve_alpha  PHONG__V(phong__resolve_alpha)
 
 /* ---- the vector layer --------------------------------------------------------
  * The one section that names an instruction set or a width: below it, the
@@ -7206,6 +7186,15 @@ PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
     memcpy(&f, &v, sizeof f);
     return f;
 }
+PHONG__VI phong__vi phong__v_as_i(phong__vf v) {
+    int32_t i;
+    memcpy(&i, &v, sizeof i);
+    return i;
+}
+/* Lane i of the result is base[idx[i]]. */
+PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
+    return base[idx];
+}
 /* Bytes r, g, b (0..255 each) and alpha 255 as the rgba8 word of a pixel:
  * packed in memory order, whatever the machine's byte order. */
 PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
@@ -7247,6 +7236,9 @@ PHONG__VI void phong__v_set_lane(phong__vf *v, int i, float s) {
 }
 PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
     return (phong__vf)v;
+}
+PHONG__VI phong__vi phong__v_as_i(phong__vf v) {
+    return (phong__vi)v;
 }
 /* The rgba8 words of the lanes (little-endian: every vector target is x86). */
 PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
@@ -7292,6 +7284,10 @@ PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
     int i;
     for (i = 0; i < 4; i++)
         r[i] = v[idx[i] & 3];
+    return r;
+}
+PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
+    const phong__vf r = {base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]]};
     return r;
 }
 /* Lane i of the result is lane i ^ d of v (d 1 or 2). */
@@ -7350,6 +7346,14 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
 PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
     return __builtin_ia32_permvarsf256(v, idx);
 }
+PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
+    const phong__vf zero = {0}, all = (phong__vf)(zero == zero);
+#if defined(__clang__)
+    return __builtin_ia32_gatherd_ps256(zero, base, idx, all, 4);
+#else
+    return __builtin_ia32_gathersiv8sf(zero, base, idx, all, 4);
+#endif
+}
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return __builtin_ia32_maxps256(a, b);
 }
@@ -7392,6 +7396,10 @@ PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
 #else
     return __builtin_ia32_permvarsf512_mask(v, idx, v, PHONG__ALL16);
 #endif
+}
+PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
+    const phong__vf zero = {0};
+    return __builtin_ia32_gathersiv16sf(zero, base, idx, PHONG__ALL16S, 4);
 }
 PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
 #if defined(__clang__)
@@ -8185,15 +8193,11 @@ PHONG__VI phong__vf phong__sample_depths(const phong__sample_in *in, size_t i, i
     uint32_t words = 0; /* the pixels' states, a byte each, the first lowest */
     phong__vi cleared;
     unsigned bits, live;
+    int j;
     if (px == 1)
         return in->state[i] == 0 ? phong__v_set(in->depth[i]) : phong__v_load(sd);
-    if (np == px) {
-        memcpy(&words, in->state + i, (size_t)px);
-    } else {
-        int j;
-        for (j = 0; j < np; j++)
-            words |= (uint32_t)in->state[i + (size_t)j] << (8 * j);
-    }
+    for (j = 0; j < np; j++)
+        words |= (uint32_t)in->state[i + (size_t)j] << (8 * j);
     cleared = PHONG__MASK(((phong__v_seti((int32_t)words) >> (pj * 8)) & 255) == 0);
     live = nl < 32 ? (1u << nl) - 1u : ~0u;
     bits = phong__v_bits(cleared) & live;
@@ -8312,6 +8316,116 @@ PHONG__FN void phong__sample_tests(phong__ms_row *R, unsigned *mask, size_t row,
         phong__sample_run(R, mask, row, p0, p1, ix, cnt, 8);
     else
         phong__sample_run(R, mask, row, p0, p1, ix, cnt, 16);
+}
+
+/* ---- samples: the resolve --------------------------------------------------------
+ * Pixels at[0 .. n) of a multisampled target, whose samples are written, a
+ * vector of pixels at a time: phong__resolve_pixel's operations lane by
+ * lane (the pairwise sums in sample order, the mean, the saturation and
+ * rounding of phong__to8, the alphas' rounded mean, the nearest depth), so
+ * the bits are the same; the samples are gathered, their misses overlap. */
+
+/* The lanes' alphas (S of them each at sa + S at[l]): their rounded mean,
+ * and in *differ the lanes whose alphas are not all one value. */
+PHONG__VI phong__vi phong__resolve_alpha(const unsigned char *sa, phong__vi at, unsigned *differ,
+                                         const int S) {
+    const phong__vi b = phong__v_seti(255), words = at * (S / 4);
+    phong__vi sum = phong__v_seti(0), same = phong__v_seti(-1), first = phong__v_seti(0);
+    int w;
+    for (w = 0; w < S / 4; w++) { /* four alphas a word, in memory order */
+        const phong__vi a =
+            phong__v_as_i(phong__v_gather((const float *)(const void *)sa, words + w));
+        if (w == 0)
+            first = (a & b) * 0x01010101;
+        same &= PHONG__MASK(a == first);
+        sum += (a & b) + (a >> 8 & b) + (a >> 16 & b) + (a >> 24 & b);
+    }
+    *differ = phong__v_bits(~same);
+    return (sum + S / 2) >> (S == 4 ? 2 : S == 8 ? 3 : 4); /* / S */
+}
+
+/* Up to W pixels, at[0 .. m). */
+PHONG__VI void phong__resolve_group(phong_target *t, const int32_t *at, int m, const int S) {
+    const phong__vf inv = phong__v_set(1.0f / (float)S); /* exact */
+    const phong__vi pix = phong__v_as_i(phong__v_loadn(at, m)), base = pix * (3 * S);
+    const unsigned live = PHONG__LANES >> (PHONG__W - m);
+    phong__vf r[PHONG_MAX_SAMPLES], g[PHONG_MAX_SAMPLES], b[PHONG_MAX_SAMPLES];
+    float lr[PHONG__W], lg[PHONG__W], lb[PHONG__W];
+    unsigned differ = 0u;
+    int k, h, l;
+    for (k = 0; k < S; k++) {
+        r[k] = phong__v_gather(t->sample_rgb, base + 3 * k);
+        g[k] = phong__v_gather(t->sample_rgb, base + (3 * k + 1));
+        b[k] = phong__v_gather(t->sample_rgb, base + (3 * k + 2));
+    }
+    for (h = S / 2; h > 0; h /= 2)
+        for (k = 0; k < h; k++) { /* sample k = samples 2k + 2k+1 */
+            r[k] = r[2 * k] + r[2 * k + 1];
+            g[k] = g[2 * k] + g[2 * k + 1];
+            b[k] = b[2 * k] + b[2 * k + 1];
+        }
+    r[0] *= inv;
+    g[0] *= inv;
+    b[0] *= inv;
+    memcpy(lr, &r[0], sizeof lr);
+    memcpy(lg, &g[0], sizeof lg);
+    memcpy(lb, &b[0], sizeof lb);
+    for (l = 0; l < m; l++) {
+        float *const o = t->rgb + 3 * (size_t)at[l];
+        o[0] = lr[l];
+        o[1] = lg[l];
+        o[2] = lb[l];
+    }
+    if (t->rgba8) {
+        const phong__vi a = t->sample_alpha ? phong__resolve_alpha(t->sample_alpha, pix, &differ, S)
+                                            : phong__v_seti(255);
+        differ &= live;
+        if (!t->srgb) /* the common target: whole words, alpha in the high byte */
+            phong__v_scatter(t->rgba8, at,
+                             (phong__rgba8_words(r[0], g[0], b[0]) & 0x00ffffff) | (a << 24),
+                             live & ~differ);
+        if (t->srgb) { /* the encoding a lane at a time */
+            int32_t al[PHONG__W];
+            memcpy(al, &a, sizeof al);
+            for (l = 0; l < m; l++)
+                if (!(differ >> l & 1u)) {
+                    unsigned char *const o = t->rgba8 + 4 * (size_t)at[l];
+                    o[0] = phong__to8(lr[l], 1);
+                    o[1] = phong__to8(lg[l], 1);
+                    o[2] = phong__to8(lb[l], 1);
+                    o[3] = (unsigned char)al[l];
+                }
+        }
+        for (l = 0; differ && l < m; l++) /* straight alpha: the rare lanes, as the scalar code */
+            if (differ >> l & 1u)
+                phong__resolve_pixel(t->sample_rgb, NULL, t->sample_alpha, t->rgb, NULL, t->rgba8,
+                                     t->srgb, (size_t)at[l], (size_t)S);
+    }
+    if (t->sample_depth) {
+        const phong__vi at_s = pix * S;
+        phong__vf z = phong__v_gather(t->sample_depth, at_s);
+        for (k = 1; k < S; k++) {
+            const phong__vf zk = phong__v_gather(t->sample_depth, at_s + k);
+            z = phong__v_sel(phong__v_lt(zk, z), zk, z);
+        }
+        memcpy(lr, &z, sizeof lr);
+        for (l = 0; l < m; l++)
+            t->depth[at[l]] = lr[l];
+    }
+}
+
+/* A phong__resolve_fn: the count a constant in each instance. */
+PHONG__FN void phong__resolve_list(phong_target *t, const int32_t *at, int n) {
+    int k;
+    for (k = 0; k < n; k += PHONG__W) {
+        const int m = n - k < PHONG__W ? n - k : PHONG__W;
+        if (t->samples == 4)
+            phong__resolve_group(t, at + k, m, 4);
+        else if (t->samples == 8)
+            phong__resolve_group(t, at + k, m, 8);
+        else
+            phong__resolve_group(t, at + k, m, 16);
+    }
 }
 
 /* ---- Gouraud's vertex lighting ----------------------------------------------------- */
@@ -8482,6 +8596,8 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__v_scatter
 #undef phong__v_count
 #undef phong__v_load
+#undef phong__v_gather
+#undef phong__v_as_i
 #undef phong__v_min_groups
 #undef phong__v_swap
 #undef phong__v_perm
@@ -8520,6 +8636,9 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__sample_step
 #undef phong__sample_run
 #undef phong__sample_tests
+#undef phong__resolve_list
+#undef phong__resolve_group
+#undef phong__resolve_alpha
 #undef PHONG__MASK
 #undef PHONG__LANES
 #undef PHONG__ALL16
