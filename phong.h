@@ -3547,6 +3547,31 @@ PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t
         }
 }
 
+/* The resolve's rare lanes (phong__resolve_list): pixels at[i] for the
+ * lanes in `bits`, rgba8 of the sRGB-encoded means r, g, b with alpha a[i],
+ * or (straight alpha) the whole scalar resolve. Out of line, compiled
+ * outside the kernel passes: the scalar code may not be contracted into a
+ * pass's fused multiply-adds. */
+PHONG__LANES_FN void phong__resolve_lanes(phong_target *t, const int32_t *at, const float *r,
+                                          const float *g, const float *b, const int32_t *a,
+                                          unsigned bits, unsigned straight) {
+    int i;
+    for (i = 0; bits; i++, bits >>= 1, straight >>= 1) {
+        unsigned char *const o = t->rgba8 + 4 * (size_t)at[i];
+        if (!(bits & 1u))
+            continue;
+        if (straight & 1u) {
+            phong__resolve_pixel(t->sample_rgb, NULL, t->sample_alpha, t->rgb, NULL, t->rgba8,
+                                 t->srgb, (size_t)at[i], (size_t)t->samples);
+            continue;
+        }
+        o[0] = phong__to8(r[i], 1);
+        o[1] = phong__to8(g[i], 1);
+        o[2] = phong__to8(b[i], 1);
+        o[3] = (unsigned char)a[i];
+    }
+}
+
 /* The Phong kernels, one per constant feature mask, the narrowest that covers
  * a scene's needs taken (the last is general). A light's own kind (positional,
  * spot, attenuated), Blinn and vertex colours are branches uniform over the
@@ -8384,22 +8409,11 @@ PHONG__VI void phong__resolve_group(phong_target *t, const int32_t *at, int m, c
             phong__v_scatter(t->rgba8, at,
                              (phong__rgba8_words(r[0], g[0], b[0]) & 0x00ffffff) | (a << 24),
                              live & ~differ);
-        if (t->srgb) { /* the encoding a lane at a time */
+        if (t->srgb || differ) { /* sRGB, straight alpha: a lane at a time */
             int32_t al[PHONG__W];
             memcpy(al, &a, sizeof al);
-            for (l = 0; l < m; l++)
-                if (!(differ >> l & 1u)) {
-                    unsigned char *const o = t->rgba8 + 4 * (size_t)at[l];
-                    o[0] = phong__to8(lr[l], 1);
-                    o[1] = phong__to8(lg[l], 1);
-                    o[2] = phong__to8(lb[l], 1);
-                    o[3] = (unsigned char)al[l];
-                }
+            phong__resolve_lanes(t, at, lr, lg, lb, al, t->srgb ? live : differ, differ);
         }
-        for (l = 0; differ && l < m; l++) /* straight alpha: the rare lanes, as the scalar code */
-            if (differ >> l & 1u)
-                phong__resolve_pixel(t->sample_rgb, NULL, t->sample_alpha, t->rgb, NULL, t->rgba8,
-                                     t->srgb, (size_t)at[l], (size_t)S);
     }
     if (t->sample_depth) {
         const phong__vi at_s = pix * S;

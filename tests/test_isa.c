@@ -26,16 +26,24 @@ const char *isa_plain_name(void);
 phong_error isa_plain_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
                            const phong_lighting *env, const phong_render *r, phong_stats *stats);
 
-/* Draws s with the path isa ("c": the plain copy of the library); returns the pixel count. */
-static long draw_with(const scene *s, const char *isa, int samples, phong_target *t) {
+/* Draws s with the path isa ("c": the plain copy of the library) into a
+ * linear target over an opaque clear, or (srgb) an sRGB one over a
+ * transparent clear, whose multisampled edges take the resolve's sRGB and
+ * straight-alpha lanes; returns the pixel count. */
+static long draw_with(const scene *s, const char *isa, int samples, int srgb, phong_target *t) {
     phong_stats st;
     memset(&st, 0, sizeof st);
     assert_int_equal(setenv("PHONG_ISA", isa, 1), 0);
     assert_int_equal(
-        phong_target_create_samples(
-            t, W, H, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, samples),
+        phong_target_create_samples(t, W, H,
+                                    PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH |
+                                        (srgb ? PHONG_BUFFER_SRGB8 : PHONG_BUFFER_RGBA8),
+                                    samples),
         PHONG_OK);
-    phong_target_clear(t, phong_v3(0, 0, 0), 1.0f);
+    if (srgb)
+        phong_target_clear_rgba(t, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
+    else
+        phong_target_clear(t, phong_v3(0, 0, 0), 1.0f);
     if (!strcmp(isa, "c"))
         assert_int_equal(isa_plain_draw(t, s->mesh, &s->mat, &s->env, &s->r, &st), PHONG_OK);
     else
@@ -46,12 +54,13 @@ static long draw_with(const scene *s, const char *isa, int samples, phong_target
 }
 
 /* The path isa against SSE2: every buffer bit for bit; the number of lit pixels. */
-static int compare_path(const scene *s, const char *isa, int samples) {
+static int compare_path(const scene *s, const char *isa, int samples, int srgb) {
     phong_target a, b;
-    long pa = draw_with(s, "sse2", samples, &a), pb = draw_with(s, isa, samples, &b);
+    long pa = draw_with(s, "sse2", samples, srgb, &a), pb = draw_with(s, isa, samples, srgb, &b);
     int i, lit = 0;
     for (i = 0; i < W * H; i++)
-        lit += a.rgb[3 * i] + a.rgb[3 * i + 1] + a.rgb[3 * i + 2] > 0.0f;
+        lit += srgb ? a.rgba8[4 * i + 3] == 255 /* drawn: the clear's alpha is 0 */
+                    : a.rgb[3 * i] + a.rgb[3 * i + 1] + a.rgb[3 * i + 2] > 0.0f;
     for (i = 0; i < 3 * W * H; i++)
         if (memcmp(&a.rgb[i], &b.rgb[i], sizeof(float)) != 0) {
             print_error("%s, %s, %d samples: pixel %d channel %d: %.9g against sse2's %.9g\n",
@@ -160,11 +169,45 @@ static void test_isa_paths_agree(void **state) {
             continue;
         }
         for (k = 0; k < n; k++) {
-            assert_true(compare_path(&sc[k], paths[p], 1) > 500); /* a real image */
-            assert_true(compare_path(&sc[k], paths[p], 4) > 500);
+            assert_true(compare_path(&sc[k], paths[p], 1, 0) > 500); /* a real image */
+            assert_true(compare_path(&sc[k], paths[p], 4, 0) > 500);
         }
         runs++;
         print_message("path %s: the bits of sse2 in %d scenes, 1 and 4 samples\n", paths[p], n);
+    }
+    assert_true(runs > 0);
+    assert_int_equal(unsetenv("PHONG_ISA"), 0);
+    free(csphere.colors);
+    csphere.colors = NULL;
+    phong_mesh_free(&csphere);
+    phong_mesh_free(&sphere);
+}
+
+/* 4, 8 and 16 samples into an sRGB target over a transparent clear: the
+ * resolve's vector lanes and its scalar ones (sRGB encoding, straight alpha
+ * where a pixel's sample alphas differ), every path against SSE2. */
+static void test_isa_samples_srgb_transparent(void **state) {
+    static const char *const paths[] = {"c", "avx2", "avx512"};
+    static const int counts[] = {4, 8, 16};
+    phong_mesh sphere, csphere;
+    scene sc[8];
+    int n, k, p, c, runs = 0;
+    (void)state;
+    assert_int_equal(phong_mesh_sphere(&sphere, 24, 12), PHONG_OK);
+    assert_int_equal(phong_mesh_sphere(&csphere, 24, 12), PHONG_OK);
+    csphere.colors = (phong_vec3 *)malloc(sizeof(phong_vec3) * (size_t)csphere.vertex_count);
+    assert_non_null(csphere.colors);
+    for (k = 0; k < csphere.vertex_count; k++)
+        csphere.colors[k] = phong_v3(0.5f + 0.5f * csphere.positions[k].x, 0.4f, 0.3f);
+    n = make_scenes(sc, &sphere, &csphere);
+    for (p = 0; p < 3; p++) {
+        assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
+        if (p > 0 && strcmp(phong_isa(), paths[p]) != 0)
+            continue;
+        for (k = 0; k < n; k++)
+            for (c = 0; c < 3; c++)
+                assert_true(compare_path(&sc[k], paths[p], counts[c], 1) > 500);
+        runs++;
     }
     assert_true(runs > 0);
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
@@ -187,6 +230,70 @@ static float rng_range(unsigned *s, float lo, float hi) {
 }
 static phong_vec3 rng_v3(unsigned *s, float lo, float hi) {
     return phong_v3(rng_range(s, lo, hi), rng_range(s, lo, hi), rng_range(s, lo, hi));
+}
+
+/* A plane of cells about 1.5 pixels wide, its vertices' colours random,
+ * Gouraud, at 4 samples into a 256x256 sRGB target over a transparent
+ * clear: most pixels partly covered by several triangles, so tens of
+ * thousands of distinct colours and coverages through the resolve's vector
+ * lanes and its sRGB and straight-alpha ones. Every path against SSE2: the
+ * pixels, their states and the partly covered pixels' samples. */
+static void test_isa_resolve_many_colours(void **state) {
+    static const char *const paths[] = {"c", "avx2", "avx512"};
+    enum { N = 256 };
+    phong_mesh plane;
+    phong_material mat = phong_material_plastic();
+    phong_lighting env = phong_lighting_defaults();
+    phong_render r = phong_render_defaults();
+    phong_target a, b;
+    unsigned seed = 12345u;
+    int i, p, part, runs = 0;
+    (void)state;
+    assert_int_equal(phong_mesh_plane(&plane, 170, 170), PHONG_OK);
+    plane.colors = (phong_vec3 *)malloc(sizeof(phong_vec3) * (size_t)plane.vertex_count);
+    assert_non_null(plane.colors);
+    for (i = 0; i < plane.vertex_count; i++)
+        plane.colors[i] = phong_v3((float)(rng_next(&seed) % 1000u) / 999.0f,
+                                   (float)(rng_next(&seed) % 1000u) / 999.0f,
+                                   (float)(rng_next(&seed) % 1000u) / 999.0f);
+    env.ambient = phong_v3(1, 1, 1); /* ka Cd: the vertex colours, no lights */
+    mat.ka = 1.0f;
+    r.shading = PHONG_SHADING_GOURAUD;
+    r.projection = phong_mat4_ortho(-1, 1, -1, 1, -1, 1);
+    for (p = 0; p < 3; p++) {
+        assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
+        if (p > 0 && strcmp(phong_isa(), paths[p]) != 0)
+            continue;
+        assert_int_equal(setenv("PHONG_ISA", "sse2", 1), 0);
+        assert_int_equal(phong_target_create_samples(&a, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
+        phong_target_clear_rgba(&a, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
+        assert_int_equal(phong_draw(&a, &plane, &mat, &env, &r, NULL), PHONG_OK);
+        assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
+        assert_int_equal(phong_target_create_samples(&b, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
+        phong_target_clear_rgba(&b, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
+        if (!strcmp(paths[p], "c"))
+            assert_int_equal(isa_plain_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
+        else
+            assert_int_equal(phong_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
+        assert_memory_equal(a.rgb, b.rgb, sizeof(float) * 3 * N * N);
+        assert_memory_equal(a.rgba8, b.rgba8, (size_t)4 * N * N);
+        assert_memory_equal(a.sample_state, b.sample_state, (size_t)N * N);
+        for (i = 0, part = 0; i < N * N; i++) /* most partly covered by some triangle */
+            if (a.sample_state[i] == 3) {     /* (the others' samples are their pixel's) */
+                assert_memory_equal(a.sample_rgb + 12 * i, b.sample_rgb + 12 * i,
+                                    12 * sizeof(float));
+                part++;
+            }
+        assert_true(part > N * N / 2);
+        phong_target_destroy(&a);
+        phong_target_destroy(&b);
+        runs++;
+    }
+    assert_true(runs > 0);
+    assert_int_equal(unsetenv("PHONG_ISA"), 0);
+    free(plane.colors);
+    plane.colors = NULL;
+    phong_mesh_free(&plane);
 }
 
 /* Random scenes of a few triangles, a third of them slivers (a vertex a hair
@@ -245,7 +352,7 @@ static void test_isa_random_slivers(void **state) {
             assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
             if (p > 0 && strcmp(phong_isa(), paths[p]) != 0)
                 continue;
-            lit = compare_path(&s, paths[p], samples);
+            lit = compare_path(&s, paths[p], samples, 0);
         }
         drawn += lit > 0;
     }
@@ -286,6 +393,8 @@ int main(void) {
         cmocka_unit_test(test_isa_names),
         cmocka_unit_test(test_isa_paths_agree),
         cmocka_unit_test(test_isa_random_slivers),
+        cmocka_unit_test(test_isa_samples_srgb_transparent),
+        cmocka_unit_test(test_isa_resolve_many_colours),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
