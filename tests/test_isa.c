@@ -146,21 +146,35 @@ static int make_scenes(scene *sc, phong_mesh *sphere, phong_mesh *csphere) {
     return n;
 }
 
+/* The scenes' meshes (a sphere, and one with a colour a vertex) and the
+ * scenes; scenes_close frees the meshes. */
+static int scenes_open(scene *sc, phong_mesh *sphere, phong_mesh *csphere) {
+    int i;
+    assert_int_equal(phong_mesh_sphere(sphere, 24, 12), PHONG_OK);
+    assert_int_equal(phong_mesh_sphere(csphere, 24, 12), PHONG_OK);
+    csphere->colors = (phong_vec3 *)malloc(sizeof(phong_vec3) * (size_t)csphere->vertex_count);
+    assert_non_null(csphere->colors);
+    for (i = 0; i < csphere->vertex_count; i++) /* a colour from the position */
+        csphere->colors[i] =
+            phong_v3(0.5f + 0.5f * csphere->positions[i].x, 0.5f + 0.5f * csphere->positions[i].y,
+                     0.5f + 0.5f * csphere->positions[i].z);
+    return make_scenes(sc, sphere, csphere);
+}
+
+static void scenes_close(phong_mesh *sphere, phong_mesh *csphere) {
+    free(csphere->colors);
+    csphere->colors = NULL;
+    phong_mesh_free(csphere);
+    phong_mesh_free(sphere);
+}
+
 static void test_isa_paths_agree(void **state) {
     static const char *const paths[] = {"c", "avx2", "avx512"};
     phong_mesh sphere, csphere;
     scene sc[8];
-    int n, k, p, i, runs = 0;
+    int n, k, p, runs = 0;
     (void)state;
-    assert_int_equal(phong_mesh_sphere(&sphere, 24, 12), PHONG_OK);
-    assert_int_equal(phong_mesh_sphere(&csphere, 24, 12), PHONG_OK);
-    csphere.colors = (phong_vec3 *)malloc(sizeof(phong_vec3) * (size_t)csphere.vertex_count);
-    assert_non_null(csphere.colors);
-    for (i = 0; i < csphere.vertex_count; i++) /* a colour from the position */
-        csphere.colors[i] =
-            phong_v3(0.5f + 0.5f * csphere.positions[i].x, 0.5f + 0.5f * csphere.positions[i].y,
-                     0.5f + 0.5f * csphere.positions[i].z);
-    n = make_scenes(sc, &sphere, &csphere);
+    n = scenes_open(sc, &sphere, &csphere);
     assert_string_equal(isa_plain_name(), "c");
     for (p = 0; p < 3; p++) {
         assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
@@ -177,10 +191,7 @@ static void test_isa_paths_agree(void **state) {
     }
     assert_true(runs > 0);
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
-    free(csphere.colors);
-    csphere.colors = NULL;
-    phong_mesh_free(&csphere);
-    phong_mesh_free(&sphere);
+    scenes_close(&sphere, &csphere);
 }
 
 /* 4, 8 and 16 samples into an sRGB target over a transparent clear: the
@@ -193,13 +204,7 @@ static void test_isa_samples_srgb_transparent(void **state) {
     scene sc[8];
     int n, k, p, c, runs = 0;
     (void)state;
-    assert_int_equal(phong_mesh_sphere(&sphere, 24, 12), PHONG_OK);
-    assert_int_equal(phong_mesh_sphere(&csphere, 24, 12), PHONG_OK);
-    csphere.colors = (phong_vec3 *)malloc(sizeof(phong_vec3) * (size_t)csphere.vertex_count);
-    assert_non_null(csphere.colors);
-    for (k = 0; k < csphere.vertex_count; k++)
-        csphere.colors[k] = phong_v3(0.5f + 0.5f * csphere.positions[k].x, 0.4f, 0.3f);
-    n = make_scenes(sc, &sphere, &csphere);
+    n = scenes_open(sc, &sphere, &csphere);
     for (p = 0; p < 3; p++) {
         assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
         if (p > 0 && strcmp(phong_isa(), paths[p]) != 0)
@@ -211,10 +216,7 @@ static void test_isa_samples_srgb_transparent(void **state) {
     }
     assert_true(runs > 0);
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
-    free(csphere.colors);
-    csphere.colors = NULL;
-    phong_mesh_free(&csphere);
-    phong_mesh_free(&sphere);
+    scenes_close(&sphere, &csphere);
 }
 
 /* A small deterministic generator (the tests must not depend on rand()'s). */
