@@ -311,7 +311,8 @@
  *   which pixels have samples of their own), so the resolve has only samples
  *   a caller wrote to do; call it anyway. phong_stats.pixels counts samples.
  *   Memory: 16 bytes a sample (colour and depth), 17 with rgba8 (alpha), and
- *   13 a pixel besides; only partly covered pixels touch their samples.
+ *   13 a pixel besides; a covered pixel writes its sample depths, only a
+ *   partly covered one its sample colours and alphas.
 
  * CONVENTIONS
  *   - Right-handed world and eye space; the camera looks down -Z in eye space.
@@ -2411,16 +2412,18 @@ static inline int phong__straight_rgb(const float *srgb, const unsigned char *sa
     return 1;
 }
 
-/* A pixel's s sample colours c (3 s floats, a copy: the sums overwrite it),
- * alphas a (NULL: 255) and depths sd (NULL: none) into its rgb, rgba8 (when
- * there) and depth. */
-static inline void phong__resolve_samples(float *c, const unsigned char *a, const float *sd,
-                                          float *rgb, float *depth, unsigned char *rgba8, int enc,
-                                          size_t s) {
+/* Pixel i's s samples (a power of two, a constant where inlined) into its
+ * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
+ * linear light, depth the nearest sample's. The sum is pairwise in sample
+ * order, so the mean of equal samples is that value exactly (as state 2
+ * has it), and the bits do not depend on where or when a pixel is resolved. */
+static inline void phong__resolve_pixel(const float *srgb, const float *sd, const unsigned char *sa,
+                                        float *rgb, float *depth, unsigned char *rgba8, int enc,
+                                        size_t i, size_t s) {
     const float inv = 1.0f / (float)s; /* exact */
-    float st[3];
-    const int straight = rgba8 && phong__straight_rgb(c, a, 0, s, st);
+    float c[3 * PHONG_MAX_SAMPLES];
     size_t j, h;
+    memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
     for (h = s / 2; h > 0; h /= 2)
         for (j = 0; j < h; j++) { /* sample j = samples 2j + 2j+1 */
             c[3 * j] = c[6 * j] + c[6 * j + 3];
@@ -2430,58 +2433,25 @@ static inline void phong__resolve_samples(float *c, const unsigned char *a, cons
     c[0] *= inv;
     c[1] *= inv;
     c[2] *= inv;
-    memcpy(rgb, c, 3 * sizeof(float));
+    memcpy(rgb + 3 * i, c, 3 * sizeof(float));
     if (rgba8) {
-        const float *o = straight ? st : c;
-        rgba8[0] = phong__to8(o[0], enc);
-        rgba8[1] = phong__to8(o[1], enc);
-        rgba8[2] = phong__to8(o[2], enc);
-        rgba8[3] = phong__alpha_mean(a, 0, s);
+        float st[3];
+        const float *o = phong__straight_rgb(srgb, sa, i, s, st) ? st : c;
+        rgba8[4 * i] = phong__to8(o[0], enc);
+        rgba8[4 * i + 1] = phong__to8(o[1], enc);
+        rgba8[4 * i + 2] = phong__to8(o[2], enc);
+        rgba8[4 * i + 3] = phong__alpha_mean(sa, i, s);
     }
     if (sd) {
-        float z = sd[0];
+        float z = sd[i * s];
         for (j = 1; j < s; j++)
-            z = sd[j] < z ? sd[j] : z;
-        depth[0] = z;
+            z = sd[i * s + j] < z ? sd[i * s + j] : z;
+        depth[i] = z;
     }
 }
 
-/* Pixel i's s samples (a power of two, a constant where inlined) into its
- * rgb, rgba8 (when there) and depth (with sample depths): colour the mean in
- * linear light, depth the nearest sample's. The sum is pairwise in sample
- * order, so the mean of equal samples is that value exactly (as state 2
- * has it), and the bits do not depend on where or when a pixel is resolved. */
-static inline void phong__resolve_pixel(const float *srgb, const float *sd, const unsigned char *sa,
-                                        float *rgb, float *depth, unsigned char *rgba8, int enc,
-                                        size_t i, size_t s) {
-    float c[3 * PHONG_MAX_SAMPLES];
-    memcpy(c, srgb + 3 * i * s, 3 * s * sizeof(float));
-    phong__resolve_samples(c, sa ? sa + i * s : NULL, sd ? sd + i * s : NULL, rgb + 3 * i,
-                           depth ? depth + i : NULL, rgba8 ? rgba8 + 4 * i : NULL, enc, s);
-}
-
-/* Asks for what resolving pixel i reads and writes: its samples lie apart
- * from the pixels, scattered along the edges, and cold by the end of a draw,
- * so a batch's misses are made to overlap. */
-static inline void phong__resolve_prefetch(const phong_target *t, size_t i, size_t s) {
-#if defined(__GNUC__) || defined(__clang__)
-    const char *p = (const char *)(t->sample_rgb + 3 * i * s);
-    __builtin_prefetch(p);
-    __builtin_prefetch(p + 12 * s - 1);
-    if (t->sample_depth)
-        __builtin_prefetch(t->sample_depth + i * s);
-    if (t->sample_alpha)
-        __builtin_prefetch(t->sample_alpha + i * s);
-    __builtin_prefetch(t->rgb + 3 * i, 1);
-#else
-    (void)t, (void)i, (void)s;
-#endif
-}
-
-/* The pixels of state 1 among [i0, i0 + n), resolved into state 3: found a
- * word of eight states at a time, up to 32 of them, whose memory is asked
- * for before the first is resolved. The buffers are in locals: a byte store
- * could alias *t. */
+/* The pixels of state 1 among [i0, i0 + n), resolved into state 3. The
+ * buffers are in locals: a byte store could alias *t. */
 static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n, size_t s) {
     unsigned char *const st = t->sample_state;
     const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
@@ -2490,28 +2460,18 @@ static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n
     const unsigned char *const sa = t->sample_alpha;
     const int enc = t->srgb;
     const uint64_t ones = 0x0101010101010101u;
-    size_t i = i0, j, e8, at[32];
-    int k, nb = 0;
-    while (i < i0 + n || nb > 0) {
+    size_t i = i0;
+    while (i < i0 + n) {
         uint64_t e;
-        if (nb > 24 || (i >= i0 + n && nb > 0)) { /* the batch, asked for, now resolved */
-            for (k = 0; k < nb; k++) {
-                phong__resolve_pixel(srgb, sd, sa, rgb, depth, rgba8, enc, at[k], s);
-                st[at[k]] = 3;
-            }
-            nb = 0;
-            continue;
-        }
         if (i + 8 <= i0 + n && (memcpy(&e, st + i, 8), e ^= ones, !((e - ones) & ~e & ones << 7))) {
             i += 8; /* no byte of the eight is 1 */
             continue;
         }
-        for (j = i, e8 = i + 8 < i0 + n ? i + 8 : i0 + n; j < e8; j++) /* some byte is */
-            if (st[j] == 1) {
-                phong__resolve_prefetch(t, j, s);
-                at[nb++] = j;
-            }
-        i = e8;
+        if (st[i] == 1) {
+            phong__resolve_pixel(srgb, sd, sa, rgb, depth, rgba8, enc, i, s);
+            st[i] = 3;
+        }
+        i++;
     }
 }
 
@@ -5006,23 +4966,11 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
  * then a pixel all of whose samples passed is stored as a one-sample pixel
  * is (state 2: its colour in rgb and rgba8); the passing samples of the
  * others take that colour once their triangle is shaded, and those pixels
- * are resolved once, when the draw or the tile ends (phong__ms_resolve). A
- * target of one sample never comes here. */
+ * are resolved then, a vector of pixels at a time (phong__resolve_list),
+ * while their samples are in cache. A target of one sample never comes
+ * here. */
 
 #define PHONG__MS_REACH 128 /* farthest sample from its centre, 8/16 pixel, in 1/256 */
-
-/* The alphas a of a pixel's n samples, mk those a draw now writes (255);
- * with `fill` (states 0 and 2, where the pixel's alpha a0 stood for all
- * samples) the others take a0. */
-static inline void phong__ms_alpha(unsigned char *a, unsigned mk, int n, int fill,
-                                   unsigned char a0) {
-    int k;
-    for (k = 0; k < n; k++)
-        if (mk >> k & 1u)
-            a[k] = 255;
-        else if (fill)
-            a[k] = a0;
-}
 
 /* Pixel i, some but not all of whose samples (mk) passed, queued for its
  * triangle's colour: where the pixel's colour and alpha stood for every
