@@ -3509,7 +3509,8 @@ PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t
 
 /* The resolve's rare lanes (phong__resolve_list): pixels at[i] for the
  * lanes in `bits`, rgba8 of the sRGB-encoded means r, g, b with alpha a[i],
- * or (straight alpha) the whole scalar resolve. Out of line, compiled
+ * or (those in `straight`: straight alpha, or a target too large for the
+ * vector resolve's 32-bit indices) the whole scalar resolve. Out of line, compiled
  * outside the kernel passes: the scalar code may not be contracted into a
  * pass's fused multiply-adds. */
 PHONG__LANES_FN void phong__resolve_lanes(phong_target *t, const int32_t *at, const float *r,
@@ -3517,14 +3518,15 @@ PHONG__LANES_FN void phong__resolve_lanes(phong_target *t, const int32_t *at, co
                                           unsigned bits, unsigned straight) {
     int i;
     for (i = 0; bits; i++, bits >>= 1, straight >>= 1) {
-        unsigned char *const o = t->rgba8 + 4 * (size_t)at[i];
+        unsigned char *o;
         if (!(bits & 1u))
             continue;
         if (straight & 1u) {
-            phong__resolve_pixel(t->sample_rgb, NULL, t->sample_alpha, t->rgb, NULL, t->rgba8,
-                                 t->srgb, (size_t)at[i], (size_t)t->samples);
+            phong__resolve_pixel(t->sample_rgb, t->sample_depth, t->sample_alpha, t->rgb, t->depth,
+                                 t->rgba8, t->srgb, (size_t)at[i], (size_t)t->samples);
             continue;
         }
+        o = t->rgba8 + 4 * (size_t)at[i];
         o[0] = phong__to8(r[i], 1);
         o[1] = phong__to8(g[i], 1);
         o[2] = phong__to8(b[i], 1);
@@ -6985,6 +6987,7 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__v_loadm        PHONG__V(phong__v_loadm)
 #define phong__span_pair      PHONG__V(phong__span_pair)
 #define phong__v_rgba_words   PHONG__V(phong__v_rgba_words)
+#define phong__v_alpha_words  PHONG__V(phong__v_alpha_words)
 #define phong__v_scatter      PHONG__V(phong__v_scatter)
 #define phong__v_as_f         PHONG__V(phong__v_as_f)
 #define phong__v_count        PHONG__V(phong__v_count)
@@ -7180,6 +7183,14 @@ PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
     memcpy(&w, px, 4);
     return w;
 }
+/* rgba8 words w with their alpha byte a (0..255). */
+PHONG__VI phong__vi phong__v_alpha_words(phong__vi w, phong__vi a) {
+    unsigned char px[4];
+    memcpy(px, &w, 4);
+    px[3] = (unsigned char)a;
+    memcpy(&w, px, 4);
+    return w;
+}
 #else
 PHONG__VI phong__vf phong__v_ramp(void) {
     phong__vf r;
@@ -7216,6 +7227,10 @@ PHONG__VI phong__vi phong__v_as_i(phong__vf v) {
 /* The rgba8 words of the lanes (little-endian: every vector target is x86). */
 PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
     return r | (g << 8) | (b << 16) | (int32_t)0xff000000u;
+}
+PHONG__VI phong__vi phong__v_alpha_words(phong__vi w, phong__vi a) {
+    typedef uint32_t phong__vu __attribute__((vector_size(4 * PHONG__W)));
+    return (phong__vi)(((phong__vu)w & 0x00ffffffu) | ((phong__vu)a << 24));
 }
 PHONG__VI int phong__v_count(unsigned bits) {
 #if PHONG__W == 4 /* x86-64's baseline has no popcnt: GCC would call libgcc */
@@ -8304,14 +8319,16 @@ PHONG__VI phong__vi phong__resolve_alpha(const unsigned char *sa, phong__vi at, 
                                          const int S) {
     const phong__vi b = phong__v_seti(255), words = at * (S / 4);
     phong__vi sum = phong__v_seti(0), same = phong__v_seti(-1), first = phong__v_seti(0);
-    int w;
-    for (w = 0; w < S / 4; w++) { /* four alphas a word, in memory order */
+    int w, k;
+    for (w = 0; w < S / 4; w++) { /* four alphas a word */
         const phong__vi a =
             phong__v_as_i(phong__v_gather((const float *)(const void *)sa, words + w));
         if (w == 0)
-            first = (a & b) * 0x01010101;
-        same &= PHONG__MASK(a == first);
-        sum += (a & b) + (a >> 8 & b) + (a >> 16 & b) + (a >> 24 & b);
+            first = a & b; /* all alike or not: any one of them will do */
+        for (k = 0; k < 32; k += 8) {
+            same &= PHONG__MASK((a >> k & b) == first);
+            sum += a >> k & b;
+        }
     }
     *differ = phong__v_bits(~same);
     return (sum + S / 2) >> (S == 4 ? 2 : S == 8 ? 3 : 4); /* / S */
@@ -8355,7 +8372,7 @@ PHONG__VI void phong__resolve_group(phong_target *t, const int32_t *at, int m, c
         differ &= live;
         if (!t->srgb) /* the common target: whole words, alpha in the high byte */
             phong__v_scatter(t->rgba8, at,
-                             (phong__rgba8_words(r[0], g[0], b[0]) & 0x00ffffff) | (a << 24),
+                             phong__v_alpha_words(phong__rgba8_words(r[0], g[0], b[0]), a),
                              live & ~differ);
         if (t->srgb || differ) { /* sRGB, straight alpha: a lane at a time */
             int32_t al[PHONG__W];
@@ -8379,6 +8396,11 @@ PHONG__VI void phong__resolve_group(phong_target *t, const int32_t *at, int m, c
 /* A phong__resolve_fn: the count a constant in each instance. */
 PHONG__FN void phong__resolve_list(phong_target *t, const int32_t *at, int n) {
     int k;
+    if ((uint64_t)t->width * (uint64_t)t->height * 3u * (uint64_t)t->samples > 0x7fffffffu) {
+        for (k = 0; k < n; k++) /* the gathers' indices would not fit: one by one */
+            phong__resolve_lanes(t, at + k, NULL, NULL, NULL, NULL, 1u, 1u);
+        return;
+    }
     for (k = 0; k < n; k += PHONG__W) {
         const int m = n - k < PHONG__W ? n - k : PHONG__W;
         if (t->samples == 4)
@@ -8555,6 +8577,7 @@ PHONG__KERNELS(PHONG__SHADE_FN)
 #undef phong__span_pair
 #undef phong__v_as_f
 #undef phong__v_rgba_words
+#undef phong__v_alpha_words
 #undef phong__v_scatter
 #undef phong__v_count
 #undef phong__v_load
