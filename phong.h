@@ -8173,34 +8173,37 @@ typedef struct phong__sample_in {
 
 /* The depths vector v of a step's samples is tested against: their own,
  * or their pixel's where the pixel is cleared (state 0: the clear wrote no
- * sample; a draw's first triangle over a pixel). */
+ * sample; a draw's first triangle over a pixel), those lanes in *cleared. */
 PHONG__VI phong__vf phong__sample_depths(const phong__sample_in *in, size_t i, int v, int np,
-                                         phong__vi pj, const int S) {
+                                         phong__vi pj, phong__vi *cleared, const int S) {
     const int px = S > PHONG__W ? 1 : PHONG__W / S, nl = np * S < PHONG__W ? np * S : PHONG__W;
     const float *const sd = in->sd + i * (size_t)S + (size_t)(v * PHONG__W);
     uint32_t words = 0; /* the pixels' states, a byte each, the first lowest */
-    phong__vi cleared;
     unsigned bits, live;
     int j;
-    if (px == 1)
+    if (px == 1) {
+        *cleared = phong__v_seti(-(int32_t)(in->state[i] == 0));
         return in->state[i] == 0 ? phong__v_set(in->depth[i]) : phong__v_load(sd);
+    }
     for (j = 0; j < np; j++)
         words |= (uint32_t)in->state[i + (size_t)j] << (8 * j);
-    cleared = PHONG__MASK(((phong__v_seti((int32_t)words) >> (pj * 8)) & 255) == 0);
+    *cleared = PHONG__MASK(((phong__v_seti((int32_t)words) >> (pj * 8)) & 255) == 0);
     live = nl < 32 ? (1u << nl) - 1u : ~0u;
-    bits = phong__v_bits(cleared) & live;
+    bits = phong__v_bits(*cleared) & live;
     if (bits == live) /* the pixel's depth, lane by lane */
         return phong__v_perm(phong__v_loadn(in->depth + i, np), pj);
     if (!bits)
         return nl < PHONG__W ? phong__v_loadn(sd, nl) : phong__v_load(sd);
-    return phong__v_sel(cleared, phong__v_perm(phong__v_loadn(in->depth + i, np), pj),
+    return phong__v_sel(*cleared, phong__v_perm(phong__v_loadn(in->depth + i, np), pj),
                         nl < PHONG__W ? phong__v_loadn(sd, nl) : phong__v_load(sd));
 }
 
 /* One step: the np pixels from pixel x (buffer index i), vector v of nv at
  * fo[v] (each lane's offset from the reference column). The passing
  * samples as bits; in *zmin, lane j S of pixel j's group: the nearest of
- * its samples' depths afterwards (and of 1), as the resolve takes it. */
+ * its samples' depths afterwards (and of 1), as the resolve takes it. The
+ * sample depths are written where a sample passed or the pixel has depths
+ * of its own: a cleared pixel no sample passed keeps its memory as it was. */
 PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__vf *zr,
                                       const phong__vf *fo, const phong__vi *xa, const phong__vi *xb,
                                       const phong__vi *pj, int x, size_t i, int np, phong__vf *zmin,
@@ -8209,30 +8212,47 @@ PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__v
     const int nl = np * S < PHONG__W ? np * S : PHONG__W, tail = nv == 1 && np < px;
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const phong__vi live = PHONG__MASK(phong__v_rampi() < nl);
-    phong__vf mn = one;
+    phong__vf mn = one, out[PHONG_MAX_SAMPLES];
+    phong__vi cleared = phong__v_seti(0);
     unsigned bits = 0u;
-    int v;
+    int v, j;
     for (v = 0; v < nv; v++) {
         const phong__vf z = phong__v_min(phong__v_max(zr[v] + in->dzdx * fo[v], zero), one);
         const phong__vi xv = phong__v_seti(x) + pj[v];
-        float *const sd = in->sd + i * (size_t)S + (size_t)(v * PHONG__W);
         phong__vi pass = PHONG__MASK(xv >= xa[v]) & PHONG__MASK(xv < xb[v]);
-        phong__vf d = one, out;
+        phong__vf d = one;
         if (tail)
             pass &= live;
         if (in->sd)
-            d = phong__sample_depths(in, i, v, np, pj[v], S);
+            d = phong__sample_depths(in, i, v, np, pj[v], &cleared, S);
         if (in->test)
             pass &= phong__v_lt(z, d);
-        out = in->write ? phong__v_sel(pass, z, d) : d;
-        if (in->sd && tail)
-            phong__v_storem(sd, out, live, nl);
-        else if (in->sd)
-            phong__v_store(sd, out);
-        mn = phong__v_min(out, mn);
+        out[v] = in->write ? phong__v_sel(pass, z, d) : d;
+        mn = phong__v_min(out[v], mn);
         bits |= phong__v_bits(pass) << (v * PHONG__W);
     }
     *zmin = phong__v_min_groups(mn, S < PHONG__W ? S : PHONG__W);
+    if (!in->sd)
+        return bits;
+    if (nv > 1) { /* one pixel: all its vectors or none */
+        if (bits || !phong__v_bits(cleared))
+            for (v = 0; v < nv; v++)
+                phong__v_store(in->sd + i * (size_t)S + (size_t)(v * PHONG__W), out[v]);
+        return bits;
+    }
+    { /* the lanes to write, as bits: not those of cleared pixels no sample passed */
+        const unsigned full = (1u << S) - 1u, lb = (1u << nl) - 1u;
+        unsigned any = 0u, sm;
+        for (j = 0; j < np; j++)
+            any |= (bits >> (j * S) & full) ? full << (j * S) : 0u;
+        sm = (~phong__v_bits(cleared) | any) & lb;
+        if (sm == PHONG__LANES)
+            phong__v_store(in->sd + i * (size_t)S, out[0]);
+        else if (sm)
+            phong__v_storem(
+                in->sd + i * (size_t)S, out[0],
+                PHONG__MASK(((phong__v_seti((int32_t)sm) >> phong__v_rampi()) & 1) != 0), nl);
+    }
     return bits;
 }
 
