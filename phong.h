@@ -3338,10 +3338,9 @@ typedef struct phong__ms_row {
     int in0, in1;       /* the columns in every sample's span */
     float dzdx;
     int n, test, write; /* samples; the depth test and write (with sample depths) */
-    float *sd, *srgb, *depth;
+    float *sd, *depth;
     const float *rgb;
     unsigned char *state;
-    unsigned char *sa; /* sample alphas, with rgba8 (else NULL) */
     const unsigned char *rgba8;
     phong__frags *frags; /* where the partly covered pixels wait */
 } phong__ms_row;
@@ -5019,11 +5018,9 @@ static inline void phong__ms_begin(const phong__ctx *c, const phong__tri *tr,
     R->z0 = tr->z0;
     R->dzdy = tr->dzdy;
     R->sd = t->sample_depth;
-    R->srgb = t->sample_rgb;
     R->depth = t->depth;
     R->rgb = t->rgb;
     R->state = t->sample_state;
-    R->sa = t->rgba8 ? t->sample_alpha : NULL;
     R->rgba8 = t->rgba8;
     R->frags = c->frags;
     R->test = R->sd && c->depth_test;
