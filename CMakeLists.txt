@@ -293,10 +293,11 @@ if(PHONG_BUILD_TESTS)
         target_sources(test_usage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/phongdef_static.c)
     endif()
 
-    # A private plain-C copy of the library beside the full one: its kernels'
-    # bits against the vector paths'.
+    # Private copies of the library beside the full one: the plain-C kernels'
+    # bits, and the pixel-by-pixel resolve's, against the vector paths'.
     if(TARGET test_isa)
-        target_sources(test_isa PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/isa_plain.c)
+        target_sources(test_isa PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/isa_plain.c
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/tests/isa_scalar_resolve.c)
     endif()
 
     # The two-translation-unit link test: one PHONG_IMPLEMENTATION, two includes.

@@ -3506,6 +3506,12 @@ PHONG__LANES_FN void phong__store_rgb_lanes(float *rgb, size_t p0, const int32_t
         }
 }
 
+/* The largest sample-colour index the vector resolve gathers with (its
+ * indices are 32-bit); above it, pixel by pixel. A test lowers it. */
+#ifndef PHONG__GATHER_LIMIT
+#define PHONG__GATHER_LIMIT 0x7fffffffu
+#endif
+
 /* The resolve's rare lanes (phong__resolve_list): pixels at[i] for the
  * lanes in `bits`, rgba8 of the sRGB-encoded means r, g, b with alpha a[i],
  * or (those in `straight`: straight alpha, or a target too large for the
@@ -8413,7 +8419,8 @@ PHONG__VI void phong__resolve_group(phong_target *t, const int32_t *at, int m, c
 /* A phong__resolve_fn: the count a constant in each instance. */
 PHONG__FN void phong__resolve_list(phong_target *t, const int32_t *at, int n) {
     int k;
-    if ((uint64_t)t->width * (uint64_t)t->height * 3u * (uint64_t)t->samples > 0x7fffffffu) {
+    if ((uint64_t)t->width * (uint64_t)t->height * 3u * (uint64_t)t->samples >
+        PHONG__GATHER_LIMIT) {
         for (k = 0; k < n; k++) /* the gathers' indices would not fit: one by one */
             phong__resolve_lanes(t, at + k, NULL, NULL, NULL, NULL, 1u, 1u);
         return;

@@ -25,6 +25,9 @@ typedef struct scene {
 const char *isa_plain_name(void);
 phong_error isa_plain_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
                            const phong_lighting *env, const phong_render *r, phong_stats *stats);
+phong_error isa_scalar_resolve_draw(phong_target *t, const phong_mesh *mesh,
+                                    const phong_material *mat, const phong_lighting *env,
+                                    const phong_render *r, phong_stats *stats);
 
 /* Draws s with the path isa ("c": the plain copy of the library) into a
  * linear target over an opaque clear, or (srgb) an sRGB one over a
@@ -238,10 +241,12 @@ static phong_vec3 rng_v3(unsigned *s, float lo, float hi) {
  * Gouraud, at 4 samples into a 256x256 sRGB target over a transparent
  * clear: most pixels partly covered by several triangles, so tens of
  * thousands of distinct colours and coverages through the resolve's vector
- * lanes and its sRGB and straight-alpha ones. Every path against SSE2: the
- * pixels, their states and the partly covered pixels' samples. */
+ * lanes and its sRGB and straight-alpha ones. Every path against SSE2, and
+ * SSE2 against the pixel-by-pixel resolve of a target too large for the
+ * vector one (isa_scalar_resolve.c): the pixels, their states and the
+ * partly covered pixels' samples. */
 static void test_isa_resolve_many_colours(void **state) {
-    static const char *const paths[] = {"c", "avx2", "avx512"};
+    static const char *const paths[] = {"c", "avx2", "avx512", "scalar resolve"};
     enum { N = 256 };
     phong_mesh plane;
     phong_material mat = phong_material_plastic();
@@ -262,19 +267,21 @@ static void test_isa_resolve_many_colours(void **state) {
     mat.ka = 1.0f;
     r.shading = PHONG_SHADING_GOURAUD;
     r.projection = phong_mat4_ortho(-1, 1, -1, 1, -1, 1);
-    for (p = 0; p < 3; p++) {
-        assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
-        if (p > 0 && strcmp(phong_isa(), paths[p]) != 0)
+    for (p = 0; p < 4; p++) {
+        assert_int_equal(setenv("PHONG_ISA", p == 3 ? "sse2" : paths[p], 1), 0);
+        if (p > 0 && p < 3 && strcmp(phong_isa(), paths[p]) != 0)
             continue;
         assert_int_equal(setenv("PHONG_ISA", "sse2", 1), 0);
         assert_int_equal(phong_target_create_samples(&a, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
         phong_target_clear_rgba(&a, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
         assert_int_equal(phong_draw(&a, &plane, &mat, &env, &r, NULL), PHONG_OK);
-        assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
+        assert_int_equal(setenv("PHONG_ISA", p == 3 ? "sse2" : paths[p], 1), 0);
         assert_int_equal(phong_target_create_samples(&b, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
         phong_target_clear_rgba(&b, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
         if (!strcmp(paths[p], "c"))
             assert_int_equal(isa_plain_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
+        else if (p == 3) /* the resolve of a target too large to gather from */
+            assert_int_equal(isa_scalar_resolve_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
         else
             assert_int_equal(phong_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
         assert_memory_equal(a.rgb, b.rgb, sizeof(float) * 3 * N * N);
