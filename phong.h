@@ -3345,9 +3345,9 @@ typedef struct phong__ms_row {
     phong__frags *frags; /* where the partly covered pixels wait */
 } phong__ms_row;
 
-/* A row's pixels of which all samples passed, none did, and the range of the others. */
+/* A row's pixels of which all samples passed, and none did. */
 typedef struct phong__ms_count {
-    int nfull, nzero, lo, hi;
+    int nfull, nzero;
 } phong__ms_count;
 typedef void (*phong__sample_fn)(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
                                  int ix, phong__ms_count *n);
@@ -4021,12 +4021,12 @@ PHONG__TEMPLATE void phong__walk_edge(phong__walk *w, int j, phong__edge *e, con
     }
     if (ey <= 0) {
         memset(e, 0, sizeof *e);
-        for (k = 0; S > 1 && k < S; k++)
+        for (k = 0; k < S; k++)
             w->ws->oc[j][k] = w->ws->orr[j][k] = 0;
         return;
     }
     phong__edge_init(e, a->x, a->y, b->x, b->y, y, rows);
-    for (k = 0; S > 1 && k < S; k++) {
+    for (k = 0; k < S; k++) {
         const int64_t dx = 16 * (int64_t)pat[2 * k], dy = 16 * (int64_t)pat[2 * k + 1];
         phong__floordiv(dy * ex - dx * ey, e->b, &w->ws->oc[j][k], &w->ws->orr[j][k]);
     }
@@ -5106,7 +5106,7 @@ static inline void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tr
 
 /* The pixels [p0, p1) of row y: the samples' depth tests (which queue the
  * partly covered pixels for their colour), the span kernel on the runs of
- * pixels some sample passed, and the box of the pixels left to resolve. */
+ * pixels some sample passed. */
 static inline void phong__ms_run(phong__ctx *c, phong__ms *m, const phong__tri *tr,
                                  phong__span_fn span, int y, int p0, int p1, const int S) {
     unsigned mask[PHONG__MS_RUN];
@@ -5120,8 +5120,6 @@ static inline void phong__ms_run(phong__ctx *c, phong__ms *m, const phong__tri *
     phong__ms_prefetch(t, row, p0, a, (size_t)S);
     phong__ms_prefetch(t, row, b, p1, (size_t)S);
     n.nfull = n.nzero = 0;
-    n.lo = p1;
-    n.hi = p0;
     if (F->np + (p1 - p0) > (int)(sizeof F->part / sizeof F->part[0]))
         phong__ms_settle(c, m, tr, S); /* room for every pixel of the run */
     c->sample_tests(&m->R, mask, row, p0, p1, tr->ix, &n);
@@ -5140,8 +5138,6 @@ static inline void phong__ms_run(phong__ctx *c, phong__ms *m, const phong__tri *
         span(&m->vc, tr, y, 1, run);
     }
     c->pixels += (long)n.nfull * S;
-    if (n.lo >= n.hi)
-        return;
 }
 
 /* Rows [y, y + n) of a triangle, s their sample spans. */
@@ -8261,7 +8257,7 @@ PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__v
 
 /* The tests of pixels [p0, p1) of buffer row `row` (ix: the reference
  * column), each pixel's mask of passing samples to mask[x - p0], the
- * pixels all passed and none did counted, the others' range in [lo, hi). */
+ * pixels all passed and none did counted, the others queued (phong__ms_part). */
 PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
                                  int ix, phong__ms_count *cnt, const int S) {
     const int nv = S > PHONG__W ? S / PHONG__W : 1, px = S > PHONG__W ? 1 : PHONG__W / S;
@@ -8271,7 +8267,7 @@ PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, i
     unsigned char *const state = R->state;
     float *const depth = R->depth;
     phong__sample_in in;
-    int v, x, j, nfull = 0, nzero = 0, lo = cnt->lo, hi = cnt->hi;
+    int v, x, j, nfull = 0, nzero = 0;
     in.sd = R->sd;
     in.depth = depth;
     in.state = state;
@@ -8305,8 +8301,6 @@ PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, i
                 nfull++;
             } else if (mk) {
                 phong__ms_part(R, i + (size_t)j, mk);
-                lo = x + j < lo ? x + j : lo;
-                hi = x + j + 1;
             } else {
                 nzero++;
             }
@@ -8314,8 +8308,6 @@ PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, i
     }
     cnt->nfull += nfull;
     cnt->nzero += nzero;
-    cnt->lo = lo;
-    cnt->hi = hi;
 }
 
 /* A phong__sample_fn: the count a constant in each instance. */
