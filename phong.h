@@ -158,7 +158,10 @@
  *   raster. phong_draw runs it all on the calling thread; a job runs the
  *   stages as calls that the caller's threads share: the vertex stage and
  *   setup by parts (ranges of vertices and triangles), the raster by tiles,
- *   with a barrier between the phases. A frame of several objects is one job
+ *   with a barrier between the phases. phong_job_next hands each thread a
+ *   run of neighbouring parts and tiles, then the far ends of the others'
+ *   runs when its own is done (tiles next to each other in memory cost more
+ *   drawn on two cores than on one). A frame of several objects is one job
  *   each, run tile by tile in submission order. The pixels are those of
  *   phong_draw, bit for bit, whatever the split. A complete program:
  *
@@ -177,16 +180,19 @@
  *           pthread_barrier_t *bar;
  *       } share;
  *
- *       static void *work(void *arg) {
+ *       static void *work(void *arg) { // the draws share one split
  *           share *s = (share *)arg;
+ *           phong_job *first = s->jobs[0];
  *           int i, j;
- *           for (j = 0; j < s->njobs; j++)
- *               phong_job_vertices(s->jobs[j], s->id); // part id of THREADS
+ *           while ((i = phong_job_next(first, PHONG_JOB_VERTICES, s->id)) >= 0)
+ *               for (j = 0; j < s->njobs; j++)
+ *                   phong_job_vertices(s->jobs[j], i);
  *           pthread_barrier_wait(s->bar);
- *           for (j = 0; j < s->njobs; j++)
- *               phong_job_triangles(s->jobs[j], s->id);
+ *           while ((i = phong_job_next(first, PHONG_JOB_TRIANGLES, s->id)) >= 0)
+ *               for (j = 0; j < s->njobs; j++)
+ *                   phong_job_triangles(s->jobs[j], i);
  *           pthread_barrier_wait(s->bar);
- *           for (i = s->id; i < phong_job_tile_count(s->jobs[0]); i += THREADS)
+ *           while ((i = phong_job_next(first, PHONG_JOB_TILES, s->id)) >= 0)
  *               for (j = 0; j < s->njobs; j++) // tile i of each draw, in order
  *                   phong_job_tile(s->jobs[j], i);
  *           return NULL;
@@ -220,7 +226,7 @@
  *               r[j].view =
  *                   phong_mat4_look_at(phong_v3(0, 1, 4), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
  *               r[j].projection = phong_mat4_perspective(0.8f, 640.0f / 480.0f, 0.5f, 20.0f);
- *               d[j].parts = THREADS; // tiles of 64 x 64, memory allocated once:
+ *               d[j].parts = d[j].threads = THREADS; // tiles of 64 x 64, memory once:
  *               d[j].tile_width = d[j].tile_height = 64;
  *               d[j].memory_bytes = phong_job_bytes(&t, &mesh[j], env.light_count, &d[j]);
  *               d[j].memory = malloc(d[j].memory_bytes);
@@ -1061,6 +1067,9 @@ PHONGDEF const char *phong_isa(void);
 typedef struct phong_job_desc {
     int tile_width, tile_height; /* pixels; 0 or more than the target: the target's size */
     int parts; /* ranges of vertices and of triangles, 1..PHONG_MAX_PARTS; 0 = 1 */
+    /* Threads that take parts and tiles with phong_job_next,
+     * 1..PHONG_MAX_PARTS; 0 = parts. */
+    int threads;
     /* Optional caller-owned memory of phong_job_bytes() bytes, aligned as
      * malloc aligns; the job lives in it until phong_job_end. When it is
      * NULL or too small, phong_job_begin allocates its own. */
@@ -1088,6 +1097,26 @@ PHONGDEF int phong_job_part_count(const phong_job *job);
 PHONGDEF phong_error phong_job_vertices(phong_job *job, int part);
 PHONGDEF phong_error phong_job_triangles(phong_job *job, int part);
 PHONGDEF phong_error phong_job_tile(phong_job *job, int tile);
+/* Which calls phong_job_next hands out: phong_job_vertices parts,
+ * phong_job_triangles parts or phong_job_tile tiles. */
+typedef enum phong_job_phase {
+    PHONG_JOB_VERTICES,
+    PHONG_JOB_TRIANGLES,
+    PHONG_JOB_TILES
+} phong_job_phase;
+/* The next part or tile of `phase` for thread `thread` (0 <= thread < the
+ * desc's threads) to run, or -1 when none is left (or for a call out of
+ * phase order, or bad arguments). Thread k owns a contiguous run, the k-th
+ * of `threads` equal runs of the phase's parts or tiles, and takes it front
+ * to back; a thread whose run is done takes the last one of the run with the
+ * most left (with GCC, Clang or MSVC; other compilers keep each thread to
+ * its run). Each is handed out once, to one thread; which thread does not
+ * change the pixels. A thread's loop for a frame:
+ *
+ *     while ((k = phong_job_next(job, PHONG_JOB_VERTICES, id)) >= 0)
+ *         phong_job_vertices(job, k);
+ *     // barrier; the same for PHONG_JOB_TRIANGLES; barrier; then tiles */
+PHONGDEF int phong_job_next(phong_job *job, phong_job_phase phase, int thread);
 /* Adds the job's counters to *stats (may be NULL); the job is gone afterwards. */
 PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats);
 /* The zero-initialised split above (one tile, one part, memory allocated by
@@ -5447,8 +5476,16 @@ typedef struct phong__part {
     phong__bin_block *blocks;
     int32_t used, capacity;
     int overflow;
-    int vertices_done, triangles_done; /* this part's phases have run */
+    int32_t vertices_done, triangles_done; /* this part's phases have run (atomic) */
 } phong__part;
+
+/* A thread's run of parts or tiles for phong_job_next: [start, end), taken from
+ * the front by its owner and from the back by threads whose runs are done;
+ * one 64-byte line a thread, so the owners' counters share no line. */
+typedef struct phong__run {
+    int32_t front, back, start, end;
+    int32_t pad[12];
+} phong__run;
 
 #define PHONG__JOB_LIVE 0x70686a62u /* from phong_job_begin until phong_job_end */
 
@@ -5456,16 +5493,18 @@ struct phong_job {
     unsigned live;
     phong__prep p;
     int empty; /* nothing to draw: no triangle or an empty scissor */
-    int parts, tile_w, tile_h, tiles_x, tiles_y;
+    int parts, tile_w, tile_h, tiles_x, tiles_y, threads;
     phong__part *part;
-    long *pixels; /* per tile */
-    void *owned;  /* the memory phong_job_begin allocated, or NULL */
+    phong__run *run;  /* per phase and thread: run[phase * threads + thread] */
+    int32_t *claimed; /* per part (twice: vertices, triangles) and tile: handed out */
+    long *pixels;     /* per tile */
+    void *owned;      /* the memory phong_job_begin allocated, or NULL */
 };
 
 /* Where each piece of a job's memory lies, for nv vertices, nt triangles. */
 typedef struct phong__job_layout {
-    size_t part, heads, blocks, pixels, lights, vx, vs, total;
-    int parts, tile_w, tile_h, tiles;
+    size_t part, heads, blocks, pixels, runs, claimed, lights, vx, vs, total;
+    int parts, threads, tile_w, tile_h, tiles;
 } phong__job_layout;
 
 static inline size_t phong__align16(size_t n) {
@@ -5496,10 +5535,11 @@ PHONG__FN size_t phong__job_layout_of(const phong_target *t, int nv, int nt, int
     if (!t || !phong__size_ok(t->width, t->height) || nv < 0 || nt < 0 || nl < 0 ||
         nv > (1 << 26) || nt > (1 << 26))
         return 0;
-    if (d &&
-        (d->tile_width < 0 || d->tile_height < 0 || d->parts < 0 || d->parts > PHONG_MAX_PARTS))
+    if (d && (d->tile_width < 0 || d->tile_height < 0 || d->parts < 0 ||
+              d->parts > PHONG_MAX_PARTS || d->threads < 0 || d->threads > PHONG_MAX_PARTS))
         return 0;
     L->parts = d && d->parts > 0 ? d->parts : 1;
+    L->threads = d && d->threads > 0 ? d->threads : L->parts;
     L->tile_w = d && d->tile_width > 0 && d->tile_width < t->width ? d->tile_width : t->width;
     L->tile_h = d && d->tile_height > 0 && d->tile_height < t->height ? d->tile_height : t->height;
     L->tiles = ((t->width + L->tile_w - 1) / L->tile_w) * ((t->height + L->tile_h - 1) / L->tile_h);
@@ -5517,6 +5557,10 @@ PHONG__FN size_t phong__job_layout_of(const phong_target *t, int nv, int nt, int
     n += blocks * sizeof(phong__bin_block);
     L->pixels = n;
     n += phong__align16((size_t)L->tiles * sizeof(long));
+    L->runs = n;
+    n += (3u * (size_t)L->threads + 1u) * sizeof(phong__run); /* one spare to align them */
+    L->claimed = n;
+    n += phong__align16((2u * (size_t)L->parts + (size_t)L->tiles) * sizeof(int32_t));
     L->lights = n;
     n += phong__align16((size_t)nl * sizeof(phong__plight));
     L->vx = n;
@@ -5546,6 +5590,19 @@ PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layou
     int k;
     memset(job, 0, sizeof *job);
     job->parts = L->parts;
+    job->threads = L->threads;
+    job->run =
+        (phong__run *)(void *)(mem + L->runs + (64u - (uintptr_t)(mem + L->runs) % 64u) % 64u);
+    job->claimed = (int32_t *)(void *)(mem + L->claimed);
+    for (k = 0; k < 3 * L->threads; k++) { /* runs of the claims' indices */
+        phong__run *R = &job->run[k];
+        int ph = k / L->threads, i = k % L->threads, n = ph < 2 ? L->parts : L->tiles;
+        int base = ph * L->parts;
+        memset(R, 0, sizeof *R);
+        R->start = R->front = base + (int32_t)phong__range(n, i, L->threads);
+        R->end = R->back = base + (int32_t)phong__range(n, i + 1, L->threads);
+    }
+    memset(job->claimed, 0, (2u * (size_t)L->parts + (size_t)L->tiles) * sizeof(int32_t));
     job->tile_w = L->tile_w;
     job->tile_h = L->tile_h;
     job->tiles_x = (t->width + L->tile_w - 1) / L->tile_w;
@@ -5618,16 +5675,70 @@ PHONGDEF phong_error phong_job_begin(phong_job **out, phong_target *t, const pho
     return PHONG_OK;
 }
 
+/* 32-bit atomics: the phase flags, and phong_job_next's counters. Without
+ * them (PHONG__STEAL 0) a thread touches only its own run's counters, and
+ * the flags are ordered by the caller's barriers, so plain ones do. */
+#if defined(__GNUC__) || defined(__clang__)
+#define PHONG__STEAL 1
+static inline int32_t phong__atomic_add(int32_t *p, int32_t v) {
+    return __atomic_fetch_add(p, v, __ATOMIC_RELAXED);
+}
+static inline int32_t phong__atomic_load(int32_t *p) {
+    return __atomic_load_n(p, __ATOMIC_RELAXED);
+}
+static inline int32_t phong__atomic_swap(int32_t *p, int32_t v) {
+    return __atomic_exchange_n(p, v, __ATOMIC_ACQ_REL);
+}
+static inline void phong__atomic_store(int32_t *p, int32_t v) {
+    __atomic_store_n(p, v, __ATOMIC_RELEASE);
+}
+#elif defined(_MSC_VER)
+#include <intrin.h>
+#define PHONG__STEAL 1
+static inline int32_t phong__atomic_add(int32_t *p, int32_t v) {
+    return (int32_t)_InterlockedExchangeAdd((volatile long *)p, (long)v);
+}
+static inline int32_t phong__atomic_load(int32_t *p) {
+    return (int32_t)_InterlockedOr((volatile long *)p, 0);
+}
+static inline int32_t phong__atomic_swap(int32_t *p, int32_t v) {
+    return (int32_t)_InterlockedExchange((volatile long *)p, (long)v);
+}
+static inline void phong__atomic_store(int32_t *p, int32_t v) {
+    (void)_InterlockedExchange((volatile long *)p, (long)v);
+}
+#else
+#define PHONG__STEAL 0
+static inline int32_t phong__atomic_add(int32_t *p, int32_t v) {
+    int32_t old = *p;
+    *p = old + v;
+    return old;
+}
+static inline int32_t phong__atomic_load(int32_t *p) {
+    return *p;
+}
+static inline int32_t phong__atomic_swap(int32_t *p, int32_t v) {
+    int32_t old = *p;
+    *p = v;
+    return old;
+}
+static inline void phong__atomic_store(int32_t *p, int32_t v) {
+    *p = v;
+}
+#endif
+
 /* Whether a job is live and every part has run phase 1 (vertices) or 2
  * (triangles) before; phase 0 asks only that no part has run triangles. */
-static inline int phong__job_ready(const phong_job *job, int phase) {
+static inline int phong__job_ready(phong_job *job, int phase) {
     int k;
     if (!job || job->live != PHONG__JOB_LIVE)
         return 0;
-    for (k = 0; k < job->parts; k++)
-        if (phase == 0 ? job->part[k].triangles_done
-                       : !(phase == 1 ? job->part[k].vertices_done : job->part[k].triangles_done))
+    for (k = 0; k < job->parts; k++) {
+        phong__part *P = &job->part[k];
+        if (phase == 0 ? phong__atomic_load(&P->triangles_done)
+                       : !phong__atomic_load(phase == 1 ? &P->vertices_done : &P->triangles_done))
             return 0;
+    }
     return 1;
 }
 
@@ -5643,7 +5754,7 @@ PHONGDEF phong_error phong_job_vertices(phong_job *job, int part) {
     int nv;
     if (!phong__job_ready(job, 0) || part < 0 || part >= job->parts)
         return PHONG_ERROR_INVALID_ARGUMENT;
-    job->part[part].vertices_done = 1;
+    phong__atomic_store(&job->part[part].vertices_done, 1);
     if (job->empty)
         return PHONG_OK;
     nv = job->p.mesh->vertex_count;
@@ -5687,7 +5798,7 @@ PHONG__FN void phong__bin(phong_job *job, phong__part *P, const int b[4], int i)
 
 PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
     phong__poly poly;
-    phong__part P; /* a local copy, written back once: parts share cache lines */
+    phong__part P; /* a local copy, its results written back once: parts share lines */
     int i, b[4], tiles;
     if (!phong__job_ready(job, 1) || part < 0 || part >= job->parts)
         return PHONG_ERROR_INVALID_ARGUMENT;
@@ -5704,8 +5815,10 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
         if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(job, &poly, b))
             phong__bin(job, &P, b, i);
     }
-    P.triangles_done = 1;
-    job->part[part] = P;
+    job->part[part].st = P.st;
+    job->part[part].used = P.used;
+    job->part[part].overflow = P.overflow;
+    phong__atomic_store(&job->part[part].triangles_done, 1);
     return PHONG_OK;
 }
 
@@ -5761,6 +5874,54 @@ PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
     phong__facets_flush(&ctx, &job->p, &facets);
     job->pixels[tile] = ctx.pixels;
     return PHONG_OK;
+}
+
+/* The last claim of the run of runs[0..threads) with the most left, or -1
+ * when every run is done. Thieves take from the back, so a run's taken
+ * claims are a front and a back part, and one both ends reach is decided by
+ * its flag. */
+PHONG__FN int phong__steal(phong_job *job, phong__run *runs) {
+    for (;;) {
+        int k, best = -1;
+        int32_t most = 0, i;
+        for (k = 0; k < job->threads; k++) {
+            phong__run *V = &runs[k];
+            int32_t left = phong__atomic_load(&V->back) - phong__atomic_load(&V->front);
+            if (left > most) {
+                most = left;
+                best = k;
+            }
+        }
+        if (best < 0)
+            return -1;
+        i = phong__atomic_add(&runs[best].back, -1) - 1;
+        if (i >= runs[best].start && phong__atomic_swap(&job->claimed[i], 1) == 0)
+            return i;
+    }
+}
+
+/* Why runs: bands next to each other in memory cost more on two cores than
+ * on one. A core's prefetchers run on past the end of its band into the
+ * next (several KB of each buffer), so each boundary between two threads'
+ * bands moves lines from one core to the other and back every frame;
+ * contiguous runs have one such boundary a thread, not one a band. */
+PHONGDEF int phong_job_next(phong_job *job, phong_job_phase phase, int thread) {
+    phong__run *runs, *R;
+    int32_t i = -1, base;
+    if ((phase != PHONG_JOB_VERTICES && phase != PHONG_JOB_TRIANGLES && phase != PHONG_JOB_TILES) ||
+        !phong__job_ready(job, (int)phase) || thread < 0 || thread >= job->threads)
+        return -1;
+    runs = job->run + (size_t)phase * (size_t)job->threads;
+    R = &runs[thread];
+    if (phong__atomic_load(&R->front) < R->end) {
+        i = phong__atomic_add(&R->front, 1);
+        if (i >= R->end || phong__atomic_swap(&job->claimed[i], 1) != 0)
+            i = -1; /* the rest of the run went to thieves */
+    }
+    if (i < 0 && PHONG__STEAL)
+        i = phong__steal(job, runs);
+    base = (int32_t)phase * job->parts; /* claims: vertex parts, triangle parts, tiles */
+    return i < 0 ? -1 : (int)(i - base);
 }
 
 PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats) {

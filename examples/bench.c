@@ -42,8 +42,10 @@
  * (the calling thread is one of them): the vertex stage and triangle setup
  * split into 4T parts, then N horizontal bands as the tiles (--tiles;
  * default: bands of about 512 KB of colour and depth, at least 2T); each
- * thread takes the next part or band from a shared counter (so a slower core
- * takes less), and clears each band before rasterizing it. The job's memory
+ * thread takes parts and bands from its run (phong_job_next; a thread done
+ * with its run takes from the far end of the others', so a slower core takes
+ * less), and clears each band
+ * before rasterizing it. The job's memory
  * is allocated once, so frames allocate nothing. With one thread and one
  * tile a frame is phong_target_clear + phong_draw. --phases prints where each
  * thread's time went. */
@@ -257,7 +259,7 @@ static const char *const phase_names[PH_N] = {"begin", "vertices", "wait1",   "t
                                               "clear", "raster",   "resolve", "wait3",     "end"};
 
 typedef struct pool {
-    int threads, tiles;
+    int threads, tiles, shared_counter;
     pthread_t *th;
     barrier go, mid, done;
     int quit;
@@ -298,6 +300,7 @@ static phong_job_desc band_desc(const pool *p, const phong_target *t) {
     phong_job_desc d;
     memset(&d, 0, sizeof d);
     d.parts = 4 * p->threads; /* taken as they come: a slower core takes fewer */
+    d.threads = p->threads;
     d.tile_width = t->width;
     d.tile_height = (t->height + p->tiles - 1) / p->tiles;
     d.memory = p->mem;
@@ -312,26 +315,36 @@ static void lap(pool *p, int id, int ph, double *t0) {
     *t0 = t1;
 }
 
+/* The next part or band of phase ph for thread id: from its run
+ * (phong_job_next), or with --order counter from a counter all threads
+ * share (neighbouring parts and bands go to different cores: kept to
+ * measure what that costs). */
+static int next_of(pool *p, phong_job_phase ph, int id) {
+    int k, n = ph == PHONG_JOB_TILES ? phong_job_tile_count(p->job) : phong_job_part_count(p->job);
+    if (!p->shared_counter)
+        return phong_job_next(p->job, ph, id);
+    k = __atomic_fetch_add(&p->next[ph], 1, __ATOMIC_RELAXED);
+    return k < n ? k : -1;
+}
+
 /* Thread id's share of a frame: parts of the vertex stage, then of setup,
- * then bands (each cleared, then rasterized), each taken from a shared
- * counter as the thread gets to it, so the work balances itself when one
- * core is slower (a shared machine); the pixels do not depend on who drew
- * what. */
+ * then bands (each cleared, then rasterized), each from the thread's run and
+ * then the other runs' ends, so the work balances itself when one core is
+ * slower (a shared machine); the pixels do not depend on who drew what. */
 static void run_share(pool *p, int id, double *t0) {
-    int parts = phong_job_part_count(p->job), n = phong_job_tile_count(p->job);
     int k, bh = (p->t->height + p->tiles - 1) / p->tiles;
     phong_error e = PHONG_OK;
-    while ((k = __atomic_fetch_add(&p->next[0], 1, __ATOMIC_RELAXED)) < parts)
+    while ((k = next_of(p, PHONG_JOB_VERTICES, id)) >= 0)
         e = e != PHONG_OK ? e : phong_job_vertices(p->job, k);
     lap(p, id, PH_VERT, t0);
     barrier_wait(&p->mid);
     lap(p, id, PH_WAIT1, t0);
-    while ((k = __atomic_fetch_add(&p->next[1], 1, __ATOMIC_RELAXED)) < parts)
+    while ((k = next_of(p, PHONG_JOB_TRIANGLES, id)) >= 0)
         e = e != PHONG_OK ? e : phong_job_triangles(p->job, k);
     lap(p, id, PH_TRI, t0);
     barrier_wait(&p->mid);
     lap(p, id, PH_WAIT2, t0);
-    while ((k = __atomic_fetch_add(&p->next[2], 1, __ATOMIC_RELAXED)) < n && e == PHONG_OK) {
+    while (e == PHONG_OK && (k = next_of(p, PHONG_JOB_TILES, id)) >= 0) {
         int y0 = k * bh, y1 = y0 + bh < p->t->height ? y0 + bh : p->t->height;
         phong_target_clear_rect(p->t, 0, y0, p->t->width, y1, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
         lap(p, id, PH_CLEAR, t0);
@@ -515,9 +528,9 @@ static const char *compiler(void) {
 #endif
 }
 
-static const char *const bench_valued[] = {"--seg",    "--w",    "--h",       "--frames",
-                                           "--warmup", "--mode", "--threads", "--tiles",
-                                           "--maxms",  "--out",  "--samples", NULL};
+static const char *const bench_valued[] = {
+    "--seg",   "--w",     "--h",   "--frames",  "--warmup", "--mode", "--threads",
+    "--tiles", "--maxms", "--out", "--samples", "--order",  NULL};
 static const char *const bench_flags[] = {"--spot",    "--point", "--check",
                                           "--noextra", "--help",  NULL};
 
@@ -525,7 +538,8 @@ static const cli bench_cli = {
     "bench",
     "usage: bench [--seg N] [--w W] [--h H] [--mode flat|gouraud|phong] [--frames K]\n"
     "             [--warmup N] [--spot] [--point] [--threads T] [--tiles N] [--maxms T]\n"
-    "             [--check] [--noextra] [--phases] [--samples S] [--out FILE.ppm]\n",
+    "             [--check] [--noextra] [--phases] [--samples S] [--order runs|counter]\n"
+    "             [--out FILE.ppm]\n",
     "Times phong.h on the peer benchmarks' scene: a plastic UV sphere of N segments\n"
     "filling 80% of the image height, a directional light, local viewer, back faces\n"
     "culled, RGBA8 + depth; a frame is a clear and one draw. Prints the peer's RESULT\n"
@@ -545,6 +559,9 @@ static const cli bench_cli = {
     "  --threads T   draw each frame in bands on T threads, 1 to 64 (default 1)\n"
     "  --tiles N     number of bands, 1 to 4096, at least T (default: bands of\n"
     "                about 512 KB of colour and depth, at least 2 a thread)\n"
+    "  --order O     how threads take bands: runs (default; phong_job_next:\n"
+    "                a run of neighbouring bands a thread, the others' ends when\n"
+    "                it is done) or counter (the next band from a shared counter)\n"
     "  --maxms T     stop timing after T ms in all (default: no limit)\n"
     "  --check       check that T threads give the pixels of one\n"
     "  --noextra     skip the GENERIC, SPLIT and FLOOR lines\n"
@@ -564,7 +581,7 @@ static int isa_lanes(const char *isa) {
 
 int main(int argc, char **argv) {
     int seg = 64, w = 1024, h = 1024, frames = 50, warm = 3, spot = 0, point = 0, threads = 1;
-    int tiles = 0, check = 0, extra = 1, samples = 1, phases = 0, i, n;
+    int tiles = 0, check = 0, extra = 1, samples = 1, phases = 0, shared_counter = 0, i, n;
     double maxms = 1e30, *ft;
     const char *mode = "gouraud", *out = NULL;
     phong_shading shading;
@@ -614,7 +631,12 @@ int main(int argc, char **argv) {
             extra = 0;
         else if (!strcmp(a, "--phases"))
             phases = 1;
-        else if (!strcmp(a, "--samples")) {
+        else if (!strcmp(a, "--order")) {
+            const char *v = cli_value(&bench_cli, argc, argv, &i);
+            if (strcmp(v, "runs") != 0 && strcmp(v, "counter") != 0)
+                cli_bad_value(&bench_cli, a, v, "runs or counter");
+            shared_counter = !strcmp(v, "counter");
+        } else if (!strcmp(a, "--samples")) {
             const char *v = cli_value(&bench_cli, argc, argv, &i);
             samples = cli_int(&bench_cli, a, v, 1, 16);
             if (samples != 1 && samples != 4 && samples != 8 && samples != 16)
@@ -654,6 +676,7 @@ int main(int argc, char **argv) {
             return 1;
         }
         pp = &pl;
+        pl.shared_counter = shared_counter;
         if (phases && !(pl.hist = (double *)malloc(sizeof *pl.hist * (size_t)frames *
                                                    (size_t)threads * PH_N)))
             die("phase times", PHONG_ERROR_OUT_OF_MEMORY);

@@ -67,12 +67,12 @@ static const cli render_cli = {
     "  -h, --help   print this help and exit\n",
     render_valued, render_flags};
 
-/* One object drawn as a job by a thread team: each thread runs part `id` of
- * the vertex stage and of triangle setup, then tiles id, id + N, ... The
- * barriers are the job's phase boundaries. */
+/* One object drawn as a job by a thread team: each thread runs the parts of
+ * the vertex stage, of triangle setup and the tiles phong_job_next hands it
+ * (its own run of neighbouring ones, then the others' ends). The barriers
+ * are the job's phase boundaries. */
 typedef struct job_team {
     phong_job *job;
-    int threads;
     pthread_barrier_t phase;
     phong_error err[64];
 } job_team;
@@ -85,13 +85,15 @@ typedef struct job_member {
 static void *job_member_run(void *arg) {
     job_member *m = (job_member *)arg;
     job_team *T = m->team;
-    phong_error e = phong_job_vertices(T->job, m->id);
+    phong_error e = PHONG_OK;
     int k;
+    while ((k = phong_job_next(T->job, PHONG_JOB_VERTICES, m->id)) >= 0)
+        e = e != PHONG_OK ? e : phong_job_vertices(T->job, k);
     pthread_barrier_wait(&T->phase);
-    if (e == PHONG_OK)
-        e = phong_job_triangles(T->job, m->id);
+    while ((k = phong_job_next(T->job, PHONG_JOB_TRIANGLES, m->id)) >= 0)
+        e = e != PHONG_OK ? e : phong_job_triangles(T->job, k);
     pthread_barrier_wait(&T->phase);
-    for (k = m->id; e == PHONG_OK && k < phong_job_tile_count(T->job); k += T->threads)
+    while (e == PHONG_OK && (k = phong_job_next(T->job, PHONG_JOB_TILES, m->id)) >= 0)
         e = phong_job_tile(T->job, k);
     T->err[m->id] = e;
     return NULL;
@@ -109,11 +111,11 @@ static phong_error draw_threaded(phong_target *t, const phong_scene_object *o,
     int k, tile_rows = (rs->y1 - rs->y0 + 4 * threads - 1) / (4 * threads);
     d = phong_job_desc_defaults();
     d.parts = threads;
+    d.threads = threads;
     d.tile_height = tile_rows > 0 ? tile_rows : 1; /* four bands of rows a thread */
     e = phong_job_begin(&T.job, t, &o->mesh, &o->material, env, rs, &d);
     if (e != PHONG_OK)
         return e;
-    T.threads = threads;
     if (pthread_barrier_init(&T.phase, NULL, (unsigned)threads) != 0) {
         phong_job_end(T.job, NULL);
         return PHONG_ERROR_OUT_OF_MEMORY;

@@ -166,6 +166,7 @@ static const phong_mesh *mesh_for(world *w, const scene *s, phong_mesh *tmp) {
 typedef struct split {
     int parts, tw, th, threads;
     unsigned seed; /* 0: parts and tiles in index order; else a shuffled order */
+    int next;      /* parts and tiles taken with phong_job_next (the seed unused) */
 } split;
 
 static unsigned lcg(unsigned *s) {
@@ -188,17 +189,39 @@ static void shuffle(int *v, int n, unsigned seed) {
 
 typedef struct crew {
     phong_job **jobs;
-    int njobs, id, threads, nparts, ntiles;
+    int njobs, id, threads, nparts, ntiles, next;
     const int *part_order, *tile_order;
     pthread_barrier_t *bar;
     int bad; /* a call that did not return PHONG_OK */
 } crew;
 
+/* With phong_job_next: what the first job hands thread c->id in each phase,
+ * run on every job in submission order. */
+static void crew_next(crew *c) {
+    int k, j;
+    while ((k = phong_job_next(c->jobs[0], PHONG_JOB_VERTICES, c->id)) >= 0)
+        for (j = 0; j < c->njobs; j++)
+            c->bad |= phong_job_vertices(c->jobs[j], k) != PHONG_OK;
+    pthread_barrier_wait(c->bar);
+    while ((k = phong_job_next(c->jobs[0], PHONG_JOB_TRIANGLES, c->id)) >= 0)
+        for (j = 0; j < c->njobs; j++)
+            c->bad |= phong_job_triangles(c->jobs[j], k) != PHONG_OK;
+    pthread_barrier_wait(c->bar);
+    while ((k = phong_job_next(c->jobs[0], PHONG_JOB_TILES, c->id)) >= 0)
+        for (j = 0; j < c->njobs; j++)
+            c->bad |= phong_job_tile(c->jobs[j], k) != PHONG_OK;
+}
+
 /* One thread's share of every phase: parts and tiles id, id + threads, ... in
- * the shuffled order; tile i of each job in submission order. */
+ * the shuffled order (or as phong_job_next hands them out); tile i of each
+ * job in submission order. */
 static void *crew_run(void *arg) {
     crew *c = (crew *)arg;
     int k, j;
+    if (c->next) {
+        crew_next(c);
+        return NULL;
+    }
     for (k = c->id; k < c->nparts; k += c->threads)
         for (j = 0; j < c->njobs; j++)
             c->bad |= phong_job_vertices(c->jobs[j], c->part_order[k]) != PHONG_OK;
@@ -234,6 +257,7 @@ static void run_jobs(phong_job **jobs, int njobs, split sp) {
         c[i].threads = sp.threads;
         c[i].nparts = nparts;
         c[i].ntiles = ntiles;
+        c[i].next = sp.next;
         c[i].part_order = po;
         c[i].tile_order = to;
         c[i].bar = &bar;
@@ -257,6 +281,7 @@ static phong_job_desc desc_of(split sp) {
     d.parts = sp.parts;
     d.tile_width = sp.tw;
     d.tile_height = sp.th;
+    d.threads = sp.next ? sp.threads : 0;
     return d;
 }
 
@@ -291,9 +316,12 @@ static void assert_same_stats(const phong_stats *a, const phong_stats *b) {
 }
 
 static const split k_splits[] = {
-    {1, 0, 0, 1, 0},    {1, 16, 16, 1, 5},   {2, 16, 16, 2, 0}, {3, 32, 32, 3, 11},
-    {7, 16, 16, 7, 3},  {7, 256, 256, 7, 9}, {2, 100, 8, 2, 4}, {3, 17, 23, 3, 21},
-    {5, 64, 64, 2, 13}, {1, 256, 256, 1, 0}, {4, 1, 70, 3, 8},  {PHONG_MAX_PARTS, 48, 20, 7, 2},
+    {1, 0, 0, 1, 0, 0},     {1, 16, 16, 1, 5, 0},  {2, 16, 16, 2, 0, 0},
+    {3, 32, 32, 3, 11, 0},  {7, 16, 16, 7, 3, 0},  {7, 256, 256, 7, 9, 0},
+    {2, 100, 8, 2, 4, 0},   {3, 17, 23, 3, 21, 0}, {5, 64, 64, 2, 13, 0},
+    {1, 256, 256, 1, 0, 0}, {4, 1, 70, 3, 8, 0},   {PHONG_MAX_PARTS, 48, 20, 7, 2, 0},
+    {3, 16, 16, 3, 0, 1},   {8, 100, 4, 2, 0, 1},  {5, 32, 8, 8, 0, 1},
+    {1, 0, 0, 4, 0, 1},
 };
 
 /* Every scene under every split against phong_draw. */
@@ -381,7 +409,7 @@ static void test_jobs_compose(void **state) {
 static void test_jobs_caller_memory(void **state) {
     world w;
     phong_target ref, got;
-    split sp = {3, 32, 16, 2, 6};
+    split sp = {3, 32, 16, 2, 6, 0};
     phong_job_desc d = desc_of(sp);
     const scene *s;
     int frame;
@@ -527,7 +555,7 @@ static void test_jobs_phase_order(void **state) {
             assert_int_equal(phong_job_tile(job, k), PHONG_OK);
         phong_job_end(job, NULL);
         {
-            split sp = {2, W / 2, 0, 1, 0};
+            split sp = {2, W / 2, 0, 1, 0, 0};
             assert_same_image(&ref, &t, "phases out of order first", sp);
         }
         assert_int_equal(phong_job_tile(job, 0), PHONG_ERROR_INVALID_ARGUMENT);
@@ -538,6 +566,94 @@ static void test_jobs_phase_order(void **state) {
         phong_target_destroy(&t);
     }
     free(before);
+    phong_target_destroy(&ref);
+    world_free(&w);
+}
+
+/* phong_job_next's order, worked out from its rule: thread k of T owns the
+ * k-th of T equal runs (run k = [n k / T, n (k + 1) / T)) and takes it front
+ * to back, then the last one of the run with the most left (the lowest
+ * thread on a tie). Calls out of phase or with a bad thread hand out
+ * nothing, and the tiles handed out in that order draw phong_draw's bits. */
+static void test_jobs_next(void **state) {
+    /* 5 parts, 3 threads: runs [0,1) [1,3) [3,5) */
+    static const int vert_t2[] = {3, 4, 2, 0, 1, -1};
+    /* round robin t0 t1 t2 t0 t1 t2: own fronts, then t0 steals t1's back
+     * (2); t1 finds its front taken and steals t2's back (4); t2 finds none */
+    static const int tri_rr[] = {0, 1, 3, 2, 4, -1};
+    world w;
+    phong_target ref, t;
+    phong_job *job;
+    phong_job_desc d;
+    const scene *s;
+    int k, seen[35], order[35], n = 0, left[3], from[3];
+    (void)state;
+    world_make(&w);
+    s = &w.sc[2];
+    target_fill(&ref);
+    assert_int_equal(phong_draw(&ref, s->mesh, &s->mat, &s->env, &s->r, NULL), PHONG_OK);
+    target_fill(&t);
+    memset(&d, 0, sizeof d);
+    d.parts = 5;
+    d.threads = 3;
+    d.tile_width = d.tile_height = 16; /* 7 x 5 tiles: runs [0,11) [11,23) [23,35) */
+    assert_int_equal(phong_job_begin(&job, &t, s->mesh, &s->mat, &s->env, &s->r, &d), PHONG_OK);
+    assert_int_equal(phong_job_next(job, PHONG_JOB_TRIANGLES, 0), -1); /* out of phase */
+    assert_int_equal(phong_job_next(job, PHONG_JOB_TILES, 0), -1);
+    assert_int_equal(phong_job_next(job, PHONG_JOB_VERTICES, 3), -1); /* no thread 3 */
+    assert_int_equal(phong_job_next(job, PHONG_JOB_VERTICES, -1), -1);
+    assert_int_equal(phong_job_next(job, (phong_job_phase)7, 0), -1);
+    assert_int_equal(phong_job_next(NULL, PHONG_JOB_VERTICES, 0), -1);
+    for (k = 0; k < 6; k++) {
+        int part = phong_job_next(job, PHONG_JOB_VERTICES, 2);
+        assert_int_equal(part, vert_t2[k]);
+        if (part >= 0)
+            assert_int_equal(phong_job_vertices(job, part), PHONG_OK);
+    }
+    assert_int_equal(phong_job_next(job, PHONG_JOB_VERTICES, 0), -1);
+    for (k = 0; k < 6; k++) {
+        int part = phong_job_next(job, PHONG_JOB_TRIANGLES, k % 3);
+        assert_int_equal(part, tri_rr[k]);
+        if (part >= 0)
+            assert_int_equal(phong_job_triangles(job, part), PHONG_OK);
+    }
+    /* thread 1 alone takes every tile: 11..22, then the back of the run
+     * with the most left */
+    memset(seen, 0, sizeof seen);
+    left[0] = 11, left[1] = 0, left[2] = 12;
+    from[0] = 10, from[1] = 0, from[2] = 34;
+    while ((k = phong_job_next(job, PHONG_JOB_TILES, 1)) >= 0) {
+        assert_true(k < 35 && !seen[k]);
+        seen[k] = 1;
+        order[n++] = k;
+        assert_int_equal(phong_job_tile(job, k), PHONG_OK);
+    }
+    assert_int_equal(n, 35);
+    for (k = 0; k < 12; k++)
+        assert_int_equal(order[k], 11 + k);
+    for (k = 12; k < 35; k++) {
+        int r = left[2] > left[0] ? 2 : 0;
+        assert_int_equal(order[k], from[r]);
+        from[r]--;
+        left[r]--;
+    }
+    assert_int_equal(phong_job_next(job, PHONG_JOB_TILES, 0), -1);
+    phong_job_end(job, NULL);
+    {
+        split sp = {5, 16, 16, 3, 0, 1};
+        assert_same_image(&ref, &t, "tiles from phong_job_next", sp);
+    }
+    /* threads 0: as many as parts */
+    d.threads = 0;
+    d.parts = 2;
+    assert_int_equal(phong_job_begin(&job, &t, s->mesh, &s->mat, &s->env, &s->r, &d), PHONG_OK);
+    assert_int_equal(phong_job_next(job, PHONG_JOB_VERTICES, 1), 1);
+    assert_int_equal(phong_job_next(job, PHONG_JOB_VERTICES, 2), -1);
+    phong_job_end(job, NULL);
+    d.threads = PHONG_MAX_PARTS + 1;
+    assert_int_equal(phong_job_begin(&job, &t, s->mesh, &s->mat, &s->env, &s->r, &d),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    phong_target_destroy(&t);
     phong_target_destroy(&ref);
     world_free(&w);
 }
@@ -609,7 +725,7 @@ int main(void) {
         cmocka_unit_test(test_jobs_match_draw),    cmocka_unit_test(test_jobs_compose),
         cmocka_unit_test(test_jobs_caller_memory), cmocka_unit_test(test_jobs_errors),
         cmocka_unit_test(test_jobs_tile_grid),     cmocka_unit_test(test_clear_rect),
-        cmocka_unit_test(test_jobs_phase_order),
+        cmocka_unit_test(test_jobs_phase_order),   cmocka_unit_test(test_jobs_next),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
