@@ -162,8 +162,11 @@
  *   run of neighbouring parts and tiles, then the far ends of the others'
  *   runs when its own is done (tiles next to each other in memory cost more
  *   drawn on two cores than on one). A frame of several objects is one job
- *   each, run tile by tile in submission order. The pixels are those of
- *   phong_draw, bit for bit, whatever the split. A complete program:
+ *   (phong_job_begin_frame): its parts split all the objects' vertices and
+ *   triangles, and each tile draws the objects in order, so a frame has three
+ *   barriers whatever its object count. The pixels are those of phong_draw
+ *   called for each object in turn, bit for bit, whatever the split. A
+ *   complete program:
  *
  *       // threads-example-begin
  *       #define _POSIX_C_SOURCE 200809L // pthread barriers
@@ -174,27 +177,23 @@
  *       #include <string.h>
  *       #define THREADS 4
  *
- *       typedef struct share {     // one thread's part of a frame
- *           phong_job **jobs;      // the frame's draws, in submission order
- *           int njobs, id;
+ *       typedef struct share { // one thread's part of a frame
+ *           phong_job *job;
+ *           int id;
  *           pthread_barrier_t *bar;
  *       } share;
  *
- *       static void *work(void *arg) { // the draws share one split
+ *       static void *work(void *arg) {
  *           share *s = (share *)arg;
- *           phong_job *first = s->jobs[0];
- *           int i, j;
- *           while ((i = phong_job_next(first, PHONG_JOB_VERTICES, s->id)) >= 0)
- *               for (j = 0; j < s->njobs; j++)
- *                   phong_job_vertices(s->jobs[j], i);
+ *           int i;
+ *           while ((i = phong_job_next(s->job, PHONG_JOB_VERTICES, s->id)) >= 0)
+ *               phong_job_vertices(s->job, i);
  *           pthread_barrier_wait(s->bar);
- *           while ((i = phong_job_next(first, PHONG_JOB_TRIANGLES, s->id)) >= 0)
- *               for (j = 0; j < s->njobs; j++)
- *                   phong_job_triangles(s->jobs[j], i);
+ *           while ((i = phong_job_next(s->job, PHONG_JOB_TRIANGLES, s->id)) >= 0)
+ *               phong_job_triangles(s->job, i);
  *           pthread_barrier_wait(s->bar);
- *           while ((i = phong_job_next(first, PHONG_JOB_TILES, s->id)) >= 0)
- *               for (j = 0; j < s->njobs; j++) // tile i of each draw, in order
- *                   phong_job_tile(s->jobs[j], i);
+ *           while ((i = phong_job_next(s->job, PHONG_JOB_TILES, s->id)) >= 0)
+ *               phong_job_tile(s->job, i); // every object in the tile, in order
  *           return NULL;
  *       }
  *
@@ -205,8 +204,9 @@
  *           phong_light sun = phong_light_directional(phong_v3(1, 2, 2), phong_v3(1, 1, 1), 1);
  *           phong_lighting env = phong_lighting_defaults();
  *           phong_render r[2];
- *           phong_job_desc d[2];
- *           phong_job *jobs[2];
+ *           phong_object obj[2];
+ *           phong_job_desc d = phong_job_desc_defaults();
+ *           phong_job *job;
  *           share sh[THREADS];
  *           pthread_t th[THREADS];
  *           pthread_barrier_t bar;
@@ -222,26 +222,27 @@
  *           env.light_count = 1;
  *           for (j = 0; j < 2; j++) {
  *               r[j] = phong_render_defaults();
- *               d[j] = phong_job_desc_defaults();
  *               r[j].view =
  *                   phong_mat4_look_at(phong_v3(0, 1, 4), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
  *               r[j].projection = phong_mat4_perspective(0.8f, 640.0f / 480.0f, 0.5f, 20.0f);
- *               d[j].parts = d[j].threads = THREADS; // tiles of 64 x 64, memory once:
- *               d[j].tile_width = d[j].tile_height = 64;
- *               d[j].memory_bytes = phong_job_bytes(&t, &mesh[j], env.light_count, &d[j]);
- *               d[j].memory = malloc(d[j].memory_bytes);
+ *               obj[j].mesh = &mesh[j];
+ *               obj[j].material = &mat[j];
+ *               obj[j].lighting = &env;
+ *               obj[j].render = &r[j];
  *           }
  *           r[1].model = phong_mat4_mul(phong_mat4_translate(phong_v3(0, -1, 0)),
  *                                       phong_mat4_rotate(-1.5708f, phong_v3(1, 0, 0)));
+ *           d.parts = d.threads = THREADS; // tiles of 64 x 64, memory allocated once:
+ *           d.tile_width = d.tile_height = 64;
+ *           d.memory_bytes = phong_job_frame_bytes(&t, obj, 2, &d);
+ *           d.memory = malloc(d.memory_bytes);
  *           pthread_barrier_init(&bar, NULL, THREADS);
  *           for (frame = 0; frame < 3; frame++) {
  *               r[0].model = phong_mat4_rotate(0.3f * (float)frame, phong_v3(0, 1, 0));
  *               phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
- *               for (j = 0; j < 2; j++)
- *                   phong_job_begin(&jobs[j], &t, &mesh[j], &mat[j], &env, &r[j], &d[j]);
+ *               phong_job_begin_frame(&job, &t, obj, 2, &d);
  *               for (k = 0; k < THREADS; k++) {
- *                   sh[k].jobs = jobs;
- *                   sh[k].njobs = 2;
+ *                   sh[k].job = job;
  *                   sh[k].id = k;
  *                   sh[k].bar = &bar;
  *                   if (k > 0)
@@ -250,8 +251,7 @@
  *               work(&sh[0]); // the calling thread is one of the crew
  *               for (k = 1; k < THREADS; k++)
  *                   pthread_join(th[k], NULL);
- *               for (j = 0; j < 2; j++)
- *                   phong_job_end(jobs[j], NULL);
+ *               phong_job_end(job, NULL);
  *               // the same frame drawn one object after another: the same bits
  *               phong_target_clear(&ref, phong_v3(0, 0, 0), 1.0f);
  *               for (j = 0; j < 2; j++)
@@ -259,10 +259,9 @@
  *               same &= !memcmp(t.rgba8, ref.rgba8, 640 * 480 * 4);
  *           }
  *           pthread_barrier_destroy(&bar);
- *           for (j = 0; j < 2; j++) {
- *               free(d[j].memory);
+ *           free(d.memory);
+ *           for (j = 0; j < 2; j++)
  *               phong_mesh_free(&mesh[j]);
- *           }
  *           phong_target_destroy(&t);
  *           phong_target_destroy(&ref);
  *           return same ? 0 : 1;
@@ -1038,7 +1037,9 @@ PHONGDEF const char *phong_isa(void);
  * -> vertex stage -> triangle setup -> tile raster on the calling thread; a
  * job runs the same stages as separate calls that threads can share:
  *
- *   phong_job_begin      validate and prepare (one thread)
+ *   phong_job_begin      validate and prepare (one thread); a whole frame of
+ *                        objects: phong_job_begin_frame
+ *   phong_job_next       the next part or tile for a thread (optional)
  *   phong_job_vertices   part k of the vertex stage, k < parts
  *   phong_job_triangles  part k of triangle setup and binning to tiles
  *   phong_job_tile       rasterize tile i, i < phong_job_tile_count()
@@ -1054,12 +1055,13 @@ PHONGDEF const char *phong_isa(void);
  * PHONG_ERROR_INVALID_ARGUMENT and does nothing. The pixels are
  * bit-identical to phong_draw's for every tile size, part count, tile order
  * and thread count.
- * Several jobs into one target compose: run tile i of each job in
+ * Several jobs into one target compose too: run tile i of each job in
  * submission order (tiles of different index are independent), and the
- * result is that of the draws one after another. Tiles cover the whole
- * target in rows of tiles_x = ceil(width / tile_width); tile i is column
- * i % tiles_x, row i / tiles_x. The library starts no thread; the README and
- * examples/bench.c show a pthreads frame loop. */
+ * result is that of the draws one after another (one frame job does the
+ * same with fewer barriers). Tiles cover the whole target in rows of
+ * tiles_x = ceil(width / tile_width); tile i is column i % tiles_x, row
+ * i / tiles_x. The library starts no thread; the manual's THREADS section
+ * and examples/bench.c show a pthreads frame loop. */
 #define PHONG_MAX_PARTS 1024
 
 /* How a job is split. Zero-initialised: one tile (the whole target), one
@@ -1090,6 +1092,29 @@ PHONGDEF size_t phong_job_bytes(const phong_target *t, const phong_mesh *mesh, i
 PHONGDEF phong_error phong_job_begin(phong_job **job, phong_target *t, const phong_mesh *mesh,
                                      const phong_material *mat, const phong_lighting *env,
                                      const phong_render *r, const phong_job_desc *d);
+
+/* One object of a frame: the arguments of one phong_draw call (render may
+ * be NULL, as there). */
+typedef struct phong_object {
+    const phong_mesh *mesh;
+    const phong_material *material;
+    const phong_lighting *lighting;
+    const phong_render *render;
+} phong_object;
+
+/* A job for a whole frame: count >= 1 objects drawn in the order given, the
+ * pixels and counters those of phong_draw called for each in turn. Its parts
+ * split all the objects' vertices and triangles together and each tile
+ * draws every object's triangles in order, so a frame has three barriers
+ * whatever its object count. Every object is validated as phong_draw
+ * validates (the first failure's error is returned; nothing is written). */
+PHONGDEF phong_error phong_job_begin_frame(phong_job **job, phong_target *t,
+                                           const phong_object *objects, int count,
+                                           const phong_job_desc *d);
+/* Working memory of phong_job_begin_frame for these objects (phong_job_bytes'
+ * rule, summed); 0 for invalid input. */
+PHONGDEF size_t phong_job_frame_bytes(const phong_target *t, const phong_object *objects, int count,
+                                      const phong_job_desc *d);
 PHONGDEF int phong_job_tile_count(const phong_job *job);
 PHONGDEF int phong_job_part_count(const phong_job *job);
 /* PHONG_ERROR_INVALID_ARGUMENT for a NULL job, a part or tile out of range,
@@ -4595,16 +4620,27 @@ static inline int phong__indices_ok(const unsigned *ix, size_t n, unsigned nv) {
     return 1;
 }
 
+/* The render state a draw runs with: *r (all 0 for NULL), an all-0 scissor
+ * meaning the whole target. */
+static inline void phong__render_state(const phong_target *t, const phong_render *r,
+                                       phong_render *rs) {
+    if (r)
+        *rs = *r;
+    else
+        memset(rs, 0, sizeof *rs);
+    if (rs->x0 == 0 && rs->y0 == 0 && rs->x1 == 0 && rs->y1 == 0) {
+        rs->x1 = t->width;
+        rs->y1 = t->height;
+    }
+}
+
 PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *mesh,
                                       const phong_material *mat, const phong_lighting *env,
                                       const phong_render *r, phong_render *rs) {
     phong_error e;
     if (!t || !mesh || !mat || !env)
         return PHONG_ERROR_INVALID_ARGUMENT;
-    if (r)
-        *rs = *r;
-    else
-        memset(rs, 0, sizeof *rs);
+    phong__render_state(t, r, rs);
     if (!phong__size_ok(t->width, t->height))
         return PHONG_ERROR_BAD_SIZE;
     if (!phong__samples_ok(t))
@@ -4628,10 +4664,6 @@ PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *m
     if (!phong__mat_finite(&rs->model) || !phong__mat_finite(&rs->view) ||
         !phong__mat_finite(&rs->projection))
         return PHONG_ERROR_NON_FINITE;
-    if (rs->x0 == 0 && rs->y0 == 0 && rs->x1 == 0 && rs->y1 == 0) {
-        rs->x1 = t->width;
-        rs->y1 = t->height;
-    }
     if (rs->x0 < 0 || rs->y0 < 0 || rs->x1 > t->width || rs->y1 > t->height || rs->x0 > rs->x1 ||
         rs->y0 > rs->y1)
         return PHONG_ERROR_INVALID_ARGUMENT;
@@ -5489,10 +5521,21 @@ typedef struct phong__run {
 
 #define PHONG__JOB_LIVE 0x70686a62u /* from phong_job_begin until phong_job_end */
 
-struct phong_job {
-    unsigned live;
+/* One object of a job, prepared. The job numbers the vertices and triangles
+ * of its objects one object after another: the object's own vertex i is the
+ * job's first_vertex + i, its triangle i the job's first_triangle + i. */
+typedef struct phong__job_draw {
     phong__prep p;
     int empty; /* nothing to draw: no triangle or an empty scissor */
+    int first_vertex, vertices, first_triangle, triangles;
+    void *own; /* its vertices' memory, when the normals made for it outgrew the layout's */
+} phong__job_draw;
+
+struct phong_job {
+    unsigned live;
+    phong_target *t;
+    phong__job_draw *draw;
+    int draws, vertices, triangles; /* the objects, and all their vertices and triangles */
     int parts, tile_w, tile_h, tiles_x, tiles_y, threads;
     phong__part *part;
     phong__run *run;  /* per phase and thread: run[phase * threads + thread] */
@@ -5501,14 +5544,27 @@ struct phong_job {
     void *owned;      /* the memory phong_job_begin allocated, or NULL */
 };
 
-/* Where each piece of a job's memory lies, for nv vertices, nt triangles. */
+/* Where each piece of a job's memory lies; objects: the objects' lights and
+ * vertices, one object after another (phong__object_bytes). */
 typedef struct phong__job_layout {
-    size_t part, heads, blocks, pixels, runs, claimed, lights, vx, vs, total;
+    size_t draws, part, heads, blocks, pixels, runs, claimed, objects, total;
     int parts, threads, tile_w, tile_h, tiles;
 } phong__job_layout;
 
 static inline size_t phong__align16(size_t n) {
     return (n + 15u) & ~(size_t)15u;
+}
+
+static inline uint64_t phong__up16(uint64_t n) {
+    return (n + 15u) & ~(uint64_t)15u;
+}
+
+/* Bytes of one object's eye-space lights and vertex-stage output in a job,
+ * laid out in that order: lights, phong__vx, phong__vscreen. */
+static inline uint64_t phong__object_bytes(int64_t nv, int64_t nl) {
+    return phong__up16((uint64_t)nl * sizeof(phong__plight)) +
+           phong__up16((uint64_t)nv * sizeof(phong__vx)) +
+           phong__up16((uint64_t)nv * sizeof(phong__vscreen));
 }
 
 /* Blocks of a part of nt triangles: one a tile, and room for three tiles a triangle. */
@@ -5526,14 +5582,37 @@ static inline size_t phong__heads_stride(int tiles) {
     return ((size_t)tiles * 2 + 15u) & ~(size_t)15u;
 }
 
-/* 0 when the tiling is invalid or the sizes overflow. */
-PHONG__FN size_t phong__job_layout_of(const phong_target *t, int nv, int nt, int nl,
-                                      const phong_job_desc *d, phong__job_layout *L) {
-    size_t n, blocks = 0;
+/* The job's vertices, triangles and objects' bytes for count objects; 0 when
+ * one is missing or has a negative count. */
+PHONG__FN int phong__objects_size(const phong_object *o, int count, int64_t *nv, int64_t *nt,
+                                  uint64_t *bytes) {
+    int k;
+    *nv = *nt = 0;
+    *bytes = 0;
+    if (!o || count < 1)
+        return 0;
+    for (k = 0; k < count; k++) {
+        const phong_mesh *m = o[k].mesh;
+        if (!m || !o[k].lighting || m->vertex_count < 0 || m->triangle_count < 0 ||
+            o[k].lighting->light_count < 0)
+            return 0;
+        *nv += m->vertex_count;
+        *nt += m->triangle_count;
+        *bytes += phong__object_bytes(m->vertex_count, o[k].lighting->light_count);
+    }
+    return 1;
+}
+
+/* 0 when the tiling is invalid or the sizes overflow; nv and nt are the
+ * job's vertices and triangles, draws its objects, objects their bytes. */
+PHONG__FN size_t phong__job_layout_of(const phong_target *t, int64_t nv, int64_t nt, int draws,
+                                      uint64_t objects, const phong_job_desc *d,
+                                      phong__job_layout *L) {
+    uint64_t n, blocks = 0;
     int k;
     memset(L, 0, sizeof *L);
-    if (!t || !phong__size_ok(t->width, t->height) || nv < 0 || nt < 0 || nl < 0 ||
-        nv > (1 << 26) || nt > (1 << 26))
+    if (!t || !phong__size_ok(t->width, t->height) || nv < 0 || nt < 0 || nv > (1 << 26) ||
+        nt > (1 << 26) || draws < 1 || draws > (1 << 26))
         return 0;
     if (d && (d->tile_width < 0 || d->tile_height < 0 || d->parts < 0 ||
               d->parts > PHONG_MAX_PARTS || d->threads < 0 || d->threads > PHONG_MAX_PARTS))
@@ -5546,42 +5625,53 @@ PHONG__FN size_t phong__job_layout_of(const phong_target *t, int nv, int nt, int
     for (k = 0; k < L->parts; k++)
         blocks += phong__part_blocks(
             phong__range(nt, k + 1, L->parts) - phong__range(nt, k, L->parts), L->tiles);
-    if (blocks > (size_t)INT32_MAX)
+    if (blocks > (uint64_t)INT32_MAX)
         return 0;
     n = phong__align16(sizeof(struct phong_job));
-    L->part = n;
+    L->draws = (size_t)n;
+    n += phong__align16((size_t)draws * sizeof(phong__job_draw));
+    L->part = (size_t)n;
     n += phong__align16((size_t)L->parts * sizeof(phong__part));
-    L->heads = n;
+    L->heads = (size_t)n;
     n += (size_t)L->parts * phong__heads_stride(L->tiles) * sizeof(int32_t) + 64u;
-    L->blocks = n;
+    L->blocks = (size_t)n;
     n += blocks * sizeof(phong__bin_block);
-    L->pixels = n;
+    L->pixels = (size_t)n;
     n += phong__align16((size_t)L->tiles * sizeof(long));
-    L->runs = n;
+    L->runs = (size_t)n;
     n += (3u * (size_t)L->threads + 1u) * sizeof(phong__run); /* one spare to align them */
-    L->claimed = n;
+    L->claimed = (size_t)n;
     n += phong__align16((2u * (size_t)L->parts + (size_t)L->tiles) * sizeof(int32_t));
-    L->lights = n;
-    n += phong__align16((size_t)nl * sizeof(phong__plight));
-    L->vx = n;
-    n += (size_t)nv * sizeof(phong__vx);
-    L->vs = n;
-    n += (size_t)nv * sizeof(phong__vscreen);
-    L->total = n;
-    return n;
+    L->objects = (size_t)n;
+    n += objects;
+    if (n > (uint64_t)SIZE_MAX / 2) /* a size a 32-bit machine cannot hold */
+        return 0;
+    L->total = (size_t)n;
+    return L->total;
 }
 
 PHONGDEF size_t phong_job_bytes(const phong_target *t, const phong_mesh *mesh, int light_count,
                                 const phong_job_desc *d) {
     phong__job_layout L;
-    if (!mesh)
+    if (!mesh || mesh->vertex_count < 0 || mesh->triangle_count < 0 || light_count < 0)
         return 0;
-    return phong__job_layout_of(t, mesh->vertex_count, mesh->triangle_count, light_count, d, &L);
+    return phong__job_layout_of(t, mesh->vertex_count, mesh->triangle_count, 1,
+                                phong__object_bytes(mesh->vertex_count, light_count), d, &L);
+}
+
+PHONGDEF size_t phong_job_frame_bytes(const phong_target *t, const phong_object *objects, int count,
+                                      const phong_job_desc *d) {
+    phong__job_layout L;
+    int64_t nv, nt;
+    uint64_t bytes;
+    if (!phong__objects_size(objects, count, &nv, &nt, &bytes))
+        return 0;
+    return phong__job_layout_of(t, nv, nt, count, bytes, d, &L);
 }
 
 /* Lays the job out in mem (L->total bytes) and points its parts at their bins. */
 PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layout *L,
-                                      const phong_target *t, int nt) {
+                                      phong_target *t, int64_t nt) {
     phong_job *job = (phong_job *)(void *)mem;
     phong__bin_block *blocks = (phong__bin_block *)(void *)(mem + L->blocks);
     /* on a 64-byte boundary (the layout keeps 64 bytes spare for it) */
@@ -5589,6 +5679,9 @@ PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layou
         (int32_t *)(void *)(mem + L->heads + (64u - (uintptr_t)(mem + L->heads) % 64u) % 64u);
     int k;
     memset(job, 0, sizeof *job);
+    job->t = t;
+    job->draw = (phong__job_draw *)(void *)(mem + L->draws);
+    job->triangles = (int)nt;
     job->parts = L->parts;
     job->threads = L->threads;
     job->run =
@@ -5624,55 +5717,116 @@ PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layou
     return job;
 }
 
-PHONGDEF phong_error phong_job_begin(phong_job **out, phong_target *t, const phong_mesh *mesh,
-                                     const phong_material *mat, const phong_lighting *env,
-                                     const phong_render *r, const phong_job_desc *d) {
-    phong__job_layout L;
+/* Frees what preparing the job's first n objects allocated. */
+PHONG__FN void phong__job_unprepare(phong_job *job, int n) {
+    int k;
+    for (k = 0; k < n; k++) {
+        phong_mesh_free(&job->draw[k].p.tmp);
+        if (job->draw[k].own)
+            PHONG_FREE(job->draw[k].own);
+    }
+}
+
+/* Prepares object k (validated) as job draw k, its lights and vertices at
+ * *at (phong__object_bytes of its mesh), numbered from *nv and *nt on. */
+PHONG__FN phong_error phong__job_prepare(phong_job *job, int k, const phong_object *o,
+                                         unsigned char **at, int64_t *nv, int64_t *nt) {
+    phong__job_draw *D = &job->draw[k];
+    const phong_mesh *mesh = o->mesh;
+    unsigned char *lights = *at, *vmem;
+    int64_t n = mesh->vertex_count;
     phong_render rs;
-    phong__prep p;
-    phong_job *job;
     phong_error e;
-    unsigned char *mem;
-    int empty;
+    memset(D, 0, sizeof *D);
+    phong__render_state(job->t, o->render, &rs); /* validated before */
+    D->first_vertex = (int)*nv;
+    D->first_triangle = (int)*nt;
+    D->triangles = mesh->triangle_count;
+    *nt += mesh->triangle_count;
+    vmem = lights + phong__up16((uint64_t)o->lighting->light_count * sizeof(phong__plight));
+    *at += phong__object_bytes(n, o->lighting->light_count);
+    D->p.t = job->t;
+    D->p.mesh = mesh;
+    D->p.rs = rs;
+    D->empty = phong__draw_is_empty(mesh, &rs);
+    if (D->empty)
+        return PHONG_OK;
+    e = phong__prepare_geometry(&D->p, job->t, mesh, &rs); /* in place: p.mesh may be &p.tmp */
+    if (e != PHONG_OK)
+        return e;
+    n = D->p.mesh->vertex_count;
+    if (n > mesh->vertex_count) { /* made normals split vertices: memory of its own */
+        vmem = (unsigned char *)PHONG_MALLOC((size_t)phong__object_bytes(n, 0));
+        if (!vmem)
+            return PHONG_ERROR_OUT_OF_MEMORY;
+        D->own = vmem;
+    }
+    D->p.vx = (phong__vx *)(void *)vmem;
+    D->p.vs = (phong__vscreen *)(void *)(vmem + phong__up16((uint64_t)n * sizeof(phong__vx)));
+    phong__prepare_shading(&D->p, o->material, o->lighting, (phong__plight *)(void *)lights);
+    D->vertices = (int)n;
+    *nv += n;
+    return *nv > (1 << 26) ? PHONG_ERROR_BAD_SIZE : PHONG_OK;
+}
+
+PHONGDEF phong_error phong_job_begin_frame(phong_job **out, phong_target *t,
+                                           const phong_object *objects, int count,
+                                           const phong_job_desc *d) {
+    phong__job_layout L;
+    phong_job *job;
+    phong_error e = PHONG_OK;
+    unsigned char *mem, *at;
+    int64_t nv, nt;
+    uint64_t bytes;
+    int k;
     if (!out)
         return PHONG_ERROR_INVALID_ARGUMENT;
     *out = NULL;
-    e = phong__validate(t, mesh, mat, env, r, &rs);
-    if (e != PHONG_OK)
-        return e;
-    empty = phong__draw_is_empty(mesh, &rs);
-    memset(&p, 0, sizeof p);
-    e = empty ? PHONG_OK : phong__prepare_geometry(&p, t, mesh, &rs);
-    if (e != PHONG_OK)
-        return e;
-    if (!phong__job_layout_of(t, empty ? 0 : p.mesh->vertex_count, mesh->triangle_count,
-                              env->light_count, d, &L)) {
-        phong_mesh_free(&p.tmp);
+    if (!objects || count < 1)
         return PHONG_ERROR_INVALID_ARGUMENT;
+    for (k = 0; k < count; k++) {
+        phong_render rs;
+        e = phong__validate(t, objects[k].mesh, objects[k].material, objects[k].lighting,
+                            objects[k].render, &rs);
+        if (e != PHONG_OK)
+            return e;
     }
+    if (!phong__objects_size(objects, count, &nv, &nt, &bytes) ||
+        !phong__job_layout_of(t, nv, nt, count, bytes, d, &L))
+        return PHONG_ERROR_INVALID_ARGUMENT;
     mem = d ? (unsigned char *)d->memory : NULL;
     if (!mem || d->memory_bytes < L.total || (uintptr_t)mem % sizeof(double) != 0)
         mem = (unsigned char *)PHONG_MALLOC(L.total);
-    if (!mem) {
-        phong_mesh_free(&p.tmp);
+    if (!mem)
         return PHONG_ERROR_OUT_OF_MEMORY;
-    }
-    job = phong__job_place(mem, &L, t, mesh->triangle_count);
+    job = phong__job_place(mem, &L, t, nt);
     job->owned = !d || mem != (unsigned char *)d->memory ? mem : NULL;
-    job->empty = empty;
-    job->p = p;
-    if (p.mesh == &p.tmp)
-        job->p.mesh = &job->p.tmp;
-    job->p.mesh = empty ? mesh : job->p.mesh;
-    job->p.rs = rs;
-    if (!empty) {
-        job->p.vx = (phong__vx *)(void *)(mem + L.vx);
-        job->p.vs = (phong__vscreen *)(void *)(mem + L.vs);
-        phong__prepare_shading(&job->p, mat, env, (phong__plight *)(void *)(mem + L.lights));
+    at = mem + L.objects;
+    nv = nt = 0;
+    for (k = 0; k < count && e == PHONG_OK; k++)
+        e = phong__job_prepare(job, k, &objects[k], &at, &nv, &nt);
+    if (e != PHONG_OK) {
+        phong__job_unprepare(job, k);
+        if (job->owned)
+            PHONG_FREE(job->owned);
+        return e;
     }
+    job->draws = count;
+    job->vertices = (int)nv;
     job->live = PHONG__JOB_LIVE;
     *out = job;
     return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_job_begin(phong_job **job, phong_target *t, const phong_mesh *mesh,
+                                     const phong_material *mat, const phong_lighting *env,
+                                     const phong_render *r, const phong_job_desc *d) {
+    phong_object o;
+    o.mesh = mesh;
+    o.material = mat;
+    o.lighting = env;
+    o.render = r;
+    return phong_job_begin_frame(job, t, &o, 1, d);
 }
 
 /* 32-bit atomics: the phase flags, and phong_job_next's counters. Without
@@ -5750,24 +5904,44 @@ PHONGDEF int phong_job_part_count(const phong_job *job) {
     return job ? job->parts : 0;
 }
 
+/* The draw that holds the job's vertex (by 0) or triangle (by 1) index i:
+ * the last whose first is at most i (objects with none hold none). */
+PHONG__FN int phong__job_draw_at(const phong_job *job, int64_t i, int by) {
+    int lo = 0, hi = job->draws - 1;
+    while (lo < hi) {
+        int mid = lo + (hi - lo + 1) / 2;
+        const phong__job_draw *D = &job->draw[mid];
+        if ((by ? D->first_triangle : D->first_vertex) <= i)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return lo;
+}
+
 PHONGDEF phong_error phong_job_vertices(phong_job *job, int part) {
-    int nv;
+    int64_t a, b;
+    int k;
     if (!phong__job_ready(job, 0) || part < 0 || part >= job->parts)
         return PHONG_ERROR_INVALID_ARGUMENT;
     phong__atomic_store(&job->part[part].vertices_done, 1);
-    if (job->empty)
-        return PHONG_OK;
-    nv = job->p.mesh->vertex_count;
-    phong__vertex_stage(&job->p, (int)phong__range(nv, part, job->parts),
-                        (int)phong__range(nv, part + 1, job->parts));
+    a = phong__range(job->vertices, part, job->parts);
+    b = phong__range(job->vertices, part + 1, job->parts);
+    for (k = phong__job_draw_at(job, a, 0); k < job->draws && job->draw[k].first_vertex < b; k++) {
+        const phong__job_draw *D = &job->draw[k];
+        int64_t lo = a > D->first_vertex ? a : D->first_vertex;
+        int64_t hi = b < D->first_vertex + D->vertices ? b : D->first_vertex + D->vertices;
+        if (lo < hi)
+            phong__vertex_stage(&D->p, (int)(lo - D->first_vertex), (int)(hi - D->first_vertex));
+    }
     return PHONG_OK;
 }
 
 /* The pixels a set-up polygon can reach (a sample's reach further when multisampled). */
-static inline int phong__job_box(const phong_job *job, const phong__poly *o, int b[4]) {
-    if (job->p.t->samples > 1) /* the pixels some sample of which the box can hold */
-        return phong__poly_box(o, &job->p.rs, PHONG__MS_REACH, PHONG__MS_REACH + 1, b);
-    return phong__poly_box(o, &job->p.rs, 0, 0, b);
+static inline int phong__job_box(const phong__prep *p, const phong__poly *o, int b[4]) {
+    if (p->t->samples > 1) /* the pixels some sample of which the box can hold */
+        return phong__poly_box(o, &p->rs, PHONG__MS_REACH, PHONG__MS_REACH + 1, b);
+    return phong__poly_box(o, &p->rs, 0, 0, b);
 }
 
 /* Appends triangle i to the bins of the tiles that box b touches. */
@@ -5799,7 +5973,7 @@ PHONG__FN void phong__bin(phong_job *job, phong__part *P, const int b[4], int i)
 PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
     phong__poly poly;
     phong__part P; /* a local copy, its results written back once: parts share lines */
-    int i, b[4], tiles;
+    int i, k, b[4], tiles;
     if (!phong__job_ready(job, 1) || part < 0 || part >= job->parts)
         return PHONG_ERROR_INVALID_ARGUMENT;
     P = job->part[part];
@@ -5809,10 +5983,20 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
         P.head[i] = -1; /* heads and tails */
     P.used = 0;
     P.overflow = 0;
-    for (i = P.first; i < P.last && !job->empty; i++) {
-        int fate = phong__triangle_setup(&job->p, i, &poly);
+    k = phong__job_draw_at(job, P.first, 1);
+    for (i = P.first; i < P.last; i++) {
+        const phong__job_draw *D;
+        int fate;
+        while (i >= job->draw[k].first_triangle + job->draw[k].triangles)
+            k++;
+        D = &job->draw[k];
+        if (D->empty) { /* counted as submitted only, as phong_draw does */
+            i = D->first_triangle + D->triangles - 1;
+            continue;
+        }
+        fate = phong__triangle_setup(&D->p, i - D->first_triangle, &poly);
         phong__count_fate(&P.st, fate, poly.imprecise);
-        if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(job, &poly, b))
+        if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(&D->p, &poly, b))
             phong__bin(job, &P, b, i);
     }
     job->part[part].st = P.st;
@@ -5822,57 +6006,84 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
     return PHONG_OK;
 }
 
-/* Triangles [first, last) of a part whose arena ran out: set up again, kept
- * when they reach the tile. */
-PHONG__FN void phong__tile_scan(phong_job *job, phong__ctx *c, const phong__part *P,
-                                phong__facets *q) {
-    phong__poly poly;
-    int i, b[4];
-    for (i = P->first; i < P->last; i++)
-        if (phong__triangle_setup(&job->p, i, &poly) == PHONG__T_DRAWN &&
-            phong__job_box(job, &poly, b) && b[0] < c->x1 && b[2] > c->x0 && b[1] < c->y1 &&
-            b[3] > c->y0)
-            phong__draw_poly(c, &job->p, &poly, q);
-}
-
-PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
+/* A tile's walk over the job's triangles, in the job's order: one draw's
+ * context at a time, each set up when its first triangle comes. */
+typedef struct phong__tile_walk {
     phong__ctx ctx;
     phong__frags frags;
     phong__facets facets;
-    phong__poly poly;
+    int draw, live;     /* the draw the context is for (-1: none yet); it meets the tile */
+    int x0, y0, x1, y1; /* the tile */
+    long pixels;
+} phong__tile_walk;
+
+/* Ends the walk's current draw and starts draw k (or none, k < 0). */
+PHONG__FN void phong__tile_switch(phong_job *job, phong__tile_walk *W, int k) {
     const phong_render *rs;
-    int k, tx, ty;
+    if (W->draw >= 0 && W->live) {
+        phong__facets_flush(&W->ctx, &job->draw[W->draw].p, &W->facets);
+        W->pixels += W->ctx.pixels;
+    }
+    W->draw = k;
+    W->live = 0;
+    if (k < 0 || job->draw[k].empty)
+        return;
+    rs = &job->draw[k].p.rs;
+    phong__ctx_init(&W->ctx, &job->draw[k].p, &W->frags, W->x0 > rs->x0 ? W->x0 : rs->x0,
+                    W->y0 > rs->y0 ? W->y0 : rs->y0, W->x1 < rs->x1 ? W->x1 : rs->x1,
+                    W->y1 < rs->y1 ? W->y1 : rs->y1);
+    W->facets.n = 0;
+    W->live = W->ctx.x0 < W->ctx.x1 && W->ctx.y0 < W->ctx.y1;
+}
+
+/* Job triangle i into the tile; scan: a triangle of a part whose bins ran
+ * out, drawn only when it is drawn at all and reaches the tile. */
+static inline void phong__tile_triangle(phong_job *job, phong__tile_walk *W, int i, int scan) {
+    const phong__job_draw *D;
+    phong__poly poly;
+    int k = W->draw < 0 ? 0 : W->draw, b[4];
+    while (i >= job->draw[k].first_triangle + job->draw[k].triangles)
+        k++;
+    if (k != W->draw)
+        phong__tile_switch(job, W, k);
+    if (!W->live)
+        return;
+    D = &job->draw[k];
+    if (phong__triangle_setup(&D->p, i - D->first_triangle, &poly) != PHONG__T_DRAWN)
+        return;
+    if (scan && !(phong__job_box(&D->p, &poly, b) && b[0] < W->ctx.x1 && b[2] > W->ctx.x0 &&
+                  b[1] < W->ctx.y1 && b[3] > W->ctx.y0))
+        return;
+    phong__draw_poly(&W->ctx, &D->p, &poly, &W->facets);
+}
+
+PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
+    phong__tile_walk W;
+    int k;
     if (!phong__job_ready(job, 2) || tile < 0 || tile >= job->tiles_x * job->tiles_y)
         return PHONG_ERROR_INVALID_ARGUMENT;
-    job->pixels[tile] = 0;
-    if (job->empty)
-        return PHONG_OK;
-    rs = &job->p.rs;
-    tx = tile % job->tiles_x * job->tile_w;
-    ty = tile / job->tiles_x * job->tile_h;
-    phong__ctx_init(&ctx, &job->p, &frags, tx > rs->x0 ? tx : rs->x0, ty > rs->y0 ? ty : rs->y0,
-                    tx + job->tile_w < rs->x1 ? tx + job->tile_w : rs->x1,
-                    ty + job->tile_h < rs->y1 ? ty + job->tile_h : rs->y1);
-    if (ctx.x0 >= ctx.x1 || ctx.y0 >= ctx.y1)
-        return PHONG_OK;
-    facets.n = 0;
+    W.draw = -1;
+    W.live = 0;
+    W.pixels = 0;
+    W.x0 = tile % job->tiles_x * job->tile_w;
+    W.y0 = tile / job->tiles_x * job->tile_h;
+    W.x1 = W.x0 + job->tile_w < job->t->width ? W.x0 + job->tile_w : job->t->width;
+    W.y1 = W.y0 + job->tile_h < job->t->height ? W.y0 + job->tile_h : job->t->height;
     for (k = 0; k < job->parts; k++) {
         const phong__part *P = &job->part[k];
         int32_t blk;
+        int i;
         if (P->overflow) {
-            phong__tile_scan(job, &ctx, P, &facets);
+            for (i = P->first; i < P->last; i++)
+                phong__tile_triangle(job, &W, i, 1);
             continue;
         }
-        for (blk = P->head[tile]; blk >= 0; blk = P->blocks[blk].next) {
-            int j;
-            for (j = 0; j < P->blocks[blk].count; j++) {
-                phong__triangle_setup(&job->p, P->blocks[blk].tri[j], &poly);
-                phong__draw_poly(&ctx, &job->p, &poly, &facets);
-            }
-        }
+        for (blk = P->head[tile]; blk >= 0; blk = P->blocks[blk].next)
+            for (i = 0; i < P->blocks[blk].count; i++)
+                phong__tile_triangle(job, &W, P->blocks[blk].tri[i], 0);
     }
-    phong__facets_flush(&ctx, &job->p, &facets);
-    job->pixels[tile] = ctx.pixels;
+    phong__tile_switch(job, &W, -1);
+    job->pixels[tile] = W.pixels;
     return PHONG_OK;
 }
 
@@ -5932,7 +6143,7 @@ PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats) {
         return;
     job->live = 0; /* a job in the caller's memory answers nothing from now on */
     memset(&st, 0, sizeof st);
-    st.triangles = job->p.mesh->triangle_count;
+    st.triangles = job->triangles;
     for (k = 0; k < job->parts; k++) {
         const phong__part *P = &job->part[k];
         st.culled += P->st.culled;
@@ -5945,7 +6156,7 @@ PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats) {
     for (k = 0; k < tiles; k++)
         st.pixels += job->pixels[k];
     phong__add_stats(stats, &st);
-    phong_mesh_free(&job->p.tmp);
+    phong__job_unprepare(job, job->draws);
     owned = job->owned;
     if (owned)
         PHONG_FREE(owned);

@@ -465,6 +465,56 @@ static phong_error frame(pool *p, phong_target *t, const scene *s, unsigned flag
     return e;
 }
 
+/* One frame's serial part (the calling thread's begin and end, and at each
+ * barrier the shortest wait: what crossing it costs), the threads' work
+ * (vertices, setup, clears, raster, resolves) and their imbalance (the rest
+ * of the waits), in ms. */
+static void frame_split(const pool *p, int f, double *serial, double *work, double *imbalance) {
+    static const int waits[] = {PH_WAIT1, PH_WAIT2, PH_WAIT3};
+    static const int busy[] = {PH_VERT, PH_TRI, PH_CLEAR, PH_TILE, PH_RESOLVE};
+    const double *h = p->hist + (size_t)f * (size_t)p->threads * PH_N;
+    int b, id;
+    *serial = h[PH_BEGIN] + h[PH_END];
+    *work = *imbalance = 0.0;
+    for (b = 0; b < 3; b++) {
+        double least = 1e30;
+        for (id = 0; id < p->threads; id++)
+            least = h[(size_t)id * PH_N + (size_t)waits[b]] < least
+                        ? h[(size_t)id * PH_N + (size_t)waits[b]]
+                        : least;
+        *serial += least;
+        for (id = 0; id < p->threads; id++)
+            *imbalance += h[(size_t)id * PH_N + (size_t)waits[b]] - least;
+    }
+    for (id = 0; id < p->threads; id++)
+        for (b = 0; b < 5; b++)
+            *work += h[(size_t)id * PH_N + (size_t)busy[b]];
+}
+
+/* The SERIAL line (--phases): medians over the timed frames of the serial
+ * part, the work and the imbalance, the serial fraction s = serial / (serial
+ * + work) and what Amdahl's law gives for 4, 8 and 16 threads from it,
+ * 1 / (s + (1 - s) / N) (the work split evenly, nothing else shared). */
+static void print_serial(pool *p) {
+    double *v = (double *)malloc(sizeof *v * 3 * (size_t)p->hist_n), s, a[3];
+    int f, k;
+    static const int n[] = {4, 8, 16};
+    if (!v)
+        return;
+    for (f = 0; f < p->hist_n; f++)
+        frame_split(p, f, &v[f], &v[p->hist_n + f], &v[2 * p->hist_n + f]);
+    a[0] = median(v, p->hist_n);
+    a[1] = median(v + p->hist_n, p->hist_n);
+    a[2] = median(v + 2 * p->hist_n, p->hist_n);
+    s = a[0] / (a[0] + a[1]);
+    printf("SERIAL serial_ms=%.4f work_ms=%.3f imbalance_ms=%.4f fraction=%.4f", a[0], a[1], a[2],
+           s);
+    for (k = 0; k < 3; k++)
+        printf(" amdahl%d=%.2f", n[k], 1.0 / (s + (1.0 - s) / n[k]));
+    printf("\n");
+    free(v);
+}
+
 /* PHASES lines (--phases): per thread, the median ms of each phase over the
  * timed frames, and their sum. */
 static void print_phases(pool *p) {
@@ -488,6 +538,7 @@ static void print_phases(pool *p) {
         printf(" sum=%.3f\n", sum);
     }
     free(v);
+    print_serial(p);
 }
 
 /* Times `frames` frames after `warm` untimed ones; stops early after maxms

@@ -67,7 +67,7 @@ static const cli render_cli = {
     "  -h, --help   print this help and exit\n",
     render_valued, render_flags};
 
-/* One object drawn as a job by a thread team: each thread runs the parts of
+/* The frame drawn as one job by a thread team: each thread runs the parts of
  * the vertex stage, of triangle setup and the tiles phong_job_next hands it
  * (its own run of neighbouring ones, then the others' ends). The barriers
  * are the job's phase boundaries. */
@@ -99,21 +99,21 @@ static void *job_member_run(void *arg) {
     return NULL;
 }
 
-/* phong_draw's work for one object on `threads` threads, in rows of tiles. */
-static phong_error draw_threaded(phong_target *t, const phong_scene_object *o,
-                                 const phong_lighting *env, const phong_render *rs, int threads,
-                                 phong_stats *stats) {
+/* phong_draw's work for every object (objects[k] drawn with rs[k]) on
+ * `threads` threads as one job, in bands of rows (y0 to y1). */
+static phong_error draw_threaded(phong_target *t, const phong_object *objects, int count, int y0,
+                                 int y1, int threads, phong_stats *stats) {
     pthread_t th[64];
     job_member m[64];
     job_team T;
     phong_job_desc d;
     phong_error e;
-    int k, tile_rows = (rs->y1 - rs->y0 + 4 * threads - 1) / (4 * threads);
+    int k, tile_rows = (y1 - y0 + 4 * threads - 1) / (4 * threads);
     d = phong_job_desc_defaults();
     d.parts = threads;
     d.threads = threads;
     d.tile_height = tile_rows > 0 ? tile_rows : 1; /* four bands of rows a thread */
-    e = phong_job_begin(&T.job, t, &o->mesh, &o->material, env, rs, &d);
+    e = phong_job_begin_frame(&T.job, t, objects, count, &d);
     if (e != PHONG_OK)
         return e;
     if (pthread_barrier_init(&T.phase, NULL, (unsigned)threads) != 0) {
@@ -268,7 +268,9 @@ int main(int argc, char **argv) {
     phong_stats stats;
     phong_error r;
     int i, nfiles = 0, format, band_i = 0, band_n = 1, y0, y1, threads = online_processors();
-    int linear = 0;
+    int linear = 0, one_by_one;
+    phong_object *objects;
+    phong_render *renders;
     const char *files[2] = {NULL, NULL}, *band = NULL;
 
     argv = cli_args(&render_cli, &argc, argv);
@@ -326,25 +328,45 @@ int main(int argc, char **argv) {
     phong_target_clear_rgba(&target, scene.background, scene.background_alpha, 1.0f);
 
     stats = phong_stats_defaults();
+    objects = (phong_object *)calloc((size_t)scene.object_count + 1, sizeof *objects);
+    renders = (phong_render *)calloc((size_t)scene.object_count + 1, sizeof *renders);
+    if (!objects || !renders) {
+        fprintf(stderr, "render: out of memory\n");
+        return 1;
+    }
     for (i = 0; i < scene.object_count; i++) {
         const phong_scene_object *o = &scene.objects[i];
-        phong_render rs = scene.render;
-        rs.model = o->model;
-        rs.shading = o->shading;
-        rs.x0 = 0; /* the band's rows (all of them without --band) */
-        rs.y0 = y0;
-        rs.x1 = scene.width;
-        rs.y1 = y1;
-        r = threads > 1 ? draw_threaded(&target, o, &scene.lighting, &rs, threads, &stats)
-                        : phong_draw(&target, &o->mesh, &o->material, &scene.lighting, &rs, &stats);
+        renders[i] = scene.render;
+        renders[i].model = o->model;
+        renders[i].shading = o->shading;
+        renders[i].x0 = 0; /* the band's rows (all of them without --band) */
+        renders[i].y0 = y0;
+        renders[i].x1 = scene.width;
+        renders[i].y1 = y1;
+        objects[i].mesh = &o->mesh;
+        objects[i].material = &o->material;
+        objects[i].lighting = &scene.lighting;
+        objects[i].render = &renders[i];
+    }
+    /* threads: the frame as one job (it writes nothing when an object is
+     * refused); else, or to find which object was refused, one draw each */
+    one_by_one = 1;
+    if (threads > 1 && scene.object_count > 0)
+        one_by_one = draw_threaded(&target, objects, scene.object_count, y0, y1, threads, &stats) !=
+                     PHONG_OK;
+    for (i = 0; one_by_one && i < scene.object_count; i++) {
+        const phong_object *o = &objects[i];
+        r = phong_draw(&target, o->mesh, o->material, o->lighting, o->render, &stats);
         if (r != PHONG_OK) {
-            fprintf(stderr, "%s:%d: cannot draw this object: %s\n", files[0], o->line,
+            fprintf(stderr, "%s:%d: cannot draw this object: %s\n", files[0], scene.objects[i].line,
                     phong_error_string(r));
             phong_target_destroy(&target);
             phong_scene_free(&scene);
             return 1;
         }
     }
+    free(objects);
+    free(renders);
 
     r = phong_target_resolve_rect(&target, 0, y0, scene.width, y1); /* nothing at 1 sample */
     if (r != PHONG_OK) {

@@ -404,6 +404,150 @@ static void test_jobs_compose(void **state) {
     world_free(&w);
 }
 
+/* A render state's model matrix: all 0 means the identity. */
+static phong_mat4 model_of(const phong_render *r) {
+    int k;
+    for (k = 0; k < 16; k++)
+        if (r->model.m[k] != 0.0f)
+            return r->model;
+    return phong_mat4_identity();
+}
+
+/* The objects of a frame job for every scene in order, each a little nearer
+ * the camera than the one before (so each writes pixels over the others),
+ * with an object of an empty scissor and one of no triangles among them. */
+static int frame_objects(world *w, phong_object *o, phong_mesh *tmp, phong_render *rr,
+                         const phong_mesh *none) {
+    int i, n = 0;
+    for (i = 0; i < w->n; i++) {
+        const scene *s = &w->sc[i];
+        rr[i] = s->r;
+        rr[i].model =
+            phong_mat4_mul(phong_mat4_translate(phong_v3(0, 0, 0.03f * (float)i)), model_of(&s->r));
+        o[n].mesh = mesh_for(w, s, tmp);
+        o[n].material = &s->mat;
+        o[n].lighting = &s->env;
+        o[n].render = &rr[i];
+        n++;
+        if (i == 2) { /* the Phong sphere again, in a scissor of no pixels */
+            rr[19] = rr[i];
+            rr[19].x0 = rr[19].x1 = 40;
+            rr[19].y1 = H;
+            o[n] = o[n - 1];
+            o[n++].render = &rr[19];
+        }
+        if (i == 5) { /* and a mesh of nothing */
+            o[n] = o[n - 1];
+            o[n++].mesh = none;
+        }
+    }
+    return n;
+}
+
+/* One job for a whole frame (phong_job_begin_frame): every scene's object
+ * in one job under every split gives the pixels and counters of phong_draw
+ * called for each object in turn. */
+static void test_jobs_frame(void **state) {
+    world w;
+    phong_object o[20];
+    phong_mesh tmp, none;
+    phong_render rr[20];
+    phong_target ref;
+    phong_stats want;
+    int n, j, k;
+    (void)state;
+    world_make(&w);
+    memset(&none, 0, sizeof none);
+    assert_true(w.n < 19);
+    n = frame_objects(&w, o, &tmp, rr, &none);
+    target_fill(&ref);
+    memset(&want, 0, sizeof want);
+    for (j = 0; j < n; j++)
+        assert_int_equal(
+            phong_draw(&ref, o[j].mesh, o[j].material, o[j].lighting, o[j].render, &want),
+            PHONG_OK);
+    for (k = 0; k < (int)(sizeof k_splits / sizeof k_splits[0]); k++) {
+        split sp = k_splits[k];
+        phong_job_desc d = desc_of(sp);
+        phong_target got;
+        phong_stats st;
+        phong_job *job;
+        target_fill(&got);
+        memset(&st, 0, sizeof st);
+        assert_true(phong_job_frame_bytes(&got, o, n, &d) > 0);
+        assert_int_equal(phong_job_begin_frame(&job, &got, o, n, &d), PHONG_OK);
+        run_jobs(&job, 1, sp);
+        phong_job_end(job, &st);
+        assert_same_image(&ref, &got, "one job for the frame", sp);
+        assert_same_stats(&st, &want);
+        phong_target_destroy(&got);
+    }
+    phong_target_destroy(&ref);
+    world_free(&w);
+}
+
+/* A frame job in memory of phong_job_frame_bytes() allocates nothing (its
+ * objects have normals); bad arguments are errors that write nothing. */
+static void test_jobs_frame_memory_errors(void **state) {
+    world w;
+    phong_object o[3], bad[3];
+    phong_target ref, got;
+    phong_mesh broken;
+    unsigned idx[3] = {0, 1, 999};
+    split sp = {4, 100, 8, 3, 0, 1};
+    phong_job_desc d = desc_of(sp);
+    phong_job *job;
+    long before;
+    int j;
+    (void)state;
+    world_make(&w);
+    for (j = 0; j < 3; j++) {
+        const scene *s = &w.sc[j == 1 ? 5 : 2 * j];
+        o[j].mesh = s->mesh;
+        o[j].material = &s->mat;
+        o[j].lighting = &s->env;
+        o[j].render = &s->r;
+    }
+    target_fill(&ref);
+    target_fill(&got);
+    for (j = 0; j < 3; j++)
+        assert_int_equal(
+            phong_draw(&ref, o[j].mesh, o[j].material, o[j].lighting, o[j].render, NULL), PHONG_OK);
+    d.memory_bytes = phong_job_frame_bytes(&got, o, 3, &d);
+    d.memory = malloc(d.memory_bytes);
+    assert_non_null(d.memory);
+    before = g_allocs;
+    assert_int_equal(phong_job_begin_frame(&job, &got, o, 3, &d), PHONG_OK);
+    assert_ptr_equal(job, d.memory);
+    run_jobs(&job, 1, sp);
+    phong_job_end(job, NULL);
+    assert_int_equal(g_allocs, before);
+    assert_same_image(&ref, &got, "frame job in caller memory", sp);
+    /* errors: nothing written, *job NULL */
+    memcpy(bad, o, sizeof o);
+    broken = *o[1].mesh;
+    broken.indices = idx;
+    broken.triangle_count = 1;
+    bad[1].mesh = &broken;
+    job = (phong_job *)&d;
+    assert_int_equal(phong_job_begin_frame(&job, &got, bad, 3, &d), PHONG_ERROR_BAD_INDEX);
+    assert_null(job);
+    bad[1] = o[1];
+    bad[2].lighting = NULL;
+    assert_int_equal(phong_job_begin_frame(&job, &got, bad, 3, &d), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_job_frame_bytes(&got, bad, 3, &d), 0);
+    assert_int_equal(phong_job_begin_frame(&job, &got, o, 0, &d), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_job_begin_frame(&job, &got, NULL, 3, &d), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_job_begin_frame(NULL, &got, o, 3, &d), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_job_frame_bytes(&got, o, 0, &d), 0);
+    assert_int_equal(phong_job_frame_bytes(NULL, o, 3, &d), 0);
+    assert_same_image(&ref, &got, "after the refused frame jobs", sp);
+    free(d.memory);
+    phong_target_destroy(&ref);
+    phong_target_destroy(&got);
+    world_free(&w);
+}
+
 /* A frame loop with memory of phong_job_bytes() allocates nothing, and the
  * memory can be reused frame after frame. */
 static void test_jobs_caller_memory(void **state) {
@@ -726,6 +870,7 @@ int main(void) {
         cmocka_unit_test(test_jobs_caller_memory), cmocka_unit_test(test_jobs_errors),
         cmocka_unit_test(test_jobs_tile_grid),     cmocka_unit_test(test_clear_rect),
         cmocka_unit_test(test_jobs_phase_order),   cmocka_unit_test(test_jobs_next),
+        cmocka_unit_test(test_jobs_frame),         cmocka_unit_test(test_jobs_frame_memory_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
