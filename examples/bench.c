@@ -79,6 +79,11 @@ typedef struct scene {
     phong_lighting env;
     phong_render r; /* whole-target draw state; tiles copy it and set the scissor */
     double cam_d;
+    /* --objects N: the sphere drawn N times, object k with rr[k] (rr[0] = r
+     * for one); a frame draws obj[k] with fr[k], rr[k] and the frame's flags */
+    int nobj;
+    phong_render *rr, *fr;
+    phong_object *obj;
 } scene;
 
 static double cam_distance(void) {
@@ -127,6 +132,47 @@ static phong_error scene_make(scene *s, int seg, int w, int h, phong_shading sha
     s->r.cull = PHONG_CULL_BACK;
     s->r.flags = 0;
     return phong_lighting_validate(&s->env, &s->mat);
+}
+
+/* --objects n: object k on a grid of g x g cells over the view at z = 0
+ * (the camera's field at that distance), its radius 0.35 to 0.6 of a cell
+ * (neighbours overlap), nearer or farther by up to 0.2; one object is the
+ * sphere at the origin as it is. 0 when out of memory. */
+static int scene_place(scene *s, int n, int w, int h) {
+    double half_h = tan(0.5 * 45.0 * BENCH_PI / 180.0) * s->cam_d, half_w = half_h * w / h;
+    double cell;
+    int g = 1, k;
+    s->nobj = n;
+    s->rr = (phong_render *)calloc((size_t)n, sizeof *s->rr);
+    s->fr = (phong_render *)calloc((size_t)n, sizeof *s->fr);
+    s->obj = (phong_object *)calloc((size_t)n, sizeof *s->obj);
+    if (!s->rr || !s->fr || !s->obj)
+        return 0;
+    while (g * g < n)
+        g++;
+    cell = 2.0 * (half_w < half_h ? half_w : half_h) / g;
+    for (k = 0; k < n; k++) {
+        double cx = -half_w + (2 * (k % g) + 1) * half_w / g;
+        double cy = half_h - (2 * (k / g) + 1) * half_h / g;
+        double rad = cell * (0.35 + 0.25 * ((k * 5) % 7) / 6.0);
+        s->rr[k] = s->r;
+        if (n > 1)
+            s->rr[k].model = phong_mat4_mul(
+                phong_mat4_translate(phong_v3((float)cx, (float)cy, 0.2f * (float)(k % 3 - 1))),
+                phong_mat4_scale(phong_v3((float)rad, (float)rad, (float)rad)));
+        s->obj[k].mesh = &s->mesh;
+        s->obj[k].material = &s->mat;
+        s->obj[k].lighting = &s->env;
+        s->obj[k].render = &s->fr[k];
+    }
+    return 1;
+}
+
+static void scene_free(scene *s) {
+    phong_mesh_free(&s->mesh);
+    free(s->rr);
+    free(s->fr);
+    free(s->obj);
 }
 
 /* ---- timing and statistics -------------------------------------------------------- */
@@ -381,7 +427,7 @@ static int pool_start(pool *p, int threads, int tiles, const phong_target *t, co
     p->threads = threads;
     p->tiles = tiles;
     d = band_desc(p, t);
-    p->mem_bytes = phong_job_bytes(t, &s->mesh, s->env.light_count, &d);
+    p->mem_bytes = phong_job_frame_bytes(t, s->obj, s->nobj, &d);
     p->mem = malloc(p->mem_bytes);
     p->th = (pthread_t *)calloc((size_t)threads, sizeof *p->th);
     p->err = (phong_error *)calloc((size_t)threads, sizeof *p->err);
@@ -429,26 +475,30 @@ static void pool_record(pool *p) {
         memcpy(h + (size_t)id * PH_N, p->cur[id], PH_N * sizeof(double));
 }
 
-/* One frame: clear + draw, on one thread (phong_target_clear, phong_draw) or
- * as a job on the pool (each thread clears and rasterizes its bands). */
+/* One frame: clear + a draw an object, on one thread (phong_target_clear,
+ * phong_draw) or as one job on the pool (each thread clears and rasterizes
+ * its bands). */
 static phong_error frame(pool *p, phong_target *t, const scene *s, unsigned flags) {
-    phong_render r = s->r;
     phong_job_desc d;
-    phong_error e;
+    phong_error e = PHONG_OK;
     double t0;
     int i;
-    r.flags |= flags;
+    for (i = 0; i < s->nobj; i++) {
+        s->fr[i] = s->rr[i];
+        s->fr[i].flags |= flags;
+        s->fr[i].scratch = bench_scratch[0];
+        s->fr[i].scratch_bytes = bench_scratch_bytes;
+    }
     if (!p) {
-        r.scratch = bench_scratch[0];
-        r.scratch_bytes = bench_scratch_bytes;
         phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
-        e = phong_draw(t, &s->mesh, &s->mat, &s->env, &r, NULL);
+        for (i = 0; i < s->nobj && e == PHONG_OK; i++)
+            e = phong_draw(t, &s->mesh, &s->mat, &s->env, &s->fr[i], NULL);
         return e == PHONG_OK && t->samples > 1 ? phong_target_resolve(t) : e;
     }
     memset(p->cur, 0, sizeof p->cur);
     t0 = now_ms();
     d = band_desc(p, t);
-    e = phong_job_begin(&p->job, t, &s->mesh, &s->mat, &s->env, &r, &d);
+    e = phong_job_begin_frame(&p->job, t, s->obj, s->nobj, &d);
     if (e != PHONG_OK)
         return e;
     p->t = t;
@@ -580,8 +630,8 @@ static const char *compiler(void) {
 }
 
 static const char *const bench_valued[] = {
-    "--seg",   "--w",     "--h",   "--frames",  "--warmup", "--mode", "--threads",
-    "--tiles", "--maxms", "--out", "--samples", "--order",  NULL};
+    "--seg",   "--w",     "--h",   "--frames",  "--warmup", "--mode",    "--threads",
+    "--tiles", "--maxms", "--out", "--samples", "--order",  "--objects", NULL};
 static const char *const bench_flags[] = {"--spot",    "--point", "--check",
                                           "--noextra", "--help",  NULL};
 
@@ -590,7 +640,7 @@ static const cli bench_cli = {
     "usage: bench [--seg N] [--w W] [--h H] [--mode flat|gouraud|phong] [--frames K]\n"
     "             [--warmup N] [--spot] [--point] [--threads T] [--tiles N] [--maxms T]\n"
     "             [--check] [--noextra] [--phases] [--samples S] [--order runs|counter]\n"
-    "             [--out FILE.ppm]\n",
+    "             [--objects N] [--out FILE.ppm]\n",
     "Times phong.h on the peer benchmarks' scene: a plastic UV sphere of N segments\n"
     "filling 80% of the image height, a directional light, local viewer, back faces\n"
     "culled, RGBA8 + depth; a frame is a clear and one draw. Prints the peer's RESULT\n"
@@ -621,6 +671,10 @@ static const cli bench_cli = {
     "                resolve, end) and of each wait at a barrier\n"
     "  --samples S   samples a pixel: 1, 4, 8 or 16 (default 1); a frame then ends\n"
     "                with phong_target_resolve\n"
+    "  --objects N   draw the sphere N times, 1 to 4096 (default 1), on a grid over\n"
+    "                the view at different sizes and depths: N phong_draw calls a\n"
+    "                frame, or with threads one job (phong_job_begin_frame); SPLIT\n"
+    "                times the first object alone\n"
     "  --out FILE    write the last frame as a PPM\n"
     "  -h, --help    print this help and exit\n",
     bench_valued, bench_flags};
@@ -633,6 +687,7 @@ static int isa_lanes(const char *isa) {
 int main(int argc, char **argv) {
     int seg = 64, w = 1024, h = 1024, frames = 50, warm = 3, spot = 0, point = 0, threads = 1;
     int tiles = 0, check = 0, extra = 1, samples = 1, phases = 0, shared_counter = 0, i, n;
+    int objects = 1;
     double maxms = 1e30, *ft;
     const char *mode = "gouraud", *out = NULL;
     phong_shading shading;
@@ -682,6 +737,8 @@ int main(int argc, char **argv) {
             extra = 0;
         else if (!strcmp(a, "--phases"))
             phases = 1;
+        else if (!strcmp(a, "--objects"))
+            objects = cli_int(&bench_cli, a, cli_value(&bench_cli, argc, argv, &i), 1, 4096);
         else if (!strcmp(a, "--order")) {
             const char *v = cli_value(&bench_cli, argc, argv, &i);
             if (strcmp(v, "runs") != 0 && strcmp(v, "counter") != 0)
@@ -710,6 +767,8 @@ int main(int argc, char **argv) {
     e = scene_make(&s, seg, w, h, shading, spot, point);
     if (e != PHONG_OK)
         die("scene", e);
+    if (!scene_place(&s, objects, w, h))
+        die("objects", PHONG_ERROR_OUT_OF_MEMORY);
     e = phong_target_create_samples(&t, w, h, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, samples);
     if (e != PHONG_OK)
         die("target", e);
@@ -751,8 +810,9 @@ int main(int argc, char **argv) {
         med = median(ft, n);
         printf("RESULT %s mode=%s seg=%d res=%dx%d tris=%d covered=%ld cracks=%ld frames=%d "
                "ms_med=%.3f ms_min=%.3f ms_max=%.3f Mpix_s=%.2f Mtri_s=%.3f\n",
-               who, mode, seg, w, h, s.mesh.triangle_count, covered, cracks, n, med, mn, mx,
-               (double)covered / (med * 1e3), (double)s.mesh.triangle_count / (med * 1e3));
+               who, mode, seg, w, h, s.mesh.triangle_count * objects, covered, cracks, n, med, mn,
+               mx, (double)covered / (med * 1e3),
+               (double)s.mesh.triangle_count * objects / (med * 1e3));
         printf("CONFIG threads=%d tiles=%d compiler=\"%s\" isa=%s lanes=%d\n", threads, tiles,
                compiler(), phong_isa(), isa_lanes(phong_isa()));
         if (pp && pp->hist) {
@@ -899,7 +959,7 @@ int main(int argc, char **argv) {
     free(ft);
     for (i = 0; i < threads; i++)
         free(bench_scratch[i]);
-    phong_mesh_free(&s.mesh);
+    scene_free(&s);
     phong_target_destroy(&t);
     return check == 2;
 }
