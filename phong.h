@@ -5983,21 +5983,19 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
         P.head[i] = -1; /* heads and tails */
     P.used = 0;
     P.overflow = 0;
-    k = phong__job_draw_at(job, P.first, 1);
-    for (i = P.first; i < P.last; i++) {
-        const phong__job_draw *D;
-        int fate;
-        while (i >= job->draw[k].first_triangle + job->draw[k].triangles)
-            k++;
-        D = &job->draw[k];
-        if (D->empty) { /* counted as submitted only, as phong_draw does */
-            i = D->first_triangle + D->triangles - 1;
-            continue;
+    /* the part's triangles draw by draw (an empty draw's are counted as
+     * submitted only, as phong_draw counts them) */
+    for (i = P.first, k = phong__job_draw_at(job, P.first, 1); i < P.last; k++) {
+        const phong__job_draw *D = &job->draw[k];
+        int end =
+            D->first_triangle + D->triangles < P.last ? D->first_triangle + D->triangles : P.last;
+        for (; i < end && !D->empty; i++) {
+            int fate = phong__triangle_setup(&D->p, i - D->first_triangle, &poly);
+            phong__count_fate(&P.st, fate, poly.imprecise);
+            if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(&D->p, &poly, b))
+                phong__bin(job, &P, b, i);
         }
-        fate = phong__triangle_setup(&D->p, i - D->first_triangle, &poly);
-        phong__count_fate(&P.st, fate, poly.imprecise);
-        if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(&D->p, &poly, b))
-            phong__bin(job, &P, b, i);
+        i = end;
     }
     job->part[part].st = P.st;
     job->part[part].used = P.used;
@@ -6013,6 +6011,7 @@ typedef struct phong__tile_walk {
     phong__frags frags;
     phong__facets facets;
     int draw, live;     /* the draw the context is for (-1: none yet); it meets the tile */
+    int end;            /* the job's triangle after that draw's last */
     int x0, y0, x1, y1; /* the tile */
     long pixels;
 } phong__tile_walk;
@@ -6026,6 +6025,7 @@ PHONG__FN void phong__tile_switch(phong_job *job, phong__tile_walk *W, int k) {
     }
     W->draw = k;
     W->live = 0;
+    W->end = k < 0 ? 0 : job->draw[k].first_triangle + job->draw[k].triangles;
     if (k < 0 || job->draw[k].empty)
         return;
     rs = &job->draw[k].p.rs;
@@ -6041,14 +6041,16 @@ PHONG__FN void phong__tile_switch(phong_job *job, phong__tile_walk *W, int k) {
 static inline void phong__tile_triangle(phong_job *job, phong__tile_walk *W, int i, int scan) {
     const phong__job_draw *D;
     phong__poly poly;
-    int k = W->draw < 0 ? 0 : W->draw, b[4];
-    while (i >= job->draw[k].first_triangle + job->draw[k].triangles)
-        k++;
-    if (k != W->draw)
+    int b[4];
+    if (i >= W->end) { /* the next draw with triangle i */
+        int k = W->draw < 0 ? 0 : W->draw;
+        while (i >= job->draw[k].first_triangle + job->draw[k].triangles)
+            k++;
         phong__tile_switch(job, W, k);
+    }
     if (!W->live)
         return;
-    D = &job->draw[k];
+    D = &job->draw[W->draw];
     if (phong__triangle_setup(&D->p, i - D->first_triangle, &poly) != PHONG__T_DRAWN)
         return;
     if (scan && !(phong__job_box(&D->p, &poly, b) && b[0] < W->ctx.x1 && b[2] > W->ctx.x0 &&
@@ -6064,6 +6066,7 @@ PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
         return PHONG_ERROR_INVALID_ARGUMENT;
     W.draw = -1;
     W.live = 0;
+    W.end = 0;
     W.pixels = 0;
     W.x0 = tile % job->tiles_x * job->tile_w;
     W.y0 = tile / job->tiles_x * job->tile_h;

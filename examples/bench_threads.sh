@@ -30,6 +30,7 @@ DEFAULT_SCENES+=";--seg 256 --mode flat;--seg 256 --mode phong"
 DEFAULT_SCENES+=";--seg 1024 --mode gouraud;--seg 1024 --mode phong"
 DEFAULT_SCENES+=";--w 256 --h 256 --mode flat;--w 256 --h 256 --mode gouraud"
 DEFAULT_SCENES+=";--w 256 --h 256 --mode phong"
+DEFAULT_SCENES+=";--mode phong --samples 4;--mode phong --objects 16"
 if [ "$#" -gt 0 ]; then SCENES="$*"; fi
 SCENES="${SCENES:-$DEFAULT_SCENES}"
 
@@ -50,6 +51,7 @@ ms_of() { sed -n 's/^RESULT .* ms_med=\([0-9.]*\) .*/\1/p'; }
 frames_for() {
     case "$1" in
     *"--seg 1024"*) echo $((FRAMES / 4 > 5 ? FRAMES / 4 : 5)) ;;
+    *"--objects"* | *"--samples"*) echo $((FRAMES / 2 > 5 ? FRAMES / 2 : 5)) ;;
     *"--w 256"*) echo $((FRAMES * 5)) ;;
     *) echo "$FRAMES" ;;
     esac
