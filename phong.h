@@ -205,7 +205,7 @@
  *           phong_lighting env = phong_lighting_defaults();
  *           phong_render r[2];
  *           phong_object obj[2];
- *           phong_job_desc d = phong_job_desc_defaults();
+ *           phong_job_desc d;
  *           phong_job *job;
  *           share sh[THREADS];
  *           pthread_t th[THREADS];
@@ -232,8 +232,7 @@
  *           }
  *           r[1].model = phong_mat4_mul(phong_mat4_translate(phong_v3(0, -1, 0)),
  *                                       phong_mat4_rotate(-1.5708f, phong_v3(1, 0, 0)));
- *           d.parts = d.threads = THREADS; // tiles of 64 x 64, memory allocated once:
- *           d.tile_width = d.tile_height = 64;
+ *           d = phong_job_desc_for(&t, THREADS); // bands that scale; memory once:
  *           d.memory_bytes = phong_job_frame_bytes(&t, obj, 2, &d);
  *           d.memory = malloc(d.memory_bytes);
  *           pthread_barrier_init(&bar, NULL, THREADS);
@@ -1082,7 +1081,7 @@ typedef struct phong_job_desc {
 typedef struct phong_job phong_job; /* opaque */
 
 /* Working memory of a job drawing mesh into t with light_count lights, split
- * as d says (vertices, lights, bins: about 100 bytes a vertex and 14 a
+ * as d says (vertices, lights, bins: about 100 bytes a vertex and 22 a
  * triangle). A mesh without normals under Gouraud or Phong shading needs
  * its normals made, which allocates in phong_job_begin. 0 for invalid input. */
 PHONGDEF size_t phong_job_bytes(const phong_target *t, const phong_mesh *mesh, int light_count,
@@ -1147,6 +1146,15 @@ PHONGDEF void phong_job_end(phong_job *job, phong_stats *stats);
 /* The zero-initialised split above (one tile, one part, memory allocated by
  * phong_job_begin), warning-free in C and C++. */
 PHONGDEF phong_job_desc phong_job_desc_defaults(void);
+/* A split for `threads` threads (1..PHONG_MAX_PARTS; fewer or more are
+ * clamped) drawing into t, measured to scale: tiles are bands of t's full
+ * width, each about 512 KB of what a clear writes (a band is cleared and
+ * drawn while it is in a core's cache; 2 MB multisampled), at least two a
+ * thread; four parts a thread (at
+ * most PHONG_MAX_PARTS); memory allocated by phong_job_begin. On a 2-core
+ * machine it was the fastest band count, or within 3% of it, at 256x256,
+ * 1024x1024 and 4096x4096, at 1 and 4 samples (examples/README.md). */
+PHONGDEF phong_job_desc phong_job_desc_for(const phong_target *t, int threads);
 
 #ifndef PHONG_NO_STDIO
 /* Writes P6 (8-bit RGB) from rgba8, or from rgb saturated if there is no
@@ -1397,6 +1405,33 @@ PHONGDEF phong_mesh phong_mesh_defaults(void) {
 PHONGDEF phong_job_desc phong_job_desc_defaults(void) {
     phong_job_desc d;
     memset(&d, 0, sizeof d);
+    return d;
+}
+
+/* The bytes a clear writes a pixel of t. */
+static long phong__clear_bytes(const phong_target *t) {
+    long n = (t->rgb ? 12 : 0) + (t->rgba8 ? 4 : 0) + (t->depth ? 4 : 0) + (t->samples > 1);
+    return n > 0 ? n : 1;
+}
+
+PHONGDEF phong_job_desc phong_job_desc_for(const phong_target *t, int threads) {
+    phong_job_desc d = phong_job_desc_defaults();
+    long rows, bands;
+    threads = threads < 1 ? 1 : threads > PHONG_MAX_PARTS ? PHONG_MAX_PARTS : threads;
+    d.threads = threads;
+    d.parts = 4 * threads < PHONG_MAX_PARTS ? 4 * threads : PHONG_MAX_PARTS;
+    if (!t || t->width <= 0 || t->height <= 0)
+        return d;
+    /* a multisampled pixel's samples are touched at edges only: four times
+     * the pixels a band (measured: 2-16 bands at 1024x1024 alike, 32-168 at
+     * 4096x4096 within 2%) */
+    rows = (t->samples > 1 ? 4L : 1L) * 524288L / (phong__clear_bytes(t) * (long)t->width);
+    rows = rows < 1 ? 1 : rows;
+    bands = ((long)t->height + rows - 1) / rows;
+    bands = bands < 2L * threads ? 2L * threads : bands;
+    bands = bands < t->height ? bands : t->height;
+    d.tile_width = t->width;
+    d.tile_height = (int)(((long)t->height + bands - 1) / bands);
     return d;
 }
 #endif
@@ -4961,6 +4996,22 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
 /* Triangle i: its fate (PHONG__T_*), and when drawn, the polygon in *o.
  * The common case first (every vertex inside, screen positions cached):
  * culled and degenerate triangles store nothing but o->imprecise. */
+/* What phong__triangle_setup makes of triangle i when it draws it unclipped
+ * with this (doubled) area, without its tests. */
+static inline void phong__setup_unclipped(const phong__prep *p, int i, int64_t area,
+                                          phong__poly *o) {
+    const unsigned *q = p->mesh->indices + 3 * (size_t)i;
+    int k;
+    o->imprecise = 0;
+    o->clipped = 0;
+    o->n = 3;
+    o->area[0] = area;
+    for (k = 0; k < 3; k++) {
+        o->v[k] = &p->vs[q[k]].s;
+        o->facet[k] = &p->vx[q[k]];
+    }
+}
+
 static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly *o) {
     const unsigned *q = p->mesh->indices + 3 * (size_t)i;
     const phong__vscreen *s0 = &p->vs[q[0]], *s1 = &p->vs[q[1]], *s2 = &p->vs[q[2]];
@@ -5541,13 +5592,16 @@ struct phong_job {
     phong__run *run;  /* per phase and thread: run[phase * threads + thread] */
     int32_t *claimed; /* per part (twice: vertices, triangles) and tile: handed out */
     long *pixels;     /* per tile */
-    void *owned;      /* the memory phong_job_begin allocated, or NULL */
+    /* per triangle: its doubled screen area when setup drew it unclipped,
+     * else 0 (tiles set those up again: clipped, or never binned) */
+    int64_t *area;
+    void *owned; /* the memory phong_job_begin allocated, or NULL */
 };
 
 /* Where each piece of a job's memory lies; objects: the objects' lights and
  * vertices, one object after another (phong__object_bytes). */
 typedef struct phong__job_layout {
-    size_t draws, part, heads, blocks, pixels, runs, claimed, objects, total;
+    size_t draws, part, heads, blocks, pixels, runs, claimed, area, objects, total;
     int parts, threads, tile_w, tile_h, tiles;
 } phong__job_layout;
 
@@ -5642,6 +5696,8 @@ PHONG__FN size_t phong__job_layout_of(const phong_target *t, int64_t nv, int64_t
     n += (3u * (size_t)L->threads + 1u) * sizeof(phong__run); /* one spare to align them */
     L->claimed = (size_t)n;
     n += phong__align16((2u * (size_t)L->parts + (size_t)L->tiles) * sizeof(int32_t));
+    L->area = (size_t)n;
+    n += phong__up16((uint64_t)nt * sizeof(int64_t));
     L->objects = (size_t)n;
     n += objects;
     if (n > (uint64_t)SIZE_MAX / 2) /* a size a 32-bit machine cannot hold */
@@ -5702,6 +5758,7 @@ PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layou
     job->tiles_y = (t->height + L->tile_h - 1) / L->tile_h;
     job->part = (phong__part *)(void *)(mem + L->part);
     job->pixels = (long *)(void *)(mem + L->pixels);
+    job->area = (int64_t *)(void *)(mem + L->area);
     for (k = 0; k < L->parts; k++) {
         phong__part *P = &job->part[k];
         memset(P, 0, sizeof *P);
@@ -5992,6 +6049,7 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
         for (; i < end && !D->empty; i++) {
             int fate = phong__triangle_setup(&D->p, i - D->first_triangle, &poly);
             phong__count_fate(&P.st, fate, poly.imprecise);
+            job->area[i] = fate == PHONG__T_DRAWN && !poly.clipped ? poly.area[0] : 0;
             if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(&D->p, &poly, b))
                 phong__bin(job, &P, b, i);
         }
@@ -6051,7 +6109,9 @@ static inline void phong__tile_triangle(phong_job *job, phong__tile_walk *W, int
     if (!W->live)
         return;
     D = &job->draw[W->draw];
-    if (phong__triangle_setup(&D->p, i - D->first_triangle, &poly) != PHONG__T_DRAWN)
+    if (!scan && job->area[i] != 0) /* drawn unclipped: setup's result again, from its area */
+        phong__setup_unclipped(&D->p, i - D->first_triangle, job->area[i], &poly);
+    else if (phong__triangle_setup(&D->p, i - D->first_triangle, &poly) != PHONG__T_DRAWN)
         return;
     if (scan && !(phong__job_box(&D->p, &poly, b) && b[0] < W->ctx.x1 && b[2] > W->ctx.x0 &&
                   b[1] < W->ctx.y1 && b[3] > W->ctx.y0))

@@ -41,14 +41,13 @@
  * --threads T renders each frame as a staged draw (phong_job_*) on T threads
  * (the calling thread is one of them): the vertex stage and triangle setup
  * split into 4T parts, then N horizontal bands as the tiles (--tiles;
- * default: bands of about 512 KB of colour and depth, at least 2T); each
- * thread takes parts and bands from its run (phong_job_next; a thread done
- * with its run takes from the far end of the others', so a slower core takes
- * less), and clears each band
- * before rasterizing it. The job's memory
- * is allocated once, so frames allocate nothing. With one thread and one
- * tile a frame is phong_target_clear + phong_draw. --phases prints where each
- * thread's time went. */
+ * default: phong_job_desc_for's, about 512 KB of what a clear writes, at
+ * least 2T); each thread takes parts and bands from its run (phong_job_next;
+ * a thread done with its run takes from the far end of the others', so a
+ * slower core takes less), and clears each band before rasterizing it. The
+ * job's memory is allocated once, so frames allocate nothing. With one
+ * thread and one tile a frame is phong_target_clear + phong_draw. --phases
+ * prints where each thread's time went. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
@@ -327,18 +326,11 @@ typedef struct worker_arg {
     int id;
 } worker_arg;
 
-/* Default bands: about 512 KB of colour and depth each (a band is cleared
- * and then drawn while it is in the core's L2), at least two a thread so
- * that a core that got the heavier band or was held up shares the rest
- * (more cost more: each band sets up again the triangles it shares with
- * another, and finds its flat colours again). */
-static int default_tiles(int threads, int w, int h, int samples) {
-    long bytes = 8L * samples + (samples > 1 ? 4 : 0); /* a pixel's samples, the resolved rgba8 */
-    long rows = 524288L / (bytes * w), n;
-    rows = rows < 8 ? 8 : rows;
-    n = (h + rows - 1) / rows;
-    n = n < 2L * threads ? 2L * threads : n;
-    return (int)(n < h ? n : h);
+/* Default bands: phong_job_desc_for's (about 512 KB of what a clear writes
+ * each, 2 MB multisampled, at least two a thread). */
+static int default_tiles(int threads, const phong_target *t) {
+    phong_job_desc d = phong_job_desc_for(t, threads);
+    return (t->height + d.tile_height - 1) / d.tile_height;
 }
 
 /* The tiles are bands of rows, the full width each. */
@@ -658,8 +650,9 @@ static const cli bench_cli = {
     "  --spot        add a spot light with a 15 degree cone\n"
     "  --point       add a point light with EQ 11 attenuation\n"
     "  --threads T   draw each frame in bands on T threads, 1 to 64 (default 1)\n"
-    "  --tiles N     number of bands, 1 to 4096, at least T (default: bands of\n"
-    "                about 512 KB of colour and depth, at least 2 a thread)\n"
+    "  --tiles N     number of bands, 1 to 4096, at least T (default: those of\n"
+    "                phong_job_desc_for, about 512 KB of what a clear writes\n"
+    "                each, 2 MB multisampled, at least 2 a thread)\n"
     "  --order O     how threads take bands: runs (default; phong_job_next:\n"
     "                a run of neighbouring bands a thread, the others' ends when\n"
     "                it is done) or counter (the next band from a shared counter)\n"
@@ -759,10 +752,6 @@ int main(int argc, char **argv) {
         shading = PHONG_SHADING_GOURAUD;
     else if (strcmp(mode, "phong") != 0)
         cli_bad_value(&bench_cli, "--mode", mode, "flat, gouraud or phong");
-    if (tiles == 0)
-        tiles = threads > 1 ? default_tiles(threads, w, h, samples) : 1;
-    if (tiles < threads)
-        tiles = threads;
 
     e = scene_make(&s, seg, w, h, shading, spot, point);
     if (e != PHONG_OK)
@@ -772,6 +761,10 @@ int main(int argc, char **argv) {
     e = phong_target_create_samples(&t, w, h, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, samples);
     if (e != PHONG_OK)
         die("target", e);
+    if (tiles == 0)
+        tiles = threads > 1 ? default_tiles(threads, &t) : 1;
+    if (tiles < threads)
+        tiles = threads;
     bench_scratch_bytes = phong_draw_scratch_bytes(&s.mesh, s.env.light_count);
     for (i = 0; i < threads; i++)
         if (!(bench_scratch[i] = malloc(bench_scratch_bytes)))

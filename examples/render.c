@@ -99,20 +99,18 @@ static void *job_member_run(void *arg) {
     return NULL;
 }
 
-/* phong_draw's work for every object (objects[k] drawn with rs[k]) on
- * `threads` threads as one job, in bands of rows (y0 to y1). */
-static phong_error draw_threaded(phong_target *t, const phong_object *objects, int count, int y0,
-                                 int y1, int threads, phong_stats *stats) {
+/* phong_draw's work for every object on `threads` threads as one job, in
+ * the bands phong_job_desc_for picks (those outside the objects' scissor
+ * draw nothing). */
+static phong_error draw_threaded(phong_target *t, const phong_object *objects, int count,
+                                 int threads, phong_stats *stats) {
     pthread_t th[64];
     job_member m[64];
     job_team T;
     phong_job_desc d;
     phong_error e;
-    int k, tile_rows = (y1 - y0 + 4 * threads - 1) / (4 * threads);
-    d = phong_job_desc_defaults();
-    d.parts = threads;
-    d.threads = threads;
-    d.tile_height = tile_rows > 0 ? tile_rows : 1; /* four bands of rows a thread */
+    int k;
+    d = phong_job_desc_for(t, threads);
     e = phong_job_begin_frame(&T.job, t, objects, count, &d);
     if (e != PHONG_OK)
         return e;
@@ -352,8 +350,8 @@ int main(int argc, char **argv) {
      * refused); else, or to find which object was refused, one draw each */
     one_by_one = 1;
     if (threads > 1 && scene.object_count > 0)
-        one_by_one = draw_threaded(&target, objects, scene.object_count, y0, y1, threads, &stats) !=
-                     PHONG_OK;
+        one_by_one =
+            draw_threaded(&target, objects, scene.object_count, threads, &stats) != PHONG_OK;
     for (i = 0; one_by_one && i < scene.object_count; i++) {
         const phong_object *o = &objects[i];
         r = phong_draw(&target, o->mesh, o->material, o->lighting, o->render, &stats);

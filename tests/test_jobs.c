@@ -802,6 +802,47 @@ static void test_jobs_next(void **state) {
     world_free(&w);
 }
 
+/* phong_job_desc_for's split, worked out from its rule: bands of the full
+ * width holding about 512 KB of what a clear writes (2 MB multisampled), at
+ * least two a thread, four parts a thread; the thread count clamped. */
+static void test_jobs_desc_for(void **state) {
+    phong_target t, big, ms;
+    phong_job_desc d;
+    (void)state;
+    target_fill(&t); /* rgb + rgba8 + depth: 20 bytes a pixel, 100 x 70 */
+    d = phong_job_desc_for(&t, 3);
+    /* 524288 / 2000 = 262 rows: one band, raised to 6; ceil(70 / 6) = 12 */
+    assert_int_equal(d.threads, 3);
+    assert_int_equal(d.parts, 12);
+    assert_int_equal(d.tile_width, W);
+    assert_int_equal(d.tile_height, 12);
+    assert_null(d.memory);
+    assert_int_equal(phong_target_create(&big, 1024, 1024, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH),
+                     PHONG_OK);
+    d = phong_job_desc_for(&big, 2); /* 8 bytes: 64 rows, 16 bands */
+    assert_int_equal(d.tile_height, 64);
+    assert_int_equal(
+        phong_target_create_samples(&ms, 512, 256, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, 4),
+        PHONG_OK);
+    /* rgb, rgba8, depth and the state byte: 21 bytes; 4 * 524288 / (21 *
+     * 512) = 195 rows: 2 bands of 128 rows */
+    d = phong_job_desc_for(&ms, 1);
+    assert_int_equal(d.tile_height, 128);
+    assert_int_equal(d.parts, 4);
+    d = phong_job_desc_for(&t, 0);
+    assert_int_equal(d.threads, 1);
+    d = phong_job_desc_for(&t, PHONG_MAX_PARTS + 5);
+    assert_int_equal(d.threads, PHONG_MAX_PARTS);
+    assert_int_equal(d.parts, PHONG_MAX_PARTS);
+    assert_int_equal(d.tile_height, 1); /* 2048 bands of 70 rows: one row each */
+    d = phong_job_desc_for(NULL, 2);
+    assert_int_equal(d.tile_height, 0);
+    assert_int_equal(d.threads, 2);
+    phong_target_destroy(&t);
+    phong_target_destroy(&big);
+    phong_target_destroy(&ms);
+}
+
 /* The tile grid: ceil(W / tw) x ceil(H / th), and sizes past the target mean one tile. */
 static void test_jobs_tile_grid(void **state) {
     world w;
@@ -871,6 +912,7 @@ int main(void) {
         cmocka_unit_test(test_jobs_tile_grid),     cmocka_unit_test(test_clear_rect),
         cmocka_unit_test(test_jobs_phase_order),   cmocka_unit_test(test_jobs_next),
         cmocka_unit_test(test_jobs_frame),         cmocka_unit_test(test_jobs_frame_memory_errors),
+        cmocka_unit_test(test_jobs_desc_for),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
