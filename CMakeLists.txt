@@ -418,6 +418,43 @@ if(PHONG_BUILD_TESTS)
                 -DWORK_DIR=${CMAKE_BINARY_DIR}/subdirectory_export -DCC=${CMAKE_C_COMPILER}
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/subdirectory_export.cmake)
 
+    # The same bits whatever the flags the implementation is built with:
+    # tests/build_bits.c at -O2 as the project builds it, in GCC's GNU mode
+    # with -march=native and with -mfma (where GCC fuses a*b+c by default),
+    # and as C++; the test compares what they print.
+    if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+        include(CheckCCompilerFlag)
+        set(PHONG_BITS "")
+        function(phong_build_bits name src)
+            add_executable(${name} ${src})
+            target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                       ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+            target_compile_options(${name} PRIVATE -O2 ${ARGN})
+            if(UNIX)
+                target_link_libraries(${name} PRIVATE m)
+            endif()
+            set(PHONG_BITS "${PHONG_BITS}|$<TARGET_FILE:${name}>" PARENT_SCOPE)
+        endfunction()
+        phong_build_bits(build_bits ${CMAKE_CURRENT_SOURCE_DIR}/tests/build_bits.c)
+        check_c_compiler_flag(-march=native PHONG_HAVE_MARCH_NATIVE)
+        check_c_compiler_flag(-mfma PHONG_HAVE_MFMA)
+        if(PHONG_HAVE_MARCH_NATIVE)
+            phong_build_bits(build_bits_native ${CMAKE_CURRENT_SOURCE_DIR}/tests/build_bits.c
+                             -march=native)
+            set_target_properties(build_bits_native PROPERTIES C_EXTENSIONS ON)
+            phong_build_bits(build_bits_cxx ${CMAKE_CURRENT_SOURCE_DIR}/tests/build_bits_cxx.cpp
+                             -march=native)
+        endif()
+        if(PHONG_HAVE_MFMA)
+            phong_build_bits(build_bits_fma ${CMAKE_CURRENT_SOURCE_DIR}/tests/build_bits.c -mfma)
+            set_target_properties(build_bits_fma PROPERTIES C_EXTENSIONS ON)
+        endif()
+        string(SUBSTRING "${PHONG_BITS}" 1 -1 PHONG_BITS)
+        add_test(NAME build_bits
+            COMMAND ${CMAKE_COMMAND} "-DPROGRAMS=${PHONG_BITS}"
+                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/build_bits.cmake)
+    endif()
+
     # The header must also compile as C++.
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)
         phong_add_test(cxx_compile ${CMAKE_CURRENT_SOURCE_DIR}/tests/cxx_compile.cpp)

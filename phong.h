@@ -145,10 +145,13 @@
  *   choice: sse2, avx2 or avx512 (never wider than the CPU; other values are
  *   ignored). phong_isa() names the path a draw would take. Every path does
  *   the same operations in the same order on each lane, with contraction of
- *   a*b+c into one fused multiply-add turned off in the kernels (pragmas), so
- *   all give the same bits: pixels, depth and counters, and bands drawn on
- *   different CPUs stitch exactly. A fast-math build (-ffast-math, or Clang's
- *   -ffp-contract=fast, which overrides the pragmas) gives up that promise.
+ *   a*b+c into one fused multiply-add turned off (pragmas around the whole
+ *   implementation and the header's inline helpers, whatever the build's
+ *   flags: -march=native, -mfma, GCC's GNU modes, Clang's default, C or
+ *   C++), so all give the same bits: pixels, depth and counters, and bands
+ *   drawn on different CPUs by different builds stitch exactly. Two flags
+ *   still change bits: -ffast-math (any compiler) and Clang's
+ *   -ffp-contract=fast, which overrides the pragmas.
  *   Each draw picks a kernel specialised for what its scene needs; all give
  *   the same bits as the general one (the flag PHONG_GENERIC in
  *   phong_render.flags forces it).
@@ -567,6 +570,17 @@ typedef struct phong_mat4 {
     float m[16];
 } phong_mat4;
 
+/* These inline helpers are compiled in the caller's file, so they turn off
+ * contraction of a*b+c into a fused multiply-add themselves, as the
+ * implementation does (see its start): phong_dot gives the same bits in
+ * every build. */
+#if defined(__clang__)
+#pragma float_control(push)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#endif
 static inline phong_vec3 phong_v3(float x, float y, float z) {
     phong_vec3 v;
     v.x = x;
@@ -592,6 +606,11 @@ static inline float phong_dot(phong_vec3 a, phong_vec3 b) {
 static inline phong_vec3 phong_cross(phong_vec3 a, phong_vec3 b) {
     return phong_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
+#if defined(__clang__)
+#pragma float_control(pop)
+#elif defined(__GNUC__)
+#pragma GCC pop_options
+#endif
 
 /* Length, computed without overflow or underflow for any finite vector. */
 PHONGDEF float phong_length(phong_vec3 v);
@@ -1341,6 +1360,24 @@ extern int fchmod(int, mode_t);
 #define PHONG__TEMPLATE static inline __attribute__((always_inline))
 #else
 #define PHONG__TEMPLATE static inline
+#endif
+
+/* No contraction of a*b+c into one fused multiply-add anywhere in the
+ * implementation, whatever the build's flags (-march=native or -mfma in
+ * GCC's GNU modes, Clang's default, AArch64): every operation rounds as it
+ * is written, so every build on every CPU gives the same bits. Restored at
+ * the implementation's end. (Real #pragma lines: GCC 12 drops an optimize
+ * pragma that comes through _Pragma.) */
+#if defined(__clang__)
+#pragma float_control(push)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#elif defined(_MSC_VER)
+#pragma fp_contract(off)
+#else
+#pragma STDC FP_CONTRACT OFF
 #endif
 
 #ifdef __cplusplus
@@ -7378,6 +7415,16 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #endif
 #endif /* PHONG_NO_OBJ */
 #endif /* PHONG_NO_RASTER */
+
+#if defined(__clang__) /* the build's own contraction again, for what follows */
+#pragma float_control(pop)
+#elif defined(__GNUC__)
+#pragma GCC pop_options
+#elif defined(_MSC_VER)
+#pragma fp_contract(on)
+#else
+#pragma STDC FP_CONTRACT DEFAULT
+#endif
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,18 @@
+# Runs each program of PROGRAMS (separated by '|') and fails unless all print
+# the same lines: tests/build_bits.c built with different flags.
+string(REPLACE "|" ";" programs "${PROGRAMS}")
+set(first_name "")
+foreach(p IN LISTS programs)
+    execute_process(COMMAND ${p} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+        message(FATAL_ERROR "${p} failed (${rc})")
+    endif()
+    if(first_name STREQUAL "")
+        set(first "${out}")
+        set(first_name "${p}")
+    elseif(NOT out STREQUAL first)
+        message(FATAL_ERROR "${p} draws other bits than ${first_name}:\n${out}")
+    else()
+        message(STATUS "${p}: the same bits")
+    endif()
+endforeach()
