@@ -7236,36 +7236,58 @@ PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const
     return PHONG_OK;
 }
 
-/* One output vertex per distinct (v, vn) corner pair: idx[corner] its index,
- * outv/outn (ncorners each) its v and vn; returns the count. An open-
- * addressing hash of output indices + 1, of a power of two >= 2 * corners. */
-PHONG__FN size_t phong__obj_pairs(const phong__obj_parser *p, unsigned *table, size_t mask,
-                                  unsigned *idx, unsigned *outv, unsigned *outn) {
-    size_t i, nout = 0;
-    for (i = 0; i < p->ncorners; i++) {
-        unsigned cv = p->corners[2 * i], cn = p->corners[2 * i + 1];
-        uint64_t h =
-            ((uint64_t)cv * 0x9E3779B97F4A7C15ull) ^ ((uint64_t)cn * 0xC2B2AE3D27D4EB4Full);
-        size_t slot;
-        h ^= h >> 29;
-        slot = (size_t)h & mask;
-        for (;;) {
-            unsigned t = table[slot];
-            if (t == 0) {
-                outv[nout] = cv;
-                outn[nout] = cn;
-                table[slot] = (unsigned)(nout + 1);
-                idx[i] = (unsigned)nout;
-                nout++;
-                break;
-            }
-            if (outv[t - 1] == cv && outn[t - 1] == cn) {
-                idx[i] = t - 1;
-                break;
-            }
-            slot = (slot + 1) & mask;
-        }
+/* Stable counting sort of the corners in `in` by key(corner) < nkeys into
+ * `out`; count has nkeys + 1 entries. */
+static void phong__obj_sort(const phong__obj_parser *p, const unsigned *in, unsigned *out,
+                            size_t *count, size_t nkeys, int by_normal) {
+    size_t i, sum = 0;
+    memset(count, 0, (nkeys + 1) * sizeof *count);
+    for (i = 0; i < p->ncorners; i++)
+        count[p->corners[2 * in[i] + (unsigned)by_normal]]++;
+    for (i = 0; i <= nkeys; i++) { /* counts to first places */
+        size_t c = count[i];
+        count[i] = sum;
+        sum += c;
     }
+    for (i = 0; i < p->ncorners; i++)
+        out[count[p->corners[2 * in[i] + (unsigned)by_normal]]++] = in[i];
+}
+
+/* One output vertex per distinct (v, vn) corner pair, numbered in the order
+ * of their first corners: idx[corner] its number, outv/outn its v and vn;
+ * returns the count, or (size_t)-1 out of memory. Sorting the corners by vn
+ * and then, stably, by v brings equal pairs together in corner order (two
+ * counting sorts): linear time whatever the file, where a hash of the
+ * pairs could be aimed (distinct pairs made to collide). */
+PHONG__FN size_t phong__obj_pairs(const phong__obj_parser *p, unsigned *idx, unsigned *outv,
+                                  unsigned *outn) {
+    size_t n = p->ncorners, keys = p->nv > p->nvn ? p->nv : p->nvn, i, nout = 0;
+    unsigned *a = (unsigned *)PHONG_MALLOC(n * sizeof(unsigned));
+    unsigned *b = (unsigned *)PHONG_MALLOC(n * sizeof(unsigned));
+    size_t *count = (size_t *)PHONG_MALLOC((keys + 1) * sizeof(size_t));
+    if (a && b && count) {
+        for (i = 0; i < n; i++)
+            a[i] = (unsigned)i;
+        phong__obj_sort(p, a, b, count, p->nvn, 1);
+        phong__obj_sort(p, b, a, count, p->nv, 0);
+        /* b[corner]: the first corner of its pair's run (the run is in corner order) */
+        for (i = 0; i < n; i++) {
+            const unsigned *c = p->corners + 2 * a[i], *prev = p->corners + 2 * a[i - (i > 0)];
+            b[a[i]] = i > 0 && c[0] == prev[0] && c[1] == prev[1] ? b[a[i - 1]] : a[i];
+        }
+        for (i = 0; i < n; i++) { /* a first corner comes before the others of its pair */
+            if (b[i] == (unsigned)i) {
+                outv[nout] = p->corners[2 * i];
+                outn[nout] = p->corners[2 * i + 1];
+                idx[i] = (unsigned)nout++;
+            } else
+                idx[i] = idx[b[i]];
+        }
+    } else
+        nout = (size_t)-1;
+    PHONG_FREE(a);
+    PHONG_FREE(b);
+    PHONG_FREE(count);
     return nout;
 }
 
@@ -7273,34 +7295,28 @@ PHONG__FN size_t phong__obj_pairs(const phong__obj_parser *p, unsigned *table, s
  * distinct (v, vn) pair, into *pos and *nor (allocated), *nout of them. */
 PHONG__FN phong_error phong__obj_build_pairs(phong__obj_parser *p, unsigned *idx, phong_vec3 **pos,
                                              phong_vec3 **nor, size_t *nout) {
-    size_t tsize = 16, i, n;
-    unsigned *table, *outv, *outn;
+    size_t i, n;
+    unsigned *outv, *outn;
     phong_error e = PHONG_OK;
-    while (tsize < 2 * p->ncorners)
-        tsize *= 2;
-    table = (unsigned *)PHONG_MALLOC(tsize * sizeof(unsigned));
     outv = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
     outn = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
-    if (table && outv && outn) {
-        memset(table, 0, tsize * sizeof(unsigned));
-        n = phong__obj_pairs(p, table, tsize - 1, idx, outv, outn);
-        if (n > (size_t)PHONG_OBJ_MAX_VERTICES) {
-            p->line = 0;
-            e = phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld distinct (v, vn) pairs",
-                                (long)PHONG_OBJ_MAX_VERTICES);
-        } else {
-            *pos = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
-            *nor = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
-            e = *pos && *nor ? PHONG_OK : PHONG_ERROR_OUT_OF_MEMORY;
-            for (i = 0; e == PHONG_OK && i < n; i++) {
-                (*pos)[i] = p->v[outv[i]];
-                (*nor)[i] = p->vn[outn[i]];
-            }
-            *nout = n;
-        }
-    } else
+    n = outv && outn ? phong__obj_pairs(p, idx, outv, outn) : (size_t)-1;
+    if (n == (size_t)-1)
         e = PHONG_ERROR_OUT_OF_MEMORY;
-    PHONG_FREE(table);
+    else if (n > (size_t)PHONG_OBJ_MAX_VERTICES) {
+        p->line = 0;
+        e = phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld distinct (v, vn) pairs",
+                            (long)PHONG_OBJ_MAX_VERTICES);
+    } else {
+        *pos = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
+        *nor = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
+        e = *pos && *nor ? PHONG_OK : PHONG_ERROR_OUT_OF_MEMORY;
+        for (i = 0; e == PHONG_OK && i < n; i++) {
+            (*pos)[i] = p->v[outv[i]];
+            (*nor)[i] = p->vn[outn[i]];
+        }
+        *nout = n;
+    }
     PHONG_FREE(outv);
     PHONG_FREE(outn);
     return e;

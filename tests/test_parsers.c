@@ -1,6 +1,7 @@
 /* test_parsers.c - the parsers: phong.h's Wavefront OBJ reader and text
  * file reader, and scene_file.h (the text scene format of the examples). */
 #include <locale.h>
+#include <time.h>
 #include "test_util.h"
 #define PHONG_SCENE_IMPLEMENTATION
 #include "scene_file.h"
@@ -1185,6 +1186,90 @@ static void test_scene_mesh_loaded_once(void **state) {
                      PHONG_ERROR_FORMAT);
 }
 
+/* Distinct (v, vn) pairs made to collide, as an attacker would aim them at
+ * a fixed hash of the pairs (the one the loader used before: multiply,
+ * xor, shift, the table a power of two >= 2 x corners): every pair lands in
+ * a window of 1/16 of the corners, one cluster for linear probing, so that
+ * loader took time quadratic in the file (4.8 MB: 4 s). The loader must
+ * take about the time of a plain file of as many corners, and give each
+ * corner its own v and vn. */
+static unsigned old_slot(unsigned cv, unsigned cn, unsigned mask) {
+    unsigned long long h = ((unsigned long long)cv * 0x9E3779B97F4A7C15ull) ^
+                           ((unsigned long long)cn * 0xC2B2AE3D27D4EB4Full);
+    h ^= h >> 29;
+    return (unsigned)(h & mask);
+}
+
+static char *pairs_file(int crafted, int tris, size_t *len, unsigned *want) {
+    const unsigned side = 2048, n = 3u * (unsigned)tris;
+    unsigned tsize = 16, cv = 0, cn = 0, k = 0, c;
+    size_t cap = 64u * n + 64u * side, used = 0;
+    char *text = (char *)malloc(cap);
+    assert_non_null(text);
+    while (tsize < 2 * n)
+        tsize *= 2;
+    for (c = 0; c < side; c++)
+        used += (size_t)sprintf(text + used, "v %u 0 0\nvn 0 %u 1\n", c, c + 1);
+    while (k < n) {
+        if (!crafted || old_slot(cv, cn, tsize - 1) < n / 16) {
+            used += (size_t)sprintf(text + used, "%s%u//%u", k % 3 ? " " : "f ", cv + 1, cn + 1);
+            want[2 * k] = cv;
+            want[2 * k + 1] = cn;
+            k++;
+            if (k % 3 == 0)
+                text[used++] = '\n';
+        }
+        if (++cn == side) {
+            cn = 0;
+            cv++;
+            assert_true(cv < side);
+        }
+    }
+    *len = used;
+    return text;
+}
+
+static double parse_ms(const char *text, size_t len, phong_mesh *m) {
+    clock_t t0 = clock();
+    assert_int_equal(phong_obj_parse(text, len, m, NULL), PHONG_OK);
+    return 1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC;
+}
+
+static void test_obj_pairs_linear(void **state) {
+    const int tris = 20000;
+    size_t lc, lp;
+    unsigned *want = (unsigned *)malloc(6u * (unsigned)tris * sizeof(unsigned)), *wp;
+    char *crafted, *plain;
+    phong_mesh mc, mp;
+    double tc, tp;
+    int i;
+    (void)state;
+    assert_non_null(want);
+    wp = (unsigned *)malloc(6u * (unsigned)tris * sizeof(unsigned));
+    assert_non_null(wp);
+    crafted = pairs_file(1, tris, &lc, want);
+    plain = pairs_file(0, tris, &lp, wp);
+    tp = parse_ms(plain, lp, &mp);
+    tc = parse_ms(crafted, lc, &mc);
+    print_message("plain %.1f ms, crafted %.1f ms (%zu and %zu bytes)\n", tp, tc, lp, lc);
+    assert_true(tc < 4.0 * tp + 20.0); /* quadratic: seconds */
+    /* every pair distinct: one vertex a corner, numbered in corner order,
+     * with its own v (x = v's number) and vn (y / z = vn's number + 1) */
+    assert_int_equal(mc.vertex_count, 3 * tris);
+    for (i = 0; i < 3 * tris; i++) {
+        const phong_vec3 p = mc.positions[mc.indices[i]], nrm = mc.normals[mc.indices[i]];
+        assert_int_equal(mc.indices[i], i);
+        assert_true(p.x == (float)want[2 * i]);
+        assert_true(fabsf(nrm.y / nrm.z - (float)(want[2 * i + 1] + 1)) < 1e-3f * nrm.y / nrm.z);
+    }
+    free(want);
+    free(wp);
+    phong_mesh_free(&mc);
+    phong_mesh_free(&mp);
+    free(crafted);
+    free(plain);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_numbers_ignore_locale),
@@ -1219,6 +1304,7 @@ int main(void) {
         cmocka_unit_test(test_scene_material_limit),
         cmocka_unit_test(test_error_file_names_not_cut),
         cmocka_unit_test(test_scene_mesh_loaded_once),
+        cmocka_unit_test(test_obj_pairs_linear),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
