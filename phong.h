@@ -6621,8 +6621,10 @@ PHONGDEF phong_error phong_read_ppm(const char *path, unsigned char **rgb, int *
     return PHONG_OK;
 }
 
-PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
-                                     char *msg, size_t msg_size) {
+/* phong_read_text; with nul_line, the line of a NUL goes there (1-based,
+ * else 0) and not into msg. */
+PHONG__FN phong_error phong__read_text(const char *path, size_t max_bytes, char **text, size_t *len,
+                                       char *msg, size_t msg_size, unsigned long *nul_line) {
     /* At most max_bytes + 1 bytes are ever read: one past the limit tells a
      * file of exactly max_bytes (accepted) from a longer one or an endless
      * device such as /dev/zero (refused without reading on). */
@@ -6667,7 +6669,11 @@ PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **
                 line += *c == '\n';
             PHONG_FREE(buf);
             fclose(f);
-            snprintf(msg, msg_size, "line %lu: a NUL byte: not a text file", line);
+            if (nul_line) {
+                *nul_line = line;
+                snprintf(msg, msg_size, "a NUL byte: not a text file");
+            } else
+                snprintf(msg, msg_size, "line %lu: a NUL byte: not a text file", line);
             return PHONG_ERROR_FORMAT;
         }
         n += got;
@@ -6686,6 +6692,11 @@ PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **
     *text = buf;
     *len = n;
     return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
+                                     char *msg, size_t msg_size) {
+    return phong__read_text(path, max_bytes, text, len, msg, msg_size, NULL);
 }
 
 #ifndef PHONG_NO_PNG
@@ -7407,6 +7418,7 @@ PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *m
 PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err) {
     char *buf = NULL, scratch[128];
     size_t len = 0;
+    unsigned long nul_line = 0;
     phong_error r;
     if (mesh)
         memset(mesh, 0, sizeof *mesh);
@@ -7419,10 +7431,13 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
             snprintf(err->message, sizeof err->message, "invalid argument");
         return PHONG_ERROR_INVALID_ARGUMENT;
     }
-    r = phong_read_text(path, PHONG_OBJ_MAX_FILE, &buf, &len, err ? err->message : scratch,
-                        err ? sizeof err->message : sizeof scratch);
-    if (r != PHONG_OK)
+    r = phong__read_text(path, PHONG_OBJ_MAX_FILE, &buf, &len, err ? err->message : scratch,
+                         err ? sizeof err->message : sizeof scratch, &nul_line);
+    if (r != PHONG_OK) {
+        if (err) /* a NUL's line where every other line goes */
+            err->line = nul_line <= (unsigned long)INT_MAX ? (int)nul_line : 0;
         return r;
+    }
     r = phong_obj_parse(buf, len, mesh, err);
     PHONG_FREE(buf);
     return r;

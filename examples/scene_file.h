@@ -1348,8 +1348,16 @@ PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene
         r = phong_read_text(path, PHONG_SCENE_MAX_FILE, &buf, &len, msg, sizeof msg);
         why = errno;
         if (r != PHONG_OK) {
+            unsigned long line = 0;
+            int at = 0;
+            /* a NUL's "line N: ..." goes where every other line goes */
+            if (r == PHONG_ERROR_FORMAT && sscanf(msg, "line %lu: %n", &line, &at) == 1 && at > 0 &&
+                line <= (unsigned long)INT_MAX && err)
+                err->line = (int)line;
+            else
+                at = 0;
             if (err)
-                phong_scene__reason(err->message, sizeof err->message, msg, r, why);
+                phong_scene__reason(err->message, sizeof err->message, msg + at, r, why);
             return r;
         }
     }

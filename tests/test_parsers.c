@@ -938,7 +938,9 @@ static void test_read_file_limit_exact(void **state) {
 }
 
 /* A NUL byte is no text: the OBJ reader and the scene reader refuse it at
- * once, naming its line, wherever it lies in the file. */
+ * once, its line in the error's line as every other line (not 0 with the
+ * line in the message), wherever it lies in the file; phong_read_text, which
+ * has no line to fill, names it in its message. */
 static void test_read_file_nul_byte(void **state) {
     static const char obj[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\0 3\n";
     static const char scn[] = "size 8 8\ncube\n\0\n";
@@ -947,14 +949,20 @@ static void test_read_file_nul_byte(void **state) {
     phong_obj_error oe;
     phong_scene s;
     phong_scene_error se;
+    char *text, msg[128];
+    size_t len;
     (void)state;
     write_bytes(po, obj, sizeof obj - 1);
     assert_int_equal(phong_obj_load(po, &m, &oe), PHONG_ERROR_FORMAT);
-    assert_non_null(strstr(oe.message, "line 4"));
-    assert_non_null(strstr(oe.message, "NUL"));
+    assert_int_equal(oe.line, 4);
+    assert_string_equal(oe.message, "a NUL byte: not a text file");
+    assert_int_equal(phong_read_text(po, 1000, &text, &len, msg, sizeof msg), PHONG_ERROR_FORMAT);
+    assert_null(text);
+    assert_string_equal(msg, "line 4: a NUL byte: not a text file");
     write_bytes(ps, scn, sizeof scn - 1);
     assert_int_not_equal(phong_scene_load(ps, &s, &se), PHONG_OK);
-    assert_non_null(strstr(se.message, "NUL"));
+    assert_int_equal(se.line, 3);
+    assert_string_equal(se.message, "a NUL byte: not a text file");
     remove(po);
     remove(ps);
 }
