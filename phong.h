@@ -767,7 +767,8 @@ PHONGDEF phong_error phong_lighting_validate_detail(const phong_lighting *env,
 
 /* The lighting equation at point p with normal n (EQ 1-6). Inputs are
  * assumed valid (see phong_lighting_validate); n need not be unit. A NULL
- * env or mat, or lights NULL with light_count > 0, gives black (0, 0, 0). */
+ * env or mat, light_count < 0, or lights NULL with light_count > 0, gives
+ * black (0, 0, 0). */
 PHONGDEF phong_vec3 phong_shade(const phong_lighting *env, const phong_material *mat, phong_vec3 p,
                                 phong_vec3 n);
 
@@ -1183,7 +1184,12 @@ PHONGDEF phong_job_desc phong_job_desc_for(const phong_target *t, int threads);
  * the file it replaces, with that file's permissions (POSIX), then
  * renamed over it, so `path` holds the old file or the whole new image,
  * never a part, even with other writers at once. A symbolic link is
- * followed: its target is replaced and the link stays. A device or FIFO is
+ * followed: its target is replaced and the link stays; a loop of links is
+ * PHONG_ERROR_IO (errno ELOOP), and a link in a sticky world-writable
+ * directory (as /tmp) is followed only when the caller or the directory's
+ * owner owns it, as the kernel's protected_symlinks has it (else
+ * PHONG_ERROR_IO, errno EACCES: another user's link cannot redirect the
+ * write). A device or FIFO is
  * written in place. On failure nothing is left but what was there (the
  * temporary is removed); only a device or FIFO may have taken part of the
  * image. The same holds for the other writers. */
@@ -2235,7 +2241,7 @@ static inline phong_vec3 phong__shade_point(const phong_lighting *env, const pho
     int j;
     if (terms)
         memset(terms, 0, sizeof *terms);
-    if (!env || !mat || (env->light_count > 0 && !env->lights))
+    if (!env || !mat || env->light_count < 0 || (env->light_count > 0 && !env->lights))
         return phong_v3(0.0f, 0.0f, 0.0f); /* invalid input: black, as documented */
     n = phong_normalize(n);
     v = env->viewer == PHONG_VIEWER_INFINITE ? phong_normalize(env->view_direction)
@@ -6304,6 +6310,41 @@ PHONG__FN char *phong__tmp_name(const char *path, unsigned attempt, unsigned sal
 }
 
 #ifdef PHONG__POSIX_IO
+#ifdef PHONG__HAVE_LSTAT
+#ifndef S_ISVTX
+#define S_ISVTX 01000 /* POSIX's sticky bit, where strict modes hide its name */
+#endif
+/* Whether the kernel's protection would let the caller follow the link at
+ * path (lst its lstat): a link in a sticky, world-writable directory (/tmp)
+ * is followed only when the caller or the directory's owner owns it, so a
+ * link another user planted there cannot redirect a write (Linux's
+ * fs.protected_symlinks, the default on Debian and most systems). */
+PHONG__FN int phong__link_followable(const char *path, const struct stat *lst) {
+    struct stat dst;
+    size_t i, cut = 0;
+    char *dir;
+    int ok;
+    for (i = 0; path[i]; i++)
+        cut = path[i] == '/' ? i : cut; /* the last '/' past the first character */
+    dir = (char *)PHONG_MALLOC(cut + 2);
+    if (!dir)
+        return 0;
+    if (cut == 0 && path[0] != '/')
+        memcpy(dir, ".", 2);
+    else {
+        memcpy(dir, path, cut ? cut : 1);
+        dir[cut ? cut : 1] = '\0';
+    }
+    ok = stat(dir, &dst) == 0;
+    PHONG_FREE(dir);
+    if (!ok)
+        return 0;
+    if (!(dst.st_mode & S_ISVTX) || !(dst.st_mode & S_IWOTH))
+        return 1;
+    return lst->st_uid == geteuid() || lst->st_uid == dst.st_uid;
+}
+#endif
+
 /* Where a write to path lands: the last file of a chain of symbolic links
  * (a relative target is relative to its link's directory), so the links
  * stay links; path itself when it is no link. */
@@ -6325,9 +6366,16 @@ PHONG__FN phong_error phong__resolve_links(const char *path, char **out) {
             char *next;
             if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode))
                 break;
+            if (!phong__link_followable(cur, &st)) {
+                PHONG_FREE(cur);
+                errno = EACCES;
+                return PHONG_ERROR_IO;
+            }
             got = readlink(cur, link, sizeof link);
             if (got <= 0 || (size_t)got >= sizeof link) {
                 PHONG_FREE(cur);
+                if (got >= 0)
+                    errno = ENAMETOOLONG;
                 return PHONG_ERROR_IO;
             }
             len = (size_t)got;
@@ -6346,6 +6394,7 @@ PHONG__FN phong_error phong__resolve_links(const char *path, char **out) {
         }
         if (hops == 40) {
             PHONG_FREE(cur);
+            errno = ELOOP; /* the failed call's reason, as open() would give it */
             return PHONG_ERROR_IO;
         }
     }
@@ -7163,6 +7212,10 @@ PHONG__FN phong_error phong__obj_corner(phong__obj_parser *p, const char *s, con
     a = ++b; /* after the first '/' */
     while (b < e && *b != '/')
         b++;
+    if (b == a && b == e) /* "v/": no texture index and no second '/' */
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                               "expected v, v/vt, v//vn or v/vt/vn, got '%s'",
+                               phong__obj_show(s, e, show, sizeof show));
     if (b > a) {
         r = phong__obj_index(p, a, b, p->nvt, "texture", "texture coordinates", &ti);
         if (r != PHONG_OK)

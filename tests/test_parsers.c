@@ -325,6 +325,9 @@ static void test_obj_errors(void **state) {
     expect_obj_error(QUAD_V "f 1 2 x\n", PHONG_ERROR_FORMAT, 5, "expected a vertex index");
     expect_obj_error(QUAD_V "vn 0 0 1\nf 1// 2 3\n", PHONG_ERROR_FORMAT, 6,
                      "expected a normal index");
+    /* "v/" is none of the forms (as "v//" is not) */
+    expect_obj_error(QUAD_V "f 1/ 2/ 3/\n", PHONG_ERROR_FORMAT, 5,
+                     "expected v, v/vt, v//vn or v/vt/vn, got '1/'");
     expect_obj_error(QUAD_V "f 1 2 99999999999999999999\n", PHONG_ERROR_BAD_INDEX, 5,
                      "out of range");
     expect_obj_error("v 0 0 0\n", PHONG_ERROR_FORMAT, 0, "no faces"); /* the file's fault: line 0 */

@@ -3254,6 +3254,7 @@ static void test_large_exponent_accuracy_draw(void **state) {
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <errno.h>
 
 /* The 2 x 2 image every writer test writes, and its exact PPM bytes. */
 static const unsigned char wr_px[12] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
@@ -3464,6 +3465,47 @@ static void test_write_symlink_target(void **state) {
     assert_int_equal(wr_count(dir), 5); /* real, link, link2, dangling, sub */
     unlink(q);
     rmdir(sub);
+    wr_rmdir(dir);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
+/* A loop of links is refused with errno ELOOP (the failed call's reason,
+ * not 0), and a link another user planted in a sticky world-writable
+ * directory (as /tmp) is not followed, as the kernel's protected_symlinks
+ * refuses it: the write fails with EACCES and the link's target keeps its
+ * bytes; the caller's own link there is followed. Planting the link takes
+ * root (lchown to another uid); without it that part is skipped. */
+static void test_write_symlink_loop_and_planted(void **state) {
+#ifdef HAVE_FORK
+    char dir[32], a[512], b[512], victim[512], mine[512];
+    (void)state;
+    wr_mkdir(dir);
+    assert_int_equal(symlink("b.ppm", wr_path(a, dir, "a.ppm")), 0);
+    assert_int_equal(symlink("a.ppm", wr_path(b, dir, "b.ppm")), 0);
+    errno = 0;
+    assert_int_equal(phong_write_ppm_rgb8(a, wr_px, 2, 2), PHONG_ERROR_IO);
+    assert_int_equal(errno, ELOOP);
+    unlink(a);
+    unlink(b);
+    assert_int_equal(chmod(dir, 01777), 0); /* sticky and world-writable, as /tmp */
+    wr_put(wr_path(victim, dir, "victim.ppm"), "old");
+    assert_int_equal(symlink("victim.ppm", wr_path(mine, dir, "mine.ppm")), 0);
+    assert_int_equal(phong_write_ppm_rgb8(mine, wr_px, 2, 2), PHONG_OK); /* the caller's own */
+    assert_true(wr_is_image(victim, wr_px));
+    wr_put(victim, "old");
+    assert_int_equal(symlink("victim.ppm", wr_path(a, dir, "planted.ppm")), 0);
+    if (lchown(a, 12345, 12345) == 0) { /* another user's link */
+        errno = 0;
+        assert_int_equal(phong_write_ppm_rgb8(a, wr_px, 2, 2), PHONG_ERROR_IO);
+        assert_int_equal(errno, EACCES);
+        assert_true(wr_has_text(victim, "old"));
+    } else
+        print_message("not root: the planted link's case skipped\n");
+    unlink(a);
+    unlink(mine);
     wr_rmdir(dir);
 #else
     (void)state;
@@ -3960,6 +4002,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_write_device_in_place),
         cmocka_unit_test(test_write_fifo_in_place),
         cmocka_unit_test(test_write_symlink_target),
+        cmocka_unit_test(test_write_symlink_loop_and_planted),
         cmocka_unit_test(test_write_failure_leaves_nothing),
         cmocka_unit_test(test_write_concurrent_writers),
         cmocka_unit_test(test_write_long_names),

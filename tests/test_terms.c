@@ -181,6 +181,14 @@ static void test_terms_capacity_and_null(void **state) {
     assert_int_equal(t.light_count, 0);
     assert_vec3_close(t.color, 0, 0, 0, 0);
     assert_vec3_close(t.ambient, 0, 0, 0, 0);
+    /* a negative light count is invalid too: black, no count of -1 */
+    env.light_count = -1;
+    memset(&t, 0x55, sizeof t);
+    c = phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1), &t, lt, 1);
+    assert_vec3_close(c, 0, 0, 0, 0);
+    assert_int_equal(t.light_count, 0);
+    c = phong_shade(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1));
+    assert_vec3_close(c, 0, 0, 0, 0);
 }
 
 /* ---- the sweep: the same bits as phong_shade -------------------------------- */
