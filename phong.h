@@ -1338,6 +1338,32 @@ extern int lstat(const char *, struct stat *);
 extern ssize_t readlink(const char *, char *, size_t);
 extern int fchmod(int, mode_t);
 #endif
+/* Blocking SIGPIPE around a write to a pipe (phong__write_piped): the
+ * signal set calls, from <signal.h> where the mode shows them; glibc's
+ * strict modes hide them (they are in libc, the set 1024 bits on LP64). */
+#if defined(_POSIX_VERSION) && _POSIX_VERSION >= 200112L
+#include <signal.h>
+#define PHONG__SIGPIPE_GUARD 1
+typedef sigset_t phong__sigset;
+#define PHONG__SIG_BLOCK   SIG_BLOCK
+#define PHONG__SIG_SETMASK SIG_SETMASK
+#define phong__sigmask     sigprocmask /* the calling thread's mask, on Linux and the BSDs */
+#elif defined(__GLIBC__) && defined(__LP64__) && !defined(__cplusplus)
+#include <signal.h>
+#define PHONG__SIGPIPE_GUARD 1
+typedef struct phong__sigset {
+    unsigned long bits[1024 / (8 * sizeof(unsigned long))];
+} phong__sigset;
+#define PHONG__SIG_BLOCK     0 /* Linux's values */
+#define PHONG__SIG_SETMASK   2
+extern int sigprocmask(int, const phong__sigset *, phong__sigset *);
+extern int sigemptyset(phong__sigset *);
+extern int sigaddset(phong__sigset *, int);
+extern int sigismember(const phong__sigset *, int);
+extern int sigpending(phong__sigset *);
+extern int sigwait(const phong__sigset *, int *);
+#define phong__sigmask       sigprocmask
+#endif
 #endif
 #endif
 #endif
@@ -6425,6 +6451,34 @@ PHONG__FN int phong__write_fd(int fd, const char *header, size_t hlen, const uns
     return close(fd) == 0 && ok;
 }
 
+/* phong__write_fd to a pipe, FIFO or socket. Writing to one whose reader has
+ * gone raises SIGPIPE, whose default action ends the process: a library
+ * returns an error instead. The write runs with SIGPIPE blocked in this
+ * thread (the signal goes to the thread that wrote), so write() fails with
+ * EPIPE (PHONG_ERROR_IO); a SIGPIPE the write left pending is taken back
+ * before the caller's mask returns, one pending before is left alone. */
+PHONG__FN int phong__write_piped(int fd, const char *header, size_t hlen, const unsigned char *data,
+                                 size_t n) {
+#ifdef PHONG__SIGPIPE_GUARD
+    phong__sigset pipe_set, old, pending;
+    int ok, was_pending, why, sig;
+    sigemptyset(&pipe_set);
+    sigaddset(&pipe_set, SIGPIPE);
+    was_pending = sigpending(&pending) == 0 && sigismember(&pending, SIGPIPE) == 1;
+    if (phong__sigmask(PHONG__SIG_BLOCK, &pipe_set, &old) != 0)
+        return phong__write_fd(fd, header, hlen, data, n);
+    ok = phong__write_fd(fd, header, hlen, data, n);
+    why = errno;
+    if (!ok && !was_pending && sigpending(&pending) == 0 && sigismember(&pending, SIGPIPE) == 1)
+        (void)sigwait(&pipe_set, &sig); /* ours: pending, so it returns at once */
+    (void)phong__sigmask(PHONG__SIG_SETMASK, &old, NULL);
+    errno = why;
+    return ok;
+#else
+    return phong__write_fd(fd, header, hlen, data, n);
+#endif
+}
+
 /* A regular file (or none yet) is replaced atomically: a temporary created
  * exclusively next to it, with the old file's permissions, then renamed over
  * it. A device or FIFO cannot be replaced, so it is written in place. Links
@@ -6448,7 +6502,7 @@ PHONG__FN phong_error phong__write_file(const char *path, const char *header, si
         PHONG_FREE(target);
         if (fd < 0)
             return PHONG_ERROR_IO;
-        return phong__write_fd(fd, header, hlen, data, n) ? PHONG_OK : PHONG_ERROR_IO;
+        return phong__write_piped(fd, header, hlen, data, n) ? PHONG_OK : PHONG_ERROR_IO;
     }
     for (attempt = 0; attempt < 100 && fd < 0; attempt++) {
         if (tmp)

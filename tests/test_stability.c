@@ -3435,6 +3435,64 @@ static void test_write_fifo_in_place(void **state) {
 #endif
 }
 
+#ifdef HAVE_FORK
+/* A reader that takes 16 bytes and leaves. */
+static int fifo_reader_leaves(void) {
+    unsigned char buf[16];
+    int fd;
+    alarm(10);
+    fd = open(wr_fifo, O_RDONLY);
+    if (fd < 0)
+        return 0;
+    if (read(fd, buf, sizeof buf) <= 0) {
+        close(fd);
+        return 0;
+    }
+    close(fd);
+    return 1;
+}
+
+/* The writer: a PNG far larger than a pipe holds, so it is mid-write when the
+ * reader leaves. The call must return PHONG_ERROR_IO with errno EPIPE (the
+ * process killed by SIGPIPE fails the case), with no SIGPIPE left pending
+ * and SIGPIPE's action as it was. */
+static int fifo_write_after_reader_left(void) {
+    const int w = 1024, h = 1024;
+    unsigned char *px = (unsigned char *)malloc((size_t)w * (size_t)h * 4u);
+    sigset_t pending;
+    struct sigaction sa;
+    int ok;
+    if (!px)
+        return 0;
+    memset(px, 0x80, (size_t)w * (size_t)h * 4u);
+    errno = 0;
+    ok = phong_write_png_pixels(wr_fifo, px, w, h, 4) == PHONG_ERROR_IO && errno == EPIPE;
+    free(px);
+    ok = ok && sigpending(&pending) == 0 && !sigismember(&pending, SIGPIPE);
+    return ok && sigaction(SIGPIPE, NULL, &sa) == 0 && sa.sa_handler == SIG_DFL;
+}
+#endif
+
+/* A FIFO whose reader goes away mid-image: the writer returns an error
+ * instead of being killed by SIGPIPE ("the library never exits"). */
+static void test_write_fifo_reader_leaves(void **state) {
+#ifdef HAVE_FORK
+    char dir[32];
+    (void)state;
+    wr_mkdir(dir);
+    assert_int_equal(mkfifo(wr_path(wr_fifo, dir, "pipe.png"), 0600), 0);
+    fifo_read = fifo_reader_leaves;
+    fifo_write = fifo_write_after_reader_left;
+    assert_int_equal(run_isolated(fifo_case), 1);
+    fifo_read = fifo_reader;
+    fifo_write = fifo_write_ppm;
+    wr_rmdir(dir);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
 /* A symbolic link as OUT stays the same link and its target gets the image:
  * a relative link, a link to a link, a link into a subdirectory (relative
  * to the link's own directory) and a dangling link (its target is created). */
@@ -4003,6 +4061,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_write_fifo_in_place),
         cmocka_unit_test(test_write_symlink_target),
         cmocka_unit_test(test_write_symlink_loop_and_planted),
+        cmocka_unit_test(test_write_fifo_reader_leaves),
         cmocka_unit_test(test_write_failure_leaves_nothing),
         cmocka_unit_test(test_write_concurrent_writers),
         cmocka_unit_test(test_write_long_names),
