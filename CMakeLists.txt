@@ -337,7 +337,7 @@ if(PHONG_BUILD_TESTS)
     find_program(PHONG_LOCALEDEF localedef)
     if(PHONG_LOCALEDEF)
         add_test(NAME locale_setup
-            COMMAND sh -c "mkdir -p '${PHONG_RUNS}/locales' && '${PHONG_LOCALEDEF}' -i de_DE -f UTF-8 '${PHONG_RUNS}/locales/de_DE.UTF-8' >/dev/null 2>&1 || true")
+            COMMAND sh -c "mkdir -p '${PHONG_RUNS}/locales' && '${PHONG_LOCALEDEF}' -i de_DE -f UTF-8 '${PHONG_RUNS}/locales/de_DE.UTF-8' >/dev/null 2>&1; '${PHONG_LOCALEDEF}' -i ps_AF -f UTF-8 '${PHONG_RUNS}/locales/ps_AF.UTF-8' >/dev/null 2>&1 || true")
         set_tests_properties(locale_setup PROPERTIES FIXTURES_SETUP phong_locale
                              FIXTURES_REQUIRED phong_runs)
         set_tests_properties(test_parsers PROPERTIES FIXTURES_REQUIRED phong_locale

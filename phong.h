@@ -1274,9 +1274,10 @@ PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *m
                                      phong_obj_error *err);
 /* The OBJ reader's numbers, for parsers of your own: the bytes [s, e) as a
  * decimal number, [+-] (digits [. digits] | . digits) [e [+-] digits], with
- * '.' as the point whatever the locale. 1: *out is it (rounded to float);
- * 0: not such a number (*out untouched); -1: such a number, but beyond a
- * float's range (or no memory for a copy of a very long one). */
+ * '.' as the point whatever the locale. 1: *out is it, correctly rounded
+ * to float (once, to nearest, ties to even; 3.4028235e38 is FLT_MAX); 0: not
+ * such a number (*out untouched); -1: such a number, but one that rounds
+ * past FLT_MAX (or no memory for a copy of a very long one). */
 PHONGDEF int phong_parse_float(const char *s, const char *e, float *out);
 #ifndef PHONG_NO_STDIO
 /* Reads the file at path (phong_read_text, at most PHONG_OBJ_MAX_FILE
@@ -7104,44 +7105,35 @@ PHONG__FN int phong__obj_number_syntax(const char *s, const char *e) {
     return s == e;
 }
 
-/* strtod of the n bytes at buf, a number of the syntax above (the point '.'),
- * whatever the program's locale: strtod takes the locale's decimal point,
- * and a program that called setlocale (",", in much of Europe) would read
- * 0.5 as 0. NaN when strtod stops short (a locale's point of several bytes). */
-static inline double phong__strtod_dot(char *buf, size_t n) {
-    const struct lconv *lc = localeconv();
-    char *end;
-    double d;
-    size_t k;
-    if (lc && lc->decimal_point && lc->decimal_point[0] && lc->decimal_point[0] != '.' &&
-        !lc->decimal_point[1])
-        for (k = 0; k < n; k++)
-            if (buf[k] == '.')
-                buf[k] = lc->decimal_point[0];
-    d = strtod(buf, &end);
-    return end == buf + n ? d : (double)NAN;
-}
-
-/* Any length is read exactly: strtod takes every digit, so 100 digits of
- * 0.111... or 000...01 are fine. */
+/* Any length is read exactly and rounded once, decimal to float (strtof:
+ * correctly rounded, where decimal to double to float could round twice),
+ * whatever the program's locale: strtof takes the locale's decimal point
+ * ("," in much of Europe, two bytes in ps_AF), so the '.' is replaced by it
+ * first. So 3.4028235e38 (FLT_MAX's %.8g) is FLT_MAX, and a value past
+ * FLT_MAX's rounding range is refused as not finite. */
 PHONGDEF int phong_parse_float(const char *s, const char *e, float *out) {
-    char small[80], *buf = small;
-    size_t n = (size_t)(e - s);
-    double d;
+    const struct lconv *lc = localeconv();
+    const char *dp = lc && lc->decimal_point && lc->decimal_point[0] ? lc->decimal_point : ".";
+    size_t n = (size_t)(e - s), dn = strlen(dp), k, m = 0;
+    char small[80], *buf = small, *end;
     float f;
     if (!phong__obj_number_syntax(s, e))
         return 0;
-    if (n >= sizeof small && !(buf = (char *)PHONG_MALLOC(n + 1)))
+    if (n + dn + 1 > sizeof small && !(buf = (char *)PHONG_MALLOC(n + dn + 1)))
         return -1;
-    memcpy(buf, s, n);
-    buf[n] = '\0';
-    d = phong__strtod_dot(buf, n);
+    for (k = 0; k < n; k++) { /* the syntax has at most one '.' */
+        if (s[k] == '.') {
+            memcpy(buf + m, dp, dn);
+            m += dn;
+        } else
+            buf[m++] = s[k];
+    }
+    buf[m] = '\0';
+    f = strtof(buf, &end);
+    k = (size_t)(end - buf);
     if (buf != small)
         PHONG_FREE(buf);
-    if (!(d - d == 0.0) || d > 3.4028234663852886e38 || d < -3.4028234663852886e38)
-        return -1;
-    f = (float)d;
-    if (!(f - f == 0.0f))
+    if (k != m || !(f - f == 0.0f)) /* stopped short, or past FLT_MAX */
         return -1;
     *out = f;
     return 1;

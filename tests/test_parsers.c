@@ -1,5 +1,6 @@
 /* test_parsers.c - the parsers: phong.h's Wavefront OBJ reader and text
  * file reader, and scene_file.h (the text scene format of the examples). */
+#include <float.h>
 #include <locale.h>
 #include <time.h>
 #include "test_util.h"
@@ -128,6 +129,89 @@ static void test_numbers_ignore_locale(void **state) {
                      PHONG_OK);
     assert_true(sc.lights[0].intensity == 0.75f);
     phong_scene_free(&sc);
+    setlocale(LC_NUMERIC, "C");
+}
+
+/* phong_parse_float rounds once, decimal to float, as the C library's strtof
+ * does in the C locale; the expectations are worked out here without it:
+ * a and b = the next float up, mid their exact midpoint (a double), mid's
+ * exact decimal digits with one more digit 1 are a hair above mid (b), with
+ * the last digit dropped a hair below (a): decimal to double to float would
+ * land on mid and round both to the even one. */
+static int parse_f(const char *str, float *f) {
+    return phong_parse_float(str, str + strlen(str), f);
+}
+
+static void test_parse_float_rounds_once(void **state) {
+    unsigned seed = 7u;
+    float f;
+    int k;
+    (void)state;
+    assert_int_equal(parse_f("3.40282347e38", &f), 1); /* FLT_MAX, %.9g */
+    assert_true(f == FLT_MAX);
+    assert_int_equal(parse_f("3.4028235e38", &f), 1); /* FLT_MAX, %.8g */
+    assert_true(f == FLT_MAX);
+    assert_int_equal(parse_f("-3.4028235e38", &f), 1);
+    assert_true(f == -FLT_MAX);
+    assert_int_equal(parse_f("3.4028236e38", &f), -1); /* past FLT_MAX's rounding range */
+    assert_int_equal(parse_f("1.00000005960464477550", &f), 1);
+    assert_true(f == nextafterf(1.0f, 2.0f));
+    for (k = 0; k < 20000; k++) {
+        char buf[512], *x;
+        float a, b, got;
+        double mid;
+        unsigned bits;
+        seed = seed * 1664525u + 1013904223u;
+        bits = (seed >> 1) % 0x7f000000u + 0x00800000u; /* a positive normal float */
+        memcpy(&a, &bits, 4);
+        b = nextafterf(a, INFINITY);
+        if (!(b - b == 0.0f))
+            continue;
+        mid = ((double)a + (double)b) / 2.0;      /* exact: one bit more than a float */
+        snprintf(buf, sizeof buf, "%.160e", mid); /* every digit: at most about 110 */
+        x = strchr(buf, 'e');
+        assert_non_null(x);
+        /* 160 digits: every digit of mid, then zeros. A hair above: a 1 after
+         * them; a hair below: the last non-zero digit one less, 9s after it */
+        {
+            char mant[256], ex[16];
+            size_t ml = (size_t)(x - buf), i, last = 0;
+            memcpy(mant, buf, ml);
+            mant[ml] = '\0';
+            snprintf(ex, sizeof ex, "%s", x);
+            snprintf(buf, sizeof buf, "%s1%s", mant, ex);
+            assert_int_equal(parse_f(buf, &got), 1);
+            assert_true(got == b);
+            for (i = 0; i < ml; i++)
+                last = mant[i] >= '1' && mant[i] <= '9' ? i : last;
+            mant[last]--;
+            for (i = last + 1; i < ml; i++)
+                mant[i] = mant[i] == '.' ? '.' : '9';
+            snprintf(buf, sizeof buf, "%s%s", mant, ex);
+            assert_int_equal(parse_f(buf, &got), 1);
+            assert_true(got == a);
+        }
+    }
+}
+
+/* A locale whose decimal point is two bytes (ps_AF: U+066B): '.' is still
+ * the point. */
+static void test_numbers_multibyte_point(void **state) {
+    static const char *const names[] = {"ps_AF.UTF-8", "ps_AF.utf8"};
+    size_t k;
+    int found = 0;
+    float f;
+    (void)state;
+    for (k = 0; k < sizeof names / sizeof names[0] && !found; k++)
+        found = setlocale(LC_NUMERIC, names[k]) != NULL && strlen(localeconv()->decimal_point) > 1;
+    if (!found) {
+        setlocale(LC_NUMERIC, "C");
+        skip();
+    }
+    assert_int_equal(parse_f("0.5", &f), 1);
+    assert_true(f == 0.5f);
+    assert_int_equal(parse_f("-1.25e2", &f), 1);
+    assert_true(f == -125.0f);
     setlocale(LC_NUMERIC, "C");
 }
 
@@ -1284,6 +1368,8 @@ static void test_obj_pairs_linear(void **state) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_numbers_ignore_locale),
+        cmocka_unit_test(test_parse_float_rounds_once),
+        cmocka_unit_test(test_numbers_multibyte_point),
         cmocka_unit_test(test_obj_form_v),
         cmocka_unit_test(test_obj_form_v_vt),
         cmocka_unit_test(test_obj_form_v_vn),
