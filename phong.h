@@ -1340,17 +1340,17 @@ extern ssize_t readlink(const char *, char *, size_t);
 extern int fchmod(int, mode_t);
 #endif
 /* Blocking SIGPIPE around a write to a pipe (phong__write_piped): the
- * signal set calls, from <signal.h> where the mode shows them; glibc's
- * strict modes hide them (they are in libc, the set 1024 bits on LP64). */
-#if defined(_POSIX_VERSION) && _POSIX_VERSION >= 200112L
+ * signal set calls, from <signal.h> where the mode shows them (SIG_BLOCK
+ * says so); glibc's strict modes hide them (they are in libc, the set 1024
+ * bits on LP64); elsewhere no guard. */
 #include <signal.h>
+#if defined(SIG_BLOCK) && defined(SIG_SETMASK) && defined(SIGPIPE)
 #define PHONG__SIGPIPE_GUARD 1
 typedef sigset_t phong__sigset;
 #define PHONG__SIG_BLOCK   SIG_BLOCK
 #define PHONG__SIG_SETMASK SIG_SETMASK
 #define phong__sigmask     sigprocmask /* the calling thread's mask, on Linux and the BSDs */
-#elif defined(__GLIBC__) && defined(__LP64__) && !defined(__cplusplus)
-#include <signal.h>
+#elif defined(__GLIBC__) && defined(__LP64__) && !defined(__cplusplus) && defined(SIGPIPE)
 #define PHONG__SIGPIPE_GUARD 1
 typedef struct phong__sigset {
     unsigned long bits[1024 / (8 * sizeof(unsigned long))];

@@ -82,8 +82,9 @@ var GROUPS = [
     sel("errof", "Error view of", "phong", ["flat", "gouraud", "phong"])] }
 ];
 
-var FIELDS = [];
+var FIELDS = [], FIELD_OF = {};
 GROUPS.forEach(function (g) { FIELDS = FIELDS.concat(g.fields); });
+FIELDS.forEach(function (f) { FIELD_OF[f.key] = f; });
 
 var state = {};
 function resetState() { FIELDS.forEach(function (f) { state[f.key] = String(f.def); }); }
@@ -122,7 +123,22 @@ function hashToState() {
     state.cs = p.cs;
     state.m = String(p.m);
   }
-  Object.keys(given).forEach(function (key) { state[key] = given[key]; });
+  Object.keys(given).forEach(function (key) { state[key] = withinForm(key, given[key]); });
+}
+
+// A value from the address, held to what the form can give: a number to its
+// field's range (#seg=4000 would take the page tens of seconds and gigabytes
+// a frame), a choice to its options, a check box to 0 or 1. Text that is no
+// number stays, for the scene's own error message.
+function withinForm(key, value) {
+  var f = FIELD_OF[key], x = Number(value);
+  if (f.kind === "num")
+    return value.trim() !== "" && isFinite(x) ? String(Math.min(f.max, Math.max(f.min, x))) : value;
+  if (f.kind === "sel")
+    return f.options.indexOf(value) >= 0 ? value : String(f.def);
+  if (f.kind === "chk")
+    return value === "1" ? "1" : "0";
+  return value;
 }
 
 // ---- the scene text (render's format, examples/scene_file.h) --------------------------

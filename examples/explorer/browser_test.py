@@ -249,6 +249,22 @@ def check_preset_url(d, page):
     print("browser test: #preset=pottery draws Table 1's pottery, and the address names its fields")
 
 
+def check_url_limits(d, page):
+    """An address past the form's limits is held to them: #seg=4000&size=1024 would take the page
+    tens of seconds and gigabytes a frame; it draws 256 segments at 512 pixels, and an option the
+    form does not offer falls back to the default."""
+    before = d.js("return Number(document.getElementById('status').dataset.frames || 0);")
+    d.call("POST", d.s("/url"),
+           {"url": "file://%s/index.html#seg=4000&size=1024&samples=16&yaw=-999&shape=cube" % page})
+    d.wait("return Number(document.getElementById('status').dataset.frames || 0) != %d;" % before,
+           "the frame of the clamped address")
+    text = d.js("return explorer.sceneText();")
+    for want in ("sphere segments 256 rings 128", "size 512 512", "samples 16"):
+        if want not in text:
+            fail("an address past the form's limits drew, without '%s':\n%s" % (want, text))
+    print("browser test: an address past the form's limits is held to them (256 segments, 512 px)")
+
+
 def check_changes(d):
     before, n = d.js("return explorer.viewRGB(2);"), frames(d)
     m = d.element("#f-m")
@@ -318,6 +334,7 @@ def main():
         check_changes(d)
         check_mesh_probe(d, page)
         check_preset_url(d, page)
+        check_url_limits(d, page)
         d.call("POST", d.s("/window/rect"), {"width": 390, "height": 844})
         wide = d.js("return document.documentElement.scrollWidth - window.innerWidth;")
         if wide > 0:
