@@ -1017,9 +1017,11 @@ typedef struct phong_stats {
     long culled;     /* back/front-face culled */
     long clipped;    /* entirely outside the view volume */
     long degenerate; /* zero area on screen */
-    long non_finite; /* NaN/Inf in positions, normals, colours or transformed vertices */
-    long pixels;     /* fragments that passed the depth test and were written */
-    long imprecise;  /* clipped where double precision ran out: drawn as computed */
+    /* NaN/Inf in positions, normals, colours or transformed vertices, or a
+     * perspective divide past float: 1/w, or a varying times it, above 1e24 */
+    long non_finite;
+    long pixels;    /* fragments that passed the depth test and were written */
+    long imprecise; /* clipped where double precision ran out: drawn as computed */
 } phong_stats;
 
 /* All counters 0: `phong_stats st = phong_stats_defaults();` (in C++,
@@ -4933,6 +4935,25 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
  * screen position. Vertices are independent, so any split into ranges gives
  * the same records. */
 
+/* The largest perspective-divided value (1/w, and a varying times 1/w; the
+ * varying alone when affine) a vertex may bring to its triangle's planes.
+ * Larger ones would overflow the planes' floats (a gradient is a difference
+ * over as little as 1/65536 of a pixel's area, across a guard band of some
+ * 50,000 pixels, evaluated as far away) and give NaN pixels from finite
+ * input: such a vertex counts as non-finite. */
+#define PHONG__PERSPECTIVE_MAX 1e24
+
+static inline int phong__perspective_ok(const phong__sv *s, int na, int affine) {
+    double iw = affine ? 1.0 : (double)s->iw; /* > 0 inside the view volume */
+    float big = 0.0f;
+    int k;
+    for (k = 0; k < na; k++) { /* (NaN varyings are caught before) */
+        float x = fabsf(s->a[k]);
+        big = x > big ? x : big;
+    }
+    return iw <= PHONG__PERSPECTIVE_MAX && (double)big * iw <= PHONG__PERSPECTIVE_MAX;
+}
+
 /* The stage for one shading mode, flat or Phong (Gouraud lights these records
  * afterwards); called with a constant mode, so flat's copy makes no normals. */
 PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int last,
@@ -4943,6 +4964,7 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
     float mv[16];
     const phong__screen scr = phong__screen_of(pp->t); /* once, not per vertex */
+    const int affine = (pp->rs.flags & PHONG_AFFINE) != 0;
     int i;
     memcpy(m, pp->mvp, sizeof m);
     memcpy(mv, pp->mv.m, sizeof mv);
@@ -4984,8 +5006,12 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
         o->a[7] = col.y;
         o->a[8] = col.z;
         vs[i].code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
-        if (vs[i].code == 0)
+        if (vs[i].code == 0) {
             phong__to_screen_k(&scr, o->clip, o->a, &vs[i].s);
+            if (mode == PHONG__MODE_PHONG && pp->mode == PHONG__MODE_PHONG &&
+                !phong__perspective_ok(&vs[i].s, pp->na, affine))
+                vs[i].code = PHONG__NONFINITE;
+        }
     }
 }
 
@@ -5001,9 +5027,14 @@ PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
     for (i = first; i < last; i = end) {
         end = last - i > 256 ? i + 256 : last;
         phong__vertex_range(pp, i, end, PHONG__MODE_PHONG);
-        if (pp->mode == PHONG__MODE_GOURAUD)
+        if (pp->mode == PHONG__MODE_GOURAUD) {
+            int k, affine = (pp->rs.flags & PHONG_AFFINE) != 0;
             pp->light_vertices(&pp->sh, pp->vx[i].a, sizeof(phong__vx) / sizeof(float),
                                &pp->vs[i].code, sizeof(phong__vscreen) / sizeof(unsigned), end - i);
+            for (k = i; k < end; k++) /* the lit colours are what the planes take */
+                if (pp->vs[k].code == 0 && !phong__perspective_ok(&pp->vs[k].s, 3, affine))
+                    pp->vs[k].code = PHONG__NONFINITE;
+        }
     }
 }
 
@@ -5049,8 +5080,11 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
     if (nv < 3)
         return PHONG__T_CLIPPED;
     o->n = nv;
-    for (k = 0; k < nv; k++)
+    for (k = 0; k < nv; k++) {
         o->v[k] = &o->cs[k];
+        if (!phong__perspective_ok(&o->cs[k], p->na, (p->rs.flags & PHONG_AFFINE) != 0))
+            return PHONG__T_NONFINITE;
+    }
     for (k = 0; k + 2 < nv; k++) {
         int64_t area = phong__area(o->v[0], o->v[k + 1], o->v[k + 2]);
         if (area != 0 && phong__culled(&p->rs, area)) {
@@ -5063,9 +5097,6 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
     return drawn ? PHONG__T_DRAWN : culled ? PHONG__T_CULLED : PHONG__T_DEGENERATE;
 }
 
-/* Triangle i: its fate (PHONG__T_*), and when drawn, the polygon in *o.
- * The common case first (every vertex inside, screen positions cached):
- * culled and degenerate triangles store nothing but o->imprecise. */
 /* What phong__triangle_setup makes of triangle i when it draws it unclipped
  * with this (doubled) area, without its tests. */
 static inline void phong__setup_unclipped(const phong__prep *p, int i, int64_t area,
@@ -5082,6 +5113,9 @@ static inline void phong__setup_unclipped(const phong__prep *p, int i, int64_t a
     }
 }
 
+/* Triangle i: its fate (PHONG__T_*), and when drawn, the polygon in *o.
+ * The common case first (every vertex inside, screen positions cached):
+ * culled and degenerate triangles store nothing but o->imprecise. */
 static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly *o) {
     const unsigned *q = p->mesh->indices + 3 * (size_t)i;
     const phong__vscreen *s0 = &p->vs[q[0]], *s1 = &p->vs[q[1]], *s2 = &p->vs[q[2]];

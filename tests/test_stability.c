@@ -1809,6 +1809,60 @@ static void quadrant_mesh(phong_vec3 *pos, phong_vec3 *nrm, phong_vec3 *col, uns
     }
 }
 
+/* Finite input whose perspective divide leaves float: a projection of
+ * denormal or tiny entries makes w so small that 1/w, or a varying times it,
+ * passes 1e24 (1/w itself is Inf in float at w = 1e-40). The planes of such
+ * a triangle would overflow and its pixels be NaN: it is counted non-finite
+ * and nothing is written, in Gouraud and Phong shading, perspective and
+ * affine, with vertex colours. */
+static void test_perspective_overflow_skipped(void **state) {
+    static const float ws[] = {1e-40f, 1e-30f, 3e-25f};
+    phong_vec3 pos[3], col[3];
+    unsigned idx[3] = {0, 1, 2};
+    int k, s, aff;
+    (void)state;
+    pos[0] = phong_v3(-5, -5, 0);
+    pos[1] = phong_v3(5, -4.9f, 0);
+    pos[2] = phong_v3(-4, 4, 0);
+    col[0] = phong_v3(0, 0, 0);
+    col[1] = phong_v3(1, 1, 1);
+    col[2] = phong_v3(0, 1, 0);
+    for (k = 0; k < 3; k++)
+        for (s = PHONG_SHADING_GOURAUD; s <= PHONG_SHADING_PHONG; s++)
+            for (aff = 0; aff < 2; aff++) {
+                phong_target t;
+                phong_mesh m = phong_mesh_defaults();
+                phong_material mat = phong_material_plastic();
+                phong_lighting env = phong_lighting_defaults();
+                phong_render r = phong_render_defaults();
+                phong_stats st = phong_stats_defaults();
+                size_t i, n = 16 * 16 * 3;
+                m.vertex_count = 3;
+                m.triangle_count = 1;
+                m.positions = pos;
+                m.colors = col;
+                m.indices = idx;
+                env.ambient = phong_v3(1, 1, 1);
+                r.shading = (phong_shading)s;
+                r.flags = aff ? PHONG_AFFINE : 0u;
+                r.model = r.view = phong_mat4_identity();
+                memset(&r.projection, 0, sizeof r.projection);
+                r.projection.m[0] = r.projection.m[5] = r.projection.m[10] = ws[k] * 0.1f;
+                r.projection.m[15] = ws[k];
+                assert_int_equal(
+                    phong_target_create(&t, 16, 16,
+                                        PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH),
+                    PHONG_OK);
+                phong_target_clear(&t, phong_v3(0.25f, 0.25f, 0.25f), 1.0f);
+                assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+                for (i = 0; i < n; i++) /* affine: no divide, the varyings small: drawn */
+                    assert_true(aff ? t.rgb[i] - t.rgb[i] == 0.0f : t.rgb[i] == 0.25f);
+                assert_int_equal(st.non_finite, aff ? 0 : 1);
+                assert_true(aff ? st.pixels > 0 : st.pixels == 0);
+                phong_target_destroy(&t);
+            }
+}
+
 /* NaN or Inf in one vertex's position, normal or colour: the triangles using
  * it are skipped and counted in stats.non_finite; the others are drawn
  * exactly as if the bad triangle were not in the mesh (the target is
@@ -4037,6 +4091,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_mesh_counts_and_scissor),
         cmocka_unit_test(test_triangle_count_overflow),
         cmocka_unit_test(test_non_finite_vertex_skipped),
+        cmocka_unit_test(test_perspective_overflow_skipped),
         cmocka_unit_test(test_vertex_color_out_of_range_skipped),
         cmocka_unit_test(test_transform_overflow_skipped),
         cmocka_unit_test(test_singular_model_matrix),
