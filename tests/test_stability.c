@@ -1863,6 +1863,51 @@ static void test_perspective_overflow_skipped(void **state) {
             }
 }
 
+/* The case a random search of such projections found first (the header
+ * before the rule above drew it with a NaN in the float RGB buffer):
+ * Phong, vertex colours, plastic, ambient 1, no light, w about 3.6e-39. */
+static void test_perspective_overflow_found_case(void **state) {
+    phong_vec3 pos[3], col[3];
+    unsigned idx[3] = {0, 1, 2};
+    phong_target t;
+    phong_mesh m = phong_mesh_defaults();
+    phong_material mat = phong_material_plastic();
+    phong_lighting env = phong_lighting_defaults();
+    phong_render r = phong_render_defaults();
+    phong_stats st = phong_stats_defaults();
+    int i;
+    (void)state;
+    pos[0] = phong_v3(0x1.891c74p+2f, -0x1.f622b8p+1f, 0x1.0ceebp-2f);
+    pos[1] = phong_v3(0x1.af948p+0f, 0x1.08d9b4p+3f, -0x1.f1e188p-1f);
+    pos[2] = phong_v3(-0x1.1ad668p+1f, 0x1.d7b108p+1f, -0x1.c7896p-4f);
+    col[0] = phong_v3(0x1.a81428p-1f, 0x1.a0791cp-1f, 0x1.8ea12p-3f);
+    col[1] = phong_v3(0x1.ce960ap-1f, 0x1.61d09cp-2f, 0x1.1ab9cp-2f);
+    col[2] = phong_v3(0x1.5473a8p-2f, 0x1.e78898p-1f, 0x1.869ee4p-1f);
+    m.vertex_count = 3;
+    m.triangle_count = 1;
+    m.positions = pos;
+    m.colors = col;
+    m.indices = idx;
+    env.ambient = phong_v3(1, 1, 1);
+    r.shading = PHONG_SHADING_PHONG;
+    r.model = r.view = phong_mat4_identity();
+    r.model.m[0] = r.model.m[5] = 0x1.701ddp-2f;
+    memset(&r.projection, 0, sizeof r.projection);
+    r.projection.m[0] = 0x1.e1c8p-131f;
+    r.projection.m[5] = 0x1.d49a4p-131f;
+    r.projection.m[10] = 0x1.f2df8p-132f;
+    r.projection.m[15] = 0x1.37cbcp-128f;
+    assert_int_equal(
+        phong_target_create(&t, 16, 16, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH),
+        PHONG_OK);
+    phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    for (i = 0; i < 16 * 16 * 3; i++)
+        assert_true(t.rgb[i] - t.rgb[i] == 0.0f);
+    assert_int_equal(st.non_finite, 1);
+    phong_target_destroy(&t);
+}
+
 /* NaN or Inf in one vertex's position, normal or colour: the triangles using
  * it are skipped and counted in stats.non_finite; the others are drawn
  * exactly as if the bad triangle were not in the mesh (the target is
@@ -4092,6 +4137,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_triangle_count_overflow),
         cmocka_unit_test(test_non_finite_vertex_skipped),
         cmocka_unit_test(test_perspective_overflow_skipped),
+        cmocka_unit_test(test_perspective_overflow_found_case),
         cmocka_unit_test(test_vertex_color_out_of_range_skipped),
         cmocka_unit_test(test_transform_overflow_skipped),
         cmocka_unit_test(test_singular_model_matrix),
