@@ -5641,13 +5641,16 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
 }
 
 /* ---- draw: jobs for the caller's threads --------------------------------------------
- * phong_job_* runs the same stages apart. Triangle setup appends each triangle
- * that reaches a pixel to the bin of every tile its bounding box touches, one
- * set of bins per part (triangle range), so a tile walks its triangles in
- * submission order: part 0's bin, then part 1's, and so on. A bin is a chain of
- * 64-byte blocks from its part's arena, sized when the job begins; a part
- * whose arena runs out is marked, and its tiles then set up every triangle of
- * the part again and keep those that touch them: slower, the same pixels. */
+ * phong_job_* runs the same stages apart, for one object or a frame of them
+ * (their vertices and triangles numbered object after object). Triangle
+ * setup appends each triangle that reaches a pixel to the bin of every tile
+ * its bounding box touches, one set of bins per part (triangle range), so a
+ * tile walks its triangles in submission order: part 0's bin, then part 1's,
+ * and so on. A bin is a chain of 64-byte blocks from its part's arena, sized
+ * when the job begins; a part whose arena runs out is marked, and its tiles
+ * then set up every triangle of the part again and keep those that touch
+ * them: slower, the same pixels. phong_job_next hands parts and tiles out in
+ * runs, one a thread. */
 
 #define PHONG__BIN_N 14
 
