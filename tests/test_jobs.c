@@ -315,6 +315,19 @@ static void assert_same_stats(const phong_stats *a, const phong_stats *b) {
     assert_int_equal(a->imprecise, b->imprecise);
 }
 
+/* Runs a begun job (drawing into got) under sp and ends it: its pixels and
+ * counters must be ref's and want's; got is destroyed. */
+static void finish_against(phong_job *job, phong_target *got, const phong_target *ref,
+                           const phong_stats *want, const char *what, split sp) {
+    phong_stats st;
+    memset(&st, 0, sizeof st);
+    run_jobs(&job, 1, sp);
+    phong_job_end(job, &st);
+    assert_same_image(ref, got, what, sp);
+    assert_same_stats(&st, want);
+    phong_target_destroy(got);
+}
+
 static const split k_splits[] = {
     {1, 0, 0, 1, 0, 0},     {1, 16, 16, 1, 5, 0},  {2, 16, 16, 2, 0, 0},
     {3, 32, 32, 3, 11, 0},  {7, 16, 16, 7, 3, 0},  {7, 256, 256, 7, 9, 0},
@@ -348,16 +361,10 @@ static void test_jobs_match_draw(void **state) {
             split sp = k_splits[k];
             phong_job_desc d = desc_of(sp);
             phong_target got;
-            phong_stats st;
             phong_job *job;
             target_fill(&got);
-            memset(&st, 0, sizeof st);
             assert_int_equal(phong_job_begin(&job, &got, m, &s->mat, &s->env, &s->r, &d), PHONG_OK);
-            run_jobs(&job, 1, sp);
-            phong_job_end(job, &st);
-            assert_same_image(&ref, &got, s->name, sp);
-            assert_same_stats(&st, &want);
-            phong_target_destroy(&got);
+            finish_against(job, &got, &ref, &want, s->name, sp);
         }
         phong_target_destroy(&ref);
     }
@@ -470,17 +477,11 @@ static void test_jobs_frame(void **state) {
         split sp = k_splits[k];
         phong_job_desc d = desc_of(sp);
         phong_target got;
-        phong_stats st;
         phong_job *job;
         target_fill(&got);
-        memset(&st, 0, sizeof st);
         assert_true(phong_job_frame_bytes(&got, o, n, &d) > 0);
         assert_int_equal(phong_job_begin_frame(&job, &got, o, n, &d), PHONG_OK);
-        run_jobs(&job, 1, sp);
-        phong_job_end(job, &st);
-        assert_same_image(&ref, &got, "one job for the frame", sp);
-        assert_same_stats(&st, &want);
-        phong_target_destroy(&got);
+        finish_against(job, &got, &ref, &want, "one job for the frame", sp);
     }
     phong_target_destroy(&ref);
     world_free(&w);

@@ -3515,6 +3515,17 @@ static int fifo_case(void) {
     ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
     return ok && stat(wr_fifo, &st) == 0 && S_ISFIFO(st.st_mode);
 }
+
+/* A FIFO made at dir/name, read by rd in a child while wr writes it, all in
+ * a process of its own (a writer killed by a signal fails the case): 1 when
+ * both did their part and the FIFO is still one. */
+static int fifo_run(const char *dir, const char *name, int (*rd)(void), int (*wr)(void)) {
+    if (mkfifo(wr_path(wr_fifo, dir, name), 0600) != 0)
+        return 0;
+    fifo_read = rd;
+    fifo_write = wr;
+    return run_isolated(fifo_case) == 1;
+}
 #endif
 
 /* A FIFO as OUT: the image goes through it to a reader (another process)
@@ -3524,8 +3535,7 @@ static void test_write_fifo_in_place(void **state) {
     char dir[32];
     (void)state;
     wr_mkdir(dir);
-    assert_int_equal(mkfifo(wr_path(wr_fifo, dir, "pipe.ppm"), 0600), 0);
-    assert_int_equal(run_isolated(fifo_case), 1);
+    assert_true(fifo_run(dir, "pipe.ppm", fifo_reader, fifo_write_ppm));
     assert_int_equal(wr_count(dir), 1);
     wr_rmdir(dir);
 #else
@@ -3579,12 +3589,7 @@ static void test_write_fifo_reader_leaves(void **state) {
     char dir[32];
     (void)state;
     wr_mkdir(dir);
-    assert_int_equal(mkfifo(wr_path(wr_fifo, dir, "pipe.png"), 0600), 0);
-    fifo_read = fifo_reader_leaves;
-    fifo_write = fifo_write_after_reader_left;
-    assert_int_equal(run_isolated(fifo_case), 1);
-    fifo_read = fifo_reader;
-    fifo_write = fifo_write_ppm;
+    assert_true(fifo_run(dir, "pipe.png", fifo_reader_leaves, fifo_write_after_reader_left));
     wr_rmdir(dir);
 #else
     (void)state;
@@ -3848,12 +3853,7 @@ static void test_png_writer_guarantees(void **state) {
     assert_int_equal(phong_write_ppm_rgb8(b, wr_px, 2, 2), PHONG_OK);
     assert_true(stat(b, &st) == 0 && (st.st_mode & 07777) == 0640);
     assert_int_equal(wr_count(dir), 8); /* out.png(.tmp), victim, b.png(.tmp), link, real, name */
-    assert_int_equal(mkfifo(wr_path(wr_fifo, dir, "f.png"), 0600), 0);
-    fifo_read = png_fifo_reader;
-    fifo_write = png_fifo_write;
-    assert_int_equal(run_isolated(fifo_case), 1);
-    fifo_read = fifo_reader;
-    fifo_write = fifo_write_ppm;
+    assert_true(fifo_run(dir, "f.png", png_fifo_reader, png_fifo_write));
     wr_rmdir(dir);
 #else
     (void)state;
