@@ -137,13 +137,16 @@
  *                         string; define it if you renamed the file.
  *   Instruction sets: the span kernels are one source that the implementation
  *   compiles once per instruction set by including phong.h again (so keep
- *   its name, or set PHONG_HEADER_FILE): on x86 with GCC 8+ or Clang 7+,
- *   SSE2 (4 lanes, the build's own), AVX2 (8 lanes) and AVX-512 F (16 lanes)
- *   through target pragmas from a plain build, each draw taking the widest
- *   the CPU runs; elsewhere, and with another compiler, plain C (one lane).
- *   The environment variable PHONG_ISA, read at every draw, narrows the
- *   choice: sse2, avx2 or avx512 (never wider than the CPU; other values are
- *   ignored). phong_isa() names the path a draw would take. Every path does
+ *   its name, or set PHONG_HEADER_FILE). With GCC or Clang: on x86 (GCC 8+
+ *   or Clang 7+) SSE2 (4 lanes, the build's own), AVX2 (8 lanes) and AVX-512
+ *   F (16 lanes) through target pragmas from a plain build, each draw taking
+ *   the widest the CPU runs; on little-endian AArch64 NEON (4 lanes, always
+ *   there); in WebAssembly built with -msimd128 (Clang, emcc) SIMD128 (4
+ *   lanes). Elsewhere, with another compiler, or with PHONG_NO_SIMD, plain C
+ *   (one lane). The environment variable PHONG_ISA, read at every draw,
+ *   narrows the choice on x86: sse2, avx2 or avx512 (never wider than the
+ *   CPU; other values are ignored). phong_isa() names the path a draw would
+ *   take. Every path does
  *   the same operations in the same order on each lane, with contraction of
  *   a*b+c into one fused multiply-add turned off (pragmas around the whole
  *   implementation and the header's inline helpers, whatever the build's
@@ -1049,9 +1052,10 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
 
 /* The instruction set a draw started now shades its pixels with: "avx512"
  * (16 lanes), "avx2" (8), "sse2" (4; x86 without either, or the environment
- * variable PHONG_ISA narrowing the choice) or "c" (one lane: PHONG_NO_SIMD,
- * a target other than x86, or a compiler other than GCC or Clang). Every
- * path gives the same bits. */
+ * variable PHONG_ISA narrowing the choice), "neon" (4; AArch64), "simd128"
+ * (4; WebAssembly built with -msimd128) or "c" (one lane: PHONG_NO_SIMD,
+ * another target, or a compiler other than GCC or Clang). Every path gives
+ * the same bits. */
 PHONGDEF const char *phong_isa(void);
 
 /* Staged draws, for the caller's threads. phong_draw runs validate -> prepare
@@ -3405,37 +3409,72 @@ static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p,
 /* ---- draw: span kernels --------------------------------------------------------
  * The per-pixel work (depth test, interpolation, lighting, stores) is one
  * source, at the end of this file, that phong.h reads once per instruction
- * set by including itself: plain C (one lane), SSE2 (4 lanes), AVX2 (8) and
- * AVX-512 (16), each at its register width (see "the vector layer" there).
- * On x86 with GCC 8+ or Clang 7+ the SSE2 kernels are the build's own and the
- * AVX2 and AVX-512 kernels are built through target pragmas from a plain
- * build; each draw takes the widest the CPU runs (phong__isa), PHONG_ISA
- * narrows the choice. Elsewhere, with PHONG_NO_SIMD, or with another compiler
- * the one-lane kernels run. No pass lets the compiler contract a*b+c into a
+ * set by including itself, once per row of the list below: plain C (one
+ * lane), SSE2, NEON or SIMD128 (4 lanes), AVX2 (8) and AVX-512 (16), each at
+ * its register width (see "the vector layer" there). On x86 with GCC 8+ or
+ * Clang 7+ the SSE2 kernels are the build's own and the AVX2 and AVX-512
+ * kernels are built through target pragmas from a plain build; each draw
+ * takes the widest the CPU runs (phong__isa), PHONG_ISA narrows the choice.
+ * No pass lets the compiler contract a*b+c into a
  * fused multiply-add (the pragmas below), and every primitive is the same
  * operation on each lane, so every path gives the same bits. */
 
-#define PHONG__ISA_BASE   0u /* the build's own: SSE2 on x86, else plain C */
-#define PHONG__ISA_AVX2   1u
-#define PHONG__ISA_AVX512 2u
-
+/* The instruction sets, one row each, narrowest first:
+ *   X(number, name, layer, lanes, vectors in flight, whether the CPU has it)
+ * Row 0 is the build's own and always there; a later row is taken where the
+ * CPU has it and every row before it. The name is what phong_isa() returns
+ * and PHONG_ISA takes, and ends the names of the row's kernels
+ * (phong__span_flat_avx2, ...); the layer is the row's block in the vector
+ * layer. Vectors in flight (PHONG__G) as measured (bench, Phong at 64 and
+ * 256 segments, 1024x1024 and 256x256): more lets the exponent chains and
+ * square roots of different fragments overlap, but wastes more lanes in a
+ * triangle's last group and spills more; 4 at 1, 4 and 8 lanes (AVX2 has 16
+ * registers), 3 at 16. A new instruction set is a row here and its block in
+ * the vector layer. */
+#define PHONG__LAYER_C       0
+#define PHONG__LAYER_SSE2    1
+#define PHONG__LAYER_AVX2    2
+#define PHONG__LAYER_AVX512  3
+#define PHONG__LAYER_NEON    4
+#define PHONG__LAYER_SIMD128 5
 #if !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__)) && \
     (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
-#define PHONG__SSE2 1
+#define PHONG__SSE2        1
+#define PHONG__ISA_BASE(X) X(0, sse2, PHONG__LAYER_SSE2, 4, 4, 1)
 #if !defined(PHONG_NO_DISPATCH) && (defined(__clang__) ? __clang_major__ >= 7 : __GNUC__ >= 8)
-#define PHONG__DISPATCH 1 /* AVX2 and AVX-512 kernels, picked at run time */
+#define PHONG__ISA_WIDER(X)                                             \
+    X(1, avx2, PHONG__LAYER_AVX2, 8, 4, __builtin_cpu_supports("avx2")) \
+    X(2, avx512, PHONG__LAYER_AVX512, 16, 3, __builtin_cpu_supports("avx512f"))
 #endif
+#elif !defined(PHONG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__)) && \
+    defined(__aarch64__) && defined(__ARM_NEON) && defined(__BYTE_ORDER__) && \
+    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#define PHONG__NEON        1 /* every AArch64 CPU has it */
+#define PHONG__ISA_BASE(X) X(0, neon, PHONG__LAYER_NEON, 4, 4, 1)
+#elif !defined(PHONG_NO_SIMD) && defined(__clang__) && defined(__wasm_simd128__)
+#define PHONG__SIMD128     1 /* built with -msimd128: the engine must have it */
+#define PHONG__ISA_BASE(X) X(0, simd128, PHONG__LAYER_SIMD128, 4, 4, 1)
+#else
+#define PHONG__ISA_BASE(X) X(0, c, PHONG__LAYER_C, 1, 4, 1)
 #endif
+#ifndef PHONG__ISA_WIDER
+#define PHONG__ISA_WIDER(X)
+#endif
+#define PHONG__ISAS(X)                                PHONG__ISA_BASE(X) PHONG__ISA_WIDER(X)
+#define PHONG__ISA_ONE(i, name, layer, lanes, g, has) +1
+#define PHONG__ISA_COUNT                              (0 PHONG__ISAS(PHONG__ISA_ONE))
 
 #ifdef __cplusplus
 } /* system headers outside the extern "C" block */
 #endif
 #ifdef PHONG__SSE2
 #include <emmintrin.h> /* the wider sets use builtins: <immintrin.h> would cost a fifth of the build */
+#elif defined(PHONG__NEON)
+#include <arm_neon.h>
+#elif defined(PHONG__SIMD128)
+#include <wasm_simd128.h>
 #endif
-#ifdef PHONG__DISPATCH
 #include <stdlib.h> /* getenv */
-#endif
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -3727,50 +3766,8 @@ typedef void (*phong__vlight_fn)(const phong__shader *sh, float *a, size_t strid
 typedef void (*phong__flight_fn)(const phong__shader *sh, const float *const *fa,
                                  const float *nsign, float *rgb, int n);
 
-/* The kernel passes' functions are templates of their kernels. */
-#define PHONG__VI         PHONG__TEMPLATE
-#define PHONG__CAT2(a, b) a##b
-#define PHONG__CAT(a, b)  PHONG__CAT2(a, b)
-#define PHONG__V(name)    PHONG__CAT(name, PHONG__SUFFIX)
-#ifndef PHONG_HEADER_FILE
-#define PHONG_HEADER_FILE "phong.h"
-#endif
-#define PHONG__KERNEL_PASS 1
-
-/* PHONG__G, the vectors in flight, as measured (bench, Phong at 64 and 256
- * segments, 1024x1024 and 256x256): more lets the exponent chains and the
- * square roots of different fragments overlap, but wastes more lanes in a
- * triangle's last group and spills more; 4 at 1, 4 and 8 lanes (AVX2 has 16
- * registers), 3 at 16. */
-#define PHONG__G 4
-#ifdef PHONG__SSE2
-#define PHONG__W      4
-#define PHONG__SUFFIX _sse2
-#else
-#define PHONG__W      1
-#define PHONG__SUFFIX _c
-#endif
-#include PHONG_HEADER_FILE
-#undef PHONG__W
-#undef PHONG__SUFFIX
-#ifdef PHONG__DISPATCH
-#define PHONG__W      8
-#define PHONG__SUFFIX _avx2
-#include PHONG_HEADER_FILE
-#undef PHONG__W
-#undef PHONG__G
-#undef PHONG__SUFFIX
-#define PHONG__G      3
-#define PHONG__W      16
-#define PHONG__SUFFIX _avx512
-#include PHONG_HEADER_FILE
-#undef PHONG__W
-#undef PHONG__SUFFIX
-#endif
-#undef PHONG__G
-#undef PHONG__KERNEL_PASS
-
-/* The kernels of each instruction set, in phong__isa's order. */
+/* The kernels of one instruction set: each kernel pass ends with its own
+ * (phong__kernels_sse2, ...), and phong__kernels_of takes the draw's. */
 typedef struct phong__kernels {
     phong__span_fn flat, gouraud, phong; /* phong: the depth test, fragments packed */
     phong__shade_fn shade[PHONG__KERNEL_COUNT];
@@ -3780,58 +3777,72 @@ typedef struct phong__kernels {
     phong__sample_fn sample_tests;
     phong__resolve_fn resolve;
 } phong__kernels;
-#define PHONG__SHADE_ENTRY(id, mask) PHONG__V(phong__shade_##id),
-#define PHONG__KERNELS_OF(sfx)                                                    \
-    {                                                                             \
-        phong__span_flat##sfx, phong__span_gouraud##sfx, phong__span_pack##sfx,   \
-            {PHONG__KERNELS(PHONG__SHADE_ENTRY)}, phong__light_vertices##sfx,     \
-            phong__light_facets##sfx, phong__fill##sfx, phong__sample_tests##sfx, \
-            phong__resolve_list##sfx                                              \
-    }
+
+/* The kernel passes' functions are templates of their kernels. A pass's
+ * number is its row's (PHONG__KERNEL_PASS), which picks its lanes, vectors
+ * in flight, layer and suffix from the row. */
+#define PHONG__VI                                         PHONG__TEMPLATE
+#define PHONG__CAT2(a, b)                                 a##b
+#define PHONG__CAT(a, b)                                  PHONG__CAT2(a, b)
+#define PHONG__V(name)                                    PHONG__CAT(name, PHONG__SUFFIX)
+#define PHONG__PASS_W(i, name, layer, lanes, g, has)      +((i) == PHONG__KERNEL_PASS ? (lanes) : 0)
+#define PHONG__PASS_G(i, name, layer, lanes, g, has)      +((i) == PHONG__KERNEL_PASS ? (g) : 0)
+#define PHONG__PASS_LAYER(i, name, layer, lanes, g, has)  +((i) == PHONG__KERNEL_PASS ? (layer) : 0)
+#define PHONG__PASS_SUFFIX(i, name, layer, lanes, g, has) _##name,
+#define PHONG__PICK_0(a, ...)                             a
+#define PHONG__PICK_1(a, b, ...)                          b
+#define PHONG__PICK_2(a, b, c, ...)                       c
+#define PHONG__PICK_3(a, b, c, d, ...)                    d
+#define PHONG__PICK(k, list)                              PHONG__CAT(PHONG__PICK_, k)(list)
+#ifndef PHONG_HEADER_FILE
+#define PHONG_HEADER_FILE "phong.h"
+#endif
+#define PHONG__KERNEL_PASS 0
+#include PHONG_HEADER_FILE
+#undef PHONG__KERNEL_PASS
+#if PHONG__ISA_COUNT > 1
+#define PHONG__KERNEL_PASS 1
+#include PHONG_HEADER_FILE
+#undef PHONG__KERNEL_PASS
+#endif
+#if PHONG__ISA_COUNT > 2
+#define PHONG__KERNEL_PASS 2
+#include PHONG_HEADER_FILE
+#undef PHONG__KERNEL_PASS
+#endif
+#if PHONG__ISA_COUNT > 3
+#define PHONG__KERNEL_PASS 3
+#include PHONG_HEADER_FILE
+#undef PHONG__KERNEL_PASS
+#endif
+#if PHONG__ISA_COUNT > 4
+#error "phong.h: more instruction-set rows than kernel passes above"
+#endif
+
+#define PHONG__ISA_KERNELS(i, name, layer, lanes, g, has) &phong__kernels_##name,
+#define PHONG__ISA_NAME(i, name, layer, lanes, g, has)    #name,
+#define PHONG__ISA_DETECT(i, name, layer, lanes, g, has) \
+    if (best + 1 == (i) && (has))                        \
+        best = (i);
+#define PHONG__ISA_NAMED(i, name, layer, lanes, g, has) \
+    if (s && !strcmp(s, #name))                         \
+        want = (i);
 
 PHONG__FN const phong__kernels *phong__kernels_of(unsigned isa) {
-    static const phong__kernels k[] = {
-#ifdef PHONG__SSE2
-#define PHONG__SUFFIX _sse2
-        PHONG__KERNELS_OF(_sse2),
-#else
-#define PHONG__SUFFIX _c
-        PHONG__KERNELS_OF(_c),
-#endif
-#undef PHONG__SUFFIX
-#ifdef PHONG__DISPATCH
-#define PHONG__SUFFIX _avx2
-        PHONG__KERNELS_OF(_avx2),
-#undef PHONG__SUFFIX
-#define PHONG__SUFFIX _avx512
-        PHONG__KERNELS_OF(_avx512),
-#undef PHONG__SUFFIX
-#endif
-    };
-    return &k[isa < sizeof k / sizeof k[0] ? isa : PHONG__ISA_BASE];
+    static const phong__kernels *const k[] = {PHONG__ISAS(PHONG__ISA_KERNELS)};
+    return k[isa < PHONG__ISA_COUNT ? isa : 0];
 }
 
 /* The kernels' instruction set for this draw: the widest the CPU has, or a
- * narrower one named by the environment variable PHONG_ISA (sse2, avx2,
- * avx512; a wider one than the CPU has is not taken, other values are
- * ignored). Read at every draw: the library keeps no state. */
+ * narrower one named by the environment variable PHONG_ISA (a row's name; a
+ * wider one than the CPU has is not taken, other values are ignored). Read
+ * at every draw: the library keeps no state. */
 PHONG__FN unsigned phong__isa(void) {
-#ifdef PHONG__DISPATCH
     const char *s = getenv("PHONG_ISA");
-    unsigned best = PHONG__ISA_BASE, want = PHONG__ISA_AVX512;
-    if (__builtin_cpu_supports("avx2")) {
-        best = PHONG__ISA_AVX2;
-        if (__builtin_cpu_supports("avx512f"))
-            best = PHONG__ISA_AVX512;
-    }
-    if (s && !strcmp(s, "sse2"))
-        want = PHONG__ISA_BASE;
-    else if (s && !strcmp(s, "avx2"))
-        want = PHONG__ISA_AVX2;
-    return want < best ? want : best;
-#else
-    return PHONG__ISA_BASE;
-#endif
+    int best = 0, want = PHONG__ISA_COUNT - 1;
+    PHONG__ISAS(PHONG__ISA_DETECT)
+    PHONG__ISAS(PHONG__ISA_NAMED)
+    return (unsigned)(want < best ? want : best);
 }
 
 PHONG__FN phong__fill_fn phong__fill_of(void) {
@@ -3839,13 +3850,7 @@ PHONG__FN phong__fill_fn phong__fill_of(void) {
 }
 
 PHONGDEF const char *phong_isa(void) {
-    static const char *const names[] = {
-#ifdef PHONG__SSE2
-        "sse2",
-#else
-        "c",
-#endif
-        "avx2", "avx512"};
+    static const char *const names[] = {PHONG__ISAS(PHONG__ISA_NAME)};
     return names[phong__isa()];
 }
 
@@ -7609,6 +7614,12 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
  * ========================================================================= */
 #if defined(PHONG_IMPLEMENTATION) && defined(PHONG__KERNEL_PASS) && !defined(PHONG_NO_RASTER)
 
+/* The pass's row: its lanes, vectors in flight, layer and suffix. */
+#define PHONG__W      (0 PHONG__ISAS(PHONG__PASS_W))
+#define PHONG__G      (0 PHONG__ISAS(PHONG__PASS_G))
+#define PHONG__LAYER  (0 PHONG__ISAS(PHONG__PASS_LAYER))
+#define PHONG__SUFFIX PHONG__PICK(PHONG__KERNEL_PASS, PHONG__ISAS(PHONG__PASS_SUFFIX))
+
 /* The pass's names, each ending in its instruction set's suffix. */
 #define phong__vf             PHONG__V(phong__vf)
 #define phong__vi             PHONG__V(phong__vi)
@@ -7691,10 +7702,10 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
  * fused multiply-add (so every path rounds alike). Real #pragma lines: GCC
  * 12 drops an optimize pragma that comes through _Pragma. */
 #if defined(__clang__)
-#if PHONG__W == 8
+#if PHONG__LAYER == PHONG__LAYER_AVX2
 #pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
 #define PHONG__PASS_TARGET 1 /* popped at the pass's end */
-#elif PHONG__W == 16
+#elif PHONG__LAYER == PHONG__LAYER_AVX512
 #pragma clang attribute push(__attribute__((target("avx512f,avx2"))), apply_to = function)
 #define PHONG__PASS_TARGET 1
 #endif
@@ -7702,9 +7713,9 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #pragma clang fp contract(off)
 #elif defined(__GNUC__)
 #pragma GCC push_options
-#if PHONG__W == 8
+#if PHONG__LAYER == PHONG__LAYER_AVX2
 #pragma GCC target("avx2")
-#elif PHONG__W == 16
+#elif PHONG__LAYER == PHONG__LAYER_AVX512
 #pragma GCC target("avx512f,avx2")
 #endif
 #pragma GCC optimize("fp-contract=off")
@@ -7872,7 +7883,7 @@ PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
 PHONG__VI phong__vi phong__v_as_i(phong__vf v) {
     return (phong__vi)v;
 }
-/* The rgba8 words of the lanes (little-endian: every vector target is x86). */
+/* The rgba8 words of the lanes (little-endian: every vector layer's CPU is). */
 PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
     return r | (g << 8) | (b << 16) | (int32_t)0xff000000u;
 }
@@ -7881,7 +7892,7 @@ PHONG__VI phong__vi phong__v_alpha_words(phong__vi w, phong__vi a) {
     return (phong__vi)(((phong__vu)w & 0x00ffffffu) | ((phong__vu)a << 24));
 }
 PHONG__VI int phong__v_count(unsigned bits) {
-#if PHONG__W == 4 /* x86-64's baseline has no popcnt: GCC would call libgcc */
+#if PHONG__LAYER == PHONG__LAYER_SSE2 /* x86-64's baseline has no popcnt: GCC would call libgcc */
     static const unsigned char n[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
     return n[bits & 15u];
 #else
@@ -7912,7 +7923,7 @@ PHONG__VI void phong__v_store(void *p, phong__vf v) {
     memcpy(p, &v, sizeof v);
 }
 
-#if PHONG__W == 4 /* SSE2 */
+#if PHONG__W == 4 /* SSE2, NEON, SIMD128 */
 /* Lane i of the result is lane idx[i] of v (SSE2 has no variable permute;
  * the sample tests need it only where a vector holds several pixels). */
 PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
@@ -7926,6 +7937,9 @@ PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
     const phong__vf r = {base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]]};
     return r;
 }
+#endif
+
+#if PHONG__LAYER == PHONG__LAYER_SSE2
 /* Lane i of the result is lane i ^ d of v (d 1 or 2). */
 PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
     return d == 1 ? (phong__vf)_mm_shuffle_ps((__m128)v, (__m128)v, _MM_SHUFFLE(2, 3, 0, 1))
@@ -7978,7 +7992,79 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     if (n == 3)
         _mm_store_ss(f + 2, _mm_movehl_ps(x, x));
 }
-#elif PHONG__W == 8 /* AVX2, on the builtins that GCC's and Clang's intrinsics wrap */
+#elif PHONG__LAYER == PHONG__LAYER_NEON    /* AArch64: arm_neon.h where no operator does it */
+PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
+    const float32x4_t x = (float32x4_t)v;
+    return d == 1 ? (phong__vf)vrev64q_f32(x) : (phong__vf)vextq_f32(x, x, 2);
+}
+/* fmax and fmin give the number where one is NaN (vmaxq the NaN); the
+ * layer's max and min give b, as maxps does: a compare and a select. */
+PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+    return phong__v_sel(PHONG__MASK(a > b), a, b);
+}
+PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+    return phong__v_sel(PHONG__MASK(a < b), a, b);
+}
+PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+    return (phong__vf)vsqrtq_f32((float32x4_t)v);
+}
+PHONG__VI unsigned phong__v_bits(phong__vi m) {
+    const uint32x4_t bit = {1u, 2u, 4u, 8u};
+    return vaddvq_u32(vandq_u32((uint32x4_t)m, bit));
+}
+PHONG__VI phong__vi phong__v_trunc(phong__vf v) { /* lanes in int32's range: as cvttps */
+    return (phong__vi)vcvtq_s32_f32((float32x4_t)v);
+}
+#elif PHONG__LAYER == PHONG__LAYER_SIMD128 /* WebAssembly, wasm_simd128.h */
+PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
+    return d == 1 ? (phong__vf)wasm_i32x4_shuffle((v128_t)v, (v128_t)v, 1, 0, 3, 2)
+                  : (phong__vf)wasm_i32x4_shuffle((v128_t)v, (v128_t)v, 2, 3, 0, 1);
+}
+/* pmax(b, a) is b < a ? a : b, and pmin(b, a) a < b ? a : b: maxps, minps. */
+PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+    return (phong__vf)wasm_f32x4_pmax((v128_t)b, (v128_t)a);
+}
+PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+    return (phong__vf)wasm_f32x4_pmin((v128_t)b, (v128_t)a);
+}
+PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+    return (phong__vf)wasm_f32x4_sqrt((v128_t)v);
+}
+PHONG__VI unsigned phong__v_bits(phong__vi m) {
+    return (unsigned)wasm_i32x4_bitmask((v128_t)m);
+}
+PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
+    return (phong__vi)wasm_i32x4_trunc_sat_f32x4((v128_t)v);
+}
+#endif
+#if PHONG__LAYER == PHONG__LAYER_NEON || PHONG__LAYER == PHONG__LAYER_SIMD128
+/* No masked loads or stores: the lanes below n one at a time. */
+PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+    const float *f = (const float *)p;
+    phong__vf v = {0};
+    if (n >= 4)
+        return phong__v_load(p);
+    v[0] = f[0];
+    if (n > 1)
+        v[1] = f[1];
+    if (n > 2)
+        v[2] = f[2];
+    return v;
+}
+PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+    float *f = (float *)p;
+    int i;
+    if (n >= 4 && phong__v_bits(m) == 15u) {
+        phong__v_store(p, v);
+        return;
+    }
+    for (i = 0; i < n && i < 4; i++)
+        if (m[i])
+            f[i] = v[i];
+}
+#endif
+#if PHONG__LAYER == \
+    PHONG__LAYER_AVX2 /* AVX2, on the builtins that GCC's and Clang's intrinsics wrap */
 PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
     return __builtin_ia32_permvarsf256(v, idx);
 }
@@ -8019,7 +8105,8 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
 PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
     return __builtin_ia32_maskloadps256((const phong__vf *)p, m);
 }
-#elif PHONG__W == 16 /* AVX-512 (F), on builtins as AVX2; all lanes, current rounding */
+#elif PHONG__LAYER == \
+    PHONG__LAYER_AVX512 /* AVX-512 (F), on builtins as AVX2; all lanes, current rounding */
 #define PHONG__ALL16 ((unsigned short)0xffff)
 #if defined(__clang__)
 #define PHONG__ALL16S PHONG__ALL16
@@ -9215,84 +9302,28 @@ PHONG__FN void PHONG__V(phong__fill)(void *p, size_t n, uint32_t w) {
 PHONG__KERNELS(PHONG__SHADE_FN)
 #undef PHONG__SHADE_FN
 
-#undef phong__vf
-#undef phong__vi
-#undef phong__v_set
-#undef phong__v_seti
-#undef phong__v_lt
-#undef phong__v_le
-#undef phong__v_gt
-#undef phong__v_ge
-#undef phong__v_ne
-#undef phong__v_ramp
-#undef phong__v_rampi
-#undef phong__v_sel
-#undef phong__v_and
-#undef phong__v_max
-#undef phong__v_min
-#undef phong__v_sqrt
-#undef phong__v_bits
-#undef phong__v_trunc
-#undef phong__v_lane
-#undef phong__v_set_lane
-#undef phong__v_loadn
-#undef phong__v_storem
-#undef phong__v_loadm
-#undef PHONG__V_ANY_MASK
-#undef phong__span_pair
-#undef phong__v_as_f
-#undef phong__v_rgba_words
-#undef phong__v_alpha_words
-#undef phong__v_scatter
-#undef phong__v_count
-#undef phong__v_load
-#undef phong__v_gather
-#undef phong__v_as_i
-#undef phong__v_min_groups
-#undef phong__v_swap
-#undef phong__v_perm
-#undef phong__v_store
-#undef phong__v3g
-#undef phong__lanes
-#undef phong__fgroup
-#undef phong__normalize
-#undef phong__powi
-#undef phong__pow_m
-#undef phong__pow01_v
-#undef phong__beam
-#undef phong__incident_pos
-#undef phong__incident
-#undef phong__specular
-#undef phong__shade_group
-#undef phong__viewer
-#undef phong__add_lights
-#undef phong__ambient
-#undef phong__rgba8_words
-#undef phong__store_frags
-#undef phong__span_vector
-#undef phong__span_run
-#undef phong__fgspan
-#undef phong__span_fg
-#undef phong__span_flat
-#undef phong__span_gouraud
-#undef phong__span_pack
-#undef phong__pack_row
-#undef phong__vary
-#undef phong__shade_frags
-#undef phong__light_eye
-#undef phong__put_vertex_rgb
-#undef phong__sample_in
-#undef phong__sample_depths
-#undef phong__sample_step
-#undef phong__sample_run
-#undef phong__sample_tests
-#undef phong__resolve_list
-#undef phong__resolve_group
-#undef phong__resolve_alpha
+/* This instruction set's kernels, as phong__kernels_of hands them out. */
+#define PHONG__SHADE_ENTRY(id, mask) PHONG__V(phong__shade_##id),
+static const phong__kernels PHONG__V(phong__kernels) = {phong__span_flat,
+                                                        phong__span_gouraud,
+                                                        phong__span_pack,
+                                                        {PHONG__KERNELS(PHONG__SHADE_ENTRY)},
+                                                        PHONG__V(phong__light_vertices),
+                                                        PHONG__V(phong__light_facets),
+                                                        PHONG__V(phong__fill),
+                                                        phong__sample_tests,
+                                                        phong__resolve_list};
+#undef PHONG__SHADE_ENTRY
+
+/* The pass's renames stay: the next pass defines them again, the same. */
 #undef PHONG__MASK
 #undef PHONG__LANES
 #undef PHONG__ALL16
 #undef PHONG__ALL16S
+#undef PHONG__W
+#undef PHONG__G
+#undef PHONG__LAYER
+#undef PHONG__SUFFIX
 #if defined(__clang__)
 #pragma float_control(pop)
 #ifdef PHONG__PASS_TARGET

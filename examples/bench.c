@@ -672,9 +672,10 @@ static const cli bench_cli = {
     "  -h, --help    print this help and exit\n",
     bench_valued, bench_flags};
 
-/* The vector width of the span kernels phong_isa() names. */
+/* The vector width of the span kernels phong_isa() names (sse2, neon and
+ * simd128: 4). */
 static int isa_lanes(const char *isa) {
-    return !strcmp(isa, "avx512") ? 16 : !strcmp(isa, "avx2") ? 8 : !strcmp(isa, "sse2") ? 4 : 1;
+    return !strcmp(isa, "avx512") ? 16 : !strcmp(isa, "avx2") ? 8 : !strcmp(isa, "c") ? 1 : 4;
 }
 
 int main(int argc, char **argv) {

@@ -1,8 +1,9 @@
 /* test_isa.c - the span kernels' instruction sets: the environment variable
  * PHONG_ISA narrows the choice and phong_isa() names it; every path the CPU
- * runs, and the plain-C kernels (a copy of the library built with
- * PHONG_NO_SIMD, isa_plain.c), draw the same bits as the SSE2 path: colour,
- * 8-bit colour, depth and the pixel count, one sample and four. The kernels
+ * and the build run (SSE2, AVX2, AVX-512 on x86; NEON on AArch64; SIMD128 in
+ * WebAssembly) draws the same bits as the plain-C kernels (a copy of the
+ * library built with PHONG_NO_SIMD, isa_plain.c): colour, 8-bit colour,
+ * depth and the pixel count, at 1, 4, 8 and 16 samples. The kernels
  * are one source with the same operations per lane on every path and no
  * contraction of a*b+c (manual, OPTIONS), so nothing less than equality is
  * right. */
@@ -29,7 +30,23 @@ phong_error isa_scalar_resolve_draw(phong_target *t, const phong_mesh *mesh,
                                     const phong_material *mat, const phong_lighting *env,
                                     const phong_render *r, phong_stats *stats);
 
-/* Draws s with the path isa ("c": the plain copy of the library) into a
+/* Every path a build can have; a test runs those this build and CPU take. */
+static const char *const paths[] = {"c", "sse2", "neon", "simd128", "avx2", "avx512"};
+#define PATHS ((int)(sizeof paths / sizeof paths[0]))
+
+/* Whether PHONG_ISA=isa draws with isa here (else, if `say`, it says it
+ * skips it). */
+static int path_runs(const char *isa, int say) {
+    assert_int_equal(setenv("PHONG_ISA", isa, 1), 0);
+    if (!strcmp(phong_isa(), isa))
+        return 1;
+    if (say)
+        print_message("path %s: skipped, not in this build or CPU (%s instead)\n", isa,
+                      phong_isa());
+    return 0;
+}
+
+/* Draws s with the path isa ("plain": the plain copy of the library) into a
  * linear target over an opaque clear, or (srgb) an sRGB one over a
  * transparent clear, whose multisampled edges take the resolve's sRGB and
  * straight-alpha lanes; returns the pixel count. */
@@ -47,7 +64,7 @@ static long draw_with(const scene *s, const char *isa, int samples, int srgb, ph
         phong_target_clear_rgba(t, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
     else
         phong_target_clear(t, phong_v3(0, 0, 0), 1.0f);
-    if (!strcmp(isa, "c"))
+    if (!strcmp(isa, "plain"))
         assert_int_equal(isa_plain_draw(t, s->mesh, &s->mat, &s->env, &s->r, &st), PHONG_OK);
     else
         assert_int_equal(phong_draw(t, s->mesh, &s->mat, &s->env, &s->r, &st), PHONG_OK);
@@ -56,17 +73,17 @@ static long draw_with(const scene *s, const char *isa, int samples, int srgb, ph
     return st.pixels;
 }
 
-/* The path isa against SSE2: every buffer bit for bit; the number of lit pixels. */
+/* The path isa against plain C: every buffer bit for bit; the number of lit pixels. */
 static int compare_path(const scene *s, const char *isa, int samples, int srgb) {
     phong_target a, b;
-    long pa = draw_with(s, "sse2", samples, srgb, &a), pb = draw_with(s, isa, samples, srgb, &b);
+    long pa = draw_with(s, "plain", samples, srgb, &a), pb = draw_with(s, isa, samples, srgb, &b);
     int i, lit = 0;
     for (i = 0; i < W * H; i++)
         lit += srgb ? a.rgba8[4 * i + 3] == 255 /* drawn: the clear's alpha is 0 */
                     : a.rgb[3 * i] + a.rgb[3 * i + 1] + a.rgb[3 * i + 2] > 0.0f;
     for (i = 0; i < 3 * W * H; i++)
         if (memcmp(&a.rgb[i], &b.rgb[i], sizeof(float)) != 0) {
-            print_error("%s, %s, %d samples: pixel %d channel %d: %.9g against sse2's %.9g\n",
+            print_error("%s, %s, %d samples: pixel %d channel %d: %.9g against plain C's %.9g\n",
                         s->name, isa, samples, i / 3, i % 3, (double)b.rgb[i], (double)a.rgb[i]);
             fail();
         }
@@ -172,25 +189,21 @@ static void scenes_close(phong_mesh *sphere, phong_mesh *csphere) {
 }
 
 static void test_isa_paths_agree(void **state) {
-    static const char *const paths[] = {"c", "avx2", "avx512"};
     phong_mesh sphere, csphere;
     scene sc[8];
     int n, k, p, runs = 0;
     (void)state;
     n = scenes_open(sc, &sphere, &csphere);
     assert_string_equal(isa_plain_name(), "c");
-    for (p = 0; p < 3; p++) {
-        assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
-        if (p > 0 && strcmp(phong_isa(), paths[p]) != 0) {
-            print_message("path %s: not run here (%s instead)\n", paths[p], phong_isa());
+    for (p = 0; p < PATHS; p++) {
+        if (!path_runs(paths[p], 1))
             continue;
-        }
         for (k = 0; k < n; k++) {
             assert_true(compare_path(&sc[k], paths[p], 1, 0) > 500); /* a real image */
             assert_true(compare_path(&sc[k], paths[p], 4, 0) > 500);
         }
         runs++;
-        print_message("path %s: the bits of sse2 in %d scenes, 1 and 4 samples\n", paths[p], n);
+        print_message("path %s: the bits of plain C in %d scenes, 1 and 4 samples\n", paths[p], n);
     }
     assert_true(runs > 0);
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
@@ -199,18 +212,16 @@ static void test_isa_paths_agree(void **state) {
 
 /* 4, 8 and 16 samples into an sRGB target over a transparent clear: the
  * resolve's vector lanes and its scalar ones (sRGB encoding, straight alpha
- * where a pixel's sample alphas differ), every path against SSE2. */
+ * where a pixel's sample alphas differ), every path against plain C. */
 static void test_isa_samples_srgb_transparent(void **state) {
-    static const char *const paths[] = {"c", "avx2", "avx512"};
     static const int counts[] = {4, 8, 16};
     phong_mesh sphere, csphere;
     scene sc[8];
     int n, k, p, c, runs = 0;
     (void)state;
     n = scenes_open(sc, &sphere, &csphere);
-    for (p = 0; p < 3; p++) {
-        assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
-        if (p > 0 && strcmp(phong_isa(), paths[p]) != 0)
+    for (p = 0; p < PATHS; p++) {
+        if (!path_runs(paths[p], 0))
             continue;
         for (k = 0; k < n; k++)
             for (c = 0; c < 3; c++)
@@ -241,12 +252,11 @@ static phong_vec3 rng_v3(unsigned *s, float lo, float hi) {
  * Gouraud, at 4 samples into a 256x256 sRGB target over a transparent
  * clear: most pixels partly covered by several triangles, so tens of
  * thousands of distinct colours and coverages through the resolve's vector
- * lanes and its sRGB and straight-alpha ones. Every path against SSE2, and
- * SSE2 against the pixel-by-pixel resolve of a target too large for the
- * vector one (isa_scalar_resolve.c): the pixels, their states and the
- * partly covered pixels' samples. */
+ * lanes and its sRGB and straight-alpha ones. Every path, and the
+ * pixel-by-pixel resolve of a target too large for the vector one
+ * (isa_scalar_resolve.c, on the CPU's widest path), against plain C: the
+ * pixels, their states and the partly covered pixels' samples. */
 static void test_isa_resolve_many_colours(void **state) {
-    static const char *const paths[] = {"c", "avx2", "avx512", "scalar resolve"};
     enum { N = 256 };
     phong_mesh plane;
     phong_material mat = phong_material_plastic();
@@ -267,20 +277,17 @@ static void test_isa_resolve_many_colours(void **state) {
     mat.ka = 1.0f;
     r.shading = PHONG_SHADING_GOURAUD;
     r.projection = phong_mat4_ortho(-1, 1, -1, 1, -1, 1);
-    for (p = 0; p < 4; p++) {
-        assert_int_equal(setenv("PHONG_ISA", p == 3 ? "sse2" : paths[p], 1), 0);
-        if (p > 0 && p < 3 && strcmp(phong_isa(), paths[p]) != 0)
+    for (p = 0; p <= PATHS; p++) { /* p == PATHS: the scalar resolve */
+        if (p < PATHS && !path_runs(paths[p], 0))
             continue;
-        assert_int_equal(setenv("PHONG_ISA", "sse2", 1), 0);
+        if (p == PATHS)
+            assert_int_equal(unsetenv("PHONG_ISA"), 0);
         assert_int_equal(phong_target_create_samples(&a, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
         phong_target_clear_rgba(&a, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
-        assert_int_equal(phong_draw(&a, &plane, &mat, &env, &r, NULL), PHONG_OK);
-        assert_int_equal(setenv("PHONG_ISA", p == 3 ? "sse2" : paths[p], 1), 0);
+        assert_int_equal(isa_plain_draw(&a, &plane, &mat, &env, &r, NULL), PHONG_OK);
         assert_int_equal(phong_target_create_samples(&b, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
         phong_target_clear_rgba(&b, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
-        if (!strcmp(paths[p], "c"))
-            assert_int_equal(isa_plain_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
-        else if (p == 3) /* the resolve of a target too large to gather from */
+        if (p == PATHS) /* the resolve of a target too large to gather from */
             assert_int_equal(isa_scalar_resolve_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
         else
             assert_int_equal(phong_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
@@ -308,9 +315,8 @@ static void test_isa_resolve_many_colours(void **state) {
 /* Random scenes of a few triangles, a third of them slivers (a vertex a hair
  * off the line through the other two: steep depth planes, long thin spans),
  * random lights of every kind, exponents, viewers, shading modes and sample
- * counts: every path against SSE2, bit for bit. */
+ * counts: every path against plain C, bit for bit. */
 static void test_isa_random_slivers(void **state) {
-    static const char *const paths[] = {"c", "avx2", "avx512"};
     static const float exps[] = {1.0f, 7.3f, 40.0f, 300.0f};
     enum { SCENES = 60, TRIS = 6 };
     phong_vec3 pos[3 * TRIS], nrm[3 * TRIS];
@@ -357,42 +363,43 @@ static void test_isa_random_slivers(void **state) {
         s.lights[3] =
             phong_light_attenuated(rng_v3(&seed, -3, 3), 0.8f, phong_v3(0.5f, 0.5f, 0.5f), 1.0f);
         s.env.light_count = 1 + (int)(rng_next(&seed) % 4);
-        for (p = 0; p < 3; p++) {
-            assert_int_equal(setenv("PHONG_ISA", paths[p], 1), 0);
-            if (p > 0 && strcmp(phong_isa(), paths[p]) != 0)
+        for (p = 0; p < PATHS; p++) {
+            if (!path_runs(paths[p], 0))
                 continue;
             lit = compare_path(&s, paths[p], samples, 0);
         }
         drawn += lit > 0;
     }
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
-    print_message("%d of %d random scenes drew something, every path the bits of sse2\n", drawn,
+    print_message("%d of %d random scenes drew something, every path the bits of plain C\n", drawn,
                   SCENES);
     assert_true(drawn > SCENES / 2);
 }
 
 /* PHONG_ISA narrows the choice, never widens it; other values are ignored;
- * phong_isa() names the path of a draw started now. */
+ * phong_isa() names the path of a draw started now. The paths a build has
+ * are its base (plain C, or SSE2, NEON or SIMD128: what it was built for)
+ * and, on x86, AVX2 and AVX-512 where the CPU has them; each one named
+ * takes that path or the widest below it. */
 static void test_isa_names(void **state) {
+    static const char *const x86[] = {"sse2", "avx2", "avx512"};
     const char *widest;
+    int k, w = -1;
     (void)state;
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
     widest = phong_isa();
-    assert_true(!strcmp(widest, "avx512") || !strcmp(widest, "avx2") || !strcmp(widest, "sse2") ||
-                !strcmp(widest, "c"));
+    for (k = 0; k < 3; k++)
+        if (!strcmp(widest, x86[k]))
+            w = k;
+    assert_true(w >= 0 || !strcmp(widest, "c") || !strcmp(widest, "neon") ||
+                !strcmp(widest, "simd128"));
     assert_int_equal(setenv("PHONG_ISA", "no-such-isa", 1), 0);
     assert_string_equal(phong_isa(), widest);
-    assert_int_equal(setenv("PHONG_ISA", "sse2", 1), 0);
-    if (!strcmp(widest, "avx512") || !strcmp(widest, "avx2"))
-        assert_string_equal(phong_isa(), "sse2");
-    else
-        assert_string_equal(phong_isa(), widest); /* nothing narrower to take */
-    assert_int_equal(setenv("PHONG_ISA", "avx2", 1), 0);
-    if (!strcmp(widest, "avx512"))
-        assert_string_equal(phong_isa(), "avx2");
-    else
-        assert_string_equal(phong_isa(), widest);
-    assert_int_equal(setenv("PHONG_ISA", "avx512", 1), 0);
+    for (k = 0; k < 3; k++) { /* on x86 each takes itself or the widest below */
+        assert_int_equal(setenv("PHONG_ISA", x86[k], 1), 0);
+        assert_string_equal(phong_isa(), w < 0 ? widest : x86[k < w ? k : w]);
+    }
+    assert_int_equal(setenv("PHONG_ISA", "c", 1), 0); /* no plain-C row in a vector build */
     assert_string_equal(phong_isa(), widest);
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
 }
