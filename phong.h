@@ -7851,20 +7851,27 @@ PHONG__VI phong__vi phong__v_alpha_words(phong__vi w, phong__vi a) {
     return w;
 }
 #else
+/* The lanes' numbers as constants: a loop setting lane i (as Clang compiles
+ * it for WebAssembly) stores and reloads the vector at every lane. */
+#if PHONG__W == 4
+#define PHONG__RAMP \
+    { 0, 1, 2, 3 }
+#elif PHONG__W == 8
+#define PHONG__RAMP \
+    { 0, 1, 2, 3, 4, 5, 6, 7 }
+#else
+#define PHONG__RAMP \
+    { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15 }
+#endif
 PHONG__VI phong__vf phong__v_ramp(void) {
-    phong__vf r;
-    int i;
-    for (i = 0; i < PHONG__W; i++)
-        r[i] = (float)i;
+    const phong__vf r = PHONG__RAMP;
     return r;
 }
 PHONG__VI phong__vi phong__v_rampi(void) {
-    phong__vi r;
-    int i;
-    for (i = 0; i < PHONG__W; i++)
-        r[i] = i;
+    const phong__vi r = PHONG__RAMP;
     return r;
 }
+#undef PHONG__RAMP
 PHONG__VI phong__vf phong__v_sel(phong__vi m, phong__vf a, phong__vf b) {
     return (phong__vf)((m & (phong__vi)a) | (~m & (phong__vi)b));
 }
@@ -8037,7 +8044,39 @@ PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
     return (phong__vi)wasm_i32x4_trunc_sat_f32x4((v128_t)v);
 }
 #endif
-#if PHONG__LAYER == PHONG__LAYER_NEON || PHONG__LAYER == PHONG__LAYER_SIMD128
+#if PHONG__LAYER == PHONG__LAYER_SIMD128
+/* As SSE2's: no masked store, so the first n lanes are written, those
+ * outside m with what they held (loads and stores of 4 and 8 bytes). */
+PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+    v128_t v;
+    if (n >= 4)
+        return phong__v_load(p);
+    if (n == 1)
+        return (phong__vf)wasm_v128_load32_zero(p);
+    v = wasm_v128_load64_zero(p);
+    return (phong__vf)(n == 2 ? v : wasm_v128_load32_lane((const float *)p + 2, v, 2));
+}
+PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+    v128_t x;
+    if (n >= 4 && phong__v_bits(m) == 15u) {
+        phong__v_store(p, v);
+        return;
+    }
+    x = (v128_t)phong__v_sel(m, v, phong__v_loadn(p, n));
+    if (n >= 4) {
+        phong__v_store(p, (phong__vf)x);
+        return;
+    }
+    if (n == 1) {
+        wasm_v128_store32_lane(p, x, 0);
+        return;
+    }
+    wasm_v128_store64_lane(p, x, 0);
+    if (n == 3)
+        wasm_v128_store32_lane((float *)p + 2, x, 2);
+}
+#endif
+#if PHONG__LAYER == PHONG__LAYER_NEON
 /* No masked loads or stores: the lanes below n one at a time. */
 PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
     const float *f = (const float *)p;
@@ -8053,14 +8092,18 @@ PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
 }
 PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     float *f = (float *)p;
-    int i;
     if (n >= 4 && phong__v_bits(m) == 15u) {
         phong__v_store(p, v);
         return;
     }
-    for (i = 0; i < n && i < 4; i++)
-        if (m[i])
-            f[i] = v[i];
+    if (m[0]) /* lanes by constant numbers: a variable one goes through memory */
+        f[0] = v[0];
+    if (n > 1 && m[1])
+        f[1] = v[1];
+    if (n > 2 && m[2])
+        f[2] = v[2];
+    if (n > 3 && m[3])
+        f[3] = v[3];
 }
 #endif
 #if PHONG__LAYER == \

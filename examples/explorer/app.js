@@ -359,7 +359,8 @@ function render() {
     }
     canvas.getContext("2d").putImageData(img, 0, 0);
     if (v < 3)
-      document.getElementById("time" + v).textContent = wasm._ex_ms(v).toFixed(1) + " ms";
+      document.getElementById("time" + v).textContent = wasm._ex_ms(v).toFixed(2) + " ms a draw (" +
+        wasm.UTF8ToString(wasm._ex_isa()) + ", mean of " + wasm._ex_draws(v) + ")";
   }
   document.getElementById("error-stats").textContent = wasm._ex_has_truth()
     ? "of " + state.errof + ": RMS " + wasm._ex_rms().toFixed(2) + ", max " +

@@ -4,7 +4,8 @@ Chromium, driven through chromedriver's WebDriver HTTP protocol (standard
 library only; test.sh builds what it needs and runs it).
 
 Checks, with a state given in the URL:
-  1. the first frame comes, with no page or console errors;
+  1. the first frame comes, with no page or console errors, drawn with the
+     SIMD128 kernels (the plain-C ones where SIMD=0 built the page);
   2. the flat, Gouraud and Phong views are the bytes the native `render`
      draws from the page's own scene file (with `shading` set per view);
   3. a click on a pixel shows the equation there: the ambient term plus the
@@ -328,6 +329,11 @@ def main():
         d.wait("return Number(document.getElementById('status').dataset.frames || 0) >= 1;",
                "the first frame")
         check_errors(d)
+        isa = d.js("return wasm.UTF8ToString(wasm._ex_isa());")
+        want = "c" if os.environ.get("SIMD", "1") == "0" else "simd128"
+        if isa != want:
+            fail("the page draws with %s kernels, expected %s (build.sh's SIMD)" % (isa, want))
+        print("browser test: the page's span kernels: %s" % isa)
         native = compare_native(d, render, work)
         check_probe(d, native)
         check_enabled(d)

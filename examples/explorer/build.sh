@@ -29,10 +29,14 @@ fi
 mkdir -p "$out"
 out=$(cd "$out" && pwd) # absolute: the build runs in examples/
 cd "$root/examples"
-emcc -std=c99 -O2 -Wall -Wextra -Wpedantic -Wshadow -Werror -Wno-ignored-pragmas -I.. -I. \
+# SIMD128 (4-lane span kernels) unless SIMD=0: the plain-C page, for comparison.
+simd=-msimd128
+[ "${SIMD:-1}" = 0 ] && simd=
+# shellcheck disable=SC2086 # $simd empty or one flag
+emcc -std=c99 -O2 $simd -Wall -Wextra -Wpedantic -Wshadow -Werror -Wno-ignored-pragmas -I.. -I. \
     explorer/explorer.c -o "$out/explorer.js" \
     -sSINGLE_FILE=1 -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web \
-    -sEXPORTED_FUNCTIONS=_ex_render,_ex_message,_ex_width,_ex_height,_ex_ms,_ex_has_truth,_ex_rms,_ex_max,_ex_pixels,_ex_probe,_malloc,_free \
+    -sEXPORTED_FUNCTIONS=_ex_render,_ex_message,_ex_width,_ex_height,_ex_ms,_ex_draws,_ex_isa,_ex_has_truth,_ex_rms,_ex_max,_ex_pixels,_ex_probe,_malloc,_free \
     -sEXPORTED_RUNTIME_METHODS=ccall,UTF8ToString,HEAPU8 \
     --embed-file scenes/icosahedron.obj@/scenes/icosahedron.obj \
     --embed-file scenes/octahedron.obj@/scenes/octahedron.obj \

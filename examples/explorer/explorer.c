@@ -46,7 +46,8 @@ static struct {
     phong_target view[VIEWS];
     phong_mesh *probe_mesh;    /* per object: the normals phong_draw makes for a mesh without */
     unsigned char *error_rgba; /* the false-colour error image */
-    double ms[VIEWS];          /* time of each view's draws */
+    double ms[VIEWS];          /* time of one draw of each view */
+    int draws[VIEWS];          /* the draws it is the mean of */
     int has_truth;             /* the scene has an analytic image */
     double *truth;             /* its linear RGB, width * height * 3 */
     double rms, max;           /* error of the chosen view in 8-bit levels */
@@ -80,15 +81,11 @@ static void release(void) {
     ex.rms = ex.max = 0.0;
 }
 
-/* Draws every object of the scene into t with the given shading. */
-static phong_error draw_view(phong_target *t, phong_shading shading) {
+/* Clears t and draws every object of the scene into it with the given shading. */
+static phong_error draw_objects(phong_target *t, phong_shading shading) {
     const phong_scene *s = &ex.scene;
-    phong_error e = phong_target_create_samples(
-        t, s->width, s->height, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, s->samples);
+    phong_error e = PHONG_OK;
     int i;
-    if (e != PHONG_OK)
-        return e;
-    t->srgb = s->srgb;
     phong_target_clear(t, s->background, 1.0f);
     for (i = 0; i < s->object_count && e == PHONG_OK; i++) {
         phong_render r = s->render;
@@ -97,6 +94,33 @@ static phong_error draw_view(phong_target *t, phong_shading shading) {
         e = phong_draw(t, &s->objects[i].mesh, &s->objects[i].material, &s->lighting, &r, NULL);
     }
     return e == PHONG_OK ? phong_target_resolve(t) : e;
+}
+
+/* View v into its target, timed: the browser's clock (performance.now)
+ * ticks in 0.1 ms or coarser, so a small scene is drawn again until the
+ * draws fill EX_TIMED_MS (at most EX_MAX_DRAWS of them) and ex.ms[v] is
+ * their mean: clear, draws and resolve, not the target's allocation. */
+#define EX_TIMED_MS  10.0
+#define EX_MAX_DRAWS 1000
+static phong_error draw_view(int v) {
+    const phong_scene *s = &ex.scene;
+    phong_target *t = &ex.view[v];
+    phong_error e = phong_target_create_samples(
+        t, s->width, s->height, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, s->samples);
+    double t0, spent;
+    int n = 0;
+    if (e != PHONG_OK)
+        return e;
+    t->srgb = s->srgb;
+    t0 = now_ms();
+    do {
+        e = draw_objects(t, view_shading[v]);
+        n++;
+        spent = now_ms() - t0;
+    } while (e == PHONG_OK && spent < EX_TIMED_MS && n < EX_MAX_DRAWS);
+    ex.ms[v] = spent / n;
+    ex.draws[v] = n;
+    return e;
 }
 
 /* The analytic scene of ground_truth.h, when there is one: a single unit
@@ -240,9 +264,7 @@ EXPORT int ex_render(const char *text, int error_view) {
         return 1;
     }
     for (v = 0; v < VIEWS; v++) {
-        double t0 = now_ms();
-        e = draw_view(&ex.view[v], view_shading[v]);
-        ex.ms[v] = now_ms() - t0;
+        e = draw_view(v);
         if (e != PHONG_OK) {
             snprintf(ex.message, sizeof ex.message, "%s view: %s", view_name[v],
                      phong_error_string(e));
@@ -272,6 +294,17 @@ EXPORT int ex_height(void) {
 }
 EXPORT double ex_ms(int v) {
     return v >= 0 && v < VIEWS ? ex.ms[v] : 0.0;
+}
+
+/* How many draws ex_ms(v) is the mean of. */
+EXPORT int ex_draws(int v) {
+    return v >= 0 && v < VIEWS ? ex.draws[v] : 0;
+}
+
+/* The span kernels' instruction set: "simd128" in a page built with
+ * -msimd128, else "c". */
+EXPORT const char *ex_isa(void) {
+    return phong_isa();
 }
 EXPORT int ex_has_truth(void) {
     return ex.has_truth;
