@@ -1735,11 +1735,21 @@ static void test_mesh_counts_and_scissor(void **state) {
 }
 
 #ifdef HAVE_FORK
+/* Skips the calling test where the environment sets PHONG_TEST_NO_FORK: an
+ * emulator that cannot start a process (CI's qemu-user). */
+static void need_fork(void) {
+    if (getenv("PHONG_TEST_NO_FORK")) {
+        print_message("no fork here (PHONG_TEST_NO_FORK): skipped\n");
+        skip();
+    }
+}
+
 /* Runs fn in a child process: 1 when it exits with status 0, 0 when it
  * fails, crashes or a sanitizer stops it. */
 static int run_isolated(int (*fn)(void)) {
     int status = 0;
     pid_t pid;
+    need_fork();
     fflush(NULL);
     pid = fork();
     if (pid < 0)
@@ -3728,6 +3738,7 @@ static void test_write_concurrent_writers(void **state) {
     pid_t pids[4];
     int k, i, found = 0;
     (void)state;
+    need_fork();
     wr_mkdir(dir);
     wr_path(out, dir, "out.ppm");
     for (k = 0; k < 4; k++)

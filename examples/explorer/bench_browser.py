@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """bench_browser.py PAGE_A PAGE_B [ROUNDS] - the explorer's drawing time in
 headless Chromium, two builds of the page side by side: each round loads
-PAGE_A, then PAGE_B, at the same state (a sphere of 64 segments, 512 x 512,
-one sample; the explorer's default material and lights), draws it three
+PAGE_A, then PAGE_B, at the same state (the environment's STATE, an address state of
+the page; by default its own scene at 512 x 512 and one sample: a copper
+sphere of 24 segments, a directional and a spot light), draws it three
 more times (the first frame runs code the engine has not optimised yet) and
 reads the time of one draw of each view as the page measures it (ex_ms: the
 mean of as many draws as fill 10 ms, clear and resolve included). Prints each page's
@@ -20,7 +21,7 @@ import urllib.error
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from browser_test import Driver, fail, free_port  # noqa: E402
 
-STATE = "seg=64&size=512&samples=1"
+STATE = os.environ.get("STATE", "size=512&samples=1")  # the page's address state
 VIEWS = ("flat", "gouraud", "phong")
 
 

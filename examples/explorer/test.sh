@@ -15,7 +15,7 @@ out=$(cd "$out" && pwd)
 "$here/build.sh" "$out/page"
 
 # The native side: render, with the span kernels the CPU picks (SSE2, AVX2 or
-# AVX-512 on x86; the page runs the plain-C ones: the same bits, as phong.h's
+# AVX-512 on x86; the page runs the SIMD128 ones: the same bits, as phong.h's
 # manual says under OPTIONS). CC may hold a command and its arguments.
 cc=${CC:-cc}
 # shellcheck disable=SC2086 # $cc split on purpose
