@@ -146,15 +146,20 @@
  *   (one lane). The environment variable PHONG_ISA, read at every draw,
  *   narrows the choice on x86: sse2, avx2 or avx512 (never wider than the
  *   CPU; other values are ignored). phong_isa() names the path a draw would
- *   take. Every path does
- *   the same operations in the same order on each lane, with contraction of
- *   a*b+c into one fused multiply-add turned off (pragmas around the whole
- *   implementation and the header's inline helpers, whatever the build's
- *   flags: -march=native, -mfma, GCC's GNU modes, Clang's default, C or
- *   C++), so all give the same bits: pixels, depth and counters, and bands
- *   drawn on different CPUs by different builds stitch exactly. Two flags
- *   still change bits: -ffast-math (any compiler) and Clang's
- *   -ffp-contract=fast, which overrides the pragmas.
+ *   take. Every path does the same operations in the same order on each
+ *   lane, with contraction of a*b+c into one fused multiply-add turned off
+ *   (pragmas around the whole implementation and the header's inline
+ *   helpers, whatever the build's flags: -march=native, -mfma, GCC's GNU
+ *   modes, Clang's default, C or C++), so all give the same bits: pixels,
+ *   depth and counters, and bands drawn on different CPUs by different
+ *   builds stitch exactly. Two flags still change bits: -ffast-math (any
+ *   compiler) and Clang's -ffp-contract=fast, which overrides the pragmas.
+ *   And the C library's own functions are its own: phong.h calls powf and
+ *   expf (non-integer exponents), log1pf (exponents near a peak), sinf,
+ *   cosf and tanf (phong_mat4_rotate, phong_mat4_perspective) and acosf
+ *   (crease angles). Glibc on x86-64 and on AArch64 agree on powf, expf,
+ *   sinf and cosf, not on every result of log1pf, tanf and acosf;
+ *   Emscripten's C library differs from glibc in sinf and cosf too.
  *   Each draw picks a kernel specialised for what its scene needs; all give
  *   the same bits as the general one (the flag PHONG_GENERIC in
  *   phong_render.flags forces it).
