@@ -7648,6 +7648,7 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__v_set_lane     PHONG__V(phong__v_set_lane)
 #define phong__v_loadn        PHONG__V(phong__v_loadn)
 #define phong__v_storem       PHONG__V(phong__v_storem)
+#define phong__v_storen       PHONG__V(phong__v_storen)
 #define phong__v_loadm        PHONG__V(phong__v_loadm)
 #define phong__span_pair      PHONG__V(phong__span_pair)
 #define phong__v_rgba_words   PHONG__V(phong__v_rgba_words)
@@ -7982,27 +7983,16 @@ PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
     v = _mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)p);
     return (phong__vf)(n == 2 ? v : _mm_movelh_ps(v, _mm_load_ss(f + 2)));
 }
-/* SSE2 has no masked store that is not slow: the first n lanes are written,
- * those outside m with what they held. */
-PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+/* The first n lanes of v (1 to 3) to p. */
+PHONG__VI void phong__v_storen(void *p, phong__vf v, int n) {
     float *f = (float *)p;
-    __m128 x;
-    if (n >= 4 && _mm_movemask_ps((__m128)m) == 15) {
-        _mm_storeu_ps(f, (__m128)v);
-        return;
-    }
-    x = (__m128)phong__v_sel(m, v, phong__v_loadn(p, n));
-    if (n >= 4) {
-        _mm_storeu_ps(f, x);
-        return;
-    }
     if (n == 1) {
-        _mm_store_ss(f, x);
+        _mm_store_ss(f, (__m128)v);
         return;
     }
-    _mm_storel_pi((__m64 *)p, x);
+    _mm_storel_pi((__m64 *)p, (__m128)v);
     if (n == 3)
-        _mm_store_ss(f + 2, _mm_movehl_ps(x, x));
+        _mm_store_ss(f + 2, _mm_movehl_ps((__m128)v, (__m128)v));
 }
 #elif PHONG__LAYER == PHONG__LAYER_NEON    /* AArch64: arm_neon.h where no operator does it */
 PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
@@ -8049,9 +8039,7 @@ PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
     return (phong__vi)wasm_i32x4_trunc_sat_f32x4((v128_t)v);
 }
 #endif
-#if PHONG__LAYER == PHONG__LAYER_SIMD128
-/* As SSE2's: no masked store, so the first n lanes are written, those
- * outside m with what they held (loads and stores of 4 and 8 bytes). */
+#if PHONG__LAYER == PHONG__LAYER_SIMD128 /* loads and stores of 4 and 8 bytes */
 PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
     v128_t v;
     if (n >= 4)
@@ -8061,28 +8049,18 @@ PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
     v = wasm_v128_load64_zero(p);
     return (phong__vf)(n == 2 ? v : wasm_v128_load32_lane((const float *)p + 2, v, 2));
 }
-PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
-    v128_t x;
-    if (n >= 4 && phong__v_bits(m) == 15u) {
-        phong__v_store(p, v);
-        return;
-    }
-    x = (v128_t)phong__v_sel(m, v, phong__v_loadn(p, n));
-    if (n >= 4) {
-        phong__v_store(p, (phong__vf)x);
-        return;
-    }
+PHONG__VI void phong__v_storen(void *p, phong__vf v, int n) {
     if (n == 1) {
-        wasm_v128_store32_lane(p, x, 0);
+        wasm_v128_store32_lane(p, (v128_t)v, 0);
         return;
     }
-    wasm_v128_store64_lane(p, x, 0);
+    wasm_v128_store64_lane(p, (v128_t)v, 0);
     if (n == 3)
-        wasm_v128_store32_lane((float *)p + 2, x, 2);
+        wasm_v128_store32_lane((float *)p + 2, (v128_t)v, 2);
 }
 #endif
 #if PHONG__LAYER == PHONG__LAYER_NEON
-/* No masked loads or stores: the lanes below n one at a time. */
+/* The lanes by constant numbers: a variable one goes through memory. */
 PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
     const float *f = (const float *)p;
     phong__vf v = {0};
@@ -8095,20 +8073,28 @@ PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
         v[2] = f[2];
     return v;
 }
-PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+PHONG__VI void phong__v_storen(void *p, phong__vf v, int n) {
     float *f = (float *)p;
+    f[0] = v[0];
+    if (n > 1)
+        f[1] = v[1];
+    if (n > 2)
+        f[2] = v[2];
+}
+#endif
+#if PHONG__W == 4
+/* No 4-lane layer has a masked store that is not slow: the first n lanes
+ * (1 to 4) are written, those outside m with what they held. */
+PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     if (n >= 4 && phong__v_bits(m) == 15u) {
         phong__v_store(p, v);
         return;
     }
-    if (m[0]) /* lanes by constant numbers: a variable one goes through memory */
-        f[0] = v[0];
-    if (n > 1 && m[1])
-        f[1] = v[1];
-    if (n > 2 && m[2])
-        f[2] = v[2];
-    if (n > 3 && m[3])
-        f[3] = v[3];
+    v = phong__v_sel(m, v, phong__v_loadn(p, n));
+    if (n >= 4)
+        phong__v_store(p, v);
+    else
+        phong__v_storen(p, v, n);
 }
 #endif
 #if PHONG__LAYER == \

@@ -11,15 +11,11 @@ median over the rounds, and A's time over B's. The pages: build.sh DIR
 (SIMD128) and SIMD=0 build.sh DIR (plain C); README.md gives the commands.
 """
 import os
-import shutil
 import statistics
-import subprocess
 import sys
-import time
-import urllib.error
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from browser_test import Driver, fail, free_port  # noqa: E402
+from browser_test import start_browser  # noqa: E402
 
 STATE = os.environ.get("STATE", "size=512&samples=1")  # the page's address state
 VIEWS = ("flat", "gouraud", "phong")
@@ -45,23 +41,8 @@ def main():
         return 2
     pages = [os.path.abspath(a) for a in sys.argv[1:3]]
     rounds = int(sys.argv[3]) if len(sys.argv) == 4 else 5
-    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
-    driver_bin = shutil.which("chromedriver")
-    if not chromium or not driver_bin:
-        fail("needs chromium and chromedriver (Debian: apt-get install chromium chromium-driver)")
-    port = free_port()
-    proc = subprocess.Popen([driver_bin, "--port=%d" % port], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+    proc, d = start_browser()
     try:
-        d = Driver(port)
-        for _ in range(100):
-            try:
-                if d.call("GET", "/status").get("ready"):
-                    break
-            except (urllib.error.URLError, ConnectionError):
-                pass
-            time.sleep(0.1)
-        d.session(chromium)
         ms = [[[] for _ in VIEWS] for _ in pages]
         isa = ["", ""]
         for _ in range(rounds):

@@ -302,11 +302,9 @@ def check_errors(d):
         fail("console: %s" % sorted(set(bad))[:5])
 
 
-def main():
-    if len(sys.argv) != 4:
-        print(__doc__)
-        return 2
-    page, render, out = [os.path.abspath(a) for a in sys.argv[1:]]
+def start_browser():
+    """chromedriver on a free port and a headless Chromium session through it:
+    the driver's process (the caller terminates it) and the Driver."""
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     driver_bin = shutil.which("chromedriver")
     if not chromium or not driver_bin:
@@ -314,17 +312,26 @@ def main():
     port = free_port()
     proc = subprocess.Popen([driver_bin, "--port=%d" % port], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
+    d = Driver(port)
+    for _ in range(100):
+        try:
+            if d.call("GET", "/status").get("ready"):
+                break
+        except (urllib.error.URLError, ConnectionError):
+            pass
+        time.sleep(0.1)
+    d.session(chromium)
+    return proc, d
+
+
+def main():
+    if len(sys.argv) != 4:
+        print(__doc__)
+        return 2
+    page, render, out = [os.path.abspath(a) for a in sys.argv[1:]]
+    proc, d = start_browser()
     work = tempfile.mkdtemp(prefix="explorer-test-")
     try:
-        d = Driver(port)
-        for _ in range(100):
-            try:
-                if d.call("GET", "/status").get("ready"):
-                    break
-            except (urllib.error.URLError, ConnectionError):
-                pass
-            time.sleep(0.1)
-        d.session(chromium)
         d.call("POST", d.s("/url"), {"url": "file://%s/index.html#%s" % (page, STATE)})
         d.wait("return Number(document.getElementById('status').dataset.frames || 0) >= 1;",
                "the first frame")
