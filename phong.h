@@ -1855,11 +1855,12 @@ PHONG__FN phong_error phong__invalid(phong_validation *d, phong_error e, const c
     }
     return e;
 }
-#define PHONG__CHECK(ok, e, field, rule)              \
-    do {                                              \
-        if (!(ok))                                    \
-            return phong__invalid(d, e, field, rule); \
-    } while (0)
+/* One check of a run: the first failing one names its error in d; later
+ * ones keep it (e already set). */
+static inline phong_error phong__check(phong_validation *d, phong_error e, int ok, phong_error err,
+                                       const char *field, const char *rule) {
+    return e != PHONG_OK || ok ? e : phong__invalid(d, err, field, rule);
+}
 
 static inline int phong__zero3(phong_vec3 v) {
     return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
@@ -1871,40 +1872,41 @@ PHONG__FN phong_error phong__light_validate(const phong_light *l, phong_validati
     const phong_error nf = PHONG_ERROR_NON_FINITE, bad = PHONG_ERROR_BAD_LIGHT;
     const char *fin = "finite", *coef = "in [0, 1e6]", *nonneg = ">= 0";
     int directional = l->type == PHONG_LIGHT_DIRECTIONAL;
-    PHONG__CHECK(directional || l->type == PHONG_LIGHT_POSITIONAL, bad, "light.type",
-                 "PHONG_LIGHT_DIRECTIONAL or PHONG_LIGHT_POSITIONAL");
-    PHONG__CHECK(phong__finite3(l->color), nf, "light.color", fin);
-    PHONG__CHECK(phong__finite(l->intensity), nf, "light.intensity", fin);
-    PHONG__CHECK(phong__finite3(l->direction), nf, "light.direction", fin);
-    PHONG__CHECK(phong__finite3(l->position), nf, "light.position", fin);
-    PHONG__CHECK(phong__finite3(l->axis), nf, "light.axis", fin);
-    PHONG__CHECK(phong__finite(l->spot_exponent), nf, "light.spot_exponent", fin);
-    PHONG__CHECK(phong__finite(l->cone_angle), nf, "light.cone_angle", fin);
-    PHONG__CHECK(phong__finite(l->atten), nf, "light.atten", fin);
-    PHONG__CHECK(phong__finite(l->c1), nf, "light.c1", fin);
-    PHONG__CHECK(phong__finite(l->c2), nf, "light.c2", fin);
-    PHONG__CHECK(phong__finite(l->c3), nf, "light.c3", fin);
-    PHONG__CHECK(phong__coef3_ok(l->color), bad, "light.color", coef);
-    PHONG__CHECK(phong__coef_ok(l->intensity), bad, "light.intensity", coef);
-    PHONG__CHECK(!(l->beam & ~(PHONG_BEAM_SPOT | PHONG_BEAM_CONE)), bad, "light.beam",
-                 "0, PHONG_BEAM_SPOT, PHONG_BEAM_CONE or both");
-    PHONG__CHECK(l->spot_exponent >= 0.0f, bad, "light.spot_exponent", nonneg);
-    PHONG__CHECK(l->cone_angle >= 0.0f && l->cone_angle <= 3.14159274f, bad, "light.cone_angle",
-                 "in [0, pi] (radians)");
-    PHONG__CHECK((unsigned)l->attenuation <= (unsigned)PHONG_ATTEN_QUADRATIC, bad,
-                 "light.attenuation", "PHONG_ATTEN_NONE, _INVERSE or _QUADRATIC");
-    PHONG__CHECK(l->atten >= 0.0f, bad, "light.atten", nonneg);
-    PHONG__CHECK(l->c1 >= 0.0f, bad, "light.c1", nonneg);
-    PHONG__CHECK(l->c2 >= 0.0f, bad, "light.c2", nonneg);
-    PHONG__CHECK(l->c3 >= 0.0f, bad, "light.c3", nonneg);
+    phong_error e = PHONG_OK;
+    e = phong__check(d, e, directional || l->type == PHONG_LIGHT_POSITIONAL, bad, "light.type",
+                     "PHONG_LIGHT_DIRECTIONAL or PHONG_LIGHT_POSITIONAL");
+    e = phong__check(d, e, phong__finite3(l->color), nf, "light.color", fin);
+    e = phong__check(d, e, phong__finite(l->intensity), nf, "light.intensity", fin);
+    e = phong__check(d, e, phong__finite3(l->direction), nf, "light.direction", fin);
+    e = phong__check(d, e, phong__finite3(l->position), nf, "light.position", fin);
+    e = phong__check(d, e, phong__finite3(l->axis), nf, "light.axis", fin);
+    e = phong__check(d, e, phong__finite(l->spot_exponent), nf, "light.spot_exponent", fin);
+    e = phong__check(d, e, phong__finite(l->cone_angle), nf, "light.cone_angle", fin);
+    e = phong__check(d, e, phong__finite(l->atten), nf, "light.atten", fin);
+    e = phong__check(d, e, phong__finite(l->c1), nf, "light.c1", fin);
+    e = phong__check(d, e, phong__finite(l->c2), nf, "light.c2", fin);
+    e = phong__check(d, e, phong__finite(l->c3), nf, "light.c3", fin);
+    e = phong__check(d, e, phong__coef3_ok(l->color), bad, "light.color", coef);
+    e = phong__check(d, e, phong__coef_ok(l->intensity), bad, "light.intensity", coef);
+    e = phong__check(d, e, !(l->beam & ~(PHONG_BEAM_SPOT | PHONG_BEAM_CONE)), bad, "light.beam",
+                     "0, PHONG_BEAM_SPOT, PHONG_BEAM_CONE or both");
+    e = phong__check(d, e, l->spot_exponent >= 0.0f, bad, "light.spot_exponent", nonneg);
+    e = phong__check(d, e, l->cone_angle >= 0.0f && l->cone_angle <= 3.14159274f, bad,
+                     "light.cone_angle", "in [0, pi] (radians)");
+    e = phong__check(d, e, (unsigned)l->attenuation <= (unsigned)PHONG_ATTEN_QUADRATIC, bad,
+                     "light.attenuation", "PHONG_ATTEN_NONE, _INVERSE or _QUADRATIC");
+    e = phong__check(d, e, l->atten >= 0.0f, bad, "light.atten", nonneg);
+    e = phong__check(d, e, l->c1 >= 0.0f, bad, "light.c1", nonneg);
+    e = phong__check(d, e, l->c2 >= 0.0f, bad, "light.c2", nonneg);
+    e = phong__check(d, e, l->c3 >= 0.0f, bad, "light.c3", nonneg);
     /* A zero vector would light nothing, silently; a dark light does that anyway. */
     if (l->intensity > 0.0f && !phong__zero3(l->color)) {
-        PHONG__CHECK(!directional || !phong__zero3(l->direction), bad, "light.direction",
-                     "nonzero for a directional light");
-        PHONG__CHECK(directional || !l->beam || !phong__zero3(l->axis), bad, "light.axis",
-                     "nonzero for a spot or cone");
+        e = phong__check(d, e, !directional || !phong__zero3(l->direction), bad, "light.direction",
+                         "nonzero for a directional light");
+        e = phong__check(d, e, directional || !l->beam || !phong__zero3(l->axis), bad, "light.axis",
+                         "nonzero for a spot or cone");
     }
-    return PHONG_OK;
+    return e;
 }
 
 PHONGDEF phong_error phong_lighting_validate_detail(const phong_lighting *env,
@@ -1913,47 +1915,46 @@ PHONGDEF phong_error phong_lighting_validate_detail(const phong_lighting *env,
     const phong_error inv = PHONG_ERROR_INVALID_ARGUMENT, nf = PHONG_ERROR_NON_FINITE;
     const phong_error badm = PHONG_ERROR_BAD_MATERIAL;
     const char *fin = "finite", *coef = "in [0, 1e6]";
+    phong_error e = PHONG_OK;
     int j;
     if (d) {
         d->light = -1;
         phong__invalid(d, PHONG_OK, NULL, NULL);
     }
-    PHONG__CHECK(env, inv, "lighting", "not NULL");
-    PHONG__CHECK(mat, inv, "material", "not NULL");
-    PHONG__CHECK(env->light_count >= 0, inv, "lighting.light_count", ">= 0");
-    PHONG__CHECK(env->light_count == 0 || env->lights, inv, "lighting.lights",
-                 "not NULL when light_count > 0");
-    PHONG__CHECK(phong__finite3(env->ambient), nf, "lighting.ambient", fin);
-    PHONG__CHECK(phong__finite3(env->eye), nf, "lighting.eye", fin);
-    PHONG__CHECK(phong__finite3(env->view_direction), nf, "lighting.view_direction", fin);
-    PHONG__CHECK(phong__coef3_ok(env->ambient), inv, "lighting.ambient", coef);
-    PHONG__CHECK((unsigned)env->viewer <= (unsigned)PHONG_VIEWER_INFINITE, inv, "lighting.viewer",
-                 "PHONG_VIEWER_LOCAL or PHONG_VIEWER_INFINITE");
-    PHONG__CHECK((unsigned)env->specular <= (unsigned)PHONG_SPECULAR_BLINN, inv,
-                 "lighting.specular", "PHONG_SPECULAR_REFLECT or PHONG_SPECULAR_BLINN");
-    PHONG__CHECK(phong__finite3(mat->cd), nf, "material.cd", fin);
-    PHONG__CHECK(phong__finite3(mat->cs), nf, "material.cs", fin);
-    PHONG__CHECK(phong__finite(mat->m), nf, "material.m", fin);
-    PHONG__CHECK(phong__finite(mat->ka), nf, "material.ka", fin);
-    PHONG__CHECK(phong__finite(mat->kd), nf, "material.kd", fin);
-    PHONG__CHECK(phong__finite(mat->ks), nf, "material.ks", fin);
-    PHONG__CHECK(phong__coef3_ok(mat->cd), badm, "material.cd", coef);
-    PHONG__CHECK(phong__coef3_ok(mat->cs), badm, "material.cs", coef);
-    PHONG__CHECK(phong__coef_ok(mat->ka), badm, "material.ka", coef);
-    PHONG__CHECK(phong__coef_ok(mat->kd), badm, "material.kd", coef);
-    PHONG__CHECK(phong__coef_ok(mat->ks), badm, "material.ks", coef);
-    PHONG__CHECK(mat->m >= 0.0f, badm, "material.m", ">= 0");
-    for (j = 0; j < env->light_count; j++) {
-        phong_error e = phong__light_validate(&env->lights[j], d);
-        if (e != PHONG_OK) {
-            if (d)
-                d->light = j;
-            return e;
-        }
+    if (!env)
+        return phong__invalid(d, inv, "lighting", "not NULL");
+    if (!mat)
+        return phong__invalid(d, inv, "material", "not NULL");
+    e = phong__check(d, e, env->light_count >= 0, inv, "lighting.light_count", ">= 0");
+    e = phong__check(d, e, env->light_count == 0 || env->lights, inv, "lighting.lights",
+                     "not NULL when light_count > 0");
+    e = phong__check(d, e, phong__finite3(env->ambient), nf, "lighting.ambient", fin);
+    e = phong__check(d, e, phong__finite3(env->eye), nf, "lighting.eye", fin);
+    e = phong__check(d, e, phong__finite3(env->view_direction), nf, "lighting.view_direction", fin);
+    e = phong__check(d, e, phong__coef3_ok(env->ambient), inv, "lighting.ambient", coef);
+    e = phong__check(d, e, (unsigned)env->viewer <= (unsigned)PHONG_VIEWER_INFINITE, inv,
+                     "lighting.viewer", "PHONG_VIEWER_LOCAL or PHONG_VIEWER_INFINITE");
+    e = phong__check(d, e, (unsigned)env->specular <= (unsigned)PHONG_SPECULAR_BLINN, inv,
+                     "lighting.specular", "PHONG_SPECULAR_REFLECT or PHONG_SPECULAR_BLINN");
+    e = phong__check(d, e, phong__finite3(mat->cd), nf, "material.cd", fin);
+    e = phong__check(d, e, phong__finite3(mat->cs), nf, "material.cs", fin);
+    e = phong__check(d, e, phong__finite(mat->m), nf, "material.m", fin);
+    e = phong__check(d, e, phong__finite(mat->ka), nf, "material.ka", fin);
+    e = phong__check(d, e, phong__finite(mat->kd), nf, "material.kd", fin);
+    e = phong__check(d, e, phong__finite(mat->ks), nf, "material.ks", fin);
+    e = phong__check(d, e, phong__coef3_ok(mat->cd), badm, "material.cd", coef);
+    e = phong__check(d, e, phong__coef3_ok(mat->cs), badm, "material.cs", coef);
+    e = phong__check(d, e, phong__coef_ok(mat->ka), badm, "material.ka", coef);
+    e = phong__check(d, e, phong__coef_ok(mat->kd), badm, "material.kd", coef);
+    e = phong__check(d, e, phong__coef_ok(mat->ks), badm, "material.ks", coef);
+    e = phong__check(d, e, mat->m >= 0.0f, badm, "material.m", ">= 0");
+    for (j = 0; e == PHONG_OK && j < env->light_count; j++) {
+        e = phong__light_validate(&env->lights[j], d);
+        if (e != PHONG_OK && d)
+            d->light = j;
     }
-    return PHONG_OK;
+    return e;
 }
-#undef PHONG__CHECK
 
 PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const phong_material *mat) {
     return phong_lighting_validate_detail(env, mat, NULL);
@@ -1965,7 +1966,7 @@ PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const ph
  * prepares once per draw, in eye space. The same evaluation code serves both,
  * so a ray tracer and the rasterizer see the same numbers. */
 
-typedef struct phong__plight {
+typedef struct phong__prepared_light {
     int positional;
     unsigned beam;       /* PHONG_BEAM_*, minus what PHONG_NO_SPOT/CONE remove */
     int attenuation;     /* phong_attenuation, NONE under PHONG_NO_ATTENUATION */
@@ -1976,7 +1977,7 @@ typedef struct phong__plight {
     float spot_exponent; /* EQ 7 */
     float cone_chord2;   /* 4 sin^2(half-angle / 2) plus rounding slack, EQ 8-9 */
     float atten, c1, c2, c3;
-} phong__plight;
+} phong__prepared_light;
 
 /* The cone test compares the squared chord between the unit ray and the unit
  * axis, |(-l) - axis|^2 = 4 sin^2(a / 2), with the same for the half-angle:
@@ -1990,8 +1991,8 @@ static inline float phong__cone_chord2(float half) {
     return half >= 3.14159265f ? 5.0f : (float)(4.0 * s * s + 2.25e-14);
 }
 
-PHONG__FN phong__plight phong__prepare_light(const phong_light *l) {
-    phong__plight p;
+PHONG__FN phong__prepared_light phong__prepare_light(const phong_light *l) {
+    phong__prepared_light p;
     memset(&p, 0, sizeof p);
     p.positional = l->type == PHONG_LIGHT_POSITIONAL;
     p.dir = phong_normalize(l->direction);
@@ -2108,7 +2109,7 @@ static inline float phong__spec_q(phong_vec3 n, phong_vec3 l, phong_vec3 v, int 
 
 /* Beam factor (spot, cone) of a positional light for a point in unit
  * direction l (point to light); 1 without either. */
-static inline float phong__beam(const phong__plight *L, phong_vec3 l) {
+static inline float phong__beam(const phong__prepared_light *L, phong_vec3 l) {
     float f = 1.0f;
     if (L->beam) {
         /* a is the angle between the axis and the ray light -> point (-l) */
@@ -2132,7 +2133,7 @@ static inline float phong__beam(const phong__plight *L, phong_vec3 l) {
 }
 
 /* Attenuation factor f(D) of a positional light at distance d; 1 without. */
-static inline float phong__atten_factor(const phong__plight *L, float d) {
+static inline float phong__atten_factor(const phong__prepared_light *L, float d) {
     if (L->attenuation == PHONG_ATTEN_INVERSE)
         return L->atten >= d ? 1.0f : L->atten / d; /* min(1, atten/D); also D = 0 */
     if (L->attenuation == PHONG_ATTEN_QUADRATIC) {
@@ -2146,7 +2147,7 @@ static inline float phong__atten_factor(const phong__plight *L, float d) {
 /* Direction to the light and Ij at p, and in *t (when not NULL) the
  * distance and the beam and attenuation factors; returns 0 when the light
  * cannot reach p (*l is then the direction, or untouched where none). */
-static inline int phong__incident(const phong__plight *L, phong_vec3 p, phong_vec3 *l,
+static inline int phong__incident(const phong__prepared_light *L, phong_vec3 p, phong_vec3 *l,
                                   phong_vec3 *ij, phong_light_terms *t) {
     if (!L->positional) {
         *l = L->dir;
@@ -2193,7 +2194,7 @@ typedef struct phong__surface {
  * the equation's light part: phong_shade, phong_shade_terms and the draw's
  * flat and Gouraud lighting share it (the span kernels do the same
  * operations lane by lane). */
-static inline phong_vec3 phong__light_term(const phong__plight *L, const phong__surface *s,
+static inline phong_vec3 phong__light_term(const phong__prepared_light *L, const phong__surface *s,
                                            phong_vec3 p, phong_vec3 n, phong_vec3 v,
                                            phong_light_terms *t) {
     phong_vec3 l = phong_v3(0.0f, 0.0f, 0.0f), ij = l, c = l;
@@ -2241,7 +2242,7 @@ static inline phong_vec3 phong__light_term(const phong__plight *L, const phong__
     return c;
 }
 
-static inline phong_vec3 phong__light_sum(const phong__plight *lights, int count,
+static inline phong_vec3 phong__light_sum(const phong__prepared_light *lights, int count,
                                           const phong__surface *s, phong_vec3 p, phong_vec3 n,
                                           phong_vec3 v) {
     phong_vec3 c = phong_v3(0.0f, 0.0f, 0.0f);
@@ -2252,7 +2253,7 @@ static inline phong_vec3 phong__light_sum(const phong__plight *lights, int count
 }
 
 PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p, phong_vec3 *l) {
-    phong__plight L;
+    phong__prepared_light L;
     phong_vec3 dir = phong_v3(0.0f, 0.0f, 0.0f), ij = phong_v3(0.0f, 0.0f, 0.0f);
     if (!light) { /* no light: nothing arrives, from no direction */
         if (l)
@@ -2294,7 +2295,7 @@ static inline phong_vec3 phong__shade_point(const phong_lighting *env, const pho
     if (!lights || capacity < 0)
         capacity = 0;
     for (j = 0; j < env->light_count; j++) {
-        phong__plight L = phong__prepare_light(&env->lights[j]);
+        phong__prepared_light L = phong__prepare_light(&env->lights[j]);
         c = phong_add(c, phong__light_term(&L, &s, p, n, v, j < capacity ? &lights[j] : NULL));
     }
     if (terms) {
@@ -3380,7 +3381,7 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
 #define PHONG__MAX_VARY 9    /* eye position, normal, colour */
 
 typedef struct phong__shader {
-    const phong__plight *lights;
+    const phong__prepared_light *lights;
     int light_count;
     phong__surface surf; /* with the material's Cd */
     phong_vec3 ambient;  /* ka * Cd * Ia with the material's Cd */
@@ -3761,32 +3762,31 @@ PHONG__LANES_FN void phong__resolve_lanes(phong_target *t, const int32_t *at, co
 #define PHONG__NONFINITE 0x80000000u
 
 /* Gouraud's lighting of n vertices, whose a[0..8] lie `stride` floats apart
- * and outcodes `code_stride` unsigneds apart (phong__vx, phong__vscreen). */
-typedef void (*phong__vlight_fn)(const phong__shader *sh, float *a, size_t stride,
-                                 const unsigned *code, size_t code_stride, int n);
+ * and outcodes `code_stride` unsigneds apart (phong__vertex_out, phong__vscreen). */
+typedef void (*phong__vertex_light_fn)(const phong__shader *sh, float *a, size_t stride,
+                                       const unsigned *code, size_t code_stride, int n);
 
 /* Flat shading's lighting of n facets: the a[] of facet j's vertices at
- * fa[3 j .. 3 j + 2] (eye position, normal, Cd, as phong__vx), the sign of its
+ * fa[3 j .. 3 j + 2] (eye position, normal, Cd, as phong__vertex_out), the sign of its
  * normal nsign[j]; its colour to rgb[3 j .. 3 j + 2]. */
-typedef void (*phong__flight_fn)(const phong__shader *sh, const float *const *fa,
-                                 const float *nsign, float *rgb, int n);
+typedef void (*phong__facet_light_fn)(const phong__shader *sh, const float *const *fa,
+                                      const float *nsign, float *rgb, int n);
 
 /* The kernels of one instruction set: each kernel pass ends with its own
  * (phong__kernels_sse2, ...), and phong__kernels_of takes the draw's. */
 typedef struct phong__kernels {
     phong__span_fn flat, gouraud, phong; /* phong: the depth test, fragments packed */
     phong__shade_fn shade[PHONG__KERNEL_COUNT];
-    phong__vlight_fn light_vertices;
-    phong__flight_fn light_facets;
+    phong__vertex_light_fn light_vertices;
+    phong__facet_light_fn light_facets;
     phong__fill_fn fill;
     phong__sample_fn sample_tests;
     phong__resolve_fn resolve;
 } phong__kernels;
 
-/* The kernel passes' functions are templates of their kernels. A pass's
+/* A kernel pass's functions are templates (PHONG__TEMPLATE). Its
  * number is its row's (PHONG__KERNEL_PASS), which picks its lanes, vectors
  * in flight, layer and suffix from the row. */
-#define PHONG__VI                                         PHONG__TEMPLATE
 #define PHONG__CAT2(a, b)                                 a##b
 #define PHONG__CAT(a, b)                                  PHONG__CAT2(a, b)
 #define PHONG__V(name)                                    PHONG__CAT(name, PHONG__SUFFIX)
@@ -3944,11 +3944,11 @@ static inline int phong__clampi(int64_t v, int lo, int hi) {
 }
 
 /* A vertex ready for setup: snapped position, depth, 1/w and varyings. */
-typedef struct phong__sv {
+typedef struct phong__screen_vertex {
     int32_t x, y; /* 1/256 pixel; |x|, |y| < 2^24 inside the guard band */
     float z, iw;  /* depth in [0, 1] (before clamping), 1/w */
     const float *a;
-} phong__sv;
+} phong__screen_vertex;
 
 /* Nearest 1/256 pixel (ties up), without a libm call: |v| < 2^16 here. */
 static inline int32_t phong__round_fixed(double v) {
@@ -3977,7 +3977,7 @@ static inline phong__screen phong__screen_of(const phong_target *t) {
 
 /* Screen position of a clip-space point inside the guard band (w > 0). */
 static inline void phong__to_screen_k(const phong__screen *k, const double p[4], const float *a,
-                                      phong__sv *o) {
+                                      phong__screen_vertex *o) {
     double iw = 1.0 / p[3];
     double sx = (p[0] * iw * 0.5 + 0.5) * k->w;
     double sy = (0.5 - p[1] * iw * 0.5) * k->h;
@@ -3991,77 +3991,88 @@ static inline void phong__to_screen_k(const phong__screen *k, const double p[4],
 }
 
 static inline void phong__to_screen(const phong_target *t, const double p[4], const float *a,
-                                    phong__sv *o) {
+                                    phong__screen_vertex *o) {
     phong__screen k = phong__screen_of(t);
     phong__to_screen_k(&k, p, a, o);
 }
 
 /* Twice the signed area in 1/256 units; y points down, so counter-clockwise
  * (front facing) triangles have negative area here. */
-static inline int64_t phong__area(const phong__sv *v0, const phong__sv *v1, const phong__sv *v2) {
+static inline int64_t phong__area(const phong__screen_vertex *v0, const phong__screen_vertex *v1,
+                                  const phong__screen_vertex *v2) {
     return (int64_t)(v1->x - v0->x) * (v2->y - v0->y) - (int64_t)(v2->x - v0->x) * (v1->y - v0->y);
 }
 
+/* The triangle's edge vectors, 1 / its area and the reference pixel's
+ * centre from vertex 0, for the plane of each attribute. */
+typedef struct phong__plane_in {
+    double e1x, e1y, e2x, e2y, inv, rx, ry;
+} phong__plane_in;
+
+/* The plane of values v0, v1, v2 at the vertices: its value at the
+ * reference pixel's centre and its x and y gradients. */
+static inline void phong__plane(const phong__plane_in *g, double v0, double v1, double v2,
+                                float *out0, float *outx, float *outy) {
+    double d1 = v1 - v0, d2 = v2 - v0;
+    double gx = (d1 * g->e2y - d2 * g->e1y) * g->inv, gy = (d2 * g->e1x - d1 * g->e2x) * g->inv;
+    *out0 = (float)(v0 + gx * g->rx + gy * g->ry);
+    *outx = (float)gx;
+    *outy = (float)gy;
+}
+
 /* Plane equations from the snapped vertices, so covered centres never extrapolate. */
-static inline void phong__setup_planes(const phong__ctx *c, const phong__sv *v[3], int64_t area,
-                                       int na, phong__tri *tr) {
-    double sx[3], sy[3], inv, e1x, e1y, e2x, e2y, rx, ry;
+static inline void phong__setup_planes(const phong__ctx *c, const phong__screen_vertex *v[3],
+                                       int64_t area, int nvary, phong__tri *tr) {
+    double sx[3], sy[3];
+    phong__plane_in pg;
     int i, k;
     for (i = 0; i < 3; i++) {
         sx[i] = (double)v[i]->x / PHONG__SUB;
         sy[i] = (double)v[i]->y / PHONG__SUB;
     }
-    e1x = sx[1] - sx[0];
-    e1y = sy[1] - sy[0];
-    e2x = sx[2] - sx[0];
-    e2y = sy[2] - sy[0];
-    inv = 1.0 / ((double)area / ((double)PHONG__SUB * PHONG__SUB));
+    pg.e1x = sx[1] - sx[0];
+    pg.e1y = sy[1] - sy[0];
+    pg.e2x = sx[2] - sx[0];
+    pg.e2y = sy[2] - sy[0];
+    pg.inv = 1.0 / ((double)area / ((double)PHONG__SUB * PHONG__SUB));
     /* reference pixel: the one holding vertex 0 (floor of a fixed-point value) */
     tr->ix = (int)((v[0]->x - (v[0]->x < 0 ? PHONG__SUB - 1 : 0)) / PHONG__SUB);
     tr->iy = (int)((v[0]->y - (v[0]->y < 0 ? PHONG__SUB - 1 : 0)) / PHONG__SUB);
-    rx = ((double)tr->ix * PHONG__SUB + PHONG__SUB / 2 - v[0]->x) / PHONG__SUB;
-    ry = ((double)tr->iy * PHONG__SUB + PHONG__SUB / 2 - v[0]->y) / PHONG__SUB;
-#define PHONG__PLANE(v0, v1, v2, out0, outx, outy)                                       \
-    do {                                                                                 \
-        double d1_ = (double)(v1) - (double)(v0), d2_ = (double)(v2) - (double)(v0);     \
-        double gx_ = (d1_ * e2y - d2_ * e1y) * inv, gy_ = (d2_ * e1x - d1_ * e2x) * inv; \
-        out0 = (float)((double)(v0) + gx_ * rx + gy_ * ry);                              \
-        outx = (float)gx_;                                                               \
-        outy = (float)gy_;                                                               \
-    } while (0)
-    PHONG__PLANE(v[0]->z, v[1]->z, v[2]->z, tr->z0, tr->dzdx, tr->dzdy);
-    if (na == 0) {
+    pg.rx = ((double)tr->ix * PHONG__SUB + PHONG__SUB / 2 - v[0]->x) / PHONG__SUB;
+    pg.ry = ((double)tr->iy * PHONG__SUB + PHONG__SUB / 2 - v[0]->y) / PHONG__SUB;
+    phong__plane(&pg, v[0]->z, v[1]->z, v[2]->z, &tr->z0, &tr->dzdx, &tr->dzdy);
+    if (nvary == 0) {
         tr->w0 = tr->wmin = tr->wmax = 1.0f;
         tr->dwdx = tr->dwdy = 0.0f;
     } else if (c->affine) {
         tr->w0 = tr->wmin = tr->wmax = 1.0f;
         tr->dwdx = tr->dwdy = 0.0f;
-        for (k = 0; k < na; k++)
-            PHONG__PLANE(v[0]->a[k], v[1]->a[k], v[2]->a[k], tr->a0[k], tr->dadx[k], tr->dady[k]);
+        for (k = 0; k < nvary; k++)
+            phong__plane(&pg, v[0]->a[k], v[1]->a[k], v[2]->a[k], &tr->a0[k], &tr->dadx[k],
+                         &tr->dady[k]);
     } else {
         float w0 = v[0]->iw, w1 = v[1]->iw, w2 = v[2]->iw;
-        PHONG__PLANE(w0, w1, w2, tr->w0, tr->dwdx, tr->dwdy);
+        phong__plane(&pg, w0, w1, w2, &tr->w0, &tr->dwdx, &tr->dwdy);
         tr->wmin = phong__minf(w0, phong__minf(w1, w2));
         tr->wmax = phong__maxf(w0, phong__maxf(w1, w2));
-        for (k = 0; k < na; k++)
-            PHONG__PLANE((double)v[0]->a[k] * w0, (double)v[1]->a[k] * w1, (double)v[2]->a[k] * w2,
-                         tr->a0[k], tr->dadx[k], tr->dady[k]);
+        for (k = 0; k < nvary; k++)
+            phong__plane(&pg, (double)v[0]->a[k] * w0, (double)v[1]->a[k] * w1,
+                         (double)v[2]->a[k] * w2, &tr->a0[k], &tr->dadx[k], &tr->dady[k]);
     }
-#undef PHONG__PLANE
     /* a back face lit two-sided: the normal's planes negated, which gives the
-     * negated normal at every pixel exactly (a Gouraud vertex's colour, na 3,
+     * negated normal at every pixel exactly (a Gouraud vertex's colour, nvary 3,
      * has no normal to flip) */
-    for (k = 3; tr->nsign < 0.0f && k < 6 && k < na; k++) {
+    for (k = 3; tr->nsign < 0.0f && k < 6 && k < nvary; k++) {
         tr->a0[k] = -tr->a0[k];
         tr->dadx[k] = -tr->dadx[k];
         tr->dady[k] = -tr->dady[k];
     }
 }
 
-typedef struct phong__vx phong__vx;
-static inline void phong__flat_color(const phong__shader *sh, const phong__vx *a,
-                                     const phong__vx *b, const phong__vx *c, const phong_target *t,
-                                     phong__tri *out);
+typedef struct phong__vertex_out phong__vertex_out;
+static inline void phong__flat_color(const phong__shader *sh, const phong__vertex_out *a,
+                                     const phong__vertex_out *b, const phong__vertex_out *c,
+                                     const phong_target *t, phong__tri *out);
 
 /* The sign of a triangle's normal: two-sided lighting is per facet, as
  * OpenGL: clockwise on screen (area > 0) is seen from behind, lit with -n. */
@@ -4129,18 +4140,20 @@ typedef struct phong__wsamples {
 } phong__wsamples;
 
 typedef struct phong__walk {
-    phong__edge lng, sh[2];
-    int ys, ym, ye;      /* rows [ys, ye) in the scissor; one sample: [ys, ym) take sh[0] */
-    int lft;             /* 1: the short edges are the left ones */
+    phong__edge long_edge, short_edge[2];
+    int ys, ym, ye;      /* rows [ys, ye) in the scissor; one sample: [ys, ym) take short_edge[0] */
+    int short_left;      /* 1: the short edges are the left ones */
     phong__wsamples *ws; /* with samples, theirs (else NULL) */
 } phong__walk;
 
 /* The vertices top to bottom. By y alone: of two vertices on one row, either
  * may come first (their edge walks no row, and the other two edges are the
  * same, for every sample). */
-PHONG__TEMPLATE void phong__walk_sort(const phong__sv *v[3], const phong__sv **top,
-                                      const phong__sv **mid, const phong__sv **bot) {
-    const phong__sv *a = v[0], *b = v[1], *e = v[2], *sw;
+PHONG__TEMPLATE void phong__walk_sort(const phong__screen_vertex *v[3],
+                                      const phong__screen_vertex **top,
+                                      const phong__screen_vertex **mid,
+                                      const phong__screen_vertex **bot) {
+    const phong__screen_vertex *a = v[0], *b = v[1], *e = v[2], *sw;
     if (b->y < a->y)
         sw = a, a = b, b = sw;
     if (e->y < b->y) {
@@ -4156,9 +4169,10 @@ PHONG__TEMPLATE void phong__walk_sort(const phong__sv *v[3], const phong__sv **t
 /* Each sample's rows (the first rows of its moved vertices; pat NULL: the
  * pixel centre alone) and the rows some sample has, inside the scissor rows
  * [y0, y1), into ys, ye. Returns whether there are any. */
-PHONG__TEMPLATE int phong__walk_rows_of(phong__walk *w, const phong__sv *top, const phong__sv *mid,
-                                        const phong__sv *bot, const signed char *pat, int y0,
-                                        int y1, const int S) {
+PHONG__TEMPLATE int phong__walk_rows_of(phong__walk *w, const phong__screen_vertex *top,
+                                        const phong__screen_vertex *mid,
+                                        const phong__screen_vertex *bot, const signed char *pat,
+                                        int y0, int y1, const int S) {
     phong__wsamples *ws = w->ws;
     int k, lo = y1, hi = y0;
     if (S == 1) {
@@ -4181,9 +4195,9 @@ PHONG__TEMPLATE int phong__walk_rows_of(phong__walk *w, const phong__sv *top, co
 
 /* Edge a -> b at row y for `rows` rows, and each sample's C_k, R_k on it.
  * An edge within one row (a->y == b->y) walks no row of any sample: zeroed. */
-PHONG__TEMPLATE void phong__walk_edge(phong__walk *w, int j, phong__edge *e, const phong__sv *a,
-                                      const phong__sv *b, const signed char *pat, int y, int rows,
-                                      const int S) {
+PHONG__TEMPLATE void phong__walk_edge(phong__walk *w, int j, phong__edge *e,
+                                      const phong__screen_vertex *a, const phong__screen_vertex *b,
+                                      const signed char *pat, int y, int rows, const int S) {
     const int64_t ex = (int64_t)b->x - a->x, ey = (int64_t)b->y - a->y;
     int k;
     if (S == 1) { /* one sample walks an edge only when it has rows */
@@ -4203,8 +4217,10 @@ PHONG__TEMPLATE void phong__walk_edge(phong__walk *w, int j, phong__edge *e, con
     }
 }
 
-PHONG__TEMPLATE void phong__walk_init(phong__walk *w, const phong__sv *top, const phong__sv *mid,
-                                      const phong__sv *bot, const signed char *pat, const int S) {
+PHONG__TEMPLATE void phong__walk_init(phong__walk *w, const phong__screen_vertex *top,
+                                      const phong__screen_vertex *mid,
+                                      const phong__screen_vertex *bot, const signed char *pat,
+                                      const int S) {
     /* is the middle vertex left of the long edge (top -> bottom)? */
     int64_t side = (int64_t)(bot->x - top->x) * (mid->y - top->y) -
                    (int64_t)(mid->x - top->x) * (bot->y - top->y);
@@ -4212,13 +4228,13 @@ PHONG__TEMPLATE void phong__walk_init(phong__walk *w, const phong__sv *top, cons
      * one to the other on rows of their own, so theirs start at ys */
     int ya = S > 1 ? w->ys : w->ym > w->ys ? w->ym : w->ys;
     int yb = S > 1 ? w->ye : w->ym < w->ye ? w->ym : w->ye;
-    w->lft = side > 0;
-    phong__walk_edge(w, 0, &w->lng, top, bot, pat, w->ys, w->ye - w->ys, S);
-    memset(w->sh, 0, sizeof w->sh); /* an empty part's edge is never walked */
+    w->short_left = side > 0;
+    phong__walk_edge(w, 0, &w->long_edge, top, bot, pat, w->ys, w->ye - w->ys, S);
+    memset(w->short_edge, 0, sizeof w->short_edge); /* an empty part's edge is never walked */
     if (w->ys < yb)
-        phong__walk_edge(w, 1, &w->sh[0], top, mid, pat, w->ys, yb - w->ys, S);
+        phong__walk_edge(w, 1, &w->short_edge[0], top, mid, pat, w->ys, yb - w->ys, S);
     if (ya < w->ye)
-        phong__walk_edge(w, 2, &w->sh[1], mid, bot, pat, ya, w->ye - ya, S);
+        phong__walk_edge(w, 2, &w->short_edge[1], mid, bot, pat, ya, w->ye - ya, S);
 }
 
 /* The span ends of rows [y, y + n), n <= PHONG__ROWS: row y + i covers
@@ -4227,10 +4243,11 @@ static inline void phong__walk_rows(phong__walk *w, int y, int n, int *x) {
     int k = w->ym - y; /* rows above the middle vertex */
     k = k < 0 ? 0 : k > n ? n : k;
     if (k > 0)
-        phong__edge_run(w->lft ? &w->sh[0] : &w->lng, w->lft ? &w->lng : &w->sh[0], k, x);
+        phong__edge_run(w->short_left ? &w->short_edge[0] : &w->long_edge,
+                        w->short_left ? &w->long_edge : &w->short_edge[0], k, x);
     if (k < n)
-        phong__edge_run(w->lft ? &w->sh[1] : &w->lng, w->lft ? &w->lng : &w->sh[1], n - k,
-                        x + 2 * k);
+        phong__edge_run(w->short_left ? &w->short_edge[1] : &w->long_edge,
+                        w->short_left ? &w->long_edge : &w->short_edge[1], n - k, x + 2 * k);
 }
 
 
@@ -4248,14 +4265,14 @@ static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int 
         int h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
         for (k = 0; k < S; k++) {
             const int j = y < w->ws->ym_k[k] ? 1 : 2; /* the short edge of the sample's row */
-            const phong__edge *e = j == 1 ? &w->sh[0] : &w->sh[1];
+            const phong__edge *e = j == 1 ? &w->short_edge[0] : &w->short_edge[1];
             int xa = c->x0, xb = c->x0;
             if (y >= w->ws->ys_k[k] && y < w->ws->ye_k[k]) {
-                xa = phong__clampi(w->lft ? phong__walk_x(w, e, j, k)
-                                          : phong__walk_x(w, &w->lng, 0, k),
+                xa = phong__clampi(w->short_left ? phong__walk_x(w, e, j, k)
+                                                 : phong__walk_x(w, &w->long_edge, 0, k),
                                    c->x0, c->x1);
-                xb = phong__clampi(w->lft ? phong__walk_x(w, &w->lng, 0, k)
-                                          : phong__walk_x(w, e, j, k),
+                xb = phong__clampi(w->short_left ? phong__walk_x(w, &w->long_edge, 0, k)
+                                                 : phong__walk_x(w, e, j, k),
                                    c->x0, c->x1);
             }
             for (l = k; l < PHONG_MAX_SAMPLES; l += S) { /* lane l: sample l % S */
@@ -4273,9 +4290,9 @@ static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int 
         s[i].h1 = h1;
         s[i].in0 = in0;
         s[i].in1 = in1;
-        phong__edge_step(&w->lng);
-        phong__edge_step(&w->sh[0]);
-        phong__edge_step(&w->sh[1]);
+        phong__edge_step(&w->long_edge);
+        phong__edge_step(&w->short_edge[0]);
+        phong__edge_step(&w->short_edge[1]);
     }
 }
 
@@ -4363,11 +4380,11 @@ typedef struct phong__clipper {
 } phong__clipper;
 
 /* A polygon vertex: NDC position and the lines of its incoming and outgoing edges. */
-typedef struct phong__pv {
+typedef struct phong__poly_vertex {
     double x, y;
     int in, out;
     int rough; /* a near or far meet placed less precisely than the clipper's tol */
-} phong__pv;
+} phong__poly_vertex;
 
 /* Error bound of the clipper's sums, as a fraction of the sum of their
  * terms' sizes, from the double clip coordinates as given: the edge lines
@@ -4466,7 +4483,7 @@ PHONG__FN int phong__clipper_init(phong__clipper *c, const double *v0, const dou
 /* Is the meet of edge a with near (b = 3) or far (4) at NDC o, w = pw,
  * placed less precisely than c->tol? Its x, y, w are u_k V_j - u_j V_k,
  * with errors of at most GAMMA (U_k |V_j| + U_j |V_k|), U = |w| + |z|. */
-PHONG__FN int phong__meet_rough(const phong__clipper *c, int a, int b, const phong__pv *o,
+PHONG__FN int phong__meet_rough(const phong__clipper *c, int a, int b, const phong__poly_vertex *o,
                                 double pw) {
     const double *vj = c->v[(a + 1) % 3], *vk = c->v[(a + 2) % 3];
     double uj = fabs(vj[3]) + fabs(vj[2]), uk = fabs(vk[3]) + fabs(vk[2]), e[3];
@@ -4486,7 +4503,8 @@ PHONG__FN int phong__meet_rough(const phong__clipper *c, int a, int b, const pho
  * meets near or far where that edge's clip-space segment does (a function of
  * the edge's endpoints alone); other pairs by the cross product. *vert is set
  * to the original vertex index, or -1. */
-PHONG__FN void phong__meet(const phong__clipper *c, int a, int b, phong__pv *o, int *vert) {
+PHONG__FN void phong__meet(const phong__clipper *c, int a, int b, phong__poly_vertex *o,
+                           int *vert) {
     double p[3];
     *vert = -1;
     if (a > b) {
@@ -4521,11 +4539,11 @@ PHONG__FN void phong__meet(const phong__clipper *c, int a, int b, phong__pv *o, 
 
 /* Clips the guard square by lines 0-4 (near and far only when `planes` has
  * them). Returns the vertex count; vert[i] is the original vertex or -1. */
-PHONG__FN int phong__clip_poly(const phong__clipper *c, unsigned planes, phong__pv *poly,
+PHONG__FN int phong__clip_poly(const phong__clipper *c, unsigned planes, phong__poly_vertex *poly,
                                int *vert) {
     static const double sq[4][2] = {{-2, -2}, {2, -2}, {2, 2}, {-2, 2}};
     static const int sq_in[4] = {5, 7, 6, 8}, sq_out[4] = {7, 6, 8, 5};
-    phong__pv tmp[12];
+    phong__poly_vertex tmp[12];
     int tv[12], n = 4, i, line;
     for (i = 0; i < 4; i++) {
         poly[i].x = sq[i][0];
@@ -4540,7 +4558,7 @@ PHONG__FN int phong__clip_poly(const phong__clipper *c, unsigned planes, phong__
         if (line >= 3 && !(planes & (1u << (line - 3))))
             continue;
         for (i = 0; i < n; i++) {
-            const phong__pv *a = &poly[i], *b = &poly[(i + 1) % n];
+            const phong__poly_vertex *a = &poly[i], *b = &poly[(i + 1) % n];
             double da =
                 a->in == line || a->out == line ? 0.0 : phong__dot_s(c->h[line], a->x, a->y);
             double db =
@@ -4572,8 +4590,8 @@ PHONG__FN int phong__clip_poly(const phong__clipper *c, unsigned planes, phong__
  * sum L_k.s has the wrong sign: the barycentrics are then clamped to >= 0
  * and renormalised, so everything stays finite. */
 PHONG__FN void phong__clip_vertex(const phong_target *t, const phong__clipper *c, double x,
-                                  double y, const float *const va[3], int na, float *a,
-                                  phong__sv *o) {
+                                  double y, const float *const va[3], int nvary, float *a,
+                                  phong__screen_vertex *o) {
     double l[3], sum = 0.0, beta[3], iw, sx, sy;
     double xlo = -0.5 * t->width - 2.0, xhi = 1.5 * t->width + 2.0;
     double ylo = -0.5 * t->height - 2.0, yhi = 1.5 * t->height + 2.0;
@@ -4593,7 +4611,7 @@ PHONG__FN void phong__clip_vertex(const phong_target *t, const phong__clipper *c
     }
     for (i = 0; i < 3; i++)
         beta[i] = sum != 0.0 ? l[i] / sum : 1.0 / 3.0;
-    for (k = 0; k < na; k++)
+    for (k = 0; k < nvary; k++)
         a[k] = (float)(beta[0] * va[0][k] + beta[1] * va[1][k] + beta[2] * va[2][k]);
     sx = (x * 0.5 + 0.5) * t->width;
     sy = (0.5 - y * 0.5) * t->height;
@@ -4611,10 +4629,10 @@ PHONG__FN void phong__clip_vertex(const phong_target *t, const phong__clipper *c
  * count, or -1 when the triangle's plane passes through the eye. *rough is
  * set when a cut of it is uncertain by more than PHONG__ROUGH_PX pixels. */
 PHONG__FN int phong__clip_tri(const phong_target *t, const double *const clip[3],
-                              const float *const va[3], unsigned planes, int na, phong__sv *cs,
-                              float (*av)[PHONG__MAX_VARY], int *rough) {
+                              const float *const va[3], unsigned planes, int nvary,
+                              phong__screen_vertex *cs, float (*av)[PHONG__MAX_VARY], int *rough) {
     phong__clipper c;
-    phong__pv poly[12];
+    phong__poly_vertex poly[12];
     int vert[12], n, i, size = t->width > t->height ? t->width : t->height;
     if (!phong__clipper_init(&c, clip[0], clip[1], clip[2], planes, 2.0 * PHONG__ROUGH_PX / size)) {
         *rough = c.rough;
@@ -4627,14 +4645,14 @@ PHONG__FN int phong__clip_tri(const phong_target *t, const double *const clip[3]
         if (vert[i] >= 0)
             phong__to_screen(t, clip[vert[i]], va[vert[i]], &cs[i]);
         else
-            phong__clip_vertex(t, &c, poly[i].x, poly[i].y, va, na, av[i], &cs[i]);
+            phong__clip_vertex(t, &c, poly[i].x, poly[i].y, va, nvary, av[i], &cs[i]);
     }
     return n;
 }
 
 /* ---- draw: vertex stage and the triangle loop ---------------------------------- */
 
-struct phong__vx {
+struct phong__vertex_out {
     double clip[4];           /* mvp * position in double: exact products of floats */
     float a[PHONG__MAX_VARY]; /* eye position (Gouraud: lit colour), unit eye normal, Cd */
 };
@@ -4643,8 +4661,8 @@ struct phong__vx {
  * in a job: binning, then each tile) touches a third of the bytes, and
  * culled triangles, half of a closed mesh, touch nothing else. */
 typedef struct phong__vscreen {
-    phong__sv s;   /* screen position when the vertex is inside (code 0) */
-    unsigned code; /* clip planes outside; PHONG__NONFINITE if not finite */
+    phong__screen_vertex s; /* screen position when the vertex is inside (code 0) */
+    unsigned code;          /* clip planes outside; PHONG__NONFINITE if not finite */
 } phong__vscreen;
 
 
@@ -4688,9 +4706,9 @@ PHONG__FN void phong__mvp_double(const phong_mat4 *p, const phong_mat4 *v, const
 
 /* The flat colour of a facet: the equation at its eye-space centroid with
  * its face normal (times out->nsign), and the mean of its vertex colours as Cd. */
-static inline void phong__flat_color(const phong__shader *sh, const phong__vx *a,
-                                     const phong__vx *b, const phong__vx *c, const phong_target *t,
-                                     phong__tri *out) {
+static inline void phong__flat_color(const phong__shader *sh, const phong__vertex_out *a,
+                                     const phong__vertex_out *b, const phong__vertex_out *c,
+                                     const phong_target *t, phong__tri *out) {
     phong_vec3 pa = phong_v3(a->a[0], a->a[1], a->a[2]), pb = phong_v3(b->a[0], b->a[1], b->a[2]),
                pc = phong_v3(c->a[0], c->a[1], c->a[2]);
     phong_vec3 ctr = phong_scale(phong_add(pa, phong_add(pb, pc)), 1.0f / 3.0f);
@@ -4712,7 +4730,8 @@ PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count
         return 0; /* what phong_draw rejects as PHONG_ERROR_INVALID_ARGUMENT */
     nv = (size_t)mesh->vertex_count;
     nl = (size_t)light_count;
-    return nv * (sizeof(phong__vx) + sizeof(phong__vscreen)) + nl * sizeof(phong__plight) + 1;
+    return nv * (sizeof(phong__vertex_out) + sizeof(phong__vscreen)) +
+           nl * sizeof(phong__prepared_light) + 1;
 }
 
 /* ---- draw: validate ------------------------------------------------------------
@@ -4808,16 +4827,16 @@ typedef struct phong__prep {
     phong_mat4 view, mv, nm;
     double mvp[16]; /* proj * view * model in double (phong__mvp_double) */
     phong_vec3 cd;  /* the material's Cd */
-    int mv_affine, mode, na;
+    int mv_affine, mode, nvary;
     phong__shader sh;
-    phong__span_fn span;             /* the draw's span kernel */
-    phong__shade_fn shade;           /* and for Phong shading its fragment kernel */
-    phong__vlight_fn light_vertices; /* Gouraud's lighting at the vertices */
-    phong__flight_fn light_facets;   /* flat shading's, at the facets */
-    phong__sample_fn sample_tests;   /* a multisampled target's depth tests */
-    phong__resolve_fn resolve;       /* and resolve */
-    phong__vx *vx;                   /* the vertex stage's output, one per vertex of mesh */
-    phong__vscreen *vs;              /* and its screen positions, apart (phong__vscreen) */
+    phong__span_fn span;                   /* the draw's span kernel */
+    phong__shade_fn shade;                 /* and for Phong shading its fragment kernel */
+    phong__vertex_light_fn light_vertices; /* Gouraud's lighting at the vertices */
+    phong__facet_light_fn light_facets;    /* flat shading's, at the facets */
+    phong__sample_fn sample_tests;         /* a multisampled target's depth tests */
+    phong__resolve_fn resolve;             /* and resolve */
+    phong__vertex_out *vx;                 /* the vertex stage's output, one per vertex of mesh */
+    phong__vscreen *vs;                    /* and its screen positions, apart (phong__vscreen) */
 } phong__prep;
 
 /* The normal matrix of a model-view: its inverse transpose where that exists
@@ -4860,7 +4879,7 @@ PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
     p->mode = rs->shading == PHONG_SHADING_FLAT      ? PHONG__MODE_FLAT
               : rs->shading == PHONG_SHADING_GOURAUD ? PHONG__MODE_GOURAUD
                                                      : PHONG__MODE_PHONG;
-    p->na = p->mode == PHONG__MODE_FLAT ? 0 : p->mode == PHONG__MODE_GOURAUD ? 3 : 9;
+    p->nvary = p->mode == PHONG__MODE_FLAT ? 0 : p->mode == PHONG__MODE_GOURAUD ? 3 : 9;
     model = phong__mat_is_zero(&rs->model) ? phong_mat4_identity() : rs->model;
     p->view = phong__mat_is_zero(&rs->view) ? phong_mat4_identity() : rs->view;
     proj = phong__mat_is_zero(&rs->projection) ? phong_mat4_identity() : rs->projection;
@@ -4880,7 +4899,7 @@ PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
 
 /* Lights to eye space (into pl), the feature mask, shader constants, kernel. */
 PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
-                                      const phong_lighting *env, phong__plight *pl) {
+                                      const phong_lighting *env, phong__prepared_light *pl) {
     phong__shader *sh = &p->sh;
     unsigned need = 0;
     int i;
@@ -4953,11 +4972,11 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
  * input: such a vertex counts as non-finite. */
 #define PHONG__PERSPECTIVE_MAX 1e24
 
-static inline int phong__perspective_ok(const phong__sv *s, int na, int affine) {
+static inline int phong__perspective_ok(const phong__screen_vertex *s, int nvary, int affine) {
     double iw = affine ? 1.0 : (double)s->iw; /* > 0 inside the view volume */
     float big = 0.0f;
     int k;
-    for (k = 0; k < na; k++) { /* (NaN varyings are caught before) */
+    for (k = 0; k < nvary; k++) { /* (NaN varyings are caught before) */
         float x = fabsf(s->a[k]);
         big = x > big ? x : big;
     }
@@ -4969,7 +4988,7 @@ static inline int phong__perspective_ok(const phong__sv *s, int na, int affine) 
 PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int last,
                                          const int mode) {
     const phong_mesh *me = pp->mesh;
-    phong__vx *vx = pp->vx;
+    phong__vertex_out *vx = pp->vx;
     phong__vscreen *vs = pp->vs;
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
     float mv[16];
@@ -4979,7 +4998,7 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
     memcpy(m, pp->mvp, sizeof m);
     memcpy(mv, pp->mv.m, sizeof mv);
     for (i = first; i < last; i++) {
-        phong__vx *o = &vx[i];
+        phong__vertex_out *o = &vx[i];
         phong_vec3 p = me->positions[i], pe, n, col;
         double px = p.x, py = p.y, pz = p.z;
         float fin;
@@ -5019,7 +5038,7 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
         if (vs[i].code == 0) {
             phong__to_screen_k(&scr, o->clip, o->a, &vs[i].s);
             if (mode == PHONG__MODE_PHONG && pp->mode == PHONG__MODE_PHONG &&
-                !phong__perspective_ok(&vs[i].s, pp->na, affine))
+                !phong__perspective_ok(&vs[i].s, pp->nvary, affine))
                 vs[i].code = PHONG__NONFINITE;
         }
     }
@@ -5039,7 +5058,7 @@ PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
         phong__vertex_range(pp, i, end, PHONG__MODE_PHONG);
         if (pp->mode == PHONG__MODE_GOURAUD) {
             int k, affine = (pp->rs.flags & PHONG_AFFINE) != 0;
-            pp->light_vertices(&pp->sh, pp->vx[i].a, sizeof(phong__vx) / sizeof(float),
+            pp->light_vertices(&pp->sh, pp->vx[i].a, sizeof(phong__vertex_out) / sizeof(float),
                                &pp->vs[i].code, sizeof(phong__vscreen) / sizeof(unsigned), end - i);
             for (k = i; k < end; k++) /* the lit colours are what the planes take */
                 if (pp->vs[k].code == 0 && !phong__perspective_ok(&pp->vs[k].s, 3, affine))
@@ -5056,18 +5075,18 @@ PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
 
 #define PHONG__T_DRAWN      0
 #define PHONG__T_NONFINITE  1
-#define PHONG__T_CLIPPED    2
+#define PHONG__T_OUTSIDE    2
 #define PHONG__T_CULLED     3
 #define PHONG__T_DEGENERATE 4
 
 typedef struct phong__poly {
-    const phong__vx *facet[3]; /* the mesh triangle's vertices (flat colour) */
-    const phong__sv *v[9];     /* the screen polygon */
-    int64_t area[7];           /* doubled area of piece (v0, v[k+1], v[k+2]); 0: not drawn */
+    const phong__vertex_out *facet[3]; /* the mesh triangle's vertices (flat colour) */
+    const phong__screen_vertex *v[9];  /* the screen polygon */
+    int64_t area[7]; /* doubled area of piece (v0, v[k+1], v[k+2]); 0: not drawn */
     int n;
-    int imprecise;   /* clipped where double precision ran out (see phong__clip_tri) */
-    int clipped;     /* v[] points into cs, not at the mesh's screen vertices */
-    phong__sv cs[9]; /* clipping's screen vertices and the varyings of the new ones */
+    int imprecise;              /* clipped where double precision ran out (see phong__clip_tri) */
+    int cut;                    /* v[] points into cs, not at the mesh's screen vertices */
+    phong__screen_vertex cs[9]; /* clipping's screen vertices and the varyings of the new ones */
     float av[9][PHONG__MAX_VARY];
 } phong__poly;
 
@@ -5088,11 +5107,11 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
     if (nv < 0) /* the triangle's plane passes through the eye */
         return PHONG__T_DEGENERATE;
     if (nv < 3)
-        return PHONG__T_CLIPPED;
+        return PHONG__T_OUTSIDE;
     o->n = nv;
     for (k = 0; k < nv; k++) {
         o->v[k] = &o->cs[k];
-        if (!phong__perspective_ok(&o->cs[k], p->na, (p->rs.flags & PHONG_AFFINE) != 0))
+        if (!phong__perspective_ok(&o->cs[k], p->nvary, (p->rs.flags & PHONG_AFFINE) != 0))
             return PHONG__T_NONFINITE;
     }
     for (k = 0; k + 2 < nv; k++) {
@@ -5114,7 +5133,7 @@ static inline void phong__setup_unclipped(const phong__prep *p, int i, int64_t a
     const unsigned *q = p->mesh->indices + 3 * (size_t)i;
     int k;
     o->imprecise = 0;
-    o->clipped = 0;
+    o->cut = 0;
     o->n = 3;
     o->area[0] = area;
     for (k = 0; k < 3; k++) {
@@ -5131,7 +5150,7 @@ static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly
     const phong__vscreen *s0 = &p->vs[q[0]], *s1 = &p->vs[q[1]], *s2 = &p->vs[q[2]];
     unsigned any = s0->code | s1->code | s2->code;
     o->imprecise = 0;
-    o->clipped = any != 0;
+    o->cut = any != 0;
     if (any == 0) {
         int64_t area = phong__area(&s0->s, &s1->s, &s2->s);
         if (area == 0)
@@ -5152,7 +5171,7 @@ static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly
     if (any & PHONG__NONFINITE)
         return PHONG__T_NONFINITE;
     if (s0->code & s1->code & s2->code)
-        return PHONG__T_CLIPPED;
+        return PHONG__T_OUTSIDE;
     return phong__setup_clipped(p, any, o);
 }
 
@@ -5164,7 +5183,7 @@ static inline void phong__count_fate(phong_stats *st, int fate, int imprecise) {
         st->culled++;
     else if (fate == PHONG__T_DEGENERATE)
         st->degenerate++;
-    else if (fate == PHONG__T_CLIPPED)
+    else if (fate == PHONG__T_OUTSIDE)
         st->clipped++;
     else
         st->non_finite++;
@@ -5405,8 +5424,8 @@ static inline void phong__clip_spans(const phong__ctx *c, int n, int *x) {
 
 /* Whether some span end can leave the scissor's columns: every end is a
  * column between those of the leftmost and the rightmost vertex. */
-static inline int phong__walk_clips(const phong__ctx *c, const phong__sv *a, const phong__sv *b,
-                                    const phong__sv *e) {
+static inline int phong__walk_clips(const phong__ctx *c, const phong__screen_vertex *a,
+                                    const phong__screen_vertex *b, const phong__screen_vertex *e) {
     int32_t xl = a->x < b->x ? a->x : b->x, xr = a->x < b->x ? b->x : a->x;
     xl = e->x < xl ? e->x : xl;
     xr = e->x > xr ? e->x : xr;
@@ -5418,24 +5437,25 @@ static inline int phong__walk_clips(const phong__ctx *c, const phong__sv *a, con
  * (flat shading) names the original triangle's vertices: its colour, and
  * the planes, are set up only once the triangle is known to reach a pixel
  * (or a sample). ms: room for the samples' state (NULL for one sample). */
-PHONG__TEMPLATE void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
-                                     phong__span_fn span, const phong__vx *const *facet,
-                                     phong__ms *ms, const int S) {
+PHONG__TEMPLATE void phong__raster_s(phong__ctx *c, const phong__screen_vertex *v[3], int64_t area,
+                                     int nvary, phong__span_fn span,
+                                     const phong__vertex_out *const *facet, phong__ms *ms,
+                                     const int S) {
     const signed char *pat = S > 1 ? phong__ms_pattern(S) : NULL;
     const int rows = S > 1 ? PHONG__MS_ROWS : PHONG__ROWS;
-    const phong__sv *top, *mid, *bot;
+    const phong__screen_vertex *top, *mid, *bot;
     int i, n, y, clip, ready = 0, x[2 * PHONG__ROWS];
     phong__walk w;
     phong__tri tr;
-    phong__sv vb[3];
-    const phong__sv *vbp[3];
+    phong__screen_vertex vb[3];
+    const phong__screen_vertex *vbp[3];
     w.ws = S > 1 ? &ms->ws : NULL;
     phong__walk_sort(v, &top, &mid, &bot); /* rows first: a triangle between two */
     if (!phong__walk_rows_of(&w, top, mid, bot, pat, c->y0, c->y1, S)) /* centres costs */
         return;                                                        /* nothing more */
     /* a Gouraud vertex keeps its back's colour in its normal slots (a[3..5]) */
     tr.nsign = phong__nsign(c->sh, area);
-    if (tr.nsign < 0.0f && na == 3) {
+    if (tr.nsign < 0.0f && nvary == 3) {
         for (i = 0; i < 3; i++) {
             vb[i] = *v[i];
             vb[i].a = v[i]->a + 3;
@@ -5460,7 +5480,7 @@ PHONG__TEMPLATE void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64
                 i++;
             if (i == n)
                 continue;
-            phong__setup_planes(c, v, area, na, &tr);
+            phong__setup_planes(c, v, area, nvary, &tr);
             if (facet)
                 phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
             else if (c->flat_rgb)
@@ -5481,23 +5501,25 @@ PHONG__TEMPLATE void phong__raster_s(phong__ctx *c, const phong__sv *v[3], int64
 }
 
 /* The walk's multisampled instances, out of line: one call per triangle. */
-PHONG__FN void phong__raster_ms(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
-                                phong__span_fn span, const phong__vx *const *facet) {
+PHONG__FN void phong__raster_ms(phong__ctx *c, const phong__screen_vertex *v[3], int64_t area,
+                                int nvary, phong__span_fn span,
+                                const phong__vertex_out *const *facet) {
     phong__ms ms;
     if (c->t->samples == 4)
-        phong__raster_s(c, v, area, na, span, facet, &ms, 4);
+        phong__raster_s(c, v, area, nvary, span, facet, &ms, 4);
     else if (c->t->samples == 8)
-        phong__raster_s(c, v, area, na, span, facet, &ms, 8);
+        phong__raster_s(c, v, area, nvary, span, facet, &ms, 8);
     else
-        phong__raster_s(c, v, area, na, span, facet, &ms, 16);
+        phong__raster_s(c, v, area, nvary, span, facet, &ms, 16);
 }
 
-static inline void phong__raster(phong__ctx *c, const phong__sv *v[3], int64_t area, int na,
-                                 phong__span_fn span, const phong__vx *const *facet) {
+static inline void phong__raster(phong__ctx *c, const phong__screen_vertex *v[3], int64_t area,
+                                 int nvary, phong__span_fn span,
+                                 const phong__vertex_out *const *facet) {
     if (c->t->samples > 1) /* the one test of multisampling per triangle */
-        phong__raster_ms(c, v, area, na, span, facet);
+        phong__raster_ms(c, v, area, nvary, span, facet);
     else
-        phong__raster_s(c, v, area, na, span, facet, NULL, 1);
+        phong__raster_s(c, v, area, nvary, span, facet, NULL, 1);
 }
 
 static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__frags *frags, int x0,
@@ -5521,15 +5543,15 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__f
 }
 
 static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o) {
-    const phong__vx *const *facet = p->mode == PHONG__MODE_FLAT ? o->facet : NULL;
+    const phong__vertex_out *const *facet = p->mode == PHONG__MODE_FLAT ? o->facet : NULL;
     int k;
     for (k = 0; k + 2 < o->n; k++)
         if (o->area[k] != 0) {
-            const phong__sv *sv[3];
+            const phong__screen_vertex *sv[3];
             sv[0] = o->v[0];
             sv[1] = o->v[k + 1];
             sv[2] = o->v[k + 2];
-            phong__raster(c, sv, o->area[k], p->na, p->span, facet);
+            phong__raster(c, sv, o->area[k], p->nvary, p->span, facet);
         }
 }
 
@@ -5554,7 +5576,7 @@ static inline void phong__add_stats(phong_stats *to, const phong_stats *st) {
 #define PHONG__FACETS 64
 typedef struct phong__facets {
     const float *fa[3 * PHONG__FACETS];
-    const phong__sv *v[3 * PHONG__FACETS];
+    const phong__screen_vertex *v[3 * PHONG__FACETS];
     int64_t area[PHONG__FACETS];
     float nsign[PHONG__FACETS], rgb[3 * PHONG__FACETS];
     int n;
@@ -5567,7 +5589,7 @@ static inline void phong__facets_flush(phong__ctx *c, const phong__prep *p, phon
     p->light_facets(&p->sh, q->fa, q->nsign, q->rgb, q->n);
     for (j = 0; j < q->n; j++) {
         c->flat_rgb = q->rgb + 3 * j;
-        phong__raster(c, q->v + 3 * j, q->area[j], p->na, p->span, NULL);
+        phong__raster(c, q->v + 3 * j, q->area[j], p->nvary, p->span, NULL);
     }
     c->flat_rgb = NULL;
     q->n = 0;
@@ -5577,7 +5599,7 @@ static inline void phong__facets_flush(phong__ctx *c, const phong__prep *p, phon
 static inline void phong__draw_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o,
                                     phong__facets *q) {
     int k;
-    if (p->mode != PHONG__MODE_FLAT || o->clipped) {
+    if (p->mode != PHONG__MODE_FLAT || o->cut) {
         phong__facets_flush(c, p, q);
         phong__raster_poly(c, p, o);
         return;
@@ -5629,9 +5651,10 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         phong_mesh_free(&p.tmp);
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
-    p.vx = (phong__vx *)mem;
+    p.vx = (phong__vertex_out *)mem;
     p.vs = (phong__vscreen *)(void *)(p.vx + p.mesh->vertex_count);
-    phong__prepare_shading(&p, mat, env, (phong__plight *)(void *)(p.vs + p.mesh->vertex_count));
+    phong__prepare_shading(&p, mat, env,
+                           (phong__prepared_light *)(void *)(p.vs + p.mesh->vertex_count));
     phong__vertex_stage(&p, 0, p.mesh->vertex_count);
     phong__ctx_init(&ctx, &p, &frags, rs.x0, rs.y0, rs.x1, rs.y1);
     facets.n = 0;
@@ -5731,10 +5754,10 @@ static inline uint64_t phong__up16(uint64_t n) {
 }
 
 /* Bytes of one object's eye-space lights and vertex-stage output in a job,
- * laid out in that order: lights, phong__vx, phong__vscreen. */
+ * laid out in that order: lights, phong__vertex_out, phong__vscreen. */
 static inline uint64_t phong__object_bytes(int64_t nv, int64_t nl) {
-    return phong__up16((uint64_t)nl * sizeof(phong__plight)) +
-           phong__up16((uint64_t)nv * sizeof(phong__vx)) +
+    return phong__up16((uint64_t)nl * sizeof(phong__prepared_light)) +
+           phong__up16((uint64_t)nv * sizeof(phong__vertex_out)) +
            phong__up16((uint64_t)nv * sizeof(phong__vscreen));
 }
 
@@ -5917,7 +5940,7 @@ PHONG__FN phong_error phong__job_prepare(phong_job *job, int k, const phong_obje
     D->first_triangle = (int)*nt;
     D->triangles = mesh->triangle_count;
     *nt += mesh->triangle_count;
-    vmem = lights + phong__up16((uint64_t)o->lighting->light_count * sizeof(phong__plight));
+    vmem = lights + phong__up16((uint64_t)o->lighting->light_count * sizeof(phong__prepared_light));
     *at += phong__object_bytes(n, o->lighting->light_count);
     D->p.t = job->t;
     D->p.mesh = mesh;
@@ -5935,9 +5958,11 @@ PHONG__FN phong_error phong__job_prepare(phong_job *job, int k, const phong_obje
             return PHONG_ERROR_OUT_OF_MEMORY;
         D->own = vmem;
     }
-    D->p.vx = (phong__vx *)(void *)vmem;
-    D->p.vs = (phong__vscreen *)(void *)(vmem + phong__up16((uint64_t)n * sizeof(phong__vx)));
-    phong__prepare_shading(&D->p, o->material, o->lighting, (phong__plight *)(void *)lights);
+    D->p.vx = (phong__vertex_out *)(void *)vmem;
+    D->p.vs =
+        (phong__vscreen *)(void *)(vmem + phong__up16((uint64_t)n * sizeof(phong__vertex_out)));
+    phong__prepare_shading(&D->p, o->material, o->lighting,
+                           (phong__prepared_light *)(void *)lights);
     D->vertices = (int)n;
     *nv += n;
     return *nv > (1 << 26) ? PHONG_ERROR_BAD_SIZE : PHONG_OK;
@@ -6166,7 +6191,7 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
         for (; i < end && !D->empty; i++) {
             int fate = phong__triangle_setup(&D->p, i - D->first_triangle, &poly);
             phong__count_fate(&P.st, fate, poly.imprecise);
-            job->area[i] = fate == PHONG__T_DRAWN && !poly.clipped ? poly.area[0] : 0;
+            job->area[i] = fate == PHONG__T_DRAWN && !poly.cut ? poly.area[0] : 0;
             if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(&D->p, &poly, b))
                 phong__bin(job, &P, b, i);
         }
@@ -7626,80 +7651,81 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define PHONG__SUFFIX PHONG__PICK(PHONG__KERNEL_PASS, PHONG__ISAS(PHONG__PASS_SUFFIX))
 
 /* The pass's names, each ending in its instruction set's suffix. */
-#define phong__vf             PHONG__V(phong__vf)
-#define phong__vi             PHONG__V(phong__vi)
-#define phong__v_set          PHONG__V(phong__v_set)
-#define phong__v_seti         PHONG__V(phong__v_seti)
-#define phong__v_lt           PHONG__V(phong__v_lt)
-#define phong__v_le           PHONG__V(phong__v_le)
-#define phong__v_gt           PHONG__V(phong__v_gt)
-#define phong__v_ge           PHONG__V(phong__v_ge)
-#define phong__v_ne           PHONG__V(phong__v_ne)
-#define phong__v_ramp         PHONG__V(phong__v_ramp)
-#define phong__v_rampi        PHONG__V(phong__v_rampi)
-#define phong__v_sel          PHONG__V(phong__v_sel)
-#define phong__v_and          PHONG__V(phong__v_and)
-#define phong__v_max          PHONG__V(phong__v_max)
-#define phong__v_min          PHONG__V(phong__v_min)
-#define phong__v_sqrt         PHONG__V(phong__v_sqrt)
-#define phong__v_bits         PHONG__V(phong__v_bits)
-#define phong__v_trunc        PHONG__V(phong__v_trunc)
-#define phong__v_lane         PHONG__V(phong__v_lane)
-#define phong__v_set_lane     PHONG__V(phong__v_set_lane)
-#define phong__v_loadn        PHONG__V(phong__v_loadn)
-#define phong__v_storem       PHONG__V(phong__v_storem)
-#define phong__v_storen       PHONG__V(phong__v_storen)
-#define phong__v_loadm        PHONG__V(phong__v_loadm)
-#define phong__span_pair      PHONG__V(phong__span_pair)
-#define phong__v_rgba_words   PHONG__V(phong__v_rgba_words)
-#define phong__v_alpha_words  PHONG__V(phong__v_alpha_words)
-#define phong__v_scatter      PHONG__V(phong__v_scatter)
-#define phong__v_as_f         PHONG__V(phong__v_as_f)
-#define phong__v_count        PHONG__V(phong__v_count)
-#define phong__v_load         PHONG__V(phong__v_load)
-#define phong__v_gather       PHONG__V(phong__v_gather)
-#define phong__v_as_i         PHONG__V(phong__v_as_i)
-#define phong__v_min_groups   PHONG__V(phong__v_min_groups)
-#define phong__v_swap         PHONG__V(phong__v_swap)
-#define phong__v_perm         PHONG__V(phong__v_perm)
-#define phong__v_store        PHONG__V(phong__v_store)
-#define phong__v3g            PHONG__V(phong__v3g)
-#define phong__lanes          PHONG__V(phong__lanes)
-#define phong__fgroup         PHONG__V(phong__fgroup)
-#define phong__normalize      PHONG__V(phong__normalize)
-#define phong__powi           PHONG__V(phong__powi)
-#define phong__pow_m          PHONG__V(phong__pow_m)
-#define phong__pow01_v        PHONG__V(phong__pow01_v)
-#define phong__beam           PHONG__V(phong__beam)
-#define phong__incident_pos   PHONG__V(phong__incident_pos)
-#define phong__incident       PHONG__V(phong__incident)
-#define phong__specular       PHONG__V(phong__specular)
-#define phong__shade_group    PHONG__V(phong__shade_group)
-#define phong__viewer         PHONG__V(phong__viewer)
-#define phong__add_lights     PHONG__V(phong__add_lights)
-#define phong__ambient        PHONG__V(phong__ambient)
-#define phong__rgba8_words    PHONG__V(phong__rgba8_words)
-#define phong__store_frags    PHONG__V(phong__store_frags)
-#define phong__fgspan         PHONG__V(phong__fgspan)
-#define phong__span_run       PHONG__V(phong__span_run)
-#define phong__span_vector    PHONG__V(phong__span_vector)
-#define phong__span_fg        PHONG__V(phong__span_fg)
-#define phong__span_flat      PHONG__V(phong__span_flat)
-#define phong__span_gouraud   PHONG__V(phong__span_gouraud)
-#define phong__span_pack      PHONG__V(phong__span_pack)
-#define phong__pack_row       PHONG__V(phong__pack_row)
-#define phong__vary           PHONG__V(phong__vary)
-#define phong__shade_frags    PHONG__V(phong__shade_frags)
-#define phong__light_eye      PHONG__V(phong__light_eye)
-#define phong__put_vertex_rgb PHONG__V(phong__put_vertex_rgb)
-#define phong__sample_in      PHONG__V(phong__sample_in)
-#define phong__sample_depths  PHONG__V(phong__sample_depths)
-#define phong__sample_step    PHONG__V(phong__sample_step)
-#define phong__sample_run     PHONG__V(phong__sample_run)
-#define phong__sample_tests   PHONG__V(phong__sample_tests)
-#define phong__resolve_list   PHONG__V(phong__resolve_list)
-#define phong__resolve_group  PHONG__V(phong__resolve_group)
-#define phong__resolve_alpha  PHONG__V(phong__resolve_alpha)
+#define phong__vf                PHONG__V(phong__vf)
+#define phong__vi                PHONG__V(phong__vi)
+#define phong__v_set             PHONG__V(phong__v_set)
+#define phong__v_seti            PHONG__V(phong__v_seti)
+#define phong__v_lt              PHONG__V(phong__v_lt)
+#define phong__v_le              PHONG__V(phong__v_le)
+#define phong__v_gt              PHONG__V(phong__v_gt)
+#define phong__v_ge              PHONG__V(phong__v_ge)
+#define phong__v_ne              PHONG__V(phong__v_ne)
+#define phong__v_ramp            PHONG__V(phong__v_ramp)
+#define phong__v_rampi           PHONG__V(phong__v_rampi)
+#define phong__v_sel             PHONG__V(phong__v_sel)
+#define phong__v_and             PHONG__V(phong__v_and)
+#define phong__v_max             PHONG__V(phong__v_max)
+#define phong__v_min             PHONG__V(phong__v_min)
+#define phong__v_sqrt            PHONG__V(phong__v_sqrt)
+#define phong__v_bits            PHONG__V(phong__v_bits)
+#define phong__v_trunc           PHONG__V(phong__v_trunc)
+#define phong__v_lane            PHONG__V(phong__v_lane)
+#define phong__v_set_lane        PHONG__V(phong__v_set_lane)
+#define phong__v_loadn           PHONG__V(phong__v_loadn)
+#define phong__v_storem          PHONG__V(phong__v_storem)
+#define phong__v_storen          PHONG__V(phong__v_storen)
+#define phong__v_loadm           PHONG__V(phong__v_loadm)
+#define phong__span_pair         PHONG__V(phong__span_pair)
+#define phong__v_rgba_words      PHONG__V(phong__v_rgba_words)
+#define phong__v_alpha_words     PHONG__V(phong__v_alpha_words)
+#define phong__v_scatter         PHONG__V(phong__v_scatter)
+#define phong__v_as_f            PHONG__V(phong__v_as_f)
+#define phong__v_count           PHONG__V(phong__v_count)
+#define phong__v_load            PHONG__V(phong__v_load)
+#define phong__v_gather          PHONG__V(phong__v_gather)
+#define phong__v_as_i            PHONG__V(phong__v_as_i)
+#define phong__v_min_groups      PHONG__V(phong__v_min_groups)
+#define phong__v_swap            PHONG__V(phong__v_swap)
+#define phong__v_perm            PHONG__V(phong__v_perm)
+#define phong__v_store           PHONG__V(phong__v_store)
+#define phong__vec3_group        PHONG__V(phong__vec3_group)
+#define phong__lanes             PHONG__V(phong__lanes)
+#define phong__frag_group        PHONG__V(phong__frag_group)
+#define phong__normalize         PHONG__V(phong__normalize)
+#define phong__powi              PHONG__V(phong__powi)
+#define phong__pow_m             PHONG__V(phong__pow_m)
+#define phong__pow01_v           PHONG__V(phong__pow01_v)
+#define phong__beam              PHONG__V(phong__beam)
+#define phong__incident_pos      PHONG__V(phong__incident_pos)
+#define phong__incident          PHONG__V(phong__incident)
+#define phong__specular          PHONG__V(phong__specular)
+#define phong__shade_group       PHONG__V(phong__shade_group)
+#define phong__viewer            PHONG__V(phong__viewer)
+#define phong__add_lights        PHONG__V(phong__add_lights)
+#define phong__ambient           PHONG__V(phong__ambient)
+#define phong__to8_words         PHONG__V(phong__to8_words)
+#define phong__store_frags       PHONG__V(phong__store_frags)
+#define phong__span_in           PHONG__V(phong__span_in)
+#define phong__span_run          PHONG__V(phong__span_run)
+#define phong__span_vector       PHONG__V(phong__span_vector)
+#define phong__span_flat_gouraud PHONG__V(phong__span_flat_gouraud)
+#define phong__span_flat         PHONG__V(phong__span_flat)
+#define phong__span_gouraud      PHONG__V(phong__span_gouraud)
+#define phong__span_pack         PHONG__V(phong__span_pack)
+#define phong__pack_row          PHONG__V(phong__pack_row)
+#define phong__vary              PHONG__V(phong__vary)
+#define phong__varying           PHONG__V(phong__varying)
+#define phong__shade_frags       PHONG__V(phong__shade_frags)
+#define phong__light_eye         PHONG__V(phong__light_eye)
+#define phong__put_vertex_rgb    PHONG__V(phong__put_vertex_rgb)
+#define phong__sample_in         PHONG__V(phong__sample_in)
+#define phong__sample_depths     PHONG__V(phong__sample_depths)
+#define phong__sample_step       PHONG__V(phong__sample_step)
+#define phong__sample_run        PHONG__V(phong__sample_run)
+#define phong__sample_tests      PHONG__V(phong__sample_tests)
+#define phong__resolve_list      PHONG__V(phong__resolve_list)
+#define phong__resolve_group     PHONG__V(phong__resolve_group)
+#define phong__resolve_alpha     PHONG__V(phong__resolve_alpha)
 
 /* ---- the vector layer --------------------------------------------------------
  * The one section that names an instruction set or a width: below it, the
@@ -7743,70 +7769,70 @@ typedef int32_t phong__vi __attribute__((vector_size(4 * PHONG__W)));
 #endif
 #define PHONG__LANES ((1u << PHONG__W) - 1u) /* every lane, as bits */
 
-PHONG__VI phong__vf phong__v_set(float s) { /* s - 0 is s, -0 too: a broadcast, no add */
+PHONG__TEMPLATE phong__vf phong__v_set(float s) { /* s - 0 is s, -0 too: a broadcast, no add */
     phong__vf z = {0};
     return s - z;
 }
-PHONG__VI phong__vi phong__v_seti(int32_t s) {
+PHONG__TEMPLATE phong__vi phong__v_seti(int32_t s) {
     phong__vi z = {0};
     return z + s;
 }
-PHONG__VI phong__vi phong__v_lt(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vi phong__v_lt(phong__vf a, phong__vf b) {
     return PHONG__MASK(a < b);
 }
-PHONG__VI phong__vi phong__v_le(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vi phong__v_le(phong__vf a, phong__vf b) {
     return PHONG__MASK(a <= b);
 }
-PHONG__VI phong__vi phong__v_gt(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vi phong__v_gt(phong__vf a, phong__vf b) {
     return PHONG__MASK(a > b);
 }
-PHONG__VI phong__vi phong__v_ge(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vi phong__v_ge(phong__vf a, phong__vf b) {
     return PHONG__MASK(a >= b);
 }
-PHONG__VI phong__vi phong__v_ne(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vi phong__v_ne(phong__vf a, phong__vf b) {
     return PHONG__MASK(a != b);
 }
 
 #if PHONG__W == 1
-PHONG__VI phong__vf phong__v_ramp(void) {
+PHONG__TEMPLATE phong__vf phong__v_ramp(void) {
     return 0.0f;
 }
-PHONG__VI phong__vi phong__v_rampi(void) {
+PHONG__TEMPLATE phong__vi phong__v_rampi(void) {
     return 0;
 }
 /* m ? a : b and m ? a : 0, lane by lane */
-PHONG__VI phong__vf phong__v_sel(phong__vi m, phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_sel(phong__vi m, phong__vf a, phong__vf b) {
     return m ? a : b;
 }
-PHONG__VI phong__vf phong__v_and(phong__vi m, phong__vf a) {
+PHONG__TEMPLATE phong__vf phong__v_and(phong__vi m, phong__vf a) {
     return m ? a : 0.0f;
 }
 /* a > b ? a : b and a < b ? a : b: b where either is NaN (as maxps, minps) */
-PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return a > b ? a : b;
 }
-PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_min(phong__vf a, phong__vf b) {
     return a < b ? a : b;
 }
-PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+PHONG__TEMPLATE phong__vf phong__v_sqrt(phong__vf v) {
     return sqrtf(v);
 }
-PHONG__VI unsigned phong__v_bits(phong__vi m) { /* bit i set when lane i is */
+PHONG__TEMPLATE unsigned phong__v_bits(phong__vi m) { /* bit i set when lane i is */
     return m != 0;
 }
-PHONG__VI phong__vi phong__v_trunc(phong__vf v) { /* float to int32, toward 0 */
+PHONG__TEMPLATE phong__vi phong__v_trunc(phong__vf v) { /* float to int32, toward 0 */
     return (int32_t)v;
 }
-PHONG__VI float phong__v_lane(phong__vf v, int i) {
+PHONG__TEMPLATE float phong__v_lane(phong__vf v, int i) {
     (void)i;
     return v;
 }
-PHONG__VI void phong__v_set_lane(phong__vf *v, int i, float s) {
+PHONG__TEMPLATE void phong__v_set_lane(phong__vf *v, int i, float s) {
     (void)i;
     *v = s;
 }
 /* The first n lanes (1 to PHONG__W) of p, the others 0: nothing past them read. */
-PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+PHONG__TEMPLATE phong__vf phong__v_loadn(const void *p, int n) {
     float v;
     (void)n;
     memcpy(&v, p, sizeof v);
@@ -7814,31 +7840,31 @@ PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
 }
 /* v into the lanes of m at p; m has no lane past the first n (1 to PHONG__W),
  * and no other lane is written. */
-PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+PHONG__TEMPLATE void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     (void)n;
     if (m)
         memcpy(p, &v, sizeof v);
 }
-PHONG__VI int phong__v_count(unsigned bits) { /* lanes set */
+PHONG__TEMPLATE int phong__v_count(unsigned bits) { /* lanes set */
     return (int)bits;
 }
-PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
+PHONG__TEMPLATE phong__vf phong__v_as_f(phong__vi v) {
     float f;
     memcpy(&f, &v, sizeof f);
     return f;
 }
-PHONG__VI phong__vi phong__v_as_i(phong__vf v) {
+PHONG__TEMPLATE phong__vi phong__v_as_i(phong__vf v) {
     int32_t i;
     memcpy(&i, &v, sizeof i);
     return i;
 }
 /* Lane i of the result is base[idx[i]]. */
-PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
+PHONG__TEMPLATE phong__vf phong__v_gather(const float *base, phong__vi idx) {
     return base[idx];
 }
 /* Bytes r, g, b (0..255 each) and alpha 255 as the rgba8 word of a pixel:
  * packed in memory order, whatever the machine's byte order. */
-PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
+PHONG__TEMPLATE phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
     unsigned char px[4];
     int32_t w;
     px[0] = (unsigned char)r;
@@ -7849,7 +7875,7 @@ PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
     return w;
 }
 /* rgba8 words w with their alpha byte a (0..255). */
-PHONG__VI phong__vi phong__v_alpha_words(phong__vi w, phong__vi a) {
+PHONG__TEMPLATE phong__vi phong__v_alpha_words(phong__vi w, phong__vi a) {
     unsigned char px[4];
     memcpy(px, &w, 4);
     px[3] = (unsigned char)a;
@@ -7869,42 +7895,42 @@ PHONG__VI phong__vi phong__v_alpha_words(phong__vi w, phong__vi a) {
 #define PHONG__RAMP \
     { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15 }
 #endif
-PHONG__VI phong__vf phong__v_ramp(void) {
+PHONG__TEMPLATE phong__vf phong__v_ramp(void) {
     const phong__vf r = PHONG__RAMP;
     return r;
 }
-PHONG__VI phong__vi phong__v_rampi(void) {
+PHONG__TEMPLATE phong__vi phong__v_rampi(void) {
     const phong__vi r = PHONG__RAMP;
     return r;
 }
 #undef PHONG__RAMP
-PHONG__VI phong__vf phong__v_sel(phong__vi m, phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_sel(phong__vi m, phong__vf a, phong__vf b) {
     return (phong__vf)((m & (phong__vi)a) | (~m & (phong__vi)b));
 }
-PHONG__VI phong__vf phong__v_and(phong__vi m, phong__vf a) {
+PHONG__TEMPLATE phong__vf phong__v_and(phong__vi m, phong__vf a) {
     return (phong__vf)(m & (phong__vi)a);
 }
-PHONG__VI float phong__v_lane(phong__vf v, int i) {
+PHONG__TEMPLATE float phong__v_lane(phong__vf v, int i) {
     return v[i];
 }
-PHONG__VI void phong__v_set_lane(phong__vf *v, int i, float s) {
+PHONG__TEMPLATE void phong__v_set_lane(phong__vf *v, int i, float s) {
     (*v)[i] = s;
 }
-PHONG__VI phong__vf phong__v_as_f(phong__vi v) {
+PHONG__TEMPLATE phong__vf phong__v_as_f(phong__vi v) {
     return (phong__vf)v;
 }
-PHONG__VI phong__vi phong__v_as_i(phong__vf v) {
+PHONG__TEMPLATE phong__vi phong__v_as_i(phong__vf v) {
     return (phong__vi)v;
 }
 /* The rgba8 words of the lanes (little-endian: every vector layer's CPU is). */
-PHONG__VI phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
+PHONG__TEMPLATE phong__vi phong__v_rgba_words(phong__vi r, phong__vi g, phong__vi b) {
     return r | (g << 8) | (b << 16) | (int32_t)0xff000000u;
 }
-PHONG__VI phong__vi phong__v_alpha_words(phong__vi w, phong__vi a) {
+PHONG__TEMPLATE phong__vi phong__v_alpha_words(phong__vi w, phong__vi a) {
     typedef uint32_t phong__vu __attribute__((vector_size(4 * PHONG__W)));
     return (phong__vi)(((phong__vu)w & 0x00ffffffu) | ((phong__vu)a << 24));
 }
-PHONG__VI int phong__v_count(unsigned bits) {
+PHONG__TEMPLATE int phong__v_count(unsigned bits) {
 #if PHONG__LAYER == PHONG__LAYER_SSE2 /* x86-64's baseline has no popcnt: GCC would call libgcc */
     static const unsigned char n[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
     return n[bits & 15u];
@@ -7917,7 +7943,7 @@ PHONG__VI int phong__v_count(unsigned bits) {
  * which measured faster (SSE2, AVX2) or as fast (AVX-512, also against its
  * scatter) as a vector store where the lanes run on, taken by a branch that
  * the row ends of packed fragments make unpredictable. */
-PHONG__VI void phong__v_scatter(void *p, const int32_t *at, phong__vi w, unsigned live) {
+PHONG__TEMPLATE void phong__v_scatter(void *p, const int32_t *at, phong__vi w, unsigned live) {
     int32_t x[PHONG__W];
     int i;
     memcpy(x, &w, sizeof x);
@@ -7927,26 +7953,26 @@ PHONG__VI void phong__v_scatter(void *p, const int32_t *at, phong__vi w, unsigne
 }
 
 /* Every lane from p, and to p: an unaligned load and store. */
-PHONG__VI phong__vf phong__v_load(const void *p) {
+PHONG__TEMPLATE phong__vf phong__v_load(const void *p) {
     phong__vf v;
     memcpy(&v, p, sizeof v);
     return v;
 }
-PHONG__VI void phong__v_store(void *p, phong__vf v) {
+PHONG__TEMPLATE void phong__v_store(void *p, phong__vf v) {
     memcpy(p, &v, sizeof v);
 }
 
 #if PHONG__W == 4 /* SSE2, NEON, SIMD128 */
 /* Lane i of the result is lane idx[i] of v (SSE2 has no variable permute;
  * the sample tests need it only where a vector holds several pixels). */
-PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
+PHONG__TEMPLATE phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
     phong__vf r;
     int i;
     for (i = 0; i < 4; i++)
         r[i] = v[idx[i] & 3];
     return r;
 }
-PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
+PHONG__TEMPLATE phong__vf phong__v_gather(const float *base, phong__vi idx) {
     const phong__vf r = {base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]]};
     return r;
 }
@@ -7954,26 +7980,26 @@ PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
 
 #if PHONG__LAYER == PHONG__LAYER_SSE2
 /* Lane i of the result is lane i ^ d of v (d 1 or 2). */
-PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
+PHONG__TEMPLATE phong__vf phong__v_swap(phong__vf v, int d) {
     return d == 1 ? (phong__vf)_mm_shuffle_ps((__m128)v, (__m128)v, _MM_SHUFFLE(2, 3, 0, 1))
                   : (phong__vf)_mm_shuffle_ps((__m128)v, (__m128)v, _MM_SHUFFLE(1, 0, 3, 2));
 }
-PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return (phong__vf)_mm_max_ps((__m128)a, (__m128)b);
 }
-PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_min(phong__vf a, phong__vf b) {
     return (phong__vf)_mm_min_ps((__m128)a, (__m128)b);
 }
-PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+PHONG__TEMPLATE phong__vf phong__v_sqrt(phong__vf v) {
     return (phong__vf)_mm_sqrt_ps((__m128)v);
 }
-PHONG__VI unsigned phong__v_bits(phong__vi m) {
+PHONG__TEMPLATE unsigned phong__v_bits(phong__vi m) {
     return (unsigned)_mm_movemask_ps((__m128)m);
 }
-PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
+PHONG__TEMPLATE phong__vi phong__v_trunc(phong__vf v) {
     return (phong__vi)_mm_cvttps_epi32((__m128)v);
 }
-PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+PHONG__TEMPLATE phong__vf phong__v_loadn(const void *p, int n) {
     const float *f = (const float *)p;
     __m128 v;
     if (n >= 4)
@@ -7984,7 +8010,7 @@ PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
     return (phong__vf)(n == 2 ? v : _mm_movelh_ps(v, _mm_load_ss(f + 2)));
 }
 /* The first n lanes of v (1 to 3) to p. */
-PHONG__VI void phong__v_storen(void *p, phong__vf v, int n) {
+PHONG__TEMPLATE void phong__v_storen(void *p, phong__vf v, int n) {
     float *f = (float *)p;
     if (n == 1) {
         _mm_store_ss(f, (__m128)v);
@@ -7995,52 +8021,52 @@ PHONG__VI void phong__v_storen(void *p, phong__vf v, int n) {
         _mm_store_ss(f + 2, _mm_movehl_ps((__m128)v, (__m128)v));
 }
 #elif PHONG__LAYER == PHONG__LAYER_NEON    /* AArch64: arm_neon.h where no operator does it */
-PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
+PHONG__TEMPLATE phong__vf phong__v_swap(phong__vf v, int d) {
     const float32x4_t x = (float32x4_t)v;
     return d == 1 ? (phong__vf)vrev64q_f32(x) : (phong__vf)vextq_f32(x, x, 2);
 }
 /* fmax and fmin give the number where one is NaN (vmaxq the NaN); the
  * layer's max and min give b, as maxps does: a compare and a select. */
-PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return phong__v_sel(PHONG__MASK(a > b), a, b);
 }
-PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_min(phong__vf a, phong__vf b) {
     return phong__v_sel(PHONG__MASK(a < b), a, b);
 }
-PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+PHONG__TEMPLATE phong__vf phong__v_sqrt(phong__vf v) {
     return (phong__vf)vsqrtq_f32((float32x4_t)v);
 }
-PHONG__VI unsigned phong__v_bits(phong__vi m) {
+PHONG__TEMPLATE unsigned phong__v_bits(phong__vi m) {
     const uint32x4_t bit = {1u, 2u, 4u, 8u};
     return vaddvq_u32(vandq_u32((uint32x4_t)m, bit));
 }
-PHONG__VI phong__vi phong__v_trunc(phong__vf v) { /* lanes in int32's range: as cvttps */
+PHONG__TEMPLATE phong__vi phong__v_trunc(phong__vf v) { /* lanes in int32's range: as cvttps */
     return (phong__vi)vcvtq_s32_f32((float32x4_t)v);
 }
 #elif PHONG__LAYER == PHONG__LAYER_SIMD128 /* WebAssembly, wasm_simd128.h */
-PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
+PHONG__TEMPLATE phong__vf phong__v_swap(phong__vf v, int d) {
     return d == 1 ? (phong__vf)wasm_i32x4_shuffle((v128_t)v, (v128_t)v, 1, 0, 3, 2)
                   : (phong__vf)wasm_i32x4_shuffle((v128_t)v, (v128_t)v, 2, 3, 0, 1);
 }
 /* pmax(b, a) is b < a ? a : b, and pmin(b, a) a < b ? a : b: maxps, minps. */
-PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return (phong__vf)wasm_f32x4_pmax((v128_t)b, (v128_t)a);
 }
-PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_min(phong__vf a, phong__vf b) {
     return (phong__vf)wasm_f32x4_pmin((v128_t)b, (v128_t)a);
 }
-PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+PHONG__TEMPLATE phong__vf phong__v_sqrt(phong__vf v) {
     return (phong__vf)wasm_f32x4_sqrt((v128_t)v);
 }
-PHONG__VI unsigned phong__v_bits(phong__vi m) {
+PHONG__TEMPLATE unsigned phong__v_bits(phong__vi m) {
     return (unsigned)wasm_i32x4_bitmask((v128_t)m);
 }
-PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
+PHONG__TEMPLATE phong__vi phong__v_trunc(phong__vf v) {
     return (phong__vi)wasm_i32x4_trunc_sat_f32x4((v128_t)v);
 }
 #endif
 #if PHONG__LAYER == PHONG__LAYER_SIMD128 /* loads and stores of 4 and 8 bytes */
-PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+PHONG__TEMPLATE phong__vf phong__v_loadn(const void *p, int n) {
     v128_t v;
     if (n >= 4)
         return phong__v_load(p);
@@ -8049,7 +8075,7 @@ PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
     v = wasm_v128_load64_zero(p);
     return (phong__vf)(n == 2 ? v : wasm_v128_load32_lane((const float *)p + 2, v, 2));
 }
-PHONG__VI void phong__v_storen(void *p, phong__vf v, int n) {
+PHONG__TEMPLATE void phong__v_storen(void *p, phong__vf v, int n) {
     if (n == 1) {
         wasm_v128_store32_lane(p, (v128_t)v, 0);
         return;
@@ -8061,7 +8087,7 @@ PHONG__VI void phong__v_storen(void *p, phong__vf v, int n) {
 #endif
 #if PHONG__LAYER == PHONG__LAYER_NEON
 /* The lanes by constant numbers: a variable one goes through memory. */
-PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+PHONG__TEMPLATE phong__vf phong__v_loadn(const void *p, int n) {
     const float *f = (const float *)p;
     phong__vf v = {0};
     if (n >= 4)
@@ -8073,7 +8099,7 @@ PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
         v[2] = f[2];
     return v;
 }
-PHONG__VI void phong__v_storen(void *p, phong__vf v, int n) {
+PHONG__TEMPLATE void phong__v_storen(void *p, phong__vf v, int n) {
     float *f = (float *)p;
     f[0] = v[0];
     if (n > 1)
@@ -8085,7 +8111,7 @@ PHONG__VI void phong__v_storen(void *p, phong__vf v, int n) {
 #if PHONG__W == 4
 /* No 4-lane layer has a masked store that is not slow: the first n lanes
  * (1 to 4) are written, those outside m with what they held. */
-PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+PHONG__TEMPLATE void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     if (n >= 4 && phong__v_bits(m) == 15u) {
         phong__v_store(p, v);
         return;
@@ -8099,10 +8125,10 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
 #endif
 #if PHONG__LAYER == \
     PHONG__LAYER_AVX2 /* AVX2, on the builtins that GCC's and Clang's intrinsics wrap */
-PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
+PHONG__TEMPLATE phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
     return __builtin_ia32_permvarsf256(v, idx);
 }
-PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
+PHONG__TEMPLATE phong__vf phong__v_gather(const float *base, phong__vi idx) {
     const phong__vf zero = {0}, all = (phong__vf)(zero == zero);
 #if defined(__clang__)
     return __builtin_ia32_gatherd_ps256(zero, base, idx, all, 4);
@@ -8110,25 +8136,25 @@ PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
     return __builtin_ia32_gathersiv8sf(zero, base, idx, all, 4);
 #endif
 }
-PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_max(phong__vf a, phong__vf b) {
     return __builtin_ia32_maxps256(a, b);
 }
-PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_min(phong__vf a, phong__vf b) {
     return __builtin_ia32_minps256(a, b);
 }
-PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+PHONG__TEMPLATE phong__vf phong__v_sqrt(phong__vf v) {
     return __builtin_ia32_sqrtps256(v);
 }
-PHONG__VI unsigned phong__v_bits(phong__vi m) {
+PHONG__TEMPLATE unsigned phong__v_bits(phong__vi m) {
     return (unsigned)__builtin_ia32_movmskps256((phong__vf)m);
 }
-PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
+PHONG__TEMPLATE phong__vi phong__v_trunc(phong__vf v) {
     return __builtin_ia32_cvttps2dq256(v);
 }
-PHONG__VI phong__vf phong__v_loadn(const void *p, int n) { /* reads only lanes < n */
+PHONG__TEMPLATE phong__vf phong__v_loadn(const void *p, int n) { /* reads only lanes < n */
     return __builtin_ia32_maskloadps256((const phong__vf *)p, PHONG__MASK(phong__v_rampi() < n));
 }
-PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+PHONG__TEMPLATE void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     (void)n;
     __builtin_ia32_maskstoreps256((phong__vf *)p, m, v);
 }
@@ -8136,7 +8162,7 @@ PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
  * (here and at 16 lanes) this and phong__v_storem take any lanes, not only
  * the first n: the spans may then put two rows in one vector. */
 #define PHONG__V_ANY_MASK 1
-PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
+PHONG__TEMPLATE phong__vf phong__v_loadm(const void *p, phong__vi m) {
     return __builtin_ia32_maskloadps256((const phong__vf *)p, m);
 }
 #elif PHONG__LAYER == \
@@ -8147,78 +8173,78 @@ PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
 #else
 #define PHONG__ALL16S ((short)-1) /* the type some of GCC's builtins declare */
 #endif
-PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
+PHONG__TEMPLATE phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
 #if defined(__clang__)
     return __builtin_ia32_permvarsf512(v, idx);
 #else
     return __builtin_ia32_permvarsf512_mask(v, idx, v, PHONG__ALL16);
 #endif
 }
-PHONG__VI phong__vf phong__v_gather(const float *base, phong__vi idx) {
+PHONG__TEMPLATE phong__vf phong__v_gather(const float *base, phong__vi idx) {
     const phong__vf zero = {0};
     return __builtin_ia32_gathersiv16sf(zero, base, idx, PHONG__ALL16S, 4);
 }
-PHONG__VI phong__vf phong__v_max(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_max(phong__vf a, phong__vf b) {
 #if defined(__clang__)
     return __builtin_ia32_maxps512(a, b, 4);
 #else
     return __builtin_ia32_maxps512_mask(a, b, a, PHONG__ALL16S, 4);
 #endif
 }
-PHONG__VI phong__vf phong__v_min(phong__vf a, phong__vf b) {
+PHONG__TEMPLATE phong__vf phong__v_min(phong__vf a, phong__vf b) {
 #if defined(__clang__)
     return __builtin_ia32_minps512(a, b, 4);
 #else
     return __builtin_ia32_minps512_mask(a, b, a, PHONG__ALL16S, 4);
 #endif
 }
-PHONG__VI phong__vf phong__v_sqrt(phong__vf v) {
+PHONG__TEMPLATE phong__vf phong__v_sqrt(phong__vf v) {
 #if defined(__clang__)
     return __builtin_ia32_sqrtps512(v, 4);
 #else
     return __builtin_ia32_sqrtps512_mask(v, v, PHONG__ALL16S, 4);
 #endif
 }
-PHONG__VI unsigned phong__v_bits(phong__vi m) { /* the lanes below zero: sign bits */
+PHONG__TEMPLATE unsigned phong__v_bits(phong__vi m) { /* the lanes below zero: sign bits */
     const phong__vi zero = {0};
     return (unsigned)__builtin_ia32_cmpd512_mask(m, zero, 1, PHONG__ALL16);
 }
-PHONG__VI phong__vi phong__v_trunc(phong__vf v) {
+PHONG__TEMPLATE phong__vi phong__v_trunc(phong__vf v) {
     const phong__vi zero = {0};
     return __builtin_ia32_cvttps2dq512_mask(v, zero, PHONG__ALL16S, 4);
 }
-PHONG__VI phong__vf phong__v_loadn(const void *p, int n) {
+PHONG__TEMPLATE phong__vf phong__v_loadn(const void *p, int n) {
     const phong__vf zero = {0};
     return __builtin_ia32_loadups512_mask((const float *)p, zero, (unsigned short)((1u << n) - 1u));
 }
-PHONG__VI void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
+PHONG__TEMPLATE void phong__v_storem(void *p, phong__vf v, phong__vi m, int n) {
     (void)n;
     __builtin_ia32_storeups512_mask((float *)p, v, (unsigned short)phong__v_bits(m));
 }
 #define PHONG__V_ANY_MASK 1
-PHONG__VI phong__vf phong__v_loadm(const void *p, phong__vi m) {
+PHONG__TEMPLATE phong__vf phong__v_loadm(const void *p, phong__vi m) {
     const phong__vf zero = {0};
     return __builtin_ia32_loadups512_mask((const float *)p, zero, (unsigned short)phong__v_bits(m));
 }
 #endif
 
 #if PHONG__W == 1
-PHONG__VI phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
+PHONG__TEMPLATE phong__vf phong__v_perm(phong__vf v, phong__vi idx) {
     (void)idx;
     return v;
 }
-PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) {
+PHONG__TEMPLATE phong__vf phong__v_swap(phong__vf v, int d) {
     (void)d;
     return v;
 }
 #elif PHONG__W > 4
-PHONG__VI phong__vf phong__v_swap(phong__vf v, int d) { /* lane i ^ d, d < W */
+PHONG__TEMPLATE phong__vf phong__v_swap(phong__vf v, int d) { /* lane i ^ d, d < W */
     return phong__v_perm(v, phong__v_rampi() ^ d);
 }
 #endif
 /* The least of each aligned group of g lanes (g a power of two up to W),
  * in every lane of the group: exact in any order, for numbers. */
-PHONG__VI phong__vf phong__v_min_groups(phong__vf v, int g) {
+PHONG__TEMPLATE phong__vf phong__v_min_groups(phong__vf v, int g) {
     int d;
     for (d = 1; d < g && d < PHONG__W; d *= 2)
         v = phong__v_min(v, phong__v_swap(v, d));
@@ -8241,21 +8267,22 @@ typedef union phong__lanes {
     float f[PHONG__W];
 } phong__lanes;
 
-typedef struct phong__v3g {
+typedef struct phong__vec3_group {
     phong__vf x[PHONG__G], y[PHONG__G], z[PHONG__G];
-} phong__v3g;
+} phong__vec3_group;
 
-typedef struct phong__fgroup {
+typedef struct phong__frag_group {
     phong__vf px[PHONG__G], py[PHONG__G], pz[PHONG__G]; /* eye position */
     phong__vf nx[PHONG__G], ny[PHONG__G], nz[PHONG__G]; /* normal */
     phong__vf dr[PHONG__G], dg[PHONG__G], db[PHONG__G]; /* vertex colour */
     phong__vf r[PHONG__G], g[PHONG__G], b[PHONG__G];    /* the result */
     unsigned live[PHONG__G];                            /* lanes that are fragments */
-} phong__fgroup;
+} phong__frag_group;
 
 /* In place, with phong_normalize's exact result: v * (1 / sqrt(v.v)) when
  * v.v is a normal float, the careful scalar path for the rare other lanes. */
-PHONG__VI void phong__normalize(phong__vf *x, phong__vf *y, phong__vf *z, const unsigned *live) {
+PHONG__TEMPLATE void phong__normalize(phong__vf *x, phong__vf *y, phong__vf *z,
+                                      const unsigned *live) {
     const phong__vf one = phong__v_set(1.0f), lo = phong__v_set(FLT_MIN);
     const phong__vf hi = phong__v_set(FLT_MAX);
     int g;
@@ -8282,7 +8309,7 @@ PHONG__VI void phong__normalize(phong__vf *x, phong__vf *y, phong__vf *z, const 
 /* x^e for an integer e by squaring, as phong__powi01 after a clamp to
  * [0, 1] (NaN to 0): lanes whose power would fall below FLT_MIN are zeroed
  * up front (at `floor`), which keeps every square a normal float. */
-PHONG__VI void phong__powi(phong__vf *out, const phong__vf *x, unsigned e, float floor) {
+PHONG__TEMPLATE void phong__powi(phong__vf *out, const phong__vf *x, unsigned e, float floor) {
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const phong__vf fl = phong__v_set(floor), tiny = phong__v_set(FLT_MIN);
     phong__vf b[PHONG__G];
@@ -8308,8 +8335,8 @@ PHONG__VI void phong__powi(phong__vf *out, const phong__vf *x, unsigned e, float
 
 /* The material's power of the specular base (phong__pow01; phong__pow1m of
  * q = 1 - cos when m > PHONG__PEAK_EXP), lane by lane where not an integer. */
-PHONG__VI void phong__pow_m(const phong__shader *sh, phong__vf *out, const phong__vf *x,
-                            const unsigned *live) {
+PHONG__TEMPLATE void phong__pow_m(const phong__shader *sh, phong__vf *out, const phong__vf *x,
+                                  const unsigned *live) {
     int g;
     if (sh->powi) {
         phong__powi(out, x, sh->powi_e, sh->pow_floor);
@@ -8326,7 +8353,7 @@ PHONG__VI void phong__pow_m(const phong__shader *sh, phong__vf *out, const phong
 
 /* phong__pow01(x, e) on one vector by the same operations: repeated squaring
  * for an integer e (phong__powi01), powf lane by lane otherwise. */
-PHONG__VI phong__vf phong__pow01_v(phong__vf x, float e, unsigned live) {
+PHONG__TEMPLATE phong__vf phong__pow01_v(phong__vf x, float e, unsigned live) {
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const phong__vf tiny = phong__v_set(FLT_MIN);
     phong__vf r = one, p = x;
@@ -8353,8 +8380,9 @@ PHONG__VI phong__vf phong__pow01_v(phong__vf x, float e, unsigned live) {
 /* phong__beam_factor with the same operations lane by lane, for the lanes
  * where f is not 0 (0: the light sits at the point); d is the distance, l
  * the unit direction to the light. */
-PHONG__VI phong__vf phong__beam(const phong__plight *L, phong__vf lx, phong__vf ly, phong__vf lz,
-                                phong__vf d, phong__vf f, unsigned live, unsigned feat) {
+PHONG__TEMPLATE phong__vf phong__beam(const phong__prepared_light *L, phong__vf lx, phong__vf ly,
+                                      phong__vf lz, phong__vf d, phong__vf f, unsigned live,
+                                      unsigned feat) {
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     phong__vf g = one;
     phong__vi keep = phong__v_ne(f, zero);
@@ -8390,8 +8418,8 @@ PHONG__VI phong__vf phong__beam(const phong__plight *L, phong__vf lx, phong__vf 
 /* A positional light: the unit vector l to it and its factor f (spot or cone
  * times attenuation, 0 when the light sits at the point); distances whose
  * square under- or overflows take the careful scalar path. */
-PHONG__VI void phong__incident_pos(const phong__plight *L, const phong__fgroup *P, unsigned feat,
-                                   phong__v3g *l, phong__vf *f) {
+PHONG__TEMPLATE void phong__incident_pos(const phong__prepared_light *L, const phong__frag_group *P,
+                                         unsigned feat, phong__vec3_group *l, phong__vf *f) {
     const phong__vf one = phong__v_set(1.0f), lo = phong__v_set(FLT_MIN);
     const phong__vf hi = phong__v_set(FLT_MAX);
     int g;
@@ -8428,8 +8456,8 @@ PHONG__VI void phong__incident_pos(const phong__plight *L, const phong__fgroup *
 }
 
 /* The incident light of one light: unit vector l to it and factor f. */
-PHONG__VI void phong__incident(const phong__plight *L, const phong__fgroup *P, unsigned feat,
-                               phong__v3g *l, phong__vf *f) {
+PHONG__TEMPLATE void phong__incident(const phong__prepared_light *L, const phong__frag_group *P,
+                                     unsigned feat, phong__vec3_group *l, phong__vf *f) {
     int g;
     if ((feat & PHONG__F_POS) && L->positional) {
         phong__incident_pos(L, P, feat, l, f);
@@ -8445,9 +8473,10 @@ PHONG__VI void phong__incident(const phong__plight *L, const phong__fgroup *P, u
 
 /* The specular power sp of one light: (r.v)^m (EQ 6), (n.h)^m for Blinn, or
  * from q = 1 - cos per lane for a peak exponent, as phong__light_sum. */
-PHONG__VI void phong__specular(const phong__shader *sh, const phong__fgroup *P, unsigned feat,
-                               const phong__v3g *l, const phong__v3g *v, const phong__vf *nl,
-                               phong__vf *sp) {
+PHONG__TEMPLATE void phong__specular(const phong__shader *sh, const phong__frag_group *P,
+                                     unsigned feat, const phong__vec3_group *l,
+                                     const phong__vec3_group *v, const phong__vf *nl,
+                                     phong__vf *sp) {
     const int blinn = (feat & PHONG__F_BLINN) && sh->surf.blinn;
     phong__vf t[PHONG__G];
     int g;
@@ -8462,7 +8491,7 @@ PHONG__VI void phong__specular(const phong__shader *sh, const phong__fgroup *P, 
             t[g] = q.v;
         }
     } else if (blinn) {
-        phong__v3g h;
+        phong__vec3_group h;
         for (g = 0; g < PHONG__G; g++) {
             h.x[g] = l->x[g] + v->x[g];
             h.y[g] = l->y[g] + v->y[g];
@@ -8485,8 +8514,8 @@ PHONG__VI void phong__specular(const phong__shader *sh, const phong__fgroup *P, 
 
 /* The viewer v of every lane: toward the eye from the eye-space position
  * (local viewer), else +Z. */
-PHONG__VI void phong__viewer(const phong__shader *sh, const phong__fgroup *P, unsigned feat,
-                             phong__v3g *v) {
+PHONG__TEMPLATE void phong__viewer(const phong__shader *sh, const phong__frag_group *P,
+                                   unsigned feat, phong__vec3_group *v) {
     const int local = (feat & PHONG__F_LOCAL) && (sh->feat & PHONG__F_LOCAL);
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     int g;
@@ -8502,14 +8531,15 @@ PHONG__VI void phong__viewer(const phong__shader *sh, const phong__fgroup *P, un
 /* Each light's Ij f (kd Cd n.l + ks Cs sp), added in light order to the
  * lanes of (r, g, b) it lights (n.l > 0, f != 0): the one vector form of the
  * equation's light part, for fragments and for Gouraud's vertices. */
-PHONG__VI void phong__add_lights(const phong__shader *sh, const phong__fgroup *P, unsigned feat,
-                                 const phong__v3g *v, phong__vf *r, phong__vf *gr, phong__vf *b) {
+PHONG__TEMPLATE void phong__add_lights(const phong__shader *sh, const phong__frag_group *P,
+                                       unsigned feat, const phong__vec3_group *v, phong__vf *r,
+                                       phong__vf *gr, phong__vf *b) {
     const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
     const phong__vf zero = phong__v_set(0.0f);
     int li, g;
     for (li = 0; li < sh->light_count; li++) {
-        const phong__plight *L = &sh->lights[li];
-        phong__v3g l;
+        const phong__prepared_light *L = &sh->lights[li];
+        phong__vec3_group l;
         phong__vf f[PHONG__G], nl[PHONG__G], sp[PHONG__G];
         phong__incident(L, P, feat, &l, f);
         for (g = 0; g < PHONG__G; g++)
@@ -8535,8 +8565,9 @@ PHONG__VI void phong__add_lights(const phong__shader *sh, const phong__fgroup *P
 }
 
 /* The ka Cd Ia term of group g's lanes (Cd per lane where the vertices carry it). */
-PHONG__VI void phong__ambient(const phong__shader *sh, const phong__fgroup *P, unsigned feat, int g,
-                              phong__vf *r, phong__vf *gr, phong__vf *b) {
+PHONG__TEMPLATE void phong__ambient(const phong__shader *sh, const phong__frag_group *P,
+                                    unsigned feat, int g, phong__vf *r, phong__vf *gr,
+                                    phong__vf *b) {
     const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
     *r = vcolor ? P->dr[g] * sh->ka_ia.x : phong__v_set(sh->ambient.x);
     *gr = vcolor ? P->dg[g] * sh->ka_ia.y : phong__v_set(sh->ambient.y);
@@ -8546,8 +8577,9 @@ PHONG__VI void phong__ambient(const phong__shader *sh, const phong__fgroup *P, u
 /* The equation for a group of fragments: the viewer v, the ambient term,
  * then each light's Ij f (kd Cd n.l + ks Cs sp) added to the lanes it lights
  * (n.l > 0, f != 0). */
-PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, unsigned feat) {
-    phong__v3g v;
+PHONG__TEMPLATE void phong__shade_group(const phong__shader *sh, phong__frag_group *P,
+                                        unsigned feat) {
+    phong__vec3_group v;
     int g;
     phong__normalize(P->nx, P->ny, P->nz, P->live);
     phong__viewer(sh, P, feat, &v);
@@ -8560,7 +8592,7 @@ PHONG__VI void phong__shade_group(const phong__shader *sh, phong__fgroup *P, uns
 
 /* Linear colours as rgba8 words: saturated (NaN to 0) and rounded, as
  * phong__to8, alpha 255. */
-PHONG__VI phong__vi phong__rgba8_words(phong__vf r, phong__vf g, phong__vf b) {
+PHONG__TEMPLATE phong__vi phong__to8_words(phong__vf r, phong__vf g, phong__vf b) {
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const phong__vf half = phong__v_set(0.5f);
     phong__vi r8 = phong__v_trunc(phong__v_min(phong__v_max(r, zero), one) * 255.0f + half);
@@ -8571,12 +8603,12 @@ PHONG__VI phong__vi phong__rgba8_words(phong__vf r, phong__vf g, phong__vf b) {
 
 /* The colours of the lanes in `live` to pixels at[0..W): rgba8 words for a
  * linear target, sRGB and float through phong__store. */
-PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned live, phong__vf r,
-                                  phong__vf g, phong__vf b) {
+PHONG__TEMPLATE void phong__store_frags(phong_target *t, const int32_t *at, unsigned live,
+                                        phong__vf r, phong__vf g, phong__vf b) {
     float c[3][PHONG__W];
     int i;
     if (t->rgba8 && !t->srgb) {
-        phong__v_scatter(t->rgba8, at, phong__rgba8_words(r, g, b), live);
+        phong__v_scatter(t->rgba8, at, phong__to8_words(r, g, b), live);
         if (!t->rgb)
             return;
     }
@@ -8606,7 +8638,7 @@ PHONG__VI void phong__store_frags(phong_target *t, const int32_t *at, unsigned l
 /* What a flat or Gouraud span reads, once per span into locals: a store
  * through a buffer may alias anything, so fields read through the context and
  * the triangle would be loaded again for every vector. */
-typedef struct phong__fgspan {
+typedef struct phong__span_in {
     phong_target *t;
     float *depth, *rgb; /* NULL: no depth test (write), no float colour */
     unsigned char *rgba8;
@@ -8614,13 +8646,13 @@ typedef struct phong__fgspan {
     int32_t flat8;                                      /* the flat colour as stored in rgba8 */
     const float *flat;                                  /* and in rgb */
     float zr, dzdx, wr, dwdx, wlo, whi, ar[3], dadx[3]; /* the row's planes */
-} phong__fgspan;
+} phong__span_in;
 
 /* One vector of n pixels (1 to W) from pixel p0, fx their offsets from the
  * reference pixel. `common` (a constant): the target is rgba8 and depth,
  * linear, tested and written, nothing else. Returns the pixels written. */
-PHONG__VI long phong__span_vector(const phong__fgspan *s, size_t p0, phong__vf fx, int n, int mode,
-                                  int common) {
+PHONG__TEMPLATE long phong__span_vector(const phong__span_in *s, size_t p0, phong__vf fx, int n,
+                                        int mode, int common) {
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const int test = common || s->test, write = common || s->write;
     const int srgb = !common && s->srgb;
@@ -8654,7 +8686,7 @@ PHONG__VI long phong__span_vector(const phong__fgspan *s, size_t p0, phong__vf f
         b = (s->ar[2] + s->dadx[2] * fx) * w;
     }
     if ((common || rgba8) && !srgb) /* which clamps below at 0 itself */
-        phong__v_storem(rgba8 + 4 * p0, phong__v_as_f(phong__rgba8_words(r, g, b)), m, n);
+        phong__v_storem(rgba8 + 4 * p0, phong__v_as_f(phong__to8_words(r, g, b)), m, n);
     if (rgb || srgb) {
         phong__lanes cl[3];
         r = phong__v_max(r, zero); /* interpolation can undershoot 0 by a rounding */
@@ -8670,8 +8702,8 @@ PHONG__VI long phong__span_vector(const phong__fgspan *s, size_t p0, phong__vf f
 }
 
 /* The vectors of a span [xa, xb) from pixel row + xa on. */
-PHONG__VI long phong__span_run(const phong__fgspan *s, size_t row, int xa, int xb, phong__vf fx,
-                               int mode, int common) {
+PHONG__TEMPLATE long phong__span_run(const phong__span_in *s, size_t row, int xa, int xb,
+                                     phong__vf fx, int mode, int common) {
     long written = 0;
     int x;
     for (x = xa; x < xb; x += PHONG__W, fx += (float)PHONG__W)
@@ -8689,8 +8721,8 @@ PHONG__VI long phong__span_run(const phong__fgspan *s, size_t row, int xa, int x
  * vectors; a 256x256 span is 2 pixels, and a vector of 8 or 16 was mostly
  * empty. Gouraud only: a flat span costs too little for the pairing to pay
  * (256x256 flat took 5% longer, Gouraud 7% less). */
-PHONG__VI long phong__span_pair(const phong__fgspan *s, const phong__tri *tr, size_t row, int width,
-                                int y, const int *x, int mode) {
+PHONG__TEMPLATE long phong__span_pair(const phong__span_in *s, const phong__tri *tr, size_t row,
+                                      int width, int y, const int *x, int mode) {
     const int h = PHONG__W / 2;
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const phong__vi lane = phong__v_rampi(), hi = PHONG__MASK(lane >= h);
@@ -8716,9 +8748,9 @@ PHONG__VI long phong__span_pair(const phong__fgspan *s, const phong__tri *tr, si
         const phong__vf w = one / phong__v_min(phong__v_max((tr->w0 + tr->dwdy * fy) + s->dwdx * fx,
                                                             phong__v_set(s->wlo)),
                                                phong__v_set(s->whi));
-        px = phong__rgba8_words(((tr->a0[0] + tr->dady[0] * fy) + s->dadx[0] * fx) * w,
-                                ((tr->a0[1] + tr->dady[1] * fy) + s->dadx[1] * fx) * w,
-                                ((tr->a0[2] + tr->dady[2] * fy) + s->dadx[2] * fx) * w);
+        px = phong__to8_words(((tr->a0[0] + tr->dady[0] * fy) + s->dadx[0] * fx) * w,
+                              ((tr->a0[1] + tr->dady[1] * fy) + s->dadx[1] * fx) * w,
+                              ((tr->a0[2] + tr->dady[2] * fy) + s->dadx[2] * fx) * w);
     }
     phong__v_storem(s->rgba8 + 4 * p0, phong__v_as_f(px), m & ~hi, h);
     phong__v_storem(s->rgba8 + 4 * p1, phong__v_as_f(px), m & hi, PHONG__W);
@@ -8728,10 +8760,10 @@ PHONG__VI long phong__span_pair(const phong__fgspan *s, const phong__tri *tr, si
 
 /* The flat or Gouraud spans of rows y .. y + n - 1 (phong__span_fn), the
  * common target on a path of its own; the triangle's constants read once. */
-PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int n, const int *x,
-                              int mode) {
+PHONG__TEMPLATE void phong__span_flat_gouraud(phong__ctx *c, const phong__tri *tr, int y, int n,
+                                              const int *x, int mode) {
     phong_target *t = c->t;
-    phong__fgspan s;
+    phong__span_in s;
     int i, k, common;
     s.t = t;
     s.depth = t->depth;
@@ -8778,11 +8810,11 @@ PHONG__VI void phong__span_fg(phong__ctx *c, const phong__tri *tr, int y, int n,
 }
 
 PHONG__FN void phong__span_flat(phong__ctx *c, const phong__tri *tr, int y, int n, const int *x) {
-    phong__span_fg(c, tr, y, n, x, PHONG__MODE_FLAT);
+    phong__span_flat_gouraud(c, tr, y, n, x, PHONG__MODE_FLAT);
 }
 PHONG__FN void phong__span_gouraud(phong__ctx *c, const phong__tri *tr, int y, int n,
                                    const int *x) {
-    phong__span_fg(c, tr, y, n, x, PHONG__MODE_GOURAUD);
+    phong__span_flat_gouraud(c, tr, y, n, x, PHONG__MODE_GOURAUD);
 }
 
 /* ---- Phong: packed fragments ------------------------------------------------------
@@ -8794,7 +8826,7 @@ PHONG__FN void phong__span_gouraud(phong__ctx *c, const phong__tri *tr, int y, i
  * short spans no longer leave lanes empty. */
 
 /* The depth test of span [xa, xb) of row y; the passing pixels to the buffer. */
-PHONG__VI void phong__pack_row(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
+PHONG__TEMPLATE void phong__pack_row(phong__ctx *c, const phong__tri *tr, int y, int xa, int xb) {
     phong_target *t = c->t;
     phong__frags *F = c->frags;
     const size_t row = (size_t)(y - c->row0) * (size_t)t->width;
@@ -8853,18 +8885,25 @@ PHONG__FN void phong__span_pack(phong__ctx *c, const phong__tri *tr, int y, int 
             phong__pack_row(c, tr, y + i, x[2 * i], x[2 * i + 1]);
 }
 
+/* Varying j at fragments (fx, fy) from the reference pixel, times w: the
+ * plane as a span evaluates it, (a0 + dady fy) + dadx fx. */
+PHONG__TEMPLATE phong__vf phong__varying(const phong__tri *tr, int j, phong__vf fx, phong__vf fy,
+                                         phong__vf w) {
+    return ((tr->a0[j] + tr->dady[j] * fy) + tr->dadx[j] * fx) * w;
+}
+
 /* The varyings of the group of fragments from k on, perspective-correct
  * (divided by the clamped 1/w): eye position, normal (whose planes setup
  * negates for a back face lit two-sided) and, when the vertices carry one,
  * colour. Each is
  * (a0 + dady fy) + dadx fx, as at a span's pixels. */
-PHONG__VI void phong__vary(const phong__shader *sh, const phong__tri *tr, const phong__frags *F,
-                           int k, unsigned feat, phong__fgroup *P) {
+PHONG__TEMPLATE void phong__vary(const phong__shader *sh, const phong__tri *tr,
+                                 const phong__frags *F, int k, unsigned feat,
+                                 phong__frag_group *P) {
     const phong__vf one = phong__v_set(1.0f), zero = phong__v_set(0.0f);
     const phong__vf wlo = phong__v_set(tr->wmin), whi = phong__v_set(tr->wmax);
     const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
     int g;
-#define PHONG__VARYING(j) (((tr->a0[j] + tr->dady[j] * fy) + tr->dadx[j] * fx) * w)
     for (g = 0; g < PHONG__G; g++) {
         phong__vf fx, fy, w;
         if (!P->live[g]) { /* padding of a triangle's last group */
@@ -8876,24 +8915,23 @@ PHONG__VI void phong__vary(const phong__shader *sh, const phong__tri *tr, const 
         memcpy(&fx, F->fx + k + g * PHONG__W, sizeof fx);
         memcpy(&fy, F->fy + k + g * PHONG__W, sizeof fy);
         w = one / phong__v_min(phong__v_max((tr->w0 + tr->dwdy * fy) + tr->dwdx * fx, wlo), whi);
-        P->px[g] = PHONG__VARYING(0);
-        P->py[g] = PHONG__VARYING(1);
-        P->pz[g] = PHONG__VARYING(2);
-        P->nx[g] = PHONG__VARYING(3);
-        P->ny[g] = PHONG__VARYING(4);
-        P->nz[g] = PHONG__VARYING(5);
+        P->px[g] = phong__varying(tr, 0, fx, fy, w);
+        P->py[g] = phong__varying(tr, 1, fx, fy, w);
+        P->pz[g] = phong__varying(tr, 2, fx, fy, w);
+        P->nx[g] = phong__varying(tr, 3, fx, fy, w);
+        P->ny[g] = phong__varying(tr, 4, fx, fy, w);
+        P->nz[g] = phong__varying(tr, 5, fx, fy, w);
         if (vcolor) {
-            P->dr[g] = phong__v_max(PHONG__VARYING(6), zero);
-            P->dg[g] = phong__v_max(PHONG__VARYING(7), zero);
-            P->db[g] = phong__v_max(PHONG__VARYING(8), zero);
+            P->dr[g] = phong__v_max(phong__varying(tr, 6, fx, fy, w), zero);
+            P->dg[g] = phong__v_max(phong__varying(tr, 7, fx, fy, w), zero);
+            P->db[g] = phong__v_max(phong__varying(tr, 8, fx, fy, w), zero);
         }
     }
-#undef PHONG__VARYING
 }
 
 /* Shades the first n fragments of the buffer (whole groups, or all of them
  * when the triangle ends) and keeps the rest for later. */
-PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, unsigned feat) {
+PHONG__TEMPLATE void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, unsigned feat) {
     phong__frags *F = c->frags;
     int k, g, i;
     for (i = n; i % PHONG__W; i++) { /* a last, partial vector: the reference pixel */
@@ -8901,7 +8939,7 @@ PHONG__VI void phong__shade_frags(phong__ctx *c, const phong__tri *tr, int n, un
         F->fy[i] = 0.0f;
     }
     for (k = 0; k < n; k += PHONG__W * PHONG__G) {
-        phong__fgroup P;
+        phong__frag_group P;
         for (g = 0; g < PHONG__G; g++) {
             const int left = n - k - g * PHONG__W;
             P.live[g] = left >= PHONG__W ? PHONG__LANES : left > 0 ? (1u << left) - 1u : 0u;
@@ -8943,8 +8981,8 @@ typedef struct phong__sample_in {
 /* The depths vector v of a step's samples is tested against: their own,
  * or their pixel's where the pixel is cleared (state 0: the clear wrote no
  * sample; a draw's first triangle over a pixel), those lanes in *cleared. */
-PHONG__VI phong__vf phong__sample_depths(const phong__sample_in *in, size_t i, int v, int np,
-                                         phong__vi pj, phong__vi *cleared, const int S) {
+PHONG__TEMPLATE phong__vf phong__sample_depths(const phong__sample_in *in, size_t i, int v, int np,
+                                               phong__vi pj, phong__vi *cleared, const int S) {
     const int px = S > PHONG__W ? 1 : PHONG__W / S, nl = np * S < PHONG__W ? np * S : PHONG__W;
     const float *const sd = in->sd + i * (size_t)S + (size_t)(v * PHONG__W);
     uint32_t words = 0; /* the pixels' states, a byte each, the first lowest */
@@ -8973,10 +9011,10 @@ PHONG__VI phong__vf phong__sample_depths(const phong__sample_in *in, size_t i, i
  * its samples' depths afterwards (and of 1), as the resolve takes it. The
  * sample depths are written where a sample passed or the pixel has depths
  * of its own: a cleared pixel no sample passed keeps its memory as it was. */
-PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__vf *zr,
-                                      const phong__vf *fo, const phong__vi *xa, const phong__vi *xb,
-                                      const phong__vi *pj, int x, size_t i, int np, phong__vf *zmin,
-                                      const int S) {
+PHONG__TEMPLATE unsigned phong__sample_step(const phong__sample_in *in, const phong__vf *zr,
+                                            const phong__vf *fo, const phong__vi *xa,
+                                            const phong__vi *xb, const phong__vi *pj, int x,
+                                            size_t i, int np, phong__vf *zmin, const int S) {
     const int nv = S > PHONG__W ? S / PHONG__W : 1, px = S > PHONG__W ? 1 : PHONG__W / S;
     const int nl = np * S < PHONG__W ? np * S : PHONG__W, tail = nv == 1 && np < px;
     const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
@@ -9028,8 +9066,8 @@ PHONG__VI unsigned phong__sample_step(const phong__sample_in *in, const phong__v
 /* The tests of pixels [p0, p1) of buffer row `row` (ix: the reference
  * column), each pixel's mask of passing samples to mask[x - p0], the
  * pixels all passed and none did counted, the others queued (phong__ms_part). */
-PHONG__VI void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
-                                 int ix, phong__ms_count *cnt, const int S) {
+PHONG__TEMPLATE void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
+                                       int ix, phong__ms_count *cnt, const int S) {
     const int nv = S > PHONG__W ? S / PHONG__W : 1, px = S > PHONG__W ? 1 : PHONG__W / S;
     const unsigned full = (1u << S) - 1u;
     phong__vf zr[PHONG_MAX_SAMPLES], fo[PHONG_MAX_SAMPLES];
@@ -9100,8 +9138,8 @@ PHONG__FN void phong__sample_tests(phong__ms_row *R, unsigned *mask, size_t row,
 
 /* The lanes' alphas (S of them each at sa + S at[l]): their rounded mean,
  * and in *differ the lanes whose alphas are not all one value. */
-PHONG__VI phong__vi phong__resolve_alpha(const unsigned char *sa, phong__vi at, unsigned *differ,
-                                         const int S) {
+PHONG__TEMPLATE phong__vi phong__resolve_alpha(const unsigned char *sa, phong__vi at,
+                                               unsigned *differ, const int S) {
     const phong__vi b = phong__v_seti(255), words = at * (S / 4);
     phong__vi sum = phong__v_seti(0), same = phong__v_seti(-1), first = phong__v_seti(0);
     int w, k;
@@ -9120,7 +9158,7 @@ PHONG__VI phong__vi phong__resolve_alpha(const unsigned char *sa, phong__vi at, 
 }
 
 /* Up to W pixels, at[0 .. m). */
-PHONG__VI void phong__resolve_group(phong_target *t, const int32_t *at, int m, const int S) {
+PHONG__TEMPLATE void phong__resolve_group(phong_target *t, const int32_t *at, int m, const int S) {
     const phong__vf inv = phong__v_set(1.0f / (float)S); /* exact */
     const phong__vi pix = phong__v_as_i(phong__v_loadn(at, m)), base = pix * (3 * S);
     const unsigned live = PHONG__LANES >> (PHONG__W - m);
@@ -9157,7 +9195,7 @@ PHONG__VI void phong__resolve_group(phong_target *t, const int32_t *at, int m, c
         differ &= live;
         if (!t->srgb) /* the common target: whole words, alpha in the high byte */
             phong__v_scatter(t->rgba8, at,
-                             phong__v_alpha_words(phong__rgba8_words(r[0], g[0], b[0]), a),
+                             phong__v_alpha_words(phong__to8_words(r[0], g[0], b[0]), a),
                              live & ~differ);
         if (t->srgb || differ) { /* sRGB, straight alpha: a lane at a time */
             int32_t al[PHONG__W];
@@ -9204,9 +9242,9 @@ PHONG__FN void phong__resolve_list(phong_target *t, const int32_t *at, int n) {
  * P: phong__shade_eye's operations in its order (the lights' terms summed
  * from zero, then added to the ambient term), lane by lane, so the colours
  * are its bits. Out of line: the front and the back call one copy. */
-PHONG__FN void phong__light_eye(const phong__shader *sh, phong__fgroup *P) {
+PHONG__FN void phong__light_eye(const phong__shader *sh, phong__frag_group *P) {
     phong__vf sr[PHONG__G], sg[PHONG__G], sb[PHONG__G], ar, ag, ab;
-    phong__v3g v;
+    phong__vec3_group v;
     int g;
     phong__viewer(sh, P, PHONG__F_ALL, &v);
     for (g = 0; g < PHONG__G; g++)
@@ -9222,8 +9260,8 @@ PHONG__FN void phong__light_eye(const phong__shader *sh, phong__fgroup *P) {
 
 /* Stores the colours of the live lanes of group g at a[o .. o + 2] of their
  * vertices, k the group's first vertex. */
-PHONG__VI void phong__put_vertex_rgb(const phong__fgroup *P, int g, float *a, size_t stride, int k,
-                                     int o) {
+PHONG__TEMPLATE void phong__put_vertex_rgb(const phong__frag_group *P, int g, float *a,
+                                           size_t stride, int k, int o) {
     phong__lanes r, gg, b;
     int i;
     r.v = P->r[g], gg.v = P->g[g], b.v = P->b[g];
@@ -9242,7 +9280,7 @@ PHONG__FN void PHONG__V(phong__light_vertices)(const phong__shader *sh, float *a
                                                const unsigned *code, size_t code_stride, int n) {
     int k, g, i, j;
     for (k = 0; k < n; k += PHONG__W * PHONG__G) {
-        phong__fgroup P;
+        phong__frag_group P;
         phong__lanes in[9];
         for (g = 0; g < PHONG__G; g++) {
             P.live[g] = 0;
@@ -9281,7 +9319,7 @@ PHONG__FN void PHONG__V(phong__light_facets)(const phong__shader *sh, const floa
     const phong__vf third = phong__v_set(1.0f / 3.0f);
     int k, g, i, j, v;
     for (k = 0; k < n; k += PHONG__W * PHONG__G) {
-        phong__fgroup P;
+        phong__frag_group P;
         phong__lanes sg[PHONG__G]; /* nsign */
         for (g = 0; g < PHONG__G; g++) {
             phong__lanes in[3][6]; /* per vertex: position, Cd */
