@@ -933,6 +933,10 @@ typedef struct phong_mesh {
     int triangle_count;
 } phong_mesh;
 
+/* The most vertices, and the most triangles, a mesh (or a job) may have:
+ * every count and index sum below fits an int. */
+#define PHONG_MAX_MESH_SIZE (1 << 26)
+
 /* An empty mesh (no arrays, counts 0): the start for a mesh in the
  * caller's memory (set the pointers and counts; free it yourself). */
 PHONGDEF phong_mesh phong_mesh_defaults(void);
@@ -2454,6 +2458,15 @@ static inline unsigned char phong__to8(float c, int srgb) {
     return (unsigned char)(c * 255.0f + 0.5f);
 }
 
+/* A pixel's four rgba8 bytes: its colour by phong__to8, and alpha a. */
+static inline void phong__to8_pixel(unsigned char *o, float r, float g, float b, int srgb,
+                                    unsigned char a) {
+    o[0] = phong__to8(r, srgb);
+    o[1] = phong__to8(g, srgb);
+    o[2] = phong__to8(b, srgb);
+    o[3] = a;
+}
+
 /* Writes n 32-bit words w from p on. A clear is all stores, so it takes the
  * span kernels' widest (phong__fill_of, defined with the kernels: 1024x1024
  * colour and depth in 0.075 ms, against 0.140 with the build's own). */
@@ -2475,10 +2488,7 @@ PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3
     if (t->rgba8) {
         unsigned char px[4];
         uint32_t word;
-        px[0] = phong__to8(color.x, t->srgb);
-        px[1] = phong__to8(color.y, t->srgb);
-        px[2] = phong__to8(color.z, t->srgb);
-        px[3] = alpha;
+        phong__to8_pixel(px, color.x, color.y, color.z, t->srgb, alpha);
         memcpy(&word, px, 4); /* the pixel's bytes as they lie in memory, any byte order */
         fill(t->rgba8 + 4 * i0, n, word);
     }
@@ -2608,10 +2618,7 @@ static inline void phong__resolve_pixel(const float *srgb, const float *sd, cons
     if (rgba8) {
         float st[3];
         const float *o = phong__straight_rgb(srgb, sa, i, s, st) ? st : c;
-        rgba8[4 * i] = phong__to8(o[0], enc);
-        rgba8[4 * i + 1] = phong__to8(o[1], enc);
-        rgba8[4 * i + 2] = phong__to8(o[2], enc);
-        rgba8[4 * i + 3] = phong__alpha_mean(sa, i, s);
+        phong__to8_pixel(rgba8 + 4 * i, o[0], o[1], o[2], enc, phong__alpha_mean(sa, i, s));
     }
     if (sd) {
         float z = sd[i * s];
@@ -2678,7 +2685,7 @@ PHONGDEF phong_error phong_target_resolve(phong_target *t) {
 
 PHONG__FN phong_error phong__mesh_alloc(phong_mesh *m, int nv, int nt, int normals, int colors) {
     memset(m, 0, sizeof *m);
-    if (nv <= 0 || nt <= 0 || nv > (1 << 26) || nt > (1 << 26))
+    if (nv <= 0 || nt <= 0 || nv > PHONG_MAX_MESH_SIZE || nt > PHONG_MAX_MESH_SIZE)
         return PHONG_ERROR_BAD_SIZE;
     m->positions = (phong_vec3 *)PHONG_MALLOC((size_t)nv * sizeof(phong_vec3));
     m->normals = normals ? (phong_vec3 *)PHONG_MALLOC((size_t)nv * sizeof(phong_vec3)) : NULL;
@@ -3294,9 +3301,10 @@ PHONG__FN phong_error phong__mesh_normals(const phong_mesh *m, phong_mesh *out,
         return PHONG_ERROR_INVALID_ARGUMENT;
     nv = m->vertex_count;
     nt = m->triangle_count;
-    if (nv > (1 << 26) || nt > (1 << 26)) /* the limits of phong__mesh_alloc and phong_draw */
+    if (nv > PHONG_MAX_MESH_SIZE ||
+        nt > PHONG_MAX_MESH_SIZE) /* the limits of phong__mesh_alloc and phong_draw */
         return PHONG_ERROR_BAD_SIZE;
-    nc = 3 * nt; /* <= 3 * 2^26 < INT_MAX */
+    nc = 3 * nt; /* <= 3 PHONG_MAX_MESH_SIZE < INT_MAX */
     for (i = 0; i < nc; i++)
         if (m->indices[i] >= (unsigned)nv)
             return PHONG_ERROR_BAD_INDEX;
@@ -3594,13 +3602,8 @@ static inline void phong__store(phong_target *t, size_t i, float r, float g, flo
         t->rgb[3 * i + 1] = g;
         t->rgb[3 * i + 2] = b;
     }
-    if (t->rgba8) {
-        unsigned char *o = t->rgba8 + 4 * i;
-        o[0] = phong__to8(r, t->srgb);
-        o[1] = phong__to8(g, t->srgb);
-        o[2] = phong__to8(b, t->srgb);
-        o[3] = 255;
-    }
+    if (t->rgba8)
+        phong__to8_pixel(t->rgba8 + 4 * i, r, g, b, t->srgb, 255);
 }
 
 /* The next row's depth and colour where this span lies, asked for ahead:
@@ -3729,7 +3732,6 @@ PHONG__LANES_FN void phong__resolve_lanes(phong_target *t, const int32_t *at, co
                                           unsigned bits, unsigned straight) {
     int i;
     for (i = 0; bits; i++, bits >>= 1, straight >>= 1) {
-        unsigned char *o;
         if (!(bits & 1u))
             continue;
         if (straight & 1u) {
@@ -3737,11 +3739,7 @@ PHONG__LANES_FN void phong__resolve_lanes(phong_target *t, const int32_t *at, co
                                  t->rgba8, t->srgb, (size_t)at[i], (size_t)t->samples);
             continue;
         }
-        o = t->rgba8 + 4 * (size_t)at[i];
-        o[0] = phong__to8(r[i], 1);
-        o[1] = phong__to8(g[i], 1);
-        o[2] = phong__to8(b[i], 1);
-        o[3] = (unsigned char)a[i];
+        phong__to8_pixel(t->rgba8 + 4 * (size_t)at[i], r[i], g[i], b[i], 1, (unsigned char)a[i]);
     }
 }
 
@@ -4083,10 +4081,7 @@ static inline float phong__nsign(const phong__shader *sh, int64_t area) {
 /* A flat triangle's colour, as the rgb and rgba8 buffers take it. */
 static inline void phong__flat_set(const float *rgb, const phong_target *t, phong__tri *out) {
     out->flat = phong_v3(rgb[0], rgb[1], rgb[2]);
-    out->flat8[0] = phong__to8(rgb[0], t->srgb);
-    out->flat8[1] = phong__to8(rgb[1], t->srgb);
-    out->flat8[2] = phong__to8(rgb[2], t->srgb);
-    out->flat8[3] = 255;
+    phong__to8_pixel(out->flat8, rgb[0], rgb[1], rgb[2], t->srgb, 255);
 }
 
 #define PHONG__ROWS 32 /* rows whose span ends are worked out together */
@@ -4721,12 +4716,16 @@ static inline void phong__flat_color(const phong__shader *sh, const phong__verte
     phong__flat_set(&out->flat.x, t, out);
 }
 
+/* Counts in range and the arrays they need (the indices are checked later). */
+static inline int phong__mesh_shape_ok(const phong_mesh *m) {
+    return m->vertex_count >= 0 && m->triangle_count >= 0 &&
+           m->vertex_count <= PHONG_MAX_MESH_SIZE && m->triangle_count <= PHONG_MAX_MESH_SIZE &&
+           (m->vertex_count == 0 || m->positions) && (m->triangle_count == 0 || m->indices);
+}
+
 PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count) {
     size_t nv, nl;
-    if (!mesh || light_count < 0 || mesh->vertex_count < 0 || mesh->triangle_count < 0 ||
-        (mesh->vertex_count > 0 && !mesh->positions) ||
-        (mesh->triangle_count > 0 && !mesh->indices) || mesh->vertex_count > (1 << 26) ||
-        mesh->triangle_count > (1 << 26))
+    if (!mesh || light_count < 0 || !phong__mesh_shape_ok(mesh))
         return 0; /* what phong_draw rejects as PHONG_ERROR_INVALID_ARGUMENT */
     nv = (size_t)mesh->vertex_count;
     nl = (size_t)light_count;
@@ -4781,10 +4780,7 @@ PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *m
         return PHONG_ERROR_BAD_SIZE;
     if (!phong__samples_ok(t))
         return PHONG_ERROR_INVALID_ARGUMENT;
-    if (mesh->vertex_count < 0 || mesh->triangle_count < 0 ||
-        (mesh->vertex_count > 0 && !mesh->positions) ||
-        (mesh->triangle_count > 0 && !mesh->indices) || mesh->vertex_count > (1 << 26) ||
-        mesh->triangle_count > (1 << 26))
+    if (!phong__mesh_shape_ok(mesh))
         return PHONG_ERROR_INVALID_ARGUMENT;
     if ((unsigned)rs->shading > (unsigned)PHONG_SHADING_PHONG ||
         (unsigned)rs->cull > (unsigned)PHONG_CULL_FRONT ||
@@ -5805,8 +5801,9 @@ PHONG__FN size_t phong__job_layout_of(const phong_target *t, int64_t nv, int64_t
     uint64_t n, blocks = 0;
     int k;
     memset(L, 0, sizeof *L);
-    if (!t || !phong__size_ok(t->width, t->height) || nv < 0 || nt < 0 || nv > (1 << 26) ||
-        nt > (1 << 26) || draws < 1 || draws > (1 << 26))
+    if (!t || !phong__size_ok(t->width, t->height) || nv < 0 || nt < 0 ||
+        nv > PHONG_MAX_MESH_SIZE || nt > PHONG_MAX_MESH_SIZE || draws < 1 ||
+        draws > PHONG_MAX_MESH_SIZE)
         return 0;
     if (d && (d->tile_width < 0 || d->tile_height < 0 || d->parts < 0 ||
               d->parts > PHONG_MAX_PARTS || d->threads < 0 || d->threads > PHONG_MAX_PARTS))
@@ -5965,7 +5962,7 @@ PHONG__FN phong_error phong__job_prepare(phong_job *job, int k, const phong_obje
                            (phong__prepared_light *)(void *)lights);
     D->vertices = (int)n;
     *nv += n;
-    return *nv > (1 << 26) ? PHONG_ERROR_BAD_SIZE : PHONG_OK;
+    return *nv > PHONG_MAX_MESH_SIZE ? PHONG_ERROR_BAD_SIZE : PHONG_OK;
 }
 
 PHONGDEF phong_error phong_job_begin_frame(phong_job **out, phong_target *t,
