@@ -7712,6 +7712,7 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 #define phong__pack_row          PHONG__V(phong__pack_row)
 #define phong__vary              PHONG__V(phong__vary)
 #define phong__varying           PHONG__V(phong__varying)
+#define phong__depth_clamp       PHONG__V(phong__depth_clamp)
 #define phong__shade_frags       PHONG__V(phong__shade_frags)
 #define phong__light_eye         PHONG__V(phong__light_eye)
 #define phong__put_vertex_rgb    PHONG__V(phong__put_vertex_rgb)
@@ -8627,6 +8628,13 @@ PHONG__TEMPLATE void phong__store_frags(phong_target *t, const int32_t *at, unsi
         }
 }
 
+/* A depth plane's value as the depth buffer takes and tests it: clamped to
+ * [0, 1], NaN to 0. The one clamp of spans, packed fragments and samples;
+ * the test is phong__v_lt(z, stored). */
+PHONG__TEMPLATE phong__vf phong__depth_clamp(phong__vf z) {
+    return phong__v_min(phong__v_max(z, phong__v_set(0.0f)), phong__v_set(1.0f));
+}
+
 /* ---- flat and Gouraud spans ---------------------------------------------------------
  * A vector of pixels at a time along the span: the depth test, then the
  * colour (one per facet, or interpolated) stored where it passed; a span is
@@ -8655,7 +8663,7 @@ PHONG__TEMPLATE long phong__span_vector(const phong__span_in *s, size_t p0, phon
     const int srgb = !common && s->srgb;
     unsigned char *const rgba8 = s->rgba8;
     float *const rgb = common ? NULL : s->rgb;
-    phong__vf z = phong__v_min(phong__v_max(s->zr + s->dzdx * fx, zero), one);
+    phong__vf z = phong__depth_clamp(s->zr + s->dzdx * fx);
     phong__vi m = PHONG__MASK(phong__v_rampi() < n);
     phong__vf r, g, b;
     unsigned bits;
@@ -8721,7 +8729,7 @@ PHONG__TEMPLATE long phong__span_run(const phong__span_in *s, size_t row, int xa
 PHONG__TEMPLATE long phong__span_pair(const phong__span_in *s, const phong__tri *tr, size_t row,
                                       int width, int y, const int *x, int mode) {
     const int h = PHONG__W / 2;
-    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    const phong__vf one = phong__v_set(1.0f);
     const phong__vi lane = phong__v_rampi(), hi = PHONG__MASK(lane >= h);
     const phong__vf fy =
         phong__v_sel(hi, phong__v_set((float)(y + 1 - tr->iy)), phong__v_set((float)(y - tr->iy)));
@@ -8731,8 +8739,7 @@ PHONG__TEMPLATE long phong__span_pair(const phong__span_in *s, const phong__tri 
     const size_t p0 = row + (size_t)x[0], p1 = row + (size_t)width + (size_t)x[2] - (size_t)h;
     const phong__vi lo_m = PHONG__MASK(lane < x[1] - x[0]) & ~hi;
     const phong__vi hi_m = PHONG__MASK(lane - h < x[3] - x[2]) & hi;
-    const phong__vf z =
-        phong__v_min(phong__v_max((tr->z0 + tr->dzdy * fy) + s->dzdx * fx, zero), one);
+    const phong__vf z = phong__depth_clamp((tr->z0 + tr->dzdy * fy) + s->dzdx * fx);
     phong__vi m = (lo_m & phong__v_lt(z, phong__v_loadm(s->depth + p0, lo_m))) |
                   (hi_m & phong__v_lt(z, phong__v_loadm(s->depth + p1, hi_m)));
     phong__vi px = phong__v_seti(s->flat8);
@@ -8828,7 +8835,6 @@ PHONG__TEMPLATE void phong__pack_row(phong__ctx *c, const phong__tri *tr, int y,
     phong__frags *F = c->frags;
     const size_t row = (size_t)(y - c->row0) * (size_t)t->width;
     const float fy = (float)(y - tr->iy), zr = tr->z0 + tr->dzdy * fy;
-    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
     const phong__vi lane = phong__v_rampi();
     float *const depth = t->depth;
     /* in locals: the stores below could alias the context and the triangle */
@@ -8841,7 +8847,7 @@ PHONG__TEMPLATE void phong__pack_row(phong__ctx *c, const phong__tri *tr, int y,
     for (x = xa; x < xb; x += PHONG__W, fx += (float)PHONG__W) {
         const int n = xb - x < PHONG__W ? xb - x : PHONG__W;
         const size_t p0 = row + (size_t)x;
-        phong__vf z = phong__v_min(phong__v_max(zr + dzdx * fx, zero), one);
+        phong__vf z = phong__depth_clamp(zr + dzdx * fx);
         phong__vi m = PHONG__MASK(lane < n);
         unsigned bits;
         if (test)
@@ -9014,14 +9020,14 @@ PHONG__TEMPLATE unsigned phong__sample_step(const phong__sample_in *in, const ph
                                             size_t i, int np, phong__vf *zmin, const int S) {
     const int nv = S > PHONG__W ? S / PHONG__W : 1, px = S > PHONG__W ? 1 : PHONG__W / S;
     const int nl = np * S < PHONG__W ? np * S : PHONG__W, tail = nv == 1 && np < px;
-    const phong__vf zero = phong__v_set(0.0f), one = phong__v_set(1.0f);
+    const phong__vf one = phong__v_set(1.0f);
     const phong__vi live = PHONG__MASK(phong__v_rampi() < nl);
     phong__vf mn = one, out[PHONG_MAX_SAMPLES];
     phong__vi cleared = phong__v_seti(0);
     unsigned bits = 0u;
     int v, j;
     for (v = 0; v < nv; v++) {
-        const phong__vf z = phong__v_min(phong__v_max(zr[v] + in->dzdx * fo[v], zero), one);
+        const phong__vf z = phong__depth_clamp(zr[v] + in->dzdx * fo[v]);
         const phong__vi xv = phong__v_seti(x) + pj[v];
         phong__vi pass = PHONG__MASK(xv >= xa[v]) & PHONG__MASK(xv < xb[v]);
         phong__vf d = one;
