@@ -3509,8 +3509,9 @@ typedef struct phong__tri {
 
 /* Phong shading's fragments that passed the depth test, waiting to be shaded:
  * their offsets from the triangle's reference pixel and their pixel index
- * (below 2^28: PHONG_MAX_TARGET_SIZE squared). A multiple of every group of
- * vectors shaded together. */
+ * (below 2^28: PHONG_MAX_TARGET_SIZE squared). Room for two groups of
+ * vectors shaded together at every width (G W: 4 to 48 fragments); a full
+ * buffer is shaded a whole group at a time and the rest kept. */
 #define PHONG__FRAGS      128
 #define PHONG__MS_RUN     256         /* multisampled pixels depth tested, then shaded, together */
 #define PHONG__PART_ALIKE 0x80000000u /* a queued pixel's samples were all its colour */
@@ -8375,7 +8376,7 @@ PHONG__TEMPLATE phong__vf phong__pow01_v(phong__vf x, float e, unsigned live) {
     return phong__v_and(phong__v_gt(x, zero), r);
 }
 
-/* phong__beam_factor with the same operations lane by lane, for the lanes
+/* The scalar phong__beam (and phong__atten_factor) with the same operations lane by lane, for the lanes
  * where f is not 0 (0: the light sits at the point); d is the distance, l
  * the unit direction to the light. */
 PHONG__TEMPLATE phong__vf phong__beam(const phong__prepared_light *L, phong__vf lx, phong__vf ly,
