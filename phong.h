@@ -3363,6 +3363,552 @@ PHONGDEF phong_error phong_mesh_normals(const phong_mesh *m, phong_mesh *out,
     return phong__mesh_normals(m, out, weight, crease_angle, 0);
 }
 
+#ifndef PHONG_NO_OBJ
+/* ---- OBJ meshes ------------------------------------------------------------------- */
+
+#ifndef PHONG_NO_STDIO /* defined with the file writers */
+PHONG__FN phong_error phong__read_text(const char *path, size_t max_bytes, char **text, size_t *len,
+                                       char *msg, size_t msg_size, unsigned long *nul_line);
+#endif
+
+#define PHONG__OBJ_NO_NORMAL 0xffffffffu
+
+typedef struct phong__obj_parser {
+    int line;
+    phong_obj_error *err;
+    phong_vec3 *v; /* positions */
+    size_t nv, cap_v;
+    phong_vec3 *vn; /* normals */
+    size_t nvn, cap_vn;
+    size_t nvt;
+    unsigned *corners; /* (v, vn) pairs, 3 corners per triangle */
+    size_t ncorners, cap_corners;
+    int all_normals;
+} phong__obj_parser;
+
+PHONG__FN phong_error phong__obj_fail(phong__obj_parser *p, phong_error code, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+PHONG__FN phong_error phong__obj_fail(phong__obj_parser *p, phong_error code, const char *fmt,
+                                      ...) {
+    if (p->err) {
+        va_list ap;
+        p->err->line = p->line;
+        va_start(ap, fmt);
+        vsnprintf(p->err->message, sizeof p->err->message, fmt, ap);
+        va_end(ap);
+    }
+    return code;
+}
+
+/* A printable copy of a token for messages: at most 24 bytes, others as '?'. */
+PHONG__FN const char *phong__obj_show(const char *s, const char *e, char *buf, size_t n) {
+    size_t i = 0, max = n - 1 < 24 ? n - 1 : 24;
+    for (; s < e && i < max; s++, i++)
+        buf[i] = (*s >= 0x20 && *s < 0x7f) ? *s : '?';
+    if (s < e && i >= 3) {
+        buf[i - 3] = buf[i - 2] = buf[i - 1] = '.';
+    }
+    buf[i] = '\0';
+    return buf;
+}
+
+PHONG__FN int phong__obj_space(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+/* Next whitespace-separated token of [*s, e): sets *ts, *te; 0 at the end. */
+PHONG__FN int phong__obj_token(const char **s, const char *e, const char **ts, const char **te) {
+    const char *c = *s;
+    while (c < e && phong__obj_space(*c))
+        c++;
+    if (c == e) {
+        *s = c;
+        return 0;
+    }
+    *ts = c;
+    while (c < e && !phong__obj_space(*c))
+        c++;
+    *te = c;
+    *s = c;
+    return 1;
+}
+
+PHONG__FN int phong__obj_is(const char *s, const char *e, const char *word) {
+    size_t n = strlen(word);
+    return (size_t)(e - s) == n && memcmp(s, word, n) == 0;
+}
+
+/* Decimal number syntax check: [+-] (digits [. digits*] | . digits) [e [+-] digits]. */
+PHONG__FN int phong__obj_number_syntax(const char *s, const char *e) {
+    int digits = 0;
+    if (s < e && (*s == '+' || *s == '-'))
+        s++;
+    while (s < e && *s >= '0' && *s <= '9')
+        s++, digits++;
+    if (s < e && *s == '.') {
+        s++;
+        while (s < e && *s >= '0' && *s <= '9')
+            s++, digits++;
+    }
+    if (!digits)
+        return 0;
+    if (s < e && (*s == 'e' || *s == 'E')) {
+        int edigits = 0;
+        s++;
+        if (s < e && (*s == '+' || *s == '-'))
+            s++;
+        while (s < e && *s >= '0' && *s <= '9')
+            s++, edigits++;
+        if (!edigits)
+            return 0;
+    }
+    return s == e;
+}
+
+/* Any length is read exactly and rounded once, decimal to float (strtof:
+ * correctly rounded, where decimal to double to float could round twice),
+ * whatever the program's locale: strtof takes the locale's decimal point
+ * ("," in much of Europe, two bytes in ps_AF), so the '.' is replaced by it
+ * first. So 3.4028235e38 (FLT_MAX's %.8g) is FLT_MAX, and a value past
+ * FLT_MAX's rounding range is refused as not finite. */
+PHONGDEF int phong_parse_float(const char *s, const char *e, float *out) {
+    const struct lconv *lc = localeconv();
+    const char *dp = lc && lc->decimal_point && lc->decimal_point[0] ? lc->decimal_point : ".";
+    size_t n = (size_t)(e - s), dn = strlen(dp), k, m = 0;
+    char small[80], *buf = small, *end;
+    float f;
+    if (!phong__obj_number_syntax(s, e))
+        return 0;
+    if (n + dn + 1 > sizeof small && !(buf = (char *)PHONG_MALLOC(n + dn + 1)))
+        return -1;
+    for (k = 0; k < n; k++) { /* the syntax has at most one '.' */
+        if (s[k] == '.') {
+            memcpy(buf + m, dp, dn);
+            m += dn;
+        } else
+            buf[m++] = s[k];
+    }
+    buf[m] = '\0';
+    f = strtof(buf, &end);
+    k = (size_t)(end - buf);
+    if (buf != small)
+        PHONG_FREE(buf);
+    if (k != m || !(f - f == 0.0f)) /* stopped short, or past FLT_MAX */
+        return -1;
+    *out = f;
+    return 1;
+}
+
+/* 3 when text starts with a UTF-8 byte order mark (which editors may put
+ * first and which is not part of the first statement), else 0. */
+PHONG__FN size_t phong__obj_bom(const char *text, size_t len) {
+    return text && len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
+}
+
+PHONG__FN int phong__obj_grow(void **ptr, size_t *cap, size_t need, size_t elem) {
+    size_t ncap;
+    void *np;
+    if (need <= *cap)
+        return 1;
+    ncap = *cap ? *cap : 64;
+    while (ncap < need) {
+        if (ncap > SIZE_MAX / 2)
+            return 0;
+        ncap *= 2;
+    }
+    if (ncap > SIZE_MAX / elem || !(np = PHONG_MALLOC(ncap * elem)))
+        return 0;
+    if (*cap) /* no realloc: PHONG_MALLOC and PHONG_FREE are the allocator */
+        memcpy(np, *ptr, *cap * elem);
+    PHONG_FREE(*ptr);
+    *ptr = np;
+    *cap = ncap;
+    return 1;
+}
+
+/* v / vn: reads min..max numbers after the keyword. */
+PHONG__FN phong_error phong__obj_numbers(phong__obj_parser *p, const char *s, const char *e,
+                                         const char *kw, int min, int max, float *out) {
+    const char *ts, *te;
+    int n = 0;
+    char show[32];
+    while (phong__obj_token(&s, e, &ts, &te)) {
+        int r;
+        if (n == max) {
+            if (min == max)
+                return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                                       "expected %d numbers after '%s', got more", min, kw);
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                                   "expected %d or %d numbers after '%s', got more", min, max, kw);
+        }
+        r = phong_parse_float(ts, te, &out[n]);
+        if (r == 0)
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
+                                   kw, phong__obj_show(ts, te, show, sizeof show));
+        if (r < 0)
+            return phong__obj_fail(p, PHONG_ERROR_NON_FINITE,
+                                   "number '%s' after '%s' is not a finite float",
+                                   phong__obj_show(ts, te, show, sizeof show), kw);
+        n++;
+    }
+    if (n < min)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected %d numbers after '%s'", min, kw);
+    return PHONG_OK;
+}
+
+/* An OBJ index (nonzero integer, sign allowed) resolved against count elements
+ * defined so far; *out is 0-based. what names the element for messages. */
+PHONG__FN phong_error phong__obj_index(phong__obj_parser *p, const char *s, const char *e,
+                                       size_t count, const char *what, const char *whats,
+                                       unsigned *out) {
+    int neg = 0;
+    long long v = 0;
+    const char *c = s;
+    char show[32];
+    if (c < e && (*c == '-' || *c == '+'))
+        neg = *c++ == '-';
+    if (c == e)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a %s index, got '%s'", what,
+                               phong__obj_show(s, e, show, sizeof show));
+    for (; c < e; c++) {
+        if (*c < '0' || *c > '9')
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a %s index, got '%s'", what,
+                                   phong__obj_show(s, e, show, sizeof show));
+        if (v <= (long long)PHONG_OBJ_MAX_VERTICES * 4)
+            v = v * 10 + (*c - '0');
+    }
+    if (v == 0)
+        return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX,
+                               "%s index 0 is invalid (indices start at 1)", what);
+    if ((unsigned long long)v > (unsigned long long)count) {
+        if (v > (long long)PHONG_OBJ_MAX_VERTICES * 4)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX, "%s index '%s' out of range (%lu %s)",
+                                   what, phong__obj_show(s, e, show, sizeof show),
+                                   (unsigned long)count, whats);
+        return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX, "%s index %s%lld out of range (%lu %s)",
+                               what, neg ? "-" : "", v, (unsigned long)count, whats);
+    }
+    *out = (unsigned)(neg ? (long long)count - v : v - 1);
+    return PHONG_OK;
+}
+
+/* One face corner: v, v/vt, v//vn, v/vt/vn. */
+PHONG__FN phong_error phong__obj_corner(phong__obj_parser *p, const char *s, const char *e,
+                                        unsigned *vi, unsigned *ni) {
+    const char *a = s, *b;
+    phong_error r;
+    unsigned ti;
+    char show[32];
+    int slashes = 0;
+    for (b = s; b < e; b++)
+        slashes += *b == '/';
+    if (slashes > 2)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                               "expected v, v/vt, v//vn or v/vt/vn, got '%s'",
+                               phong__obj_show(s, e, show, sizeof show));
+    b = a;
+    while (b < e && *b != '/')
+        b++;
+    r = phong__obj_index(p, a, b, p->nv, "vertex", "vertices", vi);
+    if (r != PHONG_OK)
+        return r;
+    *ni = PHONG__OBJ_NO_NORMAL;
+    if (b == e)
+        return PHONG_OK;
+    a = ++b; /* after the first '/' */
+    while (b < e && *b != '/')
+        b++;
+    if (b == a && b == e) /* "v/": no texture index and no second '/' */
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                               "expected v, v/vt, v//vn or v/vt/vn, got '%s'",
+                               phong__obj_show(s, e, show, sizeof show));
+    if (b > a) {
+        r = phong__obj_index(p, a, b, p->nvt, "texture", "texture coordinates", &ti);
+        if (r != PHONG_OK)
+            return r;
+    }
+    if (b == e)
+        return PHONG_OK;
+    a = b + 1; /* after the second '/', which is the last */
+    return phong__obj_index(p, a, e, p->nvn, "normal", "normals", ni);
+}
+
+PHONG__FN phong_error phong__obj_face(phong__obj_parser *p, const char *s, const char *e) {
+    const char *ts, *te;
+    unsigned first[2] = {0, 0}, prev[2] = {0, 0}, cur[2];
+    long n = 0;
+    while (phong__obj_token(&s, e, &ts, &te)) {
+        phong_error r = phong__obj_corner(p, ts, te, &cur[0], &cur[1]);
+        if (r != PHONG_OK)
+            return r;
+        if (cur[1] == PHONG__OBJ_NO_NORMAL)
+            p->all_normals = 0;
+        if (n >= 2) {
+            if (p->ncorners / 3 >= (size_t)PHONG_OBJ_MAX_TRIANGLES)
+                return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld triangles",
+                                       (long)PHONG_OBJ_MAX_TRIANGLES);
+            if (!phong__obj_grow((void **)&p->corners, &p->cap_corners, 2 * (p->ncorners + 3),
+                                 sizeof(unsigned)))
+                return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+            memcpy(&p->corners[2 * p->ncorners], first, sizeof first);
+            memcpy(&p->corners[2 * p->ncorners + 2], prev, sizeof prev);
+            memcpy(&p->corners[2 * p->ncorners + 4], cur, sizeof cur);
+            p->ncorners += 3;
+        }
+        if (n == 0)
+            memcpy(first, cur, sizeof cur);
+        memcpy(prev, cur, sizeof cur);
+        n++;
+    }
+    if (n < 3)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "face needs at least 3 vertices, got %ld", n);
+    return PHONG_OK;
+}
+
+/* A `v` (3 numbers, or 4 with w, checked and dropped) or `vn` (3) line's
+ * vector, appended to *arr (count *n, capacity *cap). */
+PHONG__FN phong_error phong__obj_vector(phong__obj_parser *p, const char *s, const char *e,
+                                        const char *what, int most, phong_vec3 **arr, size_t *n,
+                                        size_t *cap, const char *plural) {
+    float xyzw[4];
+    phong_error r = phong__obj_numbers(p, s, e, what, 3, most, xyzw);
+    if (r != PHONG_OK)
+        return r;
+    if (*n >= (size_t)PHONG_OBJ_MAX_VERTICES)
+        return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld %s",
+                               (long)PHONG_OBJ_MAX_VERTICES, plural);
+    if (!phong__obj_grow((void **)arr, cap, *n + 1, sizeof(phong_vec3)))
+        return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+    (*arr)[(*n)++] = phong_v3(xyzw[0], xyzw[1], xyzw[2]);
+    return PHONG_OK;
+}
+
+PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const char *e) {
+    const char *ks, *ke;
+    const char *hash = (const char *)memchr(s, '#', (size_t)(e - s));
+    if (hash)
+        e = hash;
+    if (!phong__obj_token(&s, e, &ks, &ke))
+        return PHONG_OK; /* blank or comment */
+    if (phong__obj_is(ks, ke, "v"))
+        return phong__obj_vector(p, s, e, "v", 4, &p->v, &p->nv, &p->cap_v, "vertices");
+    if (phong__obj_is(ks, ke, "vn"))
+        return phong__obj_vector(p, s, e, "vn", 3, &p->vn, &p->nvn, &p->cap_vn, "normals");
+    if (phong__obj_is(ks, ke, "vt")) {
+        if (p->nvt >= (size_t)PHONG_OBJ_MAX_VERTICES)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld texture coordinates",
+                                   (long)PHONG_OBJ_MAX_VERTICES);
+        p->nvt++;
+    } else if (phong__obj_is(ks, ke, "f")) {
+        return phong__obj_face(p, s, e);
+    }
+    /* every other statement is ignored */
+    return PHONG_OK;
+}
+
+/* Stable counting sort of the corners in `in` by key(corner) < nkeys into
+ * `out`; count has nkeys + 1 entries. */
+static void phong__obj_sort(const phong__obj_parser *p, const unsigned *in, unsigned *out,
+                            size_t *count, size_t nkeys, int by_normal) {
+    size_t i, sum = 0;
+    memset(count, 0, (nkeys + 1) * sizeof *count);
+    for (i = 0; i < p->ncorners; i++)
+        count[p->corners[2 * in[i] + (unsigned)by_normal]]++;
+    for (i = 0; i <= nkeys; i++) { /* counts to first places */
+        size_t c = count[i];
+        count[i] = sum;
+        sum += c;
+    }
+    for (i = 0; i < p->ncorners; i++)
+        out[count[p->corners[2 * in[i] + (unsigned)by_normal]]++] = in[i];
+}
+
+/* One output vertex per distinct (v, vn) corner pair, numbered in the order
+ * of their first corners: idx[corner] its number, outv/outn its v and vn;
+ * returns the count, or (size_t)-1 out of memory. Sorting the corners by vn
+ * and then, stably, by v brings equal pairs together in corner order (two
+ * counting sorts): linear time whatever the file, where a hash of the
+ * pairs could be aimed (distinct pairs made to collide). */
+PHONG__FN size_t phong__obj_pairs(const phong__obj_parser *p, unsigned *idx, unsigned *outv,
+                                  unsigned *outn) {
+    size_t n = p->ncorners, keys = p->nv > p->nvn ? p->nv : p->nvn, i, nout = 0;
+    unsigned *a = (unsigned *)PHONG_MALLOC(n * sizeof(unsigned));
+    unsigned *b = (unsigned *)PHONG_MALLOC(n * sizeof(unsigned));
+    size_t *count = (size_t *)PHONG_MALLOC((keys + 1) * sizeof(size_t));
+    if (a && b && count) {
+        for (i = 0; i < n; i++)
+            a[i] = (unsigned)i;
+        phong__obj_sort(p, a, b, count, p->nvn, 1);
+        phong__obj_sort(p, b, a, count, p->nv, 0);
+        /* b[corner]: the first corner of its pair's run (the run is in corner order) */
+        for (i = 0; i < n; i++) {
+            const unsigned *c = p->corners + 2 * a[i], *prev = p->corners + 2 * a[i - (i > 0)];
+            b[a[i]] = i > 0 && c[0] == prev[0] && c[1] == prev[1] ? b[a[i - 1]] : a[i];
+        }
+        for (i = 0; i < n; i++) { /* a first corner comes before the others of its pair */
+            if (b[i] == (unsigned)i) {
+                outv[nout] = p->corners[2 * i];
+                outn[nout] = p->corners[2 * i + 1];
+                idx[i] = (unsigned)nout++;
+            } else
+                idx[i] = idx[b[i]];
+        }
+    } else
+        nout = (size_t)-1;
+    PHONG_FREE(a);
+    PHONG_FREE(b);
+    PHONG_FREE(count);
+    return nout;
+}
+
+/* The vertices of a file whose every corner names a normal: one per
+ * distinct (v, vn) pair, into *pos and *nor (allocated), *nout of them. */
+PHONG__FN phong_error phong__obj_build_pairs(phong__obj_parser *p, unsigned *idx, phong_vec3 **pos,
+                                             phong_vec3 **nor, size_t *nout) {
+    size_t i, n;
+    unsigned *outv, *outn;
+    phong_error e = PHONG_OK;
+    outv = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
+    outn = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
+    n = outv && outn ? phong__obj_pairs(p, idx, outv, outn) : (size_t)-1;
+    if (n == (size_t)-1)
+        e = PHONG_ERROR_OUT_OF_MEMORY;
+    else if (n > (size_t)PHONG_OBJ_MAX_VERTICES) {
+        p->line = 0;
+        e = phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld distinct (v, vn) pairs",
+                            (long)PHONG_OBJ_MAX_VERTICES);
+    } else {
+        *pos = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
+        *nor = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
+        e = *pos && *nor ? PHONG_OK : PHONG_ERROR_OUT_OF_MEMORY;
+        for (i = 0; e == PHONG_OK && i < n; i++) {
+            (*pos)[i] = p->v[outv[i]];
+            (*nor)[i] = p->vn[outn[i]];
+        }
+        *nout = n;
+    }
+    PHONG_FREE(outv);
+    PHONG_FREE(outn);
+    return e;
+}
+
+/* Builds the output mesh from the parsed arrays. */
+PHONG__FN phong_error phong__obj_build(phong__obj_parser *p, phong_mesh *mesh) {
+    size_t i, nout = 0, ntri = p->ncorners / 3;
+    phong_vec3 *pos = NULL, *nor = NULL;
+    unsigned *idx;
+    phong_error e = PHONG_ERROR_OUT_OF_MEMORY;
+    if (ntri == 0) {
+        p->line = 0; /* the file's fault, not a line's */
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "no faces ('f' lines) in the file");
+    }
+    idx = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
+    if (idx && (!p->all_normals || p->nvn == 0)) {
+        /* normals dropped: the v lines in order */
+        pos = (phong_vec3 *)PHONG_MALLOC(p->nv * sizeof(phong_vec3));
+        if (pos) {
+            memcpy(pos, p->v, p->nv * sizeof(phong_vec3));
+            for (i = 0; i < p->ncorners; i++)
+                idx[i] = p->corners[2 * i];
+            nout = p->nv;
+            e = PHONG_OK;
+        }
+    } else if (idx)
+        e = phong__obj_build_pairs(p, idx, &pos, &nor, &nout);
+    if (e != PHONG_OK) {
+        PHONG_FREE(pos);
+        PHONG_FREE(nor);
+        PHONG_FREE(idx);
+        if (e != PHONG_ERROR_OUT_OF_MEMORY)
+            return e; /* already described */
+        p->line = 0;
+        return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+    }
+    mesh->positions = pos;
+    mesh->normals = nor;
+    mesh->colors = NULL;
+    mesh->vertex_count = (int)nout;
+    mesh->indices = idx;
+    mesh->triangle_count = (int)ntri;
+    return PHONG_OK;
+}
+
+PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *mesh,
+                                     phong_obj_error *err) {
+    phong__obj_parser p;
+    const char *s = text, *end;
+    phong_error r = PHONG_OK;
+    memset(&p, 0, sizeof p);
+    p.err = err;
+    p.all_normals = 1;
+    if (err) {
+        err->line = 0;
+        err->message[0] = '\0';
+    }
+    if (mesh)
+        memset(mesh, 0, sizeof *mesh);
+    if (!mesh || (!text && len))
+        return phong__obj_fail(&p, PHONG_ERROR_INVALID_ARGUMENT, "invalid argument");
+    end = text ? text + len : text; /* no arithmetic on a null pointer (len 0) */
+    if (text)
+        s += phong__obj_bom(text, len);
+    while (s && s < end) {
+        const char *nl = (const char *)memchr(s, '\n', (size_t)(end - s));
+        const char *le = nl ? nl : end;
+        if (p.line == INT_MAX) {
+            r = phong__obj_fail(&p, PHONG_ERROR_BAD_SIZE, "too many lines");
+            break;
+        }
+        p.line++;
+        r = phong__obj_line(&p, s, le);
+        if (r != PHONG_OK)
+            break;
+        s = nl ? nl + 1 : end;
+    }
+    if (r == PHONG_OK)
+        r = phong__obj_build(&p, mesh);
+    PHONG_FREE(p.v);
+    PHONG_FREE(p.vn);
+    PHONG_FREE(p.corners);
+    return r;
+}
+
+#ifndef PHONG_NO_STDIO
+PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err) {
+    char *buf = NULL, scratch[128];
+    size_t len = 0;
+    unsigned long nul_line = 0;
+    phong_error r;
+    if (mesh)
+        memset(mesh, 0, sizeof *mesh);
+    if (err) {
+        err->line = 0;
+        err->message[0] = '\0';
+    }
+    if (!path || !mesh) {
+        if (err)
+            snprintf(err->message, sizeof err->message, "invalid argument");
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    }
+    r = phong__read_text(path, PHONG_OBJ_MAX_FILE, &buf, &len, err ? err->message : scratch,
+                         err ? sizeof err->message : sizeof scratch, &nul_line);
+    if (r != PHONG_OK) {
+        if (err) /* a NUL's line where every other line goes */
+            err->line = nul_line <= (unsigned long)INT_MAX ? (int)nul_line : 0;
+        return r;
+    }
+    r = phong_obj_parse(buf, len, mesh, err);
+    PHONG_FREE(buf);
+    return r;
+}
+
+#endif
+#endif /* PHONG_NO_OBJ */
+
 /* ---- draw: shared state ------------------------------------------------------
  * A draw runs: validate (every argument, once) -> prepare (matrices, lights to
  * eye space, the feature mask, the span kernel) -> vertex stage (transform,
@@ -3419,6 +3965,27 @@ static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p,
     }
     return phong_add(c, phong__light_sum(sh->lights, sh->light_count, &s, p, n, v));
 }
+
+/* A vertex ready for setup: snapped position, depth, 1/w and varyings. */
+typedef struct phong__screen_vertex {
+    int32_t x, y; /* 1/256 pixel; |x|, |y| < 2^24 inside the guard band */
+    float z, iw;  /* depth in [0, 1] (before clamping), 1/w */
+    const float *a;
+} phong__screen_vertex;
+
+/* A vertex after the vertex stage. */
+typedef struct phong__vertex_out {
+    double clip[4];           /* mvp * position in double: exact products of floats */
+    float a[PHONG__MAX_VARY]; /* eye position (Gouraud: lit colour), unit eye normal, Cd */
+} phong__vertex_out;
+
+/* What triangle setup reads of a vertex, apart from the rest: setup (twice
+ * in a job: binning, then each tile) touches a third of the bytes, and
+ * culled triangles, half of a closed mesh, touch nothing else. */
+typedef struct phong__vscreen {
+    phong__screen_vertex s; /* screen position when the vertex is inside (code 0) */
+    unsigned code;          /* clip planes outside; PHONG__NONFINITE if not finite */
+} phong__vscreen;
 
 /* ---- draw: span kernels --------------------------------------------------------
  * The per-pixel work (depth test, interpolation, lighting, stores) is one
@@ -3875,79 +4442,320 @@ static inline void phong__flush(phong__ctx *c, const phong__tri *tr) {
         c->shade(c, tr, c->frags->n);
 }
 
-/* ---- draw: scanline rasterization --------------------------------------------
- * Vertices are in 1/256-pixel fixed point. A pixel (x, y) is covered when its
- * centre is inside; a centre on an edge belongs to the triangle whose interior
- * lies to its right or below (top-left rule). Each edge gives, for row y, the
- * first pixel whose centre is not left of it: ceil(x_edge - 1/2), computed
- * exactly with 64-bit integers and stepped with quotient and remainder, so the
- * two triangles of a shared edge agree on every row: watertight, no overlap. */
+/* ---- draw: validate ------------------------------------------------------------
+ * Every argument is checked once, before anything is written. *rs receives the
+ * render state with the whole-target scissor resolved. */
 
-typedef struct phong__edge {
-    int64_t q, r;   /* current pixel and remainder: A = q B + r, r in (-B, 0] */
-    int64_t sq, sr; /* per-row step of A, as sq B + sr, sr in [0, B) */
-    int64_t b;
-} phong__edge;
-
-/* floor(a / b) and the remainder, b > 0, |a| < 2^53. a and b are exact in
- * double and every integer up to 2^53 too, so the rounded quotient f, a
- * monotone function of a / b, lies between F = floor(a / b) and F + 1; its
- * truncation then is F or F + 1 (for f < 0 it rounds up, but never past
- * F + 1), and one integer step corrects it. This is several times cheaper
- * than a 64-bit integer division, and truncation needs no libm call. */
-static inline void phong__floordiv(int64_t a, int64_t b, int64_t *q, int64_t *r) {
-    int64_t qq = (int64_t)((double)a / (double)b), rr = a - qq * b;
-    if (rr < 0) { /* qq was F + 1 */
-        qq -= 1;
-        rr += b;
-    }
-    *q = qq;
-    *r = rr;
+static inline int phong__mat_is_zero(const phong_mat4 *m) {
+    int i;
+    for (i = 0; i < 16; i++)
+        if (m->m[i] != 0.0f)
+            return 0;
+    return 1;
 }
 
-/* Edge from (xa, ya) to (xb, yb), ya < yb, positioned at row y, to be
- * walked for `rows` rows (the step is only worked out when there are two). */
-static inline void phong__edge_init(phong__edge *e, int64_t xa, int64_t ya, int64_t xb, int64_t yb,
-                                    int y, int rows) {
-    int64_t dx = xb - xa, dy = yb - ya, yc = (int64_t)y * PHONG__SUB + PHONG__SUB / 2;
-    int64_t a = (xa - PHONG__SUB / 2) * dy + (yc - ya) * dx;
-    e->b = (int64_t)PHONG__SUB * dy;
-    phong__floordiv(a, e->b, &e->q, &e->r);
-    if (e->r != 0) { /* ceil */
-        e->q += 1;
-        e->r -= e->b;
+static inline int phong__mat_finite(const phong_mat4 *m) {
+    int i;
+    for (i = 0; i < 16; i++)
+        if (!phong__finite(m->m[i]))
+            return 0;
+    return 1;
+}
+
+/* proj * view * model in double: the float matrices' products keep their
+ * precision, so clip coordinates of huge positions are not garbage. */
+PHONG__FN void phong__mvp_double(const phong_mat4 *p, const phong_mat4 *v, const phong_mat4 *m,
+                                 double out[16]) {
+    double vm[16];
+    int r, c, k;
+    for (c = 0; c < 4; c++)
+        for (r = 0; r < 4; r++) {
+            double s = 0.0;
+            for (k = 0; k < 4; k++)
+                s += (double)v->m[k * 4 + r] * m->m[c * 4 + k];
+            vm[c * 4 + r] = s;
+        }
+    for (c = 0; c < 4; c++)
+        for (r = 0; r < 4; r++) {
+            double s = 0.0;
+            for (k = 0; k < 4; k++)
+                s += (double)p->m[k * 4 + r] * vm[c * 4 + k];
+            out[c * 4 + r] = s;
+        }
+}
+
+/* Counts in range and the arrays they need (the indices are checked later). */
+static inline int phong__mesh_shape_ok(const phong_mesh *m) {
+    return m->vertex_count >= 0 && m->triangle_count >= 0 &&
+           m->vertex_count <= PHONG_MAX_MESH_SIZE && m->triangle_count <= PHONG_MAX_MESH_SIZE &&
+           (m->vertex_count == 0 || m->positions) && (m->triangle_count == 0 || m->indices);
+}
+
+PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count) {
+    size_t nv, nl;
+    if (!mesh || light_count < 0 || !phong__mesh_shape_ok(mesh))
+        return 0; /* what phong_draw rejects as PHONG_ERROR_INVALID_ARGUMENT */
+    nv = (size_t)mesh->vertex_count;
+    nl = (size_t)light_count;
+    return nv * (sizeof(phong__vertex_out) + sizeof(phong__vscreen)) +
+           nl * sizeof(phong__prepared_light) + 1;
+}
+
+/* Whether every index is below nv. Blocks of a fixed length without an exit
+ * let compilers vectorise the test (a job runs it on one thread before the
+ * work splits: 6 million indices at 1024 segments). */
+static inline int phong__indices_ok(const unsigned *ix, size_t n, unsigned nv) {
+    size_t i = 0, k;
+    for (; n - i >= 1024; i += 1024) {
+        unsigned bad = 0;
+        for (k = 0; k < 1024; k++)
+            bad |= (unsigned)(ix[i + k] >= nv);
+        if (bad)
+            return 0;
     }
-    if (rows > 1)
-        phong__floordiv((int64_t)PHONG__SUB * dx, e->b, &e->sq, &e->sr);
+    for (; i < n; i++)
+        if (ix[i] >= nv)
+            return 0;
+    return 1;
+}
+
+/* The render state a draw runs with: *r (all 0 for NULL), an all-0 scissor
+ * meaning the whole target. */
+static inline void phong__render_state(const phong_target *t, const phong_render *r,
+                                       phong_render *rs) {
+    if (r)
+        *rs = *r;
     else
-        e->sq = e->sr = 0;
-}
-
-static inline void phong__edge_step(phong__edge *e) {
-    e->q += e->sq;
-    e->r += e->sr;
-    if (e->r > 0) {
-        e->q += 1;
-        e->r -= e->b;
+        memset(rs, 0, sizeof *rs);
+    if (rs->x0 == 0 && rs->y0 == 0 && rs->x1 == 0 && rs->y1 == 0) {
+        rs->x1 = t->width;
+        rs->y1 = t->height;
     }
 }
 
-/* First row whose centre is at or below fixed-point y. */
-static inline int phong__first_row(int64_t y) {
-    int64_t q = y - PHONG__SUB / 2; /* ceil(q / SUB) */
-    return (int)(q >= 0 ? (q + PHONG__SUB - 1) / PHONG__SUB : -((-q) / PHONG__SUB));
+PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *mesh,
+                                      const phong_material *mat, const phong_lighting *env,
+                                      const phong_render *r, phong_render *rs) {
+    phong_error e;
+    if (!t || !mesh || !mat || !env)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    phong__render_state(t, r, rs);
+    if (!phong__size_ok(t->width, t->height))
+        return PHONG_ERROR_BAD_SIZE;
+    if (!phong__samples_ok(t))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (!phong__mesh_shape_ok(mesh))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if ((unsigned)rs->shading > (unsigned)PHONG_SHADING_PHONG ||
+        (unsigned)rs->cull > (unsigned)PHONG_CULL_FRONT ||
+        (rs->flags & ~(PHONG_AFFINE | PHONG_NO_DEPTH_TEST | PHONG_NO_DEPTH_WRITE | PHONG_GENERIC)))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    {
+        phong_lighting seen = *env; /* the draw reads neither eye nor view_direction */
+        seen.eye = seen.view_direction = phong_v3(0.0f, 0.0f, 0.0f);
+        e = phong_lighting_validate(&seen, mat);
+    }
+    if (e != PHONG_OK)
+        return e;
+    if (!phong__mat_finite(&rs->model) || !phong__mat_finite(&rs->view) ||
+        !phong__mat_finite(&rs->projection))
+        return PHONG_ERROR_NON_FINITE;
+    if (rs->x0 < 0 || rs->y0 < 0 || rs->x1 > t->width || rs->y1 > t->height || rs->x0 > rs->x1 ||
+        rs->y0 > rs->y1)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    if (!phong__indices_ok(mesh->indices, 3 * (size_t)mesh->triangle_count,
+                           (unsigned)mesh->vertex_count))
+        return PHONG_ERROR_BAD_INDEX;
+    return PHONG_OK;
 }
 
-static inline int phong__clampi(int64_t v, int lo, int hi) {
-    return v < lo ? lo : v > hi ? hi : (int)v;
+/* A draw with no triangle or an empty scissor writes nothing. */
+static inline int phong__draw_is_empty(const phong_mesh *mesh, const phong_render *rs) {
+    return mesh->triangle_count == 0 || rs->x0 == rs->x1 || rs->y0 == rs->y1;
 }
 
-/* A vertex ready for setup: snapped position, depth, 1/w and varyings. */
-typedef struct phong__screen_vertex {
-    int32_t x, y; /* 1/256 pixel; |x|, |y| < 2^24 inside the guard band */
-    float z, iw;  /* depth in [0, 1] (before clamping), 1/w */
-    const float *a;
-} phong__screen_vertex;
+/* ---- draw: prepare ---------------------------------------------------------------
+ * Matrices, the mesh's normals, the lights in eye space, what the scene needs
+ * (the feature mask), the span kernel for it and the shader constants: worked
+ * out once per draw and only read afterwards, so later stages can share it. */
+
+typedef struct phong__prep {
+    phong_target *t;
+    const phong_mesh *mesh; /* the mesh drawn: with vertex normals when the mode needs them */
+    phong_mesh tmp;         /* mean-rule normals made for a mesh without them */
+    phong_render rs;        /* the render state, defaults resolved */
+    phong_mat4 view, mv, nm;
+    double mvp[16]; /* proj * view * model in double (phong__mvp_double) */
+    phong_vec3 cd;  /* the material's Cd */
+    int mv_affine, mode, nvary;
+    phong__shader sh;
+    phong__span_fn span;                   /* the draw's span kernel */
+    phong__shade_fn shade;                 /* and for Phong shading its fragment kernel */
+    phong__vertex_light_fn light_vertices; /* Gouraud's lighting at the vertices */
+    phong__facet_light_fn light_facets;    /* flat shading's, at the facets */
+    phong__sample_fn sample_tests;         /* a multisampled target's depth tests */
+    phong__resolve_fn resolve;             /* and resolve */
+    phong__vertex_out *vx;                 /* the vertex stage's output, one per vertex of mesh */
+    phong__vscreen *vs;                    /* and its screen positions, apart (phong__vscreen) */
+} phong__prep;
+
+/* The normal matrix of a model-view: its inverse transpose where that exists
+ * in float, else (a singular matrix: a flattening, a planar shadow; or one so
+ * near it that the inverse overflows) the cofactor matrix, the inverse
+ * transpose times the determinant, scaled to a largest entry of 1 and signed
+ * as the determinant (a mirror keeps its normals outward). The directions are
+ * the same where both exist; normals are renormalised after it, and a normal
+ * the matrix flattens to zero lights as a zero normal does. */
+static phong_mat4 phong__normal_matrix(phong_mat4 mv) {
+    phong_mat4 inv, nm;
+    double m[16], adj[16], det, big = 0.0;
+    int i;
+    if (phong_mat4_inverse(mv, &inv))
+        return phong_mat4_transpose(inv);
+    for (i = 0; i < 16; i++)
+        m[i] = phong__finite(mv.m[i]) ? mv.m[i] : 0.0; /* a non-finite one fails the vertex */
+    det = phong__adjugate4(m, adj);
+    for (i = 0; i < 16; i++)
+        big = fabs(adj[i]) > big ? fabs(adj[i]) : big;
+    if (!(big > 0.0) || big - big != 0.0) { /* rank 1 or 0: every normal flattened to 0 */
+        memset(&nm, 0, sizeof nm);
+        return nm;
+    }
+    big = (det < 0.0 ? -1.0 : 1.0) / big;
+    for (i = 0; i < 16; i++) /* transposed: the cofactors themselves */
+        nm.m[i] = (float)(adj[4 * (i % 4) + i / 4] * big);
+    return nm;
+}
+
+/* Matrices, shading mode, and the mesh to draw. On error nothing is left allocated. */
+PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
+                                              const phong_mesh *mesh, const phong_render *rs) {
+    phong_mat4 model, proj;
+    phong_error e;
+    memset(p, 0, sizeof *p);
+    p->t = t;
+    p->mesh = mesh;
+    p->rs = *rs;
+    p->mode = rs->shading == PHONG_SHADING_FLAT      ? PHONG__MODE_FLAT
+              : rs->shading == PHONG_SHADING_GOURAUD ? PHONG__MODE_GOURAUD
+                                                     : PHONG__MODE_PHONG;
+    p->nvary = p->mode == PHONG__MODE_FLAT ? 0 : p->mode == PHONG__MODE_GOURAUD ? 3 : 9;
+    model = phong__mat_is_zero(&rs->model) ? phong_mat4_identity() : rs->model;
+    p->view = phong__mat_is_zero(&rs->view) ? phong_mat4_identity() : rs->view;
+    proj = phong__mat_is_zero(&rs->projection) ? phong_mat4_identity() : rs->projection;
+    p->mv = phong_mat4_mul(p->view, model);
+    phong__mvp_double(&proj, &p->view, &model, p->mvp);
+    p->mv_affine =
+        p->mv.m[3] == 0.0f && p->mv.m[7] == 0.0f && p->mv.m[11] == 0.0f && p->mv.m[15] == 1.0f;
+    p->nm = phong__normal_matrix(p->mv);
+    if (p->mode != PHONG__MODE_FLAT && !mesh->normals) {
+        e = phong__mesh_normals(mesh, &p->tmp, PHONG_NORMALS_MEAN, 0.0f, 1);
+        if (e != PHONG_OK)
+            return e;
+        p->mesh = &p->tmp;
+    }
+    return PHONG_OK;
+}
+
+/* Lights to eye space (into pl), the feature mask, shader constants, kernel. */
+PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
+                                      const phong_lighting *env, phong__prepared_light *pl) {
+    phong__shader *sh = &p->sh;
+    unsigned need = 0;
+    int i;
+    for (i = 0; i < env->light_count; i++) {
+        phong_light L = env->lights[i];
+        L.direction = phong_mat4_direction(p->view, L.direction);
+        L.position = phong_mat4_point(p->view, L.position);
+        L.axis = phong_mat4_direction(p->view, L.axis);
+        pl[i] = phong__prepare_light(&L);
+        if (pl[i].positional) {
+            need |= PHONG__F_POS;
+            if (pl[i].beam)
+                need |= PHONG__F_BEAM;
+            if (pl[i].attenuation != PHONG_ATTEN_NONE)
+                need |= PHONG__F_ATTEN;
+        }
+    }
+    memset(sh, 0, sizeof *sh);
+    p->cd = mat->cd;
+    sh->lights = pl;
+    sh->light_count = env->light_count;
+    /* adding +0 turns a -0 input into +0, so every kernel stores the same zero */
+    sh->surf.kd_cd = phong_add(phong_scale(mat->cd, mat->kd), phong_v3(0.0f, 0.0f, 0.0f));
+    sh->surf.ks_cs = phong_add(phong_scale(mat->cs, mat->ks), phong_v3(0.0f, 0.0f, 0.0f));
+    sh->surf.m = mat->m;
+    sh->surf.blinn = env->specular == PHONG_SPECULAR_BLINN;
+    sh->ka_ia = phong_scale(env->ambient, mat->ka);
+    sh->ambient = phong_add(phong_mul(mat->cd, sh->ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
+    sh->kd = mat->kd;
+    sh->two_sided = env->two_sided != 0;
+    sh->powi = phong__powi_ok(mat->m);
+    sh->powi_e = sh->powi ? (unsigned)mat->m : 0u;
+    /* a hair above FLT_MIN^(1/m), so that every kept power is a normal float */
+    sh->pow_floor = sh->powi ? powf(FLT_MIN, 1.0f / mat->m) * 1.0001f : 0.0f;
+    if (sh->surf.ks_cs.x != 0.0f || sh->surf.ks_cs.y != 0.0f || sh->surf.ks_cs.z != 0.0f)
+        need |= PHONG__F_SPEC;
+    if (env->viewer == PHONG_VIEWER_LOCAL)
+        need |= PHONG__F_LOCAL;
+    if (sh->surf.blinn && (need & PHONG__F_SPEC))
+        need |= PHONG__F_BLINN;
+    if (p->mesh->colors)
+        need |= PHONG__F_VCOLOR;
+    sh->feat = need;
+    {
+        const phong__kernels *k = phong__kernels_of(phong__isa());
+        p->span = p->mode == PHONG__MODE_FLAT      ? k->flat
+                  : p->mode == PHONG__MODE_GOURAUD ? k->gouraud
+                                                   : k->phong;
+        p->shade =
+            k->shade[phong__phong_kernel_id((p->rs.flags & PHONG_GENERIC) ? PHONG__F_ALL : need)];
+        p->light_vertices = k->light_vertices;
+        p->light_facets = k->light_facets;
+        p->sample_tests = k->sample_tests;
+        p->resolve = k->resolve;
+    }
+}
+
+/* ---- draw: vertex stage ----------------------------------------------------------
+ * Per vertex: clip and eye position, the eye-space normal (phong__normal_matrix),
+ * Gouraud lighting (phong__light_vertices, in the span kernels' instruction
+ * set), the outcode and, inside the view volume, the snapped
+ * screen position. Vertices are independent, so any split into ranges gives
+ * the same records. */
+
+#define PHONG__PLANES 6
+
+/* Signed distance to a clip plane, in double: with float, 2w + y for
+ * w = 1, y = -1e9 rounds the 2 away and the cut lands far off the plane. */
+static inline double phong__plane_dist(const double p[4], int plane) {
+    switch (plane) {
+    case 0:
+        return p[3] + p[2]; /* near: z >= -w */
+    case 1:
+        return p[3] - p[2]; /* far: z <= w */
+    case 2:
+        return PHONG__GUARD * p[3] + p[0];
+    case 3:
+        return PHONG__GUARD * p[3] - p[0];
+    case 4:
+        return PHONG__GUARD * p[3] + p[1];
+    default:
+        return PHONG__GUARD * p[3] - p[1];
+    }
+}
+
+static inline unsigned phong__outcode(const double p[4]) {
+    unsigned code = 0;
+    int k;
+    for (k = 0; k < PHONG__PLANES; k++)
+        if (!(phong__plane_dist(p, k) >= 0.0))
+            code |= 1u << k;
+    /* w must be positive to divide; near and far together imply w >= 0 */
+    if (!(p[3] > 0.0))
+        code |= 1u << PHONG__PLANES;
+    return code;
+}
 
 /* Nearest 1/256 pixel (ties up), without a libm call: |v| < 2^16 here. */
 static inline int32_t phong__round_fixed(double v) {
@@ -3995,300 +4803,106 @@ static inline void phong__to_screen(const phong_target *t, const double p[4], co
     phong__to_screen_k(&k, p, a, o);
 }
 
-/* Twice the signed area in 1/256 units; y points down, so counter-clockwise
- * (front facing) triangles have negative area here. */
-static inline int64_t phong__area(const phong__screen_vertex *v0, const phong__screen_vertex *v1,
-                                  const phong__screen_vertex *v2) {
-    return (int64_t)(v1->x - v0->x) * (v2->y - v0->y) - (int64_t)(v2->x - v0->x) * (v1->y - v0->y);
-}
+/* The largest perspective-divided value (1/w, and a varying times 1/w; the
+ * varying alone when affine) a vertex may bring to its triangle's planes.
+ * Larger ones would overflow the planes' floats (a gradient is a difference
+ * over as little as 1/65536 of a pixel's area, across a guard band of some
+ * 50,000 pixels, evaluated as far away) and give NaN pixels from finite
+ * input: such a vertex counts as non-finite. */
+#define PHONG__PERSPECTIVE_MAX 1e24
 
-/* The triangle's edge vectors, 1 / its area and the reference pixel's
- * centre from vertex 0, for the plane of each attribute. */
-typedef struct phong__plane_in {
-    double e1x, e1y, e2x, e2y, inv, rx, ry;
-} phong__plane_in;
-
-/* The plane of values v0, v1, v2 at the vertices: its value at the
- * reference pixel's centre and its x and y gradients. */
-static inline void phong__plane(const phong__plane_in *g, double v0, double v1, double v2,
-                                float *out0, float *outx, float *outy) {
-    double d1 = v1 - v0, d2 = v2 - v0;
-    double gx = (d1 * g->e2y - d2 * g->e1y) * g->inv, gy = (d2 * g->e1x - d1 * g->e2x) * g->inv;
-    *out0 = (float)(v0 + gx * g->rx + gy * g->ry);
-    *outx = (float)gx;
-    *outy = (float)gy;
-}
-
-/* Plane equations from the snapped vertices, so covered centres never extrapolate. */
-static inline void phong__setup_planes(const phong__ctx *c, const phong__screen_vertex *v[3],
-                                       int64_t area, int nvary, phong__tri *tr) {
-    double sx[3], sy[3];
-    phong__plane_in pg;
-    int i, k;
-    for (i = 0; i < 3; i++) {
-        sx[i] = (double)v[i]->x / PHONG__SUB;
-        sy[i] = (double)v[i]->y / PHONG__SUB;
-    }
-    pg.e1x = sx[1] - sx[0];
-    pg.e1y = sy[1] - sy[0];
-    pg.e2x = sx[2] - sx[0];
-    pg.e2y = sy[2] - sy[0];
-    pg.inv = 1.0 / ((double)area / ((double)PHONG__SUB * PHONG__SUB));
-    /* reference pixel: the one holding vertex 0 (floor of a fixed-point value) */
-    tr->ix = (int)((v[0]->x - (v[0]->x < 0 ? PHONG__SUB - 1 : 0)) / PHONG__SUB);
-    tr->iy = (int)((v[0]->y - (v[0]->y < 0 ? PHONG__SUB - 1 : 0)) / PHONG__SUB);
-    pg.rx = ((double)tr->ix * PHONG__SUB + PHONG__SUB / 2 - v[0]->x) / PHONG__SUB;
-    pg.ry = ((double)tr->iy * PHONG__SUB + PHONG__SUB / 2 - v[0]->y) / PHONG__SUB;
-    phong__plane(&pg, v[0]->z, v[1]->z, v[2]->z, &tr->z0, &tr->dzdx, &tr->dzdy);
-    if (nvary == 0) {
-        tr->w0 = tr->wmin = tr->wmax = 1.0f;
-        tr->dwdx = tr->dwdy = 0.0f;
-    } else if (c->affine) {
-        tr->w0 = tr->wmin = tr->wmax = 1.0f;
-        tr->dwdx = tr->dwdy = 0.0f;
-        for (k = 0; k < nvary; k++)
-            phong__plane(&pg, v[0]->a[k], v[1]->a[k], v[2]->a[k], &tr->a0[k], &tr->dadx[k],
-                         &tr->dady[k]);
-    } else {
-        float w0 = v[0]->iw, w1 = v[1]->iw, w2 = v[2]->iw;
-        phong__plane(&pg, w0, w1, w2, &tr->w0, &tr->dwdx, &tr->dwdy);
-        tr->wmin = phong__minf(w0, phong__minf(w1, w2));
-        tr->wmax = phong__maxf(w0, phong__maxf(w1, w2));
-        for (k = 0; k < nvary; k++)
-            phong__plane(&pg, (double)v[0]->a[k] * w0, (double)v[1]->a[k] * w1,
-                         (double)v[2]->a[k] * w2, &tr->a0[k], &tr->dadx[k], &tr->dady[k]);
-    }
-    /* a back face lit two-sided: the normal's planes negated, which gives the
-     * negated normal at every pixel exactly (a Gouraud vertex's colour, nvary 3,
-     * has no normal to flip) */
-    for (k = 3; tr->nsign < 0.0f && k < 6 && k < nvary; k++) {
-        tr->a0[k] = -tr->a0[k];
-        tr->dadx[k] = -tr->dadx[k];
-        tr->dady[k] = -tr->dady[k];
-    }
-}
-
-typedef struct phong__vertex_out phong__vertex_out;
-static inline void phong__flat_color(const phong__shader *sh, const phong__vertex_out *a,
-                                     const phong__vertex_out *b, const phong__vertex_out *c,
-                                     const phong_target *t, phong__tri *out);
-
-/* The sign of a triangle's normal: two-sided lighting is per facet, as
- * OpenGL: clockwise on screen (area > 0) is seen from behind, lit with -n. */
-static inline float phong__nsign(const phong__shader *sh, int64_t area) {
-    return sh->two_sided && area > 0 ? -1.0f : 1.0f;
-}
-
-/* A flat triangle's colour, as the rgb and rgba8 buffers take it. */
-static inline void phong__flat_set(const float *rgb, const phong_target *t, phong__tri *out) {
-    out->flat = phong_v3(rgb[0], rgb[1], rgb[2]);
-    phong__to8_pixel(out->flat8, rgb[0], rgb[1], rgb[2], t->srgb, 255);
-}
-
-#define PHONG__ROWS 32 /* rows whose span ends are worked out together */
-
-/* The first pixel right of the left and of the right edge on n rows from
- * their current one, into x[2 i] and x[2 i + 1]; the edges are left at the
- * row after. No call in the loop: both edges stay in registers. */
-static inline void phong__edge_run(phong__edge *left, phong__edge *right, int n, int *x) {
-    int64_t lq = left->q, lr = left->r, lsq = left->sq, lsr = left->sr, lb = left->b;
-    int64_t rq = right->q, rr = right->r, rsq = right->sq, rsr = right->sr, rb = right->b;
-    int i;
-    for (i = 0; i < n; i++) {
-        int64_t lc, rc;
-        x[2 * i] = (int)lq; /* inside the guard band: |q| < 2^16 */
-        x[2 * i + 1] = (int)rq;
-        /* the carries without a branch: they follow the slope's fraction,
-         * which no predictor guesses */
-        lr += lsr;
-        lc = lr > 0;
-        lq += lsq + lc;
-        lr = lc ? lr - lb : lr;
-        rr += rsr;
-        rc = rr > 0;
-        rq += rsq + rc;
-        rr = rc ? rr - rb : rr;
-    }
-    left->q = lq;
-    left->r = lr;
-    right->q = rq;
-    right->r = rr;
-}
-
-/* The edges of a triangle sorted by y (top, mid, bot): the long edge top ->
- * bot and the short ones top -> mid and mid -> bot, each positioned at the
- * first row it bounds (with samples, at the first row of the triangle).
- *
- * Samples are offsets of the same edges: a sample at (dx, dy) from its
- * pixel centre is covered exactly when the triangle moved by (-dx, -dy)
- * covers the centre, and offsets are multiples of 1/16 pixel, so the move is
- * exact in 1/256-pixel units. Moved, an edge (DX, DY) has the numerator A +
- * c_k of phong__edge_init, c_k = dy DX - dx DY; with c_k = C_k B + R_k, R_k
- * in [0, B), and A = q B + r, r in (-B, 0], sample k's first pixel is q +
- * C_k + (r + R_k > 0): one walk for every sample count, exact, the top-left
- * rule and watertightness per sample (llvmpipe's triangle template does the
- * same with constant sample offsets of its edge values). */
-typedef struct phong__wsamples {
-    /* sample k: its rows [ys_k, ye_k), split at ym_k, and its offsets C_k,
-     * R_k on the long edge and the short ones (edge 0, 1, 2) */
-    int ys_k[PHONG_MAX_SAMPLES], ym_k[PHONG_MAX_SAMPLES], ye_k[PHONG_MAX_SAMPLES];
-    int64_t oc[3][PHONG_MAX_SAMPLES], orr[3][PHONG_MAX_SAMPLES];
-} phong__wsamples;
-
-typedef struct phong__walk {
-    phong__edge long_edge, short_edge[2];
-    int ys, ym, ye;      /* rows [ys, ye) in the scissor; one sample: [ys, ym) take short_edge[0] */
-    int short_left;      /* 1: the short edges are the left ones */
-    phong__wsamples *ws; /* with samples, theirs (else NULL) */
-} phong__walk;
-
-/* The vertices top to bottom. By y alone: of two vertices on one row, either
- * may come first (their edge walks no row, and the other two edges are the
- * same, for every sample). */
-PHONG__TEMPLATE void phong__walk_sort(const phong__screen_vertex *v[3],
-                                      const phong__screen_vertex **top,
-                                      const phong__screen_vertex **mid,
-                                      const phong__screen_vertex **bot) {
-    const phong__screen_vertex *a = v[0], *b = v[1], *e = v[2], *sw;
-    if (b->y < a->y)
-        sw = a, a = b, b = sw;
-    if (e->y < b->y) {
-        sw = b, b = e, e = sw;
-        if (b->y < a->y)
-            sw = a, a = b, b = sw;
-    }
-    *top = a;
-    *mid = b;
-    *bot = e;
-}
-
-/* Each sample's rows (the first rows of its moved vertices; pat NULL: the
- * pixel centre alone) and the rows some sample has, inside the scissor rows
- * [y0, y1), into ys, ye. Returns whether there are any. */
-PHONG__TEMPLATE int phong__walk_rows_of(phong__walk *w, const phong__screen_vertex *top,
-                                        const phong__screen_vertex *mid,
-                                        const phong__screen_vertex *bot, const signed char *pat,
-                                        int y0, int y1, const int S) {
-    phong__wsamples *ws = w->ws;
-    int k, lo = y1, hi = y0;
-    if (S == 1) {
-        lo = phong__first_row(top->y);
-        hi = phong__first_row(bot->y);
-        w->ym = phong__first_row(mid->y);
-    }
-    for (k = 0; S > 1 && k < S; k++) {
-        const int64_t dy = 16 * (int64_t)pat[2 * k + 1];
-        ws->ys_k[k] = phong__first_row((int64_t)top->y - dy);
-        ws->ym_k[k] = phong__first_row((int64_t)mid->y - dy);
-        ws->ye_k[k] = phong__first_row((int64_t)bot->y - dy);
-        lo = ws->ys_k[k] < lo ? ws->ys_k[k] : lo;
-        hi = ws->ye_k[k] > hi ? ws->ye_k[k] : hi;
-    }
-    w->ys = lo > y0 ? lo : y0;
-    w->ye = hi < y1 ? hi : y1;
-    return w->ys < w->ye;
-}
-
-/* Edge a -> b at row y for `rows` rows, and each sample's C_k, R_k on it.
- * An edge within one row (a->y == b->y) walks no row of any sample: zeroed. */
-PHONG__TEMPLATE void phong__walk_edge(phong__walk *w, int j, phong__edge *e,
-                                      const phong__screen_vertex *a, const phong__screen_vertex *b,
-                                      const signed char *pat, int y, int rows, const int S) {
-    const int64_t ex = (int64_t)b->x - a->x, ey = (int64_t)b->y - a->y;
+static inline int phong__perspective_ok(const phong__screen_vertex *s, int nvary, int affine) {
+    double iw = affine ? 1.0 : (double)s->iw; /* > 0 inside the view volume */
+    float big = 0.0f;
     int k;
-    if (S == 1) { /* one sample walks an edge only when it has rows */
-        phong__edge_init(e, a->x, a->y, b->x, b->y, y, rows);
-        return;
+    for (k = 0; k < nvary; k++) { /* (NaN varyings are caught before) */
+        float x = fabsf(s->a[k]);
+        big = x > big ? x : big;
     }
-    if (ey <= 0) {
-        memset(e, 0, sizeof *e);
-        for (k = 0; k < S; k++)
-            w->ws->oc[j][k] = w->ws->orr[j][k] = 0;
-        return;
-    }
-    phong__edge_init(e, a->x, a->y, b->x, b->y, y, rows);
-    for (k = 0; k < S; k++) {
-        const int64_t dx = 16 * (int64_t)pat[2 * k], dy = 16 * (int64_t)pat[2 * k + 1];
-        phong__floordiv(dy * ex - dx * ey, e->b, &w->ws->oc[j][k], &w->ws->orr[j][k]);
-    }
+    return iw <= PHONG__PERSPECTIVE_MAX && (double)big * iw <= PHONG__PERSPECTIVE_MAX;
 }
 
-PHONG__TEMPLATE void phong__walk_init(phong__walk *w, const phong__screen_vertex *top,
-                                      const phong__screen_vertex *mid,
-                                      const phong__screen_vertex *bot, const signed char *pat,
-                                      const int S) {
-    /* is the middle vertex left of the long edge (top -> bottom)? */
-    int64_t side = (int64_t)(bot->x - top->x) * (mid->y - top->y) -
-                   (int64_t)(mid->x - top->x) * (bot->y - top->y);
-    /* one sample: the short edges from their first row; samples switch from
-     * one to the other on rows of their own, so theirs start at ys */
-    int ya = S > 1 ? w->ys : w->ym > w->ys ? w->ym : w->ys;
-    int yb = S > 1 ? w->ye : w->ym < w->ye ? w->ym : w->ye;
-    w->short_left = side > 0;
-    phong__walk_edge(w, 0, &w->long_edge, top, bot, pat, w->ys, w->ye - w->ys, S);
-    memset(w->short_edge, 0, sizeof w->short_edge); /* an empty part's edge is never walked */
-    if (w->ys < yb)
-        phong__walk_edge(w, 1, &w->short_edge[0], top, mid, pat, w->ys, yb - w->ys, S);
-    if (ya < w->ye)
-        phong__walk_edge(w, 2, &w->short_edge[1], mid, bot, pat, ya, w->ye - ya, S);
-}
-
-/* The span ends of rows [y, y + n), n <= PHONG__ROWS: row y + i covers
- * [x[2 i], x[2 i + 1]) before the scissor. One sample. */
-static inline void phong__walk_rows(phong__walk *w, int y, int n, int *x) {
-    int k = w->ym - y; /* rows above the middle vertex */
-    k = k < 0 ? 0 : k > n ? n : k;
-    if (k > 0)
-        phong__edge_run(w->short_left ? &w->short_edge[0] : &w->long_edge,
-                        w->short_left ? &w->long_edge : &w->short_edge[0], k, x);
-    if (k < n)
-        phong__edge_run(w->short_left ? &w->short_edge[1] : &w->long_edge,
-                        w->short_left ? &w->long_edge : &w->short_edge[1], n - k, x + 2 * k);
-}
-
-
-/* Sample k's first pixel on edge j at its current row. */
-static inline int64_t phong__walk_x(const phong__walk *w, const phong__edge *e, int j, int k) {
-    return e->q + w->ws->oc[j][k] + (e->r + w->ws->orr[j][k] > 0);
-}
-
-/* Each sample's spans on rows [y, y + n) into s[0 .. n), the edges left at
- * the row after. */
-static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int y, int n,
-                                       phong__srow *s, const int S) {
-    int i, k, l;
-    for (i = 0; i < n; i++, y++) {
-        int h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
-        for (k = 0; k < S; k++) {
-            const int j = y < w->ws->ym_k[k] ? 1 : 2; /* the short edge of the sample's row */
-            const phong__edge *e = j == 1 ? &w->short_edge[0] : &w->short_edge[1];
-            int xa = c->x0, xb = c->x0;
-            if (y >= w->ws->ys_k[k] && y < w->ws->ye_k[k]) {
-                xa = phong__clampi(w->short_left ? phong__walk_x(w, e, j, k)
-                                                 : phong__walk_x(w, &w->long_edge, 0, k),
-                                   c->x0, c->x1);
-                xb = phong__clampi(w->short_left ? phong__walk_x(w, &w->long_edge, 0, k)
-                                                 : phong__walk_x(w, e, j, k),
-                                   c->x0, c->x1);
-            }
-            for (l = k; l < PHONG_MAX_SAMPLES; l += S) { /* lane l: sample l % S */
-                s[i].xa[l] = xa;
-                s[i].xb[l] = xb;
-            }
-            in0 = xa > in0 ? xa : in0;
-            in1 = xb < in1 ? xb : in1;
-            if (xa < xb) {
-                h0 = xa < h0 ? xa : h0;
-                h1 = xb > h1 ? xb : h1;
-            }
+/* The stage for one shading mode, flat or Phong (Gouraud lights these records
+ * afterwards); called with a constant mode, so flat's copy makes no normals. */
+PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int last,
+                                         const int mode) {
+    const phong_mesh *me = pp->mesh;
+    phong__vertex_out *vx = pp->vx;
+    phong__vscreen *vs = pp->vs;
+    double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
+    float mv[16];
+    const phong__screen scr = phong__screen_of(pp->t); /* once, not per vertex */
+    const int affine = (pp->rs.flags & PHONG_AFFINE) != 0;
+    int i;
+    memcpy(m, pp->mvp, sizeof m);
+    memcpy(mv, pp->mv.m, sizeof mv);
+    for (i = first; i < last; i++) {
+        phong__vertex_out *o = &vx[i];
+        phong_vec3 p = me->positions[i], pe, n, col;
+        double px = p.x, py = p.y, pz = p.z;
+        float fin;
+        int ok;
+        o->clip[0] = m[0] * px + m[4] * py + m[8] * pz + m[12];
+        o->clip[1] = m[1] * px + m[5] * py + m[9] * pz + m[13];
+        o->clip[2] = m[2] * px + m[6] * py + m[10] * pz + m[14];
+        o->clip[3] = m[3] * px + m[7] * py + m[11] * pz + m[15];
+        pe = phong_v3(mv[0] * p.x + mv[4] * p.y + mv[8] * p.z + mv[12],
+                      mv[1] * p.x + mv[5] * p.y + mv[9] * p.z + mv[13],
+                      mv[2] * p.x + mv[6] * p.y + mv[10] * p.z + mv[14]);
+        if (!pp->mv_affine)
+            pe = phong_mat4_point(pp->mv, p);
+        n = me->normals && mode != PHONG__MODE_FLAT ? phong_mat4_direction(pp->nm, me->normals[i])
+                                                    : phong_v3(0.0f, 0.0f, 0.0f);
+        col = me->colors ? me->colors[i] : pp->cd;
+        /* x - x is 0 for finite x and NaN otherwise, and a NaN survives the sum.
+         * A non-finite position shows in clip (Inf * 0 is NaN too); clip beyond
+         * FLT_MAX counts as an overflow (the clipper's products rely on it). */
+        fin =
+            (pe.x - pe.x) + (pe.y - pe.y) + (pe.z - pe.z) + (n.x - n.x) + (n.y - n.y) + (n.z - n.z);
+        ok = fin == 0.0f && fabs(o->clip[0]) <= FLT_MAX && fabs(o->clip[1]) <= FLT_MAX &&
+             fabs(o->clip[2]) <= FLT_MAX && fabs(o->clip[3]) <= FLT_MAX &&
+             (!me->colors || phong__coef3_ok(col));
+        if (mode != PHONG__MODE_FLAT)
+            n = phong__normalize3(n);
+        o->a[0] = pe.x;
+        o->a[1] = pe.y;
+        o->a[2] = pe.z;
+        o->a[3] = n.x;
+        o->a[4] = n.y;
+        o->a[5] = n.z;
+        o->a[6] = col.x;
+        o->a[7] = col.y;
+        o->a[8] = col.z;
+        vs[i].code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
+        if (vs[i].code == 0) {
+            phong__to_screen_k(&scr, o->clip, o->a, &vs[i].s);
+            if (mode == PHONG__MODE_PHONG && pp->mode == PHONG__MODE_PHONG &&
+                !phong__perspective_ok(&vs[i].s, pp->nvary, affine))
+                vs[i].code = PHONG__NONFINITE;
         }
-        s[i].h0 = h0;
-        s[i].h1 = h1;
-        s[i].in0 = in0;
-        s[i].in1 = in1;
-        phong__edge_step(&w->long_edge);
-        phong__edge_step(&w->short_edge[0]);
-        phong__edge_step(&w->short_edge[1]);
+    }
+}
+
+/* Gouraud vertices are prepared as Phong's (eye position, unit normal, Cd),
+ * then lit by the span kernels' instruction set, a run at a time while the
+ * run is in the L1 cache. */
+PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
+    int i, end;
+    if (pp->mode == PHONG__MODE_FLAT) {
+        phong__vertex_range(pp, first, last, PHONG__MODE_FLAT);
+        return;
+    }
+    for (i = first; i < last; i = end) {
+        end = last - i > 256 ? i + 256 : last;
+        phong__vertex_range(pp, i, end, PHONG__MODE_PHONG);
+        if (pp->mode == PHONG__MODE_GOURAUD) {
+            int k, affine = (pp->rs.flags & PHONG_AFFINE) != 0;
+            pp->light_vertices(&pp->sh, pp->vx[i].a, sizeof(phong__vertex_out) / sizeof(float),
+                               &pp->vs[i].code, sizeof(phong__vscreen) / sizeof(unsigned), end - i);
+            for (k = i; k < end; k++) /* the lit colours are what the planes take */
+                if (pp->vs[k].code == 0 && !phong__perspective_ok(&pp->vs[k].s, 3, affine))
+                    pp->vs[k].code = PHONG__NONFINITE;
+        }
     }
 }
 
@@ -4306,41 +4920,8 @@ static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int 
  * exactly antisymmetric), and a meet of two edges is the original vertex as
  * the fast path projects it, so neighbours stay watertight. */
 
-#define PHONG__PLANES 6
-
 /* A cut uncertain by more than this many pixels is counted (phong_stats.imprecise). */
 #define PHONG__ROUGH_PX 0.5
-
-/* Signed distance to a clip plane, in double: with float, 2w + y for
- * w = 1, y = -1e9 rounds the 2 away and the cut lands far off the plane. */
-static inline double phong__plane_dist(const double p[4], int plane) {
-    switch (plane) {
-    case 0:
-        return p[3] + p[2]; /* near: z >= -w */
-    case 1:
-        return p[3] - p[2]; /* far: z <= w */
-    case 2:
-        return PHONG__GUARD * p[3] + p[0];
-    case 3:
-        return PHONG__GUARD * p[3] - p[0];
-    case 4:
-        return PHONG__GUARD * p[3] + p[1];
-    default:
-        return PHONG__GUARD * p[3] - p[1];
-    }
-}
-
-static inline unsigned phong__outcode(const double p[4]) {
-    unsigned code = 0;
-    int k;
-    for (k = 0; k < PHONG__PLANES; k++)
-        if (!(phong__plane_dist(p, k) >= 0.0))
-            code |= 1u << k;
-    /* w must be positive to divide; near and far together imply w >= 0 */
-    if (!(p[3] > 0.0))
-        code |= 1u << PHONG__PLANES;
-    return code;
-}
 
 /* a d - b c to a few ulps (the products' errors recovered with fma), and
  * exactly antisymmetric: swapping the two products, or negating a and b,
@@ -4646,58 +5227,105 @@ PHONG__FN int phong__clip_tri(const phong_target *t, const double *const clip[3]
     return n;
 }
 
-/* ---- draw: vertex stage and the triangle loop ---------------------------------- */
+/* ---- draw: triangle setup ---------------------------------------------------------
+ * Per triangle: the outcodes choose between the cached screen vertices and
+ * clipping; then culling and degenerate rejection for each piece of the
+ * (clipped) polygon, a fan from its first vertex. What comes out depends on
+ * that triangle alone, so setup can run on any range, any number of times. */
 
-struct phong__vertex_out {
-    double clip[4];           /* mvp * position in double: exact products of floats */
-    float a[PHONG__MAX_VARY]; /* eye position (Gouraud: lit colour), unit eye normal, Cd */
-};
-
-/* What triangle setup reads of a vertex, apart from the rest: setup (twice
- * in a job: binning, then each tile) touches a third of the bytes, and
- * culled triangles, half of a closed mesh, touch nothing else. */
-typedef struct phong__vscreen {
-    phong__screen_vertex s; /* screen position when the vertex is inside (code 0) */
-    unsigned code;          /* clip planes outside; PHONG__NONFINITE if not finite */
-} phong__vscreen;
-
-
-static inline int phong__mat_is_zero(const phong_mat4 *m) {
-    int i;
-    for (i = 0; i < 16; i++)
-        if (m->m[i] != 0.0f)
-            return 0;
-    return 1;
+/* First row whose centre is at or below fixed-point y. */
+static inline int phong__first_row(int64_t y) {
+    int64_t q = y - PHONG__SUB / 2; /* ceil(q / SUB) */
+    return (int)(q >= 0 ? (q + PHONG__SUB - 1) / PHONG__SUB : -((-q) / PHONG__SUB));
 }
 
-static inline int phong__mat_finite(const phong_mat4 *m) {
-    int i;
-    for (i = 0; i < 16; i++)
-        if (!phong__finite(m->m[i]))
-            return 0;
-    return 1;
+static inline int phong__clampi(int64_t v, int lo, int hi) {
+    return v < lo ? lo : v > hi ? hi : (int)v;
 }
 
-/* proj * view * model in double: the float matrices' products keep their
- * precision, so clip coordinates of huge positions are not garbage. */
-PHONG__FN void phong__mvp_double(const phong_mat4 *p, const phong_mat4 *v, const phong_mat4 *m,
-                                 double out[16]) {
-    double vm[16];
-    int r, c, k;
-    for (c = 0; c < 4; c++)
-        for (r = 0; r < 4; r++) {
-            double s = 0.0;
-            for (k = 0; k < 4; k++)
-                s += (double)v->m[k * 4 + r] * m->m[c * 4 + k];
-            vm[c * 4 + r] = s;
-        }
-    for (c = 0; c < 4; c++)
-        for (r = 0; r < 4; r++) {
-            double s = 0.0;
-            for (k = 0; k < 4; k++)
-                s += (double)p->m[k * 4 + r] * vm[c * 4 + k];
-            out[c * 4 + r] = s;
-        }
+/* Twice the signed area in 1/256 units; y points down, so counter-clockwise
+ * (front facing) triangles have negative area here. */
+static inline int64_t phong__area(const phong__screen_vertex *v0, const phong__screen_vertex *v1,
+                                  const phong__screen_vertex *v2) {
+    return (int64_t)(v1->x - v0->x) * (v2->y - v0->y) - (int64_t)(v2->x - v0->x) * (v1->y - v0->y);
+}
+
+/* The triangle's edge vectors, 1 / its area and the reference pixel's
+ * centre from vertex 0, for the plane of each attribute. */
+typedef struct phong__plane_in {
+    double e1x, e1y, e2x, e2y, inv, rx, ry;
+} phong__plane_in;
+
+/* The plane of values v0, v1, v2 at the vertices: its value at the
+ * reference pixel's centre and its x and y gradients. */
+static inline void phong__plane(const phong__plane_in *g, double v0, double v1, double v2,
+                                float *out0, float *outx, float *outy) {
+    double d1 = v1 - v0, d2 = v2 - v0;
+    double gx = (d1 * g->e2y - d2 * g->e1y) * g->inv, gy = (d2 * g->e1x - d1 * g->e2x) * g->inv;
+    *out0 = (float)(v0 + gx * g->rx + gy * g->ry);
+    *outx = (float)gx;
+    *outy = (float)gy;
+}
+
+/* Plane equations from the snapped vertices, so covered centres never extrapolate. */
+static inline void phong__setup_planes(const phong__ctx *c, const phong__screen_vertex *v[3],
+                                       int64_t area, int nvary, phong__tri *tr) {
+    double sx[3], sy[3];
+    phong__plane_in pg;
+    int i, k;
+    for (i = 0; i < 3; i++) {
+        sx[i] = (double)v[i]->x / PHONG__SUB;
+        sy[i] = (double)v[i]->y / PHONG__SUB;
+    }
+    pg.e1x = sx[1] - sx[0];
+    pg.e1y = sy[1] - sy[0];
+    pg.e2x = sx[2] - sx[0];
+    pg.e2y = sy[2] - sy[0];
+    pg.inv = 1.0 / ((double)area / ((double)PHONG__SUB * PHONG__SUB));
+    /* reference pixel: the one holding vertex 0 (floor of a fixed-point value) */
+    tr->ix = (int)((v[0]->x - (v[0]->x < 0 ? PHONG__SUB - 1 : 0)) / PHONG__SUB);
+    tr->iy = (int)((v[0]->y - (v[0]->y < 0 ? PHONG__SUB - 1 : 0)) / PHONG__SUB);
+    pg.rx = ((double)tr->ix * PHONG__SUB + PHONG__SUB / 2 - v[0]->x) / PHONG__SUB;
+    pg.ry = ((double)tr->iy * PHONG__SUB + PHONG__SUB / 2 - v[0]->y) / PHONG__SUB;
+    phong__plane(&pg, v[0]->z, v[1]->z, v[2]->z, &tr->z0, &tr->dzdx, &tr->dzdy);
+    if (nvary == 0) {
+        tr->w0 = tr->wmin = tr->wmax = 1.0f;
+        tr->dwdx = tr->dwdy = 0.0f;
+    } else if (c->affine) {
+        tr->w0 = tr->wmin = tr->wmax = 1.0f;
+        tr->dwdx = tr->dwdy = 0.0f;
+        for (k = 0; k < nvary; k++)
+            phong__plane(&pg, v[0]->a[k], v[1]->a[k], v[2]->a[k], &tr->a0[k], &tr->dadx[k],
+                         &tr->dady[k]);
+    } else {
+        float w0 = v[0]->iw, w1 = v[1]->iw, w2 = v[2]->iw;
+        phong__plane(&pg, w0, w1, w2, &tr->w0, &tr->dwdx, &tr->dwdy);
+        tr->wmin = phong__minf(w0, phong__minf(w1, w2));
+        tr->wmax = phong__maxf(w0, phong__maxf(w1, w2));
+        for (k = 0; k < nvary; k++)
+            phong__plane(&pg, (double)v[0]->a[k] * w0, (double)v[1]->a[k] * w1,
+                         (double)v[2]->a[k] * w2, &tr->a0[k], &tr->dadx[k], &tr->dady[k]);
+    }
+    /* a back face lit two-sided: the normal's planes negated, which gives the
+     * negated normal at every pixel exactly (a Gouraud vertex's colour, nvary 3,
+     * has no normal to flip) */
+    for (k = 3; tr->nsign < 0.0f && k < 6 && k < nvary; k++) {
+        tr->a0[k] = -tr->a0[k];
+        tr->dadx[k] = -tr->dadx[k];
+        tr->dady[k] = -tr->dady[k];
+    }
+}
+
+/* The sign of a triangle's normal: two-sided lighting is per facet, as
+ * OpenGL: clockwise on screen (area > 0) is seen from behind, lit with -n. */
+static inline float phong__nsign(const phong__shader *sh, int64_t area) {
+    return sh->two_sided && area > 0 ? -1.0f : 1.0f;
+}
+
+/* A flat triangle's colour, as the rgb and rgba8 buffers take it. */
+static inline void phong__flat_set(const float *rgb, const phong_target *t, phong__tri *out) {
+    out->flat = phong_v3(rgb[0], rgb[1], rgb[2]);
+    phong__to8_pixel(out->flat8, rgb[0], rgb[1], rgb[2], t->srgb, 255);
 }
 
 /* The flat colour of a facet: the equation at its eye-space centroid with
@@ -4716,359 +5344,6 @@ static inline void phong__flat_color(const phong__shader *sh, const phong__verte
     out->flat = phong__shade_eye(sh, ctr, phong_scale(fn, out->nsign), cd);
     phong__flat_set(&out->flat.x, t, out);
 }
-
-/* Counts in range and the arrays they need (the indices are checked later). */
-static inline int phong__mesh_shape_ok(const phong_mesh *m) {
-    return m->vertex_count >= 0 && m->triangle_count >= 0 &&
-           m->vertex_count <= PHONG_MAX_MESH_SIZE && m->triangle_count <= PHONG_MAX_MESH_SIZE &&
-           (m->vertex_count == 0 || m->positions) && (m->triangle_count == 0 || m->indices);
-}
-
-PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count) {
-    size_t nv, nl;
-    if (!mesh || light_count < 0 || !phong__mesh_shape_ok(mesh))
-        return 0; /* what phong_draw rejects as PHONG_ERROR_INVALID_ARGUMENT */
-    nv = (size_t)mesh->vertex_count;
-    nl = (size_t)light_count;
-    return nv * (sizeof(phong__vertex_out) + sizeof(phong__vscreen)) +
-           nl * sizeof(phong__prepared_light) + 1;
-}
-
-/* ---- draw: validate ------------------------------------------------------------
- * Every argument is checked once, before anything is written. *rs receives the
- * render state with the whole-target scissor resolved. */
-
-/* Whether every index is below nv. Blocks of a fixed length without an exit
- * let compilers vectorise the test (a job runs it on one thread before the
- * work splits: 6 million indices at 1024 segments). */
-static inline int phong__indices_ok(const unsigned *ix, size_t n, unsigned nv) {
-    size_t i = 0, k;
-    for (; n - i >= 1024; i += 1024) {
-        unsigned bad = 0;
-        for (k = 0; k < 1024; k++)
-            bad |= (unsigned)(ix[i + k] >= nv);
-        if (bad)
-            return 0;
-    }
-    for (; i < n; i++)
-        if (ix[i] >= nv)
-            return 0;
-    return 1;
-}
-
-/* The render state a draw runs with: *r (all 0 for NULL), an all-0 scissor
- * meaning the whole target. */
-static inline void phong__render_state(const phong_target *t, const phong_render *r,
-                                       phong_render *rs) {
-    if (r)
-        *rs = *r;
-    else
-        memset(rs, 0, sizeof *rs);
-    if (rs->x0 == 0 && rs->y0 == 0 && rs->x1 == 0 && rs->y1 == 0) {
-        rs->x1 = t->width;
-        rs->y1 = t->height;
-    }
-}
-
-PHONG__FN phong_error phong__validate(const phong_target *t, const phong_mesh *mesh,
-                                      const phong_material *mat, const phong_lighting *env,
-                                      const phong_render *r, phong_render *rs) {
-    phong_error e;
-    if (!t || !mesh || !mat || !env)
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    phong__render_state(t, r, rs);
-    if (!phong__size_ok(t->width, t->height))
-        return PHONG_ERROR_BAD_SIZE;
-    if (!phong__samples_ok(t))
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    if (!phong__mesh_shape_ok(mesh))
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    if ((unsigned)rs->shading > (unsigned)PHONG_SHADING_PHONG ||
-        (unsigned)rs->cull > (unsigned)PHONG_CULL_FRONT ||
-        (rs->flags & ~(PHONG_AFFINE | PHONG_NO_DEPTH_TEST | PHONG_NO_DEPTH_WRITE | PHONG_GENERIC)))
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    {
-        phong_lighting seen = *env; /* the draw reads neither eye nor view_direction */
-        seen.eye = seen.view_direction = phong_v3(0.0f, 0.0f, 0.0f);
-        e = phong_lighting_validate(&seen, mat);
-    }
-    if (e != PHONG_OK)
-        return e;
-    if (!phong__mat_finite(&rs->model) || !phong__mat_finite(&rs->view) ||
-        !phong__mat_finite(&rs->projection))
-        return PHONG_ERROR_NON_FINITE;
-    if (rs->x0 < 0 || rs->y0 < 0 || rs->x1 > t->width || rs->y1 > t->height || rs->x0 > rs->x1 ||
-        rs->y0 > rs->y1)
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    if (!phong__indices_ok(mesh->indices, 3 * (size_t)mesh->triangle_count,
-                           (unsigned)mesh->vertex_count))
-        return PHONG_ERROR_BAD_INDEX;
-    return PHONG_OK;
-}
-
-/* A draw with no triangle or an empty scissor writes nothing. */
-static inline int phong__draw_is_empty(const phong_mesh *mesh, const phong_render *rs) {
-    return mesh->triangle_count == 0 || rs->x0 == rs->x1 || rs->y0 == rs->y1;
-}
-
-/* ---- draw: prepare ---------------------------------------------------------------
- * Matrices, the mesh's normals, the lights in eye space, what the scene needs
- * (the feature mask), the span kernel for it and the shader constants: worked
- * out once per draw and only read afterwards, so later stages can share it. */
-
-typedef struct phong__prep {
-    phong_target *t;
-    const phong_mesh *mesh; /* the mesh drawn: with vertex normals when the mode needs them */
-    phong_mesh tmp;         /* mean-rule normals made for a mesh without them */
-    phong_render rs;        /* the render state, defaults resolved */
-    phong_mat4 view, mv, nm;
-    double mvp[16]; /* proj * view * model in double (phong__mvp_double) */
-    phong_vec3 cd;  /* the material's Cd */
-    int mv_affine, mode, nvary;
-    phong__shader sh;
-    phong__span_fn span;                   /* the draw's span kernel */
-    phong__shade_fn shade;                 /* and for Phong shading its fragment kernel */
-    phong__vertex_light_fn light_vertices; /* Gouraud's lighting at the vertices */
-    phong__facet_light_fn light_facets;    /* flat shading's, at the facets */
-    phong__sample_fn sample_tests;         /* a multisampled target's depth tests */
-    phong__resolve_fn resolve;             /* and resolve */
-    phong__vertex_out *vx;                 /* the vertex stage's output, one per vertex of mesh */
-    phong__vscreen *vs;                    /* and its screen positions, apart (phong__vscreen) */
-} phong__prep;
-
-/* The normal matrix of a model-view: its inverse transpose where that exists
- * in float, else (a singular matrix: a flattening, a planar shadow; or one so
- * near it that the inverse overflows) the cofactor matrix, the inverse
- * transpose times the determinant, scaled to a largest entry of 1 and signed
- * as the determinant (a mirror keeps its normals outward). The directions are
- * the same where both exist; normals are renormalised after it, and a normal
- * the matrix flattens to zero lights as a zero normal does. */
-static phong_mat4 phong__normal_matrix(phong_mat4 mv) {
-    phong_mat4 inv, nm;
-    double m[16], adj[16], det, big = 0.0;
-    int i;
-    if (phong_mat4_inverse(mv, &inv))
-        return phong_mat4_transpose(inv);
-    for (i = 0; i < 16; i++)
-        m[i] = phong__finite(mv.m[i]) ? mv.m[i] : 0.0; /* a non-finite one fails the vertex */
-    det = phong__adjugate4(m, adj);
-    for (i = 0; i < 16; i++)
-        big = fabs(adj[i]) > big ? fabs(adj[i]) : big;
-    if (!(big > 0.0) || big - big != 0.0) { /* rank 1 or 0: every normal flattened to 0 */
-        memset(&nm, 0, sizeof nm);
-        return nm;
-    }
-    big = (det < 0.0 ? -1.0 : 1.0) / big;
-    for (i = 0; i < 16; i++) /* transposed: the cofactors themselves */
-        nm.m[i] = (float)(adj[4 * (i % 4) + i / 4] * big);
-    return nm;
-}
-
-/* Matrices, shading mode, and the mesh to draw. On error nothing is left allocated. */
-PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
-                                              const phong_mesh *mesh, const phong_render *rs) {
-    phong_mat4 model, proj;
-    phong_error e;
-    memset(p, 0, sizeof *p);
-    p->t = t;
-    p->mesh = mesh;
-    p->rs = *rs;
-    p->mode = rs->shading == PHONG_SHADING_FLAT      ? PHONG__MODE_FLAT
-              : rs->shading == PHONG_SHADING_GOURAUD ? PHONG__MODE_GOURAUD
-                                                     : PHONG__MODE_PHONG;
-    p->nvary = p->mode == PHONG__MODE_FLAT ? 0 : p->mode == PHONG__MODE_GOURAUD ? 3 : 9;
-    model = phong__mat_is_zero(&rs->model) ? phong_mat4_identity() : rs->model;
-    p->view = phong__mat_is_zero(&rs->view) ? phong_mat4_identity() : rs->view;
-    proj = phong__mat_is_zero(&rs->projection) ? phong_mat4_identity() : rs->projection;
-    p->mv = phong_mat4_mul(p->view, model);
-    phong__mvp_double(&proj, &p->view, &model, p->mvp);
-    p->mv_affine =
-        p->mv.m[3] == 0.0f && p->mv.m[7] == 0.0f && p->mv.m[11] == 0.0f && p->mv.m[15] == 1.0f;
-    p->nm = phong__normal_matrix(p->mv);
-    if (p->mode != PHONG__MODE_FLAT && !mesh->normals) {
-        e = phong__mesh_normals(mesh, &p->tmp, PHONG_NORMALS_MEAN, 0.0f, 1);
-        if (e != PHONG_OK)
-            return e;
-        p->mesh = &p->tmp;
-    }
-    return PHONG_OK;
-}
-
-/* Lights to eye space (into pl), the feature mask, shader constants, kernel. */
-PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
-                                      const phong_lighting *env, phong__prepared_light *pl) {
-    phong__shader *sh = &p->sh;
-    unsigned need = 0;
-    int i;
-    for (i = 0; i < env->light_count; i++) {
-        phong_light L = env->lights[i];
-        L.direction = phong_mat4_direction(p->view, L.direction);
-        L.position = phong_mat4_point(p->view, L.position);
-        L.axis = phong_mat4_direction(p->view, L.axis);
-        pl[i] = phong__prepare_light(&L);
-        if (pl[i].positional) {
-            need |= PHONG__F_POS;
-            if (pl[i].beam)
-                need |= PHONG__F_BEAM;
-            if (pl[i].attenuation != PHONG_ATTEN_NONE)
-                need |= PHONG__F_ATTEN;
-        }
-    }
-    memset(sh, 0, sizeof *sh);
-    p->cd = mat->cd;
-    sh->lights = pl;
-    sh->light_count = env->light_count;
-    /* adding +0 turns a -0 input into +0, so every kernel stores the same zero */
-    sh->surf.kd_cd = phong_add(phong_scale(mat->cd, mat->kd), phong_v3(0.0f, 0.0f, 0.0f));
-    sh->surf.ks_cs = phong_add(phong_scale(mat->cs, mat->ks), phong_v3(0.0f, 0.0f, 0.0f));
-    sh->surf.m = mat->m;
-    sh->surf.blinn = env->specular == PHONG_SPECULAR_BLINN;
-    sh->ka_ia = phong_scale(env->ambient, mat->ka);
-    sh->ambient = phong_add(phong_mul(mat->cd, sh->ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
-    sh->kd = mat->kd;
-    sh->two_sided = env->two_sided != 0;
-    sh->powi = phong__powi_ok(mat->m);
-    sh->powi_e = sh->powi ? (unsigned)mat->m : 0u;
-    /* a hair above FLT_MIN^(1/m), so that every kept power is a normal float */
-    sh->pow_floor = sh->powi ? powf(FLT_MIN, 1.0f / mat->m) * 1.0001f : 0.0f;
-    if (sh->surf.ks_cs.x != 0.0f || sh->surf.ks_cs.y != 0.0f || sh->surf.ks_cs.z != 0.0f)
-        need |= PHONG__F_SPEC;
-    if (env->viewer == PHONG_VIEWER_LOCAL)
-        need |= PHONG__F_LOCAL;
-    if (sh->surf.blinn && (need & PHONG__F_SPEC))
-        need |= PHONG__F_BLINN;
-    if (p->mesh->colors)
-        need |= PHONG__F_VCOLOR;
-    sh->feat = need;
-    {
-        const phong__kernels *k = phong__kernels_of(phong__isa());
-        p->span = p->mode == PHONG__MODE_FLAT      ? k->flat
-                  : p->mode == PHONG__MODE_GOURAUD ? k->gouraud
-                                                   : k->phong;
-        p->shade =
-            k->shade[phong__phong_kernel_id((p->rs.flags & PHONG_GENERIC) ? PHONG__F_ALL : need)];
-        p->light_vertices = k->light_vertices;
-        p->light_facets = k->light_facets;
-        p->sample_tests = k->sample_tests;
-        p->resolve = k->resolve;
-    }
-}
-
-/* ---- draw: vertex stage ----------------------------------------------------------
- * Per vertex: clip and eye position, the eye-space normal (phong__normal_matrix),
- * Gouraud lighting (phong__light_vertices, in the span kernels' instruction
- * set), the outcode and, inside the view volume, the snapped
- * screen position. Vertices are independent, so any split into ranges gives
- * the same records. */
-
-/* The largest perspective-divided value (1/w, and a varying times 1/w; the
- * varying alone when affine) a vertex may bring to its triangle's planes.
- * Larger ones would overflow the planes' floats (a gradient is a difference
- * over as little as 1/65536 of a pixel's area, across a guard band of some
- * 50,000 pixels, evaluated as far away) and give NaN pixels from finite
- * input: such a vertex counts as non-finite. */
-#define PHONG__PERSPECTIVE_MAX 1e24
-
-static inline int phong__perspective_ok(const phong__screen_vertex *s, int nvary, int affine) {
-    double iw = affine ? 1.0 : (double)s->iw; /* > 0 inside the view volume */
-    float big = 0.0f;
-    int k;
-    for (k = 0; k < nvary; k++) { /* (NaN varyings are caught before) */
-        float x = fabsf(s->a[k]);
-        big = x > big ? x : big;
-    }
-    return iw <= PHONG__PERSPECTIVE_MAX && (double)big * iw <= PHONG__PERSPECTIVE_MAX;
-}
-
-/* The stage for one shading mode, flat or Phong (Gouraud lights these records
- * afterwards); called with a constant mode, so flat's copy makes no normals. */
-PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int last,
-                                         const int mode) {
-    const phong_mesh *me = pp->mesh;
-    phong__vertex_out *vx = pp->vx;
-    phong__vscreen *vs = pp->vs;
-    double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
-    float mv[16];
-    const phong__screen scr = phong__screen_of(pp->t); /* once, not per vertex */
-    const int affine = (pp->rs.flags & PHONG_AFFINE) != 0;
-    int i;
-    memcpy(m, pp->mvp, sizeof m);
-    memcpy(mv, pp->mv.m, sizeof mv);
-    for (i = first; i < last; i++) {
-        phong__vertex_out *o = &vx[i];
-        phong_vec3 p = me->positions[i], pe, n, col;
-        double px = p.x, py = p.y, pz = p.z;
-        float fin;
-        int ok;
-        o->clip[0] = m[0] * px + m[4] * py + m[8] * pz + m[12];
-        o->clip[1] = m[1] * px + m[5] * py + m[9] * pz + m[13];
-        o->clip[2] = m[2] * px + m[6] * py + m[10] * pz + m[14];
-        o->clip[3] = m[3] * px + m[7] * py + m[11] * pz + m[15];
-        pe = phong_v3(mv[0] * p.x + mv[4] * p.y + mv[8] * p.z + mv[12],
-                      mv[1] * p.x + mv[5] * p.y + mv[9] * p.z + mv[13],
-                      mv[2] * p.x + mv[6] * p.y + mv[10] * p.z + mv[14]);
-        if (!pp->mv_affine)
-            pe = phong_mat4_point(pp->mv, p);
-        n = me->normals && mode != PHONG__MODE_FLAT ? phong_mat4_direction(pp->nm, me->normals[i])
-                                                    : phong_v3(0.0f, 0.0f, 0.0f);
-        col = me->colors ? me->colors[i] : pp->cd;
-        /* x - x is 0 for finite x and NaN otherwise, and a NaN survives the sum.
-         * A non-finite position shows in clip (Inf * 0 is NaN too); clip beyond
-         * FLT_MAX counts as an overflow (the clipper's products rely on it). */
-        fin =
-            (pe.x - pe.x) + (pe.y - pe.y) + (pe.z - pe.z) + (n.x - n.x) + (n.y - n.y) + (n.z - n.z);
-        ok = fin == 0.0f && fabs(o->clip[0]) <= FLT_MAX && fabs(o->clip[1]) <= FLT_MAX &&
-             fabs(o->clip[2]) <= FLT_MAX && fabs(o->clip[3]) <= FLT_MAX &&
-             (!me->colors || phong__coef3_ok(col));
-        if (mode != PHONG__MODE_FLAT)
-            n = phong__normalize3(n);
-        o->a[0] = pe.x;
-        o->a[1] = pe.y;
-        o->a[2] = pe.z;
-        o->a[3] = n.x;
-        o->a[4] = n.y;
-        o->a[5] = n.z;
-        o->a[6] = col.x;
-        o->a[7] = col.y;
-        o->a[8] = col.z;
-        vs[i].code = ok ? phong__outcode(o->clip) : PHONG__NONFINITE;
-        if (vs[i].code == 0) {
-            phong__to_screen_k(&scr, o->clip, o->a, &vs[i].s);
-            if (mode == PHONG__MODE_PHONG && pp->mode == PHONG__MODE_PHONG &&
-                !phong__perspective_ok(&vs[i].s, pp->nvary, affine))
-                vs[i].code = PHONG__NONFINITE;
-        }
-    }
-}
-
-/* Gouraud vertices are prepared as Phong's (eye position, unit normal, Cd),
- * then lit by the span kernels' instruction set, a run at a time while the
- * run is in the L1 cache. */
-PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
-    int i, end;
-    if (pp->mode == PHONG__MODE_FLAT) {
-        phong__vertex_range(pp, first, last, PHONG__MODE_FLAT);
-        return;
-    }
-    for (i = first; i < last; i = end) {
-        end = last - i > 256 ? i + 256 : last;
-        phong__vertex_range(pp, i, end, PHONG__MODE_PHONG);
-        if (pp->mode == PHONG__MODE_GOURAUD) {
-            int k, affine = (pp->rs.flags & PHONG_AFFINE) != 0;
-            pp->light_vertices(&pp->sh, pp->vx[i].a, sizeof(phong__vertex_out) / sizeof(float),
-                               &pp->vs[i].code, sizeof(phong__vscreen) / sizeof(unsigned), end - i);
-            for (k = i; k < end; k++) /* the lit colours are what the planes take */
-                if (pp->vs[k].code == 0 && !phong__perspective_ok(&pp->vs[k].s, 3, affine))
-                    pp->vs[k].code = PHONG__NONFINITE;
-        }
-    }
-}
-
-/* ---- draw: triangle setup ---------------------------------------------------------
- * Per triangle: the outcodes choose between the cached screen vertices and
- * clipping; then culling and degenerate rejection for each piece of the
- * (clipped) polygon, a fan from its first vertex. What comes out depends on
- * that triangle alone, so setup can run on any range, any number of times. */
 
 #define PHONG__T_DRAWN      0
 #define PHONG__T_NONFINITE  1
@@ -5205,6 +5480,270 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
     b[2] = phong__clampi(phong__first_row(x1 + hi), rs->x0, rs->x1);
     b[3] = phong__clampi(phong__first_row(y1 + hi), rs->y0, rs->y1);
     return b[0] < b[2] && b[1] < b[3];
+}
+
+/* ---- draw: scanline rasterization --------------------------------------------
+ * Vertices are in 1/256-pixel fixed point. A pixel (x, y) is covered when its
+ * centre is inside; a centre on an edge belongs to the triangle whose interior
+ * lies to its right or below (top-left rule). Each edge gives, for row y, the
+ * first pixel whose centre is not left of it: ceil(x_edge - 1/2), computed
+ * exactly with 64-bit integers and stepped with quotient and remainder, so the
+ * two triangles of a shared edge agree on every row: watertight, no overlap. */
+
+typedef struct phong__edge {
+    int64_t q, r;   /* current pixel and remainder: A = q B + r, r in (-B, 0] */
+    int64_t sq, sr; /* per-row step of A, as sq B + sr, sr in [0, B) */
+    int64_t b;
+} phong__edge;
+
+/* floor(a / b) and the remainder, b > 0, |a| < 2^53. a and b are exact in
+ * double and every integer up to 2^53 too, so the rounded quotient f, a
+ * monotone function of a / b, lies between F = floor(a / b) and F + 1; its
+ * truncation then is F or F + 1 (for f < 0 it rounds up, but never past
+ * F + 1), and one integer step corrects it. This is several times cheaper
+ * than a 64-bit integer division, and truncation needs no libm call. */
+static inline void phong__floordiv(int64_t a, int64_t b, int64_t *q, int64_t *r) {
+    int64_t qq = (int64_t)((double)a / (double)b), rr = a - qq * b;
+    if (rr < 0) { /* qq was F + 1 */
+        qq -= 1;
+        rr += b;
+    }
+    *q = qq;
+    *r = rr;
+}
+
+/* Edge from (xa, ya) to (xb, yb), ya < yb, positioned at row y, to be
+ * walked for `rows` rows (the step is only worked out when there are two). */
+static inline void phong__edge_init(phong__edge *e, int64_t xa, int64_t ya, int64_t xb, int64_t yb,
+                                    int y, int rows) {
+    int64_t dx = xb - xa, dy = yb - ya, yc = (int64_t)y * PHONG__SUB + PHONG__SUB / 2;
+    int64_t a = (xa - PHONG__SUB / 2) * dy + (yc - ya) * dx;
+    e->b = (int64_t)PHONG__SUB * dy;
+    phong__floordiv(a, e->b, &e->q, &e->r);
+    if (e->r != 0) { /* ceil */
+        e->q += 1;
+        e->r -= e->b;
+    }
+    if (rows > 1)
+        phong__floordiv((int64_t)PHONG__SUB * dx, e->b, &e->sq, &e->sr);
+    else
+        e->sq = e->sr = 0;
+}
+
+static inline void phong__edge_step(phong__edge *e) {
+    e->q += e->sq;
+    e->r += e->sr;
+    if (e->r > 0) {
+        e->q += 1;
+        e->r -= e->b;
+    }
+}
+
+#define PHONG__ROWS 32 /* rows whose span ends are worked out together */
+
+/* The first pixel right of the left and of the right edge on n rows from
+ * their current one, into x[2 i] and x[2 i + 1]; the edges are left at the
+ * row after. No call in the loop: both edges stay in registers. */
+static inline void phong__edge_run(phong__edge *left, phong__edge *right, int n, int *x) {
+    int64_t lq = left->q, lr = left->r, lsq = left->sq, lsr = left->sr, lb = left->b;
+    int64_t rq = right->q, rr = right->r, rsq = right->sq, rsr = right->sr, rb = right->b;
+    int i;
+    for (i = 0; i < n; i++) {
+        int64_t lc, rc;
+        x[2 * i] = (int)lq; /* inside the guard band: |q| < 2^16 */
+        x[2 * i + 1] = (int)rq;
+        /* the carries without a branch: they follow the slope's fraction,
+         * which no predictor guesses */
+        lr += lsr;
+        lc = lr > 0;
+        lq += lsq + lc;
+        lr = lc ? lr - lb : lr;
+        rr += rsr;
+        rc = rr > 0;
+        rq += rsq + rc;
+        rr = rc ? rr - rb : rr;
+    }
+    left->q = lq;
+    left->r = lr;
+    right->q = rq;
+    right->r = rr;
+}
+
+/* The edges of a triangle sorted by y (top, mid, bot): the long edge top ->
+ * bot and the short ones top -> mid and mid -> bot, each positioned at the
+ * first row it bounds (with samples, at the first row of the triangle).
+ *
+ * Samples are offsets of the same edges: a sample at (dx, dy) from its
+ * pixel centre is covered exactly when the triangle moved by (-dx, -dy)
+ * covers the centre, and offsets are multiples of 1/16 pixel, so the move is
+ * exact in 1/256-pixel units. Moved, an edge (DX, DY) has the numerator A +
+ * c_k of phong__edge_init, c_k = dy DX - dx DY; with c_k = C_k B + R_k, R_k
+ * in [0, B), and A = q B + r, r in (-B, 0], sample k's first pixel is q +
+ * C_k + (r + R_k > 0): one walk for every sample count, exact, the top-left
+ * rule and watertightness per sample (llvmpipe's triangle template does the
+ * same with constant sample offsets of its edge values). */
+typedef struct phong__wsamples {
+    /* sample k: its rows [ys_k, ye_k), split at ym_k, and its offsets C_k,
+     * R_k on the long edge and the short ones (edge 0, 1, 2) */
+    int ys_k[PHONG_MAX_SAMPLES], ym_k[PHONG_MAX_SAMPLES], ye_k[PHONG_MAX_SAMPLES];
+    int64_t oc[3][PHONG_MAX_SAMPLES], orr[3][PHONG_MAX_SAMPLES];
+} phong__wsamples;
+
+typedef struct phong__walk {
+    phong__edge long_edge, short_edge[2];
+    int ys, ym, ye;      /* rows [ys, ye) in the scissor; one sample: [ys, ym) take short_edge[0] */
+    int short_left;      /* 1: the short edges are the left ones */
+    phong__wsamples *ws; /* with samples, theirs (else NULL) */
+} phong__walk;
+
+/* The vertices top to bottom. By y alone: of two vertices on one row, either
+ * may come first (their edge walks no row, and the other two edges are the
+ * same, for every sample). */
+PHONG__TEMPLATE void phong__walk_sort(const phong__screen_vertex *v[3],
+                                      const phong__screen_vertex **top,
+                                      const phong__screen_vertex **mid,
+                                      const phong__screen_vertex **bot) {
+    const phong__screen_vertex *a = v[0], *b = v[1], *e = v[2], *sw;
+    if (b->y < a->y)
+        sw = a, a = b, b = sw;
+    if (e->y < b->y) {
+        sw = b, b = e, e = sw;
+        if (b->y < a->y)
+            sw = a, a = b, b = sw;
+    }
+    *top = a;
+    *mid = b;
+    *bot = e;
+}
+
+/* Each sample's rows (the first rows of its moved vertices; pat NULL: the
+ * pixel centre alone) and the rows some sample has, inside the scissor rows
+ * [y0, y1), into ys, ye. Returns whether there are any. */
+PHONG__TEMPLATE int phong__walk_rows_of(phong__walk *w, const phong__screen_vertex *top,
+                                        const phong__screen_vertex *mid,
+                                        const phong__screen_vertex *bot, const signed char *pat,
+                                        int y0, int y1, const int S) {
+    phong__wsamples *ws = w->ws;
+    int k, lo = y1, hi = y0;
+    if (S == 1) {
+        lo = phong__first_row(top->y);
+        hi = phong__first_row(bot->y);
+        w->ym = phong__first_row(mid->y);
+    }
+    for (k = 0; S > 1 && k < S; k++) {
+        const int64_t dy = 16 * (int64_t)pat[2 * k + 1];
+        ws->ys_k[k] = phong__first_row((int64_t)top->y - dy);
+        ws->ym_k[k] = phong__first_row((int64_t)mid->y - dy);
+        ws->ye_k[k] = phong__first_row((int64_t)bot->y - dy);
+        lo = ws->ys_k[k] < lo ? ws->ys_k[k] : lo;
+        hi = ws->ye_k[k] > hi ? ws->ye_k[k] : hi;
+    }
+    w->ys = lo > y0 ? lo : y0;
+    w->ye = hi < y1 ? hi : y1;
+    return w->ys < w->ye;
+}
+
+/* Edge a -> b at row y for `rows` rows, and each sample's C_k, R_k on it.
+ * An edge within one row (a->y == b->y) walks no row of any sample: zeroed. */
+PHONG__TEMPLATE void phong__walk_edge(phong__walk *w, int j, phong__edge *e,
+                                      const phong__screen_vertex *a, const phong__screen_vertex *b,
+                                      const signed char *pat, int y, int rows, const int S) {
+    const int64_t ex = (int64_t)b->x - a->x, ey = (int64_t)b->y - a->y;
+    int k;
+    if (S == 1) { /* one sample walks an edge only when it has rows */
+        phong__edge_init(e, a->x, a->y, b->x, b->y, y, rows);
+        return;
+    }
+    if (ey <= 0) {
+        memset(e, 0, sizeof *e);
+        for (k = 0; k < S; k++)
+            w->ws->oc[j][k] = w->ws->orr[j][k] = 0;
+        return;
+    }
+    phong__edge_init(e, a->x, a->y, b->x, b->y, y, rows);
+    for (k = 0; k < S; k++) {
+        const int64_t dx = 16 * (int64_t)pat[2 * k], dy = 16 * (int64_t)pat[2 * k + 1];
+        phong__floordiv(dy * ex - dx * ey, e->b, &w->ws->oc[j][k], &w->ws->orr[j][k]);
+    }
+}
+
+PHONG__TEMPLATE void phong__walk_init(phong__walk *w, const phong__screen_vertex *top,
+                                      const phong__screen_vertex *mid,
+                                      const phong__screen_vertex *bot, const signed char *pat,
+                                      const int S) {
+    /* is the middle vertex left of the long edge (top -> bottom)? */
+    int64_t side = (int64_t)(bot->x - top->x) * (mid->y - top->y) -
+                   (int64_t)(mid->x - top->x) * (bot->y - top->y);
+    /* one sample: the short edges from their first row; samples switch from
+     * one to the other on rows of their own, so theirs start at ys */
+    int ya = S > 1 ? w->ys : w->ym > w->ys ? w->ym : w->ys;
+    int yb = S > 1 ? w->ye : w->ym < w->ye ? w->ym : w->ye;
+    w->short_left = side > 0;
+    phong__walk_edge(w, 0, &w->long_edge, top, bot, pat, w->ys, w->ye - w->ys, S);
+    memset(w->short_edge, 0, sizeof w->short_edge); /* an empty part's edge is never walked */
+    if (w->ys < yb)
+        phong__walk_edge(w, 1, &w->short_edge[0], top, mid, pat, w->ys, yb - w->ys, S);
+    if (ya < w->ye)
+        phong__walk_edge(w, 2, &w->short_edge[1], mid, bot, pat, ya, w->ye - ya, S);
+}
+
+/* The span ends of rows [y, y + n), n <= PHONG__ROWS: row y + i covers
+ * [x[2 i], x[2 i + 1]) before the scissor. One sample. */
+static inline void phong__walk_rows(phong__walk *w, int y, int n, int *x) {
+    int k = w->ym - y; /* rows above the middle vertex */
+    k = k < 0 ? 0 : k > n ? n : k;
+    if (k > 0)
+        phong__edge_run(w->short_left ? &w->short_edge[0] : &w->long_edge,
+                        w->short_left ? &w->long_edge : &w->short_edge[0], k, x);
+    if (k < n)
+        phong__edge_run(w->short_left ? &w->short_edge[1] : &w->long_edge,
+                        w->short_left ? &w->long_edge : &w->short_edge[1], n - k, x + 2 * k);
+}
+
+
+/* Sample k's first pixel on edge j at its current row. */
+static inline int64_t phong__walk_x(const phong__walk *w, const phong__edge *e, int j, int k) {
+    return e->q + w->ws->oc[j][k] + (e->r + w->ws->orr[j][k] > 0);
+}
+
+/* Each sample's spans on rows [y, y + n) into s[0 .. n), the edges left at
+ * the row after. */
+static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int y, int n,
+                                       phong__srow *s, const int S) {
+    int i, k, l;
+    for (i = 0; i < n; i++, y++) {
+        int h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
+        for (k = 0; k < S; k++) {
+            const int j = y < w->ws->ym_k[k] ? 1 : 2; /* the short edge of the sample's row */
+            const phong__edge *e = j == 1 ? &w->short_edge[0] : &w->short_edge[1];
+            int xa = c->x0, xb = c->x0;
+            if (y >= w->ws->ys_k[k] && y < w->ws->ye_k[k]) {
+                xa = phong__clampi(w->short_left ? phong__walk_x(w, e, j, k)
+                                                 : phong__walk_x(w, &w->long_edge, 0, k),
+                                   c->x0, c->x1);
+                xb = phong__clampi(w->short_left ? phong__walk_x(w, &w->long_edge, 0, k)
+                                                 : phong__walk_x(w, e, j, k),
+                                   c->x0, c->x1);
+            }
+            for (l = k; l < PHONG_MAX_SAMPLES; l += S) { /* lane l: sample l % S */
+                s[i].xa[l] = xa;
+                s[i].xb[l] = xb;
+            }
+            in0 = xa > in0 ? xa : in0;
+            in1 = xb < in1 ? xb : in1;
+            if (xa < xb) {
+                h0 = xa < h0 ? xa : h0;
+                h1 = xb > h1 ? xb : h1;
+            }
+        }
+        s[i].h0 = h0;
+        s[i].h1 = h1;
+        s[i].in0 = in0;
+        s[i].in1 = in1;
+        phong__edge_step(&w->long_edge);
+        phong__edge_step(&w->short_edge[0]);
+        phong__edge_step(&w->short_edge[1]);
+    }
 }
 
 /* ---- draw: multisampling ------------------------------------------------------------
@@ -7074,546 +7613,6 @@ PHONGDEF phong_error phong_write_png(const char *path, const phong_target *t) {
 #endif /* PHONG_NO_PNG */
 #endif /* PHONG_NO_STDIO */
 
-#ifndef PHONG_NO_OBJ
-/* ---- OBJ meshes ------------------------------------------------------------------- */
-
-#define PHONG__OBJ_NO_NORMAL 0xffffffffu
-
-typedef struct phong__obj_parser {
-    int line;
-    phong_obj_error *err;
-    phong_vec3 *v; /* positions */
-    size_t nv, cap_v;
-    phong_vec3 *vn; /* normals */
-    size_t nvn, cap_vn;
-    size_t nvt;
-    unsigned *corners; /* (v, vn) pairs, 3 corners per triangle */
-    size_t ncorners, cap_corners;
-    int all_normals;
-} phong__obj_parser;
-
-PHONG__FN phong_error phong__obj_fail(phong__obj_parser *p, phong_error code, const char *fmt, ...)
-#if defined(__GNUC__) || defined(__clang__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-
-PHONG__FN phong_error phong__obj_fail(phong__obj_parser *p, phong_error code, const char *fmt,
-                                      ...) {
-    if (p->err) {
-        va_list ap;
-        p->err->line = p->line;
-        va_start(ap, fmt);
-        vsnprintf(p->err->message, sizeof p->err->message, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
-
-/* A printable copy of a token for messages: at most 24 bytes, others as '?'. */
-PHONG__FN const char *phong__obj_show(const char *s, const char *e, char *buf, size_t n) {
-    size_t i = 0, max = n - 1 < 24 ? n - 1 : 24;
-    for (; s < e && i < max; s++, i++)
-        buf[i] = (*s >= 0x20 && *s < 0x7f) ? *s : '?';
-    if (s < e && i >= 3) {
-        buf[i - 3] = buf[i - 2] = buf[i - 1] = '.';
-    }
-    buf[i] = '\0';
-    return buf;
-}
-
-PHONG__FN int phong__obj_space(char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
-/* Next whitespace-separated token of [*s, e): sets *ts, *te; 0 at the end. */
-PHONG__FN int phong__obj_token(const char **s, const char *e, const char **ts, const char **te) {
-    const char *c = *s;
-    while (c < e && phong__obj_space(*c))
-        c++;
-    if (c == e) {
-        *s = c;
-        return 0;
-    }
-    *ts = c;
-    while (c < e && !phong__obj_space(*c))
-        c++;
-    *te = c;
-    *s = c;
-    return 1;
-}
-
-PHONG__FN int phong__obj_is(const char *s, const char *e, const char *word) {
-    size_t n = strlen(word);
-    return (size_t)(e - s) == n && memcmp(s, word, n) == 0;
-}
-
-/* Decimal number syntax check: [+-] (digits [. digits*] | . digits) [e [+-] digits]. */
-PHONG__FN int phong__obj_number_syntax(const char *s, const char *e) {
-    int digits = 0;
-    if (s < e && (*s == '+' || *s == '-'))
-        s++;
-    while (s < e && *s >= '0' && *s <= '9')
-        s++, digits++;
-    if (s < e && *s == '.') {
-        s++;
-        while (s < e && *s >= '0' && *s <= '9')
-            s++, digits++;
-    }
-    if (!digits)
-        return 0;
-    if (s < e && (*s == 'e' || *s == 'E')) {
-        int edigits = 0;
-        s++;
-        if (s < e && (*s == '+' || *s == '-'))
-            s++;
-        while (s < e && *s >= '0' && *s <= '9')
-            s++, edigits++;
-        if (!edigits)
-            return 0;
-    }
-    return s == e;
-}
-
-/* Any length is read exactly and rounded once, decimal to float (strtof:
- * correctly rounded, where decimal to double to float could round twice),
- * whatever the program's locale: strtof takes the locale's decimal point
- * ("," in much of Europe, two bytes in ps_AF), so the '.' is replaced by it
- * first. So 3.4028235e38 (FLT_MAX's %.8g) is FLT_MAX, and a value past
- * FLT_MAX's rounding range is refused as not finite. */
-PHONGDEF int phong_parse_float(const char *s, const char *e, float *out) {
-    const struct lconv *lc = localeconv();
-    const char *dp = lc && lc->decimal_point && lc->decimal_point[0] ? lc->decimal_point : ".";
-    size_t n = (size_t)(e - s), dn = strlen(dp), k, m = 0;
-    char small[80], *buf = small, *end;
-    float f;
-    if (!phong__obj_number_syntax(s, e))
-        return 0;
-    if (n + dn + 1 > sizeof small && !(buf = (char *)PHONG_MALLOC(n + dn + 1)))
-        return -1;
-    for (k = 0; k < n; k++) { /* the syntax has at most one '.' */
-        if (s[k] == '.') {
-            memcpy(buf + m, dp, dn);
-            m += dn;
-        } else
-            buf[m++] = s[k];
-    }
-    buf[m] = '\0';
-    f = strtof(buf, &end);
-    k = (size_t)(end - buf);
-    if (buf != small)
-        PHONG_FREE(buf);
-    if (k != m || !(f - f == 0.0f)) /* stopped short, or past FLT_MAX */
-        return -1;
-    *out = f;
-    return 1;
-}
-
-/* 3 when text starts with a UTF-8 byte order mark (which editors may put
- * first and which is not part of the first statement), else 0. */
-PHONG__FN size_t phong__obj_bom(const char *text, size_t len) {
-    return text && len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
-}
-
-PHONG__FN int phong__obj_grow(void **ptr, size_t *cap, size_t need, size_t elem) {
-    size_t ncap;
-    void *np;
-    if (need <= *cap)
-        return 1;
-    ncap = *cap ? *cap : 64;
-    while (ncap < need) {
-        if (ncap > SIZE_MAX / 2)
-            return 0;
-        ncap *= 2;
-    }
-    if (ncap > SIZE_MAX / elem || !(np = PHONG_MALLOC(ncap * elem)))
-        return 0;
-    if (*cap) /* no realloc: PHONG_MALLOC and PHONG_FREE are the allocator */
-        memcpy(np, *ptr, *cap * elem);
-    PHONG_FREE(*ptr);
-    *ptr = np;
-    *cap = ncap;
-    return 1;
-}
-
-/* v / vn: reads min..max numbers after the keyword. */
-PHONG__FN phong_error phong__obj_numbers(phong__obj_parser *p, const char *s, const char *e,
-                                         const char *kw, int min, int max, float *out) {
-    const char *ts, *te;
-    int n = 0;
-    char show[32];
-    while (phong__obj_token(&s, e, &ts, &te)) {
-        int r;
-        if (n == max) {
-            if (min == max)
-                return phong__obj_fail(p, PHONG_ERROR_FORMAT,
-                                       "expected %d numbers after '%s', got more", min, kw);
-            return phong__obj_fail(p, PHONG_ERROR_FORMAT,
-                                   "expected %d or %d numbers after '%s', got more", min, max, kw);
-        }
-        r = phong_parse_float(ts, te, &out[n]);
-        if (r == 0)
-            return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
-                                   kw, phong__obj_show(ts, te, show, sizeof show));
-        if (r < 0)
-            return phong__obj_fail(p, PHONG_ERROR_NON_FINITE,
-                                   "number '%s' after '%s' is not a finite float",
-                                   phong__obj_show(ts, te, show, sizeof show), kw);
-        n++;
-    }
-    if (n < min)
-        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected %d numbers after '%s'", min, kw);
-    return PHONG_OK;
-}
-
-/* An OBJ index (nonzero integer, sign allowed) resolved against count elements
- * defined so far; *out is 0-based. what names the element for messages. */
-PHONG__FN phong_error phong__obj_index(phong__obj_parser *p, const char *s, const char *e,
-                                       size_t count, const char *what, const char *whats,
-                                       unsigned *out) {
-    int neg = 0;
-    long long v = 0;
-    const char *c = s;
-    char show[32];
-    if (c < e && (*c == '-' || *c == '+'))
-        neg = *c++ == '-';
-    if (c == e)
-        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a %s index, got '%s'", what,
-                               phong__obj_show(s, e, show, sizeof show));
-    for (; c < e; c++) {
-        if (*c < '0' || *c > '9')
-            return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a %s index, got '%s'", what,
-                                   phong__obj_show(s, e, show, sizeof show));
-        if (v <= (long long)PHONG_OBJ_MAX_VERTICES * 4)
-            v = v * 10 + (*c - '0');
-    }
-    if (v == 0)
-        return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX,
-                               "%s index 0 is invalid (indices start at 1)", what);
-    if ((unsigned long long)v > (unsigned long long)count) {
-        if (v > (long long)PHONG_OBJ_MAX_VERTICES * 4)
-            return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX, "%s index '%s' out of range (%lu %s)",
-                                   what, phong__obj_show(s, e, show, sizeof show),
-                                   (unsigned long)count, whats);
-        return phong__obj_fail(p, PHONG_ERROR_BAD_INDEX, "%s index %s%lld out of range (%lu %s)",
-                               what, neg ? "-" : "", v, (unsigned long)count, whats);
-    }
-    *out = (unsigned)(neg ? (long long)count - v : v - 1);
-    return PHONG_OK;
-}
-
-/* One face corner: v, v/vt, v//vn, v/vt/vn. */
-PHONG__FN phong_error phong__obj_corner(phong__obj_parser *p, const char *s, const char *e,
-                                        unsigned *vi, unsigned *ni) {
-    const char *a = s, *b;
-    phong_error r;
-    unsigned ti;
-    char show[32];
-    int slashes = 0;
-    for (b = s; b < e; b++)
-        slashes += *b == '/';
-    if (slashes > 2)
-        return phong__obj_fail(p, PHONG_ERROR_FORMAT,
-                               "expected v, v/vt, v//vn or v/vt/vn, got '%s'",
-                               phong__obj_show(s, e, show, sizeof show));
-    b = a;
-    while (b < e && *b != '/')
-        b++;
-    r = phong__obj_index(p, a, b, p->nv, "vertex", "vertices", vi);
-    if (r != PHONG_OK)
-        return r;
-    *ni = PHONG__OBJ_NO_NORMAL;
-    if (b == e)
-        return PHONG_OK;
-    a = ++b; /* after the first '/' */
-    while (b < e && *b != '/')
-        b++;
-    if (b == a && b == e) /* "v/": no texture index and no second '/' */
-        return phong__obj_fail(p, PHONG_ERROR_FORMAT,
-                               "expected v, v/vt, v//vn or v/vt/vn, got '%s'",
-                               phong__obj_show(s, e, show, sizeof show));
-    if (b > a) {
-        r = phong__obj_index(p, a, b, p->nvt, "texture", "texture coordinates", &ti);
-        if (r != PHONG_OK)
-            return r;
-    }
-    if (b == e)
-        return PHONG_OK;
-    a = b + 1; /* after the second '/', which is the last */
-    return phong__obj_index(p, a, e, p->nvn, "normal", "normals", ni);
-}
-
-PHONG__FN phong_error phong__obj_face(phong__obj_parser *p, const char *s, const char *e) {
-    const char *ts, *te;
-    unsigned first[2] = {0, 0}, prev[2] = {0, 0}, cur[2];
-    long n = 0;
-    while (phong__obj_token(&s, e, &ts, &te)) {
-        phong_error r = phong__obj_corner(p, ts, te, &cur[0], &cur[1]);
-        if (r != PHONG_OK)
-            return r;
-        if (cur[1] == PHONG__OBJ_NO_NORMAL)
-            p->all_normals = 0;
-        if (n >= 2) {
-            if (p->ncorners / 3 >= (size_t)PHONG_OBJ_MAX_TRIANGLES)
-                return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld triangles",
-                                       (long)PHONG_OBJ_MAX_TRIANGLES);
-            if (!phong__obj_grow((void **)&p->corners, &p->cap_corners, 2 * (p->ncorners + 3),
-                                 sizeof(unsigned)))
-                return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
-            memcpy(&p->corners[2 * p->ncorners], first, sizeof first);
-            memcpy(&p->corners[2 * p->ncorners + 2], prev, sizeof prev);
-            memcpy(&p->corners[2 * p->ncorners + 4], cur, sizeof cur);
-            p->ncorners += 3;
-        }
-        if (n == 0)
-            memcpy(first, cur, sizeof cur);
-        memcpy(prev, cur, sizeof cur);
-        n++;
-    }
-    if (n < 3)
-        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "face needs at least 3 vertices, got %ld", n);
-    return PHONG_OK;
-}
-
-/* A `v` (3 numbers, or 4 with w, checked and dropped) or `vn` (3) line's
- * vector, appended to *arr (count *n, capacity *cap). */
-PHONG__FN phong_error phong__obj_vector(phong__obj_parser *p, const char *s, const char *e,
-                                        const char *what, int most, phong_vec3 **arr, size_t *n,
-                                        size_t *cap, const char *plural) {
-    float xyzw[4];
-    phong_error r = phong__obj_numbers(p, s, e, what, 3, most, xyzw);
-    if (r != PHONG_OK)
-        return r;
-    if (*n >= (size_t)PHONG_OBJ_MAX_VERTICES)
-        return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld %s",
-                               (long)PHONG_OBJ_MAX_VERTICES, plural);
-    if (!phong__obj_grow((void **)arr, cap, *n + 1, sizeof(phong_vec3)))
-        return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
-    (*arr)[(*n)++] = phong_v3(xyzw[0], xyzw[1], xyzw[2]);
-    return PHONG_OK;
-}
-
-PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const char *e) {
-    const char *ks, *ke;
-    const char *hash = (const char *)memchr(s, '#', (size_t)(e - s));
-    if (hash)
-        e = hash;
-    if (!phong__obj_token(&s, e, &ks, &ke))
-        return PHONG_OK; /* blank or comment */
-    if (phong__obj_is(ks, ke, "v"))
-        return phong__obj_vector(p, s, e, "v", 4, &p->v, &p->nv, &p->cap_v, "vertices");
-    if (phong__obj_is(ks, ke, "vn"))
-        return phong__obj_vector(p, s, e, "vn", 3, &p->vn, &p->nvn, &p->cap_vn, "normals");
-    if (phong__obj_is(ks, ke, "vt")) {
-        if (p->nvt >= (size_t)PHONG_OBJ_MAX_VERTICES)
-            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld texture coordinates",
-                                   (long)PHONG_OBJ_MAX_VERTICES);
-        p->nvt++;
-    } else if (phong__obj_is(ks, ke, "f")) {
-        return phong__obj_face(p, s, e);
-    }
-    /* every other statement is ignored */
-    return PHONG_OK;
-}
-
-/* Stable counting sort of the corners in `in` by key(corner) < nkeys into
- * `out`; count has nkeys + 1 entries. */
-static void phong__obj_sort(const phong__obj_parser *p, const unsigned *in, unsigned *out,
-                            size_t *count, size_t nkeys, int by_normal) {
-    size_t i, sum = 0;
-    memset(count, 0, (nkeys + 1) * sizeof *count);
-    for (i = 0; i < p->ncorners; i++)
-        count[p->corners[2 * in[i] + (unsigned)by_normal]]++;
-    for (i = 0; i <= nkeys; i++) { /* counts to first places */
-        size_t c = count[i];
-        count[i] = sum;
-        sum += c;
-    }
-    for (i = 0; i < p->ncorners; i++)
-        out[count[p->corners[2 * in[i] + (unsigned)by_normal]]++] = in[i];
-}
-
-/* One output vertex per distinct (v, vn) corner pair, numbered in the order
- * of their first corners: idx[corner] its number, outv/outn its v and vn;
- * returns the count, or (size_t)-1 out of memory. Sorting the corners by vn
- * and then, stably, by v brings equal pairs together in corner order (two
- * counting sorts): linear time whatever the file, where a hash of the
- * pairs could be aimed (distinct pairs made to collide). */
-PHONG__FN size_t phong__obj_pairs(const phong__obj_parser *p, unsigned *idx, unsigned *outv,
-                                  unsigned *outn) {
-    size_t n = p->ncorners, keys = p->nv > p->nvn ? p->nv : p->nvn, i, nout = 0;
-    unsigned *a = (unsigned *)PHONG_MALLOC(n * sizeof(unsigned));
-    unsigned *b = (unsigned *)PHONG_MALLOC(n * sizeof(unsigned));
-    size_t *count = (size_t *)PHONG_MALLOC((keys + 1) * sizeof(size_t));
-    if (a && b && count) {
-        for (i = 0; i < n; i++)
-            a[i] = (unsigned)i;
-        phong__obj_sort(p, a, b, count, p->nvn, 1);
-        phong__obj_sort(p, b, a, count, p->nv, 0);
-        /* b[corner]: the first corner of its pair's run (the run is in corner order) */
-        for (i = 0; i < n; i++) {
-            const unsigned *c = p->corners + 2 * a[i], *prev = p->corners + 2 * a[i - (i > 0)];
-            b[a[i]] = i > 0 && c[0] == prev[0] && c[1] == prev[1] ? b[a[i - 1]] : a[i];
-        }
-        for (i = 0; i < n; i++) { /* a first corner comes before the others of its pair */
-            if (b[i] == (unsigned)i) {
-                outv[nout] = p->corners[2 * i];
-                outn[nout] = p->corners[2 * i + 1];
-                idx[i] = (unsigned)nout++;
-            } else
-                idx[i] = idx[b[i]];
-        }
-    } else
-        nout = (size_t)-1;
-    PHONG_FREE(a);
-    PHONG_FREE(b);
-    PHONG_FREE(count);
-    return nout;
-}
-
-/* The vertices of a file whose every corner names a normal: one per
- * distinct (v, vn) pair, into *pos and *nor (allocated), *nout of them. */
-PHONG__FN phong_error phong__obj_build_pairs(phong__obj_parser *p, unsigned *idx, phong_vec3 **pos,
-                                             phong_vec3 **nor, size_t *nout) {
-    size_t i, n;
-    unsigned *outv, *outn;
-    phong_error e = PHONG_OK;
-    outv = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
-    outn = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
-    n = outv && outn ? phong__obj_pairs(p, idx, outv, outn) : (size_t)-1;
-    if (n == (size_t)-1)
-        e = PHONG_ERROR_OUT_OF_MEMORY;
-    else if (n > (size_t)PHONG_OBJ_MAX_VERTICES) {
-        p->line = 0;
-        e = phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld distinct (v, vn) pairs",
-                            (long)PHONG_OBJ_MAX_VERTICES);
-    } else {
-        *pos = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
-        *nor = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
-        e = *pos && *nor ? PHONG_OK : PHONG_ERROR_OUT_OF_MEMORY;
-        for (i = 0; e == PHONG_OK && i < n; i++) {
-            (*pos)[i] = p->v[outv[i]];
-            (*nor)[i] = p->vn[outn[i]];
-        }
-        *nout = n;
-    }
-    PHONG_FREE(outv);
-    PHONG_FREE(outn);
-    return e;
-}
-
-/* Builds the output mesh from the parsed arrays. */
-PHONG__FN phong_error phong__obj_build(phong__obj_parser *p, phong_mesh *mesh) {
-    size_t i, nout = 0, ntri = p->ncorners / 3;
-    phong_vec3 *pos = NULL, *nor = NULL;
-    unsigned *idx;
-    phong_error e = PHONG_ERROR_OUT_OF_MEMORY;
-    if (ntri == 0) {
-        p->line = 0; /* the file's fault, not a line's */
-        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "no faces ('f' lines) in the file");
-    }
-    idx = (unsigned *)PHONG_MALLOC(p->ncorners * sizeof(unsigned));
-    if (idx && (!p->all_normals || p->nvn == 0)) {
-        /* normals dropped: the v lines in order */
-        pos = (phong_vec3 *)PHONG_MALLOC(p->nv * sizeof(phong_vec3));
-        if (pos) {
-            memcpy(pos, p->v, p->nv * sizeof(phong_vec3));
-            for (i = 0; i < p->ncorners; i++)
-                idx[i] = p->corners[2 * i];
-            nout = p->nv;
-            e = PHONG_OK;
-        }
-    } else if (idx)
-        e = phong__obj_build_pairs(p, idx, &pos, &nor, &nout);
-    if (e != PHONG_OK) {
-        PHONG_FREE(pos);
-        PHONG_FREE(nor);
-        PHONG_FREE(idx);
-        if (e != PHONG_ERROR_OUT_OF_MEMORY)
-            return e; /* already described */
-        p->line = 0;
-        return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
-    }
-    mesh->positions = pos;
-    mesh->normals = nor;
-    mesh->colors = NULL;
-    mesh->vertex_count = (int)nout;
-    mesh->indices = idx;
-    mesh->triangle_count = (int)ntri;
-    return PHONG_OK;
-}
-
-PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *mesh,
-                                     phong_obj_error *err) {
-    phong__obj_parser p;
-    const char *s = text, *end;
-    phong_error r = PHONG_OK;
-    memset(&p, 0, sizeof p);
-    p.err = err;
-    p.all_normals = 1;
-    if (err) {
-        err->line = 0;
-        err->message[0] = '\0';
-    }
-    if (mesh)
-        memset(mesh, 0, sizeof *mesh);
-    if (!mesh || (!text && len))
-        return phong__obj_fail(&p, PHONG_ERROR_INVALID_ARGUMENT, "invalid argument");
-    end = text ? text + len : text; /* no arithmetic on a null pointer (len 0) */
-    if (text)
-        s += phong__obj_bom(text, len);
-    while (s && s < end) {
-        const char *nl = (const char *)memchr(s, '\n', (size_t)(end - s));
-        const char *le = nl ? nl : end;
-        if (p.line == INT_MAX) {
-            r = phong__obj_fail(&p, PHONG_ERROR_BAD_SIZE, "too many lines");
-            break;
-        }
-        p.line++;
-        r = phong__obj_line(&p, s, le);
-        if (r != PHONG_OK)
-            break;
-        s = nl ? nl + 1 : end;
-    }
-    if (r == PHONG_OK)
-        r = phong__obj_build(&p, mesh);
-    PHONG_FREE(p.v);
-    PHONG_FREE(p.vn);
-    PHONG_FREE(p.corners);
-    return r;
-}
-
-#ifndef PHONG_NO_STDIO
-PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err) {
-    char *buf = NULL, scratch[128];
-    size_t len = 0;
-    unsigned long nul_line = 0;
-    phong_error r;
-    if (mesh)
-        memset(mesh, 0, sizeof *mesh);
-    if (err) {
-        err->line = 0;
-        err->message[0] = '\0';
-    }
-    if (!path || !mesh) {
-        if (err)
-            snprintf(err->message, sizeof err->message, "invalid argument");
-        return PHONG_ERROR_INVALID_ARGUMENT;
-    }
-    r = phong__read_text(path, PHONG_OBJ_MAX_FILE, &buf, &len, err ? err->message : scratch,
-                         err ? sizeof err->message : sizeof scratch, &nul_line);
-    if (r != PHONG_OK) {
-        if (err) /* a NUL's line where every other line goes */
-            err->line = nul_line <= (unsigned long)INT_MAX ? (int)nul_line : 0;
-        return r;
-    }
-    r = phong_obj_parse(buf, len, mesh, err);
-    PHONG_FREE(buf);
-    return r;
-}
-
-#endif
-#endif /* PHONG_NO_OBJ */
 #endif /* PHONG_NO_RASTER */
 
 #if defined(__clang__) /* the build's own contraction again, for what follows */
@@ -8376,9 +8375,9 @@ PHONG__TEMPLATE phong__vf phong__pow01_v(phong__vf x, float e, unsigned live) {
     return phong__v_and(phong__v_gt(x, zero), r);
 }
 
-/* The scalar phong__beam (and phong__atten_factor) with the same operations lane by lane, for the lanes
- * where f is not 0 (0: the light sits at the point); d is the distance, l
- * the unit direction to the light. */
+/* The scalar phong__beam (and phong__atten_factor) with the same operations lane by lane, for the
+ * lanes where f is not 0 (0: the light sits at the point); d is the distance, l the unit direction
+ * to the light. */
 PHONG__TEMPLATE phong__vf phong__beam(const phong__prepared_light *L, phong__vf lx, phong__vf ly,
                                       phong__vf lz, phong__vf d, phong__vf f, unsigned live,
                                       unsigned feat) {
