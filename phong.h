@@ -8586,6 +8586,124 @@ PHONG__TEMPLATE void phong__shade_group(const phong__shader *sh, phong__frag_gro
     phong__add_lights(sh, P, feat, &v, P->r, P->g, P->b);
 }
 
+/* ---- vertex and facet lighting (Gouraud, flat) ---------------------------------------- */
+
+/* The equation at W G vertices whose eye position, unit normal and Cd are in
+ * P: phong__shade_eye's operations in its order (the lights' terms summed
+ * from zero, then added to the ambient term), lane by lane, so the colours
+ * are its bits. Out of line: the front and the back call one copy. */
+PHONG__FN void phong__light_eye(const phong__shader *sh, phong__frag_group *P) {
+    phong__vf sr[PHONG__G], sg[PHONG__G], sb[PHONG__G], ar, ag, ab;
+    phong__vec3_group v;
+    int g;
+    phong__viewer(sh, P, PHONG__F_ALL, &v);
+    for (g = 0; g < PHONG__G; g++)
+        sr[g] = sg[g] = sb[g] = phong__v_set(0.0f);
+    phong__add_lights(sh, P, PHONG__F_ALL, &v, sr, sg, sb);
+    for (g = 0; g < PHONG__G; g++) {
+        phong__ambient(sh, P, PHONG__F_ALL, g, &ar, &ag, &ab);
+        P->r[g] = ar + sr[g];
+        P->g[g] = ag + sg[g];
+        P->b[g] = ab + sb[g];
+    }
+}
+
+/* Stores the colours of the live lanes of group g at a[o .. o + 2] of their
+ * vertices, k the group's first vertex. */
+PHONG__TEMPLATE void phong__put_vertex_rgb(const phong__frag_group *P, int g, float *a,
+                                           size_t stride, int k, int o) {
+    phong__lanes r, gg, b;
+    int i;
+    r.v = P->r[g], gg.v = P->g[g], b.v = P->b[g];
+    for (i = 0; i < PHONG__W; i++)
+        if (P->live[g] >> i & 1u) {
+            float *d = a + (size_t)(k + g * PHONG__W + i) * stride + o;
+            d[0] = r.f[i], d[1] = gg.f[i], d[2] = b.f[i];
+        }
+}
+
+/* Each vertex's a[0..8] (eye position, unit normal, Cd) becomes its lit
+ * colour in a[0..2] and, two-sided, the colour of its back (lit with -n) in
+ * a[3..5], else zeros there; a vertex that is not finite takes its Cd, its
+ * normal left (as the vertex stage did before it lit by vectors). */
+PHONG__FN void PHONG__V(phong__light_vertices)(const phong__shader *sh, float *a, size_t stride,
+                                               const unsigned *code, size_t code_stride, int n) {
+    int k, g, i, j;
+    for (k = 0; k < n; k += PHONG__W * PHONG__G) {
+        phong__frag_group P;
+        phong__lanes in[9];
+        for (g = 0; g < PHONG__G; g++) {
+            P.live[g] = 0;
+            for (i = 0; i < PHONG__W; i++) {
+                const int at = k + g * PHONG__W + i;
+                for (j = 0; j < 9; j++)
+                    in[j].f[i] = at < n ? a[(size_t)at * stride + (size_t)j] : 0.0f;
+                if (at < n && code[(size_t)at * code_stride] != PHONG__NONFINITE)
+                    P.live[g] |= 1u << i;
+                else if (at < n)
+                    memcpy(a + (size_t)at * stride, a + (size_t)at * stride + 6, 3 * sizeof(float));
+            }
+            P.px[g] = in[0].v, P.py[g] = in[1].v, P.pz[g] = in[2].v;
+            P.nx[g] = in[3].v, P.ny[g] = in[4].v, P.nz[g] = in[5].v;
+            P.dr[g] = in[6].v, P.dg[g] = in[7].v, P.db[g] = in[8].v;
+        }
+        phong__light_eye(sh, &P);
+        for (g = 0; g < PHONG__G; g++) {
+            phong__put_vertex_rgb(&P, g, a, stride, k, 0);
+            P.nx[g] = -P.nx[g], P.ny[g] = -P.ny[g], P.nz[g] = -P.nz[g];
+            if (!sh->two_sided)
+                P.r[g] = P.g[g] = P.b[g] = phong__v_set(0.0f);
+        }
+        if (sh->two_sided)
+            phong__light_eye(sh, &P);
+        for (g = 0; g < PHONG__G; g++)
+            phong__put_vertex_rgb(&P, g, a, stride, k, 3);
+    }
+}
+
+/* The facets' centroids, unit normals (times nsign) and mean Cd, each by
+ * phong__flat_color's operations, lane by lane, then lit by phong__light_eye:
+ * the bits of phong__flat_color's colour, W G facets at a time. */
+PHONG__FN void PHONG__V(phong__light_facets)(const phong__shader *sh, const float *const *fa,
+                                             const float *nsign, float *rgb, int n) {
+    const phong__vf third = phong__v_set(1.0f / 3.0f);
+    int k, g, i, j, v;
+    for (k = 0; k < n; k += PHONG__W * PHONG__G) {
+        phong__frag_group P;
+        phong__lanes sg[PHONG__G]; /* nsign */
+        for (g = 0; g < PHONG__G; g++) {
+            phong__lanes in[3][6]; /* per vertex: position, Cd */
+            phong__vf e1[3], e2[3], mean[6];
+            P.live[g] = 0;
+            for (i = 0; i < PHONG__W; i++) {
+                const int at = k + g * PHONG__W + i;
+                for (v = 0; v < 3; v++)
+                    for (j = 0; j < 6; j++)
+                        in[v][j].f[i] = at < n ? fa[3 * at + v][j < 3 ? j : j + 3] : 0.0f;
+                sg[g].f[i] = at < n ? nsign[at] : 1.0f;
+                P.live[g] |= (unsigned)(at < n) << i;
+            }
+            for (j = 0; j < 6; j++) /* ctr = (pa + (pb + pc)) / 3, cd alike */
+                mean[j] = (in[0][j].v + (in[1][j].v + in[2][j].v)) * third;
+            for (j = 0; j < 3; j++) {
+                e1[j] = in[1][j].v - in[0][j].v;
+                e2[j] = in[2][j].v - in[0][j].v;
+            }
+            P.px[g] = mean[0], P.py[g] = mean[1], P.pz[g] = mean[2];
+            P.dr[g] = mean[3], P.dg[g] = mean[4], P.db[g] = mean[5];
+            P.nx[g] = e1[1] * e2[2] - e1[2] * e2[1]; /* phong_cross */
+            P.ny[g] = e1[2] * e2[0] - e1[0] * e2[2];
+            P.nz[g] = e1[0] * e2[1] - e1[1] * e2[0];
+        }
+        phong__normalize(P.nx, P.ny, P.nz, P.live); /* phong_normalize's bits */
+        for (g = 0; g < PHONG__G; g++)
+            P.nx[g] *= sg[g].v, P.ny[g] *= sg[g].v, P.nz[g] *= sg[g].v;
+        phong__light_eye(sh, &P);
+        for (g = 0; g < PHONG__G; g++)
+            phong__put_vertex_rgb(&P, g, rgb, 3, k, 0);
+    }
+}
+
 /* ---- colours to the target ------------------------------------------------------- */
 
 /* Linear colours as rgba8 words: saturated (NaN to 0) and rounded, as
@@ -9236,124 +9354,6 @@ PHONG__FN void phong__resolve_list(phong_target *t, const int32_t *at, int n) {
             phong__resolve_group(t, at + k, m, 8);
         else
             phong__resolve_group(t, at + k, m, 16);
-    }
-}
-
-/* ---- Gouraud's vertex lighting ----------------------------------------------------- */
-
-/* The equation at W G vertices whose eye position, unit normal and Cd are in
- * P: phong__shade_eye's operations in its order (the lights' terms summed
- * from zero, then added to the ambient term), lane by lane, so the colours
- * are its bits. Out of line: the front and the back call one copy. */
-PHONG__FN void phong__light_eye(const phong__shader *sh, phong__frag_group *P) {
-    phong__vf sr[PHONG__G], sg[PHONG__G], sb[PHONG__G], ar, ag, ab;
-    phong__vec3_group v;
-    int g;
-    phong__viewer(sh, P, PHONG__F_ALL, &v);
-    for (g = 0; g < PHONG__G; g++)
-        sr[g] = sg[g] = sb[g] = phong__v_set(0.0f);
-    phong__add_lights(sh, P, PHONG__F_ALL, &v, sr, sg, sb);
-    for (g = 0; g < PHONG__G; g++) {
-        phong__ambient(sh, P, PHONG__F_ALL, g, &ar, &ag, &ab);
-        P->r[g] = ar + sr[g];
-        P->g[g] = ag + sg[g];
-        P->b[g] = ab + sb[g];
-    }
-}
-
-/* Stores the colours of the live lanes of group g at a[o .. o + 2] of their
- * vertices, k the group's first vertex. */
-PHONG__TEMPLATE void phong__put_vertex_rgb(const phong__frag_group *P, int g, float *a,
-                                           size_t stride, int k, int o) {
-    phong__lanes r, gg, b;
-    int i;
-    r.v = P->r[g], gg.v = P->g[g], b.v = P->b[g];
-    for (i = 0; i < PHONG__W; i++)
-        if (P->live[g] >> i & 1u) {
-            float *d = a + (size_t)(k + g * PHONG__W + i) * stride + o;
-            d[0] = r.f[i], d[1] = gg.f[i], d[2] = b.f[i];
-        }
-}
-
-/* Each vertex's a[0..8] (eye position, unit normal, Cd) becomes its lit
- * colour in a[0..2] and, two-sided, the colour of its back (lit with -n) in
- * a[3..5], else zeros there; a vertex that is not finite takes its Cd, its
- * normal left (as the vertex stage did before it lit by vectors). */
-PHONG__FN void PHONG__V(phong__light_vertices)(const phong__shader *sh, float *a, size_t stride,
-                                               const unsigned *code, size_t code_stride, int n) {
-    int k, g, i, j;
-    for (k = 0; k < n; k += PHONG__W * PHONG__G) {
-        phong__frag_group P;
-        phong__lanes in[9];
-        for (g = 0; g < PHONG__G; g++) {
-            P.live[g] = 0;
-            for (i = 0; i < PHONG__W; i++) {
-                const int at = k + g * PHONG__W + i;
-                for (j = 0; j < 9; j++)
-                    in[j].f[i] = at < n ? a[(size_t)at * stride + (size_t)j] : 0.0f;
-                if (at < n && code[(size_t)at * code_stride] != PHONG__NONFINITE)
-                    P.live[g] |= 1u << i;
-                else if (at < n)
-                    memcpy(a + (size_t)at * stride, a + (size_t)at * stride + 6, 3 * sizeof(float));
-            }
-            P.px[g] = in[0].v, P.py[g] = in[1].v, P.pz[g] = in[2].v;
-            P.nx[g] = in[3].v, P.ny[g] = in[4].v, P.nz[g] = in[5].v;
-            P.dr[g] = in[6].v, P.dg[g] = in[7].v, P.db[g] = in[8].v;
-        }
-        phong__light_eye(sh, &P);
-        for (g = 0; g < PHONG__G; g++) {
-            phong__put_vertex_rgb(&P, g, a, stride, k, 0);
-            P.nx[g] = -P.nx[g], P.ny[g] = -P.ny[g], P.nz[g] = -P.nz[g];
-            if (!sh->two_sided)
-                P.r[g] = P.g[g] = P.b[g] = phong__v_set(0.0f);
-        }
-        if (sh->two_sided)
-            phong__light_eye(sh, &P);
-        for (g = 0; g < PHONG__G; g++)
-            phong__put_vertex_rgb(&P, g, a, stride, k, 3);
-    }
-}
-
-/* The facets' centroids, unit normals (times nsign) and mean Cd, each by
- * phong__flat_color's operations, lane by lane, then lit by phong__light_eye:
- * the bits of phong__flat_color's colour, W G facets at a time. */
-PHONG__FN void PHONG__V(phong__light_facets)(const phong__shader *sh, const float *const *fa,
-                                             const float *nsign, float *rgb, int n) {
-    const phong__vf third = phong__v_set(1.0f / 3.0f);
-    int k, g, i, j, v;
-    for (k = 0; k < n; k += PHONG__W * PHONG__G) {
-        phong__frag_group P;
-        phong__lanes sg[PHONG__G]; /* nsign */
-        for (g = 0; g < PHONG__G; g++) {
-            phong__lanes in[3][6]; /* per vertex: position, Cd */
-            phong__vf e1[3], e2[3], mean[6];
-            P.live[g] = 0;
-            for (i = 0; i < PHONG__W; i++) {
-                const int at = k + g * PHONG__W + i;
-                for (v = 0; v < 3; v++)
-                    for (j = 0; j < 6; j++)
-                        in[v][j].f[i] = at < n ? fa[3 * at + v][j < 3 ? j : j + 3] : 0.0f;
-                sg[g].f[i] = at < n ? nsign[at] : 1.0f;
-                P.live[g] |= (unsigned)(at < n) << i;
-            }
-            for (j = 0; j < 6; j++) /* ctr = (pa + (pb + pc)) / 3, cd alike */
-                mean[j] = (in[0][j].v + (in[1][j].v + in[2][j].v)) * third;
-            for (j = 0; j < 3; j++) {
-                e1[j] = in[1][j].v - in[0][j].v;
-                e2[j] = in[2][j].v - in[0][j].v;
-            }
-            P.px[g] = mean[0], P.py[g] = mean[1], P.pz[g] = mean[2];
-            P.dr[g] = mean[3], P.dg[g] = mean[4], P.db[g] = mean[5];
-            P.nx[g] = e1[1] * e2[2] - e1[2] * e2[1]; /* phong_cross */
-            P.ny[g] = e1[2] * e2[0] - e1[0] * e2[2];
-            P.nz[g] = e1[0] * e2[1] - e1[1] * e2[0];
-        }
-        phong__normalize(P.nx, P.ny, P.nz, P.live); /* phong_normalize's bits */
-        for (g = 0; g < PHONG__G; g++)
-            P.nx[g] *= sg[g].v, P.ny[g] *= sg[g].v, P.nz[g] *= sg[g].v;
-        phong__light_eye(sh, &P);
-        for (g = 0; g < PHONG__G; g++)
-            phong__put_vertex_rgb(&P, g, rgb, 3, k, 0);
     }
 }
 
