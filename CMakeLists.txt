@@ -327,6 +327,7 @@ if(PHONG_BUILD_TESTS)
     add_test(NAME test_runs_setup
         COMMAND ${CMAKE_COMMAND} -E make_directory ${PHONG_RUNS}/readme_example
                 ${PHONG_RUNS}/readme_example_cxx ${PHONG_RUNS}/manual_example
+                ${PHONG_RUNS}/manual_first_program
                 ${PHONG_RUNS}/threads_example)
     add_test(NAME test_runs_cleanup COMMAND ${CMAKE_COMMAND} -E rm -rf ${PHONG_RUNS})
     set_tests_properties(test_runs_setup PROPERTIES FIXTURES_SETUP phong_runs)
@@ -379,6 +380,13 @@ if(PHONG_BUILD_TESTS)
         phong_run_in_own_dir(${name})
     endfunction()
 
+    # USAGE's shortest complete program (it defines PHONG_IMPLEMENTATION itself)
+    phong_header_example(manual_first_program
+        "The shortest complete program[^\n]*\n[^\n]*\n \\*\n(( \\*       [^\n]*\n| \\*\n)+)"
+        "the USAGE section's shortest complete program")
+    target_compile_options(manual_first_program PRIVATE
+        $<$<C_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Werror>)
+    phong_quick_build(manual_first_program)
     # USAGE's whole scene
     phong_header_example(manual_example
         "A whole scene[^\n]*\n[^\n]*\n[^\n]*\n \\*\n(( \\*       [^\n]*\n| \\*\n)+)"

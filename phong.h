@@ -12,6 +12,64 @@
  *   Define PHONG_STATIC as well to make every function static (a private copy
  *   for one translation unit; no unused-function warnings).
  *
+ *   The shortest complete program: a lit sphere written to ball.png (the
+ *   test suite compiles and runs it as it stands here):
+ *
+ *       #define PHONG_IMPLEMENTATION
+ *       #include "phong.h"
+ *
+ *       int main(void) {
+ *           phong_light sun = phong_light_directional(phong_v3(-1, 1, 2), phong_v3(1, 1, 1), 0.8f);
+ *           phong_lighting env = phong_lighting_defaults();
+ *           phong_render r = phong_render_defaults();
+ *           phong_material plastic = phong_material_plastic();
+ *           phong_target t;
+ *           phong_mesh ball;
+ *           phong_error e;
+ *           env.lights = &sun;
+ *           env.light_count = 1;
+ *           r.view = phong_mat4_look_at(phong_v3(0, 0, 3), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+ *           r.projection = phong_mat4_perspective(0.9f, 1.0f, 0.1f, 10.0f);
+ *           if (phong_target_create(&t, 256, 256, PHONG_BUFFER_SRGB8 | PHONG_BUFFER_DEPTH))
+ *               return 1;
+ *           if (phong_mesh_sphere(&ball, 48, 24)) {
+ *               phong_target_destroy(&t);
+ *               return 1;
+ *           }
+ *           phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+ *           e = phong_draw(&t, &ball, &plastic, &env, &r, NULL);
+ *           if (e == PHONG_OK)
+ *               e = phong_write_png("ball.png", &t);
+ *           phong_mesh_free(&ball);
+ *           phong_target_destroy(&t);
+ *           return e == PHONG_OK ? 0 : 1;
+ *       }
+ *
+ *   The API by task (each function's reference is the comment at its
+ *   declaration below):
+ *     light a point       phong_shade, phong_shade_terms (every term of the
+ *                         equation), phong_light_incident
+ *     describe lights     phong_light_directional, _positional, _spot, _cone,
+ *                         _attenuated, _attenuated_quadratic; phong_lighting
+ *                         (phong_lighting_defaults); phong_lighting_validate(_detail)
+ *     describe materials  phong_material_make, phong_material_copper, _plastic,
+ *                         _pottery (the course's Table 1)
+ *     place things        phong_v3, phong_mat4_translate, _scale, _rotate,
+ *                         _look_at, _perspective, _ortho, _mul, _inverse
+ *     make meshes         phong_mesh_sphere, _plane, _cube, _torus; phong_obj_load,
+ *                         phong_obj_parse; phong_mesh_normals (mean, weighted,
+ *                         creased); phong_mesh_free
+ *     draw                phong_target_create, phong_target_clear(_rgba),
+ *                         phong_render_defaults, phong_draw (phong_stats says
+ *                         what was drawn and skipped), phong_isa
+ *     antialias           phong_target_create_samples, phong_target_resolve
+ *                         (MULTISAMPLING below)
+ *     draw on threads     phong_job_begin(_frame), phong_job_next, phong_job_tile,
+ *                         phong_job_end (THREADS below)
+ *     write and read      phong_write_png, phong_write_ppm, phong_write_pfm,
+ *                         phong_read_ppm, phong_read_text
+ *     errors              phong_error_string (ERRORS below)
+ *
  *   Start every struct you fill from a function, never from `= {0}` (which
  *   warns in C++ under -Wextra; `T x{};` is fine there): phong_lighting_defaults,
  *   phong_render_defaults, phong_stats_defaults, phong_job_desc_defaults,
@@ -1314,6 +1372,38 @@ PHONGDEF void phong_free(void *p);
 /* ========================================================================= */
 /*                              IMPLEMENTATION                               */
 /* ========================================================================= */
+/* The map, in file order (each section starts with a "---- name" banner):
+ *   errors, initialisers, vectors and matrices   the plain types' functions
+ *   lights and materials                        constructors, presets, validation
+ *   the lighting equation                       the scalar equation: light
+ *                                               preparation, powers, beams,
+ *                                               phong_shade(_terms)
+ *   render targets                              create, clear, sample patterns,
+ *                                               the scalar resolve
+ *   meshes, corner normals, OBJ meshes          generators, normals, the parser
+ *   draw: shared state                          feature bits, the shader, the
+ *                                               vertex records the stages pass
+ *   draw: span kernels                          the instruction-set registry, the
+ *                                               kernels table and the dispatch
+ *   draw: validate, prepare, vertex stage, clipping, triangle setup,
+ *         scanline rasterization, multisampling, tile raster
+ *                                               the pipeline's stages, in order
+ *                                               (DESIGN.md)
+ *   draw: the whole draw on one thread          phong_draw: the stages composed
+ *   draw: jobs for the caller's threads         phong_job_*: the same stages
+ *                                               split by ranges and tiles
+ *   image files, PNG files                      the one safe writer, PPM/PFM/PNG
+ *   the span kernels' source (read once per instruction set): the vector
+ *   layer, the equation on vectors, vertex and facet lighting, colours to the
+ *   target, flat and Gouraud spans, Phong's packed fragments, the sample tests
+ *   and the vector resolve.
+ * Where a change goes: a new term of the equation, in the lighting equation
+ * and the equation on vectors, the same operations in the same order (tests
+ * compare their bits); a new instruction set, a registry row in "draw: span
+ * kernels" and its block in the vector layer; a per-pixel change, in the
+ * kernels' source against the vector layer alone; a per-triangle or
+ * per-vertex change, in its stage, which phong_draw and the jobs share; a
+ * new option of a draw, in phong_render, validate and prepare. */
 #ifdef PHONG_IMPLEMENTATION
 #ifndef PHONG__IMPLEMENTED
 #define PHONG__IMPLEMENTED
