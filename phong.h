@@ -446,7 +446,10 @@
  *   ambient term ka Cd Ia, and per light the direction l, the distance D,
  *   the beam factor (spot and cone) and f(D), Ij, n.l, r.v (or n.h), the
  *   power, the diffuse and specular terms and what the light adds; the
- *   ambient term plus those sums, in order, is the colour bit for bit. The
+ *   ambient term Cd (ka Ia) plus the lights' sums (added from zero, in light
+ *   order) is the colour bit for bit: the draw's flat facet and Gouraud
+ *   vertex colours evaluate it so, and are phong_shade's at that point in
+ *   eye space to the bit (tests/test_equation.c). The
  *   course explorer (examples/explorer/) shows them for a clicked pixel.
  *
  * ERRORS
@@ -857,7 +860,7 @@ typedef struct phong_light_terms {
 typedef struct phong_terms {
     phong_vec3 n, v;    /* the unit normal as lit (reversed by two_sided) and unit v */
     phong_vec3 ambient; /* ka Cd Ia */
-    phong_vec3 color;   /* ambient + the lights' sums, added in order: phong_shade's result */
+    phong_vec3 color;   /* ambient + (the lights' sums added in order): phong_shade's result */
     int light_count;    /* entries filled in the lights array */
 } phong_terms;
 
@@ -2057,8 +2060,12 @@ PHONGDEF phong_error phong_lighting_validate(const phong_lighting *env, const ph
 /* ---- the lighting equation --------------------------------------------------
  * Lights are first "prepared": directions normalised, Ij = I c multiplied out,
  * the cone's cosine taken once. phong_shade prepares per call; phong_draw
- * prepares once per draw, in eye space. The same evaluation code serves both,
- * so a ray tracer and the rasterizer see the same numbers. */
+ * prepares once per draw, in eye space. phong__light_term is the one scalar
+ * evaluation of a light's term, and phong_shade and the draw's flat and
+ * Gouraud colours sum the terms alike (phong__ambient_term plus the sum
+ * from zero), so a ray tracer and the rasterizer see the same numbers; the
+ * kernels' vector equation repeats the operations lane by lane (Phong's
+ * fragments add each light to the ambient term in turn). */
 
 typedef struct phong__prepared_light {
     int positional;
@@ -2336,6 +2343,15 @@ static inline phong_vec3 phong__light_term(const phong__prepared_light *L, const
     return c;
 }
 
+/* The ambient term Cd (ka Ia), as every path evaluates it (+ 0 makes a
+ * -0 product +0, as the sums it starts do). */
+static inline phong_vec3 phong__ambient_term(phong_vec3 cd, phong_vec3 ka_ia) {
+    return phong_add(phong_mul(cd, ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
+}
+
+/* The lights' terms summed from zero in light order: the equation is the
+ * ambient term plus this sum, in phong_shade, the draw's flat facets and
+ * Gouraud vertices alike. */
 static inline phong_vec3 phong__light_sum(const phong__prepared_light *lights, int count,
                                           const phong__surface *s, phong_vec3 p, phong_vec3 n,
                                           phong_vec3 v) {
@@ -2370,32 +2386,35 @@ static inline phong_vec3 phong__shade_point(const phong_lighting *env, const pho
                                             phong_vec3 p, phong_vec3 n, phong_terms *terms,
                                             phong_light_terms *lights, int capacity) {
     phong__surface s;
-    phong_vec3 v, c;
+    phong_vec3 v, c, amb, sum = phong_v3(0.0f, 0.0f, 0.0f);
     int j;
     if (terms)
         memset(terms, 0, sizeof *terms);
     if (!env || !mat || env->light_count < 0 || (env->light_count > 0 && !env->lights))
         return phong_v3(0.0f, 0.0f, 0.0f); /* invalid input: black, as documented */
     n = phong_normalize(n);
-    v = env->viewer == PHONG_VIEWER_INFINITE ? phong_normalize(env->view_direction)
-                                             : phong_normalize(phong_sub(env->eye, p));
+    /* -(p - eye): the draw's -p, bit for bit, where the eye is its origin */
+    v = env->viewer == PHONG_VIEWER_INFINITE
+            ? phong_normalize(env->view_direction)
+            : phong_normalize(phong_scale(phong_sub(p, env->eye), -1.0f));
     if (env->two_sided && phong_dot(n, v) < 0.0f)
         n = phong_scale(n, -1.0f);
     s.kd_cd = phong_scale(mat->cd, mat->kd);
     s.ks_cs = phong_scale(mat->cs, mat->ks);
     s.m = mat->m;
     s.blinn = env->specular == PHONG_SPECULAR_BLINN;
-    c = phong_mul(phong_scale(mat->cd, mat->ka), env->ambient);
+    amb = phong__ambient_term(mat->cd, phong_scale(env->ambient, mat->ka));
     if (!lights || capacity < 0)
         capacity = 0;
     for (j = 0; j < env->light_count; j++) {
         phong__prepared_light L = phong__prepare_light(&env->lights[j]);
-        c = phong_add(c, phong__light_term(&L, &s, p, n, v, j < capacity ? &lights[j] : NULL));
+        sum = phong_add(sum, phong__light_term(&L, &s, p, n, v, j < capacity ? &lights[j] : NULL));
     }
+    c = phong_add(amb, sum);
     if (terms) {
         terms->n = n;
         terms->v = v;
-        terms->ambient = phong_mul(phong_scale(mat->cd, mat->ka), env->ambient);
+        terms->ambient = amb;
         terms->color = c;
         terms->light_count = env->light_count < capacity ? env->light_count : capacity;
     }
@@ -4777,7 +4796,7 @@ PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
     sh->surf.m = mat->m;
     sh->surf.blinn = env->specular == PHONG_SPECULAR_BLINN;
     sh->ka_ia = phong_scale(env->ambient, mat->ka);
-    sh->ambient = phong_add(phong_mul(mat->cd, sh->ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
+    sh->ambient = phong__ambient_term(mat->cd, sh->ka_ia);
     sh->kd = mat->kd;
     sh->two_sided = env->two_sided != 0;
     sh->powi = phong__powi_ok(mat->m);

@@ -260,7 +260,7 @@ static void test_terms_sweep_matches_phong_shade_bits(void **state) {
         assert_true(!memcmp(&c, &want, sizeof c));
         assert_true(!memcmp(&t.color, &want, sizeof c));
         assert_int_equal(t.light_count, count);
-        acc = t.ambient;
+        acc = phong_v3(0.0f, 0.0f, 0.0f); /* the lights' sums from zero, then the ambient */
         for (j = 0; j < count; j++) {
             phong_vec3 ds = phong_add(lt[j].diffuse, lt[j].specular);
             float tol = 4.0f * FLT_EPSILON;
@@ -269,6 +269,7 @@ static void test_terms_sweep_matches_phong_shade_bits(void **state) {
             assert_close(ds.y, lt[j].sum.y, tol * ds.y);
             assert_close(ds.z, lt[j].sum.z, tol * ds.z);
         }
+        acc = phong_add(t.ambient, acc);
         assert_true(!memcmp(&acc, &want, sizeof c));
     }
 }
