@@ -2344,22 +2344,11 @@ static inline phong_vec3 phong__light_term(const phong__prepared_light *L, const
 }
 
 /* The ambient term Cd (ka Ia), as every path evaluates it (+ 0 makes a
- * -0 product +0, as the sums it starts do). */
+ * -0 product +0, as the sums it starts do). The equation is this term plus
+ * the lights' terms summed from zero in light order, in phong_shade, the
+ * draw's flat facets and its Gouraud vertices alike. */
 static inline phong_vec3 phong__ambient_term(phong_vec3 cd, phong_vec3 ka_ia) {
     return phong_add(phong_mul(cd, ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
-}
-
-/* The lights' terms summed from zero in light order: the equation is the
- * ambient term plus this sum, in phong_shade, the draw's flat facets and
- * Gouraud vertices alike. */
-static inline phong_vec3 phong__light_sum(const phong__prepared_light *lights, int count,
-                                          const phong__surface *s, phong_vec3 p, phong_vec3 n,
-                                          phong_vec3 v) {
-    phong_vec3 c = phong_v3(0.0f, 0.0f, 0.0f);
-    int j;
-    for (j = 0; j < count; j++)
-        c = phong_add(c, phong__light_term(&lights[j], s, p, n, v, NULL));
-    return c;
 }
 
 PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p, phong_vec3 *l) {
@@ -4057,24 +4046,6 @@ typedef struct phong__shader {
     float pow_floor; /* x^m < FLT_MIN below this */
 } phong__shader;
 
-/* The equation in eye space for one point (flat facets, Gouraud vertices),
- * with n as given: two-sided lighting is decided per triangle (its winding),
- * by the caller. */
-static inline phong_vec3 phong__shade_eye(const phong__shader *sh, phong_vec3 p, phong_vec3 n,
-                                          phong_vec3 cd) {
-    phong__surface s = sh->surf;
-    phong_vec3 v = phong_v3(0.0f, 0.0f, 1.0f), c;
-    if (sh->feat & PHONG__F_LOCAL)
-        v = phong_normalize(phong_scale(p, -1.0f));
-    if (sh->feat & PHONG__F_VCOLOR) {
-        s.kd_cd = phong_scale(cd, sh->kd);
-        c = phong_mul(cd, sh->ka_ia);
-    } else {
-        c = sh->ambient;
-    }
-    return phong_add(c, phong__light_sum(sh->lights, sh->light_count, &s, p, n, v));
-}
-
 /* A vertex ready for setup: snapped position, depth, 1/w and varyings. */
 typedef struct phong__screen_vertex {
     int32_t x, y; /* 1/256 pixel; |x|, |y| < 2^24 inside the guard band */
@@ -4246,6 +4217,12 @@ PHONG__FN void phong__ms_part(phong__ms_row *R, size_t i, unsigned mk);
 /* Resolves the pixels at[0 .. n) of a multisampled target. */
 typedef void (*phong__resolve_fn)(phong_target *t, const int32_t *at, int n);
 
+/* Flat shading's lighting of n facets: the a[] of facet j's vertices at
+ * fa[3 j .. 3 j + 2] (eye position, normal, Cd, as phong__vertex_out), the sign of its
+ * normal nsign[j]; its colour to rgb[3 j .. 3 j + 2]. */
+typedef void (*phong__facet_light_fn)(const phong__shader *sh, const float *const *fa,
+                                      const float *nsign, float *rgb, int n);
+
 typedef struct phong__ctx phong__ctx;
 /* The spans of rows y .. y + n - 1: row y + i covers [x[2 i], x[2 i + 1]),
  * empty when x[2 i] >= x[2 i + 1] (a triangle's rows at once, so the kernel
@@ -4261,11 +4238,12 @@ struct phong__ctx {
     int affine, depth_test, depth_write;
     int row0; /* pixel row y is buffer row y - row0 (0 but for a one-row scratch target) */
     long pixels;
-    phong__shade_fn shade;         /* the draw's Phong kernel */
-    phong__frags *frags;           /* the caller's, shared by a scratch context */
-    const float *flat_rgb;         /* non-NULL: the next triangle's flat colour, lit already */
-    phong__sample_fn sample_tests; /* the draw's, for a multisampled target */
-    phong__resolve_fn resolve;     /* and its resolve of partly covered pixels */
+    phong__shade_fn shade;              /* the draw's Phong kernel */
+    phong__frags *frags;                /* the caller's, shared by a scratch context */
+    const float *flat_rgb;              /* non-NULL: the next triangle's flat colour, lit already */
+    phong__sample_fn sample_tests;      /* the draw's, for a multisampled target */
+    phong__resolve_fn resolve;          /* and its resolve of partly covered pixels */
+    phong__facet_light_fn light_facets; /* flat shading's, for a triangle lit when drawn */
 };
 
 #define PHONG__MODE_FLAT    0
@@ -4440,12 +4418,6 @@ PHONG__LANES_FN void phong__resolve_lanes(phong_target *t, const int32_t *at, co
  * and outcodes `code_stride` unsigneds apart (phong__vertex_out, phong__vscreen). */
 typedef void (*phong__vertex_light_fn)(const phong__shader *sh, float *a, size_t stride,
                                        const unsigned *code, size_t code_stride, int n);
-
-/* Flat shading's lighting of n facets: the a[] of facet j's vertices at
- * fa[3 j .. 3 j + 2] (eye position, normal, Cd, as phong__vertex_out), the sign of its
- * normal nsign[j]; its colour to rgb[3 j .. 3 j + 2]. */
-typedef void (*phong__facet_light_fn)(const phong__shader *sh, const float *const *fa,
-                                      const float *nsign, float *rgb, int n);
 
 /* The kernels of one instruction set: each kernel pass ends with its own
  * (phong__kernels_sse2, ...), and phong__kernels_of takes the draw's. */
@@ -5437,21 +5409,19 @@ static inline void phong__flat_set(const float *rgb, const phong_target *t, phon
     phong__to8_pixel(out->flat8, rgb[0], rgb[1], rgb[2], t->srgb, 255);
 }
 
-/* The flat colour of a facet: the equation at its eye-space centroid with
- * its face normal (times out->nsign), and the mean of its vertex colours as Cd. */
-static inline void phong__flat_color(const phong__shader *sh, const phong__vertex_out *a,
-                                     const phong__vertex_out *b, const phong__vertex_out *c,
-                                     const phong_target *t, phong__tri *out) {
-    phong_vec3 pa = phong_v3(a->a[0], a->a[1], a->a[2]), pb = phong_v3(b->a[0], b->a[1], b->a[2]),
-               pc = phong_v3(c->a[0], c->a[1], c->a[2]);
-    phong_vec3 ctr = phong_scale(phong_add(pa, phong_add(pb, pc)), 1.0f / 3.0f);
-    phong_vec3 fn = phong_normalize(phong_cross(phong_sub(pb, pa), phong_sub(pc, pa)));
-    phong_vec3 cd = phong_scale(phong_add(phong_v3(a->a[6], a->a[7], a->a[8]),
-                                          phong_add(phong_v3(b->a[6], b->a[7], b->a[8]),
-                                                    phong_v3(c->a[6], c->a[7], c->a[8]))),
-                                1.0f / 3.0f);
-    out->flat = phong__shade_eye(sh, ctr, phong_scale(fn, out->nsign), cd);
-    phong__flat_set(&out->flat.x, t, out);
+/* The flat colour of a facet, lit when its triangle is drawn (a clipped
+ * one, which waits in no queue): the kernels' facet lighting of one facet,
+ * so its bits are those of the queued facets. */
+static inline void phong__flat_color(const phong__ctx *c, const phong__vertex_out *a,
+                                     const phong__vertex_out *b, const phong__vertex_out *v,
+                                     phong__tri *out) {
+    const float *fa[3];
+    float rgb[3];
+    fa[0] = a->a;
+    fa[1] = b->a;
+    fa[2] = v->a;
+    c->light_facets(c->sh, fa, &out->nsign, rgb, 1);
+    phong__flat_set(rgb, c->t, out);
 }
 
 #define PHONG__T_DRAWN      0
@@ -6127,7 +6097,7 @@ PHONG__TEMPLATE void phong__raster_s(phong__ctx *c, const phong__screen_vertex *
                 continue;
             phong__setup_planes(c, v, area, nvary, &tr);
             if (facet)
-                phong__flat_color(c->sh, facet[0], facet[1], facet[2], c->t, &tr);
+                phong__flat_color(c, facet[0], facet[1], facet[2], &tr);
             else if (c->flat_rgb)
                 phong__flat_set(c->flat_rgb, c->t, &tr);
             if (S > 1)
@@ -6184,6 +6154,7 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__f
     c->flat_rgb = NULL;
     c->sample_tests = p->sample_tests;
     c->resolve = p->resolve;
+    c->light_facets = p->light_facets;
     frags->n = frags->np = 0;
 }
 
@@ -8359,7 +8330,7 @@ PHONG__TEMPLATE phong__vf phong__v_min_groups(phong__vf v, int g) {
 }
 
 /* ---- per-fragment lighting on PHONG__G vectors -------------------------------
- * The same operations, lane by lane, as phong__light_sum on the eye-space
+ * The same operations, lane by lane, as phong__light_term on the eye-space
  * point; G vectors side by side, so the long dependency chains of different
  * fragments (square roots, divisions, the power by squaring) overlap. `feat`
  * is a constant in each kernel: with PHONG__F_ALL every choice is made at run
@@ -8579,7 +8550,7 @@ PHONG__TEMPLATE void phong__incident(const phong__prepared_light *L, const phong
 }
 
 /* The specular power sp of one light: (r.v)^m (EQ 6), (n.h)^m for Blinn, or
- * from q = 1 - cos per lane for a peak exponent, as phong__light_sum. */
+ * from q = 1 - cos per lane for a peak exponent, as phong__light_term. */
 PHONG__TEMPLATE void phong__specular(const phong__shader *sh, const phong__frag_group *P,
                                      unsigned feat, const phong__vec3_group *l,
                                      const phong__vec3_group *v, const phong__vf *nl,
@@ -8698,9 +8669,10 @@ PHONG__TEMPLATE void phong__shade_group(const phong__shader *sh, phong__frag_gro
 /* ---- vertex and facet lighting (Gouraud, flat) ---------------------------------------- */
 
 /* The equation at W G vertices whose eye position, unit normal and Cd are in
- * P: phong__shade_eye's operations in its order (the lights' terms summed
- * from zero, then added to the ambient term), lane by lane, so the colours
- * are its bits. Out of line: the front and the back call one copy. */
+ * P: phong_shade's operations in its order (the lights' terms summed from
+ * zero, then added to the ambient term), lane by lane, so the colours are
+ * its bits at the point (tests/test_equation.c). Out of line: the front and the back call one copy.
+ */
 PHONG__FN void phong__light_eye(const phong__shader *sh, phong__frag_group *P) {
     phong__vf sr[PHONG__G], sg[PHONG__G], sb[PHONG__G], ar, ag, ab;
     phong__vec3_group v;
@@ -8770,9 +8742,10 @@ PHONG__FN void PHONG__V(phong__light_vertices)(const phong__shader *sh, float *a
     }
 }
 
-/* The facets' centroids, unit normals (times nsign) and mean Cd, each by
- * phong__flat_color's operations, lane by lane, then lit by phong__light_eye:
- * the bits of phong__flat_color's colour, W G facets at a time. */
+/* The facets' centroids (a + (b + c)) (1/3), unit normals of (b - a) x (c - a)
+ * (times nsign) and mean Cd, lane by lane, then lit by phong__light_eye:
+ * phong_shade's bits at the centroid, W G facets at a time (a triangle lit
+ * when drawn is a call with one facet). */
 PHONG__FN void PHONG__V(phong__light_facets)(const phong__shader *sh, const float *const *fa,
                                              const float *nsign, float *rgb, int n) {
     const phong__vf third = phong__v_set(1.0f / 3.0f);
