@@ -30,20 +30,16 @@ phong_error isa_scalar_resolve_draw(phong_target *t, const phong_mesh *mesh,
                                     const phong_material *mat, const phong_lighting *env,
                                     const phong_render *r, phong_stats *stats);
 
-/* Every path a build can have; a test runs those this build and CPU take. */
-static const char *const paths[] = {"c", "sse2", "neon", "simd128", "avx2", "avx512"};
-#define PATHS ((int)(sizeof paths / sizeof paths[0]))
 
-/* Whether PHONG_ISA=isa draws with isa here (else, if `say`, it says it
- * skips it). */
-static int path_runs(const char *isa, int say) {
+/* Skips the calling test unless PHONG_ISA=isa draws with isa here. */
+static void need_path(const char *isa) {
     assert_int_equal(setenv("PHONG_ISA", isa, 1), 0);
-    if (!strcmp(phong_isa(), isa))
-        return 1;
-    if (say)
-        print_message("path %s: skipped, not in this build or CPU (%s instead)\n", isa,
+    if (strcmp(phong_isa(), isa) != 0) {
+        print_message("path %s: not in this build or CPU (%s instead): skipped\n", isa,
                       phong_isa());
-    return 0;
+        assert_int_equal(unsetenv("PHONG_ISA"), 0);
+        skip();
+    }
 }
 
 /* Draws s with the path isa ("plain": the plain copy of the library) into a
@@ -188,48 +184,33 @@ static void scenes_close(phong_mesh *sphere, phong_mesh *csphere) {
     phong_mesh_free(sphere);
 }
 
-static void test_isa_paths_agree(void **state) {
+/* The scenes at 1 and 4 samples: the path against plain C. */
+static void paths_agree(const char *isa) {
     phong_mesh sphere, csphere;
     scene sc[8];
-    int n, k, p, runs = 0;
-    (void)state;
+    int n, k;
     n = scenes_open(sc, &sphere, &csphere);
     assert_string_equal(isa_plain_name(), "c");
-    for (p = 0; p < PATHS; p++) {
-        if (!path_runs(paths[p], 1))
-            continue;
-        for (k = 0; k < n; k++) {
-            assert_true(compare_path(&sc[k], paths[p], 1, 0) > 500); /* a real image */
-            assert_true(compare_path(&sc[k], paths[p], 4, 0) > 500);
-        }
-        runs++;
-        print_message("path %s: the bits of plain C in %d scenes, 1 and 4 samples\n", paths[p], n);
+    for (k = 0; k < n; k++) {
+        assert_true(compare_path(&sc[k], isa, 1, 0) > 500); /* a real image */
+        assert_true(compare_path(&sc[k], isa, 4, 0) > 500);
     }
-    assert_true(runs > 0);
-    assert_int_equal(unsetenv("PHONG_ISA"), 0);
+    print_message("path %s: the bits of plain C in %d scenes, 1 and 4 samples\n", isa, n);
     scenes_close(&sphere, &csphere);
 }
 
 /* 4, 8 and 16 samples into an sRGB target over a transparent clear: the
  * resolve's vector lanes and its scalar ones (sRGB encoding, straight alpha
  * where a pixel's sample alphas differ), every path against plain C. */
-static void test_isa_samples_srgb_transparent(void **state) {
+static void samples_srgb_transparent(const char *isa) {
     static const int counts[] = {4, 8, 16};
     phong_mesh sphere, csphere;
     scene sc[8];
-    int n, k, p, c, runs = 0;
-    (void)state;
+    int n, k, c;
     n = scenes_open(sc, &sphere, &csphere);
-    for (p = 0; p < PATHS; p++) {
-        if (!path_runs(paths[p], 0))
-            continue;
-        for (k = 0; k < n; k++)
-            for (c = 0; c < 3; c++)
-                assert_true(compare_path(&sc[k], paths[p], counts[c], 1) > 500);
-        runs++;
-    }
-    assert_true(runs > 0);
-    assert_int_equal(unsetenv("PHONG_ISA"), 0);
+    for (k = 0; k < n; k++)
+        for (c = 0; c < 3; c++)
+            assert_true(compare_path(&sc[k], isa, counts[c], 1) > 500);
     scenes_close(&sphere, &csphere);
 }
 
@@ -252,11 +233,11 @@ static phong_vec3 rng_v3(unsigned *s, float lo, float hi) {
  * Gouraud, at 4 samples into a 256x256 sRGB target over a transparent
  * clear: most pixels partly covered by several triangles, so tens of
  * thousands of distinct colours and coverages through the resolve's vector
- * lanes and its sRGB and straight-alpha ones. Every path, and the
- * pixel-by-pixel resolve of a target too large for the vector one
+ * lanes and its sRGB and straight-alpha ones. The path isa, or (isa NULL)
+ * the pixel-by-pixel resolve of a target too large for the vector one
  * (isa_scalar_resolve.c, on the CPU's widest path), against plain C: the
  * pixels, their states and the partly covered pixels' samples. */
-static void test_isa_resolve_many_colours(void **state) {
+static void resolve_many_colours(const char *isa) {
     enum { N = 256 };
     phong_mesh plane;
     phong_material mat = phong_material_plastic();
@@ -264,8 +245,7 @@ static void test_isa_resolve_many_colours(void **state) {
     phong_render r = phong_render_defaults();
     phong_target a, b;
     unsigned seed = 12345u;
-    int i, p, part, runs = 0;
-    (void)state;
+    int i, part;
     assert_int_equal(phong_mesh_plane(&plane, 170, 170), PHONG_OK);
     plane.colors = (phong_vec3 *)malloc(sizeof(phong_vec3) * (size_t)plane.vertex_count);
     assert_non_null(plane.colors);
@@ -277,17 +257,17 @@ static void test_isa_resolve_many_colours(void **state) {
     mat.ka = 1.0f;
     r.shading = PHONG_SHADING_GOURAUD;
     r.projection = phong_mat4_ortho(-1, 1, -1, 1, -1, 1);
-    for (p = 0; p <= PATHS; p++) { /* p == PATHS: the scalar resolve */
-        if (p < PATHS && !path_runs(paths[p], 0))
-            continue;
-        if (p == PATHS)
+    {
+        if (isa)
+            assert_int_equal(setenv("PHONG_ISA", isa, 1), 0);
+        else
             assert_int_equal(unsetenv("PHONG_ISA"), 0);
         assert_int_equal(phong_target_create_samples(&a, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
         phong_target_clear_rgba(&a, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
         assert_int_equal(isa_plain_draw(&a, &plane, &mat, &env, &r, NULL), PHONG_OK);
         assert_int_equal(phong_target_create_samples(&b, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
         phong_target_clear_rgba(&b, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
-        if (p == PATHS) /* the resolve of a target too large to gather from */
+        if (!isa) /* the resolve of a target too large to gather from */
             assert_int_equal(isa_scalar_resolve_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
         else
             assert_int_equal(phong_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
@@ -303,9 +283,7 @@ static void test_isa_resolve_many_colours(void **state) {
         assert_true(part > N * N / 2);
         phong_target_destroy(&a);
         phong_target_destroy(&b);
-        runs++;
     }
-    assert_true(runs > 0);
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
     free(plane.colors);
     plane.colors = NULL;
@@ -315,15 +293,14 @@ static void test_isa_resolve_many_colours(void **state) {
 /* Random scenes of a few triangles, a third of them slivers (a vertex a hair
  * off the line through the other two: steep depth planes, long thin spans),
  * random lights of every kind, exponents, viewers, shading modes and sample
- * counts: every path against plain C, bit for bit. */
-static void test_isa_random_slivers(void **state) {
+ * counts: the path against plain C, bit for bit. */
+static void random_slivers(const char *isa) {
     static const float exps[] = {1.0f, 7.3f, 40.0f, 300.0f};
     enum { SCENES = 60, TRIS = 6 };
     phong_vec3 pos[3 * TRIS], nrm[3 * TRIS];
     unsigned idx[3 * TRIS], seed = 12345u;
     phong_mesh mesh;
-    int k, i, p, drawn = 0;
-    (void)state;
+    int k, i, drawn = 0;
     for (k = 0; k < SCENES; k++) {
         scene s;
         int samples = rng_next(&seed) % 3 == 0 ? 4 : 1, lit = 0;
@@ -363,16 +340,12 @@ static void test_isa_random_slivers(void **state) {
         s.lights[3] =
             phong_light_attenuated(rng_v3(&seed, -3, 3), 0.8f, phong_v3(0.5f, 0.5f, 0.5f), 1.0f);
         s.env.light_count = 1 + (int)(rng_next(&seed) % 4);
-        for (p = 0; p < PATHS; p++) {
-            if (!path_runs(paths[p], 0))
-                continue;
-            lit = compare_path(&s, paths[p], samples, 0);
-        }
+        lit = compare_path(&s, isa, samples, 0);
         drawn += lit > 0;
     }
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
-    print_message("%d of %d random scenes drew something, every path the bits of plain C\n", drawn,
-                  SCENES);
+    print_message("path %s: %d of %d random scenes drew something, the bits of plain C\n", isa,
+                  drawn, SCENES);
     assert_true(drawn > SCENES / 2);
 }
 
@@ -404,13 +377,77 @@ static void test_isa_names(void **state) {
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
 }
 
+/* One test per path a build can have: the path against plain C in every
+ * comparison above; skipped (cmocka's skip) where this build or CPU lacks it. */
+static void path_against_plain(const char *isa) {
+    need_path(isa);
+    paths_agree(isa);
+    samples_srgb_transparent(isa);
+    resolve_many_colours(isa);
+    random_slivers(isa);
+    assert_int_equal(unsetenv("PHONG_ISA"), 0);
+}
+
+static void test_isa_c(void **state) {
+    (void)state;
+    path_against_plain("c");
+}
+
+static void test_isa_sse2(void **state) {
+    (void)state;
+    path_against_plain("sse2");
+}
+
+static void test_isa_neon(void **state) {
+    (void)state;
+    path_against_plain("neon");
+}
+
+static void test_isa_simd128(void **state) {
+    (void)state;
+    path_against_plain("simd128");
+}
+
+static void test_isa_avx2(void **state) {
+    (void)state;
+    path_against_plain("avx2");
+}
+
+static void test_isa_avx512(void **state) {
+    (void)state;
+    path_against_plain("avx512");
+}
+
+/* The pixel-by-pixel resolve (on the widest path) against plain C. */
+static void test_isa_scalar_resolve(void **state) {
+    (void)state;
+    resolve_many_colours(NULL);
+}
+
+/* A build has at least one of the paths above: its base. */
+static void test_isa_base_path_runs(void **state) {
+    static const char *const paths[] = {"c", "sse2", "neon", "simd128"};
+    int k, runs = 0;
+    (void)state;
+    for (k = 0; k < 4; k++) {
+        assert_int_equal(setenv("PHONG_ISA", paths[k], 1), 0);
+        runs += !strcmp(phong_isa(), paths[k]);
+    }
+    assert_int_equal(unsetenv("PHONG_ISA"), 0);
+    assert_int_equal(runs, 1);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_isa_names),
-        cmocka_unit_test(test_isa_paths_agree),
-        cmocka_unit_test(test_isa_random_slivers),
-        cmocka_unit_test(test_isa_samples_srgb_transparent),
-        cmocka_unit_test(test_isa_resolve_many_colours),
+        cmocka_unit_test(test_isa_base_path_runs),
+        cmocka_unit_test(test_isa_c),
+        cmocka_unit_test(test_isa_sse2),
+        cmocka_unit_test(test_isa_neon),
+        cmocka_unit_test(test_isa_simd128),
+        cmocka_unit_test(test_isa_avx2),
+        cmocka_unit_test(test_isa_avx512),
+        cmocka_unit_test(test_isa_scalar_resolve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
