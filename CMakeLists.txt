@@ -281,16 +281,14 @@ if(PHONG_BUILD_TESTS)
         target_link_libraries(test_jobs PRIVATE Threads::Threads)
     endif()
 
-    # Each PHONG_NO_... option in a translation unit of its own, linked beside the full library.
+    # Copies of the library in configurations of their own, linked beside the
+    # full one: made static by a user's own PHONGDEF, and each PHONG_NO_...
+    # option in a translation unit of its own.
     file(GLOB PHONG_OPTOUT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/optout/*.c)
-    if(TARGET test_optouts)
-        target_sources(test_optouts PRIVATE ${PHONG_OPTOUT_SOURCES})
-        phong_quick_build(test_optouts)
-    endif()
-
-    # A copy of the library made static by a user's own PHONGDEF, beside the full one.
     if(TARGET test_usage)
-        target_sources(test_usage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/phongdef_static.c)
+        target_sources(test_usage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/phongdef_static.c
+                                          ${PHONG_OPTOUT_SOURCES})
+        phong_quick_build(test_usage)
     endif()
 
     # Private copies of the library beside the full one: the plain-C kernels'

@@ -1,6 +1,11 @@
-/* test_usage.c - what a new user starts from: the initialiser functions and
- * the version macros. */
+/* test_usage.c - what a new user starts from and how the library is built
+ * into a program: the initialiser functions, phong_error_string, a copy of
+ * the library made static by a user's own PHONGDEF (phongdef_static.c), and
+ * each PHONG_NO_... option (the files in tests/optout), which builds, links beside
+ * the full library and gives the same pixels for what it keeps. */
 #include "test_util.h"
+
+#include "optout/optout.h"
 
 /* phong_lighting_defaults is the zeroed struct, byte for byte. */
 static void test_lighting_defaults_zeroed(void **state) {
@@ -124,10 +129,103 @@ static void test_phongdef_override(void **state) {
     assert_memory_equal(&a, &b, sizeof a);
 }
 
-/* The version macros exist and are numbers (CMake holds them to project()). */
-static void test_version_macros(void **state) {
+/* phong_error_string: distinct non-empty strings for every value, "unknown error" outside. */
+static void test_error_strings(void **state) {
+    int i, j;
     (void)state;
-    assert_true(PHONG_VERSION_MAJOR >= 0 && PHONG_VERSION_MINOR >= 0 && PHONG_VERSION_PATCH >= 0);
+    assert_true(PHONG_OK == 0);
+    assert_true(PHONG_ERROR_COUNT >= 10); /* the ten codes listed in phong.h */
+    for (i = 0; i < (int)PHONG_ERROR_COUNT; i++) {
+        const char *s = phong_error_string((phong_error)i);
+        assert_non_null(s);
+        assert_true(s[0] != '\0');
+        assert_string_not_equal(s, "unknown error");
+        for (j = 0; j < i; j++)
+            assert_string_not_equal(s, phong_error_string((phong_error)j));
+    }
+    assert_string_equal(phong_error_string(PHONG_ERROR_COUNT), "unknown error");
+    assert_string_equal(phong_error_string((phong_error)(PHONG_ERROR_COUNT + 1)), "unknown error");
+    assert_string_equal(phong_error_string((phong_error)1000), "unknown error");
+    assert_string_equal(phong_error_string((phong_error)-1), "unknown error");
+}
+
+/* ---- opt-outs -------------------------------------------------------------------------------- */
+
+static float full[OPTOUT_W * OPTOUT_H * 3], cut[OPTOUT_W * OPTOUT_H * 3];
+
+/* The full library's image with the features an option removes taken off the light. */
+static void render_without(unsigned beam_off, int no_atten) {
+    phong_light l = optout_light();
+    l.beam &= ~beam_off;
+    if (no_atten)
+        l.attenuation = PHONG_ATTEN_NONE;
+    assert_int_equal(optout_render(&l, full), 0);
+}
+
+static void test_no_raster(void **state) {
+    phong_light l = optout_light();
+    phong_vec3 a = optout_shade(&l), b = optout_no_raster_shade(&l);
+    (void)state;
+    assert_true(a.x > 0.0f);
+    assert_memory_equal(&a, &b, sizeof a);
+}
+
+static void test_no_stdio(void **state) {
+    phong_light l = optout_light();
+    (void)state;
+    render_without(0u, 0);
+    assert_int_equal(optout_no_stdio_render(&l, cut), 0);
+    assert_memory_equal(full, cut, sizeof full);
+    assert_int_equal(optout_no_stdio_obj(), 1); /* OBJ text from memory stays */
+}
+
+static void test_no_obj(void **state) {
+    phong_light l = optout_light();
+    (void)state;
+    render_without(0u, 0);
+    assert_int_equal(optout_no_obj_render(&l, cut), 0);
+    assert_memory_equal(full, cut, sizeof full);
+}
+
+/* Without PNG writing the rest is there: the same pixels, and the OBJ parser. */
+static void test_no_png(void **state) {
+    phong_light l = optout_light();
+    (void)state;
+    render_without(0u, 0);
+    assert_int_equal(optout_no_png_render(&l, cut), 0);
+    assert_memory_equal(full, cut, sizeof full);
+    assert_int_equal(optout_no_png_obj(), 1);
+}
+
+static void test_no_spot(void **state) {
+    phong_light l = optout_light();
+    (void)state;
+    render_without(PHONG_BEAM_SPOT, 0);
+    assert_int_equal(optout_no_spot_render(&l, cut), 0);
+    assert_memory_equal(full, cut, sizeof full);
+    /* and the option did change something: the spot mattered in this scene */
+    render_without(0u, 0);
+    assert_true(memcmp(full, cut, sizeof full) != 0);
+}
+
+static void test_no_cone(void **state) {
+    phong_light l = optout_light();
+    (void)state;
+    render_without(PHONG_BEAM_CONE, 0);
+    assert_int_equal(optout_no_cone_render(&l, cut), 0);
+    assert_memory_equal(full, cut, sizeof full);
+    render_without(0u, 0);
+    assert_true(memcmp(full, cut, sizeof full) != 0);
+}
+
+static void test_no_attenuation(void **state) {
+    phong_light l = optout_light();
+    (void)state;
+    render_without(0u, 1);
+    assert_int_equal(optout_no_attenuation_render(&l, cut), 0);
+    assert_memory_equal(full, cut, sizeof full);
+    render_without(0u, 0);
+    assert_true(memcmp(full, cut, sizeof full) != 0);
 }
 
 int main(void) {
@@ -138,7 +236,14 @@ int main(void) {
         cmocka_unit_test(test_render_defaults_fields),
         cmocka_unit_test(test_render_defaults_draw_like_zero),
         cmocka_unit_test(test_phongdef_override),
-        cmocka_unit_test(test_version_macros),
+        cmocka_unit_test(test_error_strings),
+        cmocka_unit_test(test_no_raster),
+        cmocka_unit_test(test_no_stdio),
+        cmocka_unit_test(test_no_obj),
+        cmocka_unit_test(test_no_png),
+        cmocka_unit_test(test_no_spot),
+        cmocka_unit_test(test_no_cone),
+        cmocka_unit_test(test_no_attenuation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
