@@ -1,19 +1,29 @@
-/* test_lighting.c - the lighting equation (EQ 1-11), light types, viewer and
- * specular models, two-sided lighting, validation, vector helpers.
+/* test_lighting.c - the lighting equation (EQ 1-11) term by term, light
+ * types, viewer and specular models, two-sided lighting, validation, vector
+ * helpers; the material presets (the course's Table 1), phong_material_make
+ * and the light constructors; phong_shade_terms, the equation at a point
+ * term by term (what the course explorer shows when a pixel is clicked).
+ * The equation at the limits of its input: test_extreme_lighting.c.
  *
  * Every expected value is worked out by hand from the course's equations (the
  * arithmetic is in the comment next to it); none is obtained from phong.h.
+ * Preset and constructor fields are compared exactly (==) with the float
+ * literals of the course's tables: they are stored, not computed.
  *
  * Tolerances: results are float-sized values of order 0.001..1 computed from
  * a handful of float operations (each rounding by <= 6e-8 relative), so 1e-6
  * relative is used unless a comment says otherwise. x^m multiplies the
- * relative error of x by m, so specular/spot powers get m * 2.5e-7 relative. */
+ * relative error of x by m, so specular/spot powers get m * 2.5e-7 relative.
+ * phong_shade_terms' scenes have exact numbers (a 3-4-5 triangle gives n.l =
+ * 0.8); its colour is held to phong_shade's bits over a sweep of every light
+ * type and option. */
 #include "test_util.h"
 
 #include <float.h>
 
 /* |got - want| <= rel * |want| (want == 0 means exactly 0). */
 #define assert_rel(got, want, rel) assert_close((got), (want), (rel)*fabs((double)(want)))
+
 #define assert_vec3_rel(got, wx, wy, wz, rel) \
     do {                                      \
         phong_vec3 gr_ = (got);               \
@@ -21,6 +31,7 @@
         assert_rel(gr_.y, (wy), (rel));       \
         assert_rel(gr_.z, (wz), (rel));       \
     } while (0)
+
 #define assert_vec3_exact(got, wx, wy, wz) assert_vec3_close((got), (wx), (wy), (wz), 0.0)
 
 #define REL 1e-6
@@ -30,7 +41,6 @@ static phong_lighting env_empty(void) {
     memset(&e, 0, sizeof e);
     return e;
 }
-
 
 static phong_vec3 white(void) {
     return phong_v3(1.0f, 1.0f, 1.0f);
@@ -198,20 +208,6 @@ static void test_specular_negative_rv(void **state) {
         c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
         assert_vec3_rel(c, 0.4, 0.4, 0.4, 40 * 2.5e-7);
     }
-}
-
-/* m = 0: documented 0^0 = 1, the specular term is ks*Cs*Ij wherever n.l > 0, even with r.v < 0. */
-static void test_specular_m_zero(void **state) {
-    phong_lighting env = env_empty();
-    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 0.0f, 0.0f, 0.0f, 0.4f);
-    phong_light light = phong_light_directional(phong_v3(sqrtf(3.0f), 0.0f, 1.0f), white(), 1.0f);
-    phong_vec3 c;
-    (void)state;
-    env.lights = &light;
-    env.light_count = 1;
-    env.eye = phong_v3(8.66025404f, 0.0f, 5.0f); /* r.v = -0.5 as above */
-    c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
-    assert_vec3_rel(c, 0.4, 0.4, 0.4, REL); /* ks*Cs*Ij = 0.4*1*1 */
 }
 
 /* ---- light types -------------------------------------------------------------------------------
@@ -635,25 +631,6 @@ static void test_light_incident(void **state) {
     /* l may be NULL */
     ij = phong_light_incident(&light, phong_v3(1.0f, -1.0f, 3.0f), NULL);
     assert_vec3_rel(ij, 3.0, 1.5, 0.75, REL);
-    /* light at the point (D = 0): documented to add nothing; no NaN */
-    ij = phong_light_incident(&light, phong_v3(3.0f, 3.0f, 7.0f), &l);
-    assert_vec3_exact(ij, 0.0, 0.0, 0.0);
-    assert_true(vec3_finite(l));
-}
-
-/* A light exactly at the shaded point adds nothing to phong_shade either. */
-static void test_light_at_point(void **state) {
-    phong_lighting env = env_empty();
-    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.4f, 0.6f, 0.4f);
-    phong_light light = phong_light_attenuated(phong_v3(1.0f, 2.0f, 3.0f), 1.0f, white(), 1.0f);
-    phong_vec3 c;
-    (void)state;
-    env.ambient = phong_v3(0.25f, 0.25f, 0.25f);
-    env.lights = &light;
-    env.light_count = 1;
-    env.eye = phong_v3(1.0f, 2.0f, 8.0f);
-    c = phong_shade(&env, &mat, phong_v3(1.0f, 2.0f, 3.0f), phong_v3(0.0f, 0.0f, 1.0f));
-    assert_vec3_rel(c, 0.05, 0.05, 0.05, REL); /* ambient 0.4*0.5*0.25 */
 }
 
 static void test_validate(void **state) {
@@ -821,7 +798,7 @@ static void test_validate_detail(void **state) {
     assert_null(d.rule);
     assert_int_equal(phong_lighting_validate_detail(&env, &mat, NULL), PHONG_OK);
 
-    /* the case: a cone of 30 meant as degrees */
+    /* a cone of 30 meant as degrees */
     lights[2].cone_angle = 30.0f;
     assert_int_equal(phong_lighting_validate_detail(&env, &mat, &d), PHONG_ERROR_BAD_LIGHT);
     assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_LIGHT);
@@ -879,30 +856,6 @@ static void test_validate_detail(void **state) {
     assert_string_equal(d.field, "lighting");
     assert_int_equal(phong_lighting_validate_detail(&env, NULL, &d), PHONG_ERROR_INVALID_ARGUMENT);
     assert_string_equal(d.field, "material");
-}
-
-/* Zero-length normal: no diffuse or specular, ambient only, no NaN. */
-static void test_zero_normal(void **state) {
-    phong_lighting env = env_empty();
-    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.4f, 0.6f, 0.4f);
-    phong_light lights[2];
-    phong_vec3 c;
-    int blinn;
-    (void)state;
-    lights[0] = phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), white(), 1.0f);
-    lights[1] = phong_light_positional(phong_v3(0.0f, 0.0f, 3.0f), white(), 1.0f);
-    env.ambient = phong_v3(0.25f, 0.5f, 1.0f);
-    env.lights = lights;
-    env.light_count = 2;
-    env.eye = phong_v3(0.0f, 0.0f, 5.0f);
-    for (blinn = 0; blinn <= 1; blinn++) {
-        env.specular = blinn ? PHONG_SPECULAR_BLINN : PHONG_SPECULAR_REFLECT;
-        env.two_sided = blinn;
-        c = phong_shade(&env, &mat, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 0.0f));
-        assert_true(vec3_finite(c));
-        /* 0.4*0.5*(0.25, 0.5, 1) = (0.05, 0.1, 0.2) */
-        assert_vec3_rel(c, 0.05, 0.1, 0.2, REL);
-    }
 }
 
 /* ---- vector helpers ----------------------------------------------------------------------------
@@ -979,6 +932,501 @@ static void test_normalize_nan(void **state) {
     assert_vec3_exact(phong_normalize(phong_v3(1.0f, NAN, 1e30f)), 0.0, 0.0, 0.0);
 }
 
+/* ---- material presets and light constructors ------------------------------------------------- */
+
+#define assert_float_eq(got, want) assert_true((got) == (want))
+
+#define assert_vec3_eq(got, wx, wy, wz) \
+    do {                                \
+        phong_vec3 ge_ = (got);         \
+        assert_float_eq(ge_.x, (wx));   \
+        assert_float_eq(ge_.y, (wy));   \
+        assert_float_eq(ge_.z, (wz));   \
+    } while (0)
+
+/* The course's common coefficients. */
+static void assert_common_coefficients(phong_material m) {
+    assert_float_eq(m.ka, 0.4f);
+    assert_float_eq(m.kd, 0.6f);
+    assert_float_eq(m.ks, 0.4f);
+}
+
+/* Table 1: copper Cd (0.2, 0.05, 0.03), m 8, Cs (0.6, 0.5, 0.1). */
+static void test_preset_copper(void **state) {
+    phong_material m = phong_material_copper();
+    (void)state;
+    assert_vec3_eq(m.cd, 0.2f, 0.05f, 0.03f);
+    assert_float_eq(m.m, 8.0f);
+    assert_vec3_eq(m.cs, 0.6f, 0.5f, 0.1f);
+    assert_common_coefficients(m);
+}
+
+/* Table 1: plastic Cd (0.6, 0.05, 0.05), m 40, Cs (1, 1, 1). */
+static void test_preset_plastic(void **state) {
+    phong_material m = phong_material_plastic();
+    (void)state;
+    assert_vec3_eq(m.cd, 0.6f, 0.05f, 0.05f);
+    assert_float_eq(m.m, 40.0f);
+    assert_vec3_eq(m.cs, 1.0f, 1.0f, 1.0f);
+    assert_common_coefficients(m);
+}
+
+/* Table 1: pottery Cd (0.5, 0.15, 0.05), m 1, Cs (0.3, 0.1, 0.1). */
+static void test_preset_pottery(void **state) {
+    phong_material m = phong_material_pottery();
+    (void)state;
+    assert_vec3_eq(m.cd, 0.5f, 0.15f, 0.05f);
+    assert_float_eq(m.m, 1.0f);
+    assert_vec3_eq(m.cs, 0.3f, 0.1f, 0.1f);
+    assert_common_coefficients(m);
+}
+
+/* phong_material_make keeps Cd, Cs, m and sets ka 0.4, kd 0.6, ks 0.4. */
+static void test_material_make_defaults(void **state) {
+    phong_material m =
+        phong_material_make(phong_v3(0.1f, 0.2f, 0.3f), phong_v3(0.7f, 0.8f, 0.9f), 12.5f);
+    (void)state;
+    assert_vec3_eq(m.cd, 0.1f, 0.2f, 0.3f);
+    assert_vec3_eq(m.cs, 0.7f, 0.8f, 0.9f);
+    assert_float_eq(m.m, 12.5f);
+    assert_common_coefficients(m);
+    assert_float_eq(PHONG_KA_DEFAULT, 0.4f);
+    assert_float_eq(PHONG_KD_DEFAULT, 0.6f);
+    assert_float_eq(PHONG_KS_DEFAULT, 0.4f);
+}
+
+/* A preset in use: plastic, one white directional light along n, eye along n, Ia = 0.5.
+ * red: ka Cd Ia + kd Cd + ks Cs = 0.4*0.6*0.5 + 0.6*0.6 + 0.4*1 = 0.12 + 0.36 + 0.4 = 0.88
+ * green/blue: 0.4*0.05*0.5 + 0.6*0.05 + 0.4 = 0.01 + 0.03 + 0.4 = 0.44 */
+static void test_preset_shades(void **state) {
+    phong_material m = phong_material_plastic();
+    phong_light light =
+        phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), phong_v3(1.0f, 1.0f, 1.0f), 1.0f);
+    phong_lighting env;
+    (void)state;
+    memset(&env, 0, sizeof env);
+    env.ambient = phong_v3(0.5f, 0.5f, 0.5f);
+    env.lights = &light;
+    env.light_count = 1;
+    env.eye = phong_v3(0.0f, 0.0f, 4.0f);
+    assert_vec3_close(phong_shade(&env, &m, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f)),
+                      0.88, 0.44, 0.44, 1e-6);
+}
+
+/* Zero-initialised material is black; zero-initialised light adds nothing. */
+static void test_zero_initialised(void **state) {
+    phong_material black;
+    phong_material pottery = phong_material_pottery();
+    phong_light zero;
+    phong_lighting env;
+    (void)state;
+    memset(&black, 0, sizeof black);
+    memset(&zero, 0, sizeof zero);
+    memset(&env, 0, sizeof env);
+    assert_int_equal(zero.type, PHONG_LIGHT_DIRECTIONAL);
+    env.ambient = phong_v3(0.5f, 0.5f, 0.5f);
+    env.lights = &zero;
+    env.light_count = 1;
+    env.eye = phong_v3(0.0f, 0.0f, 4.0f);
+    assert_int_equal(phong_lighting_validate(&env, &black), PHONG_OK);
+    assert_vec3_eq(
+        phong_shade(&env, &black, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f)), 0.0f,
+        0.0f, 0.0f);
+    /* pottery under the zero light: ambient only, ka Cd Ia = 0.4*(0.5, 0.15, 0.05)*0.5 =
+     * (0.1, 0.03, 0.01) */
+    assert_vec3_close(
+        phong_shade(&env, &pottery, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f)), 0.1,
+        0.03, 0.01, 1e-7);
+}
+
+/* The stored direction of a directional light must be the given one up to a positive
+ * scale (it need not be unit, so it may or may not be normalised). */
+static void assert_same_direction(phong_vec3 got, phong_vec3 want) {
+    phong_vec3 c = phong_cross(got, want);
+    double scale = sqrt((double)phong_dot(got, got) * (double)phong_dot(want, want));
+    assert_true(phong_dot(got, want) > 0.0f);
+    assert_close(c.x, 0.0, 1e-6 * scale);
+    assert_close(c.y, 0.0, 1e-6 * scale);
+    assert_close(c.z, 0.0, 1e-6 * scale);
+}
+
+static void assert_no_beam_no_attenuation(phong_light l) {
+    assert_int_equal(l.beam, 0);
+    assert_int_equal(l.attenuation, PHONG_ATTEN_NONE);
+}
+
+static void test_light_directional_fields(void **state) {
+    phong_light l =
+        phong_light_directional(phong_v3(0.0f, 3.0f, 4.0f), phong_v3(0.25f, 0.5f, 0.75f), 2.5f);
+    (void)state;
+    assert_int_equal(l.type, PHONG_LIGHT_DIRECTIONAL);
+    assert_same_direction(l.direction, phong_v3(0.0f, 3.0f, 4.0f));
+    assert_vec3_eq(l.color, 0.25f, 0.5f, 0.75f);
+    assert_float_eq(l.intensity, 2.5f);
+    assert_no_beam_no_attenuation(l);
+}
+
+static void test_light_positional_fields(void **state) {
+    phong_light l =
+        phong_light_positional(phong_v3(1.0f, -2.0f, 3.5f), phong_v3(0.25f, 0.5f, 0.75f), 2.5f);
+    (void)state;
+    assert_int_equal(l.type, PHONG_LIGHT_POSITIONAL);
+    assert_vec3_eq(l.position, 1.0f, -2.0f, 3.5f);
+    assert_vec3_eq(l.color, 0.25f, 0.5f, 0.75f);
+    assert_float_eq(l.intensity, 2.5f);
+    assert_no_beam_no_attenuation(l);
+}
+
+static void test_light_spot_fields(void **state) {
+    phong_light l = phong_light_spot(phong_v3(1.0f, -2.0f, 3.5f), phong_v3(0.0f, 0.0f, -2.0f), 7.0f,
+                                     phong_v3(0.25f, 0.5f, 0.75f), 2.5f);
+    (void)state;
+    assert_int_equal(l.type, PHONG_LIGHT_POSITIONAL);
+    assert_int_equal(l.beam, PHONG_BEAM_SPOT);
+    assert_same_direction(l.axis, phong_v3(0.0f, 0.0f, -2.0f));
+    assert_float_eq(l.spot_exponent, 7.0f);
+    assert_vec3_eq(l.position, 1.0f, -2.0f, 3.5f);
+    assert_vec3_eq(l.color, 0.25f, 0.5f, 0.75f);
+    assert_float_eq(l.intensity, 2.5f);
+    assert_int_equal(l.attenuation, PHONG_ATTEN_NONE);
+}
+
+static void test_light_cone_fields(void **state) {
+    phong_light l = phong_light_cone(phong_v3(1.0f, -2.0f, 3.5f), phong_v3(1.0f, 0.0f, 0.0f), 0.3f,
+                                     phong_v3(0.25f, 0.5f, 0.75f), 2.5f);
+    (void)state;
+    assert_int_equal(l.type, PHONG_LIGHT_POSITIONAL);
+    assert_int_equal(l.beam, PHONG_BEAM_CONE);
+    assert_same_direction(l.axis, phong_v3(1.0f, 0.0f, 0.0f));
+    assert_float_eq(l.cone_angle, 0.3f);
+    assert_vec3_eq(l.position, 1.0f, -2.0f, 3.5f);
+    assert_vec3_eq(l.color, 0.25f, 0.5f, 0.75f);
+    assert_float_eq(l.intensity, 2.5f);
+    assert_int_equal(l.attenuation, PHONG_ATTEN_NONE);
+}
+
+static void test_light_attenuated_fields(void **state) {
+    phong_light l = phong_light_attenuated(phong_v3(1.0f, -2.0f, 3.5f), 4.5f,
+                                           phong_v3(0.25f, 0.5f, 0.75f), 2.5f);
+    (void)state;
+    assert_int_equal(l.type, PHONG_LIGHT_POSITIONAL);
+    assert_int_equal(l.attenuation, PHONG_ATTEN_INVERSE);
+    assert_float_eq(l.atten, 4.5f);
+    assert_int_equal(l.beam, 0);
+    assert_vec3_eq(l.position, 1.0f, -2.0f, 3.5f);
+    assert_vec3_eq(l.color, 0.25f, 0.5f, 0.75f);
+    assert_float_eq(l.intensity, 2.5f);
+}
+
+static void test_light_attenuated_quadratic_fields(void **state) {
+    phong_light l = phong_light_attenuated_quadratic(phong_v3(1.0f, -2.0f, 3.5f), 1.0f, 0.125f,
+                                                     0.0625f, phong_v3(0.25f, 0.5f, 0.75f), 2.5f);
+    (void)state;
+    assert_int_equal(l.type, PHONG_LIGHT_POSITIONAL);
+    assert_int_equal(l.attenuation, PHONG_ATTEN_QUADRATIC);
+    assert_float_eq(l.c1, 1.0f);
+    assert_float_eq(l.c2, 0.125f);
+    assert_float_eq(l.c3, 0.0625f);
+    assert_int_equal(l.beam, 0);
+    assert_vec3_eq(l.position, 1.0f, -2.0f, 3.5f);
+    assert_vec3_eq(l.color, 0.25f, 0.5f, 0.75f);
+    assert_float_eq(l.intensity, 2.5f);
+}
+
+/* Every constructor yields a light that validates. */
+static void test_constructed_lights_validate(void **state) {
+    phong_light lights[6];
+    phong_lighting env;
+    phong_material m = phong_material_copper();
+    (void)state;
+    memset(&env, 0, sizeof env);
+    lights[0] =
+        phong_light_directional(phong_v3(0.0f, 3.0f, 4.0f), phong_v3(1.0f, 1.0f, 1.0f), 1.0f);
+    lights[1] =
+        phong_light_positional(phong_v3(0.0f, 3.0f, 4.0f), phong_v3(1.0f, 1.0f, 1.0f), 1.0f);
+    lights[2] = phong_light_spot(phong_v3(0.0f, 3.0f, 4.0f), phong_v3(0.0f, 0.0f, -1.0f), 2.0f,
+                                 phong_v3(1.0f, 1.0f, 1.0f), 1.0f);
+    lights[3] = phong_light_cone(phong_v3(0.0f, 3.0f, 4.0f), phong_v3(0.0f, 0.0f, -1.0f), 0.5f,
+                                 phong_v3(1.0f, 1.0f, 1.0f), 1.0f);
+    lights[4] =
+        phong_light_attenuated(phong_v3(0.0f, 3.0f, 4.0f), 2.0f, phong_v3(1.0f, 1.0f, 1.0f), 1.0f);
+    lights[5] = phong_light_attenuated_quadratic(phong_v3(0.0f, 3.0f, 4.0f), 1.0f, 0.5f, 0.25f,
+                                                 phong_v3(1.0f, 1.0f, 1.0f), 1.0f);
+    env.lights = lights;
+    env.light_count = 6;
+    assert_int_equal(phong_lighting_validate(&env, &m), PHONG_OK);
+}
+
+/* ---- phong_shade_terms ----------------------------------------------------------------------- */
+
+/* The float rounding of a few products of exact inputs (unit vectors made by
+ * phong_normalize are within a few ulps of 0.6, 0.8). */
+#define TOL 1e-6
+
+static phong_material mat_exact(void) {
+    return mat_make(phong_v3(0.5f, 0.25f, 1.0f), phong_v3(1.0f, 0.5f, 0.25f), 2.0f, 0.5f, 0.5f,
+                    0.5f);
+}
+
+/* The eye on +z, the surface z = 0 facing it at the origin: v = (0, 0, 1).
+ * lights is not const: the tests fill them after making the environment, and
+ * GCC warns about an array not yet written passed as a pointer to const. */
+static phong_lighting env_exact(phong_light *lights, int count) {
+    phong_lighting env = phong_lighting_defaults();
+    env.ambient = phong_v3(0.5f, 0.5f, 0.5f);
+    env.lights = lights;
+    env.light_count = count;
+    env.eye = phong_v3(0.0f, 0.0f, 5.0f);
+    return env;
+}
+
+/* Directional light toward (0, 3, 4): l = (0, .6, .8), n.l = .8,
+ * r = 2 n (n.l) - l = (0, -.6, .8), r.v = .8, (r.v)^2 = .64, Ij = .5.
+ * ambient = ka Cd Ia = .25 Cd; diffuse = kd Cd Ij n.l = .2 Cd;
+ * specular = ks Cs Ij .64 = .16 Cs. */
+static void test_terms_directional_by_hand(void **state) {
+    phong_light L = phong_light_directional(phong_v3(0, 3, 4), phong_v3(1, 1, 1), 0.5f);
+    phong_lighting env = env_exact(&L, 1);
+    phong_material mat = mat_exact();
+    phong_terms t;
+    phong_light_terms lt;
+    phong_vec3 c;
+    (void)state;
+    c = phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 2), &t, &lt, 1);
+    assert_int_equal(t.light_count, 1);
+    assert_vec3_close(t.n, 0, 0, 1, 0);
+    assert_vec3_close(t.v, 0, 0, 1, 0);
+    assert_vec3_close(t.ambient, 0.125, 0.0625, 0.25, TOL);
+    assert_vec3_close(lt.l, 0, 0.6, 0.8, TOL);
+    assert_close(lt.distance, 0, 0);
+    assert_close(lt.beam, 1, 0);
+    assert_close(lt.attenuation, 1, 0);
+    assert_vec3_close(lt.incident, 0.5, 0.5, 0.5, 0);
+    assert_close(lt.nl, 0.8, TOL);
+    assert_close(lt.rv, 0.8, TOL);
+    assert_close(lt.spec, 0.64, TOL);
+    assert_vec3_close(lt.diffuse, 0.1, 0.05, 0.2, TOL);
+    assert_vec3_close(lt.specular, 0.16, 0.08, 0.04, TOL);
+    assert_vec3_close(lt.sum, 0.26, 0.13, 0.24, TOL);
+    assert_vec3_close(c, 0.385, 0.1925, 0.49, TOL);
+    assert_true(!memcmp(&c, &t.color, sizeof c));
+}
+
+/* Blinn: h = normalize(l + v) = (0, .6, 1.8) / sqrt(3.6), n.h = 1.8 / sqrt(3.6),
+ * (n.h)^2 = 3.24 / 3.6 = .9; specular = ks Cs Ij .9 = .225 Cs. */
+static void test_terms_blinn_by_hand(void **state) {
+    phong_light L = phong_light_directional(phong_v3(0, 3, 4), phong_v3(1, 1, 1), 0.5f);
+    phong_lighting env = env_exact(&L, 1);
+    phong_material mat = mat_exact();
+    phong_light_terms lt;
+    (void)state;
+    env.specular = PHONG_SPECULAR_BLINN;
+    phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1), NULL, &lt, 1);
+    assert_close(lt.rv, 1.8 / sqrt(3.6), TOL);
+    assert_close(lt.spec, 0.9, TOL);
+    assert_vec3_close(lt.specular, 0.225, 0.1125, 0.05625, TOL);
+}
+
+/* A light at (0, 3, 4), D = 5 from the origin, axis (0, 0, -1): the ray to
+ * the point is (0, -.6, -.8), cos a = .8. Spot 2 gives .64; a cone of 45
+ * degrees (a = 36.87) keeps it; EQ 10 with atten 2 gives 2 / 5 = .4:
+ * Ij = .64 * .4 = .256. The same light with a cone of 30 degrees delivers 0. */
+static void test_terms_spot_cone_attenuation_by_hand(void **state) {
+    phong_light L[2];
+    phong_lighting env = env_exact(L, 2);
+    phong_material mat = mat_exact();
+    phong_light_terms lt[2];
+    phong_terms t;
+    (void)state;
+    L[0] = phong_light_spot(phong_v3(0, 3, 4), phong_v3(0, 0, -1), 2.0f, phong_v3(1, 1, 1), 1.0f);
+    L[0].beam |= PHONG_BEAM_CONE;
+    L[0].cone_angle = 0.78539816f;
+    L[0].attenuation = PHONG_ATTEN_INVERSE;
+    L[0].atten = 2.0f;
+    L[1] = L[0];
+    L[1].cone_angle = 0.52359878f;
+    phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1), &t, lt, 2);
+    assert_int_equal(t.light_count, 2);
+    assert_close(lt[0].distance, 5, TOL);
+    assert_close(lt[0].beam, 0.64, TOL);
+    assert_close(lt[0].attenuation, 0.4, TOL);
+    assert_vec3_close(lt[0].incident, 0.256, 0.256, 0.256, TOL);
+    assert_close(lt[0].nl, 0.8, TOL);
+    assert_vec3_close(lt[0].diffuse, 0.0512, 0.0256, 0.1024, TOL); /* .5 Cd .256 .8 */
+    /* outside the cone: nothing arrives, the direction is still known */
+    assert_close(lt[1].beam, 0, 0);
+    assert_vec3_close(lt[1].incident, 0, 0, 0, 0);
+    assert_vec3_close(lt[1].l, 0, 0.6, 0.8, TOL);
+    assert_vec3_close(lt[1].sum, 0, 0, 0, 0);
+}
+
+/* EQ 11 with 1, .5, .25 at D = 2: 1 / (1 + 1 + 1) = 1/3. */
+static void test_terms_quadratic_attenuation_by_hand(void **state) {
+    phong_light L = phong_light_attenuated_quadratic(phong_v3(0, 0, 2), 1.0f, 0.5f, 0.25f,
+                                                     phong_v3(1, 1, 1), 1.0f);
+    phong_lighting env = env_exact(&L, 1);
+    phong_material mat = mat_exact();
+    phong_light_terms lt;
+    (void)state;
+    phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1), NULL, &lt, 1);
+    assert_close(lt.distance, 2, 0);
+    assert_close(lt.beam, 1, 0);
+    assert_close(lt.attenuation, 1.0 / 3.0, TOL);
+    assert_close(lt.nl, 1, 0);
+}
+
+/* A light below the surface arrives (Ij > 0) but adds nothing: n.l < 0, no
+ * diffuse and no highlight (EQ 1-5's rule for the unlit side). */
+static void test_terms_unlit_side_adds_nothing(void **state) {
+    phong_light L = phong_light_directional(phong_v3(0, 3, -4), phong_v3(1, 1, 1), 0.5f);
+    phong_lighting env = env_exact(&L, 1);
+    phong_material mat = mat_exact();
+    phong_light_terms lt;
+    phong_terms t;
+    (void)state;
+    phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1), &t, &lt, 1);
+    assert_vec3_close(lt.incident, 0.5, 0.5, 0.5, 0);
+    assert_close(lt.nl, -0.8, TOL);
+    assert_close(lt.spec, 0, 0);
+    assert_vec3_close(lt.diffuse, 0, 0, 0, 0);
+    assert_vec3_close(lt.specular, 0, 0, 0, 0);
+    assert_true(!memcmp(&t.color, &t.ambient, sizeof t.color));
+}
+
+/* Two-sided: the normal as lit is reversed where n.v < 0, and the terms use it. */
+static void test_terms_two_sided_reports_the_normal_used(void **state) {
+    phong_light L = phong_light_directional(phong_v3(0, 3, 4), phong_v3(1, 1, 1), 0.5f);
+    phong_lighting env = env_exact(&L, 1);
+    phong_material mat = mat_exact();
+    phong_light_terms lt;
+    phong_terms t;
+    (void)state;
+    env.two_sided = 1;
+    phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, -3), &t, &lt, 1);
+    assert_vec3_close(t.n, 0, 0, 1, 0);
+    assert_close(lt.nl, 0.8, TOL);
+}
+
+/* Fewer slots than lights: the slots hold the first lights, the colour all. */
+static void test_terms_capacity_and_null(void **state) {
+    phong_light L[2];
+    phong_lighting env = env_exact(L, 2);
+    phong_material mat = mat_exact();
+    phong_light_terms lt[1];
+    phong_terms t;
+    phong_vec3 c, whole;
+    (void)state;
+    L[0] = phong_light_directional(phong_v3(0, 3, 4), phong_v3(1, 1, 1), 0.5f);
+    L[1] = phong_light_directional(phong_v3(4, 0, 3), phong_v3(1, 0, 0), 0.5f);
+    whole = phong_shade(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1));
+    c = phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1), &t, lt, 1);
+    assert_int_equal(t.light_count, 1);
+    assert_true(!memcmp(&c, &whole, sizeof c));
+    assert_close(lt[0].nl, 0.8, TOL);
+    c = phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1), NULL, NULL, 5);
+    assert_true(!memcmp(&c, &whole, sizeof c));
+    /* invalid input: black, as phong_shade, and the terms zeroed */
+    memset(&t, 0x55, sizeof t);
+    c = phong_shade_terms(NULL, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1), &t, lt, 1);
+    assert_vec3_close(c, 0, 0, 0, 0);
+    assert_int_equal(t.light_count, 0);
+    assert_vec3_close(t.color, 0, 0, 0, 0);
+    assert_vec3_close(t.ambient, 0, 0, 0, 0);
+    /* a negative light count is invalid too: black, no count of -1 */
+    env.light_count = -1;
+    memset(&t, 0x55, sizeof t);
+    c = phong_shade_terms(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1), &t, lt, 1);
+    assert_vec3_close(c, 0, 0, 0, 0);
+    assert_int_equal(t.light_count, 0);
+    c = phong_shade(&env, &mat, phong_v3(0, 0, 0), phong_v3(0, 0, 1));
+    assert_vec3_close(c, 0, 0, 0, 0);
+}
+
+/* ---- the sweep: the same bits as phong_shade -------------------------------- */
+
+static unsigned long rng_state = 12345u;
+
+static float rnd(void) { /* [0, 1) from a 32-bit LCG */
+    rng_state = (rng_state * 1664525u + 1013904223u) & 0xffffffffu;
+    return (float)(rng_state >> 8) / 16777216.0f;
+}
+
+static float rnd_range(float a, float b) {
+    return a + (b - a) * rnd();
+}
+
+static phong_vec3 rnd_vec(float a, float b) {
+    float x = rnd_range(a, b), y = rnd_range(a, b);
+    return phong_v3(x, y, rnd_range(a, b));
+}
+
+static phong_light rnd_light(void) {
+    phong_light L;
+    int kind = (int)(rnd() * 3.0f);
+    if (kind == 0)
+        return phong_light_directional(rnd_vec(-1, 1), rnd_vec(0, 1), rnd_range(0, 2));
+    L = phong_light_positional(rnd_vec(-4, 4), rnd_vec(0, 1), rnd_range(0, 2));
+    if (kind == 2) {
+        L.axis = phong_sub(phong_v3(0, 0, 0), L.position);
+        L.beam = (unsigned)(1 + (int)(rnd() * 3.0f)); /* spot, cone or both */
+        L.spot_exponent = rnd() < 0.5f ? (float)(int)rnd_range(0, 30) : rnd_range(0, 200);
+        L.cone_angle = rnd_range(0.1f, 1.5f);
+    }
+    L.attenuation = (phong_attenuation)(int)(rnd() * 3.0f);
+    L.atten = rnd_range(0, 4);
+    L.c1 = rnd_range(0, 1);
+    L.c2 = rnd_range(0, 1);
+    L.c3 = rnd_range(0, 1);
+    return L;
+}
+
+/* 20000 points of random scenes (every light type and composition, both
+ * specular models and viewers, two-sided or not, exponents across every path
+ * of the power): the colour is phong_shade's, bit for bit; the ambient term
+ * and the lights' sums added in order are that colour bit for bit too (as
+ * phong_shade adds them); each light's diffuse + specular is its sum up to
+ * the rounding of the three products (a few float epsilons of the terms). */
+static void test_terms_sweep_matches_phong_shade_bits(void **state) {
+    static const float ms[] = {0.0f, 1.0f, 8.0f, 40.0f, 12.5f, 64.0f, 100.0f, 1e5f};
+    phong_light L[4];
+    phong_light_terms lt[4];
+    phong_terms t;
+    int i, j;
+    (void)state;
+    for (i = 0; i < 20000; i++) {
+        phong_lighting env = phong_lighting_defaults();
+        phong_material mat = phong_material_make(rnd_vec(0, 1), rnd_vec(0, 1), ms[i % 8]);
+        phong_vec3 p = rnd_vec(-1, 1), n = rnd_vec(-1, 1), c, want, acc;
+        int count = 1 + (int)(rnd() * 4.0f);
+        for (j = 0; j < count; j++)
+            L[j] = rnd_light();
+        env.ambient = rnd_vec(0, 0.3f);
+        env.lights = L;
+        env.light_count = count;
+        env.eye = rnd_vec(-6, 6);
+        env.view_direction = rnd_vec(-1, 1);
+        env.viewer = (phong_viewer)(i & 1);
+        env.specular = (phong_specular)((i >> 1) & 1);
+        env.two_sided = (i >> 2) & 1;
+        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+        want = phong_shade(&env, &mat, p, n);
+        c = phong_shade_terms(&env, &mat, p, n, &t, lt, 4);
+        assert_true(!memcmp(&c, &want, sizeof c));
+        assert_true(!memcmp(&t.color, &want, sizeof c));
+        assert_int_equal(t.light_count, count);
+        acc = t.ambient;
+        for (j = 0; j < count; j++) {
+            phong_vec3 ds = phong_add(lt[j].diffuse, lt[j].specular);
+            float tol = 4.0f * FLT_EPSILON;
+            acc = phong_add(acc, lt[j].sum);
+            assert_close(ds.x, lt[j].sum.x, tol * ds.x);
+            assert_close(ds.y, lt[j].sum.y, tol * ds.y);
+            assert_close(ds.z, lt[j].sum.z, tol * ds.z);
+        }
+        assert_true(!memcmp(&acc, &want, sizeof c));
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ambient_only),
@@ -987,7 +1435,6 @@ int main(void) {
         cmocka_unit_test(test_light_behind_no_specular),
         cmocka_unit_test(test_specular_angles),
         cmocka_unit_test(test_specular_negative_rv),
-        cmocka_unit_test(test_specular_m_zero),
         cmocka_unit_test(test_directional_non_unit),
         cmocka_unit_test(test_light_color_intensity),
         cmocka_unit_test(test_spot_factor),
@@ -1002,14 +1449,33 @@ int main(void) {
         cmocka_unit_test(test_blinn_vs_reflect),
         cmocka_unit_test(test_two_sided),
         cmocka_unit_test(test_light_incident),
-        cmocka_unit_test(test_light_at_point),
         cmocka_unit_test(test_validate),
         cmocka_unit_test(test_validate_zero_direction_and_axis),
         cmocka_unit_test(test_validate_detail),
-        cmocka_unit_test(test_zero_normal),
         cmocka_unit_test(test_normalize_length),
         cmocka_unit_test(test_normalize_denormal),
         cmocka_unit_test(test_normalize_nan),
+        cmocka_unit_test(test_preset_copper),
+        cmocka_unit_test(test_preset_plastic),
+        cmocka_unit_test(test_preset_pottery),
+        cmocka_unit_test(test_material_make_defaults),
+        cmocka_unit_test(test_preset_shades),
+        cmocka_unit_test(test_zero_initialised),
+        cmocka_unit_test(test_light_directional_fields),
+        cmocka_unit_test(test_light_positional_fields),
+        cmocka_unit_test(test_light_spot_fields),
+        cmocka_unit_test(test_light_cone_fields),
+        cmocka_unit_test(test_light_attenuated_fields),
+        cmocka_unit_test(test_light_attenuated_quadratic_fields),
+        cmocka_unit_test(test_constructed_lights_validate),
+        cmocka_unit_test(test_terms_directional_by_hand),
+        cmocka_unit_test(test_terms_blinn_by_hand),
+        cmocka_unit_test(test_terms_spot_cone_attenuation_by_hand),
+        cmocka_unit_test(test_terms_quadratic_attenuation_by_hand),
+        cmocka_unit_test(test_terms_unlit_side_adds_nothing),
+        cmocka_unit_test(test_terms_two_sided_reports_the_normal_used),
+        cmocka_unit_test(test_terms_capacity_and_null),
+        cmocka_unit_test(test_terms_sweep_matches_phong_shade_bits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

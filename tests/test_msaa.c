@@ -827,7 +827,7 @@ static void test_sample_depth_flags(void **state) {
 
 /* A job split into tiles and parts, its tiles run in any order (and each tile resolved on its
  * own), gives phong_draw's samples and resolved pixels bit for bit, in every mode. */
-static void test_jobs_match_draw(void **state) {
+static void test_msaa_jobs_match_draw(void **state) {
     const unsigned bufs = PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH;
     const int W = 75, H = 50, n = 4;
     phong_target a, b;
@@ -939,7 +939,7 @@ int main(void) {
         cmocka_unit_test(test_centre_shading_bits),
         cmocka_unit_test(test_sample_depth),
         cmocka_unit_test(test_sample_depth_flags),
-        cmocka_unit_test(test_jobs_match_draw),
+        cmocka_unit_test(test_msaa_jobs_match_draw),
         cmocka_unit_test(test_job_subpixel_triangle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1282,10 +1282,10 @@ static void test_scene_mesh_loaded_once(void **state) {
 }
 
 /* Distinct (v, vn) pairs made to collide, as an attacker would aim them at
- * a fixed hash of the pairs (the one the loader used before: multiply,
- * xor, shift, the table a power of two >= 2 x corners): every pair lands in
- * a window of 1/16 of the corners, one cluster for linear probing, so that
- * loader took time quadratic in the file (4.8 MB: 4 s). The loader must
+ * a fixed hash of the pairs (multiply, xor, shift, the table a power of
+ * two >= 2 x corners): every pair lands in a window of 1/16 of the
+ * corners, one cluster for linear probing, so that a loader with that hash
+ * would take time quadratic in the file (4.8 MB: 4 s). The loader must
  * take about the time of a plain file of as many corners, and give each
  * corner its own v and vn. */
 static unsigned old_slot(unsigned cv, unsigned cn, unsigned mask) {

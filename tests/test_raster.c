@@ -1,6 +1,7 @@
 /* test_raster.c - coverage (pixel centres, top-left rule, watertightness),
- * depth test, near-plane clipping, culling, degenerate and non-finite input,
- * scissor tiles, argument errors, PPM/PFM files.
+ * slivers), depth test, culling, degenerate triangles, scissor tiles (the
+ * same bits whatever the split), argument errors. Clipping is in
+ * test_clipping.c, non-finite and extreme input in test_extreme.c.
  *
  * Coverage is read from a float rgb target cleared to 0 and drawn with flat
  * shading and a material whose colour is exactly known (ka = 1, kd = ks = 0,
@@ -19,7 +20,7 @@
  * the manual (phong.h, CONVENTIONS: centre inside, or on an edge that is a
  * left edge or a horizontal top edge) in exact integer arithmetic, independent of the
  * library's scanline edge walking. */
-#include "test_util.h"
+#include "test_draw.h"
 
 #include <float.h>
 
@@ -37,6 +38,7 @@ static phong_render render_flat(void) {
 static float ndc_x(double px, int w) {
     return (float)(2.0 * px / w - 1.0);
 }
+
 static float ndc_y(double py, int h) {
     return (float)(1.0 - 2.0 * py / h);
 }
@@ -130,6 +132,7 @@ static uint32_t lcg_next(uint32_t *s) {
     *s = *s * 1664525u + 1013904223u;
     return *s >> 8;
 }
+
 static double lcg_unit(uint32_t *s) { /* [0, 1) */
     return (double)lcg_next(s) / 16777216.0;
 }
@@ -522,6 +525,197 @@ static void test_grid_watertight(void **state) {
     phong_target_destroy(&t);
 }
 
+/* Pixel centres strictly inside a convex polygon given in 1/256 units
+ * (either orientation); -1 when a centre lies exactly on an edge. */
+static int centre_in_convex(const int64_t *xs, const int64_t *ys, int n, int px, int py) {
+    int64_t cx = 256 * (int64_t)px + 128, cy = 256 * (int64_t)py + 128;
+    int k, pos = 0, neg = 0;
+    for (k = 0; k < n; k++) {
+        int k1 = (k + 1) % n;
+        int64_t cr = (xs[k1] - xs[k]) * (cy - ys[k]) - (ys[k1] - ys[k]) * (cx - xs[k]);
+        if (cr == 0)
+            return -1;
+        pos += cr > 0;
+        neg += cr < 0;
+    }
+    return pos == n || neg == n;
+}
+
+/* A pair of slivers, each one pixel wide and 10^4 long, sharing their long
+ * edge: every pixel of the parallelogram they make is covered exactly once
+ * (no crack along the shared edge, no pixel drawn twice), nothing outside
+ * it. Drawn axis-aligned (a 1 x 10^4 rectangle on a pixel row) and slanted
+ * (rising 10 pixels over 10^4). */
+static void test_sliver_pair_shares_edge(void **state) {
+    enum { W = 16384, H = 16 };
+    phong_target t, ta;
+    phong_mesh mesh;
+    phong_vec3 pos[4];
+    unsigned idx[6] = {0, 1, 2, 0, 2, 3};
+    scene sc;
+    int slant;
+    (void)state;
+    scene_init(&sc);
+    assert_int_equal(phong_target_create(&t, W, H, PHONG_BUFFER_RGB), PHONG_OK);
+    assert_int_equal(phong_target_create(&ta, W, H, PHONG_BUFFER_RGB), PHONG_OK);
+    for (slant = 0; slant < 2; slant++) {
+        int64_t xs[4], ys[4];
+        long n_both, n_a, n_b, expect = 0, both = 0;
+        int x, y, k;
+        if (!slant) { /* [0, 10^4) x [5, 6) */
+            int64_t x4[4] = {0, 10000 * 256, 10000 * 256, 0},
+                    y4[4] = {6 * 256, 6 * 256, 5 * 256, 5 * 256};
+            memcpy(xs, x4, sizeof xs);
+            memcpy(ys, y4, sizeof ys);
+        } else { /* odd 1/256 offsets keep pixel centres off the outer edges */
+            int64_t x4[4] = {3 * 256 + 77, 10003 * 256 + 77, 10003 * 256 + 77, 3 * 256 + 77};
+            int64_t y4[4] = {3 * 256 + 39, 13 * 256 + 39, 12 * 256 + 39, 2 * 256 + 39};
+            memcpy(xs, x4, sizeof xs);
+            memcpy(ys, y4, sizeof ys);
+        }
+        for (k = 0; k < 4; k++)
+            pos[k] = fix2ndc(W, H, xs[k], ys[k]);
+        mesh_set(&mesh, pos, NULL, 4, idx, 2);
+        n_both = draw_count(&t, &mesh, &sc, PHONG_SHADING_FLAT);
+        mesh_set(&mesh, pos, NULL, 4, idx, 1);
+        n_a = draw_count(&ta, &mesh, &sc, PHONG_SHADING_FLAT);
+        for (y = 0; y < H; y++)
+            for (x = 0; x < W; x++) {
+                size_t i = (size_t)y * W + (size_t)x;
+                int in = centre_in_convex(xs, ys, 4, x, y);
+                assert_true(in >= 0); /* the geometry keeps centres off the outer edges */
+                expect += in;
+                if (px_written(&t, i) != in) {
+                    print_error("pixel (%d, %d): written %d, inside %d\n", x, y, px_written(&t, i),
+                                in);
+                    fail();
+                }
+                both += px_written(&ta, i);
+            }
+        assert_int_equal(n_both, expect); /* each covered pixel exactly once */
+        assert_int_equal(n_a, both);
+        /* the second sliver alone covers the rest, exactly */
+        mesh_set(&mesh, pos, NULL, 4, idx + 3, 1);
+        n_b = draw_count(&ta, &mesh, &sc, PHONG_SHADING_FLAT);
+        assert_int_equal(n_a + n_b, expect);
+        assert_true(n_a > 0 && n_b > 0);
+        assert_true(!slant ? expect == 10000 : expect > 9000);
+    }
+    phong_target_destroy(&t);
+    phong_target_destroy(&ta);
+}
+
+/* A fan of 1000 slivers (each about 120 pixels long and 0.75 wide at its
+ * far end) around a centre placed exactly on a pixel centre: every pixel
+ * whose centre is strictly inside a sliver, on a shared edge or at the
+ * shared apex is drawn exactly once; nothing outside the fan is drawn. */
+static void test_sliver_fan_watertight(void **state) {
+    enum { W = 256, N = 1000 };
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 *pos = (phong_vec3 *)malloc((N + 1) * sizeof(phong_vec3));
+    phong_vec3 *nrm = (phong_vec3 *)malloc((N + 1) * sizeof(phong_vec3));
+    unsigned *idx = (unsigned *)malloc(3 * N * sizeof(unsigned));
+    int64_t *xs = (int64_t *)malloc((N + 1) * sizeof(int64_t));
+    int64_t *ys = (int64_t *)malloc((N + 1) * sizeof(int64_t));
+    unsigned char *must = (unsigned char *)calloc(W * W, 1),
+                  *may = (unsigned char *)calloc(W * W, 1);
+    scene sc;
+    long pixels, written, expect = 0;
+    int k, x, y, s;
+    (void)state;
+    assert_non_null(pos);
+    assert_non_null(nrm);
+    assert_non_null(idx);
+    assert_non_null(xs);
+    assert_non_null(ys);
+    assert_non_null(must);
+    assert_non_null(may);
+    scene_init(&sc);
+    xs[N] = ys[N] = 128 * 256 + 128; /* the apex at the centre of pixel (128, 128) */
+    for (k = 0; k < N; k++) {
+        double a = 2.0 * 3.14159265358979323846 * k / N;
+        xs[k] = (int64_t)floor((128.5 + 120.0 * cos(a)) * 256.0 + 0.5);
+        ys[k] = (int64_t)floor((128.5 - 120.0 * sin(a)) * 256.0 + 0.5);
+    }
+    for (k = 0; k <= N; k++) {
+        pos[k] = fix2ndc(W, W, xs[k], ys[k]);
+        nrm[k] = phong_v3(0, 0, 1);
+    }
+    for (k = 0; k < N; k++) {
+        idx[3 * k] = N;
+        idx[3 * k + 1] = (unsigned)k;
+        idx[3 * k + 2] = (unsigned)((k + 1) % N);
+    }
+    /* the reference: per sliver, centres strictly inside or on its two inner edges */
+    for (k = 0; k < N; k++) {
+        int64_t tx[3], ty[3];
+        int x0, x1, y0, y1, j;
+        tx[0] = xs[N];
+        ty[0] = ys[N];
+        tx[1] = xs[k];
+        ty[1] = ys[k];
+        tx[2] = xs[(k + 1) % N];
+        ty[2] = ys[(k + 1) % N];
+        x0 = x1 = (int)(tx[0] / 256);
+        y0 = y1 = (int)(ty[0] / 256);
+        for (j = 1; j < 3; j++) {
+            x0 = (int)(tx[j] / 256) < x0 ? (int)(tx[j] / 256) : x0;
+            x1 = (int)(tx[j] / 256) > x1 ? (int)(tx[j] / 256) : x1;
+            y0 = (int)(ty[j] / 256) < y0 ? (int)(ty[j] / 256) : y0;
+            y1 = (int)(ty[j] / 256) > y1 ? (int)(ty[j] / 256) : y1;
+        }
+        for (y = y0; y <= y1; y++)
+            for (x = x0; x <= x1; x++) {
+                int64_t cx = 256 * (int64_t)x + 128, cy = 256 * (int64_t)y + 128, cr[3];
+                int pos_ = 0, neg = 0, zero = 0;
+                for (j = 0; j < 3; j++) {
+                    int j1 = (j + 1) % 3;
+                    cr[j] = (tx[j1] - tx[j]) * (cy - ty[j]) - (ty[j1] - ty[j]) * (cx - tx[j]);
+                    pos_ += cr[j] > 0;
+                    neg += cr[j] < 0;
+                    zero += cr[j] == 0;
+                }
+                if (pos_ + zero == 3 || neg + zero == 3) {
+                    /* inside or on the boundary; on the outer edge (1 -> 2) it is free */
+                    may[y * W + x] = 1;
+                    if (cr[1] != 0)
+                        must[y * W + x] = 1;
+                }
+            }
+    }
+    for (k = 0; k < W * W; k++)
+        expect += must[k];
+    assert_int_equal(phong_target_create(&t, W, W, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH),
+                     PHONG_OK);
+    for (s = PHONG_SHADING_FLAT; s <= PHONG_SHADING_PHONG; s++) {
+        mesh_set(&mesh, pos, nrm, N + 1, idx, N);
+        pixels = draw_count(&t, &mesh, &sc, (phong_shading)s);
+        written = count_written(&t);
+        assert_int_equal(pixels, written); /* no pixel twice */
+        for (y = 0; y < W; y++)
+            for (x = 0; x < W; x++) {
+                int wr = px_written(&t, (size_t)y * W + (size_t)x);
+                if ((must[y * W + x] && !wr) || (wr && !may[y * W + x])) {
+                    print_error("pixel (%d, %d): written %d, must %d, may %d\n", x, y, wr,
+                                must[y * W + x], may[y * W + x]);
+                    fail();
+                }
+            }
+        assert_true(written >= expect);
+        assert_true(px_written(&t, 128 * W + 128)); /* the apex, shared by 1000 slivers */
+        assert_true(rgb_all_finite(&t));
+    }
+    phong_target_destroy(&t);
+    free(pos);
+    free(nrm);
+    free(idx);
+    free(xs);
+    free(ys);
+    free(must);
+    free(may);
+}
+
 /* ---- depth ----------------------------------------------------------------------------------- */
 
 static void draw_rect(phong_target *t, double x0, double y0, double x1, double y1, float z,
@@ -824,186 +1018,6 @@ static void test_depth_interpenetrating(void **state) {
     phong_target_destroy(&b);
 }
 
-/* ---- near-plane clipping --------------------------------------------------------------------- */
-
-
-/* The analytic image of an eye-space triangle clipped at z = -1: Sutherland-Hodgman in double,
- * then the pixel centres inside the projected convex polygon. Pixels whose centre is within
- * BAND px of the polygon's boundary are not judged: the library snaps vertices to 1/256 px
- * (each moves <= 1/512 px per axis, so an edge by <= sqrt(2)/512 = 0.0028 px) and computes the
- * clipped vertex in float (~1e-5 px here). Everything else must agree exactly, and the depth
- * of every judged pixel must be the NDC depth of the plane point on its ray. */
-#define BAND 0.004
-static double ray_depth(const double *p0, const double *nrm, double px, double py, int w, int h) {
-    /* the ray through (px, py) has eye-space direction (ndc_x, ndc_y, -1) (cot = aspect = 1) */
-    double dx = 2.0 * px / w - 1.0, dy = 1.0 - 2.0 * py / h;
-    double s =
-        (nrm[0] * p0[0] + nrm[1] * p0[1] + nrm[2] * p0[2]) / (nrm[0] * dx + nrm[1] * dy - nrm[2]);
-    double ze = -s;
-    return 0.5 * (-1.25 * ze - 2.25) / -ze + 0.5;
-}
-
-static void check_near_clip(const double tri[3][3], long *judged_out, long *band_out,
-                            double *worst_out) {
-    const int W = 64, H = 64;
-    double poly[4][3], sp[4][2];
-    int n = 0, i, x, y;
-    long judged = 0, band = 0, covered = 0;
-    phong_vec3 pos[3];
-    unsigned idx[3] = {0, 1, 2};
-    phong_mesh m;
-    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
-    phong_lighting env = env_ambient();
-    phong_render r = render_flat();
-    phong_stats st;
-    phong_target t;
-    double nrm[3], e1[3], e2[3];
-    for (i = 0; i < 3; i++) {
-        const double *a = tri[i], *b = tri[(i + 1) % 3];
-        int ain = a[2] <= -1.0, bin = b[2] <= -1.0;
-        if (ain) {
-            memcpy(poly[n], a, sizeof poly[n]);
-            n++;
-        }
-        if (ain != bin) {
-            double s = (-1.0 - a[2]) / (b[2] - a[2]);
-            poly[n][0] = a[0] + s * (b[0] - a[0]);
-            poly[n][1] = a[1] + s * (b[1] - a[1]);
-            poly[n][2] = -1.0;
-            n++;
-        }
-    }
-    assert_true(n == 3 || n == 4);
-    for (i = 0; i < n; i++) {
-        sp[i][0] = (poly[i][0] / -poly[i][2] * 0.5 + 0.5) * W;
-        sp[i][1] = (0.5 - poly[i][1] / -poly[i][2] * 0.5) * H;
-    }
-    /* the triangle's plane, for the depth along each pixel's ray */
-    for (i = 0; i < 3; i++) {
-        e1[i] = tri[1][i] - tri[0][i];
-        e2[i] = tri[2][i] - tri[0][i];
-    }
-    nrm[0] = e1[1] * e2[2] - e1[2] * e2[1];
-    nrm[1] = e1[2] * e2[0] - e1[0] * e2[2];
-    nrm[2] = e1[0] * e2[1] - e1[1] * e2[0];
-
-    for (i = 0; i < 3; i++)
-        pos[i] = phong_v3((float)tri[i][0], (float)tri[i][1], (float)tri[i][2]);
-    m = mesh_of(pos, 3, idx, 1);
-    r.projection = proj_exact();
-    target_make(&t, W, H);
-    memset(&st, 0, sizeof st);
-    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
-    assert_int_equal(st.clipped, 0);
-    for (y = 0; y < H; y++)
-        for (x = 0; x < W; x++) {
-            double px = x + 0.5, py = y + 0.5, mind = 1e30;
-            int pos_side = 0, neg_side = 0, in, got = t.rgb[3 * (y * W + x)] != 0.0f;
-            for (i = 0; i < n; i++) {
-                const double *a = sp[i], *b = sp[(i + 1) % n];
-                double ex = b[0] - a[0], ey = b[1] - a[1], len = sqrt(ex * ex + ey * ey);
-                double d = (ex * (py - a[1]) - ey * (px - a[0])) / len;
-                /* distance to the segment, not the line: the band is around the boundary */
-                double s = ((px - a[0]) * ex + (py - a[1]) * ey) / (len * len), dseg;
-                if (s < 0.0)
-                    dseg = hypot(px - a[0], py - a[1]);
-                else if (s > 1.0)
-                    dseg = hypot(px - b[0], py - b[1]);
-                else
-                    dseg = fabs(d);
-                if (dseg < mind)
-                    mind = dseg;
-                pos_side |= d > 0.0;
-                neg_side |= d < 0.0;
-            }
-            in = !(pos_side && neg_side);
-            covered += got;
-            if (mind < BAND) {
-                band++;
-                continue;
-            }
-            judged++;
-            assert_int_equal(got, in);
-            if (got) {
-                /* depth is affine on screen, interpolated from snapped vertices: a covered
-                 * centre is evaluated as if moved by <= 1/512 px per axis (a convex blend of
-                 * the vertex moves), so |error| <= (|dd/dx| + |dd/dy|) / 512, plus float
-                 * rounding of the depth plane (~1e-7; 1e-6 allowed). */
-                double want = ray_depth(tri[0], nrm, px, py, W, H);
-                double gx = ray_depth(tri[0], nrm, px + 0.5, py, W, H) -
-                            ray_depth(tri[0], nrm, px - 0.5, py, W, H);
-                double gy = ray_depth(tri[0], nrm, px, py + 0.5, W, H) -
-                            ray_depth(tri[0], nrm, px, py - 0.5, W, H);
-                double tol = 1e-6 + (fabs(gx) + fabs(gy)) / 512.0;
-                double err = fabs(t.depth[y * W + x] - want);
-                assert_close(t.depth[y * W + x], want, tol);
-                if (err / tol > *worst_out)
-                    *worst_out = err / tol;
-            }
-        }
-    assert_int_equal(st.pixels, covered);
-    assert_true(covered > 300);
-    *judged_out = judged;
-    *band_out = band;
-    phong_target_destroy(&t);
-}
-
-/* One vertex behind the eye (z > 0, so w < 0): the visible part is a quadrilateral. */
-static void test_near_clip_one_behind(void **state) {
-    const double tri[3][3] = {{-1.0, -0.8, -3.0}, {1.2, -0.5, -2.0}, {0.3, 0.9, 0.5}};
-    long judged, band;
-    double worst = 0.0;
-    (void)state;
-    check_near_clip(tri, &judged, &band, &worst);
-    assert_true(band < 20);
-    print_message("near clip, 1 behind: %ld pixels judged, %ld in the %.3f px band, "
-                  "depth error <= %.3f of its tolerance\n",
-                  judged, band, BAND, worst);
-}
-
-/* Two vertices behind the near plane (one behind the eye): a smaller triangle remains. */
-static void test_near_clip_two_behind(void **state) {
-    const double tri[3][3] = {{0.1, -0.3, -2.5}, {1.5, 0.6, 0.8}, {-1.4, 0.9, -0.5}};
-    long judged, band;
-    double worst = 0.0;
-    (void)state;
-    check_near_clip(tri, &judged, &band, &worst);
-    assert_true(band < 20);
-    print_message("near clip, 2 behind: %ld pixels judged, %ld in the %.3f px band, "
-                  "depth error <= %.3f of its tolerance\n",
-                  judged, band, BAND, worst);
-}
-
-/* Entirely behind the eye: nothing drawn, counted as clipped; the target is untouched. */
-static void test_behind_eye_clipped(void **state) {
-    phong_vec3 pos[3] = {{-1.0f, -1.0f, 2.0f}, {1.0f, -1.0f, 2.0f}, {0.0f, 1.0f, 0.5f}};
-    unsigned idx[3] = {0, 1, 2};
-    phong_mesh m = mesh_of(pos, 3, idx, 1);
-    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
-    phong_lighting env = env_ambient();
-    phong_render r = render_flat();
-    phong_stats st;
-    phong_target t;
-    int i;
-    (void)state;
-    r.projection = proj_exact();
-    target_make(&t, 16, 16);
-    memset(&st, 0, sizeof st);
-    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
-    assert_int_equal(st.triangles, 1);
-    assert_int_equal(st.clipped, 1);
-    assert_int_equal(st.pixels, 0);
-    assert_int_equal(st.culled + st.degenerate + st.non_finite, 0);
-    for (i = 0; i < 256; i++)
-        assert_true(t.rgb[3 * i] == 0.0f && t.depth[i] == 1.0f);
-    /* and between the eye and the near plane (-1 < z < 0): also clipped */
-    pos[0].z = pos[1].z = pos[2].z = -0.5f;
-    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
-    assert_int_equal(st.clipped, 2);
-    assert_int_equal(st.pixels, 0);
-    phong_target_destroy(&t);
-}
-
 /* ---- culling and degenerate triangles ----------------------------------------------------- */
 
 /* (-.5,-.5), (.5,-.5), (0,.5) is counter-clockwise in NDC with y up: front facing. */
@@ -1108,29 +1122,53 @@ static void test_cull_sphere(void **state) {
     phong_target_destroy(&b);
 }
 
-/* Zero area on screen: collinear vertices, a repeated vertex, and three distinct vertices that
- * snap to the same 1/256-pixel point. No pixel, counted in stats.degenerate. */
-static void test_degenerate(void **state) {
-    const double cases[3][6] = {{1, 1, 5, 5, 9, 9},
-                                {2, 2, 10, 3, 2, 2},
-                                {5.5, 5.5, 5.5 + 1.0 / 1024, 5.5, 5.5, 5.5 + 1.0 / 1024}};
-    phong_render r = render_flat();
-    phong_stats st;
+/* Degenerate triangles (all three vertices equal, two equal, collinear,
+ * collapsing when snapped to 1/256 pixel): counted in stats.degenerate and
+ * not drawn, in every shading and cull mode, with and without normals. */
+static void test_degenerate_triangles(void **state) {
     phong_target t;
-    int k, i;
+    phong_mesh mesh;
+    phong_vec3 pos[15], nrm[15];
+    unsigned idx[15];
+    scene sc;
+    int s, cull, withn, i;
     (void)state;
-    target_make(&t, 16, 16);
-    for (k = 0; k < 3; k++) {
-        memset(&st, 0, sizeof st);
-        assert_int_equal(draw_px_tri(&t, cases[k], 0.0f, &r, &st), PHONG_OK);
-        assert_int_equal(st.triangles, 1);
-        assert_int_equal(st.degenerate, 1);
-        assert_int_equal(st.pixels, 0);
-        assert_int_equal(st.culled + st.clipped + st.non_finite, 0);
+    scene_init(&sc);
+    pos[0] = pos[1] = pos[2] = px2ndc(16, 16, 5.5, 5.5);    /* one point */
+    pos[3] = pos[5] = px2ndc(16, 16, 1.0, 1.0);             /* a, b, a */
+    pos[4] = px2ndc(16, 16, 12.0, 9.0);                     /* */
+    pos[6] = px2ndc(16, 16, 0.0, 0.0);                      /* collinear, diagonal */
+    pos[7] = px2ndc(16, 16, 8.0, 8.0);                      /* */
+    pos[8] = px2ndc(16, 16, 16.0, 16.0);                    /* */
+    pos[9] = px2ndc(16, 16, 0.0, 7.5);                      /* collinear, horizontal */
+    pos[10] = px2ndc(16, 16, 16.0, 7.5);                    /* on a row of centres */
+    pos[11] = px2ndc(16, 16, 3.0, 7.5);                     /* */
+    pos[12] = px2ndc(16, 16, 9.5, 3.5);                     /* collapses when snapped */
+    pos[13] = phong_v3(pos[12].x + 1e-6f, pos[12].y, 0.0f); /* 1/256 px = 2^-11 NDC */
+    pos[14] = phong_v3(pos[12].x, pos[12].y + 1e-6f, 0.0f); /* */
+    for (i = 0; i < 15; i++) {
+        idx[i] = (unsigned)i;
+        nrm[i] = phong_v3(0, 0, 1);
     }
-    for (i = 0; i < 256; i++)
-        assert_true(t.rgb[3 * i] == 0.0f && t.depth[i] == 1.0f);
-    phong_target_destroy(&t);
+    for (withn = 0; withn < 2; withn++)
+        for (s = PHONG_SHADING_FLAT; s <= PHONG_SHADING_PHONG; s++)
+            for (cull = PHONG_CULL_NONE; cull <= PHONG_CULL_FRONT; cull++) {
+                phong_render r = render_default();
+                phong_stats st;
+                r.shading = (phong_shading)s;
+                r.cull = (phong_cull)cull;
+                r.flags = PHONG_NO_DEPTH_TEST;
+                mesh_set(&mesh, pos, withn ? nrm : NULL, 15, idx, 5);
+                tgt_make(&t, 16, 16, ALL_BUFS);
+                memset(&st, 0, sizeof st);
+                assert_int_equal(phong_draw(&t, &mesh, &sc.mat, &sc.env, &r, &st), PHONG_OK);
+                assert_int_equal(st.triangles, 5);
+                assert_int_equal(st.degenerate, 5);
+                assert_int_equal(st.culled + st.clipped + st.non_finite, 0);
+                assert_int_equal(st.pixels, 0);
+                assert_int_equal(count_written(&t), 0);
+                phong_target_destroy(&t);
+            }
 }
 
 /* ---- tiles ----------------------------------------------------------------------------------- */
@@ -1149,41 +1187,24 @@ static void sphere_scene(phong_lighting *env, phong_light *lights, phong_render 
     r->shading = PHONG_SHADING_PHONG;
 }
 
-/* A lit sphere drawn as tiles (r.x0..y1) reproduces the full frame bit for bit, rgb and
- * depth: 4x4 equal tiles and a grid of odd-sized ones on a 61x47 target. A single tile
- * leaves every pixel outside it untouched. */
-static void test_tiles(void **state) {
+/* A single tile (r.x0..y1) of a lit sphere leaves every pixel outside it untouched, and the
+ * pixels it draws are the full frame's (that tiles make up the whole frame bit for bit is
+ * test_same_bits_runs_and_tiles). */
+static void test_tile_writes_only_inside(void **state) {
     const int W = 61, H = 47;
-    const int xs_odd[6] = {0, 7, 20, 21, 40, 61}, ys_odd[5] = {0, 5, 17, 30, 47};
     phong_mesh s;
     phong_material mat = phong_material_copper();
     phong_light lights[2];
     phong_lighting env;
     phong_render r;
     phong_target full, tiled;
-    size_t nrgb = (size_t)(W * H * 3) * sizeof(float), nd = (size_t)(W * H) * sizeof(float);
-    int i, j, pass, x, y;
+    int x, y;
     (void)state;
     sphere_scene(&env, lights, &r);
     assert_int_equal(phong_mesh_sphere(&s, 24, 12), PHONG_OK);
     target_make(&full, W, H);
     target_make(&tiled, W, H);
     assert_int_equal(phong_draw(&full, &s, &mat, &env, &r, NULL), PHONG_OK);
-    for (pass = 0; pass < 2; pass++) {
-        int nx = pass ? 5 : 4, ny = 4;
-        phong_target_clear(&tiled, phong_v3(0, 0, 0), 1.0f);
-        for (j = 0; j < ny; j++)
-            for (i = 0; i < nx; i++) {
-                phong_render rt = r;
-                rt.x0 = pass ? xs_odd[i] : W * i / 4;
-                rt.x1 = pass ? xs_odd[i + 1] : W * (i + 1) / 4;
-                rt.y0 = pass ? ys_odd[j] : H * j / 4;
-                rt.y1 = pass ? ys_odd[j + 1] : H * (j + 1) / 4;
-                assert_int_equal(phong_draw(&tiled, &s, &mat, &env, &rt, NULL), PHONG_OK);
-            }
-        assert_memory_equal(full.rgb, tiled.rgb, nrgb);
-        assert_memory_equal(full.depth, tiled.depth, nd);
-    }
     /* one tile into a target filled with a sentinel: only the tile changes */
     phong_target_clear(&tiled, phong_v3(-7.0f, -7.0f, -7.0f), 1.0f);
     {
@@ -1209,6 +1230,106 @@ static void test_tiles(void **state) {
     phong_mesh_free(&s);
     phong_target_destroy(&full);
     phong_target_destroy(&tiled);
+}
+
+/* A scene with every light kind, drawn on an odd-sized target. */
+typedef struct big_scene {
+    phong_mesh sphere, plane;
+    phong_light lights[4];
+    phong_lighting env;
+    phong_material copper, plastic;
+    phong_render r;
+} big_scene;
+
+static void big_scene_init(big_scene *b) {
+    assert_int_equal(phong_mesh_sphere(&b->sphere, 24, 12), PHONG_OK);
+    assert_int_equal(phong_mesh_plane(&b->plane, 5, 3), PHONG_OK);
+    b->lights[0] = phong_light_directional(phong_v3(1, 1, 1), phong_v3(1, 0.9f, 0.8f), 0.7f);
+    b->lights[1] = phong_light_spot(phong_v3(0, 3, 2), phong_v3(0, -1, -0.5f), 20.0f, v3s(1), 1);
+    b->lights[1].beam |= PHONG_BEAM_CONE;
+    b->lights[1].cone_angle = 0.6f;
+    b->lights[1].attenuation = PHONG_ATTEN_QUADRATIC;
+    b->lights[1].c1 = 1.0f;
+    b->lights[1].c2 = 0.1f;
+    b->lights[1].c3 = 0.02f;
+    b->lights[2] = phong_light_attenuated(phong_v3(-2, 1, 1), 1.5f, phong_v3(0.2f, 0.4f, 1), 2);
+    b->lights[3] = phong_light_positional(phong_v3(0, 0, 0.5f), v3s(0.5f), 1.0f); /* inside */
+    memset(&b->env, 0, sizeof b->env);
+    b->env.ambient = v3s(0.1f);
+    b->env.lights = b->lights;
+    b->env.light_count = 4;
+    b->copper = phong_material_copper();
+    b->plastic = phong_material_plastic();
+    b->plastic.m = 1e6f;
+    b->r = render_default();
+    b->r.view =
+        phong_mat4_look_at(phong_v3(0.5f, 1.0f, 4.0f), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+    b->r.projection = phong_mat4_perspective(0.8f, 61.0f / 47.0f, 0.1f, 100.0f);
+}
+
+static void big_scene_draw(big_scene *b, phong_target *t, const phong_render *r) {
+    phong_render rp = *r;
+    assert_int_equal(phong_draw(t, &b->sphere, &b->copper, &b->env, &rp, NULL), PHONG_OK);
+    rp.model = phong_mat4_mul(phong_mat4_translate(phong_v3(0, -1, 0)),
+                              phong_mat4_mul(phong_mat4_rotate(-1.5707964f, phong_v3(1, 0, 0)),
+                                             phong_mat4_scale(v3s(3.0f))));
+    assert_int_equal(phong_draw(t, &b->plane, &b->plastic, &b->env, &rp, NULL), PHONG_OK);
+}
+
+static void big_scene_free(big_scene *b) {
+    phong_mesh_free(&b->sphere);
+    phong_mesh_free(&b->plane);
+}
+
+/* Same input, same bits: the frame drawn twice and drawn as irregular tiles
+ * (scissor rectangles of 1 pixel and up, in any order) are identical in RGB,
+ * RGBA8 and depth, for every shading mode, perspective-correct and affine,
+ * local and infinite viewer. (The general kernel's bits against the
+ * specialised ones: test_shading's test_kernels_match_generic.) */
+static void test_same_bits_runs_and_tiles(void **state) {
+    static const int xs[] = {0, 1, 17, 30, 31, 60, 61}, ys[] = {0, 5, 6, 23, 46, 47};
+    big_scene b;
+    phong_target a, t;
+    int s, variant;
+    (void)state;
+    big_scene_init(&b);
+    assert_int_equal(phong_target_create(&a, 61, 47, ALL_BUFS), PHONG_OK);
+    assert_int_equal(phong_target_create(&t, 61, 47, ALL_BUFS), PHONG_OK);
+    for (variant = 0; variant < 4; variant++)
+        for (s = PHONG_SHADING_FLAT; s <= PHONG_SHADING_PHONG; s++) {
+            phong_render r = b.r;
+            int i, j;
+            r.shading = (phong_shading)s;
+            r.flags = variant & 1 ? PHONG_AFFINE : 0u;
+            b.env.viewer = variant & 2 ? PHONG_VIEWER_INFINITE : PHONG_VIEWER_LOCAL;
+            b.env.specular = variant & 2 ? PHONG_SPECULAR_BLINN : PHONG_SPECULAR_REFLECT;
+            phong_target_clear(&a, phong_v3(0.1f, 0.2f, 0.3f), 1.0f);
+            big_scene_draw(&b, &a, &r);
+            assert_true(rgb_all_finite(&a));
+            /* again */
+            phong_target_clear(&t, phong_v3(0.1f, 0.2f, 0.3f), 1.0f);
+            big_scene_draw(&b, &t, &r);
+            assert_true(tgt_equal(&a, &t));
+            /* tiles, bottom-right first */
+            phong_target_clear(&t, phong_v3(0.1f, 0.2f, 0.3f), 1.0f);
+            for (j = (int)(sizeof ys / sizeof ys[0]) - 2; j >= 0; j--)
+                for (i = (int)(sizeof xs / sizeof xs[0]) - 2; i >= 0; i--) {
+                    phong_render rt = r;
+                    rt.x0 = xs[i];
+                    rt.x1 = xs[i + 1];
+                    rt.y0 = ys[j];
+                    rt.y1 = ys[j + 1];
+                    big_scene_draw(&b, &t, &rt);
+                }
+            if (!tgt_equal(&a, &t)) {
+                print_error("tiles differ from the whole frame: shading %d variant %d\n", s,
+                            variant);
+                fail();
+            }
+        }
+    phong_target_destroy(&a);
+    phong_target_destroy(&t);
+    big_scene_free(&b);
 }
 
 /* ---- errors ---------------------------------------------------------------------------------- */
@@ -1275,7 +1396,7 @@ static void test_bad_index_anywhere(void **state) {
     phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
     static unsigned idx[NI];
     const int at[] = {0, 1, 1023, 1024, 1025, 2047, 4096, 7167, 7168, 7169, NI - 1};
-    const unsigned bad[] = {3u, 4u, 0x7FFFFFFFu, 0xFFFFFFFFu};
+    const unsigned bad[] = {3u, 4u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu};
     phong_mesh m = mesh_of(pos, 3, idx, NT);
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
@@ -1294,6 +1415,51 @@ static void test_bad_index_anywhere(void **state) {
             idx[at[j]] = (unsigned)(at[j] % 3);
         }
     assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
+    phong_target_destroy(&t);
+}
+
+/* Mesh counts: negative counts are PHONG_ERROR_INVALID_ARGUMENT, the target
+ * untouched (indices: test_bad_index, test_bad_index_anywhere). Scissor rectangles outside the
+ * target or inverted are PHONG_ERROR_INVALID_ARGUMENT; an empty one draws nothing. */
+static void test_mesh_counts_and_scissor(void **state) {
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 pos[3];
+    unsigned idx[3] = {0, 1, 2};
+    scene sc;
+    phong_render r = render_default();
+    static const int bad_sc[][4] = {{-1, 0, 4, 4}, {0, -1, 4, 4}, {0, 0, 9, 4},      {0, 0, 4, 9},
+                                    {3, 0, 2, 4},  {0, 3, 4, 2},  {INT_MIN, 0, 1, 1}};
+    size_t i;
+    (void)state;
+    scene_init(&sc);
+    pos[0] = phong_v3(-1, -1, 0);
+    pos[1] = phong_v3(1, -1, 0);
+    pos[2] = phong_v3(0, 1, 0);
+    tgt_make(&t, 8, 8, ALL_BUFS);
+    mesh_set(&mesh, pos, NULL, -1, idx, 1);
+    assert_int_equal(phong_draw(&t, &mesh, &sc.mat, &sc.env, NULL, NULL),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    mesh_set(&mesh, pos, NULL, 3, idx, -1);
+    assert_int_equal(phong_draw(&t, &mesh, &sc.mat, &sc.env, NULL, NULL),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    mesh_set(&mesh, pos, NULL, 3, idx, INT_MIN);
+    assert_int_equal(phong_draw(&t, &mesh, &sc.mat, &sc.env, NULL, NULL),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    mesh_set(&mesh, pos, NULL, 3, idx, 1);
+    for (i = 0; i < sizeof bad_sc / sizeof bad_sc[0]; i++) {
+        r.x0 = bad_sc[i][0];
+        r.y0 = bad_sc[i][1];
+        r.x1 = bad_sc[i][2];
+        r.y1 = bad_sc[i][3];
+        assert_int_equal(phong_draw(&t, &mesh, &sc.mat, &sc.env, &r, NULL),
+                         PHONG_ERROR_INVALID_ARGUMENT);
+    }
+    r.x0 = r.x1 = 3; /* empty, not all zero */
+    r.y0 = 0;
+    r.y1 = 8;
+    assert_int_equal(phong_draw(&t, &mesh, &sc.mat, &sc.env, &r, NULL), PHONG_OK);
+    assert_int_equal(count_written(&t), 0);
     phong_target_destroy(&t);
 }
 
@@ -1322,198 +1488,6 @@ static void test_draw_ignores_env_eye(void **state) {
     phong_target_destroy(&t);
 }
 
-static void test_bad_size(void **state) {
-    phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
-    unsigned idx[3] = {0, 1, 2};
-    phong_mesh m = mesh_of(pos, 3, idx, 1);
-    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
-    phong_lighting env = env_ambient();
-    phong_target t, z;
-    float rgb[3];
-    (void)state;
-    assert_int_equal(phong_target_create(&t, 0, 0, PHONG_BUFFER_RGB), PHONG_ERROR_BAD_SIZE);
-    assert_null(t.rgb);
-    assert_int_equal(t.width, 0);
-    phong_target_destroy(&t); /* harmless after a failure */
-    assert_int_equal(phong_target_create(&t, 0, 8, PHONG_BUFFER_RGB), PHONG_ERROR_BAD_SIZE);
-    assert_int_equal(phong_target_create(&t, 8, -1, PHONG_BUFFER_RGB), PHONG_ERROR_BAD_SIZE);
-    assert_int_equal(phong_target_create(&t, PHONG_MAX_TARGET_SIZE + 1, 1, PHONG_BUFFER_RGB),
-                     PHONG_ERROR_BAD_SIZE);
-    memset(&z, 0, sizeof z); /* 0 x 0 */
-    z.rgb = rgb;
-    assert_int_equal(phong_draw(&z, &m, &mat, &env, NULL, NULL), PHONG_ERROR_BAD_SIZE);
-    z.width = 1; /* 1 x 0 */
-    assert_int_equal(phong_draw(&z, &m, &mat, &env, NULL, NULL), PHONG_ERROR_BAD_SIZE);
-}
-
-/* NaN or Inf in a position, normal or colour: that triangle is skipped and counted in
- * stats.non_finite; the others are drawn exactly as without it. */
-static void test_non_finite_vertex(void **state) {
-    /* three separate triangles; the middle one has its own vertices 3..5 */
-    phong_vec3 pos[9], nrm[9], col[9];
-    unsigned idx[9] = {0, 1, 2, 3, 4, 5, 6, 7, 8}, idx2[6] = {0, 1, 2, 6, 7, 8};
-    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
-    phong_lighting env = env_ambient();
-    phong_render r;
-    phong_stats st;
-    phong_target t, ref;
-    phong_mesh m;
-    int k, c;
-    (void)state;
-    for (k = 0; k < 9; k++) {
-        float ox = -0.9f + 0.6f * (float)(k / 3);
-        pos[k] = phong_v3(ox + (k % 3 == 1 ? 0.5f : 0.0f), k % 3 == 2 ? 0.5f : -0.5f, 0.0f);
-        nrm[k] = phong_v3(0.0f, 0.0f, 1.0f);
-        col[k] = phong_v3(0.5f, 0.5f, 0.5f);
-    }
-    target_make(&t, 32, 32);
-    target_make(&ref, 32, 32);
-    memset(&r, 0, sizeof r);
-    for (c = 0; c < 5; c++) {
-        phong_vec3 *bad = NULL;
-        float val = c % 2 ? INFINITY : NAN;
-        r.shading = c < 2 ? PHONG_SHADING_FLAT : PHONG_SHADING_PHONG;
-        phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
-        phong_target_clear(&ref, phong_v3(0, 0, 0), 1.0f);
-        m = mesh_of(pos, 9, idx2, 2);
-        m.normals = nrm;
-        m.colors = col;
-        assert_int_equal(phong_draw(&ref, &m, &mat, &env, &r, NULL), PHONG_OK);
-        m.indices = idx;
-        m.triangle_count = 3;
-        bad = c < 2 ? &pos[4] : c < 4 ? &nrm[4] : &col[4];
-        bad->y = val;
-        memset(&st, 0, sizeof st);
-        assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
-        bad->y = c < 2 ? -0.5f : c < 4 ? 0.0f : 0.5f;
-        assert_int_equal(st.triangles, 3);
-        assert_int_equal(st.non_finite, 1);
-        assert_true(st.pixels > 40);
-        assert_memory_equal(t.rgb, ref.rgb, 32 * 32 * 3 * sizeof(float));
-        assert_memory_equal(t.depth, ref.depth, 32 * 32 * sizeof(float));
-    }
-    phong_target_destroy(&t);
-    phong_target_destroy(&ref);
-}
-
-/* ---- image files ----------------------------------------------------------------------------- */
-
-/* Files are written in the working directory under names of this suite only. */
-#define PPM_NAME "test_raster_roundtrip.ppm"
-#define PFM_NAME "test_raster_header.pfm"
-
-static int file_exists(const char *path) {
-    FILE *f = fopen(path, "rb");
-    if (f)
-        fclose(f);
-    return f != NULL;
-}
-
-/* From rgb floats: each value k/255 must come back as the byte k; values outside [0, 1]
- * saturate (-1 -> 0, 2 -> 255). From rgba8: the RGB bytes as stored. */
-static void test_ppm_roundtrip(void **state) {
-    const int W = 7, H = 5;
-    phong_target t;
-    unsigned char want[7 * 5 * 3], *got = NULL;
-    int i, w = 0, h = 0;
-    (void)state;
-    assert_int_equal(phong_target_create(&t, W, H, PHONG_BUFFER_RGB), PHONG_OK);
-    for (i = 0; i < W * H * 3; i++) {
-        int k = (i * 37 + 11) % 256;
-        t.rgb[i] = (float)k / 255.0f;
-        want[i] = (unsigned char)k;
-    }
-    t.rgb[0] = -1.0f;
-    want[0] = 0;
-    t.rgb[1] = 2.0f;
-    want[1] = 255;
-    remove(PPM_NAME);
-    assert_int_equal(phong_write_ppm(PPM_NAME, &t), PHONG_OK);
-    assert_false(file_exists(PPM_NAME ".part"));
-    assert_int_equal(phong_read_ppm(PPM_NAME, &got, &w, &h), PHONG_OK);
-    assert_int_equal(w, W);
-    assert_int_equal(h, H);
-    assert_memory_equal(got, want, sizeof want);
-    phong_free(got);
-    phong_target_destroy(&t);
-
-    assert_int_equal(phong_target_create(&t, W, H, PHONG_BUFFER_RGBA8), PHONG_OK);
-    for (i = 0; i < W * H; i++) {
-        int k;
-        for (k = 0; k < 4; k++)
-            t.rgba8[4 * i + k] = (unsigned char)((i * 13 + k * 71 + 5) % 256);
-        for (k = 0; k < 3; k++)
-            want[3 * i + k] = t.rgba8[4 * i + k];
-    }
-    assert_int_equal(phong_write_ppm(PPM_NAME, &t), PHONG_OK);
-    got = NULL;
-    assert_int_equal(phong_read_ppm(PPM_NAME, &got, &w, &h), PHONG_OK);
-    assert_int_equal(w, W);
-    assert_int_equal(h, H);
-    assert_memory_equal(got, want, sizeof want);
-    phong_free(got);
-    phong_target_destroy(&t);
-    remove(PPM_NAME);
-}
-
-static void test_ppm_bad_directory(void **state) {
-    const char *path = "test_raster_no_such_dir/sub/out.ppm";
-    phong_target t;
-    unsigned char *got = (unsigned char *)&t;
-    int w, h;
-    (void)state;
-    assert_int_equal(phong_target_create(&t, 4, 4, PHONG_BUFFER_RGB), PHONG_OK);
-    phong_target_clear(&t, phong_v3(0.5f, 0.5f, 0.5f), 1.0f);
-    assert_int_equal(phong_write_ppm(path, &t), PHONG_ERROR_IO);
-    assert_int_equal(phong_write_pfm(path, &t), PHONG_ERROR_IO);
-    assert_false(file_exists(path));
-    assert_false(file_exists("test_raster_no_such_dir/sub/out.ppm.part"));
-    assert_int_equal(phong_read_ppm(path, &got, &w, &h), PHONG_ERROR_IO);
-    assert_null(got);
-    got = (unsigned char *)&t;
-    /* a directory opens but cannot be read: an I/O error, not a format one */
-    assert_int_equal(phong_read_ppm(".", &got, &w, &h), PHONG_ERROR_IO);
-    assert_null(got);
-    phong_target_destroy(&t);
-}
-
-/* PFM: "PF\n<w> <h>\n-1.0\n" (negative scale: little-endian), then float RGB rows from the
- * BOTTOM row up. */
-static void test_pfm_header(void **state) {
-    const int W = 3, H = 2;
-    const char *hdr = "PF\n3 2\n-1.0\n";
-    phong_target t;
-    unsigned char buf[256];
-    size_t n, hl = strlen(hdr);
-    FILE *f;
-    int i, x, y, c;
-    (void)state;
-    assert_int_equal(phong_target_create(&t, W, H, PHONG_BUFFER_RGB), PHONG_OK);
-    for (i = 0; i < W * H * 3; i++)
-        t.rgb[i] = 0.125f * (float)i - 0.5f;
-    remove(PFM_NAME);
-    assert_int_equal(phong_write_pfm(PFM_NAME, &t), PHONG_OK);
-    f = fopen(PFM_NAME, "rb");
-    assert_non_null(f);
-    n = fread(buf, 1, sizeof buf, f);
-    fclose(f);
-    assert_int_equal(n, hl + (size_t)(W * H * 12));
-    assert_memory_equal(buf, hdr, hl);
-    for (y = 0; y < H; y++)
-        for (x = 0; x < W; x++)
-            for (c = 0; c < 3; c++) {
-                const unsigned char *p = buf + hl + ((size_t)((y * W + x) * 3 + c)) * 4;
-                uint32_t u = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
-                             (uint32_t)p[3] << 24;
-                float v;
-                memcpy(&v, &u, 4);
-                /* file row y is image row H - 1 - y */
-                assert_true(v == t.rgb[((H - 1 - y) * W + x) * 3 + c]);
-            }
-    remove(PFM_NAME);
-    phong_target_destroy(&t);
-}
-
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fill_rule_corner_vertices),
@@ -1525,28 +1499,24 @@ int main(void) {
         cmocka_unit_test(test_reference_tall),
         cmocka_unit_test(test_fan_watertight),
         cmocka_unit_test(test_grid_watertight),
+        cmocka_unit_test(test_sliver_pair_shares_edge),
+        cmocka_unit_test(test_sliver_fan_watertight),
         cmocka_unit_test(test_depth_order),
-        cmocka_unit_test(test_depth_equal_keeps_first),
         cmocka_unit_test(test_span_bounds),
+        cmocka_unit_test(test_alpha_coverage),
+        cmocka_unit_test(test_srgb_buffer_flag),
+        cmocka_unit_test(test_depth_equal_keeps_first),
         cmocka_unit_test(test_depth_interpenetrating),
-        cmocka_unit_test(test_near_clip_one_behind),
-        cmocka_unit_test(test_near_clip_two_behind),
-        cmocka_unit_test(test_behind_eye_clipped),
         cmocka_unit_test(test_cull),
         cmocka_unit_test(test_cull_sphere),
-        cmocka_unit_test(test_degenerate),
-        cmocka_unit_test(test_tiles),
+        cmocka_unit_test(test_degenerate_triangles),
+        cmocka_unit_test(test_tile_writes_only_inside),
+        cmocka_unit_test(test_same_bits_runs_and_tiles),
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_bad_index),
         cmocka_unit_test(test_bad_index_anywhere),
+        cmocka_unit_test(test_mesh_counts_and_scissor),
         cmocka_unit_test(test_draw_ignores_env_eye),
-        cmocka_unit_test(test_bad_size),
-        cmocka_unit_test(test_non_finite_vertex),
-        cmocka_unit_test(test_alpha_coverage),
-        cmocka_unit_test(test_srgb_buffer_flag),
-        cmocka_unit_test(test_ppm_roundtrip),
-        cmocka_unit_test(test_ppm_bad_directory),
-        cmocka_unit_test(test_pfm_header),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

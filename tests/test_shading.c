@@ -1,7 +1,9 @@
 /* test_shading.c - rendered pixels against analytic values: flat, Gouraud
  * (perspective-correct and affine), Phong on a plane, vertex colours, the
- * convergence of Phong-shaded spheres to the exact sphere, and the
- * specialised per-pixel kernels against the general one.
+ * specialised per-pixel kernels against the general one, two-sided lighting
+ * per facet, and the vertex normals phong_mesh_normals makes (the crease
+ * rule, against a quadratic reference). How fast shaded spheres converge to
+ * the exact sphere: test_accuracy.c.
  *
  * Every expected value comes from ref_shade(), the lighting equation of the
  * course (EQ 1-11, as the manual's THE LIGHTING EQUATION in phong.h states
@@ -21,7 +23,7 @@
  *     moves), so a value with screen gradient g (per px) may be off by
  *     (|gx| + |gy|) / 512. Tests with vertices exactly on the 1/256 grid have
  *     no such term. */
-#include "test_util.h"
+#include "test_draw.h"
 
 #include <float.h>
 
@@ -38,27 +40,35 @@ static d3 d3v(double x, double y, double z) {
     r.z = z;
     return r;
 }
+
 static d3 d3f(phong_vec3 v) {
     return d3v(v.x, v.y, v.z);
 }
+
 static d3 d3add(d3 a, d3 b) {
     return d3v(a.x + b.x, a.y + b.y, a.z + b.z);
 }
+
 static d3 d3sub(d3 a, d3 b) {
     return d3v(a.x - b.x, a.y - b.y, a.z - b.z);
 }
+
 static d3 d3mul(d3 a, d3 b) {
     return d3v(a.x * b.x, a.y * b.y, a.z * b.z);
 }
+
 static d3 d3scale(d3 a, double s) {
     return d3v(a.x * s, a.y * s, a.z * s);
 }
+
 static double d3dot(d3 a, d3 b) {
     return a.x * b.x + a.y * b.y + a.z * b.z;
 }
+
 static d3 d3cross(d3 a, d3 b) {
     return d3v(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
+
 static d3 d3norm(d3 a) {
     double l = sqrt(d3dot(a, a));
     return l > 0.0 ? d3scale(a, 1.0 / l) : a;
@@ -127,7 +137,6 @@ static d3 ref_shade(const ref_env *e, const phong_material *m, d3 cd, d3 p, d3 n
 
 /* ---- helpers --------------------------------------------------------------------------------- */
 
-
 static phong_mesh mesh_of(phong_vec3 *pos, phong_vec3 *nrm, int nv, unsigned *idx, int nt) {
     phong_mesh m;
     memset(&m, 0, sizeof m);
@@ -159,7 +168,6 @@ static double check_px(const phong_target *t, int i, d3 want, double tol) {
     assert_close(c[2], want.z, tol);
     return e;
 }
-
 
 /* The eye-space point of depth z (< 0) seen at pixel-space (sx, sy) under proj_exact. */
 static phong_vec3 unproject_exact(double sx, double sy, double z, int w, int h) {
@@ -306,6 +314,7 @@ static void test_flat_point_local(void **state) {
  * equation at the vertex (point light, local viewer v = -p). The vertex positions round to
  * float within 1e-6 px of the centres and snap exactly onto them: no snapping term. */
 #define GN 3
+
 typedef struct gouraud_scene {
     phong_vec3 pos[GN * GN], nrm[GN * GN], col[GN * GN];
     double sx[GN * GN], sy[GN * GN], w[GN * GN];
@@ -529,10 +538,12 @@ static void test_vertex_colors_flat(void **state) {
     (void)state;
     vertex_colors_run(PHONG_SHADING_FLAT);
 }
+
 static void test_vertex_colors_gouraud(void **state) {
     (void)state;
     vertex_colors_run(PHONG_SHADING_GOURAUD);
 }
+
 static void test_vertex_colors_phong(void **state) {
     (void)state;
     vertex_colors_run(PHONG_SHADING_PHONG);
@@ -639,105 +650,6 @@ static void test_phong_plane_spot(void **state) {
     assert_true(count > 2000);
     print_message("phong plane, spot + cone light: %d px, max error %.2g (%.2f of tol)\n", count,
                   err, ratio);
-}
-
-/* ---- sphere convergence ---------------------------------------------------------------------- */
-
-/* Phong shading of phong_mesh_sphere(seg, seg/2) against the exact unit sphere ray-cast at the
- * same pixel centres (exact normal = hit point, the same equation, double). Interior pixels:
- * drawn, hit by the exact sphere, and all 8 neighbours hit too (not adjacent to the analytic
- * silhouette). The remaining differences (pixels covered by one image only, or next to the
- * silhouette) are counted and reported, not held to a tolerance. Interpolating positions and
- * normals over facets of size h ~ 2 pi / seg makes an O(h^2) error, so the interior RMS must
- * fall by about 4x per doubling; asserted: >= 2.5x for each doubling (at seg 64 the RMS, ~6e-4,
- * is still far above the float/snapping floor of ~1e-5). */
-static void sphere_errors(int seg, double *rms, double *maxe, int *interior, int *edge) {
-    enum { W = 128, H = 128 };
-    static unsigned char hit[W * H];
-    phong_mesh s;
-    phong_light sun = phong_light_directional(phong_v3(1.0f, 1.5f, 2.0f), phong_v3(1, 1, 1), 1.0f);
-    phong_material mat =
-        mat_make(phong_v3(0.8f, 0.4f, 0.2f), phong_v3(1, 1, 1), 8.0f, 0.3f, 0.6f, 0.5f);
-    phong_vec3 eye = phong_v3(0.4f, 0.8f, 2.8f);
-    phong_lighting env;
-    phong_render r;
-    phong_target t;
-    ref_env re;
-    cam c;
-    d3 *want = (d3 *)malloc(sizeof(d3) * W * H);
-    int x, y, n = 0, ne = 0;
-    double sum = 0.0, mx = 0.0;
-    assert_non_null(want);
-    memset(&env, 0, sizeof env);
-    env.ambient = phong_v3(0.2f, 0.2f, 0.2f);
-    env.lights = &sun;
-    env.light_count = 1;
-    re.ambient = d3f(env.ambient);
-    re.lights = &sun;
-    re.count = 1;
-    re.blinn = re.two_sided = 0;
-    memset(&r, 0, sizeof r);
-    r.shading = PHONG_SHADING_PHONG;
-    r.view = phong_mat4_look_at(eye, phong_v3(0, 0, 0), phong_v3(0, 1, 0));
-    r.projection = phong_mat4_perspective(0.8f, 1.0f, 0.5f, 20.0f);
-    c = cam_make(d3f(eye), d3v(0, 0, 0), d3v(0, 1, 0), 0.8, 1.0);
-    for (y = 0; y < H; y++)
-        for (x = 0; x < W; x++) {
-            d3 d = d3norm(cam_ray(&c, x + 0.5, y + 0.5, W, H)), o = c.eye;
-            double b = d3dot(o, d), q = d3dot(o, o) - 1.0, disc = b * b - q;
-            hit[y * W + x] = disc > 0.0;
-            if (disc > 0.0) {
-                d3 p = d3add(o, d3scale(d, -b - sqrt(disc)));
-                want[y * W + x] = ref_shade(&re, &mat, d3f(mat.cd), p, p, d3sub(o, p));
-            }
-        }
-    assert_int_equal(phong_mesh_sphere(&s, seg, seg / 2), PHONG_OK);
-    target_make(&t, W, H);
-    assert_int_equal(phong_draw(&t, &s, &mat, &env, &r, NULL), PHONG_OK);
-    for (y = 0; y < H; y++)
-        for (x = 0; x < W; x++) {
-            int i = y * W + x, dx, dy, inner = hit[i] && drawn(&t, i);
-            for (dy = -1; dy <= 1 && inner; dy++)
-                for (dx = -1; dx <= 1; dx++) {
-                    int xx = x + dx, yy = y + dy;
-                    if (xx < 0 || yy < 0 || xx >= W || yy >= H || !hit[yy * W + xx])
-                        inner = 0;
-                }
-            if (inner) {
-                const float *p = t.rgb + 3 * i;
-                double ex = p[0] - want[i].x, ey = p[1] - want[i].y, ez = p[2] - want[i].z;
-                sum += (ex * ex + ey * ey + ez * ez) / 3.0;
-                mx = fmax(mx, fmax(fabs(ex), fmax(fabs(ey), fabs(ez))));
-                n++;
-            } else if (hit[i] || drawn(&t, i)) {
-                ne++;
-            }
-        }
-    *rms = sqrt(sum / n);
-    *maxe = mx;
-    *interior = n;
-    *edge = ne;
-    free(want);
-    phong_mesh_free(&s);
-    phong_target_destroy(&t);
-}
-
-static void test_sphere_convergence(void **state) {
-    const int segs[4] = {8, 16, 32, 64};
-    double rms[4], mx[4];
-    int k, n[4], e[4];
-    (void)state;
-    for (k = 0; k < 4; k++) {
-        sphere_errors(segs[k], &rms[k], &mx[k], &n[k], &e[k]);
-        print_message("sphere seg %2d: interior %d px, RMS %.3g, max %.3g; silhouette %d px\n",
-                      segs[k], n[k], rms[k], mx[k], e[k]);
-        assert_true(n[k] > 5000);
-    }
-    for (k = 0; k < 3; k++)
-        print_message("RMS ratio seg %d -> %d: %.2f\n", segs[k], segs[k + 1], rms[k] / rms[k + 1]);
-    assert_true(rms[0] / rms[1] >= 2.5);
-    assert_true(rms[1] / rms[2] >= 2.5);
-    assert_true(rms[2] / rms[3] >= 2.5);
 }
 
 /* ---- specialised kernels against the general one --------------------------------------------- */
@@ -958,14 +870,278 @@ static void test_two_sided_per_facet(void **state) {
         }
 }
 
+/* ---- vertex normals: the crease rule at large welded vertices -------------------------------- */
+
+/* The rule written plainly, quadratic in the corners of a welded vertex, as
+ * the reference: weld equal positions, facet normal fn = normalize(
+ * (b - a) x (c - a)), corner weight 1, the facet's area 0.5 |(b - a) x (c - a)|
+ * or the corner angle acos(u.w); corner i gets normalize(sum, in corner order,
+ * of w_c fn_c over the corners c at its welded position with fn_c . fn_i >=
+ * cos(crease), crease 0 taking every facet). Writes 3 nt corner normals. */
+static void ref_corner_normals(const phong_mesh *m, phong_normal_weight weight, float crease,
+                               phong_vec3 *cn) {
+    int nc = 3 * m->triangle_count, i, c;
+    float cosc = crease > 0.0f ? cosf(crease) : -2.0f;
+    phong_vec3 *fn = (phong_vec3 *)malloc((size_t)m->triangle_count * sizeof *fn);
+    float *fw = (float *)malloc((size_t)nc * sizeof *fw);
+    assert_non_null(fn);
+    assert_non_null(fw);
+    for (i = 0; i < m->triangle_count; i++) {
+        const unsigned *q = m->indices + 3 * i;
+        phong_vec3 a = m->positions[q[0]], b = m->positions[q[1]], d = m->positions[q[2]];
+        phong_vec3 cr = phong_cross(phong_sub(b, a), phong_sub(d, a));
+        int k;
+        fn[i] = phong_normalize(cr);
+        for (k = 0; k < 3; k++) {
+            phong_vec3 p = m->positions[q[k]];
+            phong_vec3 u = phong_normalize(phong_sub(m->positions[q[(k + 1) % 3]], p));
+            phong_vec3 w = phong_normalize(phong_sub(m->positions[q[(k + 2) % 3]], p));
+            float cw = phong_dot(u, w);
+            fw[3 * i + k] = weight == PHONG_NORMALS_AREA    ? 0.5f * phong_length(cr)
+                            : weight == PHONG_NORMALS_ANGLE ? acosf(cw > 1.0f    ? 1.0f
+                                                                    : cw < -1.0f ? -1.0f
+                                                                                 : cw)
+                                                            : 1.0f;
+        }
+    }
+    for (i = 0; i < nc; i++) {
+        phong_vec3 sum = phong_v3(0.0f, 0.0f, 0.0f), pi = m->positions[m->indices[i]];
+        for (c = 0; c < nc; c++) {
+            phong_vec3 pc = m->positions[m->indices[c]];
+            if (pc.x == pi.x && pc.y == pi.y && pc.z == pi.z &&
+                phong_dot(fn[c / 3], fn[i / 3]) >= cosc)
+                sum = phong_add(sum, phong_scale(fn[c / 3], fw[c]));
+        }
+        cn[i] = phong_normalize(sum);
+    }
+    free(fn);
+    free(fw);
+}
+
+static int same_bits3(phong_vec3 a, phong_vec3 b) {
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* phong_mesh_normals(m) against the reference, every corner bit for bit. */
+static void check_normals_exact(const phong_mesh *m, phong_normal_weight weight, float crease) {
+    int nc = 3 * m->triangle_count, i, bad = 0;
+    phong_vec3 *cn = (phong_vec3 *)malloc((size_t)nc * sizeof *cn);
+    phong_mesh out;
+    assert_non_null(cn);
+    ref_corner_normals(m, weight, crease, cn);
+    assert_int_equal(phong_mesh_normals(m, &out, weight, crease), PHONG_OK);
+    assert_int_equal(out.triangle_count, m->triangle_count);
+    for (i = 0; i < nc; i++) {
+        phong_vec3 got = out.normals[out.indices[i]];
+        if (!same_bits3(got, cn[i]) && bad++ < 3)
+            print_error("corner %d (weight %d, crease %g): (%.9g %.9g %.9g), expected (%.9g %.9g "
+                        "%.9g)\n",
+                        i, (int)weight, (double)crease, (double)got.x, (double)got.y, (double)got.z,
+                        (double)cn[i].x, (double)cn[i].y, (double)cn[i].z);
+        assert_true(same_bits3(out.positions[out.indices[i]], m->positions[m->indices[i]]));
+    }
+    assert_int_equal(bad, 0);
+    phong_mesh_free(&out);
+    free(cn);
+}
+
+static void check_normals_all_rules(const phong_mesh *m) {
+    static const float creases[] = {0.0f, 0.3f, 0.9f, 1.6f, 3.14159274f};
+    int w;
+    size_t c;
+    for (w = PHONG_NORMALS_MEAN; w <= PHONG_NORMALS_ANGLE; w++)
+        for (c = 0; c < sizeof creases / sizeof creases[0]; c++)
+            check_normals_exact(m, (phong_normal_weight)w, creases[c]);
+}
+
+/* Sphere (seam and poles welded), cube (three faces at 90 degrees at each
+ * corner: a crease below 90 keeps them apart), and a random welded mesh of
+ * positions on a 3x3x3 grid (many facets per point, some degenerate). */
+static void test_mesh_normals_match_reference(void **state) {
+    phong_mesh m;
+    phong_vec3 pos[64];
+    unsigned idx[3 * 120];
+    uint32_t seed = 7u;
+    int i;
+    (void)state;
+    assert_int_equal(phong_mesh_sphere(&m, 12, 7), PHONG_OK);
+    check_normals_all_rules(&m);
+    phong_mesh_free(&m);
+    assert_int_equal(phong_mesh_cube(&m), PHONG_OK);
+    check_normals_all_rules(&m);
+    phong_mesh_free(&m);
+    assert_int_equal(phong_mesh_torus(&m, 1.0f, 0.3f, 9, 5), PHONG_OK);
+    check_normals_all_rules(&m);
+    phong_mesh_free(&m);
+    for (i = 0; i < 64; i++)
+        pos[i] = phong_v3((float)(rng_next(&seed) % 3u), (float)(rng_next(&seed) % 3u) * 0.5f,
+                          (float)(rng_next(&seed) % 3u) - 1.0f);
+    for (i = 0; i < 3 * 120; i++)
+        idx[i] = rng_next(&seed) % 64u;
+    mesh_set(&m, pos, NULL, 64, idx, 120);
+    check_normals_all_rules(&m);
+}
+
+/* A cone fan: n triangles around an apex at height h over the unit circle. */
+static void make_fan(phong_mesh *m, int n, float h) {
+    int i;
+    memset(m, 0, sizeof *m);
+    m->positions = (phong_vec3 *)malloc((size_t)(n + 1) * sizeof(phong_vec3));
+    m->indices = (unsigned *)malloc((size_t)n * 3 * sizeof(unsigned));
+    assert_non_null(m->positions);
+    assert_non_null(m->indices);
+    m->vertex_count = n + 1;
+    m->triangle_count = n;
+    m->positions[0] = phong_v3(0.0f, 0.0f, h);
+    for (i = 0; i < n; i++) {
+        double a = 6.283185307179586 * i / n;
+        m->positions[i + 1] = phong_v3((float)cos(a), (float)sin(a), 0.0f);
+        m->indices[3 * i] = 0;
+        m->indices[3 * i + 1] = (unsigned)(i + 1);
+        m->indices[3 * i + 2] = (unsigned)((i + 1) % n + 1);
+    }
+}
+
+static void free_fan(phong_mesh *m) {
+    free(m->positions);
+    free(m->indices);
+}
+
+/* Fans of 400 triangles: exact for every rule where the apex's facets all
+ * lie within the crease of each other (h = 0.1: normals 5.7 degrees off z)
+ * or there is no crease, and on a steep cone (h = 3, the normals go round a
+ * circle 18.4 degrees above the horizon, 400 distinct ones, more than a
+ * vertex resolves one by one) each apex corner gets the reference normal of
+ * a facet normal at the apex at most 2.8e-3 * 2^5 = 0.09 rad from its own
+ * (the coarsest cube-map level that can hold 400 normals on a circle in at
+ * most 256 cells is far finer; the bound is the manual's). */
+static void test_mesh_normals_fan_reference(void **state) {
+    phong_mesh m, out;
+    phong_vec3 *cn;
+    int i, j, n = 400;
+    (void)state;
+    make_fan(&m, n, 0.1f);
+    check_normals_all_rules(&m);
+    free_fan(&m);
+    make_fan(&m, n, 3.0f);
+    check_normals_exact(&m, PHONG_NORMALS_MEAN, 0.0f);
+    check_normals_exact(&m, PHONG_NORMALS_ANGLE, 0.0f);
+    cn = (phong_vec3 *)malloc((size_t)n * 3 * sizeof *cn);
+    assert_non_null(cn);
+    ref_corner_normals(&m, PHONG_NORMALS_MEAN, 0.5f, cn);
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.5f), PHONG_OK);
+    for (i = 0; i < 3 * n; i++) {
+        phong_vec3 got = out.normals[out.indices[i]];
+        int found = same_bits3(got, cn[i]);
+        for (j = 0; j < n && !found && m.indices[i] == 0; j++) {
+            phong_vec3 fi = phong_mesh_face_normal(&m, i / 3), fj = phong_mesh_face_normal(&m, j);
+            found = phong_dot(fi, fj) >= cosf(0.09f) && same_bits3(got, cn[3 * j]);
+        }
+        assert_true(found);
+    }
+    phong_mesh_free(&out);
+    free(cn);
+    free_fan(&m);
+}
+
+/* 100,000 corners at one apex (a flat fan and a steep cone with a crease) and
+ * 300,000 coincident vertices (an OBJ of one repeated `v` line): the corners
+ * of a welded vertex are grouped by facet normal, so these finish in a
+ * fraction of a second (a pairwise rule would take many seconds). Flat fan: every facet normal
+ * is (0, 0, z) / |z| = (0, 0, 1) up to the rounding of 1 / sqrtf(z^2), so
+ * the apex normal is (0, 0, 1) within 1e-6. Coincident vertices: every
+ * facet is degenerate (normal 0), so every corner normal is 0. */
+static void test_mesh_normals_large_vertex(void **state) {
+    phong_mesh m, out;
+    phong_target t;
+    phong_stats st;
+    phong_render r;
+    phong_material mat = mat_diffuse();
+    phong_lighting env = env1(NULL, v3s(1.0f));
+    int i, n = 100000;
+    (void)state;
+    make_fan(&m, n, 0.0f);
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_OK);
+    assert_vec3_close(out.normals[out.indices[0]], 0.0, 0.0, 1.0, 1e-6);
+    phong_mesh_free(&out);
+    free_fan(&m);
+    make_fan(&m, n, 3.0f);
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_ANGLE, 0.5f), PHONG_OK);
+    for (i = 0; i < 3 * n; i++)
+        assert_close(phong_length(out.normals[out.indices[i]]), 1.0, 1e-6);
+    phong_mesh_free(&out);
+    free_fan(&m);
+    m.vertex_count = 3 * n;
+    m.triangle_count = n;
+    m.positions = (phong_vec3 *)malloc((size_t)(3 * n) * sizeof(phong_vec3));
+    m.indices = (unsigned *)malloc((size_t)(3 * n) * sizeof(unsigned));
+    m.normals = m.colors = NULL;
+    assert_non_null(m.positions);
+    assert_non_null(m.indices);
+    for (i = 0; i < 3 * n; i++) {
+        m.positions[i] = phong_v3(0.25f, 0.5f, 0.0f);
+        m.indices[i] = (unsigned)i;
+    }
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_AREA, 0.7f), PHONG_OK);
+    for (i = 0; i < 3 * n; i++)
+        assert_vec3_exact(out.normals[out.indices[i]], 0.0f, 0.0f, 0.0f);
+    phong_mesh_free(&out);
+    /* the draw's own mean-rule normals for a mesh without them: all degenerate */
+    assert_int_equal(phong_target_create(&t, 16, 16, ALL_BUFS), PHONG_OK);
+    memset(&r, 0, sizeof r);
+    memset(&st, 0, sizeof st);
+    r.shading = PHONG_SHADING_GOURAUD;
+    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+    assert_int_equal(st.triangles, n);
+    assert_int_equal(st.degenerate, n);
+    phong_target_destroy(&t);
+    free(m.positions);
+    free(m.indices);
+}
+
+/* phong_mesh_normals takes meshes of up to 2^26 triangles, as phong_draw and
+ * the generators do. A real mesh of 2^24 + 1 triangles needs about 2 GiB in
+ * phong_mesh_normals (indices 12 bytes, working arrays ~130 bytes a
+ * triangle), too much for CI under sanitizers, so the limit is checked where
+ * it is decided, before anything is read past the first bad index: with
+ * triangle_count 2^24 + 1 and a first index out of range the answer is
+ * BAD_INDEX (the size passed; only indices[0] is read), with 2^26 + 1 it is
+ * BAD_SIZE (nothing is read). */
+static void test_mesh_normals_size_limit(void **state) {
+    phong_vec3 pos[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    unsigned idx[3] = {3, 1, 2};
+    phong_mesh m, out;
+    (void)state;
+    mesh_set(&m, pos, NULL, 3, idx, (1 << 24) + 1);
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_ERROR_BAD_INDEX);
+    m.triangle_count = 1 << 26;
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_ERROR_BAD_INDEX);
+    m.triangle_count = (1 << 26) + 1;
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_ERROR_BAD_SIZE);
+    idx[0] = 0;
+    m.triangle_count = 1;
+    assert_int_equal(phong_mesh_normals(&m, &out, PHONG_NORMALS_MEAN, 0.0f), PHONG_OK);
+    assert_vec3_close(out.normals[out.indices[0]], 0.0, 0.0, 1.0, 0.0);
+    phong_mesh_free(&out);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_flat_directional),      cmocka_unit_test(test_flat_point_local),
-        cmocka_unit_test(test_gouraud_perspective),   cmocka_unit_test(test_gouraud_affine),
-        cmocka_unit_test(test_vertex_colors_flat),    cmocka_unit_test(test_vertex_colors_gouraud),
-        cmocka_unit_test(test_vertex_colors_phong),   cmocka_unit_test(test_phong_plane_point),
-        cmocka_unit_test(test_phong_plane_spot),      cmocka_unit_test(test_sphere_convergence),
-        cmocka_unit_test(test_kernels_match_generic), cmocka_unit_test(test_two_sided_per_facet),
+        cmocka_unit_test(test_flat_directional),
+        cmocka_unit_test(test_flat_point_local),
+        cmocka_unit_test(test_gouraud_perspective),
+        cmocka_unit_test(test_gouraud_affine),
+        cmocka_unit_test(test_vertex_colors_flat),
+        cmocka_unit_test(test_vertex_colors_gouraud),
+        cmocka_unit_test(test_vertex_colors_phong),
+        cmocka_unit_test(test_phong_plane_point),
+        cmocka_unit_test(test_phong_plane_spot),
+        cmocka_unit_test(test_kernels_match_generic),
+        cmocka_unit_test(test_two_sided_per_facet),
+        cmocka_unit_test(test_mesh_normals_match_reference),
+        cmocka_unit_test(test_mesh_normals_fan_reference),
+        cmocka_unit_test(test_mesh_normals_large_vertex),
+        cmocka_unit_test(test_mesh_normals_size_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

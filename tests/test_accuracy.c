@@ -1,4 +1,5 @@
-/* test_error.c - rendered images against the exact image (ground_truth.h).
+/* test_accuracy.c - the accuracy of rendered images against the exact image
+ * (ground_truth.h).
  *
  * The scene: one plastic sphere (m = 40, the course's tight highlight) in a
  * 96x96 target, lit by a directional light and a positional light with EQ 11
@@ -8,7 +9,8 @@
  * where coverage must differ, an inscribed polygon is not the disc).
  *
  * What must hold on any machine (no timing):
- *   - Gouraud's and Phong's interior error falls as the tessellation rises;
+ *   - Gouraud's and Phong's interior error falls as the tessellation rises,
+ *     Phong's by at least 2.5x at every doubling (O(h^2));
  *   - Phong's is below Gouraud's at every tessellation (a highlight a few
  *     facets wide is lost between the vertices by Gouraud);
  *   - flat shading stalls at the facet scale: its error is O(h) (the facet
@@ -24,9 +26,12 @@
 
 #include "ground_truth.h"
 
-#define W    96
-#define H    96
+#define W 96
+
+#define H 96
+
 #define NLEV 4
+
 static const int levels[NLEV] = {8, 16, 32, 64};
 
 typedef struct fixture {
@@ -289,8 +294,10 @@ static double disc_pixel_area(double cx, double cy, double r, int x, int y) {
            disc_below_left(r, x0, y0);
 }
 
-#define DISC_R  24.0 /* pixels: the unit sphere under an ortho view 4 units tall, 96 pixels */
+#define DISC_R 24.0 /* pixels: the unit sphere under an ortho view 4 units tall, 96 pixels */
+
 #define DISC_CX 0.1234567
+
 #define DISC_CY -0.0765432
 
 /* A unit sphere at (DISC_CX, DISC_CY, 0) in exactly one colour, 1 (ka = 1,
@@ -383,18 +390,19 @@ static void test_truth_area_average_disc(void **state) {
 /* ---- convergence -------------------------------------------------------------------- */
 
 /* Each doubling of s halves h, so an O(h^2) error drops ~4x and an O(h) one
- * ~2x. Asserted: strictly falling at every step, and overall (h / 8 from s =
- * 8 to 64) by at least min_drop. Gouraud gets 4x (an order of 2/3): at these
- * coarse levels it is not yet in its O(h^2) regime (the highlight is
- * narrower than a facet and max(0, n.l) has a kink at the terminator) and
- * shows an order of ~1, i.e. ~8x. Phong gets 16x (order 4/3) against the
- * ~2 (~64x) it shows. */
-static void assert_falls(fixture *f, phong_shading shading, const char *name, double min_drop) {
+ * ~2x. Asserted: falling by more than min_step at every step (1: strictly
+ * falling), and overall (h / 8 from s = 8 to 64) by at least min_drop. Gouraud gets 4x (an order of
+ * 2/3): at these coarse levels it is not yet in its O(h^2) regime (the highlight is narrower than a
+ * facet and max(0, n.l) has a kink at the terminator) and shows an order of ~1, i.e. ~8x. Phong
+ * gets 16x (order 4/3) against the ~2 (~64x) it shows, and at least 2.5x at each doubling (~4x
+ * observed). */
+static void assert_falls(fixture *f, phong_shading shading, const char *name, double min_step,
+                         double min_drop) {
     double rms[NLEV];
     int i;
     for (i = 0; i < NLEV; i++) {
         rms[i] = interior_error(f, shading, levels[i]).rms;
-        if (i > 0 && !(rms[i] < rms[i - 1])) {
+        if (i > 0 && !(rms[i] * min_step < rms[i - 1])) {
             print_error("%s: interior RMS %g at s = %d, %g at s = %d\n", name, rms[i - 1],
                         levels[i - 1], rms[i], levels[i]);
             fail();
@@ -410,11 +418,11 @@ static void assert_falls(fixture *f, phong_shading shading, const char *name, do
 }
 
 static void test_gouraud_error_falls(void **state) {
-    assert_falls((fixture *)*state, PHONG_SHADING_GOURAUD, "gouraud", 4.0);
+    assert_falls((fixture *)*state, PHONG_SHADING_GOURAUD, "gouraud", 1.0, 4.0);
 }
 
 static void test_phong_error_falls(void **state) {
-    assert_falls((fixture *)*state, PHONG_SHADING_PHONG, "phong", 16.0);
+    assert_falls((fixture *)*state, PHONG_SHADING_PHONG, "phong", 2.5, 16.0);
 }
 
 /* At equal tessellation Phong's interior error is below Gouraud's, RMS and
