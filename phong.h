@@ -449,7 +449,7 @@
  *   ambient term Cd (ka Ia) plus the lights' sums (added from zero, in light
  *   order) is the colour bit for bit: the draw's flat facet and Gouraud
  *   vertex colours evaluate it so, and are phong_shade's at that point in
- *   eye space to the bit (tests/test_equation.c). The
+ *   eye space to the bit (tests/test_lighting.c). The
  *   course explorer (examples/explorer/) shows them for a clicked pixel.
  *
  * ERRORS
@@ -482,7 +482,8 @@
  *   declares itself where glibc hides it (-std=c99 without _POSIX_C_SOURCE,
  *   64-bit); on another system that hides it, a link is replaced by a file.
  *
- * EXTREME INPUT (what the library does; tests/test_stability.c holds it to this)
+ * EXTREME INPUT (what the library does; tests/test_extreme.c,
+ *   test_extreme_lighting.c and test_clipping.c hold it to this)
  *   Lighting
  *   - Exponents m and spot: any finite value >= 0. 0^0 = 1 (m = 0 gives the
  *     full specular term wherever n.l > 0; a spot of exponent 0 lights its
@@ -494,7 +495,7 @@
  *     r - v (n - h) in double: for every m up to 10^6 (and beyond) the
  *     specular term (r.v)^m or (n.h)^m and the spot factor (cos a)^spot
  *     are within 1e-3 relative of the exact power of the float inputs
- *     wherever they exceed 1e-6 of their peak (tests/test_stability.c
+ *     wherever they exceed 1e-6 of their peak (tests/test_extreme_lighting.c
  *     holds them to it and prints the worst case), and exactly 1 where r = v.
  *   - Grazing light or view: n.l <= 0 adds nothing; r.v < 0 adds no
  *     highlight; values a few ulps either side of 0 follow the same rule.
@@ -560,7 +561,7 @@
  *     |clip| / near distance: a ground plane y = -1 of +-S, the eye at the
  *     origin, near 1, far 100, fovy 1 rad, 64 pixels wide, is counted from
  *     S = 1e13, drawn exactly up to S = 3e15 and not at all from S = 1e16
- *     (measured; tests/test_stability.c holds it); a 4096-pixel target
+ *     (measured; tests/test_clipping.c holds it); a 4096-pixel target
  *     reaches the half pixel about 64 times sooner. The vertex stage's own
  *     rounding is not in the bound.
  *   - Targets from 1x1 to PHONG_MAX_TARGET_SIZE square; 0, negative or larger
@@ -8671,7 +8672,7 @@ PHONG__TEMPLATE void phong__shade_group(const phong__shader *sh, phong__frag_gro
 /* The equation at W G vertices whose eye position, unit normal and Cd are in
  * P: phong_shade's operations in its order (the lights' terms summed from
  * zero, then added to the ambient term), lane by lane, so the colours are
- * its bits at the point (tests/test_equation.c). Out of line: the front and the back call one copy.
+ * its bits at the point (tests/test_lighting.c). Out of line: the front and the back call one copy.
  */
 PHONG__FN void phong__light_eye(const phong__shader *sh, phong__frag_group *P) {
     phong__vf sr[PHONG__G], sg[PHONG__G], sb[PHONG__G], ar, ag, ab;

@@ -20,7 +20,7 @@
  * one object) is replaced by its exact area average, the box filter that a
  * multisampled resolve approximates: squares refined where the edge is, down
  * to 1/512 pixel; the same at 1/256 pixel measures the truth's own error
- * (printed; tests/test_error.c checks it against a disc's exact coverage).
+ * (printed; tests/test_accuracy.c checks it against a disc's exact coverage).
  * Wholly covered pixels keep the centre value: a renderer that shades once per
  * pixel, at the centre, multisampled or not, estimates that value there, and
  * their area average differs from it by a pixel-scale term (printed as
@@ -444,7 +444,7 @@ static double max_channel(const double *a, const double *b) {
  * cross (gt_render_edges at TRUTH_DEPTH). The same at one level less (squares
  * twice as large, a quarter of the samples) measures the truth's own error:
  * the two differ by about the coarser one's error, an upper estimate of the
- * finer one's (tests/test_error.c checks both against a disc's exact
+ * finer one's (tests/test_accuracy.c checks both against a disc's exact
  * coverage). Wholly covered pixels keep the centre value, which is what a
  * renderer shading once per pixel estimates there; how far their area
  * average is from it (on a 4x4 grid of squares) is reported as prefilter. */

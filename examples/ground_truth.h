@@ -1,7 +1,7 @@
 /* ground_truth.h - the exact image of a scene of spheres and rectangles under
  * the course's lighting equation, in double precision, and the statistics
  * that compare a rendered image with it (used by error_vs_time.c and
- * tests/test_error.c).
+ * tests/test_accuracy.c).
  *
  * Nothing here calls phong.h's lighting or raster code: the equation below is
  * written again from the course (EQ 1-11, as phong.h's manual states them in
