@@ -13,28 +13,6 @@
 
 /* ---- helpers --------------------------------------------------------------------------------- */
 
-static phong_render render_flat(void) {
-    phong_render r;
-    memset(&r, 0, sizeof r);
-    r.shading = PHONG_SHADING_FLAT;
-    return r;
-}
-
-static phong_mesh mesh_of(phong_vec3 *pos, int nv, unsigned *idx, int nt) {
-    phong_mesh m;
-    memset(&m, 0, sizeof m);
-    m.positions = pos;
-    m.vertex_count = nv;
-    m.indices = idx;
-    m.triangle_count = nt;
-    return m;
-}
-
-static void target_make(phong_target *t, int w, int h) {
-    assert_int_equal(phong_target_create(t, w, h, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH), PHONG_OK);
-    phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
-}
-
 /* Draws mesh with the given render state (depth test off) into a sentinel
  * target; returns the fragments and fills *st. */
 static long draw_r(phong_target *t, const phong_mesh *mesh, const scene *sc, phong_render r,
@@ -76,7 +54,7 @@ static void check_near_clip(const double tri[3][3], long *judged_out, long *band
     phong_mesh m;
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     phong_stats st;
     phong_target t;
     double nrm[3], e1[3], e2[3];
@@ -111,9 +89,9 @@ static void check_near_clip(const double tri[3][3], long *judged_out, long *band
 
     for (i = 0; i < 3; i++)
         pos[i] = phong_v3((float)tri[i][0], (float)tri[i][1], (float)tri[i][2]);
-    m = mesh_of(pos, 3, idx, 1);
+    m = mesh_positions(pos, 3, idx, 1);
     r.projection = proj_exact();
-    target_make(&t, W, H);
+    target_black(&t, W, H);
     memset(&st, 0, sizeof st);
     assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
     assert_int_equal(st.clipped, 0);
@@ -200,16 +178,16 @@ static void test_near_clip_two_behind(void **state) {
 static void test_behind_eye_clipped(void **state) {
     phong_vec3 pos[3] = {{-1.0f, -1.0f, 2.0f}, {1.0f, -1.0f, 2.0f}, {0.0f, 1.0f, 0.5f}};
     unsigned idx[3] = {0, 1, 2};
-    phong_mesh m = mesh_of(pos, 3, idx, 1);
+    phong_mesh m = mesh_positions(pos, 3, idx, 1);
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     phong_stats st;
     phong_target t;
     int i;
     (void)state;
     r.projection = proj_exact();
-    target_make(&t, 16, 16);
+    target_black(&t, 16, 16);
     memset(&st, 0, sizeof st);
     assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
     assert_int_equal(st.triangles, 1);

@@ -15,7 +15,6 @@
 #include <float.h>
 #include <limits.h>
 
-
 #define SENT_RGB   (-7.0f)
 #define SENT_A8    0x5a
 #define SENT_DEPTH 2.0f
@@ -23,6 +22,31 @@
 /* |got - want| <= rel * |want| */
 #define assert_rel(got, want, rel)         assert_close((got), (want), (rel)*fabs((double)(want)))
 #define assert_vec3_exact(got, wx, wy, wz) assert_vec3_close((got), (wx), (wy), (wz), 0.0)
+
+/* A flat render state, identity matrices (all zeros). */
+static inline phong_render flat_render(void) {
+    phong_render r;
+    memset(&r, 0, sizeof r);
+    r.shading = PHONG_SHADING_FLAT;
+    return r;
+}
+
+/* A mesh of positions only, in the caller's arrays. */
+static inline phong_mesh mesh_positions(phong_vec3 *pos, int nv, unsigned *idx, int nt) {
+    phong_mesh m;
+    memset(&m, 0, sizeof m);
+    m.positions = pos;
+    m.vertex_count = nv;
+    m.indices = idx;
+    m.triangle_count = nt;
+    return m;
+}
+
+/* A float colour and depth target, cleared to black at depth 1. */
+static inline void target_black(phong_target *t, int w, int h) {
+    assert_int_equal(phong_target_create(t, w, h, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH), PHONG_OK);
+    phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+}
 
 static inline float denorm_min(void) {
     return nextafterf(0.0f, 1.0f);

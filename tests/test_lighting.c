@@ -1541,70 +1541,68 @@ static int covered_pixels_are(const phong_mesh *m, const phong_material *mat,
 }
 
 /* A flat facet's colour is phong_shade at its centroid with its face normal
- * (the cross product of its edges; the facet's vertex colours' mean as Cd:
- * none here). */
-static void test_flat_facet_is_phong_shade(void **state) {
-    int p, k, runs = 0;
-    (void)state;
-    for (p = 0; p < EQ_PATHS; p++) {
-        assert_int_equal(setenv("PHONG_ISA", eq_paths[p], 1), 0);
-        if (strcmp(phong_isa(), eq_paths[p])) {
-            print_message("path %s: skipped, not in this build or CPU\n", eq_paths[p]);
-            continue;
-        }
-        runs++;
-        eq_state = 12345u;
-        for (k = 0; k < 200; k++) {
-            phong_vec3 pos[3], nrm[3], ctr, fn;
-            unsigned idx[3];
-            phong_mesh m;
-            phong_material mat;
-            phong_lighting env;
-            phong_light lights[4];
-            random_scene(&mat, &env, lights, 0);
-            one_triangle(&m, pos, nrm, idx, phong_v3(0.0f, 0.0f, 1.0f));
-            m.normals = NULL;
-            ctr = phong_scale(phong_add(pos[0], phong_add(pos[1], pos[2])), 1.0f / 3.0f);
-            /* unnormalised: phong_shade normalises it once, as the draw does */
-            fn = phong_cross(phong_sub(pos[1], pos[0]), phong_sub(pos[2], pos[0]));
-            assert_true(covered_pixels_are(&m, &mat, &env, PHONG_SHADING_FLAT, 0,
-                                           phong_shade(&env, &mat, ctr, fn)) > 100);
-        }
-    }
-    assert_int_equal(unsetenv("PHONG_ISA"), 0);
-    assert_true(runs > 0);
+ * (the cross product of its edges, unnormalised: phong_shade normalises it
+ * once, as the draw does; no vertex colours, so no mean Cd). */
+static void flat_case(void) {
+    phong_vec3 pos[3], nrm[3], ctr, fn;
+    unsigned idx[3];
+    phong_mesh m;
+    phong_material mat;
+    phong_lighting env;
+    phong_light lights[4];
+    random_scene(&mat, &env, lights, 0);
+    one_triangle(&m, pos, nrm, idx, phong_v3(0.0f, 0.0f, 1.0f));
+    m.normals = NULL;
+    ctr = phong_scale(phong_add(pos[0], phong_add(pos[1], pos[2])), 1.0f / 3.0f);
+    fn = phong_cross(phong_sub(pos[1], pos[0]), phong_sub(pos[2], pos[0]));
+    assert_true(covered_pixels_are(&m, &mat, &env, PHONG_SHADING_FLAT, 0,
+                                   phong_shade(&env, &mat, ctr, fn)) > 100);
 }
 
 /* A Gouraud vertex's colour is phong_shade at the vertex: with directional
  * lights, an infinite viewer and one normal at every vertex the three
  * colours are one, and affine interpolation keeps it exactly. */
-static void test_gouraud_vertex_is_phong_shade(void **state) {
+static void gouraud_case(void) {
+    phong_vec3 pos[3], nrm[3],
+        n = phong_normalize(phong_v3(eq_rnd(-0.5f, 0.5f), eq_rnd(-0.5f, 0.5f), 1.0f));
+    unsigned idx[3];
+    phong_mesh m;
+    phong_material mat;
+    phong_lighting env;
+    phong_light lights[4];
+    random_scene(&mat, &env, lights, 1);
+    one_triangle(&m, pos, nrm, idx, n);
+    assert_true(covered_pixels_are(&m, &mat, &env, PHONG_SHADING_GOURAUD, PHONG_AFFINE,
+                                   phong_shade(&env, &mat, pos[0], n)) > 100);
+}
+
+/* 200 random cases of `one` on every path this build and CPU run (saying
+ * which it cannot check). */
+static void on_every_path(void (*one)(void), unsigned seed) {
     int p, k, runs = 0;
-    (void)state;
     for (p = 0; p < EQ_PATHS; p++) {
         assert_int_equal(setenv("PHONG_ISA", eq_paths[p], 1), 0);
         if (strcmp(phong_isa(), eq_paths[p])) {
-            print_message("path %s: skipped, not in this build or CPU\n", eq_paths[p]);
+            print_message("path %s: not checked, not in this build or CPU\n", eq_paths[p]);
             continue;
         }
         runs++;
-        eq_state = 777u;
-        for (k = 0; k < 200; k++) {
-            phong_vec3 pos[3], nrm[3],
-                n = phong_normalize(phong_v3(eq_rnd(-0.5f, 0.5f), eq_rnd(-0.5f, 0.5f), 1.0f));
-            unsigned idx[3];
-            phong_mesh m;
-            phong_material mat;
-            phong_lighting env;
-            phong_light lights[4];
-            random_scene(&mat, &env, lights, 1);
-            one_triangle(&m, pos, nrm, idx, n);
-            assert_true(covered_pixels_are(&m, &mat, &env, PHONG_SHADING_GOURAUD, PHONG_AFFINE,
-                                           phong_shade(&env, &mat, pos[0], n)) > 100);
-        }
+        eq_state = seed;
+        for (k = 0; k < 200; k++)
+            one();
     }
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
     assert_true(runs > 0);
+}
+
+static void test_flat_facet_is_phong_shade(void **state) {
+    (void)state;
+    on_every_path(flat_case, 12345u);
+}
+
+static void test_gouraud_vertex_is_phong_shade(void **state) {
+    (void)state;
+    on_every_path(gouraud_case, 777u);
 }
 
 int main(void) {

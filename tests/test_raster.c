@@ -28,34 +28,12 @@
 
 /* ---- helpers --------------------------------------------------------------------------------- */
 
-static phong_render render_flat(void) {
-    phong_render r;
-    memset(&r, 0, sizeof r);
-    r.shading = PHONG_SHADING_FLAT;
-    return r;
-}
-
 static float ndc_x(double px, int w) {
     return (float)(2.0 * px / w - 1.0);
 }
 
 static float ndc_y(double py, int h) {
     return (float)(1.0 - 2.0 * py / h);
-}
-
-static phong_mesh mesh_of(phong_vec3 *pos, int nv, unsigned *idx, int nt) {
-    phong_mesh m;
-    memset(&m, 0, sizeof m);
-    m.positions = pos;
-    m.vertex_count = nv;
-    m.indices = idx;
-    m.triangle_count = nt;
-    return m;
-}
-
-static void target_make(phong_target *t, int w, int h) {
-    assert_int_equal(phong_target_create(t, w, h, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH), PHONG_OK);
-    phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
 }
 
 /* Draws one triangle given in pixel space (v = x0 y0 x1 y1 x2 y2) at NDC depth z. */
@@ -69,13 +47,13 @@ static phong_error draw_px_tri(phong_target *t, const double v[6], float z, cons
     int k;
     for (k = 0; k < 3; k++)
         pos[k] = phong_v3(ndc_x(v[2 * k], t->width), ndc_y(v[2 * k + 1], t->height), z);
-    m = mesh_of(pos, 3, idx, 1);
+    m = mesh_positions(pos, 3, idx, 1);
     return phong_draw(t, &m, &mat, &env, r, st);
 }
 
 /* Coverage of one triangle: mask[i] = 1 where it was drawn (target cleared first). */
 static long cover_px_tri(phong_target *t, const double v[6], unsigned char *mask) {
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     phong_stats st;
     long n = 0;
     int i, np = t->width * t->height;
@@ -145,7 +123,7 @@ static void check_diagonal_split(const double a[6], const double b[6]) {
     phong_target t;
     unsigned char ma[256], mb[256];
     int x, y;
-    target_make(&t, 16, 16);
+    target_black(&t, 16, 16);
     assert_int_equal(cover_px_tri(&t, a, ma), 15);
     assert_int_equal(cover_px_tri(&t, b, mb), 10);
     for (y = 0; y < 16; y++)
@@ -202,7 +180,7 @@ static void test_fill_rule_vertex_on_centre(void **state) {
     unsigned char m[256];
     int k, x, y;
     (void)state;
-    target_make(&t, 16, 16);
+    target_black(&t, 16, 16);
     for (k = 0; k < 4; k++) {
         int64_t X[3], Y[3];
         cover_px_tri(&t, tips[k], m);
@@ -241,7 +219,7 @@ static void test_rectangles(void **state) {
     size_t c;
     int i;
     (void)state;
-    target_make(&t, 16, 16);
+    target_black(&t, 16, 16);
     for (c = 0; c < sizeof cases / sizeof cases[0] + 40; c++) {
         double x0, y0, x1, y1;
         long want, got;
@@ -302,7 +280,7 @@ static void test_snapping_nearest(void **state) {
     size_t c;
     int y;
     (void)state;
-    target_make(&t, 16, 16);
+    target_black(&t, 16, 16);
     for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         const double ta[6] = {cases[c].x0, 0, cases[c].x1, 0, cases[c].x1, 8};
         const double tb[6] = {cases[c].x0, 0, cases[c].x1, 8, cases[c].x0, 8};
@@ -323,7 +301,7 @@ static void test_reference_random(void **state) {
     uint32_t seed = 777u;
     int k, x, y;
     (void)state;
-    target_make(&t, 32, 32);
+    target_black(&t, 32, 32);
     for (k = 0; k < 300; k++) {
         double v[6];
         int64_t X[3], Y[3];
@@ -356,13 +334,13 @@ static void test_reference_tall(void **state) {
     uint32_t seed = 4242u;
     int k, x, y;
     (void)state;
-    target_make(&t, W, H);
+    target_black(&t, W, H);
     for (k = 0; k < 200; k++) {
         double v[6];
         int64_t X[3], Y[3];
         int j, sx0 = 0, sy0 = 0, sx1 = W, sy1 = H;
         double step = k % 2 ? 0.5 : 1.0 / SUB;
-        phong_render r = render_flat();
+        phong_render r = flat_render();
         phong_stats st;
         phong_vec3 pos[3];
         unsigned idx[3] = {0, 1, 2};
@@ -381,7 +359,7 @@ static void test_reference_tall(void **state) {
         }
         ref_fixed(v, X, Y);
         phong_target_clear(&t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
-        m = mesh_of(pos, 3, idx, 1);
+        m = mesh_positions(pos, 3, idx, 1);
         memset(&st, 0, sizeof st);
         assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
         assert_int_equal(st.clipped + st.imprecise, 0);
@@ -438,7 +416,7 @@ static void test_fan_watertight(void **state) {
         v[5] = rim[(k + 1) % 12][1];
     }
     assert_true(rim[0][0] == 56.5 && rim[3][1] == 8.5 && rim[6][0] == 8.5 && rim[9][1] == 56.5);
-    target_make(&t, 64, 64);
+    target_black(&t, 64, 64);
     hit_counts(&t, tris, 12, count);
     for (y = 0; y < 64; y++)
         for (x = 0; x < 64; x++) {
@@ -483,7 +461,7 @@ static void test_grid_watertight(void **state) {
     uint32_t seed = 4242u;
     phong_target t;
     (void)state;
-    target_make(&t, 64, 64);
+    target_black(&t, 64, 64);
     for (variant = 0; variant < 2; variant++) {
         int nt = 0;
         for (j = 0; j <= 8; j++)
@@ -724,13 +702,13 @@ static void draw_rect(phong_target *t, double x0, double y0, double x1, double y
     unsigned idx[6] = {0, 1, 2, 0, 2, 3};
     phong_mesh m;
     phong_lighting env = env_ambient();
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     r.flags = flags;
     pos[0] = phong_v3(ndc_x(x0, t->width), ndc_y(y0, t->height), z);
     pos[1] = phong_v3(ndc_x(x1, t->width), ndc_y(y0, t->height), z);
     pos[2] = phong_v3(ndc_x(x1, t->width), ndc_y(y1, t->height), z);
     pos[3] = phong_v3(ndc_x(x0, t->width), ndc_y(y1, t->height), z);
-    m = mesh_of(pos, 4, idx, 2);
+    m = mesh_positions(pos, 4, idx, 2);
     assert_int_equal(phong_draw(t, &m, mat, &env, &r, NULL), PHONG_OK);
 }
 
@@ -743,8 +721,8 @@ static void test_depth_order(void **state) {
     phong_target a, b;
     int x, y;
     (void)state;
-    target_make(&a, 32, 32);
-    target_make(&b, 32, 32);
+    target_black(&a, 32, 32);
+    target_black(&b, 32, 32);
     draw_rect(&a, 4, 4, 20, 20, 0.2f, &red, 0);
     draw_rect(&a, 12, 12, 28, 28, -0.3f, &green, 0);
     draw_rect(&b, 12, 12, 28, 28, -0.3f, &green, 0);
@@ -809,7 +787,7 @@ static void test_span_bounds(void **state) {
                         unsigned idx[6] = {0, 1, 2, 0, 2, 3};
                         phong_mesh m;
                         phong_lighting env = env_ambient();
-                        phong_render r = render_flat();
+                        phong_render r = flat_render();
                         phong_stats st;
                         long passed = 0;
                         r.shading = mode ? PHONG_SHADING_GOURAUD : PHONG_SHADING_FLAT;
@@ -824,7 +802,7 @@ static void test_span_bounds(void **state) {
                         pos[1] = phong_v3(ndc_x(x0 + len, W), ndc_y(1, H), 0.0f);
                         pos[2] = phong_v3(ndc_x(x0 + len, W), ndc_y(2, H), 0.0f);
                         pos[3] = phong_v3(ndc_x(x0, W), ndc_y(2, H), 0.0f);
-                        m = mesh_of(pos, 4, idx, 2);
+                        m = mesh_positions(pos, 4, idx, 2);
                         memset(&st, 0, sizeof st);
                         assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
                         for (i = 0; i < W * H; i++) {
@@ -867,7 +845,7 @@ static void test_alpha_coverage(void **state) {
             unsigned idx[6] = {0, 1, 2, 0, 2, 3};
             phong_mesh m;
             phong_lighting env = env_ambient();
-            phong_render r = render_flat();
+            phong_render r = flat_render();
             r.shading = (phong_shading)mode;
             assert_int_equal(phong_target_create(&t, W, H,
                                                  (enc ? PHONG_BUFFER_SRGB8 : PHONG_BUFFER_RGBA8) |
@@ -885,7 +863,7 @@ static void test_alpha_coverage(void **state) {
             pos[3] = phong_v3(ndc_x(4, W), ndc_y(6, H), 0.0f);
             for (i = 0; i < 4; i++)
                 nrm[i] = phong_v3(0, 0, 1);
-            m = mesh_of(pos, 4, idx, 2);
+            m = mesh_positions(pos, 4, idx, 2);
             m.normals = nrm;
             r.cull = PHONG_CULL_NONE;
             assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
@@ -920,7 +898,7 @@ static void test_srgb_buffer_flag(void **state) {
         const double v = e * 255.0;
         const int want = (int)floor(v + 0.5), want_lin = (int)floor(c * 255.0 + 0.5);
         const double q[6] = {0, 0, 4, 0, 0, 4}; /* covers the pixels (0..2, 0) and more */
-        phong_render r = render_flat();
+        phong_render r = flat_render();
         assert_true(fabs(v - floor(v) - 0.5) > 0.05 || v == 255.0);
         phong_target_clear(&t, phong_v3(lin[j], lin[j], lin[j]), 1.0f);
         phong_target_clear(&u, phong_v3(lin[j], lin[j], lin[j]), 1.0f);
@@ -937,7 +915,7 @@ static void test_srgb_buffer_flag(void **state) {
             int k;
             for (k = 0; k < 3; k++)
                 pos[k] = phong_v3(ndc_x(q[2 * k], 4), ndc_y(q[2 * k + 1], 4), 0.0f);
-            m = mesh_of(pos, 3, idx, 1);
+            m = mesh_positions(pos, 3, idx, 1);
             assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
         }
         assert_int_equal(t.rgba8[0], want);
@@ -955,7 +933,7 @@ static void test_depth_equal_keeps_first(void **state) {
     phong_target a;
     int i;
     (void)state;
-    target_make(&a, 16, 16);
+    target_black(&a, 16, 16);
     draw_rect(&a, 2, 2, 14, 14, 0.25f, &red, 0);
     draw_rect(&a, 2, 2, 14, 14, 0.25f, &green, 0);
     for (i = 0; i < 256; i++) {
@@ -977,7 +955,7 @@ static void test_depth_interpenetrating(void **state) {
     unsigned idx_b[12] = {4, 5, 6, 4, 6, 7, 0, 1, 2, 0, 2, 3};
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     phong_target a, b;
     phong_mesh m;
     int k, x, y, judged = 0;
@@ -990,10 +968,10 @@ static void test_depth_interpenetrating(void **state) {
         col[k] = phong_v3(1.0f, 0.0f, 0.0f);
         col[4 + k] = phong_v3(0.0f, 1.0f, 0.0f);
     }
-    m = mesh_of(pos, 8, idx_a, 4);
+    m = mesh_positions(pos, 8, idx_a, 4);
     m.colors = col; /* per-vertex Cd: flat colour = their mean = the quad's colour */
-    target_make(&a, W, H);
-    target_make(&b, W, H);
+    target_black(&a, W, H);
+    target_black(&b, W, H);
     assert_int_equal(phong_draw(&a, &m, &mat, &env, &r, NULL), PHONG_OK);
     m.indices = idx_b;
     assert_int_equal(phong_draw(&b, &m, &mat, &env, &r, NULL), PHONG_OK);
@@ -1024,15 +1002,15 @@ static void test_depth_interpenetrating(void **state) {
 static void test_cull(void **state) {
     phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
     unsigned front[3] = {0, 1, 2}, back[3] = {0, 2, 1};
-    phong_mesh m = mesh_of(pos, 3, front, 1);
+    phong_mesh m = mesh_positions(pos, 3, front, 1);
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     phong_stats st;
     phong_target t;
     long full;
     (void)state;
-    target_make(&t, 16, 16);
+    target_black(&t, 16, 16);
     /* a 8 x 8 px triangle: reference pixel count with no culling */
     memset(&st, 0, sizeof st);
     assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
@@ -1090,8 +1068,8 @@ static void test_cull_sphere(void **state) {
     r.view = phong_mat4_look_at(phong_v3(0, 0, 3), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
     r.projection = phong_mat4_perspective(0.9f, 1.0f, 0.5f, 10.0f);
     assert_int_equal(phong_mesh_sphere(&s, 16, 8), PHONG_OK);
-    target_make(&a, 32, 32);
-    target_make(&b, 32, 32);
+    target_black(&a, 32, 32);
+    target_black(&b, 32, 32);
     assert_int_equal(phong_draw(&a, &s, &mat, &env, &r, NULL), PHONG_OK);
     r.cull = PHONG_CULL_BACK;
     memset(&st, 0, sizeof st);
@@ -1202,8 +1180,8 @@ static void test_tile_writes_only_inside(void **state) {
     (void)state;
     sphere_scene(&env, lights, &r);
     assert_int_equal(phong_mesh_sphere(&s, 24, 12), PHONG_OK);
-    target_make(&full, W, H);
-    target_make(&tiled, W, H);
+    target_black(&full, W, H);
+    target_black(&tiled, W, H);
     assert_int_equal(phong_draw(&full, &s, &mat, &env, &r, NULL), PHONG_OK);
     /* one tile into a target filled with a sentinel: only the tile changes */
     phong_target_clear(&tiled, phong_v3(-7.0f, -7.0f, -7.0f), 1.0f);
@@ -1337,13 +1315,13 @@ static void test_same_bits_runs_and_tiles(void **state) {
 static void test_null_arguments(void **state) {
     phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
     unsigned idx[3] = {0, 1, 2};
-    phong_mesh m = mesh_of(pos, 3, idx, 1), bad;
+    phong_mesh m = mesh_positions(pos, 3, idx, 1), bad;
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     phong_target t;
     (void)state;
-    target_make(&t, 8, 8);
+    target_black(&t, 8, 8);
     assert_int_equal(phong_draw(NULL, &m, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
     assert_int_equal(phong_draw(&t, NULL, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
     assert_int_equal(phong_draw(&t, &m, NULL, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
@@ -1367,14 +1345,14 @@ static void test_null_arguments(void **state) {
 static void test_bad_index(void **state) {
     phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
     unsigned idx[6] = {0, 1, 2, 0, 1, 3};
-    phong_mesh m = mesh_of(pos, 3, idx, 2);
+    phong_mesh m = mesh_positions(pos, 3, idx, 2);
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     phong_target t;
     float rgb[8 * 8 * 3], depth[8 * 8];
     (void)state;
-    target_make(&t, 8, 8);
+    target_black(&t, 8, 8);
     phong_target_clear(&t, phong_v3(0.25f, 0.5f, 0.75f), 0.5f);
     memcpy(rgb, t.rgb, sizeof rgb);
     memcpy(depth, t.depth, sizeof depth);
@@ -1397,14 +1375,14 @@ static void test_bad_index_anywhere(void **state) {
     static unsigned idx[NI];
     const int at[] = {0, 1, 1023, 1024, 1025, 2047, 4096, 7167, 7168, 7169, NI - 1};
     const unsigned bad[] = {3u, 4u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu};
-    phong_mesh m = mesh_of(pos, 3, idx, NT);
+    phong_mesh m = mesh_positions(pos, 3, idx, NT);
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     phong_target t;
     size_t i, j, k;
     (void)state;
-    target_make(&t, 8, 8);
+    target_black(&t, 8, 8);
     for (i = 0; i < NI; i++)
         idx[i] = (unsigned)(i % 3);
     assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
@@ -1468,14 +1446,14 @@ static void test_mesh_counts_and_scissor(void **state) {
 static void test_draw_ignores_env_eye(void **state) {
     phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
     unsigned idx[3] = {0, 1, 2};
-    phong_mesh m = mesh_of(pos, 3, idx, 1);
+    phong_mesh m = mesh_positions(pos, 3, idx, 1);
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
-    phong_render r = render_flat();
+    phong_render r = flat_render();
     phong_target t;
     float rgb[8 * 8 * 3];
     (void)state;
-    target_make(&t, 8, 8);
+    target_black(&t, 8, 8);
     phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
     assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, NULL), PHONG_OK);
     memcpy(rgb, t.rgb, sizeof rgb);
