@@ -190,7 +190,13 @@
  *                         operations, so the same bits as the vector paths).
  *   PHONG_NO_DISPATCH     only the span kernels of the build's own target
  *                         (SSE2 on x86-64 without -m flags), none picked at
- *                         run time.
+ *                         run time. An unoptimised build (-O0: no
+ *                         __OPTIMIZE__) takes it as given: its wider kernels
+ *                         would cost half its compile time and, unoptimised,
+ *                         draw the same bits little faster.
+ *   PHONG_DISPATCH        keep the run-time choice in an -O0 build too (to
+ *                         step through the AVX2 kernels in a debugger, or
+ *                         run a sanitizer over them).
  *   PHONG_HEADER_FILE     the name phong.h includes itself by (below), as a
  *                         string; define it if you renamed the file.
  *   Instruction sets: the span kernels are one source that the implementation
@@ -4103,7 +4109,8 @@ typedef struct phong__vscreen {
     (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
 #define PHONG__SSE2        1
 #define PHONG__ISA_BASE(X) X(0, sse2, PHONG__LAYER_SSE2, 4, 4, 1)
-#if !defined(PHONG_NO_DISPATCH) && (defined(__clang__) ? __clang_major__ >= 7 : __GNUC__ >= 8)
+#if !defined(PHONG_NO_DISPATCH) && (defined(__OPTIMIZE__) || defined(PHONG_DISPATCH)) && \
+    (defined(__clang__) ? __clang_major__ >= 7 : __GNUC__ >= 8)
 #define PHONG__ISA_WIDER(X)                                             \
     X(1, avx2, PHONG__LAYER_AVX2, 8, 4, __builtin_cpu_supports("avx2")) \
     X(2, avx512, PHONG__LAYER_AVX512, 16, 3, __builtin_cpu_supports("avx512f"))
