@@ -4069,10 +4069,10 @@ typedef struct phong__vertex_out {
 /* What triangle setup reads of a vertex, apart from the rest: setup (twice
  * in a job: binning, then each tile) touches a third of the bytes, and
  * culled triangles, half of a closed mesh, touch nothing else. */
-typedef struct phong__vscreen {
+typedef struct phong__vertex_screen {
     phong__screen_vertex s; /* screen position when the vertex is inside (code 0) */
     unsigned code;          /* clip planes outside; PHONG__NONFINITE if not finite */
-} phong__vscreen;
+} phong__vertex_screen;
 
 /* ---- draw: span kernels --------------------------------------------------------
  * The per-pixel work (depth test, interpolation, lighting, stores) is one
@@ -4189,11 +4189,11 @@ typedef struct phong__frags {
  * the walk a batch of rows ahead, so their vector loads find them in cache,
  * not in the store queue), and the columns in some sample's span and in
  * every one's. */
-typedef struct phong__srow {
+typedef struct phong__sample_row {
     int32_t xa[PHONG_MAX_SAMPLES], xb[PHONG_MAX_SAMPLES]; /* lane l: sample l % n's */
     int h0, h1;                                           /* [h0, h1): some sample's */
     int in0, in1;                                         /* [in0, in1): every sample's */
-} phong__srow;
+} phong__sample_row;
 
 /* What the sample tests of one row of a multisampled triangle read (the
  * multisampling section fills it, phong__sample_tests runs it). Lane l of a
@@ -4203,9 +4203,9 @@ typedef struct phong__ms_row {
     float po[PHONG_MAX_SAMPLES];   /* the lane's pixel and its sample's x offset, from the pixel */
     float oy[PHONG_MAX_SAMPLES];   /* its sample's y offset */
     int32_t pj[PHONG_MAX_SAMPLES]; /* the lane's pixel */
-    const int32_t *xa, *xb;        /* its sample's span on the row, lane by lane (phong__srow) */
-    float z0, dzdy, fy; /* the depth plane's, and the row's offset from the reference pixel */
-    int in0, in1;       /* the columns in every sample's span */
+    const int32_t *xa, *xb; /* its sample's span on the row, lane by lane (phong__sample_row) */
+    float z0, dzdy, fy;     /* the depth plane's, and the row's offset from the reference pixel */
+    int in0, in1;           /* the columns in every sample's span */
     float dzdx;
     int n, test, write; /* samples; the depth test and write (with sample depths) */
     float *sd, *depth;
@@ -4423,7 +4423,7 @@ PHONG__LANES_FN void phong__resolve_lanes(phong_target *t, const int32_t *at, co
 #define PHONG__NONFINITE 0x80000000u
 
 /* Gouraud's lighting of n vertices, whose a[0..8] lie `stride` floats apart
- * and outcodes `code_stride` unsigneds apart (phong__vertex_out, phong__vscreen). */
+ * and outcodes `code_stride` unsigneds apart (phong__vertex_out, phong__vertex_screen). */
 typedef void (*phong__vertex_light_fn)(const phong__shader *sh, float *a, size_t stride,
                                        const unsigned *code, size_t code_stride, int n);
 
@@ -4586,7 +4586,7 @@ PHONGDEF size_t phong_draw_scratch_bytes(const phong_mesh *mesh, int light_count
         return 0; /* what phong_draw rejects as PHONG_ERROR_INVALID_ARGUMENT */
     nv = (size_t)mesh->vertex_count;
     nl = (size_t)light_count;
-    return nv * (sizeof(phong__vertex_out) + sizeof(phong__vscreen)) +
+    return nv * (sizeof(phong__vertex_out) + sizeof(phong__vertex_screen)) +
            nl * sizeof(phong__prepared_light) + 1;
 }
 
@@ -4668,7 +4668,7 @@ static inline int phong__draw_is_empty(const phong_mesh *mesh, const phong_rende
  * (the feature mask), the span kernel for it and the shader constants: worked
  * out once per draw and only read afterwards, so later stages can share it. */
 
-typedef struct phong__prep {
+typedef struct phong__prepared_draw {
     phong_target *t;
     const phong_mesh *mesh; /* the mesh drawn: with vertex normals when the mode needs them */
     phong_mesh tmp;         /* mean-rule normals made for a mesh without them */
@@ -4685,8 +4685,8 @@ typedef struct phong__prep {
     phong__sample_fn sample_tests;         /* a multisampled target's depth tests */
     phong__resolve_fn resolve;             /* and resolve */
     phong__vertex_out *vx;                 /* the vertex stage's output, one per vertex of mesh */
-    phong__vscreen *vs;                    /* and its screen positions, apart (phong__vscreen) */
-} phong__prep;
+    phong__vertex_screen *vs; /* and its screen positions, apart (phong__vertex_screen) */
+} phong__prepared_draw;
 
 /* The normal matrix of a model-view: its inverse transpose where that exists
  * in float, else (a singular matrix: a flattening, a planar shadow; or one so
@@ -4717,7 +4717,7 @@ static phong_mat4 phong__normal_matrix(phong_mat4 mv) {
 }
 
 /* Matrices, shading mode, and the mesh to draw. On error nothing is left allocated. */
-PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
+PHONG__FN phong_error phong__prepare_geometry(phong__prepared_draw *p, phong_target *t,
                                               const phong_mesh *mesh, const phong_render *rs) {
     phong_mat4 model, proj;
     phong_error e;
@@ -4747,7 +4747,7 @@ PHONG__FN phong_error phong__prepare_geometry(phong__prep *p, phong_target *t,
 }
 
 /* Lights to eye space (into pl), the feature mask, shader constants, kernel. */
-PHONG__FN void phong__prepare_shading(phong__prep *p, const phong_material *mat,
+PHONG__FN void phong__prepare_shading(phong__prepared_draw *p, const phong_material *mat,
                                       const phong_lighting *env, phong__prepared_light *pl) {
     phong__shader *sh = &p->sh;
     unsigned need = 0;
@@ -4854,12 +4854,12 @@ static inline int32_t phong__round_fixed(double v) {
 }
 
 /* The target's size and guard band in double, worked out once per draw. */
-typedef struct phong__screen {
+typedef struct phong__viewport {
     double w, h, xlo, xhi, ylo, yhi;
-} phong__screen;
+} phong__viewport;
 
-static inline phong__screen phong__screen_of(const phong_target *t) {
-    phong__screen k;
+static inline phong__viewport phong__viewport_of(const phong_target *t) {
+    phong__viewport k;
     k.w = t->width;
     k.h = t->height;
     /* inside the guard band but for rounding; the clamp (NaN to the low end)
@@ -4872,7 +4872,7 @@ static inline phong__screen phong__screen_of(const phong_target *t) {
 }
 
 /* Screen position of a clip-space point inside the guard band (w > 0). */
-static inline void phong__to_screen_k(const phong__screen *k, const double p[4], const float *a,
+static inline void phong__to_screen_k(const phong__viewport *k, const double p[4], const float *a,
                                       phong__screen_vertex *o) {
     double iw = 1.0 / p[3];
     double sx = (p[0] * iw * 0.5 + 0.5) * k->w;
@@ -4888,7 +4888,7 @@ static inline void phong__to_screen_k(const phong__screen *k, const double p[4],
 
 static inline void phong__to_screen(const phong_target *t, const double p[4], const float *a,
                                     phong__screen_vertex *o) {
-    phong__screen k = phong__screen_of(t);
+    phong__viewport k = phong__viewport_of(t);
     phong__to_screen_k(&k, p, a, o);
 }
 
@@ -4913,14 +4913,14 @@ static inline int phong__perspective_ok(const phong__screen_vertex *s, int nvary
 
 /* The stage for one shading mode, flat or Phong (Gouraud lights these records
  * afterwards); called with a constant mode, so flat's copy makes no normals. */
-PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int last,
+PHONG__TEMPLATE void phong__vertex_range(const phong__prepared_draw *pp, int first, int last,
                                          const int mode) {
     const phong_mesh *me = pp->mesh;
     phong__vertex_out *vx = pp->vx;
-    phong__vscreen *vs = pp->vs;
+    phong__vertex_screen *vs = pp->vs;
     double m[16]; /* local copies: the stores to vx cannot alias them, so no reloads */
     float mv[16];
-    const phong__screen scr = phong__screen_of(pp->t); /* once, not per vertex */
+    const phong__viewport scr = phong__viewport_of(pp->t); /* once, not per vertex */
     const int affine = (pp->rs.flags & PHONG_AFFINE) != 0;
     int i;
     memcpy(m, pp->mvp, sizeof m);
@@ -4975,7 +4975,7 @@ PHONG__TEMPLATE void phong__vertex_range(const phong__prep *pp, int first, int l
 /* Gouraud vertices are prepared as Phong's (eye position, unit normal, Cd),
  * then lit by the span kernels' instruction set, a run at a time while the
  * run is in the L1 cache. */
-PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
+PHONG__FN void phong__vertex_stage(const phong__prepared_draw *pp, int first, int last) {
     int i, end;
     if (pp->mode == PHONG__MODE_FLAT) {
         phong__vertex_range(pp, first, last, PHONG__MODE_FLAT);
@@ -4987,7 +4987,8 @@ PHONG__FN void phong__vertex_stage(const phong__prep *pp, int first, int last) {
         if (pp->mode == PHONG__MODE_GOURAUD) {
             int k, affine = (pp->rs.flags & PHONG_AFFINE) != 0;
             pp->light_vertices(&pp->sh, pp->vx[i].a, sizeof(phong__vertex_out) / sizeof(float),
-                               &pp->vs[i].code, sizeof(phong__vscreen) / sizeof(unsigned), end - i);
+                               &pp->vs[i].code, sizeof(phong__vertex_screen) / sizeof(unsigned),
+                               end - i);
             for (k = i; k < end; k++) /* the lit colours are what the planes take */
                 if (pp->vs[k].code == 0 && !phong__perspective_ok(&pp->vs[k].s, 3, affine))
                     pp->vs[k].code = PHONG__NONFINITE;
@@ -5454,7 +5455,7 @@ static inline int phong__culled(const phong_render *rs, int64_t area) {
 }
 
 /* A triangle with some vertex outside the view volume: clip, then snap. */
-PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__poly *o) {
+PHONG__FN int phong__setup_clipped(const phong__prepared_draw *p, unsigned any, phong__poly *o) {
     const double *cp[3];
     const float *va[3];
     int k, nv, drawn = 0, culled = 0;
@@ -5487,7 +5488,7 @@ PHONG__FN int phong__setup_clipped(const phong__prep *p, unsigned any, phong__po
 
 /* What phong__triangle_setup makes of triangle i when it draws it unclipped
  * with this (doubled) area, without its tests. */
-static inline void phong__setup_unclipped(const phong__prep *p, int i, int64_t area,
+static inline void phong__setup_unclipped(const phong__prepared_draw *p, int i, int64_t area,
                                           phong__poly *o) {
     const unsigned *q = p->mesh->indices + 3 * (size_t)i;
     int k;
@@ -5504,9 +5505,9 @@ static inline void phong__setup_unclipped(const phong__prep *p, int i, int64_t a
 /* Triangle i: its fate (PHONG__T_*), and when drawn, the polygon in *o.
  * The common case first (every vertex inside, screen positions cached):
  * culled and degenerate triangles store nothing but o->imprecise. */
-static inline int phong__triangle_setup(const phong__prep *p, int i, phong__poly *o) {
+static inline int phong__triangle_setup(const phong__prepared_draw *p, int i, phong__poly *o) {
     const unsigned *q = p->mesh->indices + 3 * (size_t)i;
-    const phong__vscreen *s0 = &p->vs[q[0]], *s1 = &p->vs[q[1]], *s2 = &p->vs[q[2]];
+    const phong__vertex_screen *s0 = &p->vs[q[0]], *s1 = &p->vs[q[1]], *s2 = &p->vs[q[2]];
     unsigned any = s0->code | s1->code | s2->code;
     o->imprecise = 0;
     o->cut = any != 0;
@@ -5669,18 +5670,18 @@ static inline void phong__edge_run(phong__edge *left, phong__edge *right, int n,
  * C_k + (r + R_k > 0): one walk for every sample count, exact, the top-left
  * rule and watertightness per sample (llvmpipe's triangle template does the
  * same with constant sample offsets of its edge values). */
-typedef struct phong__wsamples {
+typedef struct phong__sample_walk {
     /* sample k: its rows [ys_k, ye_k), split at ym_k, and its offsets C_k,
      * R_k on the long edge and the short ones (edge 0, 1, 2) */
     int ys_k[PHONG_MAX_SAMPLES], ym_k[PHONG_MAX_SAMPLES], ye_k[PHONG_MAX_SAMPLES];
     int64_t oc[3][PHONG_MAX_SAMPLES], orr[3][PHONG_MAX_SAMPLES];
-} phong__wsamples;
+} phong__sample_walk;
 
 typedef struct phong__walk {
     phong__edge long_edge, short_edge[2];
-    int ys, ym, ye;      /* rows [ys, ye) in the scissor; one sample: [ys, ym) take short_edge[0] */
-    int short_left;      /* 1: the short edges are the left ones */
-    phong__wsamples *ws; /* with samples, theirs (else NULL) */
+    int ys, ym, ye; /* rows [ys, ye) in the scissor; one sample: [ys, ym) take short_edge[0] */
+    int short_left; /* 1: the short edges are the left ones */
+    phong__sample_walk *ws; /* with samples, theirs (else NULL) */
 } phong__walk;
 
 /* The vertices top to bottom. By y alone: of two vertices on one row, either
@@ -5710,7 +5711,7 @@ PHONG__TEMPLATE int phong__walk_rows_of(phong__walk *w, const phong__screen_vert
                                         const phong__screen_vertex *mid,
                                         const phong__screen_vertex *bot, const signed char *pat,
                                         int y0, int y1, const int S) {
-    phong__wsamples *ws = w->ws;
+    phong__sample_walk *ws = w->ws;
     int k, lo = y1, hi = y0;
     if (S == 1) {
         lo = phong__first_row(top->y);
@@ -5796,7 +5797,7 @@ static inline int64_t phong__walk_x(const phong__walk *w, const phong__edge *e, 
 /* Each sample's spans on rows [y, y + n) into s[0 .. n), the edges left at
  * the row after. */
 static inline void phong__walk_samples(phong__walk *w, const phong__ctx *c, int y, int n,
-                                       phong__srow *s, const int S) {
+                                       phong__sample_row *s, const int S) {
     int i, k, l;
     for (i = 0; i < n; i++, y++) {
         int h0 = c->x1, h1 = c->x0, in0 = c->x0, in1 = c->x1;
@@ -5869,16 +5870,16 @@ PHONG__FN void phong__ms_part(phong__ms_row *R, size_t i, unsigned mk) {
  * and the target as the span kernel sees it (rgb and rgba8, no depth: the
  * samples have theirs). */
 #define PHONG__MS_ROWS 8 /* rows whose sample spans are worked out together */
-typedef struct phong__ms {
-    phong__wsamples ws;
-    phong__srow rows[PHONG__MS_ROWS];
+typedef struct phong__ms_triangle {
+    phong__sample_walk ws;
+    phong__sample_row rows[PHONG__MS_ROWS];
     phong__ms_row R;
     phong_target view;
     phong__ctx vc;
-} phong__ms;
+} phong__ms_triangle;
 
 static inline void phong__ms_begin(const phong__ctx *c, const phong__tri *tr,
-                                   const signed char *pat, phong__ms *m, const int S) {
+                                   const signed char *pat, phong__ms_triangle *m, const int S) {
     phong_target *t = c->t;
     phong__ms_row *R = &m->R;
     int l;
@@ -5936,7 +5937,7 @@ static inline void phong__ms_prefetch(const phong_target *t, size_t row, int a, 
  * filled where they were alike, and the pixels resolved while their samples
  * are in cache (at the end of the draw, read again, they were not: 4
  * samples, Phong seg 64, 1024x1024 took 10.1 ms a frame, not 9.0). */
-static inline void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tri *tr,
+static inline void phong__ms_settle(phong__ctx *c, phong__ms_triangle *m, const phong__tri *tr,
                                     const int S) {
     phong_target *t = c->t;
     phong__frags *F = c->frags;
@@ -5975,7 +5976,7 @@ static inline void phong__ms_settle(phong__ctx *c, phong__ms *m, const phong__tr
 /* The pixels [p0, p1) of row y: the samples' depth tests (which queue the
  * partly covered pixels for their colour), the span kernel on the runs of
  * pixels some sample passed. */
-static inline void phong__ms_run(phong__ctx *c, phong__ms *m, const phong__tri *tr,
+static inline void phong__ms_run(phong__ctx *c, phong__ms_triangle *m, const phong__tri *tr,
                                  phong__span_fn span, int y, int p0, int p1, const int S) {
     unsigned mask[PHONG__MS_RUN];
     phong_target *t = c->t;
@@ -6009,8 +6010,8 @@ static inline void phong__ms_run(phong__ctx *c, phong__ms *m, const phong__tri *
 }
 
 /* Rows [y, y + n) of a triangle, s their sample spans. */
-static inline void phong__ms_rows(phong__ctx *c, phong__ms *m, const phong__tri *tr,
-                                  phong__span_fn span, int y, int n, const phong__srow *s,
+static inline void phong__ms_rows(phong__ctx *c, phong__ms_triangle *m, const phong__tri *tr,
+                                  phong__span_fn span, int y, int n, const phong__sample_row *s,
                                   const int S) {
     phong__ms_row *R = &m->R;
     int i, p0;
@@ -6062,7 +6063,7 @@ static inline int phong__walk_clips(const phong__ctx *c, const phong__screen_ver
  * (or a sample). ms: room for the samples' state (NULL for one sample). */
 PHONG__TEMPLATE void phong__raster_s(phong__ctx *c, const phong__screen_vertex *v[3], int64_t area,
                                      int nvary, phong__span_fn span,
-                                     const phong__vertex_out *const *facet, phong__ms *ms,
+                                     const phong__vertex_out *const *facet, phong__ms_triangle *ms,
                                      const int S) {
     const signed char *pat = S > 1 ? phong__ms_pattern(S) : NULL;
     const int rows = S > 1 ? PHONG__MS_ROWS : PHONG__ROWS;
@@ -6127,7 +6128,7 @@ PHONG__TEMPLATE void phong__raster_s(phong__ctx *c, const phong__screen_vertex *
 PHONG__FN void phong__raster_ms(phong__ctx *c, const phong__screen_vertex *v[3], int64_t area,
                                 int nvary, phong__span_fn span,
                                 const phong__vertex_out *const *facet) {
-    phong__ms ms;
+    phong__ms_triangle ms;
     if (c->t->samples == 4)
         phong__raster_s(c, v, area, nvary, span, facet, &ms, 4);
     else if (c->t->samples == 8)
@@ -6145,8 +6146,8 @@ static inline void phong__raster(phong__ctx *c, const phong__screen_vertex *v[3]
         phong__raster_s(c, v, area, nvary, span, facet, NULL, 1);
 }
 
-static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__frags *frags, int x0,
-                                   int y0, int x1, int y1) {
+static inline void phong__ctx_init(phong__ctx *c, const phong__prepared_draw *p,
+                                   phong__frags *frags, int x0, int y0, int x1, int y1) {
     memset(c, 0, sizeof *c);
     c->t = p->t;
     c->sh = &p->sh;
@@ -6166,7 +6167,8 @@ static inline void phong__ctx_init(phong__ctx *c, const phong__prep *p, phong__f
     frags->n = frags->np = 0;
 }
 
-static inline void phong__raster_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o) {
+static inline void phong__raster_poly(phong__ctx *c, const phong__prepared_draw *p,
+                                      const phong__poly *o) {
     const phong__vertex_out *const *facet = p->mode == PHONG__MODE_FLAT ? o->facet : NULL;
     int k;
     for (k = 0; k + 2 < o->n; k++)
@@ -6206,7 +6208,8 @@ typedef struct phong__facets {
     int n;
 } phong__facets;
 
-static inline void phong__facets_flush(phong__ctx *c, const phong__prep *p, phong__facets *q) {
+static inline void phong__facets_flush(phong__ctx *c, const phong__prepared_draw *p,
+                                       phong__facets *q) {
     int j;
     if (!q->n)
         return;
@@ -6220,8 +6223,8 @@ static inline void phong__facets_flush(phong__ctx *c, const phong__prep *p, phon
 }
 
 /* A drawn triangle's polygon: queued when it is flat and whole. */
-static inline void phong__draw_poly(phong__ctx *c, const phong__prep *p, const phong__poly *o,
-                                    phong__facets *q) {
+static inline void phong__draw_poly(phong__ctx *c, const phong__prepared_draw *p,
+                                    const phong__poly *o, phong__facets *q) {
     int k;
     if (p->mode != PHONG__MODE_FLAT || o->cut) {
         phong__facets_flush(c, p, q);
@@ -6242,7 +6245,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
                                 const phong_lighting *env, const phong_render *r,
                                 phong_stats *stats) {
     phong_render rs;
-    phong__prep p;
+    phong__prepared_draw p;
     phong__ctx ctx;
     phong__frags frags; /* Phong fragments waiting to be shaded */
     phong__facets facets;
@@ -6276,7 +6279,7 @@ PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const p
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
     p.vx = (phong__vertex_out *)mem;
-    p.vs = (phong__vscreen *)(void *)(p.vx + p.mesh->vertex_count);
+    p.vs = (phong__vertex_screen *)(void *)(p.vx + p.mesh->vertex_count);
     phong__prepare_shading(&p, mat, env,
                            (phong__prepared_light *)(void *)(p.vs + p.mesh->vertex_count));
     phong__vertex_stage(&p, 0, p.mesh->vertex_count);
@@ -6329,10 +6332,10 @@ typedef struct phong__part {
 /* A thread's run of parts or tiles for phong_job_next: [start, end), taken from
  * the front by its owner and from the back by threads whose runs are done;
  * one 64-byte line a thread, so the owners' counters share no line. */
-typedef struct phong__run {
+typedef struct phong__thread_run {
     int32_t front, back, start, end;
     int32_t pad[12];
-} phong__run;
+} phong__thread_run;
 
 #define PHONG__JOB_LIVE 0x70686a62u /* from phong_job_begin until phong_job_end */
 
@@ -6340,7 +6343,7 @@ typedef struct phong__run {
  * of its objects one object after another: the object's own vertex i is the
  * job's first_vertex + i, its triangle i the job's first_triangle + i. */
 typedef struct phong__job_draw {
-    phong__prep p;
+    phong__prepared_draw p;
     int empty; /* nothing to draw: no triangle or an empty scissor */
     int first_vertex, vertices, first_triangle, triangles;
     void *own; /* its vertices' memory, when the normals made for it outgrew the layout's */
@@ -6353,9 +6356,9 @@ struct phong_job {
     int draws, vertices, triangles; /* the objects, and all their vertices and triangles */
     int parts, tile_w, tile_h, tiles_x, tiles_y, threads;
     phong__part *part;
-    phong__run *run;  /* per phase and thread: run[phase * threads + thread] */
-    int32_t *claimed; /* per part (twice: vertices, triangles) and tile: handed out */
-    long *pixels;     /* per tile */
+    phong__thread_run *run; /* per phase and thread: run[phase * threads + thread] */
+    int32_t *claimed;       /* per part (twice: vertices, triangles) and tile: handed out */
+    long *pixels;           /* per tile */
     /* per triangle: its doubled screen area when setup drew it unclipped,
      * else 0 (tiles set those up again: clipped, or never binned) */
     int64_t *area;
@@ -6378,11 +6381,11 @@ static inline uint64_t phong__up16(uint64_t n) {
 }
 
 /* Bytes of one object's eye-space lights and vertex-stage output in a job,
- * laid out in that order: lights, phong__vertex_out, phong__vscreen. */
+ * laid out in that order: lights, phong__vertex_out, phong__vertex_screen. */
 static inline uint64_t phong__object_bytes(int64_t nv, int64_t nl) {
     return phong__up16((uint64_t)nl * sizeof(phong__prepared_light)) +
            phong__up16((uint64_t)nv * sizeof(phong__vertex_out)) +
-           phong__up16((uint64_t)nv * sizeof(phong__vscreen));
+           phong__up16((uint64_t)nv * sizeof(phong__vertex_screen));
 }
 
 /* Blocks of a part of nt triangles: one a tile, and room for three tiles a triangle. */
@@ -6458,7 +6461,7 @@ PHONG__FN size_t phong__job_layout_of(const phong_target *t, int64_t nv, int64_t
     L->pixels = (size_t)n;
     n += phong__align16((size_t)L->tiles * sizeof(long));
     L->runs = (size_t)n;
-    n += (3u * (size_t)L->threads + 1u) * sizeof(phong__run); /* one spare to align them */
+    n += (3u * (size_t)L->threads + 1u) * sizeof(phong__thread_run); /* one spare to align them */
     L->claimed = (size_t)n;
     n += phong__align16((2u * (size_t)L->parts + (size_t)L->tiles) * sizeof(int32_t));
     L->area = (size_t)n;
@@ -6505,11 +6508,11 @@ PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layou
     job->triangles = (int)nt;
     job->parts = L->parts;
     job->threads = L->threads;
-    job->run =
-        (phong__run *)(void *)(mem + L->runs + (64u - (uintptr_t)(mem + L->runs) % 64u) % 64u);
+    job->run = (phong__thread_run *)(void *)(mem + L->runs +
+                                             (64u - (uintptr_t)(mem + L->runs) % 64u) % 64u);
     job->claimed = (int32_t *)(void *)(mem + L->claimed);
     for (k = 0; k < 3 * L->threads; k++) { /* runs of the claims' indices */
-        phong__run *R = &job->run[k];
+        phong__thread_run *R = &job->run[k];
         int ph = k / L->threads, i = k % L->threads, n = ph < 2 ? L->parts : L->tiles;
         int base = ph * L->parts;
         memset(R, 0, sizeof *R);
@@ -6584,8 +6587,8 @@ PHONG__FN phong_error phong__job_prepare(phong_job *job, int k, const phong_obje
         D->own = vmem;
     }
     D->p.vx = (phong__vertex_out *)(void *)vmem;
-    D->p.vs =
-        (phong__vscreen *)(void *)(vmem + phong__up16((uint64_t)n * sizeof(phong__vertex_out)));
+    D->p.vs = (phong__vertex_screen *)(void *)(vmem + phong__up16((uint64_t)n *
+                                                                  sizeof(phong__vertex_out)));
     phong__prepare_shading(&D->p, o->material, o->lighting,
                            (phong__prepared_light *)(void *)lights);
     D->vertices = (int)n;
@@ -6762,7 +6765,7 @@ PHONGDEF phong_error phong_job_vertices(phong_job *job, int part) {
 }
 
 /* The pixels a set-up polygon can reach (a sample's reach further when multisampled). */
-static inline int phong__job_box(const phong__prep *p, const phong__poly *o, int b[4]) {
+static inline int phong__job_box(const phong__prepared_draw *p, const phong__poly *o, int b[4]) {
     if (p->t->samples > 1) /* the pixels some sample of which the box can hold */
         return phong__poly_box(o, &p->rs, PHONG__MS_REACH, PHONG__MS_REACH + 1, b);
     return phong__poly_box(o, &p->rs, 0, 0, b);
@@ -6921,12 +6924,12 @@ PHONGDEF phong_error phong_job_tile(phong_job *job, int tile) {
  * when every run is done. Thieves take from the back, so a run's taken
  * claims are a front and a back part, and one both ends reach is decided by
  * its flag. */
-PHONG__FN int phong__steal(phong_job *job, phong__run *runs) {
+PHONG__FN int phong__steal(phong_job *job, phong__thread_run *runs) {
     for (;;) {
         int k, best = -1;
         int32_t most = 0, i;
         for (k = 0; k < job->threads; k++) {
-            phong__run *V = &runs[k];
+            phong__thread_run *V = &runs[k];
             int32_t left = phong__atomic_load(&V->back) - phong__atomic_load(&V->front);
             if (left > most) {
                 most = left;
@@ -6947,7 +6950,7 @@ PHONG__FN int phong__steal(phong_job *job, phong__run *runs) {
  * bands moves lines from one core to the other and back every frame;
  * contiguous runs have one such boundary a thread, not one a band. */
 PHONGDEF int phong_job_next(phong_job *job, phong_job_phase phase, int thread) {
-    phong__run *runs, *R;
+    phong__thread_run *runs, *R;
     int32_t i = -1, base;
     if ((phase != PHONG_JOB_VERTICES && phase != PHONG_JOB_TRIANGLES && phase != PHONG_JOB_TILES) ||
         !phong__job_ready(job, (int)phase) || thread < 0 || thread >= job->threads)
