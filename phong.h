@@ -2577,6 +2577,10 @@ static inline void phong__to8_pixel(unsigned char *o, float r, float g, float b,
  * colour and depth in 0.075 ms, against 0.140 with the build's own). */
 typedef void (*phong__fill_fn)(void *p, size_t n, uint32_t w);
 PHONG__FN phong__fill_fn phong__fill_of(void);
+/* Resolves the pixels at[0 .. n) of a multisampled target: the kernels' resolve
+ * (phong__resolve_of, defined with the kernels), which the draws use too. */
+typedef void (*phong__resolve_fn)(phong_target *t, const int32_t *at, int n);
+PHONG__FN phong__resolve_fn phong__resolve_of(void);
 
 /* Fills n pixels from pixel i0 of every buffer t has. */
 PHONG__FN void phong__clear_run(phong_target *t, size_t i0, size_t n, phong_vec3 color,
@@ -2735,15 +2739,15 @@ static inline void phong__resolve_pixel(const float *srgb, const float *sd, cons
 
 /* The pixels of state 1 among [i0, i0 + n), resolved into state 3. The
  * buffers are in locals: a byte store could alias *t. */
-static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n, size_t s) {
+/* Resolves the pixels in state 1 among [i0, i0 + n), 256 at a time, through
+ * the kernels' resolve (the draws' own) into state 3. */
+static inline void phong__resolve_run(phong_target *t, size_t i0, size_t n,
+                                      phong__resolve_fn resolve) {
     unsigned char *const st = t->sample_state;
-    const float *const srgb = t->sample_rgb, *const sd = t->sample_depth;
-    float *const rgb = t->rgb, *const depth = t->depth;
-    unsigned char *const rgba8 = t->rgba8;
-    const unsigned char *const sa = t->sample_alpha;
-    const int enc = t->srgb;
     const uint64_t ones = 0x0101010101010101u;
+    int32_t at[256];
     size_t i = i0;
+    int k = 0;
     while (i < i0 + n) {
         uint64_t e;
         if (i + 8 <= i0 + n && (memcpy(&e, st + i, 8), e ^= ones, !((e - ones) & ~e & ones << 7))) {
@@ -2751,14 +2755,21 @@ static inline void phong__resolve_run(const phong_target *t, size_t i0, size_t n
             continue;
         }
         if (st[i] == 1) {
-            phong__resolve_pixel(srgb, sd, sa, rgb, depth, rgba8, enc, i, s);
+            at[k++] = (int32_t)i; /* < 2^28: PHONG_MAX_TARGET_SIZE squared */
             st[i] = 3;
+            if (k == 256) {
+                resolve(t, at, k);
+                k = 0;
+            }
         }
         i++;
     }
+    if (k)
+        resolve(t, at, k);
 }
 
 PHONGDEF phong_error phong_target_resolve_rect(phong_target *t, int x0, int y0, int x1, int y1) {
+    phong__resolve_fn resolve;
     int y;
     if (!t || !phong__size_ok(t->width, t->height) || !phong__samples_ok(t))
         return PHONG_ERROR_INVALID_ARGUMENT;
@@ -2768,15 +2779,10 @@ PHONGDEF phong_error phong_target_resolve_rect(phong_target *t, int x0, int y0, 
     y0 = y0 > 0 ? y0 : 0;
     x1 = x1 < t->width ? x1 : t->width;
     y1 = y1 < t->height ? y1 : t->height;
-    for (y = y0; y < y1 && x0 < x1; y++) {
-        size_t i0 = (size_t)y * (size_t)t->width + (size_t)x0, n = (size_t)(x1 - x0);
-        if (t->samples == 4) /* one loop per count, the count a constant in each */
-            phong__resolve_run(t, i0, n, 4);
-        else if (t->samples == 8)
-            phong__resolve_run(t, i0, n, 8);
-        else
-            phong__resolve_run(t, i0, n, 16);
-    }
+    resolve = phong__resolve_of();
+    for (y = y0; y < y1 && x0 < x1; y++)
+        phong__resolve_run(t, (size_t)y * (size_t)t->width + (size_t)x0, (size_t)(x1 - x0),
+                           resolve);
     return PHONG_OK;
 }
 
@@ -4222,8 +4228,6 @@ typedef struct phong__ms_count {
 typedef void (*phong__sample_fn)(phong__ms_row *R, unsigned *mask, size_t row, int p0, int p1,
                                  int ix, phong__ms_count *n);
 PHONG__FN void phong__ms_part(phong__ms_row *R, size_t i, unsigned mk);
-/* Resolves the pixels at[0 .. n) of a multisampled target. */
-typedef void (*phong__resolve_fn)(phong_target *t, const int32_t *at, int n);
 
 /* Flat shading's lighting of n facets: the a[] of facet j's vertices at
  * fa[3 j .. 3 j + 2] (eye position, normal, Cd, as phong__vertex_out), the sign of its
@@ -4507,6 +4511,10 @@ PHONG__FN unsigned phong__isa(void) {
 
 PHONG__FN phong__fill_fn phong__fill_of(void) {
     return phong__kernels_of(phong__isa())->fill;
+}
+
+PHONG__FN phong__resolve_fn phong__resolve_of(void) {
+    return phong__kernels_of(phong__isa())->resolve;
 }
 
 PHONGDEF const char *phong_isa(void) {
