@@ -174,33 +174,47 @@ static void test_near_clip_two_behind(void **state) {
                   judged, band, BAND, worst);
 }
 
-/* Entirely behind the eye: nothing drawn, counted as clipped; the target is untouched. */
+/* Wholly behind the eye (up to 1e9 behind), wholly at the eye (w = 0), or
+ * between the eye and the near plane (-1 < z < 0): nothing drawn, each
+ * triangle counted as clipped (not culled, degenerate or non-finite), no
+ * buffer touched, in every shading mode (the sentinel depth 2 passes any
+ * depth test, so the test hides nothing). */
 static void test_behind_eye_clipped(void **state) {
-    phong_vec3 pos[3] = {{-1.0f, -1.0f, 2.0f}, {1.0f, -1.0f, 2.0f}, {0.0f, 1.0f, 0.5f}};
-    unsigned idx[3] = {0, 1, 2};
-    phong_mesh m = mesh_positions(pos, 3, idx, 1);
+    phong_vec3 pos[7] = {{-1.0f, -1.0f, 2.0f}, {1.0f, -1.0f, 2.0f}, {0.0f, 1.0f, 0.5f},
+                         {-1.0f, -1.0f, 1.0f}, {1.0f, -1.0f, 2.0f}, {0.0f, 1.0f, 1e9f},
+                         {0.0f, 0.0f, 0.0f}};
+    phong_vec3 nrm[7];
+    unsigned idx[9] = {0, 1, 2, 3, 4, 5, 6, 6, 6};
+    phong_mesh m;
     phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
     phong_lighting env = env_ambient();
     phong_render r = flat_render();
-    phong_stats st;
     phong_target t;
-    int i;
+    int k, s, pass;
     (void)state;
     r.projection = proj_exact();
-    target_black(&t, 16, 16);
-    memset(&st, 0, sizeof st);
-    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
-    assert_int_equal(st.triangles, 1);
-    assert_int_equal(st.clipped, 1);
-    assert_int_equal(st.pixels, 0);
-    assert_int_equal(st.culled + st.degenerate + st.non_finite, 0);
-    for (i = 0; i < 256; i++)
-        assert_true(t.rgb[3 * i] == 0.0f && t.depth[i] == 1.0f);
-    /* and between the eye and the near plane (-1 < z < 0): also clipped */
-    pos[0].z = pos[1].z = pos[2].z = -0.5f;
-    assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
-    assert_int_equal(st.clipped, 2);
-    assert_int_equal(st.pixels, 0);
+    for (k = 0; k < 7; k++)
+        nrm[k] = phong_v3(0, 0, 1);
+    tgt_make(&t, 16, 16, ALL_BUFS);
+    for (pass = 0; pass < 2; pass++) {
+        int nt = 3;
+        if (pass == 1) { /* between the eye and the near plane */
+            pos[0].z = pos[1].z = pos[2].z = -0.5f;
+            nt = 1;
+        }
+        mesh_set(&m, pos, nrm, 7, idx, nt);
+        for (s = PHONG_SHADING_FLAT; s <= PHONG_SHADING_PHONG; s++) {
+            phong_stats st;
+            r.shading = (phong_shading)s;
+            memset(&st, 0, sizeof st);
+            assert_int_equal(phong_draw(&t, &m, &mat, &env, &r, &st), PHONG_OK);
+            assert_int_equal(st.triangles, nt);
+            assert_int_equal(st.clipped, nt);
+            assert_int_equal(st.pixels, 0);
+            assert_int_equal(st.culled + st.degenerate + st.non_finite, 0);
+            assert_int_equal(count_written(&t), 0);
+        }
+    }
     phong_target_destroy(&t);
 }
 
@@ -209,8 +223,8 @@ static void test_behind_eye_clipped(void **state) {
  * (w = 1e-30): seen with a 90 degree perspective it covers exactly the
  * bottom half of a 64 x 64 target, each pixel once. Its far edge (1000
  * units ahead) projects to y_ndc = -0.001, between rows 31 and 32; its
- * side edges leave the screen at the bottom corners. A triangle wholly
- * behind the eye is clipped. */
+ * side edges leave the screen at the bottom corners. Wholly behind the
+ * eye: test_behind_eye_clipped. */
 static void test_near_plane_crossing(void **state) {
     static const float backs[] = {10.0f, 1e9f, 0.0f, 1e-30f, -1e-30f, -0.05f};
     enum { W = 64, H = 64 };
@@ -254,23 +268,6 @@ static void test_near_plane_crossing(void **state) {
             assert_true(rgb_all_finite(&t));
             assert_true(depth_all_valid(&t));
         }
-    {
-        /* wholly behind the eye, and wholly at w = 0: nothing drawn, counted as clipped */
-        phong_stats st;
-        pos[0] = phong_v3(-1, -1, 1);
-        pos[1] = phong_v3(1, -1, 2);
-        pos[2] = phong_v3(0, 1, 1e9f);
-        pos[3] = phong_v3(0, 0, 0);
-        idx[3] = 3;
-        idx[4] = 3;
-        idx[5] = 3;
-        mesh_set(&mesh, pos, nrm, 4, idx, 2);
-        tgt_sentinel(&t);
-        memset(&st, 0, sizeof st);
-        assert_int_equal(phong_draw(&t, &mesh, &sc.mat, &sc.env, &r, &st), PHONG_OK);
-        assert_int_equal(count_written(&t), 0);
-        assert_int_equal(st.clipped, 2);
-    }
     phong_target_destroy(&t);
 }
 

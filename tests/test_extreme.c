@@ -1,6 +1,6 @@
 /* test_extreme.c - extreme targets and sizes, non-finite input and finite
- * input that overflows, invalid arguments to the functions that cannot
- * fail, and the numeric guarantee for any finite input (no NaN or Inf out).
+ * input that overflows, and the numeric guarantee for any finite input (no
+ * NaN or Inf out). Invalid arguments: test_usage.c.
  *
  * Each test states the exact behaviour expected: the manual's EXTREME INPUT
  * and ERRORS sections in phong.h (nothing is written outside the target; a
@@ -174,7 +174,6 @@ static void test_target_bad_sizes(void **state) {
         assert_true(px[0] == SENT_RGB && px[1] == SENT_RGB && px[2] == SENT_RGB);
     }
     assert_int_equal(phong_target_create(&t, 4, 4, 8u), PHONG_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(phong_target_create(NULL, 4, 4, ALL_BUFS), PHONG_ERROR_INVALID_ARGUMENT);
     assert_int_equal(phong_target_create(&t, 4, 4, 0u), PHONG_OK); /* no buffers is valid */
     phong_target_destroy(&t);
 }
@@ -530,8 +529,10 @@ static void test_singular_model_matrix(void **state) {
     phong_mesh_free(&sphere);
 }
 
-/* NaN or Inf in a matrix, a light, the material or the environment: the
- * draw returns PHONG_ERROR_NON_FINITE and touches no pixel. */
+/* NaN, Inf or -Inf in a matrix, any float field of a light, the material
+ * or the environment: phong_lighting_validate returns PHONG_ERROR_NON_FINITE
+ * for the lighting (PHONG_OK with the same lighting beside a bad matrix), and
+ * the draw returns PHONG_ERROR_NON_FINITE and touches no pixel. */
 static void test_non_finite_state_rejected(void **state) {
     float bads[3];
     phong_vec3 pos[12], nrm[12], col[12];
@@ -544,7 +545,7 @@ static void test_non_finite_state_rejected(void **state) {
     bads[2] = -INFINITY;
     quadrant_mesh(pos, nrm, col, idx);
     for (b = 0; b < 3; b++)
-        for (k = 0; k < 3 * 16 + 11 + 6 + 4; k++) {
+        for (k = 0; k < 3 * 16 + 16 + 6 + 4; k++) {
             phong_target t;
             phong_mesh mesh;
             phong_render r = render_default();
@@ -572,22 +573,27 @@ static void test_non_finite_state_rejected(void **state) {
                 r.view.m[k - 16] = x;
             else if (k < 48)
                 r.projection.m[k - 32] = x;
-            else if (k < 59) {
+            else if (k < 64) {
                 phong_light *L = &lights[1];
-                float *fs[11];
-                fs[0] = &L->color.y;
-                fs[1] = &L->intensity;
-                fs[2] = &L->direction.x;
-                fs[3] = &L->position.z;
-                fs[4] = &L->axis.y;
-                fs[5] = &L->spot_exponent;
-                fs[6] = &L->cone_angle;
-                fs[7] = &L->atten;
-                fs[8] = &L->c1;
-                fs[9] = &L->c2;
-                fs[10] = &L->c3;
+                float *fs[16];
+                fs[0] = &L->color.x;
+                fs[1] = &L->color.y;
+                fs[2] = &L->color.z;
+                fs[3] = &L->intensity;
+                fs[4] = &L->direction.x;
+                fs[5] = &L->direction.y;
+                fs[6] = &L->position.x;
+                fs[7] = &L->position.z;
+                fs[8] = &L->axis.y;
+                fs[9] = &L->axis.z;
+                fs[10] = &L->spot_exponent;
+                fs[11] = &L->cone_angle;
+                fs[12] = &L->atten;
+                fs[13] = &L->c1;
+                fs[14] = &L->c2;
+                fs[15] = &L->c3;
                 *fs[k - 48] = x;
-            } else if (k < 65) {
+            } else if (k < 70) {
                 float *fs[6];
                 fs[0] = &mat.cd.x;
                 fs[1] = &mat.cs.z;
@@ -595,12 +601,12 @@ static void test_non_finite_state_rejected(void **state) {
                 fs[3] = &mat.ka;
                 fs[4] = &mat.kd;
                 fs[5] = &mat.ks;
-                *fs[k - 59] = x;
-            } else if (k == 65) {
+                *fs[k - 64] = x;
+            } else if (k == 70) {
                 env.ambient.y = x;
-            } else if (k == 66) {
+            } else if (k == 71) {
                 lights[0].direction.z = x; /* the directional light */
-            } else if (k == 67) {
+            } else if (k == 72) {
                 lights[0].color.x = x;
             } else {
                 lights[0].intensity = x;
@@ -778,125 +784,6 @@ static void test_no_nan_from_finite_input(void **state) {
     phong_target_destroy(&t);
 }
 
-/* ---- invalid arguments to the functions that cannot fail ------------------------------------- */
-
-static int vec3_is_zero(phong_vec3 v) {
-    return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
-}
-
-/* phong_shade with a NULL environment or material, or lights NULL with
- * light_count 1: black, as the header says (no crash). */
-static int bad_shade_cases(void) {
-    phong_lighting env = env1(NULL, v3s(0.5f));
-    phong_material mat = mat_diffuse();
-    phong_vec3 p = phong_v3(0, 0, 0), n = phong_v3(0, 0, 1);
-    int ok =
-        vec3_is_zero(phong_shade(NULL, &mat, p, n)) && vec3_is_zero(phong_shade(&env, NULL, p, n));
-    env.light_count = 1; /* lights is NULL */
-    ok = ok && vec3_is_zero(phong_shade(&env, &mat, p, n));
-    return ok;
-}
-
-/* phong_light_incident(NULL): nothing arrives, *l is zero. */
-static int bad_incident_cases(void) {
-    phong_vec3 l = phong_v3(7, 7, 7);
-    return vec3_is_zero(phong_light_incident(NULL, phong_v3(0, 0, 0), &l)) && vec3_is_zero(l) &&
-           vec3_is_zero(phong_light_incident(NULL, phong_v3(0, 0, 0), NULL));
-}
-
-/* phong_mat4_inverse with out NULL: 0, for an invertible matrix too. */
-static int bad_inverse_cases(void) {
-    return phong_mat4_inverse(phong_mat4_identity(), NULL) == 0;
-}
-
-/* phong_mesh_face_normal: the zero vector for a NULL mesh, t = -1, t = 1e6,
- * t = triangle_count, an index past vertex_count, NULL arrays. The arrays
- * are exact-size heap copies, so a sanitizer sees any read past them. */
-static int bad_face_normal_cases(void) {
-    phong_mesh m;
-    phong_vec3 *pos = (phong_vec3 *)malloc(3 * sizeof(phong_vec3));
-    unsigned *idx = (unsigned *)malloc(3 * sizeof(unsigned));
-    int ok;
-    if (!pos || !idx)
-        return 0;
-    pos[0] = phong_v3(0, 0, 0);
-    pos[1] = phong_v3(1, 0, 0);
-    pos[2] = phong_v3(0, 1, 0);
-    idx[0] = 0;
-    idx[1] = 1;
-    idx[2] = 2;
-    mesh_set(&m, pos, NULL, 3, idx, 1);
-    /* the valid triangle: (1,0,0) x (0,1,0) = (0,0,1) */
-    ok = phong_mesh_face_normal(&m, 0).z == 1.0f;
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(NULL, 0));
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, -1));
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 1));
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 1000000));
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, INT_MIN));
-    idx[2] = 3; /* one past vertex_count */
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
-    idx[2] = 0xffffffffu;
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
-    idx[2] = 2;
-    m.positions = NULL;
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
-    m.positions = pos;
-    m.indices = NULL;
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
-    m.indices = idx;
-    m.vertex_count = 2; /* index 2 is now out of range */
-    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
-    free(pos);
-    free(idx);
-    return ok;
-}
-
-/* phong_draw_scratch_bytes: 0 for invalid input (light_count < 0, NULL or
- * malformed mesh), and at least 1 byte for a valid one, even an empty mesh. */
-static int bad_scratch_cases(void) {
-    phong_mesh m;
-    phong_vec3 pos[3];
-    unsigned idx[3] = {0, 1, 2};
-    int ok;
-    memset(pos, 0, sizeof pos);
-    mesh_set(&m, pos, NULL, 3, idx, 1);
-    ok = phong_draw_scratch_bytes(&m, 1) > 0 && phong_draw_scratch_bytes(&m, 0) > 0;
-    ok = ok && phong_draw_scratch_bytes(&m, -1) == 0 && phong_draw_scratch_bytes(&m, INT_MIN) == 0;
-    ok = ok && phong_draw_scratch_bytes(NULL, 1) == 0;
-    m.vertex_count = -1;
-    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
-    m.vertex_count = 3;
-    m.triangle_count = -1;
-    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
-    m.triangle_count = 1;
-    m.positions = NULL;
-    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
-    m.positions = pos;
-    m.indices = NULL;
-    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
-    m.indices = idx;
-    m.vertex_count = (1 << 26) + 1;
-    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
-    memset(&m, 0, sizeof m);
-    ok = ok && phong_draw_scratch_bytes(&m, 0) > 0;
-    return ok;
-}
-
-/* The cases above hold, each in a child process (a failure there is a crash). */
-static void test_invalid_arguments_defined(void **state) {
-    (void)state;
-#ifdef HAVE_FORK
-    assert_int_equal(run_isolated(bad_shade_cases), 1);
-    assert_int_equal(run_isolated(bad_incident_cases), 1);
-    assert_int_equal(run_isolated(bad_inverse_cases), 1);
-    assert_int_equal(run_isolated(bad_face_normal_cases), 1);
-    assert_int_equal(run_isolated(bad_scratch_cases), 1);
-#else
-    assert_true(bad_shade_cases() && bad_incident_cases() && bad_inverse_cases() &&
-                bad_face_normal_cases() && bad_scratch_cases());
-#endif
-}
-
 int main(int argc, char **argv) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_target_1x1),
@@ -913,7 +800,6 @@ int main(int argc, char **argv) {
         cmocka_unit_test(test_singular_model_matrix),
         cmocka_unit_test(test_non_finite_state_rejected),
         cmocka_unit_test(test_no_nan_from_finite_input),
-        cmocka_unit_test(test_invalid_arguments_defined),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);

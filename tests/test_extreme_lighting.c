@@ -617,17 +617,15 @@ static void test_light_extremely_far(void **state) {
     }
 }
 
-/* EQ 11 with c1 = c2 = c3 = 0: f = 1 (the clamp of 1/0) at every distance;
- * EQ 10 with atten = 0: f = 0 at every D > 0; negative coefficients are
- * rejected (PHONG_ERROR_BAD_LIGHT), non-finite ones too (PHONG_ERROR_NON_FINITE),
- * by phong_lighting_validate and by phong_draw, which then leaves the target
- * untouched. */
+/* EQ 11 with c1 = c2 = c3 = 0: f = 1 (the clamp of 1/0) at every distance,
+ * -0 too (it is 0, and valid); EQ 10 with atten = 0: f = 0 at every D > 0.
+ * Negative coefficients: test_lighting.c, test_validate; non-finite ones:
+ * test_extreme.c, test_non_finite_state_rejected. */
 static void test_attenuation_degenerate_coefficients(void **state) {
     static const float ds[] = {1e-30f, 0.5f, 1.0f, 7.0f, 1e30f};
     phong_material mat = mat_diffuse();
     phong_vec3 p = phong_v3(0, 0, 0), n = phong_v3(0, 0, 1);
     size_t i;
-    int k;
     (void)state;
     for (i = 0; i < sizeof ds / sizeof ds[0]; i++) {
         phong_vec3 pos = phong_v3(0, 0, ds[i]), l;
@@ -641,42 +639,6 @@ static void test_attenuation_degenerate_coefficients(void **state) {
         L = phong_light_attenuated_quadratic(pos, -0.0f, -0.0f, -0.0f, v3s(1.0f), 1.0f);
         assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK); /* -0 is 0 */
         assert_vec3_exact(phong_shade(&env, &mat, p, n), 1.0, 1.0, 1.0);
-    }
-    for (k = 0; k < 12; k++) {
-        phong_light L = phong_light_attenuated_quadratic(phong_v3(0, 0, 1), 1, 1, 1, v3s(1), 1);
-        phong_lighting env = env1(&L, v3s(0.0f));
-        phong_error want = k < 6 ? PHONG_ERROR_BAD_LIGHT : PHONG_ERROR_NON_FINITE;
-        float bad = k < 6 ? (k % 2 ? -1.0f : -denorm_min()) : (k % 2 ? NAN : -INFINITY);
-        phong_target t;
-        phong_mesh mesh;
-        phong_vec3 pos[3];
-        unsigned idx[3] = {0, 1, 2};
-        switch (k % 3) {
-        case 0:
-            L.c1 = bad;
-            break;
-        case 1:
-            L.c2 = bad;
-            break;
-        default:
-            L.c3 = bad;
-            break;
-        }
-        if (k == 4 || k == 10) { /* EQ 10's numerator */
-            L = phong_light_attenuated(phong_v3(0, 0, 1), bad, v3s(1.0f), 1.0f);
-        }
-        if (k == 5) { /* c1 + c2 D could be 0 at D = 1: still rejected */
-            L = phong_light_attenuated_quadratic(phong_v3(0, 0, 1), 1, -1, 0, v3s(1), 1);
-        }
-        assert_int_equal(phong_lighting_validate(&env, &mat), want);
-        tgt_make(&t, 8, 8, ALL_BUFS);
-        pos[0] = phong_v3(-1, -1, 0);
-        pos[1] = phong_v3(1, -1, 0);
-        pos[2] = phong_v3(0, 1, 0);
-        mesh_set(&mesh, pos, NULL, 3, idx, 1);
-        assert_int_equal(phong_draw(&t, &mesh, &mat, &env, NULL, NULL), want);
-        assert_int_equal(count_written(&t), 0);
-        phong_target_destroy(&t);
     }
 }
 

@@ -257,33 +257,30 @@ static void resolve_many_colours(const char *isa) {
     mat.ka = 1.0f;
     r.shading = PHONG_SHADING_GOURAUD;
     r.projection = phong_mat4_ortho(-1, 1, -1, 1, -1, 1);
-    {
-        if (isa)
-            assert_int_equal(setenv("PHONG_ISA", isa, 1), 0);
-        else
-            assert_int_equal(unsetenv("PHONG_ISA"), 0);
-        assert_int_equal(phong_target_create_samples(&a, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
-        phong_target_clear_rgba(&a, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
-        assert_int_equal(isa_plain_draw(&a, &plane, &mat, &env, &r, NULL), PHONG_OK);
-        assert_int_equal(phong_target_create_samples(&b, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
-        phong_target_clear_rgba(&b, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
-        if (!isa) /* the resolve of a target too large to gather from */
-            assert_int_equal(isa_scalar_resolve_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
-        else
-            assert_int_equal(phong_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
-        assert_memory_equal(a.rgb, b.rgb, sizeof(float) * 3 * N * N);
-        assert_memory_equal(a.rgba8, b.rgba8, (size_t)4 * N * N);
-        assert_memory_equal(a.sample_state, b.sample_state, (size_t)N * N);
-        for (i = 0, part = 0; i < N * N; i++) /* most partly covered by some triangle */
-            if (a.sample_state[i] == 3) {     /* (the others' samples are their pixel's) */
-                assert_memory_equal(a.sample_rgb + 12 * i, b.sample_rgb + 12 * i,
-                                    12 * sizeof(float));
-                part++;
-            }
-        assert_true(part > N * N / 2);
-        phong_target_destroy(&a);
-        phong_target_destroy(&b);
-    }
+    if (isa)
+        assert_int_equal(setenv("PHONG_ISA", isa, 1), 0);
+    else
+        assert_int_equal(unsetenv("PHONG_ISA"), 0);
+    assert_int_equal(phong_target_create_samples(&a, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
+    phong_target_clear_rgba(&a, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
+    assert_int_equal(isa_plain_draw(&a, &plane, &mat, &env, &r, NULL), PHONG_OK);
+    assert_int_equal(phong_target_create_samples(&b, N, N, PHONG_BUFFER_SRGB8, 4), PHONG_OK);
+    phong_target_clear_rgba(&b, phong_v3(0.2f, 0.3f, 0.4f), 0.0f, 1.0f);
+    if (!isa) /* the resolve of a target too large to gather from */
+        assert_int_equal(isa_scalar_resolve_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
+    else
+        assert_int_equal(phong_draw(&b, &plane, &mat, &env, &r, NULL), PHONG_OK);
+    assert_memory_equal(a.rgb, b.rgb, sizeof(float) * 3 * N * N);
+    assert_memory_equal(a.rgba8, b.rgba8, (size_t)4 * N * N);
+    assert_memory_equal(a.sample_state, b.sample_state, (size_t)N * N);
+    for (i = 0, part = 0; i < N * N; i++) /* most partly covered by some triangle */
+        if (a.sample_state[i] == 3) {     /* (the others' samples are their pixel's) */
+            assert_memory_equal(a.sample_rgb + 12 * i, b.sample_rgb + 12 * i, 12 * sizeof(float));
+            part++;
+        }
+    assert_true(part > N * N / 2);
+    phong_target_destroy(&a);
+    phong_target_destroy(&b);
     assert_int_equal(unsetenv("PHONG_ISA"), 0);
     free(plane.colors);
     plane.colors = NULL;

@@ -635,13 +635,25 @@ static void test_light_incident(void **state) {
     assert_vec3_rel(ij, 3.0, 1.5, 0.75, REL);
 }
 
+/* phong_lighting_validate: PHONG_OK for valid lights of every kind and
+ * either viewer; PHONG_ERROR_BAD_LIGHT for a negative EQ 10-11 coefficient,
+ * the smallest too, from phong_draw as well, which then leaves the target as
+ * it was; PHONG_ERROR_BAD_MATERIAL for a negative exponent;
+ * PHONG_ERROR_INVALID_ARGUMENT for NULL or a light array that does not match
+ * light_count. NaN and infinity in any field: test_extreme.c,
+ * test_non_finite_state_rejected. */
 static void test_validate(void **state) {
     phong_light lights[3];
     phong_lighting env = env_empty();
     phong_material mat = phong_material_plastic();
     phong_light bad;
-    float *fields[16];
-    int nf = 0, i;
+    phong_target t;
+    phong_mesh mesh;
+    phong_vec3 pos[3] = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};
+    unsigned idx[3] = {0, 1, 2};
+    float rgb[8 * 8 * 3], depth[8 * 8];
+    unsigned char rgba8[8 * 8 * 4];
+    int k;
     (void)state;
     lights[0] = phong_light_directional(phong_v3(0.0f, 1.0f, 1.0f), white(), 1.0f);
     lights[1] = phong_light_spot(phong_v3(0.0f, 0.0f, 5.0f), phong_v3(0.0f, 0.0f, -1.0f), 4.0f,
@@ -661,44 +673,52 @@ static void test_validate(void **state) {
     env.two_sided = 1;
     assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
 
-    /* NaN or infinity in any float field of a light */
-    bad = lights[1];
-    fields[nf++] = &bad.color.x;
-    fields[nf++] = &bad.color.z;
-    fields[nf++] = &bad.intensity;
-    fields[nf++] = &bad.direction.y;
-    fields[nf++] = &bad.position.x;
-    fields[nf++] = &bad.axis.z;
-    fields[nf++] = &bad.spot_exponent;
-    fields[nf++] = &bad.cone_angle;
-    fields[nf++] = &bad.atten;
-    fields[nf++] = &bad.c1;
-    fields[nf++] = &bad.c2;
-    fields[nf++] = &bad.c3;
+    /* negative c1, c2, c3 (EQ 11) or atten (EQ 10's numerator): -1 and the
+     * smallest negative float; the draw refuses them and writes nothing */
+    assert_int_equal(
+        phong_target_create(&t, 8, 8, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH),
+        PHONG_OK);
+    phong_target_clear(&t, phong_v3(0.25f, 0.5f, 0.75f), 0.5f);
+    memcpy(rgb, t.rgb, sizeof rgb);
+    memcpy(rgba8, t.rgba8, sizeof rgba8);
+    memcpy(depth, t.depth, sizeof depth);
+    memset(&mesh, 0, sizeof mesh);
+    mesh.positions = pos;
+    mesh.vertex_count = 3;
+    mesh.indices = idx;
+    mesh.triangle_count = 1;
     env.lights = &bad;
     env.light_count = 1;
-    for (i = 0; i < nf; i++) {
-        float saved = *fields[i];
-        *fields[i] = NAN;
-        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_NON_FINITE);
-        *fields[i] = INFINITY;
-        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_NON_FINITE);
-        *fields[i] = saved;
-        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
+    for (k = 0; k < 6; k++) {
+        float neg = k % 2 ? -1.0f : -nextafterf(0.0f, 1.0f);
+        bad = phong_light_attenuated_quadratic(phong_v3(0, 0, 1), 1, 1, 1, white(), 1);
+        switch (k % 3) {
+        case 0:
+            bad.c1 = neg;
+            break;
+        case 1:
+            bad.c2 = neg;
+            break;
+        default:
+            bad.c3 = neg;
+            break;
+        }
+        if (k == 4) /* EQ 10's numerator */
+            bad = phong_light_attenuated(phong_v3(0, 0, 1), neg, white(), 1.0f);
+        if (k == 5) /* c1 + c2 D could be 0 at D = 1: still rejected */
+            bad = phong_light_attenuated_quadratic(phong_v3(0, 0, 1), 1, -1, 0, white(), 1);
+        assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_LIGHT);
+        assert_int_equal(phong_draw(&t, &mesh, &mat, &env, NULL, NULL), PHONG_ERROR_BAD_LIGHT);
+        assert_memory_equal(rgb, t.rgb, sizeof rgb);
+        assert_memory_equal(rgba8, t.rgba8, sizeof rgba8);
+        assert_memory_equal(depth, t.depth, sizeof depth);
     }
-    /* negative c1 (EQ 11 coefficient) */
-    bad = lights[2];
-    bad.c1 = -0.5f;
-    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_LIGHT);
+    phong_target_destroy(&t);
     /* negative specular exponent */
     env.lights = lights;
     env.light_count = 3;
     mat.m = -1.0f;
     assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_BAD_MATERIAL);
-    mat = phong_material_plastic();
-    /* NaN in the material */
-    mat.kd = NAN;
-    assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_ERROR_NON_FINITE);
     mat = phong_material_plastic();
     /* light_count > 0 with lights NULL */
     env.lights = NULL;

@@ -1,7 +1,8 @@
 /* test_raster.c - coverage (pixel centres, top-left rule, watertightness),
  * slivers), depth test, culling, degenerate triangles, scissor tiles (the
- * same bits whatever the split), argument errors. Clipping is in
- * test_clipping.c, non-finite and extreme input in test_extreme.c.
+ * same bits whatever the split), index and count errors. Clipping is in
+ * test_clipping.c, non-finite and extreme input in test_extreme.c, NULL
+ * arguments in test_usage.c.
  *
  * Coverage is read from a float rgb target cleared to 0 and drawn with flat
  * shading and a material whose colour is exactly known (ka = 1, kd = ks = 0,
@@ -1312,34 +1313,6 @@ static void test_same_bits_runs_and_tiles(void **state) {
 
 /* ---- errors ---------------------------------------------------------------------------------- */
 
-static void test_null_arguments(void **state) {
-    phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
-    unsigned idx[3] = {0, 1, 2};
-    phong_mesh m = mesh_positions(pos, 3, idx, 1), bad;
-    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
-    phong_lighting env = env_ambient();
-    phong_render r = flat_render();
-    phong_target t;
-    (void)state;
-    target_black(&t, 8, 8);
-    assert_int_equal(phong_draw(NULL, &m, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(phong_draw(&t, NULL, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(phong_draw(&t, &m, NULL, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(phong_draw(&t, &m, &mat, NULL, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
-    bad = m;
-    bad.positions = NULL;
-    assert_int_equal(phong_draw(&t, &bad, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
-    bad = m;
-    bad.indices = NULL;
-    assert_int_equal(phong_draw(&t, &bad, &mat, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(phong_target_create(NULL, 8, 8, PHONG_BUFFER_RGB),
-                     PHONG_ERROR_INVALID_ARGUMENT);
-    /* r and stats may be NULL: defaults (Phong shading computes normals itself) */
-    assert_int_equal(phong_draw(&t, &m, &mat, &env, NULL, NULL), PHONG_OK);
-    assert_true(t.rgb[3 * (4 * 8 + 4)] == 1.0f);
-    phong_target_destroy(&t);
-}
-
 /* An index past the vertex array is reported before anything is drawn: the valid first
  * triangle does not reach the target either. */
 static void test_bad_index(void **state) {
@@ -1490,7 +1463,6 @@ int main(void) {
         cmocka_unit_test(test_degenerate_triangles),
         cmocka_unit_test(test_tile_writes_only_inside),
         cmocka_unit_test(test_same_bits_runs_and_tiles),
-        cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_bad_index),
         cmocka_unit_test(test_bad_index_anywhere),
         cmocka_unit_test(test_mesh_counts_and_scissor),

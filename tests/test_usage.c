@@ -1,9 +1,14 @@
 /* test_usage.c - what a new user starts from and how the library is built
- * into a program: the initialiser functions, phong_error_string, a copy of
+ * into a program: the initialiser functions, phong_error_string, invalid
+ * arguments (NULL and malformed input: an error code from the functions that
+ * can fail, a defined result from those that cannot, each case in a child
+ * process where there is fork, test_fork.h), a copy of
  * the library made static by a user's own PHONGDEF (phongdef_static.c), and
  * each PHONG_NO_... option (the files in tests/optout), which builds, links beside
  * the full library and gives the same pixels for what it keeps. */
-#include "test_util.h"
+#include "test_fork.h"
+
+#include "test_draw.h"
 
 #include "optout/optout.h"
 
@@ -149,6 +154,163 @@ static void test_error_strings(void **state) {
     assert_string_equal(phong_error_string((phong_error)-1), "unknown error");
 }
 
+/* ---- invalid arguments ------------------------------------------------------------------------
+ */
+
+static int vec3_is_zero(phong_vec3 v) {
+    return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
+}
+
+/* phong_shade with a NULL environment or material, or lights NULL with
+ * light_count 1: black, as the header says (no crash). */
+static int bad_shade_cases(void) {
+    phong_lighting env = env1(NULL, v3s(0.5f));
+    phong_material mat = mat_diffuse();
+    phong_vec3 p = phong_v3(0, 0, 0), n = phong_v3(0, 0, 1);
+    int ok =
+        vec3_is_zero(phong_shade(NULL, &mat, p, n)) && vec3_is_zero(phong_shade(&env, NULL, p, n));
+    env.light_count = 1; /* lights is NULL */
+    ok = ok && vec3_is_zero(phong_shade(&env, &mat, p, n));
+    return ok;
+}
+
+/* phong_light_incident(NULL): nothing arrives, *l is zero. */
+static int bad_incident_cases(void) {
+    phong_vec3 l = phong_v3(7, 7, 7);
+    return vec3_is_zero(phong_light_incident(NULL, phong_v3(0, 0, 0), &l)) && vec3_is_zero(l) &&
+           vec3_is_zero(phong_light_incident(NULL, phong_v3(0, 0, 0), NULL));
+}
+
+/* phong_mat4_inverse with out NULL: 0, for an invertible matrix too. */
+static int bad_inverse_cases(void) {
+    return phong_mat4_inverse(phong_mat4_identity(), NULL) == 0;
+}
+
+/* phong_mesh_face_normal: the zero vector for a NULL mesh, t = -1, t = 1e6,
+ * t = triangle_count, an index past vertex_count, NULL arrays. The arrays
+ * are exact-size heap copies, so a sanitizer sees any read past them. */
+static int bad_face_normal_cases(void) {
+    phong_mesh m;
+    phong_vec3 *pos = (phong_vec3 *)malloc(3 * sizeof(phong_vec3));
+    unsigned *idx = (unsigned *)malloc(3 * sizeof(unsigned));
+    int ok;
+    if (!pos || !idx)
+        return 0;
+    pos[0] = phong_v3(0, 0, 0);
+    pos[1] = phong_v3(1, 0, 0);
+    pos[2] = phong_v3(0, 1, 0);
+    idx[0] = 0;
+    idx[1] = 1;
+    idx[2] = 2;
+    mesh_set(&m, pos, NULL, 3, idx, 1);
+    /* the valid triangle: (1,0,0) x (0,1,0) = (0,0,1) */
+    ok = phong_mesh_face_normal(&m, 0).z == 1.0f;
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(NULL, 0));
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, -1));
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 1));
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 1000000));
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, INT_MIN));
+    idx[2] = 3; /* one past vertex_count */
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
+    idx[2] = 0xffffffffu;
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
+    idx[2] = 2;
+    m.positions = NULL;
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
+    m.positions = pos;
+    m.indices = NULL;
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
+    m.indices = idx;
+    m.vertex_count = 2; /* index 2 is now out of range */
+    ok = ok && vec3_is_zero(phong_mesh_face_normal(&m, 0));
+    free(pos);
+    free(idx);
+    return ok;
+}
+
+/* phong_draw_scratch_bytes: 0 for invalid input (light_count < 0, NULL or
+ * malformed mesh), and at least 1 byte for a valid one, even an empty mesh. */
+static int bad_scratch_cases(void) {
+    phong_mesh m;
+    phong_vec3 pos[3];
+    unsigned idx[3] = {0, 1, 2};
+    int ok;
+    memset(pos, 0, sizeof pos);
+    mesh_set(&m, pos, NULL, 3, idx, 1);
+    ok = phong_draw_scratch_bytes(&m, 1) > 0 && phong_draw_scratch_bytes(&m, 0) > 0;
+    ok = ok && phong_draw_scratch_bytes(&m, -1) == 0 && phong_draw_scratch_bytes(&m, INT_MIN) == 0;
+    ok = ok && phong_draw_scratch_bytes(NULL, 1) == 0;
+    m.vertex_count = -1;
+    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
+    m.vertex_count = 3;
+    m.triangle_count = -1;
+    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
+    m.triangle_count = 1;
+    m.positions = NULL;
+    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
+    m.positions = pos;
+    m.indices = NULL;
+    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
+    m.indices = idx;
+    m.vertex_count = (1 << 26) + 1;
+    ok = ok && phong_draw_scratch_bytes(&m, 1) == 0;
+    memset(&m, 0, sizeof m);
+    ok = ok && phong_draw_scratch_bytes(&m, 0) > 0;
+    return ok;
+}
+
+/* phong_draw with a NULL target, mesh, material or lighting, or a mesh
+ * without positions or indices: PHONG_ERROR_INVALID_ARGUMENT, nothing
+ * drawn; phong_target_create with a NULL target too. The render state and
+ * the stats may be NULL: the defaults (Phong shading computes the normals
+ * itself) draw the triangle. */
+static int bad_draw_cases(void) {
+    phong_vec3 pos[3] = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
+    unsigned idx[3] = {0, 1, 2};
+    phong_mesh m = mesh_positions(pos, 3, idx, 1), bad;
+    phong_material mat = mat_solid(1.0f, 1.0f, 1.0f);
+    phong_lighting env = env_ambient();
+    phong_render r = flat_render();
+    phong_target t;
+    const size_t centre = 3 * (4 * 8 + 4); /* pixel (4, 4), inside the triangle */
+    int ok;
+    if (phong_target_create(&t, 8, 8, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH) != PHONG_OK)
+        return 0;
+    phong_target_clear(&t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+    ok = phong_draw(NULL, &m, &mat, &env, &r, NULL) == PHONG_ERROR_INVALID_ARGUMENT;
+    ok = ok && phong_draw(&t, NULL, &mat, &env, &r, NULL) == PHONG_ERROR_INVALID_ARGUMENT;
+    ok = ok && phong_draw(&t, &m, NULL, &env, &r, NULL) == PHONG_ERROR_INVALID_ARGUMENT;
+    ok = ok && phong_draw(&t, &m, &mat, NULL, &r, NULL) == PHONG_ERROR_INVALID_ARGUMENT;
+    bad = m;
+    bad.positions = NULL;
+    ok = ok && phong_draw(&t, &bad, &mat, &env, &r, NULL) == PHONG_ERROR_INVALID_ARGUMENT;
+    bad = m;
+    bad.indices = NULL;
+    ok = ok && phong_draw(&t, &bad, &mat, &env, &r, NULL) == PHONG_ERROR_INVALID_ARGUMENT;
+    ok = ok && t.rgb[centre] == 0.0f && t.depth[centre / 3] == 1.0f;
+    ok = ok && phong_target_create(NULL, 8, 8, PHONG_BUFFER_RGB) == PHONG_ERROR_INVALID_ARGUMENT;
+    ok = ok && phong_draw(&t, &m, &mat, &env, NULL, NULL) == PHONG_OK;
+    ok = ok && t.rgb[centre] == 1.0f;
+    phong_target_destroy(&t);
+    return ok;
+}
+
+/* The cases above hold, each in a child process (a failure there is a crash). */
+static void test_invalid_arguments_defined(void **state) {
+    (void)state;
+#ifdef HAVE_FORK
+    assert_int_equal(run_isolated(bad_draw_cases), 1);
+    assert_int_equal(run_isolated(bad_shade_cases), 1);
+    assert_int_equal(run_isolated(bad_incident_cases), 1);
+    assert_int_equal(run_isolated(bad_inverse_cases), 1);
+    assert_int_equal(run_isolated(bad_face_normal_cases), 1);
+    assert_int_equal(run_isolated(bad_scratch_cases), 1);
+#else
+    assert_true(bad_draw_cases() && bad_shade_cases() && bad_incident_cases() &&
+                bad_inverse_cases() && bad_face_normal_cases() && bad_scratch_cases());
+#endif
+}
+
 /* ---- opt-outs -------------------------------------------------------------------------------- */
 
 static float full[OPTOUT_W * OPTOUT_H * 3], cut[OPTOUT_W * OPTOUT_H * 3];
@@ -237,6 +399,7 @@ int main(void) {
         cmocka_unit_test(test_render_defaults_draw_like_zero),
         cmocka_unit_test(test_phongdef_override),
         cmocka_unit_test(test_error_strings),
+        cmocka_unit_test(test_invalid_arguments_defined),
         cmocka_unit_test(test_no_raster),
         cmocka_unit_test(test_no_stdio),
         cmocka_unit_test(test_no_obj),
