@@ -1319,6 +1319,8 @@ PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned cha
  * =========================================================================
  * What is read:
  *   v x y z [w]      a position; w (a rational-curve weight) is checked and ignored
+ *   v x y z r g b    a position and its colour (MeshLab's form), >= 0, taken as
+ *                    the vertex's linear Cd; every v line has one or none does
  *   vn x y z         a normal
  *   vt ...           counted (so that v/vt indices can be checked), otherwise ignored
  *   f c1 c2 c3 ...   a face; each corner is v, v/vt, v//vn or v/vt/vn. Indices
@@ -1334,7 +1336,9 @@ PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned cha
  * The mesh: if every face corner names a normal, each distinct (v, vn) pair
  * becomes one vertex with that position and normal (OBJ indexes them
  * separately); otherwise normals are dropped and the vertices are the v
- * lines in order, so that the draw makes vertex normals. colors is NULL.
+ * lines in order, so that the draw makes vertex normals. colors holds the
+ * v lines' colours, vertex by vertex (NULL without them): they take Cd's
+ * place in the draw, as that field does.
  * The arrays come from PHONG_MALLOC: free the mesh with phong_mesh_free.
  * Errors: PHONG_ERROR_FORMAT (syntax), PHONG_ERROR_BAD_INDEX (an index out
  * of range), PHONG_ERROR_NON_FINITE, PHONG_ERROR_BAD_SIZE (a limit below
@@ -3489,6 +3493,8 @@ typedef struct phong__obj_parser {
     phong_obj_error *err;
     phong_vec3 *v; /* positions */
     size_t nv, cap_v;
+    phong_vec3 *vc; /* their colours (none, or one a position) */
+    size_t nvc, cap_vc;
     phong_vec3 *vn; /* normals */
     size_t nvn, cap_vn;
     size_t nvt;
@@ -3642,21 +3648,20 @@ PHONG__FN int phong__obj_grow(void **ptr, size_t *cap, size_t need, size_t elem)
 }
 
 /* v / vn: reads min..max numbers after the keyword. */
+/* Between min and max numbers after keyword kw, into out; their count to *n.
+ * `counts` words the counts allowed, for the message. */
 PHONG__FN phong_error phong__obj_numbers(phong__obj_parser *p, const char *s, const char *e,
-                                         const char *kw, int min, int max, float *out) {
+                                         const char *kw, int min, int max, const char *counts,
+                                         float *out, int *n) {
     const char *ts, *te;
-    int n = 0;
     char show[32];
+    *n = 0;
     while (phong__obj_token(&s, e, &ts, &te)) {
         int r;
-        if (n == max) {
-            if (min == max)
-                return phong__obj_fail(p, PHONG_ERROR_FORMAT,
-                                       "expected %d numbers after '%s', got more", min, kw);
+        if (*n == max)
             return phong__obj_fail(p, PHONG_ERROR_FORMAT,
-                                   "expected %d or %d numbers after '%s', got more", min, max, kw);
-        }
-        r = phong_parse_float(ts, te, &out[n]);
+                                   "expected %s numbers after '%s', got more", counts, kw);
+        r = phong_parse_float(ts, te, &out[*n]);
         if (r == 0)
             return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a number after '%s', got '%s'",
                                    kw, phong__obj_show(ts, te, show, sizeof show));
@@ -3664,9 +3669,9 @@ PHONG__FN phong_error phong__obj_numbers(phong__obj_parser *p, const char *s, co
             return phong__obj_fail(p, PHONG_ERROR_NON_FINITE,
                                    "number '%s' after '%s' is not a finite float",
                                    phong__obj_show(ts, te, show, sizeof show), kw);
-        n++;
+        (*n)++;
     }
-    if (n < min)
+    if (*n < min)
         return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected %d numbers after '%s'", min, kw);
     return PHONG_OK;
 }
@@ -3782,20 +3787,50 @@ PHONG__FN phong_error phong__obj_face(phong__obj_parser *p, const char *s, const
 
 /* A `v` (3 numbers, or 4 with w, checked and dropped) or `vn` (3) line's
  * vector, appended to *arr (count *n, capacity *cap). */
-PHONG__FN phong_error phong__obj_vector(phong__obj_parser *p, const char *s, const char *e,
-                                        const char *what, int most, phong_vec3 **arr, size_t *n,
-                                        size_t *cap, const char *plural) {
-    float xyzw[4];
-    phong_error r = phong__obj_numbers(p, s, e, what, 3, most, xyzw);
-    if (r != PHONG_OK)
-        return r;
+/* Appends v to *arr (n of cap), within the reader's vertex limit. */
+PHONG__FN phong_error phong__obj_push(phong__obj_parser *p, phong_vec3 v, phong_vec3 **arr,
+                                      size_t *n, size_t *cap, const char *plural) {
     if (*n >= (size_t)PHONG_OBJ_MAX_VERTICES)
         return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld %s",
                                (long)PHONG_OBJ_MAX_VERTICES, plural);
     if (!phong__obj_grow((void **)arr, cap, *n + 1, sizeof(phong_vec3)))
         return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
-    (*arr)[(*n)++] = phong_v3(xyzw[0], xyzw[1], xyzw[2]);
+    (*arr)[(*n)++] = v;
     return PHONG_OK;
+}
+
+/* `vn x y z`. */
+PHONG__FN phong_error phong__obj_normal(phong__obj_parser *p, const char *s, const char *e) {
+    float x[3];
+    int n;
+    phong_error r = phong__obj_numbers(p, s, e, "vn", 3, 3, "3", x, &n);
+    return r != PHONG_OK ? r
+                         : phong__obj_push(p, phong_v3(x[0], x[1], x[2]), &p->vn, &p->nvn,
+                                           &p->cap_vn, "normals");
+}
+
+/* `v x y z [w]`, or `v x y z r g b` (a vertex colour, as MeshLab writes it):
+ * w is ignored, the colour kept as the vertex's Cd. Every v line has a
+ * colour or none does. */
+PHONG__FN phong_error phong__obj_vertex(phong__obj_parser *p, const char *s, const char *e) {
+    float x[6];
+    int n, colored;
+    phong_error r = phong__obj_numbers(p, s, e, "v", 3, 6, "3, 4 or 6", x, &n);
+    if (r != PHONG_OK)
+        return r;
+    if (n == 5)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                               "expected 3, 4 or 6 numbers after 'v', got 5");
+    colored = n == 6;
+    if (p->nv > 0 && colored != (p->nvc > 0))
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT,
+                               "vertex colours: a colour on every 'v' line or on none");
+    if (colored && !(x[3] >= 0.0f && x[4] >= 0.0f && x[5] >= 0.0f))
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "a vertex colour must be >= 0");
+    r = phong__obj_push(p, phong_v3(x[0], x[1], x[2]), &p->v, &p->nv, &p->cap_v, "vertices");
+    if (r == PHONG_OK && colored)
+        r = phong__obj_push(p, phong_v3(x[3], x[4], x[5]), &p->vc, &p->nvc, &p->cap_vc, "vertices");
+    return r;
 }
 
 PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const char *e) {
@@ -3806,9 +3841,9 @@ PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const
     if (!phong__obj_token(&s, e, &ks, &ke))
         return PHONG_OK; /* blank or comment */
     if (phong__obj_is(ks, ke, "v"))
-        return phong__obj_vector(p, s, e, "v", 4, &p->v, &p->nv, &p->cap_v, "vertices");
+        return phong__obj_vertex(p, s, e);
     if (phong__obj_is(ks, ke, "vn"))
-        return phong__obj_vector(p, s, e, "vn", 3, &p->vn, &p->nvn, &p->cap_vn, "normals");
+        return phong__obj_normal(p, s, e);
     if (phong__obj_is(ks, ke, "vt")) {
         if (p->nvt >= (size_t)PHONG_OBJ_MAX_VERTICES)
             return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "more than %ld texture coordinates",
@@ -3879,7 +3914,7 @@ PHONG__FN size_t phong__obj_pairs(const phong__obj_parser *p, unsigned *idx, uns
 /* The vertices of a file whose every corner names a normal: one per
  * distinct (v, vn) pair, into *pos and *nor (allocated), *nout of them. */
 PHONG__FN phong_error phong__obj_build_pairs(phong__obj_parser *p, unsigned *idx, phong_vec3 **pos,
-                                             phong_vec3 **nor, size_t *nout) {
+                                             phong_vec3 **nor, phong_vec3 **col, size_t *nout) {
     size_t i, n;
     unsigned *outv, *outn;
     phong_error e = PHONG_OK;
@@ -3895,10 +3930,13 @@ PHONG__FN phong_error phong__obj_build_pairs(phong__obj_parser *p, unsigned *idx
     } else {
         *pos = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
         *nor = (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3));
-        e = *pos && *nor ? PHONG_OK : PHONG_ERROR_OUT_OF_MEMORY;
+        *col = p->nvc ? (phong_vec3 *)PHONG_MALLOC(n * sizeof(phong_vec3)) : NULL;
+        e = *pos && *nor && (*col || !p->nvc) ? PHONG_OK : PHONG_ERROR_OUT_OF_MEMORY;
         for (i = 0; e == PHONG_OK && i < n; i++) {
             (*pos)[i] = p->v[outv[i]];
             (*nor)[i] = p->vn[outn[i]];
+            if (*col)
+                (*col)[i] = p->vc[outv[i]];
         }
         *nout = n;
     }
@@ -3910,7 +3948,7 @@ PHONG__FN phong_error phong__obj_build_pairs(phong__obj_parser *p, unsigned *idx
 /* Builds the output mesh from the parsed arrays. */
 PHONG__FN phong_error phong__obj_build(phong__obj_parser *p, phong_mesh *mesh) {
     size_t i, nout = 0, ntri = p->ncorners / 3;
-    phong_vec3 *pos = NULL, *nor = NULL;
+    phong_vec3 *pos = NULL, *nor = NULL, *col = NULL;
     unsigned *idx;
     phong_error e = PHONG_ERROR_OUT_OF_MEMORY;
     if (ntri == 0) {
@@ -3921,18 +3959,22 @@ PHONG__FN phong_error phong__obj_build(phong__obj_parser *p, phong_mesh *mesh) {
     if (idx && (!p->all_normals || p->nvn == 0)) {
         /* normals dropped: the v lines in order */
         pos = (phong_vec3 *)PHONG_MALLOC(p->nv * sizeof(phong_vec3));
-        if (pos) {
+        col = p->nvc ? (phong_vec3 *)PHONG_MALLOC(p->nv * sizeof(phong_vec3)) : NULL;
+        if (pos && (col || !p->nvc)) {
             memcpy(pos, p->v, p->nv * sizeof(phong_vec3));
+            if (col)
+                memcpy(col, p->vc, p->nv * sizeof(phong_vec3));
             for (i = 0; i < p->ncorners; i++)
                 idx[i] = p->corners[2 * i];
             nout = p->nv;
             e = PHONG_OK;
         }
     } else if (idx)
-        e = phong__obj_build_pairs(p, idx, &pos, &nor, &nout);
+        e = phong__obj_build_pairs(p, idx, &pos, &nor, &col, &nout);
     if (e != PHONG_OK) {
         PHONG_FREE(pos);
         PHONG_FREE(nor);
+        PHONG_FREE(col);
         PHONG_FREE(idx);
         if (e != PHONG_ERROR_OUT_OF_MEMORY)
             return e; /* already described */
@@ -3941,7 +3983,7 @@ PHONG__FN phong_error phong__obj_build(phong__obj_parser *p, phong_mesh *mesh) {
     }
     mesh->positions = pos;
     mesh->normals = nor;
-    mesh->colors = NULL;
+    mesh->colors = col;
     mesh->vertex_count = (int)nout;
     mesh->indices = idx;
     mesh->triangle_count = (int)ntri;
@@ -3983,6 +4025,7 @@ PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *m
     if (r == PHONG_OK)
         r = phong__obj_build(&p, mesh);
     PHONG_FREE(p.v);
+    PHONG_FREE(p.vc);
     PHONG_FREE(p.vn);
     PHONG_FREE(p.corners);
     return r;

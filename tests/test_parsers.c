@@ -229,6 +229,44 @@ static void test_obj_form_v(void **state) {
     phong_mesh_free(&m);
 }
 
+/* MeshLab's vertex colours: `v x y z r g b` into mesh.colors, by vertex, and
+ * kept through the (v, vn) pairs that split a position. */
+static void test_obj_vertex_colors(void **state) {
+    phong_mesh m;
+    phong_obj_error e;
+    (void)state;
+    assert_int_equal(parse_obj("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0 0 0 1\nv 0 1 0 0.5 0.25 "
+                               "0.125\nf 1 2 3\nf 1 3 4\n",
+                               &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.vertex_count, 4);
+    assert_non_null(m.colors);
+    assert_vec3_close(m.colors[m.indices[0]], 1, 0, 0, 0);
+    assert_vec3_close(m.colors[m.indices[1]], 0, 1, 0, 0);
+    assert_vec3_close(m.colors[m.indices[2]], 0, 0, 1, 0);
+    assert_vec3_close(m.colors[m.indices[5]], 0.5, 0.25, 0.125, 0);
+    phong_mesh_free(&m);
+    /* two normals at vertex 1: its two copies keep its colour */
+    assert_int_equal(parse_obj("v 0 0 0 0.25 0.5 0.75\nv 1 0 0 1 1 1\nv 1 1 0 1 1 1\nv 0 1 0 "
+                               "1 1 1\nvn 0 0 1\nvn 0 1 0\nf 1//1 2//1 3//1\nf 1//2 3//2 4//2\n",
+                               &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.vertex_count, 6);
+    assert_true(m.indices[0] != m.indices[3]);
+    assert_vec3_close(m.colors[m.indices[0]], 0.25, 0.5, 0.75, 0);
+    assert_vec3_close(m.colors[m.indices[3]], 0.25, 0.5, 0.75, 0);
+    phong_mesh_free(&m);
+    /* all or none, as non-negative numbers */
+    expect_obj_error("v 0 0 0 1 1 1\nv 1 0 0\nv 1 1 0 1 1 1\nf 1 2 3\n", PHONG_ERROR_FORMAT, 2,
+                     "a colour on every 'v' line or on none");
+    expect_obj_error("v 0 0 0\nv 1 0 0 1 1 1\nv 1 1 0\nf 1 2 3\n", PHONG_ERROR_FORMAT, 2,
+                     "a colour on every 'v' line or on none");
+    expect_obj_error("v 0 0 0 1 -1 1\nv 1 0 0 1 1 1\nv 1 1 0 1 1 1\nf 1 2 3\n", PHONG_ERROR_FORMAT,
+                     1, "colour must be >= 0");
+    expect_obj_error("v 0 0 0 1 1\n", PHONG_ERROR_FORMAT, 1,
+                     "expected 3, 4 or 6 numbers after 'v', got 5");
+}
+
 static void test_obj_form_v_vt(void **state) {
     phong_mesh m;
     phong_obj_error e;
@@ -388,8 +426,8 @@ static void test_obj_errors(void **state) {
     (void)state;
     expect_obj_error("v 0 0 0\nv 1 2\nf 1 2 3\n", PHONG_ERROR_FORMAT, 2,
                      "expected 3 numbers after 'v'");
-    expect_obj_error("v 0 0 0\nv 1 2 3 4 5\n", PHONG_ERROR_FORMAT, 2,
-                     "expected 3 or 4 numbers after 'v'");
+    expect_obj_error("v 0 0 0\nv 1 2 3 4 5 6 7\n", PHONG_ERROR_FORMAT, 2,
+                     "expected 3, 4 or 6 numbers after 'v', got more");
     expect_obj_error("v 0 0 0\n\nvn 1 x 3\n", PHONG_ERROR_FORMAT, 3,
                      "expected a number after 'vn', got 'x'");
     expect_obj_error("vn 1 2\n", PHONG_ERROR_FORMAT, 1, "expected 3 numbers after 'vn'");
@@ -1371,6 +1409,7 @@ int main(void) {
         cmocka_unit_test(test_parse_float_rounds_once),
         cmocka_unit_test(test_numbers_multibyte_point),
         cmocka_unit_test(test_obj_form_v),
+        cmocka_unit_test(test_obj_vertex_colors),
         cmocka_unit_test(test_obj_form_v_vt),
         cmocka_unit_test(test_obj_form_v_vn),
         cmocka_unit_test(test_obj_form_v_vt_vn),
