@@ -564,11 +564,91 @@ PHONG_SCENE__FN phong_error phong_scene__end(phong_scene__parser *p, const char 
     return PHONG_OK;
 }
 
+/* Edit distance of [a, a + na) and [b, b + nb) (insert, delete, replace a
+ * character), for words of up to 31 characters; 99 for longer ones. */
+PHONG_SCENE__FN int phong_scene__distance(const char *a, size_t na, const char *b, size_t nb) {
+    int row[32], i, j;
+    if (na > 31 || nb > 31)
+        return 99;
+    for (j = 0; j <= (int)nb; j++)
+        row[j] = j;
+    for (i = 1; i <= (int)na; i++) {
+        int diag = row[0];
+        row[0] = i;
+        for (j = 1; j <= (int)nb; j++) {
+            int up = row[j], best = diag + (a[i - 1] != b[j - 1]);
+            best = up + 1 < best ? up + 1 : best;
+            best = row[j - 1] + 1 < best ? row[j - 1] + 1 : best;
+            diag = up;
+            row[j] = best;
+        }
+    }
+    return row[nb];
+}
+
+/* The word of `known` (words separated by spaces) nearest to [ts, te) when it
+ * is near enough to be a misspelling (at most 2 edits, fewer than half its
+ * letters); its length to *n. NULL when none is. */
+PHONG_SCENE__FN const char *phong_scene__nearest(const char *ts, const char *te, const char *known,
+                                                 size_t *n) {
+    const char *best = NULL, *w = known;
+    int bd = 3;
+    while (*w) {
+        size_t wl = strcspn(w, " ");
+        int d = phong_scene__distance(ts, (size_t)(te - ts), w, wl);
+        if (d < bd && 2 * (size_t)d < wl) {
+            bd = d;
+            best = w;
+            *n = wl;
+        }
+        w += wl;
+        w += *w == ' ';
+    }
+    return best;
+}
+
+/* `known` (words separated by spaces) as "a, b, c" into buf. */
+PHONG_SCENE__FN const char *phong_scene__list(const char *known, char *buf, size_t n) {
+    size_t i = 0;
+    for (; *known && i + 3 < n; known++) {
+        if (*known == ' ')
+            buf[i++] = ',';
+        buf[i++] = *known;
+    }
+    buf[i] = '\0';
+    return buf;
+}
+
+/* An unknown word [ts, te) where one of `known` was expected: the nearest
+ * one when it looks misspelt, else what is allowed. */
+PHONG_SCENE__FN phong_error phong_scene__unknown(phong_scene__parser *p, const char *ts,
+                                                 const char *te, const char *what,
+                                                 const char *known) {
+    char show[48], list[200];
+    size_t n = 0;
+    const char *near = phong_scene__nearest(ts, te, known, &n);
+    phong_scene__show(ts, te, show, sizeof show);
+    if (near)
+        return phong_scene__fail(p, PHONG_ERROR_FORMAT, "%s '%s' (did you mean '%.*s'?)", what,
+                                 show, (int)n, near);
+    return phong_scene__fail(p, PHONG_ERROR_FORMAT, "%s '%s' (known: %s)", what, show,
+                             phong_scene__list(known, list, sizeof list));
+}
+
 PHONG_SCENE__FN phong_error phong_scene__unknown_option(phong_scene__parser *p, const char *ts,
-                                                        const char *te, const char *what) {
-    char show[48];
-    return phong_scene__fail(p, PHONG_ERROR_FORMAT, "unknown option '%s' for '%s'",
-                             phong_scene__show(ts, te, show, sizeof show), what);
+                                                        const char *te, const char *what,
+                                                        const char *known) {
+    char show[48], head[80], list[160];
+    size_t n = 0;
+    const char *near = phong_scene__nearest(ts, te, known, &n);
+    phong_scene__show(ts, te, show, sizeof show);
+    if (near)
+        return phong_scene__fail(p, PHONG_ERROR_FORMAT,
+                                 "unknown option '%s' for '%s' (did you mean '%.*s'?)", show, what,
+                                 (int)n, near);
+    snprintf(head, sizeof head, "unknown option '%s' for '%s'", show, what);
+    return phong_scene__fail(p, PHONG_ERROR_FORMAT, "%s (%s takes: %s)", head, what,
+                             phong_scene__list(known, list, sizeof list));
 }
 
 PHONG_SCENE__FN phong_scene__material *phong_scene__find_material(phong_scene__parser *p,
@@ -637,15 +717,20 @@ PHONG_SCENE__FN int phong_scene__material_option(phong_scene__parser *p, const c
 PHONG_SCENE__FN phong_error phong_scene__material_ref(phong_scene__parser *p, const char *after,
                                                       phong_material *m) {
     const char *ts, *te;
-    char show[48];
     phong_scene__material *found;
     if (!phong_scene__token(p, &ts, &te))
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "expected a material name after '%s'",
                                  after);
     found = phong_scene__find_material(p, ts, te);
-    if (!found)
-        return phong_scene__fail(p, PHONG_ERROR_FORMAT, "unknown material '%s'",
-                                 phong_scene__show(ts, te, show, sizeof show));
+    if (!found) { /* the names defined so far, in order */
+        char known[200];
+        size_t k = 0;
+        int i;
+        for (i = 0; i < p->nmat && k + 1 < sizeof known; i++)
+            k += (size_t)snprintf(known + k, sizeof known - k, "%s%s", i ? " " : "",
+                                  p->mats[i].name);
+        return phong_scene__unknown(p, ts, te, "unknown material", known);
+    }
     *m = found->m;
     return PHONG_OK;
 }
@@ -665,7 +750,7 @@ PHONG_SCENE__FN phong_error phong_scene__material_line(phong_scene__parser *p) {
         if (phong_scene__is(ts, te, "from"))
             r = phong_scene__material_ref(p, "from", &m);
         else if (!phong_scene__material_option(p, ts, te, &m, &r))
-            return phong_scene__unknown_option(p, ts, te, "material");
+            return phong_scene__unknown_option(p, ts, te, "material", "from cd cs m ka kd ks");
         if (r != PHONG_OK)
             return r;
     }
@@ -730,7 +815,8 @@ PHONG_SCENE__FN phong_error phong_scene__light_line(phong_scene__parser *p) {
                 r = phong_scene__nonneg(p, "atten_quadratic", &c[i]);
             have_quad = 1;
         } else {
-            return phong_scene__unknown_option(p, ts, te, "light");
+            return phong_scene__unknown_option(
+                p, ts, te, "light", "dir pos color intensity axis spot cone atten atten_quadratic");
         }
         if (point_only && type != 1)
             return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'%s' needs a point light",
@@ -833,7 +919,8 @@ PHONG_SCENE__FN phong_error phong_scene__camera_line(phong_scene__parser *p) {
                 return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'far' must be > 0, got %s",
                                          phong_scene__as_written(p));
         } else {
-            return phong_scene__unknown_option(p, ts, te, "camera");
+            return phong_scene__unknown_option(p, ts, te, "camera",
+                                               "eye center up fovy ortho near far");
         }
         if (r != PHONG_OK)
             return r;
@@ -992,7 +1079,16 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
             if (r == PHONG_OK && !(minor > 0.0f))
                 return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'minor' must be > 0");
         } else {
-            return phong_scene__unknown_option(p, ts, te, kw);
+            return phong_scene__unknown_option(
+                p, ts, te, kw,
+                shape == PHONG_SCENE_SPHERE ? "material cd cs m ka kd ks pos scale rotate shading "
+                                              "segments rings"
+                : shape == PHONG_SCENE_TORUS
+                    ? "material cd cs m ka kd ks pos scale rotate shading segments rings major "
+                      "minor"
+                : shape == PHONG_SCENE_PLANE
+                    ? "material cd cs m ka kd ks pos scale rotate shading cells"
+                    : "material cd cs m ka kd ks pos scale rotate shading");
         }
         if (r != PHONG_OK)
             return r;
@@ -1155,8 +1251,10 @@ PHONG_SCENE__FN phong_error phong_scene__line(phong_scene__parser *p) {
     } else if (phong_scene__is(ks, ke, "mesh")) {
         return phong_scene__object_line(p, PHONG_SCENE_MESH, "mesh");
     } else {
-        return phong_scene__fail(p, PHONG_ERROR_FORMAT, "unknown keyword '%s'",
-                                 phong_scene__show(ks, ke, show, sizeof show));
+        return phong_scene__unknown(p, ks, ke, "unknown keyword",
+                                    "size background ambient srgb samples two_sided viewer "
+                                    "specular shading cull interpolation camera light material "
+                                    "sphere cube plane torus mesh");
     }
     if (r != PHONG_OK)
         return r;

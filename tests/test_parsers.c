@@ -764,6 +764,17 @@ static void test_scene_errors(void **state) {
     expect_scene_error("background 0 0 0 -0.5\n", 1, "the alpha of 'background' must be in [0, 1]");
     expect_scene_error("background 0 0 0 1 2\n", 1, "unexpected '2' after 'background'");
     expect_scene_error("cube\nsphere material gold\n", 2, "unknown material 'gold'");
+    /* what is known, and the nearest word to a misspelt one */
+    expect_scene_error("material jade cd 0 1 0\ncube material gold\n", 2,
+                       "unknown material 'gold' (known: default, copper, plastic, pottery, jade)");
+    expect_scene_error("camera eye 0 0 3 fov 40\n", 1,
+                       "unknown option 'fov' for 'camera' (did you mean 'fovy'?)");
+    expect_scene_error("light point pos 0 2 2 intensty 1\n", 1,
+                       "unknown option 'intensty' for 'light' (did you mean 'intensity'?)");
+    expect_scene_error("sphere segmnets 8\n", 1,
+                       "unknown option 'segmnets' for 'sphere' (did you mean 'segments'?)");
+    expect_scene_error("sphere xyzzy 8\n", 1, "unknown option 'xyzzy' for 'sphere' (sphere takes:");
+    expect_scene_error("shpere\n", 1, "unknown keyword 'shpere' (did you mean 'sphere'?)");
     expect_scene_error("sphere segments 2\n", 1, "'segments' must be in 3..4096");
     expect_scene_error("cube segments 8\n", 1, "unknown option 'segments' for 'cube'");
     expect_scene_error("cube scale 0\n", 1, "'scale' factors must be nonzero");
