@@ -2,7 +2,7 @@
  * materials under flat, Gouraud and Phong shading, and a gallery of the light
  * types (directional, point, spot, cone, attenuated). No input files.
  *
- *     demo [--out DIR] [--format ppm|png]   (default DIR: out, created if missing)
+ *     demo [--out DIR] [--format png|ppm]   (default DIR: out, created if missing; PNG)
  *
  * Every file written is reported on stdout, one line each. Any library error
  * ends the program with a message and a non-zero exit status.
@@ -25,7 +25,7 @@ static const char *const demo_valued[] = {"--out", "--format", NULL};
 static const char *const demo_flags[] = {"--help", NULL};
 
 static const cli demo_cli = {
-    "demo", "usage: demo [--out DIR] [--format ppm|png]\n",
+    "demo", "usage: demo [--out DIR] [--format png|ppm]\n",
     "Renders the README's pictures with phong.h, from no input files: a contact\n"
     "sheet of the course's three materials (copper, plastic, pottery) under flat,\n"
     "Gouraud and Phong shading, and a gallery of the light types (directional,\n"
@@ -34,12 +34,12 @@ static const cli demo_cli = {
     "\n"
     "Options:\n"
     "  --out DIR         write into DIR, created if missing (default: out)\n"
-    "  --format FORMAT   ppm (8-bit binary PPM, the default) or png\n"
+    "  --format FORMAT   png (the default) or ppm (8-bit binary PPM)\n"
     "  -h, --help        print this help and exit\n",
     demo_valued, demo_flags};
 
-/* The image format of every file written (--format): 0 PPM, 1 PNG. */
-static int out_png;
+/* The image format of every file written (--format): 1 PNG (the default), 0 PPM. */
+static int out_png = 1;
 
 #define PI_F 3.14159265358979f
 
