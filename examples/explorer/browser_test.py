@@ -179,13 +179,15 @@ def check_probe(d, native):
             fail("panel's %s pixel %s, the view has %s" % (mode, r["pixel"][mode],
                                                           list(px[i:i + 3])))
     for k in range(3):
-        # the panel prints floats with 9 digits: f32 gives back their bits
-        acc = f32(r["ambient"][k])
+        # the panel prints floats with 9 digits: f32 gives back their bits;
+        # the lights' sums add from zero, then to the ambient term
+        acc = 0.0
         for L in r["lights"]:
             acc = f32(acc + f32(L["sum"][k]))
             ds = f32(f32(L["diffuse"][k]) + f32(L["specular"][k]))
             if abs(ds - f32(L["sum"][k])) > 4 * 2.0 ** -23 * ds:
                 fail("light: diffuse + specular %r, sum %r" % (ds, L["sum"][k]))
+        acc = f32(f32(r["ambient"][k]) + acc)
         if acc != f32(r["color"][k]):
             fail("channel %d: ambient + lights = %r, panel's sum %r" % (k, acc, r["color"][k]))
         c8 = int(min(1.0, max(0.0, r["color"][k])) * 255.0 + 0.5)
