@@ -59,6 +59,7 @@
  *     make meshes         phong_mesh_sphere, _plane, _cube, _torus; phong_obj_load,
  *                         phong_obj_parse; phong_mesh_normals (mean, weighted,
  *                         creased); phong_mesh_free
+ *     frame them          phong_mesh_bounds, phong_camera_fit
  *     draw                phong_target_create, phong_target_clear(_rgba),
  *                         phong_render_defaults, phong_draw (phong_stats says
  *                         what was drawn and skipped), phong_isa
@@ -1024,6 +1025,27 @@ PHONGDEF phong_error phong_mesh_torus(phong_mesh *m, float major_radius, float m
                                       int segments, int rings);
 /* Frees what the generators and phong_mesh_normals allocated; zeroes *m. */
 PHONGDEF void phong_mesh_free(phong_mesh *m);
+
+/* Framing. phong_mesh_bounds: the box [*lo, *hi] of the mesh's positions
+ * (PHONG_ERROR_INVALID_ARGUMENT for a NULL or a mesh without positions,
+ * PHONG_ERROR_NON_FINITE for a position that is not finite). */
+PHONGDEF phong_error phong_mesh_bounds(const phong_mesh *m, phong_vec3 *lo, phong_vec3 *hi);
+/* A camera that frames the box [lo, hi] (in world space; a model matrix's
+ * box is the box of its transformed corners) from direction `from` (from
+ * the box's centre toward the camera) with `up`, for
+ * phong_mat4_perspective(fovy, aspect, *znear, *zfar): *center is the box's
+ * centre and *eye the nearest point along `from` from which every corner of
+ * the box lies within 1 - margin of the image's half-width and half-height
+ * (margin in [0, 1): the part of each half left free), reaching it on one
+ * side; near and far hold the box with room. Then
+ *     r.view = phong_mat4_look_at(eye, center, up);
+ *     r.projection = phong_mat4_perspective(fovy, aspect, znear, zfar);
+ * PHONG_ERROR_INVALID_ARGUMENT for a box that is not finite or has lo > hi
+ * or is a point, a zero `from`, `up` along `from`, fovy outside (0, pi),
+ * aspect <= 0 or a margin outside [0, 1); nothing is written then. */
+PHONGDEF phong_error phong_camera_fit(phong_vec3 lo, phong_vec3 hi, phong_vec3 from, phong_vec3 up,
+                                      float fovy, float aspect, float margin, phong_vec3 *eye,
+                                      phong_vec3 *center, float *znear, float *zfar);
 
 typedef enum phong_normal_weight {
     PHONG_NORMALS_MEAN = 0, /* the course's rule: plain mean of facet normals */
@@ -2823,6 +2845,101 @@ PHONGDEF void phong_mesh_free(phong_mesh *m) {
     PHONG_FREE(m->colors);
     PHONG_FREE(m->indices);
     memset(m, 0, sizeof *m);
+}
+
+PHONGDEF phong_error phong_mesh_bounds(const phong_mesh *m, phong_vec3 *lo, phong_vec3 *hi) {
+    phong_vec3 a, b;
+    int i;
+    if (!m || !lo || !hi || m->vertex_count <= 0 || !m->positions)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    a = b = m->positions[0];
+    for (i = 0; i < m->vertex_count; i++) {
+        const phong_vec3 p = m->positions[i];
+        if (!phong__finite3(p))
+            return PHONG_ERROR_NON_FINITE;
+        a = phong_v3(p.x < a.x ? p.x : a.x, p.y < a.y ? p.y : a.y, p.z < a.z ? p.z : a.z);
+        b = phong_v3(p.x > b.x ? p.x : b.x, p.y > b.y ? p.y : b.y, p.z > b.z ? p.z : b.z);
+    }
+    *lo = a;
+    *hi = b;
+    return PHONG_OK;
+}
+
+/* The distance along the view from which every corner of the box (offsets
+ * from its centre in the camera's right, up and toward-camera axes, in
+ * double) lies inside the tangents tx, ty of the image's half-angles: corner
+ * k needs d >= z_k + |x_k| / tx and d >= z_k + |y_k| / ty; *nearest gets
+ * the least d - z_k there. */
+static inline double phong__fit_distance(double c[8][3], double tx, double ty, double *nearest) {
+    double d = 0.0, lo;
+    int k;
+    for (k = 0; k < 8; k++) {
+        double dx = c[k][2] + fabs(c[k][0]) / tx, dy = c[k][2] + fabs(c[k][1]) / ty;
+        d = dx > d ? dx : d;
+        d = dy > d ? dy : d;
+    }
+    lo = d - c[0][2];
+    for (k = 1; k < 8; k++)
+        lo = d - c[k][2] < lo ? d - c[k][2] : lo;
+    *nearest = lo;
+    return d;
+}
+
+PHONGDEF phong_error phong_camera_fit(phong_vec3 lo, phong_vec3 hi, phong_vec3 from, phong_vec3 up,
+                                      float fovy, float aspect, float margin, phong_vec3 *eye,
+                                      phong_vec3 *center, float *znear, float *zfar) {
+    double f[3], u[3], rt[3], cu[3], c[8][3], mid[3], len, r2 = 0.0, t, d, nearest;
+    const double box_lo[3] = {lo.x, lo.y, lo.z}, box_hi[3] = {hi.x, hi.y, hi.z};
+    int k, j;
+    if (!eye || !center || !znear || !zfar || !phong__finite3(lo) || !phong__finite3(hi) ||
+        !phong__finite3(from) || !phong__finite3(up) ||
+        !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z) || !(fovy > 0.0f && fovy < 3.14159265f) ||
+        !(aspect > 0.0f && aspect <= FLT_MAX) || !(margin >= 0.0f && margin < 1.0f))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    f[0] = from.x, f[1] = from.y, f[2] = from.z;
+    u[0] = up.x, u[1] = up.y, u[2] = up.z;
+    len = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    if (!(len > 0.0))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    for (j = 0; j < 3; j++)
+        f[j] /= len;                   /* toward the camera */
+    rt[0] = u[1] * f[2] - u[2] * f[1]; /* right = up x toward (the camera looks along -f) */
+    rt[1] = u[2] * f[0] - u[0] * f[2];
+    rt[2] = u[0] * f[1] - u[1] * f[0];
+    len = sqrt(rt[0] * rt[0] + rt[1] * rt[1] + rt[2] * rt[2]);
+    if (!(len > 1e-6 * sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])))
+        return PHONG_ERROR_INVALID_ARGUMENT; /* up along the view */
+    for (j = 0; j < 3; j++)
+        rt[j] /= len;
+    cu[0] = f[1] * rt[2] - f[2] * rt[1]; /* the camera's up: toward x right */
+    cu[1] = f[2] * rt[0] - f[0] * rt[2];
+    cu[2] = f[0] * rt[1] - f[1] * rt[0];
+    for (j = 0; j < 3; j++) {
+        mid[j] = 0.5 * (box_lo[j] + box_hi[j]);
+        r2 += (box_hi[j] - box_lo[j]) * (box_hi[j] - box_lo[j]);
+    }
+    if (!(r2 > 0.0))
+        return PHONG_ERROR_INVALID_ARGUMENT; /* a point: nothing to frame */
+    for (k = 0; k < 8; k++) {
+        double o[3];
+        for (j = 0; j < 3; j++)
+            o[j] = ((k >> j) & 1 ? box_hi[j] : box_lo[j]) - mid[j];
+        c[k][0] = o[0] * rt[0] + o[1] * rt[1] + o[2] * rt[2];
+        c[k][1] = o[0] * cu[0] + o[1] * cu[1] + o[2] * cu[2];
+        c[k][2] = o[0] * f[0] + o[1] * f[1] + o[2] * f[2];
+    }
+    t = (1.0 - (double)margin) * tan(0.5 * (double)fovy);
+    d = phong__fit_distance(c, t * (double)aspect, t, &nearest);
+    if (!(nearest > 1e-3 * sqrt(r2))) { /* a corner on the axis: step back from it */
+        d += 1e-3 * sqrt(r2) - nearest;
+        nearest = 1e-3 * sqrt(r2);
+    }
+    *center = phong_v3((float)mid[0], (float)mid[1], (float)mid[2]);
+    *eye = phong_v3((float)(mid[0] + d * f[0]), (float)(mid[1] + d * f[1]),
+                    (float)(mid[2] + d * f[2]));
+    *znear = (float)(0.5 * nearest);
+    *zfar = (float)(2.0 * (d + sqrt(r2)));
+    return PHONG_OK;
 }
 
 PHONGDEF phong_vec3 phong_mesh_face_normal(const phong_mesh *m, int t) {

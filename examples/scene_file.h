@@ -50,6 +50,16 @@
  *                                (width H * W / H_pixels); fovy switches back
  *       near N                   near plane distance, > 0           [0.1]
  *       far F                    far plane distance, > near         [100]
+ *       fit                      frame the objects instead: eye, center, near
+ *                                and far worked out from their box (each
+ *                                object's mesh through its model matrix) by
+ *                                phong_camera_fit, so none of the four may be
+ *                                given; perspective (fovy) only
+ *       yaw DEG, pitch DEG       with fit: the direction the camera looks
+ *                                from, turned about y and raised (pitch in
+ *                                (-90, 90)); 0 0 looks down -Z       [0 0]
+ *       margin M                 with fit: the part of each half of the
+ *                                image left free, in [0, 1)          [0.05]
  *
  *   Rendering
  *     shading flat|gouraud|phong       default shading of objects   [phong]
@@ -206,6 +216,8 @@ typedef struct phong_scene {
     phong_vec3 eye, center, up;
     int orthographic;
     float fovy_degrees, ortho_height, znear, zfar;
+    int fit; /* camera fit: eye, center, near, far made from the objects' box */
+    float fit_yaw_degrees, fit_pitch_degrees, fit_margin;
     /* view, projection, shading (the default), cull, flags; model is zero. */
     phong_render render;
     /* ambient, viewer, specular, two_sided; lights = the array below; eye and
@@ -299,6 +311,8 @@ typedef struct phong_scene__parser {
     int cap_lights, cap_objects;
     long vertices, max_vertices;
     int camera_line;
+    int camera_placed; /* eye, center, near or far given: not with fit */
+    int fit_option;    /* yaw, pitch or margin given: only with fit */
     int default_shading_set;
 } phong_scene__parser;
 
@@ -891,8 +905,29 @@ PHONG_SCENE__FN phong_error phong_scene__camera_line(phong_scene__parser *p) {
     while (phong_scene__token(p, &ts, &te)) {
         if (phong_scene__is(ts, te, "eye")) {
             r = phong_scene__vec3(p, "eye", &sc->eye);
+            p->camera_placed = 1;
         } else if (phong_scene__is(ts, te, "center")) {
             r = phong_scene__vec3(p, "center", &sc->center);
+            p->camera_placed = 1;
+        } else if (phong_scene__is(ts, te, "fit")) {
+            sc->fit = 1;
+        } else if (phong_scene__is(ts, te, "yaw")) {
+            r = phong_scene__number(p, "yaw", &sc->fit_yaw_degrees);
+            p->fit_option = 1;
+        } else if (phong_scene__is(ts, te, "pitch")) {
+            r = phong_scene__number(p, "pitch", &sc->fit_pitch_degrees);
+            if (r == PHONG_OK && !(sc->fit_pitch_degrees > -90.0f && sc->fit_pitch_degrees < 90.0f))
+                return phong_scene__fail(p, PHONG_ERROR_FORMAT,
+                                         "'pitch' must be between -90 and 90 degrees, got %s",
+                                         phong_scene__as_written(p));
+            p->fit_option = 1;
+        } else if (phong_scene__is(ts, te, "margin")) {
+            r = phong_scene__number(p, "margin", &sc->fit_margin);
+            if (r == PHONG_OK && !(sc->fit_margin >= 0.0f && sc->fit_margin < 1.0f))
+                return phong_scene__fail(p, PHONG_ERROR_FORMAT,
+                                         "'margin' must be in [0, 1), got %s",
+                                         phong_scene__as_written(p));
+            p->fit_option = 1;
         } else if (phong_scene__is(ts, te, "up")) {
             r = phong_scene__nonzero(p, "up", &sc->up);
         } else if (phong_scene__is(ts, te, "fovy")) {
@@ -910,17 +945,20 @@ PHONG_SCENE__FN phong_error phong_scene__camera_line(phong_scene__parser *p) {
             sc->orthographic = 1;
         } else if (phong_scene__is(ts, te, "near")) {
             r = phong_scene__number(p, "near", &sc->znear);
+            p->camera_placed = 1;
             if (r == PHONG_OK && !(sc->znear > 0.0f))
                 return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'near' must be > 0, got %s",
                                          phong_scene__as_written(p));
         } else if (phong_scene__is(ts, te, "far")) {
             r = phong_scene__number(p, "far", &sc->zfar);
+            p->camera_placed = 1;
             if (r == PHONG_OK && !(sc->zfar > 0.0f))
                 return phong_scene__fail(p, PHONG_ERROR_FORMAT, "'far' must be > 0, got %s",
                                          phong_scene__as_written(p));
         } else {
             return phong_scene__unknown_option(p, ts, te, "camera",
-                                               "eye center up fovy ortho near far");
+                                               "eye center up fovy ortho near far fit yaw pitch "
+                                               "margin");
         }
         if (r != PHONG_OK)
             return r;
@@ -1261,13 +1299,63 @@ PHONG_SCENE__FN phong_error phong_scene__line(phong_scene__parser *p) {
     return phong_scene__end(p, phong_scene__show(ks, ke, show, sizeof show));
 }
 
+/* camera fit: eye, center, near and far from the box of every object's
+ * vertices through its model matrix. */
+PHONG_SCENE__FN phong_error phong_scene__fit(phong_scene__parser *p) {
+    phong_scene *sc = p->sc;
+    const double rad = 3.14159265358979323846 / 180.0;
+    const double yaw = (double)sc->fit_yaw_degrees * rad,
+                 pitch = (double)sc->fit_pitch_degrees * rad;
+    phong_vec3 lo = phong_v3(0, 0, 0), hi = lo, from;
+    long n = 0;
+    int i, k;
+    if (p->camera_placed)
+        return phong_scene__fail(
+            p, PHONG_ERROR_FORMAT,
+            "camera fit works out eye, center, near and far: give none of them");
+    if (sc->orthographic)
+        return phong_scene__fail(p, PHONG_ERROR_FORMAT,
+                                 "camera fit frames a perspective camera (fovy), not ortho");
+    for (i = 0; i < sc->object_count; i++) {
+        const phong_scene_object *o = &sc->objects[i];
+        for (k = 0; k < o->mesh.vertex_count; k++, n++) {
+            phong_vec3 q = phong_mat4_point(o->model, o->mesh.positions[k]);
+            lo = n ? phong_v3(q.x < lo.x ? q.x : lo.x, q.y < lo.y ? q.y : lo.y,
+                              q.z < lo.z ? q.z : lo.z)
+                   : q;
+            hi = n ? phong_v3(q.x > hi.x ? q.x : hi.x, q.y > hi.y ? q.y : hi.y,
+                              q.z > hi.z ? q.z : hi.z)
+                   : q;
+        }
+    }
+    if (n == 0)
+        return phong_scene__fail(p, PHONG_ERROR_FORMAT, "camera fit: no object to frame");
+    from =
+        phong_v3((float)(sin(yaw) * cos(pitch)), (float)sin(pitch), (float)(cos(yaw) * cos(pitch)));
+    if (phong_camera_fit(lo, hi, from, sc->up, (float)((double)sc->fovy_degrees * rad),
+                         (float)sc->width / (float)sc->height, sc->fit_margin, &sc->eye,
+                         &sc->center, &sc->znear, &sc->zfar) != PHONG_OK)
+        return phong_scene__fail(p, PHONG_ERROR_FORMAT,
+                                 "camera fit: the objects are one point, or up is along the view");
+    return PHONG_OK;
+}
+
 /* After the last line: camera checks, matrices, defaults resolved. */
 PHONG_SCENE__FN phong_error phong_scene__finish(phong_scene__parser *p) {
     phong_scene *sc = p->sc;
-    phong_vec3 dir = phong_sub(sc->center, sc->eye), side;
+    phong_vec3 dir, side;
     float aspect = (float)sc->width / (float)sc->height;
     int i;
     p->line = p->camera_line;
+    if (sc->fit) {
+        phong_error r = phong_scene__fit(p);
+        if (r != PHONG_OK)
+            return r;
+    } else if (p->fit_option) {
+        return phong_scene__fail(p, PHONG_ERROR_FORMAT,
+                                 "'yaw', 'pitch' and 'margin' go with 'camera fit'");
+    }
+    dir = phong_sub(sc->center, sc->eye);
     if (phong_length(dir) <= 1e-6f * (1.0f + phong_length(sc->eye)))
         return phong_scene__fail(p, PHONG_ERROR_FORMAT, "camera eye and center coincide");
     side = phong_cross(phong_normalize(dir), phong_normalize(sc->up));
@@ -1353,6 +1441,7 @@ PHONG_SCENEDEF phong_error phong_scene_parse(const char *text, size_t len, const
     scene->fovy_degrees = 45.0f;
     scene->ortho_height = 2.0f;
     scene->znear = 0.1f;
+    scene->fit_margin = 0.05f;
     scene->zfar = 100.0f;
     if ((r = phong_scene__add_material(
              &p, "default", 7,

@@ -1414,8 +1414,40 @@ static void test_obj_pairs_linear(void **state) {
     free(plain);
 }
 
+/* camera fit: the eye from the objects' box through phong_camera_fit. A
+ * unit cube seen down -Z at margin 0, fovy 45: its near corners (z = 1,
+ * |x| = |y| = 1) bound the distance, 1 + 1 / tan(22.5 deg) = 3.4142136. */
+static void test_scene_camera_fit(void **state) {
+    phong_scene s;
+    phong_scene_error e;
+    (void)state;
+    assert_int_equal(parse_scene("size 100 100\ncamera fit margin 0\ncube\n", &s, &e), PHONG_OK);
+    assert_vec3_close(s.center, 0, 0, 0, 0);
+    assert_vec3_close(s.eye, 0, 0, 1.0 + 1.0 / tan(22.5 * 3.14159265358979 / 180.0), 2e-6);
+    assert_true(s.znear > 0.0f && s.znear < 2.4142f && s.zfar > 4.4142f);
+    phong_scene_free(&s);
+    /* yaw 90: from +X; the object's model matrix moves the box */
+    assert_int_equal(
+        parse_scene("size 100 100\ncamera fit yaw 90 margin 0\ncube pos 0 5 0\n", &s, &e),
+        PHONG_OK);
+    assert_vec3_close(s.center, 0, 5, 0, 0);
+    assert_close(s.eye.x, 3.4142136, 2e-6);
+    assert_close(s.eye.y, 5.0, 1e-6);
+    assert_close(s.eye.z, 0.0, 1e-6);
+    phong_scene_free(&s);
+    expect_scene_error("camera fit eye 0 0 3\ncube\n", 1,
+                       "camera fit works out eye, center, near and far");
+    expect_scene_error("camera yaw 30\ncube\n", 1,
+                       "'yaw', 'pitch' and 'margin' go with 'camera fit'");
+    expect_scene_error("camera fit ortho 3\ncube\n", 1, "not ortho");
+    expect_scene_error("camera fit\n", 1, "camera fit: no object to frame");
+    expect_scene_error("camera fit pitch 90\ncube\n", 1, "'pitch' must be between -90 and 90");
+    expect_scene_error("camera fit margin 1\ncube\n", 1, "'margin' must be in [0, 1)");
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_scene_camera_fit),
         cmocka_unit_test(test_numbers_ignore_locale),
         cmocka_unit_test(test_parse_float_rounds_once),
         cmocka_unit_test(test_numbers_multibyte_point),

@@ -1,6 +1,7 @@
 /* test_raster.c - coverage (pixel centres, top-left rule, watertightness),
  * slivers), depth test, culling, degenerate triangles, scissor tiles (the
- * same bits whatever the split), index and count errors. Clipping is in
+ * same bits whatever the split), index and count errors, framing (a mesh's
+ * box and a camera fitted to it). Clipping is in
  * test_clipping.c, non-finite and extreme input in test_extreme.c, NULL
  * arguments in test_usage.c.
  *
@@ -1439,8 +1440,137 @@ static void test_draw_ignores_env_eye(void **state) {
     phong_target_destroy(&t);
 }
 
+/* ---- framing ----------------------------------------------------------------------------------
+ */
+
+/* The box of a mesh's positions, exactly; bad meshes are refused. */
+static void test_mesh_bounds(void **state) {
+    phong_mesh m, bad = phong_mesh_defaults();
+    phong_vec3 lo, hi, pos[3] = {{1, 2, 3}, {-4, 5, 0.5f}, {2, -1, 7}};
+    unsigned idx[3] = {0, 1, 2};
+    (void)state;
+    assert_int_equal(phong_mesh_cube(&m), PHONG_OK);
+    assert_int_equal(phong_mesh_bounds(&m, &lo, &hi), PHONG_OK);
+    assert_vec3_exact(lo, -1, -1, -1);
+    assert_vec3_exact(hi, 1, 1, 1);
+    phong_mesh_free(&m);
+    m = mesh_positions(pos, 3, idx, 1);
+    assert_int_equal(phong_mesh_bounds(&m, &lo, &hi), PHONG_OK);
+    assert_vec3_exact(lo, -4, -1, 0.5f);
+    assert_vec3_exact(hi, 2, 5, 7);
+    pos[1].y = NAN;
+    assert_int_equal(phong_mesh_bounds(&m, &lo, &hi), PHONG_ERROR_NON_FINITE);
+    assert_int_equal(phong_mesh_bounds(&bad, &lo, &hi), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_mesh_bounds(NULL, &lo, &hi), PHONG_ERROR_INVALID_ARGUMENT);
+}
+
+/* The largest |NDC x| and |NDC y| of the box's corners seen by the fitted
+ * camera, and whether every corner lies between near and far. */
+static int fit_extent(phong_vec3 lo, phong_vec3 hi, const phong_render *r, double *ex, double *ey) {
+    phong_mat4 vp = phong_mat4_mul(r->projection, r->view);
+    int k, inside = 1;
+    *ex = *ey = 0.0;
+    for (k = 0; k < 8; k++) {
+        phong_vec3 c = phong_v3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+        const float *m = vp.m;
+        double x = m[0] * c.x + m[4] * c.y + m[8] * c.z + m[12];
+        double y = m[1] * c.x + m[5] * c.y + m[9] * c.z + m[13];
+        double z = m[2] * c.x + m[6] * c.y + m[10] * c.z + m[14];
+        double w = m[3] * c.x + m[7] * c.y + m[11] * c.z + m[15];
+        inside &= w > 0.0 && z / w > -1.0 && z / w < 1.0;
+        *ex = fabs(x / w) > *ex ? fabs(x / w) : *ex;
+        *ey = fabs(y / w) > *ey ? fabs(y / w) : *ey;
+    }
+    return inside;
+}
+
+/* phong_camera_fit: the box's corners reach 1 - margin of the image on the
+ * tighter axis and stay inside it on the other, between near and far, from
+ * any direction; a rendered sphere fills its fitted image to the margin. */
+static void test_camera_fit(void **state) {
+    static const float aspects[] = {1.0f, 1.6f, 0.5f};
+    const phong_vec3 lo = phong_v3(-1.5f, -0.25f, 2.0f), hi = phong_v3(0.5f, 0.75f, 6.0f);
+    phong_vec3 eye, center, from[4];
+    float zn, zf, margin = 0.1f, fovy = 0.7f;
+    int a, d;
+    (void)state;
+    from[0] = phong_v3(0, 0, 1);
+    from[1] = phong_v3(1, 0.5f, 0.2f);
+    from[2] = phong_v3(-0.3f, -1, -2);
+    from[3] = phong_v3(0, 0.1f, -1);
+    for (a = 0; a < 3; a++)
+        for (d = 0; d < 4; d++) {
+            phong_render r = phong_render_defaults();
+            double ex, ey;
+            assert_int_equal(phong_camera_fit(lo, hi, from[d], phong_v3(0, 1, 0), fovy, aspects[a],
+                                              margin, &eye, &center, &zn, &zf),
+                             PHONG_OK);
+            assert_vec3_exact(center, -0.5f, 0.25f, 4.0f);
+            r.view = phong_mat4_look_at(eye, center, phong_v3(0, 1, 0));
+            r.projection = phong_mat4_perspective(fovy, aspects[a], zn, zf);
+            assert_true(fit_extent(lo, hi, &r, &ex, &ey));
+            assert_true(ex <= 0.9 + 1e-5 && ey <= 0.9 + 1e-5);
+            assert_true(fabs((ex > ey ? ex : ey) - 0.9) < 1e-5);
+        }
+    /* bad input */
+    assert_int_equal(phong_camera_fit(lo, hi, phong_v3(0, 0, 0), phong_v3(0, 1, 0), fovy, 1.0f,
+                                      margin, &eye, &center, &zn, &zf),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_camera_fit(lo, hi, phong_v3(0, 1, 0), phong_v3(0, 1, 0), fovy, 1.0f,
+                                      margin, &eye, &center, &zn, &zf),
+                     PHONG_ERROR_INVALID_ARGUMENT); /* up along the view */
+    assert_int_equal(phong_camera_fit(hi, lo, from[0], phong_v3(0, 1, 0), fovy, 1.0f, margin, &eye,
+                                      &center, &zn, &zf),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_camera_fit(lo, hi, from[0], phong_v3(0, 1, 0), fovy, 1.0f, 1.0f, &eye,
+                                      &center, &zn, &zf),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_camera_fit(lo, lo, from[0], phong_v3(0, 1, 0), fovy, 1.0f, margin, &eye,
+                                      &center, &zn, &zf),
+                     PHONG_ERROR_INVALID_ARGUMENT); /* a point: nothing to frame */
+}
+
+/* A cube fitted at margin 0.25 into a 64x64 target: what it covers lies in
+ * the middle 48x48 pixels and reaches that square's edge (within a pixel). */
+static void test_camera_fit_render(void **state) {
+    phong_mesh cube;
+    phong_vec3 lo, hi, eye, center;
+    phong_target t;
+    phong_render r = flat_render();
+    phong_material mat = phong_material_plastic();
+    phong_lighting env = phong_lighting_defaults();
+    float zn, zf;
+    int x, y, x0 = 64, x1 = -1, y0 = 64, y1 = -1;
+    (void)state;
+    env.ambient = phong_v3(1, 1, 1);
+    assert_int_equal(phong_mesh_cube(&cube), PHONG_OK);
+    assert_int_equal(phong_mesh_bounds(&cube, &lo, &hi), PHONG_OK);
+    assert_int_equal(phong_camera_fit(lo, hi, phong_v3(1, 0.7f, 2), phong_v3(0, 1, 0), 0.9f, 1.0f,
+                                      0.25f, &eye, &center, &zn, &zf),
+                     PHONG_OK);
+    r.view = phong_mat4_look_at(eye, center, phong_v3(0, 1, 0));
+    r.projection = phong_mat4_perspective(0.9f, 1.0f, zn, zf);
+    target_black(&t, 64, 64);
+    assert_int_equal(phong_draw(&t, &cube, &mat, &env, &r, NULL), PHONG_OK);
+    for (y = 0; y < 64; y++)
+        for (x = 0; x < 64; x++)
+            if (t.rgb[3 * (y * 64 + x)] > 0.0f) {
+                x0 = x < x0 ? x : x0;
+                x1 = x > x1 ? x : x1;
+                y0 = y < y0 ? y : y0;
+                y1 = y > y1 ? y : y1;
+            }
+    assert_true(x0 >= 8 && y0 >= 8 && x1 <= 55 && y1 <= 55);
+    assert_true(x0 <= 9 || y0 <= 9 || x1 >= 54 || y1 >= 54);
+    phong_target_destroy(&t);
+    phong_mesh_free(&cube);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_mesh_bounds),
+        cmocka_unit_test(test_camera_fit),
+        cmocka_unit_test(test_camera_fit_render),
         cmocka_unit_test(test_fill_rule_corner_vertices),
         cmocka_unit_test(test_fill_rule_centre_vertices),
         cmocka_unit_test(test_fill_rule_vertex_on_centre),
