@@ -4,10 +4,9 @@
  * write goes into a temporary directory of the working directory, which is
  * removed at the end.
  *
- * PNG files are read back by the small independent reader below: it checks
- * every chunk's CRC-32 (bit by bit, no table) and the zlib stream's Adler-32
- * (summed byte by byte), takes only stored deflate blocks (what the writer
- * makes; anything else fails the test), and undoes filter 0. */
+ * PNG files are read back by the tests' independent reader (png_check.h):
+ * every chunk's CRC-32, the inflated stream's Adler-32, the row filters
+ * undone. */
 #define _POSIX_C_SOURCE 200809L
 #include "test_util.h"
 
@@ -225,253 +224,13 @@ static void test_render_usage_errors(void **state) {
 
 /* ---- PNG read back ------------------------------------------------------------- */
 
-/* An RGB PNG read back by the tests' own reader, png_check.h. */
-static unsigned char *png_read_stored(const char *path, int *w, int *h) {
+/* An RGB PNG read back by the tests' own reader, png_check.h (any deflate
+ * blocks and row filters: the committed README pictures too). */
+static unsigned char *png_read_rgb(const char *path, int *w, int *h) {
     int ch;
     unsigned char *px = png_check_read(path, w, h, &ch);
     assert_int_equal(ch, 3);
     return px;
-}
-
-/* ---- a general PNG reader, for the committed README pictures ------------------
- * Those are recompressed (deflate with Huffman codes, adaptive filters) to keep
- * the repository small, so comparing them with demo's output needs a whole
- * inflate (RFC 1951) and PNG's five row filters. 8-bit RGB, no interlace. */
-
-typedef struct bits_in {
-    const unsigned char *p;
-    size_t n, pos;
-    unsigned long buf;
-    int have;
-} bits_in;
-
-/* The next `need` bits, least significant first; -1 past the end. */
-static long take_bits(bits_in *b, int need) {
-    long v;
-    while (b->have < need) {
-        if (b->pos >= b->n)
-            return -1;
-        b->buf |= (unsigned long)b->p[b->pos++] << b->have;
-        b->have += 8;
-    }
-    v = (long)(b->buf & ((1ul << need) - 1ul));
-    b->buf >>= need;
-    b->have -= need;
-    return v;
-}
-
-/* A canonical Huffman code: how many codes of each length, symbols in code order. */
-typedef struct huffman {
-    short count[16], symbol[320];
-} huffman;
-
-static void huffman_build(huffman *h, const unsigned char *len, int n) {
-    short offs[16];
-    int i;
-    memset(h->count, 0, sizeof h->count);
-    for (i = 0; i < n; i++)
-        h->count[len[i]]++;
-    h->count[0] = 0;
-    offs[1] = 0;
-    for (i = 1; i < 15; i++)
-        offs[i + 1] = (short)(offs[i] + h->count[i]);
-    for (i = 0; i < n; i++)
-        if (len[i])
-            h->symbol[offs[len[i]]++] = (short)i;
-}
-
-/* Codes are read bit by bit, most significant first: at each length, the
- * codes of that length are the next count[len] values. */
-static int huffman_decode(bits_in *b, const huffman *h) {
-    long code = 0, first = 0, index = 0, bit;
-    int len;
-    for (len = 1; len < 16; len++) {
-        if ((bit = take_bits(b, 1)) < 0)
-            return -1;
-        code |= bit;
-        if (code - h->count[len] < first)
-            return h->symbol[index + (code - first)];
-        index += h->count[len];
-        first = (first + h->count[len]) << 1;
-        code <<= 1;
-    }
-    return -1;
-}
-
-/* Appends to *out (capacity cap); 0 when the data is not valid deflate. */
-static int inflate_all(const unsigned char *z, size_t zn, unsigned char *out, size_t cap,
-                       size_t *outn) {
-    static const short lbase[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
-                                    31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
-    static const short lextra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
-                                     2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
-    static const short dbase[30] = {1,    2,    3,    4,    5,    7,    9,    13,    17,    25,
-                                    33,   49,   65,   97,   129,  193,  257,  385,   513,   769,
-                                    1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
-    static const short dextra[30] = {0, 0, 0, 0, 1, 1, 2, 2,  3,  3,  4,  4,  5,  5,  6,
-                                     6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
-    static const unsigned char order[19] = {16, 17, 18, 0, 8,  7, 9,  6, 10, 5,
-                                            11, 4,  12, 3, 13, 2, 14, 1, 15};
-    bits_in b;
-    size_t n = 0;
-    long last = 0, type;
-    memset(&b, 0, sizeof b);
-    b.p = z;
-    b.n = zn;
-    while (!last) {
-        huffman lit, dist;
-        unsigned char len[320];
-        int i, sym;
-        last = take_bits(&b, 1);
-        type = take_bits(&b, 2);
-        if (last < 0 || type < 0 || type == 3)
-            return 0;
-        if (type == 0) { /* stored: byte-aligned LEN, NLEN, bytes */
-            size_t k, cnt;
-            b.buf = 0;
-            b.have = 0;
-            if (b.pos + 4 > zn)
-                return 0;
-            cnt = (size_t)z[b.pos] | (size_t)z[b.pos + 1] << 8;
-            if ((cnt ^ ((size_t)z[b.pos + 2] | (size_t)z[b.pos + 3] << 8)) != 0xFFFF)
-                return 0;
-            b.pos += 4;
-            if (b.pos + cnt > zn || n + cnt > cap)
-                return 0;
-            for (k = 0; k < cnt; k++)
-                out[n++] = z[b.pos++];
-            continue;
-        }
-        if (type == 1) { /* fixed codes */
-            for (i = 0; i < 288; i++)
-                len[i] = (unsigned char)(i < 144 ? 8 : i < 256 ? 9 : i < 280 ? 7 : 8);
-            huffman_build(&lit, len, 288);
-            for (i = 0; i < 30; i++)
-                len[i] = 5;
-            huffman_build(&dist, len, 30);
-        } else { /* dynamic: the code lengths, themselves Huffman-coded */
-            long nlen = take_bits(&b, 5) + 257, ndist = take_bits(&b, 5) + 1;
-            long ncode = take_bits(&b, 4) + 4;
-            huffman lencode;
-            memset(len, 0, sizeof len);
-            if (nlen > 286 || ndist > 30 || ncode < 4)
-                return 0;
-            for (i = 0; i < ncode; i++) {
-                long v = take_bits(&b, 3);
-                if (v < 0)
-                    return 0;
-                len[order[i]] = (unsigned char)v;
-            }
-            huffman_build(&lencode, len, 19);
-            memset(len, 0, sizeof len);
-            for (i = 0; i < nlen + ndist;) {
-                long rep, v = 0;
-                sym = huffman_decode(&b, &lencode);
-                if (sym < 0)
-                    return 0;
-                if (sym < 16) {
-                    len[i++] = (unsigned char)sym;
-                    continue;
-                }
-                if (sym == 16) {
-                    if (i == 0)
-                        return 0;
-                    v = len[i - 1];
-                    rep = 3 + take_bits(&b, 2);
-                } else {
-                    rep = sym == 17 ? 3 + take_bits(&b, 3) : 11 + take_bits(&b, 7);
-                }
-                if (rep < 3 || i + rep > nlen + ndist)
-                    return 0;
-                while (rep--)
-                    len[i++] = (unsigned char)v;
-            }
-            huffman_build(&lit, len, (int)nlen);
-            huffman_build(&dist, len + nlen, (int)ndist);
-        }
-        while ((sym = huffman_decode(&b, &lit)) != 256) {
-            long length, d, e;
-            if (sym < 0)
-                return 0;
-            if (sym < 256) {
-                if (n >= cap)
-                    return 0;
-                out[n++] = (unsigned char)sym;
-                continue;
-            }
-            sym -= 257;
-            if (sym >= 29 || (e = take_bits(&b, lextra[sym])) < 0)
-                return 0;
-            length = lbase[sym] + e;
-            sym = huffman_decode(&b, &dist);
-            if (sym < 0 || sym >= 30 || (e = take_bits(&b, dextra[sym])) < 0)
-                return 0;
-            d = dbase[sym] + e;
-            if ((size_t)d > n || n + (size_t)length > cap)
-                return 0;
-            for (; length > 0; length--, n++)
-                out[n] = out[n - (size_t)d];
-        }
-    }
-    *outn = n;
-    return 1;
-}
-
-static int paeth(int a, int b, int c) {
-    int p = a + b - c, pa = abs(p - a), pb = abs(p - b), pc = abs(p - c);
-    return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
-}
-
-/* Any 8-bit RGB PNG without interlace, into a malloc'd w*h*3 array. */
-static unsigned char *png_read_any(const char *path, int *w, int *h) {
-    unsigned char *file, *z = NULL, *raw, *rgb;
-    size_t size, pos = 8, zn = 0, rn = 0, stride;
-    int x, y;
-    file = read_all(path, &size);
-    assert_memory_equal(file, "\x89PNG\r\n\x1a\n", 8);
-    *w = *h = 0;
-    while (pos + 12 <= size) {
-        unsigned long len = png_check_be32(file + pos);
-        assert_true(pos + 12 + len <= size);
-        if (memcmp(file + pos + 4, "IHDR", 4) == 0) {
-            *w = (int)png_check_be32(file + pos + 8);
-            *h = (int)png_check_be32(file + pos + 12);
-            assert_memory_equal(file + pos + 16, "\x08\x02\x00\x00\x00", 5);
-        } else if (memcmp(file + pos + 4, "IDAT", 4) == 0) {
-            z = (unsigned char *)realloc(z, zn + len);
-            assert_non_null(z);
-            memcpy(z + zn, file + pos + 8, len);
-            zn += len;
-        }
-        pos += 12 + len;
-    }
-    free(file);
-    assert_true(*w > 0 && *h > 0 && zn > 6);
-    stride = 3u * (size_t)*w;
-    raw = (unsigned char *)malloc((size_t)*h * (stride + 1));
-    rgb = (unsigned char *)malloc((size_t)*h * stride);
-    assert_true(raw && rgb);
-    assert_true(
-        inflate_all(z + 2, zn - 6, raw, (size_t)*h * (stride + 1), &rn)); /* zlib head, Adler */
-    assert_int_equal(rn, (size_t)*h * (stride + 1));
-    free(z);
-    for (y = 0; y < *h; y++) {
-        const unsigned char *f = raw + (size_t)y * (stride + 1) + 1;
-        unsigned char *o = rgb + (size_t)y * stride, *up = y ? o - stride : NULL;
-        int filter = f[-1];
-        assert_true(filter <= 4);
-        for (x = 0; x < (int)stride; x++) {
-            int a = x >= 3 ? o[x - 3] : 0, b = up ? up[x] : 0, c = up && x >= 3 ? up[x - 3] : 0;
-            int pred = filter == 1   ? a
-                       : filter == 2 ? b
-                       : filter == 3 ? (a + b) / 2
-                       : filter == 4 ? paeth(a, b, c)
-                                     : 0;
-            o[x] = (unsigned char)(f[x] + pred);
-        }
-    }
-    free(raw);
-    return rgb;
 }
 
 /* The README's pictures (examples/images) are what demo draws now, pixel for
@@ -490,9 +249,9 @@ static void test_readme_images_are_demos(void **state) {
         int w, h, cw, ch;
         size_t i, n, differ = 0;
         snprintf(path, sizeof path, "cli_readme/%s.png", names[k]);
-        fresh = png_read_stored(path, &w, &h);
+        fresh = png_read_rgb(path, &w, &h);
         snprintf(path, sizeof path, "%s/examples/images/%s.png", PHONG_SOURCE_DIR, names[k]);
-        committed = png_read_any(path, &cw, &ch);
+        committed = png_read_rgb(path, &cw, &ch);
         assert_true(w == cw && h == ch);
         n = (size_t)w * (size_t)h * 3u;
         for (i = 0; i < n; i++)
@@ -517,7 +276,7 @@ static void test_render_png_equals_ppm(void **state) {
     (void)state;
     assert_int_equal(run("render", png_args), 0);
     assert_int_equal(run("render", ppm_args), 0);
-    png = png_read_stored("cli_render.png", &pw, &ph);
+    png = png_read_rgb("cli_render.png", &pw, &ph);
     assert_int_equal(phong_read_ppm("cli_render.ppm", &ppm, &qw, &qh), PHONG_OK);
     assert_true(pw == qw && ph == qh);
     assert_memory_equal(png, ppm, (size_t)pw * (size_t)ph * 3u);
@@ -554,7 +313,7 @@ static void test_demo_labels(void **state) {
     int w, h, k;
     (void)state;
     assert_int_equal(run("demo", args), 0);
-    img = png_read_stored("cli_demo/contact_sheet.png", &w, &h);
+    img = png_read_rgb("cli_demo/contact_sheet.png", &w, &h);
     assert_int_equal(w, 100 + 3 * 256 + 4 * 4);
     assert_int_equal(h, 28 + 3 * 256 + 4 * 4);
     for (k = 0; k < 3; k++) {
@@ -564,7 +323,7 @@ static void test_demo_labels(void **state) {
                     20);
     }
     free(img);
-    img = png_read_stored("cli_demo/lights.png", &w, &h);
+    img = png_read_rgb("cli_demo/lights.png", &w, &h);
     assert_int_equal(w, 3 * 320 + 4 * 4);
     assert_int_equal(h, 2 * 240 + 3 * 4);
     for (k = 0; k < 6; k++) {
