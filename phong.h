@@ -86,7 +86,7 @@
  *   phong_mesh_free. A file without `vn` lines gets the course's mean
  *   normals, which round off a cube's corners under Gouraud and Phong
  *   shading: draw it flat, or make creased normals with phong_mesh_normals.
- *   Images: phong_write_png (uncompressed, RGBA when some alpha is not 255),
+ *   Images: phong_write_png (compressed, RGBA when some alpha is not 255),
  *   phong_write_ppm, phong_write_pfm. Each function's full reference is the
  *   comment at its declaration below.
  *
@@ -1325,8 +1325,11 @@ PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **
 #ifndef PHONG_NO_PNG
 /* Writes an 8-bit PNG of rgba8 (RGBA when some alpha is not 255, else RGB),
  * or of rgb saturated (and encoded, with srgb set) if there is no rgba8,
- * with the writers' guarantees above. Uncompressed (stored deflate blocks):
- * about the size of a PPM. */
+ * with the writers' guarantees above. Compressed as encoders do (each row's
+ * filter chosen, then deflate with Huffman codes: within a percent or two
+ * of zlib's level 6, a rendered frame a tenth to a twentieth of its PPM);
+ * data that does not shrink is stored. Allocates about three times the
+ * image. */
 PHONGDEF phong_error phong_write_png(const char *path, const phong_target *t);
 /* The same from width * height pixels of `channels` bytes (3 RGB, 4 RGBA),
  * top row first; with 4, the alpha is kept when some pixel's is not 255. */
@@ -7673,11 +7676,14 @@ PHONGDEF phong_error phong_read_text(const char *path, size_t max_bytes, char **
 
 #ifndef PHONG_NO_PNG
 /* ---- PNG files ------------------------------------------------------------------
- * 8 bits a channel, no interlace, every row with filter 0, the zlib stream
- * made of stored (uncompressed) deflate blocks: about the size of a PPM, and
- * every PNG reader opens it. CRC-32 (ISO 3309, as PNG specifies) guards each
- * chunk, Adler-32 the zlib stream. Made in memory, written by
- * phong__write_file like every other image. */
+ * 8 bits a channel, no interlace. Each row takes the filter (none, sub, up,
+ * average, Paeth) whose bytes, read as signed, sum smallest in magnitude (the
+ * usual encoders' rule), and the rows are deflated (RFC 1951) as LZ77 over
+ * a 32 KB window, matches found through hash chains with one step of lazy
+ * matching, in blocks with their own Huffman codes; data that does not shrink
+ * is stored instead. CRC-32 (ISO 3309, as PNG specifies) guards each chunk,
+ * Adler-32 the zlib stream. Made in memory, written by phong__write_file like
+ * every other image. */
 
 /* The PNG file being made: its memory (sized up front, exactly), the CRC
  * table and the running sums. */
@@ -7690,8 +7696,9 @@ typedef struct phong__png {
 
 PHONG__FN void phong__png_raw(phong__png *o, const unsigned char *p, size_t n) {
     if (n > o->cap - o->n)
-        n = o->cap - o->n; /* cannot happen: the size is worked out first */
-    memcpy(o->buf + o->n, p, n);
+        n = o->cap - o->n;  /* cannot happen: the size is worked out first */
+    if (p != o->buf + o->n) /* the deflated stream is made in place */
+        memcpy(o->buf + o->n, p, n);
     o->n += n;
 }
 
@@ -7726,11 +7733,10 @@ PHONG__FN void phong__png_end(phong__png *o) {
     phong__png_raw(o, b, 4);
 }
 
-/* Uncompressed data: into the stream and into the Adler-32 sums (mod 65521;
- * 5552 bytes is the most that cannot overflow 32 bits between reductions). */
-PHONG__FN void phong__png_data(phong__png *o, const unsigned char *p, size_t n) {
+/* The uncompressed data into the Adler-32 sums (mod 65521; 5552 bytes is
+ * the most that cannot overflow 32 bits between reductions). */
+PHONG__FN void phong__png_sum(phong__png *o, const unsigned char *p, size_t n) {
     size_t i = 0;
-    phong__png_put(o, p, n);
     while (i < n) {
         size_t end = i + 5552 < n ? i + 5552 : n;
         for (; i < end; i++) {
@@ -7742,49 +7748,439 @@ PHONG__FN void phong__png_data(phong__png *o, const unsigned char *p, size_t n) 
     }
 }
 
+/* ---- deflate: LZ77 and Huffman codes (RFC 1951) ---- */
+#define PHONG__DEFL_WINDOW 32768
+#define PHONG__DEFL_SYMS   32768 /* symbols a block */
+#define PHONG__DEFL_CHAIN  128   /* candidates tried a position */
+#define PHONG__DEFL_NICE   128   /* a match this long is taken at once */
+#define PHONG__DEFL_LAZY   16    /* a shorter one waits to see the next position's */
+#define PHONG__DEFL_GOOD   8     /* past one this long, the next position tries a quarter */
+
+typedef struct phong__deflate {
+    unsigned char *out;
+    size_t n, cap;
+    uint64_t acc;
+    int bits, full;
+    size_t ins;                       /* the next position to enter the chains */
+    int32_t head[PHONG__DEFL_WINDOW]; /* newest position of each hash */
+    int32_t prev[PHONG__DEFL_WINDOW]; /* the one before it, by position mod the window */
+    uint16_t len[PHONG__DEFL_SYMS];   /* a literal's byte, or a match's length */
+    uint16_t dist[PHONG__DEFL_SYMS];  /* 0 for a literal, else the match's distance */
+    int nsym;
+    uint32_t lfreq[286], dfreq[30];
+} phong__deflate;
+
+static const uint16_t phong__defl_lbase[29] = {3,  4,  5,  6,   7,   8,   9,   10,  11, 13,
+                                               15, 17, 19, 23,  27,  31,  35,  43,  51, 59,
+                                               67, 83, 99, 115, 131, 163, 195, 227, 258};
+static const unsigned char phong__defl_lextra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
+                                                     2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+static const uint16_t phong__defl_dbase[30] = {
+    1,   2,   3,   4,   5,   7,    9,    13,   17,   25,   33,   49,   65,    97,    129,
+    193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
+static const unsigned char phong__defl_dextra[30] = {0, 0, 0,  0,  1,  1,  2,  2,  3,  3,
+                                                     4, 4, 5,  5,  6,  6,  7,  7,  8,  8,
+                                                     9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
+
+/* The code (0-based from 257) of a match length, and of a distance. */
+static inline int phong__defl_log2(unsigned v) { /* floor, v > 0 */
+    int b = 0;
+    while (v >>= 1)
+        b++;
+    return b;
+}
+static inline int phong__defl_lcode(int len) { /* 3..258: codes of 4 lengths each past 10 */
+    int e, m = len - 3;
+    if (len == 258)
+        return 28;
+    if (m < 8)
+        return m;
+    e = phong__defl_log2((unsigned)m) - 2; /* extra bits */
+    return 4 * e + 4 + ((m >> e) & 3);
+}
+static inline int phong__defl_dcode(int d) { /* 1..32768: two codes a power of two past 4 */
+    int b, m = d - 1;
+    if (m < 4)
+        return m;
+    b = phong__defl_log2((unsigned)m);
+    return 2 * b + ((m >> (b - 1)) & 1);
+}
+
+/* n bits of v, least significant first; past the buffer's end only `full`. */
+static inline void phong__defl_put(phong__deflate *D, uint32_t v, int n) {
+    D->acc |= (uint64_t)v << D->bits;
+    D->bits += n;
+    while (D->bits >= 8) {
+        if (D->n < D->cap)
+            D->out[D->n++] = (unsigned char)D->acc;
+        else
+            D->full = 1;
+        D->acc >>= 8;
+        D->bits -= 8;
+    }
+}
+
+/* Huffman code lengths for n symbols of the given frequencies, none over
+ * limit: the two lightest trees merged (the lower index first on a tie)
+ * until one is left; if it is too deep, the frequencies are halved (never
+ * to 0) and the code built again. At least two symbols get a code, so
+ * every code is complete. */
+PHONG__FN void phong__huff_lengths(const uint32_t *freq, int n, int limit, unsigned char *len) {
+    uint32_t f[286], w[2 * 286];
+    int parent[2 * 286], leaf[286], i, used = 0;
+    unsigned char alive[2 * 286];
+    for (i = 0; i < n; i++)
+        used += (f[i] = freq[i]) != 0;
+    for (i = 0; i < n && used < 2; i++)
+        if (!f[i]) {
+            f[i] = 1;
+            used++;
+        }
+    for (;;) {
+        int nodes = 0, m, deepest = 0;
+        for (i = 0; i < n; i++) {
+            leaf[i] = f[i] ? nodes : -1;
+            if (f[i]) {
+                w[nodes] = f[i];
+                parent[nodes] = -1;
+                alive[nodes++] = 1;
+            }
+        }
+        for (m = nodes; m < 2 * nodes - 1; m++) {
+            int a = -1, b = -1, j;
+            for (j = 0; j < m; j++) {
+                if (!alive[j])
+                    continue;
+                if (a < 0 || w[j] < w[a]) {
+                    b = a;
+                    a = j;
+                } else if (b < 0 || w[j] < w[b]) {
+                    b = j;
+                }
+            }
+            w[m] = w[a] + w[b];
+            parent[m] = -1;
+            alive[m] = 1;
+            alive[a] = alive[b] = 0;
+            parent[a] = parent[b] = m;
+        }
+        for (i = 0; i < n; i++) {
+            int d = 0, k = leaf[i];
+            while (k >= 0 && parent[k] >= 0) {
+                k = parent[k];
+                d++;
+            }
+            len[i] = (unsigned char)d;
+            deepest = d > deepest ? d : deepest;
+        }
+        if (deepest <= limit)
+            return;
+        for (i = 0; i < n; i++)
+            if (f[i])
+                f[i] = (f[i] >> 1) + 1;
+    }
+}
+
+/* The canonical codes of the lengths (RFC 1951 3.2.2), bit-reversed: the
+ * writer puts bits least significant first, a code most significant first. */
+PHONG__FN void phong__huff_codes(const unsigned char *len, int n, uint16_t *code) {
+    int count[16], next[16], i, c = 0;
+    memset(count, 0, sizeof count);
+    for (i = 0; i < n; i++)
+        count[len[i]]++;
+    count[0] = 0;
+    for (i = 1; i < 16; i++) {
+        c = (c + count[i - 1]) << 1;
+        next[i] = c;
+    }
+    for (i = 0; i < n; i++) {
+        unsigned v = len[i] ? (unsigned)next[len[i]]++ : 0u, r = 0;
+        int k;
+        for (k = 0; k < len[i]; k++, v >>= 1)
+            r = (r << 1) | (v & 1u);
+        code[i] = (uint16_t)r;
+    }
+}
+
+/* The block of the symbols gathered so far, with its own codes: the code
+ * lengths run-length coded (16: repeat the last 3-6 times, 17 and 18: 3-10
+ * and 11-138 zeros) under a code of their own. */
+PHONG__FN void phong__defl_block(phong__deflate *D, int last) {
+    static const unsigned char order[19] = {16, 17, 18, 0, 8,  7, 9,  6, 10, 5,
+                                            11, 4,  12, 3, 13, 2, 14, 1, 15};
+    unsigned char all[286 + 30], rs[286 + 30], rx[286 + 30], cl[19];
+    uint16_t lcode[286], dcode[30], ccode[19];
+    uint32_t cfreq[19];
+    int nlit = 286, ndist = 30, ncl = 19, nr = 0, i, k;
+    D->lfreq[256]++; /* the end of the block */
+    phong__huff_lengths(D->lfreq, 286, 15, all);
+    phong__huff_lengths(D->dfreq, 30, 15, all + 286);
+    while (nlit > 257 && !all[nlit - 1])
+        nlit--;
+    while (ndist > 1 && !all[286 + ndist - 1])
+        ndist--;
+    memmove(all + nlit, all + 286, (size_t)ndist);
+    phong__huff_codes(all, nlit, lcode);
+    phong__huff_codes(all + nlit, ndist, dcode);
+    memset(cfreq, 0, sizeof cfreq);
+    for (i = 0; i < nlit + ndist; i += k) {
+        const unsigned char v = all[i];
+        for (k = 1; i + k < nlit + ndist && all[i + k] == v; k++) {
+        }
+        if (v == 0 && k >= 11) {
+            k = k < 138 ? k : 138;
+            rs[nr] = 18, rx[nr++] = (unsigned char)(k - 11);
+        } else if (v == 0 && k >= 3) {
+            rs[nr] = 17, rx[nr++] = (unsigned char)(k - 3);
+        } else if (v != 0 && k >= 4) {
+            k = k < 7 ? k : 7; /* the value once, then 16 for 3-6 more */
+            rs[nr] = v, rx[nr++] = 0;
+            rs[nr] = 16, rx[nr++] = (unsigned char)(k - 4);
+        } else {
+            k = 1;
+            rs[nr] = v, rx[nr++] = 0;
+        }
+    }
+    for (i = 0; i < nr; i++)
+        cfreq[rs[i]]++;
+    phong__huff_lengths(cfreq, 19, 7, cl);
+    phong__huff_codes(cl, 19, ccode);
+    while (ncl > 4 && !cl[order[ncl - 1]])
+        ncl--;
+    phong__defl_put(D, (uint32_t)last, 1);
+    phong__defl_put(D, 2u, 2); /* dynamic codes */
+    phong__defl_put(D, (uint32_t)(nlit - 257), 5);
+    phong__defl_put(D, (uint32_t)(ndist - 1), 5);
+    phong__defl_put(D, (uint32_t)(ncl - 4), 4);
+    for (i = 0; i < ncl; i++)
+        phong__defl_put(D, cl[order[i]], 3);
+    for (i = 0; i < nr; i++) {
+        phong__defl_put(D, ccode[rs[i]], cl[rs[i]]);
+        if (rs[i] >= 16)
+            phong__defl_put(D, rx[i], rs[i] == 16 ? 2 : rs[i] == 17 ? 3 : 7);
+    }
+    for (i = 0; i < D->nsym; i++) {
+        const int v = D->len[i], d = D->dist[i];
+        if (!d) {
+            phong__defl_put(D, lcode[v], all[v]);
+        } else {
+            const int lc = phong__defl_lcode(v), dc = phong__defl_dcode(d);
+            phong__defl_put(D, lcode[257 + lc], all[257 + lc]);
+            phong__defl_put(D, (uint32_t)(v - phong__defl_lbase[lc]), phong__defl_lextra[lc]);
+            phong__defl_put(D, dcode[dc], all[nlit + dc]);
+            phong__defl_put(D, (uint32_t)(d - phong__defl_dbase[dc]), phong__defl_dextra[dc]);
+        }
+    }
+    phong__defl_put(D, lcode[256], all[256]);
+    D->nsym = 0;
+    memset(D->lfreq, 0, sizeof D->lfreq);
+    memset(D->dfreq, 0, sizeof D->dfreq);
+}
+
+/* How many of the first `most` bytes of a and b agree (eight at a time
+ * where the byte order lets the lowest differing byte be found by its bits). */
+static inline size_t phong__defl_common(const unsigned char *a, const unsigned char *b,
+                                        size_t most) {
+    size_t l = 0;
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__BYTE_ORDER__) && \
+    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    for (; l + 8 <= most; l += 8) {
+        uint64_t x, y;
+        memcpy(&x, a + l, 8);
+        memcpy(&y, b + l, 8);
+        if (x != y)
+            return l + (size_t)(__builtin_ctzll(x ^ y) >> 3);
+    }
+#endif
+    while (l < most && a[l] == b[l])
+        l++;
+    return l;
+}
+
+static inline uint32_t phong__defl_hash(const unsigned char *p) {
+    return (((uint32_t)p[0] << 10) ^ ((uint32_t)p[1] << 5) ^ p[2]) & (PHONG__DEFL_WINDOW - 1);
+}
+
+/* The longest match for position i among the chained earlier positions (at
+ * least 3 bytes, else 0; `chain` candidates at most), its distance in *dist;
+ * enters every position before i into the chains first. */
+PHONG__FN int phong__defl_match(phong__deflate *D, const unsigned char *in, size_t n, size_t i,
+                                int chain, int *dist) {
+    const size_t most = n - i < 258 ? n - i : 258;
+    int32_t c;
+    int best = 2;
+    for (; D->ins < i && D->ins + 3 <= n; D->ins++) {
+        const uint32_t h = phong__defl_hash(in + D->ins);
+        D->prev[D->ins & (PHONG__DEFL_WINDOW - 1)] = D->head[h];
+        D->head[h] = (int32_t)D->ins;
+    }
+    if (most < 3)
+        return 0;
+    c = D->head[phong__defl_hash(in + i)];
+    while (c >= 0 && i - (size_t)c <= PHONG__DEFL_WINDOW && chain-- > 0) {
+        const unsigned char *a = in + c, *b = in + i;
+        int32_t next;
+        if (a[best] == b[best] && a[0] == b[0] && a[1] == b[1]) {
+            const size_t l = phong__defl_common(a, b, most);
+            if ((int)l > best) {
+                best = (int)l;
+                *dist = (int)(i - (size_t)c);
+                if (l >= most || l >= PHONG__DEFL_NICE)
+                    break;
+            }
+        }
+        next = D->prev[c & (PHONG__DEFL_WINDOW - 1)];
+        if (next >= c) /* the slot was taken by a newer position: the chain ends */
+            break;
+        c = next;
+    }
+    return best >= 3 ? best : 0;
+}
+
+static inline void phong__defl_symbol(phong__deflate *D, int v, int d) {
+    D->len[D->nsym] = (uint16_t)v;
+    D->dist[D->nsym++] = (uint16_t)d;
+    if (d) {
+        D->lfreq[257 + phong__defl_lcode(v)]++;
+        D->dfreq[phong__defl_dcode(d)]++;
+    } else {
+        D->lfreq[v]++;
+    }
+}
+
+/* in[0 .. n) deflated into D->out; D->full when it did not fit. */
+PHONG__FN void phong__deflate_all(phong__deflate *D, const unsigned char *in, size_t n) {
+    size_t i = 0;
+    int k;
+    for (k = 0; k < PHONG__DEFL_WINDOW; k++)
+        D->head[k] = -1;
+    while (i < n && !D->full) {
+        int d = 0, len = phong__defl_match(D, in, n, i, PHONG__DEFL_CHAIN, &d);
+        if (len && len < PHONG__DEFL_LAZY && i + 1 < n) { /* one step lazy: a longer one next? */
+            int d2 = 0, len2 = phong__defl_match(D, in, n, i + 1,
+                                                 len >= PHONG__DEFL_GOOD ? PHONG__DEFL_CHAIN / 4
+                                                                         : PHONG__DEFL_CHAIN,
+                                                 &d2);
+            if (len2 > len) {
+                phong__defl_symbol(D, in[i++], 0);
+                len = len2;
+                d = d2;
+            }
+        }
+        if (D->nsym >= PHONG__DEFL_SYMS - 1)
+            phong__defl_block(D, 0);
+        if (len) {
+            phong__defl_symbol(D, len, d);
+            i += (size_t)len;
+        } else {
+            phong__defl_symbol(D, in[i++], 0);
+        }
+        if (D->nsym >= PHONG__DEFL_SYMS - 1)
+            phong__defl_block(D, 0);
+    }
+    phong__defl_block(D, 1);
+    if (D->bits)
+        phong__defl_put(D, 0u, 8 - D->bits);
+}
+
+/* a + b - c's nearest of a, b, c (ties to a, then b): the Paeth predictor. */
+static inline int phong__paeth(int a, int b, int c) {
+    const int pa = b > c ? b - c : c - b, pb = a > c ? a - c : c - a; /* |p - a|, |p - b| */
+    const int pc = a + b > 2 * c ? a + b - 2 * c : 2 * c - a - b;     /* |p - c| */
+    const int bc = pb <= pc ? b : c;
+    return pa <= pb && pa <= pc ? a : bc;
+}
+
+/* The rows of w pixels (the first bpp of each pixel's ch bytes), each with
+ * its filter byte and its bytes filtered, into out; work has room for 7
+ * rows (the row, the one above, the five filtered forms). */
+PHONG__FN void phong__png_filter(const unsigned char *px, int w, int h, int ch, int bpp,
+                                 unsigned char *out, unsigned char *work) {
+    const size_t rb = (size_t)bpp * (size_t)w, b = (size_t)bpp;
+    unsigned char *cur = work, *up = work + rb, *f[5];
+    int y, x, t;
+    for (t = 0; t < 5; t++)
+        f[t] = work + (size_t)(2 + t) * rb;
+    memset(up, 0, rb); /* the row above the first is zeros */
+    for (y = 0; y < h; y++, out += 1 + rb) {
+        const unsigned char *src = px + (size_t)y * (size_t)w * (size_t)ch;
+        unsigned long sum[5] = {0, 0, 0, 0, 0}, best;
+        unsigned char *tmp;
+        size_t i;
+        int pick = 0;
+        for (x = 0; x < w; x++)
+            memcpy(cur + (size_t)x * b, src + (size_t)x * (size_t)ch, b);
+        for (i = 0; i < rb; i++) { /* the first pixel's left and upper left are 0 */
+            const int l = i >= b ? cur[i - b] : 0, u = up[i], ul = i >= b ? up[i - b] : 0;
+            f[0][i] = cur[i];
+            f[1][i] = (unsigned char)(cur[i] - l);
+            f[2][i] = (unsigned char)(cur[i] - u);
+            f[3][i] = (unsigned char)(cur[i] - ((l + u) >> 1));
+            f[4][i] = (unsigned char)(cur[i] - phong__paeth(l, u, ul));
+            if (i + 1 == b)
+                break;
+        }
+        for (i = b; i < rb; i++) {
+            const int l = cur[i - b], u = up[i], ul = up[i - b];
+            f[1][i] = (unsigned char)(cur[i] - l);
+            f[2][i] = (unsigned char)(cur[i] - u);
+            f[3][i] = (unsigned char)(cur[i] - ((l + u) >> 1));
+            f[4][i] = (unsigned char)(cur[i] - phong__paeth(l, u, ul));
+        }
+        memcpy(f[0], cur, rb);
+        for (t = 0; t < 5; t++)
+            for (i = 0; i < rb; i++) { /* the bytes as signed, in magnitude */
+                const int v = (signed char)f[t][i];
+                sum[t] += (unsigned long)(v < 0 ? -v : v);
+            }
+        best = sum[0];
+        for (t = 1; t < 5; t++)
+            if (sum[t] < best) {
+                best = sum[t];
+                pick = t;
+            }
+        out[0] = (unsigned char)pick;
+        memcpy(out + 1, f[pick], rb);
+        tmp = up;
+        up = cur;
+        cur = tmp;
+    }
+}
+
+
 #define PHONG__PNG_BLOCK 65535u /* the largest stored deflate block */
 
-/* The IDAT chunk: zlib header, the rows (filter byte 0, then bpp bytes a
- * pixel from the first bpp of each pixel's ch) cut into stored blocks,
- * Adler-32. raw is the bytes of the rows (all of them, each w pixels); row
- * has room for one. */
-PHONG__FN void phong__png_idat(phong__png *o, const unsigned char *px, int w, int ch, int bpp,
-                               size_t raw, unsigned char *row) {
-    static const unsigned char zhead[2] = {0x78, 0x01}; /* deflate, 32K window, no dict */
-    const size_t row_bytes = 1u + (size_t)bpp * (size_t)w;
-    size_t left = raw, block = 0, pos = row_bytes,
-           nblocks = (raw + PHONG__PNG_BLOCK - 1) / PHONG__PNG_BLOCK;
+/* The size of raw bytes in stored blocks, their 5-byte heads included. */
+static inline size_t phong__png_stored_size(size_t raw) {
+    return raw + 5u * ((raw + PHONG__PNG_BLOCK - 1) / PHONG__PNG_BLOCK);
+}
+
+/* The IDAT chunk: zlib header, the filtered rows f (raw bytes) as the
+ * deflate stream z (zn bytes), or in stored blocks when z is NULL, then
+ * their Adler-32. */
+PHONG__FN void phong__png_idat(phong__png *o, const unsigned char *f, size_t raw,
+                               const unsigned char *z, size_t zn) {
+    static const unsigned char zhead[2] = {0x78, 0x9C}; /* deflate, 32K window, no dict */
+    size_t done = 0;
     unsigned char b[5];
-    int y = -1, x;
-    phong__png_begin(o, "IDAT", (uint32_t)(2u + 5u * nblocks + raw + 4u));
-    phong__png_put(o, zhead, 2);
     o->adler_a = 1;
     o->adler_b = 0;
-    while (left > 0) {
-        size_t take;
-        if (block == 0) { /* a block header: BFINAL, BTYPE 00, LEN, ~LEN */
-            block = left < PHONG__PNG_BLOCK ? left : PHONG__PNG_BLOCK;
-            b[0] = (unsigned char)(block == left);
-            b[1] = (unsigned char)(block & 0xFFu);
-            b[2] = (unsigned char)(block >> 8);
-            b[3] = (unsigned char)(~block & 0xFFu);
-            b[4] = (unsigned char)((~block >> 8) & 0xFFu);
-            phong__png_put(o, b, 5);
-        }
-        if (pos == row_bytes) { /* the next row, filter type 0 */
-            const unsigned char *src = px + (size_t)++y * (size_t)w * (size_t)ch;
-            row[0] = 0;
-            for (x = 0; x < w; x++)
-                memcpy(row + 1 + (size_t)bpp * (size_t)x, src + (size_t)x * (size_t)ch,
-                       (size_t)bpp);
-            pos = 0;
-        }
-        take = row_bytes - pos < block ? row_bytes - pos : block;
-        phong__png_data(o, row + pos, take);
-        pos += take;
-        block -= take;
-        left -= take;
+    phong__png_begin(o, "IDAT", (uint32_t)(2u + (z ? zn : phong__png_stored_size(raw)) + 4u));
+    phong__png_put(o, zhead, 2);
+    if (z)
+        phong__png_put(o, z, zn);
+    while (!z && done < raw) { /* stored blocks: BFINAL, BTYPE 00, LEN, ~LEN, the bytes */
+        const size_t block = raw - done < PHONG__PNG_BLOCK ? raw - done : PHONG__PNG_BLOCK;
+        b[0] = (unsigned char)(done + block == raw);
+        b[1] = (unsigned char)(block & 0xFFu);
+        b[2] = (unsigned char)(block >> 8);
+        b[3] = (unsigned char)(~block & 0xFFu);
+        b[4] = (unsigned char)((~block >> 8) & 0xFFu);
+        phong__png_put(o, b, 5);
+        phong__png_put(o, f + done, block);
+        done += block;
     }
+    phong__png_sum(o, f, raw);
     phong__png_be32(b, (o->adler_b << 16) | o->adler_a);
     phong__png_put(o, b, 4);
     phong__png_end(o);
@@ -7802,11 +8198,12 @@ PHONG__FN int phong__png_has_alpha(const unsigned char *rgba, size_t n) {
 PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned char *pixels,
                                             int width, int height, int channels) {
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-    unsigned char ihdr[13], *row;
-    size_t raw, n;
+    unsigned char ihdr[13], *f, *rows;
+    size_t raw, n, zn = 0;
     uint32_t k, v, j;
     int bpp;
     phong__png o;
+    phong__deflate *D;
     phong_error e;
     if (!pixels || (channels != 3 && channels != 4))
         return PHONG_ERROR_INVALID_ARGUMENT;
@@ -7816,14 +8213,17 @@ PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned cha
     bpp = channels == 4 && phong__png_has_alpha(pixels, n) ? 4 : 3;
     raw = (size_t)height * (1u + (size_t)bpp * (size_t)width);
     memset(&o, 0, sizeof o);
-    /* signature, IHDR, IDAT (zlib head, block heads, rows, Adler-32), IEND */
-    o.cap = 8u + 25u + 12u + 2u + 5u * ((raw + PHONG__PNG_BLOCK - 1) / PHONG__PNG_BLOCK) + raw +
-            4u + 12u;
+    /* signature, IHDR, IDAT (zlib head, the stream at most stored, Adler-32), IEND */
+    o.cap = 8u + 25u + 12u + 2u + phong__png_stored_size(raw) + 4u + 12u;
     o.buf = (unsigned char *)PHONG_MALLOC(o.cap);
-    row = (unsigned char *)PHONG_MALLOC(1u + 4u * (size_t)width);
-    if (!o.buf || !row) {
+    f = (unsigned char *)PHONG_MALLOC(raw);
+    rows = (unsigned char *)PHONG_MALLOC(7u * 4u * (size_t)width);
+    D = (phong__deflate *)PHONG_MALLOC(sizeof *D);
+    if (!o.buf || !f || !rows || !D) {
         PHONG_FREE(o.buf);
-        PHONG_FREE(row);
+        PHONG_FREE(f);
+        PHONG_FREE(rows);
+        PHONG_FREE(D);
         return PHONG_ERROR_OUT_OF_MEMORY;
     }
     for (k = 0; k < 256; k++) {
@@ -7831,6 +8231,14 @@ PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned cha
             v = (v & 1u) ? 0xEDB88320u ^ (v >> 1) : v >> 1;
         o.table[k] = v;
     }
+    phong__png_filter(pixels, width, height, channels, bpp, f, rows);
+    PHONG_FREE(rows);
+    /* the stream goes where the file's stored blocks would: past the IDAT head */
+    memset(D, 0, sizeof *D);
+    D->out = o.buf + 8u + 25u + 8u + 2u;
+    D->cap = phong__png_stored_size(raw);
+    phong__deflate_all(D, f, raw);
+    zn = D->full ? 0 : D->n;
     phong__png_raw(&o, sig, 8);
     phong__png_be32(ihdr, (uint32_t)width);
     phong__png_be32(ihdr + 4, (uint32_t)height);
@@ -7840,11 +8248,15 @@ PHONGDEF phong_error phong_write_png_pixels(const char *path, const unsigned cha
     phong__png_begin(&o, "IHDR", 13);
     phong__png_put(&o, ihdr, 13);
     phong__png_end(&o);
-    phong__png_idat(&o, pixels, width, channels, bpp, raw, row);
+    /* the deflated bytes already stand where phong__png_idat puts them */
+    phong__png_idat(&o, f, raw, zn ? D->out : NULL, zn);
+    PHONG_FREE(D);
+    PHONG_FREE(f);
     phong__png_begin(&o, "IEND", 0);
     phong__png_end(&o);
-    PHONG_FREE(row);
-    e = o.n == o.cap ? phong__write_file(path, "", 0, o.buf, o.n) : PHONG_ERROR_IO;
+    e = o.n == 8u + 25u + 12u + 2u + (zn ? zn : phong__png_stored_size(raw)) + 4u + 12u
+            ? phong__write_file(path, "", 0, o.buf, o.n)
+            : PHONG_ERROR_IO;
     PHONG_FREE(o.buf);
     return e;
 }

@@ -1,8 +1,9 @@
 /* test_files.c - the image files: PPM and PFM from a target (bytes, header,
  * row order), PNG from phong_write_png and phong_write_png_pixels read back
- * by the tests' own reader (png_check.h: chunks, CRC-32, stored deflate
- * blocks, Adler-32: the pixels are the ones given, RGBA is kept when some
- * alpha is not 255 and RGB written otherwise), and what the one safe writer
+ * by the tests' own reader (png_check.h: chunks, CRC-32, the inflated
+ * stream, Adler-32, the row filters undone: the pixels are the ones given,
+ * RGBA is kept when some alpha is not 255 and RGB written otherwise; smooth
+ * images shrink, noise is stored), and what the one safe writer
  * behind them all does to the file system: a fresh temporary, devices,
  * FIFOs and links written in place, failures leaving nothing behind,
  * concurrent writers, long names. OBJ and scene reading: test_parsers.c.
@@ -152,10 +153,9 @@ static unsigned char *pattern_rgba(int w, int h, int opaque) {
     return p;
 }
 
-/* An image of several stored blocks: RGB rows of 1 + 3 * 300 bytes, 250 of
- * them, are 225250 bytes = 3 full blocks of 65535 + 28645; RGBA rows of
- * 1 + 4 * 300, 300250 bytes = 4 full blocks + 38110. Opaque RGBA in: RGB
- * back; translucent: RGBA back, every byte as given. */
+/* A pattern image (deflated in blocks with their own codes; rows of 1 + 3
+ * or 4 * 300 bytes, 250 of them). Opaque RGBA in: RGB back; translucent:
+ * RGBA back, every byte as given. */
 static void test_png_pixels_round_trip(void **state) {
     const int w = 300, h = 250;
     int opaque;
@@ -178,7 +178,42 @@ static void test_png_pixels_round_trip(void **state) {
     assert_int_equal(unlink("files_round_trip.png"), 0);
 }
 
-/* 1x1 RGB (one block of 4 bytes); bad arguments write nothing. */
+/* The file's size: deflated, a smooth image shrinks to a fraction of its
+ * rows (here, a vertical gradient whose rows differ by one level: the up
+ * filter makes them runs); noise does not shrink, and is stored, 5 bytes a
+ * 65535-byte block beside the rows. Both read back exactly. */
+static void test_png_compresses(void **state) {
+    const int w = 640, h = 480;
+    const size_t raw = (size_t)h * (1u + 3u * (size_t)w);
+    unsigned char *px = (unsigned char *)malloc((size_t)w * (size_t)h * 3u), *back;
+    uint32_t r = 7u;
+    size_t i, size;
+    int k, rw, rh, ch;
+    (void)state;
+    assert_non_null(px);
+    for (k = 0; k < 2; k++) {
+        for (i = 0; i < (size_t)w * (size_t)h * 3u; i++) {
+            r = r * 1664525u + 1013904223u;
+            px[i] =
+                k ? (unsigned char)(r >> 24) : (unsigned char)(i / (3u * (size_t)w) / 2u + i % 3u);
+        }
+        assert_int_equal(phong_write_png_pixels("files_size.png", px, w, h, 3), PHONG_OK);
+        free(png_check_file("files_size.png", &size));
+        if (k)
+            assert_int_equal(size,
+                             8u + 25u + 12u + 2u + raw + 5u * ((raw + 65534u) / 65535u) + 4u + 12u);
+        else
+            assert_true(size < raw / 50u);
+        back = png_check_read("files_size.png", &rw, &rh, &ch);
+        assert_true(rw == w && rh == h && ch == 3);
+        assert_memory_equal(back, px, (size_t)w * (size_t)h * 3u);
+        free(back);
+    }
+    free(px);
+    assert_int_equal(unlink("files_size.png"), 0);
+}
+
+/* 1x1 RGB and RGBA; bad arguments write nothing. */
 static void test_png_pixels_small_and_bad(void **state) {
     static const unsigned char px[4] = {10, 20, 30, 0};
     unsigned char *back;
@@ -489,9 +524,14 @@ static int fifo_write_after_reader_left(void) {
     sigset_t pending;
     struct sigaction sa;
     int ok;
+    uint32_t r = 1u;
+    size_t i;
     if (!px)
         return 0;
-    memset(px, 0x80, (size_t)w * (size_t)h * 4u);
+    for (i = 0; i < (size_t)w * (size_t)h * 4u; i++) { /* noise: 4 MB however it is deflated */
+        r = r * 1664525u + 1013904223u;
+        px[i] = (unsigned char)(r >> 24);
+    }
     errno = 0;
     ok = phong_write_png_pixels(wr_fifo, px, w, h, 4) == PHONG_ERROR_IO && errno == EPIPE;
     free(px);
@@ -786,6 +826,7 @@ int main(void) {
         cmocka_unit_test(test_ppm_bad_directory),
         cmocka_unit_test(test_pfm_header),
         cmocka_unit_test(test_png_pixels_round_trip),
+        cmocka_unit_test(test_png_compresses),
         cmocka_unit_test(test_png_pixels_small_and_bad),
         cmocka_unit_test(test_png_of_target),
         cmocka_unit_test(test_write_leaves_other_files),
