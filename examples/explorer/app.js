@@ -394,7 +394,8 @@ function probeTable(r) {
   row("ambient", "ka Cd Ia", rgb(r.ambient));
   for (j = 0; j < r.lights.length; j++) {
     L = r.lights[j];
-    row("light " + (j + 1), "l; D", rgb(L.l) + "; " + L.distance.toFixed(4));
+    row("light " + (j + 1), "l; D", rgb(L.l) + "; " + (L.directional ? "&infin; (directional)"
+                                                                     : L.distance.toFixed(4)));
     row("", "spot/cone &times; f(D)", L.beam.toFixed(4) + " &times; " + L.attenuation.toFixed(4));
     row("", "Ij", rgb(L.incident));
     row("", "n.l", L.beam === 0 || L.attenuation === 0 ? "(outside the spot or cone: adds nothing)"

@@ -173,6 +173,10 @@ def check_probe(d, native):
         fail("clicked pixel %s, panel shows (%d, %d)" % (CLICK, r["x"], r["y"]))
     if not r["hit"]:
         fail("the clicked pixel shows no surface")
+    # light 1 of the page's scene is directional: its distance is shown as infinite
+    panel = d.js("return document.getElementById('probe-out').textContent;")
+    if not r["lights"][0].get("directional") or "\u221e (directional)" not in panel:
+        fail("light 1 (directional) does not show an infinite distance")
     for mode, (w, px) in native.items():
         i = 3 * (CLICK[1] * w + CLICK[0])
         if r["pixel"][mode] != list(px[i:i + 3]):

@@ -393,8 +393,11 @@ static size_t put_v3(size_t at, const char *name, phong_vec3 v) {
     return put(at, "\"%s\":[%.9g,%.9g,%.9g],", name, v.x, v.y, v.z);
 }
 
-static size_t put_light(size_t at, const phong_light_terms *t) {
+/* One light's terms; a directional light's distance is infinite (null). */
+static size_t put_light(size_t at, const phong_light_terms *t, int directional) {
     at = put(at, "{");
+    if (directional)
+        at = put(at, "\"directional\":true,");
     at = put_v3(at, "l", t->l);
     at = put(at, "\"distance\":%.9g,\"beam\":%.9g,\"attenuation\":%.9g,", t->distance, t->beam,
              t->attenuation);
@@ -451,7 +454,7 @@ EXPORT const char *ex_probe(int x, int y) {
     at = put_v3(at, "ambient", t.ambient);
     at = put(at, "\"lights\":[");
     for (j = 0; j < t.light_count; j++)
-        at = put_light(at, &lt[j]);
+        at = put_light(at, &lt[j], s->lighting.lights[j].type == PHONG_LIGHT_DIRECTIONAL);
     if (t.light_count > 0)
         at--;
     at = put(at, "],");
