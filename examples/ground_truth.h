@@ -77,7 +77,11 @@ typedef struct gt_lighting {
     double ambient[3]; /* Ia */
     const gt_light *lights;
     int light_count;
-    double eye[3]; /* local viewer: v = normalize(eye - p) */
+    double eye[3];      /* local viewer: v = normalize(eye - p) */
+    int infinite;       /* nonzero: v = normalize(view_dir) everywhere */
+    double view_dir[3]; /* toward the viewer */
+    int blinn;          /* nonzero: (n.h)^m, h = normalize(l + v), for (r.v)^m */
+    int two_sided;      /* nonzero: a surface seen from behind (n.(eye - p) < 0) lit with -n */
 } gt_lighting;
 
 typedef struct gt_sphere {
@@ -243,7 +247,9 @@ GT_FN int gt_incident(const gt_light *L, const double p[3], double l[3], double 
 }
 
 /* I = ka Cd Ia + sum_j [kd Cd Ij max(0, n.l) + ks Cs Ij max(0, r.v)^m], with
- * r = 2 n (n.l) - l (EQ 6) and no contribution at all where n.l <= 0. */
+ * r = 2 n (n.l) - l (EQ 6) and no contribution at all where n.l <= 0; or
+ * with Blinn's (n.h)^m; v toward the eye or the infinite viewer's direction;
+ * two-sided, the back of a surface (the eye behind it) lit with -n. */
 GT_FN void gt_shade(const gt_lighting *env, const gt_material *mat, const double p[3],
                     const double normal[3], double out[3]) {
     double n[3], v[3], ev[3];
@@ -251,7 +257,10 @@ GT_FN void gt_shade(const gt_lighting *env, const gt_material *mat, const double
     gt_normalize(normal, n);
     for (k = 0; k < 3; k++)
         ev[k] = env->eye[k] - p[k];
-    gt_normalize(ev, v);
+    if (env->two_sided && gt_dot(n, ev) < 0.0)
+        for (k = 0; k < 3; k++)
+            n[k] = -n[k];
+    gt_normalize(env->infinite ? env->view_dir : ev, v);
     for (k = 0; k < 3; k++)
         out[k] = mat->ka * mat->cd[k] * env->ambient[k];
     if (gt_dot(n, n) == 0.0)
@@ -264,8 +273,10 @@ GT_FN void gt_shade(const gt_lighting *env, const gt_material *mat, const double
         if (!(nl > 0.0))
             continue;
         for (k = 0; k < 3; k++)
-            r[k] = 2.0 * nl * n[k] - l[k];
-        sp = gt_pow(gt_dot(r, v), mat->m);
+            r[k] = env->blinn ? l[k] + v[k] : 2.0 * nl * n[k] - l[k];
+        if (env->blinn)
+            gt_normalize(r, r); /* the half vector */
+        sp = gt_pow(env->blinn ? gt_dot(n, r) : gt_dot(r, v), mat->m);
         for (k = 0; k < 3; k++)
             out[k] += ij[k] * (mat->kd * mat->cd[k] * nl + mat->ks * mat->cs[k] * sp);
     }

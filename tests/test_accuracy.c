@@ -144,7 +144,9 @@ static double uniform(unsigned *st) {
 }
 
 /* gt_shade (double) against phong_shade (float) at the same float point,
- * normal and lights, for every light type and the three presets. Both see the
+ * normal and lights, for every light type and the three presets, under the
+ * reflection vector and Blinn's, a local and an infinite viewer, one- and
+ * two-sided (points on the flip's edge skipped too). Both see the
  * same float inputs, so the difference is the float arithmetic alone: a few
  * ulps of values below ~2, and at most m ulps more through x^m (m = 40:
  * 40 * 2^-24 * 0.4 = 1e-6), well under 1e-5. Points where the equation jumps
@@ -190,8 +192,11 @@ static void test_truth_matches_phong_shade(void **state) {
     genv.lights = G;
     genv.light_count = 6;
     gt_from_v3(env.eye, genv.eye);
-    for (i = 0; i < 4000; i++) {
+    env.view_direction = phong_v3(0.3f, 0.5f, 1.0f);
+    gt_from_v3(env.view_direction, genv.view_dir);
+    for (i = 0; i < 5 * 4000; i++) {
         const phong_material *pm = &mats[i % 4];
+        const int mode = i / 4000; /* reflect, Blinn, infinite, infinite Blinn, two-sided */
         gt_material gm = gt_material_from_phong(pm);
         phong_vec3 pf, nf, cf;
         double p[3], n[3], c[3], nn[3], v[3];
@@ -205,9 +210,19 @@ static void test_truth_matches_phong_shade(void **state) {
         gt_normalize(n, nn);
         if (gt_dot(nn, nn) == 0.0)
             continue;
+        env.specular = mode == 1 || mode == 3 ? PHONG_SPECULAR_BLINN : PHONG_SPECULAR_REFLECT;
+        env.viewer = mode == 2 || mode == 3 ? PHONG_VIEWER_INFINITE : PHONG_VIEWER_LOCAL;
+        env.two_sided = mode == 4;
+        genv.blinn = env.specular == PHONG_SPECULAR_BLINN;
+        genv.infinite = env.viewer == PHONG_VIEWER_INFINITE;
+        genv.two_sided = env.two_sided;
         for (k = 0; k < 3; k++)
             v[k] = genv.eye[k] - p[k];
         gt_normalize(v, v);
+        if (mode == 4 && fabs(gt_dot(nn, v)) < 1e-5)
+            continue; /* two-sided: on the edge of the flip */
+        if (genv.infinite)
+            gt_normalize(genv.view_dir, v);
         for (j = 0; j < 6; j++) {
             double l[3], ij[3], ax[3];
             gt_light lj = G[j];
@@ -231,7 +246,7 @@ static void test_truth_matches_phong_shade(void **state) {
         assert_close(cf.z, c[2], 1e-5);
         checked++;
     }
-    assert_true(checked > 3900);
+    assert_true(checked > 5 * 3800);
 }
 
 /* A known pixel of the exact image: the ray through the image centre hits

@@ -19,6 +19,7 @@ Checks, with a state given in the URL:
   5. at phone width (390 px) nothing overflows sideways;
 and saves a screenshot at 1280x800 (OUT_DIR/explorer.png).
 """
+import re
 import base64
 import json
 import os
@@ -256,6 +257,28 @@ def check_preset_url(d, page):
     print("browser test: #preset=pottery draws Table 1's pottery, and the address names its fields")
 
 
+def check_exact_models(d, page):
+    """The error view has its exact image under Blinn's specular and the infinite viewer too,
+    and the Phong view's error there is as small as under the reflection vector."""
+    seen = []
+    for tail in ["", "&spec=blinn", "&viewer=infinite", "&spec=blinn&viewer=infinite"]:
+        before = frames(d)
+        d.call("POST", d.s("/url"), {"url": "file://%s/index.html#shape=sphere&errof=phong%s"
+                                     % (page, tail)})
+        d.wait("return Number(document.getElementById('status').dataset.frames || 0) != %d;"
+               % before, "the frame of " + (tail or "the reflection vector"))
+        text = d.js("return document.getElementById('error-stats').textContent;")
+        m = re.match(r"of phong: RMS ([0-9.]+)", text)
+        if not m:
+            fail("%s: no exact image: %r" % (tail or "reflect", text))
+        seen.append(float(m.group(1)))
+    if max(seen) > 2.0 * max(seen[0], 0.05):
+        fail("Phong's RMS error against the exact image: %s (reflect, Blinn, infinite, both)"
+             % seen)
+    print("browser test: the exact image exists under Blinn and the infinite viewer; Phong's "
+          "RMS error %s levels (reflect, Blinn, infinite, both)" % seen)
+
+
 def check_url_limits(d, page):
     """An address past the form's limits is held to them: #seg=4000&size=1024 would take the page
     tens of seconds and gigabytes a frame; it draws 256 segments at 512 pixels, and an option the
@@ -354,6 +377,7 @@ def main():
         check_mesh_probe(d, page)
         check_preset_url(d, page)
         check_url_limits(d, page)
+        check_exact_models(d, page)
         d.call("POST", d.s("/window/rect"), {"width": 390, "height": 844})
         wide = d.js("return document.documentElement.scrollWidth - window.innerWidth;")
         if wide > 0:

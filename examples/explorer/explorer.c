@@ -124,18 +124,16 @@ static phong_error draw_view(int v) {
 }
 
 /* The analytic scene of ground_truth.h, when there is one: a single unit
- * sphere (any uniform scale) or plane, lit by the local viewer's reflection
- * vector, one-sided, linear output (the truth knows no Blinn, no infinite
- * viewer, no sRGB). Returns 0 otherwise. */
+ * sphere (any uniform scale) or plane, under either viewer and specular
+ * model, one- or two-sided, linear output (the truth knows no sRGB).
+ * Returns 0 otherwise. */
 static int analytic_scene(gt_scene *g) {
     const phong_scene *s = &ex.scene;
     const phong_scene_object *o = &s->objects[0];
     static gt_light lights[MAX_LIGHTS];
     double proj[16], view[16];
     int j;
-    if (s->object_count != 1 || s->light_count > MAX_LIGHTS || s->srgb ||
-        s->lighting.viewer != PHONG_VIEWER_LOCAL ||
-        s->lighting.specular != PHONG_SPECULAR_REFLECT || s->lighting.two_sided)
+    if (s->object_count != 1 || s->light_count > MAX_LIGHTS || s->srgb)
         return 0;
     memset(g, 0, sizeof *g);
     if (o->shape == PHONG_SCENE_SPHERE) {
@@ -157,6 +155,10 @@ static int analytic_scene(gt_scene *g) {
         lights[j] = gt_light_from_phong(&s->lights[j]);
     gt_from_v3(s->lighting.ambient, g->env.ambient);
     gt_from_v3(s->eye, g->env.eye);
+    g->env.infinite = s->lighting.viewer == PHONG_VIEWER_INFINITE;
+    gt_from_v3(s->lighting.view_direction, g->env.view_dir);
+    g->env.blinn = s->lighting.specular == PHONG_SPECULAR_BLINN;
+    g->env.two_sided = s->lighting.two_sided;
     g->env.lights = lights;
     g->env.light_count = s->light_count;
     g->width = s->width;
