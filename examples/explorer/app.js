@@ -21,7 +21,9 @@ var PRESETS = { // the course's Table 1 (phong.h's phong_material_*), ka .4, kd 
 function num(key, label, def, min, max, step) {
   return { key: key, label: label, kind: "num", def: def, min: min, max: max, step: step };
 }
-function vec(key, label, def) { return { key: key, label: label, kind: "vec", def: def }; }
+function vec(key, label, def, nonneg) {
+  return { key: key, label: label, kind: "vec", def: def, nonneg: !!nonneg };
+}
 function sel(key, label, def, options) {
   return { key: key, label: label, kind: "sel", def: def, options: options };
 }
@@ -39,7 +41,7 @@ function lightFields(k) {
   return [
     sel(p + "t", "Type", d.t, ["off", "directional", "point"]),
     vec(p + "p", "Position (point) / direction toward it", d.p),
-    vec(p + "c", "Colour c", d.c),
+    vec(p + "c", "Colour c", d.c, true),
     num(p + "i", "Intensity I", d.i, 0, 10, 0.05),
     vec(p + "a", "Spot/cone axis", "-2 -2 -3"),
     chk(p + "spot", "Spot (EQ 7)", d.spot || 0),
@@ -48,15 +50,15 @@ function lightFields(k) {
     num(p + "cd", "Cone half-angle (degrees)", 25, 0, 180, 1),
     sel(p + "at", "Attenuation", "none", ["none", "EQ 10", "EQ 11"]),
     num(p + "A", "EQ 10: atten", 4, 0, 100, 0.1),
-    vec(p + "q", "EQ 11: C1 C2 C3", "1 0.1 0.02")
+    vec(p + "q", "EQ 11: C1 C2 C3", "1 0.1 0.02", true)
   ];
 }
 
 var GROUPS = [
   { title: "Material", fields: [
     sel("preset", "Preset (Table 1)", "copper", ["copper", "plastic", "pottery"]),
-    vec("cd", "Diffuse colour Cd", PRESETS.copper.cd),
-    vec("cs", "Specular colour Cs", PRESETS.copper.cs),
+    vec("cd", "Diffuse colour Cd", PRESETS.copper.cd, true),
+    vec("cs", "Specular colour Cs", PRESETS.copper.cs, true),
     num("m", "Exponent m", 8, 0, 10000, 1),
     num("ka", "ka", 0.4, 0, 4, 0.05),
     num("kd", "kd", 0.6, 0, 4, 0.05),
@@ -69,7 +71,7 @@ var GROUPS = [
     num("pitch", "Camera pitch (degrees)", 15, -89, 89, 1),
     num("dist", "Camera distance", 4, 1.5, 20, 0.1)] },
   { title: "Lighting", fields: [
-    vec("amb", "Ambient Ia", "0.2 0.2 0.2"),
+    vec("amb", "Ambient Ia", "0.2 0.2 0.2", true),
     sel("viewer", "Viewer", "local", ["local", "infinite"]),
     sel("spec", "Specular", "reflect", ["reflect", "blinn"])] },
   { title: "Light 1", fields: lightFields(0), light: 0 },
@@ -205,6 +207,51 @@ function sceneText() {
 
 // ---- the form, built from the fields ----------------------------------------------------
 
+// What is wrong with a control's value, in words for the student ("" when
+// nothing is): a number out of the form's range or not a number, three numbers
+// for a vector (non-negative for colours and EQ 11's constants).
+function fieldProblem(f, input) {
+  var v = input.value, x, parts;
+  if (f.kind === "num") {
+    x = Number(v);
+    if ((input.validity && input.validity.badInput) || v.trim() === "" || !isFinite(x))
+      return f.label + ": type a number from " + f.min + " to " + f.max + ".";
+    if (x < f.min || x > f.max)
+      return f.label + " must be from " + f.min + " to " + f.max + ", not " + v.trim() + ".";
+  } else if (f.kind === "vec") {
+    parts = v.trim().split(/[\s,]+/);
+    if (parts.length !== 3 || parts.some(function (p) { return p === "" || !isFinite(Number(p)); }))
+      return f.label + ": type three numbers, e.g. " + f.def + ".";
+    if (f.nonneg && parts.some(function (p) { return Number(p) < 0; }))
+      return f.label + ": each number must be 0 or more, not " + v.trim() + ".";
+  }
+  return "";
+}
+
+// Marks a control whose value is wrong (its message beside it, announced),
+// and the views as stale while any control is.
+var badFields = {};
+function showProblem(f, input, problem) {
+  var note = document.getElementById("p-" + f.key), views = document.getElementById("views");
+  if (!note && problem) {
+    note = document.createElement("span");
+    note.id = "p-" + f.key;
+    note.className = "problem";
+    note.setAttribute("role", "alert");
+    input.parentNode.appendChild(note);
+    input.setAttribute("aria-describedby", note.id);
+  }
+  if (note)
+    note.textContent = problem;
+  input.setAttribute("aria-invalid", problem ? "true" : "false");
+  if (problem)
+    badFields[f.key] = 1;
+  else
+    delete badFields[f.key];
+  views.classList.toggle("stale", Object.keys(badFields).length > 0);
+  document.getElementById("stale").hidden = Object.keys(badFields).length === 0;
+}
+
 function makeInput(f) {
   var wrap = document.createElement("div"), id = "f-" + f.key, input, label;
   wrap.className = "field field-" + f.kind;
@@ -234,12 +281,22 @@ function makeInput(f) {
   }
   input.id = id;
   input.name = f.key;
-  input.addEventListener(f.kind === "sel" || f.kind === "chk" ? "change" : "input", function () {
-    state[f.key] = f.kind === "chk" ? (input.checked ? "1" : "0") : input.value;
+  function edited() {
+    var problem = fieldProblem(f, input), value;
+    showProblem(f, input, problem);
+    if (problem)
+      return; /* the views keep the last valid values, and say so */
+    value = f.kind === "chk" ? (input.checked ? "1" : "0") : input.value;
+    if (value === state[f.key])
+      return;
+    state[f.key] = value;
     if (f.key === "preset")
       applyPreset(input.value);
     changed();
-  });
+  }
+  input.addEventListener(f.kind === "sel" || f.kind === "chk" ? "change" : "input", edited);
+  if (f.kind === "num" || f.kind === "vec") /* keys a number field refuses fire no input event */
+    input.addEventListener("keyup", edited);
   if (f.kind === "chk") {
     wrap.appendChild(input);
     wrap.appendChild(label);

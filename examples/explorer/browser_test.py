@@ -321,6 +321,33 @@ def check_changes(d):
     print("browser test: m = 4 and an arrow key each redrew the views and changed the URL")
 
 
+def check_bad_value(d):
+    """A value the scene cannot take marks its own control with what is allowed, says the views
+    are stale and keeps them; the next wrong value gets its own message; a good one clears it."""
+    m = d.element("#f-m")
+    n = frames(d)
+    before = d.js("return explorer.viewRGB(2);")
+    for text, want in [("-3", "must be from 0 to 10000, not -3"), ("abc", "type a number")]:
+        d.call("POST", d.s("/element/%s/clear" % m), {})
+        d.call("POST", d.s("/element/%s/value" % m), {"text": text})
+        note = d.js("var e = document.getElementById('p-m'); return e ? e.textContent : '';")
+        if want not in note or d.js("return document.getElementById('f-m')"
+                                    ".getAttribute('aria-invalid');") != "true":
+            fail("m = %s: the control says %r" % (text, note))
+        if d.js("return document.getElementById('stale').hidden;") or \
+                frames(d) != n or d.js("return explorer.viewRGB(2);") != before:
+            fail("m = %s: the views did not keep the last picture, marked stale" % text)
+    d.call("POST", d.s("/element/%s/clear" % m), {})
+    d.call("POST", d.s("/element/%s/value" % m), {"text": "8"})
+    d.wait("return Number(document.getElementById('status').dataset.frames) > %d;" % n,
+           "a frame after a good m")
+    if d.js("return document.getElementById('p-m').textContent;") or \
+            not d.js("return document.getElementById('stale').hidden;"):
+        fail("a good m left the control or the views marked")
+    print("browser test: m = -3 and m = abc each mark their control with what is allowed and "
+          "the views stale; m = 8 clears both")
+
+
 def check_errors(d):
     errors = d.js("return explorer.errors;")
     if errors:
@@ -374,6 +401,7 @@ def main():
         check_probe(d, native)
         check_enabled(d)
         check_changes(d)
+        check_bad_value(d)
         check_mesh_probe(d, page)
         check_preset_url(d, page)
         check_url_limits(d, page)
