@@ -191,7 +191,6 @@ function sceneText() {
     "size " + state.size + " " + state.size + "\n" +
     "samples " + state.samples + "\n" +
     "background 0.05 0.05 0.07\n" +
-    "srgb off # linear 8-bit values: the equation's numbers, as the panel shows them\n" +
     "camera eye " + eye.map(fmt).join(" ") + " center 0 0 0 up 0 1 0 fovy 35 near 0.1 far 100\n" +
     "shading phong # the explorer draws flat, gouraud and phong\n" +
     "ambient " + triple(state.amb) + "\n" +
@@ -485,8 +484,9 @@ function probe(x, y) {
       return r.pixel[k2] ? "<th scope=col>" + k2 + "</th>" : "";
     }).join("") + "</tr><tr>");
     for (k in r.pixel)
-      out.push("<td>" + r.pixel[k].join(" ") + " " + swatch(r.pixel[k]) + "</td>");
-    out.push("</tr></table>");
+      out.push("<td>" + r.pixel[k].join(" ") + " " + swatch(r.shown[k]) + "</td>");
+    out.push("</tr></table><p class=note>Linear 8-bit levels (the equation's numbers, as the " +
+             "sum below); the views and the swatches show them sRGB-encoded.</p>");
   }
   if (!r.hit)
     out.push("<p>No surface here (background).</p>");

@@ -180,9 +180,9 @@ def check_probe(d, native):
         fail("light 1 (directional) does not show an infinite distance")
     for mode, (w, px) in native.items():
         i = 3 * (CLICK[1] * w + CLICK[0])
-        if r["pixel"][mode] != list(px[i:i + 3]):
-            fail("panel's %s pixel %s, the view has %s" % (mode, r["pixel"][mode],
-                                                          list(px[i:i + 3])))
+        if r["shown"][mode] != list(px[i:i + 3]):
+            fail("panel's %s pixel as shown %s, the view has %s" % (mode, r["shown"][mode],
+                                                                   list(px[i:i + 3])))
     for k in range(3):
         # the panel prints floats with 9 digits: f32 gives back their bits;
         # the lights' sums add from zero, then to the ambient term

@@ -106,7 +106,8 @@ static phong_error draw_view(int v) {
     const phong_scene *s = &ex.scene;
     phong_target *t = &ex.view[v];
     phong_error e = phong_target_create_samples(
-        t, s->width, s->height, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH, s->samples);
+        t, s->width, s->height, PHONG_BUFFER_RGB | PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH,
+        s->samples); /* rgb: the linear values the error view and the probe compare */
     double t0, spent;
     int n = 0;
     if (e != PHONG_OK)
@@ -125,15 +126,14 @@ static phong_error draw_view(int v) {
 
 /* The analytic scene of ground_truth.h, when there is one: a single unit
  * sphere (any uniform scale) or plane, under either viewer and specular
- * model, one- or two-sided, linear output (the truth knows no sRGB).
- * Returns 0 otherwise. */
+ * model, one- or two-sided. Returns 0 otherwise. */
 static int analytic_scene(gt_scene *g) {
     const phong_scene *s = &ex.scene;
     const phong_scene_object *o = &s->objects[0];
     static gt_light lights[MAX_LIGHTS];
     double proj[16], view[16];
     int j;
-    if (s->object_count != 1 || s->light_count > MAX_LIGHTS || s->srgb)
+    if (s->object_count != 1 || s->light_count > MAX_LIGHTS)
         return 0;
     memset(g, 0, sizeof *g);
     if (o->shape == PHONG_SCENE_SPHERE) {
@@ -203,7 +203,8 @@ static void make_truth(void) {
 }
 
 /* The error image of view v against the truth: per pixel the largest of the
- * three channels' differences in 8-bit levels; RMS and max over all pixels. */
+ * three channels' differences in linear 8-bit levels (the view's float
+ * colour, whatever its rgba8 encodes); RMS and max over all pixels. */
 static void make_error(int v) {
     const phong_target *t = &ex.view[v];
     size_t i, n = (size_t)t->width * (size_t)t->height;
@@ -215,7 +216,7 @@ static void make_error(int v) {
     for (i = 0; i < n; i++) {
         double e = 0.0;
         for (k = 0; k < 3; k++) {
-            double d = fabs((double)t->rgba8[4 * i + k] - gt_to8(ex.truth[3 * i + k]));
+            double d = fabs((double)gt_to8(t->rgb[3 * i + k]) - gt_to8(ex.truth[3 * i + k]));
             e = d > e ? d : e;
         }
         sum += e * e;
@@ -391,6 +392,15 @@ static size_t put(size_t at, const char *fmt, ...) {
     return k < 0 ? at : at + (size_t)k;
 }
 
+/* A linear value as the views' 8-bit bytes hold it: sRGB-encoded unless the
+ * scene says srgb off. */
+static int shown8(double c) {
+    c = c > 0.0 ? (c < 1.0 ? c : 1.0) : 0.0;
+    if (ex.scene.srgb)
+        c = c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+    return (int)(c * 255.0 + 0.5);
+}
+
 static size_t put_v3(size_t at, const char *name, phong_vec3 v) {
     return put(at, "\"%s\":[%.9g,%.9g,%.9g],", name, v.x, v.y, v.z);
 }
@@ -437,14 +447,23 @@ EXPORT const char *ex_probe(int x, int y) {
     gt_pixel_ray(&g, x + 0.5, y + 0.5, o, d);
     ob = cast(o, d, &p, &n);
     i = (size_t)y * (size_t)s->width + (size_t)x;
+    /* pixel: linear 8-bit levels, the equation's numbers; shown: as the views show them */
     at = put(0, "{\"x\":%d,\"y\":%d,\"pixel\":{", x, y);
+    for (v = 0; v < VIEWS; v++) {
+        const float *c = &ex.view[v].rgb[3 * i];
+        at = put(at, "\"%s\":[%d,%d,%d],", view_name[v], gt_to8(c[0]), gt_to8(c[1]), gt_to8(c[2]));
+    }
+    if (ex.has_truth)
+        at = put(at, "\"truth\":[%d,%d,%d],", gt_to8(ex.truth[3 * i]), gt_to8(ex.truth[3 * i + 1]),
+                 gt_to8(ex.truth[3 * i + 2]));
+    at = put(at - 1, "},\"shown\":{");
     for (v = 0; v < VIEWS; v++) {
         const unsigned char *px = &ex.view[v].rgba8[4 * i];
         at = put(at, "\"%s\":[%d,%d,%d],", view_name[v], px[0], px[1], px[2]);
     }
     if (ex.has_truth)
-        at = put(at, "\"truth\":[%d,%d,%d],", gt_to8(ex.truth[3 * i]), gt_to8(ex.truth[3 * i + 1]),
-                 gt_to8(ex.truth[3 * i + 2]));
+        at = put(at, "\"truth\":[%d,%d,%d],", shown8(ex.truth[3 * i]), shown8(ex.truth[3 * i + 1]),
+                 shown8(ex.truth[3 * i + 2]));
     at = put(at - 1, "},");
     if (ob < 0)
         return put(at, "\"hit\":false}"), ex.json;
