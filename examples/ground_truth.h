@@ -1,4 +1,4 @@
-/* ground_truth.h - the exact image of a scene of spheres and rectangles under
+/* ground_truth.h - the exact image of a scene of spheres, rectangles and tori under
  * the course's lighting equation, in double precision, and the statistics
  * that compare a rendered image with it (used by error_vs_time.c and
  * tests/test_accuracy.c).
@@ -38,6 +38,7 @@
 
 #define GT_MAX_SPHERES 8
 #define GT_MAX_RECTS   4
+#define GT_MAX_TORI    2
 
 #define GT_LIGHT_DIRECTIONAL 0
 #define GT_LIGHT_POSITIONAL  1
@@ -96,11 +97,20 @@ typedef struct gt_rect {
     gt_material mat;
 } gt_rect;
 
+/* A torus around the y axis through center: the circle of radius major in
+ * the xz plane swept by a disc of radius minor (minor < major). */
+typedef struct gt_torus {
+    double center[3], major, minor;
+    gt_material mat;
+} gt_torus;
+
 typedef struct gt_scene {
     gt_sphere spheres[GT_MAX_SPHERES];
     int sphere_count;
     gt_rect rects[GT_MAX_RECTS];
     int rect_count;
+    gt_torus tori[GT_MAX_TORI]; /* ids after the spheres' and the rectangles' */
+    int torus_count;
     gt_lighting env;
     int width, height;
     double inv_pv[16]; /* inverse of projection * view, column-major (gt_set_camera) */
@@ -312,6 +322,76 @@ GT_FN void gt_pixel_ray(const gt_scene *s, double sx, double sy, double o[3], do
 /* Nearest hit at t > 0 of the ray o + t d (d unit). Returns the object id
  * (spheres 0 .. sphere_count-1, then rects) or GT_NONE; on a hit stores the
  * point, the unit outward normal and the material. */
+static inline double gt__quartic(const double a[5], double x) {
+    return (((a[4] * x + a[3]) * x + a[2]) * x + a[1]) * x + a[0];
+}
+
+/* The first t > 0 where the ray o + t d (unit d) enters the torus, or
+ * HUGE_VAL. f(t) = (|q|^2 + R^2 - r^2)^2 - 4 R^2 (qx^2 + qz^2), q the point
+ * from the centre, is a quartic in t, negative inside the tube: it is
+ * sampled at 1024 steps across the bounding sphere, and its first change of
+ * sign from + to - is narrowed by bisection to the last bit. A ray that
+ * grazes the tube for less than a step (a thousandth of the torus's width)
+ * is taken as a miss. */
+GT_FN double gt_torus_hit(const gt_torus *T, const double o[3], const double d[3]) {
+    const double R2 = T->major * T->major, k = R2 - T->minor * T->minor, big = T->major + T->minor;
+    double q[3], b, c, disc, t0, t1, a[5];
+    int i, j;
+    for (j = 0; j < 3; j++)
+        q[j] = o[j] - T->center[j];
+    b = gt_dot(q, d);
+    c = gt_dot(q, q) - big * big;
+    disc = b * b - c;
+    if (!(disc > 0.0))
+        return HUGE_VAL;
+    t0 = -b - sqrt(disc);
+    t1 = -b + sqrt(disc);
+    if (t1 <= 0.0)
+        return HUGE_VAL;
+    t0 = t0 > 0.0 ? t0 : 0.0;
+    { /* the quartic's coefficients, t^4 .. t^0: |q + t d|^2 = t^2 + 2 b t + qq */
+        const double qq = gt_dot(q, q), e = qq + k, h = d[0] * d[0] + d[2] * d[2];
+        const double g = q[0] * d[0] + q[2] * d[2], w = q[0] * q[0] + q[2] * q[2];
+        a[4] = 1.0;
+        a[3] = 4.0 * b;
+        a[2] = 4.0 * b * b + 2.0 * e - 4.0 * R2 * h;
+        a[1] = 4.0 * b * e - 8.0 * R2 * g;
+        a[0] = e * e - 4.0 * R2 * w;
+    }
+    if (gt__quartic(a, t0) <= 0.0)
+        return t0 > 0.0 ? t0 : HUGE_VAL; /* the origin inside the tube */
+    for (i = 1; i <= 1024; i++) {
+        const double ti = t0 + (t1 - t0) * i / 1024.0;
+        if (gt__quartic(a, ti) <= 0.0) {
+            double lo = t0 + (t1 - t0) * (i - 1) / 1024.0, hi = ti;
+            for (j = 0; j < 200; j++) {
+                const double mid = 0.5 * (lo + hi);
+                if (mid <= lo || mid >= hi)
+                    break;
+                if (gt__quartic(a, mid) > 0.0)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            return hi;
+        }
+    }
+    return HUGE_VAL;
+}
+
+/* The torus's outward normal at p: the gradient of f. */
+GT_FN void gt_torus_normal(const gt_torus *T, const double p[3], double n[3]) {
+    double q[3], e;
+    int j;
+    for (j = 0; j < 3; j++)
+        q[j] = p[j] - T->center[j];
+    e = gt_dot(q, q) + T->major * T->major - T->minor * T->minor;
+    n[0] = 4.0 * e * q[0] - 8.0 * T->major * T->major * q[0];
+    n[1] = 4.0 * e * q[1];
+    n[2] = 4.0 * e * q[2] - 8.0 * T->major * T->major * q[2];
+    gt_normalize(n, n);
+}
+
 GT_FN int gt_trace(const gt_scene *s, const double o[3], const double d[3], double p[3],
                    double n[3], const gt_material **mat) {
     double best = HUGE_VAL;
@@ -363,11 +443,22 @@ GT_FN int gt_trace(const gt_scene *s, const double o[3], const double d[3], doub
             id = s->sphere_count + i;
         }
     }
+    for (i = 0; i < s->torus_count; i++) {
+        const double t = gt_torus_hit(&s->tori[i], o, d);
+        if (t < best) {
+            best = t;
+            id = s->sphere_count + s->rect_count + i;
+        }
+    }
     if (id == GT_NONE)
         return GT_NONE;
     for (k = 0; k < 3; k++)
         p[k] = o[k] + best * d[k];
-    if (id < s->sphere_count) {
+    if (id >= s->sphere_count + s->rect_count) {
+        const gt_torus *T = &s->tori[id - s->sphere_count - s->rect_count];
+        gt_torus_normal(T, p, n);
+        *mat = &T->mat;
+    } else if (id < s->sphere_count) {
         const gt_sphere *sp = &s->spheres[id];
         for (k = 0; k < 3; k++)
             n[k] = (p[k] - sp->center[k]) / sp->radius;

@@ -204,6 +204,7 @@ typedef struct phong_scene_object {
     /* Nonzero: mesh holds the arrays of an earlier object of the same path
      * (each file is loaded once per scene); phong_scene_free frees them once. */
     int shares_mesh;
+    float major, minor; /* PHONG_SCENE_TORUS: its radii (before the model matrix) */
 } phong_scene_object;
 
 typedef struct phong_scene {
@@ -1171,6 +1172,8 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
         break;
     case PHONG_SCENE_TORUS:
         r = phong_mesh_torus(&o.mesh, major, minor, segments, rings);
+        o.major = major;
+        o.minor = minor;
         break;
     case PHONG_SCENE_MESH:
         r = phong_scene__join(p, fs, fe, &o.path);

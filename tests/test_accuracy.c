@@ -488,8 +488,99 @@ static void test_flat_stalls(void **state) {
     assert_true(f64.rms > 4.0 * p64.rms);
 }
 
+/* The torus's exact surface (R = 1, r = 0.4, around y): rays whose hits are
+ * known by hand. Down onto the top of the tube at x = R: y = r, n = +y;
+ * along -x onto the outer equator: x = R + r, n = +x; along -z, the tube's
+ * nearest point on the z axis: z = R + r, n = +z; down the axis, through the
+ * hole: nothing. */
+static void test_truth_torus_rays(void **state) {
+    static const double rays[4][6] = {
+        {1, 5, 0, 0, -1, 0}, {5, 0, 0, -1, 0, 0}, {0, 0, 5, 0, 0, -1}, {0, 5, 0, 0, -1, 0}};
+    static const double hits[4][6] = {
+        {1, 0.4, 0, 0, 1, 0}, {1.4, 0, 0, 1, 0, 0}, {0, 0, 1.4, 0, 0, 1}, {0, 0, 0, 0, 0, 0}};
+    gt_scene g;
+    int k, j;
+    (void)state;
+    memset(&g, 0, sizeof g);
+    g.torus_count = 1;
+    g.tori[0].major = 1.0;
+    g.tori[0].minor = 0.4;
+    for (k = 0; k < 4; k++) {
+        double p[3], n[3];
+        const gt_material *m = NULL;
+        const int id = gt_trace(&g, rays[k], rays[k] + 3, p, n, &m);
+        if (k == 3) {
+            assert_int_equal(id, GT_NONE);
+            continue;
+        }
+        assert_int_equal(id, 0);
+        for (j = 0; j < 3; j++) {
+            assert_close(p[j], hits[k][j], 1e-12);
+            assert_close(n[j], hits[k][3 + j], 1e-9);
+        }
+    }
+}
+
+/* A torus drawn with Phong shading against its exact image: the interior
+ * error falls as the tessellation rises, by more than 2.5x at every doubling
+ * of the segments (O(h^2), as the sphere's). */
+static void test_torus_phong_error_falls(void **state) {
+    fixture *f = (fixture *)*state;
+    gt_scene g = f->gt;
+    static double truth[W * H * 3];
+    static int truth_id[W * H], ids[W * H];
+    static unsigned char cls[W * H];
+    double rms[3];
+    int lev;
+    g.sphere_count = 0;
+    g.torus_count = 1;
+    g.tori[0].major = 1.0;
+    g.tori[0].minor = 0.4;
+    g.tori[0].mat = gt_material_from_phong(&f->mat);
+    gt_render(&g, truth, truth_id);
+    for (lev = 0; lev < 3; lev++) {
+        const int seg = 32 << lev;
+        phong_target t;
+        phong_mesh torus;
+        phong_render r = phong_render_defaults();
+        double sum = 0.0;
+        size_t i, n = 0;
+        assert_int_equal(phong_target_create(&t, W, H, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH),
+                         PHONG_OK);
+        assert_int_equal(phong_mesh_torus(&torus, 1.0f, 0.4f, seg, seg / 2), PHONG_OK);
+        r.view = f->view;
+        r.projection = f->projection;
+        r.shading = PHONG_SHADING_PHONG;
+        phong_target_clear(&t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+        assert_int_equal(phong_draw(&t, &torus, &f->mat, &f->env, &r, NULL), PHONG_OK);
+        for (i = 0; i < (size_t)(W * H); i++)
+            ids[i] = t.depth[i] < 1.0f ? 0 : GT_NONE;
+        gt_classify(truth_id, ids, W, H, cls);
+        for (i = 0; i < (size_t)(W * H); i++)
+            if (cls[i] == GT_CLASS_INTERIOR) {
+                double e = 0.0;
+                int k;
+                for (k = 0; k < 3; k++) {
+                    double d = fabs((double)t.rgb[3 * i + (size_t)k] - truth[3 * i + (size_t)k]);
+                    e = d > e ? d : e;
+                }
+                sum += e * e;
+                n++;
+            }
+        assert_true(n > 500);
+        rms[lev] = sqrt(sum / (double)n);
+        phong_mesh_free(&torus);
+        phong_target_destroy(&t);
+    }
+    print_message("torus Phong interior RMS, s = 32 64 128: %.3g %.3g %.3g\n", rms[0], rms[1],
+                  rms[2]);
+    assert_true(rms[1] * 2.5 < rms[0] && rms[2] * 2.5 < rms[1]);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_truth_torus_rays),
+        cmocka_unit_test_setup_teardown(test_torus_phong_error_falls, setup, teardown),
         cmocka_unit_test(test_truth_matches_phong_shade),
         cmocka_unit_test_setup_teardown(test_truth_centre_ray, setup, teardown),
         cmocka_unit_test(test_truth_area_average_disc),

@@ -421,7 +421,7 @@ function render() {
   document.getElementById("error-stats").textContent = wasm._ex_has_truth()
     ? "of " + state.errof + ": RMS " + wasm._ex_rms().toFixed(2) + ", max " +
       wasm._ex_max().toFixed(0) + " levels (black 0, white 16+)"
-    : "no analytic image (it needs a sphere or a plane)";
+    : "no analytic image (it needs a sphere, a plane or the torus)";
   frames++;
   setStatus("Frame " + frames + ": " + w + "x" + h + ", " + state.samples + " sample(s)" +
             (pageErrors.length ? "; page errors: " + pageErrors.join("; ") : ""));

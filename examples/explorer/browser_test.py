@@ -259,12 +259,14 @@ def check_preset_url(d, page):
 
 def check_exact_models(d, page):
     """The error view has its exact image under Blinn's specular and the infinite viewer too,
-    and the Phong view's error there is as small as under the reflection vector."""
+    and for the torus, and the Phong view's error there is as small as under the reflection
+    vector on the sphere."""
     seen = []
-    for tail in ["", "&spec=blinn", "&viewer=infinite", "&spec=blinn&viewer=infinite"]:
+    for tail in ["", "&spec=blinn", "&viewer=infinite", "&spec=blinn&viewer=infinite",
+                 "&shape=torus&seg=96"]:
         before = frames(d)
-        d.call("POST", d.s("/url"), {"url": "file://%s/index.html#shape=sphere&errof=phong%s"
-                                     % (page, tail)})
+        d.call("POST", d.s("/url"), {"url": "file://%s/index.html#errof=phong%s"
+                                     % (page, tail or "&shape=sphere")})
         d.wait("return Number(document.getElementById('status').dataset.frames || 0) != %d;"
                % before, "the frame of " + (tail or "the reflection vector"))
         text = d.js("return document.getElementById('error-stats').textContent;")
@@ -273,10 +275,10 @@ def check_exact_models(d, page):
             fail("%s: no exact image: %r" % (tail or "reflect", text))
         seen.append(float(m.group(1)))
     if max(seen) > 2.0 * max(seen[0], 0.05):
-        fail("Phong's RMS error against the exact image: %s (reflect, Blinn, infinite, both)"
-             % seen)
-    print("browser test: the exact image exists under Blinn and the infinite viewer; Phong's "
-          "RMS error %s levels (reflect, Blinn, infinite, both)" % seen)
+        fail("Phong's RMS error against the exact image: %s (reflect, Blinn, infinite, both, "
+             "the torus)" % seen)
+    print("browser test: the exact image exists under Blinn, the infinite viewer and for the "
+          "torus; Phong's RMS error %s levels (reflect, Blinn, infinite, both, torus)" % seen)
 
 
 def check_url_limits(d, page):

@@ -125,8 +125,9 @@ static phong_error draw_view(int v) {
 }
 
 /* The analytic scene of ground_truth.h, when there is one: a single unit
- * sphere (any uniform scale) or plane, under either viewer and specular
- * model, one- or two-sided. Returns 0 otherwise. */
+ * sphere (any uniform scale), plane or torus (scaled and moved, not
+ * turned), under either viewer and specular model, one- or two-sided.
+ * Returns 0 otherwise. */
 static int analytic_scene(gt_scene *g) {
     const phong_scene *s = &ex.scene;
     const phong_scene_object *o = &s->objects[0];
@@ -148,6 +149,16 @@ static int analytic_scene(gt_scene *g) {
         gt_from_v3(phong_mat4_direction(o->model, phong_v3(0, 1, 0)), g->rects[0].v);
         g->rects[0].mat = gt_material_from_phong(&o->material);
         g->rect_count = 1;
+    } else if (o->shape == PHONG_SCENE_TORUS) { /* a uniform scale and a move, no turn */
+        const float sc = phong_length(phong_mat4_direction(o->model, phong_v3(1, 0, 0)));
+        const phong_vec3 up = phong_mat4_direction(o->model, phong_v3(0, 1, 0));
+        if (!(fabsf(up.x) <= 1e-6f * sc && fabsf(up.z) <= 1e-6f * sc && up.y > 0.0f))
+            return 0;
+        gt_from_v3(phong_mat4_point(o->model, phong_v3(0, 0, 0)), g->tori[0].center);
+        g->tori[0].major = (double)o->major * sc;
+        g->tori[0].minor = (double)o->minor * sc;
+        g->tori[0].mat = gt_material_from_phong(&o->material);
+        g->torus_count = 1;
     } else {
         return 0;
     }
