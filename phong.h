@@ -8110,15 +8110,11 @@ PHONG__FN void phong__png_filter(const unsigned char *px, int w, int h, int ch, 
         int pick = 0;
         for (x = 0; x < w; x++)
             memcpy(cur + (size_t)x * b, src + (size_t)x * (size_t)ch, b);
-        for (i = 0; i < rb; i++) { /* the first pixel's left and upper left are 0 */
-            const int l = i >= b ? cur[i - b] : 0, u = up[i], ul = i >= b ? up[i - b] : 0;
-            f[0][i] = cur[i];
-            f[1][i] = (unsigned char)(cur[i] - l);
-            f[2][i] = (unsigned char)(cur[i] - u);
-            f[3][i] = (unsigned char)(cur[i] - ((l + u) >> 1));
-            f[4][i] = (unsigned char)(cur[i] - phong__paeth(l, u, ul));
-            if (i + 1 == b)
-                break;
+        for (i = 0; i < b; i++) { /* the first pixel: left and upper left are 0 */
+            f[1][i] = cur[i];
+            f[2][i] = (unsigned char)(cur[i] - up[i]);
+            f[3][i] = (unsigned char)(cur[i] - (up[i] >> 1));
+            f[4][i] = f[2][i]; /* Paeth of (0, u, 0) is u */
         }
         for (i = b; i < rb; i++) {
             const int l = cur[i - b], u = up[i], ul = up[i - b];
