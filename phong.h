@@ -430,6 +430,8 @@
  *   I = ka Cd Ia + sum_j [ kd Cd Ij max(0, n.l_j) + ks Cs Ij max(0, r_j.v)^m ]  (EQ 1-5)
  *   r_j = 2 n (n.l_j) - l_j                                                    (EQ 6)
  *   A light with n.l_j <= 0 contributes nothing, specular included.
+ *   A material with an ambient colour of its own (phong_material.ca, as an
+ *   MTL file's Ka) has ka ca Ia for its first term instead.
  *   Ij = I * c for a light of colour c and intensity I; then, for a positional
  *   light, any of (they compose, multiplied):
  *     spot        Ij *= (cos a)^spot, a = angle between the spot axis and the
@@ -772,6 +774,12 @@ typedef struct phong_material {
     phong_vec3 cs; /* specular colour, the colour of the highlights */
     float m;       /* specular exponent, >= 0 */
     float ka, kd, ks;
+    /* The ambient term's own colour, for models whose ambient colour is not
+     * Cd (an MTL file's Ka): the term is then ca (ka Ia), and vertex colours
+     * do not change it. All zero (as phong_material_make and the presets
+     * leave it): Cd (ka Ia), the course's model. Set it to zero when you fill
+     * a material field by field. */
+    phong_vec3 ca;
 } phong_material;
 
 #define PHONG_KA_DEFAULT 0.4f
@@ -784,6 +792,13 @@ PHONGDEF phong_material phong_material_make(phong_vec3 cd, phong_vec3 cs, float 
 PHONGDEF phong_material phong_material_copper(void);  /* Cd .2 .05 .03, m 8,  Cs .6 .5 .1 */
 PHONGDEF phong_material phong_material_plastic(void); /* Cd .6 .05 .05, m 40, Cs 1 1 1 */
 PHONGDEF phong_material phong_material_pottery(void); /* Cd .5 .15 .05, m 1,  Cs .3 .1 .1 */
+/* An MTL material in the course's terms, exactly: Cd = Kd, kd = 1, Cs = Ks,
+ * ks = 1 (0 for illum 1), m = Ns; the ambient term Ka Ia as ka Cd Ia where
+ * Ka is Kd (ka 1) or 0 (ka 0), else with ca = Ka, ka 1. illum 0 (colour Kd,
+ * no lighting) gives Cd = Kd, ka 1, kd = ks = 0: drawn with ambient 1 and
+ * no lights, as phong_draw_model does, that is Kd. */
+PHONGDEF phong_material phong_material_from_mtl(phong_vec3 ka, phong_vec3 kd, phong_vec3 ks,
+                                                float ns, int illum);
 
 typedef enum phong_viewer {
     PHONG_VIEWER_LOCAL = 0,   /* v = normalize(eye - p) at every point */
@@ -1396,6 +1411,78 @@ PHONGDEF int phong_parse_float(const char *s, const char *e, float *out);
  * bytes) and parses it. */
 PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_obj_error *err);
 #endif
+
+/* OBJ with its MTL materials: a model is the mesh of the file (as
+ * phong_obj_parse makes it, but for two things: its vertices are renumbered
+ * so that each group's are contiguous, a vertex that two groups share
+ * written once for each, and a file without normals gets the ones
+ * phong_draw would make for the whole mesh, so faces of two materials
+ * that meet share them) and its groups: the runs of triangles between
+ * usemtl statements, each with its material. phong_draw_model draws them
+ * all; group g alone is phong_draw(t, &model.groups[g].mesh, material, ...)
+ * and, for threads, each group is one phong_object of a frame job.
+ * An MTL material maps onto the course's model exactly (see
+ * phong_material_from_mtl). Read and drawn: newmtl, Ka, Kd, Ks (1 or 3
+ * numbers), Ns, illum 0, 1 and 2. What a full MTL renderer would draw and
+ * this one does not is counted and named in `unsupported`, never dropped
+ * silently: texture maps (map_Kd, bump, ...), illum 3 to 10 (drawn as 2),
+ * transparency (d < 1, Tr > 0: drawn opaque), emission (Ke not 0), other
+ * statements, a usemtl name no MTL file defines and an mtllib file that
+ * cannot be read (those groups take the caller's material). Ni, Tf and
+ * sharpness change nothing in illum 0-2 and are ignored. A newmtl starts
+ * from Ka 0, Kd 0.8, Ks 0, Ns 0, illum 2; a name defined twice keeps its
+ * last definition. Errors in an MTL file (its syntax, values < 0, more than
+ * PHONG_MTL_MAX_MATERIALS) fail the load with err->line the mtllib
+ * statement's line and a message "FILE:LINE: what was expected". */
+#define PHONG_MTL_NAME_MAX      64 /* bytes of a material name, NUL included */
+#define PHONG_MTL_MAX_MATERIALS 65536
+
+typedef struct phong_obj_material {
+    char name[PHONG_MTL_NAME_MAX];
+    phong_material material;
+    int illum; /* 0, 1 or 2, as drawn */
+} phong_obj_material;
+
+typedef struct phong_obj_group {
+    int first_triangle, triangle_count; /* triangles of model.mesh */
+    int first_vertex, vertex_count;     /* its vertices, a range of model.mesh's */
+    int material;                       /* in model.materials; -1: the caller's */
+    phong_mesh mesh;                    /* the group alone (its arrays point into the model's) */
+} phong_obj_group;
+
+typedef struct phong_obj_model {
+    phong_mesh mesh; /* every group's triangles, in the file's order */
+    phong_obj_group *groups;
+    int group_count;
+    phong_obj_material *materials;
+    int material_count;
+    int unsupported;            /* statements and names read but not drawn */
+    char unsupported_list[200]; /* what they were: "map_Kd x3, illum 7 x1, ..." */
+    unsigned *group_indices;    /* each group's indices from its first vertex */
+} phong_obj_model;
+
+/* Reads the OBJ at path and the MTL files its mtllib statements name (the
+ * last mtllib statement, relative to the OBJ's folder; each at most
+ * PHONG_OBJ_MAX_FILE bytes). Errors as phong_obj_load's, and those above;
+ * on failure *model is zeroed. Free it with phong_obj_model_free. */
+#ifndef PHONG_NO_STDIO
+PHONGDEF phong_error phong_obj_load_model(const char *path, phong_obj_model *model,
+                                          phong_obj_error *err);
+#endif
+/* The same from text in memory: mtl (mtl_len bytes, NULL for none) stands
+ * for the files the mtllib statements name. */
+PHONGDEF phong_error phong_obj_parse_model(const char *obj, size_t obj_len, const char *mtl,
+                                           size_t mtl_len, phong_obj_model *model,
+                                           phong_obj_error *err);
+PHONGDEF void phong_obj_model_free(phong_obj_model *model);
+/* Draws every group in order with its material (a group without one:
+ * `fallback`; NULL there is PHONG_ERROR_INVALID_ARGUMENT), each as
+ * phong_draw(t, &group.mesh, material, env, r, stats) but for illum 0,
+ * drawn as its constant colour Kd (ambient 1, no lights). Every material
+ * is validated before anything is drawn; stats add up over the groups. */
+PHONGDEF phong_error phong_draw_model(phong_target *t, const phong_obj_model *model,
+                                      const phong_material *fallback, const phong_lighting *env,
+                                      const phong_render *r, phong_stats *stats);
 #endif /* PHONG_NO_OBJ */
 #endif /* PHONG_NO_RASTER */
 
@@ -1954,6 +2041,7 @@ PHONGDEF phong_material phong_material_make(phong_vec3 cd, phong_vec3 cs, float 
     r.ka = PHONG_KA_DEFAULT;
     r.kd = PHONG_KD_DEFAULT;
     r.ks = PHONG_KS_DEFAULT;
+    r.ca = phong_v3(0.0f, 0.0f, 0.0f);
     return r;
 }
 
@@ -1965,6 +2053,19 @@ PHONGDEF phong_material phong_material_plastic(void) {
 }
 PHONGDEF phong_material phong_material_pottery(void) {
     return phong_material_make(phong_v3(0.5f, 0.15f, 0.05f), phong_v3(0.3f, 0.1f, 0.1f), 1.0f);
+}
+
+PHONGDEF phong_material phong_material_from_mtl(phong_vec3 ka, phong_vec3 kd, phong_vec3 ks,
+                                                float ns, int illum) {
+    phong_material r = phong_material_make(kd, ks, ns);
+    int zero = ka.x == 0.0f && ka.y == 0.0f && ka.z == 0.0f;
+    int is_kd = ka.x == kd.x && ka.y == kd.y && ka.z == kd.z;
+    r.kd = illum == 0 ? 0.0f : 1.0f;
+    r.ks = illum >= 2 ? 1.0f : 0.0f;
+    r.ka = illum == 0 || !zero ? 1.0f : 0.0f;
+    if (illum != 0 && !zero && !is_kd)
+        r.ca = ka;
+    return r;
 }
 
 /* Colour-like inputs are bounded so that every product in the equation stays
@@ -2075,11 +2176,13 @@ PHONGDEF phong_error phong_lighting_validate_detail(const phong_lighting *env,
     e = phong__check(d, e, phong__finite(mat->ka), nf, "material.ka", fin);
     e = phong__check(d, e, phong__finite(mat->kd), nf, "material.kd", fin);
     e = phong__check(d, e, phong__finite(mat->ks), nf, "material.ks", fin);
+    e = phong__check(d, e, phong__finite3(mat->ca), nf, "material.ca", fin);
     e = phong__check(d, e, phong__coef3_ok(mat->cd), badm, "material.cd", coef);
     e = phong__check(d, e, phong__coef3_ok(mat->cs), badm, "material.cs", coef);
     e = phong__check(d, e, phong__coef_ok(mat->ka), badm, "material.ka", coef);
     e = phong__check(d, e, phong__coef_ok(mat->kd), badm, "material.kd", coef);
     e = phong__check(d, e, phong__coef_ok(mat->ks), badm, "material.ks", coef);
+    e = phong__check(d, e, phong__coef3_ok(mat->ca), badm, "material.ca", coef);
     e = phong__check(d, e, mat->m >= 0.0f, badm, "material.m", ">= 0");
     for (j = 0; e == PHONG_OK && j < env->light_count; j++) {
         e = phong__light_validate(&env->lights[j], d);
@@ -2387,6 +2490,16 @@ static inline phong_vec3 phong__ambient_term(phong_vec3 cd, phong_vec3 ka_ia) {
     return phong_add(phong_mul(cd, ka_ia), phong_v3(0.0f, 0.0f, 0.0f));
 }
 
+/* Whether the material's ambient term has its own colour (ca), not Cd. */
+static inline int phong__ambient_own(const phong_material *mat) {
+    return mat->ca.x != 0.0f || mat->ca.y != 0.0f || mat->ca.z != 0.0f;
+}
+
+/* The colour the ambient term multiplies: ca where set, else Cd. */
+static inline phong_vec3 phong__ambient_color(const phong_material *mat) {
+    return phong__ambient_own(mat) ? mat->ca : mat->cd;
+}
+
 PHONGDEF phong_vec3 phong_light_incident(const phong_light *light, phong_vec3 p, phong_vec3 *l) {
     phong__prepared_light L;
     phong_vec3 dir = phong_v3(0.0f, 0.0f, 0.0f), ij = phong_v3(0.0f, 0.0f, 0.0f);
@@ -2428,7 +2541,7 @@ static inline phong_vec3 phong__shade_point(const phong_lighting *env, const pho
     s.ks_cs = phong_scale(mat->cs, mat->ks);
     s.m = mat->m;
     s.blinn = env->specular == PHONG_SPECULAR_BLINN;
-    amb = phong__ambient_term(mat->cd, phong_scale(env->ambient, mat->ka));
+    amb = phong__ambient_term(phong__ambient_color(mat), phong_scale(env->ambient, mat->ka));
     if (!lights || capacity < 0)
         capacity = 0;
     for (j = 0; j < env->light_count; j++) {
@@ -3608,6 +3721,14 @@ PHONG__FN phong_error phong__read_text(const char *path, size_t max_bytes, char 
 
 #define PHONG__OBJ_NO_NORMAL 0xffffffffu
 
+/* A usemtl statement of a model load: the triangle it starts at and the
+ * material's name in the text. */
+typedef struct phong__obj_use {
+    size_t first;
+    const char *name;
+    size_t len;
+} phong__obj_use;
+
 typedef struct phong__obj_parser {
     int line;
     phong_obj_error *err;
@@ -3621,6 +3742,13 @@ typedef struct phong__obj_parser {
     unsigned *corners; /* (v, vn) pairs, 3 corners per triangle */
     size_t ncorners, cap_corners;
     int all_normals;
+    /* model loads only (phong_obj_parse ignores usemtl and mtllib) */
+    int model;
+    phong__obj_use *uses;
+    size_t nuses, cap_uses;
+    const char *libs; /* the last mtllib statement's names, and their end */
+    const char *libs_end;
+    int libs_line;
 } phong__obj_parser;
 
 PHONG__FN phong_error phong__obj_fail(phong__obj_parser *p, phong_error code, const char *fmt, ...)
@@ -3953,6 +4081,37 @@ PHONG__FN phong_error phong__obj_vertex(phong__obj_parser *p, const char *s, con
     return r;
 }
 
+/* The rest of a statement, blanks trimmed at both ends: a material's name
+ * (names with spaces are kept whole); 0 when empty. */
+PHONG__FN int phong__obj_rest(const char *s, const char *e, const char **ns, size_t *n) {
+    while (s < e && phong__obj_space(*s))
+        s++;
+    while (e > s && phong__obj_space(e[-1]))
+        e--;
+    *ns = s;
+    *n = (size_t)(e - s);
+    return s < e;
+}
+
+/* `usemtl NAME`: the triangles from here on are NAME's. */
+PHONG__FN phong_error phong__obj_usemtl(phong__obj_parser *p, const char *s, const char *e) {
+    phong__obj_use u;
+    if (!phong__obj_rest(s, e, &u.name, &u.len))
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a material name after 'usemtl'");
+    if (u.len >= PHONG_MTL_NAME_MAX)
+        return phong__obj_fail(p, PHONG_ERROR_FORMAT, "material name longer than %d bytes",
+                               PHONG_MTL_NAME_MAX - 1);
+    u.first = p->ncorners / 3;
+    if (p->nuses > 0 && p->uses[p->nuses - 1].first == u.first) { /* no face since the last */
+        p->uses[p->nuses - 1] = u;
+        return PHONG_OK;
+    }
+    if (!phong__obj_grow((void **)&p->uses, &p->cap_uses, p->nuses + 1, sizeof u))
+        return phong__obj_fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+    p->uses[p->nuses++] = u;
+    return PHONG_OK;
+}
+
 PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const char *e) {
     const char *ks, *ke;
     const char *hash = (const char *)memchr(s, '#', (size_t)(e - s));
@@ -3971,6 +4130,14 @@ PHONG__FN phong_error phong__obj_line(phong__obj_parser *p, const char *s, const
         p->nvt++;
     } else if (phong__obj_is(ks, ke, "f")) {
         return phong__obj_face(p, s, e);
+    } else if (p->model && phong__obj_is(ks, ke, "usemtl")) {
+        return phong__obj_usemtl(p, s, e);
+    } else if (p->model && phong__obj_is(ks, ke, "mtllib")) {
+        if (!phong__obj_token(&s, e, &ks, &ke))
+            return phong__obj_fail(p, PHONG_ERROR_FORMAT, "expected a file name after 'mtllib'");
+        p->libs = ks;
+        p->libs_end = e;
+        p->libs_line = p->line;
     }
     /* every other statement is ignored */
     return PHONG_OK;
@@ -4110,44 +4277,58 @@ PHONG__FN phong_error phong__obj_build(phong__obj_parser *p, phong_mesh *mesh) {
     return PHONG_OK;
 }
 
-PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *mesh,
-                                     phong_obj_error *err) {
-    phong__obj_parser p;
-    const char *s = text, *end;
-    phong_error r = PHONG_OK;
-    memset(&p, 0, sizeof p);
-    p.err = err;
-    p.all_normals = 1;
+/* Starts a parse: *p ready, *err and *mesh cleared. */
+PHONG__FN void phong__obj_begin(phong__obj_parser *p, phong_mesh *mesh, phong_obj_error *err) {
+    memset(p, 0, sizeof *p);
+    p->err = err;
+    p->all_normals = 1;
     if (err) {
         err->line = 0;
         err->message[0] = '\0';
     }
     if (mesh)
         memset(mesh, 0, sizeof *mesh);
+}
+
+/* Reads every statement of the text, then builds the mesh. */
+PHONG__FN phong_error phong__obj_read(phong__obj_parser *p, const char *text, size_t len,
+                                      phong_mesh *mesh) {
+    const char *s = text, *end;
+    phong_error r = PHONG_OK;
     if (!mesh || (!text && len))
-        return phong__obj_fail(&p, PHONG_ERROR_INVALID_ARGUMENT, "invalid argument");
+        return phong__obj_fail(p, PHONG_ERROR_INVALID_ARGUMENT, "invalid argument");
     end = text ? text + len : text; /* no arithmetic on a null pointer (len 0) */
     if (text)
         s += phong__obj_bom(text, len);
     while (s && s < end) {
         const char *nl = (const char *)memchr(s, '\n', (size_t)(end - s));
         const char *le = nl ? nl : end;
-        if (p.line == INT_MAX) {
-            r = phong__obj_fail(&p, PHONG_ERROR_BAD_SIZE, "too many lines");
-            break;
-        }
-        p.line++;
-        r = phong__obj_line(&p, s, le);
+        if (p->line == INT_MAX)
+            return phong__obj_fail(p, PHONG_ERROR_BAD_SIZE, "too many lines");
+        p->line++;
+        r = phong__obj_line(p, s, le);
         if (r != PHONG_OK)
-            break;
+            return r;
         s = nl ? nl + 1 : end;
     }
-    if (r == PHONG_OK)
-        r = phong__obj_build(&p, mesh);
-    PHONG_FREE(p.v);
-    PHONG_FREE(p.vc);
-    PHONG_FREE(p.vn);
-    PHONG_FREE(p.corners);
+    return phong__obj_build(p, mesh);
+}
+
+PHONG__FN void phong__obj_end(phong__obj_parser *p) {
+    PHONG_FREE(p->v);
+    PHONG_FREE(p->vc);
+    PHONG_FREE(p->vn);
+    PHONG_FREE(p->corners);
+    PHONG_FREE(p->uses);
+}
+
+PHONGDEF phong_error phong_obj_parse(const char *text, size_t len, phong_mesh *mesh,
+                                     phong_obj_error *err) {
+    phong__obj_parser p;
+    phong_error r;
+    phong__obj_begin(&p, mesh, err);
+    r = phong__obj_read(&p, text, len, mesh);
+    phong__obj_end(&p);
     return r;
 }
 
@@ -4181,6 +4362,560 @@ PHONGDEF phong_error phong_obj_load(const char *path, phong_mesh *mesh, phong_ob
 }
 
 #endif
+
+/* ---- OBJ models: MTL materials and usemtl groups ---------------------------- */
+
+/* What a model load read and does not draw: counted by kind (the first
+ * PHONG__REPORT_KINDS kinds named, the rest counted). */
+#define PHONG__REPORT_KINDS 12
+
+typedef struct phong__report {
+    char what[PHONG__REPORT_KINDS][48];
+    int count[PHONG__REPORT_KINDS];
+    int kinds, total;
+} phong__report;
+
+PHONG__FN void phong__report_add(phong__report *r, const char *what) {
+    int k;
+    r->total++;
+    for (k = 0; k < r->kinds; k++)
+        if (strcmp(r->what[k], what) == 0) {
+            r->count[k]++;
+            return;
+        }
+    if (r->kinds == PHONG__REPORT_KINDS)
+        return;
+    snprintf(r->what[r->kinds], sizeof r->what[0], "%s", what);
+    r->count[r->kinds++] = 1;
+}
+
+/* "map_Kd x3, illum 7 x1", and "..." for what does not fit. */
+PHONG__FN void phong__report_text(const phong__report *r, char *out, size_t n) {
+    size_t at = 0;
+    int k, shown = 0;
+    out[0] = '\0';
+    for (k = 0; k < r->kinds; k++) {
+        char item[72];
+        int len = snprintf(item, sizeof item, "%s%s x%d", at ? ", " : "", r->what[k], r->count[k]);
+        if (len < 0 || at + (size_t)len + 6 > n)
+            break;
+        memcpy(out + at, item, (size_t)len + 1);
+        at += (size_t)len;
+        shown += r->count[k];
+    }
+    if (shown < r->total)
+        snprintf(out + at, n - at, "%s...", at ? ", " : "");
+}
+
+/* An MTL material as read, before phong_material_from_mtl maps it. */
+typedef struct phong__mtl_read {
+    phong_vec3 ka, kd, ks;
+    float ns;
+    int illum;
+} phong__mtl_read;
+
+typedef struct phong__mtl_list {
+    phong_obj_material *mat;
+    phong__mtl_read *in;
+    size_t n, cap_mat, cap_in;
+} phong__mtl_list;
+
+/* Ka, Kd, Ks, Ke: r [g b] (g and b equal r when left out), each >= 0. */
+PHONG__FN phong_error phong__mtl_color(phong__obj_parser *q, const char *s, const char *e,
+                                       const char *kw, phong__report *rep, phong_vec3 *out) {
+    const char *ts, *te, *at = s;
+    float x[3];
+    int n;
+    phong_error r;
+    if (phong__obj_token(&at, e, &ts, &te) &&
+        (phong__obj_is(ts, te, "spectral") || phong__obj_is(ts, te, "xyz"))) {
+        char what[48];
+        snprintf(what, sizeof what, "%.4s %s", kw, *ts == 's' ? "spectral" : "xyz");
+        phong__report_add(rep, what);
+        return PHONG_OK;
+    }
+    r = phong__obj_numbers(q, s, e, kw, 1, 3, "1 or 3", x, &n);
+    if (r != PHONG_OK)
+        return r;
+    if (n == 2)
+        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "expected 1 or 3 numbers after '%s', got 2",
+                               kw);
+    if (n == 1)
+        x[1] = x[2] = x[0];
+    if (!(x[0] >= 0.0f && x[1] >= 0.0f && x[2] >= 0.0f))
+        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "'%s' must be >= 0", kw);
+    *out = phong_v3(x[0], x[1], x[2]);
+    return PHONG_OK;
+}
+
+/* One number after kw, within [lo, hi]. */
+PHONG__FN phong_error phong__mtl_number(phong__obj_parser *q, const char *s, const char *e,
+                                        const char *kw, float lo, float hi, float *out) {
+    int n;
+    phong_error r = phong__obj_numbers(q, s, e, kw, 1, 1, "1", out, &n);
+    if (r == PHONG_OK && !(*out >= lo && *out <= hi))
+        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "'%s' must be from %g to %g", kw, (double)lo,
+                               (double)hi);
+    return r;
+}
+
+/* `newmtl NAME`: a material with the defaults. */
+PHONG__FN phong_error phong__mtl_new(phong__obj_parser *q, phong__mtl_list *L, const char *s,
+                                     const char *e) {
+    const char *name;
+    size_t n;
+    if (!phong__obj_rest(s, e, &name, &n))
+        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "expected a material name after 'newmtl'");
+    if (n >= PHONG_MTL_NAME_MAX)
+        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "material name longer than %d bytes",
+                               PHONG_MTL_NAME_MAX - 1);
+    if (L->n >= PHONG_MTL_MAX_MATERIALS)
+        return phong__obj_fail(q, PHONG_ERROR_BAD_SIZE, "more than %d materials",
+                               PHONG_MTL_MAX_MATERIALS);
+    if (!phong__obj_grow((void **)&L->mat, &L->cap_mat, L->n + 1, sizeof *L->mat) ||
+        !phong__obj_grow((void **)&L->in, &L->cap_in, L->n + 1, sizeof *L->in))
+        return phong__obj_fail(q, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+    memset(&L->mat[L->n], 0, sizeof *L->mat);
+    memcpy(L->mat[L->n].name, name, n);
+    L->in[L->n].ka = phong_v3(0.0f, 0.0f, 0.0f);
+    L->in[L->n].kd = phong_v3(0.8f, 0.8f, 0.8f);
+    L->in[L->n].ks = phong_v3(0.0f, 0.0f, 0.0f);
+    L->in[L->n].ns = 0.0f;
+    L->in[L->n].illum = 2;
+    L->n++;
+    return PHONG_OK;
+}
+
+/* illum N: 0-2 drawn, 3-10 reported and drawn as 2. */
+PHONG__FN phong_error phong__mtl_illum(phong__obj_parser *q, const char *s, const char *e,
+                                       phong__report *rep, int *illum) {
+    float v;
+    phong_error r = phong__mtl_number(q, s, e, "illum", 0.0f, 10.0f, &v);
+    if (r != PHONG_OK)
+        return r;
+    if (v != (float)(int)v)
+        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "'illum' must be a whole number");
+    *illum = (int)v;
+    if (*illum > 2) {
+        char what[48];
+        snprintf(what, sizeof what, "illum %d (drawn as 2)", *illum);
+        phong__report_add(rep, what);
+        *illum = 2;
+    }
+    return PHONG_OK;
+}
+
+/* d (dissolve) and Tr (1 - d): kept opaque, so anything but opaque is reported. */
+PHONG__FN phong_error phong__mtl_opacity(phong__obj_parser *q, const char *s, const char *e, int tr,
+                                         phong__report *rep) {
+    const char *ts, *te, *at = s;
+    float v;
+    phong_error r;
+    if (!tr && phong__obj_token(&at, e, &ts, &te) && phong__obj_is(ts, te, "-halo")) {
+        phong__report_add(rep, "d -halo");
+        return PHONG_OK;
+    }
+    r = phong__mtl_number(q, s, e, tr ? "Tr" : "d", 0.0f, 1.0f, &v);
+    if (r == PHONG_OK && v != (tr ? 0.0f : 1.0f))
+        phong__report_add(rep, tr ? "Tr > 0 (drawn opaque)" : "d < 1 (drawn opaque)");
+    return r;
+}
+
+PHONG__FN phong_error phong__mtl_line(phong__obj_parser *q, phong__mtl_list *L, phong__report *rep,
+                                      const char *s, const char *e) {
+    const char *ks, *ke;
+    const char *hash = (const char *)memchr(s, '#', (size_t)(e - s));
+    phong__mtl_read *m;
+    char show[32];
+    if (hash)
+        e = hash;
+    if (!phong__obj_token(&s, e, &ks, &ke))
+        return PHONG_OK;
+    if (phong__obj_is(ks, ke, "newmtl"))
+        return phong__mtl_new(q, L, s, e);
+    if (L->n == 0)
+        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "expected 'newmtl' before '%s'",
+                               phong__obj_show(ks, ke, show, sizeof show));
+    m = &L->in[L->n - 1];
+    if (phong__obj_is(ks, ke, "Ka"))
+        return phong__mtl_color(q, s, e, "Ka", rep, &m->ka);
+    if (phong__obj_is(ks, ke, "Kd"))
+        return phong__mtl_color(q, s, e, "Kd", rep, &m->kd);
+    if (phong__obj_is(ks, ke, "Ks"))
+        return phong__mtl_color(q, s, e, "Ks", rep, &m->ks);
+    if (phong__obj_is(ks, ke, "Ns"))
+        return phong__mtl_number(q, s, e, "Ns", 0.0f, FLT_MAX, &m->ns);
+    if (phong__obj_is(ks, ke, "illum"))
+        return phong__mtl_illum(q, s, e, rep, &m->illum);
+    if (phong__obj_is(ks, ke, "d") || phong__obj_is(ks, ke, "Tr"))
+        return phong__mtl_opacity(q, s, e, *ks == 'T', rep);
+    if (phong__obj_is(ks, ke, "Ke")) {
+        phong_vec3 ke3 = phong_v3(0.0f, 0.0f, 0.0f);
+        phong_error r = phong__mtl_color(q, s, e, "Ke", rep, &ke3);
+        if (r == PHONG_OK && (ke3.x != 0.0f || ke3.y != 0.0f || ke3.z != 0.0f))
+            phong__report_add(rep, "Ke (emission)");
+        return r;
+    }
+    /* no effect on illum 0-2 (the index of refraction, the transmission
+     * filter of a transparent body, a reflection map's sharpness) */
+    if (phong__obj_is(ks, ke, "Ni") || phong__obj_is(ks, ke, "Tf") ||
+        phong__obj_is(ks, ke, "sharpness"))
+        return PHONG_OK;
+    phong__report_add(rep, phong__obj_show(ks, ke, show, sizeof show)); /* maps and the rest */
+    return PHONG_OK;
+}
+
+/* Parses an MTL text into L. On an error, *err says "label:LINE: message"
+ * with err->line = at (the OBJ line that named the file, or 0). */
+PHONG__FN phong_error phong__mtl_parse(const char *text, size_t len, const char *label,
+                                       phong__mtl_list *L, phong__report *rep, phong_obj_error *err,
+                                       int at) {
+    phong__obj_parser q;
+    phong_obj_error qe;
+    const char *s = text + phong__obj_bom(text, len), *end = text + len;
+    phong_error r = PHONG_OK;
+    memset(&q, 0, sizeof q);
+    q.err = &qe;
+    while (s < end && r == PHONG_OK) {
+        const char *nl = (const char *)memchr(s, '\n', (size_t)(end - s));
+        if (q.line == INT_MAX)
+            r = phong__obj_fail(&q, PHONG_ERROR_BAD_SIZE, "too many lines");
+        else {
+            q.line++;
+            r = phong__mtl_line(&q, L, rep, s, nl ? nl : end);
+        }
+        s = nl ? nl + 1 : end;
+    }
+    if (r != PHONG_OK && err) {
+        err->line = at;
+        snprintf(err->message, sizeof err->message, "%.24s:%d: %.88s", label, q.line, qe.message);
+    }
+    return r;
+}
+
+/* A material by name: the index of its last definition, or -1. */
+typedef struct phong__mtl_key {
+    const char *name;
+    int index;
+} phong__mtl_key;
+
+static int phong__mtl_key_cmp(const void *a, const void *b) {
+    const phong__mtl_key *x = (const phong__mtl_key *)a, *y = (const phong__mtl_key *)b;
+    int c = strcmp(x->name, y->name);
+    return c ? c : (x->index > y->index) - (x->index < y->index);
+}
+
+/* Compares the NUL-terminated key with the n bytes of name. */
+PHONG__FN int phong__mtl_name_cmp(const char *key, const char *name, size_t n) {
+    int c = strncmp(key, name, n);
+    return c ? c : key[n] != '\0';
+}
+
+PHONG__FN int phong__mtl_find(const phong__mtl_key *keys, size_t n, const char *name, size_t len) {
+    size_t lo = 0, hi = n; /* the first key above name */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (phong__mtl_name_cmp(keys[mid].name, name, len) <= 0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo > 0 && phong__mtl_name_cmp(keys[lo - 1].name, name, len) == 0 ? keys[lo - 1].index
+                                                                            : -1;
+}
+
+/* The groups: runs of triangles between usemtl statements, neighbours of
+ * one material merged; names no MTL defines reported. */
+PHONG__FN phong_error phong__model_groups(const phong__obj_parser *p, const phong__mtl_list *L,
+                                          phong__report *rep, phong_obj_model *m) {
+    size_t ntri = (size_t)m->mesh.triangle_count, k, n = 0;
+    phong__mtl_key *keys = (phong__mtl_key *)PHONG_MALLOC((L->n + 1) * sizeof *keys);
+    m->groups = (phong_obj_group *)PHONG_MALLOC((p->nuses + 1) * sizeof *m->groups);
+    if (!keys || !m->groups) {
+        PHONG_FREE(keys);
+        return PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    for (k = 0; k < L->n; k++) {
+        keys[k].name = L->mat[k].name;
+        keys[k].index = (int)k;
+    }
+    qsort(keys, L->n, sizeof *keys, phong__mtl_key_cmp);
+    for (k = 0; k <= p->nuses; k++) { /* k = 0: the triangles before any usemtl */
+        const phong__obj_use *u = k ? &p->uses[k - 1] : NULL;
+        size_t first = u ? u->first : 0, end = k < p->nuses ? p->uses[k].first : ntri;
+        int mat = u ? phong__mtl_find(keys, L->n, u->name, u->len) : -1;
+        if (u && mat < 0) {
+            char what[48], show[32];
+            snprintf(what, sizeof what, "usemtl '%.20s' (not defined)",
+                     phong__obj_show(u->name, u->name + u->len, show, 20));
+            phong__report_add(rep, what);
+        }
+        if (end == first)
+            continue;
+        if (n > 0 && m->groups[n - 1].material == mat) {
+            m->groups[n - 1].triangle_count += (int)(end - first);
+            continue;
+        }
+        memset(&m->groups[n], 0, sizeof m->groups[n]);
+        m->groups[n].first_triangle = (int)first;
+        m->groups[n].triangle_count = (int)(end - first);
+        m->groups[n++].material = mat;
+    }
+    m->group_count = (int)n;
+    PHONG_FREE(keys);
+    return PHONG_OK;
+}
+
+/* Renumbers the vertices group by group, each group's contiguous (a vertex
+ * of several groups once in each), and points each group's mesh at them. */
+PHONG__FN phong_error phong__model_vertices(phong_obj_model *m) {
+    phong_mesh *me = &m->mesh, out = phong_mesh_defaults();
+    size_t nv = (size_t)me->vertex_count, nc = 3 * (size_t)me->triangle_count, total = 0, c;
+    int *last = (int *)PHONG_MALLOC(nv * sizeof(int));
+    unsigned *renum = (unsigned *)PHONG_MALLOC(nv * sizeof(unsigned));
+    phong_error e = PHONG_ERROR_OUT_OF_MEMORY;
+    int g;
+    if (last && renum) {
+        for (c = 0; c < nv; c++)
+            last[c] = -1;
+        for (g = 0; g < m->group_count; g++) { /* count */
+            const phong_obj_group *G = &m->groups[g];
+            for (c = 3 * (size_t)G->first_triangle;
+                 c < 3 * (size_t)(G->first_triangle + G->triangle_count); c++)
+                if (last[me->indices[c]] != g) {
+                    last[me->indices[c]] = g;
+                    total++;
+                }
+        }
+        e = total > (size_t)PHONG_MAX_MESH_SIZE
+                ? PHONG_ERROR_BAD_SIZE
+                : phong__mesh_alloc(&out, (int)total, me->triangle_count, me->normals != NULL,
+                                    me->colors != NULL);
+        m->group_indices = (unsigned *)PHONG_MALLOC(nc * sizeof(unsigned));
+        if (e == PHONG_OK && !m->group_indices)
+            e = PHONG_ERROR_OUT_OF_MEMORY;
+    }
+    if (e == PHONG_OK) {
+        unsigned next = 0;
+        for (c = 0; c < nv; c++)
+            last[c] = -1;
+        for (g = 0; g < m->group_count; g++) {
+            phong_obj_group *G = &m->groups[g];
+            G->first_vertex = (int)next;
+            for (c = 3 * (size_t)G->first_triangle;
+                 c < 3 * (size_t)(G->first_triangle + G->triangle_count); c++) {
+                unsigned v = me->indices[c];
+                if (last[v] != g) {
+                    last[v] = g;
+                    renum[v] = next;
+                    out.positions[next] = me->positions[v];
+                    if (me->normals)
+                        out.normals[next] = me->normals[v];
+                    if (me->colors)
+                        out.colors[next] = me->colors[v];
+                    next++;
+                }
+                out.indices[c] = renum[v];
+                m->group_indices[c] = renum[v] - (unsigned)G->first_vertex;
+            }
+            G->vertex_count = (int)next - G->first_vertex;
+            G->mesh.positions = out.positions + G->first_vertex;
+            G->mesh.normals = out.normals ? out.normals + G->first_vertex : NULL;
+            G->mesh.colors = out.colors ? out.colors + G->first_vertex : NULL;
+            G->mesh.vertex_count = G->vertex_count;
+            G->mesh.indices = m->group_indices + 3 * (size_t)G->first_triangle;
+            G->mesh.triangle_count = G->triangle_count;
+        }
+        phong_mesh_free(me);
+        *me = out;
+    } else
+        phong_mesh_free(&out);
+    PHONG_FREE(last);
+    PHONG_FREE(renum);
+    return e;
+}
+
+/* The model from the parsed OBJ (its mesh built) and the MTL materials. */
+PHONG__FN phong_error phong__model_build(const phong__obj_parser *p, phong__mtl_list *L,
+                                         phong__report *rep, phong_obj_model *m,
+                                         phong_obj_error *err) {
+    phong_error e = PHONG_OK;
+    size_t k;
+    if (!m->mesh.normals) { /* those phong_draw would make, for the whole mesh */
+        phong_mesh tmp;
+        e = phong__mesh_normals(&m->mesh, &tmp, PHONG_NORMALS_MEAN, 0.0f, 1);
+        if (e == PHONG_OK) {
+            phong_mesh_free(&m->mesh);
+            m->mesh = tmp;
+        }
+    }
+    for (k = 0; k < L->n; k++) {
+        const phong__mtl_read *in = &L->in[k];
+        L->mat[k].material = phong_material_from_mtl(in->ka, in->kd, in->ks, in->ns, in->illum);
+        L->mat[k].illum = in->illum;
+    }
+    if (e == PHONG_OK)
+        e = phong__model_groups(p, L, rep, m);
+    if (e == PHONG_OK)
+        e = phong__model_vertices(m);
+    if (e != PHONG_OK) {
+        if (err) {
+            err->line = 0;
+            snprintf(err->message, sizeof err->message, "%s", phong_error_string(e));
+        }
+        return e;
+    }
+    m->materials = L->mat; /* the model's now */
+    m->material_count = (int)L->n;
+    L->mat = NULL;
+    m->unsupported = rep->total;
+    phong__report_text(rep, m->unsupported_list, sizeof m->unsupported_list);
+    return PHONG_OK;
+}
+
+#ifndef PHONG_NO_STDIO
+/* The MTL files of the last mtllib statement, relative to the OBJ's folder;
+ * one that cannot be read is reported, not an error. */
+PHONG__FN phong_error phong__mtl_files(const phong__obj_parser *p, const char *obj_path,
+                                       phong__mtl_list *L, phong__report *rep,
+                                       phong_obj_error *err) {
+    const char *s = p->libs, *ts, *te, *slash = strrchr(obj_path, '/');
+    size_t dir;
+    phong_error r = PHONG_OK;
+#ifdef _WIN32
+    const char *bs = strrchr(obj_path, '\\');
+    slash = bs && (!slash || bs > slash) ? bs : slash;
+#endif
+    dir = slash ? (size_t)(slash - obj_path) + 1 : 0;
+    while (s && r == PHONG_OK && phong__obj_token(&s, p->libs_end, &ts, &te)) {
+        size_t n = (size_t)(te - ts), at = *ts == '/' ? 0 : dir;
+        char *path = (char *)PHONG_MALLOC(at + n + 1), *text = NULL, msg[96], show[32];
+        size_t len = 0;
+        unsigned long nul = 0;
+        if (!path)
+            return PHONG_ERROR_OUT_OF_MEMORY;
+        memcpy(path, obj_path, at);
+        memcpy(path + at, ts, n);
+        path[at + n] = '\0';
+        phong__obj_show(ts, te, show, 20);
+        if (phong__read_text(path, PHONG_OBJ_MAX_FILE, &text, &len, msg, sizeof msg, &nul) !=
+            PHONG_OK) {
+            char what[48];
+            snprintf(what, sizeof what, "mtllib '%.20s' (unreadable)", show);
+            phong__report_add(rep, what);
+        } else
+            r = phong__mtl_parse(text, len, show, L, rep, err, p->libs_line);
+        PHONG_FREE(text);
+        PHONG_FREE(path);
+    }
+    return r;
+}
+#endif
+
+/* The OBJ text, then its materials: from mtl (NULL: none) or, with
+ * obj_path, from the files its mtllib statement names. */
+PHONG__FN phong_error phong__model_read(const char *obj, size_t len, const char *mtl,
+                                        size_t mtl_len, const char *obj_path,
+                                        phong_obj_model *model, phong_obj_error *err) {
+    phong__obj_parser p;
+    phong__mtl_list L;
+    phong__report rep;
+    phong_error r;
+    memset(&L, 0, sizeof L);
+    memset(&rep, 0, sizeof rep);
+    (void)obj_path; /* unused without stdio */
+    if (model)
+        memset(model, 0, sizeof *model);
+    phong__obj_begin(&p, model ? &model->mesh : NULL, err);
+    p.model = 1;
+    if (!model || (!mtl && mtl_len))
+        r = phong__obj_fail(&p, PHONG_ERROR_INVALID_ARGUMENT, "invalid argument");
+    else
+        r = phong__obj_read(&p, obj, len, &model->mesh);
+#ifndef PHONG_NO_STDIO
+    if (r == PHONG_OK && obj_path)
+        r = phong__mtl_files(&p, obj_path, &L, &rep, err);
+#endif
+    if (r == PHONG_OK && mtl)
+        r = phong__mtl_parse(mtl, mtl_len, "MTL", &L, &rep, err, 0);
+    if (r == PHONG_OK)
+        r = phong__model_build(&p, &L, &rep, model, err);
+    phong__obj_end(&p);
+    PHONG_FREE(L.mat);
+    PHONG_FREE(L.in);
+    if (r != PHONG_OK && model)
+        phong_obj_model_free(model);
+    return r;
+}
+
+PHONGDEF phong_error phong_obj_parse_model(const char *obj, size_t obj_len, const char *mtl,
+                                           size_t mtl_len, phong_obj_model *model,
+                                           phong_obj_error *err) {
+    return phong__model_read(obj, obj_len, mtl, mtl_len, NULL, model, err);
+}
+
+#ifndef PHONG_NO_STDIO
+PHONGDEF phong_error phong_obj_load_model(const char *path, phong_obj_model *model,
+                                          phong_obj_error *err) {
+    char *buf = NULL;
+    size_t len = 0;
+    unsigned long nul_line = 0;
+    phong_obj_error local;
+    phong_error r;
+    phong_obj_error *e = err ? err : &local;
+    if (model)
+        memset(model, 0, sizeof *model);
+    e->line = 0;
+    snprintf(e->message, sizeof e->message, "invalid argument");
+    if (!path || !model)
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    r = phong__read_text(path, PHONG_OBJ_MAX_FILE, &buf, &len, e->message, sizeof e->message,
+                         &nul_line);
+    if (r != PHONG_OK) {
+        e->line = nul_line <= (unsigned long)INT_MAX ? (int)nul_line : 0;
+        return r;
+    }
+    r = phong__model_read(buf, len, NULL, 0, path, model, e);
+    PHONG_FREE(buf);
+    return r;
+}
+#endif
+
+PHONGDEF void phong_obj_model_free(phong_obj_model *model) {
+    if (!model)
+        return;
+    phong_mesh_free(&model->mesh);
+    PHONG_FREE(model->groups);
+    PHONG_FREE(model->materials);
+    PHONG_FREE(model->group_indices);
+    memset(model, 0, sizeof *model);
+}
+
+PHONGDEF phong_error phong_draw_model(phong_target *t, const phong_obj_model *model,
+                                      const phong_material *fallback, const phong_lighting *env,
+                                      const phong_render *r, phong_stats *stats) {
+    phong_lighting constant = phong_lighting_defaults(); /* illum 0: Kd alone */
+    int g;
+    if (!model || !env || (model->group_count > 0 && !model->groups))
+        return PHONG_ERROR_INVALID_ARGUMENT;
+    constant.ambient = phong_v3(1.0f, 1.0f, 1.0f);
+    for (g = 0; g < model->group_count; g++) { /* every material first: nothing drawn on error */
+        int k = model->groups[g].material;
+        const phong_material *mat = k >= 0 ? &model->materials[k].material : fallback;
+        phong_error e = mat ? phong_lighting_validate(env, mat) : PHONG_ERROR_INVALID_ARGUMENT;
+        if (e != PHONG_OK)
+            return e;
+    }
+    for (g = 0; g < model->group_count; g++) {
+        int k = model->groups[g].material;
+        const phong_material *mat = k >= 0 ? &model->materials[k].material : fallback;
+        const phong_lighting *lit = k >= 0 && model->materials[k].illum == 0 ? &constant : env;
+        phong_error e = phong_draw(t, &model->groups[g].mesh, mat, lit, r, stats);
+        if (e != PHONG_OK)
+            return e;
+    }
+    return PHONG_OK;
+}
 #endif /* PHONG_NO_OBJ */
 
 /* ---- draw: shared state ------------------------------------------------------
@@ -4212,8 +4947,9 @@ typedef struct phong__shader {
     const phong__prepared_light *lights;
     int light_count;
     phong__surface surf; /* with the material's Cd */
-    phong_vec3 ambient;  /* ka * Cd * Ia with the material's Cd */
+    phong_vec3 ambient;  /* Cd (ka Ia) with the material's Cd, or ca (ka Ia) */
     phong_vec3 ka_ia;    /* ka * Ia, for per-vertex Cd */
+    int ambient_own;     /* the material's ca: the ambient term ignores vertex colours */
     float kd;
     unsigned feat; /* what this scene needs (PHONG__F_*) */
     int two_sided;
@@ -4947,7 +5683,8 @@ PHONG__FN void phong__prepare_shading(phong__prepared_draw *p, const phong_mater
     sh->surf.m = mat->m;
     sh->surf.blinn = env->specular == PHONG_SPECULAR_BLINN;
     sh->ka_ia = phong_scale(env->ambient, mat->ka);
-    sh->ambient = phong__ambient_term(mat->cd, sh->ka_ia);
+    sh->ambient = phong__ambient_term(phong__ambient_color(mat), sh->ka_ia);
+    sh->ambient_own = phong__ambient_own(mat);
     sh->kd = mat->kd;
     sh->two_sided = env->two_sided != 0;
     sh->powi = phong__powi_ok(mat->m);
@@ -9229,11 +9966,12 @@ PHONG__TEMPLATE void phong__add_lights(const phong__shader *sh, const phong__fra
     }
 }
 
-/* The ka Cd Ia term of group g's lanes (Cd per lane where the vertices carry it). */
+/* The ka Cd Ia term of group g's lanes (Cd per lane where the vertices carry
+ * it and the material has no ambient colour of its own). */
 PHONG__TEMPLATE void phong__ambient(const phong__shader *sh, const phong__frag_group *P,
                                     unsigned feat, int g, phong__vf *r, phong__vf *gr,
                                     phong__vf *b) {
-    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR);
+    const int vcolor = (feat & PHONG__F_VCOLOR) && (sh->feat & PHONG__F_VCOLOR) && !sh->ambient_own;
     *r = vcolor ? P->dr[g] * sh->ka_ia.x : phong__v_set(sh->ambient.x);
     *gr = vcolor ? P->dg[g] * sh->ka_ia.y : phong__v_set(sh->ambient.y);
     *b = vcolor ? P->db[g] * sh->ka_ia.z : phong__v_set(sh->ambient.z);

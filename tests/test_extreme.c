@@ -743,6 +743,8 @@ static void test_no_nan_from_finite_input(void **state) {
         mat.ka = rng_coef(&seed);
         mat.kd = rng_coef(&seed);
         mat.ks = rng_coef(&seed);
+        mat.ca = it % 2 ? phong_v3(rng_coef(&seed), rng_coef(&seed), rng_coef(&seed))
+                        : phong_v3(0.0f, 0.0f, 0.0f);
         assert_int_equal(phong_lighting_validate(&env, &mat), PHONG_OK);
         for (k = 0; k < 4; k++)
             assert_true(

@@ -67,6 +67,7 @@ static inline phong_material mat_make(phong_vec3 cd, phong_vec3 cs, float m, flo
     r.ka = ka;
     r.kd = kd;
     r.ks = ks;
+    r.ca = phong_v3(0.0f, 0.0f, 0.0f);
     return r;
 }
 
