@@ -4789,7 +4789,7 @@ PHONG__FN phong_error phong__mtl_files(const phong__obj_parser *p, const char *o
     dir = slash ? (size_t)(slash - obj_path) + 1 : 0;
     while (s && r == PHONG_OK && phong__obj_token(&s, p->libs_end, &ts, &te)) {
         size_t n = (size_t)(te - ts), at = *ts == '/' ? 0 : dir;
-        char *path = (char *)PHONG_MALLOC(at + n + 1), *text = NULL, msg[96], show[32];
+        char *path = (char *)PHONG_MALLOC(at + n + 1), *text = NULL, msg[96], show[32], name[32];
         size_t len = 0;
         unsigned long nul = 0;
         if (!path)
@@ -4804,7 +4804,8 @@ PHONG__FN phong_error phong__mtl_files(const phong__obj_parser *p, const char *o
             snprintf(what, sizeof what, "mtllib '%.20s' (unreadable)", show);
             phong__report_add(rep, what);
         } else
-            r = phong__mtl_parse(text, len, show, L, rep, err, p->libs_line);
+            r = phong__mtl_parse(text, len, phong__obj_show(ts, te, name, sizeof name), L, rep, err,
+                                 p->libs_line);
         PHONG_FREE(text);
         PHONG_FREE(path);
     }

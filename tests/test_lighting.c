@@ -1481,6 +1481,8 @@ static void random_scene(phong_material *mat, phong_lighting *env, phong_light *
     mat->ka = eq_rnd(0.05f, 1.0f);
     mat->kd = eq_rnd(0.05f, 1.0f);
     mat->ks = eq_rnd(0.0f, 1.0f);
+    if (eq_rnd(0.0f, 1.0f) < 0.3f) /* an ambient colour of its own (an MTL Ka) */
+        mat->ca = eq_rnd3(0.05f, 1.0f);
     *env = phong_lighting_defaults();
     env->ambient = eq_rnd3(0.01f, 0.5f);
     env->viewer =
@@ -1625,8 +1627,38 @@ static void test_gouraud_vertex_is_phong_shade(void **state) {
     on_every_path(gouraud_case, 777u);
 }
 
+/* A material's own ambient colour: ka ca Ia at every pixel, whatever the
+ * vertex colours (which take Cd's place, not ca's), in every mode on every
+ * path: (0.25, 0.5, 0.75) * (0.5 * (0.5, 0.25, 1)) = (0.0625, 0.0625, 0.375). */
+static void ambient_own_case(void) {
+    static const phong_shading modes[3] = {PHONG_SHADING_FLAT, PHONG_SHADING_GOURAUD,
+                                           PHONG_SHADING_PHONG};
+    phong_vec3 pos[3], nrm[3], col[3];
+    unsigned idx[3];
+    phong_mesh m;
+    phong_material mat = mat_make(phong_v3(0.5f, 0.5f, 0.5f), white(), 8.0f, 0.5f, 0.6f, 0.4f);
+    phong_lighting env = phong_lighting_defaults();
+    int k;
+    env.ambient = phong_v3(0.5f, 0.25f, 1.0f);
+    mat.ca = phong_v3(0.25f, 0.5f, 0.75f);
+    one_triangle(&m, pos, nrm, idx, phong_v3(0.0f, 0.0f, 1.0f));
+    col[0] = phong_v3(1.0f, 0.0f, 0.0f);
+    col[1] = phong_v3(0.0f, 1.0f, 0.0f);
+    col[2] = phong_v3(0.0f, 0.0f, 1.0f);
+    m.colors = col;
+    for (k = 0; k < 3; k++)
+        assert_true(covered_pixels_are(&m, &mat, &env, modes[k], 0,
+                                       phong_v3(0.0625f, 0.0625f, 0.375f)) > 100);
+}
+
+static void test_ambient_colour_own(void **state) {
+    (void)state;
+    on_every_path(ambient_own_case, 1u);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ambient_colour_own),
         cmocka_unit_test(test_flat_facet_is_phong_shade),
         cmocka_unit_test(test_gouraud_vertex_is_phong_shade),
         cmocka_unit_test(test_ambient_only),

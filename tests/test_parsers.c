@@ -1445,6 +1445,349 @@ static void test_scene_camera_fit(void **state) {
     expect_scene_error("camera fit margin 1\ncube\n", 1, "'margin' must be in [0, 1)");
 }
 
+/* ---- OBJ models with MTL materials ------------------------------------------ */
+
+/* Parses an OBJ and an MTL text, each from an exact-size copy (ASan catches
+ * a read past either end); mtl NULL: none. */
+static phong_error parse_model(const char *obj, const char *mtl, phong_obj_model *m,
+                               phong_obj_error *e) {
+    size_t no = strlen(obj), nm = mtl ? strlen(mtl) : 0;
+    char *co = (char *)malloc(no ? no : 1), *cm = (char *)malloc(nm ? nm : 1);
+    phong_error r;
+    assert_non_null(co);
+    assert_non_null(cm);
+    memcpy(co, obj, no);
+    memcpy(cm, mtl ? mtl : "", nm);
+    r = phong_obj_parse_model(co, no, mtl ? cm : NULL, nm, m, e);
+    free(co);
+    free(cm);
+    return r;
+}
+
+static void assert_vec3_is(phong_vec3 v, float x, float y, float z) {
+    if (!(v.x == x && v.y == y && v.z == z))
+        fail_msg("(%.9g, %.9g, %.9g), not (%.9g, %.9g, %.9g)", (double)v.x, (double)v.y,
+                 (double)v.z, (double)x, (double)y, (double)z);
+}
+
+/* MTL's equation is Ka Ia + Kd Ij n.l + Ks Ij (r.v)^Ns; the course's is
+ * ka Cd Ia + kd Cd Ij n.l + ks Cs Ij (r.v)^m. */
+static void test_mtl_material_mapping(void **state) {
+    phong_vec3 ka = phong_v3(0.25f, 0.5f, 0.75f), kd = phong_v3(0.5f, 0.25f, 0.125f),
+               ks = phong_v3(0.5f, 0.5f, 0.5f), zero = phong_v3(0.0f, 0.0f, 0.0f);
+    phong_material m = phong_material_from_mtl(kd, kd, ks, 12.0f, 2);
+    phong_lighting env = phong_lighting_defaults();
+    phong_light L = phong_light_directional(phong_v3(0.0f, 0.0f, 1.0f), phong_v3(1, 1, 1), 1.0f);
+    phong_vec3 c;
+    (void)state;
+    assert_vec3_is(m.cd, 0.5f, 0.25f, 0.125f); /* Ka = Kd: ka Cd */
+    assert_vec3_is(m.cs, 0.5f, 0.5f, 0.5f);
+    assert_vec3_is(m.ca, 0.0f, 0.0f, 0.0f);
+    assert_true(m.ka == 1.0f && m.kd == 1.0f && m.ks == 1.0f && m.m == 12.0f);
+    m = phong_material_from_mtl(zero, kd, ks, 12.0f, 2); /* Ka 0: ka 0 */
+    assert_true(m.ka == 0.0f && m.ca.x == 0.0f && m.ca.y == 0.0f && m.ca.z == 0.0f);
+    m = phong_material_from_mtl(ka, kd, ks, 12.0f, 1); /* its own ambient colour; no highlight */
+    assert_vec3_is(m.ca, 0.25f, 0.5f, 0.75f);
+    assert_true(m.ka == 1.0f && m.kd == 1.0f && m.ks == 0.0f);
+    m = phong_material_from_mtl(ka, kd, ks, 12.0f, 0); /* a constant Kd */
+    assert_vec3_is(m.cd, 0.5f, 0.25f, 0.125f);
+    assert_true(m.ka == 1.0f && m.kd == 0.0f && m.ks == 0.0f && m.ca.x == 0.0f);
+
+    /* lit head-on (n.l = 1, r.v = 1) with Ia = 0.5 and Ij = 1:
+     * Ka Ia + Kd + Ks = (0.125 + 0.5 + 0.5, 0.25 + 0.25 + 0.5, 0.375 + 0.125 + 0.5) */
+    m = phong_material_from_mtl(ka, kd, ks, 12.0f, 2);
+    env.ambient = phong_v3(0.5f, 0.5f, 0.5f);
+    env.lights = &L;
+    env.light_count = 1;
+    env.eye = phong_v3(0.0f, 0.0f, 5.0f);
+    c = phong_shade(&env, &m, phong_v3(0.0f, 0.0f, 0.0f), phong_v3(0.0f, 0.0f, 1.0f));
+    assert_vec3_is(c, 1.125f, 1.0f, 1.0f);
+    assert_int_equal(phong_lighting_validate(&env, &m), PHONG_OK);
+    m.ca.y = -1.0f;
+    assert_int_equal(phong_lighting_validate(&env, &m), PHONG_ERROR_BAD_MATERIAL);
+}
+
+static const char model_mtl[] = "# three materials, red twice\n"
+                                "newmtl red\nKd 0.5 0 0\n"
+                                "newmtl blue\nKd 0 0 1\nKs 0.5\nNs 20\n"
+                                "newmtl green\nKa 0 0.25 0\nKd 0 0.5 0\nillum 1\n"
+                                "newmtl red\nKd 1 0 0\n";
+
+/* Six triangles: one before any usemtl, two red, an empty blue run, two
+ * green (two usemtl green in a row: one group), one of an undefined name. */
+static const char model_obj[] = "mtllib model.mtl\n"
+                                "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 0 0\nv 2 1 0\n"
+                                "f 1 2 3\n"
+                                "usemtl red\nf 2 4 3\nf 2 5 4\n"
+                                "usemtl blue\nusemtl green\nf 5 6 4\n"
+                                "usemtl green\nf 1 2 4\n"
+                                "usemtl nothere\nf 3 4 6\n";
+
+static void test_obj_model_groups(void **state) {
+    static const int first[] = {0, 1, 3, 5}, count[] = {1, 2, 2, 1}, mat[] = {-1, 3, 2, -1};
+    phong_obj_model m;
+    phong_obj_error e;
+    int g, c;
+    (void)state;
+    assert_int_equal(parse_model(model_obj, model_mtl, &m, &e), PHONG_OK);
+    assert_int_equal(m.material_count, 4);
+    assert_string_equal(m.materials[3].name, "red");
+    assert_vec3_is(m.materials[3].material.cd, 1.0f, 0.0f, 0.0f); /* the last definition */
+    assert_vec3_is(m.materials[1].material.cs, 0.5f, 0.5f, 0.5f); /* Ks 0.5: r = g = b */
+    assert_true(m.materials[1].material.m == 20.0f && m.materials[1].illum == 2);
+    assert_true(m.materials[2].illum == 1 && m.materials[2].material.ks == 0.0f);
+    assert_vec3_is(m.materials[2].material.ca, 0.0f, 0.25f, 0.0f);
+    assert_int_equal(m.group_count, 4);
+    assert_int_equal(m.mesh.triangle_count, 6);
+    for (g = 0; g < 4; g++) {
+        const phong_obj_group *G = &m.groups[g];
+        assert_int_equal(G->first_triangle, first[g]);
+        assert_int_equal(G->triangle_count, count[g]);
+        assert_int_equal(G->material, mat[g]);
+        assert_int_equal(G->mesh.triangle_count, count[g]);
+        assert_int_equal(G->first_vertex,
+                         g ? m.groups[g - 1].first_vertex + m.groups[g - 1].vertex_count : 0);
+        /* the group's mesh is the model's triangles, its vertices a range of the model's */
+        for (c = 0; c < 3 * G->triangle_count; c++) {
+            unsigned local = G->mesh.indices[c], whole = m.mesh.indices[3 * G->first_triangle + c];
+            assert_true(local < (unsigned)G->vertex_count);
+            assert_int_equal(whole, local + (unsigned)G->first_vertex);
+            assert_true(G->mesh.positions == m.mesh.positions + G->first_vertex);
+        }
+    }
+    /* 3 + 4 + 5 + 3 vertices: those of two groups are in each */
+    assert_int_equal(m.mesh.vertex_count, 15);
+    assert_int_equal(m.groups[1].vertex_count, 4);
+    assert_non_null(m.mesh.normals); /* made at load: the file has none */
+    assert_int_equal(m.unsupported, 1);
+    assert_string_equal(m.unsupported_list, "usemtl 'nothere' (not defined) x1");
+    phong_obj_model_free(&m);
+    assert_null(m.groups);
+    phong_obj_model_free(NULL);
+}
+
+static void test_mtl_not_drawn_reported(void **state) {
+    static const char mtl[] = "newmtl a\nKd 1 1 1\nmap_Kd a.png\nillum 5\nd 0.5\nTr 0.25\n"
+                              "Ke 1 0 0\nKe 0 0 0\nNi 1.45\nTf 1 1 1\nPr 0.5\nmap_Kd b.png\n"
+                              "Ka spectral a.rfl\nd 1\nTr 0\nbump n.png\n";
+    phong_obj_model m;
+    phong_obj_error e;
+    (void)state;
+    assert_int_equal(parse_model("f 1 2 3\n" + 8, mtl, &m, &e), PHONG_ERROR_FORMAT); /* no faces */
+    assert_int_equal(parse_model("v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n", mtl, &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.materials[0].illum, 2); /* illum 5 drawn as 2 */
+    assert_int_equal(m.unsupported, 9);
+    assert_string_equal(m.unsupported_list,
+                        "map_Kd x2, illum 5 (drawn as 2) x1, d < 1 (drawn opaque) x1, "
+                        "Tr > 0 (drawn opaque) x1, Ke (emission) x1, Pr x1, Ka spectral x1, "
+                        "bump x1");
+    phong_obj_model_free(&m);
+}
+
+static void test_mtl_errors(void **state) {
+    static const struct {
+        const char *mtl, *message;
+        phong_error code;
+    } cases[] = {
+        {"newmtl a\nKd 1 2\n", "MTL:2: expected 1 or 3 numbers after 'Kd', got 2",
+         PHONG_ERROR_FORMAT},
+        {"newmtl a\n\nKs 1 -1 1\n", "MTL:3: 'Ks' must be >= 0", PHONG_ERROR_FORMAT},
+        {"Kd 1 1 1\n", "MTL:1: expected 'newmtl' before 'Kd'", PHONG_ERROR_FORMAT},
+        {"newmtl a\nillum 11\n", "MTL:2: 'illum' must be from 0 to 10", PHONG_ERROR_FORMAT},
+        {"newmtl a\nillum 1.5\n", "MTL:2: 'illum' must be a whole number", PHONG_ERROR_FORMAT},
+        {"newmtl a\nd 2\n", "MTL:2: 'd' must be from 0 to 1", PHONG_ERROR_FORMAT},
+        {"newmtl a\nNs x\n", "MTL:2: expected a number after 'Ns', got 'x'", PHONG_ERROR_FORMAT},
+        {"newmtl a\nKd 1e39\n", "MTL:2: number '1e39' after 'Kd' is not a finite float",
+         PHONG_ERROR_NON_FINITE},
+        {"newmtl\n", "MTL:1: expected a material name after 'newmtl'", PHONG_ERROR_FORMAT},
+        {"newmtl 0123456789012345678901234567890123456789012345678901234567890123\n",
+         "MTL:1: material name longer than 63 bytes", PHONG_ERROR_FORMAT},
+    };
+    const char *obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
+    phong_obj_model m;
+    phong_obj_error e;
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        assert_int_equal(parse_model(obj, cases[i].mtl, &m, &e), cases[i].code);
+        assert_int_equal(e.line, 0);
+        assert_string_equal(e.message, cases[i].message);
+        assert_null(m.groups); /* zeroed on failure */
+    }
+    /* a name of 63 bytes is one; so is one with spaces, as usemtl gives it */
+    assert_int_equal(parse_model("v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl my red  \nf 1 2 3\n",
+                                 "newmtl   my red\nKd 1 0 0\n", &m, &e),
+                     PHONG_OK);
+    assert_int_equal(m.groups[0].material, 0);
+    phong_obj_model_free(&m);
+    assert_int_equal(parse_model("usemtl\n", NULL, &m, &e), PHONG_ERROR_FORMAT);
+    assert_int_equal(e.line, 1);
+    assert_string_equal(e.message, "expected a material name after 'usemtl'");
+    assert_int_equal(phong_obj_parse_model("f", 1, NULL, 3, &m, &e), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(phong_obj_parse_model("f", 1, NULL, 0, NULL, &e),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    /* phong_obj_parse reads the same file as it always did */
+    {
+        phong_mesh mesh;
+        assert_int_equal(parse_obj(model_obj, &mesh, &e), PHONG_OK);
+        assert_int_equal(mesh.vertex_count, 6);
+        assert_null(mesh.normals);
+        phong_mesh_free(&mesh);
+    }
+}
+
+static void test_obj_model_load_files(void **state) {
+    phong_obj_model m;
+    phong_obj_error e;
+    (void)state;
+    /* the test runs in the build directory: scratch files go there */
+    write_file("test_parsers_model.mtl", "newmtl red\nKd 1 0 0\nmap_Kd red.png\n");
+    write_file("test_parsers_model.obj",
+               "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+               "mtllib test_parsers_model.mtl test_parsers_none.mtl\nusemtl red\nf 1 2 3\n");
+    assert_int_equal(phong_obj_load_model("test_parsers_model.obj", &m, &e), PHONG_OK);
+    assert_int_equal(m.groups[0].material, 0);
+    assert_vec3_is(m.materials[0].material.cd, 1.0f, 0.0f, 0.0f);
+    assert_int_equal(m.unsupported, 2);
+    assert_string_equal(m.unsupported_list,
+                        "map_Kd x1, mtllib 'test_parsers_non...' (unreadable) x1");
+    phong_obj_model_free(&m);
+    write_file("test_parsers_model.mtl", "newmtl red\n\nKd 1 0\n");
+    assert_int_equal(phong_obj_load_model("test_parsers_model.obj", &m, &e), PHONG_ERROR_FORMAT);
+    assert_int_equal(e.line, 4); /* the mtllib statement */
+    assert_string_equal(e.message,
+                        "test_parsers_model.mtl:3: expected 1 or 3 numbers after 'Kd', got 2");
+    remove("test_parsers_model.mtl");
+    remove("test_parsers_model.obj");
+    assert_int_equal(phong_obj_load_model("test_parsers_nofile.obj", &m, &e), PHONG_ERROR_IO);
+    assert_int_equal(phong_obj_load_model(NULL, &m, &e), PHONG_ERROR_INVALID_ARGUMENT);
+}
+
+/* A sphere as OBJ text without normals, its triangles in three usemtl runs. */
+static char *sphere_obj(const char *names[3]) {
+    phong_mesh s;
+    size_t cap = 1u << 20, at = 0;
+    char *text = (char *)malloc(cap);
+    int i;
+    assert_non_null(text);
+    assert_int_equal(phong_mesh_sphere(&s, 24, 12), PHONG_OK);
+    for (i = 0; i < s.vertex_count; i++)
+        at += (size_t)snprintf(text + at, cap - at, "v %.9g %.9g %.9g\n", (double)s.positions[i].x,
+                               (double)s.positions[i].y, (double)s.positions[i].z);
+    for (i = 0; i < s.triangle_count; i++) {
+        if (i % (s.triangle_count / 3) == 0 && i / (s.triangle_count / 3) < 3)
+            at += (size_t)snprintf(text + at, cap - at, "usemtl %s\n",
+                                   names[i / (s.triangle_count / 3)]);
+        at += (size_t)snprintf(text + at, cap - at, "f %u %u %u\n", s.indices[3 * i] + 1,
+                               s.indices[3 * i + 1] + 1, s.indices[3 * i + 2] + 1);
+    }
+    assert_true(at < cap);
+    phong_mesh_free(&s);
+    return text;
+}
+
+static void draw_scene(phong_target *t, phong_lighting *env, phong_light *L, phong_render *r,
+                       phong_shading shading) {
+    phong_target_clear(t, phong_v3(0.0f, 0.0f, 0.0f), 1.0f);
+    *env = phong_lighting_defaults();
+    *L = phong_light_positional(phong_v3(2.0f, 3.0f, 4.0f), phong_v3(1, 1, 1), 1.0f);
+    env->lights = L;
+    env->light_count = 1;
+    env->ambient = phong_v3(0.2f, 0.2f, 0.2f);
+    *r = phong_render_defaults();
+    r->view = phong_mat4_look_at(phong_v3(0, 0, 3), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+    r->projection = phong_mat4_perspective(0.9f, 1.0f, 0.5f, 10.0f);
+    r->shading = shading;
+}
+
+/* phong_draw_model is phong_draw of each group with its material; with
+ * alike materials everywhere it is phong_draw of the file's plain mesh, bit
+ * for bit (the renumbered vertices and the normals made at load for the
+ * whole mesh are the draw's; normals made group by group would differ
+ * where two groups meet). */
+static void test_draw_model_is_draws(void **state) {
+    static const char mtl[] = "newmtl a\nKd 0.6 0.2 0.1\nKs 0.5 0.5 0.5\nNs 30\n"
+                              "newmtl b\nKa 0.1 0.1 0.3\nKd 0.1 0.3 0.6\nillum 1\n"
+                              "newmtl c\nKd 0.9 0.8 0.1\nillum 0\n"
+                              "newmtl d\nKd 0.6 0.2 0.1\nKs 0.5 0.5 0.5\nNs 30\n";
+    const char *abc[3] = {"a", "b", "c"}, *ada[3] = {"a", "d", "a"};
+    phong_target t, u;
+    phong_lighting env;
+    phong_light L;
+    phong_render r;
+    phong_obj_model m;
+    phong_obj_error e;
+    phong_mesh plain;
+    phong_stats st;
+    int s, g, i, lit = 0;
+    char *text;
+    (void)state;
+    assert_int_equal(phong_target_create(&t, 64, 64, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH),
+                     PHONG_OK);
+    assert_int_equal(phong_target_create(&u, 64, 64, PHONG_BUFFER_RGB | PHONG_BUFFER_DEPTH),
+                     PHONG_OK);
+    for (s = PHONG_SHADING_FLAT; s <= PHONG_SHADING_PHONG; s++) {
+        text = sphere_obj(abc);
+        assert_int_equal(parse_model(text, mtl, &m, &e), PHONG_OK);
+        assert_int_equal(m.group_count, 3);
+        draw_scene(&t, &env, &L, &r, (phong_shading)s);
+        st = phong_stats_defaults();
+        assert_int_equal(phong_draw_model(&t, &m, NULL, &env, &r, &st), PHONG_OK);
+        assert_int_equal(st.triangles, m.mesh.triangle_count);
+        draw_scene(&u, &env, &L, &r, (phong_shading)s);
+        for (g = 0; g < 3; g++) {
+            phong_lighting constant = phong_lighting_defaults();
+            constant.ambient = phong_v3(1.0f, 1.0f, 1.0f);
+            assert_int_equal(phong_draw(&u, &m.groups[g].mesh, &m.materials[g].material,
+                                        g == 2 ? &constant : &env, &r, NULL),
+                             PHONG_OK);
+        }
+        assert_memory_equal(t.rgb, u.rgb, 64 * 64 * 3 * sizeof(float));
+        assert_memory_equal(t.depth, u.depth, 64 * 64 * sizeof(float));
+        /* illum 0: its pixels are Kd itself */
+        for (i = 0; i < 64 * 64; i++)
+            if (t.rgb[3 * i] == 0.9f && t.rgb[3 * i + 1] == 0.8f && t.rgb[3 * i + 2] == 0.1f)
+                lit++;
+        assert_true(lit > 50);
+        phong_obj_model_free(&m);
+        free(text);
+
+        text = sphere_obj(ada); /* a and d are alike: the sphere in one material */
+        assert_int_equal(parse_model(text, mtl, &m, &e), PHONG_OK);
+        assert_int_equal(m.group_count, 3);
+        assert_int_equal(parse_obj(text, &plain, &e), PHONG_OK);
+        draw_scene(&t, &env, &L, &r, (phong_shading)s);
+        assert_int_equal(phong_draw_model(&t, &m, NULL, &env, &r, NULL), PHONG_OK);
+        draw_scene(&u, &env, &L, &r, (phong_shading)s);
+        assert_int_equal(phong_draw(&u, &plain, &m.materials[0].material, &env, &r, NULL),
+                         PHONG_OK);
+        assert_memory_equal(t.rgb, u.rgb, 64 * 64 * 3 * sizeof(float));
+        phong_mesh_free(&plain);
+        phong_obj_model_free(&m);
+        free(text);
+    }
+    /* a group without a material needs the caller's: none given, nothing drawn */
+    assert_int_equal(parse_model(model_obj, model_mtl, &m, &e), PHONG_OK);
+    draw_scene(&t, &env, &L, &r, PHONG_SHADING_PHONG);
+    r.view = phong_mat4_identity();
+    r.projection = phong_mat4_identity();
+    memcpy(u.rgb, t.rgb, 64 * 64 * 3 * sizeof(float));
+    assert_int_equal(phong_draw_model(&t, &m, NULL, &env, &r, NULL), PHONG_ERROR_INVALID_ARGUMENT);
+    assert_memory_equal(t.rgb, u.rgb, 64 * 64 * 3 * sizeof(float));
+    assert_int_equal(phong_draw_model(NULL, &m, NULL, &env, &r, NULL),
+                     PHONG_ERROR_INVALID_ARGUMENT);
+    {
+        phong_material plastic = phong_material_plastic();
+        assert_int_equal(phong_draw_model(&t, &m, &plastic, &env, &r, NULL), PHONG_OK);
+        assert_int_equal(phong_draw_model(&t, NULL, &plastic, &env, &r, NULL),
+                         PHONG_ERROR_INVALID_ARGUMENT);
+    }
+    phong_obj_model_free(&m);
+    phong_target_destroy(&t);
+    phong_target_destroy(&u);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_scene_camera_fit),
@@ -1484,6 +1827,12 @@ int main(void) {
         cmocka_unit_test(test_error_file_names_not_cut),
         cmocka_unit_test(test_scene_mesh_loaded_once),
         cmocka_unit_test(test_obj_pairs_linear),
+        cmocka_unit_test(test_mtl_material_mapping),
+        cmocka_unit_test(test_obj_model_groups),
+        cmocka_unit_test(test_mtl_not_drawn_reported),
+        cmocka_unit_test(test_mtl_errors),
+        cmocka_unit_test(test_obj_model_load_files),
+        cmocka_unit_test(test_draw_model_is_draws),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
