@@ -160,7 +160,7 @@ endif()
 if(PHONG_BUILD_EXAMPLES)
     set(THREADS_PREFER_PTHREAD_FLAG ON)
     find_package(Threads)
-    foreach(name demo render error_vs_time bench)
+    foreach(name demo render error_vs_time bench cornell)
         set(src ${CMAKE_CURRENT_SOURCE_DIR}/examples/${name}.c)
         if(EXISTS ${src})
             add_executable(${name} ${src})
@@ -168,6 +168,10 @@ if(PHONG_BUILD_EXAMPLES)
                 ${CMAKE_CURRENT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR})
             target_link_libraries(${name} PRIVATE phong_impl)
             phong_set_warnings(${name})
+            if(name STREQUAL "cornell") # the shipped model, wherever it is run
+                target_compile_definitions(cornell PRIVATE
+                    PHONG_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+            endif()
             if(name STREQUAL "bench" OR name STREQUAL "error_vs_time" OR name STREQUAL "render")
                 if(NOT Threads_FOUND)
                     message(FATAL_ERROR "${name} needs a threads library (find_package(Threads) failed)")
@@ -326,7 +330,7 @@ if(PHONG_BUILD_TESTS)
         COMMAND ${CMAKE_COMMAND} -E make_directory ${PHONG_RUNS}/readme_example
                 ${PHONG_RUNS}/readme_example_cxx ${PHONG_RUNS}/manual_example
                 ${PHONG_RUNS}/manual_first_program
-                ${PHONG_RUNS}/threads_example)
+                ${PHONG_RUNS}/threads_example ${PHONG_RUNS}/cornell)
     add_test(NAME test_runs_cleanup COMMAND ${CMAKE_COMMAND} -E rm -rf ${PHONG_RUNS})
     set_tests_properties(test_runs_setup PROPERTIES FIXTURES_SETUP phong_runs)
     set_tests_properties(test_runs_cleanup PROPERTIES FIXTURES_CLEANUP phong_runs)
@@ -398,6 +402,12 @@ if(PHONG_BUILD_TESTS)
     set(THREADS_PREFER_PTHREAD_FLAG ON)
     find_package(Threads REQUIRED)
     target_link_libraries(threads_example PRIVATE Threads::Threads)
+
+    # The Cornell box from its own MTL (examples/cornell.c): draws and writes cornell.png.
+    if(PHONG_BUILD_EXAMPLES AND TARGET cornell)
+        add_test(NAME cornell COMMAND cornell)
+        phong_run_in_own_dir(cornell)
+    endif()
 
     # The example programs' command lines and the PNG files they write.
     if(PHONG_BUILD_EXAMPLES AND TARGET render AND TARGET demo AND TARGET bench

@@ -53,12 +53,14 @@
  *                         _attenuated, _attenuated_quadratic; phong_lighting
  *                         (phong_lighting_defaults); phong_lighting_validate(_detail)
  *     describe materials  phong_material_make, phong_material_copper, _plastic,
- *                         _pottery (the course's Table 1)
+ *                         _pottery (the course's Table 1); phong_material_from_mtl
  *     place things        phong_v3, phong_mat4_translate, _scale, _rotate,
  *                         _look_at, _perspective, _ortho, _mul, _inverse
  *     make meshes         phong_mesh_sphere, _plane, _cube, _torus; phong_obj_load,
  *                         phong_obj_parse; phong_mesh_normals (mean, weighted,
  *                         creased); phong_mesh_free
+ *     load models         phong_obj_load_model, phong_obj_parse_model (OBJ with
+ *                         its MTL materials), phong_draw_model, phong_obj_model_free
  *     frame them          phong_mesh_bounds, phong_camera_fit
  *     draw                phong_target_create, phong_target_clear(_rgba),
  *                         phong_render_defaults, phong_draw (phong_stats says
@@ -86,7 +88,12 @@
  *   phong_mesh_free. A file without `vn` lines gets the course's mean
  *   normals, which round off a cube's corners under Gouraud and Phong
  *   shading: draw it flat, or make creased normals with phong_mesh_normals.
- *   Images: phong_write_png (compressed, RGBA when some alpha is not 255),
+ *   With its materials: phong_obj_load_model(path, &model, &err) reads the
+ *   MTL files too and keeps the usemtl groups; phong_draw_model(&t, &model,
+ *   &fallback, &env, &r, &stats) draws each in its material, and
+ *   model.unsupported_list names what the files hold and the draw does not
+ *   (texture maps, transparency, ...). Images: phong_write_png (compressed, RGBA when some alpha is
+ not 255),
  *   phong_write_ppm, phong_write_pfm. Each function's full reference is the
  *   comment at its declaration below.
  *
@@ -4453,6 +4460,8 @@ PHONG__FN phong_error phong__mtl_number(phong__obj_parser *q, const char *s, con
                                         const char *kw, float lo, float hi, float *out) {
     int n;
     phong_error r = phong__obj_numbers(q, s, e, kw, 1, 1, "1", out, &n);
+    if (r == PHONG_OK && !(*out >= lo && *out <= hi) && hi == FLT_MAX)
+        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "'%s' must be >= %g", kw, (double)lo);
     if (r == PHONG_OK && !(*out >= lo && *out <= hi))
         return phong__obj_fail(q, PHONG_ERROR_FORMAT, "'%s' must be from %g to %g", kw, (double)lo,
                                (double)hi);

@@ -269,7 +269,10 @@ int main(int argc, char **argv) {
     int linear = 0, one_by_one;
     phong_object *objects;
     phong_render *renders;
+    phong_lighting unlit = phong_lighting_defaults(); /* MTL illum 0: the colour Kd */
     const char *files[2] = {NULL, NULL}, *band = NULL;
+
+    unlit.ambient = phong_v3(1.0f, 1.0f, 1.0f);
 
     argv = cli_args(&render_cli, &argc, argv);
     for (i = 1; i < argc; i++) {
@@ -305,6 +308,9 @@ int main(int argc, char **argv) {
                     err.message[0] ? err.message : phong_error_string(r));
         return 1;
     }
+    if (scene.unsupported) /* said once, whatever is drawn */
+        fprintf(stderr, "render: %s: not drawn (materials): %s\n", files[0],
+                scene.unsupported_list);
     if (band_n > scene.height) {
         phong_scene_free(&scene);
         cli_bad_value(&render_cli, "--band", band, "N can be at most the image height");
@@ -343,7 +349,7 @@ int main(int argc, char **argv) {
         renders[i].y1 = y1;
         objects[i].mesh = &o->mesh;
         objects[i].material = &o->material;
-        objects[i].lighting = &scene.lighting;
+        objects[i].lighting = o->unlit ? &unlit : &scene.lighting;
         objects[i].render = &renders[i];
     }
     /* threads: the frame as one job (it writes nothing when an object is

@@ -112,9 +112,15 @@
  *     torus [major R] [minor r] [segments N] [rings N]
  *                                    torus around the y axis     [1 0.25 48 16]
  *                                    (R, r > 0; segments and rings 3..4096)
- *     mesh FILE [...]                a Wavefront OBJ (phong_obj_load); FILE (no
- *                                    spaces) is relative to the scene file's
- *                                    directory unless it starts with '/'
+ *     mesh FILE [...]                a Wavefront OBJ; FILE (no spaces) is
+ *                                    relative to the scene file's directory
+ *                                    unless it starts with '/'. With no
+ *                                    material (material, cd, cs, m, ka, kd,
+ *                                    ks), its MTL materials: one object per
+ *                                    usemtl group (phong_obj_load_model), a
+ *                                    group without one in the default
+ *                                    material; else one object in that one
+ *                                    (phong_obj_load)
  *     and, for every object:
  *       material NAME            the object's material                [default]
  *       cd, cs, m, ka, kd, ks    change one value of the object's material
@@ -205,6 +211,12 @@ typedef struct phong_scene_object {
      * (each file is loaded once per scene); phong_scene_free frees them once. */
     int shares_mesh;
     float major, minor; /* PHONG_SCENE_TORUS: its radii (before the model matrix) */
+    /* A mesh drawn in its file's materials is one object a usemtl group:
+     * mesh is group `group` of obj_model (the object of group 0 frees it), and
+     * unlit says its material is MTL's illum 0, the colour Kd unlit: draw
+     * it with ambient 1 and no lights. */
+    phong_obj_model *obj_model;
+    int group, unlit;
 } phong_scene_object;
 
 typedef struct phong_scene {
@@ -228,6 +240,11 @@ typedef struct phong_scene {
     int light_count;
     phong_scene_object *objects;
     int object_count;
+    /* What the mesh files' materials hold and the draw does not (maps,
+     * transparency, ...; see phong_obj_model): their count, and the files'
+     * lists, "a.obj: map_Kd x2; b.obj: ..." (cut short with "..."). */
+    int unsupported;
+    char unsupported_list[256];
 } phong_scene;
 
 /* Loads the mesh file `path` into *mesh. On failure, fill err->file and
@@ -235,13 +252,19 @@ typedef struct phong_scene {
  * error reported at the scene line as "mesh 'FILE': message". */
 typedef phong_error (*phong_scene_mesh_loader)(void *user, const char *path, phong_mesh *mesh,
                                                phong_scene_error *err);
+/* The same for a mesh with its materials (phong_obj_model), errors alike. */
+typedef phong_error (*phong_scene_model_loader)(void *user, const char *path,
+                                                phong_obj_model *model, phong_scene_error *err);
 
 typedef struct phong_scene_options {
     const char *base_dir; /* mesh FILEs are relative to it; NULL or "": as written */
     /* NULL: mesh objects keep their path and an empty mesh. Called once per
      * distinct path: later objects of the same path share that mesh. */
     phong_scene_mesh_loader load_mesh;
-    void *user;        /* passed to load_mesh */
+    /* NULL: every mesh object is loaded by load_mesh, in one material. Else
+     * a mesh object that names no material is loaded by it, in its own. */
+    phong_scene_model_loader load_model;
+    void *user;        /* passed to load_mesh and load_model */
     long max_vertices; /* budget for all objects; 0: PHONG_SCENE_MAX_VERTICES */
 } phong_scene_options;
 
@@ -254,9 +277,13 @@ PHONG_SCENEDEF phong_error phong_scene_parse(const char *text, size_t len, const
  * relative to the file's directory. */
 PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene,
                                             phong_scene_error *err);
-/* The loader phong_scene_load uses: phong_obj_load (user is unused). */
+/* The loaders phong_scene_load uses: phong_obj_load and phong_obj_load_model
+ * (user is unused). */
 PHONG_SCENEDEF phong_error phong_scene_obj_loader(void *user, const char *path, phong_mesh *mesh,
                                                   phong_scene_error *err);
+PHONG_SCENEDEF phong_error phong_scene_obj_model_loader(void *user, const char *path,
+                                                        phong_obj_model *model,
+                                                        phong_scene_error *err);
 /* Frees the meshes, paths, lights and objects; zeroes *scene. */
 PHONG_SCENEDEF void phong_scene_free(phong_scene *scene);
 
@@ -1026,7 +1053,130 @@ PHONG_SCENE__FN void phong_scene__drop(phong_scene_object *o) {
     free(o->path);
     if (!o->shares_mesh)
         phong_mesh_free(&o->mesh);
+    if (o->obj_model && o->group == 0) {
+        phong_obj_model_free(o->obj_model);
+        free(o->obj_model);
+    }
     memset(&o->mesh, 0, sizeof o->mesh);
+}
+
+/* Whether n more vertices fit the scene's budget (counted in if so). */
+PHONG_SCENE__FN int phong_scene__vertices_fit(phong_scene__parser *p, long n) {
+    if (n < 0 || n > p->max_vertices - p->vertices)
+        return 0;
+    p->vertices += n;
+    return 1;
+}
+
+/* Appends *o to the scene's objects (dropped if it cannot be). */
+PHONG_SCENE__FN phong_error phong_scene__append(phong_scene__parser *p, phong_scene_object *o) {
+    phong_scene *sc = p->sc;
+    if (sc->object_count == p->cap_objects) {
+        int ncap = p->cap_objects ? p->cap_objects * 2 : 8;
+        phong_scene_object *no =
+            (phong_scene_object *)realloc(sc->objects, (size_t)ncap * sizeof(phong_scene_object));
+        if (!no) {
+            phong_scene__drop(o);
+            return phong_scene__fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+        }
+        sc->objects = no;
+        p->cap_objects = ncap;
+    }
+    sc->objects[sc->object_count++] = *o;
+    return PHONG_OK;
+}
+
+/* A mesh file's load failed: the error where it is (a line of that file), or
+ * at the scene line; frees path. */
+PHONG_SCENE__FN phong_error phong_scene__load_failed(phong_scene__parser *p, phong_error r,
+                                                     const phong_scene_error *merr, const char *fs,
+                                                     const char *fe, char *path) {
+    const char *why = merr->message[0] ? merr->message : phong_error_string(r);
+    char show[48];
+    if (merr->file[0]) {
+        free(path);
+        if (p->err)
+            *p->err = *merr;
+        return r;
+    }
+    phong_scene__show(fs, fe, show, sizeof show);
+    if (strcmp(show, path) != 0) /* say where it was looked for */
+        r = phong_scene__fail(p, r, "mesh '%s' (at '%.200s'): %s", show, path, why);
+    else
+        r = phong_scene__fail(p, r, "mesh '%s': %s", show, why);
+    free(path);
+    return r;
+}
+
+/* Adds "FILE: list" to the scene's list of what its files hold and the draw does not. */
+PHONG_SCENE__FN void phong_scene__note(phong_scene *sc, const char *fs, const char *fe,
+                                       const phong_obj_model *m) {
+    size_t at = strlen(sc->unsupported_list), n = sizeof sc->unsupported_list;
+    char show[48];
+    int k;
+    if (m->unsupported == 0)
+        return;
+    sc->unsupported += m->unsupported;
+    if (at + 4 >= n || (at >= 3 && strcmp(sc->unsupported_list + at - 3, "...") == 0))
+        return;
+    k = snprintf(sc->unsupported_list + at, n - at, "%s%s: %s", at ? "; " : "",
+                 phong_scene__show(fs, fe, show, sizeof show), m->unsupported_list);
+    if (k < 0 || (size_t)k >= n - at) /* cut: say so */
+        memcpy(sc->unsupported_list + n - 4, "...", 4);
+}
+
+/* A mesh object in its file's materials: one object a usemtl group, the
+ * first owning the model (o has its path and options; the defaults of the
+ * scene for groups without a material). */
+PHONG_SCENE__FN phong_error phong_scene__model_objects(phong_scene__parser *p,
+                                                       phong_scene_object *o, const char *fs,
+                                                       const char *fe) {
+    phong_scene *sc = p->sc;
+    phong_scene_error merr;
+    phong_obj_model *m = (phong_obj_model *)calloc(1, sizeof *m);
+    phong_error r;
+    int g;
+    if (!m) {
+        free(o->path);
+        return phong_scene__fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+    }
+    memset(&merr, 0, sizeof merr);
+    r = p->opt->load_model(p->opt->user, o->path, m, &merr);
+    if (r != PHONG_OK) {
+        phong_obj_model_free(m);
+        free(m);
+        return phong_scene__load_failed(p, r, &merr, fs, fe, o->path);
+    }
+    if (m->group_count > PHONG_SCENE_MAX_OBJECTS - sc->object_count ||
+        !phong_scene__vertices_fit(p, m->mesh.vertex_count)) {
+        phong_obj_model_free(m);
+        free(m);
+        free(o->path);
+        return phong_scene__fail(p, PHONG_ERROR_BAD_SIZE,
+                                 "the objects would be more than %d or have more than %ld vertices",
+                                 PHONG_SCENE_MAX_OBJECTS, p->max_vertices);
+    }
+    phong_scene__note(sc, fs, fe, m);
+    for (g = 0; g < m->group_count && r == PHONG_OK; g++) {
+        phong_scene_object q = *o;
+        int k = m->groups[g].material;
+        q.obj_model = m;
+        q.group = g;
+        q.mesh = m->groups[g].mesh;
+        q.shares_mesh = 1; /* the model's arrays */
+        if (k >= 0) {
+            q.material = m->materials[k].material;
+            q.unlit = m->materials[k].illum == 0;
+        }
+        if (g > 0) {
+            q.path = (char *)malloc(strlen(o->path) + 1);
+            if (!q.path)
+                return phong_scene__fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
+            strcpy(q.path, o->path);
+        }
+        r = phong_scene__append(p, &q);
+    }
+    return r;
 }
 
 PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
@@ -1040,6 +1190,7 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
     int segments = shape == PHONG_SCENE_TORUS ? 48 : 32, rings = 16, nx = 1, ny = 1;
     float major = 1.0f, minor = 0.25f;
     long estimate = 0;
+    int named = 0; /* the scene gives the object a material */
     phong_error r = PHONG_OK;
 
     memset(&o, 0, sizeof o);
@@ -1058,8 +1209,9 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
     while (phong_scene__token(p, &ts, &te)) {
         if (phong_scene__is(ts, te, "material")) {
             r = phong_scene__material_ref(p, "material", &o.material);
+            named = 1;
         } else if (phong_scene__material_option(p, ts, te, &o.material, &r)) {
-            /* done */
+            named = 1;
         } else if (phong_scene__is(ts, te, "pos")) {
             r = phong_scene__vec3(p, "pos", &pos);
         } else if (phong_scene__is(ts, te, "scale")) {
@@ -1179,6 +1331,8 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
         r = phong_scene__join(p, fs, fe, &o.path);
         if (r != PHONG_OK)
             return r;
+        if (!named && p->opt && p->opt->load_model)
+            return phong_scene__model_objects(p, &o, fs, fe);
         if (p->opt && p->opt->load_mesh && phong_scene__share(sc, &o)) {
             /* the file was loaded for an earlier object: reuse its mesh */
         } else if (p->opt && p->opt->load_mesh) {
@@ -1186,21 +1340,8 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
             memset(&merr, 0, sizeof merr);
             r = p->opt->load_mesh(p->opt->user, o.path, &o.mesh, &merr);
             if (r != PHONG_OK) {
-                const char *why = merr.message[0] ? merr.message : phong_error_string(r);
                 phong_mesh_free(&o.mesh);
-                if (merr.file[0]) {
-                    free(o.path);
-                    if (p->err)
-                        *p->err = merr;
-                    return r;
-                }
-                phong_scene__show(fs, fe, show, sizeof show);
-                if (strcmp(show, o.path) != 0) /* say where it was looked for */
-                    r = phong_scene__fail(p, r, "mesh '%s' (at '%.200s'): %s", show, o.path, why);
-                else
-                    r = phong_scene__fail(p, r, "mesh '%s': %s", show, why);
-                free(o.path);
-                return r;
+                return phong_scene__load_failed(p, r, &merr, fs, fe, o.path);
             }
         }
         break;
@@ -1209,26 +1350,12 @@ PHONG_SCENE__FN phong_error phong_scene__object_line(phong_scene__parser *p,
         phong_mesh_free(&o.mesh);
         return phong_scene__fail(p, r, "cannot make the %s: %s", kw, phong_error_string(r));
     }
-    if (o.mesh.vertex_count < 0 || o.mesh.vertex_count > p->max_vertices - p->vertices) {
+    if (!phong_scene__vertices_fit(p, o.mesh.vertex_count)) {
         phong_scene__drop(&o);
         return phong_scene__fail(p, PHONG_ERROR_BAD_SIZE,
                                  "the objects would have more than %ld vertices", p->max_vertices);
     }
-    p->vertices += o.mesh.vertex_count;
-
-    if (sc->object_count == p->cap_objects) {
-        int ncap = p->cap_objects ? p->cap_objects * 2 : 8;
-        phong_scene_object *no =
-            (phong_scene_object *)realloc(sc->objects, (size_t)ncap * sizeof(phong_scene_object));
-        if (!no) {
-            phong_scene__drop(&o);
-            return phong_scene__fail(p, PHONG_ERROR_OUT_OF_MEMORY, "out of memory");
-        }
-        sc->objects = no;
-        p->cap_objects = ncap;
-    }
-    sc->objects[sc->object_count++] = o;
-    return PHONG_OK;
+    return phong_scene__append(p, &o);
 }
 
 PHONG_SCENE__FN phong_error phong_scene__line(phong_scene__parser *p) {
@@ -1403,11 +1530,8 @@ PHONG_SCENEDEF void phong_scene_free(phong_scene *scene) {
     int i;
     if (!scene)
         return;
-    for (i = 0; i < scene->object_count; i++) {
-        if (!scene->objects[i].shares_mesh)
-            phong_mesh_free(&scene->objects[i].mesh);
-        free(scene->objects[i].path);
-    }
+    for (i = 0; i < scene->object_count; i++)
+        phong_scene__drop(&scene->objects[i]);
     free(scene->objects);
     free(scene->lights);
     memset(scene, 0, sizeof *scene);
@@ -1514,6 +1638,27 @@ PHONG_SCENEDEF phong_error phong_scene_obj_loader(void *user, const char *path, 
     return r;
 }
 
+PHONG_SCENEDEF phong_error phong_scene_obj_model_loader(void *user, const char *path,
+                                                        phong_obj_model *model,
+                                                        phong_scene_error *err) {
+    phong_obj_error oerr;
+    phong_error r;
+    int why;
+    (void)user;
+    errno = 0;
+    r = phong_obj_load_model(path, model, &oerr);
+    why = errno;
+    if (r != PHONG_OK && err) {
+        memset(err, 0, sizeof *err);
+        if (oerr.line > 0) {
+            phong_scene__set_file(err, path);
+            err->line = oerr.line;
+        }
+        phong_scene__reason(err->message, sizeof err->message, oerr.message, r, why);
+    }
+    return r;
+}
+
 PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene,
                                             phong_scene_error *err) {
     char *buf = NULL, *dir = NULL;
@@ -1572,6 +1717,7 @@ PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene
     memset(&opt, 0, sizeof opt);
     opt.base_dir = dir;
     opt.load_mesh = phong_scene_obj_loader;
+    opt.load_model = phong_scene_obj_model_loader;
     r = phong_scene_parse(buf, len, path, &opt, scene, err);
     free(dir);
     phong_free(buf);

@@ -514,12 +514,13 @@ static void test_render_bands_stack(void **state) {
 /* --threads N draws the same bits as one thread, whole and in bands, one
  * sample and four; a count outside 1..64 is a usage error. */
 static void test_render_threads(void **state) {
-    static const char *const scenes[] = {SCENE, PHONG_SOURCE_DIR "/examples/scenes/meshes.scene"};
+    static const char *const scenes[] = {SCENE, PHONG_SOURCE_DIR "/examples/scenes/meshes.scene",
+                                         PHONG_SOURCE_DIR "/examples/scenes/cornell_box.scene"};
     static const char *const counts[] = {"2", "3", "7", "64"};
     static const char *const bad[] = {"0", "65", "-1", "x", ""};
     int s, k;
     (void)state;
-    for (s = 0; s < 2; s++) {
+    for (s = 0; s < 3; s++) {
         const char *one[] = {"--threads", "1", scenes[s], "cli_threads_1.pfm", NULL};
         unsigned char *a, *b;
         size_t na, nb;
@@ -555,6 +556,40 @@ static void test_render_threads(void **state) {
         assert_int_equal(run("render", args), 2);
         assert_false(file_exists("cli_threads_bad.ppm"));
     }
+}
+
+/* The Cornell box scene: its walls in its MTL's colours (red on the left,
+ * green on the right), the ceiling light its Kd unlit (the sRGB bytes of
+ * 0.78, as a clear to that colour writes them), what is not drawn said on
+ * stderr, and the picture examples/README.md shows is this one. */
+static void test_render_cornell_box(void **state) {
+    static const char *const args[] = {PHONG_SOURCE_DIR "/examples/scenes/cornell_box.scene",
+                                       "cli_cornell.png", NULL};
+    unsigned char *px, *committed;
+    const unsigned char *left, *right, *lamp;
+    phong_target one;
+    int w, h, cw, ch;
+    (void)state;
+    assert_int_equal(run("render", args), 0);
+    assert_non_null(strstr(err_text, "not drawn (materials): cornell_box.obj: Ke (emission) x1"));
+    px = png_read_rgb("cli_cornell.png", &w, &h);
+    assert_true(w == 512 && h == 512);
+    left = px + (256 * 512 + 40) * 3;
+    right = px + (256 * 512 + 470) * 3;
+    lamp = px + (72 * 512 + 256) * 3;
+    assert_true(left[0] > 2 * left[1] && left[0] > 2 * left[2]);
+    /* reflectance ratios through sRGB's power 1/2.4: red's R/G 9.7 is 2.6, green's G/R 3.2 is 1.6
+     */
+    assert_true(2 * right[1] > 3 * right[0] && 2 * right[1] > 3 * right[2]);
+    assert_int_equal(phong_target_create(&one, 1, 1, PHONG_BUFFER_SRGB8), PHONG_OK);
+    phong_target_clear(&one, phong_v3(0.78f, 0.78f, 0.78f), 1.0f);
+    assert_memory_equal(lamp, one.rgba8, 3);
+    phong_target_destroy(&one);
+    committed = png_read_rgb(PHONG_SOURCE_DIR "/examples/images/cornell_box.png", &cw, &ch);
+    assert_true(cw == w && ch == h);
+    assert_memory_equal(px, committed, (size_t)w * (size_t)h * 3u);
+    free(px);
+    free(committed);
 }
 
 static void test_render_band_errors(void **state) {
@@ -839,6 +874,7 @@ int main(void) {
         cmocka_unit_test(test_error_vs_time_quick),
         cmocka_unit_test(test_render_bands_stack),
         cmocka_unit_test(test_render_threads),
+        cmocka_unit_test(test_render_cornell_box),
         cmocka_unit_test(test_render_band_errors),
         cmocka_unit_test(test_render_samples),
         cmocka_unit_test(test_render_srgb_and_alpha),

@@ -929,6 +929,7 @@ static void test_scene_shipped(void **state) {
     load_shipped("lights.scene", 6, 4);
     load_shipped("materials.scene", 2, 8);
     load_shipped("meshes.scene", 2, 6);
+    load_shipped("cornell_box.scene", 1, 5);
 }
 
 /* n bytes of data (NUL bytes too) as the file at path. */
@@ -1788,6 +1789,55 @@ static void test_draw_model_is_draws(void **state) {
     phong_target_destroy(&u);
 }
 
+/* The shipped Cornell box: its walls in the colours of its own MTL, read by
+ * the scene's mesh line (no material named), one object a group. */
+static void test_scene_mesh_materials(void **state) {
+    static const float red[3] = {0.63f, 0.065f, 0.05f}, green[3] = {0.14f, 0.45f, 0.091f};
+    phong_scene s;
+    phong_scene_error e;
+    int i, reds = 0, greens = 0, unlit = 0;
+    (void)state;
+    assert_int_equal(phong_scene_load(SCENES_DIR "cornell_box.scene", &s, &e), PHONG_OK);
+    assert_int_equal(s.object_count, 5); /* white, green, red, light, white blocks */
+    for (i = 0; i < s.object_count; i++) {
+        const phong_scene_object *o = &s.objects[i];
+        assert_true(o->obj_model == s.objects[0].obj_model && o->group == i);
+        reds +=
+            o->material.cd.x == red[0] && o->material.cd.y == red[1] && o->material.cd.z == red[2];
+        greens += o->material.cd.x == green[0] && o->material.cd.y == green[1] &&
+                  o->material.cd.z == green[2];
+        unlit += o->unlit;
+    }
+    assert_int_equal(reds, 1);
+    assert_int_equal(greens, 1);
+    assert_int_equal(unlit, 1); /* the ceiling light, illum 0 */
+    assert_int_equal(s.unsupported, 1);
+    assert_string_equal(s.unsupported_list, "cornell_box.obj: Ke (emission) x1");
+    phong_scene_free(&s);
+
+    /* naming a material draws the file in it: one object */
+    write_file("test_parsers_tmp.scene", "size 8 8\nmesh " PHONG_SOURCE_DIR
+                                         "/examples/scenes/cornell_box.obj material copper\n");
+    assert_int_equal(phong_scene_load("test_parsers_tmp.scene", &s, &e), PHONG_OK);
+    assert_int_equal(s.object_count, 1);
+    assert_null(s.objects[0].obj_model);
+    assert_int_equal(s.objects[0].mesh.triangle_count, 32);
+    assert_int_equal(s.unsupported, 0);
+    phong_scene_free(&s);
+    /* an error in the MTL file: that file and line, through the OBJ's mtllib */
+    write_file("test_parsers_tmp.obj", "mtllib test_parsers_tmp.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                       "usemtl a\nf 1 2 3\n");
+    write_file("test_parsers_tmp.mtl", "newmtl a\nKd 1 0 0\nNs -1\n");
+    write_file("test_parsers_tmp.scene", "size 8 8\nmesh test_parsers_tmp.obj\n");
+    assert_int_equal(phong_scene_load("test_parsers_tmp.scene", &s, &e), PHONG_ERROR_FORMAT);
+    assert_string_equal(e.file, "test_parsers_tmp.obj");
+    assert_int_equal(e.line, 1);
+    assert_string_equal(e.message, "test_parsers_tmp.mtl:3: 'Ns' must be >= 0");
+    remove("test_parsers_tmp.scene");
+    remove("test_parsers_tmp.obj");
+    remove("test_parsers_tmp.mtl");
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_scene_camera_fit),
@@ -1833,6 +1883,7 @@ int main(void) {
         cmocka_unit_test(test_mtl_errors),
         cmocka_unit_test(test_obj_model_load_files),
         cmocka_unit_test(test_draw_model_is_draws),
+        cmocka_unit_test(test_scene_mesh_materials),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -329,6 +329,58 @@ static void fuzz_scene(const char *text, size_t len, const char *obj, size_t obj
     CHECK(all_zero(&sc, sizeof sc));
 }
 
+/* The OBJ part as a model, the scene part as its MTL text: zeroed on
+ * failure; else the groups cover the triangles in order, each group's
+ * vertices a range of the model's in the order of the groups, each
+ * group's mesh its triangles, every material valid, the list a string. */
+static void fuzz_model(const char *obj, size_t len, const char *mtl, size_t mtl_len) {
+    phong_obj_model m;
+    phong_obj_error err;
+    phong_lighting env = phong_lighting_defaults();
+    int g, next_t = 0, next_v = 0, k;
+    phong_error e = phong_obj_parse_model(obj, len, mtl, mtl_len, &m, &err);
+    if (e != PHONG_OK) {
+        CHECK(all_zero(&m, sizeof m));
+        CHECK(memchr(err.message, '\0', sizeof err.message) != NULL);
+        return;
+    }
+    check_mesh(&m.mesh);
+    CHECK(m.mesh.normals != NULL);
+    CHECK(m.group_count >= 1 && m.unsupported >= 0);
+    CHECK(memchr(m.unsupported_list, '\0', sizeof m.unsupported_list) != NULL);
+    for (k = 0; k < m.material_count; k++)
+        CHECK(phong_lighting_validate(&env, &m.materials[k].material) == PHONG_OK &&
+              m.materials[k].illum >= 0 && m.materials[k].illum <= 2);
+    for (g = 0; g < m.group_count; g++) {
+        const phong_obj_group *G = &m.groups[g];
+        CHECK(G->first_triangle == next_t && G->triangle_count > 0);
+        CHECK(G->first_vertex == next_v && G->vertex_count > 0);
+        CHECK(G->material >= -1 && G->material < m.material_count);
+        CHECK(g == 0 || G->material != m.groups[g - 1].material);
+        CHECK(G->mesh.triangle_count == G->triangle_count &&
+              G->mesh.vertex_count == G->vertex_count);
+        for (k = 0; k < 3 * G->triangle_count; k++)
+            CHECK(G->mesh.indices[k] < (unsigned)G->vertex_count &&
+                  m.mesh.indices[3 * G->first_triangle + k] ==
+                      G->mesh.indices[k] + (unsigned)G->first_vertex);
+        next_t += G->triangle_count;
+        next_v += G->vertex_count;
+    }
+    CHECK(next_t == m.mesh.triangle_count && next_v == m.mesh.vertex_count);
+    if (m.mesh.triangle_count <= 4096) {
+        phong_target t;
+        phong_material grey = phong_material_plastic();
+        phong_render r = phong_render_defaults();
+        CHECK(phong_target_create(&t, 16, 16, PHONG_BUFFER_RGBA8 | PHONG_BUFFER_DEPTH) == PHONG_OK);
+        phong_target_clear(&t, phong_v3(0, 0, 0), 1.0f);
+        r.view = phong_mat4_look_at(phong_v3(0, 0, 4), phong_v3(0, 0, 0), phong_v3(0, 1, 0));
+        r.projection = phong_mat4_perspective(0.8f, 1.0f, 0.1f, 100.0f);
+        CHECK(phong_draw_model(&t, &m, &grey, &env, &r, NULL) == PHONG_OK);
+        phong_target_destroy(&t);
+    }
+    phong_obj_model_free(&m);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
@@ -352,6 +404,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (size - obj_at)
         memcpy(obj_copy, text + obj_at, size - obj_at);
     fuzz_obj(obj_copy, size - obj_at);
+    fuzz_model(obj_copy, size - obj_at, scene_copy, scene_len);
     fuzz_scene(scene_copy, scene_len, obj_copy, size - obj_at);
     free(scene_copy);
     free(obj_copy);
