@@ -6404,22 +6404,6 @@ PHONG__FN int phong__setup_clipped(const phong__prepared_draw *p, unsigned any, 
     return drawn ? PHONG__T_DRAWN : culled ? PHONG__T_CULLED : PHONG__T_DEGENERATE;
 }
 
-/* What phong__triangle_setup makes of triangle i when it draws it unclipped
- * with this (doubled) area, without its tests. */
-static inline void phong__setup_unclipped(const phong__prepared_draw *p, int i, int64_t area,
-                                          phong__poly *o) {
-    const unsigned *q = p->mesh->indices + 3 * (size_t)i;
-    int k;
-    o->imprecise = 0;
-    o->cut = 0;
-    o->n = 3;
-    o->area[0] = area;
-    for (k = 0; k < 3; k++) {
-        o->v[k] = &p->vs[q[k]].s;
-        o->facet[k] = &p->vx[q[k]];
-    }
-}
-
 /* Triangle i: its fate (PHONG__T_*), and when drawn, the polygon in *o.
  * The common case first (every vertex inside, screen positions cached):
  * culled and degenerate triangles store nothing but o->imprecise. */
@@ -7140,23 +7124,31 @@ static inline void phong__facets_flush(phong__ctx *c, const phong__prepared_draw
     q->n = 0;
 }
 
+/* A whole flat triangle into the queue: its facet's vertices, its screen
+ * vertices and (doubled) area. */
+static inline void phong__facets_push(phong__ctx *c, const phong__prepared_draw *p,
+                                      phong__facets *q, const phong__vertex_out *const facet[3],
+                                      const phong__screen_vertex *const v[3], int64_t area) {
+    int k;
+    for (k = 0; k < 3; k++) {
+        q->fa[3 * q->n + k] = facet[k]->a;
+        q->v[3 * q->n + k] = v[k];
+    }
+    q->area[q->n] = area;
+    q->nsign[q->n] = phong__nsign(c->sh, area);
+    if (++q->n == PHONG__FACETS)
+        phong__facets_flush(c, p, q);
+}
+
 /* A drawn triangle's polygon: queued when it is flat and whole. */
 static inline void phong__draw_poly(phong__ctx *c, const phong__prepared_draw *p,
                                     const phong__poly *o, phong__facets *q) {
-    int k;
     if (p->mode != PHONG__MODE_FLAT || o->cut) {
         phong__facets_flush(c, p, q);
         phong__raster_poly(c, p, o);
         return;
     }
-    for (k = 0; k < 3; k++) {
-        q->fa[3 * q->n + k] = o->facet[k]->a;
-        q->v[3 * q->n + k] = o->v[k];
-    }
-    q->area[q->n] = o->area[0];
-    q->nsign[q->n] = phong__nsign(c->sh, o->area[0]);
-    if (++q->n == PHONG__FACETS)
-        phong__facets_flush(c, p, q);
+    phong__facets_push(c, p, q, o->facet, o->v, o->area[0]);
 }
 
 PHONGDEF phong_error phong_draw(phong_target *t, const phong_mesh *mesh, const phong_material *mat,
@@ -7273,6 +7265,7 @@ struct phong_job {
     phong__job_draw *draw;
     int draws, vertices, triangles; /* the objects, and all their vertices and triangles */
     int parts, tile_w, tile_h, tiles_x, tiles_y, threads;
+    uint32_t band_of; /* ceil(2^32 / tile_h): the band of row y is (y band_of) >> 32 */
     phong__part *part;
     phong__thread_run *run; /* per phase and thread: run[phase * threads + thread] */
     int32_t *claimed;       /* per part (twice: vertices, triangles) and tile: handed out */
@@ -7442,6 +7435,9 @@ PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layou
     job->tile_h = L->tile_h;
     job->tiles_x = (t->width + L->tile_w - 1) / L->tile_w;
     job->tiles_y = (t->height + L->tile_h - 1) / L->tile_h;
+    /* exact for y tile_h < 2^32 (both at most 16384): floor(y / tile_h) */
+    job->band_of =
+        (uint32_t)((((uint64_t)1 << 32) + (uint64_t)L->tile_h - 1) / (uint64_t)L->tile_h);
     job->part = (phong__part *)(void *)(mem + L->part);
     job->pixels = (long *)(void *)(mem + L->pixels);
     job->area = (int64_t *)(void *)(mem + L->area);
@@ -7715,10 +7711,83 @@ PHONG__FN void phong__bin(phong_job *job, phong__part *P, const int b[4], int i)
         }
 }
 
-PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
+/* Setup and binning of triangle i the general way: clipped or not, any tiles. */
+PHONG__FN void phong__job_triangle(phong_job *job, phong__part *P, const phong__job_draw *D,
+                                   int i) {
     phong__poly poly;
+    int b[4];
+    int fate = phong__triangle_setup(&D->p, i - D->first_triangle, &poly);
+    phong__count_fate(&P->st, fate, poly.imprecise);
+    job->area[i] = fate == PHONG__T_DRAWN && !poly.cut ? poly.area[0] : 0;
+    if (fate == PHONG__T_DRAWN && !P->overflow && phong__job_box(&D->p, &poly, b))
+        phong__bin(job, P, b, i);
+}
+
+static inline int32_t phong__min3i(int32_t a, int32_t b, int32_t c) {
+    return a < b ? (a < c ? a : c) : (b < c ? b : c);
+}
+
+static inline int32_t phong__max3i(int32_t a, int32_t b, int32_t c) {
+    return a > b ? (a > c ? a : c) : (b > c ? b : c);
+}
+
+/* Triangles [i, end) of draw D: those wholly inside the view volume (the
+ * most) set up and binned here in line, with what phong__job_triangle does
+ * for them (the same fates, areas and bins), when the tiles are bands of
+ * one sample; the others as that does. */
+PHONG__FN void phong__job_triangles_of(phong_job *job, phong__part *P, const phong__job_draw *D,
+                                       int i, int end) {
+    const phong__prepared_draw *p = &D->p;
+    const unsigned *q = p->mesh->indices + 3 * (size_t)(i - D->first_triangle);
+    const phong__vertex_screen *vs = p->vs;
+    const phong_render *rs = &p->rs;
+    const int bands = job->tiles_x == 1 && p->t->samples <= 1;
+    for (; i < end; i++, q += 3) {
+        const phong__vertex_screen *s0 = &vs[q[0]], *s1 = &vs[q[1]], *s2 = &vs[q[2]];
+        int64_t area;
+        int x0, x1, y0, y1;
+        if (!bands || (s0->code | s1->code | s2->code) != 0) {
+            phong__job_triangle(job, P, D, i);
+            continue;
+        }
+        area = phong__area(&s0->s, &s1->s, &s2->s);
+        job->area[i] = 0;
+        if (area == 0 || phong__culled(rs, area)) {
+            P->st.degenerate += area == 0;
+            P->st.culled += area != 0;
+            continue;
+        }
+        job->area[i] = area;
+        /* phong__poly_box's pixels; a band's triangles are those that hold rows of it */
+        x0 = phong__clampi(phong__first_row(phong__min3i(s0->s.x, s1->s.x, s2->s.x)), rs->x0,
+                           rs->x1);
+        x1 = phong__clampi(phong__first_row(phong__max3i(s0->s.x, s1->s.x, s2->s.x)), rs->x0,
+                           rs->x1);
+        y0 = phong__clampi(phong__first_row(phong__min3i(s0->s.y, s1->s.y, s2->s.y)), rs->y0,
+                           rs->y1);
+        y1 = phong__clampi(phong__first_row(phong__max3i(s0->s.y, s1->s.y, s2->s.y)), rs->y0,
+                           rs->y1);
+        if (x0 < x1 && y0 < y1 && !P->overflow) {
+            int t0 = (int)(((uint64_t)(uint32_t)y0 * job->band_of) >> 32);
+            int t1 = (int)(((uint64_t)(uint32_t)(y1 - 1) * job->band_of) >> 32);
+            int32_t blk = P->tail[t0];
+            if (t0 == t1 && blk >= 0 && P->blocks[blk].count < PHONG__BIN_N)
+                P->blocks[blk].tri[P->blocks[blk].count++] = i; /* the common case */
+            else {
+                int b[4];
+                b[0] = x0;
+                b[1] = y0;
+                b[2] = x1;
+                b[3] = y1;
+                phong__bin(job, P, b, i);
+            }
+        }
+    }
+}
+
+PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
     phong__part P; /* a local copy, its results written back once: parts share lines */
-    int i, k, b[4], tiles;
+    int i, k, tiles;
     if (!phong__job_ready(job, 1) || part < 0 || part >= job->parts)
         return PHONG_ERROR_INVALID_ARGUMENT;
     P = job->part[part];
@@ -7734,13 +7803,8 @@ PHONGDEF phong_error phong_job_triangles(phong_job *job, int part) {
         const phong__job_draw *D = &job->draw[k];
         int end =
             D->first_triangle + D->triangles < P.last ? D->first_triangle + D->triangles : P.last;
-        for (; i < end && !D->empty; i++) {
-            int fate = phong__triangle_setup(&D->p, i - D->first_triangle, &poly);
-            phong__count_fate(&P.st, fate, poly.imprecise);
-            job->area[i] = fate == PHONG__T_DRAWN && !poly.cut ? poly.area[0] : 0;
-            if (fate == PHONG__T_DRAWN && !P.overflow && phong__job_box(&D->p, &poly, b))
-                phong__bin(job, &P, b, i);
-        }
+        if (!D->empty && i < end)
+            phong__job_triangles_of(job, &P, D, i, end);
         i = end;
     }
     job->part[part].st = P.st;
@@ -7797,9 +7861,22 @@ static inline void phong__tile_triangle(phong_job *job, phong__tile_walk *W, int
     if (!W->live)
         return;
     D = &job->draw[W->draw];
-    if (!scan && job->area[i] != 0) /* drawn unclipped: setup's result again, from its area */
-        phong__setup_unclipped(&D->p, i - D->first_triangle, job->area[i], &poly);
-    else if (phong__triangle_setup(&D->p, i - D->first_triangle, &poly) != PHONG__T_DRAWN)
+    if (!scan && job->area[i] != 0) { /* drawn unclipped: setup's result again, from its area */
+        const unsigned *q = D->p.mesh->indices + 3 * (size_t)(i - D->first_triangle);
+        const phong__screen_vertex *v[3];
+        const phong__vertex_out *facet[3];
+        int k;
+        for (k = 0; k < 3; k++) {
+            v[k] = &D->p.vs[q[k]].s;
+            facet[k] = &D->p.vx[q[k]];
+        }
+        if (D->p.mode == PHONG__MODE_FLAT)
+            phong__facets_push(&W->ctx, &D->p, &W->facets, facet, v, job->area[i]);
+        else
+            phong__raster(&W->ctx, v, job->area[i], D->p.nvary, D->p.span, NULL);
+        return;
+    }
+    if (phong__triangle_setup(&D->p, i - D->first_triangle, &poly) != PHONG__T_DRAWN)
         return;
     if (scan && !(phong__job_box(&D->p, &poly, b) && b[0] < W->ctx.x1 && b[2] > W->ctx.x0 &&
                   b[1] < W->ctx.y1 && b[3] > W->ctx.y0))

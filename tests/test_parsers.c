@@ -1574,7 +1574,7 @@ static void test_mtl_not_drawn_reported(void **state) {
     phong_obj_model m;
     phong_obj_error e;
     (void)state;
-    assert_int_equal(parse_model("f 1 2 3\n" + 8, mtl, &m, &e), PHONG_ERROR_FORMAT); /* no faces */
+    assert_int_equal(parse_model("v 0 0 0\n", mtl, &m, &e), PHONG_ERROR_FORMAT); /* no faces */
     assert_int_equal(parse_model("v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n", mtl, &m, &e),
                      PHONG_OK);
     assert_int_equal(m.materials[0].illum, 2); /* illum 5 drawn as 2 */
