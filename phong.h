@@ -7265,7 +7265,7 @@ struct phong_job {
     phong__job_draw *draw;
     int draws, vertices, triangles; /* the objects, and all their vertices and triangles */
     int parts, tile_w, tile_h, tiles_x, tiles_y, threads;
-    uint32_t band_of; /* ceil(2^32 / tile_h): the band of row y is (y band_of) >> 32 */
+    uint64_t band_of; /* ceil(2^32 / tile_h): the band of row y is (y band_of) >> 32 */
     phong__part *part;
     phong__thread_run *run; /* per phase and thread: run[phase * threads + thread] */
     int32_t *claimed;       /* per part (twice: vertices, triangles) and tile: handed out */
@@ -7435,9 +7435,8 @@ PHONG__FN phong_job *phong__job_place(unsigned char *mem, const phong__job_layou
     job->tile_h = L->tile_h;
     job->tiles_x = (t->width + L->tile_w - 1) / L->tile_w;
     job->tiles_y = (t->height + L->tile_h - 1) / L->tile_h;
-    /* exact for y tile_h < 2^32 (both at most 16384): floor(y / tile_h) */
-    job->band_of =
-        (uint32_t)((((uint64_t)1 << 32) + (uint64_t)L->tile_h - 1) / (uint64_t)L->tile_h);
+    /* exact for y tile_h < 2^32 (both at most 16384): floor(y / tile_h); 2^32 for 1 */
+    job->band_of = (((uint64_t)1 << 32) + (uint64_t)L->tile_h - 1) / (uint64_t)L->tile_h;
     job->part = (phong__part *)(void *)(mem + L->part);
     job->pixels = (long *)(void *)(mem + L->pixels);
     job->area = (int64_t *)(void *)(mem + L->area);
@@ -7768,8 +7767,8 @@ PHONG__FN void phong__job_triangles_of(phong_job *job, phong__part *P, const pho
         y1 = phong__clampi(phong__first_row(phong__max3i(s0->s.y, s1->s.y, s2->s.y)), rs->y0,
                            rs->y1);
         if (x0 < x1 && y0 < y1 && !P->overflow) {
-            int t0 = (int)(((uint64_t)(uint32_t)y0 * job->band_of) >> 32);
-            int t1 = (int)(((uint64_t)(uint32_t)(y1 - 1) * job->band_of) >> 32);
+            int t0 = (int)(((uint64_t)y0 * job->band_of) >> 32); /* y0 >= 0 */
+            int t1 = (int)(((uint64_t)(y1 - 1) * job->band_of) >> 32);
             int32_t blk = P->tail[t0];
             if (t0 == t1 && blk >= 0 && P->blocks[blk].count < PHONG__BIN_N)
                 P->blocks[blk].tri[P->blocks[blk].count++] = i; /* the common case */
