@@ -1618,24 +1618,29 @@ PHONG_SCENE__FN void phong_scene__reason(char *out, size_t size, const char *msg
         out[0] = '\0';
 }
 
+/* A failed OBJ load (r, errno why) as a scene error: in that file at its line. */
+PHONG_SCENE__FN phong_error phong_scene__obj_failed(phong_error r, int why, const char *path,
+                                                    const phong_obj_error *oerr,
+                                                    phong_scene_error *err) {
+    if (r != PHONG_OK && err) {
+        memset(err, 0, sizeof *err);
+        if (oerr->line > 0) {
+            phong_scene__set_file(err, path);
+            err->line = oerr->line;
+        }
+        phong_scene__reason(err->message, sizeof err->message, oerr->message, r, why);
+    }
+    return r;
+}
+
 PHONG_SCENEDEF phong_error phong_scene_obj_loader(void *user, const char *path, phong_mesh *mesh,
                                                   phong_scene_error *err) {
     phong_obj_error oerr;
     phong_error r;
-    int why;
     (void)user;
     errno = 0;
     r = phong_obj_load(path, mesh, &oerr);
-    why = errno;
-    if (r != PHONG_OK && err) {
-        memset(err, 0, sizeof *err);
-        if (oerr.line > 0) {
-            phong_scene__set_file(err, path);
-            err->line = oerr.line;
-        }
-        phong_scene__reason(err->message, sizeof err->message, oerr.message, r, why);
-    }
-    return r;
+    return phong_scene__obj_failed(r, errno, path, &oerr, err);
 }
 
 PHONG_SCENEDEF phong_error phong_scene_obj_model_loader(void *user, const char *path,
@@ -1643,20 +1648,10 @@ PHONG_SCENEDEF phong_error phong_scene_obj_model_loader(void *user, const char *
                                                         phong_scene_error *err) {
     phong_obj_error oerr;
     phong_error r;
-    int why;
     (void)user;
     errno = 0;
     r = phong_obj_load_model(path, model, &oerr);
-    why = errno;
-    if (r != PHONG_OK && err) {
-        memset(err, 0, sizeof *err);
-        if (oerr.line > 0) {
-            phong_scene__set_file(err, path);
-            err->line = oerr.line;
-        }
-        phong_scene__reason(err->message, sizeof err->message, oerr.message, r, why);
-    }
-    return r;
+    return phong_scene__obj_failed(r, errno, path, &oerr, err);
 }
 
 PHONG_SCENEDEF phong_error phong_scene_load(const char *path, phong_scene *scene,
