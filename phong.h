@@ -1469,9 +1469,13 @@ typedef struct phong_obj_model {
 } phong_obj_model;
 
 /* Reads the OBJ at path and the MTL files its mtllib statements name (the
- * last mtllib statement, relative to the OBJ's folder; each at most
- * PHONG_OBJ_MAX_FILE bytes). Errors as phong_obj_load's, and those above;
- * on failure *model is zeroed. Free it with phong_obj_model_free. */
+ * last mtllib statement: its names, or the rest of its line as one name
+ * where that is a file; relative to the OBJ's folder unless absolute, ".."
+ * as written; each at most PHONG_OBJ_MAX_FILE bytes). So an OBJ names the
+ * files it reads: for one from a source you do not trust, read its MTL
+ * yourself and call phong_obj_parse_model. Errors as phong_obj_load's, and
+ * those above; on failure *model is zeroed. Free it with
+ * phong_obj_model_free. */
 #ifndef PHONG_NO_STDIO
 PHONGDEF phong_error phong_obj_load_model(const char *path, phong_obj_model *model,
                                           phong_obj_error *err);
@@ -4783,41 +4787,60 @@ PHONG__FN phong_error phong__model_build(const phong__obj_parser *p, phong__mtl_
 }
 
 #ifndef PHONG_NO_STDIO
-/* The MTL files of the last mtllib statement, relative to the OBJ's folder;
- * one that cannot be read is reported, not an error. */
+/* MTL file [ts, te) of an mtllib statement, relative to the OBJ's folder
+ * (dir bytes of obj_path) unless absolute, parsed into L: 1 when it could
+ * be read (*r the parse's result), else 0 (nothing done). */
+PHONG__FN int phong__mtl_file(const phong__obj_parser *p, const char *obj_path, size_t dir,
+                              const char *ts, const char *te, phong__mtl_list *L,
+                              phong__report *rep, phong_obj_error *err, phong_error *r) {
+    size_t n = (size_t)(te - ts), at = *ts == '/' ? 0 : dir, len = 0;
+    char *path = (char *)PHONG_MALLOC(at + n + 1), *text = NULL, msg[96], name[32];
+    unsigned long nul = 0;
+    int read;
+    if (!path) {
+        *r = PHONG_ERROR_OUT_OF_MEMORY;
+        return 1;
+    }
+    memcpy(path, obj_path, at);
+    memcpy(path + at, ts, n);
+    path[at + n] = '\0';
+    read =
+        phong__read_text(path, PHONG_OBJ_MAX_FILE, &text, &len, msg, sizeof msg, &nul) == PHONG_OK;
+    if (read)
+        *r = phong__mtl_parse(text, len, phong__obj_show(ts, te, name, sizeof name), L, rep, err,
+                              p->libs_line);
+    PHONG_FREE(text);
+    PHONG_FREE(path);
+    return read;
+}
+
+/* The MTL files of the last mtllib statement: its names, or the whole rest
+ * of the line where that is one file (a name with spaces); one that cannot
+ * be read is reported, not an error. */
 PHONG__FN phong_error phong__mtl_files(const phong__obj_parser *p, const char *obj_path,
                                        phong__mtl_list *L, phong__report *rep,
                                        phong_obj_error *err) {
-    const char *s = p->libs, *ts, *te, *slash = strrchr(obj_path, '/');
-    size_t dir;
+    const char *s = p->libs, *ts, *te, *slash = strrchr(obj_path, '/'), *ws;
+    size_t dir, wn;
     phong_error r = PHONG_OK;
 #ifdef _WIN32
     const char *bs = strrchr(obj_path, '\\');
     slash = bs && (!slash || bs > slash) ? bs : slash;
 #endif
     dir = slash ? (size_t)(slash - obj_path) + 1 : 0;
-    while (s && r == PHONG_OK && phong__obj_token(&s, p->libs_end, &ts, &te)) {
-        size_t n = (size_t)(te - ts), at = *ts == '/' ? 0 : dir;
-        char *path = (char *)PHONG_MALLOC(at + n + 1), *text = NULL, msg[96], show[32], name[32];
-        size_t len = 0;
-        unsigned long nul = 0;
-        if (!path)
-            return PHONG_ERROR_OUT_OF_MEMORY;
-        memcpy(path, obj_path, at);
-        memcpy(path + at, ts, n);
-        path[at + n] = '\0';
-        phong__obj_show(ts, te, show, 20);
-        if (phong__read_text(path, PHONG_OBJ_MAX_FILE, &text, &len, msg, sizeof msg, &nul) !=
-            PHONG_OK) {
-            char what[48];
-            snprintf(what, sizeof what, "mtllib '%.20s' (unreadable)", show);
+    if (!s)
+        return PHONG_OK;
+    if (phong__obj_rest(s, p->libs_end, &ws, &wn) &&
+        (memchr(ws, ' ', wn) || memchr(ws, '\t', wn)) &&
+        phong__mtl_file(p, obj_path, dir, ws, ws + wn, L, rep, err, &r))
+        return r;
+    while (r == PHONG_OK && phong__obj_token(&s, p->libs_end, &ts, &te))
+        if (!phong__mtl_file(p, obj_path, dir, ts, te, L, rep, err, &r)) {
+            char what[48], show[32];
+            snprintf(what, sizeof what, "mtllib '%.20s' (unreadable)",
+                     phong__obj_show(ts, te, show, 20));
             phong__report_add(rep, what);
-        } else
-            r = phong__mtl_parse(text, len, phong__obj_show(ts, te, name, sizeof name), L, rep, err,
-                                 p->libs_line);
-        PHONG_FREE(text);
-        PHONG_FREE(path);
-    }
+        }
     return r;
 }
 #endif

@@ -1659,6 +1659,16 @@ static void test_obj_model_load_files(void **state) {
     assert_int_equal(e.line, 4); /* the mtllib statement */
     assert_string_equal(e.message,
                         "test_parsers_model.mtl:3: expected 1 or 3 numbers after 'Kd', got 2");
+    /* a name with spaces: the rest of the line, where that is a file */
+    write_file("test_parsers model space.mtl", "newmtl red\nKd 0 1 0\n");
+    write_file("test_parsers_model.obj",
+               "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+               "mtllib test_parsers model space.mtl \nusemtl red\nf 1 2 3\n");
+    assert_int_equal(phong_obj_load_model("test_parsers_model.obj", &m, &e), PHONG_OK);
+    assert_int_equal(m.unsupported, 0);
+    assert_vec3_is(m.materials[0].material.cd, 0.0f, 1.0f, 0.0f);
+    phong_obj_model_free(&m);
+    remove("test_parsers model space.mtl");
     remove("test_parsers_model.mtl");
     remove("test_parsers_model.obj");
     assert_int_equal(phong_obj_load_model("test_parsers_nofile.obj", &m, &e), PHONG_ERROR_IO);
