@@ -9232,6 +9232,7 @@ PHONGDEF phong_error phong_write_png(const char *path, const phong_target *t) {
 #define phong__sample_in         PHONG__V(phong__sample_in)
 #define phong__sample_depths     PHONG__V(phong__sample_depths)
 #define phong__sample_step       PHONG__V(phong__sample_step)
+#define phong__sample_whole      PHONG__V(phong__sample_whole)
 #define phong__sample_run        PHONG__V(phong__sample_run)
 #define phong__sample_tests      PHONG__V(phong__sample_tests)
 #define phong__resolve_list      PHONG__V(phong__resolve_list)
@@ -10700,6 +10701,56 @@ PHONG__TEMPLATE unsigned phong__sample_step(const phong__sample_in *in, const ph
     return bits;
 }
 
+/* Vectors of one whole-pixel block (phong__sample_whole). */
+#define PHONG__SAMPLE_BLOCK 2
+
+/* The PHONG__SAMPLE_BLOCK vectors of pixels from buffer index i (S <= W:
+ * W / S pixels a vector), inside every sample's span, the depth tested and
+ * written: when the pixels are all cleared or all hold sample depths of
+ * their own and every sample passes (a triangle's interior, the most of a
+ * multisampled frame), what phong__sample_step and the run's bookkeeping
+ * make of them (their sample depths, state 2, the nearest of the samples
+ * and 1 as the pixel's depth, masks full), and 1; else 0, nothing written. */
+PHONG__TEMPLATE int phong__sample_whole(const phong__sample_in *in, phong__vf zr, phong__vf fo,
+                                        phong__vi pj, size_t i, unsigned *mask,
+                                        unsigned char *state, float *depth, const int S) {
+    const int px = PHONG__W / S, n = PHONG__SAMPLE_BLOCK * px;
+    const phong__vf one = phong__v_set(1.0f);
+    phong__vf z[PHONG__SAMPLE_BLOCK];
+    float *const sd = in->sd + i * (size_t)S;
+    uint32_t any = 0, own = 1;
+    int g, j;
+    for (j = 0; j < n; j += 4) { /* four states a word: all 0, or all 2 or 3 */
+        uint32_t w;
+        memcpy(&w, in->state + i + (size_t)j, 4);
+        any |= w;
+        own &= (w | 0x01010101u) == 0x03030303u;
+    }
+    if (any && !own)
+        return 0;
+    for (g = 0; g < PHONG__SAMPLE_BLOCK; g++) {
+        const phong__vf zg = phong__depth_clamp(zr + in->dzdx * (fo + (float)(g * px)));
+        const phong__vf d =
+            any ? phong__v_load(sd + g * PHONG__W)
+                : phong__v_perm(phong__v_loadn(depth + i + (size_t)(g * px), px), pj);
+        if (phong__v_bits(phong__v_lt(zg, d)) != PHONG__LANES)
+            return 0;
+        z[g] = zg;
+    }
+    for (g = 0; g < PHONG__SAMPLE_BLOCK; g++) {
+        const phong__vf zmin = phong__v_min_groups(phong__v_min(z[g], one), S);
+        phong__v_store(sd + g * PHONG__W, z[g]);
+        for (j = 0; j < px; j++) {
+            const size_t k = i + (size_t)(g * px + j);
+            depth[k] = phong__v_lane(zmin, j * S);
+            state[k] = 2;
+        }
+    }
+    for (j = 0; j < n; j++)
+        mask[j] = (1u << S) - 1u;
+    return 1;
+}
+
 /* The tests of pixels [p0, p1) of buffer row `row` (ix: the reference
  * column), each pixel's mask of passing samples to mask[x - p0], the
  * pixels all passed and none did counted, the others queued (phong__ms_part). */
@@ -10713,6 +10764,13 @@ PHONG__TEMPLATE void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t 
     float *const depth = R->depth;
     phong__sample_in in;
     int v, x, j, nfull = 0, nzero = 0;
+    /* [whole_at, whole_end): the pixels in every sample's span, where whole
+     * blocks are tried (one sample vector a pixel or more: never) */
+    const int whole_n = S <= PHONG__W ? PHONG__SAMPLE_BLOCK * (PHONG__W / S) : 0;
+    int whole_at = R->in0 > p0 ? R->in0 : p0;
+    const int whole_end = !whole_n || !R->sd || !R->test || !R->write ? whole_at
+                          : R->in1 < p1                               ? R->in1
+                                                                      : p1;
     in.sd = R->sd;
     in.depth = depth;
     in.state = state;
@@ -10733,7 +10791,18 @@ PHONG__TEMPLATE void phong__sample_run(phong__ms_row *R, unsigned *mask, size_t 
         const int np = p1 - x < px ? p1 - x : px;
         const size_t i = row + (size_t)x;
         phong__vf zmin;
-        const unsigned bits = phong__sample_step(&in, zr, fo, xa, xb, pj, x, i, np, &zmin, S);
+        unsigned bits;
+        if (whole_n && x >= whole_at && x + whole_n <= whole_end) { /* a block of whole pixels */
+            if (phong__sample_whole(&in, zr[0], fo[0], pj[0], i, mask + (x - p0), state, depth,
+                                    S)) {
+                fo[0] += (float)whole_n;
+                nfull += whole_n;
+                x += whole_n - px;
+                continue;
+            }
+            whole_at = x + whole_n; /* not here: the next block, after the steps */
+        }
+        bits = phong__sample_step(&in, zr, fo, xa, xb, pj, x, i, np, &zmin, S);
         for (v = 0; v < nv; v++)
             fo[v] += (float)px;
         for (j = 0; j < np; j++) {
