@@ -10718,13 +10718,12 @@ PHONG__TEMPLATE int phong__sample_whole(const phong__sample_in *in, phong__vf zr
     const phong__vf one = phong__v_set(1.0f);
     phong__vf z[PHONG__SAMPLE_BLOCK];
     float *const sd = in->sd + i * (size_t)S;
-    uint32_t any = 0, own = 1;
+    unsigned any = 0, own = 1;
     int g, j;
-    for (j = 0; j < n; j += 4) { /* four states a word: all 0, or all 2 or 3 */
-        uint32_t w;
-        memcpy(&w, in->state + i + (size_t)j, 4);
-        any |= w;
-        own &= (w | 0x01010101u) == 0x03030303u;
+    for (j = 0; j < n; j++) { /* the states: all 0, or all 2 or 3 */
+        const unsigned st = in->state[i + (size_t)j];
+        any |= st;
+        own &= (st | 1u) == 3u;
     }
     if (any && !own)
         return 0;

@@ -923,8 +923,48 @@ static void test_job_subpixel_triangle(void **state) {
     phong_target_destroy(&t);
 }
 
+/* Two triangles past every edge of the target (at NDC depth z, so window
+ * depth (z + 1) / 2 = 0.25 at z = -0.5, exactly): every pixel covered, state
+ * 2 (3 on the shared edge) with that depth, every sample's depth it too, the
+ * colour the material's;
+ * then a second pair behind it (z = 0.5) changes nothing, and a third in
+ * front (z = -0.75) covers it all again. The interior's whole-pixel blocks
+ * run to the last pixel of the buffers (sanitizer builds read past nothing). */
+static void test_whole_target(void **state) {
+    static const int counts[3] = {4, 8, 16};
+    static const int sizes[3][2] = {{32, 17}, {13, 9}, {40, 3}};
+    const double a[6] = {-5, -5, 80, -5, -5, 60}, b[6] = {80, -5, 80, 60, -5, 60};
+    int c, z, i, k;
+    (void)state;
+    for (c = 0; c < 3; c++)
+        for (z = 0; z < 3; z++) {
+            const int w = sizes[z][0], h = sizes[z][1], n = counts[c];
+            phong_target t;
+            ms_make(&t, w, h, n, phong_v3(0, 0, 0));
+            draw_tri(&t, a, -0.5f, phong_v3(1, 0, 0), NULL);
+            draw_tri(&t, b, -0.5f, phong_v3(1, 0, 0), NULL);
+            draw_tri(&t, a, 0.5f, phong_v3(0, 1, 0), NULL); /* behind: fails everywhere */
+            draw_tri(&t, b, 0.5f, phong_v3(0, 1, 0), NULL);
+            for (i = 0; i < w * h; i++) { /* 3: on the pair's shared edge */
+                assert_true(t.sample_state[i] == 2 || t.sample_state[i] == 3);
+                assert_true(t.depth[i] == 0.25f && t.rgb[3 * i] == 1.0f &&
+                            t.rgb[3 * i + 1] == 0.0f);
+                for (k = 0; k < n; k++)
+                    assert_true(t.sample_depth[(size_t)i * (size_t)n + (size_t)k] == 0.25f);
+            }
+            draw_tri(&t, a, -0.75f, phong_v3(0, 0, 1), NULL); /* in front: their own depths */
+            draw_tri(&t, b, -0.75f, phong_v3(0, 0, 1), NULL);
+            for (i = 0; i < w * h; i++)
+                assert_true((t.sample_state[i] == 2 || t.sample_state[i] == 3) &&
+                            t.depth[i] == 0.125f && t.rgb[3 * i + 2] == 1.0f &&
+                            t.rgb[3 * i] == 0.0f);
+            phong_target_destroy(&t);
+        }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_whole_target),
         cmocka_unit_test(test_sample_offsets),
         cmocka_unit_test(test_bad_sample_counts),
         cmocka_unit_test(test_horizontal_edge_by_hand),
