@@ -10720,7 +10720,13 @@ PHONG__TEMPLATE int phong__sample_whole(const phong__sample_in *in, phong__vf zr
     float *const sd = in->sd + i * (size_t)S;
     unsigned any = 0, own = 1;
     int g, j;
-    for (j = 0; j < n; j++) { /* the states: all 0, or all 2 or 3 */
+    for (j = 0; j + 4 <= n; j += 4) { /* the states: all 0, or all 2 or 3; four a word */
+        uint32_t w;
+        memcpy(&w, in->state + i + (size_t)j, 4);
+        any |= w;
+        own &= (w | 0x01010101u) == 0x03030303u;
+    }
+    for (; j < n; j++) { /* and the rest a byte each: none past the block */
         const unsigned st = in->state[i + (size_t)j];
         any |= st;
         own &= (st | 1u) == 3u;
