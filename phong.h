@@ -4431,7 +4431,8 @@ typedef struct phong__mtl_list {
     size_t n, cap_mat, cap_in;
 } phong__mtl_list;
 
-/* Ka, Kd, Ks, Ke: r [g b] (g and b equal r when left out), each >= 0. */
+/* Ka, Kd, Ks, Ke: r [g b] (g and b equal r when left out), each within a
+ * material colour's bounds. */
 PHONG__FN phong_error phong__mtl_color(phong__obj_parser *q, const char *s, const char *e,
                                        const char *kw, phong__report *rep, phong_vec3 *out) {
     const char *ts, *te, *at = s;
@@ -4453,8 +4454,9 @@ PHONG__FN phong_error phong__mtl_color(phong__obj_parser *q, const char *s, cons
                                kw);
     if (n == 1)
         x[1] = x[2] = x[0];
-    if (!(x[0] >= 0.0f && x[1] >= 0.0f && x[2] >= 0.0f))
-        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "'%s' must be >= 0", kw);
+    if (!(phong__coef_ok(x[0]) && phong__coef_ok(x[1]) && phong__coef_ok(x[2])))
+        return phong__obj_fail(q, PHONG_ERROR_FORMAT, "'%s' must be from 0 to %g", kw,
+                               (double)PHONG__MAX_COEF); /* a material's colour's bounds */
     *out = phong_v3(x[0], x[1], x[2]);
     return PHONG_OK;
 }

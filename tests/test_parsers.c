@@ -1593,7 +1593,9 @@ static void test_mtl_errors(void **state) {
     } cases[] = {
         {"newmtl a\nKd 1 2\n", "MTL:2: expected 1 or 3 numbers after 'Kd', got 2",
          PHONG_ERROR_FORMAT},
-        {"newmtl a\n\nKs 1 -1 1\n", "MTL:3: 'Ks' must be >= 0", PHONG_ERROR_FORMAT},
+        {"newmtl a\n\nKs 1 -1 1\n", "MTL:3: 'Ks' must be from 0 to 1e+06", PHONG_ERROR_FORMAT},
+        {"newmtl a\nKa 0999999999999999993\n", "MTL:2: 'Ka' must be from 0 to 1e+06",
+         PHONG_ERROR_FORMAT},
         {"Kd 1 1 1\n", "MTL:1: expected 'newmtl' before 'Kd'", PHONG_ERROR_FORMAT},
         {"newmtl a\nillum 11\n", "MTL:2: 'illum' must be from 0 to 10", PHONG_ERROR_FORMAT},
         {"newmtl a\nillum 1.5\n", "MTL:2: 'illum' must be a whole number", PHONG_ERROR_FORMAT},
