@@ -6480,6 +6480,16 @@ static inline void phong__count_fate(phong_stats *st, int fate, int imprecise) {
  * hi above (in 1/256 pixel), holds within the scissor: [b[0], b[2]) x
  * [b[1], b[3]); 0 when there are none. The span ends of phong__raster never
  * leave the box of lo = hi = 0. */
+/* The pixels of phong__poly_box for the fixed-point box [x0, x1] x [y0, y1]. */
+static inline int phong__box_pixels(int64_t x0, int64_t y0, int64_t x1, int64_t y1,
+                                    const phong_render *rs, int64_t lo, int64_t hi, int b[4]) {
+    b[0] = phong__clampi(phong__first_row(x0 - lo), rs->x0, rs->x1);
+    b[1] = phong__clampi(phong__first_row(y0 - lo), rs->y0, rs->y1);
+    b[2] = phong__clampi(phong__first_row(x1 + hi), rs->x0, rs->x1);
+    b[3] = phong__clampi(phong__first_row(y1 + hi), rs->y0, rs->y1);
+    return b[0] < b[2] && b[1] < b[3];
+}
+
 static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, int64_t lo,
                                   int64_t hi, int b[4]) {
     int64_t x0 = o->v[0]->x, x1 = x0, y0 = o->v[0]->y, y1 = y0;
@@ -6490,11 +6500,7 @@ static inline int phong__poly_box(const phong__poly *o, const phong_render *rs, 
         y0 = o->v[k]->y < y0 ? o->v[k]->y : y0;
         y1 = o->v[k]->y > y1 ? o->v[k]->y : y1;
     }
-    b[0] = phong__clampi(phong__first_row(x0 - lo), rs->x0, rs->x1);
-    b[1] = phong__clampi(phong__first_row(y0 - lo), rs->y0, rs->y1);
-    b[2] = phong__clampi(phong__first_row(x1 + hi), rs->x0, rs->x1);
-    b[3] = phong__clampi(phong__first_row(y1 + hi), rs->y0, rs->y1);
-    return b[0] < b[2] && b[1] < b[3];
+    return phong__box_pixels(x0, y0, x1, y1, rs, lo, hi, b);
 }
 
 /* ---- draw: scanline rasterization --------------------------------------------
@@ -7769,7 +7775,7 @@ PHONG__FN void phong__job_triangles_of(phong_job *job, phong__part *P, const pho
     for (; i < end; i++, q += 3) {
         const phong__vertex_screen *s0 = &vs[q[0]], *s1 = &vs[q[1]], *s2 = &vs[q[2]];
         int64_t area;
-        int x0, x1, y0, y1;
+        int b[4];
         if (!bands || (s0->code | s1->code | s2->code) != 0) {
             phong__job_triangle(job, P, D, i);
             continue;
@@ -7783,28 +7789,18 @@ PHONG__FN void phong__job_triangles_of(phong_job *job, phong__part *P, const pho
         }
         job->area[i] = area;
         /* phong__poly_box's pixels; a band's triangles are those that hold rows of it */
-        x0 = phong__clampi(phong__first_row(phong__min3i(s0->s.x, s1->s.x, s2->s.x)), rs->x0,
-                           rs->x1);
-        x1 = phong__clampi(phong__first_row(phong__max3i(s0->s.x, s1->s.x, s2->s.x)), rs->x0,
-                           rs->x1);
-        y0 = phong__clampi(phong__first_row(phong__min3i(s0->s.y, s1->s.y, s2->s.y)), rs->y0,
-                           rs->y1);
-        y1 = phong__clampi(phong__first_row(phong__max3i(s0->s.y, s1->s.y, s2->s.y)), rs->y0,
-                           rs->y1);
-        if (x0 < x1 && y0 < y1 && !P->overflow) {
-            int t0 = (int)(((uint64_t)y0 * job->band_of) >> 32); /* y0 >= 0 */
-            int t1 = (int)(((uint64_t)(y1 - 1) * job->band_of) >> 32);
+        if (phong__box_pixels(phong__min3i(s0->s.x, s1->s.x, s2->s.x),
+                              phong__min3i(s0->s.y, s1->s.y, s2->s.y),
+                              phong__max3i(s0->s.x, s1->s.x, s2->s.x),
+                              phong__max3i(s0->s.y, s1->s.y, s2->s.y), rs, 0, 0, b) &&
+            !P->overflow) {
+            int t0 = (int)(((uint64_t)b[1] * job->band_of) >> 32); /* b[1] >= 0 */
+            int t1 = (int)(((uint64_t)(b[3] - 1) * job->band_of) >> 32);
             int32_t blk = P->tail[t0];
             if (t0 == t1 && blk >= 0 && P->blocks[blk].count < PHONG__BIN_N)
                 P->blocks[blk].tri[P->blocks[blk].count++] = i; /* the common case */
-            else {
-                int b[4];
-                b[0] = x0;
-                b[1] = y0;
-                b[2] = x1;
-                b[3] = y1;
+            else
                 phong__bin(job, P, b, i);
-            }
         }
     }
 }
